@@ -1,0 +1,32 @@
+#pragma once
+// One daily-life inference cycle: diagnosis, then decision making, then planning, with the
+// emotions the paper ties to each moment. Pure: same inputs, same result.
+#include <vector>
+
+#include "inference/decision.hpp"
+#include "inference/diagnosis.hpp"
+#include "inference/emotion.hpp"
+#include "inference/planning.hpp"
+
+namespace situate {
+
+struct CycleOptions {
+  int cycle_number = 1;  // 1 for the first cycle after losing ground; later ones show anger
+  DecisionOptions decision;
+  PlanningOptions planning;
+};
+
+struct CycleResult {
+  DiagnosisResult diagnosis;
+  DecisionResult decision;
+  PlanningResult planning;
+  std::vector<EmotionEvent> emotions;
+  bool ok() const { return diagnosis.found && planning.found; }
+  double microseconds() const {
+    return diagnosis.stats.microseconds + decision.stats.microseconds + planning.stats.microseconds;
+  }
+};
+
+CycleResult run_cycle(const Domain& domain, const WorldState& state, const CycleOptions& options = {});
+
+}  // namespace situate

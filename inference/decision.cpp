@@ -1,0 +1,217 @@
+#include "inference/decision.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+
+namespace situate {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+double micros_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+}
+
+std::string object_of(const Domain& d, const Term& goal) {
+  const GoalActionSchema* g = d.goal_action(goal.functor);
+  if (!g) return goal.args.empty() ? goal.str() : goal.args.front().str();
+  for (std::size_t i = 0; i < g->params.size() && i < goal.args.size(); ++i)
+    if (g->params[i] == g->object) return goal.args[i].str();
+  return goal.str();
+}
+
+bool mentions(const Term& t, const std::string& atom) {
+  if (t.args.empty()) return t.functor == atom;
+  return std::any_of(t.args.begin(), t.args.end(), [&](const Term& a) { return mentions(a, atom); });
+}
+
+// Objects in abduction order: the one acted on most recently first.
+std::vector<std::string> level_order(const std::vector<GoalAction>& cands, const DiagnosisResult& dx) {
+  std::vector<std::string> objs;
+  for (const auto& c : cands)
+    if (std::find(objs.begin(), objs.end(), c.object) == objs.end()) objs.push_back(c.object);
+  auto last_time = [&](const std::string& o) {
+    const auto& acts = dx.best.actions;
+    for (std::size_t i = acts.size(); i-- > 0;)
+      if (mentions(acts[i].action, o)) return static_cast<long>(i);
+    return -1L;
+  };
+  std::stable_sort(objs.begin(), objs.end(), [&](const std::string& a, const std::string& b) {
+    const long ta = last_time(a), tb = last_time(b);
+    return ta != tb ? ta > tb : a < b;
+  });
+  return objs;
+}
+}  // namespace
+
+FactBase decision_facts(const Domain& domain, const WorldState& state, const DiagnosisResult& dx) {
+  FactBase kb = domain.static_facts();
+  for (const auto& f : state.facts) kb.add(f);
+  for (const auto& a : dx.best.actions) {
+    kb.add(a.action);
+    for (const auto& p : a.produces) kb.add(p);
+  }
+  for (const auto& [item, loc] : hypothesized_world(domain, state, dx))
+    kb.add(Term("believed_at", {Term(item), Term(loc)}));
+  for (const auto& r : state.requests) kb.add(Term("requested", {Term(r)}));
+  if (!state.robot_at.empty()) kb.add(Term("robot_at", {Term(state.robot_at)}));
+  for (const auto& [arm, item] : state.holding) kb.add(Term("holding", {Term(arm), Term(item)}));
+  for (const auto& i : dx.best.lost) kb.add(Term("lost", {Term(i)}));
+  return kb;
+}
+
+std::vector<GoalAction> candidate_goal_actions(const Domain& domain, const FactBase& kb) {
+  std::vector<GoalAction> out;
+  for (const auto& rule : domain.decision.rules) {
+    const double bonus = domain.decision.bonuses.count(rule.bonus) ? domain.decision.bonuses.at(rule.bonus) : 0.0;
+    kb.solve(rule.premises, rule.unless, Bindings{}, [&](const Bindings& b) {
+      Term g = substitute(rule.goal, b);
+      if (!g.is_ground()) return true;
+      auto it = std::find_if(out.begin(), out.end(), [&](const GoalAction& x) { return x.action == g; });
+      if (it != out.end()) {
+        if (bonus > it->bonus) {
+          it->bonus = bonus;
+          it->rule = rule.name;
+        }
+        return true;
+      }
+      out.push_back(GoalAction{g, object_of(domain, g), bonus, rule.name});
+      return true;
+    });
+  }
+  return out;
+}
+
+namespace {
+class DecisionTreeSearch {
+ public:
+  DecisionTreeSearch(std::vector<std::vector<const GoalAction*>> levels, std::vector<std::string> names,
+                     bool prune, DecisionResult& out)
+      : levels_(std::move(levels)), names_(std::move(names)), prune_(prune), out_(out) {
+    best_rest_.assign(levels_.size() + 1, 0.0);
+    for (std::size_t i = levels_.size(); i-- > 0;) {
+      double m = 0.0;
+      for (const auto* g : levels_[i]) m = std::max(m, g->bonus);
+      best_rest_[i] = best_rest_[i + 1] + m;
+    }
+  }
+
+  void run() {
+    expand(-1, 0, 0.0);
+    if (best_node_ >= 0) out_.tree.chosen = out_.tree.path_to(best_node_);
+    out_.score = best_score_ == -std::numeric_limits<double>::infinity() ? 0.0 : best_score_;
+    out_.chosen.clear();
+    for (const auto* g : best_path_) out_.chosen.push_back(*g);
+  }
+
+ private:
+  void expand(std::int32_t parent, std::size_t level, double score) {
+    ++out_.stats.expanded;
+    if (level == levels_.size()) {
+      if (parent >= 0) {
+        out_.tree.nodes[static_cast<std::size_t>(parent)].complete = true;
+      }
+      if (score > best_score_ + 1e-9) {
+        best_score_ = score;
+        best_node_ = parent;
+        best_path_ = path_;
+      }
+      return;
+    }
+    if (prune_ && score + best_rest_[level] <= best_score_ + 1e-9) return;
+    auto child = [&](const GoalAction* g) {
+      TreeNode n;
+      n.parent = parent;
+      n.label = g ? g->action.str() : "none";
+      if (!g) n.note = "nothing for " + names_[level];
+      n.score = score + (g ? g->bonus : 0.0);
+      if (g) n.values["bonus"] = g->bonus;
+      ++out_.stats.generated;
+      const std::int32_t id = out_.tree.add(std::move(n));
+      if (g) path_.push_back(g);
+      expand(id, level + 1, score + (g ? g->bonus : 0.0));
+      if (g) path_.pop_back();
+    };
+    for (const auto* g : levels_[level]) child(g);
+    child(nullptr);
+  }
+
+  std::vector<std::vector<const GoalAction*>> levels_;
+  std::vector<std::string> names_;
+  bool prune_;
+  DecisionResult& out_;
+  std::vector<double> best_rest_;
+  std::vector<const GoalAction*> path_, best_path_;
+  double best_score_ = -std::numeric_limits<double>::infinity();
+  std::int32_t best_node_ = -1;
+};
+}  // namespace
+
+DecisionResult decide(const Domain& domain, const WorldState& state, const DiagnosisResult& dx,
+                      const DecisionOptions& options) {
+  const auto t0 = Clock::now();
+  DecisionResult out;
+  out.candidates = candidate_goal_actions(domain, decision_facts(domain, state, dx));
+  std::vector<std::vector<const GoalAction*>> levels;
+  std::vector<std::string> names;
+  if (domain.decision.one_action_per_object) {
+    out.objects = level_order(out.candidates, dx);
+    for (const auto& o : out.objects) {
+      levels.emplace_back();
+      names.push_back(o);
+      for (const auto& c : out.candidates)
+        if (c.object == o) levels.back().push_back(&c);
+    }
+  } else {
+    for (const auto& c : out.candidates) {
+      levels.push_back({&c});
+      names.push_back(c.action.str());
+      out.objects.push_back(c.object);
+    }
+  }
+  double paths = 1.0;
+  for (const auto& l : levels) paths *= static_cast<double>(l.size() + 1);
+  DecisionTreeSearch search(std::move(levels), std::move(names),
+                            paths > static_cast<double>(options.full_tree_limit), out);
+  search.run();
+  out.stats.memory_bytes = out.tree.nodes.capacity() * sizeof(TreeNode);
+  out.stats.microseconds = micros_since(t0);
+  return out;
+}
+
+DecisionResult decide_exhaustive(const Domain& domain, const WorldState& state, const DiagnosisResult& dx) {
+  const auto t0 = Clock::now();
+  DecisionResult out;
+  out.candidates = candidate_goal_actions(domain, decision_facts(domain, state, dx));
+  const std::size_t n = out.candidates.size();
+  if (n >= 63) {  // 2^n does not fit; the baseline gives up honestly
+    out.stats.exhausted = false;
+    return out;
+  }
+  double best = -1.0;
+  std::uint64_t best_mask = 0;
+  for (std::uint64_t mask = 0; mask < (std::uint64_t{1} << n); ++mask) {
+    ++out.stats.expanded;
+    double s = 0.0;
+    bool ok = true;
+    for (std::size_t i = 0; i < n && ok; ++i) {
+      if (!(mask >> i & 1U)) continue;
+      s += out.candidates[i].bonus;
+      if (!domain.decision.one_action_per_object) continue;
+      for (std::size_t j = i + 1; j < n; ++j)
+        if ((mask >> j & 1U) && out.candidates[j].object == out.candidates[i].object) ok = false;
+    }
+    if (ok && s > best + 1e-9) {
+      best = s;
+      best_mask = mask;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (best_mask >> i & 1U) out.chosen.push_back(out.candidates[i]);
+  out.score = std::max(best, 0.0);
+  out.stats.microseconds = micros_since(t0);
+  return out;
+}
+
+}  // namespace situate

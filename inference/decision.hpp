@@ -1,0 +1,57 @@
+#pragma once
+// Decision making: which goal actions to take (the paper, section 3).
+//
+// The decision rules turn premises about the diagnosis (misplace(I), on(I,N)), the world as
+// now hypothesized (believed_at(I,L)), and what is known (requested(I), belongs(I,H)) into
+// candidate goal actions, each with its bonus (beta for bring, gamma for rearrange). The
+// decision tree has one level per object, in the order the diagnosis abduced them (the most
+// recent first); at each level the robot takes one of that object's candidates or none, so
+// no two actions fall on the same object. A path is worth the sum of its bonuses; the best
+// path is the decision. Ties go to the first path in tree order (candidates in rule order,
+// "none" last). Small trees are built whole; larger ones are searched by branch and bound,
+// which returns the same decision.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "inference/diagnosis.hpp"
+#include "inference/domain.hpp"
+#include "inference/knowledge.hpp"
+#include "inference/state.hpp"
+#include "inference/tree.hpp"
+
+namespace situate {
+
+struct GoalAction {
+  Term action;         // e.g. bring(soda,shelf2)
+  std::string object;  // the object it acts on, e.g. soda
+  double bonus = 0.0;
+  std::string rule;    // the decision rule that proposed it
+};
+
+struct DecisionResult {
+  std::vector<GoalAction> candidates;
+  std::vector<std::string> objects;  // tree levels
+  std::vector<GoalAction> chosen;    // in tree order
+  double score = 0.0;
+  InferenceTree tree;
+  StageStats stats;
+};
+
+// What the decision rules are matched against; also the planner's starting knowledge.
+FactBase decision_facts(const Domain& domain, const WorldState& state, const DiagnosisResult& diagnosis);
+
+std::vector<GoalAction> candidate_goal_actions(const Domain& domain, const FactBase& facts);
+
+struct DecisionOptions {
+  std::size_t full_tree_limit = 4096;  // build the whole tree up to this many paths
+};
+
+DecisionResult decide(const Domain& domain, const WorldState& state, const DiagnosisResult& diagnosis,
+                      const DecisionOptions& options = {});
+
+// The original implementation's way, as a baseline: grade every subset of the candidates.
+DecisionResult decide_exhaustive(const Domain& domain, const WorldState& state,
+                                 const DiagnosisResult& diagnosis);
+
+}  // namespace situate

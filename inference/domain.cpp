@@ -1,0 +1,63 @@
+#include "inference/domain.hpp"
+
+#include <algorithm>
+
+namespace situate {
+
+namespace {
+template <class T>
+const T* find_by_id(const std::vector<T>& v, std::string_view id) {
+  auto it = std::find_if(v.begin(), v.end(), [&](const T& x) { return x.id == id; });
+  return it == v.end() ? nullptr : &*it;
+}
+}  // namespace
+
+const Location* Domain::location(std::string_view id) const { return find_by_id(locations, id); }
+const Item* Domain::item(std::string_view id) const { return find_by_id(items, id); }
+const Category* Domain::category(std::string_view id) const { return find_by_id(categories, id); }
+
+const PrimitiveSchema* Domain::primitive(std::string_view n) const {
+  for (const auto& p : planning.primitives)
+    if (p.name == n) return &p;
+  return nullptr;
+}
+
+const GoalActionSchema* Domain::goal_action(std::string_view n) const {
+  for (const auto& g : planning.goal_actions)
+    if (g.name == n) return &g;
+  return nullptr;
+}
+
+std::string Domain::home_of(std::string_view item_id) const {
+  const Item* i = item(item_id);
+  if (!i) return {};
+  const Category* c = category(i->category);
+  return c ? c->location : std::string{};
+}
+
+double Domain::travel(std::string_view from, std::string_view to) const {
+  if (from == to) return 0.0;
+  const std::string a(from), b(to);
+  if (auto it = travel_costs.find({a, b}); it != travel_costs.end()) return it->second;
+  if (auto it = travel_costs.find({b, a}); it != travel_costs.end()) return it->second;
+  const Location* la = location(from);
+  const Location* lb = location(to);
+  if (!la || !lb) return 0.0;
+  return (la->position - lb->position).norm();
+}
+
+FactBase Domain::static_facts() const {
+  FactBase kb;
+  for (const auto& l : locations) kb.add(Term("location", {Term(l.id)}));
+  for (const auto& a : robot.arms) kb.add(Term("arm", {Term(a)}));
+  for (const auto& i : items) {
+    kb.add(Term("item", {Term(i.id)}));
+    kb.add(Term("category", {Term(i.id), Term(i.category)}));
+    if (const std::string home = home_of(i.id); !home.empty())
+      kb.add(Term("belongs", {Term(i.id), Term(home)}));
+  }
+  for (const auto& f : facts) kb.add(f);
+  return kb;
+}
+
+}  // namespace situate

@@ -1,0 +1,79 @@
+#pragma once
+// Planning: goal actions decomposed into primitive actions, searched as a tree (the paper,
+// section 3).
+//
+// Each goal action decomposes into primitives that go into the bag B (identical ones once).
+// A plan draws from B under each primitive's constraints: its preconditions over the facts
+// (search only where the item is believed; release only what is held), where the robot must
+// be, what may not come right before it (no move right after a move) and what must (grasp
+// right after search). Non-repeatable primitives are used exactly once; repeatable ones
+// (moves) at least once and again when needed. Every node of the planning tree carries the
+// probability of success, the time and the reward of its path.
+//
+// A plan's cost, which every algorithm minimises, is the sum over its steps of
+//   time + risk_weight * -ln(success) + carry_weight * (facts carried) * time,
+// computed in whole micro-units so that equal plans tie exactly; remaining ties go to the
+// plan found first with successors in bag order.
+//
+// Algorithms behind one driver (after Fast Downward: an open list and evaluators):
+//   bfs, dfs     the planning tree breadth- or depth-first, keeping the cheapest plan and
+//                pruning paths that already cost as much (exact: costs are non-negative)
+//   astar        best-first on g + h with duplicate detection; h is admissible and consistent
+//                (proof at admissible_heuristic in planning.cpp), so the first plan is optimal
+//   exhaustive   the whole tree, no pruning: the test oracle
+//   permutations the original implementation's baseline: every permutation of B, each entry
+//                exactly once, checked for validity (n!)
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "inference/decision.hpp"
+#include "inference/domain.hpp"
+#include "inference/knowledge.hpp"
+#include "inference/tree.hpp"
+
+namespace situate {
+
+enum class SearchAlgorithm { kBfs, kDfs, kAstar, kExhaustive, kPermutations };
+
+std::optional<SearchAlgorithm> parse_algorithm(std::string_view name);
+std::string to_string(SearchAlgorithm a);
+
+struct PlanStep {
+  Term action;        // full term, e.g. release(soup,shelf2)
+  std::string label;  // contract action string, e.g. release(soup)
+  double success = 1.0;
+  double time = 0.0;
+  double reward = 0.0;
+};
+
+struct Plan {
+  std::vector<PlanStep> steps;
+  double probability = 1.0;  // of every step succeeding
+  double time = 0.0;
+  double reward = 0.0;
+  double cost = 0.0;
+};
+
+struct PlanningResult {
+  bool found = false;
+  std::string problem;            // why no plan, when !found
+  std::vector<std::string> bag;   // B, as full terms, in decision order
+  Plan plan;
+  SearchAlgorithm algorithm = SearchAlgorithm::kAstar;
+  InferenceTree tree;             // the explored part of the planning tree
+  StageStats stats;
+};
+
+struct PlanningOptions {
+  SearchAlgorithm algorithm = SearchAlgorithm::kAstar;
+  std::size_t max_nodes = 0;      // 0: the domain's planning.max_nodes
+  std::size_t tree_nodes = 4096;  // how many explored nodes the result keeps for display
+};
+
+// Plans for `goals` from the robot's position and the knowledge `facts` (believed_at,
+// holding, free arms, ...). Free arms are added for every domain arm that holds nothing.
+PlanningResult plan(const Domain& domain, const FactBase& facts, const std::string& robot_at,
+                    const std::vector<GoalAction>& goals, const PlanningOptions& options = {});
+
+}  // namespace situate

@@ -1,0 +1,36 @@
+#pragma once
+// One moment of the world as the robot knows it (a state file, schemas/state.schema.json).
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "inference/term.hpp"
+
+namespace situate {
+
+struct Placement {
+  std::string item;
+  std::string location;
+  friend bool operator==(const Placement&, const Placement&) = default;
+};
+
+// What the robot saw at one location; `seen` reads through the domain's `observes` pattern
+// (items on a shelf), or is a list of facts when the domain has none (a puddle at the door).
+struct Observation {
+  std::optional<std::string> at;
+  std::vector<Term> seen;
+};
+
+struct WorldState {
+  std::string robot_at;
+  std::map<std::string, std::string> holding;  // arm -> item; arms not listed are free
+  std::vector<Placement> report;   // what the human assistant said he placed, in his order
+  std::vector<Placement> beliefs;  // what the robot believes now; empty means "the report"
+  // What the robot has seen, as the agent left it; the last entry is the current observation.
+  std::vector<Observation> observations;
+  std::vector<std::string> requests;  // items customers are waiting for
+  std::vector<Term> facts;            // anything else known (weather(dry), ...)
+};
+
+}  // namespace situate

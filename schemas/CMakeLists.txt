@@ -1,0 +1,25 @@
+# JSON Schemas and the JSON <-> inference-type conversions. The schema texts are compiled in,
+# so the programs validate the same way wherever they run.
+set(SITUATE_SCHEMA_FILES domain.schema.json state.schema.json)
+set(embedded ${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cpp)
+set(body "")
+foreach(f ${SITUATE_SCHEMA_FILES})
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${f} text)
+  string(REPLACE "." "_" var ${f})
+  string(APPEND body "extern const char* const ${var};\nconst char* const ${var} = R\"situate_schema(${text})situate_schema\";\n")
+endforeach()
+file(WRITE ${embedded}.in "// Generated from schemas/*.schema.json by CMake; do not edit.\nnamespace situate::schemas {\n${body}}\n")
+configure_file(${embedded}.in ${embedded} COPYONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SITUATE_SCHEMA_FILES})
+
+add_library(situate_schemas STATIC
+  json_io.cpp
+  domain_io.cpp
+  state_io.cpp
+  cycle_json.cpp
+  ${embedded}
+)
+target_include_directories(situate_schemas PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(situate_schemas
+  PUBLIC situate_inference nlohmann_json::nlohmann_json
+  PRIVATE valijson situate_warnings)

@@ -1,0 +1,185 @@
+#include "schemas/state_io.hpp"
+
+#include <algorithm>
+#include <string_view>
+#include <utility>
+
+#include "schemas/json_io.hpp"
+
+namespace situate {
+namespace {
+
+using nlohmann::json;
+
+// As in domain_io.cpp: the first fault ends the reading; caught in parse_state.
+struct Fault {
+  Error error;
+};
+
+class StateReader {
+ public:
+  StateReader(const Domain& domain, const std::string& source) : domain_(domain), source_(source) {}
+
+  WorldState read(const json& j) {
+    WorldState s;
+    const json& robot = j.at("robot");
+    s.robot_at = robot.at("at").get<std::string>();
+    require_location(s.robot_at, "/robot/at");
+    if (robot.contains("holding")) read_holding(robot["holding"], s);
+    if (j.contains("report")) s.report = placements(j["report"], "/report");
+    if (j.contains("beliefs")) s.beliefs = placements(j["beliefs"], "/beliefs");
+    if (j.contains("observations")) read_observations(j["observations"], s);
+    if (j.contains("requests")) {
+      const json& list = j["requests"];
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        auto item = list[i].get<std::string>();
+        require_item(item, pointer_join("/requests", i));
+        s.requests.push_back(std::move(item));
+      }
+    }
+    if (j.contains("facts")) {
+      const json& list = j["facts"];
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        s.facts.push_back(fact(list[i], pointer_join("/facts", i)));
+      }
+    }
+    return s;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& pointer, std::string message) const {
+    throw Fault{Error{source_, pointer, std::move(message)}};
+  }
+
+  void require_location(const std::string& id, const std::string& pointer) const {
+    const bool known = std::any_of(domain_.locations.begin(), domain_.locations.end(),
+                                   [&](const Location& l) { return l.id == id; });
+    if (!known) fail(pointer, "unknown location '" + id + "' in domain '" + domain_.name + "'");
+  }
+
+  void require_item(const std::string& id, const std::string& pointer) const {
+    const bool known = std::any_of(domain_.items.begin(), domain_.items.end(),
+                                   [&](const Item& i) { return i.id == id; });
+    if (!known) fail(pointer, "unknown item '" + id + "' in domain '" + domain_.name + "'");
+  }
+
+  Term fact(const json& j, const std::string& pointer) const {
+    auto t = parse_term_at(j.get<std::string>(), source_, pointer);
+    if (!t) throw Fault{t.error()};
+    if (!t->is_ground()) fail(pointer, "a fact must be ground (no variables): '" + t->str() + "'");
+    return std::move(t).value();
+  }
+
+  void read_holding(const json& holding, WorldState& s) const {
+    const auto& arms = domain_.robot.arms;
+    for (const auto& [arm, value] : holding.items()) {
+      const std::string pointer = pointer_join("/robot/holding", arm);
+      if (std::find(arms.begin(), arms.end(), arm) == arms.end()) {
+        fail(pointer, "the robot has no arm '" + arm + "'");
+      }
+      auto item = value.get<std::string>();
+      require_item(item, pointer);
+      for (const auto& [other, held] : s.holding) {
+        if (held == item) fail(pointer, "'" + item + "' is already held by arm '" + other + "'");
+      }
+      s.holding[arm] = std::move(item);
+    }
+  }
+
+  std::vector<Placement> placements(const json& list, const std::string& base) const {
+    std::vector<Placement> out;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string p = pointer_join(base, i);
+      Placement pl{list[i].at("item").get<std::string>(), list[i].at("at").get<std::string>()};
+      require_item(pl.item, pointer_join(p, "item"));
+      require_location(pl.location, pointer_join(p, "at"));
+      out.push_back(std::move(pl));
+    }
+    return out;
+  }
+
+  void read_observations(const json& list, WorldState& s) const {
+    // With an observes pattern, `seen` names items (read through the pattern); without one
+    // (a puddle at the door) it lists facts.
+    const bool items_seen = domain_.diagnosis.observes.has_value();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string p = pointer_join("/observations", i);
+      Observation obs;
+      if (list[i].contains("at")) {
+        obs.at = list[i]["at"].get<std::string>();
+        require_location(*obs.at, pointer_join(p, "at"));
+      }
+      const json& seen = list[i].at("seen");
+      for (std::size_t k = 0; k < seen.size(); ++k) {
+        const std::string sp = pointer_join(pointer_join(p, "seen"), k);
+        if (items_seen) {
+          auto item = seen[k].get<std::string>();
+          require_item(item, sp);
+          obs.seen.emplace_back(std::move(item));
+        } else {
+          obs.seen.push_back(fact(seen[k], sp));
+        }
+      }
+      s.observations.push_back(std::move(obs));
+    }
+  }
+
+  const Domain& domain_;
+  const std::string& source_;
+};
+
+json placements_to_json(const std::vector<Placement>& list) {
+  json out = json::array();
+  for (const auto& p : list) out.push_back({{"item", p.item}, {"at", p.location}});
+  return out;
+}
+
+json terms_to_json(const std::vector<Term>& list) {
+  json out = json::array();
+  for (const auto& t : list) out.push_back(t.str());
+  return out;
+}
+
+}  // namespace
+
+Result<WorldState> parse_state(const nlohmann::json& j, const Domain& domain,
+                               const std::string& source) {
+  if (auto e = validate(j, schemas::state_schema_json, source)) return *e;
+  try {
+    return StateReader(domain, source).read(j);
+  } catch (const Fault& f) {
+    return f.error;
+  } catch (const nlohmann::json::exception& e) {
+    // The schema admitted something the reader did not expect: a bug, but still a value.
+    return Error{source, "", std::string("cannot read the state: ") + e.what()};
+  }
+}
+
+Result<WorldState> load_state_file(const std::string& path, const Domain& domain) {
+  auto j = read_json_file(path);
+  if (!j) return j.error();
+  return parse_state(*j, domain, path);
+}
+
+nlohmann::json state_to_json(const WorldState& state) {
+  json holding = json::object();
+  for (const auto& [arm, item] : state.holding) holding[arm] = item;
+  json observations = json::array();
+  for (const auto& obs : state.observations) {
+    json o = {{"seen", terms_to_json(obs.seen)}};
+    if (obs.at) o["at"] = *obs.at;
+    observations.push_back(std::move(o));
+  }
+  json requests = json::array();
+  for (const auto& r : state.requests) requests.push_back(r);
+  return {
+      {"robot", {{"at", state.robot_at}, {"holding", std::move(holding)}}},
+      {"report", placements_to_json(state.report)},
+      {"beliefs", placements_to_json(state.beliefs)},
+      {"observations", std::move(observations)},
+      {"requests", std::move(requests)},
+      {"facts", terms_to_json(state.facts)},
+  };
+}
+
+}  // namespace situate

@@ -1,0 +1,22 @@
+# One gtest binary per library: tests/<lib>/*_test.cpp.
+function(situate_test_binary lib)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(situate_${lib}_tests ${sources})
+  target_link_libraries(situate_${lib}_tests PRIVATE ${ARGN} GTest::gtest_main GTest::gmock situate_warnings)
+  target_compile_definitions(situate_${lib}_tests PRIVATE
+    SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SITUATE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  gtest_discover_tests(situate_${lib}_tests DISCOVERY_TIMEOUT 60)
+endfunction()
+
+situate_test_binary(inference situate_inference situate_schemas)
+situate_test_binary(schemas situate_schemas)
+
+# The core stays pure: nothing under inference/ includes an I/O library.
+add_test(NAME inference_is_pure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/purity_test.sh ${PROJECT_SOURCE_DIR}/inference)
+
+# The command-line tool, end to end: golden output on the paper's state, exit codes on bad input.
+add_test(NAME situate_infer_cli
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/infer_cli_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-infer ${PROJECT_SOURCE_DIR})
