@@ -1,6 +1,6 @@
 # JSON Schemas and the JSON <-> inference-type conversions. The schema texts are compiled in,
 # so the programs validate the same way wherever they run.
-set(SITUATE_SCHEMA_FILES domain.schema.json state.schema.json)
+file(GLOB SITUATE_SCHEMA_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.schema.json)
 set(embedded ${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cpp)
 set(body "")
 foreach(f ${SITUATE_SCHEMA_FILES})
@@ -12,13 +12,8 @@ file(WRITE ${embedded}.in "// Generated from schemas/*.schema.json by CMake; do 
 configure_file(${embedded}.in ${embedded} COPYONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SITUATE_SCHEMA_FILES})
 
-add_library(situate_schemas STATIC
-  json_io.cpp
-  domain_io.cpp
-  state_io.cpp
-  cycle_json.cpp
-  ${embedded}
-)
+file(GLOB schema_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(situate_schemas STATIC ${schema_sources} ${embedded})
 target_include_directories(situate_schemas PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(situate_schemas
   PUBLIC situate_inference nlohmann_json::nlohmann_json

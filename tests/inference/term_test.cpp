@@ -1,0 +1,53 @@
+#include "inference/term.hpp"
+
+#include <gtest/gtest.h>
+
+#include "inference/knowledge.hpp"
+
+namespace situate {
+namespace {
+
+TEST(Term, ParsesAndPrintsTheContractsActionStrings) {
+  for (const char* s : {"move(shelf3)", "bring(soda,shelf2)", "rain", "f(g(X),_,'two words')"}) {
+    auto t = parse_term(s);
+    ASSERT_TRUE(t) << t.error().str();
+    if (std::string(s).find('\'') == std::string::npos) {
+      EXPECT_EQ(t->str(), s);
+    }
+  }
+  EXPECT_EQ(parse_term(" bring( soda , shelf2 ) ")->str(), "bring(soda,shelf2)");
+}
+
+TEST(Term, RejectsMalformedTextWithTheColumn) {
+  for (const char* s : {"", "move(", "move(a,)", "move(a) b", "X(a)", "'open", "(a)"}) {
+    auto t = parse_term(s);
+    ASSERT_FALSE(t) << s;
+    EXPECT_NE(t.error().message.find("column"), std::string::npos) << t.error().message;
+  }
+  std::string deep;
+  for (int i = 0; i < 200; ++i) deep += "f(";
+  EXPECT_FALSE(parse_term(deep + "a"));
+}
+
+TEST(Term, MatchBindsVariablesConsistently) {
+  Bindings b;
+  ASSERT_TRUE(match(*parse_term("seen(Item,Shelf)"), *parse_term("seen(soda,shelf3)"), b));
+  EXPECT_EQ(b.find("Item")->str(), "soda");
+  EXPECT_EQ(substitute(*parse_term("bring(Item,Shelf)"), b).str(), "bring(soda,shelf3)");
+  Bindings c;
+  EXPECT_FALSE(match(*parse_term("same(X,X)"), *parse_term("same(a,b)"), c));
+  EXPECT_EQ(c.size(), 0u);  // left as it was
+  EXPECT_TRUE(match(*parse_term("same(_,_)"), *parse_term("same(a,b)"), c));
+}
+
+TEST(FactBase, SolvesConjunctionsWithNegation) {
+  FactBase kb;
+  for (const char* f : {"on(soup,shelf1)", "on(beer,shelf1)", "belongs(soup,shelf2)", "belongs(beer,shelf1)"})
+    kb.add(*parse_term(f));
+  auto sols = kb.all_solutions({*parse_term("on(I,N)")}, {*parse_term("belongs(I,N)")}, {});
+  ASSERT_EQ(sols.size(), 1u);  // only the soup is on a wrong shelf
+  EXPECT_EQ(sols[0].find("I")->str(), "soup");
+}
+
+}  // namespace
+}  // namespace situate
