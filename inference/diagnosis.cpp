@@ -387,16 +387,25 @@ class DiagnosisSearch {
     }
   }
 
-  double distribution_distance(const Term& pattern) const {
-    std::map<std::string, double> hyp, rep;
-    for (const auto& s : path_)
-      if (s.e)
-        for (const auto& f : s.e->produces)
-          if (auto k = group_key(pattern, f); !k.empty()) hyp[k] += 1.0;
+  // The reported distribution for a pattern, computed once per pattern.
+  const std::map<std::string, double>& reported(const Term& pattern) {
+    auto it = reported_.find(pattern);
+    if (it != reported_.end()) return it->second;
+    std::map<std::string, double> rep;
     for (const auto& p : state_.report) {
       Term f = seen_fact(spec_, ctx_var_, Term(p.item), p.location);
       if (auto k = group_key(pattern, f); !k.empty()) rep[k] += 1.0;
     }
+    return reported_.emplace(pattern, std::move(rep)).first->second;
+  }
+
+  double distribution_distance(const Term& pattern) {
+    std::map<std::string, double> hyp;
+    for (const auto& s : path_)
+      if (s.e)
+        for (const auto& f : s.e->produces)
+          if (auto k = group_key(pattern, f); !k.empty()) hyp[k] += 1.0;
+    const auto& rep = reported(pattern);
     double d = 0.0;
     for (const auto& [k, v] : hyp) d += std::abs(v - (rep.count(k) ? rep.at(k) : 0.0));
     for (const auto& [k, v] : rep)
@@ -458,6 +467,7 @@ class DiagnosisSearch {
   std::vector<int> placed_;
   int open_ = -1, open_pos_ = 0, last_rank_ = 0;
 
+  std::map<Term, std::map<std::string, double>> reported_;
   bool have_best_ = false;
   std::int32_t best_node_ = -1;
   std::string best_key_;

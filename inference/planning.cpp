@@ -593,9 +593,9 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   const auto t0 = Clock::now();
   PlanningResult out;
   out.algorithm = options.algorithm;
-  auto finish = [&] {
+  auto finish = [&]() -> PlanningResult&& {
     out.stats.microseconds = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-    return out;
+    return std::move(out);
   };
 
   Task task;

@@ -60,7 +60,9 @@ std::string known_names(const Index& index) {
   return out;
 }
 
-std::string number(double v) { return json(v).dump(); }
+std::string number(double v) {
+  return json(v).dump();
+}
 
 class DomainReader {
  public:
@@ -100,13 +102,15 @@ class DomainReader {
       fail(p, "a fact must be ground (no variables): '" + t->str() + "'");
     }
     if (use == Use::kPattern && t->is_variable()) {
-      fail(p, "a bare variable '" + t->str() + "' is not allowed here; write a term such as on(I,N)");
+      fail(p,
+           "a bare variable '" + t->str() + "' is not allowed here; write a term such as on(I,N)");
     }
     return std::move(t).value();
   }
 
   // The terms under `key` of `obj`, or none when the key is absent.
-  std::vector<Term> terms(const json& obj, const char* key, const Ptr& p, Use use = Use::kPattern) const {
+  std::vector<Term> terms(const json& obj, const char* key, const Ptr& p,
+                          Use use = Use::kPattern) const {
     std::vector<Term> out;
     if (!obj.contains(key)) return out;
     const json& list = obj[key];
@@ -119,15 +123,16 @@ class DomainReader {
               const char* field = "id") const {
     const auto [it, fresh] = index.emplace(id, i);
     if (!fresh) {
-      fail(list / i / field,
-           std::string("duplicate ") + kind + " '" + id + "' (first at " + (list / it->second).s + ")");
+      fail(list / i / field, std::string("duplicate ") + kind + " '" + id + "' (first at " +
+                                 (list / it->second).s + ")");
     }
   }
 
   void require_known(const Index& index, const std::string& name, const Ptr& p,
                      const char* kind) const {
     if (index.find(name) == index.end()) {
-      fail(p, std::string("unknown ") + kind + " '" + name + "' (known: " + known_names(index) + ")");
+      fail(p,
+           std::string("unknown ") + kind + " '" + name + "' (known: " + known_names(index) + ")");
     }
   }
 
@@ -158,8 +163,8 @@ class DomainReader {
       const auto key = std::minmax(from, to);
       const auto [it, fresh] = seen.emplace(std::make_pair(key.first, key.second), i);
       if (!fresh) {
-        fail(p / i, "the travel cost between '" + from + "' and '" + to +
-                        "' is already given at " + (p / it->second).s);
+        fail(p / i, "the travel cost between '" + from + "' and '" + to + "' is already given at " +
+                        (p / it->second).s);
       }
       const double cost = list[i].at("cost").get<double>();
       d.travel_costs[{from, to}] = cost;
@@ -219,7 +224,8 @@ class DomainReader {
       for (std::size_t i = 0; i < list.size(); ++i) {
         auto c = list[i].get<std::string>();
         require_known(locations_, c, p / "contexts" / i, "location");
-        if (contains(s.contexts, c)) fail(p / "contexts" / i, "context '" + c + "' is listed twice");
+        if (contains(s.contexts, c))
+          fail(p / "contexts" / i, "context '" + c + "' is listed twice");
         s.contexts.push_back(std::move(c));
       }
     }
@@ -309,7 +315,8 @@ class DomainReader {
       const Ptr p = Ptr{"/decision/rules"} / i / "then";
       const auto it = goal_actions_.find(goal.functor);
       if (it == goal_actions_.end()) {
-        fail(p, "unknown goal action '" + goal.functor + "' (known: " + known_names(goal_actions_) + ")");
+        fail(p, "unknown goal action '" + goal.functor + "' (known: " + known_names(goal_actions_) +
+                    ")");
       }
       const auto& params = planning.goal_actions[it->second].params;
       if (params.size() != goal.arity()) {
@@ -359,14 +366,20 @@ class DomainReader {
     s.risk_weight = j.at("risk_weight").get<double>();
     s.time_per_distance = j.at("time_per_distance").get<double>();
     if (j.contains("max_nodes")) s.max_nodes = j["max_nodes"].get<std::size_t>();
+    if (j.contains("carry")) {
+      s.carry_fact = j["carry"].at("fact").get<std::string>();
+      s.carry_weight = j["carry"].at("weight").get<double>();
+    }
 
     const json& prims = j.at("primitives");
-    for (std::size_t i = 0; i < prims.size(); ++i) s.primitives.push_back(read_primitive(prims[i], i));
+    for (std::size_t i = 0; i < prims.size(); ++i)
+      s.primitives.push_back(read_primitive(prims[i], i));
     for (std::size_t i = 0; i < prims.size(); ++i) check_primitive(s.primitives[i], i);
     check_immediately_after_cycles(s.primitives);
 
     const json& goals = j.at("goal_actions");
-    for (std::size_t i = 0; i < goals.size(); ++i) s.goal_actions.push_back(read_goal_action(goals[i], i));
+    for (std::size_t i = 0; i < goals.size(); ++i)
+      s.goal_actions.push_back(read_goal_action(goals[i], i));
   }
 
   PrimitiveSchema read_primitive(const json& j, std::size_t i) {
@@ -398,11 +411,12 @@ class DomainReader {
     prim.add = terms(j, "add", p);
     prim.del = terms(j, "del", p);
     if (j.contains("not_after")) prim.not_after = j["not_after"].get<std::vector<std::string>>();
-    if (j.contains("immediately_after")) prim.immediately_after = term(j["immediately_after"], p / "immediately_after");
+    if (j.contains("immediately_after"))
+      prim.immediately_after = term(j["immediately_after"], p / "immediately_after");
     prim.repeatable = j.value("repeatable", false);
     prim.success = value_spec(j.at("success"), p / "success", prim);
     prim.time = value_spec(j.at("time"), p / "time", prim);
-    prim.reward = value_spec(j.at("reward"), p / "reward", prim);
+    if (j.contains("reward")) prim.reward = value_spec(j.at("reward"), p / "reward", prim);
     return prim;
   }
 
@@ -426,7 +440,8 @@ class DomainReader {
     if (prim.at) {
       if (is_variable_name(*prim.at)) {
         if (bound.count(*prim.at) == 0) {
-          fail(p / "at", "'" + *prim.at + "' is neither a parameter of " + owner + " nor bound by its pre");
+          fail(p / "at",
+               "'" + *prim.at + "' is neither a parameter of " + owner + " nor bound by its pre");
         }
       } else {
         require_known(locations_, *prim.at, p / "at", "location");
@@ -437,8 +452,8 @@ class DomainReader {
       for (std::size_t k = 0; k < list.size(); ++k) {
         for (const auto& v : variables_of(list[k])) {
           if (bound.count(v) == 0) {
-            fail(p / key / k, "variable '" + v + "' of '" + list[k].str() + "' is neither a parameter of " +
-                                  owner + " nor bound by its pre");
+            fail(p / key / k, "variable '" + v + "' of '" + list[k].str() +
+                                  "' is neither a parameter of " + owner + " nor bound by its pre");
           }
         }
       }

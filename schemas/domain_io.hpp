@@ -3,9 +3,8 @@
 // the checks a schema cannot express (terms parse, ids are unique, references resolve,
 // variables are bound, immediately_after has no cycle). The first fault is returned with the
 // file name and the JSON pointer of the offending value.
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "inference/domain.hpp"
 #include "inference/result.hpp"

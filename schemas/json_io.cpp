@@ -189,7 +189,8 @@ const json* resolve(const json& root, const json* node) {
 
 // The schema node that governs the value at `tokens` (walking the document alongside to know
 // which tokens are array indexes), or null when the schema does not say (e.g. under oneOf).
-const json* schema_for(const json& schema, const json& doc, const std::vector<std::string>& tokens) {
+const json* schema_for(const json& schema, const json& doc,
+                       const std::vector<std::string>& tokens) {
   const json* s = resolve(schema, &schema);
   const json* d = &doc;
   for (const auto& tok : tokens) {
@@ -266,8 +267,8 @@ struct Fault {
   std::vector<std::string> tokens;
   const json* value = nullptr;
   std::string description;
-  bool generic = false;  // "failed to validate item #3": only says a child failed
-  bool alternatives = false;  // a oneOf / anyOf failure
+  bool generic = false;          // "failed to validate item #3": only says a child failed
+  bool alternatives = false;     // a oneOf / anyOf failure
   std::string unknown_property;  // set when the fault is a property the schema does not allow
 };
 
@@ -277,7 +278,8 @@ Fault place(const valijson::ValidationResults::Error& e, const json& doc) {
   const json* d = &doc;
   for (std::size_t i = 1; i < e.context.size(); ++i) {  // [0] is "<root>"
     std::string tok = e.context[i];
-    if (tok.size() >= 2 && tok.front() == '[' && tok.back() == ']') tok = tok.substr(1, tok.size() - 2);
+    if (tok.size() >= 2 && tok.front() == '[' && tok.back() == ']')
+      tok = tok.substr(1, tok.size() - 2);
     if (d != nullptr && d->is_array()) {
       const std::size_t idx = to_index(tok);
       d = idx < d->size() ? &(*d)[idx] : nullptr;
@@ -351,7 +353,9 @@ std::string explain(const Fault& f, const json& schema, const json& doc) {
   }
   const json* node = schema_for(schema, doc, f.tokens);
   const json* v = f.value;
-  auto num = [&](const char* key) { return node != nullptr && node->contains(key) ? (*node)[key].dump() : ""; };
+  auto num = [&](const char* key) {
+    return node != nullptr && node->contains(key) ? (*node)[key].dump() : "";
+  };
 
   if (starts_with(msg, "Missing required property")) {
     return "missing required property '" + quoted_in(msg, "property '") + "'";
@@ -379,10 +383,10 @@ std::string explain(const Fault& f, const json& schema, const json& doc) {
     return "must not be empty";
   }
   if (v != nullptr && starts_with(msg, "Failed to match regex") && node != nullptr) {
-    std::string why = node->value("description", "");
-    return found(*v) == "a string" ? "'" + v->get<std::string>() + "' is not allowed here" +
-                                         (why.empty() ? "" : ": " + lower_first(why))
-                                   : lower_first(msg);
+    if (!v->is_string()) return lower_first(msg);
+    const std::string why = node->value("description", "");
+    return "'" + v->get<std::string>() + "' is not allowed here" +
+           (why.empty() ? "" : ": " + lower_first(why));
   }
   if (starts_with(msg, "Failed to match expected value set by 'const'") && !num("const").empty()) {
     return "must be " + num("const");
@@ -395,22 +399,24 @@ std::string explain(const Fault& f, const json& schema, const json& doc) {
 }  // namespace
 
 Result<json> parse_json_text(std::string_view text, const std::string& source) {
-  if (std::all_of(text.begin(), text.end(), [](char c) {
-        return c == ' ' || c == '\t' || c == '\n' || c == '\r';
-      })) {
-    return Error{source, "", "the file is empty (no JSON value)"};
+  if (std::all_of(text.begin(), text.end(),
+                  [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; })) {
+    return Error{source, "", "empty: there is no JSON value, only white space"};
   }
   if (const auto deep = too_deep_at(text)) {
-    return Error{source, "", "JSON nested more than " + std::to_string(kMaxJsonDepth) +
-                                 " levels deep at " + at_line_column(text, *deep)};
+    return Error{source, "",
+                 "JSON nested more than " + std::to_string(kMaxJsonDepth) + " levels deep at " +
+                     at_line_column(text, *deep)};
   }
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {
-    // e.byte counts the bytes read, the offending one included.
+    // e.byte counts the bytes read, the offending one included: the position is the last
+    // character of the token that broke the syntax.
     const std::size_t index = e.byte > 0 ? e.byte - 1 : 0;
-    return Error{source, "", "malformed JSON at " + at_line_column(text, index) + ": " +
-                                 parse_error_detail(e.what())};
+    return Error{
+        source, "",
+        "malformed JSON at " + at_line_column(text, index) + ": " + parse_error_detail(e.what())};
   }
 }
 
@@ -437,9 +443,10 @@ Result<json> read_json_file(const std::string& path, std::size_t max_bytes) {
   if (in.bad()) return Error{path, "", "cannot read the file"};
   if (text.size() > max_bytes) {
     const auto size = fs::file_size(path, ec);
-    return Error{path, "", "the file is too large: " +
-                               (ec ? "more than " + describe_size(max_bytes) : describe_size(size)) +
-                               ", the limit is " + describe_size(max_bytes)};
+    return Error{path, "",
+                 "the file is too large: " +
+                     (ec ? "more than " + describe_size(max_bytes) : describe_size(size)) +
+                     ", the limit is " + describe_size(max_bytes)};
   }
   if (text.empty()) return Error{path, "", "the file is empty"};
   return parse_json_text(text, path);

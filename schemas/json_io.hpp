@@ -3,11 +3,10 @@
 // JSON Schemas. Every fault comes back as an Error naming the source and either the JSON
 // pointer of the offending value or the line and column of the syntax error.
 #include <cstddef>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
-
-#include <nlohmann/json.hpp>
 
 #include "inference/result.hpp"
 #include "inference/term.hpp"

@@ -1,9 +1,8 @@
 #pragma once
 // State files (schemas/state.schema.json) to WorldState and back. A state is read against a
 // domain: every id it mentions must be one the domain knows.
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "inference/domain.hpp"
 #include "inference/result.hpp"
