@@ -1,0 +1,274 @@
+// situate-bench-inference: each stage of the daily-life inference cycle and the whole cycle,
+// on the paper's state and on generated larger supermarkets, with the baselines beside them
+// in the same run. Counters: nodes expanded (and generated, hypotheses, memory) per iteration.
+// Figures and the command are in BENCHMARKS.md. DoNotOptimize is given whole results, never a
+// double: benchmark 1.7.1's "+m,r" constraint corrupts doubles under GCC -O2 (seen here).
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+#include "inference/cycle.hpp"
+#include "inference/generator.hpp"
+#include "schemas/domain_io.hpp"
+#include "schemas/state_io.hpp"
+
+namespace situate {
+namespace {
+
+const Domain& paper_domain() {
+  static const Domain d = [] {
+    auto r = load_domain_file(std::string(SITUATE_SOURCE_DIR) +
+                              "/inference/domains/supermarket/domain.json");
+    if (!r) throw std::runtime_error(r.error().str());
+    return std::move(r).value();
+  }();
+  return d;
+}
+
+const WorldState& paper_state() {
+  static const WorldState s = [] {
+    auto r = load_state_file(
+        std::string(SITUATE_SOURCE_DIR) + "/inference/domains/supermarket/paper-state.json",
+        paper_domain());
+    if (!r) throw std::runtime_error(r.error().str());
+    return std::move(r).value();
+  }();
+  return s;
+}
+
+void stage_counters(benchmark::State& st, const StageStats& s, const std::string& prefix = "") {
+  st.counters[prefix + "expanded"] = static_cast<double>(s.expanded);
+  st.counters[prefix + "generated"] = static_cast<double>(s.generated);
+  if (prefix.empty()) st.counters["mem_bytes"] = static_cast<double>(s.memory_bytes);
+  if (!s.exhausted) st.SetLabel("stopped at its node budget: not exact");
+}
+
+// ---- the paper's state -----------------------------------------------------------------
+
+void paper_diagnose(benchmark::State& st) {
+  DiagnosisResult dx;
+  for (auto _ : st) {
+    dx = diagnose(paper_domain(), paper_state());
+    benchmark::DoNotOptimize(dx);
+  }
+  stage_counters(st, dx.stats);
+  st.counters["hypotheses"] = static_cast<double>(dx.hypotheses);
+}
+
+template <bool kExhaustive>
+void paper_decide(benchmark::State& st) {
+  const DiagnosisResult dx = diagnose(paper_domain(), paper_state());
+  DecisionResult dm;
+  for (auto _ : st) {
+    dm = kExhaustive ? decide_exhaustive(paper_domain(), paper_state(), dx)
+                     : decide(paper_domain(), paper_state(), dx);
+    benchmark::DoNotOptimize(dm);
+  }
+  stage_counters(st, dm.stats);
+  st.counters["candidates"] = static_cast<double>(dm.candidates.size());
+}
+
+void paper_plan(benchmark::State& st, SearchAlgorithm a) {
+  const DiagnosisResult dx = diagnose(paper_domain(), paper_state());
+  const DecisionResult dm = decide(paper_domain(), paper_state(), dx);
+  const FactBase facts = decision_facts(paper_domain(), paper_state(), dx);
+  PlanningOptions o;
+  o.algorithm = a;
+  PlanningResult r;
+  for (auto _ : st) {
+    r = plan(paper_domain(), facts, paper_state().robot_at, dm.chosen, o);
+    benchmark::DoNotOptimize(r);
+  }
+  if (!r.found) st.SkipWithError(("no plan: " + r.problem).c_str());
+  stage_counters(st, r.stats);
+  st.counters["bag"] = static_cast<double>(r.bag.size());
+  st.counters["cost"] = r.plan.cost;
+}
+
+void cycle_counters(benchmark::State& st, const CycleResult& c) {
+  st.counters["dx_expanded"] = static_cast<double>(c.diagnosis.stats.expanded);
+  st.counters["dm_expanded"] = static_cast<double>(c.decision.stats.expanded);
+  st.counters["pl_expanded"] = static_cast<double>(c.planning.stats.expanded);
+  st.counters["goals"] = static_cast<double>(c.decision.chosen.size());
+  std::string label;
+  if (!c.diagnosis.stats.exhausted) label += "diagnosis stopped at its budget; ";
+  if (!c.planning.found) label += "no plan: " + c.planning.problem;
+  if (!label.empty()) st.SetLabel(label);
+}
+
+void paper_cycle(benchmark::State& st, SearchAlgorithm a) {
+  CycleOptions o;
+  o.planning.algorithm = a;
+  CycleResult c;
+  for (auto _ : st) {
+    c = run_cycle(paper_domain(), paper_state(), o);
+    benchmark::DoNotOptimize(c);
+  }
+  cycle_counters(st, c);
+}
+
+// ---- generated supermarkets ----------------------------------------------------------------
+
+using Spec = std::tuple<int, int, int, int, int>;  // S, N, K, U, R
+
+std::string spec_name(const Spec& s) {
+  const auto [S, N, K, U, R] = s;
+  return "S:" + std::to_string(S) + "/N:" + std::to_string(N) + "/K:" + std::to_string(K) +
+         "/U:" + std::to_string(U) + "/R:" + std::to_string(R);
+}
+
+const GeneratedProblem& generated(const Spec& s) {
+  static std::map<Spec, GeneratedProblem> cache;
+  auto it = cache.find(s);
+  if (it == cache.end()) {
+    const auto [S, N, K, U, R] = s;
+    auto g = generate_supermarket(paper_domain(), {S, N, K, U, R, 1});
+    if (!g) throw std::runtime_error(g.error().str());
+    it = cache.emplace(s, std::move(g).value()).first;
+  }
+  return it->second;
+}
+
+const DiagnosisResult& generated_diagnosis(const Spec& s) {
+  static std::map<Spec, DiagnosisResult> cache;
+  auto it = cache.find(s);
+  if (it == cache.end())
+    it = cache.emplace(s, diagnose(generated(s).domain, generated(s).state)).first;
+  return it->second;
+}
+
+void generated_diagnose(benchmark::State& st, Spec s) {
+  const GeneratedProblem& g = generated(s);
+  DiagnosisResult dx;
+  for (auto _ : st) {
+    dx = diagnose(g.domain, g.state);
+    benchmark::DoNotOptimize(dx);
+  }
+  stage_counters(st, dx.stats);
+  st.counters["hypotheses"] = static_cast<double>(dx.hypotheses);
+  st.counters["unaccounted"] = static_cast<double>(dx.unaccounted.size());
+}
+
+template <bool kExhaustive>
+void generated_decide(benchmark::State& st, Spec s) {
+  const GeneratedProblem& g = generated(s);
+  const DiagnosisResult& dx = generated_diagnosis(s);
+  DecisionResult dm;
+  for (auto _ : st) {
+    dm = kExhaustive ? decide_exhaustive(g.domain, g.state, dx) : decide(g.domain, g.state, dx);
+    benchmark::DoNotOptimize(dm);
+  }
+  stage_counters(st, dm.stats);
+  st.counters["candidates"] = static_cast<double>(dm.candidates.size());
+  st.counters["score"] = dm.score;
+}
+
+void generated_cycle(benchmark::State& st, Spec s) {
+  const GeneratedProblem& g = generated(s);
+  CycleResult c;
+  for (auto _ : st) {
+    c = run_cycle(g.domain, g.state);
+    benchmark::DoNotOptimize(c);
+  }
+  cycle_counters(st, c);
+}
+
+// Planning alone on G goal actions in a generated store of 8 shelves and 30 items.
+void generated_plan(benchmark::State& st, int goals, SearchAlgorithm a) {
+  auto p = plan_problem(paper_domain(), {8, 30, goals, 1});
+  if (!p) throw std::runtime_error(p.error().str());
+  PlanningOptions o;
+  o.algorithm = a;
+  PlanningResult r;
+  for (auto _ : st) {
+    r = plan(p->domain, p->facts, p->robot_at, p->goals, o);
+    benchmark::DoNotOptimize(r);
+  }
+  stage_counters(st, r.stats);
+  st.counters["bag"] = static_cast<double>(r.bag.size());
+  st.counters["cost"] = r.found ? r.plan.cost : -1.0;
+}
+
+void skipped(benchmark::State& st, const std::string& why) {
+  for (auto _ : st) {
+  }
+  st.SkipWithError(why.c_str());
+}
+
+constexpr SearchAlgorithm kAll[] = {SearchAlgorithm::kAstar, SearchAlgorithm::kBfs,
+                                    SearchAlgorithm::kDfs, SearchAlgorithm::kExhaustive,
+                                    SearchAlgorithm::kPermutations};
+
+void register_all() {
+  using benchmark::kMicrosecond;
+  using benchmark::kMillisecond;
+  using benchmark::RegisterBenchmark;
+
+  RegisterBenchmark("paper/diagnose", paper_diagnose)->Unit(kMicrosecond);
+  RegisterBenchmark("paper/decide", paper_decide<false>)->Unit(kMicrosecond);
+  RegisterBenchmark("paper/decide_exhaustive", paper_decide<true>)->Unit(kMicrosecond);
+  for (const auto a : kAll)
+    RegisterBenchmark(("paper/plan/" + to_string(a)).c_str(), paper_plan, a)->Unit(kMicrosecond);
+  RegisterBenchmark("paper/cycle/astar", paper_cycle, SearchAlgorithm::kAstar)->Unit(kMicrosecond);
+  RegisterBenchmark("paper/cycle/exhaustive", paper_cycle, SearchAlgorithm::kExhaustive)
+      ->Unit(kMicrosecond);
+
+  // Diagnosis and decision as the store grows. The diagnosis builds the paper's whole tree; from
+  // S=6 it stops at its 200000-node budget (label says so) after about 1.5-3 s.
+  const Spec sizes[] = {{3, 6, 2, 1, 1},  {3, 9, 3, 1, 2},  {4, 8, 2, 1, 2},  {4, 10, 3, 1, 2},
+                        {6, 12, 3, 1, 2}, {6, 18, 4, 2, 3}, {8, 16, 4, 2, 3}, {8, 30, 8, 3, 3}};
+  for (const auto& s : sizes) {
+    const auto unit = std::get<0>(s) >= 4 ? kMillisecond : kMicrosecond;
+    RegisterBenchmark(("generated/diagnose/" + spec_name(s)).c_str(), generated_diagnose, s)
+        ->Unit(unit);
+  }
+  for (const auto& s : sizes) {
+    RegisterBenchmark(("generated/decide/" + spec_name(s)).c_str(), generated_decide<false>, s)
+        ->Unit(kMicrosecond);
+    RegisterBenchmark(("generated/decide_exhaustive/" + spec_name(s)).c_str(),
+                      generated_decide<true>, s)
+        ->Unit(kMicrosecond);
+  }
+  // The whole cycle (A*): the large stores run once, their planning stops at the 2M-node budget.
+  for (const auto& s : sizes) {
+    auto* b = RegisterBenchmark(("generated/cycle/" + spec_name(s)).c_str(), generated_cycle, s)
+                  ->Unit(kMillisecond);
+    if (std::get<0>(s) >= 6) b->Iterations(1);
+  }
+
+  // Planning alone, G goal actions in an 8-shelf, 30-item store. Baselines that need more than
+  // about 10 s per iteration (or stop at the node budget) are registered as skipped, by name.
+  for (int goals = 1; goals <= 6; ++goals)
+    for (const auto a : kAll) {
+      const std::string name =
+          "generated/plan/S:8/N:30/G:" + std::to_string(goals) + "/" + to_string(a);
+      const bool perm_too_big =
+          a == SearchAlgorithm::kPermutations && goals >= 3;  // bag >= 13: 13! orderings
+      const bool tree_too_big = (a == SearchAlgorithm::kBfs || a == SearchAlgorithm::kDfs ||
+                                 a == SearchAlgorithm::kExhaustive) &&
+                                goals >= 6;
+      if (perm_too_big || tree_too_big)
+        RegisterBenchmark(
+            (name + "/skipped").c_str(), skipped,
+            std::string(perm_too_big ? "skipped: n! orderings, > 10 s per iteration"
+                                     : "skipped: the tree exceeds the 2M-node budget"))
+            ->Iterations(1);
+      else
+        RegisterBenchmark(name.c_str(), generated_plan, goals, a)->Unit(kMicrosecond);
+    }
+}
+
+}  // namespace
+}  // namespace situate
+
+int main(int argc, char** argv) {
+  situate::register_all();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
