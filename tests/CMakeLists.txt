@@ -13,6 +13,7 @@ endfunction()
 
 situate_test_binary(inference situate_inference situate_schemas)
 situate_test_binary(schemas situate_schemas)
+situate_test_binary(robot situate_robot)
 
 # The core stays pure: nothing under inference/ includes an I/O library.
 add_test(NAME inference_is_pure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/purity_test.sh ${PROJECT_SOURCE_DIR}/inference)
@@ -20,3 +21,4 @@ add_test(NAME inference_is_pure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/purity_test.
 # The command-line tool, end to end: golden output on the paper's state, exit codes on bad input.
 add_test(NAME situate_infer_cli
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/infer_cli_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-infer ${PROJECT_SOURCE_DIR})
+

@@ -1,0 +1,613 @@
+#include "inference/task/dialogue_manager.hpp"
+
+#include <algorithm>
+#include <utility>
+
+#include "inference/planning.hpp"
+
+namespace situate {
+
+std::string to_string(DmStatus s) {
+  switch (s) {
+    case DmStatus::kRunning: return "running";
+    case DmStatus::kWaitingForInput: return "waiting_for_input";
+    case DmStatus::kWaitingForHelp: return "waiting_for_help";
+    case DmStatus::kFinished: return "finished";
+    case DmStatus::kError: return "error";
+  }
+  return "error";
+}
+
+namespace {
+
+// i_will_bring_you(soda) -> "i will bring you soda".
+std::string speech(const Term& t) {
+  std::string out = t.functor;
+  std::replace(out.begin(), out.end(), '_', ' ');
+  for (const auto& a : t.args) out += " " + speech(a);
+  return out;
+}
+
+// Replaces (or adds) the binding of `var`.
+void rebind(Bindings& b, const std::string& var, const Term& value) {
+  Bindings out;
+  for (const auto& [v, t] : b.items())
+    if (v != var) out.bind(v, t);
+  out.bind(var, value);
+  b = std::move(out);
+}
+
+Term failed(FailureKind k) { return Term("failed", {Term(to_string(k))}); }
+
+}  // namespace
+
+DialogueManager::DialogueManager(const Domain& domain, const TaskStructure& task, RobotPort& robot,
+                                 EventSink& sink, WorldState initial, DialogueOptions options)
+    : domain_(domain),
+      task_(task),
+      robot_(robot),
+      sink_(sink),
+      options_(std::move(options)),
+      state_(std::move(initial)),
+      static_facts_(domain.static_facts()) {
+  if (state_.robot_at.empty()) state_.robot_at = domain_.robot.home;
+  if (state_.beliefs.empty()) state_.beliefs = state_.report;
+  const TaskDef* main = task_.task(task_.main);
+  if (!main) {
+    fail("the task structure has no main task '" + task_.main + "'");
+    return;
+  }
+  push_task(main, {}, "the task starts");
+}
+
+DmStatus DialogueManager::step() {
+  if (status_ == DmStatus::kFinished || status_ == DmStatus::kError) return status_;
+  if (mode_ == Mode::kHelp) return status_ = DmStatus::kWaitingForHelp;
+  ++steps_;
+  status_ = DmStatus::kRunning;
+  if (mode_ == Mode::kPlan)
+    plan_step();
+  else
+    perform();
+  return status_;
+}
+
+DmStatus DialogueManager::run(std::size_t max_steps) {
+  for (std::size_t i = 0; i < max_steps; ++i)
+    if (step() != DmStatus::kRunning) return status_;
+  return status_;
+}
+
+// ---- the task graph -------------------------------------------------------------------
+
+void DialogueManager::push_task(const TaskDef* t, Bindings args, std::string reason) {
+  if (stack_.size() >= static_cast<std::size_t>(std::max(1, task_.max_depth))) {
+    fail("sub-tasks nest deeper than max_depth " + std::to_string(task_.max_depth) + " at task '" + t->id + "'");
+    return;
+  }
+  Frame f;
+  f.task = t;
+  f.args = args;
+  f.vars = std::move(args);
+  stack_.push_back(std::move(f));
+  enter(stack_.back(), t->situation(t->initial), std::move(reason));
+}
+
+void DialogueManager::enter(Frame& f, const Situation* s, std::string reason) {
+  if (!s) {
+    fail("no situation to enter in task '" + f.task->id + "'");
+    return;
+  }
+  f.at = s;
+  attempts_ = 0;
+  reason_ = reason;
+  sink_.on_situation({f.task->id, s->id, s->kind, stack_.size() - 1, std::move(reason)});
+}
+
+void DialogueManager::perform() {
+  Frame& f = stack_.back();
+  const Situation& s = *f.at;
+  switch (s.kind) {
+    case SituationKind::kListening: {
+      ListenResult r = robot_.listen();
+      if (!r.heard) {
+        status_ = DmStatus::kWaitingForInput;
+        reason_ = "listening in " + s.id + ": nothing heard yet";
+        return;
+      }
+      order_ = r.event;
+      conclude(Outcome{FailureKind::kNone, r.event.content, ""});
+      return;
+    }
+    case SituationKind::kEmbedded: {
+      const TaskDef* callee = task_.task(s.task);
+      Bindings args;
+      for (std::size_t k = 0; k < s.in.size() && k < callee->in.size(); ++k) {
+        Term v = substitute(s.in[k], f.vars);
+        if (!v.is_ground()) return fail("unbound argument '" + v.str() + "' for task '" + s.task + "' in " + s.id);
+        args.bind(callee->in[k], std::move(v));
+      }
+      push_task(callee, std::move(args), "embedded in " + f.task->id + "/" + s.id);
+      return;
+    }
+    case SituationKind::kFinal:
+      finish_task(s.result ? substitute(*s.result, f.vars) : Term("done"));
+      return;
+    default: break;
+  }
+  const Term cmd = substitute(*s.command, f.vars);
+  if (!cmd.is_ground()) return fail("unbound variable in the command '" + cmd.str() + "' of " + s.id);
+  if (cmd.functor == "restock") {
+    // Planning on demand in a situation of the task: an immediate answer, or a plan to run.
+    if (auto o = restock(cmd.args[0].str()); mode_ != Mode::kPlan) conclude(o);
+    return;
+  }
+  conclude(execute(cmd));
+}
+
+void DialogueManager::conclude(const Outcome& o) {
+  Frame& f = stack_.back();
+  if (o.ok()) {
+    if (try_arcs(f, o.event, o.event.str())) return;
+    return lose_ground(o);
+  }
+  if (const RecoveryProtocol* p = task_.protocol(o.failure)) {
+    if (attempts_ < p->retries) {
+      ++attempts_;
+      for (const auto& a : p->actions) do_action(a, f);
+      reason_ = "recovery protocol for " + to_string(o.failure) + " in " + f.at->id + ": retry " +
+                std::to_string(attempts_) + " of " + std::to_string(p->retries) + " (" + o.detail + ")";
+      return;  // the next step performs the situation again
+    }
+    if (p->retries == 0)
+      for (const auto& a : p->actions) do_action(a, f);
+  }
+  if (try_arcs(f, o.event, o.event.str() + ": " + o.detail)) return;
+  lose_ground(o);
+}
+
+bool DialogueManager::try_arcs(Frame& f, const Term& event, const std::string& why) {
+  const FactBase kb = knowledge();
+  for (const Arc& arc : f.at->arcs) {
+    Bindings b = f.vars;
+    if (!match(arc.expectation.pattern, event, b)) continue;
+    if (!arc.expectation.when.empty()) {
+      std::vector<Term> pos, neg;
+      for (const auto& c : arc.expectation.when) {
+        if (c.functor == "not" && c.arity() == 1)
+          neg.push_back(c.args[0]);
+        else
+          pos.push_back(c);
+      }
+      auto sols = kb.all_solutions(pos, neg, b);
+      if (sols.empty()) continue;
+      b = std::move(sols.front());
+    }
+    take_arc(f, arc, std::move(b), event, why);
+    return true;
+  }
+  return false;
+}
+
+void DialogueManager::take_arc(Frame& f, const Arc& arc, Bindings b, const Term& event, const std::string& why) {
+  Bindings kept;
+  for (const auto& [v, t] : b.items())
+    if (f.task->declares(v) && !kept.find(v)) kept.bind(v, t);
+  f.vars = std::move(kept);
+  const bool resumed = lost_;
+  if (lost_) {
+    lost_ = false;
+    cycles_ = 0;
+    plan_.clear();
+    plan_index_ = 0;
+    mode_ = Mode::kPerform;
+  }
+  for (const auto& a : arc.actions) {
+    if (a.functor == "set" && a.arity() == 2) {
+      Term v = substitute(a.args[1], b);
+      rebind(f.vars, a.args[0].functor, v);
+      rebind(b, a.args[0].functor, v);
+      continue;
+    }
+    do_action(substitute(a, b), f);
+    if (status_ == DmStatus::kError) return;
+  }
+  const std::string from = f.at->id;
+  if (arc.expectation.emotive)
+    express(arc.expectation.emotive->emotion, arc.expectation.emotive->intensity,
+            "expectation " + arc.expectation.pattern.str() + " met in " + from);
+  if (!arc.order.empty()) sink_.on_order({order_.order_id, order_.content, arc.order});
+  (void)why;
+  enter(f, f.task->situation(arc.next),
+        "expectation " + arc.expectation.pattern.str() + " met by " + event.str() + " in " + from +
+            (resumed ? ": the expectations are met again, the task resumes" : ""));
+}
+
+void DialogueManager::finish_task(const Term& result) {
+  Frame done = std::move(stack_.back());
+  stack_.pop_back();
+  if (stack_.empty()) {
+    status_ = DmStatus::kFinished;
+    mode_ = Mode::kDone;
+    reason_ = "the task is finished: " + result.str();
+    return;
+  }
+  Frame& caller = stack_.back();
+  const Situation& cs = *caller.at;
+  for (std::size_t k = 0; k < cs.out.size() && k < done.task->out.size(); ++k)
+    if (const Term* v = done.vars.find(done.task->out[k])) rebind(caller.vars, cs.out[k], *v);
+  conclude(Outcome{FailureKind::kNone, result, ""});
+}
+
+void DialogueManager::do_action(const Term& a, Frame& f) {
+  (void)f;
+  if (!a.is_ground()) return fail("unbound variable in the action '" + a.str() + "'");
+  const auto arg = [&](std::size_t i) { return a.args[i].str(); };
+  if (a.functor == "say") {
+    robot_event(a, robot_.say(speech(a.args[0])));
+  } else if (a.functor == "request") {
+    if (std::find(state_.requests.begin(), state_.requests.end(), arg(0)) == state_.requests.end())
+      state_.requests.push_back(arg(0));
+  } else if (a.functor == "served") {
+    std::erase(state_.requests, arg(0));
+  } else if (a.functor == "report" || a.functor == "believe") {
+    if (!domain_.item(arg(0)) || !domain_.location(arg(1))) {
+      reason_ = "ignored " + a.str() + ": unknown item or location";
+      return;
+    }
+    if (a.functor == "report") {
+      std::erase_if(state_.report, [&](const Placement& p) { return p.item == arg(0); });
+      state_.report.push_back({arg(0), arg(1)});
+    }
+    set_belief(arg(0), arg(1));
+  }
+}
+
+// ---- robot commands and the world -------------------------------------------------------
+
+void DialogueManager::robot_event(const Term& command, const RobotResult& r) {
+  sink_.on_robot({command.str(), r.failure, r.detail});
+}
+
+DialogueManager::Outcome DialogueManager::execute(const Term& cmd) {
+  const std::string arg = cmd.args.empty() ? std::string{} : cmd.args[0].str();
+  auto failure = [&](const RobotResult& r) {
+    return Outcome{r.failure, failed(r.failure), cmd.str() + " failed: " + (r.detail.empty() ? to_string(r.failure) : r.detail)};
+  };
+  if (cmd.functor == "say") {
+    const RobotResult r = robot_.say(speech(cmd.args[0]));
+    robot_event(cmd, r);
+    return r.ok() ? Outcome{FailureKind::kNone, Term("said"), ""} : failure(r);
+  }
+  if (cmd.functor == "move") {
+    if (!domain_.location(arg)) return Outcome{FailureKind::kOther, failed(FailureKind::kOther), "unknown location " + arg};
+    const RobotResult r = robot_.move(arg);
+    robot_event(cmd, r);
+    if (!r.ok()) return failure(r);
+    state_.robot_at = arg;
+    return Outcome{FailureKind::kNone, Term("arrived", {Term(arg)}), ""};
+  }
+  if (cmd.functor == "search") {
+    SearchResult r = robot_.search(arg);
+    robot_event(cmd, r);
+    observe(state_.robot_at, r.seen);
+    if (r.ok() && std::find(r.seen.begin(), r.seen.end(), arg) == r.seen.end()) {
+      r.failure = FailureKind::kNotFound;
+      r.detail = arg + " is not seen at " + state_.robot_at;
+    }
+    if (!r.ok()) return failure(r);
+    return Outcome{FailureKind::kNone, Term("seen", {Term(arg), Term(state_.robot_at)}), ""};
+  }
+  if (cmd.functor == "grasp") {
+    const RobotResult r = robot_.grasp(arg);
+    robot_event(cmd, r);
+    if (!r.ok()) return failure(r);
+    std::string arm = r.arm;
+    if (arm.empty())
+      for (const auto& a : domain_.robot.arms)
+        if (!state_.holding.count(a)) {
+          arm = a;
+          break;
+        }
+    state_.holding[arm] = arg;
+    erase_belief(arg);
+    const std::string& at = state_.robot_at;
+    if (!placed_by_robot_[at].erase(arg)) taken_by_robot_[at].insert(arg);
+    return Outcome{FailureKind::kNone, Term("grasped", {Term(arg)}), ""};
+  }
+  if (cmd.functor == "release") {
+    const RobotResult r = robot_.release(arg);
+    robot_event(cmd, r);
+    if (!r.ok()) return failure(r);
+    std::erase_if(state_.holding, [&](const auto& kv) { return kv.second == arg; });
+    const std::string& at = state_.robot_at;
+    set_belief(arg, at);
+    if (!taken_by_robot_[at].erase(arg)) placed_by_robot_[at].insert(arg);
+    return Outcome{FailureKind::kNone, Term("released", {Term(arg), Term(at)}), ""};
+  }
+  return Outcome{FailureKind::kOther, failed(FailureKind::kOther), "unknown command " + cmd.str()};
+}
+
+DialogueManager::Outcome DialogueManager::restock(const std::string& location) {
+  if (state_.robot_at != location)
+    return Outcome{FailureKind::kOther, failed(FailureKind::kOther),
+                   "restock(" + location + ") needs the robot at " + location};
+  const SearchResult r = robot_.search("");
+  robot_event(Term("survey", {Term(location)}), r);
+  if (!r.ok()) return Outcome{FailureKind::kNone, Term("restocked"), ""};  // nothing there to carry
+  observe(location, r.seen);
+  std::vector<GoalAction> goals;
+  for (const auto& item : r.seen) {
+    const std::string home = domain_.home_of(item);
+    if (!home.empty() && home != location)
+      goals.push_back(GoalAction{Term("rearrange", {Term(item), Term(home)}), item, 0.0, "restock"});
+  }
+  if (goals.empty()) return Outcome{FailureKind::kNone, Term("restocked"), ""};
+  PlanningResult p = plan(domain_, knowledge(), state_.robot_at, goals, options_.cycle.planning);
+  if (!p.found)
+    return Outcome{FailureKind::kOther, failed(FailureKind::kOther), "no plan to restock: " + p.problem};
+  plan_ = std::move(p.plan.steps);
+  plan_index_ = 0;
+  task_plan_ = true;
+  mode_ = Mode::kPlan;
+  reason_ = "restocking from " + location + ": a plan of " + std::to_string(plan_.size()) + " steps";
+  return Outcome{FailureKind::kNone, Term("restocking"), ""};
+}
+
+void DialogueManager::observe(const std::string& at, const std::vector<std::string>& seen) {
+  Observation obs;
+  obs.at = at;
+  const auto& placed = placed_by_robot_[at];
+  for (const auto& s : seen)
+    if (!placed.count(s)) obs.seen.emplace_back(s);
+  for (const auto& t : taken_by_robot_[at])
+    if (std::find(seen.begin(), seen.end(), t) == seen.end()) obs.seen.emplace_back(t);
+  state_.observations.push_back(std::move(obs));
+  // Beliefs follow the sighting: what is seen is here, what was believed here and is not
+  // seen is not.
+  std::erase_if(state_.beliefs, [&](const Placement& p) {
+    return p.location == at && std::find(seen.begin(), seen.end(), p.item) == seen.end();
+  });
+  for (const auto& s : seen)
+    if (domain_.item(s)) set_belief(s, at);
+}
+
+void DialogueManager::set_belief(const std::string& item, const std::string& location) {
+  for (auto& p : state_.beliefs)
+    if (p.item == item) {
+      p.location = location;
+      return;
+    }
+  state_.beliefs.push_back({item, location});
+}
+
+void DialogueManager::erase_belief(const std::string& item) {
+  std::erase_if(state_.beliefs, [&](const Placement& p) { return p.item == item; });
+}
+
+FactBase DialogueManager::knowledge() const {
+  FactBase kb = static_facts_;
+  for (const auto& f : state_.facts) kb.add(f);
+  for (const auto& p : state_.beliefs) kb.add(Term("believed_at", {Term(p.item), Term(p.location)}));
+  for (const auto& [arm, item] : state_.holding) kb.add(Term("holding", {Term(arm), Term(item)}));
+  if (!state_.robot_at.empty()) kb.add(Term("robot_at", {Term(state_.robot_at)}));
+  for (const auto& r : state_.requests) kb.add(Term("requested", {Term(r)}));
+  return kb;
+}
+
+// ---- losing ground, the inference cycle, help --------------------------------------------
+
+void DialogueManager::lose_ground(const Outcome& o) {
+  Frame& f = stack_.back();
+  const std::string where = f.task->id + "/" + f.at->id;
+  if (f.at->kind == SituationKind::kListening) {
+    // Something heard that no expectation is about: say so and keep listening.
+    express(emotion_for(Moment::kNoExpectationMet), 0.4, "no expectation in " + where + " is about " + o.event.str());
+    robot_event(Term("say", {Term("i_did_not_understand")}), robot_.say("i did not understand " + speech(o.event)));
+    if (!order_.order_id.empty()) sink_.on_order({order_.order_id, order_.content, "failed"});
+    order_ = {};
+    reason_ = "nothing expected " + o.event.str() + " in " + where + ": still listening";
+    return;
+  }
+  if (!lost_) {
+    lost_ = true;
+    cycles_ = 0;
+  }
+  inference_cycle("in " + where + ": " + (o.ok() ? "no expectation is met by " + o.event.str() : o.detail));
+}
+
+void DialogueManager::inference_cycle(const std::string& trigger) {
+  Frame& f = stack_.back();
+  ++cycles_;
+  if (cycles_ > task_.max_cycles)
+    return ask_help("the bound of " + std::to_string(task_.max_cycles) +
+                    " inference cycles for one loss of ground is reached (" + trigger + ")");
+  ++total_cycles_;
+  CycleOptions co = options_.cycle;
+  co.cycle_number = cycles_;
+  CycleResult r = run_cycle(domain_, state_, co);
+  for (const auto& e : r.emotions) express(e.emotion, e.intensity, e.reason);
+  std::string no_hope;
+  if (!r.diagnosis.found) {
+    no_hope = "no diagnosis explains what is seen: " + r.diagnosis.problem;
+  } else {
+    for (const auto& item : r.diagnosis.best.lost)
+      if (std::find(state_.requests.begin(), state_.requests.end(), item) != state_.requests.end())
+        no_hope = "no hypothesis left: " + item + " is nowhere it could be";
+    if (no_hope.empty() && r.decision.chosen.empty()) no_hope = "no hypothesis left: no goal action can be taken";
+    if (no_hope.empty() && !r.planning.found) no_hope = "no plan achieves the decision: " + r.planning.problem;
+  }
+  if (no_hope.empty()) {
+    // The diagnosis is accepted: the beliefs become the hypothesized world.
+    const auto world = hypothesized_world(domain_, state_, r.diagnosis);  // before the beliefs change
+    state_.beliefs.clear();
+    for (const auto& [item, loc] : world) state_.beliefs.push_back({item, loc});
+    plan_ = r.planning.plan.steps;
+    plan_index_ = 0;
+    task_plan_ = false;
+    mode_ = Mode::kPlan;
+    attempts_ = 0;
+    reason_ = "executing the plan of inference cycle " + std::to_string(cycles_) + " (" + trigger + ")";
+  }
+  sink_.on_cycle({cycles_, f.task->id, f.at->id, trigger, std::move(r)});
+  if (!no_hope.empty()) ask_help(no_hope);
+}
+
+void DialogueManager::plan_step() {
+  Frame& f = stack_.back();
+  if (plan_index_ >= plan_.size()) {
+    mode_ = Mode::kPerform;
+    plan_.clear();
+    if (task_plan_) {
+      task_plan_ = false;
+      return conclude(Outcome{FailureKind::kNone, Term("restocked"), ""});
+    }
+    return enter(f, f.at,
+                 "the plan of inference cycle " + std::to_string(cycles_) +
+                     " is done but the expectations are not met yet: " + f.at->id + " again");
+  }
+  auto parsed = parse_term(plan_[plan_index_].label);
+  if (!parsed) return fail("cannot read the plan step '" + plan_[plan_index_].label + "'");
+  const Term cmd = std::move(parsed).value();
+  const Outcome o = execute(cmd);
+  if (o.ok()) {
+    attempts_ = 0;
+    if (cmd.functor == "search")
+      express(emotion_for(Moment::kWorldAsHypothesized), 0.5,
+              "the world is as hypothesized: " + cmd.args[0].str() + " is at " + state_.robot_at);
+    // The lost situation's own command succeeding may meet its expectations again.
+    if (!task_plan_ && lost_ && f.at->command && cmd == substitute(*f.at->command, f.vars) &&
+        try_arcs(f, o.event, o.event.str()))
+      return;
+    ++plan_index_;
+    reason_ = "executing the plan: step " + std::to_string(plan_index_) + " of " + std::to_string(plan_.size()) +
+              " done (" + cmd.str() + ")";
+    return;
+  }
+  if (const RecoveryProtocol* p = task_.protocol(o.failure)) {
+    if (attempts_ < p->retries) {
+      ++attempts_;
+      for (const auto& a : p->actions) do_action(a, f);
+      reason_ = "recovery protocol for " + to_string(o.failure) + " in the plan: retry " + std::to_string(attempts_) +
+                " of " + std::to_string(p->retries) + " (" + o.detail + ")";
+      return;
+    }
+    if (p->retries == 0)
+      for (const auto& a : p->actions) do_action(a, f);
+  }
+  attempts_ = 0;
+  if (task_plan_) {
+    task_plan_ = false;
+    mode_ = Mode::kPerform;
+    plan_.clear();
+    if (try_arcs(f, o.event, o.detail)) return;
+    if (!lost_) {
+      lost_ = true;
+      cycles_ = 0;
+    }
+    return inference_cycle("in " + f.task->id + "/" + f.at->id + ": " + o.detail);
+  }
+  inference_cycle("plan step " + cmd.str() + " of inference cycle " + std::to_string(cycles_) + ": " + o.detail);
+}
+
+void DialogueManager::ask_help(const std::string& reason) {
+  Frame& f = stack_.back();
+  express(emotion_for(Moment::kHelpNeeded), 1.0, "the task cannot be completed: " + reason);
+  Term question("help", {Term(f.at->id)});
+  if (f.at->command && f.at->command->arity() == 1) {
+    const Term arg = substitute(f.at->command->args[0], f.vars);
+    if (domain_.item(arg.str())) question = Term("where", {arg});
+  }
+  help_ = HelpRequest{next_help_id_++, f.task->id, f.at->id, question, reason};
+  robot_event(Term("say", {question}), robot_.say("please help me: " + speech(question)));
+  sink_.on_help({*help_, false, Term()});
+  plan_.clear();
+  plan_index_ = 0;
+  task_plan_ = false;
+  mode_ = Mode::kHelp;
+  status_ = DmStatus::kWaitingForHelp;
+  reason_ = "waiting for help: " + reason;
+}
+
+Result<bool> DialogueManager::answer_help(std::uint64_t id, const Term& answer) {
+  if (!help_ || help_->id != id) return Error{"", "", "no help request " + std::to_string(id) + " is pending"};
+  if (!answer.is_ground()) return Error{"", "", "a help answer must be ground: '" + answer.str() + "'"};
+  sink_.on_help({*help_, true, answer});
+  help_.reset();
+  lost_ = false;
+  cycles_ = 0;
+  attempts_ = 0;
+  mode_ = Mode::kPerform;
+  status_ = DmStatus::kRunning;
+  express(Emotion::kNeutral, 0.0, "help arrived: " + answer.str());
+  if (answer == Term("give_up")) {
+    // The innermost sub-task is abandoned; its caller sees gave_up.
+    while (stack_.size() > 1) {
+      stack_.pop_back();
+      if (try_arcs(stack_.back(), Term("gave_up"), "help: give up")) return true;
+    }
+    if (try_arcs(stack_.back(), Term("gave_up"), "help: give up")) return true;
+    status_ = DmStatus::kFinished;
+    mode_ = Mode::kDone;
+    reason_ = "the task was given up";
+    return true;
+  }
+  if (answer.functor == "at" && answer.arity() == 2 && domain_.item(answer.args[0].str()) &&
+      domain_.location(answer.args[1].str()))
+    set_belief(answer.args[0].str(), answer.args[1].str());
+  else
+    state_.facts.push_back(answer);
+  Frame& f = stack_.back();
+  if (stack_.size() > 1) {
+    f.vars = f.args;
+    enter(f, f.task->situation(f.task->initial),
+          "help answered with " + answer.str() + ": task " + f.task->id + " starts again");
+  } else {
+    enter(f, f.at, "help answered with " + answer.str() + ": " + f.at->id + " again");
+  }
+  return true;
+}
+
+// ---- reporting -------------------------------------------------------------------------
+
+void DialogueManager::express(Emotion e, double intensity, std::string reason) {
+  auto c = emotions_.express(e, intensity, std::move(reason));
+  if (!c) return;
+  for (double g : c->gesture) robot_.face(c->to, g);
+  sink_.on_emotion(*c);
+}
+
+void DialogueManager::fail(std::string message) {
+  status_ = DmStatus::kError;
+  mode_ = Mode::kDone;
+  reason_ = "error: " + message;
+  error_ = std::move(message);
+}
+
+WhereReport DialogueManager::where() const {
+  WhereReport w;
+  w.status = status_;
+  w.reason = reason_;
+  w.cycle = lost_ ? cycles_ : 0;
+  w.emotion = emotions_.current();
+  w.intensity = emotions_.intensity();
+  for (const auto& f : stack_) w.stack.push_back(f.task->id);
+  if (!stack_.empty() && stack_.back().at) {
+    w.task = stack_.back().task->id;
+    w.situation = stack_.back().at->id;
+    w.kind = stack_.back().at->kind;
+  }
+  switch (mode_) {
+    case Mode::kPerform:
+      w.mode = status_ == DmStatus::kWaitingForInput ? "input" : attempts_ > 0 ? "recovery" : "task";
+      break;
+    case Mode::kPlan: w.mode = "plan"; break;
+    case Mode::kHelp: w.mode = "help"; break;
+    case Mode::kDone: w.mode = status_ == DmStatus::kError ? "error" : "finished"; break;
+  }
+  w.plan_step = plan_index_;
+  for (const auto& s : plan_) w.plan.push_back(s.label);
+  return w;
+}
+
+}  // namespace situate

@@ -1,0 +1,179 @@
+#pragma once
+// The dialogue manager: it interprets a task structure (inference/task/task.hpp) against a
+// robot (RobotPort) and reports everything through an EventSink. No threads and no I/O: its
+// caller steps it, each step doing at most one robot command or one inference cycle.
+//
+// What it does, in the paper's terms:
+//  - It unfolds the task graph: performs the current situation, matches the event against
+//    the arcs' expectations (binding variables through match()), takes the first arc met
+//    (its actions, its emotive value) and moves on; embedded situations push a sub-task with
+//    its arguments, final situations pop it and hand back the result and the out arguments.
+//  - When no expectation is met it has lost its ground. If the failure has a kind with a
+//    recovery protocol in the task structure, the protocol runs (its actions, then the same
+//    command again, up to its retries). Then, if an arc expects the failure itself
+//    (failed(K)), that arc is taken. Otherwise the daily-life inference cycle runs
+//    (run_cycle): the diagnosis is accepted into the beliefs, and the plan is executed one
+//    step per step(), reviewing after each (what is seen updates the observations and the
+//    beliefs; a failed step starts the next cycle). When a plan step repeats the lost
+//    situation's command and the situation's expectation is met, the task resumes there and
+//    the rest of the plan is dropped (the task does the rest itself). A plan that ends
+//    without that is followed by the lost situation once more.
+//  - The bound: a loss of ground may take at most TaskStructure::max_cycles cycles. Past it,
+//    or when a cycle finds no hypothesis (no diagnosis, no decision, no plan, or a requested
+//    item that can be nowhere), the robot shows fear and asks for help (HelpRequest) and
+//    waits. An answer that is a fact (at(soda,shelf3)) is folded into the beliefs and the
+//    innermost sub-task starts again from its initial situation; give_up abandons the
+//    innermost sub-task, whose caller sees the event gave_up.
+//  - Emotions follow the paper's mapping (inference/task/emotion_engine.hpp): surprise and
+//    sadness from the first cycle, anger from later ones, fear when help is needed,
+//    happiness when a search finds what the hypothesis placed there and when an arc says so
+//    (the emotive values of expectations). Each change is shown on the face as a dynamic
+//    gesture and reported.
+//
+// Bookkeeping of the world (WorldState) as the inference core expects it: robot_at and
+// holding follow every successful command; a search appends an observation of the location
+// as the unseen agent left it (items the robot itself put there are left out, items it took
+// from there are kept in); beliefs start as the report and follow sightings, the robot's
+// own moves and accepted diagnoses.
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "inference/cycle.hpp"
+#include "inference/domain.hpp"
+#include "inference/state.hpp"
+#include "inference/task/emotion_engine.hpp"
+#include "inference/task/event_sink.hpp"
+#include "inference/task/robot_port.hpp"
+#include "inference/task/task.hpp"
+
+namespace situate {
+
+enum class DmStatus { kRunning, kWaitingForInput, kWaitingForHelp, kFinished, kError };
+std::string to_string(DmStatus s);
+
+// Where the dialogue manager is and why, at any moment.
+struct WhereReport {
+  DmStatus status = DmStatus::kRunning;
+  std::string mode;  // task, recovery, plan, help, input, finished, error
+  std::string task;
+  std::string situation;
+  SituationKind kind = SituationKind::kSpeech;
+  std::vector<std::string> stack;  // task ids, the main task first
+  std::string reason;              // why it is here
+  int cycle = 0;                   // cycles in the current loss of ground; 0: on its task
+  std::size_t plan_step = 0;       // executing a plan: the next step's index
+  std::vector<std::string> plan;   // the plan being executed, as action strings
+  Emotion emotion = Emotion::kNeutral;
+  double intensity = 0.0;
+};
+
+struct DialogueOptions {
+  CycleOptions cycle;  // algorithm and budgets; cycle_number is set by the dialogue manager
+};
+
+class DialogueManager {
+ public:
+  // `domain`, `task` (which must pass check_task_structure), `robot` and `sink` must outlive
+  // the dialogue manager. `initial` is what the robot knows at the start.
+  DialogueManager(const Domain& domain, const TaskStructure& task, RobotPort& robot, EventSink& sink,
+                  WorldState initial, DialogueOptions options = {});
+
+  // One unit of work. kRunning: call again. kWaitingForInput: nothing was heard; call again
+  // later. kWaitingForHelp: answer_help() first. kFinished / kError: done (error() says why).
+  DmStatus step();
+  // Steps until the status is not kRunning or `max_steps` steps were taken (then kRunning).
+  DmStatus run(std::size_t max_steps);
+
+  // Answers the pending help request: a ground fact, or give_up. Errors: no request with
+  // that id is pending, or the answer is not ground.
+  Result<bool> answer_help(std::uint64_t id, const Term& answer);
+
+  DmStatus status() const { return status_; }
+  WhereReport where() const;
+  const WorldState& state() const { return state_; }
+  std::optional<HelpRequest> pending_help() const { return help_; }
+  const std::string& error() const { return error_; }
+  std::size_t steps() const { return steps_; }
+  int total_cycles() const { return total_cycles_; }
+
+ private:
+  struct Frame {
+    const TaskDef* task = nullptr;
+    const Situation* at = nullptr;
+    Bindings args;  // the in-arguments, to start the task again
+    Bindings vars;  // arguments and locals bound so far
+  };
+  struct Outcome {
+    FailureKind failure = FailureKind::kNone;
+    Term event;
+    std::string detail;
+    bool ok() const { return failure == FailureKind::kNone; }
+  };
+  enum class Mode { kPerform, kPlan, kHelp, kDone };
+
+  void perform();
+  Outcome execute(const Term& command);
+  Outcome restock(const std::string& location);
+  void conclude(const Outcome& o);
+  bool try_arcs(Frame& f, const Term& event, const std::string& why);
+  void take_arc(Frame& f, const Arc& arc, Bindings b, const Term& event, const std::string& why);
+  void enter(Frame& f, const Situation* s, std::string reason);
+  void push_task(const TaskDef* t, Bindings args, std::string reason);
+  void finish_task(const Term& result);
+  void lose_ground(const Outcome& o);
+  void inference_cycle(const std::string& trigger);
+  void plan_step();
+  void ask_help(const std::string& reason);
+  void do_action(const Term& a, Frame& f);
+  void express(Emotion e, double intensity, std::string reason);
+  void fail(std::string message);
+
+  // World bookkeeping.
+  void observe(const std::string& at, const std::vector<std::string>& seen);
+  void set_belief(const std::string& item, const std::string& location);
+  void erase_belief(const std::string& item);
+  FactBase knowledge() const;
+  std::optional<std::string> believed(const std::string& item) const;
+  void robot_event(const Term& command, const RobotResult& r);
+
+  const Domain& domain_;
+  const TaskStructure& task_;
+  RobotPort& robot_;
+  EventSink& sink_;
+  DialogueOptions options_;
+  WorldState state_;
+  FactBase static_facts_;
+  EmotionEngine emotions_;
+
+  std::vector<Frame> stack_;
+  Mode mode_ = Mode::kPerform;
+  DmStatus status_ = DmStatus::kRunning;
+  std::string reason_;
+  std::string error_;
+  std::size_t steps_ = 0;
+  int attempts_ = 0;  // recovery retries of the current command
+
+  // A loss of ground: the cycles run for it and the plan being executed.
+  bool lost_ = false;
+  int cycles_ = 0;
+  int total_cycles_ = 0;
+  std::vector<PlanStep> plan_;
+  std::size_t plan_index_ = 0;
+  bool task_plan_ = false;  // the plan belongs to a restock command, not to a cycle
+
+  std::optional<HelpRequest> help_;
+  std::uint64_t next_help_id_ = 1;
+  InputEvent order_;  // the input that started the current order
+
+  // Items the robot itself put at / took from each location, so observations record what
+  // the unseen agent left there.
+  std::map<std::string, std::set<std::string>> placed_by_robot_;
+  std::map<std::string, std::set<std::string>> taken_by_robot_;
+};
+
+}  // namespace situate

@@ -1,0 +1,64 @@
+#pragma once
+// The port through which the dialogue manager acts on a robot (the real Golem-III over DDS,
+// or the simulated world). Every call is synchronous from the dialogue manager's point of
+// view and returns promptly: an implementation that waits on hardware does so behind this
+// interface, and one that cannot answer yet says so (listen) instead of blocking.
+#include <string>
+#include <vector>
+
+#include "inference/emotion.hpp"
+#include "inference/task/task.hpp"
+#include "inference/term.hpp"
+
+namespace situate {
+
+struct RobotResult {
+  FailureKind failure = FailureKind::kNone;  // kNone: the command did what it was asked
+  std::string detail;                        // why not, in plain words
+  std::string arm;                           // grasp: the arm now holding the item
+  bool ok() const { return failure == FailureKind::kNone; }
+};
+
+struct SearchResult : RobotResult {
+  std::vector<std::string> seen;  // every item seen at the robot's location, as it is now
+};
+
+// Something a person said or did that the robot heard: `request(soda)`, `report(soda,shelf1)`,
+// `restock`, `shutdown`. An order carries the id the outside world tracks it by.
+struct InputEvent {
+  Term content;
+  std::string order_id;  // "" when the input is not an order
+};
+
+struct ListenResult {
+  bool heard = false;  // false: nothing yet; ask again later
+  InputEvent event;
+};
+
+class RobotPort {
+ public:
+  virtual ~RobotPort() = default;
+  // Goes to a location of the domain. Fails with kNavigationFailed (the robot stays where it
+  // was). Moving to where the robot already is succeeds at once.
+  virtual RobotResult move(const std::string& location) = 0;
+  // Looks at the robot's location for `item` and reports everything seen there (with or
+  // without the item). Fails with kNothingSeen when nothing at all is seen, with kNotFound
+  // when other things are seen but not `item`. `item` == "" surveys: it fails only when
+  // nothing is seen.
+  virtual SearchResult search(const std::string& item) = 0;
+  // Takes `item` from the robot's location into a free arm, naming the arm. Fails with
+  // kNotGrasped (the item stays where it was), also when both arms are busy.
+  virtual RobotResult grasp(const std::string& item) = 0;
+  // Puts a held `item` down at the robot's location (hands it over at the customer).
+  // Fails with kOther when the item is not held.
+  virtual RobotResult release(const std::string& item) = 0;
+  // Speaks; never fails on a working robot.
+  virtual RobotResult say(const std::string& text) = 0;
+  // Shows an emotion on the face at an intensity in 0..1; a dynamic gesture is a sequence of
+  // calls with increasing intensity.
+  virtual RobotResult face(Emotion emotion, double intensity) = 0;
+  // The next thing heard, or heard == false when nothing is waiting. Never blocks.
+  virtual ListenResult listen() = 0;
+};
+
+}  // namespace situate

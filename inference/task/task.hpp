@@ -1,0 +1,129 @@
+#pragma once
+// The task structure, after SitLog (REFERENCE.md): a task is a graph of situations; each
+// situation does one thing (speaks, listens, looks, acts, or embeds a sub-task) and then
+// follows the first arc whose expectation is met by what happened:
+//
+//     expectation [when conditions] : actions => next situation
+//
+// Expectations are patterns with variables (`request(Item)`, `seen(Item,Shelf)`) matched
+// against the event a situation produced; conditions are conjunctive queries over what the
+// robot knows (`believed_at(Item,Shelf)`). Variables named as a task's arguments or locals
+// keep their values for the rest of that task's run; others live for one arc.
+//
+// The events each kind of situation produces (and so what its expectations match):
+//   speech      say(T)            -> said
+//   listening   (no command)      -> the input heard, e.g. request(soda), report(soda,shelf1)
+//   perception  search(I)         -> seen(I,L) when the item is seen at L
+//   action      move(L)           -> arrived(L)
+//               grasp(I)          -> grasped(I)
+//               release(I)        -> released(I,L)
+//               restock(L)        -> restocked: every item seen at L carried to its category's
+//                                    shelf by a plan (both arms where it pays)
+//   embedded    (sub-task)        -> the result of the final situation the sub-task reached
+//   final       (none)            -> ends its task with `result`
+// A command that fails produces failed(K), K one of the failure kinds below.
+//
+// Built-in arc actions (the dialogue manager's own, no robot command but say):
+//   say(T)          speak T
+//   set(V,T)        bind local V to T
+//   request(I)      a customer waits for I (WorldState.requests)
+//   served(I)       the request for I is over
+//   report(I,L)     the human assistant says he placed I at L (WorldState.report)
+//   believe(I,L)    the robot now believes I is at L
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "inference/emotion.hpp"
+#include "inference/result.hpp"
+#include "inference/term.hpp"
+
+namespace situate {
+
+enum class SituationKind { kSpeech, kListening, kPerception, kAction, kEmbedded, kFinal };
+
+std::string to_string(SituationKind k);
+std::optional<SituationKind> parse_situation_kind(std::string_view s);
+
+// Why a robot command did not do what it was asked (the original's error manager's kinds).
+enum class FailureKind { kNone, kNotFound, kNotGrasped, kNavigationFailed, kNothingSeen, kOther };
+
+std::string to_string(FailureKind k);
+std::optional<FailureKind> parse_failure_kind(std::string_view s);
+
+// The emotive value of an expectation: the expression shown when the arc is taken.
+struct EmotiveValue {
+  Emotion emotion = Emotion::kNeutral;
+  double intensity = 0.0;
+};
+
+struct Expectation {
+  Term pattern;             // matched against the situation's event
+  std::vector<Term> when;   // conditions over the robot's knowledge, solved after the match
+  std::optional<EmotiveValue> emotive;  // absent: the face does not change
+};
+
+struct Arc {
+  Expectation expectation;
+  std::vector<Term> actions;  // built-in arc actions, in order
+  std::string next;           // a situation of the same task
+  std::string order;          // when set: the current order's new status (delivered, failed)
+};
+
+struct Situation {
+  std::string id;
+  SituationKind kind = SituationKind::kSpeech;
+  std::optional<Term> command;  // speech, perception, action: what to do
+  std::string task;             // embedded: the sub-task to run
+  std::vector<Term> in;         // embedded: argument values (terms over this task's variables)
+  std::vector<std::string> out; // embedded: this task's variables bound to the sub-task's out
+  std::optional<Term> result;   // final: the event the calling situation sees
+  std::vector<Arc> arcs;
+};
+
+struct TaskDef {
+  std::string id;
+  std::vector<std::string> in;      // argument variables, bound by the caller
+  std::vector<std::string> out;     // variables handed back to the caller on a final situation
+  std::vector<std::string> locals;  // further variables that keep their values in this task
+  std::string initial;
+  std::vector<Situation> situations;
+
+  const Situation* situation(std::string_view id) const;
+  bool declares(std::string_view var) const;  // an argument or a local
+};
+
+// What to do when a command fails with a given kind, before the inference cycle is tried:
+// run `actions` (built-in arc actions) and repeat the command, up to `retries` times.
+struct RecoveryProtocol {
+  FailureKind on = FailureKind::kOther;
+  int retries = 1;
+  std::vector<Term> actions;
+};
+
+struct TaskStructure {
+  std::string name;
+  std::string description;
+  std::string main;  // the task that runs first
+  // The documented bound of the daily-life inference: after this many cycles for one loss
+  // of ground without the expectations met again, the robot shows fear and asks for help.
+  int max_cycles = 4;
+  int max_depth = 8;  // how deep embedded sub-tasks may nest at run time
+  std::vector<RecoveryProtocol> recovery;
+  std::vector<TaskDef> tasks;
+
+  const TaskDef* task(std::string_view id) const;
+  const RecoveryProtocol* protocol(FailureKind k) const;
+};
+
+// The checks a schema cannot express, with the JSON pointer of the fault as the task file
+// would have it (/tasks/0/situations/2/arcs/1/next): unique ids, the main task and every
+// embedded task exist, arcs go to known situations, every non-final situation has an arc,
+// every final situation is reachable and each task has one, argument counts agree, commands
+// and arc actions are known ones, and every variable an arc's actions or a command uses is
+// bound by the expectation, its conditions, or the task's arguments and locals.
+std::optional<Error> check_task_structure(const TaskStructure& t, const std::string& source);
+
+}  // namespace situate

@@ -1,0 +1,193 @@
+#include "robot/sim/world.hpp"
+
+#include <algorithm>
+
+#include "schemas/json_io.hpp"
+
+namespace situate::sim {
+
+using nlohmann::json;
+
+Result<WorldSpec> parse_world(const json& j, const Domain& domain, const std::string& source) {
+  auto fault = [&](const std::string& pointer, std::string message) {
+    return Error{source, pointer, std::move(message)};
+  };
+  if (!j.is_object()) return fault("", "a world file is a JSON object");
+  WorldSpec w;
+  for (const auto& [key, value] : j.items())
+    if (key != "description" && key != "robot" && key != "contents" && key != "outcomes" && key != "seed")
+      return fault(pointer_join("", key), "unknown key '" + key + "'");
+  if (j.contains("description")) {
+    if (!j["description"].is_string()) return fault("/description", "must be a string");
+    w.description = j["description"].get<std::string>();
+  }
+  if (j.contains("robot")) {
+    const json& r = j["robot"];
+    if (!r.is_object() || !r.contains("at") || !r["at"].is_string())
+      return fault("/robot", "the robot is {\"at\": LOCATION}");
+    w.robot_at = r["at"].get<std::string>();
+    if (!domain.location(w.robot_at)) return fault("/robot/at", "unknown location '" + w.robot_at + "'");
+  }
+  std::map<std::string, std::string> where;
+  if (j.contains("contents")) {
+    const json& c = j["contents"];
+    if (!c.is_object()) return fault("/contents", "contents map locations to lists of items");
+    for (const auto& [loc, items] : c.items()) {
+      const std::string p = pointer_join("/contents", loc);
+      if (!domain.location(loc)) return fault(p, "unknown location '" + loc + "'");
+      if (!items.is_array()) return fault(p, "a list of item ids");
+      auto& list = w.contents[loc];
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        const std::string ip = pointer_join(p, i);
+        if (!items[i].is_string()) return fault(ip, "an item id");
+        const auto item = items[i].get<std::string>();
+        if (!domain.item(item)) return fault(ip, "unknown item '" + item + "'");
+        if (!where.emplace(item, loc).second) return fault(ip, "'" + item + "' is already at " + where[item]);
+        list.push_back(item);
+      }
+    }
+  }
+  if (j.contains("outcomes")) {
+    const json& o = j["outcomes"];
+    if (o != "certain" && o != "seeded") return fault("/outcomes", "outcomes are \"certain\" or \"seeded\"");
+    w.seeded_outcomes = o == "seeded";
+  }
+  if (j.contains("seed")) {
+    if (!j["seed"].is_number_unsigned()) return fault("/seed", "a non-negative integer");
+    w.seed = j["seed"].get<std::uint64_t>();
+  }
+  return w;
+}
+
+Result<WorldSpec> load_world_file(const std::string& path, const Domain& domain) {
+  auto j = read_json_file(path);
+  if (!j) return j.error();
+  return parse_world(*j, domain, path);
+}
+
+SimWorld::SimWorld(const Domain& domain, WorldSpec spec)
+    : domain_(domain), spec_(std::move(spec)), at_(spec_.robot_at.empty() ? domain.robot.home : spec_.robot_at),
+      rng_(spec_.seed) {}
+
+bool SimWorld::draw(double p) {
+  if (!spec_.seeded_outcomes) return true;
+  // 53 random bits, the same on every platform (unlike std::uniform_real_distribution).
+  const double u = static_cast<double>(rng_() >> 11) * 0x1.0p-53;
+  return u < p;
+}
+
+bool SimWorld::injected(const std::string& command, const std::string& arg, FailureKind& kind) {
+  for (auto& inj : injections_) {
+    if (inj.times <= 0 || inj.command != command || (!inj.arg.empty() && inj.arg != arg)) continue;
+    --inj.times;
+    kind = inj.kind;
+    return true;
+  }
+  return false;
+}
+
+void SimWorld::inject(const std::string& command, FailureKind kind, int times, const std::string& arg) {
+  injections_.push_back({command, arg, kind, times});
+}
+
+std::vector<std::string> SimWorld::contents(const std::string& location) const {
+  auto it = spec_.contents.find(location);
+  return it == spec_.contents.end() ? std::vector<std::string>{} : it->second;
+}
+
+void SimWorld::take(const std::string& item) {
+  for (auto& [loc, list] : spec_.contents) std::erase(list, item);
+}
+
+void SimWorld::put(const std::string& item, const std::string& location) {
+  take(item);
+  spec_.contents[location].push_back(item);
+}
+
+RobotResult SimWorld::move(const std::string& location) {
+  log_.push_back("move(" + location + ")");
+  RobotResult r;
+  if (!domain_.location(location)) return {FailureKind::kNavigationFailed, "no such place: " + location, ""};
+  if (location == at_) return r;
+  FailureKind k{};
+  double p = 1.0;
+  if (const PrimitiveSchema* m = domain_.primitive("move")) p = m->success.constant > 0 ? m->success.constant : 1.0;
+  if (injected("move", location, k)) return {k, "the way to " + location + " is blocked", ""};
+  if (!draw(p)) return {FailureKind::kNavigationFailed, "lost the way to " + location, ""};
+  at_ = location;
+  return r;
+}
+
+SearchResult SimWorld::search(const std::string& item) {
+  log_.push_back("search(" + item + ")");
+  SearchResult r;
+  r.seen = contents(at_);
+  FailureKind k{};
+  if (injected("search", item, k)) {
+    r.failure = k;
+    r.detail = "the camera failed";
+    if (k == FailureKind::kNothingSeen) r.seen.clear();
+    return r;
+  }
+  if (r.seen.empty()) {
+    r.failure = FailureKind::kNothingSeen;
+    r.detail = "nothing is seen at " + at_;
+  } else if (!item.empty() && std::find(r.seen.begin(), r.seen.end(), item) == r.seen.end()) {
+    r.failure = FailureKind::kNotFound;
+    r.detail = item + " is not at " + at_;
+  }
+  return r;
+}
+
+RobotResult SimWorld::grasp(const std::string& item) {
+  log_.push_back("grasp(" + item + ")");
+  const auto here = contents(at_);
+  if (std::find(here.begin(), here.end(), item) == here.end())
+    return {FailureKind::kNotGrasped, item + " is not here to take", ""};
+  std::string arm;
+  for (const auto& a : domain_.robot.arms)
+    if (!holding_.count(a)) {
+      arm = a;
+      break;
+    }
+  if (arm.empty()) return {FailureKind::kNotGrasped, "both arms are busy", ""};
+  FailureKind k{};
+  if (injected("grasp", item, k)) return {k, item + " slipped", ""};
+  double p = 0.8;
+  if (const Item* it = domain_.item(item); it && it->attributes.count("grasp_success"))
+    p = it->attributes.at("grasp_success");
+  if (!draw(p)) return {FailureKind::kNotGrasped, item + " slipped", ""};
+  take(item);
+  holding_[arm] = item;
+  return {FailureKind::kNone, "", arm};
+}
+
+RobotResult SimWorld::release(const std::string& item) {
+  log_.push_back("release(" + item + ")");
+  auto it = std::find_if(holding_.begin(), holding_.end(), [&](const auto& kv) { return kv.second == item; });
+  if (it == holding_.end()) return {FailureKind::kOther, item + " is not held", ""};
+  FailureKind k{};
+  if (injected("release", item, k)) return {k, item + " could not be put down", ""};
+  holding_.erase(it);
+  spec_.contents[at_].push_back(item);
+  return {};
+}
+
+RobotResult SimWorld::say(const std::string& text) {
+  said_.push_back(text);
+  return {};
+}
+
+RobotResult SimWorld::face(Emotion emotion, double intensity) {
+  faces_.emplace_back(emotion, intensity);
+  return {};
+}
+
+ListenResult SimWorld::listen() {
+  if (heard_.empty()) return {};
+  ListenResult r{true, std::move(heard_.front())};
+  heard_.pop_front();
+  return r;
+}
+
+}  // namespace situate::sim

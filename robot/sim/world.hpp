@@ -1,0 +1,85 @@
+#pragma once
+// The simulated world behind the RobotPort, in process: the true contents of every location
+// (from a world file), the robot's position and arms, and the outcomes of moves and grasps,
+// either certain or drawn from a seeded generator with the domain's success probabilities
+// (move: the move primitive's success; grasp: the item's grasp_success). Failures can be
+// injected for tests, and what people say is queued for listen().
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "inference/domain.hpp"
+#include "inference/result.hpp"
+#include "inference/task/robot_port.hpp"
+
+namespace situate::sim {
+
+struct WorldSpec {
+  std::string description;
+  std::string robot_at;                                      // "" : the domain's home
+  std::map<std::string, std::vector<std::string>> contents;  // location -> items, in order
+  bool seeded_outcomes = false;  // false: every move and grasp succeeds
+  std::uint64_t seed = 1;
+};
+
+// World files (robot/sim/worlds/*.json):
+//   { "robot": {"at": "customer"}, "contents": {"shelf1": ["soup","beer"], ...},
+//     "outcomes": "certain" | "seeded", "seed": 7 }
+// Every id must be one the domain knows; an item may be in one place only.
+Result<WorldSpec> parse_world(const nlohmann::json& j, const Domain& domain, const std::string& source);
+Result<WorldSpec> load_world_file(const std::string& path, const Domain& domain);
+
+class SimWorld : public RobotPort {
+ public:
+  SimWorld(const Domain& domain, WorldSpec spec);
+
+  RobotResult move(const std::string& location) override;
+  SearchResult search(const std::string& item) override;
+  RobotResult grasp(const std::string& item) override;
+  RobotResult release(const std::string& item) override;
+  RobotResult say(const std::string& text) override;
+  RobotResult face(Emotion emotion, double intensity) override;
+  ListenResult listen() override;
+
+  // What people do and say.
+  void hear(Term content, std::string order_id = "") { heard_.push_back({std::move(content), std::move(order_id)}); }
+  void put(const std::string& item, const std::string& location);  // moves it if it is elsewhere
+  // The next `times` calls of `command` (move, search, grasp, release) fail with `kind`;
+  // with `arg`, only calls on that argument.
+  void inject(const std::string& command, FailureKind kind, int times, const std::string& arg = "");
+
+  const std::string& robot_at() const { return at_; }
+  const std::map<std::string, std::string>& holding() const { return holding_; }
+  std::vector<std::string> contents(const std::string& location) const;
+  const std::vector<std::string>& log() const { return log_; }      // commands, e.g. move(shelf1)
+  const std::vector<std::string>& said() const { return said_; }
+  const std::vector<std::pair<Emotion, double>>& faces() const { return faces_; }
+
+ private:
+  struct Injection {
+    std::string command, arg;
+    FailureKind kind;
+    int times;
+  };
+  bool injected(const std::string& command, const std::string& arg, FailureKind& kind);
+  bool draw(double p);  // true with probability p (always, with certain outcomes)
+  void take(const std::string& item);
+
+  const Domain& domain_;
+  WorldSpec spec_;
+  std::string at_;
+  std::map<std::string, std::string> holding_;  // arm -> item
+  std::mt19937_64 rng_;
+  std::vector<Injection> injections_;
+  std::deque<InputEvent> heard_;
+  std::vector<std::string> log_, said_;
+  std::vector<std::pair<Emotion, double>> faces_;
+};
+
+}  // namespace situate::sim
