@@ -35,6 +35,7 @@ include(GoogleTest)
 # Dependencies point one way: inference <- schemas <- (storage, robot) <- server.
 add_subdirectory(inference)
 add_subdirectory(schemas)
+add_subdirectory(storage)
 add_subdirectory(robot)
 add_subdirectory(server)
 add_subdirectory(tests)

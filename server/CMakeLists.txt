@@ -1,3 +1,23 @@
 # Programs. situate-infer: one inference cycle offline (CONTRACT.md).
 add_executable(situate-infer infer_main.cpp infer_output.cpp)
 target_link_libraries(situate-infer PRIVATE situate_schemas situate_inference situate_warnings)
+
+# The service (issue 5). situate_service: the pure request handler, the application facade
+# and its worker, the stream hub and the metrics; no Boost.Beast, so tests and most files
+# compile fast. situate-server: the Beast HTTP/WebSocket server (its one slow TU) and main.
+find_package(Boost 1.81 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(prometheus-cpp CONFIG REQUIRED)
+add_library(situate_service STATIC
+  api.cpp application.cpp auth.cpp config.cpp http_message.cpp metrics.cpp openapi.cpp paths.cpp stream_hub.cpp)
+target_include_directories(situate_service PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(situate_service PRIVATE SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(situate_service
+  PUBLIC situate_storage situate_robot situate_schemas situate_inference nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE prometheus-cpp::core situate_warnings)
+
+add_executable(situate-server server_main.cpp http_server.cpp)
+target_link_libraries(situate-server PRIVATE situate_service Boost::headers Threads::Threads situate_warnings)
+# GCC 12's -Wnull-dereference fires on Asio's scheduler and shared_ptr code once inlined into
+# this TU (false positives inside system headers); it stays on everywhere else.
+set_source_files_properties(http_server.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

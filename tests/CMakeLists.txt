@@ -13,7 +13,9 @@ endfunction()
 
 situate_test_binary(inference situate_inference situate_schemas)
 situate_test_binary(schemas situate_schemas)
+situate_test_binary(storage situate_storage)
 situate_test_binary(robot situate_robot)
+situate_test_binary(server situate_service)
 
 # The core stays pure: nothing under inference/ includes an I/O library.
 add_test(NAME inference_is_pure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/purity_test.sh ${PROJECT_SOURCE_DIR}/inference)
@@ -22,3 +24,7 @@ add_test(NAME inference_is_pure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/purity_test.
 add_test(NAME situate_infer_cli
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/infer_cli_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-infer ${PROJECT_SOURCE_DIR})
 
+# The service's HTTP and WebSocket API against the real situate-server on 127.0.0.1.
+add_test(NAME situate_server_api
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/api_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-server)
+set_tests_properties(situate_server_api PROPERTIES TIMEOUT 180)

@@ -1,0 +1,56 @@
+#pragma once
+// The HTTP API (CONTRACT.md) as a pure function from a request to a response: routing, roles,
+// the Origin check, body limits, JSON parsing and JSON errors. No sockets and no Beast here:
+// server/http_server.cpp adapts Beast's messages to these and back, and the tests call it
+// directly.
+//
+// Roles: kiosk tokens may place orders and read kiosk orders; operator tokens may do
+// everything. health, openapi.json and /metrics need no token. Missing or unknown token: 401;
+// known token, wrong role: 403. Every error is {"error":{"code":..,"message":..}}, with
+// "pointer" when the fault is at a place in the request body.
+#include <optional>
+#include <string>
+
+#include "server/auth.hpp"
+#include "server/config.hpp"
+#include "server/facade.hpp"
+#include "server/http_message.hpp"
+
+namespace situate::server {
+
+class Metrics;
+
+class Api {
+ public:
+  // `app`, `metrics` (may be null) must outlive the Api.
+  Api(AppFacade& app, const ServerConfig& config, Metrics* metrics);
+
+  // Handles one request; counts it in the metrics by route template and status.
+  HttpResponse handle(const HttpRequest& req) const;
+
+  // The WebSocket upgrade of /api/v1/stream: nothing when the client may subscribe, else the
+  // response to send instead (401, 403 for a role or a foreign Origin). The token comes from
+  // the Authorization header or ?token=.
+  std::optional<HttpResponse> authorize_stream(const HttpRequest& req) const;
+
+  const Limits& limits() const { return config_.limits; }
+  Metrics* metrics() const { return metrics_; }
+
+ private:
+  HttpResponse route(const HttpRequest& req, std::string& route_name) const;
+  bool origin_allowed(const HttpRequest& req) const;
+  HttpResponse static_file(const std::string& path) const;
+
+  AppFacade& app_;
+  ServerConfig config_;
+  Authenticator auth_;
+  Metrics* metrics_;
+};
+
+inline HttpResponse handle_request(const HttpRequest& req, const Api& api) { return api.handle(req); }
+
+// {"error":{"code":..,"message":..[,"pointer":..]}} with `status`.
+HttpResponse error_response(int status, const std::string& code, const std::string& message,
+                            const std::string& pointer = "");
+
+}  // namespace situate::server

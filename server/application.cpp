@@ -1,0 +1,426 @@
+#include "server/application.hpp"
+
+#include <filesystem>
+#include <iostream>
+
+#include "inference/task/dialogue_manager.hpp"
+#include "robot/sim/world.hpp"
+#include "schemas/domain_io.hpp"
+#include "schemas/json_io.hpp"
+#include "schemas/state_io.hpp"
+#include "schemas/task_io.hpp"
+#include "server/listening_robot.hpp"
+#include "server/metrics.hpp"
+#include "server/stream_hub.hpp"
+#include "storage/event_json.hpp"
+#include "storage/store.hpp"
+
+namespace situate::server {
+
+using nlohmann::json;
+
+namespace {
+
+std::int64_t now_ms() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+json where_to_json(const WhereReport& w) {
+  return {{"status", to_string(w.status)}, {"mode", w.mode},     {"task", w.task},
+          {"situation", w.situation},      {"kind", to_string(w.kind)}, {"stack", w.stack},
+          {"reason", w.reason},            {"cycle", w.cycle},   {"plan_step", w.plan_step},
+          {"plan", w.plan}};
+}
+
+Outcome store_failure(const Error& e) { return Outcome::fail(503, "unavailable", "storage: " + e.str()); }
+
+}  // namespace
+
+// The worker thread's own state: only the worker touches it (commands run there too).
+struct Application::Worker final : EventSink {
+  explicit Worker(Application& a) : app(a) {}
+
+  Application& app;
+  std::unique_ptr<sim::SimWorld> world;
+  std::unique_ptr<ListeningRobot> robot;  // the world, plus what came in through the API
+  std::unique_ptr<DialogueManager> dm;
+  std::string world_name;
+  bool poke = false;    // something changed: step once even though the dialogue manager waits
+  bool broken = false;  // the dialogue manager threw; no further steps until a reset
+
+  void rebuild(sim::WorldSpec spec, std::string name) {
+    dm.reset();  // it refers to the robot, which refers to the world
+    robot.reset();
+    world = std::make_unique<sim::SimWorld>(app.domain_, std::move(spec));
+    robot = std::make_unique<ListeningRobot>(*world);
+    world_name = std::move(name);
+    broken = false;
+    dm = std::make_unique<DialogueManager>(app.domain_, app.task_, *robot, *this, WorldState{});
+  }
+
+  void publish(const char* type, json payload) {
+    std::int64_t run = 0;
+    {
+      std::lock_guard lk(app.snap_mutex_);
+      run = app.run_id_;
+    }
+    json e = {{"type", type}, {"time_ms", now_ms()}, {"run_id", run}, {"payload", std::move(payload)}};
+    app.hub_.publish(e.dump());
+    if (app.metrics_) app.metrics_->on_event(type);
+  }
+
+  // EventSink: log, push, count.
+  void on_situation(const SituationEvent& e) override {
+    app.store_.on_situation(e);
+    publish("situation", event_payload(e));
+  }
+  void on_emotion(const EmotionChange& e) override {
+    app.store_.on_emotion(e);
+    publish("emotion", event_payload(e));
+    if (app.metrics_) app.metrics_->on_emotion(to_string(e.to));
+  }
+  void on_cycle(const CycleEvent& e) override {
+    app.store_.on_cycle(e);
+    publish("cycle", event_payload(e));
+    if (app.metrics_) app.metrics_->on_cycle(e.result.ok(), e.result.microseconds() / 1e6);
+  }
+  void on_help(const HelpEvent& e) override {
+    app.store_.on_help(e);
+    publish("help", event_payload(e));
+  }
+  void on_order(const OrderEvent& e) override {
+    app.store_.on_order(e);
+    publish("order", event_payload(e));
+    if (app.metrics_) app.metrics_->on_order(e.status);
+  }
+  void on_robot(const RobotEvent& e) override {
+    app.store_.on_robot(e);
+    publish("robot", event_payload(e));
+  }
+
+  void snapshot() {
+    json s = json::object();
+    json w = json::object();
+    json where = json::object();
+    std::string status = "stopped";
+    if (dm) {
+      const WorldState& st = dm->state();
+      s = state_to_json(st);
+      if (st.beliefs.empty()) s["beliefs"] = s["report"];  // no beliefs of its own yet: the report
+      const WhereReport wr = dm->where();
+      where = where_to_json(wr);
+      status = broken ? "error" : to_string(dm->status());
+      s["status"] = status;
+      s["situation"] = where;
+      s["emotion"] = {{"emotion", to_string(wr.emotion)}, {"intensity", wr.intensity}};
+      if (const auto h = dm->pending_help())
+        s["help"] = {{"request_id", h->id}, {"task", h->task}, {"situation", h->situation},
+                     {"question", h->question.str()}, {"reason", h->reason}};
+      else
+        s["help"] = nullptr;
+      s["steps"] = dm->steps();
+      s["cycles"] = dm->total_cycles();
+      s["error"] = dm->error();
+      s["robot"]["kind"] = "sim";
+      s["world"] = world_name;
+
+      json truth = json::object();
+      for (const auto& l : app.domain_.locations) truth[l.id] = world->contents(l.id);
+      json holding = json::object();
+      for (const auto& [arm, item] : world->holding()) holding[arm] = item;
+      w = {{"believed", s["beliefs"]}, {"observed", s["observations"]}, {"true", truth},
+           {"robot_at", world->robot_at()}, {"holding", holding}, {"world", world_name}};
+    }
+    s["emergency_stop"] = app.estop_.load();
+    if (app.metrics_) {
+      const WriterStats ws = app.store_.writer_stats();
+      app.metrics_->set_store_queue(ws.queued, ws.dropped);
+    }
+    std::lock_guard lk(app.snap_mutex_);
+    s["run_id"] = app.run_id_;
+    app.state_ = std::make_shared<const std::string>(s.dump());
+    app.where_ = std::move(where);
+    app.world_ = std::move(w);
+    app.dm_status_ = status;
+  }
+};
+
+Application::Application(AppSettings settings, Store& store, StreamHub& hub, Metrics* metrics)
+    : settings_(std::move(settings)), store_(store), hub_(hub), metrics_(metrics) {}
+
+Result<std::unique_ptr<Application>> Application::create(AppSettings settings, Store& store, StreamHub& hub,
+                                                         Metrics* metrics) {
+  std::unique_ptr<Application> app(new Application(std::move(settings), store, hub, metrics));
+  auto domain = load_domain_file(app->settings_.domain_path);
+  if (!domain) return domain.error();
+  app->domain_ = std::move(domain).value();
+  auto task = load_task_file(app->settings_.task_path);
+  if (!task) return task.error();
+  app->task_ = std::move(task).value();
+  auto task_json = read_json_file(app->settings_.task_path);
+  if (!task_json) return task_json.error();
+  app->task_json_ = std::move(task_json).value();
+  auto world = sim::load_world_file(app->settings_.world_path, app->domain_);
+  if (!world) return world.error();
+
+  auto run = store.start_run(app->settings_.domain_path, app->settings_.world_path, app->settings_.run_config);
+  if (!run) return run.error();
+  app->run_id_ = run->id;
+  app->worker_ = std::make_unique<Worker>(*app);
+  app->worker_->rebuild(std::move(world).value(), std::filesystem::path(app->settings_.world_path).stem().string());
+  app->worker_->snapshot();
+  return app;
+}
+
+Application::~Application() { stop(); }
+
+void Application::start() {
+  if (thread_.joinable()) return;
+  // Orders acknowledged by an earlier process and not finished: the robot takes them again.
+  if (auto pending = store_.pending_orders()) {
+    for (const auto& o : *pending)
+      post([item = o.item, id = o.id](Worker& w) { w.robot->hear({Term("request", {Term(item)}), std::to_string(id)}); });
+  } else {
+    std::cerr << "situate-server: cannot read pending orders: " << pending.error().str() << "\n";
+  }
+  thread_ = std::thread([this] { run_worker(); });
+}
+
+void Application::stop() {
+  {
+    std::lock_guard lk(mutex_);
+    stopping_ = true;
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+bool Application::wait_idle(std::chrono::milliseconds timeout) {
+  std::unique_lock lk(mutex_);
+  return idle_cv_.wait_for(lk, timeout, [&] { return (!busy_ && commands_.empty()) || stopping_; });
+}
+
+void Application::post(std::function<void(Worker&)> command) {
+  {
+    std::lock_guard lk(mutex_);
+    commands_.push_back(std::move(command));
+    busy_ = true;
+  }
+  cv_.notify_all();
+}
+
+void Application::run_worker() {
+  Worker& w = *worker_;
+  std::unique_lock lk(mutex_);
+  for (;;) {
+    while (!commands_.empty() && !stopping_) {
+      auto c = std::move(commands_.front());
+      commands_.pop_front();
+      busy_ = true;
+      lk.unlock();
+      try {
+        c(w);
+      } catch (const std::exception& e) {
+        std::cerr << "situate-server: command failed: " << e.what() << "\n";
+      }
+      w.poke = true;
+      w.snapshot();
+      lk.lock();
+    }
+    if (stopping_) break;
+    bool stepped = false;
+    if (!estop_ && w.dm && !w.broken) {
+      const DmStatus before = w.dm->status();
+      const bool waiting = before == DmStatus::kWaitingForInput || before == DmStatus::kWaitingForHelp;
+      if (before == DmStatus::kRunning || (waiting && w.poke)) {
+        busy_ = true;
+        lk.unlock();
+        w.poke = false;
+        try {
+          const DmStatus after = w.dm->step();
+          // Running into "waiting for input": more input may already be queued; listen once more.
+          if (before == DmStatus::kRunning && after == DmStatus::kWaitingForInput) w.poke = true;
+        } catch (const std::exception& e) {
+          w.broken = true;
+          std::cerr << "situate-server: the dialogue manager failed: " << e.what() << "\n";
+        }
+        w.snapshot();
+        lk.lock();
+        stepped = true;
+        if (settings_.step_delay_ms > 0)
+          cv_.wait_for(lk, std::chrono::milliseconds(settings_.step_delay_ms), [&] { return stopping_; });
+      }
+    }
+    if (!stepped && commands_.empty()) {
+      busy_ = false;
+      idle_cv_.notify_all();
+      cv_.wait(lk, [&] { return stopping_ || !commands_.empty(); });
+    }
+  }
+  busy_ = false;
+  idle_cv_.notify_all();
+}
+
+// ---- Reads -------------------------------------------------------------------------------
+
+json Application::health() const {
+  const std::chrono::duration<double> up = std::chrono::steady_clock::now() - started_;
+  std::lock_guard lk(snap_mutex_);
+  return {{"status", "ok"},
+          {"version", "0.1.0"},
+          {"robot", "sim"},
+          {"uptime_s", up.count()},
+          {"dm_status", dm_status_},
+          {"emergency_stop", estop_.load()},
+          {"run_id", run_id_}};
+}
+
+std::shared_ptr<const std::string> Application::state_json() const {
+  std::lock_guard lk(snap_mutex_);
+  return state_;
+}
+
+json Application::task_structure() const {
+  std::lock_guard lk(snap_mutex_);
+  return {{"task", task_json_}, {"current", where_}};
+}
+
+json Application::world() const {
+  std::lock_guard lk(snap_mutex_);
+  return world_;
+}
+
+// ---- Orders and reports ---------------------------------------------------------------------
+
+Outcome Application::place_order(const std::string& item, const std::string& client) {
+  if (!domain_.item(item)) return Outcome::fail(400, "unknown_item", "the domain has no item '" + item + "'", "/item");
+  auto o = store_.create_order(item, client);
+  if (!o) return store_failure(o.error());
+  const OrderRecord rec = *o;  // committed: only now may we acknowledge it
+  post([rec](Worker& w) {
+    w.publish("order", {{"order_id", std::to_string(rec.id)}, {"content", "request(" + rec.item + ")"}, {"status", rec.status}});
+    w.robot->hear({Term("request", {Term(rec.item)}), std::to_string(rec.id)});
+  });
+  if (metrics_) metrics_->on_order(rec.status);
+  return Outcome::ok(to_json(rec), 202);
+}
+
+Outcome Application::get_order(std::int64_t id) {
+  auto o = store_.get_order(id);
+  if (!o) return store_failure(o.error());
+  if (!*o) return Outcome::fail(404, "not_found", "no order " + std::to_string(id));
+  return Outcome::ok(to_json(**o));
+}
+
+Outcome Application::list_orders(const std::string& status, int limit) {
+  OrderQuery q;
+  q.status = status;
+  q.limit = limit;
+  auto o = store_.list_orders(q);
+  if (!o) return store_failure(o.error());
+  json list = json::array();
+  for (const auto& r : *o) list.push_back(to_json(r));
+  return Outcome::ok({{"orders", list}});
+}
+
+Outcome Application::report(const std::vector<Placement>& placed) {
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    const std::string p = placed.size() == 1 ? "" : "/placed/" + std::to_string(i);
+    if (!domain_.item(placed[i].item))
+      return Outcome::fail(400, "unknown_item", "the domain has no item '" + placed[i].item + "'", p + "/item");
+    if (!domain_.location(placed[i].location))
+      return Outcome::fail(400, "unknown_location", "the domain has no location '" + placed[i].location + "'",
+                           p + "/location");
+  }
+  post([placed](Worker& w) {
+    for (const auto& pl : placed) w.robot->hear({Term("report", {Term(pl.item), Term(pl.location)}), ""});
+  });
+  return Outcome::ok({{"accepted", true}, {"count", placed.size()}}, 202);
+}
+
+// ---- Cycles and help ------------------------------------------------------------------------
+
+Outcome Application::list_cycles(const CycleListQuery& q) {
+  CycleQuery sq;
+  sq.run_id = q.run_id;
+  sq.before_id = q.before_id;
+  sq.limit = q.limit;
+  auto c = store_.list_cycles(sq);
+  if (!c) return store_failure(c.error());
+  json list = json::array();
+  for (const auto& r : *c) list.push_back(to_json(r));
+  return Outcome::ok({{"cycles", list}});
+}
+
+Outcome Application::get_cycle(std::int64_t id) {
+  auto c = store_.get_cycle(id);
+  if (!c) return store_failure(c.error());
+  if (!*c) return Outcome::fail(404, "not_found", "no cycle " + std::to_string(id));
+  return Outcome::ok(to_json(**c));
+}
+
+Outcome Application::list_help(const std::string& status) {
+  auto h = store_.list_help(status);
+  if (!h) return store_failure(h.error());
+  json list = json::array();
+  for (const auto& r : *h) list.push_back(to_json(r));
+  return Outcome::ok({{"help", list}});
+}
+
+Outcome Application::answer_help(std::int64_t id, const Term& answer) {
+  auto h = store_.get_help(id);
+  if (!h) return store_failure(h.error());
+  if (!*h) return Outcome::fail(404, "not_found", "no help request " + std::to_string(id));
+  const HelpRecord rec = **h;
+  if (rec.status != "pending") return Outcome::fail(409, "conflict", "help request " + std::to_string(id) + " is " + rec.status);
+  {
+    std::lock_guard lk(snap_mutex_);
+    if (rec.run_id != run_id_)
+      return Outcome::fail(409, "conflict", "help request " + std::to_string(id) + " belongs to an earlier run");
+  }
+  auto done = store_.answer_help(id, answer.str());
+  if (!done) return Outcome::fail(409, "conflict", done.error().str());
+  post([request = static_cast<std::uint64_t>(rec.request_id), answer](Worker& w) {
+    if (auto r = w.dm->answer_help(request, answer); !r)
+      std::cerr << "situate-server: the dialogue manager refused the answer: " << r.error().str() << "\n";
+  });
+  return Outcome::ok(to_json(*done));
+}
+
+// ---- Operator controls -----------------------------------------------------------------------
+
+Outcome Application::reset(const std::string& world) {
+  const std::string path = (std::filesystem::path(settings_.worlds_dir) / (world + ".json")).string();
+  if (!std::filesystem::exists(path)) return Outcome::fail(404, "not_found", "no world '" + world + "' in " + settings_.worlds_dir);
+  auto spec = sim::load_world_file(path, domain_);
+  if (!spec) return Outcome::fail(400, "bad_world", spec.error().str());
+  post([this, spec = std::move(spec).value(), world, path](Worker& w) mutable {
+    if (auto failed = store_.fail_pending_orders("the operator reset the world to " + world)) {
+      for (const auto& o : *failed)
+        w.publish("order", {{"order_id", std::to_string(o.id)}, {"content", "request(" + o.item + ")"},
+                            {"status", o.status}, {"reason", o.reason}});
+    }
+    auto run = store_.start_run(settings_.domain_path, path, settings_.run_config);
+    if (run) {
+      std::lock_guard lk(snap_mutex_);
+      run_id_ = run->id;
+    } else {
+      std::cerr << "situate-server: cannot start a run: " << run.error().str() << "\n";
+    }
+    w.rebuild(std::move(spec), world);
+    w.on_robot(RobotEvent{"reset(" + world + ")", FailureKind::kNone, "the world was reset to " + world});
+  });
+  return Outcome::ok({{"accepted", true}, {"world", world}}, 202);
+}
+
+Outcome Application::emergency_stop(bool engage) {
+  estop_ = engage;  // at once: the worker checks it before every step
+  post([engage](Worker& w) {
+    w.on_robot(RobotEvent{engage ? "emergency_stop" : "emergency_release", FailureKind::kNone,
+                          engage ? "the operator stopped the robot" : "the operator released the emergency stop"});
+  });
+  return Outcome::ok({{"emergency_stop", engage}});
+}
+
+}  // namespace situate::server

@@ -1,0 +1,118 @@
+#pragma once
+// The application behind the API: the domain, the task structure, the robot and the dialogue
+// manager, run on one worker thread of their own (never on an I/O thread, so a long search
+// never stalls a request). The I/O threads reach it only through the AppFacade: reads come
+// from a snapshot taken after every step, changes go in as commands the worker runs between
+// steps. Events go to the store (logged), the stream hub (pushed) and the metrics.
+//
+// The robot: `sim` is, until the DDS bridge and situate-sim of issue 4 exist, the simulated
+// world of robot/sim/world.hpp in process behind the RobotPort. CONTRACT.md's child process
+// over DDS replaces it then; nothing above the RobotPort changes.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "inference/domain.hpp"
+#include "inference/result.hpp"
+#include "inference/task/task.hpp"
+#include "server/facade.hpp"
+
+namespace situate {
+class Store;
+}
+
+namespace situate::server {
+
+class Metrics;
+class StreamHub;
+
+struct AppSettings {
+  std::string domain_path;  // resolved paths
+  std::string task_path;
+  std::string world_path;
+  std::string worlds_dir;   // where reset finds <name>.json
+  int step_delay_ms = 0;
+  nlohmann::json run_config = nlohmann::json::object();  // recorded with each run
+};
+
+class Application final : public AppFacade {
+ public:
+  // Loads the domain, task and world (errors name the file and the JSON pointer) and starts a
+  // run in `store`. `store`, `hub` and `metrics` (may be null) must outlive the application.
+  static Result<std::unique_ptr<Application>> create(AppSettings settings, Store& store, StreamHub& hub,
+                                                     Metrics* metrics);
+  ~Application() override;  // stop()
+  Application(const Application&) = delete;
+  Application& operator=(const Application&) = delete;
+
+  // Starts the worker; orders still pending from an earlier run are resumed.
+  void start();
+  // Lets the worker finish its current step, then ends it. Idempotent.
+  void stop();
+  // Waits until the worker has nothing to do (no command queued, the dialogue manager waiting
+  // or stopped); false on timeout. For tests and an orderly shutdown.
+  bool wait_idle(std::chrono::milliseconds timeout);
+
+  nlohmann::json health() const override;
+  std::shared_ptr<const std::string> state_json() const override;
+  nlohmann::json task_structure() const override;
+  nlohmann::json world() const override;
+  Outcome place_order(const std::string& item, const std::string& client) override;
+  Outcome get_order(std::int64_t id) override;
+  Outcome list_orders(const std::string& status, int limit) override;
+  Outcome report(const std::vector<Placement>& placed) override;
+  Outcome list_cycles(const CycleListQuery& q) override;
+  Outcome get_cycle(std::int64_t id) override;
+  Outcome list_help(const std::string& status) override;
+  Outcome answer_help(std::int64_t id, const Term& answer) override;
+  Outcome reset(const std::string& world) override;
+  Outcome emergency_stop(bool engage) override;
+
+  struct Worker;  // the worker thread's own state (application.cpp)
+
+ private:
+  Application(AppSettings settings, Store& store, StreamHub& hub, Metrics* metrics);
+  void post(std::function<void(Worker&)> command);
+  void run_worker();
+
+  AppSettings settings_;
+  Store& store_;
+  StreamHub& hub_;
+  Metrics* metrics_;
+  Domain domain_;        // immutable after create(): read by any thread
+  TaskStructure task_;   // immutable after create()
+  nlohmann::json task_json_;
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+
+  std::unique_ptr<Worker> worker_;
+  std::thread thread_;
+
+  // Commands for the worker.
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<std::function<void(Worker&)>> commands_;
+  bool stopping_ = false;
+  bool busy_ = false;
+  std::condition_variable idle_cv_;
+  std::atomic<bool> estop_{false};
+
+  // The snapshot, replaced after every step.
+  mutable std::mutex snap_mutex_;
+  std::shared_ptr<const std::string> state_;
+  nlohmann::json where_;
+  nlohmann::json world_;
+  std::string dm_status_;
+  std::int64_t run_id_ = 0;
+
+  friend struct Worker;
+};
+
+}  // namespace situate::server

@@ -1,0 +1,138 @@
+#include "server/config.hpp"
+
+#include <cstdlib>
+#include <set>
+
+#include "schemas/json_io.hpp"
+
+namespace situate::server {
+
+using nlohmann::json;
+
+std::string to_string(Role r) { return r == Role::kOperator ? "operator" : "kiosk"; }
+
+std::optional<Role> parse_role(std::string_view s) {
+  if (s == "operator") return Role::kOperator;
+  if (s == "kiosk") return Role::kKiosk;
+  return std::nullopt;
+}
+
+namespace {
+
+struct Reader {
+  const std::string& source;
+  std::optional<Error> error;
+
+  void fail(const std::string& pointer, const std::string& message) {
+    if (!error) error = Error{source, pointer, message};
+  }
+  bool object(const json& j, const std::string& pointer, const std::set<std::string>& keys) {
+    if (!j.is_object()) {
+      fail(pointer, "must be an object");
+      return false;
+    }
+    for (const auto& [k, v] : j.items())
+      if (!keys.count(k)) fail(pointer_join(pointer, k), "unknown key '" + k + "'");
+    return !error;
+  }
+  void str(const json& j, const char* key, const std::string& pointer, std::string& out) {
+    if (!j.contains(key)) return;
+    if (!j[key].is_string()) return fail(pointer_join(pointer, key), "must be a string");
+    out = j[key].get<std::string>();
+  }
+  template <class N>
+  void num(const json& j, const char* key, const std::string& pointer, N& out, long long lo, long long hi) {
+    if (!j.contains(key)) return;
+    const json& v = j[key];
+    if (!v.is_number_integer()) return fail(pointer_join(pointer, key), "must be an integer");
+    const auto n = v.get<long long>();
+    if (n < lo || n > hi)
+      return fail(pointer_join(pointer, key), "must be in " + std::to_string(lo) + ".." + std::to_string(hi));
+    out = static_cast<N>(n);
+  }
+};
+
+}  // namespace
+
+Result<ServerConfig> parse_config(const json& j, const std::string& source) {
+  ServerConfig c;
+  Reader r{source, std::nullopt};
+  if (!r.object(j, "", {"$comment", "listen", "io_threads", "tokens", "allowed_origins", "limits", "db", "robot",
+                        "world", "domain", "task", "web_root", "step_delay_ms", "retention"}))
+    return *r.error;
+  if (j.contains("listen") && r.object(j["listen"], "/listen", {"address", "port"})) {
+    r.str(j["listen"], "address", "/listen", c.address);
+    r.num(j["listen"], "port", "/listen", c.port, 0, 65535);
+  }
+  r.num(j, "io_threads", "", c.io_threads, 1, 64);
+  if (j.contains("tokens")) {
+    if (!j["tokens"].is_array()) r.fail("/tokens", "must be an array");
+    else
+      for (std::size_t i = 0; i < j["tokens"].size(); ++i) {
+        const auto p = pointer_join("/tokens", i);
+        const json& t = j["tokens"][i];
+        if (!r.object(t, p, {"token", "role", "name"})) break;
+        TokenEntry e;
+        std::string role;
+        r.str(t, "token", p, e.token);
+        r.str(t, "role", p, role);
+        r.str(t, "name", p, e.name);
+        if (e.token.size() < 8) r.fail(pointer_join(p, "token"), "a token must have at least 8 characters");
+        const auto parsed = parse_role(role);
+        if (!parsed) r.fail(pointer_join(p, "role"), "must be 'kiosk' or 'operator'");
+        else e.role = *parsed;
+        if (e.name.empty()) e.name = role;
+        c.tokens.push_back(std::move(e));
+      }
+  }
+  if (j.contains("allowed_origins")) {
+    if (!j["allowed_origins"].is_array()) r.fail("/allowed_origins", "must be an array");
+    else
+      for (std::size_t i = 0; i < j["allowed_origins"].size(); ++i) {
+        if (!j["allowed_origins"][i].is_string()) r.fail(pointer_join("/allowed_origins", i), "must be a string");
+        else c.allowed_origins.push_back(j["allowed_origins"][i].get<std::string>());
+      }
+  }
+  if (j.contains("limits") &&
+      r.object(j["limits"], "/limits", {"body_bytes", "header_bytes", "request_timeout_ms", "ws_queue"})) {
+    const json& l = j["limits"];
+    r.num(l, "body_bytes", "/limits", c.limits.body_bytes, 1, 1 << 30);
+    r.num(l, "header_bytes", "/limits", c.limits.header_bytes, 256, 1 << 20);
+    r.num(l, "request_timeout_ms", "/limits", c.limits.request_timeout_ms, 1, 3600000);
+    r.num(l, "ws_queue", "/limits", c.limits.ws_queue, 1, 1 << 20);
+  }
+  r.str(j, "db", "", c.db);
+  r.str(j, "robot", "", c.robot);
+  if (c.robot != "sim" && c.robot != "dds") r.fail("/robot", "must be 'sim' or 'dds'");
+  r.str(j, "world", "", c.world);
+  r.str(j, "domain", "", c.domain);
+  r.str(j, "task", "", c.task);
+  r.str(j, "web_root", "", c.web_root);
+  r.num(j, "step_delay_ms", "", c.step_delay_ms, 0, 60000);
+  if (j.contains("retention") && r.object(j["retention"], "/retention", {"max_runs", "max_cycles", "max_events"})) {
+    r.num(j["retention"], "max_runs", "/retention", c.max_runs, 0, 1LL << 40);
+    r.num(j["retention"], "max_cycles", "/retention", c.max_cycles, 0, 1LL << 40);
+    r.num(j["retention"], "max_events", "/retention", c.max_events, 0, 1LL << 40);
+  }
+  if (r.error) return *r.error;
+  return c;
+}
+
+Result<ServerConfig> load_config_file(const std::string& path) {
+  auto j = read_json_file(path, std::size_t{1} << 20);
+  if (!j) return j.error();
+  return parse_config(*j, path);
+}
+
+void apply_env_tokens(ServerConfig& c, const char* (*getenv_fn)(const char*)) {
+  const auto replace = [&](const char* var, Role role) {
+    const char* v = getenv_fn(var);
+    if (v == nullptr || *v == '\0') return;
+    std::erase_if(c.tokens, [&](const TokenEntry& t) { return t.role == role; });
+    c.tokens.push_back({v, role, to_string(role) + " (from " + var + ")"});
+  };
+  replace("SITUATE_OPERATOR_TOKEN", Role::kOperator);
+  replace("SITUATE_KIOSK_TOKEN", Role::kKiosk);
+}
+
+}  // namespace situate::server

@@ -1,0 +1,69 @@
+#pragma once
+// The server's configuration file (deploy/situate.example.json) and the environment that
+// overrides it. Tokens and their roles live here; nothing else in the server knows where a
+// token came from.
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "inference/result.hpp"
+
+namespace situate::server {
+
+// Kiosks may place orders and read kiosk orders; operators may do everything.
+enum class Role { kKiosk, kOperator };
+std::string to_string(Role r);
+std::optional<Role> parse_role(std::string_view s);
+
+struct TokenEntry {
+  std::string token;
+  Role role = Role::kKiosk;
+  std::string name;  // who holds it, for logs ("kiosk-1"); never the token itself
+};
+
+struct Limits {
+  std::size_t body_bytes = 64 * 1024;   // larger bodies: 413
+  std::size_t header_bytes = 8 * 1024;  // larger headers: 431 (Beast's header limit)
+  // A request must arrive whole, and a response be taken whole, within this; a keep-alive
+  // connection idle this long is closed.
+  int request_timeout_ms = 30000;
+  std::size_t ws_queue = 256;           // messages queued per WebSocket session; past it: dropped
+};
+
+struct ServerConfig {
+  std::string address = "127.0.0.1";
+  std::uint16_t port = 8080;
+  int io_threads = 2;
+  std::vector<TokenEntry> tokens;
+  // Origins allowed to open the stream or call the API from a browser. A request without an
+  // Origin header (curl, scripts), or whose Origin is the server's own (http://<Host>), is allowed.
+  std::vector<std::string> allowed_origins;
+  Limits limits;
+  std::string db = "situate.db";
+  std::string robot = "sim";  // sim | dds
+  std::string world = "robot/sim/worlds/paper.json";
+  std::string domain = "inference/domains/supermarket/domain.json";
+  std::string task = "inference/domains/supermarket/task.json";
+  std::string web_root = "web";  // static files served at /
+  int step_delay_ms = 0;         // pause between dialogue-manager steps (to watch a run live)
+  // Retention (storage/store.hpp).
+  std::size_t max_runs = 100;
+  std::size_t max_cycles = 20000;
+  std::size_t max_events = 500000;
+};
+
+// Unknown keys are errors (a typo must not silently fall back to a default); faults carry the
+// JSON pointer.
+Result<ServerConfig> parse_config(const nlohmann::json& j, const std::string& source);
+Result<ServerConfig> load_config_file(const std::string& path);
+
+// SITUATE_OPERATOR_TOKEN / SITUATE_KIOSK_TOKEN, when set and not empty, replace every
+// configured token of that role. `getenv` is injectable for tests.
+void apply_env_tokens(ServerConfig& c, const char* (*getenv_fn)(const char*));
+
+}  // namespace situate::server

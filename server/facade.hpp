@@ -1,0 +1,80 @@
+#pragma once
+// What the request handler asks of the application: a thread-safe facade. Every call returns
+// promptly on the calling (I/O) thread: reads come from snapshots and the store, changes to
+// the running task go to the application's worker thread as queued commands. The facade knows
+// nothing of HTTP beyond the status an outcome maps to.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "inference/state.hpp"
+#include "inference/term.hpp"
+
+namespace situate::server {
+
+// Why a call did not do what it was asked, with the HTTP status it becomes.
+struct Failure {
+  int status = 500;
+  std::string code;     // not_found, bad_request, conflict, unavailable, internal, ...
+  std::string message;
+  std::string pointer;  // JSON pointer into the request body, when the fault is there
+};
+
+struct Outcome {
+  int status = 200;
+  nlohmann::json value;
+  std::optional<Failure> failure;
+
+  static Outcome ok(nlohmann::json v, int status = 200) { return {status, std::move(v), std::nullopt}; }
+  static Outcome fail(int status, std::string code, std::string message, std::string pointer = "") {
+    return {status, nullptr, Failure{status, std::move(code), std::move(message), std::move(pointer)}};
+  }
+};
+
+struct CycleListQuery {
+  std::int64_t run_id = 0;
+  std::int64_t before_id = 0;
+  int limit = 50;
+};
+
+class AppFacade {
+ public:
+  virtual ~AppFacade() = default;
+
+  // {status, version, robot, uptime_s, ...}; cheap, never fails.
+  virtual nlohmann::json health() const = 0;
+  // The latest snapshot of the running task, serialized: robot, beliefs, observations, current
+  // situation, emotion. Taken after every step of the dialogue manager.
+  virtual std::shared_ptr<const std::string> state_json() const = 0;
+  // The task structure as loaded, with the current situation.
+  virtual nlohmann::json task_structure() const = 0;
+  // The world as believed, as observed and (simulated robot only) as it truly is.
+  virtual nlohmann::json world() const = 0;
+
+  // A customer's order, durable before it returns (202 after it, never before). `client` is
+  // the role name that placed it. Unknown items: 400 with the pointer /item.
+  virtual Outcome place_order(const std::string& item, const std::string& client) = 0;
+  // {id, item, status, reason, client_role, ...}; 404 when there is none.
+  virtual Outcome get_order(std::int64_t id) = 0;
+  virtual Outcome list_orders(const std::string& status, int limit) = 0;
+  // What the human assistant says he placed, in his order.
+  virtual Outcome report(const std::vector<Placement>& placed) = 0;
+
+  virtual Outcome list_cycles(const CycleListQuery& q) = 0;
+  virtual Outcome get_cycle(std::int64_t id) = 0;
+
+  virtual Outcome list_help(const std::string& status) = 0;
+  // Answers a pending help request with a ground fact (at(soda,shelf3)) or give_up.
+  virtual Outcome answer_help(std::int64_t id, const Term& answer) = 0;
+
+  // Operator controls: start again on a named world (robot/sim/worlds/<name>.json), and the
+  // emergency stop (engage: the dialogue manager takes no further step until released).
+  virtual Outcome reset(const std::string& world) = 0;
+  virtual Outcome emergency_stop(bool engage) = 0;
+};
+
+}  // namespace situate::server

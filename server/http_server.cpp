@@ -1,0 +1,411 @@
+// The only translation unit that includes Boost.Beast (slow to compile; see STYLE.md).
+#include "server/http_server.hpp"
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <deque>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include <boost/asio/dispatch.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+
+#include "server/api.hpp"
+#include "server/metrics.hpp"
+#include "server/stream_hub.hpp"
+
+namespace situate::server {
+
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+
+namespace {
+
+using BeastRequest = http::request<http::string_body>;
+using BeastResponse = http::response<http::string_body>;
+
+HttpRequest to_request(const BeastRequest& req) {
+  HttpRequest r;
+  r.method = std::string(req.method_string());
+  r.target = std::string(req.target());
+  for (const auto& f : req) r.headers.emplace_back(std::string(f.name_string()), std::string(f.value()));
+  r.body = req.body();
+  return r;
+}
+
+BeastResponse to_response(HttpResponse r, unsigned version, bool keep_alive, bool head) {
+  BeastResponse res{static_cast<http::status>(r.status), version};
+  res.set(http::field::server, "situate");
+  res.set(http::field::content_type, r.content_type);
+  for (auto& [k, v] : r.headers) res.set(k, v);
+  res.keep_alive(keep_alive);
+  const std::size_t size = r.body.size();
+  if (!head) res.body() = std::move(r.body);
+  res.prepare_payload();
+  if (head) res.content_length(size);
+  return res;
+}
+
+void log_error(const char* what, const beast::error_code& ec) {
+  if (ec == net::error::operation_aborted || ec == websocket::error::closed || ec == beast::error::timeout ||
+      ec == net::error::eof || ec == net::error::connection_reset || ec == net::error::broken_pipe)
+    return;
+  std::cerr << "situate-server: " << what << ": " << ec.message() << "\n";
+}
+
+}  // namespace
+
+struct HttpServer::Impl : std::enable_shared_from_this<HttpServer::Impl> {
+  Impl(const Api& a, StreamHub& h, ServerOptions o)
+      : api(a), hub(h), options(std::move(o)), ioc(std::max(1, options.threads)), acceptor(net::make_strand(ioc)) {}
+
+  const Api& api;
+  StreamHub& hub;
+  ServerOptions options;
+  net::io_context ioc;
+  tcp::acceptor acceptor;
+  std::atomic<bool> stopping{false};
+  std::atomic<int> live{0};  // connections alive (HTTP and WebSocket)
+
+  // HTTP sessions, to close the idle ones at shutdown.
+  struct Closable {
+    virtual ~Closable() = default;
+    virtual void close_for_shutdown() = 0;
+  };
+  std::mutex sessions_mutex;
+  std::vector<std::weak_ptr<Closable>> sessions;
+
+  void track(const std::shared_ptr<Closable>& s) {
+    std::lock_guard lk(sessions_mutex);
+    if (sessions.size() > 64) std::erase_if(sessions, [](const auto& w) { return w.expired(); });
+    sessions.push_back(s);
+  }
+
+  void do_accept();
+  void begin_shutdown();
+  void wait_for_drain(std::shared_ptr<net::steady_timer> timer, std::chrono::steady_clock::time_point deadline);
+};
+
+namespace {
+
+using Impl = HttpServer::Impl;
+
+// Counts a connection for the shutdown's drain.
+struct Live {
+  explicit Live(Impl& i) : impl(i) { ++impl.live; }
+  ~Live() { --impl.live; }
+  Live(const Live&) = delete;
+  Live& operator=(const Live&) = delete;
+  Impl& impl;
+};
+
+// ---- WebSocket ----------------------------------------------------------------------------
+
+class WsSession final : public StreamSubscriber, public std::enable_shared_from_this<WsSession> {
+ public:
+  WsSession(beast::tcp_stream&& stream, Impl& impl)
+      : ws_(std::move(stream)), impl_(impl), live_(impl), timer_(ws_.get_executor()) {}
+
+  ~WsSession() override {
+    impl_.hub.leave(this);
+    if (joined_ && impl_.api.metrics()) impl_.api.metrics()->ws_disconnected();
+  }
+
+  void run(BeastRequest req) {
+    ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    ws_.set_option(websocket::stream_base::decorator(
+        [](websocket::response_type& res) { res.set(http::field::server, "situate"); }));
+    ws_.read_message_max(64 * 1024);
+    ws_.async_accept(req, beast::bind_front_handler(&WsSession::on_accept, shared_from_this()));
+  }
+
+  void deliver(std::shared_ptr<const std::string> message) override {
+    net::post(ws_.get_executor(), [self = shared_from_this(), m = std::move(message)]() mutable {
+      self->on_deliver(std::move(m));
+    });
+  }
+
+  void shutdown() override {
+    net::post(ws_.get_executor(), [self = shared_from_this()] {
+      self->close(websocket::close_reason(websocket::close_code::going_away, "server shutting down"));
+    });
+  }
+
+ private:
+  void on_accept(beast::error_code ec) {
+    if (ec) return log_error("websocket accept", ec);
+    if (impl_.stopping) return close(websocket::close_reason(websocket::close_code::going_away, "server shutting down"));
+    joined_ = true;
+    if (impl_.api.metrics()) impl_.api.metrics()->ws_connected();
+    impl_.hub.join(shared_from_this());
+    do_read();
+  }
+
+  // Clients send nothing we need, but reading keeps control frames (ping, close) flowing.
+  void do_read() { ws_.async_read(buffer_, beast::bind_front_handler(&WsSession::on_read, shared_from_this())); }
+
+  void on_read(beast::error_code ec, std::size_t) {
+    if (ec) {
+      impl_.hub.leave(this);
+      return log_error("websocket read", ec);
+    }
+    buffer_.consume(buffer_.size());
+    do_read();
+  }
+
+  void on_deliver(std::shared_ptr<const std::string> m) {
+    if (closing_) return;
+    if (queue_.size() >= impl_.api.limits().ws_queue) {
+      // Too slow to keep up: drop the client rather than grow memory.
+      if (impl_.api.metrics()) impl_.api.metrics()->ws_dropped("queue_full");
+      queue_.clear();
+      return close(websocket::close_reason(websocket::close_code::policy_error, "too slow: event queue full"));
+    }
+    queue_.push_back(std::move(m));
+    if (!writing_) do_write();
+  }
+
+  void do_write() {
+    writing_ = true;
+    ws_.text(true);
+    ws_.async_write(net::buffer(*queue_.front()), beast::bind_front_handler(&WsSession::on_write, shared_from_this()));
+  }
+
+  void on_write(beast::error_code ec, std::size_t) {
+    writing_ = false;
+    if (ec) {
+      impl_.hub.leave(this);
+      return log_error("websocket write", ec);
+    }
+    if (!queue_.empty()) queue_.pop_front();
+    if (!queue_.empty() && !closing_) do_write();
+  }
+
+  void close(websocket::close_reason reason) {
+    if (closing_) return;
+    closing_ = true;
+    impl_.hub.leave(this);
+    // A close waits for a write in flight; a client that takes nothing gets cut off.
+    timer_.expires_after(std::chrono::seconds(2));
+    timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
+      if (!ec) {
+        beast::error_code ignored;
+        beast::get_lowest_layer(self->ws_).socket().close(ignored);
+      }
+    });
+    ws_.async_close(reason, [self = shared_from_this()](beast::error_code) { self->timer_.cancel(); });
+  }
+
+  websocket::stream<beast::tcp_stream> ws_;
+  Impl& impl_;
+  Live live_;
+  net::steady_timer timer_;
+  beast::flat_buffer buffer_;
+  std::deque<std::shared_ptr<const std::string>> queue_;
+  bool writing_ = false;
+  bool closing_ = false;
+  bool joined_ = false;
+};
+
+// ---- HTTP ---------------------------------------------------------------------------------
+
+class HttpSession final : public Impl::Closable, public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(tcp::socket&& socket, Impl& impl) : stream_(std::move(socket)), impl_(impl), live_(impl) {}
+
+  void run() { net::dispatch(stream_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this())); }
+
+  void close_for_shutdown() override {
+    net::post(stream_.get_executor(), [self = shared_from_this()] {
+      // Waiting for a request: nothing is in flight, close now. Otherwise the response being
+      // made or written is finished first and the connection closes after it.
+      if (self->reading_) {
+        beast::error_code ec;
+        self->stream_.socket().shutdown(tcp::socket::shutdown_both, ec);
+        self->stream_.cancel();
+      }
+    });
+  }
+
+ private:
+  std::chrono::milliseconds timeout() const { return std::chrono::milliseconds(impl_.api.limits().request_timeout_ms); }
+
+  void do_read() {
+    if (impl_.stopping) return do_close();
+    parser_.emplace();
+    parser_->header_limit(static_cast<std::uint32_t>(impl_.api.limits().header_bytes));
+    parser_->body_limit(impl_.api.limits().body_bytes);
+    stream_.expires_after(timeout());
+    reading_ = true;
+    http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+  }
+
+  void on_read(beast::error_code ec, std::size_t) {
+    reading_ = false;
+    if (ec == http::error::end_of_stream || ec == net::error::operation_aborted || ec == beast::error::timeout)
+      return do_close();
+    if (ec == http::error::body_limit)
+      return send(error_response(413, "payload_too_large",
+                                 "request body exceeds the limit of " + std::to_string(impl_.api.limits().body_bytes) + " bytes"),
+                  11, false, false, true);
+    if (ec == http::error::header_limit)
+      return send(error_response(431, "headers_too_large",
+                                 "request headers exceed the limit of " + std::to_string(impl_.api.limits().header_bytes) + " bytes"),
+                  11, false, false, true);
+    if (ec && ec.category() == http::make_error_code(http::error::bad_target).category())
+      return send(error_response(400, "bad_request", "malformed HTTP request: " + ec.message()), 11, false, false, true);
+    if (ec) {
+      log_error("read", ec);
+      return do_close();
+    }
+    BeastRequest req = parser_->release();
+    HttpRequest plain = to_request(req);
+    if (websocket::is_upgrade(req) && target_path(plain.target) == "/api/v1/stream") {
+      if (auto denied = impl_.api.authorize_stream(plain))
+        return send(std::move(*denied), req.version(), false, false, false);
+      stream_.expires_never();  // the WebSocket has its own timeouts
+      std::make_shared<WsSession>(std::move(stream_), impl_)->run(std::move(req));
+      return;
+    }
+    const bool keep_alive = req.keep_alive() && !impl_.stopping;
+    send(impl_.api.handle(plain), req.version(), keep_alive, req.method() == http::verb::head, false);
+  }
+
+  // `linger`: the request was refused before its body was read (413, 431, 400); the rest of
+  // it is read and dropped after the response, so closing does not reset the connection
+  // under a client still sending (it would lose the response).
+  void send(HttpResponse r, unsigned version, bool keep_alive, bool head, bool linger) {
+    response_ = std::make_shared<BeastResponse>(to_response(std::move(r), version, keep_alive, head));
+    stream_.expires_after(timeout());
+    http::async_write(stream_, *response_,
+                      beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), !keep_alive, linger));
+  }
+
+  void on_write(bool close, bool linger, beast::error_code ec, std::size_t) {
+    if (ec) return log_error("write", ec);
+    response_.reset();
+    if (linger) {
+      do_close();
+      return drain();
+    }
+    if (close || impl_.stopping) return do_close();
+    do_read();  // the next request, perhaps already in the buffer (pipelining)
+  }
+
+  void drain() {
+    stream_.expires_after(std::chrono::seconds(2));
+    stream_.async_read_some(net::buffer(scratch_), [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+      self->drained_ += n;
+      if (!ec && self->drained_ < (std::size_t{16} << 20)) self->drain();
+    });
+  }
+
+  void do_close() {
+    beast::error_code ec;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+  }
+
+  beast::tcp_stream stream_;
+  Impl& impl_;
+  Live live_;
+  beast::flat_buffer buffer_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+  std::shared_ptr<BeastResponse> response_;
+  std::array<char, 8192> scratch_{};
+  std::size_t drained_ = 0;
+  bool reading_ = false;
+};
+
+}  // namespace
+
+void HttpServer::Impl::do_accept() {
+  acceptor.async_accept(net::make_strand(ioc), [self = shared_from_this()](beast::error_code ec, tcp::socket socket) {
+    if (self->stopping) return;
+    if (ec) {
+      log_error("accept", ec);
+    } else {
+      auto s = std::make_shared<HttpSession>(std::move(socket), *self);
+      self->track(s);
+      s->run();
+    }
+    self->do_accept();
+  });
+}
+
+void HttpServer::Impl::begin_shutdown() {
+  if (stopping.exchange(true)) return;
+  net::post(acceptor.get_executor(), [self = shared_from_this()] {
+    beast::error_code ec;
+    self->acceptor.close(ec);
+  });
+  hub.shutdown_all();
+  std::vector<std::weak_ptr<Closable>> copy;
+  {
+    std::lock_guard lk(sessions_mutex);
+    copy = sessions;
+  }
+  for (const auto& w : copy)
+    if (auto s = w.lock()) s->close_for_shutdown();
+  auto timer = std::make_shared<net::steady_timer>(ioc);
+  wait_for_drain(timer, std::chrono::steady_clock::now() + std::chrono::milliseconds(options.shutdown_grace_ms));
+}
+
+void HttpServer::Impl::wait_for_drain(std::shared_ptr<net::steady_timer> timer,
+                                      std::chrono::steady_clock::time_point deadline) {
+  if (live == 0) return;  // every connection is gone: run() returns as the work runs out
+  if (std::chrono::steady_clock::now() >= deadline) {
+    std::cerr << "situate-server: " << live << " connection(s) still open after the grace period; cancelling\n";
+    ioc.stop();
+    return;
+  }
+  timer->expires_after(std::chrono::milliseconds(20));
+  timer->async_wait([self = shared_from_this(), timer, deadline](beast::error_code) { self->wait_for_drain(timer, deadline); });
+}
+
+HttpServer::HttpServer(const Api& api, StreamHub& hub, ServerOptions options)
+    : impl_(std::make_shared<Impl>(api, hub, std::move(options))) {}
+
+HttpServer::~HttpServer() = default;
+
+Result<std::uint16_t> HttpServer::listen() {
+  beast::error_code ec;
+  const auto address = net::ip::make_address(impl_->options.address, ec);
+  if (ec) return Error{"", "", "bad listen address '" + impl_->options.address + "': " + ec.message()};
+  const tcp::endpoint endpoint{address, impl_->options.port};
+  auto& a = impl_->acceptor;
+  if (a.open(endpoint.protocol(), ec); ec) return Error{"", "", "cannot open a socket: " + ec.message()};
+  if (a.set_option(net::socket_base::reuse_address(true), ec); ec) return Error{"", "", "cannot set SO_REUSEADDR: " + ec.message()};
+  if (a.bind(endpoint, ec); ec)
+    return Error{"", "", "cannot bind " + impl_->options.address + ":" + std::to_string(impl_->options.port) + ": " + ec.message()};
+  if (a.listen(net::socket_base::max_listen_connections, ec); ec) return Error{"", "", "cannot listen: " + ec.message()};
+  return a.local_endpoint().port();
+}
+
+void HttpServer::run() {
+  net::signal_set signals(impl_->ioc, SIGINT, SIGTERM);
+  signals.async_wait([impl = impl_](beast::error_code ec, int) {
+    if (!ec) impl->begin_shutdown();
+  });
+  impl_->do_accept();
+  std::vector<std::thread> threads;
+  for (int i = 1; i < impl_->options.threads; ++i) threads.emplace_back([this] { impl_->ioc.run(); });
+  impl_->ioc.run();
+  for (auto& t : threads) t.join();
+}
+
+}  // namespace situate::server

@@ -1,0 +1,369 @@
+#include "server/openapi.hpp"
+
+namespace situate::server {
+
+namespace {
+// Kept as JSON text so it reads like the document it is; parsed once.
+constexpr const char* kOpenApi = R"openapi({
+  "openapi": "3.0.3",
+  "info": {
+    "title": "Situate",
+    "version": "0.1.0",
+    "description": "Opportunistic inference for service robots: the task structure, the daily-life inference cycle, orders, reports and the help-recovery protocol. Kiosk tokens may place orders and read kiosk orders; operator tokens may do everything. Every error is {\"error\":{\"code\":..,\"message\":..}}."
+  },
+  "servers": [{ "url": "/" }],
+  "security": [{ "bearer": [] }],
+  "paths": {
+    "/api/v1/health": {
+      "get": {
+        "summary": "Liveness and a short status",
+        "security": [],
+        "responses": { "200": { "description": "Up", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Health" } } } } }
+      }
+    },
+    "/api/v1/state": {
+      "get": {
+        "summary": "Robot, beliefs, observations, current situation, emotion (operator)",
+        "responses": {
+          "200": { "description": "The latest snapshot", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/State" } } } },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "403": { "$ref": "#/components/responses/Forbidden" }
+        }
+      }
+    },
+    "/api/v1/task": {
+      "get": {
+        "summary": "The task structure and the current situation (operator)",
+        "responses": {
+          "200": { "description": "Task structure", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/TaskView" } } } },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "403": { "$ref": "#/components/responses/Forbidden" }
+        }
+      }
+    },
+    "/api/v1/world": {
+      "get": {
+        "summary": "The world as believed, as observed and, with the simulated robot, as it truly is (operator)",
+        "responses": {
+          "200": { "description": "World", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/World" } } } },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "403": { "$ref": "#/components/responses/Forbidden" }
+        }
+      }
+    },
+    "/api/v1/orders": {
+      "post": {
+        "summary": "Place an order (kiosk or operator); durable when acknowledged",
+        "requestBody": { "required": true, "content": { "application/json": { "schema": { "$ref": "#/components/schemas/OrderRequest" } } } },
+        "responses": {
+          "202": { "description": "Accepted", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Order" } } } },
+          "400": { "$ref": "#/components/responses/BadRequest" },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "413": { "$ref": "#/components/responses/TooLarge" }
+        }
+      },
+      "get": {
+        "summary": "Orders, newest first (a kiosk sees kiosk orders only)",
+        "parameters": [
+          { "name": "status", "in": "query", "schema": { "type": "string", "enum": ["accepted", "in_progress", "delivered", "failed"] } },
+          { "name": "limit", "in": "query", "schema": { "type": "integer", "minimum": 1, "maximum": 1000 } }
+        ],
+        "responses": {
+          "200": { "description": "Orders", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/OrderList" } } } },
+          "400": { "$ref": "#/components/responses/BadRequest" },
+          "401": { "$ref": "#/components/responses/Unauthorized" }
+        }
+      }
+    },
+    "/api/v1/orders/{id}": {
+      "get": {
+        "summary": "One order; its status ends in delivered or failed",
+        "parameters": [{ "$ref": "#/components/parameters/Id" }],
+        "responses": {
+          "200": { "description": "The order", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Order" } } } },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "403": { "$ref": "#/components/responses/Forbidden" },
+          "404": { "$ref": "#/components/responses/NotFound" }
+        }
+      }
+    },
+    "/api/v1/reports": {
+      "post": {
+        "summary": "What a human assistant says they placed (operator)",
+        "requestBody": { "required": true, "content": { "application/json": { "schema": { "$ref": "#/components/schemas/ReportRequest" } } } },
+        "responses": {
+          "202": { "description": "Accepted", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Accepted" } } } },
+          "400": { "$ref": "#/components/responses/BadRequest" },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "403": { "$ref": "#/components/responses/Forbidden" }
+        }
+      }
+    },
+    "/api/v1/cycles": {
+      "get": {
+        "summary": "Logged inference cycles, newest first, without their trees (operator)",
+        "parameters": [
+          { "name": "limit", "in": "query", "schema": { "type": "integer", "minimum": 1, "maximum": 500 } },
+          { "name": "before", "in": "query", "description": "Only cycles with a smaller id (paging)", "schema": { "type": "integer", "minimum": 1 } },
+          { "name": "run", "in": "query", "schema": { "type": "integer", "minimum": 1 } }
+        ],
+        "responses": {
+          "200": { "description": "Cycles", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/CycleList" } } } },
+          "400": { "$ref": "#/components/responses/BadRequest" },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "403": { "$ref": "#/components/responses/Forbidden" }
+        }
+      }
+    },
+    "/api/v1/cycles/{id}": {
+      "get": {
+        "summary": "One cycle with its three trees, chosen paths, scores and timings (operator)",
+        "parameters": [{ "$ref": "#/components/parameters/Id" }],
+        "responses": {
+          "200": { "description": "The cycle", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Cycle" } } } },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "403": { "$ref": "#/components/responses/Forbidden" },
+          "404": { "$ref": "#/components/responses/NotFound" }
+        }
+      }
+    },
+    "/api/v1/help": {
+      "get": {
+        "summary": "Help requests, newest first (operator)",
+        "parameters": [{ "name": "status", "in": "query", "schema": { "type": "string", "enum": ["pending", "answered"] } }],
+        "responses": {
+          "200": { "description": "Help requests", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/HelpList" } } } },
+          "400": { "$ref": "#/components/responses/BadRequest" },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "403": { "$ref": "#/components/responses/Forbidden" }
+        }
+      }
+    },
+    "/api/v1/help/{id}/answer": {
+      "post": {
+        "summary": "Answer a pending help request with a ground fact or give_up (operator)",
+        "parameters": [{ "$ref": "#/components/parameters/Id" }],
+        "requestBody": { "required": true, "content": { "application/json": { "schema": { "$ref": "#/components/schemas/HelpAnswer" } } } },
+        "responses": {
+          "200": { "description": "Answered", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Help" } } } },
+          "400": { "$ref": "#/components/responses/BadRequest" },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "403": { "$ref": "#/components/responses/Forbidden" },
+          "404": { "$ref": "#/components/responses/NotFound" },
+          "409": { "$ref": "#/components/responses/Conflict" }
+        }
+      }
+    },
+    "/api/v1/reset": {
+      "post": {
+        "summary": "Start again on a named world (operator); pending orders fail",
+        "requestBody": { "required": false, "content": { "application/json": { "schema": { "$ref": "#/components/schemas/ResetRequest" } } } },
+        "responses": {
+          "202": { "description": "Accepted", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Accepted" } } } },
+          "400": { "$ref": "#/components/responses/BadRequest" },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "403": { "$ref": "#/components/responses/Forbidden" },
+          "404": { "$ref": "#/components/responses/NotFound" }
+        }
+      }
+    },
+    "/api/v1/emergency-stop": {
+      "post": {
+        "summary": "Engage (default) or release the emergency stop (operator)",
+        "requestBody": { "required": false, "content": { "application/json": { "schema": { "$ref": "#/components/schemas/EmergencyStopRequest" } } } },
+        "responses": {
+          "200": { "description": "Done", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/EmergencyStop" } } } },
+          "400": { "$ref": "#/components/responses/BadRequest" },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "403": { "$ref": "#/components/responses/Forbidden" }
+        }
+      }
+    },
+    "/api/v1/stream": {
+      "get": {
+        "summary": "WebSocket of JSON events, each {type, time_ms, run_id, payload}; type is emotion, situation, cycle, order, help or robot (operator; ?token= for browsers)",
+        "parameters": [{ "name": "token", "in": "query", "schema": { "type": "string" } }],
+        "responses": {
+          "101": { "description": "Switching to the WebSocket protocol" },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "403": { "$ref": "#/components/responses/Forbidden" },
+          "426": { "$ref": "#/components/responses/Error" }
+        }
+      }
+    },
+    "/api/v1/openapi.json": {
+      "get": {
+        "summary": "This document",
+        "security": [],
+        "responses": { "200": { "description": "OpenAPI 3", "content": { "application/json": { "schema": { "type": "object" } } } } }
+      }
+    },
+    "/metrics": {
+      "get": {
+        "summary": "Prometheus text format",
+        "security": [],
+        "responses": { "200": { "description": "Metrics", "content": { "text/plain": { "schema": { "type": "string" } } } } }
+      }
+    }
+  },
+  "components": {
+    "securitySchemes": { "bearer": { "type": "http", "scheme": "bearer" } },
+    "parameters": {
+      "Id": { "name": "id", "in": "path", "required": true, "schema": { "type": "integer", "minimum": 1 } }
+    },
+    "responses": {
+      "Error": { "description": "Error", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Error" } } } },
+      "BadRequest": { "description": "Malformed or invalid body or query", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Error" } } } },
+      "Unauthorized": { "description": "Missing or unknown token", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Error" } } } },
+      "Forbidden": { "description": "The token's role may not do this, or the Origin is not allowed", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Error" } } } },
+      "NotFound": { "description": "No such resource", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Error" } } } },
+      "Conflict": { "description": "Not in a state that allows this", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Error" } } } },
+      "TooLarge": { "description": "Body larger than the limit", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Error" } } } }
+    },
+    "schemas": {
+      "Error": {
+        "type": "object", "required": ["error"],
+        "properties": {
+          "error": {
+            "type": "object", "required": ["code", "message"],
+            "properties": { "code": { "type": "string" }, "message": { "type": "string" }, "pointer": { "type": "string" } }
+          }
+        }
+      },
+      "Health": {
+        "type": "object", "required": ["status"],
+        "properties": {
+          "status": { "type": "string", "enum": ["ok"] }, "version": { "type": "string" }, "robot": { "type": "string" },
+          "uptime_s": { "type": "number" }, "dm_status": { "type": "string" }, "emergency_stop": { "type": "boolean" },
+          "run_id": { "type": "integer" }
+        }
+      },
+      "Placement": {
+        "type": "object", "required": ["item", "location"],
+        "properties": { "item": { "type": "string" }, "location": { "type": "string" } }
+      },
+      "Situation": {
+        "type": "object",
+        "properties": {
+          "status": { "type": "string" }, "mode": { "type": "string" }, "task": { "type": "string" },
+          "situation": { "type": "string" }, "kind": { "type": "string" }, "stack": { "type": "array", "items": { "type": "string" } },
+          "reason": { "type": "string" }, "cycle": { "type": "integer" }, "plan_step": { "type": "integer" },
+          "plan": { "type": "array", "items": { "type": "string" } }
+        }
+      },
+      "State": {
+        "type": "object", "required": ["robot", "beliefs", "observations", "situation", "emotion"],
+        "properties": {
+          "run_id": { "type": "integer" },
+          "status": { "type": "string" },
+          "emergency_stop": { "type": "boolean" },
+          "robot": {
+            "type": "object",
+            "properties": { "at": { "type": "string" }, "holding": { "type": "object", "additionalProperties": { "type": "string" } }, "kind": { "type": "string" } }
+          },
+          "beliefs": { "type": "array", "items": { "$ref": "#/components/schemas/Placement" } },
+          "report": { "type": "array", "items": { "$ref": "#/components/schemas/Placement" } },
+          "observations": { "type": "array", "items": { "type": "object" } },
+          "requests": { "type": "array", "items": { "type": "string" } },
+          "situation": { "$ref": "#/components/schemas/Situation" },
+          "emotion": {
+            "type": "object", "required": ["emotion", "intensity"],
+            "properties": { "emotion": { "type": "string", "enum": ["neutral", "happy", "surprise", "sad", "angry", "fear"] }, "intensity": { "type": "number" } }
+          },
+          "help": { "type": "object", "nullable": true },
+          "steps": { "type": "integer" },
+          "cycles": { "type": "integer" },
+          "error": { "type": "string" }
+        }
+      },
+      "TaskView": {
+        "type": "object", "required": ["task", "current"],
+        "properties": { "task": { "type": "object" }, "current": { "$ref": "#/components/schemas/Situation" } }
+      },
+      "World": {
+        "type": "object", "required": ["believed", "observed"],
+        "properties": {
+          "believed": { "type": "array", "items": { "$ref": "#/components/schemas/Placement" } },
+          "observed": { "type": "array", "items": { "type": "object" } },
+          "true": { "type": "object", "nullable": true, "additionalProperties": { "type": "array", "items": { "type": "string" } } },
+          "robot_at": { "type": "string" }
+        }
+      },
+      "OrderRequest": {
+        "type": "object", "required": ["item"], "additionalProperties": false,
+        "properties": { "item": { "type": "string", "pattern": "^[a-z][a-z0-9_-]*$" } }
+      },
+      "Order": {
+        "type": "object", "required": ["id", "status"],
+        "properties": {
+          "id": { "type": "integer" }, "item": { "type": "string" },
+          "status": { "type": "string", "enum": ["accepted", "in_progress", "delivered", "failed"] },
+          "reason": { "type": "string" }, "run_id": { "type": "integer" }, "client_role": { "type": "string" },
+          "created_ms": { "type": "integer" }, "updated_ms": { "type": "integer" }
+        }
+      },
+      "OrderList": {
+        "type": "object", "required": ["orders"],
+        "properties": { "orders": { "type": "array", "items": { "$ref": "#/components/schemas/Order" } } }
+      },
+      "ReportRequest": {
+        "oneOf": [
+          { "$ref": "#/components/schemas/Placement" },
+          { "type": "object", "required": ["placed"], "properties": { "placed": { "type": "array", "minItems": 1, "items": { "$ref": "#/components/schemas/Placement" } } } }
+        ]
+      },
+      "Accepted": {
+        "type": "object", "required": ["accepted"],
+        "properties": { "accepted": { "type": "boolean" }, "count": { "type": "integer" }, "world": { "type": "string" } }
+      },
+      "Cycle": {
+        "type": "object", "required": ["id"],
+        "properties": {
+          "id": { "type": "integer" }, "run_id": { "type": "integer" }, "number": { "type": "integer" },
+          "task": { "type": "string" }, "situation": { "type": "string" }, "trigger": { "type": "string" }, "outcome": { "type": "string" },
+          "observation": {}, "chosen": { "type": "object" }, "scores": {}, "timings": {}, "emotions": {}, "trees": {}
+        }
+      },
+      "CycleList": {
+        "type": "object", "required": ["cycles"],
+        "properties": { "cycles": { "type": "array", "items": { "$ref": "#/components/schemas/Cycle" } } }
+      },
+      "Help": {
+        "type": "object", "required": ["id", "status"],
+        "properties": {
+          "id": { "type": "integer" }, "run_id": { "type": "integer" }, "request_id": { "type": "integer" },
+          "task": { "type": "string" }, "situation": { "type": "string" }, "question": { "type": "string" }, "reason": { "type": "string" },
+          "status": { "type": "string", "enum": ["pending", "answered"] }, "answer": { "type": "string", "nullable": true }
+        }
+      },
+      "HelpList": {
+        "type": "object", "required": ["help"],
+        "properties": { "help": { "type": "array", "items": { "$ref": "#/components/schemas/Help" } } }
+      },
+      "HelpAnswer": {
+        "type": "object", "required": ["answer"], "additionalProperties": false,
+        "properties": { "answer": { "type": "string", "example": "at(soda,shelf3)" } }
+      },
+      "ResetRequest": {
+        "type": "object", "additionalProperties": false,
+        "properties": { "world": { "type": "string", "example": "paper" } }
+      },
+      "EmergencyStopRequest": {
+        "type": "object", "additionalProperties": false,
+        "properties": { "engaged": { "type": "boolean" } }
+      },
+      "EmergencyStop": {
+        "type": "object", "required": ["emergency_stop"],
+        "properties": { "emergency_stop": { "type": "boolean" } }
+      }
+    }
+  }
+})openapi";
+}  // namespace
+
+const nlohmann::json& openapi_document() {
+  static const nlohmann::json doc = nlohmann::json::parse(kOpenApi);
+  return doc;
+}
+
+}  // namespace situate::server

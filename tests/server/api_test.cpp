@@ -1,0 +1,367 @@
+// The request handler without sockets: every endpoint, every role, bad tokens, bad bodies,
+// and the JSON errors (401, 403, 404, 405, 413, 400 with where it failed).
+#include "server/api.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "server/metrics.hpp"
+#include "server/openapi.hpp"
+#include "tests/server/fake_facade.hpp"
+
+namespace situate::server {
+namespace {
+
+using nlohmann::json;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::IsEmpty;
+
+constexpr const char* kOperator = "operator-token-0123";
+constexpr const char* kKiosk = "kiosk-token-4567";
+
+class ApiTest : public ::testing::Test {
+ protected:
+  ApiTest() : api_(app_, config(), &metrics_) {}
+
+  static ServerConfig config() {
+    ServerConfig c;
+    c.tokens = {{kOperator, Role::kOperator, "op"}, {kKiosk, Role::kKiosk, "kiosk"}};
+    c.allowed_origins = {"http://dashboard.example"};
+    c.limits.body_bytes = 1024;
+    c.web_root = "";
+    return c;
+  }
+
+  HttpResponse call(const std::string& method, const std::string& target, const char* token = nullptr,
+                    const std::string& body = "", std::vector<std::pair<std::string, std::string>> headers = {}) {
+    HttpRequest r;
+    r.method = method;
+    r.target = target;
+    r.headers = std::move(headers);
+    r.headers.emplace_back("Host", "127.0.0.1:8080");
+    if (token) r.headers.emplace_back("Authorization", std::string("Bearer ") + token);
+    r.body = body;
+    return api_.handle(r);
+  }
+
+  static json body(const HttpResponse& r) { return json::parse(r.body); }
+  static std::string code(const HttpResponse& r) { return body(r)["error"]["code"].get<std::string>(); }
+
+  testing::FakeFacade app_;
+  Metrics metrics_;
+  Api api_;
+};
+
+// Every error body is {"error":{"code":..,"message":..}}.
+void expect_error_shape(const HttpResponse& r) {
+  const json j = json::parse(r.body);
+  ASSERT_TRUE(j.contains("error")) << r.body;
+  EXPECT_TRUE(j["error"]["code"].is_string()) << r.body;
+  EXPECT_TRUE(j["error"]["message"].is_string()) << r.body;
+  EXPECT_EQ(r.content_type, "application/json");
+}
+
+TEST_F(ApiTest, HealthNeedsNoToken) {
+  const auto r = call("GET", "/api/v1/health");
+  EXPECT_EQ(r.status, 200);
+  EXPECT_EQ(body(r)["status"], "ok");
+}
+
+TEST_F(ApiTest, OpenApiIsServedAndNamesEveryRoute) {
+  const auto r = call("GET", "/api/v1/openapi.json");
+  ASSERT_EQ(r.status, 200);
+  const json doc = body(r);
+  EXPECT_EQ(doc["openapi"], "3.0.3");
+  for (const char* p : {"/api/v1/health", "/api/v1/state", "/api/v1/orders", "/api/v1/orders/{id}", "/api/v1/reports",
+                        "/api/v1/cycles", "/api/v1/cycles/{id}", "/api/v1/help", "/api/v1/help/{id}/answer",
+                        "/api/v1/openapi.json", "/metrics", "/api/v1/stream", "/api/v1/task", "/api/v1/world",
+                        "/api/v1/reset", "/api/v1/emergency-stop"})
+    EXPECT_TRUE(doc["paths"].contains(p)) << p;
+}
+
+TEST_F(ApiTest, EveryRefInTheOpenApiDocumentResolves) {
+  const json& doc = openapi_document();
+  std::vector<std::string> refs;
+  std::function<void(const json&)> walk = [&](const json& j) {
+    if (j.is_object()) {
+      for (const auto& [k, v] : j.items()) {
+        if (k == "$ref" && v.is_string()) refs.push_back(v.get<std::string>());
+        walk(v);
+      }
+    } else if (j.is_array()) {
+      for (const auto& v : j) walk(v);
+    }
+  };
+  walk(doc);
+  ASSERT_FALSE(refs.empty());
+  for (const auto& ref : refs) {
+    ASSERT_EQ(ref.rfind("#/", 0), 0u) << ref;
+    EXPECT_NO_THROW(doc.at(json::json_pointer(ref.substr(1)))) << ref;
+  }
+}
+
+TEST_F(ApiTest, MetricsAreThePrometheusTextFormat) {
+  call("GET", "/api/v1/health");
+  const auto r = call("GET", "/metrics");
+  ASSERT_EQ(r.status, 200);
+  EXPECT_THAT(r.content_type, HasSubstr("text/plain"));
+  EXPECT_THAT(r.body, HasSubstr("situate_http_requests_total{"));
+  EXPECT_THAT(r.body, HasSubstr("route=\"/api/v1/health\""));
+  EXPECT_THAT(r.body, HasSubstr("situate_http_request_duration_seconds_bucket"));
+}
+
+TEST_F(ApiTest, MetricsLabelRoutesByTemplateNotPath) {
+  call("GET", "/api/v1/orders/1", kOperator);
+  call("GET", "/api/v1/orders/2", kOperator);
+  const auto text = call("GET", "/metrics").body;
+  EXPECT_THAT(text, HasSubstr("route=\"/api/v1/orders/{id}\""));
+  EXPECT_THAT(text, ::testing::Not(HasSubstr("route=\"/api/v1/orders/1\"")));
+}
+
+TEST_F(ApiTest, MissingTokenIs401) {
+  for (const char* t : {"/api/v1/state", "/api/v1/orders", "/api/v1/cycles", "/api/v1/help", "/api/v1/task", "/api/v1/world"}) {
+    const auto r = call("GET", t);
+    EXPECT_EQ(r.status, 401) << t;
+    expect_error_shape(r);
+    EXPECT_EQ(code(r), "unauthorized");
+  }
+  EXPECT_EQ(call("POST", "/api/v1/orders", nullptr, R"({"item":"soda"})").status, 401);
+  EXPECT_THAT(app_.calls, IsEmpty());
+}
+
+TEST_F(ApiTest, WrongTokenIs401) {
+  const auto r = call("GET", "/api/v1/state", "not-a-token");
+  EXPECT_EQ(r.status, 401);
+  expect_error_shape(r);
+  // A prefix or an extension of a real token is wrong too.
+  EXPECT_EQ(call("GET", "/api/v1/state", "operator-token-012").status, 401);
+  EXPECT_EQ(call("GET", "/api/v1/state", "operator-token-01234").status, 401);
+}
+
+TEST_F(ApiTest, MalformedAuthorizationIs401) {
+  const auto r = call("GET", "/api/v1/state", nullptr, "", {{"Authorization", std::string("Basic ") + kOperator}});
+  EXPECT_EQ(r.status, 401);
+  EXPECT_THAT(body(r)["error"]["message"].get<std::string>(), HasSubstr("Bearer"));
+}
+
+TEST_F(ApiTest, KioskMayNotUseOperatorEndpoints) {
+  const std::vector<std::pair<std::string, std::string>> routes = {
+      {"GET", "/api/v1/state"},          {"GET", "/api/v1/task"},     {"GET", "/api/v1/world"},
+      {"POST", "/api/v1/reports"},       {"GET", "/api/v1/cycles"},   {"GET", "/api/v1/cycles/3"},
+      {"GET", "/api/v1/help"},           {"POST", "/api/v1/help/1/answer"},
+      {"POST", "/api/v1/reset"},         {"POST", "/api/v1/emergency-stop"}};
+  for (const auto& [m, t] : routes) {
+    const auto r = call(m, t, kKiosk, "{}");
+    EXPECT_EQ(r.status, 403) << m << " " << t;
+    expect_error_shape(r);
+    EXPECT_EQ(code(r), "forbidden");
+  }
+  EXPECT_THAT(app_.calls, IsEmpty());
+}
+
+TEST_F(ApiTest, OperatorReadsState) {
+  const auto r = call("GET", "/api/v1/state", kOperator);
+  ASSERT_EQ(r.status, 200);
+  const json j = body(r);
+  for (const char* k : {"robot", "beliefs", "observations", "situation", "emotion"}) EXPECT_TRUE(j.contains(k)) << k;
+}
+
+TEST_F(ApiTest, OperatorReadsTaskAndWorld) {
+  EXPECT_EQ(body(call("GET", "/api/v1/task", kOperator))["current"]["situation"], "wait");
+  EXPECT_TRUE(body(call("GET", "/api/v1/world", kOperator)).contains("believed"));
+}
+
+TEST_F(ApiTest, KioskPlacesAnOrder) {
+  const auto r = call("POST", "/api/v1/orders", kKiosk, R"({"item":"soda"})");
+  EXPECT_EQ(r.status, 202);
+  EXPECT_EQ(body(r)["id"], 7);
+  EXPECT_EQ(body(r)["status"], "accepted");
+  EXPECT_THAT(app_.calls, ElementsAre("order soda kiosk"));
+}
+
+TEST_F(ApiTest, OperatorPlacesAnOrder) {
+  EXPECT_EQ(call("POST", "/api/v1/orders", kOperator, R"({"item":"beer"})").status, 202);
+  EXPECT_THAT(app_.calls, ElementsAre("order beer operator"));
+}
+
+TEST_F(ApiTest, OrderBodiesAreChecked) {
+  struct Case {
+    std::string body, code, pointer;
+  };
+  for (const auto& c : std::vector<Case>{{"", "bad_request", ""},
+                                         {"{", "invalid_json", ""},
+                                         {"[1,2]", "bad_request", ""},
+                                         {R"({"item":3})", "bad_request", "/item"},
+                                         {R"({})", "bad_request", "/item"},
+                                         {R"({"item":"soda","qty":2})", "bad_request", "/qty"},
+                                         {R"({"item":"Soda Pop"})", "bad_request", "/item"},
+                                         {R"({"item":"caviar"})", "unknown_item", "/item"}}) {
+    const auto r = call("POST", "/api/v1/orders", kKiosk, c.body);
+    EXPECT_EQ(r.status, 400) << c.body;
+    expect_error_shape(r);
+    EXPECT_EQ(code(r), c.code) << c.body;
+    if (!c.pointer.empty()) {
+      EXPECT_EQ(body(r)["error"]["pointer"], c.pointer) << c.body;
+    }
+  }
+}
+
+TEST_F(ApiTest, MalformedJsonSaysWhereItFailed) {
+  const auto r = call("POST", "/api/v1/orders", kKiosk, "{\"item\": \"soda\",\n  oops}");
+  ASSERT_EQ(r.status, 400);
+  const std::string m = body(r)["error"]["message"];
+  EXPECT_THAT(m, HasSubstr("request body"));
+  EXPECT_THAT(m, HasSubstr("line 2"));
+}
+
+TEST_F(ApiTest, OversizedBodyIs413) {
+  const auto r = call("POST", "/api/v1/orders", kKiosk, R"({"item":")" + std::string(2000, 'a') + "\"}");
+  EXPECT_EQ(r.status, 413);
+  expect_error_shape(r);
+  EXPECT_EQ(code(r), "payload_too_large");
+}
+
+TEST_F(ApiTest, KioskReadsKioskOrdersOnly) {
+  EXPECT_EQ(call("GET", "/api/v1/orders/1", kKiosk).status, 200);
+  const auto r = call("GET", "/api/v1/orders/2", kKiosk);
+  EXPECT_EQ(r.status, 403);
+  expect_error_shape(r);
+  EXPECT_EQ(call("GET", "/api/v1/orders/2", kOperator).status, 200);
+  const auto list = body(call("GET", "/api/v1/orders", kKiosk));
+  ASSERT_EQ(list["orders"].size(), 1u);
+  EXPECT_EQ(list["orders"][0]["id"], 1);
+  EXPECT_EQ(body(call("GET", "/api/v1/orders", kOperator))["orders"].size(), 2u);
+}
+
+TEST_F(ApiTest, OrderIdsAreChecked) {
+  EXPECT_EQ(call("GET", "/api/v1/orders/99", kOperator).status, 404);
+  for (const char* t : {"/api/v1/orders/abc", "/api/v1/orders/0", "/api/v1/orders/-1", "/api/v1/orders/1x"}) {
+    const auto r = call("GET", t, kOperator);
+    EXPECT_EQ(r.status, 404) << t;
+    expect_error_shape(r);
+  }
+}
+
+TEST_F(ApiTest, OrderListQueryIsChecked) {
+  EXPECT_EQ(call("GET", "/api/v1/orders?status=delivered&limit=5", kOperator).status, 200);
+  EXPECT_THAT(app_.calls, ElementsAre("list_orders delivered 5"));
+  EXPECT_EQ(call("GET", "/api/v1/orders?limit=0", kOperator).status, 400);
+  EXPECT_EQ(call("GET", "/api/v1/orders?limit=x", kOperator).status, 400);
+}
+
+TEST_F(ApiTest, Reports) {
+  EXPECT_EQ(call("POST", "/api/v1/reports", kOperator, R"({"item":"soda","location":"shelf1"})").status, 202);
+  EXPECT_EQ(call("POST", "/api/v1/reports", kOperator,
+                 R"({"placed":[{"item":"soda","location":"shelf1"},{"item":"soup","location":"shelf2"}]})")
+                .status,
+            202);
+  EXPECT_THAT(app_.calls, ElementsAre("report soda@shelf1", "report soda@shelf1 soup@shelf2"));
+  const auto r = call("POST", "/api/v1/reports", kOperator, R"({"placed":[{"item":"soda","location":"shelf1"},{"item":"soup"}]})");
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(body(r)["error"]["pointer"], "/placed/1/location");
+  EXPECT_EQ(call("POST", "/api/v1/reports", kOperator, R"({"placed":[]})").status, 400);
+  EXPECT_EQ(call("POST", "/api/v1/reports", kOperator, R"({"item":"soda"})").status, 400);
+}
+
+TEST_F(ApiTest, Cycles) {
+  EXPECT_EQ(call("GET", "/api/v1/cycles?limit=10&before=5&run=2", kOperator).status, 200);
+  EXPECT_EQ(call("GET", "/api/v1/cycles/3", kOperator).status, 200);
+  EXPECT_EQ(call("GET", "/api/v1/cycles/4", kOperator).status, 404);
+  EXPECT_THAT(app_.calls, ElementsAre("cycles 10 5 2", "cycle 3", "cycle 4"));
+  EXPECT_EQ(call("GET", "/api/v1/cycles?limit=501", kOperator).status, 400);
+  EXPECT_EQ(call("GET", "/api/v1/cycles?before=-3", kOperator).status, 400);
+}
+
+TEST_F(ApiTest, Help) {
+  EXPECT_EQ(call("GET", "/api/v1/help?status=pending", kOperator).status, 200);
+  EXPECT_EQ(call("GET", "/api/v1/help?status=bogus", kOperator).status, 400);
+  EXPECT_EQ(call("POST", "/api/v1/help/4/answer", kOperator, R"j({"answer":"at(soda,shelf3)"})j").status, 200);
+  EXPECT_EQ(call("POST", "/api/v1/help/4/answer", kOperator, R"({"answer":"give_up"})").status, 200);
+  EXPECT_THAT(app_.calls, ElementsAre("help pending", "answer 4 at(soda,shelf3)", "answer 4 give_up"));
+  for (const char* b : {R"j({"answer":"at(soda,"})j", R"j({"answer":"at(X,shelf3)"})j", R"({"answer":7})", R"({})"}) {
+    const auto r = call("POST", "/api/v1/help/4/answer", kOperator, b);
+    EXPECT_EQ(r.status, 400) << b;
+    EXPECT_EQ(body(r)["error"]["pointer"], "/answer") << b;
+  }
+}
+
+TEST_F(ApiTest, ResetAndEmergencyStop) {
+  EXPECT_EQ(call("POST", "/api/v1/reset", kOperator, R"({"world":"paper"})").status, 202);
+  EXPECT_EQ(call("POST", "/api/v1/reset", kOperator).status, 202);  // the default world
+  EXPECT_EQ(call("POST", "/api/v1/reset", kOperator, R"({"world":"atlantis"})").status, 404);
+  EXPECT_EQ(call("POST", "/api/v1/reset", kOperator, R"({"world":"../../etc/passwd"})").status, 400);
+  EXPECT_EQ(call("POST", "/api/v1/emergency-stop", kOperator).status, 200);
+  EXPECT_EQ(call("POST", "/api/v1/emergency-stop", kOperator, R"({"engaged":false})").status, 200);
+  EXPECT_EQ(call("POST", "/api/v1/emergency-stop", kOperator, R"({"engaged":"yes"})").status, 400);
+  EXPECT_THAT(app_.calls, ElementsAre("reset paper", "reset paper", "reset atlantis", "estop on", "estop off"));
+}
+
+TEST_F(ApiTest, UnknownRoutesAre404) {
+  for (const char* t : {"/api/v1/nothing", "/api/v2/state", "/api/v1/orders/1/extra", "/nope"}) {
+    const auto r = call("GET", t, kOperator);
+    EXPECT_EQ(r.status, 404) << t;
+    expect_error_shape(r);
+    EXPECT_EQ(code(r), "not_found");
+  }
+  EXPECT_EQ(call("DELETE", "/api/v1/nothing", kOperator).status, 404);
+}
+
+TEST_F(ApiTest, WrongMethodsAre405WithAllow) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"DELETE", "/api/v1/orders"}, {"POST", "/api/v1/state"},   {"PUT", "/api/v1/orders/1"},
+      {"GET", "/api/v1/reports"},   {"POST", "/api/v1/health"},  {"GET", "/api/v1/help/1/answer"},
+      {"POST", "/metrics"},         {"GET", "/api/v1/reset"}};
+  for (const auto& [m, t] : cases) {
+    const auto r = call(m, t, kOperator);
+    EXPECT_EQ(r.status, 405) << m << " " << t;
+    expect_error_shape(r);
+    bool has_allow = false;
+    for (const auto& [k, v] : r.headers) has_allow = has_allow || k == "Allow";
+    EXPECT_TRUE(has_allow) << m << " " << t;
+  }
+}
+
+TEST_F(ApiTest, ForeignOriginsAreRefused) {
+  const auto bad = call("GET", "/api/v1/state", kOperator, "", {{"Origin", "http://evil.example"}});
+  EXPECT_EQ(bad.status, 403);
+  EXPECT_EQ(code(bad), "forbidden_origin");
+  EXPECT_EQ(call("GET", "/api/v1/state", kOperator, "", {{"Origin", "http://127.0.0.1:8080"}}).status, 200);  // same origin
+  EXPECT_EQ(call("GET", "/api/v1/state", kOperator, "", {{"Origin", "http://dashboard.example"}}).status, 200);
+}
+
+TEST_F(ApiTest, StreamAuthorization) {
+  HttpRequest r;
+  r.method = "GET";
+  r.target = "/api/v1/stream";
+  r.headers = {{"Host", "127.0.0.1:8080"}};
+  ASSERT_TRUE(api_.authorize_stream(r));
+  EXPECT_EQ(api_.authorize_stream(r)->status, 401);
+  r.target = "/api/v1/stream?token=wrong";
+  EXPECT_EQ(api_.authorize_stream(r)->status, 401);
+  r.target = std::string("/api/v1/stream?token=") + kKiosk;
+  EXPECT_EQ(api_.authorize_stream(r)->status, 403);
+  r.target = std::string("/api/v1/stream?token=") + kOperator;
+  EXPECT_FALSE(api_.authorize_stream(r));
+  r.headers.emplace_back("Origin", "http://evil.example");
+  ASSERT_TRUE(api_.authorize_stream(r));
+  EXPECT_EQ(api_.authorize_stream(r)->status, 403);
+  r.headers = {{"Host", "127.0.0.1:8080"}, {"Authorization", std::string("Bearer ") + kOperator}};
+  r.target = "/api/v1/stream";
+  EXPECT_FALSE(api_.authorize_stream(r));
+}
+
+TEST_F(ApiTest, StreamWithoutUpgradeIs426) {
+  EXPECT_EQ(call("GET", "/api/v1/stream", kOperator).status, 426);
+  EXPECT_EQ(call("GET", "/api/v1/stream").status, 401);
+}
+
+TEST_F(ApiTest, ErrorsFromTheFacadeKeepTheirStatus) {
+  EXPECT_EQ(call("GET", "/api/v1/cycles/99", kOperator).status, 404);
+  expect_error_shape(call("GET", "/api/v1/cycles/99", kOperator));
+}
+
+}  // namespace
+}  // namespace situate::server

@@ -1,0 +1,165 @@
+// The application behind the facade, for real: the supermarket task on the paper's simulated
+// world, a SQLite store in a temporary directory, the worker thread. The paper's run through
+// the facade: reports, an order, two cycles, the order delivered; events reach the hub.
+#include "server/application.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "server/metrics.hpp"
+#include "server/stream_hub.hpp"
+#include "storage/store.hpp"
+#include "tests/support/paths.hpp"
+
+namespace situate::server {
+namespace {
+
+using nlohmann::json;
+using namespace std::chrono_literals;
+using ::testing::Contains;
+using ::testing::HasSubstr;
+
+struct Subscriber : StreamSubscriber {
+  std::mutex mutex;
+  std::vector<json> events;
+  void deliver(std::shared_ptr<const std::string> m) override {
+    std::lock_guard lk(mutex);
+    events.push_back(json::parse(*m));
+  }
+  void shutdown() override {}
+  std::vector<std::string> types() {
+    std::lock_guard lk(mutex);
+    std::vector<std::string> out;
+    for (const auto& e : events) out.push_back(e["type"]);
+    return out;
+  }
+};
+
+class ApplicationTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("situate-app-test-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    StoreSettings s;
+    s.path = (dir_ / "test.db").string();
+    auto store = Store::open(s);
+    ASSERT_TRUE(store) << store.error().str();
+    store_ = std::move(store).value();
+    AppSettings a;
+    a.domain_path = situate::testing::source_path("inference/domains/supermarket/domain.json");
+    a.task_path = situate::testing::source_path("inference/domains/supermarket/task.json");
+    a.world_path = situate::testing::source_path("robot/sim/worlds/paper.json");
+    a.worlds_dir = situate::testing::source_path("robot/sim/worlds");
+    auto app = Application::create(a, *store_, hub_, &metrics_);
+    ASSERT_TRUE(app) << app.error().str();
+    app_ = std::move(app).value();
+    hub_.join(sub_);
+    app_->start();
+  }
+  void TearDown() override {
+    app_.reset();
+    store_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+
+  // Polls the order until its status is final or the time is up.
+  std::string wait_for_order(std::int64_t id, std::chrono::milliseconds timeout = 20s) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    std::string status;
+    while (std::chrono::steady_clock::now() < end) {
+      app_->wait_idle(1s);
+      store_->flush();
+      const auto o = app_->get_order(id);
+      if (!o.failure) status = o.value["status"];
+      if (status == "delivered" || status == "failed") return status;
+      std::this_thread::sleep_for(10ms);
+    }
+    return status;
+  }
+
+  void paper_report() {
+    const auto r = app_->report({{"soda", "shelf1"}, {"beer", "shelf1"}, {"soup", "shelf2"}, {"biscuits", "shelf3"}});
+    ASSERT_FALSE(r.failure);
+    EXPECT_EQ(r.status, 202);
+  }
+
+  std::filesystem::path dir_;
+  std::unique_ptr<Store> store_;
+  StreamHub hub_;
+  Metrics metrics_;
+  std::shared_ptr<Subscriber> sub_ = std::make_shared<Subscriber>();
+  std::unique_ptr<Application> app_;
+};
+
+TEST_F(ApplicationTest, ThePaperRunThroughTheFacade) {
+  paper_report();
+  const Outcome o = app_->place_order("soda", "kiosk");
+  ASSERT_FALSE(o.failure) << o.failure->message;
+  EXPECT_EQ(o.status, 202);
+  const std::int64_t id = o.value["id"];
+  EXPECT_EQ(wait_for_order(id), "delivered");
+
+  const Outcome cycles = app_->list_cycles({});
+  ASSERT_FALSE(cycles.failure);
+  ASSERT_EQ(cycles.value["cycles"].size(), 2u) << cycles.value.dump();
+  const std::int64_t first = cycles.value["cycles"][1]["id"];
+  const Outcome c = app_->get_cycle(first);
+  ASSERT_FALSE(c.failure);
+  EXPECT_EQ(c.value["chosen"]["plan"][0], "move(shelf1)");
+  EXPECT_TRUE(c.value.contains("trees"));
+
+  const json state = json::parse(*app_->state_json());
+  EXPECT_EQ(state["situation"]["situation"], "wait");
+  EXPECT_EQ(state["robot"]["at"], "customer");
+  const json world = app_->world();
+  EXPECT_EQ(world["true"]["customer"], json::array({"soda"}));
+
+  const auto types = sub_->types();
+  for (const char* t : {"order", "situation", "cycle", "emotion", "robot"}) EXPECT_THAT(types, Contains(t)) << t;
+  EXPECT_THAT(metrics_.text(), HasSubstr("situate_cycles_total{outcome=\"ok\"} 2"));
+}
+
+TEST_F(ApplicationTest, UnknownThingsAreRefused) {
+  EXPECT_EQ(app_->place_order("caviar", "kiosk").status, 400);
+  EXPECT_EQ(app_->report({{"soda", "moon"}}).status, 400);
+  EXPECT_EQ(app_->get_order(999).status, 404);
+  EXPECT_EQ(app_->get_cycle(999).status, 404);
+  EXPECT_EQ(app_->answer_help(999, Term("give_up")).status, 404);
+  EXPECT_EQ(app_->reset("atlantis").status, 404);
+}
+
+TEST_F(ApplicationTest, EmergencyStopHoldsTheRobot) {
+  paper_report();
+  ASSERT_TRUE(app_->wait_idle(5s));
+  EXPECT_FALSE(app_->emergency_stop(true).failure);
+  const std::int64_t id = app_->place_order("soda", "kiosk").value["id"];
+  ASSERT_TRUE(app_->wait_idle(5s));
+  std::this_thread::sleep_for(50ms);
+  store_->flush();
+  EXPECT_EQ(app_->get_order(id).value["status"], "accepted");
+  EXPECT_EQ(json::parse(*app_->state_json())["emergency_stop"], true);
+  EXPECT_FALSE(app_->emergency_stop(false).failure);
+  EXPECT_EQ(wait_for_order(id), "delivered");
+}
+
+TEST_F(ApplicationTest, ResetStartsANewRunAndFailsPendingOrders) {
+  const std::int64_t run = app_->health()["run_id"];
+  EXPECT_FALSE(app_->emergency_stop(true).failure);
+  const std::int64_t id = app_->place_order("soda", "kiosk").value["id"];
+  EXPECT_EQ(app_->reset("paper").status, 202);
+  ASSERT_TRUE(app_->wait_idle(5s));
+  EXPECT_GT(app_->health()["run_id"].get<std::int64_t>(), run);
+  const auto o = app_->get_order(id);
+  EXPECT_EQ(o.value["status"], "failed");
+  EXPECT_THAT(o.value["reason"].get<std::string>(), HasSubstr("reset"));
+}
+
+}  // namespace
+}  // namespace situate::server

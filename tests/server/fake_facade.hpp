@@ -1,0 +1,73 @@
+#pragma once
+// A facade that records what the handler asked and answers with canned values, so the
+// handler's routing, roles and errors are tested without a dialogue manager or a database.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "server/facade.hpp"
+
+namespace situate::server::testing {
+
+class FakeFacade : public AppFacade {
+ public:
+  std::vector<std::string> calls;
+  std::map<std::int64_t, std::string> order_roles{{1, "kiosk"}, {2, "operator"}};
+
+  nlohmann::json health() const override { return {{"status", "ok"}}; }
+  std::shared_ptr<const std::string> state_json() const override {
+    return std::make_shared<const std::string>(R"({"robot":{"at":"customer"},"beliefs":[],"observations":[],)"
+                                               R"("situation":{"situation":"wait"},"emotion":{"emotion":"neutral","intensity":0}})");
+  }
+  nlohmann::json task_structure() const override { return {{"task", {{"main", "serve"}}}, {"current", {{"situation", "wait"}}}}; }
+  nlohmann::json world() const override { return {{"believed", nlohmann::json::array()}, {"observed", nlohmann::json::array()}}; }
+  Outcome place_order(const std::string& item, const std::string& client) override {
+    calls.push_back("order " + item + " " + client);
+    if (item == "caviar") return Outcome::fail(400, "unknown_item", "no caviar", "/item");
+    return Outcome::ok({{"id", 7}, {"item", item}, {"status", "accepted"}, {"client_role", client}}, 202);
+  }
+  Outcome get_order(std::int64_t id) override {
+    calls.push_back("get_order " + std::to_string(id));
+    const auto it = order_roles.find(id);
+    if (it == order_roles.end()) return Outcome::fail(404, "not_found", "no order");
+    return Outcome::ok({{"id", id}, {"status", "accepted"}, {"client_role", it->second}});
+  }
+  Outcome list_orders(const std::string& status, int limit) override {
+    calls.push_back("list_orders " + status + " " + std::to_string(limit));
+    return Outcome::ok({{"orders", {{{"id", 2}, {"client_role", "operator"}}, {{"id", 1}, {"client_role", "kiosk"}}}}});
+  }
+  Outcome report(const std::vector<Placement>& placed) override {
+    std::string s = "report";
+    for (const auto& p : placed) s += " " + p.item + "@" + p.location;
+    calls.push_back(s);
+    return Outcome::ok({{"accepted", true}, {"count", placed.size()}}, 202);
+  }
+  Outcome list_cycles(const CycleListQuery& q) override {
+    calls.push_back("cycles " + std::to_string(q.limit) + " " + std::to_string(q.before_id) + " " + std::to_string(q.run_id));
+    return Outcome::ok({{"cycles", nlohmann::json::array()}});
+  }
+  Outcome get_cycle(std::int64_t id) override {
+    calls.push_back("cycle " + std::to_string(id));
+    if (id != 3) return Outcome::fail(404, "not_found", "no cycle");
+    return Outcome::ok({{"id", 3}, {"trees", nlohmann::json::object()}});
+  }
+  Outcome list_help(const std::string& status) override {
+    calls.push_back("help " + status);
+    return Outcome::ok({{"help", nlohmann::json::array()}});
+  }
+  Outcome answer_help(std::int64_t id, const Term& answer) override {
+    calls.push_back("answer " + std::to_string(id) + " " + answer.str());
+    return Outcome::ok({{"id", id}, {"status", "answered"}, {"answer", answer.str()}});
+  }
+  Outcome reset(const std::string& world) override {
+    calls.push_back("reset " + world);
+    if (world == "atlantis") return Outcome::fail(404, "not_found", "no world");
+    return Outcome::ok({{"accepted", true}, {"world", world}}, 202);
+  }
+  Outcome emergency_stop(bool engage) override {
+    calls.push_back(std::string("estop ") + (engage ? "on" : "off"));
+    return Outcome::ok({{"emergency_stop", engage}});
+  }
+};
+
+}  // namespace situate::server::testing
