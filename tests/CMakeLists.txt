@@ -1,14 +1,20 @@
 # One gtest binary per library: tests/<lib>/*_test.cpp.
+# situate_test_binary(lib deps... [ENVIRONMENT VAR=value...])
 function(situate_test_binary lib)
+  cmake_parse_arguments(arg "" "" "ENVIRONMENT" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*_test.cpp)
   if(NOT sources)
     return()
   endif()
   add_executable(situate_${lib}_tests ${sources})
-  target_link_libraries(situate_${lib}_tests PRIVATE ${ARGN} GTest::gtest_main GTest::gmock situate_warnings)
+  target_link_libraries(situate_${lib}_tests PRIVATE ${arg_UNPARSED_ARGUMENTS} GTest::gtest_main GTest::gmock situate_warnings)
   target_compile_definitions(situate_${lib}_tests PRIVATE
     SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SITUATE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  gtest_discover_tests(situate_${lib}_tests DISCOVERY_TIMEOUT 60)
+  if(arg_ENVIRONMENT)
+    gtest_discover_tests(situate_${lib}_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${arg_ENVIRONMENT}")
+  else()
+    gtest_discover_tests(situate_${lib}_tests DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 situate_test_binary(inference situate_inference situate_schemas)
@@ -16,6 +22,10 @@ situate_test_binary(schemas situate_schemas)
 situate_test_binary(storage situate_storage)
 situate_test_binary(robot situate_robot)
 situate_test_binary(server situate_service)
+# The DDS bridge and situate-sim as its own process; every DDS test runs on the loopback file.
+situate_test_binary(dds situate_dds situate_robot situate_schemas
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+add_dependencies(situate_dds_tests situate-sim)
 
 # The core stays pure: nothing under inference/ includes an I/O library.
 add_test(NAME inference_is_pure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/purity_test.sh ${PROJECT_SOURCE_DIR}/inference)

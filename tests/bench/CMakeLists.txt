@@ -8,3 +8,12 @@ if(bench_sources)
   set_target_properties(situate-bench-inference PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 endif()
+
+# The DDS round trip of a command and its result, against situate-sim's node.
+add_executable(situate-bench-dds ${CMAKE_CURRENT_SOURCE_DIR}/dds_bench.cpp)
+target_link_libraries(situate-bench-dds PRIVATE situate_dds situate_robot situate_schemas
+  benchmark::benchmark situate_warnings)
+target_compile_definitions(situate-bench-dds PRIVATE
+  SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SITUATE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+set_target_properties(situate-bench-dds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+add_dependencies(situate-bench-dds situate-sim)

@@ -48,14 +48,27 @@ void stage_counters(benchmark::State& st, const StageStats& s, const std::string
 
 // ---- the paper's state -----------------------------------------------------------------
 
-void paper_diagnose(benchmark::State& st) {
-  DiagnosisResult dx;
-  for (auto _ : st) {
-    dx = diagnose(paper_domain(), paper_state());
-    benchmark::DoNotOptimize(dx);
-  }
+void diagnosis_counters(benchmark::State& st, const DiagnosisResult& dx) {
   stage_counters(st, dx.stats);
   st.counters["hypotheses"] = static_cast<double>(dx.hypotheses);
+  st.counters["unaccounted"] = static_cast<double>(dx.unaccounted.size());
+  st.counters["tree_nodes"] = static_cast<double>(dx.tree.nodes.size());
+  st.counters["score"] = dx.best.score;
+}
+
+DiagnosisOptions diagnosis_method(DiagnosisMethod m) {
+  DiagnosisOptions o;
+  o.method = m;
+  return o;
+}
+
+void paper_diagnose(benchmark::State& st, DiagnosisMethod m) {
+  DiagnosisResult dx;
+  for (auto _ : st) {
+    dx = diagnose(paper_domain(), paper_state(), diagnosis_method(m));
+    benchmark::DoNotOptimize(dx);
+  }
+  diagnosis_counters(st, dx);
 }
 
 template <bool kExhaustive>
@@ -140,16 +153,18 @@ const DiagnosisResult& generated_diagnosis(const Spec& s) {
   return it->second;
 }
 
-void generated_diagnose(benchmark::State& st, Spec s) {
+// The exact method (default) or the full tree (the reference, budget 200,000 nodes).
+// display_nodes < 0: the default display tree (benchmark 1.7 passes every argument explicitly).
+void generated_diagnose(benchmark::State& st, Spec s, DiagnosisMethod m, int display_nodes) {
   const GeneratedProblem& g = generated(s);
+  DiagnosisOptions o = diagnosis_method(m);
+  if (display_nodes >= 0) o.display_nodes = static_cast<std::size_t>(display_nodes);
   DiagnosisResult dx;
   for (auto _ : st) {
-    dx = diagnose(g.domain, g.state);
+    dx = diagnose(g.domain, g.state, o);
     benchmark::DoNotOptimize(dx);
   }
-  stage_counters(st, dx.stats);
-  st.counters["hypotheses"] = static_cast<double>(dx.hypotheses);
-  st.counters["unaccounted"] = static_cast<double>(dx.unaccounted.size());
+  diagnosis_counters(st, dx);
 }
 
 template <bool kExhaustive>
@@ -207,7 +222,9 @@ void register_all() {
   using benchmark::kMillisecond;
   using benchmark::RegisterBenchmark;
 
-  RegisterBenchmark("paper/diagnose", paper_diagnose)->Unit(kMicrosecond);
+  RegisterBenchmark("paper/diagnose", paper_diagnose, DiagnosisMethod::kExact)->Unit(kMicrosecond);
+  RegisterBenchmark("paper/diagnose_full_tree", paper_diagnose, DiagnosisMethod::kFullTree)
+      ->Unit(kMicrosecond);
   RegisterBenchmark("paper/decide", paper_decide<false>)->Unit(kMicrosecond);
   RegisterBenchmark("paper/decide_exhaustive", paper_decide<true>)->Unit(kMicrosecond);
   for (const auto a : kAll)
@@ -216,14 +233,29 @@ void register_all() {
   RegisterBenchmark("paper/cycle/exhaustive", paper_cycle, SearchAlgorithm::kExhaustive)
       ->Unit(kMicrosecond);
 
-  // Diagnosis and decision as the store grows. The diagnosis builds the paper's whole tree; from
-  // S=6 it stops at its 200000-node budget (label says so) after about 1.5-3 s.
+  // Diagnosis and decision as the store grows. The exact diagnosis beside the paper's whole
+  // tree, which from S=6 stops at its 200000-node budget (label says so) after about 1-2 s.
   const Spec sizes[] = {{3, 6, 2, 1, 1},  {3, 9, 3, 1, 2},  {4, 8, 2, 1, 2},  {4, 10, 3, 1, 2},
                         {6, 12, 3, 1, 2}, {6, 18, 4, 2, 3}, {8, 16, 4, 2, 3}, {8, 30, 8, 3, 3}};
+  const Spec diagnosis_only[] = {{3, 30, 8, 3, 3}, {4, 30, 8, 3, 3}, {6, 30, 8, 3, 3}};
+  for (const auto& s : sizes)
+    RegisterBenchmark(("generated/diagnose/" + spec_name(s)).c_str(), generated_diagnose, s,
+                      DiagnosisMethod::kExact, -1)
+        ->Unit(kMicrosecond);
+  for (const auto& s : diagnosis_only)
+    RegisterBenchmark(("generated/diagnose/" + spec_name(s)).c_str(), generated_diagnose, s,
+                      DiagnosisMethod::kExact, -1)
+        ->Unit(kMicrosecond);
+  // The exact search alone: no display tree beyond the chosen path.
+  for (const auto& s : sizes)
+    RegisterBenchmark(("generated/diagnose_no_display/" + spec_name(s)).c_str(), generated_diagnose,
+                      s, DiagnosisMethod::kExact, 0)
+        ->Unit(kMicrosecond);
   for (const auto& s : sizes) {
-    const auto unit = std::get<0>(s) >= 4 ? kMillisecond : kMicrosecond;
-    RegisterBenchmark(("generated/diagnose/" + spec_name(s)).c_str(), generated_diagnose, s)
-        ->Unit(unit);
+    auto* b = RegisterBenchmark(("generated/diagnose_full_tree/" + spec_name(s)).c_str(),
+                                generated_diagnose, s, DiagnosisMethod::kFullTree, -1)
+                  ->Unit(std::get<0>(s) >= 4 ? kMillisecond : kMicrosecond);
+    if (std::get<0>(s) >= 6) b->Iterations(1);
   }
   for (const auto& s : sizes) {
     RegisterBenchmark(("generated/decide/" + spec_name(s)).c_str(), generated_decide<false>, s)

@@ -1,0 +1,360 @@
+#include "robot/dds/dds_robot.hpp"
+
+#include <atomic>
+#include <deque>
+#include <mutex>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "robot/dds/loopback.hpp"
+#include "robot/dds/wire.hpp"
+
+namespace situate::dds {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+std::string to_string(RobotLink l) {
+  switch (l) {
+    case RobotLink::kNeverSeen:
+      return "never_seen";
+    case RobotLink::kAlive:
+      return "alive";
+    case RobotLink::kLost:
+      return "lost";
+  }
+  return "lost";
+}
+
+namespace {
+
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+      .count();
+}
+
+RobotResult failure(std::string detail) {
+  return {FailureKind::kOther, std::move(detail), ""};
+}
+
+std::string ms_text(milliseconds d) {
+  return std::to_string(d.count()) + " ms";
+}
+
+// One command topic and its result topic, with the waitset that wakes on a result.
+template <class Cmd, class Res>
+struct Channel {
+  Topic<Cmd> cmd_topic;
+  Topic<Res> res_topic;
+  Writer<Cmd> writer;
+  Reader<Res> reader;
+  DataWait wait;
+
+  Channel(const Participant& p, const Publisher& pub, const Subscriber& sub, const char* cmd_name,
+          const char* res_name)
+      : cmd_topic(p, cmd_name, command_qos()),
+        res_topic(p, res_name, result_qos()),
+        writer(pub, cmd_topic, command_qos()),
+        reader(sub, res_topic, result_qos()),
+        wait(p, reader) {}
+
+  bool matched() const { return writer.matched() > 0 && reader.matched() > 0; }
+};
+
+}  // namespace
+
+struct DdsRobot::Impl {
+  // Written by DDS listener threads: declared first so they outlive every entity.
+  std::atomic<std::int64_t> last_heartbeat_ns{-1};
+  std::atomic<bool> heartbeat_writer_gone{false};
+  mutable std::mutex status_mu;
+  std::optional<RobotStatusView> latest_status;
+
+  DdsRobotOptions opt;
+  Participant participant;
+  Publisher pub;
+  Subscriber sub;
+  Channel<situate_wire_NavigationGoal, situate_wire_NavigationResult> nav;
+  Channel<situate_wire_PerceptionRequest, situate_wire_PerceptionResult> perception;
+  Channel<situate_wire_ManipulationCommand, situate_wire_ManipulationResult> manipulation;
+  Topic<situate_wire_FaceCommand> face_topic;
+  Topic<situate_wire_SpeechOut> speech_out_topic;
+  Topic<situate_wire_CommandAck> ack_topic;
+  Writer<situate_wire_FaceCommand> face_writer;
+  Writer<situate_wire_SpeechOut> speech_out_writer;
+  Reader<situate_wire_CommandAck> ack_reader;
+  DataWait ack_wait;
+  Topic<situate_wire_SpeechIn> speech_in_topic;
+  Reader<situate_wire_SpeechIn> speech_in_reader;
+  Listener heartbeat_listener;
+  Topic<situate_wire_Heartbeat> heartbeat_topic;
+  Reader<situate_wire_Heartbeat> heartbeat_reader;
+  Listener status_listener;
+  Topic<situate_wire_RobotStatus> status_topic;
+  Reader<situate_wire_RobotStatus> status_reader;
+
+  std::uint64_t next_id;
+  std::deque<InputEvent> heard;
+
+  explicit Impl(DdsRobotOptions o)
+      : opt(std::move(o)),
+        participant(static_cast<dds_domainid_t>(opt.domain)),
+        pub(participant, partition_qos(opt.partition)),
+        sub(participant, partition_qos(opt.partition)),
+        nav(participant, pub, sub, topic::kNavigationGoal, topic::kNavigationResult),
+        perception(participant, pub, sub, topic::kPerceptionRequest, topic::kPerceptionResult),
+        manipulation(participant, pub, sub, topic::kManipulationCommand,
+                     topic::kManipulationResult),
+        face_topic(participant, topic::kFace, command_qos()),
+        speech_out_topic(participant, topic::kSpeechOut, command_qos()),
+        ack_topic(participant, topic::kAck, result_qos()),
+        face_writer(pub, face_topic, command_qos()),
+        speech_out_writer(pub, speech_out_topic, command_qos()),
+        ack_reader(sub, ack_topic, result_qos()),
+        ack_wait(participant, ack_reader),
+        speech_in_topic(participant, topic::kSpeechIn, speech_in_qos()),
+        speech_in_reader(sub, speech_in_topic, speech_in_qos()),
+        heartbeat_listener(this),
+        heartbeat_topic(participant, topic::kHeartbeat, heartbeat_qos()),
+        heartbeat_reader(sub, heartbeat_topic, heartbeat_qos(),
+                         with_heartbeat_callbacks(heartbeat_listener)),
+        status_listener(this),
+        status_topic(participant, topic::kStatus, status_qos()),
+        status_reader(sub, status_topic, status_qos(), with_status_callback(status_listener)) {
+    std::random_device rd;
+    next_id = (static_cast<std::uint64_t>(rd()) << 32) | 1;
+  }
+
+  static const Listener* with_heartbeat_callbacks(const Listener& l) {
+    dds_lset_data_available(l.get(), &Impl::on_heartbeat);
+    dds_lset_liveliness_changed(l.get(), &Impl::on_liveliness_changed);
+    return &l;
+  }
+  static const Listener* with_status_callback(const Listener& l) {
+    dds_lset_data_available(l.get(), &Impl::on_status);
+    return &l;
+  }
+
+  static void on_heartbeat(dds_entity_t reader, void* arg) {
+    auto* self = static_cast<Impl*>(arg);
+    bool any = false;
+    Reader<situate_wire_Heartbeat>::take_each_from(
+        reader, [&](const situate_wire_Heartbeat&) { any = true; });
+    if (any) {
+      self->last_heartbeat_ns.store(now_ns());
+      self->heartbeat_writer_gone.store(false);
+    }
+  }
+  static void on_liveliness_changed(dds_entity_t, const dds_liveliness_changed_status_t st,
+                                    void* arg) {
+    // alive_count 0 after a writer was seen: it left cleanly or its lease expired.
+    if (st.alive_count == 0) static_cast<Impl*>(arg)->heartbeat_writer_gone.store(true);
+  }
+  static void on_status(dds_entity_t reader, void* arg) {
+    auto* self = static_cast<Impl*>(arg);
+    Reader<situate_wire_RobotStatus>::take_each_from(
+        reader, [&](const situate_wire_RobotStatus& s) {
+          RobotStatusView v{from_wire(s.robot), from_wire(s.at), from_wire(s.state), {}};
+          for (std::uint32_t i = 0; i < s.arms._length; ++i)
+            v.arms.emplace_back(from_wire(s.arms._buffer[i].arm),
+                                from_wire(s.arms._buffer[i].holding));
+          std::lock_guard lock(self->status_mu);
+          self->latest_status = std::move(v);
+        });
+  }
+
+  RobotLink link() const {
+    const std::int64_t last = last_heartbeat_ns.load();
+    if (last < 0) return RobotLink::kNeverSeen;
+    if (heartbeat_writer_gone.load()) return RobotLink::kLost;
+    const auto age = std::chrono::nanoseconds(now_ns() - last);
+    return age > opt.lost_after ? RobotLink::kLost : RobotLink::kAlive;
+  }
+
+  std::string lost_detail() const {
+    const std::int64_t last = last_heartbeat_ns.load();
+    if (last < 0) return "robot lost: no heartbeat from '" + opt.partition + "' yet";
+    const auto age =
+        std::chrono::duration_cast<milliseconds>(std::chrono::nanoseconds(now_ns() - last));
+    return "robot lost: no heartbeat from '" + opt.partition + "' for " + ms_text(age);
+  }
+
+  // Waits (at most lost_after, and never past `deadline`) until the robot is alive and the
+  // channel is matched both ways. False: the robot is lost, or never appeared.
+  template <class Ready>
+  bool ready(Ready&& matched, Clock::time_point deadline) const {
+    const auto until = std::min(deadline, Clock::now() + opt.lost_after);
+    for (;;) {
+      if (link() == RobotLink::kAlive && matched()) return true;
+      if (Clock::now() >= until) return false;
+      std::this_thread::sleep_for(std::min<Clock::duration>(milliseconds(5), until - Clock::now()));
+    }
+  }
+
+  // Sends `cmd` on `writer` and waits for the result with its id on `reader`; `on_result`
+  // turns the robot's sample into the caller's result.
+  template <class Cmd, class Res, class Out, class OnResult>
+  Out run(const Writer<Cmd>& writer, const Reader<Res>& reader, const DataWait& wait, Cmd& cmd,
+          milliseconds timeout, const char* what, OnResult&& on_result) {
+    const auto start = Clock::now();
+    const auto deadline = start + timeout;
+    cmd.command_id = next_id++;
+    auto fail = [](std::string d) {
+      Out o;
+      static_cast<RobotResult&>(o) = failure(std::move(d));
+      return o;
+    };
+    if (!ready([&] { return writer.matched() > 0 && reader.matched() > 0; }, deadline))
+      return fail(lost_detail());
+    if (const dds_return_t rc = writer.write(cmd); rc < 0)
+      return fail(std::string("robot lost: ") + what + " not sent: " + dds_strretcode(rc));
+    for (;;) {
+      std::optional<Out> got;
+      reader.take_each([&](const Res& r) {
+        if (!got && r.command_id == cmd.command_id) got = on_result(r);
+      });
+      if (got) return std::move(*got);
+      if (link() == RobotLink::kLost) return fail(lost_detail() + " while waiting for " + what);
+      const auto now = Clock::now();
+      if (now >= deadline)
+        return fail(std::string("timed out: no result for ") + what + " after " + ms_text(timeout));
+      wait.wait(std::min<Clock::duration>(opt.poll, deadline - now));
+    }
+  }
+
+  RobotResult acked(const situate_wire_CommandAck& a) {
+    return {from_wire(a.outcome), from_wire(a.detail), ""};
+  }
+};
+
+DdsRobot::DdsRobot(DdsRobotOptions options) : options_(std::move(options)) {
+  if (ensure_loopback_config().empty())
+    throw std::runtime_error(
+        "no DDS configuration: CYCLONEDDS_URI is unset and deploy/cyclonedds-loopback.xml was not "
+        "found");
+  impl_ = std::make_unique<Impl>(options_);
+}
+
+DdsRobot::~DdsRobot() = default;
+
+RobotResult DdsRobot::move(const std::string& location) {
+  situate_wire_NavigationGoal g{};
+  g.location = wire_str(location);
+  g.timeout_ms = static_cast<std::uint32_t>(options_.move_timeout.count());
+  auto& c = impl_->nav;
+  return impl_->run<situate_wire_NavigationGoal, situate_wire_NavigationResult, RobotResult>(
+      c.writer, c.reader, c.wait, g, options_.move_timeout, ("move(" + location + ")").c_str(),
+      [](const situate_wire_NavigationResult& r) {
+        return RobotResult{from_wire(r.outcome), from_wire(r.detail), ""};
+      });
+}
+
+SearchResult DdsRobot::search(const std::string& item) {
+  situate_wire_PerceptionRequest q{};
+  q.item = wire_str(item);
+  q.timeout_ms = static_cast<std::uint32_t>(options_.search_timeout.count());
+  auto& c = impl_->perception;
+  return impl_->run<situate_wire_PerceptionRequest, situate_wire_PerceptionResult, SearchResult>(
+      c.writer, c.reader, c.wait, q, options_.search_timeout, ("search(" + item + ")").c_str(),
+      [](const situate_wire_PerceptionResult& r) {
+        SearchResult s;
+        s.failure = from_wire(r.outcome);
+        s.detail = from_wire(r.detail);
+        for (std::uint32_t i = 0; i < r.seen._length; ++i)
+          s.seen.push_back(from_wire(r.seen._buffer[i].item));
+        return s;
+      });
+}
+
+namespace {
+template <class Impl>
+RobotResult manipulate(Impl& impl, const DdsRobotOptions& o, situate_wire_ManipulationAction action,
+                       const std::string& item) {
+  situate_wire_ManipulationCommand m{};
+  m.action = action;
+  m.item = wire_str(item);
+  m.timeout_ms = static_cast<std::uint32_t>(o.manipulation_timeout.count());
+  const std::string what =
+      (action == situate_wire_MANIPULATION_GRASP ? "grasp(" : "release(") + item + ")";
+  auto& c = impl.manipulation;
+  return impl
+      .template run<situate_wire_ManipulationCommand, situate_wire_ManipulationResult, RobotResult>(
+          c.writer, c.reader, c.wait, m, o.manipulation_timeout, what.c_str(),
+          [](const situate_wire_ManipulationResult& r) {
+            return RobotResult{from_wire(r.outcome), from_wire(r.detail), from_wire(r.arm)};
+          });
+}
+}  // namespace
+
+RobotResult DdsRobot::grasp(const std::string& item) {
+  return manipulate(*impl_, options_, situate_wire_MANIPULATION_GRASP, item);
+}
+
+RobotResult DdsRobot::release(const std::string& item) {
+  return manipulate(*impl_, options_, situate_wire_MANIPULATION_RELEASE, item);
+}
+
+RobotResult DdsRobot::say(const std::string& text) {
+  situate_wire_SpeechOut s{};
+  s.text = wire_str(text);
+  return impl_->run<situate_wire_SpeechOut, situate_wire_CommandAck, RobotResult>(
+      impl_->speech_out_writer, impl_->ack_reader, impl_->ack_wait, s, options_.speech_timeout,
+      "say", [this](const situate_wire_CommandAck& a) { return impl_->acked(a); });
+}
+
+RobotResult DdsRobot::face(Emotion emotion, double intensity) {
+  situate_wire_FaceCommand f{};
+  f.emotion = to_wire(emotion);
+  f.intensity = intensity;
+  f.gesture = situate_wire_GESTURE_STATIC;  // a dynamic gesture is a sequence of these
+  return impl_->run<situate_wire_FaceCommand, situate_wire_CommandAck, RobotResult>(
+      impl_->face_writer, impl_->ack_reader, impl_->ack_wait, f, options_.face_timeout, "face",
+      [this](const situate_wire_CommandAck& a) { return impl_->acked(a); });
+}
+
+ListenResult DdsRobot::listen() {
+  impl_->speech_in_reader.take_each([&](const situate_wire_SpeechIn& s) {
+    InputEvent e;
+    e.order_id = from_wire(s.order_id);
+    const std::string meaning = from_wire(s.meaning);
+    auto t = meaning.empty() ? Result<Term>(Error{"", "", "no meaning"}) : parse_term(meaning);
+    // Not understood on the robot: hand the words on for interpretation.
+    e.content = t ? std::move(t).value() : Term("utterance", {Term(from_wire(s.transcript))});
+    impl_->heard.push_back(std::move(e));
+  });
+  if (impl_->heard.empty()) return {};
+  ListenResult r{true, std::move(impl_->heard.front())};
+  impl_->heard.pop_front();
+  return r;
+}
+
+RobotLink DdsRobot::link() const {
+  return impl_->link();
+}
+
+std::optional<milliseconds> DdsRobot::silence() const {
+  const std::int64_t last = impl_->last_heartbeat_ns.load();
+  if (last < 0) return std::nullopt;
+  return std::chrono::duration_cast<milliseconds>(std::chrono::nanoseconds(now_ns() - last));
+}
+
+std::optional<RobotStatusView> DdsRobot::status() const {
+  std::lock_guard lock(impl_->status_mu);
+  return impl_->latest_status;
+}
+
+bool DdsRobot::wait_for_robot(milliseconds timeout) {
+  const auto until = Clock::now() + timeout;
+  auto& i = *impl_;
+  for (;;) {
+    if (i.link() == RobotLink::kAlive && i.nav.matched() && i.perception.matched() &&
+        i.manipulation.matched() && i.face_writer.matched() > 0 &&
+        i.speech_out_writer.matched() > 0 && i.ack_reader.matched() > 0)
+      return true;
+    if (Clock::now() >= until) return false;
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+}
+
+}  // namespace situate::dds

@@ -1,0 +1,82 @@
+#pragma once
+// The RobotPort over Cyclone DDS: the commander side of schemas/robot.idl. It speaks to
+// whatever robot publishes in its partition on its domain (the real Golem-III, or
+// situate-sim) and never learns which.
+//
+// Contract, on top of RobotPort's:
+// - Every command gets a fresh id (random high 32 bits per DdsRobot, a counter below), a
+//   timeout (per kind, DdsRobotOptions) and exactly one result: the robot's, or a failure
+//   made here. Results of other ids (a command that already timed out, another commander)
+//   are dropped.
+// - A lost robot is a failure, never a hang. The robot counts as lost when no heartbeat has
+//   arrived for `lost_after`, or at once when DDS reports its heartbeat writer gone (clean
+//   exit). A command waiting for its result checks every `poll`, so a caller sees a lost
+//   robot at most lost_after + poll after the robot fell silent: 1.05 s with the defaults
+//   (about `poll` after a clean exit). A command issued while the robot is lost or was never
+//   seen waits at most `lost_after` for it to (re)appear, then fails.
+// - A failure made here has kind kOther and a detail starting "robot lost" or "timed out".
+// - listen() never blocks. link() and status() may be called from any thread.
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "inference/task/robot_port.hpp"
+
+namespace situate::dds {
+
+struct DdsRobotOptions {
+  std::uint32_t domain = 0;         // DDS domain id
+  std::string partition = "golem";  // the robot's name: its topics live in this partition
+  std::chrono::milliseconds lost_after{1000};
+  std::chrono::milliseconds poll{50};
+  std::chrono::milliseconds move_timeout{120000};
+  std::chrono::milliseconds search_timeout{15000};
+  std::chrono::milliseconds manipulation_timeout{30000};
+  std::chrono::milliseconds face_timeout{2000};
+  std::chrono::milliseconds speech_timeout{20000};
+};
+
+enum class RobotLink { kNeverSeen, kAlive, kLost };
+std::string to_string(RobotLink l);
+
+// The robot's latest published status.
+struct RobotStatusView {
+  std::string robot, at, state;
+  std::vector<std::pair<std::string, std::string>> arms;  // arm, item held ("" free)
+};
+
+class DdsRobot : public RobotPort {
+ public:
+  // Opens a participant on options.domain (after ensure_loopback_config()). Throws DdsError
+  // when DDS refuses, std::runtime_error when no DDS configuration can be found.
+  explicit DdsRobot(DdsRobotOptions options = {});
+  ~DdsRobot() override;
+  DdsRobot(const DdsRobot&) = delete;
+  DdsRobot& operator=(const DdsRobot&) = delete;
+
+  RobotResult move(const std::string& location) override;
+  SearchResult search(const std::string& item) override;
+  RobotResult grasp(const std::string& item) override;
+  RobotResult release(const std::string& item) override;
+  RobotResult say(const std::string& text) override;
+  RobotResult face(Emotion emotion, double intensity) override;
+  ListenResult listen() override;
+
+  RobotLink link() const;
+  // Time since the last heartbeat; nullopt when none has arrived.
+  std::optional<std::chrono::milliseconds> silence() const;
+  std::optional<RobotStatusView> status() const;
+  // Blocks until the robot is alive and every command topic is matched both ways, or timeout.
+  bool wait_for_robot(std::chrono::milliseconds timeout);
+  const DdsRobotOptions& options() const { return options_; }
+
+ private:
+  struct Impl;
+  DdsRobotOptions options_;
+  std::unique_ptr<Impl> impl_;  // keeps the DDS C headers out of this header
+};
+
+}  // namespace situate::dds

@@ -1,0 +1,47 @@
+#pragma once
+// The robot's side of schemas/robot.idl around a SimWorld: what situate-sim runs, and what the
+// in-process DDS tests run. It takes commands off their topics, executes them on the world,
+// writes each result with the command's id, republishes the status after every command, turns
+// what people said in the world into speech in, and beats every kHeartbeatPeriod from its own
+// thread, so a long command never silences it.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "robot/sim/world.hpp"
+
+namespace situate::dds {
+
+class SimNode {
+ public:
+  // Opens a participant on `dds_domain` (after ensure_loopback_config()) with every topic in
+  // partition `robot`. Throws DdsError when DDS refuses, std::runtime_error when no DDS
+  // configuration can be found. `world` and `domain` must outlive it.
+  SimNode(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain, std::string robot);
+  ~SimNode();  // stops and joins the threads; the robot disappears from DDS at once
+  SimNode(const SimNode&) = delete;
+  SimNode& operator=(const SimNode&) = delete;
+
+  // Serves commands until `stop` becomes true (checked every 50 ms); publishes "stopping" then.
+  void run(const std::atomic<bool>& stop);
+  // The same on a thread of its own, until the destructor.
+  void start();
+  // Tests: stop or resume the heartbeat while still serving (a robot that hangs).
+  void set_heartbeat(bool on) { beating_.store(on); }
+  // The world is served from the node's thread; hold this lock to touch it from another
+  // (hear, inject, put, or read its log) while the node runs.
+  std::unique_lock<std::mutex> lock_world() { return std::unique_lock(world_mu_); }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::mutex world_mu_;
+  std::atomic<bool> beating_{true};
+  std::atomic<bool> stop_{false};
+  std::thread beat_, serve_;
+};
+
+}  // namespace situate::dds

@@ -1,0 +1,167 @@
+// situate-sim: the simulated Golem-III as its own process, speaking only Cyclone DDS
+// (schemas/robot.idl, QoS in robot/dds/wire.hpp). It runs the in-process SimWorld (the true
+// world, seeded outcomes, injected failures) behind the robot's side of the DDS topics:
+// commands in, results out, status on every change, a heartbeat every 100 ms from its own
+// thread (so a long command never silences it). SIGINT/SIGTERM stop it cleanly: it says
+// "stopping" in its status and deletes its participant, so commanders see it gone at once.
+//
+//   situate-sim --world FILE [--domain FILE] [--seed N] [--fail grasp|navigation|camera[:N] ...]
+//               [--dds-domain N] [--partition NAME]
+//
+// --seed N switches the world to seeded outcomes with seed N. --fail injects failures at start:
+// the next N (default 1) grasps, moves or searches fail (kNotGrasped, kNavigationFailed,
+// kNothingSeen). Run-time faults arrive on situate/sim/control (see robot.idl).
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "robot/dds/entity.hpp"
+#include "robot/dds/loopback.hpp"
+#include "robot/dds/sim_node.hpp"
+#include "robot/sim/world.hpp"
+#include "schemas/domain_io.hpp"
+
+namespace {
+
+using namespace situate;
+using namespace situate::dds;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) {
+  g_stop.store(true);
+}
+
+struct Flags {
+  std::string world, domain, partition = "golem";
+  std::optional<std::uint64_t> seed;
+  std::vector<std::string> fails;
+  std::uint32_t dds_domain = 0;
+};
+
+int usage(const std::string& why) {
+  std::cerr << "situate-sim: " << why << "\n"
+            << "usage: situate-sim --world FILE [--domain FILE] [--seed N] [--fail "
+               "grasp|navigation|camera[:N] ...]\n"
+            << "                   [--dds-domain N] [--partition NAME]\n";
+  return 2;
+}
+
+std::optional<std::uint64_t> to_uint(const std::string& s) {
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 18)
+    return std::nullopt;
+  return std::stoull(s);
+}
+
+// Parses the flags; returns an exit code when the program must stop (-1: go on).
+int parse(int argc, char** argv, Flags& f) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::optional<std::string> {
+      if (i + 1 >= argc) return std::nullopt;
+      return std::string(argv[++i]);
+    };
+    std::optional<std::string> v;
+    if (a == "--help" || a == "-h") return usage("the simulated Golem-III over DDS"), 0;
+    if (a != "--world" && a != "--domain" && a != "--seed" && a != "--fail" &&
+        a != "--dds-domain" && a != "--partition")
+      return usage("unknown flag '" + a + "'");
+    if (!(v = value())) return usage(a + " needs a value");
+    if (a == "--world") f.world = *v;
+    if (a == "--domain") f.domain = *v;
+    if (a == "--partition") f.partition = *v;
+    if (a == "--seed") {
+      if (!(f.seed = to_uint(*v))) return usage("--seed takes a non-negative integer");
+    }
+    if (a == "--dds-domain") {
+      auto d = to_uint(*v);
+      if (!d || *d > 230) return usage("--dds-domain takes 0..230");
+      f.dds_domain = static_cast<std::uint32_t>(*d);
+    }
+    if (a == "--fail") {
+      f.fails.push_back(*v);
+      // Further plain words belong to the same --fail: --fail grasp camera.
+      while (i + 1 < argc && argv[i + 1][0] != '-') f.fails.emplace_back(argv[++i]);
+    }
+  }
+  if (f.world.empty()) return usage("--world FILE is required");
+  if (f.domain.empty()) {
+    // The shipped supermarket domain: beside the executable's tree, else the source tree.
+    f.domain = find_shipped_file("inference/domains/supermarket/domain.json");
+    if (f.domain.empty()) return usage("the supermarket domain was not found; give --domain FILE");
+  }
+  return -1;
+}
+
+// "grasp", "navigation:3", "camera" -> an injection.
+bool inject_flag(sim::SimWorld& w, const std::string& spec) {
+  const auto colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon);
+  int times = 1;
+  if (colon != std::string::npos) {
+    auto n = to_uint(spec.substr(colon + 1));
+    if (!n || *n == 0 || *n > 1000000) return false;
+    times = static_cast<int>(*n);
+  }
+  if (kind == "grasp")
+    w.inject("grasp", FailureKind::kNotGrasped, times);
+  else if (kind == "navigation")
+    w.inject("move", FailureKind::kNavigationFailed, times);
+  else if (kind == "camera")
+    w.inject("search", FailureKind::kNothingSeen, times);
+  else
+    return false;
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Flags flags;
+  if (const int rc = parse(argc, argv, flags); rc >= 0) return rc;
+
+  auto domain = load_domain_file(flags.domain);
+  if (!domain) {
+    std::cerr << "situate-sim: " << domain.error().str() << "\n";
+    return 2;
+  }
+  auto spec = sim::load_world_file(flags.world, *domain);
+  if (!spec) {
+    std::cerr << "situate-sim: " << spec.error().str() << "\n";
+    return 2;
+  }
+  if (flags.seed) {
+    spec->seeded_outcomes = true;
+    spec->seed = *flags.seed;
+  }
+  sim::SimWorld world(*domain, std::move(spec).value());
+  for (const auto& f : flags.fails)
+    if (!inject_flag(world, f))
+      return usage("--fail takes grasp, navigation or camera, optionally :N");
+
+  const std::string uri = ensure_loopback_config();
+  if (uri.empty()) {
+    std::cerr << "situate-sim: CYCLONEDDS_URI is unset and deploy/cyclonedds-loopback.xml was not "
+                 "found\n";
+    return 2;
+  }
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    SimNode node(world, *domain, flags.dds_domain, flags.partition);
+    std::cout << "situate-sim: robot '" << flags.partition << "' on DDS domain " << flags.dds_domain
+              << " (" << uri << ")" << std::endl;
+    node.run(g_stop);
+  } catch (const std::exception& e) {  // DdsError, or no DDS configuration
+    std::cerr << "situate-sim: " << e.what() << "\n";
+    return 1;
+  }
+  std::cout << "situate-sim: stopped" << std::endl;
+  return 0;
+}

@@ -1,0 +1,176 @@
+// DdsRobot against situate-sim as a separate process, as the server runs it: the paper's
+// plan's commands over DDS on loopback, start-time fault injection, and the lost robot when
+// the process is killed (SIGKILL: no goodbye) or stopped (SIGTERM: a clean exit).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "robot/dds/dds_robot.hpp"
+#include "tests/support/paths.hpp"
+
+namespace situate::dds {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+constexpr std::uint32_t kDomain = 72;  // the two-process DDS tests' own domain
+
+// situate-sim as a child process; killed (SIGKILL) when this goes out of scope.
+class SimProcess {
+ public:
+  SimProcess(const std::string& partition, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {
+        testing::bin_path("situate-sim"),
+        "--world",
+        testing::source_path("robot/sim/worlds/paper.json"),
+        "--domain",
+        testing::source_path("inference/domains/supermarket/domain.json"),
+        "--dds-domain",
+        std::to_string(kDomain),
+        "--partition",
+        partition};
+    args.insert(args.end(), extra.begin(), extra.end());
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+  }
+  ~SimProcess() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  SimProcess(const SimProcess&) = delete;
+  SimProcess& operator=(const SimProcess&) = delete;
+
+  // Sends `sig` and reaps the process; returns its wait status.
+  int stop(int sig) {
+    int status = 0;
+    ::kill(pid_, sig);
+    ::waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return status;
+  }
+  pid_t pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+DdsRobotOptions options_for(const std::string& partition) {
+  DdsRobotOptions o;
+  o.domain = kDomain;
+  o.partition = partition;
+  return o;
+}
+
+std::string unique_partition(const std::string& test) {
+  return "proc-" + test + "-" + std::to_string(::getpid());
+}
+
+TEST(SimProcess, ThePaperPlanRunsOverDds) {
+  const std::string partition = unique_partition("plan");
+  SimProcess sim(partition);
+  ASSERT_GT(sim.pid(), 0);
+  DdsRobot robot(options_for(partition));
+  ASSERT_TRUE(robot.wait_for_robot(15s)) << to_string(robot.link());
+
+  // The paper's first plan against the true world: the soup is on shelf1, the soda is not
+  // on shelf2.
+  EXPECT_TRUE(robot.move("shelf1").ok());
+  EXPECT_TRUE(robot.search("soup").ok());
+  auto g = robot.grasp("soup");
+  ASSERT_TRUE(g.ok()) << g.detail;
+  EXPECT_FALSE(g.arm.empty());
+  EXPECT_TRUE(robot.move("shelf2").ok());
+  EXPECT_TRUE(robot.release("soup").ok());
+  auto soda = robot.search("soda");
+  EXPECT_EQ(soda.failure, FailureKind::kNotFound);
+  EXPECT_EQ(soda.seen, (std::vector<std::string>{"cereal", "soup"}));
+  // Where the soda really is.
+  EXPECT_TRUE(robot.move("shelf3").ok());
+  EXPECT_TRUE(robot.grasp("soda").ok());
+  EXPECT_TRUE(robot.move("customer").ok());
+  EXPECT_TRUE(robot.release("soda").ok());
+  EXPECT_TRUE(robot.face(Emotion::kHappy, 1.0).ok());
+  EXPECT_TRUE(robot.say("here is your soda").ok());
+  EXPECT_EQ(robot.link(), RobotLink::kAlive);
+}
+
+TEST(SimProcess, StartTimeFaultsFail) {
+  const std::string partition = unique_partition("faults");
+  SimProcess sim(partition, {"--fail", "grasp", "navigation", "camera:2"});
+  DdsRobot robot(options_for(partition));
+  ASSERT_TRUE(robot.wait_for_robot(15s));
+  EXPECT_EQ(robot.move("shelf1").failure, FailureKind::kNavigationFailed);
+  EXPECT_TRUE(robot.move("shelf1").ok());
+  EXPECT_EQ(robot.search("soup").failure, FailureKind::kNothingSeen);
+  EXPECT_EQ(robot.search("soup").failure, FailureKind::kNothingSeen);
+  EXPECT_TRUE(robot.search("soup").ok());
+  EXPECT_EQ(robot.grasp("soup").failure, FailureKind::kNotGrasped);
+  EXPECT_TRUE(robot.grasp("soup").ok());
+}
+
+TEST(SimProcess, AKilledSimIsLostWithinTheBound) {
+  const std::string partition = unique_partition("killed");
+  auto sim = std::make_unique<SimProcess>(partition);
+  DdsRobot robot(options_for(partition));
+  ASSERT_TRUE(robot.wait_for_robot(15s));
+  ASSERT_TRUE(robot.move("shelf1").ok());
+
+  sim->stop(SIGKILL);
+  const auto killed = Clock::now();
+  // A command issued right after the kill: a failure within the bound, never a hang.
+  auto r = robot.grasp("soup");
+  const auto failed_after = Clock::now() - killed;
+  EXPECT_EQ(r.failure, FailureKind::kOther);
+  EXPECT_EQ(r.detail.rfind("robot lost", 0), 0u) << r.detail;
+  EXPECT_EQ(robot.link(), RobotLink::kLost);
+  // The stated bound: lost_after + poll = 1.05 s after the robot fell silent.
+  EXPECT_LE(failed_after, robot.options().lost_after + robot.options().poll + 100ms)
+      << std::chrono::duration_cast<std::chrono::milliseconds>(failed_after).count() << " ms";
+  ::testing::Test::RecordProperty(
+      "failed_after_ms",
+      std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(failed_after).count()));
+
+  // A restarted simulator is found again, and commands work: the task can resume.
+  sim = std::make_unique<SimProcess>(partition);
+  ASSERT_TRUE(robot.wait_for_robot(15s));
+  EXPECT_TRUE(robot.move("shelf2").ok());
+}
+
+TEST(SimProcess, ACleanlyStoppedSimIsLostAtOnce) {
+  const std::string partition = unique_partition("stopped");
+  SimProcess sim(partition);
+  DdsRobot robot(options_for(partition));
+  ASSERT_TRUE(robot.wait_for_robot(15s));
+  const int status = sim.stop(SIGTERM);
+  EXPECT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const auto stopped = Clock::now();
+  while (robot.link() == RobotLink::kAlive && Clock::now() - stopped < 5s)
+    std::this_thread::sleep_for(5ms);
+  EXPECT_EQ(robot.link(), RobotLink::kLost);
+  const auto noticed = Clock::now() - stopped;
+  ::testing::Test::RecordProperty(
+      "noticed_ms",
+      std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(noticed).count()));
+  EXPECT_LE(noticed, robot.options().lost_after + robot.options().poll);
+  auto r = robot.move("shelf1");
+  EXPECT_EQ(r.detail.rfind("robot lost", 0), 0u) << r.detail;
+}
+
+}  // namespace
+}  // namespace situate::dds

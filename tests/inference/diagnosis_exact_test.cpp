@@ -1,0 +1,262 @@
+// The exact diagnosis (branch and bound over assignments, orderings recovered) returns the
+// same best hypothesis as the paper's full tree: on many seeded small stores, in variants
+// that exercise ties, several explanations per fact, equal report ranks, earlier observations
+// and a travel cost without the triangle inequality; and it keeps the chosen path in the
+// display tree when the tree is cut.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "inference/diagnosis.hpp"
+#include "inference/generator.hpp"
+#include "tests/support/paths.hpp"
+
+namespace situate {
+namespace {
+
+Term term(const std::string& s) {
+  auto t = parse_term(s);
+  if (!t) throw std::runtime_error(t.error().str());
+  return *t;
+}
+
+std::vector<std::string> sequence(const Hypothesis& h) {
+  std::vector<std::string> out;
+  for (const auto& a : h.actions) out.push_back(a.action.str() + "@" + a.context);
+  return out;
+}
+
+DiagnosisResult full_tree(const Domain& d, const WorldState& s) {
+  DiagnosisOptions o;
+  o.method = DiagnosisMethod::kFullTree;
+  return diagnose(d, s, o);
+}
+
+// The chosen path of the tree spells the best hypothesis backwards and ends complete.
+void expect_chosen_path_marked(const DiagnosisResult& dx) {
+  const auto& t = dx.tree;
+  ASSERT_EQ(t.chosen.size(), dx.best.actions.size());
+  for (std::size_t i = 0; i < t.chosen.size(); ++i) {
+    const TreeNode& n = t.nodes[static_cast<std::size_t>(t.chosen[i])];
+    EXPECT_EQ(n.parent, i == 0 ? -1 : t.chosen[i - 1]);
+    EXPECT_EQ(n.label, dx.best.actions[dx.best.actions.size() - 1 - i].action.str());
+  }
+  if (!t.chosen.empty()) {
+    const TreeNode& leaf = t.nodes[static_cast<std::size_t>(t.chosen.back())];
+    EXPECT_TRUE(leaf.complete);
+    EXPECT_DOUBLE_EQ(leaf.score, dx.best.score);
+    EXPECT_DOUBLE_EQ(leaf.values.at("route"), dx.best.route);
+  }
+}
+
+// Compares the exact method with the full tree; false when the tree did not finish.
+bool same_as_full_tree(const Domain& d, const WorldState& s, const std::string& what) {
+  const DiagnosisResult ref = full_tree(d, s);
+  if (!ref.stats.exhausted) return false;
+  const DiagnosisResult dx = diagnose(d, s);
+  SCOPED_TRACE(what);
+  EXPECT_EQ(dx.found, ref.found);
+  EXPECT_EQ(dx.problem, ref.problem);
+  EXPECT_TRUE(dx.stats.exhausted);
+  EXPECT_EQ(sequence(dx.best), sequence(ref.best));
+  EXPECT_EQ(dx.best.placed, ref.best.placed);
+  EXPECT_EQ(dx.best.lost, ref.best.lost);
+  EXPECT_EQ(dx.best.features, ref.best.features);
+  EXPECT_DOUBLE_EQ(dx.best.score, ref.best.score);
+  EXPECT_DOUBLE_EQ(dx.best.route, ref.best.route);
+  EXPECT_EQ(dx.unaccounted, ref.unaccounted);
+  EXPECT_EQ(dx.candidates, ref.candidates);
+  if (dx.found) expect_chosen_path_marked(dx);
+  if (!ref.tree.truncated && ref.tree.nodes.size() <= DiagnosisOptions{}.display_nodes) {
+    // A tree within the display budget is the reference tree itself, with the same path marked.
+    EXPECT_EQ(dx.tree.nodes.size(), ref.tree.nodes.size());
+    EXPECT_EQ(dx.tree.chosen, ref.tree.chosen);
+    EXPECT_FALSE(dx.tree.truncated);
+  }
+  return true;
+}
+
+class DiagnosisExact : public ::testing::Test {
+ protected:
+  Domain templ_ = testing::shipped_domain("supermarket");
+
+  GeneratedProblem make(const GeneratorSpec& spec) const {
+    auto g = generate_supermarket(templ_, spec);
+    if (!g) throw std::runtime_error(g.error().str());
+    return std::move(g).value();
+  }
+};
+
+const GeneratorSpec kSmall[] = {
+    {2, 4, 1, 0, 1, 0}, {3, 5, 1, 1, 1, 0}, {3, 6, 2, 1, 1, 0}, {3, 7, 2, 0, 2, 0},
+    {4, 6, 2, 1, 1, 0}, {4, 7, 3, 0, 2, 0}, {3, 8, 3, 1, 2, 0}, {5, 6, 2, 1, 1, 0},
+};
+
+TEST_F(DiagnosisExact, SameBestHypothesisAsTheFullTreeOnSeededStores) {
+  int compared = 0, skipped = 0;
+  for (const auto& base : kSmall)
+    for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+      GeneratorSpec spec = base;
+      spec.seed = seed;
+      const GeneratedProblem g = make(spec);
+      const std::string what = "S=" + std::to_string(spec.shelves) + " N=" + std::to_string(spec.items) +
+                               " K=" + std::to_string(spec.misplaced) + " seed=" + std::to_string(seed);
+      (same_as_full_tree(g.domain, g.state, what) ? compared : skipped) += 1;
+    }
+  RecordProperty("compared", compared);
+  RecordProperty("skipped", skipped);
+  EXPECT_GE(compared, 200) << skipped << " stores were too big for the full tree";
+}
+
+// Variants on the same stores. Each names what it exercises.
+TEST_F(DiagnosisExact, SameAsTheFullTreeWithSeveralExplanationsAndPriors) {
+  // Two explanations of a home placement (and of every observed fact at home), with priors and
+  // support: more choices, more ties broken by the key.
+  int compared = 0;
+  for (const auto& base : kSmall)
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      GeneratorSpec spec = base;
+      spec.seed = seed;
+      GeneratedProblem g = make(spec);
+      DiagnosisRule stock;
+      stock.action = term("stock(I)");
+      stock.produces = {term("on(I,N)")};
+      stock.requires_ = {term("belongs(I,N)")};
+      stock.supported_by = {term("requested(I)")};
+      stock.prior = seed % 2 ? 0.5 : 0.0;
+      g.domain.diagnosis.rules.push_back(stock);
+      g.domain.diagnosis.heuristics.push_back({"prior", Heuristic::Kind::kPrior, {}, 1.0});
+      g.domain.diagnosis.heuristics.push_back({"support", Heuristic::Kind::kSupport, {}, 0.25});
+      for (const auto& r : g.state.requests) g.state.facts.push_back(Term("requested", {Term(r)}));
+      compared += same_as_full_tree(g.domain, g.state, "stock, seed " + std::to_string(seed)) ? 1 : 0;
+    }
+  RecordProperty("compared", compared);
+  EXPECT_GE(compared, 40);
+}
+
+TEST_F(DiagnosisExact, SameAsTheFullTreeWithUnreportedBeliefsAndEarlierObservations) {
+  // Stores with several unreported items as well: they share the last report rank.
+  std::vector<GeneratorSpec> specs(std::begin(kSmall), std::end(kSmall));
+  specs.insert(specs.end(), {{3, 6, 1, 2, 1, 0}, {3, 7, 1, 3, 1, 0}, {4, 7, 1, 2, 1, 0}, {2, 6, 1, 3, 1, 0}});
+  int compared = 0;
+  for (const auto& base : specs)
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      GeneratorSpec spec = base;
+      spec.seed = seed;
+      GeneratedProblem g = make(spec);
+      // The robot believes the unreported items are where they truly are: unaccounted items of
+      // equal report rank, which the tree never puts in one context.
+      g.state.beliefs = g.state.report;
+      std::set<std::string> reported;
+      for (const auto& p : g.state.report) reported.insert(p.item);
+      for (const auto& p : g.truth)
+        if (!reported.count(p.item)) g.state.beliefs.push_back(p);
+      // Earlier, the robot saw another shelf: its true contents (or nothing, every third seed).
+      const std::string current = *g.state.observations.back().at;
+      const std::string other = g.domain.diagnosis.contexts[seed % g.domain.diagnosis.contexts.size()];
+      if (other != current) {
+        Observation o;
+        o.at = other;
+        if (seed % 3 != 0)
+          for (const auto& p : g.truth)
+            if (p.location == other) o.seen.push_back(Term(p.item));
+        g.state.observations.insert(g.state.observations.begin(), o);
+      }
+      compared += same_as_full_tree(g.domain, g.state, "beliefs, seed " + std::to_string(seed)) ? 1 : 0;
+    }
+  RecordProperty("compared", compared);
+  EXPECT_GE(compared, 40);
+}
+
+TEST_F(DiagnosisExact, SameAsTheFullTreeWhenTravelBreaksTheTriangleInequality) {
+  int compared = 0;
+  for (const auto& base : kSmall)
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      GeneratorSpec spec = base;
+      spec.seed = seed;
+      GeneratedProblem g = make(spec);
+      const auto& ctx = g.domain.diagnosis.contexts;
+      // A detour is cheaper than the direct way between the first and the last shelf, and
+      // some legs cost nothing: routes tie often.
+      g.domain.travel_costs[{ctx.front(), ctx.back()}] = 50.0;
+      if (ctx.size() > 2) g.domain.travel_costs[{ctx[1], "warehouse"}] = 0.0;
+      compared += same_as_full_tree(g.domain, g.state, "travel, seed " + std::to_string(seed)) ? 1 : 0;
+    }
+  RecordProperty("compared", compared);
+  EXPECT_GE(compared, 40);
+}
+
+TEST_F(DiagnosisExact, SameAsTheFullTreeWithoutAnOrigin) {
+  int compared = 0;
+  for (const auto& base : kSmall)
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      GeneratorSpec spec = base;
+      spec.seed = seed;
+      GeneratedProblem g = make(spec);
+      g.domain.diagnosis.origin.reset();
+      compared += same_as_full_tree(g.domain, g.state, "no origin, seed " + std::to_string(seed)) ? 1 : 0;
+    }
+  RecordProperty("compared", compared);
+  EXPECT_GE(compared, 20);
+}
+
+TEST_F(DiagnosisExact, ThePapersStateGivesThePapersTree) {
+  const Domain d = testing::shipped_domain("supermarket");
+  const WorldState s = testing::shipped_state("supermarket", "paper-state.json", d);
+  EXPECT_TRUE(same_as_full_tree(d, s, "paper"));
+}
+
+TEST_F(DiagnosisExact, ThePuddleUsesTheTree) {
+  const Domain d = testing::shipped_domain("puddle");
+  for (const char* f : {"rainy-state.json", "sunny-state.json", "dripping-state.json"})
+    EXPECT_TRUE(same_as_full_tree(d, testing::shipped_state("puddle", f, d), f));
+}
+
+// ---- budgets -------------------------------------------------------------------------------
+
+TEST_F(DiagnosisExact, ALargeStoreIsExactAndItsDisplayTreeHoldsTheChosenPath) {
+  const GeneratedProblem g = make({8, 30, 8, 3, 3, 1});
+  const DiagnosisResult dx = diagnose(g.domain, g.state);
+  ASSERT_TRUE(dx.found);
+  EXPECT_TRUE(dx.stats.exhausted);
+  EXPECT_TRUE(dx.tree.truncated);
+  EXPECT_LE(dx.tree.nodes.size(), DiagnosisOptions{}.display_nodes + dx.best.actions.size());
+  expect_chosen_path_marked(dx);
+  EXPECT_EQ(dx.best.placed.size() + dx.best.lost.size(), dx.unaccounted.size());
+  // The full tree stops at its budget and is then not exact.
+  Domain small_budget = g.domain;
+  small_budget.diagnosis.max_tree_nodes = 5000;
+  const DiagnosisResult ref = full_tree(small_budget, g.state);
+  EXPECT_FALSE(ref.stats.exhausted);
+  EXPECT_TRUE(ref.tree.truncated);
+  EXPECT_LE(ref.tree.nodes.size(), 5000u);
+  EXPECT_GE(dx.best.score, ref.best.score - 1e-9);
+}
+
+TEST_F(DiagnosisExact, ANoNodeDisplayTreeIsJustTheChosenPath) {
+  const GeneratedProblem g = make({4, 8, 2, 1, 2, 3});
+  DiagnosisOptions o;
+  o.display_nodes = 0;
+  const DiagnosisResult dx = diagnose(g.domain, g.state, o);
+  ASSERT_TRUE(dx.found);
+  EXPECT_TRUE(dx.stats.exhausted);
+  EXPECT_TRUE(dx.tree.truncated);
+  EXPECT_EQ(dx.tree.nodes.size(), dx.best.actions.size());
+  expect_chosen_path_marked(dx);
+  const DiagnosisResult ref = full_tree(g.domain, g.state);
+  ASSERT_TRUE(ref.stats.exhausted);
+  EXPECT_EQ(sequence(dx.best), sequence(ref.best));
+}
+
+TEST_F(DiagnosisExact, TheExactSearchDoesNotGrowWithTheOrderings) {
+  // The full tree of 4/10/3/1/2 has about 146,000 nodes; the exact search a small fraction.
+  const GeneratedProblem g = make({4, 10, 3, 1, 2, 1});
+  const DiagnosisResult dx = diagnose(g.domain, g.state);
+  const DiagnosisResult ref = full_tree(g.domain, g.state);
+  ASSERT_TRUE(ref.stats.exhausted);
+  EXPECT_EQ(sequence(dx.best), sequence(ref.best));
+  EXPECT_LT(dx.stats.expanded * 10, ref.stats.expanded);
+}
+
+}  // namespace
+}  // namespace situate
