@@ -52,11 +52,13 @@ struct Application::Worker final : EventSink {
   void rebuild(sim::WorldSpec spec, std::string name) {
     dm.reset();  // it refers to the robot, which refers to the world
     robot.reset();
+    WorldState initial;
+    initial.report = spec.report;  // what the assistant says he placed: the starting beliefs
     world = std::make_unique<sim::SimWorld>(app.domain_, std::move(spec));
     robot = std::make_unique<ListeningRobot>(*world);
     world_name = std::move(name);
     broken = false;
-    dm = std::make_unique<DialogueManager>(app.domain_, app.task_, *robot, *this, WorldState{});
+    dm = std::make_unique<DialogueManager>(app.domain_, app.task_, *robot, *this, std::move(initial));
   }
 
   void publish(const char* type, json payload) {

@@ -33,7 +33,7 @@ json event_payload(const HelpEvent& e) {
 }
 
 json event_payload(const OrderEvent& e) {
-  return {{"order_id", e.order_id}, {"content", e.content.str()}, {"status", e.status}};
+  return {{"order_id", e.order_id}, {"content", e.content.str()}, {"status", e.status}, {"reason", e.reason}};
 }
 
 json event_payload(const RobotEvent& e) {

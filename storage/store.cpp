@@ -299,8 +299,8 @@ struct Store::Impl {
             if (s.step()) payload["help_id"] = s.int64(0);
           } else if constexpr (std::is_same_v<E, OrderEvent>) {
             if (const auto id = parse_id(e.order_id)) {
-              wdb.prepare("UPDATE orders SET status = ?2, updated = ?3 WHERE id = ?1")
-                  .bind_all(*id, e.status, p.time_ms)
+              wdb.prepare("UPDATE orders SET status = ?2, reason = ?3, updated = ?4 WHERE id = ?1")
+                  .bind_all(*id, e.status, e.reason, p.time_ms)
                   .run();
             }
           }

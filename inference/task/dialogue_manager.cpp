@@ -216,7 +216,9 @@ void DialogueManager::take_arc(Frame& f, const Arc& arc, Bindings b, const Term&
   if (arc.expectation.emotive)
     express(arc.expectation.emotive->emotion, arc.expectation.emotive->intensity,
             "expectation " + arc.expectation.pattern.str() + " met in " + from);
-  if (!arc.order.empty()) sink_.on_order({order_.order_id, order_.content, arc.order});
+  if (!arc.order.empty())
+    sink_.on_order({order_.order_id, order_.content, arc.order,
+                    "expectation " + arc.expectation.pattern.str() + " met by " + event.str() + " in " + from});
   (void)why;
   enter(f, f.task->situation(arc.next),
         "expectation " + arc.expectation.pattern.str() + " met by " + event.str() + " in " + from +
@@ -404,9 +406,9 @@ void DialogueManager::lose_ground(const Outcome& o) {
     // Something heard that no expectation is about: say so and keep listening.
     express(emotion_for(Moment::kNoExpectationMet), 0.4, "no expectation in " + where + " is about " + o.event.str());
     robot_event(Term("say", {Term("i_did_not_understand")}), robot_.say("i did not understand " + speech(o.event)));
-    if (!order_.order_id.empty()) sink_.on_order({order_.order_id, order_.content, "failed"});
-    order_ = {};
     reason_ = "nothing expected " + o.event.str() + " in " + where + ": still listening";
+    if (!order_.order_id.empty()) sink_.on_order({order_.order_id, order_.content, "failed", reason_});
+    order_ = {};
     return;
   }
   if (!lost_) {

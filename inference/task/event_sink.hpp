@@ -52,6 +52,7 @@ struct OrderEvent {
   std::string order_id;
   Term content;  // e.g. request(soda)
   std::string status;
+  std::string reason;  // why it ended so, in plain words (always set for failed)
 };
 
 // A robot command and its outcome.

@@ -15,7 +15,8 @@ Result<WorldSpec> parse_world(const json& j, const Domain& domain, const std::st
   if (!j.is_object()) return fault("", "a world file is a JSON object");
   WorldSpec w;
   for (const auto& [key, value] : j.items())
-    if (key != "description" && key != "robot" && key != "contents" && key != "outcomes" && key != "seed")
+    if (key != "description" && key != "robot" && key != "contents" && key != "outcomes" && key != "seed" &&
+        key != "report")
       return fault(pointer_join("", key), "unknown key '" + key + "'");
   if (j.contains("description")) {
     if (!j["description"].is_string()) return fault("/description", "must be a string");
@@ -45,6 +46,20 @@ Result<WorldSpec> parse_world(const json& j, const Domain& domain, const std::st
         if (!where.emplace(item, loc).second) return fault(ip, "'" + item + "' is already at " + where[item]);
         list.push_back(item);
       }
+    }
+  }
+  if (j.contains("report")) {
+    const json& r = j["report"];
+    if (!r.is_array()) return fault("/report", "a list of {\"item\": ITEM, \"at\": LOCATION}");
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const std::string p = pointer_join("/report", i);
+      const json& e = r[i];
+      if (!e.is_object() || !e.contains("item") || !e["item"].is_string() || !e.contains("at") || !e["at"].is_string())
+        return fault(p, "a report entry is {\"item\": ITEM, \"at\": LOCATION}");
+      Placement pl{e["item"].get<std::string>(), e["at"].get<std::string>()};
+      if (!domain.item(pl.item)) return fault(pointer_join(p, "item"), "unknown item '" + pl.item + "'");
+      if (!domain.location(pl.location)) return fault(pointer_join(p, "at"), "unknown location '" + pl.location + "'");
+      w.report.push_back(std::move(pl));
     }
   }
   if (j.contains("outcomes")) {

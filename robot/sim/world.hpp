@@ -16,6 +16,7 @@
 
 #include "inference/domain.hpp"
 #include "inference/result.hpp"
+#include "inference/state.hpp"
 #include "inference/task/robot_port.hpp"
 
 namespace situate::sim {
@@ -24,12 +25,15 @@ struct WorldSpec {
   std::string description;
   std::string robot_at;                                      // "" : the domain's home
   std::map<std::string, std::vector<std::string>> contents;  // location -> items, in order
+  // What the human assistant says he placed (not the truth): the robot's starting beliefs.
+  std::vector<Placement> report;
   bool seeded_outcomes = false;  // false: every move and grasp succeeds
   std::uint64_t seed = 1;
 };
 
 // World files (robot/sim/worlds/*.json):
 //   { "robot": {"at": "customer"}, "contents": {"shelf1": ["soup","beer"], ...},
+//     "report": [{"item": "soda", "at": "shelf1"}, ...],
 //     "outcomes": "certain" | "seeded", "seed": 7 }
 // Every id must be one the domain knows; an item may be in one place only.
 Result<WorldSpec> parse_world(const nlohmann::json& j, const Domain& domain, const std::string& source);

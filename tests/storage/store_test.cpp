@@ -140,9 +140,10 @@ TEST(Store, OrdersRoundTripAndPendingOnRestart) {
     EXPECT_GE(o.updated_ms, o.created_ms);
     EXPECT_FALSE(store->update_order(999, "failed").ok());
     // The dialogue manager's status goes through the writer.
-    store->on_order({std::to_string(soup), Term("request", {Term("soup")}), "delivered"});
+    store->on_order({std::to_string(soup), Term("request", {Term("soup")}), "delivered", "handed to the customer"});
     ASSERT_TRUE(store->flush());
     EXPECT_EQ(ok(store->get_order(soup))->status, "delivered");
+    EXPECT_EQ(ok(store->get_order(soup))->reason, "handed to the customer");
     EXPECT_EQ(ok(store->list_orders({.status = "delivered"})).size(), 1u);
     EXPECT_EQ(ok(store->list_orders()).size(), 3u);
   }
