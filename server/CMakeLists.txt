@@ -17,7 +17,7 @@ target_link_libraries(situate_service
   PRIVATE prometheus-cpp::core situate_warnings)
 
 add_executable(situate-server server_main.cpp http_server.cpp)
-target_link_libraries(situate-server PRIVATE situate_service Boost::headers Threads::Threads situate_warnings)
+target_link_libraries(situate-server PRIVATE situate_service situate_dds Boost::headers Threads::Threads situate_warnings)
 # GCC 12's -Wnull-dereference fires on Asio's scheduler and shared_ptr code once inlined into
 # this TU (false positives inside system headers); it stays on everywhere else.
 set_source_files_properties(http_server.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

@@ -54,8 +54,13 @@ struct Application::Worker final : EventSink {
     robot.reset();
     WorldState initial;
     initial.report = spec.report;  // what the assistant says he placed: the starting beliefs
-    world = std::make_unique<sim::SimWorld>(app.domain_, std::move(spec));
-    robot = std::make_unique<ListeningRobot>(*world);
+    if (app.settings_.outside_robot) {
+      world.reset();
+      robot = std::make_unique<ListeningRobot>(*app.settings_.outside_robot);
+    } else {
+      world = std::make_unique<sim::SimWorld>(app.domain_, std::move(spec));
+      robot = std::make_unique<ListeningRobot>(*world);
+    }
     world_name = std::move(name);
     broken = false;
     dm = std::make_unique<DialogueManager>(app.domain_, app.task_, *robot, *this, std::move(initial));
@@ -124,15 +129,23 @@ struct Application::Worker final : EventSink {
       s["steps"] = dm->steps();
       s["cycles"] = dm->total_cycles();
       s["error"] = dm->error();
-      s["robot"]["kind"] = "sim";
+      s["robot"]["kind"] = app.settings_.robot_kind;
       s["world"] = world_name;
 
-      json truth = json::object();
-      for (const auto& l : app.domain_.locations) truth[l.id] = world->contents(l.id);
-      json holding = json::object();
-      for (const auto& [arm, item] : world->holding()) holding[arm] = item;
-      w = {{"believed", s["beliefs"]}, {"observed", s["observations"]}, {"true", truth},
-           {"robot_at", world->robot_at()}, {"holding", holding}, {"world", world_name}};
+      w = {{"believed", s["beliefs"]}, {"observed", s["observations"]}, {"world", world_name}};
+      if (world) {  // the simulated world in process: its truth is known
+        json truth = json::object();
+        for (const auto& l : app.domain_.locations) truth[l.id] = world->contents(l.id);
+        json holding = json::object();
+        for (const auto& [arm, item] : world->holding()) holding[arm] = item;
+        w["true"] = truth;
+        w["robot_at"] = world->robot_at();
+        w["holding"] = holding;
+      } else {
+        w["true"] = nullptr;
+        w["robot_at"] = st.robot_at;
+        w["holding"] = s["robot"]["holding"];
+      }
     }
     s["emergency_stop"] = app.estop_.load();
     if (app.metrics_) {

@@ -5,9 +5,10 @@
 // from a snapshot taken after every step, changes go in as commands the worker runs between
 // steps. Events go to the store (logged), the stream hub (pushed) and the metrics.
 //
-// The robot: `sim` is, until the DDS bridge and situate-sim of issue 4 exist, the simulated
-// world of robot/sim/world.hpp in process behind the RobotPort. CONTRACT.md's child process
-// over DDS replaces it then; nothing above the RobotPort changes.
+// The robot: with `sim` the simulated world of robot/sim/world.hpp runs in process behind the
+// RobotPort; with `dds` an outside robot (AppSettings::outside_robot: Golem-III or situate-sim
+// over Cyclone DDS) does. CONTRACT.md's sim as a child process over DDS is still to come;
+// nothing above the RobotPort changes for it.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -22,6 +23,7 @@
 
 #include "inference/domain.hpp"
 #include "inference/result.hpp"
+#include "inference/task/robot_port.hpp"
 #include "inference/task/task.hpp"
 #include "server/facade.hpp"
 
@@ -41,6 +43,11 @@ struct AppSettings {
   std::string worlds_dir;   // where reset finds <name>.json
   int step_delay_ms = 0;
   nlohmann::json run_config = nlohmann::json::object();  // recorded with each run
+  // A robot outside the process (Golem-III or situate-sim over DDS), owned by the caller and
+  // outliving the application; null: the simulated world runs in process. With an outside
+  // robot the world file still gives the assistant's report, and the true world is unknown.
+  situate::RobotPort* outside_robot = nullptr;
+  std::string robot_kind = "sim";
 };
 
 class Application final : public AppFacade {

@@ -1,11 +1,13 @@
 // situate-server: the service (CONTRACT.md). Flags, configuration, the store, the application
 // and the HTTP/WebSocket server; everything else lives in situate_service.
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
 
+#include "robot/dds/dds_robot.hpp"
 #include "server/api.hpp"
 #include "server/application.hpp"
 #include "server/config.hpp"
@@ -27,11 +29,15 @@ constexpr const char* kUsage = R"(usage: situate-server [options]
   --port N          port on 127.0.0.1 (0: pick a free port); prints
                     "listening on http://127.0.0.1:PORT" once it listens
   --db FILE         the SQLite database (created when missing)
-  --robot sim|dds   sim (the default): the simulated Golem-III. Until the DDS bridge and
-                    situate-sim exist (issue 4), sim runs the simulated world of
-                    robot/sim/world.hpp in this process behind the RobotPort, not as a
-                    child process over DDS. dds is not available yet.
-  --world FILE      the simulated world (default robot/sim/worlds/paper.json)
+  --robot sim|dds   sim (the default): the simulated Golem-III of robot/sim/world.hpp, for
+                    now in this process behind the RobotPort (CONTRACT.md's child process
+                    situate-sim over DDS comes with issue 4). dds: whatever robot is on the
+                    DDS domain (Golem-III, or a situate-sim you started), over Cyclone DDS
+                    with deploy/cyclonedds-loopback.xml unless CYCLONEDDS_URI is set.
+  --dds-domain N    with --robot dds: the DDS domain id (default 0)
+  --dds-partition P with --robot dds: the robot's partition (default golem)
+  --world FILE      the world (default robot/sim/worlds/paper.json): with sim the true
+                    world and the assistant's report, with dds the report only
   --domain FILE     the domain (default inference/domains/supermarket/domain.json)
   --task FILE       the task structure (default inference/domains/supermarket/task.json)
   --export-run ID   write run ID of the database as JSON on stdout and exit
@@ -61,7 +67,8 @@ std::optional<long long> parse_number(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::optional<std::string> config_path, port, db, robot, world, domain, task, export_run;
+  std::optional<std::string> config_path, port, db, robot, world, domain, task, export_run, dds_domain,
+      dds_partition;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -76,6 +83,8 @@ int main(int argc, char** argv) {
                                        : a == "--domain"     ? &domain
                                        : a == "--task"       ? &task
                                        : a == "--export-run" ? &export_run
+                                       : a == "--dds-domain" ? &dds_domain
+                                       : a == "--dds-partition" ? &dds_partition
                                                              : nullptr;
     if (!slot) return usage_error("unknown option '" + a + "'");
     if (i + 1 >= argc) return usage_error(a + " needs a value");
@@ -130,15 +139,39 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  if (config.robot == "dds")
-    return usage_error("--robot dds is not available yet: the Cyclone DDS bridge comes with issue 4; use --robot sim");
-  if (config.robot != "sim") return usage_error("--robot must be sim or dds");
+  if (config.robot != "sim" && config.robot != "dds") return usage_error("--robot must be sim or dds");
+  dds::DdsRobotOptions dds_options;
+  if (dds_domain) {
+    const auto d = parse_number(*dds_domain);
+    if (!d || *d < 0 || *d > 232) return usage_error("--dds-domain must be 0..232");
+    dds_options.domain = static_cast<std::uint32_t>(*d);
+  }
+  if (dds_partition) {
+    if (dds_partition->empty()) return usage_error("--dds-partition must not be empty");
+    dds_options.partition = *dds_partition;
+  }
   if (config.tokens.empty())
     return usage_error(
         "no tokens: give a --config with tokens (deploy/situate.example.json) or set SITUATE_OPERATOR_TOKEN and "
         "SITUATE_KIOSK_TOKEN");
 
+  std::unique_ptr<dds::DdsRobot> dds_robot;
+  if (config.robot == "dds") {
+    try {
+      dds_robot = std::make_unique<dds::DdsRobot>(dds_options);
+    } catch (const std::exception& e) {
+      std::cerr << "situate-server: cannot open DDS: " << e.what() << "\n";
+      return 1;
+    }
+    // Not fatal: a robot that comes later is found then; until then commands fail as lost.
+    if (!dds_robot->wait_for_robot(std::chrono::seconds(5)))
+      std::cerr << "situate-server: no robot on DDS domain " << dds_options.domain << " partition '"
+                << dds_options.partition << "' yet\n";
+  }
+
   AppSettings app_settings;
+  app_settings.outside_robot = dds_robot.get();
+  app_settings.robot_kind = config.robot;
   app_settings.domain_path = resolve_path(config.domain);
   app_settings.task_path = resolve_path(config.task);
   app_settings.world_path = resolve_path(config.world);

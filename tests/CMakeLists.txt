@@ -42,3 +42,7 @@ set_tests_properties(situate_server_api PROPERTIES TIMEOUT 180)
 add_test(NAME situate_server_crash
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/crash_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-server ${PROJECT_SOURCE_DIR} 5)
 set_tests_properties(situate_server_crash PROPERTIES TIMEOUT 300)
+# The paper's whole run over two processes: situate-server --robot dds and situate-sim.
+add_test(NAME situate_dds_paper_run
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/dds_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+set_tests_properties(situate_dds_paper_run PROPERTIES TIMEOUT 180)

@@ -296,10 +296,14 @@ def main():
     with tempfile.TemporaryDirectory(prefix="situate-api-") as tmp:
         r = subprocess.run([binary, "--help"], capture_output=True, text=True, timeout=10)
         check(r.returncode == 0 and "--robot" in r.stdout and "in this process" in r.stdout, "--help")
-        r = subprocess.run([binary, "--robot", "dds", "--port", "0", "--db", os.path.join(tmp, "x.db")],
+        r = subprocess.run([binary, "--robot", "dds", "--dds-domain", "999", "--port", "0", "--db",
+                            os.path.join(tmp, "x.db")], capture_output=True, text=True, timeout=10,
+                           env=dict(os.environ, SITUATE_OPERATOR_TOKEN=OPERATOR))
+        check(r.returncode == 2 and "--dds-domain" in r.stderr, "--robot dds with a bad domain fails clearly")
+        r = subprocess.run([binary, "--robot", "golem", "--port", "0", "--db", os.path.join(tmp, "x.db")],
                            capture_output=True, text=True, timeout=10,
                            env=dict(os.environ, SITUATE_OPERATOR_TOKEN=OPERATOR))
-        check(r.returncode == 2 and "issue 4" in r.stderr, "--robot dds fails clearly for now")
+        check(r.returncode == 2 and "--robot" in r.stderr, "an unknown --robot fails clearly")
         r = subprocess.run([binary, "--port", "0", "--db", os.path.join(tmp, "y.db")], capture_output=True,
                            text=True, timeout=10, env={k: v for k, v in os.environ.items() if not k.startswith("SITUATE_")})
         check(r.returncode == 2 and "token" in r.stderr, "no tokens: refuses to start")

@@ -1,0 +1,102 @@
+#!/usr/bin/python3
+"""The paper's whole run over two processes (issue 4): situate-server --robot dds commanding
+situate-sim over Cyclone DDS on loopback.
+
+usage: dds_run_test.py BIN_DIR SOURCE_DIR
+
+Both processes run with CYCLONEDDS_URI on deploy/cyclonedds-loopback.xml and on a DDS domain
+of their own (from this process's pid), so parallel tests do not meet. A kiosk orders a soda;
+the order must end delivered after the paper's two cycles. Every wait is bounded.
+"""
+import http.client
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+OPERATOR = "dds-test-operator-token"
+KIOSK = "dds-test-kiosk-token"
+passed = 0
+failures = []
+
+
+def check(cond, what):
+    global passed
+    if cond:
+        passed += 1
+    else:
+        failures.append(what)
+        print("FAIL:", what, flush=True)
+
+
+def request(port, method, path, token, body=None):
+    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
+    headers = {"Authorization": "Bearer " + token}
+    data = json.dumps(body) if body is not None else None
+    if data:
+        headers["Content-Type"] = "application/json"
+    conn.request(method, path, body=data, headers=headers)
+    r = conn.getresponse()
+    text = r.read().decode()
+    conn.close()
+    return r.status, (json.loads(text) if text else None)
+
+
+def main():
+    bin_dir, src = sys.argv[1], sys.argv[2]
+    domain = str(100 + os.getpid() % 100)
+    env = dict(os.environ, CYCLONEDDS_URI="file://" + os.path.join(src, "deploy", "cyclonedds-loopback.xml"),
+               SITUATE_OPERATOR_TOKEN=OPERATOR, SITUATE_KIOSK_TOKEN=KIOSK)
+    world = os.path.join(src, "robot", "sim", "worlds", "paper.json")
+    with tempfile.TemporaryDirectory() as tmp:
+        sim = subprocess.Popen([os.path.join(bin_dir, "situate-sim"), "--world", world, "--dds-domain", domain],
+                               env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        server = subprocess.Popen([os.path.join(bin_dir, "situate-server"), "--robot", "dds", "--dds-domain", domain,
+                                   "--world", world, "--port", "0", "--db", os.path.join(tmp, "dds.db")],
+                                  cwd=src, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+        try:
+            line = server.stdout.readline().strip()
+            check(line.startswith("listening on http://127.0.0.1:"), "the server listens (%r)" % line)
+            port = int(line.rsplit(":", 1)[1])
+            st, j = request(port, "GET", "/api/v1/state", OPERATOR)
+            check(st == 200 and j["robot"]["kind"] == "dds", "the server commands a robot over DDS")
+            st, j = request(port, "POST", "/api/v1/orders", KIOSK, {"item": "soda"})
+            check(st == 202, "the kiosk's order is accepted (%d)" % st)
+            oid = j["id"] if st == 202 else 0
+            deadline = time.time() + 60
+            status = None
+            while time.time() < deadline:
+                st, o = request(port, "GET", "/api/v1/orders/%d" % oid, KIOSK)
+                status = o.get("status") if st == 200 else None
+                if status in ("delivered", "failed"):
+                    break
+                time.sleep(0.2)
+            check(status == "delivered", "the soda is delivered over DDS (status %s)" % status)
+            st, j = request(port, "GET", "/api/v1/cycles", OPERATOR)
+            cycles = sorted(j["cycles"], key=lambda c: c["number"]) if st == 200 else []
+            check(len(cycles) == 2, "two inference cycles, as in the paper (%d)" % len(cycles))
+            if len(cycles) == 2:
+                check(cycles[0]["chosen"]["plan"] == ["move(shelf1)", "search(soup)", "grasp(soup)", "move(shelf2)",
+                                                      "release(soup)", "search(soda)", "grasp(soda)",
+                                                      "move(customer)", "release(soda)"], "the paper's first plan")
+                check(cycles[1]["chosen"]["decision"] == ["bring(soda,shelf3)"], "the second cycle finds the soda on shelf3")
+            st, j = request(port, "GET", "/api/v1/world", OPERATOR)
+            check(st == 200 and j["true"] is None, "over DDS the true world is not the server's to know")
+        finally:
+            for p in (server, sim):
+                p.send_signal(signal.SIGTERM)
+            for name, p in (("situate-server", server), ("situate-sim", sim)):
+                try:
+                    check(p.wait(timeout=20) == 0, "%s exits cleanly on SIGTERM" % name)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    check(False, "%s exits on SIGTERM" % name)
+    print("%d passed, %d failed" % (passed, len(failures)))
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
