@@ -23,20 +23,12 @@ import time
 
 import websockets
 
+import harness
+
 OPERATOR = "api-test-operator-token"
 KIOSK = "api-test-kiosk-token"
 
-failures = []
-passed = 0
-
-
-def check(cond, what):
-    global passed
-    if cond:
-        passed += 1
-    else:
-        failures.append(what)
-        print("FAIL:", what, flush=True)
+check = harness.Checks()
 
 
 class Server:
@@ -329,10 +321,9 @@ def main():
         exported = json.loads(r.stdout) if r.returncode == 0 else {}
         check(r.returncode == 0 and exported.get("run", {}).get("id") == 1 and len(exported.get("cycles", [])) == 2,
               "--export-run 1 writes the run with its cycles")
-    print("%d passed, %d failed" % (passed, len(failures)))
-    if failures:
+    if check.failures:
         print("server stderr:\n" + err)
-        sys.exit(1)
+    check.finish()
 
 
 if __name__ == "__main__":

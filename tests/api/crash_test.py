@@ -9,7 +9,6 @@ the same database and checks: every order acknowledged with 202 is there; every 
 before the kill is still listed; the orders left pending resume and end delivered, or failed
 with a reason. Loopback only; every wait is bounded.
 """
-import http.client
 import json
 import os
 import random
@@ -19,20 +18,12 @@ import sys
 import tempfile
 import time
 
+import harness
+
 OPERATOR = "crash-test-operator-token"
 KIOSK = "crash-test-kiosk-token"
-passed = 0
-failures = []
+check = harness.Checks()
 cycles_checked = 0  # cycles seen before a kill and looked for after it, over all rounds
-
-
-def check(cond, what):
-    global passed
-    if cond:
-        passed += 1
-    else:
-        failures.append(what)
-        print("FAIL:", what, flush=True)
 
 
 class Server:
@@ -47,17 +38,7 @@ class Server:
         self.port = int(line.rsplit(":", 1)[1])
 
     def request(self, method, path, token, body=None):
-        conn = http.client.HTTPConnection("127.0.0.1", self.port, timeout=10)
-        headers = {"Authorization": "Bearer " + token}
-        data = None
-        if body is not None:
-            data = json.dumps(body)
-            headers["Content-Type"] = "application/json"
-        conn.request(method, path, body=data, headers=headers)
-        r = conn.getresponse()
-        text = r.read().decode()
-        conn.close()
-        return r.status, (json.loads(text) if text else None)
+        return harness.request(self.port, method, path, token, body)
 
     def kill9(self):
         self.proc.send_signal(signal.SIGKILL)
@@ -135,8 +116,7 @@ def main():
     for seed in range(1, rounds + 1):
         one_round(binary, src, seed)
     check(cycles_checked > 0, "some cycles were completed before a kill (%d in all)" % cycles_checked)
-    print("%d passed, %d failed" % (passed, len(failures)))
-    sys.exit(1 if failures else 0)
+    check.finish()
 
 
 if __name__ == "__main__":

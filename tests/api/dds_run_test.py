@@ -8,8 +8,6 @@ Both processes run with CYCLONEDDS_URI on deploy/cyclonedds-loopback.xml and on 
 of their own (from this process's pid), so parallel tests do not meet. A kiosk orders a soda;
 the order must end delivered after the paper's two cycles. Every wait is bounded.
 """
-import http.client
-import json
 import os
 import signal
 import subprocess
@@ -17,32 +15,11 @@ import sys
 import tempfile
 import time
 
+from harness import Checks, request
+
 OPERATOR = "dds-test-operator-token"
 KIOSK = "dds-test-kiosk-token"
-passed = 0
-failures = []
-
-
-def check(cond, what):
-    global passed
-    if cond:
-        passed += 1
-    else:
-        failures.append(what)
-        print("FAIL:", what, flush=True)
-
-
-def request(port, method, path, token, body=None):
-    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
-    headers = {"Authorization": "Bearer " + token}
-    data = json.dumps(body) if body is not None else None
-    if data:
-        headers["Content-Type"] = "application/json"
-    conn.request(method, path, body=data, headers=headers)
-    r = conn.getresponse()
-    text = r.read().decode()
-    conn.close()
-    return r.status, (json.loads(text) if text else None)
+check = Checks()
 
 
 def main():
@@ -94,8 +71,7 @@ def main():
                 except subprocess.TimeoutExpired:
                     p.kill()
                     check(False, "%s exits on SIGTERM" % name)
-    print("%d passed, %d failed" % (passed, len(failures)))
-    sys.exit(1 if failures else 0)
+    check.finish()
 
 
 if __name__ == "__main__":

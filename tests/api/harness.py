@@ -1,0 +1,38 @@
+"""What the end-to-end scripts of tests/api share: counted checks and plain HTTP calls."""
+import http.client
+import json
+import sys
+
+
+class Checks:
+    """Counts checks; prints each failure at once and the closing 'N passed, N failed' line."""
+
+    def __init__(self):
+        self.passed = 0
+        self.failures = []
+
+    def __call__(self, cond, what):
+        if cond:
+            self.passed += 1
+        else:
+            self.failures.append(what)
+            print("FAIL:", what, flush=True)
+
+    def finish(self):
+        print("%d passed, %d failed" % (self.passed, len(self.failures)))
+        sys.exit(1 if self.failures else 0)
+
+
+def request(port, method, path, token, body=None):
+    """One request to 127.0.0.1:port with a bearer token; returns (status, parsed JSON or None)."""
+    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
+    headers = {"Authorization": "Bearer " + token}
+    data = None
+    if body is not None:
+        data = json.dumps(body)
+        headers["Content-Type"] = "application/json"
+    conn.request(method, path, body=data, headers=headers)
+    r = conn.getresponse()
+    text = r.read().decode()
+    conn.close()
+    return r.status, (json.loads(text) if text else None)
