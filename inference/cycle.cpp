@@ -22,10 +22,10 @@ CycleResult run_cycle(const Domain& domain, const WorldState& state, const Cycle
     r.emotions.push_back({Emotion::kFear, 1.0, "no diagnosis explains what is seen: help is needed"});
     return r;
   }
-  r.decision = decide(domain, state, r.diagnosis, options.decision);
-  std::vector<GoalAction> goals = r.decision.chosen;
+  // The facts the decision rules match are also where the planner starts: gather them once.
   const FactBase facts = decision_facts(domain, state, r.diagnosis);
-  r.planning = plan(domain, facts, state.robot_at, goals, options.planning);
+  r.decision = decide(domain, facts, r.diagnosis, options.decision);
+  r.planning = plan(domain, facts, state.robot_at, r.decision.chosen, options.planning);
   if (r.decision.chosen.empty()) {
     r.emotions.push_back({Emotion::kFear, 1.0, "no goal action can be taken: help is needed"});
   } else if (!r.planning.found) {

@@ -150,9 +150,14 @@ class DecisionTreeSearch {
 
 DecisionResult decide(const Domain& domain, const WorldState& state, const DiagnosisResult& dx,
                       const DecisionOptions& options) {
+  return decide(domain, decision_facts(domain, state, dx), dx, options);
+}
+
+DecisionResult decide(const Domain& domain, const FactBase& facts, const DiagnosisResult& dx,
+                      const DecisionOptions& options) {
   const auto t0 = Clock::now();
   DecisionResult out;
-  out.candidates = candidate_goal_actions(domain, decision_facts(domain, state, dx));
+  out.candidates = candidate_goal_actions(domain, facts);
   std::vector<std::vector<const GoalAction*>> levels;
   std::vector<std::string> names;
   if (domain.decision.one_action_per_object) {

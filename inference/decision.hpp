@@ -49,6 +49,9 @@ struct DecisionOptions {
 
 DecisionResult decide(const Domain& domain, const WorldState& state, const DiagnosisResult& diagnosis,
                       const DecisionOptions& options = {});
+// The same on facts already gathered by decision_facts() (the cycle reuses them to plan).
+DecisionResult decide(const Domain& domain, const FactBase& facts, const DiagnosisResult& diagnosis,
+                      const DecisionOptions& options = {});
 
 // The original implementation's way, as a baseline: grade every subset of the candidates.
 DecisionResult decide_exhaustive(const Domain& domain, const WorldState& state,
