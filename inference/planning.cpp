@@ -593,10 +593,7 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   const auto t0 = Clock::now();
   PlanningResult out;
   out.algorithm = options.algorithm;
-  auto finish = [&]() -> PlanningResult&& {
-    out.stats.microseconds = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-    return std::move(out);
-  };
+  auto stamp = [&] { out.stats.microseconds = std::chrono::duration<double, std::micro>(Clock::now() - t0).count(); };
 
   Task task;
   task.risk = domain.planning.risk_weight;
@@ -615,14 +612,16 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     const GoalActionSchema* gs = domain.goal_action(g.action.functor);
     if (!gs) {
       out.problem = "no decomposition for goal action " + g.action.str();
-      return finish();
+      stamp();
+      return out;
     }
     Bindings b = bind_params(gs->params, g.action);
     if (!gs->where.empty()) {
       auto sols = initial.all_solutions(gs->where, {}, b);
       if (sols.empty()) {
         out.problem = "cannot decompose " + g.action.str() + ": nothing known satisfies its 'where'";
-        return finish();
+        stamp();
+        return out;
       }
       b = sols.front();
     }
@@ -631,7 +630,8 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
       const PrimitiveSchema* ps = domain.primitive(t.functor);
       if (!ps || !t.is_ground()) {
         out.problem = "goal action " + g.action.str() + " has an unknown or unbound step " + t.str();
-        return finish();
+        stamp();
+        return out;
       }
       const bool dup = std::any_of(task.bag.begin(), task.bag.end(), [&](const BagEntry& e) { return e.term == t; });
       if (dup) continue;
@@ -643,7 +643,8 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   Grounder grounder(domain, task);
   if (std::string err = grounder.ground(initial); !err.empty()) {
     out.problem = err;
-    return finish();
+    stamp();
+    return out;
   }
   task.robot = grounder.location_id(robot_at);
   Space space(task);
@@ -693,7 +694,8 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   if (!out.found) {
     out.problem = out.stats.exhausted ? "no valid ordering of the primitive actions reaches every goal"
                                       : "the planner stopped at its node budget without a plan";
-    return finish();
+    stamp();
+    return out;
   }
   State s = space.initial();
   Cost total = 0;
@@ -709,7 +711,8 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     out.plan.reward += op.reward;
   }
   out.plan.cost = static_cast<double>(total) / kUnits;
-  return finish();
+  stamp();
+  return out;
 }
 
 }  // namespace situate
