@@ -9,6 +9,7 @@
 
 #include "inference/diagnosis.hpp"
 #include "inference/generator.hpp"
+#include "tests/support/generated.hpp"
 #include "tests/support/paths.hpp"
 
 namespace situate {
@@ -80,11 +81,7 @@ class DiagnosisExact : public ::testing::Test {
  protected:
   Domain templ_ = testing::shipped_domain("supermarket");
 
-  GeneratedProblem make(const GeneratorSpec& spec) const {
-    auto g = generate_supermarket(templ_, spec);
-    if (!g) throw std::runtime_error(g.error().str());
-    return std::move(g).value();
-  }
+  GeneratedProblem make(const GeneratorSpec& spec) const { return testing::generated(templ_, spec); }
 };
 
 const GeneratorSpec kSmall[] = {

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "inference/cycle.hpp"
+#include "tests/support/generated.hpp"
 #include "tests/support/paths.hpp"
 
 namespace situate {
@@ -17,11 +18,7 @@ class Generator : public ::testing::Test {
  protected:
   Domain templ_ = testing::shipped_domain("supermarket");
 
-  GeneratedProblem make(const GeneratorSpec& spec) const {
-    auto g = generate_supermarket(templ_, spec);
-    if (!g) throw std::runtime_error(g.error().str());
-    return std::move(g).value();
-  }
+  GeneratedProblem make(const GeneratorSpec& spec) const { return testing::generated(templ_, spec); }
 };
 
 std::vector<std::string> seen_at(const WorldState& s) {
