@@ -23,6 +23,7 @@ class ListeningRobot final : public RobotPort {
   RobotResult release(const std::string& item) override { return robot_.release(item); }
   RobotResult say(const std::string& text) override { return robot_.say(text); }
   RobotResult face(Emotion emotion, double intensity) override { return robot_.face(emotion, intensity); }
+  std::optional<RobotWhereabouts> whereabouts() override { return robot_.whereabouts(); }
   ListenResult listen() override {
     if (heard_.empty()) return robot_.listen();
     ListenResult r{true, std::move(heard_.front())};

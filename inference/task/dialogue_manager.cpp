@@ -151,6 +151,10 @@ void DialogueManager::conclude(const Outcome& o) {
     if (try_arcs(f, o.event, o.event.str())) return;
     return lose_ground(o);
   }
+  if (o.failure == FailureKind::kStopped) {
+    reason_ = "stopped by the robot's reactive layer in " + f.at->id + ": " + o.detail + "; " + f.at->id + " again";
+    return;  // not a fault of the world: the next step performs the situation again
+  }
   if (const RecoveryProtocol* p = task_.protocol(o.failure)) {
     if (attempts_ < p->retries) {
       ++attempts_;
@@ -163,6 +167,7 @@ void DialogueManager::conclude(const Outcome& o) {
       for (const auto& a : p->actions) do_action(a, f);
   }
   if (try_arcs(f, o.event, o.event.str() + ": " + o.detail)) return;
+  if (o.failure == FailureKind::kRobotLost) return robot_lost(o);
   lose_ground(o);
 }
 
@@ -486,6 +491,10 @@ void DialogueManager::plan_step() {
               " done (" + cmd.str() + ")";
     return;
   }
+  if (o.failure == FailureKind::kStopped) {
+    reason_ = "stopped by the robot's reactive layer: " + o.detail + "; plan step " + cmd.str() + " again";
+    return;
+  }
   if (const RecoveryProtocol* p = task_.protocol(o.failure)) {
     if (attempts_ < p->retries) {
       ++attempts_;
@@ -498,6 +507,7 @@ void DialogueManager::plan_step() {
       for (const auto& a : p->actions) do_action(a, f);
   }
   attempts_ = 0;
+  if (o.failure == FailureKind::kRobotLost) return robot_lost(o);
   if (task_plan_) {
     task_plan_ = false;
     mode_ = Mode::kPerform;
@@ -512,11 +522,22 @@ void DialogueManager::plan_step() {
   inference_cycle("plan step " + cmd.str() + " of inference cycle " + std::to_string(cycles_) + ": " + o.detail);
 }
 
-void DialogueManager::ask_help(const std::string& reason) {
+// The robot's body is gone (no heartbeat): no hypothesis about the world explains that, so
+// there is no inference cycle; a person must look at the robot (fear, the help protocol).
+// What it was doing is kept: an answer other than give_up takes it up again at the command
+// that failed (the rest of a plan included).
+void DialogueManager::robot_lost(const Outcome& o) {
+  interrupted_ = Interrupted{mode_ == Mode::kPlan, task_plan_, lost_, cycles_, plan_, plan_index_};
+  ask_help("the robot is lost: " + o.detail, Term("check", {Term("robot")}));
+}
+
+void DialogueManager::ask_help(const std::string& reason, std::optional<Term> asked) {
   Frame& f = stack_.back();
   express(emotion_for(Moment::kHelpNeeded), 1.0, "the task cannot be completed: " + reason);
   Term question("help", {Term(f.at->id)});
-  if (f.at->command && f.at->command->arity() == 1) {
+  if (asked) {
+    question = std::move(*asked);
+  } else if (f.at->command && f.at->command->arity() == 1) {
     const Term arg = substitute(f.at->command->args[0], f.vars);
     if (domain_.item(arg.str())) question = Term("where", {arg});
   }
@@ -542,6 +563,23 @@ Result<bool> DialogueManager::answer_help(std::uint64_t id, const Term& answer) 
   mode_ = Mode::kPerform;
   status_ = DmStatus::kRunning;
   express(Emotion::kNeutral, 0.0, "help arrived: " + answer.str());
+  // The robot may have been restarted or moved while it was lost: it knows where it is.
+  if (auto w = robot_.whereabouts()) {
+    if (domain_.location(w->at)) state_.robot_at = w->at;
+    state_.holding = std::move(w->holding);
+  }
+  const std::optional<Interrupted> interrupted = std::exchange(interrupted_, std::nullopt);
+  if (interrupted && interrupted->in_plan && answer != Term("give_up")) {
+    plan_ = interrupted->plan;
+    plan_index_ = interrupted->plan_index;
+    task_plan_ = interrupted->task_plan;
+    lost_ = interrupted->lost;
+    cycles_ = interrupted->cycles;
+    mode_ = Mode::kPlan;
+    reason_ = "help answered with " + answer.str() + ": the plan goes on at step " + std::to_string(plan_index_ + 1) +
+              " of " + std::to_string(plan_.size());
+    return true;
+  }
   if (answer == Term("give_up")) {
     // The innermost sub-task is abandoned; its caller sees gave_up.
     while (stack_.size() > 1) {

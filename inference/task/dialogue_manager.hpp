@@ -128,7 +128,8 @@ class DialogueManager {
   void lose_ground(const Outcome& o);
   void inference_cycle(const std::string& trigger);
   void plan_step();
-  void ask_help(const std::string& reason);
+  void robot_lost(const Outcome& o);
+  void ask_help(const std::string& reason, std::optional<Term> question = std::nullopt);
   void do_action(const Term& a, Frame& f);
   void express(Emotion e, double intensity, std::string reason);
   void fail(std::string message);
@@ -165,6 +166,15 @@ class DialogueManager {
   std::vector<PlanStep> plan_;
   std::size_t plan_index_ = 0;
   bool task_plan_ = false;  // the plan belongs to a restock command, not to a cycle
+
+  // What the robot was doing when it was lost, to take up again when help arrives.
+  struct Interrupted {
+    bool in_plan = false, task_plan = false, lost = false;
+    int cycles = 0;
+    std::vector<PlanStep> plan;
+    std::size_t plan_index = 0;
+  };
+  std::optional<Interrupted> interrupted_;
 
   std::optional<HelpRequest> help_;
   std::uint64_t next_help_id_ = 1;

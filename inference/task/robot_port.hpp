@@ -3,6 +3,8 @@
 // or the simulated world). Every call is synchronous from the dialogue manager's point of
 // view and returns promptly: an implementation that waits on hardware does so behind this
 // interface, and one that cannot answer yet says so (listen) instead of blocking.
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,12 @@ struct SearchResult : RobotResult {
 struct InputEvent {
   Term content;
   std::string order_id;  // "" when the input is not an order
+};
+
+// What the robot itself reports of where it is and what each arm holds.
+struct RobotWhereabouts {
+  std::string at;                              // a location of the domain ("" unknown)
+  std::map<std::string, std::string> holding;  // arm -> item; arms not listed are free
 };
 
 struct ListenResult {
@@ -59,6 +67,10 @@ class RobotPort {
   virtual RobotResult face(Emotion emotion, double intensity) = 0;
   // The next thing heard, or heard == false when nothing is waiting. Never blocks.
   virtual ListenResult listen() = 0;
+  // Where the robot says it is and what it holds, when it can tell (nullopt: it cannot, or
+  // it is lost). The dialogue manager takes this over its own beliefs about the robot when
+  // help arrives, since a robot that was lost may have been restarted or moved by hand.
+  virtual std::optional<RobotWhereabouts> whereabouts() { return std::nullopt; }
 };
 
 }  // namespace situate

@@ -33,6 +33,8 @@ std::string to_string(FailureKind k) {
     case FailureKind::kNotGrasped: return "not_grasped";
     case FailureKind::kNavigationFailed: return "navigation_failed";
     case FailureKind::kNothingSeen: return "nothing_seen";
+    case FailureKind::kRobotLost: return "robot_lost";
+    case FailureKind::kStopped: return "stopped";
     case FailureKind::kOther: return "other";
   }
   return "other";
@@ -40,7 +42,8 @@ std::string to_string(FailureKind k) {
 
 std::optional<FailureKind> parse_failure_kind(std::string_view s) {
   for (FailureKind k : {FailureKind::kNone, FailureKind::kNotFound, FailureKind::kNotGrasped,
-                        FailureKind::kNavigationFailed, FailureKind::kNothingSeen, FailureKind::kOther})
+                        FailureKind::kNavigationFailed, FailureKind::kNothingSeen, FailureKind::kRobotLost,
+                        FailureKind::kStopped, FailureKind::kOther})
     if (to_string(k) == s) return k;
   return std::nullopt;
 }

@@ -47,8 +47,11 @@ enum class SituationKind { kSpeech, kListening, kPerception, kAction, kEmbedded,
 std::string to_string(SituationKind k);
 std::optional<SituationKind> parse_situation_kind(std::string_view s);
 
-// Why a robot command did not do what it was asked (the original's error manager's kinds).
-enum class FailureKind { kNone, kNotFound, kNotGrasped, kNavigationFailed, kNothingSeen, kOther };
+// Why a robot command did not do what it was asked (the original's error manager's kinds),
+// plus two the original could not see: the robot itself is lost (no heartbeat: its body is
+// gone, so no inference about the world helps), and the robot was stopped by its reactive
+// layer (an emergency or obstacle stop that acted without waiting for the dialogue manager).
+enum class FailureKind { kNone, kNotFound, kNotGrasped, kNavigationFailed, kNothingSeen, kRobotLost, kStopped, kOther };
 
 std::string to_string(FailureKind k);
 std::optional<FailureKind> parse_failure_kind(std::string_view s);

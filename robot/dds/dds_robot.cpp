@@ -34,8 +34,11 @@ std::int64_t now_ns() {
       .count();
 }
 
+// A failure made here: the robot is lost (kRobotLost), or it is there but did not answer in
+// time (kOther).
 RobotResult failure(std::string detail) {
-  return {FailureKind::kOther, std::move(detail), ""};
+  const bool lost = detail.rfind("robot lost", 0) == 0;
+  return {lost ? FailureKind::kRobotLost : FailureKind::kOther, std::move(detail), ""};
 }
 
 std::string ms_text(milliseconds d) {
@@ -342,6 +345,16 @@ std::optional<milliseconds> DdsRobot::silence() const {
 std::optional<RobotStatusView> DdsRobot::status() const {
   std::lock_guard lock(impl_->status_mu);
   return impl_->latest_status;
+}
+
+std::optional<RobotWhereabouts> DdsRobot::whereabouts() {
+  if (link() != RobotLink::kAlive) return std::nullopt;
+  const auto st = status();
+  if (!st) return std::nullopt;
+  RobotWhereabouts w{st->at, {}};
+  for (const auto& [arm, item] : st->arms)
+    if (!item.empty()) w.holding[arm] = item;
+  return w;
 }
 
 bool DdsRobot::wait_for_robot(milliseconds timeout) {

@@ -14,7 +14,8 @@
 //   robot at most lost_after + poll after the robot fell silent: 1.05 s with the defaults
 //   (about `poll` after a clean exit). A command issued while the robot is lost or was never
 //   seen waits at most `lost_after` for it to (re)appear, then fails.
-// - A failure made here has kind kOther and a detail starting "robot lost" or "timed out".
+// - A failure made here has kind kRobotLost and a detail starting "robot lost", or kind kOther
+//   and a detail starting "timed out" (the robot is there but did not answer in time).
 // - listen() never blocks. link() and status() may be called from any thread.
 #include <chrono>
 #include <cstdint>
@@ -64,6 +65,8 @@ class DdsRobot : public RobotPort {
   RobotResult say(const std::string& text) override;
   RobotResult face(Emotion emotion, double intensity) override;
   ListenResult listen() override;
+  // From the robot's latest status while it is alive; nullopt when it is lost or never seen.
+  std::optional<RobotWhereabouts> whereabouts() override;
 
   RobotLink link() const;
   // Time since the last heartbeat; nullopt when none has arrived.

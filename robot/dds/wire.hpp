@@ -125,6 +125,9 @@ inline situate_wire_Outcome to_wire(FailureKind k) {
       return situate_wire_OUTCOME_NAVIGATION_FAILED;
     case FailureKind::kNothingSeen:
       return situate_wire_OUTCOME_NOTHING_SEEN;
+    case FailureKind::kStopped:
+      return situate_wire_OUTCOME_STOPPED;
+    case FailureKind::kRobotLost:  // the commander's own finding; a robot never sends it
     case FailureKind::kOther:
       break;
   }
@@ -143,6 +146,8 @@ inline FailureKind from_wire(situate_wire_Outcome o) {
       return FailureKind::kNavigationFailed;
     case situate_wire_OUTCOME_NOTHING_SEEN:
       return FailureKind::kNothingSeen;
+    case situate_wire_OUTCOME_STOPPED:
+      return FailureKind::kStopped;
     case situate_wire_OUTCOME_OTHER:
       break;
   }

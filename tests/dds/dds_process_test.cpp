@@ -135,7 +135,7 @@ TEST(SimProcess, AKilledSimIsLostWithinTheBound) {
   // A command issued right after the kill: a failure within the bound, never a hang.
   auto r = robot.grasp("soup");
   const auto failed_after = Clock::now() - killed;
-  EXPECT_EQ(r.failure, FailureKind::kOther);
+  EXPECT_EQ(r.failure, FailureKind::kRobotLost);
   EXPECT_EQ(r.detail.rfind("robot lost", 0), 0u) << r.detail;
   EXPECT_EQ(robot.link(), RobotLink::kLost);
   // The stated bound: lost_after + poll = 1.05 s after the robot fell silent.

@@ -137,7 +137,7 @@ TEST_F(InProcess, ASilentRobotIsLostWithinTheBound) {
   EXPECT_LE(noticed, robot.options().lost_after + robot.options().poll + 150ms);
   const auto t0 = Clock::now();
   auto r = robot.move("shelf2");
-  EXPECT_EQ(r.failure, FailureKind::kOther);
+  EXPECT_EQ(r.failure, FailureKind::kRobotLost);
   EXPECT_EQ(r.detail.rfind("robot lost", 0), 0u) << r.detail;
   EXPECT_LE(Clock::now() - t0, robot.options().lost_after + 200ms);
   node.set_heartbeat(true);
@@ -154,7 +154,7 @@ TEST(DdsRobotAlone, NoRobotIsAFailureNotAHang) {
   EXPECT_EQ(robot.link(), RobotLink::kNeverSeen);
   const auto t0 = Clock::now();
   auto r = robot.grasp("soda");
-  EXPECT_EQ(r.failure, FailureKind::kOther);
+  EXPECT_EQ(r.failure, FailureKind::kRobotLost);
   EXPECT_EQ(r.detail.rfind("robot lost", 0), 0u) << r.detail;
   EXPECT_LE(Clock::now() - t0, 1s);
   EXPECT_FALSE(robot.listen().heard);

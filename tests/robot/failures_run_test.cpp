@@ -151,6 +151,48 @@ TEST(InjectedFailures, AnEmptySceneIsLookedAtAgain) {
   EXPECT_EQ(run.world.contents("customer"), (std::vector<std::string>{"soda"}));
 }
 
+// The robot's body gone (DdsRobot: no heartbeat) mid-plan: no inference cycle can explain
+// that, so fear and a help request at once; once a person has looked and answers, the
+// situation is performed again from where the robot says it is.
+TEST(RobotLost, MidPlanAsksForHelpAtOnceAndResumesOnTheAnswer) {
+  SimRun run("paper.json");
+  run.world.inject("move", FailureKind::kRobotLost, 1, "shelf2");  // cycle 1's plan goes there
+  run.paper_report_and_order("soda");
+  const HelpRequest help = expect_help(run);
+  EXPECT_THAT(help.reason, ::testing::HasSubstr("the robot is lost"));
+  EXPECT_EQ(help.question.str(), "check(robot)");
+  EXPECT_EQ(run.sink.all<CycleEvent>().size(), 1u) << "no cycle for a lost robot" << run.dump();
+  EXPECT_EQ(count_robot(run.sink, "move(shelf2)", FailureKind::kRobotLost), 1u);
+  ASSERT_TRUE(run.dm.answer_help(help.id, Term("resume")).ok());
+  EXPECT_THAT(run.dm.where().reason, ::testing::HasSubstr("the plan goes on at step 4 of 9"));
+  EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
+  EXPECT_EQ(run.sink.all<OrderEvent>().back().status, "delivered") << run.dump();
+  EXPECT_EQ(run.world.contents("customer"), (std::vector<std::string>{"soda"}));
+}
+
+TEST(RobotLost, GivingUpFailsTheOrderAndTheRobotServesOn) {
+  SimRun run("paper.json");
+  run.world.inject("search", FailureKind::kRobotLost, 1, "soda");
+  run.paper_report_and_order("soda");
+  const HelpRequest help = expect_help(run);
+  ASSERT_TRUE(run.dm.answer_help(help.id, Term("give_up")).ok());
+  EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
+  EXPECT_EQ(run.sink.all<OrderEvent>().back().status, "failed");
+  EXPECT_EQ(run.sink.all<CycleEvent>().size(), 0u) << run.dump();
+}
+
+// An emergency or obstacle stop from the robot's reactive layer is not a fault of the world:
+// no protocol, no cycle; the same command is performed again at the next step.
+TEST(ReactiveStop, AStoppedCommandIsPerformedAgain) {
+  SimRun run("paper.json");
+  run.world.inject("move", FailureKind::kStopped, 2, "shelf1");
+  run.paper_report_and_order("soda");
+  EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
+  EXPECT_EQ(count_robot(run.sink, "move(shelf1)", FailureKind::kStopped), 2u);
+  EXPECT_EQ(run.sink.all<CycleEvent>().size(), 2u) << "the paper's two cycles, no more";
+  EXPECT_EQ(run.world.contents("customer"), (std::vector<std::string>{"soda"}));
+}
+
 // Seeded move and grasp outcomes with the domain's probabilities: every run either delivers
 // or asks for help within the budget, and a give-up always ends it.
 TEST(SeededOutcomes, NoRunLoopsForever) {
