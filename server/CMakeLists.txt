@@ -9,7 +9,7 @@ find_package(Boost 1.81 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(prometheus-cpp CONFIG REQUIRED)
 add_library(situate_service STATIC
-  api.cpp application.cpp auth.cpp config.cpp http_message.cpp metrics.cpp openapi.cpp paths.cpp stream_hub.cpp)
+  api.cpp application.cpp auth.cpp config.cpp http_message.cpp metrics.cpp openapi.cpp paths.cpp sim_process.cpp stream_hub.cpp)
 target_include_directories(situate_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(situate_service PRIVATE SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(situate_service
@@ -18,6 +18,8 @@ target_link_libraries(situate_service
 
 add_executable(situate-server server_main.cpp http_server.cpp)
 target_link_libraries(situate-server PRIVATE situate_service situate_dds Boost::headers Threads::Threads situate_warnings)
+# --robot sim starts situate-sim beside the server.
+add_dependencies(situate-server situate-sim)
 # GCC 12's -Wnull-dereference fires on Asio's scheduler and shared_ptr code once inlined into
 # this TU (false positives inside system headers); it stays on everywhere else.
 set_source_files_properties(http_server.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <utility>
 
 #include "inference/task/dialogue_manager.hpp"
 #include "robot/sim/world.hpp"
@@ -33,6 +34,10 @@ json where_to_json(const WhereReport& w) {
           {"plan", w.plan}};
 }
 
+// How often an idle worker looks at an outside robot's link (well inside the robot's own
+// lost bound of 1.05 s, robot/dds/dds_robot.hpp).
+constexpr std::chrono::milliseconds kLinkPoll{100};
+
 Outcome store_failure(const Error& e) { return Outcome::fail(503, "unavailable", "storage: " + e.str()); }
 
 }  // namespace
@@ -46,6 +51,7 @@ struct Application::Worker final : EventSink {
   std::unique_ptr<ListeningRobot> robot;  // the world, plus what came in through the API
   std::unique_ptr<DialogueManager> dm;
   std::string world_name;
+  std::string link;     // the outside robot's link as last seen: alive, lost, never_seen
   bool poke = false;    // something changed: step once even though the dialogue manager waits
   bool broken = false;  // the dialogue manager threw; no further steps until a reset
 
@@ -106,6 +112,19 @@ struct Application::Worker final : EventSink {
     publish("robot", event_payload(e));
   }
 
+  // Tells every change of the outside robot's link as a robot event. True when it changed.
+  bool check_link() {
+    OutsideRobot* o = app.settings_.outside_control;
+    if (!o) return false;
+    std::string now = o->link();
+    if (now == link) return false;
+    const std::string was = std::exchange(link, now);
+    if (was.empty() && now == "alive") return true;  // as it should be from the start
+    on_robot(RobotEvent{"link", now == "alive" ? FailureKind::kNone : FailureKind::kRobotLost,
+                        "robot link: " + (was.empty() ? std::string("unknown") : was) + " -> " + now});
+    return true;
+  }
+
   void snapshot() {
     json s = json::object();
     json w = json::object();
@@ -130,6 +149,7 @@ struct Application::Worker final : EventSink {
       s["cycles"] = dm->total_cycles();
       s["error"] = dm->error();
       s["robot"]["kind"] = app.settings_.robot_kind;
+      s["robot"]["link"] = link.empty() ? "in_process" : link;
       s["world"] = world_name;
 
       w = {{"believed", s["beliefs"]}, {"observed", s["observations"]}, {"world", world_name}};
@@ -141,6 +161,10 @@ struct Application::Worker final : EventSink {
         w["true"] = truth;
         w["robot_at"] = world->robot_at();
         w["holding"] = holding;
+      } else if (auto truth = app.settings_.outside_control ? app.settings_.outside_control->truth() : std::nullopt) {
+        w["true"] = std::move(*truth);  // a simulator over DDS tells its truth
+        w["robot_at"] = st.robot_at;
+        w["holding"] = s["robot"]["holding"];
       } else {
         w["true"] = nullptr;
         w["robot_at"] = st.robot_at;
@@ -234,6 +258,7 @@ void Application::run_worker() {
       commands_.pop_front();
       busy_ = true;
       lk.unlock();
+      w.check_link();
       try {
         c(w);
       } catch (const std::exception& e) {
@@ -252,6 +277,7 @@ void Application::run_worker() {
         busy_ = true;
         lk.unlock();
         w.poke = false;
+        w.check_link();
         try {
           const DmStatus after = w.dm->step();
           // Running into "waiting for input": more input may already be queued; listen once more.
@@ -270,7 +296,13 @@ void Application::run_worker() {
     if (!stepped && commands_.empty()) {
       busy_ = false;
       idle_cv_.notify_all();
-      cv_.wait(lk, [&] { return stopping_ || !commands_.empty(); });
+      if (!settings_.outside_control) {
+        cv_.wait(lk, [&] { return stopping_ || !commands_.empty(); });
+      } else if (!cv_.wait_for(lk, kLinkPoll, [&] { return stopping_ || !commands_.empty(); })) {
+        lk.unlock();  // an outside robot may come and go while nothing else happens
+        if (w.check_link()) w.snapshot();
+        lk.lock();
+      }
     }
   }
   busy_ = false;
@@ -282,9 +314,11 @@ void Application::run_worker() {
 json Application::health() const {
   const std::chrono::duration<double> up = std::chrono::steady_clock::now() - started_;
   std::lock_guard lk(snap_mutex_);
+  json robot = settings_.outside_control ? settings_.outside_control->info() : json{{"kind", settings_.robot_kind}, {"link", "in_process"}};
   return {{"status", "ok"},
           {"version", "0.1.0"},
-          {"robot", "sim"},
+          {"robot", settings_.robot_kind},
+          {"robot_detail", std::move(robot)},
           {"uptime_s", up.count()},
           {"dm_status", dm_status_},
           {"emergency_stop", estop_.load()},
@@ -423,14 +457,32 @@ Outcome Application::reset(const std::string& world) {
     } else {
       std::cerr << "situate-server: cannot start a run: " << run.error().str() << "\n";
     }
+    if (settings_.outside_control) settings_.outside_control->reset_world(path);
     w.rebuild(std::move(spec), world);
     w.on_robot(RobotEvent{"reset(" + world + ")", FailureKind::kNone, "the world was reset to " + world});
   });
   return Outcome::ok({{"accepted", true}, {"world", world}}, 202);
 }
 
+void Application::robot_notice(std::string what, std::string detail, bool lost) {
+  post([what = std::move(what), detail = std::move(detail), lost](Worker& w) {
+    w.on_robot(RobotEvent{what, lost ? FailureKind::kRobotLost : FailureKind::kNone, detail});
+  });
+}
+
 Outcome Application::emergency_stop(bool engage) {
   estop_ = engage;  // at once: the worker checks it before every step
+  {
+    // ... and the state says so at once, not after the worker's next snapshot.
+    std::lock_guard lk(snap_mutex_);
+    if (state_) {
+      json s = json::parse(*state_, nullptr, false);
+      if (s.is_object()) {
+        s["emergency_stop"] = engage;
+        state_ = std::make_shared<const std::string>(s.dump());
+      }
+    }
+  }
   post([engage](Worker& w) {
     w.on_robot(RobotEvent{engage ? "emergency_stop" : "emergency_release", FailureKind::kNone,
                           engage ? "the operator stopped the robot" : "the operator released the emergency stop"});

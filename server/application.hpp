@@ -5,10 +5,9 @@
 // from a snapshot taken after every step, changes go in as commands the worker runs between
 // steps. Events go to the store (logged), the stream hub (pushed) and the metrics.
 //
-// The robot: with `sim` the simulated world of robot/sim/world.hpp runs in process behind the
-// RobotPort; with `dds` an outside robot (AppSettings::outside_robot: Golem-III or situate-sim
-// over Cyclone DDS) does. CONTRACT.md's sim as a child process over DDS is still to come;
-// nothing above the RobotPort changes for it.
+// The robot: an outside robot (AppSettings::outside_robot: Golem-III, or situate-sim as the
+// server's child process or on its own, over Cyclone DDS), or, with none given (tests), the
+// simulated world of robot/sim/world.hpp in process behind the same RobotPort.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -16,6 +15,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -36,6 +36,22 @@ namespace situate::server {
 class Metrics;
 class StreamHub;
 
+// What the application asks of an outside robot beyond the RobotPort (server_main.cpp
+// implements it over the DDS bridge and, for situate-sim, the child process).
+class OutsideRobot {
+ public:
+  virtual ~OutsideRobot() = default;
+  // "alive", "lost" or "never_seen". Any thread.
+  virtual std::string link() const = 0;
+  // A simulator's true world, {location: [items]}; nullopt for a real robot. Worker thread.
+  virtual std::optional<nlohmann::json> truth() = 0;
+  // For /api/v1/health: the kind of robot and, for a child simulator, its pid and restarts.
+  virtual nlohmann::json info() const = 0;
+  // The operator's reset to the world file `path`: a simulator starts again on it (this
+  // may take a few seconds); a real robot cannot be reset and ignores it. Worker thread.
+  virtual void reset_world(const std::string& path) = 0;
+};
+
 struct AppSettings {
   std::string domain_path;  // resolved paths
   std::string task_path;
@@ -47,6 +63,7 @@ struct AppSettings {
   // outliving the application; null: the simulated world runs in process. With an outside
   // robot the world file still gives the assistant's report, and the true world is unknown.
   situate::RobotPort* outside_robot = nullptr;
+  OutsideRobot* outside_control = nullptr;  // with outside_robot; may be null
   std::string robot_kind = "sim";
 };
 
@@ -82,6 +99,10 @@ class Application final : public AppFacade {
   Outcome answer_help(std::int64_t id, const Term& answer) override;
   Outcome reset(const std::string& world) override;
   Outcome emergency_stop(bool engage) override;
+
+  // Something that happened to the robot outside the dialogue (its process exited, was
+  // restarted): logged and pushed as a robot event. Any thread.
+  void robot_notice(std::string what, std::string detail, bool lost = false);
 
   struct Worker;  // the worker thread's own state (application.cpp)
 

@@ -4,16 +4,24 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <functional>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <unistd.h>
 
 #include "robot/dds/dds_robot.hpp"
+#include "robot/dds/loopback.hpp"
+#include "robot/sim/world.hpp"
+#include "schemas/domain_io.hpp"
+#include "schemas/task_io.hpp"
 #include "server/api.hpp"
 #include "server/application.hpp"
 #include "server/config.hpp"
 #include "server/http_server.hpp"
 #include "server/metrics.hpp"
 #include "server/paths.hpp"
+#include "server/sim_process.hpp"
 #include "server/stream_hub.hpp"
 #include "storage/store.hpp"
 
@@ -29,22 +37,26 @@ constexpr const char* kUsage = R"(usage: situate-server [options]
   --port N          port on 127.0.0.1 (0: pick a free port); prints
                     "listening on http://127.0.0.1:PORT" once it listens
   --db FILE         the SQLite database (created when missing)
-  --robot sim|dds   sim (the default): the simulated Golem-III of robot/sim/world.hpp, for
-                    now in this process behind the RobotPort (CONTRACT.md's child process
-                    situate-sim over DDS comes with issue 4). dds: whatever robot is on the
-                    DDS domain (Golem-III, or a situate-sim you started), over Cyclone DDS
-                    with deploy/cyclonedds-loopback.xml unless CYCLONEDDS_URI is set.
-  --dds-domain N    with --robot dds: the DDS domain id (default 0)
-  --dds-partition P with --robot dds: the robot's partition (default golem)
+  --robot sim|dds   sim (the default): starts situate-sim --world FILE as this server's child
+                    process and commands it over Cyclone DDS, exactly as the real robot;
+                    restarts it when it dies. dds: whatever robot is on the DDS domain
+                    (Golem-III, or a situate-sim you started). Both use
+                    deploy/cyclonedds-loopback.xml unless CYCLONEDDS_URI is set.
+  --dds-domain N    the DDS domain id (default 0)
+  --dds-partition P the robot's partition (default: golem with dds; sim-<pid> with sim, so
+                    that several servers on one machine never share a simulator)
   --world FILE      the world (default robot/sim/worlds/paper.json): with sim the true
                     world and the assistant's report, with dds the report only
   --domain FILE     the domain (default inference/domains/supermarket/domain.json)
   --task FILE       the task structure (default inference/domains/supermarket/task.json)
   --export-run ID   write run ID of the database as JSON on stdout and exit
+  --check-config F  check the configuration file F (schema, tokens, paths) and exit:
+                    0 and "ok" when it is good, 2 and the fault with its JSON pointer
   --help            this text
 
 Environment: SITUATE_OPERATOR_TOKEN and SITUATE_KIOSK_TOKEN, when set, replace the
-configured tokens of those roles. Relative paths are looked up in the current directory,
+configured tokens of those roles. SITUATE_SIM names the situate-sim program (default:
+beside this one). CYCLONEDDS_URI overrides the DDS configuration. Relative paths are looked up in the current directory,
 then in the source tree and beside the executable.
 )";
 
@@ -64,10 +76,78 @@ std::optional<long long> parse_number(const std::string& s) {
   }
 }
 
+// The robot outside the process as the application sees it: the DDS bridge, and for
+// `--robot sim` the child process that runs situate-sim.
+class DdsOutsideRobot final : public OutsideRobot {
+ public:
+  DdsOutsideRobot(dds::DdsRobot& robot, SimProcess* sim, std::string kind)
+      : robot_(robot), sim_(sim), kind_(std::move(kind)) {}
+
+  std::string link() const override { return dds::to_string(robot_.link()); }
+  std::optional<nlohmann::json> truth() override {
+    auto text = robot_.sim_truth();
+    if (!text) return std::nullopt;
+    auto j = nlohmann::json::parse(*text, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return std::nullopt;
+    return j;
+  }
+  nlohmann::json info() const override {
+    nlohmann::json j = {{"kind", kind_}, {"link", link()}, {"partition", robot_.options().partition},
+                        {"dds_domain", robot_.options().domain}};
+    if (const auto s = robot_.silence()) j["silence_ms"] = s->count();
+    if (sim_) {
+      j["sim_pid"] = sim_->pid();
+      j["sim_restarts"] = sim_->restarts();
+    }
+    return j;
+  }
+  void reset_world(const std::string& path) override {
+    if (!sim_) return;  // a real robot cannot be reset
+    sim_->restart_with_world(path);
+    robot_.wait_for_robot(std::chrono::seconds(10));
+  }
+
+ private:
+  dds::DdsRobot& robot_;
+  SimProcess* sim_;
+  std::string kind_;
+};
+
+// --check-config: the file itself, then everything it points at.
+int check_config(const std::string& path) {
+  auto c = load_config_file(resolve_path(path));
+  if (!c) {
+    std::cerr << "situate-server: " << c.error().str() << "\n";
+    return 2;
+  }
+  const ServerConfig& config = *c;
+  int faults = 0;
+  auto fault = [&](const std::string& what) {
+    std::cerr << "situate-server: " << path << ": " << what << "\n";
+    ++faults;
+  };
+  if (config.tokens.empty())
+    std::cerr << "situate-server: " << path
+              << ": no tokens (set SITUATE_OPERATOR_TOKEN and SITUATE_KIOSK_TOKEN when it runs)\n";
+  auto domain = load_domain_file(resolve_path(config.domain));
+  if (!domain) fault("/domain: " + domain.error().str());
+  if (auto task = load_task_file(resolve_path(config.task)); !task) fault("/task: " + task.error().str());
+  if (domain) {
+    if (auto world = sim::load_world_file(resolve_path(config.world), *domain); !world)
+      fault("/world: " + world.error().str());
+  }
+  if (!std::filesystem::is_directory(resolve_path(config.web_root)))
+    std::cerr << "situate-server: " << path << ": /web_root: no directory " << resolve_path(config.web_root)
+              << " (build the dashboard with make web); the API works without it\n";
+  if (faults) return 2;
+  std::cout << "ok: " << path << " (" << config.tokens.size() << " tokens, robot " << config.robot << ")\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::optional<std::string> config_path, port, db, robot, world, domain, task, export_run, dds_domain,
+  std::optional<std::string> config_path, port, db, robot, world, domain, task, export_run, dds_domain, check,
       dds_partition;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -85,11 +165,14 @@ int main(int argc, char** argv) {
                                        : a == "--export-run" ? &export_run
                                        : a == "--dds-domain" ? &dds_domain
                                        : a == "--dds-partition" ? &dds_partition
+                                       : a == "--check-config" ? &check
                                                              : nullptr;
     if (!slot) return usage_error("unknown option '" + a + "'");
     if (i + 1 >= argc) return usage_error(a + " needs a value");
     *slot = argv[++i];
   }
+
+  if (check) return check_config(*check);
 
   ServerConfig config;
   if (config_path) {
@@ -141,6 +224,7 @@ int main(int argc, char** argv) {
 
   if (config.robot != "sim" && config.robot != "dds") return usage_error("--robot must be sim or dds");
   dds::DdsRobotOptions dds_options;
+  if (config.robot == "sim") dds_options.partition = "sim-" + std::to_string(::getpid());
   if (dds_domain) {
     const auto d = parse_number(*dds_domain);
     if (!d || *d < 0 || *d > 232) return usage_error("--dds-domain must be 0..232");
@@ -154,27 +238,54 @@ int main(int argc, char** argv) {
     return usage_error(
         "no tokens: give a --config with tokens (deploy/situate.example.json) or set SITUATE_OPERATOR_TOKEN and "
         "SITUATE_KIOSK_TOKEN");
+  const std::string domain_path = resolve_path(config.domain);
+  const std::string world_path = resolve_path(config.world);
 
+  // The robot: over DDS in both cases; with sim, situate-sim is our child. The application
+  // learns of the child's exits and restarts through robot_notice (set once it exists).
+  if (dds::ensure_loopback_config().empty()) {
+    std::cerr << "situate-server: no DDS configuration: set CYCLONEDDS_URI or install deploy/cyclonedds-loopback.xml\n";
+    return 1;
+  }
   std::unique_ptr<dds::DdsRobot> dds_robot;
-  if (config.robot == "dds") {
-    try {
-      dds_robot = std::make_unique<dds::DdsRobot>(dds_options);
-    } catch (const std::exception& e) {
-      std::cerr << "situate-server: cannot open DDS: " << e.what() << "\n";
+  try {
+    dds_robot = std::make_unique<dds::DdsRobot>(dds_options);
+  } catch (const std::exception& e) {
+    std::cerr << "situate-server: cannot open DDS: " << e.what() << "\n";
+    return 1;
+  }
+  std::function<void(const SimProcessEvent&)> on_sim_event;
+  std::mutex sim_event_mu;
+  std::unique_ptr<SimProcess> sim;
+  if (config.robot == "sim") {
+    SimProcessOptions so;
+    so.program = SimProcess::find_program();
+    so.world = world_path;
+    so.args = {"--domain", domain_path, "--partition", dds_options.partition, "--dds-domain",
+               std::to_string(dds_options.domain)};
+    sim = std::make_unique<SimProcess>(so, [&](const SimProcessEvent& e) {
+      std::cerr << "situate-server: " << e.detail << (e.pid ? " (pid " + std::to_string(e.pid) + ")" : "") << "\n";
+      std::lock_guard lk(sim_event_mu);
+      if (on_sim_event) on_sim_event(e);
+    });
+    if (auto started = sim->start(); !started) {
+      std::cerr << "situate-server: " << started.error().str() << " (set SITUATE_SIM to its path)\n";
       return 1;
     }
-    // Not fatal: a robot that comes later is found then; until then commands fail as lost.
-    if (!dds_robot->wait_for_robot(std::chrono::seconds(5)))
-      std::cerr << "situate-server: no robot on DDS domain " << dds_options.domain << " partition '"
-                << dds_options.partition << "' yet\n";
   }
+  // Not fatal: a robot that comes later is found then; until then commands fail as lost.
+  if (!dds_robot->wait_for_robot(std::chrono::seconds(config.robot == "sim" ? 15 : 5)))
+    std::cerr << "situate-server: no robot on DDS domain " << dds_options.domain << " partition '"
+              << dds_options.partition << "' yet\n";
+  DdsOutsideRobot outside(*dds_robot, sim.get(), config.robot);
 
   AppSettings app_settings;
   app_settings.outside_robot = dds_robot.get();
+  app_settings.outside_control = &outside;
   app_settings.robot_kind = config.robot;
-  app_settings.domain_path = resolve_path(config.domain);
+  app_settings.domain_path = domain_path;
   app_settings.task_path = resolve_path(config.task);
-  app_settings.world_path = resolve_path(config.world);
+  app_settings.world_path = world_path;
   app_settings.worlds_dir = std::filesystem::path(app_settings.world_path).parent_path().string();
   app_settings.step_delay_ms = config.step_delay_ms;
   app_settings.run_config = {{"robot", config.robot}, {"world", app_settings.world_path}, {"task", app_settings.task_path}};
@@ -192,6 +303,13 @@ int main(int argc, char** argv) {
     std::cerr << "situate-server: " << app.error().str() << "\n";
     return 2;
   }
+  {
+    std::lock_guard lk(sim_event_mu);
+    on_sim_event = [a = app->get()](const SimProcessEvent& e) {
+      a->robot_notice("sim_process", e.detail + (e.pid ? " (pid " + std::to_string(e.pid) + ")" : ""),
+                      e.what == "exited");
+    };
+  }
   Api api(**app, config, &metrics);
   ServerOptions options;
   options.address = config.address;
@@ -208,8 +326,14 @@ int main(int argc, char** argv) {
   std::cout << "listening on http://" << config.address << ":" << *bound << std::endl;
   server.run();  // until SIGINT / SIGTERM
 
-  // The I/O is done: let the worker finish its step, then write what is queued.
+  // The I/O is done: let the worker finish its step, then write what is queued; the
+  // simulator goes last (the worker may be waiting on a command to it).
   (*app)->stop();
+  {
+    std::lock_guard lk(sim_event_mu);
+    on_sim_event = nullptr;
+  }
+  if (sim) sim->stop();
   (*store)->stop();
   std::cerr << "situate-server: stopped\n";
   return 0;

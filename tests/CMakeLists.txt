@@ -42,6 +42,10 @@ set_tests_properties(situate_server_api PROPERTIES TIMEOUT 180)
 add_test(NAME situate_server_crash
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/crash_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-server ${PROJECT_SOURCE_DIR} 5)
 set_tests_properties(situate_server_crash PROPERTIES TIMEOUT 300)
+# --robot sim: situate-sim as the server's child over DDS; killed mid-task, restarted, resumed.
+add_test(NAME situate_sim_child
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/sim_child_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+set_tests_properties(situate_sim_child PROPERTIES TIMEOUT 300)
 # The paper's whole run over two processes: situate-server --robot dds and situate-sim.
 add_test(NAME situate_dds_paper_run
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/dds_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})

@@ -96,6 +96,9 @@ struct DdsRobot::Impl {
   Listener status_listener;
   Topic<situate_wire_RobotStatus> status_topic;
   Reader<situate_wire_RobotStatus> status_reader;
+  Topic<situate_wire_SimTruth> truth_topic;
+  Reader<situate_wire_SimTruth> truth_reader;
+  std::optional<std::string> truth;
 
   std::uint64_t next_id;
   std::deque<InputEvent> heard;
@@ -124,7 +127,9 @@ struct DdsRobot::Impl {
                          with_heartbeat_callbacks(heartbeat_listener)),
         status_listener(this),
         status_topic(participant, topic::kStatus, status_qos()),
-        status_reader(sub, status_topic, status_qos(), with_status_callback(status_listener)) {
+        status_reader(sub, status_topic, status_qos(), with_status_callback(status_listener)),
+        truth_topic(participant, topic::kSimTruth, status_qos()),
+        truth_reader(sub, truth_topic, status_qos()) {
     std::random_device rd;
     next_id = (static_cast<std::uint64_t>(rd()) << 32) | 1;
   }
@@ -355,6 +360,11 @@ std::optional<RobotWhereabouts> DdsRobot::whereabouts() {
   for (const auto& [arm, item] : st->arms)
     if (!item.empty()) w.holding[arm] = item;
   return w;
+}
+
+std::optional<std::string> DdsRobot::sim_truth() {
+  impl_->truth_reader.take_each([&](const situate_wire_SimTruth& t) { impl_->truth = from_wire(t.contents_json); });
+  return impl_->truth;
 }
 
 bool DdsRobot::wait_for_robot(milliseconds timeout) {

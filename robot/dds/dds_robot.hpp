@@ -72,6 +72,9 @@ class DdsRobot : public RobotPort {
   // Time since the last heartbeat; nullopt when none has arrived.
   std::optional<std::chrono::milliseconds> silence() const;
   std::optional<RobotStatusView> status() const;
+  // A simulator's true world as it last published it (a JSON object {location: [items]}),
+  // nullopt for a real robot or before the first. Call from one thread at a time.
+  std::optional<std::string> sim_truth();
   // Blocks until the robot is alive and every command topic is matched both ways, or timeout.
   bool wait_for_robot(std::chrono::milliseconds timeout);
   const DdsRobotOptions& options() const { return options_; }

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "robot/dds/loopback.hpp"
 #include "robot/dds/wire.hpp"
 
@@ -29,6 +31,7 @@ struct RobotSide {
   Topic<situate_wire_RobotStatus> t_status;
   Topic<situate_wire_Heartbeat> t_heartbeat;
   Topic<situate_wire_SimControl> t_control;
+  Topic<situate_wire_SimTruth> t_truth;
   Reader<situate_wire_NavigationGoal> goals;
   Reader<situate_wire_PerceptionRequest> perception;
   Reader<situate_wire_ManipulationCommand> manipulation;
@@ -42,6 +45,7 @@ struct RobotSide {
   Writer<situate_wire_SpeechIn> speech_in;
   Writer<situate_wire_RobotStatus> status;
   Writer<situate_wire_Heartbeat> heartbeat;
+  Writer<situate_wire_SimTruth> truth;
   Entity waitset;
 
   RobotSide(std::uint32_t domain, const std::string& partition)
@@ -61,6 +65,7 @@ struct RobotSide {
         t_status(participant, topic::kStatus, status_qos()),
         t_heartbeat(participant, topic::kHeartbeat, heartbeat_qos()),
         t_control(participant, topic::kSimControl, command_qos()),
+        t_truth(participant, topic::kSimTruth, status_qos()),
         goals(sub, t_goal, command_qos()),
         perception(sub, t_perc, command_qos()),
         manipulation(sub, t_manip, command_qos()),
@@ -74,6 +79,7 @@ struct RobotSide {
         speech_in(pub, t_speech_in, speech_in_qos()),
         status(pub, t_status, status_qos()),
         heartbeat(pub, t_heartbeat, heartbeat_qos()),
+        truth(pub, t_truth, status_qos()),
         waitset(dds_create_waitset(participant.get()), "create waitset") {
     // Wake on data on any command reader; each reader is its own status condition.
     for (dds_entity_t r : {goals.get(), perception.get(), manipulation.get(), faces.get(),
@@ -107,6 +113,16 @@ class Simulator {
     s.arms._release = false;
     s.state = wire_str(state);
     dds_.status.write(s);
+    publish_truth();
+  }
+
+  // The true contents of every location, after every command (only a simulator can).
+  void publish_truth() {
+    nlohmann::json contents = nlohmann::json::object();
+    for (const auto& l : domain_.locations) contents[l.id] = world_.contents(l.id);
+    const std::string text = contents.dump();
+    situate_wire_SimTruth t{wire_str(name_), wire_str(text)};
+    dds_.truth.write(t);
   }
 
   // Executes every waiting command; true when any was executed.

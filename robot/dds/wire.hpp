@@ -51,6 +51,7 @@ SITUATE_DDS_TOPIC_TYPE(SpeechIn);
 SITUATE_DDS_TOPIC_TYPE(RobotStatus);
 SITUATE_DDS_TOPIC_TYPE(Heartbeat);
 SITUATE_DDS_TOPIC_TYPE(SimControl);
+SITUATE_DDS_TOPIC_TYPE(SimTruth);
 #undef SITUATE_DDS_TOPIC_TYPE
 
 namespace topic {
@@ -67,6 +68,7 @@ inline constexpr const char* kSpeechIn = "situate/speech/in";
 inline constexpr const char* kStatus = "situate/status";
 inline constexpr const char* kHeartbeat = "situate/heartbeat";
 inline constexpr const char* kSimControl = "situate/sim/control";
+inline constexpr const char* kSimTruth = "situate/sim/truth";
 }  // namespace topic
 
 inline constexpr std::chrono::milliseconds kHeartbeatPeriod{100};

@@ -287,7 +287,7 @@ def main():
     binary = os.path.abspath(sys.argv[1])
     with tempfile.TemporaryDirectory(prefix="situate-api-") as tmp:
         r = subprocess.run([binary, "--help"], capture_output=True, text=True, timeout=10)
-        check(r.returncode == 0 and "--robot" in r.stdout and "in this process" in r.stdout, "--help")
+        check(r.returncode == 0 and "--robot" in r.stdout and "starts situate-sim --world" in r.stdout, "--help")
         r = subprocess.run([binary, "--robot", "dds", "--dds-domain", "999", "--port", "0", "--db",
                             os.path.join(tmp, "x.db")], capture_output=True, text=True, timeout=10,
                            env=dict(os.environ, SITUATE_OPERATOR_TOKEN=OPERATOR))

@@ -61,7 +61,8 @@ def main():
                                                       "move(customer)", "release(soda)"], "the paper's first plan")
                 check(cycles[1]["chosen"]["decision"] == ["bring(soda,shelf3)"], "the second cycle finds the soda on shelf3")
             st, j = request(port, "GET", "/api/v1/world", OPERATOR)
-            check(st == 200 and j["true"] is None, "over DDS the true world is not the server's to know")
+            check(st == 200 and (j["true"] or {}).get("customer") == ["soda"],
+                  "a simulator tells its true world over DDS (situate/sim/truth): the soda is with the customer")
         finally:
             for p in (server, sim):
                 p.send_signal(signal.SIGTERM)
