@@ -17,15 +17,34 @@ CycleResult run_cycle(const Domain& domain, const WorldState& state, const Cycle
                           "an adverse condition is still present: inference cycle " +
                               std::to_string(options.cycle_number) + " continues"});
   }
-  r.diagnosis = diagnose(domain, state);
+  // The cycle's stop condition reaches every stage that has none of its own.
+  auto with_stop = [&](auto stage_options) {
+    if (!stage_options.stop.active()) stage_options.stop = options.stop;
+    return stage_options;
+  };
+  StopCheck stop(options.stop);
+  auto stopped = [&](const std::string& stage_reason) {
+    r.stopped = !stage_reason.empty() ? stage_reason : (stop.stopped_now() ? stop.reason() : "");
+    if (r.stopped.empty()) return false;
+    r.emotions.push_back({Emotion::kFear, 1.0, "the inference cycle was stopped (" + r.stopped + ")"});
+    return true;
+  };
+  auto stop_reason = [](const std::string& problem) {
+    return problem == "cancelled" || problem == "deadline" ? problem : std::string();
+  };
+  if (stopped("")) return r;
+  r.diagnosis = diagnose(domain, state, with_stop(options.diagnosis));
+  if (stopped(r.diagnosis.found ? "" : stop_reason(r.diagnosis.problem))) return r;
   if (!r.diagnosis.found) {
     r.emotions.push_back({Emotion::kFear, 1.0, "no diagnosis explains what is seen: help is needed"});
     return r;
   }
   // The facts the decision rules match are also where the planner starts: gather them once.
   const FactBase facts = decision_facts(domain, state, r.diagnosis);
-  r.decision = decide(domain, facts, r.diagnosis, options.decision);
-  r.planning = plan(domain, facts, state.robot_at, r.decision.chosen, options.planning);
+  r.decision = decide(domain, facts, r.diagnosis, with_stop(options.decision));
+  if (stopped("")) return r;
+  r.planning = plan(domain, facts, state.robot_at, r.decision.chosen, with_stop(options.planning));
+  if (!r.planning.found && stopped(stop_reason(r.planning.problem))) return r;
   if (r.decision.chosen.empty()) {
     r.emotions.push_back({Emotion::kFear, 1.0, "no goal action can be taken: help is needed"});
   } else if (!r.planning.found) {

@@ -12,8 +12,13 @@ namespace situate {
 
 struct CycleOptions {
   int cycle_number = 1;  // 1 for the first cycle after losing ground; later ones show anger
+  DiagnosisOptions diagnosis;
   DecisionOptions decision;
   PlanningOptions planning;
+  // Deadline and cancel flag for the whole cycle: every stage whose own `stop` is not set
+  // gets this one, and the cycle checks it between stages. A stopped cycle ends where it was
+  // (CycleResult::stopped says why) with fear, like a cycle that found no plan.
+  StopCondition stop;
 };
 
 struct CycleResult {
@@ -21,6 +26,7 @@ struct CycleResult {
   DecisionResult decision;
   PlanningResult planning;
   std::vector<EmotionEvent> emotions;
+  std::string stopped;  // "", "cancelled" or "deadline"
   bool ok() const { return diagnosis.found && planning.found; }
   double microseconds() const {
     return diagnosis.stats.microseconds + decision.stats.microseconds + planning.stats.microseconds;

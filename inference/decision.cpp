@@ -148,6 +148,55 @@ class DecisionTreeSearch {
 };
 }  // namespace
 
+namespace {
+// The decision without the tree: a path's worth is a sum over levels, one term per level, so
+// the best path takes the best option at every level on its own, and the first in tree order
+// among a level's equals (candidates in rule order, "none" last) gives the tree's tie-break.
+// Linear in the candidates. The tree kept for display is the chosen path with each level's
+// alternatives beside it.
+void decide_separable(const std::vector<std::vector<const GoalAction*>>& levels,
+                      const std::vector<std::string>& names, DecisionResult& out) {
+  std::int32_t parent = -1;
+  double score = 0.0;
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    ++out.stats.expanded;
+    const GoalAction* best = nullptr;  // none
+    double best_bonus = 0.0;
+    bool have = false;
+    for (const auto* g : levels[l])
+      if (!have || g->bonus > best_bonus) {
+        best = g;
+        best_bonus = g->bonus;
+        have = true;
+      }
+    if (have && best_bonus < 0.0) best = nullptr;  // "none" (worth 0) beats a negative bonus
+    std::int32_t chosen = -1;
+    auto child = [&](const GoalAction* g) {
+      TreeNode n;
+      n.parent = parent;
+      n.label = g ? g->action.str() : "none";
+      if (!g) n.note = "nothing for " + names[l];
+      n.score = score + (g ? g->bonus : 0.0);
+      if (g) n.values["bonus"] = g->bonus;
+      n.complete = l + 1 == levels.size();
+      ++out.stats.generated;
+      const std::int32_t id = out.tree.add(std::move(n));
+      if (g == best) chosen = id;
+    };
+    for (const auto* g : levels[l]) child(g);
+    child(nullptr);
+    if (best) {
+      out.chosen.push_back(*best);
+      score += best->bonus;
+    }
+    out.tree.chosen.push_back(chosen);
+    parent = chosen;
+  }
+  out.score = score;
+  out.stats.peak_nodes = out.tree.nodes.size();
+}
+}  // namespace
+
 DecisionResult decide(const Domain& domain, const WorldState& state, const DiagnosisResult& dx,
                       const DecisionOptions& options) {
   return decide(domain, decision_facts(domain, state, dx), dx, options);
@@ -177,15 +226,20 @@ DecisionResult decide(const Domain& domain, const FactBase& facts, const Diagnos
   }
   double paths = 1.0;
   for (const auto& l : levels) paths *= static_cast<double>(l.size() + 1);
-  DecisionTreeSearch search(std::move(levels), std::move(names),
-                            paths > static_cast<double>(options.full_tree_limit), out);
-  search.run();
+  if (paths > static_cast<double>(options.full_tree_limit)) {
+    decide_separable(levels, names, out);
+  } else {
+    DecisionTreeSearch search(std::move(levels), std::move(names), false, out);
+    search.run();
+    out.stats.peak_nodes = out.tree.nodes.size();
+  }
   out.stats.memory_bytes = out.tree.nodes.capacity() * sizeof(TreeNode);
   out.stats.microseconds = micros_since(t0);
   return out;
 }
 
-DecisionResult decide_exhaustive(const Domain& domain, const WorldState& state, const DiagnosisResult& dx) {
+DecisionResult decide_exhaustive(const Domain& domain, const WorldState& state, const DiagnosisResult& dx,
+                                 const DecisionOptions& options) {
   const auto t0 = Clock::now();
   DecisionResult out;
   out.candidates = candidate_goal_actions(domain, decision_facts(domain, state, dx));
@@ -194,9 +248,14 @@ DecisionResult decide_exhaustive(const Domain& domain, const WorldState& state, 
     out.stats.exhausted = false;
     return out;
   }
+  StopCheck stop(options.stop, 4096);
   double best = -1.0;
   std::uint64_t best_mask = 0;
   for (std::uint64_t mask = 0; mask < (std::uint64_t{1} << n); ++mask) {
+    if (stop.stopped()) {
+      out.stats.exhausted = false;
+      break;
+    }
     ++out.stats.expanded;
     double s = 0.0;
     bool ok = true;
@@ -215,6 +274,7 @@ DecisionResult decide_exhaustive(const Domain& domain, const WorldState& state, 
   for (std::size_t i = 0; i < n; ++i)
     if (best_mask >> i & 1U) out.chosen.push_back(out.candidates[i]);
   out.score = std::max(best, 0.0);
+  out.stats.peak_nodes = 1;  // one subset at a time
   out.stats.microseconds = micros_since(t0);
   return out;
 }

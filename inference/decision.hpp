@@ -8,8 +8,10 @@
 // recent first); at each level the robot takes one of that object's candidates or none, so
 // no two actions fall on the same object. A path is worth the sum of its bonuses; the best
 // path is the decision. Ties go to the first path in tree order (candidates in rule order,
-// "none" last). Small trees are built whole; larger ones are searched by branch and bound,
-// which returns the same decision.
+// "none" last). Small trees are built whole; in larger ones the score is separable by level
+// (one term per object), so the best option of each level on its own is the decision: linear
+// in the candidates instead of the product of the level sizes (or 2^n subsets for the
+// original's power set), and the same decision (tests/inference/decision_separable_test.cpp).
 #include <map>
 #include <string>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "inference/domain.hpp"
 #include "inference/knowledge.hpp"
 #include "inference/state.hpp"
+#include "inference/stop.hpp"
 #include "inference/tree.hpp"
 
 namespace situate {
@@ -45,6 +48,7 @@ std::vector<GoalAction> candidate_goal_actions(const Domain& domain, const FactB
 
 struct DecisionOptions {
   std::size_t full_tree_limit = 4096;  // build the whole tree up to this many paths
+  StopCondition stop;  // polled by the power set baseline (the others are linear or bounded)
 };
 
 DecisionResult decide(const Domain& domain, const WorldState& state, const DiagnosisResult& diagnosis,
@@ -54,7 +58,8 @@ DecisionResult decide(const Domain& domain, const FactBase& facts, const Diagnos
                       const DecisionOptions& options = {});
 
 // The original implementation's way, as a baseline: grade every subset of the candidates.
+// Stopped by options.stop: stats.exhausted = false, the best subset graded so far.
 DecisionResult decide_exhaustive(const Domain& domain, const WorldState& state,
-                                 const DiagnosisResult& diagnosis);
+                                 const DiagnosisResult& diagnosis, const DecisionOptions& options = {});
 
 }  // namespace situate

@@ -148,11 +148,14 @@ class DiagnosisSearch {
     budget_ = spec_.max_tree_nodes;
     display_ = false;
     expand(-1);
+    if (stopped()) return;
     out_.found = have_best_;
     if (best_node_ >= 0) out_.tree.chosen = out_.tree.path_to(best_node_);
   }
 
   void run(const DiagnosisOptions& options) {
+    stop_ = StopCheck(options.stop);
+    if (stop_.stopped_now()) return (void)stopped();
     if (!prepare()) return;
     if (options.method == DiagnosisMethod::kFullTree || !prepare_exact()) return run_full_tree();
     run_exact(options.display_nodes);
@@ -267,7 +270,18 @@ class DiagnosisSearch {
   }
 
   // ---- the tree ---------------------------------------------------------------------
+  // Stopped from outside: no answer, and why. The display tree is not polled (it is bounded
+  // by display_nodes and the answer is known by then).
+  bool stopped() {
+    if (stop_.reason().empty()) return false;
+    out_.found = false;
+    out_.problem = stop_.reason();
+    out_.stats.exhausted = false;
+    return true;
+  }
+
   bool budget_left() {
+    if (!display_ && stop_.stopped()) return false;
     if (out_.tree.nodes.size() < budget_) return true;
     out_.tree.truncated = true;
     if (!display_) out_.stats.exhausted = false;  // a display tree's cut costs no exactness
@@ -924,6 +938,7 @@ class DiagnosisSearch {
   }
 
   void branch(std::size_t i) {
+    if (stop_.stopped()) return;
     ++out_.stats.expanded;
     if (i == choices_.size()) return leaf();
     const Choice& ch = choices_[i];
@@ -959,6 +974,7 @@ class DiagnosisSearch {
   void run_exact(std::size_t display_nodes) {
     mask_ = base_mask_;
     branch(0);
+    if (stopped()) return;
     const std::size_t searched = leaves_;
     const StageStats bb = out_.stats;
     if (!have_inc_) {  // every assignment is a hypothesis, so this cannot happen
@@ -1054,6 +1070,7 @@ class DiagnosisSearch {
   double value_ = 0.0;
   std::size_t leaves_ = 0;
   bool have_inc_ = false;
+  StopCheck stop_{StopCondition{}};
   Incumbent inc_;
   std::size_t budget_ = 0;
   bool display_ = false;
@@ -1102,6 +1119,8 @@ DiagnosisResult diagnose(const Domain& domain, const WorldState& state, const Di
   DiagnosisSearch search(domain, state, out);
   search.run(options);
   out.stats.memory_bytes += out.tree.nodes.capacity() * sizeof(TreeNode);
+  // The tree is what the search stores (the exact method's own state is one path of choices).
+  out.stats.peak_nodes = std::max(out.stats.peak_nodes, out.tree.nodes.size());
   out.stats.microseconds =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return out;

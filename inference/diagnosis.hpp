@@ -54,6 +54,7 @@
 
 #include "inference/domain.hpp"
 #include "inference/state.hpp"
+#include "inference/stop.hpp"
 #include "inference/tree.hpp"
 
 namespace situate {
@@ -94,6 +95,7 @@ struct DiagnosisOptions {
   DiagnosisMethod method = DiagnosisMethod::kExact;
   // kExact: the tree is kept for display only, up to this many nodes plus the chosen path.
   std::size_t display_nodes = 2000;
+  StopCondition stop;  // deadline and cancel flag: found = false, problem "cancelled"/"deadline"
 };
 
 // kExact: `stats` counts the branch-and-bound nodes, `hypotheses` its complete assignments

@@ -82,6 +82,7 @@ Result<GeneratedProblem> generate_supermarket(const Domain& templ, const Generat
   if (K + U > N) return bad_spec("misplaced + unreported exceeds the items");
   if (R > N - U) return bad_spec("more requests than reported items");
   if (K > 0 && S < 2) return bad_spec("an item can only be misplaced with two shelves or more");
+  if (spec.restock < 0) return bad_spec("restock must not be negative");
 
   Rng rng(spec.seed);
   GeneratedProblem out;
@@ -133,6 +134,33 @@ Result<GeneratedProblem> generate_supermarket(const Domain& templ, const Generat
   for (int j = 0; j < N; ++j)
     if (where[static_cast<std::size_t>(j)] == at) obs.seen.push_back(Term(item_id(j)));
   out.state.observations.push_back(std::move(obs));
+  // The warehouse stock is drawn last, so that W does not change the rest of the problem.
+  for (int j = N; j < N + spec.restock; ++j) {
+    Item it;
+    it.id = item_id(j);
+    it.category = out.domain.categories[static_cast<std::size_t>(j % S)].id;
+    it.attributes["grasp_success"] = 0.15 + 0.05 * rng.below(17);
+    out.domain.items.push_back(std::move(it));
+    out.state.facts.push_back(Term("believed_at", {Term(item_id(j)), Term("warehouse")}));
+    out.truth.push_back({item_id(j), "warehouse"});
+  }
+  return out;
+}
+
+PlanProblem restock_problem(const GeneratedProblem& store) {
+  PlanProblem out;
+  out.domain = store.domain;
+  out.facts = out.domain.static_facts();
+  out.robot_at = "warehouse";
+  out.facts.add(Term("robot_at", {Term(out.robot_at)}));
+  for (const auto& f : store.state.facts) {
+    out.facts.add(f);
+    if (f.functor != "believed_at" || f.args.size() != 2 || f.args[1].str() != "warehouse") continue;
+    const std::string item = f.args[0].str();
+    const std::string home = out.domain.home_of(item);
+    if (home.empty() || home == "warehouse") continue;
+    out.goals.push_back(GoalAction{Term("rearrange", {Term(item), Term(home)}), item, 0.0, "restock"});
+  }
   return out;
 }
 

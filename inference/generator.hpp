@@ -26,6 +26,7 @@ struct GeneratorSpec {
   int unreported = 1;  // U: items placed without being reported
   int requests = 1;    // R: items customers ask for (reported ones), R >= 1
   std::uint64_t seed = 1;
+  int restock = 0;     // W: further items waiting in the warehouse (last: specs list S, N, K, U, R, seed)
 };
 
 struct GeneratedProblem {
@@ -43,6 +44,9 @@ struct GeneratedProblem {
 // shelf; in truth K of them are on another shelf and the U unreported ones on random shelves.
 // The first request is a misplaced item when K > 0; the robot stands at that item's reported
 // shelf and observes its true contents (the paper's moment of failure).
+// With W > 0 the store has W more items, item(N+1)..item(N+W), known to be in the warehouse
+// (state facts believed_at(I,warehouse)); the cycle leaves them alone, restock_problem() plans
+// carrying them.
 // Errors (a value, not a crash) when the counts do not fit: K + U > N, R > N - U, K > 0 with
 // one shelf, non-positive S, N or R.
 Result<GeneratedProblem> generate_supermarket(const Domain& templ, const GeneratorSpec& spec);
@@ -65,5 +69,10 @@ struct PlanProblemSpec {
 };
 
 Result<PlanProblem> plan_problem(const Domain& templ, const PlanProblemSpec& spec);
+
+// Restocking: the robot at the warehouse, every item believed there carried to its home shelf
+// (one rearrange goal each, as the dialogue manager's restock does). A pickup-and-delivery
+// problem for the two arms.
+PlanProblem restock_problem(const GeneratedProblem& store);
 
 }  // namespace situate

@@ -4,11 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
-#include <queue>
-#include <unordered_map>
+#include <unordered_set>
 
 namespace situate {
 
@@ -18,6 +18,7 @@ std::optional<SearchAlgorithm> parse_algorithm(std::string_view n) {
   if (n == "astar" || n == "a*") return SearchAlgorithm::kAstar;
   if (n == "exhaustive") return SearchAlgorithm::kExhaustive;
   if (n == "permutations") return SearchAlgorithm::kPermutations;
+  if (n == "anytime") return SearchAlgorithm::kAnytime;
   return std::nullopt;
 }
 
@@ -28,6 +29,7 @@ std::string to_string(SearchAlgorithm a) {
     case SearchAlgorithm::kAstar: return "astar";
     case SearchAlgorithm::kExhaustive: return "exhaustive";
     case SearchAlgorithm::kPermutations: return "permutations";
+    case SearchAlgorithm::kAnytime: return "anytime";
   }
   return "?";
 }
@@ -238,6 +240,16 @@ class Space {
   explicit Space(const Task& t) : t_(t), nf_(t.facts.size()) {
     words_ = (nf_ + t.bag.size() + 63) / 64;
     precompute_heuristic();
+    // Tables for the inner loop (it ran string compares and a scan of every fact per step).
+    for (std::size_t f = 0; f < nf_; ++f)
+      if (t.carried[f]) carried_.push_back(f);
+    const std::size_t nb = t.bag.size();
+    blocked_.assign(nb * nb, 0);
+    for (std::size_t e = 0; e < nb; ++e)
+      for (std::size_t prev = 0; prev < nb; ++prev)
+        for (const auto& n : t.bag[e].schema->not_after)
+          if (n == t.bag[prev].schema->name) blocked_[e * nb + prev] = 1;
+    need_.assign(t.locations.size(), 0);
   }
 
   State initial() const {
@@ -255,11 +267,8 @@ class Space {
     if (!be.schema->repeatable && used(s, op.entry)) return false;
     if (op.at >= 0 && op.at != s.robot) return false;
     if (op.after >= 0 && s.last != op.after) return false;
-    if (s.last >= 0) {
-      const auto& prev = t_.bag[static_cast<std::size_t>(s.last)].schema->name;
-      for (const auto& n : be.schema->not_after)
-        if (n == prev) return false;
-    }
+    if (s.last >= 0 && blocked_[static_cast<std::size_t>(op.entry) * t_.bag.size() + static_cast<std::size_t>(s.last)])
+      return false;
     for (int f : op.pre)
       if (!test(s, static_cast<std::size_t>(f))) return false;
     for (int f : op.pre_not)
@@ -275,8 +284,8 @@ class Space {
     double c = time + t_.risk * -std::log(std::max(op.success, 1e-12));
     if (t_.carry > 0.0) {
       int held = 0;
-      for (std::size_t f = 0; f < nf_; ++f)
-        if (t_.carried[f] && test(s, f)) ++held;
+      for (const std::size_t f : carried_)
+        if (test(s, f)) ++held;
       c += t_.carry * held * time;
     }
     return {to_units(c), time};
@@ -310,17 +319,28 @@ class Space {
   // consistent: a non-move step lowers (1) by at most its own cost and cannot add to R(s)
   // (it happens where the robot is); a move into L lowers (2) by at most min_in_(L), which is
   // at most its cost. So A* with a closed list returns an optimal plan.
+  //  (3) Dead ends get infinity: an unused entry that may only come right after a
+  //      non-repeatable entry already done (and not done last) can never be done. This only
+  //      removes states from which no plan exists, so (1)+(2) stay admissible and consistent
+  //      on the others; it keeps weighted A* from diving into the subtree below a search
+  //      whose grasp was skipped (restocking with both arms full).
   Cost heuristic(const State& s) const {
     Cost h = 0;
-    std::vector<bool> need(t_.locations.size(), false);
+    std::vector<char>& need = need_;  // scratch, reset below (the core is single-threaded)
+    std::fill(need.begin(), need.end(), 0);
     for (std::size_t e = 0; e < t_.bag.size(); ++e) {
       if (used(s, static_cast<int>(e))) continue;
       if (t_.bag[e].is_move) {
-        for (int o : t_.ops_of_entry[e]) need[static_cast<std::size_t>(t_.ops[static_cast<std::size_t>(o)].move_to)] = true;
+        for (int o : t_.ops_of_entry[e]) need[static_cast<std::size_t>(t_.ops[static_cast<std::size_t>(o)].move_to)] = 1;
         continue;
       }
+      // A dead end: the entry may only come right after `after` (grasp right after search),
+      // which was done, cannot be done again, and was not the last step. No plan below s
+      // exists, so infinity keeps h admissible (and A* drops s).
+      const int after = after_[e];
+      if (after >= 0 && s.last != after && used(s, after)) return kInfinite;
       h += fixed_[e];
-      if (required_[e] >= 0 && required_[e] != s.robot) need[static_cast<std::size_t>(required_[e])] = true;
+      if (required_[e] >= 0 && required_[e] != s.robot) need[static_cast<std::size_t>(required_[e])] = 1;
     }
     for (std::size_t l = 0; l < need.size(); ++l) {
       if (!need[l]) continue;
@@ -356,6 +376,16 @@ class Space {
       }
       required_[e] = req < 0 ? -1 : req;
     }
+    // after_[e]: the one non-repeatable entry every grounding of e must come right after.
+    after_.assign(t_.bag.size(), -1);
+    for (std::size_t e = 0; e < t_.bag.size(); ++e) {
+      int common = -2;
+      for (int o : t_.ops_of_entry[e]) {
+        const int a = t_.ops[static_cast<std::size_t>(o)].after;
+        common = (common == -2 || common == a) ? a : -1;
+      }
+      if (common >= 0 && !t_.bag[static_cast<std::size_t>(common)].schema->repeatable) after_[e] = common;
+    }
   }
 
   static bool test(const State& s, std::size_t i) { return (s.bits[i / 64] >> (i % 64)) & 1U; }
@@ -368,6 +398,10 @@ class Space {
   std::vector<Cost> fixed_;
   std::vector<int> required_;
   std::vector<Cost> min_in_;
+  std::vector<int> after_;            // see heuristic: the dead-end test
+  std::vector<std::size_t> carried_;  // facts that count as carried
+  std::vector<char> blocked_;         // [entry * bag + previous entry]: not_after forbids it
+  mutable std::vector<char> need_;    // heuristic scratch
 };
 
 // ---- the search driver -----------------------------------------------------------------
@@ -379,6 +413,20 @@ struct SearchNode {
   Cost h = 0;
   double probability = 1.0, time = 0.0, reward = 0.0;
   State state;
+  std::size_t hash = 0;  // of state, kept for the closed table
+};
+
+// The closed table holds node ids and reads the states from the nodes: no second copy of
+// each state (that copy and its allocation were a fifth of the planner's time).
+struct ClosedHash {
+  const std::vector<SearchNode>* nodes;
+  std::size_t operator()(std::int32_t id) const noexcept { return (*nodes)[static_cast<std::size_t>(id)].hash; }
+};
+struct ClosedEqual {
+  const std::vector<SearchNode>* nodes;
+  bool operator()(std::int32_t a, std::int32_t b) const {
+    return (*nodes)[static_cast<std::size_t>(a)].state == (*nodes)[static_cast<std::size_t>(b)].state;
+  }
 };
 
 // An open list decides the order of expansion; the driver is the same for all.
@@ -389,6 +437,7 @@ class OpenList {
   virtual std::int32_t pop() = 0;  // precondition: !empty()
   virtual bool empty() const = 0;
   virtual std::size_t size() const = 0;
+  virtual void for_each(const std::function<void(std::int32_t)>& f) const = 0;  // any order
 };
 
 class FifoOpenList final : public OpenList {
@@ -401,6 +450,9 @@ class FifoOpenList final : public OpenList {
   }
   bool empty() const override { return q_.empty(); }
   std::size_t size() const override { return q_.size(); }
+  void for_each(const std::function<void(std::int32_t)>& f) const override {
+    for (auto n : q_) f(n);
+  }
 
  private:
   std::deque<std::int32_t> q_;
@@ -419,6 +471,10 @@ class LifoOpenList final : public OpenList {
   }
   bool empty() const override { return s_.empty() && pending_.empty(); }
   std::size_t size() const override { return s_.size() + pending_.size(); }
+  void for_each(const std::function<void(std::int32_t)>& f) const override {
+    for (auto n : s_) f(n);
+    for (auto n : pending_) f(n);
+  }
 
  private:
   void flush() {
@@ -428,16 +484,24 @@ class LifoOpenList final : public OpenList {
   std::vector<std::int32_t> s_, pending_;
 };
 
+// A binary heap in a vector (std::push_heap), so that its entries can be read for a bound.
 class BestFirstOpenList final : public OpenList {
  public:
-  void push(std::int32_t n, Cost f) override { q_.push(Entry{f, seq_++, n}); }
+  void push(std::int32_t n, Cost f) override {
+    q_.push_back(Entry{f, seq_++, n});
+    std::push_heap(q_.begin(), q_.end());
+  }
   std::int32_t pop() override {
-    const auto n = q_.top().node;
-    q_.pop();
+    std::pop_heap(q_.begin(), q_.end());
+    const auto n = q_.back().node;
+    q_.pop_back();
     return n;
   }
   bool empty() const override { return q_.empty(); }
   std::size_t size() const override { return q_.size(); }
+  void for_each(const std::function<void(std::int32_t)>& f) const override {
+    for (const auto& e : q_) f(e.node);
+  }
 
  private:
   struct Entry {
@@ -446,14 +510,18 @@ class BestFirstOpenList final : public OpenList {
     std::int32_t node;
     bool operator<(const Entry& o) const { return f != o.f ? f > o.f : seq > o.seq; }
   };
-  std::priority_queue<Entry> q_;
+  std::vector<Entry> q_;
   std::uint64_t seq_ = 0;
 };
 
+// One search. kAstar orders by g + w h (w = 1 unless weighted, for anytime) and keeps, per
+// state, the cheapest node reached: a state reached more cheaply is opened again, which weighted
+// A*'s bound needs. `bound` (an incumbent's cost) prunes every node whose g + h reaches it.
 class Search {
  public:
-  Search(const Task& t, const Space& sp, SearchAlgorithm a, std::size_t max_nodes)
-      : t_(t), sp_(sp), alg_(a), max_nodes_(max_nodes) {
+  Search(const Task& t, const Space& sp, SearchAlgorithm a, std::size_t max_nodes, StopCheck& stop,
+         double weight = 1.0, Cost bound = kInfinite)
+      : t_(t), sp_(sp), alg_(a), max_nodes_(max_nodes), stop_(stop), weight_(weight), bound_(bound) {
     if (a == SearchAlgorithm::kAstar)
       open_ = std::make_unique<BestFirstOpenList>();
     else if (a == SearchAlgorithm::kBfs)
@@ -467,19 +535,25 @@ class Search {
     SearchNode root;
     root.state = sp_.initial();
     root.h = use_h() ? sp_.heuristic(root.state) : 0;
-    if (root.h >= kInfinite) return -1;
+    if (root.h >= kInfinite || root.h >= bound_) return -1;
     nodes_.push_back(std::move(root));
-    open_->push(0, nodes_[0].h);
-    if (alg_ == SearchAlgorithm::kAstar) closed_.emplace(nodes_[0].state, 0);
+    open_->push(0, f_of(nodes_[0]));
+    nodes_[0].hash = StateHash{}(nodes_[0].state);
+    if (alg_ == SearchAlgorithm::kAstar) closed_.insert(0);
     while (!open_->empty()) {
+      if (stop_.stopped()) {
+        stats.exhausted = false;
+        break;
+      }
       peak_open_ = std::max(peak_open_, open_->size());
       const std::int32_t id = open_->pop();
       const SearchNode& n = nodes_[static_cast<std::size_t>(id)];
       if (alg_ == SearchAlgorithm::kAstar) {
-        auto it = closed_.find(n.state);
-        if (it != closed_.end() && it->second != id) continue;  // reached more cheaply since
+        auto it = closed_.find(id);
+        if (it != closed_.end() && *it != id) continue;  // reached more cheaply since
       }
       if (prune() && best_ >= 0 && n.g + n.h >= nodes_[static_cast<std::size_t>(best_)].g) continue;
+      if (n.g + n.h >= bound_) continue;
       if (sp_.goal(n.state)) {
         if (best_ < 0 || n.g < nodes_[static_cast<std::size_t>(best_)].g) best_ = id;
         if (alg_ == SearchAlgorithm::kAstar) break;  // the first goal popped is optimal
@@ -488,18 +562,46 @@ class Search {
       ++stats.expanded;
       if (!expand(id, stats)) {
         stats.exhausted = false;
+        cut_ = id;  // its children are only partly generated: it stays in the lower bound
         break;
       }
     }
-    stats.memory_bytes = nodes_.capacity() * sizeof(SearchNode) + nodes_.size() * sp_.state_bytes() +
-                         peak_open_ * 2 * sizeof(std::int64_t) +
-                         closed_.size() * (sp_.state_bytes() + 2 * sizeof(void*));
+    // Nodes are never freed during a search, so the stored nodes at the end are the peak.
+    stats.peak_nodes = std::max(stats.peak_nodes, nodes_.size());
+    stats.memory_bytes = std::max(stats.memory_bytes, memory_bytes());
     return best_;
   }
 
   const std::vector<SearchNode>& nodes() const { return nodes_; }
 
+  // A lower bound on the optimal cost, valid whenever the search stops (finished or not) for
+  // A* at any weight: states reached more cheaply are opened again, so some node of an optimal
+  // plan is in the open list with its optimal g, and g + h <= C* for it; or it was pruned at
+  // the bound U (g + h >= U), and then C* >= U; or it is the goal just popped. So
+  // C* >= min(U, g(goal found), min over open of g + h); a stale open entry only lowers it.
+  Cost lower_bound() const {
+    Cost lb = bound_;
+    if (best_ >= 0) lb = std::min(lb, nodes_[static_cast<std::size_t>(best_)].g);
+    if (cut_ >= 0) lb = std::min(lb, nodes_[static_cast<std::size_t>(cut_)].g + nodes_[static_cast<std::size_t>(cut_)].h);
+    open_->for_each([&](std::int32_t id) {
+      const SearchNode& n = nodes_[static_cast<std::size_t>(id)];
+      lb = std::min(lb, n.g + n.h);
+    });
+    return lb;
+  }
+
+  // The search's own structures: nodes with their states, the open list, the closed table.
+  std::size_t memory_bytes() const {
+    return nodes_.capacity() * sizeof(SearchNode) + nodes_.size() * sp_.state_bytes() +
+           peak_open_ * 2 * sizeof(std::int64_t) + closed_.size() * (sizeof(std::int32_t) + 2 * sizeof(void*));
+  }
+
  private:
+  Cost f_of(const SearchNode& n) const {
+    if (weight_ == 1.0) return n.g + n.h;
+    return n.g + static_cast<Cost>(std::llround(weight_ * static_cast<double>(n.h)));
+  }
+
   bool use_h() const { return alg_ == SearchAlgorithm::kAstar; }
   bool prune() const { return alg_ == SearchAlgorithm::kBfs || alg_ == SearchAlgorithm::kDfs; }
 
@@ -524,14 +626,26 @@ class Search {
         if (use_h()) {
           child.h = sp_.heuristic(child.state);
           if (child.h >= kInfinite) continue;
-          auto it = closed_.find(child.state);
-          if (it != closed_.end() && nodes_[static_cast<std::size_t>(it->second)].g <= child.g) continue;
         }
         if (prune() && best_ >= 0 && child.g >= nodes_[static_cast<std::size_t>(best_)].g) continue;
+        if (child.g + child.h >= bound_) continue;
         const auto cid = static_cast<std::int32_t>(nodes_.size());
-        const Cost f = child.g + child.h;
-        if (use_h()) closed_[child.state] = cid;
-        nodes_.push_back(std::move(child));
+        const Cost f = f_of(child);
+        const Cost g = child.g;
+        if (use_h()) child.hash = StateHash{}(child.state);
+        nodes_.push_back(std::move(child));  // `parent` is not used after this
+        if (use_h()) {
+          // Duplicate detection: keep a state's cheapest node; a cheaper one replaces it.
+          auto it = closed_.find(cid);
+          if (it != closed_.end()) {
+            if (nodes_[static_cast<std::size_t>(*it)].g <= g) {
+              nodes_.pop_back();
+              continue;
+            }
+            closed_.erase(it);
+          }
+          closed_.insert(cid);
+        }
         ++stats.generated;
         open_->push(cid, f);
       }
@@ -543,21 +657,30 @@ class Search {
   const Space& sp_;
   SearchAlgorithm alg_;
   std::size_t max_nodes_;
+  StopCheck& stop_;
+  double weight_;
+  Cost bound_;
   std::unique_ptr<OpenList> open_;
   std::vector<SearchNode> nodes_;
-  std::unordered_map<State, std::int32_t, StateHash> closed_;
+  std::unordered_set<std::int32_t, ClosedHash, ClosedEqual> closed_{64, ClosedHash{&nodes_}, ClosedEqual{&nodes_}};
   std::int32_t best_ = -1;
+  std::int32_t cut_ = -1;
   std::size_t peak_open_ = 0;
 };
 
 // The original's baseline: every permutation of the bag, each entry exactly once.
-std::vector<int> permutations_baseline(const Task& t, const Space& sp, StageStats& stats, Cost& best_cost) {
+std::vector<int> permutations_baseline(const Task& t, const Space& sp, StageStats& stats, Cost& best_cost,
+                                       StopCheck& stop) {
   std::vector<int> order(t.bag.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   std::vector<int> best_ops;
   best_cost = kInfinite;
   std::vector<int> ops;
   do {
+    if (stop.stopped()) {
+      stats.exhausted = false;
+      break;
+    }
     ++stats.expanded;
     State s = sp.initial();
     Cost g = 0;
@@ -649,22 +772,19 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   task.robot = grounder.location_id(robot_at);
   Space space(task);
 
+  StopCheck stop(options.stop);
+  const std::size_t max_nodes = options.max_nodes ? options.max_nodes : domain.planning.max_nodes;
   std::vector<int> ops;
-  if (options.algorithm == SearchAlgorithm::kPermutations) {
-    Cost c = 0;
-    ops = permutations_baseline(task, space, out.stats, c);
-    out.found = c < kInfinite;
-  } else {
-    Search search(task, space, options.algorithm,
-                  options.max_nodes ? options.max_nodes : domain.planning.max_nodes);
-    const std::int32_t goal = search.search(out.stats);
+  // The explored tree of `search`, bounded, with the path to `goal` always kept; its ops.
+  auto take_result = [&](const Search& search, std::int32_t goal) {
     const auto& nodes = search.nodes();
-    // The explored tree, bounded, with the chosen path always kept.
-    std::vector<std::int32_t> keep;
+    out.tree = InferenceTree{};
+    ops.clear();
     std::vector<std::int32_t> path;
     for (std::int32_t id = goal; id > 0; id = nodes[static_cast<std::size_t>(id)].parent) path.push_back(id);
     std::reverse(path.begin(), path.end());
     std::vector<std::int32_t> remap(nodes.size(), -1);
+    out.tree.nodes.reserve(std::min(nodes.size(), options.tree_nodes) + path.size());
     auto keep_node = [&](std::int32_t id) {
       if (id <= 0 || remap[static_cast<std::size_t>(id)] >= 0) return;
       const SearchNode& n = nodes[static_cast<std::size_t>(id)];
@@ -688,9 +808,74 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     for (auto id : path) out.tree.chosen.push_back(remap[static_cast<std::size_t>(id)]);
     out.tree.truncated = out.tree.nodes.size() < nodes.size() - 1;
     for (auto id : path) ops.push_back(nodes[static_cast<std::size_t>(id)].op);
+  };
+
+  if (options.algorithm == SearchAlgorithm::kPermutations) {
+    Cost c = 0;
+    ops = permutations_baseline(task, space, out.stats, c, stop);
+    out.found = c < kInfinite;
+    out.bound = out.found && out.stats.exhausted ? 1.0 : std::numeric_limits<double>::infinity();
+  } else if (options.algorithm == SearchAlgorithm::kAnytime) {
+    // Weighted A* that tightens: each search reuses the grounded task, the heuristic's tables
+    // and the incumbent's cost as a pruning bound; the incumbent is replaced only by cheaper.
+    Cost incumbent = kInfinite;
+    Cost lower = 0;  // the best proven lower bound on the optimal cost
+    out.bound = std::numeric_limits<double>::infinity();
+    bool done = false;
+    for (std::size_t k = 0; k < options.anytime_weights.size() && !done; ++k) {
+      const double w = std::max(1.0, options.anytime_weights[k]);
+      StageStats st;
+      Search search(task, space, SearchAlgorithm::kAstar, max_nodes, stop, w, incumbent);
+      const std::int32_t goal = search.search(st);
+      out.stats.expanded += st.expanded;
+      out.stats.generated += st.generated;
+      out.stats.peak_nodes = std::max(out.stats.peak_nodes, st.peak_nodes);
+      out.stats.memory_bytes = std::max(out.stats.memory_bytes, st.memory_bytes);
+      if (goal >= 0) {
+        const Cost c = search.nodes()[static_cast<std::size_t>(goal)].g;
+        if (c < incumbent) {
+          incumbent = c;
+          take_result(search, goal);
+          out.found = true;
+        }
+      }
+      lower = std::max(lower, std::min(search.lower_bound(), incumbent));
+      if (out.found && lower > 0)
+        out.bound = std::min(out.bound, static_cast<double>(incumbent) / static_cast<double>(lower));
+      if (!st.exhausted) break;  // stopped or out of nodes: the bounds so far stand
+      ++out.iterations;
+      // Finished: a plan within w of optimal, or nothing below the incumbent (which is optimal).
+      if (goal < 0 || w == 1.0 || lower >= incumbent) {
+        if (out.found) out.bound = 1.0;
+        done = true;
+      } else {
+        out.bound = std::min(out.bound, w);
+      }
+    }
+    out.lower_bound = static_cast<double>(lower) / kUnits;
+    // No plan exists only if a finished search found none with no incumbent to prune by.
+    out.stats.exhausted = done;
+  } else {
+    Search search(task, space, options.algorithm, max_nodes, stop);
+    const std::int32_t goal = search.search(out.stats);
+    take_result(search, goal);
     out.found = goal >= 0;
+    // A* stops at its first goal (optimal); the others are exact once they ran to the end.
+    const bool exact = out.stats.exhausted || (options.algorithm == SearchAlgorithm::kAstar && out.found);
+    out.bound = out.found && exact ? 1.0 : std::numeric_limits<double>::infinity();
   }
 
+  if (!stop.reason().empty()) {
+    // Stopped from outside. Only anytime's plan so far is an answer (with its bound); it says
+    // why it may not be optimal.
+    if (options.algorithm != SearchAlgorithm::kAnytime) out.found = false;
+    if (!out.found || out.bound > 1.0) out.problem = stop.reason();
+    if (!out.found) {
+      out.bound = std::numeric_limits<double>::infinity();
+      stamp();
+      return out;
+    }
+  }
   if (!out.found) {
     out.problem = out.stats.exhausted ? "no valid ordering of the primitive actions reaches every goal"
                                       : "the planner stopped at its node budget without a plan";

@@ -23,6 +23,14 @@
 //   exhaustive   the whole tree, no pruning: the test oracle
 //   permutations the original implementation's baseline: every permutation of B, each entry
 //                exactly once, checked for validity (n!)
+//   anytime      weighted A* (f = g + w h) that tightens: one search per weight of
+//                PlanningOptions::anytime_weights (decreasing, ending at 1), each pruned by the
+//                best plan so far; it reports that plan and a proven bound (see
+//                PlanningResult::bound). Without a deadline it ends with the optimal cost.
+//
+// Every search stops when PlanningOptions::stop says so (polled every 256 nodes) or at the node
+// budget: found = false and problem "cancelled" / "deadline" / the budget, except that the
+// anytime search keeps its best plan so far (found = true, problem names why it stopped early).
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,11 +38,12 @@
 #include "inference/decision.hpp"
 #include "inference/domain.hpp"
 #include "inference/knowledge.hpp"
+#include "inference/stop.hpp"
 #include "inference/tree.hpp"
 
 namespace situate {
 
-enum class SearchAlgorithm { kBfs, kDfs, kAstar, kExhaustive, kPermutations };
+enum class SearchAlgorithm { kBfs, kDfs, kAstar, kExhaustive, kPermutations, kAnytime };
 
 std::optional<SearchAlgorithm> parse_algorithm(std::string_view name);
 std::string to_string(SearchAlgorithm a);
@@ -61,6 +70,17 @@ struct PlanningResult {
   std::vector<std::string> bag;   // B, as full terms, in decision order
   Plan plan;
   SearchAlgorithm algorithm = SearchAlgorithm::kAstar;
+  // plan.cost <= bound x the optimal cost: 1 when the algorithm is exact and ran to the end;
+  // for anytime, the weight of the last weighted search that finished (1 once the search at
+  // weight 1 finishes or a search finds nothing cheaper than the plan it had), infinity when
+  // no plan was found. Weighted A* with an admissible h, reopening states reached more
+  // cheaply, returns at most w x optimal; a search pruned at the incumbent's cost U that
+  // finds nothing proves U optimal (the optimal path was cut only if its f <= C* reached U).
+  // Anytime also proves a lower bound L on the optimal cost (see Search::lower_bound in
+  // planning.cpp) and bound <= cost / L.
+  double bound = 1.0;
+  double lower_bound = 0.0;       // anytime: proven lower bound on the optimal cost (0: none)
+  int iterations = 0;             // anytime: weighted searches that finished
   InferenceTree tree;             // the explored part of the planning tree
   StageStats stats;
 };
@@ -68,7 +88,11 @@ struct PlanningResult {
 struct PlanningOptions {
   SearchAlgorithm algorithm = SearchAlgorithm::kAstar;
   std::size_t max_nodes = 0;      // 0: the domain's planning.max_nodes
-  std::size_t tree_nodes = 4096;  // how many explored nodes the result keeps for display
+  // How many explored nodes the result keeps for display: 2000, like the diagnosis's display
+  // tree and situate-infer's --tree-limit (4096 cost a tenth of the 8/30/8/3 cycle).
+  std::size_t tree_nodes = 2000;
+  StopCondition stop;             // deadline and cancel flag
+  std::vector<double> anytime_weights = {5.0, 3.0, 2.0, 1.5, 1.2, 1.0};  // kAnytime; each >= 1
 };
 
 // Plans for `goals` from the robot's position and the knowledge `facts` (believed_at,

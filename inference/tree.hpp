@@ -41,6 +41,7 @@ struct StageStats {
   double microseconds = 0.0;
   bool exhausted = true;      // false: stopped at a budget, the answer may not be the best
   std::size_t memory_bytes = 0;  // peak size of the search's own structures (approximate)
+  std::size_t peak_nodes = 0;    // most search nodes stored at once (bounded by the budget)
 };
 
 }  // namespace situate

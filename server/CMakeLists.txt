@@ -1,6 +1,8 @@
 # Programs. situate-infer: one inference cycle offline (CONTRACT.md).
 add_executable(situate-infer infer_main.cpp infer_output.cpp)
 target_link_libraries(situate-infer PRIVATE situate_schemas situate_inference situate_warnings)
+add_executable(situate-generate generate_main.cpp paths.cpp)  # a seeded store as domain + state files
+target_link_libraries(situate-generate PRIVATE situate_schemas situate_inference situate_warnings)
 
 # The service (issue 5). situate_service: the pure request handler, the application facade
 # and its worker, the stream hub and the metrics; no Boost.Beast, so tests and most files

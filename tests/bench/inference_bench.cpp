@@ -5,6 +5,7 @@
 // double: benchmark 1.7.1's "+m,r" constraint corrupts doubles under GCC -O2 (seen here).
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -42,8 +43,11 @@ const WorldState& paper_state() {
 void stage_counters(benchmark::State& st, const StageStats& s, const std::string& prefix = "") {
   st.counters[prefix + "expanded"] = static_cast<double>(s.expanded);
   st.counters[prefix + "generated"] = static_cast<double>(s.generated);
-  if (prefix.empty()) st.counters["mem_bytes"] = static_cast<double>(s.memory_bytes);
-  if (!s.exhausted) st.SetLabel("stopped at its node budget: not exact");
+  if (prefix.empty()) {
+    st.counters["mem_bytes"] = static_cast<double>(s.memory_bytes);
+    st.counters["peak_nodes"] = static_cast<double>(s.peak_nodes);
+  }
+  if (!s.exhausted) st.SetLabel("stopped at its node budget or deadline: not exact");
 }
 
 // ---- the paper's state -----------------------------------------------------------------
@@ -148,8 +152,11 @@ const GeneratedProblem& generated(const Spec& s) {
 const DiagnosisResult& generated_diagnosis(const Spec& s) {
   static std::map<Spec, DiagnosisResult> cache;
   auto it = cache.find(s);
-  if (it == cache.end())
-    it = cache.emplace(s, diagnose(generated(s).domain, generated(s).state)).first;
+  if (it == cache.end()) {
+    DiagnosisOptions o;
+    o.stop = StopCondition::within(std::chrono::seconds(10));  // large stores: no answer after 10 s
+    it = cache.emplace(s, diagnose(generated(s).domain, generated(s).state, o)).first;
+  }
   return it->second;
 }
 
@@ -215,7 +222,173 @@ void skipped(benchmark::State& st, const std::string& why) {
 
 constexpr SearchAlgorithm kAll[] = {SearchAlgorithm::kAstar, SearchAlgorithm::kBfs,
                                     SearchAlgorithm::kDfs, SearchAlgorithm::kExhaustive,
-                                    SearchAlgorithm::kPermutations};
+                                    SearchAlgorithm::kPermutations, SearchAlgorithm::kAnytime};
+
+// ---- inference at scale: every stage beside its baselines, each stopped at 10 s ---------------
+
+constexpr auto kBaselineDeadline = std::chrono::seconds(10);
+
+// S shelves, N = 4S items, K = S misplaced, no unreported, R = 3 requests (8/32/8/3 at S = 8).
+Spec scale_spec(int shelves) { return {shelves, 4 * shelves, shelves, 0, 3}; }
+
+void scale_diagnose(benchmark::State& st, int shelves, DiagnosisMethod m) {
+  const GeneratedProblem& g = generated(scale_spec(shelves));
+  DiagnosisOptions o = diagnosis_method(m);
+  o.display_nodes = 0;
+  DiagnosisResult dx;
+  for (auto _ : st) {
+    o.stop = StopCondition::within(kBaselineDeadline);
+    dx = diagnose(g.domain, g.state, o);
+    benchmark::DoNotOptimize(dx);
+  }
+  diagnosis_counters(st, dx);
+  if (!dx.found) st.SetLabel("no answer: " + dx.problem);
+}
+
+template <bool kExhaustive>
+void scale_decide(benchmark::State& st, int shelves) {
+  const Spec s = scale_spec(shelves);
+  const GeneratedProblem& g = generated(s);
+  const DiagnosisResult& dx = generated_diagnosis(s);
+  DecisionResult dm;
+  for (auto _ : st) {
+    DecisionOptions o;
+    o.stop = StopCondition::within(kBaselineDeadline);
+    dm = kExhaustive ? decide_exhaustive(g.domain, g.state, dx, o) : decide(g.domain, g.state, dx, o);
+    benchmark::DoNotOptimize(dm);
+  }
+  stage_counters(st, dm.stats);
+  st.counters["candidates"] = static_cast<double>(dm.candidates.size());
+  st.counters["score"] = dm.score;
+}
+
+// The power set under the 10 s deadline, on any store.
+void scale_decide_spec(benchmark::State& st, Spec s) {
+  const GeneratedProblem& g = generated(s);
+  const DiagnosisResult& dx = generated_diagnosis(s);
+  DecisionResult dm;
+  for (auto _ : st) {
+    DecisionOptions o;
+    o.stop = StopCondition::within(kBaselineDeadline);
+    dm = decide_exhaustive(g.domain, g.state, dx, o);
+    benchmark::DoNotOptimize(dm);
+  }
+  stage_counters(st, dm.stats);
+  st.counters["candidates"] = static_cast<double>(dm.candidates.size());
+  st.counters["score"] = dm.score;
+}
+
+// Planning the cycle's own decision (its goal actions) with each algorithm.
+void scale_plan(benchmark::State& st, int shelves, SearchAlgorithm a) {
+  const Spec s = scale_spec(shelves);
+  const GeneratedProblem& g = generated(s);
+  const DiagnosisResult& dx = generated_diagnosis(s);
+  const FactBase facts = decision_facts(g.domain, g.state, dx);
+  const DecisionResult dm = decide(g.domain, facts, dx);
+  PlanningResult r;
+  for (auto _ : st) {
+    PlanningOptions o;
+    o.algorithm = a;
+    o.stop = StopCondition::within(kBaselineDeadline);
+    r = plan(g.domain, facts, g.state.robot_at, dm.chosen, o);
+    benchmark::DoNotOptimize(r);
+  }
+  stage_counters(st, r.stats);
+  st.counters["goals"] = static_cast<double>(dm.chosen.size());
+  st.counters["bag"] = static_cast<double>(r.bag.size());
+  st.counters["cost"] = r.found ? r.plan.cost : -1.0;
+  if (!r.found) st.SetLabel("no plan: " + r.problem);
+}
+
+void scale_cycle(benchmark::State& st, int shelves) {
+  const GeneratedProblem& g = generated(scale_spec(shelves));
+  CycleResult c;
+  for (auto _ : st) {
+    CycleOptions o;
+    o.stop = StopCondition::within(kBaselineDeadline);
+    c = run_cycle(g.domain, g.state, o);
+    benchmark::DoNotOptimize(c);
+  }
+  cycle_counters(st, c);
+}
+
+// ---- restocking: W items from the warehouse, two arms ---------------------------------------
+
+const PlanProblem& restock(int items) {
+  static std::map<int, PlanProblem> cache;
+  auto it = cache.find(items);
+  if (it == cache.end()) {
+    GeneratorSpec spec{8, 8, 0, 0, 1, 1};
+    spec.restock = items;
+    auto g = generate_supermarket(paper_domain(), spec);
+    if (!g) throw std::runtime_error(g.error().str());
+    it = cache.emplace(items, restock_problem(*g)).first;
+  }
+  return it->second;
+}
+
+// deadline_ms 0: none (the algorithm runs to its end or its node budget).
+void restock_plan(benchmark::State& st, int items, SearchAlgorithm a, int deadline_ms) {
+  const PlanProblem& p = restock(items);
+  PlanningResult r;
+  for (auto _ : st) {
+    PlanningOptions o;
+    o.algorithm = a;
+    o.stop = StopCondition::within(deadline_ms > 0 ? std::chrono::milliseconds(deadline_ms)
+                                                   : std::chrono::milliseconds(kBaselineDeadline));
+    r = plan(p.domain, p.facts, p.robot_at, p.goals, o);
+    benchmark::DoNotOptimize(r);
+  }
+  stage_counters(st, r.stats);
+  st.counters["bag"] = static_cast<double>(r.bag.size());
+  st.counters["cost"] = r.found ? r.plan.cost : -1.0;
+  if (a == SearchAlgorithm::kAnytime) {
+    st.counters["lower_bound"] = r.lower_bound;
+    st.counters["bound"] = r.found ? r.bound : -1.0;
+    st.counters["iterations"] = r.iterations;
+  }
+  if (!r.found) st.SetLabel("no plan: " + r.problem);
+}
+
+void register_scale() {
+  using benchmark::kMillisecond;
+  using benchmark::RegisterBenchmark;
+  for (const int shelves : {3, 4, 6, 8, 10, 12}) {
+    const std::string size = "S:" + std::to_string(shelves);
+    auto once = [&](benchmark::internal::Benchmark* b) {
+      b->Unit(kMillisecond);
+      if (shelves >= 6) b->Iterations(1);
+    };
+    once(RegisterBenchmark(("scale/diagnose/exact/" + size).c_str(), scale_diagnose, shelves,
+                           DiagnosisMethod::kExact));
+    once(RegisterBenchmark(("scale/diagnose/full_tree/" + size).c_str(), scale_diagnose, shelves,
+                           DiagnosisMethod::kFullTree));
+    once(RegisterBenchmark(("scale/decide/separable/" + size).c_str(), scale_decide<false>, shelves));
+    once(RegisterBenchmark(("scale/decide/power_set/" + size).c_str(), scale_decide<true>, shelves));
+    for (const auto a : kAll)
+      once(RegisterBenchmark(("scale/plan/" + to_string(a) + "/" + size).c_str(), scale_plan, shelves, a));
+    once(RegisterBenchmark(("scale/cycle/" + size).c_str(), scale_cycle, shelves));
+  }
+  // Decision with many candidates: 12 shelves, 48 items, 12 misplaced, R requests.
+  for (const int requests : {2, 6, 10, 14, 18, 22}) {
+    const Spec spec{12, 48, 12, 0, requests};
+    const std::string size = "R:" + std::to_string(requests);
+    RegisterBenchmark(("scale_decide/separable/" + size).c_str(), generated_decide<false>, spec)
+        ->Unit(benchmark::kMicrosecond);
+    RegisterBenchmark(("scale_decide/power_set/" + size).c_str(), scale_decide_spec, spec)
+        ->Unit(kMillisecond)
+        ->Iterations(1);
+  }
+  for (const int items : {2, 4, 6, 8, 10, 12}) {
+    const std::string size = "W:" + std::to_string(items);
+    RegisterBenchmark(("restock/astar/" + size).c_str(), restock_plan, items, SearchAlgorithm::kAstar, 0)
+        ->Unit(kMillisecond)
+        ->Iterations(1);
+    RegisterBenchmark(("restock/anytime_100ms/" + size).c_str(), restock_plan, items,
+                      SearchAlgorithm::kAnytime, 100)
+        ->Unit(kMillisecond);
+  }
+}
 
 void register_all() {
   using benchmark::kMicrosecond;
@@ -298,6 +471,7 @@ void register_all() {
 
 int main(int argc, char** argv) {
   situate::register_all();
+  situate::register_scale();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

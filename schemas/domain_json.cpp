@@ -1,0 +1,154 @@
+#include "schemas/domain_json.hpp"
+
+#include <fstream>
+
+namespace situate {
+namespace {
+
+using nlohmann::json;
+
+json terms_json(const std::vector<Term>& terms) {
+  json out = json::array();
+  for (const auto& t : terms) out.push_back(t.str());
+  return out;
+}
+
+json strings_json(const std::vector<std::string>& list) {
+  json out = json::array();
+  for (const auto& s : list) out.push_back(s);
+  return out;
+}
+
+// A constant is written as a number; a per-item value as {attribute, of, default}.
+json value_json(const ValueSpec& v) {
+  if (v.attribute.empty()) return v.constant;
+  return {{"attribute", v.attribute}, {"of", v.of}, {"default", v.fallback}};
+}
+
+json diagnosis_json(const DiagnosisSpec& s) {
+  json j = {{"agent", s.agent}, {"max_tree_nodes", s.max_tree_nodes}};
+  if (s.visit) j["visit"] = s.visit->str();
+  if (!s.contexts.empty()) j["contexts"] = strings_json(s.contexts);
+  if (s.origin) j["origin"] = *s.origin;
+  if (s.observes) j["observes"] = s.observes->str();
+  json rules = json::array();
+  for (const auto& r : s.rules) {
+    json jr = {{"action", r.action.str()}, {"produces", terms_json(r.produces)}, {"prior", r.prior}};
+    if (!r.requires_.empty()) jr["requires"] = terms_json(r.requires_);
+    if (!r.unless.empty()) jr["unless"] = terms_json(r.unless);
+    if (!r.supported_by.empty()) jr["supported_by"] = terms_json(r.supported_by);
+    rules.push_back(std::move(jr));
+  }
+  j["rules"] = std::move(rules);
+  json hs = json::array();
+  for (const auto& h : s.heuristics) {
+    json jh = {{"name", h.name}, {"weight", h.weight}};
+    switch (h.kind) {
+      case Heuristic::Kind::kCount: jh["count"] = terms_json(h.patterns); break;
+      case Heuristic::Kind::kDistribution: jh["distribution"] = h.patterns.at(0).str(); break;
+      case Heuristic::Kind::kPrior: jh["prior"] = true; break;
+      case Heuristic::Kind::kSupport: jh["support"] = true; break;
+    }
+    hs.push_back(std::move(jh));
+  }
+  j["heuristics"] = std::move(hs);
+  return j;
+}
+
+json decision_json(const DecisionSpec& s) {
+  json bonuses = json::object();
+  for (const auto& [name, value] : s.bonuses) bonuses[name] = value;
+  json rules = json::array();
+  for (const auto& r : s.rules) {
+    json jr = {{"name", r.name}, {"if", terms_json(r.premises)}, {"then", r.goal.str()}, {"bonus", r.bonus}};
+    if (!r.unless.empty()) jr["unless"] = terms_json(r.unless);
+    rules.push_back(std::move(jr));
+  }
+  return {{"bonuses", std::move(bonuses)},
+          {"one_action_per_object", s.one_action_per_object},
+          {"rules", std::move(rules)}};
+}
+
+json primitive_json(const PrimitiveSchema& p) {
+  json j = {{"name", p.name},
+            {"params", strings_json(p.params)},
+            {"label", strings_json(p.label)},
+            {"repeatable", p.repeatable},
+            {"success", value_json(p.success)},
+            {"time", value_json(p.time)},
+            {"reward", value_json(p.reward)}};
+  if (p.moves_robot_to) j["moves_robot_to"] = *p.moves_robot_to;
+  if (p.at) j["at"] = *p.at;
+  if (!p.pre.empty()) j["pre"] = terms_json(p.pre);
+  if (!p.pre_not.empty()) j["pre_not"] = terms_json(p.pre_not);
+  if (!p.add.empty()) j["add"] = terms_json(p.add);
+  if (!p.del.empty()) j["del"] = terms_json(p.del);
+  if (!p.not_after.empty()) j["not_after"] = strings_json(p.not_after);
+  if (p.immediately_after) j["immediately_after"] = p.immediately_after->str();
+  return j;
+}
+
+json planning_json(const PlanningSpec& s) {
+  json prims = json::array();
+  for (const auto& p : s.primitives) prims.push_back(primitive_json(p));
+  json goals = json::array();
+  for (const auto& g : s.goal_actions) {
+    json jg = {{"name", g.name}, {"params", strings_json(g.params)}, {"object", g.object},
+               {"steps", terms_json(g.steps)}};
+    if (!g.where.empty()) jg["where"] = terms_json(g.where);
+    goals.push_back(std::move(jg));
+  }
+  return {{"risk_weight", s.risk_weight},
+          {"time_per_distance", s.time_per_distance},
+          {"max_nodes", s.max_nodes},
+          {"carry", {{"fact", s.carry_fact}, {"weight", s.carry_weight}}},
+          {"primitives", std::move(prims)},
+          {"goal_actions", std::move(goals)}};
+}
+
+}  // namespace
+
+json domain_to_json(const Domain& d) {
+  json locations = json::array();
+  for (const auto& l : d.locations)
+    locations.push_back({{"id", l.id}, {"position", {l.position.x(), l.position.y()}}});
+  // Costs are stored both ways; each pair is written once, from the smaller id.
+  json travel = json::array();
+  for (const auto& [pair, cost] : d.travel_costs)
+    if (pair.first < pair.second) travel.push_back({{"from", pair.first}, {"to", pair.second}, {"cost", cost}});
+  json categories = json::array();
+  for (const auto& c : d.categories) categories.push_back({{"id", c.id}, {"location", c.location}});
+  json items = json::array();
+  for (const auto& it : d.items) {
+    json ji = {{"id", it.id}, {"category", it.category}};
+    if (!it.attributes.empty()) {
+      json attrs = json::object();
+      for (const auto& [name, value] : it.attributes) attrs[name] = value;
+      ji["attributes"] = std::move(attrs);
+    }
+    items.push_back(std::move(ji));
+  }
+  json j = {{"name", d.name},
+            {"description", d.description},
+            {"locations", std::move(locations)},
+            {"categories", std::move(categories)},
+            {"items", std::move(items)},
+            {"robot", {{"arms", strings_json(d.robot.arms)}, {"home", d.robot.home}}},
+            {"facts", terms_json(d.facts)},
+            {"diagnosis", diagnosis_json(d.diagnosis)},
+            {"decision", decision_json(d.decision)},
+            {"planning", planning_json(d.planning)}};
+  if (!travel.empty()) j["travel_costs"] = std::move(travel);
+  return j;
+}
+
+Result<bool> write_json_file(const nlohmann::json& j, const std::string& path) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) return Error{path, "", "cannot open the file for writing"};
+  out << j.dump(2) << '\n';
+  out.close();
+  if (!out) return Error{path, "", "cannot write the file"};
+  return true;
+}
+
+}  // namespace situate

@@ -1,0 +1,226 @@
+// Cancellation and deadlines (every search stops with "cancelled" / "deadline"), and the
+// anytime planner: its bound holds against the whole tree, and with time enough it ends
+// optimal. No timed assertions: a deadline already past and a flag already set stop a search
+// deterministically at its first poll; a generous deadline must change nothing.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <limits>
+
+#include "inference/cycle.hpp"
+#include "inference/generator.hpp"
+#include "tests/support/generated.hpp"
+#include "tests/support/paths.hpp"
+
+namespace situate {
+namespace {
+
+using std::chrono::hours;
+
+StopCondition past_deadline() { return StopCondition{StopCondition::Clock::now() - hours(1), nullptr}; }
+
+class InferenceStop : public ::testing::Test {
+ protected:
+  Domain templ_ = testing::shipped_domain("supermarket");
+  GeneratedProblem store_ = testing::generated(templ_, {8, 30, 8, 0, 3, 1});
+};
+
+TEST_F(InferenceStop, ConditionSaysWhy) {
+  std::atomic<bool> cancel{false};
+  StopCondition none;
+  EXPECT_FALSE(none.active());
+  EXPECT_STREQ(none.reason(), "");
+  const StopCondition far = StopCondition::within(hours(1), &cancel);
+  EXPECT_STREQ(far.reason(), "");
+  cancel = true;
+  EXPECT_STREQ(far.reason(), "cancelled");
+  EXPECT_STREQ(past_deadline().reason(), "deadline");
+  // A check polls on its first call and every `every` calls after, and stays stopped.
+  std::atomic<bool> later{false};
+  StopCheck check(StopCondition{std::nullopt, &later}, 4);
+  EXPECT_FALSE(check.stopped());  // call 0 polls: not set
+  later = true;
+  EXPECT_FALSE(check.stopped());  // calls 1..3 do not poll
+  EXPECT_FALSE(check.stopped());
+  EXPECT_FALSE(check.stopped());
+  EXPECT_TRUE(check.stopped());  // call 4 polls
+  later = false;
+  EXPECT_TRUE(check.stopped());
+  EXPECT_EQ(check.reason(), "cancelled");
+}
+
+TEST_F(InferenceStop, DiagnosisStopsWithTheReason) {
+  std::atomic<bool> cancel{true};
+  for (const auto method : {DiagnosisMethod::kExact, DiagnosisMethod::kFullTree}) {
+    DiagnosisOptions o;
+    o.method = method;
+    o.stop = StopCondition{std::nullopt, &cancel};
+    const DiagnosisResult c = diagnose(store_.domain, store_.state, o);
+    EXPECT_FALSE(c.found);
+    EXPECT_EQ(c.problem, "cancelled");
+    EXPECT_FALSE(c.stats.exhausted);
+    o.stop = past_deadline();
+    const DiagnosisResult d = diagnose(store_.domain, store_.state, o);
+    EXPECT_FALSE(d.found);
+    EXPECT_EQ(d.problem, "deadline");
+  }
+  DiagnosisOptions generous;
+  generous.stop = StopCondition::within(hours(1));
+  const DiagnosisResult a = diagnose(store_.domain, store_.state), b = diagnose(store_.domain, store_.state, generous);
+  ASSERT_TRUE(b.found);
+  EXPECT_EQ(a.best.score, b.best.score);
+  EXPECT_EQ(a.best.actions.size(), b.best.actions.size());
+}
+
+TEST_F(InferenceStop, EveryPlannerStopsWithTheReason) {
+  auto p = plan_problem(templ_, {4, 8, 4, 11});
+  ASSERT_TRUE(p) << p.error().str();
+  std::atomic<bool> cancel{true};
+  for (const auto a : {SearchAlgorithm::kAstar, SearchAlgorithm::kBfs, SearchAlgorithm::kDfs,
+                       SearchAlgorithm::kExhaustive, SearchAlgorithm::kPermutations, SearchAlgorithm::kAnytime}) {
+    SCOPED_TRACE(to_string(a));
+    PlanningOptions o;
+    o.algorithm = a;
+    o.stop = StopCondition{std::nullopt, &cancel};
+    const PlanningResult c = plan(p->domain, p->facts, p->robot_at, p->goals, o);
+    EXPECT_FALSE(c.found);
+    EXPECT_EQ(c.problem, "cancelled");
+    o.stop = past_deadline();
+    const PlanningResult d = plan(p->domain, p->facts, p->robot_at, p->goals, o);
+    EXPECT_FALSE(d.found);
+    EXPECT_EQ(d.problem, "deadline");
+  }
+  PlanningOptions generous;
+  generous.stop = StopCondition::within(hours(1));
+  const PlanningResult a = plan(p->domain, p->facts, p->robot_at, p->goals);
+  const PlanningResult b = plan(p->domain, p->facts, p->robot_at, p->goals, generous);
+  ASSERT_TRUE(b.found) << b.problem;
+  EXPECT_EQ(a.plan.cost, b.plan.cost);
+  EXPECT_EQ(b.bound, 1.0);
+}
+
+TEST_F(InferenceStop, PowerSetBaselineStops) {
+  const DiagnosisResult dx = diagnose(store_.domain, store_.state);
+  ASSERT_TRUE(dx.found);
+  DecisionOptions o;
+  o.stop = past_deadline();
+  EXPECT_FALSE(decide_exhaustive(store_.domain, store_.state, dx, o).stats.exhausted);
+  EXPECT_TRUE(decide_exhaustive(store_.domain, store_.state, dx).stats.exhausted);
+}
+
+TEST_F(InferenceStop, CycleStopsAndSaysWhy) {
+  std::atomic<bool> cancel{true};
+  CycleOptions o;
+  o.stop = StopCondition{std::nullopt, &cancel};
+  const CycleResult c = run_cycle(store_.domain, store_.state, o);
+  EXPECT_FALSE(c.ok());
+  EXPECT_EQ(c.stopped, "cancelled");
+  ASSERT_FALSE(c.emotions.empty());
+  EXPECT_EQ(c.emotions.back().emotion, Emotion::kFear);
+  // A stage's own condition reaches it through the cycle: a planning deadline stops planning
+  // only, after diagnosis and decision ran.
+  CycleOptions p;
+  p.planning.stop = past_deadline();
+  const CycleResult d = run_cycle(store_.domain, store_.state, p);
+  EXPECT_TRUE(d.diagnosis.found);
+  EXPECT_FALSE(d.planning.found);
+  EXPECT_EQ(d.planning.problem, "deadline");
+  EXPECT_EQ(d.stopped, "deadline");
+  // With time enough the cycle is the unbounded one.
+  CycleOptions generous;
+  generous.stop = StopCondition::within(hours(1), &cancel);
+  cancel = false;
+  const CycleResult e = run_cycle(store_.domain, store_.state, generous), f = run_cycle(store_.domain, store_.state);
+  ASSERT_TRUE(e.ok());
+  EXPECT_EQ(e.stopped, "");
+  EXPECT_EQ(e.planning.plan.cost, f.planning.plan.cost);
+}
+
+// Anytime: on seeded small problems, cost <= bound x optimal at every stage of tightening (cut
+// short by a node budget), and with no limit it ends at the optimal cost with bound 1.
+TEST(PlanningAnytime, BoundHoldsAndEndsOptimal) {
+  const Domain templ = testing::shipped_domain("supermarket");
+  int compared = 0, cut_short = 0;
+  for (int goals = 1; goals <= 3; ++goals)
+    for (int shelves = 2; shelves <= 3; ++shelves)
+      for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+        const std::uint64_t s = seed * 977 + static_cast<std::uint64_t>(goals * 10 + shelves);
+        auto p = plan_problem(templ, {shelves, 5, goals, s});
+        ASSERT_TRUE(p) << p.error().str();
+        SCOPED_TRACE("goals=" + std::to_string(goals) + " shelves=" + std::to_string(shelves) + " seed=" + std::to_string(s));
+        PlanningOptions exhaustive;
+        exhaustive.algorithm = SearchAlgorithm::kExhaustive;
+        const PlanningResult oracle = plan(p->domain, p->facts, p->robot_at, p->goals, exhaustive);
+        ASSERT_TRUE(oracle.stats.exhausted);
+        PlanningOptions o;
+        o.algorithm = SearchAlgorithm::kAnytime;
+        const PlanningResult full = plan(p->domain, p->facts, p->robot_at, p->goals, o);
+        ASSERT_EQ(full.found, oracle.found);
+        if (!oracle.found) continue;
+        EXPECT_NEAR(full.plan.cost, oracle.plan.cost, 1e-6);
+        EXPECT_EQ(full.bound, 1.0);
+        EXPECT_TRUE(full.problem.empty()) << full.problem;
+        // Cut short by node budgets: whatever it returns keeps its bound.
+        for (const std::size_t budget : {std::size_t{20}, std::size_t{60}, std::size_t{200}}) {
+          o.max_nodes = budget;
+          const PlanningResult r = plan(p->domain, p->facts, p->robot_at, p->goals, o);
+          if (!r.found) continue;
+          EXPECT_LE(r.plan.cost, r.bound * oracle.plan.cost + 1e-6) << "budget " << budget;
+          EXPECT_GE(r.plan.cost, oracle.plan.cost - 1e-6);
+          if (r.bound > 1.0) ++cut_short;
+        }
+        ++compared;
+      }
+  EXPECT_GE(compared, 30);
+  EXPECT_GT(cut_short, 0);  // some runs really stopped between weights
+}
+
+// A single heavily weighted search keeps the proven bound w, too.
+TEST(PlanningAnytime, OneWeightKeepsItsBound) {
+  const Domain templ = testing::shipped_domain("supermarket");
+  int compared = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    auto p = plan_problem(templ, {3, 5, 1 + static_cast<int>(seed % 3), seed * 31});
+    ASSERT_TRUE(p) << p.error().str();
+    PlanningOptions exhaustive;
+    exhaustive.algorithm = SearchAlgorithm::kExhaustive;
+    const PlanningResult oracle = plan(p->domain, p->facts, p->robot_at, p->goals, exhaustive);
+    if (!oracle.found) continue;
+    PlanningOptions o;
+    o.algorithm = SearchAlgorithm::kAnytime;
+    o.anytime_weights = {4.0};
+    const PlanningResult r = plan(p->domain, p->facts, p->robot_at, p->goals, o);
+    ASSERT_TRUE(r.found) << r.problem;
+    EXPECT_LE(r.bound, 4.0);
+    EXPECT_LE(r.plan.cost, r.bound * oracle.plan.cost + 1e-6) << "seed " << seed;
+    ++compared;
+  }
+  EXPECT_GE(compared, 20);
+}
+
+TEST(PlanningAnytime, NameParses) {
+  EXPECT_EQ(parse_algorithm("anytime"), SearchAlgorithm::kAnytime);
+  EXPECT_EQ(to_string(SearchAlgorithm::kAnytime), "anytime");
+}
+
+// Memory: every search reports the nodes it stored, and max_nodes bounds them.
+TEST(PlanningMemory, SearchesReportAndBoundTheirNodes) {
+  const Domain templ = testing::shipped_domain("supermarket");
+  auto p = plan_problem(templ, {4, 8, 4, 5});
+  ASSERT_TRUE(p) << p.error().str();
+  for (const auto a : {SearchAlgorithm::kAstar, SearchAlgorithm::kBfs, SearchAlgorithm::kAnytime}) {
+    SCOPED_TRACE(to_string(a));
+    PlanningOptions o;
+    o.algorithm = a;
+    const PlanningResult r = plan(p->domain, p->facts, p->robot_at, p->goals, o);
+    EXPECT_GT(r.stats.peak_nodes, 0U);
+    EXPECT_GT(r.stats.memory_bytes, r.stats.peak_nodes * 8);
+    o.max_nodes = 50;
+    const PlanningResult b = plan(p->domain, p->facts, p->robot_at, p->goals, o);
+    EXPECT_LE(b.stats.peak_nodes, 50U);
+  }
+}
+
+}  // namespace
+}  // namespace situate
