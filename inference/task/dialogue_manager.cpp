@@ -432,10 +432,14 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
   ++total_cycles_;
   CycleOptions co = options_.cycle;
   co.cycle_number = cycles_;
+  if (options_.cycle_budget) co.stop = StopCondition::within(*options_.cycle_budget, options_.cycle.stop.cancel);
   CycleResult r = run_cycle(domain_, state_, co);
   for (const auto& e : r.emotions) express(e.emotion, e.intensity, e.reason);
   std::string no_hope;
-  if (!r.diagnosis.found) {
+  if (!r.stopped.empty()) {
+    no_hope = r.stopped == "cancelled" ? "the inference cycle was cancelled"
+                                       : "the inference cycle ran past its deadline";
+  } else if (!r.diagnosis.found) {
     no_hope = "no diagnosis explains what is seen: " + r.diagnosis.problem;
   } else {
     for (const auto& item : r.diagnosis.best.lost)

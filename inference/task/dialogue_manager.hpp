@@ -38,6 +38,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <chrono>
 #include <optional>
 #include <set>
 #include <string>
@@ -73,7 +74,11 @@ struct WhereReport {
 };
 
 struct DialogueOptions {
-  CycleOptions cycle;  // algorithm and budgets; cycle_number is set by the dialogue manager
+  // Algorithm and budgets; cycle_number is set by the dialogue manager. cycle.stop.cancel, when
+  // set, cancels the cycle running at the time (the caller clears it afterwards).
+  CycleOptions cycle;
+  // Each cycle's time budget from its start; none: no deadline.
+  std::optional<std::chrono::steady_clock::duration> cycle_budget;
 };
 
 class DialogueManager {

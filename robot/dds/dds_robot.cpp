@@ -249,6 +249,8 @@ DdsRobot::~DdsRobot() = default;
 RobotResult DdsRobot::move(const std::string& location) {
   situate_wire_NavigationGoal g{};
   g.location = wire_str(location);
+  if (const auto it = options_.places.find(location); it != options_.places.end())
+    g.pose = {it->second.x, it->second.y, it->second.theta};
   g.timeout_ms = static_cast<std::uint32_t>(options_.move_timeout.count());
   auto& c = impl_->nav;
   return impl_->run<situate_wire_NavigationGoal, situate_wire_NavigationResult, RobotResult>(

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "inference/task/robot_port.hpp"
+#include "robot/specification.hpp"
 
 namespace situate::dds {
 
@@ -38,6 +39,9 @@ struct DdsRobotOptions {
   std::chrono::milliseconds manipulation_timeout{30000};
   std::chrono::milliseconds face_timeout{2000};
   std::chrono::milliseconds speech_timeout{20000};
+  // Specification: each symbolic place's pose in the map frame (place_poses(domain)), sent
+  // with every navigation goal; a place not listed goes with pose 0 and the robot's own map.
+  std::map<std::string, PlacePose> places;
 };
 
 enum class RobotLink { kNeverSeen, kAlive, kLost };

@@ -1,5 +1,6 @@
 #include "robot/dds/sim_node.hpp"
 
+#include <cmath>
 #include <iostream>
 #include <stdexcept>
 #include <vector>
@@ -8,6 +9,7 @@
 
 #include "robot/dds/loopback.hpp"
 #include "robot/dds/wire.hpp"
+#include "robot/specification.hpp"
 
 namespace situate::dds {
 
@@ -129,7 +131,17 @@ class Simulator {
   bool step() {
     bool any = false;
     dds_.goals.take_each([&](const situate_wire_NavigationGoal& g) {
-      const RobotResult r = world_.move(from_wire(g.location));
+      // A goal pose that is not where the place is on our map: refuse rather than drive off.
+      const std::string to = from_wire(g.location);
+      const auto mine = place_pose(domain_, to);
+      const bool posed = g.pose.x != 0.0 || g.pose.y != 0.0 || g.pose.theta != 0.0;
+      const RobotResult r =
+          posed && mine && (std::hypot(g.pose.x - mine->x, g.pose.y - mine->y) > 0.01)
+              ? RobotResult{FailureKind::kNavigationFailed,
+                            "the goal pose (" + std::to_string(g.pose.x) + ", " + std::to_string(g.pose.y) +
+                                ") is not where " + to + " is on the map",
+                            ""}
+              : world_.move(to);
       const std::string at = world_.robot_at();
       situate_wire_NavigationResult out{g.command_id, to_wire(r.failure), wire_str(r.detail),
                                         wire_str(at)};
@@ -139,8 +151,15 @@ class Simulator {
     dds_.perception.take_each([&](const situate_wire_PerceptionRequest& q) {
       const SearchResult r = world_.search(from_wire(q.item));
       std::vector<situate_wire_SeenItem> seen;
-      for (const auto& item : r.seen) seen.push_back({wire_str(item), 1.0, {0.0, 0.0, 0.0}});
       const std::string at = world_.robot_at();
+      const PlacePose here = place_pose(domain_, at).value_or(PlacePose{});
+      for (std::size_t i = 0; i < r.seen.size(); ++i) {
+        const PlacePose p = seen_pose(here, i, r.seen.size());
+        double confidence = 1.0;  // the recognizer's, when it saw the item through the camera
+        for (const auto& rec : world_.recognized())
+          if (rec.item == r.seen[i]) confidence = rec.confidence;
+        seen.push_back({wire_str(r.seen[i]), confidence, {p.x, p.y, p.theta}});
+      }
       situate_wire_PerceptionResult out{};
       out.command_id = q.command_id;
       out.outcome = to_wire(r.failure);

@@ -6,11 +6,12 @@
 // "stopping" in its status and deletes its participant, so commanders see it gone at once.
 //
 //   situate-sim --world FILE [--domain FILE] [--seed N] [--fail grasp|navigation|camera[:N] ...]
-//               [--dds-domain N] [--partition NAME]
+//               [--dds-domain N] [--partition NAME] [--camera-dump DIR]
 //
 // --seed N switches the world to seeded outcomes with seed N. --fail injects failures at start:
 // the next N (default 1) grasps, moves or searches fail (kNotGrasped, kNavigationFailed,
-// kNothingSeen). Run-time faults arrive on situate/sim/control (see robot.idl).
+// kNothingSeen; a camera fault is a blind frame). Run-time faults arrive on situate/sim/control
+// (see robot.idl). --camera-dump DIR writes every rendered camera frame there as a PNG.
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -38,7 +39,7 @@ extern "C" void on_signal(int) {
 }
 
 struct Flags {
-  std::string world, domain, partition = "golem";
+  std::string world, domain, partition = "golem", camera_dump;
   std::optional<std::uint64_t> seed;
   std::vector<std::string> fails;
   std::uint32_t dds_domain = 0;
@@ -48,7 +49,7 @@ int usage(const std::string& why) {
   std::cerr << "situate-sim: " << why << "\n"
             << "usage: situate-sim --world FILE [--domain FILE] [--seed N] [--fail "
                "grasp|navigation|camera[:N] ...]\n"
-            << "                   [--dds-domain N] [--partition NAME]\n";
+            << "                   [--dds-domain N] [--partition NAME] [--camera-dump DIR]\n";
   return 2;
 }
 
@@ -69,12 +70,13 @@ int parse(int argc, char** argv, Flags& f) {
     std::optional<std::string> v;
     if (a == "--help" || a == "-h") return usage("the simulated Golem-III over DDS"), 0;
     if (a != "--world" && a != "--domain" && a != "--seed" && a != "--fail" &&
-        a != "--dds-domain" && a != "--partition")
+        a != "--dds-domain" && a != "--partition" && a != "--camera-dump")
       return usage("unknown flag '" + a + "'");
     if (!(v = value())) return usage(a + " needs a value");
     if (a == "--world") f.world = *v;
     if (a == "--domain") f.domain = *v;
     if (a == "--partition") f.partition = *v;
+    if (a == "--camera-dump") f.camera_dump = *v;
     if (a == "--seed") {
       if (!(f.seed = to_uint(*v))) return usage("--seed takes a non-negative integer");
     }
@@ -140,6 +142,7 @@ int main(int argc, char** argv) {
     spec->seed = *flags.seed;
   }
   sim::SimWorld world(*domain, std::move(spec).value());
+  if (!flags.camera_dump.empty()) world.dump_frames(flags.camera_dump);
   for (const auto& f : flags.fails)
     if (!inject_flag(world, f))
       return usage("--fail takes grasp, navigation or camera, optionally :N");

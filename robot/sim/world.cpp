@@ -1,6 +1,7 @@
 #include "robot/sim/world.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "schemas/json_io.hpp"
 
@@ -80,9 +81,29 @@ Result<WorldSpec> load_world_file(const std::string& path, const Domain& domain)
   return parse_world(*j, domain, path);
 }
 
+namespace {
+
+std::vector<std::string> item_ids(const Domain& d) {
+  std::vector<std::string> ids;
+  for (const auto& i : d.items) ids.push_back(i.id);
+  return ids;
+}
+
+std::string listed(const std::vector<vision::Recognized>& seen) {
+  std::string out;
+  char conf[16];
+  for (const auto& s : seen) {
+    std::snprintf(conf, sizeof conf, " %.2f", s.confidence);
+    out += (out.empty() ? "" : ", ") + s.item + conf;
+  }
+  return out;
+}
+
+}  // namespace
+
 SimWorld::SimWorld(const Domain& domain, WorldSpec spec)
     : domain_(domain), spec_(std::move(spec)), at_(spec_.robot_at.empty() ? domain.robot.home : spec_.robot_at),
-      rng_(spec_.seed) {}
+      rng_(spec_.seed), camera_(item_ids(domain)) {}
 
 bool SimWorld::draw(double p) {
   if (!spec_.seeded_outcomes) return true;
@@ -136,20 +157,27 @@ RobotResult SimWorld::move(const std::string& location) {
 SearchResult SimWorld::search(const std::string& item) {
   log_.push_back("search(" + item + ")");
   SearchResult r;
-  r.seen = contents(at_);
   FailureKind k{};
-  if (injected("search", item, k)) {
+  const bool failed = injected("search", item, k);
+  // The camera sees the truth only through recognition; a camera that sees nothing (the
+  // injected "camera" fault) gives a blind frame, and recognition finds nothing in it.
+  const bool blind = failed && k == FailureKind::kNothingSeen;
+  recognized_ = camera_.look(contents(at_), spec_.seed * 0x9e3779b97f4a7c15ull + ++looks_, blind, at_);
+  for (const auto& s : recognized_) r.seen.push_back(s.item);
+  const std::string recognized = recognized_.empty() ? "" : " (recognized " + listed(recognized_) + ")";
+  if (failed && !blind) {
     r.failure = k;
-    r.detail = "the camera failed";
-    if (k == FailureKind::kNothingSeen) r.seen.clear();
+    r.detail = "the camera failed" + recognized;
     return r;
   }
   if (r.seen.empty()) {
     r.failure = FailureKind::kNothingSeen;
-    r.detail = "nothing is seen at " + at_;
+    r.detail = blind ? "the camera failed: a dark frame" : "nothing is seen at " + at_;
   } else if (!item.empty() && std::find(r.seen.begin(), r.seen.end(), item) == r.seen.end()) {
     r.failure = FailureKind::kNotFound;
-    r.detail = item + " is not at " + at_;
+    r.detail = item + " is not at " + at_ + recognized;
+  } else {
+    r.detail = "recognized " + listed(recognized_);
   }
   return r;
 }

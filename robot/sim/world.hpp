@@ -3,7 +3,9 @@
 // (from a world file), the robot's position and arms, and the outcomes of moves and grasps,
 // either certain or drawn from a seeded generator with the domain's success probabilities
 // (move: the move primitive's success; grasp: the item's grasp_success). Failures can be
-// injected for tests, and what people say is queued for listen().
+// injected for tests, and what people say is queued for listen(). What a search sees is what
+// the recognition module makes of a rendered camera frame of the location (robot/vision),
+// seeded from the world's seed and the number of searches so far: runs are reproducible.
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -18,6 +20,7 @@
 #include "inference/result.hpp"
 #include "inference/state.hpp"
 #include "inference/task/robot_port.hpp"
+#include "robot/vision/sim_camera.hpp"
 
 namespace situate::sim {
 
@@ -50,6 +53,7 @@ class SimWorld : public RobotPort {
   RobotResult say(const std::string& text) override;
   RobotResult face(Emotion emotion, double intensity) override;
   ListenResult listen() override;
+  std::optional<RobotWhereabouts> whereabouts() override { return RobotWhereabouts{at_, holding_}; }
 
   // What people do and say.
   void hear(Term content, std::string order_id = "") { heard_.push_back({std::move(content), std::move(order_id)}); }
@@ -64,6 +68,10 @@ class SimWorld : public RobotPort {
   const std::vector<std::string>& log() const { return log_; }      // commands, e.g. move(shelf1)
   const std::vector<std::string>& said() const { return said_; }
   const std::vector<std::pair<Emotion, double>>& faces() const { return faces_; }
+  // What the last search recognized, with confidences and image positions.
+  const std::vector<vision::Recognized>& recognized() const { return recognized_; }
+  // Writes every camera frame from now on as a PNG into `dir` ("" stops).
+  void dump_frames(std::string dir) { camera_.dump_frames(std::move(dir)); }
 
  private:
   struct Injection {
@@ -84,6 +92,9 @@ class SimWorld : public RobotPort {
   std::deque<InputEvent> heard_;
   std::vector<std::string> log_, said_;
   std::vector<std::pair<Emotion, double>> faces_;
+  vision::SimCamera camera_;
+  std::uint64_t looks_ = 0;  // searches so far: with the seed, the frame's seed
+  std::vector<vision::Recognized> recognized_;
 };
 
 }  // namespace situate::sim

@@ -17,3 +17,16 @@ target_compile_definitions(situate-bench-dds PRIVATE
   SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SITUATE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 set_target_properties(situate-bench-dds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 add_dependencies(situate-bench-dds situate-sim)
+
+# Cycle records the store's background writer commits per second (SQLite WAL).
+add_executable(situate-bench-storage ${CMAKE_CURRENT_SOURCE_DIR}/storage_bench.cpp)
+target_link_libraries(situate-bench-storage PRIVATE situate_storage situate_schemas situate_inference
+  benchmark::benchmark situate_warnings)
+target_compile_definitions(situate-bench-storage PRIVATE SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(situate-bench-storage PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+
+# Recognition: the camera renderer and the recognizer per 640x480 frame (robot/vision).
+add_executable(situate-bench-vision ${CMAKE_CURRENT_SOURCE_DIR}/vision_bench.cpp)
+target_link_libraries(situate-bench-vision PRIVATE situate_robot situate_schemas benchmark::benchmark situate_warnings)
+target_compile_definitions(situate-bench-vision PRIVATE SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(situate-bench-vision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})

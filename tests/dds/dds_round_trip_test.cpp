@@ -1,6 +1,7 @@
 // DdsRobot against the robot side of the DDS topics in the same process (SimNode over a
 // SimWorld), on a domain id of its own and a partition unique to this process: commands,
 // results, the face and speech, speech in, status, and a robot that falls silent.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -60,6 +61,24 @@ TEST_F(InProcess, PaperMovesSearchesGraspsAndReleases) {
   EXPECT_EQ(world.log(),
             (std::vector<std::string>{"move(shelf1)", "search(soda)", "search(soup)", "grasp(soup)",
                                       "move(shelf2)", "release(soup)"}));
+}
+
+// Specification on the wire: goals carry the place's pose in the map frame, and a pose that is
+// not where the place is on the robot's map is refused rather than driven to.
+TEST_F(InProcess, GoalsCarryThePlacesPoses) {
+  DdsRobotOptions o;
+  o.domain = kDomain;
+  o.partition = partition;
+  o.places = place_poses(domain);
+  DdsRobot posed(o);
+  ASSERT_TRUE(posed.wait_for_robot(10s));
+  EXPECT_TRUE(posed.move("shelf2").ok());
+  o.places["shelf3"].x += 5.0;  // a map that disagrees with the robot's
+  DdsRobot wrong(o);
+  ASSERT_TRUE(wrong.wait_for_robot(10s));
+  const auto r = wrong.move("shelf3");
+  EXPECT_EQ(r.failure, FailureKind::kNavigationFailed);
+  EXPECT_THAT(r.detail, ::testing::HasSubstr("not where shelf3 is on the map"));
 }
 
 TEST_F(InProcess, FailuresCrossTheWireWithTheirKind) {

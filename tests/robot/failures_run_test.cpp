@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 
 #include "tests/robot/run_support.hpp"
 
@@ -179,6 +181,33 @@ TEST(RobotLost, GivingUpFailsTheOrderAndTheRobotServesOn) {
   EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
   EXPECT_EQ(run.sink.all<OrderEvent>().back().status, "failed");
   EXPECT_EQ(run.sink.all<CycleEvent>().size(), 0u) << run.dump();
+}
+
+// The operator cancels a cycle (the server's POST /api/v1/cycles/cancel sets the flag), or
+// its budget runs out: the cycle stops where it was and the robot asks for help.
+TEST(CycleStopped, ACancelledCycleEndsInAHelpRequest) {
+  std::atomic<bool> cancel{true};
+  DialogueOptions o;
+  o.cycle.stop.cancel = &cancel;
+  SimRun run(paper_world(), o);
+  run.paper_report_and_order("soda");
+  const HelpRequest help = expect_help(run);
+  EXPECT_THAT(help.reason, ::testing::HasSubstr("the inference cycle was cancelled"));
+  ASSERT_EQ(run.sink.all<CycleEvent>().size(), 1u);
+  EXPECT_EQ(run.sink.all<CycleEvent>()[0].result.stopped, "cancelled");
+  cancel = false;  // a person answers where the soda is; the task goes on
+  ASSERT_TRUE(run.dm.answer_help(help.id, parse_term("at(soda,shelf3)").value()).ok());
+  EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
+  EXPECT_EQ(run.sink.all<OrderEvent>().back().status, "delivered") << run.dump();
+}
+
+TEST(CycleStopped, ACycleOverItsBudgetEndsInAHelpRequest) {
+  DialogueOptions o;
+  o.cycle_budget = std::chrono::nanoseconds(0);
+  SimRun run(paper_world(), o);
+  run.paper_report_and_order("soda");
+  const HelpRequest help = expect_help(run);
+  EXPECT_THAT(help.reason, ::testing::HasSubstr("deadline"));
 }
 
 // An emergency or obstacle stop from the robot's reactive layer is not a fault of the world:

@@ -32,8 +32,8 @@ struct SimRun {
   DialogueManager dm;
 
   explicit SimRun(const std::string& world_file) : SimRun(shipped_world(world_file, shipped_domain("supermarket"))) {}
-  explicit SimRun(sim::WorldSpec spec)
-      : world(domain, std::move(spec)), dm(domain, task, world, sink, WorldState{}) {}
+  explicit SimRun(sim::WorldSpec spec, DialogueOptions options = {})
+      : world(domain, std::move(spec)), dm(domain, task, world, sink, WorldState{}, std::move(options)) {}
 
   // The human assistant's report as in the paper, in his order, then a customer's order.
   void paper_report_and_order(const std::string& item) {
