@@ -1,10 +1,12 @@
 #include "server/api.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <set>
-#include <sstream>
 #include <tuple>
 #include <variant>
 #include <vector>
@@ -28,6 +30,11 @@ HttpResponse error_response(int status, const std::string& code, const std::stri
 }
 
 namespace {
+
+// A kiosk owns the orders placed with its token (by the token's name).
+bool owns(const TokenEntry& caller, const json& order) {
+  return !caller.name.empty() && order.value("client", "") == caller.name && order.value("client_role", "") == to_string(caller.role);
+}
 
 HttpResponse json_response(const json& j, int status = 200) {
   HttpResponse r;
@@ -103,23 +110,84 @@ std::optional<HttpResponse> require_string(const json& j, const char* key, std::
   return std::nullopt;
 }
 
+// By the file's extension (lower-cased); what Vite emits and what a page links to.
 std::string content_type_for(const std::string& path) {
+  const auto slash = path.rfind('/');
   const auto dot = path.rfind('.');
-  const std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
-  if (ext == "html") return "text/html; charset=utf-8";
+  std::string ext = dot == std::string::npos || (slash != std::string::npos && dot < slash) ? "" : path.substr(dot + 1);
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == "html" || ext == "htm") return "text/html; charset=utf-8";
   if (ext == "js" || ext == "mjs") return "text/javascript; charset=utf-8";
   if (ext == "css") return "text/css; charset=utf-8";
-  if (ext == "json") return "application/json";
+  if (ext == "json" || ext == "map") return "application/json";
+  if (ext == "webmanifest") return "application/manifest+json";
   if (ext == "svg") return "image/svg+xml";
   if (ext == "png") return "image/png";
   if (ext == "ico") return "image/x-icon";
+  if (ext == "woff2") return "font/woff2";
+  if (ext == "woff") return "font/woff";
+  if (ext == "txt") return "text/plain; charset=utf-8";
   return "application/octet-stream";
+}
+
+// The path of a static request as segments, percent-decoded, or nothing when it could name a
+// file outside the web root or a hidden one: "..", ".", dot-files, backslashes, NUL and other
+// control bytes, a malformed escape. Decoding comes first so %2e%2e is caught like "..".
+std::optional<std::vector<std::string>> safe_segments(std::string_view path) {
+  const auto hex = [](char c) {
+    return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+  };
+  std::vector<std::string> out;
+  for (const auto raw : split_path(path)) {
+    std::string seg;
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+      if (raw[i] != '%') {
+        seg.push_back(raw[i]);
+        continue;
+      }
+      if (i + 2 >= raw.size()) return std::nullopt;  // a truncated escape
+      const int hi = hex(raw[i + 1]), lo = hex(raw[i + 2]);
+      if (hi < 0 || lo < 0) return std::nullopt;
+      seg.push_back(static_cast<char>(hi * 16 + lo));
+      i += 2;
+    }
+    if (seg.empty() || seg.front() == '.') return std::nullopt;
+    for (const char c : seg)
+      if (c == '/' || c == '\\' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return std::nullopt;
+    out.push_back(std::move(seg));
+  }
+  return out;
 }
 
 }  // namespace
 
 Api::Api(AppFacade& app, const ServerConfig& config, Metrics* metrics)
-    : app_(app), config_(config), auth_(config.tokens), metrics_(metrics) {}
+    : app_(app),
+      config_(config),
+      auth_(config.tokens),
+      bad_tokens_(config.limits.bad_tokens_per_minute, std::chrono::seconds(60)),
+      metrics_(metrics) {}
+
+HttpResponse Api::unknown_token(const HttpRequest& req, const std::string& message) const {
+  bad_tokens_.bad_token(req.remote, std::chrono::steady_clock::now());
+  auto r = error_response(401, "unauthorized", message);
+  r.headers.emplace_back("WWW-Authenticate", "Bearer error=\"invalid_token\"");
+  return r;
+}
+
+namespace {
+
+// 429 while `req`'s client address is being slowed down for bad tokens.
+std::optional<HttpResponse> too_many_bad_tokens(const BadTokenLimiter& limiter, const HttpRequest& req) {
+  const auto wait = limiter.refused(req.remote, std::chrono::steady_clock::now());
+  if (!wait) return std::nullopt;
+  auto r = error_response(429, "too_many_requests",
+                          "too many unknown tokens from this address: try again in " + std::to_string(*wait) + " s");
+  r.headers.emplace_back("Retry-After", std::to_string(*wait));
+  return r;
+}
+
+}  // namespace
 
 HttpResponse Api::handle(const HttpRequest& req) const {
   const auto t0 = std::chrono::steady_clock::now();
@@ -131,7 +199,10 @@ HttpResponse Api::handle(const HttpRequest& req) const {
     // A bug or a failed allocation: the client gets a JSON 500, the connection lives on.
     r = error_response(500, "internal", std::string("internal error: ") + e.what());
   }
-  r.headers.emplace_back("Cache-Control", "no-store");
+  // API answers are live data; a static file says how long it may be kept.
+  const bool has_cache_control = std::any_of(r.headers.begin(), r.headers.end(),
+                                             [](const auto& h) { return h.first == "Cache-Control"; });
+  if (!has_cache_control) r.headers.emplace_back("Cache-Control", "no-store");
   if (metrics_) {
     const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
     metrics_->observe_request(route_name, req.method, r.status, dt.count());
@@ -158,12 +229,9 @@ std::optional<HttpResponse> Api::authorize_stream(const HttpRequest& req) const 
     r.headers.emplace_back("WWW-Authenticate", "Bearer");
     return r;
   }
+  if (auto slowed = too_many_bad_tokens(bad_tokens_, req)) return slowed;
   const TokenEntry* e = auth_.find(token);
-  if (!e) {
-    auto r = error_response(401, "unauthorized", "unknown token");
-    r.headers.emplace_back("WWW-Authenticate", "Bearer error=\"invalid_token\"");
-    return r;
-  }
+  if (!e) return unknown_token(req, "unknown token");
   if (e->role != Role::kOperator) return error_response(403, "forbidden", "the stream is for operators");
   if (!origin_allowed(req))
     return error_response(403, "forbidden_origin", "origin '" + std::string(req.header("Origin")) + "' is not allowed");
@@ -171,18 +239,45 @@ std::optional<HttpResponse> Api::authorize_stream(const HttpRequest& req) const 
 }
 
 HttpResponse Api::static_file(const std::string& path) const {
-  std::string rel = path == "/" ? "/index.html" : path;
-  for (const auto seg : split_path(rel))
-    if (seg == ".." || seg == "." || seg.find('\\') != std::string_view::npos)
-      return error_response(404, "not_found", "no such file");
+  auto segs = safe_segments(path);
+  if (!segs) return error_response(404, "not_found", "no such file");
   if (config_.web_root.empty()) return error_response(404, "not_found", "no route for " + path);
-  std::ifstream in(config_.web_root + rel, std::ios::binary);
-  if (!in) return error_response(404, "not_found", "no route for " + path);
-  std::ostringstream s;
-  s << in.rdbuf();
+  // The two pages: / is the operator dashboard, /kiosk the customer kiosk.
+  if (segs->empty()) segs->push_back("index.html");
+  else if (segs->size() == 1 && (*segs)[0] == "kiosk") (*segs)[0] = "kiosk.html";
+  else if (path.back() == '/') segs->push_back("index.html");
+
+  namespace fs = std::filesystem;
+  const fs::path root(config_.web_root);
+  fs::path file = root;
+  for (const auto& s : *segs) file /= s;
+  std::error_code ec;
+  if (segs->size() == 1 && (*segs)[0] == "kiosk.html" && !fs::is_regular_file(file, ec))
+    file = root / "kiosk" / "index.html";  // a build that puts the kiosk in its own folder
+  if (!fs::is_regular_file(file, ec)) {
+    if (!fs::is_directory(root, ec))
+      return error_response(404, "not_found", "the web pages are not built (no " + config_.web_root + "): run make web");
+    return error_response(404, "not_found", "no such file: " + path);
+  }
+  // A symbolic link inside the root must not lead out of it.
+  std::error_code ec_root, ec_file;
+  const fs::path real_root = fs::canonical(root, ec_root), real_file = fs::canonical(file, ec_file);
+  const auto inside = std::mismatch(real_root.begin(), real_root.end(), real_file.begin(), real_file.end()).first;
+  if (ec_root || ec_file || inside != real_root.end()) return error_response(404, "not_found", "no such file: " + path);
+
+  std::ifstream in(file, std::ios::binary);
+  const auto size = fs::file_size(file, ec);
+  if (!in || ec) return error_response(404, "not_found", "no such file: " + path);
   HttpResponse r;
-  r.content_type = content_type_for(rel);
-  r.body = s.str();
+  r.body.resize(size);
+  in.read(r.body.data(), static_cast<std::streamsize>(size));
+  if (in.gcount() != static_cast<std::streamsize>(size)) return error_response(404, "not_found", "no such file: " + path);
+  r.content_type = content_type_for(file.filename().string());
+  // Vite names what it emits under assets/ by content hash: such a file never changes. The
+  // pages that name them must be revalidated, so a new build is picked up at once.
+  const bool hashed = segs->size() >= 2 && (*segs)[0] == "assets";
+  r.headers.emplace_back("Cache-Control", hashed ? "public, max-age=31536000, immutable" : "no-cache");
+  r.headers.emplace_back("X-Content-Type-Options", "nosniff");
   return r;
 }
 
@@ -213,11 +308,14 @@ HttpResponse Api::route(const HttpRequest& req, std::string& route_name) const {
     else if (r == "world") match = Match{"/api/v1/world", {"GET"}, Access::kOperator};
     else if (r == "orders") match = Match{"/api/v1/orders", {"GET", "POST"}, Access::kAnyRole};
     else if (r == "reports") match = Match{"/api/v1/reports", {"POST"}, Access::kOperator};
+    else if (r == "speech") match = Match{"/api/v1/speech", {"POST"}, Access::kAnyRole};
     else if (r == "cycles") match = Match{"/api/v1/cycles", {"GET"}, Access::kOperator};
     else if (r == "help") match = Match{"/api/v1/help", {"GET"}, Access::kOperator};
     else if (r == "reset") match = Match{"/api/v1/reset", {"POST"}, Access::kOperator};
     else if (r == "emergency-stop") match = Match{"/api/v1/emergency-stop", {"POST"}, Access::kOperator};
     else if (r == "stream") match = Match{"/api/v1/stream", {"GET"}, Access::kOperator};
+  } else if (api && n == 4 && at(2) == "cycles" && at(3) == "cancel") {
+    match = Match{"/api/v1/cycles/cancel", {"POST"}, Access::kOperator};
   } else if (api && n == 4 && (at(2) == "orders" || at(2) == "cycles")) {
     id = parse_id(at(3));
     if (at(2) == "orders") match = Match{"/api/v1/orders/{id}", {"GET"}, Access::kAnyRole};
@@ -264,12 +362,9 @@ HttpResponse Api::route(const HttpRequest& req, std::string& route_name) const {
       r.headers.emplace_back("WWW-Authenticate", "Bearer");
       return r;
     }
+    if (auto slowed = too_many_bad_tokens(bad_tokens_, req)) return *slowed;
     caller = auth_.find(token);
-    if (!caller) {
-      auto r = error_response(401, "unauthorized", "unknown token");
-      r.headers.emplace_back("WWW-Authenticate", "Bearer error=\"invalid_token\"");
-      return r;
-    }
+    if (!caller) return unknown_token(req, "unknown token");
     if (match->access == Access::kOperator && caller->role != Role::kOperator)
       return error_response(403, "forbidden", "this needs the operator role; the token is a " + to_string(caller->role) + "'s");
   }
@@ -312,7 +407,7 @@ HttpResponse Api::route(const HttpRequest& req, std::string& route_name) const {
     std::string item;
     if (auto e = require_string(j, "item", item)) return *e;
     if (!is_identifier(item)) return error_response(400, "bad_request", "request body: 'item' must be an item name such as soda", "/item");
-    return from_outcome(app_.place_order(item, to_string(caller->role)));
+    return from_outcome(app_.place_order(item, to_string(caller->role), caller->name));
   }
   if (r == "/api/v1/orders") {
     const std::string status = query_param(req.target, "status");
@@ -323,22 +418,32 @@ HttpResponse Api::route(const HttpRequest& req, std::string& route_name) const {
       limit = static_cast<int>(*v);
     }
     Outcome o = app_.list_orders(status, limit);
-    if (!o.failure && !is_operator && o.value.contains("orders")) {
+    if (!o.failure && !is_operator && o.value.contains("orders")) {  // a kiosk sees its own
       json mine = json::array();
       for (const auto& x : o.value["orders"])
-        if (x.value("client_role", "") == "kiosk") mine.push_back(x);
+        if (owns(*caller, x)) mine.push_back(x);
       o.value["orders"] = mine;
     }
     return from_outcome(o);
   }
   if (r == "/api/v1/orders/{id}") {
     Outcome o = app_.get_order(*id);
-    if (!o.failure && !is_operator && o.value.value("client_role", "") != "kiosk")
-      return error_response(403, "forbidden", "a kiosk may read kiosk orders only");
+    // Another kiosk's order is as good as absent: a kiosk cannot probe which ids exist.
+    if (!o.failure && !is_operator && !owns(*caller, o.value))
+      return error_response(404, "not_found", "no order " + std::to_string(*id) + " of this kiosk");
     return from_outcome(o);
   }
 
+  if (r == "/api/v1/speech") {
+    auto body = parse_object(req, {"text"});
+    if (auto* e = std::get_if<HttpResponse>(&body)) return *e;
+    std::string text;
+    if (auto e = require_string(std::get<json>(body), "text", text)) return *e;
+    return from_outcome(app_.speech(text, to_string(caller->role), caller->name));
+  }
+
   // ---- Operator.
+  if (r == "/api/v1/cycles/cancel") return from_outcome(app_.cancel_cycle());
   if (r == "/api/v1/reports") {
     auto body = parse_object(req, {"item", "location", "placed"});
     if (auto* e = std::get_if<HttpResponse>(&body)) return *e;

@@ -4,8 +4,9 @@
 // server/http_server.cpp adapts Beast's messages to these and back, and the tests call it
 // directly.
 //
-// Roles: kiosk tokens may place orders and read kiosk orders; operator tokens may do
-// everything. health, openapi.json and /metrics need no token. Missing or unknown token: 401;
+// Roles: kiosk tokens may place orders and read their own orders (by the token's name);
+// operator tokens may do everything. A client address sending too many unknown tokens is
+// refused with 429 for the rest of the minute (Limits::bad_tokens_per_minute). health, openapi.json and /metrics need no token. Missing or unknown token: 401;
 // known token, wrong role: 403. Every error is {"error":{"code":..,"message":..}}, with
 // "pointer" when the fault is at a place in the request body.
 #include <optional>
@@ -41,9 +42,13 @@ class Api {
   bool origin_allowed(const HttpRequest& req) const;
   HttpResponse static_file(const std::string& path) const;
 
+  // A 401 for `req`, counted against its client address by the limiter.
+  HttpResponse unknown_token(const HttpRequest& req, const std::string& message) const;
+
   AppFacade& app_;
   ServerConfig config_;
   Authenticator auth_;
+  mutable BadTokenLimiter bad_tokens_;
   Metrics* metrics_;
 };
 

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "inference/task/dialogue_manager.hpp"
+#include "robot/interpretation.hpp"
 #include "robot/sim/world.hpp"
 #include "schemas/domain_io.hpp"
 #include "schemas/json_io.hpp"
@@ -69,7 +70,10 @@ struct Application::Worker final : EventSink {
     }
     world_name = std::move(name);
     broken = false;
-    dm = std::make_unique<DialogueManager>(app.domain_, app.task_, *robot, *this, std::move(initial));
+    DialogueOptions options;
+    options.cycle.stop.cancel = &app.cancel_cycle_;
+    if (app.settings_.cycle_deadline_ms > 0) options.cycle_budget = std::chrono::milliseconds(app.settings_.cycle_deadline_ms);
+    dm = std::make_unique<DialogueManager>(app.domain_, app.task_, *robot, *this, std::move(initial), options);
   }
 
   void publish(const char* type, json payload) {
@@ -278,6 +282,7 @@ void Application::run_worker() {
         lk.unlock();
         w.poke = false;
         w.check_link();
+        stepping_ = true;
         try {
           const DmStatus after = w.dm->step();
           // Running into "waiting for input": more input may already be queued; listen once more.
@@ -286,6 +291,9 @@ void Application::run_worker() {
           w.broken = true;
           std::cerr << "situate-server: the dialogue manager failed: " << e.what() << "\n";
         }
+        stepping_ = false;
+        cancel_cycle_ = false;  // a cancel is for the step that was running
+        w.check_link();         // a step that found the robot lost shows it in the same snapshot
         w.snapshot();
         lk.lock();
         stepped = true;
@@ -342,9 +350,9 @@ json Application::world() const {
 
 // ---- Orders and reports ---------------------------------------------------------------------
 
-Outcome Application::place_order(const std::string& item, const std::string& client) {
+Outcome Application::place_order(const std::string& item, const std::string& role, const std::string& client) {
   if (!domain_.item(item)) return Outcome::fail(400, "unknown_item", "the domain has no item '" + item + "'", "/item");
-  auto o = store_.create_order(item, client);
+  auto o = store_.create_order(item, role, client);
   if (!o) return store_failure(o.error());
   const OrderRecord rec = *o;  // committed: only now may we acknowledge it
   post([rec](Worker& w) {
@@ -386,6 +394,34 @@ Outcome Application::report(const std::vector<Placement>& placed) {
     for (const auto& pl : placed) w.robot->hear({Term("report", {Term(pl.item), Term(pl.location)}), ""});
   });
   return Outcome::ok({{"accepted", true}, {"count", placed.size()}}, 202);
+}
+
+Outcome Application::speech(const std::string& text, const std::string& role, const std::string& client) {
+  const Interpretation in = interpret(domain_, text);
+  if (!in.understood()) {
+    Outcome o = Outcome::fail(422, "not_understood", in.clarification, "/text");
+    return o;
+  }
+  json meaning = json::array();
+  std::vector<Placement> placed;
+  std::vector<std::string> requested;
+  for (const Term& t : in.meaning) {
+    meaning.push_back(t.str());
+    if (t.functor == "report") placed.push_back({t.args[0].str(), t.args[1].str()});
+    else requested.push_back(t.args[0].str());
+  }
+  if (!placed.empty() && role != "operator")
+    return Outcome::fail(403, "forbidden", "only an operator may report where things were put");
+  json orders = json::array();
+  for (const auto& item : requested) {
+    Outcome o = place_order(item, role, client);
+    if (o.failure) return o;
+    orders.push_back(o.value);
+  }
+  if (!placed.empty()) {
+    if (Outcome o = report(placed); o.failure) return o;
+  }
+  return Outcome::ok({{"meaning", meaning}, {"orders", orders}, {"reported", placed.size()}}, 202);
 }
 
 // ---- Cycles and help ------------------------------------------------------------------------
@@ -462,6 +498,12 @@ Outcome Application::reset(const std::string& world) {
     w.on_robot(RobotEvent{"reset(" + world + ")", FailureKind::kNone, "the world was reset to " + world});
   });
   return Outcome::ok({{"accepted", true}, {"world", world}}, 202);
+}
+
+Outcome Application::cancel_cycle() {
+  const bool running = stepping_.load();
+  if (running) cancel_cycle_ = true;
+  return Outcome::ok({{"running", running}}, 202);
 }
 
 void Application::robot_notice(std::string what, std::string detail, bool lost) {

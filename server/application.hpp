@@ -58,6 +58,7 @@ struct AppSettings {
   std::string world_path;
   std::string worlds_dir;   // where reset finds <name>.json
   int step_delay_ms = 0;
+  int cycle_deadline_ms = 10000;  // each inference cycle's budget (0: none)
   nlohmann::json run_config = nlohmann::json::object();  // recorded with each run
   // A robot outside the process (Golem-III or situate-sim over DDS), owned by the caller and
   // outliving the application; null: the simulated world runs in process. With an outside
@@ -89,16 +90,18 @@ class Application final : public AppFacade {
   std::shared_ptr<const std::string> state_json() const override;
   nlohmann::json task_structure() const override;
   nlohmann::json world() const override;
-  Outcome place_order(const std::string& item, const std::string& client) override;
+  Outcome place_order(const std::string& item, const std::string& role, const std::string& client) override;
   Outcome get_order(std::int64_t id) override;
   Outcome list_orders(const std::string& status, int limit) override;
   Outcome report(const std::vector<Placement>& placed) override;
+  Outcome speech(const std::string& text, const std::string& role, const std::string& client) override;
   Outcome list_cycles(const CycleListQuery& q) override;
   Outcome get_cycle(std::int64_t id) override;
   Outcome list_help(const std::string& status) override;
   Outcome answer_help(std::int64_t id, const Term& answer) override;
   Outcome reset(const std::string& world) override;
   Outcome emergency_stop(bool engage) override;
+  Outcome cancel_cycle() override;
 
   // Something that happened to the robot outside the dialogue (its process exited, was
   // restarted): logged and pushed as a robot event. Any thread.
@@ -131,6 +134,8 @@ class Application final : public AppFacade {
   bool busy_ = false;
   std::condition_variable idle_cv_;
   std::atomic<bool> estop_{false};
+  std::atomic<bool> cancel_cycle_{false};  // read by the cycle's searches; cleared after each step
+  std::atomic<bool> stepping_{false};
 
   // The snapshot, replaced after every step.
   mutable std::mutex snap_mutex_;

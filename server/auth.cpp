@@ -37,4 +37,30 @@ std::string_view bearer_token(std::string_view authorization) {
   return t;
 }
 
+std::optional<int> BadTokenLimiter::refused(const std::string& client, Clock::time_point now) const {
+  if (limit_ <= 0) return std::nullopt;
+  std::lock_guard lk(mu_);
+  const auto it = clients_.find(client);
+  if (it == clients_.end() || it->second.bad < limit_ || now - it->second.start >= window_) return std::nullopt;
+  const auto left = std::chrono::ceil<std::chrono::seconds>(it->second.start + window_ - now);
+  return static_cast<int>(std::max<std::int64_t>(1, left.count()));
+}
+
+void BadTokenLimiter::bad_token(const std::string& client, Clock::time_point now) {
+  if (limit_ <= 0) return;
+  std::lock_guard lk(mu_);
+  auto it = clients_.find(client);
+  if (it == clients_.end()) {
+    if (clients_.size() >= max_clients_) {
+      auto oldest = clients_.begin();
+      for (auto j = clients_.begin(); j != clients_.end(); ++j)
+        if (j->second.start < oldest->second.start) oldest = j;
+      clients_.erase(oldest);
+    }
+    it = clients_.emplace(client, Window{now, 0}).first;
+  }
+  if (now - it->second.start >= window_) it->second = Window{now, 0};
+  ++it->second.bad;
+}
+
 }  // namespace situate::server

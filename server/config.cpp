@@ -58,7 +58,7 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   ServerConfig c;
   Reader r{source, std::nullopt};
   if (!r.object(j, "", {"$comment", "listen", "io_threads", "tokens", "allowed_origins", "limits", "db", "robot",
-                        "world", "domain", "task", "web_root", "step_delay_ms", "retention"}))
+                        "world", "domain", "task", "web_root", "step_delay_ms", "cycle_deadline_ms", "retention"}))
     return *r.error;
   if (j.contains("listen") && r.object(j["listen"], "/listen", {"address", "port"})) {
     r.str(j["listen"], "address", "/listen", c.address);
@@ -94,12 +94,16 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
       }
   }
   if (j.contains("limits") &&
-      r.object(j["limits"], "/limits", {"body_bytes", "header_bytes", "request_timeout_ms", "ws_queue"})) {
+      r.object(j["limits"], "/limits",
+               {"body_bytes", "header_bytes", "request_timeout_ms", "ws_queue", "ws_send_buffer_bytes",
+                "bad_tokens_per_minute"})) {
     const json& l = j["limits"];
     r.num(l, "body_bytes", "/limits", c.limits.body_bytes, 1, 1 << 30);
     r.num(l, "header_bytes", "/limits", c.limits.header_bytes, 256, 1 << 20);
     r.num(l, "request_timeout_ms", "/limits", c.limits.request_timeout_ms, 1, 3600000);
     r.num(l, "ws_queue", "/limits", c.limits.ws_queue, 1, 1 << 20);
+    r.num(l, "ws_send_buffer_bytes", "/limits", c.limits.ws_send_buffer_bytes, 0, 1 << 26);
+    r.num(l, "bad_tokens_per_minute", "/limits", c.limits.bad_tokens_per_minute, 0, 1000000);
   }
   r.str(j, "db", "", c.db);
   r.str(j, "robot", "", c.robot);
@@ -109,6 +113,7 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   r.str(j, "task", "", c.task);
   r.str(j, "web_root", "", c.web_root);
   r.num(j, "step_delay_ms", "", c.step_delay_ms, 0, 60000);
+  r.num(j, "cycle_deadline_ms", "", c.cycle_deadline_ms, 0, 3600000);
   if (j.contains("retention") && r.object(j["retention"], "/retention", {"max_runs", "max_cycles", "max_events"})) {
     r.num(j["retention"], "max_runs", "/retention", c.max_runs, 0, 1LL << 40);
     r.num(j["retention"], "max_cycles", "/retention", c.max_cycles, 0, 1LL << 40);

@@ -33,6 +33,10 @@ struct Limits {
   // connection idle this long is closed.
   int request_timeout_ms = 30000;
   std::size_t ws_queue = 256;           // messages queued per WebSocket session; past it: dropped
+  std::size_t ws_send_buffer_bytes = 262144;  // the kernel's send buffer per WebSocket (0: the kernel's own)
+  // A client address that sends this many unknown tokens within a minute gets 429 until the
+  // minute is over (0: no limit).
+  int bad_tokens_per_minute = 10;
 };
 
 struct ServerConfig {
@@ -49,8 +53,9 @@ struct ServerConfig {
   std::string world = "robot/sim/worlds/paper.json";
   std::string domain = "inference/domains/supermarket/domain.json";
   std::string task = "inference/domains/supermarket/task.json";
-  std::string web_root = "web";  // static files served at /
+  std::string web_root = "web/dist";  // the built pages (make web), served at / and /kiosk
   int step_delay_ms = 0;         // pause between dialogue-manager steps (to watch a run live)
+  int cycle_deadline_ms = 10000; // an inference cycle's time budget; past it the robot asks for help (0: none)
   // Retention (storage/store.hpp).
   std::size_t max_runs = 100;
   std::size_t max_cycles = 20000;

@@ -56,11 +56,17 @@ class AppFacade {
   virtual nlohmann::json world() const = 0;
 
   // A customer's order, durable before it returns (202 after it, never before). `client` is
-  // the role name that placed it. Unknown items: 400 with the pointer /item.
-  virtual Outcome place_order(const std::string& item, const std::string& client) = 0;
+  // the role name that placed it, `client` the token's name. Unknown items: 400 with the
+  // pointer /item.
+  virtual Outcome place_order(const std::string& item, const std::string& role, const std::string& client) = 0;
   // {id, item, status, reason, client_role, ...}; 404 when there is none.
   virtual Outcome get_order(std::int64_t id) = 0;
   virtual Outcome list_orders(const std::string& status, int limit) = 0;
+  // What a person said, as transcribed ("bring me a soda please", "I put the beer on shelf
+  // one"), interpreted in the domain's words (robot/interpretation.hpp): requests become
+  // orders (202), reports (operators only, else 403) go to the robot. Not understood: 422 with
+  // the question to ask back, never a guess.
+  virtual Outcome speech(const std::string& text, const std::string& role, const std::string& client) = 0;
   // What the human assistant says he placed, in his order.
   virtual Outcome report(const std::vector<Placement>& placed) = 0;
 
@@ -75,6 +81,9 @@ class AppFacade {
   // emergency stop (engage: the dialogue manager takes no further step until released).
   virtual Outcome reset(const std::string& world) = 0;
   virtual Outcome emergency_stop(bool engage) = 0;
+  // Cancels the inference cycle running now, if any ({running: bool}); the robot then asks for
+  // help as after a cycle that found no plan.
+  virtual Outcome cancel_cycle() = 0;
 };
 
 }  // namespace situate::server

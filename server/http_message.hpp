@@ -14,6 +14,7 @@ struct HttpRequest {
   std::string target;  // path and query, as sent: /api/v1/orders/3?x=1
   std::vector<std::pair<std::string, std::string>> headers;  // names as sent; looked up case-insensitively
   std::string body;
+  std::string remote;  // the client's address ("127.0.0.1"); "" when unknown (tests)
 
   // The first header named `name` (case-insensitive), or "" when absent.
   std::string_view header(std::string_view name) const;

@@ -131,6 +131,12 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
     ws_.set_option(websocket::stream_base::decorator(
         [](websocket::response_type& res) { res.set(http::field::server, "situate"); }));
     ws_.read_message_max(64 * 1024);
+    // The kernel's send buffer is part of what a slow subscriber holds: bound it too, so that
+    // the event queue (ws_queue) notices a client that stopped reading.
+    if (const std::size_t n = impl_.api.limits().ws_send_buffer_bytes; n > 0) {
+      beast::error_code ignored;
+      beast::get_lowest_layer(ws_).socket().set_option(net::socket_base::send_buffer_size(static_cast<int>(n)), ignored);
+    }
     ws_.async_accept(req, beast::bind_front_handler(&WsSession::on_accept, shared_from_this()));
   }
 
@@ -173,7 +179,8 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
     if (queue_.size() >= impl_.api.limits().ws_queue) {
       // Too slow to keep up: drop the client rather than grow memory.
       if (impl_.api.metrics()) impl_.api.metrics()->ws_dropped("queue_full");
-      queue_.clear();
+      // The message being written must live until its write completes; the rest can go.
+      queue_.erase(queue_.begin() + (writing_ ? 1 : 0), queue_.end());
       return close(websocket::close_reason(websocket::close_code::policy_error, "too slow: event queue full"));
     }
     queue_.push_back(std::move(m));
@@ -275,6 +282,11 @@ class HttpSession final : public Impl::Closable, public std::enable_shared_from_
     }
     BeastRequest req = parser_->release();
     HttpRequest plain = to_request(req);
+    {
+      beast::error_code addr_ec;
+      const auto peer = stream_.socket().remote_endpoint(addr_ec);
+      if (!addr_ec) plain.remote = peer.address().to_string();
+    }
     if (websocket::is_upgrade(req) && target_path(plain.target) == "/api/v1/stream") {
       if (auto denied = impl_.api.authorize_stream(plain))
         return send(std::move(*denied), req.version(), false, false, false);
@@ -339,6 +351,9 @@ void HttpServer::Impl::do_accept() {
     if (ec) {
       log_error("accept", ec);
     } else {
+      // Small responses and events go out at once, not after the peer's delayed ACK.
+      beast::error_code ignored;
+      socket.set_option(tcp::no_delay(true), ignored);
       auto s = std::make_shared<HttpSession>(std::move(socket), *self);
       self->track(s);
       s->run();

@@ -27,6 +27,7 @@ constexpr const char* kOpenApi = R"openapi({
         "responses": {
           "200": { "description": "The latest snapshot", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/State" } } } },
           "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
           "403": { "$ref": "#/components/responses/Forbidden" }
         }
       }
@@ -37,6 +38,7 @@ constexpr const char* kOpenApi = R"openapi({
         "responses": {
           "200": { "description": "Task structure", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/TaskView" } } } },
           "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
           "403": { "$ref": "#/components/responses/Forbidden" }
         }
       }
@@ -47,6 +49,7 @@ constexpr const char* kOpenApi = R"openapi({
         "responses": {
           "200": { "description": "World", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/World" } } } },
           "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
           "403": { "$ref": "#/components/responses/Forbidden" }
         }
       }
@@ -59,6 +62,7 @@ constexpr const char* kOpenApi = R"openapi({
           "202": { "description": "Accepted", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Order" } } } },
           "400": { "$ref": "#/components/responses/BadRequest" },
           "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
           "413": { "$ref": "#/components/responses/TooLarge" }
         }
       },
@@ -71,7 +75,8 @@ constexpr const char* kOpenApi = R"openapi({
         "responses": {
           "200": { "description": "Orders", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/OrderList" } } } },
           "400": { "$ref": "#/components/responses/BadRequest" },
-          "401": { "$ref": "#/components/responses/Unauthorized" }
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" }
         }
       }
     },
@@ -82,6 +87,7 @@ constexpr const char* kOpenApi = R"openapi({
         "responses": {
           "200": { "description": "The order", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Order" } } } },
           "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
           "403": { "$ref": "#/components/responses/Forbidden" },
           "404": { "$ref": "#/components/responses/NotFound" }
         }
@@ -94,7 +100,9 @@ constexpr const char* kOpenApi = R"openapi({
         "responses": {
           "202": { "description": "Accepted", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Accepted" } } } },
           "400": { "$ref": "#/components/responses/BadRequest" },
+          "413": { "$ref": "#/components/responses/TooLarge" },
           "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
           "403": { "$ref": "#/components/responses/Forbidden" }
         }
       }
@@ -111,6 +119,7 @@ constexpr const char* kOpenApi = R"openapi({
           "200": { "description": "Cycles", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/CycleList" } } } },
           "400": { "$ref": "#/components/responses/BadRequest" },
           "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
           "403": { "$ref": "#/components/responses/Forbidden" }
         }
       }
@@ -122,6 +131,7 @@ constexpr const char* kOpenApi = R"openapi({
         "responses": {
           "200": { "description": "The cycle", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Cycle" } } } },
           "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
           "403": { "$ref": "#/components/responses/Forbidden" },
           "404": { "$ref": "#/components/responses/NotFound" }
         }
@@ -135,6 +145,7 @@ constexpr const char* kOpenApi = R"openapi({
           "200": { "description": "Help requests", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/HelpList" } } } },
           "400": { "$ref": "#/components/responses/BadRequest" },
           "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
           "403": { "$ref": "#/components/responses/Forbidden" }
         }
       }
@@ -147,7 +158,9 @@ constexpr const char* kOpenApi = R"openapi({
         "responses": {
           "200": { "description": "Answered", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Help" } } } },
           "400": { "$ref": "#/components/responses/BadRequest" },
+          "413": { "$ref": "#/components/responses/TooLarge" },
           "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
           "403": { "$ref": "#/components/responses/Forbidden" },
           "404": { "$ref": "#/components/responses/NotFound" },
           "409": { "$ref": "#/components/responses/Conflict" }
@@ -161,7 +174,9 @@ constexpr const char* kOpenApi = R"openapi({
         "responses": {
           "202": { "description": "Accepted", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Accepted" } } } },
           "400": { "$ref": "#/components/responses/BadRequest" },
+          "413": { "$ref": "#/components/responses/TooLarge" },
           "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
           "403": { "$ref": "#/components/responses/Forbidden" },
           "404": { "$ref": "#/components/responses/NotFound" }
         }
@@ -174,7 +189,43 @@ constexpr const char* kOpenApi = R"openapi({
         "responses": {
           "200": { "description": "Done", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/EmergencyStop" } } } },
           "400": { "$ref": "#/components/responses/BadRequest" },
+          "413": { "$ref": "#/components/responses/TooLarge" },
           "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
+          "403": { "$ref": "#/components/responses/Forbidden" }
+        }
+      }
+    },
+    "/api/v1/speech": {
+      "post": {
+        "summary": "What a person said, as transcribed; requests become orders, reports (operator) go to the robot; not understood: 422 with the question to ask back (kiosk or operator)",
+        "requestBody": { "required": true, "content": { "application/json": { "schema": {
+          "type": "object", "required": ["text"], "additionalProperties": false,
+          "properties": { "text": { "type": "string", "maxLength": 2000, "example": "bring me a soda please" } } } } } },
+        "responses": {
+          "202": { "description": "Understood and acted on", "content": { "application/json": { "schema": {
+            "type": "object", "required": ["meaning", "orders", "reported"],
+            "properties": {
+              "meaning": { "type": "array", "items": { "type": "string" } },
+              "orders": { "type": "array", "items": { "$ref": "#/components/schemas/Order" } },
+              "reported": { "type": "integer" } } } } } },
+          "400": { "$ref": "#/components/responses/BadRequest" },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
+          "403": { "$ref": "#/components/responses/Forbidden" },
+          "413": { "$ref": "#/components/responses/TooLarge" },
+          "422": { "$ref": "#/components/responses/Error" }
+        }
+      }
+    },
+    "/api/v1/cycles/cancel": {
+      "post": {
+        "summary": "Cancel the inference cycle running now, if any (operator); the robot then asks for help",
+        "responses": {
+          "202": { "description": "Accepted", "content": { "application/json": { "schema": {
+            "type": "object", "required": ["running"], "properties": { "running": { "type": "boolean", "description": "whether a step of the robot was running to be cancelled" } } } } } },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
           "403": { "$ref": "#/components/responses/Forbidden" }
         }
       }
@@ -186,6 +237,7 @@ constexpr const char* kOpenApi = R"openapi({
         "responses": {
           "101": { "description": "Switching to the WebSocket protocol" },
           "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
           "403": { "$ref": "#/components/responses/Forbidden" },
           "426": { "$ref": "#/components/responses/Error" }
         }
@@ -218,7 +270,8 @@ constexpr const char* kOpenApi = R"openapi({
       "Forbidden": { "description": "The token's role may not do this, or the Origin is not allowed", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Error" } } } },
       "NotFound": { "description": "No such resource", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Error" } } } },
       "Conflict": { "description": "Not in a state that allows this", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Error" } } } },
-      "TooLarge": { "description": "Body larger than the limit", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Error" } } } }
+      "TooLarge": { "description": "Body larger than the limit", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Error" } } } },
+      "TooManyRequests": { "description": "Too many unknown tokens from this address (limits.bad_tokens_per_minute); Retry-After says when to try again", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Error" } } } }
     },
     "schemas": {
       "Error": {
@@ -234,6 +287,13 @@ constexpr const char* kOpenApi = R"openapi({
         "type": "object", "required": ["status"],
         "properties": {
           "status": { "type": "string", "enum": ["ok"] }, "version": { "type": "string" }, "robot": { "type": "string" },
+          "robot_detail": {
+            "type": "object", "description": "The robot link: kind, link (never_seen, alive, lost; in_process without DDS), and for DDS the partition, domain, silence and the simulator's pid and restarts",
+            "properties": {
+              "kind": { "type": "string" }, "link": { "type": "string" }, "partition": { "type": "string" }, "dds_domain": { "type": "integer" },
+              "silence_ms": { "type": "integer" }, "sim_pid": { "type": "integer" }, "sim_restarts": { "type": "integer" }
+            }
+          },
           "uptime_s": { "type": "number" }, "dm_status": { "type": "string" }, "emergency_stop": { "type": "boolean" },
           "run_id": { "type": "integer" }
         }
@@ -241,6 +301,10 @@ constexpr const char* kOpenApi = R"openapi({
       "Placement": {
         "type": "object", "required": ["item", "location"],
         "properties": { "item": { "type": "string" }, "location": { "type": "string" } }
+      },
+      "Belief": {
+        "type": "object", "required": ["item", "at"],
+        "properties": { "item": { "type": "string" }, "at": { "type": "string" } }
       },
       "Situation": {
         "type": "object",
@@ -259,10 +323,12 @@ constexpr const char* kOpenApi = R"openapi({
           "emergency_stop": { "type": "boolean" },
           "robot": {
             "type": "object",
-            "properties": { "at": { "type": "string" }, "holding": { "type": "object", "additionalProperties": { "type": "string" } }, "kind": { "type": "string" } }
+            "properties": { "at": { "type": "string" }, "holding": { "type": "object", "additionalProperties": { "type": "string" } }, "kind": { "type": "string" }, "link": { "type": "string" } }
           },
-          "beliefs": { "type": "array", "items": { "$ref": "#/components/schemas/Placement" } },
-          "report": { "type": "array", "items": { "$ref": "#/components/schemas/Placement" } },
+          "world": { "type": "string" },
+          "beliefs": { "type": "array", "items": { "$ref": "#/components/schemas/Belief" } },
+          "facts": { "type": "array", "items": { "type": "string" } },
+          "report": { "type": "array", "items": { "$ref": "#/components/schemas/Belief" } },
           "observations": { "type": "array", "items": { "type": "object" } },
           "requests": { "type": "array", "items": { "type": "string" } },
           "situation": { "$ref": "#/components/schemas/Situation" },
@@ -283,7 +349,9 @@ constexpr const char* kOpenApi = R"openapi({
       "World": {
         "type": "object", "required": ["believed", "observed"],
         "properties": {
-          "believed": { "type": "array", "items": { "$ref": "#/components/schemas/Placement" } },
+          "world": { "type": "string" },
+          "believed": { "type": "array", "items": { "$ref": "#/components/schemas/Belief" } },
+          "holding": { "type": "object", "additionalProperties": { "type": "string" } },
           "observed": { "type": "array", "items": { "type": "object" } },
           "true": { "type": "object", "nullable": true, "additionalProperties": { "type": "array", "items": { "type": "string" } } },
           "robot_at": { "type": "string" }
@@ -298,7 +366,7 @@ constexpr const char* kOpenApi = R"openapi({
         "properties": {
           "id": { "type": "integer" }, "item": { "type": "string" },
           "status": { "type": "string", "enum": ["accepted", "in_progress", "delivered", "failed"] },
-          "reason": { "type": "string" }, "run_id": { "type": "integer" }, "client_role": { "type": "string" },
+          "reason": { "type": "string" }, "run_id": { "type": "integer" }, "client_role": { "type": "string" }, "client": { "type": "string", "description": "the name of the token that placed it" },
           "created_ms": { "type": "integer" }, "updated_ms": { "type": "integer" }
         }
       },
@@ -319,8 +387,9 @@ constexpr const char* kOpenApi = R"openapi({
       "Cycle": {
         "type": "object", "required": ["id"],
         "properties": {
-          "id": { "type": "integer" }, "run_id": { "type": "integer" }, "number": { "type": "integer" },
+          "id": { "type": "integer" }, "run_id": { "type": "integer" }, "number": { "type": "integer" }, "started_ms": { "type": "integer" },
           "task": { "type": "string" }, "situation": { "type": "string" }, "trigger": { "type": "string" }, "outcome": { "type": "string" },
+          "ok": { "type": "boolean", "description": "outcome is ok" },
           "observation": {}, "chosen": { "type": "object" }, "scores": {}, "timings": {}, "emotions": {}, "trees": {}
         }
       },

@@ -240,6 +240,8 @@ int main(int argc, char** argv) {
         "SITUATE_KIOSK_TOKEN");
   const std::string domain_path = resolve_path(config.domain);
   const std::string world_path = resolve_path(config.world);
+  // Specification: the places' poses go with every navigation goal.
+  if (auto d = load_domain_file(domain_path)) dds_options.places = place_poses(*d);
 
   // The robot: over DDS in both cases; with sim, situate-sim is our child. The application
   // learns of the child's exits and restarts through robot_notice (set once it exists).
@@ -288,6 +290,7 @@ int main(int argc, char** argv) {
   app_settings.world_path = world_path;
   app_settings.worlds_dir = std::filesystem::path(app_settings.world_path).parent_path().string();
   app_settings.step_delay_ms = config.step_delay_ms;
+  app_settings.cycle_deadline_ms = config.cycle_deadline_ms;
   app_settings.run_config = {{"robot", config.robot}, {"world", app_settings.world_path}, {"task", app_settings.task_path}};
   config.web_root = resolve_path(config.web_root);
 

@@ -79,12 +79,20 @@ CREATE INDEX orders_by_status ON orders(status);
 CREATE INDEX help_by_status ON help_requests(status);
 )sql";
 
+// Version 3: which client placed each order (the token's name, e.g. kiosk-1), so that a kiosk
+// reads its own orders only.
+constexpr std::string_view kV3 = R"sql(
+ALTER TABLE orders ADD COLUMN client TEXT NOT NULL DEFAULT '';
+CREATE INDEX orders_by_client ON orders(client, id);
+)sql";
+
 }  // namespace
 
 const std::vector<Migration>& migrations() {
   static const std::vector<Migration> all = {
       {1, "runs, cycles, events, orders", kV1},
       {2, "help requests, order client roles, cycle emotions, indexes", kV2},
+      {3, "the client that placed each order", kV3},
   };
   return all;
 }

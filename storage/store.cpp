@@ -47,7 +47,7 @@ constexpr std::size_t kMaxBatch = 256;
 constexpr std::size_t kRetentionEvery = 512;
 
 constexpr const char* kRunColumns = "id, started, domain, world, config";
-constexpr const char* kOrderColumns = "id, run_id, item, status, reason, created, updated, client_role";
+constexpr const char* kOrderColumns = "id, run_id, item, status, reason, created, updated, client_role, client";
 constexpr const char* kHelpColumns =
     "id, run_id, request_id, task, situation, question, reason, status, answer, created, answered";
 constexpr const char* kEventColumns = "id, run_id, time, type, payload";
@@ -61,7 +61,7 @@ RunRecord read_run(const sqlite::Statement& s) {
 }
 
 OrderRecord read_order(const sqlite::Statement& s) {
-  return {s.int64(0), s.int64(1), s.text(2), s.text(3), s.text(4), s.int64(5), s.int64(6), s.text(7)};
+  return {s.int64(0), s.int64(1), s.text(2), s.text(3), s.text(4), s.int64(5), s.int64(6), s.text(7), s.text(8)};
 }
 
 HelpRecord read_help(const sqlite::Statement& s) {
@@ -179,7 +179,7 @@ json to_json(const EventRecord& e) {
 json to_json(const OrderRecord& o) {
   return {{"id", o.id},         {"run_id", o.run_id},         {"item", o.item},
           {"status", o.status}, {"reason", o.reason},         {"created_ms", o.created_ms},
-          {"updated_ms", o.updated_ms}, {"client_role", o.client_role}};
+          {"updated_ms", o.updated_ms}, {"client_role", o.client_role}, {"client", o.client}};
 }
 
 json to_json(const HelpRecord& h) {
@@ -498,17 +498,18 @@ Result<std::optional<CycleRecord>> Store::get_cycle(std::int64_t id) {
   });
 }
 
-Result<OrderRecord> Store::create_order(const std::string& item, const std::string& client_role) {
+Result<OrderRecord> Store::create_order(const std::string& item, const std::string& client_role,
+                                        const std::string& client) {
   return impl_->with_db([&](sqlite::Database& db) {
     const std::int64_t run = impl_->run_id.load();
     if (run == 0) throw std::runtime_error("no run started: call start_run() before taking orders");
     const std::int64_t t = now_ms();
-    OrderRecord o{0, run, item, "accepted", "", t, t, client_role};
+    OrderRecord o{0, run, item, "accepted", "", t, t, client_role, client};
     sqlite::Transaction tx(db);
     db.prepare(
-          "INSERT INTO orders(run_id, item, status, reason, created, updated, client_role) "
-          "VALUES (?1, ?2, ?3, '', ?4, ?4, ?5)")
-        .bind_all(run, item, o.status, t, client_role)
+          "INSERT INTO orders(run_id, item, status, reason, created, updated, client_role, client) "
+          "VALUES (?1, ?2, ?3, '', ?4, ?4, ?5, ?6)")
+        .bind_all(run, item, o.status, t, client_role, client)
         .run();
     o.id = db.last_insert_rowid();
     tx.commit();  // synchronous=FULL: the WAL is fsynced before this returns

@@ -81,6 +81,7 @@ struct OrderRecord {
   std::int64_t created_ms = 0;
   std::int64_t updated_ms = 0;
   std::string client_role;  // kiosk, operator, or "" when it came another way
+  std::string client;       // the name of the token that placed it (kiosk-1), "" otherwise
 };
 
 // A help request's status: pending, answered.
@@ -172,7 +173,8 @@ class Store final : public EventSink {
 
   // --- Orders. create_order returns only after the order is committed with synchronous=FULL:
   // answer 202 after it, never before.
-  Result<OrderRecord> create_order(const std::string& item, const std::string& client_role);
+  Result<OrderRecord> create_order(const std::string& item, const std::string& client_role,
+                                   const std::string& client = "");
   Result<std::optional<OrderRecord>> get_order(std::int64_t id);
   Result<std::vector<OrderRecord>> list_orders(const OrderQuery& q = {});  // newest first
   // Sets status and reason (durably). Error when there is no such order.

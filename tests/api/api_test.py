@@ -32,13 +32,13 @@ check = harness.Checks()
 
 
 class Server:
-    def __init__(self, binary, tmp):
+    def __init__(self, binary, tmp, extra_args=()):
         env = dict(os.environ)
         env["SITUATE_OPERATOR_TOKEN"] = OPERATOR
         env["SITUATE_KIOSK_TOKEN"] = KIOSK
         self.db = os.path.join(tmp, "api.db")
         # Run from the temporary directory: the shipped files must be found without help.
-        self.proc = subprocess.Popen([binary, "--port", "0", "--db", self.db], cwd=tmp, env=env,
+        self.proc = subprocess.Popen([binary, "--port", "0", "--db", self.db, *extra_args], cwd=tmp, env=env,
                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         line = self.proc.stdout.readline().strip()
         if not line.startswith("listening on http://127.0.0.1:"):
@@ -86,11 +86,13 @@ def test_roles(s):
                      ("GET", "/api/v1/cycles"), ("GET", "/api/v1/cycles/1"), ("GET", "/api/v1/help"),
                      ("POST", "/api/v1/reports"), ("POST", "/api/v1/help/1/answer"),
                      ("POST", "/api/v1/reset"), ("POST", "/api/v1/emergency-stop")]
-    for m, p in operator_only + [("GET", "/api/v1/orders"), ("POST", "/api/v1/orders"), ("GET", "/api/v1/orders/1")]:
+    routes = operator_only + [("GET", "/api/v1/orders"), ("POST", "/api/v1/orders"), ("GET", "/api/v1/orders/1")]
+    for i, (m, p) in enumerate(routes):
         st, j, _, r = s.request(m, p, body={} if m == "POST" else None)
         check(st == 401 and is_error(j, "unauthorized"), "%s %s without a token: 401 (got %d)" % (m, p, st))
-        st, j, _, _ = s.request(m, p, token="wrong-token-123", body={} if m == "POST" else None)
-        check(st == 401 and is_error(j), "%s %s with a wrong token: 401 (got %d)" % (m, p, st))
+        if i % 3 == 0:  # a few: more than 10 a minute from one address are slowed down (test_bad_token_limit)
+            st, j, _, _ = s.request(m, p, token="wrong-token-123", body={} if m == "POST" else None)
+            check(st == 401 and is_error(j), "%s %s with a wrong token: 401 (got %d)" % (m, p, st))
     for m, p in operator_only:
         st, j, _, _ = s.request(m, p, token=KIOSK, body={} if m == "POST" else None)
         check(st == 403 and is_error(j, "forbidden"), "%s %s as a kiosk: 403 (got %d)" % (m, p, st))
@@ -239,9 +241,10 @@ async def test_stream_and_run(s):
         st, j, _, _ = await req("POST", "/api/v1/orders", token=OPERATOR, body={"item": "beer"})
         check(st == 202, "operator order: 202")
         st, j, _, _ = await req("GET", "/api/v1/orders/%d" % j["id"], token=KIOSK)
-        check(st == 403 and is_error(j), "a kiosk may not read an operator's order")
+        check(st == 404 and is_error(j), "an operator's order is absent for a kiosk")
         st, j, _, _ = await req("GET", "/api/v1/orders", token=KIOSK)
-        check(all(o["client_role"] == "kiosk" for o in j["orders"]), "a kiosk lists kiosk orders only")
+        check(all(o["client_role"] == "kiosk" and o["client"] == "kiosk (from SITUATE_KIOSK_TOKEN)" for o in j["orders"]),
+              "a kiosk lists its own orders only")
 
         st, j, _, _ = await req("GET", "/api/v1/cycles", token=OPERATOR)
         check(st == 200 and len(j["cycles"]) >= 2, "cycles listed")
@@ -281,6 +284,28 @@ async def test_stream_and_run(s):
         check(code == 1001, "the stream closes with going-away on SIGTERM (got %s)" % code)
 
 
+def test_bad_token_limit(binary, tmp):
+    """Repeated unknown tokens from one address: 429 with Retry-After, for that address only."""
+    config = os.path.join(tmp, "limit.json")
+    with open(config, "w") as f:
+        json.dump({"limits": {"bad_tokens_per_minute": 3}}, f)
+    d = os.path.join(tmp, "limit")
+    os.mkdir(d)
+    s = Server(binary, d, ("--config", config))
+    try:
+        got = [s.request("GET", "/api/v1/state", token="guess-%d-xxxxxxxx" % i)[0] for i in range(5)]
+        check(got == [401, 401, 401, 429, 429], "unknown tokens: 401 three times, then 429 (%s)" % got)
+        st, j, _, resp = s.request("GET", "/api/v1/state", token=OPERATOR)
+        retry = int(resp.getheader("Retry-After") or "0") if st == 429 else 0
+        check(st == 429 and is_error(j, "too_many_requests") and 0 < retry <= 60,
+              "while slowed down even a good token from that address waits (Retry-After %s)" % retry)
+        st, j, _, _ = s.request("GET", "/api/v1/health")
+        check(st == 200, "public endpoints stay open")
+    finally:
+        s.proc.terminate()
+        s.proc.wait(timeout=30)
+
+
 def main():
     if len(sys.argv) != 2:
         raise SystemExit(__doc__)
@@ -317,6 +342,7 @@ def main():
                 s.proc.kill()
                 s.proc.wait()
             err = s.proc.stderr.read()
+        test_bad_token_limit(binary, tmp)
         r = subprocess.run([binary, "--db", s.db, "--export-run", "1"], capture_output=True, text=True, timeout=30)
         exported = json.loads(r.stdout) if r.returncode == 0 else {}
         check(r.returncode == 0 and exported.get("run", {}).get("id") == 1 and len(exported.get("cycles", [])) == 2,

@@ -152,7 +152,7 @@ TEST_F(ApiTest, KioskMayNotUseOperatorEndpoints) {
       {"GET", "/api/v1/state"},          {"GET", "/api/v1/task"},     {"GET", "/api/v1/world"},
       {"POST", "/api/v1/reports"},       {"GET", "/api/v1/cycles"},   {"GET", "/api/v1/cycles/3"},
       {"GET", "/api/v1/help"},           {"POST", "/api/v1/help/1/answer"},
-      {"POST", "/api/v1/reset"},         {"POST", "/api/v1/emergency-stop"}};
+      {"POST", "/api/v1/reset"},         {"POST", "/api/v1/emergency-stop"}, {"POST", "/api/v1/cycles/cancel"}};
   for (const auto& [m, t] : routes) {
     const auto r = call(m, t, kKiosk, "{}");
     EXPECT_EQ(r.status, 403) << m << " " << t;
@@ -179,12 +179,12 @@ TEST_F(ApiTest, KioskPlacesAnOrder) {
   EXPECT_EQ(r.status, 202);
   EXPECT_EQ(body(r)["id"], 7);
   EXPECT_EQ(body(r)["status"], "accepted");
-  EXPECT_THAT(app_.calls, ElementsAre("order soda kiosk"));
+  EXPECT_THAT(app_.calls, ElementsAre("order soda kiosk kiosk"));
 }
 
 TEST_F(ApiTest, OperatorPlacesAnOrder) {
   EXPECT_EQ(call("POST", "/api/v1/orders", kOperator, R"({"item":"beer"})").status, 202);
-  EXPECT_THAT(app_.calls, ElementsAre("order beer operator"));
+  EXPECT_THAT(app_.calls, ElementsAre("order beer operator op"));
 }
 
 TEST_F(ApiTest, OrderBodiesAreChecked) {
@@ -224,16 +224,20 @@ TEST_F(ApiTest, OversizedBodyIs413) {
   EXPECT_EQ(code(r), "payload_too_large");
 }
 
-TEST_F(ApiTest, KioskReadsKioskOrdersOnly) {
+// Each kiosk reads its own orders only (by the token's name): another kiosk's or an
+// operator's order is absent for it (404, so ids cannot be probed); operators read all.
+TEST_F(ApiTest, AKioskReadsItsOwnOrdersOnly) {
   EXPECT_EQ(call("GET", "/api/v1/orders/1", kKiosk).status, 200);
-  const auto r = call("GET", "/api/v1/orders/2", kKiosk);
-  EXPECT_EQ(r.status, 403);
-  expect_error_shape(r);
-  EXPECT_EQ(call("GET", "/api/v1/orders/2", kOperator).status, 200);
+  for (const char* other : {"/api/v1/orders/2", "/api/v1/orders/3"}) {
+    const auto r = call("GET", other, kKiosk);
+    EXPECT_EQ(r.status, 404) << other;
+    expect_error_shape(r);
+    EXPECT_EQ(call("GET", other, kOperator).status, 200) << other;
+  }
   const auto list = body(call("GET", "/api/v1/orders", kKiosk));
   ASSERT_EQ(list["orders"].size(), 1u);
   EXPECT_EQ(list["orders"][0]["id"], 1);
-  EXPECT_EQ(body(call("GET", "/api/v1/orders", kOperator))["orders"].size(), 2u);
+  EXPECT_EQ(body(call("GET", "/api/v1/orders", kOperator))["orders"].size(), 3u);
 }
 
 TEST_F(ApiTest, OrderIdsAreChecked) {
@@ -361,6 +365,66 @@ TEST_F(ApiTest, StreamWithoutUpgradeIs426) {
 TEST_F(ApiTest, ErrorsFromTheFacadeKeepTheirStatus) {
   EXPECT_EQ(call("GET", "/api/v1/cycles/99", kOperator).status, 404);
   expect_error_shape(call("GET", "/api/v1/cycles/99", kOperator));
+}
+
+TEST_F(ApiTest, SpeechIsForKiosksAndOperators) {
+  EXPECT_EQ(call("POST", "/api/v1/speech", kKiosk, R"({"text":"bring me a soda please"})").status, 202);
+  EXPECT_THAT(app_.calls, ElementsAre("speech bring me a soda please kiosk kiosk"));
+  EXPECT_EQ(call("POST", "/api/v1/speech", nullptr, R"({"text":"soda"})").status, 401);
+  const auto bad = call("POST", "/api/v1/speech", kKiosk, R"({"words":"soda"})");
+  EXPECT_EQ(bad.status, 400);
+  EXPECT_EQ(body(bad)["error"]["pointer"], "/words");
+}
+
+TEST_F(ApiTest, TheOperatorCancelsTheRunningCycle) {
+  const auto r = call("POST", "/api/v1/cycles/cancel", kOperator);
+  EXPECT_EQ(r.status, 202);
+  EXPECT_EQ(body(r)["running"], false);
+  EXPECT_THAT(app_.calls, ElementsAre("cancel_cycle"));
+  EXPECT_EQ(call("GET", "/api/v1/cycles/cancel", kOperator).status, 405);
+}
+
+// Guessing tokens is slowed down per client address: after `limit` unknown tokens within the
+// window, that address gets 429 with Retry-After (good tokens included) until the window ends.
+TEST(BadTokenLimiter, RefusesAnAddressForTheRestOfItsWindow) {
+  using namespace std::chrono_literals;
+  BadTokenLimiter l(3, std::chrono::seconds(60), 2);
+  const auto t0 = BadTokenLimiter::Clock::time_point{} + 1000s;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_FALSE(l.refused("10.0.0.1", t0 + std::chrono::seconds(i)));
+    l.bad_token("10.0.0.1", t0 + std::chrono::seconds(i));
+  }
+  ASSERT_TRUE(l.refused("10.0.0.1", t0 + 10s).has_value());
+  EXPECT_EQ(*l.refused("10.0.0.1", t0 + 10s), 50);
+  EXPECT_FALSE(l.refused("10.0.0.2", t0 + 10s)) << "another address is not slowed down";
+  EXPECT_FALSE(l.refused("10.0.0.1", t0 + 60s)) << "the window is over";
+  // At most max_clients addresses are kept: the oldest window goes first.
+  l.bad_token("10.0.0.2", t0 + 20s);
+  l.bad_token("10.0.0.3", t0 + 30s);
+  for (int i = 0; i < 3; ++i) l.bad_token("10.0.0.2", t0 + 21s);
+  EXPECT_TRUE(l.refused("10.0.0.2", t0 + 22s));
+  EXPECT_FALSE(BadTokenLimiter(0, std::chrono::seconds(60)).refused("x", t0)) << "0 turns it off";
+}
+
+TEST_F(ApiTest, RepeatedBadTokensFromOneAddressAre429) {
+  auto from = [&](const std::string& addr, const char* token) {
+    HttpRequest r;
+    r.method = "GET";
+    r.target = "/api/v1/state";
+    r.remote = addr;
+    r.headers = {{"Host", "127.0.0.1:8080"}, {"Authorization", std::string("Bearer ") + token}};
+    return api_.handle(r);
+  };
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(from("192.0.2.7", "guess-guess-guess").status, 401) << i;
+  const auto r = from("192.0.2.7", "guess-guess-guess");
+  EXPECT_EQ(r.status, 429);
+  expect_error_shape(r);
+  EXPECT_EQ(code(r), "too_many_requests");
+  bool retry_after = false;
+  for (const auto& [k, v] : r.headers) retry_after = retry_after || (k == "Retry-After" && std::stoi(v) > 0);
+  EXPECT_TRUE(retry_after);
+  EXPECT_EQ(from("192.0.2.7", kOperator).status, 429) << "while slowed down, no token is looked at";
+  EXPECT_EQ(from("192.0.2.8", kOperator).status, 200) << "other addresses are served";
 }
 
 }  // namespace

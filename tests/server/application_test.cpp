@@ -100,7 +100,7 @@ class ApplicationTest : public ::testing::Test {
 
 TEST_F(ApplicationTest, ThePaperRunThroughTheFacade) {
   paper_report();
-  const Outcome o = app_->place_order("soda", "kiosk");
+  const Outcome o = app_->place_order("soda", "kiosk", "kiosk-1");
   ASSERT_FALSE(o.failure) << o.failure->message;
   EXPECT_EQ(o.status, 202);
   const std::int64_t id = o.value["id"];
@@ -126,8 +126,31 @@ TEST_F(ApplicationTest, ThePaperRunThroughTheFacade) {
   EXPECT_THAT(metrics_.text(), HasSubstr("situate_cycles_total{outcome=\"ok\"} 2"));
 }
 
+// A customer's words become an order; an assistant's become a report (operators only);
+// words the domain does not know get the question back, and nothing is ordered.
+TEST_F(ApplicationTest, SpeechIsInterpretedIntoOrdersAndReports) {
+  paper_report();
+  const Outcome asked = app_->speech("bring me a soda please", "kiosk", "kiosk-1");
+  ASSERT_FALSE(asked.failure) << asked.failure->message;
+  EXPECT_EQ(asked.status, 202);
+  EXPECT_EQ(asked.value["meaning"], nlohmann::json::array({"request(soda)"}));
+  ASSERT_EQ(asked.value["orders"].size(), 1u);
+  EXPECT_EQ(wait_for_order(asked.value["orders"][0]["id"]), "delivered");
+
+  const Outcome unclear = app_->speech("bring me a sodaa", "kiosk", "kiosk-1");
+  ASSERT_TRUE(unclear.failure);
+  EXPECT_EQ(unclear.status, 422);
+  EXPECT_THAT(unclear.failure->message, ::testing::HasSubstr("'sodaa'"));
+  EXPECT_EQ(app_->list_orders("", 100).value["orders"].size(), 1u) << "nothing was ordered";
+
+  EXPECT_EQ(app_->speech("I put the beer on shelf one", "kiosk", "kiosk-1").status, 403);
+  const Outcome told = app_->speech("I put the beer on shelf one", "operator", "op");
+  EXPECT_EQ(told.status, 202);
+  EXPECT_EQ(told.value["reported"], 1);
+}
+
 TEST_F(ApplicationTest, UnknownThingsAreRefused) {
-  EXPECT_EQ(app_->place_order("caviar", "kiosk").status, 400);
+  EXPECT_EQ(app_->place_order("caviar", "kiosk", "kiosk-1").status, 400);
   EXPECT_EQ(app_->report({{"soda", "moon"}}).status, 400);
   EXPECT_EQ(app_->get_order(999).status, 404);
   EXPECT_EQ(app_->get_cycle(999).status, 404);
@@ -139,7 +162,7 @@ TEST_F(ApplicationTest, EmergencyStopHoldsTheRobot) {
   paper_report();
   ASSERT_TRUE(app_->wait_idle(5s));
   EXPECT_FALSE(app_->emergency_stop(true).failure);
-  const std::int64_t id = app_->place_order("soda", "kiosk").value["id"];
+  const std::int64_t id = app_->place_order("soda", "kiosk", "kiosk-1").value["id"];
   ASSERT_TRUE(app_->wait_idle(5s));
   std::this_thread::sleep_for(50ms);
   store_->flush();
@@ -152,7 +175,7 @@ TEST_F(ApplicationTest, EmergencyStopHoldsTheRobot) {
 TEST_F(ApplicationTest, ResetStartsANewRunAndFailsPendingOrders) {
   const std::int64_t run = app_->health()["run_id"];
   EXPECT_FALSE(app_->emergency_stop(true).failure);
-  const std::int64_t id = app_->place_order("soda", "kiosk").value["id"];
+  const std::int64_t id = app_->place_order("soda", "kiosk", "kiosk-1").value["id"];
   EXPECT_EQ(app_->reset("paper").status, 202);
   ASSERT_TRUE(app_->wait_idle(5s));
   EXPECT_GT(app_->health()["run_id"].get<std::int64_t>(), run);

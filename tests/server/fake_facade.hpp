@@ -12,7 +12,9 @@ namespace situate::server::testing {
 class FakeFacade : public AppFacade {
  public:
   std::vector<std::string> calls;
-  std::map<std::int64_t, std::string> order_roles{{1, "kiosk"}, {2, "operator"}};
+  // Order id -> who placed it: role and token name.
+  std::map<std::int64_t, std::pair<std::string, std::string>> order_clients{
+      {1, {"kiosk", "kiosk"}}, {2, {"operator", "op"}}, {3, {"kiosk", "kiosk-2"}}};
 
   nlohmann::json health() const override { return {{"status", "ok"}}; }
   std::shared_ptr<const std::string> state_json() const override {
@@ -21,20 +23,31 @@ class FakeFacade : public AppFacade {
   }
   nlohmann::json task_structure() const override { return {{"task", {{"main", "serve"}}}, {"current", {{"situation", "wait"}}}}; }
   nlohmann::json world() const override { return {{"believed", nlohmann::json::array()}, {"observed", nlohmann::json::array()}}; }
-  Outcome place_order(const std::string& item, const std::string& client) override {
-    calls.push_back("order " + item + " " + client);
+  Outcome place_order(const std::string& item, const std::string& role, const std::string& client) override {
+    calls.push_back("order " + item + " " + role + " " + client);
     if (item == "caviar") return Outcome::fail(400, "unknown_item", "no caviar", "/item");
-    return Outcome::ok({{"id", 7}, {"item", item}, {"status", "accepted"}, {"client_role", client}}, 202);
+    return Outcome::ok({{"id", 7}, {"item", item}, {"status", "accepted"}, {"client_role", role}, {"client", client}}, 202);
   }
   Outcome get_order(std::int64_t id) override {
     calls.push_back("get_order " + std::to_string(id));
-    const auto it = order_roles.find(id);
-    if (it == order_roles.end()) return Outcome::fail(404, "not_found", "no order");
-    return Outcome::ok({{"id", id}, {"status", "accepted"}, {"client_role", it->second}});
+    const auto it = order_clients.find(id);
+    if (it == order_clients.end()) return Outcome::fail(404, "not_found", "no order");
+    return Outcome::ok({{"id", id}, {"status", "accepted"}, {"client_role", it->second.first}, {"client", it->second.second}});
   }
   Outcome list_orders(const std::string& status, int limit) override {
     calls.push_back("list_orders " + status + " " + std::to_string(limit));
-    return Outcome::ok({{"orders", {{{"id", 2}, {"client_role", "operator"}}, {{"id", 1}, {"client_role", "kiosk"}}}}});
+    nlohmann::json list = nlohmann::json::array();
+    for (auto it = order_clients.rbegin(); it != order_clients.rend(); ++it)
+      list.push_back({{"id", it->first}, {"client_role", it->second.first}, {"client", it->second.second}});
+    return Outcome::ok({{"orders", list}});
+  }
+  Outcome speech(const std::string& text, const std::string& role, const std::string& client) override {
+    calls.push_back("speech " + text + " " + role + " " + client);
+    return Outcome::ok({{"meaning", {"request(soda)"}}, {"orders", nlohmann::json::array()}, {"reported", 0}}, 202);
+  }
+  Outcome cancel_cycle() override {
+    calls.push_back("cancel_cycle");
+    return Outcome::ok({{"running", false}}, 202);
   }
   Outcome report(const std::vector<Placement>& placed) override {
     std::string s = "report";
