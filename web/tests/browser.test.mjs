@@ -1,0 +1,303 @@
+// The dashboard and the kiosk in a real browser (Debian's Chromium, headless, driven by
+// playwright-core) against the real situate-server on 127.0.0.1.
+//
+// usage: node --test web/tests/browser.test.mjs BIN_DIR SOURCE_DIR [SCREENSHOT_DIR]
+//
+// It signs in on the dashboard and reloads; orders the paper's soda from the kiosk and waits
+// for "delivered"; checks that the face went through surprise to happiness (every emotion the
+// page showed is recorded, not sampled on a timer); finds the paper's diagnosis on the chosen
+// path in the cycle viewer; resets to a world without soda, orders again and answers the
+// robot's help request with give_up; restarts the server and sees the stream come back.
+// Screenshots of each page go to SCREENSHOT_DIR (default BIN_DIR/../web-screenshots).
+import assert from "node:assert/strict";
+import { spawn } from "node:child_process";
+import { copyFileSync, existsSync, mkdirSync, mkdtempSync, rmSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join, resolve } from "node:path";
+import { after, before, test } from "node:test";
+import { createInterface } from "node:readline";
+import { chromium } from "playwright-core";
+
+const [bin_dir, source_dir, shots_arg] = process.argv.slice(2).filter((a) => !a.startsWith("--"));
+if (!bin_dir || !source_dir) throw new Error("usage: browser.test.mjs BIN_DIR SOURCE_DIR [SCREENSHOT_DIR]");
+const SERVER = resolve(bin_dir, "situate-server");
+const SOURCE = resolve(source_dir);
+const SHOTS = resolve(shots_arg ?? join(bin_dir, "..", "web-screenshots"));
+const OPERATOR = "browser-test-operator-token";
+const KIOSK = "browser-test-kiosk-token";
+const PAPER_DIAGNOSIS = ["move(shelf3)", "place(biscuits)", "move(shelf2)", "misplace(soda)", "move(shelf1)", "place(beer)", "misplace(soup)"];
+const WAIT = { timeout: 60000 };
+
+const tmp = mkdtempSync(join(tmpdir(), "situate-web-"));
+let server = null;
+let port = 0;
+let context = null;
+
+// ---- The server ---------------------------------------------------------------------------
+
+function write_fixtures() {
+  mkdirSync(join(tmp, "worlds"));
+  copyFileSync(join(SOURCE, "robot/sim/worlds/paper.json"), join(tmp, "worlds/paper.json"));
+  // The assistant says soda is on shelf1, but there is no soda anywhere: after its cycles the
+  // robot has no hypothesis left and asks where the soda is.
+  writeFileSync(
+    join(tmp, "worlds/nosoda.json"),
+    JSON.stringify({
+      description: "No soda anywhere: the robot runs out of hypotheses and asks for help.",
+      robot: { at: "customer" },
+      contents: { shelf1: ["beer"], shelf2: ["soup"], shelf3: ["biscuits"], warehouse: [] },
+      report: [
+        { item: "soda", at: "shelf1" },
+        { item: "beer", at: "shelf1" },
+        { item: "soup", at: "shelf2" },
+        { item: "biscuits", at: "shelf3" },
+      ],
+      outcomes: "certain",
+      seed: 7,
+    }),
+  );
+  writeFileSync(
+    join(tmp, "config.json"),
+    JSON.stringify({
+      web_root: join(SOURCE, "web/dist"),
+      world: join(tmp, "worlds/paper.json"),
+      // A short pause between steps, so the pages show the run as it happens.
+      step_delay_ms: 40,
+    }),
+  );
+}
+
+function start_server(at_port = 0) {
+  return new Promise((resolve_port, reject) => {
+    const env = {
+      ...process.env,
+      SITUATE_OPERATOR_TOKEN: OPERATOR,
+      SITUATE_KIOSK_TOKEN: KIOSK,
+      CYCLONEDDS_URI: process.env.CYCLONEDDS_URI ?? `file://${join(SOURCE, "deploy/cyclonedds-loopback.xml")}`,
+    };
+    const args = ["--config", join(tmp, "config.json"), "--port", String(at_port), "--db", join(tmp, "web.db")];
+    const proc = spawn(SERVER, args, { cwd: tmp, env, stdio: ["ignore", "pipe", "pipe"] });
+    let stderr = "";
+    proc.stderr.on("data", (d) => (stderr += d));
+    const lines = createInterface({ input: proc.stdout });
+    lines.once("line", (line) => {
+      const m = /^listening on http:\/\/127\.0\.0\.1:(\d+)$/.exec(line.trim());
+      if (!m) return reject(new Error(`unexpected first line ${JSON.stringify(line)}; stderr: ${stderr}`));
+      server = proc;
+      resolve_port(Number(m[1]));
+    });
+    proc.once("exit", (code) => reject(new Error(`situate-server exited with ${code} before listening; stderr: ${stderr}`)));
+  });
+}
+
+function stop_server() {
+  return new Promise((done) => {
+    if (!server || server.exitCode !== null) return done();
+    server.once("exit", () => done());
+    server.kill("SIGTERM");
+  });
+}
+
+const base = () => `http://127.0.0.1:${port}`;
+
+// Every value the face's data-emotion took, in order: a MutationObserver sees each change
+// (old values plus the current one), however fast the events come.
+function record_emotions() {
+  window.__emotions = [];
+  new MutationObserver((records) => {
+    for (const r of records) if (r.attributeName === "data-emotion") window.__emotions.push(r.oldValue);
+  }).observe(document, { subtree: true, attributes: true, attributeOldValue: true, attributeFilter: ["data-emotion"] });
+}
+const emotions_seen = (page) =>
+  page.evaluate(() => {
+    const face = document.querySelector(".face-card .face");
+    return [...window.__emotions, face ? face.getAttribute("data-emotion") : null].filter(Boolean);
+  });
+
+async function shot(page, name) {
+  await page.screenshot({ path: join(SHOTS, `${name}.png`), fullPage: true });
+}
+
+before(async () => {
+  assert.ok(existsSync(SERVER), `no situate-server at ${SERVER}`);
+  assert.ok(existsSync(join(SOURCE, "web/dist/index.html")), "web/dist is not built: run make web (npm ci && npm run build in web/)");
+  mkdirSync(SHOTS, { recursive: true });
+  write_fixtures();
+  port = await start_server();
+  context = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), "situate-chromium-")), {
+    executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
+    headless: true,
+    chromiumSandbox: false,
+    args: [
+      "--headless",
+      "--no-sandbox",
+      "--disable-gpu",
+      "--disable-quic",
+      "--no-first-run",
+      "--disable-background-networking",
+      "--disable-component-update",
+      "--disable-sync",
+    ],
+    viewport: { width: 1440, height: 1000 },
+  });
+  await context.addInitScript(record_emotions);
+});
+
+after(async () => {
+  // How the pages looked at the end, pass or fail: the first thing to look at when one fails.
+  for (const [page, name] of [[dash, "99-dashboard-at-end"], [kiosk, "99-kiosk-at-end"]])
+    if (page && !page.isClosed()) await shot(page, name).catch(() => {});
+  await context?.close();
+  await stop_server();
+  rmSync(tmp, { recursive: true, force: true });
+});
+
+// ---- The tests, in order: each builds on the one before ----------------------------------------
+
+let dash = null;
+let kiosk = null;
+
+test("the server serves both pages with the right types and caching", async () => {
+  const root = await fetch(`${base()}/`);
+  assert.equal(root.status, 200);
+  assert.match(root.headers.get("content-type"), /^text\/html/);
+  assert.equal(root.headers.get("cache-control"), "no-cache");
+  const html = await root.text();
+  const asset = /src="(\/assets\/[^"]+\.js)"/.exec(html)?.[1];
+  assert.ok(asset, "the dashboard names a hashed script under /assets/");
+  const js = await fetch(`${base()}${asset}`);
+  assert.equal(js.status, 200);
+  assert.match(js.headers.get("content-type"), /^text\/javascript/);
+  assert.equal(js.headers.get("cache-control"), "public, max-age=31536000, immutable");
+  const k = await fetch(`${base()}/kiosk`);
+  assert.equal(k.status, 200);
+  assert.match(await k.text(), /kiosk/i);
+  const up = await fetch(`${base()}/%2e%2e/%2e%2e/etc/passwd`);
+  assert.equal(up.status, 404);
+  assert.equal((await up.json()).error.code, "not_found");
+});
+
+test("the operator signs in, and a reload keeps them signed in", async () => {
+  dash = await context.newPage();
+  await dash.goto(`${base()}/`);
+  await dash.locator(".login-card").waitFor(WAIT);
+  await shot(dash, "01-login");
+  await dash.fill("input[name=token]", "not-the-token");
+  await dash.click(".login-card button[type=submit]");
+  await dash.locator(".login-card .error", { hasText: "not known" }).waitFor(WAIT);
+  await dash.fill("input[name=token]", OPERATOR);
+  await dash.click(".login-card button[type=submit]");
+  await dash.locator(".conn[data-state=live]").waitFor(WAIT);
+  assert.equal(await dash.evaluate(() => localStorage.getItem("situate.operator_token")), OPERATOR);
+  await dash.reload();
+  await dash.locator(".conn[data-state=live]").waitFor(WAIT);
+  assert.equal(await dash.locator(".login-card").count(), 0, "no sign-in form after the reload");
+  await dash.locator(".graph canvas").first().waitFor(WAIT); // the task graph is drawn
+  assert.equal(await dash.getAttribute(".graph", "data-current"), "serve/wait");
+});
+
+test("the kiosk orders the paper's soda and follows it to delivered", async () => {
+  kiosk = await context.newPage();
+  await kiosk.setViewportSize({ width: 1100, height: 900 });
+  await kiosk.goto(`${base()}/kiosk`);
+  await kiosk.locator(".setup").waitFor(WAIT);
+  await kiosk.fill(".setup input", KIOSK);
+  await kiosk.click(".setup button[type=submit]");
+  await kiosk.locator(".item[data-item=soda]").waitFor(WAIT);
+  await shot(kiosk, "02-kiosk-menu");
+  // An item the store does not carry is refused in plain words.
+  await kiosk.fill(".typed input", "caviar");
+  await kiosk.click(".typed button[type=submit]");
+  await kiosk.locator(".menu .error", { hasText: "we do not have" }).waitFor(WAIT);
+  await kiosk.click(".item[data-item=soda]");
+  await kiosk.locator(".status[data-status=delivered]").waitFor(WAIT);
+  assert.match(await kiosk.textContent(".status-title"), /Here you are/);
+  assert.equal(await kiosk.getAttribute(".status .face", "data-emotion"), "happy");
+  await shot(kiosk, "03-kiosk-delivered");
+  // The token is remembered: a reload shows the order, not the set-up screen.
+  await kiosk.reload();
+  await kiosk.locator(".status[data-status=delivered]").waitFor(WAIT);
+});
+
+test("the dashboard's face went through surprise to happiness", async () => {
+  await dash.waitForFunction(
+    () => {
+      const seen = [...window.__emotions, document.querySelector(".face-card .face")?.getAttribute("data-emotion")];
+      return seen.lastIndexOf("happy") > seen.indexOf("surprise") && seen.includes("surprise");
+    },
+    null,
+    WAIT,
+  );
+  const seen = await emotions_seen(dash);
+  const surprise = seen.indexOf("surprise");
+  assert.ok(surprise >= 0, `surprise shown: ${seen.join(" ")}`);
+  assert.ok(seen.lastIndexOf("happy") > surprise, `happiness after surprise: ${seen.join(" ")}`);
+  const reason = await dash.textContent("[data-role=emotion-reason]");
+  assert.ok(reason.trim().length > 0, "a reason line under the face");
+  await dash.locator(".order-table tr[data-status=delivered]").first().waitFor(WAIT);
+});
+
+test("the cycle viewer shows the paper's diagnosis on the chosen path", async () => {
+  const first = dash.locator(".cycle-item").last(); // newest first: the last is the run's first cycle
+  await first.waitFor(WAIT);
+  const id = await first.getAttribute("data-cycle");
+  await first.click();
+  await dash.locator(`.cycle-detail[data-cycle="${id}"] .tree-view[data-stage=diagnosis]`).waitFor(WAIT);
+  const listed = await dash.locator(".chosen-path[data-stage=diagnosis] li").allTextContents();
+  assert.deepEqual(listed, PAPER_DIAGNOSIS);
+  // The highlighted nodes of the tree, read from the leaf up, are the same story.
+  const chosen = await dash.locator(".tree[data-stage=diagnosis] .node[data-chosen=true]").evaluateAll((ns) => ns.map((n) => n.getAttribute("data-label")));
+  assert.deepEqual(chosen.reverse(), PAPER_DIAGNOSIS);
+  const summary = await dash.locator(".stage-box[data-stage=diagnosis] li").allTextContents();
+  assert.deepEqual(summary, PAPER_DIAGNOSIS);
+  // Hover: score and values of a node.
+  await dash.hover(".tree[data-stage=diagnosis] .node[data-chosen=true][data-label='move(shelf3)']");
+  await dash.locator(".tooltip:not([hidden])", { hasText: "score" }).waitFor(WAIT);
+  await shot(dash, "04-dashboard-diagnosis");
+  await dash.click(".tab[data-stage=planning]");
+  const plan = await dash.locator(".chosen-path[data-stage=planning] li").allTextContents();
+  assert.deepEqual(plan, ["move(shelf1)", "search(soup)", "grasp(soup)", "move(shelf2)", "release(soup)", "search(soda)", "grasp(soda)", "move(customer)", "release(soda)"]);
+  await dash.hover(".tree[data-stage=planning] .node[data-chosen=true]");
+  await dash.locator(".tooltip:not([hidden])", { hasText: "probability" }).waitFor(WAIT);
+  await shot(dash, "05-dashboard-planning");
+  assert.ok((await dash.locator(".timings .bar-group").count()) >= 2, "the history chart has a bar per cycle");
+});
+
+test("a help request pops up and is answered", async () => {
+  await dash.fill(".reset-form input", "nosoda");
+  await dash.click(".reset-form button");
+  await dash.locator(".topbar .meta", { hasText: "world nosoda" }).waitFor(WAIT);
+  await kiosk.click(".status button.big"); // order something else
+  await kiosk.click(".item[data-item=soda]");
+  const dialog = dash.locator("dialog.help-dialog[open]");
+  await dialog.waitFor(WAIT);
+  assert.match(await dialog.textContent(), /where\(soda\)/);
+  assert.ok((await dialog.locator("button[data-answer='at(soda,shelf2)']").count()) === 1, "a suggested at(soda,shelf2)");
+  assert.equal(await dash.getAttribute(".face-card .face", "data-emotion"), "fear");
+  await shot(dash, "06-dashboard-help");
+  await dialog.locator("button[data-answer=give_up]").click();
+  await dash.locator("dialog.help-dialog").waitFor({ state: "detached", ...WAIT });
+  await dash.locator(".help-banner").waitFor({ state: "detached", ...WAIT });
+  await kiosk.locator(".status[data-status=failed]").waitFor(WAIT);
+  assert.match(await kiosk.textContent(".status-title"), /Sorry/);
+  await shot(kiosk, "07-kiosk-failed");
+  const help = await (await fetch(`${base()}/api/v1/help`, { headers: { Authorization: `Bearer ${OPERATOR}` } })).json();
+  assert.equal(help.help[0].status, "answered");
+  assert.equal(help.help[0].answer, "give_up");
+});
+
+test("the emergency stop engages and releases", async () => {
+  await dash.click("button.estop");
+  await dash.locator("button.estop[data-engaged=true]").waitFor(WAIT);
+  await dash.click("button.estop");
+  await dash.locator("button.estop[data-engaged=false]").waitFor(WAIT);
+});
+
+test("the stream reconnects by itself after the server restarts", async () => {
+  await stop_server();
+  await dash.locator(".conn[data-state=waiting]").waitFor(WAIT);
+  await shot(dash, "08-dashboard-offline");
+  port = await start_server(port);
+  await dash.locator(".conn[data-state=live]").waitFor(WAIT);
+  assert.equal(await dash.locator(".login-card").count(), 0);
+});

@@ -1,0 +1,133 @@
+// The pages' logic without a browser: reconnect backoff, the face's expressions, the tree
+// layout, the store's disagreements, help answers, the task graph's elements.
+import { describe, expect, test } from "vitest";
+import { backoff_ms, stream_url } from "../../src/stream";
+import { EMOTIONS, face_params, mix } from "../../src/face";
+import { layout_tree, format_value } from "../../src/tree";
+import { location_rows } from "../../src/store_view";
+import { help_answers, help_item } from "../../src/help";
+import { task_elements } from "../../src/task_graph";
+import { chosen_neighbourhood } from "../../src/cycle_view";
+import type { TreeNode } from "../../src/api";
+
+describe("stream", () => {
+  test("backoff doubles from half a second up to fifteen", () => {
+    expect([0, 1, 2, 3, 4, 5, 6, 50].map((a) => backoff_ms(a))).toEqual([500, 1000, 2000, 4000, 8000, 15000, 15000, 15000]);
+  });
+  test("jitter only shortens the wait, by at most a fifth", () => {
+    expect(backoff_ms(3, 0.999)).toBeGreaterThan(0.8 * 4000 - 1);
+    expect(backoff_ms(3, 0.999)).toBeLessThan(4000);
+  });
+  test("the token goes in the query, escaped; https pages use wss", () => {
+    expect(stream_url({ protocol: "http:", host: "127.0.0.1:8080" }, "a b&c")).toBe("ws://127.0.0.1:8080/api/v1/stream?token=a%20b%26c");
+    expect(stream_url({ protocol: "https:", host: "robot.example" }, "t")).toBe("wss://robot.example/api/v1/stream?token=t");
+  });
+});
+
+describe("face", () => {
+  test("every expression differs from neutral, and more with intensity", () => {
+    const rest = face_params("neutral", 0);
+    for (const e of EMOTIONS.filter((x) => x !== "neutral")) {
+      const dist = (i: number) => Object.entries(face_params(e, i)).reduce((a, [k, v]) => a + Math.abs(v - rest[k as keyof typeof rest]), 0);
+      expect(dist(0.2)).toBeGreaterThan(0);
+      expect(dist(1)).toBeGreaterThan(dist(0.2));
+    }
+  });
+  test("a smile curves up, sadness down, surprise opens the mouth and the eyes", () => {
+    expect(face_params("happy", 1).mouth_curve).toBeGreaterThan(0.5);
+    expect(face_params("sad", 1).mouth_curve).toBeLessThan(-0.5);
+    expect(face_params("surprise", 1).mouth_open).toBeGreaterThan(0.8);
+    expect(face_params("surprise", 1).eye_open).toBeGreaterThan(1.2);
+    expect(face_params("angry", 1).brow_tilt).toBeGreaterThan(5);
+    expect(face_params("fear", 1).brow_tilt).toBeLessThan(-5);
+  });
+  test("mix goes from one expression to the other", () => {
+    const a = face_params("neutral", 0);
+    const b = face_params("happy", 1);
+    expect(mix(a, b, 0)).toEqual(a);
+    expect(mix(a, b, 1)).toEqual(b);
+    expect(mix(a, b, 0.5).mouth_curve).toBeCloseTo((a.mouth_curve + b.mouth_curve) / 2);
+  });
+});
+
+const node = (id: number, parent: number | null, label = `n${id}`, chosen = false): TreeNode => ({ id, parent, label, score: id, complete: false, chosen });
+
+describe("tree", () => {
+  test("leaves take one row each, parents sit in the middle of their children", () => {
+    const { placed, rows, depth } = layout_tree([node(0, null), node(1, 0), node(2, 0), node(3, 1), node(4, 1)]);
+    const at = new Map(placed.map((p) => [p.node.id, p]));
+    expect(rows).toBe(3);
+    expect(depth).toBe(2);
+    expect(at.get(3)!.row).toBe(0);
+    expect(at.get(4)!.row).toBe(1);
+    expect(at.get(1)!.row).toBe(0.5);
+    expect(at.get(2)!.row).toBe(2);
+    expect(at.get(0)!.row).toBe(1.25);
+    expect(at.get(3)!.depth).toBe(2);
+  });
+  test("a forest and a deep chain lay out without recursion limits", () => {
+    const chain = Array.from({ length: 5000 }, (_, i) => node(i, i ? i - 1 : null));
+    expect(layout_tree(chain).depth).toBe(4999);
+    expect(layout_tree([node(0, null), node(1, null), node(2, 1)]).rows).toBe(2);
+  });
+  test("only the chosen path and its alternatives by default", () => {
+    const t = { nodes: [node(0, null, "a", true), node(1, 0, "b", true), node(2, 0), node(3, 2), node(4, 1)], chosen_path: [0, 1], total_nodes: 5, shown_nodes: 5, truncated: false };
+    expect(chosen_neighbourhood(t).nodes.map((n) => n.id)).toEqual([0, 1, 2, 4]);
+  });
+  test("probabilities read as percentages", () => {
+    expect(format_value("probability", 0.505335)).toBe("50.5 %");
+    expect(format_value("score", 14)).toBe("14");
+    expect(format_value("time", null)).toBe("–");
+  });
+});
+
+describe("store", () => {
+  test("the paper's first failure at shelf1: soda missing, soup unexpected", () => {
+    const rows = location_rows(
+      {
+        believed: [{ at: "shelf1", item: "soda" }, { at: "shelf1", item: "beer" }, { at: "shelf2", item: "soup" }],
+        observed: [{ at: "shelf1", seen: ["soup", "beer"] }],
+        true: { shelf1: ["soup", "beer"], shelf2: ["cereal"] },
+        robot_at: "shelf1",
+      },
+      ["customer", "shelf1", "shelf2"],
+    );
+    expect(rows.map((r) => r.location)).toEqual(["customer", "shelf1", "shelf2"]);
+    const s1 = rows[1];
+    expect(s1.missing).toEqual(["soda"]);
+    expect(s1.unexpected).toEqual(["soup"]);
+    expect(rows[2].observed).toBeNull();
+    expect(rows[2].missing).toEqual([]);
+    expect(rows[2].truth).toEqual(["cereal"]);
+  });
+  test("the latest observation of a place wins; no truth for a real robot", () => {
+    const rows = location_rows({ believed: [], observed: [{ at: "shelf1", seen: ["soda"] }, { at: "shelf1", seen: [] }], true: null });
+    expect(rows[0].observed).toEqual([]);
+    expect(rows[0].truth).toBeNull();
+  });
+});
+
+describe("help", () => {
+  test("where(soda) suggests each shelf and giving up", () => {
+    expect(help_item("where(soda)")).toBe("soda");
+    expect(help_answers("where(soda)", { true: { warehouse: [] } }, ["customer", "shelf1", "shelf2"])).toEqual(["at(soda,shelf1)", "at(soda,shelf2)", "at(soda,warehouse)", "give_up"]);
+    expect(help_answers("something(else)", {}, ["shelf1"])).toEqual(["give_up"]);
+  });
+});
+
+describe("task graph", () => {
+  test("situations inside their task, arcs by expectation, embedded tasks linked", () => {
+    const els = task_elements({
+      main: "serve",
+      tasks: [
+        { id: "serve", initial: "wait", situations: [{ id: "wait", kind: "listening", arcs: [{ expect: "request(I)", next: "fetch" }] }, { id: "fetch", kind: "embedded", task: "fetch_item", arcs: [{ expect: "delivered(Item)", next: "wait" }] }] },
+        { id: "fetch_item", initial: "locate", situations: [{ id: "locate", kind: "speech" }] },
+      ],
+    });
+    const ids = els.map((e) => e.data.id);
+    expect(ids).toContain("serve/wait");
+    expect(els.find((e) => e.data.id === "serve/fetch")!.data.parent).toBe("task:serve");
+    expect(els.find((e) => e.data.id === "arc:serve/wait/0")!.data).toMatchObject({ source: "serve/wait", target: "serve/fetch", label: "request(I)" });
+    expect(els.find((e) => e.data.id === "embeds:serve/fetch")!.data.target).toBe("fetch_item/locate");
+  });
+});
