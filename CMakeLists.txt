@@ -16,6 +16,13 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(SITUATE_WERROR "Treat warnings as errors" ON)
 option(SITUATE_BENCHMARKS "Build the Google Benchmark programs" ON)
+# libFuzzer targets (tests/fuzz, clang only): every library is built with coverage and
+# ASan/UBSan instrumentation so the fuzzers see into it. A separate build dir: `make fuzz`.
+option(SITUATE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(SITUATE_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # One place for the warning flags every target of ours gets.
 add_library(situate_warnings INTERFACE)

@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE   ?= cmake
 PORT    ?= 8080
 
-.PHONY: all deps configure build run infer test test-unit bench clean
+.PHONY: all deps configure build run infer test test-unit bench clean fuzz sanitize test-asan test-tsan
 
 all: build
 
@@ -16,8 +16,20 @@ $(BUILD)/build.ninja:
 
 configure: deps $(BUILD)/build.ninja
 
-build: configure
+build: configure web
 	$(CMAKE) --build $(BUILD) -j $(JOBS)
+
+# The dashboard and the kiosk (web/): npm ci when node_modules is missing or older than the
+# lock file, then the Vite build into web/dist, which situate-server serves.
+.PHONY: web
+WEB_SOURCES := $(shell find web/src web/public web/index.html web/kiosk.html web/vite.config.ts web/tsconfig.json -type f 2>/dev/null)
+web/node_modules/.package-lock.json: web/package-lock.json web/package.json
+	cd web && npm ci --no-audit --no-fund
+	@touch $@
+web/dist/index.html: web/node_modules/.package-lock.json $(WEB_SOURCES)
+	cd web && npm run build
+	@touch $@
+web: deps web/dist/index.html
 
 # Starts situate-server with the simulated Golem-III on the paper's supermarket. Development
 # tokens are generated once into .cache/dev-tokens and printed; Ctrl-C stops cleanly.
@@ -36,13 +48,65 @@ infer: build
 	$(BUILD)/bin/situate-infer --domain inference/domains/supermarket/domain.json \
 	  --state inference/domains/supermarket/paper-state.json
 
-test-unit: build
+# The OpenAPI contract test's validators (tests/contract): npm ci when node_modules is missing
+# or older than the lock file.
+.PHONY: contract-deps
+tests/contract/node_modules/.package-lock.json: tests/contract/package-lock.json tests/contract/package.json
+	cd tests/contract && npm ci --no-audit --no-fund
+	@touch $@
+contract-deps: deps tests/contract/node_modules/.package-lock.json
+
+test-unit: build contract-deps
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-test: test-unit
+test: test-unit fuzz sanitize
 
 bench: build
 	$(BUILD)/bin/situate-bench-inference --benchmark_min_time=0.2
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) web/dist
+
+# ---- Bad input and sanitizers (RELIABILITY.md). Each has its own build dir.
+# `make fuzz`: the libFuzzer targets of tests/fuzz (clang, ASan+UBSan), each run for
+# FUZZ_SECONDS on its seed corpus; fails on any crash. `make fuzz FUZZ_SECONDS=600` runs longer.
+FUZZ_BUILD   ?= build-fuzz
+FUZZ_SECONDS ?= 20
+ASAN_BUILD   ?= build-asan
+TSAN_BUILD   ?= build-tsan
+# -Werror stays the normal build's job: sanitizer instrumentation changes what GCC's
+# flow-sensitive warnings see, so these builds only report them.
+SAN_CMAKE = $(CMAKE) -S . -G Ninja -DSITUATE_WERROR=OFF -DSITUATE_BENCHMARKS=OFF
+ASAN_FLAGS = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+TSAN_FLAGS = -fsanitize=thread -fno-omit-frame-pointer
+SAN_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/faults/sanitizer/lsan.supp \
+  TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=$(CURDIR)/tests/faults/sanitizer/tsan.supp
+
+fuzz: deps
+	$(CMAKE) -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
+	  -DSITUATE_FUZZ=ON -DSITUATE_BENCHMARKS=OFF
+	$(CMAKE) --build $(FUZZ_BUILD) -j $(JOBS) --target situate_fuzz
+	tests/fuzz/run_fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
+# Every ctest suite (gtest binaries and the end-to-end scripts) built with ASan and UBSan.
+test-asan: deps
+	$(SAN_CMAKE) -B $(ASAN_BUILD) "-DCMAKE_CXX_FLAGS=$(ASAN_FLAGS)" "-DCMAKE_C_FLAGS=$(ASAN_FLAGS)"
+	$(CMAKE) --build $(ASAN_BUILD) -j $(JOBS)
+	cd $(ASAN_BUILD) && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -LE faults
+
+# The threaded parts under ThreadSanitizer: the server, storage and DDS test binaries, and the
+# API script against a TSan-built situate-server.
+TSAN_BINARIES = situate_server_tests situate_storage_tests situate_dds_tests
+test-tsan: deps
+	$(SAN_CMAKE) -B $(TSAN_BUILD) "-DCMAKE_CXX_FLAGS=$(TSAN_FLAGS)" "-DCMAKE_C_FLAGS=$(TSAN_FLAGS)"
+	$(CMAKE) --build $(TSAN_BUILD) -j $(JOBS) --target $(TSAN_BINARIES) situate-server situate-sim
+	cd $(TSAN_BUILD) && $(SAN_ENV) ctest --output-on-failure -R '^situate_server_api$$' \
+	  $(foreach b,$(TSAN_BINARIES),&& $(SAN_ENV) CYCLONEDDS_URI=file://$(CURDIR)/deploy/cyclonedds-loopback.xml bin/$(b) --gtest_brief=1)
+
+# What `make test` runs of the sanitizers: SANITIZE, empty until a clean run of each has been
+# recorded in RELIABILITY.md (then test-tsan, whose subset fits CI's time); `make test
+# SANITIZE="test-tsan test-asan"` runs both now.
+SANITIZE ?=
+sanitize: $(SANITIZE)

@@ -18,9 +18,20 @@ bool Term::is_ground() const {
   return true;
 }
 
+namespace {
+// A quoted atom ('a b', '') prints quoted when its text is not a plain name, so that
+// parse_term(t.str()) gives t back (found by tests/fuzz/fuzz_term.cpp).
+std::string functor_text(const std::string& f) {
+  bool plain = !f.empty();
+  for (const char c : f)
+    plain = plain && (std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-' || c == '.');
+  return plain ? f : "'" + f + "'";
+}
+}  // namespace
+
 std::string Term::str() const {
-  if (args.empty()) return functor;
-  std::string out = functor;
+  if (args.empty()) return functor_text(functor);
+  std::string out = functor_text(functor);
   out += '(';
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (i) out += ',';

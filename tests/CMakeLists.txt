@@ -51,3 +51,34 @@ set_tests_properties(situate_sim_child PROPERTIES TIMEOUT 300)
 add_test(NAME situate_dds_paper_run
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/dds_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
 set_tests_properties(situate_dds_paper_run PROPERTIES TIMEOUT 180)
+
+# The OpenAPI document checked by a third-party validator, and real responses of every
+# endpoint and role checked against its schemas with ajv (tests/contract; npm ci there first).
+add_test(NAME situate_openapi_contract
+  COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/contract/contract.test.mjs ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+set_tests_properties(situate_openapi_contract PROPERTIES TIMEOUT 180
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+
+# libFuzzer targets, only in the clang build `make fuzz` configures (-DSITUATE_FUZZ=ON).
+if(SITUATE_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+# Roles by endpoint (from openapi.json), the web root, Origins, limits, tokens kept out of logs.
+add_test(NAME situate_server_security
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/security_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-server ${PROJECT_SOURCE_DIR})
+set_tests_properties(situate_server_security PROPERTIES TIMEOUT 180
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+# Fault tests against real processes (label faults): disk full, load, the DDS link cut.
+add_subdirectory(faults)
+
+# The dashboard and the kiosk in headless Chromium (playwright-core, Debian's /usr/bin/chromium)
+# against the real situate-server: sign-in, the paper's soda from the kiosk, the face, the
+# cycle viewer, a help request, a restart. Needs web/dist (make web); screenshots go to
+# web-screenshots/ in the build dir. The TypeScript logic has its own fast unit tests.
+add_test(NAME situate_web_browser
+  COMMAND node ${PROJECT_SOURCE_DIR}/web/tests/browser.test.mjs ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/web-screenshots)
+set_tests_properties(situate_web_browser PROPERTIES TIMEOUT 300
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+add_test(NAME situate_web_unit COMMAND node node_modules/vitest/vitest.mjs run WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/web)
+set_tests_properties(situate_web_unit PROPERTIES TIMEOUT 120)
