@@ -20,7 +20,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: situate-infer --domain FILE --state FILE [--json | --dot]\n"
-    "                     [--algorithm bfs|dfs|astar|exhaustive|permutations]\n"
+    "                     [--algorithm bfs|dfs|astar|anytime|exhaustive|permutations]\n"
     "                     [--tree-limit N] [--max-nodes N]\n"
     "Runs one daily-life inference cycle (diagnosis, decision making, planning) and prints\n"
     "the three trees with the chosen paths. --json prints one JSON object for scripts;\n"
@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     } else if (a == "--algorithm") {
       if (!value(v)) return usage_error("--algorithm needs a name");
       auto alg = situate::parse_algorithm(v);
-      if (!alg) return usage_error("unknown algorithm '" + v + "' (bfs, dfs, astar, exhaustive, permutations)");
+      if (!alg) return usage_error("unknown algorithm '" + v + "' (bfs, dfs, astar, anytime, exhaustive, permutations)");
       algorithm = *alg;
     } else if (a == "--tree-limit") {
       if (!value(v) || !parse_count(v, tree_limit)) return usage_error("--tree-limit needs a count");

@@ -49,5 +49,19 @@ TEST(FactBase, SolvesConjunctionsWithNegation) {
   EXPECT_EQ(sols[0].find("I")->str(), "soup");
 }
 
+// Found by tests/fuzz/fuzz_term.cpp: a quoted atom that is not a plain name must print quoted,
+// so that printing and parsing again gives the same term (help answers are stored as text).
+TEST(Term, QuotedAtomsPrintBackAsTheSameTerm) {
+  for (const char* text : {"''", "at('a,b',shelf1)", "say('hello world')", "at(soda,shelf1)"}) {
+    auto t = parse_term(text);
+    ASSERT_TRUE(t.ok()) << text;
+    auto again = parse_term(t->str());
+    ASSERT_TRUE(again.ok()) << t->str();
+    EXPECT_EQ(*again, *t) << text << " printed as " << t->str();
+  }
+  EXPECT_EQ(parse_term("at('a,b',shelf1)")->arity(), 2u);
+  EXPECT_EQ(parse_term("at(soda,shelf1)")->str(), "at(soda,shelf1)");
+}
+
 }  // namespace
 }  // namespace situate
