@@ -84,6 +84,17 @@ std::vector<GoalAction> candidate_goal_actions(const Domain& domain, const FactB
 }
 
 namespace {
+// A node of the decision tree: goal action `g` (or "none") for the object `object`, under
+// `parent`, with the score of the path so far plus its bonus.
+TreeNode decision_node(std::int32_t parent, const GoalAction* g, const std::string& object, double score) {
+  TreeNode n;
+  n.parent = parent;
+  n.label = g ? g->action.str() : "none";
+  if (!g) n.note = "nothing for " + object;
+  n.score = score + (g ? g->bonus : 0.0);
+  if (g) n.values["bonus"] = g->bonus;
+  return n;
+}
 class DecisionTreeSearch {
  public:
   DecisionTreeSearch(std::vector<std::vector<const GoalAction*>> levels, std::vector<std::string> names,
@@ -121,14 +132,8 @@ class DecisionTreeSearch {
     }
     if (prune_ && score + best_rest_[level] <= best_score_ + 1e-9) return;
     auto child = [&](const GoalAction* g) {
-      TreeNode n;
-      n.parent = parent;
-      n.label = g ? g->action.str() : "none";
-      if (!g) n.note = "nothing for " + names_[level];
-      n.score = score + (g ? g->bonus : 0.0);
-      if (g) n.values["bonus"] = g->bonus;
       ++out_.stats.generated;
-      const std::int32_t id = out_.tree.add(std::move(n));
+      const std::int32_t id = out_.tree.add(decision_node(parent, g, names_[level], score));
       if (g) path_.push_back(g);
       expand(id, level + 1, score + (g ? g->bonus : 0.0));
       if (g) path_.pop_back();
@@ -172,12 +177,7 @@ void decide_separable(const std::vector<std::vector<const GoalAction*>>& levels,
     if (have && best_bonus < 0.0) best = nullptr;  // "none" (worth 0) beats a negative bonus
     std::int32_t chosen = -1;
     auto child = [&](const GoalAction* g) {
-      TreeNode n;
-      n.parent = parent;
-      n.label = g ? g->action.str() : "none";
-      if (!g) n.note = "nothing for " + names[l];
-      n.score = score + (g ? g->bonus : 0.0);
-      if (g) n.values["bonus"] = g->bonus;
+      TreeNode n = decision_node(parent, g, names[l], score);
       n.complete = l + 1 == levels.size();
       ++out.stats.generated;
       const std::int32_t id = out.tree.add(std::move(n));
