@@ -417,6 +417,10 @@ Result<json> parse_json_text(std::string_view text, const std::string& source) {
     return Error{
         source, "",
         "malformed JSON at " + at_line_column(text, index) + ": " + parse_error_detail(e.what())};
+  } catch (const json::exception& e) {
+    // Not a syntax error but a value the parser cannot hold, such as 10e999 (found by the
+    // fuzzers: nlohmann throws out_of_range 406 for it, which must not escape).
+    return Error{source, "", std::string("malformed JSON: ") + parse_error_detail(e.what())};
   }
 }
 

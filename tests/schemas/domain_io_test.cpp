@@ -492,6 +492,18 @@ TEST(DomainIo, MalformedJsonColumnCountsCharacters) {
   EXPECT_THAT(j.error().message, HasSubstr("at line 2, column 19:"));
 }
 
+// Found by the fuzzers (tests/fuzz/corpus/*/regression-number-overflow): a number too large
+// for a double is an error value, not an exception out of the parser.
+TEST(DomainIo, ANumberTooLargeIsAnErrorNotACrash) {
+  const auto j = parse_json_text("10e999", "x.json");
+  ASSERT_FALSE(j.ok());
+  EXPECT_EQ(j.error().source, "x.json");
+  EXPECT_THAT(j.error().message, HasSubstr("number overflow"));
+  const auto d = load_domain_file(temp_file("overflow.json", R"({"name": "x", "locations": [{"id": "a", "position": [1e999, 0]}]})"));
+  ASSERT_FALSE(d.ok());
+  EXPECT_THAT(d.error().message, HasSubstr("number overflow"));
+}
+
 TEST(DomainIo, MalformedJsonAtTheEnd) {
   const auto path = temp_file("truncated.json", "{\n  \"name\": [1, 2");
   const auto j = read_json_file(path);
