@@ -120,7 +120,8 @@ def main():
                 counts[o["status"]] = counts.get(o["status"], 0) + 1
                 if o["status"] == "failed":
                     check(bool(o.get("reason")), "failed order %d has a reason" % o["id"])
-            check(set(counts) <= {"delivered", "failed", "queued", "accepted", "serving"},
+            # "accepted": still queued; "in_progress": the one being served when the wait ended.
+            check(set(counts) <= {"delivered", "failed", "accepted", "in_progress"},
                   "every order is delivered, failed or still queued (%s)" % counts)
             for oid in acked[:: max(1, len(acked) // 20)]:
                 st, o = s.request("GET", "/api/v1/orders/%d" % oid, KIOSK)
