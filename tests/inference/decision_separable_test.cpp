@@ -6,6 +6,7 @@
 #include <set>
 
 #include "inference/decision.hpp"
+#include "tests/support/decision_checks.hpp"
 #include "inference/diagnosis.hpp"
 #include "inference/generator.hpp"
 #include "tests/support/generated.hpp"
@@ -45,16 +46,7 @@ TEST(DecisionSeparable, EqualsThePowerSetAndTheTree) {
       const DecisionResult r = decide(d, g.state, dx, separable);
       EXPECT_DOUBLE_EQ(r.score, oracle.score);
       // A valid decision: its bonuses sum to its score, one action per object when asked.
-      double sum = 0.0;
-      std::set<std::string> objects;
-      for (const auto& c : r.chosen) {
-        sum += c.bonus;
-        objects.insert(c.object);
-      }
-      EXPECT_DOUBLE_EQ(sum, r.score);
-      if (one_per_object) {
-        EXPECT_EQ(objects.size(), r.chosen.size());
-      }
+      testing::expect_valid_decision(r, one_per_object);
       // The whole tree chooses the same actions (same tie-break), and so does the default.
       DecisionOptions whole;
       whole.full_tree_limit = std::size_t{1} << 22;

@@ -3,6 +3,8 @@
 // overestimates along the optimal path; decide() and the power-set baseline agree.
 #include <gtest/gtest.h>
 
+#include "tests/support/decision_checks.hpp"
+
 #include <set>
 
 #include "inference/cycle.hpp"
@@ -172,16 +174,7 @@ TEST_F(PlanningProperty, DecisionMatchesThePowerSet) {
             o.full_tree_limit = limit;
             const DecisionResult r = decide(gd, g->state, dx, o);
             EXPECT_DOUBLE_EQ(r.score, oracle.score) << "limit " << limit;
-            double sum = 0.0;
-            std::set<std::string> objects;
-            for (const auto& c : r.chosen) {
-              sum += c.bonus;
-              objects.insert(c.object);
-            }
-            EXPECT_DOUBLE_EQ(sum, r.score);
-            if (one_per_object) {
-              EXPECT_EQ(objects.size(), r.chosen.size());
-            }
+            testing::expect_valid_decision(r, one_per_object);
           }
           ++compared;
           if (oracle.candidates.size() >= 3) ++nontrivial;
