@@ -11,6 +11,8 @@
 #include <variant>
 #include <vector>
 
+#include <arpa/inet.h>
+
 #include "schemas/json_io.hpp"
 #include "server/metrics.hpp"
 #include "server/openapi.hpp"
@@ -194,7 +196,12 @@ HttpResponse Api::handle(const HttpRequest& req) const {
   std::string route_name = "unmatched";
   HttpResponse r;
   try {
-    r = route(req, route_name);
+    if (auto refused = foreign_host(req)) {
+      route_name = "foreign_host";
+      r = std::move(*refused);
+    } else {
+      r = route(req, route_name);
+    }
   } catch (const std::exception& e) {
     // A bug or a failed allocation: the client gets a JSON 500, the connection lives on.
     r = error_response(500, "internal", std::string("internal error: ") + e.what());
@@ -210,9 +217,47 @@ HttpResponse Api::handle(const HttpRequest& req) const {
   return r;
 }
 
+namespace {
+
+// The host of a Host header without its port: "[::1]:8080" -> "::1", "robot.local:80" ->
+// "robot.local". Lower case (host names are case-insensitive).
+std::string host_name(std::string_view host) {
+  std::string_view name = host;
+  if (!name.empty() && name.front() == '[') {
+    const auto close = name.find(']');
+    name = close == std::string_view::npos ? name.substr(1) : name.substr(1, close - 1);
+  } else if (const auto colon = name.rfind(':'); colon != std::string_view::npos) {
+    name = name.substr(0, colon);
+  }
+  std::string out(name);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// An IPv4 or IPv6 literal: a name no DNS answer can rebind.
+bool ip_literal(const std::string& name) {
+  unsigned char buf[16];
+  return inet_pton(AF_INET, name.c_str(), buf) == 1 || inet_pton(AF_INET6, name.c_str(), buf) == 1;
+}
+
+}  // namespace
+
+std::optional<HttpResponse> Api::foreign_host(const HttpRequest& req) const {
+  const std::string_view host = req.header("Host");
+  if (host.empty()) return std::nullopt;  // HTTP/1.0 without Host: nothing to check
+  const std::string name = host_name(host);
+  if (ip_literal(name) || name == "localhost" || name.ends_with(".localhost")) return std::nullopt;
+  for (const auto& h : config_.allowed_hosts)
+    if (h == "*" || host_name(h) == name) return std::nullopt;
+  return error_response(403, "forbidden_host",
+                        "host '" + name + "' is not one this server answers to: add it to allowed_hosts in the "
+                        "configuration (IP addresses and localhost are always allowed)");
+}
+
 bool Api::origin_allowed(const HttpRequest& req) const {
   const std::string_view origin = req.header("Origin");
   if (origin.empty()) return true;  // not a browser, or a same-origin GET
+  // The Host was checked (foreign_host), so "the server's own origin" cannot be a rebound name.
   const std::string_view host = req.header("Host");
   if (!host.empty() && (origin == "http://" + std::string(host) || origin == "https://" + std::string(host)))
     return true;
@@ -222,6 +267,7 @@ bool Api::origin_allowed(const HttpRequest& req) const {
 }
 
 std::optional<HttpResponse> Api::authorize_stream(const HttpRequest& req) const {
+  if (auto refused = foreign_host(req)) return refused;
   std::string token(bearer_token(req.header("Authorization")));
   if (token.empty()) token = query_param(req.target, "token");
   if (token.empty()) {

@@ -40,6 +40,8 @@ class Api {
  private:
   HttpResponse route(const HttpRequest& req, std::string& route_name) const;
   bool origin_allowed(const HttpRequest& req) const;
+  // A 403 when the Host header names a host this server does not answer to (allowed_hosts).
+  std::optional<HttpResponse> foreign_host(const HttpRequest& req) const;
   HttpResponse static_file(const std::string& path) const;
 
   // A 401 for `req`, counted against its client address by the limiter.

@@ -1,7 +1,9 @@
 #include "server/application.hpp"
 
+#include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <utility>
 
 #include "inference/task/dialogue_manager.hpp"
@@ -39,7 +41,24 @@ json where_to_json(const WhereReport& w) {
 // lost bound of 1.05 s, robot/dds/dds_robot.hpp).
 constexpr std::chrono::milliseconds kLinkPoll{100};
 
-Outcome store_failure(const Error& e) { return Outcome::fail(503, "unavailable", "storage: " + e.str()); }
+// A request the store could not serve: 503 to the client, and a line in the server's log (the
+// same message at most every 10 s, so a full disk under load does not flood the journal).
+Outcome store_failure(const Error& e) {
+  static std::mutex mutex;
+  static std::string last;
+  static std::chrono::steady_clock::time_point logged;
+  const std::string message = "storage: " + e.str();
+  {
+    std::lock_guard lk(mutex);
+    const auto now = std::chrono::steady_clock::now();
+    if (message != last || now - logged >= std::chrono::seconds(10)) {
+      std::cerr << "situate-server: a request failed with 503: " << message << "\n";
+      last = message;
+      logged = now;
+    }
+  }
+  return Outcome::fail(503, "unavailable", message);
+}
 
 }  // namespace
 
@@ -102,9 +121,14 @@ struct Application::Worker final : EventSink {
     publish("cycle", event_payload(e));
     if (app.metrics_) app.metrics_->on_cycle(e.result.ok(), e.result.microseconds() / 1e6);
   }
+  // A help request is written before it is announced (as an order is before its 202), so the
+  // stream's event carries the id an operator answers it by (POST /api/v1/help/{id}/answer).
   void on_help(const HelpEvent& e) override {
+    json payload = event_payload(e);
+    if (auto id = app.store_.record_help(e)) payload["help_id"] = *id;
+    else store_failure(id.error());  // logged; the stream still tells the operator, without an id
     app.store_.on_help(e);
-    publish("help", event_payload(e));
+    publish("help", std::move(payload));
   }
   void on_order(const OrderEvent& e) override {
     app.store_.on_order(e);

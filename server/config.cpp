@@ -50,6 +50,16 @@ struct Reader {
       return fail(pointer_join(pointer, key), "must be in " + std::to_string(lo) + ".." + std::to_string(hi));
     out = static_cast<N>(n);
   }
+  // An array of strings at the top level, appended to `out`.
+  void strings(const json& j, const char* key, std::vector<std::string>& out) {
+    if (!j.contains(key)) return;
+    const std::string pointer = pointer_join("", key);
+    if (!j[key].is_array()) return fail(pointer, "must be an array");
+    for (std::size_t i = 0; i < j[key].size(); ++i) {
+      if (!j[key][i].is_string()) return fail(pointer_join(pointer, i), "must be a string");
+      out.push_back(j[key][i].get<std::string>());
+    }
+  }
 };
 
 }  // namespace
@@ -57,7 +67,7 @@ struct Reader {
 Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   ServerConfig c;
   Reader r{source, std::nullopt};
-  if (!r.object(j, "", {"$comment", "listen", "io_threads", "tokens", "allowed_origins", "limits", "db", "robot",
+  if (!r.object(j, "", {"$comment", "listen", "io_threads", "tokens", "allowed_origins", "allowed_hosts", "limits", "db", "robot",
                         "world", "domain", "task", "web_root", "step_delay_ms", "cycle_deadline_ms", "retention"}))
     return *r.error;
   if (j.contains("listen") && r.object(j["listen"], "/listen", {"address", "port"})) {
@@ -85,18 +95,12 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
         c.tokens.push_back(std::move(e));
       }
   }
-  if (j.contains("allowed_origins")) {
-    if (!j["allowed_origins"].is_array()) r.fail("/allowed_origins", "must be an array");
-    else
-      for (std::size_t i = 0; i < j["allowed_origins"].size(); ++i) {
-        if (!j["allowed_origins"][i].is_string()) r.fail(pointer_join("/allowed_origins", i), "must be a string");
-        else c.allowed_origins.push_back(j["allowed_origins"][i].get<std::string>());
-      }
-  }
+  r.strings(j, "allowed_origins", c.allowed_origins);
+  r.strings(j, "allowed_hosts", c.allowed_hosts);
   if (j.contains("limits") &&
       r.object(j["limits"], "/limits",
                {"body_bytes", "header_bytes", "request_timeout_ms", "ws_queue", "ws_send_buffer_bytes",
-                "bad_tokens_per_minute"})) {
+                "bad_tokens_per_minute", "connections"})) {
     const json& l = j["limits"];
     r.num(l, "body_bytes", "/limits", c.limits.body_bytes, 1, 1 << 30);
     r.num(l, "header_bytes", "/limits", c.limits.header_bytes, 256, 1 << 20);
@@ -104,6 +108,7 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
     r.num(l, "ws_queue", "/limits", c.limits.ws_queue, 1, 1 << 20);
     r.num(l, "ws_send_buffer_bytes", "/limits", c.limits.ws_send_buffer_bytes, 0, 1 << 26);
     r.num(l, "bad_tokens_per_minute", "/limits", c.limits.bad_tokens_per_minute, 0, 1000000);
+    r.num(l, "connections", "/limits", c.limits.connections, 1, 1 << 20);
   }
   r.str(j, "db", "", c.db);
   r.str(j, "robot", "", c.robot);

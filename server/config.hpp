@@ -37,6 +37,9 @@ struct Limits {
   // A client address that sends this many unknown tokens within a minute gets 429 until the
   // minute is over (0: no limit).
   int bad_tokens_per_minute = 10;
+  // Connections open at once (HTTP and WebSocket); one more is answered 503 and closed. The
+  // server raises its open-file limit to fit (RLIMIT_NOFILE, up to the hard limit).
+  std::size_t connections = 1024;
 };
 
 struct ServerConfig {
@@ -47,6 +50,10 @@ struct ServerConfig {
   // Origins allowed to open the stream or call the API from a browser. A request without an
   // Origin header (curl, scripts), or whose Origin is the server's own (http://<Host>), is allowed.
   std::vector<std::string> allowed_origins;
+  // Host names the server answers to (the Host header, port aside), against DNS rebinding: a
+  // page whose name was made to resolve to this robot still names itself in Host. IP literals
+  // and localhost are always allowed; a robot reached by name needs that name here ("*": any).
+  std::vector<std::string> allowed_hosts;
   Limits limits;
   std::string db = "situate.db";
   std::string robot = "sim";  // sim | dds

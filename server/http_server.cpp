@@ -12,6 +12,8 @@
 #include <thread>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
@@ -237,6 +239,20 @@ class HttpSession final : public Impl::Closable, public std::enable_shared_from_
 
   void run() { net::dispatch(stream_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this())); }
 
+  // Over limits.connections: a 503 at once, without reading the request, then closed (what
+  // the client still sends is read and dropped for a moment, so the close does not reset the
+  // connection before the client has the answer).
+  void refuse() {
+    net::dispatch(stream_.get_executor(), [self = shared_from_this()] {
+      auto r = error_response(503, "unavailable",
+                              "too many connections open (limits.connections = " +
+                                  std::to_string(self->impl_.api.limits().connections) + "); try again later");
+      r.headers.emplace_back("Retry-After", "1");
+      self->drain_for_ = std::chrono::milliseconds(200);
+      self->send(std::move(r), 11, false, false, true);
+    });
+  }
+
   void close_for_shutdown() override {
     net::post(stream_.get_executor(), [self = shared_from_this()] {
       // Waiting for a request: nothing is in flight, close now. Otherwise the response being
@@ -320,7 +336,7 @@ class HttpSession final : public Impl::Closable, public std::enable_shared_from_
   }
 
   void drain() {
-    stream_.expires_after(std::chrono::seconds(2));
+    stream_.expires_after(drain_for_);
     stream_.async_read_some(net::buffer(scratch_), [self = shared_from_this()](beast::error_code ec, std::size_t n) {
       self->drained_ += n;
       if (!ec && self->drained_ < (std::size_t{16} << 20)) self->drain();
@@ -340,6 +356,7 @@ class HttpSession final : public Impl::Closable, public std::enable_shared_from_
   std::shared_ptr<BeastResponse> response_;
   std::array<char, 8192> scratch_{};
   std::size_t drained_ = 0;
+  std::chrono::milliseconds drain_for_{2000};
   bool reading_ = false;
 };
 
@@ -349,14 +366,27 @@ void HttpServer::Impl::do_accept() {
   acceptor.async_accept(net::make_strand(ioc), [self = shared_from_this()](beast::error_code ec, tcp::socket socket) {
     if (self->stopping) return;
     if (ec) {
+      // Out of file descriptors (EMFILE, ENFILE) or memory: accepting again at once would
+      // spin on the same error; the connections that are open get a moment to close.
       log_error("accept", ec);
-    } else {
+      auto timer = std::make_shared<net::steady_timer>(self->acceptor.get_executor(), std::chrono::milliseconds(50));
+      timer->async_wait([self, timer](beast::error_code) { if (!self->stopping) self->do_accept(); });
+      return;
+    }
+    {
       // Small responses and events go out at once, not after the peer's delayed ACK.
       beast::error_code ignored;
       socket.set_option(tcp::no_delay(true), ignored);
+      // `live` counts this one too once the session exists: past the limit it is refused.
+      const bool over = static_cast<std::size_t>(self->live.load()) >= self->api.limits().connections;
       auto s = std::make_shared<HttpSession>(std::move(socket), *self);
-      self->track(s);
-      s->run();
+      if (over) {
+        if (self->api.metrics()) self->api.metrics()->connection_refused();
+        s->refuse();
+      } else {
+        self->track(s);
+        s->run();
+      }
     }
     self->do_accept();
   });
@@ -398,6 +428,17 @@ HttpServer::HttpServer(const Api& api, StreamHub& hub, ServerOptions options)
 HttpServer::~HttpServer() = default;
 
 Result<std::uint16_t> HttpServer::listen() {
+  // Room for limits.connections sockets plus the database, DDS and the files served: the soft
+  // open-file limit (often 1024) is raised toward the hard one when it is too small.
+  if (rlimit lim{}; getrlimit(RLIMIT_NOFILE, &lim) == 0) {
+    const rlim_t want = static_cast<rlim_t>(impl_->api.limits().connections) + 256;
+    if (lim.rlim_cur != RLIM_INFINITY && lim.rlim_cur < want) {
+      lim.rlim_cur = lim.rlim_max == RLIM_INFINITY ? want : std::min(want, lim.rlim_max);
+      if (setrlimit(RLIMIT_NOFILE, &lim) != 0 || lim.rlim_cur < want)
+        std::cerr << "situate-server: warning: the open-file limit (" << lim.rlim_cur << ") is below limits.connections + 256 ("
+                  << want << "); connections past it fail to be accepted\n";
+    }
+  }
   beast::error_code ec;
   const auto address = net::ip::make_address(impl_->options.address, ec);
   if (ec) return Error{"", "", "bad listen address '" + impl_->options.address + "': " + ec.message()};

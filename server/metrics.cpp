@@ -45,6 +45,11 @@ struct Metrics::Impl {
                                         .Name("situate_websocket_drops_total")
                                         .Help("WebSocket clients dropped because they could not keep up, by reason")
                                         .Register(*registry);
+  p::Family<p::Counter>& refused = p::BuildCounter()
+                                       .Name("situate_connections_refused_total")
+                                       .Help("Connections answered 503 because limits.connections were open")
+                                       .Register(*registry);
+  p::Counter& refused_total = refused.Add({});
   p::Family<p::Gauge>& store = p::BuildGauge()
                                    .Name("situate_store_queue")
                                    .Help("Storage writer queue: events waiting now, events dropped so far")
@@ -100,6 +105,7 @@ void Metrics::on_order(std::string_view status) { impl_->orders.Add({{"status", 
 void Metrics::ws_connected() { impl_->ws_clients.Increment(); }
 void Metrics::ws_disconnected() { impl_->ws_clients.Decrement(); }
 void Metrics::ws_dropped(std::string_view why) { impl_->ws_drops.Add({{"reason", std::string(why)}}).Increment(); }
+void Metrics::connection_refused() { impl_->refused_total.Increment(); }
 void Metrics::set_store_queue(std::uint64_t queued, std::uint64_t dropped) {
   impl_->store_queued.Set(static_cast<double>(queued));
   impl_->store_dropped.Set(static_cast<double>(dropped));

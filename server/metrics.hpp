@@ -25,6 +25,7 @@ class Metrics {
   void ws_connected();
   void ws_disconnected();
   void ws_dropped(std::string_view why);  // a message or a client dropped: queue_full, ...
+  void connection_refused();  // over limits.connections: answered 503 and closed
   void set_store_queue(std::uint64_t queued, std::uint64_t dropped);
 
   // The Prometheus text exposition format.

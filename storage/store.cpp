@@ -28,6 +28,37 @@ std::int64_t now_ms() {
   return duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count();
 }
 
+// A help request as the dialogue manager reports it (raised, or answered) into help_requests,
+// whichever connection writes it first; the row's id, or nullopt when none is there.
+std::optional<std::int64_t> upsert_help(sqlite::Database& db, std::int64_t run_id, const HelpEvent& e,
+                                        std::int64_t time_ms) {
+  const auto request_id = static_cast<std::int64_t>(e.request.id);
+  if (!e.answered) {
+    db.prepare(
+          "INSERT INTO help_requests(run_id, request_id, task, situation, question, reason, status, "
+          "created) VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'pending', ?7) ON CONFLICT(run_id, request_id) "
+          "DO NOTHING")
+        .bind_all(run_id, request_id, e.request.task, e.request.situation, e.request.question.str(), e.request.reason,
+                  time_ms)
+        .run();
+  } else {
+    // The dialogue manager took an answer (perhaps given through answer_help()).
+    db.prepare(
+          "INSERT INTO help_requests(run_id, request_id, task, situation, question, reason, status, "
+          "answer, created, answered) VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'answered', ?7, ?8, ?8) "
+          "ON CONFLICT(run_id, request_id) DO UPDATE SET status = 'answered', "
+          "answer = excluded.answer, answered = COALESCE(answered, excluded.answered)")
+        .bind_all(run_id, request_id, e.request.task, e.request.situation, e.request.question.str(), e.request.reason,
+                  e.answer.str(), time_ms)
+        .run();
+  }
+  auto s = db.prepare("SELECT id FROM help_requests WHERE run_id = ?1 AND request_id = ?2");
+  s.bind_all(run_id, request_id);
+  if (!s.step()) return std::nullopt;
+  return s.int64(0);
+}
+
+
 json parse_column(const sqlite::Statement& s, int col) {
   if (s.is_null(col)) return nullptr;
   return json::parse(s.text(col));
@@ -218,6 +249,32 @@ struct Store::Impl {
   std::string last_error;
   std::thread thread;
   std::size_t since_retention = 0;  // writer thread only
+  // Writer thread only: the failure being reported (see StoreSettings::log).
+  struct Failing {
+    bool now = false;
+    std::uint64_t lost = 0;  // events not written since it began
+    std::chrono::steady_clock::time_point logged;
+  } failing;
+
+  void report(std::size_t written_now, std::size_t lost_now, const std::string& error) {
+    if (!settings.log) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (lost_now > 0 || !error.empty()) {
+      failing.lost += lost_now;
+      if (failing.now && now - failing.logged < std::chrono::minutes(1)) return;
+      settings.log("situate-store: " + settings.path + ": " +
+                   (lost_now > 0 ? std::to_string(lost_now) + " event(s) not written (" + std::to_string(failing.lost) +
+                                       " since the writing began to fail): "
+                                 : std::string()) +
+                   error);
+      failing.now = true;
+      failing.logged = now;
+    } else if (failing.now && written_now > 0) {
+      settings.log("situate-store: " + settings.path + ": writing again; " + std::to_string(failing.lost) +
+                   " event(s) were lost while it failed");
+      failing = Failing{};
+    }
+  }
 
   // Runs `f(db)` under the request lock; any exception becomes an Error naming the database.
   template <class F>
@@ -274,29 +331,7 @@ struct Store::Impl {
                 .run();
             payload["cycle_id"] = wdb.last_insert_rowid();
           } else if constexpr (std::is_same_v<E, HelpEvent>) {
-            const auto request_id = static_cast<std::int64_t>(e.request.id);
-            if (!e.answered) {
-              wdb.prepare(
-                     "INSERT INTO help_requests(run_id, request_id, task, situation, question, reason, status, "
-                     "created) VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'pending', ?7) ON CONFLICT(run_id, request_id) "
-                     "DO NOTHING")
-                  .bind_all(p.run_id, request_id, e.request.task, e.request.situation, e.request.question.str(),
-                            e.request.reason, p.time_ms)
-                  .run();
-            } else {
-              // The dialogue manager took an answer (perhaps given through answer_help()).
-              wdb.prepare(
-                     "INSERT INTO help_requests(run_id, request_id, task, situation, question, reason, status, "
-                     "answer, created, answered) VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'answered', ?7, ?8, ?8) "
-                     "ON CONFLICT(run_id, request_id) DO UPDATE SET status = 'answered', "
-                     "answer = excluded.answer, answered = COALESCE(answered, excluded.answered)")
-                  .bind_all(p.run_id, request_id, e.request.task, e.request.situation, e.request.question.str(),
-                            e.request.reason, e.answer.str(), p.time_ms)
-                  .run();
-            }
-            auto s = wdb.prepare("SELECT id FROM help_requests WHERE run_id = ?1 AND request_id = ?2");
-            s.bind_all(p.run_id, request_id);
-            if (s.step()) payload["help_id"] = s.int64(0);
+            if (const auto id = upsert_help(wdb, p.run_id, e, p.time_ms)) payload["help_id"] = *id;
           } else if constexpr (std::is_same_v<E, OrderEvent>) {
             if (const auto id = parse_id(e.order_id)) {
               wdb.prepare("UPDATE orders SET status = ?2, reason = ?3, updated = ?4 WHERE id = ?1")
@@ -360,6 +395,7 @@ struct Store::Impl {
           error = std::string("retention: ") + e.what();
         }
       }
+      report(ok, batch.size() - ok, error);
       lk.lock();
       written += ok;
       failed += batch.size() - ok;
@@ -440,6 +476,16 @@ void Store::on_situation(const SituationEvent& e) { impl_->enqueue(e); }
 void Store::on_emotion(const EmotionChange& e) { impl_->enqueue(e); }
 void Store::on_cycle(const CycleEvent& e) { impl_->enqueue(e); }
 void Store::on_help(const HelpEvent& e) { impl_->enqueue(e); }
+
+Result<std::int64_t> Store::record_help(const HelpEvent& e) {
+  const std::int64_t run = impl_->run_id.load();
+  return impl_->with_db([&](sqlite::Database& db) -> std::int64_t {
+    if (run == 0) throw std::runtime_error("no run started: call start_run() before recording help requests");
+    const auto id = upsert_help(db, run, e, now_ms());
+    if (!id) throw std::runtime_error("help request " + std::to_string(e.request.id) + " was not written");
+    return *id;
+  });
+}
 void Store::on_order(const OrderEvent& e) { impl_->enqueue(e); }
 void Store::on_robot(const RobotEvent& e) { impl_->enqueue(e); }
 

@@ -15,6 +15,8 @@
 // Errors are values: every repository call returns Result<...> whose Error message carries
 // SQLite's message and the SQL (full disk, locked database, ...). Nothing here crashes on them.
 #include <cstdint>
+#include <functional>
+#include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -38,6 +40,10 @@ struct StoreSettings {
   std::size_t max_events = 500000;     // retention: keep the newest events over all runs (0: no limit)
   std::size_t tree_limit = 2000;       // nodes kept per tree of a logged cycle (cycle_to_json)
   std::int64_t max_page_count = 0;     // a hard cap on the file's size in pages (0: SQLite's default)
+  // Where the writer says that events could not be written (a full disk, a lock held too
+  // long) and that it writes again: once when it starts failing, then at most once a minute
+  // while it fails, and once when it recovers. Called on the writer thread. Default: stderr.
+  std::function<void(const std::string&)> log = [](const std::string& line) { std::cerr << line << "\n"; };
 };
 
 struct RunRecord {
@@ -185,6 +191,10 @@ class Store final : public EventSink {
   Result<std::vector<OrderRecord>> fail_pending_orders(const std::string& reason);
 
   // --- Help requests (written by on_help; answered by an operator through the server)
+  // Writes a help request (or its answer) at once, durably, on the request connection, and
+  // returns its id: the server announces a help request with the id an operator answers it by.
+  // on_help() may follow with the same event (it then only logs it).
+  Result<std::int64_t> record_help(const HelpEvent& e);
   Result<std::vector<HelpRecord>> list_help(const std::string& status = "");  // newest first
   Result<std::optional<HelpRecord>> get_help(std::int64_t id);
   // pending -> answered, durably. Error when there is no such request or it is not pending.

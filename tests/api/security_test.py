@@ -14,6 +14,10 @@ usage: security_test.py PATH/TO/situate-server SOURCE_DIR
 - Limits: a body over limits.body_bytes is 413, headers over limits.header_bytes 431.
 - Repeated bad tokens from one address (a second server, limits.bad_tokens_per_minute 5):
   the first 5 are 401, the next 429 with Retry-After.
+- Host names (DNS rebinding): a Host the server does not answer to is 403 forbidden_host, for
+  the API and the stream; IP addresses and localhost are answered.
+- Connections (a third server, limits.connections 8): with 8 open, the next is answered 503
+  (JSON, Retry-After) and closed; once one closes, the next is served again.
 - Tokens never appear in what the server writes to stdout and stderr (captured).
 Standard library and python3-websockets only; every wait is bounded.
 """
@@ -25,6 +29,7 @@ import socket
 import subprocess
 import sys
 import tempfile
+import time
 
 import harness
 
@@ -50,7 +55,7 @@ check = harness.Checks()
 def raw(port, method, target, headers=None, body=b""):
     """One request with the target sent exactly as given; returns (status, headers, body text)."""
     conn = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
-    conn.putrequest(method, target, skip_accept_encoding=True)
+    conn.putrequest(method, target, skip_accept_encoding=True, skip_host="Host" in (headers or {}))
     for k, v in (headers or {}).items():
         conn.putheader(k, v)
     if body:
@@ -201,6 +206,48 @@ def test_limits(port, body_limit, header_limit):
           % data[:40])
 
 
+def test_hosts(port):
+    auth = {"Authorization": "Bearer " + OPERATOR}
+    st, _, text = raw(port, "GET", "/api/v1/state", dict(auth, Host="rebound.example:%d" % port,
+                                                          Origin="http://rebound.example:%d" % port))
+    check(st == 403 and is_error(text, "forbidden_host"), "a rebound host name, same-origin: 403 forbidden_host (%d)" % st)
+    st, _, text = raw(port, "GET", "/", {"Host": "rebound.example"})
+    check(st == 403 and is_error(text, "forbidden_host"), "the dashboard under a rebound name: 403 (%d)" % st)
+    upgrade = {"Host": "rebound.example", "Upgrade": "websocket", "Connection": "Upgrade",
+               "Sec-WebSocket-Key": "dGhlIHNhbXBsZSBub25jZQ==", "Sec-WebSocket-Version": "13"}
+    st, _, text = raw(port, "GET", "/api/v1/stream?token=" + OPERATOR, upgrade)
+    check(st == 403 and is_error(text, "forbidden_host"), "the stream under a rebound name: 403 (%d)" % st)
+    for host in ("127.0.0.1:%d" % port, "localhost:%d" % port, "[::1]:%d" % port):
+        st, _, _ = raw(port, "GET", "/api/v1/state", dict(auth, Host=host))
+        check(st == 200, "Host %s is answered (%d)" % (host, st))
+
+
+def test_connection_limit(port, limit):
+    """With limits.connections = `limit` open, the next connection is refused with 503."""
+    idle = [socket.create_connection(("127.0.0.1", port), timeout=10) for _ in range(limit)]
+    try:
+        st, hdrs, text = raw(port, "GET", "/api/v1/health", {"Host": "127.0.0.1"})
+        check(st == 503 and is_error(text, "unavailable") and "limits.connections" in text,
+              "with %d connections open the next is answered 503 naming limits.connections (%d %s)" % (limit, st, text[:90]))
+        check((hdrs.get("Retry-After") or "").isdigit(), "the 503 carries Retry-After (%s)" % hdrs.get("Retry-After"))
+        idle.pop().close()
+        served = None
+        for _ in range(100):  # the server sees the close on its next read: bounded wait
+            st, _, _ = raw(port, "GET", "/api/v1/health", {"Host": "127.0.0.1"})
+            if st == 200:
+                served = st
+                break
+            time.sleep(0.05)
+        check(served == 200, "once one closes, a new connection is served (%s)" % served)
+    finally:
+        for c in idle:
+            c.close()
+    st, _, text = call(port, "GET", "/metrics", None)
+    refused = [line for line in text.splitlines() if line.startswith("situate_connections_refused_total")]
+    check(st == 200 and refused and float(refused[0].split()[-1]) >= 1,
+          "/metrics counts the refused connection (%s)" % refused)
+
+
 def test_bad_token_flood(port, limit):
     """With limits.bad_tokens_per_minute = `limit`: `limit` bad tokens are 401, then 429."""
     statuses, retry_after = [], []
@@ -285,6 +332,7 @@ def main():
             test_web_root(s.port)
             asyncio.run(test_stream(s.port))
             test_limits(s.port, body_limit, header_limit)
+            test_hosts(s.port)
         finally:
             check(s.stop() == 0, "situate-server exits cleanly")
             logs += s.logs()
@@ -295,6 +343,13 @@ def main():
         finally:
             check(f.stop() == 0, "situate-server (limiter on) exits cleanly")
             logs += f.logs()
+        config["limits"] = dict(limits, connections=8)
+        c = Server(binary, src, tmp, "connections", config)
+        try:
+            test_connection_limit(c.port, 8)
+        finally:
+            check(c.stop() == 0, "situate-server (8 connections) exits cleanly")
+            logs += c.logs()
         for name, token in (("operator", OPERATOR), ("kiosk", KIOSK), ("bad", BAD)):
             check(token not in logs, "the %s token never appears in the server's stdout/stderr" % name)
         print("security: %d bytes of server logs searched for tokens" % len(logs))

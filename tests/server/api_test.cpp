@@ -336,6 +336,52 @@ TEST_F(ApiTest, ForeignOriginsAreRefused) {
   EXPECT_EQ(call("GET", "/api/v1/state", kOperator, "", {{"Origin", "http://dashboard.example"}}).status, 200);
 }
 
+// DNS rebinding: a page whose name was made to resolve to the robot sends its own name in
+// Host (and in Origin, so the same-origin rule alone would let it in).
+TEST_F(ApiTest, ForeignHostsAreRefused) {
+  auto with_host = [&](const std::string& host, const std::string& origin = "") {
+    HttpRequest r;
+    r.method = "GET";
+    r.target = "/api/v1/state";
+    r.headers = {{"Host", host}, {"Authorization", std::string("Bearer ") + kOperator}};
+    if (!origin.empty()) r.headers.emplace_back("Origin", origin);
+    return api_.handle(r);
+  };
+  const auto rebound = with_host("evil.example:8080", "http://evil.example:8080");
+  EXPECT_EQ(rebound.status, 403);
+  EXPECT_EQ(code(rebound), "forbidden_host");
+  EXPECT_NE(body(rebound)["error"]["message"].get<std::string>().find("allowed_hosts"), std::string::npos);
+  EXPECT_EQ(with_host("evil.example").status, 403);        // without an Origin too (a script's fetch)
+  EXPECT_EQ(with_host("127.0.0.1:8080").status, 200);
+  EXPECT_EQ(with_host("[::1]:8080").status, 200);
+  EXPECT_EQ(with_host("192.168.1.20").status, 200);        // an address cannot be rebound
+  EXPECT_EQ(with_host("LOCALHOST:8080").status, 200);
+  EXPECT_EQ(with_host("dashboard.localhost").status, 200);
+  EXPECT_EQ(with_host("[::1]:8080", "http://[::1]:8080").status, 200);  // same origin, by address
+
+  HttpRequest upgrade;
+  upgrade.method = "GET";
+  upgrade.target = std::string("/api/v1/stream?token=") + kOperator;
+  upgrade.headers = {{"Host", "evil.example"}};
+  ASSERT_TRUE(api_.authorize_stream(upgrade));
+  EXPECT_EQ(api_.authorize_stream(upgrade)->status, 403);
+
+  // A robot reached by name names it in allowed_hosts (case and port aside).
+  ServerConfig named = config();
+  named.allowed_hosts = {"Golem.local"};
+  Api by_name(app_, named, nullptr);
+  HttpRequest r;
+  r.method = "GET";
+  r.target = "/api/v1/state";
+  r.headers = {{"Host", "golem.local:8080"}, {"Authorization", std::string("Bearer ") + kOperator}};
+  EXPECT_EQ(by_name.handle(r).status, 200);
+  r.headers[0].second = "other.local";
+  EXPECT_EQ(by_name.handle(r).status, 403);
+  named.allowed_hosts = {"*"};
+  Api any(app_, named, nullptr);
+  EXPECT_EQ(any.handle(r).status, 200);
+}
+
 TEST_F(ApiTest, StreamAuthorization) {
   HttpRequest r;
   r.method = "GET";

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <thread>
 
@@ -56,7 +57,14 @@ class ApplicationTest : public ::testing::Test {
     a.domain_path = situate::testing::source_path("inference/domains/supermarket/domain.json");
     a.task_path = situate::testing::source_path("inference/domains/supermarket/task.json");
     a.world_path = situate::testing::source_path("robot/sim/worlds/paper.json");
-    a.worlds_dir = situate::testing::source_path("robot/sim/worlds");
+    // The shipped worlds and one without soda anywhere (the robot runs out of hypotheses).
+    std::filesystem::create_directories(dir_ / "worlds");
+    std::filesystem::copy_file(situate::testing::source_path("robot/sim/worlds/paper.json"), dir_ / "worlds/paper.json");
+    std::ofstream(dir_ / "worlds/nosoda.json") << R"({"robot": {"at": "customer"},
+      "contents": {"shelf1": ["beer"], "shelf2": ["soup"], "shelf3": ["biscuits"], "warehouse": []},
+      "report": [{"item": "soda", "at": "shelf1"}, {"item": "beer", "at": "shelf1"},
+                 {"item": "soup", "at": "shelf2"}, {"item": "biscuits", "at": "shelf3"}]})";
+    a.worlds_dir = (dir_ / "worlds").string();
     auto app = Application::create(a, *store_, hub_, &metrics_);
     ASSERT_TRUE(app) << app.error().str();
     app_ = std::move(app).value();
@@ -147,6 +155,31 @@ TEST_F(ApplicationTest, SpeechIsInterpretedIntoOrdersAndReports) {
   const Outcome told = app_->speech("I put the beer on shelf one", "operator", "op");
   EXPECT_EQ(told.status, 202);
   EXPECT_EQ(told.value["reported"], 1);
+}
+
+// The stream announces a help request with the id an operator answers it by.
+TEST_F(ApplicationTest, HelpEventsCarryTheIdToAnswerBy) {
+  ASSERT_EQ(app_->reset("nosoda").status, 202);
+  ASSERT_TRUE(app_->wait_idle(5s));
+  const std::int64_t order = app_->place_order("soda", "kiosk", "kiosk-1").value["id"];
+  json help;
+  for (int i = 0; i < 400 && help.is_null(); ++i) {
+    app_->wait_idle(1s);
+    std::lock_guard lk(sub_->mutex);
+    for (const auto& e : sub_->events)
+      if (e["type"] == "help") help = e["payload"];
+    if (help.is_null()) std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_FALSE(help.is_null()) << "no help event";
+  ASSERT_TRUE(help.contains("help_id")) << help.dump();
+  const std::int64_t id = help["help_id"];
+  const Outcome pending = app_->list_help("pending");
+  ASSERT_EQ(pending.value["help"].size(), 1u) << pending.value.dump();
+  EXPECT_EQ(pending.value["help"][0]["id"], id);
+  EXPECT_EQ(pending.value["help"][0]["request_id"], help["request_id"]);
+  const Outcome answered = app_->answer_help(id, Term("give_up"));
+  EXPECT_FALSE(answered.failure) << answered.failure->message;
+  EXPECT_EQ(wait_for_order(order), "failed");
 }
 
 TEST_F(ApplicationTest, UnknownThingsAreRefused) {

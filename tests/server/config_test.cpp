@@ -39,7 +39,19 @@ TEST(Config, FaultsNameTheirPointer) {
   EXPECT_THAT(fault({{"limits", {{"body_bytes", "big"}}}}), HasSubstr("/limits/body_bytes"));
   EXPECT_THAT(fault({{"robto", "sim"}}), HasSubstr("/robto unknown key"));
   EXPECT_THAT(fault({{"robot", "ros"}}), HasSubstr("/robot"));
+  EXPECT_THAT(fault({{"allowed_hosts", "golem.local"}}), HasSubstr("/allowed_hosts must be an array"));
+  EXPECT_THAT(fault({{"allowed_hosts", {"golem.local", 7}}}), HasSubstr("/allowed_hosts/1 must be a string"));
+  EXPECT_THAT(fault({{"allowed_origins", {1}}}), HasSubstr("/allowed_origins/0"));
+  EXPECT_THAT(fault({{"limits", {{"connections", 0}}}}), HasSubstr("/limits/connections must be in 1.."));
   EXPECT_EQ(fault(json::object()), "ok");
+}
+
+TEST(Config, HostsAndConnectionLimit) {
+  auto c = parse_config({{"allowed_hosts", {"golem.local", "*"}}, {"limits", {{"connections", 64}}}}, "test.json");
+  ASSERT_TRUE(c) << c.error().str();
+  EXPECT_EQ(c->allowed_hosts, (std::vector<std::string>{"golem.local", "*"}));
+  EXPECT_EQ(c->limits.connections, 64U);
+  EXPECT_EQ(ServerConfig{}.limits.connections, 1024U);  // the documented default
 }
 
 const char* fake_env(const char* name) {

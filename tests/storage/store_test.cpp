@@ -2,6 +2,10 @@
 // what it drops), retention, export, and clear errors on a full or locked database.
 #include "storage/store.hpp"
 
+#include <mutex>
+#include <string>
+#include <vector>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -347,6 +351,43 @@ TEST(Errors, ALockedDatabaseIsReportedAfterTheBusyTimeout) {
   EXPECT_THAT(r.error().str(), HasSubstr("locked"));
   // Readers are not blocked by a writer in WAL mode.
   EXPECT_TRUE(store->list_orders().ok());
+}
+
+// An operator reading the journal learns that events are being lost, and when they stop being.
+TEST(Errors, TheWriterSaysWhenItFailsAndWhenItWritesAgain) {
+  testing::TempDb tmp("writer_log");
+  std::mutex mutex;
+  std::vector<std::string> lines;
+  auto store = open_store({.path = tmp.path(),
+                           .busy_timeout_ms = 50,
+                           .log = [&](const std::string& line) {
+                             std::lock_guard lk(mutex);
+                             lines.push_back(line);
+                           }});
+  ok(store->start_run("supermarket", "paper"));
+  auto snapshot = [&] {
+    std::lock_guard lk(mutex);
+    return lines;
+  };
+  {
+    auto other = sqlite::Database::open(tmp.path(), 50);
+    sqlite::Transaction hold(other, sqlite::Transaction::Mode::kImmediate);
+    for (int i = 0; i < 3; ++i) {
+      store->on_cycle(cycle_event());
+      store->flush();
+    }
+    const auto failing = snapshot();
+    ASSERT_EQ(failing.size(), 1u) << "one line when it begins to fail, not one per batch";
+    EXPECT_THAT(failing[0], HasSubstr(tmp.path()));
+    EXPECT_THAT(failing[0], HasSubstr("not written"));
+    EXPECT_THAT(failing[0], HasSubstr("locked"));
+  }  // the other writer lets go
+  store->on_cycle(cycle_event());
+  store->flush();
+  const auto after = snapshot();
+  ASSERT_EQ(after.size(), 2u);
+  EXPECT_THAT(after[1], HasSubstr("writing again; 3 event(s) were lost"));
+  EXPECT_EQ(store->writer_stats().failed, 3u);
 }
 
 }  // namespace
