@@ -12,7 +12,10 @@
 #include <thread>
 #include <vector>
 
+#include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <sys/resource.h>
+#include <sys/socket.h>
 
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -142,10 +145,17 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
     ws_.async_accept(req, beast::bind_front_handler(&WsSession::on_accept, shared_from_this()));
   }
 
+  // The time is taken here, as the hub hands the event over: the delivery histogram measures
+  // from publication to the kernel taking the frame, queueing on this session included.
+  // Events of a burst share one trip to the strand: the first posts, the rest join its inbox.
   void deliver(std::shared_ptr<const std::string> message) override {
-    net::post(ws_.get_executor(), [self = shared_from_this(), m = std::move(message)]() mutable {
-      self->on_deliver(std::move(m));
-    });
+    {
+      std::lock_guard lk(inbox_mutex_);
+      inbox_.push_back(Queued{std::move(message), std::chrono::steady_clock::now()});
+      if (inbox_posted_) return;
+      inbox_posted_ = true;
+    }
+    net::post(ws_.get_executor(), [self = shared_from_this()] { self->take_inbox(); });
   }
 
   void shutdown() override {
@@ -176,7 +186,32 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
     do_read();
   }
 
-  void on_deliver(std::shared_ptr<const std::string> m) {
+  struct Queued {
+    std::shared_ptr<const std::string> message;
+    std::chrono::steady_clock::time_point published;
+  };
+
+  void take_inbox() {
+    std::vector<Queued> batch;
+    {
+      std::lock_guard lk(inbox_mutex_);
+      batch.swap(inbox_);
+      inbox_posted_ = false;
+    }
+    for (auto& m : batch) on_deliver(std::move(m));
+  }
+
+  // While more frames wait behind the one being written, the socket is corked: the kernel
+  // sends the burst in full segments rather than one per event (fewer packets, fewer wake-ups
+  // on both sides); it is uncorked, and so flushed, as soon as the queue is empty.
+  void cork(bool on) {
+    if (corked_ == on) return;
+    corked_ = on;
+    const int v = on ? 1 : 0;
+    ::setsockopt(beast::get_lowest_layer(ws_).socket().native_handle(), IPPROTO_TCP, TCP_CORK, &v, sizeof v);
+  }
+
+  void on_deliver(Queued m) {
     if (closing_) return;
     if (queue_.size() >= impl_.api.limits().ws_queue) {
       // Too slow to keep up: drop the client rather than grow memory.
@@ -191,8 +226,9 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
 
   void do_write() {
     writing_ = true;
+    if (queue_.size() > 1) cork(true);
     ws_.text(true);
-    ws_.async_write(net::buffer(*queue_.front()), beast::bind_front_handler(&WsSession::on_write, shared_from_this()));
+    ws_.async_write(net::buffer(*queue_.front().message), beast::bind_front_handler(&WsSession::on_write, shared_from_this()));
   }
 
   void on_write(beast::error_code ec, std::size_t) {
@@ -201,8 +237,14 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
       impl_.hub.leave(this);
       return log_error("websocket write", ec);
     }
-    if (!queue_.empty()) queue_.pop_front();
-    if (!queue_.empty() && !closing_) do_write();
+    if (!queue_.empty()) {
+      if (impl_.api.metrics())
+        impl_.api.metrics()->ws_delivered(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - queue_.front().published).count());
+      queue_.pop_front();
+    }
+    if (!queue_.empty() && !closing_) return do_write();
+    cork(false);
   }
 
   void close(websocket::close_reason reason) {
@@ -225,7 +267,11 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
   Live live_;
   net::steady_timer timer_;
   beast::flat_buffer buffer_;
-  std::deque<std::shared_ptr<const std::string>> queue_;
+  std::deque<Queued> queue_;
+  std::mutex inbox_mutex_;      // guards inbox_ and inbox_posted_ (deliver runs on any thread)
+  std::vector<Queued> inbox_;
+  bool inbox_posted_ = false;
+  bool corked_ = false;
   bool writing_ = false;
   bool closing_ = false;
   bool joined_ = false;

@@ -15,6 +15,14 @@ namespace situate::server {
 
 namespace p = prometheus;
 
+namespace {
+const p::Histogram::BucketBoundaries& delivery_buckets() {
+  static const p::Histogram::BucketBoundaries b{0.0001, 0.00025, 0.0005, 0.001, 0.0025, 0.005, 0.01,
+                                                0.025,  0.05,    0.1,    0.25,  0.5,    1.0};
+  return b;
+}
+}  // namespace
+
 struct Metrics::Impl {
   std::shared_ptr<p::Registry> registry = std::make_shared<p::Registry>();
   p::Family<p::Counter>& requests = p::BuildCounter()
@@ -45,11 +53,16 @@ struct Metrics::Impl {
                                         .Name("situate_websocket_drops_total")
                                         .Help("WebSocket clients dropped because they could not keep up, by reason")
                                         .Register(*registry);
+  p::Family<p::Histogram>& ws_delivery = p::BuildHistogram()
+                                            .Name("situate_websocket_delivery_seconds")
+                                            .Help("From an event's publication to its frame written to one subscriber's socket")
+                                            .Register(*registry);
   p::Family<p::Counter>& refused = p::BuildCounter()
                                        .Name("situate_connections_refused_total")
                                        .Help("Connections answered 503 because limits.connections were open")
                                        .Register(*registry);
   p::Counter& refused_total = refused.Add({});
+  p::Histogram& ws_delivered = ws_delivery.Add({}, delivery_buckets());
   p::Family<p::Gauge>& store = p::BuildGauge()
                                    .Name("situate_store_queue")
                                    .Help("Storage writer queue: events waiting now, events dropped so far")
@@ -105,6 +118,7 @@ void Metrics::on_order(std::string_view status) { impl_->orders.Add({{"status", 
 void Metrics::ws_connected() { impl_->ws_clients.Increment(); }
 void Metrics::ws_disconnected() { impl_->ws_clients.Decrement(); }
 void Metrics::ws_dropped(std::string_view why) { impl_->ws_drops.Add({{"reason", std::string(why)}}).Increment(); }
+void Metrics::ws_delivered(double seconds) { impl_->ws_delivered.Observe(seconds); }
 void Metrics::connection_refused() { impl_->refused_total.Increment(); }
 void Metrics::set_store_queue(std::uint64_t queued, std::uint64_t dropped) {
   impl_->store_queued.Set(static_cast<double>(queued));

@@ -39,6 +39,11 @@ add_test(NAME situate_infer_cli
 add_test(NAME situate_server_api
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/api_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-server)
 set_tests_properties(situate_server_api PROPERTIES TIMEOUT 180)
+# A WebSocket subscriber that stops reading is dropped with a close reason; the others are not held back.
+add_test(NAME situate_server_slow_client
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/slow_client_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-server)
+set_tests_properties(situate_server_slow_client PROPERTIES TIMEOUT 180
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 # kill -9 the server at seeded moments: acknowledged orders and completed cycles survive.
 add_test(NAME situate_server_crash
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/crash_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-server ${PROJECT_SOURCE_DIR} 5)

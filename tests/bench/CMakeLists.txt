@@ -30,3 +30,11 @@ add_executable(situate-bench-vision ${CMAKE_CURRENT_SOURCE_DIR}/vision_bench.cpp
 target_link_libraries(situate-bench-vision PRIVATE situate_robot situate_schemas benchmark::benchmark situate_warnings)
 target_compile_definitions(situate-bench-vision PRIVATE SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(situate-bench-vision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+
+# The WebSocket fan-out with a cheap receiver: 500 Beast clients on one thread (tests/load).
+find_package(Boost 1.81 REQUIRED)
+add_executable(situate-bench-fanout ${PROJECT_SOURCE_DIR}/tests/load/fanout_client.cpp)
+target_link_libraries(situate-bench-fanout PRIVATE Boost::headers Threads::Threads situate_warnings)
+set_target_properties(situate-bench-fanout PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+# As for server/http_server.cpp: GCC 12's -Wnull-dereference fires inside Asio once inlined.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/load/fanout_client.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

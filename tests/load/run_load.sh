@@ -2,7 +2,8 @@
 # Situate under load: the figures of BENCHMARKS.md's "Service under load". Not a test: it
 # asserts nothing about speed, it prints figures.
 #
-# usage: tests/load/run_load.sh BIN_DIR [what...]     what: state nginx fanout (default: all)
+# usage: tests/load/run_load.sh BIN_DIR [what...]     what: state nginx fanout fanout-node
+#        (default: state nginx fanout)
 #   environment: THREADS (wrk threads, 2), CONNECTIONS (wrk connections, 50), DURATION (10s),
 #                IO_THREADS (the server's io_threads, 2), WS_QUEUE (limits.ws_queue, 256),
 #                SUBSCRIBERS (500), ROUNDS (5 paper runs for the fan-out)
@@ -12,7 +13,10 @@
 # nginx:  wrk with the same threads and connections against nginx serving a static file of the
 #         same size as the state response, on a free loopback port (non-daemon, config in a
 #         temporary directory, worker_processes = IO_THREADS, stopped after).
-# fanout: tests/load/ws_fanout.mjs: SUBSCRIBERS WebSocket clients, ROUNDS paper runs.
+# fanout: BIN_DIR/situate-bench-fanout (tests/load/fanout_client.cpp, Beast clients on one
+#         thread): SUBSCRIBERS WebSocket clients, ROUNDS paper runs; then the server's own
+#         delivery histogram from /metrics.
+# fanout-node: the same with tests/load/ws_fanout.mjs (node's ws: a costlier receiver).
 # Needs wrk and nginx (deploy/packages.txt), node and tests/contract's node_modules (npm ci).
 set -euo pipefail
 BIN=$(cd "${1:?usage: run_load.sh BIN_DIR [state nginx fanout]}" && pwd)
@@ -113,12 +117,26 @@ EOF
       kill -QUIT "$NGINX_PID"; wait "$NGINX_PID" || true
       NGINX_PID=
       ;;
-    fanout)
-      echo "== node tests/load/ws_fanout.mjs PORT <operator> <kiosk> ${SUBSCRIBERS:-500} ${ROUNDS:-5}"
-      echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
-      node "$SRC/tests/load/ws_fanout.mjs" "$PORT" "$OPERATOR" "$KIOSK" "${SUBSCRIBERS:-500}" "${ROUNDS:-5}"
+    fanout|fanout-node)
+      if [ "$w" = fanout ]; then
+        echo "== $BIN/situate-bench-fanout PORT <operator> <kiosk> ${SUBSCRIBERS:-500} ${ROUNDS:-5}"
+        echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
+        "$BIN/situate-bench-fanout" "$PORT" "$OPERATOR" "$KIOSK" "${SUBSCRIBERS:-500}" "${ROUNDS:-5}"
+      else
+        echo "== node tests/load/ws_fanout.mjs PORT <operator> <kiosk> ${SUBSCRIBERS:-500} ${ROUNDS:-5}"
+        echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
+        node "$SRC/tests/load/ws_fanout.mjs" "$PORT" "$OPERATOR" "$KIOSK" "${SUBSCRIBERS:-500}" "${ROUNDS:-5}"
+      fi
+      # The server's own part: publication to the frame written, per subscriber (all runs so far).
+      echo "server side (situate_websocket_delivery_seconds, cumulative over the runs of this server):"
+      curl -sf "http://127.0.0.1:$PORT/metrics" | awk '
+        /^situate_websocket_delivery_seconds_bucket/ { match($0, /le="[^"]*"/); le = substr($0, RSTART + 4, RLENGTH - 5); n[++k] = le; c[k] = $NF }
+        /^situate_websocket_delivery_seconds_count/ { total = $NF }
+        END { if (!total) { print "  no deliveries"; exit }
+              for (i = 1; i <= k; i++) printf "  <= %s s: %.1f%%\n", n[i], 100 * c[i] / total
+              printf "  deliveries: %d\n", total }'
       ;;
-    *) echo "unknown: $w (state nginx fanout)"; exit 2 ;;
+    *) echo "unknown: $w (state nginx fanout fanout-node)"; exit 2 ;;
   esac
 done
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
