@@ -6,16 +6,14 @@
 #include <chrono>
 #include <csignal>
 #include <deque>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <optional>
 #include <thread>
 #include <vector>
 
-#include <netinet/in.h>
-#include <netinet/tcp.h>
 #include <sys/resource.h>
-#include <sys/socket.h>
 
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -121,6 +119,125 @@ struct Live {
 
 // ---- WebSocket ----------------------------------------------------------------------------
 
+// The layer under each subscriber's WebSocket stream that turns a burst of events into few
+// system calls. Every frame the WebSocket writes (the session's events, written synchronously
+// on its strand, and Beast's own pongs and close) is copied here at once, in one piece; a flush
+// posted to the strand takes everything copied by then to the socket in one write, and while
+// it is on the wire later frames gather for the next. So the events a session takes in one
+// turn leave in one system call instead of one each (per-event writes were most of the
+// server's CPU in the 500-subscriber fan-out). Only the flush writes to the socket, so frames
+// never interleave. The session keeps the backpressure: it hands over more only while little
+// is waiting here (WsSession::do_write).
+class BatchingStream {
+ public:
+  using executor_type = beast::tcp_stream::executor_type;
+
+  explicit BatchingStream(beast::tcp_stream&& next) : next_(std::move(next)) {}
+
+  executor_type get_executor() noexcept { return next_.get_executor(); }
+  beast::tcp_stream& next_layer() noexcept { return next_; }
+
+  // Keeps the owning session alive while a flush is on the wire.
+  void set_owner(std::weak_ptr<void> owner) { owner_ = std::move(owner); }
+  // Called after every flush (with its error, if any), on the stream's strand.
+  void on_flushed(std::function<void(beast::error_code)> f) { on_flushed_ = std::move(f); }
+
+  std::size_t waiting_bytes() const { return pending_.size() + sending_.size(); }
+  std::uint64_t accepted_total() const { return accepted_; }  // bytes taken so far
+  std::uint64_t flushed_total() const { return flushed_; }    // bytes the kernel took so far
+
+  // Reads go straight to the socket.
+  template <class Buffers, class Handler>
+  auto async_read_some(const Buffers& buffers, Handler&& handler) {
+    return next_.async_read_some(buffers, std::forward<Handler>(handler));
+  }
+  template <class Buffers>
+  std::size_t read_some(const Buffers& buffers, beast::error_code& ec) {
+    return next_.socket().read_some(buffers, ec);
+  }
+  template <class Buffers>
+  std::size_t read_some(const Buffers& buffers) {
+    return next_.socket().read_some(buffers);
+  }
+
+  // Writes never block: the bytes are copied (or the flush's error is returned).
+  template <class Buffers>
+  std::size_t write_some(const Buffers& buffers, beast::error_code& ec) {
+    ec = error_;
+    return ec ? 0 : take(buffers);
+  }
+  template <class Buffers>
+  std::size_t write_some(const Buffers& buffers) {
+    if (error_) throw beast::system_error(error_);
+    return take(buffers);
+  }
+  // Beast's composed operations (pong, close) pass their handlers here.
+  template <class Buffers, class Handler>
+  void async_write_some(const Buffers& buffers, Handler&& handler) {
+    const std::size_t n = error_ ? 0 : take(buffers);
+    net::post(next_.get_executor(), beast::bind_front_handler(std::forward<Handler>(handler), error_, n));
+  }
+
+ private:
+  template <class Buffers>
+  std::size_t take(const Buffers& buffers) {
+    const std::size_t n = net::buffer_size(buffers);
+    const std::size_t at = pending_.size();
+    pending_.resize(at + n);
+    net::buffer_copy(net::buffer(pending_.data() + at, n), buffers);
+    accepted_ += n;
+    if (!flushing_ && !flush_posted_) {
+      // At the end of this turn of the strand, with whatever else it writes meanwhile.
+      if (auto keep = owner_.lock()) {
+        flush_posted_ = true;
+        net::post(next_.get_executor(), [this, keep] {
+          flush_posted_ = false;
+          flush();
+        });
+      }
+    }
+    return n;
+  }
+
+  void flush() {
+    auto keep = owner_.lock();
+    if (!keep || flushing_ || pending_.empty() || error_) return;
+    flushing_ = true;
+    sending_.swap(pending_);
+    net::async_write(next_, net::buffer(sending_), [this, keep](beast::error_code ec, std::size_t n) {
+      flushing_ = false;
+      flushed_ += n;
+      sending_.clear();
+      if (ec) {
+        error_ = ec;
+        pending_.clear();
+      }
+      flush();  // what gathered while this one was on the wire
+      if (on_flushed_) on_flushed_(ec);
+    });
+  }
+
+  beast::tcp_stream next_;
+  std::weak_ptr<void> owner_;
+  std::function<void(beast::error_code)> on_flushed_;
+  std::string pending_, sending_;
+  std::uint64_t accepted_ = 0, flushed_ = 0;
+  bool flushing_ = false, flush_posted_ = false;
+  beast::error_code error_;
+};
+
+// Closing the WebSocket closes the TCP stream underneath (found by argument-dependent lookup;
+// Beast's synchronous close would use the first, the server only closes asynchronously).
+[[maybe_unused]] void teardown(beast::role_type role, BatchingStream& s, beast::error_code& ec) {
+  using beast::websocket::teardown;
+  teardown(role, s.next_layer(), ec);
+}
+template <class Handler>
+void async_teardown(beast::role_type role, BatchingStream& s, Handler&& handler) {
+  using beast::websocket::async_teardown;
+  async_teardown(role, s.next_layer(), std::forward<Handler>(handler));
+}
+
 class WsSession final : public StreamSubscriber, public std::enable_shared_from_this<WsSession> {
  public:
   WsSession(beast::tcp_stream&& stream, Impl& impl)
@@ -132,6 +249,8 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
   }
 
   void run(BeastRequest req) {
+    ws_.next_layer().set_owner(weak_from_this());
+    ws_.next_layer().on_flushed([this](beast::error_code ec) { on_flushed(ec); });
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.set_option(websocket::stream_base::decorator(
         [](websocket::response_type& res) { res.set(http::field::server, "situate"); }));
@@ -201,50 +320,61 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
     for (auto& m : batch) on_deliver(std::move(m));
   }
 
-  // While more frames wait behind the one being written, the socket is corked: the kernel
-  // sends the burst in full segments rather than one per event (fewer packets, fewer wake-ups
-  // on both sides); it is uncorked, and so flushed, as soon as the queue is empty.
-  void cork(bool on) {
-    if (corked_ == on) return;
-    corked_ = on;
-    const int v = on ? 1 : 0;
-    ::setsockopt(beast::get_lowest_layer(ws_).socket().native_handle(), IPPROTO_TCP, TCP_CORK, &v, sizeof v);
-  }
-
+  // A burst arrives here all at once (take_inbox) and moves to the batching layer one event per
+  // trip through the strand, so a queue longer than ws_queue alone is no sign of a slow client:
+  // the client is too slow when the socket is backed up too (batch_bytes() waiting there). Four
+  // times ws_queue is the hard bound either way.
   void on_deliver(Queued m) {
     if (closing_) return;
-    if (queue_.size() >= impl_.api.limits().ws_queue) {
+    const std::size_t limit = impl_.api.limits().ws_queue;
+    const bool backed_up = ws_.next_layer().waiting_bytes() >= batch_bytes();
+    if (queue_.size() >= limit && (backed_up || queue_.size() >= 4 * limit)) {
       // Too slow to keep up: drop the client rather than grow memory.
       if (impl_.api.metrics()) impl_.api.metrics()->ws_dropped("queue_full");
-      // The message being written must live until its write completes; the rest can go.
-      queue_.erase(queue_.begin() + (writing_ ? 1 : 0), queue_.end());
+      queue_.clear();  // what the batching layer holds was copied there
       return close(websocket::close_reason(websocket::close_code::policy_error, "too slow: event queue full"));
     }
     queue_.push_back(std::move(m));
-    if (!writing_) do_write();
+    do_write();
   }
 
+  // The next event goes to the batching layer while less than batch_bytes() wait there; past
+  // that the events stay in queue_, where ws_queue bounds them, until the socket takes the
+  // batch. The layer holds at most about what the kernel's send buffer does (64 KiB when that
+  // is the kernel's own), so a slow subscriber holds ws_queue events and two buffers' worth.
+  std::size_t batch_bytes() const {
+    const std::size_t n = impl_.api.limits().ws_send_buffer_bytes;
+    return std::max<std::size_t>(4096, n > 0 ? n : 64 * 1024);
+  }
   void do_write() {
-    writing_ = true;
-    if (queue_.size() > 1) cork(true);
+    BatchingStream& out = ws_.next_layer();
     ws_.text(true);
-    ws_.async_write(net::buffer(*queue_.front().message), beast::bind_front_handler(&WsSession::on_write, shared_from_this()));
+    while (!closing_ && !queue_.empty() && out.waiting_bytes() < batch_bytes()) {
+      beast::error_code ec;
+      ws_.write(net::buffer(*queue_.front().message), ec);  // copied into `out`, never blocks
+      if (ec) {
+        impl_.hub.leave(this);
+        return log_error("websocket write", ec);
+      }
+      unflushed_.emplace_back(queue_.front().published, out.accepted_total());
+      queue_.pop_front();
+    }
   }
 
-  void on_write(beast::error_code ec, std::size_t) {
-    writing_ = false;
+  // A batch reached the socket: its events are delivered (the histogram's end), and more may go.
+  void on_flushed(beast::error_code ec) {
     if (ec) {
       impl_.hub.leave(this);
       return log_error("websocket write", ec);
     }
-    if (!queue_.empty()) {
+    const auto now = std::chrono::steady_clock::now();
+    const std::uint64_t flushed = ws_.next_layer().flushed_total();
+    while (!unflushed_.empty() && unflushed_.front().second <= flushed) {
       if (impl_.api.metrics())
-        impl_.api.metrics()->ws_delivered(
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - queue_.front().published).count());
-      queue_.pop_front();
+        impl_.api.metrics()->ws_delivered(std::chrono::duration<double>(now - unflushed_.front().first).count());
+      unflushed_.pop_front();
     }
-    if (!queue_.empty() && !closing_) return do_write();
-    cork(false);
+    do_write();
   }
 
   void close(websocket::close_reason reason) {
@@ -262,7 +392,7 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
     ws_.async_close(reason, [self = shared_from_this()](beast::error_code) { self->timer_.cancel(); });
   }
 
-  websocket::stream<beast::tcp_stream> ws_;
+  websocket::stream<BatchingStream> ws_;
   Impl& impl_;
   Live live_;
   net::steady_timer timer_;
@@ -271,8 +401,9 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
   std::mutex inbox_mutex_;      // guards inbox_ and inbox_posted_ (deliver runs on any thread)
   std::vector<Queued> inbox_;
   bool inbox_posted_ = false;
-  bool corked_ = false;
-  bool writing_ = false;
+  // Events handed to the batching layer and not yet on the socket: (published, the layer's
+  // accepted_total once it took the event).
+  std::deque<std::pair<std::chrono::steady_clock::time_point, std::uint64_t>> unflushed_;
   bool closing_ = false;
   bool joined_ = false;
 };

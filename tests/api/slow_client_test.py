@@ -31,6 +31,7 @@ from harness import Checks, request
 OPERATOR = "slow-client-operator-token"
 KIOSK = "slow-client-kiosk-token"
 check = Checks()
+RUNS = 6
 
 
 def raw_subscriber(port):
@@ -107,7 +108,10 @@ async def run(port, slow):
         task = asyncio.create_task(reader())
         loop = asyncio.get_running_loop()
         ids = []
-        for run_no in range(3):  # three paper runs' worth of events, each on the paper's world again
+        # RUNS paper runs' worth of events, each on the paper's world again: enough bytes to pass
+        # what the slow subscriber can hold (its kernel buffers, the server's batching layer of
+        # about ws_send_buffer_bytes, and ws_queue events).
+        for run_no in range(RUNS):
             if run_no:
                 await loop.run_in_executor(None, request, port, "POST", "/api/v1/reset", OPERATOR, {"world": "paper"})
                 await asyncio.sleep(1.0)
@@ -133,7 +137,7 @@ async def run(port, slow):
     types = [e["type"] for e in received]
     cycles = sum(1 for t in types if t == "cycle")
     print("reading subscriber got %d events (%d cycles)" % (len(received), cycles), flush=True)
-    check(cycles >= 6, "the reading subscriber got every run's cycles, two each (%d)" % cycles)
+    check(cycles >= 2 * RUNS, "the reading subscriber got every run's cycles, two each (%d)" % cycles)
     check(all(a["time_ms"] <= b["time_ms"] for a, b in zip(received, received[1:])), "in order")
 
 
