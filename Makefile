@@ -3,6 +3,8 @@ BUILD   ?= build
 JOBS    ?= $(shell nproc)
 CMAKE   ?= cmake
 PORT    ?= 8080
+# `make run`: a move of the simulated robot takes the domain's travel time x this (0: at once).
+SIM_TIME_SCALE ?= 1
 
 .PHONY: all deps configure build run infer test test-unit bench clean fuzz sanitize test-asan test-tsan
 
@@ -31,8 +33,9 @@ web/dist/index.html: web/node_modules/.package-lock.json $(WEB_SOURCES)
 	@touch $@
 web: deps web/dist/index.html
 
-# Starts situate-server with the simulated Golem-III on the paper's supermarket. Development
-# tokens are generated once into .cache/dev-tokens and printed; Ctrl-C stops cleanly.
+# Starts situate-server with the simulated Golem-III on the paper's supermarket, moving at the
+# domain's travel times (SIM_TIME_SCALE). Development tokens are generated once into
+# .cache/dev-tokens and printed; Ctrl-C stops cleanly.
 run: build
 	@mkdir -p .cache
 	@test -s .cache/dev-tokens || printf 'SITUATE_OPERATOR_TOKEN=%s\nSITUATE_KIOSK_TOKEN=%s\n' \
@@ -41,7 +44,8 @@ run: build
 	  echo "dashboard:      http://127.0.0.1:$(PORT)/"; \
 	  echo "operator token: $$SITUATE_OPERATOR_TOKEN"; \
 	  echo "kiosk token:    $$SITUATE_KIOSK_TOKEN"; \
-	  exec $(BUILD)/bin/situate-server --config deploy/situate.example.json --port $(PORT) --db .cache/situate.db
+	  exec $(BUILD)/bin/situate-server --config deploy/situate.example.json --port $(PORT) --db .cache/situate.db \
+	    --sim-time-scale $(SIM_TIME_SCALE)
 
 # One inference cycle offline on the paper's moment of failure, the three trees printed.
 infer: build

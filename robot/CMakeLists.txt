@@ -2,7 +2,7 @@
 # (robot/sim, situate_robot) with its camera and the recognition module (robot/vision), and
 # the Cyclone DDS bridge with situate-sim (robot/dds).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
-set(robot_sources sim/world.cpp interpretation.cpp specification.cpp
+set(robot_sources sim/world.cpp interpretation.cpp specification.cpp coordinator.cpp
   vision/package.cpp vision/renderer.cpp vision/recognizer.cpp vision/sim_camera.cpp)
 add_library(situate_robot STATIC ${robot_sources})
 target_include_directories(situate_robot PUBLIC ${PROJECT_SOURCE_DIR})

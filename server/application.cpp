@@ -537,6 +537,8 @@ void Application::robot_notice(std::string what, std::string detail, bool lost) 
 }
 
 Outcome Application::emergency_stop(bool engage) {
+  // The robot first, from this thread: it stops by itself, whatever the worker is waiting on.
+  if (settings_.outside_control) settings_.outside_control->emergency_stop(engage);
   estop_ = engage;  // at once: the worker checks it before every step
   {
     // ... and the state says so at once, not after the worker's next snapshot.

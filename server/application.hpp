@@ -50,6 +50,13 @@ class OutsideRobot {
   // The operator's reset to the world file `path`: a simulator starts again on it (this
   // may take a few seconds); a real robot cannot be reset and ignores it. Worker thread.
   virtual void reset_world(const std::string& path) = 0;
+  // The robot's emergency stop, sent at once from the calling thread: the robot's reactive
+  // systems stop it by themselves, without waiting on the dialogue manager. Any thread.
+  // Default: nothing (a robot without one).
+  virtual void emergency_stop(bool /*engage*/) {}
+  // The robot's autonomous reactive systems as it last told them: "", "emergency_stop",
+  // "obstacle". Any thread.
+  virtual std::string reactive() const { return ""; }
 };
 
 struct AppSettings {

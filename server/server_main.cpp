@@ -7,6 +7,7 @@
 #include <functional>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <unistd.h>
 
@@ -45,6 +46,8 @@ constexpr const char* kUsage = R"(usage: situate-server [options]
   --dds-domain N    the DDS domain id (default 0)
   --dds-partition P the robot's partition (default: golem with dds; sim-<pid> with sim, so
                     that several servers on one machine never share a simulator)
+  --sim-time-scale X with sim: a move of situate-sim takes the domain's travel time x X
+                    seconds (default 0: at once; 1 shows believable motion)
   --world FILE      the world (default robot/sim/worlds/paper.json): with sim the true
                     world and the assistant's report, with dds the report only
   --domain FILE     the domain (default inference/domains/supermarket/domain.json)
@@ -106,6 +109,12 @@ class DdsOutsideRobot final : public OutsideRobot {
     sim_->restart_with_world(path);
     robot_.wait_for_robot(std::chrono::seconds(10));
   }
+  void emergency_stop(bool engage) override {
+    if (!robot_.emergency_stop(engage, "situate-server",
+                               engage ? "the operator stopped the robot" : "the operator released the stop"))
+      std::cerr << "situate-server: the emergency stop could not be written to DDS\n";
+  }
+  std::string reactive() const override { return robot_.reactive(); }
 
  private:
   dds::DdsRobot& robot_;
@@ -148,7 +157,7 @@ int check_config(const std::string& path) {
 
 int main(int argc, char** argv) {
   std::optional<std::string> config_path, port, db, robot, world, domain, task, export_run, dds_domain, check,
-      dds_partition;
+      dds_partition, sim_time_scale;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -165,6 +174,7 @@ int main(int argc, char** argv) {
                                        : a == "--export-run" ? &export_run
                                        : a == "--dds-domain" ? &dds_domain
                                        : a == "--dds-partition" ? &dds_partition
+                                       : a == "--sim-time-scale" ? &sim_time_scale
                                        : a == "--check-config" ? &check
                                                              : nullptr;
     if (!slot) return usage_error("unknown option '" + a + "'");
@@ -234,6 +244,13 @@ int main(int argc, char** argv) {
     if (dds_partition->empty()) return usage_error("--dds-partition must not be empty");
     dds_options.partition = *dds_partition;
   }
+  double time_scale = 0.0;
+  if (sim_time_scale) {
+    char* end = nullptr;
+    time_scale = std::strtod(sim_time_scale->c_str(), &end);
+    if (sim_time_scale->empty() || *end != '\0' || !(time_scale >= 0.0) || time_scale > 1e6)
+      return usage_error("--sim-time-scale must be a number 0..1000000");
+  }
   if (config.tokens.empty())
     return usage_error(
         "no tokens: give a --config with tokens (deploy/situate.example.json) or set SITUATE_OPERATOR_TOKEN and "
@@ -241,7 +258,12 @@ int main(int argc, char** argv) {
   const std::string domain_path = resolve_path(config.domain);
   const std::string world_path = resolve_path(config.world);
   // Specification: the places' poses go with every navigation goal.
-  if (auto d = load_domain_file(domain_path)) dds_options.places = place_poses(*d);
+  // Interpretation: transcriptions the robot heard but did not understand, in the domain's words.
+  auto robot_domain = load_domain_file(domain_path);
+  if (robot_domain) {
+    dds_options.places = place_poses(*robot_domain);
+    dds_options.vocabulary = &*robot_domain;
+  }
 
   // The robot: over DDS in both cases; with sim, situate-sim is our child. The application
   // learns of the child's exits and restarts through robot_notice (set once it exists).
@@ -263,8 +285,10 @@ int main(int argc, char** argv) {
     SimProcessOptions so;
     so.program = SimProcess::find_program();
     so.world = world_path;
+    std::ostringstream scale;
+    scale << time_scale;
     so.args = {"--domain", domain_path, "--partition", dds_options.partition, "--dds-domain",
-               std::to_string(dds_options.domain)};
+               std::to_string(dds_options.domain), "--time-scale", scale.str()};
     sim = std::make_unique<SimProcess>(so, [&](const SimProcessEvent& e) {
       std::cerr << "situate-server: " << e.detail << (e.pid ? " (pid " + std::to_string(e.pid) + ")" : "") << "\n";
       std::lock_guard lk(sim_event_mu);

@@ -56,6 +56,10 @@ set_tests_properties(situate_sim_child PROPERTIES TIMEOUT 300)
 add_test(NAME situate_dds_paper_run
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/dds_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
 set_tests_properties(situate_dds_paper_run PROPERTIES TIMEOUT 180)
+# The emergency stop mid-move against the real server and its child simulator; released, the order completes.
+add_test(NAME situate_estop
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/estop_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+set_tests_properties(situate_estop PROPERTIES TIMEOUT 240)
 
 # The OpenAPI document checked by a third-party validator, and real responses of every
 # endpoint and role checked against its schemas with ajv (tests/contract; npm ci there first).

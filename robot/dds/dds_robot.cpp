@@ -9,6 +9,7 @@
 
 #include "robot/dds/loopback.hpp"
 #include "robot/dds/wire.hpp"
+#include "robot/interpretation.hpp"
 
 namespace situate::dds {
 
@@ -99,6 +100,9 @@ struct DdsRobot::Impl {
   Topic<situate_wire_SimTruth> truth_topic;
   Reader<situate_wire_SimTruth> truth_reader;
   std::optional<std::string> truth;
+  Topic<situate_wire_SafetyCommand> safety_topic;
+  Writer<situate_wire_SafetyCommand> safety_writer;
+  std::mutex safety_mu;
 
   std::uint64_t next_id;
   std::deque<InputEvent> heard;
@@ -129,7 +133,9 @@ struct DdsRobot::Impl {
         status_topic(participant, topic::kStatus, status_qos()),
         status_reader(sub, status_topic, status_qos(), with_status_callback(status_listener)),
         truth_topic(participant, topic::kSimTruth, status_qos()),
-        truth_reader(sub, truth_topic, status_qos()) {
+        truth_reader(sub, truth_topic, status_qos()),
+        safety_topic(participant, topic::kSafety, safety_qos()),
+        safety_writer(pub, safety_topic, safety_qos()) {
     std::random_device rd;
     next_id = (static_cast<std::uint64_t>(rd()) << 32) | 1;
   }
@@ -163,7 +169,9 @@ struct DdsRobot::Impl {
     auto* self = static_cast<Impl*>(arg);
     Reader<situate_wire_RobotStatus>::take_each_from(
         reader, [&](const situate_wire_RobotStatus& s) {
-          RobotStatusView v{from_wire(s.robot), from_wire(s.at), from_wire(s.state), {}};
+          RobotStatusView v{from_wire(s.robot), from_wire(s.at), from_wire(s.state), {},
+                            from_wire(s.destination), s.busy_command_id, from_wire(s.reactive),
+                            from_wire(s.reactive_detail)};
           for (std::uint32_t i = 0; i < s.arms._length; ++i)
             v.arms.emplace_back(from_wire(s.arms._buffer[i].arm),
                                 from_wire(s.arms._buffer[i].holding));
@@ -222,13 +230,40 @@ struct DdsRobot::Impl {
       reader.take_each([&](const Res& r) {
         if (!got && r.command_id == cmd.command_id) got = on_result(r);
       });
-      if (got) return std::move(*got);
+      if (got) {
+        if (static_cast<const RobotResult&>(*got).failure == FailureKind::kStopped) hold_while_stopped();
+        return std::move(*got);
+      }
       if (link() == RobotLink::kLost) return fail(lost_detail() + " while waiting for " + what);
       const auto now = Clock::now();
       if (now >= deadline)
         return fail(std::string("timed out: no result for ") + what + " after " + ms_text(timeout));
       wait.wait(std::min<Clock::duration>(opt.poll, deadline - now));
     }
+  }
+
+  // After a stopped result: until the robot's status shows no reactive system acting, at most
+  // stopped_hold. The status that shows it may come a moment after the result, so this looks
+  // at it after one poll at the earliest.
+  void hold_while_stopped() const {
+    const auto until = Clock::now() + opt.stopped_hold;
+    for (bool first = true;; first = false) {
+      if (!first) {
+        std::lock_guard lock(status_mu);
+        if (!latest_status || latest_status->reactive.empty()) return;
+      }
+      const auto now = Clock::now();
+      if (now >= until || link() == RobotLink::kLost) return;
+      std::this_thread::sleep_for(std::min<Clock::duration>(opt.poll, until - now));
+    }
+  }
+
+  // Says `text` without waiting for the ack (listen() must not block); its ack is dropped by id.
+  void say_now(const std::string& text) {
+    situate_wire_SpeechOut s{};
+    s.command_id = next_id++;
+    s.text = wire_str(text);
+    speech_out_writer.write(s);
   }
 
   RobotResult acked(const situate_wire_CommandAck& a) {
@@ -324,19 +359,41 @@ RobotResult DdsRobot::face(Emotion emotion, double intensity) {
 }
 
 ListenResult DdsRobot::listen() {
+  std::vector<std::string> ask;  // clarifications, said once the samples are returned
   impl_->speech_in_reader.take_each([&](const situate_wire_SpeechIn& s) {
-    InputEvent e;
-    e.order_id = from_wire(s.order_id);
-    const std::string meaning = from_wire(s.meaning);
+    const std::string order = from_wire(s.order_id), meaning = from_wire(s.meaning),
+                      transcript = from_wire(s.transcript);
+    if (meaning.empty() && options_.vocabulary && !transcript.empty()) {
+      // Interpretation here: the words into the terms the expectations are about.
+      const Interpretation in = interpret(*options_.vocabulary, transcript);
+      if (!in.understood()) {
+        ask.push_back(in.clarification);
+        return;
+      }
+      for (const Term& t : in.meaning) impl_->heard.push_back(InputEvent{t, order});
+      return;
+    }
     auto t = meaning.empty() ? Result<Term>(Error{"", "", "no meaning"}) : parse_term(meaning);
-    // Not understood on the robot: hand the words on for interpretation.
-    e.content = t ? std::move(t).value() : Term("utterance", {Term(from_wire(s.transcript))});
-    impl_->heard.push_back(std::move(e));
+    // Not understood on the robot and no domain here: hand the words on.
+    impl_->heard.push_back(
+        InputEvent{t ? std::move(t).value() : Term("utterance", {Term(transcript)}), order});
   });
+  for (const auto& q : ask) impl_->say_now(q);
   if (impl_->heard.empty()) return {};
   ListenResult r{true, std::move(impl_->heard.front())};
   impl_->heard.pop_front();
   return r;
+}
+
+bool DdsRobot::emergency_stop(bool engage, const std::string& source, const std::string& reason) {
+  situate_wire_SafetyCommand c{engage, wire_str(source), wire_str(reason)};
+  std::lock_guard lock(impl_->safety_mu);
+  return impl_->safety_writer.write(c) >= 0;
+}
+
+std::string DdsRobot::reactive() const {
+  std::lock_guard lock(impl_->status_mu);
+  return impl_->latest_status ? impl_->latest_status->reactive : "";
 }
 
 RobotLink DdsRobot::link() const {

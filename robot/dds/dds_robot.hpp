@@ -16,7 +16,20 @@
 //   seen waits at most `lost_after` for it to (re)appear, then fails.
 // - A failure made here has kind kRobotLost and a detail starting "robot lost", or kind kOther
 //   and a detail starting "timed out" (the robot is there but did not answer in time).
-// - listen() never blocks. link() and status() may be called from any thread.
+// - A result OUTCOME_STOPPED (the robot's reactive systems stopped or refused the command:
+//   the emergency stop, an obstacle) is returned as kStopped, but only once the robot's status
+//   shows its reactive systems at rest again, or `stopped_hold` has passed: a dialogue
+//   manager that repeats a stopped command at once then repeats it at most once per
+//   stopped_hold while the stop lasts, instead of spinning.
+// - emergency_stop() reaches the robot at once (situate/safety), from any thread, whatever the
+//   command in progress; the robot acts on it by itself.
+// - listen() never blocks. Speech in with a meaning term is taken as it is; with only a
+//   transcription it is interpreted (robot/interpretation.hpp) in the words of the domain
+//   DdsRobotOptions::vocabulary when one is given: the terms it means come in, one input each;
+//   words it does not know are never guessed at: the robot says the clarification question
+//   (without waiting for its ack) and nothing comes in. Without a vocabulary the words come in
+//   as utterance("...").
+// - link(), status(), reactive() and emergency_stop() may be called from any thread.
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -39,6 +52,9 @@ struct DdsRobotOptions {
   std::chrono::milliseconds manipulation_timeout{30000};
   std::chrono::milliseconds face_timeout{2000};
   std::chrono::milliseconds speech_timeout{20000};
+  std::chrono::milliseconds stopped_hold{1000};
+  // Interpretation of transcriptions (see listen()); must outlive the DdsRobot. Null: none.
+  const Domain* vocabulary = nullptr;
   // Specification: each symbolic place's pose in the map frame (place_poses(domain)), sent
   // with every navigation goal; a place not listed goes with pose 0 and the robot's own map.
   std::map<std::string, PlacePose> places;
@@ -51,6 +67,10 @@ std::string to_string(RobotLink l);
 struct RobotStatusView {
   std::string robot, at, state;
   std::vector<std::pair<std::string, std::string>> arms;  // arm, item held ("" free)
+  std::string destination;  // of the move under way ("" none)
+  std::uint64_t busy_command_id = 0;
+  // The robot's autonomous reactive systems: "", "emergency_stop", "obstacle"; and why.
+  std::string reactive, reactive_detail;
 };
 
 class DdsRobot : public RobotPort {
@@ -71,6 +91,13 @@ class DdsRobot : public RobotPort {
   ListenResult listen() override;
   // From the robot's latest status while it is alive; nullopt when it is lost or never seen.
   std::optional<RobotWhereabouts> whereabouts() override;
+
+  // The emergency stop (situate/safety): engaged, the robot stops a move under way at once
+  // and refuses motion and manipulation (kStopped) until released. False when DDS refused
+  // the write. `source` names who stopped it.
+  bool emergency_stop(bool engage, const std::string& source = "situate-server", const std::string& reason = "");
+  // The robot's reactive state from its latest status ("" when none acts, or no status yet).
+  std::string reactive() const;
 
   RobotLink link() const;
   // Time since the last heartbeat; nullopt when none has arrived.

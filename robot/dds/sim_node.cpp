@@ -1,6 +1,9 @@
 #include "robot/dds/sim_node.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <deque>
 #include <iostream>
 #include <stdexcept>
 #include <vector>
@@ -8,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "robot/dds/loopback.hpp"
+#include "robot/coordinator.hpp"
 #include "robot/dds/wire.hpp"
 #include "robot/specification.hpp"
 
@@ -34,12 +38,14 @@ struct RobotSide {
   Topic<situate_wire_Heartbeat> t_heartbeat;
   Topic<situate_wire_SimControl> t_control;
   Topic<situate_wire_SimTruth> t_truth;
+  Topic<situate_wire_SafetyCommand> t_safety;
   Reader<situate_wire_NavigationGoal> goals;
   Reader<situate_wire_PerceptionRequest> perception;
   Reader<situate_wire_ManipulationCommand> manipulation;
   Reader<situate_wire_FaceCommand> faces;
   Reader<situate_wire_SpeechOut> speech_out;
   Reader<situate_wire_SimControl> control;
+  Reader<situate_wire_SafetyCommand> safety;
   Writer<situate_wire_NavigationResult> nav_results;
   Writer<situate_wire_PerceptionResult> perception_results;
   Writer<situate_wire_ManipulationResult> manipulation_results;
@@ -68,12 +74,14 @@ struct RobotSide {
         t_heartbeat(participant, topic::kHeartbeat, heartbeat_qos()),
         t_control(participant, topic::kSimControl, command_qos()),
         t_truth(participant, topic::kSimTruth, status_qos()),
+        t_safety(participant, topic::kSafety, safety_qos()),
         goals(sub, t_goal, command_qos()),
         perception(sub, t_perc, command_qos()),
         manipulation(sub, t_manip, command_qos()),
         faces(sub, t_face, command_qos()),
         speech_out(sub, t_speech_out, command_qos()),
         control(sub, t_control, command_qos()),
+        safety(sub, t_safety, safety_qos()),
         nav_results(pub, t_nav_res, result_qos()),
         perception_results(pub, t_perc_res, result_qos()),
         manipulation_results(pub, t_manip_res, result_qos()),
@@ -85,17 +93,27 @@ struct RobotSide {
         waitset(dds_create_waitset(participant.get()), "create waitset") {
     // Wake on data on any command reader; each reader is its own status condition.
     for (dds_entity_t r : {goals.get(), perception.get(), manipulation.get(), faces.get(),
-                           speech_out.get(), control.get()}) {
+                           speech_out.get(), control.get(), safety.get()}) {
       check(dds_set_status_mask(r, DDS_DATA_AVAILABLE_STATUS), "status mask");
       check(dds_waitset_attach(waitset.get(), r, r), "attach reader");
     }
   }
 };
 
+using Clock = std::chrono::steady_clock;
+
+// A command taken off its topic, waiting for its turn while a move is under way.
+struct Pending {
+  enum Kind { kMove, kSearch, kGrasp, kRelease } kind;
+  std::uint64_t command_id;
+  std::string arg;  // the place, or the item
+  situate_wire_Pose2D pose{};
+};
+
 class Simulator {
  public:
-  Simulator(RobotSide& dds, sim::SimWorld& world, const Domain& domain, std::string name)
-      : dds_(dds), world_(world), domain_(domain), name_(std::move(name)) {}
+  Simulator(RobotSide& dds, sim::SimWorld& world, const Domain& domain, std::string name, SimNodeOptions options)
+      : dds_(dds), world_(world), domain_(domain), name_(std::move(name)), options_(options) {}
 
   void publish_status(const std::string& state) {
     std::vector<situate_wire_ArmState> arms;
@@ -107,14 +125,23 @@ class Simulator {
     }
     for (std::size_t i = 0; i < domain_.robot.arms.size(); ++i)
       arms.push_back({wire_str(domain_.robot.arms[i]), wire_str(held[i])});
+    const auto now = Clock::now();
+    const std::string reactive = coordinator_.reactive(now), detail = coordinator_.reactive_detail(now);
+    const auto& m = coordinator_.motion();
+    const std::string destination = m ? m->to : "";
     situate_wire_RobotStatus s{};
     s.robot = wire_str(name_);
     s.at = wire_str(world_.robot_at());
     s.arms._length = s.arms._maximum = static_cast<std::uint32_t>(arms.size());
     s.arms._buffer = arms.data();
     s.arms._release = false;
-    s.state = wire_str(state);
+    s.state = wire_str(state.empty() ? (m ? "busy" : "idle") : state);
+    s.busy_command_id = m ? m->command_id : 0;
+    s.destination = wire_str(destination);
+    s.reactive = wire_str(reactive);
+    s.reactive_detail = wire_str(detail);
     dds_.status.write(s);
+    published_reactive_ = reactive;
     publish_truth();
   }
 
@@ -127,59 +154,34 @@ class Simulator {
     dds_.truth.write(t);
   }
 
-  // Executes every waiting command; true when any was executed.
+  // Takes what arrived, lets the reactive systems act, ends or starts motion and executes the
+  // commands whose turn it is. True when the status changed (the caller publishes it).
   bool step() {
-    bool any = false;
+    bool changed = false;
+    auto now = Clock::now();
+    // The emergency stop first: it acts before any command waiting here can start.
+    dds_.safety.take_each([&](const situate_wire_SafetyCommand& c) {
+      const bool was = coordinator_.engaged();
+      finish(coordinator_.emergency_stop(c.emergency_stop, from_wire(c.source), now));
+      if (was != c.emergency_stop) {
+        std::cerr << "situate-sim: emergency stop " << (c.emergency_stop ? "engaged" : "released")
+                  << (c.source ? std::string(" by ") + c.source : std::string()) << "\n";
+        changed = true;
+      }
+    });
+    dds_.control.take_each([&](const situate_wire_SimControl& c) { changed |= control(c); });
+    finish(coordinator_.poll(now));
     dds_.goals.take_each([&](const situate_wire_NavigationGoal& g) {
-      // A goal pose that is not where the place is on our map: refuse rather than drive off.
-      const std::string to = from_wire(g.location);
-      const auto mine = place_pose(domain_, to);
-      const bool posed = g.pose.x != 0.0 || g.pose.y != 0.0 || g.pose.theta != 0.0;
-      const RobotResult r =
-          posed && mine && (std::hypot(g.pose.x - mine->x, g.pose.y - mine->y) > 0.01)
-              ? RobotResult{FailureKind::kNavigationFailed,
-                            "the goal pose (" + std::to_string(g.pose.x) + ", " + std::to_string(g.pose.y) +
-                                ") is not where " + to + " is on the map",
-                            ""}
-              : world_.move(to);
-      const std::string at = world_.robot_at();
-      situate_wire_NavigationResult out{g.command_id, to_wire(r.failure), wire_str(r.detail),
-                                        wire_str(at)};
-      dds_.nav_results.write(out);
-      any = true;
+      pending_.push_back({Pending::kMove, g.command_id, from_wire(g.location), g.pose});
     });
     dds_.perception.take_each([&](const situate_wire_PerceptionRequest& q) {
-      const SearchResult r = world_.search(from_wire(q.item));
-      std::vector<situate_wire_SeenItem> seen;
-      const std::string at = world_.robot_at();
-      const PlacePose here = place_pose(domain_, at).value_or(PlacePose{});
-      for (std::size_t i = 0; i < r.seen.size(); ++i) {
-        const PlacePose p = seen_pose(here, i, r.seen.size());
-        double confidence = 1.0;  // the recognizer's, when it saw the item through the camera
-        for (const auto& rec : world_.recognized())
-          if (rec.item == r.seen[i]) confidence = rec.confidence;
-        seen.push_back({wire_str(r.seen[i]), confidence, {p.x, p.y, p.theta}});
-      }
-      situate_wire_PerceptionResult out{};
-      out.command_id = q.command_id;
-      out.outcome = to_wire(r.failure);
-      out.detail = wire_str(r.detail);
-      out.location = wire_str(at);
-      out.seen._length = out.seen._maximum = static_cast<std::uint32_t>(seen.size());
-      out.seen._buffer = seen.data();
-      out.seen._release = false;
-      dds_.perception_results.write(out);
-      any = true;
+      pending_.push_back({Pending::kSearch, q.command_id, from_wire(q.item), {}});
     });
     dds_.manipulation.take_each([&](const situate_wire_ManipulationCommand& m) {
-      const std::string item = from_wire(m.item);
-      const RobotResult r =
-          m.action == situate_wire_MANIPULATION_GRASP ? world_.grasp(item) : world_.release(item);
-      situate_wire_ManipulationResult out{m.command_id, m.action, to_wire(r.failure),
-                                          wire_str(r.detail), wire_str(r.arm)};
-      dds_.manipulation_results.write(out);
-      any = true;
+      pending_.push_back({m.action == situate_wire_MANIPULATION_GRASP ? Pending::kGrasp : Pending::kRelease,
+                          m.command_id, from_wire(m.item), {}});
     });
+    // The face and speech never wait for a move.
     dds_.faces.take_each([&](const situate_wire_FaceCommand& f) {
       const RobotResult r = world_.face(from_wire(f.emotion), f.intensity);
       situate_wire_CommandAck out{f.command_id, to_wire(r.failure), wire_str(r.detail)};
@@ -190,7 +192,14 @@ class Simulator {
       situate_wire_CommandAck out{s.command_id, to_wire(r.failure), wire_str(r.detail)};
       dds_.acks.write(out);
     });
-    dds_.control.take_each([&](const situate_wire_SimControl& c) { control(c); });
+    // Commands in order, one move at a time.
+    now = Clock::now();
+    while (!pending_.empty() && !coordinator_.moving()) {
+      Pending p = std::move(pending_.front());
+      pending_.pop_front();
+      execute(p, now);
+      changed = true;
+    }
     // What people said reaches the dialogue manager as speech in.
     for (ListenResult h = world_.listen(); h.heard; h = world_.listen()) {
       const std::string meaning = h.event.content.str();
@@ -198,43 +207,168 @@ class Simulator {
                                 wire_str(h.event.order_id), 1.0};
       dds_.speech_in.write(out);
     }
-    return any;
+    if (changed_) changed = true;
+    changed_ = false;
+    return changed || coordinator_.reactive(now) != published_reactive_;
+  }
+
+  // How long the serving loop may sleep before step() has something timed to do.
+  std::optional<Clock::time_point> next_change() const { return coordinator_.next_change(); }
+
+  void obstacle(const std::string& way, std::chrono::milliseconds stays) {
+    const auto now = Clock::now();
+    std::optional<Clock::time_point> until;
+    if (stays.count() > 0) until = now + stays;
+    finish(coordinator_.obstacle(way, until, now));
+    changed_ = true;
+  }
+  void clear_obstacle() {
+    coordinator_.clear_obstacle();
+    changed_ = true;
   }
 
  private:
-  void control(const situate_wire_SimControl& c) {
+  // A move that arrived or was stopped: the world follows, then the status, then the result.
+  void finish(const std::optional<Coordinator::Ended>& e) {
+    if (!e) return;
+    if (e->arrived) world_.arrive(e->motion.to);
+    // The operator's log: every move's start and end (a real robot's bridge logs the same).
+    std::cerr << "situate-sim: move " << e->motion.from << " -> " << e->motion.to
+              << (e->arrived ? ": arrived" : ": stopped (" + e->by + "): " + e->reason) << std::endl;
+    changed_ = true;
+    publish_status("");  // the reactive state is known before the stopped result arrives
+    nav_result(e->motion.command_id, e->arrived ? FailureKind::kNone : FailureKind::kStopped, e->reason);
+  }
+
+  void nav_result(std::uint64_t id, FailureKind k, const std::string& detail) {
+    const std::string at = world_.robot_at();
+    situate_wire_NavigationResult out{id, to_wire(k), wire_str(detail), wire_str(at)};
+    dds_.nav_results.write(out);
+  }
+
+  void execute(const Pending& p, Clock::time_point now) {
+    switch (p.kind) {
+      case Pending::kMove: return move(p, now);
+      case Pending::kSearch: return search(p);
+      case Pending::kGrasp:
+      case Pending::kRelease: return manipulate(p, now);
+    }
+  }
+
+  void move(const Pending& g, Clock::time_point now) {
+    // A goal pose that is not where the place is on our map: refuse rather than drive off.
+    const std::string& to = g.arg;
+    const auto mine = place_pose(domain_, to);
+    const bool posed = g.pose.x != 0.0 || g.pose.y != 0.0 || g.pose.theta != 0.0;
+    if (posed && mine && (std::hypot(g.pose.x - mine->x, g.pose.y - mine->y) > 0.01))
+      return nav_result(g.command_id, FailureKind::kNavigationFailed,
+                        "the goal pose (" + std::to_string(g.pose.x) + ", " + std::to_string(g.pose.y) +
+                            ") is not where " + to + " is on the map");
+    if (const auto why = coordinator_.refusal("move", to, now))
+      return nav_result(g.command_id, FailureKind::kStopped, *why);
+    const double seconds = world_.travel_time(to) * options_.time_scale;
+    const std::string from = world_.robot_at();
+    const RobotResult r = world_.depart(to);
+    if (!r.ok() || !(seconds > 0.0)) {
+      if (r.ok()) world_.arrive(to);
+      return nav_result(g.command_id, r.failure, r.detail);
+    }
+    const auto duration = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+    coordinator_.start({g.command_id, from, to, now, now + duration});
+    char took[32];
+    std::snprintf(took, sizeof took, "%.2f s", seconds);
+    std::cerr << "situate-sim: move " << from << " -> " << to << ": under way, " << took << std::endl;
+  }
+
+  void search(const Pending& q) {
+    const SearchResult r = world_.search(q.arg);
+    std::vector<situate_wire_SeenItem> seen;
+    const std::string at = world_.robot_at();
+    const PlacePose here = place_pose(domain_, at).value_or(PlacePose{});
+    for (std::size_t i = 0; i < r.seen.size(); ++i) {
+      const PlacePose pose = seen_pose(here, i, r.seen.size());
+      double confidence = 1.0;  // the recognizer's, when it saw the item through the camera
+      for (const auto& rec : world_.recognized())
+        if (rec.item == r.seen[i]) confidence = rec.confidence;
+      seen.push_back({wire_str(r.seen[i]), confidence, {pose.x, pose.y, pose.theta}});
+    }
+    situate_wire_PerceptionResult out{};
+    out.command_id = q.command_id;
+    out.outcome = to_wire(r.failure);
+    out.detail = wire_str(r.detail);
+    out.location = wire_str(at);
+    out.seen._length = out.seen._maximum = static_cast<std::uint32_t>(seen.size());
+    out.seen._buffer = seen.data();
+    out.seen._release = false;
+    dds_.perception_results.write(out);
+  }
+
+  void manipulate(const Pending& m, Clock::time_point now) {
+    const bool grasp = m.kind == Pending::kGrasp;
+    RobotResult r;
+    if (const auto why = coordinator_.refusal(grasp ? "grasp" : "release", "", now))
+      r = {FailureKind::kStopped, *why, ""};
+    else
+      r = grasp ? world_.grasp(m.arg) : world_.release(m.arg);
+    situate_wire_ManipulationResult out{m.command_id, grasp ? situate_wire_MANIPULATION_GRASP : situate_wire_MANIPULATION_RELEASE,
+                                        to_wire(r.failure), wire_str(r.detail), wire_str(r.arm)};
+    dds_.manipulation_results.write(out);
+  }
+
+  // True when it changed what the status shows.
+  bool control(const situate_wire_SimControl& c) {
     const std::string verb = from_wire(c.verb), arg = from_wire(c.arg), arg2 = from_wire(c.arg2),
                       arg3 = from_wire(c.arg3);
     if (verb == "hear") {
       auto t = parse_term(arg);
       if (!t) {
         std::cerr << "situate-sim: control hear: " << t.error().str() << "\n";
-        return;
+        return false;
       }
       world_.hear(std::move(t).value(), arg2);
     } else if (verb == "put") {
       if (!domain_.item(arg) || !domain_.location(arg2)) {
         std::cerr << "situate-sim: control put: unknown item or place '" << arg << "', '" << arg2
                   << "'\n";
-        return;
+        return false;
       }
       world_.put(arg, arg2);
+      return true;
     } else if (verb == "inject") {
       auto kind = parse_failure_kind(arg2);
       if (!kind || c.times <= 0) {
         std::cerr << "situate-sim: control inject: bad kind '" << arg2 << "' or count\n";
-        return;
+        return false;
       }
       world_.inject(arg, *kind, c.times, arg3);
+    } else if (verb == "obstacle") {
+      if (!arg.empty() && !domain_.location(arg)) {
+        std::cerr << "situate-sim: control obstacle: unknown place '" << arg << "'\n";
+        return false;
+      }
+      if (arg2 == "clear")
+        clear_obstacle();
+      else if (!arg2.empty()) {
+        std::cerr << "situate-sim: control obstacle: arg2 is \"\" or \"clear\", not '" << arg2 << "'\n";
+        return false;
+      } else
+        obstacle(arg, std::chrono::milliseconds(c.times > 0 ? c.times : 0));
+      return true;
     } else {
       std::cerr << "situate-sim: control: unknown verb '" << verb << "'\n";
     }
+    return false;
   }
 
   RobotSide& dds_;
   sim::SimWorld& world_;
   const Domain& domain_;
   std::string name_;
+  SimNodeOptions options_;
+  Coordinator coordinator_;
+  std::deque<Pending> pending_;
+  std::string published_reactive_;
+  bool changed_ = false;
   std::uint64_t next_utterance_ = 1;
 };
 
@@ -244,17 +378,19 @@ struct SimNode::Impl {
   RobotSide side;
   Simulator sim;
   Impl(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain,
-       const std::string& robot)
-      : side(dds_domain, robot), sim(side, world, domain, robot) {}
+       const std::string& robot, SimNodeOptions options)
+      : side(dds_domain, robot), sim(side, world, domain, robot, options) {}
 };
 
 SimNode::SimNode(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain,
-                 std::string robot) {
+                 std::string robot, SimNodeOptions options) {
   if (ensure_loopback_config().empty())
     throw std::runtime_error(
         "no DDS configuration: CYCLONEDDS_URI is unset and deploy/cyclonedds-loopback.xml was not "
         "found");
-  impl_ = std::make_unique<Impl>(world, domain, dds_domain, robot);
+  if (!(options.time_scale >= 0.0) || options.time_scale > 1e6)
+    throw std::invalid_argument("SimNode: time_scale must be 0..1e6");
+  impl_ = std::make_unique<Impl>(world, domain, dds_domain, robot, options);
   impl_->sim.publish_status("idle");
   beat_ = std::thread([this, robot] {
     std::uint64_t seq = 0;
@@ -280,14 +416,32 @@ SimNode::~SimNode() {
 
 void SimNode::run(const std::atomic<bool>& stop) {
   while (!stop.load() && !stop_.load()) {
+    // Wake on a command, at the next timed change (a move's end), or every 50 ms.
+    auto wait = std::chrono::nanoseconds(std::chrono::milliseconds(50));
+    {
+      std::lock_guard lock(world_mu_);
+      if (const auto next = impl_->sim.next_change())
+        wait = std::clamp<std::chrono::nanoseconds>(*next - Clock::now(), std::chrono::nanoseconds(0), wait);
+    }
     dds_attach_t triggered[8];
-    dds_waitset_wait(impl_->side.waitset.get(), triggered, 8,
-                     to_dds(std::chrono::milliseconds(50)));
+    if (wait.count() > 0) dds_waitset_wait(impl_->side.waitset.get(), triggered, 8, to_dds(wait));
     std::lock_guard lock(world_mu_);
-    if (impl_->sim.step()) impl_->sim.publish_status("idle");
+    if (impl_->sim.step()) impl_->sim.publish_status("");
   }
   std::lock_guard lock(world_mu_);
   impl_->sim.publish_status("stopping");
+}
+
+void SimNode::obstacle(const std::string& way, std::chrono::milliseconds stays) {
+  std::lock_guard lock(world_mu_);
+  impl_->sim.obstacle(way, stays);
+  impl_->sim.publish_status("");
+}
+
+void SimNode::clear_obstacle() {
+  std::lock_guard lock(world_mu_);
+  impl_->sim.clear_obstacle();
+  impl_->sim.publish_status("");
 }
 
 void SimNode::start() {

@@ -1,10 +1,17 @@
 #pragma once
 // The robot's side of schemas/robot.idl around a SimWorld: what situate-sim runs, and what the
 // in-process DDS tests run. It takes commands off their topics, executes them on the world,
-// writes each result with the command's id, republishes the status after every command, turns
+// writes each result with the command's id, republishes the status after every change, turns
 // what people said in the world into speech in, and beats every kHeartbeatPeriod from its own
 // thread, so a long command never silences it.
+//
+// Motion goes through the robot's coordinator (robot/coordinator.hpp, the autonomous reactive
+// systems): a move takes the domain's travel time x time_scale seconds, during which the face,
+// speech, status and heartbeat keep flowing and other commands wait their turn; the emergency
+// stop (situate/safety) and obstacles (situate/sim/control "obstacle", or obstacle() here) stop
+// it at once, and its result is written when it arrives or is stopped.
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -15,12 +22,18 @@
 
 namespace situate::dds {
 
+struct SimNodeOptions {
+  // A move takes SimWorld::travel_time() x this, in seconds; 0: it arrives at once.
+  double time_scale = 0.0;
+};
+
 class SimNode {
  public:
   // Opens a participant on `dds_domain` (after ensure_loopback_config()) with every topic in
   // partition `robot`. Throws DdsError when DDS refuses, std::runtime_error when no DDS
   // configuration can be found. `world` and `domain` must outlive it.
-  SimNode(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain, std::string robot);
+  SimNode(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain, std::string robot,
+          SimNodeOptions options = {});
   ~SimNode();  // stops and joins the threads; the robot disappears from DDS at once
   SimNode(const SimNode&) = delete;
   SimNode& operator=(const SimNode&) = delete;
@@ -29,6 +42,10 @@ class SimNode {
   void run(const std::atomic<bool>& stop);
   // The same on a thread of its own, until the destructor.
   void start();
+  // An obstacle on the way to `way` ("": every way) for `stays` (0: until cleared); a move
+  // under way on it stops at once. clear_obstacle() removes it. Any thread.
+  void obstacle(const std::string& way, std::chrono::milliseconds stays);
+  void clear_obstacle();
   // Tests: stop or resume the heartbeat while still serving (a robot that hangs).
   void set_heartbeat(bool on) { beating_.store(on); }
   // The world is served from the node's thread; hold this lock to touch it from another

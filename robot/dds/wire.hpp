@@ -23,6 +23,9 @@
 //   The robot beats every 100 ms (kHeartbeatPeriod). The commander declares the robot lost
 //   when no beat arrived for DdsRobotOptions::lost_after (1 s by default), or at once when
 //   DDS reports the heartbeat writer gone (a clean exit); see dds_robot.hpp for the bound.
+// - Safety (the emergency stop): reliable, transient-local, keep-last 1. Transient-local: a
+//   robot that starts or restarts while the stop is engaged sees it at once and comes up
+//   stopped; only the newest command matters.
 // - Everything of one robot lives in one partition (its name): robots, and test runs, that
 //   share a domain stay apart.
 #include <chrono>
@@ -52,6 +55,7 @@ SITUATE_DDS_TOPIC_TYPE(RobotStatus);
 SITUATE_DDS_TOPIC_TYPE(Heartbeat);
 SITUATE_DDS_TOPIC_TYPE(SimControl);
 SITUATE_DDS_TOPIC_TYPE(SimTruth);
+SITUATE_DDS_TOPIC_TYPE(SafetyCommand);
 #undef SITUATE_DDS_TOPIC_TYPE
 
 namespace topic {
@@ -69,6 +73,7 @@ inline constexpr const char* kStatus = "situate/status";
 inline constexpr const char* kHeartbeat = "situate/heartbeat";
 inline constexpr const char* kSimControl = "situate/sim/control";
 inline constexpr const char* kSimTruth = "situate/sim/truth";
+inline constexpr const char* kSafety = "situate/safety";
 }  // namespace topic
 
 inline constexpr std::chrono::milliseconds kHeartbeatPeriod{100};
@@ -87,6 +92,9 @@ inline Qos speech_in_qos() {
   return Qos().reliable().volatile_durability().keep_last(64);
 }
 inline Qos status_qos() {
+  return Qos().reliable().transient_local().keep_last(1);
+}
+inline Qos safety_qos() {
   return Qos().reliable().transient_local().keep_last(1);
 }
 inline Qos heartbeat_qos() {

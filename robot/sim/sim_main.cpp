@@ -6,13 +6,22 @@
 // "stopping" in its status and deletes its participant, so commanders see it gone at once.
 //
 //   situate-sim --world FILE [--domain FILE] [--seed N] [--fail grasp|navigation|camera[:N] ...]
+//               [--time-scale X] [--obstacle PLACE|any[:MS]]
 //               [--dds-domain N] [--partition NAME] [--camera-dump DIR]
+//
+// --time-scale X: a move takes the domain's travel time (distance x time_per_distance) times X
+// seconds (default 1; 0: moves arrive at once). Face, speech, status and heartbeats go on
+// during a move; the emergency stop (situate/safety) and obstacles stop it at once, through
+// the robot's coordinator (robot/coordinator.hpp). --obstacle puts an obstacle on the way to
+// PLACE (any: every way) at start, for MS milliseconds (at most a day; without MS, or 0: until
+// a control "obstacle" with arg2 "clear" on situate/sim/control removes it).
 //
 // --seed N switches the world to seeded outcomes with seed N. --fail injects failures at start:
 // the next N (default 1) grasps, moves or searches fail (kNotGrasped, kNavigationFailed,
 // kNothingSeen; a camera fault is a blind frame). Run-time faults arrive on situate/sim/control
 // (see robot.idl). --camera-dump DIR writes every rendered camera frame there as a PNG.
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -43,12 +52,15 @@ struct Flags {
   std::optional<std::uint64_t> seed;
   std::vector<std::string> fails;
   std::uint32_t dds_domain = 0;
+  double time_scale = 1.0;
+  std::optional<std::string> obstacle;  // PLACE|any[:MS]
 };
 
 int usage(const std::string& why) {
   std::cerr << "situate-sim: " << why << "\n"
             << "usage: situate-sim --world FILE [--domain FILE] [--seed N] [--fail "
                "grasp|navigation|camera[:N] ...]\n"
+            << "                   [--time-scale X] [--obstacle PLACE|any[:MS]]\n"
             << "                   [--dds-domain N] [--partition NAME] [--camera-dump DIR]\n";
   return 2;
 }
@@ -70,7 +82,8 @@ int parse(int argc, char** argv, Flags& f) {
     std::optional<std::string> v;
     if (a == "--help" || a == "-h") return usage("the simulated Golem-III over DDS"), 0;
     if (a != "--world" && a != "--domain" && a != "--seed" && a != "--fail" &&
-        a != "--dds-domain" && a != "--partition" && a != "--camera-dump")
+        a != "--dds-domain" && a != "--partition" && a != "--camera-dump" && a != "--time-scale" &&
+        a != "--obstacle")
       return usage("unknown flag '" + a + "'");
     if (!(v = value())) return usage(a + " needs a value");
     if (a == "--world") f.world = *v;
@@ -79,6 +92,14 @@ int parse(int argc, char** argv, Flags& f) {
     if (a == "--camera-dump") f.camera_dump = *v;
     if (a == "--seed") {
       if (!(f.seed = to_uint(*v))) return usage("--seed takes a non-negative integer");
+    }
+    if (a == "--obstacle") f.obstacle = *v;
+    if (a == "--time-scale") {
+      char* end = nullptr;
+      const double x = std::strtod(v->c_str(), &end);
+      if (v->empty() || *end != '\0' || !(x >= 0.0) || x > 1e6)
+        return usage("--time-scale takes a number 0..1000000");
+      f.time_scale = x;
     }
     if (a == "--dds-domain") {
       auto d = to_uint(*v);
@@ -147,6 +168,22 @@ int main(int argc, char** argv) {
     if (!inject_flag(world, f))
       return usage("--fail takes grasp, navigation or camera, optionally :N");
 
+  std::string obstacle_way;
+  std::chrono::milliseconds obstacle_stays{0};
+  if (flags.obstacle) {
+    const auto colon = flags.obstacle->find(':');
+    obstacle_way = flags.obstacle->substr(0, colon);
+    if (colon != std::string::npos) {
+      auto ms = to_uint(flags.obstacle->substr(colon + 1));
+      if (!ms || *ms > 86400000) return usage("--obstacle takes PLACE|any[:MS], MS 0..86400000");
+      obstacle_stays = std::chrono::milliseconds(*ms);
+    }
+    if (obstacle_way == "any")
+      obstacle_way.clear();
+    else if (!domain->location(obstacle_way))
+      return usage("--obstacle: unknown place '" + obstacle_way + "' (a place of the domain, or any)");
+  }
+
   const std::string uri = ensure_loopback_config();
   if (uri.empty()) {
     std::cerr << "situate-sim: CYCLONEDDS_URI is unset and deploy/cyclonedds-loopback.xml was not "
@@ -157,7 +194,10 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    SimNode node(world, *domain, flags.dds_domain, flags.partition);
+    SimNodeOptions options;
+    options.time_scale = flags.time_scale;
+    SimNode node(world, *domain, flags.dds_domain, flags.partition, options);
+    if (flags.obstacle) node.obstacle(obstacle_way, obstacle_stays);
     std::cout << "situate-sim: robot '" << flags.partition << "' on DDS domain " << flags.dds_domain
               << " (" << uri << ")" << std::endl;
     node.run(g_stop);

@@ -141,6 +141,17 @@ void SimWorld::put(const std::string& item, const std::string& location) {
 }
 
 RobotResult SimWorld::move(const std::string& location) {
+  RobotResult r = depart(location);
+  if (r.ok()) arrive(location);
+  return r;
+}
+
+double SimWorld::travel_time(const std::string& location) const {
+  if (!domain_.location(location) || !domain_.location(at_) || location == at_) return 0.0;
+  return domain_.travel(at_, location) * domain_.planning.time_per_distance;
+}
+
+RobotResult SimWorld::depart(const std::string& location) {
   log_.push_back("move(" + location + ")");
   RobotResult r;
   if (!domain_.location(location)) return {FailureKind::kNavigationFailed, "no such place: " + location, ""};
@@ -150,7 +161,6 @@ RobotResult SimWorld::move(const std::string& location) {
   if (const PrimitiveSchema* m = domain_.primitive("move")) p = m->success.constant > 0 ? m->success.constant : 1.0;
   if (injected("move", location, k)) return {k, "the way to " + location + " is blocked", ""};
   if (!draw(p)) return {FailureKind::kNavigationFailed, "lost the way to " + location, ""};
-  at_ = location;
   return r;
 }
 

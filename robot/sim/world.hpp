@@ -46,7 +46,16 @@ class SimWorld : public RobotPort {
  public:
   SimWorld(const Domain& domain, WorldSpec spec);
 
+  // A move at once: depart() then arrive().
   RobotResult move(const std::string& location) override;
+  // A move over time, in two halves: depart() decides whether the robot can go (the place
+  // exists, no injected failure, the domain's success probability), arrive() puts it there.
+  // Between the two the robot is still at the place it came from; a move that is stopped on
+  // the way never arrives. travel_time() is the domain's time for the way from here
+  // (Domain::travel x planning.time_per_distance, in seconds at time scale 1).
+  RobotResult depart(const std::string& location);
+  void arrive(const std::string& location) { at_ = location; }
+  double travel_time(const std::string& location) const;
   SearchResult search(const std::string& item) override;
   RobotResult grasp(const std::string& item) override;
   RobotResult release(const std::string& item) override;

@@ -29,7 +29,9 @@ def main():
                SITUATE_OPERATOR_TOKEN=OPERATOR, SITUATE_KIOSK_TOKEN=KIOSK)
     world = os.path.join(src, "robot", "sim", "worlds", "paper.json")
     with tempfile.TemporaryDirectory() as tmp:
-        sim = subprocess.Popen([os.path.join(bin_dir, "situate-sim"), "--world", world, "--dds-domain", domain],
+        # Moves take their travel time at a small scale (the paper's run moves about 10 m: 0.5 s).
+        sim = subprocess.Popen([os.path.join(bin_dir, "situate-sim"), "--world", world, "--dds-domain", domain,
+                                "--time-scale", "0.05"],
                                env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         server = subprocess.Popen([os.path.join(bin_dir, "situate-server"), "--robot", "dds", "--dds-domain", domain,
                                    "--world", world, "--port", "0", "--db", os.path.join(tmp, "dds.db")],

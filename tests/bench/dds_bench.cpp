@@ -75,7 +75,9 @@ dds::DdsRobot& two_process_robot() {
                                      "--dds-domain",
                                      "73",
                                      "--partition",
-                                     partition};
+                                     partition,
+                                     "--time-scale",  // the round trip, not the travel time
+                                     "0"};
     child.pid = ::fork();
     if (child.pid == 0) {
       std::vector<char*> argv;

@@ -35,7 +35,9 @@ class SimProcess {
         "--dds-domain",
         std::to_string(kDomain),
         "--partition",
-        partition};
+        partition,
+        "--time-scale",  // moves at once unless a test gives its own scale (the last flag wins)
+        "0"};
     args.insert(args.end(), extra.begin(), extra.end());
     pid_ = ::fork();
     if (pid_ == 0) {
@@ -64,6 +66,19 @@ class SimProcess {
     return status;
   }
   pid_t pid() const { return pid_; }
+  // Waits (bounded) for the process to end by itself; its wait status, or -1 when it runs on.
+  int wait_exit(std::chrono::milliseconds bound) {
+    const auto until = Clock::now() + bound;
+    while (Clock::now() < until) {
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return status;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return -1;
+  }
 
  private:
   pid_t pid_ = -1;
@@ -170,6 +185,52 @@ TEST(SimProcess, ACleanlyStoppedSimIsLostAtOnce) {
   EXPECT_LE(noticed, robot.options().lost_after + robot.options().poll);
   auto r = robot.move("shelf1");
   EXPECT_EQ(r.detail.rfind("robot lost", 0), 0u) << r.detail;
+}
+
+// The reactive systems in situate-sim as its own process: an obstacle given at start (until
+// cleared), moves that take their travel time, and the emergency stop from the commander
+// stopping a move under way.
+TEST(SimProcess, AnObstacleAtStartAndTheEmergencyStopActInTheProcess) {
+  const std::string partition = unique_partition("reactive");
+  // Moves that would take an hour: only a reactive system ends them within the test.
+  SimProcess sim(partition, {"--time-scale", "1200", "--obstacle", "shelf1"});
+  DdsRobotOptions o = options_for(partition);
+  o.stopped_hold = 100ms;
+  o.move_timeout = 20s;  // a move the stop failed to end fails the test in 20 s, not 2 minutes
+  DdsRobot robot(o);
+  ASSERT_TRUE(robot.wait_for_robot(15s));
+  const auto blocked = robot.move("shelf1");
+  EXPECT_EQ(blocked.failure, FailureKind::kStopped) << blocked.detail;
+  EXPECT_NE(blocked.detail.find("obstacle"), std::string::npos) << blocked.detail;
+  RobotResult stopped;
+  auto move = std::thread([&] { stopped = robot.move("shelf3"); });  // another way is free
+  const auto until = Clock::now() + 10s;
+  while (Clock::now() < until) {
+    const auto st = robot.status();
+    if (st && st->state == "busy") break;
+    std::this_thread::sleep_for(5ms);
+  }
+  const auto under_way = robot.status();
+  EXPECT_TRUE(under_way && under_way->destination == "shelf3");
+  EXPECT_TRUE(robot.emergency_stop(true, "test"));  // (no ASSERT before the join)
+  move.join();
+  EXPECT_EQ(stopped.failure, FailureKind::kStopped) << stopped.detail;
+  EXPECT_EQ(robot.status().value_or(RobotStatusView{}).at, "customer");
+  EXPECT_EQ(robot.grasp("soda").failure, FailureKind::kStopped);
+  ASSERT_TRUE(robot.emergency_stop(false, "test"));
+  const auto r = robot.move("customer");  // where it is: at once
+  EXPECT_TRUE(r.ok()) << r.detail;
+}
+
+TEST(SimProcess, BadReactiveFlagsAreRefusedClearly) {
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--time-scale", "-1"},
+                                              std::vector<std::string>{"--time-scale", "fast"},
+                                              std::vector<std::string>{"--obstacle", "nowhere"},
+                                              std::vector<std::string>{"--obstacle", "shelf1:soon"}}) {
+    SimProcess sim(unique_partition("bad"), bad);
+    const int status = sim.wait_exit(std::chrono::seconds(10));
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << bad[0] << " " << bad[1] << ": " << status;
+  }
 }
 
 }  // namespace

@@ -138,7 +138,7 @@ def inner(bin_dir, src, tmp, ns_robot, veth_server):
     env = dict(os.environ, SITUATE_OPERATOR_TOKEN=OPERATOR, SITUATE_KIOSK_TOKEN=KIOSK)
     sim_log = open(os.path.join(tmp, "sim.log"), "w")
     sim = subprocess.Popen(["ip", "netns", "exec", ns_robot, os.path.join(bin_dir, "situate-sim"), "--world", world,
-                            "--dds-domain", domain],
+                            "--dds-domain", domain, "--time-scale", "0"],
                            env=dict(env, CYCLONEDDS_URI="file://" + os.path.join(tmp, "cyclonedds-robot.xml")),
                            stdout=sim_log, stderr=subprocess.STDOUT)
     config = faults.write_config(tmp, src, step_delay_ms=300)

@@ -43,6 +43,9 @@ cleanup() {
 }
 trap cleanup EXIT
 
+# The server process's user + system CPU in clock ticks (100 a second on Linux).
+server_cpu() { awk '{ print $14 + $15 }' "/proc/$SERVER_PID/stat"; }
+
 free_port() { /usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])'; }
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(uname -r)"
@@ -118,6 +121,7 @@ EOF
       NGINX_PID=
       ;;
     fanout|fanout-node)
+      CPU0=$(server_cpu)
       if [ "$w" = fanout ]; then
         echo "== $BIN/situate-bench-fanout PORT <operator> <kiosk> ${SUBSCRIBERS:-500} ${ROUNDS:-5}"
         echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -127,6 +131,8 @@ EOF
         echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
         node "$SRC/tests/load/ws_fanout.mjs" "$PORT" "$OPERATOR" "$KIOSK" "${SUBSCRIBERS:-500}" "${ROUNDS:-5}"
       fi
+      CPU1=$(server_cpu)
+      echo "situate-server CPU during the run: $(awk -v a="$CPU0" -v b="$CPU1" 'BEGIN { printf "%.2f s", (b - a) / 100 }') (its own threads, not the simulator's)"
       # The server's own part: publication to the frame written, per subscriber (all runs so far).
       echo "server side (situate_websocket_delivery_seconds, cumulative over the runs of this server):"
       curl -sf "http://127.0.0.1:$PORT/metrics" | awk '
