@@ -72,6 +72,7 @@ struct Application::Worker final : EventSink {
   std::unique_ptr<DialogueManager> dm;
   std::string world_name;
   std::string link;     // the outside robot's link as last seen: alive, lost, never_seen
+  std::string reactive; // its reactive systems as last seen: "", emergency_stop, obstacle
   bool poke = false;    // something changed: step once even though the dialogue manager waits
   bool broken = false;  // the dialogue manager threw; no further steps until a reset
 
@@ -140,12 +141,21 @@ struct Application::Worker final : EventSink {
     publish("robot", event_payload(e));
   }
 
-  // Tells every change of the outside robot's link as a robot event. True when it changed.
+  // Tells every change of the outside robot's link, and of its reactive systems (what stops it
+  // by itself), as a robot event. True when either changed.
   bool check_link() {
     OutsideRobot* o = app.settings_.outside_control;
     if (!o) return false;
+    bool changed = false;
+    if (std::string r = o->reactive(); r != reactive) {
+      const std::string was = std::exchange(reactive, r);
+      on_robot(RobotEvent{"reactive", FailureKind::kNone,
+                          r.empty() ? "the robot's " + was + " is over: it may move again"
+                                    : "the robot's reactive systems hold it: " + r});
+      changed = true;
+    }
     std::string now = o->link();
-    if (now == link) return false;
+    if (now == link) return changed;
     const std::string was = std::exchange(link, now);
     if (was.empty() && now == "alive") return true;  // as it should be from the start
     on_robot(RobotEvent{"link", now == "alive" ? FailureKind::kNone : FailureKind::kRobotLost,
@@ -178,6 +188,7 @@ struct Application::Worker final : EventSink {
       s["error"] = dm->error();
       s["robot"]["kind"] = app.settings_.robot_kind;
       s["robot"]["link"] = link.empty() ? "in_process" : link;
+      s["robot"]["reactive"] = reactive;
       s["world"] = world_name;
 
       w = {{"believed", s["beliefs"]}, {"observed", s["observations"]}, {"world", world_name}};

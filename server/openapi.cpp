@@ -323,7 +323,8 @@ constexpr const char* kOpenApi = R"openapi({
           "emergency_stop": { "type": "boolean" },
           "robot": {
             "type": "object",
-            "properties": { "at": { "type": "string" }, "holding": { "type": "object", "additionalProperties": { "type": "string" } }, "kind": { "type": "string" }, "link": { "type": "string" } }
+            "properties": { "at": { "type": "string" }, "holding": { "type": "object", "additionalProperties": { "type": "string" } }, "kind": { "type": "string" }, "link": { "type": "string" },
+              "reactive": { "type": "string", "description": "what stops the robot by itself now: '' (nothing), emergency_stop or obstacle" } }
           },
           "world": { "type": "string" },
           "beliefs": { "type": "array", "items": { "$ref": "#/components/schemas/Belief" } },

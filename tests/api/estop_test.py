@@ -115,6 +115,9 @@ def main():
             check(arrived not in log(), "after the move's whole travel time the robot has not arrived at %s" % dest)
             st, s = get("/api/v1/state")
             check(st == 200 and s.get("emergency_stop") is True, "the state shows the emergency stop")
+            held, _ = wait_for("state.robot.reactive", lambda: get("/api/v1/state")[1].get("robot", {}).get("reactive")
+                               == "emergency_stop", 5)
+            check(held, "the state shows what holds the robot: robot.reactive = emergency_stop")
             check(order(oid).get("status") == "in_progress", "the order is still being served (%r)" % order(oid))
 
             # 2. Released: the stopped move is performed again and the order completes.
@@ -124,6 +127,9 @@ def main():
             print("released: the order ended %.1f s later: %r" % (t, order(oid).get("status")), flush=True)
             check(order(oid).get("status") == "delivered", "the order is delivered after the release (%r)" % order(oid))
             check(arrived in log(), "the stopped move was performed again and arrived")
+            st, s = get("/api/v1/state")
+            check(st == 200 and s.get("robot", {}).get("reactive") == "", "nothing holds the robot after the release (%r)"
+                  % s.get("robot", {}).get("reactive"))
             st, w = get("/api/v1/world")
             check(st == 200 and "soda" in w.get("true", {}).get("customer", []),
                   "the simulator's truth: the soda is at the customer (%r)" % (w or {}).get("true"))
