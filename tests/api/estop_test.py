@@ -25,24 +25,12 @@ import sys
 import tempfile
 import time
 
-from harness import Checks, request
+from harness import Checks, request, wait_for
 
 OPERATOR = "estop-operator-token"
 KIOSK = "estop-kiosk-token"
 SCALE = 2.0
 check = Checks()
-
-
-def wait_for(what, fn, timeout):
-    """Polls fn() until it returns a true value; returns (value, seconds) or (None, timeout)."""
-    t0 = time.time()
-    while time.time() - t0 < timeout:
-        v = fn()
-        if v:
-            return v, time.time() - t0
-        time.sleep(0.02)
-    print("timed out waiting for", what, flush=True)
-    return None, timeout
 
 
 def main():

@@ -2,6 +2,7 @@
 import http.client
 import json
 import sys
+import time
 
 
 class Checks:
@@ -36,3 +37,15 @@ def request(port, method, path, token, body=None):
     text = r.read().decode()
     conn.close()
     return r.status, (json.loads(text) if text else None)
+
+
+def wait_for(what, fn, timeout, step=0.02):
+    """Polls fn() until it returns a true value; returns (value, seconds) or (None, timeout)."""
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        v = fn()
+        if v:
+            return v, time.time() - t0
+        time.sleep(step)
+    print("timed out waiting for", what, flush=True)
+    return None, timeout

@@ -24,7 +24,7 @@ import sys
 import tempfile
 import time
 
-from harness import Checks, request
+from harness import Checks, request, wait_for
 
 OPERATOR = "sim-child-operator-token"
 KIOSK = "sim-child-kiosk-token"
@@ -41,18 +41,6 @@ def alive(pid):
             return f.read().split(")")[-1].split()[0] != "Z"
     except OSError:
         return False
-
-
-def wait_for(what, fn, timeout):
-    """Polls fn() until it returns a true value; returns (value, seconds) or (None, timeout)."""
-    t0 = time.time()
-    while time.time() - t0 < timeout:
-        v = fn()
-        if v:
-            return v, time.time() - t0
-        time.sleep(0.05)
-    print("timed out waiting for", what, flush=True)
-    return None, timeout
 
 
 class Server:
