@@ -132,7 +132,8 @@ class BatchingStream {
  public:
   using executor_type = beast::tcp_stream::executor_type;
 
-  explicit BatchingStream(beast::tcp_stream&& next) : next_(std::move(next)) {}
+  explicit BatchingStream(beast::tcp_stream&& next)
+      : next_(std::move(next)), coalesce_(next_.get_executor()), drained_(next_.get_executor()) {}
 
   executor_type get_executor() noexcept { return next_.get_executor(); }
   beast::tcp_stream& next_layer() noexcept { return next_; }
@@ -145,6 +146,16 @@ class BatchingStream {
   std::size_t waiting_bytes() const { return pending_.size() + sending_.size(); }
   std::uint64_t accepted_total() const { return accepted_; }  // bytes taken so far
   std::uint64_t flushed_total() const { return flushed_; }    // bytes the kernel took so far
+
+  // Calls `handler()` once everything taken so far is on the socket (or failed to get there):
+  // the close frame must reach the peer before the TCP stream is torn down.
+  template <class Handler>
+  void async_drain(Handler&& handler) {
+    if (waiting_bytes() == 0 || error_) return net::post(next_.get_executor(), std::forward<Handler>(handler));
+    flush();  // no need to wait for the coalescing moment
+    drained_.expires_at(net::steady_timer::time_point::max());
+    drained_.async_wait([h = std::forward<Handler>(handler)](beast::error_code) mutable { std::move(h)(); });
+  }
 
   // Reads go straight to the socket.
   template <class Buffers, class Handler>
@@ -187,10 +198,12 @@ class BatchingStream {
     net::buffer_copy(net::buffer(pending_.data() + at, n), buffers);
     accepted_ += n;
     if (!flushing_ && !flush_posted_) {
-      // At the end of this turn of the strand, with whatever else it writes meanwhile.
+      // A moment later, with whatever else comes meanwhile: the events of one step of the
+      // dialogue manager come within a millisecond or two of each other.
       if (auto keep = owner_.lock()) {
         flush_posted_ = true;
-        net::post(next_.get_executor(), [this, keep] {
+        coalesce_.expires_after(kCoalesce);
+        coalesce_.async_wait([this, keep](beast::error_code) {
           flush_posted_ = false;
           flush();
         });
@@ -213,6 +226,7 @@ class BatchingStream {
         pending_.clear();
       }
       flush();  // what gathered while this one was on the wire
+      if (waiting_bytes() == 0 || error_) drained_.cancel();
       if (on_flushed_) on_flushed_(ec);
     });
   }
@@ -223,6 +237,9 @@ class BatchingStream {
   std::string pending_, sending_;
   std::uint64_t accepted_ = 0, flushed_ = 0;
   bool flushing_ = false, flush_posted_ = false;
+  static constexpr std::chrono::milliseconds kCoalesce{2};
+  net::steady_timer coalesce_;
+  net::steady_timer drained_;  // async_drain waits on it; cancelled when nothing is waiting
   beast::error_code error_;
 };
 
@@ -234,8 +251,10 @@ class BatchingStream {
 }
 template <class Handler>
 void async_teardown(beast::role_type role, BatchingStream& s, Handler&& handler) {
-  using beast::websocket::async_teardown;
-  async_teardown(role, s.next_layer(), std::forward<Handler>(handler));
+  s.async_drain([role, &s, h = std::forward<Handler>(handler)]() mutable {
+    using beast::websocket::async_teardown;
+    async_teardown(role, s.next_layer(), std::move(h));
+  });
 }
 
 class WsSession final : public StreamSubscriber, public std::enable_shared_from_this<WsSession> {
