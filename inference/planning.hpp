@@ -19,7 +19,11 @@
 //   bfs, dfs     the planning tree breadth- or depth-first, keeping the cheapest plan and
 //                pruning paths that already cost as much (exact: costs are non-negative)
 //   astar        best-first on g + h with duplicate detection; h is admissible and consistent
-//                (proof at admissible_heuristic in planning.cpp), so the first plan is optimal
+//                (proof at admissible_heuristic in planning.cpp), so the first plan is optimal.
+//                h counts the steps still owed, the cheapest walk over the places still to visit
+//                with the trips back to a pickup place that the arms' capacity forces (and, with
+//                one depot, at most as many deliveries per trip as the robot can carry), and the
+//                carrying from each item's pickup to its drop-off
 //   exhaustive   the whole tree, no pruning: the test oracle
 //   permutations the original implementation's baseline: every permutation of B, each entry
 //                exactly once, checked for validity (n!)
@@ -81,6 +85,8 @@ struct PlanningResult {
   double bound = 1.0;
   double lower_bound = 0.0;       // anytime: proven lower bound on the optimal cost (0: none)
   int iterations = 0;             // anytime: weighted searches that finished
+  double start_heuristic = 0.0;   // astar, anytime: h at the start, a lower bound on the optimal cost
+  std::string stopped_by;         // "deadline" / "cancelled" when one stopped a search, "" otherwise
   InferenceTree tree;             // the explored part of the planning tree
   StageStats stats;
 };

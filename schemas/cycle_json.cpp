@@ -17,7 +17,19 @@ nlohmann::json stats_to_json(const StageStats& s) {
           {"nodes_generated", s.generated},
           {"microseconds", number(s.microseconds)},
           {"exhausted", s.exhausted},
-          {"memory_bytes", s.memory_bytes}};
+          {"memory_bytes", s.memory_bytes},
+          {"peak_nodes", s.peak_nodes}};
+}
+
+nlohmann::json planning_stats_to_json(const PlanningResult& p) {
+  nlohmann::json j = stats_to_json(p.stats);
+  j["algorithm"] = to_string(p.algorithm);
+  j["bound"] = p.found ? number(p.bound) : nlohmann::json(nullptr);
+  j["lower_bound"] = number(p.lower_bound);
+  j["heuristic_at_start"] = number(p.start_heuristic);
+  j["weighted_searches"] = p.iterations;
+  j["stopped_by"] = p.stopped_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.stopped_by);
+  return j;
 }
 
 nlohmann::json tree_to_json(const InferenceTree& tree, std::size_t limit) {
@@ -88,7 +100,7 @@ nlohmann::json cycle_to_json(const CycleResult& c, std::size_t tree_limit) {
 
   j["stats"] = {{"diagnosis", stats_to_json(dx.stats)},
                 {"decision", stats_to_json(c.decision.stats)},
-                {"planning", stats_to_json(c.planning.stats)},
+                {"planning", planning_stats_to_json(c.planning)},
                 {"total_microseconds", number(c.microseconds())}};
 
   nlohmann::json placed = nlohmann::json::object();

@@ -379,7 +379,7 @@ void register_scale() {
         ->Unit(kMillisecond)
         ->Iterations(1);
   }
-  for (const int items : {2, 4, 6, 8, 10, 12}) {
+  for (const int items : {2, 4, 6, 8, 10, 12, 14, 16}) {
     const std::string size = "W:" + std::to_string(items);
     RegisterBenchmark(("restock/astar/" + size).c_str(), restock_plan, items, SearchAlgorithm::kAstar, 0)
         ->Unit(kMillisecond)
