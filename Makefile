@@ -101,16 +101,17 @@ test-asan: deps
 	cd $(ASAN_BUILD) && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -LE faults
 
 # The threaded parts under ThreadSanitizer: the server, storage and DDS test binaries, and the
-# API script against a TSan-built situate-server.
+# API, slow-client, security and emergency-stop scripts against a TSan-built situate-server
+# (and situate-sim).
 TSAN_BINARIES = situate_server_tests situate_storage_tests situate_dds_tests
 test-tsan: deps
 	$(SAN_CMAKE) -B $(TSAN_BUILD) "-DCMAKE_CXX_FLAGS=$(TSAN_FLAGS)" "-DCMAKE_C_FLAGS=$(TSAN_FLAGS)"
 	$(CMAKE) --build $(TSAN_BUILD) -j $(JOBS) --target $(TSAN_BINARIES) situate-server situate-sim
-	cd $(TSAN_BUILD) && $(SAN_ENV) ctest --output-on-failure -R '^situate_server_api$$' \
+	cd $(TSAN_BUILD) && $(SAN_ENV) ctest --output-on-failure -R '^situate_server_(api|slow_client|security)$$|^situate_estop$$' \
 	  $(foreach b,$(TSAN_BINARIES),&& $(SAN_ENV) CYCLONEDDS_URI=file://$(CURDIR)/deploy/cyclonedds-loopback.xml bin/$(b) --gtest_brief=1)
 
-# What `make test` runs of the sanitizers: SANITIZE, empty until a clean run of each has been
-# recorded in RELIABILITY.md (then test-tsan, whose subset fits CI's time); `make test
-# SANITIZE="test-tsan test-asan"` runs both now.
+# What `make test` runs of the sanitizers: SANITIZE, empty because both builds together would
+# add about an hour to CI's 2 cores; `make test SANITIZE="test-asan test-tsan"` runs them, and
+# their last clean runs are recorded in RELIABILITY.md.
 SANITIZE ?=
 sanitize: $(SANITIZE)

@@ -103,7 +103,8 @@ struct Application::Worker final : EventSink {
       run = app.run_id_;
     }
     json e = {{"type", type}, {"time_ms", now_ms()}, {"run_id", run}, {"payload", std::move(payload)}};
-    app.hub_.publish(e.dump());
+    // What the robot heard or said may carry bytes that are not UTF-8: replaced, never thrown.
+    app.hub_.publish(e.dump(-1, ' ', false, json::error_handler_t::replace));
     if (app.metrics_) app.metrics_->on_event(type);
   }
 
@@ -217,7 +218,7 @@ struct Application::Worker final : EventSink {
     }
     std::lock_guard lk(app.snap_mutex_);
     s["run_id"] = app.run_id_;
-    app.state_ = std::make_shared<const std::string>(s.dump());
+    app.state_ = std::make_shared<const std::string>(s.dump(-1, ' ', false, json::error_handler_t::replace));
     app.where_ = std::move(where);
     app.world_ = std::move(w);
     app.dm_status_ = status;
@@ -558,7 +559,7 @@ Outcome Application::emergency_stop(bool engage) {
       json s = json::parse(*state_, nullptr, false);
       if (s.is_object()) {
         s["emergency_stop"] = engage;
-        state_ = std::make_shared<const std::string>(s.dump());
+        state_ = std::make_shared<const std::string>(s.dump(-1, ' ', false, json::error_handler_t::replace));
       }
     }
   }

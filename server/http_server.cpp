@@ -500,8 +500,13 @@ class HttpSession final : public Impl::Closable, public std::enable_shared_from_
       if (!addr_ec) plain.remote = peer.address().to_string();
     }
     if (websocket::is_upgrade(req) && target_path(plain.target) == "/api/v1/stream") {
-      if (auto denied = impl_.api.authorize_stream(plain))
-        return send(std::move(*denied), req.version(), false, false, false);
+      std::optional<HttpResponse> denied;
+      try {
+        denied = impl_.api.authorize_stream(plain);
+      } catch (const std::exception& e) {  // a bug: a JSON 500, never an exception out of the handler
+        denied = error_response(500, "internal", std::string("internal error: ") + e.what());
+      }
+      if (denied) return send(std::move(*denied), req.version(), false, false, false);
       stream_.expires_never();  // the WebSocket has its own timeouts
       std::make_shared<WsSession>(std::move(stream_), impl_)->run(std::move(req));
       return;

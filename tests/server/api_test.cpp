@@ -366,6 +366,17 @@ TEST_F(ApiTest, ForeignHostsAreRefused) {
   ASSERT_TRUE(api_.authorize_stream(upgrade));
   EXPECT_EQ(api_.authorize_stream(upgrade)->status, 403);
 
+  // A Host that is not UTF-8 is refused like any other, with a JSON body (fuzz_http found the
+  // message's dump throwing: tests/fuzz/corpus/http/regression-host-not-utf8).
+  const auto bytes = with_host("127.00.\xd2.1:8080");
+  EXPECT_EQ(bytes.status, 403);
+  EXPECT_TRUE(json::accept(bytes.body)) << bytes.body;
+  HttpRequest odd = upgrade;
+  odd.headers = {{"Host", "127.00.\xd2.1:8080"}};
+  ASSERT_TRUE(api_.authorize_stream(odd));
+  EXPECT_EQ(api_.authorize_stream(odd)->status, 403);
+  EXPECT_TRUE(json::accept(api_.authorize_stream(odd)->body));
+
   // A robot reached by name names it in allowed_hosts (case and port aside).
   ServerConfig named = config();
   named.allowed_hosts = {"Golem.local"};
