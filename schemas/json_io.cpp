@@ -52,6 +52,8 @@ std::string pointer_join(const std::string& base, std::size_t index) {
   return base + '/' + std::to_string(index);
 }
 
+std::string dump_text(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+
 Result<Term> parse_term_at(std::string_view text, const std::string& source,
                            const std::string& pointer) {
   auto t = parse_term(text);

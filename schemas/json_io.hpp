@@ -50,4 +50,8 @@ Result<Term> parse_term_at(std::string_view text, const std::string& source,
 std::string pointer_join(const std::string& base, std::string_view token);
 std::string pointer_join(const std::string& base, std::size_t index);
 
+// Compact JSON text for the wire. Strings that came from outside (a Host header, what a robot
+// heard) need not be UTF-8: their invalid bytes become U+FFFD instead of an exception.
+std::string dump_text(const nlohmann::json& j);
+
 }  // namespace situate

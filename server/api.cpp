@@ -27,9 +27,9 @@ HttpResponse error_response(int status, const std::string& code, const std::stri
   if (!pointer.empty()) e["pointer"] = pointer;
   HttpResponse r;
   r.status = status;
-  // Messages quote what the client sent (a Host, an Origin, a path), which need not be UTF-8:
-  // invalid bytes become U+FFFD rather than an exception (found by fuzz_http).
-  r.body = json{{"error", e}}.dump(-1, ' ', false, json::error_handler_t::replace);
+  // Messages quote what the client sent (a Host, an Origin, a path), which need not be UTF-8
+  // (found by fuzz_http): dump_text never throws on it.
+  r.body = dump_text(json{{"error", e}});
   return r;
 }
 
@@ -43,7 +43,7 @@ bool owns(const TokenEntry& caller, const json& order) {
 HttpResponse json_response(const json& j, int status = 200) {
   HttpResponse r;
   r.status = status;
-  r.body = j.dump(-1, ' ', false, json::error_handler_t::replace);
+  r.body = dump_text(j);
   return r;
 }
 

@@ -103,8 +103,7 @@ struct Application::Worker final : EventSink {
       run = app.run_id_;
     }
     json e = {{"type", type}, {"time_ms", now_ms()}, {"run_id", run}, {"payload", std::move(payload)}};
-    // What the robot heard or said may carry bytes that are not UTF-8: replaced, never thrown.
-    app.hub_.publish(e.dump(-1, ' ', false, json::error_handler_t::replace));
+    app.hub_.publish(dump_text(e));  // what the robot heard may not be UTF-8
     if (app.metrics_) app.metrics_->on_event(type);
   }
 
@@ -144,7 +143,7 @@ struct Application::Worker final : EventSink {
 
   // Tells every change of the outside robot's link, and of its reactive systems (what stops it
   // by itself), as a robot event. True when either changed.
-  bool check_link() {
+  bool check_robot() {
     OutsideRobot* o = app.settings_.outside_control;
     if (!o) return false;
     bool changed = false;
@@ -218,7 +217,7 @@ struct Application::Worker final : EventSink {
     }
     std::lock_guard lk(app.snap_mutex_);
     s["run_id"] = app.run_id_;
-    app.state_ = std::make_shared<const std::string>(s.dump(-1, ' ', false, json::error_handler_t::replace));
+    app.state_ = std::make_shared<const std::string>(dump_text(s));
     app.where_ = std::move(where);
     app.world_ = std::move(w);
     app.dm_status_ = status;
@@ -298,7 +297,7 @@ void Application::run_worker() {
       commands_.pop_front();
       busy_ = true;
       lk.unlock();
-      w.check_link();
+      w.check_robot();
       try {
         c(w);
       } catch (const std::exception& e) {
@@ -317,7 +316,7 @@ void Application::run_worker() {
         busy_ = true;
         lk.unlock();
         w.poke = false;
-        w.check_link();
+        w.check_robot();
         stepping_ = true;
         try {
           const DmStatus after = w.dm->step();
@@ -329,7 +328,7 @@ void Application::run_worker() {
         }
         stepping_ = false;
         cancel_cycle_ = false;  // a cancel is for the step that was running
-        w.check_link();         // a step that found the robot lost shows it in the same snapshot
+        w.check_robot();         // a step that found the robot lost shows it in the same snapshot
         w.snapshot();
         lk.lock();
         stepped = true;
@@ -344,7 +343,7 @@ void Application::run_worker() {
         cv_.wait(lk, [&] { return stopping_ || !commands_.empty(); });
       } else if (!cv_.wait_for(lk, kLinkPoll, [&] { return stopping_ || !commands_.empty(); })) {
         lk.unlock();  // an outside robot may come and go while nothing else happens
-        if (w.check_link()) w.snapshot();
+        if (w.check_robot()) w.snapshot();
         lk.lock();
       }
     }
@@ -559,7 +558,7 @@ Outcome Application::emergency_stop(bool engage) {
       json s = json::parse(*state_, nullptr, false);
       if (s.is_object()) {
         s["emergency_stop"] = engage;
-        state_ = std::make_shared<const std::string>(s.dump(-1, ' ', false, json::error_handler_t::replace));
+        state_ = std::make_shared<const std::string>(dump_text(s));
       }
     }
   }
