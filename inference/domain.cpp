@@ -14,6 +14,9 @@ const T* find_by_id(const std::vector<T>& v, std::string_view id) {
 
 const Location* Domain::location(std::string_view id) const { return find_by_id(locations, id); }
 const Item* Domain::item(std::string_view id) const { return find_by_id(items, id); }
+bool Domain::in_catalogue(std::string_view id) const {
+  return std::find(catalogue.begin(), catalogue.end(), id) != catalogue.end();
+}
 const Category* Domain::category(std::string_view id) const { return find_by_id(categories, id); }
 
 const PrimitiveSchema* Domain::primitive(std::string_view n) const {

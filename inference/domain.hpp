@@ -135,6 +135,9 @@ struct Domain {
   std::map<std::pair<std::string, std::string>, double> travel_costs;  // explicit, symmetric
   std::vector<Category> categories;
   std::vector<Item> items;
+  // What a customer may ask for (orders, the kiosk): item ids; every item unless the domain
+  // file lists them.
+  std::vector<std::string> catalogue;
   RobotSpec robot;
   std::vector<Term> facts;  // further static facts of the domain
   DiagnosisSpec diagnosis;
@@ -143,6 +146,7 @@ struct Domain {
 
   const Location* location(std::string_view id) const;
   const Item* item(std::string_view id) const;
+  bool in_catalogue(std::string_view item) const;
   const Category* category(std::string_view id) const;
   const PrimitiveSchema* primitive(std::string_view name) const;
   const GoalActionSchema* goal_action(std::string_view name) const;

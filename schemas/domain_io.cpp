@@ -76,6 +76,7 @@ class DomainReader {
     if (j.contains("travel_costs")) read_travel_costs(j["travel_costs"], d);
     if (j.contains("categories")) read_categories(j["categories"], d);
     if (j.contains("items")) read_items(j["items"], d);
+    read_catalogue(j, d);
     read_robot(j.at("robot"), d);
     d.facts = terms(j, "facts", Ptr{}, Use::kFact);
     read_diagnosis(j.at("diagnosis"), d.diagnosis);
@@ -198,6 +199,20 @@ class DomainReader {
         }
       }
       d.items.push_back(std::move(item));
+    }
+  }
+
+  void read_catalogue(const json& j, Domain& d) {
+    if (!j.contains("catalogue")) {
+      for (const auto& item : d.items) d.catalogue.push_back(item.id);
+      return;
+    }
+    const json& list = j["catalogue"];
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      auto id = list[i].get<std::string>();
+      require_known(items_, id, Ptr{"/catalogue"} / i, "item");
+      if (contains(d.catalogue, id)) fail(Ptr{"/catalogue"} / i, "item '" + id + "' is listed twice");
+      d.catalogue.push_back(std::move(id));
     }
   }
 

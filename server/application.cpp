@@ -387,6 +387,8 @@ json Application::world() const {
 
 Outcome Application::place_order(const std::string& item, const std::string& role, const std::string& client) {
   if (!domain_.item(item)) return Outcome::fail(400, "unknown_item", "the domain has no item '" + item + "'", "/item");
+  if (!domain_.in_catalogue(item))
+    return Outcome::fail(400, "unknown_item", "'" + item + "' is not in the domain's catalogue: customers cannot ask for it", "/item");
   auto o = store_.create_order(item, role, client);
   if (!o) return store_failure(o.error());
   const OrderRecord rec = *o;  // committed: only now may we acknowledge it
