@@ -13,13 +13,6 @@ double micros_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
 }
 
-std::string object_of(const Domain& d, const Term& goal) {
-  const GoalActionSchema* g = d.goal_action(goal.functor);
-  if (!g) return goal.args.empty() ? goal.str() : goal.args.front().str();
-  for (std::size_t i = 0; i < g->params.size() && i < goal.args.size(); ++i)
-    if (g->params[i] == g->object) return goal.args[i].str();
-  return goal.str();
-}
 
 bool mentions(const Term& t, const std::string& atom) {
   if (t.args.empty()) return t.functor == atom;
@@ -45,8 +38,17 @@ std::vector<std::string> level_order(const std::vector<GoalAction>& cands, const
 }
 }  // namespace
 
+std::string object_of(const Domain& d, const Term& goal) {
+  const GoalActionSchema* g = d.goal_action(goal.functor);
+  if (!g) return goal.args.empty() ? goal.str() : goal.args.front().str();
+  for (std::size_t i = 0; i < g->params.size() && i < goal.args.size(); ++i)
+    if (g->params[i] == g->object) return goal.args[i].str();
+  return goal.str();
+}
+
 FactBase decision_facts(const Domain& domain, const WorldState& state, const DiagnosisResult& dx) {
   FactBase kb = domain.static_facts();
+  for (const auto& f : state.retracted) kb.erase(f);
   for (const auto& f : state.facts) kb.add(f);
   for (const auto& a : dx.best.actions) {
     kb.add(a.action);

@@ -44,6 +44,9 @@ struct DecisionResult {
 // What the decision rules are matched against; also the planner's starting knowledge.
 FactBase decision_facts(const Domain& domain, const WorldState& state, const DiagnosisResult& diagnosis);
 
+// The object a goal action acts on (its goal action schema's `object` parameter), e.g. soda.
+std::string object_of(const Domain& domain, const Term& goal);
+
 std::vector<GoalAction> candidate_goal_actions(const Domain& domain, const FactBase& facts);
 
 struct DecisionOptions {

@@ -14,6 +14,12 @@ const T* find_by_id(const std::vector<T>& v, std::string_view id) {
 
 const Location* Domain::location(std::string_view id) const { return find_by_id(locations, id); }
 const Item* Domain::item(std::string_view id) const { return find_by_id(items, id); }
+const SkillSpec* Domain::skill(std::string_view n) const {
+  for (const auto& s : skills)
+    if (s.name == n) return &s;
+  return nullptr;
+}
+
 bool Domain::in_catalogue(std::string_view id) const {
   return std::find(catalogue.begin(), catalogue.end(), id) != catalogue.end();
 }
@@ -61,6 +67,41 @@ FactBase Domain::static_facts() const {
   }
   for (const auto& f : facts) kb.add(f);
   return kb;
+}
+
+std::set<std::pair<std::string, std::size_t>> Domain::predicates() const {
+  std::set<std::pair<std::string, std::size_t>> out = {
+      {"location", 1}, {"arm", 1},      {"item", 1},     {"category", 2}, {"belongs", 2},  {"believed_at", 2},
+      {"holding", 2},  {"free", 1},     {"robot_at", 1}, {"requested", 1}, {"lost", 1}};
+  const auto add = [&](const Term& t) {
+    if (t.functor == "not" && t.arity() == 1) return out.emplace(t.args[0].functor, t.args[0].arity()), void();
+    out.emplace(t.functor, t.arity());
+  };
+  const auto add_all = [&](const std::vector<Term>& ts) {
+    for (const auto& t : ts) add(t);
+  };
+  add_all(facts);
+  for (const auto& p : perceivable) add(p.pattern);
+  if (diagnosis.observes) add(*diagnosis.observes);
+  for (const auto& r : diagnosis.rules) {
+    add(r.action);
+    add_all(r.produces);
+    add_all(r.requires_);
+    add_all(r.unless);
+    add_all(r.supported_by);
+  }
+  for (const auto& r : decision.rules) {
+    add_all(r.premises);
+    add_all(r.unless);
+  }
+  for (const auto& p : planning.primitives) {
+    add_all(p.pre);
+    add_all(p.pre_not);
+    add_all(p.add);
+    add_all(p.del);
+  }
+  for (const auto& g : planning.goal_actions) add_all(g.where);
+  return out;
 }
 
 }  // namespace situate

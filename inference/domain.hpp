@@ -5,10 +5,12 @@
 #include <Eigen/Core>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "inference/knowledge.hpp"
+#include "inference/skill.hpp"
 #include "inference/term.hpp"
 
 namespace situate {
@@ -106,6 +108,20 @@ struct PrimitiveSchema {
   ValueSpec success;                 // probability of success
   ValueSpec time;                    // time cost; a move adds travel time
   ValueSpec reward;
+  // The robot skill that performs it, over the params: navigate(L), perceive(I), sweep(P).
+  // Default: navigate(<moves_robot_to>) for a move, else a declared skill of the primitive's
+  // own name over its label parameters.
+  Term skill;
+  // What the dialogue manager sees when it succeeds; absent: the skill's own event (a usual
+  // skill's, inference/skill.hpp) or, for any other skill, done(<the primitive's label>).
+  std::optional<Term> event;
+};
+
+// Facts perception can see (a puddle at the door): a pattern and the variable naming the place
+// it is seen at; without one it is seen from anywhere.
+struct Perceivable {
+  Term pattern;
+  std::optional<std::string> at;
 };
 
 struct GoalActionSchema {
@@ -140,6 +156,9 @@ struct Domain {
   std::vector<std::string> catalogue;
   RobotSpec robot;
   std::vector<Term> facts;  // further static facts of the domain
+  // Skills beyond the usual ones that the domain's robot performs (generic skill commands).
+  std::vector<SkillSpec> skills;
+  std::vector<Perceivable> perceivable;
   DiagnosisSpec diagnosis;
   DecisionSpec decision;
   PlanningSpec planning;
@@ -150,12 +169,18 @@ struct Domain {
   const Category* category(std::string_view id) const;
   const PrimitiveSchema* primitive(std::string_view name) const;
   const GoalActionSchema* goal_action(std::string_view name) const;
+  const SkillSpec* skill(std::string_view name) const;
   // The item's home: the location of its category, or "" if it has none.
   std::string home_of(std::string_view item) const;
   // Travel cost between two locations: explicit if given, else Euclidean distance.
   double travel(std::string_view from, std::string_view to) const;
   // Static facts: location(L), item(I), category(I,C), belongs(I,L), arm(A), plus `facts`.
   FactBase static_facts() const;
+  // Every predicate (name, arity) the domain speaks of: its facts, what perception sees, the
+  // rules' and primitives' terms, and what the engine itself keeps (believed_at/2, holding/2,
+  // free/1, robot_at/1, requested/1, on/2, ...). A fact of another predicate is one the domain
+  // cannot express.
+  std::set<std::pair<std::string, std::size_t>> predicates() const;
 };
 
 }  // namespace situate

@@ -65,6 +65,8 @@ Domain make_store(const Domain& templ, int shelves, int items, Rng& rng) {
     it.attributes["grasp_success"] = 0.15 + 0.05 * rng.below(17);  // 0.15 .. 0.95
     d.items.push_back(std::move(it));
   }
+  d.catalogue.clear();
+  for (const auto& it : d.items) d.catalogue.push_back(it.id);
   d.robot.home = "customer";
   d.diagnosis.contexts.clear();
   for (int i = 0; i < shelves; ++i) d.diagnosis.contexts.push_back(shelf_id(i));
@@ -141,6 +143,7 @@ Result<GeneratedProblem> generate_supermarket(const Domain& templ, const Generat
     it.category = out.domain.categories[static_cast<std::size_t>(j % S)].id;
     it.attributes["grasp_success"] = 0.15 + 0.05 * rng.below(17);
     out.domain.items.push_back(std::move(it));
+    out.domain.catalogue.push_back(item_id(j));
     out.state.facts.push_back(Term("believed_at", {Term(item_id(j)), Term("warehouse")}));
     out.truth.push_back({item_id(j), "warehouse"});
   }

@@ -31,6 +31,9 @@ struct WorldState {
   std::vector<Observation> observations;
   std::vector<std::string> requests;  // items customers are waiting for
   std::vector<Term> facts;            // anything else known (weather(dry), ...)
+  // Static facts of the domain known to hold no longer (the broom taken from the closet):
+  // every stage reads the domain's facts without these.
+  std::vector<Term> retracted;
 };
 
 }  // namespace situate

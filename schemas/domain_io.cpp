@@ -79,11 +79,14 @@ class DomainReader {
     read_catalogue(j, d);
     read_robot(j.at("robot"), d);
     d.facts = terms(j, "facts", Ptr{}, Use::kFact);
+    read_skills(j, d);
+    read_perceivable(j, d);
     read_diagnosis(j.at("diagnosis"), d.diagnosis);
     read_decision(j.at("decision"), d.decision);
     read_planning(j.at("planning"), d.planning);
     // These need the goal actions and primitives, read after the decision section.
     check_decision_goals(d.decision, d.planning);
+    for (std::size_t i = 0; i < d.planning.primitives.size(); ++i) bind_skill(d, d.planning.primitives[i], i);
     check_success_attributes(d);
     return d;
   }
@@ -214,6 +217,72 @@ class DomainReader {
       if (contains(d.catalogue, id)) fail(Ptr{"/catalogue"} / i, "item '" + id + "' is listed twice");
       d.catalogue.push_back(std::move(id));
     }
+  }
+
+  void read_skills(const json& j, Domain& d) {
+    if (!j.contains("skills")) return;
+    const json& list = j["skills"];
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Ptr p = Ptr{"/skills"} / i;
+      SkillSpec s;
+      s.name = list[i].at("name").get<std::string>();
+      if (usual_skill(s.name, 0) || usual_skill(s.name, 1))
+        fail(p / "name", "'" + s.name + "' is a usual skill of every robot; it needs no declaration");
+      if (d.skill(s.name)) fail(p / "name", "skill '" + s.name + "' is declared twice");
+      if (list[i].contains("params")) s.params = list[i]["params"].get<std::vector<std::string>>();
+      s.description = list[i].value("description", "");
+      d.skills.push_back(std::move(s));
+    }
+  }
+
+  void read_perceivable(const json& j, Domain& d) {
+    if (!j.contains("perceivable")) return;
+    const json& list = j["perceivable"];
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Ptr p = Ptr{"/perceivable"} / i;
+      Perceivable v;
+      v.pattern = term(list[i].at("fact"), p / "fact");
+      if (list[i].contains("at")) {
+        v.at = list[i]["at"].get<std::string>();
+        const auto vars = variables_of(v.pattern);
+        if (!contains(vars, *v.at))
+          fail(p / "at", "'" + *v.at + "' is not a variable of '" + v.pattern.str() + "'");
+      }
+      d.perceivable.push_back(std::move(v));
+    }
+  }
+
+  // The skill that performs a primitive: given, or the default (PrimitiveSchema::skill). A
+  // skill that is neither a usual one nor declared is refused; its arguments may only use the
+  // primitive's parameters and the variables its pre binds.
+  void bind_skill(Domain& d, PrimitiveSchema& prim, std::size_t i) {
+    const Ptr p = Ptr{"/planning/primitives"} / i;
+    const json& j = primitives_json_.at(i);
+    if (j.contains("event")) prim.event = term(j["event"], p / "event");
+    if (!j.contains("skill")) {
+      if (prim.moves_robot_to) {
+        prim.skill = Term("navigate", {Term(*prim.moves_robot_to)});
+        return;
+      }
+      std::vector<Term> args;
+      for (const auto& v : prim.label) args.emplace_back(v);
+      prim.skill = Term(prim.name, std::move(args));
+      if (!usual_skill(prim.name, prim.skill.arity()) && !d.skill(prim.name))
+        d.skills.push_back(SkillSpec{prim.name, prim.label, "performs the primitive " + prim.name});
+      return;
+    }
+    prim.skill = term(j["skill"], p / "skill");
+    if (!usual_skill(prim.skill.functor, prim.skill.arity()) && !d.skill(prim.skill.functor))
+      fail(p / "skill", "'" + prim.skill.str() +
+                            "' is not a usual robot skill (navigate/1, perceive/0-1, grasp/1, release/1, say/1) "
+                            "and the domain's skills do not declare '" + prim.skill.functor + "'");
+    auto bound = variables_of_all(prim.pre);
+    bound.insert(prim.params.begin(), prim.params.end());
+    if (prim.at && is_variable_name(*prim.at)) bound.insert(*prim.at);
+    for (const auto& v : variables_of(prim.skill))
+      if (!bound.count(v))
+        fail(p / "skill", "variable '" + v + "' of the skill '" + prim.skill.str() +
+                              "' is neither a parameter of primitive '" + prim.name + "' nor bound by its pre");
   }
 
   void read_robot(const json& j, Domain& d) {
@@ -387,8 +456,10 @@ class DomainReader {
     }
 
     const json& prims = j.at("primitives");
-    for (std::size_t i = 0; i < prims.size(); ++i)
+    for (std::size_t i = 0; i < prims.size(); ++i) {
       s.primitives.push_back(read_primitive(prims[i], i));
+      primitives_json_.push_back(prims[i]);
+    }
     for (std::size_t i = 0; i < prims.size(); ++i) check_primitive(s.primitives[i], i);
     check_immediately_after_cycles(s.primitives);
 
@@ -563,6 +634,7 @@ class DomainReader {
   const std::string& source_;
   Index locations_, categories_, items_, primitives_, goal_actions_;
   std::map<std::string, std::size_t, std::less<>> primitive_params_;  // name -> arity
+  std::vector<json> primitives_json_;  // for what is read once every primitive is known
 };
 
 }  // namespace

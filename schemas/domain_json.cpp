@@ -85,6 +85,8 @@ json primitive_json(const PrimitiveSchema& p) {
   if (!p.del.empty()) j["del"] = terms_json(p.del);
   if (!p.not_after.empty()) j["not_after"] = strings_json(p.not_after);
   if (p.immediately_after) j["immediately_after"] = p.immediately_after->str();
+  if (!p.skill.functor.empty()) j["skill"] = p.skill.str();
+  if (p.event) j["event"] = p.event->str();
   return j;
 }
 
@@ -139,6 +141,25 @@ json domain_to_json(const Domain& d) {
             {"decision", decision_json(d.decision)},
             {"planning", planning_json(d.planning)}};
   if (!travel.empty()) j["travel_costs"] = std::move(travel);
+  if (d.catalogue.size() != d.items.size()) j["catalogue"] = strings_json(d.catalogue);
+  if (!d.skills.empty()) {
+    json skills = json::array();
+    for (const auto& s : d.skills) {
+      json js = {{"name", s.name}, {"params", strings_json(s.params)}};
+      if (!s.description.empty()) js["description"] = s.description;
+      skills.push_back(std::move(js));
+    }
+    j["skills"] = std::move(skills);
+  }
+  if (!d.perceivable.empty()) {
+    json seen = json::array();
+    for (const auto& v : d.perceivable) {
+      json jv = {{"fact", v.pattern.str()}};
+      if (v.at) jv["at"] = *v.at;
+      seen.push_back(std::move(jv));
+    }
+    j["perceivable"] = std::move(seen);
+  }
   return j;
 }
 

@@ -84,6 +84,8 @@ class TaskReader {
     s.in = terms(j, "in", p);
     s.out = names(j, "out");
     if (j.contains("result")) s.result = term(j["result"], pointer_join(p, "result"));
+    s.goals = terms(j, "goals", p);
+    s.goals_for = terms(j, "for", p);
     if (s.kind == SituationKind::kEmbedded && s.task.empty())
       throw Fault{Error{source_, p, "an embedded situation names its sub-task (task)"}};
     if (j.contains("arcs")) {

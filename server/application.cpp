@@ -15,6 +15,7 @@
 #include "schemas/task_io.hpp"
 #include "server/listening_robot.hpp"
 #include "server/metrics.hpp"
+#include "server/setup.hpp"
 #include "server/stream_hub.hpp"
 #include "storage/event_json.hpp"
 #include "storage/store.hpp"
@@ -230,23 +231,18 @@ Application::Application(AppSettings settings, Store& store, StreamHub& hub, Met
 Result<std::unique_ptr<Application>> Application::create(AppSettings settings, Store& store, StreamHub& hub,
                                                          Metrics* metrics) {
   std::unique_ptr<Application> app(new Application(std::move(settings), store, hub, metrics));
-  auto domain = load_domain_file(app->settings_.domain_path);
-  if (!domain) return domain.error();
-  app->domain_ = std::move(domain).value();
-  auto task = load_task_file(app->settings_.task_path);
-  if (!task) return task.error();
-  app->task_ = std::move(task).value();
-  auto task_json = read_json_file(app->settings_.task_path);
-  if (!task_json) return task_json.error();
-  app->task_json_ = std::move(task_json).value();
-  auto world = sim::load_world_file(app->settings_.world_path, app->domain_);
-  if (!world) return world.error();
+  auto setup = load_setup(app->settings_.domain_path, app->settings_.task_path, app->settings_.world_path);
+  if (!setup) return setup.error();
+  app->domain_ = std::move(setup->domain);
+  app->task_ = std::move(setup->task);
+  app->task_json_ = std::move(setup->task_json);
+  auto world = std::move(setup->world);
 
   auto run = store.start_run(app->settings_.domain_path, app->settings_.world_path, app->settings_.run_config);
   if (!run) return run.error();
   app->run_id_ = run->id;
   app->worker_ = std::make_unique<Worker>(*app);
-  app->worker_->rebuild(std::move(world).value(), std::filesystem::path(app->settings_.world_path).stem().string());
+  app->worker_->rebuild(std::move(world), std::filesystem::path(app->settings_.world_path).stem().string());
   app->worker_->snapshot();
   return app;
 }

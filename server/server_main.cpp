@@ -22,6 +22,7 @@
 #include "server/http_server.hpp"
 #include "server/metrics.hpp"
 #include "server/paths.hpp"
+#include "server/setup.hpp"
 #include "server/sim_process.hpp"
 #include "server/stream_hub.hpp"
 #include "storage/store.hpp"
@@ -138,13 +139,8 @@ int check_config(const std::string& path) {
   if (config.tokens.empty())
     std::cerr << "situate-server: " << path
               << ": no tokens (set SITUATE_OPERATOR_TOKEN and SITUATE_KIOSK_TOKEN when it runs)\n";
-  auto domain = load_domain_file(resolve_path(config.domain));
-  if (!domain) fault("/domain: " + domain.error().str());
-  if (auto task = load_task_file(resolve_path(config.task)); !task) fault("/task: " + task.error().str());
-  if (domain) {
-    if (auto world = sim::load_world_file(resolve_path(config.world), *domain); !world)
-      fault("/world: " + world.error().str());
-  }
+  if (auto setup = load_setup(resolve_path(config.domain), resolve_path(config.task), resolve_path(config.world)); !setup)
+    fault(setup.error().str());
   if (!std::filesystem::is_directory(resolve_path(config.web_root)))
     std::cerr << "situate-server: " << path << ": /web_root: no directory " << resolve_path(config.web_root)
               << " (build the dashboard with make web); the API works without it\n";
@@ -257,6 +253,11 @@ int main(int argc, char** argv) {
         "SITUATE_KIOSK_TOKEN");
   const std::string domain_path = resolve_path(config.domain);
   const std::string world_path = resolve_path(config.world);
+  // The domain, task and world must fit each other before anything starts (the simulator too).
+  if (auto setup = load_setup(domain_path, resolve_path(config.task), world_path); !setup) {
+    std::cerr << "situate-server: " << setup.error().str() << "\n";
+    return 2;
+  }
   // Specification: the places' poses go with every navigation goal.
   // Interpretation: transcriptions the robot heard but did not understand, in the domain's words.
   auto robot_domain = load_domain_file(domain_path);

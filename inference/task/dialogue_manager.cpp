@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "inference/planning.hpp"
+#include "inference/primitive_effects.hpp"
 
 namespace situate {
 
@@ -45,6 +46,7 @@ DialogueManager::DialogueManager(const Domain& domain, const TaskStructure& task
                                  EventSink& sink, WorldState initial, DialogueOptions options)
     : domain_(domain),
       task_(task),
+      commands_(CommandRegistry::for_domain(domain)),
       robot_(robot),
       sink_(sink),
       options_(std::move(options)),
@@ -137,12 +139,9 @@ void DialogueManager::perform() {
   }
   const Term cmd = substitute(*s.command, f.vars);
   if (!cmd.is_ground()) return fail("unbound variable in the command '" + cmd.str() + "' of " + s.id);
-  if (cmd.functor == "restock") {
-    // Planning on demand in a situation of the task: an immediate answer, or a plan to run.
-    if (auto o = restock(cmd.args[0].str()); mode_ != Mode::kPlan) conclude(o);
-    return;
-  }
-  conclude(execute(cmd));
+  const Outcome o = execute(cmd, &s);
+  if (mode_ == Mode::kPlan) return;  // an inference command started a plan: its end concludes
+  conclude(o);
 }
 
 void DialogueManager::conclude(const Outcome& o) {
@@ -276,92 +275,218 @@ void DialogueManager::robot_event(const Term& command, const RobotResult& r) {
   sink_.on_robot({command.str(), r.failure, r.detail});
 }
 
-DialogueManager::Outcome DialogueManager::execute(const Term& cmd) {
-  const std::string arg = cmd.args.empty() ? std::string{} : cmd.args[0].str();
-  auto failure = [&](const RobotResult& r) {
-    return Outcome{r.failure, failed(r.failure), cmd.str() + " failed: " + (r.detail.empty() ? to_string(r.failure) : r.detail)};
-  };
-  if (cmd.functor == "say") {
-    const RobotResult r = robot_.say(speech(cmd.args[0]));
-    robot_event(cmd, r);
-    return r.ok() ? Outcome{FailureKind::kNone, Term("said"), ""} : failure(r);
-  }
-  if (cmd.functor == "move") {
-    if (!domain_.location(arg)) return Outcome{FailureKind::kOther, failed(FailureKind::kOther), "unknown location " + arg};
-    const RobotResult r = robot_.move(arg);
-    robot_event(cmd, r);
-    if (!r.ok()) return failure(r);
-    state_.robot_at = arg;
-    return Outcome{FailureKind::kNone, Term("arrived", {Term(arg)}), ""};
-  }
-  if (cmd.functor == "search") {
-    SearchResult r = robot_.search(arg);
-    robot_event(cmd, r);
-    observe(state_.robot_at, r.seen);
-    if (r.ok() && std::find(r.seen.begin(), r.seen.end(), arg) == r.seen.end()) {
-      r.failure = FailureKind::kNotFound;
-      r.detail = arg + " is not seen at " + state_.robot_at;
-    }
-    if (!r.ok()) return failure(r);
-    return Outcome{FailureKind::kNone, Term("seen", {Term(arg), Term(state_.robot_at)}), ""};
-  }
-  if (cmd.functor == "grasp") {
-    const RobotResult r = robot_.grasp(arg);
-    robot_event(cmd, r);
-    if (!r.ok()) return failure(r);
-    std::string arm = r.arm;
-    if (arm.empty())
-      for (const auto& a : domain_.robot.arms)
-        if (!state_.holding.count(a)) {
-          arm = a;
-          break;
-        }
-    state_.holding[arm] = arg;
-    erase_belief(arg);
-    const std::string& at = state_.robot_at;
-    if (!placed_by_robot_[at].erase(arg)) taken_by_robot_[at].insert(arg);
-    return Outcome{FailureKind::kNone, Term("grasped", {Term(arg)}), ""};
-  }
-  if (cmd.functor == "release") {
-    const RobotResult r = robot_.release(arg);
-    robot_event(cmd, r);
-    if (!r.ok()) return failure(r);
-    std::erase_if(state_.holding, [&](const auto& kv) { return kv.second == arg; });
-    const std::string& at = state_.robot_at;
-    set_belief(arg, at);
-    if (!taken_by_robot_[at].erase(arg)) placed_by_robot_[at].insert(arg);
-    return Outcome{FailureKind::kNone, Term("released", {Term(arg), Term(at)}), ""};
+DialogueManager::Outcome DialogueManager::execute(const Term& cmd, const Situation* in) {
+  const CommandSpec* spec = commands_.find(cmd.functor, cmd.arity());
+  if (!spec)
+    return Outcome{FailureKind::kOther, failed(FailureKind::kOther),
+                   "unknown command " + cmd.str() + ": domain " + domain_.name + " has " + commands_.listed()};
+  switch (spec->kind) {
+    case CommandKind::kPrimitive: return run_primitive(*spec->primitive, cmd);
+    case CommandKind::kUsualSkill:
+    case CommandKind::kDomainSkill: return run_skill(cmd, cmd);
+    case CommandKind::kInference: return run_inference(cmd, in);
   }
   return Outcome{FailureKind::kOther, failed(FailureKind::kOther), "unknown command " + cmd.str()};
 }
 
-DialogueManager::Outcome DialogueManager::restock(const std::string& location) {
-  if (state_.robot_at != location)
+// A primitive of the domain: its parameters bound by the command (and, where the command does
+// not give them, by where the robot is and by its preconditions over what the robot knows),
+// performed by the skill the domain binds it to; on success what it adds and deletes is known.
+DialogueManager::Outcome DialogueManager::run_primitive(const PrimitiveSchema& prim, const Term& cmd) {
+  auto given = bind_primitive(prim, cmd);
+  if (!given) return Outcome{FailureKind::kOther, failed(FailureKind::kOther), cmd.str() + " does not fit primitive " + prim.name};
+  Bindings b = primitive_applies(prim, knowledge(), *given, state_.robot_at).value_or(*given);
+  if (prim.at && Term(*prim.at).is_variable() && !b.find(*prim.at) && !state_.robot_at.empty())
+    b.bind(*prim.at, Term(state_.robot_at));
+  const Term skill = substitute(prim.skill, b);
+  if (!skill.is_ground())
     return Outcome{FailureKind::kOther, failed(FailureKind::kOther),
-                   "restock(" + location + ") needs the robot at " + location};
-  const SearchResult r = robot_.search("");
-  robot_event(Term("survey", {Term(location)}), r);
-  if (!r.ok()) return Outcome{FailureKind::kNone, Term("restocked"), ""};  // nothing there to carry
-  observe(location, r.seen);
-  std::vector<GoalAction> goals;
-  for (const auto& item : r.seen) {
-    const std::string home = domain_.home_of(item);
-    if (!home.empty() && home != location)
-      goals.push_back(GoalAction{Term("rearrange", {Term(item), Term(home)}), item, 0.0, "restock"});
+                   "cannot tell the robot how to " + cmd.str() + ": its skill " + skill.str() + " is not ground"};
+  Outcome o = run_skill(skill, cmd);
+  if (!o.ok()) return o;
+  apply_known_effects(prim, b);
+  if (prim.event) {
+    o.event = substitute(*prim.event, b);
+  } else if (!usual_skill(skill.functor, skill.arity())) {
+    std::vector<Term> shown;
+    for (const auto& v : prim.label) shown.push_back(substitute(Term(v), b));
+    o.event = Term("done", {Term(prim.name, std::move(shown))});
   }
-  if (goals.empty()) return Outcome{FailureKind::kNone, Term("restocked"), ""};
-  PlanningResult p = plan(domain_, knowledge(), state_.robot_at, goals, options_.cycle.planning);
-  if (!p.found)
-    return Outcome{FailureKind::kOther, failed(FailureKind::kOther), "no plan to restock: " + p.problem};
+  return o;
+}
+
+DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Term& shown) {
+  auto failure = [&](const RobotResult& r) {
+    return Outcome{r.failure, failed(r.failure), shown.str() + " failed: " + (r.detail.empty() ? to_string(r.failure) : r.detail)};
+  };
+  const auto usual = usual_skill(skill.functor, skill.arity());
+  if (!usual) {
+    const SkillResult r = robot_.skill(skill.functor, skill.args);
+    robot_event(shown, r);
+    if (!r.ok()) return failure(r);
+    for (const auto& f : r.observed) know(f);
+    return Outcome{FailureKind::kNone, Term("done", {skill}), ""};
+  }
+  const std::string arg = skill.args.empty() ? std::string{} : skill.args[0].str();
+  const Term event = usual_skill_event(*usual, skill, state_.robot_at);
+  switch (*usual) {
+    case UsualSkill::kSay: {
+      const RobotResult r = robot_.say(speech(skill.args[0]));
+      robot_event(shown, r);
+      return r.ok() ? Outcome{FailureKind::kNone, event, ""} : failure(r);
+    }
+    case UsualSkill::kNavigate: {
+      if (!domain_.location(arg))
+        return Outcome{FailureKind::kOther, failed(FailureKind::kOther), "unknown location " + arg};
+      const RobotResult r = robot_.move(arg);
+      robot_event(shown, r);
+      if (!r.ok()) return failure(r);
+      state_.robot_at = arg;
+      return Outcome{FailureKind::kNone, event, ""};
+    }
+    case UsualSkill::kPerceive: {
+      SearchResult r = robot_.search(arg);
+      robot_event(shown, r);
+      observe(state_.robot_at, r.seen, r.facts);
+      if (r.ok() && !arg.empty() && std::find(r.seen.begin(), r.seen.end(), arg) == r.seen.end()) {
+        r.failure = FailureKind::kNotFound;
+        r.detail = arg + " is not seen at " + state_.robot_at;
+      }
+      if (!r.ok()) return failure(r);
+      return Outcome{FailureKind::kNone, usual_skill_event(*usual, skill, state_.robot_at), ""};
+    }
+    case UsualSkill::kGrasp: {
+      const RobotResult r = robot_.grasp(arg);
+      robot_event(shown, r);
+      if (!r.ok()) return failure(r);
+      std::string arm = r.arm;
+      if (arm.empty())
+        for (const auto& a : domain_.robot.arms)
+          if (!state_.holding.count(a)) {
+            arm = a;
+            break;
+          }
+      state_.holding[arm] = arg;
+      erase_belief(arg);
+      const std::string& at = state_.robot_at;
+      if (!placed_by_robot_[at].erase(arg)) taken_by_robot_[at].insert(arg);
+      return Outcome{FailureKind::kNone, event, ""};
+    }
+    case UsualSkill::kRelease: {
+      const RobotResult r = robot_.release(arg);
+      robot_event(shown, r);
+      if (!r.ok()) return failure(r);
+      std::erase_if(state_.holding, [&](const auto& kv) { return kv.second == arg; });
+      const std::string& at = state_.robot_at;
+      if (domain_.item(arg)) set_belief(arg, at);
+      if (!taken_by_robot_[at].erase(arg)) placed_by_robot_[at].insert(arg);
+      return Outcome{FailureKind::kNone, event, ""};
+    }
+  }
+  return Outcome{FailureKind::kOther, failed(FailureKind::kOther), "unknown skill " + skill.str()};
+}
+
+CycleOptions DialogueManager::cycle_options(int cycle_number) const {
+  CycleOptions co = options_.cycle;
+  co.cycle_number = cycle_number;
+  if (options_.cycle_budget) co.stop = StopCondition::within(*options_.cycle_budget, options_.cycle.stop.cancel);
+  return co;
+}
+
+namespace {
+// goals(G1,...,Gn), the goal actions as one term an expectation can bind.
+Term goals_term(const std::vector<GoalAction>& goals) {
+  std::vector<Term> gs;
+  for (const auto& g : goals) gs.push_back(g.action);
+  return Term("goals", std::move(gs));
+}
+}  // namespace
+
+// Each of the paper's inferences on demand in a situation of the task (SitLog's situations can
+// call them too): its result comes back as the event, so an expectation binds it to the
+// task's variables.
+DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const Situation* in) {
+  const auto no = [](std::string why) { return Outcome{FailureKind::kOther, failed(FailureKind::kOther), std::move(why)}; };
+  const CycleOptions co = cycle_options(1);
+  auto with_stop = [&](auto stage) {
+    if (!stage.stop.active()) stage.stop = co.stop;
+    return stage;
+  };
+  if (cmd.functor == "diagnose") {
+    ++total_cycles_;
+    DiagnosisResult d = diagnose(domain_, state_, with_stop(co.diagnosis));
+    if (!d.found) return no("no diagnosis explains what is seen: " + d.problem);
+    const auto world = hypothesized_world(domain_, state_, d);
+    state_.beliefs.clear();
+    for (const auto& [item, loc] : world) state_.beliefs.push_back({item, loc});
+    std::vector<Term> actions;
+    for (const auto& a : d.best.actions) actions.push_back(a.action);
+    diagnosed_ = std::move(d);
+    return Outcome{FailureKind::kNone, Term("diagnosed", {Term("explanation", std::move(actions))}), ""};
+  }
+  if (cmd.functor == "decide") {
+    const DiagnosisResult dx = diagnosed_.value_or(DiagnosisResult{});
+    DecisionResult r = decide(domain_, decision_facts(domain_, state_, dx), dx, with_stop(co.decision));
+    decided_ = r.chosen;
+    return Outcome{FailureKind::kNone, Term("decided", {goals_term(decided_)}), ""};
+  }
+  if (cmd.functor == "plan") {
+    std::vector<GoalAction> goals;
+    if (in && !in->goals.empty()) {
+      std::vector<Term> pos, neg;
+      for (const auto& c : in->goals_for) (c.functor == "not" && c.arity() == 1 ? neg : pos).push_back(c.functor == "not" && c.arity() == 1 ? c.args[0] : c);
+      knowledge().solve(pos, neg, stack_.back().vars, [&](const Bindings& b) {
+        for (const auto& g : in->goals) {
+          Term t = substitute(g, b);
+          if (!t.is_ground() || std::any_of(goals.begin(), goals.end(), [&](const GoalAction& x) { return x.action == t; }))
+            continue;
+          goals.push_back(GoalAction{t, object_of(domain_, t), 0.0, "the task's situation " + in->id});
+        }
+        return true;
+      });
+    } else {
+      goals = decided_;
+    }
+    if (goals.empty()) return Outcome{FailureKind::kNone, Term("achieved", {goals_term(goals)}), ""};
+    PlanningResult p = plan(domain_, knowledge(), state_.robot_at, goals, with_stop(co.planning));
+    if (!p.found) return no("no plan achieves " + goals_term(goals).str() + ": " + p.problem);
+    return execute_plan(std::move(p), goals, "planning on demand for " + goals_term(goals).str());
+  }
+  // infer: the whole daily-life inference cycle on demand, then its plan.
+  ++total_cycles_;
+  CycleResult r = run_cycle(domain_, state_, co);
+  for (const auto& e : r.emotions) express(e.emotion, e.intensity, e.reason);
+  const Frame& f = stack_.back();
+  std::string why;
+  if (!r.stopped.empty()) why = "the inference cycle stopped: " + r.stopped;
+  else if (!r.diagnosis.found) why = "no diagnosis explains what is seen: " + r.diagnosis.problem;
+  else if (!r.decision.chosen.empty() && !r.planning.found) why = "no plan achieves the decision: " + r.planning.problem;
+  if (why.empty()) {
+    const auto world = hypothesized_world(domain_, state_, r.diagnosis);
+    state_.beliefs.clear();
+    for (const auto& [item, loc] : world) state_.beliefs.push_back({item, loc});
+  }
+  const std::vector<GoalAction> chosen = r.decision.chosen;
+  PlanningResult p = r.planning;
+  sink_.on_cycle({1, f.task->id, f.at->id, "infer in " + f.task->id + "/" + f.at->id, std::move(r)});
+  if (!why.empty()) return no(why);
+  if (chosen.empty()) return Outcome{FailureKind::kNone, Term("achieved", {goals_term(chosen)}), ""};
+  return execute_plan(std::move(p), chosen, "executing the plan of the inference cycle asked for in " + f.at->id);
+}
+
+DialogueManager::Outcome DialogueManager::execute_plan(PlanningResult p, const std::vector<GoalAction>& goals,
+                                                       std::string why) {
   plan_ = std::move(p.plan.steps);
   plan_index_ = 0;
   task_plan_ = true;
+  achieved_ = Term("achieved", {goals_term(goals)});
   mode_ = Mode::kPlan;
-  reason_ = "restocking from " + location + ": a plan of " + std::to_string(plan_.size()) + " steps";
-  return Outcome{FailureKind::kNone, Term("restocking"), ""};
+  reason_ = std::move(why) + ": a plan of " + std::to_string(plan_.size()) + " steps";
+  return Outcome{FailureKind::kNone, Term("planned"), ""};
 }
 
-void DialogueManager::observe(const std::string& at, const std::vector<std::string>& seen) {
+void DialogueManager::observe(const std::string& at, const std::vector<std::string>& seen,
+                              const std::vector<Term>& facts) {
   Observation obs;
   obs.at = at;
   const auto& placed = placed_by_robot_[at];
@@ -369,7 +494,26 @@ void DialogueManager::observe(const std::string& at, const std::vector<std::stri
     if (!placed.count(s)) obs.seen.emplace_back(s);
   for (const auto& t : taken_by_robot_[at])
     if (std::find(seen.begin(), seen.end(), t) == seen.end()) obs.seen.emplace_back(t);
+  // A domain that reads no items on places (no `observes` pattern) observes facts.
+  if (!domain_.diagnosis.observes) obs.seen.insert(obs.seen.end(), facts.begin(), facts.end());
   state_.observations.push_back(std::move(obs));
+  // What perception can see here and did not is not here any more; what it saw is known.
+  for (const auto& v : domain_.perceivable) {
+    const auto gone = [&](const Term& known) {
+      Bindings b;
+      if (!match(v.pattern, known, b)) return false;
+      if (v.at)
+        if (const Term* place = b.find(*v.at); !place || place->str() != at) return false;
+      return std::find(facts.begin(), facts.end(), known) == facts.end();
+    };
+    for (const auto& k : known_facts())
+      if (gone(k)) {
+        std::erase(state_.facts, k);
+        if (static_facts_.contains(k) && std::find(state_.retracted.begin(), state_.retracted.end(), k) == state_.retracted.end())
+          state_.retracted.push_back(k);
+      }
+  }
+  for (const auto& f : facts) know(f);
   // Beliefs follow the sighting: what is seen is here, what was believed here and is not
   // seen is not.
   std::erase_if(state_.beliefs, [&](const Placement& p) {
@@ -392,8 +536,37 @@ void DialogueManager::erase_belief(const std::string& item) {
   std::erase_if(state_.beliefs, [&](const Placement& p) { return p.item == item; });
 }
 
+void DialogueManager::know(const Term& fact) {
+  std::erase(state_.retracted, fact);
+  if (!static_facts_.contains(fact) && std::find(state_.facts.begin(), state_.facts.end(), fact) == state_.facts.end())
+    state_.facts.push_back(fact);
+}
+
+std::vector<Term> DialogueManager::known_facts() const {
+  std::vector<Term> out;
+  for (const auto& f : static_facts_.facts())
+    if (std::find(state_.retracted.begin(), state_.retracted.end(), f) == state_.retracted.end()) out.push_back(f);
+  for (const auto& f : state_.facts)
+    if (!static_facts_.contains(f)) out.push_back(f);
+  return out;
+}
+
+// What a primitive that succeeded adds and deletes, in what the robot knows (its own state,
+// kept by the skills, aside: inference/primitive_effects.hpp).
+void DialogueManager::apply_known_effects(const PrimitiveSchema& prim, const Bindings& b) {
+  std::vector<Term> facts = known_facts();
+  const FactChange change = apply_effects(prim, b, facts);
+  for (const auto& d : change.deleted) {
+    std::erase(state_.facts, d);
+    if (static_facts_.contains(d) && std::find(state_.retracted.begin(), state_.retracted.end(), d) == state_.retracted.end())
+      state_.retracted.push_back(d);
+  }
+  for (const auto& a : change.added) know(a);
+}
+
 FactBase DialogueManager::knowledge() const {
   FactBase kb = static_facts_;
+  for (const auto& f : state_.retracted) kb.erase(f);
   for (const auto& f : state_.facts) kb.add(f);
   for (const auto& p : state_.beliefs) kb.add(Term("believed_at", {Term(p.item), Term(p.location)}));
   for (const auto& [arm, item] : state_.holding) kb.add(Term("holding", {Term(arm), Term(item)}));
@@ -430,10 +603,7 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
     return ask_help("the bound of " + std::to_string(task_.max_cycles) +
                     " inference cycles for one loss of ground is reached (" + trigger + ")");
   ++total_cycles_;
-  CycleOptions co = options_.cycle;
-  co.cycle_number = cycles_;
-  if (options_.cycle_budget) co.stop = StopCondition::within(*options_.cycle_budget, options_.cycle.stop.cancel);
-  CycleResult r = run_cycle(domain_, state_, co);
+  CycleResult r = run_cycle(domain_, state_, cycle_options(cycles_));
   for (const auto& e : r.emotions) express(e.emotion, e.intensity, e.reason);
   std::string no_hope;
   if (!r.stopped.empty()) {
@@ -453,6 +623,8 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
     const auto world = hypothesized_world(domain_, state_, r.diagnosis);  // before the beliefs change
     state_.beliefs.clear();
     for (const auto& [item, loc] : world) state_.beliefs.push_back({item, loc});
+    diagnosed_ = r.diagnosis;
+    decided_ = r.decision.chosen;
     plan_ = r.planning.plan.steps;
     plan_index_ = 0;
     task_plan_ = false;
@@ -471,7 +643,7 @@ void DialogueManager::plan_step() {
     plan_.clear();
     if (task_plan_) {
       task_plan_ = false;
-      return conclude(Outcome{FailureKind::kNone, Term("restocked"), ""});
+      return conclude(Outcome{FailureKind::kNone, achieved_, ""});
     }
     return enter(f, f.at,
                  "the plan of inference cycle " + std::to_string(cycles_) +
@@ -479,11 +651,14 @@ void DialogueManager::plan_step() {
   }
   auto parsed = parse_term(plan_[plan_index_].label);
   if (!parsed) return fail("cannot read the plan step '" + plan_[plan_index_].label + "'");
-  const Term cmd = std::move(parsed).value();
-  const Outcome o = execute(cmd);
+  const Term cmd = std::move(parsed).value();  // the contract's action string: release(soup)
+  const Term& action = plan_[plan_index_].action;  // with every parameter: release(soup,shelf2)
+  const PrimitiveSchema* prim = domain_.primitive(action.functor);
+  if (!prim) return fail("the plan step '" + action.str() + "' is no primitive of domain " + domain_.name);
+  const Outcome o = run_primitive(*prim, action);
   if (o.ok()) {
     attempts_ = 0;
-    if (cmd.functor == "search")
+    if (prim->skill.functor == "perceive" && !cmd.args.empty())
       express(emotion_for(Moment::kWorldAsHypothesized), 0.5,
               "the world is as hypothesized: " + cmd.args[0].str() + " is at " + state_.robot_at);
     // The lost situation's own command succeeding may meet its expectations again.
@@ -531,7 +706,7 @@ void DialogueManager::plan_step() {
 // What it was doing is kept: an answer other than give_up takes it up again at the command
 // that failed (the rest of a plan included).
 void DialogueManager::robot_lost(const Outcome& o) {
-  interrupted_ = Interrupted{mode_ == Mode::kPlan, task_plan_, lost_, cycles_, plan_, plan_index_};
+  interrupted_ = Interrupted{mode_ == Mode::kPlan, task_plan_, lost_, cycles_, achieved_, plan_, plan_index_};
   ask_help("the robot is lost: " + o.detail, Term("check", {Term("robot")}));
 }
 
@@ -577,6 +752,7 @@ Result<bool> DialogueManager::answer_help(std::uint64_t id, const Term& answer) 
     plan_ = interrupted->plan;
     plan_index_ = interrupted->plan_index;
     task_plan_ = interrupted->task_plan;
+    achieved_ = interrupted->achieved;
     lost_ = interrupted->lost;
     cycles_ = interrupted->cycles;
     mode_ = Mode::kPlan;

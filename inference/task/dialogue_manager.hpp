@@ -47,6 +47,7 @@
 #include "inference/cycle.hpp"
 #include "inference/domain.hpp"
 #include "inference/state.hpp"
+#include "inference/task/command_registry.hpp"
 #include "inference/task/emotion_engine.hpp"
 #include "inference/task/event_sink.hpp"
 #include "inference/task/robot_port.hpp"
@@ -122,8 +123,15 @@ class DialogueManager {
   enum class Mode { kPerform, kPlan, kHelp, kDone };
 
   void perform();
-  Outcome execute(const Term& command);
-  Outcome restock(const std::string& location);
+  // A command of the registry: `in` is the situation it is performed in (a plan situation's
+  // goals), null for a plan step.
+  Outcome execute(const Term& command, const Situation* in = nullptr);
+  Outcome run_primitive(const PrimitiveSchema& prim, const Term& command);
+  // A robot skill, reported as `shown` (the command the task or plan gave).
+  Outcome run_skill(const Term& skill, const Term& shown);
+  Outcome run_inference(const Term& command, const Situation* in);
+  Outcome execute_plan(PlanningResult p, const std::vector<GoalAction>& goals, std::string why);
+  CycleOptions cycle_options(int cycle_number) const;
   void conclude(const Outcome& o);
   bool try_arcs(Frame& f, const Term& event, const std::string& why);
   void take_arc(Frame& f, const Arc& arc, Bindings b, const Term& event, const std::string& why);
@@ -140,7 +148,10 @@ class DialogueManager {
   void fail(std::string message);
 
   // World bookkeeping.
-  void observe(const std::string& at, const std::vector<std::string>& seen);
+  void observe(const std::string& at, const std::vector<std::string>& seen, const std::vector<Term>& facts = {});
+  void know(const Term& fact);
+  void apply_known_effects(const PrimitiveSchema& prim, const Bindings& b);
+  std::vector<Term> known_facts() const;  // the domain's static facts and the state's, as they are now
   void set_belief(const std::string& item, const std::string& location);
   void erase_belief(const std::string& item);
   FactBase knowledge() const;
@@ -149,6 +160,7 @@ class DialogueManager {
 
   const Domain& domain_;
   const TaskStructure& task_;
+  const CommandRegistry commands_;
   RobotPort& robot_;
   EventSink& sink_;
   DialogueOptions options_;
@@ -170,12 +182,18 @@ class DialogueManager {
   int total_cycles_ = 0;
   std::vector<PlanStep> plan_;
   std::size_t plan_index_ = 0;
-  bool task_plan_ = false;  // the plan belongs to a restock command, not to a cycle
+  bool task_plan_ = false;  // the plan belongs to a plan or infer command, not to a cycle
+  Term achieved_;           // what the task plan's command produces once the plan is done
+  // On demand: the last diagnosis accepted (what decide reads) and the last decision (what a
+  // plan without goals of its own plans).
+  std::optional<DiagnosisResult> diagnosed_;
+  std::vector<GoalAction> decided_;
 
   // What the robot was doing when it was lost, to take up again when help arrives.
   struct Interrupted {
     bool in_plan = false, task_plan = false, lost = false;
     int cycles = 0;
+    Term achieved;
     std::vector<PlanStep> plan;
     std::size_t plan_index = 0;
   };

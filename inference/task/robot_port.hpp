@@ -23,6 +23,16 @@ struct RobotResult {
 
 struct SearchResult : RobotResult {
   std::vector<std::string> seen;  // every item seen at the robot's location, as it is now
+  // Facts seen at the robot's location that are not items on it (a puddle at the door,
+  // leaking(pipe)): ground terms in the domain's words. Empty for a robot that sees only items.
+  std::vector<Term> facts;
+};
+
+// The result of a skill the domain declares beyond the usual ones (RobotPort::skill): the
+// outcome, and the facts the robot observed while doing it (ground terms in the domain's
+// words, e.g. dry(door) after sweep(door)); they join what the dialogue manager knows.
+struct SkillResult : RobotResult {
+  std::vector<Term> observed;
 };
 
 // Something a person said or did that the robot heard: `request(soda)`, `report(soda,shelf1)`,
@@ -60,6 +70,17 @@ class RobotPort {
   // Puts a held `item` down at the robot's location (hands it over at the customer).
   // Fails with kOther when the item is not held.
   virtual RobotResult release(const std::string& item) = 0;
+  // Performs a skill the domain declares beyond the usual ones (sweep, inspect, open_door):
+  // `name` and ground `args` as the domain's primitive binds them. Fails with kOther when the
+  // robot has no such skill, or with whatever kind the robot reports. The default: a robot
+  // without generic skills.
+  virtual SkillResult skill(const std::string& name, const std::vector<Term>& args) {
+    (void)args;
+    SkillResult r;
+    r.failure = FailureKind::kOther;
+    r.detail = "this robot has no skill '" + name + "'";
+    return r;
+  }
   // Speaks; never fails on a working robot.
   virtual RobotResult say(const std::string& text) = 0;
   // Shows an emotion on the face at an intensity in 0..1; a dynamic gesture is a sequence of

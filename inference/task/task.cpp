@@ -13,6 +13,7 @@ std::string to_string(SituationKind k) {
     case SituationKind::kListening: return "listening";
     case SituationKind::kPerception: return "perception";
     case SituationKind::kAction: return "action";
+    case SituationKind::kInference: return "inference";
     case SituationKind::kEmbedded: return "embedded";
     case SituationKind::kFinal: return "final";
   }
@@ -21,7 +22,8 @@ std::string to_string(SituationKind k) {
 
 std::optional<SituationKind> parse_situation_kind(std::string_view s) {
   for (SituationKind k : {SituationKind::kSpeech, SituationKind::kListening, SituationKind::kPerception,
-                          SituationKind::kAction, SituationKind::kEmbedded, SituationKind::kFinal})
+                          SituationKind::kAction, SituationKind::kInference, SituationKind::kEmbedded,
+                          SituationKind::kFinal})
     if (to_string(k) == s) return k;
   return std::nullopt;
 }
@@ -88,14 +90,14 @@ struct Checker {
     return at(ti) + "/situations/" + std::to_string(si);
   }
 
-  // Allowed commands per kind, name/arity.
+  // Allowed commands per kind. Which names a domain can perform is checked against the domain
+  // (check_task_against_domain, inference/task/command_registry.hpp).
   static bool command_fits(SituationKind k, const Term& c) {
-    if (c.arity() != 1) return false;
     switch (k) {
-      case SituationKind::kSpeech: return c.functor == "say";
-      case SituationKind::kPerception: return c.functor == "search";
-      case SituationKind::kAction:
-        return c.functor == "move" || c.functor == "grasp" || c.functor == "release" || c.functor == "restock";
+      case SituationKind::kSpeech: return c.functor == "say" && c.arity() == 1;
+      case SituationKind::kPerception:
+      case SituationKind::kAction: return !is_inference_command(c);
+      case SituationKind::kInference: return is_inference_command(c);
       default: return false;
     }
   }
@@ -182,6 +184,16 @@ struct Checker {
           return fail(sp + "/do", "'" + s.command->str() + "' is not a command of a " + to_string(s.kind) +
                                       " situation");
         if (!declared_vars(task, *s.command, sp + "/do", "the command")) return false;
+        if ((!s.goals.empty() || !s.goals_for.empty()) && s.command->functor != "plan")
+          return fail(sp + "/goals", "only a plan situation has goals and for: '" + s.id + "'");
+        std::set<std::string> bound;
+        for (const auto& c : s.goals_for)
+          for (auto& v : variables_of(c)) bound.insert(v);
+        for (std::size_t k = 0; k < s.goals.size(); ++k)
+          for (const auto& v : variables_of(s.goals[k]))
+            if (!bound.count(v) && !task.declares(v))
+              return fail(sp + "/goals/" + std::to_string(k), "unbound variable '" + v + "' in the goal '" +
+                                                                  s.goals[k].str() + "': neither for nor the task binds it");
       }
       for (std::size_t ai = 0; ai < s.arcs.size(); ++ai) {
         const Arc& a = s.arcs[ai];
@@ -248,6 +260,11 @@ struct Checker {
 };
 
 }  // namespace
+
+bool is_inference_command(const Term& c) {
+  return c.arity() == 0 &&
+         (c.functor == "diagnose" || c.functor == "decide" || c.functor == "plan" || c.functor == "infer");
+}
 
 std::optional<Error> check_task_structure(const TaskStructure& t, const std::string& source) {
   Checker c{t, source, std::nullopt};

@@ -13,12 +13,20 @@
 // The events each kind of situation produces (and so what its expectations match):
 //   speech      say(T)            -> said
 //   listening   (no command)      -> the input heard, e.g. request(soda), report(soda,shelf1)
-//   perception  search(I)         -> seen(I,L) when the item is seen at L
-//   action      move(L)           -> arrived(L)
+//   perception, action: a command of the domain (inference/task/command_registry.hpp): one of
+//               its primitive actions, performed by the robot skill the domain binds it to,
+//               or a robot skill itself. Each produces its skill's event or the primitive's
+//               own (PrimitiveSchema::event):
+//               navigate(L)       -> arrived(L)
+//               perceive(I)       -> seen(I,L) when I is seen at L;  perceive -> surveyed(L)
 //               grasp(I)          -> grasped(I)
 //               release(I)        -> released(I,L)
-//               restock(L)        -> restocked: every item seen at L carried to its category's
-//                                    shelf by a plan (both arms where it pays)
+//               a domain's skill  -> done(<the primitive, or the skill>)
+//   inference   diagnose          -> diagnosed(explanation(A1,...)): accepted into the beliefs
+//               decide            -> decided(goals(G1,...)): over the last diagnosis, if any
+//               plan              -> achieved(goals(G1,...)) once the plan for the situation's
+//                                    goals (or the last decision's) has been executed
+//               infer             -> achieved(goals(...)): the whole cycle, then its plan
 //   embedded    (sub-task)        -> the result of the final situation the sub-task reached
 //   final       (none)            -> ends its task with `result`
 // A command that fails produces failed(K), K one of the failure kinds below.
@@ -42,7 +50,7 @@
 
 namespace situate {
 
-enum class SituationKind { kSpeech, kListening, kPerception, kAction, kEmbedded, kFinal };
+enum class SituationKind { kSpeech, kListening, kPerception, kAction, kInference, kEmbedded, kFinal };
 
 std::string to_string(SituationKind k);
 std::optional<SituationKind> parse_situation_kind(std::string_view s);
@@ -83,6 +91,8 @@ struct Situation {
   std::vector<Term> in;         // embedded: argument values (terms over this task's variables)
   std::vector<std::string> out; // embedded: this task's variables bound to the sub-task's out
   std::optional<Term> result;   // final: the event the calling situation sees
+  std::vector<Term> goals;      // inference, plan: goal action templates (empty: the last decision's)
+  std::vector<Term> goals_for;  // inference, plan: conditions; each solution instantiates the goals
   std::vector<Arc> arcs;
 };
 
@@ -128,5 +138,9 @@ struct TaskStructure {
 // and arc actions are known ones, and every variable an arc's actions or a command uses is
 // bound by the expectation, its conditions, or the task's arguments and locals.
 std::optional<Error> check_task_structure(const TaskStructure& t, const std::string& source);
+
+// The dialogue manager's own inference commands, each of the paper's inferences on demand:
+// diagnose, decide, plan, infer (the whole cycle).
+bool is_inference_command(const Term& c);
 
 }  // namespace situate

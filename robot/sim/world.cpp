@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "inference/primitive_effects.hpp"
 #include "schemas/json_io.hpp"
 
 namespace situate::sim {
@@ -17,7 +18,7 @@ Result<WorldSpec> parse_world(const json& j, const Domain& domain, const std::st
   WorldSpec w;
   for (const auto& [key, value] : j.items())
     if (key != "description" && key != "robot" && key != "contents" && key != "outcomes" && key != "seed" &&
-        key != "report")
+        key != "report" && key != "facts" && key != "known")
       return fault(pointer_join("", key), "unknown key '" + key + "'");
   if (j.contains("description")) {
     if (!j["description"].is_string()) return fault("/description", "must be a string");
@@ -63,6 +64,25 @@ Result<WorldSpec> parse_world(const json& j, const Domain& domain, const std::st
       w.report.push_back(std::move(pl));
     }
   }
+  const auto predicates = domain.predicates();
+  for (const char* key : {"facts", "known"}) {
+    if (!j.contains(key)) continue;
+    const json& list = j[key];
+    const std::string p = pointer_join("", key);
+    if (!list.is_array()) return fault(p, "a list of ground facts, e.g. \"puddle(door)\"");
+    auto& out = std::string_view(key) == "facts" ? w.facts : w.known;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string fp = pointer_join(p, i);
+      if (!list[i].is_string()) return fault(fp, "a fact, e.g. \"puddle(door)\"");
+      auto t = parse_term(list[i].get<std::string>());
+      if (!t) return fault(fp, t.error().message);
+      if (!t->is_ground()) return fault(fp, "a fact must be ground (no variables): '" + t->str() + "'");
+      if (!predicates.count({t->functor, t->arity()}))
+        return fault(fp, "the domain cannot express '" + t->str() + "': no rule, primitive or fact of '" + domain.name +
+                             "' speaks of " + t->functor + "/" + std::to_string(t->arity()));
+      out.push_back(std::move(t).value());
+    }
+  }
   if (j.contains("outcomes")) {
     const json& o = j["outcomes"];
     if (o != "certain" && o != "seeded") return fault("/outcomes", "outcomes are \"certain\" or \"seeded\"");
@@ -103,7 +123,84 @@ std::string listed(const std::vector<vision::Recognized>& seen) {
 
 SimWorld::SimWorld(const Domain& domain, WorldSpec spec)
     : domain_(domain), spec_(std::move(spec)), at_(spec_.robot_at.empty() ? domain.robot.home : spec_.robot_at),
-      rng_(spec_.seed), camera_(item_ids(domain)) {}
+      rng_(spec_.seed), camera_(item_ids(domain)) {
+  const FactBase statics = domain.static_facts();
+  facts_.assign(statics.facts().begin(), statics.facts().end());
+  for (const auto& f : spec_.facts)
+    if (std::find(facts_.begin(), facts_.end(), f) == facts_.end()) facts_.push_back(f);
+}
+
+FactBase SimWorld::true_knowledge() const {
+  FactBase kb;
+  for (const auto& f : facts_) kb.add(f);
+  kb.add(Term("robot_at", {Term(at_)}));
+  for (const auto& a : domain_.robot.arms) {
+    auto it = holding_.find(a);
+    if (it == holding_.end())
+      kb.add(Term("free", {Term(a)}));
+    else
+      kb.add(Term("holding", {Term(a), Term(it->second)}));
+  }
+  for (const auto& [loc, items] : spec_.contents)
+    for (const auto& i : items) kb.add(Term("believed_at", {Term(i), Term(loc)}));
+  return kb;
+}
+
+// The true facts perception can see from here (Domain::perceivable).
+std::vector<Term> SimWorld::facts_seen_here() const {
+  std::vector<Term> out;
+  for (const auto& f : facts_)
+    for (const auto& v : domain_.perceivable) {
+      Bindings b;
+      if (!match(v.pattern, f, b)) continue;
+      if (v.at) {
+        const Term* place = b.find(*v.at);
+        if (!place || place->str() != at_) continue;
+      }
+      out.push_back(f);
+      break;
+    }
+  return out;
+}
+
+SkillResult SimWorld::skill(const std::string& name, const std::vector<Term>& args) {
+  const Term skill(name, args);
+  log_.push_back(skill.str());
+  SkillResult r;
+  const PrimitiveSchema* prim = primitive_for_skill(domain_, skill);
+  Bindings b;
+  if (!prim || !match(prim->skill, skill, b)) {
+    r.failure = FailureKind::kOther;
+    r.detail = "no primitive of the domain is performed by the skill " + skill.str();
+    return r;
+  }
+  FailureKind k{};
+  if (injected(name, args.empty() ? "" : args[0].str(), k)) {
+    r.failure = k;
+    r.detail = skill.str() + " failed (injected)";
+    return r;
+  }
+  const auto applied = primitive_applies(*prim, true_knowledge(), b, at_);
+  if (!applied) {
+    r.failure = FailureKind::kOther;
+    r.detail = skill.str() + " cannot be done here: the preconditions of " + prim->name + " do not hold at " + at_;
+    return r;
+  }
+  double p = prim->success.constant > 0 ? prim->success.constant : 1.0;
+  if (!prim->success.attribute.empty())
+    if (const Term* of = applied->find(prim->success.of))
+      if (const Item* it = domain_.item(of->str()))
+        p = it->attributes.count(prim->success.attribute) ? it->attributes.at(prim->success.attribute)
+                                                           : prim->success.fallback;
+  if (!draw(p)) {
+    r.failure = FailureKind::kOther;
+    r.detail = skill.str() + " did not work this time";
+    return r;
+  }
+  r.observed = apply_effects(*prim, *applied, facts_).added;
+  r.detail = r.observed.empty() ? skill.str() + " done" : skill.str() + " done: " + r.observed.front().str();
+  return r;
+}
 
 bool SimWorld::draw(double p) {
   if (!spec_.seeded_outcomes) return true;
@@ -174,20 +271,22 @@ SearchResult SimWorld::search(const std::string& item) {
   const bool blind = failed && k == FailureKind::kNothingSeen;
   recognized_ = camera_.look(contents(at_), spec_.seed * 0x9e3779b97f4a7c15ull + ++looks_, blind, at_);
   for (const auto& s : recognized_) r.seen.push_back(s.item);
+  if (!blind) r.facts = facts_seen_here();
   const std::string recognized = recognized_.empty() ? "" : " (recognized " + listed(recognized_) + ")";
   if (failed && !blind) {
     r.failure = k;
     r.detail = "the camera failed" + recognized;
     return r;
   }
-  if (r.seen.empty()) {
+  if (r.seen.empty() && r.facts.empty()) {
     r.failure = FailureKind::kNothingSeen;
     r.detail = blind ? "the camera failed: a dark frame" : "nothing is seen at " + at_;
   } else if (!item.empty() && std::find(r.seen.begin(), r.seen.end(), item) == r.seen.end()) {
     r.failure = FailureKind::kNotFound;
     r.detail = item + " is not at " + at_ + recognized;
   } else {
-    r.detail = "recognized " + listed(recognized_);
+    r.detail = recognized_.empty() ? "seen" : "recognized " + listed(recognized_);
+    for (const auto& f : r.facts) r.detail += (r.detail == "seen" ? " " : ", ") + f.str();
   }
   return r;
 }
@@ -210,6 +309,12 @@ RobotResult SimWorld::grasp(const std::string& item) {
   if (const Item* it = domain_.item(item); it && it->attributes.count("grasp_success"))
     p = it->attributes.at("grasp_success");
   if (!draw(p)) return {FailureKind::kNotGrasped, item + " slipped", ""};
+  // The rest of what taking it changes, in the domain's words (the broom no longer stored).
+  if (const PrimitiveSchema* prim = primitive_for_skill(domain_, Term("grasp", {Term(item)}))) {
+    Bindings b;
+    if (match(prim->skill, Term("grasp", {Term(item)}), b))
+      if (auto applied = primitive_applies(*prim, true_knowledge(), b, at_)) apply_effects(*prim, *applied, facts_);
+  }
   take(item);
   holding_[arm] = item;
   return {FailureKind::kNone, "", arm};
@@ -221,6 +326,12 @@ RobotResult SimWorld::release(const std::string& item) {
   if (it == holding_.end()) return {FailureKind::kOther, item + " is not held", ""};
   FailureKind k{};
   if (injected("release", item, k)) return {k, item + " could not be put down", ""};
+  // What putting it down changes besides where it is (delivered(soda,customer)).
+  if (const PrimitiveSchema* prim = primitive_for_skill(domain_, Term("release", {Term(item)}))) {
+    Bindings b;
+    if (match(prim->skill, Term("release", {Term(item)}), b))
+      if (auto applied = primitive_applies(*prim, true_knowledge(), b, at_)) apply_effects(*prim, *applied, facts_);
+  }
   holding_.erase(it);
   spec_.contents[at_].push_back(item);
   return {};

@@ -30,6 +30,10 @@ struct WorldSpec {
   std::map<std::string, std::vector<std::string>> contents;  // location -> items, in order
   // What the human assistant says he placed (not the truth): the robot's starting beliefs.
   std::vector<Placement> report;
+  // The rest of the true world as facts (puddle(door), leaking(pipe)), besides the domain's
+  // static facts; and what the robot knows at the start beyond the report (weather(dry)).
+  std::vector<Term> facts;
+  std::vector<Term> known;
   bool seeded_outcomes = false;  // false: every move and grasp succeeds
   std::uint64_t seed = 1;
 };
@@ -37,8 +41,10 @@ struct WorldSpec {
 // World files (robot/sim/worlds/*.json):
 //   { "robot": {"at": "customer"}, "contents": {"shelf1": ["soup","beer"], ...},
 //     "report": [{"item": "soda", "at": "shelf1"}, ...],
+//     "facts": ["puddle(door)"], "known": ["weather(dry)"],
 //     "outcomes": "certain" | "seeded", "seed": 7 }
-// Every id must be one the domain knows; an item may be in one place only.
+// Every id must be one the domain knows; an item may be in one place only; every fact is
+// ground and of a predicate the domain speaks of (Domain::predicates).
 Result<WorldSpec> parse_world(const nlohmann::json& j, const Domain& domain, const std::string& source);
 Result<WorldSpec> load_world_file(const std::string& path, const Domain& domain);
 
@@ -59,6 +65,14 @@ class SimWorld : public RobotPort {
   SearchResult search(const std::string& item) override;
   RobotResult grasp(const std::string& item) override;
   RobotResult release(const std::string& item) override;
+  // A domain skill: the primitive the domain performs with it (primitive_for_skill) changes
+  // the true facts by its add and delete lists when its preconditions hold in the true world
+  // (with the domain's success probability when outcomes are seeded); what it added is
+  // reported as observed. The true world the preconditions read: the domain's static facts and
+  // the world's facts as changed so far, robot_at(L), holding(A,I) and free(A), and
+  // believed_at(I,L) for every item truly at L (the truth, in the words the domain's
+  // primitives use for where items are).
+  SkillResult skill(const std::string& name, const std::vector<Term>& args) override;
   RobotResult say(const std::string& text) override;
   RobotResult face(Emotion emotion, double intensity) override;
   ListenResult listen() override;
@@ -74,6 +88,9 @@ class SimWorld : public RobotPort {
   const std::string& robot_at() const { return at_; }
   const std::map<std::string, std::string>& holding() const { return holding_; }
   std::vector<std::string> contents(const std::string& location) const;
+  // The true facts besides items at places: the domain's static facts and the world's, as the
+  // robot's skills have changed them.
+  const std::vector<Term>& facts() const { return facts_; }
   const std::vector<std::string>& log() const { return log_; }      // commands, e.g. move(shelf1)
   const std::vector<std::string>& said() const { return said_; }
   const std::vector<std::pair<Emotion, double>>& faces() const { return faces_; }
@@ -91,11 +108,14 @@ class SimWorld : public RobotPort {
   bool injected(const std::string& command, const std::string& arg, FailureKind& kind);
   bool draw(double p);  // true with probability p (always, with certain outcomes)
   void take(const std::string& item);
+  FactBase true_knowledge() const;
+  std::vector<Term> facts_seen_here() const;
 
   const Domain& domain_;
   WorldSpec spec_;
   std::string at_;
   std::map<std::string, std::string> holding_;  // arm -> item
+  std::vector<Term> facts_;
   std::mt19937_64 rng_;
   std::vector<Injection> injections_;
   std::deque<InputEvent> heard_;
