@@ -43,6 +43,10 @@ class StateReader {
         s.facts.push_back(fact(list[i], pointer_join("/facts", i)));
       }
     }
+    if (j.contains("retracted")) {
+      const json& list = j["retracted"];
+      for (std::size_t i = 0; i < list.size(); ++i) s.retracted.push_back(fact(list[i], pointer_join("/retracted", i)));
+    }
     return s;
   }
 
@@ -172,7 +176,7 @@ nlohmann::json state_to_json(const WorldState& state) {
   }
   json requests = json::array();
   for (const auto& r : state.requests) requests.push_back(r);
-  return {
+  json out = {
       {"robot", {{"at", state.robot_at}, {"holding", std::move(holding)}}},
       {"report", placements_to_json(state.report)},
       {"beliefs", placements_to_json(state.beliefs)},
@@ -180,6 +184,8 @@ nlohmann::json state_to_json(const WorldState& state) {
       {"requests", std::move(requests)},
       {"facts", terms_to_json(state.facts)},
   };
+  if (!state.retracted.empty()) out["retracted"] = terms_to_json(state.retracted);
+  return out;
 }
 
 }  // namespace situate

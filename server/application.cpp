@@ -82,6 +82,7 @@ struct Application::Worker final : EventSink {
     robot.reset();
     WorldState initial;
     initial.report = spec.report;  // what the assistant says he placed: the starting beliefs
+    initial.facts = spec.known;    // and what else the robot knows at the start
     if (app.settings_.outside_robot) {
       world.reset();
       robot = std::make_unique<ListeningRobot>(*app.settings_.outside_robot);
@@ -193,7 +194,15 @@ struct Application::Worker final : EventSink {
       s["world"] = world_name;
 
       w = {{"believed", s["beliefs"]}, {"observed", s["observations"]}, {"world", world_name}};
+      json believed_facts = json::array();
+      for (const auto& f : st.facts) believed_facts.push_back(f.str());
+      w["believed_facts"] = std::move(believed_facts);
       if (world) {  // the simulated world in process: its truth is known
+        const FactBase statics = app.domain_.static_facts();
+        json true_facts = json::array();
+        for (const auto& f : world->facts())
+          if (!statics.contains(f)) true_facts.push_back(f.str());
+        w["true_facts"] = std::move(true_facts);
         json truth = json::object();
         for (const auto& l : app.domain_.locations) truth[l.id] = world->contents(l.id);
         json holding = json::object();

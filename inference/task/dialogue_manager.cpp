@@ -386,6 +386,19 @@ DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Ter
   return Outcome{FailureKind::kOther, failed(FailureKind::kOther), "unknown skill " + skill.str()};
 }
 
+// The diagnosis is accepted: the beliefs become the hypothesized world. In a domain whose
+// observations are facts (no items on places: the puddle) the facts the hypothesis produces are
+// believed too (a broken pipe leaks).
+void DialogueManager::accept(const DiagnosisResult& d) {
+  const auto world = hypothesized_world(domain_, state_, d);  // before the beliefs change
+  state_.beliefs.clear();
+  for (const auto& [item, loc] : world) state_.beliefs.push_back({item, loc});
+  if (domain_.diagnosis.observes) return;
+  for (const auto& a : d.best.actions)
+    for (const auto& f : a.produces)
+      if (f.is_ground()) know(f);
+}
+
 CycleOptions DialogueManager::cycle_options(int cycle_number) const {
   CycleOptions co = options_.cycle;
   co.cycle_number = cycle_number;
@@ -416,9 +429,7 @@ DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const S
     ++total_cycles_;
     DiagnosisResult d = diagnose(domain_, state_, with_stop(co.diagnosis));
     if (!d.found) return no("no diagnosis explains what is seen: " + d.problem);
-    const auto world = hypothesized_world(domain_, state_, d);
-    state_.beliefs.clear();
-    for (const auto& [item, loc] : world) state_.beliefs.push_back({item, loc});
+    accept(d);
     std::vector<Term> actions;
     for (const auto& a : d.best.actions) actions.push_back(a.action);
     diagnosed_ = std::move(d);
@@ -461,11 +472,7 @@ DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const S
   if (!r.stopped.empty()) why = "the inference cycle stopped: " + r.stopped;
   else if (!r.diagnosis.found) why = "no diagnosis explains what is seen: " + r.diagnosis.problem;
   else if (!r.decision.chosen.empty() && !r.planning.found) why = "no plan achieves the decision: " + r.planning.problem;
-  if (why.empty()) {
-    const auto world = hypothesized_world(domain_, state_, r.diagnosis);
-    state_.beliefs.clear();
-    for (const auto& [item, loc] : world) state_.beliefs.push_back({item, loc});
-  }
+  if (why.empty()) accept(r.diagnosis);
   const std::vector<GoalAction> chosen = r.decision.chosen;
   PlanningResult p = r.planning;
   sink_.on_cycle({1, f.task->id, f.at->id, "infer in " + f.task->id + "/" + f.at->id, std::move(r)});
@@ -619,10 +626,7 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
     if (no_hope.empty() && !r.planning.found) no_hope = "no plan achieves the decision: " + r.planning.problem;
   }
   if (no_hope.empty()) {
-    // The diagnosis is accepted: the beliefs become the hypothesized world.
-    const auto world = hypothesized_world(domain_, state_, r.diagnosis);  // before the beliefs change
-    state_.beliefs.clear();
-    for (const auto& [item, loc] : world) state_.beliefs.push_back({item, loc});
+    accept(r.diagnosis);
     diagnosed_ = r.diagnosis;
     decided_ = r.decision.chosen;
     plan_ = r.planning.plan.steps;

@@ -132,6 +132,7 @@ class DialogueManager {
   Outcome run_inference(const Term& command, const Situation* in);
   Outcome execute_plan(PlanningResult p, const std::vector<GoalAction>& goals, std::string why);
   CycleOptions cycle_options(int cycle_number) const;
+  void accept(const DiagnosisResult& d);
   void conclude(const Outcome& o);
   bool try_arcs(Frame& f, const Term& event, const std::string& why);
   void take_arc(Frame& f, const Arc& arc, Bindings b, const Term& event, const std::string& why);

@@ -62,6 +62,35 @@ struct SimRun {
   }
 };
 
+// A dialogue manager on any shipped domain's task against a simulated world: the robot starts
+// with what the world file says it knows (its report and its known facts), as the server does.
+struct DomainRun {
+  Domain domain;
+  TaskStructure task;
+  sim::WorldSpec spec;
+  sim::SimWorld world;
+  RecordingSink sink;
+  DialogueManager dm;
+
+  static TaskStructure load_task(const std::string& path) {
+    auto t = load_task_file(source_path(path));
+    if (!t) throw std::runtime_error(t.error().str());
+    return std::move(t).value();
+  }
+  static WorldState initial(const sim::WorldSpec& w) {
+    WorldState s;
+    s.report = w.report;
+    s.facts = w.known;
+    return s;
+  }
+  DomainRun(const std::string& domain_name, const std::string& task_path, const std::string& world_file)
+      : domain(shipped_domain(domain_name)),
+        task(load_task(task_path)),
+        spec(shipped_world(world_file, domain)),
+        world(domain, spec),
+        dm(domain, task, world, sink, initial(spec)) {}
+};
+
 inline std::vector<std::string> situations(const RecordingSink& sink) {
   std::vector<std::string> out;
   for (const auto& s : sink.all<SituationEvent>()) out.push_back(s.task + "/" + s.situation);
