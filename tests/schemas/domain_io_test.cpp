@@ -570,3 +570,59 @@ TEST(DomainIo, PointerTokensAreEscaped) {
 
 }  // namespace
 }  // namespace situate
+
+namespace situate {
+namespace {
+
+// --- Skills, the catalogue and what perception sees ------------------------------------------
+
+TEST(DomainIo, PrimitivesNameTheirSkills) {
+  const auto d = load_domain_file(kSupermarket);
+  ASSERT_TRUE(d.ok()) << d.error().str();
+  EXPECT_EQ(d->primitive("move")->skill.str(), "navigate(L)");
+  EXPECT_EQ(d->primitive("search")->skill.str(), "perceive(I)");
+  EXPECT_EQ(d->catalogue, (std::vector<std::string>{"soda", "beer", "soup", "cereal", "biscuits"}));
+  const auto puddle = load_domain_file(std::string(SITUATE_SOURCE_DIR) + "/inference/domains/puddle/domain.json");
+  ASSERT_TRUE(puddle.ok()) << puddle.error().str();
+  EXPECT_EQ(puddle->primitive("sweep")->skill.str(), "sweep(P)");  // the default: its own name
+  EXPECT_EQ(puddle->primitive("take")->skill.str(), "grasp(X)");
+  EXPECT_TRUE(puddle->skill("sweep"));
+  EXPECT_TRUE(puddle->catalogue.empty());
+}
+
+TEST(DomainIo, AnUndeclaredSkillIsRefused) {
+  json j = supermarket();
+  j["planning"]["primitives"][2]["skill"] = "pinch(I)";
+  expect_fault(j, "/planning/primitives/2/skill", "do not declare 'pinch'");
+  j["skills"] = json::array({{{"name", "pinch"}, {"params", {"item"}}}});
+  EXPECT_TRUE(parse_domain(j, "domain.json").ok());
+}
+
+TEST(DomainIo, ASkillWithAnUnboundVariableIsRefused) {
+  json j = supermarket();
+  j["planning"]["primitives"][2]["skill"] = "grasp(Z)";
+  expect_fault(j, "/planning/primitives/2/skill", "variable 'Z'");
+}
+
+TEST(DomainIo, AUsualSkillNeedsNoDeclaration) {
+  json j = supermarket();
+  j["skills"] = json::array({{{"name", "grasp"}}});
+  expect_fault(j, "/skills/0/name", "usual skill");
+}
+
+TEST(DomainIo, TheCatalogueNamesItems) {
+  json j = supermarket();
+  j["catalogue"] = json::array({"soda", "caviar"});
+  expect_fault(j, "/catalogue/1", "caviar");
+  j["catalogue"] = json::array({"soda", "soda"});
+  expect_fault(j, "/catalogue", "uniqueness");  // the schema says so first
+}
+
+TEST(DomainIo, PerceivableFactsNameTheirPlaceVariable) {
+  json j = supermarket();
+  j["perceivable"] = json::array({{{"fact", "spill(P)"}, {"at", "Q"}}});
+  expect_fault(j, "/perceivable/0/at", "'Q' is not a variable");
+}
+
+}  // namespace
+}  // namespace situate
