@@ -1,7 +1,10 @@
 // Two pages: / (the operator dashboard) and /kiosk (the customer kiosk), served by
 // situate-server from dist/. `npm run dev` proxies the API to a server on :8080.
-import { resolve } from "node:path";
+// Vite 6 with Rollup: it runs on Debian 12's Node.js 18 (import.meta.dirname needs 20.11).
+import { fileURLToPath } from "node:url";
 import { defineConfig } from "vite";
+
+const here = (file: string) => fileURLToPath(new URL(file, import.meta.url));
 
 export default defineConfig({
   build: {
@@ -10,12 +13,10 @@ export default defineConfig({
     sourcemap: true,
     // Cytoscape is most of the dashboard's script; one file is fine for a page served locally.
     chunkSizeWarningLimit: 800,
-    rolldownOptions: {
-      // The plugin-timing report is noise on a shared build machine.
-      checks: { bundlerTimings: false },
+    rollupOptions: {
       input: {
-        dashboard: resolve(import.meta.dirname, "index.html"),
-        kiosk: resolve(import.meta.dirname, "kiosk.html"),
+        dashboard: here("index.html"),
+        kiosk: here("kiosk.html"),
       },
     },
   },
