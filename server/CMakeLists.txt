@@ -11,7 +11,7 @@ find_package(Boost 1.81 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(prometheus-cpp CONFIG REQUIRED)
 add_library(situate_service STATIC
-  api.cpp application.cpp auth.cpp config.cpp http_message.cpp metrics.cpp openapi.cpp paths.cpp sim_process.cpp stream_hub.cpp)
+  api.cpp application.cpp auth.cpp config.cpp domain_view.cpp http_message.cpp metrics.cpp openapi.cpp paths.cpp sim_process.cpp stream_hub.cpp)
 target_include_directories(situate_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(situate_service PRIVATE SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(situate_service

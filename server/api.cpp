@@ -354,6 +354,7 @@ HttpResponse Api::route(const HttpRequest& req, std::string& route_name) const {
     else if (r == "state") match = Match{"/api/v1/state", {"GET"}, Access::kOperator};
     else if (r == "task") match = Match{"/api/v1/task", {"GET"}, Access::kOperator};
     else if (r == "world") match = Match{"/api/v1/world", {"GET"}, Access::kOperator};
+    else if (r == "domain") match = Match{"/api/v1/domain", {"GET"}, Access::kAnyRole};
     else if (r == "orders") match = Match{"/api/v1/orders", {"GET", "POST"}, Access::kAnyRole};
     else if (r == "reports") match = Match{"/api/v1/reports", {"POST"}, Access::kOperator};
     else if (r == "speech") match = Match{"/api/v1/speech", {"POST"}, Access::kAnyRole};
@@ -446,6 +447,8 @@ HttpResponse Api::route(const HttpRequest& req, std::string& route_name) const {
   }
   if (r == "/api/v1/task") return json_response(app_.task_structure());
   if (r == "/api/v1/world") return json_response(app_.world());
+  // The kiosk reads it too: its buttons are the domain's catalogue.
+  if (r == "/api/v1/domain") return json_response(app_.domain());
 
   // ---- Orders.
   if (r == "/api/v1/orders" && m == "POST") {

@@ -13,6 +13,7 @@
 #include "schemas/json_io.hpp"
 #include "schemas/state_io.hpp"
 #include "schemas/task_io.hpp"
+#include "server/domain_view.hpp"
 #include "server/listening_robot.hpp"
 #include "server/metrics.hpp"
 #include "server/stream_hub.hpp"
@@ -233,6 +234,7 @@ Result<std::unique_ptr<Application>> Application::create(AppSettings settings, S
   auto domain = load_domain_file(app->settings_.domain_path);
   if (!domain) return domain.error();
   app->domain_ = std::move(domain).value();
+  app->domain_json_ = domain_view(app->domain_);
   auto task = load_task_file(app->settings_.task_path);
   if (!task) return task.error();
   app->task_ = std::move(task).value();
@@ -382,6 +384,8 @@ json Application::world() const {
   std::lock_guard lk(snap_mutex_);
   return world_;
 }
+
+json Application::domain() const { return domain_json_; }  // immutable: no lock
 
 // ---- Orders and reports ---------------------------------------------------------------------
 

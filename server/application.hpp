@@ -97,6 +97,7 @@ class Application final : public AppFacade {
   std::shared_ptr<const std::string> state_json() const override;
   nlohmann::json task_structure() const override;
   nlohmann::json world() const override;
+  nlohmann::json domain() const override;
   Outcome place_order(const std::string& item, const std::string& role, const std::string& client) override;
   Outcome get_order(std::int64_t id) override;
   Outcome list_orders(const std::string& status, int limit) override;
@@ -126,6 +127,7 @@ class Application final : public AppFacade {
   StreamHub& hub_;
   Metrics* metrics_;
   Domain domain_;        // immutable after create(): read by any thread
+  nlohmann::json domain_json_;  // domain_ for the pages, built once in create()
   TaskStructure task_;   // immutable after create()
   nlohmann::json task_json_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();

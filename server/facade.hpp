@@ -54,6 +54,10 @@ class AppFacade {
   virtual nlohmann::json task_structure() const = 0;
   // The world as believed, as observed and (simulated robot only) as it truly is.
   virtual nlohmann::json world() const = 0;
+  // The running domain as the pages show it (server/domain_view.hpp): places, categories,
+  // items with labels and the catalogue customers may order from. It never changes while
+  // the server runs.
+  virtual nlohmann::json domain() const = 0;
 
   // A customer's order, durable before it returns (202 after it, never before). `client` is
   // the role name that placed it, `client` the token's name. Unknown items: 400 with the

@@ -54,6 +54,17 @@ constexpr const char* kOpenApi = R"openapi({
         }
       }
     },
+    "/api/v1/domain": {
+      "get": {
+        "summary": "The running domain as the pages show it: its places, categories, items with human labels and the catalogue customers may order from (kiosk or operator)",
+        "responses": {
+          "200": { "description": "Domain", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Domain" } } } },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
+          "403": { "$ref": "#/components/responses/Forbidden" }
+        }
+      }
+    },
     "/api/v1/orders": {
       "post": {
         "summary": "Place an order (kiosk or operator); durable when acknowledged",
@@ -356,6 +367,30 @@ constexpr const char* kOpenApi = R"openapi({
           "observed": { "type": "array", "items": { "type": "object" } },
           "true": { "type": "object", "nullable": true, "additionalProperties": { "type": "array", "items": { "type": "string" } } },
           "robot_at": { "type": "string" }
+        }
+      },
+      "Domain": {
+        "type": "object", "required": ["name", "description", "home", "arms", "places", "categories", "items", "catalogue"],
+        "properties": {
+          "name": { "type": "string" }, "description": { "type": "string" },
+          "home": { "type": "string", "description": "the place where the robot starts and serves customers" },
+          "arms": { "type": "array", "items": { "type": "string" } },
+          "places": { "type": "array", "items": {
+            "type": "object", "required": ["id", "position"],
+            "properties": { "id": { "type": "string" },
+              "position": { "type": "array", "minItems": 2, "maxItems": 2, "items": { "type": "number" }, "description": "[x, y] in the map frame, metres" } } } },
+          "categories": { "type": "array", "items": {
+            "type": "object", "required": ["id", "place"],
+            "properties": { "id": { "type": "string" }, "place": { "type": "string", "description": "where items of the category belong" } } } },
+          "items": { "type": "array", "items": { "$ref": "#/components/schemas/DomainItem" } },
+          "catalogue": { "type": "array", "items": { "$ref": "#/components/schemas/DomainItem" }, "description": "what customers may order (POST /api/v1/orders refuses the rest)" }
+        }
+      },
+      "DomainItem": {
+        "type": "object", "required": ["id", "category", "label"],
+        "properties": {
+          "id": { "type": "string", "example": "tomato_soup" }, "category": { "type": "string" },
+          "label": { "type": "string", "description": "a person's label derived from the id", "example": "Tomato soup" }
         }
       },
       "OrderRequest": {

@@ -86,7 +86,8 @@ def test_roles(s):
                      ("GET", "/api/v1/cycles"), ("GET", "/api/v1/cycles/1"), ("GET", "/api/v1/help"),
                      ("POST", "/api/v1/reports"), ("POST", "/api/v1/help/1/answer"),
                      ("POST", "/api/v1/reset"), ("POST", "/api/v1/emergency-stop")]
-    routes = operator_only + [("GET", "/api/v1/orders"), ("POST", "/api/v1/orders"), ("GET", "/api/v1/orders/1")]
+    routes = operator_only + [("GET", "/api/v1/orders"), ("POST", "/api/v1/orders"), ("GET", "/api/v1/orders/1"),
+                              ("GET", "/api/v1/domain")]
     for i, (m, p) in enumerate(routes):
         st, j, _, r = s.request(m, p, body={} if m == "POST" else None)
         check(st == 401 and is_error(j, "unauthorized"), "%s %s without a token: 401 (got %d)" % (m, p, st))
@@ -104,6 +105,15 @@ def test_roles(s):
     st, j, _, _ = s.request("GET", "/api/v1/world", token=OPERATOR)
     check(st == 200 and "believed" in j and "observed" in j and j["true"]["shelf3"] == ["soda", "biscuits"],
           "world as believed, observed and true")
+    for token in (KIOSK, OPERATOR):
+        st, j, _, _ = s.request("GET", "/api/v1/domain", token=token)
+        check(st == 200 and j["name"] == "supermarket" and j["home"] == "customer"
+              and [p["id"] for p in j["places"]] == ["customer", "shelf1", "shelf2", "shelf3", "warehouse"]
+              and {"id": "soda", "category": "drinks", "label": "Soda"} in j["catalogue"]
+              and [i["id"] for i in j["catalogue"]] == [i["id"] for i in j["items"]],
+              "the domain as the pages read it (%s)" % ("kiosk" if token == KIOSK else "operator"))
+    st, j, _, r = s.request("POST", "/api/v1/domain", token=OPERATOR, body={})
+    check(st == 405 and is_error(j, "method_not_allowed") and r.getheader("Allow") == "GET", "POST /api/v1/domain: 405")
 
 
 def test_errors(s):

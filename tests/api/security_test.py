@@ -38,9 +38,10 @@ KIOSK = "sec-kiosk-M4t7wR1yN6"
 BAD = "sec-wrong-J5h2cV9bL3"
 SECRET = "SITUATE-SECRET-BESIDE-THE-WEB-ROOT"
 PUBLIC = {("GET", "/api/v1/health"), ("GET", "/api/v1/openapi.json"), ("GET", "/metrics")}
-# A kiosk's speech is an order in words (reports by speech are refused for it with 403).
+# A kiosk's speech is an order in words (reports by speech are refused for it with 403); the
+# domain gives the kiosk its catalogue.
 KIOSK_MAY = {("POST", "/api/v1/orders"), ("GET", "/api/v1/orders"), ("GET", "/api/v1/orders/{id}"),
-             ("POST", "/api/v1/speech")}
+             ("POST", "/api/v1/speech"), ("GET", "/api/v1/domain")}
 BODIES = {
     "/api/v1/orders": {"item": "soda"},
     "/api/v1/speech": {"text": "bring me a beer please"},

@@ -7,7 +7,7 @@
 //    (@seriousme/openapi-schema-validator), and every $ref in it resolves.
 // 2. Every endpoint is called, as the kiosk and as the operator, for its success and its error
 //    responses (400, 401, 403, 404, 405, 413), over the paper's run (an order to delivered, the
-//    cycles list and one cycle with its trees, help, state, world, task, health), and each
+//    cycles list and one cycle with its trees, help, state, world, task, domain, health), and each
 //    response body is validated with ajv against the schema the document gives for that path,
 //    method and status. A status the document does not list for the operation is a failure;
 //    so is a property the schema does not declare (the document must describe the real
@@ -218,7 +218,7 @@ async function run(s) {
   for (const p of ["/api/v1/health", "/api/v1/state", "/api/v1/task", "/api/v1/world", "/api/v1/orders",
     "/api/v1/orders/{id}", "/api/v1/reports", "/api/v1/cycles", "/api/v1/cycles/{id}", "/api/v1/help",
     "/api/v1/help/{id}/answer", "/api/v1/reset", "/api/v1/emergency-stop", "/api/v1/stream",
-    "/api/v1/openapi.json", "/metrics"]) {
+    "/api/v1/openapi.json", "/metrics", "/api/v1/domain"]) {
     check(p in doc.paths, `the document describes ${p}`);
   }
   // Each operation's response schemas compile.
@@ -244,7 +244,7 @@ async function run(s) {
     ["GET", "/api/v1/cycles"], ["GET", "/api/v1/cycles/{id}"], ["GET", "/api/v1/help"],
     ["POST", "/api/v1/reports"], ["POST", "/api/v1/help/{id}/answer"], ["POST", "/api/v1/reset"],
     ["POST", "/api/v1/emergency-stop"]];
-  const both = [["GET", "/api/v1/orders"], ["POST", "/api/v1/orders"], ["GET", "/api/v1/orders/{id}"]];
+  const both = [["GET", "/api/v1/orders"], ["POST", "/api/v1/orders"], ["GET", "/api/v1/orders/{id}"], ["GET", "/api/v1/domain"]];
   for (const [m, t] of [...operatorOnly, ...both]) {
     const url = t.replace("{id}", "1");
     const body = m === "POST" ? {} : undefined;
@@ -256,6 +256,8 @@ async function run(s) {
   }
   await expect(c, port, "GET", "/api/v1/state", "/api/v1/state", 403,
     { token: OPERATOR, headers: { Origin: "http://evil.example" } });
+  await expect(c, port, "GET", "/api/v1/domain", "/api/v1/domain", 403,
+    { token: KIOSK, headers: { Origin: "http://evil.example" } });
 
   // ---- 400, 404, 405, 413.
   await expect(c, port, "POST", "/api/v1/orders", "/api/v1/orders", 400, { token: KIOSK, raw: '{"item": "soda",\n oops}' });
@@ -288,6 +290,13 @@ async function run(s) {
   check(JSON.stringify(allow) === JSON.stringify(Object.keys(doc.paths["/api/v1/orders"]).sort()),
     `405's Allow (${allow}) names the methods the document gives /api/v1/orders`);
   await expect(c, port, "GET", "/api/v1/stream", "/api/v1/stream", 426, { token: OPERATOR });
+
+  // ---- The domain, as the kiosk and the dashboard read it.
+  for (const token of [KIOSK, OPERATOR]) {
+    const d = await expect(c, port, "GET", "/api/v1/domain", "/api/v1/domain", 200, { token });
+    check(JSON.stringify(d.json?.catalogue?.map((i) => i.id)) === JSON.stringify(["soda", "beer", "soup", "cereal", "biscuits"]),
+      `the supermarket's catalogue (got ${JSON.stringify(d.json?.catalogue)})`);
+  }
 
   // ---- The paper's run: the assistant's report, the kiosk's soda, to delivered.
   await expect(c, port, "GET", "/api/v1/state", "/api/v1/state", 200, { token: OPERATOR });

@@ -78,7 +78,7 @@ TEST_F(ApiTest, OpenApiIsServedAndNamesEveryRoute) {
   for (const char* p : {"/api/v1/health", "/api/v1/state", "/api/v1/orders", "/api/v1/orders/{id}", "/api/v1/reports",
                         "/api/v1/cycles", "/api/v1/cycles/{id}", "/api/v1/help", "/api/v1/help/{id}/answer",
                         "/api/v1/openapi.json", "/metrics", "/api/v1/stream", "/api/v1/task", "/api/v1/world",
-                        "/api/v1/reset", "/api/v1/emergency-stop"})
+                        "/api/v1/reset", "/api/v1/emergency-stop", "/api/v1/domain"})
     EXPECT_TRUE(doc["paths"].contains(p)) << p;
 }
 
@@ -122,7 +122,8 @@ TEST_F(ApiTest, MetricsLabelRoutesByTemplateNotPath) {
 }
 
 TEST_F(ApiTest, MissingTokenIs401) {
-  for (const char* t : {"/api/v1/state", "/api/v1/orders", "/api/v1/cycles", "/api/v1/help", "/api/v1/task", "/api/v1/world"}) {
+  for (const char* t : {"/api/v1/state", "/api/v1/orders", "/api/v1/cycles", "/api/v1/help", "/api/v1/task", "/api/v1/world",
+                        "/api/v1/domain"}) {
     const auto r = call("GET", t);
     EXPECT_EQ(r.status, 401) << t;
     expect_error_shape(r);
@@ -172,6 +173,30 @@ TEST_F(ApiTest, OperatorReadsState) {
 TEST_F(ApiTest, OperatorReadsTaskAndWorld) {
   EXPECT_EQ(body(call("GET", "/api/v1/task", kOperator))["current"]["situation"], "wait");
   EXPECT_TRUE(body(call("GET", "/api/v1/world", kOperator)).contains("believed"));
+}
+
+// The pages follow the domain: the kiosk reads its catalogue, the dashboard its places.
+TEST_F(ApiTest, KioskAndOperatorReadTheDomain) {
+  for (const char* token : {kKiosk, kOperator}) {
+    const auto r = call("GET", "/api/v1/domain", token);
+    ASSERT_EQ(r.status, 200) << token;
+    EXPECT_EQ(r.content_type, "application/json");
+    const json j = body(r);
+    EXPECT_EQ(j["home"], "till");
+    EXPECT_EQ(j["catalogue"][0]["label"], "Tomato soup");
+  }
+  EXPECT_EQ(call("GET", "/api/v1/domain", "not-a-token").status, 401);
+  const auto foreign = call("GET", "/api/v1/domain", kKiosk, "", {{"Origin", "http://evil.example"}});
+  EXPECT_EQ(foreign.status, 403);
+  EXPECT_EQ(code(foreign), "forbidden_origin");
+  const auto post = call("POST", "/api/v1/domain", kOperator, "{}");
+  EXPECT_EQ(post.status, 405);
+  expect_error_shape(post);
+  bool allow_get = false;
+  for (const auto& [k, v] : post.headers) allow_get = allow_get || (k == "Allow" && v == "GET");
+  EXPECT_TRUE(allow_get);
+  EXPECT_THAT(call("GET", "/metrics").body, HasSubstr("route=\"/api/v1/domain\""));
+  EXPECT_THAT(app_.calls, IsEmpty());  // a read of what never changes
 }
 
 TEST_F(ApiTest, KioskPlacesAnOrder) {

@@ -191,6 +191,21 @@ TEST_F(ApplicationTest, UnknownThingsAreRefused) {
   EXPECT_EQ(app_->reset("atlantis").status, 404);
 }
 
+// What the pages read: the supermarket's places, items and catalogue (every item: its
+// domain file lists none).
+TEST_F(ApplicationTest, TheDomainAsThePagesNeedIt) {
+  const json d = app_->domain();
+  EXPECT_EQ(d["name"], "supermarket");
+  EXPECT_EQ(d["home"], "customer");
+  EXPECT_EQ(d["arms"], json({"right", "left"}));
+  ASSERT_EQ(d["places"].size(), 5u);
+  EXPECT_EQ(d["places"][3], json({{"id", "shelf3"}, {"position", {3.0, 0.0}}}));
+  EXPECT_EQ(d["categories"][0], json({{"id", "drinks"}, {"place", "shelf1"}}));
+  ASSERT_EQ(d["items"].size(), 5u);
+  EXPECT_EQ(d["items"][0], json({{"id", "soda"}, {"category", "drinks"}, {"label", "Soda"}}));
+  EXPECT_EQ(d["catalogue"], d["items"]);
+}
+
 TEST_F(ApplicationTest, EmergencyStopHoldsTheRobot) {
   paper_report();
   ASSERT_TRUE(app_->wait_idle(5s));

@@ -23,6 +23,9 @@ class FakeFacade : public AppFacade {
   }
   nlohmann::json task_structure() const override { return {{"task", {{"main", "serve"}}}, {"current", {{"situation", "wait"}}}}; }
   nlohmann::json world() const override { return {{"believed", nlohmann::json::array()}, {"observed", nlohmann::json::array()}}; }
+  nlohmann::json domain() const override {
+    return {{"name", "corner-shop"}, {"home", "till"}, {"catalogue", {{{"id", "tomato_soup"}, {"category", "tins"}, {"label", "Tomato soup"}}}}};
+  }
   Outcome place_order(const std::string& item, const std::string& role, const std::string& client) override {
     calls.push_back("order " + item + " " + role + " " + client);
     if (item == "caviar") return Outcome::fail(400, "unknown_item", "no caviar", "/item");
