@@ -3,15 +3,19 @@
 //
 // usage: node --test web/tests/browser.test.mjs BIN_DIR SOURCE_DIR [SCREENSHOT_DIR]
 //
-// It signs in on the dashboard and reloads; orders the paper's soda from the kiosk and waits
-// for "delivered"; checks that the face went through surprise to happiness (every emotion the
-// page showed is recorded, not sampled on a timer); finds the paper's diagnosis on the chosen
-// path in the cycle viewer; resets to a world without soda, orders again and answers the
-// robot's help request with give_up; restarts the server and sees the stream come back.
+// It signs in on the dashboard and reloads; orders the paper's soda from a kiosk whose buttons
+// are the domain's catalogue (GET /api/v1/domain) and waits for "delivered"; checks that the
+// face went through surprise to happiness (every emotion the page showed is recorded, not
+// sampled on a timer); finds the paper's diagnosis on the chosen path in the cycle viewer;
+// resets to a world without soda, orders again and answers the robot's help request with
+// give_up; restarts the server and sees the stream come back. Then a second server runs a
+// store made by situate-generate, with items and places the paper does not have: its kiosk
+// shows exactly that domain's catalogue and orders one of them, and with an empty catalogue
+// the kiosk says nothing can be ordered.
 // Screenshots of each page go to SCREENSHOT_DIR (default BIN_DIR/../web-screenshots).
 import assert from "node:assert/strict";
-import { spawn } from "node:child_process";
-import { copyFileSync, existsSync, mkdirSync, mkdtempSync, rmSync, writeFileSync } from "node:fs";
+import { execFileSync, spawn } from "node:child_process";
+import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join, resolve } from "node:path";
 import { after, before, test } from "node:test";
@@ -21,10 +25,12 @@ import { chromium } from "playwright-core";
 const [bin_dir, source_dir, shots_arg] = process.argv.slice(2).filter((a) => !a.startsWith("--"));
 if (!bin_dir || !source_dir) throw new Error("usage: browser.test.mjs BIN_DIR SOURCE_DIR [SCREENSHOT_DIR]");
 const SERVER = resolve(bin_dir, "situate-server");
+const GENERATE = resolve(bin_dir, "situate-generate");
 const SOURCE = resolve(source_dir);
 const SHOTS = resolve(shots_arg ?? join(bin_dir, "..", "web-screenshots"));
 const OPERATOR = "browser-test-operator-token";
 const KIOSK = "browser-test-kiosk-token";
+const PAPER_ITEMS = ["soda", "beer", "soup", "cereal", "biscuits"];
 const PAPER_DIAGNOSIS = ["move(shelf3)", "place(biscuits)", "move(shelf2)", "misplace(soda)", "move(shelf1)", "place(beer)", "misplace(soup)"];
 const WAIT = { timeout: 60000 };
 
@@ -32,6 +38,7 @@ const tmp = mkdtempSync(join(tmpdir(), "situate-web-"));
 let server = null;
 let port = 0;
 let context = null;
+let store = null; // the second server, on a generated store: { proc, port }
 
 // ---- The server ---------------------------------------------------------------------------
 
@@ -67,15 +74,16 @@ function write_fixtures() {
   );
 }
 
-function start_server(at_port = 0) {
-  return new Promise((resolve_port, reject) => {
+// situate-server with `config` (a file) and `db`, on `at_port` (0: a free one): { proc, port }.
+function spawn_server(config, db, at_port = 0) {
+  return new Promise((resolve_server, reject) => {
     const env = {
       ...process.env,
       SITUATE_OPERATOR_TOKEN: OPERATOR,
       SITUATE_KIOSK_TOKEN: KIOSK,
       CYCLONEDDS_URI: process.env.CYCLONEDDS_URI ?? `file://${join(SOURCE, "deploy/cyclonedds-loopback.xml")}`,
     };
-    const args = ["--config", join(tmp, "config.json"), "--port", String(at_port), "--db", join(tmp, "web.db")];
+    const args = ["--config", config, "--port", String(at_port), "--db", db];
     const proc = spawn(SERVER, args, { cwd: tmp, env, stdio: ["ignore", "pipe", "pipe"] });
     let stderr = "";
     proc.stderr.on("data", (d) => (stderr += d));
@@ -83,20 +91,36 @@ function start_server(at_port = 0) {
     lines.once("line", (line) => {
       const m = /^listening on http:\/\/127\.0\.0\.1:(\d+)$/.exec(line.trim());
       if (!m) return reject(new Error(`unexpected first line ${JSON.stringify(line)}; stderr: ${stderr}`));
-      server = proc;
-      resolve_port(Number(m[1]));
+      resolve_server({ proc, port: Number(m[1]) });
     });
     proc.once("exit", (code) => reject(new Error(`situate-server exited with ${code} before listening; stderr: ${stderr}`)));
   });
 }
 
-function stop_server() {
+async function start_server(at_port = 0) {
+  const s = await spawn_server(join(tmp, "config.json"), join(tmp, "web.db"), at_port);
+  server = s.proc;
+  return s.port;
+}
+
+function stop(proc) {
   return new Promise((done) => {
-    if (!server || server.exitCode !== null) return done();
-    server.once("exit", () => done());
-    server.kill("SIGTERM");
+    if (!proc || proc.exitCode !== null) return done();
+    proc.once("exit", () => done());
+    proc.kill("SIGTERM");
   });
 }
+const stop_server = () => stop(server);
+
+// A GET of the API with a token, parsed.
+async function api_get(at_port, token, path) {
+  const r = await fetch(`http://127.0.0.1:${at_port}${path}`, { headers: { Authorization: `Bearer ${token}` } });
+  assert.equal(r.status, 200, `GET ${path}`);
+  return r.json();
+}
+
+// The kiosk's buttons as [item, label], in the page's order.
+const kiosk_buttons = (page) => page.locator(".items .item").evaluateAll((bs) => bs.map((b) => [b.getAttribute("data-item"), b.textContent.trim()]));
 
 const base = () => `http://127.0.0.1:${port}`;
 
@@ -145,10 +169,11 @@ before(async () => {
 
 after(async () => {
   // How the pages looked at the end, pass or fail: the first thing to look at when one fails.
-  for (const [page, name] of [[dash, "99-dashboard-at-end"], [kiosk, "99-kiosk-at-end"]])
+  for (const [page, name] of [[dash, "99-dashboard-at-end"], [kiosk, "99-kiosk-at-end"], [store_kiosk, "99-store-kiosk-at-end"]])
     if (page && !page.isClosed()) await shot(page, name).catch(() => {});
   await context?.close();
   await stop_server();
+  await stop(store?.proc);
   rmSync(tmp, { recursive: true, force: true });
 });
 
@@ -156,6 +181,7 @@ after(async () => {
 
 let dash = null;
 let kiosk = null;
+let store_kiosk = null;
 
 test("the server serves both pages with the right types and caching", async () => {
   const root = await fetch(`${base()}/`);
@@ -205,10 +231,19 @@ test("the kiosk orders the paper's soda and follows it to delivered", async () =
   await kiosk.click(".setup button[type=submit]");
   await kiosk.locator(".item[data-item=soda]").waitFor(WAIT);
   await shot(kiosk, "02-kiosk-menu");
-  // An item the store does not carry is refused in plain words.
+  // One button per item of the domain's catalogue, in its order, with its label.
+  const domain = await api_get(port, KIOSK, "/api/v1/domain");
+  assert.deepEqual(domain.catalogue.map((i) => i.id), PAPER_ITEMS);
+  assert.deepEqual(await kiosk_buttons(kiosk), domain.catalogue.map((i) => [i.id, i.label]));
+  // Items of one category look alike: the same colour.
+  const tint = (item) => kiosk.getAttribute(`.item[data-item=${item}]`, "style");
+  assert.equal(await tint("soda"), await tint("beer"));
+  // An item the store does not carry is refused in plain words that name what it does.
   await kiosk.fill(".typed input", "caviar");
   await kiosk.click(".typed button[type=submit]");
-  await kiosk.locator(".menu .error", { hasText: "we do not have" }).waitFor(WAIT);
+  const refusal = kiosk.locator(".menu .error", { hasText: "we do not have" });
+  await refusal.waitFor(WAIT);
+  assert.match(await refusal.textContent(), /You can order Soda, Beer, Soup, Cereal or Biscuits\./);
   await kiosk.click(".item[data-item=soda]");
   await kiosk.locator(".status[data-status=delivered]").waitFor(WAIT);
   assert.match(await kiosk.textContent(".status-title"), /Here you are/);
@@ -300,4 +335,96 @@ test("the stream reconnects by itself after the server restarts", async () => {
   port = await start_server(port);
   await dash.locator(".conn[data-state=live]").waitFor(WAIT);
   assert.equal(await dash.locator(".login-card").count(), 0);
+});
+
+// ---- A store the paper does not have ----------------------------------------------------------
+
+// situate-generate's store (shelf1..shelf4, item1..item6), whose catalogue leaves its last item
+// out, and a world with every item on its category's shelf (the world file names only the
+// domain's ids).
+function write_store(dir, catalogue) {
+  mkdirSync(dir, { recursive: true });
+  execFileSync(GENERATE, ["--shelves", "4", "--items", "6", "--misplaced", "1", "--requests", "1", "--seed", "3",
+    "--out", dir, "--template", join(SOURCE, "inference/domains/supermarket/domain.json")], { stdio: "pipe" });
+  const domain = JSON.parse(readFileSync(join(dir, "domain.json"), "utf8"));
+  domain.catalogue = catalogue(domain.items.map((i) => i.id));
+  writeFileSync(join(dir, "domain.json"), JSON.stringify(domain, null, 2));
+  const home = Object.fromEntries(domain.categories.map((c) => [c.id, c.location]));
+  const contents = Object.fromEntries(domain.locations.map((l) => [l.id, []]));
+  for (const i of domain.items) contents[home[i.category]].push(i.id);
+  const report = domain.items.map((i) => ({ item: i.id, at: home[i.category] }));
+  writeFileSync(join(dir, "world.json"), JSON.stringify({ robot: { at: domain.robot.home }, contents, report, outcomes: "certain" }));
+  writeFileSync(join(dir, "config.json"), JSON.stringify({
+    web_root: join(SOURCE, "web/dist"),
+    domain: join(dir, "domain.json"),
+    world: join(dir, "world.json"),
+    step_delay_ms: 0,
+  }));
+  return domain;
+}
+
+let store_domain = null;
+const store_dir = () => join(tmp, "store");
+
+test("a generated store's kiosk shows exactly its catalogue and orders an item the paper does not have", async () => {
+  store_domain = write_store(store_dir(), (items) => items.slice(0, -1));
+  store = await spawn_server(join(store_dir(), "config.json"), join(store_dir(), "store.db"));
+  const domain = await api_get(store.port, KIOSK, "/api/v1/domain");
+  assert.deepEqual(domain.catalogue.map((i) => i.id), store_domain.catalogue);
+  assert.ok(domain.catalogue.every((i) => !PAPER_ITEMS.includes(i.id)), "none of the paper's items");
+
+  store_kiosk = await context.newPage();
+  await store_kiosk.setViewportSize({ width: 1100, height: 900 });
+  await store_kiosk.goto(`http://127.0.0.1:${store.port}/kiosk`);
+  await store_kiosk.locator(".setup").waitFor(WAIT); // another origin: the kiosk is set up again
+  await store_kiosk.fill(".setup input", KIOSK);
+  await store_kiosk.click(".setup button[type=submit]");
+  await store_kiosk.locator(".items .item").first().waitFor(WAIT);
+  assert.deepEqual(await kiosk_buttons(store_kiosk), domain.catalogue.map((i) => [i.id, i.label]));
+  await shot(store_kiosk, "09-store-kiosk-menu");
+
+  // The item left out of the catalogue is refused, and the kiosk says what can be ordered.
+  const left_out = store_domain.items.at(-1).id;
+  await store_kiosk.fill(".typed input", left_out);
+  await store_kiosk.click(".typed button[type=submit]");
+  const refusal = store_kiosk.locator(".menu .error", { hasText: "we do not have" });
+  await refusal.waitFor(WAIT);
+  const said = await refusal.textContent();
+  for (const i of domain.catalogue) assert.ok(said.includes(i.label), `the refusal names ${i.label}: ${said}`);
+
+  // An order of one of its items, typed by its label: 202, and followed to delivered.
+  const wanted = domain.catalogue[2];
+  const [placed] = await Promise.all([
+    store_kiosk.waitForResponse((r) => r.url().endsWith("/api/v1/orders") && r.request().method() === "POST"),
+    (async () => {
+      await store_kiosk.fill(".typed input", wanted.label.toUpperCase());
+      await store_kiosk.click(".typed button[type=submit]");
+    })(),
+  ]);
+  assert.equal(placed.status(), 202);
+  assert.equal((await placed.json()).item, wanted.id);
+  await store_kiosk.locator(`.status[data-item=${wanted.id}]`).waitFor(WAIT);
+  await store_kiosk.locator(".status[data-status=delivered]").waitFor(WAIT);
+  assert.match(await store_kiosk.textContent(".status-detail"), new RegExp(`your ${wanted.label.toLowerCase()}`));
+  await shot(store_kiosk, "10-store-kiosk-delivered");
+});
+
+test("with an empty catalogue the kiosk says nothing can be ordered", async () => {
+  await stop(store.proc);
+  const domain = JSON.parse(readFileSync(join(store_dir(), "domain.json"), "utf8"));
+  domain.catalogue = [];
+  writeFileSync(join(store_dir(), "domain.json"), JSON.stringify(domain));
+  store = await spawn_server(join(store_dir(), "config.json"), join(store_dir(), "store.db"), store.port);
+  await store_kiosk.evaluate(() => localStorage.removeItem("situate.kiosk_order"));
+  await store_kiosk.reload();
+  await store_kiosk.locator(".menu[data-catalogue=empty]", { hasText: "Nothing can be ordered here" }).waitFor(WAIT);
+  assert.equal(await store_kiosk.locator(".items .item, .typed").count(), 0, "no buttons and no typing");
+  await shot(store_kiosk, "12-store-kiosk-empty");
+  const r = await fetch(`http://127.0.0.1:${store.port}/api/v1/orders`, {
+    method: "POST",
+    headers: { Authorization: `Bearer ${KIOSK}`, "Content-Type": "application/json" },
+    body: JSON.stringify({ item: store_domain.items[0].id }),
+  });
+  assert.equal(r.status, 400, "the server refuses it too");
+  assert.equal((await r.json()).error.code, "unknown_item");
 });

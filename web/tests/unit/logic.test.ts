@@ -1,11 +1,13 @@
 // The pages' logic without a browser: reconnect backoff, the face's expressions, the tree
-// layout, the store's disagreements, help answers, the task graph's elements.
+// layout, the store's disagreements, help answers, the task graph's elements, and what the
+// pages make of the domain (labels, looks by category, typed items).
 import { describe, expect, test } from "vitest";
 import { backoff_ms, stream_url } from "../../src/stream";
 import { EMOTIONS, face_params, mix } from "../../src/face";
 import { layout_tree, format_value } from "../../src/tree";
 import { location_rows } from "../../src/store_view";
 import { help_answers, help_item } from "../../src/help";
+import { PALETTE, SHAPES, category_look, hash, label_of, list_in_words, place_ids, typed_item, unknown_item_message, type DomainView } from "../../src/domain";
 import { task_elements } from "../../src/task_graph";
 import { chosen_neighbourhood } from "../../src/cycle_view";
 import type { TreeNode } from "../../src/api";
@@ -112,6 +114,71 @@ describe("help", () => {
     expect(help_item("where(soda)")).toBe("soda");
     expect(help_answers("where(soda)", { true: { warehouse: [] } }, ["customer", "shelf1", "shelf2"])).toEqual(["at(soda,shelf1)", "at(soda,shelf2)", "at(soda,warehouse)", "give_up"]);
     expect(help_answers("something(else)", {}, ["shelf1"])).toEqual(["give_up"]);
+  });
+});
+
+// The paper's supermarket as GET /api/v1/domain gives it.
+const SUPERMARKET: DomainView = {
+  name: "supermarket",
+  description: "",
+  home: "customer",
+  arms: ["right", "left"],
+  places: ["customer", "shelf1", "shelf2", "shelf3", "warehouse"].map((id, i) => ({ id, position: [i, 0] as [number, number] })),
+  categories: [{ id: "drinks", place: "shelf1" }, { id: "food", place: "shelf2" }, { id: "bread", place: "shelf3" }],
+  items: [
+    { id: "soda", category: "drinks", label: "Soda" },
+    { id: "beer", category: "drinks", label: "Beer" },
+    { id: "soup", category: "food", label: "Soup" },
+  ],
+  catalogue: [
+    { id: "soda", category: "drinks", label: "Soda" },
+    { id: "soup", category: "food", label: "Soup" },
+  ],
+};
+
+describe("domain", () => {
+  test("labels: separators become spaces, the first letter a capital (as the server's)", () => {
+    expect(label_of("tomato_soup")).toBe("Tomato soup");
+    expect(label_of("soda")).toBe("Soda");
+    expect(label_of("item3")).toBe("Item3");
+    expect(label_of("shelf-2")).toBe("Shelf 2");
+    expect(label_of("oat__milk_")).toBe("Oat milk");
+    expect(label_of("")).toBe("");
+  });
+  test("the hash is FNV-1a: stable, 32 bits", () => {
+    expect(hash("")).toBe(0x811c9dc5);
+    expect(hash("a")).toBe(0xe40c292c);
+    expect(hash("foobar")).toBe(0xbf9cf968);
+  });
+  test("a category's look is the same every time, from the palette and the shapes", () => {
+    for (const c of ["drinks", "food", "bread", "category1", "category2", "tins"]) {
+      const look = category_look(c);
+      expect(look).toEqual(category_look(c));
+      expect(PALETTE).toContain(look.colour);
+      expect(SHAPES).toContain(look.shape);
+    }
+    // Many categories spread over the palette and the shapes, not onto one of each.
+    const looks = Array.from({ length: 40 }, (_, i) => category_look(`category${i + 1}`));
+    expect(new Set(looks.map((l) => l.colour)).size).toBeGreaterThan(5);
+    expect(new Set(looks.map((l) => l.shape)).size).toBeGreaterThan(3);
+  });
+  test("places in the domain's order; none before the domain is read", () => {
+    expect(place_ids(SUPERMARKET)).toEqual(["customer", "shelf1", "shelf2", "shelf3", "warehouse"]);
+    expect(place_ids(null)).toEqual([]);
+  });
+  test("a typed item: by id or label whatever the case; other words become an id", () => {
+    const catalogue = [...SUPERMARKET.catalogue, { id: "tomato_soup", category: "food", label: "Tomato soup" }];
+    expect(typed_item("  Soda ", catalogue)).toBe("soda");
+    expect(typed_item("TOMATO   soup", catalogue)).toBe("tomato_soup");
+    expect(typed_item("tomato_soup", catalogue)).toBe("tomato_soup");
+    expect(typed_item("Caviar Royal", catalogue)).toBe("caviar_royal");
+  });
+  test("an unknown item's message names what can be ordered", () => {
+    expect(unknown_item_message("caviar", SUPERMARKET.catalogue)).toBe("Sorry, we do not have “caviar”. You can order Soda or Soup.");
+    expect(unknown_item_message("caviar", [])).toBe("Sorry, we do not have “caviar”. Nothing can be ordered here.");
+    expect(list_in_words(["A"])).toBe("A");
+    expect(list_in_words(["A", "B", "C"])).toBe("A, B or C");
+    expect(list_in_words(["A", "B", "C", "D"], 2)).toBe("A, B and 2 more");
   });
 });
 
