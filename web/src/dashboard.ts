@@ -8,7 +8,8 @@ import { render_chart, type CycleSummary } from "./chart";
 import { render_cycle, type CycleDetail, type Stage } from "./cycle_view";
 import { $, clear, h } from "./dom";
 import { Face, is_emotion } from "./face";
-import { help_answers, help_item } from "./help";
+import { place_ids, type DomainView } from "./domain";
+import { answer_example, help_answers, help_question } from "./help";
 import { render_plan, render_store, type WorldView } from "./store_view";
 import { Stream, stream_url, type StreamEvent, type StreamStatus } from "./stream";
 import { TaskGraph, type TaskDocument } from "./task_graph";
@@ -27,12 +28,12 @@ interface State {
   error?: string;
 }
 
-const LOCATIONS = ["customer", "shelf1", "shelf2", "shelf3", "warehouse"];
 const ORDER_WORDS: Record<string, string> = { accepted: "accepted", in_progress: "on its way", delivered: "delivered", failed: "failed" };
 
 let token = load_token("operator");
 let stream: Stream | null = null;
 let world: WorldView = {};
+let domain: DomainView | null = null; // the running domain: the world view's places, the help answers
 let cycles: CycleSummary[] = [];
 let cycle: CycleDetail | null = null;
 let follow_latest = true;
@@ -57,7 +58,9 @@ const el = {
   conn: h("span", { class: "conn", "data-state": "connecting" }, "connecting"),
   run: h("span", { class: "meta" }),
   estop: h("button", { class: "estop", type: "button", "data-engaged": "false" }, "Emergency stop"),
-  world_input: h("input", { list: "worlds", value: "paper", "aria-label": "world to reset to", size: 10 }),
+  // The world to reset to: the running one until the operator types another.
+  world_input: h("input", { list: "worlds", "aria-label": "world to reset to", size: 10, oninput: () => (el.world_input.dataset.typed = "true") }),
+  worlds: h("datalist", { id: "worlds" }),
   reset: h("button", { type: "submit", class: "secondary" }, "Reset"),
   signout: h("button", { type: "button", class: "ghost" }, "Sign out"),
   emotion_name: h("div", { class: "emotion-name" }, "neutral"),
@@ -89,7 +92,7 @@ function layout(): void {
       el.conn,
       el.run,
       h("div", { class: "spacer" }),
-      h("form", { class: "reset-form", onsubmit: (e: Event) => (e.preventDefault(), void reset_world()) }, el.world_input, el.reset, h("datalist", { id: "worlds" }, h("option", { value: "paper" }))),
+      h("form", { class: "reset-form", onsubmit: (e: Event) => (e.preventDefault(), void reset_world()) }, el.world_input, el.reset, el.worlds),
       el.estop,
       el.signout,
     ),
@@ -175,7 +178,7 @@ async function get<T>(path: string): Promise<T | null> {
 const pending = new Set<string>();
 let refresh_timer: number | undefined;
 // Coalesces bursts of events (a run sends dozens in a few milliseconds) into one read each.
-function refresh(...what: ("state" | "world" | "task" | "orders" | "help" | "cycles")[]): void {
+function refresh(...what: ("domain" | "state" | "world" | "task" | "orders" | "help" | "cycles")[]): void {
   for (const w of what) pending.add(w);
   window.clearTimeout(refresh_timer);
   refresh_timer = window.setTimeout(run_refresh, 60);
@@ -185,6 +188,14 @@ async function run_refresh(): Promise<void> {
   const what = new Set(pending);
   pending.clear();
   const jobs: Promise<void>[] = [];
+  // The domain first: the world view and the help answers are laid out by its places.
+  if (what.has("domain")) {
+    const d = await get<DomainView>("/api/v1/domain");
+    if (d) {
+      domain = d;
+      show_world(world);
+    }
+  }
   if (what.has("state")) jobs.push(get<State>("/api/v1/state").then((s) => {
         if (s) show_state(s);
       }));
@@ -224,6 +235,10 @@ function set_face(emotion: Emotion, intensity: number, reason: string, gesture?:
 
 function show_state(s: State): void {
   el.run.textContent = `run ${s.run_id ?? "?"} · world ${s.world ?? "?"} · ${(s.status ?? "").replaceAll("_", " ")}`;
+  if (s.world) {
+    if (!el.world_input.dataset.typed) el.world_input.value = s.world;
+    if (![...el.worlds.children].some((o) => (o as HTMLOptionElement).value === s.world)) el.worlds.append(h("option", { value: s.world }));
+  }
   const engaged = !!s.emergency_stop;
   el.estop.dataset.engaged = String(engaged);
   el.estop.textContent = engaged ? "Release emergency stop" : "Emergency stop";
@@ -244,7 +259,7 @@ function show_state(s: State): void {
 
 function show_world(w: WorldView): void {
   world = w;
-  clear(el.store, render_store(w, LOCATIONS));
+  clear(el.store, render_store(w, place_ids(domain)));
 }
 
 function show_task(doc: TaskDocument, current: Where): void {
@@ -309,9 +324,8 @@ function close_help(): void {
 function open_help(x: HelpRecord): void {
   close_help();
   help_shown = x.id;
-  const item = help_item(x.question);
-  const choices = help_answers(x.question, world, LOCATIONS);
-  const free = h("input", { name: "answer", placeholder: "at(soda,shelf3) or give_up", "aria-label": "answer", value: choices[0] ?? "" });
+  const choices = help_answers(x.question, world, domain);
+  const free = h("input", { name: "answer", placeholder: answer_example(x.question, domain), "aria-label": "answer", value: choices[0] ?? "" });
   const error = h("p", { class: "error", role: "alert" });
   const send = async (answer: string) => {
     try {
@@ -330,7 +344,7 @@ function open_help(x: HelpRecord): void {
       "form",
       { method: "dialog", onsubmit: (e: Event) => (e.preventDefault(), void send(free.value.trim())) },
       h("h2", null, "The robot needs help"),
-      h("p", { class: "question" }, item ? `Where is the ${item}?` : "The robot asks:", " ", h("code", null, x.question)),
+      h("p", { class: "question" }, help_question(x.question, domain), " ", h("code", null, x.question)),
       h("p", { class: "muted" }, x.reason ?? ""),
       h(
         "div",
@@ -454,10 +468,12 @@ async function toggle_estop(): Promise<void> {
 }
 
 async function reset_world(): Promise<void> {
-  const w = el.world_input.value.trim() || "paper";
+  const typed = el.world_input.value.trim();
   try {
-    await call(token, "POST", "/api/v1/reset", { world: w });
-    toast(`Reset to the world ${w}.`);
+    // Nothing typed: the server's default world.
+    const r = await call<{ world: string }>(token, "POST", "/api/v1/reset", typed ? { world: typed } : {});
+    delete el.world_input.dataset.typed;
+    toast(`Reset to the world ${r.world}.`);
     el.activity.replaceChildren();
     refresh("state", "world", "task", "orders", "help", "cycles");
   } catch (err) {
@@ -476,9 +492,9 @@ function start(): void {
   stream?.close();
   stream = new Stream(stream_url(location, token), on_event, on_status, () => {
     streamed_emotion = streamed_situation = false;
-    refresh("state", "world", "task", "orders", "help", "cycles");
+    refresh("domain", "state", "world", "task", "orders", "help", "cycles"); // a restarted server may run another domain
   });
-  refresh("state", "world", "task", "orders", "help", "cycles");
+  refresh("domain", "state", "world", "task", "orders", "help", "cycles");
 }
 
 if (token) start();

@@ -1,6 +1,7 @@
-// The store as the robot knows it: per location what it believes, what it last saw and (with
-// the simulated robot) what is really there; where belief and sight disagree; where the robot
-// is and what each arm holds.
+// The world as the robot knows it: per place what it believes, what it last saw and (with the
+// simulated robot) what is really there; where belief and sight disagree; where the robot is
+// and what each arm holds; and the world's facts (puddle(door)) when the world has them. The
+// places are the domain's (GET /api/v1/domain), in its order.
 import { h } from "./dom";
 
 export interface WorldView {
@@ -10,6 +11,9 @@ export interface WorldView {
   robot_at?: string;
   holding?: Record<string, string>;
   world?: string;
+  facts?: string[]; // the world's facts as terms, e.g. puddle(door)
+  believed_facts?: string[]; // what the robot believes of them
+  true_facts?: string[]; // what is really so (the simulated robot)
 }
 
 export interface LocationRow {
@@ -19,9 +23,57 @@ export interface LocationRow {
   truth: string[] | null; // null: not known (a real robot)
   missing: string[]; // believed here, not seen when looked
   unexpected: string[]; // seen here, not believed
+  facts: string[]; // facts of any list that name this place, e.g. puddle(door) for door
 }
 
-// One row per location, in a stable order: the ones given first (the domain's), then the rest.
+// The arguments of a term, at its top level: "at(a,f(b,c))" -> ["a", "f(b,c)"]; none for an atom.
+export function term_args(term: string): string[] {
+  const open = term.indexOf("(");
+  if (open < 0 || !term.endsWith(")")) return [];
+  const args: string[] = [];
+  let depth = 0;
+  let start = open + 1;
+  for (let i = start; i < term.length - 1; i++) {
+    const c = term[i];
+    if (c === "(" || c === "[") depth++;
+    else if (c === ")" || c === "]") depth--;
+    else if (c === "," && depth === 0) {
+      args.push(term.slice(start, i).trim());
+      start = i + 1;
+    }
+  }
+  args.push(term.slice(start, term.length - 1).trim());
+  return args.filter((a) => a.length > 0);
+}
+
+export interface FactList {
+  key: "facts" | "believed_facts" | "true_facts";
+  title: string;
+  facts: string[];
+  marks: Record<string, string>; // fact -> why it is marked
+}
+
+// The fact lists the world carries, in a fixed order; a believed fact that is not true, and a
+// true fact the robot does not believe, are marked when both lists are there.
+export function fact_lists(w: WorldView): FactList[] {
+  const out: FactList[] = [];
+  const believed = Array.isArray(w.believed_facts) ? w.believed_facts : null;
+  const truth = Array.isArray(w.true_facts) ? w.true_facts : null;
+  if (Array.isArray(w.facts)) out.push({ key: "facts", title: "facts", facts: w.facts, marks: {} });
+  if (believed) {
+    const marks: Record<string, string> = {};
+    if (truth) for (const f of believed) if (!truth.includes(f)) marks[f] = "missing";
+    out.push({ key: "believed_facts", title: "believed facts", facts: believed, marks });
+  }
+  if (truth) {
+    const marks: Record<string, string> = {};
+    if (believed) for (const f of truth) if (!believed.includes(f)) marks[f] = "unexpected";
+    out.push({ key: "true_facts", title: "true facts", facts: truth, marks });
+  }
+  return out;
+}
+
+// One row per place, in a stable order: the ones given first (the domain's), then the rest.
 export function location_rows(w: WorldView, order: string[] = []): LocationRow[] {
   const names = new Set<string>(order);
   for (const b of w.believed ?? []) names.add(b.at);
@@ -30,6 +82,7 @@ export function location_rows(w: WorldView, order: string[] = []): LocationRow[]
   if (w.robot_at) names.add(w.robot_at);
   const last_seen = new Map<string, string[]>();
   for (const o of w.observed ?? []) last_seen.set(o.at, o.seen); // later observations win
+  const all_facts = [...new Set(fact_lists(w).flatMap((l) => l.facts))];
   return [...names].map((location) => {
     const believed = (w.believed ?? []).filter((b) => b.at === location).map((b) => b.item);
     const observed = last_seen.get(location) ?? null;
@@ -40,6 +93,7 @@ export function location_rows(w: WorldView, order: string[] = []): LocationRow[]
       truth: w.true ? (w.true[location] ?? []) : null,
       missing: observed ? believed.filter((i) => !observed.includes(i)) : [],
       unexpected: observed ? observed.filter((i) => !believed.includes(i)) : [],
+      facts: all_facts.filter((f) => term_args(f).includes(location)),
     };
   });
 }
@@ -53,6 +107,7 @@ const chips = (items: string[] | null, marks: Record<string, string> = {}, empty
 
 export function render_store(w: WorldView, order: string[]): HTMLElement {
   const rows = location_rows(w, order);
+  const lists = fact_lists(w);
   const arms = { right: "", left: "", ...(w.holding ?? {}) };
   return h(
     "div",
@@ -78,8 +133,8 @@ export function render_store(w: WorldView, order: string[]): HTMLElement {
     ),
     h(
       "table",
-      { class: "shelves" },
-      h("thead", null, h("tr", null, h("th", null, "location"), h("th", null, "believed"), h("th", null, "last seen"), w.true ? h("th", null, "truly there") : null)),
+      { class: "places" },
+      h("thead", null, h("tr", null, h("th", null, "place"), h("th", null, "believed"), h("th", null, "last seen"), w.true ? h("th", null, "truly there") : null, lists.length ? h("th", null, "facts") : null)),
       h(
         "tbody",
         null,
@@ -96,10 +151,20 @@ export function render_store(w: WorldView, order: string[]): HTMLElement {
             h("td", null, chips(r.believed, bm, "nothing")),
             h("td", null, chips(r.observed, om)),
             w.true ? h("td", null, chips(r.truth)) : null,
+            lists.length ? h("td", { class: "row-facts" }, chips(r.facts, {}, "")) : null,
           );
         }),
       ),
     ),
+    lists.length
+      ? h(
+          "div",
+          { class: "world-facts" },
+          lists.map((l) =>
+            h("div", { class: "fact-list", "data-facts": l.key }, h("h4", null, l.title), h("div", null, chips(l.facts, l.marks, "none"))),
+          ),
+        )
+      : null,
   );
 }
 

@@ -10,8 +10,8 @@
 // resets to a world without soda, orders again and answers the robot's help request with
 // give_up; restarts the server and sees the stream come back. Then a second server runs a
 // store made by situate-generate, with items and places the paper does not have: its kiosk
-// shows exactly that domain's catalogue and orders one of them, and with an empty catalogue
-// the kiosk says nothing can be ordered.
+// shows exactly that domain's catalogue and orders one of them, its dashboard lays out its
+// places, and with an empty catalogue the kiosk says nothing can be ordered.
 // Screenshots of each page go to SCREENSHOT_DIR (default BIN_DIR/../web-screenshots).
 import assert from "node:assert/strict";
 import { execFileSync, spawn } from "node:child_process";
@@ -220,6 +220,11 @@ test("the operator signs in, and a reload keeps them signed in", async () => {
   assert.equal(await dash.locator(".login-card").count(), 0, "no sign-in form after the reload");
   await dash.locator(".graph canvas").first().waitFor(WAIT); // the task graph is drawn
   assert.equal(await dash.getAttribute(".graph", "data-current"), "serve/wait");
+  // The world view's places are the domain's, in its order.
+  const places = (await api_get(port, OPERATOR, "/api/v1/domain")).places.map((p) => p.id);
+  await dash.waitForFunction((n) => document.querySelectorAll(".aisle .spot").length === n, places.length, WAIT);
+  assert.deepEqual(await dash.locator(".aisle .spot").evaluateAll((ss) => ss.map((x) => x.getAttribute("data-location"))), places);
+  assert.deepEqual(await dash.locator("table.places tbody tr").evaluateAll((rs) => rs.map((x) => x.getAttribute("data-location"))), places);
 });
 
 test("the kiosk orders the paper's soda and follows it to delivered", async () => {
@@ -407,6 +412,34 @@ test("a generated store's kiosk shows exactly its catalogue and orders an item t
   await store_kiosk.locator(".status[data-status=delivered]").waitFor(WAIT);
   assert.match(await store_kiosk.textContent(".status-detail"), new RegExp(`your ${wanted.label.toLowerCase()}`));
   await shot(store_kiosk, "10-store-kiosk-delivered");
+});
+
+test("the generated store's dashboard lays out its places, and the world's facts when there are any", async () => {
+  const page = await context.newPage();
+  // The server's world carries no facts yet; the page must show them once it does. The real
+  // response goes through with facts added.
+  const facts = ["blocked(shelf2)", "lights_on"];
+  await page.route("**/api/v1/world", async (route) => {
+    const real = await route.fetch();
+    const world = await real.json();
+    await route.fulfill({ response: real, json: { ...world, facts, believed_facts: ["wet(shelf4)"], true_facts: [] } });
+  });
+  await page.goto(`http://127.0.0.1:${store.port}/`);
+  await page.fill("input[name=token]", OPERATOR);
+  await page.click(".login-card button[type=submit]");
+  await page.locator(".conn[data-state=live]").waitFor(WAIT);
+  const places = store_domain.locations.map((l) => l.id);
+  await page.waitForFunction((n) => document.querySelectorAll(".aisle .spot").length === n, places.length, WAIT);
+  assert.deepEqual(await page.locator(".aisle .spot").evaluateAll((ss) => ss.map((x) => x.getAttribute("data-location"))), places);
+  await page.locator(".world-facts [data-facts=facts] .chip").first().waitFor(WAIT);
+  assert.deepEqual(await page.locator(".world-facts .fact-list h4").allTextContents(), ["facts", "believed facts", "true facts"]);
+  assert.deepEqual(await page.locator(".world-facts [data-facts=facts] .chip").allTextContents(), facts);
+  assert.equal(await page.locator(".world-facts [data-facts=believed_facts] .chip.missing").textContent(), "wet(shelf4)");
+  assert.equal(await page.locator("table.places tr[data-location=shelf2] td.row-facts").textContent(), "blocked(shelf2)");
+  assert.equal(await page.locator("table.places tr[data-location=shelf4] td.row-facts").textContent(), "wet(shelf4)");
+  assert.equal(await page.locator(".reset-form input").inputValue(), "world", "reset offers the running world");
+  await shot(page, "11-store-dashboard");
+  await page.close();
 });
 
 test("with an empty catalogue the kiosk says nothing can be ordered", async () => {

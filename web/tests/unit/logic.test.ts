@@ -1,12 +1,12 @@
 // The pages' logic without a browser: reconnect backoff, the face's expressions, the tree
-// layout, the store's disagreements, help answers, the task graph's elements, and what the
-// pages make of the domain (labels, looks by category, typed items).
+// layout, the store's disagreements and facts, help answers, the task graph's elements, and
+// what the pages make of the domain (labels, looks by category, typed items).
 import { describe, expect, test } from "vitest";
 import { backoff_ms, stream_url } from "../../src/stream";
 import { EMOTIONS, face_params, mix } from "../../src/face";
 import { layout_tree, format_value } from "../../src/tree";
-import { location_rows } from "../../src/store_view";
-import { help_answers, help_item } from "../../src/help";
+import { fact_lists, location_rows, term_args } from "../../src/store_view";
+import { answer_example, help_answers, help_item, help_question } from "../../src/help";
 import { PALETTE, SHAPES, category_look, hash, label_of, list_in_words, place_ids, typed_item, unknown_item_message, type DomainView } from "../../src/domain";
 import { task_elements } from "../../src/task_graph";
 import { chosen_neighbourhood } from "../../src/cycle_view";
@@ -106,14 +106,33 @@ describe("store", () => {
     const rows = location_rows({ believed: [], observed: [{ at: "shelf1", seen: ["soda"] }, { at: "shelf1", seen: [] }], true: null });
     expect(rows[0].observed).toEqual([]);
     expect(rows[0].truth).toBeNull();
+    expect(rows[0].facts).toEqual([]);
   });
-});
-
-describe("help", () => {
-  test("where(soda) suggests each shelf and giving up", () => {
-    expect(help_item("where(soda)")).toBe("soda");
-    expect(help_answers("where(soda)", { true: { warehouse: [] } }, ["customer", "shelf1", "shelf2"])).toEqual(["at(soda,shelf1)", "at(soda,shelf2)", "at(soda,warehouse)", "give_up"]);
-    expect(help_answers("something(else)", {}, ["shelf1"])).toEqual(["give_up"]);
+  test("a world with facts: each row has the facts that name its place", () => {
+    const w = { believed: [], observed: [], facts: ["puddle(door)", "rain", "wet(floor,door)", "at(mop,closet)"] };
+    const rows = location_rows(w, ["door", "closet", "kitchen"]);
+    expect(rows.map((r) => [r.location, r.facts])).toEqual([
+      ["door", ["puddle(door)", "wet(floor,door)"]],
+      ["closet", ["at(mop,closet)"]],
+      ["kitchen", []],
+    ]);
+    expect(fact_lists(w)).toEqual([{ key: "facts", title: "facts", facts: w.facts, marks: {} }]);
+  });
+  test("believed and true facts are listed apart, their disagreements marked", () => {
+    const w = { believed_facts: ["puddle(door)", "closed(door)"], true_facts: ["puddle(door)", "broken(pipe)"] };
+    const lists = fact_lists(w);
+    expect(lists.map((l) => l.title)).toEqual(["believed facts", "true facts"]);
+    expect(lists[0].marks).toEqual({ "closed(door)": "missing" });
+    expect(lists[1].marks).toEqual({ "broken(pipe)": "unexpected" });
+    expect(location_rows(w, ["door"])[0].facts).toEqual(["puddle(door)", "closed(door)"]);
+    expect(fact_lists({ believed_facts: ["a"] })[0].marks).toEqual({});
+    expect(fact_lists({})).toEqual([]);
+  });
+  test("a term's top-level arguments", () => {
+    expect(term_args("puddle(door)")).toEqual(["door"]);
+    expect(term_args("at(a, f(b,c))")).toEqual(["a", "f(b,c)"]);
+    expect(term_args("rain")).toEqual([]);
+    expect(term_args("p()")).toEqual([]);
   });
 });
 
@@ -135,6 +154,26 @@ const SUPERMARKET: DomainView = {
     { id: "soup", category: "food", label: "Soup" },
   ],
 };
+
+describe("help", () => {
+  test("where(soda) suggests each place but the robot's home, then giving up", () => {
+    expect(help_item("where(soda)")).toBe("soda");
+    expect(help_answers("where(soda)", {}, SUPERMARKET)).toEqual(["at(soda,shelf1)", "at(soda,shelf2)", "at(soda,shelf3)", "at(soda,warehouse)", "give_up"]);
+    expect(help_answers("something(else)", {}, SUPERMARKET)).toEqual(["give_up"]);
+  });
+  test("places the world names are suggested too; without a domain only those", () => {
+    expect(help_answers("where(soda)", { true: { backroom: [] } }, SUPERMARKET)).toContain("at(soda,backroom)");
+    expect(help_answers("where(x)", { true: { a: [], b: [] } }, null)).toEqual(["at(x,a)", "at(x,b)", "give_up"]);
+  });
+  test("the question and the example answer are in the domain's words", () => {
+    expect(help_question("where(soda)", SUPERMARKET)).toBe("Where is the soda?");
+    expect(help_question("where(oat_milk)", null)).toBe("Where is the oat milk?");
+    expect(help_question("check(robot)", SUPERMARKET)).toBe("The robot asks:");
+    expect(answer_example("where(soup)", SUPERMARKET)).toBe("at(soup,shelf1) or give_up");
+    expect(answer_example("check(robot)", SUPERMARKET)).toBe("at(soda,shelf1) or give_up");
+    expect(answer_example("check(robot)", null)).toBe("give_up");
+  });
+});
 
 describe("domain", () => {
   test("labels: separators become spaces, the first letter a capital (as the server's)", () => {
