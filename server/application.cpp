@@ -13,6 +13,7 @@
 #include "schemas/json_io.hpp"
 #include "schemas/state_io.hpp"
 #include "schemas/task_io.hpp"
+#include "server/domain_view.hpp"
 #include "server/listening_robot.hpp"
 #include "server/metrics.hpp"
 #include "server/setup.hpp"
@@ -243,6 +244,7 @@ Result<std::unique_ptr<Application>> Application::create(AppSettings settings, S
   auto setup = load_setup(app->settings_.domain_path, app->settings_.task_path, app->settings_.world_path);
   if (!setup) return setup.error();
   app->domain_ = std::move(setup->domain);
+  app->domain_json_ = domain_view(app->domain_);
   app->task_ = std::move(setup->task);
   app->task_json_ = std::move(setup->task_json);
   auto world = std::move(setup->world);
@@ -387,6 +389,8 @@ json Application::world() const {
   std::lock_guard lk(snap_mutex_);
   return world_;
 }
+
+json Application::domain() const { return domain_json_; }  // immutable: no lock
 
 // ---- Orders and reports ---------------------------------------------------------------------
 

@@ -1,11 +1,13 @@
 // The pages' logic without a browser: reconnect backoff, the face's expressions, the tree
-// layout, the store's disagreements, help answers, the task graph's elements.
+// layout, the store's disagreements and facts, help answers, the task graph's elements, and
+// what the pages make of the domain (labels, looks by category, typed items).
 import { describe, expect, test } from "vitest";
 import { backoff_ms, stream_url } from "../../src/stream";
 import { EMOTIONS, face_params, mix } from "../../src/face";
 import { layout_tree, format_value } from "../../src/tree";
-import { location_rows } from "../../src/store_view";
-import { help_answers, help_item } from "../../src/help";
+import { fact_lists, location_rows, term_args } from "../../src/store_view";
+import { answer_example, help_answers, help_item, help_question } from "../../src/help";
+import { PALETTE, SHAPES, category_look, hash, label_of, list_in_words, place_ids, typed_item, unknown_item_message, type DomainView } from "../../src/domain";
 import { task_elements } from "../../src/task_graph";
 import { chosen_neighbourhood } from "../../src/cycle_view";
 import type { TreeNode } from "../../src/api";
@@ -104,14 +106,118 @@ describe("store", () => {
     const rows = location_rows({ believed: [], observed: [{ at: "shelf1", seen: ["soda"] }, { at: "shelf1", seen: [] }], true: null });
     expect(rows[0].observed).toEqual([]);
     expect(rows[0].truth).toBeNull();
+    expect(rows[0].facts).toEqual([]);
+  });
+  test("a world with facts: each row has the facts that name its place", () => {
+    const w = { believed: [], observed: [], facts: ["puddle(door)", "rain", "wet(floor,door)", "at(mop,closet)"] };
+    const rows = location_rows(w, ["door", "closet", "kitchen"]);
+    expect(rows.map((r) => [r.location, r.facts])).toEqual([
+      ["door", ["puddle(door)", "wet(floor,door)"]],
+      ["closet", ["at(mop,closet)"]],
+      ["kitchen", []],
+    ]);
+    expect(fact_lists(w)).toEqual([{ key: "facts", title: "facts", facts: w.facts, marks: {} }]);
+  });
+  test("believed and true facts are listed apart, their disagreements marked", () => {
+    const w = { believed_facts: ["puddle(door)", "closed(door)"], true_facts: ["puddle(door)", "broken(pipe)"] };
+    const lists = fact_lists(w);
+    expect(lists.map((l) => l.title)).toEqual(["believed facts", "true facts"]);
+    expect(lists[0].marks).toEqual({ "closed(door)": "missing" });
+    expect(lists[1].marks).toEqual({ "broken(pipe)": "unexpected" });
+    expect(location_rows(w, ["door"])[0].facts).toEqual(["puddle(door)", "closed(door)"]);
+    expect(fact_lists({ believed_facts: ["a"] })[0].marks).toEqual({});
+    expect(fact_lists({})).toEqual([]);
+  });
+  test("a term's top-level arguments", () => {
+    expect(term_args("puddle(door)")).toEqual(["door"]);
+    expect(term_args("at(a, f(b,c))")).toEqual(["a", "f(b,c)"]);
+    expect(term_args("rain")).toEqual([]);
+    expect(term_args("p()")).toEqual([]);
   });
 });
 
+// The paper's supermarket as GET /api/v1/domain gives it.
+const SUPERMARKET: DomainView = {
+  name: "supermarket",
+  description: "",
+  home: "customer",
+  arms: ["right", "left"],
+  places: ["customer", "shelf1", "shelf2", "shelf3", "warehouse"].map((id, i) => ({ id, position: [i, 0] as [number, number] })),
+  categories: [{ id: "drinks", place: "shelf1" }, { id: "food", place: "shelf2" }, { id: "bread", place: "shelf3" }],
+  items: [
+    { id: "soda", category: "drinks", label: "Soda" },
+    { id: "beer", category: "drinks", label: "Beer" },
+    { id: "soup", category: "food", label: "Soup" },
+  ],
+  catalogue: [
+    { id: "soda", category: "drinks", label: "Soda" },
+    { id: "soup", category: "food", label: "Soup" },
+  ],
+};
+
 describe("help", () => {
-  test("where(soda) suggests each shelf and giving up", () => {
+  test("where(soda) suggests each place but the robot's home, then giving up", () => {
     expect(help_item("where(soda)")).toBe("soda");
-    expect(help_answers("where(soda)", { true: { warehouse: [] } }, ["customer", "shelf1", "shelf2"])).toEqual(["at(soda,shelf1)", "at(soda,shelf2)", "at(soda,warehouse)", "give_up"]);
-    expect(help_answers("something(else)", {}, ["shelf1"])).toEqual(["give_up"]);
+    expect(help_answers("where(soda)", {}, SUPERMARKET)).toEqual(["at(soda,shelf1)", "at(soda,shelf2)", "at(soda,shelf3)", "at(soda,warehouse)", "give_up"]);
+    expect(help_answers("something(else)", {}, SUPERMARKET)).toEqual(["give_up"]);
+  });
+  test("places the world names are suggested too; without a domain only those", () => {
+    expect(help_answers("where(soda)", { true: { backroom: [] } }, SUPERMARKET)).toContain("at(soda,backroom)");
+    expect(help_answers("where(x)", { true: { a: [], b: [] } }, null)).toEqual(["at(x,a)", "at(x,b)", "give_up"]);
+  });
+  test("the question and the example answer are in the domain's words", () => {
+    expect(help_question("where(soda)", SUPERMARKET)).toBe("Where is the soda?");
+    expect(help_question("where(oat_milk)", null)).toBe("Where is the oat milk?");
+    expect(help_question("check(robot)", SUPERMARKET)).toBe("The robot asks:");
+    expect(answer_example("where(soup)", SUPERMARKET)).toBe("at(soup,shelf1) or give_up");
+    expect(answer_example("check(robot)", SUPERMARKET)).toBe("at(soda,shelf1) or give_up");
+    expect(answer_example("check(robot)", null)).toBe("give_up");
+  });
+});
+
+describe("domain", () => {
+  test("labels: separators become spaces, the first letter a capital (as the server's)", () => {
+    expect(label_of("tomato_soup")).toBe("Tomato soup");
+    expect(label_of("soda")).toBe("Soda");
+    expect(label_of("item3")).toBe("Item3");
+    expect(label_of("shelf-2")).toBe("Shelf 2");
+    expect(label_of("oat__milk_")).toBe("Oat milk");
+    expect(label_of("")).toBe("");
+  });
+  test("the hash is FNV-1a: stable, 32 bits", () => {
+    expect(hash("")).toBe(0x811c9dc5);
+    expect(hash("a")).toBe(0xe40c292c);
+    expect(hash("foobar")).toBe(0xbf9cf968);
+  });
+  test("a category's look is the same every time, from the palette and the shapes", () => {
+    for (const c of ["drinks", "food", "bread", "category1", "category2", "tins"]) {
+      const look = category_look(c);
+      expect(look).toEqual(category_look(c));
+      expect(PALETTE).toContain(look.colour);
+      expect(SHAPES).toContain(look.shape);
+    }
+    // Many categories spread over the palette and the shapes, not onto one of each.
+    const looks = Array.from({ length: 40 }, (_, i) => category_look(`category${i + 1}`));
+    expect(new Set(looks.map((l) => l.colour)).size).toBeGreaterThan(5);
+    expect(new Set(looks.map((l) => l.shape)).size).toBeGreaterThan(3);
+  });
+  test("places in the domain's order; none before the domain is read", () => {
+    expect(place_ids(SUPERMARKET)).toEqual(["customer", "shelf1", "shelf2", "shelf3", "warehouse"]);
+    expect(place_ids(null)).toEqual([]);
+  });
+  test("a typed item: by id or label whatever the case; other words become an id", () => {
+    const catalogue = [...SUPERMARKET.catalogue, { id: "tomato_soup", category: "food", label: "Tomato soup" }];
+    expect(typed_item("  Soda ", catalogue)).toBe("soda");
+    expect(typed_item("TOMATO   soup", catalogue)).toBe("tomato_soup");
+    expect(typed_item("tomato_soup", catalogue)).toBe("tomato_soup");
+    expect(typed_item("Caviar Royal", catalogue)).toBe("caviar_royal");
+  });
+  test("an unknown item's message names what can be ordered", () => {
+    expect(unknown_item_message("caviar", SUPERMARKET.catalogue)).toBe("Sorry, we do not have “caviar”. You can order Soda or Soup.");
+    expect(unknown_item_message("caviar", [])).toBe("Sorry, we do not have “caviar”. Nothing can be ordered here.");
+    expect(list_in_words(["A"])).toBe("A");
+    expect(list_in_words(["A", "B", "C"])).toBe("A, B or C");
+    expect(list_in_words(["A", "B", "C", "D"], 2)).toBe("A, B and 2 more");
   });
 });
 
