@@ -33,6 +33,7 @@ class TaskReader {
         r.on = *parse_failure_kind(list[i].at("on").get<std::string>());  // the schema's enum
         r.retries = list[i].value("retries", 1);
         r.actions = terms(list[i], "do", p);
+        r.task = list[i].value("task", "");
         t.recovery.push_back(std::move(r));
       }
     }

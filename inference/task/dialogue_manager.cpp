@@ -154,20 +154,50 @@ void DialogueManager::conclude(const Outcome& o) {
     reason_ = "stopped by the robot's reactive layer in " + f.at->id + ": " + o.detail + "; " + f.at->id + " again";
     return;  // not a fault of the world: the next step performs the situation again
   }
-  if (const RecoveryProtocol* p = task_.protocol(o.failure)) {
-    if (attempts_ < p->retries) {
-      ++attempts_;
-      for (const auto& a : p->actions) do_action(a, f);
-      reason_ = "recovery protocol for " + to_string(o.failure) + " in " + f.at->id + ": retry " +
-                std::to_string(attempts_) + " of " + std::to_string(p->retries) + " (" + o.detail + ")";
-      return;  // the next step performs the situation again
-    }
-    if (p->retries == 0)
-      for (const auto& a : p->actions) do_action(a, f);
-  }
+  if (recover(o, "")) return;  // the next step performs the situation again, or the protocol's task
+  failure_goes_on(o);
+}
+
+void DialogueManager::failure_goes_on(const Outcome& o) {
+  Frame& f = stack_.back();
   if (try_arcs(f, o.event, o.event.str() + ": " + o.detail)) return;
   if (o.failure == FailureKind::kRobotLost) return robot_lost(o);
   lose_ground(o);
+}
+
+bool DialogueManager::recover(const Outcome& o, const std::string& plan_step) {
+  const RecoveryProtocol* p = task_.protocol(o.failure);
+  if (!p) return false;
+  Frame& f = stack_.back();
+  const bool in_plan = !plan_step.empty();
+  const std::string where = in_plan ? "the plan step " + plan_step : f.at->id;
+  const int tries = p->task.empty() ? p->retries : std::max(1, p->retries);
+  if (attempts_ >= tries) {
+    if (p->retries == 0 && p->task.empty())
+      for (const auto& a : p->actions) do_action(a, f);  // say so, and go on without retrying
+    return false;
+  }
+  ++attempts_;
+  const std::string why = "recovery protocol for " + to_string(o.failure) + " in " + where + ": try " +
+                          std::to_string(attempts_) + " of " + std::to_string(tries) + " (" + o.detail + ")";
+  if (p->task.empty()) {
+    for (const auto& a : p->actions) do_action(a, f);
+    reason_ = why;
+    return true;
+  }
+  // A dialogue model: the protocol's task runs on top of the situation that failed.
+  const TaskDef* model = task_.task(p->task);
+  Bindings args;
+  if (!model->in.empty()) {
+    const Term failed_command = in_plan ? *parse_term(plan_step) : substitute(*f.at->command, f.vars);
+    args.bind(model->in[0], failed_command);
+  }
+  const int attempts = attempts_;
+  if (in_plan) mode_ = Mode::kPerform;  // the plan waits below the protocol
+  push_task(model, std::move(args), why);
+  if (status_ == DmStatus::kError) return true;
+  stack_.back().protocol = ProtocolCall{o, in_plan, attempts, plan_step};
+  return true;
 }
 
 bool DialogueManager::try_arcs(Frame& f, const Term& event, const std::string& why) {
@@ -232,6 +262,21 @@ void DialogueManager::take_arc(Frame& f, const Arc& arc, Bindings b, const Term&
 void DialogueManager::finish_task(const Term& result) {
   Frame done = std::move(stack_.back());
   stack_.pop_back();
+  if (done.protocol) {
+    // A recovery protocol's dialogue model ended: retry the command, or what it found out is
+    // what the failed situation sees.
+    const ProtocolCall c = std::move(*done.protocol);
+    attempts_ = c.attempts;
+    const std::string ended = "the recovery protocol " + done.task->id + " ended with " + result.str();
+    if (c.in_plan) mode_ = Mode::kPlan;
+    if (result == Term("retry")) {
+      reason_ = ended + ": " + (c.in_plan ? "the plan step " + c.plan_step : stack_.back().at->id) + " again";
+      return;
+    }
+    const Outcome seen{c.failure.failure, result, c.failure.detail + "; " + ended};
+    if (c.in_plan) return plan_failure_goes_on(seen, c.plan_step);
+    return failure_goes_on(seen);
+  }
   if (stack_.empty()) {
     status_ = DmStatus::kFinished;
     mode_ = Mode::kDone;
@@ -678,17 +723,12 @@ void DialogueManager::plan_step() {
     reason_ = "stopped by the robot's reactive layer: " + o.detail + "; plan step " + cmd.str() + " again";
     return;
   }
-  if (const RecoveryProtocol* p = task_.protocol(o.failure)) {
-    if (attempts_ < p->retries) {
-      ++attempts_;
-      for (const auto& a : p->actions) do_action(a, f);
-      reason_ = "recovery protocol for " + to_string(o.failure) + " in the plan: retry " + std::to_string(attempts_) +
-                " of " + std::to_string(p->retries) + " (" + o.detail + ")";
-      return;
-    }
-    if (p->retries == 0)
-      for (const auto& a : p->actions) do_action(a, f);
-  }
+  if (recover(o, cmd.str())) return;
+  plan_failure_goes_on(o, cmd.str());
+}
+
+void DialogueManager::plan_failure_goes_on(const Outcome& o, const std::string& step) {
+  Frame& f = stack_.back();
   attempts_ = 0;
   if (o.failure == FailureKind::kRobotLost) return robot_lost(o);
   if (task_plan_) {
@@ -702,7 +742,7 @@ void DialogueManager::plan_step() {
     }
     return inference_cycle("in " + f.task->id + "/" + f.at->id + ": " + o.detail);
   }
-  inference_cycle("plan step " + cmd.str() + " of inference cycle " + std::to_string(cycles_) + ": " + o.detail);
+  inference_cycle("plan step " + step + " of inference cycle " + std::to_string(cycles_) + ": " + o.detail);
 }
 
 // The robot's body is gone (no heartbeat): no hypothesis about the world explains that, so
@@ -823,7 +863,10 @@ WhereReport DialogueManager::where() const {
   }
   switch (mode_) {
     case Mode::kPerform:
-      w.mode = status_ == DmStatus::kWaitingForInput ? "input" : attempts_ > 0 ? "recovery" : "task";
+      w.mode = status_ == DmStatus::kWaitingForInput ? "input"
+               : attempts_ > 0 || std::any_of(stack_.begin(), stack_.end(), [](const Frame& x) { return x.protocol.has_value(); })
+                   ? "recovery"
+                   : "task";
       break;
     case Mode::kPlan: w.mode = "plan"; break;
     case Mode::kHelp: w.mode = "help"; break;

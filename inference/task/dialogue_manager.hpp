@@ -108,17 +108,26 @@ class DialogueManager {
   int total_cycles() const { return total_cycles_; }
 
  private:
-  struct Frame {
-    const TaskDef* task = nullptr;
-    const Situation* at = nullptr;
-    Bindings args;  // the in-arguments, to start the task again
-    Bindings vars;  // arguments and locals bound so far
-  };
   struct Outcome {
     FailureKind failure = FailureKind::kNone;
     Term event;
     std::string detail;
     bool ok() const { return failure == FailureKind::kNone; }
+  };
+  // A recovery protocol's dialogue model under way: the failure it was called for, whether it
+  // interrupted a plan step, and the retries counted so far for the failed command.
+  struct ProtocolCall {
+    Outcome failure;
+    bool in_plan = false;
+    int attempts = 0;
+    std::string plan_step;  // the failed plan step, for the reasons given
+  };
+  struct Frame {
+    const TaskDef* task = nullptr;
+    const Situation* at = nullptr;
+    Bindings args;  // the in-arguments, to start the task again
+    Bindings vars;  // arguments and locals bound so far
+    std::optional<ProtocolCall> protocol;  // this task runs as a recovery protocol
   };
   enum class Mode { kPerform, kPlan, kHelp, kDone };
 
@@ -134,6 +143,13 @@ class DialogueManager {
   CycleOptions cycle_options(int cycle_number) const;
   void accept(const DiagnosisResult& d);
   void conclude(const Outcome& o);
+  // The recovery protocol of the failure's kind, if it has a try left: true when it acted (a
+  // retry is due, or its dialogue model now runs).
+  bool recover(const Outcome& o, const std::string& plan_step);
+  // A failure no protocol took: an arc that expects it, the help protocol for a lost robot, or
+  // the inference cycle.
+  void failure_goes_on(const Outcome& o);
+  void plan_failure_goes_on(const Outcome& o, const std::string& step);
   bool try_arcs(Frame& f, const Term& event, const std::string& why);
   void take_arc(Frame& f, const Arc& arc, Bindings b, const Term& event, const std::string& why);
   void enter(Frame& f, const Situation* s, std::string reason);

@@ -246,6 +246,22 @@ struct Checker {
         fail(rp + "/on", "a second recovery protocol for '" + to_string(p.on) + "'");
         return;
       }
+      if (!p.task.empty()) {
+        const TaskDef* model = t.task(p.task);
+        if (!model) {
+          fail(rp + "/task", "unknown task '" + p.task + "' for the recovery protocol of '" + to_string(p.on) + "'");
+          return;
+        }
+        if (model->in.size() > 1 || !model->out.empty()) {
+          fail(rp + "/task", "a recovery protocol's task takes at most one argument in (the failed command) and "
+                             "gives none out: '" + p.task + "'");
+          return;
+        }
+        if (!p.actions.empty()) {
+          fail(rp + "/do", "a recovery protocol is either actions (do) or a task, not both");
+          return;
+        }
+      }
       for (std::size_t k = 0; k < p.actions.size(); ++k) {
         const Term& a = p.actions[k];
         if (!known_action(a) || !a.is_ground()) {

@@ -108,12 +108,17 @@ struct TaskDef {
   bool declares(std::string_view var) const;  // an argument or a local
 };
 
-// What to do when a command fails with a given kind, before the inference cycle is tried:
-// run `actions` (built-in arc actions) and repeat the command, up to `retries` times.
+// What to do when a command fails with a given kind, before the inference cycle is tried, up
+// to `retries` times in a row: run `actions` (built-in arc actions) and repeat the command; or,
+// when `task` names a task of the structure, run that dialogue model as a sub-task of the
+// situation whose command failed (its one in-argument, if it has one, bound to the command):
+// its result `retry` repeats the command, any other result is the event the failed situation
+// sees (and its arcs, or the inference cycle, take it from there).
 struct RecoveryProtocol {
   FailureKind on = FailureKind::kOther;
   int retries = 1;
   std::vector<Term> actions;
+  std::string task;
 };
 
 struct TaskStructure {
