@@ -39,10 +39,10 @@ std::string Coordinator::reactive_detail(Clock::time_point now) const {
 }
 
 std::optional<std::string> Coordinator::refusal(std::string_view command, const std::string& to,
-                                                Clock::time_point now) const {
+                                                Clock::time_point now, std::string_view shown) const {
   const bool motion = command == "move";
-  if (!motion && command != "grasp" && command != "release") return std::nullopt;
-  if (estop_) return reactive_detail(now) + ": " + std::string(command) + " refused";
+  if (!motion && command != "grasp" && command != "release" && command != "skill") return std::nullopt;
+  if (estop_) return reactive_detail(now) + ": " + std::string(shown.empty() ? command : shown) + " refused";
   if (motion && obstacle_ && obstacle_->blocks(to, now)) return obstacle_->what() + ": the robot stays where it is";
   return std::nullopt;
 }

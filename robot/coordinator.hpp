@@ -9,8 +9,9 @@
 //   up, stopped when a reactive system acts. A stopped move leaves the robot at the place it
 //   came from: the world is symbolic (there is no place between two places), so the robot's
 //   place and the world's truth stay what they were before the move.
-// - While the emergency stop is engaged, every motion and manipulation is refused at once
-//   (refusal()); engaging it stops a running move at once. Perception, the face and speech go on.
+// - While the emergency stop is engaged, every motion, manipulation and domain skill (sweep,
+//   plug: they act on the world) is refused at once (refusal()); engaging it stops a running
+//   move at once. Perception, the face and speech go on.
 // - An obstacle lies on the way to one place, or on every way (""), until a time or until it
 //   is cleared. A move on a blocked way is refused; an obstacle that appears on the way of a
 //   running move stops it.
@@ -54,9 +55,12 @@ class Coordinator {
   std::string reactive(Clock::time_point now) const;
   std::string reactive_detail(Clock::time_point now) const;
 
-  // Why the command (move, grasp, release) may not start now; nullopt: it may. `to` is a
-  // move's destination.
-  std::optional<std::string> refusal(std::string_view command, const std::string& to, Clock::time_point now) const;
+  // Why the command ("move", "grasp", "release", or "skill": a domain skill) may not start
+  // now; nullopt: it may. `to` is a move's destination; `shown` names the command in the
+  // reason ("sweep(door)"; "": the command word). An obstacle blocks ways only: it refuses
+  // moves, never manipulation or skills.
+  std::optional<std::string> refusal(std::string_view command, const std::string& to, Clock::time_point now,
+                                     std::string_view shown = {}) const;
 
   // Starts a motion (the caller checked refusal() first). One at a time: a running one is
   // replaced, so callers start only when !moving().

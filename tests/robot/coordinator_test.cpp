@@ -1,6 +1,7 @@
 // The robot's coordinator (robot/coordinator.hpp), the autonomous reactive systems below the
 // dialogue manager, on a clock of the test's own: motion over time, the emergency stop and
 // obstacles stopping it at once, refusals while they act; and the world's move in two halves.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "robot/coordinator.hpp"
@@ -46,7 +47,8 @@ TEST_F(CoordinatorTest, TheEmergencyStopStopsAMoveAtOnceAndRefusesMotionUntilRel
   EXPECT_NE(e->reason.find("by operator"), std::string::npos) << e->reason;
   EXPECT_FALSE(c.moving());
   EXPECT_EQ(c.reactive(t0 + 1s), "emergency_stop");
-  for (const char* cmd : {"move", "grasp", "release"}) EXPECT_TRUE(c.refusal(cmd, "shelf1", t0 + 2s)) << cmd;
+  for (const char* cmd : {"move", "grasp", "release", "skill"}) EXPECT_TRUE(c.refusal(cmd, "shelf1", t0 + 2s)) << cmd;
+  EXPECT_THAT(c.refusal("skill", "", t0 + 2s, "sweep(door)").value_or(""), ::testing::HasSubstr("sweep(door) refused"));
   // Perception, the face and speech are not motion.
   EXPECT_FALSE(c.refusal("search", "", t0 + 2s));
   EXPECT_FALSE(c.refusal("say", "", t0 + 2s));
@@ -65,6 +67,7 @@ TEST_F(CoordinatorTest, AnObstacleOnTheWayStopsTheMoveAndRefusesThatWayUntilItCl
   EXPECT_EQ(c.reactive(t0 + 500ms), "obstacle");
   EXPECT_TRUE(c.refusal("move", "shelf1", t0 + 600ms));
   EXPECT_FALSE(c.refusal("grasp", "", t0 + 600ms));  // an obstacle blocks ways, not arms
+  EXPECT_FALSE(c.refusal("skill", "", t0 + 600ms));
   // On its way: stopped at once, the robot where it came from.
   const auto e = c.obstacle("shelf3", t0 + 2s, t0 + 1s);
   ASSERT_TRUE(e);
