@@ -46,6 +46,29 @@ std::string ms_text(milliseconds d) {
   return std::to_string(d.count()) + " ms";
 }
 
+// Terms that came back from the robot: each string parsed; one that is not a ground term is
+// dropped, and `detail` says so (the robot's own words first).
+std::vector<Term> ground_terms(const dds_sequence_string& wire, const char* field, std::string& detail) {
+  std::vector<Term> out;
+  std::string dropped;
+  for (const std::string& text : from_wire(wire)) {
+    auto t = parse_term(text);
+    std::string why;
+    if (!t)
+      why = t.error().message;
+    else if (!t->is_ground())
+      why = "not ground";
+    else {
+      out.push_back(std::move(t).value());
+      continue;
+    }
+    dropped += (dropped.empty() ? "" : ", ") + ("'" + text + "' (" + why + ")");
+  }
+  if (!dropped.empty())
+    detail += (detail.empty() ? "" : "; ") + std::string("dropped from ") + field + " what is not a ground term: " + dropped;
+  return out;
+}
+
 // One command topic and its result topic, with the waitset that wakes on a result.
 template <class Cmd, class Res>
 struct Channel {
@@ -82,6 +105,7 @@ struct DdsRobot::Impl {
   Channel<situate_wire_NavigationGoal, situate_wire_NavigationResult> nav;
   Channel<situate_wire_PerceptionRequest, situate_wire_PerceptionResult> perception;
   Channel<situate_wire_ManipulationCommand, situate_wire_ManipulationResult> manipulation;
+  Channel<situate_wire_SkillCommand, situate_wire_SkillResult> skills;
   Topic<situate_wire_FaceCommand> face_topic;
   Topic<situate_wire_SpeechOut> speech_out_topic;
   Topic<situate_wire_CommandAck> ack_topic;
@@ -99,7 +123,7 @@ struct DdsRobot::Impl {
   Reader<situate_wire_RobotStatus> status_reader;
   Topic<situate_wire_SimTruth> truth_topic;
   Reader<situate_wire_SimTruth> truth_reader;
-  std::optional<std::string> truth;
+  std::optional<std::string> truth, truth_facts;
   Topic<situate_wire_SafetyCommand> safety_topic;
   Writer<situate_wire_SafetyCommand> safety_writer;
   std::mutex safety_mu;
@@ -116,6 +140,7 @@ struct DdsRobot::Impl {
         perception(participant, pub, sub, topic::kPerceptionRequest, topic::kPerceptionResult),
         manipulation(participant, pub, sub, topic::kManipulationCommand,
                      topic::kManipulationResult),
+        skills(participant, pub, sub, topic::kSkillCommand, topic::kSkillResult),
         face_topic(participant, topic::kFace, command_qos()),
         speech_out_topic(participant, topic::kSpeechOut, command_qos()),
         ack_topic(participant, topic::kAck, result_qos()),
@@ -308,6 +333,7 @@ SearchResult DdsRobot::search(const std::string& item) {
         s.detail = from_wire(r.detail);
         for (std::uint32_t i = 0; i < r.seen._length; ++i)
           s.seen.push_back(from_wire(r.seen._buffer[i].item));
+        s.facts = ground_terms(r.facts, "facts", s.detail);
         return s;
       });
 }
@@ -338,6 +364,27 @@ RobotResult DdsRobot::grasp(const std::string& item) {
 
 RobotResult DdsRobot::release(const std::string& item) {
   return manipulate(*impl_, options_, situate_wire_MANIPULATION_RELEASE, item);
+}
+
+SkillResult DdsRobot::skill(const std::string& name, const std::vector<Term>& args) {
+  std::vector<std::string> texts;
+  texts.reserve(args.size());
+  for (const Term& a : args) texts.push_back(a.str());
+  std::vector<char*> ptrs;
+  situate_wire_SkillCommand k{};
+  k.skill = wire_str(name);
+  k.args = wire_strs(texts, ptrs);
+  k.timeout_ms = static_cast<std::uint32_t>(options_.skill_timeout.count());
+  auto& c = impl_->skills;
+  return impl_->run<situate_wire_SkillCommand, situate_wire_SkillResult, SkillResult>(
+      c.writer, c.reader, c.wait, k, options_.skill_timeout, Term(name, args).str().c_str(),
+      [](const situate_wire_SkillResult& r) {
+        SkillResult s;
+        s.failure = from_wire(r.outcome);
+        s.detail = from_wire(r.detail);
+        s.observed = ground_terms(r.observed, "observed", s.detail);
+        return s;
+      });
 }
 
 RobotResult DdsRobot::say(const std::string& text) {
@@ -421,9 +468,24 @@ std::optional<RobotWhereabouts> DdsRobot::whereabouts() {
   return w;
 }
 
+namespace {
+template <class Impl>
+void take_truth(Impl& impl) {
+  impl.truth_reader.take_each([&](const situate_wire_SimTruth& t) {
+    impl.truth = from_wire(t.contents_json);
+    impl.truth_facts = from_wire(t.facts_json);
+  });
+}
+}  // namespace
+
 std::optional<std::string> DdsRobot::sim_truth() {
-  impl_->truth_reader.take_each([&](const situate_wire_SimTruth& t) { impl_->truth = from_wire(t.contents_json); });
+  take_truth(*impl_);
   return impl_->truth;
+}
+
+std::optional<std::string> DdsRobot::sim_truth_facts() {
+  take_truth(*impl_);
+  return impl_->truth_facts;
 }
 
 bool DdsRobot::wait_for_robot(milliseconds timeout) {
@@ -431,7 +493,7 @@ bool DdsRobot::wait_for_robot(milliseconds timeout) {
   auto& i = *impl_;
   for (;;) {
     if (i.link() == RobotLink::kAlive && i.nav.matched() && i.perception.matched() &&
-        i.manipulation.matched() && i.face_writer.matched() > 0 &&
+        i.manipulation.matched() && i.skills.matched() && i.face_writer.matched() > 0 &&
         i.speech_out_writer.matched() > 0 && i.ack_reader.matched() > 0)
       return true;
     if (Clock::now() >= until) return false;

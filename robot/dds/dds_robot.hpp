@@ -23,6 +23,10 @@
 //   stopped_hold while the stop lasts, instead of spinning.
 // - emergency_stop() reaches the robot at once (situate/safety), from any thread, whatever the
 //   command in progress; the robot acts on it by itself.
+// - skill() sends a domain's skill (situate/skill/command: its name, each argument as a term
+//   string) and returns the robot's outcome with what it observed. Terms that come back
+//   (a skill's observed facts, perception's facts) are parsed; a string that is not a ground
+//   term is dropped and named in the result's detail, never taken as a fact.
 // - listen() never blocks. Speech in with a meaning term is taken as it is; with only a
 //   transcription it is interpreted (robot/interpretation.hpp) in the words of the domain
 //   DdsRobotOptions::vocabulary when one is given: the terms it means come in, one input each;
@@ -50,6 +54,7 @@ struct DdsRobotOptions {
   std::chrono::milliseconds move_timeout{120000};
   std::chrono::milliseconds search_timeout{15000};
   std::chrono::milliseconds manipulation_timeout{30000};
+  std::chrono::milliseconds skill_timeout{60000};
   std::chrono::milliseconds face_timeout{2000};
   std::chrono::milliseconds speech_timeout{20000};
   std::chrono::milliseconds stopped_hold{1000};
@@ -86,6 +91,7 @@ class DdsRobot : public RobotPort {
   SearchResult search(const std::string& item) override;
   RobotResult grasp(const std::string& item) override;
   RobotResult release(const std::string& item) override;
+  SkillResult skill(const std::string& name, const std::vector<Term>& args) override;
   RobotResult say(const std::string& text) override;
   RobotResult face(Emotion emotion, double intensity) override;
   ListenResult listen() override;
@@ -104,8 +110,11 @@ class DdsRobot : public RobotPort {
   std::optional<std::chrono::milliseconds> silence() const;
   std::optional<RobotStatusView> status() const;
   // A simulator's true world as it last published it (a JSON object {location: [items]}),
-  // nullopt for a real robot or before the first. Call from one thread at a time.
+  // nullopt for a real robot or before the first. Call from one thread at a time (either).
   std::optional<std::string> sim_truth();
+  // The same publication's true facts (a JSON array of term strings, every true fact besides
+  // items at places and the robot's place and arms; see SimTruth in schemas/robot.idl).
+  std::optional<std::string> sim_truth_facts();
   // Blocks until the robot is alive and every command topic is matched both ways, or timeout.
   bool wait_for_robot(std::chrono::milliseconds timeout);
   const DdsRobotOptions& options() const { return options_; }

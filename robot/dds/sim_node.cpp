@@ -13,6 +13,7 @@
 #include "robot/dds/loopback.hpp"
 #include "robot/coordinator.hpp"
 #include "robot/dds/wire.hpp"
+#include "inference/skill.hpp"
 #include "robot/specification.hpp"
 
 namespace situate::dds {
@@ -30,6 +31,8 @@ struct RobotSide {
   Topic<situate_wire_PerceptionResult> t_perc_res;
   Topic<situate_wire_ManipulationCommand> t_manip;
   Topic<situate_wire_ManipulationResult> t_manip_res;
+  Topic<situate_wire_SkillCommand> t_skill;
+  Topic<situate_wire_SkillResult> t_skill_res;
   Topic<situate_wire_FaceCommand> t_face;
   Topic<situate_wire_SpeechOut> t_speech_out;
   Topic<situate_wire_CommandAck> t_ack;
@@ -42,6 +45,7 @@ struct RobotSide {
   Reader<situate_wire_NavigationGoal> goals;
   Reader<situate_wire_PerceptionRequest> perception;
   Reader<situate_wire_ManipulationCommand> manipulation;
+  Reader<situate_wire_SkillCommand> skills;
   Reader<situate_wire_FaceCommand> faces;
   Reader<situate_wire_SpeechOut> speech_out;
   Reader<situate_wire_SimControl> control;
@@ -49,6 +53,7 @@ struct RobotSide {
   Writer<situate_wire_NavigationResult> nav_results;
   Writer<situate_wire_PerceptionResult> perception_results;
   Writer<situate_wire_ManipulationResult> manipulation_results;
+  Writer<situate_wire_SkillResult> skill_results;
   Writer<situate_wire_CommandAck> acks;
   Writer<situate_wire_SpeechIn> speech_in;
   Writer<situate_wire_RobotStatus> status;
@@ -66,6 +71,8 @@ struct RobotSide {
         t_perc_res(participant, topic::kPerceptionResult, result_qos()),
         t_manip(participant, topic::kManipulationCommand, command_qos()),
         t_manip_res(participant, topic::kManipulationResult, result_qos()),
+        t_skill(participant, topic::kSkillCommand, command_qos()),
+        t_skill_res(participant, topic::kSkillResult, result_qos()),
         t_face(participant, topic::kFace, command_qos()),
         t_speech_out(participant, topic::kSpeechOut, command_qos()),
         t_ack(participant, topic::kAck, result_qos()),
@@ -78,6 +85,7 @@ struct RobotSide {
         goals(sub, t_goal, command_qos()),
         perception(sub, t_perc, command_qos()),
         manipulation(sub, t_manip, command_qos()),
+        skills(sub, t_skill, command_qos()),
         faces(sub, t_face, command_qos()),
         speech_out(sub, t_speech_out, command_qos()),
         control(sub, t_control, command_qos()),
@@ -85,6 +93,7 @@ struct RobotSide {
         nav_results(pub, t_nav_res, result_qos()),
         perception_results(pub, t_perc_res, result_qos()),
         manipulation_results(pub, t_manip_res, result_qos()),
+        skill_results(pub, t_skill_res, result_qos()),
         acks(pub, t_ack, result_qos()),
         speech_in(pub, t_speech_in, speech_in_qos()),
         status(pub, t_status, status_qos()),
@@ -92,7 +101,7 @@ struct RobotSide {
         truth(pub, t_truth, status_qos()),
         waitset(dds_create_waitset(participant.get()), "create waitset") {
     // Wake on data on any command reader; each reader is its own status condition.
-    for (dds_entity_t r : {goals.get(), perception.get(), manipulation.get(), faces.get(),
+    for (dds_entity_t r : {goals.get(), perception.get(), manipulation.get(), skills.get(), faces.get(),
                            speech_out.get(), control.get(), safety.get()}) {
       check(dds_set_status_mask(r, DDS_DATA_AVAILABLE_STATUS), "status mask");
       check(dds_waitset_attach(waitset.get(), r, r), "attach reader");
@@ -104,11 +113,21 @@ using Clock = std::chrono::steady_clock;
 
 // A command taken off its topic, waiting for its turn while a move is under way.
 struct Pending {
-  enum Kind { kMove, kSearch, kGrasp, kRelease } kind;
+  enum Kind { kMove, kSearch, kGrasp, kRelease, kSkill } kind;
   std::uint64_t command_id;
-  std::string arg;  // the place, or the item
+  std::string arg;  // the place, the item, or the skill's name
   situate_wire_Pose2D pose{};
+  std::vector<std::string> args{};  // a skill's arguments, as they came
 };
+
+// "sweep(door)" from the name and the arguments as they came (for the log and the details).
+std::string shown(const std::string& name, const std::vector<std::string>& args) {
+  std::string out = name;
+  if (args.empty()) return out;
+  out += "(";
+  for (std::size_t i = 0; i < args.size(); ++i) out += (i ? "," : "") + args[i];
+  return out + ")";
+}
 
 class Simulator {
  public:
@@ -145,12 +164,15 @@ class Simulator {
     publish_truth();
   }
 
-  // The true contents of every location, after every command (only a simulator can).
+  // The true contents of every location and every true fact, after every command (only a
+  // simulator can).
   void publish_truth() {
     nlohmann::json contents = nlohmann::json::object();
     for (const auto& l : domain_.locations) contents[l.id] = world_.contents(l.id);
-    const std::string text = contents.dump();
-    situate_wire_SimTruth t{wire_str(name_), wire_str(text)};
+    nlohmann::json facts = nlohmann::json::array();
+    for (const auto& f : world_.facts()) facts.push_back(f.str());
+    const std::string text = contents.dump(), facts_text = facts.dump();
+    situate_wire_SimTruth t{wire_str(name_), wire_str(text), wire_str(facts_text)};
     dds_.truth.write(t);
   }
 
@@ -180,6 +202,9 @@ class Simulator {
     dds_.manipulation.take_each([&](const situate_wire_ManipulationCommand& m) {
       pending_.push_back({m.action == situate_wire_MANIPULATION_GRASP ? Pending::kGrasp : Pending::kRelease,
                           m.command_id, from_wire(m.item), {}});
+    });
+    dds_.skills.take_each([&](const situate_wire_SkillCommand& k) {
+      pending_.push_back({Pending::kSkill, k.command_id, from_wire(k.skill), {}, from_wire(k.args)});
     });
     // The face and speech never wait for a move.
     dds_.faces.take_each([&](const situate_wire_FaceCommand& f) {
@@ -252,6 +277,7 @@ class Simulator {
       case Pending::kSearch: return search(p);
       case Pending::kGrasp:
       case Pending::kRelease: return manipulate(p, now);
+      case Pending::kSkill: return skill(p, now);
     }
   }
 
@@ -292,6 +318,9 @@ class Simulator {
         if (rec.item == r.seen[i]) confidence = rec.confidence;
       seen.push_back({wire_str(r.seen[i]), confidence, {pose.x, pose.y, pose.theta}});
     }
+    std::vector<std::string> facts;
+    for (const Term& f : r.facts) facts.push_back(f.str());
+    std::vector<char*> fact_ptrs;
     situate_wire_PerceptionResult out{};
     out.command_id = q.command_id;
     out.outcome = to_wire(r.failure);
@@ -300,7 +329,52 @@ class Simulator {
     out.seen._length = out.seen._maximum = static_cast<std::uint32_t>(seen.size());
     out.seen._buffer = seen.data();
     out.seen._release = false;
+    out.facts = wire_strs(facts, fact_ptrs);
     dds_.perception_results.write(out);
+  }
+
+  // A domain skill: its name and arguments checked, refused while the emergency stop is
+  // engaged, then done on the world (its primitive's preconditions over the true facts).
+  void skill(const Pending& k, Clock::time_point now) {
+    const std::string what = shown(k.arg, k.args);
+    SkillResult r;
+    std::vector<Term> args;
+    std::string bad;
+    for (const auto& text : k.args) {
+      auto t = parse_term(text);
+      if (t && t->is_ground()) {
+        args.push_back(std::move(t).value());
+        continue;
+      }
+      bad += (bad.empty() ? "" : ", ") + ("'" + text + "' (" + (t ? std::string("not ground") : t.error().message) + ")");
+    }
+    const auto name = parse_term(k.arg);
+    if (!name || !name->is_atom() || name->functor != k.arg) {
+      r.failure = FailureKind::kOther;
+      r.detail = "'" + k.arg + "' is not a skill's name (a lower-case word)";
+    } else if (!bad.empty()) {
+      r.failure = FailureKind::kOther;
+      r.detail = "bad argument of the skill " + k.arg + ", not a ground term: " + bad;
+    } else if (usual_skill(k.arg, args.size())) {
+      r.failure = FailureKind::kOther;
+      r.detail = what + " is a usual skill: it has its own command, not situate/skill/command";
+    } else if (const auto why = coordinator_.refusal("skill", "", now, what)) {
+      r.failure = FailureKind::kStopped;
+      r.detail = *why;
+    } else {
+      r = world_.skill(k.arg, args);
+    }
+    std::cerr << "situate-sim: skill " << what << ": "
+              << (r.ok() ? std::string("done") : to_string(r.failure) + ": " + r.detail) << std::endl;
+    std::vector<std::string> observed;
+    for (const Term& f : r.observed) observed.push_back(f.str());
+    std::vector<char*> ptrs;
+    situate_wire_SkillResult out{};
+    out.command_id = k.command_id;
+    out.outcome = to_wire(r.failure);
+    out.detail = wire_str(r.detail);
+    out.observed = wire_strs(observed, ptrs);
+    dds_.skill_results.write(out);
   }
 
   void manipulate(const Pending& m, Clock::time_point now) {
@@ -340,6 +414,11 @@ class Simulator {
         std::cerr << "situate-sim: control inject: bad kind '" << arg2 << "' or count\n";
         return false;
       }
+      if (!injectable(arg)) {
+        std::cerr << "situate-sim: control inject: '" << arg
+                  << "' is neither move, search, grasp, release nor a skill of the domain\n";
+        return false;
+      }
       world_.inject(arg, *kind, c.times, arg3);
     } else if (verb == "obstacle") {
       if (!arg.empty() && !domain_.location(arg)) {
@@ -358,6 +437,13 @@ class Simulator {
       std::cerr << "situate-sim: control: unknown verb '" << verb << "'\n";
     }
     return false;
+  }
+
+  // What "inject" may name: the usual commands, and every skill of the domain (Domain::skills
+  // also lists those its primitives are performed by without a declaration).
+  bool injectable(const std::string& command) const {
+    if (command == "move" || command == "search" || command == "grasp" || command == "release") return true;
+    return domain_.skill(command) != nullptr;
   }
 
   RobotSide& dds_;

@@ -124,6 +124,36 @@ TEST(SimProcess, ThePaperPlanRunsOverDds) {
   EXPECT_EQ(robot.link(), RobotLink::kAlive);
 }
 
+// situate-sim on another domain: the puddle's skills, perception's facts and the true facts
+// over DDS between two processes.
+TEST(SimProcess, ThePuddleDomainsSkillsRunOverDds) {
+  const std::string partition = unique_partition("puddle");
+  SimProcess sim(partition, {"--world", testing::source_path("robot/sim/worlds/puddle.json"), "--domain",
+                             testing::source_path("inference/domains/puddle/domain.json")});
+  DdsRobot robot(options_for(partition));
+  ASSERT_TRUE(robot.wait_for_robot(15s)) << to_string(robot.link());
+  ASSERT_TRUE(robot.move("door").ok());
+  const SearchResult seen = robot.search("");
+  ASSERT_TRUE(seen.ok()) << seen.detail;
+  ASSERT_EQ(seen.facts.size(), 1u);
+  EXPECT_EQ(seen.facts[0].str(), "puddle(door)");
+  ASSERT_TRUE(robot.move("kitchen").ok());
+  const SkillResult inspect = robot.skill("inspect", {Term("pipe")});
+  ASSERT_TRUE(inspect.ok()) << inspect.detail;
+  ASSERT_EQ(inspect.observed.size(), 1u);
+  EXPECT_EQ(inspect.observed[0].str(), "inspected(pipe)");
+  EXPECT_EQ(robot.skill("sweep", {Term("kitchen")}).failure, FailureKind::kOther);
+  // The true facts, as the simulator publishes them after every command.
+  std::string facts;
+  const auto until = Clock::now() + 5s;
+  while (Clock::now() < until && facts.find("inspected(pipe)") == std::string::npos) {
+    facts = robot.sim_truth_facts().value_or("");
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_NE(facts.find("\"inspected(pipe)\""), std::string::npos) << facts;
+  EXPECT_NE(facts.find("\"leaking(pipe)\""), std::string::npos) << facts;
+}
+
 TEST(SimProcess, StartTimeFaultsFail) {
   const std::string partition = unique_partition("faults");
   SimProcess sim(partition, {"--fail", "grasp", "navigation", "camera:2"});
