@@ -15,6 +15,7 @@
 #include "robot/dds/wire.hpp"
 #include "inference/skill.hpp"
 #include "robot/specification.hpp"
+#include "schemas/json_io.hpp"
 
 namespace situate::dds {
 
@@ -171,7 +172,8 @@ class Simulator {
     for (const auto& l : domain_.locations) contents[l.id] = world_.contents(l.id);
     nlohmann::json facts = nlohmann::json::array();
     for (const auto& f : world_.facts()) facts.push_back(f.str());
-    const std::string text = contents.dump(), facts_text = facts.dump();
+    // dump_text: a fact may hold an argument a commander sent, in bytes that are not UTF-8.
+    const std::string text = dump_text(contents), facts_text = dump_text(facts);
     situate_wire_SimTruth t{wire_str(name_), wire_str(text), wire_str(facts_text)};
     dds_.truth.write(t);
   }

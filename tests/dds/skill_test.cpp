@@ -234,6 +234,22 @@ TEST_F(Puddle, ABadArgumentFailsCleanly) {
   EXPECT_TRUE(ok.ok()) << ok.detail;
 }
 
+// An argument the robot takes into its true facts as it came (find(Y) finds whatever fault it
+// is asked to), in bytes that are not UTF-8: the truth is still published, the robot serves on.
+TEST_F(Puddle, AnArgumentThatIsNotUtf8DoesNotStopTheRobot) {
+  ASSERT_TRUE(robot.move("kitchen").ok());
+  ASSERT_TRUE(robot.skill("inspect", {t("pipe")}).ok());
+  const SkillResult odd = robot.skill("find", {Term("le\xff" "ak")});
+  ASSERT_TRUE(odd.ok()) << odd.detail;
+  ASSERT_EQ(odd.observed.size(), 1u);
+  EXPECT_EQ(odd.observed[0], Term("found", {Term("le\xff" "ak")}));
+  const auto truth = truth_until([](const auto& f) {
+    return std::any_of(f.begin(), f.end(), [](const std::string& x) { return x.rfind("found(", 0) == 0; });
+  });
+  EXPECT_TRUE(std::any_of(truth.begin(), truth.end(), [](const std::string& x) { return x.rfind("found(", 0) == 0; }));
+  EXPECT_TRUE(robot.skill("find", {t("leak")}).ok());
+}
+
 TEST_F(Puddle, SkillsAreRefusedWhileTheEmergencyStopIsEngaged) {
   ASSERT_TRUE(robot.move("kitchen").ok());
   ASSERT_TRUE(robot.emergency_stop(true, "test"));
