@@ -213,6 +213,13 @@ struct Application::Worker final : EventSink {
         w["holding"] = holding;
       } else if (auto truth = app.settings_.outside_control ? app.settings_.outside_control->truth() : std::nullopt) {
         w["true"] = std::move(*truth);  // a simulator over DDS tells its truth
+        if (auto facts = app.settings_.outside_control->truth_facts()) {
+          const FactBase statics = app.domain_.static_facts();
+          json true_facts = json::array();
+          for (const auto& f : *facts)
+            if (!statics.contains(f)) true_facts.push_back(f.str());
+          w["true_facts"] = std::move(true_facts);
+        }
         w["robot_at"] = st.robot_at;
         w["holding"] = s["robot"]["holding"];
       } else {

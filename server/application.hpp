@@ -25,6 +25,7 @@
 #include "inference/result.hpp"
 #include "inference/task/robot_port.hpp"
 #include "inference/task/task.hpp"
+#include "inference/term.hpp"
 #include "server/facade.hpp"
 
 namespace situate {
@@ -45,6 +46,9 @@ class OutsideRobot {
   virtual std::string link() const = 0;
   // A simulator's true world, {location: [items]}; nullopt for a real robot. Worker thread.
   virtual std::optional<nlohmann::json> truth() = 0;
+  // The simulator's true facts (every one, the domain's static ones included); nullopt for a
+  // real robot. Worker thread.
+  virtual std::optional<std::vector<Term>> truth_facts() { return std::nullopt; }
   // For /api/v1/health: the kind of robot and, for a child simulator, its pid and restarts.
   virtual nlohmann::json info() const = 0;
   // The operator's reset to the world file `path`: a simulator starts again on it (this

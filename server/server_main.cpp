@@ -95,6 +95,17 @@ class DdsOutsideRobot final : public OutsideRobot {
     if (j.is_discarded() || !j.is_object()) return std::nullopt;
     return j;
   }
+  std::optional<std::vector<Term>> truth_facts() override {
+    auto text = robot_.sim_truth_facts();
+    if (!text) return std::nullopt;
+    auto j = nlohmann::json::parse(*text, nullptr, false);
+    if (j.is_discarded() || !j.is_array()) return std::nullopt;
+    std::vector<Term> facts;
+    for (const auto& f : j)
+      if (f.is_string())
+        if (auto t = parse_term(f.get<std::string>()); t && t->is_ground()) facts.push_back(std::move(t).value());
+    return facts;
+  }
   nlohmann::json info() const override {
     nlohmann::json j = {{"kind", kind_}, {"link", link()}, {"partition", robot_.options().partition},
                         {"dds_domain", robot_.options().domain}};
