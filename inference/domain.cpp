@@ -20,6 +20,11 @@ const SkillSpec* Domain::skill(std::string_view n) const {
   return nullptr;
 }
 
+bool Domain::declares_failure(const FailureKind& k) const {
+  if (k.none() || parse_failure_kind(k.name())) return true;
+  return std::any_of(failure_kinds.begin(), failure_kinds.end(), [&](const auto& f) { return f.first == k.name(); });
+}
+
 bool Domain::in_catalogue(std::string_view id) const {
   return std::find(catalogue.begin(), catalogue.end(), id) != catalogue.end();
 }

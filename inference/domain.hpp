@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "inference/failure.hpp"
 #include "inference/knowledge.hpp"
 #include "inference/skill.hpp"
 #include "inference/term.hpp"
@@ -158,6 +159,9 @@ struct Domain {
   std::vector<Term> facts;  // further static facts of the domain
   // Skills beyond the usual ones that the domain's robot performs (generic skill commands).
   std::vector<SkillSpec> skills;
+  // Failure kinds beyond the usual ones (inference/failure.hpp) that the domain's robot may
+  // report and its tasks' recovery protocols may be chosen by: name and description.
+  std::vector<std::pair<std::string, std::string>> failure_kinds;
   std::vector<Perceivable> perceivable;
   DiagnosisSpec diagnosis;
   DecisionSpec decision;
@@ -170,6 +174,8 @@ struct Domain {
   const PrimitiveSchema* primitive(std::string_view name) const;
   const GoalActionSchema* goal_action(std::string_view name) const;
   const SkillSpec* skill(std::string_view name) const;
+  // A usual failure kind, or one the domain declares.
+  bool declares_failure(const FailureKind& k) const;
   // The item's home: the location of its category, or "" if it has none.
   std::string home_of(std::string_view item) const;
   // Travel cost between two locations: explicit if given, else Euclidean distance.

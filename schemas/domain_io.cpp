@@ -81,6 +81,7 @@ class DomainReader {
     d.facts = terms(j, "facts", Ptr{}, Use::kFact);
     read_skills(j, d);
     read_perceivable(j, d);
+    read_failure_kinds(j, d);
     read_diagnosis(j.at("diagnosis"), d.diagnosis);
     read_decision(j.at("decision"), d.decision);
     read_planning(j.at("planning"), d.planning);
@@ -232,6 +233,18 @@ class DomainReader {
       if (list[i].contains("params")) s.params = list[i]["params"].get<std::vector<std::string>>();
       s.description = list[i].value("description", "");
       d.skills.push_back(std::move(s));
+    }
+  }
+
+  void read_failure_kinds(const json& j, Domain& d) {
+    if (!j.contains("failure_kinds")) return;
+    const json& list = j["failure_kinds"];
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Ptr p = Ptr{"/failure_kinds"} / i / "name";
+      auto name = list[i].at("name").get<std::string>();
+      if (parse_failure_kind(name)) fail(p, "'" + name + "' is a usual failure kind; it needs no declaration");
+      if (d.declares_failure(FailureKind(name))) fail(p, "failure kind '" + name + "' is declared twice");
+      d.failure_kinds.emplace_back(std::move(name), list[i].value("description", ""));
     }
   }
 

@@ -151,6 +151,15 @@ json domain_to_json(const Domain& d) {
     }
     j["skills"] = std::move(skills);
   }
+  if (!d.failure_kinds.empty()) {
+    json kinds = json::array();
+    for (const auto& [name, description] : d.failure_kinds) {
+      json jk = {{"name", name}};
+      if (!description.empty()) jk["description"] = description;
+      kinds.push_back(std::move(jk));
+    }
+    j["failure_kinds"] = std::move(kinds);
+  }
   if (!d.perceivable.empty()) {
     json seen = json::array();
     for (const auto& v : d.perceivable) {

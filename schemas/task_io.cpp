@@ -30,7 +30,7 @@ class TaskReader {
       for (std::size_t i = 0; i < list.size(); ++i) {
         const std::string p = pointer_join("/recovery", i);
         RecoveryProtocol r;
-        r.on = *parse_failure_kind(list[i].at("on").get<std::string>());  // the schema's enum
+        r.on = FailureKind(list[i].at("on").get<std::string>());  // declared: checked against the domain
         r.retries = list[i].value("retries", 1);
         r.actions = terms(list[i], "do", p);
         r.task = list[i].value("task", "");

@@ -49,6 +49,12 @@ std::string CommandRegistry::listed() const {
 std::optional<Error> check_task_against_domain(const TaskStructure& task, const Domain& domain,
                                                const std::string& source) {
   const CommandRegistry commands = CommandRegistry::for_domain(domain);
+  for (std::size_t i = 0; i < task.recovery.size(); ++i)
+    if (!domain.declares_failure(task.recovery[i].on))
+      return Error{source, "/recovery/" + std::to_string(i) + "/on",
+                   "a recovery protocol for '" + task.recovery[i].on.name() + "', a failure kind domain '" + domain.name +
+                       "' does not declare (usual kinds: not_found, not_grasped, navigation_failed, nothing_seen, "
+                       "robot_lost, stopped, other)"};
   for (std::size_t ti = 0; ti < task.tasks.size(); ++ti) {
     const TaskDef& t = task.tasks[ti];
     for (std::size_t si = 0; si < t.situations.size(); ++si) {

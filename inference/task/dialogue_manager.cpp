@@ -228,8 +228,11 @@ void DialogueManager::take_arc(Frame& f, const Arc& arc, Bindings b, const Term&
   for (const auto& [v, t] : b.items())
     if (f.task->declares(v) && !kept.find(v)) kept.bind(v, t);
   f.vars = std::move(kept);
-  const bool resumed = lost_;
-  if (lost_) {
+  // The ground is found again where it was lost, not inside a recovery protocol run on top of it.
+  const bool in_protocol =
+      std::any_of(stack_.begin(), stack_.end(), [](const Frame& x) { return x.protocol.has_value(); });
+  const bool resumed = lost_ && !in_protocol;
+  if (resumed) {
     lost_ = false;
     cycles_ = 0;
     plan_.clear();

@@ -28,28 +28,6 @@ std::optional<SituationKind> parse_situation_kind(std::string_view s) {
   return std::nullopt;
 }
 
-std::string to_string(FailureKind k) {
-  switch (k) {
-    case FailureKind::kNone: return "none";
-    case FailureKind::kNotFound: return "not_found";
-    case FailureKind::kNotGrasped: return "not_grasped";
-    case FailureKind::kNavigationFailed: return "navigation_failed";
-    case FailureKind::kNothingSeen: return "nothing_seen";
-    case FailureKind::kRobotLost: return "robot_lost";
-    case FailureKind::kStopped: return "stopped";
-    case FailureKind::kOther: return "other";
-  }
-  return "other";
-}
-
-std::optional<FailureKind> parse_failure_kind(std::string_view s) {
-  for (FailureKind k : {FailureKind::kNone, FailureKind::kNotFound, FailureKind::kNotGrasped,
-                        FailureKind::kNavigationFailed, FailureKind::kNothingSeen, FailureKind::kRobotLost,
-                        FailureKind::kStopped, FailureKind::kOther})
-    if (to_string(k) == s) return k;
-  return std::nullopt;
-}
-
 const Situation* TaskDef::situation(std::string_view sid) const {
   for (const auto& s : situations)
     if (s.id == sid) return &s;
@@ -67,7 +45,7 @@ const TaskDef* TaskStructure::task(std::string_view tid) const {
   return nullptr;
 }
 
-const RecoveryProtocol* TaskStructure::protocol(FailureKind k) const {
+const RecoveryProtocol* TaskStructure::protocol(const FailureKind& k) const {
   for (const auto& p : recovery)
     if (p.on == k) return &p;
   return nullptr;

@@ -45,6 +45,7 @@
 #include <vector>
 
 #include "inference/emotion.hpp"
+#include "inference/failure.hpp"
 #include "inference/result.hpp"
 #include "inference/term.hpp"
 
@@ -55,14 +56,6 @@ enum class SituationKind { kSpeech, kListening, kPerception, kAction, kInference
 std::string to_string(SituationKind k);
 std::optional<SituationKind> parse_situation_kind(std::string_view s);
 
-// Why a robot command did not do what it was asked (the original's error manager's kinds),
-// plus two the original could not see: the robot itself is lost (no heartbeat: its body is
-// gone, so no inference about the world helps), and the robot was stopped by its reactive
-// layer (an emergency or obstacle stop that acted without waiting for the dialogue manager).
-enum class FailureKind { kNone, kNotFound, kNotGrasped, kNavigationFailed, kNothingSeen, kRobotLost, kStopped, kOther };
-
-std::string to_string(FailureKind k);
-std::optional<FailureKind> parse_failure_kind(std::string_view s);
 
 // The emotive value of an expectation: the expression shown when the arc is taken.
 struct EmotiveValue {
@@ -133,7 +126,7 @@ struct TaskStructure {
   std::vector<TaskDef> tasks;
 
   const TaskDef* task(std::string_view id) const;
-  const RecoveryProtocol* protocol(FailureKind k) const;
+  const RecoveryProtocol* protocol(const FailureKind& k) const;
 };
 
 // The checks a schema cannot express, with the JSON pointer of the fault as the task file

@@ -92,6 +92,13 @@ struct Channel {
 }  // namespace
 
 struct DdsRobot::Impl {
+  // A failure kind a robot reported: usual or declared by the domain (options.vocabulary);
+  // any other is kOther (the robot's detail still says what happened).
+  FailureKind declared(FailureKind k) const {
+    if (k.none() || parse_failure_kind(k.name()) || !opt.vocabulary || opt.vocabulary->declares_failure(k)) return k;
+    return FailureKind::kOther;
+  }
+
   // Written by DDS listener threads: declared first so they outlive every entity.
   std::atomic<std::int64_t> last_heartbeat_ns{-1};
   std::atomic<bool> heartbeat_writer_gone{false};
@@ -292,7 +299,7 @@ struct DdsRobot::Impl {
   }
 
   RobotResult acked(const situate_wire_CommandAck& a) {
-    return {from_wire(a.outcome), from_wire(a.detail), ""};
+    return {declared(from_wire(a.outcome, a.kind)), from_wire(a.detail), ""};
   }
 };
 
@@ -315,8 +322,8 @@ RobotResult DdsRobot::move(const std::string& location) {
   auto& c = impl_->nav;
   return impl_->run<situate_wire_NavigationGoal, situate_wire_NavigationResult, RobotResult>(
       c.writer, c.reader, c.wait, g, options_.move_timeout, ("move(" + location + ")").c_str(),
-      [](const situate_wire_NavigationResult& r) {
-        return RobotResult{from_wire(r.outcome), from_wire(r.detail), ""};
+      [this](const situate_wire_NavigationResult& r) {
+        return RobotResult{impl_->declared(from_wire(r.outcome, r.kind)), from_wire(r.detail), ""};
       });
 }
 
@@ -327,9 +334,9 @@ SearchResult DdsRobot::search(const std::string& item) {
   auto& c = impl_->perception;
   return impl_->run<situate_wire_PerceptionRequest, situate_wire_PerceptionResult, SearchResult>(
       c.writer, c.reader, c.wait, q, options_.search_timeout, ("search(" + item + ")").c_str(),
-      [](const situate_wire_PerceptionResult& r) {
+      [this](const situate_wire_PerceptionResult& r) {
         SearchResult s;
-        s.failure = from_wire(r.outcome);
+        s.failure = impl_->declared(from_wire(r.outcome, r.kind));
         s.detail = from_wire(r.detail);
         for (std::uint32_t i = 0; i < r.seen._length; ++i)
           s.seen.push_back(from_wire(r.seen._buffer[i].item));
@@ -352,8 +359,8 @@ RobotResult manipulate(Impl& impl, const DdsRobotOptions& o, situate_wire_Manipu
   return impl
       .template run<situate_wire_ManipulationCommand, situate_wire_ManipulationResult, RobotResult>(
           c.writer, c.reader, c.wait, m, o.manipulation_timeout, what.c_str(),
-          [](const situate_wire_ManipulationResult& r) {
-            return RobotResult{from_wire(r.outcome), from_wire(r.detail), from_wire(r.arm)};
+          [&impl](const situate_wire_ManipulationResult& r) {
+            return RobotResult{impl.declared(from_wire(r.outcome, r.kind)), from_wire(r.detail), from_wire(r.arm)};
           });
 }
 }  // namespace
@@ -378,9 +385,9 @@ SkillResult DdsRobot::skill(const std::string& name, const std::vector<Term>& ar
   auto& c = impl_->skills;
   return impl_->run<situate_wire_SkillCommand, situate_wire_SkillResult, SkillResult>(
       c.writer, c.reader, c.wait, k, options_.skill_timeout, Term(name, args).str().c_str(),
-      [](const situate_wire_SkillResult& r) {
+      [this](const situate_wire_SkillResult& r) {
         SkillResult s;
-        s.failure = from_wire(r.outcome);
+        s.failure = impl_->declared(from_wire(r.outcome, r.kind));
         s.detail = from_wire(r.detail);
         s.observed = ground_terms(r.observed, "observed", s.detail);
         return s;

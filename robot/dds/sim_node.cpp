@@ -211,12 +211,14 @@ class Simulator {
     // The face and speech never wait for a move.
     dds_.faces.take_each([&](const situate_wire_FaceCommand& f) {
       const RobotResult r = world_.face(from_wire(f.emotion), f.intensity);
-      situate_wire_CommandAck out{f.command_id, to_wire(r.failure), wire_str(r.detail)};
+      const std::string kind = wire_kind(r.failure);
+      situate_wire_CommandAck out{f.command_id, to_wire(r.failure), wire_str(r.detail), wire_str(kind)};
       dds_.acks.write(out);
     });
     dds_.speech_out.take_each([&](const situate_wire_SpeechOut& s) {
       const RobotResult r = world_.say(from_wire(s.text));
-      situate_wire_CommandAck out{s.command_id, to_wire(r.failure), wire_str(r.detail)};
+      const std::string kind = wire_kind(r.failure);
+      situate_wire_CommandAck out{s.command_id, to_wire(r.failure), wire_str(r.detail), wire_str(kind)};
       dds_.acks.write(out);
     });
     // Commands in order, one move at a time.
@@ -267,9 +269,10 @@ class Simulator {
     nav_result(e->motion.command_id, e->arrived ? FailureKind::kNone : FailureKind::kStopped, e->reason);
   }
 
-  void nav_result(std::uint64_t id, FailureKind k, const std::string& detail) {
+  void nav_result(std::uint64_t id, const FailureKind& k, const std::string& detail) {
     const std::string at = world_.robot_at();
-    situate_wire_NavigationResult out{id, to_wire(k), wire_str(detail), wire_str(at)};
+    const std::string kind = wire_kind(k);
+    situate_wire_NavigationResult out{id, to_wire(k), wire_str(detail), wire_str(at), wire_str(kind)};
     dds_.nav_results.write(out);
   }
 
@@ -325,7 +328,9 @@ class Simulator {
     std::vector<char*> fact_ptrs;
     situate_wire_PerceptionResult out{};
     out.command_id = q.command_id;
+    const std::string kind = wire_kind(r.failure);
     out.outcome = to_wire(r.failure);
+    out.kind = wire_str(kind);
     out.detail = wire_str(r.detail);
     out.location = wire_str(at);
     out.seen._length = out.seen._maximum = static_cast<std::uint32_t>(seen.size());
@@ -373,7 +378,9 @@ class Simulator {
     std::vector<char*> ptrs;
     situate_wire_SkillResult out{};
     out.command_id = k.command_id;
+    const std::string kind = wire_kind(r.failure);
     out.outcome = to_wire(r.failure);
+    out.kind = wire_str(kind);
     out.detail = wire_str(r.detail);
     out.observed = wire_strs(observed, ptrs);
     dds_.skill_results.write(out);
@@ -386,8 +393,9 @@ class Simulator {
       r = {FailureKind::kStopped, *why, ""};
     else
       r = grasp ? world_.grasp(m.arg) : world_.release(m.arg);
+    const std::string kind = wire_kind(r.failure);
     situate_wire_ManipulationResult out{m.command_id, grasp ? situate_wire_MANIPULATION_GRASP : situate_wire_MANIPULATION_RELEASE,
-                                        to_wire(r.failure), wire_str(r.detail), wire_str(r.arm)};
+                                        to_wire(r.failure), wire_str(r.detail), wire_str(r.arm), wire_str(kind)};
     dds_.manipulation_results.write(out);
   }
 
@@ -411,8 +419,9 @@ class Simulator {
       world_.put(arg, arg2);
       return true;
     } else if (verb == "inject") {
-      auto kind = parse_failure_kind(arg2);
-      if (!kind || c.times <= 0) {
+      std::optional<FailureKind> kind;
+      if (!arg2.empty() && domain_.declares_failure(FailureKind(arg2))) kind = FailureKind(arg2);
+      if (!kind || kind->none() || c.times <= 0) {
         std::cerr << "situate-sim: control inject: bad kind '" << arg2 << "' or count\n";
         return false;
       }

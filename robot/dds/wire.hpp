@@ -31,6 +31,7 @@
 //   keep-last 1, as the status: a commander that starts late gets the latest at once.
 // - Everything of one robot lives in one partition (its name): robots, and test runs, that
 //   share a domain stay apart.
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -150,28 +151,27 @@ inline std::vector<std::string> from_wire(const dds_sequence_string& q) {
 
 namespace situate::dds {
 
-inline situate_wire_Outcome to_wire(FailureKind k) {
-  switch (k) {
-    case FailureKind::kNone:
-      return situate_wire_OUTCOME_OK;
-    case FailureKind::kNotFound:
-      return situate_wire_OUTCOME_NOT_FOUND;
-    case FailureKind::kNotGrasped:
-      return situate_wire_OUTCOME_NOT_GRASPED;
-    case FailureKind::kNavigationFailed:
-      return situate_wire_OUTCOME_NAVIGATION_FAILED;
-    case FailureKind::kNothingSeen:
-      return situate_wire_OUTCOME_NOTHING_SEEN;
-    case FailureKind::kStopped:
-      return situate_wire_OUTCOME_STOPPED;
-    case FailureKind::kRobotLost:  // the commander's own finding; a robot never sends it
-    case FailureKind::kOther:
-      break;
-  }
+// A failure kind on the wire: a usual kind has an Outcome value of its own; any other (a kind the
+// domain declares, door_locked) goes as OUTCOME_OTHER with its name in the result's `kind`.
+// kRobotLost is the commander's own finding; a robot never sends it.
+inline situate_wire_Outcome to_wire(const FailureKind& k) {
+  if (k.none()) return situate_wire_OUTCOME_OK;
+  if (k == FailureKind::kNotFound) return situate_wire_OUTCOME_NOT_FOUND;
+  if (k == FailureKind::kNotGrasped) return situate_wire_OUTCOME_NOT_GRASPED;
+  if (k == FailureKind::kNavigationFailed) return situate_wire_OUTCOME_NAVIGATION_FAILED;
+  if (k == FailureKind::kNothingSeen) return situate_wire_OUTCOME_NOTHING_SEEN;
+  if (k == FailureKind::kStopped) return situate_wire_OUTCOME_STOPPED;
   return situate_wire_OUTCOME_OTHER;
 }
 
-inline FailureKind from_wire(situate_wire_Outcome o) {
+// What a result's `kind` field carries for `k`: the name of a kind that is not a usual one, "" else.
+inline std::string wire_kind(const FailureKind& k) {
+  const auto& usual = usual_failure_kinds();
+  if (k.none() || std::find(usual.begin(), usual.end(), k) != usual.end()) return "";
+  return k.name();
+}
+
+inline FailureKind from_wire(situate_wire_Outcome o, const char* kind = nullptr) {
   switch (o) {
     case situate_wire_OUTCOME_OK:
       return FailureKind::kNone;
@@ -188,7 +188,9 @@ inline FailureKind from_wire(situate_wire_Outcome o) {
     case situate_wire_OUTCOME_OTHER:
       break;
   }
-  return FailureKind::kOther;  // also any value a newer robot may send
+  // OUTCOME_OTHER, or any value a newer robot may send; a declared kind comes by name.
+  if (kind && *kind) return FailureKind(kind);
+  return FailureKind::kOther;
 }
 
 inline situate_wire_Emotion to_wire(Emotion e) {

@@ -434,3 +434,28 @@ TEST(SkillWire, NoRobotIsALostRobotNotAHang) {
 
 }  // namespace
 }  // namespace situate::dds
+
+namespace situate::dds {
+namespace {
+
+// A failure kind the domain declares (door_locked) crosses the wire by name and comes back as
+// itself; one it does not declare comes back as other.
+TEST_F(Puddle, DeclaredFailureKindsComeBackByName) {
+  DdsRobotOptions o = options_for(partition);
+  o.vocabulary = &domain;
+  DdsRobot strict(o);
+  ASSERT_TRUE(strict.wait_for_robot(10s));
+  {
+    auto lock = node_->lock_world();
+    world.inject("move", FailureKind("door_locked"), 1);
+    world.inject("inspect", FailureKind("jammed"), 1);
+  }
+  const RobotResult moved = strict.move("kitchen");
+  EXPECT_EQ(moved.failure, FailureKind("door_locked")) << moved.detail;
+  EXPECT_TRUE(strict.move("kitchen").ok());
+  const SkillResult r = strict.skill("inspect", {t("pipe")});
+  EXPECT_EQ(r.failure, FailureKind::kOther) << r.detail;  // jammed: not a kind of this domain
+}
+
+}  // namespace
+}  // namespace situate::dds

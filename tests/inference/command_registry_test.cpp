@@ -83,3 +83,21 @@ TEST(PrimitiveEffects, BindApplyAndChange) {
 
 }  // namespace
 }  // namespace situate
+
+namespace situate {
+namespace {
+
+TEST(CommandRegistry, AProtocolForAnUndeclaredFailureKindIsRefused) {
+  const Domain puddle = testing::shipped_domain("puddle");
+  auto task = load_task_file(testing::source_path("inference/domains/puddle/task.json"));
+  ASSERT_TRUE(task) << task.error().str();
+  EXPECT_FALSE(check_task_against_domain(*task, puddle, "task.json"));  // door_locked is declared
+  task->recovery.back().on = FailureKind("roof_caved_in");
+  const auto e = check_task_against_domain(*task, puddle, "task.json");
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->pointer, "/recovery/3/on");
+  EXPECT_THAT(e->message, HasSubstr("roof_caved_in"));
+}
+
+}  // namespace
+}  // namespace situate

@@ -79,3 +79,33 @@ TEST(PuddleRun, ASkillWhosePreconditionsDoNotHoldFails) {
 
 }  // namespace
 }  // namespace situate
+
+namespace situate {
+namespace {
+
+std::string dump(const testing::DomainRun& run) {
+  std::string out;
+  for (const auto& e : run.sink.events()) {
+    if (auto* s = std::get_if<SituationEvent>(&e)) out += "situation " + s->task + "/" + s->situation + ": " + s->reason + "\n";
+    if (auto* c = std::get_if<CycleEvent>(&e)) out += "cycle " + std::to_string(c->number) + ": " + c->trigger + "\n";
+    if (auto* r = std::get_if<RobotEvent>(&e)) out += "  robot " + r->command + " " + to_string(r->failure) + "\n";
+  }
+  return out;
+}
+
+// A locked door on the way to the kitchen, a failure kind the puddle domain declares: the
+// task's protocol for it is a dialogue model (ask_to_open) that asks, then tries again.
+TEST(PuddleRun, ALockedDoorRunsItsDialogueModel) {
+  testing::DomainRun run("puddle", "inference/domains/puddle/task.json", "puddle.json");
+  run.world.inject("move", FailureKind("door_locked"), 1, "kitchen");
+  ASSERT_EQ(run.dm.run(200), DmStatus::kWaitingForInput) << run.dm.error();
+  EXPECT_EQ(run.dm.where().situation, "rest");
+  EXPECT_NE(std::find(run.world.said().begin(), run.world.said().end(), "the door is locked please open it"),
+            run.world.said().end());
+  std::vector<std::string> path = testing::situations(run.sink);
+  EXPECT_NE(std::find(path.begin(), path.end(), "ask_to_open/ask"), path.end());
+  EXPECT_EQ(run.sink.all<CycleEvent>().size(), 1u) << dump(run);  // the protocol, not another cycle
+}
+
+}  // namespace
+}  // namespace situate

@@ -626,3 +626,21 @@ TEST(DomainIo, PerceivableFactsNameTheirPlaceVariable) {
 
 }  // namespace
 }  // namespace situate
+
+namespace situate {
+namespace {
+
+TEST(DomainIo, FailureKindsAreDeclaredOnce) {
+  json j = supermarket();
+  j["failure_kinds"] = json::array({{{"name", "shelf_empty"}}});
+  auto d = parse_domain(j, "domain.json");
+  ASSERT_TRUE(d.ok()) << d.error().str();
+  EXPECT_TRUE(d->declares_failure(FailureKind("shelf_empty")));
+  EXPECT_TRUE(d->declares_failure(FailureKind::kNotFound));
+  EXPECT_FALSE(d->declares_failure(FailureKind("jammed")));
+  j["failure_kinds"] = json::array({{{"name", "not_found"}}});
+  expect_fault(j, "/failure_kinds/0/name", "usual failure kind");
+}
+
+}  // namespace
+}  // namespace situate
