@@ -28,28 +28,6 @@ std::optional<SituationKind> parse_situation_kind(std::string_view s) {
   return std::nullopt;
 }
 
-std::string to_string(FailureKind k) {
-  switch (k) {
-    case FailureKind::kNone: return "none";
-    case FailureKind::kNotFound: return "not_found";
-    case FailureKind::kNotGrasped: return "not_grasped";
-    case FailureKind::kNavigationFailed: return "navigation_failed";
-    case FailureKind::kNothingSeen: return "nothing_seen";
-    case FailureKind::kRobotLost: return "robot_lost";
-    case FailureKind::kStopped: return "stopped";
-    case FailureKind::kOther: return "other";
-  }
-  return "other";
-}
-
-std::optional<FailureKind> parse_failure_kind(std::string_view s) {
-  for (FailureKind k : {FailureKind::kNone, FailureKind::kNotFound, FailureKind::kNotGrasped,
-                        FailureKind::kNavigationFailed, FailureKind::kNothingSeen, FailureKind::kRobotLost,
-                        FailureKind::kStopped, FailureKind::kOther})
-    if (to_string(k) == s) return k;
-  return std::nullopt;
-}
-
 const Situation* TaskDef::situation(std::string_view sid) const {
   for (const auto& s : situations)
     if (s.id == sid) return &s;
@@ -67,7 +45,7 @@ const TaskDef* TaskStructure::task(std::string_view tid) const {
   return nullptr;
 }
 
-const RecoveryProtocol* TaskStructure::protocol(FailureKind k) const {
+const RecoveryProtocol* TaskStructure::protocol(const FailureKind& k) const {
   for (const auto& p : recovery)
     if (p.on == k) return &p;
   return nullptr;
@@ -245,6 +223,22 @@ struct Checker {
       if (!kinds.insert(p.on).second) {
         fail(rp + "/on", "a second recovery protocol for '" + to_string(p.on) + "'");
         return;
+      }
+      if (!p.task.empty()) {
+        const TaskDef* model = t.task(p.task);
+        if (!model) {
+          fail(rp + "/task", "unknown task '" + p.task + "' for the recovery protocol of '" + to_string(p.on) + "'");
+          return;
+        }
+        if (model->in.size() > 1 || !model->out.empty()) {
+          fail(rp + "/task", "a recovery protocol's task takes at most one argument in (the failed command) and "
+                             "gives none out: '" + p.task + "'");
+          return;
+        }
+        if (!p.actions.empty()) {
+          fail(rp + "/do", "a recovery protocol is either actions (do) or a task, not both");
+          return;
+        }
       }
       for (std::size_t k = 0; k < p.actions.size(); ++k) {
         const Term& a = p.actions[k];

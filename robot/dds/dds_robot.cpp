@@ -46,6 +46,29 @@ std::string ms_text(milliseconds d) {
   return std::to_string(d.count()) + " ms";
 }
 
+// Terms that came back from the robot: each string parsed; one that is not a ground term is
+// dropped, and `detail` says so (the robot's own words first).
+std::vector<Term> ground_terms(const dds_sequence_string& wire, const char* field, std::string& detail) {
+  std::vector<Term> out;
+  std::string dropped;
+  for (const std::string& text : from_wire(wire)) {
+    auto t = parse_term(text);
+    std::string why;
+    if (!t)
+      why = t.error().message;
+    else if (!t->is_ground())
+      why = "not ground";
+    else {
+      out.push_back(std::move(t).value());
+      continue;
+    }
+    dropped += (dropped.empty() ? "" : ", ") + ("'" + text + "' (" + why + ")");
+  }
+  if (!dropped.empty())
+    detail += (detail.empty() ? "" : "; ") + std::string("dropped from ") + field + " what is not a ground term: " + dropped;
+  return out;
+}
+
 // One command topic and its result topic, with the waitset that wakes on a result.
 template <class Cmd, class Res>
 struct Channel {
@@ -69,6 +92,13 @@ struct Channel {
 }  // namespace
 
 struct DdsRobot::Impl {
+  // A failure kind a robot reported: usual or declared by the domain (options.vocabulary);
+  // any other is kOther (the robot's detail still says what happened).
+  FailureKind declared(FailureKind k) const {
+    if (k.none() || parse_failure_kind(k.name()) || !opt.vocabulary || opt.vocabulary->declares_failure(k)) return k;
+    return FailureKind::kOther;
+  }
+
   // Written by DDS listener threads: declared first so they outlive every entity.
   std::atomic<std::int64_t> last_heartbeat_ns{-1};
   std::atomic<bool> heartbeat_writer_gone{false};
@@ -82,6 +112,7 @@ struct DdsRobot::Impl {
   Channel<situate_wire_NavigationGoal, situate_wire_NavigationResult> nav;
   Channel<situate_wire_PerceptionRequest, situate_wire_PerceptionResult> perception;
   Channel<situate_wire_ManipulationCommand, situate_wire_ManipulationResult> manipulation;
+  Channel<situate_wire_SkillCommand, situate_wire_SkillResult> skills;
   Topic<situate_wire_FaceCommand> face_topic;
   Topic<situate_wire_SpeechOut> speech_out_topic;
   Topic<situate_wire_CommandAck> ack_topic;
@@ -99,7 +130,7 @@ struct DdsRobot::Impl {
   Reader<situate_wire_RobotStatus> status_reader;
   Topic<situate_wire_SimTruth> truth_topic;
   Reader<situate_wire_SimTruth> truth_reader;
-  std::optional<std::string> truth;
+  std::optional<std::string> truth, truth_facts;
   Topic<situate_wire_SafetyCommand> safety_topic;
   Writer<situate_wire_SafetyCommand> safety_writer;
   std::mutex safety_mu;
@@ -116,6 +147,7 @@ struct DdsRobot::Impl {
         perception(participant, pub, sub, topic::kPerceptionRequest, topic::kPerceptionResult),
         manipulation(participant, pub, sub, topic::kManipulationCommand,
                      topic::kManipulationResult),
+        skills(participant, pub, sub, topic::kSkillCommand, topic::kSkillResult),
         face_topic(participant, topic::kFace, command_qos()),
         speech_out_topic(participant, topic::kSpeechOut, command_qos()),
         ack_topic(participant, topic::kAck, result_qos()),
@@ -267,7 +299,7 @@ struct DdsRobot::Impl {
   }
 
   RobotResult acked(const situate_wire_CommandAck& a) {
-    return {from_wire(a.outcome), from_wire(a.detail), ""};
+    return {declared(from_wire(a.outcome, a.kind)), from_wire(a.detail), ""};
   }
 };
 
@@ -290,8 +322,8 @@ RobotResult DdsRobot::move(const std::string& location) {
   auto& c = impl_->nav;
   return impl_->run<situate_wire_NavigationGoal, situate_wire_NavigationResult, RobotResult>(
       c.writer, c.reader, c.wait, g, options_.move_timeout, ("move(" + location + ")").c_str(),
-      [](const situate_wire_NavigationResult& r) {
-        return RobotResult{from_wire(r.outcome), from_wire(r.detail), ""};
+      [this](const situate_wire_NavigationResult& r) {
+        return RobotResult{impl_->declared(from_wire(r.outcome, r.kind)), from_wire(r.detail), ""};
       });
 }
 
@@ -302,12 +334,13 @@ SearchResult DdsRobot::search(const std::string& item) {
   auto& c = impl_->perception;
   return impl_->run<situate_wire_PerceptionRequest, situate_wire_PerceptionResult, SearchResult>(
       c.writer, c.reader, c.wait, q, options_.search_timeout, ("search(" + item + ")").c_str(),
-      [](const situate_wire_PerceptionResult& r) {
+      [this](const situate_wire_PerceptionResult& r) {
         SearchResult s;
-        s.failure = from_wire(r.outcome);
+        s.failure = impl_->declared(from_wire(r.outcome, r.kind));
         s.detail = from_wire(r.detail);
         for (std::uint32_t i = 0; i < r.seen._length; ++i)
           s.seen.push_back(from_wire(r.seen._buffer[i].item));
+        s.facts = ground_terms(r.facts, "facts", s.detail);
         return s;
       });
 }
@@ -326,8 +359,8 @@ RobotResult manipulate(Impl& impl, const DdsRobotOptions& o, situate_wire_Manipu
   return impl
       .template run<situate_wire_ManipulationCommand, situate_wire_ManipulationResult, RobotResult>(
           c.writer, c.reader, c.wait, m, o.manipulation_timeout, what.c_str(),
-          [](const situate_wire_ManipulationResult& r) {
-            return RobotResult{from_wire(r.outcome), from_wire(r.detail), from_wire(r.arm)};
+          [&impl](const situate_wire_ManipulationResult& r) {
+            return RobotResult{impl.declared(from_wire(r.outcome, r.kind)), from_wire(r.detail), from_wire(r.arm)};
           });
 }
 }  // namespace
@@ -338,6 +371,27 @@ RobotResult DdsRobot::grasp(const std::string& item) {
 
 RobotResult DdsRobot::release(const std::string& item) {
   return manipulate(*impl_, options_, situate_wire_MANIPULATION_RELEASE, item);
+}
+
+SkillResult DdsRobot::skill(const std::string& name, const std::vector<Term>& args) {
+  std::vector<std::string> texts;
+  texts.reserve(args.size());
+  for (const Term& a : args) texts.push_back(a.str());
+  std::vector<char*> ptrs;
+  situate_wire_SkillCommand k{};
+  k.skill = wire_str(name);
+  k.args = wire_strs(texts, ptrs);
+  k.timeout_ms = static_cast<std::uint32_t>(options_.skill_timeout.count());
+  auto& c = impl_->skills;
+  return impl_->run<situate_wire_SkillCommand, situate_wire_SkillResult, SkillResult>(
+      c.writer, c.reader, c.wait, k, options_.skill_timeout, Term(name, args).str().c_str(),
+      [this](const situate_wire_SkillResult& r) {
+        SkillResult s;
+        s.failure = impl_->declared(from_wire(r.outcome, r.kind));
+        s.detail = from_wire(r.detail);
+        s.observed = ground_terms(r.observed, "observed", s.detail);
+        return s;
+      });
 }
 
 RobotResult DdsRobot::say(const std::string& text) {
@@ -421,9 +475,24 @@ std::optional<RobotWhereabouts> DdsRobot::whereabouts() {
   return w;
 }
 
+namespace {
+template <class Impl>
+void take_truth(Impl& impl) {
+  impl.truth_reader.take_each([&](const situate_wire_SimTruth& t) {
+    impl.truth = from_wire(t.contents_json);
+    impl.truth_facts = from_wire(t.facts_json);
+  });
+}
+}  // namespace
+
 std::optional<std::string> DdsRobot::sim_truth() {
-  impl_->truth_reader.take_each([&](const situate_wire_SimTruth& t) { impl_->truth = from_wire(t.contents_json); });
+  take_truth(*impl_);
   return impl_->truth;
+}
+
+std::optional<std::string> DdsRobot::sim_truth_facts() {
+  take_truth(*impl_);
+  return impl_->truth_facts;
 }
 
 bool DdsRobot::wait_for_robot(milliseconds timeout) {
@@ -431,7 +500,7 @@ bool DdsRobot::wait_for_robot(milliseconds timeout) {
   auto& i = *impl_;
   for (;;) {
     if (i.link() == RobotLink::kAlive && i.nav.matched() && i.perception.matched() &&
-        i.manipulation.matched() && i.face_writer.matched() > 0 &&
+        i.manipulation.matched() && i.skills.matched() && i.face_writer.matched() > 0 &&
         i.speech_out_writer.matched() > 0 && i.ack_reader.matched() > 0)
       return true;
     if (Clock::now() >= until) return false;
