@@ -56,6 +56,11 @@ set_tests_properties(situate_sim_child PROPERTIES TIMEOUT 300)
 add_test(NAME situate_dds_paper_run
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/dds_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
 set_tests_properties(situate_dds_paper_run PROPERTIES TIMEOUT 180)
+# The three shipped domains live (supermarket, puddle, ward): situate-server --robot sim on each
+# domain's task and world, driven through the API, the end state checked in the simulator's truth.
+add_test(NAME situate_domains_live
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/domains_live_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+set_tests_properties(situate_domains_live PROPERTIES TIMEOUT 300)
 # The emergency stop mid-move against the real server and its child simulator; released, the order completes.
 add_test(NAME situate_estop
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/estop_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
