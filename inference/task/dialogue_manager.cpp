@@ -562,11 +562,7 @@ void DialogueManager::observe(const std::string& at, const std::vector<std::stri
       return std::find(facts.begin(), facts.end(), known) == facts.end();
     };
     for (const auto& k : known_facts())
-      if (gone(k)) {
-        std::erase(state_.facts, k);
-        if (static_facts_.contains(k) && std::find(state_.retracted.begin(), state_.retracted.end(), k) == state_.retracted.end())
-          state_.retracted.push_back(k);
-      }
+      if (gone(k)) forget(k);
   }
   for (const auto& f : facts) know(f);
   // Beliefs follow the sighting: what is seen is here, what was believed here and is not
@@ -597,6 +593,14 @@ void DialogueManager::know(const Term& fact) {
     state_.facts.push_back(fact);
 }
 
+// A fact known to hold no longer: out of the state's facts, and retracted if the domain has it.
+void DialogueManager::forget(const Term& fact) {
+  std::erase(state_.facts, fact);
+  if (static_facts_.contains(fact) &&
+      std::find(state_.retracted.begin(), state_.retracted.end(), fact) == state_.retracted.end())
+    state_.retracted.push_back(fact);
+}
+
 std::vector<Term> DialogueManager::known_facts() const {
   std::vector<Term> out;
   for (const auto& f : static_facts_.facts())
@@ -611,11 +615,7 @@ std::vector<Term> DialogueManager::known_facts() const {
 void DialogueManager::apply_known_effects(const PrimitiveSchema& prim, const Bindings& b) {
   std::vector<Term> facts = known_facts();
   const FactChange change = apply_effects(prim, b, facts);
-  for (const auto& d : change.deleted) {
-    std::erase(state_.facts, d);
-    if (static_facts_.contains(d) && std::find(state_.retracted.begin(), state_.retracted.end(), d) == state_.retracted.end())
-      state_.retracted.push_back(d);
-  }
+  for (const auto& d : change.deleted) forget(d);
   for (const auto& a : change.added) know(a);
 }
 

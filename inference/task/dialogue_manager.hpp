@@ -167,6 +167,7 @@ class DialogueManager {
   // World bookkeeping.
   void observe(const std::string& at, const std::vector<std::string>& seen, const std::vector<Term>& facts = {});
   void know(const Term& fact);
+  void forget(const Term& fact);
   void apply_known_effects(const PrimitiveSchema& prim, const Bindings& b);
   std::vector<Term> known_facts() const;  // the domain's static facts and the state's, as they are now
   void set_belief(const std::string& item, const std::string& location);
