@@ -1,4 +1,4 @@
-# Programs. situate-infer: one inference cycle offline (CONTRACT.md).
+# Programs. situate-infer: one inference cycle offline (docs/contract.md).
 add_executable(situate-infer infer_main.cpp infer_output.cpp)
 target_link_libraries(situate-infer PRIVATE situate_schemas situate_inference situate_warnings)
 add_executable(situate-generate generate_main.cpp paths.cpp)  # a seeded store as domain + state files

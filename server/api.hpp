@@ -1,5 +1,5 @@
 #pragma once
-// The HTTP API (CONTRACT.md) as a pure function from a request to a response: routing, roles,
+// The HTTP API (docs/contract.md) as a pure function from a request to a response: routing, roles,
 // the Origin check, body limits, JSON parsing and JSON errors. No sockets and no Beast here:
 // server/http_server.cpp adapts Beast's messages to these and back, and the tests call it
 // directly.

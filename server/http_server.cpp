@@ -1,4 +1,4 @@
-// The only translation unit that includes Boost.Beast (slow to compile; see STYLE.md).
+// The only translation unit that includes Boost.Beast (slow to compile; see docs/architecture.md).
 #include "server/http_server.hpp"
 
 #include <array>

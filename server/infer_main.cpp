@@ -1,4 +1,4 @@
-// situate-infer: one daily-life inference cycle offline, no server, no robot (CONTRACT.md).
+// situate-infer: one daily-life inference cycle offline, no server, no robot (docs/contract.md).
 //
 //   situate-infer --domain FILE --state FILE [--json | --dot] [--algorithm NAME]
 //                 [--tree-limit N] [--max-nodes N]

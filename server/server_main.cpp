@@ -1,4 +1,4 @@
-// situate-server: the service (CONTRACT.md). Flags, configuration, the store, the application
+// situate-server: the service (docs/contract.md). Flags, configuration, the store, the application
 // and the HTTP/WebSocket server; everything else lives in situate_service.
 #include <chrono>
 #include <cstdlib>

@@ -1,5 +1,5 @@
 #pragma once
-// situate-sim as the server's child process (CONTRACT.md: `--robot sim`). The server talks to
+// situate-sim as the server's child process (docs/contract.md: `--robot sim`). The server talks to
 // it over DDS exactly as to the real robot; this class only owns the process: it starts it,
 // restarts it when it dies (after `restart_delay`, so a crash loop does not spin), restarts
 // it on request with another world (the operator's reset), and stops it with SIGTERM, then

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fails if anything under the inference core includes an I/O library (STYLE.md).
+# Fails if anything under the inference core includes an I/O library (docs/architecture.md).
 set -u
 dir="${1:?usage: purity_test.sh INFERENCE_DIR}"
 bad=$(grep -rnE '#[[:space:]]*include[[:space:]]*[<"](boost/|dds/|ddsc/|sqlite3|opencv|SQLiteCpp|nlohmann/|asio|sys/socket|thread>|fstream>|iostream>|cstdio>)' "$dir" || true)

@@ -1,5 +1,5 @@
 #pragma once
-// The task structure, after SitLog (REFERENCE.md): a task is a graph of situations; each
+// The task structure, after SitLog (docs/paper.md): a task is a graph of situations; each
 // situation does one thing (speaks, listens, looks, acts, or embeds a sub-task) and then
 // follows the first arc whose expectation is met by what happened:
 //

@@ -4,7 +4,7 @@
 usage: security_test.py PATH/TO/situate-server SOURCE_DIR
 
 - The role matrix, driven by GET /api/v1/openapi.json: every operation it lists is called as
-  nobody, with an unknown token, as a kiosk and as an operator. CONTRACT.md: health,
+  nobody, with an unknown token, as a kiosk and as an operator. docs/contract.md: health,
   openapi.json and /metrics are public; kiosks may place and read orders; operators may do
   everything. Missing or unknown token: 401; known token, wrong role: 403. A call that is
   allowed must not answer 401 or 403. Every refusal is the JSON error shape.
@@ -100,7 +100,7 @@ def test_matrix(port, kiosk_order):
                    ("GET", "/api/v1/orders/{id}"), ("POST", "/api/v1/reports"), ("GET", "/api/v1/cycles"),
                    ("GET", "/api/v1/cycles/{id}"), ("GET", "/api/v1/help"), ("POST", "/api/v1/help/{id}/answer"),
                    ("GET", "/api/v1/openapi.json"), ("GET", "/metrics"), ("GET", "/api/v1/stream")]:
-        check(needed in listed, "openapi.json lists %s %s (CONTRACT.md)" % needed)
+        check(needed in listed, "openapi.json lists %s %s (docs/contract.md)" % needed)
     cells = 0
     # Calls with side effects that later calls depend on (reset) come last.
     operations.sort(key=lambda o: o[1] in ("/api/v1/reset", "/api/v1/emergency-stop"))

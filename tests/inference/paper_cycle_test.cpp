@@ -1,5 +1,5 @@
 // Golden tests: on the paper's moment of failure at shelf1 the engine reproduces the paper's
-// diagnosis, candidate goal actions, decision and plan (REFERENCE.md), with every algorithm.
+// diagnosis, candidate goal actions, decision and plan (docs/paper.md), with every algorithm.
 #include <gtest/gtest.h>
 
 #include <algorithm>
