@@ -35,6 +35,10 @@ add_test(NAME inference_is_pure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/purity_test.
 add_test(NAME situate_infer_cli
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/infer_cli_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-infer ${PROJECT_SOURCE_DIR})
 
+# A domain, task and world that do not fit are refused before anything starts.
+add_test(NAME situate_server_setup
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/server_setup_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-server ${PROJECT_SOURCE_DIR})
+
 # The service's HTTP and WebSocket API against the real situate-server on 127.0.0.1.
 add_test(NAME situate_server_api
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/api_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-server)

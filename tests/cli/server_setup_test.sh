@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# situate-server refuses a domain, task and world that do not fit each other before anything
+# starts (no simulator is spawned, no port is opened): at start-up and with --check-config, exit
+# code 2 and one line naming the file and the JSON pointer. The shipped runs pass.
+set -u
+bin="${1:?usage: server_setup_test.sh SITUATE_SERVER SOURCE_DIR}"
+src="${2:?usage: server_setup_test.sh SITUATE_SERVER SOURCE_DIR}"
+export CYCLONEDDS_URI="file://$src/deploy/cyclonedds-loopback.xml"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+
+config() {  # config FILE DOMAIN TASK WORLD
+  python3 - "$src/deploy/situate.example.json" "$1" "$src/$2" "$src/$3" "$src/$4" "$tmp" <<'PY'
+import json, sys
+c = json.load(open(sys.argv[1]))
+c.update(domain=sys.argv[3], task=sys.argv[4], world=sys.argv[5], db=sys.argv[6] + "/s.db", web_root=sys.argv[6])
+json.dump(c, open(sys.argv[2], "w"))
+PY
+}
+
+sm=inference/domains/supermarket
+pd=inference/domains/puddle
+config "$tmp/paper.json" $sm/domain.json $sm/task.json robot/sim/worlds/paper.json
+config "$tmp/puddle.json" $pd/domain.json $pd/task.json robot/sim/worlds/puddle.json
+config "$tmp/mixed.json" $pd/domain.json $sm/task.json robot/sim/worlds/paper.json
+config "$tmp/world.json" $pd/domain.json $pd/task.json robot/sim/worlds/paper.json
+
+for c in paper puddle; do
+  "$bin" --check-config "$tmp/$c.json" > "$tmp/out" 2>&1 && ok || bad "--check-config $c: $(cat "$tmp/out")"
+done
+
+"$bin" --check-config "$tmp/mixed.json" > "$tmp/out" 2>&1
+rc=$?
+[ $rc -eq 2 ] && ok || bad "--check-config mixed exited $rc"
+grep -q "task.json: at /tasks/1/situations/2/do: domain 'puddle' has no command search/1" "$tmp/out" && ok ||
+  bad "--check-config mixed said: $(cat "$tmp/out")"
+
+# At start-up: refused at once, before the simulator (a started one would print its pid).
+timeout 20 "$bin" --config "$tmp/world.json" --port 0 > "$tmp/out" 2>&1
+rc=$?
+[ $rc -eq 2 ] && ok || bad "start with the paper's world on the puddle exited $rc"
+grep -q "paper.json: at /robot/at: unknown location 'customer'" "$tmp/out" && ok || bad "start said: $(cat "$tmp/out")"
+grep -q "pid" "$tmp/out" && bad "a simulator was started: $(cat "$tmp/out")" || ok
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
