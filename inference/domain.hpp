@@ -116,6 +116,9 @@ struct PrimitiveSchema {
   // What the dialogue manager sees when it succeeds; absent: the skill's own event (a usual
   // skill's, inference/skill.hpp) or, for any other skill, done(<the primitive's label>).
   std::optional<Term> event;
+  // What each kind of failure means, when it means more than failed(K): the event the dialogue
+  // manager sees instead (a term over the parameters, e.g. not_found -> missing(I,L)).
+  std::map<std::string, Term> failure_events;
 };
 
 // Facts perception can see (a puddle at the door): a pattern and the variable naming the place

@@ -272,6 +272,13 @@ class DomainReader {
     const Ptr p = Ptr{"/planning/primitives"} / i;
     const json& j = primitives_json_.at(i);
     if (j.contains("event")) prim.event = term(j["event"], p / "event");
+    if (j.contains("on_failure"))
+      for (const auto& [kind, event] : j["on_failure"].items()) {
+        const Ptr kp = p / "on_failure" / kind;
+        if (!d.declares_failure(FailureKind(kind)))
+          fail(kp, "'" + kind + "' is neither a usual failure kind nor one the domain declares (failure_kinds)");
+        prim.failure_events.emplace(kind, term(event, kp));
+      }
     if (!j.contains("skill")) {
       if (prim.moves_robot_to) {
         prim.skill = Term("navigate", {Term(*prim.moves_robot_to)});

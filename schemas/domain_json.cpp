@@ -87,6 +87,11 @@ json primitive_json(const PrimitiveSchema& p) {
   if (p.immediately_after) j["immediately_after"] = p.immediately_after->str();
   if (!p.skill.functor.empty()) j["skill"] = p.skill.str();
   if (p.event) j["event"] = p.event->str();
+  if (!p.failure_events.empty()) {
+    json on = json::object();
+    for (const auto& [kind, event] : p.failure_events) on[kind] = event.str();
+    j["on_failure"] = std::move(on);
+  }
   return j;
 }
 

@@ -351,7 +351,11 @@ DialogueManager::Outcome DialogueManager::run_primitive(const PrimitiveSchema& p
     return Outcome{FailureKind::kOther, failed(FailureKind::kOther),
                    "cannot tell the robot how to " + cmd.str() + ": its skill " + skill.str() + " is not ground"};
   Outcome o = run_skill(skill, cmd);
-  if (!o.ok()) return o;
+  if (!o.ok()) {
+    if (auto it = prim.failure_events.find(o.failure.name()); it != prim.failure_events.end())
+      o.event = substitute(it->second, b);  // what this kind of failure means for this primitive
+    return o;
+  }
   apply_known_effects(prim, b);
   if (prim.event) {
     o.event = substitute(*prim.event, b);

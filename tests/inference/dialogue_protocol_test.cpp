@@ -6,6 +6,8 @@
 #include <deque>
 
 #include "inference/task/dialogue_manager.hpp"
+#include "schemas/domain_io.hpp"
+#include "schemas/json_io.hpp"
 #include "schemas/task_io.hpp"
 #include "tests/support/paths.hpp"
 
@@ -155,6 +157,52 @@ TEST(InferenceOnDemand, DiagnoseDecideAndPlanInSituations) {
                                                  "release(soup)", "search(soda)", "grasp(soda)", "move(customer)",
                                                  "release(soda)"}));
   EXPECT_EQ(dm.total_cycles(), 1);  // the diagnosis; decide and plan are no cycles of their own
+}
+
+}  // namespace
+}  // namespace situate
+
+namespace situate {
+namespace {
+
+// A primitive says what a kind of failure means for it: the event the task then sees.
+TEST(FailureEvents, APrimitivesFailureMeansWhatTheDomainSays) {
+  auto j = read_json_file(testing::source_path("inference/domains/supermarket/domain.json"));
+  ASSERT_TRUE(j);
+  (*j)["planning"]["primitives"][1]["on_failure"] = {{"not_found", "missing(I,L)"}};
+  auto domain = parse_domain(*j, "domain.json");
+  ASSERT_TRUE(domain) << domain.error().str();
+  const TaskStructure t = parse(json::parse(R"json({
+  "name": "look", "main": "main",
+  "tasks": [
+    { "id": "main", "initial": "look",
+      "situations": [
+        { "id": "look", "kind": "perception", "do": "search(soda)",
+          "arcs": [ { "expect": "seen(soda,_)", "next": "found" },
+                    { "expect": "missing(soda,Where)", "do": ["say(not_at(Where))"], "next": "gone" } ] },
+        { "id": "found", "kind": "final", "result": "found" },
+        { "id": "gone", "kind": "final", "result": "gone" } ] } ] })json"));
+  class Blind : public BlockedRobot {
+    SearchResult search(const std::string&) override {
+      SearchResult r;
+      r.seen = {"beer"};
+      r.failure = FailureKind::kNotFound;
+      return r;
+    }
+  } robot;
+  RecordingSink sink;
+  WorldState state;
+  state.robot_at = "shelf1";
+  DialogueManager dm(*domain, t, robot, sink, state);
+  ASSERT_EQ(dm.run(20), DmStatus::kFinished) << dm.error();
+  EXPECT_THAT(dm.where().reason, HasSubstr("gone"));
+  EXPECT_EQ(robot.said, (std::vector<std::string>{"not at shelf1"}));
+  EXPECT_TRUE(sink.all<CycleEvent>().empty());
+
+  (*j)["planning"]["primitives"][1]["on_failure"] = {{"fell_over", "missing(I,L)"}};
+  auto bad = parse_domain(*j, "domain.json");
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().pointer, "/planning/primitives/1/on_failure/fell_over");
 }
 
 }  // namespace
