@@ -351,7 +351,11 @@ DialogueManager::Outcome DialogueManager::run_primitive(const PrimitiveSchema& p
     return Outcome{FailureKind::kOther, failed(FailureKind::kOther),
                    "cannot tell the robot how to " + cmd.str() + ": its skill " + skill.str() + " is not ground"};
   Outcome o = run_skill(skill, cmd);
-  if (!o.ok()) return o;
+  if (!o.ok()) {
+    if (auto it = prim.failure_events.find(o.failure.name()); it != prim.failure_events.end())
+      o.event = substitute(it->second, b);  // what this kind of failure means for this primitive
+    return o;
+  }
   apply_known_effects(prim, b);
   if (prim.event) {
     o.event = substitute(*prim.event, b);
@@ -562,11 +566,7 @@ void DialogueManager::observe(const std::string& at, const std::vector<std::stri
       return std::find(facts.begin(), facts.end(), known) == facts.end();
     };
     for (const auto& k : known_facts())
-      if (gone(k)) {
-        std::erase(state_.facts, k);
-        if (static_facts_.contains(k) && std::find(state_.retracted.begin(), state_.retracted.end(), k) == state_.retracted.end())
-          state_.retracted.push_back(k);
-      }
+      if (gone(k)) forget(k);
   }
   for (const auto& f : facts) know(f);
   // Beliefs follow the sighting: what is seen is here, what was believed here and is not
@@ -597,6 +597,14 @@ void DialogueManager::know(const Term& fact) {
     state_.facts.push_back(fact);
 }
 
+// A fact known to hold no longer: out of the state's facts, and retracted if the domain has it.
+void DialogueManager::forget(const Term& fact) {
+  std::erase(state_.facts, fact);
+  if (static_facts_.contains(fact) &&
+      std::find(state_.retracted.begin(), state_.retracted.end(), fact) == state_.retracted.end())
+    state_.retracted.push_back(fact);
+}
+
 std::vector<Term> DialogueManager::known_facts() const {
   std::vector<Term> out;
   for (const auto& f : static_facts_.facts())
@@ -611,11 +619,7 @@ std::vector<Term> DialogueManager::known_facts() const {
 void DialogueManager::apply_known_effects(const PrimitiveSchema& prim, const Bindings& b) {
   std::vector<Term> facts = known_facts();
   const FactChange change = apply_effects(prim, b, facts);
-  for (const auto& d : change.deleted) {
-    std::erase(state_.facts, d);
-    if (static_facts_.contains(d) && std::find(state_.retracted.begin(), state_.retracted.end(), d) == state_.retracted.end())
-      state_.retracted.push_back(d);
-  }
+  for (const auto& d : change.deleted) forget(d);
   for (const auto& a : change.added) know(a);
 }
 
