@@ -25,6 +25,16 @@ bool Domain::declares_failure(const FailureKind& k) const {
   return std::any_of(failure_kinds.begin(), failure_kinds.end(), [&](const auto& f) { return f.first == k.name(); });
 }
 
+double value_of(const Domain& d, const ValueSpec& v, const Bindings& b) {
+  if (v.attribute.empty()) return v.constant;
+  const Term* of = b.find(v.of);
+  if (!of) return v.fallback;
+  const Item* item = d.item(of->str());
+  if (!item) return v.fallback;
+  auto it = item->attributes.find(v.attribute);
+  return it == item->attributes.end() ? v.fallback : it->second;
+}
+
 bool Domain::in_catalogue(std::string_view id) const {
   return std::find(catalogue.begin(), catalogue.end(), id) != catalogue.end();
 }

@@ -192,4 +192,8 @@ struct Domain {
   std::set<std::pair<std::string, std::size_t>> predicates() const;
 };
 
+// A value of a primitive (success, time, reward) for the parameters bound in `b`: the constant,
+// or the item attribute of the parameter it names (its fallback when the item lacks it).
+double value_of(const Domain& domain, const ValueSpec& v, const Bindings& b);
+
 }  // namespace situate

@@ -77,15 +77,7 @@ struct Task {
   double risk = 0.0, tpd = 1.0, carry = 0.0;
 };
 
-double eval_value(const Domain& d, const ValueSpec& v, const Bindings& b) {
-  if (v.attribute.empty()) return v.constant;
-  const Term* of = b.find(v.of);
-  if (!of) return v.fallback;
-  const Item* item = d.item(of->str());
-  if (!item) return v.fallback;
-  auto it = item->attributes.find(v.attribute);
-  return it == item->attributes.end() ? v.fallback : it->second;
-}
+double eval_value(const Domain& d, const ValueSpec& v, const Bindings& b) { return value_of(d, v, b); }
 
 Bindings bind_params(const std::vector<std::string>& params, const Term& t) {
   Bindings b;

@@ -186,13 +186,7 @@ SkillResult SimWorld::skill(const std::string& name, const std::vector<Term>& ar
     r.detail = skill.str() + " cannot be done here: the preconditions of " + prim->name + " do not hold at " + at_;
     return r;
   }
-  double p = prim->success.constant > 0 ? prim->success.constant : 1.0;
-  if (!prim->success.attribute.empty())
-    if (const Term* of = applied->find(prim->success.of))
-      if (const Item* it = domain_.item(of->str()))
-        p = it->attributes.count(prim->success.attribute) ? it->attributes.at(prim->success.attribute)
-                                                           : prim->success.fallback;
-  if (!draw(p)) {
+  if (!draw(value_of(domain_, prim->success, *applied))) {
     r.failure = FailureKind::kOther;
     r.detail = skill.str() + " did not work this time";
     return r;
@@ -254,8 +248,13 @@ RobotResult SimWorld::depart(const std::string& location) {
   if (!domain_.location(location)) return {FailureKind::kNavigationFailed, "no such place: " + location, ""};
   if (location == at_) return r;
   FailureKind k{};
+  // The success of the domain's primitive that navigation performs (move, go, ...).
   double p = 1.0;
-  if (const PrimitiveSchema* m = domain_.primitive("move")) p = m->success.constant > 0 ? m->success.constant : 1.0;
+  const Term skill("navigate", {Term(location)});
+  if (const PrimitiveSchema* m = primitive_for_skill(domain_, skill)) {
+    Bindings b;
+    if (match(m->skill, skill, b)) p = value_of(domain_, m->success, b);
+  }
   if (injected("move", location, k)) return {k, "the way to " + location + " is blocked", ""};
   if (!draw(p)) return {FailureKind::kNavigationFailed, "lost the way to " + location, ""};
   return r;
@@ -305,9 +304,13 @@ RobotResult SimWorld::grasp(const std::string& item) {
   if (arm.empty()) return {FailureKind::kNotGrasped, "both arms are busy", ""};
   FailureKind k{};
   if (injected("grasp", item, k)) return {k, item + " slipped", ""};
-  double p = 0.8;
-  if (const Item* it = domain_.item(item); it && it->attributes.count("grasp_success"))
-    p = it->attributes.at("grasp_success");
+  // The success of the domain's primitive that grasping performs (grasp, pick, take, ...).
+  double p = 1.0;
+  const Term skill("grasp", {Term(item)});
+  if (const PrimitiveSchema* g = primitive_for_skill(domain_, skill)) {
+    Bindings b;
+    if (match(g->skill, skill, b)) p = value_of(domain_, g->success, b);
+  }
   if (!draw(p)) return {FailureKind::kNotGrasped, item + " slipped", ""};
   // The rest of what taking it changes, in the domain's words (the broom no longer stored).
   if (const PrimitiveSchema* prim = primitive_for_skill(domain_, Term("grasp", {Term(item)}))) {
