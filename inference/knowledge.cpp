@@ -37,6 +37,18 @@ void FactBase::solve(const std::vector<Term>& positive, const std::vector<Term>&
   solve_from(positive, 0, negative, b, visit);
 }
 
+void FactBase::solve_conditions(const std::vector<Term>& conditions, Bindings b,
+                                const std::function<bool(const Bindings&)>& visit) const {
+  std::vector<Term> pos, neg;
+  for (const auto& c : conditions) {
+    if (c.functor == "not" && c.arity() == 1)
+      neg.push_back(c.args[0]);
+    else
+      pos.push_back(c);
+  }
+  solve(pos, neg, std::move(b), visit);
+}
+
 std::vector<Bindings> FactBase::all_solutions(const std::vector<Term>& positive,
                                               const std::vector<Term>& negative,
                                               const Bindings& b) const {

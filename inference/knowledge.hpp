@@ -30,6 +30,10 @@ class FactBase {
   std::vector<Bindings> all_solutions(const std::vector<Term>& positive,
                                       const std::vector<Term>& negative, const Bindings& b) const;
 
+  // The same for conditions as a task writes them: not(X) is the negative literal X.
+  void solve_conditions(const std::vector<Term>& conditions, Bindings b,
+                        const std::function<bool(const Bindings&)>& visit) const;
+
  private:
   bool solve_from(const std::vector<Term>& positive, std::size_t i,
                   const std::vector<Term>& negative, Bindings& b,

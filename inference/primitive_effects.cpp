@@ -72,4 +72,10 @@ const PrimitiveSchema* primitive_for_skill(const Domain& domain, const Term& ski
   return nullptr;
 }
 
+std::optional<PerformedBy> performed_by(const Domain& domain, const Term& skill) {
+  PerformedBy p{primitive_for_skill(domain, skill), {}};
+  if (!p.primitive || !match(p.primitive->skill, skill, p.bindings)) return std::nullopt;
+  return p;
+}
+
 }  // namespace situate

@@ -40,4 +40,12 @@ FactChange apply_effects(const PrimitiveSchema& prim, const Bindings& b, std::ve
 // The primitive whose skill is `skill` (name and arity), first in domain order; null if none.
 const PrimitiveSchema* primitive_for_skill(const Domain& domain, const Term& skill);
 
+// That primitive with its parameters bound by the ground `skill` (sweep(door) -> P = door);
+// nullopt when no primitive is performed by it or its arguments do not fit the skill's pattern.
+struct PerformedBy {
+  const PrimitiveSchema* primitive = nullptr;
+  Bindings bindings;
+};
+std::optional<PerformedBy> performed_by(const Domain& domain, const Term& skill);
+
 }  // namespace situate

@@ -84,10 +84,9 @@ class DomainReader {
     read_failure_kinds(j, d);
     read_diagnosis(j.at("diagnosis"), d.diagnosis);
     read_decision(j.at("decision"), d.decision);
-    read_planning(j.at("planning"), d.planning);
+    read_planning(j.at("planning"), d);
     // These need the goal actions and primitives, read after the decision section.
     check_decision_goals(d.decision, d.planning);
-    for (std::size_t i = 0; i < d.planning.primitives.size(); ++i) bind_skill(d, d.planning.primitives[i], i);
     check_success_attributes(d);
     return d;
   }
@@ -268,9 +267,8 @@ class DomainReader {
   // The skill that performs a primitive: given, or the default (PrimitiveSchema::skill). A
   // skill that is neither a usual one nor declared is refused; its arguments may only use the
   // primitive's parameters and the variables its pre binds.
-  void bind_skill(Domain& d, PrimitiveSchema& prim, std::size_t i) {
+  void bind_skill(Domain& d, PrimitiveSchema& prim, const json& j, std::size_t i) {
     const Ptr p = Ptr{"/planning/primitives"} / i;
-    const json& j = primitives_json_.at(i);
     if (j.contains("event")) prim.event = term(j["event"], p / "event");
     if (j.contains("on_failure"))
       for (const auto& [kind, event] : j["on_failure"].items()) {
@@ -465,7 +463,9 @@ class DomainReader {
     return v;
   }
 
-  void read_planning(const json& j, PlanningSpec& s) {
+  // After the skills and failure kinds: each primitive's skill and failure events refer to them.
+  void read_planning(const json& j, Domain& d) {
+    PlanningSpec& s = d.planning;
     const Ptr p{"/planning"};
     s.risk_weight = j.at("risk_weight").get<double>();
     s.time_per_distance = j.at("time_per_distance").get<double>();
@@ -478,7 +478,7 @@ class DomainReader {
     const json& prims = j.at("primitives");
     for (std::size_t i = 0; i < prims.size(); ++i) {
       s.primitives.push_back(read_primitive(prims[i], i));
-      primitives_json_.push_back(prims[i]);
+      bind_skill(d, s.primitives.back(), prims[i], i);
     }
     for (std::size_t i = 0; i < prims.size(); ++i) check_primitive(s.primitives[i], i);
     check_immediately_after_cycles(s.primitives);
@@ -654,7 +654,6 @@ class DomainReader {
   const std::string& source_;
   Index locations_, categories_, items_, primitives_, goal_actions_;
   std::map<std::string, std::size_t, std::less<>> primitive_params_;  // name -> arity
-  std::vector<json> primitives_json_;  // for what is read once every primitive is known
 };
 
 }  // namespace

@@ -166,6 +166,15 @@ struct Application::Worker final : EventSink {
     return true;
   }
 
+  // A simulator's true facts as the world view shows them: those that are not the domain's own
+  // static ones (the static ones it no longer holds are missing from `facts`).
+  json true_facts(const std::vector<Term>& facts) const {
+    json out = json::array();
+    for (const auto& f : facts)
+      if (!app.static_facts_.contains(f)) out.push_back(f.str());
+    return out;
+  }
+
   void snapshot() {
     json s = json::object();
     json w = json::object();
@@ -199,11 +208,7 @@ struct Application::Worker final : EventSink {
       for (const auto& f : st.facts) believed_facts.push_back(f.str());
       w["believed_facts"] = std::move(believed_facts);
       if (world) {  // the simulated world in process: its truth is known
-        const FactBase statics = app.domain_.static_facts();
-        json true_facts = json::array();
-        for (const auto& f : world->facts())
-          if (!statics.contains(f)) true_facts.push_back(f.str());
-        w["true_facts"] = std::move(true_facts);
+        w["true_facts"] = true_facts(world->facts());
         json truth = json::object();
         for (const auto& l : app.domain_.locations) truth[l.id] = world->contents(l.id);
         json holding = json::object();
@@ -213,13 +218,7 @@ struct Application::Worker final : EventSink {
         w["holding"] = holding;
       } else if (auto truth = app.settings_.outside_control ? app.settings_.outside_control->truth() : std::nullopt) {
         w["true"] = std::move(*truth);  // a simulator over DDS tells its truth
-        if (auto facts = app.settings_.outside_control->truth_facts()) {
-          const FactBase statics = app.domain_.static_facts();
-          json true_facts = json::array();
-          for (const auto& f : *facts)
-            if (!statics.contains(f)) true_facts.push_back(f.str());
-          w["true_facts"] = std::move(true_facts);
-        }
+        if (auto facts = app.settings_.outside_control->truth_facts()) w["true_facts"] = true_facts(*facts);
         w["robot_at"] = st.robot_at;
         w["holding"] = s["robot"]["holding"];
       } else {
@@ -248,10 +247,14 @@ Application::Application(AppSettings settings, Store& store, StreamHub& hub, Met
 Result<std::unique_ptr<Application>> Application::create(AppSettings settings, Store& store, StreamHub& hub,
                                                          Metrics* metrics) {
   std::unique_ptr<Application> app(new Application(std::move(settings), store, hub, metrics));
-  auto setup = load_setup(app->settings_.domain_path, app->settings_.task_path, app->settings_.world_path);
+  Result<Setup> setup = app->settings_.setup
+                            ? Result<Setup>(std::move(*app->settings_.setup))
+                            : load_setup(app->settings_.domain_path, app->settings_.task_path, app->settings_.world_path);
+  app->settings_.setup.reset();
   if (!setup) return setup.error();
   app->domain_ = std::move(setup->domain);
   app->domain_json_ = domain_view(app->domain_);
+  app->static_facts_ = app->domain_.static_facts();
   app->task_ = std::move(setup->task);
   app->task_json_ = std::move(setup->task_json);
   auto world = std::move(setup->world);

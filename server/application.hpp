@@ -27,6 +27,7 @@
 #include "inference/task/task.hpp"
 #include "inference/term.hpp"
 #include "server/facade.hpp"
+#include "server/setup.hpp"
 
 namespace situate {
 class Store;
@@ -64,6 +65,9 @@ class OutsideRobot {
 };
 
 struct AppSettings {
+  // The domain, task and world already read and checked from the paths below (situate-server
+  // reads them before it starts the robot); none: create() reads them.
+  std::optional<Setup> setup;
   std::string domain_path;  // resolved paths
   std::string task_path;
   std::string world_path;
@@ -131,6 +135,7 @@ class Application final : public AppFacade {
   StreamHub& hub_;
   Metrics* metrics_;
   Domain domain_;        // immutable after create(): read by any thread
+  FactBase static_facts_;  // the domain's, built once (the world view filters the truth by them)
   nlohmann::json domain_json_;  // domain_ for the pages, built once in create()
   TaskStructure task_;   // immutable after create()
   nlohmann::json task_json_;

@@ -14,7 +14,6 @@
 #include "robot/dds/dds_robot.hpp"
 #include "robot/dds/loopback.hpp"
 #include "robot/sim/world.hpp"
-#include "schemas/domain_io.hpp"
 #include "schemas/task_io.hpp"
 #include "server/api.hpp"
 #include "server/application.hpp"
@@ -265,17 +264,17 @@ int main(int argc, char** argv) {
   const std::string domain_path = resolve_path(config.domain);
   const std::string world_path = resolve_path(config.world);
   // The domain, task and world must fit each other before anything starts (the simulator too).
-  if (auto setup = load_setup(domain_path, resolve_path(config.task), world_path); !setup) {
+  // Read once: the application takes it over below.
+  auto setup = load_setup(domain_path, resolve_path(config.task), world_path);
+  if (!setup) {
     std::cerr << "situate-server: " << setup.error().str() << "\n";
     return 2;
   }
   // Specification: the places' poses go with every navigation goal.
   // Interpretation: transcriptions the robot heard but did not understand, in the domain's words.
-  auto robot_domain = load_domain_file(domain_path);
-  if (robot_domain) {
-    dds_options.places = place_poses(*robot_domain);
-    dds_options.vocabulary = &*robot_domain;
-  }
+  const Domain robot_domain = setup->domain;  // outlives the DDS bridge that reads it
+  dds_options.places = place_poses(robot_domain);
+  dds_options.vocabulary = &robot_domain;
 
   // The robot: over DDS in both cases; with sim, situate-sim is our child. The application
   // learns of the child's exits and restarts through robot_notice (set once it exists).
@@ -322,6 +321,7 @@ int main(int argc, char** argv) {
   app_settings.outside_control = &outside;
   app_settings.robot_kind = config.robot;
   app_settings.domain_path = domain_path;
+  app_settings.setup = std::move(setup).value();
   app_settings.task_path = resolve_path(config.task);
   app_settings.world_path = world_path;
   app_settings.worlds_dir = std::filesystem::path(app_settings.world_path).parent_path().string();

@@ -27,7 +27,7 @@ CommandRegistry CommandRegistry::for_domain(const Domain& domain) {
   r.add({"release", {1}, CommandKind::kUsualSkill, nullptr});
   r.add({"say", {1}, CommandKind::kUsualSkill, nullptr});
   for (const auto& s : domain.skills) r.add({s.name, {s.params.size()}, CommandKind::kDomainSkill, nullptr});
-  for (const char* name : {"diagnose", "decide", "plan", "infer"}) r.add({name, {0}, CommandKind::kInference, nullptr});
+  for (const auto& name : inference_commands()) r.add({name, {0}, CommandKind::kInference, nullptr});
   return r;
 }
 

@@ -158,6 +158,10 @@ void DialogueManager::conclude(const Outcome& o) {
   failure_goes_on(o);
 }
 
+bool DialogueManager::in_protocol() const {
+  return std::any_of(stack_.begin(), stack_.end(), [](const Frame& x) { return x.protocol.has_value(); });
+}
+
 void DialogueManager::failure_goes_on(const Outcome& o) {
   Frame& f = stack_.back();
   if (try_arcs(f, o.event, o.event.str() + ": " + o.detail)) return;
@@ -206,16 +210,13 @@ bool DialogueManager::try_arcs(Frame& f, const Term& event, const std::string& w
     Bindings b = f.vars;
     if (!match(arc.expectation.pattern, event, b)) continue;
     if (!arc.expectation.when.empty()) {
-      std::vector<Term> pos, neg;
-      for (const auto& c : arc.expectation.when) {
-        if (c.functor == "not" && c.arity() == 1)
-          neg.push_back(c.args[0]);
-        else
-          pos.push_back(c);
-      }
-      auto sols = kb.all_solutions(pos, neg, b);
-      if (sols.empty()) continue;
-      b = std::move(sols.front());
+      std::optional<Bindings> first;
+      kb.solve_conditions(arc.expectation.when, b, [&](const Bindings& s) {
+        first = s;
+        return false;
+      });
+      if (!first) continue;
+      b = std::move(*first);
     }
     take_arc(f, arc, std::move(b), event, why);
     return true;
@@ -229,9 +230,7 @@ void DialogueManager::take_arc(Frame& f, const Arc& arc, Bindings b, const Term&
     if (f.task->declares(v) && !kept.find(v)) kept.bind(v, t);
   f.vars = std::move(kept);
   // The ground is found again where it was lost, not inside a recovery protocol run on top of it.
-  const bool in_protocol =
-      std::any_of(stack_.begin(), stack_.end(), [](const Frame& x) { return x.protocol.has_value(); });
-  const bool resumed = lost_ && !in_protocol;
+  const bool resumed = lost_ && !in_protocol();
   if (resumed) {
     lost_ = false;
     cycles_ = 0;
@@ -405,7 +404,7 @@ DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Ter
         r.detail = arg + " is not seen at " + state_.robot_at;
       }
       if (!r.ok()) return failure(r);
-      return Outcome{FailureKind::kNone, usual_skill_event(*usual, skill, state_.robot_at), ""};
+      return Outcome{FailureKind::kNone, event, ""};
     }
     case UsualSkill::kGrasp: {
       const RobotResult r = robot_.grasp(arg);
@@ -496,9 +495,7 @@ DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const S
   if (cmd.functor == "plan") {
     std::vector<GoalAction> goals;
     if (in && !in->goals.empty()) {
-      std::vector<Term> pos, neg;
-      for (const auto& c : in->goals_for) (c.functor == "not" && c.arity() == 1 ? neg : pos).push_back(c.functor == "not" && c.arity() == 1 ? c.args[0] : c);
-      knowledge().solve(pos, neg, stack_.back().vars, [&](const Bindings& b) {
+      knowledge().solve_conditions(in->goals_for, stack_.back().vars, [&](const Bindings& b) {
         for (const auto& g : in->goals) {
           Term t = substitute(g, b);
           if (!t.is_ground() || std::any_of(goals.begin(), goals.end(), [&](const GoalAction& x) { return x.action == t; }))
@@ -557,15 +554,16 @@ void DialogueManager::observe(const std::string& at, const std::vector<std::stri
   if (!domain_.diagnosis.observes) obs.seen.insert(obs.seen.end(), facts.begin(), facts.end());
   state_.observations.push_back(std::move(obs));
   // What perception can see here and did not is not here any more; what it saw is known.
+  const std::vector<Term> known = known_facts();
   for (const auto& v : domain_.perceivable) {
-    const auto gone = [&](const Term& known) {
+    const auto gone = [&](const Term& fact) {
       Bindings b;
-      if (!match(v.pattern, known, b)) return false;
+      if (!match(v.pattern, fact, b)) return false;
       if (v.at)
         if (const Term* place = b.find(*v.at); !place || place->str() != at) return false;
-      return std::find(facts.begin(), facts.end(), known) == facts.end();
+      return std::find(facts.begin(), facts.end(), fact) == facts.end();
     };
-    for (const auto& k : known_facts())
+    for (const auto& k : known)
       if (gone(k)) forget(k);
   }
   for (const auto& f : facts) know(f);
@@ -871,7 +869,7 @@ WhereReport DialogueManager::where() const {
   switch (mode_) {
     case Mode::kPerform:
       w.mode = status_ == DmStatus::kWaitingForInput ? "input"
-               : attempts_ > 0 || std::any_of(stack_.begin(), stack_.end(), [](const Frame& x) { return x.protocol.has_value(); })
+               : attempts_ > 0 || in_protocol()
                    ? "recovery"
                    : "task";
       break;

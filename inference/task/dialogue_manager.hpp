@@ -149,6 +149,7 @@ class DialogueManager {
   // A failure no protocol took: an arc that expects it, the help protocol for a lost robot, or
   // the inference cycle.
   void failure_goes_on(const Outcome& o);
+  bool in_protocol() const;  // a recovery protocol's task is under way
   void plan_failure_goes_on(const Outcome& o, const std::string& step);
   bool try_arcs(Frame& f, const Term& event, const std::string& why);
   void take_arc(Frame& f, const Arc& arc, Bindings b, const Term& event, const std::string& why);

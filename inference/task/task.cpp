@@ -255,9 +255,14 @@ struct Checker {
 
 }  // namespace
 
+const std::vector<std::string>& inference_commands() {
+  static const std::vector<std::string> names = {"diagnose", "decide", "plan", "infer"};
+  return names;
+}
+
 bool is_inference_command(const Term& c) {
-  return c.arity() == 0 &&
-         (c.functor == "diagnose" || c.functor == "decide" || c.functor == "plan" || c.functor == "infer");
+  const auto& names = inference_commands();
+  return c.arity() == 0 && std::find(names.begin(), names.end(), c.functor) != names.end();
 }
 
 std::optional<Error> check_task_structure(const TaskStructure& t, const std::string& source) {

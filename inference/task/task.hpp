@@ -139,6 +139,7 @@ std::optional<Error> check_task_structure(const TaskStructure& t, const std::str
 
 // The dialogue manager's own inference commands, each of the paper's inferences on demand:
 // diagnose, decide, plan, infer (the whole cycle).
+const std::vector<std::string>& inference_commands();
 bool is_inference_command(const Term& c);
 
 }  // namespace situate

@@ -163,24 +163,39 @@ std::vector<Term> SimWorld::facts_seen_here() const {
   return out;
 }
 
+// The success probability of the domain's primitive that `skill` performs (move, go, pick, ...);
+// 1 when no primitive is performed by it.
+double SimWorld::success_of(const Term& skill) const {
+  const auto by = performed_by(domain_, skill);
+  return by ? value_of(domain_, by->primitive->success, by->bindings) : 1.0;
+}
+
+// What the domain's primitive performed by a usual skill changes besides the robot's own state.
+void SimWorld::follow_effects(const Term& skill) {
+  const auto by = performed_by(domain_, skill);
+  if (!by) return;
+  if (auto applied = primitive_applies(*by->primitive, true_knowledge(), by->bindings, at_))
+    apply_effects(*by->primitive, *applied, facts_);
+}
+
 SkillResult SimWorld::skill(const std::string& name, const std::vector<Term>& args) {
   const Term skill(name, args);
   log_.push_back(skill.str());
   SkillResult r;
-  const PrimitiveSchema* prim = primitive_for_skill(domain_, skill);
-  Bindings b;
-  if (!prim || !match(prim->skill, skill, b)) {
+  const auto by = performed_by(domain_, skill);
+  if (!by) {
     r.failure = FailureKind::kOther;
     r.detail = "no primitive of the domain is performed by the skill " + skill.str();
     return r;
   }
+  const PrimitiveSchema* prim = by->primitive;
   FailureKind k{};
   if (injected(name, args.empty() ? "" : args[0].str(), k)) {
     r.failure = k;
     r.detail = skill.str() + " failed (injected)";
     return r;
   }
-  const auto applied = primitive_applies(*prim, true_knowledge(), b, at_);
+  const auto applied = primitive_applies(*prim, true_knowledge(), by->bindings, at_);
   if (!applied) {
     r.failure = FailureKind::kOther;
     r.detail = skill.str() + " cannot be done here: the preconditions of " + prim->name + " do not hold at " + at_;
@@ -248,15 +263,8 @@ RobotResult SimWorld::depart(const std::string& location) {
   if (!domain_.location(location)) return {FailureKind::kNavigationFailed, "no such place: " + location, ""};
   if (location == at_) return r;
   FailureKind k{};
-  // The success of the domain's primitive that navigation performs (move, go, ...).
-  double p = 1.0;
-  const Term skill("navigate", {Term(location)});
-  if (const PrimitiveSchema* m = primitive_for_skill(domain_, skill)) {
-    Bindings b;
-    if (match(m->skill, skill, b)) p = value_of(domain_, m->success, b);
-  }
   if (injected("move", location, k)) return {k, "the way to " + location + " is blocked", ""};
-  if (!draw(p)) return {FailureKind::kNavigationFailed, "lost the way to " + location, ""};
+  if (!draw(success_of(Term("navigate", {Term(location)})))) return {FailureKind::kNavigationFailed, "lost the way to " + location, ""};
   return r;
 }
 
@@ -304,20 +312,9 @@ RobotResult SimWorld::grasp(const std::string& item) {
   if (arm.empty()) return {FailureKind::kNotGrasped, "both arms are busy", ""};
   FailureKind k{};
   if (injected("grasp", item, k)) return {k, item + " slipped", ""};
-  // The success of the domain's primitive that grasping performs (grasp, pick, take, ...).
-  double p = 1.0;
   const Term skill("grasp", {Term(item)});
-  if (const PrimitiveSchema* g = primitive_for_skill(domain_, skill)) {
-    Bindings b;
-    if (match(g->skill, skill, b)) p = value_of(domain_, g->success, b);
-  }
-  if (!draw(p)) return {FailureKind::kNotGrasped, item + " slipped", ""};
-  // The rest of what taking it changes, in the domain's words (the broom no longer stored).
-  if (const PrimitiveSchema* prim = primitive_for_skill(domain_, Term("grasp", {Term(item)}))) {
-    Bindings b;
-    if (match(prim->skill, Term("grasp", {Term(item)}), b))
-      if (auto applied = primitive_applies(*prim, true_knowledge(), b, at_)) apply_effects(*prim, *applied, facts_);
-  }
+  if (!draw(success_of(skill))) return {FailureKind::kNotGrasped, item + " slipped", ""};
+  follow_effects(skill);  // the rest of what taking it changes: the broom no longer stored
   take(item);
   holding_[arm] = item;
   return {FailureKind::kNone, "", arm};
@@ -329,12 +326,7 @@ RobotResult SimWorld::release(const std::string& item) {
   if (it == holding_.end()) return {FailureKind::kOther, item + " is not held", ""};
   FailureKind k{};
   if (injected("release", item, k)) return {k, item + " could not be put down", ""};
-  // What putting it down changes besides where it is (delivered(soda,customer)).
-  if (const PrimitiveSchema* prim = primitive_for_skill(domain_, Term("release", {Term(item)}))) {
-    Bindings b;
-    if (match(prim->skill, Term("release", {Term(item)}), b))
-      if (auto applied = primitive_applies(*prim, true_knowledge(), b, at_)) apply_effects(*prim, *applied, facts_);
-  }
+  follow_effects(Term("release", {Term(item)}));  // besides where it is: delivered(soda,customer)
   holding_.erase(it);
   spec_.contents[at_].push_back(item);
   return {};

@@ -109,6 +109,8 @@ class SimWorld : public RobotPort {
   bool draw(double p);  // true with probability p (always, with certain outcomes)
   void take(const std::string& item);
   FactBase true_knowledge() const;
+  double success_of(const Term& skill) const;
+  void follow_effects(const Term& skill);
   std::vector<Term> facts_seen_here() const;
 
   const Domain& domain_;
