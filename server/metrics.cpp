@@ -92,8 +92,23 @@ const p::Histogram::BucketBoundaries& cycle_buckets() {
 Metrics::Metrics() : impl_(std::make_unique<Impl>()) {}
 Metrics::~Metrics() = default;
 
+namespace {
+
+// Every label value comes from a fixed set, so that no client can make new series: a method
+// other than HTTP's own is "other" (prometheus-cpp never frees a series once made).
+std::string_view method_label(std::string_view method) {
+  for (std::string_view m : {"GET", "HEAD", "POST", "PUT", "DELETE", "PATCH", "OPTIONS", "CONNECT", "TRACE"})
+    if (method == m) return m;
+  return "other";
+}
+
+std::string status_label(int status) { return status >= 100 && status <= 599 ? std::to_string(status) : "other"; }
+
+}  // namespace
+
 void Metrics::observe_request(std::string_view route, std::string_view method, int status, double seconds) {
-  impl_->requests.Add({{"route", std::string(route)}, {"method", std::string(method)}, {"status", std::to_string(status)}})
+  impl_->requests
+      .Add({{"route", std::string(route)}, {"method", std::string(method_label(method))}, {"status", status_label(status)}})
       .Increment();
   p::Histogram* h = nullptr;
   {

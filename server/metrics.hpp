@@ -17,6 +17,7 @@ class Metrics {
 
   // `route` is the route's template (/api/v1/orders/{id}), never the raw path, so the label
   // set stays bounded.
+  // Methods other than HTTP's own are counted as "other".
   void observe_request(std::string_view route, std::string_view method, int status, double seconds);
   void on_cycle(bool ok, double seconds);
   void on_emotion(std::string_view emotion);

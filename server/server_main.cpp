@@ -243,7 +243,8 @@ int main(int argc, char** argv) {
   if (config.robot == "sim") dds_options.partition = "sim-" + std::to_string(::getpid());
   if (dds_domain) {
     const auto d = parse_number(*dds_domain);
-    if (!d || *d < 0 || *d > 232) return usage_error("--dds-domain must be 0..232");
+    if (!d || *d < 0 || *d > static_cast<long long>(dds::kMaxDomainId))
+      return usage_error("--dds-domain must be 0.." + std::to_string(dds::kMaxDomainId));
     dds_options.domain = static_cast<std::uint32_t>(*d);
   }
   if (dds_partition) {

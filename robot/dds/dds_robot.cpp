@@ -229,9 +229,12 @@ struct DdsRobot::Impl {
   }
 
   // Waits (at most lost_after, and never past `deadline`) until the robot is alive and the
-  // channel is matched both ways. False: the robot is lost, or never appeared.
+  // channel is matched both ways. False: the robot is lost, or never appeared. A robot already
+  // known to be lost (it was seen, and its heartbeat stopped) is not waited on at all: its loss
+  // is one event, told at once, however it was lost (killed, frozen, cut off).
   template <class Ready>
   bool ready(Ready&& matched, Clock::time_point deadline) const {
+    if (link() == RobotLink::kLost) return false;
     const auto until = std::min(deadline, Clock::now() + opt.lost_after);
     for (;;) {
       if (link() == RobotLink::kAlive && matched()) return true;

@@ -46,8 +46,13 @@
 
 namespace situate::dds {
 
+// The largest DDS domain id every Situate program accepts (--dds-domain): Cyclone's default port
+// mapping (7400 + 250 x domain + ...) leaves room for 0..230 on UDP's ports. One source, so that
+// the server never passes its simulator a domain the simulator refuses.
+inline constexpr std::uint32_t kMaxDomainId = 230;
+
 struct DdsRobotOptions {
-  std::uint32_t domain = 0;         // DDS domain id
+  std::uint32_t domain = 0;         // DDS domain id, 0..kMaxDomainId
   std::string partition = "golem";  // the robot's name: its topics live in this partition
   std::chrono::milliseconds lost_after{1000};
   std::chrono::milliseconds poll{50};

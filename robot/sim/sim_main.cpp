@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "robot/dds/dds_robot.hpp"
 #include "robot/dds/entity.hpp"
 #include "robot/dds/loopback.hpp"
 #include "robot/dds/sim_node.hpp"
@@ -103,7 +104,7 @@ int parse(int argc, char** argv, Flags& f) {
     }
     if (a == "--dds-domain") {
       auto d = to_uint(*v);
-      if (!d || *d > 230) return usage("--dds-domain takes 0..230");
+      if (!d || *d > dds::kMaxDomainId) return usage("--dds-domain takes 0.." + std::to_string(dds::kMaxDomainId));
       f.dds_domain = static_cast<std::uint32_t>(*d);
     }
     if (a == "--fail") {

@@ -327,6 +327,20 @@ def main():
                             os.path.join(tmp, "x.db")], capture_output=True, text=True, timeout=10,
                            env=dict(os.environ, SITUATE_OPERATOR_TOKEN=OPERATOR))
         check(r.returncode == 2 and "--dds-domain" in r.stderr, "--robot dds with a bad domain fails clearly")
+        # One range for the DDS domain in every program: 231 is refused by both, the same way.
+        sim = os.path.join(os.path.dirname(binary), "situate-sim")
+        for program in (binary, sim):
+            r = subprocess.run([program, "--dds-domain", "231", "--port", "0", "--db", os.path.join(tmp, "x.db")]
+                               if program == binary else [program, "--dds-domain", "231"],
+                               capture_output=True, text=True, timeout=10,
+                               env=dict(os.environ, SITUATE_OPERATOR_TOKEN=OPERATOR))
+            check(r.returncode == 2 and "0..230" in r.stderr,
+                  "%s --dds-domain 231 is refused with the range 0..230 (%r)" % (os.path.basename(program), r.stderr))
+        # ... and 230 passes the range check (the missing world file is what stops the simulator).
+        r = subprocess.run([sim, "--dds-domain", "230", "--world", os.path.join(tmp, "none.json")],
+                           capture_output=True, text=True, timeout=10)
+        check(r.returncode != 0 and "--dds-domain" not in r.stderr and "none.json" in r.stderr,
+              "situate-sim takes --dds-domain 230 (%r)" % r.stderr)
         r = subprocess.run([binary, "--robot", "golem", "--port", "0", "--db", os.path.join(tmp, "x.db")],
                            capture_output=True, text=True, timeout=10,
                            env=dict(os.environ, SITUATE_OPERATOR_TOKEN=OPERATOR))

@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "server/metrics.hpp"
@@ -111,6 +113,23 @@ TEST_F(ApiTest, MetricsAreThePrometheusTextFormat) {
   EXPECT_THAT(r.body, HasSubstr("situate_http_requests_total{"));
   EXPECT_THAT(r.body, HasSubstr("route=\"/api/v1/health\""));
   EXPECT_THAT(r.body, HasSubstr("situate_http_request_duration_seconds_bucket"));
+}
+
+// A client cannot grow the metrics: invented methods and paths add no series.
+TEST_F(ApiTest, InventedMethodsAndPathsMakeNoNewSeries) {
+  call("FOO0", "/api/v1/health");
+  call("GET", "/api/v1/nothing-0");
+  call("GET", "/metrics");  // its own series, once
+  const std::string before = call("GET", "/metrics").body;
+  for (int i = 1; i <= 1000; ++i) {
+    call("FOO" + std::to_string(i), "/api/v1/health");
+    call("GET", "/api/v1/nothing-" + std::to_string(i));
+  }
+  const std::string text = call("GET", "/metrics").body;
+  EXPECT_THAT(text, ::testing::Not(HasSubstr("FOO")));
+  EXPECT_THAT(text, HasSubstr("method=\"other\""));
+  // The same series: only the counts differ.
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), std::count(before.begin(), before.end(), '\n')) << text;
 }
 
 TEST_F(ApiTest, MetricsLabelRoutesByTemplateNotPath) {
