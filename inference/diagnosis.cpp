@@ -1139,6 +1139,7 @@ std::map<std::string, std::string> hypothesized_world(const Domain& domain, cons
   for (const auto& i : diagnosis.unaccounted) world.erase(i);
   for (const auto& [item, ctx] : diagnosis.best.placed) world[item] = ctx;
   for (const auto& [arm, item] : state.holding) world.erase(item);
+  for (const auto& item : state.handed_over) world.erase(item);
   return world;
 }
 

@@ -40,6 +40,10 @@ bool Domain::in_catalogue(std::string_view id) const {
 }
 const Category* Domain::category(std::string_view id) const { return find_by_id(categories, id); }
 
+bool Domain::is_handover(std::string_view location) const {
+  return std::find(robot.handover.begin(), robot.handover.end(), location) != robot.handover.end();
+}
+
 const PrimitiveSchema* Domain::primitive(std::string_view n) const {
   for (const auto& p : planning.primitives)
     if (p.name == n) return &p;

@@ -35,6 +35,9 @@ struct Item {
 struct RobotSpec {
   std::vector<std::string> arms;  // each free or holding one object
   std::string home;               // where the robot starts and serves customers
+  // Where it hands things over to people (a customer, a patient): what it releases there
+  // leaves the world it works in, and it never fetches from there.
+  std::vector<std::string> handover;
 };
 
 // --- Diagnosis: rules A -> O and the heuristics that rank the hypotheses. -----------------
@@ -174,6 +177,7 @@ struct Domain {
   const Item* item(std::string_view id) const;
   bool in_catalogue(std::string_view item) const;
   const Category* category(std::string_view id) const;
+  bool is_handover(std::string_view location) const;
   const PrimitiveSchema* primitive(std::string_view name) const;
   const GoalActionSchema* goal_action(std::string_view name) const;
   const SkillSpec* skill(std::string_view name) const;

@@ -313,6 +313,15 @@ class DomainReader {
     }
     d.robot.home = j.at("home").get<std::string>();
     require_known(locations_, d.robot.home, p / "home", "location");
+    if (j.contains("handover")) {
+      const json& h = j.at("handover");
+      for (std::size_t i = 0; i < h.size(); ++i) {
+        auto place = h[i].get<std::string>();
+        require_known(locations_, place, p / "handover" / i, "location");
+        if (contains(d.robot.handover, place)) fail(p / "handover" / i, "'" + place + "' is listed twice");
+        d.robot.handover.push_back(std::move(place));
+      }
+    }
   }
 
   // --- Diagnosis ------------------------------------------------------------------------

@@ -19,6 +19,12 @@ json strings_json(const std::vector<std::string>& list) {
   return out;
 }
 
+json robot_json(const RobotSpec& r) {
+  json j = {{"arms", strings_json(r.arms)}, {"home", r.home}};
+  if (!r.handover.empty()) j["handover"] = strings_json(r.handover);
+  return j;
+}
+
 // A constant is written as a number; a per-item value as {attribute, of, default}.
 json value_json(const ValueSpec& v) {
   if (v.attribute.empty()) return v.constant;
@@ -140,7 +146,7 @@ json domain_to_json(const Domain& d) {
             {"locations", std::move(locations)},
             {"categories", std::move(categories)},
             {"items", std::move(items)},
-            {"robot", {{"arms", strings_json(d.robot.arms)}, {"home", d.robot.home}}},
+            {"robot", robot_json(d.robot)},
             {"facts", terms_json(d.facts)},
             {"diagnosis", diagnosis_json(d.diagnosis)},
             {"decision", decision_json(d.decision)},

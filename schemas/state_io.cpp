@@ -29,14 +29,8 @@ class StateReader {
     if (j.contains("report")) s.report = placements(j["report"], "/report");
     if (j.contains("beliefs")) s.beliefs = placements(j["beliefs"], "/beliefs");
     if (j.contains("observations")) read_observations(j["observations"], s);
-    if (j.contains("requests")) {
-      const json& list = j["requests"];
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        auto item = list[i].get<std::string>();
-        require_item(item, pointer_join("/requests", i));
-        s.requests.push_back(std::move(item));
-      }
-    }
+    s.requests = items(j, "requests");
+    s.handed_over = items(j, "handed_over");
     if (j.contains("facts")) {
       const json& list = j["facts"];
       for (std::size_t i = 0; i < list.size(); ++i) {
@@ -53,6 +47,18 @@ class StateReader {
  private:
   [[noreturn]] void fail(const std::string& pointer, std::string message) const {
     throw Fault{Error{source_, pointer, std::move(message)}};
+  }
+
+  std::vector<std::string> items(const json& j, const char* key) const {
+    std::vector<std::string> out;
+    if (!j.contains(key)) return out;
+    const json& list = j[key];
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      auto item = list[i].get<std::string>();
+      require_item(item, pointer_join(pointer_join("", key), i));
+      out.push_back(std::move(item));
+    }
+    return out;
   }
 
   void require_location(const std::string& id, const std::string& pointer) const {
@@ -185,6 +191,7 @@ nlohmann::json state_to_json(const WorldState& state) {
       {"facts", terms_to_json(state.facts)},
   };
   if (!state.retracted.empty()) out["retracted"] = terms_to_json(state.retracted);
+  if (!state.handed_over.empty()) out["handed_over"] = state.handed_over;
   return out;
 }
 

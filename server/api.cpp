@@ -369,6 +369,9 @@ HttpResponse Api::route(const HttpRequest& req, std::string& route_name) const {
     id = parse_id(at(3));
     if (at(2) == "orders") match = Match{"/api/v1/orders/{id}", {"GET"}, Access::kAnyRole};
     else match = Match{"/api/v1/cycles/{id}", {"GET"}, Access::kOperator};
+  } else if (api && n == 5 && at(2) == "orders" && at(4) == "cancel") {
+    id = parse_id(at(3));
+    match = Match{"/api/v1/orders/{id}/cancel", {"POST"}, Access::kOperator};
   } else if (api && n == 5 && at(2) == "help" && at(4) == "answer") {
     id = parse_id(at(3));
     match = Match{"/api/v1/help/{id}/answer", {"POST"}, Access::kOperator};
@@ -485,6 +488,8 @@ HttpResponse Api::route(const HttpRequest& req, std::string& route_name) const {
     return from_outcome(o);
   }
 
+  if (r == "/api/v1/orders/{id}/cancel") return from_outcome(app_.cancel_order(*id));
+
   if (r == "/api/v1/speech") {
     auto body = parse_object(req, {"text"});
     if (auto* e = std::get_if<HttpResponse>(&body)) return *e;
@@ -544,8 +549,8 @@ HttpResponse Api::route(const HttpRequest& req, std::string& route_name) const {
   if (r == "/api/v1/cycles/{id}") return from_outcome(app_.get_cycle(*id));
   if (r == "/api/v1/help") {
     const std::string status = query_param(req.target, "status");
-    if (!status.empty() && status != "pending" && status != "answered")
-      return error_response(400, "bad_request", "query: 'status' must be pending or answered");
+    if (!status.empty() && status != "pending" && status != "answered" && status != "expired")
+      return error_response(400, "bad_request", "query: 'status' must be pending, answered or expired");
     return from_outcome(app_.list_help(status));
   }
   if (r == "/api/v1/help/{id}/answer") {

@@ -1,11 +1,13 @@
 #include "server/application.hpp"
 
+#include <charconv>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
 #include <utility>
 
+#include "inference/delivery_time.hpp"
 #include "inference/task/dialogue_manager.hpp"
 #include "robot/interpretation.hpp"
 #include "robot/sim/world.hpp"
@@ -77,6 +79,11 @@ struct Application::Worker final : EventSink {
   std::string reactive; // its reactive systems as last seen: "", emergency_stop, obstacle
   bool poke = false;    // something changed: step once even though the dialogue manager waits
   bool broken = false;  // the dialogue manager threw; no further steps until a reset
+  // The help request waiting for an answer: since when, its id in the store and in the
+  // dialogue manager.
+  std::optional<std::chrono::steady_clock::time_point> help_since;
+  std::int64_t help_store_id = 0;
+  std::uint64_t help_request = 0;
 
   void rebuild(sim::WorldSpec spec, std::string name) {
     dm.reset();  // it refers to the robot, which refers to the world
@@ -84,15 +91,17 @@ struct Application::Worker final : EventSink {
     WorldState initial;
     initial.report = spec.report;  // what the assistant says he placed: the starting beliefs
     initial.facts = spec.known;    // and what else the robot knows at the start
+    auto admit = [this](const InputEvent& e) { return app.admit(e); };
     if (app.settings_.outside_robot) {
       world.reset();
-      robot = std::make_unique<ListeningRobot>(*app.settings_.outside_robot);
+      robot = std::make_unique<ListeningRobot>(*app.settings_.outside_robot, admit);
     } else {
       world = std::make_unique<sim::SimWorld>(app.domain_, std::move(spec));
-      robot = std::make_unique<ListeningRobot>(*world);
+      robot = std::make_unique<ListeningRobot>(*world, admit);
     }
     world_name = std::move(name);
     broken = false;
+    help_since.reset();
     DialogueOptions options;
     options.cycle.stop.cancel = &app.cancel_cycle_;
     if (app.settings_.cycle_deadline_ms > 0) options.cycle_budget = std::chrono::milliseconds(app.settings_.cycle_deadline_ms);
@@ -129,8 +138,18 @@ struct Application::Worker final : EventSink {
   // stream's event carries the id an operator answers it by (POST /api/v1/help/{id}/answer).
   void on_help(const HelpEvent& e) override {
     json payload = event_payload(e);
-    if (auto id = app.store_.record_help(e)) payload["help_id"] = *id;
+    std::optional<std::int64_t> stored;
+    if (auto id = app.store_.record_help(e)) stored = *id;
     else store_failure(id.error());  // logged; the stream still tells the operator, without an id
+    if (stored) payload["help_id"] = *stored;
+    if (!e.answered) {
+      help_since = std::chrono::steady_clock::now();
+      help_store_id = stored.value_or(0);
+      help_request = e.request.id;
+      if (app.settings_.help_timeout_s > 0) payload["timeout_s"] = app.settings_.help_timeout_s;
+    } else {
+      help_since.reset();
+    }
     app.store_.on_help(e);
     publish("help", std::move(payload));
   }
@@ -164,6 +183,32 @@ struct Application::Worker final : EventSink {
     on_robot(RobotEvent{"link", now == "alive" ? FailureKind::kNone : FailureKind::kRobotLost,
                         "robot link: " + (was.empty() ? std::string("unknown") : was) + " -> " + now});
     return true;
+  }
+
+  // When the help request waiting now expires (none: no request, or no timeout).
+  std::optional<std::chrono::steady_clock::time_point> help_deadline() const {
+    if (!help_since || app.settings_.help_timeout_s <= 0) return std::nullopt;
+    return *help_since + std::chrono::seconds(app.settings_.help_timeout_s);
+  }
+
+  // Nobody answered in time: the request expires (in the store first, so that an answer given
+  // at the same moment either wins or is refused), and the dialogue manager gives up on what
+  // needed it: the order fails with the reason and the robot serves the next one.
+  void expire_help() {
+    help_since.reset();
+    if (help_store_id > 0) {
+      auto expired = app.store_.expire_help(help_store_id);
+      if (!expired) {
+        store_failure(expired.error());
+      } else if (!*expired) {
+        return;  // answered just now: the answer's command is on its way
+      }
+    }
+    const std::string reason = "help request " + std::to_string(help_store_id) + " was not answered within " +
+                               std::to_string(app.settings_.help_timeout_s) + " s";
+    if (auto r = dm->expire_help(help_request, reason); !r)
+      std::cerr << "situate-server: the help request could not expire: " << r.error().str() << "\n";
+    poke = true;
   }
 
   // A simulator's true facts as the world view shows them: those that are not the domain's own
@@ -214,6 +259,7 @@ struct Application::Worker final : EventSink {
         json holding = json::object();
         for (const auto& [arm, item] : world->holding()) holding[arm] = item;
         w["true"] = truth;
+        w["handed_over"] = world->handed_over();
         w["robot_at"] = world->robot_at();
         w["holding"] = holding;
       } else if (auto truth = app.settings_.outside_control ? app.settings_.outside_control->truth() : std::nullopt) {
@@ -227,6 +273,27 @@ struct Application::Worker final : EventSink {
         w["holding"] = s["robot"]["holding"];
       }
     }
+    std::map<std::string, int> units;
+    std::map<std::string, std::string> places;
+    std::optional<Queued> serving;
+    if (dm) {
+      const WorldState& st = dm->state();
+      for (const auto& p : st.beliefs.empty() ? st.report : st.beliefs) {
+        if (app.domain_.is_handover(p.location)) continue;
+        ++units[p.item];
+        places.emplace(p.item, p.location);
+      }
+      for (const auto& [arm, item] : st.holding) {
+        ++units[item];
+        places.emplace(item, app.domain_.robot.home);
+      }
+      const InputEvent& o = dm->current_order();
+      if (!o.order_id.empty() && !o.content.args.empty()) {
+        std::int64_t id = 0;
+        if (auto [p, ec] = std::from_chars(o.order_id.data(), o.order_id.data() + o.order_id.size(), id); ec == std::errc())
+          serving = Queued{id, o.content.args[0].str()};
+      }
+    }
     s["emergency_stop"] = app.estop_.load();
     if (app.metrics_) {
       const WriterStats ws = app.store_.writer_stats();
@@ -238,6 +305,9 @@ struct Application::Worker final : EventSink {
     app.where_ = std::move(where);
     app.world_ = std::move(w);
     app.dm_status_ = status;
+    app.believed_units_ = std::move(units);
+    app.believed_place_ = std::move(places);
+    app.serving_ = std::move(serving);
   }
 };
 
@@ -274,8 +344,13 @@ void Application::start() {
   if (thread_.joinable()) return;
   // Orders acknowledged by an earlier process and not finished: the robot takes them again.
   if (auto pending = store_.pending_orders()) {
-    for (const auto& o : *pending)
+    for (const auto& o : *pending) {
+      {
+        std::lock_guard lk(snap_mutex_);
+        queue_.push_back({o.id, o.item});
+      }
       post([item = o.item, id = o.id](Worker& w) { w.robot->hear({Term("request", {Term(item)}), std::to_string(id)}); });
+    }
   } else {
     std::cerr << "situate-server: cannot read pending orders: " << pending.error().str() << "\n";
   }
@@ -325,6 +400,14 @@ void Application::run_worker() {
       lk.lock();
     }
     if (stopping_) break;
+    if (const auto due = w.help_deadline(); due && std::chrono::steady_clock::now() >= *due) {
+      busy_ = true;
+      lk.unlock();
+      w.expire_help();
+      w.snapshot();
+      lk.lock();
+      continue;
+    }
     bool stepped = false;
     if (!estop_ && w.dm && !w.broken) {
       const DmStatus before = w.dm->status();
@@ -356,8 +439,11 @@ void Application::run_worker() {
     if (!stepped && commands_.empty()) {
       busy_ = false;
       idle_cv_.notify_all();
-      if (!settings_.outside_control) {
+      const auto help_due = w.help_deadline();
+      if (!settings_.outside_control && !help_due) {
         cv_.wait(lk, [&] { return stopping_ || !commands_.empty(); });
+      } else if (!settings_.outside_control) {
+        cv_.wait_until(lk, *help_due, [&] { return stopping_ || !commands_.empty(); });
       } else if (!cv_.wait_for(lk, kLinkPoll, [&] { return stopping_ || !commands_.empty(); })) {
         lk.unlock();  // an outside robot may come and go while nothing else happens
         if (w.check_robot()) w.snapshot();
@@ -408,22 +494,111 @@ Outcome Application::place_order(const std::string& item, const std::string& rol
   if (!domain_.item(item)) return Outcome::fail(400, "unknown_item", "the domain has no item '" + item + "'", "/item");
   if (!domain_.in_catalogue(item))
     return Outcome::fail(400, "unknown_item", "'" + item + "' is not in the domain's catalogue: customers cannot ask for it", "/item");
+  std::lock_guard placing(order_mutex_);
+  {
+    std::lock_guard lk(snap_mutex_);
+    const auto held = believed_units_.find(item);
+    const int units = held == believed_units_.end() ? 0 : held->second;
+    int promised = serving_ && serving_->item == item ? 1 : 0;
+    for (const auto& q : queue_) promised += q.item == item ? 1 : 0;
+    // Where what is handed over leaves the world, each unit serves one order: the orders ahead
+    // have taken theirs. Elsewhere an item delivered stays in the world to be fetched again.
+    const bool consumed = !domain_.robot.handover.empty();
+    if (units == 0 || (consumed && units <= promised)) {
+      if (metrics_) metrics_->on_order("out_of_stock");
+      return Outcome::fail(409, "out_of_stock",
+                           units == 0 ? "sorry, " + item + " is out of stock: the robot believes none is left"
+                                      : "sorry, " + item + " is out of stock: the " + std::to_string(units) +
+                                            " left " + (units == 1 ? "is" : "are") + " promised to orders ahead of yours",
+                           "/item");
+    }
+  }
   auto o = store_.create_order(item, role, client);
   if (!o) return store_failure(o.error());
   const OrderRecord rec = *o;  // committed: only now may we acknowledge it
+  json out = to_json(rec);
+  {
+    std::lock_guard lk(snap_mutex_);
+    queue_.push_back({rec.id, rec.item});
+    out["queue"] = queue_place(rec.id);
+  }
   post([rec](Worker& w) {
     w.publish("order", {{"order_id", std::to_string(rec.id)}, {"content", "request(" + rec.item + ")"}, {"status", rec.status}});
     w.robot->hear({Term("request", {Term(rec.item)}), std::to_string(rec.id)});
   });
   if (metrics_) metrics_->on_order(rec.status);
-  return Outcome::ok(to_json(rec), 202);
+  return Outcome::ok(std::move(out), 202);
+}
+
+bool Application::admit(const InputEvent& e) {
+  if (e.order_id.empty()) return true;  // an assistant's report, not an order
+  std::int64_t id = 0;
+  if (auto [p, ec] = std::from_chars(e.order_id.data(), e.order_id.data() + e.order_id.size(), id); ec != std::errc())
+    return true;
+  std::lock_guard lk(snap_mutex_);
+  const auto it = std::find_if(queue_.begin(), queue_.end(), [&](const Queued& q) { return q.id == id; });
+  if (it == queue_.end()) return false;  // cancelled while it waited
+  serving_ = *it;
+  queue_.erase(it);
+  return true;
+}
+
+json Application::queue_place(std::int64_t id) const {
+  std::vector<const Queued*> line;
+  if (serving_) line.push_back(&*serving_);
+  for (const auto& q : queue_) line.push_back(&q);
+  double wait = 0.0;
+  bool estimated = true;
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    if (line[k]->id == id)
+      return {{"position", k + 1}, {"ahead", k}, {"serving", serving_ && k == 0},
+              {"estimated_wait_s", estimated ? json(wait) : json(nullptr)}};
+    const auto place = believed_place_.find(line[k]->item);
+    const auto t = delivery_time(domain_, line[k]->item, place == believed_place_.end() ? domain_.robot.home : place->second);
+    if (t) wait += *t;
+    else estimated = false;
+  }
+  return nullptr;
 }
 
 Outcome Application::get_order(std::int64_t id) {
   auto o = store_.get_order(id);
   if (!o) return store_failure(o.error());
   if (!*o) return Outcome::fail(404, "not_found", "no order " + std::to_string(id));
-  return Outcome::ok(to_json(**o));
+  json out = to_json(**o);
+  std::lock_guard lk(snap_mutex_);
+  if (json q = queue_place(id); !q.is_null()) out["queue"] = std::move(q);
+  return Outcome::ok(std::move(out));
+}
+
+Outcome Application::cancel_order(std::int64_t id) {
+  std::optional<Queued> cancelled;
+  {
+    std::lock_guard lk(snap_mutex_);
+    if (serving_ && serving_->id == id)
+      return Outcome::fail(409, "conflict",
+                           "order " + std::to_string(id) + " is being served: the robot has started it; if it is stuck, "
+                           "answer its help request with give_up");
+    const auto it = std::find_if(queue_.begin(), queue_.end(), [&](const Queued& q) { return q.id == id; });
+    if (it != queue_.end()) {
+      cancelled = *it;
+      queue_.erase(it);
+    }
+  }
+  if (!cancelled) {
+    auto o = store_.get_order(id);
+    if (!o) return store_failure(o.error());
+    if (!*o) return Outcome::fail(404, "not_found", "no order " + std::to_string(id));
+    return Outcome::fail(409, "conflict", "order " + std::to_string(id) + " is " + (*o)->status + ": only an order "
+                                          "waiting in the queue can be cancelled");
+  }
+  const std::string reason = "cancelled by the operator while it waited";
+  auto done = store_.update_order(id, "failed", reason);
+  if (!done) return store_failure(done.error());
+  post([id, item = cancelled->item, reason](Worker& w) {
+    w.on_order(OrderEvent{std::to_string(id), Term("request", {Term(item)}), "failed", reason});
+  });
+  return Outcome::ok(to_json(*done));
 }
 
 Outcome Application::list_orders(const std::string& status, int limit) {
@@ -505,8 +680,16 @@ Outcome Application::list_help(const std::string& status) {
   auto h = store_.list_help(status);
   if (!h) return store_failure(h.error());
   json list = json::array();
-  for (const auto& r : *h) list.push_back(to_json(r));
-  return Outcome::ok({{"help", list}});
+  const std::int64_t now = now_ms();
+  for (const auto& r : *h) {
+    json x = to_json(r);
+    // How long it waited (waits): the dashboard shows it; and, while it waits, when it expires.
+    x["waited_s"] = static_cast<double>(r.answered_ms.value_or(now) - r.created_ms) / 1000.0;
+    if (r.status == "pending" && settings_.help_timeout_s > 0)
+      x["expires_in_s"] = std::max(0.0, settings_.help_timeout_s - x["waited_s"].get<double>());
+    list.push_back(std::move(x));
+  }
+  return Outcome::ok({{"help", list}, {"timeout_s", settings_.help_timeout_s}});
 }
 
 Outcome Application::answer_help(std::int64_t id, const Term& answer) {
@@ -514,6 +697,10 @@ Outcome Application::answer_help(std::int64_t id, const Term& answer) {
   if (!h) return store_failure(h.error());
   if (!*h) return Outcome::fail(404, "not_found", "no help request " + std::to_string(id));
   const HelpRecord rec = **h;
+  if (rec.status == "expired")
+    return Outcome::fail(409, "expired", "help request " + std::to_string(id) + " expired: nobody answered it within " +
+                                             std::to_string(settings_.help_timeout_s) +
+                                             " s, so the robot gave up on it and went on with its task");
   if (rec.status != "pending") return Outcome::fail(409, "conflict", "help request " + std::to_string(id) + " is " + rec.status);
   {
     std::lock_guard lk(snap_mutex_);
@@ -541,6 +728,11 @@ Outcome Application::reset(const std::string& world) {
       for (const auto& o : *failed)
         w.publish("order", {{"order_id", std::to_string(o.id)}, {"content", "request(" + o.item + ")"},
                             {"status", o.status}, {"reason", o.reason}});
+    }
+    {
+      std::lock_guard lk(snap_mutex_);
+      queue_.clear();  // failed above; a new robot hears nothing of them
+      serving_.reset();
     }
     auto run = store_.start_run(settings_.domain_path, path, settings_.run_config);
     if (run) {

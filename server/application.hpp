@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -74,6 +75,7 @@ struct AppSettings {
   std::string worlds_dir;   // where reset finds <name>.json
   int step_delay_ms = 0;
   int cycle_deadline_ms = 10000;  // each inference cycle's budget (0: none)
+  int help_timeout_s = 300;       // a help request's wait for an answer (0: for ever)
   nlohmann::json run_config = nlohmann::json::object();  // recorded with each run
   // A robot outside the process (Golem-III or situate-sim over DDS), owned by the caller and
   // outliving the application; null: the simulated world runs in process. With an outside
@@ -108,6 +110,7 @@ class Application final : public AppFacade {
   nlohmann::json domain() const override;
   Outcome place_order(const std::string& item, const std::string& role, const std::string& client) override;
   Outcome get_order(std::int64_t id) override;
+  Outcome cancel_order(std::int64_t id) override;
   Outcome list_orders(const std::string& status, int limit) override;
   Outcome report(const std::vector<Placement>& placed) override;
   Outcome speech(const std::string& text, const std::string& role, const std::string& client) override;
@@ -128,6 +131,12 @@ class Application final : public AppFacade {
  private:
   Application(AppSettings settings, Store& store, StreamHub& hub, Metrics* metrics);
   void post(std::function<void(Worker&)> command);
+  // The robot takes up an input heard through the API: an order leaves the queue and is served
+  // (false: it was cancelled while it waited). Worker thread.
+  bool admit(const InputEvent& e);
+  // {position, ahead, estimated_wait_s} of an order waiting or served; null when it is neither.
+  // Under snap_mutex_.
+  nlohmann::json queue_place(std::int64_t id) const;
   void run_worker();
 
   AppSettings settings_;
@@ -162,6 +171,18 @@ class Application final : public AppFacade {
   nlohmann::json world_;
   std::string dm_status_;
   std::int64_t run_id_ = 0;
+  // The queue, also under snap_mutex_: orders accepted and not yet taken up (oldest first), the
+  // one being served, and, as of the last snapshot, the units of each item the robot believes
+  // are in the world (not handed over; held ones count) and a place each is believed at.
+  struct Queued {
+    std::int64_t id = 0;
+    std::string item;
+  };
+  std::deque<Queued> queue_;
+  std::optional<Queued> serving_;
+  std::map<std::string, int> believed_units_;
+  std::map<std::string, std::string> believed_place_;
+  std::mutex order_mutex_;  // one order placed at a time: the robot hears them in id order
 
   friend struct Worker;
 };

@@ -68,7 +68,7 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   ServerConfig c;
   Reader r{source, std::nullopt};
   if (!r.object(j, "", {"$comment", "listen", "io_threads", "tokens", "allowed_origins", "allowed_hosts", "limits", "db", "robot",
-                        "world", "domain", "task", "web_root", "step_delay_ms", "cycle_deadline_ms", "retention"}))
+                        "world", "domain", "task", "web_root", "step_delay_ms", "cycle_deadline_ms", "help_timeout_s", "retention"}))
     return *r.error;
   if (j.contains("listen") && r.object(j["listen"], "/listen", {"address", "port"})) {
     r.str(j["listen"], "address", "/listen", c.address);
@@ -119,6 +119,7 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   r.str(j, "web_root", "", c.web_root);
   r.num(j, "step_delay_ms", "", c.step_delay_ms, 0, 60000);
   r.num(j, "cycle_deadline_ms", "", c.cycle_deadline_ms, 0, 3600000);
+  r.num(j, "help_timeout_s", "", c.help_timeout_s, 0, 7 * 24 * 3600);
   if (j.contains("retention") && r.object(j["retention"], "/retention", {"max_runs", "max_cycles", "max_events"})) {
     r.num(j["retention"], "max_runs", "/retention", c.max_runs, 0, 1LL << 40);
     r.num(j["retention"], "max_cycles", "/retention", c.max_cycles, 0, 1LL << 40);

@@ -63,6 +63,9 @@ struct ServerConfig {
   std::string web_root = "web/dist";  // the built pages (make web), served at / and /kiosk
   int step_delay_ms = 0;         // pause between dialogue-manager steps (to watch a run live)
   int cycle_deadline_ms = 10000; // an inference cycle's time budget; past it the robot asks for help (0: none)
+  // How long a help request waits for an answer; past it the order that needed it fails and
+  // the robot serves the next one (0: for ever).
+  int help_timeout_s = 300;
   // Retention (storage/store.hpp).
   std::size_t max_runs = 100;
   std::size_t max_cycles = 20000;

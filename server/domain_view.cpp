@@ -39,6 +39,7 @@ json domain_view(const Domain& domain) {
   }
   return {{"name", domain.name},         {"description", domain.description},
           {"home", domain.robot.home},   {"arms", domain.robot.arms},
+          {"handover", domain.robot.handover},
           {"places", std::move(places)}, {"categories", std::move(categories)},
           {"items", std::move(items)},   {"catalogue", std::move(catalogue)}};
 }

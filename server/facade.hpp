@@ -59,12 +59,17 @@ class AppFacade {
   // the server runs.
   virtual nlohmann::json domain() const = 0;
 
-  // A customer's order, durable before it returns (202 after it, never before). `client` is
-  // the role name that placed it, `client` the token's name. Unknown items: 400 with the
-  // pointer /item.
+  // A customer's order, durable before it returns (202 after it, never before). `role` is
+  // the role that placed it, `client` the token's name. Unknown items: 400 with the pointer
+  // /item; an item the robot believes is out of stock (none left beyond what the orders
+  // ahead will take): 409 out_of_stock, at once. Orders are served in the order they came.
   virtual Outcome place_order(const std::string& item, const std::string& role, const std::string& client) = 0;
-  // {id, item, status, reason, client_role, ...}; 404 when there is none.
+  // {id, item, status, reason, client_role, ...}, and while it waits or is served its place in
+  // the queue {position, ahead, estimated_wait_s}; 404 when there is none.
   virtual Outcome get_order(std::int64_t id) = 0;
+  // An operator cancels an order still waiting in the queue: it fails with the reason. 409 when
+  // the robot already serves it or it has ended; 404 when there is none.
+  virtual Outcome cancel_order(std::int64_t id) = 0;
   virtual Outcome list_orders(const std::string& status, int limit) = 0;
   // What a person said, as transcribed ("bring me a soda please", "I put the beer on shelf
   // one"), interpreted in the domain's words (robot/interpretation.hpp): requests become

@@ -5,6 +5,7 @@
 // robot itself heard. So the API's inputs do not depend on which robot is attached.
 // Not thread-safe: the application's worker thread owns it.
 #include <deque>
+#include <functional>
 #include <utility>
 
 #include "inference/task/robot_port.hpp"
@@ -13,7 +14,10 @@ namespace situate::server {
 
 class ListeningRobot final : public RobotPort {
  public:
-  explicit ListeningRobot(RobotPort& robot) : robot_(robot) {}
+  // `admit`, when given, is asked about each input heard through the API as it is taken:
+  // false drops it (an order cancelled while it waited).
+  explicit ListeningRobot(RobotPort& robot, std::function<bool(const InputEvent&)> admit = {})
+      : robot_(robot), admit_(std::move(admit)) {}
 
   void hear(InputEvent e) { heard_.push_back(std::move(e)); }
 
@@ -26,14 +30,17 @@ class ListeningRobot final : public RobotPort {
   RobotResult face(Emotion emotion, double intensity) override { return robot_.face(emotion, intensity); }
   std::optional<RobotWhereabouts> whereabouts() override { return robot_.whereabouts(); }
   ListenResult listen() override {
-    if (heard_.empty()) return robot_.listen();
-    ListenResult r{true, std::move(heard_.front())};
-    heard_.pop_front();
-    return r;
+    while (!heard_.empty()) {
+      ListenResult r{true, std::move(heard_.front())};
+      heard_.pop_front();
+      if (!admit_ || admit_(r.event)) return r;
+    }
+    return robot_.listen();
   }
 
  private:
   RobotPort& robot_;
+  std::function<bool(const InputEvent&)> admit_;
   std::deque<InputEvent> heard_;
 };
 

@@ -70,9 +70,10 @@ constexpr const char* kOpenApi = R"openapi({
         "summary": "Place an order (kiosk or operator); durable when acknowledged",
         "requestBody": { "required": true, "content": { "application/json": { "schema": { "$ref": "#/components/schemas/OrderRequest" } } } },
         "responses": {
-          "202": { "description": "Accepted", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Order" } } } },
+          "202": { "description": "Accepted, with its place in the queue", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Order" } } } },
           "400": { "$ref": "#/components/responses/BadRequest" },
           "401": { "$ref": "#/components/responses/Unauthorized" },
+          "409": { "description": "out_of_stock: the robot believes none is left beyond what the orders ahead will take; said at once, in plain words", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Error" } } } },
           "429": { "$ref": "#/components/responses/TooManyRequests" },
           "413": { "$ref": "#/components/responses/TooLarge" }
         }
@@ -101,6 +102,20 @@ constexpr const char* kOpenApi = R"openapi({
           "429": { "$ref": "#/components/responses/TooManyRequests" },
           "403": { "$ref": "#/components/responses/Forbidden" },
           "404": { "$ref": "#/components/responses/NotFound" }
+        }
+      }
+    },
+    "/api/v1/orders/{id}/cancel": {
+      "post": {
+        "summary": "Cancel an order still waiting in the queue; it fails with the reason (operator)",
+        "parameters": [{ "$ref": "#/components/parameters/Id" }],
+        "responses": {
+          "200": { "description": "Cancelled", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/Order" } } } },
+          "401": { "$ref": "#/components/responses/Unauthorized" },
+          "429": { "$ref": "#/components/responses/TooManyRequests" },
+          "403": { "$ref": "#/components/responses/Forbidden" },
+          "404": { "$ref": "#/components/responses/NotFound" },
+          "409": { "$ref": "#/components/responses/Conflict" }
         }
       }
     },
@@ -151,7 +166,7 @@ constexpr const char* kOpenApi = R"openapi({
     "/api/v1/help": {
       "get": {
         "summary": "Help requests, newest first (operator)",
-        "parameters": [{ "name": "status", "in": "query", "schema": { "type": "string", "enum": ["pending", "answered"] } }],
+        "parameters": [{ "name": "status", "in": "query", "schema": { "type": "string", "enum": ["pending", "answered", "expired"] } }],
         "responses": {
           "200": { "description": "Help requests", "content": { "application/json": { "schema": { "$ref": "#/components/schemas/HelpList" } } } },
           "400": { "$ref": "#/components/responses/BadRequest" },
@@ -343,6 +358,8 @@ constexpr const char* kOpenApi = R"openapi({
           "report": { "type": "array", "items": { "$ref": "#/components/schemas/Belief" } },
           "observations": { "type": "array", "items": { "type": "object" } },
           "requests": { "type": "array", "items": { "type": "string" } },
+          "handed_over": { "type": "array", "items": { "type": "string" }, "description": "items the robot handed over at a hand-over place: they left the world and are believed nowhere" },
+          "retracted": { "type": "array", "items": { "type": "string" } },
           "situation": { "$ref": "#/components/schemas/Situation" },
           "emotion": {
             "type": "object", "required": ["emotion", "intensity"],
@@ -376,6 +393,7 @@ constexpr const char* kOpenApi = R"openapi({
         "properties": {
           "name": { "type": "string" }, "description": { "type": "string" },
           "home": { "type": "string", "description": "the place where the robot starts and serves customers" },
+          "handover": { "type": "array", "items": { "type": "string" }, "description": "the places where what the robot releases leaves the world with a person (the customer point); never a place to fetch from" },
           "arms": { "type": "array", "items": { "type": "string" } },
           "places": { "type": "array", "items": {
             "type": "object", "required": ["id", "position"],
@@ -405,7 +423,18 @@ constexpr const char* kOpenApi = R"openapi({
           "id": { "type": "integer" }, "item": { "type": "string" },
           "status": { "type": "string", "enum": ["accepted", "in_progress", "delivered", "failed"] },
           "reason": { "type": "string" }, "run_id": { "type": "integer" }, "client_role": { "type": "string" }, "client": { "type": "string", "description": "the name of the token that placed it" },
-          "created_ms": { "type": "integer" }, "updated_ms": { "type": "integer" }
+          "created_ms": { "type": "integer" }, "updated_ms": { "type": "integer" },
+          "queue": { "$ref": "#/components/schemas/QueuePlace" }
+        }
+      },
+      "QueuePlace": {
+        "type": "object", "required": ["position", "ahead"],
+        "description": "Present while the order waits or is served: orders are served in the order they came",
+        "properties": {
+          "position": { "type": "integer", "minimum": 1, "description": "1: being served or next" },
+          "ahead": { "type": "integer", "minimum": 0, "description": "orders before it, the one being served included" },
+          "serving": { "type": "boolean", "description": "the robot is serving it now" },
+          "estimated_wait_s": { "type": "number", "nullable": true, "description": "the deliveries ahead of it timed by the domain's travel and action times (seconds at time scale 1); null when the domain has no delivery to a hand-over place" }
         }
       },
       "OrderList": {
@@ -440,12 +469,16 @@ constexpr const char* kOpenApi = R"openapi({
         "properties": {
           "id": { "type": "integer" }, "run_id": { "type": "integer" }, "request_id": { "type": "integer" },
           "task": { "type": "string" }, "situation": { "type": "string" }, "question": { "type": "string" }, "reason": { "type": "string" },
-          "status": { "type": "string", "enum": ["pending", "answered"] }, "answer": { "type": "string", "nullable": true }
+          "status": { "type": "string", "enum": ["pending", "answered", "expired"] }, "answer": { "type": "string", "nullable": true },
+          "created_ms": { "type": "integer" }, "answered_ms": { "type": "integer", "nullable": true },
+          "waited_s": { "type": "number", "description": "how long it waited for an answer (so far, while pending)" },
+          "expires_in_s": { "type": "number", "description": "while pending with a timeout: the time left before it expires and the order that needed it fails" }
         }
       },
       "HelpList": {
         "type": "object", "required": ["help"],
-        "properties": { "help": { "type": "array", "items": { "$ref": "#/components/schemas/Help" } } }
+        "properties": { "help": { "type": "array", "items": { "$ref": "#/components/schemas/Help" } },
+                        "timeout_s": { "type": "integer", "description": "help_timeout_s of the configuration; 0: help waits for ever" } }
       },
       "HelpAnswer": {
         "type": "object", "required": ["answer"], "additionalProperties": false,

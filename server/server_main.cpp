@@ -328,6 +328,7 @@ int main(int argc, char** argv) {
   app_settings.worlds_dir = std::filesystem::path(app_settings.world_path).parent_path().string();
   app_settings.step_delay_ms = config.step_delay_ms;
   app_settings.cycle_deadline_ms = config.cycle_deadline_ms;
+  app_settings.help_timeout_s = config.help_timeout_s;
   app_settings.run_config = {{"robot", config.robot}, {"world", app_settings.world_path}, {"task", app_settings.task_path}};
   config.web_root = resolve_path(config.web_root);
 

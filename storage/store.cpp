@@ -45,11 +45,11 @@ std::optional<std::int64_t> upsert_help(sqlite::Database& db, std::int64_t run_i
     // The dialogue manager took an answer (perhaps given through answer_help()).
     db.prepare(
           "INSERT INTO help_requests(run_id, request_id, task, situation, question, reason, status, "
-          "answer, created, answered) VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'answered', ?7, ?8, ?8) "
-          "ON CONFLICT(run_id, request_id) DO UPDATE SET status = 'answered', "
+          "answer, created, answered) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?9, ?7, ?8, ?8) "
+          "ON CONFLICT(run_id, request_id) DO UPDATE SET status = excluded.status, "
           "answer = excluded.answer, answered = COALESCE(answered, excluded.answered)")
         .bind_all(run_id, request_id, e.request.task, e.request.situation, e.request.question.str(), e.request.reason,
-                  e.answer.str(), time_ms)
+                  e.answer.str(), time_ms, std::string(e.expired ? "expired" : "answered"))
         .run();
   }
   auto s = db.prepare("SELECT id FROM help_requests WHERE run_id = ?1 AND request_id = ?2");
@@ -663,6 +663,18 @@ Result<HelpRecord> Store::answer_help(std::int64_t id, const std::string& answer
     s.reset();
     tx.commit();
     return h;
+  });
+}
+
+Result<bool> Store::expire_help(std::int64_t id) {
+  return impl_->with_db([&](sqlite::Database& db) {
+    auto s = db.prepare(
+        "UPDATE help_requests SET status = 'expired', answer = 'give_up', answered = ?2 "
+        "WHERE id = ?1 AND status = 'pending' RETURNING id");
+    s.bind_all(id, now_ms());
+    const bool expired = s.step();
+    s.reset();
+    return expired;
   });
 }
 

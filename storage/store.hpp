@@ -90,7 +90,7 @@ struct OrderRecord {
   std::string client;       // the name of the token that placed it (kiosk-1), "" otherwise
 };
 
-// A help request's status: pending, answered.
+// A help request's status: pending, answered, expired (nobody answered within the timeout).
 struct HelpRecord {
   std::int64_t id = 0;          // the store's id (what the API names)
   std::int64_t run_id = 0;
@@ -199,6 +199,9 @@ class Store final : public EventSink {
   Result<std::optional<HelpRecord>> get_help(std::int64_t id);
   // pending -> answered, durably. Error when there is no such request or it is not pending.
   Result<HelpRecord> answer_help(std::int64_t id, const std::string& answer);
+  // pending -> expired (nobody answered in time), durably: true when it was pending, false
+  // when an answer came first.
+  Result<bool> expire_help(std::int64_t id);
 
   // --- Events, oldest first, with id > after_id.
   Result<std::vector<EventRecord>> events_since(std::int64_t after_id, int limit = 1000);

@@ -205,6 +205,13 @@ bool DialogueManager::recover(const Outcome& o, const std::string& plan_step) {
 }
 
 bool DialogueManager::try_arcs(Frame& f, const Term& event, const std::string& why) {
+  auto met = expected(f, event);
+  if (!met) return false;
+  take_arc(f, *met->first, std::move(met->second), event, why);
+  return true;
+}
+
+std::optional<std::pair<const Arc*, Bindings>> DialogueManager::expected(const Frame& f, const Term& event) const {
   const FactBase kb = knowledge();
   for (const Arc& arc : f.at->arcs) {
     Bindings b = f.vars;
@@ -218,7 +225,25 @@ bool DialogueManager::try_arcs(Frame& f, const Term& event, const std::string& w
       if (!first) continue;
       b = std::move(*first);
     }
-    take_arc(f, arc, std::move(b), event, why);
+    return std::pair<const Arc*, Bindings>{&arc, std::move(b)};
+  }
+  return std::nullopt;
+}
+
+bool DialogueManager::unwind(const Term& event, const std::string& why, std::size_t from) {
+  for (std::size_t k = std::min(from, stack_.size() - 1) + 1; k-- > 0;) {
+    auto met = expected(stack_[k], event);
+    if (!met) continue;
+    stack_.erase(stack_.begin() + static_cast<std::ptrdiff_t>(k) + 1, stack_.end());
+    lost_ = false;
+    cycles_ = 0;
+    attempts_ = 0;
+    plan_.clear();
+    plan_index_ = 0;
+    task_plan_ = false;
+    mode_ = Mode::kPerform;
+    status_ = DmStatus::kRunning;
+    take_arc(stack_.back(), *met->first, std::move(met->second), event, why);
     return true;
   }
   return false;
@@ -254,8 +279,9 @@ void DialogueManager::take_arc(Frame& f, const Arc& arc, Bindings b, const Term&
             "expectation " + arc.expectation.pattern.str() + " met in " + from);
   if (!arc.order.empty())
     sink_.on_order({order_.order_id, order_.content, arc.order,
-                    "expectation " + arc.expectation.pattern.str() + " met by " + event.str() + " in " + from});
-  (void)why;
+                    "expectation " + arc.expectation.pattern.str() + " met by " + event.str() + " in " + from +
+                        (arc.order == "failed" && !why.empty() && why != event.str() ? ": " + why : "")});
+  if (arc.order == "delivered" || arc.order == "failed") order_ = {};
   enter(f, f.task->situation(arc.next),
         "expectation " + arc.expectation.pattern.str() + " met by " + event.str() + " in " + from +
             (resumed ? ": the expectations are met again, the task resumes" : ""));
@@ -429,8 +455,8 @@ DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Ter
       if (!r.ok()) return failure(r);
       std::erase_if(state_.holding, [&](const auto& kv) { return kv.second == arg; });
       const std::string& at = state_.robot_at;
-      if (domain_.item(arg)) set_belief(arg, at);
-      if (!taken_by_robot_[at].erase(arg)) placed_by_robot_[at].insert(arg);
+      if (domain_.item(arg)) set_belief(arg, at);  // at a hand-over place: it is gone
+      if (!domain_.is_handover(at) && !taken_by_robot_[at].erase(arg)) placed_by_robot_[at].insert(arg);
       return Outcome{FailureKind::kNone, event, ""};
     }
   }
@@ -576,7 +602,16 @@ void DialogueManager::observe(const std::string& at, const std::vector<std::stri
     if (domain_.item(s)) set_belief(s, at);
 }
 
+// An item at a hand-over place is with the person it was handed to: it has left the world
+// and is believed nowhere. Anywhere else it is (back) in the world.
 void DialogueManager::set_belief(const std::string& item, const std::string& location) {
+  if (domain_.is_handover(location)) {
+    erase_belief(item);
+    if (std::find(state_.handed_over.begin(), state_.handed_over.end(), item) == state_.handed_over.end())
+      state_.handed_over.push_back(item);
+    return;
+  }
+  std::erase(state_.handed_over, item);
   for (auto& p : state_.beliefs)
     if (p.item == item) {
       p.location = location;
@@ -663,6 +698,7 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
   CycleResult r = run_cycle(domain_, state_, cycle_options(cycles_));
   for (const auto& e : r.emotions) express(e.emotion, e.intensity, e.reason);
   std::string no_hope;
+  std::optional<Term> lost;  // a requested item the diagnosis proves can be nowhere
   if (!r.stopped.empty()) {
     no_hope = r.stopped == "cancelled" ? "the inference cycle was cancelled"
                                        : "the inference cycle ran past its deadline";
@@ -670,8 +706,10 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
     no_hope = "no diagnosis explains what is seen: " + r.diagnosis.problem;
   } else {
     for (const auto& item : r.diagnosis.best.lost)
-      if (std::find(state_.requests.begin(), state_.requests.end(), item) != state_.requests.end())
+      if (std::find(state_.requests.begin(), state_.requests.end(), item) != state_.requests.end()) {
         no_hope = "no hypothesis left: " + item + " is nowhere it could be";
+        lost = Term("lost", {Term(item)});
+      }
     if (no_hope.empty() && r.decision.chosen.empty()) no_hope = "no hypothesis left: no goal action can be taken";
     if (no_hope.empty() && !r.planning.found) no_hope = "no plan achieves the decision: " + r.planning.problem;
   }
@@ -687,7 +725,10 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
     reason_ = "executing the plan of inference cycle " + std::to_string(cycles_) + " (" + trigger + ")";
   }
   sink_.on_cycle({cycles_, f.task->id, f.at->id, trigger, std::move(r)});
-  if (!no_hope.empty()) ask_help(no_hope);
+  if (no_hope.empty()) return;
+  // A task that expects lost(I) ends there (the order fails with the reason); else help.
+  if (lost && unwind(*lost, no_hope, stack_.size() - 1)) return;
+  ask_help(no_hope);
 }
 
 void DialogueManager::plan_step() {
@@ -784,13 +825,25 @@ Result<bool> DialogueManager::answer_help(std::uint64_t id, const Term& answer) 
   if (!help_ || help_->id != id) return Error{"", "", "no help request " + std::to_string(id) + " is pending"};
   if (!answer.is_ground()) return Error{"", "", "a help answer must be ground: '" + answer.str() + "'"};
   sink_.on_help({*help_, true, answer});
+  return resolve_help(answer, "");
+}
+
+Result<bool> DialogueManager::expire_help(std::uint64_t id, const std::string& reason) {
+  if (!help_ || help_->id != id) return Error{"", "", "no help request " + std::to_string(id) + " is pending"};
+  HelpEvent e{*help_, true, Term("give_up")};
+  e.expired = true;
+  sink_.on_help(e);
+  return resolve_help(Term("give_up"), reason);
+}
+
+Result<bool> DialogueManager::resolve_help(const Term& answer, const std::string& why) {
   help_.reset();
   lost_ = false;
   cycles_ = 0;
   attempts_ = 0;
   mode_ = Mode::kPerform;
   status_ = DmStatus::kRunning;
-  express(Emotion::kNeutral, 0.0, "help arrived: " + answer.str());
+  express(Emotion::kNeutral, 0.0, (why.empty() ? "help arrived: " : why + ": ") + answer.str());
   // The robot may have been restarted or moved while it was lost: it knows where it is.
   if (auto w = robot_.whereabouts()) {
     if (domain_.location(w->at)) state_.robot_at = w->at;
@@ -811,11 +864,9 @@ Result<bool> DialogueManager::answer_help(std::uint64_t id, const Term& answer) 
   }
   if (answer == Term("give_up")) {
     // The innermost sub-task is abandoned; its caller sees gave_up.
-    while (stack_.size() > 1) {
-      stack_.pop_back();
-      if (try_arcs(stack_.back(), Term("gave_up"), "help: give up")) return true;
-    }
-    if (try_arcs(stack_.back(), Term("gave_up"), "help: give up")) return true;
+    if (unwind(Term("gave_up"), why.empty() ? "help: give up" : why, stack_.size() > 1 ? stack_.size() - 2 : 0))
+      return true;
+    stack_.resize(1);
     status_ = DmStatus::kFinished;
     mode_ = Mode::kDone;
     reason_ = "the task was given up";

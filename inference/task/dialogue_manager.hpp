@@ -40,6 +40,7 @@
 #include <map>
 #include <chrono>
 #include <optional>
+#include <utility>
 #include <set>
 #include <string>
 #include <vector>
@@ -98,11 +99,16 @@ class DialogueManager {
   // Answers the pending help request: a ground fact, or give_up. Errors: no request with
   // that id is pending, or the answer is not ground.
   Result<bool> answer_help(std::uint64_t id, const Term& answer);
+  // Nobody answered the pending help request in time: as give_up, with `reason` (why it
+  // expired) in the order's failure; the help event says it expired.
+  Result<bool> expire_help(std::uint64_t id, const std::string& reason);
 
   DmStatus status() const { return status_; }
   WhereReport where() const;
   const WorldState& state() const { return state_; }
   std::optional<HelpRequest> pending_help() const { return help_; }
+  // The input that started the order being served (order_id empty when none is).
+  const InputEvent& current_order() const { return order_; }
   const std::string& error() const { return error_; }
   std::size_t steps() const { return steps_; }
   int total_cycles() const { return total_cycles_; }
@@ -152,6 +158,14 @@ class DialogueManager {
   bool in_protocol() const;  // a recovery protocol's task is under way
   void plan_failure_goes_on(const Outcome& o, const std::string& step);
   bool try_arcs(Frame& f, const Term& event, const std::string& why);
+  // The first arc of the frame's situation that the event meets, with its bindings.
+  std::optional<std::pair<const Arc*, Bindings>> expected(const Frame& f, const Term& event) const;
+  // An event that ends sub-tasks until a frame expects it (gave_up after help, lost(I) from a
+  // cycle): the innermost frame at or below index `from` whose situation has an arc for it
+  // takes it, the frames above are abandoned and the loss of ground ends. False (nothing
+  // changed) when none expects it.
+  bool unwind(const Term& event, const std::string& why, std::size_t from);
+  Result<bool> resolve_help(const Term& answer, const std::string& why);
   void take_arc(Frame& f, const Arc& arc, Bindings b, const Term& event, const std::string& why);
   void enter(Frame& f, const Situation* s, std::string reason);
   void push_task(const TaskDef* t, Bindings args, std::string reason);

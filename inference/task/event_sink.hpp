@@ -45,6 +45,7 @@ struct HelpEvent {
   HelpRequest request;
   bool answered = false;
   Term answer;  // when answered: a fact such as at(soda,shelf3), or give_up
+  bool expired = false;  // nobody answered in time: answered with give_up by the timeout
 };
 
 // An order's status: accepted, in_progress, delivered, failed.

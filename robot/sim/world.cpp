@@ -328,7 +328,10 @@ RobotResult SimWorld::release(const std::string& item) {
   if (injected("release", item, k)) return {k, item + " could not be put down", ""};
   follow_effects(Term("release", {Term(item)}));  // besides where it is: delivered(soda,customer)
   holding_.erase(it);
-  spec_.contents[at_].push_back(item);
+  if (domain_.is_handover(at_))
+    ++handed_over_[item];  // the customer takes it: it leaves the world
+  else
+    spec_.contents[at_].push_back(item);
   return {};
 }
 

@@ -88,6 +88,9 @@ class SimWorld : public RobotPort {
   const std::string& robot_at() const { return at_; }
   const std::map<std::string, std::string>& holding() const { return holding_; }
   std::vector<std::string> contents(const std::string& location) const;
+  // What was released at a hand-over place (Domain::is_handover) and has left the world with
+  // the person it was handed to, by item: how many times each was handed over.
+  const std::map<std::string, int>& handed_over() const { return handed_over_; }
   // The true facts besides items at places: the domain's static facts and the world's, as the
   // robot's skills have changed them.
   const std::vector<Term>& facts() const { return facts_; }
@@ -117,6 +120,7 @@ class SimWorld : public RobotPort {
   WorldSpec spec_;
   std::string at_;
   std::map<std::string, std::string> holding_;  // arm -> item
+  std::map<std::string, int> handed_over_;
   std::vector<Term> facts_;
   std::mt19937_64 rng_;
   std::vector<Injection> injections_;

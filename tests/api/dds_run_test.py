@@ -63,8 +63,10 @@ def main():
                                                       "move(customer)", "release(soda)"], "the paper's first plan")
                 check(cycles[1]["chosen"]["decision"] == ["bring(soda,shelf3)"], "the second cycle finds the soda on shelf3")
             st, j = request(port, "GET", "/api/v1/world", OPERATOR)
-            check(st == 200 and (j["true"] or {}).get("customer") == ["soda"],
-                  "a simulator tells its true world over DDS (situate/sim/truth): the soda is with the customer")
+            truth = (j["true"] or {}) if st == 200 else {}
+            check(truth.get("shelf2") == ["cereal", "soup"] and not any("soda" in items for items in truth.values()),
+                  "a simulator tells its true world over DDS (situate/sim/truth): the soup on shelf2, the soda "
+                  "gone with the customer (%r)" % truth)
         finally:
             for p in (server, sim):
                 p.send_signal(signal.SIGTERM)

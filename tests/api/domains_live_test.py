@@ -155,12 +155,13 @@ def supermarket(s):
         check(cycles[1]["chosen"]["decision"] == ["bring(soda,shelf3)"],
               "supermarket: the second cycle finds the soda on shelf3 (%r)" % cycles[1]["chosen"]["decision"])
     truth = s.world().get("true") or {}
-    check(truth.get("customer") == ["soda"], "supermarket: the soda is with the customer (%r)" % truth)
+    check(not any("soda" in items for items in truth.values()),
+          "supermarket: the soda left the store with the customer (%r)" % truth)
     check(truth.get("shelf2") == ["cereal", "soup"], "supermarket: the soup is on shelf2 (%r)" % truth.get("shelf2"))
     check(truth.get("shelf1") == ["beer"] and truth.get("shelf3") == ["biscuits"],
           "supermarket: the rest stays where it was (%r)" % truth)
     believed = {b["item"]: b["at"] for b in state.get("beliefs", [])} if isinstance(state.get("beliefs"), list) else {}
-    check(believed.get("soup") == "shelf2" and believed.get("soda") == "customer",
+    check(believed.get("soup") == "shelf2" and "soda" not in believed and state.get("handed_over") == ["soda"],
           "supermarket: the robot believes what is true (%r)" % state.get("beliefs"))
 
 

@@ -119,8 +119,10 @@ def main():
             check(st == 200 and s.get("robot", {}).get("reactive") == "", "nothing holds the robot after the release (%r)"
                   % s.get("robot", {}).get("reactive"))
             st, w = get("/api/v1/world")
-            check(st == 200 and "soda" in w.get("true", {}).get("customer", []),
-                  "the simulator's truth: the soda is at the customer (%r)" % (w or {}).get("true"))
+            truth = w.get("true", {}) if st == 200 else {}
+            check(st == 200 and truth.get("shelf2") == ["cereal", "soup"] and
+                  not any("soda" in items for items in truth.values()),
+                  "the simulator's truth: the soup on shelf2, the soda gone with the customer (%r)" % truth)
         finally:
             if proc.poll() is None:
                 proc.terminate()

@@ -155,7 +155,13 @@ def main():
             wait_for("the simulator back", lambda: s.robot().get("link") == "alive", 20)
             # The restarted simulator's world is the world file's again, so what the robot
             # believed may no longer hold: it serves, or asks a person (and a give_up ends it).
-            st, o4 = s.post("/api/v1/orders", {"item": "cereal"}, token=KIOSK)
+            # An item the robot still believes is in the store (what was delivered has left it).
+            for item in ("soup", "cereal", "biscuits", "soda"):
+                st, o4 = s.post("/api/v1/orders", {"item": item}, token=KIOSK)
+                if st == 202:
+                    break
+                check(st == 409 and o4["error"]["code"] == "out_of_stock", "a refused order is out of stock (%d %r)" % (st, o4))
+            check(st == 202, "order 4 accepted")
             ended, _ = wait_for("order 4 to end or a help request",
                                 lambda: s.order_status(o4["id"]).get("status") in ("delivered", "failed") or s.pending_help(), 90)
             asked = s.pending_help()

@@ -75,7 +75,7 @@ def main():
         if root:
             mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=%dk" % TMPFS_KIB, "situate-disk-full", small],
                                      stderr=subprocess.DEVNULL).returncode == 0
-        config = faults.write_config(tmp, src, step_delay_ms=0)
+        config = faults.write_config(tmp, src, step_delay_ms=0, domain=faults.counter_domain(tmp, src))
         db = os.path.join(small, "full.db")
         preexec = None
         if not mounted:

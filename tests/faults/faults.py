@@ -32,6 +32,19 @@ def write_config(tmp, src, **overrides):
     return path
 
 
+def counter_domain(tmp, src):
+    """The paper's supermarket with a counter where deliveries stay (no hand-over place), written
+    into `tmp`: the paper's store holds one unit of each item and a customer takes what is handed
+    over, so most orders of a test about the server (load, a full disk) would be out of stock."""
+    with open(os.path.join(src, "inference", "domains", "supermarket", "domain.json")) as f:
+        domain = json.load(f)
+    domain["robot"].pop("handover", None)
+    path = os.path.join(tmp, "counter-domain.json")
+    with open(path, "w") as f:
+        json.dump(domain, f)
+    return path
+
+
 def vm_rss_kib(pid):
     with open("/proc/%d/status" % pid) as f:
         for line in f:

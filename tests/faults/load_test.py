@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Load: 200 concurrent kiosk clients place orders while the simulated robot serves them.
+"""Load: 200 concurrent kiosk clients place orders while the simulated robot serves them
+(in the supermarket without a hand-over place, so that no order runs out of stock).
 
 usage: load_test.py PATH/TO/situate-server SOURCE_DIR [CLIENTS] [ORDERS_PER_CLIENT]
 
@@ -64,10 +65,16 @@ def main():
         raise SystemExit("at most 980 orders: GET /api/v1/orders lists 1000 at a time")
     env = dict(os.environ, SITUATE_OPERATOR_TOKEN=OPERATOR, SITUATE_KIOSK_TOKEN=KIOSK)
     with tempfile.TemporaryDirectory() as tmp:
-        config = faults.write_config(tmp, src, step_delay_ms=0, io_threads=2)
+        config = faults.write_config(tmp, src, step_delay_ms=0, io_threads=2, domain=faults.counter_domain(tmp, src))
         s = faults.Server(binary, ["--config", config, "--db", os.path.join(tmp, "load.db")], src, env,
                           os.path.join(tmp, "server.log"))
         try:
+            # The assistant never said where the cereal is: an operator does, or the robot would
+            # believe there is none and refuse it at once.
+            st, _ = s.request("POST", "/api/v1/reports", OPERATOR, {"item": "cereal", "location": "shelf2"})
+            check(st == 202, "the operator reports the cereal (%d)" % st)
+            faults.wait_for("the cereal believed", lambda: any(
+                b.get("item") == "cereal" for b in (s.request("GET", "/api/v1/state", OPERATOR)[1] or {}).get("beliefs", [])), 10)
             # Warm-up: the same requests the load makes, then wait for the robot to be idle.
             warm = []
             for i in range(20):

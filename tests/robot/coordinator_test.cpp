@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "robot/coordinator.hpp"
 #include "tests/robot/run_support.hpp"
 
@@ -153,7 +155,7 @@ TEST(StoppedCommands, AreRepeatedInASituationAndInAPlanWithoutAnInferenceCycle) 
   EXPECT_EQ(count_stopped(run.sink, "move(shelf1)"), 1u) << run.dump();
   EXPECT_EQ(count_stopped(run.sink, "move(shelf3)"), 2u) << run.dump();
   EXPECT_EQ(run.sink.all<CycleEvent>().size(), clean.sink.all<CycleEvent>().size()) << run.dump();
-  EXPECT_EQ(run.world.contents("customer"), (std::vector<std::string>{"soda"}));
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
   // Nobody was told "let me try that way again": that is the navigation protocol's.
   EXPECT_EQ(run.world.said(), clean.world.said());
 }

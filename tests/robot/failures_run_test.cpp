@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <map>
 
 #include "tests/robot/run_support.hpp"
 
@@ -46,8 +47,11 @@ HelpRequest expect_help(SimRun& run) {
   return help.value_or(HelpRequest{});
 }
 
+// With a task that does not expect lost(Item), an item the cycles find nowhere calls for help.
+TaskStructure asks_for_help() { return testing::shipped_task_without("lost(Item)"); }
+
 TEST(ItemNowhere, CyclesEndInFearAndAHelpRequest) {
-  SimRun run(soda_nowhere());
+  SimRun run(soda_nowhere(), asks_for_help());
   run.paper_report_and_order("soda");
   const HelpRequest help = expect_help(run);
   EXPECT_EQ(help.question.str(), "where(soda)");
@@ -67,7 +71,7 @@ TEST(ItemNowhere, CyclesEndInFearAndAHelpRequest) {
 }
 
 TEST(ItemNowhere, GiveUpEndsTheOrderCleanly) {
-  SimRun run(soda_nowhere());
+  SimRun run(soda_nowhere(), asks_for_help());
   run.paper_report_and_order("soda");
   const HelpRequest help = expect_help(run);
   EXPECT_FALSE(run.dm.answer_help(help.id + 1, Term("give_up")).ok());  // not the pending one
@@ -85,16 +89,59 @@ TEST(ItemNowhere, GiveUpEndsTheOrderCleanly) {
 }
 
 TEST(ItemNowhere, AFactAnswerIsFoldedIntoTheBeliefsAndTheTaskCompletes) {
-  SimRun run(soda_nowhere());
+  SimRun run(soda_nowhere(), asks_for_help());
   run.paper_report_and_order("soda");
   const HelpRequest help = expect_help(run);
   run.world.put("soda", "shelf3");  // the human assistant brings one
   ASSERT_TRUE(run.dm.answer_help(help.id, parse_term("at(soda,shelf3)").value()).ok());
   EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
-  EXPECT_EQ(run.world.contents("customer"), (std::vector<std::string>{"soda"}));
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
   EXPECT_EQ(run.sink.all<OrderEvent>().back().status, "delivered");
   EXPECT_EQ(testing::emotions(run.sink).back(), "happy");
   EXPECT_EQ(run.sink.all<CycleEvent>().size(), 3u);  // no further cycle was needed
+}
+
+// The shipped task expects lost(Item) where it serves: the order ends with the reason, no help
+// is asked, and the robot serves the next customer.
+TEST(ItemNowhere, TheShippedTaskEndsTheOrderAndServesTheNext) {
+  SimRun run(soda_nowhere());
+  run.paper_report_and_order("soda");
+  run.world.hear(Term("request", {Term("beer")}), "order-2");
+  EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
+  EXPECT_TRUE(run.sink.all<HelpEvent>().empty()) << run.dump();
+  std::vector<OrderEvent> ended;
+  for (const auto& o : run.sink.all<OrderEvent>())
+    if (o.status == "failed" || o.status == "delivered") ended.push_back(o);
+  ASSERT_EQ(ended.size(), 2u) << run.dump();
+  EXPECT_EQ(ended[0].order_id, "order-1");
+  EXPECT_EQ(ended[0].status, "failed");
+  EXPECT_THAT(ended[0].reason, ::testing::HasSubstr("soda is nowhere it could be"));
+  EXPECT_EQ(ended[1].order_id, "order-2");
+  EXPECT_EQ(ended[1].status, "delivered");
+  EXPECT_THAT(run.world.said(), ::testing::Contains("sorry we are out of soda"));
+  EXPECT_TRUE(run.dm.state().requests.empty());
+  EXPECT_EQ(run.dm.where().cycle, 0) << "the loss of ground is over";
+}
+
+// An item handed over at the customer point has left the store: a second order for the only
+// soda finds it believed nowhere and ends at once; the robot never fetches from the customer.
+TEST(HandOver, WhatACustomerTookIsNeverFetchedAgain) {
+  SimRun run("paper.json");
+  run.paper_report_and_order("soda");
+  ASSERT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
+  const std::size_t commands = run.world.log().size();
+  run.world.hear(Term("request", {Term("soda")}), "order-2");
+  ASSERT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
+  const auto orders = run.sink.all<OrderEvent>();
+  ASSERT_FALSE(orders.empty());
+  EXPECT_EQ(orders.back().order_id, "order-2");
+  EXPECT_EQ(orders.back().status, "failed");
+  const std::vector<std::string> after(run.world.log().begin() + static_cast<std::ptrdiff_t>(commands), run.world.log().end());
+  EXPECT_THAT(after, ::testing::Not(::testing::Contains(::testing::StartsWith("search")))) << run.dump();
+  EXPECT_THAT(after, ::testing::Not(::testing::Contains(::testing::StartsWith("grasp")))) << run.dump();
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}}));
+  EXPECT_EQ(run.dm.state().handed_over, (std::vector<std::string>{"soda"}));
+  for (const auto& b : run.dm.state().beliefs) EXPECT_NE(b.item, "soda") << b.location;
 }
 
 TEST(InjectedFailures, AGraspFailureIsRetriedByItsProtocol) {
@@ -105,7 +152,7 @@ TEST(InjectedFailures, AGraspFailureIsRetriedByItsProtocol) {
   EXPECT_EQ(count_robot(run.sink, "grasp(soda)", FailureKind::kNotGrasped), 1u);
   EXPECT_EQ(run.sink.all<CycleEvent>().size(), 2u) << "the protocol, not a cycle, handled it";
   EXPECT_THAT(run.world.said(), ::testing::Contains("let me try again"));
-  EXPECT_EQ(run.world.contents("customer"), (std::vector<std::string>{"soda"}));
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
 }
 
 TEST(InjectedFailures, AMoveFailureIsRetriedByItsProtocol) {
@@ -116,7 +163,7 @@ TEST(InjectedFailures, AMoveFailureIsRetriedByItsProtocol) {
   EXPECT_EQ(count_robot(run.sink, "move(shelf1)", FailureKind::kNavigationFailed), 2u);
   EXPECT_EQ(run.sink.all<CycleEvent>().size(), 2u);
   EXPECT_THAT(run.world.said(), ::testing::Contains("let me try that way again"));
-  EXPECT_EQ(run.world.contents("customer"), (std::vector<std::string>{"soda"}));
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
 }
 
 TEST(InjectedFailures, APersistentGraspFailureEndsInHelpWithinTheBound) {
@@ -150,7 +197,7 @@ TEST(InjectedFailures, AnEmptySceneIsLookedAtAgain) {
   EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
   EXPECT_EQ(count_robot(run.sink, "search(soda)", FailureKind::kNothingSeen), 1u);
   EXPECT_THAT(run.world.said(), ::testing::Contains("let me look again"));
-  EXPECT_EQ(run.world.contents("customer"), (std::vector<std::string>{"soda"}));
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
 }
 
 // The robot's body gone (DdsRobot: no heartbeat) mid-plan: no inference cycle can explain
@@ -169,7 +216,7 @@ TEST(RobotLost, MidPlanAsksForHelpAtOnceAndResumesOnTheAnswer) {
   EXPECT_THAT(run.dm.where().reason, ::testing::HasSubstr("the plan goes on at step 4 of 9"));
   EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
   EXPECT_EQ(run.sink.all<OrderEvent>().back().status, "delivered") << run.dump();
-  EXPECT_EQ(run.world.contents("customer"), (std::vector<std::string>{"soda"}));
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
 }
 
 TEST(RobotLost, GivingUpFailsTheOrderAndTheRobotServesOn) {
@@ -219,7 +266,7 @@ TEST(ReactiveStop, AStoppedCommandIsPerformedAgain) {
   EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
   EXPECT_EQ(count_robot(run.sink, "move(shelf1)", FailureKind::kStopped), 2u);
   EXPECT_EQ(run.sink.all<CycleEvent>().size(), 2u) << "the paper's two cycles, no more";
-  EXPECT_EQ(run.world.contents("customer"), (std::vector<std::string>{"soda"}));
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
 }
 
 // Seeded move and grasp outcomes with the domain's probabilities: every run either delivers

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <map>
 
 #include "inference/task/dialogue_manager.hpp"
 #include "robot/sim/world.hpp"
@@ -55,8 +56,8 @@ TEST(PaperRun, TheWholeRunToCompletion) {
   EXPECT_EQ(testing::emotions(run.sink),
             (std::vector<std::string>{"surprise", "sad", "happy", "angry", "happy", "happy"}));
 
-  // The true world at the end: soda with the customer, soup on shelf2 beside the cereal.
-  EXPECT_EQ(run.world.contents("customer"), (std::vector<std::string>{"soda"}));
+  // The true world at the end: the soda left with the customer, soup on shelf2 beside the cereal.
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
   EXPECT_EQ(run.world.contents("shelf2"), (std::vector<std::string>{"cereal", "soup"}));
   EXPECT_EQ(run.world.contents("shelf1"), (std::vector<std::string>{"beer"}));
   EXPECT_TRUE(run.world.holding().empty());

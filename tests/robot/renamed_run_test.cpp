@@ -137,7 +137,8 @@ TEST(RenamedRun, ThePapersWholeRunWithEveryNameChanged) {
                      "fetch_item/locate", "fetch_item/go", "fetch_item/look", "fetch_item/take", "fetch_item/carry",
                      "fetch_item/hand", "fetch_item/delivered", "serve/wait"}));
   EXPECT_EQ(testing::emotions(sink), (std::vector<std::string>{"surprise", "sad", "happy", "angry", "happy", "happy"}));
-  EXPECT_EQ(world.contents(rename("customer")), renamed_all({"soda"}));
+  EXPECT_TRUE(world.contents(rename("customer")).empty());
+  EXPECT_EQ(world.handed_over(), (std::map<std::string, int>{{rename("soda"), 1}}));
   EXPECT_EQ(world.contents(rename("shelf2")), renamed_all({"cereal", "soup"}));
   const auto orders = sink.all<OrderEvent>();
   ASSERT_EQ(orders.size(), 2u);

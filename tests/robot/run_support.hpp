@@ -17,6 +17,16 @@ inline TaskStructure shipped_task() {
   return std::move(t).value();
 }
 
+// The shipped task without the arcs that expect `pattern` (lost(Item): an item found nowhere
+// then calls for help).
+inline TaskStructure shipped_task_without(const std::string& pattern) {
+  TaskStructure t = shipped_task();
+  for (auto& task : t.tasks)
+    for (auto& s : task.situations)
+      std::erase_if(s.arcs, [&](const Arc& a) { return a.expectation.pattern.str() == pattern; });
+  return t;
+}
+
 inline sim::WorldSpec shipped_world(const std::string& file, const Domain& d) {
   auto w = sim::load_world_file(source_path("robot/sim/worlds/" + file), d);
   if (!w) throw std::runtime_error(w.error().str());
@@ -34,6 +44,8 @@ struct SimRun {
   explicit SimRun(const std::string& world_file) : SimRun(shipped_world(world_file, shipped_domain("supermarket"))) {}
   explicit SimRun(sim::WorldSpec spec, DialogueOptions options = {})
       : world(domain, std::move(spec)), dm(domain, task, world, sink, WorldState{}, std::move(options)) {}
+  SimRun(sim::WorldSpec spec, TaskStructure t)
+      : task(std::move(t)), world(domain, std::move(spec)), dm(domain, task, world, sink, WorldState{}) {}
 
   // The human assistant's report as in the paper, in his order, then a customer's order.
   void paper_report_and_order(const std::string& item) {

@@ -281,6 +281,12 @@ TEST(DomainIo, UnknownLocationReferences) {
   j["robot"]["home"] = "kitchen";
   expect_fault(j, "/robot/home", "unknown location 'kitchen'");
   j = supermarket();
+  j["robot"]["handover"] = json::array({"customer", "till"});
+  expect_fault(j, "/robot/handover/1", "unknown location 'till'");
+  j = supermarket();
+  j["robot"]["handover"] = json::array({"customer", "customer"});
+  expect_fault(j, "/robot/handover/1", "'customer' is listed twice");
+  j = supermarket();
   j["diagnosis"]["contexts"][1] = "shelf7";
   expect_fault(j, "/diagnosis/contexts/1", "unknown location 'shelf7'");
   j = supermarket();

@@ -65,6 +65,23 @@ class ApplicationTest : public ::testing::Test {
       "report": [{"item": "soda", "at": "shelf1"}, {"item": "beer", "at": "shelf1"},
                  {"item": "soup", "at": "shelf2"}, {"item": "biscuits", "at": "shelf3"}]})";
     a.worlds_dir = (dir_ / "worlds").string();
+    a.help_timeout_s = help_timeout_s_;
+    if (!expect_lost_) {
+      // The supermarket's task without its arcs for lost(Item): an item the cycles find
+      // nowhere calls for help instead of ending the order.
+      std::ifstream in(a.task_path);
+      json task = json::parse(in);
+      for (auto& t : task["tasks"])
+        for (auto& sit : t["situations"])
+          if (sit.contains("arcs")) {
+            json kept = json::array();
+            for (auto& arc : sit["arcs"])
+              if (arc["expect"] != "lost(Item)") kept.push_back(arc);
+            sit["arcs"] = kept;
+          }
+      a.task_path = (dir_ / "task-help.json").string();
+      std::ofstream(a.task_path) << task.dump(2);
+    }
     auto app = Application::create(a, *store_, hub_, &metrics_);
     ASSERT_TRUE(app) << app.error().str();
     app_ = std::move(app).value();
@@ -98,6 +115,23 @@ class ApplicationTest : public ::testing::Test {
     EXPECT_EQ(r.status, 202);
   }
 
+  // The first help event's payload (waits up to `tries` x about 10 ms).
+  json wait_for_help(int tries = 400) {
+    json help;
+    for (int i = 0; i < tries && help.is_null(); ++i) {
+      app_->wait_idle(1s);
+      {
+        std::lock_guard lk(sub_->mutex);
+        for (const auto& e : sub_->events)
+          if (e["type"] == "help" && help.is_null()) help = e["payload"];
+      }
+      if (help.is_null()) std::this_thread::sleep_for(10ms);
+    }
+    return help;
+  }
+
+  bool expect_lost_ = true;  // the shipped task; false: without its lost(Item) arcs
+  int help_timeout_s_ = 300;
   std::filesystem::path dir_;
   std::unique_ptr<Store> store_;
   StreamHub hub_;
@@ -127,7 +161,8 @@ TEST_F(ApplicationTest, ThePaperRunThroughTheFacade) {
   EXPECT_EQ(state["situation"]["situation"], "wait");
   EXPECT_EQ(state["robot"]["at"], "customer");
   const json world = app_->world();
-  EXPECT_EQ(world["true"]["customer"], json::array({"soda"}));
+  EXPECT_EQ(world["true"]["customer"], json::array()) << "the customer took the soda: it left the store";
+  EXPECT_EQ(world["handed_over"], json({{"soda", 1}}));
 
   const auto types = sub_->types();
   for (const char* t : {"order", "situation", "cycle", "emotion", "robot"}) EXPECT_THAT(types, Contains(t)) << t;
@@ -157,19 +192,26 @@ TEST_F(ApplicationTest, SpeechIsInterpretedIntoOrdersAndReports) {
   EXPECT_EQ(told.value["reported"], 1);
 }
 
+// A task that does not expect lost(I) asks for help when the cycles find the item nowhere.
+class ApplicationHelpTest : public ApplicationTest {
+ protected:
+  ApplicationHelpTest() { expect_lost_ = false; }
+};
+
+class ApplicationHelpTimeoutTest : public ApplicationTest {
+ protected:
+  ApplicationHelpTimeoutTest() {
+    expect_lost_ = false;
+    help_timeout_s_ = 1;
+  }
+};
+
 // The stream announces a help request with the id an operator answers it by.
-TEST_F(ApplicationTest, HelpEventsCarryTheIdToAnswerBy) {
+TEST_F(ApplicationHelpTest, HelpEventsCarryTheIdToAnswerBy) {
   ASSERT_EQ(app_->reset("nosoda").status, 202);
   ASSERT_TRUE(app_->wait_idle(5s));
   const std::int64_t order = app_->place_order("soda", "kiosk", "kiosk-1").value["id"];
-  json help;
-  for (int i = 0; i < 400 && help.is_null(); ++i) {
-    app_->wait_idle(1s);
-    std::lock_guard lk(sub_->mutex);
-    for (const auto& e : sub_->events)
-      if (e["type"] == "help") help = e["payload"];
-    if (help.is_null()) std::this_thread::sleep_for(10ms);
-  }
+  const json help = wait_for_help();
   ASSERT_FALSE(help.is_null()) << "no help event";
   ASSERT_TRUE(help.contains("help_id")) << help.dump();
   const std::int64_t id = help["help_id"];
@@ -230,6 +272,109 @@ TEST_F(ApplicationTest, ResetStartsANewRunAndFailsPendingOrders) {
   const auto o = app_->get_order(id);
   EXPECT_EQ(o.value["status"], "failed");
   EXPECT_THAT(o.value["reason"].get<std::string>(), HasSubstr("reset"));
+}
+
+// Help that nobody answers does not stall the store: the request expires after
+// help_timeout_s, the order that needed it fails with the reason, a late answer is refused, and
+// the robot serves the next order.
+TEST_F(ApplicationHelpTimeoutTest, HelpThatNobodyAnswersExpires) {
+  ASSERT_EQ(app_->reset("nosoda").status, 202);
+  ASSERT_TRUE(app_->wait_idle(5s));
+  const std::int64_t order = app_->place_order("soda", "kiosk", "kiosk-1").value["id"];
+  const Outcome next = app_->place_order("beer", "kiosk", "kiosk-2");
+  ASSERT_FALSE(next.failure) << next.failure->message;
+  const json help = wait_for_help();
+  ASSERT_FALSE(help.is_null()) << "no help event";
+  EXPECT_EQ(help["timeout_s"], 1);
+  EXPECT_EQ(wait_for_order(order, 10s), "failed");
+  const auto o = app_->get_order(order);
+  EXPECT_THAT(o.value["reason"].get<std::string>(), HasSubstr("was not answered within 1 s")) << o.value.dump();
+  const Outcome list = app_->list_help("expired");
+  ASSERT_EQ(list.value["help"].size(), 1u) << list.value.dump();
+  EXPECT_GE(list.value["help"][0]["waited_s"].get<double>(), 1.0);
+  const Outcome late = app_->answer_help(help["help_id"], parse_term("at(soda,shelf3)").value());
+  ASSERT_TRUE(late.failure);
+  EXPECT_EQ(late.status, 409);
+  EXPECT_EQ(late.failure->code, "expired");
+  EXPECT_EQ(wait_for_order(next.value["id"]), "delivered");
+}
+
+// An item the cycles prove can be nowhere ends its order with the reason (the shipped task
+// expects lost(Item)); no help is asked, and the next order is served.
+TEST_F(ApplicationTest, AnItemFoundNowhereEndsItsOrderAndTheNextIsServed) {
+  ASSERT_EQ(app_->reset("nosoda").status, 202);
+  ASSERT_TRUE(app_->wait_idle(5s));
+  const Outcome soda = app_->place_order("soda", "kiosk", "kiosk-1");
+  ASSERT_FALSE(soda.failure) << soda.failure->message << " (the report says soda is on shelf1)";
+  const Outcome beer = app_->place_order("beer", "kiosk", "kiosk-2");
+  ASSERT_FALSE(beer.failure);
+  EXPECT_EQ(wait_for_order(soda.value["id"]), "failed");
+  EXPECT_THAT(app_->get_order(soda.value["id"]).value["reason"].get<std::string>(), HasSubstr("nowhere"));
+  EXPECT_EQ(wait_for_order(beer.value["id"]), "delivered");
+  EXPECT_EQ(app_->list_help("").value["help"].size(), 0u);
+  // The robot now believes the soda is nowhere: a new order for it is refused at once.
+  const Outcome again = app_->place_order("soda", "kiosk", "kiosk-1");
+  EXPECT_EQ(again.status, 409);
+  EXPECT_EQ(again.failure->code, "out_of_stock");
+}
+
+// One soda in the store: a second order while the first waits is out of stock at once (the
+// soda is promised), and so is a third after the first is delivered (it left with the
+// customer); the robot never fetches from the customer point.
+TEST_F(ApplicationTest, TheOnlySodaIsPromisedThenGone) {
+  paper_report();
+  const Outcome first = app_->place_order("soda", "kiosk", "kiosk-1");
+  ASSERT_FALSE(first.failure) << first.failure->message;
+  const Outcome second = app_->place_order("soda", "kiosk", "kiosk-2");
+  ASSERT_TRUE(second.failure);
+  EXPECT_EQ(second.status, 409);
+  EXPECT_EQ(second.failure->code, "out_of_stock");
+  EXPECT_THAT(second.failure->message, HasSubstr("promised"));
+  EXPECT_EQ(wait_for_order(first.value["id"]), "delivered");
+  const Outcome third = app_->place_order("soda", "kiosk", "kiosk-2");
+  ASSERT_TRUE(third.failure);
+  EXPECT_THAT(third.failure->message, HasSubstr("none is left"));
+  const json world = app_->world();
+  for (const auto& [place, items] : world["true"].items()) EXPECT_THAT(items, ::testing::Not(Contains("soda"))) << place;
+  EXPECT_EQ(world["handed_over"]["soda"], 1);
+  EXPECT_EQ(app_->list_orders("", 100).value["orders"].size(), 1u) << "refused orders are not recorded";
+}
+
+// Orders are served in the order they came; each shows its place in the queue and a wait
+// estimated from the domain's times; an operator cancels one that waits, not one being served.
+TEST_F(ApplicationTest, TheQueueIsVisibleAndAnOperatorCancels) {
+  EXPECT_FALSE(app_->emergency_stop(true).failure);  // nothing is served while we look
+  std::vector<std::int64_t> ids;
+  for (const char* item : {"beer", "soup", "biscuits"}) {
+    const Outcome o = app_->place_order(item, "kiosk", "kiosk-1");
+    ASSERT_FALSE(o.failure) << item << ": " << o.failure->message;
+    ids.push_back(o.value["id"]);
+    EXPECT_EQ(o.value["queue"]["position"], ids.size()) << o.value.dump();
+  }
+  ASSERT_TRUE(app_->wait_idle(5s));
+  const json q1 = app_->get_order(ids[0]).value["queue"];
+  const json q2 = app_->get_order(ids[1]).value["queue"];
+  const json q3 = app_->get_order(ids[2]).value["queue"];
+  EXPECT_EQ(q1["ahead"], 0);
+  EXPECT_EQ(q3["ahead"], 2);
+  // beer from shelf1 and back: 1 + 1 (search) + 5 (grasp) + 1 + 1 (release), as the domain times them.
+  EXPECT_DOUBLE_EQ(q2["estimated_wait_s"].get<double>(), 9.0) << q2.dump();
+  EXPECT_GT(q3["estimated_wait_s"].get<double>(), q2["estimated_wait_s"].get<double>());
+
+  const Outcome cancelled = app_->cancel_order(ids[1]);
+  ASSERT_FALSE(cancelled.failure) << cancelled.failure->message;
+  EXPECT_EQ(cancelled.value["status"], "failed");
+  EXPECT_THAT(cancelled.value["reason"].get<std::string>(), HasSubstr("cancelled"));
+  EXPECT_EQ(app_->get_order(ids[2]).value["queue"]["position"], 2);
+  EXPECT_EQ(app_->cancel_order(ids[1]).status, 409);
+  EXPECT_EQ(app_->cancel_order(999).status, 404);
+
+  EXPECT_FALSE(app_->emergency_stop(false).failure);
+  EXPECT_EQ(wait_for_order(ids[0]), "delivered");
+  EXPECT_EQ(wait_for_order(ids[2]), "delivered");
+  EXPECT_EQ(app_->get_order(ids[1]).value["status"], "failed");
+  EXPECT_FALSE(app_->world()["handed_over"].contains("soup")) << "a cancelled order is never served";
+  EXPECT_FALSE(app_->get_order(ids[2]).value.contains("queue")) << "an order that ended has left the queue";
 }
 
 }  // namespace

@@ -27,7 +27,7 @@ TEST(DomainView, ACornerShopWithAShorterCatalogue) {
   d.categories = {{"tins", "aisle_a"}, {"tools", "till"}};
   d.items = {{"tomato_soup", "tins", {}}, {"baked_beans", "tins", {}}, {"broom", "tools", {}}};
   d.catalogue = {"baked_beans", "tomato_soup"};  // the broom is not for sale
-  d.robot = {{"left"}, "till"};
+  d.robot = {{"left"}, "till", {}};
   const json v = domain_view(d);
   EXPECT_EQ(v["name"], "corner-shop");
   EXPECT_EQ(v["description"], "two tins and a broom");

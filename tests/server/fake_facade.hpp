@@ -37,6 +37,10 @@ class FakeFacade : public AppFacade {
     if (it == order_clients.end()) return Outcome::fail(404, "not_found", "no order");
     return Outcome::ok({{"id", id}, {"status", "accepted"}, {"client_role", it->second.first}, {"client", it->second.second}});
   }
+  Outcome cancel_order(std::int64_t id) override {
+    calls.push_back("cancel_order " + std::to_string(id));
+    return Outcome::fail(409, "conflict", "order " + std::to_string(id) + " is delivered");
+  }
   Outcome list_orders(const std::string& status, int limit) override {
     calls.push_back("list_orders " + status + " " + std::to_string(limit));
     nlohmann::json list = nlohmann::json::array();

@@ -57,6 +57,8 @@ export interface Order {
   client_role?: string;
   created_ms?: number;
   updated_ms?: number;
+  // While it waits or is served: its place in the queue.
+  queue?: { position: number; ahead: number; serving?: boolean; estimated_wait_s?: number | null } | null;
   [k: string]: unknown;
 }
 
@@ -69,6 +71,8 @@ export interface HelpRecord {
   answer?: string | null;
   task?: string;
   situation?: string;
+  waited_s?: number; // how long it has waited for an answer
+  expires_in_s?: number; // while pending with a timeout: the time left
   [k: string]: unknown;
 }
 

@@ -286,12 +286,34 @@ function show_orders(orders: Order[]): void {
             h("td", null, o.item),
             h("td", null, h("span", { class: `pill status-${o.status}` }, ORDER_WORDS[o.status] ?? o.status)),
             h("td", { class: "muted" }, o.client_role ?? ""),
-            h("td", { class: "why", title: o.reason ?? "" }, o.reason ?? ""),
+            h(
+              "td",
+              { class: "why", title: o.reason ?? "" },
+              o.reason ?? "",
+              o.status === "accepted" ? h("button", { type: "button", class: "cancel", onclick: () => void cancel_order(o.id) }, "Cancel") : null,
+            ),
           ),
         ),
       ),
     ),
   );
+}
+
+// An operator cancels an order still waiting in the queue (it fails with the reason).
+async function cancel_order(id: number): Promise<void> {
+  try {
+    await call(token, "POST", `/api/v1/orders/${id}/cancel`);
+  } catch (err) {
+    window.alert(err instanceof ApiError ? err.message : String(err));
+  }
+  refresh("orders");
+}
+
+// How long a help request has waited, and how long it has left before it expires.
+function waited_words(x: HelpRecord): string {
+  const waited = typeof x.waited_s === "number" ? x.waited_s : 0;
+  const left = typeof x.expires_in_s === "number" ? `, expires in ${Math.ceil(x.expires_in_s)} s` : "";
+  return `waiting ${Math.floor(waited)} s${left}`;
 }
 
 function show_help(list: HelpRecord[]): void {
@@ -304,6 +326,7 @@ function show_help(list: HelpRecord[]): void {
         { class: "help-banner", "data-help": x.id },
         h("strong", null, "The robot asks: "),
         h("code", null, x.question),
+        h("span", { class: "muted help-waited" }, ` ${waited_words(x)} `),
         h("button", { type: "button", onclick: () => open_help(x) }, "Answer"),
       ),
     ),

@@ -164,7 +164,10 @@ async function order(item: string, error: HTMLElement, as_typed = item): Promise
     show_order(o);
   } catch (err) {
     if (err instanceof ApiError && err.status === 401) return show_setup(NOT_ACCEPTED);
-    if (err instanceof ApiError && (err.code === "unknown_item" || err.status === 400)) error.textContent = unknown_item_message(as_typed, catalogue);
+    if (err instanceof ApiError && err.code === "out_of_stock") {
+      const known = catalogue.find((c) => c.id === item);
+      error.textContent = `Sorry, we have no ${in_words(known?.label ?? label_of(item))} left right now. Please choose something else.`;
+    } else if (err instanceof ApiError && (err.code === "unknown_item" || err.status === 400)) error.textContent = unknown_item_message(as_typed, catalogue);
     else if (err instanceof ApiError && err.status === 0) error.textContent = "The robot's server cannot be reached right now. Please try again in a moment.";
     else error.textContent = `That did not work: ${(err as Error).message}`;
   }
@@ -188,6 +191,7 @@ function show_order(o: Order): void {
       h("div", { class: "status-item" }, known ? icon_of(known) : icon_bag(), h("span", null, `Order ${o.id}: ${label}`)),
       h("h1", { class: "status-title" }, words.title),
       h("p", { class: "lead status-detail" }, words.detail(in_words(label))),
+      o.status === "accepted" && o.queue ? h("p", { class: "queue", "data-position": o.queue.position }, queue_words(o.queue)) : null,
       h(
         "ol",
         { class: "progress" },
@@ -202,10 +206,19 @@ function show_order(o: Order): void {
   if (!FINAL.has(o.status)) poll = window.setTimeout(() => void follow(o), 700);
 }
 
+// Where an order waits, in plain words: "You are third in the queue, about 2 minutes."
+function queue_words(q: NonNullable<Order["queue"]>): string {
+  const place = q.ahead === 0 ? "You are next" : q.ahead === 1 ? "One order is ahead of yours" : `${q.ahead} orders are ahead of yours`;
+  const wait = q.estimated_wait_s;
+  if (wait === undefined || wait === null || q.ahead === 0) return `${place}.`;
+  const minutes = Math.max(1, Math.round(wait / 60));
+  return `${place}: about ${minutes} minute${minutes === 1 ? "" : "s"}.`;
+}
+
 async function follow(o: Order): Promise<void> {
   try {
     const now = await call<Order>(token, "GET", `/api/v1/orders/${o.id}`);
-    if (now.status !== o.status) show_order(now);
+    if (now.status !== o.status || now.queue?.position !== o.queue?.position) show_order(now);
     else poll = window.setTimeout(() => void follow(now), 700);
   } catch (err) {
     if (err instanceof ApiError && err.status === 404) {

@@ -63,11 +63,17 @@ function write_fixtures() {
       seed: 7,
     }),
   );
+  // The supermarket's task without its arcs for lost(Item): a soda found nowhere then calls for
+  // help (the shipped task ends the order instead), so the help dialog can be tried.
+  const task = JSON.parse(readFileSync(join(SOURCE, "inference/domains/supermarket/task.json"), "utf8"));
+  for (const t of task.tasks) for (const s of t.situations) if (s.arcs) s.arcs = s.arcs.filter((a) => a.expect !== "lost(Item)");
+  writeFileSync(join(tmp, "task-help.json"), JSON.stringify(task));
   writeFileSync(
     join(tmp, "config.json"),
     JSON.stringify({
       web_root: join(SOURCE, "web/dist"),
       world: join(tmp, "worlds/paper.json"),
+      task: join(tmp, "task-help.json"),
       // A short pause between steps, so the pages show the run as it happens.
       step_delay_ms: 40,
     }),
@@ -304,10 +310,14 @@ test("the cycle viewer shows the paper's diagnosis on the chosen path", async ()
 });
 
 test("a help request pops up and is answered", async () => {
+  // The only soda left with the first customer: the kiosk says so at once.
+  await kiosk.click(".status button.big"); // order something else
+  await kiosk.click(".item[data-item=soda]");
+  await kiosk.locator(".error", { hasText: "no soda left" }).waitFor(WAIT);
+  await shot(kiosk, "06-kiosk-out-of-stock");
   await dash.fill(".reset-form input", "nosoda");
   await dash.click(".reset-form button");
   await dash.locator(".topbar .meta", { hasText: "world nosoda" }).waitFor(WAIT);
-  await kiosk.click(".status button.big"); // order something else
   await kiosk.click(".item[data-item=soda]");
   const dialog = dash.locator("dialog.help-dialog[open]");
   await dialog.waitFor(WAIT);
