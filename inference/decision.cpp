@@ -50,12 +50,13 @@ FactBase decision_facts(const Domain& domain, const WorldState& state, const Dia
   FactBase kb = domain.static_facts();
   for (const auto& f : state.retracted) kb.erase(f);
   for (const auto& f : state.facts) kb.add(f);
-  for (const auto& a : dx.best.actions) {
-    kb.add(a.action);
-    for (const auto& p : a.produces) kb.add(p);
-  }
-  for (const auto& [item, loc] : hypothesized_world(domain, state, dx))
-    kb.add(Term("believed_at", {Term(item), Term(loc)}));
+  // The actions the hypothesis explains; where items are, one picture for the rules and for
+  // the planner: the hypothesized world's (believed_at, and the hypothesis' on(I,N) as that
+  // world has them now).
+  for (const auto& a : dx.best.actions) kb.add(a.action);
+  const auto world = hypothesized_world(domain, state, dx);
+  for (const auto& f : hypothesized_facts(domain, dx, world)) kb.add(f);
+  for (const auto& [item, loc] : world) kb.add(Term("believed_at", {Term(item), Term(loc)}));
   for (const auto& r : state.requests) kb.add(Term("requested", {Term(r)}));
   if (!state.robot_at.empty()) kb.add(Term("robot_at", {Term(state.robot_at)}));
   for (const auto& [arm, item] : state.holding) kb.add(Term("holding", {Term(arm), Term(item)}));

@@ -1142,4 +1142,34 @@ std::map<std::string, std::string> hypothesized_world(const Domain& domain, cons
   return world;
 }
 
+std::vector<Term> hypothesized_facts(const Domain& domain, const DiagnosisResult& diagnosis,
+                                     const std::map<std::string, std::string>& world) {
+  const DiagnosisSpec& spec = domain.diagnosis;
+  const std::string ctx_var = context_variable(spec);
+  std::string item_var;  // the pattern's seen thing: its first non-context variable (seen_fact)
+  if (spec.observes)
+    for (const auto& v : variables_of(*spec.observes))
+      if (v != ctx_var) {
+        item_var = v;
+        break;
+      }
+  std::vector<Term> out;
+  auto add = [&](Term f) {
+    if (std::find(out.begin(), out.end(), f) == out.end()) out.push_back(std::move(f));
+  };
+  for (const auto& a : diagnosis.best.actions)
+    for (const auto& f : a.produces) {
+      Bindings b;
+      const Term* item = nullptr;
+      if (!item_var.empty() && !ctx_var.empty() && match(*spec.observes, f, b)) item = b.find(item_var);
+      if (!item) {
+        add(f);
+        continue;
+      }
+      if (auto it = world.find(item->str()); it != world.end())
+        add(seen_fact(spec, ctx_var, *item, it->second));
+    }
+  return out;
+}
+
 }  // namespace situate

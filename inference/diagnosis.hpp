@@ -111,4 +111,14 @@ DiagnosisResult diagnose(const Domain& domain, const WorldState& state,
 std::map<std::string, std::string> hypothesized_world(const Domain& domain, const WorldState& state,
                                                       const DiagnosisResult& diagnosis);
 
+// What the accepted hypothesis makes true now, over the same picture of the world: the facts
+// its actions produce, except that a fact on where an item is (the domain's `observes`
+// pattern, on(I,N)) says where `world` (hypothesized_world) has the item, and is left out when
+// the world has it nowhere. The actions explain the world as the agent left it; the robot may
+// have moved an item since (taken cereal from shelf2, carried it, not seen it again), and a
+// decision on where an item was would be one the planner, which starts from the world, cannot
+// carry out.
+std::vector<Term> hypothesized_facts(const Domain& domain, const DiagnosisResult& diagnosis,
+                                     const std::map<std::string, std::string>& world);
+
 }  // namespace situate
