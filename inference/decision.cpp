@@ -64,13 +64,32 @@ FactBase decision_facts(const Domain& domain, const WorldState& state, const Dia
   return kb;
 }
 
+namespace {
+// Whether goal action `g` decomposes over `kb`: its schema's `where` (where the rearranged item
+// is now) holds for it. The planner decomposes it over the same facts; a goal action it cannot
+// decompose (an item the agent misplaced that the robot has carried away and not seen since)
+// is not one the cycle can take.
+bool decomposable(const Domain& domain, const FactBase& kb, const Term& g) {
+  const GoalActionSchema* gs = domain.goal_action(g.functor);
+  if (!gs || gs->where.empty()) return true;  // no schema: the planner says so
+  Bindings b;
+  for (std::size_t i = 0; i < gs->params.size() && i < g.args.size(); ++i) b.bind(gs->params[i], g.args[i]);
+  bool found = false;
+  kb.solve(gs->where, {}, b, [&](const Bindings&) {
+    found = true;
+    return false;
+  });
+  return found;
+}
+}  // namespace
+
 std::vector<GoalAction> candidate_goal_actions(const Domain& domain, const FactBase& kb) {
   std::vector<GoalAction> out;
   for (const auto& rule : domain.decision.rules) {
     const double bonus = domain.decision.bonuses.count(rule.bonus) ? domain.decision.bonuses.at(rule.bonus) : 0.0;
     kb.solve(rule.premises, rule.unless, Bindings{}, [&](const Bindings& b) {
       Term g = substitute(rule.goal, b);
-      if (!g.is_ground()) return true;
+      if (!g.is_ground() || !decomposable(domain, kb, g)) return true;
       auto it = std::find_if(out.begin(), out.end(), [&](const GoalAction& x) { return x.action == g; });
       if (it != out.end()) {
         if (bonus > it->bonus) {

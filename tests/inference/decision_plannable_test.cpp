@@ -94,6 +94,19 @@ TEST_F(DecisionPlannable, AnItemCarriedElsewhereIsFetchedFromWhereItIsBelieved) 
   expect_plannable(domain_, s, r);
 }
 
+// The soup the assistant misplaced on shelf1, delivered since, taken from the customer point
+// again and not seen there now: it is not rearranged from nowhere (the goal action's `where`,
+// believed_at(soup,From), holds for no place).
+TEST_F(DecisionPlannable, AMisplacedItemBelievedNowhereIsNotRearranged) {
+  WorldState s = served_state();
+  s.observations.push_back(seen_at("customer", {}));
+  s.beliefs = {{"soda", "customer"}, {"beer", "customer"}, {"biscuits", "customer"}, {"cereal", "customer"}};
+  s.requests = {"soup"};
+  const CycleResult r = run_cycle(domain_, s);
+  EXPECT_FALSE(decides_on(r, "soup")) << decided(r);
+  expect_plannable(domain_, s, r);
+}
+
 // The robot holds the cereal (a move to the customer failed on the way): no decision to
 // fetch it from shelf2.
 TEST_F(DecisionPlannable, AHeldItemIsNotFetchedFromWhereItWasLeft) {
