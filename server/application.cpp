@@ -452,32 +452,70 @@ Outcome Application::report(const std::vector<Placement>& placed) {
   return Outcome::ok({{"accepted", true}, {"count", placed.size()}}, 202);
 }
 
+namespace {
+
+// What the latest snapshot says the robot believes, as answer() takes it: where it believes
+// each item is ("beliefs": [{item, at}]) and what it holds ("robot": {"holding": {arm: item}}).
+// Only an operator hears of items that are not in the catalogue.
+struct Believed {
+  std::vector<Placement> where;
+  std::map<std::string, std::string> holding;
+};
+Believed believed(const std::shared_ptr<const std::string>& state, const Domain& domain, bool everything) {
+  Believed out;
+  if (!state) return out;
+  const json s = json::parse(*state, nullptr, false);
+  if (!s.is_object()) return out;
+  const auto may = [&](const json& item) {
+    return item.is_string() && (everything || domain.in_catalogue(item.get<std::string>()));
+  };
+  if (const auto b = s.find("beliefs"); b != s.end() && b->is_array())
+    for (const auto& p : *b)
+      if (p.is_object() && may(p.value("item", json())) && p.value("at", json()).is_string())
+        out.where.push_back({p["item"].get<std::string>(), p["at"].get<std::string>()});
+  if (const auto r = s.find("robot"); r != s.end() && r->is_object())
+    if (const auto h = r->find("holding"); h != r->end() && h->is_object())
+      for (const auto& [arm, item] : h->items())
+        if (may(item)) out.holding[arm] = item.get<std::string>();
+  return out;
+}
+
+}  // namespace
+
 Outcome Application::speech(const std::string& text, const std::string& role, const std::string& client) {
   const Interpretation in = interpret(domain_, text);
-  if (!in.understood()) {
-    Outcome o = Outcome::fail(422, "not_understood", in.clarification, "/text");
-    return o;
-  }
+  if (!in.understood()) return Outcome::fail(422, "not_understood", in.clarification, "/text");
   json meaning = json::array();
-  std::vector<Placement> placed;
-  std::vector<std::string> requested;
-  for (const Term& t : in.meaning) {
-    meaning.push_back(t.str());
-    if (t.functor == "report") placed.push_back({t.args[0].str(), t.args[1].str()});
-    else requested.push_back(t.args[0].str());
+  for (const Term& t : in.meaning) meaning.push_back(t.str());
+  const std::string kind(to_string(in.kind));
+
+  // A question is answered from what the robot believes now; nothing is ordered or reported.
+  if (in.kind == Utterance::kQuestion) {
+    const Believed b = believed(state_json(), domain_, role == "operator");
+    return Outcome::ok({{"kind", kind}, {"meaning", meaning}, {"answer", answer(in, b.where, b.holding)},
+                        {"orders", json::array()}, {"reported", 0}});
   }
-  if (!placed.empty() && role != "operator")
-    return Outcome::fail(403, "forbidden", "only an operator may report where things were put");
+  // A report, of what was put where or of where something is: an operator's, never an order.
+  if (in.kind == Utterance::kReport) {
+    if (role != "operator") return Outcome::fail(403, "forbidden", "only an operator may report where things are");
+    std::vector<Placement> placed;
+    for (const Term& t : in.meaning) placed.push_back({t.args[0].str(), t.args[1].str()});
+    if (Outcome o = report(placed); o.failure) return o;
+    return Outcome::ok(
+        {{"kind", kind}, {"meaning", meaning}, {"orders", json::array()}, {"reported", placed.size()}}, 202);
+  }
+  // A request: one order per unit asked for. Every item is checked before any is ordered.
+  for (const Term& t : in.meaning)
+    if (const std::string item = t.args[0].str(); !domain_.in_catalogue(item))
+      return Outcome::fail(400, "unknown_item",
+                           "'" + item + "' is not in the domain's catalogue: customers cannot ask for it", "/text");
   json orders = json::array();
-  for (const auto& item : requested) {
-    Outcome o = place_order(item, role, client);
+  for (const Term& t : in.meaning) {
+    Outcome o = place_order(t.args[0].str(), role, client);
     if (o.failure) return o;
     orders.push_back(o.value);
   }
-  if (!placed.empty()) {
-    if (Outcome o = report(placed); o.failure) return o;
-  }
-  return Outcome::ok({{"meaning", meaning}, {"orders", orders}, {"reported", placed.size()}}, 202);
+  return Outcome::ok({{"kind", kind}, {"meaning", meaning}, {"orders", orders}, {"reported", 0}}, 202);
 }
 
 // ---- Cycles and help ------------------------------------------------------------------------

@@ -66,10 +66,11 @@ class AppFacade {
   // {id, item, status, reason, client_role, ...}; 404 when there is none.
   virtual Outcome get_order(std::int64_t id) = 0;
   virtual Outcome list_orders(const std::string& status, int limit) = 0;
-  // What a person said, as transcribed ("bring me a soda please", "I put the beer on shelf
-  // one"), interpreted in the domain's words (robot/interpretation.hpp): requests become
-  // orders (202), reports (operators only, else 403) go to the robot. Not understood: 422 with
-  // the question to ask back, never a guess.
+  // What a person said, as transcribed ("bring me two sodas please", "the beer is on shelf
+  // one", "where is the soup?"), interpreted in the domain's words (robot/interpretation.hpp):
+  // a request becomes one order per unit (202), a report (operators only, else 403) goes to
+  // the robot, a question is answered from the robot's beliefs (200, no orders). Not
+  // understood: 422 with the question to ask back, never a guess.
   virtual Outcome speech(const std::string& text, const std::string& role, const std::string& client) = 0;
   // What the human assistant says he placed, in his order.
   virtual Outcome report(const std::vector<Placement>& placed) = 0;

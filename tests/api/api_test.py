@@ -149,6 +149,27 @@ def test_errors(s):
     check(st == 426 and is_error(j), "the stream without an upgrade: 426")
 
 
+def test_speech(s):
+    """What a person says: a question is answered and orders nothing, a kiosk's statement of where
+    something is is refused, too many is asked back (the orders are the run's, below)."""
+    st, j, _, _ = s.request("GET", "/api/v1/orders", token=OPERATOR)
+    before = len(j["orders"])
+    for text in ("where is the soup?", "do you have beer?", "is there any soda?"):
+        st, j, _, _ = s.request("POST", "/api/v1/speech", token=KIOSK, body={"text": text})
+        check(st == 200 and j["kind"] == "question" and j["orders"] == [] and j["answer"].startswith("I ")
+              and not any(m.startswith("request(") for m in j["meaning"]),
+              "speech %r: answered, nothing ordered (got %d %s)" % (text, st, j))
+    st, j, _, _ = s.request("POST", "/api/v1/speech", token=KIOSK, body={"text": "where is the soup?"})
+    check(j.get("answer") == "I believe the soup is at shelf2.", "the answer is the robot's belief (got %s)" % (j,))
+    st, j, _, _ = s.request("POST", "/api/v1/speech", token=KIOSK, body={"text": "the cereal is on shelf two"})
+    check(st == 403 and is_error(j, "forbidden"), "a kiosk's statement of where something is: 403 (got %d)" % st)
+    st, j, _, _ = s.request("POST", "/api/v1/speech", token=KIOSK, body={"text": "eleven sodas please"})
+    check(st == 422 and is_error(j, "not_understood") and "at most 10" in j["error"]["message"],
+          "more than 10 at once: 422 (got %d %s)" % (st, j))
+    st, j, _, _ = s.request("GET", "/api/v1/orders", token=OPERATOR)
+    check(len(j["orders"]) == before, "no speech above ordered anything")
+
+
 def test_keep_alive_and_pipelining(s):
     conn = http.client.HTTPConnection("127.0.0.1", s.port, timeout=10)
     statuses = []
@@ -340,6 +361,7 @@ def main():
             test_public(s)
             test_roles(s)
             test_errors(s)
+            test_speech(s)
             test_keep_alive_and_pipelining(s)
             asyncio.run(test_stream_and_run(s))
             try:

@@ -157,6 +157,54 @@ TEST_F(ApplicationTest, SpeechIsInterpretedIntoOrdersAndReports) {
   EXPECT_EQ(told.value["reported"], 1);
 }
 
+// How many is how many orders; saying where something is never orders (an operator's is a
+// report, a kiosk's is refused); a question is answered from the robot's beliefs, 200, and
+// orders nothing.
+TEST_F(ApplicationTest, SpeechOrdersEachUnitReportsStatementsAndAnswersQuestions) {
+  paper_report();
+  ASSERT_TRUE(app_->wait_idle(5s));
+  const auto orders = [&] { return app_->list_orders("", 100).value["orders"].size(); };
+
+  const Outcome where = app_->speech("where is the soup?", "kiosk", "kiosk-1");
+  ASSERT_FALSE(where.failure) << where.failure->message;
+  EXPECT_EQ(where.status, 200);
+  EXPECT_EQ(where.value["kind"], "question");
+  EXPECT_EQ(where.value["meaning"], json::array({"where(soup)"}));
+  EXPECT_EQ(where.value["answer"], "I believe the soup is at shelf2.");
+  EXPECT_EQ(where.value["orders"], json::array());
+  for (const char* q : {"do you have beer?", "is there any soda?"}) {
+    const Outcome a = app_->speech(q, "kiosk", "kiosk-1");
+    EXPECT_EQ(a.status, 200) << q;
+    EXPECT_THAT(a.value["answer"].get<std::string>(), HasSubstr("I believe the")) << q;
+    EXPECT_EQ(a.value["orders"], json::array()) << q;
+  }
+  EXPECT_EQ(orders(), 0u) << "a question orders nothing";
+
+  const Outcome kiosk_says = app_->speech("the cereal is on shelf two", "kiosk", "kiosk-1");
+  EXPECT_EQ(kiosk_says.status, 403);
+  EXPECT_EQ(orders(), 0u) << "a statement orders nothing";
+  const Outcome operator_says = app_->speech("the cereal is on shelf two", "operator", "op");
+  EXPECT_EQ(operator_says.status, 202);
+  EXPECT_EQ(operator_says.value["kind"], "report");
+  EXPECT_EQ(operator_says.value["reported"], 1);
+  EXPECT_EQ(orders(), 0u);
+
+  const Outcome too_many = app_->speech("eleven sodas please", "kiosk", "kiosk-1");
+  EXPECT_EQ(too_many.status, 422);
+  EXPECT_EQ(orders(), 0u);
+
+  const Outcome asked = app_->speech("could I get two sodas and a beer?", "kiosk", "kiosk-1");
+  ASSERT_FALSE(asked.failure) << asked.failure->message;
+  EXPECT_EQ(asked.status, 202);
+  EXPECT_EQ(asked.value["kind"], "request");
+  EXPECT_EQ(asked.value["meaning"], json::array({"request(soda)", "request(soda)", "request(beer)"}));
+  ASSERT_EQ(asked.value["orders"].size(), 3u);
+  std::vector<std::string> items;
+  for (const auto& o : asked.value["orders"]) items.push_back(o["item"]);
+  EXPECT_THAT(items, ::testing::ElementsAre("soda", "soda", "beer"));
+  EXPECT_EQ(orders(), 3u);
+}
+
 // The stream announces a help request with the id an operator answers it by.
 TEST_F(ApplicationTest, HelpEventsCarryTheIdToAnswerBy) {
   ASSERT_EQ(app_->reset("nosoda").status, 202);
