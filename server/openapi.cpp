@@ -209,17 +209,26 @@ constexpr const char* kOpenApi = R"openapi({
     },
     "/api/v1/speech": {
       "post": {
-        "summary": "What a person said, as transcribed; requests become orders, reports (operator) go to the robot; not understood: 422 with the question to ask back (kiosk or operator)",
+        "summary": "What a person said, as transcribed, in the domain's words (kiosk or operator): a request places one order per unit asked for (\"two sodas and a beer\": three orders; at most 10 in one go); a report of what was put or is where (\"I put the beer on shelf one\", \"the cereal is on shelf two\") goes to the robot, from an operator only (403 otherwise); a question (\"where is the soup?\", \"do you have beer?\") is answered from the robot's beliefs and orders nothing; not understood: 422 with the question to ask back, never a guess",
         "requestBody": { "required": true, "content": { "application/json": { "schema": {
           "type": "object", "required": ["text"], "additionalProperties": false,
-          "properties": { "text": { "type": "string", "maxLength": 2000, "example": "bring me a soda please" } } } } } },
+          "properties": { "text": { "type": "string", "maxLength": 2000, "example": "could I get two sodas and a beer?" } } } } } },
         "responses": {
-          "202": { "description": "Understood and acted on", "content": { "application/json": { "schema": {
-            "type": "object", "required": ["meaning", "orders", "reported"],
+          "200": { "description": "A question, answered from what the robot believes; nothing ordered or reported", "content": { "application/json": { "schema": {
+            "type": "object", "required": ["kind", "meaning", "answer", "orders", "reported"],
             "properties": {
-              "meaning": { "type": "array", "items": { "type": "string" } },
-              "orders": { "type": "array", "items": { "$ref": "#/components/schemas/Order" } },
-              "reported": { "type": "integer" } } } } } },
+              "kind": { "type": "string", "enum": ["question"] },
+              "meaning": { "type": "array", "items": { "type": "string" }, "description": "where(I) per item asked about, what_at(L) per place", "example": ["where(soup)"] },
+              "answer": { "type": "string", "example": "I believe the soup is at shelf2." },
+              "orders": { "type": "array", "maxItems": 0, "items": { "$ref": "#/components/schemas/Order" } },
+              "reported": { "type": "integer", "enum": [0] } } } } } },
+          "202": { "description": "A request or a report, understood and acted on", "content": { "application/json": { "schema": {
+            "type": "object", "required": ["kind", "meaning", "orders", "reported"],
+            "properties": {
+              "kind": { "type": "string", "enum": ["request", "report"] },
+              "meaning": { "type": "array", "items": { "type": "string" }, "description": "request(I) once per unit, or report(I,L)", "example": ["request(soda)", "request(soda)", "request(beer)"] },
+              "orders": { "type": "array", "items": { "$ref": "#/components/schemas/Order" }, "description": "one per request(I), in its order; empty for a report" },
+              "reported": { "type": "integer", "description": "how many report(I,L) went to the robot" } } } } } },
           "400": { "$ref": "#/components/responses/BadRequest" },
           "401": { "$ref": "#/components/responses/Unauthorized" },
           "429": { "$ref": "#/components/responses/TooManyRequests" },
