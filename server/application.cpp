@@ -495,24 +495,31 @@ Outcome Application::place_order(const std::string& item, const std::string& rol
   if (!domain_.in_catalogue(item))
     return Outcome::fail(400, "unknown_item", "'" + item + "' is not in the domain's catalogue: customers cannot ask for it", "/item");
   std::lock_guard placing(order_mutex_);
-  {
-    std::lock_guard lk(snap_mutex_);
-    const auto held = believed_units_.find(item);
-    const int units = held == believed_units_.end() ? 0 : held->second;
-    int promised = serving_ && serving_->item == item ? 1 : 0;
-    for (const auto& q : queue_) promised += q.item == item ? 1 : 0;
-    // Where what is handed over leaves the world, each unit serves one order: the orders ahead
-    // have taken theirs. Elsewhere an item delivered stays in the world to be fetched again.
-    const bool consumed = !domain_.robot.handover.empty();
-    if (units == 0 || (consumed && units <= promised)) {
-      if (metrics_) metrics_->on_order("out_of_stock");
-      return Outcome::fail(409, "out_of_stock",
-                           units == 0 ? "sorry, " + item + " is out of stock: the robot believes none is left"
-                                      : "sorry, " + item + " is out of stock: the " + std::to_string(units) +
-                                            " left " + (units == 1 ? "is" : "are") + " promised to orders ahead of yours",
-                           "/item");
-    }
-  }
+  if (auto refused = out_of_stock(item, 1)) return std::move(*refused);
+  return accept_order(item, role, client);
+}
+
+std::optional<Outcome> Application::out_of_stock(const std::string& item, int wanted) {
+  std::lock_guard lk(snap_mutex_);
+  const auto held = believed_units_.find(item);
+  const int units = held == believed_units_.end() ? 0 : held->second;
+  int promised = serving_ && serving_->item == item ? 1 : 0;
+  for (const auto& q : queue_) promised += q.item == item ? 1 : 0;
+  // Where what is handed over leaves the world, each unit serves one order: the orders ahead
+  // have taken theirs. Elsewhere an item delivered stays in the world to be fetched again.
+  const bool consumed = !domain_.robot.handover.empty();
+  const int left = consumed ? units - promised : units;
+  if (units > 0 && left >= (consumed ? wanted : 1)) return std::nullopt;
+  if (metrics_) metrics_->on_order("out_of_stock");
+  std::string why = "the robot believes none is left";
+  if (units > 0 && left <= 0)
+    why = "the " + std::to_string(units) + " left " + (units == 1 ? "is" : "are") + " promised to orders ahead of yours";
+  else if (units > 0)
+    why = "only " + std::to_string(left) + " " + (left == 1 ? "is" : "are") + " left for you, not " + std::to_string(wanted);
+  return Outcome::fail(409, "out_of_stock", "sorry, " + item + " is out of stock: " + why, "/item");
+}
+
+Outcome Application::accept_order(const std::string& item, const std::string& role, const std::string& client) {
   auto o = store_.create_order(item, role, client);
   if (!o) return store_failure(o.error());
   const OrderRecord rec = *o;  // committed: only now may we acknowledge it
@@ -627,32 +634,79 @@ Outcome Application::report(const std::vector<Placement>& placed) {
   return Outcome::ok({{"accepted", true}, {"count", placed.size()}}, 202);
 }
 
+namespace {
+
+// What the latest snapshot says the robot believes, as answer() takes it: where it believes
+// each item is ("beliefs": [{item, at}]) and what it holds ("robot": {"holding": {arm: item}}).
+// Only an operator hears of items that are not in the catalogue.
+struct Believed {
+  std::vector<Placement> where;
+  std::map<std::string, std::string> holding;
+};
+Believed believed(const std::shared_ptr<const std::string>& state, const Domain& domain, bool everything) {
+  Believed out;
+  if (!state) return out;
+  const json s = json::parse(*state, nullptr, false);
+  if (!s.is_object()) return out;
+  const auto may = [&](const json& item) {
+    return item.is_string() && (everything || domain.in_catalogue(item.get<std::string>()));
+  };
+  if (const auto b = s.find("beliefs"); b != s.end() && b->is_array())
+    for (const auto& p : *b)
+      if (p.is_object() && may(p.value("item", json())) && p.value("at", json()).is_string())
+        out.where.push_back({p["item"].get<std::string>(), p["at"].get<std::string>()});
+  if (const auto r = s.find("robot"); r != s.end() && r->is_object())
+    if (const auto h = r->find("holding"); h != r->end() && h->is_object())
+      for (const auto& [arm, item] : h->items())
+        if (may(item)) out.holding[arm] = item.get<std::string>();
+  return out;
+}
+
+}  // namespace
+
 Outcome Application::speech(const std::string& text, const std::string& role, const std::string& client) {
   const Interpretation in = interpret(domain_, text);
-  if (!in.understood()) {
-    Outcome o = Outcome::fail(422, "not_understood", in.clarification, "/text");
-    return o;
-  }
+  if (!in.understood()) return Outcome::fail(422, "not_understood", in.clarification, "/text");
   json meaning = json::array();
-  std::vector<Placement> placed;
-  std::vector<std::string> requested;
-  for (const Term& t : in.meaning) {
-    meaning.push_back(t.str());
-    if (t.functor == "report") placed.push_back({t.args[0].str(), t.args[1].str()});
-    else requested.push_back(t.args[0].str());
+  for (const Term& t : in.meaning) meaning.push_back(t.str());
+  const std::string kind(to_string(in.kind));
+
+  // A question is answered from what the robot believes now; nothing is ordered or reported.
+  if (in.kind == Utterance::kQuestion) {
+    const Believed b = believed(state_json(), domain_, role == "operator");
+    return Outcome::ok({{"kind", kind}, {"meaning", meaning}, {"answer", answer(in, b.where, b.holding)},
+                        {"orders", json::array()}, {"reported", 0}});
   }
-  if (!placed.empty() && role != "operator")
-    return Outcome::fail(403, "forbidden", "only an operator may report where things were put");
+  // A report, of what was put where or of where something is: an operator's, never an order.
+  if (in.kind == Utterance::kReport) {
+    if (role != "operator") return Outcome::fail(403, "forbidden", "only an operator may report where things are");
+    std::vector<Placement> placed;
+    for (const Term& t : in.meaning) placed.push_back({t.args[0].str(), t.args[1].str()});
+    if (Outcome o = report(placed); o.failure) return o;
+    return Outcome::ok(
+        {{"kind", kind}, {"meaning", meaning}, {"orders", json::array()}, {"reported", placed.size()}}, 202);
+  }
+  // A request: one order per unit asked for. Every item is checked before any is ordered.
+  for (const Term& t : in.meaning)
+    if (const std::string item = t.args[0].str(); !domain_.in_catalogue(item))
+      return Outcome::fail(400, "unknown_item",
+                           "'" + item + "' is not in the domain's catalogue: customers cannot ask for it", "/text");
+  // Every unit must be in stock before any is ordered: all of them, or none and the reason.
+  std::lock_guard placing(order_mutex_);
+  std::map<std::string, int> wanted;
+  for (const Term& t : in.meaning) ++wanted[t.args[0].str()];
+  for (const auto& [item, n] : wanted)
+    if (auto refused = out_of_stock(item, n)) {
+      refused->failure->pointer = "/text";
+      return std::move(*refused);
+    }
   json orders = json::array();
-  for (const auto& item : requested) {
-    Outcome o = place_order(item, role, client);
+  for (const Term& t : in.meaning) {
+    Outcome o = accept_order(t.args[0].str(), role, client);
     if (o.failure) return o;
     orders.push_back(o.value);
   }
-  if (!placed.empty()) {
-    if (Outcome o = report(placed); o.failure) return o;
-  }
-  return Outcome::ok({{"meaning", meaning}, {"orders", orders}, {"reported", placed.size()}}, 202);
+  return Outcome::ok({{"kind", kind}, {"meaning", meaning}, {"orders", orders}, {"reported", 0}}, 202);
 }
 
 // ---- Cycles and help ------------------------------------------------------------------------

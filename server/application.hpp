@@ -134,6 +134,12 @@ class Application final : public AppFacade {
   // The robot takes up an input heard through the API: an order leaves the queue and is served
   // (false: it was cancelled while it waited). Worker thread.
   bool admit(const InputEvent& e);
+  // 409 out_of_stock when fewer than `wanted` units of `item` are left for a new order: the
+  // robot believes none is in the world, or (where what is handed over leaves it) the orders
+  // ahead have taken them. With order_mutex_ held.
+  std::optional<Outcome> out_of_stock(const std::string& item, int wanted);
+  // Records the order durably, queues it and lets the robot hear it. With order_mutex_ held.
+  Outcome accept_order(const std::string& item, const std::string& role, const std::string& client);
   // {position, ahead, estimated_wait_s} of an order waiting or served; null when it is neither.
   // Under snap_mutex_.
   nlohmann::json queue_place(std::int64_t id) const;

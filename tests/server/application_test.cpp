@@ -66,6 +66,14 @@ class ApplicationTest : public ::testing::Test {
                  {"item": "soup", "at": "shelf2"}, {"item": "biscuits", "at": "shelf3"}]})";
     a.worlds_dir = (dir_ / "worlds").string();
     a.help_timeout_s = help_timeout_s_;
+    if (counter_) {
+      // The supermarket with a counter where deliveries stay: no hand-over place.
+      std::ifstream in(a.domain_path);
+      json domain = json::parse(in);
+      domain["robot"].erase("handover");
+      a.domain_path = (dir_ / "counter-domain.json").string();
+      std::ofstream(a.domain_path) << domain.dump(2);
+    }
     if (!expect_lost_) {
       // The supermarket's task without its arcs for lost(Item): an item the cycles find
       // nowhere calls for help instead of ending the order.
@@ -131,6 +139,7 @@ class ApplicationTest : public ::testing::Test {
   }
 
   bool expect_lost_ = true;  // the shipped task; false: without its lost(Item) arcs
+  bool counter_ = false;     // the shipped domain; true: without its hand-over place
   int help_timeout_s_ = 300;
   std::filesystem::path dir_;
   std::unique_ptr<Store> store_;
@@ -190,6 +199,79 @@ TEST_F(ApplicationTest, SpeechIsInterpretedIntoOrdersAndReports) {
   const Outcome told = app_->speech("I put the beer on shelf one", "operator", "op");
   EXPECT_EQ(told.status, 202);
   EXPECT_EQ(told.value["reported"], 1);
+}
+
+// How many is how many orders; saying where something is never orders (an operator's is a
+// report, a kiosk's is refused); a question is answered from the robot's beliefs, 200, and
+// orders nothing.
+TEST_F(ApplicationTest, SpeechOrdersEachUnitReportsStatementsAndAnswersQuestions) {
+  paper_report();
+  ASSERT_TRUE(app_->wait_idle(5s));
+  const auto orders = [&] { return app_->list_orders("", 100).value["orders"].size(); };
+
+  const Outcome where = app_->speech("where is the soup?", "kiosk", "kiosk-1");
+  ASSERT_FALSE(where.failure) << where.failure->message;
+  EXPECT_EQ(where.status, 200);
+  EXPECT_EQ(where.value["kind"], "question");
+  EXPECT_EQ(where.value["meaning"], json::array({"where(soup)"}));
+  EXPECT_EQ(where.value["answer"], "I believe the soup is at shelf2.");
+  EXPECT_EQ(where.value["orders"], json::array());
+  for (const char* q : {"do you have beer?", "is there any soda?"}) {
+    const Outcome a = app_->speech(q, "kiosk", "kiosk-1");
+    EXPECT_EQ(a.status, 200) << q;
+    EXPECT_THAT(a.value["answer"].get<std::string>(), HasSubstr("I believe the")) << q;
+    EXPECT_EQ(a.value["orders"], json::array()) << q;
+  }
+  EXPECT_EQ(orders(), 0u) << "a question orders nothing";
+
+  const Outcome kiosk_says = app_->speech("the cereal is on shelf two", "kiosk", "kiosk-1");
+  EXPECT_EQ(kiosk_says.status, 403);
+  EXPECT_EQ(orders(), 0u) << "a statement orders nothing";
+  const Outcome operator_says = app_->speech("the cereal is on shelf two", "operator", "op");
+  EXPECT_EQ(operator_says.status, 202);
+  EXPECT_EQ(operator_says.value["kind"], "report");
+  EXPECT_EQ(operator_says.value["reported"], 1);
+  EXPECT_EQ(orders(), 0u);
+
+  const Outcome too_many = app_->speech("eleven sodas please", "kiosk", "kiosk-1");
+  EXPECT_EQ(too_many.status, 422);
+  EXPECT_EQ(orders(), 0u);
+
+  // The paper's store has one soda: two are refused at once, and nothing is ordered.
+  const Outcome two = app_->speech("could I get two sodas and a beer?", "kiosk", "kiosk-1");
+  ASSERT_TRUE(two.failure);
+  EXPECT_EQ(two.status, 409);
+  EXPECT_EQ(two.failure->code, "out_of_stock");
+  EXPECT_THAT(two.failure->message, HasSubstr("only 1 is left for you, not 2"));
+  EXPECT_EQ(orders(), 0u);
+
+  const Outcome asked = app_->speech("could I get a soda and a beer?", "kiosk", "kiosk-1");
+  ASSERT_FALSE(asked.failure) << asked.failure->message;
+  EXPECT_EQ(asked.status, 202);
+  EXPECT_EQ(asked.value["kind"], "request");
+  EXPECT_EQ(asked.value["meaning"], json::array({"request(soda)", "request(beer)"}));
+  EXPECT_EQ(orders(), 2u);
+}
+
+// Where deliveries stay in the world (no hand-over place: a counter), how many is how many
+// orders.
+class ApplicationCounterTest : public ApplicationTest {
+ protected:
+  ApplicationCounterTest() { counter_ = true; }
+};
+
+TEST_F(ApplicationCounterTest, HowManyIsHowManyOrders) {
+  paper_report();
+  ASSERT_TRUE(app_->wait_idle(5s));
+  const Outcome asked = app_->speech("could I get two sodas and a beer?", "kiosk", "kiosk-1");
+  ASSERT_FALSE(asked.failure) << asked.failure->message;
+  EXPECT_EQ(asked.status, 202);
+  EXPECT_EQ(asked.value["meaning"], json::array({"request(soda)", "request(soda)", "request(beer)"}));
+  ASSERT_EQ(asked.value["orders"].size(), 3u);
+  std::vector<std::string> items;
+  for (const auto& o : asked.value["orders"]) items.push_back(o["item"]);
+  EXPECT_THAT(items, ::testing::ElementsAre("soda", "soda", "beer"));
+  for (const auto& o : asked.value["orders"]) EXPECT_EQ(wait_for_order(o["id"]), "delivered");
 }
 
 // A task that does not expect lost(I) asks for help when the cycles find the item nowhere.
