@@ -56,6 +56,9 @@ set_tests_properties(situate_server_crash PROPERTIES TIMEOUT 300)
 add_test(NAME situate_sim_child
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/sim_child_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
 set_tests_properties(situate_sim_child PROPERTIES TIMEOUT 300)
+add_test(NAME situate_frozen_robot
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/frozen_robot_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+set_tests_properties(situate_frozen_robot PROPERTIES TIMEOUT 180)
 # The paper's whole run over two processes: situate-server --robot dds and situate-sim.
 add_test(NAME situate_dds_paper_run
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/dds_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})

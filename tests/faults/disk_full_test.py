@@ -52,7 +52,9 @@ def fill(path, leave_kib):
 
 def order_until_refused(s, acked, label):
     """Places orders until one is refused; returns (status, body) of the refusal, or None."""
-    items = ["soda", "beer", "soup", "cereal", "biscuits"]
+    # The items of the assistant's report: the robot believes nothing about the cereal, so an
+    # order for it is refused at once as out of stock, whatever the disk.
+    items = ["soda", "beer", "soup", "biscuits"]
     for i in range(MAX_ORDERS):
         st, j = s.request("POST", "/api/v1/orders", KIOSK, {"item": items[i % len(items)]})
         if st == 202:
