@@ -59,6 +59,9 @@ set_tests_properties(situate_sim_child PROPERTIES TIMEOUT 300)
 add_test(NAME situate_frozen_robot
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/frozen_robot_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
 set_tests_properties(situate_frozen_robot PROPERTIES TIMEOUT 180)
+add_test(NAME situate_busy_day
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/busy_day_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+set_tests_properties(situate_busy_day PROPERTIES TIMEOUT 300)
 # The paper's whole run over two processes: situate-server --robot dds and situate-sim.
 add_test(NAME situate_dds_paper_run
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/dds_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})

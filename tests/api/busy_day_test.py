@@ -1,0 +1,251 @@
+#!/usr/bin/python3
+"""A busy day in the store (issue 18, item 7), against the default situate-server: the paper's
+supermarket served by the server's child simulator over DDS.
+
+usage: busy_day_test.py BIN_DIR SOURCE_DIR [KIOSKS] [REQUESTS_PER_KIOSK]
+
+1. Many kiosks (each with a token of its own) place hundreds of requests at once: orders for the
+   store's items, unknown items, empty and over-long names, sentences (one of them a question,
+   one a statement). The paper's store holds one unit of each item and a customer takes what is
+   handed over, so each item runs out: no item is accepted more often than it is in stock, and
+   every refusal is a clear error (400, 403, 409 out_of_stock, 422), never a 5xx.
+2. Mid-task the robot is lost once (its simulator frozen with SIGSTOP): the help request is
+   answered after the thaw and the order goes on. Then it is frozen again and nobody answers:
+   the help request expires after help_timeout_s, that order fails with the reason, and the
+   robot, thawed, serves the next one.
+3. At the end every accepted order is delivered or failed with a reason; the simulator's true
+   world agrees with the deliveries (what was delivered has left it, the rest is still there);
+   and the database agrees with the API, order by order.
+The figures (requests answered per second, orders ended per minute, time to serve, queue
+places) are printed for BENCHMARKS.md.
+"""
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+from harness import Checks, request, wait_for
+
+OPERATOR = "busy-day-operator-token"
+ITEMS = ["soda", "beer", "soup", "cereal", "biscuits"]
+PAPER_WORLD = {"shelf1": ["soup", "beer"], "shelf2": ["cereal"], "shelf3": ["soda", "biscuits"]}
+HELP_TIMEOUT_S = 2
+check = Checks()
+
+
+def kiosk_token(k):
+    return "busy-day-kiosk-%02d-token" % k
+
+
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+        return True
+    except ProcessLookupError:
+        return False
+
+
+class Server:
+    def __init__(self, bin_dir, src, tmp, kiosks):
+        tokens = [{"token": OPERATOR, "role": "operator", "name": "op"}]
+        tokens += [{"token": kiosk_token(k), "role": "kiosk", "name": "kiosk-%d" % k} for k in range(kiosks)]
+        config = os.path.join(tmp, "config.json")
+        with open(config, "w") as f:
+            json.dump({"tokens": tokens, "step_delay_ms": 120, "help_timeout_s": HELP_TIMEOUT_S}, f)
+        env = dict(os.environ, CYCLONEDDS_URI="file://" + os.path.join(src, "deploy", "cyclonedds-loopback.xml"))
+        env.pop("SITUATE_OPERATOR_TOKEN", None)
+        env.pop("SITUATE_KIOSK_TOKEN", None)
+        self.db = os.path.join(tmp, "busy.db")
+        self.proc = subprocess.Popen([os.path.join(bin_dir, "situate-server"), "--config", config, "--port", "0",
+                                      "--db", self.db], cwd=src, env=env, stdout=subprocess.PIPE,
+                                     stderr=open(os.path.join(tmp, "server.err"), "w"), text=True)
+        line = self.proc.stdout.readline().strip()
+        check(line.startswith("listening on http://127.0.0.1:"), "the server listens (%r)" % line)
+        self.port = int(line.rsplit(":", 1)[1]) if line else 0
+
+    def get(self, path, token=OPERATOR):
+        try:
+            return request(self.port, "GET", path, token)
+        except OSError:
+            return 0, None
+
+    def json(self, path):
+        st, j = self.get(path)
+        return j if st == 200 else {}
+
+    def sim_pid(self):
+        st, h = self.get("/api/v1/health", token="")
+        return h["robot_detail"].get("sim_pid", 0) if st == 200 else 0
+
+    def pending_help(self):
+        h = self.json("/api/v1/help?status=pending").get("help") or []
+        return h[0] if h else None
+
+
+def requests_of(k, n):
+    """What kiosk k sends: mostly the store's items, and bad ones among them."""
+    out = []
+    for i in range(n):
+        r = (k * 7 + i) % 12
+        if r < 6:
+            out.append(("order", {"item": ITEMS[(k + i) % len(ITEMS)]}))
+        elif r == 6:
+            out.append(("order", {"item": "caviar"}))
+        elif r == 7:
+            out.append(("order", {"item": ""}))
+        elif r == 8:
+            out.append(("order", {"item": "x" * 300}))
+        elif r == 9:
+            out.append(("speech", {"text": "could I have two sodas and a beer please"}))
+        elif r == 10:
+            out.append(("speech", {"text": "where is the soup?"}))
+        else:
+            out.append(("speech", {"text": "the cereal is on shelf two"}))
+    return out
+
+
+def kiosk(port, k, n, answers, barrier):
+    barrier.wait()
+    for kind, body in requests_of(k, n):
+        path = "/api/v1/orders" if kind == "order" else "/api/v1/speech"
+        try:
+            st, j = request(port, "POST", path, kiosk_token(k), body)
+        except OSError as e:
+            st, j = 0, {"error": {"code": "connection", "message": repr(e)}}
+        answers.append((k, kind, body, st, j))
+
+
+def freeze_mid_task(s, what):
+    """Waits until the robot executes a plan or a task step of an order, then SIGSTOPs its
+    simulator; returns (pid, help request)."""
+    busy, _ = wait_for("an order in progress for " + what,
+                       lambda: any(o["status"] == "in_progress" for o in s.json("/api/v1/orders?limit=1000").get("orders", [])),
+                       60, step=0.01)
+    check(busy, "%s: an order is in progress" % what)
+    pid = s.sim_pid()
+    check(pid > 0, "%s: the simulator's pid (%d)" % (what, pid))
+    os.kill(pid, signal.SIGSTOP)
+    help_, t = wait_for("the help request for " + what, s.pending_help, 20)
+    check(help_ is not None and help_["question"] == "check(robot)", "%s: help check(robot) (%r)" % (what, help_))
+    print("%s: help %.2f s after SIGSTOP" % (what, t), flush=True)
+    return pid, help_
+
+
+def main():
+    bin_dir, src = sys.argv[1], sys.argv[2]
+    kiosks = int(sys.argv[3]) if len(sys.argv) > 3 else 20
+    per_kiosk = int(sys.argv[4]) if len(sys.argv) > 4 else 15
+    with tempfile.TemporaryDirectory() as tmp:
+        s = Server(bin_dir, src, tmp, kiosks)
+        frozen = 0
+        try:
+            day_start = time.time()
+            # 1. The rush.
+            answers = []
+            barrier = threading.Barrier(kiosks)
+            threads = [threading.Thread(target=kiosk, args=(s.port, k, per_kiosk, answers, barrier)) for k in range(kiosks)]
+            for t in threads:
+                t.start()
+            # 2. Lost once, answered after the thaw.
+            frozen, help1 = freeze_mid_task(s, "lost once")
+            for t in threads:
+                t.join()
+            rush_s = time.time() - day_start
+            os.kill(frozen, signal.SIGCONT)
+            wait_for("the thawed robot", lambda: s.json("/api/v1/state").get("robot", {}).get("link") == "alive", 10)
+            if help1:
+                st, _ = request(s.port, "POST", "/api/v1/help/%d/answer" % help1["id"], OPERATOR, {"answer": "resume"})
+                check(st == 200, "lost once: the help request is answered with resume (%d)" % st)
+
+            statuses = {}
+            for _, kind, _, st, _ in answers:
+                statuses[st] = statuses.get(st, 0) + 1
+            print("rush: %d requests from %d kiosks answered in %.2f s (%.0f/s): %s" % (
+                len(answers), kiosks, rush_s, len(answers) / rush_s, statuses), flush=True)
+            check(len(answers) == kiosks * per_kiosk, "every request was answered (%d)" % len(answers))
+            check(all(st in (200, 202, 400, 403, 409, 422) for _, _, _, st, _ in answers),
+                  "every answer is a success or a clear refusal, never a 5xx or a dropped connection (%s)" % statuses)
+            check(all(j.get("error", {}).get("message") for _, _, _, st, j in answers if st >= 400),
+                  "every refusal says why")
+            accepted = []
+            for k, kind, body, st, j in answers:
+                if st == 202:
+                    accepted += [o["id"] for o in j["orders"]] if kind == "speech" else [j["id"]]
+            refused_stock = [j for _, _, _, st, j in answers if st == 409 and j["error"]["code"] == "out_of_stock"]
+            check(refused_stock, "orders for what ran out are refused at once (out_of_stock)")
+            per_item = {}
+            orders = {o["id"]: o for o in s.json("/api/v1/orders?limit=1000").get("orders", [])}
+            for oid in accepted:
+                per_item[orders[oid]["item"]] = per_item.get(orders[oid]["item"], 0) + 1
+            check(all(n == 1 for n in per_item.values()), "no item was promised more often than it is in stock (%r)" % per_item)
+            check("cereal" not in per_item, "the cereal nobody reported is believed out of stock (%r)" % per_item)
+            check(set(orders) == set(accepted), "the orders listed are exactly those accepted")
+
+            # 3. Lost again, and nobody answers: the help expires, that order fails, the next is served.
+            remaining = [oid for oid in accepted if orders[oid]["status"] not in ("delivered", "failed")]
+            expired_order = None
+            if len(s.json("/api/v1/help?status=pending").get("help") or []) == 0 and remaining:
+                frozen, help2 = freeze_mid_task(s, "lost again")
+                gone, t = wait_for("the help request to expire",
+                                   lambda: s.json("/api/v1/help?status=expired").get("help"), HELP_TIMEOUT_S + 10)
+                check(gone, "nobody answers: the help request expires (%.2f s)" % t)
+                os.kill(frozen, signal.SIGCONT)
+                failed = [o for o in s.json("/api/v1/orders?limit=1000").get("orders", [])
+                          if "not answered within %d s" % HELP_TIMEOUT_S in o.get("reason", "")]
+                check(len(failed) == 1, "the order that needed it failed with the reason (%r)" % failed)
+                expired_order = failed[0]["id"] if failed else None
+                if help2:
+                    st, j = request(s.port, "POST", "/api/v1/help/%d/answer" % help2["id"], OPERATOR, {"answer": "resume"})
+                    check(st == 409 and j["error"]["code"] == "expired", "a late answer is refused (%d %r)" % (st, j))
+            else:
+                check(False, "an order was left for the second loss (%r)" % remaining)
+
+            ended, t = wait_for("every accepted order to end", lambda: all(
+                o["status"] in ("delivered", "failed") for o in s.json("/api/v1/orders?limit=1000").get("orders", [])), 120)
+            check(ended, "every accepted order is delivered or failed (%.1f s)" % t)
+            day_s = time.time() - day_start
+            final = s.json("/api/v1/orders?limit=1000").get("orders", [])
+            delivered = [o for o in final if o["status"] == "delivered"]
+            check(all(o.get("reason") for o in final if o["status"] == "failed"), "every failed order has a reason")
+            check(any(o["id"] != expired_order for o in delivered), "the robot served on after the expired help")
+
+            # The simulator's true world agrees with the deliveries.
+            truth = s.json("/api/v1/world").get("true") or {}
+            in_store = {i for items in truth.values() for i in items}
+            gone = {o["item"] for o in delivered}
+            for item in ITEMS:
+                if item in gone:
+                    check(item not in in_store, "%s was delivered: it left the store (%r)" % (item, truth))
+                elif any(item in v for v in PAPER_WORLD.values()):
+                    check(item in in_store, "%s was not delivered: it is still in the store (%r)" % (item, truth))
+            # The database agrees with the API.
+            db = sqlite3.connect("file:%s?mode=ro" % s.db, uri=True)
+            rows = {r[0]: (r[1], r[2], r[3]) for r in db.execute("SELECT id, item, status, reason FROM orders")}
+            db.close()
+            check(rows == {o["id"]: (o["item"], o["status"], o["reason"]) for o in final},
+                  "the database's orders are the API's, status and reason")
+
+            served = [(o["updated_ms"] - o["created_ms"]) / 1000.0 for o in delivered]
+            places = [j.get("queue", {}).get("position", 0) for _, kind, _, st, j in answers if st == 202 and kind == "order"]
+            print("day: %d accepted, %d delivered, %d failed in %.1f s (%.1f orders ended per minute); "
+                  "time to serve %s s; queue places at acceptance %s" % (
+                      len(final), len(delivered), len(final) - len(delivered), day_s, 60.0 * len(final) / day_s,
+                      ", ".join("%.1f" % x for x in sorted(served)), places), flush=True)
+        finally:
+            if frozen and alive(frozen):
+                os.kill(frozen, signal.SIGCONT)
+            s.proc.send_signal(signal.SIGTERM)
+            try:
+                s.proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                s.proc.kill()
+    check.finish()
+
+
+if __name__ == "__main__":
+    main()
