@@ -52,29 +52,27 @@ set_tests_properties(situate_server_slow_client PROPERTIES TIMEOUT 180
 add_test(NAME situate_server_crash
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/crash_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-server ${PROJECT_SOURCE_DIR} 5)
 set_tests_properties(situate_server_crash PROPERTIES TIMEOUT 300)
+# Tests of the real programs as processes: tests/api/SCRIPT BIN_DIR SOURCE_DIR, every DDS
+# participant on the loopback file.
+function(situate_process_test name script timeout)
+  add_test(NAME ${name}
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/${script} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout}
+    ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+endfunction()
 # --robot sim: situate-sim as the server's child over DDS; killed mid-task, restarted, resumed.
-add_test(NAME situate_sim_child
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/sim_child_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
-set_tests_properties(situate_sim_child PROPERTIES TIMEOUT 300)
-add_test(NAME situate_frozen_robot
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/frozen_robot_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
-set_tests_properties(situate_frozen_robot PROPERTIES TIMEOUT 180)
-add_test(NAME situate_busy_day
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/busy_day_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
-set_tests_properties(situate_busy_day PROPERTIES TIMEOUT 300)
+situate_process_test(situate_sim_child sim_child_test.py 300)
+# Frozen (SIGSTOP) mid-plan: lost like a killed one, help at once, delivered after the thaw.
+situate_process_test(situate_frozen_robot frozen_robot_test.py 180)
+# A busy day: many kiosks, bad requests, stock running out, help answered and left to expire.
+situate_process_test(situate_busy_day busy_day_test.py 300)
 # The paper's whole run over two processes: situate-server --robot dds and situate-sim.
-add_test(NAME situate_dds_paper_run
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/dds_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
-set_tests_properties(situate_dds_paper_run PROPERTIES TIMEOUT 180)
+situate_process_test(situate_dds_paper_run dds_run_test.py 180)
 # The three shipped domains live (supermarket, puddle, ward): situate-server --robot sim on each
 # domain's task and world, driven through the API, the end state checked in the simulator's truth.
-add_test(NAME situate_domains_live
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/domains_live_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
-set_tests_properties(situate_domains_live PROPERTIES TIMEOUT 300)
+situate_process_test(situate_domains_live domains_live_test.py 300)
 # The emergency stop mid-move against the real server and its child simulator; released, the order completes.
-add_test(NAME situate_estop
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/estop_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
-set_tests_properties(situate_estop PROPERTIES TIMEOUT 240)
+situate_process_test(situate_estop estop_test.py 240)
 
 # The OpenAPI document checked by a third-party validator, and real responses of every
 # endpoint and role checked against its schemas with ajv (tests/contract; npm ci there first).
