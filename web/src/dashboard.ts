@@ -309,11 +309,31 @@ async function cancel_order(id: number): Promise<void> {
   refresh("orders");
 }
 
-// How long a help request has waited, and how long it has left before it expires.
-function waited_words(x: HelpRecord): string {
-  const waited = typeof x.waited_s === "number" ? x.waited_s : 0;
-  const left = typeof x.expires_in_s === "number" ? `, expires in ${Math.ceil(x.expires_in_s)} s` : "";
+// How long a help request has waited, and how long it has left before it expires, `elapsed_s`
+// after the server said so (the page's clock need not agree with the server's).
+function waited_words(x: HelpRecord, elapsed_s: number): string {
+  const waited = (typeof x.waited_s === "number" ? x.waited_s : 0) + elapsed_s;
+  const left = typeof x.expires_in_s === "number" ? `, expires in ${Math.max(0, Math.ceil(x.expires_in_s - elapsed_s))} s` : "";
   return `waiting ${Math.floor(waited)} s${left}`;
+}
+
+// The open help requests' waits count on by themselves between refreshes; at expiry the list is
+// read again (the request is gone, its order failed).
+let help_ticker = 0;
+function tick_help(open: HelpRecord[], fetched_at: number): void {
+  window.clearInterval(help_ticker);
+  if (!open.length) return;
+  help_ticker = window.setInterval(() => {
+    const elapsed = (Date.now() - fetched_at) / 1000;
+    for (const x of open) {
+      const span = el.help_list.querySelector(`.help-banner[data-help="${x.id}"] .help-waited`);
+      if (span) span.textContent = ` ${waited_words(x, elapsed)} `;
+      if (typeof x.expires_in_s === "number" && elapsed > x.expires_in_s + 0.5) {
+        window.clearInterval(help_ticker);
+        refresh("help", "orders", "state");
+      }
+    }
+  }, 1000);
 }
 
 function show_help(list: HelpRecord[]): void {
@@ -326,11 +346,12 @@ function show_help(list: HelpRecord[]): void {
         { class: "help-banner", "data-help": x.id },
         h("strong", null, "The robot asks: "),
         h("code", null, x.question),
-        h("span", { class: "muted help-waited" }, ` ${waited_words(x)} `),
+        h("span", { class: "muted help-waited" }, ` ${waited_words(x, 0)} `),
         h("button", { type: "button", onclick: () => open_help(x) }, "Answer"),
       ),
     ),
   );
+  tick_help(open, Date.now());
   if (open.length && help_shown !== open[0].id) open_help(open[0]);
   if (!open.length) close_help();
 }
