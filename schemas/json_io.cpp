@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
@@ -400,6 +401,57 @@ std::string explain(const Fault& f, const json& schema, const json& doc) {
 
 }  // namespace
 
+namespace {
+
+// A key given twice in one object: nlohmann keeps the last value without a word, so
+// {"item":"soda","item":"beer"} would order a beer. The parser's callback sees each key as it
+// is read; `at` is the JSON pointer of the second one.
+struct DuplicateKey {
+  std::string at, key;
+};
+
+class DuplicateKeys {
+ public:
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: frames_.push_back({false, {}, 0, ""}); break;
+      case json::parse_event_t::array_start: frames_.push_back({true, {}, 0, ""}); break;
+      case json::parse_event_t::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second) throw DuplicateKey{pointer(), f.key};
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        frames_.pop_back();
+        element_done();
+        break;
+      case json::parse_event_t::value: element_done(); break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::set<std::string> keys;
+    std::size_t index;
+    std::string key;
+  };
+  void element_done() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::string pointer() const {
+    std::string p;
+    for (const auto& f : frames_) p = f.array ? pointer_join(p, f.index) : pointer_join(p, f.key);
+    return p;
+  }
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
 Result<json> parse_json_text(std::string_view text, const std::string& source) {
   if (std::all_of(text.begin(), text.end(),
                   [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; })) {
@@ -411,7 +463,9 @@ Result<json> parse_json_text(std::string_view text, const std::string& source) {
                      at_line_column(text, *deep)};
   }
   try {
-    return json::parse(text);
+    return json::parse(text, DuplicateKeys());
+  } catch (const DuplicateKey& d) {
+    return Error{source, d.at, "the key '" + d.key + "' is given twice in one object: which one is meant?"};
   } catch (const json::parse_error& e) {
     // e.byte counts the bytes read, the offending one included: the position is the last
     // character of the token that broke the syntax.

@@ -510,6 +510,24 @@ TEST(DomainIo, ANumberTooLargeIsAnErrorNotACrash) {
   EXPECT_THAT(d.error().message, HasSubstr("number overflow"));
 }
 
+// A key given twice in one object is refused with the pointer of the second: nlohmann would
+// keep the last value without a word ({"item":"soda","item":"beer"} ordering a beer).
+TEST(DomainIo, AKeyGivenTwiceIsRefusedWithItsPointer) {
+  const auto j = parse_json_text(R"({"item": "soda", "item": "beer"})", "body");
+  ASSERT_FALSE(j.ok());
+  EXPECT_EQ(j.error().pointer, "/item");
+  EXPECT_THAT(j.error().message, HasSubstr("'item' is given twice"));
+  const auto nested = parse_json_text(R"({"a": [{"x": 1}, [2, 3], {"y": {"z": 0}, "x": 1, "x": 2}]})", "body");
+  ASSERT_FALSE(nested.ok());
+  EXPECT_EQ(nested.error().pointer, "/a/2/x");
+  const auto domain = load_domain_file(temp_file("twice.json", R"({"name": "x", "name": "y"})"));
+  ASSERT_FALSE(domain.ok());
+  EXPECT_EQ(domain.error().pointer, "/name");
+  // The same key in different objects is no duplicate.
+  EXPECT_TRUE(parse_json_text(R"({"a": {"x": 1}, "b": {"x": 1}, "c": [{"x": 1}, {"x": 2}]})", "body").ok());
+  EXPECT_TRUE(parse_json_text(R"([{"k": 1}, {"k": 1}])", "body").ok());
+}
+
 TEST(DomainIo, MalformedJsonAtTheEnd) {
   const auto path = temp_file("truncated.json", "{\n  \"name\": [1, 2");
   const auto j = read_json_file(path);

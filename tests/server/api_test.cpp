@@ -261,6 +261,15 @@ TEST_F(ApiTest, MalformedJsonSaysWhereItFailed) {
   EXPECT_THAT(m, HasSubstr("line 2"));
 }
 
+// {"item":"soda","item":"beer"} would order a beer without a word: refused, with the pointer.
+TEST_F(ApiTest, AKeyGivenTwiceIsRefused) {
+  const auto r = call("POST", "/api/v1/orders", kKiosk, R"({"item": "soda", "item": "beer"})");
+  ASSERT_EQ(r.status, 400);
+  EXPECT_EQ(body(r)["error"]["pointer"], "/item");
+  EXPECT_THAT(body(r)["error"]["message"].get<std::string>(), HasSubstr("given twice"));
+  EXPECT_THAT(app_.calls, ::testing::Not(::testing::Contains(::testing::StartsWith("order"))));
+}
+
 TEST_F(ApiTest, OversizedBodyIs413) {
   const auto r = call("POST", "/api/v1/orders", kKiosk, R"({"item":")" + std::string(2000, 'a') + "\"}");
   EXPECT_EQ(r.status, 413);
