@@ -39,11 +39,12 @@ enable_testing()
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Dependencies point one way: inference <- schemas <- (storage, robot) <- server.
+# Dependencies point one way: inference <- schemas <- (offline, storage, robot) <- server.
 add_subdirectory(inference)
 add_subdirectory(schemas)
 add_subdirectory(storage)
 add_subdirectory(robot)
+add_subdirectory(offline)
 add_subdirectory(server)
 add_subdirectory(tests)
 if(SITUATE_BENCHMARKS)

@@ -15,6 +15,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SITUATE_SCHEMA_
 file(GLOB schema_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(situate_schemas STATIC ${schema_sources} ${embedded})
 target_include_directories(situate_schemas PUBLIC ${PROJECT_SOURCE_DIR})
+# resolve_path (paths.hpp) tries the source tree the programs were built from.
+set_source_files_properties(paths.cpp PROPERTIES COMPILE_DEFINITIONS SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(situate_schemas
   PUBLIC situate_inference nlohmann_json::nlohmann_json
   PRIVATE valijson situate_warnings)

@@ -1,9 +1,3 @@
-# Programs. situate-infer: one inference cycle offline (docs/contract.md).
-add_executable(situate-infer infer_main.cpp infer_output.cpp)
-target_link_libraries(situate-infer PRIVATE situate_schemas situate_inference situate_warnings)
-add_executable(situate-generate generate_main.cpp paths.cpp)  # a seeded store as domain + state files
-target_link_libraries(situate-generate PRIVATE situate_schemas situate_inference situate_warnings)
-
 # The service (issue 5). situate_service: the pure request handler, the application facade
 # and its worker, the stream hub and the metrics; no Boost.Beast, so tests and most files
 # compile fast. situate-server: the Beast HTTP/WebSocket server (its one slow TU) and main.
@@ -11,10 +5,12 @@ find_package(Boost 1.81 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(prometheus-cpp CONFIG REQUIRED)
 add_library(situate_service STATIC
-  api.cpp application.cpp auth.cpp config.cpp domain_view.cpp http_message.cpp metrics.cpp openapi.cpp paths.cpp setup.cpp
+  api.cpp application.cpp auth.cpp config.cpp domain_view.cpp http_message.cpp metrics.cpp openapi.cpp setup.cpp
   sim_process.cpp stream_hub.cpp)
 target_include_directories(situate_service PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(situate_service PRIVATE SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The version of the CMake project, for /api/v1/health, the OpenAPI document and --version.
+configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/server/version.hpp @ONLY)
+target_include_directories(situate_service PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(situate_service
   PUBLIC situate_storage situate_robot situate_schemas situate_inference nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE prometheus-cpp::core situate_warnings)

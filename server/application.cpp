@@ -20,6 +20,7 @@
 #include "server/metrics.hpp"
 #include "server/setup.hpp"
 #include "server/stream_hub.hpp"
+#include "server/version.hpp"
 #include "storage/event_json.hpp"
 #include "storage/store.hpp"
 
@@ -462,7 +463,7 @@ json Application::health() const {
   std::lock_guard lk(snap_mutex_);
   json robot = settings_.outside_control ? settings_.outside_control->info() : json{{"kind", settings_.robot_kind}, {"link", "in_process"}};
   return {{"status", "ok"},
-          {"version", "0.1.0"},
+          {"version", std::string(kVersion)},
           {"robot", settings_.robot_kind},
           {"robot_detail", std::move(robot)},
           {"uptime_s", up.count()},

@@ -1,5 +1,7 @@
 #include "server/openapi.hpp"
 
+#include "server/version.hpp"
+
 namespace situate::server {
 
 namespace {
@@ -8,7 +10,7 @@ constexpr const char* kOpenApi = R"openapi({
   "openapi": "3.0.3",
   "info": {
     "title": "Situate",
-    "version": "0.1.0",
+    "version": "set at start from the CMake project",
     "description": "Opportunistic inference for service robots: the task structure, the daily-life inference cycle, orders, reports and the help-recovery protocol. Kiosk tokens may place orders and read kiosk orders; operator tokens may do everything. Every error is {\"error\":{\"code\":..,\"message\":..}}."
   },
   "servers": [{ "url": "/" }],
@@ -511,7 +513,11 @@ constexpr const char* kOpenApi = R"openapi({
 }  // namespace
 
 const nlohmann::json& openapi_document() {
-  static const nlohmann::json doc = nlohmann::json::parse(kOpenApi);
+  static const nlohmann::json doc = [] {
+    nlohmann::json d = nlohmann::json::parse(kOpenApi);
+    d["info"]["version"] = std::string(kVersion);  // the CMake project's, not a copy
+    return d;
+  }();
   return doc;
 }
 

@@ -20,7 +20,8 @@
 #include "server/config.hpp"
 #include "server/http_server.hpp"
 #include "server/metrics.hpp"
-#include "server/paths.hpp"
+#include "schemas/paths.hpp"
+#include "server/version.hpp"
 #include "server/setup.hpp"
 #include "server/sim_process.hpp"
 #include "server/stream_hub.hpp"
@@ -55,6 +56,7 @@ constexpr const char* kUsage = R"(usage: situate-server [options]
   --export-run ID   write run ID of the database as JSON on stdout and exit
   --check-config F  check the configuration file F (schema, tokens, paths) and exit:
                     0 and "ok" when it is good, 2 and the fault with its JSON pointer
+  --version         the version and exit
   --help            this text
 
 Environment: SITUATE_OPERATOR_TOKEN and SITUATE_KIOSK_TOKEN, when set, replace the
@@ -168,6 +170,10 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
       std::cout << kUsage;
+      return 0;
+    }
+    if (a == "--version") {
+      std::cout << "situate-server " << kVersion << "\n";
       return 0;
     }
     std::optional<std::string>* slot = a == "--config"       ? &config_path

@@ -344,6 +344,8 @@ def main():
     with tempfile.TemporaryDirectory(prefix="situate-api-") as tmp:
         r = subprocess.run([binary, "--help"], capture_output=True, text=True, timeout=10)
         check(r.returncode == 0 and "--robot" in r.stdout and "starts situate-sim --world" in r.stdout, "--help")
+        r = subprocess.run([binary, "--version"], capture_output=True, text=True, timeout=10)
+        check(r.returncode == 0 and r.stdout.startswith("situate-server ") and r.stdout.count(".") == 2, "--version (%r)" % r.stdout)
         r = subprocess.run([binary, "--robot", "dds", "--dds-domain", "999", "--port", "0", "--db",
                             os.path.join(tmp, "x.db")], capture_output=True, text=True, timeout=10,
                            env=dict(os.environ, SITUATE_OPERATOR_TOKEN=OPERATOR))

@@ -11,6 +11,7 @@
 
 #include "server/metrics.hpp"
 #include "server/openapi.hpp"
+#include "server/version.hpp"
 #include "tests/server/fake_facade.hpp"
 
 namespace situate::server {
@@ -103,6 +104,12 @@ TEST_F(ApiTest, EveryRefInTheOpenApiDocumentResolves) {
     ASSERT_EQ(ref.rfind("#/", 0), 0u) << ref;
     EXPECT_NO_THROW(doc.at(json::json_pointer(ref.substr(1)))) << ref;
   }
+}
+
+// One version, the CMake project's: in the OpenAPI document and on the command line.
+TEST(Version, TheDocumentTellsTheProjectsVersion) {
+  EXPECT_EQ(openapi_document()["info"]["version"], std::string(kVersion));
+  EXPECT_THAT(std::string(kVersion), ::testing::MatchesRegex("[0-9]+\\.[0-9]+\\.[0-9]+"));
 }
 
 TEST_F(ApiTest, MetricsAreThePrometheusTextFormat) {

@@ -8,7 +8,7 @@
 #include "server/auth.hpp"
 #include "server/config.hpp"
 #include "server/http_message.hpp"
-#include "server/paths.hpp"
+#include "schemas/paths.hpp"
 #include "server/stream_hub.hpp"
 #include "tests/support/paths.hpp"
 

@@ -14,7 +14,7 @@
 #include "schemas/cycle_json.hpp"
 #include "schemas/domain_io.hpp"
 #include "schemas/state_io.hpp"
-#include "server/infer_output.hpp"
+#include "offline/infer_output.hpp"
 
 namespace {
 

@@ -4,10 +4,10 @@
 // executable's directory and its parents (build/bin/../..), in that order.
 #include <string>
 
-namespace situate::server {
+namespace situate {
 
 // The first candidate that exists, or `path` unchanged when none does (the caller's error
 // then names the path as given).
 std::string resolve_path(const std::string& path);
 
-}  // namespace situate::server
+}  // namespace situate

@@ -19,7 +19,7 @@
 #include "schemas/domain_io.hpp"
 #include "schemas/domain_json.hpp"
 #include "schemas/state_io.hpp"
-#include "server/paths.hpp"
+#include "schemas/paths.hpp"
 
 namespace {
 
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
   if (given < 4 || !have_seed || out_dir.empty())
     return fail("--shelves, --items, --misplaced, --requests, --seed and --out are required (try --help)");
 
-  auto templ = situate::load_domain_file(situate::server::resolve_path(templ_path));
+  auto templ = situate::load_domain_file(situate::resolve_path(templ_path));
   if (!templ) return fail(templ.error().str());
   auto problem = situate::generate_supermarket(*templ, spec);
   if (!problem) return fail(problem.error().str());

@@ -1,10 +1,10 @@
-#include "server/paths.hpp"
+#include "schemas/paths.hpp"
 
 #include <filesystem>
 #include <system_error>
 #include <vector>
 
-namespace situate::server {
+namespace situate {
 
 namespace fs = std::filesystem;
 
@@ -25,4 +25,4 @@ std::string resolve_path(const std::string& path) {
   return path;
 }
 
-}  // namespace situate::server
+}  // namespace situate

@@ -1,4 +1,4 @@
-#include "server/infer_output.hpp"
+#include "offline/infer_output.hpp"
 
 #include <cstdio>
 #include <functional>
