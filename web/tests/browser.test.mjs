@@ -343,6 +343,25 @@ test("the emergency stop engages and releases", async () => {
   await dash.locator("button.estop[data-engaged=false]").waitFor(WAIT);
 });
 
+test("an operator cancels an order that waits in the queue", async () => {
+  await dash.click("button.estop"); // nothing is served while the order waits
+  await dash.locator("button.estop[data-engaged=true]").waitFor(WAIT);
+  const placed = await fetch(`${base()}/api/v1/orders`, {
+    method: "POST",
+    headers: { Authorization: `Bearer ${KIOSK}`, "Content-Type": "application/json" },
+    body: JSON.stringify({ item: "beer" }),
+  });
+  assert.equal(placed.status, 202);
+  const order = await placed.json();
+  assert.equal(order.queue.position, 1);
+  const row = dash.locator(`tr[data-order="${order.id}"]`);
+  await row.locator("button.cancel").click(WAIT);
+  await dash.locator(`tr[data-order="${order.id}"][data-status=failed]`).waitFor(WAIT);
+  assert.match(await dash.locator(`tr[data-order="${order.id}"] .why`).textContent(), /cancelled/);
+  await dash.click("button.estop");
+  await dash.locator("button.estop[data-engaged=false]").waitFor(WAIT);
+});
+
 test("the stream reconnects by itself after the server restarts", async () => {
   await stop_server();
   await dash.locator(".conn[data-state=waiting]").waitFor(WAIT);
