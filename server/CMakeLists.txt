@@ -5,7 +5,7 @@ find_package(Boost 1.81 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(prometheus-cpp CONFIG REQUIRED)
 add_library(situate_service STATIC
-  api.cpp application.cpp auth.cpp config.cpp domain_view.cpp http_message.cpp metrics.cpp openapi.cpp setup.cpp
+  api.cpp application.cpp auth.cpp config.cpp domain_view.cpp http_message.cpp metrics.cpp openapi.cpp order_queue.cpp setup.cpp
   sim_process.cpp stream_hub.cpp)
 target_include_directories(situate_service PUBLIC ${PROJECT_SOURCE_DIR})
 # The version of the CMake project, for /api/v1/health, the OpenAPI document and --version.

@@ -1,13 +1,13 @@
 #include "server/application.hpp"
 
 #include <charconv>
+#include <map>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
 #include <utility>
 
-#include "inference/delivery_time.hpp"
 #include "inference/task/dialogue_manager.hpp"
 #include "robot/interpretation.hpp"
 #include "robot/sim/world.hpp"
@@ -276,7 +276,7 @@ struct Application::Worker final : EventSink {
     }
     std::map<std::string, int> units;
     std::map<std::string, std::string> places;
-    std::optional<Queued> serving;
+    std::optional<OrderQueue::Order> serving;
     if (dm) {
       const WorldState& st = dm->state();
       for (const auto& p : st.beliefs.empty() ? st.report : st.beliefs) {
@@ -292,7 +292,7 @@ struct Application::Worker final : EventSink {
       if (!o.order_id.empty() && !o.content.args.empty()) {
         std::int64_t id = 0;
         if (auto [p, ec] = std::from_chars(o.order_id.data(), o.order_id.data() + o.order_id.size(), id); ec == std::errc())
-          serving = Queued{id, o.content.args[0].str()};
+          serving = OrderQueue::Order{id, o.content.args[0].str()};
       }
     }
     s["emergency_stop"] = app.estop_.load();
@@ -306,9 +306,7 @@ struct Application::Worker final : EventSink {
     app.where_ = std::move(where);
     app.world_ = std::move(w);
     app.dm_status_ = status;
-    app.believed_units_ = std::move(units);
-    app.believed_place_ = std::move(places);
-    app.serving_ = std::move(serving);
+    app.orders_.believe(std::move(units), std::move(places), std::move(serving));
   }
 };
 
@@ -346,10 +344,7 @@ void Application::start() {
   // Orders acknowledged by an earlier process and not finished: the robot takes them again.
   if (auto pending = store_.pending_orders()) {
     for (const auto& o : *pending) {
-      {
-        std::lock_guard lk(snap_mutex_);
-        queue_.push_back({o.id, o.item});
-      }
+      orders_.push({o.id, o.item});
       post([item = o.item, id = o.id](Worker& w) { w.robot->hear({Term("request", {Term(item)}), std::to_string(id)}); });
     }
   } else {
@@ -501,22 +496,9 @@ Outcome Application::place_order(const std::string& item, const std::string& rol
 }
 
 std::optional<Outcome> Application::out_of_stock(const std::string& item, int wanted) {
-  std::lock_guard lk(snap_mutex_);
-  const auto held = believed_units_.find(item);
-  const int units = held == believed_units_.end() ? 0 : held->second;
-  int promised = serving_ && serving_->item == item ? 1 : 0;
-  for (const auto& q : queue_) promised += q.item == item ? 1 : 0;
-  // Where what is handed over leaves the world, each unit serves one order: the orders ahead
-  // have taken theirs. Elsewhere an item delivered stays in the world to be fetched again.
-  const bool consumed = !domain_.robot.handover.empty();
-  const int left = consumed ? units - promised : units;
-  if (units > 0 && left >= (consumed ? wanted : 1)) return std::nullopt;
+  const std::string why = orders_.out_of_stock(item, wanted);
+  if (why.empty()) return std::nullopt;
   if (metrics_) metrics_->on_order("out_of_stock");
-  std::string why = "the robot believes none is left";
-  if (units > 0 && left <= 0)
-    why = "the " + std::to_string(units) + " left " + (units == 1 ? "is" : "are") + " promised to orders ahead of yours";
-  else if (units > 0)
-    why = "only " + std::to_string(left) + " " + (left == 1 ? "is" : "are") + " left for you, not " + std::to_string(wanted);
   return Outcome::fail(409, "out_of_stock", "sorry, " + item + " is out of stock: " + why, "/item");
 }
 
@@ -525,11 +507,8 @@ Outcome Application::accept_order(const std::string& item, const std::string& ro
   if (!o) return store_failure(o.error());
   const OrderRecord rec = *o;  // committed: only now may we acknowledge it
   json out = to_json(rec);
-  {
-    std::lock_guard lk(snap_mutex_);
-    queue_.push_back({rec.id, rec.item});
-    out["queue"] = queue_place(rec.id);
-  }
+  orders_.push({rec.id, rec.item});
+  out["queue"] = orders_.place(rec.id);
   post([rec](Worker& w) {
     w.publish("order", {{"order_id", std::to_string(rec.id)}, {"content", "request(" + rec.item + ")"}, {"status", rec.status}});
     w.robot->hear({Term("request", {Term(rec.item)}), std::to_string(rec.id)});
@@ -543,30 +522,7 @@ bool Application::admit(const InputEvent& e) {
   std::int64_t id = 0;
   if (auto [p, ec] = std::from_chars(e.order_id.data(), e.order_id.data() + e.order_id.size(), id); ec != std::errc())
     return true;
-  std::lock_guard lk(snap_mutex_);
-  const auto it = std::find_if(queue_.begin(), queue_.end(), [&](const Queued& q) { return q.id == id; });
-  if (it == queue_.end()) return false;  // cancelled while it waited
-  serving_ = *it;
-  queue_.erase(it);
-  return true;
-}
-
-json Application::queue_place(std::int64_t id) const {
-  std::vector<const Queued*> line;
-  if (serving_) line.push_back(&*serving_);
-  for (const auto& q : queue_) line.push_back(&q);
-  double wait = 0.0;
-  bool estimated = true;
-  for (std::size_t k = 0; k < line.size(); ++k) {
-    if (line[k]->id == id)
-      return {{"position", k + 1}, {"ahead", k}, {"serving", serving_ && k == 0},
-              {"estimated_wait_s", estimated ? json(wait) : json(nullptr)}};
-    const auto place = believed_place_.find(line[k]->item);
-    const auto t = delivery_time(domain_, line[k]->item, place == believed_place_.end() ? domain_.robot.home : place->second);
-    if (t) wait += *t;
-    else estimated = false;
-  }
-  return nullptr;
+  return orders_.admit(id);  // false: cancelled while it waited
 }
 
 Outcome Application::get_order(std::int64_t id) {
@@ -574,36 +530,30 @@ Outcome Application::get_order(std::int64_t id) {
   if (!o) return store_failure(o.error());
   if (!*o) return Outcome::fail(404, "not_found", "no order " + std::to_string(id));
   json out = to_json(**o);
-  std::lock_guard lk(snap_mutex_);
-  if (json q = queue_place(id); !q.is_null()) out["queue"] = std::move(q);
+  if (json q = orders_.place(id); !q.is_null()) out["queue"] = std::move(q);
   return Outcome::ok(std::move(out));
 }
 
 Outcome Application::cancel_order(std::int64_t id) {
-  std::optional<Queued> cancelled;
-  {
-    std::lock_guard lk(snap_mutex_);
-    if (serving_ && serving_->id == id)
+  std::string item;
+  switch (orders_.cancel(id, item)) {
+    case OrderQueue::Cancel::kServed:
       return Outcome::fail(409, "conflict",
                            "order " + std::to_string(id) + " is being served: the robot has started it; if it is stuck, "
                            "answer its help request with give_up");
-    const auto it = std::find_if(queue_.begin(), queue_.end(), [&](const Queued& q) { return q.id == id; });
-    if (it != queue_.end()) {
-      cancelled = *it;
-      queue_.erase(it);
+    case OrderQueue::Cancel::kNotWaiting: {
+      auto o = store_.get_order(id);
+      if (!o) return store_failure(o.error());
+      if (!*o) return Outcome::fail(404, "not_found", "no order " + std::to_string(id));
+      return Outcome::fail(409, "conflict", "order " + std::to_string(id) + " is " + (*o)->status + ": only an order "
+                                            "waiting in the queue can be cancelled");
     }
-  }
-  if (!cancelled) {
-    auto o = store_.get_order(id);
-    if (!o) return store_failure(o.error());
-    if (!*o) return Outcome::fail(404, "not_found", "no order " + std::to_string(id));
-    return Outcome::fail(409, "conflict", "order " + std::to_string(id) + " is " + (*o)->status + ": only an order "
-                                          "waiting in the queue can be cancelled");
+    case OrderQueue::Cancel::kCancelled: break;
   }
   const std::string reason = "cancelled by the operator while it waited";
   auto done = store_.update_order(id, "failed", reason);
   if (!done) return store_failure(done.error());
-  post([id, item = cancelled->item, reason](Worker& w) {
+  post([id, item, reason](Worker& w) {
     w.on_order(OrderEvent{std::to_string(id), Term("request", {Term(item)}), "failed", reason});
   });
   return Outcome::ok(to_json(*done));
@@ -784,11 +734,7 @@ Outcome Application::reset(const std::string& world) {
         w.publish("order", {{"order_id", std::to_string(o.id)}, {"content", "request(" + o.item + ")"},
                             {"status", o.status}, {"reason", o.reason}});
     }
-    {
-      std::lock_guard lk(snap_mutex_);
-      queue_.clear();  // failed above; a new robot hears nothing of them
-      serving_.reset();
-    }
+    orders_.clear();  // failed above; a new robot hears nothing of them
     auto run = store_.start_run(settings_.domain_path, path, settings_.run_config);
     if (run) {
       std::lock_guard lk(snap_mutex_);

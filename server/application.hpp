@@ -13,7 +13,6 @@
 #include <condition_variable>
 #include <deque>
 #include <functional>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -28,6 +27,7 @@
 #include "inference/task/task.hpp"
 #include "inference/term.hpp"
 #include "server/facade.hpp"
+#include "server/order_queue.hpp"
 #include "server/setup.hpp"
 
 namespace situate {
@@ -140,9 +140,6 @@ class Application final : public AppFacade {
   std::optional<Outcome> out_of_stock(const std::string& item, int wanted);
   // Records the order durably, queues it and lets the robot hear it. With order_mutex_ held.
   Outcome accept_order(const std::string& item, const std::string& role, const std::string& client);
-  // {position, ahead, estimated_wait_s} of an order waiting or served; null when it is neither.
-  // Under snap_mutex_.
-  nlohmann::json queue_place(std::int64_t id) const;
   void run_worker();
 
   AppSettings settings_;
@@ -177,18 +174,8 @@ class Application final : public AppFacade {
   nlohmann::json world_;
   std::string dm_status_;
   std::int64_t run_id_ = 0;
-  // The queue, also under snap_mutex_: orders accepted and not yet taken up (oldest first), the
-  // one being served, and, as of the last snapshot, the units of each item the robot believes
-  // are in the world (not handed over; held ones count) and a place each is believed at.
-  struct Queued {
-    std::int64_t id = 0;
-    std::string item;
-  };
-  std::deque<Queued> queue_;
-  std::optional<Queued> serving_;
-  std::map<std::string, int> believed_units_;
-  std::map<std::string, std::string> believed_place_;
-  std::mutex order_mutex_;  // one order placed at a time: the robot hears them in id order
+  OrderQueue orders_{domain_};  // the orders waiting and what the robot believes is in stock
+  std::mutex order_mutex_;      // one order placed at a time: the robot hears them in id order
 
   friend struct Worker;
 };

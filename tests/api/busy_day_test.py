@@ -195,8 +195,11 @@ def main():
                                    lambda: s.json("/api/v1/help?status=expired").get("help"), HELP_TIMEOUT_S + 10)
                 check(gone, "nobody answers: the help request expires (%.2f s)" % t)
                 os.kill(frozen, signal.SIGCONT)
-                failed = [o for o in s.json("/api/v1/orders?limit=1000").get("orders", [])
-                          if "not answered within %d s" % HELP_TIMEOUT_S in o.get("reason", "")]
+                # The request expires in the store first, then the order fails (written a moment later).
+                failed, _ = wait_for("the order that needed the help to fail", lambda: [
+                    o for o in s.json("/api/v1/orders?limit=1000").get("orders", [])
+                    if "not answered within %d s" % HELP_TIMEOUT_S in o.get("reason", "")], 10)
+                failed = failed or []
                 check(len(failed) == 1, "the order that needed it failed with the reason (%r)" % failed)
                 expired_order = failed[0]["id"] if failed else None
                 if help2:

@@ -1,0 +1,61 @@
+#pragma once
+// The orders waiting for the robot, in the order they came, and what it believes is in stock:
+// which orders may be accepted (out of stock: none left, or the units left are promised to the
+// orders ahead), each order's place in the line with a wait timed from the domain's travel and
+// action times, and an operator's cancel of an order that waits. Thread-safe: the I/O threads
+// place, read and cancel; the worker takes orders up and tells what the robot believes.
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "inference/domain.hpp"
+
+namespace situate::server {
+
+class OrderQueue {
+ public:
+  struct Order {
+    std::int64_t id = 0;
+    std::string item;
+  };
+  // `domain` must outlive the queue.
+  explicit OrderQueue(const Domain& domain) : domain_(domain) {}
+
+  // Why `wanted` more units of `item` cannot be promised ("" when they can): the robot believes
+  // none is in the world, or, where what is handed over leaves it (RobotSpec::handover), the
+  // orders waiting and served have taken the units left. Elsewhere an item delivered stays in
+  // the world to be fetched again, so one believed unit serves every order.
+  std::string out_of_stock(const std::string& item, int wanted) const;
+  void push(Order o);
+  // The robot takes the order up: it is served now. False when it is not waiting (cancelled).
+  bool admit(std::int64_t id);
+  // {position, ahead, serving, estimated_wait_s} of an order waiting or served; null otherwise.
+  nlohmann::json place(std::int64_t id) const;
+  enum class Cancel { kCancelled, kServed, kNotWaiting };
+  // Takes a waiting order out of the line; the item it waited for comes back in `item`.
+  Cancel cancel(std::int64_t id, std::string& item);
+  // What the robot believes now (units of each item in the world, held ones included, and a
+  // place each is believed at) and the order it serves (none once it has ended). Worker thread,
+  // after every step.
+  void believe(std::map<std::string, int> units, std::map<std::string, std::string> places,
+               std::optional<Order> serving);
+  // A reset: every order has been failed, and a new robot hears none of them.
+  void clear();
+
+ private:
+  nlohmann::json place_locked(std::int64_t id) const;
+
+  const Domain& domain_;
+  mutable std::mutex mutex_;
+  std::deque<Order> waiting_;
+  std::optional<Order> serving_;
+  std::map<std::string, int> units_;
+  std::map<std::string, std::string> places_;
+};
+
+}  // namespace situate::server
