@@ -391,6 +391,16 @@ std::string explain(const Fault& f, const json& schema, const json& doc) {
     return "'" + v->get<std::string>() + "' is not allowed here" +
            (why.empty() ? "" : ": " + lower_first(why));
   }
+  if (v != nullptr && starts_with(msg, "Failed to match against any enum values") && node != nullptr &&
+      node->contains("enum") && (*node)["enum"].is_array()) {
+    const json& e = (*node)["enum"];
+    std::string allowed;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      if (i) allowed += i + 1 == e.size() ? " or " : ", ";
+      allowed += dump_text(e[i]);
+    }
+    return "must be " + allowed + ", found " + (v->is_string() ? dump_text(*v) : found(*v));
+  }
   if (starts_with(msg, "Failed to match expected value set by 'const'") && !num("const").empty()) {
     return "must be " + num("const");
   }

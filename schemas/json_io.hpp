@@ -14,10 +14,13 @@
 namespace situate {
 
 namespace schemas {
-// The texts of schemas/domain.schema.json and schemas/state.schema.json, embedded by CMake so
-// every program validates the same way wherever it runs.
+// The texts of schemas/domain.schema.json, state.schema.json, config.schema.json (the server's
+// configuration) and world.schema.json (the simulator's worlds), embedded by CMake so every
+// program validates the same way wherever it runs.
 extern const char* const domain_schema_json;
 extern const char* const state_schema_json;
+extern const char* const config_schema_json;
+extern const char* const world_schema_json;
 }  // namespace schemas
 
 // A domain or state file is a few kilobytes; the limit keeps a wrong path (a log, a dump)
