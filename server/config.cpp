@@ -64,13 +64,30 @@ struct Reader {
 
 }  // namespace
 
+const std::map<std::string, std::set<std::string>>& config_keys() {
+  static const std::map<std::string, std::set<std::string>> keys = {
+      {"",
+       {"$comment", "listen", "io_threads", "tokens", "allowed_origins", "allowed_hosts", "limits", "db", "robot", "world",
+        "domain", "task", "web_root", "step_delay_ms", "cycle_deadline_ms", "help_timeout_s", "retention"}},
+      {"/listen", {"address", "port"}},
+      {"/tokens/-", {"token", "role", "name"}},
+      {"/limits",
+       {"body_bytes", "header_bytes", "request_timeout_ms", "ws_queue", "ws_send_buffer_bytes", "bad_tokens_per_minute",
+        "connections"}},
+      {"/retention", {"max_runs", "max_cycles", "max_events"}},
+  };
+  return keys;
+}
+
 Result<ServerConfig> parse_config(const json& j, const std::string& source) {
+  // The schema first: its faults name the pointer and what was expected there. The reader
+  // below keeps its own checks, so a value the schema lets through is still read safely.
+  if (auto e = validate(j, schemas::config_schema_json, source)) return *e;
   ServerConfig c;
   Reader r{source, std::nullopt};
-  if (!r.object(j, "", {"$comment", "listen", "io_threads", "tokens", "allowed_origins", "allowed_hosts", "limits", "db", "robot",
-                        "world", "domain", "task", "web_root", "step_delay_ms", "cycle_deadline_ms", "help_timeout_s", "retention"}))
-    return *r.error;
-  if (j.contains("listen") && r.object(j["listen"], "/listen", {"address", "port"})) {
+  const auto& keys = config_keys();
+  if (!r.object(j, "", keys.at(""))) return *r.error;
+  if (j.contains("listen") && r.object(j["listen"], "/listen", keys.at("/listen"))) {
     r.str(j["listen"], "address", "/listen", c.address);
     r.num(j["listen"], "port", "/listen", c.port, 0, 65535);
   }
@@ -81,7 +98,7 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
       for (std::size_t i = 0; i < j["tokens"].size(); ++i) {
         const auto p = pointer_join("/tokens", i);
         const json& t = j["tokens"][i];
-        if (!r.object(t, p, {"token", "role", "name"})) break;
+        if (!r.object(t, p, keys.at("/tokens/-"))) break;
         TokenEntry e;
         std::string role;
         r.str(t, "token", p, e.token);
@@ -98,9 +115,7 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   r.strings(j, "allowed_origins", c.allowed_origins);
   r.strings(j, "allowed_hosts", c.allowed_hosts);
   if (j.contains("limits") &&
-      r.object(j["limits"], "/limits",
-               {"body_bytes", "header_bytes", "request_timeout_ms", "ws_queue", "ws_send_buffer_bytes",
-                "bad_tokens_per_minute", "connections"})) {
+      r.object(j["limits"], "/limits", keys.at("/limits"))) {
     const json& l = j["limits"];
     r.num(l, "body_bytes", "/limits", c.limits.body_bytes, 1, 1 << 30);
     r.num(l, "header_bytes", "/limits", c.limits.header_bytes, 256, 1 << 20);
@@ -120,7 +135,7 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   r.num(j, "step_delay_ms", "", c.step_delay_ms, 0, 60000);
   r.num(j, "cycle_deadline_ms", "", c.cycle_deadline_ms, 0, 3600000);
   r.num(j, "help_timeout_s", "", c.help_timeout_s, 0, 7 * 24 * 3600);
-  if (j.contains("retention") && r.object(j["retention"], "/retention", {"max_runs", "max_cycles", "max_events"})) {
+  if (j.contains("retention") && r.object(j["retention"], "/retention", keys.at("/retention"))) {
     r.num(j["retention"], "max_runs", "/retention", c.max_runs, 0, 1LL << 40);
     r.num(j["retention"], "max_cycles", "/retention", c.max_cycles, 0, 1LL << 40);
     r.num(j["retention"], "max_events", "/retention", c.max_events, 0, 1LL << 40);

@@ -4,7 +4,9 @@
 // token came from.
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -72,9 +74,14 @@ struct ServerConfig {
   std::size_t max_events = 500000;
 };
 
-// Unknown keys are errors (a typo must not silently fall back to a default); faults carry the
-// JSON pointer.
+// Checked against schemas/config.schema.json first (types, ranges, enums, unknown keys: a typo
+// must not silently fall back to a default), then what the schema does not say (a token's
+// length in bytes). Faults carry the file and the JSON pointer.
 Result<ServerConfig> parse_config(const nlohmann::json& j, const std::string& source);
+
+// The keys parse_config reads in each object, by the object's JSON pointer ("" the top level,
+// "/tokens/-" every token). tests/server/config_test.cpp holds the schema to them.
+const std::map<std::string, std::set<std::string>>& config_keys();
 Result<ServerConfig> load_config_file(const std::string& path);
 
 // SITUATE_OPERATOR_TOKEN / SITUATE_KIOSK_TOKEN, when set and not empty, replace every

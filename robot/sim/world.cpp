@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <set>
 
 #include "inference/primitive_effects.hpp"
 #include "schemas/json_io.hpp"
@@ -10,16 +11,23 @@ namespace situate::sim {
 
 using nlohmann::json;
 
+const std::set<std::string>& world_keys() {
+  static const std::set<std::string> keys = {"description", "robot", "contents", "report",
+                                             "facts",       "known", "outcomes", "seed"};
+  return keys;
+}
+
 Result<WorldSpec> parse_world(const json& j, const Domain& domain, const std::string& source) {
   auto fault = [&](const std::string& pointer, std::string message) {
     return Error{source, pointer, std::move(message)};
   };
+  // The schema first (shapes, types, the outcomes, unknown keys); then what only the domain
+  // can tell. The shape checks below stay, so the reader never trusts what it reads.
+  if (auto e = validate(j, schemas::world_schema_json, source)) return *e;
   if (!j.is_object()) return fault("", "a world file is a JSON object");
   WorldSpec w;
   for (const auto& [key, value] : j.items())
-    if (key != "description" && key != "robot" && key != "contents" && key != "outcomes" && key != "seed" &&
-        key != "report" && key != "facts" && key != "known")
-      return fault(pointer_join("", key), "unknown key '" + key + "'");
+    if (!world_keys().count(key)) return fault(pointer_join("", key), "unknown key '" + key + "'");
   if (j.contains("description")) {
     if (!j["description"].is_string()) return fault("/description", "must be a string");
     w.description = j["description"].get<std::string>();

@@ -10,6 +10,7 @@
 #include <deque>
 #include <map>
 #include <random>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -43,9 +44,12 @@ struct WorldSpec {
 //     "report": [{"item": "soda", "at": "shelf1"}, ...],
 //     "facts": ["puddle(door)"], "known": ["weather(dry)"],
 //     "outcomes": "certain" | "seeded", "seed": 7 }
-// Every id must be one the domain knows; an item may be in one place only; every fact is
+// Checked against schemas/world.schema.json first (the keys, their types, the outcomes); then
+// every id must be one the domain knows; an item may be in one place only; every fact is
 // ground and of a predicate the domain speaks of (Domain::predicates).
 Result<WorldSpec> parse_world(const nlohmann::json& j, const Domain& domain, const std::string& source);
+// The top-level keys parse_world reads; tests hold schemas/world.schema.json to them.
+const std::set<std::string>& world_keys();
 Result<WorldSpec> load_world_file(const std::string& path, const Domain& domain);
 
 class SimWorld : public RobotPort {

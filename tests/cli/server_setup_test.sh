@@ -39,6 +39,31 @@ rc=$?
 grep -q "task.json: at /tasks/1/situations/2/do: domain 'puddle' has no command search/1" "$tmp/out" && ok ||
   bad "--check-config mixed said: $(cat "$tmp/out")"
 
+# Schema-level faults (schemas/config.schema.json, schemas/world.schema.json): the file, the
+# pointer and what was wanted.
+python3 - "$tmp/paper.json" "$tmp" "$src/robot/sim/worlds/paper.json" <<'PY'
+import json, sys
+c = json.load(open(sys.argv[1]))
+c["limits"]["body_bytes"] = 2000000000
+json.dump(c, open(sys.argv[2] + "/range.json", "w"))
+w = json.load(open(sys.argv[3]))
+w["outcomes"] = "random"
+json.dump(w, open(sys.argv[2] + "/random-world.json", "w"))
+c = json.load(open(sys.argv[1]))
+c["world"] = sys.argv[2] + "/random-world.json"
+json.dump(c, open(sys.argv[2] + "/random.json", "w"))
+PY
+"$bin" --check-config "$tmp/range.json" > "$tmp/out" 2>&1
+rc=$?
+[ $rc -eq 2 ] && ok || bad "--check-config range exited $rc"
+grep -q "range.json: at /limits/body_bytes: must be at most 1073741824, found 2000000000" "$tmp/out" && ok ||
+  bad "--check-config range said: $(cat "$tmp/out")"
+"$bin" --check-config "$tmp/random.json" > "$tmp/out" 2>&1
+rc=$?
+[ $rc -eq 2 ] && ok || bad "--check-config random exited $rc"
+grep -q 'random-world.json: at /outcomes: must be "certain" or "seeded", found "random"' "$tmp/out" && ok ||
+  bad "--check-config random said: $(cat "$tmp/out")"
+
 # At start-up: refused at once, before the simulator (a started one would print its pid).
 timeout 20 "$bin" --config "$tmp/world.json" --port 0 > "$tmp/out" 2>&1
 rc=$?

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <filesystem>
+#include <set>
 #include <thread>
 
 #include "server/auth.hpp"
@@ -10,6 +12,7 @@
 #include "server/http_message.hpp"
 #include "server/paths.hpp"
 #include "server/stream_hub.hpp"
+#include "schemas/json_io.hpp"
 #include "tests/support/paths.hpp"
 
 namespace situate::server {
@@ -37,13 +40,112 @@ TEST(Config, FaultsNameTheirPointer) {
   EXPECT_THAT(fault({{"tokens", {{{"token", "short"}, {"role", "kiosk"}}}}}), HasSubstr("/tokens/0/token"));
   EXPECT_THAT(fault({{"listen", {{"port", 70000}}}}), HasSubstr("/listen/port"));
   EXPECT_THAT(fault({{"limits", {{"body_bytes", "big"}}}}), HasSubstr("/limits/body_bytes"));
-  EXPECT_THAT(fault({{"robto", "sim"}}), HasSubstr("/robto unknown key"));
+  EXPECT_THAT(fault({{"robto", "sim"}}), HasSubstr("/robto unknown property 'robto'"));
   EXPECT_THAT(fault({{"robot", "ros"}}), HasSubstr("/robot"));
-  EXPECT_THAT(fault({{"allowed_hosts", "golem.local"}}), HasSubstr("/allowed_hosts must be an array"));
-  EXPECT_THAT(fault({{"allowed_hosts", {"golem.local", 7}}}), HasSubstr("/allowed_hosts/1 must be a string"));
+  EXPECT_THAT(fault({{"allowed_hosts", "golem.local"}}), HasSubstr("/allowed_hosts expected an array, found a string"));
+  EXPECT_THAT(fault({{"allowed_hosts", {"golem.local", 7}}}), HasSubstr("/allowed_hosts/1 expected a string, found 7"));
   EXPECT_THAT(fault({{"allowed_origins", {1}}}), HasSubstr("/allowed_origins/0"));
-  EXPECT_THAT(fault({{"limits", {{"connections", 0}}}}), HasSubstr("/limits/connections must be in 1.."));
+  EXPECT_THAT(fault({{"limits", {{"connections", 0}}}}), HasSubstr("/limits/connections must be at least 1, found 0"));
   EXPECT_EQ(fault(json::object()), "ok");
+}
+
+// Every shipped configuration conforms to schemas/config.schema.json and loads.
+TEST(ConfigSchema, EveryShippedExampleValidates) {
+  int seen = 0;
+  for (const auto& e : std::filesystem::directory_iterator(situate::testing::source_path("deploy"))) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("situate", 0) != 0 || name.size() < 13 || name.substr(name.size() - 13) != ".example.json") continue;
+    ++seen;
+    auto j = read_json_file(e.path().string());
+    ASSERT_TRUE(j) << j.error().str();
+    const auto fault = validate(*j, schemas::config_schema_json, name);
+    EXPECT_FALSE(fault) << fault->str();
+    auto c = load_config_file(e.path().string());
+    EXPECT_TRUE(c) << c.error().str();
+  }
+  EXPECT_EQ(seen, 3);  // situate, situate.puddle, situate.ward
+}
+
+// A schema-level fault in the shipped example: the file and the pointer, and what was wanted.
+TEST(ConfigSchema, FaultsInTheExampleAreRefusedWithTheirPointer) {
+  auto base = read_json_file(situate::testing::source_path("deploy/situate.example.json"));
+  ASSERT_TRUE(base) << base.error().str();
+  const auto expect_fault = [&](const std::string& at, const json& value, const std::string& pointer,
+                                const std::string& message) {
+    json j = *base;
+    j[json::json_pointer(at)] = value;
+    auto c = parse_config(j, "situate.json");
+    ASSERT_FALSE(c) << at;
+    EXPECT_EQ(c.error().source, "situate.json");
+    EXPECT_EQ(c.error().pointer, pointer);
+    EXPECT_EQ(c.error().message, message);
+  };
+  expect_fault("/io_threads", "2", "/io_threads", "expected an integer, found a string");
+  expect_fault("/listen/port", 1.5, "/listen/port", "expected an integer, found 1.5");
+  expect_fault("/listen/port", 65536, "/listen/port", "must be at most 65535, found 65536");
+  expect_fault("/limits/header_bytes", 255, "/limits/header_bytes", "must be at least 256, found 255");
+  expect_fault("/retention/max_runs", 1099511627777LL, "/retention/max_runs",
+               "must be at most 1099511627776, found 1099511627777");
+  expect_fault("/help_timeout_s", -1, "/help_timeout_s", "must be at least 0, found -1");
+  expect_fault("/robot", "ros", "/robot", R"(must be "sim" or "dds", found "ros")");
+  expect_fault("/tokens/0/role", "admin", "/tokens/0/role", R"(must be "kiosk" or "operator", found "admin")");
+  expect_fault("/tokens/0/secret", "x", "/tokens/0/secret", "unknown property 'secret' (allowed: name, role, token)");
+  expect_fault("/limits/body_byte", 1, "/limits/body_byte",
+               "unknown property 'body_byte' (allowed: bad_tokens_per_minute, body_bytes, connections, header_bytes, "
+               "request_timeout_ms, ws_queue, ws_send_buffer_bytes)");
+  expect_fault("/listen/host", "0.0.0.0", "/listen/host", "unknown property 'host' (allowed: address, port)");
+  expect_fault("/world", json::array(), "/world", "expected a string, found an array");
+  json j = *base;
+  j["tokens"][1].erase("role");
+  auto c = parse_config(j, "situate.json");
+  ASSERT_FALSE(c);
+  EXPECT_EQ(c.error().pointer, "/tokens/1");
+  EXPECT_EQ(c.error().message, "missing required property 'role'");
+  // The reader's own check after the schema: a token's length in bytes.
+  j = *base;
+  j["tokens"][0]["token"] = "seven77";
+  c = parse_config(j, "situate.json");
+  ASSERT_FALSE(c);
+  EXPECT_EQ(c.error().pointer, "/tokens/0/token");
+  EXPECT_EQ(c.error().message, "a token must have at least 8 characters");
+}
+
+// The schema and the reader cannot drift: every object's properties in the schema are exactly
+// the keys parse_config reads there, and the schema refuses any other key.
+TEST(ConfigSchema, KeysAreExactlyTheKeysTheReaderAccepts) {
+  const json schema = json::parse(schemas::config_schema_json);
+  const auto properties = [](const json& node) {
+    std::set<std::string> keys;
+    for (const auto& [k, unused] : node.at("properties").items()) keys.insert(k);
+    EXPECT_EQ(node.value("additionalProperties", true), false);
+    return keys;
+  };
+  const auto& keys = config_keys();
+  EXPECT_EQ(properties(schema), keys.at(""));
+  EXPECT_EQ(properties(schema["properties"]["listen"]), keys.at("/listen"));
+  EXPECT_EQ(properties(schema["properties"]["tokens"]["items"]), keys.at("/tokens/-"));
+  EXPECT_EQ(properties(schema["properties"]["limits"]), keys.at("/limits"));
+  EXPECT_EQ(properties(schema["properties"]["retention"]), keys.at("/retention"));
+  std::set<std::string> objects;
+  for (const auto& [k, v] : schema["properties"].items())
+    if (v.value("type", "") == "object") objects.insert("/" + k);
+  EXPECT_EQ(objects, (std::set<std::string>{"/limits", "/listen", "/retention"}));
+  // Each key the reader reads is read: a value of the wrong type under it is refused there.
+  for (const auto& [object, names] : keys) {
+    for (const auto& name : names) {
+      if (name == "$comment") continue;
+      json j = json::object();
+      const std::string at = object == "/tokens/-" ? "/tokens/0/" + name : object + "/" + name;
+      if (object == "/tokens/-") j["tokens"] = json::array({{{"token", "abcdefgh"}, {"role", "kiosk"}}});
+      j[json::json_pointer(at)] = true;  // no key of the file is a boolean
+      auto c = parse_config(j, "t.json");
+      ASSERT_FALSE(c) << at;
+      EXPECT_EQ(c.error().pointer, at);
+      EXPECT_THAT(c.error().message, ::testing::Not(HasSubstr("unknown"))) << at;
+    }
+  }
+  auto c = parse_config({{"$comment", {{"anything", {1, 2}}}}}, "t.json");
+  EXPECT_TRUE(c) << c.error().str();
 }
 
 TEST(Config, HostsAndConnectionLimit) {
