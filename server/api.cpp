@@ -16,6 +16,7 @@
 #include "schemas/json_io.hpp"
 #include "server/metrics.hpp"
 #include "server/openapi.hpp"
+#include "storage/store.hpp"  // parse_id: the ids in paths are the store's
 
 namespace situate::server {
 
@@ -65,13 +66,6 @@ std::vector<std::string_view> split_path(std::string_view path) {
     path = path.substr(slash);
   }
   return out;
-}
-
-std::optional<std::int64_t> parse_id(std::string_view s) {
-  std::int64_t v = 0;
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || p != s.data() + s.size() || v <= 0) return std::nullopt;
-  return v;
 }
 
 std::optional<long long> parse_int_param(const std::string& s) {

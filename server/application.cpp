@@ -1,6 +1,5 @@
 #include "server/application.hpp"
 
-#include <charconv>
 #include <map>
 #include <chrono>
 #include <filesystem>
@@ -80,11 +79,10 @@ struct Application::Worker final : EventSink {
   std::string reactive; // its reactive systems as last seen: "", emergency_stop, obstacle
   bool poke = false;    // something changed: step once even though the dialogue manager waits
   bool broken = false;  // the dialogue manager threw; no further steps until a reset
-  // The help request waiting for an answer: since when, its id in the store and in the
-  // dialogue manager.
+  // The help request waiting for an answer (DialogueManager::pending_help): since when, and its
+  // id in the store.
   std::optional<std::chrono::steady_clock::time_point> help_since;
   std::int64_t help_store_id = 0;
-  std::uint64_t help_request = 0;
 
   void rebuild(sim::WorldSpec spec, std::string name) {
     dm.reset();  // it refers to the robot, which refers to the world
@@ -146,7 +144,6 @@ struct Application::Worker final : EventSink {
     if (!e.answered) {
       help_since = std::chrono::steady_clock::now();
       help_store_id = stored.value_or(0);
-      help_request = e.request.id;
       if (app.settings_.help_timeout_s > 0) payload["timeout_s"] = app.settings_.help_timeout_s;
     } else {
       help_since.reset();
@@ -207,8 +204,9 @@ struct Application::Worker final : EventSink {
     }
     const std::string reason = "help request " + std::to_string(help_store_id) + " was not answered within " +
                                std::to_string(app.settings_.help_timeout_s) + " s";
-    if (auto r = dm->expire_help(help_request, reason); !r)
-      std::cerr << "situate-server: the help request could not expire: " << r.error().str() << "\n";
+    if (const auto pending = dm->pending_help())
+      if (auto r = dm->expire_help(pending->id, reason); !r)
+        std::cerr << "situate-server: the help request could not expire: " << r.error().str() << "\n";
     poke = true;
   }
 
@@ -289,11 +287,8 @@ struct Application::Worker final : EventSink {
         places.emplace(item, app.domain_.robot.home);
       }
       const InputEvent& o = dm->current_order();
-      if (!o.order_id.empty() && !o.content.args.empty()) {
-        std::int64_t id = 0;
-        if (auto [p, ec] = std::from_chars(o.order_id.data(), o.order_id.data() + o.order_id.size(), id); ec == std::errc())
-          serving = OrderQueue::Order{id, o.content.args[0].str()};
-      }
+      if (const auto id = parse_id(o.order_id); id && !o.content.args.empty())
+        serving = OrderQueue::Order{*id, o.content.args[0].str()};
     }
     s["emergency_stop"] = app.estop_.load();
     if (app.metrics_) {
@@ -518,11 +513,9 @@ Outcome Application::accept_order(const std::string& item, const std::string& ro
 }
 
 bool Application::admit(const InputEvent& e) {
-  if (e.order_id.empty()) return true;  // an assistant's report, not an order
-  std::int64_t id = 0;
-  if (auto [p, ec] = std::from_chars(e.order_id.data(), e.order_id.data() + e.order_id.size(), id); ec != std::errc())
-    return true;
-  return orders_.admit(id);  // false: cancelled while it waited
+  const auto id = parse_id(e.order_id);
+  if (!id) return true;       // an assistant's report, not an order
+  return orders_.admit(*id);  // false: cancelled while it waited
 }
 
 Outcome Application::get_order(std::int64_t id) {

@@ -40,10 +40,6 @@ bool OrderQueue::admit(std::int64_t id) {
 
 json OrderQueue::place(std::int64_t id) const {
   std::lock_guard lk(mutex_);
-  return place_locked(id);
-}
-
-json OrderQueue::place_locked(std::int64_t id) const {
   std::vector<const Order*> line;
   if (serving_) line.push_back(&*serving_);
   for (const auto& q : waiting_) line.push_back(&q);

@@ -48,8 +48,6 @@ class OrderQueue {
   void clear();
 
  private:
-  nlohmann::json place_locked(std::int64_t id) const;
-
   const Domain& domain_;
   mutable std::mutex mutex_;
   std::deque<Order> waiting_;

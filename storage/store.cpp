@@ -64,13 +64,6 @@ json parse_column(const sqlite::Statement& s, int col) {
   return json::parse(s.text(col));
 }
 
-std::optional<std::int64_t> parse_id(const std::string& s) {
-  std::int64_t v = 0;
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || p != s.data() + s.size() || v <= 0) return std::nullopt;
-  return v;
-}
-
 // A batch's worth of events is one transaction: 256 keeps a commit well under a millisecond
 // of work on the writer connection while amortizing the WAL append.
 constexpr std::size_t kMaxBatch = 256;
@@ -211,6 +204,13 @@ json to_json(const OrderRecord& o) {
   return {{"id", o.id},         {"run_id", o.run_id},         {"item", o.item},
           {"status", o.status}, {"reason", o.reason},         {"created_ms", o.created_ms},
           {"updated_ms", o.updated_ms}, {"client_role", o.client_role}, {"client", o.client}};
+}
+
+std::optional<std::int64_t> parse_id(std::string_view s) {
+  std::int64_t v = 0;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || p != s.data() + s.size() || v <= 0) return std::nullopt;
+  return v;
 }
 
 json to_json(const HelpRecord& h) {

@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "inference/result.hpp"
@@ -135,6 +136,10 @@ nlohmann::json to_json(const CycleRecord& c);  // includes "trees" when present
 nlohmann::json to_json(const EventRecord& e);
 nlohmann::json to_json(const OrderRecord& o);
 nlohmann::json to_json(const HelpRecord& h);
+
+// A row's id as text (the API's path segments, an order id as InputEvent and OrderEvent carry
+// it): decimal digits, above 0; nullopt otherwise.
+std::optional<std::int64_t> parse_id(std::string_view s);
 
 class Store final : public EventSink {
  public:

@@ -230,19 +230,23 @@ std::optional<std::pair<const Arc*, Bindings>> DialogueManager::expected(const F
   return std::nullopt;
 }
 
+void DialogueManager::end_loss() {
+  lost_ = false;
+  cycles_ = 0;
+  attempts_ = 0;
+  plan_.clear();
+  plan_index_ = 0;
+  task_plan_ = false;
+  mode_ = Mode::kPerform;
+  status_ = DmStatus::kRunning;
+}
+
 bool DialogueManager::unwind(const Term& event, const std::string& why, std::size_t from) {
   for (std::size_t k = std::min(from, stack_.size() - 1) + 1; k-- > 0;) {
     auto met = expected(stack_[k], event);
     if (!met) continue;
     stack_.erase(stack_.begin() + static_cast<std::ptrdiff_t>(k) + 1, stack_.end());
-    lost_ = false;
-    cycles_ = 0;
-    attempts_ = 0;
-    plan_.clear();
-    plan_index_ = 0;
-    task_plan_ = false;
-    mode_ = Mode::kPerform;
-    status_ = DmStatus::kRunning;
+    end_loss();
     take_arc(stack_.back(), *met->first, std::move(met->second), event, why);
     return true;
   }
@@ -838,11 +842,7 @@ Result<bool> DialogueManager::expire_help(std::uint64_t id, const std::string& r
 
 Result<bool> DialogueManager::resolve_help(const Term& answer, const std::string& why) {
   help_.reset();
-  lost_ = false;
-  cycles_ = 0;
-  attempts_ = 0;
-  mode_ = Mode::kPerform;
-  status_ = DmStatus::kRunning;
+  end_loss();
   express(Emotion::kNeutral, 0.0, (why.empty() ? "help arrived: " : why + ": ") + answer.str());
   // The robot may have been restarted or moved while it was lost: it knows where it is.
   if (auto w = robot_.whereabouts()) {

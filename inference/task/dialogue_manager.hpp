@@ -166,6 +166,9 @@ class DialogueManager {
   // changed) when none expects it.
   bool unwind(const Term& event, const std::string& why, std::size_t from);
   Result<bool> resolve_help(const Term& answer, const std::string& why);
+  // The loss of ground is over, whatever was under way (cycles, a plan, retries): the task
+  // goes on.
+  void end_loss();
   void take_arc(Frame& f, const Arc& arc, Bindings b, const Term& event, const std::string& why);
   void enter(Frame& f, const Situation* s, std::string reason);
   void push_task(const TaskDef* t, Bindings args, std::string reason);

@@ -19,7 +19,6 @@ usage: busy_day_test.py BIN_DIR SOURCE_DIR [KIOSKS] [REQUESTS_PER_KIOSK]
 The figures (requests answered per second, orders ended per minute, time to serve, queue
 places) are printed for BENCHMARKS.md.
 """
-import json
 import os
 import signal
 import sqlite3
@@ -29,62 +28,33 @@ import tempfile
 import threading
 import time
 
-from harness import Checks, request, wait_for
+import sim_child_test as sc
+from harness import request, wait_for
 
-OPERATOR = "busy-day-operator-token"
+OPERATOR = sc.OPERATOR
 ITEMS = ["soda", "beer", "soup", "cereal", "biscuits"]
 PAPER_WORLD = {"shelf1": ["soup", "beer"], "shelf2": ["cereal"], "shelf3": ["soda", "biscuits"]}
 HELP_TIMEOUT_S = 2
-check = Checks()
+check = sc.check
 
 
 def kiosk_token(k):
     return "busy-day-kiosk-%02d-token" % k
 
 
-def alive(pid):
-    try:
-        os.kill(pid, 0)
-        return True
-    except ProcessLookupError:
-        return False
+class Server(sc.Server):
+    """The default server with a token per kiosk and help that expires after HELP_TIMEOUT_S."""
 
-
-class Server:
     def __init__(self, bin_dir, src, tmp, kiosks):
-        tokens = [{"token": OPERATOR, "role": "operator", "name": "op"}]
-        tokens += [{"token": kiosk_token(k), "role": "kiosk", "name": "kiosk-%d" % k} for k in range(kiosks)]
-        config = os.path.join(tmp, "config.json")
-        with open(config, "w") as f:
-            json.dump({"tokens": tokens, "step_delay_ms": 120, "help_timeout_s": HELP_TIMEOUT_S}, f)
-        env = dict(os.environ, CYCLONEDDS_URI="file://" + os.path.join(src, "deploy", "cyclonedds-loopback.xml"))
-        env.pop("SITUATE_OPERATOR_TOKEN", None)
-        env.pop("SITUATE_KIOSK_TOKEN", None)
-        self.db = os.path.join(tmp, "busy.db")
-        self.proc = subprocess.Popen([os.path.join(bin_dir, "situate-server"), "--config", config, "--port", "0",
-                                      "--db", self.db], cwd=src, env=env, stdout=subprocess.PIPE,
-                                     stderr=open(os.path.join(tmp, "server.err"), "w"), text=True)
-        line = self.proc.stdout.readline().strip()
-        check(line.startswith("listening on http://127.0.0.1:"), "the server listens (%r)" % line)
-        self.port = int(line.rsplit(":", 1)[1]) if line else 0
-
-    def get(self, path, token=OPERATOR):
-        try:
-            return request(self.port, "GET", path, token)
-        except OSError:
-            return 0, None
+        tokens = [{"token": kiosk_token(k), "role": "kiosk", "name": "kiosk-%d" % k} for k in range(kiosks)]
+        super().__init__(bin_dir, src, tmp, 120, tokens=tokens, help_timeout_s=HELP_TIMEOUT_S)
 
     def json(self, path):
         st, j = self.get(path)
         return j if st == 200 else {}
 
     def sim_pid(self):
-        st, h = self.get("/api/v1/health", token="")
-        return h["robot_detail"].get("sim_pid", 0) if st == 200 else 0
-
-    def pending_help(self):
-        h = self.json("/api/v1/help?status=pending").get("help") or []
-        return h[0] if h else None
+        return self.robot().get("sim_pid", 0)
 
 
 def requests_of(k, n):
@@ -240,7 +210,7 @@ def main():
                       len(final), len(delivered), len(final) - len(delivered), day_s, 60.0 * len(final) / day_s,
                       ", ".join("%.1f" % x for x in sorted(served)), places), flush=True)
         finally:
-            if frozen and alive(frozen):
+            if frozen and sc.alive(frozen):
                 os.kill(frozen, signal.SIGCONT)
             s.proc.send_signal(signal.SIGTERM)
             try:

@@ -131,6 +131,16 @@ def catalogue_ids(s):
     return d.get("name"), [c["id"] for c in d.get("catalogue", [])]
 
 
+def order_served(s, domain, item, settle_timeout):
+    """A kiosk orders `item`: accepted, delivered, and the robot settles back in its wait
+    situation; returns the state then."""
+    st, o = s.post("/api/v1/orders", {"item": item}, token=KIOSK)
+    check(st == 202, "%s: the kiosk's order for the %s is accepted (%d)" % (domain, item, st))
+    end = s.order_ended(o["id"], 90) if st == 202 else {}
+    check(end.get("status") == "delivered", "%s: the %s is delivered (%s; %s)" % (domain, item, end.get("status"), s.explain()))
+    return s.settled("wait", settle_timeout)
+
+
 def supermarket(s):
     name, cat = catalogue_ids(s)
     check(name == "supermarket" and cat == ["soda", "beer", "soup", "cereal", "biscuits"],
@@ -140,11 +150,7 @@ def supermarket(s):
                                                   {"item": "soup", "location": "shelf2"},
                                                   {"item": "biscuits", "location": "shelf3"}]})
     check(st == 202, "supermarket: the assistant's report is accepted (%d)" % st)
-    st, o = s.post("/api/v1/orders", {"item": "soda"}, token=KIOSK)
-    check(st == 202, "supermarket: the kiosk's order for soda is accepted (%d)" % st)
-    end = s.order_ended(o["id"], 90) if st == 202 else {}
-    check(end.get("status") == "delivered", "supermarket: the soda is delivered (%s; %s)" % (end.get("status"), s.explain()))
-    state = s.settled("wait", 30)
+    state = order_served(s, "supermarket", "soda", 30)
     check(state.get("status") == "waiting_for_input" and state["situation"]["situation"] == "wait",
           "supermarket: the robot waits for the next customer (%s)" % s.explain())
     check(state.get("cycles") == 2, "supermarket: the paper's two inference cycles (%r)" % state.get("cycles"))
@@ -192,11 +198,7 @@ def ward(s):
           "ward: GET /api/v1/domain gives the ward's catalogue (%r %r)" % (name, cat))
     st, o = s.post("/api/v1/orders", {"item": "gauze"}, token=KIOSK)
     check(st == 400, "ward: the ward's own stock is not in the catalogue (%d)" % st)
-    st, o = s.post("/api/v1/orders", {"item": "insulin"}, token=KIOSK)
-    check(st == 202, "ward: the kiosk's order for the insulin is accepted (%d)" % st)
-    end = s.order_ended(o["id"], 90) if st == 202 else {}
-    check(end.get("status") == "delivered", "ward: the insulin is delivered (%s; %s)" % (end.get("status"), s.explain()))
-    state = s.settled("wait", 60)
+    state = order_served(s, "ward", "insulin", 60)
     check(state.get("status") == "waiting_for_input" and state["situation"]["situation"] == "wait",
           "ward: the robot is back at the station waiting for the next order (%s)" % s.explain())
     check(state.get("robot", {}).get("at") == "station", "ward: the robot is at the station (%r)" % state.get("robot"))

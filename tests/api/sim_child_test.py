@@ -44,17 +44,21 @@ def alive(pid):
 
 
 class Server:
-    def __init__(self, bin_dir, src, tmp, step_delay_ms):
+    """The default situate-server (its child simulator over DDS) on a free port; `tokens` beyond
+    the operator's (default: one kiosk) and further configuration keys may be given."""
+
+    def __init__(self, bin_dir, src, tmp, step_delay_ms, tokens=None, **config_keys):
         config = os.path.join(tmp, "config.json")
+        self.db = os.path.join(tmp, "situate.db")
         with open(config, "w") as f:
-            json.dump({"tokens": [{"token": OPERATOR, "role": "operator", "name": "op"},
-                                  {"token": KIOSK, "role": "kiosk", "name": "kiosk-1"}],
-                       "step_delay_ms": step_delay_ms}, f)
+            json.dump(dict({"tokens": [{"token": OPERATOR, "role": "operator", "name": "op"}] +
+                            (tokens or [{"token": KIOSK, "role": "kiosk", "name": "kiosk-1"}]),
+                            "step_delay_ms": step_delay_ms}, **config_keys), f)
         env = dict(os.environ, CYCLONEDDS_URI="file://" + os.path.join(src, "deploy", "cyclonedds-loopback.xml"))
         env.pop("SITUATE_OPERATOR_TOKEN", None)
         env.pop("SITUATE_KIOSK_TOKEN", None)
         self.proc = subprocess.Popen([os.path.join(bin_dir, "situate-server"), "--config", config, "--port", "0",
-                                      "--db", os.path.join(tmp, "situate.db")],
+                                      "--db", self.db],
                                      cwd=src, env=env, stdout=subprocess.PIPE, stderr=open(os.path.join(tmp, "server.err"), "w"),
                                      text=True)
         line = self.proc.stdout.readline().strip()

@@ -23,6 +23,16 @@ std::vector<std::string> strings(std::initializer_list<const char*> l) {
   return {l.begin(), l.end()};
 }
 
+// The situations of one nurse's order served: the item taken to its room and handed over, the
+// ward tidied, the robot back at the station.
+std::vector<std::string> one_delivery() {
+  return strings({"serve/wait", "serve/deliver", "deliver_item/locate", "deliver_item/go",
+                  "deliver_item/look", "deliver_item/take", "deliver_item/carry",
+                  "deliver_item/announce", "deliver_item/check", "deliver_item/hand",
+                  "deliver_item/delivered", "serve/finish", "serve/hand_in", "serve/tidy",
+                  "serve/back", "serve/wait"});
+}
+
 // What happened, for failure messages: situations, cycles with their plans, the robot's commands.
 std::string trace(const testing::DomainRun& run) {
   std::string out;
@@ -73,12 +83,7 @@ TEST_F(WardRun, TheSwappedParcelsAreFoundAndBothDelivered) {
   // The plan runs up to the insulin seen in room102; there the task takes over again (take,
   // carry, announce, check, hand), then plans on demand for what it still holds and what is
   // still astray (nothing), and goes back to the station.
-  EXPECT_EQ(testing::situations(run.sink),
-            strings({"serve/wait", "serve/deliver", "deliver_item/locate", "deliver_item/go",
-                     "deliver_item/look", "deliver_item/take", "deliver_item/carry",
-                     "deliver_item/announce", "deliver_item/check", "deliver_item/hand",
-                     "deliver_item/delivered", "serve/finish", "serve/hand_in", "serve/tidy",
-                     "serve/back", "serve/wait"}));
+  EXPECT_EQ(testing::situations(run.sink), one_delivery());
   EXPECT_EQ(testing::emotions(run.sink), strings({"surprise", "sad", "happy", "happy"}));
   const auto orders = run.sink.all<OrderEvent>();
   ASSERT_EQ(orders.size(), 2u);
@@ -175,12 +180,7 @@ TEST(WardDischarged, WhatIsForAPatientWhoHasLeftGoesBackToTheStation) {
   EXPECT_EQ(testing::goals(cycles[0].result.decision),
             strings({"deliver(antibiotics,room102)", "return_to_station(ointment)",
                      "deliver(insulin,room101)"}));
-  EXPECT_EQ(testing::situations(run.sink),
-            strings({"serve/wait", "serve/deliver", "deliver_item/locate", "deliver_item/go",
-                     "deliver_item/look", "deliver_item/take", "deliver_item/carry",
-                     "deliver_item/announce", "deliver_item/check", "deliver_item/hand",
-                     "deliver_item/delivered", "serve/finish", "serve/hand_in", "serve/tidy",
-                     "serve/back", "serve/wait"}));
+  EXPECT_EQ(testing::situations(run.sink), one_delivery());
   EXPECT_EQ(run.world.contents("room101"), strings({"insulin"}));
   EXPECT_EQ(run.world.contents("room102"), strings({"antibiotics"}));
   EXPECT_EQ(run.world.contents("room103"), strings({}));
