@@ -4,6 +4,8 @@
 #include <chrono>
 #include <limits>
 
+#include "inference/stock.hpp"
+
 namespace situate {
 
 namespace {
@@ -47,7 +49,7 @@ std::string object_of(const Domain& d, const Term& goal) {
 }
 
 FactBase decision_facts(const Domain& domain, const WorldState& state, const DiagnosisResult& dx) {
-  FactBase kb = domain.static_facts();
+  FactBase kb = static_facts(domain, state);
   for (const auto& f : state.retracted) kb.erase(f);
   for (const auto& f : state.facts) kb.add(f);
   // The actions the hypothesis explains; where items are, one picture for the rules and for

@@ -10,6 +10,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "inference/stock.hpp"
+
 namespace situate {
 
 namespace {
@@ -81,7 +83,7 @@ class DiagnosisSearch {
   DiagnosisSearch(const Domain& d, const WorldState& s, DiagnosisResult& out)
       : domain_(d), spec_(d.diagnosis), state_(s), out_(out) {
     ctx_var_ = context_variable(spec_);
-    kb_ = d.static_facts();
+    kb_ = static_facts(d, s);  // with the state's further units (soda.2)
     for (const auto& f : s.facts) kb_.add(f);
     for (const auto& h : spec_.heuristics) out_.heuristic_names.push_back(h.name);
     segments_ = spec_.visit.has_value() && !spec_.contexts.empty();

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "inference/unit.hpp"
+
 namespace situate {
 
 namespace {
@@ -13,7 +15,11 @@ const T* find_by_id(const std::vector<T>& v, std::string_view id) {
 }  // namespace
 
 const Location* Domain::location(std::string_view id) const { return find_by_id(locations, id); }
-const Item* Domain::item(std::string_view id) const { return find_by_id(items, id); }
+const Item* Domain::item(std::string_view id) const {
+  if (const Item* i = find_by_id(items, id)) return i;
+  const std::string_view product = product_of(id);
+  return product == id ? nullptr : find_by_id(items, product);
+}
 const SkillSpec* Domain::skill(std::string_view n) const {
   for (const auto& s : skills)
     if (s.name == n) return &s;

@@ -174,6 +174,7 @@ struct Domain {
   PlanningSpec planning;
 
   const Location* location(std::string_view id) const;
+  // The item, or the product a unit of it names (soda.2: soda; inference/unit.hpp).
   const Item* item(std::string_view id) const;
   bool in_catalogue(std::string_view item) const;
   const Category* category(std::string_view id) const;

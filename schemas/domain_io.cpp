@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "inference/unit.hpp"
 #include "schemas/json_io.hpp"
 
 namespace situate {
@@ -193,6 +194,9 @@ class DomainReader {
     for (std::size_t i = 0; i < list.size(); ++i) {
       Item item;
       item.id = list[i].at("id").get<std::string>();
+      if (has_unit_suffix(item.id))
+        fail(p / i / "id", "an item id may not end in '.' and digits ('" + item.id +
+                               "'): that names a unit of a product (soda.2)");
       add_id(items_, item.id, i, p, "item");
       item.category = list[i].at("category").get<std::string>();
       require_known(categories_, item.category, p / i / "category", "category");

@@ -4,6 +4,7 @@
 #include <string_view>
 #include <utility>
 
+#include "inference/unit.hpp"
 #include "schemas/json_io.hpp"
 
 namespace situate {
@@ -53,10 +54,12 @@ class StateReader {
     std::vector<std::string> out;
     if (!j.contains(key)) return out;
     const json& list = j[key];
+    UnitNamer units;
     for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string pointer = pointer_join(pointer_join("", key), i);
       auto item = list[i].get<std::string>();
-      require_item(item, pointer_join(pointer_join("", key), i));
-      out.push_back(std::move(item));
+      require_item(item, pointer);
+      out.push_back(unit(units, item, pointer));
     }
     return out;
   }
@@ -67,10 +70,9 @@ class StateReader {
     if (!known) fail(pointer, "unknown location '" + id + "' in domain '" + domain_.name + "'");
   }
 
+  // An item of the domain, or a unit of one (soda.2).
   void require_item(const std::string& id, const std::string& pointer) const {
-    const bool known = std::any_of(domain_.items.begin(), domain_.items.end(),
-                                   [&](const Item& i) { return i.id == id; });
-    if (!known) fail(pointer, "unknown item '" + id + "' in domain '" + domain_.name + "'");
+    if (!domain_.item(id)) fail(pointer, "unknown item '" + id + "' in domain '" + domain_.name + "'");
   }
 
   Term fact(const json& j, const std::string& pointer) const {
@@ -82,28 +84,42 @@ class StateReader {
 
   void read_holding(const json& holding, WorldState& s) const {
     const auto& arms = domain_.robot.arms;
+    UnitNamer units;  // two arms holding "soda" hold two sodas
     for (const auto& [arm, value] : holding.items()) {
       const std::string pointer = pointer_join("/robot/holding", arm);
       if (std::find(arms.begin(), arms.end(), arm) == arms.end()) {
         fail(pointer, "the robot has no arm '" + arm + "'");
       }
-      auto item = value.get<std::string>();
+      const auto item = value.get<std::string>();
       require_item(item, pointer);
-      for (const auto& [other, held] : s.holding) {
-        if (held == item) fail(pointer, "'" + item + "' is already held by arm '" + other + "'");
-      }
-      s.holding[arm] = std::move(item);
+      std::string u = units.name(item);
+      for (const auto& [other, held] : s.holding)
+        if (u.empty() && held == item) fail(pointer, "'" + item + "' is already held by arm '" + other + "'");
+      s.holding[arm] = std::move(u);
     }
   }
 
+  std::string unit(UnitNamer& units, const std::string& id, const std::string& pointer) const {
+    std::string u = units.name(id);
+    if (u.empty()) fail(pointer, "the unit '" + id + "' is named twice in this list");
+    return u;
+  }
+
+  // Placements; one with a count of n places n units of its product (inference/unit.hpp).
   std::vector<Placement> placements(const json& list, const std::string& base) const {
     std::vector<Placement> out;
+    UnitNamer units;
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string p = pointer_join(base, i);
-      Placement pl{list[i].at("item").get<std::string>(), list[i].at("at").get<std::string>()};
-      require_item(pl.item, pointer_join(p, "item"));
-      require_location(pl.location, pointer_join(p, "at"));
-      out.push_back(std::move(pl));
+      const std::string item = list[i].at("item").get<std::string>();
+      const std::string at = list[i].at("at").get<std::string>();
+      require_item(item, pointer_join(p, "item"));
+      require_location(at, pointer_join(p, "at"));
+      const int count = list[i].value("count", 1);
+      if (count > 1 && product_of(item) != item)
+        fail(pointer_join(p, "count"), "a count is for a product ('" + std::string(product_of(item)) +
+                                           "'), not for its unit '" + item + "'");
+      for (int k = 0; k < count; ++k) out.push_back({unit(units, item, pointer_join(p, "item")), at});
     }
     return out;
   }
@@ -120,12 +136,13 @@ class StateReader {
         require_location(*obs.at, pointer_join(p, "at"));
       }
       const json& seen = list[i].at("seen");
+      UnitNamer units;
       for (std::size_t k = 0; k < seen.size(); ++k) {
         const std::string sp = pointer_join(pointer_join(p, "seen"), k);
         if (items_seen) {
           auto item = seen[k].get<std::string>();
           require_item(item, sp);
-          obs.seen.emplace_back(std::move(item));
+          obs.seen.emplace_back(unit(units, item, sp));
         } else {
           obs.seen.push_back(fact(seen[k], sp));
         }

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <utility>
 
+#include "inference/stock.hpp"
 #include "inference/task/dialogue_manager.hpp"
 #include "robot/interpretation.hpp"
 #include "robot/sim/world.hpp"
@@ -264,6 +265,7 @@ struct Application::Worker final : EventSink {
       } else if (auto truth = app.settings_.outside_control ? app.settings_.outside_control->truth() : std::nullopt) {
         w["true"] = std::move(*truth);  // a simulator over DDS tells its truth
         if (auto facts = app.settings_.outside_control->truth_facts()) w["true_facts"] = true_facts(*facts);
+        if (auto handed = app.settings_.outside_control->truth_handed_over()) w["handed_over"] = std::move(*handed);
         w["robot_at"] = st.robot_at;
         w["holding"] = s["robot"]["holding"];
       } else {
@@ -277,15 +279,10 @@ struct Application::Worker final : EventSink {
     std::optional<OrderQueue::Order> serving;
     if (dm) {
       const WorldState& st = dm->state();
-      for (const auto& p : st.beliefs.empty() ? st.report : st.beliefs) {
-        if (app.domain_.is_handover(p.location)) continue;
-        ++units[p.item];
-        places.emplace(p.item, p.location);
-      }
-      for (const auto& [arm, item] : st.holding) {
-        ++units[item];
-        places.emplace(item, app.domain_.robot.home);
-      }
+      units = units_in_stock(app.domain_, st);
+      for (const auto& p : st.beliefs.empty() ? st.report : st.beliefs)
+        if (!app.domain_.is_handover(p.location)) places.emplace(product_of(p.item), p.location);
+      for (const auto& [arm, item] : st.holding) places.emplace(product_of(item), app.domain_.robot.home);
       const InputEvent& o = dm->current_order();
       if (const auto id = parse_id(o.order_id); id && !o.content.args.empty())
         serving = OrderQueue::Order{*id, o.content.args[0].str()};
@@ -592,17 +589,19 @@ Believed believed(const std::shared_ptr<const std::string>& state, const Domain&
   if (!state) return out;
   const json s = json::parse(*state, nullptr, false);
   if (!s.is_object()) return out;
+  // In products: the beliefs name units (soda.2), people ask about sodas.
   const auto may = [&](const json& item) {
-    return item.is_string() && (everything || domain.in_catalogue(item.get<std::string>()));
+    return item.is_string() && (everything || domain.in_catalogue(product_of(item.get<std::string>())));
   };
+  const auto product = [](const json& item) { return std::string(product_of(item.get<std::string>())); };
   if (const auto b = s.find("beliefs"); b != s.end() && b->is_array())
     for (const auto& p : *b)
       if (p.is_object() && may(p.value("item", json())) && p.value("at", json()).is_string())
-        out.where.push_back({p["item"].get<std::string>(), p["at"].get<std::string>()});
+        out.where.push_back({product(p["item"]), p["at"].get<std::string>()});
   if (const auto r = s.find("robot"); r != s.end() && r->is_object())
     if (const auto h = r->find("holding"); h != r->end() && h->is_object())
       for (const auto& [arm, item] : h->items())
-        if (may(item)) out.holding[arm] = item.get<std::string>();
+        if (may(item)) out.holding[arm] = product(item);
   return out;
 }
 

@@ -51,6 +51,8 @@ class OutsideRobot {
   // The simulator's true facts (every one, the domain's static ones included); nullopt for a
   // real robot. Worker thread.
   virtual std::optional<std::vector<Term>> truth_facts() { return std::nullopt; }
+  // What the simulator handed over at a hand-over place, {item: units}; nullopt for a real robot.
+  virtual std::optional<nlohmann::json> truth_handed_over() { return std::nullopt; }
   // For /api/v1/health: the kind of robot and, for a child simulator, its pid and restarts.
   virtual nlohmann::json info() const = 0;
   // The operator's reset to the world file `path`: a simulator starts again on it (this

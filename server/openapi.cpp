@@ -390,10 +390,11 @@ constexpr const char* kOpenApi = R"openapi({
         "type": "object", "required": ["believed", "observed"],
         "properties": {
           "world": { "type": "string" },
-          "believed": { "type": "array", "items": { "$ref": "#/components/schemas/Belief" } },
+          "believed": { "description": "Where the robot believes each unit is (soda, soda.2, ...)", "type": "array", "items": { "$ref": "#/components/schemas/Belief" } },
           "holding": { "type": "object", "additionalProperties": { "type": "string" } },
           "observed": { "type": "array", "items": { "type": "object" } },
-          "true": { "type": "object", "nullable": true, "additionalProperties": { "type": "array", "items": { "type": "string" } } },
+          "true": { "description": "The simulated world's contents, place -> products, once per unit (simulated robot only)", "type": "object", "nullable": true, "additionalProperties": { "type": "array", "items": { "type": "string" } } },
+          "handed_over": { "description": "What the simulated robot released at a hand-over place: product -> units that left the world", "type": "object", "additionalProperties": { "type": "integer", "minimum": 0 } },
           "believed_facts": { "description": "What the robot knows besides where items are, as ground terms (puddle(door))", "type": "array", "items": { "type": "string" } },
           "true_facts": { "description": "The simulated world's facts besides the domain's static ones (simulated robot only)", "type": "array", "items": { "type": "string" } },
           "robot_at": { "type": "string" }

@@ -96,6 +96,13 @@ class DdsOutsideRobot final : public OutsideRobot {
     if (j.is_discarded() || !j.is_object()) return std::nullopt;
     return j;
   }
+  std::optional<nlohmann::json> truth_handed_over() override {
+    auto text = robot_.sim_truth_handed_over();
+    if (!text) return std::nullopt;
+    auto j = nlohmann::json::parse(*text, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return std::nullopt;
+    return j;
+  }
   std::optional<std::vector<Term>> truth_facts() override {
     auto text = robot_.sim_truth_facts();
     if (!text) return std::nullopt;

@@ -5,6 +5,7 @@
 
 #include "inference/planning.hpp"
 #include "inference/primitive_effects.hpp"
+#include "inference/stock.hpp"
 
 namespace situate {
 
@@ -21,11 +22,12 @@ std::string to_string(DmStatus s) {
 
 namespace {
 
-// i_will_bring_you(soda) -> "i will bring you soda".
-std::string speech(const Term& t) {
-  std::string out = t.functor;
+// i_will_bring_you(soda) -> "i will bring you soda"; a unit is said as its product
+// (i_will_bring_you(soda.2): "i will bring you soda").
+std::string speech(const Domain& domain, const Term& t) {
+  std::string out(t.is_atom() && domain.item(t.functor) ? product_of(t.functor) : std::string_view(t.functor));
   std::replace(out.begin(), out.end(), '_', ' ');
-  for (const auto& a : t.args) out += " " + speech(a);
+  for (const auto& a : t.args) out += " " + speech(domain, a);
   return out;
 }
 
@@ -118,7 +120,7 @@ void DialogueManager::perform() {
         return;
       }
       order_ = r.event;
-      conclude(Outcome{FailureKind::kNone, r.event.content, ""});
+      conclude(Outcome{FailureKind::kNone, heard_as_units(r.event.content), ""});
       return;
     }
     case SituationKind::kEmbedded: {
@@ -327,7 +329,7 @@ void DialogueManager::do_action(const Term& a, Frame& f) {
   if (!a.is_ground()) return fail("unbound variable in the action '" + a.str() + "'");
   const auto arg = [&](std::size_t i) { return a.args[i].str(); };
   if (a.functor == "say") {
-    robot_event(a, robot_.say(speech(a.args[0])));
+    robot_event(a, robot_.say(speech(domain_, a.args[0])));
   } else if (a.functor == "request") {
     if (std::find(state_.requests.begin(), state_.requests.end(), arg(0)) == state_.requests.end())
       state_.requests.push_back(arg(0));
@@ -338,11 +340,14 @@ void DialogueManager::do_action(const Term& a, Frame& f) {
       reason_ = "ignored " + a.str() + ": unknown item or location";
       return;
     }
+    // A product reported at a place is one of its units: the one believed there, else one
+    // believed nowhere, else one moved from elsewhere (name_seen); soda.2 is that unit.
+    const std::string unit = placed_unit(arg(0), arg(1), Term());
     if (a.functor == "report") {
-      std::erase_if(state_.report, [&](const Placement& p) { return p.item == arg(0); });
-      state_.report.push_back({arg(0), arg(1)});
+      std::erase_if(state_.report, [&](const Placement& p) { return p.item == unit; });
+      state_.report.push_back({unit, arg(1)});
     }
-    set_belief(arg(0), arg(1));
+    set_belief(unit, arg(1));
   }
 }
 
@@ -412,7 +417,7 @@ DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Ter
   const Term event = usual_skill_event(*usual, skill, state_.robot_at);
   switch (*usual) {
     case UsualSkill::kSay: {
-      const RobotResult r = robot_.say(speech(skill.args[0]));
+      const RobotResult r = robot_.say(speech(domain_, skill.args[0]));
       robot_event(shown, r);
       return r.ok() ? Outcome{FailureKind::kNone, event, ""} : failure(r);
     }
@@ -426,10 +431,13 @@ DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Ter
       return Outcome{FailureKind::kNone, event, ""};
     }
     case UsualSkill::kPerceive: {
-      SearchResult r = robot_.search(arg);
+      // The robot sees products (three sodas); the beliefs are about units (name_seen).
+      SearchResult r = robot_.search(std::string(product_of(arg)));
       robot_event(shown, r);
-      observe(state_.robot_at, r.seen, r.facts);
-      if (r.ok() && !arg.empty() && std::find(r.seen.begin(), r.seen.end(), arg) == r.seen.end()) {
+      const std::vector<std::string> seen =
+          name_seen(domain_, state_, state_.robot_at, r.seen, arg.empty() ? std::vector<std::string>{} : std::vector{arg});
+      observe(state_.robot_at, seen, r.facts);
+      if (r.ok() && !arg.empty() && std::find(seen.begin(), seen.end(), arg) == seen.end()) {
         r.failure = FailureKind::kNotFound;
         r.detail = arg + " is not seen at " + state_.robot_at;
       }
@@ -437,7 +445,7 @@ DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Ter
       return Outcome{FailureKind::kNone, event, ""};
     }
     case UsualSkill::kGrasp: {
-      const RobotResult r = robot_.grasp(arg);
+      const RobotResult r = robot_.grasp(std::string(product_of(arg)));
       robot_event(shown, r);
       if (!r.ok()) return failure(r);
       std::string arm = r.arm;
@@ -454,7 +462,7 @@ DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Ter
       return Outcome{FailureKind::kNone, event, ""};
     }
     case UsualSkill::kRelease: {
-      const RobotResult r = robot_.release(arg);
+      const RobotResult r = robot_.release(std::string(product_of(arg)));
       robot_event(shown, r);
       if (!r.ok()) return failure(r);
       std::erase_if(state_.holding, [&](const auto& kv) { return kv.second == arg; });
@@ -628,6 +636,72 @@ void DialogueManager::erase_belief(const std::string& item) {
   std::erase_if(state_.beliefs, [&](const Placement& p) { return p.item == item; });
 }
 
+// Whether the arms hold nothing but what `command` is about.
+bool DialogueManager::holds_only(const Term& command) const {
+  return std::all_of(state_.holding.begin(), state_.holding.end(), [&](const auto& kv) {
+    return std::any_of(command.args.begin(), command.args.end(), [&](const Term& a) { return a.str() == kv.second; });
+  });
+}
+
+// The cycle's plan is done and may have done what the task expected after the situation where
+// the ground was lost (found the soda, took it and carried it to the customer while it put a
+// misplaced one back): the task catches up through the plan's events in order, each meeting
+// the expectation of the situation it has reached, until one is final. False when none met the
+// lost situation's.
+bool DialogueManager::catch_up(Frame& f) {
+  const std::vector<Term> events = std::exchange(plan_events_, {});
+  bool caught = false;
+  for (const Term& e : events) {
+    if (f.at->kind == SituationKind::kFinal) break;
+    if (!try_arcs(f, e, e.str())) continue;
+    caught = true;
+    if (status_ == DmStatus::kError) break;
+  }
+  return caught;
+}
+
+// A request for a product is for the unit that will serve it (serving_unit).
+Term DialogueManager::heard_as_units(Term heard) const {
+  if (heard.functor == "request" && heard.arity() == 1 && heard.args[0].is_atom() &&
+      domain_.item(heard.args[0].functor) && unit_index(heard.args[0].functor) == 1)
+    heard.args[0] = Term(serving_unit(domain_, state_, heard.args[0].functor));
+  return heard;
+}
+
+// What the robot says its arms hold, in units: an arm still holding the product it held keeps
+// its unit; another is named as if seen where the robot is.
+std::map<std::string, std::string> DialogueManager::held_units(const std::map<std::string, std::string>& reported) const {
+  std::map<std::string, std::string> out;
+  std::vector<std::string> arms, products;
+  for (const auto& [arm, product] : reported) {
+    const auto it = state_.holding.find(arm);
+    if (it != state_.holding.end() && product_of(it->second) == product_of(product)) {
+      out[arm] = it->second;
+    } else if (domain_.item(product)) {
+      arms.push_back(arm);
+      products.push_back(product);
+    } else {
+      out[arm] = product;
+    }
+  }
+  WorldState rest = state_;
+  rest.holding = out;
+  const std::vector<std::string> units = name_seen(domain_, rest, state_.robot_at, products);
+  for (std::size_t i = 0; i < arms.size(); ++i) out[arms[i]] = units[i];
+  return out;
+}
+
+// The unit a person means who says `item` is at `location`: a unit they name (soda.2); the
+// one a pending question where(U) asked about; else as if seen there (name_seen: the one
+// believed there, else one believed nowhere, else one from elsewhere).
+std::string DialogueManager::placed_unit(const std::string& item, const std::string& location,
+                                         const Term& question) const {
+  if (unit_index(item) > 1) return item;
+  if (question.functor == "where" && question.arity() == 1 && product_of(question.args[0].str()) == item)
+    return question.args[0].str();
+  return name_seen(domain_, state_, location, {item}).front();
+}
+
 void DialogueManager::know(const Term& fact) {
   std::erase(state_.retracted, fact);
   if (!static_facts_.contains(fact) && std::find(state_.facts.begin(), state_.facts.end(), fact) == state_.facts.end())
@@ -661,7 +735,7 @@ void DialogueManager::apply_known_effects(const PrimitiveSchema& prim, const Bin
 }
 
 FactBase DialogueManager::knowledge() const {
-  FactBase kb = static_facts_;
+  FactBase kb = static_facts(domain_, state_);
   for (const auto& f : state_.retracted) kb.erase(f);
   for (const auto& f : state_.facts) kb.add(f);
   for (const auto& p : state_.beliefs) kb.add(Term("believed_at", {Term(p.item), Term(p.location)}));
@@ -679,7 +753,7 @@ void DialogueManager::lose_ground(const Outcome& o) {
   if (f.at->kind == SituationKind::kListening) {
     // Something heard that no expectation is about: say so and keep listening.
     express(emotion_for(Moment::kNoExpectationMet), 0.4, "no expectation in " + where + " is about " + o.event.str());
-    robot_event(Term("say", {Term("i_did_not_understand")}), robot_.say("i did not understand " + speech(o.event)));
+    robot_event(Term("say", {Term("i_did_not_understand")}), robot_.say("i did not understand " + speech(domain_, o.event)));
     reason_ = "nothing expected " + o.event.str() + " in " + where + ": still listening";
     if (!order_.order_id.empty()) sink_.on_order({order_.order_id, order_.content, "failed", reason_});
     order_ = {};
@@ -723,6 +797,7 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
     decided_ = r.decision.chosen;
     plan_ = r.planning.plan.steps;
     plan_index_ = 0;
+    plan_events_.clear();
     task_plan_ = false;
     mode_ = Mode::kPlan;
     attempts_ = 0;
@@ -744,6 +819,7 @@ void DialogueManager::plan_step() {
       task_plan_ = false;
       return conclude(Outcome{FailureKind::kNone, achieved_, ""});
     }
+    if (catch_up(f)) return;
     return enter(f, f.at,
                  "the plan of inference cycle " + std::to_string(cycles_) +
                      " is done but the expectations are not met yet: " + f.at->id + " again");
@@ -760,10 +836,12 @@ void DialogueManager::plan_step() {
     if (prim->skill.functor == "perceive" && !cmd.args.empty())
       express(emotion_for(Moment::kWorldAsHypothesized), 0.5,
               "the world is as hypothesized: " + cmd.args[0].str() + " is at " + state_.robot_at);
-    // The lost situation's own command succeeding may meet its expectations again.
-    if (!task_plan_ && lost_ && f.at->command && cmd == substitute(*f.at->command, f.vars) &&
+    // The lost situation's own command succeeding may meet its expectations again, unless the
+    // plan is still carrying something else (a rearrangement half done): then it goes on.
+    if (!task_plan_ && lost_ && f.at->command && cmd == substitute(*f.at->command, f.vars) && holds_only(cmd) &&
         try_arcs(f, o.event, o.event.str()))
       return;
+    if (!task_plan_) plan_events_.push_back(o.event);
     ++plan_index_;
     reason_ = "executing the plan: step " + std::to_string(plan_index_) + " of " + std::to_string(plan_.size()) +
               " done (" + cmd.str() + ")";
@@ -815,7 +893,7 @@ void DialogueManager::ask_help(const std::string& reason, std::optional<Term> as
     if (domain_.item(arg.str())) question = Term("where", {arg});
   }
   help_ = HelpRequest{next_help_id_++, f.task->id, f.at->id, question, reason};
-  robot_event(Term("say", {question}), robot_.say("please help me: " + speech(question)));
+  robot_event(Term("say", {question}), robot_.say("please help me: " + speech(domain_, question)));
   sink_.on_help({*help_, false, Term()});
   plan_.clear();
   plan_index_ = 0;
@@ -841,13 +919,14 @@ Result<bool> DialogueManager::expire_help(std::uint64_t id, const std::string& r
 }
 
 Result<bool> DialogueManager::resolve_help(const Term& answer, const std::string& why) {
+  const Term question = help_ ? help_->question : Term();
   help_.reset();
   end_loss();
   express(Emotion::kNeutral, 0.0, (why.empty() ? "help arrived: " : why + ": ") + answer.str());
   // The robot may have been restarted or moved while it was lost: it knows where it is.
   if (auto w = robot_.whereabouts()) {
     if (domain_.location(w->at)) state_.robot_at = w->at;
-    state_.holding = std::move(w->holding);
+    state_.holding = held_units(w->holding);
   }
   const std::optional<Interrupted> interrupted = std::exchange(interrupted_, std::nullopt);
   if (interrupted && interrupted->in_plan && answer != Term("give_up")) {
@@ -874,7 +953,7 @@ Result<bool> DialogueManager::resolve_help(const Term& answer, const std::string
   }
   if (answer.functor == "at" && answer.arity() == 2 && domain_.item(answer.args[0].str()) &&
       domain_.location(answer.args[1].str()))
-    set_belief(answer.args[0].str(), answer.args[1].str());
+    set_belief(placed_unit(answer.args[0].str(), answer.args[1].str(), question), answer.args[1].str());
   else
     state_.facts.push_back(answer);
   Frame& f = stack_.back();

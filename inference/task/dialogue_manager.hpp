@@ -190,6 +190,12 @@ class DialogueManager {
   std::vector<Term> known_facts() const;  // the domain's static facts and the state's, as they are now
   void set_belief(const std::string& item, const std::string& location);
   void erase_belief(const std::string& item);
+  // Units (inference/stock.hpp): what people say and the robot reports names products.
+  Term heard_as_units(Term heard) const;
+  bool holds_only(const Term& command) const;
+  bool catch_up(Frame& f);
+  std::map<std::string, std::string> held_units(const std::map<std::string, std::string>& reported) const;
+  std::string placed_unit(const std::string& item, const std::string& location, const Term& question) const;
   FactBase knowledge() const;
   std::optional<std::string> believed(const std::string& item) const;
   void robot_event(const Term& command, const RobotResult& r);
@@ -218,6 +224,7 @@ class DialogueManager {
   int total_cycles_ = 0;
   std::vector<PlanStep> plan_;
   std::size_t plan_index_ = 0;
+  std::vector<Term> plan_events_;  // what the steps of the cycle's plan done so far gave
   bool task_plan_ = false;  // the plan belongs to a plan or infer command, not to a cycle
   Term achieved_;           // what the task plan's command produces once the plan is done
   // On demand: the last diagnosis accepted (what decide reads) and the last decision (what a

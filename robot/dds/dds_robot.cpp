@@ -130,7 +130,7 @@ struct DdsRobot::Impl {
   Reader<situate_wire_RobotStatus> status_reader;
   Topic<situate_wire_SimTruth> truth_topic;
   Reader<situate_wire_SimTruth> truth_reader;
-  std::optional<std::string> truth, truth_facts;
+  std::optional<std::string> truth, truth_facts, truth_handed_over;
   Topic<situate_wire_SafetyCommand> safety_topic;
   Writer<situate_wire_SafetyCommand> safety_writer;
   std::mutex safety_mu;
@@ -484,6 +484,7 @@ void take_truth(Impl& impl) {
   impl.truth_reader.take_each([&](const situate_wire_SimTruth& t) {
     impl.truth = from_wire(t.contents_json);
     impl.truth_facts = from_wire(t.facts_json);
+    impl.truth_handed_over = from_wire(t.handed_over_json);
   });
 }
 }  // namespace
@@ -496,6 +497,11 @@ std::optional<std::string> DdsRobot::sim_truth() {
 std::optional<std::string> DdsRobot::sim_truth_facts() {
   take_truth(*impl_);
   return impl_->truth_facts;
+}
+
+std::optional<std::string> DdsRobot::sim_truth_handed_over() {
+  take_truth(*impl_);
+  return impl_->truth_handed_over;
 }
 
 bool DdsRobot::wait_for_robot(milliseconds timeout) {

@@ -120,6 +120,8 @@ class DdsRobot : public RobotPort {
   // The same publication's true facts (a JSON array of term strings, every true fact besides
   // items at places and the robot's place and arms; see SimTruth in schemas/robot.idl).
   std::optional<std::string> sim_truth_facts();
+  // And what has left the world at a hand-over place (a JSON object {item: units}).
+  std::optional<std::string> sim_truth_handed_over();
   // Blocks until the robot is alive and every command topic is matched both ways, or timeout.
   bool wait_for_robot(std::chrono::milliseconds timeout);
   const DdsRobotOptions& options() const { return options_; }

@@ -174,7 +174,8 @@ class Simulator {
     for (const auto& f : world_.facts()) facts.push_back(f.str());
     // dump_text: a fact may hold an argument a commander sent, in bytes that are not UTF-8.
     const std::string text = dump_text(contents), facts_text = dump_text(facts);
-    situate_wire_SimTruth t{wire_str(name_), wire_str(text), wire_str(facts_text)};
+    const std::string handed_text = dump_text(nlohmann::json(world_.handed_over()));
+    situate_wire_SimTruth t{wire_str(name_), wire_str(text), wire_str(facts_text), wire_str(handed_text)};
     dds_.truth.write(t);
   }
 

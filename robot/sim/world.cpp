@@ -5,6 +5,7 @@
 #include <set>
 
 #include "inference/primitive_effects.hpp"
+#include "inference/unit.hpp"
 #include "schemas/json_io.hpp"
 
 namespace situate::sim {
@@ -39,7 +40,6 @@ Result<WorldSpec> parse_world(const json& j, const Domain& domain, const std::st
     w.robot_at = r["at"].get<std::string>();
     if (!domain.location(w.robot_at)) return fault("/robot/at", "unknown location '" + w.robot_at + "'");
   }
-  std::map<std::string, std::string> where;
   if (j.contains("contents")) {
     const json& c = j["contents"];
     if (!c.is_object()) return fault("/contents", "contents map locations to lists of items");
@@ -49,27 +49,43 @@ Result<WorldSpec> parse_world(const json& j, const Domain& domain, const std::st
       if (!items.is_array()) return fault(p, "a list of item ids");
       auto& list = w.contents[loc];
       for (std::size_t i = 0; i < items.size(); ++i) {
+        // A product, once per unit ("soda", "soda"), or {"item": "soda", "count": 12}.
         const std::string ip = pointer_join(p, i);
-        if (!items[i].is_string()) return fault(ip, "an item id");
-        const auto item = items[i].get<std::string>();
-        if (!domain.item(item)) return fault(ip, "unknown item '" + item + "'");
-        if (!where.emplace(item, loc).second) return fault(ip, "'" + item + "' is already at " + where[item]);
-        list.push_back(item);
+        const json& e = items[i];
+        const bool counted = e.is_object() && e.contains("item") && e["item"].is_string();
+        if (!e.is_string() && !counted) return fault(ip, "an item id, or {\"item\": ITEM, \"count\": N}");
+        const auto item = (counted ? e["item"] : e).get<std::string>();
+        const std::string at = counted ? pointer_join(ip, "item") : ip;
+        if (!domain.item(item)) return fault(at, "unknown item '" + item + "'");
+        if (product_of(item) != item)
+          return fault(at, "the world holds products: '" + item + "' names a unit of " + std::string(product_of(item)) +
+                               " (the robot's beliefs name units; the world has " + std::string(product_of(item)) +
+                               " once per unit, or with a count)");
+        const std::int64_t count = counted ? e.value("count", std::int64_t{1}) : 1;
+        if (count < 0 || count > 10000) return fault(pointer_join(ip, "count"), "a count from 0 to 10000");
+        list.insert(list.end(), static_cast<std::size_t>(count), item);
       }
     }
   }
   if (j.contains("report")) {
     const json& r = j["report"];
     if (!r.is_array()) return fault("/report", "a list of {\"item\": ITEM, \"at\": LOCATION}");
+    UnitNamer units;  // a report of a count names that many units (inference/unit.hpp)
     for (std::size_t i = 0; i < r.size(); ++i) {
       const std::string p = pointer_join("/report", i);
       const json& e = r[i];
       if (!e.is_object() || !e.contains("item") || !e["item"].is_string() || !e.contains("at") || !e["at"].is_string())
         return fault(p, "a report entry is {\"item\": ITEM, \"at\": LOCATION}");
-      Placement pl{e["item"].get<std::string>(), e["at"].get<std::string>()};
-      if (!domain.item(pl.item)) return fault(pointer_join(p, "item"), "unknown item '" + pl.item + "'");
-      if (!domain.location(pl.location)) return fault(pointer_join(p, "at"), "unknown location '" + pl.location + "'");
-      w.report.push_back(std::move(pl));
+      const std::string item = e["item"].get<std::string>(), at = e["at"].get<std::string>();
+      if (!domain.item(item)) return fault(pointer_join(p, "item"), "unknown item '" + item + "'");
+      if (!domain.location(at)) return fault(pointer_join(p, "at"), "unknown location '" + at + "'");
+      const std::int64_t count = e.contains("count") && e["count"].is_number_integer() ? e["count"].get<std::int64_t>() : 1;
+      if (count < 1 || count > 10000) return fault(pointer_join(p, "count"), "a count from 1 to 10000");
+      for (std::int64_t k = 0; k < count; ++k) {
+        std::string unit = units.name(item);
+        if (unit.empty()) return fault(pointer_join(p, "item"), "the unit '" + item + "' is reported twice");
+        w.report.push_back({std::move(unit), at});
+      }
     }
   }
   const auto predicates = domain.predicates();
@@ -245,12 +261,18 @@ std::vector<std::string> SimWorld::contents(const std::string& location) const {
   return it == spec_.contents.end() ? std::vector<std::string>{} : it->second;
 }
 
-void SimWorld::take(const std::string& item) {
-  for (auto& [loc, list] : spec_.contents) std::erase(list, item);
+bool SimWorld::take(const std::string& item, const std::string& location) {
+  auto& list = spec_.contents[location];
+  const auto it = std::find(list.begin(), list.end(), item);
+  if (it == list.end()) return false;
+  list.erase(it);
+  return true;
 }
 
 void SimWorld::put(const std::string& item, const std::string& location) {
-  take(item);
+  // One unit moves: from where it is, if it is anywhere (the first such place).
+  for (auto& [loc, list] : spec_.contents)
+    if (take(item, loc)) break;
   spec_.contents[location].push_back(item);
 }
 
@@ -323,7 +345,7 @@ RobotResult SimWorld::grasp(const std::string& item) {
   const Term skill("grasp", {Term(item)});
   if (!draw(success_of(skill))) return {FailureKind::kNotGrasped, item + " slipped", ""};
   follow_effects(skill);  // the rest of what taking it changes: the broom no longer stored
-  take(item);
+  take(item, at_);  // one unit of it
   holding_[arm] = item;
   return {FailureKind::kNone, "", arm};
 }

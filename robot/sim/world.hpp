@@ -28,8 +28,10 @@ namespace situate::sim {
 struct WorldSpec {
   std::string description;
   std::string robot_at;                                      // "" : the domain's home
-  std::map<std::string, std::vector<std::string>> contents;  // location -> items, in order
-  // What the human assistant says he placed (not the truth): the robot's starting beliefs.
+  // location -> the products there, once per unit ("soda", "soda": two sodas), in order
+  std::map<std::string, std::vector<std::string>> contents;
+  // What the human assistant says he placed (not the truth): the robot's starting beliefs, in
+  // units (a report of three sodas: soda, soda.2, soda.3).
   std::vector<Placement> report;
   // The rest of the true world as facts (puddle(door), leaking(pipe)), besides the domain's
   // static facts; and what the robot knows at the start beyond the report (weather(dry)).
@@ -40,12 +42,12 @@ struct WorldSpec {
 };
 
 // World files (robot/sim/worlds/*.json):
-//   { "robot": {"at": "customer"}, "contents": {"shelf1": ["soup","beer"], ...},
-//     "report": [{"item": "soda", "at": "shelf1"}, ...],
+//   { "robot": {"at": "customer"}, "contents": {"shelf1": ["soup","beer",{"item":"soda","count":6}], ...},
+//     "report": [{"item": "soda", "at": "shelf1", "count": 6}, ...],
 //     "facts": ["puddle(door)"], "known": ["weather(dry)"],
 //     "outcomes": "certain" | "seeded", "seed": 7 }
 // Checked against schemas/world.schema.json first (the keys, their types, the outcomes); then
-// every id must be one the domain knows; an item may be in one place only; every fact is
+// every id must be one the domain knows (the contents products, not units); every fact is
 // ground and of a predicate the domain speaks of (Domain::predicates).
 Result<WorldSpec> parse_world(const nlohmann::json& j, const Domain& domain, const std::string& source);
 // The top-level keys parse_world reads; tests hold schemas/world.schema.json to them.
@@ -84,7 +86,7 @@ class SimWorld : public RobotPort {
 
   // What people do and say.
   void hear(Term content, std::string order_id = "") { heard_.push_back({std::move(content), std::move(order_id)}); }
-  void put(const std::string& item, const std::string& location);  // moves it if it is elsewhere
+  void put(const std::string& item, const std::string& location);  // moves one unit if one is elsewhere
   // The next `times` calls of `command` (move, search, grasp, release) fail with `kind`;
   // with `arg`, only calls on that argument.
   void inject(const std::string& command, FailureKind kind, int times, const std::string& arg = "");
@@ -114,7 +116,7 @@ class SimWorld : public RobotPort {
   };
   bool injected(const std::string& command, const std::string& arg, FailureKind& kind);
   bool draw(double p);  // true with probability p (always, with certain outcomes)
-  void take(const std::string& item);
+  bool take(const std::string& item, const std::string& location);  // one unit; false: none there
   FactBase true_knowledge() const;
   double success_of(const Term& skill) const;
   void follow_effects(const Term& skill);

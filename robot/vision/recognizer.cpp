@@ -224,35 +224,48 @@ std::vector<Detection> Recognizer::recognize(const cv::Mat& frame) const {
 
   const std::vector<cv::Point2f> corners{
       {0, 0}, {kPackageWidth, 0}, {kPackageWidth, kPackageHeight}, {0, kPackageHeight}};
+  // Several packages of one item (three sodas on a shelf) are several homographies: after each
+  // detection its inliers are set aside and RANSAC looks again in what is left.
   for (std::size_t t = 0; t < items_.size(); ++t) {
-    if (static_cast<int>(from[t].size()) < options_.min_matches) continue;
-    cv::Mat inlier_mask;
-    const cv::Mat hom = cv::findHomography(from[t], to[t], cv::RANSAC, options_.reprojection_px,
-                                           inlier_mask, 2000, 0.995);
-    if (hom.empty()) continue;
-    std::vector<cv::Point2f> kept;
-    for (int i = 0; i < inlier_mask.rows; ++i)
-      if (inlier_mask.at<uchar>(i)) kept.push_back(from[t][static_cast<std::size_t>(i)]);
-    const int inliers = static_cast<int>(kept.size());
-    if (inliers < options_.min_inliers) continue;
-    std::vector<cv::Point2f> projected;
-    cv::perspectiveTransform(corners, projected, hom);
-    const std::array<cv::Point2f, 4> quad{projected[0], projected[1], projected[2], projected[3]};
-    if (!plausible(quad, frame.size())) continue;
-    const double by_count = 1.0 - std::exp(-static_cast<double>(inliers) / 12.0);
-    const double looks = agreement(grey, hom, templates_[t].grey);
-    if (looks < options_.min_agreement) continue;
-    // Confidence grows with the inliers and with how much of the front looks right; a front
-    // two-thirds visible is as good as a whole one.
-    const double confidence = by_count * std::min(1.0, looks / 0.65);
-    if (confidence < options_.min_confidence) continue;
-    Detection d;
-    d.item = items_[t];
-    d.confidence = confidence;
-    d.inliers = inliers;
-    d.quad = quad;
-    d.centre = (quad[0] + quad[1] + quad[2] + quad[3]) * 0.25f;
-    out.push_back(std::move(d));
+    for (std::size_t instance = 0; instance < kMaxInstances; ++instance) {
+      if (static_cast<int>(from[t].size()) < options_.min_matches) break;
+      cv::Mat inlier_mask;
+      const cv::Mat hom = cv::findHomography(from[t], to[t], cv::RANSAC, options_.reprojection_px,
+                                             inlier_mask, 2000, 0.995);
+      if (hom.empty()) break;
+      std::vector<cv::Point2f> rest_from, rest_to;
+      int inliers = 0;
+      for (int i = 0; i < inlier_mask.rows; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        if (inlier_mask.at<uchar>(i)) {
+          ++inliers;
+        } else {
+          rest_from.push_back(from[t][k]);
+          rest_to.push_back(to[t][k]);
+        }
+      }
+      from[t] = std::move(rest_from);
+      to[t] = std::move(rest_to);
+      if (inliers < options_.min_inliers) break;
+      std::vector<cv::Point2f> projected;
+      cv::perspectiveTransform(corners, projected, hom);
+      const std::array<cv::Point2f, 4> quad{projected[0], projected[1], projected[2], projected[3]};
+      if (!plausible(quad, frame.size())) continue;
+      const double by_count = 1.0 - std::exp(-static_cast<double>(inliers) / 12.0);
+      const double looks = agreement(grey, hom, templates_[t].grey);
+      if (looks < options_.min_agreement) continue;
+      // Confidence grows with the inliers and with how much of the front looks right; a front
+      // two-thirds visible is as good as a whole one.
+      const double confidence = by_count * std::min(1.0, looks / 0.65);
+      if (confidence < options_.min_confidence) continue;
+      Detection d;
+      d.item = items_[t];
+      d.confidence = confidence;
+      d.inliers = inliers;
+      d.quad = quad;
+      d.centre = (quad[0] + quad[1] + quad[2] + quad[3]) * 0.25f;
+      out.push_back(std::move(d));
+    }
   }
   std::sort(out.begin(), out.end(),
             [](const Detection& a, const Detection& b) { return a.confidence > b.confidence; });

@@ -44,9 +44,10 @@ class Recognizer {
   // Templates for `items`, drawn from their names (package_design).
   explicit Recognizer(const std::vector<std::string>& items, RecognizerOptions options = {});
 
-  // The items recognized in a CV_8UC3 frame, most confident first; at most one per item.
-  // Safe to call from several threads at once.
+  // The packages recognized in a CV_8UC3 frame, most confident first: an item once per
+  // package of it in view (up to kMaxInstances). Safe to call from several threads at once.
   std::vector<Detection> recognize(const cv::Mat& frame) const;
+  static constexpr std::size_t kMaxInstances = 8;
 
   const RecognizerOptions& options() const { return options_; }
   std::size_t templates() const { return items_.size(); }

@@ -75,11 +75,8 @@ std::vector<Recognized> SimCamera::look(const std::vector<std::string>& there, s
     auto seen = impl_->recognizer->recognize(frames[f].image);
     std::sort(seen.begin(), seen.end(),
               [](const Detection& a, const Detection& b) { return a.centre.x < b.centre.x; });
-    for (const auto& d : seen)
-      // The same item in two frames of a pan is one item.
-      if (std::none_of(out.begin(), out.end(),
-                       [&](const Recognized& r) { return r.item == d.item; }))
-        out.push_back({d.item, d.confidence, d.centre.x, d.centre.y, static_cast<int>(f)});
+    // The frames of a pan show disjoint parts of the shelf: every package is counted once.
+    for (const auto& d : seen) out.push_back({d.item, d.confidence, d.centre.x, d.centre.y, static_cast<int>(f)});
   }
   return out;
 }

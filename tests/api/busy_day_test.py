@@ -1,25 +1,27 @@
 #!/usr/bin/python3
-"""A busy day in the store (issue 18, item 7), against the default situate-server: the paper's
-supermarket served by the server's child simulator over DDS.
+"""A busy day in the store (issue 18, item 7), against situate-server on the paper's supermarket
+with stock (robot/sim/worlds/busy-store.json: seven sodas, one of them misplaced, four beers,
+five soups, three biscuits, no cereal), served by the server's child simulator over DDS.
 
 usage: busy_day_test.py BIN_DIR SOURCE_DIR [KIOSKS] [REQUESTS_PER_KIOSK]
 
 1. Many kiosks (each with a token of its own) place hundreds of requests at once: orders for the
    store's items, unknown items, empty and over-long names, sentences (one of them a question,
-   one a statement). The paper's store holds one unit of each item and a customer takes what is
-   handed over, so each item runs out: no item is accepted more often than it is in stock, and
-   every refusal is a clear error (400, 403, 409 out_of_stock, 422), never a 5xx.
+   one a statement). A customer takes what is handed over, so each product runs out: none is
+   accepted more often than the robot believes it has units, and every refusal is a clear error
+   (400, 403, 409 out_of_stock, 422), never a 5xx.
 2. Mid-task the robot is lost once (its simulator frozen with SIGSTOP): the help request is
    answered after the thaw and the order goes on. Then it is frozen again and nobody answers:
    the help request expires after help_timeout_s, that order fails with the reason, and the
    robot, thawed, serves the next one.
 3. At the end every accepted order is delivered or failed with a reason; the simulator's true
-   world agrees with the deliveries (what was delivered has left it, the rest is still there);
-   and the database agrees with the API, order by order.
+   world agrees with the deliveries (each product's units in the store are its stock less the
+   units delivered); and the database agrees with the API, order by order.
 The figures (requests answered per second, orders ended per minute, time to serve, queue
 places) are printed for BENCHMARKS.md.
 """
 import os
+import re
 import signal
 import sqlite3
 import subprocess
@@ -33,7 +35,8 @@ from harness import request, wait_for
 
 OPERATOR = sc.OPERATOR
 ITEMS = ["soda", "beer", "soup", "cereal", "biscuits"]
-PAPER_WORLD = {"shelf1": ["soup", "beer"], "shelf2": ["cereal"], "shelf3": ["soda", "biscuits"]}
+WORLD = "robot/sim/worlds/busy-store.json"
+STOCK = {"soda": 7, "beer": 4, "soup": 5, "cereal": 0, "biscuits": 3}  # what the world holds
 HELP_TIMEOUT_S = 2
 check = sc.check
 
@@ -47,7 +50,8 @@ class Server(sc.Server):
 
     def __init__(self, bin_dir, src, tmp, kiosks):
         tokens = [{"token": kiosk_token(k), "role": "kiosk", "name": "kiosk-%d" % k} for k in range(kiosks)]
-        super().__init__(bin_dir, src, tmp, 120, tokens=tokens, help_timeout_s=HELP_TIMEOUT_S)
+        super().__init__(bin_dir, src, tmp, 120, tokens=tokens, help_timeout_s=HELP_TIMEOUT_S,
+                         world=os.path.join(src, WORLD))
 
     def json(self, path):
         st, j = self.get(path)
@@ -152,7 +156,9 @@ def main():
             orders = {o["id"]: o for o in s.json("/api/v1/orders?limit=1000").get("orders", [])}
             for oid in accepted:
                 per_item[orders[oid]["item"]] = per_item.get(orders[oid]["item"], 0) + 1
-            check(all(n == 1 for n in per_item.values()), "no item was promised more often than it is in stock (%r)" % per_item)
+            check(all(n <= STOCK[i] for i, n in per_item.items()),
+                  "no product was promised more often than it is in stock (%r)" % per_item)
+            check(sum(per_item.values()) >= 10, "most of the stock was ordered (%r)" % per_item)
             check("cereal" not in per_item, "the cereal nobody reported is believed out of stock (%r)" % per_item)
             check(set(orders) == set(accepted), "the orders listed are exactly those accepted")
 
@@ -188,14 +194,17 @@ def main():
             check(any(o["id"] != expired_order for o in delivered), "the robot served on after the expired help")
 
             # The simulator's true world agrees with the deliveries.
-            truth = s.json("/api/v1/world").get("true") or {}
-            in_store = {i for items in truth.values() for i in items}
-            gone = {o["item"] for o in delivered}
+            world = s.json("/api/v1/world")
+            truth = world.get("true") or {}
+            # What the robot holds it reports as units of the beliefs (soda.2): their products.
+            held = [re.sub(r"\.[1-9][0-9]*$", "", i) for i in (world.get("holding") or {}).values()]
+            in_store = [i for items in truth.values() for i in items] + held
             for item in ITEMS:
-                if item in gone:
-                    check(item not in in_store, "%s was delivered: it left the store (%r)" % (item, truth))
-                elif any(item in v for v in PAPER_WORLD.values()):
-                    check(item in in_store, "%s was not delivered: it is still in the store (%r)" % (item, truth))
+                sold = sum(1 for o in delivered if o["item"] == item)
+                check(in_store.count(item) == STOCK[item] - sold,
+                      "%s: %d in stock, %d delivered, %d in the store (%r)" % (item, STOCK[item], sold, in_store.count(item), truth))
+                check(world.get("handed_over", {}).get(item, 0) == sold,
+                      "%s: the simulator handed over as many as were delivered (%r)" % (item, world.get("handed_over")))
             # The database agrees with the API.
             db = sqlite3.connect("file:%s?mode=ro" % s.db, uri=True)
             rows = {r[0]: (r[1], r[2], r[3]) for r in db.execute("SELECT id, item, status, reason FROM orders")}

@@ -33,6 +33,26 @@ inline sim::WorldSpec shipped_world(const std::string& file, const Domain& d) {
   return std::move(w).value();
 }
 
+// What a run did, for a failing test's message: situations, emotions, cycles, help, orders,
+// robot commands, and where the dialogue manager is.
+inline std::string dump(const RecordingSink& sink, const DialogueManager& dm) {
+  std::ostringstream out;
+  for (const auto& e : sink.events()) {
+    if (auto* s = std::get_if<SituationEvent>(&e)) out << "situation " << s->task << "/" << s->situation << ": " << s->reason << "\n";
+    if (auto* m = std::get_if<EmotionChange>(&e)) out << "emotion " << to_string(m->to) << " " << m->intensity << ": " << m->reason << "\n";
+    if (auto* c = std::get_if<CycleEvent>(&e)) {
+      out << "cycle " << c->number << ": " << c->trigger << "\n  plan:";
+      for (const auto& s : c->result.planning.plan.steps) out << " " << s.label;
+      out << "\n";
+    }
+    if (auto* h = std::get_if<HelpEvent>(&e)) out << "help " << h->request.question.str() << " answered=" << h->answered << " " << h->request.reason << "\n";
+    if (auto* o = std::get_if<OrderEvent>(&e)) out << "order " << o->order_id << " " << o->status << "\n";
+    if (auto* r = std::get_if<RobotEvent>(&e)) out << "  robot " << r->command << " " << to_string(r->failure) << " " << r->detail << "\n";
+  }
+  out << "status " << to_string(dm.status()) << " where " << dm.where().situation << ": " << dm.where().reason << "\n";
+  return out.str();
+}
+
 // A dialogue manager on the supermarket task against a simulated world.
 struct SimRun {
   Domain domain = shipped_domain("supermarket");
@@ -55,23 +75,7 @@ struct SimRun {
     world.hear(Term("request", {Term(item)}), "order-1");
   }
 
-  std::string dump() const {
-    std::ostringstream out;
-    for (const auto& e : sink.events()) {
-      if (auto* s = std::get_if<SituationEvent>(&e)) out << "situation " << s->task << "/" << s->situation << ": " << s->reason << "\n";
-      if (auto* m = std::get_if<EmotionChange>(&e)) out << "emotion " << to_string(m->to) << " " << m->intensity << ": " << m->reason << "\n";
-      if (auto* c = std::get_if<CycleEvent>(&e)) {
-        out << "cycle " << c->number << ": " << c->trigger << "\n  plan:";
-        for (const auto& s : c->result.planning.plan.steps) out << " " << s.label;
-        out << "\n";
-      }
-      if (auto* h = std::get_if<HelpEvent>(&e)) out << "help " << h->request.question.str() << " answered=" << h->answered << " " << h->request.reason << "\n";
-      if (auto* o = std::get_if<OrderEvent>(&e)) out << "order " << o->order_id << " " << o->status << "\n";
-      if (auto* r = std::get_if<RobotEvent>(&e)) out << "  robot " << r->command << " " << to_string(r->failure) << " " << r->detail << "\n";
-    }
-    out << "status " << to_string(dm.status()) << " where " << dm.where().situation << ": " << dm.where().reason << "\n";
-    return out.str();
-  }
+  std::string dump() const { return testing::dump(sink, dm); }
 };
 
 // A dialogue manager on any shipped domain's task against a simulated world: the robot starts
@@ -101,6 +105,7 @@ struct DomainRun {
         spec(shipped_world(world_file, domain)),
         world(domain, spec),
         dm(domain, task, world, sink, initial(spec)) {}
+  std::string dump() const { return testing::dump(sink, dm); }
 };
 
 inline std::vector<std::string> situations(const RecordingSink& sink) {

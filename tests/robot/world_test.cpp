@@ -55,7 +55,7 @@ TEST(WorldSchema, EveryShippedWorldValidatesAndLoads) {
     auto w = sim::load_world_file(e.path().string(), d);
     EXPECT_TRUE(w) << w.error().str();
   }
-  EXPECT_EQ(seen, 5);
+  EXPECT_EQ(seen, 6);
 }
 
 TEST(WorldSchema, FaultsAreRefusedWithTheirPointer) {
@@ -78,7 +78,14 @@ TEST(WorldSchema, FaultsAreRefusedWithTheirPointer) {
   expect_fault("/robot/at", 3, "/robot/at", "expected a string, found 3");
   expect_fault("/robot", "customer", "/robot", "expected an object, found a string");
   expect_fault("/contents/shelf1", "soup", "/contents/shelf1", "expected an array, found a string");
-  expect_fault("/contents/shelf1/0", 1, "/contents/shelf1/0", "expected a string, found 1");
+  expect_fault("/contents/shelf1/0", 1, "/contents/shelf1/0", "expected a string or an object, found 1");
+  expect_fault("/contents/shelf1/0", {{"item", "soda"}, {"count", -2}}, "/contents/shelf1/0/count",
+               "must be at least 0, found -2");
+  expect_fault("/contents/shelf1/0", {{"item", "soda"}}, "/contents/shelf1/0", "missing required property 'count'");
+  // The world holds products; units are the beliefs' names.
+  expect_fault("/contents/shelf1/0", "soda.2", "/contents/shelf1/0",
+               "the world holds products: 'soda.2' names a unit of soda (the robot's beliefs name units; the world "
+               "has soda once per unit, or with a count)");
   expect_fault("/report/0/item", nullptr, "/report/0/item", "expected a string, found null");
   expect_fault("/facts", {1}, "/facts/0", "expected a string, found 1");
   expect_fault("/robots", {{"at", "customer"}}, "/robots",

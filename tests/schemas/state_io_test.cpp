@@ -203,12 +203,13 @@ TEST(StateIo, UnknownItem) {
   expect_fault(j, "/robot/holding/left", "unknown item 'tofu'");
 }
 
-TEST(StateIo, UnknownArmAndItemHeldTwice) {
+TEST(StateIo, UnknownArmAndUnitHeldTwice) {
   json j = paper_state();
   j["robot"]["holding"] = json::object({{"middle", "soda"}});
   expect_fault(j, "/robot/holding/middle", "the robot has no arm 'middle'");
-  j["robot"]["holding"] = json::object({{"left", "soda"}, {"right", "soda"}});
-  expect_fault(j, "/robot/holding/right", "'soda' is already held by arm 'left'");
+  // Two arms holding "soda" hold two sodas (soda and soda.2); one unit cannot be in both.
+  j["robot"]["holding"] = json::object({{"left", "soda.2"}, {"right", "soda.2"}});
+  expect_fault(j, "/robot/holding/right", "'soda.2' is already held by arm 'left'");
 }
 
 // --- Terms ------------------------------------------------------------------------------

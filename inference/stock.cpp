@@ -1,0 +1,132 @@
+#include "inference/stock.hpp"
+
+#include <algorithm>
+#include <set>
+
+namespace situate {
+
+namespace {
+
+const std::vector<Placement>& believed(const WorldState& s) { return s.beliefs.empty() ? s.report : s.beliefs; }
+
+bool contains(const std::vector<std::string>& v, const std::string& x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+// Every unit the state names, each once, in the order first named: the beliefs (or the
+// report), the report, the arms, the observations, the requests, what was handed over.
+std::vector<std::string> named_units(const Domain& domain, const WorldState& s) {
+  std::vector<std::string> out;
+  std::set<std::string> seen;
+  const auto add = [&](const std::string& id) {
+    if (domain.item(id) && seen.insert(id).second) out.push_back(id);
+  };
+  for (const auto& p : believed(s)) add(p.item);
+  for (const auto& p : s.report) add(p.item);
+  for (const auto& [arm, item] : s.holding) add(item);
+  for (const auto& o : s.observations)
+    for (const auto& t : o.seen)
+      if (t.is_atom()) add(t.functor);
+  for (const auto& r : s.requests) add(r);
+  for (const auto& h : s.handed_over) add(h);
+  return out;
+}
+
+bool held(const WorldState& s, const std::string& unit) {
+  return std::any_of(s.holding.begin(), s.holding.end(), [&](const auto& kv) { return kv.second == unit; });
+}
+
+// Where the state believes `unit` is: its location, or nullptr.
+const std::string* believed_place(const WorldState& s, const std::string& unit) {
+  for (const auto& p : believed(s))
+    if (p.item == unit) return &p.location;
+  return nullptr;
+}
+
+std::size_t highest_index(const std::vector<std::string>& units, std::string_view product) {
+  std::size_t k = 0;
+  for (const auto& u : units)
+    if (product_of(u) == product) k = std::max(k, unit_index(u));
+  return k;
+}
+
+}  // namespace
+
+std::vector<std::string> further_units(const Domain& domain, const WorldState& state) {
+  std::vector<std::string> out;
+  for (auto& u : named_units(domain, state))
+    if (unit_index(u) > 1) out.push_back(std::move(u));
+  return out;
+}
+
+FactBase static_facts(const Domain& domain, const WorldState& state) {
+  FactBase kb = domain.static_facts();
+  for (const auto& u : further_units(domain, state)) {
+    const Item* product = domain.item(u);
+    kb.add(Term("item", {Term(u)}));
+    kb.add(Term("category", {Term(u), Term(product->category)}));
+    if (const std::string home = domain.home_of(u); !home.empty()) kb.add(Term("belongs", {Term(u), Term(home)}));
+  }
+  return kb;
+}
+
+std::vector<std::string> name_seen(const Domain& domain, const WorldState& state, const std::string& at,
+                                   const std::vector<std::string>& seen, const std::vector<std::string>& first) {
+  std::vector<std::string> out = seen;
+  const std::vector<std::string> known = named_units(domain, state);
+  std::set<std::string> taken;  // units this sighting has named
+  std::map<std::string, std::size_t> fresh;  // product -> the last new unit's index
+  // Candidates for a seen product, best first: by tier (believed here, believed nowhere,
+  // believed elsewhere), then searched for, then requested, then the state's order.
+  const auto rank = [&](const std::string& u) {
+    const std::string* place = believed_place(state, u);
+    const int tier = place ? (*place == at ? 0 : 2) : 1;
+    const int wanted = contains(first, u) ? 0 : contains(state.requests, u) ? 1 : 2;
+    return std::pair{tier, wanted};
+  };
+  for (auto& s : out) {
+    if (!domain.item(s)) continue;
+    const std::string product(product_of(s));
+    const std::string* best = nullptr;
+    std::pair<int, int> best_rank{3, 3};
+    for (const auto& u : known) {
+      if (product_of(u) != product || taken.count(u) || held(state, u) || contains(state.handed_over, u)) continue;
+      if (const std::string* place = believed_place(state, u); place && domain.is_handover(*place)) continue;
+      const auto r = rank(u);
+      if (r < best_rank) best = &u, best_rank = r;  // `known` is in the state's order: the first wins ties
+    }
+    if (best) {
+      s = *best;
+    } else {
+      std::size_t& k = fresh[product];
+      if (k == 0) k = highest_index(known, product);
+      s = unit_name(product, ++k);
+    }
+    taken.insert(s);
+  }
+  return out;
+}
+
+std::string serving_unit(const Domain& domain, const WorldState& state, std::string_view product) {
+  const auto free = [&](const std::string& u) {
+    return product_of(u) == product && !contains(state.requests, u) && !contains(state.handed_over, u);
+  };
+  for (const auto& p : believed(state))
+    if (free(p.item) && !domain.is_handover(p.location)) return p.item;
+  for (const auto& [arm, item] : state.holding)
+    if (free(item)) return item;
+  const std::vector<std::string> known = named_units(domain, state);
+  for (const auto& u : known)
+    if (free(u) && !believed_place(state, u)) return u;
+  return unit_name(product, highest_index(known, product) + 1);
+}
+
+std::map<std::string, int> units_in_stock(const Domain& domain, const WorldState& state) {
+  std::map<std::string, int> out;
+  for (const auto& p : believed(state))
+    if (!domain.is_handover(p.location)) ++out[std::string(product_of(p.item))];
+  for (const auto& [arm, item] : state.holding) ++out[std::string(product_of(item))];
+  return out;
+}
+
+}  // namespace situate
