@@ -121,6 +121,20 @@ std::string serving_unit(const Domain& domain, const WorldState& state, std::str
   return unit_name(product, highest_index(known, product) + 1);
 }
 
+void swap_units(WorldState& s, const std::string& a, const std::string& b) {
+  const auto swap = [&](std::string& x) {
+    if (x == a) x = b;
+    else if (x == b) x = a;
+  };
+  for (auto& p : s.report) swap(p.item);
+  for (auto& p : s.beliefs) swap(p.item);
+  for (auto& [arm, item] : s.holding) swap(item);
+  for (auto& o : s.observations)
+    for (auto& t : o.seen)
+      if (t.is_atom()) swap(t.functor);
+  for (auto& h : s.handed_over) swap(h);
+}
+
 std::map<std::string, int> units_in_stock(const Domain& domain, const WorldState& state) {
   std::map<std::string, int> out;
   for (const auto& p : believed(state))

@@ -40,6 +40,10 @@ std::vector<std::string> name_seen(const Domain& domain, const WorldState& state
 // believed nowhere but not handed over; else a new unit (which nothing believes anywhere).
 std::string serving_unit(const Domain& domain, const WorldState& state, std::string_view product);
 
+// Units of one product are interchangeable: `a` and `b` trade names everywhere in the state but
+// its requests (a request for `a` is then for the unit that was called `b`).
+void swap_units(WorldState& state, const std::string& a, const std::string& b);
+
 // How many units of each product the robot believes are in the world it works in: believed at
 // a place that is not a hand-over place, or held.
 std::map<std::string, int> units_in_stock(const Domain& domain, const WorldState& state);

@@ -660,6 +660,34 @@ bool DialogueManager::catch_up(Frame& f) {
   return caught;
 }
 
+// A requested unit the diagnosis finds can be nowhere while another unit of its product, which
+// no request names, is in the hypothesized world: units are interchangeable, so the customer's
+// is that one (swap_units; what the robot put down or took follows). True when one was swapped.
+bool DialogueManager::serve_from_spare_units(const DiagnosisResult& d) {
+  const auto world = hypothesized_world(domain_, state_, d);
+  const auto requested = [&](const std::string& u) {
+    return std::find(state_.requests.begin(), state_.requests.end(), u) != state_.requests.end();
+  };
+  bool swapped = false;
+  for (const auto& lost : d.best.lost) {
+    if (!requested(lost)) continue;
+    for (const auto& [unit, place] : world) {
+      if (unit == lost || product_of(unit) != product_of(lost) || requested(unit) || domain_.is_handover(place)) continue;
+      swap_units(state_, lost, unit);
+      for (auto* by : {&placed_by_robot_, &taken_by_robot_})
+        for (auto& [at, units] : *by) {
+          const bool had_lost = units.erase(lost) > 0, had_unit = units.erase(unit) > 0;
+          if (had_lost) units.insert(unit);
+          if (had_unit) units.insert(lost);
+        }
+      reason_ = lost + " is nowhere it could be, " + unit + " is at " + place + ": that one is the customer's";
+      swapped = true;
+      break;
+    }
+  }
+  return swapped;
+}
+
 // A request for a product is for the unit that will serve it (serving_unit).
 Term DialogueManager::heard_as_units(Term heard) const {
   if (heard.functor == "request" && heard.arity() == 1 && heard.args[0].is_atom() &&
@@ -774,6 +802,8 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
                     " inference cycles for one loss of ground is reached (" + trigger + ")");
   ++total_cycles_;
   CycleResult r = run_cycle(domain_, state_, cycle_options(cycles_));
+  if (r.stopped.empty() && r.diagnosis.found && serve_from_spare_units(r.diagnosis))
+    r = run_cycle(domain_, state_, cycle_options(cycles_));
   for (const auto& e : r.emotions) express(e.emotion, e.intensity, e.reason);
   std::string no_hope;
   std::optional<Term> lost;  // a requested item the diagnosis proves can be nowhere

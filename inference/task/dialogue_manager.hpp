@@ -193,6 +193,7 @@ class DialogueManager {
   // Units (inference/stock.hpp): what people say and the robot reports names products.
   Term heard_as_units(Term heard) const;
   bool holds_only(const Term& command) const;
+  bool serve_from_spare_units(const DiagnosisResult& d);
   bool catch_up(Frame& f);
   std::map<std::string, std::string> held_units(const std::map<std::string, std::string>& reported) const;
   std::string placed_unit(const std::string& item, const std::string& location, const Term& question) const;

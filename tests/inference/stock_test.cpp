@@ -149,6 +149,23 @@ TEST(Stock, ARequestIsServedByAUnitInTheStoreNoOtherRequestNames) {
   EXPECT_EQ(serving_unit(d, s, "cereal"), "cereal");  // none known: the first unit
 }
 
+TEST(Stock, UnitsTradeNamesEverywhereButInTheRequests) {
+  WorldState s;
+  s.report = {{"soda", "shelf1"}, {"soda.2", "shelf2"}};
+  s.beliefs = {{"soda.2", "shelf2"}};
+  s.holding = {{"left", "soda"}};
+  s.observations = {Observation{"shelf2", {Term("soda.2"), Term("soup")}}};
+  s.handed_over = {"soda.3"};
+  s.requests = {"soda"};
+  swap_units(s, "soda", "soda.2");
+  EXPECT_EQ(s.report, (std::vector<Placement>{{"soda.2", "shelf1"}, {"soda", "shelf2"}}));
+  EXPECT_EQ(s.beliefs, (std::vector<Placement>{{"soda", "shelf2"}}));
+  EXPECT_EQ(s.holding.at("left"), "soda.2");
+  EXPECT_EQ(s.observations[0].seen, (std::vector<Term>{Term("soda"), Term("soup")}));
+  EXPECT_EQ(s.handed_over, (std::vector<std::string>{"soda.3"}));
+  EXPECT_EQ(s.requests, (std::vector<std::string>{"soda"}));
+}
+
 // A store with three sodas reported on shelf1: two are seen there and one on shelf2. The
 // diagnosis places two and misplaces one; the decision brings the customer one of the sodas
 // where they belong and carries the misplaced one back.

@@ -94,6 +94,30 @@ TEST(StockRun, TheCycleFindsUnitsThatAreNotWhereTheyWereReported) {
   EXPECT_EQ(count(world.contents("shelf3"), "soda"), 0);
 }
 
+// Every shelf has been looked at when the requested soda is not where it was believed, so the
+// diagnosis finds it can be nowhere; but the other soda, seen on shelf2, is as good: the
+// customer gets that one instead of "we are out of soda".
+TEST(StockRun, ARequestedUnitFoundNowhereIsServedByAnotherOfItsProduct) {
+  const Domain domain = testing::shipped_domain("supermarket");
+  sim::WorldSpec spec;
+  spec.contents = {{"shelf1", {"beer"}}, {"shelf2", {"soup", "soda"}}, {"shelf3", {"biscuits"}}};
+  spec.report = {{"soda", "shelf1"}, {"soda.2", "shelf2"}, {"beer", "shelf1"}, {"soup", "shelf2"}, {"biscuits", "shelf3"}};
+  const TaskStructure task = testing::shipped_task();
+  sim::SimWorld world(domain, spec);
+  RecordingSink sink;
+  DialogueManager dm(domain, task, world, sink, testing::DomainRun::initial(spec));
+  world.hear(Term("request", {Term("biscuits")}), "order-1");  // shelf3 is looked at
+  world.hear(Term("request", {Term("soup")}), "order-2");      // shelf2: the soup and a soda
+  world.hear(Term("request", {Term("soda")}), "order-3");      // believed on shelf1: not there
+  EXPECT_EQ(dm.run(100000), DmStatus::kWaitingForInput) << testing::dump(sink, dm);
+  std::map<std::string, std::string> ended;
+  for (const auto& o : sink.all<OrderEvent>()) ended[o.order_id] = o.status;
+  EXPECT_EQ(ended["order-3"], "delivered") << testing::dump(sink, dm);
+  EXPECT_EQ(world.handed_over().at("soda"), 1);
+  EXPECT_EQ(count(world.contents("shelf2"), "soda"), 0);
+  EXPECT_TRUE(sink.all<HelpEvent>().empty());
+}
+
 // Perception counts: three sodas on a shelf are three units in the beliefs.
 TEST(StockRun, ASearchCountsTheUnitsItSees) {
   testing::DomainRun run("supermarket", "inference/domains/supermarket/task.json", "busy-store.json");
