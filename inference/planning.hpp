@@ -19,7 +19,8 @@
 //   bfs, dfs     the planning tree breadth- or depth-first, keeping the cheapest plan and
 //                pruning paths that already cost as much (exact: costs are non-negative)
 //   astar        best-first on g + h with duplicate detection; h is admissible and consistent
-//                (proof at admissible_heuristic in planning.cpp), so the first plan is optimal.
+//                (proof at AdmissibleHeuristic::evaluate, inference/planning/heuristic.cpp),
+//                so the first plan is optimal.
 //                h counts the steps still owed, the cheapest walk over the places still to visit
 //                with the trips back to a pickup place that the arms' capacity forces (and, with
 //                one depot, at most as many deliveries per trip as the robot can carry), and the

@@ -1,4 +1,4 @@
-// The planner's heuristic (admissible_heuristic in inference/planning.cpp: steps owed, trips the
+// The planner's heuristic (AdmissibleHeuristic in inference/planning/heuristic.cpp: steps owed, trips the
 // arms' capacity forces, carrying) on many seeded small problems, restocking and ordinary:
 //  - A* returns the same optimal cost as BFS and, where it finishes, the whole tree;
 //  - h at the start never exceeds the optimal cost;

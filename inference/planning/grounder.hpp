@@ -1,0 +1,45 @@
+#pragma once
+// Grounding: every binding of each bag entry's preconditions over the facts that could ever
+// hold (relaxed reachability from the initial facts), as operators over numbered facts.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "inference/decision.hpp"
+#include "inference/domain.hpp"
+#include "inference/knowledge.hpp"
+#include "inference/planning/task.hpp"
+
+namespace situate::planning {
+
+// The schema's parameters bound to the arguments of `t`.
+Bindings bind_params(const std::vector<std::string>& params, const Term& t);
+// The action string of `t` (the schema's label parameters): release(soup).
+std::string label_of(const PrimitiveSchema& s, const Term& t);
+
+class Grounder {
+ public:
+  Grounder(const Domain& d, Task& t) : d_(d), t_(t) {}
+
+  // Fills the task's facts, initial state, operators and places; "" or why it cannot be done.
+  std::string ground(const FactBase& initial);
+  int find_fact(const Term& f) const;
+  int location_id(const std::string& l) const;
+
+ private:
+  int fact_id(const Term& f);
+  void expand_pattern(const Term& p, const Bindings& s, const FactBase& reach, std::vector<int>& out);
+  GroundOp make_op(int e, const Bindings& s, const FactBase& reach);
+
+  const Domain& d_;
+  Task& t_;
+  std::map<Term, int> ids_;
+};
+
+// The grounded task of planning `goals` from `facts` with the robot at `robot_at`: the bag B
+// (every goal action decomposed into its primitives, identical ones once, in decision order),
+// each arm free unless it holds something, grounded. "" or why it cannot be planned.
+std::string ground_task(const Domain& domain, const FactBase& facts, const std::string& robot_at,
+                        const std::vector<GoalAction>& goals, Task& task);
+
+}  // namespace situate::planning

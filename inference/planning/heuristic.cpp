@@ -1,0 +1,544 @@
+#include "inference/planning/heuristic.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "inference/planning/transport.hpp"
+
+namespace situate::planning {
+
+AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
+    : t_(t), space_(space), nf_(t.facts.size()) {
+  const std::size_t nl = t_.locations.size();
+  const std::size_t nb = t_.bag.size();
+  nl_ = nl;
+  const std::vector<char> possible = possible_ops();
+  auto risk_of = [&](const GroundOp& op) { return t_.risk * -std::log(std::max(op.success, 1e-12)); };
+  fixed_.assign(nb, kInfinite);
+  required_.assign(nb, -1);
+  min_in_.assign(nl, kInfinite);
+  for (std::size_t e = 0; e < nb; ++e) {
+    int req = -2;
+    for (int o : t_.ops_of_entry[e]) {
+      const GroundOp& op = t_.ops[static_cast<std::size_t>(o)];
+      if (!possible[static_cast<std::size_t>(o)]) continue;
+      const Cost c = to_units(op.time + risk_of(op));
+      fixed_[e] = std::min(fixed_[e], c);
+      req = (req == -2 || req == op.at) ? op.at : -1;
+      if (op.move_to >= 0) {
+        double best_travel = std::numeric_limits<double>::infinity();
+        for (std::size_t from = 0; from < nl; ++from)
+          best_travel = std::min(best_travel, t_.travel[from][static_cast<std::size_t>(op.move_to)]);
+        const Cost in = to_units(op.time + best_travel * t_.tpd + risk_of(op));
+        auto& m = min_in_[static_cast<std::size_t>(op.move_to)];
+        m = std::min(m, in);
+      }
+    }
+    required_[e] = req < 0 ? -1 : req;
+  }
+  // after_[e]: the one non-repeatable entry every possible grounding of e must come right after.
+  after_.assign(nb, -1);
+  for (std::size_t e = 0; e < nb; ++e) {
+    int common = -2;
+    for (int o : t_.ops_of_entry[e]) {
+      if (!possible[static_cast<std::size_t>(o)]) continue;
+      const int a = t_.ops[static_cast<std::size_t>(o)].after;
+      common = (common == -2 || common == a) ? a : -1;
+    }
+    if (common >= 0 && !t_.bag[static_cast<std::size_t>(common)].schema->repeatable) after_[e] = common;
+  }
+  // loc_[e]: where e can only be done: its own place, or that of the entry it comes right after.
+  loc_ = required_;
+  for (std::size_t e = 0; e < nb; ++e)
+    if (loc_[e] < 0 && after_[e] >= 0) loc_[e] = required_[static_cast<std::size_t>(after_[e])];
+
+  // d: the cheapest base cost of going from a to b by the bag's moves (Floyd-Warshall; the
+  // diagonal is the cheapest round trip). carry_time_: carry x the shortest move time.
+  dist_.assign(nl * nl, kInfinite);
+  carry_time_.assign(nl * nl, kInfinite);
+  for (const GroundOp& op : t_.ops) {
+    if (op.move_to < 0) continue;
+    const auto b = static_cast<std::size_t>(op.move_to);
+    for (std::size_t a = 0; a < nl; ++a) {
+      if (a == b) continue;
+      const double time = op.time + t_.travel[a][b] * t_.tpd;
+      dist_[a * nl + b] = std::min(dist_[a * nl + b], to_units(time + risk_of(op)));
+      carry_time_[a * nl + b] = std::min(carry_time_[a * nl + b], units_down(std::max(t_.carry, 0.0) * time));
+    }
+  }
+  for (std::size_t a = 0; a < nl; ++a) carry_time_[a * nl + a] = 0;
+  for (std::size_t m = 0; m < nl; ++m)
+    for (std::size_t a = 0; a < nl; ++a)
+      for (std::size_t b = 0; b < nl; ++b) {
+        if (dist_[a * nl + m] < kInfinite && dist_[m * nl + b] < kInfinite)
+          dist_[a * nl + b] = std::min(dist_[a * nl + b], dist_[a * nl + m] + dist_[m * nl + b]);
+        if (carry_time_[a * nl + m] < kInfinite && carry_time_[m * nl + b] < kInfinite)
+          carry_time_[a * nl + b] = std::min(carry_time_[a * nl + b], carry_time_[a * nl + m] + carry_time_[m * nl + b]);
+      }
+
+  // Arms: pickups and what each entry frees.
+  std::vector<char> resource(nf_, 0);
+  for (int f : t_.resources) resource[static_cast<std::size_t>(f)] = 1;
+  pickup_.assign(nb, 0);
+  frees_.assign(nb, 0);
+  trips_ = !t_.resources.empty();
+  for (std::size_t e = 0; e < nb; ++e) {
+    bool all_pickups = false;
+    bool first = true;
+    for (int o : t_.ops_of_entry[e]) {
+      if (!possible[static_cast<std::size_t>(o)]) continue;
+      const GroundOp& op = t_.ops[static_cast<std::size_t>(o)];
+      int adds = 0;
+      for (int f : op.add) adds += resource[static_cast<std::size_t>(f)];
+      bool consumes = false;
+      for (int f : op.pre)
+        if (resource[static_cast<std::size_t>(f)] && std::find(op.del.begin(), op.del.end(), f) != op.del.end())
+          consumes = true;
+      frees_[e] = std::max(frees_[e], adds);
+      all_pickups = (first || all_pickups) && consumes && adds == 0;
+      first = false;
+    }
+    pickup_[e] = !t_.bag[e].schema->repeatable && all_pickups;
+    if (t_.bag[e].schema->repeatable && frees_[e] > 0) trips_ = false;
+  }
+
+  // Drop-offs: (3) of the heuristic.
+  dropoffs_.clear();
+  std::vector<int> owner(nf_, -1);  // carried fact -> drop-off candidate, -2 when shared
+  std::vector<Dropoff> candidates;
+  for (std::size_t e = 0; e < nb && t_.carry > 0.0; ++e) {
+    if (t_.bag[e].schema->repeatable || loc_[e] < 0) continue;
+    Dropoff d;
+    d.entry = static_cast<int>(e);
+    d.at = loc_[e];
+    d.own = kInfinite;
+    bool every = true, any = false;
+    for (int o : t_.ops_of_entry[e]) {
+      if (!possible[static_cast<std::size_t>(o)]) continue;
+      const GroundOp& op = t_.ops[static_cast<std::size_t>(o)];
+      any = true;
+      bool carries = false;
+      for (int f : op.pre)
+        if (t_.carried[static_cast<std::size_t>(f)]) {
+          carries = true;
+          if (std::find(d.carried.begin(), d.carried.end(), f) == d.carried.end()) d.carried.push_back(f);
+        }
+      every = every && carries;
+      d.own = std::min(d.own, units_down(t_.carry * op.time));
+    }
+    if (!any || !every) continue;
+    const int id = static_cast<int>(candidates.size());
+    for (int f : d.carried) {
+      auto& ow = owner[static_cast<std::size_t>(f)];
+      ow = ow == -1 ? id : -2;
+    }
+    candidates.push_back(std::move(d));
+  }
+  for (auto& d : candidates) {
+    bool own_facts = true;
+    for (int f : d.carried) own_facts = own_facts && owner[static_cast<std::size_t>(f)] >= 0;
+    // Only the drop-off deletes its facts.
+    for (std::size_t o = 0; o < t_.ops.size() && own_facts; ++o) {
+      if (!possible[o] || t_.ops[o].entry == d.entry) continue;
+      for (int f : t_.ops[o].del)
+        if (std::find(d.carried.begin(), d.carried.end(), f) != d.carried.end()) own_facts = false;
+    }
+    if (!own_facts) continue;
+    // The pickup: every possible grounding adding a fact of C, at its entry's place.
+    Cost from = kInfinite;
+    int pickup_at = -1;  // its one place, -1 when unknown or several
+    bool first_pickup = true;
+    for (std::size_t o = 0; o < t_.ops.size(); ++o) {
+      if (!possible[o]) continue;
+      const GroundOp& op = t_.ops[o];
+      const bool adds = std::any_of(op.add.begin(), op.add.end(), [&](int f) {
+        return std::find(d.carried.begin(), d.carried.end(), f) != d.carried.end();
+      });
+      if (!adds) continue;
+      const int p = loc_[static_cast<std::size_t>(op.entry)];
+      pickup_at = first_pickup || pickup_at == p ? p : -1;
+      first_pickup = false;
+      from = std::min(from, p < 0 ? Cost{0} : carry_time_[static_cast<std::size_t>(p) * nl + static_cast<std::size_t>(d.at)]);
+    }
+    d.from_pickup = from >= kInfinite ? 0 : from;  // no pickup left: only the held case counts
+    d.pickup_at = pickup_at;
+    dropoffs_.push_back(std::move(d));
+  }
+  // (2c): one depot, and the capacity M.
+  depot_ = dropoffs_.empty() ? -1 : dropoffs_.front().pickup_at;
+  for (const Dropoff& d : dropoffs_)
+    if (d.pickup_at != depot_) depot_ = -1;
+  if (depot_ >= 0) {
+    std::vector<char> counted(nf_, 0);
+    for (int f : t_.resources) counted[static_cast<std::size_t>(f)] = 1;
+    for (std::size_t f = 0; f < nf_; ++f)
+      if (t_.carried[f]) counted[f] = 1;
+    for (std::size_t o = 0; o < t_.ops.size() && depot_ >= 0; ++o) {
+      if (!possible[o]) continue;
+      const GroundOp& op = t_.ops[o];
+      int added = 0, removed = 0;
+      for (int f : op.add) added += counted[static_cast<std::size_t>(f)];
+      for (int f : op.del)
+        if (counted[static_cast<std::size_t>(f)] && std::find(op.pre.begin(), op.pre.end(), f) != op.pre.end()) ++removed;
+      if (added > removed) depot_ = -1;
+    }
+    capacity_ = 0;
+    for (int f : t_.initial) capacity_ += counted[static_cast<std::size_t>(f)];
+    marker_.assign(nl, 0);
+    stride_.assign(nl, 0);
+    double states = 1.0;
+    std::uint64_t stride = 1;
+    for (std::size_t l = 0; l < nl; ++l) {
+      int owed = 0;
+      for (const Dropoff& d : dropoffs_) owed += d.at == static_cast<int>(l) ? 1 : 0;
+      marker_[l] = owed + 1;
+      stride_[l] = stride;
+      stride *= static_cast<std::uint64_t>(owed + 2);
+      states *= owed + 2;
+    }
+    // The program's states bound its work (the first call may visit most of them: about 50 ms
+    // for 8e6, 16 items on 8 shelves); beyond 1e7 the walk or the flow of (2b) stands alone.
+    if (capacity_ <= 0 || states * static_cast<double>(nl) * (capacity_ + 1) > 1e7) depot_ = -1;
+  }
+  scratch_.digits.assign(nl, 0);
+  // stay_: a move to where the robot already is (no travel). walk_: the most arrivals any
+  // state can owe (1 per place, or the trips its pickups force) are few enough for the walk.
+  stay_.assign(nl, kInfinite);
+  for (const GroundOp& op : t_.ops)
+    if (op.move_to >= 0) {
+      auto& st = stay_[static_cast<std::size_t>(op.move_to)];
+      st = std::min(st, to_units(op.time + risk_of(op)));
+    }
+  std::vector<int> pickups_at(nl, 0);
+  for (std::size_t e = 0; e < nb; ++e)
+    if (pickup_[e] && loc_[e] >= 0) ++pickups_at[static_cast<std::size_t>(loc_[e])];
+  double product = 1.0;
+  const int cap = std::max<int>(1, static_cast<int>(t_.resources.size()));
+  for (std::size_t l = 0; l < nl; ++l)
+    product *= 1.0 + std::max(1, trips_ ? (pickups_at[l] + cap - 1) / cap : 0);
+  walk_ = product <= 8192.0;
+  strong_ = t_.carry >= 0.0 && t_.tpd >= 0.0;
+  scratch_.visits.assign(nl, 0);
+  scratch_.pickups.assign(nl, 0);
+  scratch_.frees_at.assign(nl, 0);
+  scratch_.need.assign(nl, 0);
+}
+
+// before(o) of every grounding (see evaluate), and from it the possible ones.
+std::vector<char> AdmissibleHeuristic::possible_ops() const {
+  const std::size_t no = t_.ops.size(), nb = t_.bag.size();
+  const std::size_t w = (nb + 63) / 64;
+  std::vector<char> possible(no, 1), initially(nf_, 0);
+  for (int f : t_.initial) initially[static_cast<std::size_t>(f)] = 1;
+  std::vector<std::vector<std::uint64_t>> before(no, std::vector<std::uint64_t>(w, 0));
+  std::vector<std::uint64_t> acc(w), meet(w);
+  for (bool pruned = true; pruned;) {
+    std::vector<std::vector<int>> adders(nf_);
+    for (std::size_t o = 0; o < no; ++o)
+      if (possible[o])
+        for (int f : t_.ops[o].add) adders[static_cast<std::size_t>(f)].push_back(static_cast<int>(o));
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (std::size_t o = 0; o < no; ++o) {
+        if (!possible[o]) continue;
+        std::fill(acc.begin(), acc.end(), 0);
+        for (int f : t_.ops[o].pre) {
+          if (initially[static_cast<std::size_t>(f)]) continue;
+          std::fill(meet.begin(), meet.end(), ~std::uint64_t{0});
+          for (int a : adders[static_cast<std::size_t>(f)]) {
+            const auto& b = before[static_cast<std::size_t>(a)];
+            const auto ea = static_cast<std::size_t>(t_.ops[static_cast<std::size_t>(a)].entry);
+            for (std::size_t i = 0; i < w; ++i) {
+              std::uint64_t x = b[i];
+              if (i == ea / 64) x |= std::uint64_t{1} << (ea % 64);
+              meet[i] &= x;
+            }
+          }
+          for (std::size_t i = 0; i < w; ++i) acc[i] |= meet[i];
+        }
+        if (acc != before[o]) {
+          before[o] = acc;
+          changed = true;
+        }
+      }
+    }
+    pruned = false;
+    for (std::size_t o = 0; o < no; ++o) {
+      if (!possible[o]) continue;
+      const GroundOp& op = t_.ops[o];
+      const auto e = static_cast<std::size_t>(op.entry);
+      bool dead = !t_.bag[e].schema->repeatable && ((before[o][e / 64] >> (e % 64)) & 1U);
+      for (int f : op.pre)
+        dead = dead || (!initially[static_cast<std::size_t>(f)] && adders[static_cast<std::size_t>(f)].empty());
+      if (dead) {
+        possible[o] = 0;
+        pruned = true;
+      }
+    }
+  }
+  return possible;
+}
+
+// AdmissibleHeuristic::evaluate: a lower bound on the cost still to pay from s.
+//
+// A step's cost is round(base + carrying): base = time + risk_weight * -ln(success) (a move's
+// time includes its travel), carrying = carry_weight * time per carried fact true before the
+// step (carry_weight >= 0, as the domain requires). h adds lower bounds on disjoint parts of
+// the steps still to come, each rounded down or to a single step's own rounded base, so that
+// their sum never exceeds the sum of the steps' rounded costs (round(x) + floor(y) <=
+// round(x + y)).
+//
+// Possible groundings. A grounding o of an entry needs its preconditions; a precondition
+// not true at the start must first be added by some grounding a, so every entry that must be
+// used before every such a (and a's own entry) must be used before o: before(o), the least
+// fixpoint of that rule (sound by induction over the plan's steps). A grounding of a
+// non-repeatable entry e with e in before(o) can never be done (e is done once): search(I)
+// on the shelf where release(I, shelf) would put I. The terms below look only at the
+// possible groundings; the search itself is unchanged (it never meets the others).
+//
+//  (1) Every unused non-move entry must still be done once; each of its possible groundings
+//      has base at least `fixed_`, and these steps are distinct from one another and from
+//      moves.
+//  (2) Moves: the larger of (2a) and the largest of (2b) and (2c) (at depot_tour).
+//  (2a) Every location L in R(s) must still be entered by a move: the unused moves' own
+//      destinations, and the places where an unused entry can only be done (`required_`),
+//      other than where the robot is. A move enters one location, so distinct L need
+//      distinct moves, each costing at least min_in_(L) (the cheapest move into L).
+//  (2b) A transportation bound over visits. n(L) is a number of moves into L (from another
+//      place) the rest of any plan makes: 1 for L in R(s) other than the robot's place, and at
+//      least the trips T(L) that capacity forces (below). Write the plan's moves between
+//      distinct places as a walk from the robot's place r; drop the visits beyond n(L)
+//      (shortcutting x -> L -> y to x -> y never costs more under d, the shortest-path
+//      cost over the bag's moves, whose diagonal d(x,x) is the cheapest round trip). What
+//      is left is a flow: every place L supplies n(L) + [L = r] departures and demands n(L)
+//      arrivals, the walk's end takes one departure at no cost. The cheapest such flow
+//      (min-cost flow, cached by (r, n)) is at most the moves' base costs.
+//      T(L), trips: the arms are resources, the facts free(A) (R); a pickup is an entry every
+//      possible grounding of which deletes a fact of R it requires and adds none; a
+//      grounding "frees" as many as it adds. During one stay at L the pickups done are at
+//      most the free arms on arrival (<= |R|) plus what is freed there, so with K(L) unused
+//      pickups that can only happen at L (`loc_`: their place, or their immediately_after
+//      entry's place), F(L) the most the unused entries at L can free and F(?) the most
+//      those of unknown place can: K(L) <= [r = L] * free(s) + T(L) * |R| + F(L) + F(?).
+//      (Off when a repeatable entry frees arms.) When the demands are few (walk_), the
+//      cheapest walk itself replaces the flow (at solve_walk). A move to r still owed is
+//      either done where the robot is (its own cost, stay_) or is an arrival at r: the
+//      smaller of the two bounds.
+//  (3) Carrying: a drop-off is an unused entry at a known place D every possible grounding
+//      of which requires a carried fact of its own set C (holding(_, I)), C disjoint from
+//      every other drop-off's, and only the drop-off deletes facts of C. If a fact of C is
+//      true now it stays true until the drop-off, whose own step carries it: carry x (the
+//      shortest move time from r to D + its time). If none is, some grounding adding a fact
+//      of C (the pickup, at its place P) comes first and the fact is carried from P to D.
+//      Per carried fact and step, only one drop-off counts it.
+//  (4) Dead ends get infinity: an unused entry that may only come right after a
+//      non-repeatable entry already done (and not done last) can never be done, nor one
+//      with no possible grounding, nor a needed place no move reaches.
+// So h = (1) + max((2a), max((2b), (2c)) + (3) - slack) is admissible (the slack of a few
+// micro-units absorbs floating point). It is consistent (a maximum of consistent bounds
+// is, and (2c)'s argument is at depot_tour): a step at the robot's place lowers (1) by at
+// most its base, leaves n and T unchanged (a pickup takes one from K(L) and one free arm;
+// a drop-off at L frees what F(L) had counted), and lowers (3) only by its own carrying; a
+// move a -> b satisfies one arrival at b (T(b) drops by at most one: free(s) <= |R|), so
+// the flow before is at most d(a, b) plus the flow after (n only grows elsewhere, and the
+// flow's cost grows with n under d's triangle inequality); (3) drops by at most the
+// move's time x carry_weight per carried fact (triangle inequality of the move times).
+// tests/inference/planning_heuristic_test.cpp checks g + h along every explored edge.
+// Consistent, so A* with the closed list returns an optimal plan, and anytime's
+// Search::lower_bound reasoning holds (inference/planning/search.hpp) (it needs admissibility only).
+Cost AdmissibleHeuristic::evaluate(const State& s) const {
+  Cost fixed = 0;
+  std::vector<char>& need = scratch_.need;  // reset here (the core is single-threaded)
+  std::fill(need.begin(), need.end(), 0);
+  for (std::size_t e = 0; e < t_.bag.size(); ++e) {
+    if (space_.used(s, static_cast<int>(e))) continue;
+    if (t_.bag[e].is_move) {
+      for (int o : t_.ops_of_entry[e]) need[static_cast<std::size_t>(t_.ops[static_cast<std::size_t>(o)].move_to)] = 1;
+      continue;
+    }
+    // A dead end: the entry may only come right after `after` (grasp right after search),
+    // which was done, cannot be done again, and was not the last step. No plan below s
+    // exists, so infinity keeps h admissible (and A* drops s).
+    const int after = after_[e];
+    if (after >= 0 && s.last != after && space_.used(s, after)) return kInfinite;
+    if (fixed_[e] >= kInfinite) return kInfinite;
+    fixed += fixed_[e];
+    if (required_[e] >= 0 && required_[e] != s.robot) need[static_cast<std::size_t>(required_[e])] = 1;
+  }
+  Cost entries = 0;  // (2a)
+  for (std::size_t l = 0; l < need.size(); ++l) {
+    if (!need[l]) continue;
+    if (min_in_[l] >= kInfinite) return kInfinite;
+    entries += min_in_[l];
+  }
+  if (!strong_ || s.robot < 0) return fixed + entries;
+  const auto r = static_cast<std::size_t>(s.robot);
+
+  // (2b): arrivals owed per place.
+  std::vector<int>& n = scratch_.visits;
+  std::fill(n.begin(), n.end(), 0);
+  bool stay_owed = false;  // a move to where the robot is, still owed
+  for (std::size_t e = 0; e < t_.bag.size(); ++e) {
+    if (space_.used(s, static_cast<int>(e))) continue;
+    if (t_.bag[e].is_move) {
+      for (int o : t_.ops_of_entry[e]) {
+        const auto to = static_cast<std::size_t>(t_.ops[static_cast<std::size_t>(o)].move_to);
+        if (to != r) n[to] = 1;
+        else stay_owed = true;
+      }
+    } else if (required_[e] >= 0 && static_cast<std::size_t>(required_[e]) != r) {
+      n[static_cast<std::size_t>(required_[e])] = 1;
+    }
+  }
+  if (trips_) {
+    std::vector<int>& k = scratch_.pickups;
+    std::vector<int>& f = scratch_.frees_at;
+    std::fill(k.begin(), k.end(), 0);
+    std::fill(f.begin(), f.end(), 0);
+    int f_anywhere = 0;
+    for (std::size_t e = 0; e < t_.bag.size(); ++e) {
+      if (t_.bag[e].schema->repeatable || space_.used(s, static_cast<int>(e))) continue;
+      if (pickup_[e] && loc_[e] >= 0) ++k[static_cast<std::size_t>(loc_[e])];
+      if (frees_[e] > 0) (loc_[e] >= 0 ? f[static_cast<std::size_t>(loc_[e])] : f_anywhere) += frees_[e];
+    }
+    int free_now = 0;
+    for (int a : t_.resources)
+      if (StateSpace::test(s, static_cast<std::size_t>(a))) ++free_now;
+    const int cap = static_cast<int>(t_.resources.size());
+    for (std::size_t l = 0; l < n.size(); ++l) {
+      const int left = k[l] - f[l] - f_anywhere - (l == r ? free_now : 0);
+      if (left > 0) n[l] = std::max(n[l], (left + cap - 1) / cap);
+    }
+  }
+  Cost moves = transport(r, n);
+  if (stay_owed && n[r] == 0) {
+    // The owed move to r is done where the robot is (its own cost), or it is an arrival at r.
+    const Cost stay = moves >= kInfinite ? kInfinite : moves + stay_[r];
+    n[r] = 1;
+    moves = std::min(stay, transport(r, n));
+    n[r] = 0;
+  }
+  if (moves >= kInfinite) return kInfinite;
+  if (depot_ >= 0) {
+    const Cost tour = depot_tour(s, r, n);
+    if (tour >= kInfinite) return kInfinite;
+    moves = std::max(moves, tour);
+  }
+
+  // (3) carrying.
+  Cost carrying = 0;
+  for (const Dropoff& d : dropoffs_) {
+    if (space_.used(s, d.entry)) continue;
+    bool held = false;
+    for (int c : d.carried) held = held || StateSpace::test(s, static_cast<std::size_t>(c));
+    const Cost way = held ? carry_time_[r * nl_ + static_cast<std::size_t>(d.at)] : d.from_pickup;
+    if (way >= kInfinite) return kInfinite;
+    carrying += d.own + way;
+  }
+  return fixed + std::max(entries, moves + carrying - kSlack);
+}
+
+// The heuristic's caches (bounded: each is cleared when full), counted in the searches' memory.
+std::size_t AdmissibleHeuristic::memory_bytes() const {
+  constexpr std::size_t kNode = 2 * sizeof(void*);  // an unordered_map node's links, roughly
+  return transport_cache_.size() * (sizeof(std::string) + 2 * (nl_ + 1) + sizeof(Cost) + kNode) +
+         transport_cache_.bucket_count() * sizeof(void*) +
+         tour_memo_.size() * (sizeof(std::uint64_t) + sizeof(Cost) + kNode) + tour_memo_.bucket_count() * sizeof(void*) +
+         scratch_.walk.capacity() * sizeof(Cost);
+}
+
+// The bound (2b) for (r, n): the walk or the flow (inference/planning/transport.hpp), cached.
+Cost AdmissibleHeuristic::transport(std::size_t r, const std::vector<int>& n) const {
+  std::string& key = scratch_.key;
+  key.clear();
+  key.push_back(static_cast<char>(r & 0xff));
+  key.push_back(static_cast<char>(r >> 8));
+  bool any = false;
+  for (int v : n) {
+    any = any || v > 0;
+    key.push_back(static_cast<char>(v & 0xff));
+    key.push_back(static_cast<char>(v >> 8));
+  }
+  if (!any) return 0;
+  if (auto it = transport_cache_.find(key); it != transport_cache_.end()) return it->second;
+  if (transport_cache_.size() >= (std::size_t{1} << 18)) transport_cache_.clear();
+  const Cost c = walk_ ? cheapest_walk(dist_, nl_, r, n, scratch_.walk) : min_cost_transport(dist_, nl_, r, n);
+  transport_cache_.emplace(key, c);
+  return c;
+}
+
+// (2c) One depot P (every drop-off's pickup happens at P, as restocking's at the warehouse)
+// and a capacity M (below): a walk that delivers. Each place owes its unused drop-offs (held
+// or not) or, when it owes none, the arrival n(L) asks for; the robot carries at most M
+// items, so after leaving P it delivers at most M before it is back at P (not at P, at most
+// what it holds now). A dynamic program over (owed per place, place, deliveries left before
+// P), over d, memoised for the whole search: a relaxation of every plan's moves (which items
+// are in hand is forgotten), so at most their base costs. Consistent: a pickup leaves it
+// unchanged (the delivery stays owed; at P the load is M either way), a drop-off is one of
+// its own deliveries, a move a -> b is one of its moves or shortcut under d.
+// M: every possible grounding adds no more carried-or-free facts than it deletes among its
+// preconditions, so their number never grows from the start's; each carried item is one.
+Cost AdmissibleHeuristic::depot_tour(const State& s, std::size_t r, const std::vector<int>& n) const {
+  std::vector<int>& dg = scratch_.digits;
+  std::fill(dg.begin(), dg.end(), 0);
+  int held = 0;
+  for (const Dropoff& d : dropoffs_) {
+    if (space_.used(s, d.entry)) continue;
+    ++dg[static_cast<std::size_t>(d.at)];
+    for (int c : d.carried)
+      if (StateSpace::test(s, static_cast<std::size_t>(c))) {
+        ++held;
+        break;
+      }
+  }
+  std::uint64_t code = 0;
+  for (std::size_t l = 0; l < nl_; ++l) {
+    if (dg[l] == 0 && n[l] > 0) dg[l] = marker_[l];
+    code += static_cast<std::uint64_t>(dg[l]) * stride_[l];
+  }
+  const int load = r == static_cast<std::size_t>(depot_) ? capacity_ : std::min(held, capacity_);
+  if (dg[r] == 0 || dg[r] == marker_[r]) return tour(dg, code, r, load);
+  // Deliveries where the robot is need no move.
+  Cost best = kInfinite;
+  const int here = dg[r];
+  for (int k = 0; k <= std::min(here, load); ++k) {
+    dg[r] = here - k;
+    best = std::min(best, tour(dg, code - static_cast<std::uint64_t>(k) * stride_[r], r, load - k));
+  }
+  dg[r] = here;
+  return best;
+}
+
+Cost AdmissibleHeuristic::tour(std::vector<int>& dg, std::uint64_t code, std::size_t cur, int load) const {
+  if (code == 0) return 0;
+  const std::uint64_t key = (code * nl_ + cur) * static_cast<std::uint64_t>(capacity_ + 1) + static_cast<std::uint64_t>(load);
+  if (auto it = tour_memo_.find(key); it != tour_memo_.end()) return it->second;
+  Cost best = kInfinite;
+  for (std::size_t x = 0; x < nl_; ++x) {
+    const int dig = dg[x];
+    const bool depot = x == static_cast<std::size_t>(depot_);
+    if (dig == 0 && !(depot && load < capacity_)) continue;
+    const Cost d = dist_[cur * nl_ + x];
+    if (d >= kInfinite || d >= best) continue;
+    const int arrive = depot ? capacity_ : load;
+    if (dig == marker_[x]) {  // an arrival only
+      dg[x] = 0;
+      const Cost rest = tour(dg, code - static_cast<std::uint64_t>(dig) * stride_[x], x, arrive);
+      dg[x] = dig;
+      if (rest < kInfinite) best = std::min(best, d + rest);
+      continue;
+    }
+    for (int k = (depot && load < capacity_) ? 0 : 1; k <= std::min(dig, arrive); ++k) {
+      dg[x] = dig - k;
+      const Cost rest = tour(dg, code - static_cast<std::uint64_t>(k) * stride_[x], x, arrive - k);
+      dg[x] = dig;
+      if (rest < kInfinite) best = std::min(best, d + rest);
+    }
+  }
+  if (tour_memo_.size() >= (std::size_t{1} << 20)) tour_memo_.clear();
+  tour_memo_.emplace(key, best);
+  return best;
+}
+
+}  // namespace situate::planning

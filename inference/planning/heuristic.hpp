@@ -1,0 +1,80 @@
+#pragma once
+// The planner's heuristic: an admissible and consistent lower bound on the cost still to pay
+// from a state (steps owed, the moves they need, the trips the arms' capacity forces, carrying).
+// Its tables are built once per grounded task; its caches and scratch memory are its own and
+// bounded (memory_bytes). The argument is at evaluate, in heuristic.cpp;
+// tests/inference/planning_heuristic_test.cpp checks it on many problems.
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "inference/planning/cost.hpp"
+#include "inference/planning/state_space.hpp"
+#include "inference/planning/task.hpp"
+
+namespace situate::planning {
+
+class AdmissibleHeuristic {
+ public:
+  AdmissibleHeuristic(const Task& t, const StateSpace& space);
+
+  // h(s); kInfinite for a dead end (no plan from s). Not thread-safe: it uses its scratch.
+  Cost evaluate(const State& s) const;
+  // Its caches and scratch, counted in the searches' memory.
+  std::size_t memory_bytes() const;
+
+ private:
+  static constexpr Cost kSlack = 16;  // micro-units, see evaluate
+
+  struct Dropoff {
+  int entry = -1;
+  int at = -1;                // its place D
+  std::vector<int> carried;   // its facts C
+  Cost own = 0;               // carry x its cheapest time, rounded down
+  Cost from_pickup = 0;       // carry x the shortest move time from a pickup's place to D
+  int pickup_at = -1;         // the pickups' one place, or -1
+};
+
+
+  // Reused by every evaluation: what one call needs, reset by it.
+  struct Scratch {
+    std::vector<char> need;
+    std::vector<int> visits, pickups, frees_at, digits;
+    std::string key;
+    std::vector<Cost> walk;
+  };
+
+  std::vector<char> possible_ops() const;
+  Cost transport(std::size_t r, const std::vector<int>& n) const;
+  Cost depot_tour(const State& s, std::size_t r, const std::vector<int>& n) const;
+  Cost tour(std::vector<int>& dg, std::uint64_t code, std::size_t cur, int load) const;
+
+  const Task& t_;
+  const StateSpace& space_;
+  std::size_t nf_;
+  std::size_t nl_ = 0;
+  std::vector<Cost> fixed_;
+  std::vector<int> required_;
+  std::vector<Cost> min_in_;
+  std::vector<int> after_;            // see evaluate: the dead-end test
+  std::vector<int> loc_;              // where an entry can only be done, or -1
+  std::vector<Cost> dist_;            // [a * places + b]: d(a, b), (2b)
+  std::vector<Cost> carry_time_;      // [a * places + b]: carry x shortest move time, (3)
+  std::vector<char> pickup_;          // entries that take an arm
+  std::vector<int> frees_;            // arms an entry can free
+  std::vector<Dropoff> dropoffs_;
+  bool trips_ = false;                // T(L) applies
+  bool walk_ = false;                 // (2b) by the walk rather than the flow
+  std::vector<Cost> stay_;            // a move to where the robot is, per place
+  int depot_ = -1;                    // (2c): the one pickup place, or -1
+  int capacity_ = 0;                  // (2c): M
+  std::vector<int> marker_;           // (2c): per place, the digit meaning "an arrival only"
+  std::vector<std::uint64_t> stride_; // (2c): mixed radix of the owed digits
+  bool strong_ = false;               // (2b) and (3) apply
+  mutable Scratch scratch_;
+  mutable std::unordered_map<std::uint64_t, Cost> tour_memo_;        // (2c), cleared when full
+  mutable std::unordered_map<std::string, Cost> transport_cache_;    // (2b) by (r, n), cleared when full
+};
+
+}  // namespace situate::planning

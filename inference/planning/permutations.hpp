@@ -1,0 +1,16 @@
+#pragma once
+// The original implementation's baseline: every permutation of the bag, each entry exactly once
+// with its first applicable grounding, the cheapest kept (n! orderings).
+#include <vector>
+
+#include "inference/planning/cost.hpp"
+#include "inference/planning/state_space.hpp"
+#include "inference/tree.hpp"
+#include "inference/stop.hpp"
+
+namespace situate::planning {
+
+// The operators of the cheapest ordering, its cost in `best_cost` (kInfinite: none works).
+std::vector<int> permutations_baseline(const StateSpace& sp, StageStats& stats, Cost& best_cost, StopCheck& stop);
+
+}  // namespace situate::planning

@@ -1,0 +1,153 @@
+#include "inference/planning/search.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace situate::planning {
+
+SearchConfig astar(const AdmissibleHeuristic& h, double weight, Cost bound) {
+  SearchConfig c;
+  c.order = OpenOrder::kBestFirst;
+  c.evaluator = &h;
+  c.keep_cheapest = true;
+  c.stop_at_first_goal = true;
+  c.weight = weight;
+  c.bound = bound;
+  return c;
+}
+
+SearchConfig breadth_first() {
+  SearchConfig c;
+  c.order = OpenOrder::kFifo;
+  c.prune_by_goal = true;
+  return c;
+}
+
+SearchConfig depth_first() {
+  SearchConfig c = breadth_first();
+  c.order = OpenOrder::kLifo;
+  return c;
+}
+
+SearchConfig exhaustive() {
+  SearchConfig c;
+  c.order = OpenOrder::kLifo;
+  return c;
+}
+
+Search::Search(const StateSpace& space, SearchConfig config, std::size_t max_nodes, StopCheck& stop)
+    : sp_(space), t_(space.task()), config_(config), max_nodes_(max_nodes), stop_(stop),
+      open_(make_open_list(config.order)) {}
+
+std::int32_t Search::search(StageStats& stats) {
+  SearchNode root;
+  root.state = sp_.initial();
+  root.h = h_of(root.state);
+  if (root.h >= kInfinite || root.h >= config_.bound) return -1;
+  nodes_.push_back(std::move(root));
+  open_->push(0, f_of(nodes_[0]));
+  nodes_[0].hash = StateHash{}(nodes_[0].state);
+  if (config_.keep_cheapest) closed_.insert(0);
+  while (!open_->empty()) {
+    if (stop_.stopped()) {
+      stats.exhausted = false;
+      break;
+    }
+    peak_open_ = std::max(peak_open_, open_->size());
+    const std::int32_t id = open_->pop();
+    const SearchNode& n = nodes_[static_cast<std::size_t>(id)];
+    if (config_.keep_cheapest) {
+      auto it = closed_.find(id);
+      if (it != closed_.end() && *it != id) continue;  // reached more cheaply since
+    }
+    if (config_.prune_by_goal && best_ >= 0 && n.g + n.h >= nodes_[static_cast<std::size_t>(best_)].g) continue;
+    if (n.g + n.h >= config_.bound) continue;
+    if (sp_.goal(n.state)) {
+      if (best_ < 0 || n.g < nodes_[static_cast<std::size_t>(best_)].g) best_ = id;
+      if (config_.stop_at_first_goal) break;  // the first goal popped is optimal (an admissible h)
+      continue;
+    }
+    ++stats.expanded;
+    if (!expand(id, stats)) {
+      stats.exhausted = false;
+      cut_ = id;  // its children are only partly generated: it stays in the lower bound
+      break;
+    }
+  }
+  // Nodes are never freed during a search, so the stored nodes at the end are the peak.
+  stats.peak_nodes = std::max(stats.peak_nodes, nodes_.size());
+  stats.memory_bytes = std::max(stats.memory_bytes, memory_bytes());
+  return best_;
+}
+
+Cost Search::lower_bound() const {
+  Cost lb = config_.bound;
+  if (best_ >= 0) lb = std::min(lb, nodes_[static_cast<std::size_t>(best_)].g);
+  if (cut_ >= 0) lb = std::min(lb, nodes_[static_cast<std::size_t>(cut_)].g + nodes_[static_cast<std::size_t>(cut_)].h);
+  open_->for_each([&](std::int32_t id) {
+    const SearchNode& n = nodes_[static_cast<std::size_t>(id)];
+    lb = std::min(lb, n.g + n.h);
+  });
+  return lb;
+}
+
+std::size_t Search::memory_bytes() const {
+  return nodes_.capacity() * sizeof(SearchNode) + nodes_.size() * sp_.state_bytes() +
+         peak_open_ * 2 * sizeof(std::int64_t) + closed_.size() * (sizeof(std::int32_t) + 2 * sizeof(void*)) +
+         (config_.evaluator ? config_.evaluator->memory_bytes() : 0);
+}
+
+Cost Search::f_of(const SearchNode& n) const {
+  if (config_.weight == 1.0) return n.g + n.h;
+  return n.g + static_cast<Cost>(std::llround(config_.weight * static_cast<double>(n.h)));
+}
+
+bool Search::expand(std::int32_t id, StageStats& stats) {
+  for (std::size_t e = 0; e < t_.bag.size(); ++e) {
+    for (int o : t_.ops_of_entry[e]) {
+      const GroundOp& op = t_.ops[static_cast<std::size_t>(o)];
+      const SearchNode& parent = nodes_[static_cast<std::size_t>(id)];
+      if (!sp_.applicable(parent.state, op)) continue;
+      // A move back to where the robot is helps only when that move is still owed.
+      if (op.move_to >= 0 && op.move_to == parent.state.robot && sp_.used(parent.state, op.entry)) continue;
+      if (nodes_.size() >= max_nodes_) return false;
+      SearchNode child;
+      child.parent = id;
+      child.op = o;
+      const auto [c, time] = sp_.cost(parent.state, op);
+      child.g = parent.g + c;
+      child.probability = parent.probability * op.success;
+      child.time = parent.time + time;
+      child.reward = parent.reward + op.reward;
+      child.state = sp_.apply(parent.state, op);
+      if (config_.evaluator) {
+        child.h = config_.evaluator->evaluate(child.state);
+        if (child.h >= kInfinite) continue;
+      }
+      if (config_.prune_by_goal && best_ >= 0 && child.g >= nodes_[static_cast<std::size_t>(best_)].g) continue;
+      if (child.g + child.h >= config_.bound) continue;
+      const auto cid = static_cast<std::int32_t>(nodes_.size());
+      const Cost f = f_of(child);
+      const Cost g = child.g;
+      if (config_.keep_cheapest) child.hash = StateHash{}(child.state);
+      nodes_.push_back(std::move(child));  // `parent` is not used after this
+      if (config_.keep_cheapest) {
+        // Duplicate detection: keep a state's cheapest node; a cheaper one replaces it.
+        auto it = closed_.find(cid);
+        if (it != closed_.end()) {
+          if (nodes_[static_cast<std::size_t>(*it)].g <= g) {
+            nodes_.pop_back();
+            continue;
+          }
+          closed_.erase(it);
+        }
+        closed_.insert(cid);
+      }
+      ++stats.generated;
+      open_->push(cid, f);
+    }
+  }
+  return true;
+}
+
+}  // namespace situate::planning

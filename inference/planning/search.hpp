@@ -1,0 +1,102 @@
+#pragma once
+// The search driver (Fast Downward's eager search): an open list decides the order of
+// expansion, an evaluator (or none) gives h, and the configuration says whether states are
+// kept once at their cheapest (re-opened when reached more cheaply, which weighted A*'s bound
+// needs), whether the first goal popped ends the search, and what prunes: an incumbent's cost
+// (`bound`, every node whose g + h reaches it) and the best goal found so far. The driver never
+// asks which algorithm it runs; the planner's algorithms are configurations of it (below).
+#include <cstdint>
+#include <memory>
+#include <unordered_set>
+#include <vector>
+
+#include "inference/planning/cost.hpp"
+#include "inference/planning/heuristic.hpp"
+#include "inference/planning/open_list.hpp"
+#include "inference/planning/state_space.hpp"
+#include "inference/tree.hpp"
+#include "inference/stop.hpp"
+
+namespace situate::planning {
+
+struct SearchNode {
+  std::int32_t parent = -1;
+  std::int32_t op = -1;
+  Cost g = 0;
+  Cost h = 0;
+  double probability = 1.0, time = 0.0, reward = 0.0;
+  State state;
+  std::size_t hash = 0;  // of state, kept for the closed table
+};
+
+// The closed table holds node ids and reads the states from the nodes: no second copy of
+// each state (that copy and its allocation were a fifth of the planner's time).
+struct ClosedHash {
+  const std::vector<SearchNode>* nodes;
+  std::size_t operator()(std::int32_t id) const noexcept { return (*nodes)[static_cast<std::size_t>(id)].hash; }
+};
+struct ClosedEqual {
+  const std::vector<SearchNode>* nodes;
+  bool operator()(std::int32_t a, std::int32_t b) const {
+    return (*nodes)[static_cast<std::size_t>(a)].state == (*nodes)[static_cast<std::size_t>(b)].state;
+  }
+};
+
+struct SearchConfig {
+  OpenOrder order = OpenOrder::kBestFirst;
+  const AdmissibleHeuristic* evaluator = nullptr;  // h; without one h = 0
+  bool keep_cheapest = false;       // duplicate detection: one node per state, the cheapest
+  bool stop_at_first_goal = false;  // with an admissible h and keep_cheapest: it is optimal
+  bool prune_by_goal = false;       // drop nodes no cheaper than the best goal found so far
+  double weight = 1.0;              // the open list's f = g + weight x h
+  Cost bound = kInfinite;           // drop nodes whose g + h reaches it (an incumbent's cost)
+};
+
+// A* (weighted when weight > 1; pruned by an incumbent's cost `bound`).
+SearchConfig astar(const AdmissibleHeuristic& h, double weight = 1.0, Cost bound = kInfinite);
+// Breadth-first and depth-first branch and bound: every node, pruned by the best goal so far.
+SearchConfig breadth_first();
+SearchConfig depth_first();
+// The paper's whole planning tree: depth-first without pruning.
+SearchConfig exhaustive();
+
+class Search {
+ public:
+  Search(const StateSpace& space, SearchConfig config, std::size_t max_nodes, StopCheck& stop);
+
+  // Runs to completion, to the first goal (stop_at_first_goal) or to the node budget. Returns
+  // the best goal node, or -1.
+  std::int32_t search(StageStats& stats);
+
+  const std::vector<SearchNode>& nodes() const { return nodes_; }
+
+  // A lower bound on the optimal cost, valid whenever an A* search (any weight) stops, finished
+  // or not: states reached more cheaply are opened again, so some node of an optimal plan is in
+  // the open list with its optimal g, and g + h <= C* for it; or it was pruned at the bound U
+  // (g + h >= U), and then C* >= U; or it is the goal just popped. So C* >= min(U, g(goal
+  // found), min over open of g + h); a stale open entry only lowers it.
+  Cost lower_bound() const;
+
+  // The search's own structures: nodes with their states, the open list, the closed table,
+  // and the evaluator's caches.
+  std::size_t memory_bytes() const;
+
+ private:
+  Cost f_of(const SearchNode& n) const;
+  Cost h_of(const State& s) const { return config_.evaluator ? config_.evaluator->evaluate(s) : 0; }
+  bool expand(std::int32_t id, StageStats& stats);
+
+  const StateSpace& sp_;
+  const Task& t_;
+  SearchConfig config_;
+  std::size_t max_nodes_;
+  StopCheck& stop_;
+  std::unique_ptr<OpenList> open_;
+  std::vector<SearchNode> nodes_;
+  std::unordered_set<std::int32_t, ClosedHash, ClosedEqual> closed_{64, ClosedHash{&nodes_}, ClosedEqual{&nodes_}};
+  std::int32_t best_ = -1;
+  std::int32_t cut_ = -1;
+  std::size_t peak_open_ = 0;
+};
+
+}  // namespace situate::planning
