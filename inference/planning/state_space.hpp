@@ -1,6 +1,8 @@
 #pragma once
 // The planner's state space over a grounded task (Fast Downward's shape): the initial state,
 // which operators apply, what a step costs, the successor, and the goal (every bag entry used).
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -54,5 +56,50 @@ class StateSpace {
   std::vector<std::size_t> carried_;  // facts that count as carried
   std::vector<char> blocked_;         // [entry * bag + previous entry]: not_after forbids it
 };
+
+// The search's inner loop: defined here so that the driver's calls inline.
+inline bool StateSpace::applicable(const State& s, const GroundOp& op) const {
+  const BagEntry& be = t_.bag[static_cast<std::size_t>(op.entry)];
+  if (!be.schema->repeatable && used(s, op.entry)) return false;
+  if (op.at >= 0 && op.at != s.robot) return false;
+  if (op.after >= 0 && s.last != op.after) return false;
+  if (s.last >= 0 && blocked_[static_cast<std::size_t>(op.entry) * t_.bag.size() + static_cast<std::size_t>(s.last)])
+    return false;
+  for (int f : op.pre)
+    if (!test(s, static_cast<std::size_t>(f))) return false;
+  for (int f : op.pre_not)
+    if (test(s, static_cast<std::size_t>(f))) return false;
+  return true;
+}
+
+inline std::pair<Cost, double> StateSpace::cost(const State& s, const GroundOp& op) const {
+  double time = op.time;
+  if (op.move_to >= 0 && s.robot >= 0)
+    time += t_.travel[static_cast<std::size_t>(s.robot)][static_cast<std::size_t>(op.move_to)] * t_.tpd;
+  double c = time + t_.risk * -std::log(std::max(op.success, 1e-12));
+  if (t_.carry > 0.0) {
+    int held = 0;
+    for (const std::size_t f : carried_)
+      if (test(s, f)) ++held;
+    c += t_.carry * held * time;
+  }
+  return {to_units(c), time};
+}
+
+inline State StateSpace::apply(const State& s, const GroundOp& op) const {
+  State n = s;
+  for (int f : op.del) clear(n, static_cast<std::size_t>(f));
+  for (int f : op.add) set(n, static_cast<std::size_t>(f));
+  set(n, nf_ + static_cast<std::size_t>(op.entry));
+  if (op.move_to >= 0) n.robot = op.move_to;
+  n.last = op.entry;
+  return n;
+}
+
+inline bool StateSpace::goal(const State& s) const {
+  for (std::size_t e = 0; e < t_.bag.size(); ++e)
+    if (!used(s, static_cast<int>(e))) return false;
+  return true;
+}
 
 }  // namespace situate::planning
