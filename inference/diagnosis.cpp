@@ -10,139 +10,34 @@
 #include <set>
 #include <stdexcept>
 
-#include "inference/stock.hpp"
+#include "inference/diagnosis/explanation.hpp"
+#include "inference/diagnosis/problem.hpp"
 
 namespace situate {
 
+using namespace diagnosis;  // this file's own parts
+
 namespace {
 
-struct Explanation {
-  Term action;
-  std::vector<Term> produces;
-  double prior = 0.0;
-  int support = 0;
-  // Per heuristic, computed once: whether a count heuristic matches the action, and the groups
-  // of a distribution heuristic its produced facts fall in.
-  std::vector<char> matches;
-  std::vector<std::vector<int>> groups;
-};
-
-// The explanations of `fact` seen in `context` (bound to the visit's variable, if any).
-std::vector<Explanation> explain(const DiagnosisSpec& spec, const std::string& ctx_var,
-                                 const FactBase& kb, const Term& fact, const std::string& context) {
-  std::vector<Explanation> out;
-  for (const auto& rule : spec.rules) {
-    for (const auto& produced : rule.produces) {
-      Bindings b;
-      if (!ctx_var.empty() && !context.empty()) b.bind(ctx_var, Term(context));
-      if (!match(produced, fact, b)) continue;
-      kb.solve(rule.requires_, rule.unless, b, [&](const Bindings& s) {
-        Explanation e;
-        e.action = substitute(rule.action, s);
-        if (!e.action.is_ground()) return true;
-        for (const auto& p : rule.produces) {
-          Term t = substitute(p, s);
-          if (t.is_ground()) e.produces.push_back(std::move(t));
-        }
-        e.prior = rule.prior;
-        for (const auto& f : rule.supported_by)
-          if (kb.holds(f, s)) ++e.support;
-        const bool dup = std::any_of(out.begin(), out.end(),
-                                     [&](const Explanation& x) { return x.action == e.action; });
-        if (!dup) out.push_back(std::move(e));
-        return true;
-      });
-    }
-  }
-  return out;
-}
-
-// The variable a visit binds, e.g. N in move(N).
-std::string context_variable(const DiagnosisSpec& spec) {
-  if (!spec.visit) return {};
-  const auto vars = variables_of(*spec.visit);
-  return vars.empty() ? std::string{} : vars.front();
-}
-
-Term seen_fact(const DiagnosisSpec& spec, const std::string& ctx_var, const Term& seen,
-               const std::string& context) {
-  if (!spec.observes) return seen;
-  // observes is e.g. on(I,N): the seen thing binds its first non-context variable.
-  Bindings b;
-  if (!ctx_var.empty()) b.bind(ctx_var, Term(context));
-  for (const auto& v : variables_of(*spec.observes)) {
-    if (v == ctx_var) continue;
-    b.bind(v, seen);
-    break;
-  }
-  return substitute(*spec.observes, b);
-}
 
 class DiagnosisSearch {
  public:
   DiagnosisSearch(const Domain& d, const WorldState& s, DiagnosisResult& out)
-      : domain_(d), spec_(d.diagnosis), state_(s), out_(out) {
-    ctx_var_ = context_variable(spec_);
-    kb_ = static_facts(d, s);  // with the state's further units (soda.2)
-    for (const auto& f : s.facts) kb_.add(f);
+      : domain_(d), spec_(d.diagnosis), state_(s), out_(out), p_(d, s) {
     for (const auto& h : spec_.heuristics) out_.heuristic_names.push_back(h.name);
-    segments_ = spec_.visit.has_value() && !spec_.contexts.empty();
   }
 
+  // The problem, built once, and the tree's starting point.
   bool prepare() {
-    if (segments_)
-      prepare_segments();
-    else
-      prepare_free();
-    if (!error_.empty()) out_.problem = error_;
-    if (!error_.empty()) return false;
-    annotate_explanations();
-    return true;
-  }
-
-  void annotate(Explanation& e) {
-    const std::size_t nh = spec_.heuristics.size();
-    e.matches.assign(nh, 0);
-    e.groups.assign(nh, {});
-    for (std::size_t h = 0; h < nh; ++h) {
-      const Heuristic& heur = spec_.heuristics[h];
-      if (heur.kind == Heuristic::Kind::kCount) {
-        for (const auto& p : heur.patterns) {
-          Bindings b;
-          if (match(p, e.action, b)) {
-            e.matches[h] = 1;
-            break;
-          }
-        }
-      } else if (heur.kind == Heuristic::Kind::kDistribution) {
-        for (const auto& f : e.produces)
-          if (auto k = group_key(heur.patterns.front(), f); !k.empty()) e.groups[h].push_back(dist_group(h, k));
-      }
+    if (!p_.build()) {
+      out_.problem = p_.error;
+      return false;
     }
-  }
-
-  int dist_group(std::size_t h, const std::string& key) {
-    auto [it, fresh] = dist_index_[h].emplace(key, static_cast<int>(dist_rep_[h].size()));
-    if (fresh) dist_rep_[h].push_back(0.0);
-    return it->second;
-  }
-
-  void annotate_explanations() {
-    const std::size_t nh = spec_.heuristics.size();
-    dist_index_.assign(nh, {});
-    dist_rep_.assign(nh, {});
-    for (std::size_t h = 0; h < nh; ++h)
-      if (spec_.heuristics[h].kind == Heuristic::Kind::kDistribution)
-        for (const auto& [k, v] : reported(spec_.heuristics[h].patterns.front()))
-          dist_rep_[h][static_cast<std::size_t>(dist_group(h, k))] = v;
-    for (auto& per_ctx : fact_expl_)
-      for (auto& per_fact : per_ctx)
-        for (auto& e : per_fact) annotate(e);
-    for (auto& per_item : item_expl_)
-      for (auto& per_ctx : per_item)
-        for (auto& e : per_ctx) annotate(e);
-    for (auto& per_fact : free_expl_)
-      for (auto& e : per_fact) annotate(e);
+    out_.unaccounted = p_.unaccounted;
+    out_.candidates = p_.candidates;
+    visited_ = p_.initially_visited;
+    placed_.assign(p_.unaccounted.size(), -1);
+    return true;
   }
 
   // The paper's whole tree, up to the spec's budget: the reference method.
@@ -170,106 +65,10 @@ class DiagnosisSearch {
     int item = -1;  // unaccounted item placed by this step, or -1
   };
 
-  // ---- preparation ------------------------------------------------------------------
-  int rank_of(const std::string& item) const {
-    for (std::size_t i = 0; i < state_.report.size(); ++i)
-      if (state_.report[i].item == item) return static_cast<int>(i);
-    return static_cast<int>(state_.report.size());  // unreported items come after, by name
-  }
 
-  void prepare_segments() {
-    const std::size_t n = spec_.contexts.size();
-    observed_.assign(n, false);
-    facts_.assign(n, {});
-    fact_expl_.assign(n, {});
-    std::set<std::string> accounted;
-    // The latest observation of a context counts; its items in report order.
-    for (const auto& obs : state_.observations) {
-      if (!obs.at) continue;
-      const int c = context_index(*obs.at);
-      if (c < 0) continue;
-      observed_[c] = true;
-      std::vector<std::pair<int, Term>> seen;
-      for (const auto& t : obs.seen) {
-        seen.emplace_back(spec_.observes ? rank_of(t.str()) : 0, t);
-        if (spec_.observes) accounted.insert(t.str());
-      }
-      std::stable_sort(seen.begin(), seen.end(), [](const auto& a, const auto& b) {
-        return a.first != b.first ? a.first < b.first : a.second < b.second;
-      });
-      facts_[c].clear();
-      fact_expl_[c].clear();
-      for (auto& [r, t] : seen) {
-        Term f = seen_fact(spec_, ctx_var_, t, spec_.contexts[c]);
-        auto ex = explain(spec_, ctx_var_, kb_, f, spec_.contexts[c]);
-        if (ex.empty()) {
-          error_ = "no rule explains " + f.str();
-          return;
-        }
-        facts_[c].push_back(f);
-        fact_expl_[c].push_back(std::move(ex));
-      }
-      current_ = c;
-    }
-    // Items expected somewhere but seen nowhere: the unaccounted ones, each to be placed.
-    std::vector<std::string> expected;
-    for (const auto& p : state_.report) expected.push_back(p.item);
-    for (const auto& p : state_.beliefs) expected.push_back(p.item);
-    for (const auto& i : expected) {
-      if (accounted.count(i)) continue;
-      if (std::find(unaccounted_.begin(), unaccounted_.end(), i) != unaccounted_.end()) continue;
-      unaccounted_.push_back(i);
-    }
-    std::stable_sort(unaccounted_.begin(), unaccounted_.end(), [&](const auto& a, const auto& b) {
-      const int ra = rank_of(a), rb = rank_of(b);
-      return ra != rb ? ra < rb : a < b;
-    });
-    out_.unaccounted = unaccounted_;
-    for (const auto& u : unaccounted_) unaccounted_rank_.push_back(rank_of(u));
-    item_expl_.assign(unaccounted_.size(), std::vector<std::vector<Explanation>>(n));
-    for (std::size_t c = 0; c < n; ++c) {
-      if (observed_[c]) continue;
-      out_.candidates.push_back(substitute(*spec_.visit, context_binding(static_cast<int>(c))).str());
-    }
-    for (std::size_t u = 0; u < unaccounted_.size(); ++u) {
-      for (std::size_t c = 0; c < n; ++c) {
-        if (observed_[c]) continue;
-        Term f = seen_fact(spec_, ctx_var_, Term(unaccounted_[u]), spec_.contexts[c]);
-        item_expl_[u][c] = explain(spec_, ctx_var_, kb_, f, spec_.contexts[c]);
-        for (const auto& e : item_expl_[u][c])
-          out_.candidates.push_back(e.action.str() + "@" + spec_.contexts[c]);
-      }
-    }
-    visited_.assign(n, false);
-    for (std::size_t c = 0; c < n; ++c)
-      if (observed_[c] && facts_[c].empty()) visited_[c] = true;  // seen empty: never visited
-    placed_.assign(unaccounted_.size(), -1);
-  }
 
-  void prepare_free() {
-    for (const auto& obs : state_.observations)
-      for (const auto& t : obs.seen) {
-        auto ex = explain(spec_, ctx_var_, kb_, t, "");
-        if (ex.empty()) {
-          error_ = "no rule explains " + t.str();
-          return;
-        }
-        free_facts_.push_back(t);
-        free_expl_.push_back(std::move(ex));
-      }
-  }
 
-  int context_index(const std::string& id) const {
-    for (std::size_t i = 0; i < spec_.contexts.size(); ++i)
-      if (spec_.contexts[i] == id) return static_cast<int>(i);
-    return -1;
-  }
 
-  Bindings context_binding(int c) const {
-    Bindings b;
-    if (!ctx_var_.empty()) b.bind(ctx_var_, Term(spec_.contexts[static_cast<std::size_t>(c)]));
-    return b;
-  }
 
   // ---- the tree ---------------------------------------------------------------------
   // Stopped from outside: no answer, and why. The display tree is not polled (it is bounded
@@ -297,7 +96,7 @@ class DiagnosisSearch {
       n.label = s.e->action.str();
       if (s.context >= 0) n.note = "at " + spec_.contexts[static_cast<std::size_t>(s.context)];
     } else {
-      n.label = substitute(*spec_.visit, context_binding(s.context)).str();
+      n.label = substitute(*spec_.visit, p_.context_binding(s.context)).str();
     }
     return n;
   }
@@ -322,7 +121,7 @@ class DiagnosisSearch {
       ++open_pos_;
       if (s.item >= 0) {
         placed_[static_cast<std::size_t>(s.item)] = s.context;
-        last_rank_ = unaccounted_rank_[static_cast<std::size_t>(s.item)];
+        last_rank_ = p_.unaccounted_rank[static_cast<std::size_t>(s.item)];
       }
     }
     expand(id);
@@ -336,36 +135,36 @@ class DiagnosisSearch {
 
   void open_segment(std::int32_t parent, int c) {
     const auto uc = static_cast<std::size_t>(c);
-    if (observed_[uc]) {
-      const std::size_t last = facts_[uc].size() - 1;  // backwards: the latest first
+    if (p_.observed[uc]) {
+      const std::size_t last = p_.facts[uc].size() - 1;  // backwards: the latest first
       open_pos_ = 0;
-      for (const auto& e : fact_expl_[uc][last]) descend(parent, Step{&e, c, -1});
+      for (const auto& e : p_.fact_expl[uc][last]) descend(parent, Step{&e, c, -1});
       return;
     }
     last_rank_ = std::numeric_limits<int>::max();
-    for (std::size_t u = 0; u < unaccounted_.size(); ++u) {
+    for (std::size_t u = 0; u < p_.unaccounted.size(); ++u) {
       if (placed_[u] >= 0) continue;
-      for (const auto& e : item_expl_[u][uc]) descend(parent, Step{&e, c, static_cast<int>(u)});
+      for (const auto& e : p_.item_expl[u][uc]) descend(parent, Step{&e, c, static_cast<int>(u)});
     }
   }
 
   void expand(std::int32_t id) {
     ++out_.stats.expanded;
-    if (!segments_) return expand_free(id);
+    if (!p_.segments) return expand_free(id);
     if (open_ >= 0) {
       const auto uc = static_cast<std::size_t>(open_);
-      if (observed_[uc]) {
+      if (p_.observed[uc]) {
         const auto emitted = static_cast<std::size_t>(open_pos_);
-        if (emitted < facts_[uc].size()) {
-          const std::size_t next = facts_[uc].size() - 1 - emitted;
-          for (const auto& e : fact_expl_[uc][next]) descend(id, Step{&e, open_, -1});
+        if (emitted < p_.facts[uc].size()) {
+          const std::size_t next = p_.facts[uc].size() - 1 - emitted;
+          for (const auto& e : p_.fact_expl[uc][next]) descend(id, Step{&e, open_, -1});
           return;
         }
       } else {
-        for (std::size_t u = 0; u < unaccounted_.size(); ++u) {
+        for (std::size_t u = 0; u < p_.unaccounted.size(); ++u) {
           if (placed_[u] >= 0) continue;
-          if (unaccounted_rank_[u] >= last_rank_) continue;  // report order within a visit
-          for (const auto& e : item_expl_[u][uc]) descend(id, Step{&e, open_, static_cast<int>(u)});
+          if (p_.unaccounted_rank[u] >= last_rank_) continue;  // report order within a visit
+          for (const auto& e : p_.item_expl[u][uc]) descend(id, Step{&e, open_, static_cast<int>(u)});
         }
       }
       descend(id, Step{nullptr, open_, -1});  // the visit that opened this context
@@ -373,8 +172,8 @@ class DiagnosisSearch {
     }
     // Closed: the earliest action so far is a visit (or nothing yet).
     if (all_observed_explained()) evaluate(id);
-    if (path_.empty() && current_ >= 0 && !facts_[static_cast<std::size_t>(current_)].empty()) {
-      open_segment(id, current_);  // the current observation is explained first
+    if (path_.empty() && p_.current >= 0 && !p_.facts[static_cast<std::size_t>(p_.current)].empty()) {
+      open_segment(id, p_.current);  // the current observation is explained first
       return;
     }
     for (std::size_t c = 0; c < spec_.contexts.size(); ++c)
@@ -385,9 +184,9 @@ class DiagnosisSearch {
     std::set<Term> covered;
     for (const auto& s : path_)
       covered.insert(s.e->produces.begin(), s.e->produces.end());
-    for (std::size_t i = 0; i < free_facts_.size(); ++i) {
-      if (covered.count(free_facts_[i])) continue;
-      for (const auto& e : free_expl_[i]) descend(id, Step{&e, -1, -1});
+    for (std::size_t i = 0; i < p_.free_facts.size(); ++i) {
+      if (covered.count(p_.free_facts[i])) continue;
+      for (const auto& e : p_.free_expl[i]) descend(id, Step{&e, -1, -1});
       return;
     }
     evaluate(id);
@@ -395,19 +194,11 @@ class DiagnosisSearch {
 
   bool all_observed_explained() const {
     for (std::size_t c = 0; c < spec_.contexts.size(); ++c)
-      if (observed_[c] && !facts_[c].empty() && !visited_[c]) return false;
+      if (p_.observed[c] && !p_.facts[c].empty() && !visited_[c]) return false;
     return true;
   }
 
   // ---- ranking ------------------------------------------------------------------------
-  static std::string group_key(const Term& pattern, const Term& fact) {
-    Bindings b;
-    if (!match(pattern, fact, b)) return {};
-    const auto vars = variables_of(pattern);
-    if (vars.empty()) return "*";
-    const Term* v = b.find(vars.front());
-    return v ? v->str() : std::string{};
-  }
 
   // The hypothesis of the current path: actions (if asked), placements, features, route.
   Hypothesis path_hypothesis(bool with_actions) {
@@ -420,15 +211,15 @@ class DiagnosisSearch {
           a.action = it->e->action;
           a.produces = it->e->produces;
         } else {
-          a.action = substitute(*spec_.visit, context_binding(it->context));
+          a.action = substitute(*spec_.visit, p_.context_binding(it->context));
         }
         h.actions.push_back(std::move(a));
       }
-      for (std::size_t u = 0; u < unaccounted_.size(); ++u) {
+      for (std::size_t u = 0; u < p_.unaccounted.size(); ++u) {
         if (placed_[u] >= 0)
-          h.placed[unaccounted_[u]] = spec_.contexts[static_cast<std::size_t>(placed_[u])];
+          h.placed[p_.unaccounted[u]] = spec_.contexts[static_cast<std::size_t>(placed_[u])];
         else
-          h.lost.push_back(unaccounted_[u]);
+          h.lost.push_back(p_.unaccounted[u]);
       }
     }
     for (std::size_t hi = 0; hi < spec_.heuristics.size(); ++hi) {
@@ -478,22 +269,11 @@ class DiagnosisSearch {
     }
   }
 
-  // The reported distribution for a pattern, computed once per pattern.
-  const std::map<std::string, double>& reported(const Term& pattern) {
-    auto it = reported_.find(pattern);
-    if (it != reported_.end()) return it->second;
-    std::map<std::string, double> rep;
-    for (const auto& p : state_.report) {
-      Term f = seen_fact(spec_, ctx_var_, Term(p.item), p.location);
-      if (auto k = group_key(pattern, f); !k.empty()) rep[k] += 1.0;
-    }
-    return reported_.emplace(pattern, std::move(rep)).first->second;
-  }
 
   // sum over groups |hypothesized - reported|, over the groups precomputed per explanation
   // (whole counts: exact in any order).
   double distribution_distance(std::size_t h) {
-    const auto& rep = dist_rep_[h];
+    const auto& rep = p_.dist_rep[h];
     dist_count_.assign(rep.size(), 0.0);
     for (const auto& s : path_)
       if (s.e)
@@ -595,7 +375,7 @@ class DiagnosisSearch {
         case Heuristic::Kind::kDistribution: {
           DistSlot& d = slots_[static_cast<std::size_t>(slot++)];
           for (const auto& f : e->produces)
-            if (auto k = group_key(d.pattern, f); !k.empty()) o.incs.emplace_back(slot - 1, slot_group(d, k));
+            if (auto k = Problem::group_key(d.pattern, f); !k.empty()) o.incs.emplace_back(slot - 1, slot_group(d, k));
           break;
         }
       }
@@ -605,22 +385,22 @@ class DiagnosisSearch {
 
   // Sets up the choices and the route table; false when the exact method does not apply.
   bool prepare_exact() {
-    if (!segments_) return false;
+    if (!p_.segments) return false;
     const std::size_t n = spec_.contexts.size();
     // Visit strings must not be prefixes of one another (keys compare segment by segment).
     visit_token_.assign(n, {});
     for (std::size_t c = 0; c < n; ++c)
-      visit_token_[c] = substitute(*spec_.visit, context_binding(static_cast<int>(c))).str() + "@" +
+      visit_token_[c] = substitute(*spec_.visit, p_.context_binding(static_cast<int>(c))).str() + "@" +
                         spec_.contexts[c] + " ";
     for (std::size_t a = 0; a < n; ++a)
       for (std::size_t b = 0; b < n; ++b)
         if (a != b && visit_token_[b].compare(0, visit_token_[a].size(), visit_token_[a]) == 0) return false;
     // The route's points: every context that can be visited, the current one as the fixed end.
-    end_ = (current_ >= 0 && !facts_[static_cast<std::size_t>(current_)].empty()) ? current_ : -1;
+    end_ = (p_.current >= 0 && !p_.facts[static_cast<std::size_t>(p_.current)].empty()) ? p_.current : -1;
     route_index_.assign(n, -1);
     route_context_.clear();
     for (std::size_t c = 0; c < n; ++c) {
-      if (static_cast<int>(c) == end_ || (observed_[c] && facts_[c].empty())) continue;
+      if (static_cast<int>(c) == end_ || (p_.observed[c] && p_.facts[c].empty())) continue;
       route_index_[c] = static_cast<int>(route_context_.size());
       route_context_.push_back(static_cast<int>(c));
     }
@@ -649,31 +429,31 @@ class DiagnosisSearch {
       DistSlot d;
       d.pattern = heur.patterns.front();
       d.weight = heur.weight;
-      for (const auto& [g, v] : reported(d.pattern)) d.reported[static_cast<std::size_t>(slot_group(d, g))] = static_cast<int>(v);
+      for (const auto& [g, v] : p_.reported(d.pattern)) d.reported[static_cast<std::size_t>(slot_group(d, g))] = static_cast<int>(v);
       slots_.push_back(std::move(d));
     }
     // The choices: observed facts (context by context, in the order seen), then the items.
     base_mask_ = 0;
     for (std::size_t c = 0; c < n; ++c) {
-      if (!observed_[c] || facts_[c].empty()) continue;
+      if (!p_.observed[c] || p_.facts[c].empty()) continue;
       if (route_index_[c] >= 0) base_mask_ |= std::uint64_t{1} << route_index_[c];
-      for (const auto& ex : fact_expl_[c]) {
+      for (const auto& ex : p_.fact_expl[c]) {
         Choice ch;
         for (const auto& e : ex) ch.options.push_back(make_option(static_cast<int>(c), &e));
         choices_.push_back(std::move(ch));
       }
     }
     std::map<int, int> rank_count;
-    for (const auto& u : unaccounted_) ++rank_count[rank_of(u)];
+    for (const auto& u : p_.unaccounted) ++rank_count[p_.rank_of(u)];
     std::map<int, int> dup_index;
-    for (std::size_t u = 0; u < unaccounted_.size(); ++u) {
+    for (std::size_t u = 0; u < p_.unaccounted.size(); ++u) {
       Choice ch;
       ch.item = static_cast<int>(u);
-      const int r = rank_of(unaccounted_[u]);
+      const int r = p_.rank_of(p_.unaccounted[u]);
       if (rank_count[r] > 1) ch.dup = dup_index.emplace(r, static_cast<int>(dup_index.size())).first->second;
       for (std::size_t c = 0; c < n; ++c) {
-        if (observed_[c]) continue;
-        for (const auto& e : item_expl_[u][c]) ch.options.push_back(make_option(static_cast<int>(c), &e));
+        if (p_.observed[c]) continue;
+        for (const auto& e : p_.item_expl[u][c]) ch.options.push_back(make_option(static_cast<int>(c), &e));
       }
       ch.options.push_back(make_option(-1, nullptr));
       choices_.push_back(std::move(ch));
@@ -1077,36 +857,19 @@ class DiagnosisSearch {
   std::size_t budget_ = 0;
   bool display_ = false;
 
- public:
-  std::string error_;
-
  private:
   const Domain& domain_;
   const DiagnosisSpec& spec_;
   const WorldState& state_;
   DiagnosisResult& out_;
-  FactBase kb_;
-  std::string ctx_var_;
-  bool segments_ = false;
+  Problem p_;  // built once by prepare(), then only read
 
-  std::vector<bool> observed_;
-  std::vector<std::vector<Term>> facts_;                     // per context, in time order
-  std::vector<std::vector<std::vector<Explanation>>> fact_expl_;
-  int current_ = -1;
-  std::vector<std::string> unaccounted_;
-  std::vector<int> unaccounted_rank_;  // rank_of each, computed once
-  std::vector<std::vector<std::vector<Explanation>>> item_expl_;  // [item][context]
-  std::vector<Term> free_facts_;
-  std::vector<std::vector<Explanation>> free_expl_;
 
   std::vector<Step> path_;  // backwards in time
   std::vector<bool> visited_;
   std::vector<int> placed_;
   int open_ = -1, open_pos_ = 0, last_rank_ = 0;
 
-  std::map<Term, std::map<std::string, double>> reported_;
-  std::vector<std::map<std::string, int>> dist_index_;  // per heuristic: group -> index
-  std::vector<std::vector<double>> dist_rep_;           // per heuristic: reported count per group
   std::vector<double> dist_count_;
   bool have_best_ = false;
   std::int32_t best_node_ = -1;

@@ -1,0 +1,191 @@
+#include "inference/diagnosis/problem.hpp"
+
+#include <algorithm>
+#include <set>
+
+#include "inference/stock.hpp"
+
+namespace situate::diagnosis {
+
+Problem::Problem(const Domain& d, const WorldState& s) : spec(d.diagnosis), state(s) {
+  ctx_var = context_variable(spec);
+  kb = static_facts(d, s);  // with the state's further units (soda.2)
+  for (const auto& f : s.facts) kb.add(f);
+  segments = spec.visit.has_value() && !spec.contexts.empty();
+}
+
+bool Problem::build() {
+  if (segments)
+    prepare_segments();
+  else
+    prepare_free();
+  if (!error.empty()) return false;
+  annotate_explanations();
+  return true;
+}
+
+int Problem::rank_of(const std::string& item) const {
+  for (std::size_t i = 0; i < state.report.size(); ++i)
+    if (state.report[i].item == item) return static_cast<int>(i);
+  return static_cast<int>(state.report.size());  // unreported items come after, by name
+}
+
+void Problem::prepare_segments() {
+  const std::size_t n = spec.contexts.size();
+  observed.assign(n, false);
+  facts.assign(n, {});
+  fact_expl.assign(n, {});
+  std::set<std::string> accounted;
+  // The latest observation of a context counts; its items in report order.
+  for (const auto& obs : state.observations) {
+    if (!obs.at) continue;
+    const int c = context_index(*obs.at);
+    if (c < 0) continue;
+    observed[c] = true;
+    std::vector<std::pair<int, Term>> seen;
+    for (const auto& t : obs.seen) {
+      seen.emplace_back(spec.observes ? rank_of(t.str()) : 0, t);
+      if (spec.observes) accounted.insert(t.str());
+    }
+    std::stable_sort(seen.begin(), seen.end(), [](const auto& a, const auto& b) {
+      return a.first != b.first ? a.first < b.first : a.second < b.second;
+    });
+    facts[c].clear();
+    fact_expl[c].clear();
+    for (auto& [r, t] : seen) {
+      Term f = seen_fact(spec, ctx_var, t, spec.contexts[c]);
+      auto ex = explain(spec, ctx_var, kb, f, spec.contexts[c]);
+      if (ex.empty()) {
+        error = "no rule explains " + f.str();
+        return;
+      }
+      facts[c].push_back(f);
+      fact_expl[c].push_back(std::move(ex));
+    }
+    current = c;
+  }
+  // Items expected somewhere but seen nowhere: the unaccounted ones, each to be placed.
+  std::vector<std::string> expected;
+  for (const auto& p : state.report) expected.push_back(p.item);
+  for (const auto& p : state.beliefs) expected.push_back(p.item);
+  for (const auto& i : expected) {
+    if (accounted.count(i)) continue;
+    if (std::find(unaccounted.begin(), unaccounted.end(), i) != unaccounted.end()) continue;
+    unaccounted.push_back(i);
+  }
+  std::stable_sort(unaccounted.begin(), unaccounted.end(), [&](const auto& a, const auto& b) {
+    const int ra = rank_of(a), rb = rank_of(b);
+    return ra != rb ? ra < rb : a < b;
+  });
+  
+  for (const auto& u : unaccounted) unaccounted_rank.push_back(rank_of(u));
+  item_expl.assign(unaccounted.size(), std::vector<std::vector<Explanation>>(n));
+  for (std::size_t c = 0; c < n; ++c) {
+    if (observed[c]) continue;
+    candidates.push_back(substitute(*spec.visit, context_binding(static_cast<int>(c))).str());
+  }
+  for (std::size_t u = 0; u < unaccounted.size(); ++u) {
+    for (std::size_t c = 0; c < n; ++c) {
+      if (observed[c]) continue;
+      Term f = seen_fact(spec, ctx_var, Term(unaccounted[u]), spec.contexts[c]);
+      item_expl[u][c] = explain(spec, ctx_var, kb, f, spec.contexts[c]);
+      for (const auto& e : item_expl[u][c])
+        candidates.push_back(e.action.str() + "@" + spec.contexts[c]);
+    }
+  }
+  initially_visited.assign(n, false);
+  for (std::size_t c = 0; c < n; ++c)
+    if (observed[c] && facts[c].empty()) initially_visited[c] = true;  // seen empty: never visited
+}
+
+void Problem::prepare_free() {
+  for (const auto& obs : state.observations)
+    for (const auto& t : obs.seen) {
+      auto ex = explain(spec, ctx_var, kb, t, "");
+      if (ex.empty()) {
+        error = "no rule explains " + t.str();
+        return;
+      }
+      free_facts.push_back(t);
+      free_expl.push_back(std::move(ex));
+    }
+}
+
+int Problem::context_index(const std::string& id) const {
+  for (std::size_t i = 0; i < spec.contexts.size(); ++i)
+    if (spec.contexts[i] == id) return static_cast<int>(i);
+  return -1;
+}
+
+Bindings Problem::context_binding(int c) const {
+  Bindings b;
+  if (!ctx_var.empty()) b.bind(ctx_var, Term(spec.contexts[static_cast<std::size_t>(c)]));
+  return b;
+}
+
+std::string Problem::group_key(const Term& pattern, const Term& fact) {
+  Bindings b;
+  if (!match(pattern, fact, b)) return {};
+  const auto vars = variables_of(pattern);
+  if (vars.empty()) return "*";
+  const Term* v = b.find(vars.front());
+  return v ? v->str() : std::string{};
+}
+
+const std::map<std::string, double>& Problem::reported(const Term& pattern) const {
+  auto it = reported_.find(pattern);
+  if (it != reported_.end()) return it->second;
+  std::map<std::string, double> rep;
+  for (const auto& p : state.report) {
+    Term f = seen_fact(spec, ctx_var, Term(p.item), p.location);
+    if (auto k = group_key(pattern, f); !k.empty()) rep[k] += 1.0;
+  }
+  return reported_.emplace(pattern, std::move(rep)).first->second;
+}
+
+void Problem::annotate(Explanation& e) {
+  const std::size_t nh = spec.heuristics.size();
+  e.matches.assign(nh, 0);
+  e.groups.assign(nh, {});
+  for (std::size_t h = 0; h < nh; ++h) {
+    const Heuristic& heur = spec.heuristics[h];
+    if (heur.kind == Heuristic::Kind::kCount) {
+      for (const auto& p : heur.patterns) {
+        Bindings b;
+        if (match(p, e.action, b)) {
+          e.matches[h] = 1;
+          break;
+        }
+      }
+    } else if (heur.kind == Heuristic::Kind::kDistribution) {
+      for (const auto& f : e.produces)
+        if (auto k = group_key(heur.patterns.front(), f); !k.empty()) e.groups[h].push_back(dist_group(h, k));
+    }
+  }
+}
+
+int Problem::dist_group(std::size_t h, const std::string& key) {
+  auto [it, fresh] = dist_index[h].emplace(key, static_cast<int>(dist_rep[h].size()));
+  if (fresh) dist_rep[h].push_back(0.0);
+  return it->second;
+}
+
+void Problem::annotate_explanations() {
+  const std::size_t nh = spec.heuristics.size();
+  dist_index.assign(nh, {});
+  dist_rep.assign(nh, {});
+  for (std::size_t h = 0; h < nh; ++h)
+    if (spec.heuristics[h].kind == Heuristic::Kind::kDistribution)
+      for (const auto& [k, v] : reported(spec.heuristics[h].patterns.front()))
+        dist_rep[h][static_cast<std::size_t>(dist_group(h, k))] = v;
+  for (auto& per_ctx : fact_expl)
+    for (auto& per_fact : per_ctx)
+      for (auto& e : per_fact) annotate(e);
+  for (auto& per_item : item_expl)
+    for (auto& per_ctx : per_item)
+      for (auto& e : per_ctx) annotate(e);
+  for (auto& per_fact : free_expl)
+    for (auto& e : per_fact) annotate(e);
+}
+
+}  // namespace situate::diagnosis

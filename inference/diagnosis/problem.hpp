@@ -1,0 +1,72 @@
+#pragma once
+// The diagnosis problem, read only once built: what was seen, context by context in time order,
+// with every fact's explanations; the unaccounted items (expected somewhere, seen nowhere) with
+// their explanations at each unobserved context; the set S of candidate actions; and what the
+// scoring needs (each explanation annotated per scoring feature, the reported distribution).
+// Both methods, the paper's full tree and the exact branch and bound, read it.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "inference/diagnosis/explanation.hpp"
+#include "inference/domain.hpp"
+#include "inference/knowledge.hpp"
+#include "inference/state.hpp"
+
+namespace situate::diagnosis {
+
+class Problem {
+ public:
+  Problem(const Domain& d, const WorldState& s);
+
+  // Reads the observations and explains them; false (and `error`) when no rule explains a fact
+  // seen.
+  bool build();
+
+  // An item's rank in the assistant's report; unreported items come after, all on one rank.
+  int rank_of(const std::string& item) const;
+  int context_index(const std::string& id) const;  // -1: not a context
+  Bindings context_binding(int c) const;           // the visit's variable bound to context c
+  // The group of `fact` under a distribution feature's `pattern` (its first variable's value,
+  // "*" when it has none), "" when it does not match.
+  static std::string group_key(const Term& pattern, const Term& fact);
+  // The reported distribution for a pattern (groups -> count of reported items), computed once.
+  const std::map<std::string, double>& reported(const Term& pattern) const;
+
+  const DiagnosisSpec& spec;
+  const WorldState& state;
+  FactBase kb;                 // the domain's static facts, the state's units and facts
+  std::string ctx_var;         // the visit's variable (N in move(N)), or ""
+  bool segments = false;       // contexts and visits: the segmented tree; else the free one
+  std::string error;
+
+  // With segments, per context: observed?, the facts seen (latest observation, report order),
+  // each fact's explanations; the current context (the last observation's), or -1.
+  std::vector<bool> observed;
+  std::vector<std::vector<Term>> facts;
+  std::vector<std::vector<std::vector<Explanation>>> fact_expl;
+  int current = -1;
+  std::vector<std::string> unaccounted;  // in report order
+  std::vector<int> unaccounted_rank;     // rank_of each
+  std::vector<std::vector<std::vector<Explanation>>> item_expl;  // [item][context], unobserved only
+  std::vector<std::string> candidates;   // the set S, as action strings (context in @)
+  std::vector<bool> initially_visited;   // contexts seen empty: never visited
+  // Without segments: every fact seen and its explanations.
+  std::vector<Term> free_facts;
+  std::vector<std::vector<Explanation>> free_expl;
+
+  // Per distribution feature: group -> index, and the reported count per group.
+  std::vector<std::map<std::string, int>> dist_index;
+  std::vector<std::vector<double>> dist_rep;
+
+ private:
+  void prepare_segments();
+  void prepare_free();
+  void annotate(Explanation& e);
+  int dist_group(std::size_t h, const std::string& key);
+  void annotate_explanations();
+
+  mutable std::map<Term, std::map<std::string, double>> reported_;
+};
+
+}  // namespace situate::diagnosis
