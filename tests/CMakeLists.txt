@@ -21,7 +21,7 @@ situate_test_binary(inference situate_inference situate_schemas)
 add_dependencies(situate_inference_tests situate-generate situate-infer)  # domain_json_test runs both
 situate_test_binary(schemas situate_schemas)
 situate_test_binary(storage situate_storage)
-situate_test_binary(robot situate_robot)
+situate_test_binary(robot situate_robot situate_vision)
 situate_test_binary(server situate_service)
 # The DDS bridge and situate-sim as its own process; every DDS test runs on the loopback file.
 situate_test_binary(dds situate_dds situate_robot situate_schemas
@@ -34,6 +34,9 @@ add_test(NAME inference_is_pure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/purity_test.
 # The command-line tool, end to end: golden output on the paper's state, exit codes on bad input.
 add_test(NAME situate_infer_cli
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/infer_cli_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-infer ${PROJECT_SOURCE_DIR})
+
+# The server links no OpenCV (issue 17, item 5): only situate-sim recognizes images.
+add_test(NAME situate_server_links COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/server_links_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 
 # A domain, task and world that do not fit are refused before anything starts.
 add_test(NAME situate_server_setup

@@ -24,4 +24,4 @@ target_compile_definitions(situate_dds PRIVATE SITUATE_SOURCE_DIR="${PROJECT_SOU
 # situate_robot. Its tests are tests/dds/ (tests/CMakeLists.txt), its benchmark
 # tests/bench/dds_bench.cpp.
 add_executable(situate-sim ${PROJECT_SOURCE_DIR}/robot/sim/sim_main.cpp)
-target_link_libraries(situate-sim PRIVATE situate_dds situate_robot situate_schemas situate_warnings)
+target_link_libraries(situate-sim PRIVATE situate_dds situate_robot situate_vision situate_schemas situate_warnings)

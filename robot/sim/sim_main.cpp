@@ -37,6 +37,7 @@
 #include "robot/dds/sim_node.hpp"
 #include "robot/sim/world.hpp"
 #include "schemas/domain_io.hpp"
+#include "robot/vision/sim_camera.hpp"
 
 namespace {
 
@@ -163,7 +164,8 @@ int main(int argc, char** argv) {
     spec->seeded_outcomes = true;
     spec->seed = *flags.seed;
   }
-  sim::SimWorld world(*domain, std::move(spec).value());
+  // The simulated Golem-III sees through its camera: rendered frames, recognized (robot/vision).
+  sim::SimWorld world(*domain, std::move(spec).value(), vision::rendering_camera(*domain));
   if (!flags.camera_dump.empty()) world.dump_frames(flags.camera_dump);
   for (const auto& f : flags.fails)
     if (!inject_flag(world, f))

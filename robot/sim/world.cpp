@@ -6,6 +6,7 @@
 
 #include "inference/primitive_effects.hpp"
 #include "inference/unit.hpp"
+#include "robot/vision/exact_camera.hpp"
 #include "schemas/json_io.hpp"
 
 namespace situate::sim {
@@ -127,12 +128,6 @@ Result<WorldSpec> load_world_file(const std::string& path, const Domain& domain)
 
 namespace {
 
-std::vector<std::string> item_ids(const Domain& d) {
-  std::vector<std::string> ids;
-  for (const auto& i : d.items) ids.push_back(i.id);
-  return ids;
-}
-
 std::string listed(const std::vector<vision::Recognized>& seen) {
   std::string out;
   char conf[16];
@@ -145,9 +140,9 @@ std::string listed(const std::vector<vision::Recognized>& seen) {
 
 }  // namespace
 
-SimWorld::SimWorld(const Domain& domain, WorldSpec spec)
+SimWorld::SimWorld(const Domain& domain, WorldSpec spec, std::unique_ptr<vision::Camera> camera)
     : domain_(domain), spec_(std::move(spec)), at_(spec_.robot_at.empty() ? domain.robot.home : spec_.robot_at),
-      rng_(spec_.seed), camera_(item_ids(domain)) {
+      rng_(spec_.seed), camera_(camera ? std::move(camera) : std::make_unique<vision::ExactCamera>()) {
   const FactBase statics = domain.static_facts();
   facts_.assign(statics.facts().begin(), statics.facts().end());
   for (const auto& f : spec_.facts)
@@ -306,7 +301,7 @@ SearchResult SimWorld::search(const std::string& item) {
   // The camera sees the truth only through recognition; a camera that sees nothing (the
   // injected "camera" fault) gives a blind frame, and recognition finds nothing in it.
   const bool blind = failed && k == FailureKind::kNothingSeen;
-  recognized_ = camera_.look(contents(at_), spec_.seed * 0x9e3779b97f4a7c15ull + ++looks_, blind, at_);
+  recognized_ = camera_->look(contents(at_), spec_.seed * 0x9e3779b97f4a7c15ull + ++looks_, blind, at_);
   for (const auto& s : recognized_) r.seen.push_back(s.item);
   if (!blind) r.facts = facts_seen_here();
   const std::string recognized = recognized_.empty() ? "" : " (recognized " + listed(recognized_) + ")";

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <memory>
 #include <random>
 #include <set>
 #include <string>
@@ -21,7 +22,7 @@
 #include "inference/result.hpp"
 #include "inference/state.hpp"
 #include "inference/task/robot_port.hpp"
-#include "robot/vision/sim_camera.hpp"
+#include "robot/vision/camera.hpp"
 
 namespace situate::sim {
 
@@ -56,7 +57,9 @@ Result<WorldSpec> load_world_file(const std::string& path, const Domain& domain)
 
 class SimWorld : public RobotPort {
  public:
-  SimWorld(const Domain& domain, WorldSpec spec);
+  // `camera`: what the robot's searches see through (robot/vision/camera.hpp); none: the exact
+  // camera, which sees every package there (situate-sim passes the rendering one).
+  SimWorld(const Domain& domain, WorldSpec spec, std::unique_ptr<vision::Camera> camera = nullptr);
 
   // A move at once: depart() then arrive().
   RobotResult move(const std::string& location) override;
@@ -106,7 +109,7 @@ class SimWorld : public RobotPort {
   // What the last search recognized, with confidences and image positions.
   const std::vector<vision::Recognized>& recognized() const { return recognized_; }
   // Writes every camera frame from now on as a PNG into `dir` ("" stops).
-  void dump_frames(std::string dir) { camera_.dump_frames(std::move(dir)); }
+  void dump_frames(std::string dir) { camera_->dump_frames(std::move(dir)); }
 
  private:
   struct Injection {
@@ -133,7 +136,7 @@ class SimWorld : public RobotPort {
   std::deque<InputEvent> heard_;
   std::vector<std::string> log_, said_;
   std::vector<std::pair<Emotion, double>> faces_;
-  vision::SimCamera camera_;
+  std::unique_ptr<vision::Camera> camera_;
   std::uint64_t looks_ = 0;  // searches so far: with the seed, the frame's seed
   std::vector<vision::Recognized> recognized_;
 };

@@ -81,4 +81,10 @@ std::vector<Recognized> SimCamera::look(const std::vector<std::string>& there, s
   return out;
 }
 
+std::unique_ptr<Camera> rendering_camera(const Domain& domain) {
+  std::vector<std::string> ids;
+  for (const auto& i : domain.items) ids.push_back(i.id);
+  return std::make_unique<SimCamera>(ids);
+}
+
 }  // namespace situate::vision

@@ -8,16 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "inference/domain.hpp"
+#include "robot/vision/camera.hpp"
+
 namespace situate::vision {
 
-struct Recognized {
-  std::string item;
-  double confidence = 0.0;  // 0..1
-  double x = 0.0, y = 0.0;  // centre in the frame, pixels
-  int frame = 0;            // which frame of the look (the camera pans along a long shelf)
-};
-
-class SimCamera {
+class SimCamera final : public Camera {
  public:
   // A shelf of more packages than this is looked at in several frames, panning along it.
   static constexpr std::size_t kPackagesPerFrame = 4;
@@ -33,14 +29,17 @@ class SimCamera {
   // nothing) from `seed` and returns what is recognized, left to right. `place` names the
   // frames when they are dumped.
   std::vector<Recognized> look(const std::vector<std::string>& there, std::uint64_t seed,
-                               bool blind, const std::string& place);
+                               bool blind, const std::string& place) override;
 
   // Writes every frame looked at from now on as DIR/frame-NNNN-PLACE.png ("" stops).
-  void dump_frames(std::string dir);
+  void dump_frames(std::string dir) override;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The rendering camera for the items of `domain`, as the simulated world takes it.
+std::unique_ptr<Camera> rendering_camera(const Domain& domain);
 
 }  // namespace situate::vision

@@ -27,7 +27,7 @@ set_target_properties(situate-bench-storage PROPERTIES RUNTIME_OUTPUT_DIRECTORY 
 
 # Recognition: the camera renderer and the recognizer per 640x480 frame (robot/vision).
 add_executable(situate-bench-vision ${CMAKE_CURRENT_SOURCE_DIR}/vision_bench.cpp)
-target_link_libraries(situate-bench-vision PRIVATE situate_robot situate_schemas benchmark::benchmark situate_warnings)
+target_link_libraries(situate-bench-vision PRIVATE situate_vision situate_robot situate_schemas benchmark::benchmark situate_warnings)
 target_compile_definitions(situate-bench-vision PRIVATE SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(situate-bench-vision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 

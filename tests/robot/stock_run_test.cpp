@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include "inference/stock.hpp"
+#include "robot/vision/sim_camera.hpp"
 #include "tests/robot/run_support.hpp"
 
 namespace situate {
@@ -118,10 +119,12 @@ TEST(StockRun, ARequestedUnitFoundNowhereIsServedByAnotherOfItsProduct) {
   EXPECT_TRUE(sink.all<HelpEvent>().empty());
 }
 
-// Perception counts: three sodas on a shelf are three units in the beliefs.
+// Perception counts: the rendering camera recognizes every package of an item in view, so six
+// sodas on a shelf are six entries of what is seen.
 TEST(StockRun, ASearchCountsTheUnitsItSees) {
-  testing::DomainRun run("supermarket", "inference/domains/supermarket/task.json", "busy-store.json");
-  const SearchResult r = run.world.move("shelf1").ok() ? run.world.search("soda") : SearchResult{};
+  const Domain d = testing::shipped_domain("supermarket");
+  sim::SimWorld world(d, testing::shipped_world("busy-store.json", d), vision::rendering_camera(d));
+  const SearchResult r = world.move("shelf1").ok() ? world.search("soda") : SearchResult{};
   ASSERT_TRUE(r.ok()) << r.detail;
   EXPECT_EQ(count(r.seen, "soda"), 6) << r.detail;
   EXPECT_EQ(count(r.seen, "beer"), 4) << r.detail;

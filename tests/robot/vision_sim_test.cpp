@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "robot/sim/world.hpp"
+#include "robot/vision/sim_camera.hpp"
 #include "tests/robot/run_support.hpp"
 
 namespace situate {
@@ -13,7 +14,7 @@ namespace {
 
 TEST(VisionInTheWorld, ASearchReportsWhatIsRecognizedAtTheLocation) {
   const Domain d = testing::shipped_domain("supermarket");
-  sim::SimWorld w(d, testing::shipped_world("paper.json", d));
+  sim::SimWorld w(d, testing::shipped_world("paper.json", d), vision::rendering_camera(d));
   ASSERT_TRUE(w.move("shelf1").ok());
   const SearchResult r = w.search("soup");
   EXPECT_TRUE(r.ok()) << r.detail;
@@ -32,7 +33,7 @@ TEST(VisionInTheWorld, ASearchReportsWhatIsRecognizedAtTheLocation) {
 
 TEST(VisionInTheWorld, TheCameraFaultIsABlindFrame) {
   const Domain d = testing::shipped_domain("supermarket");
-  sim::SimWorld w(d, testing::shipped_world("paper.json", d));
+  sim::SimWorld w(d, testing::shipped_world("paper.json", d), vision::rendering_camera(d));
   ASSERT_TRUE(w.move("shelf1").ok());
   w.inject("search", FailureKind::kNothingSeen, 1);
   const SearchResult r = w.search("soup");
@@ -44,7 +45,7 @@ TEST(VisionInTheWorld, TheCameraFaultIsABlindFrame) {
 
 TEST(VisionInTheWorld, ALongShelfIsLookedAtInSeveralFrames) {
   const Domain d = testing::shipped_domain("supermarket");
-  sim::SimWorld w(d, testing::shipped_world("paper.json", d));
+  sim::SimWorld w(d, testing::shipped_world("paper.json", d), vision::rendering_camera(d));
   for (const auto& i : {"soda", "beer", "soup", "cereal", "biscuits"}) w.put(i, "shelf2");
   ASSERT_TRUE(w.move("shelf2").ok());
   const SearchResult r = w.search("biscuits");
@@ -55,8 +56,8 @@ TEST(VisionInTheWorld, ALongShelfIsLookedAtInSeveralFrames) {
 
 TEST(VisionInTheWorld, RunsAreReproducibleAndFramesCanBeDumped) {
   const Domain d = testing::shipped_domain("supermarket");
-  sim::SimWorld a(d, testing::shipped_world("paper.json", d)),
-      b(d, testing::shipped_world("paper.json", d));
+  sim::SimWorld a(d, testing::shipped_world("paper.json", d), vision::rendering_camera(d)),
+      b(d, testing::shipped_world("paper.json", d), vision::rendering_camera(d));
   const auto dir =
       std::filesystem::temp_directory_path() / ("situate-vision-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
