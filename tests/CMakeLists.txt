@@ -44,7 +44,8 @@ add_test(NAME situate_server_setup
 
 # The service's HTTP and WebSocket API against the real situate-server on 127.0.0.1.
 add_test(NAME situate_server_api
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/api_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-server)
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/api_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-server
+          ${PROJECT_SOURCE_DIR}/.cache/promtool/usr/bin/promtool)
 set_tests_properties(situate_server_api PROPERTIES TIMEOUT 180)
 # A WebSocket subscriber that stops reading is dropped with a close reason; the others are not held back.
 add_test(NAME situate_server_slow_client

@@ -1,13 +1,14 @@
 #!/usr/bin/python3
 """API tests against the real situate-server on 127.0.0.1 with a free port.
 
-usage: api_test.py PATH/TO/situate-server
+usage: api_test.py PATH/TO/situate-server [PATH/TO/promtool]
 
 Starts the server with a temporary database and the tokens from the environment, exercises
 every endpoint and role over HTTP (bad tokens, bad bodies, 404/405/413/400, keep-alive and
 pipelining), subscribes to the WebSocket stream with ?token= and checks that the paper's run
 arrives (order, situation, cycle and emotion events), then sends SIGTERM and expects a clean
-exit. Needs only the standard library and python3-websockets (Debian). Loopback only.
+exit. /metrics is checked by promtool (default: .cache/promtool/usr/bin/promtool of the checkout).
+Needs only the standard library and python3-websockets (Debian). Loopback only.
 """
 import asyncio
 import http.client
@@ -25,6 +26,7 @@ import websockets
 
 import harness
 
+PROMTOOL = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".cache", "promtool", "usr", "bin", "promtool")
 OPERATOR = "api-test-operator-token"
 KIOSK = "api-test-kiosk-token"
 
@@ -79,6 +81,12 @@ def test_public(s):
     st, _, text, r = s.request("GET", "/metrics")
     check(st == 200 and "situate_http_requests_total" in text and "text/plain" in r.getheader("Content-Type"),
           "metrics in the Prometheus text format")
+    # The exposition as Prometheus's own checker reads it (promtool, from Debian's prometheus
+    # package, unpacked by deploy/install-deps.sh).
+    check(os.access(PROMTOOL, os.X_OK), "promtool is at %s (make deps unpacks it)" % PROMTOOL)
+    if os.access(PROMTOOL, os.X_OK):
+        p = subprocess.run([PROMTOOL, "check", "metrics"], input=text, capture_output=True, text=True, timeout=30)
+        check(p.returncode == 0, "promtool check metrics finds no problem (%s%s)" % (p.stdout, p.stderr))
 
 
 def test_roles(s):
@@ -102,9 +110,15 @@ def test_roles(s):
           "state as the operator")
     st, j, _, _ = s.request("GET", "/api/v1/task", token=OPERATOR)
     check(st == 200 and j["task"]["main"] == "serve" and "current" in j, "task structure with the current situation")
-    st, j, _, _ = s.request("GET", "/api/v1/world", token=OPERATOR)
-    check(st == 200 and "believed" in j and "observed" in j and j["true"]["shelf3"] == ["soda", "biscuits"],
-          "world as believed, observed and true")
+    # The simulator's truth comes over DDS a moment after it starts (later on a loaded machine).
+    deadline = time.time() + 20
+    while True:
+        st, j, _, _ = s.request("GET", "/api/v1/world", token=OPERATOR)
+        if st != 200 or isinstance(j.get("true"), dict) or time.time() > deadline:
+            break
+        time.sleep(0.1)
+    check(st == 200 and "believed" in j and "observed" in j and isinstance(j.get("true"), dict)
+          and j["true"].get("shelf3") == ["soda", "biscuits"], "world as believed, observed and true")
     for token in (KIOSK, OPERATOR):
         st, j, _, _ = s.request("GET", "/api/v1/domain", token=token)
         check(st == 200 and j["name"] == "supermarket" and j["home"] == "customer"
@@ -338,9 +352,12 @@ def test_bad_token_limit(binary, tmp):
 
 
 def main():
-    if len(sys.argv) != 2:
+    global PROMTOOL
+    if len(sys.argv) not in (2, 3):
         raise SystemExit(__doc__)
     binary = os.path.abspath(sys.argv[1])
+    if len(sys.argv) == 3:
+        PROMTOOL = sys.argv[2]
     with tempfile.TemporaryDirectory(prefix="situate-api-") as tmp:
         r = subprocess.run([binary, "--help"], capture_output=True, text=True, timeout=10)
         check(r.returncode == 0 and "--robot" in r.stdout and "starts situate-sim --world" in r.stdout, "--help")
