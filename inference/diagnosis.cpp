@@ -24,7 +24,7 @@ class DiagnosisSearch {
  public:
   DiagnosisSearch(const Domain& d, const WorldState& s, DiagnosisResult& out)
       : domain_(d), spec_(d.diagnosis), state_(s), out_(out), p_(d, s) {
-    for (const auto& h : spec_.heuristics) out_.heuristic_names.push_back(h.name);
+    for (const auto& h : spec_.scoring) out_.feature_names.push_back(h.name);
   }
 
   // The problem, built once, and the tree's starting point.
@@ -222,26 +222,26 @@ class DiagnosisSearch {
           h.lost.push_back(p_.unaccounted[u]);
       }
     }
-    for (std::size_t hi = 0; hi < spec_.heuristics.size(); ++hi) {
-      const Heuristic& heur = spec_.heuristics[hi];
+    for (std::size_t hi = 0; hi < spec_.scoring.size(); ++hi) {
+      const ScoringFeature& feature = spec_.scoring[hi];
       double f = 0.0;
-      switch (heur.kind) {
-        case Heuristic::Kind::kCount:
+      switch (feature.kind) {
+        case ScoringFeature::Kind::kCount:
           for (const auto& s : path_)
             if (s.e && s.e->matches[hi]) f += 1.0;
           break;
-        case Heuristic::Kind::kDistribution: f = distribution_distance(hi); break;
-        case Heuristic::Kind::kPrior:
+        case ScoringFeature::Kind::kDistribution: f = distribution_distance(hi); break;
+        case ScoringFeature::Kind::kPrior:
           for (const auto& s : path_)
             if (s.e) f += s.e->prior;
           break;
-        case Heuristic::Kind::kSupport:
+        case ScoringFeature::Kind::kSupport:
           for (const auto& s : path_)
             if (s.e) f += s.e->support;
           break;
       }
       h.features.push_back(f);
-      h.score += heur.weight * f;
+      h.score += feature.weight * f;
     }
     h.route = route();
     return h;
@@ -252,7 +252,7 @@ class DiagnosisSearch {
     TreeNode& node = out_.tree.nodes[static_cast<std::size_t>(id)];
     node.complete = true;
     node.score = h.score;
-    for (std::size_t i = 0; i < h.features.size(); ++i) node.values[spec_.heuristics[i].name] = h.features[i];
+    for (std::size_t i = 0; i < h.features.size(); ++i) node.values[spec_.scoring[i].name] = h.features[i];
     node.values["route"] = h.route;
   }
 
@@ -359,9 +359,9 @@ class DiagnosisSearch {
     if (!e) return o;
     o.token = e->action.str() + "@" + spec_.contexts[static_cast<std::size_t>(c)] + " ";
     int slot = 0;
-    for (const auto& heur : spec_.heuristics) {
+    for (const auto& heur : spec_.scoring) {
       switch (heur.kind) {
-        case Heuristic::Kind::kCount:
+        case ScoringFeature::Kind::kCount:
           for (const auto& p : heur.patterns) {
             Bindings b;
             if (match(p, e->action, b)) {
@@ -370,9 +370,9 @@ class DiagnosisSearch {
             }
           }
           break;
-        case Heuristic::Kind::kPrior: o.value += heur.weight * e->prior; break;
-        case Heuristic::Kind::kSupport: o.value += heur.weight * e->support; break;
-        case Heuristic::Kind::kDistribution: {
+        case ScoringFeature::Kind::kPrior: o.value += heur.weight * e->prior; break;
+        case ScoringFeature::Kind::kSupport: o.value += heur.weight * e->support; break;
+        case ScoringFeature::Kind::kDistribution: {
           DistSlot& d = slots_[static_cast<std::size_t>(slot++)];
           for (const auto& f : e->produces)
             if (auto k = Problem::group_key(d.pattern, f); !k.empty()) o.incs.emplace_back(slot - 1, slot_group(d, k));
@@ -423,9 +423,9 @@ class DiagnosisSearch {
     metric_ = travel_is_metric(origin);
     to_end_memo_.assign(k << k, std::numeric_limits<double>::quiet_NaN());
 
-    // Heuristic slots for the distribution features, with the reported counts.
-    for (const auto& heur : spec_.heuristics) {
-      if (heur.kind != Heuristic::Kind::kDistribution) continue;
+    // ScoringFeature slots for the distribution features, with the reported counts.
+    for (const auto& heur : spec_.scoring) {
+      if (heur.kind != ScoringFeature::Kind::kDistribution) continue;
       DistSlot d;
       d.pattern = heur.patterns.front();
       d.weight = heur.weight;

@@ -15,7 +15,7 @@
 //
 // Every node where all observations are explained and the earliest action is a visit is a
 // complete hypothesis; items it does not place are hypothesized lost. Hypotheses are ranked
-// by the domain's weighted heuristics (higher score first, scores within 1e-9 tie); ties go to
+// by the domain's weighted scoring features (higher score first, scores within 1e-9 tie); ties go to
 // the shorter route for the agent (from its origin, through the contexts in time order, the
 // current one last; within 1e-9), then to the alphabetically first sequence key (the
 // time-ordered "action@context " tokens, visits included).
@@ -69,7 +69,7 @@ struct Hypothesis {
   std::vector<DiagnosedAction> actions;  // in time order (earliest first)
   std::map<std::string, std::string> placed;  // unaccounted item -> context it was put in
   std::vector<std::string> lost;              // unaccounted items placed nowhere
-  std::vector<double> features;               // one per domain heuristic
+  std::vector<double> features;               // one per scoring feature of the domain
   double score = 0.0;
   double route = 0.0;
 };
@@ -78,7 +78,7 @@ struct DiagnosisResult {
   bool found = false;            // false: no hypothesis explains the observations
   std::string problem;           // why not, when found is false
   Hypothesis best;
-  std::vector<std::string> heuristic_names;
+  std::vector<std::string> feature_names;
   std::vector<std::string> unaccounted;  // items expected somewhere but not seen
   std::vector<std::string> candidates;   // the set S, as action strings (context in @)
   std::size_t hypotheses = 0;            // complete hypotheses evaluated (see diagnose)

@@ -40,7 +40,9 @@ struct RobotSpec {
   std::vector<std::string> handover;
 };
 
-// --- Diagnosis: rules A -> O and the heuristics that rank the hypotheses. -----------------
+// --- Diagnosis: rules A -> O and the weighted features that rank the hypotheses. ----------
+// (The paper and the domain file call them heuristics; in the code "heuristic" is the
+// planner's lower bound alone, inference/planning/heuristic.hpp.)
 struct DiagnosisRule {
   Term action;                  // e.g. misplace(I)
   std::vector<Term> produces;   // e.g. on(I,N); N is the context variable when there are visits
@@ -50,10 +52,10 @@ struct DiagnosisRule {
   double prior = 0.0;           // plausibility of the action on its own
 };
 
-// One heuristic: weight x feature. Features: count of actions matching any of `patterns`;
+// One scoring feature: weight x feature. Features: count of actions matching any of `patterns`;
 // L1 distance between the per-context count of produced facts matching `pattern` and the
 // reported one; the sum of priors; the number of supporting facts known.
-struct Heuristic {
+struct ScoringFeature {
   enum class Kind { kCount, kDistribution, kPrior, kSupport };
   std::string name;
   Kind kind = Kind::kCount;
@@ -68,7 +70,7 @@ struct DiagnosisSpec {
   std::optional<std::string> origin;  // where the agent comes from (for the route tie-break)
   std::optional<Term> observes;       // how a seen thing I at context N reads, e.g. on(I,N)
   std::vector<DiagnosisRule> rules;
-  std::vector<Heuristic> heuristics;
+  std::vector<ScoringFeature> scoring;  // the domain file's "heuristics"
   std::size_t max_tree_nodes = 200000;  // search budget for the full tree
 };
 

@@ -76,8 +76,8 @@ std::string render_text(const CycleResult& c, const std::string& title, std::siz
     for (const auto& a : dx.best.actions) acts.push_back(a.action.str());
     o << "  diagnosis, in time order: " << join(acts) << '\n';
     o << "  score " << fmt(dx.best.score) << " =";
-    for (std::size_t i = 0; i < dx.heuristic_names.size() && i < dx.best.features.size(); ++i)
-      o << (i ? " +" : "") << " " << dx.heuristic_names[i] << " " << fmt(dx.best.features[i]);
+    for (std::size_t i = 0; i < dx.feature_names.size() && i < dx.best.features.size(); ++i)
+      o << (i ? " +" : "") << " " << dx.feature_names[i] << " " << fmt(dx.best.features[i]);
     o << " (weighted); route " << fmt(dx.best.route) << '\n';
     if (!dx.best.lost.empty()) o << "  hypothesized lost: " << join(dx.best.lost) << '\n';
   } else {

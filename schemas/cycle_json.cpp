@@ -82,8 +82,8 @@ nlohmann::json cycle_to_json(const CycleResult& c, std::size_t tree_limit) {
   j["ok"] = c.ok();
 
   nlohmann::json features = nlohmann::json::object();
-  for (std::size_t i = 0; i < dx.heuristic_names.size() && i < dx.best.features.size(); ++i)
-    features[dx.heuristic_names[i]] = number(dx.best.features[i]);
+  for (std::size_t i = 0; i < dx.feature_names.size() && i < dx.best.features.size(); ++i)
+    features[dx.feature_names[i]] = number(dx.best.features[i]);
   nlohmann::json candidates = nlohmann::json::array();
   for (const auto& g : c.decision.candidates)
     candidates.push_back({{"action", g.action.str()}, {"object", g.object}, {"bonus", number(g.bonus)}, {"rule", g.rule}});

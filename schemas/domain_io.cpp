@@ -371,22 +371,22 @@ class DomainReader {
     for (std::size_t i = 0; i < hs.size(); ++i) {
       const json& h = hs[i];
       const Ptr hp = p / "heuristics" / i;
-      Heuristic heuristic;
+      ScoringFeature heuristic;
       heuristic.name = h.at("name").get<std::string>();
       heuristic.weight = h.at("weight").get<double>();
       // The schema lets exactly one of these through.
       if (h.contains("count")) {
-        heuristic.kind = Heuristic::Kind::kCount;
+        heuristic.kind = ScoringFeature::Kind::kCount;
         heuristic.patterns = terms(h, "count", hp, Use::kAny);
       } else if (h.contains("distribution")) {
-        heuristic.kind = Heuristic::Kind::kDistribution;
+        heuristic.kind = ScoringFeature::Kind::kDistribution;
         heuristic.patterns.push_back(term(h["distribution"], hp / "distribution", Use::kAny));
       } else if (h.contains("prior")) {
-        heuristic.kind = Heuristic::Kind::kPrior;
+        heuristic.kind = ScoringFeature::Kind::kPrior;
       } else {
-        heuristic.kind = Heuristic::Kind::kSupport;
+        heuristic.kind = ScoringFeature::Kind::kSupport;
       }
-      s.heuristics.push_back(std::move(heuristic));
+      s.scoring.push_back(std::move(heuristic));
     }
     if (j.contains("max_tree_nodes")) s.max_tree_nodes = j["max_tree_nodes"].get<std::size_t>();
   }

@@ -47,13 +47,13 @@ json diagnosis_json(const DiagnosisSpec& s) {
   }
   j["rules"] = std::move(rules);
   json hs = json::array();
-  for (const auto& h : s.heuristics) {
+  for (const auto& h : s.scoring) {
     json jh = {{"name", h.name}, {"weight", h.weight}};
     switch (h.kind) {
-      case Heuristic::Kind::kCount: jh["count"] = terms_json(h.patterns); break;
-      case Heuristic::Kind::kDistribution: jh["distribution"] = h.patterns.at(0).str(); break;
-      case Heuristic::Kind::kPrior: jh["prior"] = true; break;
-      case Heuristic::Kind::kSupport: jh["support"] = true; break;
+      case ScoringFeature::Kind::kCount: jh["count"] = terms_json(h.patterns); break;
+      case ScoringFeature::Kind::kDistribution: jh["distribution"] = h.patterns.at(0).str(); break;
+      case ScoringFeature::Kind::kPrior: jh["prior"] = true; break;
+      case ScoringFeature::Kind::kSupport: jh["support"] = true; break;
     }
     hs.push_back(std::move(jh));
   }

@@ -15,8 +15,8 @@ struct Explanation {
   std::vector<Term> produces;
   double prior = 0.0;
   int support = 0;
-  // Per heuristic, computed once: whether a count heuristic matches the action, and the groups
-  // of a distribution heuristic its produced facts fall in.
+  // Per scoring feature, computed once: whether a count feature matches the action, and the groups
+  // of a distribution feature its produced facts fall in.
   std::vector<char> matches;
   std::vector<std::vector<int>> groups;
 };

@@ -144,22 +144,22 @@ const std::map<std::string, double>& Problem::reported(const Term& pattern) cons
 }
 
 void Problem::annotate(Explanation& e) {
-  const std::size_t nh = spec.heuristics.size();
+  const std::size_t nh = spec.scoring.size();
   e.matches.assign(nh, 0);
   e.groups.assign(nh, {});
   for (std::size_t h = 0; h < nh; ++h) {
-    const Heuristic& heur = spec.heuristics[h];
-    if (heur.kind == Heuristic::Kind::kCount) {
-      for (const auto& p : heur.patterns) {
+    const ScoringFeature& feature = spec.scoring[h];
+    if (feature.kind == ScoringFeature::Kind::kCount) {
+      for (const auto& p : feature.patterns) {
         Bindings b;
         if (match(p, e.action, b)) {
           e.matches[h] = 1;
           break;
         }
       }
-    } else if (heur.kind == Heuristic::Kind::kDistribution) {
+    } else if (feature.kind == ScoringFeature::Kind::kDistribution) {
       for (const auto& f : e.produces)
-        if (auto k = group_key(heur.patterns.front(), f); !k.empty()) e.groups[h].push_back(dist_group(h, k));
+        if (auto k = group_key(feature.patterns.front(), f); !k.empty()) e.groups[h].push_back(dist_group(h, k));
     }
   }
 }
@@ -171,12 +171,12 @@ int Problem::dist_group(std::size_t h, const std::string& key) {
 }
 
 void Problem::annotate_explanations() {
-  const std::size_t nh = spec.heuristics.size();
+  const std::size_t nh = spec.scoring.size();
   dist_index.assign(nh, {});
   dist_rep.assign(nh, {});
   for (std::size_t h = 0; h < nh; ++h)
-    if (spec.heuristics[h].kind == Heuristic::Kind::kDistribution)
-      for (const auto& [k, v] : reported(spec.heuristics[h].patterns.front()))
+    if (spec.scoring[h].kind == ScoringFeature::Kind::kDistribution)
+      for (const auto& [k, v] : reported(spec.scoring[h].patterns.front()))
         dist_rep[h][static_cast<std::size_t>(dist_group(h, k))] = v;
   for (auto& per_ctx : fact_expl)
     for (auto& per_fact : per_ctx)

@@ -122,8 +122,8 @@ TEST_F(DiagnosisExact, SameAsTheFullTreeWithSeveralExplanationsAndPriors) {
       stock.supported_by = {term("requested(I)")};
       stock.prior = seed % 2 ? 0.5 : 0.0;
       g.domain.diagnosis.rules.push_back(stock);
-      g.domain.diagnosis.heuristics.push_back({"prior", Heuristic::Kind::kPrior, {}, 1.0});
-      g.domain.diagnosis.heuristics.push_back({"support", Heuristic::Kind::kSupport, {}, 0.25});
+      g.domain.diagnosis.scoring.push_back({"prior", ScoringFeature::Kind::kPrior, {}, 1.0});
+      g.domain.diagnosis.scoring.push_back({"support", ScoringFeature::Kind::kSupport, {}, 0.25});
       for (const auto& r : g.state.requests) g.state.facts.push_back(Term("requested", {Term(r)}));
       compared += same_as_full_tree(g.domain, g.state, "stock, seed " + std::to_string(seed)) ? 1 : 0;
     }

@@ -75,12 +75,12 @@ void expect_same_domain(const Domain& a, const Domain& b) {
     expect_same_terms(da.rules[i].supported_by, db.rules[i].supported_by, w + " supported_by");
     EXPECT_EQ(da.rules[i].prior, db.rules[i].prior) << w;
   }
-  ASSERT_EQ(da.heuristics.size(), db.heuristics.size());
-  for (std::size_t i = 0; i < da.heuristics.size(); ++i) {
-    EXPECT_EQ(da.heuristics[i].name, db.heuristics[i].name);
-    EXPECT_EQ(da.heuristics[i].kind, db.heuristics[i].kind);
-    EXPECT_EQ(da.heuristics[i].weight, db.heuristics[i].weight);
-    expect_same_terms(da.heuristics[i].patterns, db.heuristics[i].patterns, da.heuristics[i].name);
+  ASSERT_EQ(da.scoring.size(), db.scoring.size());
+  for (std::size_t i = 0; i < da.scoring.size(); ++i) {
+    EXPECT_EQ(da.scoring[i].name, db.scoring[i].name);
+    EXPECT_EQ(da.scoring[i].kind, db.scoring[i].kind);
+    EXPECT_EQ(da.scoring[i].weight, db.scoring[i].weight);
+    expect_same_terms(da.scoring[i].patterns, db.scoring[i].patterns, da.scoring[i].name);
   }
 
   EXPECT_EQ(a.decision.bonuses, b.decision.bonuses);

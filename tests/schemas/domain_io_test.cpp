@@ -79,12 +79,12 @@ TEST(DomainIo, ShippedSupermarketLoads) {
   EXPECT_EQ(diag.rules[1].action.str(), "misplace(I)");
   EXPECT_EQ(diag.rules[1].unless.at(0).str(), "belongs(I,N)");
   EXPECT_EQ(diag.rules[0].requires_.at(0).str(), "belongs(I,N)");
-  ASSERT_EQ(diag.heuristics.size(), 3u);
-  EXPECT_EQ(diag.heuristics[1].kind, Heuristic::Kind::kDistribution);
-  EXPECT_EQ(diag.heuristics[1].patterns.at(0).str(), "on(_,N)");
-  EXPECT_EQ(diag.heuristics[2].kind, Heuristic::Kind::kCount);
-  EXPECT_EQ(diag.heuristics[2].patterns.size(), 2u);
-  EXPECT_DOUBLE_EQ(diag.heuristics[2].weight, 3.0);
+  ASSERT_EQ(diag.scoring.size(), 3u);
+  EXPECT_EQ(diag.scoring[1].kind, ScoringFeature::Kind::kDistribution);
+  EXPECT_EQ(diag.scoring[1].patterns.at(0).str(), "on(_,N)");
+  EXPECT_EQ(diag.scoring[2].kind, ScoringFeature::Kind::kCount);
+  EXPECT_EQ(diag.scoring[2].patterns.size(), 2u);
+  EXPECT_DOUBLE_EQ(diag.scoring[2].weight, 3.0);
   EXPECT_EQ(diag.max_tree_nodes, 200000u);
 
   const auto& dec = d->decision;
@@ -138,7 +138,7 @@ TEST(DomainIo, OptionalPartsAreRead) {
   EXPECT_EQ(d->facts.at(0).str(), "fragile(beer)");
   EXPECT_EQ(d->diagnosis.max_tree_nodes, 1000u);
   EXPECT_DOUBLE_EQ(d->diagnosis.rules[0].prior, 0.7);
-  EXPECT_EQ(d->diagnosis.heuristics.back().kind, Heuristic::Kind::kPrior);
+  EXPECT_EQ(d->diagnosis.scoring.back().kind, ScoringFeature::Kind::kPrior);
   EXPECT_FALSE(d->decision.one_action_per_object);
   EXPECT_EQ(d->planning.max_nodes, 50u);
 }
