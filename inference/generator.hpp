@@ -1,7 +1,7 @@
 #pragma once
 // Seeded generators of supermarket problems, for property tests and benchmarks at scale.
 //
-// A template Domain (the shipped supermarket) gives the rules, heuristics, decision rules,
+// A template Domain (the shipped supermarket) gives the rules, scoring features, decision rules,
 // primitives and goal actions; the generator replaces the store: S shelves along aisles, one
 // category per shelf, N items, the customer point and the warehouse. Pure and deterministic:
 // the same spec and template give the same problem on every machine (std::mt19937_64 is
@@ -36,7 +36,7 @@ struct GeneratedProblem {
   std::vector<Placement> truth;
 };
 
-// Builds a supermarket after `spec` from `templ` (its diagnosis rules and heuristics, decision
+// Builds a supermarket after `spec` from `templ` (its diagnosis rules and scoring features, decision
 // rules and bonuses, primitives and goal actions are kept; locations, categories, items and
 // explicit travel costs are replaced; travel is Euclidean over the positions).
 //

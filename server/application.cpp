@@ -179,8 +179,13 @@ struct Application::Worker final : EventSink {
     if (now == link) return changed;
     const std::string was = std::exchange(link, now);
     if (was.empty() && now == "alive") return true;  // as it should be from the start
+    // A lost link says how long ago the last heartbeat came: the event log then tells how soon
+    // after it the robot was seen lost, afraid and asking for help (tests/api/frozen_robot_test.py).
+    std::string since;
+    if (now != "alive")
+      if (const auto ms = o->silence_ms()) since = " (the last heartbeat " + std::to_string(*ms) + " ms before)";
     on_robot(RobotEvent{"link", now == "alive" ? FailureKind::kNone : FailureKind::kRobotLost,
-                        "robot link: " + (was.empty() ? std::string("unknown") : was) + " -> " + now});
+                        "robot link: " + (was.empty() ? std::string("unknown") : was) + " -> " + now + since});
     return true;
   }
 

@@ -15,6 +15,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <thread>
@@ -46,6 +47,8 @@ class OutsideRobot {
   virtual ~OutsideRobot() = default;
   // "alive", "lost" or "never_seen". Any thread.
   virtual std::string link() const = 0;
+  // How long since the robot's last heartbeat, in ms; nullopt before the first. Any thread.
+  virtual std::optional<std::int64_t> silence_ms() const { return std::nullopt; }
   // A simulator's true world, {location: [items]}; nullopt for a real robot. Worker thread.
   virtual std::optional<nlohmann::json> truth() = 0;
   // The simulator's true facts (every one, the domain's static ones included); nullopt for a

@@ -89,6 +89,10 @@ class DdsOutsideRobot final : public OutsideRobot {
       : robot_(robot), sim_(sim), kind_(std::move(kind)) {}
 
   std::string link() const override { return dds::to_string(robot_.link()); }
+  std::optional<std::int64_t> silence_ms() const override {
+    const auto s = robot_.silence();
+    return s ? std::optional<std::int64_t>(s->count()) : std::nullopt;
+  }
   std::optional<nlohmann::json> truth() override {
     auto text = robot_.sim_truth();
     if (!text) return std::nullopt;

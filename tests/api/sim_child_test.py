@@ -47,7 +47,7 @@ class Server:
     """The default situate-server (its child simulator over DDS) on a free port; `tokens` beyond
     the operator's (default: one kiosk) and further configuration keys may be given."""
 
-    def __init__(self, bin_dir, src, tmp, step_delay_ms, tokens=None, **config_keys):
+    def __init__(self, bin_dir, src, tmp, step_delay_ms, tokens=None, args=(), **config_keys):
         config = os.path.join(tmp, "config.json")
         self.db = os.path.join(tmp, "situate.db")
         with open(config, "w") as f:
@@ -58,7 +58,7 @@ class Server:
         env.pop("SITUATE_OPERATOR_TOKEN", None)
         env.pop("SITUATE_KIOSK_TOKEN", None)
         self.proc = subprocess.Popen([os.path.join(bin_dir, "situate-server"), "--config", config, "--port", "0",
-                                      "--db", self.db],
+                                      "--db", self.db] + list(args),
                                      cwd=src, env=env, stdout=subprocess.PIPE, stderr=open(os.path.join(tmp, "server.err"), "w"),
                                      text=True)
         line = self.proc.stdout.readline().strip()
