@@ -41,6 +41,12 @@ bool has_unit_suffix(std::string_view id) {
   return true;
 }
 
+void UnitNamer::reserve(const std::string& unit) {
+  auto it = used_.find(product_of(unit));
+  if (it == used_.end()) it = used_.emplace(std::string(product_of(unit)), std::set<std::size_t>{}).first;
+  it->second.insert(unit_index(unit));
+}
+
 std::string UnitNamer::name(const std::string& id) {
   const std::string_view product = product_of(id);
   auto it = used_.find(product);

@@ -28,6 +28,8 @@ class UnitNamer {
  public:
   // The unit, or "" when the list already named it.
   std::string name(const std::string& id);
+  // Marks `unit` as named, so that no product's id names it (a unit seen elsewhere).
+  void reserve(const std::string& unit);
 
  private:
   std::map<std::string, std::set<std::size_t>, std::less<>> used_;

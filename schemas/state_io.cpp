@@ -1,6 +1,8 @@
 #include "schemas/state_io.hpp"
 
 #include <algorithm>
+#include <map>
+#include <set>
 #include <string_view>
 #include <utility>
 
@@ -128,6 +130,15 @@ class StateReader {
     // With an observes pattern, `seen` names items (read through the pattern); without one
     // (a puddle at the door) it lists facts.
     const bool items_seen = domain_.diagnosis.observes.has_value();
+    // A unit is seen at one place (the robot's own moves aside, which the observations leave
+    // out): a product named in an observation is a unit not seen at another place, so sodas on
+    // two shelves are different sodas; looking at the same place again may see the same ones.
+    std::map<std::string, std::set<std::string>> seen_at;  // place -> units seen there
+    for (std::size_t i = 0; i < list.size() && items_seen; ++i)
+      if (list[i].contains("at") && list[i]["at"].is_string())
+        for (const auto& e : list[i].at("seen"))
+          if (e.is_string() && product_of(e.get<std::string>()) != e.get<std::string>())
+            seen_at[list[i]["at"].get<std::string>()].insert(e.get<std::string>());
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string p = pointer_join("/observations", i);
       Observation obs;
@@ -137,12 +148,18 @@ class StateReader {
       }
       const json& seen = list[i].at("seen");
       UnitNamer units;
+      const std::string place = obs.at.value_or("");
+      for (const auto& [other, us] : seen_at)
+        if (other != place)
+          for (const auto& u : us) units.reserve(u);
       for (std::size_t k = 0; k < seen.size(); ++k) {
         const std::string sp = pointer_join(pointer_join(p, "seen"), k);
         if (items_seen) {
           auto item = seen[k].get<std::string>();
           require_item(item, sp);
-          obs.seen.emplace_back(unit(units, item, sp));
+          std::string u = unit(units, item, sp);
+          if (obs.at) seen_at[place].insert(u);
+          obs.seen.emplace_back(std::move(u));
         } else {
           obs.seen.push_back(fact(seen[k], sp));
         }

@@ -83,6 +83,34 @@ TEST(Stock, AStateFileCountsUnits) {
   EXPECT_EQ(further_units(d, s), (std::vector<std::string>{"soda.2", "soda.3", "soda.4", "beer.2"}));
 }
 
+// Sodas seen on two shelves are different sodas; the same place seen again may show the same.
+TEST(Stock, SightingsAtTwoPlacesAreDifferentUnits) {
+  const Domain d = testing::shipped_domain("supermarket");
+  const WorldState s = state(d, {{"robot", {{"at", "shelf1"}}},
+                                 {"report", {{{"item", "soda"}, {"at", "shelf1"}, {"count", 4}}}},
+                                 {"observations", {{{"at", "shelf2"}, {"seen", {"soup", "soda"}}},
+                                                   {{"at", "shelf1"}, {"seen", {"soda", "soda"}}},
+                                                   {{"at", "shelf2"}, {"seen", {"soda"}}},
+                                                   {{"at", "shelf3"}, {"seen", {"soda.4", "soda"}}}}}});
+  EXPECT_EQ(s.observations[0].seen, (std::vector<Term>{Term("soup"), Term("soda")}));
+  EXPECT_EQ(s.observations[1].seen, (std::vector<Term>{Term("soda.2"), Term("soda.3")}));
+  EXPECT_EQ(s.observations[2].seen, (std::vector<Term>{Term("soda")}));  // shelf2 again
+  EXPECT_EQ(s.observations[3].seen, (std::vector<Term>{Term("soda.4"), Term("soda.5")}));
+  // Bare names never take a unit another place names, even one named later in the file.
+  const WorldState t = state(d, {{"robot", {{"at", "shelf1"}}},
+                                 {"observations", {{{"at", "shelf1"}, {"seen", {"soda"}}},
+                                                   {{"at", "shelf2"}, {"seen", {"soda"}}}}}});
+  EXPECT_EQ(t.observations[1].seen, (std::vector<Term>{Term("soda.2")}));
+  const WorldState u = state(d, {{"robot", {{"at", "shelf1"}}},
+                                 {"observations", {{{"at", "shelf1"}, {"seen", {"soda"}}},
+                                                   {{"at", "shelf2"}, {"seen", {"soda"}}},
+                                                   {{"at", "shelf3"}, {"seen", {"soda"}}}}}});
+  EXPECT_EQ(u.observations[0].seen, (std::vector<Term>{Term("soda")}));
+  EXPECT_EQ(u.observations[2].seen, (std::vector<Term>{Term("soda.3")}));
+  const WorldState again = state(d, state_to_json(s));
+  for (std::size_t i = 0; i < s.observations.size(); ++i) EXPECT_EQ(again.observations[i].seen, s.observations[i].seen);
+}
+
 TEST(Stock, AUnitNamedTwiceOrACountedUnitIsAClearError) {
   const Domain d = testing::shipped_domain("supermarket");
   auto twice = parse_state({{"robot", {{"at", "customer"}}},
