@@ -12,37 +12,20 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
-#include <string_view>
 #include <system_error>
 
 #include "inference/generator.hpp"
 #include "schemas/domain_io.hpp"
 #include "schemas/domain_json.hpp"
 #include "schemas/state_io.hpp"
+#include "offline/command_line.hpp"
 #include "schemas/paths.hpp"
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: situate-generate --shelves S --items N --misplaced K --requests R\n"
-    "                        [--unreported U] [--restock W] --seed X --out DIR\n"
-    "                        [--template FILE]\n"
-    "Writes a seeded supermarket to DIR/domain.json and DIR/state.json, for situate-infer.\n";
-
 int fail(const std::string& msg) {
   std::cerr << "situate-generate: " << msg << "\n";
   return 2;
-}
-
-bool parse_number(std::string_view s, unsigned long long& out) {
-  if (s.empty() || s.size() > 18) return false;
-  unsigned long long v = 0;
-  for (char c : s) {
-    if (c < '0' || c > '9') return false;
-    v = v * 10 + static_cast<unsigned long long>(c - '0');
-  }
-  out = v;
-  return true;
 }
 
 }  // namespace
@@ -52,48 +35,22 @@ int main(int argc, char** argv) {
   spec.unreported = 0;
   std::string out_dir;
   std::string templ_path = "inference/domains/supermarket/domain.json";
-  bool have_seed = false;
-  int given = 0;  // of the four required counts
 
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (i + 1 >= argc) return fail(std::string(a) + " needs a value (try --help)");
-    const std::string_view v = argv[++i];
-    unsigned long long n = 0;
-    auto count = [&](int& field) {
-      if (!parse_number(v, n) || n > 100000) return false;
-      field = static_cast<int>(n);
-      return true;
-    };
-    if (a == "--shelves" || a == "--items" || a == "--misplaced" || a == "--requests") {
-      int& field = a == "--shelves" ? spec.shelves
-                   : a == "--items" ? spec.items
-                   : a == "--misplaced" ? spec.misplaced
-                                        : spec.requests;
-      if (!count(field)) return fail(std::string(a) + " needs a count, got '" + std::string(v) + "'");
-      ++given;
-    } else if (a == "--unreported") {
-      if (!count(spec.unreported)) return fail("--unreported needs a count");
-    } else if (a == "--restock") {
-      if (!count(spec.restock)) return fail("--restock needs a count");
-    } else if (a == "--seed") {
-      if (!parse_number(v, n)) return fail("--seed needs a number");
-      spec.seed = n;
-      have_seed = true;
-    } else if (a == "--out") {
-      out_dir = v;
-    } else if (a == "--template") {
-      templ_path = v;
-    } else {
-      return fail("unknown option '" + std::string(a) + "' (try --help)");
-    }
-  }
-  if (given < 4 || !have_seed || out_dir.empty())
-    return fail("--shelves, --items, --misplaced, --requests, --seed and --out are required (try --help)");
+  CLI::App app{"Writes a seeded supermarket to DIR/domain.json and DIR/state.json, for situate-infer.",
+               "situate-generate"};
+  const auto count = CLI::Range(0, 100000);
+  app.add_option("--shelves", spec.shelves, "shelves, four to an aisle")->required()->check(count);
+  app.add_option("--items", spec.items, "items in the store")->required()->check(count);
+  app.add_option("--misplaced", spec.misplaced, "items the assistant misplaced")->required()->check(count);
+  app.add_option("--requests", spec.requests, "items customers ask for")->required()->check(count);
+  app.add_option("--unreported", spec.unreported, "items nobody reported")->check(count)->capture_default_str();
+  app.add_option("--restock", spec.restock, "items waiting in the warehouse")->check(count)->capture_default_str();
+  app.add_option("--seed", spec.seed, "the seed")->required();
+  app.add_option("--out", out_dir, "the directory to write")->required()->type_name("DIR");
+  app.add_option("--template", templ_path, "the domain whose rules and primitives the store takes")
+      ->type_name("FILE")
+      ->capture_default_str();
+  if (const int rc = situate::offline::parse_command_line(app, argc, argv); rc >= 0) return rc;
 
   auto templ = situate::load_domain_file(situate::resolve_path(templ_path));
   if (!templ) return fail(templ.error().str());

@@ -100,7 +100,7 @@ expect_bad "unknown category" "$tmp/bad-domain.json" "$sm/paper-state.json" "$tm
 
 "$bin" --domain "$sm/domain.json" --state "$sm/paper-state.json" --algorithm quantum > /dev/null 2> "$tmp/e"
 [ $? -eq 2 ] && ok || bad "unknown algorithm should exit 2"
-"$bin" --help | grep -q 'usage: situate-infer' && ok || bad "--help"
+"$bin" --help | grep -qi 'usage: situate-infer' && ok || bad "--help"
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
