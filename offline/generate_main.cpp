@@ -18,7 +18,7 @@
 #include "schemas/domain_io.hpp"
 #include "schemas/domain_json.hpp"
 #include "schemas/state_io.hpp"
-#include "offline/command_line.hpp"
+#include "schemas/command_line.hpp"
 #include "schemas/paths.hpp"
 
 namespace {
@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
 
   CLI::App app{"Writes a seeded supermarket to DIR/domain.json and DIR/state.json, for situate-infer.",
                "situate-generate"};
+  situate::command_line_defaults(app);
   const auto count = CLI::Range(0, 100000);
   app.add_option("--shelves", spec.shelves, "shelves, four to an aisle")->required()->check(count);
   app.add_option("--items", spec.items, "items in the store")->required()->check(count);
@@ -50,7 +51,7 @@ int main(int argc, char** argv) {
   app.add_option("--template", templ_path, "the domain whose rules and primitives the store takes")
       ->type_name("FILE")
       ->capture_default_str();
-  if (const int rc = situate::offline::parse_command_line(app, argc, argv); rc >= 0) return rc;
+  if (const int rc = situate::parse_command_line(app, argc, argv); rc >= 0) return rc;
 
   auto templ = situate::load_domain_file(situate::resolve_path(templ_path));
   if (!templ) return fail(templ.error().str());

@@ -13,7 +13,7 @@
 #include "schemas/cycle_json.hpp"
 #include "schemas/domain_io.hpp"
 #include "schemas/state_io.hpp"
-#include "offline/command_line.hpp"
+#include "schemas/command_line.hpp"
 #include "offline/infer_output.hpp"
 
 int main(int argc, char** argv) {
@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Runs one daily-life inference cycle (diagnosis, decision making, planning) and prints the\n"
                "three trees with the chosen paths. Exit 0: a plan; 3: no plan; 2: bad input.",
                "situate-infer"};
+  situate::command_line_defaults(app);
   app.add_option("--domain", domain_path, "the domain file (schemas/domain.schema.json)")->required()->type_name("FILE");
   app.add_option("--state", state_path, "the state file (schemas/state.schema.json)")->required()->type_name("FILE");
   auto* as_json = app.add_flag("--json", json, "print one JSON object, for scripts");
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--tree-limit", tree_limit, "the nodes of each tree shown")->capture_default_str();
   app.add_option("--max-nodes", max_nodes, "the planner's node budget (0: the domain's)")->capture_default_str();
-  if (const int rc = situate::offline::parse_command_line(app, argc, argv); rc >= 0) return rc;
+  if (const int rc = situate::parse_command_line(app, argc, argv); rc >= 0) return rc;
   const situate::SearchAlgorithm algorithm = *situate::parse_algorithm(algorithm_name);
 
   auto domain = situate::load_domain_file(domain_path);

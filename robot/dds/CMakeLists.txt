@@ -25,3 +25,5 @@ target_compile_definitions(situate_dds PRIVATE SITUATE_SOURCE_DIR="${PROJECT_SOU
 # tests/bench/dds_bench.cpp.
 add_executable(situate-sim ${PROJECT_SOURCE_DIR}/robot/sim/sim_main.cpp)
 target_link_libraries(situate-sim PRIVATE situate_dds situate_robot situate_vision situate_schemas situate_warnings)
+# CLI11's inlined std::string code trips GCC 12's -Wnull-dereference (a false positive).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/robot/sim/sim_main.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

@@ -36,6 +36,7 @@
 #include "robot/dds/loopback.hpp"
 #include "robot/dds/sim_node.hpp"
 #include "robot/sim/world.hpp"
+#include "schemas/command_line.hpp"
 #include "schemas/domain_io.hpp"
 #include "robot/vision/sim_camera.hpp"
 
@@ -59,11 +60,7 @@ struct Flags {
 };
 
 int usage(const std::string& why) {
-  std::cerr << "situate-sim: " << why << "\n"
-            << "usage: situate-sim --world FILE [--domain FILE] [--seed N] [--fail "
-               "grasp|navigation|camera[:N] ...]\n"
-            << "                   [--time-scale X] [--obstacle PLACE|any[:MS]]\n"
-            << "                   [--dds-domain N] [--partition NAME] [--camera-dump DIR]\n";
+  std::cerr << "situate-sim: " << why << " (try --help)\n";
   return 2;
 }
 
@@ -75,46 +72,31 @@ std::optional<std::uint64_t> to_uint(const std::string& s) {
 
 // Parses the flags; returns an exit code when the program must stop (-1: go on).
 int parse(int argc, char** argv, Flags& f) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::optional<std::string> {
-      if (i + 1 >= argc) return std::nullopt;
-      return std::string(argv[++i]);
-    };
-    std::optional<std::string> v;
-    if (a == "--help" || a == "-h") return usage("the simulated Golem-III over DDS"), 0;
-    if (a != "--world" && a != "--domain" && a != "--seed" && a != "--fail" &&
-        a != "--dds-domain" && a != "--partition" && a != "--camera-dump" && a != "--time-scale" &&
-        a != "--obstacle")
-      return usage("unknown flag '" + a + "'");
-    if (!(v = value())) return usage(a + " needs a value");
-    if (a == "--world") f.world = *v;
-    if (a == "--domain") f.domain = *v;
-    if (a == "--partition") f.partition = *v;
-    if (a == "--camera-dump") f.camera_dump = *v;
-    if (a == "--seed") {
-      if (!(f.seed = to_uint(*v))) return usage("--seed takes a non-negative integer");
-    }
-    if (a == "--obstacle") f.obstacle = *v;
-    if (a == "--time-scale") {
-      char* end = nullptr;
-      const double x = std::strtod(v->c_str(), &end);
-      if (v->empty() || *end != '\0' || !(x >= 0.0) || x > 1e6)
-        return usage("--time-scale takes a number 0..1000000");
-      f.time_scale = x;
-    }
-    if (a == "--dds-domain") {
-      auto d = to_uint(*v);
-      if (!d || *d > dds::kMaxDomainId) return usage("--dds-domain takes 0.." + std::to_string(dds::kMaxDomainId));
-      f.dds_domain = static_cast<std::uint32_t>(*d);
-    }
-    if (a == "--fail") {
-      f.fails.push_back(*v);
-      // Further plain words belong to the same --fail: --fail grasp camera.
-      while (i + 1 < argc && argv[i + 1][0] != '-') f.fails.emplace_back(argv[++i]);
-    }
-  }
-  if (f.world.empty()) return usage("--world FILE is required");
+  CLI::App app{"The simulated Golem-III as its own process, speaking only Cyclone DDS (schemas/robot.idl).",
+               "situate-sim"};
+  command_line_defaults(app);
+  app.add_option("--world", f.world, "the true world (robot/sim/worlds/*.json)")->required()->type_name("FILE");
+  app.add_option("--domain", f.domain, "the domain (default: the shipped supermarket)")->type_name("FILE");
+  app.add_option("--seed", f.seed, "seeded outcomes with this seed (default: every move and grasp succeeds)");
+  app.add_option("--fail", f.fails, "failures at start: the next N grasps, moves or searches fail")
+      ->type_name("grasp|navigation|camera[:N]")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--time-scale", f.time_scale, "a move takes the domain's travel time x this, in seconds (0: at once)")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  app.add_option("--obstacle", f.obstacle, "an obstacle on the way to PLACE (any: every way), for MS ms (none: until cleared)")
+      ->type_name("PLACE|any[:MS]");
+  app.add_option("--dds-domain", f.dds_domain, "the DDS domain id")
+      ->check([](const std::string& v) {
+        return v.find_first_not_of("0123456789") == std::string::npos && !v.empty() && v.size() < 10 &&
+                       std::stoull(v) <= dds::kMaxDomainId
+                   ? std::string()
+                   : "takes 0.." + std::to_string(dds::kMaxDomainId);
+      }, "0.." + std::to_string(dds::kMaxDomainId))
+      ->capture_default_str();
+  app.add_option("--partition", f.partition, "the DDS partition the robot's topics are in")->capture_default_str();
+  app.add_option("--camera-dump", f.camera_dump, "write every rendered camera frame there as a PNG")->type_name("DIR");
+  if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   if (f.domain.empty()) {
     // The shipped supermarket domain: beside the executable's tree, else the source tree.
     f.domain = find_shipped_file("inference/domains/supermarket/domain.json");
