@@ -21,6 +21,7 @@
 #include "server/http_server.hpp"
 #include "server/metrics.hpp"
 #include "schemas/paths.hpp"
+#include "schemas/command_line.hpp"
 #include "server/version.hpp"
 #include "server/setup.hpp"
 #include "server/sim_process.hpp"
@@ -32,38 +33,10 @@ namespace {
 using namespace situate;
 using namespace situate::server;
 
-constexpr const char* kUsage = R"(usage: situate-server [options]
-
-  --config FILE     the configuration (tokens and roles, limits, paths); see
-                    deploy/situate.example.json
-  --port N          port on 127.0.0.1 (0: pick a free port); prints
-                    "listening on http://127.0.0.1:PORT" once it listens
-  --db FILE         the SQLite database (created when missing)
-  --robot sim|dds   sim (the default): starts situate-sim --world FILE as this server's child
-                    process and commands it over Cyclone DDS, exactly as the real robot;
-                    restarts it when it dies. dds: whatever robot is on the DDS domain
-                    (Golem-III, or a situate-sim you started). Both use
-                    deploy/cyclonedds-loopback.xml unless CYCLONEDDS_URI is set.
-  --dds-domain N    the DDS domain id (default 0)
-  --dds-partition P the robot's partition (default: golem with dds; sim-<pid> with sim, so
-                    that several servers on one machine never share a simulator)
-  --sim-time-scale X with sim: a move of situate-sim takes the domain's travel time x X
-                    seconds (default 0: at once; 1 shows believable motion)
-  --world FILE      the world (default robot/sim/worlds/paper.json): with sim the true
-                    world and the assistant's report, with dds the report only
-  --domain FILE     the domain (default inference/domains/supermarket/domain.json)
-  --task FILE       the task structure (default inference/domains/supermarket/task.json)
-  --export-run ID   write run ID of the database as JSON on stdout and exit
-  --check-config F  check the configuration file F (schema, tokens, paths) and exit:
-                    0 and "ok" when it is good, 2 and the fault with its JSON pointer
-  --version         the version and exit
-  --help            this text
-
-Environment: SITUATE_OPERATOR_TOKEN and SITUATE_KIOSK_TOKEN, when set, replace the
-configured tokens of those roles. SITUATE_SIM names the situate-sim program (default:
-beside this one). CYCLONEDDS_URI overrides the DDS configuration. Relative paths are looked up in the current directory,
-then in the source tree and beside the executable.
-)";
+constexpr const char* kEnvironment = R"(Environment: SITUATE_OPERATOR_TOKEN and SITUATE_KIOSK_TOKEN, when set, replace the
+configured tokens of those roles. SITUATE_SIM names the situate-sim program (default: beside
+this one). CYCLONEDDS_URI overrides the DDS configuration. Relative paths are looked up in the
+current directory, then in the source tree and beside the executable.)";
 
 int usage_error(const std::string& message) {
   std::cerr << "situate-server: " << message << "\n(see situate-server --help)\n";
@@ -177,32 +150,49 @@ int check_config(const std::string& path) {
 int main(int argc, char** argv) {
   std::optional<std::string> config_path, port, db, robot, world, domain, task, export_run, dds_domain, check,
       dds_partition, sim_time_scale;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (a == "--version") {
-      std::cout << "situate-server " << kVersion << "\n";
-      return 0;
-    }
-    std::optional<std::string>* slot = a == "--config"       ? &config_path
-                                       : a == "--port"       ? &port
-                                       : a == "--db"         ? &db
-                                       : a == "--robot"      ? &robot
-                                       : a == "--world"      ? &world
-                                       : a == "--domain"     ? &domain
-                                       : a == "--task"       ? &task
-                                       : a == "--export-run" ? &export_run
-                                       : a == "--dds-domain" ? &dds_domain
-                                       : a == "--dds-partition" ? &dds_partition
-                                       : a == "--sim-time-scale" ? &sim_time_scale
-                                       : a == "--check-config" ? &check
-                                                             : nullptr;
-    if (!slot) return usage_error("unknown option '" + a + "'");
-    if (i + 1 >= argc) return usage_error(a + " needs a value");
-    *slot = argv[++i];
+  // The values are read as text and checked below, where the configuration file's are too.
+  CLI::App command_line{"The Situate server: REST and WebSocket endpoints, the dashboard and kiosk, the dialogue\n"
+               "manager and the inference cycle, every cycle logged to SQLite, the robot over Cyclone DDS.",
+               "situate-server"};
+  command_line_defaults(command_line);
+  command_line.footer(kEnvironment);
+  bool version = false;
+  command_line.add_flag("--version", version, "the version, and exit");
+  command_line.add_option("--config", config_path, "the configuration (tokens and roles, limits, paths); see deploy/situate.example.json")
+      ->type_name("FILE");
+  command_line.add_option("--port", port, "port on 127.0.0.1 (0: pick a free port); prints \"listening on http://127.0.0.1:PORT\" once it listens")
+      ->type_name("N");
+  command_line.add_option("--db", db, "the SQLite database (created when missing)")->type_name("FILE");
+  command_line.add_option("--robot", robot,
+                 "sim (the default): starts situate-sim --world FILE as this server's child process and commands it "
+                 "over Cyclone DDS, exactly as the real robot; restarts it when it dies. dds: whatever robot is on "
+                 "the DDS domain (Golem-III, or a situate-sim you started). Both use deploy/cyclonedds-loopback.xml "
+                 "unless CYCLONEDDS_URI is set")
+      ->type_name("sim|dds");
+  command_line.add_option("--dds-domain", dds_domain, "the DDS domain id, 0.." + std::to_string(dds::kMaxDomainId) + " (default 0)")
+      ->type_name("N");
+  command_line.add_option("--dds-partition", dds_partition,
+                 "the robot's partition (default: golem with dds; sim-<pid> with sim, so that several servers on one "
+                 "machine never share a simulator)")
+      ->type_name("P");
+  command_line.add_option("--sim-time-scale", sim_time_scale,
+                 "with sim: a move of situate-sim takes the domain's travel time x X seconds (default 0: at once; 1 "
+                 "shows believable motion)")
+      ->type_name("X");
+  command_line.add_option("--world", world, "the world (default robot/sim/worlds/paper.json): with sim the true world and the "
+                                   "assistant's report, with dds the report only")
+      ->type_name("FILE");
+  command_line.add_option("--domain", domain, "the domain (default inference/domains/supermarket/domain.json)")->type_name("FILE");
+  command_line.add_option("--task", task, "the task structure (default inference/domains/supermarket/task.json)")->type_name("FILE");
+  command_line.add_option("--export-run", export_run, "write run ID of the database as JSON on stdout and exit")->type_name("ID");
+  command_line.add_option("--check-config", check,
+                 "check the configuration file F (schema, tokens, paths) and exit: 0 and \"ok\" when it is good, 2 "
+                 "and the fault with its JSON pointer")
+      ->type_name("F");
+  if (const int rc = parse_command_line(command_line, argc, argv); rc >= 0) return rc;
+  if (version) {
+    std::cout << "situate-server " << kVersion << "\n";
+    return 0;
   }
 
   if (check) return check_config(*check);
