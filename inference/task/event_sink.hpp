@@ -66,11 +66,25 @@ struct RobotEvent {
 class EventSink {
  public:
   virtual ~EventSink() = default;
+  // Every call below: on the dialogue manager's caller's thread, in the order things happen;
+  // returns promptly (queue, never block on disk or network); must not throw (a sink that fails
+  // keeps the failure to itself: the robot goes on); never calls back into the dialogue
+  // manager. The event is valid only during the call: copy what is kept.
+
+  // Each situation entered, the first of the main task included.
   virtual void on_situation(const SituationEvent& e) = 0;
+  // Each change of the face: the emotion and its intensity, with the moment's reason.
   virtual void on_emotion(const EmotionChange& e) = 0;
+  // Each inference cycle run, after it ran (stopped, or with no answer, too).
   virtual void on_cycle(const CycleEvent& e) = 0;
+  // A help request when it is raised, and once more when it is answered or expires (answered,
+  // expired); at most one is pending at a time.
   virtual void on_help(const HelpEvent& e) = 0;
+  // Each change of an order's status; delivered and failed end it (failed always has a reason).
   virtual void on_order(const OrderEvent& e) = 0;
+  // Each command given to the robot, once its outcome is known. (The server reports the
+  // robot link's and reactive systems' changes through the same call: commands "link" and
+  // "reactive".)
   virtual void on_robot(const RobotEvent& e) = 0;
 };
 
