@@ -23,7 +23,7 @@ namespace {
 class DiagnosisSearch {
  public:
   DiagnosisSearch(const Domain& d, const WorldState& s, DiagnosisResult& out)
-      : domain_(d), spec_(d.diagnosis), state_(s), out_(out), p_(d, s) {
+      : domain_(d), spec_(d.diagnosis), out_(out), p_(d, s) {
     for (const auto& h : spec_.scoring) out_.feature_names.push_back(h.name);
   }
 
@@ -860,7 +860,6 @@ class DiagnosisSearch {
  private:
   const Domain& domain_;
   const DiagnosisSpec& spec_;
-  const WorldState& state_;
   DiagnosisResult& out_;
   Problem p_;  // built once by prepare(), then only read
 
