@@ -1,6 +1,7 @@
 #include "inference/stock.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <set>
 
 namespace situate {
@@ -111,8 +112,20 @@ std::string serving_unit(const Domain& domain, const WorldState& state, std::str
   const auto free = [&](const std::string& u) {
     return product_of(u) == product && !contains(state.requests, u) && !contains(state.handed_over, u);
   };
-  for (const auto& p : believed(state))
-    if (free(p.item) && !domain.is_handover(p.location)) return p.item;
+  // The unit the way to it and on to a hand-over place is shortest for; the first of equals.
+  const auto way = [&](const std::string& place) {
+    double hand_over = domain.robot.handover.empty() ? 0.0 : std::numeric_limits<double>::infinity();
+    for (const auto& h : domain.robot.handover) hand_over = std::min(hand_over, domain.travel(place, h));
+    return (state.robot_at.empty() ? 0.0 : domain.travel(state.robot_at, place)) + hand_over;
+  };
+  const Placement* best = nullptr;
+  double best_way = 0.0;
+  for (const auto& p : believed(state)) {
+    if (!free(p.item) || domain.is_handover(p.location)) continue;
+    const double w = way(p.location);
+    if (!best || w < best_way - 1e-9) best = &p, best_way = w;
+  }
+  if (best) return best->item;
   for (const auto& [arm, item] : state.holding)
     if (free(item)) return item;
   const std::vector<std::string> known = named_units(domain, state);

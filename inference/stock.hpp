@@ -36,8 +36,9 @@ std::vector<std::string> name_seen(const Domain& domain, const WorldState& state
                                    const std::vector<std::string>& first = {});
 
 // The unit that serves a request for `product`: one no request names yet, believed somewhere
-// that is not a hand-over place (in the order of the beliefs), else held by the robot, else
-// believed nowhere but not handed over; else a new unit (which nothing believes anywhere).
+// that is not a hand-over place, the one with the shortest way from the robot to it and on to a
+// hand-over place (the first in the beliefs' order of equals); else one held by the robot, else
+// one believed nowhere but not handed over; else a new unit (which nothing believes anywhere).
 std::string serving_unit(const Domain& domain, const WorldState& state, std::string_view product);
 
 // Units of one product are interchangeable: `a` and `b` trade names everywhere in the state but

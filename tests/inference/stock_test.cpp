@@ -177,6 +177,20 @@ TEST(Stock, ARequestIsServedByAUnitInTheStoreNoOtherRequestNames) {
   EXPECT_EQ(serving_unit(d, s, "cereal"), "cereal");  // none known: the first unit
 }
 
+// Of the units in the store, the one nearest the robot and the customer point.
+TEST(Stock, ARequestIsServedByTheUnitWithTheShortestWay) {
+  const Domain d = testing::shipped_domain("supermarket");
+  WorldState s;
+  s.beliefs = {{"soda", "shelf3"}, {"soda.2", "shelf1"}, {"soda.3", "shelf2"}};
+  s.robot_at = "shelf3";
+  // From shelf3: to shelf3 0 m and back 3 m; to shelf1 2 m and back 1 m: a tie, the first wins.
+  EXPECT_EQ(serving_unit(d, s, "soda"), "soda");
+  s.robot_at = "customer";  // 3 + 3, 1 + 1, 2 + 2
+  EXPECT_EQ(serving_unit(d, s, "soda"), "soda.2");
+  s.requests = {"soda.2"};
+  EXPECT_EQ(serving_unit(d, s, "soda"), "soda.3");
+}
+
 TEST(Stock, UnitsTradeNamesEverywhereButInTheRequests) {
   WorldState s;
   s.report = {{"soda", "shelf1"}, {"soda.2", "shelf2"}};
