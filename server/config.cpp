@@ -4,6 +4,7 @@
 #include <set>
 
 #include "schemas/json_io.hpp"
+#include "schemas/limits.hpp"
 
 namespace situate::server {
 
@@ -40,8 +41,10 @@ struct Reader {
     if (!j[key].is_string()) return fail(pointer_join(pointer, key), "must be a string");
     out = j[key].get<std::string>();
   }
+  // An integer within `range` (schemas/limits.hpp).
   template <class N>
-  void num(const json& j, const char* key, const std::string& pointer, N& out, long long lo, long long hi) {
+  void num(const json& j, const char* key, const std::string& pointer, N& out, limits::Range range) {
+    const long long lo = range.min, hi = range.max;
     if (!j.contains(key)) return;
     const json& v = j[key];
     if (!v.is_number_integer()) return fail(pointer_join(pointer, key), "must be an integer");
@@ -89,9 +92,9 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   if (!r.object(j, "", keys.at(""))) return *r.error;
   if (j.contains("listen") && r.object(j["listen"], "/listen", keys.at("/listen"))) {
     r.str(j["listen"], "address", "/listen", c.address);
-    r.num(j["listen"], "port", "/listen", c.port, 0, 65535);
+    r.num(j["listen"], "port", "/listen", c.port, limits::kPort);
   }
-  r.num(j, "io_threads", "", c.io_threads, 1, 64);
+  r.num(j, "io_threads", "", c.io_threads, limits::kIoThreads);
   if (j.contains("tokens")) {
     if (!j["tokens"].is_array()) r.fail("/tokens", "must be an array");
     else
@@ -117,13 +120,13 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   if (j.contains("limits") &&
       r.object(j["limits"], "/limits", keys.at("/limits"))) {
     const json& l = j["limits"];
-    r.num(l, "body_bytes", "/limits", c.limits.body_bytes, 1, 1 << 30);
-    r.num(l, "header_bytes", "/limits", c.limits.header_bytes, 256, 1 << 20);
-    r.num(l, "request_timeout_ms", "/limits", c.limits.request_timeout_ms, 1, 3600000);
-    r.num(l, "ws_queue", "/limits", c.limits.ws_queue, 1, 1 << 20);
-    r.num(l, "ws_send_buffer_bytes", "/limits", c.limits.ws_send_buffer_bytes, 0, 1 << 26);
-    r.num(l, "bad_tokens_per_minute", "/limits", c.limits.bad_tokens_per_minute, 0, 1000000);
-    r.num(l, "connections", "/limits", c.limits.connections, 1, 1 << 20);
+    r.num(l, "body_bytes", "/limits", c.limits.body_bytes, limits::kBodyBytes);
+    r.num(l, "header_bytes", "/limits", c.limits.header_bytes, limits::kHeaderBytes);
+    r.num(l, "request_timeout_ms", "/limits", c.limits.request_timeout_ms, limits::kRequestTimeoutMs);
+    r.num(l, "ws_queue", "/limits", c.limits.ws_queue, limits::kWsQueue);
+    r.num(l, "ws_send_buffer_bytes", "/limits", c.limits.ws_send_buffer_bytes, limits::kWsSendBufferBytes);
+    r.num(l, "bad_tokens_per_minute", "/limits", c.limits.bad_tokens_per_minute, limits::kBadTokensPerMinute);
+    r.num(l, "connections", "/limits", c.limits.connections, limits::kConnections);
   }
   r.str(j, "db", "", c.db);
   r.str(j, "robot", "", c.robot);
@@ -132,13 +135,13 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   r.str(j, "domain", "", c.domain);
   r.str(j, "task", "", c.task);
   r.str(j, "web_root", "", c.web_root);
-  r.num(j, "step_delay_ms", "", c.step_delay_ms, 0, 60000);
-  r.num(j, "cycle_deadline_ms", "", c.cycle_deadline_ms, 0, 3600000);
-  r.num(j, "help_timeout_s", "", c.help_timeout_s, 0, 7 * 24 * 3600);
+  r.num(j, "step_delay_ms", "", c.step_delay_ms, limits::kStepDelayMs);
+  r.num(j, "cycle_deadline_ms", "", c.cycle_deadline_ms, limits::kCycleDeadlineMs);
+  r.num(j, "help_timeout_s", "", c.help_timeout_s, limits::kHelpTimeoutS);
   if (j.contains("retention") && r.object(j["retention"], "/retention", keys.at("/retention"))) {
-    r.num(j["retention"], "max_runs", "/retention", c.max_runs, 0, 1LL << 40);
-    r.num(j["retention"], "max_cycles", "/retention", c.max_cycles, 0, 1LL << 40);
-    r.num(j["retention"], "max_events", "/retention", c.max_events, 0, 1LL << 40);
+    r.num(j["retention"], "max_runs", "/retention", c.max_runs, limits::kRetained);
+    r.num(j["retention"], "max_cycles", "/retention", c.max_cycles, limits::kRetained);
+    r.num(j["retention"], "max_events", "/retention", c.max_events, limits::kRetained);
   }
   if (r.error) return *r.error;
   return c;

@@ -22,6 +22,7 @@
 #include "server/metrics.hpp"
 #include "schemas/paths.hpp"
 #include "schemas/command_line.hpp"
+#include "schemas/limits.hpp"
 #include "server/version.hpp"
 #include "server/setup.hpp"
 #include "server/sim_process.hpp"
@@ -209,7 +210,8 @@ int main(int argc, char** argv) {
   apply_env_tokens(config, [](const char* name) -> const char* { return std::getenv(name); });
   if (port) {
     const auto p = parse_number(*port);
-    if (!p || *p < 0 || *p > 65535) return usage_error("--port must be 0..65535");
+    if (!p || *p < limits::kPort.min || *p > limits::kPort.max)
+      return usage_error("--port must be " + std::to_string(limits::kPort.min) + ".." + std::to_string(limits::kPort.max));
     config.port = static_cast<std::uint16_t>(*p);
   }
   if (db) config.db = *db;
@@ -262,8 +264,9 @@ int main(int argc, char** argv) {
   if (sim_time_scale) {
     char* end = nullptr;
     time_scale = std::strtod(sim_time_scale->c_str(), &end);
-    if (sim_time_scale->empty() || *end != '\0' || !(time_scale >= 0.0) || time_scale > 1e6)
-      return usage_error("--sim-time-scale must be a number 0..1000000");
+    if (sim_time_scale->empty() || *end != '\0' || !(time_scale >= 0.0) || time_scale > limits::kMaxTimeScale)
+      return usage_error("--sim-time-scale must be a number 0.." +
+                         std::to_string(static_cast<long long>(limits::kMaxTimeScale)));
   }
   if (config.tokens.empty())
     return usage_error(

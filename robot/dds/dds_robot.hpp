@@ -42,14 +42,16 @@
 #include <vector>
 
 #include "inference/task/robot_port.hpp"
+#include "schemas/limits.hpp"
 #include "robot/specification.hpp"
 
 namespace situate::dds {
 
 // The largest DDS domain id every Situate program accepts (--dds-domain): Cyclone's default port
-// mapping (7400 + 250 x domain + ...) leaves room for 0..230 on UDP's ports. One source, so that
-// the server never passes its simulator a domain the simulator refuses.
-inline constexpr std::uint32_t kMaxDomainId = 230;
+// mapping (7400 + 250 x domain + ...) leaves room for 0..230 on UDP's ports. From the one table
+// of limits (schemas/limits.hpp), so that the server never passes its simulator a domain the
+// simulator refuses.
+inline constexpr std::uint32_t kMaxDomainId = static_cast<std::uint32_t>(limits::kDdsDomain.max);
 
 struct DdsRobotOptions {
   std::uint32_t domain = 0;         // DDS domain id, 0..kMaxDomainId

@@ -37,6 +37,7 @@
 #include "robot/dds/sim_node.hpp"
 #include "robot/sim/world.hpp"
 #include "schemas/command_line.hpp"
+#include "schemas/limits.hpp"
 #include "schemas/domain_io.hpp"
 #include "robot/vision/sim_camera.hpp"
 
@@ -82,7 +83,7 @@ int parse(int argc, char** argv, Flags& f) {
       ->type_name("grasp|navigation|camera[:N]")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--time-scale", f.time_scale, "a move takes the domain's travel time x this, in seconds (0: at once)")
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(CLI::Range(0.0, limits::kMaxTimeScale))
       ->capture_default_str();
   app.add_option("--obstacle", f.obstacle, "an obstacle on the way to PLACE (any: every way), for MS ms (none: until cleared)")
       ->type_name("PLACE|any[:MS]");

@@ -376,6 +376,16 @@ def main():
                                env=dict(os.environ, SITUATE_OPERATOR_TOKEN=OPERATOR))
             check(r.returncode == 2 and "0..230" in r.stderr,
                   "%s --dds-domain 231 is refused with the range 0..230 (%r)" % (os.path.basename(program), r.stderr))
+        # The time scale: one range for the server's --sim-time-scale and the simulator's --time-scale.
+        r = subprocess.run([binary, "--sim-time-scale", "1000001", "--port", "0", "--db", os.path.join(tmp, "x.db")],
+                           capture_output=True, text=True, timeout=10, env=dict(os.environ, SITUATE_OPERATOR_TOKEN=OPERATOR))
+        check(r.returncode == 2 and "0..1000000" in r.stderr, "situate-server --sim-time-scale 1000001 is refused (%r)" % r.stderr)
+        r = subprocess.run([sim, "--time-scale", "1000001"], capture_output=True, text=True, timeout=10)
+        check(r.returncode == 2 and "--time-scale" in r.stderr, "situate-sim --time-scale 1000001 is refused (%r)" % r.stderr)
+        r = subprocess.run([sim, "--time-scale", "1000000", "--world", os.path.join(tmp, "none.json")],
+                           capture_output=True, text=True, timeout=10)
+        check(r.returncode != 0 and "--time-scale" not in r.stderr and "none.json" in r.stderr,
+              "situate-sim takes --time-scale 1000000 (%r)" % r.stderr)
         # ... and 230 passes the range check (the missing world file is what stops the simulator).
         r = subprocess.run([sim, "--dds-domain", "230", "--world", os.path.join(tmp, "none.json")],
                            capture_output=True, text=True, timeout=10)

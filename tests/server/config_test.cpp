@@ -13,6 +13,7 @@
 #include "schemas/paths.hpp"
 #include "server/stream_hub.hpp"
 #include "schemas/json_io.hpp"
+#include "schemas/limits.hpp"
 #include "tests/support/paths.hpp"
 
 namespace situate::server {
@@ -112,6 +113,37 @@ TEST(ConfigSchema, FaultsInTheExampleAreRefusedWithTheirPointer) {
 
 // The schema and the reader cannot drift: every object's properties in the schema are exactly
 // the keys parse_config reads there, and the schema refuses any other key.
+// One table of limits (schemas/limits.hpp): the schema's minimum and maximum are the table's, and
+// the reader takes both ends of every range and refuses one past each, at the value's pointer.
+TEST(ConfigSchema, EveryRangeIsTheTablesAndHoldsAtBothEnds) {
+  const json schema = json::parse(schemas::config_schema_json);
+  for (const auto& limit : limits::kConfig) {
+    SCOPED_TRACE(std::string(limit.pointer));
+    std::string schema_at;
+    for (std::size_t from = 1; from <= limit.pointer.size();) {
+      const std::size_t to = std::min(limit.pointer.find('/', from), limit.pointer.size());
+      schema_at += "/properties/" + std::string(limit.pointer.substr(from, to - from));
+      from = to + 1;
+    }
+    const json& node = schema.at(json::json_pointer(schema_at));
+    EXPECT_EQ(node.at("minimum").get<long long>(), limit.range.min);
+    EXPECT_EQ(node.at("maximum").get<long long>(), limit.range.max);
+    const json::json_pointer at{std::string(limit.pointer)};
+    for (const long long v : {limit.range.min, limit.range.max}) {
+      json j = json::object();
+      j[at] = v;
+      EXPECT_TRUE(parse_config(j, "limits.json")) << v;
+    }
+    for (const long long v : {limit.range.min - 1, limit.range.max + 1}) {
+      json j = json::object();
+      j[at] = v;
+      auto c = parse_config(j, "limits.json");
+      ASSERT_FALSE(c) << v;
+      EXPECT_EQ(c.error().pointer, std::string(limit.pointer)) << v;
+    }
+  }
+}
+
 TEST(ConfigSchema, KeysAreExactlyTheKeysTheReaderAccepts) {
   const json schema = json::parse(schemas::config_schema_json);
   const auto properties = [](const json& node) {
