@@ -18,8 +18,8 @@ function(situate_test_binary lib)
 endfunction()
 
 situate_test_binary(inference situate_inference situate_schemas)
-add_dependencies(situate_inference_tests situate-generate situate-infer)  # domain_json_test runs both
 situate_test_binary(schemas situate_schemas)
+add_dependencies(situate_schemas_tests situate-generate situate-infer)  # domain_json_test runs both
 situate_test_binary(storage situate_storage)
 situate_test_binary(robot situate_robot situate_vision)
 situate_test_binary(server situate_service)
