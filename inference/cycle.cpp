@@ -23,18 +23,17 @@ CycleResult run_cycle(const Domain& domain, const WorldState& state, const Cycle
     return stage_options;
   };
   StopCheck stop(options.stop);
-  auto stopped = [&](const std::string& stage_reason) {
-    r.stopped = !stage_reason.empty() ? stage_reason : (stop.stopped_now() ? stop.reason() : "");
-    if (r.stopped.empty()) return false;
-    r.emotions.push_back({Emotion::kFear, 1.0, "the inference cycle was stopped (" + r.stopped + ")"});
+  // A stage stopped by its own condition says so; between stages the cycle's is checked.
+  auto stopped = [&](StopReason stage) {
+    r.stopped = stage != StopReason::kNone ? stage : (stop.stopped_now() ? stop.reason() : StopReason::kNone);
+    if (r.stopped == StopReason::kNone) return false;
+    r.emotions.push_back(
+        {Emotion::kFear, 1.0, std::string("the inference cycle was stopped (") + to_string(r.stopped) + ")"});
     return true;
   };
-  auto stop_reason = [](const std::string& problem) {
-    return problem == "cancelled" || problem == "deadline" ? problem : std::string();
-  };
-  if (stopped("")) return r;
+  if (stopped(StopReason::kNone)) return r;
   r.diagnosis = diagnose(domain, state, with_stop(options.diagnosis));
-  if (stopped(r.diagnosis.found ? "" : stop_reason(r.diagnosis.problem))) return r;
+  if (stopped(r.diagnosis.found ? StopReason::kNone : r.diagnosis.stopped)) return r;
   if (!r.diagnosis.found) {
     r.emotions.push_back({Emotion::kFear, 1.0, "no diagnosis explains what is seen: help is needed"});
     return r;
@@ -42,9 +41,9 @@ CycleResult run_cycle(const Domain& domain, const WorldState& state, const Cycle
   // The facts the decision rules match are also where the planner starts: gather them once.
   const FactBase facts = decision_facts(domain, state, r.diagnosis);
   r.decision = decide(domain, facts, r.diagnosis, with_stop(options.decision));
-  if (stopped("")) return r;
+  if (stopped(StopReason::kNone)) return r;
   r.planning = plan(domain, facts, state.robot_at, r.decision.chosen, with_stop(options.planning));
-  if (!r.planning.found && stopped(stop_reason(r.planning.problem))) return r;
+  if (!r.planning.found && stopped(r.planning.stopped_by)) return r;
   if (r.decision.chosen.empty()) {
     r.emotions.push_back({Emotion::kFear, 1.0, "no goal action can be taken: help is needed"});
   } else if (!r.planning.found) {

@@ -26,7 +26,7 @@ struct CycleResult {
   DecisionResult decision;
   PlanningResult planning;
   std::vector<EmotionEvent> emotions;
-  std::string stopped;  // "", "cancelled" or "deadline"
+  StopReason stopped = StopReason::kNone;  // a deadline or cancellation stopped the cycle
   bool ok() const { return diagnosis.found && planning.found; }
   double microseconds() const {
     return diagnosis.stats.microseconds + decision.stats.microseconds + planning.stats.microseconds;

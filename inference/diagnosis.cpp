@@ -74,9 +74,10 @@ class DiagnosisSearch {
   // Stopped from outside: no answer, and why. The display tree is not polled (it is bounded
   // by display_nodes and the answer is known by then).
   bool stopped() {
-    if (stop_.reason().empty()) return false;
+    if (stop_.reason() == StopReason::kNone) return false;
     out_.found = false;
-    out_.problem = stop_.reason();
+    out_.problem = to_string(stop_.reason());
+    out_.stopped = stop_.reason();
     out_.stats.exhausted = false;
     return true;
   }

@@ -82,6 +82,7 @@ struct DiagnosisResult {
   std::vector<std::string> unaccounted;  // items expected somewhere but not seen
   std::vector<std::string> candidates;   // the set S, as action strings (context in @)
   std::size_t hypotheses = 0;            // complete hypotheses evaluated (see diagnose)
+  StopReason stopped = StopReason::kNone;  // stopped from outside: found = false, problem its word
   InferenceTree tree;
   StageStats stats;
 };

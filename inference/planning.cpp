@@ -179,11 +179,11 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   }
 
   out.stopped_by = stop.reason();
-  if (!stop.reason().empty()) {
+  if (stop.reason() != StopReason::kNone) {
     // Stopped from outside. Only anytime's plan so far is an answer (with its bound); it says
     // why it may not be optimal.
     if (options.algorithm != SearchAlgorithm::kAnytime) out.found = false;
-    if (!out.found || out.bound > 1.0) out.problem = stop.reason();
+    if (!out.found || out.bound > 1.0) out.problem = to_string(stop.reason());
     if (!out.found) {
       out.bound = std::numeric_limits<double>::infinity();
       stamp();

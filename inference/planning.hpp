@@ -87,7 +87,7 @@ struct PlanningResult {
   double lower_bound = 0.0;       // anytime: proven lower bound on the optimal cost (0: none)
   int iterations = 0;             // anytime: weighted searches that finished
   double start_heuristic = 0.0;   // astar, anytime: h at the start, a lower bound on the optimal cost
-  std::string stopped_by;         // "deadline" / "cancelled" when one stopped a search, "" otherwise
+  StopReason stopped_by = StopReason::kNone;  // a deadline or cancellation that stopped a search
   InferenceTree tree;             // the explored part of the planning tree
   StageStats stats;
 };

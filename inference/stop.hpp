@@ -2,15 +2,27 @@
 // Cancellation and deadlines for the searches of the cycle. The core has no threads of its
 // own: whoever runs a cycle on a worker (the server) keeps an std::atomic<bool> and sets it to
 // cancel; the search polls it, and the steady clock against the deadline, every few hundred
-// nodes, and stops with found = false and problem "cancelled" or "deadline" (the anytime
+// nodes, and stops with found = false, its StopReason, and problem "cancelled" or "deadline" (the anytime
 // planner keeps the best plan it has, with its bound).
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <optional>
-#include <string>
 
 namespace situate {
+
+// Why a search stopped from outside, if it did.
+enum class StopReason { kNone, kCancelled, kDeadline };
+
+// "", "cancelled", "deadline": the words results and logs use.
+inline const char* to_string(StopReason r) {
+  switch (r) {
+    case StopReason::kCancelled: return "cancelled";
+    case StopReason::kDeadline: return "deadline";
+    case StopReason::kNone: break;
+  }
+  return "";
+}
 
 struct StopCondition {
   using Clock = std::chrono::steady_clock;
@@ -22,11 +34,11 @@ struct StopCondition {
     return StopCondition{Clock::now() + budget, cancel};
   }
   bool active() const { return deadline.has_value() || cancel != nullptr; }
-  // "" while the search may go on, else "cancelled" (checked first) or "deadline".
-  const char* reason() const {
-    if (cancel && cancel->load(std::memory_order_relaxed)) return "cancelled";
-    if (deadline && Clock::now() >= *deadline) return "deadline";
-    return "";
+  // kNone while the search may go on, else kCancelled (checked first) or kDeadline.
+  StopReason reason() const {
+    if (cancel && cancel->load(std::memory_order_relaxed)) return StopReason::kCancelled;
+    if (deadline && Clock::now() >= *deadline) return StopReason::kDeadline;
+    return StopReason::kNone;
   }
 };
 
@@ -36,23 +48,23 @@ class StopCheck {
  public:
   explicit StopCheck(const StopCondition& c, std::uint32_t every = 256) : c_(c), every_(every) {}
   bool stopped() {
-    if (!reason_.empty()) return true;
+    if (reason_ != StopReason::kNone) return true;
     if (!c_.active() || n_++ % every_ != 0) return false;
     reason_ = c_.reason();
-    return !reason_.empty();
+    return reason_ != StopReason::kNone;
   }
   // Checks now, whatever the count (between stages).
   bool stopped_now() {
-    if (reason_.empty() && c_.active()) reason_ = c_.reason();
-    return !reason_.empty();
+    if (reason_ == StopReason::kNone && c_.active()) reason_ = c_.reason();
+    return reason_ != StopReason::kNone;
   }
-  const std::string& reason() const { return reason_; }
+  StopReason reason() const { return reason_; }
 
  private:
   StopCondition c_;
   std::uint32_t every_;
   std::uint32_t n_ = 0;
-  std::string reason_;
+  StopReason reason_ = StopReason::kNone;
 };
 
 }  // namespace situate

@@ -28,7 +28,7 @@ nlohmann::json planning_stats_to_json(const PlanningResult& p) {
   j["lower_bound"] = number(p.lower_bound);
   j["heuristic_at_start"] = number(p.start_heuristic);
   j["weighted_searches"] = p.iterations;
-  j["stopped_by"] = p.stopped_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.stopped_by);
+  j["stopped_by"] = p.stopped_by == StopReason::kNone ? nlohmann::json(nullptr) : nlohmann::json(to_string(p.stopped_by));
   return j;
 }
 

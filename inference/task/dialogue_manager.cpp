@@ -556,7 +556,7 @@ DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const S
   for (const auto& e : r.emotions) express(e.emotion, e.intensity, e.reason);
   const Frame& f = stack_.back();
   std::string why;
-  if (!r.stopped.empty()) why = "the inference cycle stopped: " + r.stopped;
+  if (r.stopped != StopReason::kNone) why = std::string("the inference cycle stopped: ") + to_string(r.stopped);
   else if (!r.diagnosis.found) why = "no diagnosis explains what is seen: " + r.diagnosis.problem;
   else if (!r.decision.chosen.empty() && !r.planning.found) why = "no plan achieves the decision: " + r.planning.problem;
   if (why.empty()) accept(r.diagnosis);
@@ -802,13 +802,13 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
                     " inference cycles for one loss of ground is reached (" + trigger + ")");
   ++total_cycles_;
   CycleResult r = run_cycle(domain_, state_, cycle_options(cycles_));
-  if (r.stopped.empty() && r.diagnosis.found && serve_from_spare_units(r.diagnosis))
+  if (r.stopped == StopReason::kNone && r.diagnosis.found && serve_from_spare_units(r.diagnosis))
     r = run_cycle(domain_, state_, cycle_options(cycles_));
   for (const auto& e : r.emotions) express(e.emotion, e.intensity, e.reason);
   std::string no_hope;
   std::optional<Term> lost;  // a requested item the diagnosis proves can be nowhere
-  if (!r.stopped.empty()) {
-    no_hope = r.stopped == "cancelled" ? "the inference cycle was cancelled"
+  if (r.stopped != StopReason::kNone) {
+    no_hope = r.stopped == StopReason::kCancelled ? "the inference cycle was cancelled"
                                        : "the inference cycle ran past its deadline";
   } else if (!r.diagnosis.found) {
     no_hope = "no diagnosis explains what is seen: " + r.diagnosis.problem;

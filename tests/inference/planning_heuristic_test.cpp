@@ -146,7 +146,7 @@ TEST_F(PlanningHeuristic, AnytimeLowerBoundStartsAtTheHeuristic) {
     EXPECT_DOUBLE_EQ(r.start_heuristic, exact.start_heuristic);
     EXPECT_GE(r.lower_bound, r.start_heuristic - kEps);
     EXPECT_LE(r.lower_bound, exact.plan.cost + kEps);
-    EXPECT_EQ(r.stopped_by, "");  // a node budget is not a stop condition
+    EXPECT_EQ(r.stopped_by, StopReason::kNone);  // a node budget is not a stop condition
     if (r.found) {
       EXPECT_LE(r.plan.cost, r.bound * exact.plan.cost + kEps);
     }

@@ -30,12 +30,12 @@ TEST_F(InferenceStop, ConditionSaysWhy) {
   std::atomic<bool> cancel{false};
   StopCondition none;
   EXPECT_FALSE(none.active());
-  EXPECT_STREQ(none.reason(), "");
+  EXPECT_EQ(none.reason(), StopReason::kNone);
   const StopCondition far = StopCondition::within(hours(1), &cancel);
-  EXPECT_STREQ(far.reason(), "");
+  EXPECT_EQ(far.reason(), StopReason::kNone);
   cancel = true;
-  EXPECT_STREQ(far.reason(), "cancelled");
-  EXPECT_STREQ(past_deadline().reason(), "deadline");
+  EXPECT_EQ(far.reason(), StopReason::kCancelled);
+  EXPECT_EQ(past_deadline().reason(), StopReason::kDeadline);
   // A check polls on its first call and every `every` calls after, and stays stopped.
   std::atomic<bool> later{false};
   StopCheck check(StopCondition{std::nullopt, &later}, 4);
@@ -47,7 +47,7 @@ TEST_F(InferenceStop, ConditionSaysWhy) {
   EXPECT_TRUE(check.stopped());  // call 4 polls
   later = false;
   EXPECT_TRUE(check.stopped());
-  EXPECT_EQ(check.reason(), "cancelled");
+  EXPECT_EQ(check.reason(), StopReason::kCancelled);
 }
 
 TEST_F(InferenceStop, DiagnosisStopsWithTheReason) {
@@ -115,7 +115,7 @@ TEST_F(InferenceStop, CycleStopsAndSaysWhy) {
   o.stop = StopCondition{std::nullopt, &cancel};
   const CycleResult c = run_cycle(store_.domain, store_.state, o);
   EXPECT_FALSE(c.ok());
-  EXPECT_EQ(c.stopped, "cancelled");
+  EXPECT_EQ(c.stopped, StopReason::kCancelled);
   ASSERT_FALSE(c.emotions.empty());
   EXPECT_EQ(c.emotions.back().emotion, Emotion::kFear);
   // A stage's own condition reaches it through the cycle: a planning deadline stops planning
@@ -126,14 +126,14 @@ TEST_F(InferenceStop, CycleStopsAndSaysWhy) {
   EXPECT_TRUE(d.diagnosis.found);
   EXPECT_FALSE(d.planning.found);
   EXPECT_EQ(d.planning.problem, "deadline");
-  EXPECT_EQ(d.stopped, "deadline");
+  EXPECT_EQ(d.stopped, StopReason::kDeadline);
   // With time enough the cycle is the unbounded one.
   CycleOptions generous;
   generous.stop = StopCondition::within(hours(1), &cancel);
   cancel = false;
   const CycleResult e = run_cycle(store_.domain, store_.state, generous), f = run_cycle(store_.domain, store_.state);
   ASSERT_TRUE(e.ok());
-  EXPECT_EQ(e.stopped, "");
+  EXPECT_EQ(e.stopped, StopReason::kNone);
   EXPECT_EQ(e.planning.plan.cost, f.planning.plan.cost);
 }
 

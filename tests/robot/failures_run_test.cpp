@@ -241,7 +241,7 @@ TEST(CycleStopped, ACancelledCycleEndsInAHelpRequest) {
   const HelpRequest help = expect_help(run);
   EXPECT_THAT(help.reason, ::testing::HasSubstr("the inference cycle was cancelled"));
   ASSERT_EQ(run.sink.all<CycleEvent>().size(), 1u);
-  EXPECT_EQ(run.sink.all<CycleEvent>()[0].result.stopped, "cancelled");
+  EXPECT_EQ(run.sink.all<CycleEvent>()[0].result.stopped, StopReason::kCancelled);
   cancel = false;  // a person answers where the soda is; the task goes on
   ASSERT_TRUE(run.dm.answer_help(help.id, parse_term("at(soda,shelf3)").value()).ok());
   EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
