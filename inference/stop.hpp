@@ -2,8 +2,8 @@
 // Cancellation and deadlines for the searches of the cycle. The core has no threads of its
 // own: whoever runs a cycle on a worker (the server) keeps an std::atomic<bool> and sets it to
 // cancel; the search polls it, and the steady clock against the deadline, every few hundred
-// nodes, and stops with found = false, its StopReason, and problem "cancelled" or "deadline" (the anytime
-// planner keeps the best plan it has, with its bound).
+// nodes, and stops with found = false, its StopReason, and problem "cancelled" or "deadline"
+// (the anytime planner keeps the best plan it has, with its bound).
 #include <atomic>
 #include <chrono>
 #include <cstdint>
