@@ -75,35 +75,39 @@ std::vector<std::string> name_seen(const Domain& domain, const WorldState& state
                                    const std::vector<std::string>& seen, const std::vector<std::string>& first) {
   std::vector<std::string> out = seen;
   const std::vector<std::string> known = named_units(domain, state);
-  std::set<std::string> taken;  // units this sighting has named
-  std::map<std::string, std::size_t> fresh;  // product -> the last new unit's index
-  // Candidates for a seen product, best first: by tier (believed here, believed nowhere,
-  // believed elsewhere), then searched for, then requested, then the state's order.
-  const auto rank = [&](const std::string& u) {
-    const std::string* place = believed_place(state, u);
-    const int tier = place ? (*place == at ? 0 : 2) : 1;
-    const int wanted = contains(first, u) ? 0 : contains(state.requests, u) ? 1 : 2;
-    return std::pair{tier, wanted};
+  std::map<std::string, std::string> place;  // unit -> where it is believed
+  for (const auto& p : believed(state)) place.emplace(p.item, p.location);
+  // Per seen product, its candidates best first (by tier: believed here, believed nowhere,
+  // believed elsewhere; then searched for, then requested; then the state's order), taken in
+  // turn; then new units after the highest index the state knows.
+  struct Queue {
+    std::vector<std::string> units;
+    std::size_t next = 0;
+    std::size_t fresh = 0;  // the last new unit's index
+  };
+  std::map<std::string, Queue> queues;
+  const auto queue_of = [&](const std::string& product) -> Queue& {
+    auto [it, inserted] = queues.try_emplace(product);
+    if (!inserted) return it->second;
+    std::vector<std::pair<std::pair<int, int>, std::string>> ranked;
+    for (const auto& u : known) {
+      if (product_of(u) != product || held(state, u) || contains(state.handed_over, u)) continue;
+      const auto where = place.find(u);
+      if (where != place.end() && domain.is_handover(where->second)) continue;
+      const int tier = where == place.end() ? 1 : where->second == at ? 0 : 2;
+      const int wanted = contains(first, u) ? 0 : contains(state.requests, u) ? 1 : 2;
+      ranked.push_back({{tier, wanted}, u});
+    }
+    std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (auto& r : ranked) it->second.units.push_back(std::move(r.second));
+    it->second.fresh = highest_index(known, product);
+    return it->second;
   };
   for (auto& s : out) {
     if (!domain.item(s)) continue;
     const std::string product(product_of(s));
-    const std::string* best = nullptr;
-    std::pair<int, int> best_rank{3, 3};
-    for (const auto& u : known) {
-      if (product_of(u) != product || taken.count(u) || held(state, u) || contains(state.handed_over, u)) continue;
-      if (const std::string* place = believed_place(state, u); place && domain.is_handover(*place)) continue;
-      const auto r = rank(u);
-      if (r < best_rank) best = &u, best_rank = r;  // `known` is in the state's order: the first wins ties
-    }
-    if (best) {
-      s = *best;
-    } else {
-      std::size_t& k = fresh[product];
-      if (k == 0) k = highest_index(known, product);
-      s = unit_name(product, ++k);
-    }
-    taken.insert(s);
+    Queue& q = queue_of(product);
+    s = q.next < q.units.size() ? q.units[q.next++] : unit_name(product, ++q.fresh);
   }
   return out;
 }

@@ -41,18 +41,11 @@ bool has_unit_suffix(std::string_view id) {
   return true;
 }
 
-void UnitNamer::reserve(const std::string& unit) {
-  auto it = used_.find(product_of(unit));
-  if (it == used_.end()) it = used_.emplace(std::string(product_of(unit)), std::set<std::size_t>{}).first;
-  it->second.insert(unit_index(unit));
-}
+void UnitNamer::reserve(const std::string& unit) { used_[std::string(product_of(unit))].insert(unit_index(unit)); }
 
 std::string UnitNamer::name(const std::string& id) {
-  const std::string_view product = product_of(id);
-  auto it = used_.find(product);
-  if (it == used_.end()) it = used_.emplace(std::string(product), std::set<std::size_t>{}).first;
-  std::set<std::size_t>& used = it->second;
-  if (product != id) return used.insert(unit_index(id)).second ? id : std::string();
+  std::set<std::size_t>& used = used_[std::string(product_of(id))];
+  if (product_of(id) != id) return used.insert(unit_index(id)).second ? id : std::string();
   std::size_t k = 1;
   while (used.count(k)) ++k;
   used.insert(k);

@@ -32,7 +32,7 @@ class UnitNamer {
   void reserve(const std::string& unit);
 
  private:
-  std::map<std::string, std::set<std::size_t>, std::less<>> used_;
+  std::map<std::string, std::set<std::size_t>> used_;  // product -> its unit indices named
 };
 
 }  // namespace situate

@@ -95,8 +95,9 @@ class StateReader {
       const auto item = value.get<std::string>();
       require_item(item, pointer);
       std::string u = units.name(item);
-      for (const auto& [other, held] : s.holding)
-        if (u.empty() && held == item) fail(pointer, "'" + item + "' is already held by arm '" + other + "'");
+      if (u.empty())
+        for (const auto& [other, held] : s.holding)
+          if (held == item) fail(pointer, "'" + item + "' is already held by arm '" + other + "'");
       s.holding[arm] = std::move(u);
     }
   }

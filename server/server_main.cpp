@@ -58,6 +58,14 @@ std::optional<long long> parse_number(const std::string& s) {
 // The robot outside the process as the application sees it: the DDS bridge, and for
 // `--robot sim` the child process that runs situate-sim.
 class DdsOutsideRobot final : public OutsideRobot {
+  // A JSON object the simulator published as text; nullopt when there is none or it is not one.
+  static std::optional<nlohmann::json> json_object(const std::optional<std::string>& text) {
+    if (!text) return std::nullopt;
+    auto j = nlohmann::json::parse(*text, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return std::nullopt;
+    return j;
+  }
+
  public:
   DdsOutsideRobot(dds::DdsRobot& robot, SimProcess* sim, std::string kind)
       : robot_(robot), sim_(sim), kind_(std::move(kind)) {}
@@ -67,20 +75,8 @@ class DdsOutsideRobot final : public OutsideRobot {
     const auto s = robot_.silence();
     return s ? std::optional<std::int64_t>(s->count()) : std::nullopt;
   }
-  std::optional<nlohmann::json> truth() override {
-    auto text = robot_.sim_truth();
-    if (!text) return std::nullopt;
-    auto j = nlohmann::json::parse(*text, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) return std::nullopt;
-    return j;
-  }
-  std::optional<nlohmann::json> truth_handed_over() override {
-    auto text = robot_.sim_truth_handed_over();
-    if (!text) return std::nullopt;
-    auto j = nlohmann::json::parse(*text, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) return std::nullopt;
-    return j;
-  }
+  std::optional<nlohmann::json> truth() override { return json_object(robot_.sim_truth()); }
+  std::optional<nlohmann::json> truth_handed_over() override { return json_object(robot_.sim_truth_handed_over()); }
   std::optional<std::vector<Term>> truth_facts() override {
     auto text = robot_.sim_truth_facts();
     if (!text) return std::nullopt;

@@ -664,10 +664,11 @@ bool DialogueManager::catch_up(Frame& f) {
 // no request names, is in the hypothesized world: units are interchangeable, so the customer's
 // is that one (swap_units; what the robot put down or took follows). True when one was swapped.
 bool DialogueManager::serve_from_spare_units(const DiagnosisResult& d) {
-  const auto world = hypothesized_world(domain_, state_, d);
   const auto requested = [&](const std::string& u) {
     return std::find(state_.requests.begin(), state_.requests.end(), u) != state_.requests.end();
   };
+  if (std::none_of(d.best.lost.begin(), d.best.lost.end(), requested)) return false;  // the usual case
+  const auto world = hypothesized_world(domain_, state_, d);
   bool swapped = false;
   for (const auto& lost : d.best.lost) {
     if (!requested(lost)) continue;
