@@ -38,6 +38,7 @@ find_package(valijson REQUIRED)
 enable_testing()
 find_package(GTest REQUIRED)
 include(GoogleTest)
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake)
 
 # Dependencies point one way: inference <- schemas <- (offline, storage, robot) <- server.
 add_subdirectory(inference)

@@ -2,15 +2,7 @@
 # so the programs validate the same way wherever they run.
 file(GLOB SITUATE_SCHEMA_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.schema.json)
 set(embedded ${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cpp)
-set(body "")
-foreach(f ${SITUATE_SCHEMA_FILES})
-  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${f} text)
-  string(REPLACE "." "_" var ${f})
-  string(APPEND body "extern const char* const ${var};\nconst char* const ${var} = R\"situate_schema(${text})situate_schema\";\n")
-endforeach()
-file(WRITE ${embedded}.in "// Generated from schemas/*.schema.json by CMake; do not edit.\nnamespace situate::schemas {\n${body}}\n")
-configure_file(${embedded}.in ${embedded} COPYONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SITUATE_SCHEMA_FILES})
+situate_embed_text(${embedded} situate::schemas ${CMAKE_CURRENT_SOURCE_DIR} ${SITUATE_SCHEMA_FILES})
 
 file(GLOB schema_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(situate_schemas STATIC ${schema_sources} ${embedded})

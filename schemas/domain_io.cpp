@@ -10,6 +10,7 @@
 
 #include "inference/unit.hpp"
 #include "schemas/json_io.hpp"
+#include "schemas/json_schema.hpp"
 
 namespace situate {
 namespace {

@@ -1,7 +1,7 @@
 #pragma once
-// Reading JSON from outside (files, request bodies) and checking it against the compiled-in
-// JSON Schemas. Every fault comes back as an Error naming the source and either the JSON
-// pointer of the offending value or the line and column of the syntax error.
+// Reading JSON from outside (files, request bodies). Every fault comes back as an Error naming
+// the source and either the JSON pointer of the offending value or the line and column of the
+// syntax error. Checking it against a JSON Schema: schemas/json_schema.hpp.
 #include <cstddef>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -12,16 +12,6 @@
 #include "inference/term.hpp"
 
 namespace situate {
-
-namespace schemas {
-// The texts of schemas/domain.schema.json, state.schema.json, config.schema.json (the server's
-// configuration) and world.schema.json (the simulator's worlds), embedded by CMake so every
-// program validates the same way wherever it runs.
-extern const char* const domain_schema_json;
-extern const char* const state_schema_json;
-extern const char* const config_schema_json;
-extern const char* const world_schema_json;
-}  // namespace schemas
 
 // A domain or state file is a few kilobytes; the limit keeps a wrong path (a log, a dump)
 // from being read whole into memory.
@@ -38,12 +28,6 @@ Result<nlohmann::json> read_json_file(const std::string& path,
 
 // Parses JSON text that came from `source` (a file name, or e.g. "request body").
 Result<nlohmann::json> parse_json_text(std::string_view text, const std::string& source);
-
-// Validates `doc` against a JSON Schema (draft-07). `schema_text` must have static storage
-// duration (one of the schemas:: texts): it is parsed once and cached under its address.
-// Returns the most specific fault (the deepest JSON pointer), or nothing when `doc` conforms.
-std::optional<Error> validate(const nlohmann::json& doc, const char* schema_text,
-                              const std::string& source);
 
 // Parses a term found at `pointer` of `source`; the error carries both and the parser's message.
 Result<Term> parse_term_at(std::string_view text, const std::string& source,

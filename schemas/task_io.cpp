@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "schemas/json_io.hpp"
+#include "schemas/json_schema.hpp"
 
 namespace situate {
 namespace {

@@ -4,9 +4,11 @@
 find_package(Boost 1.81 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(prometheus-cpp CONFIG REQUIRED)
+# The OpenAPI document, compiled in: GET /api/v1/openapi.json and the request bodies' schemas.
+situate_embed_text(${CMAKE_CURRENT_BINARY_DIR}/embedded_openapi.cpp situate::server ${CMAKE_CURRENT_SOURCE_DIR} openapi.json)
 add_library(situate_service STATIC
-  api.cpp application.cpp auth.cpp config.cpp domain_view.cpp http_message.cpp metrics.cpp openapi.cpp order_queue.cpp setup.cpp
-  sim_process.cpp stream_hub.cpp)
+  api.cpp application.cpp auth.cpp config.cpp domain_view.cpp http_message.cpp metrics.cpp openapi.cpp operations.cpp
+  order_queue.cpp route_table.cpp setup.cpp sim_process.cpp stream_hub.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_openapi.cpp)
 target_include_directories(situate_service PUBLIC ${PROJECT_SOURCE_DIR})
 # The version of the CMake project, for /api/v1/health, the OpenAPI document and --version.
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/server/version.hpp @ONLY)

@@ -11,11 +11,13 @@
 // "pointer" when the fault is at a place in the request body.
 #include <optional>
 #include <string>
+#include <variant>
 
 #include "server/auth.hpp"
 #include "server/config.hpp"
 #include "server/facade.hpp"
 #include "server/http_message.hpp"
+#include "server/route_table.hpp"
 
 namespace situate::server {
 
@@ -38,7 +40,12 @@ class Api {
   Metrics* metrics() const { return metrics_; }
 
  private:
+  // Matches the route table (server/operations.cpp), checks the caller, the path's id and the
+  // body, and calls the operation's handler; `route_name` becomes the metrics' route label.
   HttpResponse route(const HttpRequest& req, std::string& route_name) const;
+  // The caller of `route` (null when it is public), or the 401, 403 or 429 to answer instead;
+  // the Origin is checked here for every operation that needs a token.
+  std::variant<const TokenEntry*, HttpResponse> authorize(const HttpRequest& req, const Route& route) const;
   bool origin_allowed(const HttpRequest& req) const;
   // A 403 when the Host header names a host this server does not answer to (allowed_hosts).
   std::optional<HttpResponse> foreign_host(const HttpRequest& req) const;

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "schemas/json_io.hpp"
+#include "schemas/json_schema.hpp"
 #include "schemas/limits.hpp"
 
 namespace situate::server {

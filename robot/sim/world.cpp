@@ -8,6 +8,7 @@
 #include "inference/unit.hpp"
 #include "robot/vision/exact_camera.hpp"
 #include "schemas/json_io.hpp"
+#include "schemas/json_schema.hpp"
 
 namespace situate::sim {
 

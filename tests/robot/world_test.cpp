@@ -7,6 +7,7 @@
 #include <set>
 
 #include "schemas/json_io.hpp"
+#include "schemas/json_schema.hpp"
 
 #include "tests/support/paths.hpp"
 

@@ -246,7 +246,7 @@ TEST_F(ApiTest, OrderBodiesAreChecked) {
                                          {"{", "invalid_json", ""},
                                          {"[1,2]", "bad_request", ""},
                                          {R"({"item":3})", "bad_request", "/item"},
-                                         {R"({})", "bad_request", "/item"},
+                                         {R"({})", "bad_request", ""},  // the object lacks 'item'; the message names it
                                          {R"({"item":"soda","qty":2})", "bad_request", "/qty"},
                                          {R"({"item":"Soda Pop"})", "bad_request", "/item"},
                                          {R"({"item":"caviar"})", "unknown_item", "/item"}}) {
@@ -325,7 +325,8 @@ TEST_F(ApiTest, Reports) {
   EXPECT_THAT(app_.calls, ElementsAre("report soda@shelf1", "report soda@shelf1 soup@shelf2"));
   const auto r = call("POST", "/api/v1/reports", kOperator, R"({"placed":[{"item":"soda","location":"shelf1"},{"item":"soup"}]})");
   EXPECT_EQ(r.status, 400);
-  EXPECT_EQ(body(r)["error"]["pointer"], "/placed/1/location");
+  EXPECT_EQ(body(r)["error"]["pointer"], "/placed/1");
+  EXPECT_THAT(body(r)["error"]["message"].get<std::string>(), HasSubstr("missing required property 'location'"));
   EXPECT_EQ(call("POST", "/api/v1/reports", kOperator, R"({"placed":[]})").status, 400);
   EXPECT_EQ(call("POST", "/api/v1/reports", kOperator, R"({"item":"soda"})").status, 400);
 }
@@ -345,11 +346,14 @@ TEST_F(ApiTest, Help) {
   EXPECT_EQ(call("POST", "/api/v1/help/4/answer", kOperator, R"j({"answer":"at(soda,shelf3)"})j").status, 200);
   EXPECT_EQ(call("POST", "/api/v1/help/4/answer", kOperator, R"({"answer":"give_up"})").status, 200);
   EXPECT_THAT(app_.calls, ElementsAre("help pending", "answer 4 at(soda,shelf3)", "answer 4 give_up"));
-  for (const char* b : {R"j({"answer":"at(soda,"})j", R"j({"answer":"at(X,shelf3)"})j", R"({"answer":7})", R"({})"}) {
+  for (const char* b : {R"j({"answer":"at(soda,"})j", R"j({"answer":"at(X,shelf3)"})j", R"({"answer":7})"}) {
     const auto r = call("POST", "/api/v1/help/4/answer", kOperator, b);
     EXPECT_EQ(r.status, 400) << b;
     EXPECT_EQ(body(r)["error"]["pointer"], "/answer") << b;
   }
+  const auto none = call("POST", "/api/v1/help/4/answer", kOperator, R"({})");
+  EXPECT_EQ(none.status, 400);
+  EXPECT_THAT(body(none)["error"]["message"].get<std::string>(), HasSubstr("missing required property 'answer'"));
 }
 
 TEST_F(ApiTest, ResetAndEmergencyStop) {

@@ -13,6 +13,7 @@
 #include "schemas/paths.hpp"
 #include "server/stream_hub.hpp"
 #include "schemas/json_io.hpp"
+#include "schemas/json_schema.hpp"
 #include "schemas/limits.hpp"
 #include "tests/support/paths.hpp"
 
