@@ -9,8 +9,10 @@ CycleResult run_cycle(const Domain& domain, const WorldState& state, const Cycle
   // The paper's mapping: surprise when no expectation is met; sadness as diagnosis starts; in
   // a later cycle, anger that the adverse condition persists; fear when nothing can be done.
   if (options.cycle_number <= 1) {
-    r.emotions.push_back({Emotion::kSurprise, 0.8, "the world is not as expected: no expectation is met"});
-    r.emotions.push_back({Emotion::kSad, 0.6, "the expectations to complete the goal are low: diagnosis starts"});
+    r.emotions.push_back(
+        {Emotion::kSurprise, 0.8, "the world is not as expected: no expectation is met"});
+    r.emotions.push_back(
+        {Emotion::kSad, 0.6, "the expectations to complete the goal are low: diagnosis starts"});
   } else {
     const double intensity = std::min(1.0, 0.4 + 0.2 * options.cycle_number);
     r.emotions.push_back({Emotion::kAngry, intensity,
@@ -25,17 +27,21 @@ CycleResult run_cycle(const Domain& domain, const WorldState& state, const Cycle
   StopCheck stop(options.stop);
   // A stage stopped by its own condition says so; between stages the cycle's is checked.
   auto stopped = [&](StopReason stage) {
-    r.stopped = stage != StopReason::kNone ? stage : (stop.stopped_now() ? stop.reason() : StopReason::kNone);
+    r.stopped = stage != StopReason::kNone
+                    ? stage
+                    : (stop.stopped_now() ? stop.reason() : StopReason::kNone);
     if (r.stopped == StopReason::kNone) return false;
     r.emotions.push_back(
-        {Emotion::kFear, 1.0, std::string("the inference cycle was stopped (") + to_string(r.stopped) + ")"});
+        {Emotion::kFear, 1.0,
+         std::string("the inference cycle was stopped (") + to_string(r.stopped) + ")"});
     return true;
   };
   if (stopped(StopReason::kNone)) return r;
   r.diagnosis = diagnose(domain, state, with_stop(options.diagnosis));
   if (stopped(r.diagnosis.found ? StopReason::kNone : r.diagnosis.stopped)) return r;
   if (!r.diagnosis.found) {
-    r.emotions.push_back({Emotion::kFear, 1.0, "no diagnosis explains what is seen: help is needed"});
+    r.emotions.push_back(
+        {Emotion::kFear, 1.0, "no diagnosis explains what is seen: help is needed"});
     return r;
   }
   // The facts the decision rules match are also where the planner starts: gather them once.
@@ -47,7 +53,8 @@ CycleResult run_cycle(const Domain& domain, const WorldState& state, const Cycle
   if (r.decision.chosen.empty()) {
     r.emotions.push_back({Emotion::kFear, 1.0, "no goal action can be taken: help is needed"});
   } else if (!r.planning.found) {
-    r.emotions.push_back({Emotion::kFear, 1.0, "no plan achieves the decision: " + r.planning.problem});
+    r.emotions.push_back(
+        {Emotion::kFear, 1.0, "no plan achieves the decision: " + r.planning.problem});
   }
   return r;
 }

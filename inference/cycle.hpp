@@ -33,6 +33,7 @@ struct CycleResult {
   }
 };
 
-CycleResult run_cycle(const Domain& domain, const WorldState& state, const CycleOptions& options = {});
+CycleResult run_cycle(const Domain& domain, const WorldState& state,
+                      const CycleOptions& options = {});
 
 }  // namespace situate

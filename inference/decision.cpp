@@ -15,14 +15,15 @@ double micros_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
 }
 
-
 bool mentions(const Term& t, const std::string& atom) {
   if (t.args.empty()) return t.functor == atom;
-  return std::any_of(t.args.begin(), t.args.end(), [&](const Term& a) { return mentions(a, atom); });
+  return std::any_of(t.args.begin(), t.args.end(),
+                     [&](const Term& a) { return mentions(a, atom); });
 }
 
 // Objects in abduction order: the one acted on most recently first.
-std::vector<std::string> level_order(const std::vector<GoalAction>& cands, const DiagnosisResult& dx) {
+std::vector<std::string> level_order(const std::vector<GoalAction>& cands,
+                                     const DiagnosisResult& dx) {
   std::vector<std::string> objs;
   for (const auto& c : cands)
     if (std::find(objs.begin(), objs.end(), c.object) == objs.end()) objs.push_back(c.object);
@@ -75,7 +76,8 @@ bool decomposable(const Domain& domain, const FactBase& kb, const Term& g) {
   const GoalActionSchema* gs = domain.goal_action(g.functor);
   if (!gs || gs->where.empty()) return true;  // no schema: the planner says so
   Bindings b;
-  for (std::size_t i = 0; i < gs->params.size() && i < g.args.size(); ++i) b.bind(gs->params[i], g.args[i]);
+  for (std::size_t i = 0; i < gs->params.size() && i < g.args.size(); ++i)
+    b.bind(gs->params[i], g.args[i]);
   bool found = false;
   kb.solve(gs->where, {}, b, [&](const Bindings&) {
     found = true;
@@ -88,11 +90,13 @@ bool decomposable(const Domain& domain, const FactBase& kb, const Term& g) {
 std::vector<GoalAction> candidate_goal_actions(const Domain& domain, const FactBase& kb) {
   std::vector<GoalAction> out;
   for (const auto& rule : domain.decision.rules) {
-    const double bonus = domain.decision.bonuses.count(rule.bonus) ? domain.decision.bonuses.at(rule.bonus) : 0.0;
+    const double bonus =
+        domain.decision.bonuses.count(rule.bonus) ? domain.decision.bonuses.at(rule.bonus) : 0.0;
     kb.solve(rule.premises, rule.unless, Bindings{}, [&](const Bindings& b) {
       Term g = substitute(rule.goal, b);
       if (!g.is_ground() || !decomposable(domain, kb, g)) return true;
-      auto it = std::find_if(out.begin(), out.end(), [&](const GoalAction& x) { return x.action == g; });
+      auto it =
+          std::find_if(out.begin(), out.end(), [&](const GoalAction& x) { return x.action == g; });
       if (it != out.end()) {
         if (bonus > it->bonus) {
           it->bonus = bonus;
@@ -110,7 +114,8 @@ std::vector<GoalAction> candidate_goal_actions(const Domain& domain, const FactB
 namespace {
 // A node of the decision tree: goal action `g` (or "none") for the object `object`, under
 // `parent`, with the score of the path so far plus its bonus.
-TreeNode decision_node(std::int32_t parent, const GoalAction* g, const std::string& object, double score) {
+TreeNode decision_node(std::int32_t parent, const GoalAction* g, const std::string& object,
+                       double score) {
   TreeNode n;
   n.parent = parent;
   n.label = g ? g->action.str() : "none";
@@ -121,8 +126,8 @@ TreeNode decision_node(std::int32_t parent, const GoalAction* g, const std::stri
 }
 class DecisionTreeSearch {
  public:
-  DecisionTreeSearch(std::vector<std::vector<const GoalAction*>> levels, std::vector<std::string> names,
-                     bool prune, DecisionResult& out)
+  DecisionTreeSearch(std::vector<std::vector<const GoalAction*>> levels,
+                     std::vector<std::string> names, bool prune, DecisionResult& out)
       : levels_(std::move(levels)), names_(std::move(names)), prune_(prune), out_(out) {
     best_rest_.assign(levels_.size() + 1, 0.0);
     for (std::size_t i = levels_.size(); i-- > 0;) {
@@ -262,8 +267,8 @@ DecisionResult decide(const Domain& domain, const FactBase& facts, const Diagnos
   return out;
 }
 
-DecisionResult decide_exhaustive(const Domain& domain, const WorldState& state, const DiagnosisResult& dx,
-                                 const DecisionOptions& options) {
+DecisionResult decide_exhaustive(const Domain& domain, const WorldState& state,
+                                 const DiagnosisResult& dx, const DecisionOptions& options) {
   const auto t0 = Clock::now();
   DecisionResult out;
   out.candidates = candidate_goal_actions(domain, decision_facts(domain, state, dx));

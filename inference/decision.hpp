@@ -29,7 +29,7 @@ struct GoalAction {
   Term action;         // e.g. bring(soda,shelf2)
   std::string object;  // the object it acts on, e.g. soda
   double bonus = 0.0;
-  std::string rule;    // the decision rule that proposed it
+  std::string rule;  // the decision rule that proposed it
 };
 
 struct DecisionResult {
@@ -42,7 +42,8 @@ struct DecisionResult {
 };
 
 // What the decision rules are matched against; also the planner's starting knowledge.
-FactBase decision_facts(const Domain& domain, const WorldState& state, const DiagnosisResult& diagnosis);
+FactBase decision_facts(const Domain& domain, const WorldState& state,
+                        const DiagnosisResult& diagnosis);
 
 // The object a goal action acts on (its goal action schema's `object` parameter), e.g. soda.
 std::string object_of(const Domain& domain, const Term& goal);
@@ -54,8 +55,8 @@ struct DecisionOptions {
   StopCondition stop;  // polled by the power set baseline (the others are linear or bounded)
 };
 
-DecisionResult decide(const Domain& domain, const WorldState& state, const DiagnosisResult& diagnosis,
-                      const DecisionOptions& options = {});
+DecisionResult decide(const Domain& domain, const WorldState& state,
+                      const DiagnosisResult& diagnosis, const DecisionOptions& options = {});
 // The same on facts already gathered by decision_facts() (the cycle reuses them to plan).
 DecisionResult decide(const Domain& domain, const FactBase& facts, const DiagnosisResult& diagnosis,
                       const DecisionOptions& options = {});
@@ -63,6 +64,7 @@ DecisionResult decide(const Domain& domain, const FactBase& facts, const Diagnos
 // The original implementation's way, as a baseline: grade every subset of the candidates.
 // Stopped by options.stop: stats.exhausted = false, the best subset graded so far.
 DecisionResult decide_exhaustive(const Domain& domain, const WorldState& state,
-                                 const DiagnosisResult& diagnosis, const DecisionOptions& options = {});
+                                 const DiagnosisResult& diagnosis,
+                                 const DecisionOptions& options = {});
 
 }  // namespace situate

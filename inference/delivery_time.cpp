@@ -7,19 +7,22 @@ namespace situate {
 namespace {
 
 bool names_handover(const Domain& domain, const Term& step) {
-  return std::any_of(step.args.begin(), step.args.end(), [&](const Term& a) { return domain.is_handover(a.str()); });
+  return std::any_of(step.args.begin(), step.args.end(),
+                     [&](const Term& a) { return domain.is_handover(a.str()); });
 }
 
 const GoalActionSchema* delivery(const Domain& domain) {
   for (const auto& g : domain.planning.goal_actions)
-    if (std::any_of(g.steps.begin(), g.steps.end(), [&](const Term& s) { return names_handover(domain, s); }))
+    if (std::any_of(g.steps.begin(), g.steps.end(),
+                    [&](const Term& s) { return names_handover(domain, s); }))
       return &g;
   return nullptr;
 }
 
 }  // namespace
 
-std::optional<double> delivery_time(const Domain& domain, const std::string& item, const std::string& from) {
+std::optional<double> delivery_time(const Domain& domain, const std::string& item,
+                                    const std::string& from) {
   if (domain.robot.handover.empty()) return std::nullopt;
   const GoalActionSchema* g = delivery(domain);
   if (!g) return std::nullopt;
@@ -38,7 +41,8 @@ std::optional<double> delivery_time(const Domain& domain, const std::string& ite
     const PrimitiveSchema* prim = domain.primitive(s.functor);
     if (!prim) continue;
     Bindings pb;
-    for (std::size_t k = 0; k < prim->params.size() && k < s.args.size(); ++k) pb.bind(prim->params[k], s.args[k]);
+    for (std::size_t k = 0; k < prim->params.size() && k < s.args.size(); ++k)
+      pb.bind(prim->params[k], s.args[k]);
     time += value_of(domain, prim->time, pb);
     if (prim->moves_robot_to) {
       if (const Term* to = pb.find(*prim->moves_robot_to)) {

@@ -16,6 +16,7 @@ namespace situate {
 
 // The time (the domain's time units: seconds at time scale 1) to deliver `item` believed at
 // `from`; nullopt when the domain has no hand-over place or no goal action that ends at one.
-std::optional<double> delivery_time(const Domain& domain, const std::string& item, const std::string& from);
+std::optional<double> delivery_time(const Domain& domain, const std::string& item,
+                                    const std::string& from);
 
 }  // namespace situate

@@ -19,7 +19,6 @@ using namespace diagnosis;  // this file's own parts
 
 namespace {
 
-
 class DiagnosisSearch {
  public:
   DiagnosisSearch(const Domain& d, const WorldState& s, DiagnosisResult& out)
@@ -64,11 +63,6 @@ class DiagnosisSearch {
     int context = -1;
     int item = -1;  // unaccounted item placed by this step, or -1
   };
-
-
-
-
-
 
   // ---- the tree ---------------------------------------------------------------------
   // Stopped from outside: no answer, and why. The display tree is not polled (it is bounded
@@ -165,7 +159,8 @@ class DiagnosisSearch {
         for (std::size_t u = 0; u < p_.unaccounted.size(); ++u) {
           if (placed_[u] >= 0) continue;
           if (p_.unaccounted_rank[u] >= last_rank_) continue;  // report order within a visit
-          for (const auto& e : p_.item_expl[u][uc]) descend(id, Step{&e, open_, static_cast<int>(u)});
+          for (const auto& e : p_.item_expl[u][uc])
+            descend(id, Step{&e, open_, static_cast<int>(u)});
         }
       }
       descend(id, Step{nullptr, open_, -1});  // the visit that opened this context
@@ -173,7 +168,8 @@ class DiagnosisSearch {
     }
     // Closed: the earliest action so far is a visit (or nothing yet).
     if (all_observed_explained()) evaluate(id);
-    if (path_.empty() && p_.current >= 0 && !p_.facts[static_cast<std::size_t>(p_.current)].empty()) {
+    if (path_.empty() && p_.current >= 0 &&
+        !p_.facts[static_cast<std::size_t>(p_.current)].empty()) {
       open_segment(id, p_.current);  // the current observation is explained first
       return;
     }
@@ -183,8 +179,7 @@ class DiagnosisSearch {
 
   void expand_free(std::int32_t id) {
     std::set<Term> covered;
-    for (const auto& s : path_)
-      covered.insert(s.e->produces.begin(), s.e->produces.end());
+    for (const auto& s : path_) covered.insert(s.e->produces.begin(), s.e->produces.end());
     for (std::size_t i = 0; i < p_.free_facts.size(); ++i) {
       if (covered.count(p_.free_facts[i])) continue;
       for (const auto& e : p_.free_expl[i]) descend(id, Step{&e, -1, -1});
@@ -231,7 +226,9 @@ class DiagnosisSearch {
           for (const auto& s : path_)
             if (s.e && s.e->matches[hi]) f += 1.0;
           break;
-        case ScoringFeature::Kind::kDistribution: f = distribution_distance(hi); break;
+        case ScoringFeature::Kind::kDistribution:
+          f = distribution_distance(hi);
+          break;
         case ScoringFeature::Kind::kPrior:
           for (const auto& s : path_)
             if (s.e) f += s.e->prior;
@@ -253,7 +250,8 @@ class DiagnosisSearch {
     TreeNode& node = out_.tree.nodes[static_cast<std::size_t>(id)];
     node.complete = true;
     node.score = h.score;
-    for (std::size_t i = 0; i < h.features.size(); ++i) node.values[spec_.scoring[i].name] = h.features[i];
+    for (std::size_t i = 0; i < h.features.size(); ++i)
+      node.values[spec_.scoring[i].name] = h.features[i];
     node.values["route"] = h.route;
   }
 
@@ -269,7 +267,6 @@ class DiagnosisSearch {
       have_best_ = true;
     }
   }
-
 
   // sum over groups |hypothesized - reported|, over the groups precomputed per explanation
   // (whole counts: exact in any order).
@@ -316,18 +313,18 @@ class DiagnosisSearch {
   static constexpr std::size_t kMaxRouteContexts = 16;  // Held-Karp table: 2^16 x 16 routes
 
   struct Option {
-    int context = -1;                   // -1: the item is lost
-    const Explanation* e = nullptr;     // null when lost
-    double value = 0.0;                 // weighted count, prior and support features
+    int context = -1;                       // -1: the item is lost
+    const Explanation* e = nullptr;         // null when lost
+    double value = 0.0;                     // weighted count, prior and support features
     std::vector<std::pair<int, int>> incs;  // (distribution slot, group) per produced fact
-    std::string token;                  // "action@context " in the sequence key
-    int group = -1;                     // the one group it adds to (refined bound only)
+    std::string token;                      // "action@context " in the sequence key
+    int group = -1;                         // the one group it adds to (refined bound only)
   };
   struct Choice {
     int item = -1;  // unaccounted item, or -1 for an observed fact
     int dup = -1;   // for items sharing their report rank: the rank's index, else -1
     std::vector<Option> options;
-    double base = 0.0;                        // refined bound: best value not closing a deficit
+    double base = 0.0;                          // refined bound: best value not closing a deficit
     std::vector<std::pair<int, double>> gains;  // and per group, the gain of closing one there
   };
   struct DistSlot {
@@ -371,12 +368,17 @@ class DiagnosisSearch {
             }
           }
           break;
-        case ScoringFeature::Kind::kPrior: o.value += heur.weight * e->prior; break;
-        case ScoringFeature::Kind::kSupport: o.value += heur.weight * e->support; break;
+        case ScoringFeature::Kind::kPrior:
+          o.value += heur.weight * e->prior;
+          break;
+        case ScoringFeature::Kind::kSupport:
+          o.value += heur.weight * e->support;
+          break;
         case ScoringFeature::Kind::kDistribution: {
           DistSlot& d = slots_[static_cast<std::size_t>(slot++)];
           for (const auto& f : e->produces)
-            if (auto k = Problem::group_key(d.pattern, f); !k.empty()) o.incs.emplace_back(slot - 1, slot_group(d, k));
+            if (auto k = Problem::group_key(d.pattern, f); !k.empty())
+              o.incs.emplace_back(slot - 1, slot_group(d, k));
           break;
         }
       }
@@ -391,13 +393,15 @@ class DiagnosisSearch {
     // Visit strings must not be prefixes of one another (keys compare segment by segment).
     visit_token_.assign(n, {});
     for (std::size_t c = 0; c < n; ++c)
-      visit_token_[c] = substitute(*spec_.visit, p_.context_binding(static_cast<int>(c))).str() + "@" +
-                        spec_.contexts[c] + " ";
+      visit_token_[c] = substitute(*spec_.visit, p_.context_binding(static_cast<int>(c))).str() +
+                        "@" + spec_.contexts[c] + " ";
     for (std::size_t a = 0; a < n; ++a)
       for (std::size_t b = 0; b < n; ++b)
-        if (a != b && visit_token_[b].compare(0, visit_token_[a].size(), visit_token_[a]) == 0) return false;
+        if (a != b && visit_token_[b].compare(0, visit_token_[a].size(), visit_token_[a]) == 0)
+          return false;
     // The route's points: every context that can be visited, the current one as the fixed end.
-    end_ = (p_.current >= 0 && !p_.facts[static_cast<std::size_t>(p_.current)].empty()) ? p_.current : -1;
+    end_ = (p_.current >= 0 && !p_.facts[static_cast<std::size_t>(p_.current)].empty()) ? p_.current
+                                                                                        : -1;
     route_index_.assign(n, -1);
     route_context_.clear();
     for (std::size_t c = 0; c < n; ++c) {
@@ -430,7 +434,8 @@ class DiagnosisSearch {
       DistSlot d;
       d.pattern = heur.patterns.front();
       d.weight = heur.weight;
-      for (const auto& [g, v] : p_.reported(d.pattern)) d.reported[static_cast<std::size_t>(slot_group(d, g))] = static_cast<int>(v);
+      for (const auto& [g, v] : p_.reported(d.pattern))
+        d.reported[static_cast<std::size_t>(slot_group(d, g))] = static_cast<int>(v);
       slots_.push_back(std::move(d));
     }
     // The choices: observed facts (context by context, in the order seen), then the items.
@@ -451,10 +456,12 @@ class DiagnosisSearch {
       Choice ch;
       ch.item = static_cast<int>(u);
       const int r = p_.rank_of(p_.unaccounted[u]);
-      if (rank_count[r] > 1) ch.dup = dup_index.emplace(r, static_cast<int>(dup_index.size())).first->second;
+      if (rank_count[r] > 1)
+        ch.dup = dup_index.emplace(r, static_cast<int>(dup_index.size())).first->second;
       for (std::size_t c = 0; c < n; ++c) {
         if (p_.observed[c]) continue;
-        for (const auto& e : p_.item_expl[u][c]) ch.options.push_back(make_option(static_cast<int>(c), &e));
+        for (const auto& e : p_.item_expl[u][c])
+          ch.options.push_back(make_option(static_cast<int>(c), &e));
       }
       ch.options.push_back(make_option(-1, nullptr));
       choices_.push_back(std::move(ch));
@@ -473,11 +480,13 @@ class DiagnosisSearch {
       for (std::size_t i = choices_.size(); i-- > 0;) {
         Choice& ch = choices_[i];
         ch.base = -std::numeric_limits<double>::infinity();
-        for (const auto& o : ch.options) ch.base = std::max(ch.base, o.group < 0 ? o.value : o.value + w);
+        for (const auto& o : ch.options)
+          ch.base = std::max(ch.base, o.group < 0 ? o.value : o.value + w);
         std::map<int, double> best;
         for (const auto& o : ch.options)
           if (o.group >= 0 && o.value - w > ch.base)
-            best[o.group] = std::max(best.count(o.group) ? best[o.group] : 0.0, o.value - w - ch.base);
+            best[o.group] =
+                std::max(best.count(o.group) ? best[o.group] : 0.0, o.value - w - ch.base);
         ch.gains.assign(best.begin(), best.end());
         suffix_base_[i] = suffix_base_[i + 1] + ch.base;
       }
@@ -544,7 +553,8 @@ class DiagnosisSearch {
       best = end_ >= 0 ? last_[v] : 0.0;
     } else {
       for (std::size_t u = 0; u < route_context_.size(); ++u)
-        if (R >> u & 1U) best = std::min(best, leg_[v][u] + to_end(R & ~(std::uint64_t{1} << u), u));
+        if (R >> u & 1U)
+          best = std::min(best, leg_[v][u] + to_end(R & ~(std::uint64_t{1} << u), u));
     }
     memo = best;
     return best;
@@ -561,8 +571,8 @@ class DiagnosisSearch {
 
   // The lexicographically smallest key among the minimum routes of a choice: the order (route
   // indices in time order, the end excluded) and the key itself.
-  std::pair<std::vector<int>, std::string> smallest_key(const std::vector<int>& choice, std::uint64_t W,
-                                                        double route_min) {
+  std::pair<std::vector<int>, std::string> smallest_key(const std::vector<int>& choice,
+                                                        std::uint64_t W, double route_min) {
     std::vector<std::string> seg(spec_.contexts.size());
     for (std::size_t c = 0; c < seg.size(); ++c) seg[c] = visit_token_[c];
     for (std::size_t i = 0; i < choices_.size(); ++i) {
@@ -581,7 +591,9 @@ class DiagnosisSearch {
         const double leg = at < 0 ? first_[u] : leg_[static_cast<std::size_t>(at)][u];
         if (acc + leg + to_end(W & ~(std::uint64_t{1} << u), u) > route_min + kEps) continue;
         const auto cu = static_cast<std::size_t>(route_context_[u]);
-        if (pick < 0 || seg[cu] < seg[static_cast<std::size_t>(route_context_[static_cast<std::size_t>(pick)])]) {
+        if (pick < 0 ||
+            seg[cu] <
+                seg[static_cast<std::size_t>(route_context_[static_cast<std::size_t>(pick)])]) {
           pick = static_cast<int>(u);
           pick_leg = leg;
         }
@@ -617,7 +629,8 @@ class DiagnosisSearch {
 
   double distribution_score() const {
     double s = 0.0;
-    for (std::size_t sl = 0; sl < slots_.size(); ++sl) s += slots_[sl].weight * (excess_[sl] + deficit_[sl]);
+    for (std::size_t sl = 0; sl < slots_.size(); ++sl)
+      s += slots_[sl].weight * (excess_[sl] + deficit_[sl]);
     return s;
   }
 
@@ -627,7 +640,8 @@ class DiagnosisSearch {
     for (std::size_t sl = 0; sl < slots_.size(); ++sl) {
       const double w = slots_[sl].weight;
       const int M = suffix_facts_[sl][i];
-      const int lo = excess_[sl] + std::max(0, deficit_[sl] - M), hi = excess_[sl] + deficit_[sl] + M;
+      const int lo = excess_[sl] + std::max(0, deficit_[sl] - M),
+                hi = excess_[sl] + deficit_[sl] + M;
       ub += w * (w < 0.0 ? lo : hi);
     }
     return ub;
@@ -657,13 +671,15 @@ class DiagnosisSearch {
       if (n == 0) return 0.0;
       if (n == 1) return *std::max_element(v.begin(), v.end());
       if (n < v.size())
-        std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n - 1), v.end(), std::greater<>());
+        std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n - 1), v.end(),
+                         std::greater<>());
       return std::accumulate(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
     };
     double per_group = 0.0;
     for (std::size_t g = 0; g < rep.size(); ++g) per_group += top(group_gains_[g], rep[g] - cnt[g]);
     const double overall = top(gains_, deficit_.front());
-    return value_ + w * (excess_.front() + deficit_.front()) + suffix_base_[i] + std::min(per_group, overall);
+    return value_ + w * (excess_.front() + deficit_.front()) + suffix_base_[i] +
+           std::min(per_group, overall);
   }
 
   void apply(const Option& o, int sign) {
@@ -673,11 +689,17 @@ class DiagnosisSearch {
       int& h = counts_[usl][static_cast<std::size_t>(g)];
       const int r = slots_[usl].reported[static_cast<std::size_t>(g)];
       if (sign > 0) {
-        if (h < r) --deficit_[usl]; else ++excess_[usl];
+        if (h < r)
+          --deficit_[usl];
+        else
+          ++excess_[usl];
         ++h;
       } else {
         --h;
-        if (h < r) ++deficit_[usl]; else --excess_[usl];
+        if (h < r)
+          ++deficit_[usl];
+        else
+          --excess_[usl];
       }
     }
   }
@@ -699,19 +721,22 @@ class DiagnosisSearch {
       return;
     }
     auto [order, key] = smallest_key(choice_, mask, r);
-    if (key < incumbent_key()) inc_ = Incumbent{s, choice_, mask, r, true, std::move(key), std::move(order), true};
+    if (key < incumbent_key())
+      inc_ = Incumbent{s, choice_, mask, r, true, std::move(key), std::move(order), true};
   }
 
   bool allowed(const Choice& ch, const Option& o) const {
     if (ch.dup < 0 || o.context < 0) return true;
-    return !dup_used_[static_cast<std::size_t>(o.context) * dup_groups_ + static_cast<std::size_t>(ch.dup)];
+    return !dup_used_[static_cast<std::size_t>(o.context) * dup_groups_ +
+                      static_cast<std::size_t>(ch.dup)];
   }
 
   void place(const Choice& ch, const Option& o, int sign) {
     apply(o, sign);
     if (ch.item < 0 || o.context < 0) return;
     const auto c = static_cast<std::size_t>(o.context);
-    if (ch.dup >= 0) dup_used_[c * dup_groups_ + static_cast<std::size_t>(ch.dup)] = sign > 0 ? 1 : 0;
+    if (ch.dup >= 0)
+      dup_used_[c * dup_groups_ + static_cast<std::size_t>(ch.dup)] = sign > 0 ? 1 : 0;
     ctx_items_[c] += sign;
     const int ri = route_index_[c];
     if (ctx_items_[c] > 0)
@@ -747,7 +772,8 @@ class DiagnosisSearch {
       double ub = bound(i + 1);
       if (refined_ && have_inc_ && ub >= inc_.score - kEps) ub = std::min(ub, refined_bound(i + 1));
       bool cut = have_inc_ && ub < inc_.score - kEps;
-      if (!cut && have_inc_ && metric_ && ub <= inc_.score + kEps) cut = min_route(mask_) > incumbent_route() + kEps;
+      if (!cut && have_inc_ && metric_ && ub <= inc_.score + kEps)
+        cut = min_route(mask_) > incumbent_route() + kEps;
       if (!cut) branch(i + 1);
       place(ch, o, -1);
     }
@@ -773,12 +799,15 @@ class DiagnosisSearch {
     out_.hypotheses += searched;
 
     std::vector<int> contexts_in_time;
-    for (const int r : inc_.order) contexts_in_time.push_back(route_context_[static_cast<std::size_t>(r)]);
+    for (const int r : inc_.order)
+      contexts_in_time.push_back(route_context_[static_cast<std::size_t>(r)]);
     if (end_ >= 0) contexts_in_time.push_back(end_);
     std::vector<std::vector<Step>> segment(spec_.contexts.size());
     for (std::size_t i = 0; i < choices_.size(); ++i) {
       const Option& o = choices_[i].options[static_cast<std::size_t>(inc_.choice[i])];
-      if (o.context >= 0) segment[static_cast<std::size_t>(o.context)].push_back(Step{o.e, o.context, choices_[i].item});
+      if (o.context >= 0)
+        segment[static_cast<std::size_t>(o.context)].push_back(
+            Step{o.e, o.context, choices_[i].item});
     }
     path_.clear();
     std::fill(placed_.begin(), placed_.end(), -1);
@@ -793,7 +822,8 @@ class DiagnosisSearch {
     out_.best = path_hypothesis(true);
     out_.found = true;
     graft_chosen_path();
-    out_.stats.memory_bytes = to_end_memo_.capacity() * sizeof(double) + choices_.size() * sizeof(Choice);
+    out_.stats.memory_bytes =
+        to_end_memo_.capacity() * sizeof(double) + choices_.size() * sizeof(Choice);
   }
 
   // Finds the chosen path in the display tree, adding the nodes the cut left out; marks it.
@@ -801,7 +831,8 @@ class DiagnosisSearch {
     InferenceTree& t = out_.tree;
     std::vector<std::vector<std::int32_t>> kids(t.nodes.size() + 1);
     for (std::size_t id = 0; id < t.nodes.size(); ++id)
-      kids[static_cast<std::size_t>(t.nodes[id].parent + 1)].push_back(static_cast<std::int32_t>(id));
+      kids[static_cast<std::size_t>(t.nodes[id].parent + 1)].push_back(
+          static_cast<std::int32_t>(id));
     std::int32_t at = -1;
     bool inside = true;
     for (const auto& s : path_) {
@@ -827,9 +858,9 @@ class DiagnosisSearch {
 
   // ---- the exact method's state -----------------------------------------------------------
   std::vector<std::string> visit_token_;
-  int end_ = -1;                      // the current observation's context, last in time
-  std::vector<int> route_index_;      // context -> route point, or -1
-  std::vector<int> route_context_;    // route point -> context
+  int end_ = -1;                    // the current observation's context, last in time
+  std::vector<int> route_index_;    // context -> route point, or -1
+  std::vector<int> route_context_;  // route point -> context
   std::vector<std::vector<double>> leg_;
   std::vector<double> first_, last_;  // from the origin, to the end
   double origin_end_ = 0.0;
@@ -864,7 +895,6 @@ class DiagnosisSearch {
   DiagnosisResult& out_;
   Problem p_;  // built once by prepare(), then only read
 
-
   std::vector<Step> path_;  // backwards in time
   std::vector<bool> visited_;
   std::vector<int> placed_;
@@ -878,7 +908,8 @@ class DiagnosisSearch {
 
 }  // namespace
 
-DiagnosisResult diagnose(const Domain& domain, const WorldState& state, const DiagnosisOptions& options) {
+DiagnosisResult diagnose(const Domain& domain, const WorldState& state,
+                         const DiagnosisOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   DiagnosisResult out;
   DiagnosisSearch search(domain, state, out);
@@ -927,7 +958,8 @@ std::vector<Term> hypothesized_facts(const Domain& domain, const DiagnosisResult
     for (const auto& f : a.produces) {
       Bindings b;
       const Term* item = nullptr;
-      if (!item_var.empty() && !ctx_var.empty() && match(*spec.observes, f, b)) item = b.find(item_var);
+      if (!item_var.empty() && !ctx_var.empty() && match(*spec.observes, f, b))
+        item = b.find(item_var);
       if (!item) {
         add(f);
         continue;

@@ -15,8 +15,8 @@
 //
 // Every node where all observations are explained and the earliest action is a visit is a
 // complete hypothesis; items it does not place are hypothesized lost. Hypotheses are ranked
-// by the domain's weighted scoring features (higher score first, scores within 1e-9 tie); ties go to
-// the shorter route for the agent (from its origin, through the contexts in time order, the
+// by the domain's weighted scoring features (higher score first, scores within 1e-9 tie); ties go
+// to the shorter route for the agent (from its origin, through the contexts in time order, the
 // current one last; within 1e-9), then to the alphabetically first sequence key (the
 // time-ordered "action@context " tokens, visits included).
 //
@@ -66,7 +66,7 @@ struct DiagnosedAction {
 };
 
 struct Hypothesis {
-  std::vector<DiagnosedAction> actions;  // in time order (earliest first)
+  std::vector<DiagnosedAction> actions;       // in time order (earliest first)
   std::map<std::string, std::string> placed;  // unaccounted item -> context it was put in
   std::vector<std::string> lost;              // unaccounted items placed nowhere
   std::vector<double> features;               // one per scoring feature of the domain
@@ -75,13 +75,13 @@ struct Hypothesis {
 };
 
 struct DiagnosisResult {
-  bool found = false;            // false: no hypothesis explains the observations
-  std::string problem;           // why not, when found is false
+  bool found = false;   // false: no hypothesis explains the observations
+  std::string problem;  // why not, when found is false
   Hypothesis best;
   std::vector<std::string> feature_names;
-  std::vector<std::string> unaccounted;  // items expected somewhere but not seen
-  std::vector<std::string> candidates;   // the set S, as action strings (context in @)
-  std::size_t hypotheses = 0;            // complete hypotheses evaluated (see diagnose)
+  std::vector<std::string> unaccounted;    // items expected somewhere but not seen
+  std::vector<std::string> candidates;     // the set S, as action strings (context in @)
+  std::size_t hypotheses = 0;              // complete hypotheses evaluated (see diagnose)
   StopReason stopped = StopReason::kNone;  // stopped from outside: found = false, problem its word
   InferenceTree tree;
   StageStats stats;

@@ -14,7 +14,9 @@ const T* find_by_id(const std::vector<T>& v, std::string_view id) {
 }
 }  // namespace
 
-const Location* Domain::location(std::string_view id) const { return find_by_id(locations, id); }
+const Location* Domain::location(std::string_view id) const {
+  return find_by_id(locations, id);
+}
 const Item* Domain::item(std::string_view id) const {
   if (const Item* i = find_by_id(items, id)) return i;
   const std::string_view product = product_of(id);
@@ -28,7 +30,8 @@ const SkillSpec* Domain::skill(std::string_view n) const {
 
 bool Domain::declares_failure(const FailureKind& k) const {
   if (k.none() || parse_failure_kind(k.name())) return true;
-  return std::any_of(failure_kinds.begin(), failure_kinds.end(), [&](const auto& f) { return f.first == k.name(); });
+  return std::any_of(failure_kinds.begin(), failure_kinds.end(),
+                     [&](const auto& f) { return f.first == k.name(); });
 }
 
 double value_of(const Domain& d, const ValueSpec& v, const Bindings& b) {
@@ -44,7 +47,9 @@ double value_of(const Domain& d, const ValueSpec& v, const Bindings& b) {
 bool Domain::in_catalogue(std::string_view id) const {
   return std::find(catalogue.begin(), catalogue.end(), id) != catalogue.end();
 }
-const Category* Domain::category(std::string_view id) const { return find_by_id(categories, id); }
+const Category* Domain::category(std::string_view id) const {
+  return find_by_id(categories, id);
+}
 
 bool Domain::is_handover(std::string_view location) const {
   return std::find(robot.handover.begin(), robot.handover.end(), location) != robot.handover.end();
@@ -96,10 +101,12 @@ FactBase Domain::static_facts() const {
 
 std::set<std::pair<std::string, std::size_t>> Domain::predicates() const {
   std::set<std::pair<std::string, std::size_t>> out = {
-      {"location", 1}, {"arm", 1},      {"item", 1},     {"category", 2}, {"belongs", 2},  {"believed_at", 2},
-      {"holding", 2},  {"free", 1},     {"robot_at", 1}, {"requested", 1}, {"lost", 1}};
+      {"location", 1}, {"arm", 1},         {"item", 1},    {"category", 2},
+      {"belongs", 2},  {"believed_at", 2}, {"holding", 2}, {"free", 1},
+      {"robot_at", 1}, {"requested", 1},   {"lost", 1}};
   const auto add = [&](const Term& t) {
-    if (t.functor == "not" && t.arity() == 1) return out.emplace(t.args[0].functor, t.args[0].arity()), void();
+    if (t.functor == "not" && t.arity() == 1)
+      return out.emplace(t.args[0].functor, t.args[0].arity()), void();
     out.emplace(t.functor, t.arity());
   };
   const auto add_all = [&](const std::vector<Term>& ts) {

@@ -44,12 +44,12 @@ struct RobotSpec {
 // (The paper and the domain file call them heuristics; in the code "heuristic" is the
 // planner's lower bound alone, inference/planning/heuristic.hpp.)
 struct DiagnosisRule {
-  Term action;                  // e.g. misplace(I)
-  std::vector<Term> produces;   // e.g. on(I,N); N is the context variable when there are visits
-  std::vector<Term> requires_;  // facts that must be known (e.g. belongs(I,N))
-  std::vector<Term> unless;     // facts that rule the action out when known
+  Term action;                     // e.g. misplace(I)
+  std::vector<Term> produces;      // e.g. on(I,N); N is the context variable when there are visits
+  std::vector<Term> requires_;     // facts that must be known (e.g. belongs(I,N))
+  std::vector<Term> unless;        // facts that rule the action out when known
   std::vector<Term> supported_by;  // known facts that make the action more plausible
-  double prior = 0.0;           // plausibility of the action on its own
+  double prior = 0.0;              // plausibility of the action on its own
 };
 
 // One scoring feature: weight x feature. Features: count of actions matching any of `patterns`;
@@ -79,8 +79,8 @@ struct DecisionRule {
   std::string name;
   std::vector<Term> premises;  // over the diagnosis, the hypothesized world and what is known
   std::vector<Term> unless;
-  Term goal;                   // e.g. bring(I,N)
-  std::string bonus;           // name in DecisionSpec::bonuses (beta, gamma)
+  Term goal;          // e.g. bring(I,N)
+  std::string bonus;  // name in DecisionSpec::bonuses (beta, gamma)
 };
 
 struct DecisionSpec {
@@ -100,19 +100,19 @@ struct ValueSpec {
 
 struct PrimitiveSchema {
   std::string name;
-  std::vector<std::string> params;   // e.g. [I, L]
-  std::vector<std::string> label;    // params shown in the action string, e.g. [I]
+  std::vector<std::string> params;            // e.g. [I, L]
+  std::vector<std::string> label;             // params shown in the action string, e.g. [I]
   std::optional<std::string> moves_robot_to;  // a move: the parameter naming the destination
-  std::optional<std::string> at;     // the robot must be at this (parameter or variable)
-  std::vector<Term> pre;             // facts that must hold (variables bind existentially)
-  std::vector<Term> pre_not;         // facts that must not hold
+  std::optional<std::string> at;              // the robot must be at this (parameter or variable)
+  std::vector<Term> pre;                      // facts that must hold (variables bind existentially)
+  std::vector<Term> pre_not;                  // facts that must not hold
   std::vector<Term> add;
-  std::vector<Term> del;             // `_` deletes every match
-  std::vector<std::string> not_after;  // primitive names that may not come right before
+  std::vector<Term> del;                  // `_` deletes every match
+  std::vector<std::string> not_after;     // primitive names that may not come right before
   std::optional<Term> immediately_after;  // e.g. search(I): must come right after it
-  bool repeatable = false;           // may be used more than once (moves); used at least once
-  ValueSpec success;                 // probability of success
-  ValueSpec time;                    // time cost; a move adds travel time
+  bool repeatable = false;                // may be used more than once (moves); used at least once
+  ValueSpec success;                      // probability of success
+  ValueSpec time;                         // time cost; a move adds travel time
   ValueSpec reward;
   // The robot skill that performs it, over the params: navigate(L), perceive(I), sweep(P).
   // Default: navigate(<moves_robot_to>) for a move, else a declared skill of the primitive's
@@ -144,8 +144,8 @@ struct GoalActionSchema {
 struct PlanningSpec {
   std::vector<PrimitiveSchema> primitives;
   std::vector<GoalActionSchema> goal_actions;
-  double risk_weight = 10.0;      // time units charged per nat of -ln(success)
-  double time_per_distance = 1.0; // travel time per metre
+  double risk_weight = 10.0;       // time units charged per nat of -ln(success)
+  double time_per_distance = 1.0;  // travel time per metre
   // Carrying costs: each fact of this predicate (holding(A,I)) adds weight x time to a step,
   // for the busy arm and the chance of dropping what it holds.
   std::string carry_fact = "holding";

@@ -4,12 +4,18 @@ namespace situate {
 
 std::string to_string(Emotion e) {
   switch (e) {
-    case Emotion::kNeutral: return "neutral";
-    case Emotion::kHappy: return "happy";
-    case Emotion::kSurprise: return "surprise";
-    case Emotion::kSad: return "sad";
-    case Emotion::kAngry: return "angry";
-    case Emotion::kFear: return "fear";
+    case Emotion::kNeutral:
+      return "neutral";
+    case Emotion::kHappy:
+      return "happy";
+    case Emotion::kSurprise:
+      return "surprise";
+    case Emotion::kSad:
+      return "sad";
+    case Emotion::kAngry:
+      return "angry";
+    case Emotion::kFear:
+      return "fear";
   }
   return "neutral";
 }

@@ -158,11 +158,13 @@ PlanProblem restock_problem(const GeneratedProblem& store) {
   out.facts.add(Term("robot_at", {Term(out.robot_at)}));
   for (const auto& f : store.state.facts) {
     out.facts.add(f);
-    if (f.functor != "believed_at" || f.args.size() != 2 || f.args[1].str() != "warehouse") continue;
+    if (f.functor != "believed_at" || f.args.size() != 2 || f.args[1].str() != "warehouse")
+      continue;
     const std::string item = f.args[0].str();
     const std::string home = out.domain.home_of(item);
     if (home.empty() || home == "warehouse") continue;
-    out.goals.push_back(GoalAction{Term("rearrange", {Term(item), Term(home)}), item, 0.0, "restock"});
+    out.goals.push_back(
+        GoalAction{Term("rearrange", {Term(item), Term(home)}), item, 0.0, "restock"});
   }
   return out;
 }

@@ -26,7 +26,8 @@ struct GeneratorSpec {
   int unreported = 1;  // U: items placed without being reported
   int requests = 1;    // R: items customers ask for (reported ones), R >= 1
   std::uint64_t seed = 1;
-  int restock = 0;     // W: further items waiting in the warehouse (last: specs list S, N, K, U, R, seed)
+  int restock =
+      0;  // W: further items waiting in the warehouse (last: specs list S, N, K, U, R, seed)
 };
 
 struct GeneratedProblem {
@@ -36,9 +37,9 @@ struct GeneratedProblem {
   std::vector<Placement> truth;
 };
 
-// Builds a supermarket after `spec` from `templ` (its diagnosis rules and scoring features, decision
-// rules and bonuses, primitives and goal actions are kept; locations, categories, items and
-// explicit travel costs are replaced; travel is Euclidean over the positions).
+// Builds a supermarket after `spec` from `templ` (its diagnosis rules and scoring features,
+// decision rules and bonuses, primitives and goal actions are kept; locations, categories, items
+// and explicit travel costs are replaced; travel is Euclidean over the positions).
 //
 // The state: the assistant reports the N-U reported items at their home shelves, shelf by
 // shelf; in truth K of them are on another shelf and the U unreported ones on random shelves.

@@ -7,7 +7,8 @@ bool FactBase::holds(const Term& pattern, const Bindings& b) const {
   if (p.is_ground()) return contains(p);
   Bindings scratch = b;
   // Facts are ordered by functor first, so only the facts of one predicate are scanned.
-  for (auto it = facts_.lower_bound(Term(p.functor)); it != facts_.end() && it->functor == p.functor; ++it)
+  for (auto it = facts_.lower_bound(Term(p.functor));
+       it != facts_.end() && it->functor == p.functor; ++it)
     if (match(p, *it, scratch)) return true;
   return false;
 }
@@ -22,7 +23,8 @@ bool FactBase::solve_from(const std::vector<Term>& positive, std::size_t i,
   }
   const Term p = substitute(positive[i], b);
   if (p.is_ground()) return contains(p) ? solve_from(positive, i + 1, negative, b, visit) : true;
-  for (auto it = facts_.lower_bound(Term(p.functor)); it != facts_.end() && it->functor == p.functor; ++it) {
+  for (auto it = facts_.lower_bound(Term(p.functor));
+       it != facts_.end() && it->functor == p.functor; ++it) {
     const std::size_t mark = b.size();
     if (match(p, *it, b)) {
       if (!solve_from(positive, i + 1, negative, b, visit)) return false;

@@ -32,12 +32,18 @@ std::optional<SearchAlgorithm> parse_algorithm(std::string_view n) {
 
 std::string to_string(SearchAlgorithm a) {
   switch (a) {
-    case SearchAlgorithm::kBfs: return "bfs";
-    case SearchAlgorithm::kDfs: return "dfs";
-    case SearchAlgorithm::kAstar: return "astar";
-    case SearchAlgorithm::kExhaustive: return "exhaustive";
-    case SearchAlgorithm::kPermutations: return "permutations";
-    case SearchAlgorithm::kAnytime: return "anytime";
+    case SearchAlgorithm::kBfs:
+      return "bfs";
+    case SearchAlgorithm::kDfs:
+      return "dfs";
+    case SearchAlgorithm::kAstar:
+      return "astar";
+    case SearchAlgorithm::kExhaustive:
+      return "exhaustive";
+    case SearchAlgorithm::kPermutations:
+      return "permutations";
+    case SearchAlgorithm::kAnytime:
+      return "anytime";
   }
   return "?";
 }
@@ -51,10 +57,14 @@ using Clock = std::chrono::steady_clock;
 // The search configuration of a single-search algorithm (anytime runs A* configurations).
 SearchConfig configuration(SearchAlgorithm a, const AdmissibleHeuristic* h) {
   switch (a) {
-    case SearchAlgorithm::kAstar: return astar(*h);
-    case SearchAlgorithm::kBfs: return breadth_first();
-    case SearchAlgorithm::kDfs: return depth_first();
-    default: return exhaustive();
+    case SearchAlgorithm::kAstar:
+      return astar(*h);
+    case SearchAlgorithm::kBfs:
+      return breadth_first();
+    case SearchAlgorithm::kDfs:
+      return depth_first();
+    default:
+      return exhaustive();
   }
 }
 
@@ -65,7 +75,9 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   const auto t0 = Clock::now();
   PlanningResult out;
   out.algorithm = options.algorithm;
-  auto stamp = [&] { out.stats.microseconds = std::chrono::duration<double, std::micro>(Clock::now() - t0).count(); };
+  auto stamp = [&] {
+    out.stats.microseconds = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+  };
 
   Task task;
   const std::string not_grounded = ground_task(domain, facts, robot_at, goals, task);
@@ -79,10 +91,12 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   // The heuristic's tables are built for the algorithms that use it.
   std::optional<AdmissibleHeuristic> h;
   Cost h0 = 0;  // h at the start: a proven lower bound on the optimal cost
-  if (options.algorithm == SearchAlgorithm::kAstar || options.algorithm == SearchAlgorithm::kAnytime) {
+  if (options.algorithm == SearchAlgorithm::kAstar ||
+      options.algorithm == SearchAlgorithm::kAnytime) {
     h.emplace(task, space);
     h0 = h->evaluate(space.initial());
-    out.start_heuristic = h0 >= kInfinite ? std::numeric_limits<double>::infinity() : static_cast<double>(h0) / kUnits;
+    out.start_heuristic = h0 >= kInfinite ? std::numeric_limits<double>::infinity()
+                                          : static_cast<double>(h0) / kUnits;
   }
 
   StopCheck stop(options.stop);
@@ -94,7 +108,8 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     out.tree = InferenceTree{};
     ops.clear();
     std::vector<std::int32_t> path;
-    for (std::int32_t id = goal; id > 0; id = nodes[static_cast<std::size_t>(id)].parent) path.push_back(id);
+    for (std::int32_t id = goal; id > 0; id = nodes[static_cast<std::size_t>(id)].parent)
+      path.push_back(id);
     std::reverse(path.begin(), path.end());
     std::vector<std::int32_t> remap(nodes.size(), -1);
     out.tree.nodes.reserve(std::min(nodes.size(), options.tree_nodes) + path.size());
@@ -113,9 +128,11 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
       if (n.h) tn.values["h"] = static_cast<double>(n.h) / kUnits;
       remap[static_cast<std::size_t>(id)] = out.tree.add(std::move(tn));
     };
-    for (std::size_t id = 1; id < nodes.size() && out.tree.nodes.size() < options.tree_nodes; ++id) {
+    for (std::size_t id = 1; id < nodes.size() && out.tree.nodes.size() < options.tree_nodes;
+         ++id) {
       const auto p = nodes[id].parent;
-      if (p <= 0 || remap[static_cast<std::size_t>(p)] >= 0) keep_node(static_cast<std::int32_t>(id));
+      if (p <= 0 || remap[static_cast<std::size_t>(p)] >= 0)
+        keep_node(static_cast<std::int32_t>(id));
     }
     for (auto id : path) keep_node(id);
     for (auto id : path) out.tree.chosen.push_back(remap[static_cast<std::size_t>(id)]);
@@ -154,7 +171,8 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
       }
       lower = std::max(lower, std::min(search.lower_bound(), incumbent));
       if (out.found && lower > 0)
-        out.bound = std::min(out.bound, static_cast<double>(incumbent) / static_cast<double>(lower));
+        out.bound =
+            std::min(out.bound, static_cast<double>(incumbent) / static_cast<double>(lower));
       if (!st.exhausted) break;  // stopped or out of nodes: the bounds so far stand
       ++out.iterations;
       // Finished: a plan within w of optimal, or nothing below the incumbent (which is optimal).
@@ -174,7 +192,8 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     take_result(search, goal);
     out.found = goal >= 0;
     // A* stops at its first goal (optimal); the others are exact once they ran to the end.
-    const bool exact = out.stats.exhausted || (options.algorithm == SearchAlgorithm::kAstar && out.found);
+    const bool exact =
+        out.stats.exhausted || (options.algorithm == SearchAlgorithm::kAstar && out.found);
     out.bound = out.found && exact ? 1.0 : std::numeric_limits<double>::infinity();
   }
 
@@ -191,8 +210,9 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     }
   }
   if (!out.found) {
-    out.problem = out.stats.exhausted ? "no valid ordering of the primitive actions reaches every goal"
-                                      : "the planner stopped at its node budget without a plan";
+    out.problem = out.stats.exhausted
+                      ? "no valid ordering of the primitive actions reaches every goal"
+                      : "the planner stopped at its node budget without a plan";
     stamp();
     return out;
   }

@@ -71,8 +71,8 @@ struct Plan {
 
 struct PlanningResult {
   bool found = false;
-  std::string problem;            // why no plan, when !found
-  std::vector<std::string> bag;   // B, as full terms, in decision order
+  std::string problem;           // why no plan, when !found
+  std::vector<std::string> bag;  // B, as full terms, in decision order
   Plan plan;
   SearchAlgorithm algorithm = SearchAlgorithm::kAstar;
   // plan.cost <= bound x the optimal cost: 1 when the algorithm is exact and ran to the end;
@@ -84,21 +84,22 @@ struct PlanningResult {
   // Anytime also proves a lower bound L on the optimal cost (see Search::lower_bound in
   // planning.cpp) and bound <= cost / L.
   double bound = 1.0;
-  double lower_bound = 0.0;       // anytime: proven lower bound on the optimal cost (0: none)
-  int iterations = 0;             // anytime: weighted searches that finished
-  double start_heuristic = 0.0;   // astar, anytime: h at the start, a lower bound on the optimal cost
+  double lower_bound = 0.0;  // anytime: proven lower bound on the optimal cost (0: none)
+  int iterations = 0;        // anytime: weighted searches that finished
+  double start_heuristic =
+      0.0;  // astar, anytime: h at the start, a lower bound on the optimal cost
   StopReason stopped_by = StopReason::kNone;  // a deadline or cancellation that stopped a search
-  InferenceTree tree;             // the explored part of the planning tree
+  InferenceTree tree;                         // the explored part of the planning tree
   StageStats stats;
 };
 
 struct PlanningOptions {
   SearchAlgorithm algorithm = SearchAlgorithm::kAstar;
-  std::size_t max_nodes = 0;      // 0: the domain's planning.max_nodes
+  std::size_t max_nodes = 0;  // 0: the domain's planning.max_nodes
   // How many explored nodes the result keeps for display: 2000, like the diagnosis's display
   // tree and situate-infer's --tree-limit (4096 cost a tenth of the 8/30/8/3 cycle).
   std::size_t tree_nodes = 2000;
-  StopCondition stop;             // deadline and cancel flag
+  StopCondition stop;                                                    // deadline and cancel flag
   std::vector<double> anytime_weights = {5.0, 3.0, 2.0, 1.5, 1.2, 1.0};  // kAnytime; each >= 1
 };
 

@@ -15,13 +15,14 @@ std::optional<Bindings> bind_primitive(const PrimitiveSchema& prim, const Term& 
   Bindings b;
   for (std::size_t i = 0; i < names->size(); ++i) {
     const Term var((*names)[i]);
-    if (!match(var, action.args[i], b)) return std::nullopt;  // the same parameter twice, differently
+    if (!match(var, action.args[i], b))
+      return std::nullopt;  // the same parameter twice, differently
   }
   return b;
 }
 
-std::optional<Bindings> primitive_applies(const PrimitiveSchema& prim, const FactBase& kb, Bindings b,
-                                          const std::string& robot_at) {
+std::optional<Bindings> primitive_applies(const PrimitiveSchema& prim, const FactBase& kb,
+                                          Bindings b, const std::string& robot_at) {
   if (prim.at && !robot_at.empty()) {
     const Term at(*prim.at);
     if (at.is_variable()) {
@@ -39,8 +40,9 @@ std::optional<Bindings> primitive_applies(const PrimitiveSchema& prim, const Fac
 }
 
 bool kept_by_robot_state(const Term& f) {
-  return (f.functor == "robot_at" && f.arity() == 1) || (f.functor == "holding" && f.arity() == 2) ||
-         (f.functor == "free" && f.arity() == 1) || (f.functor == "believed_at" && f.arity() == 2);
+  return (f.functor == "robot_at" && f.arity() == 1) ||
+         (f.functor == "holding" && f.arity() == 2) || (f.functor == "free" && f.arity() == 1) ||
+         (f.functor == "believed_at" && f.arity() == 2);
 }
 
 FactChange apply_effects(const PrimitiveSchema& prim, const Bindings& b, std::vector<Term>& facts) {

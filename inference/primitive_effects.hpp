@@ -21,8 +21,8 @@ std::optional<Bindings> bind_primitive(const PrimitiveSchema& prim, const Term& 
 // The primitive under `b` where the robot is at `robot_at`: the parameter or variable `at` is
 // bound to it (when the primitive has one), then `pre` is solved over `kb` and `pre_not`
 // checked. The first solution, or nullopt when the primitive does not apply.
-std::optional<Bindings> primitive_applies(const PrimitiveSchema& prim, const FactBase& kb, Bindings b,
-                                          const std::string& robot_at);
+std::optional<Bindings> primitive_applies(const PrimitiveSchema& prim, const FactBase& kb,
+                                          Bindings b, const std::string& robot_at);
 
 // The facts a robot's own state keeps, not its fact list: where it is (robot_at/1), what each
 // arm holds (holding/2, free/1) and where items are (believed_at/2). A usual skill changes

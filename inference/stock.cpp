@@ -8,7 +8,9 @@ namespace situate {
 
 namespace {
 
-const std::vector<Placement>& believed(const WorldState& s) { return s.beliefs.empty() ? s.report : s.beliefs; }
+const std::vector<Placement>& believed(const WorldState& s) {
+  return s.beliefs.empty() ? s.report : s.beliefs;
+}
 
 bool contains(const std::vector<std::string>& v, const std::string& x) {
   return std::find(v.begin(), v.end(), x) != v.end();
@@ -34,7 +36,8 @@ std::vector<std::string> named_units(const Domain& domain, const WorldState& s) 
 }
 
 bool held(const WorldState& s, const std::string& unit) {
-  return std::any_of(s.holding.begin(), s.holding.end(), [&](const auto& kv) { return kv.second == unit; });
+  return std::any_of(s.holding.begin(), s.holding.end(),
+                     [&](const auto& kv) { return kv.second == unit; });
 }
 
 // Where the state believes `unit` is: its location, or nullptr.
@@ -66,13 +69,15 @@ FactBase static_facts(const Domain& domain, const WorldState& state) {
     const Item* product = domain.item(u);
     kb.add(Term("item", {Term(u)}));
     kb.add(Term("category", {Term(u), Term(product->category)}));
-    if (const std::string home = domain.home_of(u); !home.empty()) kb.add(Term("belongs", {Term(u), Term(home)}));
+    if (const std::string home = domain.home_of(u); !home.empty())
+      kb.add(Term("belongs", {Term(u), Term(home)}));
   }
   return kb;
 }
 
-std::vector<std::string> name_seen(const Domain& domain, const WorldState& state, const std::string& at,
-                                   const std::vector<std::string>& seen, const std::vector<std::string>& first) {
+std::vector<std::string> name_seen(const Domain& domain, const WorldState& state,
+                                   const std::string& at, const std::vector<std::string>& seen,
+                                   const std::vector<std::string>& first) {
   std::vector<std::string> out = seen;
   const std::vector<std::string> known = named_units(domain, state);
   std::map<std::string, std::string> place;  // unit -> where it is believed
@@ -98,7 +103,8 @@ std::vector<std::string> name_seen(const Domain& domain, const WorldState& state
       const int wanted = contains(first, u) ? 0 : contains(state.requests, u) ? 1 : 2;
       ranked.push_back({{tier, wanted}, u});
     }
-    std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::stable_sort(ranked.begin(), ranked.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
     for (auto& r : ranked) it->second.units.push_back(std::move(r.second));
     it->second.fresh = highest_index(known, product);
     return it->second;
@@ -114,12 +120,15 @@ std::vector<std::string> name_seen(const Domain& domain, const WorldState& state
 
 std::string serving_unit(const Domain& domain, const WorldState& state, std::string_view product) {
   const auto free = [&](const std::string& u) {
-    return product_of(u) == product && !contains(state.requests, u) && !contains(state.handed_over, u);
+    return product_of(u) == product && !contains(state.requests, u) &&
+           !contains(state.handed_over, u);
   };
   // The unit the way to it and on to a hand-over place is shortest for; the first of equals.
   const auto way = [&](const std::string& place) {
-    double hand_over = domain.robot.handover.empty() ? 0.0 : std::numeric_limits<double>::infinity();
-    for (const auto& h : domain.robot.handover) hand_over = std::min(hand_over, domain.travel(place, h));
+    double hand_over =
+        domain.robot.handover.empty() ? 0.0 : std::numeric_limits<double>::infinity();
+    for (const auto& h : domain.robot.handover)
+      hand_over = std::min(hand_over, domain.travel(place, h));
     return (state.robot_at.empty() ? 0.0 : domain.travel(state.robot_at, place)) + hand_over;
   };
   const Placement* best = nullptr;
@@ -140,8 +149,10 @@ std::string serving_unit(const Domain& domain, const WorldState& state, std::str
 
 void swap_units(WorldState& s, const std::string& a, const std::string& b) {
   const auto swap = [&](std::string& x) {
-    if (x == a) x = b;
-    else if (x == b) x = a;
+    if (x == a)
+      x = b;
+    else if (x == b)
+      x = a;
   };
   for (auto& p : s.report) swap(p.item);
   for (auto& p : s.beliefs) swap(p.item);

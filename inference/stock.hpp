@@ -31,8 +31,8 @@ FactBase static_facts(const Domain& domain, const WorldState& state);
 // their order); then units believed nowhere, then units believed elsewhere (in the same order of
 // preference); then new units, after the highest index the state knows. Never a unit the robot
 // holds or has handed over. Ids that are no item of the domain are left as they are.
-std::vector<std::string> name_seen(const Domain& domain, const WorldState& state, const std::string& at,
-                                   const std::vector<std::string>& seen,
+std::vector<std::string> name_seen(const Domain& domain, const WorldState& state,
+                                   const std::string& at, const std::vector<std::string>& seen,
                                    const std::vector<std::string>& first = {});
 
 // The unit that serves a request for `product`: one no request names yet, believed somewhere

@@ -17,9 +17,12 @@ enum class StopReason { kNone, kCancelled, kDeadline };
 // "", "cancelled", "deadline": the words results and logs use.
 inline const char* to_string(StopReason r) {
   switch (r) {
-    case StopReason::kCancelled: return "cancelled";
-    case StopReason::kDeadline: return "deadline";
-    case StopReason::kNone: break;
+    case StopReason::kCancelled:
+      return "cancelled";
+    case StopReason::kDeadline:
+      return "deadline";
+    case StopReason::kNone:
+      break;
   }
   return "";
 }

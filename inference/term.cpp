@@ -24,7 +24,8 @@ namespace {
 std::string functor_text(const std::string& f) {
   bool plain = !f.empty();
   for (const char c : f)
-    plain = plain && (std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-' || c == '.');
+    plain = plain &&
+            (std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-' || c == '.');
   return plain ? f : "'" + f + "'";
 }
 }  // namespace
@@ -60,7 +61,8 @@ class Parser {
     auto t = parse_one(0);
     if (!t) return t;
     skip_space();
-    if (pos_ != s_.size()) return fail("unexpected '" + std::string(1, s_[pos_]) + "' after the term");
+    if (pos_ != s_.size())
+      return fail("unexpected '" + std::string(1, s_[pos_]) + "' after the term");
     return t;
   }
 
@@ -68,7 +70,8 @@ class Parser {
   static constexpr int kMaxDepth = 64;
 
   Error fail(std::string what) const {
-    return Error{"", "", what + " (column " + std::to_string(pos_ + 1) + " of '" + std::string(s_) + "')"};
+    return Error{"", "",
+                 what + " (column " + std::to_string(pos_ + 1) + " of '" + std::string(s_) + "')"};
   }
 
   void skip_space() {
@@ -123,7 +126,9 @@ class Parser {
 
 }  // namespace
 
-Result<Term> parse_term(std::string_view text) { return Parser(text).parse_all(); }
+Result<Term> parse_term(std::string_view text) {
+  return Parser(text).parse_all();
+}
 
 const Term* Bindings::find(std::string_view var) const {
   for (const auto& [k, v] : items_)

@@ -18,7 +18,8 @@ struct Term {
   std::vector<Term> args;  // empty for atoms and variables
 
   Term() = default;
-  explicit Term(std::string f, std::vector<Term> a = {}) : functor(std::move(f)), args(std::move(a)) {}
+  explicit Term(std::string f, std::vector<Term> a = {})
+      : functor(std::move(f)), args(std::move(a)) {}
 
   // A variable starts with an upper-case letter or '_'; `_` alone matches anything, unbound.
   bool is_variable() const;

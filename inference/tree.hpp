@@ -9,11 +9,11 @@
 namespace situate {
 
 struct TreeNode {
-  std::int32_t parent = -1;  // -1: child of the (unlabelled) root
-  std::string label;         // the action string this node adds
-  std::string note;          // a short qualifier for display, e.g. "at shelf2"
-  double score = 0.0;        // the stage's evaluation of the path ending here
-  bool complete = false;     // the path to here is a whole hypothesis / decision / plan
+  std::int32_t parent = -1;              // -1: child of the (unlabelled) root
+  std::string label;                     // the action string this node adds
+  std::string note;                      // a short qualifier for display, e.g. "at shelf2"
+  double score = 0.0;                    // the stage's evaluation of the path ending here
+  bool complete = false;                 // the path to here is a whole hypothesis / decision / plan
   std::map<std::string, double> values;  // stage-specific: probability, time, reward, h, ...
 };
 
@@ -39,7 +39,7 @@ struct StageStats {
   std::size_t expanded = 0;   // nodes whose children were generated
   std::size_t generated = 0;  // nodes created
   double microseconds = 0.0;
-  bool exhausted = true;      // false: stopped at a budget, the answer may not be the best
+  bool exhausted = true;         // false: stopped at a budget, the answer may not be the best
   std::size_t memory_bytes = 0;  // peak size of the search's own structures (approximate)
   std::size_t peak_nodes = 0;    // most search nodes stored at once (bounded by the budget)
 };

@@ -8,7 +8,8 @@ namespace {
 // The index of a unit suffix ".k" (k >= 2, no leading zero) at the end of `id`, or 0.
 std::size_t suffix_index(std::string_view id) {
   const auto dot = id.rfind('.');
-  if (dot == std::string_view::npos || dot == 0 || dot + 1 >= id.size() || id[dot + 1] == '0') return 0;
+  if (dot == std::string_view::npos || dot == 0 || dot + 1 >= id.size() || id[dot + 1] == '0')
+    return 0;
   std::size_t k = 0;
   const char* first = id.data() + dot + 1;
   const char* last = id.data() + id.size();
@@ -41,7 +42,9 @@ bool has_unit_suffix(std::string_view id) {
   return true;
 }
 
-void UnitNamer::reserve(const std::string& unit) { used_[std::string(product_of(unit))].insert(unit_index(unit)); }
+void UnitNamer::reserve(const std::string& unit) {
+  used_[std::string(product_of(unit))].insert(unit_index(unit));
+}
 
 std::string UnitNamer::name(const std::string& id) {
   std::set<std::size_t>& used = used_[std::string(product_of(id))];

@@ -15,11 +15,11 @@
 #include <system_error>
 
 #include "inference/generator.hpp"
+#include "schemas/command_line.hpp"
 #include "schemas/domain_io.hpp"
 #include "schemas/domain_json.hpp"
-#include "schemas/state_io.hpp"
-#include "schemas/command_line.hpp"
 #include "schemas/paths.hpp"
+#include "schemas/state_io.hpp"
 
 namespace {
 
@@ -36,16 +36,23 @@ int main(int argc, char** argv) {
   std::string out_dir;
   std::string templ_path = "inference/domains/supermarket/domain.json";
 
-  CLI::App app{"Writes a seeded supermarket to DIR/domain.json and DIR/state.json, for situate-infer.",
-               "situate-generate"};
+  CLI::App app{
+      "Writes a seeded supermarket to DIR/domain.json and DIR/state.json, for situate-infer.",
+      "situate-generate"};
   situate::command_line_defaults(app);
   const auto count = CLI::Range(0, 100000);
   app.add_option("--shelves", spec.shelves, "shelves, four to an aisle")->required()->check(count);
   app.add_option("--items", spec.items, "items in the store")->required()->check(count);
-  app.add_option("--misplaced", spec.misplaced, "items the assistant misplaced")->required()->check(count);
+  app.add_option("--misplaced", spec.misplaced, "items the assistant misplaced")
+      ->required()
+      ->check(count);
   app.add_option("--requests", spec.requests, "items customers ask for")->required()->check(count);
-  app.add_option("--unreported", spec.unreported, "items nobody reported")->check(count)->capture_default_str();
-  app.add_option("--restock", spec.restock, "items waiting in the warehouse")->check(count)->capture_default_str();
+  app.add_option("--unreported", spec.unreported, "items nobody reported")
+      ->check(count)
+      ->capture_default_str();
+  app.add_option("--restock", spec.restock, "items waiting in the warehouse")
+      ->check(count)
+      ->capture_default_str();
   app.add_option("--seed", spec.seed, "the seed")->required();
   app.add_option("--out", out_dir, "the directory to write")->required()->type_name("DIR");
   app.add_option("--template", templ_path, "the domain whose rules and primitives the store takes")
@@ -73,9 +80,9 @@ int main(int argc, char** argv) {
   if (!domain) return fail("wrote a domain that does not read back: " + domain.error().str());
   auto state = situate::load_state_file(state_path, *domain);
   if (!state) return fail("wrote a state that does not read back: " + state.error().str());
-  std::cout << "wrote " << domain_path << " and " << state_path << " (" << spec.shelves << " shelves, "
-            << problem->domain.items.size() << " items, " << spec.misplaced << " misplaced, "
-            << spec.requests << " requests, " << spec.restock << " in the warehouse, seed " << spec.seed
-            << ")\n";
+  std::cout << "wrote " << domain_path << " and " << state_path << " (" << spec.shelves
+            << " shelves, " << problem->domain.items.size() << " items, " << spec.misplaced
+            << " misplaced, " << spec.requests << " requests, " << spec.restock
+            << " in the warehouse, seed " << spec.seed << ")\n";
   return 0;
 }

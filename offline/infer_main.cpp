@@ -10,36 +10,44 @@
 #include <string>
 
 #include "inference/cycle.hpp"
+#include "offline/infer_output.hpp"
+#include "schemas/command_line.hpp"
 #include "schemas/cycle_json.hpp"
 #include "schemas/domain_io.hpp"
 #include "schemas/state_io.hpp"
-#include "schemas/command_line.hpp"
-#include "offline/infer_output.hpp"
 
 int main(int argc, char** argv) {
   std::string domain_path, state_path, algorithm_name = "astar";
   bool json = false, dot = false;
   std::size_t tree_limit = 2000, max_nodes = 0;
 
-  CLI::App app{"Runs one daily-life inference cycle (diagnosis, decision making, planning) and prints the\n"
-               "three trees with the chosen paths. Exit 0: a plan; 3: no plan; 2: bad input.",
-               "situate-infer"};
+  CLI::App app{
+      "Runs one daily-life inference cycle (diagnosis, decision making, planning) and prints the\n"
+      "three trees with the chosen paths. Exit 0: a plan; 3: no plan; 2: bad input.",
+      "situate-infer"};
   situate::command_line_defaults(app);
-  app.add_option("--domain", domain_path, "the domain file (schemas/domain.schema.json)")->required()->type_name("FILE");
-  app.add_option("--state", state_path, "the state file (schemas/state.schema.json)")->required()->type_name("FILE");
+  app.add_option("--domain", domain_path, "the domain file (schemas/domain.schema.json)")
+      ->required()
+      ->type_name("FILE");
+  app.add_option("--state", state_path, "the state file (schemas/state.schema.json)")
+      ->required()
+      ->type_name("FILE");
   auto* as_json = app.add_flag("--json", json, "print one JSON object, for scripts");
   app.add_flag("--dot", dot, "print a Graphviz digraph of the three trees")->excludes(as_json);
-  app.add_option("--algorithm", algorithm_name, "the planner's search: bfs, dfs, astar, anytime, exhaustive, permutations")
+  app.add_option("--algorithm", algorithm_name,
+                 "the planner's search: bfs, dfs, astar, anytime, exhaustive, permutations")
       ->check(
           [](const std::string& v) {
-            return situate::parse_algorithm(v) ? std::string()
-                                               : "unknown algorithm '" + v +
-                                                     "' (bfs, dfs, astar, anytime, exhaustive, permutations)";
+            return situate::parse_algorithm(v)
+                       ? std::string()
+                       : "unknown algorithm '" + v +
+                             "' (bfs, dfs, astar, anytime, exhaustive, permutations)";
           },
           "ALGORITHM")
       ->capture_default_str();
   app.add_option("--tree-limit", tree_limit, "the nodes of each tree shown")->capture_default_str();
-  app.add_option("--max-nodes", max_nodes, "the planner's node budget (0: the domain's)")->capture_default_str();
+  app.add_option("--max-nodes", max_nodes, "the planner's node budget (0: the domain's)")
+      ->capture_default_str();
   if (const int rc = situate::parse_command_line(app, argc, argv); rc >= 0) return rc;
   const situate::SearchAlgorithm algorithm = *situate::parse_algorithm(algorithm_name);
 

@@ -26,7 +26,8 @@ std::vector<std::vector<std::int32_t>> children_of(const InferenceTree& t) {
   std::vector<std::vector<std::int32_t>> ch(t.nodes.size() + 1);  // last slot: the root
   for (std::size_t i = 0; i < t.nodes.size(); ++i) {
     const auto p = t.nodes[i].parent;
-    ch[p >= 0 ? static_cast<std::size_t>(p) : t.nodes.size()].push_back(static_cast<std::int32_t>(i));
+    ch[p >= 0 ? static_cast<std::size_t>(p) : t.nodes.size()].push_back(
+        static_cast<std::int32_t>(i));
   }
   return ch;
 }
@@ -44,7 +45,8 @@ void draw_tree(std::ostringstream& o, const InferenceTree& t, std::size_t max_li
       return;
     }
     ++lines;
-    o << "    " << std::string(static_cast<std::size_t>(depth) * 2, ' ') << (on ? "* " : "- ") << n.label;
+    o << "    " << std::string(static_cast<std::size_t>(depth) * 2, ' ') << (on ? "* " : "- ")
+      << n.label;
     if (!n.note.empty()) o << "  [" << n.note << "]";
     if (n.complete) o << "  (" << fmt(n.score) << ")";
     o << '\n';
@@ -67,7 +69,8 @@ std::string render_text(const CycleResult& c, const std::string& title, std::siz
   std::ostringstream o;
   o << "Daily-life inference cycle: " << title << "\n\n";
   const auto& dx = c.diagnosis;
-  o << "1. Diagnosis (" << stats_line(dx.stats, dx.tree.nodes.size()) << ", " << dx.hypotheses << " hypotheses)\n";
+  o << "1. Diagnosis (" << stats_line(dx.stats, dx.tree.nodes.size()) << ", " << dx.hypotheses
+    << " hypotheses)\n";
   if (!dx.unaccounted.empty()) o << "  unaccounted for: " << join(dx.unaccounted) << '\n';
   if (!dx.candidates.empty()) o << "  S = {" << join(dx.candidates) << "}\n";
   draw_tree(o, dx.tree, tree_lines);
@@ -84,17 +87,20 @@ std::string render_text(const CycleResult& c, const std::string& title, std::siz
     o << "  no diagnosis" << (dx.problem.empty() ? "" : ": " + dx.problem) << '\n';
   }
 
-  o << "\n2. Decision making (" << stats_line(c.decision.stats, c.decision.tree.nodes.size()) << ")\n";
+  o << "\n2. Decision making (" << stats_line(c.decision.stats, c.decision.tree.nodes.size())
+    << ")\n";
   std::vector<std::string> cands;
   for (const auto& g : c.decision.candidates) cands.push_back(g.action.str() + " +" + fmt(g.bonus));
   o << "  candidate goal actions: " << (cands.empty() ? "none" : join(cands)) << '\n';
   draw_tree(o, c.decision.tree, tree_lines);
   std::vector<std::string> chosen;
   for (const auto& g : c.decision.chosen) chosen.push_back(g.action.str());
-  o << "  decision: " << (chosen.empty() ? "nothing" : join(chosen)) << " (score " << fmt(c.decision.score) << ")\n";
+  o << "  decision: " << (chosen.empty() ? "nothing" : join(chosen)) << " (score "
+    << fmt(c.decision.score) << ")\n";
 
   const auto& pl = c.planning;
-  o << "\n3. Planning, " << to_string(pl.algorithm) << " (" << stats_line(pl.stats, pl.tree.nodes.size()) << ")\n";
+  o << "\n3. Planning, " << to_string(pl.algorithm) << " ("
+    << stats_line(pl.stats, pl.tree.nodes.size()) << ")\n";
   o << "  bag B = {" << join(pl.bag) << "}\n";
   draw_tree(o, pl.tree, tree_lines);
   if (pl.found) {
@@ -108,7 +114,8 @@ std::string render_text(const CycleResult& c, const std::string& title, std::siz
   }
 
   o << "\nEmotions:\n";
-  for (const auto& e : c.emotions) o << "  " << to_string(e.emotion) << " (" << fmt(e.intensity) << "): " << e.reason << '\n';
+  for (const auto& e : c.emotions)
+    o << "  " << to_string(e.emotion) << " (" << fmt(e.intensity) << "): " << e.reason << '\n';
   o << "\nTotal " << fmt(c.microseconds()) << " us\n";
   return o.str();
 }
@@ -121,15 +128,19 @@ std::string render_dot(const CycleResult& c, std::size_t limit) {
     o << "  subgraph cluster_" << name << " {\n    label=\"" << title << "\";\n";
     o << "    " << name << "_root [label=\"" << title << "\", shape=ellipse];\n";
     std::set<std::int32_t> shown(t.chosen.begin(), t.chosen.end());
-    for (std::size_t i = 0; i < t.nodes.size() && i < limit; ++i) shown.insert(static_cast<std::int32_t>(i));
+    for (std::size_t i = 0; i < t.nodes.size() && i < limit; ++i)
+      shown.insert(static_cast<std::int32_t>(i));
     for (auto id : shown) {
       const TreeNode& n = t.nodes[static_cast<std::size_t>(id)];
       if (n.parent >= 0 && !shown.count(n.parent)) continue;
       const bool on = chosen.count(id) > 0;
       std::string label = n.label + (n.note.empty() ? "" : "\\n" + n.note);
       if (n.complete) label += "\\n" + fmt(n.score);
-      o << "    " << name << id << " [label=\"" << label << "\"" << (on ? ", color=red, penwidth=2" : "") << "];\n";
-      o << "    " << (n.parent >= 0 ? std::string(name) + std::to_string(n.parent) : std::string(name) + "_root")
+      o << "    " << name << id << " [label=\"" << label << "\""
+        << (on ? ", color=red, penwidth=2" : "") << "];\n";
+      o << "    "
+        << (n.parent >= 0 ? std::string(name) + std::to_string(n.parent)
+                          : std::string(name) + "_root")
         << " -> " << name << id << (on ? " [color=red, penwidth=2]" : "") << ";\n";
     }
     o << "  }\n";

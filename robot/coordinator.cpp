@@ -6,19 +6,21 @@ std::optional<Coordinator::Ended> Coordinator::stop(std::string by, std::string 
   if (!motion_) return std::nullopt;
   Ended e{std::move(*motion_), false, std::move(by), ""};
   motion_.reset();
-  e.reason = reason + ": the move from " + e.motion.from + " to " + e.motion.to + " was stopped; the robot is at " +
-             e.motion.from;
+  e.reason = reason + ": the move from " + e.motion.from + " to " + e.motion.to +
+             " was stopped; the robot is at " + e.motion.from;
   return e;
 }
 
-std::optional<Coordinator::Ended> Coordinator::emergency_stop(bool engage, std::string source, Clock::time_point now) {
+std::optional<Coordinator::Ended> Coordinator::emergency_stop(bool engage, std::string source,
+                                                              Clock::time_point now) {
   estop_ = engage;
   estop_source_ = engage ? std::move(source) : std::string();
   if (!engage) return std::nullopt;
   return stop("emergency_stop", reactive_detail(now));
 }
 
-std::optional<Coordinator::Ended> Coordinator::obstacle(std::string way, std::optional<Clock::time_point> until,
+std::optional<Coordinator::Ended> Coordinator::obstacle(std::string way,
+                                                        std::optional<Clock::time_point> until,
                                                         Clock::time_point now) {
   obstacle_ = Obstacle{std::move(way), until};
   if (motion_ && obstacle_->blocks(motion_->to, now)) return stop("obstacle", obstacle_->what());
@@ -33,17 +35,22 @@ std::string Coordinator::reactive(Clock::time_point now) const {
 
 std::string Coordinator::reactive_detail(Clock::time_point now) const {
   if (estop_)
-    return "the emergency stop is engaged" + (estop_source_.empty() ? std::string() : " (by " + estop_source_ + ")");
+    return "the emergency stop is engaged" +
+           (estop_source_.empty() ? std::string() : " (by " + estop_source_ + ")");
   if (obstacle_ && (!obstacle_->until || now < *obstacle_->until)) return obstacle_->what();
   return "";
 }
 
 std::optional<std::string> Coordinator::refusal(std::string_view command, const std::string& to,
-                                                Clock::time_point now, std::string_view shown) const {
+                                                Clock::time_point now,
+                                                std::string_view shown) const {
   const bool motion = command == "move";
-  if (!motion && command != "grasp" && command != "release" && command != "skill") return std::nullopt;
-  if (estop_) return reactive_detail(now) + ": " + std::string(shown.empty() ? command : shown) + " refused";
-  if (motion && obstacle_ && obstacle_->blocks(to, now)) return obstacle_->what() + ": the robot stays where it is";
+  if (!motion && command != "grasp" && command != "release" && command != "skill")
+    return std::nullopt;
+  if (estop_)
+    return reactive_detail(now) + ": " + std::string(shown.empty() ? command : shown) + " refused";
+  if (motion && obstacle_ && obstacle_->blocks(to, now))
+    return obstacle_->what() + ": the robot stays where it is";
   return std::nullopt;
 }
 

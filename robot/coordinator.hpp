@@ -47,7 +47,8 @@ class Coordinator {
   std::optional<Ended> emergency_stop(bool engage, std::string source, Clock::time_point now);
   // An obstacle on the way to `way` ("" every way) until `until` (nullopt: until cleared).
   // Returns the running move it stops, if it lies on its way.
-  std::optional<Ended> obstacle(std::string way, std::optional<Clock::time_point> until, Clock::time_point now);
+  std::optional<Ended> obstacle(std::string way, std::optional<Clock::time_point> until,
+                                Clock::time_point now);
   void clear_obstacle() { obstacle_.reset(); }
 
   bool engaged() const { return estop_; }
@@ -59,8 +60,8 @@ class Coordinator {
   // now; nullopt: it may. `to` is a move's destination; `shown` names the command in the
   // reason ("sweep(door)"; "": the command word). An obstacle blocks ways only: it refuses
   // moves, never manipulation or skills.
-  std::optional<std::string> refusal(std::string_view command, const std::string& to, Clock::time_point now,
-                                     std::string_view shown = {}) const;
+  std::optional<std::string> refusal(std::string_view command, const std::string& to,
+                                     Clock::time_point now, std::string_view shown = {}) const;
 
   // Starts a motion (the caller checked refusal() first). One at a time: a running one is
   // replaced, so callers start only when !moving().
@@ -82,7 +83,9 @@ class Coordinator {
     bool blocks(const std::string& to, Clock::time_point now) const {
       return (way.empty() || way == to) && (!until || now < *until);
     }
-    std::string what() const { return way.empty() ? "an obstacle blocks the way" : "an obstacle blocks the way to " + way; }
+    std::string what() const {
+      return way.empty() ? "an obstacle blocks the way" : "an obstacle blocks the way to " + way;
+    }
   };
   std::optional<Ended> stop(std::string by, std::string reason);
 

@@ -9,10 +9,14 @@ namespace situate {
 
 std::string_view to_string(Utterance u) {
   switch (u) {
-    case Utterance::kRequest: return "request";
-    case Utterance::kReport: return "report";
-    case Utterance::kQuestion: return "question";
-    case Utterance::kUnknown: break;
+    case Utterance::kRequest:
+      return "request";
+    case Utterance::kReport:
+      return "report";
+    case Utterance::kQuestion:
+      return "question";
+    case Utterance::kUnknown:
+      break;
   }
   return "unknown";
 }
@@ -31,23 +35,24 @@ struct Phrase {
 
 using WordSet = std::set<std::string, std::less<>>;
 
-constexpr std::array<std::string_view, 10> kNumbers = {"zero", "one", "two", "three", "four",
+constexpr std::array<std::string_view, 10> kNumbers = {"zero", "one", "two",   "three", "four",
                                                        "five", "six", "seven", "eight", "nine"};
-constexpr std::array<std::string_view, 10> kOrdinals = {"zeroth", "first", "second", "third", "fourth",
-                                                        "fifth", "sixth", "seventh", "eighth", "ninth"};
+constexpr std::array<std::string_view, 10> kOrdinals = {
+    "zeroth", "first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth"};
 // How many: up to twenty in words (past kMaxUnits only to say that it is too many).
 constexpr std::array<std::string_view, 21> kQuantities = {
-    "zero",  "one",    "two",    "three",    "four",     "five",    "six",
-    "seven", "eight",  "nine",   "ten",      "eleven",   "twelve",  "thirteen",
+    "zero",     "one",     "two",     "three",     "four",     "five",     "six",
+    "seven",    "eight",   "nine",    "ten",       "eleven",   "twelve",   "thirteen",
     "fourteen", "fifteen", "sixteen", "seventeen", "eighteen", "nineteen", "twenty"};
 
 const WordSet& request_words() {
-  static const WordSet w = {"bring", "get", "want", "give", "need", "fetch",
-                            "have",  "like", "order", "buy", "find"};
+  static const WordSet w = {"bring", "get",  "want",  "give", "need", "fetch",
+                            "have",  "like", "order", "buy",  "find"};
   return w;
 }
 const WordSet& report_words() {
-  static const WordSet w = {"put", "placed", "place", "left", "leave", "stocked", "moved", "dropped", "set"};
+  static const WordSet w = {"put",     "placed", "place",   "left", "leave",
+                            "stocked", "moved",  "dropped", "set"};
   return w;
 }
 // Saying where something is: "the cereal is on shelf two", "soup's on shelf 2".
@@ -64,28 +69,32 @@ const WordSet& question_words() {
 // Not the modals (can, could, would, will): "could I get a soda?" asks for one. Nor "which"
 // further on: "bring me the soda which is on shelf one" asks for it.
 const WordSet& question_openers() {
-  static const WordSet w = {"is", "are", "was", "were", "do", "does", "did", "has", "have", "which"};
+  static const WordSet w = {"is",   "are", "was", "were", "do",
+                            "does", "did", "has", "have", "which"};
   return w;
 }
 // Said before the utterance proper: "excuse me, is there any soda?".
 const WordSet& openers_to_skip() {
-  static const WordSet w = {"hey", "hi", "hello", "robot", "golem", "excuse", "me", "sorry", "ok", "okay",
-                            "please", "so", "um", "uh", "oh", "well", "yes", "and", "thanks", "thank", "you"};
+  static const WordSet w = {"hey",   "hi",   "hello", "robot",  "golem",  "excuse", "me",
+                            "sorry", "ok",   "okay",  "please", "so",     "um",     "uh",
+                            "oh",    "well", "yes",   "and",    "thanks", "thank",  "you"};
   return w;
 }
 // Words that carry no meaning here: articles, courtesy, pronouns, prepositions, auxiliaries.
 const WordSet& filler_words() {
   static const WordSet w = {
-      "a",     "an",    "the",   "me",     "please", "i",      "i'd",    "i'm",   "i've",   "would", "could",
-      "can",   "you",   "some",  "of",     "for",    "my",     "and",    "also",  "there",  "is",    "are",
-      "it",    "them",  "on",    "at",     "in",     "onto",   "to",     "from",  "just",   "now",   "thanks",
-      "thank", "hello", "hi",    "robot",  "golem",  "we",     "we've",  "have",  "has",    "been",  "do",
-      "will",  "let's", "let",   "us",     "go",     "with",   "your",   "our",   "that",   "this",  "these",
-      "those", "here",  "ok",    "okay",   "yes",    "hey",    "kindly", "maybe", "too",    "as",    "well",
-      "then",  "into",  "back",  "over",   "by",     "one's",  "all",    "both",  "'s",     "any",   "got",
-      "does",  "did",   "was",   "were",   "many",   "much",   "more",   "another", "know", "tell",  "wonder",
-      "excuse", "sorry", "so",   "um",     "uh",     "oh",     "look",   "kept",  "stored", "located",
-      "see",   "which"};
+      "a",     "an",    "the",  "me",      "please", "i",      "i'd",    "i'm",     "i've",
+      "would", "could", "can",  "you",     "some",   "of",     "for",    "my",      "and",
+      "also",  "there", "is",   "are",     "it",     "them",   "on",     "at",      "in",
+      "onto",  "to",    "from", "just",    "now",    "thanks", "thank",  "hello",   "hi",
+      "robot", "golem", "we",   "we've",   "have",   "has",    "been",   "do",      "will",
+      "let's", "let",   "us",   "go",      "with",   "your",   "our",    "that",    "this",
+      "these", "those", "here", "ok",      "okay",   "yes",    "hey",    "kindly",  "maybe",
+      "too",   "as",    "well", "then",    "into",   "back",   "over",   "by",      "one's",
+      "all",   "both",  "'s",   "any",     "got",    "does",   "did",    "was",     "were",
+      "many",  "much",  "more", "another", "know",   "tell",   "wonder", "excuse",  "sorry",
+      "so",    "um",    "uh",   "oh",      "look",   "kept",   "stored", "located", "see",
+      "which"};
   return w;
 }
 
@@ -129,7 +138,9 @@ bool numbered(const std::string& id, std::string& noun, std::string& digits) {
   return !noun.empty();
 }
 
-bool is_vowel(char c) { return c == 'a' || c == 'e' || c == 'i' || c == 'o' || c == 'u'; }
+bool is_vowel(char c) {
+  return c == 'a' || c == 'e' || c == 'i' || c == 'o' || c == 'u';
+}
 
 // The plurals of a noun: "soda" -> sodas, "glass" -> glasses, "battery" -> batteries,
 // "loaf" -> loafs and loaves. A form nobody says is never heard, so a wrong extra is harmless.
@@ -171,10 +182,13 @@ std::vector<Phrase> vocabulary(const Domain& d) {
   // "the drinks shelf": the location where a category belongs, by the location's noun.
   for (const auto& c : d.categories) {
     std::string noun, digits;
-    if (numbered(c.location, noun, digits)) v.push_back({{c.id, noun}, Kind::kLocation, c.location});
+    if (numbered(c.location, noun, digits))
+      v.push_back({{c.id, noun}, Kind::kLocation, c.location});
   }
   // Longest first, so "orange juice" wins over "orange" and "shelf two" over "two".
-  std::stable_sort(v.begin(), v.end(), [](const Phrase& a, const Phrase& b) { return a.words.size() > b.words.size(); });
+  std::stable_sort(v.begin(), v.end(), [](const Phrase& a, const Phrase& b) {
+    return a.words.size() > b.words.size();
+  });
   return v;
 }
 
@@ -206,7 +220,8 @@ std::vector<std::string> words_of(std::string_view text) {
 
 std::string quoted_list(const std::vector<std::string>& w) {
   std::string s;
-  for (std::size_t i = 0; i < w.size(); ++i) s += (i ? (i + 1 == w.size() ? " and " : ", ") : "") + ("'" + w[i] + "'");
+  for (std::size_t i = 0; i < w.size(); ++i)
+    s += (i ? (i + 1 == w.size() ? " and " : ", ") : "") + ("'" + w[i] + "'");
   return s;
 }
 
@@ -234,14 +249,15 @@ struct Named {
   std::vector<int> units;          // per item: how many were asked for, summed over its mentions
   std::vector<int> mentions;       // per item: how often it was named
   std::vector<std::string> locations;
-  std::string dangling;            // a quantity that no item followed ("bring me two")
+  std::string dangling;  // a quantity that no item followed ("bring me two")
 };
 
 }  // namespace
 
 Interpretation interpret(const Domain& domain, std::string_view transcript) {
   if (transcript.size() > kMaxTranscriptBytes)
-    return not_understood(Utterance::kUnknown, "That was too long for me. Could you say it in a few words?");
+    return not_understood(Utterance::kUnknown,
+                          "That was too long for me. Could you say it in a few words?");
   const auto words = words_of(transcript);
   if (words.empty())
     return not_understood(Utterance::kUnknown, "I did not hear anything. What would you like?");
@@ -265,7 +281,8 @@ Interpretation interpret(const Domain& domain, std::string_view transcript) {
     const Phrase* found = nullptr;
     for (const auto& p : vocab) {
       if (i + p.words.size() > words.size()) continue;
-      if (std::equal(p.words.begin(), p.words.end(), words.begin() + static_cast<std::ptrdiff_t>(i))) {
+      if (std::equal(p.words.begin(), p.words.end(),
+                     words.begin() + static_cast<std::ptrdiff_t>(i))) {
         found = &p;
         break;
       }
@@ -274,7 +291,8 @@ Interpretation interpret(const Domain& domain, std::string_view transcript) {
       i += found->words.size();
       if (found->kind == Kind::kPlaceNoun) continue;
       if (found->kind == Kind::kLocation) {
-        if (std::find(named.locations.begin(), named.locations.end(), found->id) == named.locations.end())
+        if (std::find(named.locations.begin(), named.locations.end(), found->id) ==
+            named.locations.end())
           named.locations.push_back(found->id);
         if (pending >= 0 && named.dangling.empty()) named.dangling = pending_word;
         pending = -1;
@@ -301,11 +319,16 @@ Interpretation interpret(const Domain& domain, std::string_view transcript) {
       pending_word = w;
       continue;
     }
-    if (question_words().count(w)) wh = true;
-    else if (request_words().count(w)) asks = true;
-    else if (report_words().count(w)) reports = true;
-    else if (copula_words().count(w)) says_where = true;
-    else if (filler_words().count(w)) continue;
+    if (question_words().count(w))
+      wh = true;
+    else if (request_words().count(w))
+      asks = true;
+    else if (report_words().count(w))
+      reports = true;
+    else if (copula_words().count(w))
+      says_where = true;
+    else if (filler_words().count(w))
+      continue;
     else if (std::find(unknown.begin(), unknown.end(), w) == unknown.end())
       unknown.push_back(w);
   }
@@ -314,8 +337,9 @@ Interpretation interpret(const Domain& domain, std::string_view transcript) {
   Interpretation r;
   r.unknown = unknown;
   if (!unknown.empty()) {
-    r.clarification = "Sorry, I do not know the word" + std::string(unknown.size() > 1 ? "s " : " ") +
-                      quoted_list(unknown) + ". Could you say it another way?";
+    r.clarification = "Sorry, I do not know the word" +
+                      std::string(unknown.size() > 1 ? "s " : " ") + quoted_list(unknown) +
+                      ". Could you say it another way?";
     return r;
   }
   const auto& items = named.items;
@@ -329,29 +353,33 @@ Interpretation interpret(const Domain& domain, std::string_view transcript) {
       for (const auto& l : locations) r.meaning.push_back(Term("what_at", {Term(l)}));
     if (r.meaning.empty()) {
       r.clarification = "What would you like to know? You can ask me where something is";
-      r.clarification += domain.items.empty() ? std::string(".")
-                                              : ", e.g. 'where is the " + spoken(domain.items.front().id) + "?'";
+      r.clarification += domain.items.empty()
+                             ? std::string(".")
+                             : ", e.g. 'where is the " + spoken(domain.items.front().id) + "?'";
     }
     return r;
   }
   // A report: what was put where, or where something is; how many does not matter.
   if (reports || (says_where && !asks)) {
     r.kind = Utterance::kReport;
-    if (items.empty()) r.clarification = reports ? "What did you put there?" : "What is there?";
+    if (items.empty())
+      r.clarification = reports ? "What did you put there?" : "What is there?";
     else if (locations.empty())
       r.clarification = reports ? "Where did you put it?"
-                                : "Sorry, I did not understand: where is the " + spoken(items.front()) +
-                                      "? Or would you like me to bring it?";
-    else if (locations.size() > 1) r.clarification = "Which place did you mean: " + quoted_list(locations) + "?";
+                                : "Sorry, I did not understand: where is the " +
+                                      spoken(items.front()) + "? Or would you like me to bring it?";
+    else if (locations.size() > 1)
+      r.clarification = "Which place did you mean: " + quoted_list(locations) + "?";
     else
-      for (const auto& it : items) r.meaning.push_back(Term("report", {Term(it), Term(locations.front())}));
+      for (const auto& it : items)
+        r.meaning.push_back(Term("report", {Term(it), Term(locations.front())}));
     return r;
   }
   if (items.empty()) {
     if (asks || !named.dangling.empty()) r.kind = Utterance::kRequest;
-    r.clarification = !named.dangling.empty()     ? capitalised(named.dangling) + " of what?"
-                      : asks                      ? "What would you like me to bring?"
-                                                  : "Sorry, I did not understand. What would you like?";
+    r.clarification = !named.dangling.empty() ? capitalised(named.dangling) + " of what?"
+                      : asks                  ? "What would you like me to bring?"
+                                              : "Sorry, I did not understand. What would you like?";
     return r;
   }
   // An item and a place and no verb: to bring, or said to be there? Asked, not guessed.
@@ -368,7 +396,8 @@ Interpretation interpret(const Domain& domain, std::string_view transcript) {
   int total = 0;
   for (std::size_t k = 0; k < items.size(); ++k) {
     if (named.mentions[k] > 1) {
-      r.clarification = "You named the " + spoken(items[k]) + " more than once: how many would you like?";
+      r.clarification =
+          "You named the " + spoken(items[k]) + " more than once: how many would you like?";
       return r;
     }
     if (named.units[k] == 0) {
@@ -378,8 +407,8 @@ Interpretation interpret(const Domain& domain, std::string_view transcript) {
     total = std::min(1000, total + named.units[k]);
   }
   if (total > kMaxUnits) {
-    r.clarification = "That is more than I can bring at once: at most " + std::to_string(kMaxUnits) +
-                      " things in one go. Could you ask for fewer?";
+    r.clarification = "That is more than I can bring at once: at most " +
+                      std::to_string(kMaxUnits) + " things in one go. Could you ask for fewer?";
     return r;
   }
   for (std::size_t k = 0; k < items.size(); ++k)
@@ -392,7 +421,8 @@ namespace {
 // "shelf1", "shelf1 and warehouse"
 std::string and_list(const std::vector<std::string>& w) {
   std::string s;
-  for (std::size_t i = 0; i < w.size(); ++i) s += (i ? (i + 1 == w.size() ? " and " : ", ") : "") + w[i];
+  for (std::size_t i = 0; i < w.size(); ++i)
+    s += (i ? (i + 1 == w.size() ? " and " : ", ") : "") + w[i];
   return s;
 }
 
@@ -416,12 +446,17 @@ std::string answer(const Interpretation& question, const std::vector<Placement>&
       for (const auto& [arm, item] : holding) held = held || item == id;
       std::vector<std::string> at;
       for (const auto& p : beliefs)
-        if (p.item == id && std::find(at.begin(), at.end(), p.location) == at.end()) at.push_back(p.location);
-      if (held && at.empty()) sentences.push_back("I am holding the " + spoken(id) + ".");
+        if (p.item == id && std::find(at.begin(), at.end(), p.location) == at.end())
+          at.push_back(p.location);
+      if (held && at.empty())
+        sentences.push_back("I am holding the " + spoken(id) + ".");
       else if (held)
-        sentences.push_back("I am holding the " + spoken(id) + ", and I believe there is more at " + and_list(at) + ".");
-      else if (!at.empty()) sentences.push_back("I believe " + the_item_is(id) + " at " + and_list(at) + ".");
-      else sentences.push_back("I do not know where " + the_item_is(id) + ".");
+        sentences.push_back("I am holding the " + spoken(id) + ", and I believe there is more at " +
+                            and_list(at) + ".");
+      else if (!at.empty())
+        sentences.push_back("I believe " + the_item_is(id) + " at " + and_list(at) + ".");
+      else
+        sentences.push_back("I do not know where " + the_item_is(id) + ".");
     } else if (t.functor == "what_at") {
       std::vector<std::string> there;
       for (const auto& p : beliefs)

@@ -41,9 +41,9 @@ struct Interpretation {
   // What the person did, as far as it was understood; kUnknown when not even that. Set also
   // when the rest was not understood ("I put the soda": a report, but where?).
   Utterance kind = Utterance::kUnknown;
-  std::vector<Term> meaning;          // empty: not understood
-  std::vector<std::string> unknown;   // the words that are not in the vocabulary
-  std::string clarification;          // what to ask back when not understood
+  std::vector<Term> meaning;         // empty: not understood
+  std::vector<std::string> unknown;  // the words that are not in the vocabulary
+  std::string clarification;         // what to ask back when not understood
   bool understood() const { return !meaning.empty(); }
 };
 

@@ -30,7 +30,8 @@ std::map<std::string, PlacePose> place_poses(const Domain& domain) {
 }
 
 PlacePose seen_pose(const PlacePose& place, std::size_t index, std::size_t count, double spacing) {
-  const double along = (static_cast<double>(index) - (static_cast<double>(count) - 1.0) / 2.0) * spacing;
+  const double along =
+      (static_cast<double>(index) - (static_cast<double>(count) - 1.0) / 2.0) * spacing;
   const Eigen::Vector2d at = place.map_from_place() * Eigen::Vector2d(0.0, along);
   return {at.x(), at.y(), place.theta};
 }

@@ -4,11 +4,10 @@
 // which the robot arrives from its home (it faces the shelf it drove to); the home's is 0.
 // What the robot sees at a place is laid out along the place's face, perpendicular to the
 // heading. Pure geometry on Eigen: no I/O.
+#include <Eigen/Geometry>
 #include <map>
 #include <optional>
 #include <string>
-
-#include <Eigen/Geometry>
 
 #include "inference/domain.hpp"
 
@@ -25,6 +24,7 @@ std::map<std::string, PlacePose> place_poses(const Domain& domain);
 
 // Where the `index`-th of `count` things seen at `place` is: spread `spacing` metres apart
 // along the face, centred on the place.
-PlacePose seen_pose(const PlacePose& place, std::size_t index, std::size_t count, double spacing = 0.25);
+PlacePose seen_pose(const PlacePose& place, std::size_t index, std::size_t count,
+                    double spacing = 0.25);
 
 }  // namespace situate

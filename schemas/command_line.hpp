@@ -3,7 +3,6 @@
 // generated from the options; a bad command line is one line on stderr, "PROGRAM: what is
 // wrong (try --help)", and exit code 2.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 
 namespace situate {

@@ -13,12 +13,9 @@ nlohmann::json number(double v) {
 }  // namespace
 
 nlohmann::json stats_to_json(const StageStats& s) {
-  return {{"nodes_expanded", s.expanded},
-          {"nodes_generated", s.generated},
-          {"microseconds", number(s.microseconds)},
-          {"exhausted", s.exhausted},
-          {"memory_bytes", s.memory_bytes},
-          {"peak_nodes", s.peak_nodes}};
+  return {{"nodes_expanded", s.expanded},           {"nodes_generated", s.generated},
+          {"microseconds", number(s.microseconds)}, {"exhausted", s.exhausted},
+          {"memory_bytes", s.memory_bytes},         {"peak_nodes", s.peak_nodes}};
 }
 
 nlohmann::json planning_stats_to_json(const PlanningResult& p) {
@@ -28,7 +25,8 @@ nlohmann::json planning_stats_to_json(const PlanningResult& p) {
   j["lower_bound"] = number(p.lower_bound);
   j["heuristic_at_start"] = number(p.start_heuristic);
   j["weighted_searches"] = p.iterations;
-  j["stopped_by"] = p.stopped_by == StopReason::kNone ? nlohmann::json(nullptr) : nlohmann::json(to_string(p.stopped_by));
+  j["stopped_by"] = p.stopped_by == StopReason::kNone ? nlohmann::json(nullptr)
+                                                      : nlohmann::json(to_string(p.stopped_by));
   return j;
 }
 
@@ -39,7 +37,8 @@ nlohmann::json tree_to_json(const InferenceTree& tree, std::size_t limit) {
     keep.insert(static_cast<std::int32_t>(i));
   // Parents of kept nodes must be kept too.
   for (auto it = keep.rbegin(); it != keep.rend(); ++it)
-    for (auto p = tree.nodes[static_cast<std::size_t>(*it)].parent; p >= 0; p = tree.nodes[static_cast<std::size_t>(p)].parent)
+    for (auto p = tree.nodes[static_cast<std::size_t>(*it)].parent; p >= 0;
+         p = tree.nodes[static_cast<std::size_t>(p)].parent)
       if (!keep.insert(p).second) break;
   std::map<std::int32_t, std::size_t> index;
   for (auto id : keep) index.emplace(id, index.size());
@@ -47,12 +46,13 @@ nlohmann::json tree_to_json(const InferenceTree& tree, std::size_t limit) {
   nlohmann::json nodes = nlohmann::json::array();
   for (auto id : keep) {
     const TreeNode& n = tree.nodes[static_cast<std::size_t>(id)];
-    nlohmann::json j = {{"id", index.at(id)},
-                        {"parent", n.parent >= 0 ? nlohmann::json(index.at(n.parent)) : nlohmann::json(nullptr)},
-                        {"label", n.label},
-                        {"score", number(n.score)},
-                        {"complete", n.complete},
-                        {"chosen", chosen.count(id) > 0}};
+    nlohmann::json j = {
+        {"id", index.at(id)},
+        {"parent", n.parent >= 0 ? nlohmann::json(index.at(n.parent)) : nlohmann::json(nullptr)},
+        {"label", n.label},
+        {"score", number(n.score)},
+        {"complete", n.complete},
+        {"chosen", chosen.count(id) > 0}};
     if (!n.note.empty()) j["note"] = n.note;
     if (!n.values.empty()) {
       nlohmann::json v = nlohmann::json::object();
@@ -86,17 +86,27 @@ nlohmann::json cycle_to_json(const CycleResult& c, std::size_t tree_limit) {
     features[dx.feature_names[i]] = number(dx.best.features[i]);
   nlohmann::json candidates = nlohmann::json::array();
   for (const auto& g : c.decision.candidates)
-    candidates.push_back({{"action", g.action.str()}, {"object", g.object}, {"bonus", number(g.bonus)}, {"rule", g.rule}});
-  j["scores"] = {
-      {"diagnosis", {{"score", number(dx.best.score)}, {"route", number(dx.best.route)}, {"features", features},
-                     {"hypotheses", dx.hypotheses}}},
-      {"decision", {{"score", number(c.decision.score)}, {"candidates", candidates}}},
-      {"plan", {{"cost", number(c.planning.plan.cost)}, {"probability", number(c.planning.plan.probability)},
-                {"time", number(c.planning.plan.time)}, {"reward", number(c.planning.plan.reward)}}}};
+    candidates.push_back({{"action", g.action.str()},
+                          {"object", g.object},
+                          {"bonus", number(g.bonus)},
+                          {"rule", g.rule}});
+  j["scores"] = {{"diagnosis",
+                  {{"score", number(dx.best.score)},
+                   {"route", number(dx.best.route)},
+                   {"features", features},
+                   {"hypotheses", dx.hypotheses}}},
+                 {"decision", {{"score", number(c.decision.score)}, {"candidates", candidates}}},
+                 {"plan",
+                  {{"cost", number(c.planning.plan.cost)},
+                   {"probability", number(c.planning.plan.probability)},
+                   {"time", number(c.planning.plan.time)},
+                   {"reward", number(c.planning.plan.reward)}}}};
 
   j["emotions"] = nlohmann::json::array();
   for (const auto& e : c.emotions)
-    j["emotions"].push_back({{"emotion", to_string(e.emotion)}, {"intensity", number(e.intensity)}, {"reason", e.reason}});
+    j["emotions"].push_back({{"emotion", to_string(e.emotion)},
+                             {"intensity", number(e.intensity)},
+                             {"reason", e.reason}});
 
   j["stats"] = {{"diagnosis", stats_to_json(dx.stats)},
                 {"decision", stats_to_json(c.decision.stats)},
@@ -105,12 +115,10 @@ nlohmann::json cycle_to_json(const CycleResult& c, std::size_t tree_limit) {
 
   nlohmann::json placed = nlohmann::json::object();
   for (const auto& [item, ctx] : dx.best.placed) placed[item] = ctx;
-  nlohmann::json diagnosis_detail = {{"found", dx.found},
-                                     {"unaccounted", dx.unaccounted},
-                                     {"candidates", dx.candidates},
-                                     {"placed", placed},
-                                     {"lost", dx.best.lost},
-                                     {"tree", tree_to_json(dx.tree, tree_limit)}};
+  nlohmann::json diagnosis_detail = {
+      {"found", dx.found},           {"unaccounted", dx.unaccounted},
+      {"candidates", dx.candidates}, {"placed", placed},
+      {"lost", dx.best.lost},        {"tree", tree_to_json(dx.tree, tree_limit)}};
   if (!dx.problem.empty()) diagnosis_detail["problem"] = dx.problem;
   nlohmann::json plan_detail = {{"found", c.planning.found},
                                 {"algorithm", to_string(c.planning.algorithm)},
@@ -119,12 +127,17 @@ nlohmann::json cycle_to_json(const CycleResult& c, std::size_t tree_limit) {
   if (!c.planning.problem.empty()) plan_detail["problem"] = c.planning.problem;
   nlohmann::json steps = nlohmann::json::array();
   for (const auto& s : c.planning.plan.steps)
-    steps.push_back({{"action", s.label}, {"term", s.action.str()}, {"success", number(s.success)},
-                     {"time", number(s.time)}, {"reward", number(s.reward)}});
+    steps.push_back({{"action", s.label},
+                     {"term", s.action.str()},
+                     {"success", number(s.success)},
+                     {"time", number(s.time)},
+                     {"reward", number(s.reward)}});
   plan_detail["steps"] = steps;
-  j["detail"] = {{"diagnosis", diagnosis_detail},
-                 {"decision", {{"objects", c.decision.objects}, {"tree", tree_to_json(c.decision.tree, tree_limit)}}},
-                 {"planning", plan_detail}};
+  j["detail"] = {
+      {"diagnosis", diagnosis_detail},
+      {"decision",
+       {{"objects", c.decision.objects}, {"tree", tree_to_json(c.decision.tree, tree_limit)}}},
+      {"planning", plan_detail}};
   return j;
 }
 

@@ -219,7 +219,8 @@ class DomainReader {
     for (std::size_t i = 0; i < list.size(); ++i) {
       auto id = list[i].get<std::string>();
       require_known(items_, id, Ptr{"/catalogue"} / i, "item");
-      if (contains(d.catalogue, id)) fail(Ptr{"/catalogue"} / i, "item '" + id + "' is listed twice");
+      if (contains(d.catalogue, id))
+        fail(Ptr{"/catalogue"} / i, "item '" + id + "' is listed twice");
       d.catalogue.push_back(std::move(id));
     }
   }
@@ -232,7 +233,8 @@ class DomainReader {
       SkillSpec s;
       s.name = list[i].at("name").get<std::string>();
       if (usual_skill(s.name, 0) || usual_skill(s.name, 1))
-        fail(p / "name", "'" + s.name + "' is a usual skill of every robot; it needs no declaration");
+        fail(p / "name",
+             "'" + s.name + "' is a usual skill of every robot; it needs no declaration");
       if (d.skill(s.name)) fail(p / "name", "skill '" + s.name + "' is declared twice");
       if (list[i].contains("params")) s.params = list[i]["params"].get<std::vector<std::string>>();
       s.description = list[i].value("description", "");
@@ -246,8 +248,10 @@ class DomainReader {
     for (std::size_t i = 0; i < list.size(); ++i) {
       const Ptr p = Ptr{"/failure_kinds"} / i / "name";
       auto name = list[i].at("name").get<std::string>();
-      if (parse_failure_kind(name)) fail(p, "'" + name + "' is a usual failure kind; it needs no declaration");
-      if (d.declares_failure(FailureKind(name))) fail(p, "failure kind '" + name + "' is declared twice");
+      if (parse_failure_kind(name))
+        fail(p, "'" + name + "' is a usual failure kind; it needs no declaration");
+      if (d.declares_failure(FailureKind(name)))
+        fail(p, "failure kind '" + name + "' is declared twice");
       d.failure_kinds.emplace_back(std::move(name), list[i].value("description", ""));
     }
   }
@@ -279,7 +283,9 @@ class DomainReader {
       for (const auto& [kind, event] : j["on_failure"].items()) {
         const Ptr kp = p / "on_failure" / kind;
         if (!d.declares_failure(FailureKind(kind)))
-          fail(kp, "'" + kind + "' is neither a usual failure kind nor one the domain declares (failure_kinds)");
+          fail(kp,
+               "'" + kind +
+                   "' is neither a usual failure kind nor one the domain declares (failure_kinds)");
         prim.failure_events.emplace(kind, term(event, kp));
       }
     if (!j.contains("skill")) {
@@ -296,16 +302,19 @@ class DomainReader {
     }
     prim.skill = term(j["skill"], p / "skill");
     if (!usual_skill(prim.skill.functor, prim.skill.arity()) && !d.skill(prim.skill.functor))
-      fail(p / "skill", "'" + prim.skill.str() +
-                            "' is not a usual robot skill (navigate/1, perceive/0-1, grasp/1, release/1, say/1) "
-                            "and the domain's skills do not declare '" + prim.skill.functor + "'");
+      fail(p / "skill",
+           "'" + prim.skill.str() +
+               "' is not a usual robot skill (navigate/1, perceive/0-1, grasp/1, release/1, say/1) "
+               "and the domain's skills do not declare '" +
+               prim.skill.functor + "'");
     auto bound = variables_of_all(prim.pre);
     bound.insert(prim.params.begin(), prim.params.end());
     if (prim.at && is_variable_name(*prim.at)) bound.insert(*prim.at);
     for (const auto& v : variables_of(prim.skill))
       if (!bound.count(v))
         fail(p / "skill", "variable '" + v + "' of the skill '" + prim.skill.str() +
-                              "' is neither a parameter of primitive '" + prim.name + "' nor bound by its pre");
+                              "' is neither a parameter of primitive '" + prim.name +
+                              "' nor bound by its pre");
   }
 
   void read_robot(const json& j, Domain& d) {
@@ -323,7 +332,8 @@ class DomainReader {
       for (std::size_t i = 0; i < h.size(); ++i) {
         auto place = h[i].get<std::string>();
         require_known(locations_, place, p / "handover" / i, "location");
-        if (contains(d.robot.handover, place)) fail(p / "handover" / i, "'" + place + "' is listed twice");
+        if (contains(d.robot.handover, place))
+          fail(p / "handover" / i, "'" + place + "' is listed twice");
         d.robot.handover.push_back(std::move(place));
       }
     }

@@ -39,7 +39,8 @@ json diagnosis_json(const DiagnosisSpec& s) {
   if (s.observes) j["observes"] = s.observes->str();
   json rules = json::array();
   for (const auto& r : s.rules) {
-    json jr = {{"action", r.action.str()}, {"produces", terms_json(r.produces)}, {"prior", r.prior}};
+    json jr = {
+        {"action", r.action.str()}, {"produces", terms_json(r.produces)}, {"prior", r.prior}};
     if (!r.requires_.empty()) jr["requires"] = terms_json(r.requires_);
     if (!r.unless.empty()) jr["unless"] = terms_json(r.unless);
     if (!r.supported_by.empty()) jr["supported_by"] = terms_json(r.supported_by);
@@ -50,10 +51,18 @@ json diagnosis_json(const DiagnosisSpec& s) {
   for (const auto& h : s.scoring) {
     json jh = {{"name", h.name}, {"weight", h.weight}};
     switch (h.kind) {
-      case ScoringFeature::Kind::kCount: jh["count"] = terms_json(h.patterns); break;
-      case ScoringFeature::Kind::kDistribution: jh["distribution"] = h.patterns.at(0).str(); break;
-      case ScoringFeature::Kind::kPrior: jh["prior"] = true; break;
-      case ScoringFeature::Kind::kSupport: jh["support"] = true; break;
+      case ScoringFeature::Kind::kCount:
+        jh["count"] = terms_json(h.patterns);
+        break;
+      case ScoringFeature::Kind::kDistribution:
+        jh["distribution"] = h.patterns.at(0).str();
+        break;
+      case ScoringFeature::Kind::kPrior:
+        jh["prior"] = true;
+        break;
+      case ScoringFeature::Kind::kSupport:
+        jh["support"] = true;
+        break;
     }
     hs.push_back(std::move(jh));
   }
@@ -66,7 +75,10 @@ json decision_json(const DecisionSpec& s) {
   for (const auto& [name, value] : s.bonuses) bonuses[name] = value;
   json rules = json::array();
   for (const auto& r : s.rules) {
-    json jr = {{"name", r.name}, {"if", terms_json(r.premises)}, {"then", r.goal.str()}, {"bonus", r.bonus}};
+    json jr = {{"name", r.name},
+               {"if", terms_json(r.premises)},
+               {"then", r.goal.str()},
+               {"bonus", r.bonus}};
     if (!r.unless.empty()) jr["unless"] = terms_json(r.unless);
     rules.push_back(std::move(jr));
   }
@@ -106,7 +118,9 @@ json planning_json(const PlanningSpec& s) {
   for (const auto& p : s.primitives) prims.push_back(primitive_json(p));
   json goals = json::array();
   for (const auto& g : s.goal_actions) {
-    json jg = {{"name", g.name}, {"params", strings_json(g.params)}, {"object", g.object},
+    json jg = {{"name", g.name},
+               {"params", strings_json(g.params)},
+               {"object", g.object},
                {"steps", terms_json(g.steps)}};
     if (!g.where.empty()) jg["where"] = terms_json(g.where);
     goals.push_back(std::move(jg));
@@ -128,7 +142,8 @@ json domain_to_json(const Domain& d) {
   // Costs are stored both ways; each pair is written once, from the smaller id.
   json travel = json::array();
   for (const auto& [pair, cost] : d.travel_costs)
-    if (pair.first < pair.second) travel.push_back({{"from", pair.first}, {"to", pair.second}, {"cost", cost}});
+    if (pair.first < pair.second)
+      travel.push_back({{"from", pair.first}, {"to", pair.second}, {"cost", cost}});
   json categories = json::array();
   for (const auto& c : d.categories) categories.push_back({{"id", c.id}, {"location", c.location}});
   json items = json::array();

@@ -10,7 +10,6 @@
 #include <system_error>
 #include <vector>
 
-
 namespace situate {
 
 using nlohmann::json;
@@ -34,7 +33,9 @@ std::string pointer_join(const std::string& base, std::size_t index) {
   return base + '/' + std::to_string(index);
 }
 
-std::string dump_text(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+std::string dump_text(const nlohmann::json& j) {
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 Result<Term> parse_term_at(std::string_view text, const std::string& source,
                            const std::string& pointer) {
@@ -124,8 +125,12 @@ class DuplicateKeys {
  public:
   bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
     switch (event) {
-      case json::parse_event_t::object_start: frames_.push_back({false, {}, 0, ""}); break;
-      case json::parse_event_t::array_start: frames_.push_back({true, {}, 0, ""}); break;
+      case json::parse_event_t::object_start:
+        frames_.push_back({false, {}, 0, ""});
+        break;
+      case json::parse_event_t::array_start:
+        frames_.push_back({true, {}, 0, ""});
+        break;
       case json::parse_event_t::key: {
         Frame& f = frames_.back();
         f.key = parsed.get<std::string>();
@@ -137,7 +142,9 @@ class DuplicateKeys {
         frames_.pop_back();
         element_done();
         break;
-      case json::parse_event_t::value: element_done(); break;
+      case json::parse_event_t::value:
+        element_done();
+        break;
     }
     return true;
   }
@@ -175,7 +182,8 @@ Result<json> parse_json_text(std::string_view text, const std::string& source) {
   try {
     return json::parse(text, DuplicateKeys());
   } catch (const DuplicateKey& d) {
-    return Error{source, d.at, "the key '" + d.key + "' is given twice in one object: which one is meant?"};
+    return Error{source, d.at,
+                 "the key '" + d.key + "' is given twice in one object: which one is meant?"};
   } catch (const json::parse_error& e) {
     // e.byte counts the bytes read, the offending one included: the position is the last
     // character of the token that broke the syntax.

@@ -274,8 +274,8 @@ std::string explain(const Fault& f, const json& schema, const json& doc) {
     return "'" + v->get<std::string>() + "' is not allowed here" +
            (why.empty() ? "" : ": " + lower_first(why));
   }
-  if (v != nullptr && starts_with(msg, "Failed to match against any enum values") && node != nullptr &&
-      node->contains("enum") && (*node)["enum"].is_array()) {
+  if (v != nullptr && starts_with(msg, "Failed to match against any enum values") &&
+      node != nullptr && node->contains("enum") && (*node)["enum"].is_array()) {
     const json& e = (*node)["enum"];
     std::string allowed;
     for (std::size_t i = 0; i < e.size(); ++i) {

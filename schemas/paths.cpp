@@ -19,7 +19,8 @@ std::string resolve_path(const std::string& path) {
 #endif
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec)
-    for (fs::path d = exe.parent_path(); !d.empty() && d != d.root_path(); d = d.parent_path()) bases.push_back(d);
+    for (fs::path d = exe.parent_path(); !d.empty() && d != d.root_path(); d = d.parent_path())
+      bases.push_back(d);
   for (const auto& b : bases)
     if (fs::exists(b / p, ec)) return (b / p).string();
   return path;

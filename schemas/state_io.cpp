@@ -43,7 +43,8 @@ class StateReader {
     }
     if (j.contains("retracted")) {
       const json& list = j["retracted"];
-      for (std::size_t i = 0; i < list.size(); ++i) s.retracted.push_back(fact(list[i], pointer_join("/retracted", i)));
+      for (std::size_t i = 0; i < list.size(); ++i)
+        s.retracted.push_back(fact(list[i], pointer_join("/retracted", i)));
     }
     return s;
   }
@@ -75,7 +76,8 @@ class StateReader {
 
   // An item of the domain, or a unit of one (soda.2).
   void require_item(const std::string& id, const std::string& pointer) const {
-    if (!domain_.item(id)) fail(pointer, "unknown item '" + id + "' in domain '" + domain_.name + "'");
+    if (!domain_.item(id))
+      fail(pointer, "unknown item '" + id + "' in domain '" + domain_.name + "'");
   }
 
   Term fact(const json& j, const std::string& pointer) const {
@@ -121,9 +123,11 @@ class StateReader {
       require_location(at, pointer_join(p, "at"));
       const int count = list[i].value("count", 1);
       if (count > 1 && product_of(item) != item)
-        fail(pointer_join(p, "count"), "a count is for a product ('" + std::string(product_of(item)) +
+        fail(pointer_join(p, "count"), "a count is for a product ('" +
+                                           std::string(product_of(item)) +
                                            "'), not for its unit '" + item + "'");
-      for (int k = 0; k < count; ++k) out.push_back({unit(units, item, pointer_join(p, "item")), at});
+      for (int k = 0; k < count; ++k)
+        out.push_back({unit(units, item, pointer_join(p, "item")), at});
     }
     return out;
   }

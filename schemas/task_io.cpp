@@ -31,7 +31,8 @@ class TaskReader {
       for (std::size_t i = 0; i < list.size(); ++i) {
         const std::string p = pointer_join("/recovery", i);
         RecoveryProtocol r;
-        r.on = FailureKind(list[i].at("on").get<std::string>());  // declared: checked against the domain
+        r.on = FailureKind(
+            list[i].at("on").get<std::string>());  // declared: checked against the domain
         r.retries = list[i].value("retries", 1);
         r.actions = terms(list[i], "do", p);
         r.task = list[i].value("task", "");
@@ -39,7 +40,8 @@ class TaskReader {
       }
     }
     const json& tasks = j.at("tasks");
-    for (std::size_t i = 0; i < tasks.size(); ++i) t.tasks.push_back(task(tasks[i], pointer_join("/tasks", i)));
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+      t.tasks.push_back(task(tasks[i], pointer_join("/tasks", i)));
     return t;
   }
 
@@ -92,7 +94,8 @@ class TaskReader {
       throw Fault{Error{source_, p, "an embedded situation names its sub-task (task)"}};
     if (j.contains("arcs")) {
       const json& arcs = j["arcs"];
-      for (std::size_t i = 0; i < arcs.size(); ++i) s.arcs.push_back(arc(arcs[i], pointer_join(pointer_join(p, "arcs"), i)));
+      for (std::size_t i = 0; i < arcs.size(); ++i)
+        s.arcs.push_back(arc(arcs[i], pointer_join(pointer_join(p, "arcs"), i)));
     }
     return s;
   }

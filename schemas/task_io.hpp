@@ -3,9 +3,8 @@
 // parsed, then check_task_structure (inference/task/task.hpp) for what a schema cannot say:
 // unknown situations, arcs to nowhere, unreachable final situations, unbound variables.
 // The first fault comes back with the file name and its JSON pointer.
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "inference/result.hpp"
 #include "inference/task/task.hpp"

@@ -1,5 +1,7 @@
 #include "server/api.hpp"
 
+#include <arpa/inet.h>
+
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -7,8 +9,6 @@
 #include <fstream>
 #include <variant>
 #include <vector>
-
-#include <arpa/inet.h>
 
 #include "schemas/json_io.hpp"
 #include "server/metrics.hpp"
@@ -38,7 +38,9 @@ namespace {
 std::string content_type_for(const std::string& path) {
   const auto slash = path.rfind('/');
   const auto dot = path.rfind('.');
-  std::string ext = dot == std::string::npos || (slash != std::string::npos && dot < slash) ? "" : path.substr(dot + 1);
+  std::string ext = dot == std::string::npos || (slash != std::string::npos && dot < slash)
+                        ? ""
+                        : path.substr(dot + 1);
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext == "html" || ext == "htm") return "text/html; charset=utf-8";
   if (ext == "js" || ext == "mjs") return "text/javascript; charset=utf-8";
@@ -59,7 +61,10 @@ std::string content_type_for(const std::string& path) {
 // control bytes, a malformed escape. Decoding comes first so %2e%2e is caught like "..".
 std::optional<std::vector<std::string>> safe_segments(std::string_view path) {
   const auto hex = [](char c) {
-    return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+    return c >= '0' && c <= '9'   ? c - '0'
+           : c >= 'a' && c <= 'f' ? c - 'a' + 10
+           : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                  : -1;
   };
   std::vector<std::string> out;
   for (const auto raw : split_path(path)) {
@@ -77,7 +82,8 @@ std::optional<std::vector<std::string>> safe_segments(std::string_view path) {
     }
     if (seg.empty() || seg.front() == '.') return std::nullopt;
     for (const char c : seg)
-      if (c == '/' || c == '\\' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return std::nullopt;
+      if (c == '/' || c == '\\' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+        return std::nullopt;
     out.push_back(std::move(seg));
   }
   return out;
@@ -102,11 +108,13 @@ HttpResponse Api::unknown_token(const HttpRequest& req, const std::string& messa
 namespace {
 
 // 429 while `req`'s client address is being slowed down for bad tokens.
-std::optional<HttpResponse> too_many_bad_tokens(const BadTokenLimiter& limiter, const HttpRequest& req) {
+std::optional<HttpResponse> too_many_bad_tokens(const BadTokenLimiter& limiter,
+                                                const HttpRequest& req) {
   const auto wait = limiter.refused(req.remote, std::chrono::steady_clock::now());
   if (!wait) return std::nullopt;
-  auto r = error_response(429, "too_many_requests",
-                          "too many unknown tokens from this address: try again in " + std::to_string(*wait) + " s");
+  auto r = error_response(
+      429, "too_many_requests",
+      "too many unknown tokens from this address: try again in " + std::to_string(*wait) + " s");
   r.headers.emplace_back("Retry-After", std::to_string(*wait));
   return r;
 }
@@ -129,8 +137,8 @@ HttpResponse Api::handle(const HttpRequest& req) const {
     r = error_response(500, "internal", std::string("internal error: ") + e.what());
   }
   // API answers are live data; a static file says how long it may be kept.
-  const bool has_cache_control = std::any_of(r.headers.begin(), r.headers.end(),
-                                             [](const auto& h) { return h.first == "Cache-Control"; });
+  const bool has_cache_control = std::any_of(
+      r.headers.begin(), r.headers.end(), [](const auto& h) { return h.first == "Cache-Control"; });
   if (!has_cache_control) r.headers.emplace_back("Cache-Control", "no-store");
   if (metrics_) {
     const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
@@ -172,8 +180,9 @@ std::optional<HttpResponse> Api::foreign_host(const HttpRequest& req) const {
   for (const auto& h : config_.allowed_hosts)
     if (h == "*" || host_name(h) == name) return std::nullopt;
   return error_response(403, "forbidden_host",
-                        "host '" + name + "' is not one this server answers to: add it to allowed_hosts in the "
-                        "configuration (IP addresses and localhost are always allowed)");
+                        "host '" + name +
+                            "' is not one this server answers to: add it to allowed_hosts in the "
+                            "configuration (IP addresses and localhost are always allowed)");
 }
 
 bool Api::origin_allowed(const HttpRequest& req) const {
@@ -181,7 +190,8 @@ bool Api::origin_allowed(const HttpRequest& req) const {
   if (origin.empty()) return true;  // not a browser, or a same-origin GET
   // The Host was checked (foreign_host), so "the server's own origin" cannot be a rebound name.
   const std::string_view host = req.header("Host");
-  if (!host.empty() && (origin == "http://" + std::string(host) || origin == "https://" + std::string(host)))
+  if (!host.empty() &&
+      (origin == "http://" + std::string(host) || origin == "https://" + std::string(host)))
     return true;
   for (const auto& o : config_.allowed_origins)
     if (o == origin || o == "*") return true;
@@ -193,9 +203,12 @@ HttpResponse Api::static_file(const std::string& path) const {
   if (!segs) return error_response(404, "not_found", "no such file");
   if (config_.web_root.empty()) return error_response(404, "not_found", "no route for " + path);
   // The two pages: / is the operator dashboard, /kiosk the customer kiosk.
-  if (segs->empty()) segs->push_back("index.html");
-  else if (segs->size() == 1 && (*segs)[0] == "kiosk") (*segs)[0] = "kiosk.html";
-  else if (path.back() == '/') segs->push_back("index.html");
+  if (segs->empty())
+    segs->push_back("index.html");
+  else if (segs->size() == 1 && (*segs)[0] == "kiosk")
+    (*segs)[0] = "kiosk.html";
+  else if (path.back() == '/')
+    segs->push_back("index.html");
 
   namespace fs = std::filesystem;
   const fs::path root(config_.web_root);
@@ -206,14 +219,18 @@ HttpResponse Api::static_file(const std::string& path) const {
     file = root / "kiosk" / "index.html";  // a build that puts the kiosk in its own folder
   if (!fs::is_regular_file(file, ec)) {
     if (!fs::is_directory(root, ec))
-      return error_response(404, "not_found", "the web pages are not built (no " + config_.web_root + "): run make web");
+      return error_response(
+          404, "not_found",
+          "the web pages are not built (no " + config_.web_root + "): run make web");
     return error_response(404, "not_found", "no such file: " + path);
   }
   // A symbolic link inside the root must not lead out of it.
   std::error_code ec_root, ec_file;
   const fs::path real_root = fs::canonical(root, ec_root), real_file = fs::canonical(file, ec_file);
-  const auto inside = std::mismatch(real_root.begin(), real_root.end(), real_file.begin(), real_file.end()).first;
-  if (ec_root || ec_file || inside != real_root.end()) return error_response(404, "not_found", "no such file: " + path);
+  const auto inside =
+      std::mismatch(real_root.begin(), real_root.end(), real_file.begin(), real_file.end()).first;
+  if (ec_root || ec_file || inside != real_root.end())
+    return error_response(404, "not_found", "no such file: " + path);
 
   std::ifstream in(file, std::ios::binary);
   const auto size = fs::file_size(file, ec);
@@ -221,25 +238,30 @@ HttpResponse Api::static_file(const std::string& path) const {
   HttpResponse r;
   r.body.resize(size);
   in.read(r.body.data(), static_cast<std::streamsize>(size));
-  if (in.gcount() != static_cast<std::streamsize>(size)) return error_response(404, "not_found", "no such file: " + path);
+  if (in.gcount() != static_cast<std::streamsize>(size))
+    return error_response(404, "not_found", "no such file: " + path);
   r.content_type = content_type_for(file.filename().string());
   // Vite names what it emits under assets/ by content hash: such a file never changes. The
   // pages that name them must be revalidated, so a new build is picked up at once.
   const bool hashed = segs->size() >= 2 && (*segs)[0] == "assets";
-  r.headers.emplace_back("Cache-Control", hashed ? "public, max-age=31536000, immutable" : "no-cache");
+  r.headers.emplace_back("Cache-Control",
+                         hashed ? "public, max-age=31536000, immutable" : "no-cache");
   r.headers.emplace_back("X-Content-Type-Options", "nosniff");
   return r;
 }
 
-std::variant<const TokenEntry*, HttpResponse> Api::authorize(const HttpRequest& req, const Route& route) const {
+std::variant<const TokenEntry*, HttpResponse> Api::authorize(const HttpRequest& req,
+                                                             const Route& route) const {
   if (route.access == Access::kPublic) return static_cast<const TokenEntry*>(nullptr);
   const std::string_view authz = req.header("Authorization");
   std::string token(bearer_token(authz));
   if (token.empty() && route.token_in_query) token = query_param(req.target, "token");
   if (token.empty()) {
-    const std::string how = route.token_in_query ? "Authorization: Bearer <token> or ?token=" : "Authorization: Bearer <token>";
+    const std::string how = route.token_in_query ? "Authorization: Bearer <token> or ?token="
+                                                 : "Authorization: Bearer <token>";
     auto r = error_response(401, "unauthorized",
-                            authz.empty() ? "missing token: send " + how : "malformed Authorization header: expected " + how);
+                            authz.empty() ? "missing token: send " + how
+                                          : "malformed Authorization header: expected " + how);
     r.headers.emplace_back("WWW-Authenticate", "Bearer");
     return r;
   }
@@ -247,9 +269,12 @@ std::variant<const TokenEntry*, HttpResponse> Api::authorize(const HttpRequest& 
   const TokenEntry* caller = auth_.find(token);
   if (!caller) return unknown_token(req, "unknown token");
   if (route.access == Access::kOperator && caller->role != Role::kOperator)
-    return error_response(403, "forbidden", "this needs the operator role; the token is a " + to_string(caller->role) + "'s");
+    return error_response(
+        403, "forbidden",
+        "this needs the operator role; the token is a " + to_string(caller->role) + "'s");
   if (!origin_allowed(req))
-    return error_response(403, "forbidden_origin", "origin '" + std::string(req.header("Origin")) + "' is not allowed");
+    return error_response(403, "forbidden_origin",
+                          "origin '" + std::string(req.header("Origin")) + "' is not allowed");
   return caller;
 }
 
@@ -269,12 +294,14 @@ std::variant<json, HttpResponse> checked_body(const HttpRequest& req, const Rout
   if (spec == nullptr) return json::object();
   if (req.body.empty()) {
     if (!spec->required) return json::object();
-    return error_response(400, "bad_request", "request body: empty; " + std::string(route.method) + " " + std::string(route.path) +
-                                                  " takes a JSON object");
+    return error_response(400, "bad_request",
+                          "request body: empty; " + std::string(route.method) + " " +
+                              std::string(route.path) + " takes a JSON object");
   }
   auto j = parse_json_text(req.body, "request body");
   if (!j) return error_response(400, "invalid_json", j.error().str(), j.error().pointer);
-  if (auto fault = spec->schema.check(*j, "request body")) return error_response(400, "bad_request", fault->str(), fault->pointer);
+  if (auto fault = spec->schema.check(*j, "request body"))
+    return error_response(400, "bad_request", fault->str(), fault->pointer);
   return std::move(j).value();
 }
 
@@ -295,7 +322,8 @@ HttpResponse Api::route(const HttpRequest& req, std::string& route_name) const {
   route_name = std::string(match.path);
   if (match.route == nullptr) {
     auto r = error_response(405, "method_not_allowed",
-                            "method " + req.method + " is not allowed on " + route_name + " (allowed: " + match.allow + ")");
+                            "method " + req.method + " is not allowed on " + route_name +
+                                " (allowed: " + match.allow + ")");
     r.headers.emplace_back("Allow", match.allow);
     return r;
   }
@@ -304,20 +332,26 @@ HttpResponse Api::route(const HttpRequest& req, std::string& route_name) const {
   auto who = authorize(req, route);
   if (auto* denied = std::get_if<HttpResponse>(&who)) return std::move(*denied);
   if (route.access == Access::kPublic && !origin_allowed(req))
-    return error_response(403, "forbidden_origin", "origin '" + std::string(req.header("Origin")) + "' is not allowed");
+    return error_response(403, "forbidden_origin",
+                          "origin '" + std::string(req.header("Origin")) + "' is not allowed");
   if (req.body.size() > config_.limits.body_bytes)
     return error_response(413, "payload_too_large",
-                          "request body of " + std::to_string(req.body.size()) + " bytes exceeds the limit of " +
+                          "request body of " + std::to_string(req.body.size()) +
+                              " bytes exceeds the limit of " +
                               std::to_string(config_.limits.body_bytes));
   std::int64_t id = 0;
   if (!match.param.empty()) {
     const auto parsed = parse_id(match.param);
-    if (!parsed) return error_response(404, "not_found", "no such id '" + std::string(match.param) + "' (ids are positive integers)");
+    if (!parsed)
+      return error_response(
+          404, "not_found",
+          "no such id '" + std::string(match.param) + "' (ids are positive integers)");
     id = *parsed;
   }
   auto body = checked_body(req, route);
   if (auto* fault = std::get_if<HttpResponse>(&body)) return std::move(*fault);
-  return route.handle(Call{req, std::get<const TokenEntry*>(who), id, std::get<json>(body), app_, metrics_});
+  return route.handle(
+      Call{req, std::get<const TokenEntry*>(who), id, std::get<json>(body), app_, metrics_});
 }
 
 }  // namespace situate::server

@@ -6,9 +6,10 @@
 //
 // Roles: kiosk tokens may place orders and read their own orders (by the token's name);
 // operator tokens may do everything. A client address sending too many unknown tokens is
-// refused with 429 for the rest of the minute (Limits::bad_tokens_per_minute). health, openapi.json and /metrics need no token. Missing or unknown token: 401;
-// known token, wrong role: 403. Every error is {"error":{"code":..,"message":..}}, with
-// "pointer" when the fault is at a place in the request body.
+// refused with 429 for the rest of the minute (Limits::bad_tokens_per_minute). health, openapi.json
+// and /metrics need no token. Missing or unknown token: 401; known token, wrong role: 403. Every
+// error is {"error":{"code":..,"message":..}}, with "pointer" when the fault is at a place in the
+// request body.
 #include <optional>
 #include <string>
 #include <variant>
@@ -45,7 +46,8 @@ class Api {
   HttpResponse route(const HttpRequest& req, std::string& route_name) const;
   // The caller of `route` (null when it is public), or the 401, 403 or 429 to answer instead;
   // the Origin is checked here for every operation that needs a token.
-  std::variant<const TokenEntry*, HttpResponse> authorize(const HttpRequest& req, const Route& route) const;
+  std::variant<const TokenEntry*, HttpResponse> authorize(const HttpRequest& req,
+                                                          const Route& route) const;
   bool origin_allowed(const HttpRequest& req) const;
   // A 403 when the Host header names a host this server does not answer to (allowed_hosts).
   std::optional<HttpResponse> foreign_host(const HttpRequest& req) const;
@@ -61,7 +63,9 @@ class Api {
   Metrics* metrics_;
 };
 
-inline HttpResponse handle_request(const HttpRequest& req, const Api& api) { return api.handle(req); }
+inline HttpResponse handle_request(const HttpRequest& req, const Api& api) {
+  return api.handle(req);
+}
 
 // {"error":{"code":..,"message":..[,"pointer":..]}} with `status`.
 HttpResponse error_response(int status, const std::string& code, const std::string& message,

@@ -1,9 +1,9 @@
 #include "server/application.hpp"
 
-#include <map>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <utility>
 
@@ -31,14 +31,21 @@ using nlohmann::json;
 namespace {
 
 std::int64_t now_ms() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
 json where_to_json(const WhereReport& w) {
-  return {{"status", to_string(w.status)}, {"mode", w.mode},     {"task", w.task},
-          {"situation", w.situation},      {"kind", to_string(w.kind)}, {"stack", w.stack},
-          {"reason", w.reason},            {"cycle", w.cycle},   {"plan_step", w.plan_step},
+  return {{"status", to_string(w.status)},
+          {"mode", w.mode},
+          {"task", w.task},
+          {"situation", w.situation},
+          {"kind", to_string(w.kind)},
+          {"stack", w.stack},
+          {"reason", w.reason},
+          {"cycle", w.cycle},
+          {"plan_step", w.plan_step},
           {"plan", w.plan}};
 }
 
@@ -76,10 +83,10 @@ struct Application::Worker final : EventSink {
   std::unique_ptr<ListeningRobot> robot;  // the world, plus what came in through the API
   std::unique_ptr<DialogueManager> dm;
   std::string world_name;
-  std::string link;     // the outside robot's link as last seen: alive, lost, never_seen
-  std::string reactive; // its reactive systems as last seen: "", emergency_stop, obstacle
-  bool poke = false;    // something changed: step once even though the dialogue manager waits
-  bool broken = false;  // the dialogue manager threw; no further steps until a reset
+  std::string link;      // the outside robot's link as last seen: alive, lost, never_seen
+  std::string reactive;  // its reactive systems as last seen: "", emergency_stop, obstacle
+  bool poke = false;     // something changed: step once even though the dialogue manager waits
+  bool broken = false;   // the dialogue manager threw; no further steps until a reset
   // The help request waiting for an answer (DialogueManager::pending_help): since when, and its
   // id in the store.
   std::optional<std::chrono::steady_clock::time_point> help_since;
@@ -104,8 +111,10 @@ struct Application::Worker final : EventSink {
     help_since.reset();
     DialogueOptions options;
     options.cycle.stop.cancel = &app.cancel_cycle_;
-    if (app.settings_.cycle_deadline_ms > 0) options.cycle_budget = std::chrono::milliseconds(app.settings_.cycle_deadline_ms);
-    dm = std::make_unique<DialogueManager>(app.domain_, app.task_, *robot, *this, std::move(initial), options);
+    if (app.settings_.cycle_deadline_ms > 0)
+      options.cycle_budget = std::chrono::milliseconds(app.settings_.cycle_deadline_ms);
+    dm = std::make_unique<DialogueManager>(app.domain_, app.task_, *robot, *this,
+                                           std::move(initial), options);
   }
 
   void publish(const char* type, json payload) {
@@ -114,7 +123,8 @@ struct Application::Worker final : EventSink {
       std::lock_guard lk(app.snap_mutex_);
       run = app.run_id_;
     }
-    json e = {{"type", type}, {"time_ms", now_ms()}, {"run_id", run}, {"payload", std::move(payload)}};
+    json e = {
+        {"type", type}, {"time_ms", now_ms()}, {"run_id", run}, {"payload", std::move(payload)}};
     app.hub_.publish(dump_text(e));  // what the robot heard may not be UTF-8
     if (app.metrics_) app.metrics_->on_event(type);
   }
@@ -139,8 +149,10 @@ struct Application::Worker final : EventSink {
   void on_help(const HelpEvent& e) override {
     json payload = event_payload(e);
     std::optional<std::int64_t> stored;
-    if (auto id = app.store_.record_help(e)) stored = *id;
-    else store_failure(id.error());  // logged; the stream still tells the operator, without an id
+    if (auto id = app.store_.record_help(e))
+      stored = *id;
+    else
+      store_failure(id.error());  // logged; the stream still tells the operator, without an id
     if (stored) payload["help_id"] = *stored;
     if (!e.answered) {
       help_since = std::chrono::steady_clock::now();
@@ -180,12 +192,15 @@ struct Application::Worker final : EventSink {
     const std::string was = std::exchange(link, now);
     if (was.empty() && now == "alive") return true;  // as it should be from the start
     // A lost link says how long ago the last heartbeat came: the event log then tells how soon
-    // after it the robot was seen lost, afraid and asking for help (tests/api/frozen_robot_test.py).
+    // after it the robot was seen lost, afraid and asking for help
+    // (tests/api/frozen_robot_test.py).
     std::string since;
     if (now != "alive")
-      if (const auto ms = o->silence_ms()) since = " (the last heartbeat " + std::to_string(*ms) + " ms before)";
-    on_robot(RobotEvent{"link", now == "alive" ? FailureKind::kNone : FailureKind::kRobotLost,
-                        "robot link: " + (was.empty() ? std::string("unknown") : was) + " -> " + now + since});
+      if (const auto ms = o->silence_ms())
+        since = " (the last heartbeat " + std::to_string(*ms) + " ms before)";
+    on_robot(RobotEvent{
+        "link", now == "alive" ? FailureKind::kNone : FailureKind::kRobotLost,
+        "robot link: " + (was.empty() ? std::string("unknown") : was) + " -> " + now + since});
     return true;
   }
 
@@ -208,11 +223,13 @@ struct Application::Worker final : EventSink {
         return;  // answered just now: the answer's command is on its way
       }
     }
-    const std::string reason = "help request " + std::to_string(help_store_id) + " was not answered within " +
+    const std::string reason = "help request " + std::to_string(help_store_id) +
+                               " was not answered within " +
                                std::to_string(app.settings_.help_timeout_s) + " s";
     if (const auto pending = dm->pending_help())
       if (auto r = dm->expire_help(pending->id, reason); !r)
-        std::cerr << "situate-server: the help request could not expire: " << r.error().str() << "\n";
+        std::cerr << "situate-server: the help request could not expire: " << r.error().str()
+                  << "\n";
     poke = true;
   }
 
@@ -241,8 +258,11 @@ struct Application::Worker final : EventSink {
       s["situation"] = where;
       s["emotion"] = {{"emotion", to_string(wr.emotion)}, {"intensity", wr.intensity}};
       if (const auto h = dm->pending_help())
-        s["help"] = {{"request_id", h->id}, {"task", h->task}, {"situation", h->situation},
-                     {"question", h->question.str()}, {"reason", h->reason}};
+        s["help"] = {{"request_id", h->id},
+                     {"task", h->task},
+                     {"situation", h->situation},
+                     {"question", h->question.str()},
+                     {"reason", h->reason}};
       else
         s["help"] = nullptr;
       s["steps"] = dm->steps();
@@ -267,10 +287,13 @@ struct Application::Worker final : EventSink {
         w["handed_over"] = world->handed_over();
         w["robot_at"] = world->robot_at();
         w["holding"] = holding;
-      } else if (auto truth = app.settings_.outside_control ? app.settings_.outside_control->truth() : std::nullopt) {
+      } else if (auto truth = app.settings_.outside_control ? app.settings_.outside_control->truth()
+                                                            : std::nullopt) {
         w["true"] = std::move(*truth);  // a simulator over DDS tells its truth
-        if (auto facts = app.settings_.outside_control->truth_facts()) w["true_facts"] = true_facts(*facts);
-        if (auto handed = app.settings_.outside_control->truth_handed_over()) w["handed_over"] = std::move(*handed);
+        if (auto facts = app.settings_.outside_control->truth_facts())
+          w["true_facts"] = true_facts(*facts);
+        if (auto handed = app.settings_.outside_control->truth_handed_over())
+          w["handed_over"] = std::move(*handed);
         w["robot_at"] = st.robot_at;
         w["holding"] = s["robot"]["holding"];
       } else {
@@ -287,7 +310,8 @@ struct Application::Worker final : EventSink {
       units = units_in_stock(app.domain_, st);
       for (const auto& p : st.beliefs.empty() ? st.report : st.beliefs)
         if (!app.domain_.is_handover(p.location)) places.emplace(product_of(p.item), p.location);
-      for (const auto& [arm, item] : st.holding) places.emplace(product_of(item), app.domain_.robot.home);
+      for (const auto& [arm, item] : st.holding)
+        places.emplace(product_of(item), app.domain_.robot.home);
       const InputEvent& o = dm->current_order();
       if (const auto id = parse_id(o.order_id); id && !o.content.args.empty())
         serving = OrderQueue::Order{*id, o.content.args[0].str()};
@@ -310,12 +334,13 @@ struct Application::Worker final : EventSink {
 Application::Application(AppSettings settings, Store& store, StreamHub& hub, Metrics* metrics)
     : settings_(std::move(settings)), store_(store), hub_(hub), metrics_(metrics) {}
 
-Result<std::unique_ptr<Application>> Application::create(AppSettings settings, Store& store, StreamHub& hub,
-                                                         Metrics* metrics) {
+Result<std::unique_ptr<Application>> Application::create(AppSettings settings, Store& store,
+                                                         StreamHub& hub, Metrics* metrics) {
   std::unique_ptr<Application> app(new Application(std::move(settings), store, hub, metrics));
   Result<Setup> setup = app->settings_.setup
                             ? Result<Setup>(std::move(*app->settings_.setup))
-                            : load_setup(app->settings_.domain_path, app->settings_.task_path, app->settings_.world_path);
+                            : load_setup(app->settings_.domain_path, app->settings_.task_path,
+                                         app->settings_.world_path);
   app->settings_.setup.reset();
   if (!setup) return setup.error();
   app->domain_ = std::move(setup->domain);
@@ -325,16 +350,20 @@ Result<std::unique_ptr<Application>> Application::create(AppSettings settings, S
   app->task_json_ = std::move(setup->task_json);
   auto world = std::move(setup->world);
 
-  auto run = store.start_run(app->settings_.domain_path, app->settings_.world_path, app->settings_.run_config);
+  auto run = store.start_run(app->settings_.domain_path, app->settings_.world_path,
+                             app->settings_.run_config);
   if (!run) return run.error();
   app->run_id_ = run->id;
   app->worker_ = std::make_unique<Worker>(*app);
-  app->worker_->rebuild(std::move(world), std::filesystem::path(app->settings_.world_path).stem().string());
+  app->worker_->rebuild(std::move(world),
+                        std::filesystem::path(app->settings_.world_path).stem().string());
   app->worker_->snapshot();
   return app;
 }
 
-Application::~Application() { stop(); }
+Application::~Application() {
+  stop();
+}
 
 void Application::start() {
   if (thread_.joinable()) return;
@@ -342,7 +371,9 @@ void Application::start() {
   if (auto pending = store_.pending_orders()) {
     for (const auto& o : *pending) {
       orders_.push({o.id, o.item});
-      post([item = o.item, id = o.id](Worker& w) { w.robot->hear({Term("request", {Term(item)}), std::to_string(id)}); });
+      post([item = o.item, id = o.id](Worker& w) {
+        w.robot->hear({Term("request", {Term(item)}), std::to_string(id)});
+      });
     }
   } else {
     std::cerr << "situate-server: cannot read pending orders: " << pending.error().str() << "\n";
@@ -404,7 +435,8 @@ void Application::run_worker() {
     bool stepped = false;
     if (!estop_ && w.dm && !w.broken) {
       const DmStatus before = w.dm->status();
-      const bool waiting = before == DmStatus::kWaitingForInput || before == DmStatus::kWaitingForHelp;
+      const bool waiting =
+          before == DmStatus::kWaitingForInput || before == DmStatus::kWaitingForHelp;
       if (before == DmStatus::kRunning || (waiting && w.poke)) {
         busy_ = true;
         lk.unlock();
@@ -421,12 +453,13 @@ void Application::run_worker() {
         }
         stepping_ = false;
         cancel_cycle_ = false;  // a cancel is for the step that was running
-        w.check_robot();         // a step that found the robot lost shows it in the same snapshot
+        w.check_robot();        // a step that found the robot lost shows it in the same snapshot
         w.snapshot();
         lk.lock();
         stepped = true;
         if (settings_.step_delay_ms > 0)
-          cv_.wait_for(lk, std::chrono::milliseconds(settings_.step_delay_ms), [&] { return stopping_; });
+          cv_.wait_for(lk, std::chrono::milliseconds(settings_.step_delay_ms),
+                       [&] { return stopping_; });
       }
     }
     if (!stepped && commands_.empty()) {
@@ -453,7 +486,9 @@ void Application::run_worker() {
 json Application::health() const {
   const std::chrono::duration<double> up = std::chrono::steady_clock::now() - started_;
   std::lock_guard lk(snap_mutex_);
-  json robot = settings_.outside_control ? settings_.outside_control->info() : json{{"kind", settings_.robot_kind}, {"link", "in_process"}};
+  json robot = settings_.outside_control
+                   ? settings_.outside_control->info()
+                   : json{{"kind", settings_.robot_kind}, {"link", "in_process"}};
   return {{"status", "ok"},
           {"version", std::string(kVersion)},
           {"robot", settings_.robot_kind},
@@ -479,14 +514,20 @@ json Application::world() const {
   return world_;
 }
 
-json Application::domain() const { return domain_json_; }  // immutable: no lock
+json Application::domain() const {
+  return domain_json_;
+}  // immutable: no lock
 
 // ---- Orders and reports ---------------------------------------------------------------------
 
-Outcome Application::place_order(const std::string& item, const std::string& role, const std::string& client) {
-  if (!domain_.item(item)) return Outcome::fail(400, "unknown_item", "the domain has no item '" + item + "'", "/item");
+Outcome Application::place_order(const std::string& item, const std::string& role,
+                                 const std::string& client) {
+  if (!domain_.item(item))
+    return Outcome::fail(400, "unknown_item", "the domain has no item '" + item + "'", "/item");
   if (!domain_.in_catalogue(item))
-    return Outcome::fail(400, "unknown_item", "'" + item + "' is not in the domain's catalogue: customers cannot ask for it", "/item");
+    return Outcome::fail(
+        400, "unknown_item",
+        "'" + item + "' is not in the domain's catalogue: customers cannot ask for it", "/item");
   std::lock_guard placing(order_mutex_);
   if (auto refused = out_of_stock(item, 1)) return std::move(*refused);
   return accept_order(item, role, client);
@@ -499,7 +540,8 @@ std::optional<Outcome> Application::out_of_stock(const std::string& item, int wa
   return Outcome::fail(409, "out_of_stock", "sorry, " + item + " is out of stock: " + why, "/item");
 }
 
-Outcome Application::accept_order(const std::string& item, const std::string& role, const std::string& client) {
+Outcome Application::accept_order(const std::string& item, const std::string& role,
+                                  const std::string& client) {
   auto o = store_.create_order(item, role, client);
   if (!o) return store_failure(o.error());
   const OrderRecord rec = *o;  // committed: only now may we acknowledge it
@@ -507,7 +549,9 @@ Outcome Application::accept_order(const std::string& item, const std::string& ro
   orders_.push({rec.id, rec.item});
   out["queue"] = orders_.place(rec.id);
   post([rec](Worker& w) {
-    w.publish("order", {{"order_id", std::to_string(rec.id)}, {"content", "request(" + rec.item + ")"}, {"status", rec.status}});
+    w.publish("order", {{"order_id", std::to_string(rec.id)},
+                        {"content", "request(" + rec.item + ")"},
+                        {"status", rec.status}});
     w.robot->hear({Term("request", {Term(rec.item)}), std::to_string(rec.id)});
   });
   if (metrics_) metrics_->on_order(rec.status);
@@ -534,16 +578,20 @@ Outcome Application::cancel_order(std::int64_t id) {
   switch (orders_.cancel(id, item)) {
     case OrderQueue::Cancel::kServed:
       return Outcome::fail(409, "conflict",
-                           "order " + std::to_string(id) + " is being served: the robot has started it; if it is stuck, "
-                           "answer its help request with give_up");
+                           "order " + std::to_string(id) +
+                               " is being served: the robot has started it; if it is stuck, "
+                               "answer its help request with give_up");
     case OrderQueue::Cancel::kNotWaiting: {
       auto o = store_.get_order(id);
       if (!o) return store_failure(o.error());
       if (!*o) return Outcome::fail(404, "not_found", "no order " + std::to_string(id));
-      return Outcome::fail(409, "conflict", "order " + std::to_string(id) + " is " + (*o)->status + ": only an order "
-                                            "waiting in the queue can be cancelled");
+      return Outcome::fail(409, "conflict",
+                           "order " + std::to_string(id) + " is " + (*o)->status +
+                               ": only an order "
+                               "waiting in the queue can be cancelled");
     }
-    case OrderQueue::Cancel::kCancelled: break;
+    case OrderQueue::Cancel::kCancelled:
+      break;
   }
   const std::string reason = "cancelled by the operator while it waited";
   auto done = store_.update_order(id, "failed", reason);
@@ -569,13 +617,16 @@ Outcome Application::report(const std::vector<Placement>& placed) {
   for (std::size_t i = 0; i < placed.size(); ++i) {
     const std::string p = placed.size() == 1 ? "" : "/placed/" + std::to_string(i);
     if (!domain_.item(placed[i].item))
-      return Outcome::fail(400, "unknown_item", "the domain has no item '" + placed[i].item + "'", p + "/item");
+      return Outcome::fail(400, "unknown_item", "the domain has no item '" + placed[i].item + "'",
+                           p + "/item");
     if (!domain_.location(placed[i].location))
-      return Outcome::fail(400, "unknown_location", "the domain has no location '" + placed[i].location + "'",
+      return Outcome::fail(400, "unknown_location",
+                           "the domain has no location '" + placed[i].location + "'",
                            p + "/location");
   }
   post([placed](Worker& w) {
-    for (const auto& pl : placed) w.robot->hear({Term("report", {Term(pl.item), Term(pl.location)}), ""});
+    for (const auto& pl : placed)
+      w.robot->hear({Term("report", {Term(pl.item), Term(pl.location)}), ""});
   });
   return Outcome::ok({{"accepted", true}, {"count", placed.size()}}, 202);
 }
@@ -589,16 +640,20 @@ struct Believed {
   std::vector<Placement> where;
   std::map<std::string, std::string> holding;
 };
-Believed believed(const std::shared_ptr<const std::string>& state, const Domain& domain, bool everything) {
+Believed believed(const std::shared_ptr<const std::string>& state, const Domain& domain,
+                  bool everything) {
   Believed out;
   if (!state) return out;
   const json s = json::parse(*state, nullptr, false);
   if (!s.is_object()) return out;
   // In products: the beliefs name units (soda.2), people ask about sodas.
   const auto may = [&](const json& item) {
-    return item.is_string() && (everything || domain.in_catalogue(product_of(item.get<std::string>())));
+    return item.is_string() &&
+           (everything || domain.in_catalogue(product_of(item.get<std::string>())));
   };
-  const auto product = [](const json& item) { return std::string(product_of(item.get<std::string>())); };
+  const auto product = [](const json& item) {
+    return std::string(product_of(item.get<std::string>()));
+  };
   if (const auto b = s.find("beliefs"); b != s.end() && b->is_array())
     for (const auto& p : *b)
       if (p.is_object() && may(p.value("item", json())) && p.value("at", json()).is_string())
@@ -612,7 +667,8 @@ Believed believed(const std::shared_ptr<const std::string>& state, const Domain&
 
 }  // namespace
 
-Outcome Application::speech(const std::string& text, const std::string& role, const std::string& client) {
+Outcome Application::speech(const std::string& text, const std::string& role,
+                            const std::string& client) {
   const Interpretation in = interpret(domain_, text);
   if (!in.understood()) return Outcome::fail(422, "not_understood", in.clarification, "/text");
   json meaning = json::array();
@@ -622,23 +678,31 @@ Outcome Application::speech(const std::string& text, const std::string& role, co
   // A question is answered from what the robot believes now; nothing is ordered or reported.
   if (in.kind == Utterance::kQuestion) {
     const Believed b = believed(state_json(), domain_, role == "operator");
-    return Outcome::ok({{"kind", kind}, {"meaning", meaning}, {"answer", answer(in, b.where, b.holding)},
-                        {"orders", json::array()}, {"reported", 0}});
+    return Outcome::ok({{"kind", kind},
+                        {"meaning", meaning},
+                        {"answer", answer(in, b.where, b.holding)},
+                        {"orders", json::array()},
+                        {"reported", 0}});
   }
   // A report, of what was put where or of where something is: an operator's, never an order.
   if (in.kind == Utterance::kReport) {
-    if (role != "operator") return Outcome::fail(403, "forbidden", "only an operator may report where things are");
+    if (role != "operator")
+      return Outcome::fail(403, "forbidden", "only an operator may report where things are");
     std::vector<Placement> placed;
     for (const Term& t : in.meaning) placed.push_back({t.args[0].str(), t.args[1].str()});
     if (Outcome o = report(placed); o.failure) return o;
-    return Outcome::ok(
-        {{"kind", kind}, {"meaning", meaning}, {"orders", json::array()}, {"reported", placed.size()}}, 202);
+    return Outcome::ok({{"kind", kind},
+                        {"meaning", meaning},
+                        {"orders", json::array()},
+                        {"reported", placed.size()}},
+                       202);
   }
   // A request: one order per unit asked for. Every item is checked before any is ordered.
   for (const Term& t : in.meaning)
     if (const std::string item = t.args[0].str(); !domain_.in_catalogue(item))
-      return Outcome::fail(400, "unknown_item",
-                           "'" + item + "' is not in the domain's catalogue: customers cannot ask for it", "/text");
+      return Outcome::fail(
+          400, "unknown_item",
+          "'" + item + "' is not in the domain's catalogue: customers cannot ask for it", "/text");
   // Every unit must be in stock before any is ordered: all of them, or none and the reason.
   std::lock_guard placing(order_mutex_);
   std::map<std::string, int> wanted;
@@ -654,7 +718,8 @@ Outcome Application::speech(const std::string& text, const std::string& role, co
     if (o.failure) return o;
     orders.push_back(o.value);
   }
-  return Outcome::ok({{"kind", kind}, {"meaning", meaning}, {"orders", orders}, {"reported", 0}}, 202);
+  return Outcome::ok({{"kind", kind}, {"meaning", meaning}, {"orders", orders}, {"reported", 0}},
+                     202);
 }
 
 // ---- Cycles and help ------------------------------------------------------------------------
@@ -700,20 +765,26 @@ Outcome Application::answer_help(std::int64_t id, const Term& answer) {
   if (!*h) return Outcome::fail(404, "not_found", "no help request " + std::to_string(id));
   const HelpRecord rec = **h;
   if (rec.status == "expired")
-    return Outcome::fail(409, "expired", "help request " + std::to_string(id) + " expired: nobody answered it within " +
-                                             std::to_string(settings_.help_timeout_s) +
-                                             " s, so the robot gave up on it and went on with its task");
-  if (rec.status != "pending") return Outcome::fail(409, "conflict", "help request " + std::to_string(id) + " is " + rec.status);
+    return Outcome::fail(409, "expired",
+                         "help request " + std::to_string(id) +
+                             " expired: nobody answered it within " +
+                             std::to_string(settings_.help_timeout_s) +
+                             " s, so the robot gave up on it and went on with its task");
+  if (rec.status != "pending")
+    return Outcome::fail(409, "conflict",
+                         "help request " + std::to_string(id) + " is " + rec.status);
   {
     std::lock_guard lk(snap_mutex_);
     if (rec.run_id != run_id_)
-      return Outcome::fail(409, "conflict", "help request " + std::to_string(id) + " belongs to an earlier run");
+      return Outcome::fail(409, "conflict",
+                           "help request " + std::to_string(id) + " belongs to an earlier run");
   }
   auto done = store_.answer_help(id, answer.str());
   if (!done) return Outcome::fail(409, "conflict", done.error().str());
   post([request = static_cast<std::uint64_t>(rec.request_id), answer](Worker& w) {
     if (auto r = w.dm->answer_help(request, answer); !r)
-      std::cerr << "situate-server: the dialogue manager refused the answer: " << r.error().str() << "\n";
+      std::cerr << "situate-server: the dialogue manager refused the answer: " << r.error().str()
+                << "\n";
   });
   return Outcome::ok(to_json(*done));
 }
@@ -721,15 +792,19 @@ Outcome Application::answer_help(std::int64_t id, const Term& answer) {
 // ---- Operator controls -----------------------------------------------------------------------
 
 Outcome Application::reset(const std::string& world) {
-  const std::string path = (std::filesystem::path(settings_.worlds_dir) / (world + ".json")).string();
-  if (!std::filesystem::exists(path)) return Outcome::fail(404, "not_found", "no world '" + world + "' in " + settings_.worlds_dir);
+  const std::string path =
+      (std::filesystem::path(settings_.worlds_dir) / (world + ".json")).string();
+  if (!std::filesystem::exists(path))
+    return Outcome::fail(404, "not_found", "no world '" + world + "' in " + settings_.worlds_dir);
   auto spec = sim::load_world_file(path, domain_);
   if (!spec) return Outcome::fail(400, "bad_world", spec.error().str());
   post([this, spec = std::move(spec).value(), world, path](Worker& w) mutable {
     if (auto failed = store_.fail_pending_orders("the operator reset the world to " + world)) {
       for (const auto& o : *failed)
-        w.publish("order", {{"order_id", std::to_string(o.id)}, {"content", "request(" + o.item + ")"},
-                            {"status", o.status}, {"reason", o.reason}});
+        w.publish("order", {{"order_id", std::to_string(o.id)},
+                            {"content", "request(" + o.item + ")"},
+                            {"status", o.status},
+                            {"reason", o.reason}});
     }
     orders_.clear();  // failed above; a new robot hears nothing of them
     auto run = store_.start_run(settings_.domain_path, path, settings_.run_config);
@@ -741,7 +816,8 @@ Outcome Application::reset(const std::string& world) {
     }
     if (settings_.outside_control) settings_.outside_control->reset_world(path);
     w.rebuild(std::move(spec), world);
-    w.on_robot(RobotEvent{"reset(" + world + ")", FailureKind::kNone, "the world was reset to " + world});
+    w.on_robot(
+        RobotEvent{"reset(" + world + ")", FailureKind::kNone, "the world was reset to " + world});
   });
   return Outcome::ok({{"accepted", true}, {"world", world}}, 202);
 }
@@ -774,8 +850,9 @@ Outcome Application::emergency_stop(bool engage) {
     }
   }
   post([engage](Worker& w) {
-    w.on_robot(RobotEvent{engage ? "emergency_stop" : "emergency_release", FailureKind::kNone,
-                          engage ? "the operator stopped the robot" : "the operator released the emergency stop"});
+    w.on_robot(RobotEvent{
+        engage ? "emergency_stop" : "emergency_release", FailureKind::kNone,
+        engage ? "the operator stopped the robot" : "the operator released the emergency stop"});
   });
   return Outcome::ok({{"emergency_stop", engage}});
 }

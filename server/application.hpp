@@ -11,16 +11,15 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
-#include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "inference/domain.hpp"
 #include "inference/result.hpp"
@@ -77,7 +76,7 @@ struct AppSettings {
   std::string domain_path;  // resolved paths
   std::string task_path;
   std::string world_path;
-  std::string worlds_dir;   // where reset finds <name>.json
+  std::string worlds_dir;  // where reset finds <name>.json
   int step_delay_ms = 0;
   int cycle_deadline_ms = 10000;  // each inference cycle's budget (0: none)
   int help_timeout_s = 300;       // a help request's wait for an answer (0: for ever)
@@ -94,8 +93,8 @@ class Application final : public AppFacade {
  public:
   // Loads the domain, task and world (errors name the file and the JSON pointer) and starts a
   // run in `store`. `store`, `hub` and `metrics` (may be null) must outlive the application.
-  static Result<std::unique_ptr<Application>> create(AppSettings settings, Store& store, StreamHub& hub,
-                                                     Metrics* metrics);
+  static Result<std::unique_ptr<Application>> create(AppSettings settings, Store& store,
+                                                     StreamHub& hub, Metrics* metrics);
   ~Application() override;  // stop()
   Application(const Application&) = delete;
   Application& operator=(const Application&) = delete;
@@ -113,12 +112,14 @@ class Application final : public AppFacade {
   nlohmann::json task_structure() const override;
   nlohmann::json world() const override;
   nlohmann::json domain() const override;
-  Outcome place_order(const std::string& item, const std::string& role, const std::string& client) override;
+  Outcome place_order(const std::string& item, const std::string& role,
+                      const std::string& client) override;
   Outcome get_order(std::int64_t id) override;
   Outcome cancel_order(std::int64_t id) override;
   Outcome list_orders(const std::string& status, int limit) override;
   Outcome report(const std::vector<Placement>& placed) override;
-  Outcome speech(const std::string& text, const std::string& role, const std::string& client) override;
+  Outcome speech(const std::string& text, const std::string& role,
+                 const std::string& client) override;
   Outcome list_cycles(const CycleListQuery& q) override;
   Outcome get_cycle(std::int64_t id) override;
   Outcome list_help(const std::string& status) override;
@@ -151,10 +152,10 @@ class Application final : public AppFacade {
   Store& store_;
   StreamHub& hub_;
   Metrics* metrics_;
-  Domain domain_;        // immutable after create(): read by any thread
+  Domain domain_;          // immutable after create(): read by any thread
   FactBase static_facts_;  // the domain's, built once (the world view filters the truth by them)
   nlohmann::json domain_json_;  // domain_ for the pages, built once in create()
-  TaskStructure task_;   // immutable after create()
+  TaskStructure task_;          // immutable after create()
   nlohmann::json task_json_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 

@@ -37,11 +37,13 @@ std::string_view bearer_token(std::string_view authorization) {
   return t;
 }
 
-std::optional<int> BadTokenLimiter::refused(const std::string& client, Clock::time_point now) const {
+std::optional<int> BadTokenLimiter::refused(const std::string& client,
+                                            Clock::time_point now) const {
   if (limit_ <= 0) return std::nullopt;
   std::lock_guard lk(mu_);
   const auto it = clients_.find(client);
-  if (it == clients_.end() || it->second.bad < limit_ || now - it->second.start >= window_) return std::nullopt;
+  if (it == clients_.end() || it->second.bad < limit_ || now - it->second.start >= window_)
+    return std::nullopt;
   const auto left = std::chrono::ceil<std::chrono::seconds>(it->second.start + window_ - now);
   return static_cast<int>(std::max<std::int64_t>(1, left.count()));
 }

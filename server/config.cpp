@@ -11,7 +11,9 @@ namespace situate::server {
 
 using nlohmann::json;
 
-std::string to_string(Role r) { return r == Role::kOperator ? "operator" : "kiosk"; }
+std::string to_string(Role r) {
+  return r == Role::kOperator ? "operator" : "kiosk";
+}
 
 std::optional<Role> parse_role(std::string_view s) {
   if (s == "operator") return Role::kOperator;
@@ -44,14 +46,16 @@ struct Reader {
   }
   // An integer within `range` (schemas/limits.hpp).
   template <class N>
-  void num(const json& j, const char* key, const std::string& pointer, N& out, limits::Range range) {
+  void num(const json& j, const char* key, const std::string& pointer, N& out,
+           limits::Range range) {
     const long long lo = range.min, hi = range.max;
     if (!j.contains(key)) return;
     const json& v = j[key];
     if (!v.is_number_integer()) return fail(pointer_join(pointer, key), "must be an integer");
     const auto n = v.get<long long>();
     if (n < lo || n > hi)
-      return fail(pointer_join(pointer, key), "must be in " + std::to_string(lo) + ".." + std::to_string(hi));
+      return fail(pointer_join(pointer, key),
+                  "must be in " + std::to_string(lo) + ".." + std::to_string(hi));
     out = static_cast<N>(n);
   }
   // An array of strings at the top level, appended to `out`.
@@ -71,13 +75,14 @@ struct Reader {
 const std::map<std::string, std::set<std::string>>& config_keys() {
   static const std::map<std::string, std::set<std::string>> keys = {
       {"",
-       {"$comment", "listen", "io_threads", "tokens", "allowed_origins", "allowed_hosts", "limits", "db", "robot", "world",
-        "domain", "task", "web_root", "step_delay_ms", "cycle_deadline_ms", "help_timeout_s", "retention"}},
+       {"$comment", "listen", "io_threads", "tokens", "allowed_origins", "allowed_hosts", "limits",
+        "db", "robot", "world", "domain", "task", "web_root", "step_delay_ms", "cycle_deadline_ms",
+        "help_timeout_s", "retention"}},
       {"/listen", {"address", "port"}},
       {"/tokens/-", {"token", "role", "name"}},
       {"/limits",
-       {"body_bytes", "header_bytes", "request_timeout_ms", "ws_queue", "ws_send_buffer_bytes", "bad_tokens_per_minute",
-        "connections"}},
+       {"body_bytes", "header_bytes", "request_timeout_ms", "ws_queue", "ws_send_buffer_bytes",
+        "bad_tokens_per_minute", "connections"}},
       {"/retention", {"max_runs", "max_cycles", "max_events"}},
   };
   return keys;
@@ -97,7 +102,8 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   }
   r.num(j, "io_threads", "", c.io_threads, limits::kIoThreads);
   if (j.contains("tokens")) {
-    if (!j["tokens"].is_array()) r.fail("/tokens", "must be an array");
+    if (!j["tokens"].is_array())
+      r.fail("/tokens", "must be an array");
     else
       for (std::size_t i = 0; i < j["tokens"].size(); ++i) {
         const auto p = pointer_join("/tokens", i);
@@ -108,25 +114,30 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
         r.str(t, "token", p, e.token);
         r.str(t, "role", p, role);
         r.str(t, "name", p, e.name);
-        if (e.token.size() < 8) r.fail(pointer_join(p, "token"), "a token must have at least 8 characters");
+        if (e.token.size() < 8)
+          r.fail(pointer_join(p, "token"), "a token must have at least 8 characters");
         const auto parsed = parse_role(role);
-        if (!parsed) r.fail(pointer_join(p, "role"), "must be 'kiosk' or 'operator'");
-        else e.role = *parsed;
+        if (!parsed)
+          r.fail(pointer_join(p, "role"), "must be 'kiosk' or 'operator'");
+        else
+          e.role = *parsed;
         if (e.name.empty()) e.name = role;
         c.tokens.push_back(std::move(e));
       }
   }
   r.strings(j, "allowed_origins", c.allowed_origins);
   r.strings(j, "allowed_hosts", c.allowed_hosts);
-  if (j.contains("limits") &&
-      r.object(j["limits"], "/limits", keys.at("/limits"))) {
+  if (j.contains("limits") && r.object(j["limits"], "/limits", keys.at("/limits"))) {
     const json& l = j["limits"];
     r.num(l, "body_bytes", "/limits", c.limits.body_bytes, limits::kBodyBytes);
     r.num(l, "header_bytes", "/limits", c.limits.header_bytes, limits::kHeaderBytes);
-    r.num(l, "request_timeout_ms", "/limits", c.limits.request_timeout_ms, limits::kRequestTimeoutMs);
+    r.num(l, "request_timeout_ms", "/limits", c.limits.request_timeout_ms,
+          limits::kRequestTimeoutMs);
     r.num(l, "ws_queue", "/limits", c.limits.ws_queue, limits::kWsQueue);
-    r.num(l, "ws_send_buffer_bytes", "/limits", c.limits.ws_send_buffer_bytes, limits::kWsSendBufferBytes);
-    r.num(l, "bad_tokens_per_minute", "/limits", c.limits.bad_tokens_per_minute, limits::kBadTokensPerMinute);
+    r.num(l, "ws_send_buffer_bytes", "/limits", c.limits.ws_send_buffer_bytes,
+          limits::kWsSendBufferBytes);
+    r.num(l, "bad_tokens_per_minute", "/limits", c.limits.bad_tokens_per_minute,
+          limits::kBadTokensPerMinute);
     r.num(l, "connections", "/limits", c.limits.connections, limits::kConnections);
   }
   r.str(j, "db", "", c.db);

@@ -5,13 +5,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "inference/result.hpp"
 
@@ -34,8 +33,9 @@ struct Limits {
   // A request must arrive whole, and a response be taken whole, within this; a keep-alive
   // connection idle this long is closed.
   int request_timeout_ms = 30000;
-  std::size_t ws_queue = 256;           // messages queued per WebSocket session; past it: dropped
-  std::size_t ws_send_buffer_bytes = 262144;  // the kernel's send buffer per WebSocket (0: the kernel's own)
+  std::size_t ws_queue = 256;  // messages queued per WebSocket session; past it: dropped
+  std::size_t ws_send_buffer_bytes =
+      262144;  // the kernel's send buffer per WebSocket (0: the kernel's own)
   // A client address that sends this many unknown tokens within a minute gets 429 until the
   // minute is over (0: no limit).
   int bad_tokens_per_minute = 10;
@@ -63,8 +63,9 @@ struct ServerConfig {
   std::string domain = "inference/domains/supermarket/domain.json";
   std::string task = "inference/domains/supermarket/task.json";
   std::string web_root = "web/dist";  // the built pages (make web), served at / and /kiosk
-  int step_delay_ms = 0;         // pause between dialogue-manager steps (to watch a run live)
-  int cycle_deadline_ms = 10000; // an inference cycle's time budget; past it the robot asks for help (0: none)
+  int step_delay_ms = 0;              // pause between dialogue-manager steps (to watch a run live)
+  int cycle_deadline_ms =
+      10000;  // an inference cycle's time budget; past it the robot asks for help (0: none)
   // How long a help request waits for an answer; past it the order that needed it fails and
   // the robot serves the next one (0: for ever).
   int help_timeout_s = 300;

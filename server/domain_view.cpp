@@ -37,11 +37,15 @@ json domain_view(const Domain& domain) {
     // The domain file's reader checks every catalogue entry is an item.
     if (const Item* it = domain.item(id)) catalogue.push_back(item_json(*it));
   }
-  return {{"name", domain.name},         {"description", domain.description},
-          {"home", domain.robot.home},   {"arms", domain.robot.arms},
+  return {{"name", domain.name},
+          {"description", domain.description},
+          {"home", domain.robot.home},
+          {"arms", domain.robot.arms},
           {"handover", domain.robot.handover},
-          {"places", std::move(places)}, {"categories", std::move(categories)},
-          {"items", std::move(items)},   {"catalogue", std::move(catalogue)}};
+          {"places", std::move(places)},
+          {"categories", std::move(categories)},
+          {"items", std::move(items)},
+          {"catalogue", std::move(catalogue)}};
 }
 
 }  // namespace situate::server

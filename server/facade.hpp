@@ -5,11 +5,10 @@
 // nothing of HTTP beyond the status an outcome maps to.
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "inference/state.hpp"
 #include "inference/term.hpp"
@@ -19,7 +18,7 @@ namespace situate::server {
 // Why a call did not do what it was asked, with the HTTP status it becomes.
 struct Failure {
   int status = 500;
-  std::string code;     // not_found, bad_request, conflict, unavailable, internal, ...
+  std::string code;  // not_found, bad_request, conflict, unavailable, internal, ...
   std::string message;
   std::string pointer;  // JSON pointer into the request body, when the fault is there
 };
@@ -29,9 +28,12 @@ struct Outcome {
   nlohmann::json value;
   std::optional<Failure> failure;
 
-  static Outcome ok(nlohmann::json v, int status = 200) { return {status, std::move(v), std::nullopt}; }
+  static Outcome ok(nlohmann::json v, int status = 200) {
+    return {status, std::move(v), std::nullopt};
+  }
   static Outcome fail(int status, std::string code, std::string message, std::string pointer = "") {
-    return {status, nullptr, Failure{status, std::move(code), std::move(message), std::move(pointer)}};
+    return {status, nullptr,
+            Failure{status, std::move(code), std::move(message), std::move(pointer)}};
   }
 };
 
@@ -63,7 +65,8 @@ class AppFacade {
   // the role that placed it, `client` the token's name. Unknown items: 400 with the pointer
   // /item; an item the robot believes is out of stock (none left beyond what the orders
   // ahead will take): 409 out_of_stock, at once. Orders are served in the order they came.
-  virtual Outcome place_order(const std::string& item, const std::string& role, const std::string& client) = 0;
+  virtual Outcome place_order(const std::string& item, const std::string& role,
+                              const std::string& client) = 0;
   // {id, item, status, reason, client_role, ...}, and while it waits or is served its place in
   // the queue {position, ahead, estimated_wait_s}; 404 when there is none.
   virtual Outcome get_order(std::int64_t id) = 0;
@@ -76,7 +79,8 @@ class AppFacade {
   // a request becomes one order per unit (202), a report (operators only, else 403) goes to
   // the robot, a question is answered from the robot's beliefs (200, no orders). Not
   // understood: 422 with the question to ask back, never a guess.
-  virtual Outcome speech(const std::string& text, const std::string& role, const std::string& client) = 0;
+  virtual Outcome speech(const std::string& text, const std::string& role,
+                         const std::string& client) = 0;
   // What the human assistant says he placed, in his order.
   virtual Outcome report(const std::vector<Placement>& placed) = 0;
 

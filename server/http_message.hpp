@@ -12,7 +12,8 @@ namespace situate::server {
 struct HttpRequest {
   std::string method;  // GET, POST, ...
   std::string target;  // path and query, as sent: /api/v1/orders/3?x=1
-  std::vector<std::pair<std::string, std::string>> headers;  // names as sent; looked up case-insensitively
+  std::vector<std::pair<std::string, std::string>>
+      headers;  // names as sent; looked up case-insensitively
   std::string body;
   std::string remote;  // the client's address ("127.0.0.1"); "" when unknown (tests)
 
@@ -24,7 +25,8 @@ struct HttpResponse {
   int status = 200;
   std::string content_type = "application/json";
   std::string body;
-  std::vector<std::pair<std::string, std::string>> headers;  // extra headers (Allow, WWW-Authenticate, ...)
+  std::vector<std::pair<std::string, std::string>>
+      headers;  // extra headers (Allow, WWW-Authenticate, ...)
 };
 
 // The path of a target without its query, and one query parameter (percent-decoded).

@@ -1,20 +1,10 @@
 // The only translation unit that includes Boost.Beast (slow to compile; see docs/architecture.md).
 #include "server/http_server.hpp"
 
-#include <array>
-#include <atomic>
-#include <chrono>
-#include <csignal>
-#include <deque>
-#include <functional>
-#include <iostream>
-#include <mutex>
-#include <optional>
-#include <thread>
-#include <vector>
-
 #include <sys/resource.h>
 
+#include <array>
+#include <atomic>
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
@@ -24,6 +14,15 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <chrono>
+#include <csignal>
+#include <deque>
+#include <functional>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
 
 #include "server/api.hpp"
 #include "server/metrics.hpp"
@@ -46,7 +45,8 @@ HttpRequest to_request(const BeastRequest& req) {
   HttpRequest r;
   r.method = std::string(req.method_string());
   r.target = std::string(req.target());
-  for (const auto& f : req) r.headers.emplace_back(std::string(f.name_string()), std::string(f.value()));
+  for (const auto& f : req)
+    r.headers.emplace_back(std::string(f.name_string()), std::string(f.value()));
   r.body = req.body();
   return r;
 }
@@ -65,8 +65,9 @@ BeastResponse to_response(HttpResponse r, unsigned version, bool keep_alive, boo
 }
 
 void log_error(const char* what, const beast::error_code& ec) {
-  if (ec == net::error::operation_aborted || ec == websocket::error::closed || ec == beast::error::timeout ||
-      ec == net::error::eof || ec == net::error::connection_reset || ec == net::error::broken_pipe)
+  if (ec == net::error::operation_aborted || ec == websocket::error::closed ||
+      ec == beast::error::timeout || ec == net::error::eof || ec == net::error::connection_reset ||
+      ec == net::error::broken_pipe)
     return;
   std::cerr << "situate-server: " << what << ": " << ec.message() << "\n";
 }
@@ -75,7 +76,11 @@ void log_error(const char* what, const beast::error_code& ec) {
 
 struct HttpServer::Impl : std::enable_shared_from_this<HttpServer::Impl> {
   Impl(const Api& a, StreamHub& h, ServerOptions o)
-      : api(a), hub(h), options(std::move(o)), ioc(std::max(1, options.threads)), acceptor(net::make_strand(ioc)) {}
+      : api(a),
+        hub(h),
+        options(std::move(o)),
+        ioc(std::max(1, options.threads)),
+        acceptor(net::make_strand(ioc)) {}
 
   const Api& api;
   StreamHub& hub;
@@ -101,7 +106,8 @@ struct HttpServer::Impl : std::enable_shared_from_this<HttpServer::Impl> {
 
   void do_accept();
   void begin_shutdown();
-  void wait_for_drain(std::shared_ptr<net::steady_timer> timer, std::chrono::steady_clock::time_point deadline);
+  void wait_for_drain(std::shared_ptr<net::steady_timer> timer,
+                      std::chrono::steady_clock::time_point deadline);
 };
 
 namespace {
@@ -151,10 +157,12 @@ class BatchingStream {
   // the close frame must reach the peer before the TCP stream is torn down.
   template <class Handler>
   void async_drain(Handler&& handler) {
-    if (waiting_bytes() == 0 || error_) return net::post(next_.get_executor(), std::forward<Handler>(handler));
+    if (waiting_bytes() == 0 || error_)
+      return net::post(next_.get_executor(), std::forward<Handler>(handler));
     flush();  // no need to wait for the coalescing moment
     drained_.expires_at(net::steady_timer::time_point::max());
-    drained_.async_wait([h = std::forward<Handler>(handler)](beast::error_code) mutable { std::move(h)(); });
+    drained_.async_wait(
+        [h = std::forward<Handler>(handler)](beast::error_code) mutable { std::move(h)(); });
   }
 
   // Reads go straight to the socket.
@@ -186,7 +194,8 @@ class BatchingStream {
   template <class Buffers, class Handler>
   void async_write_some(const Buffers& buffers, Handler&& handler) {
     const std::size_t n = error_ ? 0 : take(buffers);
-    net::post(next_.get_executor(), beast::bind_front_handler(std::forward<Handler>(handler), error_, n));
+    net::post(next_.get_executor(),
+              beast::bind_front_handler(std::forward<Handler>(handler), error_, n));
   }
 
  private:
@@ -217,18 +226,19 @@ class BatchingStream {
     if (!keep || flushing_ || pending_.empty() || error_) return;
     flushing_ = true;
     sending_.swap(pending_);
-    net::async_write(next_, net::buffer(sending_), [this, keep](beast::error_code ec, std::size_t n) {
-      flushing_ = false;
-      flushed_ += n;
-      sending_.clear();
-      if (ec) {
-        error_ = ec;
-        pending_.clear();
-      }
-      flush();  // what gathered while this one was on the wire
-      if (waiting_bytes() == 0 || error_) drained_.cancel();
-      if (on_flushed_) on_flushed_(ec);
-    });
+    net::async_write(next_, net::buffer(sending_),
+                     [this, keep](beast::error_code ec, std::size_t n) {
+                       flushing_ = false;
+                       flushed_ += n;
+                       sending_.clear();
+                       if (ec) {
+                         error_ = ec;
+                         pending_.clear();
+                       }
+                       flush();  // what gathered while this one was on the wire
+                       if (waiting_bytes() == 0 || error_) drained_.cancel();
+                       if (on_flushed_) on_flushed_(ec);
+                     });
   }
 
   beast::tcp_stream next_;
@@ -278,7 +288,8 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
     // the event queue (ws_queue) notices a client that stopped reading.
     if (const std::size_t n = impl_.api.limits().ws_send_buffer_bytes; n > 0) {
       beast::error_code ignored;
-      beast::get_lowest_layer(ws_).socket().set_option(net::socket_base::send_buffer_size(static_cast<int>(n)), ignored);
+      beast::get_lowest_layer(ws_).socket().set_option(
+          net::socket_base::send_buffer_size(static_cast<int>(n)), ignored);
     }
     ws_.async_accept(req, beast::bind_front_handler(&WsSession::on_accept, shared_from_this()));
   }
@@ -298,14 +309,17 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
 
   void shutdown() override {
     net::post(ws_.get_executor(), [self = shared_from_this()] {
-      self->close(websocket::close_reason(websocket::close_code::going_away, "server shutting down"));
+      self->close(
+          websocket::close_reason(websocket::close_code::going_away, "server shutting down"));
     });
   }
 
  private:
   void on_accept(beast::error_code ec) {
     if (ec) return log_error("websocket accept", ec);
-    if (impl_.stopping) return close(websocket::close_reason(websocket::close_code::going_away, "server shutting down"));
+    if (impl_.stopping)
+      return close(
+          websocket::close_reason(websocket::close_code::going_away, "server shutting down"));
     joined_ = true;
     if (impl_.api.metrics()) impl_.api.metrics()->ws_connected();
     impl_.hub.join(shared_from_this());
@@ -313,7 +327,9 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
   }
 
   // Clients send nothing we need, but reading keeps control frames (ping, close) flowing.
-  void do_read() { ws_.async_read(buffer_, beast::bind_front_handler(&WsSession::on_read, shared_from_this())); }
+  void do_read() {
+    ws_.async_read(buffer_, beast::bind_front_handler(&WsSession::on_read, shared_from_this()));
+  }
 
   void on_read(beast::error_code ec, std::size_t) {
     if (ec) {
@@ -351,7 +367,8 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
       // Too slow to keep up: drop the client rather than grow memory.
       if (impl_.api.metrics()) impl_.api.metrics()->ws_dropped("queue_full");
       queue_.clear();  // what the batching layer holds was copied there
-      return close(websocket::close_reason(websocket::close_code::policy_error, "too slow: event queue full"));
+      return close(websocket::close_reason(websocket::close_code::policy_error,
+                                           "too slow: event queue full"));
     }
     queue_.push_back(std::move(m));
     do_write();
@@ -390,7 +407,8 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
     const std::uint64_t flushed = ws_.next_layer().flushed_total();
     while (!unflushed_.empty() && unflushed_.front().second <= flushed) {
       if (impl_.api.metrics())
-        impl_.api.metrics()->ws_delivered(std::chrono::duration<double>(now - unflushed_.front().first).count());
+        impl_.api.metrics()->ws_delivered(
+            std::chrono::duration<double>(now - unflushed_.front().first).count());
       unflushed_.pop_front();
     }
     do_write();
@@ -408,7 +426,8 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
         beast::get_lowest_layer(self->ws_).socket().close(ignored);
       }
     });
-    ws_.async_close(reason, [self = shared_from_this()](beast::error_code) { self->timer_.cancel(); });
+    ws_.async_close(reason,
+                    [self = shared_from_this()](beast::error_code) { self->timer_.cancel(); });
   }
 
   websocket::stream<BatchingStream> ws_;
@@ -417,7 +436,7 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
   net::steady_timer timer_;
   beast::flat_buffer buffer_;
   std::deque<Queued> queue_;
-  std::mutex inbox_mutex_;      // guards inbox_ and inbox_posted_ (deliver runs on any thread)
+  std::mutex inbox_mutex_;  // guards inbox_ and inbox_posted_ (deliver runs on any thread)
   std::vector<Queued> inbox_;
   bool inbox_posted_ = false;
   // Events handed to the batching layer and not yet on the socket: (published, the layer's
@@ -431,9 +450,13 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
 
 class HttpSession final : public Impl::Closable, public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(tcp::socket&& socket, Impl& impl) : stream_(std::move(socket)), impl_(impl), live_(impl) {}
+  HttpSession(tcp::socket&& socket, Impl& impl)
+      : stream_(std::move(socket)), impl_(impl), live_(impl) {}
 
-  void run() { net::dispatch(stream_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this())); }
+  void run() {
+    net::dispatch(stream_.get_executor(),
+                  beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+  }
 
   // Over limits.connections: a 503 at once, without reading the request, then closed (what
   // the client still sends is read and dropped for a moment, so the close does not reset the
@@ -442,7 +465,8 @@ class HttpSession final : public Impl::Closable, public std::enable_shared_from_
     net::dispatch(stream_.get_executor(), [self = shared_from_this()] {
       auto r = error_response(503, "unavailable",
                               "too many connections open (limits.connections = " +
-                                  std::to_string(self->impl_.api.limits().connections) + "); try again later");
+                                  std::to_string(self->impl_.api.limits().connections) +
+                                  "); try again later");
       r.headers.emplace_back("Retry-After", "1");
       self->drain_for_ = std::chrono::milliseconds(200);
       self->send(std::move(r), 11, false, false, true);
@@ -462,7 +486,9 @@ class HttpSession final : public Impl::Closable, public std::enable_shared_from_
   }
 
  private:
-  std::chrono::milliseconds timeout() const { return std::chrono::milliseconds(impl_.api.limits().request_timeout_ms); }
+  std::chrono::milliseconds timeout() const {
+    return std::chrono::milliseconds(impl_.api.limits().request_timeout_ms);
+  }
 
   void do_read() {
     if (impl_.stopping) return do_close();
@@ -471,23 +497,28 @@ class HttpSession final : public Impl::Closable, public std::enable_shared_from_
     parser_->body_limit(impl_.api.limits().body_bytes);
     stream_.expires_after(timeout());
     reading_ = true;
-    http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+    http::async_read(stream_, buffer_, *parser_,
+                     beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
   }
 
   void on_read(beast::error_code ec, std::size_t) {
     reading_ = false;
-    if (ec == http::error::end_of_stream || ec == net::error::operation_aborted || ec == beast::error::timeout)
+    if (ec == http::error::end_of_stream || ec == net::error::operation_aborted ||
+        ec == beast::error::timeout)
       return do_close();
     if (ec == http::error::body_limit)
       return send(error_response(413, "payload_too_large",
-                                 "request body exceeds the limit of " + std::to_string(impl_.api.limits().body_bytes) + " bytes"),
+                                 "request body exceeds the limit of " +
+                                     std::to_string(impl_.api.limits().body_bytes) + " bytes"),
                   11, false, false, true);
     if (ec == http::error::header_limit)
       return send(error_response(431, "headers_too_large",
-                                 "request headers exceed the limit of " + std::to_string(impl_.api.limits().header_bytes) + " bytes"),
+                                 "request headers exceed the limit of " +
+                                     std::to_string(impl_.api.limits().header_bytes) + " bytes"),
                   11, false, false, true);
     if (ec && ec.category() == http::make_error_code(http::error::bad_target).category())
-      return send(error_response(400, "bad_request", "malformed HTTP request: " + ec.message()), 11, false, false, true);
+      return send(error_response(400, "bad_request", "malformed HTTP request: " + ec.message()), 11,
+                  false, false, true);
     if (ec) {
       log_error("read", ec);
       return do_close();
@@ -503,7 +534,8 @@ class HttpSession final : public Impl::Closable, public std::enable_shared_from_
       std::optional<HttpResponse> denied;
       try {
         denied = impl_.api.authorize_stream(plain);
-      } catch (const std::exception& e) {  // a bug: a JSON 500, never an exception out of the handler
+      } catch (
+          const std::exception& e) {  // a bug: a JSON 500, never an exception out of the handler
         denied = error_response(500, "internal", std::string("internal error: ") + e.what());
       }
       if (denied) return send(std::move(*denied), req.version(), false, false, false);
@@ -512,17 +544,20 @@ class HttpSession final : public Impl::Closable, public std::enable_shared_from_
       return;
     }
     const bool keep_alive = req.keep_alive() && !impl_.stopping;
-    send(impl_.api.handle(plain), req.version(), keep_alive, req.method() == http::verb::head, false);
+    send(impl_.api.handle(plain), req.version(), keep_alive, req.method() == http::verb::head,
+         false);
   }
 
   // `linger`: the request was refused before its body was read (413, 431, 400); the rest of
   // it is read and dropped after the response, so closing does not reset the connection
   // under a client still sending (it would lose the response).
   void send(HttpResponse r, unsigned version, bool keep_alive, bool head, bool linger) {
-    response_ = std::make_shared<BeastResponse>(to_response(std::move(r), version, keep_alive, head));
+    response_ =
+        std::make_shared<BeastResponse>(to_response(std::move(r), version, keep_alive, head));
     stream_.expires_after(timeout());
-    http::async_write(stream_, *response_,
-                      beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), !keep_alive, linger));
+    http::async_write(
+        stream_, *response_,
+        beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), !keep_alive, linger));
   }
 
   void on_write(bool close, bool linger, beast::error_code ec, std::size_t) {
@@ -538,10 +573,11 @@ class HttpSession final : public Impl::Closable, public std::enable_shared_from_
 
   void drain() {
     stream_.expires_after(drain_for_);
-    stream_.async_read_some(net::buffer(scratch_), [self = shared_from_this()](beast::error_code ec, std::size_t n) {
-      self->drained_ += n;
-      if (!ec && self->drained_ < (std::size_t{16} << 20)) self->drain();
-    });
+    stream_.async_read_some(net::buffer(scratch_),
+                            [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+                              self->drained_ += n;
+                              if (!ec && self->drained_ < (std::size_t{16} << 20)) self->drain();
+                            });
   }
 
   void do_close() {
@@ -564,33 +600,38 @@ class HttpSession final : public Impl::Closable, public std::enable_shared_from_
 }  // namespace
 
 void HttpServer::Impl::do_accept() {
-  acceptor.async_accept(net::make_strand(ioc), [self = shared_from_this()](beast::error_code ec, tcp::socket socket) {
-    if (self->stopping) return;
-    if (ec) {
-      // Out of file descriptors (EMFILE, ENFILE) or memory: accepting again at once would
-      // spin on the same error; the connections that are open get a moment to close.
-      log_error("accept", ec);
-      auto timer = std::make_shared<net::steady_timer>(self->acceptor.get_executor(), std::chrono::milliseconds(50));
-      timer->async_wait([self, timer](beast::error_code) { if (!self->stopping) self->do_accept(); });
-      return;
-    }
-    {
-      // Small responses and events go out at once, not after the peer's delayed ACK.
-      beast::error_code ignored;
-      socket.set_option(tcp::no_delay(true), ignored);
-      // `live` counts this one too once the session exists: past the limit it is refused.
-      const bool over = static_cast<std::size_t>(self->live.load()) >= self->api.limits().connections;
-      auto s = std::make_shared<HttpSession>(std::move(socket), *self);
-      if (over) {
-        if (self->api.metrics()) self->api.metrics()->connection_refused();
-        s->refuse();
-      } else {
-        self->track(s);
-        s->run();
-      }
-    }
-    self->do_accept();
-  });
+  acceptor.async_accept(
+      net::make_strand(ioc), [self = shared_from_this()](beast::error_code ec, tcp::socket socket) {
+        if (self->stopping) return;
+        if (ec) {
+          // Out of file descriptors (EMFILE, ENFILE) or memory: accepting again at once would
+          // spin on the same error; the connections that are open get a moment to close.
+          log_error("accept", ec);
+          auto timer = std::make_shared<net::steady_timer>(self->acceptor.get_executor(),
+                                                           std::chrono::milliseconds(50));
+          timer->async_wait([self, timer](beast::error_code) {
+            if (!self->stopping) self->do_accept();
+          });
+          return;
+        }
+        {
+          // Small responses and events go out at once, not after the peer's delayed ACK.
+          beast::error_code ignored;
+          socket.set_option(tcp::no_delay(true), ignored);
+          // `live` counts this one too once the session exists: past the limit it is refused.
+          const bool over =
+              static_cast<std::size_t>(self->live.load()) >= self->api.limits().connections;
+          auto s = std::make_shared<HttpSession>(std::move(socket), *self);
+          if (over) {
+            if (self->api.metrics()) self->api.metrics()->connection_refused();
+            s->refuse();
+          } else {
+            self->track(s);
+            s->run();
+          }
+        }
+        self->do_accept();
+      });
 }
 
 void HttpServer::Impl::begin_shutdown() {
@@ -608,19 +649,23 @@ void HttpServer::Impl::begin_shutdown() {
   for (const auto& w : copy)
     if (auto s = w.lock()) s->close_for_shutdown();
   auto timer = std::make_shared<net::steady_timer>(ioc);
-  wait_for_drain(timer, std::chrono::steady_clock::now() + std::chrono::milliseconds(options.shutdown_grace_ms));
+  wait_for_drain(timer, std::chrono::steady_clock::now() +
+                            std::chrono::milliseconds(options.shutdown_grace_ms));
 }
 
 void HttpServer::Impl::wait_for_drain(std::shared_ptr<net::steady_timer> timer,
                                       std::chrono::steady_clock::time_point deadline) {
   if (live == 0) return;  // every connection is gone: run() returns as the work runs out
   if (std::chrono::steady_clock::now() >= deadline) {
-    std::cerr << "situate-server: " << live << " connection(s) still open after the grace period; cancelling\n";
+    std::cerr << "situate-server: " << live
+              << " connection(s) still open after the grace period; cancelling\n";
     ioc.stop();
     return;
   }
   timer->expires_after(std::chrono::milliseconds(20));
-  timer->async_wait([self = shared_from_this(), timer, deadline](beast::error_code) { self->wait_for_drain(timer, deadline); });
+  timer->async_wait([self = shared_from_this(), timer, deadline](beast::error_code) {
+    self->wait_for_drain(timer, deadline);
+  });
 }
 
 HttpServer::HttpServer(const Api& api, StreamHub& hub, ServerOptions options)
@@ -636,20 +681,27 @@ Result<std::uint16_t> HttpServer::listen() {
     if (lim.rlim_cur != RLIM_INFINITY && lim.rlim_cur < want) {
       lim.rlim_cur = lim.rlim_max == RLIM_INFINITY ? want : std::min(want, lim.rlim_max);
       if (setrlimit(RLIMIT_NOFILE, &lim) != 0 || lim.rlim_cur < want)
-        std::cerr << "situate-server: warning: the open-file limit (" << lim.rlim_cur << ") is below limits.connections + 256 ("
-                  << want << "); connections past it fail to be accepted\n";
+        std::cerr << "situate-server: warning: the open-file limit (" << lim.rlim_cur
+                  << ") is below limits.connections + 256 (" << want
+                  << "); connections past it fail to be accepted\n";
     }
   }
   beast::error_code ec;
   const auto address = net::ip::make_address(impl_->options.address, ec);
-  if (ec) return Error{"", "", "bad listen address '" + impl_->options.address + "': " + ec.message()};
+  if (ec)
+    return Error{"", "", "bad listen address '" + impl_->options.address + "': " + ec.message()};
   const tcp::endpoint endpoint{address, impl_->options.port};
   auto& a = impl_->acceptor;
-  if (a.open(endpoint.protocol(), ec); ec) return Error{"", "", "cannot open a socket: " + ec.message()};
-  if (a.set_option(net::socket_base::reuse_address(true), ec); ec) return Error{"", "", "cannot set SO_REUSEADDR: " + ec.message()};
+  if (a.open(endpoint.protocol(), ec); ec)
+    return Error{"", "", "cannot open a socket: " + ec.message()};
+  if (a.set_option(net::socket_base::reuse_address(true), ec); ec)
+    return Error{"", "", "cannot set SO_REUSEADDR: " + ec.message()};
   if (a.bind(endpoint, ec); ec)
-    return Error{"", "", "cannot bind " + impl_->options.address + ":" + std::to_string(impl_->options.port) + ": " + ec.message()};
-  if (a.listen(net::socket_base::max_listen_connections, ec); ec) return Error{"", "", "cannot listen: " + ec.message()};
+    return Error{"", "",
+                 "cannot bind " + impl_->options.address + ":" +
+                     std::to_string(impl_->options.port) + ": " + ec.message()};
+  if (a.listen(net::socket_base::max_listen_connections, ec); ec)
+    return Error{"", "", "cannot listen: " + ec.message()};
   return a.local_endpoint().port();
 }
 
@@ -660,7 +712,8 @@ void HttpServer::run() {
   });
   impl_->do_accept();
   std::vector<std::thread> threads;
-  for (int i = 1; i < impl_->options.threads; ++i) threads.emplace_back([this] { impl_->ioc.run(); });
+  for (int i = 1; i < impl_->options.threads; ++i)
+    threads.emplace_back([this] { impl_->ioc.run(); });
   impl_->ioc.run();
   for (auto& t : threads) t.join();
 }

@@ -25,9 +25,13 @@ class ListeningRobot final : public RobotPort {
   SearchResult search(const std::string& item) override { return robot_.search(item); }
   RobotResult grasp(const std::string& item) override { return robot_.grasp(item); }
   RobotResult release(const std::string& item) override { return robot_.release(item); }
-  SkillResult skill(const std::string& name, const std::vector<Term>& args) override { return robot_.skill(name, args); }
+  SkillResult skill(const std::string& name, const std::vector<Term>& args) override {
+    return robot_.skill(name, args);
+  }
   RobotResult say(const std::string& text) override { return robot_.say(text); }
-  RobotResult face(Emotion emotion, double intensity) override { return robot_.face(emotion, intensity); }
+  RobotResult face(Emotion emotion, double intensity) override {
+    return robot_.face(emotion, intensity);
+  }
   std::optional<RobotWhereabouts> whereabouts() override { return robot_.whereabouts(); }
   ListenResult listen() override {
     while (!heard_.empty()) {

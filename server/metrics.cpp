@@ -1,15 +1,15 @@
 #include "server/metrics.hpp"
 
-#include <map>
-#include <mutex>
-#include <sstream>
-
 #include <prometheus/counter.h>
 #include <prometheus/family.h>
 #include <prometheus/gauge.h>
 #include <prometheus/histogram.h>
 #include <prometheus/registry.h>
 #include <prometheus/text_serializer.h>
+
+#include <map>
+#include <mutex>
+#include <sstream>
 
 namespace situate::server {
 
@@ -33,40 +33,53 @@ struct Metrics::Impl {
                                          .Name("situate_http_request_duration_seconds")
                                          .Help("Time to handle a request, by route")
                                          .Register(*registry);
-  p::Family<p::Counter>& cycles =
-      p::BuildCounter().Name("situate_cycles_total").Help("Daily-life inference cycles by outcome").Register(*registry);
-  p::Family<p::Histogram>& cycle_time = p::BuildHistogram()
-                                            .Name("situate_cycle_duration_seconds")
-                                            .Help("Time of one inference cycle (diagnosis, decision, planning)")
-                                            .Register(*registry);
-  p::Family<p::Counter>& emotions =
-      p::BuildCounter().Name("situate_emotions_total").Help("Emotion changes by emotion").Register(*registry);
-  p::Family<p::Counter>& events =
-      p::BuildCounter().Name("situate_events_total").Help("Events published by type").Register(*registry);
-  p::Family<p::Counter>& orders =
-      p::BuildCounter().Name("situate_order_updates_total").Help("Order status changes by status").Register(*registry);
+  p::Family<p::Counter>& cycles = p::BuildCounter()
+                                      .Name("situate_cycles_total")
+                                      .Help("Daily-life inference cycles by outcome")
+                                      .Register(*registry);
+  p::Family<p::Histogram>& cycle_time =
+      p::BuildHistogram()
+          .Name("situate_cycle_duration_seconds")
+          .Help("Time of one inference cycle (diagnosis, decision, planning)")
+          .Register(*registry);
+  p::Family<p::Counter>& emotions = p::BuildCounter()
+                                        .Name("situate_emotions_total")
+                                        .Help("Emotion changes by emotion")
+                                        .Register(*registry);
+  p::Family<p::Counter>& events = p::BuildCounter()
+                                      .Name("situate_events_total")
+                                      .Help("Events published by type")
+                                      .Register(*registry);
+  p::Family<p::Counter>& orders = p::BuildCounter()
+                                      .Name("situate_order_updates_total")
+                                      .Help("Order status changes by status")
+                                      .Register(*registry);
   p::Family<p::Gauge>& ws = p::BuildGauge()
                                 .Name("situate_websocket_clients")
                                 .Help("WebSocket stream clients connected now")
                                 .Register(*registry);
-  p::Family<p::Counter>& ws_drops = p::BuildCounter()
-                                        .Name("situate_websocket_drops_total")
-                                        .Help("WebSocket clients dropped because they could not keep up, by reason")
-                                        .Register(*registry);
-  p::Family<p::Histogram>& ws_delivery = p::BuildHistogram()
-                                            .Name("situate_websocket_delivery_seconds")
-                                            .Help("From an event's publication to its frame written to one subscriber's socket")
-                                            .Register(*registry);
-  p::Family<p::Counter>& refused = p::BuildCounter()
-                                       .Name("situate_connections_refused_total")
-                                       .Help("Connections answered 503 because limits.connections were open")
-                                       .Register(*registry);
+  p::Family<p::Counter>& ws_drops =
+      p::BuildCounter()
+          .Name("situate_websocket_drops_total")
+          .Help("WebSocket clients dropped because they could not keep up, by reason")
+          .Register(*registry);
+  p::Family<p::Histogram>& ws_delivery =
+      p::BuildHistogram()
+          .Name("situate_websocket_delivery_seconds")
+          .Help("From an event's publication to its frame written to one subscriber's socket")
+          .Register(*registry);
+  p::Family<p::Counter>& refused =
+      p::BuildCounter()
+          .Name("situate_connections_refused_total")
+          .Help("Connections answered 503 because limits.connections were open")
+          .Register(*registry);
   p::Counter& refused_total = refused.Add({});
   p::Histogram& ws_delivered = ws_delivery.Add({}, delivery_buckets());
-  p::Family<p::Gauge>& store = p::BuildGauge()
-                                   .Name("situate_store_queue")
-                                   .Help("Storage writer queue: events waiting now, events dropped so far")
-                                   .Register(*registry);
+  p::Family<p::Gauge>& store =
+      p::BuildGauge()
+          .Name("situate_store_queue")
+          .Help("Storage writer queue: events waiting now, events dropped so far")
+          .Register(*registry);
   p::Gauge& ws_clients = ws.Add({});
   p::Gauge& store_queued = store.Add({{"kind", "queued"}});
   p::Gauge& store_dropped = store.Add({{"kind", "dropped"}});
@@ -97,18 +110,24 @@ namespace {
 // Every label value comes from a fixed set, so that no client can make new series: a method
 // other than HTTP's own is "other" (prometheus-cpp never frees a series once made).
 std::string_view method_label(std::string_view method) {
-  for (std::string_view m : {"GET", "HEAD", "POST", "PUT", "DELETE", "PATCH", "OPTIONS", "CONNECT", "TRACE"})
+  for (std::string_view m :
+       {"GET", "HEAD", "POST", "PUT", "DELETE", "PATCH", "OPTIONS", "CONNECT", "TRACE"})
     if (method == m) return m;
   return "other";
 }
 
-std::string status_label(int status) { return status >= 100 && status <= 599 ? std::to_string(status) : "other"; }
+std::string status_label(int status) {
+  return status >= 100 && status <= 599 ? std::to_string(status) : "other";
+}
 
 }  // namespace
 
-void Metrics::observe_request(std::string_view route, std::string_view method, int status, double seconds) {
+void Metrics::observe_request(std::string_view route, std::string_view method, int status,
+                              double seconds) {
   impl_->requests
-      .Add({{"route", std::string(route)}, {"method", std::string(method_label(method))}, {"status", status_label(status)}})
+      .Add({{"route", std::string(route)},
+            {"method", std::string(method_label(method))},
+            {"status", status_label(status)}})
       .Increment();
   p::Histogram* h = nullptr;
   {
@@ -116,7 +135,8 @@ void Metrics::observe_request(std::string_view route, std::string_view method, i
     auto it = impl_->route_latency.find(route);
     if (it == impl_->route_latency.end())
       it = impl_->route_latency
-               .emplace(std::string(route), &impl_->latency.Add({{"route", std::string(route)}}, request_buckets()))
+               .emplace(std::string(route),
+                        &impl_->latency.Add({{"route", std::string(route)}}, request_buckets()))
                .first;
     h = it->second;
   }
@@ -127,14 +147,30 @@ void Metrics::on_cycle(bool ok, double seconds) {
   impl_->cycles.Add({{"outcome", ok ? "ok" : "no_hypothesis"}}).Increment();
   impl_->cycle_time.Add({}, cycle_buckets()).Observe(seconds);
 }
-void Metrics::on_emotion(std::string_view emotion) { impl_->emotions.Add({{"emotion", std::string(emotion)}}).Increment(); }
-void Metrics::on_event(std::string_view type) { impl_->events.Add({{"type", std::string(type)}}).Increment(); }
-void Metrics::on_order(std::string_view status) { impl_->orders.Add({{"status", std::string(status)}}).Increment(); }
-void Metrics::ws_connected() { impl_->ws_clients.Increment(); }
-void Metrics::ws_disconnected() { impl_->ws_clients.Decrement(); }
-void Metrics::ws_dropped(std::string_view why) { impl_->ws_drops.Add({{"reason", std::string(why)}}).Increment(); }
-void Metrics::ws_delivered(double seconds) { impl_->ws_delivered.Observe(seconds); }
-void Metrics::connection_refused() { impl_->refused_total.Increment(); }
+void Metrics::on_emotion(std::string_view emotion) {
+  impl_->emotions.Add({{"emotion", std::string(emotion)}}).Increment();
+}
+void Metrics::on_event(std::string_view type) {
+  impl_->events.Add({{"type", std::string(type)}}).Increment();
+}
+void Metrics::on_order(std::string_view status) {
+  impl_->orders.Add({{"status", std::string(status)}}).Increment();
+}
+void Metrics::ws_connected() {
+  impl_->ws_clients.Increment();
+}
+void Metrics::ws_disconnected() {
+  impl_->ws_clients.Decrement();
+}
+void Metrics::ws_dropped(std::string_view why) {
+  impl_->ws_drops.Add({{"reason", std::string(why)}}).Increment();
+}
+void Metrics::ws_delivered(double seconds) {
+  impl_->ws_delivered.Observe(seconds);
+}
+void Metrics::connection_refused() {
+  impl_->refused_total.Increment();
+}
 void Metrics::set_store_queue(std::uint64_t queued, std::uint64_t dropped) {
   impl_->store_queued.Set(static_cast<double>(queued));
   impl_->store_dropped.Set(static_cast<double>(dropped));

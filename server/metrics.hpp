@@ -28,7 +28,7 @@ class Metrics {
   void ws_dropped(std::string_view why);
   // One event written to one subscriber: seconds from its publication to the kernel taking it.
   void ws_delivered(double seconds);  // a message or a client dropped: queue_full, ...
-  void connection_refused();  // over limits.connections: answered 503 and closed
+  void connection_refused();          // over limits.connections: answered 503 and closed
   void set_store_queue(std::uint64_t queued, std::uint64_t dropped);
 
   // The Prometheus text exposition format.

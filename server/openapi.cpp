@@ -37,10 +37,14 @@ std::map<Key, std::unique_ptr<RequestBody>> compile_request_bodies() {
   for (const auto& [path, item] : doc["paths"].items()) {
     for (const auto& [method, op] : item.items()) {
       if (!op.is_object() || !op.contains("requestBody")) continue;
-      const std::string at = pointer_join(pointer_join(pointer_join("/paths", path), method), "requestBody");
+      const std::string at =
+          pointer_join(pointer_join(pointer_join("/paths", path), method), "requestBody");
       json root = doc;
-      root["$ref"] = "#" + pointer_join(pointer_join(pointer_join(at, "content"), "application/json"), "schema");
-      auto body = std::make_unique<RequestBody>(RequestBody{op["requestBody"].value("required", false), JsonSchema(std::move(root))});
+      root["$ref"] =
+          "#" +
+          pointer_join(pointer_join(pointer_join(at, "content"), "application/json"), "schema");
+      auto body = std::make_unique<RequestBody>(
+          RequestBody{op["requestBody"].value("required", false), JsonSchema(std::move(root))});
       out.emplace(Key{method, path}, std::move(body));
     }
   }

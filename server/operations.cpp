@@ -19,10 +19,13 @@ namespace {
 
 // A kiosk owns the orders placed with its token (by the token's name).
 bool owns(const TokenEntry& caller, const json& order) {
-  return !caller.name.empty() && order.value("client", "") == caller.name && order.value("client_role", "") == to_string(caller.role);
+  return !caller.name.empty() && order.value("client", "") == caller.name &&
+         order.value("client_role", "") == to_string(caller.role);
 }
 
-bool is_operator(const Call& c) { return c.caller != nullptr && c.caller->role == Role::kOperator; }
+bool is_operator(const Call& c) {
+  return c.caller != nullptr && c.caller->role == Role::kOperator;
+}
 
 HttpResponse json_response(const json& j, int status = 200) {
   HttpResponse r;
@@ -32,7 +35,9 @@ HttpResponse json_response(const json& j, int status = 200) {
 }
 
 HttpResponse from_outcome(const Outcome& o) {
-  if (o.failure) return error_response(o.failure->status, o.failure->code, o.failure->message, o.failure->pointer);
+  if (o.failure)
+    return error_response(o.failure->status, o.failure->code, o.failure->message,
+                          o.failure->pointer);
   return json_response(o.value, o.status);
 }
 
@@ -41,13 +46,15 @@ struct QueryInt {
   std::optional<long long> value;
   std::optional<HttpResponse> fault;
 };
-QueryInt query_int(const HttpRequest& req, const char* name, long long lo, long long hi, const std::string& expected) {
+QueryInt query_int(const HttpRequest& req, const char* name, long long lo, long long hi,
+                   const std::string& expected) {
   const std::string s = query_param(req.target, name);
   if (s.empty()) return {};
   long long v = 0;
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || p != s.data() + s.size() || v < lo || v > hi)
-    return {std::nullopt, error_response(400, "bad_request", std::string("query: '") + name + "' must be " + expected)};
+    return {std::nullopt, error_response(400, "bad_request",
+                                         std::string("query: '") + name + "' must be " + expected)};
   return {v, std::nullopt};
 }
 
@@ -60,8 +67,12 @@ HttpResponse get_metrics(const Call& c) {
   return out;
 }
 
-HttpResponse get_health(const Call& c) { return json_response(c.app.health()); }
-HttpResponse get_openapi(const Call&) { return json_response(openapi_document()); }
+HttpResponse get_health(const Call& c) {
+  return json_response(c.app.health());
+}
+HttpResponse get_openapi(const Call&) {
+  return json_response(openapi_document());
+}
 
 // ---- Reads of the running task.
 
@@ -71,21 +82,29 @@ HttpResponse get_state(const Call& c) {
   return out;
 }
 
-HttpResponse get_task(const Call& c) { return json_response(c.app.task_structure()); }
-HttpResponse get_world(const Call& c) { return json_response(c.app.world()); }
+HttpResponse get_task(const Call& c) {
+  return json_response(c.app.task_structure());
+}
+HttpResponse get_world(const Call& c) {
+  return json_response(c.app.world());
+}
 // The kiosk reads it too: its buttons are the domain's catalogue.
-HttpResponse get_domain(const Call& c) { return json_response(c.app.domain()); }
+HttpResponse get_domain(const Call& c) {
+  return json_response(c.app.domain());
+}
 
 // ---- Orders and speech.
 
 HttpResponse post_order(const Call& c) {
-  return from_outcome(c.app.place_order(c.body["item"].get<std::string>(), to_string(c.caller->role), c.caller->name));
+  return from_outcome(c.app.place_order(c.body["item"].get<std::string>(),
+                                        to_string(c.caller->role), c.caller->name));
 }
 
 HttpResponse list_orders(const Call& c) {
   const auto limit = query_int(c.req, "limit", 1, 1000, "an integer in 1..1000");
   if (limit.fault) return *limit.fault;
-  Outcome o = c.app.list_orders(query_param(c.req.target, "status"), static_cast<int>(limit.value.value_or(100)));
+  Outcome o = c.app.list_orders(query_param(c.req.target, "status"),
+                                static_cast<int>(limit.value.value_or(100)));
   if (!o.failure && !is_operator(c) && o.value.contains("orders")) {  // a kiosk sees its own
     json mine = json::array();
     for (const auto& x : o.value["orders"])
@@ -103,10 +122,13 @@ HttpResponse get_order(const Call& c) {
   return from_outcome(o);
 }
 
-HttpResponse cancel_order(const Call& c) { return from_outcome(c.app.cancel_order(c.id)); }
+HttpResponse cancel_order(const Call& c) {
+  return from_outcome(c.app.cancel_order(c.id));
+}
 
 HttpResponse post_speech(const Call& c) {
-  return from_outcome(c.app.speech(c.body["text"].get<std::string>(), to_string(c.caller->role), c.caller->name));
+  return from_outcome(
+      c.app.speech(c.body["text"].get<std::string>(), to_string(c.caller->role), c.caller->name));
 }
 
 // ---- Operator.
@@ -114,7 +136,9 @@ HttpResponse post_speech(const Call& c) {
 HttpResponse post_report(const Call& c) {
   // The schema allows one placement, {item, location}, or a non-empty list of them.
   std::vector<Placement> placed;
-  const auto one = [&](const json& x) { placed.push_back({x["item"].get<std::string>(), x["location"].get<std::string>()}); };
+  const auto one = [&](const json& x) {
+    placed.push_back({x["item"].get<std::string>(), x["location"].get<std::string>()});
+  };
   if (c.body.contains("placed")) {
     for (const auto& x : c.body["placed"]) one(x);
   } else {
@@ -125,7 +149,8 @@ HttpResponse post_report(const Call& c) {
 
 HttpResponse list_cycles(const Call& c) {
   CycleListQuery q;
-  for (auto [name, out] : {std::tuple<const char*, std::int64_t*>{"before", &q.before_id}, {"run", &q.run_id}}) {
+  for (auto [name, out] :
+       {std::tuple<const char*, std::int64_t*>{"before", &q.before_id}, {"run", &q.run_id}}) {
     const auto v = query_int(c.req, name, 1, 1LL << 62, "a positive integer");
     if (v.fault) return *v.fault;
     if (v.value) *out = *v.value;
@@ -136,13 +161,18 @@ HttpResponse list_cycles(const Call& c) {
   return from_outcome(c.app.list_cycles(q));
 }
 
-HttpResponse get_cycle(const Call& c) { return from_outcome(c.app.get_cycle(c.id)); }
-HttpResponse cancel_cycle(const Call& c) { return from_outcome(c.app.cancel_cycle()); }
+HttpResponse get_cycle(const Call& c) {
+  return from_outcome(c.app.get_cycle(c.id));
+}
+HttpResponse cancel_cycle(const Call& c) {
+  return from_outcome(c.app.cancel_cycle());
+}
 
 HttpResponse list_help(const Call& c) {
   const std::string status = query_param(c.req.target, "status");
   if (!status.empty() && status != "pending" && status != "answered" && status != "expired")
-    return error_response(400, "bad_request", "query: 'status' must be pending, answered or expired");
+    return error_response(400, "bad_request",
+                          "query: 'status' must be pending, answered or expired");
   return from_outcome(c.app.list_help(status));
 }
 
@@ -150,17 +180,25 @@ HttpResponse answer_help(const Call& c) {
   auto term = parse_term_at(c.body["answer"].get<std::string>(), "request body", "/answer");
   if (!term) return error_response(400, "bad_request", term.error().str(), "/answer");
   if (!term->is_ground())
-    return error_response(400, "bad_request", "request body: the answer must be ground (no variables), e.g. at(soda,shelf3) or give_up", "/answer");
+    return error_response(
+        400, "bad_request",
+        "request body: the answer must be ground (no variables), e.g. at(soda,shelf3) or give_up",
+        "/answer");
   return from_outcome(c.app.answer_help(c.id, *term));
 }
 
-HttpResponse post_reset(const Call& c) { return from_outcome(c.app.reset(c.body.value("world", std::string("paper")))); }
-HttpResponse post_emergency_stop(const Call& c) { return from_outcome(c.app.emergency_stop(c.body.value("engaged", true))); }
+HttpResponse post_reset(const Call& c) {
+  return from_outcome(c.app.reset(c.body.value("world", std::string("paper"))));
+}
+HttpResponse post_emergency_stop(const Call& c) {
+  return from_outcome(c.app.emergency_stop(c.body.value("engaged", true)));
+}
 
 // Only an upgrade is answered (http_server.cpp hands it to Api::authorize_stream); a plain GET
 // that passed the checks is told so.
 HttpResponse get_stream(const Call&) {
-  return error_response(426, "upgrade_required", "GET /api/v1/stream is a WebSocket: send Upgrade: websocket");
+  return error_response(426, "upgrade_required",
+                        "GET /api/v1/stream is a WebSocket: send Upgrade: websocket");
 }
 
 // Literal segments before templates that would also fit them (/cycles/cancel, /cycles/{id}).
@@ -190,7 +228,9 @@ constexpr std::array kRoutes{
 
 }  // namespace
 
-std::span<const Route> api_routes() { return kRoutes; }
+std::span<const Route> api_routes() {
+  return kRoutes;
+}
 
 const Route& stream_route() {
   for (const Route& r : kRoutes)

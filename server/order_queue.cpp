@@ -20,8 +20,10 @@ std::string OrderQueue::out_of_stock(const std::string& item, int wanted) const 
   if (units > 0 && left >= (consumed ? wanted : 1)) return "";
   if (units == 0) return "the robot believes none is left";
   if (left <= 0)
-    return "the " + std::to_string(units) + " left " + (units == 1 ? "is" : "are") + " promised to orders ahead of yours";
-  return "only " + std::to_string(left) + " " + (left == 1 ? "is" : "are") + " left for you, not " + std::to_string(wanted);
+    return "the " + std::to_string(units) + " left " + (units == 1 ? "is" : "are") +
+           " promised to orders ahead of yours";
+  return "only " + std::to_string(left) + " " + (left == 1 ? "is" : "are") + " left for you, not " +
+         std::to_string(wanted);
 }
 
 void OrderQueue::push(Order o) {
@@ -31,7 +33,8 @@ void OrderQueue::push(Order o) {
 
 bool OrderQueue::admit(std::int64_t id) {
   std::lock_guard lk(mutex_);
-  const auto it = std::find_if(waiting_.begin(), waiting_.end(), [&](const Order& q) { return q.id == id; });
+  const auto it =
+      std::find_if(waiting_.begin(), waiting_.end(), [&](const Order& q) { return q.id == id; });
   if (it == waiting_.end()) return false;
   serving_ = *it;
   waiting_.erase(it);
@@ -47,12 +50,17 @@ json OrderQueue::place(std::int64_t id) const {
   bool estimated = true;
   for (std::size_t k = 0; k < line.size(); ++k) {
     if (line[k]->id == id)
-      return {{"position", k + 1}, {"ahead", k}, {"serving", serving_ && k == 0},
+      return {{"position", k + 1},
+              {"ahead", k},
+              {"serving", serving_ && k == 0},
               {"estimated_wait_s", estimated ? json(wait) : json(nullptr)}};
     const auto at = places_.find(line[k]->item);
-    const auto t = delivery_time(domain_, line[k]->item, at == places_.end() ? domain_.robot.home : at->second);
-    if (t) wait += *t;
-    else estimated = false;
+    const auto t = delivery_time(domain_, line[k]->item,
+                                 at == places_.end() ? domain_.robot.home : at->second);
+    if (t)
+      wait += *t;
+    else
+      estimated = false;
   }
   return nullptr;
 }
@@ -60,15 +68,16 @@ json OrderQueue::place(std::int64_t id) const {
 OrderQueue::Cancel OrderQueue::cancel(std::int64_t id, std::string& item) {
   std::lock_guard lk(mutex_);
   if (serving_ && serving_->id == id) return Cancel::kServed;
-  const auto it = std::find_if(waiting_.begin(), waiting_.end(), [&](const Order& q) { return q.id == id; });
+  const auto it =
+      std::find_if(waiting_.begin(), waiting_.end(), [&](const Order& q) { return q.id == id; });
   if (it == waiting_.end()) return Cancel::kNotWaiting;
   item = it->item;
   waiting_.erase(it);
   return Cancel::kCancelled;
 }
 
-void OrderQueue::believe(std::map<std::string, int> units, std::map<std::string, std::string> places,
-                         std::optional<Order> serving) {
+void OrderQueue::believe(std::map<std::string, int> units,
+                         std::map<std::string, std::string> places, std::optional<Order> serving) {
   std::lock_guard lk(mutex_);
   units_ = std::move(units);
   places_ = std::move(places);

@@ -37,8 +37,8 @@ std::vector<std::string_view> split_path(std::string_view path) {
 namespace {
 
 // Whether `segments` fit `pattern`; the {..} segment's text goes to `param`.
-bool fits(const std::vector<std::string_view>& pattern, const std::vector<std::string_view>& segments,
-          std::string_view& param) {
+bool fits(const std::vector<std::string_view>& pattern,
+          const std::vector<std::string_view>& segments, std::string_view& param) {
   if (pattern.size() != segments.size()) return false;
   std::string_view found;
   for (std::size_t i = 0; i < pattern.size(); ++i) {
@@ -54,7 +54,8 @@ bool fits(const std::vector<std::string_view>& pattern, const std::vector<std::s
 
 }  // namespace
 
-RouteMatch match_route(std::span<const Route> table, std::string_view method, std::string_view path) {
+RouteMatch match_route(std::span<const Route> table, std::string_view method,
+                       std::string_view path) {
   const auto segments = split_path(path);
   RouteMatch m;
   for (const Route& r : table) {

@@ -31,8 +31,8 @@ std::span<const std::string_view> roles_of(Access access);
 // {id} of the path is a valid id, the body conforms to the operation's schema.
 struct Call {
   const HttpRequest& req;
-  const TokenEntry* caller;  // null on a public operation
-  std::int64_t id;           // the path's {id}; 0 when it has none
+  const TokenEntry* caller;    // null on a public operation
+  std::int64_t id;             // the path's {id}; 0 when it has none
   const nlohmann::json& body;  // the request body, checked; {} when the operation takes none
   AppFacade& app;
   Metrics* metrics;  // may be null
@@ -58,7 +58,8 @@ struct RouteMatch {
 };
 
 // Matches `path` (segments split at '/', empty ones ignored) against every row of `table`.
-RouteMatch match_route(std::span<const Route> table, std::string_view method, std::string_view path);
+RouteMatch match_route(std::span<const Route> table, std::string_view method,
+                       std::string_view path);
 
 // The path's segments, empty ones skipped: "/api//v1/" -> [api, v1].
 std::vector<std::string_view> split_path(std::string_view path);

@@ -1,32 +1,33 @@
 // situate-server: the service (docs/contract.md). Flags, configuration, the store, the application
 // and the HTTP/WebSocket server; everything else lives in situate_service.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <iostream>
 #include <functional>
+#include <iostream>
 #include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "robot/dds/dds_robot.hpp"
 #include "robot/dds/loopback.hpp"
 #include "robot/sim/world.hpp"
+#include "schemas/command_line.hpp"
+#include "schemas/limits.hpp"
+#include "schemas/paths.hpp"
 #include "schemas/task_io.hpp"
 #include "server/api.hpp"
 #include "server/application.hpp"
 #include "server/config.hpp"
 #include "server/http_server.hpp"
 #include "server/metrics.hpp"
-#include "schemas/paths.hpp"
-#include "schemas/command_line.hpp"
-#include "schemas/limits.hpp"
-#include "server/version.hpp"
 #include "server/setup.hpp"
 #include "server/sim_process.hpp"
 #include "server/stream_hub.hpp"
+#include "server/version.hpp"
 #include "storage/store.hpp"
 
 namespace {
@@ -34,7 +35,8 @@ namespace {
 using namespace situate;
 using namespace situate::server;
 
-constexpr const char* kEnvironment = R"(Environment: SITUATE_OPERATOR_TOKEN and SITUATE_KIOSK_TOKEN, when set, replace the
+constexpr const char* kEnvironment =
+    R"(Environment: SITUATE_OPERATOR_TOKEN and SITUATE_KIOSK_TOKEN, when set, replace the
 configured tokens of those roles. SITUATE_SIM names the situate-sim program (default: beside
 this one). CYCLONEDDS_URI overrides the DDS configuration. Relative paths are looked up in the
 current directory, then in the source tree and beside the executable.)";
@@ -76,7 +78,9 @@ class DdsOutsideRobot final : public OutsideRobot {
     return s ? std::optional<std::int64_t>(s->count()) : std::nullopt;
   }
   std::optional<nlohmann::json> truth() override { return json_object(robot_.sim_truth()); }
-  std::optional<nlohmann::json> truth_handed_over() override { return json_object(robot_.sim_truth_handed_over()); }
+  std::optional<nlohmann::json> truth_handed_over() override {
+    return json_object(robot_.sim_truth_handed_over());
+  }
   std::optional<std::vector<Term>> truth_facts() override {
     auto text = robot_.sim_truth_facts();
     if (!text) return std::nullopt;
@@ -85,11 +89,14 @@ class DdsOutsideRobot final : public OutsideRobot {
     std::vector<Term> facts;
     for (const auto& f : j)
       if (f.is_string())
-        if (auto t = parse_term(f.get<std::string>()); t && t->is_ground()) facts.push_back(std::move(t).value());
+        if (auto t = parse_term(f.get<std::string>()); t && t->is_ground())
+          facts.push_back(std::move(t).value());
     return facts;
   }
   nlohmann::json info() const override {
-    nlohmann::json j = {{"kind", kind_}, {"link", link()}, {"partition", robot_.options().partition},
+    nlohmann::json j = {{"kind", kind_},
+                        {"link", link()},
+                        {"partition", robot_.options().partition},
                         {"dds_domain", robot_.options().domain}};
     if (const auto s = robot_.silence()) j["silence_ms"] = s->count();
     if (sim_) {
@@ -104,8 +111,9 @@ class DdsOutsideRobot final : public OutsideRobot {
     robot_.wait_for_robot(std::chrono::seconds(10));
   }
   void emergency_stop(bool engage) override {
-    if (!robot_.emergency_stop(engage, "situate-server",
-                               engage ? "the operator stopped the robot" : "the operator released the stop"))
+    if (!robot_.emergency_stop(
+            engage, "situate-server",
+            engage ? "the operator stopped the robot" : "the operator released the stop"))
       std::cerr << "situate-server: the emergency stop could not be written to DDS\n";
   }
   std::string reactive() const override { return robot_.reactive(); }
@@ -132,59 +140,95 @@ int check_config(const std::string& path) {
   if (config.tokens.empty())
     std::cerr << "situate-server: " << path
               << ": no tokens (set SITUATE_OPERATOR_TOKEN and SITUATE_KIOSK_TOKEN when it runs)\n";
-  if (auto setup = load_setup(resolve_path(config.domain), resolve_path(config.task), resolve_path(config.world)); !setup)
+  if (auto setup = load_setup(resolve_path(config.domain), resolve_path(config.task),
+                              resolve_path(config.world));
+      !setup)
     fault(setup.error().str());
   if (!std::filesystem::is_directory(resolve_path(config.web_root)))
-    std::cerr << "situate-server: " << path << ": /web_root: no directory " << resolve_path(config.web_root)
+    std::cerr << "situate-server: " << path << ": /web_root: no directory "
+              << resolve_path(config.web_root)
               << " (build the dashboard with make web); the API works without it\n";
   if (faults) return 2;
-  std::cout << "ok: " << path << " (" << config.tokens.size() << " tokens, robot " << config.robot << ")\n";
+  std::cout << "ok: " << path << " (" << config.tokens.size() << " tokens, robot " << config.robot
+            << ")\n";
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::optional<std::string> config_path, port, db, robot, world, domain, task, export_run, dds_domain, check,
-      dds_partition, sim_time_scale;
+  std::optional<std::string> config_path, port, db, robot, world, domain, task, export_run,
+      dds_domain, check, dds_partition, sim_time_scale;
   // The values are read as text and checked below, where the configuration file's are too.
-  CLI::App command_line{"The Situate server: REST and WebSocket endpoints, the dashboard and kiosk, the dialogue\n"
-               "manager and the inference cycle, every cycle logged to SQLite, the robot over Cyclone DDS.",
-               "situate-server"};
+  CLI::App command_line{
+      "The Situate server: REST and WebSocket endpoints, the dashboard and kiosk, the dialogue\n"
+      "manager and the inference cycle, every cycle logged to SQLite, the robot over Cyclone DDS.",
+      "situate-server"};
   command_line_defaults(command_line);
   command_line.footer(kEnvironment);
   bool version = false;
   command_line.add_flag("--version", version, "the version, and exit");
-  command_line.add_option("--config", config_path, "the configuration (tokens and roles, limits, paths); see deploy/situate.example.json")
+  command_line
+      .add_option(
+          "--config", config_path,
+          "the configuration (tokens and roles, limits, paths); see deploy/situate.example.json")
       ->type_name("FILE");
-  command_line.add_option("--port", port, "port on 127.0.0.1 (0: pick a free port); prints \"listening on http://127.0.0.1:PORT\" once it listens")
+  command_line
+      .add_option("--port", port,
+                  "port on 127.0.0.1 (0: pick a free port); prints \"listening on "
+                  "http://127.0.0.1:PORT\" once it listens")
       ->type_name("N");
-  command_line.add_option("--db", db, "the SQLite database (created when missing)")->type_name("FILE");
-  command_line.add_option("--robot", robot,
-                 "sim (the default): starts situate-sim --world FILE as this server's child process and commands it "
-                 "over Cyclone DDS, exactly as the real robot; restarts it when it dies. dds: whatever robot is on "
-                 "the DDS domain (Golem-III, or a situate-sim you started). Both use deploy/cyclonedds-loopback.xml "
-                 "unless CYCLONEDDS_URI is set")
+  command_line.add_option("--db", db, "the SQLite database (created when missing)")
+      ->type_name("FILE");
+  command_line
+      .add_option("--robot", robot,
+                  "sim (the default): starts situate-sim --world FILE as this server's child "
+                  "process and commands it "
+                  "over Cyclone DDS, exactly as the real robot; restarts it when it dies. dds: "
+                  "whatever robot is on "
+                  "the DDS domain (Golem-III, or a situate-sim you started). Both use "
+                  "deploy/cyclonedds-loopback.xml "
+                  "unless CYCLONEDDS_URI is set")
       ->type_name("sim|dds");
-  command_line.add_option("--dds-domain", dds_domain, "the DDS domain id, 0.." + std::to_string(dds::kMaxDomainId) + " (default 0)")
+  command_line
+      .add_option("--dds-domain", dds_domain,
+                  "the DDS domain id, 0.." + std::to_string(dds::kMaxDomainId) + " (default 0)")
       ->type_name("N");
-  command_line.add_option("--dds-partition", dds_partition,
-                 "the robot's partition (default: golem with dds; sim-<pid> with sim, so that several servers on one "
-                 "machine never share a simulator)")
+  command_line
+      .add_option("--dds-partition", dds_partition,
+                  "the robot's partition (default: golem with dds; sim-<pid> with sim, so that "
+                  "several servers on one "
+                  "machine never share a simulator)")
       ->type_name("P");
-  command_line.add_option("--sim-time-scale", sim_time_scale,
-                 "with sim: a move of situate-sim takes the domain's travel time x X seconds (default 0: at once; 1 "
-                 "shows believable motion)")
+  command_line
+      .add_option("--sim-time-scale", sim_time_scale,
+                  "with sim: a move of situate-sim takes the domain's travel time x X seconds "
+                  "(default 0: at once; 1 "
+                  "shows believable motion)")
       ->type_name("X");
-  command_line.add_option("--world", world, "the world (default robot/sim/worlds/paper.json): with sim the true world and the "
-                                   "assistant's report, with dds the report only")
+  command_line
+      .add_option(
+          "--world", world,
+          "the world (default robot/sim/worlds/paper.json): with sim the true world and the "
+          "assistant's report, with dds the report only")
       ->type_name("FILE");
-  command_line.add_option("--domain", domain, "the domain (default inference/domains/supermarket/domain.json)")->type_name("FILE");
-  command_line.add_option("--task", task, "the task structure (default inference/domains/supermarket/task.json)")->type_name("FILE");
-  command_line.add_option("--export-run", export_run, "write run ID of the database as JSON on stdout and exit")->type_name("ID");
-  command_line.add_option("--check-config", check,
-                 "check the configuration file F (schema, tokens, paths) and exit: 0 and \"ok\" when it is good, 2 "
-                 "and the fault with its JSON pointer")
+  command_line
+      .add_option("--domain", domain,
+                  "the domain (default inference/domains/supermarket/domain.json)")
+      ->type_name("FILE");
+  command_line
+      .add_option("--task", task,
+                  "the task structure (default inference/domains/supermarket/task.json)")
+      ->type_name("FILE");
+  command_line
+      .add_option("--export-run", export_run,
+                  "write run ID of the database as JSON on stdout and exit")
+      ->type_name("ID");
+  command_line
+      .add_option("--check-config", check,
+                  "check the configuration file F (schema, tokens, paths) and exit: 0 and \"ok\" "
+                  "when it is good, 2 "
+                  "and the fault with its JSON pointer")
       ->type_name("F");
   if (const int rc = parse_command_line(command_line, argc, argv); rc >= 0) return rc;
   if (version) {
@@ -207,7 +251,8 @@ int main(int argc, char** argv) {
   if (port) {
     const auto p = parse_number(*port);
     if (!p || *p < limits::kPort.min || *p > limits::kPort.max)
-      return usage_error("--port must be " + std::to_string(limits::kPort.min) + ".." + std::to_string(limits::kPort.max));
+      return usage_error("--port must be " + std::to_string(limits::kPort.min) + ".." +
+                         std::to_string(limits::kPort.max));
     config.port = static_cast<std::uint16_t>(*p);
   }
   if (db) config.db = *db;
@@ -243,7 +288,8 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  if (config.robot != "sim" && config.robot != "dds") return usage_error("--robot must be sim or dds");
+  if (config.robot != "sim" && config.robot != "dds")
+    return usage_error("--robot must be sim or dds");
   dds::DdsRobotOptions dds_options;
   if (config.robot == "sim") dds_options.partition = "sim-" + std::to_string(::getpid());
   if (dds_domain) {
@@ -260,13 +306,15 @@ int main(int argc, char** argv) {
   if (sim_time_scale) {
     char* end = nullptr;
     time_scale = std::strtod(sim_time_scale->c_str(), &end);
-    if (sim_time_scale->empty() || *end != '\0' || !(time_scale >= 0.0) || time_scale > limits::kMaxTimeScale)
+    if (sim_time_scale->empty() || *end != '\0' || !(time_scale >= 0.0) ||
+        time_scale > limits::kMaxTimeScale)
       return usage_error("--sim-time-scale must be a number 0.." +
                          std::to_string(static_cast<long long>(limits::kMaxTimeScale)));
   }
   if (config.tokens.empty())
     return usage_error(
-        "no tokens: give a --config with tokens (deploy/situate.example.json) or set SITUATE_OPERATOR_TOKEN and "
+        "no tokens: give a --config with tokens (deploy/situate.example.json) or set "
+        "SITUATE_OPERATOR_TOKEN and "
         "SITUATE_KIOSK_TOKEN");
   const std::string domain_path = resolve_path(config.domain);
   const std::string world_path = resolve_path(config.world);
@@ -286,7 +334,8 @@ int main(int argc, char** argv) {
   // The robot: over DDS in both cases; with sim, situate-sim is our child. The application
   // learns of the child's exits and restarts through robot_notice (set once it exists).
   if (dds::ensure_loopback_config().empty()) {
-    std::cerr << "situate-server: no DDS configuration: set CYCLONEDDS_URI or install deploy/cyclonedds-loopback.xml\n";
+    std::cerr << "situate-server: no DDS configuration: set CYCLONEDDS_URI or install "
+                 "deploy/cyclonedds-loopback.xml\n";
     return 1;
   }
   std::unique_ptr<dds::DdsRobot> dds_robot;
@@ -305,15 +354,19 @@ int main(int argc, char** argv) {
     so.world = world_path;
     std::ostringstream scale;
     scale << time_scale;
-    so.args = {"--domain", domain_path, "--partition", dds_options.partition, "--dds-domain",
-               std::to_string(dds_options.domain), "--time-scale", scale.str()};
+    so.args = {"--domain",     domain_path,
+               "--partition",  dds_options.partition,
+               "--dds-domain", std::to_string(dds_options.domain),
+               "--time-scale", scale.str()};
     sim = std::make_unique<SimProcess>(so, [&](const SimProcessEvent& e) {
-      std::cerr << "situate-server: " << e.detail << (e.pid ? " (pid " + std::to_string(e.pid) + ")" : "") << "\n";
+      std::cerr << "situate-server: " << e.detail
+                << (e.pid ? " (pid " + std::to_string(e.pid) + ")" : "") << "\n";
       std::lock_guard lk(sim_event_mu);
       if (on_sim_event) on_sim_event(e);
     });
     if (auto started = sim->start(); !started) {
-      std::cerr << "situate-server: " << started.error().str() << " (set SITUATE_SIM to its path)\n";
+      std::cerr << "situate-server: " << started.error().str()
+                << " (set SITUATE_SIM to its path)\n";
       return 1;
     }
   }
@@ -335,7 +388,9 @@ int main(int argc, char** argv) {
   app_settings.step_delay_ms = config.step_delay_ms;
   app_settings.cycle_deadline_ms = config.cycle_deadline_ms;
   app_settings.help_timeout_s = config.help_timeout_s;
-  app_settings.run_config = {{"robot", config.robot}, {"world", app_settings.world_path}, {"task", app_settings.task_path}};
+  app_settings.run_config = {{"robot", config.robot},
+                             {"world", app_settings.world_path},
+                             {"task", app_settings.task_path}};
   config.web_root = resolve_path(config.web_root);
 
   auto store = Store::open(store_settings);
@@ -353,7 +408,8 @@ int main(int argc, char** argv) {
   {
     std::lock_guard lk(sim_event_mu);
     on_sim_event = [a = app->get()](const SimProcessEvent& e) {
-      a->robot_notice("sim_process", e.detail + (e.pid ? " (pid " + std::to_string(e.pid) + ")" : ""),
+      a->robot_notice("sim_process",
+                      e.detail + (e.pid ? " (pid " + std::to_string(e.pid) + ")" : ""),
                       e.what == "exited");
     };
   }

@@ -7,7 +7,8 @@
 
 namespace situate::server {
 
-Result<Setup> load_setup(const std::string& domain_path, const std::string& task_path, const std::string& world_path) {
+Result<Setup> load_setup(const std::string& domain_path, const std::string& task_path,
+                         const std::string& world_path) {
   Setup s;
   auto domain = load_domain_file(domain_path);
   if (!domain) return domain.error();

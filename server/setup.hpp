@@ -4,9 +4,8 @@
 // the simulator, and --check-config): the task's commands must be ones the domain can perform
 // (check_task_against_domain) and the world must speak of the domain's places, items and
 // facts. Errors name the file and the JSON pointer of the fault.
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "inference/domain.hpp"
 #include "inference/result.hpp"
@@ -22,6 +21,7 @@ struct Setup {
   sim::WorldSpec world;
 };
 
-Result<Setup> load_setup(const std::string& domain_path, const std::string& task_path, const std::string& world_path);
+Result<Setup> load_setup(const std::string& domain_path, const std::string& task_path,
+                         const std::string& world_path);
 
 }  // namespace situate::server

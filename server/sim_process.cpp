@@ -1,14 +1,15 @@
 #include "server/sim_process.hpp"
 
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
-#include <fcntl.h>
 #include <filesystem>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace situate::server {
 
@@ -16,17 +17,21 @@ namespace {
 
 std::string how_it_ended(int status) {
   if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
-                                  ::strsignal(WTERMSIG(status)) + ")";
+  if (WIFSIGNALED(status))
+    return std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
+           ::strsignal(WTERMSIG(status)) + ")";
   return "ended (status " + std::to_string(status) + ")";
 }
 
 }  // namespace
 
-SimProcess::SimProcess(SimProcessOptions options, std::function<void(const SimProcessEvent&)> on_event)
+SimProcess::SimProcess(SimProcessOptions options,
+                       std::function<void(const SimProcessEvent&)> on_event)
     : options_(std::move(options)), on_event_(std::move(on_event)) {}
 
-SimProcess::~SimProcess() { stop(); }
+SimProcess::~SimProcess() {
+  stop();
+}
 
 std::string SimProcess::find_program() {
   if (const char* p = std::getenv("SITUATE_SIM"); p && *p) return p;
@@ -57,7 +62,8 @@ Result<pid_t> SimProcess::spawn_locked() {
   argv.push_back(nullptr);
 
   int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) return Error{"", "", std::string("cannot start situate-sim: pipe: ") + std::strerror(errno)};
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    return Error{"", "", std::string("cannot start situate-sim: pipe: ") + std::strerror(errno)};
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
@@ -69,7 +75,7 @@ Result<pid_t> SimProcess::spawn_locked() {
     ::close(fds[0]);
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(1);  // the server died before prctl took effect
-    ::dup2(2, 1);                            // the server's stdout is for its own address line
+    ::dup2(2, 1);                           // the server's stdout is for its own address line
     ::execv(argv[0], argv.data());
     const int err = errno;
     [[maybe_unused]] const auto n = ::write(fds[1], &err, sizeof err);
@@ -84,7 +90,8 @@ Result<pid_t> SimProcess::spawn_locked() {
   ::close(fds[0]);
   if (n > 0) {
     ::waitpid(pid, nullptr, 0);
-    return Error{options_.program, "", std::string("cannot run situate-sim: ") + std::strerror(err)};
+    return Error{options_.program, "",
+                 std::string("cannot run situate-sim: ") + std::strerror(err)};
   }
   pid_ = pid;
   return pid;
@@ -119,7 +126,10 @@ void SimProcess::supervise() {
     lk.unlock();
     if (!on_event_) continue;
     if (started)
-      on_event_({"started", (on_purpose ? "situate-sim started on " : "situate-sim restarted on ") + options_.world, *started});
+      on_event_(
+          {"started",
+           (on_purpose ? "situate-sim started on " : "situate-sim restarted on ") + options_.world,
+           *started});
     else
       on_event_({"exited", started.error().str() + "; trying again", 0});
   }

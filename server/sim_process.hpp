@@ -7,12 +7,13 @@
 // (PR_SET_PDEATHSIG), so a killed server leaves no simulator behind.
 //
 // Every start, exit and restart is told to `on_event` (from the supervising thread).
+#include <sys/types.h>
+
 #include <chrono>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
 #include <string>
-#include <sys/types.h>
 #include <thread>
 #include <vector>
 
@@ -21,9 +22,9 @@
 namespace situate::server {
 
 struct SimProcessOptions {
-  std::string program;             // the situate-sim executable
-  std::vector<std::string> args;   // without --world
-  std::string world;               // --world FILE
+  std::string program;            // the situate-sim executable
+  std::vector<std::string> args;  // without --world
+  std::string world;              // --world FILE
   std::chrono::milliseconds restart_delay{1000};
   std::chrono::milliseconds stop_grace{3000};
 };

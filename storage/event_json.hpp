@@ -16,11 +16,23 @@ nlohmann::json event_payload(const HelpEvent& e);
 nlohmann::json event_payload(const OrderEvent& e);
 nlohmann::json event_payload(const RobotEvent& e);
 
-inline const char* event_type(const SituationEvent&) { return "situation"; }
-inline const char* event_type(const EmotionChange&) { return "emotion"; }
-inline const char* event_type(const CycleEvent&) { return "cycle"; }
-inline const char* event_type(const HelpEvent&) { return "help"; }
-inline const char* event_type(const OrderEvent&) { return "order"; }
-inline const char* event_type(const RobotEvent&) { return "robot"; }
+inline const char* event_type(const SituationEvent&) {
+  return "situation";
+}
+inline const char* event_type(const EmotionChange&) {
+  return "emotion";
+}
+inline const char* event_type(const CycleEvent&) {
+  return "cycle";
+}
+inline const char* event_type(const HelpEvent&) {
+  return "help";
+}
+inline const char* event_type(const OrderEvent&) {
+  return "order";
+}
+inline const char* event_type(const RobotEvent&) {
+  return "robot";
+}
 
 }  // namespace situate

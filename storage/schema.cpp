@@ -97,14 +97,17 @@ const std::vector<Migration>& migrations() {
   return all;
 }
 
-int latest_schema_version() { return migrations().back().version; }
+int latest_schema_version() {
+  return migrations().back().version;
+}
 
 int migrate(sqlite::Database& db, int target) {
   if (target < 0) target = latest_schema_version();
   const int found = static_cast<int>(db.query_int("PRAGMA user_version"));
   if (found > latest_schema_version())
     throw std::runtime_error(db.path() + ": schema version " + std::to_string(found) +
-                             " is newer than this program's " + std::to_string(latest_schema_version()));
+                             " is newer than this program's " +
+                             std::to_string(latest_schema_version()));
   for (const Migration& m : migrations()) {
     if (m.version <= found || m.version > target) continue;
     sqlite::Transaction tx(db);

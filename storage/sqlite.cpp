@@ -8,7 +8,8 @@ namespace situate::sqlite {
 
 namespace {
 std::string describe(int code, const std::string& message, const std::string& sql) {
-  std::string out = "sqlite error " + std::to_string(code) + " (" + sqlite3_errstr(code) + "): " + message;
+  std::string out =
+      "sqlite error " + std::to_string(code) + " (" + sqlite3_errstr(code) + "): " + message;
   if (!sql.empty()) out += " [in: " + sql + "]";
   return out;
 }
@@ -20,8 +21,12 @@ Error::Error(int code, std::string sqlite_message, std::string sql)
       sqlite_message_(std::move(sqlite_message)),
       sql_(std::move(sql)) {}
 
-bool Error::is_full() const { return (code_ & 0xff) == SQLITE_FULL; }
-bool Error::is_busy() const { return (code_ & 0xff) == SQLITE_BUSY || (code_ & 0xff) == SQLITE_LOCKED; }
+bool Error::is_full() const {
+  return (code_ & 0xff) == SQLITE_FULL;
+}
+bool Error::is_busy() const {
+  return (code_ & 0xff) == SQLITE_BUSY || (code_ & 0xff) == SQLITE_LOCKED;
+}
 
 // --- Statement ---------------------------------------------------------------------------
 
@@ -45,7 +50,9 @@ Statement& Statement::operator=(Statement&& o) noexcept {
   return *this;
 }
 
-Statement::~Statement() { sqlite3_finalize(stmt_); }
+Statement::~Statement() {
+  sqlite3_finalize(stmt_);
+}
 
 void Statement::fail(int rc) const {
   (void)rc;
@@ -91,22 +98,32 @@ void Statement::run() {
   }
 }
 
-void Statement::reset() { sqlite3_reset(stmt_); }
+void Statement::reset() {
+  sqlite3_reset(stmt_);
+}
 
-bool Statement::is_null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
-std::int64_t Statement::int64(int col) const { return sqlite3_column_int64(stmt_, col); }
-double Statement::real(int col) const { return sqlite3_column_double(stmt_, col); }
+bool Statement::is_null(int col) const {
+  return sqlite3_column_type(stmt_, col) == SQLITE_NULL;
+}
+std::int64_t Statement::int64(int col) const {
+  return sqlite3_column_int64(stmt_, col);
+}
+double Statement::real(int col) const {
+  return sqlite3_column_double(stmt_, col);
+}
 std::string Statement::text(int col) const {
   const auto* p = sqlite3_column_text(stmt_, col);
   if (!p) return {};
-  return std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col)));
+  return std::string(reinterpret_cast<const char*>(p),
+                     static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col)));
 }
 
 // --- Database ----------------------------------------------------------------------------
 
 Database Database::open(const std::string& path, int busy_timeout_ms) {
   sqlite3* db = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  const int rc =
+      sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
   if (rc != SQLITE_OK) {
     std::string message = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
     const int code = db ? sqlite3_extended_errcode(db) : rc;
@@ -118,7 +135,8 @@ Database Database::open(const std::string& path, int busy_timeout_ms) {
   return Database(db, path);
 }
 
-Database::Database(Database&& o) noexcept : db_(std::exchange(o.db_, nullptr)), path_(std::move(o.path_)) {}
+Database::Database(Database&& o) noexcept
+    : db_(std::exchange(o.db_, nullptr)), path_(std::move(o.path_)) {}
 
 Database& Database::operator=(Database&& o) noexcept {
   if (this != &o) {
@@ -129,7 +147,9 @@ Database& Database::operator=(Database&& o) noexcept {
   return *this;
 }
 
-Database::~Database() { sqlite3_close_v2(db_); }
+Database::~Database() {
+  sqlite3_close_v2(db_);
+}
 
 void Database::exec(std::string_view sql) {
   const std::string text(sql);
@@ -152,9 +172,15 @@ std::string Database::query_text(std::string_view sql) {
   return s.step() ? s.text(0) : std::string();
 }
 
-std::int64_t Database::last_insert_rowid() const { return sqlite3_last_insert_rowid(db_); }
-std::int64_t Database::changes() const { return sqlite3_changes64(db_); }
-bool Database::in_transaction() const { return sqlite3_get_autocommit(db_) == 0; }
+std::int64_t Database::last_insert_rowid() const {
+  return sqlite3_last_insert_rowid(db_);
+}
+std::int64_t Database::changes() const {
+  return sqlite3_changes64(db_);
+}
+bool Database::in_transaction() const {
+  return sqlite3_get_autocommit(db_) == 0;
+}
 
 // --- Transaction -------------------------------------------------------------------------
 

@@ -21,8 +21,8 @@ class Error : public std::runtime_error {
   int code() const { return code_; }  // the extended result code
   const std::string& sqlite_message() const { return sqlite_message_; }
   const std::string& sql() const { return sql_; }
-  bool is_full() const;    // SQLITE_FULL: disk full or max_page_count reached
-  bool is_busy() const;    // SQLITE_BUSY / SQLITE_LOCKED: another connection holds the lock
+  bool is_full() const;  // SQLITE_FULL: disk full or max_page_count reached
+  bool is_busy() const;  // SQLITE_BUSY / SQLITE_LOCKED: another connection holds the lock
 
  private:
   int code_;

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <charconv>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -30,26 +30,29 @@ std::int64_t now_ms() {
 
 // A help request as the dialogue manager reports it (raised, or answered) into help_requests,
 // whichever connection writes it first; the row's id, or nullopt when none is there.
-std::optional<std::int64_t> upsert_help(sqlite::Database& db, std::int64_t run_id, const HelpEvent& e,
-                                        std::int64_t time_ms) {
+std::optional<std::int64_t> upsert_help(sqlite::Database& db, std::int64_t run_id,
+                                        const HelpEvent& e, std::int64_t time_ms) {
   const auto request_id = static_cast<std::int64_t>(e.request.id);
   if (!e.answered) {
     db.prepare(
-          "INSERT INTO help_requests(run_id, request_id, task, situation, question, reason, status, "
+          "INSERT INTO help_requests(run_id, request_id, task, situation, question, reason, "
+          "status, "
           "created) VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'pending', ?7) ON CONFLICT(run_id, request_id) "
           "DO NOTHING")
-        .bind_all(run_id, request_id, e.request.task, e.request.situation, e.request.question.str(), e.request.reason,
-                  time_ms)
+        .bind_all(run_id, request_id, e.request.task, e.request.situation, e.request.question.str(),
+                  e.request.reason, time_ms)
         .run();
   } else {
     // The dialogue manager took an answer (perhaps given through answer_help()).
     db.prepare(
-          "INSERT INTO help_requests(run_id, request_id, task, situation, question, reason, status, "
+          "INSERT INTO help_requests(run_id, request_id, task, situation, question, reason, "
+          "status, "
           "answer, created, answered) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?9, ?7, ?8, ?8) "
           "ON CONFLICT(run_id, request_id) DO UPDATE SET status = excluded.status, "
           "answer = excluded.answer, answered = COALESCE(answered, excluded.answered)")
-        .bind_all(run_id, request_id, e.request.task, e.request.situation, e.request.question.str(), e.request.reason,
-                  e.answer.str(), time_ms, std::string(e.expired ? "expired" : "answered"))
+        .bind_all(run_id, request_id, e.request.task, e.request.situation, e.request.question.str(),
+                  e.request.reason, e.answer.str(), time_ms,
+                  std::string(e.expired ? "expired" : "answered"))
         .run();
   }
   auto s = db.prepare("SELECT id FROM help_requests WHERE run_id = ?1 AND request_id = ?2");
@@ -57,7 +60,6 @@ std::optional<std::int64_t> upsert_help(sqlite::Database& db, std::int64_t run_i
   if (!s.step()) return std::nullopt;
   return s.int64(0);
 }
-
 
 json parse_column(const sqlite::Statement& s, int col) {
   if (s.is_null(col)) return nullptr;
@@ -71,12 +73,14 @@ constexpr std::size_t kMaxBatch = 256;
 constexpr std::size_t kRetentionEvery = 512;
 
 constexpr const char* kRunColumns = "id, started, domain, world, config";
-constexpr const char* kOrderColumns = "id, run_id, item, status, reason, created, updated, client_role, client";
+constexpr const char* kOrderColumns =
+    "id, run_id, item, status, reason, created, updated, client_role, client";
 constexpr const char* kHelpColumns =
     "id, run_id, request_id, task, situation, question, reason, status, answer, created, answered";
 constexpr const char* kEventColumns = "id, run_id, time, type, payload";
 constexpr const char* kCycleColumns =
-    "id, run_id, number, started, task, situation, trigger, outcome, observation, chosen, scores, timings, "
+    "id, run_id, number, started, task, situation, trigger, outcome, observation, chosen, scores, "
+    "timings, "
     "emotions";
 constexpr const char* kTreeColumns = ", diagnosis_tree, decision_tree, planning_tree";
 
@@ -85,7 +89,8 @@ RunRecord read_run(const sqlite::Statement& s) {
 }
 
 OrderRecord read_order(const sqlite::Statement& s) {
-  return {s.int64(0), s.int64(1), s.text(2), s.text(3), s.text(4), s.int64(5), s.int64(6), s.text(7), s.text(8)};
+  return {s.int64(0), s.int64(1), s.text(2), s.text(3), s.text(4),
+          s.int64(5), s.int64(6), s.text(7), s.text(8)};
 }
 
 HelpRecord read_help(const sqlite::Statement& s) {
@@ -124,7 +129,9 @@ CycleRecord read_cycle(const sqlite::Statement& s, bool with_trees) {
   c.timings = parse_column(s, 11);
   c.emotions = parse_column(s, 12);
   if (with_trees)
-    c.trees = {{"diagnosis", parse_column(s, 13)}, {"decision", parse_column(s, 14)}, {"planning", parse_column(s, 15)}};
+    c.trees = {{"diagnosis", parse_column(s, 13)},
+               {"decision", parse_column(s, 14)},
+               {"planning", parse_column(s, 15)}};
   return c;
 }
 
@@ -143,19 +150,25 @@ RetentionReport retain(sqlite::Database& db, const StoreSettings& s, std::int64_
   RetentionReport r;
   const auto limit = [](std::size_t n) { return static_cast<std::int64_t>(n); };
   if (s.max_runs > 0) {
-    db.prepare("DELETE FROM runs WHERE id <> ?1 AND id <= (SELECT id FROM runs ORDER BY id DESC LIMIT 1 OFFSET ?2)")
+    db.prepare(
+          "DELETE FROM runs WHERE id <> ?1 AND id <= (SELECT id FROM runs ORDER BY id DESC LIMIT 1 "
+          "OFFSET ?2)")
         .bind_all(keep_run, limit(s.max_runs))
         .run();
     r.runs_deleted = db.changes();
   }
   if (s.max_cycles > 0) {
-    db.prepare("DELETE FROM cycles WHERE id <= (SELECT id FROM cycles ORDER BY id DESC LIMIT 1 OFFSET ?1)")
+    db.prepare(
+          "DELETE FROM cycles WHERE id <= (SELECT id FROM cycles ORDER BY id DESC LIMIT 1 OFFSET "
+          "?1)")
         .bind_all(limit(s.max_cycles))
         .run();
     r.cycles_deleted = db.changes();
   }
   if (s.max_events > 0) {
-    db.prepare("DELETE FROM events WHERE id <= (SELECT id FROM events ORDER BY id DESC LIMIT 1 OFFSET ?1)")
+    db.prepare(
+          "DELETE FROM events WHERE id <= (SELECT id FROM events ORDER BY id DESC LIMIT 1 OFFSET "
+          "?1)")
         .bind_all(limit(s.max_events))
         .run();
     r.events_deleted = db.changes();
@@ -165,16 +178,22 @@ RetentionReport retain(sqlite::Database& db, const StoreSettings& s, std::int64_
 
 void configure(sqlite::Database& db, const StoreSettings& s, bool durable) {
   const std::string mode = db.query_text("PRAGMA journal_mode=WAL");
-  if (mode != "wal") throw std::runtime_error(db.path() + ": cannot use WAL mode (journal_mode is " + mode + ")");
+  if (mode != "wal")
+    throw std::runtime_error(db.path() + ": cannot use WAL mode (journal_mode is " + mode + ")");
   db.exec(durable ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
   db.exec("PRAGMA foreign_keys=ON");
-  if (s.max_page_count > 0) db.query_int("PRAGMA max_page_count=" + std::to_string(s.max_page_count));
+  if (s.max_page_count > 0)
+    db.query_int("PRAGMA max_page_count=" + std::to_string(s.max_page_count));
 }
 
 }  // namespace
 
 json to_json(const RunRecord& r) {
-  return {{"id", r.id}, {"started_ms", r.started_ms}, {"domain", r.domain}, {"world", r.world}, {"config", r.config}};
+  return {{"id", r.id},
+          {"started_ms", r.started_ms},
+          {"domain", r.domain},
+          {"world", r.world},
+          {"config", r.config}};
 }
 
 json to_json(const CycleRecord& c) {
@@ -197,13 +216,23 @@ json to_json(const CycleRecord& c) {
 }
 
 json to_json(const EventRecord& e) {
-  return {{"id", e.id}, {"run_id", e.run_id}, {"time_ms", e.time_ms}, {"type", e.type}, {"payload", e.payload}};
+  return {{"id", e.id},
+          {"run_id", e.run_id},
+          {"time_ms", e.time_ms},
+          {"type", e.type},
+          {"payload", e.payload}};
 }
 
 json to_json(const OrderRecord& o) {
-  return {{"id", o.id},         {"run_id", o.run_id},         {"item", o.item},
-          {"status", o.status}, {"reason", o.reason},         {"created_ms", o.created_ms},
-          {"updated_ms", o.updated_ms}, {"client_role", o.client_role}, {"client", o.client}};
+  return {{"id", o.id},
+          {"run_id", o.run_id},
+          {"item", o.item},
+          {"status", o.status},
+          {"reason", o.reason},
+          {"created_ms", o.created_ms},
+          {"updated_ms", o.updated_ms},
+          {"client_role", o.client_role},
+          {"client", o.client}};
 }
 
 std::optional<std::int64_t> parse_id(std::string_view s) {
@@ -225,7 +254,8 @@ json to_json(const HelpRecord& h) {
 // --- Impl --------------------------------------------------------------------------------
 
 struct Store::Impl {
-  using Event = std::variant<SituationEvent, EmotionChange, CycleEvent, HelpEvent, OrderEvent, RobotEvent>;
+  using Event =
+      std::variant<SituationEvent, EmotionChange, CycleEvent, HelpEvent, OrderEvent, RobotEvent>;
   struct Pending {
     std::int64_t run_id;
     std::int64_t time_ms;
@@ -236,9 +266,9 @@ struct Store::Impl {
       : settings(std::move(s)), db(std::move(request)), wdb(std::move(writer)) {}
 
   StoreSettings settings;
-  std::mutex db_mutex;  // guards db
-  sqlite::Database db;  // the request connection, synchronous=FULL
-  sqlite::Database wdb; // the writer thread's own, synchronous=NORMAL
+  std::mutex db_mutex;   // guards db
+  sqlite::Database db;   // the request connection, synchronous=FULL
+  sqlite::Database wdb;  // the writer thread's own, synchronous=NORMAL
   std::atomic<std::int64_t> run_id{0};
 
   mutable std::mutex q_mutex;  // guards everything below
@@ -263,15 +293,16 @@ struct Store::Impl {
       failing.lost += lost_now;
       if (failing.now && now - failing.logged < std::chrono::minutes(1)) return;
       settings.log("situate-store: " + settings.path + ": " +
-                   (lost_now > 0 ? std::to_string(lost_now) + " event(s) not written (" + std::to_string(failing.lost) +
-                                       " since the writing began to fail): "
-                                 : std::string()) +
+                   (lost_now > 0
+                        ? std::to_string(lost_now) + " event(s) not written (" +
+                              std::to_string(failing.lost) + " since the writing began to fail): "
+                        : std::string()) +
                    error);
       failing.now = true;
       failing.logged = now;
     } else if (failing.now && written_now > 0) {
-      settings.log("situate-store: " + settings.path + ": writing again; " + std::to_string(failing.lost) +
-                   " event(s) were lost while it failed");
+      settings.log("situate-store: " + settings.path + ": writing again; " +
+                   std::to_string(failing.lost) + " event(s) were lost while it failed");
       failing = Failing{};
     }
   }
@@ -319,14 +350,18 @@ struct Store::Impl {
           json payload = event_payload(e);
           if constexpr (std::is_same_v<E, CycleEvent>) {
             const json c = cycle_to_json(e.result, settings.tree_limit);
-            const json chosen = {{"diagnosis", c["diagnosis"]}, {"decision", c["decision"]}, {"plan", c["plan"]}};
+            const json chosen = {
+                {"diagnosis", c["diagnosis"]}, {"decision", c["decision"]}, {"plan", c["plan"]}};
             wdb.prepare(
-                   "INSERT INTO cycles(run_id, number, started, task, situation, trigger, observation, "
-                   "diagnosis_tree, decision_tree, planning_tree, chosen, scores, timings, outcome, emotions) "
+                   "INSERT INTO cycles(run_id, number, started, task, situation, trigger, "
+                   "observation, "
+                   "diagnosis_tree, decision_tree, planning_tree, chosen, scores, timings, "
+                   "outcome, emotions) "
                    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)")
-                .bind_all(p.run_id, e.number, p.time_ms, e.task, e.situation, e.trigger, observation_of(e).dump(),
-                          c["detail"]["diagnosis"].dump(), c["detail"]["decision"].dump(),
-                          c["detail"]["planning"].dump(), chosen.dump(), c["scores"].dump(), c["stats"].dump(),
+                .bind_all(p.run_id, e.number, p.time_ms, e.task, e.situation, e.trigger,
+                          observation_of(e).dump(), c["detail"]["diagnosis"].dump(),
+                          c["detail"]["decision"].dump(), c["detail"]["planning"].dump(),
+                          chosen.dump(), c["scores"].dump(), c["stats"].dump(),
                           outcome_of(e.result), c["emotions"].dump())
                 .run();
             payload["cycle_id"] = wdb.last_insert_rowid();
@@ -412,7 +447,9 @@ struct Store::Impl {
 
 Store::Store(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
-Store::~Store() { stop(); }
+Store::~Store() {
+  stop();
+}
 
 Result<std::unique_ptr<Store>> Store::open(StoreSettings settings) {
   const std::string path = settings.path;
@@ -433,7 +470,8 @@ Result<std::unique_ptr<Store>> Store::open(StoreSettings settings) {
   }
 }
 
-Result<RunRecord> Store::start_run(const std::string& domain, const std::string& world, const json& config) {
+Result<RunRecord> Store::start_run(const std::string& domain, const std::string& world,
+                                   const json& config) {
   auto r = impl_->with_db([&](sqlite::Database& db) {
     RunRecord run{0, now_ms(), domain, world, config};
     {
@@ -453,7 +491,9 @@ Result<RunRecord> Store::start_run(const std::string& domain, const std::string&
   return r;
 }
 
-std::int64_t Store::current_run() const { return impl_->run_id.load(); }
+std::int64_t Store::current_run() const {
+  return impl_->run_id.load();
+}
 
 Result<std::vector<RunRecord>> Store::list_runs() {
   return impl_->with_db([&](sqlite::Database& db) {
@@ -472,22 +512,36 @@ Result<std::optional<RunRecord>> Store::get_run(std::int64_t id) {
   });
 }
 
-void Store::on_situation(const SituationEvent& e) { impl_->enqueue(e); }
-void Store::on_emotion(const EmotionChange& e) { impl_->enqueue(e); }
-void Store::on_cycle(const CycleEvent& e) { impl_->enqueue(e); }
-void Store::on_help(const HelpEvent& e) { impl_->enqueue(e); }
+void Store::on_situation(const SituationEvent& e) {
+  impl_->enqueue(e);
+}
+void Store::on_emotion(const EmotionChange& e) {
+  impl_->enqueue(e);
+}
+void Store::on_cycle(const CycleEvent& e) {
+  impl_->enqueue(e);
+}
+void Store::on_help(const HelpEvent& e) {
+  impl_->enqueue(e);
+}
 
 Result<std::int64_t> Store::record_help(const HelpEvent& e) {
   const std::int64_t run = impl_->run_id.load();
   return impl_->with_db([&](sqlite::Database& db) -> std::int64_t {
-    if (run == 0) throw std::runtime_error("no run started: call start_run() before recording help requests");
+    if (run == 0)
+      throw std::runtime_error("no run started: call start_run() before recording help requests");
     const auto id = upsert_help(db, run, e, now_ms());
-    if (!id) throw std::runtime_error("help request " + std::to_string(e.request.id) + " was not written");
+    if (!id)
+      throw std::runtime_error("help request " + std::to_string(e.request.id) + " was not written");
     return *id;
   });
 }
-void Store::on_order(const OrderEvent& e) { impl_->enqueue(e); }
-void Store::on_robot(const RobotEvent& e) { impl_->enqueue(e); }
+void Store::on_order(const OrderEvent& e) {
+  impl_->enqueue(e);
+}
+void Store::on_robot(const RobotEvent& e) {
+  impl_->enqueue(e);
+}
 
 bool Store::flush() {
   std::unique_lock lk(impl_->q_mutex);
@@ -521,15 +575,17 @@ void Store::resume_writer() {
 
 WriterStats Store::writer_stats() const {
   std::lock_guard lk(impl_->q_mutex);
-  return {impl_->enqueued,     impl_->written, impl_->dropped, impl_->failed, impl_->queue.size(),
-          impl_->settings.queue_capacity, impl_->last_error};
+  return {impl_->enqueued,  impl_->written,      impl_->dropped,
+          impl_->failed,    impl_->queue.size(), impl_->settings.queue_capacity,
+          impl_->last_error};
 }
 
 Result<std::vector<CycleRecord>> Store::list_cycles(const CycleQuery& q) {
   return impl_->with_db([&](sqlite::Database& db) {
     std::vector<CycleRecord> out;
     auto s = db.prepare(std::string("SELECT ") + kCycleColumns +
-                        " FROM cycles WHERE (?1 = 0 OR run_id = ?1) AND (?2 = 0 OR id < ?2) ORDER BY id DESC LIMIT ?3");
+                        " FROM cycles WHERE (?1 = 0 OR run_id = ?1) AND (?2 = 0 OR id < ?2) ORDER "
+                        "BY id DESC LIMIT ?3");
     s.bind_all(q.run_id, q.before_id, q.limit);
     while (s.step()) out.push_back(read_cycle(s, false));
     return out;
@@ -538,9 +594,11 @@ Result<std::vector<CycleRecord>> Store::list_cycles(const CycleQuery& q) {
 
 Result<std::optional<CycleRecord>> Store::get_cycle(std::int64_t id) {
   return impl_->with_db([&](sqlite::Database& db) {
-    auto s = db.prepare(std::string("SELECT ") + kCycleColumns + kTreeColumns + " FROM cycles WHERE id = ?1");
+    auto s = db.prepare(std::string("SELECT ") + kCycleColumns + kTreeColumns +
+                        " FROM cycles WHERE id = ?1");
     s.bind(1, id);
-    return s.step() ? std::optional<CycleRecord>(read_cycle(s, true)) : std::optional<CycleRecord>();
+    return s.step() ? std::optional<CycleRecord>(read_cycle(s, true))
+                    : std::optional<CycleRecord>();
   });
 }
 
@@ -583,7 +641,8 @@ Result<std::vector<OrderRecord>> Store::list_orders(const OrderQuery& q) {
   });
 }
 
-Result<OrderRecord> Store::update_order(std::int64_t id, const std::string& status, const std::string& reason) {
+Result<OrderRecord> Store::update_order(std::int64_t id, const std::string& status,
+                                        const std::string& reason) {
   return impl_->with_db([&](sqlite::Database& db) {
     sqlite::Transaction tx(db);
     db.prepare("UPDATE orders SET status = ?2, reason = ?3, updated = ?4 WHERE id = ?1")
@@ -614,9 +673,10 @@ Result<std::vector<OrderRecord>> Store::fail_pending_orders(const std::string& r
   return impl_->with_db([&](sqlite::Database& db) {
     std::vector<OrderRecord> out;
     sqlite::Transaction tx(db);
-    auto s = db.prepare(std::string("UPDATE orders SET status = 'failed', reason = ?1, updated = ?2 "
-                                    "WHERE status NOT IN ('delivered', 'failed') RETURNING ") +
-                        kOrderColumns);
+    auto s =
+        db.prepare(std::string("UPDATE orders SET status = 'failed', reason = ?1, updated = ?2 "
+                               "WHERE status NOT IN ('delivered', 'failed') RETURNING ") +
+                   kOrderColumns);
     s.bind_all(reason, now_ms());
     while (s.step()) out.push_back(read_order(s));
     s.reset();
@@ -639,7 +699,8 @@ Result<std::vector<HelpRecord>> Store::list_help(const std::string& status) {
 
 Result<std::optional<HelpRecord>> Store::get_help(std::int64_t id) {
   return impl_->with_db([&](sqlite::Database& db) {
-    auto s = db.prepare(std::string("SELECT ") + kHelpColumns + " FROM help_requests WHERE id = ?1");
+    auto s =
+        db.prepare(std::string("SELECT ") + kHelpColumns + " FROM help_requests WHERE id = ?1");
     s.bind(1, id);
     return s.step() ? std::optional<HelpRecord>(read_help(s)) : std::optional<HelpRecord>();
   });
@@ -648,16 +709,18 @@ Result<std::optional<HelpRecord>> Store::get_help(std::int64_t id) {
 Result<HelpRecord> Store::answer_help(std::int64_t id, const std::string& answer) {
   return impl_->with_db([&](sqlite::Database& db) {
     sqlite::Transaction tx(db);
-    auto s = db.prepare(std::string("UPDATE help_requests SET status = 'answered', answer = ?2, answered = ?3 "
-                                    "WHERE id = ?1 AND status = 'pending' RETURNING ") +
-                        kHelpColumns);
+    auto s = db.prepare(
+        std::string("UPDATE help_requests SET status = 'answered', answer = ?2, answered = ?3 "
+                    "WHERE id = ?1 AND status = 'pending' RETURNING ") +
+        kHelpColumns);
     s.bind_all(id, answer, now_ms());
     if (!s.step()) {
       s.reset();
       auto e = db.prepare("SELECT status FROM help_requests WHERE id = ?1");
       e.bind(1, id);
       if (!e.step()) throw std::runtime_error("no help request " + std::to_string(id));
-      throw std::runtime_error("help request " + std::to_string(id) + " is " + e.text(0) + ", not pending");
+      throw std::runtime_error("help request " + std::to_string(id) + " is " + e.text(0) +
+                               ", not pending");
     }
     HelpRecord h = read_help(s);
     s.reset();
@@ -681,7 +744,8 @@ Result<bool> Store::expire_help(std::int64_t id) {
 Result<std::vector<EventRecord>> Store::events_since(std::int64_t after_id, int limit) {
   return impl_->with_db([&](sqlite::Database& db) {
     std::vector<EventRecord> out;
-    auto s = db.prepare(std::string("SELECT ") + kEventColumns + " FROM events WHERE id > ?1 ORDER BY id LIMIT ?2");
+    auto s = db.prepare(std::string("SELECT ") + kEventColumns +
+                        " FROM events WHERE id > ?1 ORDER BY id LIMIT ?2");
     s.bind_all(after_id, limit);
     while (s.step()) out.push_back(read_event(s));
     return out;
@@ -704,18 +768,25 @@ Result<json> Store::export_run(std::int64_t id) {
     auto r = db.prepare(std::string("SELECT ") + kRunColumns + " FROM runs WHERE id = ?1");
     r.bind(1, id);
     if (!r.step()) throw std::runtime_error("no run " + std::to_string(id));
-    json out = {{"format", "situate-run"}, {"schema_version", storage::latest_schema_version()}, {"run", to_json(read_run(r))}};
-    json cycles = json::array(), events = json::array(), orders = json::array(), help = json::array();
-    auto c = db.prepare(std::string("SELECT ") + kCycleColumns + kTreeColumns + " FROM cycles WHERE run_id = ?1 ORDER BY id");
+    json out = {{"format", "situate-run"},
+                {"schema_version", storage::latest_schema_version()},
+                {"run", to_json(read_run(r))}};
+    json cycles = json::array(), events = json::array(), orders = json::array(),
+         help = json::array();
+    auto c = db.prepare(std::string("SELECT ") + kCycleColumns + kTreeColumns +
+                        " FROM cycles WHERE run_id = ?1 ORDER BY id");
     c.bind(1, id);
     while (c.step()) cycles.push_back(to_json(read_cycle(c, true)));
-    auto e = db.prepare(std::string("SELECT ") + kEventColumns + " FROM events WHERE run_id = ?1 ORDER BY id");
+    auto e = db.prepare(std::string("SELECT ") + kEventColumns +
+                        " FROM events WHERE run_id = ?1 ORDER BY id");
     e.bind(1, id);
     while (e.step()) events.push_back(to_json(read_event(e)));
-    auto o = db.prepare(std::string("SELECT ") + kOrderColumns + " FROM orders WHERE run_id = ?1 ORDER BY id");
+    auto o = db.prepare(std::string("SELECT ") + kOrderColumns +
+                        " FROM orders WHERE run_id = ?1 ORDER BY id");
     o.bind(1, id);
     while (o.step()) orders.push_back(to_json(read_order(o)));
-    auto h = db.prepare(std::string("SELECT ") + kHelpColumns + " FROM help_requests WHERE run_id = ?1 ORDER BY id");
+    auto h = db.prepare(std::string("SELECT ") + kHelpColumns +
+                        " FROM help_requests WHERE run_id = ?1 ORDER BY id");
     h.bind(1, id);
     while (h.step()) help.push_back(to_json(read_help(h)));
     out["cycles"] = std::move(cycles);
@@ -737,7 +808,8 @@ Result<std::string> Store::integrity_check() {
 }
 
 int Store::schema_version() {
-  auto v = impl_->with_db([&](sqlite::Database& db) { return static_cast<int>(db.query_int("PRAGMA user_version")); });
+  auto v = impl_->with_db(
+      [&](sqlite::Database& db) { return static_cast<int>(db.query_int("PRAGMA user_version")); });
   return v ? *v : -1;
 }
 

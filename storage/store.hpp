@@ -30,21 +30,24 @@
 namespace situate {
 
 struct StoreSettings {
-  std::string path;                    // the database file; created when missing
-  int busy_timeout_ms = 5000;          // how long a statement waits for another writer's lock
+  std::string path;            // the database file; created when missing
+  int busy_timeout_ms = 5000;  // how long a statement waits for another writer's lock
   // Events waiting for the writer. When full, a new event is dropped and counted (the
   // producer never waits); at ~2 KB for an ordinary event and the trees' size for a cycle,
   // 8192 entries bound the queue's memory to tens of megabytes in the worst case.
   std::size_t queue_capacity = 8192;
-  std::size_t max_runs = 100;          // retention: keep the newest N runs (0: no limit)
-  std::size_t max_cycles = 20000;      // retention: keep the newest M cycles over all runs (0: no limit)
-  std::size_t max_events = 500000;     // retention: keep the newest events over all runs (0: no limit)
-  std::size_t tree_limit = 2000;       // nodes kept per tree of a logged cycle (cycle_to_json)
-  std::int64_t max_page_count = 0;     // a hard cap on the file's size in pages (0: SQLite's default)
+  std::size_t max_runs = 100;  // retention: keep the newest N runs (0: no limit)
+  std::size_t max_cycles =
+      20000;  // retention: keep the newest M cycles over all runs (0: no limit)
+  std::size_t max_events = 500000;  // retention: keep the newest events over all runs (0: no limit)
+  std::size_t tree_limit = 2000;    // nodes kept per tree of a logged cycle (cycle_to_json)
+  std::int64_t max_page_count = 0;  // a hard cap on the file's size in pages (0: SQLite's default)
   // Where the writer says that events could not be written (a full disk, a lock held too
   // long) and that it writes again: once when it starts failing, then at most once a minute
   // while it fails, and once when it recovers. Called on the writer thread. Default: stderr.
-  std::function<void(const std::string&)> log = [](const std::string& line) { std::cerr << line << "\n"; };
+  std::function<void(const std::string&)> log = [](const std::string& line) {
+    std::cerr << line << "\n";
+  };
 };
 
 struct RunRecord {
@@ -61,13 +64,13 @@ struct CycleRecord {
   int number = 0;
   std::int64_t started_ms = 0;
   std::string task, situation, trigger;
-  std::string outcome;                   // ok, no_diagnosis, no_plan
-  nlohmann::json observation;            // what was observed (see CycleEvent)
-  nlohmann::json chosen;                 // {diagnosis:[..], decision:[..], plan:[..]}
-  nlohmann::json scores;                 // as cycle_to_json's "scores"
-  nlohmann::json timings;                // as cycle_to_json's "stats"
-  nlohmann::json emotions;               // as cycle_to_json's "emotions"
-  nlohmann::json trees;                  // {diagnosis, decision, planning} with their trees; null in lists
+  std::string outcome;         // ok, no_diagnosis, no_plan
+  nlohmann::json observation;  // what was observed (see CycleEvent)
+  nlohmann::json chosen;       // {diagnosis:[..], decision:[..], plan:[..]}
+  nlohmann::json scores;       // as cycle_to_json's "scores"
+  nlohmann::json timings;      // as cycle_to_json's "stats"
+  nlohmann::json emotions;     // as cycle_to_json's "emotions"
+  nlohmann::json trees;        // {diagnosis, decision, planning} with their trees; null in lists
 };
 
 struct EventRecord {
@@ -93,7 +96,7 @@ struct OrderRecord {
 
 // A help request's status: pending, answered, expired (nobody answered within the timeout).
 struct HelpRecord {
-  std::int64_t id = 0;          // the store's id (what the API names)
+  std::int64_t id = 0;  // the store's id (what the API names)
   std::int64_t run_id = 0;
   std::int64_t request_id = 0;  // the dialogue manager's HelpRequest::id within the run
   std::string task, situation, question, reason;
@@ -189,7 +192,8 @@ class Store final : public EventSink {
   Result<std::optional<OrderRecord>> get_order(std::int64_t id);
   Result<std::vector<OrderRecord>> list_orders(const OrderQuery& q = {});  // newest first
   // Sets status and reason (durably). Error when there is no such order.
-  Result<OrderRecord> update_order(std::int64_t id, const std::string& status, const std::string& reason = "");
+  Result<OrderRecord> update_order(std::int64_t id, const std::string& status,
+                                   const std::string& reason = "");
   // Orders not yet delivered or failed, oldest first: on restart, resume them or fail them.
   Result<std::vector<OrderRecord>> pending_orders();
   // Marks every pending order failed with `reason`; returns them as they are now.

@@ -22,14 +22,15 @@ struct Explanation {
 };
 
 // The explanations of `fact` seen in `context` (bound to the visit's variable, if any).
-std::vector<Explanation> explain(const DiagnosisSpec& spec, const std::string& ctx_var, const FactBase& kb,
-                                 const Term& fact, const std::string& context);
+std::vector<Explanation> explain(const DiagnosisSpec& spec, const std::string& ctx_var,
+                                 const FactBase& kb, const Term& fact, const std::string& context);
 
 // The variable a visit binds, e.g. N in move(N).
 std::string context_variable(const DiagnosisSpec& spec);
 
 // The fact a seen thing is at `context`, through the domain's observes pattern (on(I,N)); the
 // seen term itself when there is none.
-Term seen_fact(const DiagnosisSpec& spec, const std::string& ctx_var, const Term& seen, const std::string& context);
+Term seen_fact(const DiagnosisSpec& spec, const std::string& ctx_var, const Term& seen,
+               const std::string& context);
 
 }  // namespace situate::diagnosis

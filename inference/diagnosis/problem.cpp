@@ -77,7 +77,7 @@ void Problem::prepare_segments() {
     const int ra = rank_of(a), rb = rank_of(b);
     return ra != rb ? ra < rb : a < b;
   });
-  
+
   for (const auto& u : unaccounted) unaccounted_rank.push_back(rank_of(u));
   item_expl.assign(unaccounted.size(), std::vector<std::vector<Explanation>>(n));
   for (std::size_t c = 0; c < n; ++c) {
@@ -159,7 +159,8 @@ void Problem::annotate(Explanation& e) {
       }
     } else if (feature.kind == ScoringFeature::Kind::kDistribution) {
       for (const auto& f : e.produces)
-        if (auto k = group_key(feature.patterns.front(), f); !k.empty()) e.groups[h].push_back(dist_group(h, k));
+        if (auto k = group_key(feature.patterns.front(), f); !k.empty())
+          e.groups[h].push_back(dist_group(h, k));
     }
   }
 }

@@ -35,9 +35,9 @@ class Problem {
 
   const DiagnosisSpec& spec;
   const WorldState& state;
-  FactBase kb;                 // the domain's static facts, the state's units and facts
-  std::string ctx_var;         // the visit's variable (N in move(N)), or ""
-  bool segments = false;       // contexts and visits: the segmented tree; else the free one
+  FactBase kb;            // the domain's static facts, the state's units and facts
+  std::string ctx_var;    // the visit's variable (N in move(N)), or ""
+  bool segments = false;  // contexts and visits: the segmented tree; else the free one
   std::string error;
 
   // With segments, per context: observed?, the facts seen (latest observation, report order),
@@ -46,11 +46,11 @@ class Problem {
   std::vector<std::vector<Term>> facts;
   std::vector<std::vector<std::vector<Explanation>>> fact_expl;
   int current = -1;
-  std::vector<std::string> unaccounted;  // in report order
-  std::vector<int> unaccounted_rank;     // rank_of each
+  std::vector<std::string> unaccounted;                          // in report order
+  std::vector<int> unaccounted_rank;                             // rank_of each
   std::vector<std::vector<std::vector<Explanation>>> item_expl;  // [item][context], unobserved only
-  std::vector<std::string> candidates;   // the set S, as action strings (context in @)
-  std::vector<bool> initially_visited;   // contexts seen empty: never visited
+  std::vector<std::string> candidates;  // the set S, as action strings (context in @)
+  std::vector<bool> initially_visited;  // contexts seen empty: never visited
   // Without segments: every fact seen and its explanations.
   std::vector<Term> free_facts;
   std::vector<std::vector<Explanation>> free_expl;

@@ -10,7 +10,11 @@ using Cost = std::int64_t;
 inline constexpr double kUnits = 1e6;
 inline constexpr Cost kInfinite = std::numeric_limits<Cost>::max() / 4;
 
-inline Cost to_units(double c) { return static_cast<Cost>(std::llround(c * kUnits)); }
-inline Cost units_down(double c) { return static_cast<Cost>(std::floor(c * kUnits)); }
+inline Cost to_units(double c) {
+  return static_cast<Cost>(std::llround(c * kUnits));
+}
+inline Cost units_down(double c) {
+  return static_cast<Cost>(std::floor(c * kUnits));
+}
 
 }  // namespace situate::planning

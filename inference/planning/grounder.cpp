@@ -40,7 +40,8 @@ std::string Grounder::ground(const FactBase& initial) {
   const std::size_t n = t_.locations.size();
   t_.travel.assign(n, std::vector<double>(n, 0.0));
   for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j) t_.travel[i][j] = d_.travel(t_.locations[i], t_.locations[j]);
+    for (std::size_t j = 0; j < n; ++j)
+      t_.travel[i][j] = d_.travel(t_.locations[i], t_.locations[j]);
 
   // Relaxed reachability: bind each entry's preconditions over every fact that could hold.
   FactBase reach = initial;
@@ -57,7 +58,8 @@ std::string Grounder::ground(const FactBase& initial) {
         changed = true;
         for (const auto& a : be.schema->add) {
           Term f = substitute(a, s);
-          if (!f.is_ground()) return "primitive " + be.term.str() + ": effect " + f.str() + " is not ground";
+          if (!f.is_ground())
+            return "primitive " + be.term.str() + ": effect " + f.str() + " is not ground";
           if (!reach.contains(f)) reach.add(std::move(f));
         }
       }
@@ -76,7 +78,8 @@ std::string Grounder::ground(const FactBase& initial) {
       t_.ops.push_back(std::move(op));
     }
     if (t_.ops_of_entry[e].empty())
-      return "primitive " + t_.bag[e].term.str() + " can never be done: its preconditions cannot hold";
+      return "primitive " + t_.bag[e].term.str() +
+             " can never be done: its preconditions cannot hold";
   }
   t_.carried.assign(t_.facts.size(), false);
   for (std::size_t i = 0; i < t_.facts.size(); ++i)
@@ -84,7 +87,8 @@ std::string Grounder::ground(const FactBase& initial) {
   return {};
 }
 
-void Grounder::expand_pattern(const Term& p, const Bindings& s, const FactBase& reach, std::vector<int>& out) {
+void Grounder::expand_pattern(const Term& p, const Bindings& s, const FactBase& reach,
+                              std::vector<int>& out) {
   const Term g = substitute(p, s);
   if (g.is_ground()) {
     if (auto it = ids_.find(g); it != ids_.end()) out.push_back(it->second);
@@ -151,14 +155,17 @@ std::string ground_task(const Domain& domain, const FactBase& facts, const std::
     Bindings b = bind_params(gs->params, g.action);
     if (!gs->where.empty()) {
       auto sols = initial.all_solutions(gs->where, {}, b);
-      if (sols.empty()) return "cannot decompose " + g.action.str() + ": nothing known satisfies its 'where'";
+      if (sols.empty())
+        return "cannot decompose " + g.action.str() + ": nothing known satisfies its 'where'";
       b = sols.front();
     }
     for (const auto& step : gs->steps) {
       Term t = substitute(step, b);
       const PrimitiveSchema* ps = domain.primitive(t.functor);
-      if (!ps || !t.is_ground()) return "goal action " + g.action.str() + " has an unknown or unbound step " + t.str();
-      const bool dup = std::any_of(task.bag.begin(), task.bag.end(), [&](const BagEntry& e) { return e.term == t; });
+      if (!ps || !t.is_ground())
+        return "goal action " + g.action.str() + " has an unknown or unbound step " + t.str();
+      const bool dup = std::any_of(task.bag.begin(), task.bag.end(),
+                                   [&](const BagEntry& e) { return e.term == t; });
       if (dup) continue;
       task.bag.push_back(BagEntry{t, label_of(*ps, t), ps, ps->moves_robot_to.has_value()});
     }
@@ -168,7 +175,8 @@ std::string ground_task(const Domain& domain, const FactBase& facts, const std::
   if (std::string err = grounder.ground(initial); !err.empty()) return err;
   task.robot = grounder.location_id(robot_at);
   for (const auto& arm : domain.robot.arms)
-    if (const int f = grounder.find_fact(Term("free", {Term(arm)})); f >= 0) task.resources.push_back(f);
+    if (const int f = grounder.find_fact(Term("free", {Term(arm)})); f >= 0)
+      task.resources.push_back(f);
   return {};
 }
 

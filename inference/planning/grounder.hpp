@@ -28,7 +28,8 @@ class Grounder {
 
  private:
   int fact_id(const Term& f);
-  void expand_pattern(const Term& p, const Bindings& s, const FactBase& reach, std::vector<int>& out);
+  void expand_pattern(const Term& p, const Bindings& s, const FactBase& reach,
+                      std::vector<int>& out);
   GroundOp make_op(int e, const Bindings& s, const FactBase& reach);
 
   const Domain& d_;

@@ -14,7 +14,9 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
   const std::size_t nb = t_.bag.size();
   nl_ = nl;
   const std::vector<char> possible = possible_ops();
-  auto risk_of = [&](const GroundOp& op) { return t_.risk * -std::log(std::max(op.success, 1e-12)); };
+  auto risk_of = [&](const GroundOp& op) {
+    return t_.risk * -std::log(std::max(op.success, 1e-12));
+  };
   fixed_.assign(nb, kInfinite);
   required_.assign(nb, -1);
   min_in_.assign(nl, kInfinite);
@@ -29,7 +31,8 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
       if (op.move_to >= 0) {
         double best_travel = std::numeric_limits<double>::infinity();
         for (std::size_t from = 0; from < nl; ++from)
-          best_travel = std::min(best_travel, t_.travel[from][static_cast<std::size_t>(op.move_to)]);
+          best_travel =
+              std::min(best_travel, t_.travel[from][static_cast<std::size_t>(op.move_to)]);
         const Cost in = to_units(op.time + best_travel * t_.tpd + risk_of(op));
         auto& m = min_in_[static_cast<std::size_t>(op.move_to)];
         m = std::min(m, in);
@@ -46,7 +49,8 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
       const int a = t_.ops[static_cast<std::size_t>(o)].after;
       common = (common == -2 || common == a) ? a : -1;
     }
-    if (common >= 0 && !t_.bag[static_cast<std::size_t>(common)].schema->repeatable) after_[e] = common;
+    if (common >= 0 && !t_.bag[static_cast<std::size_t>(common)].schema->repeatable)
+      after_[e] = common;
   }
   // loc_[e]: where e can only be done: its own place, or that of the entry it comes right after.
   loc_ = required_;
@@ -64,7 +68,8 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
       if (a == b) continue;
       const double time = op.time + t_.travel[a][b] * t_.tpd;
       dist_[a * nl + b] = std::min(dist_[a * nl + b], to_units(time + risk_of(op)));
-      carry_time_[a * nl + b] = std::min(carry_time_[a * nl + b], units_down(std::max(t_.carry, 0.0) * time));
+      carry_time_[a * nl + b] =
+          std::min(carry_time_[a * nl + b], units_down(std::max(t_.carry, 0.0) * time));
     }
   }
   for (std::size_t a = 0; a < nl; ++a) carry_time_[a * nl + a] = 0;
@@ -74,7 +79,8 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
         if (dist_[a * nl + m] < kInfinite && dist_[m * nl + b] < kInfinite)
           dist_[a * nl + b] = std::min(dist_[a * nl + b], dist_[a * nl + m] + dist_[m * nl + b]);
         if (carry_time_[a * nl + m] < kInfinite && carry_time_[m * nl + b] < kInfinite)
-          carry_time_[a * nl + b] = std::min(carry_time_[a * nl + b], carry_time_[a * nl + m] + carry_time_[m * nl + b]);
+          carry_time_[a * nl + b] =
+              std::min(carry_time_[a * nl + b], carry_time_[a * nl + m] + carry_time_[m * nl + b]);
       }
 
   // Arms: pickups and what each entry frees.
@@ -93,7 +99,8 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
       for (int f : op.add) adds += resource[static_cast<std::size_t>(f)];
       bool consumes = false;
       for (int f : op.pre)
-        if (resource[static_cast<std::size_t>(f)] && std::find(op.del.begin(), op.del.end(), f) != op.del.end())
+        if (resource[static_cast<std::size_t>(f)] &&
+            std::find(op.del.begin(), op.del.end(), f) != op.del.end())
           consumes = true;
       frees_[e] = std::max(frees_[e], adds);
       all_pickups = (first || all_pickups) && consumes && adds == 0;
@@ -122,7 +129,8 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
       for (int f : op.pre)
         if (t_.carried[static_cast<std::size_t>(f)]) {
           carries = true;
-          if (std::find(d.carried.begin(), d.carried.end(), f) == d.carried.end()) d.carried.push_back(f);
+          if (std::find(d.carried.begin(), d.carried.end(), f) == d.carried.end())
+            d.carried.push_back(f);
         }
       every = every && carries;
       d.own = std::min(d.own, units_down(t_.carry * op.time));
@@ -159,7 +167,10 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
       const int p = loc_[static_cast<std::size_t>(op.entry)];
       pickup_at = first_pickup || pickup_at == p ? p : -1;
       first_pickup = false;
-      from = std::min(from, p < 0 ? Cost{0} : carry_time_[static_cast<std::size_t>(p) * nl + static_cast<std::size_t>(d.at)]);
+      from = std::min(
+          from,
+          p < 0 ? Cost{0}
+                : carry_time_[static_cast<std::size_t>(p) * nl + static_cast<std::size_t>(d.at)]);
     }
     d.from_pickup = from >= kInfinite ? 0 : from;  // no pickup left: only the held case counts
     d.pickup_at = pickup_at;
@@ -180,7 +191,9 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
       int added = 0, removed = 0;
       for (int f : op.add) added += counted[static_cast<std::size_t>(f)];
       for (int f : op.del)
-        if (counted[static_cast<std::size_t>(f)] && std::find(op.pre.begin(), op.pre.end(), f) != op.pre.end()) ++removed;
+        if (counted[static_cast<std::size_t>(f)] &&
+            std::find(op.pre.begin(), op.pre.end(), f) != op.pre.end())
+          ++removed;
       if (added > removed) depot_ = -1;
     }
     capacity_ = 0;
@@ -237,7 +250,8 @@ std::vector<char> AdmissibleHeuristic::possible_ops() const {
     std::vector<std::vector<int>> adders(nf_);
     for (std::size_t o = 0; o < no; ++o)
       if (possible[o])
-        for (int f : t_.ops[o].add) adders[static_cast<std::size_t>(f)].push_back(static_cast<int>(o));
+        for (int f : t_.ops[o].add)
+          adders[static_cast<std::size_t>(f)].push_back(static_cast<int>(o));
     for (bool changed = true; changed;) {
       changed = false;
       for (std::size_t o = 0; o < no; ++o) {
@@ -270,7 +284,8 @@ std::vector<char> AdmissibleHeuristic::possible_ops() const {
       const auto e = static_cast<std::size_t>(op.entry);
       bool dead = !t_.bag[e].schema->repeatable && ((before[o][e / 64] >> (e % 64)) & 1U);
       for (int f : op.pre)
-        dead = dead || (!initially[static_cast<std::size_t>(f)] && adders[static_cast<std::size_t>(f)].empty());
+        dead = dead || (!initially[static_cast<std::size_t>(f)] &&
+                        adders[static_cast<std::size_t>(f)].empty());
       if (dead) {
         possible[o] = 0;
         pruned = true;
@@ -346,7 +361,8 @@ std::vector<char> AdmissibleHeuristic::possible_ops() const {
 // move's time x carry_weight per carried fact (triangle inequality of the move times).
 // tests/inference/planning_heuristic_test.cpp checks g + h along every explored edge.
 // Consistent, so A* with the closed list returns an optimal plan, and anytime's
-// Search::lower_bound reasoning holds (inference/planning/search.hpp) (it needs admissibility only).
+// Search::lower_bound reasoning holds (inference/planning/search.hpp) (it needs admissibility
+// only).
 Cost AdmissibleHeuristic::evaluate(const State& s) const {
   Cost fixed = 0;
   std::vector<char>& need = scratch_.need;  // reset here (the core is single-threaded)
@@ -354,7 +370,8 @@ Cost AdmissibleHeuristic::evaluate(const State& s) const {
   for (std::size_t e = 0; e < t_.bag.size(); ++e) {
     if (space_.used(s, static_cast<int>(e))) continue;
     if (t_.bag[e].is_move) {
-      for (int o : t_.ops_of_entry[e]) need[static_cast<std::size_t>(t_.ops[static_cast<std::size_t>(o)].move_to)] = 1;
+      for (int o : t_.ops_of_entry[e])
+        need[static_cast<std::size_t>(t_.ops[static_cast<std::size_t>(o)].move_to)] = 1;
       continue;
     }
     // A dead end: the entry may only come right after `after` (grasp right after search),
@@ -364,7 +381,8 @@ Cost AdmissibleHeuristic::evaluate(const State& s) const {
     if (after >= 0 && s.last != after && space_.used(s, after)) return kInfinite;
     if (fixed_[e] >= kInfinite) return kInfinite;
     fixed += fixed_[e];
-    if (required_[e] >= 0 && required_[e] != s.robot) need[static_cast<std::size_t>(required_[e])] = 1;
+    if (required_[e] >= 0 && required_[e] != s.robot)
+      need[static_cast<std::size_t>(required_[e])] = 1;
   }
   Cost entries = 0;  // (2a)
   for (std::size_t l = 0; l < need.size(); ++l) {
@@ -384,8 +402,10 @@ Cost AdmissibleHeuristic::evaluate(const State& s) const {
     if (t_.bag[e].is_move) {
       for (int o : t_.ops_of_entry[e]) {
         const auto to = static_cast<std::size_t>(t_.ops[static_cast<std::size_t>(o)].move_to);
-        if (to != r) n[to] = 1;
-        else stay_owed = true;
+        if (to != r)
+          n[to] = 1;
+        else
+          stay_owed = true;
       }
     } else if (required_[e] >= 0 && static_cast<std::size_t>(required_[e]) != r) {
       n[static_cast<std::size_t>(required_[e])] = 1;
@@ -400,7 +420,8 @@ Cost AdmissibleHeuristic::evaluate(const State& s) const {
     for (std::size_t e = 0; e < t_.bag.size(); ++e) {
       if (t_.bag[e].schema->repeatable || space_.used(s, static_cast<int>(e))) continue;
       if (pickup_[e] && loc_[e] >= 0) ++k[static_cast<std::size_t>(loc_[e])];
-      if (frees_[e] > 0) (loc_[e] >= 0 ? f[static_cast<std::size_t>(loc_[e])] : f_anywhere) += frees_[e];
+      if (frees_[e] > 0)
+        (loc_[e] >= 0 ? f[static_cast<std::size_t>(loc_[e])] : f_anywhere) += frees_[e];
     }
     int free_now = 0;
     for (int a : t_.resources)
@@ -444,8 +465,8 @@ std::size_t AdmissibleHeuristic::memory_bytes() const {
   constexpr std::size_t kNode = 2 * sizeof(void*);  // an unordered_map node's links, roughly
   return transport_cache_.size() * (sizeof(std::string) + 2 * (nl_ + 1) + sizeof(Cost) + kNode) +
          transport_cache_.bucket_count() * sizeof(void*) +
-         tour_memo_.size() * (sizeof(std::uint64_t) + sizeof(Cost) + kNode) + tour_memo_.bucket_count() * sizeof(void*) +
-         scratch_.walk.capacity() * sizeof(Cost);
+         tour_memo_.size() * (sizeof(std::uint64_t) + sizeof(Cost) + kNode) +
+         tour_memo_.bucket_count() * sizeof(void*) + scratch_.walk.capacity() * sizeof(Cost);
 }
 
 // The bound (2b) for (r, n): the walk or the flow (inference/planning/transport.hpp), cached.
@@ -463,7 +484,8 @@ Cost AdmissibleHeuristic::transport(std::size_t r, const std::vector<int>& n) co
   if (!any) return 0;
   if (auto it = transport_cache_.find(key); it != transport_cache_.end()) return it->second;
   if (transport_cache_.size() >= (std::size_t{1} << 18)) transport_cache_.clear();
-  const Cost c = walk_ ? cheapest_walk(dist_, nl_, r, n, scratch_.walk) : min_cost_transport(dist_, nl_, r, n);
+  const Cost c =
+      walk_ ? cheapest_walk(dist_, nl_, r, n, scratch_.walk) : min_cost_transport(dist_, nl_, r, n);
   transport_cache_.emplace(key, c);
   return c;
 }
@@ -479,7 +501,8 @@ Cost AdmissibleHeuristic::transport(std::size_t r, const std::vector<int>& n) co
 // its own deliveries, a move a -> b is one of its moves or shortcut under d.
 // M: every possible grounding adds no more carried-or-free facts than it deletes among its
 // preconditions, so their number never grows from the start's; each carried item is one.
-Cost AdmissibleHeuristic::depot_tour(const State& s, std::size_t r, const std::vector<int>& n) const {
+Cost AdmissibleHeuristic::depot_tour(const State& s, std::size_t r,
+                                     const std::vector<int>& n) const {
   std::vector<int>& dg = scratch_.digits;
   std::fill(dg.begin(), dg.end(), 0);
   int held = 0;
@@ -510,9 +533,11 @@ Cost AdmissibleHeuristic::depot_tour(const State& s, std::size_t r, const std::v
   return best;
 }
 
-Cost AdmissibleHeuristic::tour(std::vector<int>& dg, std::uint64_t code, std::size_t cur, int load) const {
+Cost AdmissibleHeuristic::tour(std::vector<int>& dg, std::uint64_t code, std::size_t cur,
+                               int load) const {
   if (code == 0) return 0;
-  const std::uint64_t key = (code * nl_ + cur) * static_cast<std::uint64_t>(capacity_ + 1) + static_cast<std::uint64_t>(load);
+  const std::uint64_t key = (code * nl_ + cur) * static_cast<std::uint64_t>(capacity_ + 1) +
+                            static_cast<std::uint64_t>(load);
   if (auto it = tour_memo_.find(key); it != tour_memo_.end()) return it->second;
   Cost best = kInfinite;
   for (std::size_t x = 0; x < nl_; ++x) {

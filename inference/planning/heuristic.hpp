@@ -28,14 +28,13 @@ class AdmissibleHeuristic {
   static constexpr Cost kSlack = 16;  // micro-units, see evaluate
 
   struct Dropoff {
-  int entry = -1;
-  int at = -1;                // its place D
-  std::vector<int> carried;   // its facts C
-  Cost own = 0;               // carry x its cheapest time, rounded down
-  Cost from_pickup = 0;       // carry x the shortest move time from a pickup's place to D
-  int pickup_at = -1;         // the pickups' one place, or -1
-};
-
+    int entry = -1;
+    int at = -1;               // its place D
+    std::vector<int> carried;  // its facts C
+    Cost own = 0;              // carry x its cheapest time, rounded down
+    Cost from_pickup = 0;      // carry x the shortest move time from a pickup's place to D
+    int pickup_at = -1;        // the pickups' one place, or -1
+  };
 
   // Reused by every evaluation: what one call needs, reset by it.
   struct Scratch {
@@ -57,24 +56,25 @@ class AdmissibleHeuristic {
   std::vector<Cost> fixed_;
   std::vector<int> required_;
   std::vector<Cost> min_in_;
-  std::vector<int> after_;            // see evaluate: the dead-end test
-  std::vector<int> loc_;              // where an entry can only be done, or -1
-  std::vector<Cost> dist_;            // [a * places + b]: d(a, b), (2b)
-  std::vector<Cost> carry_time_;      // [a * places + b]: carry x shortest move time, (3)
-  std::vector<char> pickup_;          // entries that take an arm
-  std::vector<int> frees_;            // arms an entry can free
+  std::vector<int> after_;        // see evaluate: the dead-end test
+  std::vector<int> loc_;          // where an entry can only be done, or -1
+  std::vector<Cost> dist_;        // [a * places + b]: d(a, b), (2b)
+  std::vector<Cost> carry_time_;  // [a * places + b]: carry x shortest move time, (3)
+  std::vector<char> pickup_;      // entries that take an arm
+  std::vector<int> frees_;        // arms an entry can free
   std::vector<Dropoff> dropoffs_;
-  bool trips_ = false;                // T(L) applies
-  bool walk_ = false;                 // (2b) by the walk rather than the flow
-  std::vector<Cost> stay_;            // a move to where the robot is, per place
-  int depot_ = -1;                    // (2c): the one pickup place, or -1
-  int capacity_ = 0;                  // (2c): M
-  std::vector<int> marker_;           // (2c): per place, the digit meaning "an arrival only"
-  std::vector<std::uint64_t> stride_; // (2c): mixed radix of the owed digits
-  bool strong_ = false;               // (2b) and (3) apply
+  bool trips_ = false;                 // T(L) applies
+  bool walk_ = false;                  // (2b) by the walk rather than the flow
+  std::vector<Cost> stay_;             // a move to where the robot is, per place
+  int depot_ = -1;                     // (2c): the one pickup place, or -1
+  int capacity_ = 0;                   // (2c): M
+  std::vector<int> marker_;            // (2c): per place, the digit meaning "an arrival only"
+  std::vector<std::uint64_t> stride_;  // (2c): mixed radix of the owed digits
+  bool strong_ = false;                // (2b) and (3) apply
   mutable Scratch scratch_;
-  mutable std::unordered_map<std::uint64_t, Cost> tour_memo_;        // (2c), cleared when full
-  mutable std::unordered_map<std::string, Cost> transport_cache_;    // (2b) by (r, n), cleared when full
+  mutable std::unordered_map<std::uint64_t, Cost> tour_memo_;  // (2c), cleared when full
+  mutable std::unordered_map<std::string, Cost>
+      transport_cache_;  // (2b) by (r, n), cleared when full
 };
 
 }  // namespace situate::planning

@@ -100,9 +100,12 @@ enum class OpenOrder { kFifo, kLifo, kBestFirst };
 
 inline std::unique_ptr<OpenList> make_open_list(OpenOrder order) {
   switch (order) {
-    case OpenOrder::kFifo: return std::make_unique<FifoOpenList>();
-    case OpenOrder::kLifo: return std::make_unique<LifoOpenList>();
-    case OpenOrder::kBestFirst: break;
+    case OpenOrder::kFifo:
+      return std::make_unique<FifoOpenList>();
+    case OpenOrder::kLifo:
+      return std::make_unique<LifoOpenList>();
+    case OpenOrder::kBestFirst:
+      break;
   }
   return std::make_unique<BestFirstOpenList>();
 }

@@ -4,7 +4,8 @@
 
 namespace situate::planning {
 
-std::vector<int> permutations_baseline(const StateSpace& sp, StageStats& stats, Cost& best_cost, StopCheck& stop) {
+std::vector<int> permutations_baseline(const StateSpace& sp, StageStats& stats, Cost& best_cost,
+                                       StopCheck& stop) {
   const Task& t = sp.task();
   std::vector<int> order(t.bag.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);

@@ -5,12 +5,13 @@
 
 #include "inference/planning/cost.hpp"
 #include "inference/planning/state_space.hpp"
-#include "inference/tree.hpp"
 #include "inference/stop.hpp"
+#include "inference/tree.hpp"
 
 namespace situate::planning {
 
 // The operators of the cheapest ordering, its cost in `best_cost` (kInfinite: none works).
-std::vector<int> permutations_baseline(const StateSpace& sp, StageStats& stats, Cost& best_cost, StopCheck& stop);
+std::vector<int> permutations_baseline(const StateSpace& sp, StageStats& stats, Cost& best_cost,
+                                       StopCheck& stop);
 
 }  // namespace situate::planning

@@ -36,7 +36,11 @@ SearchConfig exhaustive() {
 }
 
 Search::Search(const StateSpace& space, SearchConfig config, std::size_t max_nodes, StopCheck& stop)
-    : sp_(space), t_(space.task()), config_(config), max_nodes_(max_nodes), stop_(stop),
+    : sp_(space),
+      t_(space.task()),
+      config_(config),
+      max_nodes_(max_nodes),
+      stop_(stop),
       open_(make_open_list(config.order)) {}
 
 std::int32_t Search::search(StageStats& stats) {
@@ -60,7 +64,9 @@ std::int32_t Search::search(StageStats& stats) {
       auto it = closed_.find(id);
       if (it != closed_.end() && *it != id) continue;  // reached more cheaply since
     }
-    if (config_.prune_by_goal && best_ >= 0 && n.g + n.h >= nodes_[static_cast<std::size_t>(best_)].g) continue;
+    if (config_.prune_by_goal && best_ >= 0 &&
+        n.g + n.h >= nodes_[static_cast<std::size_t>(best_)].g)
+      continue;
     if (n.g + n.h >= config_.bound) continue;
     if (sp_.goal(n.state)) {
       if (best_ < 0 || n.g < nodes_[static_cast<std::size_t>(best_)].g) best_ = id;
@@ -83,7 +89,9 @@ std::int32_t Search::search(StageStats& stats) {
 Cost Search::lower_bound() const {
   Cost lb = config_.bound;
   if (best_ >= 0) lb = std::min(lb, nodes_[static_cast<std::size_t>(best_)].g);
-  if (cut_ >= 0) lb = std::min(lb, nodes_[static_cast<std::size_t>(cut_)].g + nodes_[static_cast<std::size_t>(cut_)].h);
+  if (cut_ >= 0)
+    lb = std::min(
+        lb, nodes_[static_cast<std::size_t>(cut_)].g + nodes_[static_cast<std::size_t>(cut_)].h);
   open_->for_each([&](std::int32_t id) {
     const SearchNode& n = nodes_[static_cast<std::size_t>(id)];
     lb = std::min(lb, n.g + n.h);
@@ -93,7 +101,8 @@ Cost Search::lower_bound() const {
 
 std::size_t Search::memory_bytes() const {
   return nodes_.capacity() * sizeof(SearchNode) + nodes_.size() * sp_.state_bytes() +
-         peak_open_ * 2 * sizeof(std::int64_t) + closed_.size() * (sizeof(std::int32_t) + 2 * sizeof(void*)) +
+         peak_open_ * 2 * sizeof(std::int64_t) +
+         closed_.size() * (sizeof(std::int32_t) + 2 * sizeof(void*)) +
          (config_.evaluator ? config_.evaluator->memory_bytes() : 0);
 }
 
@@ -109,7 +118,8 @@ bool Search::expand(std::int32_t id, StageStats& stats) {
       const SearchNode& parent = nodes_[static_cast<std::size_t>(id)];
       if (!sp_.applicable(parent.state, op)) continue;
       // A move back to where the robot is helps only when that move is still owed.
-      if (op.move_to >= 0 && op.move_to == parent.state.robot && sp_.used(parent.state, op.entry)) continue;
+      if (op.move_to >= 0 && op.move_to == parent.state.robot && sp_.used(parent.state, op.entry))
+        continue;
       if (nodes_.size() >= max_nodes_) return false;
       SearchNode child;
       child.parent = id;
@@ -124,7 +134,9 @@ bool Search::expand(std::int32_t id, StageStats& stats) {
         child.h = config_.evaluator->evaluate(child.state);
         if (child.h >= kInfinite) continue;
       }
-      if (config_.prune_by_goal && best_ >= 0 && child.g >= nodes_[static_cast<std::size_t>(best_)].g) continue;
+      if (config_.prune_by_goal && best_ >= 0 &&
+          child.g >= nodes_[static_cast<std::size_t>(best_)].g)
+        continue;
       if (child.g + child.h >= config_.bound) continue;
       const auto cid = static_cast<std::int32_t>(nodes_.size());
       const Cost f = f_of(child);

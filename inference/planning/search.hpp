@@ -14,8 +14,8 @@
 #include "inference/planning/heuristic.hpp"
 #include "inference/planning/open_list.hpp"
 #include "inference/planning/state_space.hpp"
-#include "inference/tree.hpp"
 #include "inference/stop.hpp"
+#include "inference/tree.hpp"
 
 namespace situate::planning {
 
@@ -33,12 +33,15 @@ struct SearchNode {
 // each state (that copy and its allocation were a fifth of the planner's time).
 struct ClosedHash {
   const std::vector<SearchNode>* nodes;
-  std::size_t operator()(std::int32_t id) const noexcept { return (*nodes)[static_cast<std::size_t>(id)].hash; }
+  std::size_t operator()(std::int32_t id) const noexcept {
+    return (*nodes)[static_cast<std::size_t>(id)].hash;
+  }
 };
 struct ClosedEqual {
   const std::vector<SearchNode>* nodes;
   bool operator()(std::int32_t a, std::int32_t b) const {
-    return (*nodes)[static_cast<std::size_t>(a)].state == (*nodes)[static_cast<std::size_t>(b)].state;
+    return (*nodes)[static_cast<std::size_t>(a)].state ==
+           (*nodes)[static_cast<std::size_t>(b)].state;
   }
 };
 
@@ -93,7 +96,8 @@ class Search {
   StopCheck& stop_;
   std::unique_ptr<OpenList> open_;
   std::vector<SearchNode> nodes_;
-  std::unordered_set<std::int32_t, ClosedHash, ClosedEqual> closed_{64, ClosedHash{&nodes_}, ClosedEqual{&nodes_}};
+  std::unordered_set<std::int32_t, ClosedHash, ClosedEqual> closed_{64, ClosedHash{&nodes_},
+                                                                    ClosedEqual{&nodes_}};
   std::int32_t best_ = -1;
   std::int32_t cut_ = -1;
   std::size_t peak_open_ = 0;

@@ -63,7 +63,8 @@ inline bool StateSpace::applicable(const State& s, const GroundOp& op) const {
   if (!be.schema->repeatable && used(s, op.entry)) return false;
   if (op.at >= 0 && op.at != s.robot) return false;
   if (op.after >= 0 && s.last != op.after) return false;
-  if (s.last >= 0 && blocked_[static_cast<std::size_t>(op.entry) * t_.bag.size() + static_cast<std::size_t>(s.last)])
+  if (s.last >= 0 && blocked_[static_cast<std::size_t>(op.entry) * t_.bag.size() +
+                              static_cast<std::size_t>(s.last)])
     return false;
   for (int f : op.pre)
     if (!test(s, static_cast<std::size_t>(f))) return false;
@@ -75,7 +76,8 @@ inline bool StateSpace::applicable(const State& s, const GroundOp& op) const {
 inline std::pair<Cost, double> StateSpace::cost(const State& s, const GroundOp& op) const {
   double time = op.time;
   if (op.move_to >= 0 && s.robot >= 0)
-    time += t_.travel[static_cast<std::size_t>(s.robot)][static_cast<std::size_t>(op.move_to)] * t_.tpd;
+    time +=
+        t_.travel[static_cast<std::size_t>(s.robot)][static_cast<std::size_t>(op.move_to)] * t_.tpd;
   double c = time + t_.risk * -std::log(std::max(op.success, 1e-12));
   if (t_.carry > 0.0) {
     int held = 0;

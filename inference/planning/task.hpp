@@ -20,9 +20,9 @@ struct BagEntry {
 struct GroundOp {
   int entry = -1;
   std::vector<int> pre, pre_not, add, del;
-  int at = -1;        // location index the robot must be at, or -1
-  int move_to = -1;   // location index a move goes to, or -1
-  int after = -1;     // bag entry that must come right before, -1 none, -2 impossible
+  int at = -1;       // location index the robot must be at, or -1
+  int move_to = -1;  // location index a move goes to, or -1
+  int after = -1;    // bag entry that must come right before, -1 none, -2 impossible
   double success = 1.0, time = 0.0, reward = 0.0;
 };
 

@@ -5,7 +5,8 @@
 
 namespace situate::planning {
 
-Cost min_cost_transport(const std::vector<Cost>& dist, std::size_t nl, std::size_t r, const std::vector<int>& n) {
+Cost min_cost_transport(const std::vector<Cost>& dist, std::size_t nl, std::size_t r,
+                        const std::vector<int>& n) {
   struct Arc {
     int to;
     int cap;
@@ -78,7 +79,8 @@ Cost min_cost_transport(const std::vector<Cost>& dist, std::size_t nl, std::size
         }
       }
     }
-    if (best[static_cast<std::size_t>(sink)] >= kInfinite) return kInfinite;  // an arrival no move reaches
+    if (best[static_cast<std::size_t>(sink)] >= kInfinite)
+      return kInfinite;  // an arrival no move reaches
     int push = units - flow;
     for (int v = sink; v != source;) {
       const Arc& a = arcs[static_cast<std::size_t>(via[static_cast<std::size_t>(v)])];
@@ -97,9 +99,8 @@ Cost min_cost_transport(const std::vector<Cost>& dist, std::size_t nl, std::size
   return total;
 }
 
-
-Cost cheapest_walk(const std::vector<Cost>& dist, std::size_t nl, std::size_t r, const std::vector<int>& n,
-                   std::vector<Cost>& best) {
+Cost cheapest_walk(const std::vector<Cost>& dist, std::size_t nl, std::size_t r,
+                   const std::vector<int>& n, std::vector<Cost>& best) {
   std::vector<std::size_t> places, stride;
   std::size_t states = 1;
   for (std::size_t l = 0; l < nl; ++l)
@@ -127,6 +128,5 @@ Cost cheapest_walk(const std::vector<Cost>& dist, std::size_t nl, std::size_t r,
     }
   return best[(states - 1) * width + np];
 }
-
 
 }  // namespace situate::planning

@@ -8,7 +8,8 @@ void CommandRegistry::add(CommandSpec spec) {
   auto [it, inserted] = table_.try_emplace(spec.name, spec);
   if (inserted) return;
   for (std::size_t a : spec.arities)
-    if (std::find(it->second.arities.begin(), it->second.arities.end(), a) == it->second.arities.end() &&
+    if (std::find(it->second.arities.begin(), it->second.arities.end(), a) ==
+            it->second.arities.end() &&
         it->second.kind == spec.kind)
       it->second.arities.push_back(a);
 }
@@ -16,7 +17,8 @@ void CommandRegistry::add(CommandSpec spec) {
 CommandRegistry CommandRegistry::for_domain(const Domain& domain) {
   CommandRegistry r;
   for (const auto& p : domain.planning.primitives) {
-    // A command may give the label's arguments (release(soup)) or all of them (release(soup,shelf2)).
+    // A command may give the label's arguments (release(soup)) or all of them
+    // (release(soup,shelf2)).
     std::vector<std::size_t> arities = {p.label.size()};
     if (p.params.size() != p.label.size()) arities.push_back(p.params.size());
     r.add({p.name, arities, CommandKind::kPrimitive, &p});
@@ -26,8 +28,10 @@ CommandRegistry CommandRegistry::for_domain(const Domain& domain) {
   r.add({"grasp", {1}, CommandKind::kUsualSkill, nullptr});
   r.add({"release", {1}, CommandKind::kUsualSkill, nullptr});
   r.add({"say", {1}, CommandKind::kUsualSkill, nullptr});
-  for (const auto& s : domain.skills) r.add({s.name, {s.params.size()}, CommandKind::kDomainSkill, nullptr});
-  for (const auto& name : inference_commands()) r.add({name, {0}, CommandKind::kInference, nullptr});
+  for (const auto& s : domain.skills)
+    r.add({s.name, {s.params.size()}, CommandKind::kDomainSkill, nullptr});
+  for (const auto& name : inference_commands())
+    r.add({name, {0}, CommandKind::kInference, nullptr});
   return r;
 }
 
@@ -41,7 +45,8 @@ const CommandSpec* CommandRegistry::find(std::string_view name, std::size_t arit
 std::string CommandRegistry::listed() const {
   std::string out;
   for (const auto& [name, spec] : table_) {
-    for (std::size_t a : spec.arities) out += (out.empty() ? "" : ", ") + name + "/" + std::to_string(a);
+    for (std::size_t a : spec.arities)
+      out += (out.empty() ? "" : ", ") + name + "/" + std::to_string(a);
   }
   return out;
 }
@@ -52,8 +57,10 @@ std::optional<Error> check_task_against_domain(const TaskStructure& task, const 
   for (std::size_t i = 0; i < task.recovery.size(); ++i)
     if (!domain.declares_failure(task.recovery[i].on))
       return Error{source, "/recovery/" + std::to_string(i) + "/on",
-                   "a recovery protocol for '" + task.recovery[i].on.name() + "', a failure kind domain '" + domain.name +
-                       "' does not declare (usual kinds: not_found, not_grasped, navigation_failed, nothing_seen, "
+                   "a recovery protocol for '" + task.recovery[i].on.name() +
+                       "', a failure kind domain '" + domain.name +
+                       "' does not declare (usual kinds: not_found, not_grasped, "
+                       "navigation_failed, nothing_seen, "
                        "robot_lost, stopped, other)"};
   for (std::size_t ti = 0; ti < task.tasks.size(); ++ti) {
     const TaskDef& t = task.tasks[ti];

@@ -28,7 +28,7 @@ enum class CommandKind {
 
 struct CommandSpec {
   std::string name;
-  std::vector<std::size_t> arities;            // the argument counts it takes
+  std::vector<std::size_t> arities;  // the argument counts it takes
   CommandKind kind = CommandKind::kUsualSkill;
   const PrimitiveSchema* primitive = nullptr;  // kPrimitive
 };

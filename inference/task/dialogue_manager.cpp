@@ -11,11 +11,16 @@ namespace situate {
 
 std::string to_string(DmStatus s) {
   switch (s) {
-    case DmStatus::kRunning: return "running";
-    case DmStatus::kWaitingForInput: return "waiting_for_input";
-    case DmStatus::kWaitingForHelp: return "waiting_for_help";
-    case DmStatus::kFinished: return "finished";
-    case DmStatus::kError: return "error";
+    case DmStatus::kRunning:
+      return "running";
+    case DmStatus::kWaitingForInput:
+      return "waiting_for_input";
+    case DmStatus::kWaitingForHelp:
+      return "waiting_for_help";
+    case DmStatus::kFinished:
+      return "finished";
+    case DmStatus::kError:
+      return "error";
   }
   return "error";
 }
@@ -25,7 +30,8 @@ namespace {
 // i_will_bring_you(soda) -> "i will bring you soda"; a unit is said as its product
 // (i_will_bring_you(soda.2): "i will bring you soda").
 std::string speech(const Domain& domain, const Term& t) {
-  std::string out(t.is_atom() && domain.item(t.functor) ? product_of(t.functor) : std::string_view(t.functor));
+  std::string out(t.is_atom() && domain.item(t.functor) ? product_of(t.functor)
+                                                        : std::string_view(t.functor));
   std::replace(out.begin(), out.end(), '_', ' ');
   for (const auto& a : t.args) out += " " + speech(domain, a);
   return out;
@@ -40,7 +46,9 @@ void rebind(Bindings& b, const std::string& var, const Term& value) {
   b = std::move(out);
 }
 
-Term failed(FailureKind k) { return Term("failed", {Term(to_string(k))}); }
+Term failed(FailureKind k) {
+  return Term("failed", {Term(to_string(k))});
+}
 
 }  // namespace
 
@@ -86,7 +94,8 @@ DmStatus DialogueManager::run(std::size_t max_steps) {
 
 void DialogueManager::push_task(const TaskDef* t, Bindings args, std::string reason) {
   if (stack_.size() >= static_cast<std::size_t>(std::max(1, task_.max_depth))) {
-    fail("sub-tasks nest deeper than max_depth " + std::to_string(task_.max_depth) + " at task '" + t->id + "'");
+    fail("sub-tasks nest deeper than max_depth " + std::to_string(task_.max_depth) + " at task '" +
+         t->id + "'");
     return;
   }
   Frame f;
@@ -128,7 +137,8 @@ void DialogueManager::perform() {
       Bindings args;
       for (std::size_t k = 0; k < s.in.size() && k < callee->in.size(); ++k) {
         Term v = substitute(s.in[k], f.vars);
-        if (!v.is_ground()) return fail("unbound argument '" + v.str() + "' for task '" + s.task + "' in " + s.id);
+        if (!v.is_ground())
+          return fail("unbound argument '" + v.str() + "' for task '" + s.task + "' in " + s.id);
         args.bind(callee->in[k], std::move(v));
       }
       push_task(callee, std::move(args), "embedded in " + f.task->id + "/" + s.id);
@@ -137,10 +147,12 @@ void DialogueManager::perform() {
     case SituationKind::kFinal:
       finish_task(s.result ? substitute(*s.result, f.vars) : Term("done"));
       return;
-    default: break;
+    default:
+      break;
   }
   const Term cmd = substitute(*s.command, f.vars);
-  if (!cmd.is_ground()) return fail("unbound variable in the command '" + cmd.str() + "' of " + s.id);
+  if (!cmd.is_ground())
+    return fail("unbound variable in the command '" + cmd.str() + "' of " + s.id);
   const Outcome o = execute(cmd, &s);
   if (mode_ == Mode::kPlan) return;  // an inference command started a plan: its end concludes
   conclude(o);
@@ -153,7 +165,8 @@ void DialogueManager::conclude(const Outcome& o) {
     return lose_ground(o);
   }
   if (o.failure == FailureKind::kStopped) {
-    reason_ = "stopped by the robot's reactive layer in " + f.at->id + ": " + o.detail + "; " + f.at->id + " again";
+    reason_ = "stopped by the robot's reactive layer in " + f.at->id + ": " + o.detail + "; " +
+              f.at->id + " again";
     return;  // not a fault of the world: the next step performs the situation again
   }
   if (recover(o, "")) return;  // the next step performs the situation again, or the protocol's task
@@ -161,7 +174,8 @@ void DialogueManager::conclude(const Outcome& o) {
 }
 
 bool DialogueManager::in_protocol() const {
-  return std::any_of(stack_.begin(), stack_.end(), [](const Frame& x) { return x.protocol.has_value(); });
+  return std::any_of(stack_.begin(), stack_.end(),
+                     [](const Frame& x) { return x.protocol.has_value(); });
 }
 
 void DialogueManager::failure_goes_on(const Outcome& o) {
@@ -184,8 +198,9 @@ bool DialogueManager::recover(const Outcome& o, const std::string& plan_step) {
     return false;
   }
   ++attempts_;
-  const std::string why = "recovery protocol for " + to_string(o.failure) + " in " + where + ": try " +
-                          std::to_string(attempts_) + " of " + std::to_string(tries) + " (" + o.detail + ")";
+  const std::string why = "recovery protocol for " + to_string(o.failure) + " in " + where +
+                          ": try " + std::to_string(attempts_) + " of " + std::to_string(tries) +
+                          " (" + o.detail + ")";
   if (p->task.empty()) {
     for (const auto& a : p->actions) do_action(a, f);
     reason_ = why;
@@ -195,7 +210,8 @@ bool DialogueManager::recover(const Outcome& o, const std::string& plan_step) {
   const TaskDef* model = task_.task(p->task);
   Bindings args;
   if (!model->in.empty()) {
-    const Term failed_command = in_plan ? *parse_term(plan_step) : substitute(*f.at->command, f.vars);
+    const Term failed_command =
+        in_plan ? *parse_term(plan_step) : substitute(*f.at->command, f.vars);
     args.bind(model->in[0], failed_command);
   }
   const int attempts = attempts_;
@@ -213,7 +229,8 @@ bool DialogueManager::try_arcs(Frame& f, const Term& event, const std::string& w
   return true;
 }
 
-std::optional<std::pair<const Arc*, Bindings>> DialogueManager::expected(const Frame& f, const Term& event) const {
+std::optional<std::pair<const Arc*, Bindings>> DialogueManager::expected(const Frame& f,
+                                                                         const Term& event) const {
   const FactBase kb = knowledge();
   for (const Arc& arc : f.at->arcs) {
     Bindings b = f.vars;
@@ -255,7 +272,8 @@ bool DialogueManager::unwind(const Term& event, const std::string& why, std::siz
   return false;
 }
 
-void DialogueManager::take_arc(Frame& f, const Arc& arc, Bindings b, const Term& event, const std::string& why) {
+void DialogueManager::take_arc(Frame& f, const Arc& arc, Bindings b, const Term& event,
+                               const std::string& why) {
   Bindings kept;
   for (const auto& [v, t] : b.items())
     if (f.task->declares(v) && !kept.find(v)) kept.bind(v, t);
@@ -284,9 +302,10 @@ void DialogueManager::take_arc(Frame& f, const Arc& arc, Bindings b, const Term&
     express(arc.expectation.emotive->emotion, arc.expectation.emotive->intensity,
             "expectation " + arc.expectation.pattern.str() + " met in " + from);
   if (!arc.order.empty())
-    sink_.on_order({order_.order_id, order_.content, arc.order,
-                    "expectation " + arc.expectation.pattern.str() + " met by " + event.str() + " in " + from +
-                        (arc.order == "failed" && !why.empty() && why != event.str() ? ": " + why : "")});
+    sink_.on_order(
+        {order_.order_id, order_.content, arc.order,
+         "expectation " + arc.expectation.pattern.str() + " met by " + event.str() + " in " + from +
+             (arc.order == "failed" && !why.empty() && why != event.str() ? ": " + why : "")});
   if (arc.order == "delivered" || arc.order == "failed") order_ = {};
   enter(f, f.task->situation(arc.next),
         "expectation " + arc.expectation.pattern.str() + " met by " + event.str() + " in " + from +
@@ -301,10 +320,12 @@ void DialogueManager::finish_task(const Term& result) {
     // what the failed situation sees.
     const ProtocolCall c = std::move(*done.protocol);
     attempts_ = c.attempts;
-    const std::string ended = "the recovery protocol " + done.task->id + " ended with " + result.str();
+    const std::string ended =
+        "the recovery protocol " + done.task->id + " ended with " + result.str();
     if (c.in_plan) mode_ = Mode::kPlan;
     if (result == Term("retry")) {
-      reason_ = ended + ": " + (c.in_plan ? "the plan step " + c.plan_step : stack_.back().at->id) + " again";
+      reason_ = ended + ": " + (c.in_plan ? "the plan step " + c.plan_step : stack_.back().at->id) +
+                " again";
       return;
     }
     const Outcome seen{c.failure.failure, result, c.failure.detail + "; " + ended};
@@ -360,13 +381,17 @@ void DialogueManager::robot_event(const Term& command, const RobotResult& r) {
 DialogueManager::Outcome DialogueManager::execute(const Term& cmd, const Situation* in) {
   const CommandSpec* spec = commands_.find(cmd.functor, cmd.arity());
   if (!spec)
-    return Outcome{FailureKind::kOther, failed(FailureKind::kOther),
-                   "unknown command " + cmd.str() + ": domain " + domain_.name + " has " + commands_.listed()};
+    return Outcome{
+        FailureKind::kOther, failed(FailureKind::kOther),
+        "unknown command " + cmd.str() + ": domain " + domain_.name + " has " + commands_.listed()};
   switch (spec->kind) {
-    case CommandKind::kPrimitive: return run_primitive(*spec->primitive, cmd);
+    case CommandKind::kPrimitive:
+      return run_primitive(*spec->primitive, cmd);
     case CommandKind::kUsualSkill:
-    case CommandKind::kDomainSkill: return run_skill(cmd, cmd);
-    case CommandKind::kInference: return run_inference(cmd, in);
+    case CommandKind::kDomainSkill:
+      return run_skill(cmd, cmd);
+    case CommandKind::kInference:
+      return run_inference(cmd, in);
   }
   return Outcome{FailureKind::kOther, failed(FailureKind::kOther), "unknown command " + cmd.str()};
 }
@@ -374,16 +399,20 @@ DialogueManager::Outcome DialogueManager::execute(const Term& cmd, const Situati
 // A primitive of the domain: its parameters bound by the command (and, where the command does
 // not give them, by where the robot is and by its preconditions over what the robot knows),
 // performed by the skill the domain binds it to; on success what it adds and deletes is known.
-DialogueManager::Outcome DialogueManager::run_primitive(const PrimitiveSchema& prim, const Term& cmd) {
+DialogueManager::Outcome DialogueManager::run_primitive(const PrimitiveSchema& prim,
+                                                        const Term& cmd) {
   auto given = bind_primitive(prim, cmd);
-  if (!given) return Outcome{FailureKind::kOther, failed(FailureKind::kOther), cmd.str() + " does not fit primitive " + prim.name};
+  if (!given)
+    return Outcome{FailureKind::kOther, failed(FailureKind::kOther),
+                   cmd.str() + " does not fit primitive " + prim.name};
   Bindings b = primitive_applies(prim, knowledge(), *given, state_.robot_at).value_or(*given);
   if (prim.at && Term(*prim.at).is_variable() && !b.find(*prim.at) && !state_.robot_at.empty())
     b.bind(*prim.at, Term(state_.robot_at));
   const Term skill = substitute(prim.skill, b);
   if (!skill.is_ground())
     return Outcome{FailureKind::kOther, failed(FailureKind::kOther),
-                   "cannot tell the robot how to " + cmd.str() + ": its skill " + skill.str() + " is not ground"};
+                   "cannot tell the robot how to " + cmd.str() + ": its skill " + skill.str() +
+                       " is not ground"};
   Outcome o = run_skill(skill, cmd);
   if (!o.ok()) {
     if (auto it = prim.failure_events.find(o.failure.name()); it != prim.failure_events.end())
@@ -403,7 +432,9 @@ DialogueManager::Outcome DialogueManager::run_primitive(const PrimitiveSchema& p
 
 DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Term& shown) {
   auto failure = [&](const RobotResult& r) {
-    return Outcome{r.failure, failed(r.failure), shown.str() + " failed: " + (r.detail.empty() ? to_string(r.failure) : r.detail)};
+    return Outcome{
+        r.failure, failed(r.failure),
+        shown.str() + " failed: " + (r.detail.empty() ? to_string(r.failure) : r.detail)};
   };
   const auto usual = usual_skill(skill.functor, skill.arity());
   if (!usual) {
@@ -435,7 +466,8 @@ DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Ter
       SearchResult r = robot_.search(std::string(product_of(arg)));
       robot_event(shown, r);
       const std::vector<std::string> seen =
-          name_seen(domain_, state_, state_.robot_at, r.seen, arg.empty() ? std::vector<std::string>{} : std::vector{arg});
+          name_seen(domain_, state_, state_.robot_at, r.seen,
+                    arg.empty() ? std::vector<std::string>{} : std::vector{arg});
       observe(state_.robot_at, seen, r.facts);
       if (r.ok() && !arg.empty() && std::find(seen.begin(), seen.end(), arg) == seen.end()) {
         r.failure = FailureKind::kNotFound;
@@ -468,7 +500,8 @@ DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Ter
       std::erase_if(state_.holding, [&](const auto& kv) { return kv.second == arg; });
       const std::string& at = state_.robot_at;
       if (domain_.item(arg)) set_belief(arg, at);  // at a hand-over place: it is gone
-      if (!domain_.is_handover(at) && !taken_by_robot_[at].erase(arg)) placed_by_robot_[at].insert(arg);
+      if (!domain_.is_handover(at) && !taken_by_robot_[at].erase(arg))
+        placed_by_robot_[at].insert(arg);
       return Outcome{FailureKind::kNone, event, ""};
     }
   }
@@ -491,7 +524,8 @@ void DialogueManager::accept(const DiagnosisResult& d) {
 CycleOptions DialogueManager::cycle_options(int cycle_number) const {
   CycleOptions co = options_.cycle;
   co.cycle_number = cycle_number;
-  if (options_.cycle_budget) co.stop = StopCondition::within(*options_.cycle_budget, options_.cycle.stop.cancel);
+  if (options_.cycle_budget)
+    co.stop = StopCondition::within(*options_.cycle_budget, options_.cycle.stop.cancel);
   return co;
 }
 
@@ -508,7 +542,9 @@ Term goals_term(const std::vector<GoalAction>& goals) {
 // call them too): its result comes back as the event, so an expectation binds it to the
 // task's variables.
 DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const Situation* in) {
-  const auto no = [](std::string why) { return Outcome{FailureKind::kOther, failed(FailureKind::kOther), std::move(why)}; };
+  const auto no = [](std::string why) {
+    return Outcome{FailureKind::kOther, failed(FailureKind::kOther), std::move(why)};
+  };
   const CycleOptions co = cycle_options(1);
   auto with_stop = [&](auto stage) {
     if (!stage.stop.active()) stage.stop = co.stop;
@@ -522,11 +558,13 @@ DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const S
     std::vector<Term> actions;
     for (const auto& a : d.best.actions) actions.push_back(a.action);
     diagnosed_ = std::move(d);
-    return Outcome{FailureKind::kNone, Term("diagnosed", {Term("explanation", std::move(actions))}), ""};
+    return Outcome{FailureKind::kNone, Term("diagnosed", {Term("explanation", std::move(actions))}),
+                   ""};
   }
   if (cmd.functor == "decide") {
     const DiagnosisResult dx = diagnosed_.value_or(DiagnosisResult{});
-    DecisionResult r = decide(domain_, decision_facts(domain_, state_, dx), dx, with_stop(co.decision));
+    DecisionResult r =
+        decide(domain_, decision_facts(domain_, state_, dx), dx, with_stop(co.decision));
     decided_ = r.chosen;
     return Outcome{FailureKind::kNone, Term("decided", {goals_term(decided_)}), ""};
   }
@@ -536,16 +574,19 @@ DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const S
       knowledge().solve_conditions(in->goals_for, stack_.back().vars, [&](const Bindings& b) {
         for (const auto& g : in->goals) {
           Term t = substitute(g, b);
-          if (!t.is_ground() || std::any_of(goals.begin(), goals.end(), [&](const GoalAction& x) { return x.action == t; }))
+          if (!t.is_ground() || std::any_of(goals.begin(), goals.end(),
+                                            [&](const GoalAction& x) { return x.action == t; }))
             continue;
-          goals.push_back(GoalAction{t, object_of(domain_, t), 0.0, "the task's situation " + in->id});
+          goals.push_back(
+              GoalAction{t, object_of(domain_, t), 0.0, "the task's situation " + in->id});
         }
         return true;
       });
     } else {
       goals = decided_;
     }
-    if (goals.empty()) return Outcome{FailureKind::kNone, Term("achieved", {goals_term(goals)}), ""};
+    if (goals.empty())
+      return Outcome{FailureKind::kNone, Term("achieved", {goals_term(goals)}), ""};
     PlanningResult p = plan(domain_, knowledge(), state_.robot_at, goals, with_stop(co.planning));
     if (!p.found) return no("no plan achieves " + goals_term(goals).str() + ": " + p.problem);
     return execute_plan(std::move(p), goals, "planning on demand for " + goals_term(goals).str());
@@ -556,19 +597,26 @@ DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const S
   for (const auto& e : r.emotions) express(e.emotion, e.intensity, e.reason);
   const Frame& f = stack_.back();
   std::string why;
-  if (r.stopped != StopReason::kNone) why = std::string("the inference cycle stopped: ") + to_string(r.stopped);
-  else if (!r.diagnosis.found) why = "no diagnosis explains what is seen: " + r.diagnosis.problem;
-  else if (!r.decision.chosen.empty() && !r.planning.found) why = "no plan achieves the decision: " + r.planning.problem;
+  if (r.stopped != StopReason::kNone)
+    why = std::string("the inference cycle stopped: ") + to_string(r.stopped);
+  else if (!r.diagnosis.found)
+    why = "no diagnosis explains what is seen: " + r.diagnosis.problem;
+  else if (!r.decision.chosen.empty() && !r.planning.found)
+    why = "no plan achieves the decision: " + r.planning.problem;
   if (why.empty()) accept(r.diagnosis);
   const std::vector<GoalAction> chosen = r.decision.chosen;
   PlanningResult p = r.planning;
-  sink_.on_cycle({1, f.task->id, f.at->id, "infer in " + f.task->id + "/" + f.at->id, std::move(r)});
+  sink_.on_cycle(
+      {1, f.task->id, f.at->id, "infer in " + f.task->id + "/" + f.at->id, std::move(r)});
   if (!why.empty()) return no(why);
-  if (chosen.empty()) return Outcome{FailureKind::kNone, Term("achieved", {goals_term(chosen)}), ""};
-  return execute_plan(std::move(p), chosen, "executing the plan of the inference cycle asked for in " + f.at->id);
+  if (chosen.empty())
+    return Outcome{FailureKind::kNone, Term("achieved", {goals_term(chosen)}), ""};
+  return execute_plan(std::move(p), chosen,
+                      "executing the plan of the inference cycle asked for in " + f.at->id);
 }
 
-DialogueManager::Outcome DialogueManager::execute_plan(PlanningResult p, const std::vector<GoalAction>& goals,
+DialogueManager::Outcome DialogueManager::execute_plan(PlanningResult p,
+                                                       const std::vector<GoalAction>& goals,
                                                        std::string why) {
   plan_ = std::move(p.plan.steps);
   plan_index_ = 0;
@@ -619,7 +667,8 @@ void DialogueManager::observe(const std::string& at, const std::vector<std::stri
 void DialogueManager::set_belief(const std::string& item, const std::string& location) {
   if (domain_.is_handover(location)) {
     erase_belief(item);
-    if (std::find(state_.handed_over.begin(), state_.handed_over.end(), item) == state_.handed_over.end())
+    if (std::find(state_.handed_over.begin(), state_.handed_over.end(), item) ==
+        state_.handed_over.end())
       state_.handed_over.push_back(item);
     return;
   }
@@ -639,7 +688,8 @@ void DialogueManager::erase_belief(const std::string& item) {
 // Whether the arms hold nothing but what `command` is about.
 bool DialogueManager::holds_only(const Term& command) const {
   return std::all_of(state_.holding.begin(), state_.holding.end(), [&](const auto& kv) {
-    return std::any_of(command.args.begin(), command.args.end(), [&](const Term& a) { return a.str() == kv.second; });
+    return std::any_of(command.args.begin(), command.args.end(),
+                       [&](const Term& a) { return a.str() == kv.second; });
   });
 }
 
@@ -667,13 +717,16 @@ bool DialogueManager::serve_from_spare_units(const DiagnosisResult& d) {
   const auto requested = [&](const std::string& u) {
     return std::find(state_.requests.begin(), state_.requests.end(), u) != state_.requests.end();
   };
-  if (std::none_of(d.best.lost.begin(), d.best.lost.end(), requested)) return false;  // the usual case
+  if (std::none_of(d.best.lost.begin(), d.best.lost.end(), requested))
+    return false;  // the usual case
   const auto world = hypothesized_world(domain_, state_, d);
   bool swapped = false;
   for (const auto& lost : d.best.lost) {
     if (!requested(lost)) continue;
     for (const auto& [unit, place] : world) {
-      if (unit == lost || product_of(unit) != product_of(lost) || requested(unit) || domain_.is_handover(place)) continue;
+      if (unit == lost || product_of(unit) != product_of(lost) || requested(unit) ||
+          domain_.is_handover(place))
+        continue;
       swap_units(state_, lost, unit);
       for (auto* by : {&placed_by_robot_, &taken_by_robot_})
         for (auto& [at, units] : *by) {
@@ -681,7 +734,8 @@ bool DialogueManager::serve_from_spare_units(const DiagnosisResult& d) {
           if (had_lost) units.insert(unit);
           if (had_unit) units.insert(lost);
         }
-      reason_ = lost + " is nowhere it could be, " + unit + " is at " + place + ": that one is the customer's";
+      reason_ = lost + " is nowhere it could be, " + unit + " is at " + place +
+                ": that one is the customer's";
       swapped = true;
       break;
     }
@@ -699,7 +753,8 @@ Term DialogueManager::heard_as_units(Term heard) const {
 
 // What the robot says its arms hold, in units: an arm still holding the product it held keeps
 // its unit; another is named as if seen where the robot is.
-std::map<std::string, std::string> DialogueManager::held_units(const std::map<std::string, std::string>& reported) const {
+std::map<std::string, std::string> DialogueManager::held_units(
+    const std::map<std::string, std::string>& reported) const {
   std::map<std::string, std::string> out;
   std::vector<std::string> arms, products;
   for (const auto& [arm, product] : reported) {
@@ -726,14 +781,16 @@ std::map<std::string, std::string> DialogueManager::held_units(const std::map<st
 std::string DialogueManager::placed_unit(const std::string& item, const std::string& location,
                                          const Term& question) const {
   if (unit_index(item) > 1) return item;
-  if (question.functor == "where" && question.arity() == 1 && product_of(question.args[0].str()) == item)
+  if (question.functor == "where" && question.arity() == 1 &&
+      product_of(question.args[0].str()) == item)
     return question.args[0].str();
   return name_seen(domain_, state_, location, {item}).front();
 }
 
 void DialogueManager::know(const Term& fact) {
   std::erase(state_.retracted, fact);
-  if (!static_facts_.contains(fact) && std::find(state_.facts.begin(), state_.facts.end(), fact) == state_.facts.end())
+  if (!static_facts_.contains(fact) &&
+      std::find(state_.facts.begin(), state_.facts.end(), fact) == state_.facts.end())
     state_.facts.push_back(fact);
 }
 
@@ -748,7 +805,8 @@ void DialogueManager::forget(const Term& fact) {
 std::vector<Term> DialogueManager::known_facts() const {
   std::vector<Term> out;
   for (const auto& f : static_facts_.facts())
-    if (std::find(state_.retracted.begin(), state_.retracted.end(), f) == state_.retracted.end()) out.push_back(f);
+    if (std::find(state_.retracted.begin(), state_.retracted.end(), f) == state_.retracted.end())
+      out.push_back(f);
   for (const auto& f : state_.facts)
     if (!static_facts_.contains(f)) out.push_back(f);
   return out;
@@ -767,7 +825,8 @@ FactBase DialogueManager::knowledge() const {
   FactBase kb = static_facts(domain_, state_);
   for (const auto& f : state_.retracted) kb.erase(f);
   for (const auto& f : state_.facts) kb.add(f);
-  for (const auto& p : state_.beliefs) kb.add(Term("believed_at", {Term(p.item), Term(p.location)}));
+  for (const auto& p : state_.beliefs)
+    kb.add(Term("believed_at", {Term(p.item), Term(p.location)}));
   for (const auto& [arm, item] : state_.holding) kb.add(Term("holding", {Term(arm), Term(item)}));
   if (!state_.robot_at.empty()) kb.add(Term("robot_at", {Term(state_.robot_at)}));
   for (const auto& r : state_.requests) kb.add(Term("requested", {Term(r)}));
@@ -781,10 +840,13 @@ void DialogueManager::lose_ground(const Outcome& o) {
   const std::string where = f.task->id + "/" + f.at->id;
   if (f.at->kind == SituationKind::kListening) {
     // Something heard that no expectation is about: say so and keep listening.
-    express(emotion_for(Moment::kNoExpectationMet), 0.4, "no expectation in " + where + " is about " + o.event.str());
-    robot_event(Term("say", {Term("i_did_not_understand")}), robot_.say("i did not understand " + speech(domain_, o.event)));
+    express(emotion_for(Moment::kNoExpectationMet), 0.4,
+            "no expectation in " + where + " is about " + o.event.str());
+    robot_event(Term("say", {Term("i_did_not_understand")}),
+                robot_.say("i did not understand " + speech(domain_, o.event)));
     reason_ = "nothing expected " + o.event.str() + " in " + where + ": still listening";
-    if (!order_.order_id.empty()) sink_.on_order({order_.order_id, order_.content, "failed", reason_});
+    if (!order_.order_id.empty())
+      sink_.on_order({order_.order_id, order_.content, "failed", reason_});
     order_ = {};
     return;
   }
@@ -792,7 +854,8 @@ void DialogueManager::lose_ground(const Outcome& o) {
     lost_ = true;
     cycles_ = 0;
   }
-  inference_cycle("in " + where + ": " + (o.ok() ? "no expectation is met by " + o.event.str() : o.detail));
+  inference_cycle("in " + where + ": " +
+                  (o.ok() ? "no expectation is met by " + o.event.str() : o.detail));
 }
 
 void DialogueManager::inference_cycle(const std::string& trigger) {
@@ -810,17 +873,20 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
   std::optional<Term> lost;  // a requested item the diagnosis proves can be nowhere
   if (r.stopped != StopReason::kNone) {
     no_hope = r.stopped == StopReason::kCancelled ? "the inference cycle was cancelled"
-                                       : "the inference cycle ran past its deadline";
+                                                  : "the inference cycle ran past its deadline";
   } else if (!r.diagnosis.found) {
     no_hope = "no diagnosis explains what is seen: " + r.diagnosis.problem;
   } else {
     for (const auto& item : r.diagnosis.best.lost)
-      if (std::find(state_.requests.begin(), state_.requests.end(), item) != state_.requests.end()) {
+      if (std::find(state_.requests.begin(), state_.requests.end(), item) !=
+          state_.requests.end()) {
         no_hope = "no hypothesis left: " + item + " is nowhere it could be";
         lost = Term("lost", {Term(item)});
       }
-    if (no_hope.empty() && r.decision.chosen.empty()) no_hope = "no hypothesis left: no goal action can be taken";
-    if (no_hope.empty() && !r.planning.found) no_hope = "no plan achieves the decision: " + r.planning.problem;
+    if (no_hope.empty() && r.decision.chosen.empty())
+      no_hope = "no hypothesis left: no goal action can be taken";
+    if (no_hope.empty() && !r.planning.found)
+      no_hope = "no plan achieves the decision: " + r.planning.problem;
   }
   if (no_hope.empty()) {
     accept(r.diagnosis);
@@ -832,7 +898,8 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
     task_plan_ = false;
     mode_ = Mode::kPlan;
     attempts_ = 0;
-    reason_ = "executing the plan of inference cycle " + std::to_string(cycles_) + " (" + trigger + ")";
+    reason_ =
+        "executing the plan of inference cycle " + std::to_string(cycles_) + " (" + trigger + ")";
   }
   sink_.on_cycle({cycles_, f.task->id, f.at->id, trigger, std::move(r)});
   if (no_hope.empty()) return;
@@ -857,10 +924,11 @@ void DialogueManager::plan_step() {
   }
   auto parsed = parse_term(plan_[plan_index_].label);
   if (!parsed) return fail("cannot read the plan step '" + plan_[plan_index_].label + "'");
-  const Term cmd = std::move(parsed).value();  // the contract's action string: release(soup)
+  const Term cmd = std::move(parsed).value();      // the contract's action string: release(soup)
   const Term& action = plan_[plan_index_].action;  // with every parameter: release(soup,shelf2)
   const PrimitiveSchema* prim = domain_.primitive(action.functor);
-  if (!prim) return fail("the plan step '" + action.str() + "' is no primitive of domain " + domain_.name);
+  if (!prim)
+    return fail("the plan step '" + action.str() + "' is no primitive of domain " + domain_.name);
   const Outcome o = run_primitive(*prim, action);
   if (o.ok()) {
     attempts_ = 0;
@@ -869,17 +937,18 @@ void DialogueManager::plan_step() {
               "the world is as hypothesized: " + cmd.args[0].str() + " is at " + state_.robot_at);
     // The lost situation's own command succeeding may meet its expectations again, unless the
     // plan is still carrying something else (a rearrangement half done): then it goes on.
-    if (!task_plan_ && lost_ && f.at->command && cmd == substitute(*f.at->command, f.vars) && holds_only(cmd) &&
-        try_arcs(f, o.event, o.event.str()))
+    if (!task_plan_ && lost_ && f.at->command && cmd == substitute(*f.at->command, f.vars) &&
+        holds_only(cmd) && try_arcs(f, o.event, o.event.str()))
       return;
     if (!task_plan_) plan_events_.push_back(o.event);
     ++plan_index_;
-    reason_ = "executing the plan: step " + std::to_string(plan_index_) + " of " + std::to_string(plan_.size()) +
-              " done (" + cmd.str() + ")";
+    reason_ = "executing the plan: step " + std::to_string(plan_index_) + " of " +
+              std::to_string(plan_.size()) + " done (" + cmd.str() + ")";
     return;
   }
   if (o.failure == FailureKind::kStopped) {
-    reason_ = "stopped by the robot's reactive layer: " + o.detail + "; plan step " + cmd.str() + " again";
+    reason_ = "stopped by the robot's reactive layer: " + o.detail + "; plan step " + cmd.str() +
+              " again";
     return;
   }
   if (recover(o, cmd.str())) return;
@@ -901,7 +970,8 @@ void DialogueManager::plan_failure_goes_on(const Outcome& o, const std::string& 
     }
     return inference_cycle("in " + f.task->id + "/" + f.at->id + ": " + o.detail);
   }
-  inference_cycle("plan step " + step + " of inference cycle " + std::to_string(cycles_) + ": " + o.detail);
+  inference_cycle("plan step " + step + " of inference cycle " + std::to_string(cycles_) + ": " +
+                  o.detail);
 }
 
 // The robot's body is gone (no heartbeat): no hypothesis about the world explains that, so
@@ -909,7 +979,8 @@ void DialogueManager::plan_failure_goes_on(const Outcome& o, const std::string& 
 // What it was doing is kept: an answer other than give_up takes it up again at the command
 // that failed (the rest of a plan included).
 void DialogueManager::robot_lost(const Outcome& o) {
-  interrupted_ = Interrupted{mode_ == Mode::kPlan, task_plan_, lost_, cycles_, achieved_, plan_, plan_index_};
+  interrupted_ =
+      Interrupted{mode_ == Mode::kPlan, task_plan_, lost_, cycles_, achieved_, plan_, plan_index_};
   ask_help("the robot is lost: " + o.detail, Term("check", {Term("robot")}));
 }
 
@@ -935,14 +1006,17 @@ void DialogueManager::ask_help(const std::string& reason, std::optional<Term> as
 }
 
 Result<bool> DialogueManager::answer_help(std::uint64_t id, const Term& answer) {
-  if (!help_ || help_->id != id) return Error{"", "", "no help request " + std::to_string(id) + " is pending"};
-  if (!answer.is_ground()) return Error{"", "", "a help answer must be ground: '" + answer.str() + "'"};
+  if (!help_ || help_->id != id)
+    return Error{"", "", "no help request " + std::to_string(id) + " is pending"};
+  if (!answer.is_ground())
+    return Error{"", "", "a help answer must be ground: '" + answer.str() + "'"};
   sink_.on_help({*help_, true, answer});
   return resolve_help(answer, "");
 }
 
 Result<bool> DialogueManager::expire_help(std::uint64_t id, const std::string& reason) {
-  if (!help_ || help_->id != id) return Error{"", "", "no help request " + std::to_string(id) + " is pending"};
+  if (!help_ || help_->id != id)
+    return Error{"", "", "no help request " + std::to_string(id) + " is pending"};
   HelpEvent e{*help_, true, Term("give_up")};
   e.expired = true;
   sink_.on_help(e);
@@ -968,13 +1042,14 @@ Result<bool> DialogueManager::resolve_help(const Term& answer, const std::string
     lost_ = interrupted->lost;
     cycles_ = interrupted->cycles;
     mode_ = Mode::kPlan;
-    reason_ = "help answered with " + answer.str() + ": the plan goes on at step " + std::to_string(plan_index_ + 1) +
-              " of " + std::to_string(plan_.size());
+    reason_ = "help answered with " + answer.str() + ": the plan goes on at step " +
+              std::to_string(plan_index_ + 1) + " of " + std::to_string(plan_.size());
     return true;
   }
   if (answer == Term("give_up")) {
     // The innermost sub-task is abandoned; its caller sees gave_up.
-    if (unwind(Term("gave_up"), why.empty() ? "help: give up" : why, stack_.size() > 1 ? stack_.size() - 2 : 0))
+    if (unwind(Term("gave_up"), why.empty() ? "help: give up" : why,
+               stack_.size() > 1 ? stack_.size() - 2 : 0))
       return true;
     stack_.resize(1);
     status_ = DmStatus::kFinished;
@@ -984,7 +1059,8 @@ Result<bool> DialogueManager::resolve_help(const Term& answer, const std::string
   }
   if (answer.functor == "at" && answer.arity() == 2 && domain_.item(answer.args[0].str()) &&
       domain_.location(answer.args[1].str()))
-    set_belief(placed_unit(answer.args[0].str(), answer.args[1].str(), question), answer.args[1].str());
+    set_belief(placed_unit(answer.args[0].str(), answer.args[1].str(), question),
+               answer.args[1].str());
   else
     state_.facts.push_back(answer);
   Frame& f = stack_.back();
@@ -1030,13 +1106,18 @@ WhereReport DialogueManager::where() const {
   switch (mode_) {
     case Mode::kPerform:
       w.mode = status_ == DmStatus::kWaitingForInput ? "input"
-               : attempts_ > 0 || in_protocol()
-                   ? "recovery"
-                   : "task";
+               : attempts_ > 0 || in_protocol()      ? "recovery"
+                                                     : "task";
       break;
-    case Mode::kPlan: w.mode = "plan"; break;
-    case Mode::kHelp: w.mode = "help"; break;
-    case Mode::kDone: w.mode = status_ == DmStatus::kError ? "error" : "finished"; break;
+    case Mode::kPlan:
+      w.mode = "plan";
+      break;
+    case Mode::kHelp:
+      w.mode = "help";
+      break;
+    case Mode::kDone:
+      w.mode = status_ == DmStatus::kError ? "error" : "finished";
+      break;
   }
   w.plan_step = plan_index_;
   for (const auto& s : plan_) w.plan.push_back(s.label);

@@ -35,14 +35,14 @@
 // as the unseen agent left it (items the robot itself put there are left out, items it took
 // from there are kept in); beliefs start as the report and follow sightings, the robot's
 // own moves and accepted diagnoses.
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <map>
-#include <chrono>
 #include <optional>
-#include <utility>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "inference/cycle.hpp"
@@ -87,8 +87,8 @@ class DialogueManager {
  public:
   // `domain`, `task` (which must pass check_task_structure), `robot` and `sink` must outlive
   // the dialogue manager. `initial` is what the robot knows at the start.
-  DialogueManager(const Domain& domain, const TaskStructure& task, RobotPort& robot, EventSink& sink,
-                  WorldState initial, DialogueOptions options = {});
+  DialogueManager(const Domain& domain, const TaskStructure& task, RobotPort& robot,
+                  EventSink& sink, WorldState initial, DialogueOptions options = {});
 
   // One unit of work. kRunning: call again. kWaitingForInput: nothing was heard; call again
   // later. kWaitingForHelp: answer_help() first. kFinished / kError: done (error() says why).
@@ -131,8 +131,8 @@ class DialogueManager {
   struct Frame {
     const TaskDef* task = nullptr;
     const Situation* at = nullptr;
-    Bindings args;  // the in-arguments, to start the task again
-    Bindings vars;  // arguments and locals bound so far
+    Bindings args;                         // the in-arguments, to start the task again
+    Bindings vars;                         // arguments and locals bound so far
     std::optional<ProtocolCall> protocol;  // this task runs as a recovery protocol
   };
   enum class Mode { kPerform, kPlan, kHelp, kDone };
@@ -183,11 +183,13 @@ class DialogueManager {
   void fail(std::string message);
 
   // World bookkeeping.
-  void observe(const std::string& at, const std::vector<std::string>& seen, const std::vector<Term>& facts = {});
+  void observe(const std::string& at, const std::vector<std::string>& seen,
+               const std::vector<Term>& facts = {});
   void know(const Term& fact);
   void forget(const Term& fact);
   void apply_known_effects(const PrimitiveSchema& prim, const Bindings& b);
-  std::vector<Term> known_facts() const;  // the domain's static facts and the state's, as they are now
+  std::vector<Term> known_facts()
+      const;  // the domain's static facts and the state's, as they are now
   void set_belief(const std::string& item, const std::string& location);
   void erase_belief(const std::string& item);
   // Units (inference/stock.hpp): what people say and the robot reports names products.
@@ -195,8 +197,10 @@ class DialogueManager {
   bool holds_only(const Term& command) const;
   bool serve_from_spare_units(const DiagnosisResult& d);
   bool catch_up(Frame& f);
-  std::map<std::string, std::string> held_units(const std::map<std::string, std::string>& reported) const;
-  std::string placed_unit(const std::string& item, const std::string& location, const Term& question) const;
+  std::map<std::string, std::string> held_units(
+      const std::map<std::string, std::string>& reported) const;
+  std::string placed_unit(const std::string& item, const std::string& location,
+                          const Term& question) const;
   FactBase knowledge() const;
   std::optional<std::string> believed(const std::string& item) const;
   void robot_event(const Term& command, const RobotResult& r);
@@ -226,8 +230,8 @@ class DialogueManager {
   std::vector<PlanStep> plan_;
   std::size_t plan_index_ = 0;
   std::vector<Term> plan_events_;  // what the steps of the cycle's plan done so far gave
-  bool task_plan_ = false;  // the plan belongs to a plan or infer command, not to a cycle
-  Term achieved_;           // what the task plan's command produces once the plan is done
+  bool task_plan_ = false;         // the plan belongs to a plan or infer command, not to a cycle
+  Term achieved_;                  // what the task plan's command produces once the plan is done
   // On demand: the last diagnosis accepted (what decide reads) and the last decision (what a
   // plan without goals of its own plans).
   std::optional<DiagnosisResult> diagnosed_;

@@ -7,18 +7,26 @@ namespace situate {
 
 Emotion emotion_for(Moment m) {
   switch (m) {
-    case Moment::kNoExpectationMet: return Emotion::kSurprise;
-    case Moment::kDiagnosisStarts: return Emotion::kSad;
-    case Moment::kCycleContinues: return Emotion::kAngry;
-    case Moment::kHelpNeeded: return Emotion::kFear;
-    case Moment::kGoalReached: return Emotion::kHappy;
-    case Moment::kWorldAsHypothesized: return Emotion::kHappy;
-    case Moment::kOrdinary: return Emotion::kNeutral;
+    case Moment::kNoExpectationMet:
+      return Emotion::kSurprise;
+    case Moment::kDiagnosisStarts:
+      return Emotion::kSad;
+    case Moment::kCycleContinues:
+      return Emotion::kAngry;
+    case Moment::kHelpNeeded:
+      return Emotion::kFear;
+    case Moment::kGoalReached:
+      return Emotion::kHappy;
+    case Moment::kWorldAsHypothesized:
+      return Emotion::kHappy;
+    case Moment::kOrdinary:
+      return Emotion::kNeutral;
   }
   return Emotion::kNeutral;
 }
 
-std::optional<EmotionChange> EmotionEngine::express(Emotion e, double intensity, std::string reason) {
+std::optional<EmotionChange> EmotionEngine::express(Emotion e, double intensity,
+                                                    std::string reason) {
   intensity = std::clamp(intensity, 0.0, 1.0);
   if (e == current_ && std::abs(intensity - intensity_) < 1e-9) return std::nullopt;
   EmotionChange c;

@@ -28,9 +28,9 @@ Emotion emotion_for(Moment m);
 struct EmotionChange {
   Emotion from = Emotion::kNeutral;
   Emotion to = Emotion::kNeutral;
-  double intensity = 0.0;        // the final intensity, 0..1
+  double intensity = 0.0;  // the final intensity, 0..1
   std::string reason;
-  std::vector<double> gesture;   // the dynamic gesture: increasing intensities ending at `intensity`
+  std::vector<double> gesture;  // the dynamic gesture: increasing intensities ending at `intensity`
 };
 
 class EmotionEngine {

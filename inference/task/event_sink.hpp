@@ -37,14 +37,14 @@ struct HelpRequest {
   std::uint64_t id = 0;
   std::string task;
   std::string situation;
-  Term question;        // e.g. where(soda)
-  std::string reason;   // why the robot cannot go on
+  Term question;       // e.g. where(soda)
+  std::string reason;  // why the robot cannot go on
 };
 
 struct HelpEvent {
   HelpRequest request;
   bool answered = false;
-  Term answer;  // when answered: a fact such as at(soda,shelf3), or give_up
+  Term answer;           // when answered: a fact such as at(soda,shelf3), or give_up
   bool expired = false;  // nobody answered in time: answered with give_up by the timeout
 };
 
@@ -91,7 +91,8 @@ class EventSink {
 // Keeps every event in order; for tests and for replay.
 class RecordingSink : public EventSink {
  public:
-  using Event = std::variant<SituationEvent, EmotionChange, CycleEvent, HelpEvent, OrderEvent, RobotEvent>;
+  using Event =
+      std::variant<SituationEvent, EmotionChange, CycleEvent, HelpEvent, OrderEvent, RobotEvent>;
   void on_situation(const SituationEvent& e) override { events_.emplace_back(e); }
   void on_emotion(const EmotionChange& e) override { events_.emplace_back(e); }
   void on_cycle(const CycleEvent& e) override { events_.emplace_back(e); }

@@ -9,21 +9,29 @@ namespace situate {
 
 std::string to_string(SituationKind k) {
   switch (k) {
-    case SituationKind::kSpeech: return "speech";
-    case SituationKind::kListening: return "listening";
-    case SituationKind::kPerception: return "perception";
-    case SituationKind::kAction: return "action";
-    case SituationKind::kInference: return "inference";
-    case SituationKind::kEmbedded: return "embedded";
-    case SituationKind::kFinal: return "final";
+    case SituationKind::kSpeech:
+      return "speech";
+    case SituationKind::kListening:
+      return "listening";
+    case SituationKind::kPerception:
+      return "perception";
+    case SituationKind::kAction:
+      return "action";
+    case SituationKind::kInference:
+      return "inference";
+    case SituationKind::kEmbedded:
+      return "embedded";
+    case SituationKind::kFinal:
+      return "final";
   }
   return "speech";
 }
 
 std::optional<SituationKind> parse_situation_kind(std::string_view s) {
-  for (SituationKind k : {SituationKind::kSpeech, SituationKind::kListening, SituationKind::kPerception,
-                          SituationKind::kAction, SituationKind::kInference, SituationKind::kEmbedded,
-                          SituationKind::kFinal})
+  for (SituationKind k :
+       {SituationKind::kSpeech, SituationKind::kListening, SituationKind::kPerception,
+        SituationKind::kAction, SituationKind::kInference, SituationKind::kEmbedded,
+        SituationKind::kFinal})
     if (to_string(k) == s) return k;
   return std::nullopt;
 }
@@ -35,7 +43,9 @@ const Situation* TaskDef::situation(std::string_view sid) const {
 }
 
 bool TaskDef::declares(std::string_view var) const {
-  auto has = [&](const std::vector<std::string>& v) { return std::find(v.begin(), v.end(), var) != v.end(); };
+  auto has = [&](const std::vector<std::string>& v) {
+    return std::find(v.begin(), v.end(), var) != v.end();
+  };
   return has(in) || has(out) || has(locals);
 }
 
@@ -72,11 +82,15 @@ struct Checker {
   // (check_task_against_domain, inference/task/command_registry.hpp).
   static bool command_fits(SituationKind k, const Term& c) {
     switch (k) {
-      case SituationKind::kSpeech: return c.functor == "say" && c.arity() == 1;
+      case SituationKind::kSpeech:
+        return c.functor == "say" && c.arity() == 1;
       case SituationKind::kPerception:
-      case SituationKind::kAction: return !is_inference_command(c);
-      case SituationKind::kInference: return is_inference_command(c);
-      default: return false;
+      case SituationKind::kAction:
+        return !is_inference_command(c);
+      case SituationKind::kInference:
+        return is_inference_command(c);
+      default:
+        return false;
     }
   }
 
@@ -87,7 +101,8 @@ struct Checker {
     return it != kActions.end() && it->second == a.arity();
   }
 
-  bool declared_vars(const TaskDef& task, const Term& term, const std::string& pointer, const char* what) {
+  bool declared_vars(const TaskDef& task, const Term& term, const std::string& pointer,
+                     const char* what) {
     for (const auto& v : variables_of(term))
       if (!task.declares(v))
         return fail(pointer, "unbound variable '" + v + "' in " + what + " '" + term.str() +
@@ -95,15 +110,17 @@ struct Checker {
     return true;
   }
 
-  bool check_actions(const TaskDef& task, const std::vector<Term>& actions, const std::set<std::string>& bound,
-                     const std::string& base) {
+  bool check_actions(const TaskDef& task, const std::vector<Term>& actions,
+                     const std::set<std::string>& bound, const std::string& base) {
     for (std::size_t k = 0; k < actions.size(); ++k) {
       const Term& a = actions[k];
       const std::string p = base + "/" + std::to_string(k);
       if (!known_action(a)) return fail(p, "unknown action '" + a.str() + "'");
       if (a.functor == "set") {
-        if (!a.args[0].is_variable() || a.args[0].is_anonymous() || !task.declares(a.args[0].functor))
-          return fail(p, "set/2 needs a local or argument of task '" + task.id + "' first: '" + a.str() + "'");
+        if (!a.args[0].is_variable() || a.args[0].is_anonymous() ||
+            !task.declares(a.args[0].functor))
+          return fail(p, "set/2 needs a local or argument of task '" + task.id + "' first: '" +
+                             a.str() + "'");
         for (const auto& v : variables_of(a.args[1]))
           if (!bound.count(v) && !task.declares(v))
             return fail(p, "unbound variable '" + v + "' in action '" + a.str() + "'");
@@ -122,23 +139,26 @@ struct Checker {
     std::map<std::string, std::size_t> ids;
     for (std::size_t si = 0; si < task.situations.size(); ++si) {
       if (!ids.emplace(task.situations[si].id, si).second)
-        return fail(at(ti, si) + "/id", "duplicate situation id '" + task.situations[si].id + "' in task '" +
-                                            task.id + "'");
+        return fail(at(ti, si) + "/id", "duplicate situation id '" + task.situations[si].id +
+                                            "' in task '" + task.id + "'");
     }
     if (!ids.count(task.initial))
-      return fail(at(ti) + "/initial", "unknown situation '" + task.initial + "' in task '" + task.id + "'");
+      return fail(at(ti) + "/initial",
+                  "unknown situation '" + task.initial + "' in task '" + task.id + "'");
     bool has_final = false;
     for (std::size_t si = 0; si < task.situations.size(); ++si) {
       const Situation& s = task.situations[si];
       const std::string sp = at(ti, si);
       if (s.kind == SituationKind::kFinal) {
         has_final = true;
-        if (!s.arcs.empty()) return fail(sp + "/arcs", "a final situation has no arcs: '" + s.id + "'");
+        if (!s.arcs.empty())
+          return fail(sp + "/arcs", "a final situation has no arcs: '" + s.id + "'");
         if (s.result && !declared_vars(task, *s.result, sp + "/result", "the result")) return false;
         continue;
       }
       if (s.arcs.empty())
-        return fail(sp + "/arcs", "arc to nowhere: situation '" + s.id + "' is not final and has no arc to leave by");
+        return fail(sp + "/arcs", "arc to nowhere: situation '" + s.id +
+                                      "' is not final and has no arc to leave by");
       if (s.kind == SituationKind::kEmbedded) {
         const TaskDef* sub = t.task(s.task);
         if (!sub) return fail(sp + "/task", "unknown task '" + s.task + "'");
@@ -146,21 +166,25 @@ struct Checker {
           return fail(sp + "/in", "task '" + s.task + "' takes " + std::to_string(sub->in.size()) +
                                       " arguments in, not " + std::to_string(s.in.size()));
         if (sub->out.size() != s.out.size())
-          return fail(sp + "/out", "task '" + s.task + "' gives " + std::to_string(sub->out.size()) +
-                                       " arguments out, not " + std::to_string(s.out.size()));
+          return fail(sp + "/out", "task '" + s.task + "' gives " +
+                                       std::to_string(sub->out.size()) + " arguments out, not " +
+                                       std::to_string(s.out.size()));
         for (std::size_t k = 0; k < s.in.size(); ++k)
-          if (!declared_vars(task, s.in[k], sp + "/in/" + std::to_string(k), "the argument")) return false;
+          if (!declared_vars(task, s.in[k], sp + "/in/" + std::to_string(k), "the argument"))
+            return false;
         for (std::size_t k = 0; k < s.out.size(); ++k)
           if (!task.declares(s.out[k]))
             return fail(sp + "/out/" + std::to_string(k),
-                        "unbound variable '" + s.out[k] + "': not an argument or local of task '" + task.id + "'");
+                        "unbound variable '" + s.out[k] + "': not an argument or local of task '" +
+                            task.id + "'");
       } else if (s.kind == SituationKind::kListening) {
         if (s.command) return fail(sp + "/do", "a listening situation has no command");
       } else {
-        if (!s.command) return fail(sp, "a " + to_string(s.kind) + " situation needs a command (do)");
+        if (!s.command)
+          return fail(sp, "a " + to_string(s.kind) + " situation needs a command (do)");
         if (!command_fits(s.kind, *s.command))
-          return fail(sp + "/do", "'" + s.command->str() + "' is not a command of a " + to_string(s.kind) +
-                                      " situation");
+          return fail(sp + "/do", "'" + s.command->str() + "' is not a command of a " +
+                                      to_string(s.kind) + " situation");
         if (!declared_vars(task, *s.command, sp + "/do", "the command")) return false;
         if ((!s.goals.empty() || !s.goals_for.empty()) && s.command->functor != "plan")
           return fail(sp + "/goals", "only a plan situation has goals and for: '" + s.id + "'");
@@ -170,8 +194,9 @@ struct Checker {
         for (std::size_t k = 0; k < s.goals.size(); ++k)
           for (const auto& v : variables_of(s.goals[k]))
             if (!bound.count(v) && !task.declares(v))
-              return fail(sp + "/goals/" + std::to_string(k), "unbound variable '" + v + "' in the goal '" +
-                                                                  s.goals[k].str() + "': neither for nor the task binds it");
+              return fail(sp + "/goals/" + std::to_string(k),
+                          "unbound variable '" + v + "' in the goal '" + s.goals[k].str() +
+                              "': neither for nor the task binds it");
       }
       for (std::size_t ai = 0; ai < s.arcs.size(); ++ai) {
         const Arc& a = s.arcs[ai];
@@ -186,7 +211,8 @@ struct Checker {
         if (!check_actions(task, a.actions, bound, ap + "/do")) return false;
       }
     }
-    if (!has_final) return fail(at(ti) + "/situations", "task '" + task.id + "' has no final situation");
+    if (!has_final)
+      return fail(at(ti) + "/situations", "task '" + task.id + "' has no final situation");
     // Every final situation must be reachable from the initial one.
     std::set<std::string> seen{task.initial};
     std::deque<std::string> open{task.initial};
@@ -199,8 +225,8 @@ struct Checker {
     for (std::size_t si = 0; si < task.situations.size(); ++si) {
       const Situation& s = task.situations[si];
       if (s.kind == SituationKind::kFinal && !seen.count(s.id))
-        return fail(at(ti, si), "unreachable final situation '" + s.id + "': no path from '" + task.initial +
-                                    "' in task '" + task.id + "'");
+        return fail(at(ti, si), "unreachable final situation '" + s.id + "': no path from '" +
+                                    task.initial + "' in task '" + task.id + "'");
     }
     return true;
   }
@@ -227,12 +253,15 @@ struct Checker {
       if (!p.task.empty()) {
         const TaskDef* model = t.task(p.task);
         if (!model) {
-          fail(rp + "/task", "unknown task '" + p.task + "' for the recovery protocol of '" + to_string(p.on) + "'");
+          fail(rp + "/task", "unknown task '" + p.task + "' for the recovery protocol of '" +
+                                 to_string(p.on) + "'");
           return;
         }
         if (model->in.size() > 1 || !model->out.empty()) {
-          fail(rp + "/task", "a recovery protocol's task takes at most one argument in (the failed command) and "
-                             "gives none out: '" + p.task + "'");
+          fail(rp + "/task",
+               "a recovery protocol's task takes at most one argument in (the failed command) and "
+               "gives none out: '" +
+                   p.task + "'");
           return;
         }
         if (!p.actions.empty()) {
@@ -243,7 +272,8 @@ struct Checker {
       for (std::size_t k = 0; k < p.actions.size(); ++k) {
         const Term& a = p.actions[k];
         if (!known_action(a) || !a.is_ground()) {
-          fail(rp + "/do/" + std::to_string(k), "a recovery action must be a known, ground action: '" + a.str() + "'");
+          fail(rp + "/do/" + std::to_string(k),
+               "a recovery action must be a known, ground action: '" + a.str() + "'");
           return;
         }
       }

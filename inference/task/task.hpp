@@ -51,11 +51,18 @@
 
 namespace situate {
 
-enum class SituationKind { kSpeech, kListening, kPerception, kAction, kInference, kEmbedded, kFinal };
+enum class SituationKind {
+  kSpeech,
+  kListening,
+  kPerception,
+  kAction,
+  kInference,
+  kEmbedded,
+  kFinal
+};
 
 std::string to_string(SituationKind k);
 std::optional<SituationKind> parse_situation_kind(std::string_view s);
-
 
 // The emotive value of an expectation: the expression shown when the arc is taken.
 struct EmotiveValue {
@@ -64,8 +71,8 @@ struct EmotiveValue {
 };
 
 struct Expectation {
-  Term pattern;             // matched against the situation's event
-  std::vector<Term> when;   // conditions over the robot's knowledge, solved after the match
+  Term pattern;            // matched against the situation's event
+  std::vector<Term> when;  // conditions over the robot's knowledge, solved after the match
   std::optional<EmotiveValue> emotive;  // absent: the face does not change
 };
 
@@ -79,12 +86,12 @@ struct Arc {
 struct Situation {
   std::string id;
   SituationKind kind = SituationKind::kSpeech;
-  std::optional<Term> command;  // speech, perception, action: what to do
-  std::string task;             // embedded: the sub-task to run
-  std::vector<Term> in;         // embedded: argument values (terms over this task's variables)
-  std::vector<std::string> out; // embedded: this task's variables bound to the sub-task's out
-  std::optional<Term> result;   // final: the event the calling situation sees
-  std::vector<Term> goals;      // inference, plan: goal action templates (empty: the last decision's)
+  std::optional<Term> command;   // speech, perception, action: what to do
+  std::string task;              // embedded: the sub-task to run
+  std::vector<Term> in;          // embedded: argument values (terms over this task's variables)
+  std::vector<std::string> out;  // embedded: this task's variables bound to the sub-task's out
+  std::optional<Term> result;    // final: the event the calling situation sees
+  std::vector<Term> goals;  // inference, plan: goal action templates (empty: the last decision's)
   std::vector<Term> goals_for;  // inference, plan: conditions; each solution instantiates the goals
   std::vector<Arc> arcs;
 };

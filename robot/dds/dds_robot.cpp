@@ -48,7 +48,8 @@ std::string ms_text(milliseconds d) {
 
 // Terms that came back from the robot: each string parsed; one that is not a ground term is
 // dropped, and `detail` says so (the robot's own words first).
-std::vector<Term> ground_terms(const dds_sequence_string& wire, const char* field, std::string& detail) {
+std::vector<Term> ground_terms(const dds_sequence_string& wire, const char* field,
+                               std::string& detail) {
   std::vector<Term> out;
   std::string dropped;
   for (const std::string& text : from_wire(wire)) {
@@ -65,7 +66,8 @@ std::vector<Term> ground_terms(const dds_sequence_string& wire, const char* fiel
     dropped += (dropped.empty() ? "" : ", ") + ("'" + text + "' (" + why + ")");
   }
   if (!dropped.empty())
-    detail += (detail.empty() ? "" : "; ") + std::string("dropped from ") + field + " what is not a ground term: " + dropped;
+    detail += (detail.empty() ? "" : "; ") + std::string("dropped from ") + field +
+              " what is not a ground term: " + dropped;
   return out;
 }
 
@@ -95,7 +97,9 @@ struct DdsRobot::Impl {
   // A failure kind a robot reported: usual or declared by the domain (options.vocabulary);
   // any other is kOther (the robot's detail still says what happened).
   FailureKind declared(FailureKind k) const {
-    if (k.none() || parse_failure_kind(k.name()) || !opt.vocabulary || opt.vocabulary->declares_failure(k)) return k;
+    if (k.none() || parse_failure_kind(k.name()) || !opt.vocabulary ||
+        opt.vocabulary->declares_failure(k))
+      return k;
     return FailureKind::kOther;
   }
 
@@ -201,9 +205,10 @@ struct DdsRobot::Impl {
     auto* self = static_cast<Impl*>(arg);
     Reader<situate_wire_RobotStatus>::take_each_from(
         reader, [&](const situate_wire_RobotStatus& s) {
-          RobotStatusView v{from_wire(s.robot), from_wire(s.at), from_wire(s.state), {},
-                            from_wire(s.destination), s.busy_command_id, from_wire(s.reactive),
-                            from_wire(s.reactive_detail)};
+          RobotStatusView v{from_wire(s.robot),       from_wire(s.at),
+                            from_wire(s.state),       {},
+                            from_wire(s.destination), s.busy_command_id,
+                            from_wire(s.reactive),    from_wire(s.reactive_detail)};
           for (std::uint32_t i = 0; i < s.arms._length; ++i)
             v.arms.emplace_back(from_wire(s.arms._buffer[i].arm),
                                 from_wire(s.arms._buffer[i].holding));
@@ -266,7 +271,8 @@ struct DdsRobot::Impl {
         if (!got && r.command_id == cmd.command_id) got = on_result(r);
       });
       if (got) {
-        if (static_cast<const RobotResult&>(*got).failure == FailureKind::kStopped) hold_while_stopped();
+        if (static_cast<const RobotResult&>(*got).failure == FailureKind::kStopped)
+          hold_while_stopped();
         return std::move(*got);
       }
       if (link() == RobotLink::kLost) return fail(lost_detail() + " while waiting for " + what);
@@ -363,7 +369,8 @@ RobotResult manipulate(Impl& impl, const DdsRobotOptions& o, situate_wire_Manipu
       .template run<situate_wire_ManipulationCommand, situate_wire_ManipulationResult, RobotResult>(
           c.writer, c.reader, c.wait, m, o.manipulation_timeout, what.c_str(),
           [&impl](const situate_wire_ManipulationResult& r) {
-            return RobotResult{impl.declared(from_wire(r.outcome, r.kind)), from_wire(r.detail), from_wire(r.arm)};
+            return RobotResult{impl.declared(from_wire(r.outcome, r.kind)), from_wire(r.detail),
+                               from_wire(r.arm)};
           });
 }
 }  // namespace

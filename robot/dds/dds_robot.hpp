@@ -42,8 +42,8 @@
 #include <vector>
 
 #include "inference/task/robot_port.hpp"
-#include "schemas/limits.hpp"
 #include "robot/specification.hpp"
+#include "schemas/limits.hpp"
 
 namespace situate::dds {
 
@@ -79,7 +79,7 @@ std::string to_string(RobotLink l);
 struct RobotStatusView {
   std::string robot, at, state;
   std::vector<std::pair<std::string, std::string>> arms;  // arm, item held ("" free)
-  std::string destination;  // of the move under way ("" none)
+  std::string destination;                                // of the move under way ("" none)
   std::uint64_t busy_command_id = 0;
   // The robot's autonomous reactive systems: "", "emergency_stop", "obstacle"; and why.
   std::string reactive, reactive_detail;
@@ -108,7 +108,8 @@ class DdsRobot : public RobotPort {
   // The emergency stop (situate/safety): engaged, the robot stops a move under way at once
   // and refuses motion and manipulation (kStopped) until released. False when DDS refused
   // the write. `source` names who stopped it.
-  bool emergency_stop(bool engage, const std::string& source = "situate-server", const std::string& reason = "");
+  bool emergency_stop(bool engage, const std::string& source = "situate-server",
+                      const std::string& reason = "");
   // The robot's reactive state from its latest status ("" when none acts, or no status yet).
   std::string reactive() const;
 

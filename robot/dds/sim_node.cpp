@@ -5,15 +5,14 @@
 #include <cstdio>
 #include <deque>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "robot/dds/loopback.hpp"
-#include "robot/coordinator.hpp"
-#include "robot/dds/wire.hpp"
 #include "inference/skill.hpp"
+#include "robot/coordinator.hpp"
+#include "robot/dds/loopback.hpp"
+#include "robot/dds/wire.hpp"
 #include "robot/specification.hpp"
 #include "schemas/json_io.hpp"
 
@@ -102,8 +101,8 @@ struct RobotSide {
         truth(pub, t_truth, status_qos()),
         waitset(dds_create_waitset(participant.get()), "create waitset") {
     // Wake on data on any command reader; each reader is its own status condition.
-    for (dds_entity_t r : {goals.get(), perception.get(), manipulation.get(), skills.get(), faces.get(),
-                           speech_out.get(), control.get(), safety.get()}) {
+    for (dds_entity_t r : {goals.get(), perception.get(), manipulation.get(), skills.get(),
+                           faces.get(), speech_out.get(), control.get(), safety.get()}) {
       check(dds_set_status_mask(r, DDS_DATA_AVAILABLE_STATUS), "status mask");
       check(dds_waitset_attach(waitset.get(), r, r), "attach reader");
     }
@@ -132,7 +131,8 @@ std::string shown(const std::string& name, const std::vector<std::string>& args)
 
 class Simulator {
  public:
-  Simulator(RobotSide& dds, sim::SimWorld& world, const Domain& domain, std::string name, SimNodeOptions options)
+  Simulator(RobotSide& dds, sim::SimWorld& world, const Domain& domain, std::string name,
+            SimNodeOptions options)
       : dds_(dds), world_(world), domain_(domain), name_(std::move(name)), options_(options) {}
 
   void publish_status(const std::string& state) {
@@ -146,7 +146,8 @@ class Simulator {
     for (std::size_t i = 0; i < domain_.robot.arms.size(); ++i)
       arms.push_back({wire_str(domain_.robot.arms[i]), wire_str(held[i])});
     const auto now = Clock::now();
-    const std::string reactive = coordinator_.reactive(now), detail = coordinator_.reactive_detail(now);
+    const std::string reactive = coordinator_.reactive(now),
+                      detail = coordinator_.reactive_detail(now);
     const auto& m = coordinator_.motion();
     const std::string destination = m ? m->to : "";
     situate_wire_RobotStatus s{};
@@ -175,7 +176,8 @@ class Simulator {
     // dump_text: a fact may hold an argument a commander sent, in bytes that are not UTF-8.
     const std::string text = dump_text(contents), facts_text = dump_text(facts);
     const std::string handed_text = dump_text(nlohmann::json(world_.handed_over()));
-    situate_wire_SimTruth t{wire_str(name_), wire_str(text), wire_str(facts_text), wire_str(handed_text)};
+    situate_wire_SimTruth t{wire_str(name_), wire_str(text), wire_str(facts_text),
+                            wire_str(handed_text)};
     dds_.truth.write(t);
   }
 
@@ -203,23 +205,29 @@ class Simulator {
       pending_.push_back({Pending::kSearch, q.command_id, from_wire(q.item), {}});
     });
     dds_.manipulation.take_each([&](const situate_wire_ManipulationCommand& m) {
-      pending_.push_back({m.action == situate_wire_MANIPULATION_GRASP ? Pending::kGrasp : Pending::kRelease,
-                          m.command_id, from_wire(m.item), {}});
+      pending_.push_back(
+          {m.action == situate_wire_MANIPULATION_GRASP ? Pending::kGrasp : Pending::kRelease,
+           m.command_id,
+           from_wire(m.item),
+           {}});
     });
     dds_.skills.take_each([&](const situate_wire_SkillCommand& k) {
-      pending_.push_back({Pending::kSkill, k.command_id, from_wire(k.skill), {}, from_wire(k.args)});
+      pending_.push_back(
+          {Pending::kSkill, k.command_id, from_wire(k.skill), {}, from_wire(k.args)});
     });
     // The face and speech never wait for a move.
     dds_.faces.take_each([&](const situate_wire_FaceCommand& f) {
       const RobotResult r = world_.face(from_wire(f.emotion), f.intensity);
       const std::string kind = wire_kind(r.failure);
-      situate_wire_CommandAck out{f.command_id, to_wire(r.failure), wire_str(r.detail), wire_str(kind)};
+      situate_wire_CommandAck out{f.command_id, to_wire(r.failure), wire_str(r.detail),
+                                  wire_str(kind)};
       dds_.acks.write(out);
     });
     dds_.speech_out.take_each([&](const situate_wire_SpeechOut& s) {
       const RobotResult r = world_.say(from_wire(s.text));
       const std::string kind = wire_kind(r.failure);
-      situate_wire_CommandAck out{s.command_id, to_wire(r.failure), wire_str(r.detail), wire_str(kind)};
+      situate_wire_CommandAck out{s.command_id, to_wire(r.failure), wire_str(r.detail),
+                                  wire_str(kind)};
       dds_.acks.write(out);
     });
     // Commands in order, one move at a time.
@@ -264,26 +272,33 @@ class Simulator {
     if (e->arrived) world_.arrive(e->motion.to);
     // The operator's log: every move's start and end (a real robot's bridge logs the same).
     std::cerr << "situate-sim: move " << e->motion.from << " -> " << e->motion.to
-              << (e->arrived ? ": arrived" : ": stopped (" + e->by + "): " + e->reason) << std::endl;
+              << (e->arrived ? ": arrived" : ": stopped (" + e->by + "): " + e->reason)
+              << std::endl;
     changed_ = true;
     publish_status("");  // the reactive state is known before the stopped result arrives
-    nav_result(e->motion.command_id, e->arrived ? FailureKind::kNone : FailureKind::kStopped, e->reason);
+    nav_result(e->motion.command_id, e->arrived ? FailureKind::kNone : FailureKind::kStopped,
+               e->reason);
   }
 
   void nav_result(std::uint64_t id, const FailureKind& k, const std::string& detail) {
     const std::string at = world_.robot_at();
     const std::string kind = wire_kind(k);
-    situate_wire_NavigationResult out{id, to_wire(k), wire_str(detail), wire_str(at), wire_str(kind)};
+    situate_wire_NavigationResult out{id, to_wire(k), wire_str(detail), wire_str(at),
+                                      wire_str(kind)};
     dds_.nav_results.write(out);
   }
 
   void execute(const Pending& p, Clock::time_point now) {
     switch (p.kind) {
-      case Pending::kMove: return move(p, now);
-      case Pending::kSearch: return search(p);
+      case Pending::kMove:
+        return move(p, now);
+      case Pending::kSearch:
+        return search(p);
       case Pending::kGrasp:
-      case Pending::kRelease: return manipulate(p, now);
-      case Pending::kSkill: return skill(p, now);
+      case Pending::kRelease:
+        return manipulate(p, now);
+      case Pending::kSkill:
+        return skill(p, now);
     }
   }
 
@@ -294,8 +309,8 @@ class Simulator {
     const bool posed = g.pose.x != 0.0 || g.pose.y != 0.0 || g.pose.theta != 0.0;
     if (posed && mine && (std::hypot(g.pose.x - mine->x, g.pose.y - mine->y) > 0.01))
       return nav_result(g.command_id, FailureKind::kNavigationFailed,
-                        "the goal pose (" + std::to_string(g.pose.x) + ", " + std::to_string(g.pose.y) +
-                            ") is not where " + to + " is on the map");
+                        "the goal pose (" + std::to_string(g.pose.x) + ", " +
+                            std::to_string(g.pose.y) + ") is not where " + to + " is on the map");
     if (const auto why = coordinator_.refusal("move", to, now))
       return nav_result(g.command_id, FailureKind::kStopped, *why);
     const double seconds = world_.travel_time(to) * options_.time_scale;
@@ -305,11 +320,13 @@ class Simulator {
       if (r.ok()) world_.arrive(to);
       return nav_result(g.command_id, r.failure, r.detail);
     }
-    const auto duration = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+    const auto duration =
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
     coordinator_.start({g.command_id, from, to, now, now + duration});
     char took[32];
     std::snprintf(took, sizeof took, "%.2f s", seconds);
-    std::cerr << "situate-sim: move " << from << " -> " << to << ": under way, " << took << std::endl;
+    std::cerr << "situate-sim: move " << from << " -> " << to << ": under way, " << took
+              << std::endl;
   }
 
   void search(const Pending& q) {
@@ -354,7 +371,8 @@ class Simulator {
         args.push_back(std::move(t).value());
         continue;
       }
-      bad += (bad.empty() ? "" : ", ") + ("'" + text + "' (" + (t ? std::string("not ground") : t.error().message) + ")");
+      bad += (bad.empty() ? "" : ", ") +
+             ("'" + text + "' (" + (t ? std::string("not ground") : t.error().message) + ")");
     }
     const auto name = parse_term(k.arg);
     if (!name || !name->is_atom() || name->functor != k.arg) {
@@ -373,7 +391,8 @@ class Simulator {
       r = world_.skill(k.arg, args);
     }
     std::cerr << "situate-sim: skill " << what << ": "
-              << (r.ok() ? std::string("done") : to_string(r.failure) + ": " + r.detail) << std::endl;
+              << (r.ok() ? std::string("done") : to_string(r.failure) + ": " + r.detail)
+              << std::endl;
     std::vector<std::string> observed;
     for (const Term& f : r.observed) observed.push_back(f.str());
     std::vector<char*> ptrs;
@@ -395,8 +414,13 @@ class Simulator {
     else
       r = grasp ? world_.grasp(m.arg) : world_.release(m.arg);
     const std::string kind = wire_kind(r.failure);
-    situate_wire_ManipulationResult out{m.command_id, grasp ? situate_wire_MANIPULATION_GRASP : situate_wire_MANIPULATION_RELEASE,
-                                        to_wire(r.failure), wire_str(r.detail), wire_str(r.arm), wire_str(kind)};
+    situate_wire_ManipulationResult out{
+        m.command_id,
+        grasp ? situate_wire_MANIPULATION_GRASP : situate_wire_MANIPULATION_RELEASE,
+        to_wire(r.failure),
+        wire_str(r.detail),
+        wire_str(r.arm),
+        wire_str(kind)};
     dds_.manipulation_results.write(out);
   }
 
@@ -440,7 +464,8 @@ class Simulator {
       if (arg2 == "clear")
         clear_obstacle();
       else if (!arg2.empty()) {
-        std::cerr << "situate-sim: control obstacle: arg2 is \"\" or \"clear\", not '" << arg2 << "'\n";
+        std::cerr << "situate-sim: control obstacle: arg2 is \"\" or \"clear\", not '" << arg2
+                  << "'\n";
         return false;
       } else
         obstacle(arg, std::chrono::milliseconds(c.times > 0 ? c.times : 0));
@@ -454,7 +479,8 @@ class Simulator {
   // What "inject" may name: the usual commands, and every skill of the domain (Domain::skills
   // also lists those its primitives are performed by without a declaration).
   bool injectable(const std::string& command) const {
-    if (command == "move" || command == "search" || command == "grasp" || command == "release") return true;
+    if (command == "move" || command == "search" || command == "grasp" || command == "release")
+      return true;
     return domain_.skill(command) != nullptr;
   }
 
@@ -519,7 +545,8 @@ void SimNode::run(const std::atomic<bool>& stop) {
     {
       std::lock_guard lock(world_mu_);
       if (const auto next = impl_->sim.next_change())
-        wait = std::clamp<std::chrono::nanoseconds>(*next - Clock::now(), std::chrono::nanoseconds(0), wait);
+        wait = std::clamp<std::chrono::nanoseconds>(*next - Clock::now(),
+                                                    std::chrono::nanoseconds(0), wait);
     }
     dds_attach_t triggered[8];
     if (wait.count() > 0) dds_waitset_wait(impl_->side.waitset.get(), triggered, 8, to_dds(wait));

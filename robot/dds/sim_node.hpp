@@ -1,9 +1,9 @@
 #pragma once
 // The robot's side of schemas/robot.idl around a SimWorld: what situate-sim runs, and what the
 // in-process DDS tests run. It takes commands off their topics, executes them on the world
-// (a domain's own skills through SimWorld::skill), writes each result with the command's id, republishes the status after every change, turns
-// what people said in the world into speech in, and beats every kHeartbeatPeriod from its own
-// thread, so a long command never silences it.
+// (a domain's own skills through SimWorld::skill), writes each result with the command's id,
+// republishes the status after every change, turns what people said in the world into speech in,
+// and beats every kHeartbeatPeriod from its own thread, so a long command never silences it.
 //
 // Motion goes through the robot's coordinator (robot/coordinator.hpp, the autonomous reactive
 // systems): a move takes the domain's travel time x time_scale seconds, during which the face,

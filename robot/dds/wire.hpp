@@ -5,8 +5,8 @@
 //
 // QoS, and why:
 // - Commands (navigation goals, perception requests, manipulation, domain skills, face,
-//   speech out, sim control): reliable, volatile, keep-last 16. Reliable: a command must not be dropped.
-//   Volatile: a robot that starts (or restarts) must never execute a command meant for its
+//   speech out, sim control): reliable, volatile, keep-last 16. Reliable: a command must not be
+//   dropped. Volatile: a robot that starts (or restarts) must never execute a command meant for its
 //   predecessor; the commander instead checks that the robot's reader is matched before it
 //   sends. Keep-last 16 rather than keep-all: a commander sends one command at a time, so 16
 //   is slack, and a stuck reader cannot block the sender for long.
@@ -128,7 +128,8 @@ inline std::string from_wire(const char* s) {
 
 // A sequence<string> field over `strings` for a sample about to be written. `ptrs` holds the C
 // strings and must outlive the write (as `strings` must); DDS copies them.
-inline dds_sequence_string wire_strs(const std::vector<std::string>& strings, std::vector<char*>& ptrs) {
+inline dds_sequence_string wire_strs(const std::vector<std::string>& strings,
+                                     std::vector<char*>& ptrs) {
   ptrs.clear();
   for (const auto& s : strings) ptrs.push_back(wire_str(s));
   dds_sequence_string q{};
@@ -140,7 +141,8 @@ inline dds_sequence_string wire_strs(const std::vector<std::string>& strings, st
 inline std::vector<std::string> from_wire(const dds_sequence_string& q) {
   std::vector<std::string> out;
   out.reserve(q._length);
-  for (std::uint32_t i = 0; i < q._length; ++i) out.push_back(from_wire(q._buffer ? q._buffer[i] : nullptr));
+  for (std::uint32_t i = 0; i < q._length; ++i)
+    out.push_back(from_wire(q._buffer ? q._buffer[i] : nullptr));
   return out;
 }
 
@@ -164,7 +166,8 @@ inline situate_wire_Outcome to_wire(const FailureKind& k) {
   return situate_wire_OUTCOME_OTHER;
 }
 
-// What a result's `kind` field carries for `k`: the name of a kind that is not a usual one, "" else.
+// What a result's `kind` field carries for `k`: the name of a kind that is not a usual one, ""
+// else.
 inline std::string wire_kind(const FailureKind& k) {
   const auto& usual = usual_failure_kinds();
   if (k.none() || std::find(usual.begin(), usual.end(), k) != usual.end()) return "";

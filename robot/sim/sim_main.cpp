@@ -36,10 +36,10 @@
 #include "robot/dds/loopback.hpp"
 #include "robot/dds/sim_node.hpp"
 #include "robot/sim/world.hpp"
-#include "schemas/command_line.hpp"
-#include "schemas/limits.hpp"
-#include "schemas/domain_io.hpp"
 #include "robot/vision/sim_camera.hpp"
+#include "schemas/command_line.hpp"
+#include "schemas/domain_io.hpp"
+#include "schemas/limits.hpp"
 
 namespace {
 
@@ -73,30 +73,42 @@ std::optional<std::uint64_t> to_uint(const std::string& s) {
 
 // Parses the flags; returns an exit code when the program must stop (-1: go on).
 int parse(int argc, char** argv, Flags& f) {
-  CLI::App app{"The simulated Golem-III as its own process, speaking only Cyclone DDS (schemas/robot.idl).",
-               "situate-sim"};
+  CLI::App app{
+      "The simulated Golem-III as its own process, speaking only Cyclone DDS (schemas/robot.idl).",
+      "situate-sim"};
   command_line_defaults(app);
-  app.add_option("--world", f.world, "the true world (robot/sim/worlds/*.json)")->required()->type_name("FILE");
-  app.add_option("--domain", f.domain, "the domain (default: the shipped supermarket)")->type_name("FILE");
-  app.add_option("--seed", f.seed, "seeded outcomes with this seed (default: every move and grasp succeeds)");
+  app.add_option("--world", f.world, "the true world (robot/sim/worlds/*.json)")
+      ->required()
+      ->type_name("FILE");
+  app.add_option("--domain", f.domain, "the domain (default: the shipped supermarket)")
+      ->type_name("FILE");
+  app.add_option("--seed", f.seed,
+                 "seeded outcomes with this seed (default: every move and grasp succeeds)");
   app.add_option("--fail", f.fails, "failures at start: the next N grasps, moves or searches fail")
       ->type_name("grasp|navigation|camera[:N]")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  app.add_option("--time-scale", f.time_scale, "a move takes the domain's travel time x this, in seconds (0: at once)")
+  app.add_option("--time-scale", f.time_scale,
+                 "a move takes the domain's travel time x this, in seconds (0: at once)")
       ->check(CLI::Range(0.0, limits::kMaxTimeScale))
       ->capture_default_str();
-  app.add_option("--obstacle", f.obstacle, "an obstacle on the way to PLACE (any: every way), for MS ms (none: until cleared)")
+  app.add_option(
+         "--obstacle", f.obstacle,
+         "an obstacle on the way to PLACE (any: every way), for MS ms (none: until cleared)")
       ->type_name("PLACE|any[:MS]");
   app.add_option("--dds-domain", f.dds_domain, "the DDS domain id")
-      ->check([](const std::string& v) {
-        return v.find_first_not_of("0123456789") == std::string::npos && !v.empty() && v.size() < 10 &&
-                       std::stoull(v) <= dds::kMaxDomainId
-                   ? std::string()
-                   : "takes 0.." + std::to_string(dds::kMaxDomainId);
-      }, "0.." + std::to_string(dds::kMaxDomainId))
+      ->check(
+          [](const std::string& v) {
+            return v.find_first_not_of("0123456789") == std::string::npos && !v.empty() &&
+                           v.size() < 10 && std::stoull(v) <= dds::kMaxDomainId
+                       ? std::string()
+                       : "takes 0.." + std::to_string(dds::kMaxDomainId);
+          },
+          "0.." + std::to_string(dds::kMaxDomainId))
       ->capture_default_str();
-  app.add_option("--partition", f.partition, "the DDS partition the robot's topics are in")->capture_default_str();
-  app.add_option("--camera-dump", f.camera_dump, "write every rendered camera frame there as a PNG")->type_name("DIR");
+  app.add_option("--partition", f.partition, "the DDS partition the robot's topics are in")
+      ->capture_default_str();
+  app.add_option("--camera-dump", f.camera_dump, "write every rendered camera frame there as a PNG")
+      ->type_name("DIR");
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   if (f.domain.empty()) {
     // The shipped supermarket domain: beside the executable's tree, else the source tree.
@@ -167,7 +179,8 @@ int main(int argc, char** argv) {
     if (obstacle_way == "any")
       obstacle_way.clear();
     else if (!domain->location(obstacle_way))
-      return usage("--obstacle: unknown place '" + obstacle_way + "' (a place of the domain, or any)");
+      return usage("--obstacle: unknown place '" + obstacle_way +
+                   "' (a place of the domain, or any)");
   }
 
   const std::string uri = ensure_loopback_config();

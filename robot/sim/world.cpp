@@ -40,7 +40,8 @@ Result<WorldSpec> parse_world(const json& j, const Domain& domain, const std::st
     if (!r.is_object() || !r.contains("at") || !r["at"].is_string())
       return fault("/robot", "the robot is {\"at\": LOCATION}");
     w.robot_at = r["at"].get<std::string>();
-    if (!domain.location(w.robot_at)) return fault("/robot/at", "unknown location '" + w.robot_at + "'");
+    if (!domain.location(w.robot_at))
+      return fault("/robot/at", "unknown location '" + w.robot_at + "'");
   }
   if (j.contains("contents")) {
     const json& c = j["contents"];
@@ -55,16 +56,19 @@ Result<WorldSpec> parse_world(const json& j, const Domain& domain, const std::st
         const std::string ip = pointer_join(p, i);
         const json& e = items[i];
         const bool counted = e.is_object() && e.contains("item") && e["item"].is_string();
-        if (!e.is_string() && !counted) return fault(ip, "an item id, or {\"item\": ITEM, \"count\": N}");
+        if (!e.is_string() && !counted)
+          return fault(ip, "an item id, or {\"item\": ITEM, \"count\": N}");
         const auto item = (counted ? e["item"] : e).get<std::string>();
         const std::string at = counted ? pointer_join(ip, "item") : ip;
         if (!domain.item(item)) return fault(at, "unknown item '" + item + "'");
         if (product_of(item) != item)
-          return fault(at, "the world holds products: '" + item + "' names a unit of " + std::string(product_of(item)) +
-                               " (the robot's beliefs name units; the world has " + std::string(product_of(item)) +
-                               " once per unit, or with a count)");
+          return fault(at, "the world holds products: '" + item + "' names a unit of " +
+                               std::string(product_of(item)) +
+                               " (the robot's beliefs name units; the world has " +
+                               std::string(product_of(item)) + " once per unit, or with a count)");
         const std::int64_t count = counted ? e.value("count", std::int64_t{1}) : 1;
-        if (count < 0 || count > 10000) return fault(pointer_join(ip, "count"), "a count from 0 to 10000");
+        if (count < 0 || count > 10000)
+          return fault(pointer_join(ip, "count"), "a count from 0 to 10000");
         list.insert(list.end(), static_cast<std::size_t>(count), item);
       }
     }
@@ -76,16 +80,22 @@ Result<WorldSpec> parse_world(const json& j, const Domain& domain, const std::st
     for (std::size_t i = 0; i < r.size(); ++i) {
       const std::string p = pointer_join("/report", i);
       const json& e = r[i];
-      if (!e.is_object() || !e.contains("item") || !e["item"].is_string() || !e.contains("at") || !e["at"].is_string())
+      if (!e.is_object() || !e.contains("item") || !e["item"].is_string() || !e.contains("at") ||
+          !e["at"].is_string())
         return fault(p, "a report entry is {\"item\": ITEM, \"at\": LOCATION}");
       const std::string item = e["item"].get<std::string>(), at = e["at"].get<std::string>();
       if (!domain.item(item)) return fault(pointer_join(p, "item"), "unknown item '" + item + "'");
-      if (!domain.location(at)) return fault(pointer_join(p, "at"), "unknown location '" + at + "'");
-      const std::int64_t count = e.contains("count") && e["count"].is_number_integer() ? e["count"].get<std::int64_t>() : 1;
-      if (count < 1 || count > 10000) return fault(pointer_join(p, "count"), "a count from 1 to 10000");
+      if (!domain.location(at))
+        return fault(pointer_join(p, "at"), "unknown location '" + at + "'");
+      const std::int64_t count = e.contains("count") && e["count"].is_number_integer()
+                                     ? e["count"].get<std::int64_t>()
+                                     : 1;
+      if (count < 1 || count > 10000)
+        return fault(pointer_join(p, "count"), "a count from 1 to 10000");
       for (std::int64_t k = 0; k < count; ++k) {
         std::string unit = units.name(item);
-        if (unit.empty()) return fault(pointer_join(p, "item"), "the unit '" + item + "' is reported twice");
+        if (unit.empty())
+          return fault(pointer_join(p, "item"), "the unit '" + item + "' is reported twice");
         w.report.push_back({std::move(unit), at});
       }
     }
@@ -102,16 +112,19 @@ Result<WorldSpec> parse_world(const json& j, const Domain& domain, const std::st
       if (!list[i].is_string()) return fault(fp, "a fact, e.g. \"puddle(door)\"");
       auto t = parse_term(list[i].get<std::string>());
       if (!t) return fault(fp, t.error().message);
-      if (!t->is_ground()) return fault(fp, "a fact must be ground (no variables): '" + t->str() + "'");
+      if (!t->is_ground())
+        return fault(fp, "a fact must be ground (no variables): '" + t->str() + "'");
       if (!predicates.count({t->functor, t->arity()}))
-        return fault(fp, "the domain cannot express '" + t->str() + "': no rule, primitive or fact of '" + domain.name +
-                             "' speaks of " + t->functor + "/" + std::to_string(t->arity()));
+        return fault(fp, "the domain cannot express '" + t->str() +
+                             "': no rule, primitive or fact of '" + domain.name + "' speaks of " +
+                             t->functor + "/" + std::to_string(t->arity()));
       out.push_back(std::move(t).value());
     }
   }
   if (j.contains("outcomes")) {
     const json& o = j["outcomes"];
-    if (o != "certain" && o != "seeded") return fault("/outcomes", "outcomes are \"certain\" or \"seeded\"");
+    if (o != "certain" && o != "seeded")
+      return fault("/outcomes", "outcomes are \"certain\" or \"seeded\"");
     w.seeded_outcomes = o == "seeded";
   }
   if (j.contains("seed")) {
@@ -142,8 +155,11 @@ std::string listed(const std::vector<vision::Recognized>& seen) {
 }  // namespace
 
 SimWorld::SimWorld(const Domain& domain, WorldSpec spec, std::unique_ptr<vision::Camera> camera)
-    : domain_(domain), spec_(std::move(spec)), at_(spec_.robot_at.empty() ? domain.robot.home : spec_.robot_at),
-      rng_(spec_.seed), camera_(camera ? std::move(camera) : std::make_unique<vision::ExactCamera>()) {
+    : domain_(domain),
+      spec_(std::move(spec)),
+      at_(spec_.robot_at.empty() ? domain.robot.home : spec_.robot_at),
+      rng_(spec_.seed),
+      camera_(camera ? std::move(camera) : std::make_unique<vision::ExactCamera>()) {
   const FactBase statics = domain.static_facts();
   facts_.assign(statics.facts().begin(), statics.facts().end());
   for (const auto& f : spec_.facts)
@@ -218,7 +234,8 @@ SkillResult SimWorld::skill(const std::string& name, const std::vector<Term>& ar
   const auto applied = primitive_applies(*prim, true_knowledge(), by->bindings, at_);
   if (!applied) {
     r.failure = FailureKind::kOther;
-    r.detail = skill.str() + " cannot be done here: the preconditions of " + prim->name + " do not hold at " + at_;
+    r.detail = skill.str() + " cannot be done here: the preconditions of " + prim->name +
+               " do not hold at " + at_;
     return r;
   }
   if (!draw(value_of(domain_, prim->success, *applied))) {
@@ -227,7 +244,8 @@ SkillResult SimWorld::skill(const std::string& name, const std::vector<Term>& ar
     return r;
   }
   r.observed = apply_effects(*prim, *applied, facts_).added;
-  r.detail = r.observed.empty() ? skill.str() + " done" : skill.str() + " done: " + r.observed.front().str();
+  r.detail = r.observed.empty() ? skill.str() + " done"
+                                : skill.str() + " done: " + r.observed.front().str();
   return r;
 }
 
@@ -248,7 +266,8 @@ bool SimWorld::injected(const std::string& command, const std::string& arg, Fail
   return false;
 }
 
-void SimWorld::inject(const std::string& command, FailureKind kind, int times, const std::string& arg) {
+void SimWorld::inject(const std::string& command, FailureKind kind, int times,
+                      const std::string& arg) {
   injections_.push_back({command, arg, kind, times});
 }
 
@@ -286,11 +305,13 @@ double SimWorld::travel_time(const std::string& location) const {
 RobotResult SimWorld::depart(const std::string& location) {
   log_.push_back("move(" + location + ")");
   RobotResult r;
-  if (!domain_.location(location)) return {FailureKind::kNavigationFailed, "no such place: " + location, ""};
+  if (!domain_.location(location))
+    return {FailureKind::kNavigationFailed, "no such place: " + location, ""};
   if (location == at_) return r;
   FailureKind k{};
   if (injected("move", location, k)) return {k, "the way to " + location + " is blocked", ""};
-  if (!draw(success_of(Term("navigate", {Term(location)})))) return {FailureKind::kNavigationFailed, "lost the way to " + location, ""};
+  if (!draw(success_of(Term("navigate", {Term(location)}))))
+    return {FailureKind::kNavigationFailed, "lost the way to " + location, ""};
   return r;
 }
 
@@ -302,10 +323,12 @@ SearchResult SimWorld::search(const std::string& item) {
   // The camera sees the truth only through recognition; a camera that sees nothing (the
   // injected "camera" fault) gives a blind frame, and recognition finds nothing in it.
   const bool blind = failed && k == FailureKind::kNothingSeen;
-  recognized_ = camera_->look(contents(at_), spec_.seed * 0x9e3779b97f4a7c15ull + ++looks_, blind, at_);
+  recognized_ =
+      camera_->look(contents(at_), spec_.seed * 0x9e3779b97f4a7c15ull + ++looks_, blind, at_);
   for (const auto& s : recognized_) r.seen.push_back(s.item);
   if (!blind) r.facts = facts_seen_here();
-  const std::string recognized = recognized_.empty() ? "" : " (recognized " + listed(recognized_) + ")";
+  const std::string recognized =
+      recognized_.empty() ? "" : " (recognized " + listed(recognized_) + ")";
   if (failed && !blind) {
     r.failure = k;
     r.detail = "the camera failed" + recognized;
@@ -341,14 +364,15 @@ RobotResult SimWorld::grasp(const std::string& item) {
   const Term skill("grasp", {Term(item)});
   if (!draw(success_of(skill))) return {FailureKind::kNotGrasped, item + " slipped", ""};
   follow_effects(skill);  // the rest of what taking it changes: the broom no longer stored
-  take(item, at_);  // one unit of it
+  take(item, at_);        // one unit of it
   holding_[arm] = item;
   return {FailureKind::kNone, "", arm};
 }
 
 RobotResult SimWorld::release(const std::string& item) {
   log_.push_back("release(" + item + ")");
-  auto it = std::find_if(holding_.begin(), holding_.end(), [&](const auto& kv) { return kv.second == item; });
+  auto it = std::find_if(holding_.begin(), holding_.end(),
+                         [&](const auto& kv) { return kv.second == item; });
   if (it == holding_.end()) return {FailureKind::kOther, item + " is not held", ""};
   FailureKind k{};
   if (injected("release", item, k)) return {k, item + " could not be put down", ""};

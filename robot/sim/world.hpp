@@ -10,13 +10,12 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "inference/domain.hpp"
 #include "inference/result.hpp"
@@ -28,7 +27,7 @@ namespace situate::sim {
 
 struct WorldSpec {
   std::string description;
-  std::string robot_at;                                      // "" : the domain's home
+  std::string robot_at;  // "" : the domain's home
   // location -> the products there, once per unit ("soda", "soda": two sodas), in order
   std::map<std::string, std::vector<std::string>> contents;
   // What the human assistant says he placed (not the truth): the robot's starting beliefs, in
@@ -43,14 +42,16 @@ struct WorldSpec {
 };
 
 // World files (robot/sim/worlds/*.json):
-//   { "robot": {"at": "customer"}, "contents": {"shelf1": ["soup","beer",{"item":"soda","count":6}], ...},
+//   { "robot": {"at": "customer"}, "contents": {"shelf1":
+//   ["soup","beer",{"item":"soda","count":6}], ...},
 //     "report": [{"item": "soda", "at": "shelf1", "count": 6}, ...],
 //     "facts": ["puddle(door)"], "known": ["weather(dry)"],
 //     "outcomes": "certain" | "seeded", "seed": 7 }
 // Checked against schemas/world.schema.json first (the keys, their types, the outcomes); then
 // every id must be one the domain knows (the contents products, not units); every fact is
 // ground and of a predicate the domain speaks of (Domain::predicates).
-Result<WorldSpec> parse_world(const nlohmann::json& j, const Domain& domain, const std::string& source);
+Result<WorldSpec> parse_world(const nlohmann::json& j, const Domain& domain,
+                              const std::string& source);
 // The top-level keys parse_world reads; tests hold schemas/world.schema.json to them.
 const std::set<std::string>& world_keys();
 Result<WorldSpec> load_world_file(const std::string& path, const Domain& domain);
@@ -88,8 +89,11 @@ class SimWorld : public RobotPort {
   std::optional<RobotWhereabouts> whereabouts() override { return RobotWhereabouts{at_, holding_}; }
 
   // What people do and say.
-  void hear(Term content, std::string order_id = "") { heard_.push_back({std::move(content), std::move(order_id)}); }
-  void put(const std::string& item, const std::string& location);  // moves one unit if one is elsewhere
+  void hear(Term content, std::string order_id = "") {
+    heard_.push_back({std::move(content), std::move(order_id)});
+  }
+  void put(const std::string& item,
+           const std::string& location);  // moves one unit if one is elsewhere
   // The next `times` calls of `command` (move, search, grasp, release) fail with `kind`;
   // with `arg`, only calls on that argument.
   void inject(const std::string& command, FailureKind kind, int times, const std::string& arg = "");
@@ -103,7 +107,7 @@ class SimWorld : public RobotPort {
   // The true facts besides items at places: the domain's static facts and the world's, as the
   // robot's skills have changed them.
   const std::vector<Term>& facts() const { return facts_; }
-  const std::vector<std::string>& log() const { return log_; }      // commands, e.g. move(shelf1)
+  const std::vector<std::string>& log() const { return log_; }  // commands, e.g. move(shelf1)
   const std::vector<std::string>& said() const { return said_; }
   const std::vector<std::pair<Emotion, double>>& faces() const { return faces_; }
   // What the last search recognized, with confidences and image positions.

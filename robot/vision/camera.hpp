@@ -22,8 +22,8 @@ class Camera {
   virtual ~Camera() = default;
   // What is recognized of `there` (the packages truly in view, left to right; `blind`: the
   // camera sees nothing), left to right. `seed` fixes a look's noise; `place` names its frames.
-  virtual std::vector<Recognized> look(const std::vector<std::string>& there, std::uint64_t seed, bool blind,
-                                       const std::string& place) = 0;
+  virtual std::vector<Recognized> look(const std::vector<std::string>& there, std::uint64_t seed,
+                                       bool blind, const std::string& place) = 0;
   // Writes every frame looked at from now on into `dir` ("" stops); a camera without frames
   // has nothing to write.
   virtual void dump_frames(std::string dir) { (void)dir; }

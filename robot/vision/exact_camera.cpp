@@ -2,8 +2,8 @@
 
 namespace situate::vision {
 
-std::vector<Recognized> ExactCamera::look(const std::vector<std::string>& there, std::uint64_t seed, bool blind,
-                                          const std::string& place) {
+std::vector<Recognized> ExactCamera::look(const std::vector<std::string>& there, std::uint64_t seed,
+                                          bool blind, const std::string& place) {
   (void)seed;
   (void)place;
   std::vector<Recognized> out;

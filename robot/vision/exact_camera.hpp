@@ -7,8 +7,8 @@ namespace situate::vision {
 
 class ExactCamera final : public Camera {
  public:
-  std::vector<Recognized> look(const std::vector<std::string>& there, std::uint64_t seed, bool blind,
-                               const std::string& place) override;
+  std::vector<Recognized> look(const std::vector<std::string>& there, std::uint64_t seed,
+                               bool blind, const std::string& place) override;
 };
 
 }  // namespace situate::vision

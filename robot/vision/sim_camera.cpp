@@ -76,7 +76,8 @@ std::vector<Recognized> SimCamera::look(const std::vector<std::string>& there, s
     std::sort(seen.begin(), seen.end(),
               [](const Detection& a, const Detection& b) { return a.centre.x < b.centre.x; });
     // The frames of a pan show disjoint parts of the shelf: every package is counted once.
-    for (const auto& d : seen) out.push_back({d.item, d.confidence, d.centre.x, d.centre.y, static_cast<int>(f)});
+    for (const auto& d : seen)
+      out.push_back({d.item, d.confidence, d.centre.x, d.centre.y, static_cast<int>(f)});
   }
   return out;
 }

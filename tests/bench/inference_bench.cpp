@@ -220,8 +220,8 @@ void skipped(benchmark::State& st, const std::string& why) {
   st.SkipWithError(why.c_str());
 }
 
-constexpr SearchAlgorithm kAll[] = {SearchAlgorithm::kAstar, SearchAlgorithm::kBfs,
-                                    SearchAlgorithm::kDfs, SearchAlgorithm::kExhaustive,
+constexpr SearchAlgorithm kAll[] = {SearchAlgorithm::kAstar,        SearchAlgorithm::kBfs,
+                                    SearchAlgorithm::kDfs,          SearchAlgorithm::kExhaustive,
                                     SearchAlgorithm::kPermutations, SearchAlgorithm::kAnytime};
 
 // ---- inference at scale: every stage beside its baselines, each stopped at 10 s ---------------
@@ -229,7 +229,9 @@ constexpr SearchAlgorithm kAll[] = {SearchAlgorithm::kAstar, SearchAlgorithm::kB
 constexpr auto kBaselineDeadline = std::chrono::seconds(10);
 
 // S shelves, N = 4S items, K = S misplaced, no unreported, R = 3 requests (8/32/8/3 at S = 8).
-Spec scale_spec(int shelves) { return {shelves, 4 * shelves, shelves, 0, 3}; }
+Spec scale_spec(int shelves) {
+  return {shelves, 4 * shelves, shelves, 0, 3};
+}
 
 void scale_diagnose(benchmark::State& st, int shelves, DiagnosisMethod m) {
   const GeneratedProblem& g = generated(scale_spec(shelves));
@@ -254,7 +256,8 @@ void scale_decide(benchmark::State& st, int shelves) {
   for (auto _ : st) {
     DecisionOptions o;
     o.stop = StopCondition::within(kBaselineDeadline);
-    dm = kExhaustive ? decide_exhaustive(g.domain, g.state, dx, o) : decide(g.domain, g.state, dx, o);
+    dm = kExhaustive ? decide_exhaustive(g.domain, g.state, dx, o)
+                     : decide(g.domain, g.state, dx, o);
     benchmark::DoNotOptimize(dm);
   }
   stage_counters(st, dm.stats);
@@ -363,10 +366,13 @@ void register_scale() {
                            DiagnosisMethod::kExact));
     once(RegisterBenchmark(("scale/diagnose/full_tree/" + size).c_str(), scale_diagnose, shelves,
                            DiagnosisMethod::kFullTree));
-    once(RegisterBenchmark(("scale/decide/separable/" + size).c_str(), scale_decide<false>, shelves));
-    once(RegisterBenchmark(("scale/decide/power_set/" + size).c_str(), scale_decide<true>, shelves));
+    once(RegisterBenchmark(("scale/decide/separable/" + size).c_str(), scale_decide<false>,
+                           shelves));
+    once(
+        RegisterBenchmark(("scale/decide/power_set/" + size).c_str(), scale_decide<true>, shelves));
     for (const auto a : kAll)
-      once(RegisterBenchmark(("scale/plan/" + to_string(a) + "/" + size).c_str(), scale_plan, shelves, a));
+      once(RegisterBenchmark(("scale/plan/" + to_string(a) + "/" + size).c_str(), scale_plan,
+                             shelves, a));
     once(RegisterBenchmark(("scale/cycle/" + size).c_str(), scale_cycle, shelves));
   }
   // Decision with many candidates: 12 shelves, 48 items, 12 misplaced, R requests.
@@ -381,7 +387,8 @@ void register_scale() {
   }
   for (const int items : {2, 4, 6, 8, 10, 12, 14, 16}) {
     const std::string size = "W:" + std::to_string(items);
-    RegisterBenchmark(("restock/astar/" + size).c_str(), restock_plan, items, SearchAlgorithm::kAstar, 0)
+    RegisterBenchmark(("restock/astar/" + size).c_str(), restock_plan, items,
+                      SearchAlgorithm::kAstar, 0)
         ->Unit(kMillisecond)
         ->Iterations(1);
     RegisterBenchmark(("restock/anytime_100ms/" + size).c_str(), restock_plan, items,

@@ -44,7 +44,8 @@ class TempStore {
  public:
   explicit TempStore(const StoreSettings& base) {
     path_ = (std::filesystem::temp_directory_path() /
-             ("situate-bench-storage-" + std::to_string(::getpid()) + ".db")).string();
+             ("situate-bench-storage-" + std::to_string(::getpid()) + ".db"))
+                .string();
     remove_files();
     StoreSettings s = base;
     s.path = path_;
@@ -87,12 +88,18 @@ void BM_CyclesWritten(benchmark::State& st) {
   const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   st.counters["cycles_per_cpu_s"] = static_cast<double>(st.iterations()) * batch / cpu_s;
   const WriterStats w = (*store).writer_stats();
-  if (w.dropped != 0 || w.failed != 0) st.SkipWithError(("dropped or failed: " + w.last_error).c_str());
+  if (w.dropped != 0 || w.failed != 0)
+    st.SkipWithError(("dropped or failed: " + w.last_error).c_str());
   st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations()) * batch);
   st.counters["written"] = static_cast<double>(w.written);
   st.counters["record_bytes"] = static_cast<double>(record_bytes());
 }
-BENCHMARK(BM_CyclesWritten)->Arg(1)->Arg(16)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CyclesWritten)
+    ->Arg(1)
+    ->Arg(16)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The same with the default retention (max_cycles 20000) on, past the limit: the steady state
 // of a long-running robot, where every batch also deletes the oldest cycles.
@@ -110,7 +117,10 @@ void BM_CyclesWrittenWithRetention(benchmark::State& st) {
   }
   st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations()) * batch);
 }
-BENCHMARK(BM_CyclesWrittenWithRetention)->Args({256, 2000})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CyclesWrittenWithRetention)
+    ->Args({256, 2000})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace situate

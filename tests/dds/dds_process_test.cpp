@@ -128,8 +128,9 @@ TEST(SimProcess, ThePaperPlanRunsOverDds) {
 // over DDS between two processes.
 TEST(SimProcess, ThePuddleDomainsSkillsRunOverDds) {
   const std::string partition = unique_partition("puddle");
-  SimProcess sim(partition, {"--world", testing::source_path("robot/sim/worlds/puddle.json"), "--domain",
-                             testing::source_path("inference/domains/puddle/domain.json")});
+  SimProcess sim(partition,
+                 {"--world", testing::source_path("robot/sim/worlds/puddle.json"), "--domain",
+                  testing::source_path("inference/domains/puddle/domain.json")});
   DdsRobot robot(options_for(partition));
   ASSERT_TRUE(robot.wait_for_robot(15s)) << to_string(robot.link());
   ASSERT_TRUE(robot.move("door").ok());
@@ -253,13 +254,15 @@ TEST(SimProcess, AnObstacleAtStartAndTheEmergencyStopActInTheProcess) {
 }
 
 TEST(SimProcess, BadReactiveFlagsAreRefusedClearly) {
-  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--time-scale", "-1"},
-                                              std::vector<std::string>{"--time-scale", "fast"},
-                                              std::vector<std::string>{"--obstacle", "nowhere"},
-                                              std::vector<std::string>{"--obstacle", "shelf1:soon"}}) {
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--time-scale", "-1"},
+        std::vector<std::string>{"--time-scale", "fast"},
+        std::vector<std::string>{"--obstacle", "nowhere"},
+        std::vector<std::string>{"--obstacle", "shelf1:soon"}}) {
     SimProcess sim(unique_partition("bad"), bad);
     const int status = sim.wait_exit(std::chrono::seconds(10));
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << bad[0] << " " << bad[1] << ": " << status;
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2)
+        << bad[0] << " " << bad[1] << ": " << status;
   }
 }
 

@@ -26,7 +26,8 @@ using Clock = std::chrono::steady_clock;
 constexpr std::uint32_t kDomain = 76;  // these tests' own domain
 
 std::string unique_partition() {
-  return std::string("reactive-") + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "-" +
+  return std::string("reactive-") +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name() + "-" +
          std::to_string(::getpid());
 }
 
@@ -41,7 +42,8 @@ DdsRobotOptions options_for(const std::string& partition) {
 
 // Polls the robot's status until `pred` holds (bounded); the last status seen.
 template <class Pred>
-std::optional<RobotStatusView> status_until(const DdsRobot& robot, Pred pred, std::chrono::milliseconds bound = 5s) {
+std::optional<RobotStatusView> status_until(const DdsRobot& robot, Pred pred,
+                                            std::chrono::milliseconds bound = 5s) {
   const auto until = Clock::now() + bound;
   std::optional<RobotStatusView> s;
   while (Clock::now() < until) {
@@ -70,7 +72,8 @@ struct Operator {
     }
     return false;
   }
-  void send(const std::string& verb, const std::string& arg, const std::string& arg2, std::int32_t times) {
+  void send(const std::string& verb, const std::string& arg, const std::string& arg2,
+            std::int32_t times) {
     const std::string none;
     situate_wire_SimControl c{wire_str(verb), wire_str(arg), wire_str(arg2), wire_str(none), times};
     control.write(c);
@@ -121,12 +124,14 @@ TEST_F(Reactive, AMoveArrivesAfterItsTravelTime) {
   const auto took = Clock::now() - t0;
   EXPECT_TRUE(r.ok()) << r.detail;
   EXPECT_EQ(at(), "shelf2");
-  const auto idle = status_until(robot, [](const RobotStatusView& s) { return s.state == "idle" && s.at == "shelf2"; });
+  const auto idle = status_until(
+      robot, [](const RobotStatusView& s) { return s.state == "idle" && s.at == "shelf2"; });
   ASSERT_TRUE(idle && idle->at == "shelf2");
   EXPECT_EQ(idle->destination, "");
   EXPECT_EQ(idle->busy_command_id, 0u);
-  ::testing::Test::RecordProperty("move_2m_ms",
-                                  std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(took).count()));
+  ::testing::Test::RecordProperty(
+      "move_2m_ms",
+      std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(took).count()));
 }
 
 TEST_F(ReactiveLongMoves, TheEmergencyStopStopsAMoveAtOnceAndRefusesMotionUntilReleased) {
@@ -149,7 +154,8 @@ TEST_F(ReactiveLongMoves, TheEmergencyStopStopsAMoveAtOnceAndRefusesMotionUntilR
   EXPECT_THAT(r.detail, ::testing::HasSubstr("the robot is at customer"));
   // The robot stayed where it came from, in the world's truth and in its status.
   EXPECT_EQ(at(), "customer");
-  const auto st = status_until(robot, [](const RobotStatusView& s) { return s.reactive == "emergency_stop"; });
+  const auto st =
+      status_until(robot, [](const RobotStatusView& s) { return s.reactive == "emergency_stop"; });
   ASSERT_TRUE(st);
   EXPECT_EQ(st->reactive, "emergency_stop");
   EXPECT_THAT(st->reactive_detail, ::testing::HasSubstr("by test"));
@@ -157,7 +163,8 @@ TEST_F(ReactiveLongMoves, TheEmergencyStopStopsAMoveAtOnceAndRefusesMotionUntilR
   EXPECT_EQ(st->state, "idle");
   EXPECT_EQ(robot.reactive(), "emergency_stop");
   ::testing::Test::RecordProperty(
-      "stopped_after_ms", std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(stopped_after).count()));
+      "stopped_after_ms",
+      std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(stopped_after).count()));
 
   // Engaged: every motion and manipulation refused; perception, face and speech go on.
   EXPECT_EQ(robot.move("shelf1").failure, FailureKind::kStopped);
@@ -169,14 +176,17 @@ TEST_F(ReactiveLongMoves, TheEmergencyStopStopsAMoveAtOnceAndRefusesMotionUntilR
 
   // Released: commands work again (a move here to where the robot is arrives at once).
   ASSERT_TRUE(robot.emergency_stop(false, "test"));
-  ASSERT_EQ(status_until(robot, [](const RobotStatusView& s) { return s.reactive.empty(); })->reactive, "");
+  ASSERT_EQ(
+      status_until(robot, [](const RobotStatusView& s) { return s.reactive.empty(); })->reactive,
+      "");
   const RobotResult again = robot.move("customer");
   EXPECT_TRUE(again.ok()) << again.detail;
   const RobotResult grasp = robot.grasp("soda");  // nothing here to take: the world says so
   EXPECT_EQ(grasp.failure, FailureKind::kNotGrasped) << grasp.detail;
   {
     auto lock = node().lock_world();
-    EXPECT_EQ(world.log(), (std::vector<std::string>{"move(shelf3)", "search()", "move(customer)", "grasp(soda)"}));
+    EXPECT_EQ(world.log(), (std::vector<std::string>{"move(shelf3)", "search()", "move(customer)",
+                                                     "grasp(soda)"}));
   }
 }
 
@@ -186,7 +196,8 @@ TEST_F(Reactive, AStoppedResultIsHeldWhileTheStopLastsSoARepeaterDoesNotSpin) {
   DdsRobot held(o);
   ASSERT_TRUE(held.wait_for_robot(10s));
   ASSERT_TRUE(held.emergency_stop(true));
-  ASSERT_TRUE(status_until(held, [](const RobotStatusView& s) { return s.reactive == "emergency_stop"; }));
+  ASSERT_TRUE(
+      status_until(held, [](const RobotStatusView& s) { return s.reactive == "emergency_stop"; }));
   // A dialogue manager repeating the stopped command at once: a few repeats, not thousands.
   int repeats = 0;
   const auto t0 = Clock::now();
@@ -214,12 +225,17 @@ TEST_F(Reactive, AnObstacleStopsTheMoveOnItsWayAndIsReportedInTheStatus) {
   // Other ways are free.
   ASSERT_TRUE(robot.move("shelf1").ok());
   op.send("obstacle", "", "clear", 0);
-  ASSERT_TRUE(status_until(robot, [](const RobotStatusView& s) { return s.reactive.empty(); })->reactive.empty());
+  ASSERT_TRUE(status_until(robot, [](const RobotStatusView& s) {
+                return s.reactive.empty();
+              })->reactive.empty());
 
   // The obstacle clears by itself after its time, and the way is free again.
   op.send("obstacle", "shelf2", "", 1000);
-  ASSERT_TRUE(status_until(robot, [](const RobotStatusView& s) { return s.reactive == "obstacle"; }));
-  ASSERT_TRUE(status_until(robot, [](const RobotStatusView& s) { return s.reactive.empty(); })->reactive.empty());
+  ASSERT_TRUE(
+      status_until(robot, [](const RobotStatusView& s) { return s.reactive == "obstacle"; }));
+  ASSERT_TRUE(status_until(robot, [](const RobotStatusView& s) {
+                return s.reactive.empty();
+              })->reactive.empty());
   const RobotResult after = robot.move("shelf2");
   EXPECT_TRUE(after.ok()) << after.detail;
   EXPECT_EQ(at(), "shelf2");
@@ -231,14 +247,18 @@ TEST_F(ReactiveLongMoves, AnObstacleOnTheWayOfAMoveUnderWayStopsIt) {
   Operator op(partition);
   ASSERT_TRUE(op.wait_matched());
   auto move = std::async(std::launch::async, [&] { return robot.move("shelf3"); });
-  ASSERT_TRUE(status_until(robot, [](const RobotStatusView& s) { return s.state == "busy"; })->state == "busy");
+  ASSERT_TRUE(status_until(robot, [](const RobotStatusView& s) {
+                return s.state == "busy";
+              })->state == "busy");
   op.send("obstacle", "", "", 0);
   const RobotResult r = move.get();
   EXPECT_EQ(r.failure, FailureKind::kStopped) << r.detail;
   EXPECT_THAT(r.detail, ::testing::HasSubstr("obstacle"));
   EXPECT_THAT(r.detail, ::testing::HasSubstr("the robot is at customer"));
   EXPECT_EQ(at(), "customer");
-  const auto st = status_until(robot, [](const RobotStatusView& s) { return s.reactive == "obstacle" && s.state == "idle"; });
+  const auto st = status_until(robot, [](const RobotStatusView& s) {
+    return s.reactive == "obstacle" && s.state == "idle";
+  });
   ASSERT_TRUE(st);
   EXPECT_EQ(st->reactive, "obstacle");
   EXPECT_EQ(st->at, "customer");
@@ -273,7 +293,8 @@ TEST_F(Reactive, ATranscriptionAloneIsInterpretedOrAskedAbout) {
     else
       std::this_thread::sleep_for(5ms);
   }
-  EXPECT_EQ(got, (std::vector<std::string>{"request(soda)", "report(soup,shelf1)", "report(beer,shelf1)"}));
+  EXPECT_EQ(got, (std::vector<std::string>{"request(soda)", "report(soup,shelf1)",
+                                           "report(beer,shelf1)"}));
 
   op.heard(3, "bring me a flurble");
   const auto asked_until = Clock::now() + 5s;
@@ -293,7 +314,8 @@ TEST_F(Reactive, ATranscriptionAloneIsInterpretedOrAskedAbout) {
   op.heard(4, "bring me a soda");
   ListenResult plain;
   const auto plain_until = Clock::now() + 5s;
-  while (!(plain = robot.listen()).heard && Clock::now() < plain_until) std::this_thread::sleep_for(5ms);
+  while (!(plain = robot.listen()).heard && Clock::now() < plain_until)
+    std::this_thread::sleep_for(5ms);
   ASSERT_TRUE(plain.heard);
   EXPECT_EQ(plain.event.content.functor, "utterance");
 }
@@ -308,12 +330,15 @@ TEST(ReactiveLateRobot, ComesUpStoppedWhenTheStopWasEngagedBefore) {
   SimNode node(world, domain, kDomain, partition, SimNodeOptions{0.0});
   node.start();
   ASSERT_TRUE(robot.wait_for_robot(10s));
-  const auto st = status_until(robot, [](const RobotStatusView& s) { return s.reactive == "emergency_stop"; });
+  const auto st =
+      status_until(robot, [](const RobotStatusView& s) { return s.reactive == "emergency_stop"; });
   ASSERT_TRUE(st);
   EXPECT_EQ(st->reactive, "emergency_stop");
   EXPECT_EQ(robot.move("shelf1").failure, FailureKind::kStopped);
   ASSERT_TRUE(robot.emergency_stop(false, "operator"));
-  ASSERT_TRUE(status_until(robot, [](const RobotStatusView& s) { return s.reactive.empty(); })->reactive.empty());
+  ASSERT_TRUE(status_until(robot, [](const RobotStatusView& s) {
+                return s.reactive.empty();
+              })->reactive.empty());
   EXPECT_TRUE(robot.move("shelf1").ok());
   auto lock = node.lock_world();
   EXPECT_EQ(world.robot_at(), "shelf1");

@@ -11,10 +11,9 @@
 #include <atomic>
 #include <chrono>
 #include <future>
+#include <nlohmann/json.hpp>
 #include <thread>
 #include <tuple>
-
-#include <nlohmann/json.hpp>
 
 #include "robot/dds/dds_robot.hpp"
 #include "robot/dds/sim_node.hpp"
@@ -31,8 +30,8 @@ using ::testing::HasSubstr;
 constexpr std::uint32_t kDomain = 77;  // these tests' own domain
 
 std::string unique_partition() {
-  return std::string("skill-") + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "-" +
-         std::to_string(::getpid());
+  return std::string("skill-") + ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+         "-" + std::to_string(::getpid());
 }
 
 DdsRobotOptions options_for(const std::string& partition) {
@@ -208,7 +207,8 @@ TEST_F(Puddle, ABadArgumentFailsCleanly) {
   while ((writer.matched() == 0 || reader.matched() == 0) && Clock::now() < matched_until)
     std::this_thread::sleep_for(5ms);
   ASSERT_GT(writer.matched(), 0u);
-  for (const auto& [id, name, arg] : std::vector<std::tuple<std::uint64_t, std::string, std::string>>{
+  for (const auto& [id, name, arg] :
+       std::vector<std::tuple<std::uint64_t, std::string, std::string>>{
            {9001, "inspect", "pipe)"}, {9002, "inspect", ""}, {9003, "Inspect", "pipe"}}) {
     const std::vector<std::string> args{arg};
     std::vector<char*> ptrs;
@@ -239,14 +239,18 @@ TEST_F(Puddle, ABadArgumentFailsCleanly) {
 TEST_F(Puddle, AnArgumentThatIsNotUtf8DoesNotStopTheRobot) {
   ASSERT_TRUE(robot.move("kitchen").ok());
   ASSERT_TRUE(robot.skill("inspect", {t("pipe")}).ok());
-  const SkillResult odd = robot.skill("find", {Term("le\xff" "ak")});
+  const SkillResult odd = robot.skill("find", {Term("le\xff"
+                                                    "ak")});
   ASSERT_TRUE(odd.ok()) << odd.detail;
   ASSERT_EQ(odd.observed.size(), 1u);
-  EXPECT_EQ(odd.observed[0], Term("found", {Term("le\xff" "ak")}));
+  EXPECT_EQ(odd.observed[0], Term("found", {Term("le\xff"
+                                                 "ak")}));
   const auto truth = truth_until([](const auto& f) {
-    return std::any_of(f.begin(), f.end(), [](const std::string& x) { return x.rfind("found(", 0) == 0; });
+    return std::any_of(f.begin(), f.end(),
+                       [](const std::string& x) { return x.rfind("found(", 0) == 0; });
   });
-  EXPECT_TRUE(std::any_of(truth.begin(), truth.end(), [](const std::string& x) { return x.rfind("found(", 0) == 0; }));
+  EXPECT_TRUE(std::any_of(truth.begin(), truth.end(),
+                          [](const std::string& x) { return x.rfind("found(", 0) == 0; }));
   EXPECT_TRUE(robot.skill("find", {t("leak")}).ok());
 }
 
@@ -254,7 +258,8 @@ TEST_F(Puddle, SkillsAreRefusedWhileTheEmergencyStopIsEngaged) {
   ASSERT_TRUE(robot.move("kitchen").ok());
   ASSERT_TRUE(robot.emergency_stop(true, "test"));
   const auto until = Clock::now() + 5s;
-  while (robot.reactive() != "emergency_stop" && Clock::now() < until) std::this_thread::sleep_for(5ms);
+  while (robot.reactive() != "emergency_stop" && Clock::now() < until)
+    std::this_thread::sleep_for(5ms);
   const SkillResult refused = robot.skill("inspect", {t("pipe")});
   EXPECT_EQ(refused.failure, FailureKind::kStopped);
   EXPECT_THAT(refused.detail, HasSubstr("inspect(pipe) refused"));
@@ -276,7 +281,8 @@ TEST_F(Puddle, TheSimulatorsInjectControlTakesASkill) {
   const auto matched_until = Clock::now() + 10s;
   while (control.matched() == 0 && Clock::now() < matched_until) std::this_thread::sleep_for(5ms);
   ASSERT_GT(control.matched(), 0u);
-  auto send = [&](const std::string& verb, const std::string& arg, const std::string& arg2, const std::string& arg3) {
+  auto send = [&](const std::string& verb, const std::string& arg, const std::string& arg2,
+                  const std::string& arg3) {
     situate_wire_SimControl c{wire_str(verb), wire_str(arg), wire_str(arg2), wire_str(arg3), 1};
     ASSERT_GE(control.write(c), 0);
   };
@@ -287,7 +293,9 @@ TEST_F(Puddle, TheSimulatorsInjectControlTakesASkill) {
   const auto until = Clock::now() + 5s;
   for (;;) {
     const auto j = nlohmann::json::parse(robot.sim_truth().value_or("{}"), nullptr, false);
-    if (j.is_object() && j.value("kitchen", nlohmann::json::array()) == nlohmann::json::array({"broom"})) break;
+    if (j.is_object() &&
+        j.value("kitchen", nlohmann::json::array()) == nlohmann::json::array({"broom"}))
+      break;
     ASSERT_LT(Clock::now(), until) << "the put never showed in the truth";
     std::this_thread::sleep_for(5ms);
   }
@@ -310,7 +318,8 @@ TEST_F(PuddleTimedMoves, ASkillWaitsForTheMoveUnderWay) {
   auto move = std::async(std::launch::async, [&] { return robot.move("kitchen"); });
   const auto until = Clock::now() + 5s;
   std::optional<RobotStatusView> st;
-  while (Clock::now() < until && !((st = robot.status()) && st->state == "busy")) std::this_thread::sleep_for(5ms);
+  while (Clock::now() < until && !((st = robot.status()) && st->state == "busy"))
+    std::this_thread::sleep_for(5ms);
   ASSERT_TRUE(st && st->state == "busy");
   DdsRobot second(options_for(partition));  // one command at a time per DdsRobot
   ASSERT_TRUE(second.wait_for_robot(10s));
@@ -329,8 +338,10 @@ struct HandMadeRobot {
   Subscriber sub;
   Topic<situate_wire_SkillCommand> t_skill{participant, topic::kSkillCommand, command_qos()};
   Topic<situate_wire_SkillResult> t_skill_res{participant, topic::kSkillResult, result_qos()};
-  Topic<situate_wire_PerceptionRequest> t_perc{participant, topic::kPerceptionRequest, command_qos()};
-  Topic<situate_wire_PerceptionResult> t_perc_res{participant, topic::kPerceptionResult, result_qos()};
+  Topic<situate_wire_PerceptionRequest> t_perc{participant, topic::kPerceptionRequest,
+                                               command_qos()};
+  Topic<situate_wire_PerceptionResult> t_perc_res{participant, topic::kPerceptionResult,
+                                                  result_qos()};
   Topic<situate_wire_Heartbeat> t_heartbeat{participant, topic::kHeartbeat, heartbeat_qos()};
   Reader<situate_wire_SkillCommand> skills;
   Writer<situate_wire_SkillResult> skill_results;
@@ -364,7 +375,8 @@ struct HandMadeRobot {
     auto next_beat = Clock::now();
     while (!stop.load()) {
       if (Clock::now() >= next_beat) {
-        situate_wire_Heartbeat h{wire_str(name), ++seq, 0, static_cast<std::uint32_t>(kHeartbeatPeriod.count())};
+        situate_wire_Heartbeat h{wire_str(name), ++seq, 0,
+                                 static_cast<std::uint32_t>(kHeartbeatPeriod.count())};
         heartbeat.write(h);
         next_beat += kHeartbeatPeriod;
       }
@@ -400,7 +412,8 @@ TEST(SkillWire, TermsThatAreNotGroundAreDroppedAndNamed) {
   o.skill_timeout = 300ms;
   DdsRobot robot(o);
   const auto until = Clock::now() + 10s;
-  while (robot.link() != RobotLink::kAlive && Clock::now() < until) std::this_thread::sleep_for(5ms);
+  while (robot.link() != RobotLink::kAlive && Clock::now() < until)
+    std::this_thread::sleep_for(5ms);
   ASSERT_EQ(robot.link(), RobotLink::kAlive);
 
   const SkillResult r = robot.skill("sweep", {t("door")});

@@ -8,7 +8,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "server/api.hpp"
@@ -38,7 +37,8 @@ struct Fixture {
     std::ofstream(root / "kiosk" / "index.html") << "<!doctype html><title>kiosk</title>";
     std::ofstream(root / "app.js") << "console.log('situate');";
     ServerConfig c;
-    c.tokens = {{"operator-token-0123", Role::kOperator, "op"}, {"kiosk-token-4567", Role::kKiosk, "kiosk"}};
+    c.tokens = {{"operator-token-0123", Role::kOperator, "op"},
+                {"kiosk-token-4567", Role::kKiosk, "kiosk"}};
     c.allowed_origins = {"http://dashboard.example"};
     c.limits.body_bytes = 1024;
     c.web_root = root.string();
@@ -68,7 +68,8 @@ HttpRequest request_from(std::string_view in) {
     const std::string_view line = next_line(in);
     if (line.empty()) break;
     const auto colon = line.find(':');
-    std::string_view value = colon == std::string_view::npos ? std::string_view{} : line.substr(colon + 1);
+    std::string_view value =
+        colon == std::string_view::npos ? std::string_view{} : line.substr(colon + 1);
     while (!value.empty() && value.front() == ' ') value.remove_prefix(1);
     r.headers.emplace_back(std::string(line.substr(0, colon)), std::string(value));
   }
@@ -85,9 +86,11 @@ void check(const HttpResponse& r, bool echoed) {
   }
   if (r.status >= 400 && r.content_type == "application/json") {
     const auto j = nlohmann::json::parse(r.body, nullptr, false);
-    if (j.is_discarded() || !j.contains("error") || !j["error"].contains("code") || !j["error"]["code"].is_string() ||
-        !j["error"].contains("message") || !j["error"]["message"].is_string()) {
-      std::fprintf(stderr, "fuzz: status %d without the JSON error shape: %s\n", r.status, r.body.c_str());
+    if (j.is_discarded() || !j.contains("error") || !j["error"].contains("code") ||
+        !j["error"]["code"].is_string() || !j["error"].contains("message") ||
+        !j["error"]["message"].is_string()) {
+      std::fprintf(stderr, "fuzz: status %d without the JSON error shape: %s\n", r.status,
+                   r.body.c_str());
       std::abort();
     }
   }

@@ -18,7 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const Term& t : i.meaning) {
     const auto again = parse_term(t.str());
     if (!t.is_ground() || !again || !(*again == t)) {
-      std::fprintf(stderr, "fuzz: meaning '%s' is not a ground term that reads back\n", t.str().c_str());
+      std::fprintf(stderr, "fuzz: meaning '%s' is not a ground term that reads back\n",
+                   t.str().c_str());
       std::abort();
     }
   }

@@ -20,7 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto written = state_to_json(*s);
   const auto again = parse_state(written, domain, "round trip");
   if (!again || state_to_json(*again) != written) {
-    std::fprintf(stderr, "fuzz: state does not survive its round trip: %s\n", written.dump().c_str());
+    std::fprintf(stderr, "fuzz: state does not survive its round trip: %s\n",
+                 written.dump().c_str());
     std::abort();
   }
   return 0;

@@ -3,8 +3,8 @@
 // it), and the rule that a parser's answer is either a value or an Error, never a crash.
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <string_view>
 
@@ -33,8 +33,8 @@ inline const Domain& shipped_domain() {
 // An error must say what is wrong: an empty message is a bug in the parser.
 inline void check_error(const Error& e) {
   if (e.message.empty()) {
-    std::fprintf(stderr, "fuzz: error without a message (source '%s', pointer '%s')\n", e.source.c_str(),
-                 e.pointer.c_str());
+    std::fprintf(stderr, "fuzz: error without a message (source '%s', pointer '%s')\n",
+                 e.source.c_str(), e.pointer.c_str());
     std::abort();
   }
 }

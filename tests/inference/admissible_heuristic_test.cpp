@@ -2,12 +2,11 @@
 // planning problem grounded as the planner grounds it: zero at every goal, never above the cost
 // still to pay along an optimal plan, consistent on every step of it, infinite at a dead end
 // (a grasp that can no longer come right after its search).
-#include "inference/planning/heuristic.hpp"
-
 #include <gtest/gtest.h>
 
 #include "inference/decision.hpp"
 #include "inference/planning/grounder.hpp"
+#include "inference/planning/heuristic.hpp"
 #include "inference/planning/search.hpp"
 #include "inference/planning/state_space.hpp"
 #include "tests/support/paths.hpp"
@@ -24,16 +23,19 @@ struct PaperTask {
     for (const auto& [item, at] : std::vector<std::pair<std::string, std::string>>{
              {"soup", "shelf1"}, {"beer", "shelf1"}, {"soda", "shelf2"}, {"biscuits", "shelf3"}})
       facts.add(Term("believed_at", {Term(item), Term(at)}));
-    const std::vector<GoalAction> goals{{Term("rearrange", {Term("soup"), Term("shelf2")}), "soup", 4, ""},
-                                        {Term("bring", {Term("soda"), Term("shelf2")}), "soda", 10, ""}};
+    const std::vector<GoalAction> goals{
+        {Term("rearrange", {Term("soup"), Term("shelf2")}), "soup", 4, ""},
+        {Term("bring", {Term("soda"), Term("shelf2")}), "soda", 10, ""}};
     const std::string err = ground_task(domain, facts, "shelf1", goals, task);
     if (!err.empty()) throw std::runtime_error(err);
   }
 };
 
-const GroundOp* op_labelled(const Task& t, const StateSpace& sp, const State& s, const std::string& label) {
+const GroundOp* op_labelled(const Task& t, const StateSpace& sp, const State& s,
+                            const std::string& label) {
   for (const auto& op : t.ops)
-    if (t.bag[static_cast<std::size_t>(op.entry)].label == label && sp.applicable(s, op)) return &op;
+    if (t.bag[static_cast<std::size_t>(op.entry)].label == label && sp.applicable(s, op))
+      return &op;
   return nullptr;
 }
 
@@ -54,12 +56,14 @@ TEST(AdmissibleHeuristic, ZeroAtTheGoalAndConsistentAlongAnOptimalPlan) {
   EXPECT_LE(h.evaluate(space.initial()), optimal);
   // Walk the plan from the start: h(s) <= cost still to pay, and h(s) <= c(s, s') + h(s').
   std::vector<std::int32_t> path;
-  for (std::int32_t id = goal; id > 0; id = nodes[static_cast<std::size_t>(id)].parent) path.push_back(id);
+  for (std::int32_t id = goal; id > 0; id = nodes[static_cast<std::size_t>(id)].parent)
+    path.push_back(id);
   std::reverse(path.begin(), path.end());
   State s = space.initial();
   Cost g = 0;
   for (const auto id : path) {
-    const GroundOp& op = p.task.ops[static_cast<std::size_t>(nodes[static_cast<std::size_t>(id)].op)];
+    const GroundOp& op =
+        p.task.ops[static_cast<std::size_t>(nodes[static_cast<std::size_t>(id)].op)];
     const Cost step = space.cost(s, op).first;
     const State next = space.apply(s, op);
     EXPECT_LE(h.evaluate(s), optimal - g);

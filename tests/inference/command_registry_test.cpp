@@ -21,7 +21,7 @@ TEST(CommandRegistry, TheDomainsWordsFirst) {
   const CommandRegistry r = CommandRegistry::for_domain(d);
   ASSERT_TRUE(r.find("release", 1));
   EXPECT_EQ(r.find("release", 1)->kind, CommandKind::kPrimitive);  // the primitive hides the skill
-  EXPECT_TRUE(r.find("release", 2));                                 // all its parameters
+  EXPECT_TRUE(r.find("release", 2));                               // all its parameters
   EXPECT_EQ(r.find("navigate", 1)->kind, CommandKind::kUsualSkill);
   EXPECT_EQ(r.find("perceive", 0)->kind, CommandKind::kUsualSkill);
   EXPECT_EQ(r.find("plan", 0)->kind, CommandKind::kInference);

@@ -68,13 +68,15 @@ class DecisionPlannable : public ::testing::Test {
 TEST_F(DecisionPlannable, AnItemCarriedAwayAndNotSeenSinceIsNotFetchedFromWhereItWasLeft) {
   WorldState s = served_state();
   s.observations.push_back(seen_at("customer", {}));
-  s.beliefs = {{"soda", "customer"}, {"soup", "customer"}, {"beer", "customer"}, {"biscuits", "customer"}};
+  s.beliefs = {
+      {"soda", "customer"}, {"soup", "customer"}, {"beer", "customer"}, {"biscuits", "customer"}};
   const CycleResult r = run_cycle(domain_, s);
   // The diagnosis still tells what the assistant did; the decision does not send the robot
   // to shelf2 for cereal that is not there as far as it knows.
   ASSERT_TRUE(r.diagnosis.found) << r.diagnosis.problem;
   bool placed_cereal = false;
-  for (const auto& a : r.diagnosis.best.actions) placed_cereal |= a.action.str() == "place(cereal)" && a.context == "shelf2";
+  for (const auto& a : r.diagnosis.best.actions)
+    placed_cereal |= a.action.str() == "place(cereal)" && a.context == "shelf2";
   EXPECT_TRUE(placed_cereal);
   EXPECT_FALSE(decides_on(r, "cereal")) << decided(r);
   expect_plannable(domain_, s, r);
@@ -85,8 +87,11 @@ TEST_F(DecisionPlannable, AnItemCarriedAwayAndNotSeenSinceIsNotFetchedFromWhereI
 TEST_F(DecisionPlannable, AnItemCarriedElsewhereIsFetchedFromWhereItIsBelieved) {
   WorldState s = served_state();
   s.observations.push_back(seen_at("customer", {}));
-  s.beliefs = {{"soda", "customer"}, {"soup", "customer"}, {"beer", "customer"},
-               {"biscuits", "customer"}, {"cereal", "customer"}};
+  s.beliefs = {{"soda", "customer"},
+               {"soup", "customer"},
+               {"beer", "customer"},
+               {"biscuits", "customer"},
+               {"cereal", "customer"}};
   const CycleResult r = run_cycle(domain_, s);
   const std::string d = decided(r);
   EXPECT_NE(d.find("bring(cereal,customer)"), std::string::npos) << d;
@@ -100,7 +105,8 @@ TEST_F(DecisionPlannable, AnItemCarriedElsewhereIsFetchedFromWhereItIsBelieved) 
 TEST_F(DecisionPlannable, AMisplacedItemBelievedNowhereIsNotRearranged) {
   WorldState s = served_state();
   s.observations.push_back(seen_at("customer", {}));
-  s.beliefs = {{"soda", "customer"}, {"beer", "customer"}, {"biscuits", "customer"}, {"cereal", "customer"}};
+  s.beliefs = {
+      {"soda", "customer"}, {"beer", "customer"}, {"biscuits", "customer"}, {"cereal", "customer"}};
   s.requests = {"soup"};
   const CycleResult r = run_cycle(domain_, s);
   EXPECT_FALSE(decides_on(r, "soup")) << decided(r);

@@ -6,9 +6,9 @@
 #include <set>
 
 #include "inference/decision.hpp"
-#include "tests/support/decision_checks.hpp"
 #include "inference/diagnosis.hpp"
 #include "inference/generator.hpp"
+#include "tests/support/decision_checks.hpp"
 #include "tests/support/generated.hpp"
 #include "tests/support/paths.hpp"
 
@@ -29,8 +29,8 @@ TEST(DecisionSeparable, EqualsThePowerSetAndTheTree) {
     const int shelves = 2 + static_cast<int>(seed % 5);
     const int misplaced = 1 + static_cast<int>(seed % 6);
     const int requests = 1 + static_cast<int>(seed % 4);
-    const GeneratedProblem g =
-        testing::generated(templ, {shelves, misplaced + requests + 4, misplaced, 0, requests, seed});
+    const GeneratedProblem g = testing::generated(
+        templ, {shelves, misplaced + requests + 4, misplaced, 0, requests, seed});
     const DiagnosisResult dx = diagnose(g.domain, g.state);
     ASSERT_TRUE(dx.found) << dx.problem;
     for (const bool one_per_object : {true, false}) {
@@ -60,7 +60,9 @@ TEST(DecisionSeparable, EqualsThePowerSetAndTheTree) {
       }
       ++compared;
       if (oracle.candidates.size() >= 8) ++large;
-      if (d.decision.bonuses["beta"] == d.decision.bonuses["gamma"] || d.decision.bonuses["beta"] == 0.0) ++ties;
+      if (d.decision.bonuses["beta"] == d.decision.bonuses["gamma"] ||
+          d.decision.bonuses["beta"] == 0.0)
+        ++ties;
     }
   }
   EXPECT_GE(compared, 150);

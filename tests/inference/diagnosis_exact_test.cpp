@@ -81,7 +81,9 @@ class DiagnosisExact : public ::testing::Test {
  protected:
   Domain templ_ = testing::shipped_domain("supermarket");
 
-  GeneratedProblem make(const GeneratorSpec& spec) const { return testing::generated(templ_, spec); }
+  GeneratedProblem make(const GeneratorSpec& spec) const {
+    return testing::generated(templ_, spec);
+  }
 };
 
 const GeneratorSpec kSmall[] = {
@@ -96,8 +98,9 @@ TEST_F(DiagnosisExact, SameBestHypothesisAsTheFullTreeOnSeededStores) {
       GeneratorSpec spec = base;
       spec.seed = seed;
       const GeneratedProblem g = make(spec);
-      const std::string what = "S=" + std::to_string(spec.shelves) + " N=" + std::to_string(spec.items) +
-                               " K=" + std::to_string(spec.misplaced) + " seed=" + std::to_string(seed);
+      const std::string what =
+          "S=" + std::to_string(spec.shelves) + " N=" + std::to_string(spec.items) +
+          " K=" + std::to_string(spec.misplaced) + " seed=" + std::to_string(seed);
       (same_as_full_tree(g.domain, g.state, what) ? compared : skipped) += 1;
     }
   RecordProperty("compared", compared);
@@ -125,7 +128,8 @@ TEST_F(DiagnosisExact, SameAsTheFullTreeWithSeveralExplanationsAndPriors) {
       g.domain.diagnosis.scoring.push_back({"prior", ScoringFeature::Kind::kPrior, {}, 1.0});
       g.domain.diagnosis.scoring.push_back({"support", ScoringFeature::Kind::kSupport, {}, 0.25});
       for (const auto& r : g.state.requests) g.state.facts.push_back(Term("requested", {Term(r)}));
-      compared += same_as_full_tree(g.domain, g.state, "stock, seed " + std::to_string(seed)) ? 1 : 0;
+      compared +=
+          same_as_full_tree(g.domain, g.state, "stock, seed " + std::to_string(seed)) ? 1 : 0;
     }
   RecordProperty("compared", compared);
   EXPECT_GE(compared, 40);
@@ -134,7 +138,8 @@ TEST_F(DiagnosisExact, SameAsTheFullTreeWithSeveralExplanationsAndPriors) {
 TEST_F(DiagnosisExact, SameAsTheFullTreeWithUnreportedBeliefsAndEarlierObservations) {
   // Stores with several unreported items as well: they share the last report rank.
   std::vector<GeneratorSpec> specs(std::begin(kSmall), std::end(kSmall));
-  specs.insert(specs.end(), {{3, 6, 1, 2, 1, 0}, {3, 7, 1, 3, 1, 0}, {4, 7, 1, 2, 1, 0}, {2, 6, 1, 3, 1, 0}});
+  specs.insert(specs.end(),
+               {{3, 6, 1, 2, 1, 0}, {3, 7, 1, 3, 1, 0}, {4, 7, 1, 2, 1, 0}, {2, 6, 1, 3, 1, 0}});
   int compared = 0;
   for (const auto& base : specs)
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
@@ -150,7 +155,8 @@ TEST_F(DiagnosisExact, SameAsTheFullTreeWithUnreportedBeliefsAndEarlierObservati
         if (!reported.count(p.item)) g.state.beliefs.push_back(p);
       // Earlier, the robot saw another shelf: its true contents (or nothing, every third seed).
       const std::string current = *g.state.observations.back().at;
-      const std::string other = g.domain.diagnosis.contexts[seed % g.domain.diagnosis.contexts.size()];
+      const std::string other =
+          g.domain.diagnosis.contexts[seed % g.domain.diagnosis.contexts.size()];
       if (other != current) {
         Observation o;
         o.at = other;
@@ -159,7 +165,8 @@ TEST_F(DiagnosisExact, SameAsTheFullTreeWithUnreportedBeliefsAndEarlierObservati
             if (p.location == other) o.seen.push_back(Term(p.item));
         g.state.observations.insert(g.state.observations.begin(), o);
       }
-      compared += same_as_full_tree(g.domain, g.state, "beliefs, seed " + std::to_string(seed)) ? 1 : 0;
+      compared +=
+          same_as_full_tree(g.domain, g.state, "beliefs, seed " + std::to_string(seed)) ? 1 : 0;
     }
   RecordProperty("compared", compared);
   EXPECT_GE(compared, 40);
@@ -177,7 +184,8 @@ TEST_F(DiagnosisExact, SameAsTheFullTreeWhenTravelBreaksTheTriangleInequality) {
       // some legs cost nothing: routes tie often.
       g.domain.travel_costs[{ctx.front(), ctx.back()}] = 50.0;
       if (ctx.size() > 2) g.domain.travel_costs[{ctx[1], "warehouse"}] = 0.0;
-      compared += same_as_full_tree(g.domain, g.state, "travel, seed " + std::to_string(seed)) ? 1 : 0;
+      compared +=
+          same_as_full_tree(g.domain, g.state, "travel, seed " + std::to_string(seed)) ? 1 : 0;
     }
   RecordProperty("compared", compared);
   EXPECT_GE(compared, 40);
@@ -191,7 +199,8 @@ TEST_F(DiagnosisExact, SameAsTheFullTreeWithoutAnOrigin) {
       spec.seed = seed;
       GeneratedProblem g = make(spec);
       g.domain.diagnosis.origin.reset();
-      compared += same_as_full_tree(g.domain, g.state, "no origin, seed " + std::to_string(seed)) ? 1 : 0;
+      compared +=
+          same_as_full_tree(g.domain, g.state, "no origin, seed " + std::to_string(seed)) ? 1 : 0;
     }
   RecordProperty("compared", compared);
   EXPECT_GE(compared, 20);

@@ -80,8 +80,10 @@ TEST_F(DialogueManagerTest, EmbeddedTasksTakeArgumentsInAndOut) {
   EXPECT_EQ(dm.run(20), DmStatus::kFinished) << dm.error();
   EXPECT_EQ(robot_.said, (std::vector<std::string>{"hello"}));
   std::vector<std::string> path;
-  for (const auto& s : sink_.all<SituationEvent>()) path.push_back(s.task + "/" + s.situation + "@" + std::to_string(s.depth));
-  EXPECT_EQ(path, (std::vector<std::string>{"main/listen@0", "main/call@0", "echo/speak@1", "echo/done@1", "main/end@0"}));
+  for (const auto& s : sink_.all<SituationEvent>())
+    path.push_back(s.task + "/" + s.situation + "@" + std::to_string(s.depth));
+  EXPECT_EQ(path, (std::vector<std::string>{"main/listen@0", "main/call@0", "echo/speak@1",
+                                            "echo/done@1", "main/end@0"}));
   EXPECT_THAT(dm.where().reason, ::testing::HasSubstr("got(reply(hello))"));  // Y came out of echo
   EXPECT_EQ(dm.where().mode, "finished");
   const auto emotions = sink_.all<EmotionChange>();

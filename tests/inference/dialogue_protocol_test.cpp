@@ -63,7 +63,8 @@ TaskStructure parse(const json& j) {
 json protocol_task(int retries) {
   return json::parse(R"json({
   "name": "protocol", "main": "main",
-  "recovery": [ { "on": "navigation_failed", "task": "ask_way", "retries": )json" + std::to_string(retries) + R"json( } ],
+  "recovery": [ { "on": "navigation_failed", "task": "ask_way", "retries": )json" +
+                     std::to_string(retries) + R"json( } ],
   "tasks": [
     { "id": "main", "initial": "go",
       "situations": [
@@ -93,8 +94,8 @@ TEST(RecoveryProtocolTask, TheDialogueModelRunsThenTheCommandAgain) {
                                                   "please clear the way for move shelf1"}));
   std::vector<std::string> path;
   for (const auto& s : sink.all<SituationEvent>()) path.push_back(s.task + "/" + s.situation);
-  EXPECT_EQ(path, (std::vector<std::string>{"main/go", "ask_way/ask", "ask_way/again", "ask_way/ask", "ask_way/again",
-                                            "main/there"}));
+  EXPECT_EQ(path, (std::vector<std::string>{"main/go", "ask_way/ask", "ask_way/again",
+                                            "ask_way/ask", "ask_way/again", "main/there"}));
   EXPECT_TRUE(sink.all<CycleEvent>().empty());
 }
 
@@ -150,12 +151,15 @@ TEST(InferenceOnDemand, DiagnoseDecideAndPlanInSituations) {
   DialogueManager dm(domain, t, robot, sink, state);
   ASSERT_EQ(dm.run(60), DmStatus::kFinished) << dm.error();
   const std::string reason = dm.where().reason;
-  EXPECT_THAT(reason, HasSubstr("explanation(move(shelf3),place(biscuits),move(shelf2),misplace(soda),move(shelf1),"
-                                "place(beer),misplace(soup))"));
+  EXPECT_THAT(
+      reason,
+      HasSubstr("explanation(move(shelf3),place(biscuits),move(shelf2),misplace(soda),move(shelf1),"
+                "place(beer),misplace(soup))"));
   EXPECT_THAT(reason, HasSubstr("goals(rearrange(soup,shelf2),bring(soda,shelf2))"));
-  EXPECT_EQ(robot.log, (std::vector<std::string>{"move(shelf1)", "search(soup)", "grasp(soup)", "move(shelf2)",
-                                                 "release(soup)", "search(soda)", "grasp(soda)", "move(customer)",
-                                                 "release(soda)"}));
+  EXPECT_EQ(robot.log,
+            (std::vector<std::string>{"move(shelf1)", "search(soup)", "grasp(soup)", "move(shelf2)",
+                                      "release(soup)", "search(soda)", "grasp(soda)",
+                                      "move(customer)", "release(soda)"}));
   EXPECT_EQ(dm.total_cycles(), 1);  // the diagnosis; decide and plan are no cycles of their own
 }
 

@@ -18,7 +18,9 @@ class Generator : public ::testing::Test {
  protected:
   Domain templ_ = testing::shipped_domain("supermarket");
 
-  GeneratedProblem make(const GeneratorSpec& spec) const { return testing::generated(templ_, spec); }
+  GeneratedProblem make(const GeneratorSpec& spec) const {
+    return testing::generated(templ_, spec);
+  }
 };
 
 std::vector<std::string> seen_at(const WorldState& s) {

@@ -35,9 +35,10 @@ class PaperCycle : public ::testing::Test {
 TEST_F(PaperCycle, DiagnosisIsThePapers) {
   const DiagnosisResult dx = diagnose(domain_, state_);
   ASSERT_TRUE(dx.found) << dx.problem;
-  EXPECT_EQ(strings(dx.best.actions),
-            (std::vector<std::string>{"move(shelf3)", "place(biscuits)", "move(shelf2)", "misplace(soda)",
-                                      "move(shelf1)", "place(beer)", "misplace(soup)"}));
+  EXPECT_EQ(
+      strings(dx.best.actions),
+      (std::vector<std::string>{"move(shelf3)", "place(biscuits)", "move(shelf2)", "misplace(soda)",
+                                "move(shelf1)", "place(beer)", "misplace(soup)"}));
   EXPECT_EQ(dx.unaccounted, (std::vector<std::string>{"soda", "biscuits"}));
   EXPECT_EQ(dx.best.placed.at("soda"), "shelf2");
   EXPECT_EQ(dx.best.placed.at("biscuits"), "shelf3");
@@ -57,8 +58,10 @@ TEST_F(PaperCycle, CandidateGoalActionsAndDecision) {
   const DecisionResult dm = decide(domain_, state_, dx);
   std::vector<std::string> cands = strings(dm.candidates);
   std::sort(cands.begin(), cands.end());
-  EXPECT_EQ(cands, (std::vector<std::string>{"bring(soda,shelf2)", "rearrange(soda,shelf1)", "rearrange(soup,shelf2)"}));
-  EXPECT_EQ(strings(dm.chosen), (std::vector<std::string>{"rearrange(soup,shelf2)", "bring(soda,shelf2)"}));
+  EXPECT_EQ(cands, (std::vector<std::string>{"bring(soda,shelf2)", "rearrange(soda,shelf1)",
+                                             "rearrange(soup,shelf2)"}));
+  EXPECT_EQ(strings(dm.chosen),
+            (std::vector<std::string>{"rearrange(soup,shelf2)", "bring(soda,shelf2)"}));
   EXPECT_DOUBLE_EQ(dm.score, 14.0);  // beta + gamma
   // The exhaustive baseline agrees on the value.
   EXPECT_DOUBLE_EQ(decide_exhaustive(domain_, state_, dx).score, dm.score);
@@ -68,11 +71,12 @@ TEST_F(PaperCycle, GammaAboveBetaPrefersOrderOverTheCustomer) {
   domain_.decision.bonuses["gamma"] = 12;  // now gamma > beta
   const DiagnosisResult dx = diagnose(domain_, state_);
   const DecisionResult dm = decide(domain_, state_, dx);
-  EXPECT_EQ(strings(dm.chosen), (std::vector<std::string>{"rearrange(soup,shelf2)", "rearrange(soda,shelf1)"}));
+  EXPECT_EQ(strings(dm.chosen),
+            (std::vector<std::string>{"rearrange(soup,shelf2)", "rearrange(soda,shelf1)"}));
 }
 
-const std::vector<std::string> kPaperPlan = {"move(shelf1)", "search(soup)",  "grasp(soup)",
-                                             "move(shelf2)", "release(soup)", "search(soda)",
+const std::vector<std::string> kPaperPlan = {"move(shelf1)", "search(soup)",   "grasp(soup)",
+                                             "move(shelf2)", "release(soup)",  "search(soda)",
                                              "grasp(soda)",  "move(customer)", "release(soda)"};
 
 class PaperPlan : public PaperCycle, public ::testing::WithParamInterface<SearchAlgorithm> {};
@@ -94,9 +98,12 @@ TEST_P(PaperPlan, EveryAlgorithmFindsThePapersPlan) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Algorithms, PaperPlan,
-                         ::testing::Values(SearchAlgorithm::kAstar, SearchAlgorithm::kBfs, SearchAlgorithm::kDfs,
-                                           SearchAlgorithm::kExhaustive, SearchAlgorithm::kPermutations),
-                         [](const ::testing::TestParamInfo<SearchAlgorithm>& p) { return to_string(p.param); });
+                         ::testing::Values(SearchAlgorithm::kAstar, SearchAlgorithm::kBfs,
+                                           SearchAlgorithm::kDfs, SearchAlgorithm::kExhaustive,
+                                           SearchAlgorithm::kPermutations),
+                         [](const ::testing::TestParamInfo<SearchAlgorithm>& p) {
+                           return to_string(p.param);
+                         });
 
 TEST_F(PaperCycle, AStarExpandsFewerNodesThanUninformedSearch) {
   CycleOptions astar, bfs;

@@ -1,5 +1,6 @@
-// The planner's heuristic (AdmissibleHeuristic in inference/planning/heuristic.cpp: steps owed, trips the
-// arms' capacity forces, carrying) on many seeded small problems, restocking and ordinary:
+// The planner's heuristic (AdmissibleHeuristic in inference/planning/heuristic.cpp: steps owed,
+// trips the arms' capacity forces, carrying) on many seeded small problems, restocking and
+// ordinary:
 //  - A* returns the same optimal cost as BFS and, where it finishes, the whole tree;
 //  - h at the start never exceeds the optimal cost;
 //  - h is consistent on every edge A* explored: h(parent) <= step cost + h(child), so g + h
@@ -37,10 +38,10 @@ double h_of(const TreeNode& n) {
 int expect_consistent(const PlanningResult& astar) {
   int edges = 0;
   for (const TreeNode& n : astar.tree.nodes) {
-    const double parent_f =
-        n.parent < 0 ? astar.start_heuristic
-                     : astar.tree.nodes[static_cast<std::size_t>(n.parent)].score +
-                           h_of(astar.tree.nodes[static_cast<std::size_t>(n.parent)]);
+    const double parent_f = n.parent < 0
+                                ? astar.start_heuristic
+                                : astar.tree.nodes[static_cast<std::size_t>(n.parent)].score +
+                                      h_of(astar.tree.nodes[static_cast<std::size_t>(n.parent)]);
     EXPECT_GE(n.score + h_of(n), parent_f - kEps) << n.label << ": f decreased from its parent";
     ++edges;
   }
@@ -76,7 +77,8 @@ TEST_F(PlanningHeuristic, RestockingIsExactAndConsistent) {
       for (std::uint64_t seed = 1; seed <= (items <= 3 ? 6u : shelves <= 3 ? 2u : 0u); ++seed) {
         SCOPED_TRACE("W=" + std::to_string(items) + " shelves=" + std::to_string(shelves) +
                      " seed=" + std::to_string(seed));
-        GeneratorSpec spec{shelves, shelves, 0, 0, 1, seed * 131 + static_cast<std::uint64_t>(items)};
+        GeneratorSpec spec{shelves, shelves, 0,
+                           0,       1,       seed * 131 + static_cast<std::uint64_t>(items)};
         spec.restock = items;
         const PlanProblem p = restock_problem(testing::generated(templ_, spec));
         const PlanningResult oracle = run(p, SearchAlgorithm::kBfs);
@@ -105,7 +107,8 @@ TEST_F(PlanningHeuristic, GoalActionsAreExactAndConsistent) {
         ASSERT_TRUE(p) << p.error().str();
         SCOPED_TRACE("goals=" + std::to_string(goals) + " shelves=" + std::to_string(shelves) +
                      " seed=" + std::to_string(s));
-        const PlanningResult oracle = run(*p, goals <= 2 ? SearchAlgorithm::kExhaustive : SearchAlgorithm::kBfs);
+        const PlanningResult oracle =
+            run(*p, goals <= 2 ? SearchAlgorithm::kExhaustive : SearchAlgorithm::kBfs);
         ASSERT_TRUE(oracle.stats.exhausted);
         expect_exact_and_consistent(*p, oracle, edges);
         ++problems;

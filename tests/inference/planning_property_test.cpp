@@ -3,12 +3,11 @@
 // overestimates along the optimal path; decide() and the power-set baseline agree.
 #include <gtest/gtest.h>
 
-#include "tests/support/decision_checks.hpp"
-
 #include <set>
 
 #include "inference/cycle.hpp"
 #include "inference/generator.hpp"
+#include "tests/support/decision_checks.hpp"
 #include "tests/support/paths.hpp"
 
 namespace situate {

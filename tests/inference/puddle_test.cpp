@@ -29,7 +29,8 @@ TEST_F(Puddle, OnARainyDayItRainedAndTheRobotSweeps) {
   EXPECT_EQ(c.diagnosis.best.actions[0].action.str(), "rain");
   ASSERT_EQ(c.decision.chosen.size(), 1u);
   EXPECT_EQ(c.decision.chosen[0].action.str(), "clean(door)");
-  EXPECT_EQ(plan_of(c), (std::vector<std::string>{"move(closet)", "take(broom)", "move(door)", "sweep(door)"}));
+  EXPECT_EQ(plan_of(c),
+            (std::vector<std::string>{"move(closet)", "take(broom)", "move(door)", "sweep(door)"}));
 }
 
 TEST_F(Puddle, OnADryDayAPipeIsBrokenAndTheRobotFixesIt) {
@@ -41,7 +42,8 @@ TEST_F(Puddle, OnADryDayAPipeIsBrokenAndTheRobotFixesIt) {
   auto at = [&](const std::string& a) { return std::find(p.begin(), p.end(), a) - p.begin(); };
   // Inspect, find the leak, close the faucet, plug the hole; sweep only once it no longer
   // leaks; open the faucet again after the plug.
-  for (const char* a : {"inspect(pipe)", "find(leak)", "close(faucet)", "plug(hole)", "sweep(door)", "open(faucet)"})
+  for (const char* a : {"inspect(pipe)", "find(leak)", "close(faucet)", "plug(hole)", "sweep(door)",
+                        "open(faucet)"})
     ASSERT_LT(at(a), static_cast<long>(p.size())) << a;
   EXPECT_LT(at("inspect(pipe)"), at("find(leak)"));
   EXPECT_LT(at("find(leak)"), at("close(faucet)"));

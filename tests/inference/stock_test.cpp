@@ -60,11 +60,13 @@ WorldState state(const Domain& d, const json& j) {
 
 TEST(Stock, AStateFileCountsUnits) {
   const Domain d = testing::shipped_domain("supermarket");
-  const WorldState s = state(d, {{"robot", {{"at", "customer"}, {"holding", {{"left", "beer"}, {"right", "beer"}}}}},
-                                 {"report", {{{"item", "soda"}, {"at", "shelf1"}, {"count", 3}},
-                                             {{"item", "soda"}, {"at", "shelf2"}}}},
-                                 {"observations", {{{"at", "shelf1"}, {"seen", {"soda", "soda"}}}}},
-                                 {"requests", {"soda", "soda"}}});
+  const WorldState s = state(
+      d,
+      {{"robot", {{"at", "customer"}, {"holding", {{"left", "beer"}, {"right", "beer"}}}}},
+       {"report",
+        {{{"item", "soda"}, {"at", "shelf1"}, {"count", 3}}, {{"item", "soda"}, {"at", "shelf2"}}}},
+       {"observations", {{{"at", "shelf1"}, {"seen", {"soda", "soda"}}}}},
+       {"requests", {"soda", "soda"}}});
   ASSERT_EQ(s.report.size(), 4u);
   EXPECT_EQ(s.report[0], (Placement{"soda", "shelf1"}));
   EXPECT_EQ(s.report[2], (Placement{"soda.3", "shelf1"}));
@@ -80,7 +82,8 @@ TEST(Stock, AStateFileCountsUnits) {
   EXPECT_EQ(again.observations[0].seen, s.observations[0].seen);
   EXPECT_EQ(units_in_stock(d, s).at("soda"), 4);
   EXPECT_EQ(units_in_stock(d, s).at("beer"), 2);
-  EXPECT_EQ(further_units(d, s), (std::vector<std::string>{"soda.2", "soda.3", "soda.4", "beer.2"}));
+  EXPECT_EQ(further_units(d, s),
+            (std::vector<std::string>{"soda.2", "soda.3", "soda.4", "beer.2"}));
 }
 
 // Sodas seen on two shelves are different sodas; the same place seen again may show the same.
@@ -88,39 +91,46 @@ TEST(Stock, SightingsAtTwoPlacesAreDifferentUnits) {
   const Domain d = testing::shipped_domain("supermarket");
   const WorldState s = state(d, {{"robot", {{"at", "shelf1"}}},
                                  {"report", {{{"item", "soda"}, {"at", "shelf1"}, {"count", 4}}}},
-                                 {"observations", {{{"at", "shelf2"}, {"seen", {"soup", "soda"}}},
-                                                   {{"at", "shelf1"}, {"seen", {"soda", "soda"}}},
-                                                   {{"at", "shelf2"}, {"seen", {"soda"}}},
-                                                   {{"at", "shelf3"}, {"seen", {"soda.4", "soda"}}}}}});
+                                 {"observations",
+                                  {{{"at", "shelf2"}, {"seen", {"soup", "soda"}}},
+                                   {{"at", "shelf1"}, {"seen", {"soda", "soda"}}},
+                                   {{"at", "shelf2"}, {"seen", {"soda"}}},
+                                   {{"at", "shelf3"}, {"seen", {"soda.4", "soda"}}}}}});
   EXPECT_EQ(s.observations[0].seen, (std::vector<Term>{Term("soup"), Term("soda")}));
   EXPECT_EQ(s.observations[1].seen, (std::vector<Term>{Term("soda.2"), Term("soda.3")}));
   EXPECT_EQ(s.observations[2].seen, (std::vector<Term>{Term("soda")}));  // shelf2 again
   EXPECT_EQ(s.observations[3].seen, (std::vector<Term>{Term("soda.4"), Term("soda.5")}));
   // Bare names never take a unit another place names, even one named later in the file.
-  const WorldState t = state(d, {{"robot", {{"at", "shelf1"}}},
-                                 {"observations", {{{"at", "shelf1"}, {"seen", {"soda"}}},
-                                                   {{"at", "shelf2"}, {"seen", {"soda"}}}}}});
+  const WorldState t = state(
+      d, {{"robot", {{"at", "shelf1"}}},
+          {"observations",
+           {{{"at", "shelf1"}, {"seen", {"soda"}}}, {{"at", "shelf2"}, {"seen", {"soda"}}}}}});
   EXPECT_EQ(t.observations[1].seen, (std::vector<Term>{Term("soda.2")}));
   const WorldState u = state(d, {{"robot", {{"at", "shelf1"}}},
-                                 {"observations", {{{"at", "shelf1"}, {"seen", {"soda"}}},
-                                                   {{"at", "shelf2"}, {"seen", {"soda"}}},
-                                                   {{"at", "shelf3"}, {"seen", {"soda"}}}}}});
+                                 {"observations",
+                                  {{{"at", "shelf1"}, {"seen", {"soda"}}},
+                                   {{"at", "shelf2"}, {"seen", {"soda"}}},
+                                   {{"at", "shelf3"}, {"seen", {"soda"}}}}}});
   EXPECT_EQ(u.observations[0].seen, (std::vector<Term>{Term("soda")}));
   EXPECT_EQ(u.observations[2].seen, (std::vector<Term>{Term("soda.3")}));
   const WorldState again = state(d, state_to_json(s));
-  for (std::size_t i = 0; i < s.observations.size(); ++i) EXPECT_EQ(again.observations[i].seen, s.observations[i].seen);
+  for (std::size_t i = 0; i < s.observations.size(); ++i)
+    EXPECT_EQ(again.observations[i].seen, s.observations[i].seen);
 }
 
 TEST(Stock, AUnitNamedTwiceOrACountedUnitIsAClearError) {
   const Domain d = testing::shipped_domain("supermarket");
-  auto twice = parse_state({{"robot", {{"at", "customer"}}},
-                            {"report", {{{"item", "soda.2"}, {"at", "shelf1"}}, {{"item", "soda.2"}, {"at", "shelf2"}}}}},
-                           d, "s.json");
+  auto twice = parse_state(
+      {{"robot", {{"at", "customer"}}},
+       {"report",
+        {{{"item", "soda.2"}, {"at", "shelf1"}}, {{"item", "soda.2"}, {"at", "shelf2"}}}}},
+      d, "s.json");
   ASSERT_FALSE(twice);
   EXPECT_EQ(twice.error().pointer, "/report/1/item");
   EXPECT_NE(twice.error().message.find("named twice"), std::string::npos);
-  auto counted = parse_state(
-      {{"robot", {{"at", "customer"}}}, {"report", {{{"item", "soda.2"}, {"at", "shelf1"}, {"count", 2}}}}}, d, "s.json");
+  auto counted = parse_state({{"robot", {{"at", "customer"}}},
+                              {"report", {{{"item", "soda.2"}, {"at", "shelf1"}, {"count", 2}}}}},
+                             d, "s.json");
   ASSERT_FALSE(counted);
   EXPECT_EQ(counted.error().pointer, "/report/0/count");
 }
@@ -142,7 +152,8 @@ TEST(Stock, ASightingNamesTheUnitsBelievedThereFirst) {
   s.report = {{"soda", "shelf1"}, {"soda.2", "shelf1"}, {"soda.3", "shelf2"}, {"beer", "shelf1"}};
   s.requests = {"soda.2"};
   // One soda seen at shelf1: the requested one of the two believed there.
-  EXPECT_EQ(name_seen(d, s, "shelf1", {"soda", "beer"}), (std::vector<std::string>{"soda.2", "beer"}));
+  EXPECT_EQ(name_seen(d, s, "shelf1", {"soda", "beer"}),
+            (std::vector<std::string>{"soda.2", "beer"}));
   // What is searched for comes first.
   EXPECT_EQ(name_seen(d, s, "shelf1", {"soda"}, {"soda"}), (std::vector<std::string>{"soda"}));
   // Three at shelf1: the two believed there, then the one believed at shelf2.
@@ -159,7 +170,8 @@ TEST(Stock, ASightingNamesTheUnitsBelievedThereFirst) {
   // Never one the robot holds or has handed over; ids that are no item stay.
   s.holding = {{"left", "soda"}};
   s.handed_over = {"soda.2"};
-  EXPECT_EQ(name_seen(d, s, "shelf1", {"soda", "puddle"}), (std::vector<std::string>{"soda.3", "puddle"}));
+  EXPECT_EQ(name_seen(d, s, "shelf1", {"soda", "puddle"}),
+            (std::vector<std::string>{"soda.3", "puddle"}));
 }
 
 TEST(Stock, ARequestIsServedByAUnitInTheStoreNoOtherRequestNames) {
@@ -213,16 +225,20 @@ TEST(Stock, UnitsTradeNamesEverywhereButInTheRequests) {
 // where they belong and carries the misplaced one back.
 TEST(Stock, TheCycleReasonsAboutUnits) {
   const Domain d = testing::shipped_domain("supermarket");
-  const WorldState s = state(d, {{"robot", {{"at", "shelf2"}}},
-                                 {"report", {{{"item", "soda"}, {"at", "shelf1"}, {"count", 3}},
-                                             {{"item", "soup"}, {"at", "shelf2"}}}},
-                                 {"observations", {{{"at", "shelf1"}, {"seen", {"soda", "soda"}}},
-                                                   {{"at", "shelf2"}, {"seen", {"soup", "soda.3"}}}}},
-                                 {"requests", {"soda"}}});
+  const WorldState s = state(
+      d,
+      {{"robot", {{"at", "shelf2"}}},
+       {"report",
+        {{{"item", "soda"}, {"at", "shelf1"}, {"count", 3}}, {{"item", "soup"}, {"at", "shelf2"}}}},
+       {"observations",
+        {{{"at", "shelf1"}, {"seen", {"soda", "soda"}}},
+         {{"at", "shelf2"}, {"seen", {"soup", "soda.3"}}}}},
+       {"requests", {"soda"}}});
   const CycleResult r = run_cycle(d, s, {});
   ASSERT_TRUE(r.diagnosis.found) << r.diagnosis.problem;
   std::vector<std::string> actions;
-  for (const auto& a : r.diagnosis.best.actions) actions.push_back(a.action.str() + "@" + a.context);
+  for (const auto& a : r.diagnosis.best.actions)
+    actions.push_back(a.action.str() + "@" + a.context);
   EXPECT_NE(std::find(actions.begin(), actions.end(), "misplace(soda.3)@shelf2"), actions.end());
   EXPECT_NE(std::find(actions.begin(), actions.end(), "place(soda)@shelf1"), actions.end());
   EXPECT_NE(std::find(actions.begin(), actions.end(), "place(soda.2)@shelf1"), actions.end());

@@ -18,7 +18,9 @@ namespace {
 
 using std::chrono::hours;
 
-StopCondition past_deadline() { return StopCondition{StopCondition::Clock::now() - hours(1), nullptr}; }
+StopCondition past_deadline() {
+  return StopCondition{StopCondition::Clock::now() - hours(1), nullptr};
+}
 
 class InferenceStop : public ::testing::Test {
  protected:
@@ -67,7 +69,8 @@ TEST_F(InferenceStop, DiagnosisStopsWithTheReason) {
   }
   DiagnosisOptions generous;
   generous.stop = StopCondition::within(hours(1));
-  const DiagnosisResult a = diagnose(store_.domain, store_.state), b = diagnose(store_.domain, store_.state, generous);
+  const DiagnosisResult a = diagnose(store_.domain, store_.state),
+                        b = diagnose(store_.domain, store_.state, generous);
   ASSERT_TRUE(b.found);
   EXPECT_EQ(a.best.score, b.best.score);
   EXPECT_EQ(a.best.actions.size(), b.best.actions.size());
@@ -77,8 +80,9 @@ TEST_F(InferenceStop, EveryPlannerStopsWithTheReason) {
   auto p = plan_problem(templ_, {4, 8, 4, 11});
   ASSERT_TRUE(p) << p.error().str();
   std::atomic<bool> cancel{true};
-  for (const auto a : {SearchAlgorithm::kAstar, SearchAlgorithm::kBfs, SearchAlgorithm::kDfs,
-                       SearchAlgorithm::kExhaustive, SearchAlgorithm::kPermutations, SearchAlgorithm::kAnytime}) {
+  for (const auto a :
+       {SearchAlgorithm::kAstar, SearchAlgorithm::kBfs, SearchAlgorithm::kDfs,
+        SearchAlgorithm::kExhaustive, SearchAlgorithm::kPermutations, SearchAlgorithm::kAnytime}) {
     SCOPED_TRACE(to_string(a));
     PlanningOptions o;
     o.algorithm = a;
@@ -131,7 +135,8 @@ TEST_F(InferenceStop, CycleStopsAndSaysWhy) {
   CycleOptions generous;
   generous.stop = StopCondition::within(hours(1), &cancel);
   cancel = false;
-  const CycleResult e = run_cycle(store_.domain, store_.state, generous), f = run_cycle(store_.domain, store_.state);
+  const CycleResult e = run_cycle(store_.domain, store_.state, generous),
+                    f = run_cycle(store_.domain, store_.state);
   ASSERT_TRUE(e.ok());
   EXPECT_EQ(e.stopped, StopReason::kNone);
   EXPECT_EQ(e.planning.plan.cost, f.planning.plan.cost);
@@ -148,7 +153,8 @@ TEST(PlanningAnytime, BoundHoldsAndEndsOptimal) {
         const std::uint64_t s = seed * 977 + static_cast<std::uint64_t>(goals * 10 + shelves);
         auto p = plan_problem(templ, {shelves, 5, goals, s});
         ASSERT_TRUE(p) << p.error().str();
-        SCOPED_TRACE("goals=" + std::to_string(goals) + " shelves=" + std::to_string(shelves) + " seed=" + std::to_string(s));
+        SCOPED_TRACE("goals=" + std::to_string(goals) + " shelves=" + std::to_string(shelves) +
+                     " seed=" + std::to_string(s));
         PlanningOptions exhaustive;
         exhaustive.algorithm = SearchAlgorithm::kExhaustive;
         const PlanningResult oracle = plan(p->domain, p->facts, p->robot_at, p->goals, exhaustive);

@@ -1,7 +1,7 @@
 // The emotion engine: the paper's mapping exactly, transitions, dynamic gestures.
-#include "inference/task/emotion_engine.hpp"
-
 #include <gtest/gtest.h>
+
+#include "inference/task/emotion_engine.hpp"
 
 namespace situate {
 namespace {

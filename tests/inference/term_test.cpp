@@ -42,7 +42,8 @@ TEST(Term, MatchBindsVariablesConsistently) {
 
 TEST(FactBase, SolvesConjunctionsWithNegation) {
   FactBase kb;
-  for (const char* f : {"on(soup,shelf1)", "on(beer,shelf1)", "belongs(soup,shelf2)", "belongs(beer,shelf1)"})
+  for (const char* f :
+       {"on(soup,shelf1)", "on(beer,shelf1)", "belongs(soup,shelf2)", "belongs(beer,shelf1)"})
     kb.add(*parse_term(f));
   auto sols = kb.all_solutions({*parse_term("on(I,N)")}, {*parse_term("belongs(I,N)")}, {});
   ASSERT_EQ(sols.size(), 1u);  // only the soup is on a wrong shelf

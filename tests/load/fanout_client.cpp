@@ -11,8 +11,15 @@
 // usage: situate-bench-fanout PORT OPERATOR_TOKEN KIOSK_TOKEN [SUBSCRIBERS=500] [ROUNDS=5]
 // (tests/load/run_load.sh fanout starts the server and calls it). Prints p50/p90/p99/max over
 // every (subscriber, event), per event type, events per subscriber and closes by the server.
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <atomic>
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
 #include <cctype>
 #include <chrono>
 #include <condition_variable>
@@ -27,14 +34,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <sys/resource.h>
-
-#include <boost/asio/connect.hpp>
-#include <boost/asio/ip/tcp.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/http.hpp>
-#include <boost/beast/websocket.hpp>
 
 namespace beast = boost::beast;
 namespace http = beast::http;
@@ -70,7 +69,8 @@ std::string last_value(const std::string& text, const std::string& key) {
     return text.substr(b + 1, e == std::string::npos ? std::string::npos : e - b - 1);
   }
   std::size_t e = b;
-  while (e < text.size() && (std::isdigit(static_cast<unsigned char>(text[e])) || text[e] == '.')) ++e;
+  while (e < text.size() && (std::isdigit(static_cast<unsigned char>(text[e])) || text[e] == '.'))
+    ++e;
   return text.substr(b, e - b);
 }
 
@@ -89,7 +89,8 @@ class Subscriber : public std::enable_shared_from_this<Subscriber> {
 
   void open(const tcp::endpoint& at, const std::string& target, std::function<void(bool)> opened) {
     opened_ = std::move(opened);
-    beast::get_lowest_layer(ws_).async_connect(at, [self = shared_from_this(), target](beast::error_code ec) {
+    beast::get_lowest_layer(ws_).async_connect(at, [self = shared_from_this(),
+                                                    target](beast::error_code ec) {
       if (ec) return self->opened_(false);
       self->ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::client));
       self->ws_.async_handshake("127.0.0.1", target, [self](beast::error_code hec) {
@@ -106,7 +107,9 @@ class Subscriber : public std::enable_shared_from_this<Subscriber> {
 
  private:
   void read() {
-    ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+    ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      self->on_read(ec);
+    });
   }
 
   void on_read(beast::error_code ec) {
@@ -114,7 +117,8 @@ class Subscriber : public std::enable_shared_from_this<Subscriber> {
     if (ec) {
       if (ec != net::error::operation_aborted && ec != net::error::bad_descriptor) {
         const auto r = ws_.reason();
-        ++tally_.closes[std::to_string(r.code) + " " + std::string(r.reason.c_str()) + " (" + ec.message() + ")"];
+        ++tally_.closes[std::to_string(r.code) + " " + std::string(r.reason.c_str()) + " (" +
+                        ec.message() + ")"];
       }
       return;
     }
@@ -135,7 +139,8 @@ class Subscriber : public std::enable_shared_from_this<Subscriber> {
     std::lock_guard lk(watch_.mutex);
     if (watch_.order_id.empty() || text.find("\"type\":\"order\"") == std::string::npos) return;
     if (text.find("\"order_id\":\"" + watch_.order_id + "\"") == std::string::npos) return;
-    if (text.find("\"status\":\"delivered\"") == std::string::npos && text.find("\"status\":\"failed\"") == std::string::npos)
+    if (text.find("\"status\":\"delivered\"") == std::string::npos &&
+        text.find("\"status\":\"failed\"") == std::string::npos)
       return;
     watch_.done = true;
     watch_.cv.notify_all();
@@ -150,8 +155,9 @@ class Subscriber : public std::enable_shared_from_this<Subscriber> {
 };
 
 // One HTTP/1.1 request on its own connection; returns (status, body).
-std::pair<int, std::string> request(const tcp::endpoint& at, const std::string& method, const std::string& target,
-                                    const std::string& token, const std::string& body) {
+std::pair<int, std::string> request(const tcp::endpoint& at, const std::string& method,
+                                    const std::string& target, const std::string& token,
+                                    const std::string& body) {
   net::io_context ioc;
   beast::tcp_stream stream(ioc);
   stream.connect(at);
@@ -174,14 +180,16 @@ std::pair<int, std::string> request(const tcp::endpoint& at, const std::string& 
 
 double quantile(const std::vector<double>& sorted, double q) {
   if (sorted.empty()) return 0;
-  return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * static_cast<double>(sorted.size())))];
+  return sorted[std::min(sorted.size() - 1,
+                         static_cast<std::size_t>(q * static_cast<double>(sorted.size())))];
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::cerr << "usage: situate-bench-fanout PORT OPERATOR_TOKEN KIOSK_TOKEN [SUBSCRIBERS=500] [ROUNDS=5]\n";
+    std::cerr << "usage: situate-bench-fanout PORT OPERATOR_TOKEN KIOSK_TOKEN [SUBSCRIBERS=500] "
+                 "[ROUNDS=5]\n";
     return 2;
   }
   const auto port = static_cast<unsigned short>(std::atoi(argv[1]));
@@ -211,7 +219,8 @@ int main(int argc, char** argv) {
   }
   std::thread receiver([&] { ioc.run(); });
   while (open_done < subscribers) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::printf("%zu of %zu subscribers open in %.0f ms\n", open_ok.load(), subscribers, wall_ms() - t0);
+  std::printf("%zu of %zu subscribers open in %.0f ms\n", open_ok.load(), subscribers,
+              wall_ms() - t0);
   if (open_ok < subscribers) {
     guard.reset();
     ioc.stop();
@@ -229,7 +238,8 @@ int main(int argc, char** argv) {
       std::cerr << "reset refused\n";
       return 1;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the simulator restarts on the world
+    std::this_thread::sleep_for(
+        std::chrono::milliseconds(500));  // the simulator restarts on the world
     request(at, "POST", "/api/v1/reports", operator_token,
             R"({"placed":[{"item":"soda","location":"shelf1"},{"item":"beer","location":"shelf1"},)"
             R"({"item":"soup","location":"shelf2"},{"item":"biscuits","location":"shelf3"}]})");
@@ -238,7 +248,8 @@ int main(int argc, char** argv) {
       watch.done = false;
       watch.order_id.clear();
     }
-    const auto [status, body] = request(at, "POST", "/api/v1/orders", kiosk_token, R"({"item":"soda"})");
+    const auto [status, body] =
+        request(at, "POST", "/api/v1/orders", kiosk_token, R"({"item":"soda"})");
     if (status != 202) {
       std::cerr << "order refused: " << status << " " << body << "\n";
       return 1;
@@ -261,24 +272,27 @@ int main(int argc, char** argv) {
   });
   const std::map<std::string, int> closes = stopped.get_future().get();
   auto cpu = [](const timeval& u, const timeval& s) {
-    return static_cast<double>(u.tv_sec + s.tv_sec) + static_cast<double>(u.tv_usec + s.tv_usec) / 1e6;
+    return static_cast<double>(u.tv_sec + s.tv_sec) +
+           static_cast<double>(u.tv_usec + s.tv_usec) / 1e6;
   };
 
   std::sort(tally.latencies.begin(), tally.latencies.end());
   std::vector<std::size_t> per = tally.counts;
   std::sort(per.begin(), per.end());
   std::printf("rounds: %d, orders delivered: %d, %.1f s\n", rounds, delivered, seconds);
-  std::printf("this client's CPU: %.2f s\n", cpu(after.ru_utime, after.ru_stime) - cpu(before.ru_utime, before.ru_stime));
+  std::printf("this client's CPU: %.2f s\n",
+              cpu(after.ru_utime, after.ru_stime) - cpu(before.ru_utime, before.ru_stime));
   std::printf("events per subscriber: min %zu, max %zu\n", per.front(), per.back());
   std::printf("deliveries measured: %zu\n", tally.latencies.size());
   if (!tally.latencies.empty())
-    std::printf("latency ms: p50 %.2f, p90 %.2f, p99 %.2f, max %.2f\n", quantile(tally.latencies, 0.5),
-                quantile(tally.latencies, 0.9), quantile(tally.latencies, 0.99), tally.latencies.back());
+    std::printf("latency ms: p50 %.2f, p90 %.2f, p99 %.2f, max %.2f\n",
+                quantile(tally.latencies, 0.5), quantile(tally.latencies, 0.9),
+                quantile(tally.latencies, 0.99), tally.latencies.back());
   for (auto& [type, l] : tally.by_type) {
     std::sort(l.begin(), l.end());
     std::printf("  %s: %.1f per subscriber, p50 %.2f, p99 %.2f, max %.2f ms\n", type.c_str(),
-                static_cast<double>(l.size()) / static_cast<double>(subscribers), quantile(l, 0.5), quantile(l, 0.99),
-                l.back());
+                static_cast<double>(l.size()) / static_cast<double>(subscribers), quantile(l, 0.5),
+                quantile(l, 0.99), l.back());
   }
   int closed = 0;
   for (const auto& [k, n] : closes) closed += n;

@@ -17,7 +17,8 @@ TEST(BurstRun, EveryCycleDecidesWhatItCanPlan) {
   std::mt19937 rng(1);  // the sequence the standard fixes for mt19937: the same orders everywhere
   const int orders = 80;
   for (int i = 0; i < orders; ++i)
-    run.world.hear(Term("request", {Term(items[rng() % items.size()])}), "order-" + std::to_string(i));
+    run.world.hear(Term("request", {Term(items[rng() % items.size()])}),
+                   "order-" + std::to_string(i));
   EXPECT_EQ(run.dm.run(100000), DmStatus::kWaitingForInput) << run.dm.where().reason;
 
   const auto cycles = run.sink.all<CycleEvent>();
@@ -26,13 +27,16 @@ TEST(BurstRun, EveryCycleDecidesWhatItCanPlan) {
     std::string decided;
     for (const auto& g : c.result.decision.chosen) decided += g.action.str() + " ";
     if (!c.result.decision.chosen.empty()) {
-      EXPECT_TRUE(c.result.planning.found) << "cycle " << c.number << " (" << c.trigger << ") decided " << decided
-                                           << "but: " << c.result.planning.problem;
+      EXPECT_TRUE(c.result.planning.found)
+          << "cycle " << c.number << " (" << c.trigger << ") decided " << decided
+          << "but: " << c.result.planning.problem;
     }
   }
-  EXPECT_TRUE(run.sink.all<HelpEvent>().empty()) << run.sink.all<HelpEvent>().front().request.reason;
+  EXPECT_TRUE(run.sink.all<HelpEvent>().empty())
+      << run.sink.all<HelpEvent>().front().request.reason;
   int ended = 0;
-  for (const auto& o : run.sink.all<OrderEvent>()) ended += o.status == "delivered" || o.status == "failed";
+  for (const auto& o : run.sink.all<OrderEvent>())
+    ended += o.status == "delivered" || o.status == "failed";
   EXPECT_EQ(ended, orders);
 }
 

@@ -1,12 +1,13 @@
 // The robot's coordinator (robot/coordinator.hpp), the autonomous reactive systems below the
 // dialogue manager, on a clock of the test's own: motion over time, the emergency stop and
 // obstacles stopping it at once, refusals while they act; and the world's move in two halves.
+#include "robot/coordinator.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <map>
 
-#include "robot/coordinator.hpp"
 #include "tests/robot/run_support.hpp"
 
 namespace situate {
@@ -49,8 +50,10 @@ TEST_F(CoordinatorTest, TheEmergencyStopStopsAMoveAtOnceAndRefusesMotionUntilRel
   EXPECT_NE(e->reason.find("by operator"), std::string::npos) << e->reason;
   EXPECT_FALSE(c.moving());
   EXPECT_EQ(c.reactive(t0 + 1s), "emergency_stop");
-  for (const char* cmd : {"move", "grasp", "release", "skill"}) EXPECT_TRUE(c.refusal(cmd, "shelf1", t0 + 2s)) << cmd;
-  EXPECT_THAT(c.refusal("skill", "", t0 + 2s, "sweep(door)").value_or(""), ::testing::HasSubstr("sweep(door) refused"));
+  for (const char* cmd : {"move", "grasp", "release", "skill"})
+    EXPECT_TRUE(c.refusal(cmd, "shelf1", t0 + 2s)) << cmd;
+  EXPECT_THAT(c.refusal("skill", "", t0 + 2s, "sweep(door)").value_or(""),
+              ::testing::HasSubstr("sweep(door) refused"));
   // Perception, the face and speech are not motion.
   EXPECT_FALSE(c.refusal("search", "", t0 + 2s));
   EXPECT_FALSE(c.refusal("say", "", t0 + 2s));
@@ -155,7 +158,8 @@ TEST(StoppedCommands, AreRepeatedInASituationAndInAPlanWithoutAnInferenceCycle) 
   EXPECT_EQ(count_stopped(run.sink, "move(shelf1)"), 1u) << run.dump();
   EXPECT_EQ(count_stopped(run.sink, "move(shelf3)"), 2u) << run.dump();
   EXPECT_EQ(run.sink.all<CycleEvent>().size(), clean.sink.all<CycleEvent>().size()) << run.dump();
-  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}}))
+      << "handed to the customer";
   // Nobody was told "let me try that way again": that is the navigation protocol's.
   EXPECT_EQ(run.world.said(), clean.world.said());
 }

@@ -18,7 +18,9 @@ using testing::SimRun;
 
 constexpr std::size_t kBudget = 400;  // steps; the paper's run takes about 40
 
-sim::WorldSpec paper_world() { return testing::shipped_world("paper.json", testing::shipped_domain("supermarket")); }
+sim::WorldSpec paper_world() {
+  return testing::shipped_world("paper.json", testing::shipped_domain("supermarket"));
+}
 
 sim::WorldSpec soda_nowhere() {
   sim::WorldSpec w = paper_world();
@@ -48,7 +50,9 @@ HelpRequest expect_help(SimRun& run) {
 }
 
 // With a task that does not expect lost(Item), an item the cycles find nowhere calls for help.
-TaskStructure asks_for_help() { return testing::shipped_task_without("lost(Item)"); }
+TaskStructure asks_for_help() {
+  return testing::shipped_task_without("lost(Item)");
+}
 
 TEST(ItemNowhere, CyclesEndInFearAndAHelpRequest) {
   SimRun run(soda_nowhere(), asks_for_help());
@@ -95,7 +99,8 @@ TEST(ItemNowhere, AFactAnswerIsFoldedIntoTheBeliefsAndTheTaskCompletes) {
   run.world.put("soda", "shelf3");  // the human assistant brings one
   ASSERT_TRUE(run.dm.answer_help(help.id, parse_term("at(soda,shelf3)").value()).ok());
   EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
-  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}}))
+      << "handed to the customer";
   EXPECT_EQ(run.sink.all<OrderEvent>().back().status, "delivered");
   EXPECT_EQ(testing::emotions(run.sink).back(), "happy");
   EXPECT_EQ(run.sink.all<CycleEvent>().size(), 3u);  // no further cycle was needed
@@ -136,9 +141,12 @@ TEST(HandOver, WhatACustomerTookIsNeverFetchedAgain) {
   ASSERT_FALSE(orders.empty());
   EXPECT_EQ(orders.back().order_id, "order-2");
   EXPECT_EQ(orders.back().status, "failed");
-  const std::vector<std::string> after(run.world.log().begin() + static_cast<std::ptrdiff_t>(commands), run.world.log().end());
-  EXPECT_THAT(after, ::testing::Not(::testing::Contains(::testing::StartsWith("search")))) << run.dump();
-  EXPECT_THAT(after, ::testing::Not(::testing::Contains(::testing::StartsWith("grasp")))) << run.dump();
+  const std::vector<std::string> after(
+      run.world.log().begin() + static_cast<std::ptrdiff_t>(commands), run.world.log().end());
+  EXPECT_THAT(after, ::testing::Not(::testing::Contains(::testing::StartsWith("search"))))
+      << run.dump();
+  EXPECT_THAT(after, ::testing::Not(::testing::Contains(::testing::StartsWith("grasp"))))
+      << run.dump();
   EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}}));
   EXPECT_EQ(run.dm.state().handed_over, (std::vector<std::string>{"soda"}));
   for (const auto& b : run.dm.state().beliefs) EXPECT_NE(b.item, "soda") << b.location;
@@ -152,7 +160,8 @@ TEST(InjectedFailures, AGraspFailureIsRetriedByItsProtocol) {
   EXPECT_EQ(count_robot(run.sink, "grasp(soda)", FailureKind::kNotGrasped), 1u);
   EXPECT_EQ(run.sink.all<CycleEvent>().size(), 2u) << "the protocol, not a cycle, handled it";
   EXPECT_THAT(run.world.said(), ::testing::Contains("let me try again"));
-  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}}))
+      << "handed to the customer";
 }
 
 TEST(InjectedFailures, AMoveFailureIsRetriedByItsProtocol) {
@@ -163,7 +172,8 @@ TEST(InjectedFailures, AMoveFailureIsRetriedByItsProtocol) {
   EXPECT_EQ(count_robot(run.sink, "move(shelf1)", FailureKind::kNavigationFailed), 2u);
   EXPECT_EQ(run.sink.all<CycleEvent>().size(), 2u);
   EXPECT_THAT(run.world.said(), ::testing::Contains("let me try that way again"));
-  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}}))
+      << "handed to the customer";
 }
 
 TEST(InjectedFailures, APersistentGraspFailureEndsInHelpWithinTheBound) {
@@ -197,7 +207,8 @@ TEST(InjectedFailures, AnEmptySceneIsLookedAtAgain) {
   EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
   EXPECT_EQ(count_robot(run.sink, "search(soda)", FailureKind::kNothingSeen), 1u);
   EXPECT_THAT(run.world.said(), ::testing::Contains("let me look again"));
-  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}}))
+      << "handed to the customer";
 }
 
 // The robot's body gone (DdsRobot: no heartbeat) mid-plan: no inference cycle can explain
@@ -216,7 +227,8 @@ TEST(RobotLost, MidPlanAsksForHelpAtOnceAndResumesOnTheAnswer) {
   EXPECT_THAT(run.dm.where().reason, ::testing::HasSubstr("the plan goes on at step 4 of 9"));
   EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
   EXPECT_EQ(run.sink.all<OrderEvent>().back().status, "delivered") << run.dump();
-  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}}))
+      << "handed to the customer";
 }
 
 TEST(RobotLost, GivingUpFailsTheOrderAndTheRobotServesOn) {
@@ -266,7 +278,8 @@ TEST(ReactiveStop, AStoppedCommandIsPerformedAgain) {
   EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
   EXPECT_EQ(count_robot(run.sink, "move(shelf1)", FailureKind::kStopped), 2u);
   EXPECT_EQ(run.sink.all<CycleEvent>().size(), 2u) << "the paper's two cycles, no more";
-  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}})) << "handed to the customer";
+  EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}}))
+      << "handed to the customer";
 }
 
 // Seeded move and grasp outcomes with the domain's probabilities: every run either delivers
@@ -308,8 +321,11 @@ TEST(Restock, TheWarehouseIsCarriedToTheShelvesWithBothArms) {
   EXPECT_THAT(run.world.contents("shelf2"), ::testing::Contains("cereal"));
   // Both arms: the two grasps come before the first release.
   const auto& log = run.world.log();
-  const auto first_release = std::find_if(log.begin(), log.end(), [](const std::string& c) { return c.rfind("release", 0) == 0; });
-  EXPECT_EQ(std::count_if(log.begin(), first_release, [](const std::string& c) { return c.rfind("grasp", 0) == 0; }), 2)
+  const auto first_release = std::find_if(
+      log.begin(), log.end(), [](const std::string& c) { return c.rfind("release", 0) == 0; });
+  EXPECT_EQ(std::count_if(log.begin(), first_release,
+                          [](const std::string& c) { return c.rfind("grasp", 0) == 0; }),
+            2)
       << run.dump();
   EXPECT_EQ(run.world.robot_at(), "customer");
   EXPECT_TRUE(run.sink.all<CycleEvent>().empty());

@@ -51,12 +51,13 @@ TEST_F(InterpretationTest, QuantitiesAreOneRequestPerUnit) {
   EXPECT_EQ(interpret(domain, "ten sodas").meaning.size(), 10u);
   EXPECT_EQ(interpret(domain, "I want 4 beers and 6 sodas").meaning.size(), 10u);
   // A place's number is the place's, not a quantity.
-  EXPECT_THAT(meaning(interpret(domain, "bring me the soup from shelf two")), ElementsAre("request(soup)"));
+  EXPECT_THAT(meaning(interpret(domain, "bring me the soup from shelf two")),
+              ElementsAre("request(soup)"));
 }
 
 TEST_F(InterpretationTest, TooManyOrHowManyIsAskedBack) {
-  for (const char* s : {"eleven sodas", "bring me 11 beers", "six sodas and five beers", "a dozen beers",
-                        "99999999999999999999 sodas"}) {
+  for (const char* s : {"eleven sodas", "bring me 11 beers", "six sodas and five beers",
+                        "a dozen beers", "99999999999999999999 sodas"}) {
     const auto r = interpret(domain, s);
     EXPECT_FALSE(r.understood()) << s;
     EXPECT_EQ(r.kind, Utterance::kRequest) << s;
@@ -109,7 +110,8 @@ TEST_F(InterpretationTest, QuestionsAskWhereThingsAre) {
     EXPECT_EQ(r.kind, Utterance::kQuestion) << said;
     EXPECT_THAT(meaning(r), ElementsAre(term)) << said;
   }
-  EXPECT_THAT(meaning(interpret(domain, "where are the soup and the beer?")), ElementsAre("where(soup)", "where(beer)"));
+  EXPECT_THAT(meaning(interpret(domain, "where are the soup and the beer?")),
+              ElementsAre("where(soup)", "where(beer)"));
   const auto what = interpret(domain, "what?");
   EXPECT_FALSE(what.understood());
   EXPECT_EQ(what.kind, Utterance::kQuestion);
@@ -122,10 +124,11 @@ TEST_F(InterpretationTest, QuestionsAskWhereThingsAre) {
 
 // Whatever a statement or a question says, it has no request term.
 TEST_F(InterpretationTest, StatementsAndQuestionsNeverOrder) {
-  for (const char* s : {"the cereal is on shelf two", "two sodas are on shelf one", "where is the soup?",
-                        "do you have beer?", "is there any soda?", "is there soda on shelf one?",
-                        "do you have two sodas?", "I put three beers on shelf one", "what's on the drinks shelf",
-                        "where do I get two sodas", "soda on shelf one", "the soda is for me"}) {
+  for (const char* s :
+       {"the cereal is on shelf two", "two sodas are on shelf one", "where is the soup?",
+        "do you have beer?", "is there any soda?", "is there soda on shelf one?",
+        "do you have two sodas?", "I put three beers on shelf one", "what's on the drinks shelf",
+        "where do I get two sodas", "soda on shelf one", "the soda is for me"}) {
     const auto r = interpret(domain, s);
     EXPECT_NE(r.kind, Utterance::kRequest) << s;
     EXPECT_THAT(meaning(r), Each(Not(StartsWith("request(")))) << s;
@@ -133,8 +136,10 @@ TEST_F(InterpretationTest, StatementsAndQuestionsNeverOrder) {
 }
 
 TEST_F(InterpretationTest, ReportsNameTheirPlaceInAnyOfItsSpokenForms) {
-  EXPECT_THAT(meaning(interpret(domain, "I put the beer on shelf one")), ElementsAre("report(beer,shelf1)"));
-  EXPECT_THAT(meaning(interpret(domain, "i placed soup on shelf 2")), ElementsAre("report(soup,shelf2)"));
+  EXPECT_THAT(meaning(interpret(domain, "I put the beer on shelf one")),
+              ElementsAre("report(beer,shelf1)"));
+  EXPECT_THAT(meaning(interpret(domain, "i placed soup on shelf 2")),
+              ElementsAre("report(soup,shelf2)"));
   EXPECT_THAT(meaning(interpret(domain, "I left the biscuits on the third shelf")),
               ElementsAre("report(biscuits,shelf3)"));
   EXPECT_THAT(meaning(interpret(domain, "I have put soup and beer on the drinks shelf")),
@@ -150,14 +155,17 @@ TEST_F(InterpretationTest, UnknownWordsGetAClarificationNotAGuess) {
   const auto two = interpret(domain, "bring me a diet soda");
   EXPECT_FALSE(two.understood());
   EXPECT_THAT(two.unknown, ElementsAre("diet"));
-  EXPECT_THAT(interpret(domain, "caviar and truffles").clarification, HasSubstr("'caviar' and 'truffles'"));
+  EXPECT_THAT(interpret(domain, "caviar and truffles").clarification,
+              HasSubstr("'caviar' and 'truffles'"));
 }
 
 TEST_F(InterpretationTest, WhatCannotBeARequestOrAReportIsAskedAbout) {
   EXPECT_THAT(interpret(domain, "bring me").clarification, HasSubstr("What would you like"));
   EXPECT_THAT(interpret(domain, "I put the soda").clarification, HasSubstr("Where did you put it"));
-  EXPECT_THAT(interpret(domain, "I put it on shelf one").clarification, HasSubstr("What did you put"));
-  EXPECT_THAT(interpret(domain, "I put soda on shelf one and shelf two").clarification, HasSubstr("Which place"));
+  EXPECT_THAT(interpret(domain, "I put it on shelf one").clarification,
+              HasSubstr("What did you put"));
+  EXPECT_THAT(interpret(domain, "I put soda on shelf one and shelf two").clarification,
+              HasSubstr("Which place"));
   EXPECT_FALSE(interpret(domain, "").understood());
   EXPECT_FALSE(interpret(domain, "?!  ...").understood());
   EXPECT_FALSE(interpret(domain, std::string(kMaxTranscriptBytes + 1, 'a')).understood());
@@ -169,22 +177,27 @@ TEST(InterpretationOfAnyDomain, MultiWordItemsAndNumberedPlaces) {
   d.locations = {{"aisle4"}, {"counter"}};
   d.categories = {{"dairy", "aisle4"}};
   d.items = {{"orange_juice", "dairy", {}}, {"orange", "dairy", {}}};
-  EXPECT_THAT(meaning(interpret(d, "get me an orange juice")), ElementsAre("request(orange_juice)"));
+  EXPECT_THAT(meaning(interpret(d, "get me an orange juice")),
+              ElementsAre("request(orange_juice)"));
   EXPECT_THAT(meaning(interpret(d, "an orange")), ElementsAre("request(orange)"));
-  EXPECT_THAT(meaning(interpret(d, "I put two oranges on aisle four")), ElementsAre("report(orange,aisle4)"));
+  EXPECT_THAT(meaning(interpret(d, "I put two oranges on aisle four")),
+              ElementsAre("report(orange,aisle4)"));
   EXPECT_THAT(meaning(interpret(d, "I stocked orange juice in the dairy aisle")),
               ElementsAre("report(orange_juice,aisle4)"));
-  EXPECT_THAT(meaning(interpret(d, "three orange juices")),
-              ElementsAre("request(orange_juice)", "request(orange_juice)", "request(orange_juice)"));
+  EXPECT_THAT(
+      meaning(interpret(d, "three orange juices")),
+      ElementsAre("request(orange_juice)", "request(orange_juice)", "request(orange_juice)"));
   EXPECT_THAT(meaning(interpret(d, "where are the oranges")), ElementsAre("where(orange)"));
 }
 
 TEST(InterpretationOfAnyDomain, PluralsOfTheDomainsNouns) {
   Domain d;
   d.items = {{"battery", "", {}}, {"glass", "", {}}, {"knife", "", {}}, {"key", "", {}}};
-  EXPECT_THAT(meaning(interpret(d, "two batteries")), ElementsAre("request(battery)", "request(battery)"));
+  EXPECT_THAT(meaning(interpret(d, "two batteries")),
+              ElementsAre("request(battery)", "request(battery)"));
   EXPECT_THAT(meaning(interpret(d, "2 glasses")), ElementsAre("request(glass)", "request(glass)"));
-  EXPECT_THAT(meaning(interpret(d, "bring me a knife and two knives")), IsEmpty());  // named twice: asked
+  EXPECT_THAT(meaning(interpret(d, "bring me a knife and two knives")),
+              IsEmpty());  // named twice: asked
   EXPECT_THAT(meaning(interpret(d, "two knives and two keys")),
               ElementsAre("request(knife)", "request(knife)", "request(key)", "request(key)"));
 }
@@ -197,20 +210,26 @@ TEST(InterpretationOfTheWard, TheThreeKindsInTheWardsWords) {
   EXPECT_THAT(meaning(interpret(d, "I need 3 insulins")),
               ElementsAre("request(insulin)", "request(insulin)", "request(insulin)"));
   EXPECT_THAT(interpret(d, "fetch eleven gauzes").clarification, HasSubstr("at most"));
-  EXPECT_THAT(meaning(interpret(d, "the insulin is in room 101")), ElementsAre("report(insulin,room101)"));
-  EXPECT_THAT(meaning(interpret(d, "the gauze is at the station")), ElementsAre("report(gauze,station)"));
-  EXPECT_THAT(meaning(interpret(d, "I left the antibiotics in room102")), ElementsAre("report(antibiotics,room102)"));
-  EXPECT_THAT(meaning(interpret(d, "where are the lab results?")), ElementsAre("where(lab_results)"));
+  EXPECT_THAT(meaning(interpret(d, "the insulin is in room 101")),
+              ElementsAre("report(insulin,room101)"));
+  EXPECT_THAT(meaning(interpret(d, "the gauze is at the station")),
+              ElementsAre("report(gauze,station)"));
+  EXPECT_THAT(meaning(interpret(d, "I left the antibiotics in room102")),
+              ElementsAre("report(antibiotics,room102)"));
+  EXPECT_THAT(meaning(interpret(d, "where are the lab results?")),
+              ElementsAre("where(lab_results)"));
   EXPECT_THAT(meaning(interpret(d, "do you have ointment?")), ElementsAre("where(ointment)"));
   EXPECT_THAT(meaning(interpret(d, "what is in room 103?")), ElementsAre("what_at(room103)"));
-  for (const char* s : {"the insulin is in room 101", "where is the insulin", "is there gauze at the station?"})
+  for (const char* s :
+       {"the insulin is in room 101", "where is the insulin", "is there gauze at the station?"})
     EXPECT_THAT(meaning(interpret(d, s)), Each(Not(StartsWith("request(")))) << s;
 }
 
 // The puddle: one item, places without numbers.
 TEST(InterpretationOfThePuddle, TheThreeKindsInThePuddlesWords) {
   const Domain d = testing::shipped_domain("puddle");
-  EXPECT_THAT(meaning(interpret(d, "get me two brooms")), ElementsAre("request(broom)", "request(broom)"));
+  EXPECT_THAT(meaning(interpret(d, "get me two brooms")),
+              ElementsAre("request(broom)", "request(broom)"));
   EXPECT_EQ(interpret(d, "get me two brooms").kind, Utterance::kRequest);
   const auto told = interpret(d, "the broom is in the closet");
   EXPECT_EQ(told.kind, Utterance::kReport);
@@ -224,16 +243,26 @@ TEST(InterpretationOfThePuddle, TheThreeKindsInThePuddlesWords) {
 // Answers in plain words from what the robot believes, never more than it believes.
 TEST(AnswerTest, WhereTheRobotBelievesThingsAre) {
   const Domain d = testing::shipped_domain("supermarket");
-  const std::vector<Placement> beliefs = {{"soup", "shelf2"}, {"biscuits", "shelf3"}, {"cereal", "shelf2"},
-                                          {"soda", "shelf1"}, {"soda", "warehouse"}};
-  EXPECT_EQ(answer(interpret(d, "where is the soup?"), beliefs), "I believe the soup is at shelf2.");
-  EXPECT_EQ(answer(interpret(d, "are there biscuits?"), beliefs), "I believe the biscuits are at shelf3.");
-  EXPECT_EQ(answer(interpret(d, "do you have soda?"), beliefs), "I believe the soda is at shelf1 and warehouse.");
+  const std::vector<Placement> beliefs = {{"soup", "shelf2"},
+                                          {"biscuits", "shelf3"},
+                                          {"cereal", "shelf2"},
+                                          {"soda", "shelf1"},
+                                          {"soda", "warehouse"}};
+  EXPECT_EQ(answer(interpret(d, "where is the soup?"), beliefs),
+            "I believe the soup is at shelf2.");
+  EXPECT_EQ(answer(interpret(d, "are there biscuits?"), beliefs),
+            "I believe the biscuits are at shelf3.");
+  EXPECT_EQ(answer(interpret(d, "do you have soda?"), beliefs),
+            "I believe the soda is at shelf1 and warehouse.");
   EXPECT_EQ(answer(interpret(d, "do you have beer?"), beliefs), "I do not know where the beer is.");
-  EXPECT_EQ(answer(interpret(d, "what is on shelf two?"), beliefs), "I believe the soup and the cereal are at shelf2.");
-  EXPECT_EQ(answer(interpret(d, "what is on shelf one?"), beliefs), "I believe the soda is at shelf1.");
-  EXPECT_EQ(answer(interpret(d, "what is in the warehouse?"), {}), "I do not know of anything at warehouse.");
-  EXPECT_EQ(answer(interpret(d, "where is the beer?"), beliefs, {{"right", "beer"}}), "I am holding the beer.");
+  EXPECT_EQ(answer(interpret(d, "what is on shelf two?"), beliefs),
+            "I believe the soup and the cereal are at shelf2.");
+  EXPECT_EQ(answer(interpret(d, "what is on shelf one?"), beliefs),
+            "I believe the soda is at shelf1.");
+  EXPECT_EQ(answer(interpret(d, "what is in the warehouse?"), {}),
+            "I do not know of anything at warehouse.");
+  EXPECT_EQ(answer(interpret(d, "where is the beer?"), beliefs, {{"right", "beer"}}),
+            "I am holding the beer.");
   EXPECT_EQ(answer(interpret(d, "where are the soup and the beer?"), beliefs),
             "I believe the soup is at shelf2. I do not know where the beer is.");
   const Domain ward = testing::shipped_domain("ward");

@@ -23,13 +23,14 @@ TEST(PuddleRun, ADryDayMeansABrokenPipeFixedThenTheWaterSwept) {
   const auto cycles = run.sink.all<CycleEvent>();
   ASSERT_EQ(cycles.size(), 1u);
   EXPECT_EQ(cycles[0].situation, "look");
-  EXPECT_EQ(testing::actions(cycles[0].result.diagnosis), (std::vector<std::string>{"break(pipe)"}));
+  EXPECT_EQ(testing::actions(cycles[0].result.diagnosis),
+            (std::vector<std::string>{"break(pipe)"}));
   EXPECT_EQ(testing::goals(cycles[0].result.decision), (std::vector<std::string>{"fix(pipe)"}));
 
   // The robot's own log: it went to the kitchen and did the domain's skills there.
   const auto& log = run.world.log();
-  for (const char* step : {"move(kitchen)", "inspect(pipe)", "find(leak)", "close(faucet)", "plug(hole)",
-                           "open(faucet)", "grasp(broom)", "sweep(door)"})
+  for (const char* step : {"move(kitchen)", "inspect(pipe)", "find(leak)", "close(faucet)",
+                           "plug(hole)", "open(faucet)", "grasp(broom)", "sweep(door)"})
     EXPECT_NE(std::find(log.begin(), log.end(), step), log.end()) << step;
 
   // The true world at the end.
@@ -86,9 +87,12 @@ namespace {
 std::string dump(const testing::DomainRun& run) {
   std::string out;
   for (const auto& e : run.sink.events()) {
-    if (auto* s = std::get_if<SituationEvent>(&e)) out += "situation " + s->task + "/" + s->situation + ": " + s->reason + "\n";
-    if (auto* c = std::get_if<CycleEvent>(&e)) out += "cycle " + std::to_string(c->number) + ": " + c->trigger + "\n";
-    if (auto* r = std::get_if<RobotEvent>(&e)) out += "  robot " + r->command + " " + to_string(r->failure) + "\n";
+    if (auto* s = std::get_if<SituationEvent>(&e))
+      out += "situation " + s->task + "/" + s->situation + ": " + s->reason + "\n";
+    if (auto* c = std::get_if<CycleEvent>(&e))
+      out += "cycle " + std::to_string(c->number) + ": " + c->trigger + "\n";
+    if (auto* r = std::get_if<RobotEvent>(&e))
+      out += "  robot " + r->command + " " + to_string(r->failure) + "\n";
   }
   return out;
 }
@@ -100,7 +104,8 @@ TEST(PuddleRun, ALockedDoorRunsItsDialogueModel) {
   run.world.inject("move", FailureKind("door_locked"), 1, "kitchen");
   ASSERT_EQ(run.dm.run(200), DmStatus::kWaitingForInput) << run.dm.error();
   EXPECT_EQ(run.dm.where().situation, "rest");
-  EXPECT_NE(std::find(run.world.said().begin(), run.world.said().end(), "the door is locked please open it"),
+  EXPECT_NE(std::find(run.world.said().begin(), run.world.said().end(),
+                      "the door is locked please open it"),
             run.world.said().end());
   std::vector<std::string> path = testing::situations(run.sink);
   EXPECT_NE(std::find(path.begin(), path.end(), "ask_to_open/ask"), path.end());

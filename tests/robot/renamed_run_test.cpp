@@ -4,14 +4,13 @@
 // data, by a consistent mapping) and loaded through the ordinary loaders. Nothing in the code
 // knows the supermarket's words, so the run is the paper's run under the mapping.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
-#include <unistd.h>
-
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "inference/task/command_registry.hpp"
 #include "schemas/domain_io.hpp"
@@ -25,19 +24,51 @@ using nlohmann::json;
 
 const std::map<std::string, std::string> kRename = {
     // places
-    {"customer", "till"}, {"shelf1", "aisle_a"}, {"shelf2", "aisle_b"}, {"shelf3", "aisle_c"}, {"warehouse", "backroom"},
+    {"customer", "till"},
+    {"shelf1", "aisle_a"},
+    {"shelf2", "aisle_b"},
+    {"shelf3", "aisle_c"},
+    {"warehouse", "backroom"},
     // items and categories
-    {"soda", "cola"}, {"beer", "lager"}, {"soup", "broth"}, {"cereal", "muesli"}, {"biscuits", "cookies"},
-    {"drinks", "beverages"}, {"food", "pantry"}, {"bread", "bakery"},
+    {"soda", "cola"},
+    {"beer", "lager"},
+    {"soup", "broth"},
+    {"cereal", "muesli"},
+    {"biscuits", "cookies"},
+    {"drinks", "beverages"},
+    {"food", "pantry"},
+    {"bread", "bakery"},
     // the assistant's actions and what he leaves
-    {"place", "stock"}, {"misplace", "mistock"}, {"on", "sits_on"}, {"assistant", "clerk"},
+    {"place", "stock"},
+    {"misplace", "mistock"},
+    {"on", "sits_on"},
+    {"assistant", "clerk"},
     // primitives, their facts, goal actions, bonuses
-    {"move", "go"}, {"search", "look_for"}, {"grasp", "pick"}, {"release", "put"}, {"found", "spotted"},
-    {"delivered", "handed"}, {"bring", "fetch"}, {"rearrange", "reshelve"}, {"beta", "b_serve"}, {"gamma", "g_tidy"},
+    {"move", "go"},
+    {"search", "look_for"},
+    {"grasp", "pick"},
+    {"release", "put"},
+    {"found", "spotted"},
+    {"delivered", "handed"},
+    {"bring", "fetch"},
+    {"rearrange", "reshelve"},
+    {"beta", "b_serve"},
+    {"gamma", "g_tidy"},
     // the task: tasks, situations, locals
-    {"serve", "work"}, {"fetch_item", "get_item"}, {"restock_shelves", "tidy_backroom"}, {"wait", "idle"},
-    {"locate", "think"}, {"go", "walk"}, {"look", "peek"}, {"take", "lift"}, {"carry", "haul"}, {"hand", "give"},
-    {"sort", "arrange"}, {"back", "return"}, {"Item", "Thing"}, {"Shelf", "Spot"}};
+    {"serve", "work"},
+    {"fetch_item", "get_item"},
+    {"restock_shelves", "tidy_backroom"},
+    {"wait", "idle"},
+    {"locate", "think"},
+    {"go", "walk"},
+    {"look", "peek"},
+    {"take", "lift"},
+    {"carry", "haul"},
+    {"hand", "give"},
+    {"sort", "arrange"},
+    {"back", "return"},
+    {"Item", "Thing"},
+    {"Shelf", "Spot"}};
 
 // Every identifier of `s` that the mapping names, replaced at once (so go -> walk never touches
 // a move already renamed to go).
@@ -45,7 +76,8 @@ std::string rename(const std::string& s) {
   static const std::regex word("[A-Za-z_][A-Za-z0-9_]*");
   std::string out;
   std::size_t last = 0;
-  for (auto it = std::sregex_iterator(s.begin(), s.end(), word); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(s.begin(), s.end(), word); it != std::sregex_iterator();
+       ++it) {
     out += s.substr(last, static_cast<std::size_t>(it->position()) - last);
     const auto r = kRename.find(it->str());
     out += r == kRename.end() ? it->str() : r->second;
@@ -54,12 +86,14 @@ std::string rename(const std::string& s) {
   return out + s.substr(last);
 }
 
-// Every string value but descriptions, skills and order statuses; keys only where they are names (a world's contents by
-// place, the decision's bonuses), never the file format's own.
+// Every string value but descriptions, skills and order statuses; keys only where they are names (a
+// world's contents by place, the decision's bonuses), never the file format's own.
 json renamed(const json& j, const std::string& key = "") {
   // A primitive's skill (grasp(I)) and an order's status (delivered) are the contracts' words.
   if (j.is_string())
-    return key == "description" || key == "skill" || key == "order" ? j : json(rename(j.get<std::string>()));
+    return key == "description" || key == "skill" || key == "order"
+               ? j
+               : json(rename(j.get<std::string>()));
   if (j.is_array()) {
     json out = json::array();
     for (const auto& e : j) out.push_back(renamed(e));
@@ -125,18 +159,22 @@ TEST(RenamedRun, ThePapersWholeRunWithEveryNameChanged) {
   ASSERT_EQ(cycles.size(), 2u);
   EXPECT_EQ(cycles[0].situation, rename("look"));
   EXPECT_EQ(testing::actions(cycles[0].result.diagnosis),
-            renamed_all({"move(shelf3)", "place(biscuits)", "move(shelf2)", "misplace(soda)", "move(shelf1)", "place(beer)",
-                     "misplace(soup)"}));
-  EXPECT_EQ(testing::goals(cycles[0].result.decision), renamed_all({"rearrange(soup,shelf2)", "bring(soda,shelf2)"}));
-  EXPECT_EQ(testing::labels(cycles[0].result.planning.plan),
-            renamed_all({"move(shelf1)", "search(soup)", "grasp(soup)", "move(shelf2)", "release(soup)", "search(soda)",
-                     "grasp(soda)", "move(customer)", "release(soda)"}));
+            renamed_all({"move(shelf3)", "place(biscuits)", "move(shelf2)", "misplace(soda)",
+                         "move(shelf1)", "place(beer)", "misplace(soup)"}));
+  EXPECT_EQ(testing::goals(cycles[0].result.decision),
+            renamed_all({"rearrange(soup,shelf2)", "bring(soda,shelf2)"}));
+  EXPECT_EQ(
+      testing::labels(cycles[0].result.planning.plan),
+      renamed_all({"move(shelf1)", "search(soup)", "grasp(soup)", "move(shelf2)", "release(soup)",
+                   "search(soda)", "grasp(soda)", "move(customer)", "release(soda)"}));
   EXPECT_EQ(testing::goals(cycles[1].result.decision), renamed_all({"bring(soda,shelf3)"}));
   EXPECT_EQ(testing::situations(sink),
-            renamed_all({"serve/wait", "serve/wait", "serve/wait", "serve/wait", "serve/wait", "serve/fetch",
-                     "fetch_item/locate", "fetch_item/go", "fetch_item/look", "fetch_item/take", "fetch_item/carry",
-                     "fetch_item/hand", "fetch_item/delivered", "serve/wait"}));
-  EXPECT_EQ(testing::emotions(sink), (std::vector<std::string>{"surprise", "sad", "happy", "angry", "happy", "happy"}));
+            renamed_all({"serve/wait", "serve/wait", "serve/wait", "serve/wait", "serve/wait",
+                         "serve/fetch", "fetch_item/locate", "fetch_item/go", "fetch_item/look",
+                         "fetch_item/take", "fetch_item/carry", "fetch_item/hand",
+                         "fetch_item/delivered", "serve/wait"}));
+  EXPECT_EQ(testing::emotions(sink),
+            (std::vector<std::string>{"surprise", "sad", "happy", "angry", "happy", "happy"}));
   EXPECT_TRUE(world.contents(rename("customer")).empty());
   EXPECT_EQ(world.handed_over(), (std::map<std::string, int>{{rename("soda"), 1}}));
   EXPECT_EQ(world.contents(rename("shelf2")), renamed_all({"cereal", "soup"}));

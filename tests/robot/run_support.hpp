@@ -38,18 +38,25 @@ inline sim::WorldSpec shipped_world(const std::string& file, const Domain& d) {
 inline std::string dump(const RecordingSink& sink, const DialogueManager& dm) {
   std::ostringstream out;
   for (const auto& e : sink.events()) {
-    if (auto* s = std::get_if<SituationEvent>(&e)) out << "situation " << s->task << "/" << s->situation << ": " << s->reason << "\n";
-    if (auto* m = std::get_if<EmotionChange>(&e)) out << "emotion " << to_string(m->to) << " " << m->intensity << ": " << m->reason << "\n";
+    if (auto* s = std::get_if<SituationEvent>(&e))
+      out << "situation " << s->task << "/" << s->situation << ": " << s->reason << "\n";
+    if (auto* m = std::get_if<EmotionChange>(&e))
+      out << "emotion " << to_string(m->to) << " " << m->intensity << ": " << m->reason << "\n";
     if (auto* c = std::get_if<CycleEvent>(&e)) {
       out << "cycle " << c->number << ": " << c->trigger << "\n  plan:";
       for (const auto& s : c->result.planning.plan.steps) out << " " << s.label;
       out << "\n";
     }
-    if (auto* h = std::get_if<HelpEvent>(&e)) out << "help " << h->request.question.str() << " answered=" << h->answered << " " << h->request.reason << "\n";
-    if (auto* o = std::get_if<OrderEvent>(&e)) out << "order " << o->order_id << " " << o->status << "\n";
-    if (auto* r = std::get_if<RobotEvent>(&e)) out << "  robot " << r->command << " " << to_string(r->failure) << " " << r->detail << "\n";
+    if (auto* h = std::get_if<HelpEvent>(&e))
+      out << "help " << h->request.question.str() << " answered=" << h->answered << " "
+          << h->request.reason << "\n";
+    if (auto* o = std::get_if<OrderEvent>(&e))
+      out << "order " << o->order_id << " " << o->status << "\n";
+    if (auto* r = std::get_if<RobotEvent>(&e))
+      out << "  robot " << r->command << " " << to_string(r->failure) << " " << r->detail << "\n";
   }
-  out << "status " << to_string(dm.status()) << " where " << dm.where().situation << ": " << dm.where().reason << "\n";
+  out << "status " << to_string(dm.status()) << " where " << dm.where().situation << ": "
+      << dm.where().reason << "\n";
   return out.str();
 }
 
@@ -61,11 +68,15 @@ struct SimRun {
   RecordingSink sink;
   DialogueManager dm;
 
-  explicit SimRun(const std::string& world_file) : SimRun(shipped_world(world_file, shipped_domain("supermarket"))) {}
+  explicit SimRun(const std::string& world_file)
+      : SimRun(shipped_world(world_file, shipped_domain("supermarket"))) {}
   explicit SimRun(sim::WorldSpec spec, DialogueOptions options = {})
-      : world(domain, std::move(spec)), dm(domain, task, world, sink, WorldState{}, std::move(options)) {}
+      : world(domain, std::move(spec)),
+        dm(domain, task, world, sink, WorldState{}, std::move(options)) {}
   SimRun(sim::WorldSpec spec, TaskStructure t)
-      : task(std::move(t)), world(domain, std::move(spec)), dm(domain, task, world, sink, WorldState{}) {}
+      : task(std::move(t)),
+        world(domain, std::move(spec)),
+        dm(domain, task, world, sink, WorldState{}) {}
 
   // The human assistant's report as in the paper, in his order, then a customer's order.
   void paper_report_and_order(const std::string& item) {
@@ -99,7 +110,8 @@ struct DomainRun {
     s.facts = w.known;
     return s;
   }
-  DomainRun(const std::string& domain_name, const std::string& task_path, const std::string& world_file)
+  DomainRun(const std::string& domain_name, const std::string& task_path,
+            const std::string& world_file)
       : domain(shipped_domain(domain_name)),
         task(load_task(task_path)),
         spec(shipped_world(world_file, domain)),

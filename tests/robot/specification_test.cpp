@@ -32,7 +32,8 @@ TEST(Specification, HeadingsFaceThePlaceFromHomeAndWhatIsSeenLiesAlongItsFace) {
   EXPECT_NEAR(north.theta, std::numbers::pi / 2, 1e-12);
   EXPECT_NEAR(place_pose(d, "east")->theta, 0.0, 1e-12);
   // Facing north, the face runs east-west: three things 0.25 m apart, centred on the place.
-  const PlacePose left = seen_pose(north, 0, 3), mid = seen_pose(north, 1, 3), right = seen_pose(north, 2, 3);
+  const PlacePose left = seen_pose(north, 0, 3), mid = seen_pose(north, 1, 3),
+                  right = seen_pose(north, 2, 3);
   EXPECT_NEAR(mid.x, 0.0, 1e-12);
   EXPECT_NEAR(mid.y, 3.0, 1e-12);
   EXPECT_NEAR(left.x, 0.25, 1e-12);

@@ -19,7 +19,8 @@ int count(const std::vector<std::string>& v, const std::string& x) {
 }
 
 TEST(StockRun, EverySodaIsSoldOnceAndTheNextOrderFails) {
-  testing::DomainRun run("supermarket", "inference/domains/supermarket/task.json", "busy-store.json");
+  testing::DomainRun run("supermarket", "inference/domains/supermarket/task.json",
+                         "busy-store.json");
   const std::vector<std::string> ordered{"soda", "soup", "soda", "beer", "soda", "soda",
                                          "beer", "soda", "soda", "soda", "soda"};
   for (std::size_t i = 0; i < ordered.size(); ++i)
@@ -32,10 +33,11 @@ TEST(StockRun, EverySodaIsSoldOnceAndTheNextOrderFails) {
   ASSERT_EQ(ended.size(), ordered.size());
   int delivered_sodas = 0;
   for (std::size_t i = 0; i < ordered.size(); ++i)
-    if (ordered[i] == "soda" && ended["order-" + std::to_string(i + 1)] == "delivered") ++delivered_sodas;
+    if (ordered[i] == "soda" && ended["order-" + std::to_string(i + 1)] == "delivered")
+      ++delivered_sodas;
   EXPECT_EQ(delivered_sodas, 7) << run.dump();  // every soda in the store, the misplaced one too
-  EXPECT_EQ(ended["order-11"], "failed");        // the eighth soda: none is left
-  EXPECT_EQ(ended["order-2"], "delivered");      // the soup, the beers
+  EXPECT_EQ(ended["order-11"], "failed");       // the eighth soda: none is left
+  EXPECT_EQ(ended["order-2"], "delivered");     // the soup, the beers
   EXPECT_EQ(ended["order-4"], "delivered");
   EXPECT_EQ(ended["order-7"], "delivered");
   EXPECT_TRUE(run.sink.all<HelpEvent>().empty());
@@ -74,9 +76,10 @@ TEST(StockRun, EverySodaIsSoldOnceAndTheNextOrderFails) {
 TEST(StockRun, TheCycleFindsUnitsThatAreNotWhereTheyWereReported) {
   const Domain domain = testing::shipped_domain("supermarket");
   sim::WorldSpec spec;
-  spec.contents = {{"shelf1", {"beer"}}, {"shelf2", {"soup", "soup"}}, {"shelf3", {"biscuits", "soda", "soda"}}};
-  spec.report = {{"soda", "shelf1"}, {"soda.2", "shelf1"}, {"beer", "shelf1"}, {"soup", "shelf2"},
-                 {"soup.2", "shelf2"}, {"biscuits", "shelf3"}};
+  spec.contents = {
+      {"shelf1", {"beer"}}, {"shelf2", {"soup", "soup"}}, {"shelf3", {"biscuits", "soda", "soda"}}};
+  spec.report = {{"soda", "shelf1"}, {"soda.2", "shelf1"}, {"beer", "shelf1"},
+                 {"soup", "shelf2"}, {"soup.2", "shelf2"}, {"biscuits", "shelf3"}};
   const TaskStructure task = testing::shipped_task();
   sim::SimWorld world(domain, spec);
   RecordingSink sink;
@@ -89,7 +92,8 @@ TEST(StockRun, TheCycleFindsUnitsThatAreNotWhereTheyWereReported) {
   EXPECT_EQ(ended["order-1"], "delivered") << testing::dump(sink, dm);
   EXPECT_EQ(ended["order-2"], "delivered") << testing::dump(sink, dm);
   EXPECT_FALSE(sink.all<CycleEvent>().empty());
-  EXPECT_TRUE(world.holding().empty()) << testing::dump(sink, dm);  // the rearranged soda was put back
+  EXPECT_TRUE(world.holding().empty())
+      << testing::dump(sink, dm);  // the rearranged soda was put back
   EXPECT_TRUE(sink.all<HelpEvent>().empty());
   EXPECT_EQ(world.handed_over().at("soda"), 2);
   EXPECT_EQ(count(world.contents("shelf3"), "soda"), 0);
@@ -102,7 +106,11 @@ TEST(StockRun, ARequestedUnitFoundNowhereIsServedByAnotherOfItsProduct) {
   const Domain domain = testing::shipped_domain("supermarket");
   sim::WorldSpec spec;
   spec.contents = {{"shelf1", {"beer"}}, {"shelf2", {"soup", "soda"}}, {"shelf3", {"biscuits"}}};
-  spec.report = {{"soda", "shelf1"}, {"soda.2", "shelf2"}, {"beer", "shelf1"}, {"soup", "shelf2"}, {"biscuits", "shelf3"}};
+  spec.report = {{"soda", "shelf1"},
+                 {"soda.2", "shelf2"},
+                 {"beer", "shelf1"},
+                 {"soup", "shelf2"},
+                 {"biscuits", "shelf3"}};
   const TaskStructure task = testing::shipped_task();
   sim::SimWorld world(domain, spec);
   RecordingSink sink;

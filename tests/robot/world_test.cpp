@@ -8,7 +8,6 @@
 
 #include "schemas/json_io.hpp"
 #include "schemas/json_schema.hpp"
-
 #include "tests/support/paths.hpp"
 
 namespace situate {
@@ -26,7 +25,8 @@ TEST(WorldFile, ThePapersWorldCarriesTheAssistantsReport) {
 
 TEST(WorldFile, AReportOfAnUnknownItemIsRefusedWithItsPointer) {
   const Domain d = testing::shipped_domain("supermarket");
-  auto j = nlohmann::json::parse(R"({"report": [{"item": "soda", "at": "shelf1"}, {"item": "caviar", "at": "shelf1"}]})");
+  auto j = nlohmann::json::parse(
+      R"({"report": [{"item": "soda", "at": "shelf1"}, {"item": "caviar", "at": "shelf1"}]})");
   auto w = sim::parse_world(j, d, "w.json");
   ASSERT_FALSE(w);
   EXPECT_EQ(w.error().source, "w.json");
@@ -44,7 +44,8 @@ std::string domain_of(const std::string& world) {
 
 TEST(WorldSchema, EveryShippedWorldValidatesAndLoads) {
   int seen = 0;
-  for (const auto& e : std::filesystem::directory_iterator(testing::source_path("robot/sim/worlds"))) {
+  for (const auto& e :
+       std::filesystem::directory_iterator(testing::source_path("robot/sim/worlds"))) {
     if (e.path().extension() != ".json") continue;
     ++seen;
     const std::string name = e.path().filename().string();
@@ -63,8 +64,8 @@ TEST(WorldSchema, FaultsAreRefusedWithTheirPointer) {
   const Domain d = testing::shipped_domain("supermarket");
   auto base = read_json_file(testing::source_path("robot/sim/worlds/paper.json"));
   ASSERT_TRUE(base) << base.error().str();
-  const auto expect_fault = [&](const std::string& at, const nlohmann::json& value, const std::string& pointer,
-                                const std::string& message) {
+  const auto expect_fault = [&](const std::string& at, const nlohmann::json& value,
+                                const std::string& pointer, const std::string& message) {
     nlohmann::json j = *base;
     j[nlohmann::json::json_pointer(at)] = value;
     auto w = sim::parse_world(j, d, "paper.json");
@@ -75,22 +76,27 @@ TEST(WorldSchema, FaultsAreRefusedWithTheirPointer) {
   };
   expect_fault("/seed", -1, "/seed", "must be at least 0, found -1");
   expect_fault("/seed", "7", "/seed", "expected an integer, found a string");
-  expect_fault("/outcomes", "random", "/outcomes", R"(must be "certain" or "seeded", found "random")");
+  expect_fault("/outcomes", "random", "/outcomes",
+               R"(must be "certain" or "seeded", found "random")");
   expect_fault("/robot/at", 3, "/robot/at", "expected a string, found 3");
   expect_fault("/robot", "customer", "/robot", "expected an object, found a string");
   expect_fault("/contents/shelf1", "soup", "/contents/shelf1", "expected an array, found a string");
-  expect_fault("/contents/shelf1/0", 1, "/contents/shelf1/0", "expected a string or an object, found 1");
+  expect_fault("/contents/shelf1/0", 1, "/contents/shelf1/0",
+               "expected a string or an object, found 1");
   expect_fault("/contents/shelf1/0", {{"item", "soda"}, {"count", -2}}, "/contents/shelf1/0/count",
                "must be at least 0, found -2");
-  expect_fault("/contents/shelf1/0", {{"item", "soda"}}, "/contents/shelf1/0", "missing required property 'count'");
+  expect_fault("/contents/shelf1/0", {{"item", "soda"}}, "/contents/shelf1/0",
+               "missing required property 'count'");
   // The world holds products; units are the beliefs' names.
   expect_fault("/contents/shelf1/0", "soda.2", "/contents/shelf1/0",
-               "the world holds products: 'soda.2' names a unit of soda (the robot's beliefs name units; the world "
+               "the world holds products: 'soda.2' names a unit of soda (the robot's beliefs name "
+               "units; the world "
                "has soda once per unit, or with a count)");
   expect_fault("/report/0/item", nullptr, "/report/0/item", "expected a string, found null");
   expect_fault("/facts", {1}, "/facts/0", "expected a string, found 1");
   expect_fault("/robots", {{"at", "customer"}}, "/robots",
-               "unknown property 'robots' (allowed: contents, description, facts, known, outcomes, report, robot, seed)");
+               "unknown property 'robots' (allowed: contents, description, facts, known, outcomes, "
+               "report, robot, seed)");
   nlohmann::json j = *base;
   j["report"][0].erase("at");
   auto w = sim::parse_world(j, d, "paper.json");
@@ -99,7 +105,8 @@ TEST(WorldSchema, FaultsAreRefusedWithTheirPointer) {
   EXPECT_EQ(w.error().message, "missing required property 'at'");
   // What only the domain can tell stays the reader's: an unknown id, an item in two places.
   expect_fault("/contents/shelf1/0", "caviar", "/contents/shelf1/0", "unknown item 'caviar'");
-  expect_fault("/contents/moon", nlohmann::json::array(), "/contents/moon", "unknown location 'moon'");
+  expect_fault("/contents/moon", nlohmann::json::array(), "/contents/moon",
+               "unknown location 'moon'");
 }
 
 // The schema's top-level keys are exactly the reader's, and it refuses any other.

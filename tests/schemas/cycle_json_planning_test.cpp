@@ -15,7 +15,8 @@ namespace situate {
 namespace {
 
 void expect_stage_keys(const nlohmann::json& s) {
-  for (const char* k : {"nodes_expanded", "nodes_generated", "microseconds", "exhausted", "memory_bytes", "peak_nodes"})
+  for (const char* k : {"nodes_expanded", "nodes_generated", "microseconds", "exhausted",
+                        "memory_bytes", "peak_nodes"})
     EXPECT_TRUE(s.contains(k)) << k;
 }
 
@@ -40,7 +41,8 @@ TEST(CycleJsonPlanning, PaperCycleCarriesTheBound) {
   EXPECT_LE(p["heuristic_at_start"].get<double>(), c.planning.plan.cost + 1e-6);
   EXPECT_TRUE(p["stopped_by"].is_null());
   // The keys from before are unchanged.
-  EXPECT_DOUBLE_EQ(j["scores"]["plan"]["cost"].get<double>(), std::round(c.planning.plan.cost * 1e6) / 1e6);
+  EXPECT_DOUBLE_EQ(j["scores"]["plan"]["cost"].get<double>(),
+                   std::round(c.planning.plan.cost * 1e6) / 1e6);
   EXPECT_TRUE(j["stats"].contains("total_microseconds"));
   EXPECT_EQ(j["detail"]["planning"]["algorithm"], "astar");
 }

@@ -505,7 +505,8 @@ TEST(DomainIo, ANumberTooLargeIsAnErrorNotACrash) {
   ASSERT_FALSE(j.ok());
   EXPECT_EQ(j.error().source, "x.json");
   EXPECT_THAT(j.error().message, HasSubstr("number overflow"));
-  const auto d = load_domain_file(temp_file("overflow.json", R"({"name": "x", "locations": [{"id": "a", "position": [1e999, 0]}]})"));
+  const auto d = load_domain_file(temp_file(
+      "overflow.json", R"({"name": "x", "locations": [{"id": "a", "position": [1e999, 0]}]})"));
   ASSERT_FALSE(d.ok());
   EXPECT_THAT(d.error().message, HasSubstr("number overflow"));
 }
@@ -517,14 +518,16 @@ TEST(DomainIo, AKeyGivenTwiceIsRefusedWithItsPointer) {
   ASSERT_FALSE(j.ok());
   EXPECT_EQ(j.error().pointer, "/item");
   EXPECT_THAT(j.error().message, HasSubstr("'item' is given twice"));
-  const auto nested = parse_json_text(R"({"a": [{"x": 1}, [2, 3], {"y": {"z": 0}, "x": 1, "x": 2}]})", "body");
+  const auto nested =
+      parse_json_text(R"({"a": [{"x": 1}, [2, 3], {"y": {"z": 0}, "x": 1, "x": 2}]})", "body");
   ASSERT_FALSE(nested.ok());
   EXPECT_EQ(nested.error().pointer, "/a/2/x");
   const auto domain = load_domain_file(temp_file("twice.json", R"({"name": "x", "name": "y"})"));
   ASSERT_FALSE(domain.ok());
   EXPECT_EQ(domain.error().pointer, "/name");
   // The same key in different objects is no duplicate.
-  EXPECT_TRUE(parse_json_text(R"({"a": {"x": 1}, "b": {"x": 1}, "c": [{"x": 1}, {"x": 2}]})", "body").ok());
+  EXPECT_TRUE(
+      parse_json_text(R"({"a": {"x": 1}, "b": {"x": 1}, "c": [{"x": 1}, {"x": 2}]})", "body").ok());
   EXPECT_TRUE(parse_json_text(R"([{"k": 1}, {"k": 1}])", "body").ok());
 }
 
@@ -606,7 +609,8 @@ TEST(DomainIo, PrimitivesNameTheirSkills) {
   EXPECT_EQ(d->primitive("move")->skill.str(), "navigate(L)");
   EXPECT_EQ(d->primitive("search")->skill.str(), "perceive(I)");
   EXPECT_EQ(d->catalogue, (std::vector<std::string>{"soda", "beer", "soup", "cereal", "biscuits"}));
-  const auto puddle = load_domain_file(std::string(SITUATE_SOURCE_DIR) + "/inference/domains/puddle/domain.json");
+  const auto puddle =
+      load_domain_file(std::string(SITUATE_SOURCE_DIR) + "/inference/domains/puddle/domain.json");
   ASSERT_TRUE(puddle.ok()) << puddle.error().str();
   EXPECT_EQ(puddle->primitive("sweep")->skill.str(), "sweep(P)");  // the default: its own name
   EXPECT_EQ(puddle->primitive("take")->skill.str(), "grasp(X)");

@@ -3,14 +3,13 @@
 #include "schemas/domain_json.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "inference/cycle.hpp"
 #include "schemas/domain_io.hpp"
@@ -21,7 +20,8 @@
 namespace situate {
 namespace {
 
-void expect_same_terms(const std::vector<Term>& a, const std::vector<Term>& b, const std::string& what) {
+void expect_same_terms(const std::vector<Term>& a, const std::vector<Term>& b,
+                       const std::string& what) {
   ASSERT_EQ(a.size(), b.size()) << what;
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << what << " [" << i << "]";
 }
@@ -171,8 +171,9 @@ TEST(InferenceFiles, GeneratedStoresRoundTripAndGiveTheSameCycle) {
   const Domain templ = testing::shipped_domain("supermarket");
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     SCOPED_TRACE(seed);
-    GeneratorSpec spec{static_cast<int>(3 + seed % 6), static_cast<int>(8 + seed), static_cast<int>(1 + seed % 3),
-                       static_cast<int>(seed % 2), static_cast<int>(1 + seed % 3), seed};
+    GeneratorSpec spec{static_cast<int>(3 + seed % 6), static_cast<int>(8 + seed),
+                       static_cast<int>(1 + seed % 3), static_cast<int>(seed % 2),
+                       static_cast<int>(1 + seed % 3), seed};
     spec.restock = static_cast<int>(seed % 4);
     const GeneratedProblem g = testing::generated(templ, spec);
     const Domain d = round_trip(g.domain);
@@ -208,12 +209,16 @@ TEST(InferenceFiles, WriteToAnUnwritablePathIsAnError) {
 
 // situate-generate writes files that situate-infer runs unchanged.
 TEST(InferenceFilesCli, WritesFilesThatSituateInferRuns) {
-  const std::string gen = testing::bin_path("situate-generate"), infer = testing::bin_path("situate-infer");
-  ASSERT_TRUE(std::filesystem::exists(gen) && std::filesystem::exists(infer)) << "programs not built";
-  const auto dir = std::filesystem::temp_directory_path() / ("situate-generate-test-" + std::to_string(::getpid()));
-  const std::string cmd = gen + " --shelves 8 --items 30 --misplaced 8 --requests 3 --restock 4 --seed 7 --out " +
-                          dir.string() + " --template " +
-                          testing::source_path("inference/domains/supermarket/domain.json") + " > /dev/null";
+  const std::string gen = testing::bin_path("situate-generate"),
+                    infer = testing::bin_path("situate-infer");
+  ASSERT_TRUE(std::filesystem::exists(gen) && std::filesystem::exists(infer))
+      << "programs not built";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("situate-generate-test-" + std::to_string(::getpid()));
+  const std::string cmd =
+      gen + " --shelves 8 --items 30 --misplaced 8 --requests 3 --restock 4 --seed 7 --out " +
+      dir.string() + " --template " +
+      testing::source_path("inference/domains/supermarket/domain.json") + " > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   // The files equal the generator's problem in memory.
   const Domain templ = testing::shipped_domain("supermarket");
@@ -227,7 +232,8 @@ TEST(InferenceFilesCli, WritesFilesThatSituateInferRuns) {
   ASSERT_TRUE(s.ok()) << s.error().str();
   expect_same_state(g.state, *s);
   const std::string run = infer + " --domain " + (dir / "domain.json").string() + " --state " +
-                          (dir / "state.json").string() + " --json > " + (dir / "out.json").string();
+                          (dir / "state.json").string() + " --json > " +
+                          (dir / "out.json").string();
   EXPECT_EQ(std::system(run.c_str()), 0) << run;
   std::ifstream in(dir / "out.json");
   std::stringstream text;
@@ -236,9 +242,10 @@ TEST(InferenceFilesCli, WritesFilesThatSituateInferRuns) {
   ASSERT_FALSE(out.is_discarded());
   EXPECT_FALSE(out.at("plan").empty());
   // Bad counts are refused with exit code 2, not a crash.
-  const std::string bad = gen + " --shelves 1 --items 3 --misplaced 2 --requests 1 --seed 1 --out " + dir.string() +
-                          " --template " + testing::source_path("inference/domains/supermarket/domain.json") +
-                          " 2> /dev/null";
+  const std::string bad =
+      gen + " --shelves 1 --items 3 --misplaced 2 --requests 1 --seed 1 --out " + dir.string() +
+      " --template " + testing::source_path("inference/domains/supermarket/domain.json") +
+      " 2> /dev/null";
   const int rc = std::system(bad.c_str());
   EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
   std::filesystem::remove_all(dir);

@@ -63,8 +63,8 @@ TEST(TaskIo, ShippedSupermarketTaskLoads) {
   ASSERT_TRUE(hand->arcs.at(0).expectation.emotive.has_value());
   EXPECT_EQ(hand->arcs[0].expectation.emotive->emotion, Emotion::kHappy);
   // Every failure kind the issue names has its protocol.
-  for (FailureKind k : {FailureKind::kNotFound, FailureKind::kNotGrasped, FailureKind::kNavigationFailed,
-                        FailureKind::kNothingSeen})
+  for (FailureKind k : {FailureKind::kNotFound, FailureKind::kNotGrasped,
+                        FailureKind::kNavigationFailed, FailureKind::kNothingSeen})
     EXPECT_NE(t->protocol(k), nullptr) << to_string(k);
   EXPECT_EQ(t->protocol(FailureKind::kNotGrasped)->retries, 2);
   // Restocking embeds its own sub-task, and serve embeds fetch_item with one argument.
@@ -77,7 +77,8 @@ TEST(TaskIo, ArcToAnUnknownSituationIsRefused) {
   const auto t = task_index(j, "fetch_item");
   const auto s = situation_index(j, t, "go");
   j["tasks"][t]["situations"][s]["arcs"][0]["next"] = "nowhere";
-  expect_fault(j, "/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s) + "/arcs/0/next",
+  expect_fault(j,
+               "/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s) + "/arcs/0/next",
                "unknown situation 'nowhere'");
 }
 
@@ -105,7 +106,8 @@ TEST(TaskIo, UnboundVariableInAnArcsActionsIsRefused) {
   const auto s = situation_index(j, t, "wait");
   // `Shelf` is bound by nothing in serve's wait arc (request(I)).
   j["tasks"][t]["situations"][s]["arcs"][0]["do"].push_back("say(going_to(Shelf))");
-  expect_fault(j, "/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s) + "/arcs/0/do/3",
+  expect_fault(j,
+               "/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s) + "/arcs/0/do/3",
                "unbound variable 'Shelf'");
 }
 
@@ -123,7 +125,8 @@ TEST(TaskIo, SituationWithoutArcsIsAnArcToNowhere) {
   const auto t = task_index(j, "fetch_item");
   const auto s = situation_index(j, t, "take");
   j["tasks"][t]["situations"][s]["arcs"] = json::array();
-  expect_fault(j, "/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s) + "/arcs", "arc to nowhere");
+  expect_fault(j, "/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s) + "/arcs",
+               "arc to nowhere");
 }
 
 TEST(TaskIo, ArcWithoutNextIsRefusedByTheSchema) {
@@ -133,7 +136,8 @@ TEST(TaskIo, ArcWithoutNextIsRefusedByTheSchema) {
   j["tasks"][t]["situations"][s]["arcs"][0].erase("next");
   const auto r = parse_task_structure(j, "task.json");
   ASSERT_FALSE(r.ok());
-  EXPECT_THAT(r.error().pointer, HasSubstr("/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s)));
+  EXPECT_THAT(r.error().pointer,
+              HasSubstr("/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s)));
 }
 
 TEST(TaskIo, UnknownKindIsRefusedByTheSchema) {
@@ -149,8 +153,9 @@ TEST(TaskIo, UnreadableTermNamesItsPointer) {
   const auto t = task_index(j, "fetch_item");
   const auto s = situation_index(j, t, "look");
   j["tasks"][t]["situations"][s]["arcs"][0]["expect"] = "seen(Item,";
-  expect_fault(j, "/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s) + "/arcs/0/expect",
-               "cannot read the term");
+  expect_fault(
+      j, "/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s) + "/arcs/0/expect",
+      "cannot read the term");
 }
 
 TEST(TaskIo, UnknownSubTaskAndWrongArgumentCountAreRefused) {
@@ -159,9 +164,11 @@ TEST(TaskIo, UnknownSubTaskAndWrongArgumentCountAreRefused) {
   const auto s = situation_index(j, t, "fetch");
   json k = j;
   k["tasks"][t]["situations"][s]["task"] = "fly";
-  expect_fault(k, "/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s) + "/task", "unknown task 'fly'");
+  expect_fault(k, "/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s) + "/task",
+               "unknown task 'fly'");
   j["tasks"][t]["situations"][s]["in"] = json::array();
-  expect_fault(j, "/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s) + "/in", "takes 1 arguments");
+  expect_fault(j, "/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s) + "/in",
+               "takes 1 arguments");
 }
 
 TEST(TaskIo, UnknownActionAndMissingFinalAreRefused) {
@@ -170,7 +177,8 @@ TEST(TaskIo, UnknownActionAndMissingFinalAreRefused) {
   const auto s = situation_index(j, t, "go");
   json k = j;
   k["tasks"][t]["situations"][s]["arcs"][0]["do"] = json::array({"teleport(warehouse)"});
-  expect_fault(k, "/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s) + "/arcs/0/do/0",
+  expect_fault(k,
+               "/tasks/" + std::to_string(t) + "/situations/" + std::to_string(s) + "/arcs/0/do/0",
                "unknown action");
   const auto d = situation_index(j, t, "done");
   j["tasks"][t]["situations"][d]["kind"] = "speech";

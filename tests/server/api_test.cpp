@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <nlohmann/json.hpp>
 
 #include "server/metrics.hpp"
@@ -38,8 +37,9 @@ class ApiTest : public ::testing::Test {
     return c;
   }
 
-  HttpResponse call(const std::string& method, const std::string& target, const char* token = nullptr,
-                    const std::string& body = "", std::vector<std::pair<std::string, std::string>> headers = {}) {
+  HttpResponse call(const std::string& method, const std::string& target,
+                    const char* token = nullptr, const std::string& body = "",
+                    std::vector<std::pair<std::string, std::string>> headers = {}) {
     HttpRequest r;
     r.method = method;
     r.target = target;
@@ -51,7 +51,9 @@ class ApiTest : public ::testing::Test {
   }
 
   static json body(const HttpResponse& r) { return json::parse(r.body); }
-  static std::string code(const HttpResponse& r) { return body(r)["error"]["code"].get<std::string>(); }
+  static std::string code(const HttpResponse& r) {
+    return body(r)["error"]["code"].get<std::string>();
+  }
 
   testing::FakeFacade app_;
   Metrics metrics_;
@@ -78,10 +80,11 @@ TEST_F(ApiTest, OpenApiIsServedAndNamesEveryRoute) {
   ASSERT_EQ(r.status, 200);
   const json doc = body(r);
   EXPECT_EQ(doc["openapi"], "3.0.3");
-  for (const char* p : {"/api/v1/health", "/api/v1/state", "/api/v1/orders", "/api/v1/orders/{id}", "/api/v1/reports",
-                        "/api/v1/cycles", "/api/v1/cycles/{id}", "/api/v1/help", "/api/v1/help/{id}/answer",
-                        "/api/v1/openapi.json", "/metrics", "/api/v1/stream", "/api/v1/task", "/api/v1/world",
-                        "/api/v1/reset", "/api/v1/emergency-stop", "/api/v1/domain"})
+  for (const char* p : {"/api/v1/health", "/api/v1/state", "/api/v1/orders", "/api/v1/orders/{id}",
+                        "/api/v1/reports", "/api/v1/cycles", "/api/v1/cycles/{id}", "/api/v1/help",
+                        "/api/v1/help/{id}/answer", "/api/v1/openapi.json", "/metrics",
+                        "/api/v1/stream", "/api/v1/task", "/api/v1/world", "/api/v1/reset",
+                        "/api/v1/emergency-stop", "/api/v1/domain"})
     EXPECT_TRUE(doc["paths"].contains(p)) << p;
 }
 
@@ -136,7 +139,9 @@ TEST_F(ApiTest, InventedMethodsAndPathsMakeNoNewSeries) {
   EXPECT_THAT(text, ::testing::Not(HasSubstr("FOO")));
   EXPECT_THAT(text, HasSubstr("method=\"other\""));
   // The same series: only the counts differ.
-  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), std::count(before.begin(), before.end(), '\n')) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'),
+            std::count(before.begin(), before.end(), '\n'))
+      << text;
 }
 
 TEST_F(ApiTest, MetricsLabelRoutesByTemplateNotPath) {
@@ -148,8 +153,8 @@ TEST_F(ApiTest, MetricsLabelRoutesByTemplateNotPath) {
 }
 
 TEST_F(ApiTest, MissingTokenIs401) {
-  for (const char* t : {"/api/v1/state", "/api/v1/orders", "/api/v1/cycles", "/api/v1/help", "/api/v1/task", "/api/v1/world",
-                        "/api/v1/domain"}) {
+  for (const char* t : {"/api/v1/state", "/api/v1/orders", "/api/v1/cycles", "/api/v1/help",
+                        "/api/v1/task", "/api/v1/world", "/api/v1/domain"}) {
     const auto r = call("GET", t);
     EXPECT_EQ(r.status, 401) << t;
     expect_error_shape(r);
@@ -169,17 +174,20 @@ TEST_F(ApiTest, WrongTokenIs401) {
 }
 
 TEST_F(ApiTest, MalformedAuthorizationIs401) {
-  const auto r = call("GET", "/api/v1/state", nullptr, "", {{"Authorization", std::string("Basic ") + kOperator}});
+  const auto r = call("GET", "/api/v1/state", nullptr, "",
+                      {{"Authorization", std::string("Basic ") + kOperator}});
   EXPECT_EQ(r.status, 401);
   EXPECT_THAT(body(r)["error"]["message"].get<std::string>(), HasSubstr("Bearer"));
 }
 
 TEST_F(ApiTest, KioskMayNotUseOperatorEndpoints) {
   const std::vector<std::pair<std::string, std::string>> routes = {
-      {"GET", "/api/v1/state"},          {"GET", "/api/v1/task"},     {"GET", "/api/v1/world"},
-      {"POST", "/api/v1/reports"},       {"GET", "/api/v1/cycles"},   {"GET", "/api/v1/cycles/3"},
-      {"GET", "/api/v1/help"},           {"POST", "/api/v1/help/1/answer"},
-      {"POST", "/api/v1/reset"},         {"POST", "/api/v1/emergency-stop"}, {"POST", "/api/v1/cycles/cancel"}};
+      {"GET", "/api/v1/state"},         {"GET", "/api/v1/task"},
+      {"GET", "/api/v1/world"},         {"POST", "/api/v1/reports"},
+      {"GET", "/api/v1/cycles"},        {"GET", "/api/v1/cycles/3"},
+      {"GET", "/api/v1/help"},          {"POST", "/api/v1/help/1/answer"},
+      {"POST", "/api/v1/reset"},        {"POST", "/api/v1/emergency-stop"},
+      {"POST", "/api/v1/cycles/cancel"}};
   for (const auto& [m, t] : routes) {
     const auto r = call(m, t, kKiosk, "{}");
     EXPECT_EQ(r.status, 403) << m << " " << t;
@@ -193,7 +201,8 @@ TEST_F(ApiTest, OperatorReadsState) {
   const auto r = call("GET", "/api/v1/state", kOperator);
   ASSERT_EQ(r.status, 200);
   const json j = body(r);
-  for (const char* k : {"robot", "beliefs", "observations", "situation", "emotion"}) EXPECT_TRUE(j.contains(k)) << k;
+  for (const char* k : {"robot", "beliefs", "observations", "situation", "emotion"})
+    EXPECT_TRUE(j.contains(k)) << k;
 }
 
 TEST_F(ApiTest, OperatorReadsTaskAndWorld) {
@@ -212,7 +221,8 @@ TEST_F(ApiTest, KioskAndOperatorReadTheDomain) {
     EXPECT_EQ(j["catalogue"][0]["label"], "Tomato soup");
   }
   EXPECT_EQ(call("GET", "/api/v1/domain", "not-a-token").status, 401);
-  const auto foreign = call("GET", "/api/v1/domain", kKiosk, "", {{"Origin", "http://evil.example"}});
+  const auto foreign =
+      call("GET", "/api/v1/domain", kKiosk, "", {{"Origin", "http://evil.example"}});
   EXPECT_EQ(foreign.status, 403);
   EXPECT_EQ(code(foreign), "forbidden_origin");
   const auto post = call("POST", "/api/v1/domain", kOperator, "{}");
@@ -242,14 +252,15 @@ TEST_F(ApiTest, OrderBodiesAreChecked) {
   struct Case {
     std::string body, code, pointer;
   };
-  for (const auto& c : std::vector<Case>{{"", "bad_request", ""},
-                                         {"{", "invalid_json", ""},
-                                         {"[1,2]", "bad_request", ""},
-                                         {R"({"item":3})", "bad_request", "/item"},
-                                         {R"({})", "bad_request", ""},  // the object lacks 'item'; the message names it
-                                         {R"({"item":"soda","qty":2})", "bad_request", "/qty"},
-                                         {R"({"item":"Soda Pop"})", "bad_request", "/item"},
-                                         {R"({"item":"caviar"})", "unknown_item", "/item"}}) {
+  for (const auto& c : std::vector<Case>{
+           {"", "bad_request", ""},
+           {"{", "invalid_json", ""},
+           {"[1,2]", "bad_request", ""},
+           {R"({"item":3})", "bad_request", "/item"},
+           {R"({})", "bad_request", ""},  // the object lacks 'item'; the message names it
+           {R"({"item":"soda","qty":2})", "bad_request", "/qty"},
+           {R"({"item":"Soda Pop"})", "bad_request", "/item"},
+           {R"({"item":"caviar"})", "unknown_item", "/item"}}) {
     const auto r = call("POST", "/api/v1/orders", kKiosk, c.body);
     EXPECT_EQ(r.status, 400) << c.body;
     expect_error_shape(r);
@@ -278,7 +289,8 @@ TEST_F(ApiTest, AKeyGivenTwiceIsRefused) {
 }
 
 TEST_F(ApiTest, OversizedBodyIs413) {
-  const auto r = call("POST", "/api/v1/orders", kKiosk, R"({"item":")" + std::string(2000, 'a') + "\"}");
+  const auto r =
+      call("POST", "/api/v1/orders", kKiosk, R"({"item":")" + std::string(2000, 'a') + "\"}");
   EXPECT_EQ(r.status, 413);
   expect_error_shape(r);
   EXPECT_EQ(code(r), "payload_too_large");
@@ -302,7 +314,8 @@ TEST_F(ApiTest, AKioskReadsItsOwnOrdersOnly) {
 
 TEST_F(ApiTest, OrderIdsAreChecked) {
   EXPECT_EQ(call("GET", "/api/v1/orders/99", kOperator).status, 404);
-  for (const char* t : {"/api/v1/orders/abc", "/api/v1/orders/0", "/api/v1/orders/-1", "/api/v1/orders/1x"}) {
+  for (const char* t :
+       {"/api/v1/orders/abc", "/api/v1/orders/0", "/api/v1/orders/-1", "/api/v1/orders/1x"}) {
     const auto r = call("GET", t, kOperator);
     EXPECT_EQ(r.status, 404) << t;
     expect_error_shape(r);
@@ -317,16 +330,22 @@ TEST_F(ApiTest, OrderListQueryIsChecked) {
 }
 
 TEST_F(ApiTest, Reports) {
-  EXPECT_EQ(call("POST", "/api/v1/reports", kOperator, R"({"item":"soda","location":"shelf1"})").status, 202);
-  EXPECT_EQ(call("POST", "/api/v1/reports", kOperator,
-                 R"({"placed":[{"item":"soda","location":"shelf1"},{"item":"soup","location":"shelf2"}]})")
-                .status,
-            202);
+  EXPECT_EQ(
+      call("POST", "/api/v1/reports", kOperator, R"({"item":"soda","location":"shelf1"})").status,
+      202);
+  EXPECT_EQ(
+      call(
+          "POST", "/api/v1/reports", kOperator,
+          R"({"placed":[{"item":"soda","location":"shelf1"},{"item":"soup","location":"shelf2"}]})")
+          .status,
+      202);
   EXPECT_THAT(app_.calls, ElementsAre("report soda@shelf1", "report soda@shelf1 soup@shelf2"));
-  const auto r = call("POST", "/api/v1/reports", kOperator, R"({"placed":[{"item":"soda","location":"shelf1"},{"item":"soup"}]})");
+  const auto r = call("POST", "/api/v1/reports", kOperator,
+                      R"({"placed":[{"item":"soda","location":"shelf1"},{"item":"soup"}]})");
   EXPECT_EQ(r.status, 400);
   EXPECT_EQ(body(r)["error"]["pointer"], "/placed/1");
-  EXPECT_THAT(body(r)["error"]["message"].get<std::string>(), HasSubstr("missing required property 'location'"));
+  EXPECT_THAT(body(r)["error"]["message"].get<std::string>(),
+              HasSubstr("missing required property 'location'"));
   EXPECT_EQ(call("POST", "/api/v1/reports", kOperator, R"({"placed":[]})").status, 400);
   EXPECT_EQ(call("POST", "/api/v1/reports", kOperator, R"({"item":"soda"})").status, 400);
 }
@@ -343,28 +362,36 @@ TEST_F(ApiTest, Cycles) {
 TEST_F(ApiTest, Help) {
   EXPECT_EQ(call("GET", "/api/v1/help?status=pending", kOperator).status, 200);
   EXPECT_EQ(call("GET", "/api/v1/help?status=bogus", kOperator).status, 400);
-  EXPECT_EQ(call("POST", "/api/v1/help/4/answer", kOperator, R"j({"answer":"at(soda,shelf3)"})j").status, 200);
-  EXPECT_EQ(call("POST", "/api/v1/help/4/answer", kOperator, R"({"answer":"give_up"})").status, 200);
-  EXPECT_THAT(app_.calls, ElementsAre("help pending", "answer 4 at(soda,shelf3)", "answer 4 give_up"));
-  for (const char* b : {R"j({"answer":"at(soda,"})j", R"j({"answer":"at(X,shelf3)"})j", R"({"answer":7})"}) {
+  EXPECT_EQ(
+      call("POST", "/api/v1/help/4/answer", kOperator, R"j({"answer":"at(soda,shelf3)"})j").status,
+      200);
+  EXPECT_EQ(call("POST", "/api/v1/help/4/answer", kOperator, R"({"answer":"give_up"})").status,
+            200);
+  EXPECT_THAT(app_.calls,
+              ElementsAre("help pending", "answer 4 at(soda,shelf3)", "answer 4 give_up"));
+  for (const char* b :
+       {R"j({"answer":"at(soda,"})j", R"j({"answer":"at(X,shelf3)"})j", R"({"answer":7})"}) {
     const auto r = call("POST", "/api/v1/help/4/answer", kOperator, b);
     EXPECT_EQ(r.status, 400) << b;
     EXPECT_EQ(body(r)["error"]["pointer"], "/answer") << b;
   }
   const auto none = call("POST", "/api/v1/help/4/answer", kOperator, R"({})");
   EXPECT_EQ(none.status, 400);
-  EXPECT_THAT(body(none)["error"]["message"].get<std::string>(), HasSubstr("missing required property 'answer'"));
+  EXPECT_THAT(body(none)["error"]["message"].get<std::string>(),
+              HasSubstr("missing required property 'answer'"));
 }
 
 TEST_F(ApiTest, ResetAndEmergencyStop) {
   EXPECT_EQ(call("POST", "/api/v1/reset", kOperator, R"({"world":"paper"})").status, 202);
   EXPECT_EQ(call("POST", "/api/v1/reset", kOperator).status, 202);  // the default world
   EXPECT_EQ(call("POST", "/api/v1/reset", kOperator, R"({"world":"atlantis"})").status, 404);
-  EXPECT_EQ(call("POST", "/api/v1/reset", kOperator, R"({"world":"../../etc/passwd"})").status, 400);
+  EXPECT_EQ(call("POST", "/api/v1/reset", kOperator, R"({"world":"../../etc/passwd"})").status,
+            400);
   EXPECT_EQ(call("POST", "/api/v1/emergency-stop", kOperator).status, 200);
   EXPECT_EQ(call("POST", "/api/v1/emergency-stop", kOperator, R"({"engaged":false})").status, 200);
   EXPECT_EQ(call("POST", "/api/v1/emergency-stop", kOperator, R"({"engaged":"yes"})").status, 400);
-  EXPECT_THAT(app_.calls, ElementsAre("reset paper", "reset paper", "reset atlantis", "estop on", "estop off"));
+  EXPECT_THAT(app_.calls,
+              ElementsAre("reset paper", "reset paper", "reset atlantis", "estop on", "estop off"));
 }
 
 TEST_F(ApiTest, UnknownRoutesAre404) {
@@ -379,8 +406,8 @@ TEST_F(ApiTest, UnknownRoutesAre404) {
 
 TEST_F(ApiTest, WrongMethodsAre405WithAllow) {
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"DELETE", "/api/v1/orders"}, {"POST", "/api/v1/state"},   {"PUT", "/api/v1/orders/1"},
-      {"GET", "/api/v1/reports"},   {"POST", "/api/v1/health"},  {"GET", "/api/v1/help/1/answer"},
+      {"DELETE", "/api/v1/orders"}, {"POST", "/api/v1/state"},  {"PUT", "/api/v1/orders/1"},
+      {"GET", "/api/v1/reports"},   {"POST", "/api/v1/health"}, {"GET", "/api/v1/help/1/answer"},
       {"POST", "/metrics"},         {"GET", "/api/v1/reset"}};
   for (const auto& [m, t] : cases) {
     const auto r = call(m, t, kOperator);
@@ -396,8 +423,12 @@ TEST_F(ApiTest, ForeignOriginsAreRefused) {
   const auto bad = call("GET", "/api/v1/state", kOperator, "", {{"Origin", "http://evil.example"}});
   EXPECT_EQ(bad.status, 403);
   EXPECT_EQ(code(bad), "forbidden_origin");
-  EXPECT_EQ(call("GET", "/api/v1/state", kOperator, "", {{"Origin", "http://127.0.0.1:8080"}}).status, 200);  // same origin
-  EXPECT_EQ(call("GET", "/api/v1/state", kOperator, "", {{"Origin", "http://dashboard.example"}}).status, 200);
+  EXPECT_EQ(
+      call("GET", "/api/v1/state", kOperator, "", {{"Origin", "http://127.0.0.1:8080"}}).status,
+      200);  // same origin
+  EXPECT_EQ(
+      call("GET", "/api/v1/state", kOperator, "", {{"Origin", "http://dashboard.example"}}).status,
+      200);
 }
 
 // DNS rebinding: a page whose name was made to resolve to the robot sends its own name in
@@ -414,11 +445,12 @@ TEST_F(ApiTest, ForeignHostsAreRefused) {
   const auto rebound = with_host("evil.example:8080", "http://evil.example:8080");
   EXPECT_EQ(rebound.status, 403);
   EXPECT_EQ(code(rebound), "forbidden_host");
-  EXPECT_NE(body(rebound)["error"]["message"].get<std::string>().find("allowed_hosts"), std::string::npos);
-  EXPECT_EQ(with_host("evil.example").status, 403);        // without an Origin too (a script's fetch)
+  EXPECT_NE(body(rebound)["error"]["message"].get<std::string>().find("allowed_hosts"),
+            std::string::npos);
+  EXPECT_EQ(with_host("evil.example").status, 403);  // without an Origin too (a script's fetch)
   EXPECT_EQ(with_host("127.0.0.1:8080").status, 200);
   EXPECT_EQ(with_host("[::1]:8080").status, 200);
-  EXPECT_EQ(with_host("192.168.1.20").status, 200);        // an address cannot be rebound
+  EXPECT_EQ(with_host("192.168.1.20").status, 200);  // an address cannot be rebound
   EXPECT_EQ(with_host("LOCALHOST:8080").status, 200);
   EXPECT_EQ(with_host("dashboard.localhost").status, 200);
   EXPECT_EQ(with_host("[::1]:8080", "http://[::1]:8080").status, 200);  // same origin, by address
@@ -489,7 +521,8 @@ TEST_F(ApiTest, ErrorsFromTheFacadeKeepTheirStatus) {
 }
 
 TEST_F(ApiTest, SpeechIsForKiosksAndOperators) {
-  EXPECT_EQ(call("POST", "/api/v1/speech", kKiosk, R"({"text":"bring me a soda please"})").status, 202);
+  EXPECT_EQ(call("POST", "/api/v1/speech", kKiosk, R"({"text":"bring me a soda please"})").status,
+            202);
   EXPECT_THAT(app_.calls, ElementsAre("speech bring me a soda please kiosk kiosk"));
   EXPECT_EQ(call("POST", "/api/v1/speech", nullptr, R"({"text":"soda"})").status, 401);
   const auto bad = call("POST", "/api/v1/speech", kKiosk, R"({"words":"soda"})");
@@ -542,7 +575,8 @@ TEST_F(ApiTest, RepeatedBadTokensFromOneAddressAre429) {
   expect_error_shape(r);
   EXPECT_EQ(code(r), "too_many_requests");
   bool retry_after = false;
-  for (const auto& [k, v] : r.headers) retry_after = retry_after || (k == "Retry-After" && std::stoi(v) > 0);
+  for (const auto& [k, v] : r.headers)
+    retry_after = retry_after || (k == "Retry-After" && std::stoi(v) > 0);
   EXPECT_TRUE(retry_after);
   EXPECT_EQ(from("192.0.2.7", kOperator).status, 429) << "while slowed down, no token is looked at";
   EXPECT_EQ(from("192.0.2.8", kOperator).status, 200) << "other addresses are served";

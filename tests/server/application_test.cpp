@@ -59,7 +59,8 @@ class ApplicationTest : public ::testing::Test {
     a.world_path = situate::testing::source_path("robot/sim/worlds/paper.json");
     // The shipped worlds and one without soda anywhere (the robot runs out of hypotheses).
     std::filesystem::create_directories(dir_ / "worlds");
-    std::filesystem::copy_file(situate::testing::source_path("robot/sim/worlds/paper.json"), dir_ / "worlds/paper.json");
+    std::filesystem::copy_file(situate::testing::source_path("robot/sim/worlds/paper.json"),
+                               dir_ / "worlds/paper.json");
     std::ofstream(dir_ / "worlds/nosoda.json") << R"({"robot": {"at": "customer"},
       "contents": {"shelf1": ["beer"], "shelf2": ["soup"], "shelf3": ["biscuits"], "warehouse": []},
       "report": [{"item": "soda", "at": "shelf1"}, {"item": "beer", "at": "shelf1"},
@@ -118,7 +119,8 @@ class ApplicationTest : public ::testing::Test {
   }
 
   void paper_report() {
-    const auto r = app_->report({{"soda", "shelf1"}, {"beer", "shelf1"}, {"soup", "shelf2"}, {"biscuits", "shelf3"}});
+    const auto r = app_->report(
+        {{"soda", "shelf1"}, {"beer", "shelf1"}, {"soup", "shelf2"}, {"biscuits", "shelf3"}});
     ASSERT_FALSE(r.failure);
     EXPECT_EQ(r.status, 202);
   }
@@ -170,11 +172,13 @@ TEST_F(ApplicationTest, ThePaperRunThroughTheFacade) {
   EXPECT_EQ(state["situation"]["situation"], "wait");
   EXPECT_EQ(state["robot"]["at"], "customer");
   const json world = app_->world();
-  EXPECT_EQ(world["true"]["customer"], json::array()) << "the customer took the soda: it left the store";
+  EXPECT_EQ(world["true"]["customer"], json::array())
+      << "the customer took the soda: it left the store";
   EXPECT_EQ(world["handed_over"], json({{"soda", 1}}));
 
   const auto types = sub_->types();
-  for (const char* t : {"order", "situation", "cycle", "emotion", "robot"}) EXPECT_THAT(types, Contains(t)) << t;
+  for (const char* t : {"order", "situation", "cycle", "emotion", "robot"})
+    EXPECT_THAT(types, Contains(t)) << t;
   EXPECT_THAT(metrics_.text(), HasSubstr("situate_cycles_total{outcome=\"ok\"} 2"));
 }
 
@@ -266,7 +270,8 @@ TEST_F(ApplicationCounterTest, HowManyIsHowManyOrders) {
   const Outcome asked = app_->speech("could I get two sodas and a beer?", "kiosk", "kiosk-1");
   ASSERT_FALSE(asked.failure) << asked.failure->message;
   EXPECT_EQ(asked.status, 202);
-  EXPECT_EQ(asked.value["meaning"], json::array({"request(soda)", "request(soda)", "request(beer)"}));
+  EXPECT_EQ(asked.value["meaning"],
+            json::array({"request(soda)", "request(soda)", "request(beer)"}));
   ASSERT_EQ(asked.value["orders"].size(), 3u);
   std::vector<std::string> items;
   for (const auto& o : asked.value["orders"]) items.push_back(o["item"]);
@@ -370,7 +375,8 @@ TEST_F(ApplicationHelpTimeoutTest, HelpThatNobodyAnswersExpires) {
   EXPECT_EQ(help["timeout_s"], 1);
   EXPECT_EQ(wait_for_order(order, 10s), "failed");
   const auto o = app_->get_order(order);
-  EXPECT_THAT(o.value["reason"].get<std::string>(), HasSubstr("was not answered within 1 s")) << o.value.dump();
+  EXPECT_THAT(o.value["reason"].get<std::string>(), HasSubstr("was not answered within 1 s"))
+      << o.value.dump();
   const Outcome list = app_->list_help("expired");
   ASSERT_EQ(list.value["help"].size(), 1u) << list.value.dump();
   EXPECT_GE(list.value["help"][0]["waited_s"].get<double>(), 1.0);
@@ -391,7 +397,8 @@ TEST_F(ApplicationTest, AnItemFoundNowhereEndsItsOrderAndTheNextIsServed) {
   const Outcome beer = app_->place_order("beer", "kiosk", "kiosk-2");
   ASSERT_FALSE(beer.failure);
   EXPECT_EQ(wait_for_order(soda.value["id"]), "failed");
-  EXPECT_THAT(app_->get_order(soda.value["id"]).value["reason"].get<std::string>(), HasSubstr("nowhere"));
+  EXPECT_THAT(app_->get_order(soda.value["id"]).value["reason"].get<std::string>(),
+              HasSubstr("nowhere"));
   EXPECT_EQ(wait_for_order(beer.value["id"]), "delivered");
   EXPECT_EQ(app_->list_help("").value["help"].size(), 0u);
   // The robot now believes the soda is nowhere: a new order for it is refused at once.
@@ -417,9 +424,11 @@ TEST_F(ApplicationTest, TheOnlySodaIsPromisedThenGone) {
   ASSERT_TRUE(third.failure);
   EXPECT_THAT(third.failure->message, HasSubstr("none is left"));
   const json world = app_->world();
-  for (const auto& [place, items] : world["true"].items()) EXPECT_THAT(items, ::testing::Not(Contains("soda"))) << place;
+  for (const auto& [place, items] : world["true"].items())
+    EXPECT_THAT(items, ::testing::Not(Contains("soda"))) << place;
   EXPECT_EQ(world["handed_over"]["soda"], 1);
-  EXPECT_EQ(app_->list_orders("", 100).value["orders"].size(), 1u) << "refused orders are not recorded";
+  EXPECT_EQ(app_->list_orders("", 100).value["orders"].size(), 1u)
+      << "refused orders are not recorded";
 }
 
 // Orders are served in the order they came; each shows its place in the queue and a wait
@@ -439,7 +448,8 @@ TEST_F(ApplicationTest, TheQueueIsVisibleAndAnOperatorCancels) {
   const json q3 = app_->get_order(ids[2]).value["queue"];
   EXPECT_EQ(q1["ahead"], 0);
   EXPECT_EQ(q3["ahead"], 2);
-  // beer from shelf1 and back: 1 + 1 (search) + 5 (grasp) + 1 + 1 (release), as the domain times them.
+  // beer from shelf1 and back: 1 + 1 (search) + 5 (grasp) + 1 + 1 (release), as the domain times
+  // them.
   EXPECT_DOUBLE_EQ(q2["estimated_wait_s"].get<double>(), 9.0) << q2.dump();
   EXPECT_GT(q3["estimated_wait_s"].get<double>(), q2["estimated_wait_s"].get<double>());
 
@@ -455,8 +465,10 @@ TEST_F(ApplicationTest, TheQueueIsVisibleAndAnOperatorCancels) {
   EXPECT_EQ(wait_for_order(ids[0]), "delivered");
   EXPECT_EQ(wait_for_order(ids[2]), "delivered");
   EXPECT_EQ(app_->get_order(ids[1]).value["status"], "failed");
-  EXPECT_FALSE(app_->world()["handed_over"].contains("soup")) << "a cancelled order is never served";
-  EXPECT_FALSE(app_->get_order(ids[2]).value.contains("queue")) << "an order that ended has left the queue";
+  EXPECT_FALSE(app_->world()["handed_over"].contains("soup"))
+      << "a cancelled order is never served";
+  EXPECT_FALSE(app_->get_order(ids[2]).value.contains("queue"))
+      << "an order that ended has left the queue";
 }
 
 }  // namespace

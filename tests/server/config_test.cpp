@@ -1,4 +1,6 @@
 // The configuration, the token checks, the HTTP helpers and the stream hub.
+#include "server/config.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -7,14 +9,13 @@
 #include <set>
 #include <thread>
 
-#include "server/auth.hpp"
-#include "server/config.hpp"
-#include "server/http_message.hpp"
-#include "schemas/paths.hpp"
-#include "server/stream_hub.hpp"
 #include "schemas/json_io.hpp"
 #include "schemas/json_schema.hpp"
 #include "schemas/limits.hpp"
+#include "schemas/paths.hpp"
+#include "server/auth.hpp"
+#include "server/http_message.hpp"
+#include "server/stream_hub.hpp"
 #include "tests/support/paths.hpp"
 
 namespace situate::server {
@@ -38,25 +39,33 @@ TEST(Config, FaultsNameTheirPointer) {
     auto c = parse_config(j, "test.json");
     return c ? std::string("ok") : c.error().pointer + " " + c.error().message;
   };
-  EXPECT_THAT(fault({{"tokens", {{{"token", "abcdefgh"}, {"role", "admin"}}}}}), HasSubstr("/tokens/0/role"));
-  EXPECT_THAT(fault({{"tokens", {{{"token", "short"}, {"role", "kiosk"}}}}}), HasSubstr("/tokens/0/token"));
+  EXPECT_THAT(fault({{"tokens", {{{"token", "abcdefgh"}, {"role", "admin"}}}}}),
+              HasSubstr("/tokens/0/role"));
+  EXPECT_THAT(fault({{"tokens", {{{"token", "short"}, {"role", "kiosk"}}}}}),
+              HasSubstr("/tokens/0/token"));
   EXPECT_THAT(fault({{"listen", {{"port", 70000}}}}), HasSubstr("/listen/port"));
   EXPECT_THAT(fault({{"limits", {{"body_bytes", "big"}}}}), HasSubstr("/limits/body_bytes"));
   EXPECT_THAT(fault({{"robto", "sim"}}), HasSubstr("/robto unknown property 'robto'"));
   EXPECT_THAT(fault({{"robot", "ros"}}), HasSubstr("/robot"));
-  EXPECT_THAT(fault({{"allowed_hosts", "golem.local"}}), HasSubstr("/allowed_hosts expected an array, found a string"));
-  EXPECT_THAT(fault({{"allowed_hosts", {"golem.local", 7}}}), HasSubstr("/allowed_hosts/1 expected a string, found 7"));
+  EXPECT_THAT(fault({{"allowed_hosts", "golem.local"}}),
+              HasSubstr("/allowed_hosts expected an array, found a string"));
+  EXPECT_THAT(fault({{"allowed_hosts", {"golem.local", 7}}}),
+              HasSubstr("/allowed_hosts/1 expected a string, found 7"));
   EXPECT_THAT(fault({{"allowed_origins", {1}}}), HasSubstr("/allowed_origins/0"));
-  EXPECT_THAT(fault({{"limits", {{"connections", 0}}}}), HasSubstr("/limits/connections must be at least 1, found 0"));
+  EXPECT_THAT(fault({{"limits", {{"connections", 0}}}}),
+              HasSubstr("/limits/connections must be at least 1, found 0"));
   EXPECT_EQ(fault(json::object()), "ok");
 }
 
 // Every shipped configuration conforms to schemas/config.schema.json and loads.
 TEST(ConfigSchema, EveryShippedExampleValidates) {
   int seen = 0;
-  for (const auto& e : std::filesystem::directory_iterator(situate::testing::source_path("deploy"))) {
+  for (const auto& e :
+       std::filesystem::directory_iterator(situate::testing::source_path("deploy"))) {
     const std::string name = e.path().filename().string();
-    if (name.rfind("situate", 0) != 0 || name.size() < 13 || name.substr(name.size() - 13) != ".example.json") continue;
+    if (name.rfind("situate", 0) != 0 || name.size() < 13 ||
+        name.substr(name.size() - 13) != ".example.json")
+      continue;
     ++seen;
     auto j = read_json_file(e.path().string());
     ASSERT_TRUE(j) << j.error().str();
@@ -72,8 +81,8 @@ TEST(ConfigSchema, EveryShippedExampleValidates) {
 TEST(ConfigSchema, FaultsInTheExampleAreRefusedWithTheirPointer) {
   auto base = read_json_file(situate::testing::source_path("deploy/situate.example.json"));
   ASSERT_TRUE(base) << base.error().str();
-  const auto expect_fault = [&](const std::string& at, const json& value, const std::string& pointer,
-                                const std::string& message) {
+  const auto expect_fault = [&](const std::string& at, const json& value,
+                                const std::string& pointer, const std::string& message) {
     json j = *base;
     j[json::json_pointer(at)] = value;
     auto c = parse_config(j, "situate.json");
@@ -85,17 +94,22 @@ TEST(ConfigSchema, FaultsInTheExampleAreRefusedWithTheirPointer) {
   expect_fault("/io_threads", "2", "/io_threads", "expected an integer, found a string");
   expect_fault("/listen/port", 1.5, "/listen/port", "expected an integer, found 1.5");
   expect_fault("/listen/port", 65536, "/listen/port", "must be at most 65535, found 65536");
-  expect_fault("/limits/header_bytes", 255, "/limits/header_bytes", "must be at least 256, found 255");
+  expect_fault("/limits/header_bytes", 255, "/limits/header_bytes",
+               "must be at least 256, found 255");
   expect_fault("/retention/max_runs", 1099511627777LL, "/retention/max_runs",
                "must be at most 1099511627776, found 1099511627777");
   expect_fault("/help_timeout_s", -1, "/help_timeout_s", "must be at least 0, found -1");
   expect_fault("/robot", "ros", "/robot", R"(must be "sim" or "dds", found "ros")");
-  expect_fault("/tokens/0/role", "admin", "/tokens/0/role", R"(must be "kiosk" or "operator", found "admin")");
-  expect_fault("/tokens/0/secret", "x", "/tokens/0/secret", "unknown property 'secret' (allowed: name, role, token)");
+  expect_fault("/tokens/0/role", "admin", "/tokens/0/role",
+               R"(must be "kiosk" or "operator", found "admin")");
+  expect_fault("/tokens/0/secret", "x", "/tokens/0/secret",
+               "unknown property 'secret' (allowed: name, role, token)");
   expect_fault("/limits/body_byte", 1, "/limits/body_byte",
-               "unknown property 'body_byte' (allowed: bad_tokens_per_minute, body_bytes, connections, header_bytes, "
+               "unknown property 'body_byte' (allowed: bad_tokens_per_minute, body_bytes, "
+               "connections, header_bytes, "
                "request_timeout_ms, ws_queue, ws_send_buffer_bytes)");
-  expect_fault("/listen/host", "0.0.0.0", "/listen/host", "unknown property 'host' (allowed: address, port)");
+  expect_fault("/listen/host", "0.0.0.0", "/listen/host",
+               "unknown property 'host' (allowed: address, port)");
   expect_fault("/world", json::array(), "/world", "expected a string, found an array");
   json j = *base;
   j["tokens"][1].erase("role");
@@ -169,7 +183,8 @@ TEST(ConfigSchema, KeysAreExactlyTheKeysTheReaderAccepts) {
       if (name == "$comment") continue;
       json j = json::object();
       const std::string at = object == "/tokens/-" ? "/tokens/0/" + name : object + "/" + name;
-      if (object == "/tokens/-") j["tokens"] = json::array({{{"token", "abcdefgh"}, {"role", "kiosk"}}});
+      if (object == "/tokens/-")
+        j["tokens"] = json::array({{{"token", "abcdefgh"}, {"role", "kiosk"}}});
       j[json::json_pointer(at)] = true;  // no key of the file is a boolean
       auto c = parse_config(j, "t.json");
       ASSERT_FALSE(c) << at;
@@ -182,7 +197,8 @@ TEST(ConfigSchema, KeysAreExactlyTheKeysTheReaderAccepts) {
 }
 
 TEST(Config, HostsAndConnectionLimit) {
-  auto c = parse_config({{"allowed_hosts", {"golem.local", "*"}}, {"limits", {{"connections", 64}}}}, "test.json");
+  auto c = parse_config(
+      {{"allowed_hosts", {"golem.local", "*"}}, {"limits", {{"connections", 64}}}}, "test.json");
   ASSERT_TRUE(c) << c.error().str();
   EXPECT_EQ(c->allowed_hosts, (std::vector<std::string>{"golem.local", "*"}));
   EXPECT_EQ(c->limits.connections, 64U);
@@ -198,7 +214,8 @@ const char* fake_env(const char* name) {
 
 TEST(Config, EnvironmentTokensReplaceTheirRole) {
   ServerConfig c;
-  c.tokens = {{"file-operator-1", Role::kOperator, "a"}, {"file-operator-2", Role::kOperator, "b"},
+  c.tokens = {{"file-operator-1", Role::kOperator, "a"},
+              {"file-operator-2", Role::kOperator, "b"},
               {"file-kiosk-1234", Role::kKiosk, "k"}};
   apply_env_tokens(c, fake_env);
   Authenticator auth(c.tokens);

@@ -18,24 +18,41 @@ class FakeFacade : public AppFacade {
 
   nlohmann::json health() const override { return {{"status", "ok"}}; }
   std::shared_ptr<const std::string> state_json() const override {
-    return std::make_shared<const std::string>(R"({"robot":{"at":"customer"},"beliefs":[],"observations":[],)"
-                                               R"("situation":{"situation":"wait"},"emotion":{"emotion":"neutral","intensity":0}})");
+    return std::make_shared<const std::string>(
+        R"({"robot":{"at":"customer"},"beliefs":[],"observations":[],)"
+        R"("situation":{"situation":"wait"},"emotion":{"emotion":"neutral","intensity":0}})");
   }
-  nlohmann::json task_structure() const override { return {{"task", {{"main", "serve"}}}, {"current", {{"situation", "wait"}}}}; }
-  nlohmann::json world() const override { return {{"believed", nlohmann::json::array()}, {"observed", nlohmann::json::array()}}; }
+  nlohmann::json task_structure() const override {
+    return {{"task", {{"main", "serve"}}}, {"current", {{"situation", "wait"}}}};
+  }
+  nlohmann::json world() const override {
+    return {{"believed", nlohmann::json::array()}, {"observed", nlohmann::json::array()}};
+  }
   nlohmann::json domain() const override {
-    return {{"name", "corner-shop"}, {"home", "till"}, {"catalogue", {{{"id", "tomato_soup"}, {"category", "tins"}, {"label", "Tomato soup"}}}}};
+    return {
+        {"name", "corner-shop"},
+        {"home", "till"},
+        {"catalogue", {{{"id", "tomato_soup"}, {"category", "tins"}, {"label", "Tomato soup"}}}}};
   }
-  Outcome place_order(const std::string& item, const std::string& role, const std::string& client) override {
+  Outcome place_order(const std::string& item, const std::string& role,
+                      const std::string& client) override {
     calls.push_back("order " + item + " " + role + " " + client);
     if (item == "caviar") return Outcome::fail(400, "unknown_item", "no caviar", "/item");
-    return Outcome::ok({{"id", 7}, {"item", item}, {"status", "accepted"}, {"client_role", role}, {"client", client}}, 202);
+    return Outcome::ok({{"id", 7},
+                        {"item", item},
+                        {"status", "accepted"},
+                        {"client_role", role},
+                        {"client", client}},
+                       202);
   }
   Outcome get_order(std::int64_t id) override {
     calls.push_back("get_order " + std::to_string(id));
     const auto it = order_clients.find(id);
     if (it == order_clients.end()) return Outcome::fail(404, "not_found", "no order");
-    return Outcome::ok({{"id", id}, {"status", "accepted"}, {"client_role", it->second.first}, {"client", it->second.second}});
+    return Outcome::ok({{"id", id},
+                        {"status", "accepted"},
+                        {"client_role", it->second.first},
+                        {"client", it->second.second}});
   }
   Outcome cancel_order(std::int64_t id) override {
     calls.push_back("cancel_order " + std::to_string(id));
@@ -45,12 +62,16 @@ class FakeFacade : public AppFacade {
     calls.push_back("list_orders " + status + " " + std::to_string(limit));
     nlohmann::json list = nlohmann::json::array();
     for (auto it = order_clients.rbegin(); it != order_clients.rend(); ++it)
-      list.push_back({{"id", it->first}, {"client_role", it->second.first}, {"client", it->second.second}});
+      list.push_back(
+          {{"id", it->first}, {"client_role", it->second.first}, {"client", it->second.second}});
     return Outcome::ok({{"orders", list}});
   }
-  Outcome speech(const std::string& text, const std::string& role, const std::string& client) override {
+  Outcome speech(const std::string& text, const std::string& role,
+                 const std::string& client) override {
     calls.push_back("speech " + text + " " + role + " " + client);
-    return Outcome::ok({{"meaning", {"request(soda)"}}, {"orders", nlohmann::json::array()}, {"reported", 0}}, 202);
+    return Outcome::ok(
+        {{"meaning", {"request(soda)"}}, {"orders", nlohmann::json::array()}, {"reported", 0}},
+        202);
   }
   Outcome cancel_cycle() override {
     calls.push_back("cancel_cycle");
@@ -63,7 +84,8 @@ class FakeFacade : public AppFacade {
     return Outcome::ok({{"accepted", true}, {"count", placed.size()}}, 202);
   }
   Outcome list_cycles(const CycleListQuery& q) override {
-    calls.push_back("cycles " + std::to_string(q.limit) + " " + std::to_string(q.before_id) + " " + std::to_string(q.run_id));
+    calls.push_back("cycles " + std::to_string(q.limit) + " " + std::to_string(q.before_id) + " " +
+                    std::to_string(q.run_id));
     return Outcome::ok({{"cycles", nlohmann::json::array()}});
   }
   Outcome get_cycle(std::int64_t id) override {

@@ -32,7 +32,8 @@ std::string lower(std::string_view s) {
 // A path of the template: its {..} segment as the id 7.
 std::string with_id(std::string_view path) {
   std::string out(path);
-  if (const auto b = out.find('{'); b != std::string::npos) out.replace(b, out.find('}') - b + 1, "7");
+  if (const auto b = out.find('{'); b != std::string::npos)
+    out.replace(b, out.find('}') - b + 1, "7");
   return out;
 }
 
@@ -46,7 +47,8 @@ std::set<std::pair<std::string, std::string>> document_operations() {
 
 TEST(RouteTable, TheDocumentListsExactlyTheTablesOperations) {
   std::set<std::pair<std::string, std::string>> table;
-  for (const Route& r : api_routes()) EXPECT_TRUE(table.emplace(lower(r.method), std::string(r.path)).second) << r.path;
+  for (const Route& r : api_routes())
+    EXPECT_TRUE(table.emplace(lower(r.method), std::string(r.path)).second) << r.path;
   EXPECT_EQ(table, document_operations());
 }
 
@@ -58,14 +60,16 @@ TEST(RouteTable, TheDocumentGivesEachOperationTheTablesRoles) {
     for (const auto role : roles_of(r.access)) roles.push_back(role);
     EXPECT_EQ(op.value("x-roles", json()), roles) << r.method << " " << r.path;
     // A public operation says it needs no security; the others inherit the bearer token.
-    EXPECT_EQ(op.contains("security") && op["security"].empty(), r.access == Access::kPublic) << r.path;
+    EXPECT_EQ(op.contains("security") && op["security"].empty(), r.access == Access::kPublic)
+        << r.path;
   }
 }
 
 TEST(RouteTable, EveryRequestBodyOfTheDocumentCompilesAndBelongsToAPost) {
   int bodies = 0;
   for (const Route& r : api_routes()) {
-    const bool in_document = openapi_document()["paths"][std::string(r.path)][lower(r.method)].contains("requestBody");
+    const bool in_document =
+        openapi_document()["paths"][std::string(r.path)][lower(r.method)].contains("requestBody");
     EXPECT_EQ(request_body(r.method, r.path) != nullptr, in_document) << r.path;
     if (in_document) {
       ++bodies;
@@ -122,7 +126,8 @@ class RouteTableApi : public ::testing::Test {
     c.tokens = {{"op-token", Role::kOperator, "op"}};
     return c;
   }
-  HttpResponse call(const std::string& method, const std::string& target, const std::string& body = "") {
+  HttpResponse call(const std::string& method, const std::string& target,
+                    const std::string& body = "") {
     HttpRequest r;
     r.method = method;
     r.target = target;
@@ -166,9 +171,12 @@ TEST_F(RouteTableApi, BodiesAreCheckedAgainstTheDocumentsSchemas) {
            {"/api/v1/orders", R"({"item":")" + std::string(65, 'a') + R"("})", "/item", ""},
            {"/api/v1/orders", R"({"item":"soda","qty":2})", "/qty", "unknown property 'qty'"},
            {"/api/v1/speech", R"({"text":7})", "/text", "expected a string"},
-           {"/api/v1/reports", R"({"item":"soda","location":"shelf1","placed":[]})", "/placed", "allowed forms: either one placement"},
-           {"/api/v1/reports", R"({"placed":[{"item":"soda","location":"shelf1","count":2}]})", "/placed/0/count", "unknown property"},
-           {"/api/v1/help/3/answer", R"j({"answer":"at(soda,shelf3)","why":"x"})j", "/why", "unknown property"},
+           {"/api/v1/reports", R"({"item":"soda","location":"shelf1","placed":[]})", "/placed",
+            "allowed forms: either one placement"},
+           {"/api/v1/reports", R"({"placed":[{"item":"soda","location":"shelf1","count":2}]})",
+            "/placed/0/count", "unknown property"},
+           {"/api/v1/help/3/answer", R"j({"answer":"at(soda,shelf3)","why":"x"})j", "/why",
+            "unknown property"},
            {"/api/v1/reset", R"({"world":"../etc"})", "/world", "not allowed here"},
            {"/api/v1/emergency-stop", R"({"engaged":"yes"})", "/engaged", "expected true or false"},
        }) {

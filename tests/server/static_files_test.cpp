@@ -4,9 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <random>
-
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "server/api.hpp"
 #include "tests/server/fake_facade.hpp"
@@ -39,7 +38,8 @@ class StaticFilesTest : public ::testing::Test {
  protected:
   StaticFilesTest() {
     std::random_device rd;
-    tmp_ = fs::temp_directory_path() / ("situate-static-" + std::to_string(rd()) + std::to_string(rd()));
+    tmp_ = fs::temp_directory_path() /
+           ("situate-static-" + std::to_string(rd()) + std::to_string(rd()));
     root_ = tmp_ / "dist";
     write_file(root_ / "index.html", "<!doctype html><title>dashboard</title>");
     write_file(root_ / "kiosk.html", "<!doctype html><title>kiosk</title>");
@@ -142,7 +142,8 @@ TEST_F(StaticFilesTest, ContentTypesByExtension) {
     EXPECT_EQ(r.content_type, type) << target;
     EXPECT_EQ(header(r, "X-Content-Type-Options"), "nosniff") << target;
   }
-  EXPECT_EQ(get("/assets/inter-latin.woff2").body, std::string("wOF2\0\1", 6));  // bytes as they are
+  EXPECT_EQ(get("/assets/inter-latin.woff2").body,
+            std::string("wOF2\0\1", 6));  // bytes as they are
   const auto empty = get("/empty.txt");
   EXPECT_EQ(empty.status, 200);
   EXPECT_EQ(empty.body, "");
@@ -167,7 +168,7 @@ TEST_F(StaticFilesTest, AFolderMeansItsIndex) {
   const auto r = get("/docs/");
   ASSERT_EQ(r.status, 200);
   EXPECT_EQ(r.body, "<p>docs</p>");
-  expect_not_found("/docs");   // a folder is not a file
+  expect_not_found("/docs");  // a folder is not a file
   expect_not_found("/assets");
 }
 
@@ -178,11 +179,26 @@ TEST_F(StaticFilesTest, MissingFilesAreJson404) {
 }
 
 TEST_F(StaticFilesTest, NoWayOutOfTheRoot) {
-  for (const char* t : {"/../secret.txt", "/assets/../../secret.txt", "/%2e%2e/secret.txt", "/%2E%2E/secret.txt",
-                        "/assets/%2e%2e/%2e%2e/secret.txt", "/.%2e/secret.txt", "/%2e%2e%2fsecret.txt",
-                        "/..%5csecret.txt", "/..\\secret.txt", "/assets\\..\\..\\secret.txt", "/./index.html",
-                        "/index.html%00.png", "/%00", "/a%0ab", "/%zz", "/index.html%", "/index.html%2",
-                        "/.env", "/%2eenv", "/link.txt"}) {
+  for (const char* t : {"/../secret.txt",
+                        "/assets/../../secret.txt",
+                        "/%2e%2e/secret.txt",
+                        "/%2E%2E/secret.txt",
+                        "/assets/%2e%2e/%2e%2e/secret.txt",
+                        "/.%2e/secret.txt",
+                        "/%2e%2e%2fsecret.txt",
+                        "/..%5csecret.txt",
+                        "/..\\secret.txt",
+                        "/assets\\..\\..\\secret.txt",
+                        "/./index.html",
+                        "/index.html%00.png",
+                        "/%00",
+                        "/a%0ab",
+                        "/%zz",
+                        "/index.html%",
+                        "/index.html%2",
+                        "/.env",
+                        "/%2eenv",
+                        "/link.txt"}) {
     expect_not_found(t);
   }
   // An absolute path is taken inside the root, never as the file system's.

@@ -93,17 +93,20 @@ TEST(Durability, AcknowledgedOrdersAndFlushedCyclesSurviveKill9) {
     while (received.find("order ") == std::string::npos && now() < first_by) {
       if (read_some(std::chrono::milliseconds(100))) continue;
       int early = 0;
-      if (::waitpid(pid, &early, WNOHANG) == pid) FAIL() << "the child ended early, status " << early << ": " << received;
+      if (::waitpid(pid, &early, WNOHANG) == pid)
+        FAIL() << "the child ended early, status " << early << ": " << received;
     }
     const auto kill_at = now() + std::chrono::milliseconds(delay_ms(rng));
     for (auto left = kill_at - now(); left.count() > 0; left = kill_at - now())
-      read_some(std::chrono::duration_cast<std::chrono::milliseconds>(left) + std::chrono::milliseconds(1));
+      read_some(std::chrono::duration_cast<std::chrono::milliseconds>(left) +
+                std::chrono::milliseconds(1));
     ::kill(pid, SIGKILL);
     int status = 0;
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
         << "the child ended on its own (status " << status << "): " << received;
-    for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) received.append(buf, static_cast<std::size_t>(n));
+    for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;)
+      received.append(buf, static_cast<std::size_t>(n));
     ::close(fds[0]);
 
     std::set<std::int64_t> acked;
@@ -135,8 +138,9 @@ TEST(Durability, AcknowledgedOrdersAndFlushedCyclesSurviveKill9) {
     const auto failed = (*store)->fail_pending_orders("the server stopped before delivery");
     ASSERT_TRUE(failed.ok());
     EXPECT_EQ(failed->size(), pending->size());
-    RecordProperty("round_" + std::to_string(round),
-                   std::to_string(acked.size()) + " orders, " + std::to_string(flushed_cycles) + " cycles");
+    RecordProperty(
+        "round_" + std::to_string(round),
+        std::to_string(acked.size()) + " orders, " + std::to_string(flushed_cycles) + " cycles");
   }
   EXPECT_EQ(rounds_with_orders, 6) << "every round acknowledged an order before the kill";
 }

@@ -63,8 +63,14 @@ TEST(Schema, FreshDatabaseGetsTheLatestVersionInWalMode) {
   auto db = sqlite::Database::open(tmp.path(), 1000);
   EXPECT_EQ(db.query_text("PRAGMA journal_mode"), "wal");
   for (const char* table : {"runs", "cycles", "events", "orders", "help_requests"})
-    EXPECT_EQ(db.prepare(std::string("SELECT COUNT(*) FROM sqlite_master WHERE name = '") + table + "'").step(), true);
-  EXPECT_EQ(db.query_int("SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = 'help_requests'"), 1);
+    EXPECT_EQ(
+        db.prepare(std::string("SELECT COUNT(*) FROM sqlite_master WHERE name = '") + table + "'")
+            .step(),
+        true);
+  EXPECT_EQ(
+      db.query_int(
+          "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = 'help_requests'"),
+      1);
 }
 
 TEST(Schema, VersionOneDatabaseIsMigratedKeepingItsRows) {
@@ -74,8 +80,12 @@ TEST(Schema, VersionOneDatabaseIsMigratedKeepingItsRows) {
     EXPECT_EQ(storage::migrate(db, 1), 0);
     ASSERT_EQ(db.query_int("PRAGMA user_version"), 1);
     EXPECT_EQ(db.query_int("SELECT COUNT(*) FROM sqlite_master WHERE name = 'help_requests'"), 0);
-    db.exec("INSERT INTO runs(started, domain, world, config) VALUES (1, 'supermarket', 'paper', '{}')");
-    db.exec("INSERT INTO orders(run_id, item, status, created, updated) VALUES (1, 'soda', 'accepted', 2, 2)");
+    db.exec(
+        "INSERT INTO runs(started, domain, world, config) VALUES (1, 'supermarket', 'paper', "
+        "'{}')");
+    db.exec(
+        "INSERT INTO orders(run_id, item, status, created, updated) VALUES (1, 'soda', 'accepted', "
+        "2, 2)");
   }
   auto store = Store::open({.path = tmp.path()});
   ASSERT_TRUE(store.ok()) << store.error().str();

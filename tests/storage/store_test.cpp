@@ -2,12 +2,12 @@
 // what it drops), retention, export, and clear errors on a full or locked database.
 #include "storage/store.hpp"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <mutex>
 #include <string>
 #include <vector>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "inference/cycle.hpp"
 #include "storage/sqlite.hpp"
@@ -71,7 +71,7 @@ TEST(Store, CyclesRoundTripWithTheirTrees) {
   ASSERT_TRUE(store->flush());
   const auto list = ok(store->list_cycles({.run_id = run.id}));
   ASSERT_EQ(list.size(), 2u);
-  EXPECT_EQ(list[0].number, 2);        // newest first
+  EXPECT_EQ(list[0].number, 2);          // newest first
   EXPECT_TRUE(list[0].trees.is_null());  // lists leave the trees out
   const auto c = ok(store->get_cycle(list[1].id));
   ASSERT_TRUE(c.has_value());
@@ -103,7 +103,8 @@ TEST(Store, EventsRoundTripInOrder) {
   auto store = open_store({.path = tmp.path()});
   const RunRecord run = ok(store->start_run("supermarket", "paper"));
   store->on_situation({"serve", "find_item", SituationKind::kPerception, 1, "arc taken"});
-  store->on_emotion({Emotion::kNeutral, Emotion::kSurprise, 0.8, "soda not seen", {0.3, 0.55, 0.8}});
+  store->on_emotion(
+      {Emotion::kNeutral, Emotion::kSurprise, 0.8, "soda not seen", {0.3, 0.55, 0.8}});
   store->on_robot({"move(shelf1)", FailureKind::kNavigationFailed, "blocked"});
   store->on_cycle(cycle_event());
   ASSERT_TRUE(store->flush());
@@ -144,7 +145,8 @@ TEST(Store, OrdersRoundTripAndPendingOnRestart) {
     EXPECT_GE(o.updated_ms, o.created_ms);
     EXPECT_FALSE(store->update_order(999, "failed").ok());
     // The dialogue manager's status goes through the writer.
-    store->on_order({std::to_string(soup), Term("request", {Term("soup")}), "delivered", "handed to the customer"});
+    store->on_order({std::to_string(soup), Term("request", {Term("soup")}), "delivered",
+                     "handed to the customer"});
     ASSERT_TRUE(store->flush());
     EXPECT_EQ(ok(store->get_order(soup))->status, "delivered");
     EXPECT_EQ(ok(store->get_order(soup))->reason, "handed to the customer");
@@ -169,7 +171,8 @@ TEST(Store, HelpRequestsAndAnswers) {
   testing::TempDb tmp("help");
   auto store = open_store({.path = tmp.path()});
   ok(store->start_run("supermarket", "paper"));
-  HelpEvent asked{{1, "serve", "find_item", Term("where", {Term("soda")}), "soda is nowhere"}, false, {}};
+  HelpEvent asked{
+      {1, "serve", "find_item", Term("where", {Term("soda")}), "soda is nowhere"}, false, {}};
   store->on_help(asked);
   store->on_help(asked);  // the same request twice is one row
   ASSERT_TRUE(store->flush());
@@ -216,7 +219,8 @@ TEST(Writer, ManyEventsGoInWithoutWaitingAndAreAllCounted) {
   auto db = sqlite::Database::open(tmp.path(), 1000);
   EXPECT_EQ(db.query_int("SELECT COUNT(*) FROM events"), kEvents);
   // In order.
-  EXPECT_EQ(db.query_text("SELECT json_extract(payload, '$.reason') FROM events ORDER BY id DESC LIMIT 1"),
+  EXPECT_EQ(db.query_text(
+                "SELECT json_extract(payload, '$.reason') FROM events ORDER BY id DESC LIMIT 1"),
             "e" + std::to_string(kEvents - 1));
 }
 
@@ -225,7 +229,8 @@ TEST(Writer, AFullQueueDropsAndCountsInsteadOfBlocking) {
   auto store = open_store({.path = tmp.path(), .queue_capacity = 100});
   ok(store->start_run("supermarket", "paper"));
   store->pause_writer();  // the disk is slow: nothing leaves the queue
-  for (int i = 0; i < 130; ++i) store->on_robot({"say(hello)", FailureKind::kNone, std::to_string(i)});
+  for (int i = 0; i < 130; ++i)
+    store->on_robot({"say(hello)", FailureKind::kNone, std::to_string(i)});
   EXPECT_FALSE(store->flush()) << "flush does not wait on a paused writer";
   WriterStats s = store->writer_stats();
   EXPECT_EQ(s.queued, 100u);
@@ -286,7 +291,8 @@ TEST(Retention, TheWriterAppliesItAsItGoes) {
   testing::TempDb tmp("retention_writer");
   auto store = open_store({.path = tmp.path(), .max_events = 100});
   ok(store->start_run("supermarket", "paper"));
-  for (int i = 0; i < 2000; ++i) store->on_robot({"say(hi)", FailureKind::kNone, std::to_string(i)});
+  for (int i = 0; i < 2000; ++i)
+    store->on_robot({"say(hi)", FailureKind::kNone, std::to_string(i)});
   ASSERT_TRUE(store->flush());
   EXPECT_EQ(store->writer_stats().written, 2000u);
   EXPECT_LE(ok(store->events_since(0, 5000)).size(), 100u + 512u);
@@ -345,7 +351,8 @@ TEST(Errors, ALockedDatabaseIsReportedAfterTheBusyTimeout) {
   auto store = open_store({.path = tmp.path(), .busy_timeout_ms = 50});
   ok(store->start_run("supermarket", "paper"));
   auto other = sqlite::Database::open(tmp.path(), 50);
-  sqlite::Transaction hold(other, sqlite::Transaction::Mode::kImmediate);  // another writer holds the lock
+  sqlite::Transaction hold(other,
+                           sqlite::Transaction::Mode::kImmediate);  // another writer holds the lock
   const auto r = store->create_order("soda", "kiosk");
   ASSERT_FALSE(r.ok());
   EXPECT_THAT(r.error().str(), HasSubstr("locked"));
@@ -358,12 +365,11 @@ TEST(Errors, TheWriterSaysWhenItFailsAndWhenItWritesAgain) {
   testing::TempDb tmp("writer_log");
   std::mutex mutex;
   std::vector<std::string> lines;
-  auto store = open_store({.path = tmp.path(),
-                           .busy_timeout_ms = 50,
-                           .log = [&](const std::string& line) {
-                             std::lock_guard lk(mutex);
-                             lines.push_back(line);
-                           }});
+  auto store =
+      open_store({.path = tmp.path(), .busy_timeout_ms = 50, .log = [&](const std::string& line) {
+                    std::lock_guard lk(mutex);
+                    lines.push_back(line);
+                  }});
   ok(store->start_run("supermarket", "paper"));
   auto snapshot = [&] {
     std::lock_guard lk(mutex);

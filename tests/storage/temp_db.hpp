@@ -11,7 +11,8 @@ namespace situate::testing {
 class TempDb {
  public:
   explicit TempDb(const std::string& name)
-      : path_(::testing::TempDir() + "situate_storage_" + std::to_string(::getpid()) + "_" + name + ".db") {
+      : path_(::testing::TempDir() + "situate_storage_" + std::to_string(::getpid()) + "_" + name +
+              ".db") {
     remove();
   }
   ~TempDb() { remove(); }
@@ -22,7 +23,8 @@ class TempDb {
  private:
   void remove() {
     std::error_code ec;
-    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(path_ + suffix, ec);
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+      std::filesystem::remove(path_ + suffix, ec);
   }
   std::string path_;
 };

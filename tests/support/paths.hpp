@@ -7,8 +7,12 @@
 
 namespace situate::testing {
 
-inline std::string source_path(const std::string& rel) { return std::string(SITUATE_SOURCE_DIR) + "/" + rel; }
-inline std::string bin_path(const std::string& name) { return std::string(SITUATE_BIN_DIR) + "/" + name; }
+inline std::string source_path(const std::string& rel) {
+  return std::string(SITUATE_SOURCE_DIR) + "/" + rel;
+}
+inline std::string bin_path(const std::string& name) {
+  return std::string(SITUATE_BIN_DIR) + "/" + name;
+}
 
 // Loads a shipped domain; fails the calling test (by exception) if it does not load.
 inline Domain shipped_domain(const std::string& name) {
@@ -17,7 +21,8 @@ inline Domain shipped_domain(const std::string& name) {
   return std::move(d).value();
 }
 
-inline WorldState shipped_state(const std::string& domain, const std::string& file, const Domain& d) {
+inline WorldState shipped_state(const std::string& domain, const std::string& file,
+                                const Domain& d) {
   auto s = load_state_file(source_path("inference/domains/" + domain + "/" + file), d);
   if (!s) throw std::runtime_error(s.error().str());
   return std::move(s).value();
