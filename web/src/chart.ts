@@ -47,8 +47,17 @@ export function render_chart(cycles: CycleSummary[], selected: number | null, pi
     const total = STAGES.reduce((a, st) => a + stage_us(c, st), 0);
     const g = s(
       "g",
-      { class: `bar-group${c.id === selected ? " selected" : ""}${c.ok ? "" : " failed"}`, "data-cycle": c.id, tabindex: 0 },
-      s("title", null, `cycle #${c.id} (run ${c.run_id}, number ${c.number}): ${format_us(total)} — ` + STAGES.map((st) => `${st} ${format_us(stage_us(c, st))}`).join(", ")),
+      {
+        class: `bar-group${c.id === selected ? " selected" : ""}${c.ok ? "" : " failed"}`,
+        "data-cycle": c.id,
+        tabindex: 0,
+      },
+      s(
+        "title",
+        null,
+        `cycle #${c.id} (run ${c.run_id}, number ${c.number}): ${format_us(total)} — ` +
+          STAGES.map((st) => `${st} ${format_us(stage_us(c, st))}`).join(", "),
+      ),
       s("rect", { class: "hit", x, y: 4, width: bw, height: H - 8 }),
       ...parts,
       s("text", { class: "bar-label", x: x + bw / 2, y: H - 5, "text-anchor": "middle" }, String(c.id)),
@@ -69,6 +78,10 @@ export function render_chart(cycles: CycleSummary[], selected: number | null, pi
       s("line", { class: "axis-line", x1: 34, y1: H - 18, x2: W, y2: H - 18 }),
       ...bars,
     ),
-    h("div", { class: "legend" }, STAGES.map((st) => h("span", { class: `key ${st}` }, st))),
+    h(
+      "div",
+      { class: "legend" },
+      STAGES.map((st) => h("span", { class: `key ${st}` }, st)),
+    ),
   );
 }

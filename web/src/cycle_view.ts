@@ -2,7 +2,7 @@
 // trees with the chosen path. The diagnosis tree is searched backwards from what was seen, so
 // its chosen path read from the leaf up is the story in time order.
 import type { Tree } from "./api";
-import { format_us, stage_us, type CycleSummary } from "./chart";
+import { type CycleSummary, format_us, stage_us } from "./chart";
 import { h } from "./dom";
 import { format_value, render_tree } from "./tree";
 
@@ -30,9 +30,22 @@ export function chosen_neighbourhood(tree: Tree): Tree {
 }
 
 const seq = (xs: string[] | undefined, cls = "") =>
-  xs && xs.length ? h("ol", { class: `actions ${cls}` }, xs.map((x) => h("li", null, x))) : h("span", { class: "muted" }, "none");
+  xs?.length
+    ? h(
+        "ol",
+        { class: `actions ${cls}` },
+        xs.map((x) => h("li", null, x)),
+      )
+    : h("span", { class: "muted" }, "none");
 
-export function render_cycle(c: CycleDetail, stage: Stage, whole: boolean, tooltip: HTMLElement, on_tab: (s: Stage) => void, on_whole: (w: boolean) => void): HTMLElement {
+export function render_cycle(
+  c: CycleDetail,
+  stage: Stage,
+  whole: boolean,
+  tooltip: HTMLElement,
+  on_tab: (s: Stage) => void,
+  on_whole: (w: boolean) => void,
+): HTMLElement {
   const sc = c.scores ?? {};
   const tree = c.trees?.[stage]?.tree;
   const summary = h(
@@ -43,7 +56,11 @@ export function render_cycle(c: CycleDetail, stage: Stage, whole: boolean, toolt
       { class: "cycle-head" },
       h("span", { class: `pill ${c.ok ? "ok" : "bad"}` }, c.outcome ?? (c.ok ? "ok" : "failed")),
       h("strong", null, `Cycle #${c.id}`),
-      h("span", { class: "muted" }, ` · run ${c.run_id}, cycle ${c.number} of the task · in ${c.task ?? "?"}/${c.situation ?? "?"}`),
+      h(
+        "span",
+        { class: "muted" },
+        ` · run ${c.run_id}, cycle ${c.number} of the task · in ${c.task ?? "?"}/${c.situation ?? "?"}`,
+      ),
     ),
     h("p", { class: "trigger" }, c.trigger ?? c.observation?.trigger ?? ""),
     h(
@@ -54,14 +71,22 @@ export function render_cycle(c: CycleDetail, stage: Stage, whole: boolean, toolt
         { class: "stage-box", "data-stage": "diagnosis" },
         h("h4", null, "Diagnosis ", h("span", { class: "muted" }, "in time order")),
         seq(c.chosen?.diagnosis, "diagnosis"),
-        h("div", { class: "facts" }, `score ${format_value("score", sc.diagnosis?.score)} · ${sc.diagnosis?.hypotheses ?? "?"} hypotheses · ${format_us(stage_us(c, "diagnosis"))}`),
+        h(
+          "div",
+          { class: "facts" },
+          `score ${format_value("score", sc.diagnosis?.score)} · ${sc.diagnosis?.hypotheses ?? "?"} hypotheses · ${format_us(stage_us(c, "diagnosis"))}`,
+        ),
       ),
       h(
         "div",
         { class: "stage-box", "data-stage": "decision" },
         h("h4", null, "Decision"),
         seq(c.chosen?.decision, "decision"),
-        h("div", { class: "facts" }, `score ${format_value("score", sc.decision?.score)} · ${(sc.decision?.candidates ?? []).length} candidates · ${format_us(stage_us(c, "decision"))}`),
+        h(
+          "div",
+          { class: "facts" },
+          `score ${format_value("score", sc.decision?.score)} · ${(sc.decision?.candidates ?? []).length} candidates · ${format_us(stage_us(c, "decision"))}`,
+        ),
       ),
       h(
         "div",
@@ -76,7 +101,17 @@ export function render_cycle(c: CycleDetail, stage: Stage, whole: boolean, toolt
       ),
     ),
     (c.emotions ?? []).length
-      ? h("div", { class: "cycle-emotions" }, (c.emotions ?? []).map((e) => h("span", { class: `chip emo-${e.emotion}`, title: e.reason }, `${e.emotion} ${Math.round(e.intensity * 100)}%`)))
+      ? h(
+          "div",
+          { class: "cycle-emotions" },
+          (c.emotions ?? []).map((e) =>
+            h(
+              "span",
+              { class: `chip emo-${e.emotion}`, title: e.reason },
+              `${e.emotion} ${Math.round(e.intensity * 100)}%`,
+            ),
+          ),
+        )
       : null,
   );
   const tabs = h(
@@ -85,7 +120,13 @@ export function render_cycle(c: CycleDetail, stage: Stage, whole: boolean, toolt
     (["diagnosis", "decision", "planning"] as Stage[]).map((st) =>
       h(
         "button",
-        { class: `tab${st === stage ? " active" : ""}`, role: "tab", "aria-selected": st === stage ? "true" : "false", "data-stage": st, onclick: () => on_tab(st) },
+        {
+          class: `tab${st === stage ? " active" : ""}`,
+          role: "tab",
+          "aria-selected": st === stage ? "true" : "false",
+          "data-stage": st,
+          onclick: () => on_tab(st),
+        },
         TITLES[st],
         h("span", { class: "count" }, String(c.trees?.[st]?.tree?.total_nodes ?? 0)),
       ),
@@ -103,7 +144,7 @@ export function render_cycle(c: CycleDetail, stage: Stage, whole: boolean, toolt
     ),
   );
   let body: HTMLElement;
-  if (!tree || !tree.nodes.length) body = h("div", { class: "muted tree-empty" }, "this stage has no tree in this cycle");
+  if (!tree?.nodes.length) body = h("div", { class: "muted tree-empty" }, "this stage has no tree in this cycle");
   else body = render_tree(whole ? tree : chosen_neighbourhood(tree), stage, tooltip, stage === "diagnosis");
   return h("div", { class: "cycle-detail", "data-cycle": c.id }, summary, tabs, body);
 }

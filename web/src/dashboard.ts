@@ -4,15 +4,15 @@
 import "./common.css";
 import "./dashboard.css";
 import { ApiError, call, type Emotion, type HelpRecord, type Order, type Where } from "./api";
-import { render_chart, type CycleSummary } from "./chart";
-import { render_cycle, type CycleDetail, type Stage } from "./cycle_view";
+import { type CycleSummary, render_chart } from "./chart";
+import { type CycleDetail, render_cycle, type Stage } from "./cycle_view";
 import { $, clear, h } from "./dom";
+import { type DomainView, place_ids } from "./domain";
 import { Face, is_emotion } from "./face";
-import { place_ids, type DomainView } from "./domain";
 import { answer_example, help_answers, help_question } from "./help";
 import { render_plan, render_store, type WorldView } from "./store_view";
-import { Stream, stream_url, type StreamEvent, type StreamStatus } from "./stream";
-import { TaskGraph, type TaskDocument } from "./task_graph";
+import { Stream, type StreamEvent, type StreamStatus, stream_url } from "./stream";
+import { type TaskDocument, TaskGraph } from "./task_graph";
 import { forget_token, load_token, save_token } from "./tokens";
 
 interface State {
@@ -28,7 +28,12 @@ interface State {
   error?: string;
 }
 
-const ORDER_WORDS: Record<string, string> = { accepted: "accepted", in_progress: "on its way", delivered: "delivered", failed: "failed" };
+const ORDER_WORDS: Record<string, string> = {
+  accepted: "accepted",
+  in_progress: "on its way",
+  delivered: "delivered",
+  failed: "failed",
+};
 
 let token = load_token("operator");
 let stream: Stream | null = null;
@@ -59,7 +64,12 @@ const el = {
   run: h("span", { class: "meta" }),
   estop: h("button", { class: "estop", type: "button", "data-engaged": "false" }, "Emergency stop"),
   // The world to reset to: the running one until the operator types another.
-  world_input: h("input", { list: "worlds", "aria-label": "world to reset to", size: 10, oninput: () => (el.world_input.dataset.typed = "true") }),
+  world_input: h("input", {
+    list: "worlds",
+    "aria-label": "world to reset to",
+    size: 10,
+    oninput: () => (el.world_input.dataset.typed = "true"),
+  }),
   worlds: h("datalist", { id: "worlds" }),
   reset: h("button", { type: "submit", class: "secondary" }, "Reset"),
   signout: h("button", { type: "button", class: "ghost" }, "Sign out"),
@@ -88,11 +98,29 @@ function layout(): void {
     h(
       "header",
       { class: "topbar" },
-      h("div", { class: "brand" }, h("span", { class: "logo" }, "S"), h("span", null, "Situate"), h("span", { class: "subtitle" }, "operator")),
+      h(
+        "div",
+        { class: "brand" },
+        h("span", { class: "logo" }, "S"),
+        h("span", null, "Situate"),
+        h("span", { class: "subtitle" }, "operator"),
+      ),
       el.conn,
       el.run,
       h("div", { class: "spacer" }),
-      h("form", { class: "reset-form", onsubmit: (e: Event) => (e.preventDefault(), void reset_world()) }, el.world_input, el.reset, el.worlds),
+      h(
+        "form",
+        {
+          class: "reset-form",
+          onsubmit: (e: Event) => {
+            e.preventDefault();
+            void reset_world();
+          },
+        },
+        el.world_input,
+        el.reset,
+        el.worlds,
+      ),
       el.estop,
       el.signout,
     ),
@@ -121,7 +149,14 @@ function toast(text: string, bad = false): void {
 function show_login(message = ""): void {
   stream?.close();
   stream = null;
-  const input = h("input", { type: "password", name: "token", autocomplete: "current-password", placeholder: "operator token", "aria-label": "operator token", required: true });
+  const input = h("input", {
+    type: "password",
+    name: "token",
+    autocomplete: "current-password",
+    placeholder: "operator token",
+    "aria-label": "operator token",
+    required: true,
+  });
   const error = h("p", { class: "error", role: "alert" }, message);
   const submit = async (e: Event) => {
     e.preventDefault();
@@ -154,7 +189,11 @@ function show_login(message = ""): void {
         input,
         h("button", { type: "submit" }, "Sign in"),
         error,
-        h("p", { class: "muted small" }, "make run prints the development tokens; the token stays in this browser until you sign out."),
+        h(
+          "p",
+          { class: "muted small" },
+          "make run prints the development tokens; the token stays in this browser until you sign out.",
+        ),
       ),
     ),
   );
@@ -196,24 +235,42 @@ async function run_refresh(): Promise<void> {
       show_world(world);
     }
   }
-  if (what.has("state")) jobs.push(get<State>("/api/v1/state").then((s) => {
+  if (what.has("state"))
+    jobs.push(
+      get<State>("/api/v1/state").then((s) => {
         if (s) show_state(s);
-      }));
-  if (what.has("world")) jobs.push(get<WorldView>("/api/v1/world").then((w) => {
+      }),
+    );
+  if (what.has("world"))
+    jobs.push(
+      get<WorldView>("/api/v1/world").then((w) => {
         if (w) show_world(w);
-      }));
-  if (what.has("task")) jobs.push(get<{ task: TaskDocument; current: Where }>("/api/v1/task").then((t) => {
+      }),
+    );
+  if (what.has("task"))
+    jobs.push(
+      get<{ task: TaskDocument; current: Where }>("/api/v1/task").then((t) => {
         if (t) show_task(t.task, t.current);
-      }));
-  if (what.has("orders")) jobs.push(get<{ orders: Order[] }>("/api/v1/orders?limit=12").then((o) => {
+      }),
+    );
+  if (what.has("orders"))
+    jobs.push(
+      get<{ orders: Order[] }>("/api/v1/orders?limit=12").then((o) => {
         if (o) show_orders(o.orders);
-      }));
-  if (what.has("help")) jobs.push(get<{ help: HelpRecord[] }>("/api/v1/help").then((x) => {
+      }),
+    );
+  if (what.has("help"))
+    jobs.push(
+      get<{ help: HelpRecord[] }>("/api/v1/help").then((x) => {
         if (x) show_help(x.help);
-      }));
-  if (what.has("cycles")) jobs.push(get<{ cycles: CycleSummary[] }>("/api/v1/cycles?limit=60").then((c) => {
+      }),
+    );
+  if (what.has("cycles"))
+    jobs.push(
+      get<{ cycles: CycleSummary[] }>("/api/v1/cycles?limit=60").then((c) => {
         if (c) show_cycles(c.cycles);
-      }));
+      }),
+    );
   await Promise.all(jobs);
 }
 
@@ -237,7 +294,8 @@ function show_state(s: State): void {
   el.run.textContent = `run ${s.run_id ?? "?"} · world ${s.world ?? "?"} · ${(s.status ?? "").replaceAll("_", " ")}`;
   if (s.world) {
     if (!el.world_input.dataset.typed) el.world_input.value = s.world;
-    if (![...el.worlds.children].some((o) => (o as HTMLOptionElement).value === s.world)) el.worlds.append(h("option", { value: s.world }));
+    if (![...el.worlds.children].some((o) => (o as HTMLOptionElement).value === s.world))
+      el.worlds.append(h("option", { value: s.world }));
   }
   const engaged = !!s.emergency_stop;
   el.estop.dataset.engaged = String(engaged);
@@ -268,13 +326,28 @@ function show_task(doc: TaskDocument, current: Where): void {
 }
 
 function show_orders(orders: Order[]): void {
-  if (!orders.length) return clear(el.orders, h("p", { class: "muted" }, "No orders yet. Customers order at the kiosk."));
+  if (!orders.length) {
+    clear(el.orders, h("p", { class: "muted" }, "No orders yet. Customers order at the kiosk."));
+    return;
+  }
   clear(
     el.orders,
     h(
       "table",
       { class: "order-table" },
-      h("thead", null, h("tr", null, h("th", null, "#"), h("th", null, "item"), h("th", null, "status"), h("th", null, "from"), h("th", null, "why"))),
+      h(
+        "thead",
+        null,
+        h(
+          "tr",
+          null,
+          h("th", null, "#"),
+          h("th", null, "item"),
+          h("th", null, "status"),
+          h("th", null, "from"),
+          h("th", null, "why"),
+        ),
+      ),
       h(
         "tbody",
         null,
@@ -290,7 +363,9 @@ function show_orders(orders: Order[]): void {
               "td",
               { class: "why", title: o.reason ?? "" },
               o.reason ?? "",
-              o.status === "accepted" ? h("button", { type: "button", class: "cancel", onclick: () => void cancel_order(o.id) }, "Cancel") : null,
+              o.status === "accepted"
+                ? h("button", { type: "button", class: "cancel", onclick: () => void cancel_order(o.id) }, "Cancel")
+                : null,
             ),
           ),
         ),
@@ -313,7 +388,8 @@ async function cancel_order(id: number): Promise<void> {
 // after the server said so (the page's clock need not agree with the server's).
 function waited_words(x: HelpRecord, elapsed_s: number): string {
   const waited = (typeof x.waited_s === "number" ? x.waited_s : 0) + elapsed_s;
-  const left = typeof x.expires_in_s === "number" ? `, expires in ${Math.max(0, Math.ceil(x.expires_in_s - elapsed_s))} s` : "";
+  const left =
+    typeof x.expires_in_s === "number" ? `, expires in ${Math.max(0, Math.ceil(x.expires_in_s - elapsed_s))} s` : "";
   return `waiting ${Math.floor(waited)} s${left}`;
 }
 
@@ -369,7 +445,12 @@ function open_help(x: HelpRecord): void {
   close_help();
   help_shown = x.id;
   const choices = help_answers(x.question, world, domain);
-  const free = h("input", { name: "answer", placeholder: answer_example(x.question, domain), "aria-label": "answer", value: choices[0] ?? "" });
+  const free = h("input", {
+    name: "answer",
+    placeholder: answer_example(x.question, domain),
+    "aria-label": "answer",
+    value: choices[0] ?? "",
+  });
   const error = h("p", { class: "error", role: "alert" });
   const send = async (answer: string) => {
     try {
@@ -386,18 +467,40 @@ function open_help(x: HelpRecord): void {
     { class: "help-dialog", "data-help": x.id },
     h(
       "form",
-      { method: "dialog", onsubmit: (e: Event) => (e.preventDefault(), void send(free.value.trim())) },
+      {
+        method: "dialog",
+        onsubmit: (e: Event) => {
+          e.preventDefault();
+          void send(free.value.trim());
+        },
+      },
       h("h2", null, "The robot needs help"),
       h("p", { class: "question" }, help_question(x.question, domain), " ", h("code", null, x.question)),
       h("p", { class: "muted" }, x.reason ?? ""),
       h(
         "div",
         { class: "choices" },
-        choices.map((c) => h("button", { type: "button", class: c === "give_up" ? "secondary" : "", "data-answer": c, onclick: () => void send(c) }, c === "give_up" ? "Give up the order" : c)),
+        choices.map((c) =>
+          h(
+            "button",
+            {
+              type: "button",
+              class: c === "give_up" ? "secondary" : "",
+              "data-answer": c,
+              onclick: () => void send(c),
+            },
+            c === "give_up" ? "Give up the order" : c,
+          ),
+        ),
       ),
       h("label", { class: "free" }, "Or type a fact:", free),
       error,
-      h("div", { class: "dialog-actions" }, h("button", { type: "button", class: "ghost", onclick: () => close_help() }, "Later"), h("button", { type: "submit" }, "Send answer")),
+      h(
+        "div",
+        { class: "dialog-actions" },
+        h("button", { type: "button", class: "ghost", onclick: () => close_help() }, "Later"),
+        h("button", { type: "submit" }, "Send answer"),
+      ),
     ),
   );
   document.body.append(dialog);
@@ -407,14 +510,23 @@ function open_help(x: HelpRecord): void {
 function show_cycles(list: CycleSummary[]): void {
   cycles = list;
   const selected = cycle?.id ?? null;
-  clear(el.chart, render_chart(cycles, selected, (id) => void pick_cycle(id, false)));
+  clear(
+    el.chart,
+    render_chart(cycles, selected, (id) => void pick_cycle(id, false)),
+  );
   clear(
     el.cycle_list,
     cycles.length
       ? cycles.map((c) =>
           h(
             "button",
-            { type: "button", role: "option", class: `cycle-item${c.id === selected ? " selected" : ""}`, "data-cycle": c.id, onclick: () => void pick_cycle(c.id, false) },
+            {
+              type: "button",
+              role: "option",
+              class: `cycle-item${c.id === selected ? " selected" : ""}`,
+              "data-cycle": c.id,
+              onclick: () => void pick_cycle(c.id, false),
+            },
             h("span", { class: `dot ${c.ok ? "ok" : "bad"}` }),
             h("span", { class: "cycle-id" }, `#${c.id}`),
             h("span", { class: "cycle-sub" }, `run ${c.run_id} · ${c.situation ?? ""}`),
@@ -431,8 +543,12 @@ async function pick_cycle(id: number, latest: boolean): Promise<void> {
   if (!c) return;
   cycle = c;
   draw_cycle();
-  for (const b of el.cycle_list.querySelectorAll<HTMLElement>(".cycle-item")) b.classList.toggle("selected", Number(b.dataset.cycle) === id);
-  clear(el.chart, render_chart(cycles, id, (x) => void pick_cycle(x, false)));
+  for (const b of el.cycle_list.querySelectorAll<HTMLElement>(".cycle-item"))
+    b.classList.toggle("selected", Number(b.dataset.cycle) === id);
+  clear(
+    el.chart,
+    render_chart(cycles, id, (x) => void pick_cycle(x, false)),
+  );
 }
 
 function draw_cycle(): void {
@@ -444,8 +560,14 @@ function draw_cycle(): void {
       stage,
       whole_tree,
       tooltip,
-      (st) => ((stage = st), draw_cycle()),
-      (w) => ((whole_tree = w), draw_cycle()),
+      (st) => {
+        stage = st;
+        draw_cycle();
+      },
+      (w) => {
+        whole_tree = w;
+        draw_cycle();
+      },
     ),
   );
 }
@@ -470,7 +592,13 @@ function on_event(e: StreamEvent): void {
   switch (e.type) {
     case "emotion":
       streamed_emotion = true;
-      if (is_emotion(p.to)) set_face(p.to, Number(p.intensity ?? 0), String(p.reason ?? ""), Array.isArray(p.gesture) ? (p.gesture as number[]) : undefined);
+      if (is_emotion(p.to))
+        set_face(
+          p.to,
+          Number(p.intensity ?? 0),
+          String(p.reason ?? ""),
+          Array.isArray(p.gesture) ? (p.gesture as number[]) : undefined,
+        );
       break;
     case "situation":
       streamed_situation = true;
@@ -495,7 +623,12 @@ function on_event(e: StreamEvent): void {
 
 function on_status(s: StreamStatus): void {
   el.conn.dataset.state = s.state;
-  el.conn.textContent = s.state === "live" ? "live" : s.state === "connecting" ? "connecting…" : `offline · retry ${s.attempt} in ${(s.retry_ms / 1000).toFixed(1)} s`;
+  el.conn.textContent =
+    s.state === "live"
+      ? "live"
+      : s.state === "connecting"
+        ? "connecting…"
+        : `offline · retry ${s.attempt} in ${(s.retry_ms / 1000).toFixed(1)} s`;
 }
 
 // ---- Controls --------------------------------------------------------------------------------

@@ -46,7 +46,18 @@ export function hash(text: string): number {
 }
 
 // Readable on the kiosk's dark panels, and apart from one another.
-export const PALETTE = ["#ff5d5d", "#ffb340", "#f4c542", "#7bd389", "#4cc9f0", "#7aa2ff", "#b58cff", "#ff7eb6", "#c98b52", "#3dd6c6"];
+export const PALETTE = [
+  "#ff5d5d",
+  "#ffb340",
+  "#f4c542",
+  "#7bd389",
+  "#4cc9f0",
+  "#7aa2ff",
+  "#b58cff",
+  "#ff7eb6",
+  "#c98b52",
+  "#3dd6c6",
+];
 // The generic package shapes the kiosk draws (kiosk.ts); none stands for a particular item.
 export const SHAPES = ["can", "bottle", "bowl", "box", "disc", "jar"] as const;
 export type Shape = (typeof SHAPES)[number];

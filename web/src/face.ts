@@ -20,12 +20,66 @@ export interface FaceParams {
 }
 
 const SHAPES: Record<Emotion, FaceParams> = {
-  neutral: { brow_y: 0, brow_tilt: 0, eye_open: 1, pupil: 8, mouth_curve: 0.15, mouth_open: 0, mouth_width: 1, blush: 0 },
-  happy: { brow_y: -5, brow_tilt: -2, eye_open: 0.72, pupil: 8, mouth_curve: 1, mouth_open: 0.3, mouth_width: 1.2, blush: 0.7 },
-  surprise: { brow_y: -16, brow_tilt: 0, eye_open: 1.4, pupil: 5.5, mouth_curve: 0, mouth_open: 1, mouth_width: 0.5, blush: 0 },
-  sad: { brow_y: -2, brow_tilt: -9, eye_open: 0.7, pupil: 8, mouth_curve: -0.85, mouth_open: 0, mouth_width: 0.9, blush: 0 },
-  angry: { brow_y: 5, brow_tilt: 11, eye_open: 0.68, pupil: 9, mouth_curve: -0.55, mouth_open: 0.18, mouth_width: 0.95, blush: 0 },
-  fear: { brow_y: -11, brow_tilt: -8, eye_open: 1.28, pupil: 4.5, mouth_curve: -0.35, mouth_open: 0.55, mouth_width: 0.72, blush: 0 },
+  neutral: {
+    brow_y: 0,
+    brow_tilt: 0,
+    eye_open: 1,
+    pupil: 8,
+    mouth_curve: 0.15,
+    mouth_open: 0,
+    mouth_width: 1,
+    blush: 0,
+  },
+  happy: {
+    brow_y: -5,
+    brow_tilt: -2,
+    eye_open: 0.72,
+    pupil: 8,
+    mouth_curve: 1,
+    mouth_open: 0.3,
+    mouth_width: 1.2,
+    blush: 0.7,
+  },
+  surprise: {
+    brow_y: -16,
+    brow_tilt: 0,
+    eye_open: 1.4,
+    pupil: 5.5,
+    mouth_curve: 0,
+    mouth_open: 1,
+    mouth_width: 0.5,
+    blush: 0,
+  },
+  sad: {
+    brow_y: -2,
+    brow_tilt: -9,
+    eye_open: 0.7,
+    pupil: 8,
+    mouth_curve: -0.85,
+    mouth_open: 0,
+    mouth_width: 0.9,
+    blush: 0,
+  },
+  angry: {
+    brow_y: 5,
+    brow_tilt: 11,
+    eye_open: 0.68,
+    pupil: 9,
+    mouth_curve: -0.55,
+    mouth_open: 0.18,
+    mouth_width: 0.95,
+    blush: 0,
+  },
+  fear: {
+    brow_y: -11,
+    brow_tilt: -8,
+    eye_open: 1.28,
+    pupil: 4.5,
+    mouth_curve: -0.35,
+    mouth_open: 0.55,
+    mouth_width: 0.72,
+    blush: 0,
+  },
 };
 
 export const ACCENT: Record<Emotion, string> = {
@@ -99,7 +153,16 @@ export class Face {
     );
     this.root = s(
       "svg",
-      { class: "face", viewBox: "0 0 240 240", width: size, height: size, role: "img", "aria-label": "the robot's face: neutral", "data-emotion": "neutral", "data-intensity": "0" },
+      {
+        class: "face",
+        viewBox: "0 0 240 240",
+        width: size,
+        height: size,
+        role: "img",
+        "aria-label": "the robot's face: neutral",
+        "data-emotion": "neutral",
+        "data-intensity": "0",
+      },
       this.head,
     );
     this.draw(this.shown);
@@ -153,15 +216,18 @@ export class Face {
   }
 
   private schedule_blink(): void {
-    window.setTimeout(() => {
-      this.blink = 0.1;
-      this.draw(this.shown);
-      window.setTimeout(() => {
-        this.blink = 1;
+    window.setTimeout(
+      () => {
+        this.blink = 0.1;
         this.draw(this.shown);
-        this.schedule_blink();
-      }, 130);
-    }, 2800 + Math.random() * 3200);
+        window.setTimeout(() => {
+          this.blink = 1;
+          this.draw(this.shown);
+          this.schedule_blink();
+        }, 130);
+      },
+      2800 + Math.random() * 3200,
+    );
   }
 
   private draw(p: FaceParams): void {

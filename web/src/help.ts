@@ -1,6 +1,6 @@
 // The help-recovery protocol's answers: the robot asks where(Item); the operator answers with
 // a ground fact at(Item,Place) or give_up. The places and items are the domain's.
-import { in_words, label_of, type DomainView } from "./domain";
+import { type DomainView, in_words, label_of } from "./domain";
 import type { WorldView } from "./store_view";
 
 export function help_item(question: string): string | null {

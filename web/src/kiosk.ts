@@ -5,17 +5,35 @@
 import "./common.css";
 import "./kiosk.css";
 import { ApiError, call, type Order } from "./api";
-import { category_look, in_words, label_of, typed_item, unknown_item_message, type DomainItem, type DomainView, type Shape } from "./domain";
 import { $, clear, h, s } from "./dom";
+import {
+  category_look,
+  type DomainItem,
+  type DomainView,
+  in_words,
+  label_of,
+  type Shape,
+  typed_item,
+  unknown_item_message,
+} from "./domain";
 import { Face } from "./face";
 import { forget_token, load_token, save_token } from "./tokens";
 
 // What an order's status means to the person waiting, whatever the item and wherever it is.
 const STATUS_WORDS: Record<string, { title: string; detail: (item: string) => string; step: number }> = {
   accepted: { title: "Order received", detail: (i) => `The robot will set off for your ${i} in a moment.`, step: 0 },
-  in_progress: { title: "On its way", detail: (i) => `The robot is fetching your ${i}. If it is not where it should be, the robot will work out where it went.`, step: 1 },
+  in_progress: {
+    title: "On its way",
+    detail: (i) =>
+      `The robot is fetching your ${i}. If it is not where it should be, the robot will work out where it went.`,
+    step: 1,
+  },
   delivered: { title: "Here you are!", detail: (i) => `The robot has brought your ${i}. Enjoy!`, step: 2 },
-  failed: { title: "Sorry", detail: (i) => `The robot could not bring your ${i}. A member of staff will help you.`, step: 2 },
+  failed: {
+    title: "Sorry",
+    detail: (i) => `The robot could not bring your ${i}. A member of staff will help you.`,
+    step: 2,
+  },
 };
 
 const FINAL = new Set(["delivered", "failed"]);
@@ -30,16 +48,56 @@ const face = new Face(260);
 
 // ---- Icons: generic package shapes, picked and coloured by the item's category -------------
 
-const svg = (...children: SVGElement[]) => s("svg", { viewBox: "0 0 64 64", class: "icon", "aria-hidden": "true" }, ...children);
-const label_band = (y: number, height: number) => s("rect", { x: 18, y, width: 28, height, fill: "#fff", opacity: 0.85 });
+const svg = (...children: SVGElement[]) =>
+  s("svg", { viewBox: "0 0 64 64", class: "icon", "aria-hidden": "true" }, ...children);
+const label_band = (y: number, height: number) =>
+  s("rect", { x: 18, y, width: 28, height, fill: "#fff", opacity: 0.85 });
 
 const SHAPE_ICONS: Record<Shape, (c: string) => SVGElement> = {
-  can: (c) => svg(s("rect", { x: 18, y: 10, width: 28, height: 46, rx: 6, fill: c }), label_band(24, 12), s("rect", { x: 22, y: 6, width: 20, height: 5, rx: 2, fill: "#c9d1e6" })),
-  bottle: (c) => svg(s("path", { d: "M27 6h10v12l6 8v30a4 4 0 0 1-4 4H25a4 4 0 0 1-4-4V26l6-8z", fill: c }), s("rect", { x: 23, y: 32, width: 18, height: 12, fill: "#fff", opacity: 0.85 })),
-  bowl: (c) => svg(s("path", { d: "M8 30h48a24 20 0 0 1-48 0z", fill: c }), s("path", { d: "M24 22c-3-4 3-6 0-12M34 22c-3-4 3-6 0-12M44 22c-3-4 3-6 0-12", stroke: "#c9d1e6", "stroke-width": 3, fill: "none", "stroke-linecap": "round" })),
-  box: (c) => svg(s("rect", { x: 14, y: 8, width: 36, height: 50, rx: 3, fill: c }), s("circle", { cx: 32, cy: 34, r: 10, fill: "#fff", opacity: 0.85 })),
-  disc: (c) => svg(s("circle", { cx: 32, cy: 32, r: 24, fill: c }), ...[[24, 24], [40, 26], [30, 40], [42, 40], [20, 36]].map(([x, y]) => s("circle", { cx: x, cy: y, r: 3, fill: "#1b2236", opacity: 0.55 }))),
-  jar: (c) => svg(s("rect", { x: 20, y: 6, width: 24, height: 8, rx: 2, fill: "#c9d1e6" }), s("rect", { x: 16, y: 14, width: 32, height: 44, rx: 8, fill: c }), label_band(28, 14)),
+  can: (c) =>
+    svg(
+      s("rect", { x: 18, y: 10, width: 28, height: 46, rx: 6, fill: c }),
+      label_band(24, 12),
+      s("rect", { x: 22, y: 6, width: 20, height: 5, rx: 2, fill: "#c9d1e6" }),
+    ),
+  bottle: (c) =>
+    svg(
+      s("path", { d: "M27 6h10v12l6 8v30a4 4 0 0 1-4 4H25a4 4 0 0 1-4-4V26l6-8z", fill: c }),
+      s("rect", { x: 23, y: 32, width: 18, height: 12, fill: "#fff", opacity: 0.85 }),
+    ),
+  bowl: (c) =>
+    svg(
+      s("path", { d: "M8 30h48a24 20 0 0 1-48 0z", fill: c }),
+      s("path", {
+        d: "M24 22c-3-4 3-6 0-12M34 22c-3-4 3-6 0-12M44 22c-3-4 3-6 0-12",
+        stroke: "#c9d1e6",
+        "stroke-width": 3,
+        fill: "none",
+        "stroke-linecap": "round",
+      }),
+    ),
+  box: (c) =>
+    svg(
+      s("rect", { x: 14, y: 8, width: 36, height: 50, rx: 3, fill: c }),
+      s("circle", { cx: 32, cy: 34, r: 10, fill: "#fff", opacity: 0.85 }),
+    ),
+  disc: (c) =>
+    svg(
+      s("circle", { cx: 32, cy: 32, r: 24, fill: c }),
+      ...[
+        [24, 24],
+        [40, 26],
+        [30, 40],
+        [42, 40],
+        [20, 36],
+      ].map(([x, y]) => s("circle", { cx: x, cy: y, r: 3, fill: "#1b2236", opacity: 0.55 })),
+    ),
+  jar: (c) =>
+    svg(
+      s("rect", { x: 20, y: 6, width: 24, height: 8, rx: 2, fill: "#c9d1e6" }),
+      s("rect", { x: 16, y: 14, width: 32, height: 44, rx: 8, fill: c }),
+      label_band(28, 14),
+    ),
 };
 
 function icon_of(item: DomainItem): SVGElement {
@@ -47,13 +105,22 @@ function icon_of(item: DomainItem): SVGElement {
   return SHAPE_ICONS[look.shape](look.colour);
 }
 function icon_bag(): SVGElement {
-  return svg(s("path", { d: "M14 22h36l-3 34H17z", fill: "#7aa2ff" }), s("path", { d: "M24 22v-6a8 8 0 0 1 16 0v6", stroke: "#7aa2ff", "stroke-width": 4, fill: "none" }));
+  return svg(
+    s("path", { d: "M14 22h36l-3 34H17z", fill: "#7aa2ff" }),
+    s("path", { d: "M24 22v-6a8 8 0 0 1 16 0v6", stroke: "#7aa2ff", "stroke-width": 4, fill: "none" }),
+  );
 }
 
 // ---- Set-up by staff ----------------------------------------------------------------------
 
 function show_setup(message = ""): void {
-  const input = h("input", { type: "password", placeholder: "kiosk token", "aria-label": "kiosk token", autocomplete: "off", required: true });
+  const input = h("input", {
+    type: "password",
+    placeholder: "kiosk token",
+    "aria-label": "kiosk token",
+    autocomplete: "off",
+    required: true,
+  });
   const error = h("p", { class: "error", role: "alert" }, message);
   clear(
     app,
@@ -90,7 +157,15 @@ async function start(): Promise<void> {
     catalogue = d.catalogue ?? [];
   } catch (err) {
     if (err instanceof ApiError && (err.status === 401 || err.status === 403)) return show_setup(NOT_ACCEPTED);
-    clear(app, h("div", { class: "menu waiting" }, h("h1", null, "One moment…"), h("p", { class: "lead" }, "The robot's server cannot be reached right now. This page tries again by itself.")));
+    clear(
+      app,
+      h(
+        "div",
+        { class: "menu waiting" },
+        h("h1", null, "One moment…"),
+        h("p", { class: "lead" }, "The robot's server cannot be reached right now. This page tries again by itself."),
+      ),
+    );
     poll = window.setTimeout(() => void start(), 2000);
     return;
   }
@@ -102,14 +177,40 @@ async function start(): Promise<void> {
 function show_menu(message = ""): void {
   window.clearTimeout(poll);
   const error = h("p", { class: "error", role: "alert" }, message);
-  const foot = h("footer", { class: "kiosk-foot" }, h("button", { type: "button", class: "ghost", onclick: () => (forget_token("kiosk"), (token = ""), show_setup()) }, "Staff: change kiosk token"));
+  const foot = h(
+    "footer",
+    { class: "kiosk-foot" },
+    h(
+      "button",
+      {
+        type: "button",
+        class: "ghost",
+        onclick: () => {
+          forget_token("kiosk");
+          token = "";
+          show_setup();
+        },
+      },
+      "Staff: change kiosk token",
+    ),
+  );
   if (!catalogue.length) {
     clear(
       app,
       h(
         "div",
         { class: "menu", "data-catalogue": "empty" },
-        h("header", { class: "kiosk-head" }, h("div", { class: "face-small" }, face.root), h("div", null, h("h1", null, "Nothing can be ordered here"), h("p", { class: "lead" }, "Please ask a member of staff."))),
+        h(
+          "header",
+          { class: "kiosk-head" },
+          h("div", { class: "face-small" }, face.root),
+          h(
+            "div",
+            null,
+            h("h1", null, "Nothing can be ordered here"),
+            h("p", { class: "lead" }, "Please ask a member of staff."),
+          ),
+        ),
         error,
         foot,
       ),
@@ -118,20 +219,44 @@ function show_menu(message = ""): void {
     return;
   }
   const example = catalogue[0].label.toLowerCase();
-  const typed = h("input", { type: "text", placeholder: `type an item, e.g. ${example}`, "aria-label": "item", autocapitalize: "none", autocomplete: "off", enterkeyhint: "go" });
+  const typed = h("input", {
+    type: "text",
+    placeholder: `type an item, e.g. ${example}`,
+    "aria-label": "item",
+    autocapitalize: "none",
+    autocomplete: "off",
+    enterkeyhint: "go",
+  });
   clear(
     app,
     h(
       "div",
       { class: "menu" },
-      h("header", { class: "kiosk-head" }, h("div", { class: "face-small" }, face.root), h("div", null, h("h1", null, "What can we bring you?"), h("p", { class: "lead" }, "Tap an item, or type it below. The robot fetches it and brings it to you here."))),
+      h(
+        "header",
+        { class: "kiosk-head" },
+        h("div", { class: "face-small" }, face.root),
+        h(
+          "div",
+          null,
+          h("h1", null, "What can we bring you?"),
+          h("p", { class: "lead" }, "Tap an item, or type it below. The robot fetches it and brings it to you here."),
+        ),
+      ),
       h(
         "div",
         { class: "items" },
         catalogue.map((c) =>
           h(
             "button",
-            { type: "button", class: "item", "data-item": c.id, "data-category": c.category, style: `--tint:${category_look(c.category).colour}`, onclick: () => void order(c.id, error) },
+            {
+              type: "button",
+              class: "item",
+              "data-item": c.id,
+              "data-category": c.category,
+              style: `--tint:${category_look(c.category).colour}`,
+              onclick: () => void order(c.id, error),
+            },
             icon_of(c),
             h("span", null, c.label),
           ),
@@ -167,8 +292,10 @@ async function order(item: string, error: HTMLElement, as_typed = item): Promise
     if (err instanceof ApiError && err.code === "out_of_stock") {
       const known = catalogue.find((c) => c.id === item);
       error.textContent = `Sorry, we have no ${in_words(known?.label ?? label_of(item))} left right now. Please choose something else.`;
-    } else if (err instanceof ApiError && (err.code === "unknown_item" || err.status === 400)) error.textContent = unknown_item_message(as_typed, catalogue);
-    else if (err instanceof ApiError && err.status === 0) error.textContent = "The robot's server cannot be reached right now. Please try again in a moment.";
+    } else if (err instanceof ApiError && (err.code === "unknown_item" || err.status === 400))
+      error.textContent = unknown_item_message(as_typed, catalogue);
+    else if (err instanceof ApiError && err.status === 0)
+      error.textContent = "The robot's server cannot be reached right now. Please try again in a moment.";
     else error.textContent = `That did not work: ${(err as Error).message}`;
   }
 }
@@ -188,17 +315,52 @@ function show_order(o: Order): void {
       "div",
       { class: `status status-${o.status}`, "data-status": o.status, "data-order": o.id, "data-item": o.item },
       h("div", { class: "face-big" }, face.root),
-      h("div", { class: "status-item" }, known ? icon_of(known) : icon_bag(), h("span", null, `Order ${o.id}: ${label}`)),
+      h(
+        "div",
+        { class: "status-item" },
+        known ? icon_of(known) : icon_bag(),
+        h("span", null, `Order ${o.id}: ${label}`),
+      ),
       h("h1", { class: "status-title" }, words.title),
       h("p", { class: "lead status-detail" }, words.detail(in_words(label))),
-      o.status === "accepted" && o.queue ? h("p", { class: "queue", "data-position": o.queue.position }, queue_words(o.queue)) : null,
+      o.status === "accepted" && o.queue
+        ? h("p", { class: "queue", "data-position": o.queue.position }, queue_words(o.queue))
+        : null,
       h(
         "ol",
         { class: "progress" },
-        steps.map((t, i) => h("li", { class: i < words.step ? "done" : i === words.step ? (o.status === "failed" ? "now failed" : FINAL.has(o.status) ? "done" : "now") : "" }, t)),
+        steps.map((t, i) =>
+          h(
+            "li",
+            {
+              class:
+                i < words.step
+                  ? "done"
+                  : i === words.step
+                    ? o.status === "failed"
+                      ? "now failed"
+                      : FINAL.has(o.status)
+                        ? "done"
+                        : "now"
+                    : "",
+            },
+            t,
+          ),
+        ),
       ),
       FINAL.has(o.status)
-        ? h("button", { type: "button", class: "big", onclick: () => (localStorage.removeItem(ORDER_KEY), void start()) }, "Order something else")
+        ? h(
+            "button",
+            {
+              type: "button",
+              class: "big",
+              onclick: () => {
+                localStorage.removeItem(ORDER_KEY);
+                void start();
+              },
+            },
+            "Order something else",
+          )
         : h("p", { class: "muted" }, "This page follows your order by itself."),
     ),
   );
@@ -208,7 +370,12 @@ function show_order(o: Order): void {
 
 // Where an order waits, in plain words: "You are third in the queue, about 2 minutes."
 function queue_words(q: NonNullable<Order["queue"]>): string {
-  const place = q.ahead === 0 ? "You are next" : q.ahead === 1 ? "One order is ahead of yours" : `${q.ahead} orders are ahead of yours`;
+  const place =
+    q.ahead === 0
+      ? "You are next"
+      : q.ahead === 1
+        ? "One order is ahead of yours"
+        : `${q.ahead} orders are ahead of yours`;
   const wait = q.estimated_wait_s;
   if (wait === undefined || wait === null || q.ahead === 0) return `${place}.`;
   const minutes = Math.max(1, Math.round(wait / 60));

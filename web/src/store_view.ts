@@ -128,13 +128,30 @@ export function render_store(w: WorldView, order: string[]): HTMLElement {
       "div",
       { class: "arms" },
       Object.entries(arms).map(([arm, item]) =>
-        h("div", { class: `arm${item ? " busy" : ""}`, "data-arm": arm }, h("span", { class: "arm-name" }, `${arm} arm`), h("span", null, item || "free")),
+        h(
+          "div",
+          { class: `arm${item ? " busy" : ""}`, "data-arm": arm },
+          h("span", { class: "arm-name" }, `${arm} arm`),
+          h("span", null, item || "free"),
+        ),
       ),
     ),
     h(
       "table",
       { class: "places" },
-      h("thead", null, h("tr", null, h("th", null, "place"), h("th", null, "believed"), h("th", null, "last seen"), w.true ? h("th", null, "truly there") : null, lists.length ? h("th", null, "facts") : null)),
+      h(
+        "thead",
+        null,
+        h(
+          "tr",
+          null,
+          h("th", null, "place"),
+          h("th", null, "believed"),
+          h("th", null, "last seen"),
+          w.true ? h("th", null, "truly there") : null,
+          lists.length ? h("th", null, "facts") : null,
+        ),
+      ),
       h(
         "tbody",
         null,
@@ -147,7 +164,12 @@ export function render_store(w: WorldView, order: string[]): HTMLElement {
           return h(
             "tr",
             { class: disagree ? "disagree" : "", "data-location": r.location },
-            h("th", null, r.location, disagree ? h("span", { class: "flag", title: "belief and sight disagree" }, "≠") : null),
+            h(
+              "th",
+              null,
+              r.location,
+              disagree ? h("span", { class: "flag", title: "belief and sight disagree" }, "≠") : null,
+            ),
             h("td", null, chips(r.believed, bm, "nothing")),
             h("td", null, chips(r.observed, om)),
             w.true ? h("td", null, chips(r.truth)) : null,
@@ -161,7 +183,12 @@ export function render_store(w: WorldView, order: string[]): HTMLElement {
           "div",
           { class: "world-facts" },
           lists.map((l) =>
-            h("div", { class: "fact-list", "data-facts": l.key }, h("h4", null, l.title), h("div", null, chips(l.facts, l.marks, "none"))),
+            h(
+              "div",
+              { class: "fact-list", "data-facts": l.key },
+              h("h4", null, l.title),
+              h("div", null, chips(l.facts, l.marks, "none")),
+            ),
           ),
         )
       : null,
@@ -170,7 +197,12 @@ export function render_store(w: WorldView, order: string[]): HTMLElement {
 
 // The plan of the current inference cycle, step by step: done, now, to do.
 export function render_plan(plan: string[], step: number, cycle: number): HTMLElement {
-  if (!plan.length) return h("div", { class: "muted plan-empty" }, cycle ? `cycle ${cycle}: no plan to follow` : "no plan: the robot follows its task");
+  if (!plan.length)
+    return h(
+      "div",
+      { class: "muted plan-empty" },
+      cycle ? `cycle ${cycle}: no plan to follow` : "no plan: the robot follows its task",
+    );
   return h(
     "ol",
     { class: "plan", "aria-label": "plan progress" },

@@ -7,7 +7,8 @@ export interface StreamEvent {
   payload: Record<string, unknown>;
 }
 
-export type StreamStatus = { state: "connecting" } | { state: "live" } | { state: "waiting"; retry_ms: number; attempt: number };
+export type StreamStatus =
+  { state: "connecting" } | { state: "live" } | { state: "waiting"; retry_ms: number; attempt: number };
 
 // Delay before reconnect attempt `attempt` (0-based): 0.5 s doubling up to 15 s, with up to
 // 20% taken off at random (`jitter` in [0,1)) so many pages do not knock at once.

@@ -45,13 +45,23 @@ export function task_elements(doc: TaskDocument): cytoscape.ElementDefinition[] 
       (sit.arcs ?? []).forEach((a, i) => {
         if (!a.next) return;
         out.push({
-          data: { id: `arc:${t.id}/${sit.id}/${i}`, source: node_id(t.id, sit.id), target: node_id(t.id, a.next), label: a.expect ?? "" },
+          data: {
+            id: `arc:${t.id}/${sit.id}/${i}`,
+            source: node_id(t.id, sit.id),
+            target: node_id(t.id, a.next),
+            label: a.expect ?? "",
+          },
           classes: "arc",
         });
       });
       if (sit.kind === "embedded" && sit.task && initial.has(sit.task)) {
         out.push({
-          data: { id: `embeds:${t.id}/${sit.id}`, source: node_id(t.id, sit.id), target: node_id(sit.task, initial.get(sit.task)!), label: "runs" },
+          data: {
+            id: `embeds:${t.id}/${sit.id}`,
+            source: node_id(t.id, sit.id),
+            target: node_id(sit.task, initial.get(sit.task)!),
+            label: "runs",
+          },
           classes: "embeds",
         });
       }
@@ -133,19 +143,41 @@ export class TaskGraph {
             "text-rotation": "autorotate",
           },
         },
-        { selector: "edge.embeds", style: { "line-style": "dashed", "line-color": "#5d6b92", "target-arrow-color": "#5d6b92" } },
+        {
+          selector: "edge.embeds",
+          style: { "line-style": "dashed", "line-color": "#5d6b92", "target-arrow-color": "#5d6b92" },
+        },
         { selector: "node.on-stack", style: { "border-color": "#ffc23d", "border-width": 2 } },
         {
           selector: "node.current",
-          style: { "background-color": "#ffc23d", color: "#1a1300", "border-color": "#fff1c7", "border-width": 3, "font-weight": 700 },
+          style: {
+            "background-color": "#ffc23d",
+            color: "#1a1300",
+            "border-color": "#fff1c7",
+            "border-width": 3,
+            "font-weight": 700,
+          },
         },
         { selector: "edge.trail", style: { "line-color": "#8a6d2a", "target-arrow-color": "#8a6d2a", width: 2.5 } },
         {
           selector: "edge.taken",
-          style: { "line-color": "#ffc23d", "target-arrow-color": "#ffc23d", width: 4, color: "#ffe39a", "font-weight": 700 },
+          style: {
+            "line-color": "#ffc23d",
+            "target-arrow-color": "#ffc23d",
+            width: 4,
+            color: "#ffe39a",
+            "font-weight": 700,
+          },
         },
       ],
-      layout: { name: "dagre", rankDir: "LR", nodeSep: 22, rankSep: 46, edgeSep: 8, padding: 12 } as cytoscape.LayoutOptions,
+      layout: {
+        name: "dagre",
+        rankDir: "LR",
+        nodeSep: 22,
+        rankSep: 46,
+        edgeSep: 8,
+        padding: 12,
+      } as cytoscape.LayoutOptions,
     });
     this.cy.on("layoutstop", () => this.cy?.fit(undefined, 12));
     new ResizeObserver(() => {
@@ -169,7 +201,9 @@ export class TaskGraph {
       }
       cy.getElementById(node_id(task, situation)).addClass("current");
       if (prev && prev !== situation) {
-        const arcs = cy.edges(".arc").filter((e) => e.source().id() === node_id(task, prev) && e.target().id() === node_id(task, situation));
+        const arcs = cy
+          .edges(".arc")
+          .filter((e) => e.source().id() === node_id(task, prev) && e.target().id() === node_id(task, situation));
         if (arcs.nonempty()) {
           cy.edges(".taken").removeClass("taken").addClass("trail");
           arcs.addClass("taken");

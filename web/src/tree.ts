@@ -78,7 +78,7 @@ export function render_tree(tree: Tree, stage: string, tooltip: HTMLElement, bac
       );
     }
     const on_path = chosen.has(n.id);
-    const label = n.label.length > 19 ? n.label.slice(0, 18) + "…" : n.label;
+    const label = n.label.length > 19 ? `${n.label.slice(0, 18)}…` : n.label;
     const g = s(
       "g",
       {
@@ -92,7 +92,9 @@ export function render_tree(tree: Tree, stage: string, tooltip: HTMLElement, bac
       s("text", { x: 8, y: 4 }, label),
     );
     const show = () => {
-      const rowsOf = Object.entries(n.values ?? {}).map(([k, v]) => h("tr", null, h("th", null, k), h("td", null, format_value(k, v))));
+      const rowsOf = Object.entries(n.values ?? {}).map(([k, v]) =>
+        h("tr", null, h("th", null, k), h("td", null, format_value(k, v))),
+      );
       tooltip.replaceChildren(
         h("div", { class: "tip-title" }, n.label),
         h(
@@ -119,7 +121,12 @@ export function render_tree(tree: Tree, stage: string, tooltip: HTMLElement, bac
   }
   // The chosen path on top, so its thick edges are not hidden behind others.
   edges.sort((a, b) => Number(a.classList.contains("chosen")) - Number(b.classList.contains("chosen")));
-  const svg = s("svg", { class: "tree", width, height, viewBox: `0 0 ${width} ${height}`, "data-stage": stage }, ...edges, ...marks);
+  const svg = s(
+    "svg",
+    { class: "tree", width, height, viewBox: `0 0 ${width} ${height}`, "data-stage": stage },
+    ...edges,
+    ...marks,
+  );
   const path_labels = tree.chosen_path.map((id) => tree.nodes.find((n) => n.id === id)?.label ?? "?");
   if (backwards) path_labels.reverse();
   return h(
@@ -136,7 +143,11 @@ export function render_tree(tree: Tree, stage: string, tooltip: HTMLElement, bac
       "div",
       { class: "chosen-row" },
       h("span", { class: "chosen-title" }, backwards ? "chosen path, in time order" : "chosen path"),
-      h("ol", { class: "chosen-path", "data-stage": stage, "aria-label": `chosen path of the ${stage}` }, path_labels.map((l) => h("li", null, l))),
+      h(
+        "ol",
+        { class: "chosen-path", "data-stage": stage, "aria-label": `chosen path of the ${stage}` },
+        path_labels.map((l) => h("li", null, l)),
+      ),
     ),
     h("div", { class: "tree-scroll" }, svg),
   );

@@ -18,8 +18,8 @@ import { execFileSync, spawn } from "node:child_process";
 import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join, resolve } from "node:path";
-import { after, before, test } from "node:test";
 import { createInterface } from "node:readline";
+import { after, before, test } from "node:test";
 import { chromium } from "playwright-core";
 
 const [bin_dir, source_dir, shots_arg] = process.argv.slice(2).filter((a) => !a.startsWith("--"));
@@ -31,7 +31,15 @@ const SHOTS = resolve(shots_arg ?? join(bin_dir, "..", "web-screenshots"));
 const OPERATOR = "browser-test-operator-token";
 const KIOSK = "browser-test-kiosk-token";
 const PAPER_ITEMS = ["soda", "beer", "soup", "cereal", "biscuits"];
-const PAPER_DIAGNOSIS = ["move(shelf3)", "place(biscuits)", "move(shelf2)", "misplace(soda)", "move(shelf1)", "place(beer)", "misplace(soup)"];
+const PAPER_DIAGNOSIS = [
+  "move(shelf3)",
+  "place(biscuits)",
+  "move(shelf2)",
+  "misplace(soda)",
+  "move(shelf1)",
+  "place(beer)",
+  "misplace(soup)",
+];
 const WAIT = { timeout: 60000 };
 
 const tmp = mkdtempSync(join(tmpdir(), "situate-web-"));
@@ -66,7 +74,8 @@ function write_fixtures() {
   // The supermarket's task without its arcs for lost(Item): a soda found nowhere then calls for
   // help (the shipped task ends the order instead), so the help dialog can be tried.
   const task = JSON.parse(readFileSync(join(SOURCE, "inference/domains/supermarket/task.json"), "utf8"));
-  for (const t of task.tasks) for (const s of t.situations) if (s.arcs) s.arcs = s.arcs.filter((a) => a.expect !== "lost(Item)");
+  for (const t of task.tasks)
+    for (const s of t.situations) if (s.arcs) s.arcs = s.arcs.filter((a) => a.expect !== "lost(Item)");
   writeFileSync(join(tmp, "task-help.json"), JSON.stringify(task));
   writeFileSync(
     join(tmp, "config.json"),
@@ -99,7 +108,9 @@ function spawn_server(config, db, at_port = 0) {
       if (!m) return reject(new Error(`unexpected first line ${JSON.stringify(line)}; stderr: ${stderr}`));
       resolve_server({ proc, port: Number(m[1]) });
     });
-    proc.once("exit", (code) => reject(new Error(`situate-server exited with ${code} before listening; stderr: ${stderr}`)));
+    proc.once("exit", (code) =>
+      reject(new Error(`situate-server exited with ${code} before listening; stderr: ${stderr}`)),
+    );
   });
 }
 
@@ -126,7 +137,8 @@ async function api_get(at_port, token, path) {
 }
 
 // The kiosk's buttons as [item, label], in the page's order.
-const kiosk_buttons = (page) => page.locator(".items .item").evaluateAll((bs) => bs.map((b) => [b.getAttribute("data-item"), b.textContent.trim()]));
+const kiosk_buttons = (page) =>
+  page.locator(".items .item").evaluateAll((bs) => bs.map((b) => [b.getAttribute("data-item"), b.textContent.trim()]));
 
 const base = () => `http://127.0.0.1:${port}`;
 
@@ -150,7 +162,10 @@ async function shot(page, name) {
 
 before(async () => {
   assert.ok(existsSync(SERVER), `no situate-server at ${SERVER}`);
-  assert.ok(existsSync(join(SOURCE, "web/dist/index.html")), "web/dist is not built: run make web (npm ci && npm run build in web/)");
+  assert.ok(
+    existsSync(join(SOURCE, "web/dist/index.html")),
+    "web/dist is not built: run make web (npm ci && npm run build in web/)",
+  );
   mkdirSync(SHOTS, { recursive: true });
   write_fixtures();
   port = await start_server();
@@ -175,7 +190,11 @@ before(async () => {
 
 after(async () => {
   // How the pages looked at the end, pass or fail: the first thing to look at when one fails.
-  for (const [page, name] of [[dash, "99-dashboard-at-end"], [kiosk, "99-kiosk-at-end"], [store_kiosk, "99-store-kiosk-at-end"]])
+  for (const [page, name] of [
+    [dash, "99-dashboard-at-end"],
+    [kiosk, "99-kiosk-at-end"],
+    [store_kiosk, "99-store-kiosk-at-end"],
+  ])
     if (page && !page.isClosed()) await shot(page, name).catch(() => {});
   await context?.close();
   await stop_server();
@@ -229,8 +248,14 @@ test("the operator signs in, and a reload keeps them signed in", async () => {
   // The world view's places are the domain's, in its order.
   const places = (await api_get(port, OPERATOR, "/api/v1/domain")).places.map((p) => p.id);
   await dash.waitForFunction((n) => document.querySelectorAll(".aisle .spot").length === n, places.length, WAIT);
-  assert.deepEqual(await dash.locator(".aisle .spot").evaluateAll((ss) => ss.map((x) => x.getAttribute("data-location"))), places);
-  assert.deepEqual(await dash.locator("table.places tbody tr").evaluateAll((rs) => rs.map((x) => x.getAttribute("data-location"))), places);
+  assert.deepEqual(
+    await dash.locator(".aisle .spot").evaluateAll((ss) => ss.map((x) => x.getAttribute("data-location"))),
+    places,
+  );
+  assert.deepEqual(
+    await dash.locator("table.places tbody tr").evaluateAll((rs) => rs.map((x) => x.getAttribute("data-location"))),
+    places,
+  );
 });
 
 test("the kiosk orders the paper's soda and follows it to delivered", async () => {
@@ -244,8 +269,14 @@ test("the kiosk orders the paper's soda and follows it to delivered", async () =
   await shot(kiosk, "02-kiosk-menu");
   // One button per item of the domain's catalogue, in its order, with its label.
   const domain = await api_get(port, KIOSK, "/api/v1/domain");
-  assert.deepEqual(domain.catalogue.map((i) => i.id), PAPER_ITEMS);
-  assert.deepEqual(await kiosk_buttons(kiosk), domain.catalogue.map((i) => [i.id, i.label]));
+  assert.deepEqual(
+    domain.catalogue.map((i) => i.id),
+    PAPER_ITEMS,
+  );
+  assert.deepEqual(
+    await kiosk_buttons(kiosk),
+    domain.catalogue.map((i) => [i.id, i.label]),
+  );
   // Items of one category look alike: the same colour.
   const tint = (item) => kiosk.getAttribute(`.item[data-item=${item}]`, "style");
   assert.equal(await tint("soda"), await tint("beer"));
@@ -292,7 +323,9 @@ test("the cycle viewer shows the paper's diagnosis on the chosen path", async ()
   const listed = await dash.locator(".chosen-path[data-stage=diagnosis] li").allTextContents();
   assert.deepEqual(listed, PAPER_DIAGNOSIS);
   // The highlighted nodes of the tree, read from the leaf up, are the same story.
-  const chosen = await dash.locator(".tree[data-stage=diagnosis] .node[data-chosen=true]").evaluateAll((ns) => ns.map((n) => n.getAttribute("data-label")));
+  const chosen = await dash
+    .locator(".tree[data-stage=diagnosis] .node[data-chosen=true]")
+    .evaluateAll((ns) => ns.map((n) => n.getAttribute("data-label")));
   assert.deepEqual(chosen.reverse(), PAPER_DIAGNOSIS);
   const summary = await dash.locator(".stage-box[data-stage=diagnosis] li").allTextContents();
   assert.deepEqual(summary, PAPER_DIAGNOSIS);
@@ -302,7 +335,17 @@ test("the cycle viewer shows the paper's diagnosis on the chosen path", async ()
   await shot(dash, "04-dashboard-diagnosis");
   await dash.click(".tab[data-stage=planning]");
   const plan = await dash.locator(".chosen-path[data-stage=planning] li").allTextContents();
-  assert.deepEqual(plan, ["move(shelf1)", "search(soup)", "grasp(soup)", "move(shelf2)", "release(soup)", "search(soda)", "grasp(soda)", "move(customer)", "release(soda)"]);
+  assert.deepEqual(plan, [
+    "move(shelf1)",
+    "search(soup)",
+    "grasp(soup)",
+    "move(shelf2)",
+    "release(soup)",
+    "search(soda)",
+    "grasp(soda)",
+    "move(customer)",
+    "release(soda)",
+  ]);
   await dash.hover(".tree[data-stage=planning] .node[data-chosen=true]");
   await dash.locator(".tooltip:not([hidden])", { hasText: "probability" }).waitFor(WAIT);
   await shot(dash, "05-dashboard-planning");
@@ -322,7 +365,10 @@ test("a help request pops up and is answered", async () => {
   const dialog = dash.locator("dialog.help-dialog[open]");
   await dialog.waitFor(WAIT);
   assert.match(await dialog.textContent(), /where\(soda\)/);
-  assert.ok((await dialog.locator("button[data-answer='at(soda,shelf2)']").count()) === 1, "a suggested at(soda,shelf2)");
+  assert.ok(
+    (await dialog.locator("button[data-answer='at(soda,shelf2)']").count()) === 1,
+    "a suggested at(soda,shelf2)",
+  );
   assert.equal(await dash.getAttribute(".face-card .face", "data-emotion"), "fear");
   await shot(dash, "06-dashboard-help");
   await dialog.locator("button[data-answer=give_up]").click();
@@ -331,7 +377,9 @@ test("a help request pops up and is answered", async () => {
   await kiosk.locator(".status[data-status=failed]").waitFor(WAIT);
   assert.match(await kiosk.textContent(".status-title"), /Sorry/);
   await shot(kiosk, "07-kiosk-failed");
-  const help = await (await fetch(`${base()}/api/v1/help`, { headers: { Authorization: `Bearer ${OPERATOR}` } })).json();
+  const help = await (
+    await fetch(`${base()}/api/v1/help`, { headers: { Authorization: `Bearer ${OPERATOR}` } })
+  ).json();
   assert.equal(help.help[0].status, "answered");
   assert.equal(help.help[0].answer, "give_up");
 });
@@ -378,8 +426,26 @@ test("the stream reconnects by itself after the server restarts", async () => {
 // domain's ids).
 function write_store(dir, catalogue) {
   mkdirSync(dir, { recursive: true });
-  execFileSync(GENERATE, ["--shelves", "4", "--items", "6", "--misplaced", "1", "--requests", "1", "--seed", "3",
-    "--out", dir, "--template", join(SOURCE, "inference/domains/supermarket/domain.json")], { stdio: "pipe" });
+  execFileSync(
+    GENERATE,
+    [
+      "--shelves",
+      "4",
+      "--items",
+      "6",
+      "--misplaced",
+      "1",
+      "--requests",
+      "1",
+      "--seed",
+      "3",
+      "--out",
+      dir,
+      "--template",
+      join(SOURCE, "inference/domains/supermarket/domain.json"),
+    ],
+    { stdio: "pipe" },
+  );
   const domain = JSON.parse(readFileSync(join(dir, "domain.json"), "utf8"));
   domain.catalogue = catalogue(domain.items.map((i) => i.id));
   writeFileSync(join(dir, "domain.json"), JSON.stringify(domain, null, 2));
@@ -387,13 +453,19 @@ function write_store(dir, catalogue) {
   const contents = Object.fromEntries(domain.locations.map((l) => [l.id, []]));
   for (const i of domain.items) contents[home[i.category]].push(i.id);
   const report = domain.items.map((i) => ({ item: i.id, at: home[i.category] }));
-  writeFileSync(join(dir, "world.json"), JSON.stringify({ robot: { at: domain.robot.home }, contents, report, outcomes: "certain" }));
-  writeFileSync(join(dir, "config.json"), JSON.stringify({
-    web_root: join(SOURCE, "web/dist"),
-    domain: join(dir, "domain.json"),
-    world: join(dir, "world.json"),
-    step_delay_ms: 0,
-  }));
+  writeFileSync(
+    join(dir, "world.json"),
+    JSON.stringify({ robot: { at: domain.robot.home }, contents, report, outcomes: "certain" }),
+  );
+  writeFileSync(
+    join(dir, "config.json"),
+    JSON.stringify({
+      web_root: join(SOURCE, "web/dist"),
+      domain: join(dir, "domain.json"),
+      world: join(dir, "world.json"),
+      step_delay_ms: 0,
+    }),
+  );
   return domain;
 }
 
@@ -404,8 +476,14 @@ test("a generated store's kiosk shows exactly its catalogue and orders an item t
   store_domain = write_store(store_dir(), (items) => items.slice(0, -1));
   store = await spawn_server(join(store_dir(), "config.json"), join(store_dir(), "store.db"));
   const domain = await api_get(store.port, KIOSK, "/api/v1/domain");
-  assert.deepEqual(domain.catalogue.map((i) => i.id), store_domain.catalogue);
-  assert.ok(domain.catalogue.every((i) => !PAPER_ITEMS.includes(i.id)), "none of the paper's items");
+  assert.deepEqual(
+    domain.catalogue.map((i) => i.id),
+    store_domain.catalogue,
+  );
+  assert.ok(
+    domain.catalogue.every((i) => !PAPER_ITEMS.includes(i.id)),
+    "none of the paper's items",
+  );
 
   store_kiosk = await context.newPage();
   await store_kiosk.setViewportSize({ width: 1100, height: 900 });
@@ -414,7 +492,10 @@ test("a generated store's kiosk shows exactly its catalogue and orders an item t
   await store_kiosk.fill(".setup input", KIOSK);
   await store_kiosk.click(".setup button[type=submit]");
   await store_kiosk.locator(".items .item").first().waitFor(WAIT);
-  assert.deepEqual(await kiosk_buttons(store_kiosk), domain.catalogue.map((i) => [i.id, i.label]));
+  assert.deepEqual(
+    await kiosk_buttons(store_kiosk),
+    domain.catalogue.map((i) => [i.id, i.label]),
+  );
   await shot(store_kiosk, "09-store-kiosk-menu");
 
   // The item left out of the catalogue is refused, and the kiosk says what can be ordered.
@@ -459,12 +540,25 @@ test("the generated store's dashboard lays out its places, and the world's facts
   await page.locator(".conn[data-state=live]").waitFor(WAIT);
   const places = store_domain.locations.map((l) => l.id);
   await page.waitForFunction((n) => document.querySelectorAll(".aisle .spot").length === n, places.length, WAIT);
-  assert.deepEqual(await page.locator(".aisle .spot").evaluateAll((ss) => ss.map((x) => x.getAttribute("data-location"))), places);
+  assert.deepEqual(
+    await page.locator(".aisle .spot").evaluateAll((ss) => ss.map((x) => x.getAttribute("data-location"))),
+    places,
+  );
   await page.locator(".world-facts [data-facts=facts] .chip").first().waitFor(WAIT);
-  assert.deepEqual(await page.locator(".world-facts .fact-list h4").allTextContents(), ["facts", "believed facts", "true facts"]);
+  assert.deepEqual(await page.locator(".world-facts .fact-list h4").allTextContents(), [
+    "facts",
+    "believed facts",
+    "true facts",
+  ]);
   assert.deepEqual(await page.locator(".world-facts [data-facts=facts] .chip").allTextContents(), facts);
-  assert.equal(await page.locator(".world-facts [data-facts=believed_facts] .chip.missing").textContent(), "wet(shelf4)");
-  assert.equal(await page.locator("table.places tr[data-location=shelf2] td.row-facts").textContent(), "blocked(shelf2)");
+  assert.equal(
+    await page.locator(".world-facts [data-facts=believed_facts] .chip.missing").textContent(),
+    "wet(shelf4)",
+  );
+  assert.equal(
+    await page.locator("table.places tr[data-location=shelf2] td.row-facts").textContent(),
+    "blocked(shelf2)",
+  );
   assert.equal(await page.locator("table.places tr[data-location=shelf4] td.row-facts").textContent(), "wet(shelf4)");
   assert.equal(await page.locator(".reset-form input").inputValue(), "world", "reset offers the running world");
   await shot(page, "11-store-dashboard");

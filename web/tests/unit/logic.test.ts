@@ -2,27 +2,44 @@
 // layout, the store's disagreements and facts, help answers, the task graph's elements, and
 // what the pages make of the domain (labels, looks by category, typed items).
 import { describe, expect, test } from "vitest";
-import { backoff_ms, stream_url } from "../../src/stream";
-import { EMOTIONS, face_params, mix } from "../../src/face";
-import { layout_tree, format_value } from "../../src/tree";
-import { fact_lists, location_rows, term_args } from "../../src/store_view";
-import { answer_example, help_answers, help_item, help_question } from "../../src/help";
-import { PALETTE, SHAPES, category_look, hash, label_of, list_in_words, place_ids, typed_item, unknown_item_message, type DomainView } from "../../src/domain";
-import { task_elements } from "../../src/task_graph";
-import { chosen_neighbourhood } from "../../src/cycle_view";
 import type { TreeNode } from "../../src/api";
+import { chosen_neighbourhood } from "../../src/cycle_view";
+import {
+  category_look,
+  type DomainView,
+  hash,
+  label_of,
+  list_in_words,
+  PALETTE,
+  place_ids,
+  SHAPES,
+  typed_item,
+  unknown_item_message,
+} from "../../src/domain";
+import { EMOTIONS, face_params, mix } from "../../src/face";
+import { answer_example, help_answers, help_item, help_question } from "../../src/help";
+import { fact_lists, location_rows, term_args } from "../../src/store_view";
+import { backoff_ms, stream_url } from "../../src/stream";
+import { task_elements } from "../../src/task_graph";
+import { format_value, layout_tree } from "../../src/tree";
 
 describe("stream", () => {
   test("backoff doubles from half a second up to fifteen", () => {
-    expect([0, 1, 2, 3, 4, 5, 6, 50].map((a) => backoff_ms(a))).toEqual([500, 1000, 2000, 4000, 8000, 15000, 15000, 15000]);
+    expect([0, 1, 2, 3, 4, 5, 6, 50].map((a) => backoff_ms(a))).toEqual([
+      500, 1000, 2000, 4000, 8000, 15000, 15000, 15000,
+    ]);
   });
   test("jitter only shortens the wait, by at most a fifth", () => {
     expect(backoff_ms(3, 0.999)).toBeGreaterThan(0.8 * 4000 - 1);
     expect(backoff_ms(3, 0.999)).toBeLessThan(4000);
   });
   test("the token goes in the query, escaped; https pages use wss", () => {
-    expect(stream_url({ protocol: "http:", host: "127.0.0.1:8080" }, "a b&c")).toBe("ws://127.0.0.1:8080/api/v1/stream?token=a%20b%26c");
-    expect(stream_url({ protocol: "https:", host: "robot.example" }, "t")).toBe("wss://robot.example/api/v1/stream?token=t");
+    expect(stream_url({ protocol: "http:", host: "127.0.0.1:8080" }, "a b&c")).toBe(
+      "ws://127.0.0.1:8080/api/v1/stream?token=a%20b%26c",
+    );
+    expect(stream_url({ protocol: "https:", host: "robot.example" }, "t")).toBe(
+      "wss://robot.example/api/v1/stream?token=t",
+    );
   });
 });
 
@@ -30,7 +47,8 @@ describe("face", () => {
   test("every expression differs from neutral, and more with intensity", () => {
     const rest = face_params("neutral", 0);
     for (const e of EMOTIONS.filter((x) => x !== "neutral")) {
-      const dist = (i: number) => Object.entries(face_params(e, i)).reduce((a, [k, v]) => a + Math.abs(v - rest[k as keyof typeof rest]), 0);
+      const dist = (i: number) =>
+        Object.entries(face_params(e, i)).reduce((a, [k, v]) => a + Math.abs(v - rest[k as keyof typeof rest]), 0);
       expect(dist(0.2)).toBeGreaterThan(0);
       expect(dist(1)).toBeGreaterThan(dist(0.2));
     }
@@ -52,7 +70,14 @@ describe("face", () => {
   });
 });
 
-const node = (id: number, parent: number | null, label = `n${id}`, chosen = false): TreeNode => ({ id, parent, label, score: id, complete: false, chosen });
+const node = (id: number, parent: number | null, label = `n${id}`, chosen = false): TreeNode => ({
+  id,
+  parent,
+  label,
+  score: id,
+  complete: false,
+  chosen,
+});
 
 describe("tree", () => {
   test("leaves take one row each, parents sit in the middle of their children", () => {
@@ -73,7 +98,13 @@ describe("tree", () => {
     expect(layout_tree([node(0, null), node(1, null), node(2, 1)]).rows).toBe(2);
   });
   test("only the chosen path and its alternatives by default", () => {
-    const t = { nodes: [node(0, null, "a", true), node(1, 0, "b", true), node(2, 0), node(3, 2), node(4, 1)], chosen_path: [0, 1], total_nodes: 5, shown_nodes: 5, truncated: false };
+    const t = {
+      nodes: [node(0, null, "a", true), node(1, 0, "b", true), node(2, 0), node(3, 2), node(4, 1)],
+      chosen_path: [0, 1],
+      total_nodes: 5,
+      shown_nodes: 5,
+      truncated: false,
+    };
     expect(chosen_neighbourhood(t).nodes.map((n) => n.id)).toEqual([0, 1, 2, 4]);
   });
   test("probabilities read as percentages", () => {
@@ -87,7 +118,11 @@ describe("store", () => {
   test("the paper's first failure at shelf1: soda missing, soup unexpected", () => {
     const rows = location_rows(
       {
-        believed: [{ at: "shelf1", item: "soda" }, { at: "shelf1", item: "beer" }, { at: "shelf2", item: "soup" }],
+        believed: [
+          { at: "shelf1", item: "soda" },
+          { at: "shelf1", item: "beer" },
+          { at: "shelf2", item: "soup" },
+        ],
         observed: [{ at: "shelf1", seen: ["soup", "beer"] }],
         true: { shelf1: ["soup", "beer"], shelf2: ["cereal"] },
         robot_at: "shelf1",
@@ -103,7 +138,14 @@ describe("store", () => {
     expect(rows[2].truth).toEqual(["cereal"]);
   });
   test("the latest observation of a place wins; no truth for a real robot", () => {
-    const rows = location_rows({ believed: [], observed: [{ at: "shelf1", seen: ["soda"] }, { at: "shelf1", seen: [] }], true: null });
+    const rows = location_rows({
+      believed: [],
+      observed: [
+        { at: "shelf1", seen: ["soda"] },
+        { at: "shelf1", seen: [] },
+      ],
+      true: null,
+    });
     expect(rows[0].observed).toEqual([]);
     expect(rows[0].truth).toBeNull();
     expect(rows[0].facts).toEqual([]);
@@ -142,8 +184,15 @@ const SUPERMARKET: DomainView = {
   description: "",
   home: "customer",
   arms: ["right", "left"],
-  places: ["customer", "shelf1", "shelf2", "shelf3", "warehouse"].map((id, i) => ({ id, position: [i, 0] as [number, number] })),
-  categories: [{ id: "drinks", place: "shelf1" }, { id: "food", place: "shelf2" }, { id: "bread", place: "shelf3" }],
+  places: ["customer", "shelf1", "shelf2", "shelf3", "warehouse"].map((id, i) => ({
+    id,
+    position: [i, 0] as [number, number],
+  })),
+  categories: [
+    { id: "drinks", place: "shelf1" },
+    { id: "food", place: "shelf2" },
+    { id: "bread", place: "shelf3" },
+  ],
   items: [
     { id: "soda", category: "drinks", label: "Soda" },
     { id: "beer", category: "drinks", label: "Beer" },
@@ -158,7 +207,13 @@ const SUPERMARKET: DomainView = {
 describe("help", () => {
   test("where(soda) suggests each place but the robot's home, then giving up", () => {
     expect(help_item("where(soda)")).toBe("soda");
-    expect(help_answers("where(soda)", {}, SUPERMARKET)).toEqual(["at(soda,shelf1)", "at(soda,shelf2)", "at(soda,shelf3)", "at(soda,warehouse)", "give_up"]);
+    expect(help_answers("where(soda)", {}, SUPERMARKET)).toEqual([
+      "at(soda,shelf1)",
+      "at(soda,shelf2)",
+      "at(soda,shelf3)",
+      "at(soda,warehouse)",
+      "give_up",
+    ]);
     expect(help_answers("something(else)", {}, SUPERMARKET)).toEqual(["give_up"]);
   });
   test("places the world names are suggested too; without a domain only those", () => {
@@ -213,7 +268,9 @@ describe("domain", () => {
     expect(typed_item("Caviar Royal", catalogue)).toBe("caviar_royal");
   });
   test("an unknown item's message names what can be ordered", () => {
-    expect(unknown_item_message("caviar", SUPERMARKET.catalogue)).toBe("Sorry, we do not have “caviar”. You can order Soda or Soup.");
+    expect(unknown_item_message("caviar", SUPERMARKET.catalogue)).toBe(
+      "Sorry, we do not have “caviar”. You can order Soda or Soup.",
+    );
     expect(unknown_item_message("caviar", [])).toBe("Sorry, we do not have “caviar”. Nothing can be ordered here.");
     expect(list_in_words(["A"])).toBe("A");
     expect(list_in_words(["A", "B", "C"])).toBe("A, B or C");
@@ -226,14 +283,25 @@ describe("task graph", () => {
     const els = task_elements({
       main: "serve",
       tasks: [
-        { id: "serve", initial: "wait", situations: [{ id: "wait", kind: "listening", arcs: [{ expect: "request(I)", next: "fetch" }] }, { id: "fetch", kind: "embedded", task: "fetch_item", arcs: [{ expect: "delivered(Item)", next: "wait" }] }] },
+        {
+          id: "serve",
+          initial: "wait",
+          situations: [
+            { id: "wait", kind: "listening", arcs: [{ expect: "request(I)", next: "fetch" }] },
+            { id: "fetch", kind: "embedded", task: "fetch_item", arcs: [{ expect: "delivered(Item)", next: "wait" }] },
+          ],
+        },
         { id: "fetch_item", initial: "locate", situations: [{ id: "locate", kind: "speech" }] },
       ],
     });
     const ids = els.map((e) => e.data.id);
     expect(ids).toContain("serve/wait");
     expect(els.find((e) => e.data.id === "serve/fetch")!.data.parent).toBe("task:serve");
-    expect(els.find((e) => e.data.id === "arc:serve/wait/0")!.data).toMatchObject({ source: "serve/wait", target: "serve/fetch", label: "request(I)" });
+    expect(els.find((e) => e.data.id === "arc:serve/wait/0")!.data).toMatchObject({
+      source: "serve/wait",
+      target: "serve/fetch",
+      label: "request(I)",
+    });
     expect(els.find((e) => e.data.id === "embeds:serve/fetch")!.data.target).toBe("fetch_item/locate");
   });
 });
