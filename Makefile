@@ -6,7 +6,7 @@ PORT    ?= 8080
 # `make run`: a move of the simulated robot takes the domain's travel time x this (0: at once).
 SIM_TIME_SCALE ?= 1
 
-.PHONY: all deps configure build run infer test test-unit bench clean fuzz sanitize test-asan test-tsan
+.PHONY: all deps configure build run infer test test-unit bench clean fuzz sanitize test-asan test-tsan lint lint-all api-types api-types-check
 
 all: build
 
@@ -64,6 +64,33 @@ test-unit: build contract-deps
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 test: test-unit fuzz sanitize
+
+# ---- The style, run (docs/style.md). `make lint`: clang-format in check mode on every C++ file;
+# clang-tidy (.clang-tidy) on the C++ files changed since LINT_BASE (default: the commit in
+# .lint-base, where `make lint-all` last found the whole tree clean); Biome on web/; and the
+# dashboard's API types (web/src/api_types.ts) against server/openapi.json. Fails on a finding.
+# `make api-types` regenerates the types after a change to the document.
+LINT_BASE ?= $(shell cat .lint-base 2>/dev/null)
+API_TYPES := web/src/api_types.ts
+lint: build contract-deps
+	@echo "lint: clang-format on $$(git ls-files '*.cpp' '*.hpp' | wc -l) files"
+	@git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run --Werror
+	tests/lint/clang_tidy_changed.sh $(BUILD) $(LINT_BASE)
+	cd web && npm run --silent lint
+	@$(MAKE) --no-print-directory api-types-check
+
+lint-all: build
+	tests/lint/clang_tidy_changed.sh $(BUILD)
+
+api-types: contract-deps
+	cd tests/contract && node_modules/.bin/openapi-typescript ../../server/openapi.json -o ../../$(API_TYPES)
+
+api-types-check: contract-deps
+	@tmp=$$(mktemp --suffix=.ts); \
+	  (cd tests/contract && node_modules/.bin/openapi-typescript ../../server/openapi.json -o $$tmp >/dev/null) && \
+	  if cmp -s $$tmp $(API_TYPES); then rm -f $$tmp; echo "lint: $(API_TYPES) matches server/openapi.json"; \
+	  else diff -u $(API_TYPES) $$tmp | head -40; rm -f $$tmp; \
+	    echo "lint: $(API_TYPES) differs from server/openapi.json: run make api-types"; exit 1; fi
 
 bench: build
 	$(BUILD)/bin/situate-bench-inference --benchmark_min_time=0.2

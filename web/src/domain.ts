@@ -3,27 +3,12 @@
 // what they show comes from here, and how an item looks (colour, icon shape) is derived from
 // its category, the same on every page and every day.
 
-export interface Place {
-  id: string;
-  position: [number, number];
-}
+import type { components } from "./api_types";
 
-export interface DomainItem {
-  id: string;
-  category: string;
-  label: string;
-}
-
-export interface DomainView {
-  name: string;
-  description: string;
-  home: string; // where the robot starts and serves people
-  arms: string[];
-  places: Place[];
-  categories: { id: string; place: string }[];
-  items: DomainItem[];
-  catalogue: DomainItem[];
-}
+// As the OpenAPI document has them (src/api_types.ts, generated).
+export type DomainView = components["schemas"]["Domain"];
+export type DomainItem = components["schemas"]["DomainItem"];
+export type Place = DomainView["places"][number];
 
 // A person's label for an id, as the server makes it: separators become spaces, the first
 // letter a capital ("oat_milk" -> "Oat milk").

@@ -2,19 +2,12 @@
 // simulated robot) what is really there; where belief and sight disagree; where the robot is
 // and what each arm holds; and the world's facts (puddle(door)) when the world has them. The
 // places are the domain's (GET /api/v1/domain), in its order.
+import type { components } from "./api_types";
 import { h } from "./dom";
 
-export interface WorldView {
-  believed?: { at: string; item: string }[];
-  observed?: { at: string; seen: string[] }[];
-  true?: Record<string, string[]> | null;
-  robot_at?: string;
-  holding?: Record<string, string>;
-  world?: string;
-  facts?: string[]; // the world's facts as terms, e.g. puddle(door)
-  believed_facts?: string[]; // what the robot believes of them
-  true_facts?: string[]; // what is really so (the simulated robot)
-}
+// GET /api/v1/world, as the OpenAPI document has it (src/api_types.ts, generated). The views
+// below take any part of it: what is not there is not shown.
+export type WorldView = Partial<components["schemas"]["World"]>;
 
 export interface LocationRow {
   location: string;
@@ -47,7 +40,7 @@ export function term_args(term: string): string[] {
 }
 
 export interface FactList {
-  key: "facts" | "believed_facts" | "true_facts";
+  key: "believed_facts" | "true_facts";
   title: string;
   facts: string[];
   marks: Record<string, string>; // fact -> why it is marked
@@ -59,7 +52,6 @@ export function fact_lists(w: WorldView): FactList[] {
   const out: FactList[] = [];
   const believed = Array.isArray(w.believed_facts) ? w.believed_facts : null;
   const truth = Array.isArray(w.true_facts) ? w.true_facts : null;
-  if (Array.isArray(w.facts)) out.push({ key: "facts", title: "facts", facts: w.facts, marks: {} });
   if (believed) {
     const marks: Record<string, string> = {};
     if (truth) for (const f of believed) if (!truth.includes(f)) marks[f] = "missing";
@@ -77,11 +69,11 @@ export function fact_lists(w: WorldView): FactList[] {
 export function location_rows(w: WorldView, order: string[] = []): LocationRow[] {
   const names = new Set<string>(order);
   for (const b of w.believed ?? []) names.add(b.at);
-  for (const o of w.observed ?? []) names.add(o.at);
+  for (const o of w.observed ?? []) if (o.at) names.add(o.at);
   for (const k of Object.keys(w.true ?? {})) names.add(k);
   if (w.robot_at) names.add(w.robot_at);
   const last_seen = new Map<string, string[]>();
-  for (const o of w.observed ?? []) last_seen.set(o.at, o.seen); // later observations win
+  for (const o of w.observed ?? []) if (o.at) last_seen.set(o.at, o.seen); // later observations win
   const all_facts = [...new Set(fact_lists(w).flatMap((l) => l.facts))];
   return [...names].map((location) => {
     const believed = (w.believed ?? []).filter((b) => b.at === location).map((b) => b.item);

@@ -151,14 +151,20 @@ describe("store", () => {
     expect(rows[0].facts).toEqual([]);
   });
   test("a world with facts: each row has the facts that name its place", () => {
-    const w = { believed: [], observed: [], facts: ["puddle(door)", "rain", "wet(floor,door)", "at(mop,closet)"] };
+    const w = {
+      believed: [],
+      observed: [],
+      believed_facts: ["puddle(door)", "rain", "wet(floor,door)", "at(mop,closet)"],
+    };
     const rows = location_rows(w, ["door", "closet", "kitchen"]);
     expect(rows.map((r) => [r.location, r.facts])).toEqual([
       ["door", ["puddle(door)", "wet(floor,door)"]],
       ["closet", ["at(mop,closet)"]],
       ["kitchen", []],
     ]);
-    expect(fact_lists(w)).toEqual([{ key: "facts", title: "facts", facts: w.facts, marks: {} }]);
+    expect(fact_lists(w)).toEqual([
+      { key: "believed_facts", title: "believed facts", facts: w.believed_facts, marks: {} },
+    ]);
   });
   test("believed and true facts are listed apart, their disagreements marked", () => {
     const w = { believed_facts: ["puddle(door)", "closed(door)"], true_facts: ["puddle(door)", "broken(pipe)"] };
