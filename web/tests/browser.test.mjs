@@ -526,13 +526,16 @@ test("a generated store's kiosk shows exactly its catalogue and orders an item t
 
 test("the generated store's dashboard lays out its places, and the world's facts when there are any", async () => {
   const page = await context.newPage();
-  // The server's world carries no facts yet; the page must show them once it does. The real
-  // response goes through with facts added.
-  const facts = ["blocked(shelf2)", "lights_on"];
+  // The page must show the world's facts whenever the world carries them: the real response
+  // goes through with facts set (a believed fact that is not true is marked).
+  const believed = ["blocked(shelf2)", "wet(shelf4)"];
   await page.route("**/api/v1/world", async (route) => {
     const real = await route.fetch();
     const world = await real.json();
-    await route.fulfill({ response: real, json: { ...world, facts, believed_facts: ["wet(shelf4)"], true_facts: [] } });
+    await route.fulfill({
+      response: real,
+      json: { ...world, believed_facts: believed, true_facts: ["blocked(shelf2)"] },
+    });
   });
   await page.goto(`http://127.0.0.1:${store.port}/`);
   await page.fill("input[name=token]", OPERATOR);
@@ -544,13 +547,12 @@ test("the generated store's dashboard lays out its places, and the world's facts
     await page.locator(".aisle .spot").evaluateAll((ss) => ss.map((x) => x.getAttribute("data-location"))),
     places,
   );
-  await page.locator(".world-facts [data-facts=facts] .chip").first().waitFor(WAIT);
+  await page.locator(".world-facts [data-facts=believed_facts] .chip").first().waitFor(WAIT);
   assert.deepEqual(await page.locator(".world-facts .fact-list h4").allTextContents(), [
-    "facts",
     "believed facts",
     "true facts",
   ]);
-  assert.deepEqual(await page.locator(".world-facts [data-facts=facts] .chip").allTextContents(), facts);
+  assert.deepEqual(await page.locator(".world-facts [data-facts=believed_facts] .chip").allTextContents(), believed);
   assert.equal(
     await page.locator(".world-facts [data-facts=believed_facts] .chip.missing").textContent(),
     "wet(shelf4)",
