@@ -1,6 +1,6 @@
 # The service (issue 5). situate_service: the pure request handler, the application facade
 # and its worker, the stream hub and the metrics; no Boost.Beast, so tests and most files
-# compile fast. situate-server: the Beast HTTP/WebSocket server (its one slow TU) and main.
+# compile fast. situate-server: the Beast HTTP/WebSocket server (http_server.cpp and http/, the slow TUs) and main.
 find_package(Boost 1.81 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(prometheus-cpp CONFIG REQUIRED)
@@ -17,10 +17,11 @@ target_link_libraries(situate_service
   PUBLIC situate_storage situate_robot situate_schemas situate_inference nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE prometheus-cpp::core situate_warnings)
 
-add_executable(situate-server server_main.cpp http_server.cpp)
+set(SITUATE_BEAST_SOURCES http_server.cpp http/beast.cpp http/listener.cpp http/http_session.cpp http/ws_session.cpp)
+add_executable(situate-server server_main.cpp ${SITUATE_BEAST_SOURCES})
 target_link_libraries(situate-server PRIVATE situate_service situate_dds Boost::headers Threads::Threads situate_warnings)
 # --robot sim starts situate-sim beside the server.
 add_dependencies(situate-server situate-sim)
 # GCC 12's -Wnull-dereference fires on Asio's scheduler and shared_ptr code once inlined into
-# this TU (false positives inside system headers); it stays on everywhere else.
-set_source_files_properties(http_server.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+# these TUs (false positives inside system headers); it stays on everywhere else.
+set_source_files_properties(${SITUATE_BEAST_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

@@ -1,7 +1,7 @@
 #pragma once
 // The HTTP API (docs/contract.md) as a pure function from a request to a response: routing, roles,
 // the Origin check, body limits, JSON parsing and JSON errors. No sockets and no Beast here:
-// server/http_server.cpp adapts Beast's messages to these and back, and the tests call it
+// server/http/beast.cpp adapts Beast's messages to these and back, and the tests call it
 // directly.
 //
 // Roles: kiosk tokens may place orders and read their own orders (by the token's name);

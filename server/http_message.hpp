@@ -1,7 +1,7 @@
 #pragma once
 // HTTP requests and responses as plain values, so the request handler (api.hpp) is a pure
 // function testable without sockets and without Boost.Beast (whose headers are slow to compile:
-// only server/http_server.cpp includes them).
+// only server/http_server.cpp and server/http/ include them).
 #include <string>
 #include <string_view>
 #include <utility>

@@ -3,7 +3,7 @@
 // examples: one strand per connection, body and header limits, timeouts, keep-alive and
 // pipelining (requests on a connection are answered in order), WebSocket sessions with one
 // write in flight and a bounded queue, and a graceful shutdown on SIGINT/SIGTERM. Beast stays
-// in http_server.cpp; this header is plain.
+// in http_server.cpp and server/http/; this header is plain.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -39,7 +39,7 @@ class HttpServer {
   // returns once every connection is gone or the grace period is over.
   void run();
 
-  struct Impl;  // http_server.cpp
+  struct Impl;  // server/http/shared_state.hpp
 
  private:
   std::shared_ptr<Impl> impl_;

@@ -194,8 +194,8 @@ HttpResponse post_emergency_stop(const Call& c) {
   return from_outcome(c.app.emergency_stop(c.body.value("engaged", true)));
 }
 
-// Only an upgrade is answered (http_server.cpp hands it to Api::authorize_stream); a plain GET
-// that passed the checks is told so.
+// Only an upgrade is answered (server/http/http_session.cpp hands it to Api::authorize_stream); a
+// plain GET that passed the checks is told so.
 HttpResponse get_stream(const Call&) {
   return error_response(426, "upgrade_required",
                         "GET /api/v1/stream is a WebSocket: send Upgrade: websocket");
