@@ -41,6 +41,7 @@ include(GoogleTest)
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake)
 
 # Dependencies point one way: inference <- schemas <- (offline, storage, robot) <- server.
+add_subdirectory(logging)
 add_subdirectory(inference)
 add_subdirectory(schemas)
 add_subdirectory(storage)

@@ -63,7 +63,7 @@ contract-deps: deps tests/contract/node_modules/.package-lock.json
 test-unit: build contract-deps
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-test: test-unit fuzz sanitize
+test: test-unit lint fuzz sanitize
 
 # ---- The style, run (docs/style.md). `make lint`: clang-format in check mode on every C++ file;
 # clang-tidy (.clang-tidy) on the C++ files changed since LINT_BASE (default: the commit in
@@ -80,7 +80,7 @@ lint: build contract-deps
 	@$(MAKE) --no-print-directory api-types-check
 
 lint-all: build
-	tests/lint/clang_tidy_changed.sh $(BUILD)
+	tests/lint/clang_tidy_changed.sh $(BUILD) --all
 
 api-types: contract-deps
 	cd tests/contract && node_modules/.bin/openapi-typescript ../../server/openapi.json -o ../../$(API_TYPES)

@@ -831,7 +831,7 @@ class DiagnosisSearch {
     InferenceTree& t = out_.tree;
     std::vector<std::vector<std::int32_t>> kids(t.nodes.size() + 1);
     for (std::size_t id = 0; id < t.nodes.size(); ++id)
-      kids[static_cast<std::size_t>(t.nodes[id].parent + 1)].push_back(
+      kids[static_cast<std::size_t>(t.nodes[id].parent) + 1].push_back(
           static_cast<std::int32_t>(id));
     std::int32_t at = -1;
     bool inside = true;
@@ -839,7 +839,7 @@ class DiagnosisSearch {
       TreeNode n = step_node(at, s);
       std::int32_t next = -1;
       if (inside)
-        for (const std::int32_t k : kids[static_cast<std::size_t>(at + 1)]) {
+        for (const std::int32_t k : kids[static_cast<std::size_t>(at) + 1]) {
           const TreeNode& x = t.nodes[static_cast<std::size_t>(k)];
           if (x.label == n.label && x.note == n.note) {
             next = k;

@@ -23,6 +23,7 @@ class FailureKind {
   const std::string& name() const { return name_; }
   bool none() const { return name_.empty(); }
   friend bool operator==(const FailureKind&, const FailureKind&) = default;
+  // NOLINTNEXTLINE(modernize-use-nullptr): clang-tidy 14 misreads the defaulted comparison
   friend std::strong_ordering operator<=>(const FailureKind&, const FailureKind&) = default;
 
   static const FailureKind kNone;

@@ -51,9 +51,10 @@ Domain make_store(const Domain& templ, int shelves, int items, Rng& rng) {
   // Shelves along aisles two metres apart, one metre between neighbours; the customer point at
   // the head of the first aisle, the warehouse at its far end (S = 3 gives the paper's line).
   d.locations.push_back({"customer", Eigen::Vector2d(0.0, 0.0)});
-  for (int i = 0; i < shelves; ++i)
-    d.locations.push_back(
-        {shelf_id(i), Eigen::Vector2d(1.0 + i % kShelvesPerAisle, 2.0 * (i / kShelvesPerAisle))});
+  for (int i = 0; i < shelves; ++i) {
+    const int aisle = i / kShelvesPerAisle;  // whole aisles
+    d.locations.push_back({shelf_id(i), Eigen::Vector2d(1.0 + i % kShelvesPerAisle, 2.0 * aisle)});
+  }
   d.locations.push_back(
       {"warehouse", Eigen::Vector2d(1.0 + std::min(shelves, kShelvesPerAisle), 0.0)});
   for (int i = 0; i < shelves; ++i)

@@ -42,6 +42,7 @@ std::string Term::str() const {
   return out;
 }
 
+// NOLINTBEGIN(modernize-use-nullptr): clang-tidy 14 reads `c != 0` on an ordering as a pointer
 std::strong_ordering operator<=>(const Term& a, const Term& b) {
   if (auto c = a.functor <=> b.functor; c != 0) return c;
   if (auto c = a.args.size() <=> b.args.size(); c != 0) return c;
@@ -49,6 +50,7 @@ std::strong_ordering operator<=>(const Term& a, const Term& b) {
     if (auto c = a.args[i] <=> b.args[i]; c != 0) return c;
   return std::strong_ordering::equal;
 }
+// NOLINTEND(modernize-use-nullptr)
 
 namespace {
 
@@ -69,7 +71,7 @@ class Parser {
  private:
   static constexpr int kMaxDepth = 64;
 
-  Error fail(std::string what) const {
+  Error fail(const std::string& what) const {
     return Error{"", "",
                  what + " (column " + std::to_string(pos_ + 1) + " of '" + std::string(s_) + "')"};
   }

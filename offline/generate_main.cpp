@@ -15,6 +15,7 @@
 #include <system_error>
 
 #include "inference/generator.hpp"
+#include "logging/logging.hpp"
 #include "schemas/command_line.hpp"
 #include "schemas/domain_io.hpp"
 #include "schemas/domain_json.hpp"
@@ -24,13 +25,14 @@
 namespace {
 
 int fail(const std::string& msg) {
-  std::cerr << "situate-generate: " << msg << "\n";
+  spdlog::error("{}", msg);
   return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  situate::logging::init("situate-generate");
   situate::GeneratorSpec spec;
   spec.unreported = 0;
   std::string out_dir;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "inference/cycle.hpp"
+#include "logging/logging.hpp"
 #include "offline/infer_output.hpp"
 #include "schemas/command_line.hpp"
 #include "schemas/cycle_json.hpp"
@@ -17,6 +18,7 @@
 #include "schemas/state_io.hpp"
 
 int main(int argc, char** argv) {
+  situate::logging::init("situate-infer");
   std::string domain_path, state_path, algorithm_name = "astar";
   bool json = false, dot = false;
   std::size_t tree_limit = 2000, max_nodes = 0;
@@ -53,12 +55,12 @@ int main(int argc, char** argv) {
 
   auto domain = situate::load_domain_file(domain_path);
   if (!domain) {
-    std::cerr << domain.error().str() << '\n';
+    spdlog::error("{}", domain.error().str());
     return 2;
   }
   auto state = situate::load_state_file(state_path, *domain);
   if (!state) {
-    std::cerr << state.error().str() << '\n';
+    spdlog::error("{}", state.error().str());
     return 2;
   }
 

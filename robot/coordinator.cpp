@@ -2,7 +2,7 @@
 
 namespace situate {
 
-std::optional<Coordinator::Ended> Coordinator::stop(std::string by, std::string reason) {
+std::optional<Coordinator::Ended> Coordinator::stop(std::string by, const std::string& reason) {
   if (!motion_) return std::nullopt;
   Ended e{std::move(*motion_), false, std::move(by), ""};
   motion_.reset();

@@ -87,7 +87,7 @@ class Coordinator {
       return way.empty() ? "an obstacle blocks the way" : "an obstacle blocks the way to " + way;
     }
   };
-  std::optional<Ended> stop(std::string by, std::string reason);
+  std::optional<Ended> stop(std::string by, const std::string& reason);
 
   bool estop_ = false;
   std::string estop_source_;

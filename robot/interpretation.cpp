@@ -471,6 +471,7 @@ std::string answer(const Interpretation& question, const std::vector<Placement>&
         continue;
       }
       std::vector<std::string> named;
+      named.reserve(there.size());
       for (const auto& it : there) named.push_back("the " + spoken(it));
       sentences.push_back("I believe " + and_list(named) + " are at " + id + ".");
     }

@@ -10,5 +10,5 @@ target_include_directories(situate_schemas PUBLIC ${PROJECT_SOURCE_DIR})
 # resolve_path (paths.hpp) tries the source tree the programs were built from.
 set_source_files_properties(paths.cpp PROPERTIES COMPILE_DEFINITIONS SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(situate_schemas
-  PUBLIC situate_inference nlohmann_json::nlohmann_json
+  PUBLIC situate_inference situate_logging nlohmann_json::nlohmann_json
   PRIVATE valijson situate_warnings)

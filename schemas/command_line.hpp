@@ -1,7 +1,9 @@
 #pragma once
 // The programs' command lines, one way for all (CLI11, Debian's libcli11-dev): --help is
-// generated from the options; a bad command line is one line on stderr, "PROGRAM: what is
-// wrong (try --help)", and exit code 2.
+// generated from the options; a bad command line is one error in the log (logging/logging.hpp),
+// "PROGRAM: error: what is wrong (try --help)", and exit code 2.
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
 
@@ -22,7 +24,7 @@ inline int parse_command_line(CLI::App& app, int argc, char** argv) {
     std::cout << app.help();
     return 0;
   } catch (const CLI::ParseError& e) {
-    std::cerr << app.get_name() << ": " << e.what() << " (try --help)\n";
+    spdlog::error("{} (try --help)", e.what());
     return 2;
   }
 }

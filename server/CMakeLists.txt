@@ -14,7 +14,7 @@ target_include_directories(situate_service PUBLIC ${PROJECT_SOURCE_DIR})
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/server/version.hpp @ONLY)
 target_include_directories(situate_service PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(situate_service
-  PUBLIC situate_storage situate_robot situate_schemas situate_inference nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC situate_storage situate_robot situate_schemas situate_inference situate_logging nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE prometheus-cpp::core situate_warnings)
 
 set(SITUATE_BEAST_SOURCES http_server.cpp http/beast.cpp http/listener.cpp http/http_session.cpp http/ws_session.cpp)

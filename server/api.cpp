@@ -1,6 +1,7 @@
 #include "server/api.hpp"
 
 #include <arpa/inet.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cctype>
@@ -140,10 +141,13 @@ HttpResponse Api::handle(const HttpRequest& req) const {
   const bool has_cache_control = std::any_of(
       r.headers.begin(), r.headers.end(), [](const auto& h) { return h.first == "Cache-Control"; });
   if (!has_cache_control) r.headers.emplace_back("Cache-Control", "no-store");
-  if (metrics_) {
-    const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
-    metrics_->observe_request(route_name, req.method, r.status, dt.count());
-  }
+  const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
+  if (metrics_) metrics_->observe_request(route_name, req.method, r.status, dt.count());
+  // The access log, at debug level: the path without its query (a stream's token rides there).
+  if (spdlog::should_log(spdlog::level::debug))
+    spdlog::debug("access: {} {} {} {} {} bytes {:.2f} ms ({})",
+                  req.remote.empty() ? "-" : req.remote, req.method.substr(0, 16),
+                  target_path(req.target), r.status, r.body.size(), dt.count() * 1e3, route_name);
   return r;
 }
 
@@ -203,11 +207,9 @@ HttpResponse Api::static_file(const std::string& path) const {
   if (!segs) return error_response(404, "not_found", "no such file");
   if (config_.web_root.empty()) return error_response(404, "not_found", "no route for " + path);
   // The two pages: / is the operator dashboard, /kiosk the customer kiosk.
-  if (segs->empty())
-    segs->push_back("index.html");
-  else if (segs->size() == 1 && (*segs)[0] == "kiosk")
+  if (segs->size() == 1 && (*segs)[0] == "kiosk")
     (*segs)[0] = "kiosk.html";
-  else if (path.back() == '/')
+  else if (segs->empty() || path.back() == '/')
     segs->push_back("index.html");
 
   namespace fs = std::filesystem;

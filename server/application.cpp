@@ -1,8 +1,9 @@
 #include "server/application.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <filesystem>
-#include <iostream>
 #include <map>
 #include <mutex>
 #include <utility>
@@ -64,7 +65,7 @@ Outcome store_failure(const Error& e) {
     std::lock_guard lk(mutex);
     const auto now = std::chrono::steady_clock::now();
     if (message != last || now - logged >= std::chrono::seconds(10)) {
-      std::cerr << "situate-server: a request failed with 503: " << message << "\n";
+      spdlog::warn("a request failed with 503: {}", message);
       last = message;
       logged = now;
     }
@@ -228,8 +229,7 @@ struct Application::Worker final : EventSink {
                                std::to_string(app.settings_.help_timeout_s) + " s";
     if (const auto pending = dm->pending_help())
       if (auto r = dm->expire_help(pending->id, reason); !r)
-        std::cerr << "situate-server: the help request could not expire: " << r.error().str()
-                  << "\n";
+        spdlog::error("the help request could not expire: {}", r.error().str());
     poke = true;
   }
 
@@ -376,7 +376,7 @@ void Application::start() {
       });
     }
   } else {
-    std::cerr << "situate-server: cannot read pending orders: " << pending.error().str() << "\n";
+    spdlog::error("cannot read pending orders: {}", pending.error().str());
   }
   thread_ = std::thread([this] { run_worker(); });
 }
@@ -417,7 +417,7 @@ void Application::run_worker() {
       try {
         c(w);
       } catch (const std::exception& e) {
-        std::cerr << "situate-server: command failed: " << e.what() << "\n";
+        spdlog::error("command failed: {}", e.what());
       }
       w.poke = true;
       w.snapshot();
@@ -449,7 +449,7 @@ void Application::run_worker() {
           if (before == DmStatus::kRunning && after == DmStatus::kWaitingForInput) w.poke = true;
         } catch (const std::exception& e) {
           w.broken = true;
-          std::cerr << "situate-server: the dialogue manager failed: " << e.what() << "\n";
+          spdlog::critical("the dialogue manager failed: {}", e.what());
         }
         stepping_ = false;
         cancel_cycle_ = false;  // a cancel is for the step that was running
@@ -783,8 +783,7 @@ Outcome Application::answer_help(std::int64_t id, const Term& answer) {
   if (!done) return Outcome::fail(409, "conflict", done.error().str());
   post([request = static_cast<std::uint64_t>(rec.request_id), answer](Worker& w) {
     if (auto r = w.dm->answer_help(request, answer); !r)
-      std::cerr << "situate-server: the dialogue manager refused the answer: " << r.error().str()
-                << "\n";
+      spdlog::warn("the dialogue manager refused the answer: {}", r.error().str());
   });
   return Outcome::ok(to_json(*done));
 }
@@ -812,7 +811,7 @@ Outcome Application::reset(const std::string& world) {
       std::lock_guard lk(snap_mutex_);
       run_id_ = run->id;
     } else {
-      std::cerr << "situate-server: cannot start a run: " << run.error().str() << "\n";
+      spdlog::error("cannot start a run: {}", run.error().str());
     }
     if (settings_.outside_control) settings_.outside_control->reset_world(path);
     w.rebuild(std::move(spec), world);

@@ -77,7 +77,7 @@ const std::map<std::string, std::set<std::string>>& config_keys() {
       {"",
        {"$comment", "listen", "io_threads", "tokens", "allowed_origins", "allowed_hosts", "limits",
         "db", "robot", "world", "domain", "task", "web_root", "step_delay_ms", "cycle_deadline_ms",
-        "help_timeout_s", "retention"}},
+        "help_timeout_s", "retention", "log_level"}},
       {"/listen", {"address", "port"}},
       {"/tokens/-", {"token", "role", "name"}},
       {"/limits",
@@ -147,6 +147,7 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   r.str(j, "domain", "", c.domain);
   r.str(j, "task", "", c.task);
   r.str(j, "web_root", "", c.web_root);
+  r.str(j, "log_level", "", c.log_level);
   r.num(j, "step_delay_ms", "", c.step_delay_ms, limits::kStepDelayMs);
   r.num(j, "cycle_deadline_ms", "", c.cycle_deadline_ms, limits::kCycleDeadlineMs);
   r.num(j, "help_timeout_s", "", c.help_timeout_s, limits::kHelpTimeoutS);

@@ -28,8 +28,8 @@ struct TokenEntry {
 };
 
 struct Limits {
-  std::size_t body_bytes = 64 * 1024;   // larger bodies: 413
-  std::size_t header_bytes = 8 * 1024;  // larger headers: 431 (Beast's header limit)
+  std::size_t body_bytes = std::size_t{64} * 1024;   // larger bodies: 413
+  std::size_t header_bytes = std::size_t{8} * 1024;  // larger headers: 431 (Beast's header limit)
   // A request must arrive whole, and a response be taken whole, within this; a keep-alive
   // connection idle this long is closed.
   int request_timeout_ms = 30000;
@@ -69,6 +69,9 @@ struct ServerConfig {
   // How long a help request waits for an answer; past it the order that needed it fails and
   // the robot serves the next one (0: for ever).
   int help_timeout_s = 300;
+  // trace | debug (adds the access log) | info | warn | error | critical | off
+  // (logging/logging.hpp); --log-level and SITUATE_LOG_LEVEL override it.
+  std::string log_level = "info";
   // Retention (storage/store.hpp).
   std::size_t max_runs = 100;
   std::size_t max_cycles = 20000;

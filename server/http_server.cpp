@@ -3,11 +3,11 @@
 // example; those files and this one are the only ones that include Boost.Beast.
 #include "server/http_server.hpp"
 
+#include <spdlog/spdlog.h>
 #include <sys/resource.h>
 
 #include <boost/asio/signal_set.hpp>
 #include <csignal>
-#include <iostream>
 #include <thread>
 #include <vector>
 
@@ -29,9 +29,10 @@ Result<std::uint16_t> HttpServer::listen() {
     if (lim.rlim_cur != RLIM_INFINITY && lim.rlim_cur < want) {
       lim.rlim_cur = lim.rlim_max == RLIM_INFINITY ? want : std::min(want, lim.rlim_max);
       if (setrlimit(RLIMIT_NOFILE, &lim) != 0 || lim.rlim_cur < want)
-        std::cerr << "situate-server: warning: the open-file limit (" << lim.rlim_cur
-                  << ") is below limits.connections + 256 (" << want
-                  << "); connections past it fail to be accepted\n";
+        spdlog::warn(
+            "the open-file limit ({}) is below limits.connections + 256 ({}); connections past "
+            "it fail to be accepted",
+            lim.rlim_cur, want);
     }
   }
   beast::error_code ec;

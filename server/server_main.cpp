@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include "logging/logging.hpp"
+#include "robot/dds/dds_log.hpp"
 #include "robot/dds/dds_robot.hpp"
 #include "robot/dds/loopback.hpp"
 #include "robot/sim/world.hpp"
@@ -38,11 +40,12 @@ using namespace situate::server;
 constexpr const char* kEnvironment =
     R"(Environment: SITUATE_OPERATOR_TOKEN and SITUATE_KIOSK_TOKEN, when set, replace the
 configured tokens of those roles. SITUATE_SIM names the situate-sim program (default: beside
-this one). CYCLONEDDS_URI overrides the DDS configuration. Relative paths are looked up in the
-current directory, then in the source tree and beside the executable.)";
+this one). CYCLONEDDS_URI overrides the DDS configuration. SITUATE_LOG_LEVEL overrides the log
+level. Relative paths are looked up in the current directory, then in the source tree and
+beside the executable.)";
 
 int usage_error(const std::string& message) {
-  std::cerr << "situate-server: " << message << "\n(see situate-server --help)\n";
+  spdlog::error("{} (see situate-server --help)", message);
   return 2;
 }
 
@@ -114,7 +117,7 @@ class DdsOutsideRobot final : public OutsideRobot {
     if (!robot_.emergency_stop(
             engage, "situate-server",
             engage ? "the operator stopped the robot" : "the operator released the stop"))
-      std::cerr << "situate-server: the emergency stop could not be written to DDS\n";
+      spdlog::error("the emergency stop could not be written to DDS");
   }
   std::string reactive() const override { return robot_.reactive(); }
 
@@ -128,26 +131,27 @@ class DdsOutsideRobot final : public OutsideRobot {
 int check_config(const std::string& path) {
   auto c = load_config_file(resolve_path(path));
   if (!c) {
-    std::cerr << "situate-server: " << c.error().str() << "\n";
+    spdlog::error("{}", c.error().str());
     return 2;
   }
   const ServerConfig& config = *c;
   int faults = 0;
   auto fault = [&](const std::string& what) {
-    std::cerr << "situate-server: " << path << ": " << what << "\n";
+    spdlog::error("{}: {}", path, what);
     ++faults;
   };
   if (config.tokens.empty())
-    std::cerr << "situate-server: " << path
-              << ": no tokens (set SITUATE_OPERATOR_TOKEN and SITUATE_KIOSK_TOKEN when it runs)\n";
+    spdlog::warn("{}: no tokens (set SITUATE_OPERATOR_TOKEN and SITUATE_KIOSK_TOKEN when it runs)",
+                 path);
   if (auto setup = load_setup(resolve_path(config.domain), resolve_path(config.task),
                               resolve_path(config.world));
       !setup)
     fault(setup.error().str());
   if (!std::filesystem::is_directory(resolve_path(config.web_root)))
-    std::cerr << "situate-server: " << path << ": /web_root: no directory "
-              << resolve_path(config.web_root)
-              << " (build the dashboard with make web); the API works without it\n";
+    spdlog::warn(
+        "{}: /web_root: no directory {} (build the dashboard with make web); the API "
+        "works without it",
+        path, resolve_path(config.web_root));
   if (faults) return 2;
   std::cout << "ok: " << path << " (" << config.tokens.size() << " tokens, robot " << config.robot
             << ")\n";
@@ -157,8 +161,9 @@ int check_config(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  logging::init("situate-server");
   std::optional<std::string> config_path, port, db, robot, world, domain, task, export_run,
-      dds_domain, check, dds_partition, sim_time_scale;
+      dds_domain, check, dds_partition, sim_time_scale, log_level;
   // The values are read as text and checked below, where the configuration file's are too.
   CLI::App command_line{
       "The Situate server: REST and WebSocket endpoints, the dashboard and kiosk, the dialogue\n"
@@ -225,6 +230,12 @@ int main(int argc, char** argv) {
                   "write run ID of the database as JSON on stdout and exit")
       ->type_name("ID");
   command_line
+      .add_option("--log-level", log_level,
+                  "trace, debug (adds the access log), info (default), warn, error, critical or "
+                  "off; SITUATE_LOG_LEVEL overrides it, and it overrides the configuration's "
+                  "log_level")
+      ->type_name("LEVEL");
+  command_line
       .add_option("--check-config", check,
                   "check the configuration file F (schema, tokens, paths) and exit: 0 and \"ok\" "
                   "when it is good, 2 "
@@ -242,7 +253,7 @@ int main(int argc, char** argv) {
   if (config_path) {
     auto c = load_config_file(resolve_path(*config_path));
     if (!c) {
-      std::cerr << "situate-server: " << c.error().str() << "\n";
+      spdlog::error("{}", c.error().str());
       return 2;
     }
     config = std::move(c).value();
@@ -260,6 +271,9 @@ int main(int argc, char** argv) {
   if (world) config.world = *world;
   if (domain) config.domain = *domain;
   if (task) config.task = *task;
+  if (log_level) config.log_level = *log_level;
+  if (!logging::set_level(config.log_level))
+    return usage_error("--log-level must be one of " + std::string(logging::level_names()));
 
   StoreSettings store_settings;
   store_settings.path = config.db;
@@ -271,17 +285,17 @@ int main(int argc, char** argv) {
     const auto id = parse_number(*export_run);
     if (!id || *id <= 0) return usage_error("--export-run needs a run id (a positive integer)");
     if (!std::filesystem::exists(config.db)) {
-      std::cerr << "situate-server: no database at " << config.db << "\n";
+      spdlog::error("no database at {}", config.db);
       return 2;
     }
     auto store = Store::open(store_settings);
     if (!store) {
-      std::cerr << "situate-server: " << store.error().str() << "\n";
+      spdlog::error("{}", store.error().str());
       return 1;
     }
     auto j = (*store)->export_run(*id);
     if (!j) {
-      std::cerr << "situate-server: " << j.error().str() << "\n";
+      spdlog::error("{}", j.error().str());
       return 1;
     }
     std::cout << j->dump(2) << "\n";
@@ -322,7 +336,7 @@ int main(int argc, char** argv) {
   // Read once: the application takes it over below.
   auto setup = load_setup(domain_path, resolve_path(config.task), world_path);
   if (!setup) {
-    std::cerr << "situate-server: " << setup.error().str() << "\n";
+    spdlog::error("{}", setup.error().str());
     return 2;
   }
   // Specification: the places' poses go with every navigation goal.
@@ -333,16 +347,19 @@ int main(int argc, char** argv) {
 
   // The robot: over DDS in both cases; with sim, situate-sim is our child. The application
   // learns of the child's exits and restarts through robot_notice (set once it exists).
+  // From here on the server serves: its lines carry the time (the journal adds its own).
+  logging::set_style({.timestamps = true});
+  dds::route_cyclone_log();
   if (dds::ensure_loopback_config().empty()) {
-    std::cerr << "situate-server: no DDS configuration: set CYCLONEDDS_URI or install "
-                 "deploy/cyclonedds-loopback.xml\n";
+    spdlog::error(
+        "no DDS configuration: set CYCLONEDDS_URI or install deploy/cyclonedds-loopback.xml");
     return 1;
   }
   std::unique_ptr<dds::DdsRobot> dds_robot;
   try {
     dds_robot = std::make_unique<dds::DdsRobot>(dds_options);
   } catch (const std::exception& e) {
-    std::cerr << "situate-server: cannot open DDS: " << e.what() << "\n";
+    spdlog::error("cannot open DDS: {}", e.what());
     return 1;
   }
   std::function<void(const SimProcessEvent&)> on_sim_event;
@@ -357,23 +374,22 @@ int main(int argc, char** argv) {
     so.args = {"--domain",     domain_path,
                "--partition",  dds_options.partition,
                "--dds-domain", std::to_string(dds_options.domain),
-               "--time-scale", scale.str()};
+               "--time-scale", scale.str(),
+               "--log-level",  config.log_level};
     sim = std::make_unique<SimProcess>(so, [&](const SimProcessEvent& e) {
-      std::cerr << "situate-server: " << e.detail
-                << (e.pid ? " (pid " + std::to_string(e.pid) + ")" : "") << "\n";
+      spdlog::info("{}{}", e.detail, e.pid ? " (pid " + std::to_string(e.pid) + ")" : "");
       std::lock_guard lk(sim_event_mu);
       if (on_sim_event) on_sim_event(e);
     });
     if (auto started = sim->start(); !started) {
-      std::cerr << "situate-server: " << started.error().str()
-                << " (set SITUATE_SIM to its path)\n";
+      spdlog::error("{} (set SITUATE_SIM to its path)", started.error().str());
       return 1;
     }
   }
   // Not fatal: a robot that comes later is found then; until then commands fail as lost.
   if (!dds_robot->wait_for_robot(std::chrono::seconds(config.robot == "sim" ? 15 : 5)))
-    std::cerr << "situate-server: no robot on DDS domain " << dds_options.domain << " partition '"
-              << dds_options.partition << "' yet\n";
+    spdlog::warn("no robot on DDS domain {} partition '{}' yet", dds_options.domain,
+                 dds_options.partition);
   DdsOutsideRobot outside(*dds_robot, sim.get(), config.robot);
 
   AppSettings app_settings;
@@ -395,14 +411,14 @@ int main(int argc, char** argv) {
 
   auto store = Store::open(store_settings);
   if (!store) {
-    std::cerr << "situate-server: " << store.error().str() << "\n";
+    spdlog::error("{}", store.error().str());
     return 1;
   }
   Metrics metrics;
   StreamHub hub;
   auto app = Application::create(app_settings, **store, hub, &metrics);
   if (!app) {
-    std::cerr << "situate-server: " << app.error().str() << "\n";
+    spdlog::error("{}", app.error().str());
     return 2;
   }
   {
@@ -422,7 +438,7 @@ int main(int argc, char** argv) {
   HttpServer server(api, hub, options);
   auto bound = server.listen();
   if (!bound) {
-    std::cerr << "situate-server: " << bound.error().str() << "\n";
+    spdlog::error("{}", bound.error().str());
     return 1;
   }
   (*app)->start();
@@ -438,6 +454,6 @@ int main(int argc, char** argv) {
   }
   if (sim) sim->stop();
   (*store)->stop();
-  std::cerr << "situate-server: stopped\n";
+  spdlog::info("stopped");
   return 0;
 }

@@ -58,6 +58,7 @@ Result<pid_t> SimProcess::spawn_locked() {
   std::vector<std::string> args = {options_.program, "--world", options_.world};
   args.insert(args.end(), options_.args.begin(), options_.args.end());
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
 

@@ -7,4 +7,4 @@ add_library(situate_storage STATIC ${storage_sources})
 target_include_directories(situate_storage PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(situate_storage
   PUBLIC situate_schemas situate_inference nlohmann_json::nlohmann_json SQLite::SQLite3 Threads::Threads
-  PRIVATE situate_warnings)
+  PRIVATE situate_logging situate_warnings)

@@ -1,5 +1,7 @@
 #include "storage/store.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <atomic>
 #include <charconv>
@@ -18,6 +20,10 @@
 #include "storage/sqlite.hpp"
 
 namespace situate {
+
+void warn_in_log(const std::string& line) {
+  spdlog::warn("{}", line);
+}
 
 using nlohmann::json;
 
@@ -292,7 +298,7 @@ struct Store::Impl {
     if (lost_now > 0 || !error.empty()) {
       failing.lost += lost_now;
       if (failing.now && now - failing.logged < std::chrono::minutes(1)) return;
-      settings.log("situate-store: " + settings.path + ": " +
+      settings.log(settings.path + ": " +
                    (lost_now > 0
                         ? std::to_string(lost_now) + " event(s) not written (" +
                               std::to_string(failing.lost) + " since the writing began to fail): "
@@ -301,8 +307,8 @@ struct Store::Impl {
       failing.now = true;
       failing.logged = now;
     } else if (failing.now && written_now > 0) {
-      settings.log("situate-store: " + settings.path + ": writing again; " +
-                   std::to_string(failing.lost) + " event(s) were lost while it failed");
+      settings.log(settings.path + ": writing again; " + std::to_string(failing.lost) +
+                   " event(s) were lost while it failed");
       failing = Failing{};
     }
   }

@@ -16,7 +16,6 @@
 // SQLite's message and the SQL (full disk, locked database, ...). Nothing here crashes on them.
 #include <cstdint>
 #include <functional>
-#include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -28,6 +27,9 @@
 #include "inference/task/event_sink.hpp"
 
 namespace situate {
+
+// A warning in the process's log (logging/logging.hpp): the writer's default report.
+void warn_in_log(const std::string& line);
 
 struct StoreSettings {
   std::string path;            // the database file; created when missing
@@ -44,10 +46,9 @@ struct StoreSettings {
   std::int64_t max_page_count = 0;  // a hard cap on the file's size in pages (0: SQLite's default)
   // Where the writer says that events could not be written (a full disk, a lock held too
   // long) and that it writes again: once when it starts failing, then at most once a minute
-  // while it fails, and once when it recovers. Called on the writer thread. Default: stderr.
-  std::function<void(const std::string&)> log = [](const std::string& line) {
-    std::cerr << line << "\n";
-  };
+  // while it fails, and once when it recovers. Called on the writer thread. Default: a warning
+  // in the process's log.
+  std::function<void(const std::string&)> log = warn_in_log;
 };
 
 struct RunRecord {

@@ -17,6 +17,7 @@ function(situate_test_binary lib)
   endif()
 endfunction()
 
+situate_test_binary(logging situate_logging)
 situate_test_binary(inference situate_inference situate_schemas)
 situate_test_binary(schemas situate_schemas)
 add_dependencies(situate_schemas_tests situate-generate situate-infer)  # domain_json_test runs both

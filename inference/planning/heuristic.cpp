@@ -106,7 +106,7 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
       all_pickups = (first || all_pickups) && consumes && adds == 0;
       first = false;
     }
-    pickup_[e] = !t_.bag[e].schema->repeatable && all_pickups;
+    pickup_[e] = static_cast<char>(!t_.bag[e].schema->repeatable && all_pickups);
     if (t_.bag[e].schema->repeatable && frees_[e] > 0) trips_ = false;
   }
 

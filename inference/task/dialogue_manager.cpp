@@ -46,7 +46,7 @@ void rebind(Bindings& b, const std::string& var, const Term& value) {
   b = std::move(out);
 }
 
-Term failed(FailureKind k) {
+Term failed(const FailureKind& k) {
   return Term("failed", {Term(to_string(k))});
 }
 
@@ -533,6 +533,7 @@ namespace {
 // goals(G1,...,Gn), the goal actions as one term an expectation can bind.
 Term goals_term(const std::vector<GoalAction>& goals) {
   std::vector<Term> gs;
+  gs.reserve(goals.size());
   for (const auto& g : goals) gs.push_back(g.action);
   return Term("goals", std::move(gs));
 }

@@ -16,7 +16,6 @@ Emotion emotion_for(Moment m) {
     case Moment::kHelpNeeded:
       return Emotion::kFear;
     case Moment::kGoalReached:
-      return Emotion::kHappy;
     case Moment::kWorldAsHypothesized:
       return Emotion::kHappy;
     case Moment::kOrdinary:

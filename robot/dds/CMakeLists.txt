@@ -13,11 +13,12 @@ target_link_libraries(situate_robot_wire PUBLIC CycloneDDS::ddsc)
 target_compile_options(situate_robot_wire PRIVATE -w)
 
 add_library(situate_dds STATIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/dds_log.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/dds_robot.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/loopback.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sim_node.cpp)
 target_include_directories(situate_dds PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(situate_dds PUBLIC situate_inference situate_robot situate_robot_wire PRIVATE situate_warnings)
+target_link_libraries(situate_dds PUBLIC situate_inference situate_robot situate_robot_wire situate_logging PRIVATE situate_warnings)
 target_compile_definitions(situate_dds PRIVATE SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # situate-sim lives in robot/sim/ beside the world it runs; it is a program, not part of

@@ -36,7 +36,7 @@ std::string ensure_loopback_config() {
   if (now && *now) return now;
   const std::string file = find_loopback_config();
   if (file.empty()) return "";
-  const std::string uri = "file://" + file;
+  std::string uri = "file://" + file;
   ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
   return uri;
 }

@@ -1,10 +1,10 @@
 #include "robot/dds/sim_node.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <deque>
-#include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <vector>
@@ -191,8 +191,8 @@ class Simulator {
       const bool was = coordinator_.engaged();
       finish(coordinator_.emergency_stop(c.emergency_stop, from_wire(c.source), now));
       if (was != c.emergency_stop) {
-        std::cerr << "situate-sim: emergency stop " << (c.emergency_stop ? "engaged" : "released")
-                  << (c.source ? std::string(" by ") + c.source : std::string()) << "\n";
+        spdlog::info("emergency stop {}{}", c.emergency_stop ? "engaged" : "released",
+                     c.source ? std::string(" by ") + c.source : std::string());
         changed = true;
       }
     });
@@ -271,9 +271,8 @@ class Simulator {
     if (!e) return;
     if (e->arrived) world_.arrive(e->motion.to);
     // The operator's log: every move's start and end (a real robot's bridge logs the same).
-    std::cerr << "situate-sim: move " << e->motion.from << " -> " << e->motion.to
-              << (e->arrived ? ": arrived" : ": stopped (" + e->by + "): " + e->reason)
-              << std::endl;
+    spdlog::info("move {} -> {}{}", e->motion.from, e->motion.to,
+                 e->arrived ? ": arrived" : ": stopped (" + e->by + "): " + e->reason);
     changed_ = true;
     publish_status("");  // the reactive state is known before the stopped result arrives
     nav_result(e->motion.command_id, e->arrived ? FailureKind::kNone : FailureKind::kStopped,
@@ -323,10 +322,7 @@ class Simulator {
     const auto duration =
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
     coordinator_.start({g.command_id, from, to, now, now + duration});
-    char took[32];
-    std::snprintf(took, sizeof took, "%.2f s", seconds);
-    std::cerr << "situate-sim: move " << from << " -> " << to << ": under way, " << took
-              << std::endl;
+    spdlog::info("move {} -> {}: under way, {:.2f} s", from, to, seconds);
   }
 
   void search(const Pending& q) {
@@ -390,9 +386,8 @@ class Simulator {
     } else {
       r = world_.skill(k.arg, args);
     }
-    std::cerr << "situate-sim: skill " << what << ": "
-              << (r.ok() ? std::string("done") : to_string(r.failure) + ": " + r.detail)
-              << std::endl;
+    spdlog::info("skill {}: {}", what,
+                 r.ok() ? std::string("done") : to_string(r.failure) + ": " + r.detail);
     std::vector<std::string> observed;
     for (const Term& f : r.observed) observed.push_back(f.str());
     std::vector<char*> ptrs;
@@ -431,14 +426,13 @@ class Simulator {
     if (verb == "hear") {
       auto t = parse_term(arg);
       if (!t) {
-        std::cerr << "situate-sim: control hear: " << t.error().str() << "\n";
+        spdlog::warn("control hear: {}", t.error().str());
         return false;
       }
       world_.hear(std::move(t).value(), arg2);
     } else if (verb == "put") {
       if (!domain_.item(arg) || !domain_.location(arg2)) {
-        std::cerr << "situate-sim: control put: unknown item or place '" << arg << "', '" << arg2
-                  << "'\n";
+        spdlog::warn("control put: unknown item or place '{}', '{}'", arg, arg2);
         return false;
       }
       world_.put(arg, arg2);
@@ -447,31 +441,32 @@ class Simulator {
       std::optional<FailureKind> kind;
       if (!arg2.empty() && domain_.declares_failure(FailureKind(arg2))) kind = FailureKind(arg2);
       if (!kind || kind->none() || c.times <= 0) {
-        std::cerr << "situate-sim: control inject: bad kind '" << arg2 << "' or count\n";
+        spdlog::warn("control inject: bad kind '{}' or count", arg2);
         return false;
       }
       if (!injectable(arg)) {
-        std::cerr << "situate-sim: control inject: '" << arg
-                  << "' is neither move, search, grasp, release nor a skill of the domain\n";
+        spdlog::warn(
+            "control inject: '{}' is neither move, search, grasp, release nor a skill of "
+            "the domain",
+            arg);
         return false;
       }
       world_.inject(arg, *kind, c.times, arg3);
     } else if (verb == "obstacle") {
       if (!arg.empty() && !domain_.location(arg)) {
-        std::cerr << "situate-sim: control obstacle: unknown place '" << arg << "'\n";
+        spdlog::warn("control obstacle: unknown place '{}'", arg);
         return false;
       }
       if (arg2 == "clear")
         clear_obstacle();
       else if (!arg2.empty()) {
-        std::cerr << "situate-sim: control obstacle: arg2 is \"\" or \"clear\", not '" << arg2
-                  << "'\n";
+        spdlog::warn("control obstacle: arg2 is \"\" or \"clear\", not '{}'", arg2);
         return false;
       } else
         obstacle(arg, std::chrono::milliseconds(c.times > 0 ? c.times : 0));
       return true;
     } else {
-      std::cerr << "situate-sim: control: unknown verb '" << verb << "'\n";
+      spdlog::warn("control: unknown verb '{}'", verb);
     }
     return false;
   }
@@ -507,7 +502,7 @@ struct SimNode::Impl {
 };
 
 SimNode::SimNode(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain,
-                 std::string robot, SimNodeOptions options) {
+                 const std::string& robot, SimNodeOptions options) {
   if (ensure_loopback_config().empty())
     throw std::runtime_error(
         "no DDS configuration: CYCLONEDDS_URI is unset and deploy/cyclonedds-loopback.xml was not "

@@ -32,8 +32,8 @@ class SimNode {
   // Opens a participant on `dds_domain` (after ensure_loopback_config()) with every topic in
   // partition `robot`. Throws DdsError when DDS refuses, std::runtime_error when no DDS
   // configuration can be found. `world` and `domain` must outlive it.
-  SimNode(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain, std::string robot,
-          SimNodeOptions options = {});
+  SimNode(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain,
+          const std::string& robot, SimNodeOptions options = {});
   ~SimNode();  // stops and joins the threads; the robot disappears from DDS at once
   SimNode(const SimNode&) = delete;
   SimNode& operator=(const SimNode&) = delete;

@@ -31,6 +31,8 @@
 #include <string>
 #include <vector>
 
+#include "logging/logging.hpp"
+#include "robot/dds/dds_log.hpp"
 #include "robot/dds/dds_robot.hpp"
 #include "robot/dds/entity.hpp"
 #include "robot/dds/loopback.hpp"
@@ -52,7 +54,7 @@ extern "C" void on_signal(int) {
 }
 
 struct Flags {
-  std::string world, domain, partition = "golem", camera_dump;
+  std::string world, domain, partition = "golem", camera_dump, log_level = "info";
   std::optional<std::uint64_t> seed;
   std::vector<std::string> fails;
   std::uint32_t dds_domain = 0;
@@ -61,7 +63,7 @@ struct Flags {
 };
 
 int usage(const std::string& why) {
-  std::cerr << "situate-sim: " << why << " (try --help)\n";
+  spdlog::error("{} (try --help)", why);
   return 2;
 }
 
@@ -109,7 +111,12 @@ int parse(int argc, char** argv, Flags& f) {
       ->capture_default_str();
   app.add_option("--camera-dump", f.camera_dump, "write every rendered camera frame there as a PNG")
       ->type_name("DIR");
+  app.add_option("--log-level", f.log_level,
+                 "trace, debug, info, warn, error, critical or off; SITUATE_LOG_LEVEL overrides it")
+      ->capture_default_str();
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
+  if (!logging::set_level(f.log_level))
+    return usage("--log-level must be one of " + std::string(logging::level_names()));
   if (f.domain.empty()) {
     // The shipped supermarket domain: beside the executable's tree, else the source tree.
     f.domain = find_shipped_file("inference/domains/supermarket/domain.json");
@@ -142,17 +149,19 @@ bool inject_flag(sim::SimWorld& w, const std::string& spec) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  logging::init("situate-sim");
   Flags flags;
   if (const int rc = parse(argc, argv, flags); rc >= 0) return rc;
+  logging::set_style({.timestamps = true});  // it runs: its lines carry the time
 
   auto domain = load_domain_file(flags.domain);
   if (!domain) {
-    std::cerr << "situate-sim: " << domain.error().str() << "\n";
+    spdlog::error("{}", domain.error().str());
     return 2;
   }
   auto spec = sim::load_world_file(flags.world, *domain);
   if (!spec) {
-    std::cerr << "situate-sim: " << spec.error().str() << "\n";
+    spdlog::error("{}", spec.error().str());
     return 2;
   }
   if (flags.seed) {
@@ -185,11 +194,11 @@ int main(int argc, char** argv) {
 
   const std::string uri = ensure_loopback_config();
   if (uri.empty()) {
-    std::cerr << "situate-sim: CYCLONEDDS_URI is unset and deploy/cyclonedds-loopback.xml was not "
-                 "found\n";
+    spdlog::error("CYCLONEDDS_URI is unset and deploy/cyclonedds-loopback.xml was not found");
     return 2;
   }
 
+  dds::route_cyclone_log();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
@@ -197,13 +206,12 @@ int main(int argc, char** argv) {
     options.time_scale = flags.time_scale;
     SimNode node(world, *domain, flags.dds_domain, flags.partition, options);
     if (flags.obstacle) node.obstacle(obstacle_way, obstacle_stays);
-    std::cout << "situate-sim: robot '" << flags.partition << "' on DDS domain " << flags.dds_domain
-              << " (" << uri << ")" << std::endl;
+    spdlog::info("robot '{}' on DDS domain {} ({})", flags.partition, flags.dds_domain, uri);
     node.run(g_stop);
   } catch (const std::exception& e) {  // DdsError, or no DDS configuration
-    std::cerr << "situate-sim: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 1;
   }
-  std::cout << "situate-sim: stopped" << std::endl;
+  spdlog::info("stopped");
   return 0;
 }

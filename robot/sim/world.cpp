@@ -268,7 +268,7 @@ bool SimWorld::injected(const std::string& command, const std::string& arg, Fail
 
 void SimWorld::inject(const std::string& command, FailureKind kind, int times,
                       const std::string& arg) {
-  injections_.push_back({command, arg, kind, times});
+  injections_.push_back({command, arg, std::move(kind), times});
 }
 
 std::vector<std::string> SimWorld::contents(const std::string& location) const {

@@ -113,7 +113,7 @@ class SimWorld : public RobotPort {
   // What the last search recognized, with confidences and image positions.
   const std::vector<vision::Recognized>& recognized() const { return recognized_; }
   // Writes every camera frame from now on as a PNG into `dir` ("" stops).
-  void dump_frames(std::string dir) { camera_->dump_frames(std::move(dir)); }
+  void dump_frames(const std::string& dir) { camera_->dump_frames(dir); }
 
  private:
   struct Injection {

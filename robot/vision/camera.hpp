@@ -26,7 +26,7 @@ class Camera {
                                        bool blind, const std::string& place) = 0;
   // Writes every frame looked at from now on into `dir` ("" stops); a camera without frames
   // has nothing to write.
-  virtual void dump_frames(std::string dir) { (void)dir; }
+  virtual void dump_frames(const std::string& /*dir*/) {}
 };
 
 }  // namespace situate::vision

@@ -165,7 +165,7 @@ std::vector<Nearest> match_float(const cv::Mat& query, const cv::Mat& train) {
 }  // namespace
 
 Recognizer::Recognizer(const std::vector<std::string>& items, RecognizerOptions options)
-    : options_(options), items_(items) {
+    : options_(std::move(options)), items_(items) {
   const auto det = detector(options_, options_.template_features);
   std::vector<cv::Mat> all;
   for (std::size_t t = 0; t < items_.size(); ++t) {

@@ -45,8 +45,8 @@ SimCamera::~SimCamera() = default;
 SimCamera::SimCamera(SimCamera&&) noexcept = default;
 SimCamera& SimCamera::operator=(SimCamera&&) noexcept = default;
 
-void SimCamera::dump_frames(std::string dir) {
-  impl_->dump_dir = std::move(dir);
+void SimCamera::dump_frames(const std::string& dir) {
+  impl_->dump_dir = dir;
 }
 
 std::vector<Recognized> SimCamera::look(const std::vector<std::string>& there, std::uint64_t seed,

@@ -21,7 +21,7 @@ class SimCamera final : public Camera {
   // Templates for `known_items` (the domain's items); shared by every camera of this process
   // that knows the same items.
   explicit SimCamera(const std::vector<std::string>& known_items);
-  ~SimCamera();
+  ~SimCamera() override;
   SimCamera(SimCamera&&) noexcept;
   SimCamera& operator=(SimCamera&&) noexcept;
 
@@ -32,7 +32,7 @@ class SimCamera final : public Camera {
                                bool blind, const std::string& place) override;
 
   // Writes every frame looked at from now on as DIR/frame-NNNN-PLACE.png ("" stops).
-  void dump_frames(std::string dir) override;
+  void dump_frames(const std::string& dir) override;
 
  private:
   struct Impl;

@@ -1,7 +1,8 @@
 #include "server/http/beast.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <boost/beast/websocket/error.hpp>
-#include <iostream>
 
 namespace situate::server::http_detail {
 
@@ -33,7 +34,7 @@ void log_error(const char* what, const beast::error_code& ec) {
       ec == beast::error::timeout || ec == net::error::eof || ec == net::error::connection_reset ||
       ec == net::error::broken_pipe)
     return;
-  std::cerr << "situate-server: " << what << ": " << ec.message() << "\n";
+  spdlog::warn("{}: {}", what, ec.message());
 }
 
 }  // namespace situate::server::http_detail

@@ -30,7 +30,7 @@ struct Framing {
 };
 BeastResponse to_response(HttpResponse r, const Framing& framing);
 
-// One line on stderr, unless the error is the ordinary end of a connection (closed, reset,
+// One warning in the log, unless the error is the ordinary end of a connection (closed, reset,
 // timed out, cancelled at shutdown).
 void log_error(const char* what, const beast::error_code& ec);
 

@@ -96,7 +96,7 @@ void HttpSession::on_read(beast::error_code ec, std::size_t /*bytes*/) {
       return send(std::move(*denied),
                   Reply{.framing = {.version = req.version()}, .after = AfterWrite::close});
     stream_.expires_never();  // the WebSocket has its own timeouts
-    start_websocket(std::move(stream_), impl_, std::move(req));
+    start_websocket(std::move(stream_), impl_, req);
     return;
   }
   const bool keep_alive = req.keep_alive() && !impl_.stopping;

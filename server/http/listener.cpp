@@ -1,8 +1,9 @@
 // The listener: accepts connections (refusing those past limits.connections), and the
 // graceful shutdown that stops accepting, closes idle sessions and waits for the rest to drain.
+#include <spdlog/spdlog.h>
+
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
-#include <iostream>
 
 #include "server/api.hpp"
 #include "server/http/http_session.hpp"
@@ -66,12 +67,11 @@ void HttpServer::Impl::begin_shutdown() {
                             std::chrono::milliseconds(options.shutdown_grace_ms));
 }
 
-void HttpServer::Impl::wait_for_drain(std::shared_ptr<net::steady_timer> timer,
+void HttpServer::Impl::wait_for_drain(const std::shared_ptr<net::steady_timer>& timer,
                                       std::chrono::steady_clock::time_point deadline) {
   if (live == 0) return;  // every connection is gone: run() returns as the work runs out
   if (std::chrono::steady_clock::now() >= deadline) {
-    std::cerr << "situate-server: " << live
-              << " connection(s) still open after the grace period; cancelling\n";
+    spdlog::warn("{} connection(s) still open after the grace period; cancelling", live.load());
     ioc.stop();
     return;
   }

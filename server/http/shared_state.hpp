@@ -53,7 +53,7 @@ struct HttpServer::Impl : std::enable_shared_from_this<HttpServer::Impl> {
 
   void do_accept();
   void begin_shutdown();
-  void wait_for_drain(std::shared_ptr<net::steady_timer> timer,
+  void wait_for_drain(const std::shared_ptr<net::steady_timer>& timer,
                       std::chrono::steady_clock::time_point deadline);
 };
 

@@ -29,13 +29,13 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
     if (joined_ && impl_.api.metrics()) impl_.api.metrics()->ws_disconnected();
   }
 
-  void run(BeastRequest req) {
+  void run(const BeastRequest& req) {
     ws_.next_layer().set_owner(weak_from_this());
     ws_.next_layer().on_flushed([this](beast::error_code ec) { on_flushed(ec); });
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.set_option(websocket::stream_base::decorator(
         [](websocket::response_type& res) { res.set(http::field::server, "situate"); }));
-    ws_.read_message_max(64 * 1024);
+    ws_.read_message_max(std::size_t{64} * 1024);
     // The kernel's send buffer is part of what a slow subscriber holds: bound it too, so that
     // the event queue (ws_queue) notices a client that stopped reading.
     if (const std::size_t n = impl_.api.limits().ws_send_buffer_bytes; n > 0) {
@@ -132,7 +132,7 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
   // is the kernel's own), so a slow subscriber holds ws_queue events and two buffers' worth.
   std::size_t batch_bytes() const {
     const std::size_t n = impl_.api.limits().ws_send_buffer_bytes;
-    return std::max<std::size_t>(4096, n > 0 ? n : 64 * 1024);
+    return std::max<std::size_t>(4096, n > 0 ? n : std::size_t{64} * 1024);
   }
   void do_write() {
     BatchingStream& out = ws_.next_layer();
@@ -166,7 +166,7 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
     do_write();
   }
 
-  void close(websocket::close_reason reason) {
+  void close(const websocket::close_reason& reason) {
     if (closing_) return;
     closing_ = true;
     impl_.hub.leave(this);
@@ -200,8 +200,8 @@ class WsSession final : public StreamSubscriber, public std::enable_shared_from_
 
 }  // namespace
 
-void start_websocket(beast::tcp_stream&& stream, Impl& impl, BeastRequest request) {
-  std::make_shared<WsSession>(std::move(stream), impl)->run(std::move(request));
+void start_websocket(beast::tcp_stream&& stream, Impl& impl, const BeastRequest& request) {
+  std::make_shared<WsSession>(std::move(stream), impl)->run(request);
 }
 
 }  // namespace situate::server::http_detail

@@ -8,6 +8,6 @@ namespace situate::server::http_detail {
 
 // Takes over an upgraded connection whose request the server has authorised, and answers
 // the WebSocket handshake on it.
-void start_websocket(beast::tcp_stream&& stream, Impl& impl, BeastRequest request);
+void start_websocket(beast::tcp_stream&& stream, Impl& impl, const BeastRequest& request);
 
 }  // namespace situate::server::http_detail

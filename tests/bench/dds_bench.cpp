@@ -81,6 +81,7 @@ dds::DdsRobot& two_process_robot() {
     child.pid = ::fork();
     if (child.pid == 0) {
       std::vector<char*> argv;
+      argv.reserve(args.size() + 1);
       for (auto& a : args) argv.push_back(a.data());
       argv.push_back(nullptr);
       ::execv(argv[0], argv.data());

@@ -34,6 +34,7 @@ const std::vector<std::string>& items() {
 // Frame f shows items f%5 .. f%5 + f%5 - 1 (wrapping): 0..4 packages.
 std::vector<std::string> shown(int f) {
   std::vector<std::string> out;
+  out.reserve(4);
   for (int k = 0; k < f % 5; ++k)
     out.push_back(items()[static_cast<std::size_t>(f + k) % items().size()]);
   return out;
@@ -43,6 +44,7 @@ const std::vector<Frame>& frames() {
   static const std::vector<Frame> fs = [] {
     ShelfRenderer r;
     std::vector<Frame> out;
+    out.reserve(64);
     for (int f = 0; f < 64; ++f)
       out.push_back(r.render(shown(f), 1000 + static_cast<std::uint64_t>(f)));
     return out;

@@ -50,6 +50,7 @@ Term t(const std::string& text) {
 
 std::vector<std::string> strs(const std::vector<Term>& terms) {
   std::vector<std::string> out;
+  out.reserve(terms.size());
   for (const auto& x : terms) out.push_back(x.str());
   return out;
 }
@@ -210,6 +211,7 @@ TEST_F(Puddle, ABadArgumentFailsCleanly) {
   for (const auto& [id, name, arg] :
        std::vector<std::tuple<std::uint64_t, std::string, std::string>>{
            {9001, "inspect", "pipe)"}, {9002, "inspect", ""}, {9003, "Inspect", "pipe"}}) {
+    const std::uint64_t command_id = id;  // clang 14 lambdas cannot capture a structured binding
     const std::vector<std::string> args{arg};
     std::vector<char*> ptrs;
     situate_wire_SkillCommand k{};
@@ -222,7 +224,7 @@ TEST_F(Puddle, ABadArgumentFailsCleanly) {
     const auto until = Clock::now() + 5s;
     while (!got && Clock::now() < until) {
       reader.take_each([&](const situate_wire_SkillResult& r) {
-        if (r.command_id == id) got = {r.outcome, from_wire(r.detail)};
+        if (r.command_id == command_id) got = {r.outcome, from_wire(r.detail)};
       });
       if (!got) std::this_thread::sleep_for(5ms);
     }

@@ -17,6 +17,7 @@ namespace {
 
 std::vector<std::string> strings(const std::vector<GoalAction>& v) {
   std::vector<std::string> out;
+  out.reserve(v.size());
   for (const auto& g : v) out.push_back(g.action.str());
   return out;
 }

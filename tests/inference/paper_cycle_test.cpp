@@ -12,16 +12,19 @@ namespace {
 
 std::vector<std::string> strings(const std::vector<DiagnosedAction>& v) {
   std::vector<std::string> out;
+  out.reserve(v.size());
   for (const auto& a : v) out.push_back(a.action.str());
   return out;
 }
 std::vector<std::string> strings(const std::vector<GoalAction>& v) {
   std::vector<std::string> out;
+  out.reserve(v.size());
   for (const auto& a : v) out.push_back(a.action.str());
   return out;
 }
 std::vector<std::string> labels(const Plan& p) {
   std::vector<std::string> out;
+  out.reserve(p.steps.size());
   for (const auto& s : p.steps) out.push_back(s.label);
   return out;
 }

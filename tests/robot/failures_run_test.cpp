@@ -28,7 +28,8 @@ sim::WorldSpec soda_nowhere() {
   return w;
 }
 
-std::size_t count_robot(const RecordingSink& sink, const std::string& command, FailureKind k) {
+std::size_t count_robot(const RecordingSink& sink, const std::string& command,
+                        const FailureKind& k) {
   std::size_t n = 0;
   for (const auto& r : sink.all<RobotEvent>())
     if (r.command == command && r.failure == k) ++n;

@@ -110,6 +110,7 @@ json renamed(const json& j, const std::string& key = "") {
 
 std::vector<std::string> renamed_all(const std::vector<std::string>& v) {
   std::vector<std::string> out;
+  out.reserve(v.size());
   for (const auto& s : v) out.push_back(rename(s));
   return out;
 }

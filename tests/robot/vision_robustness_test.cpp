@@ -71,6 +71,7 @@ TEST(RecognitionRobustness, PackagesWithoutATemplateAreNeverReported) {
     if (f % 3 == 0)
       o.strangers.push_back(strangers[static_cast<std::size_t>(f + 3) % strangers.size()]);
     std::vector<std::string> shown;
+    shown.reserve(2);
     for (int k = 0; k < f % 3; ++k)
       shown.push_back(items[static_cast<std::size_t>(f + k) % items.size()]);
     const Frame frame = camera.render(shown, 7000 + static_cast<std::uint64_t>(f), o);
@@ -96,6 +97,7 @@ TEST(RecognitionRobustness, PackagesCoveredBeyondTheLimitMayBeMissedButNeverMist
   int beyond = 0, beyond_found = 0;
   for (int f = 0; f < 100; ++f) {
     std::vector<std::string> shown;
+    shown.reserve(4);
     for (int k = 0; k < 1 + f % 4; ++k)
       shown.push_back(items[static_cast<std::size_t>(f + k) % items.size()]);
     const Frame frame = camera.render(shown, 9000 + static_cast<std::uint64_t>(f), heavy);

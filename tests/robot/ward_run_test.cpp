@@ -121,8 +121,9 @@ TEST_F(WardRun, TheSwappedParcelsAreFoundAndBothDelivered) {
                                                         {"antibiotics", "room102"},
                                                         {"gauze", "station"},
                                                         {"ointment", "room103"}}) {
-    const auto b = std::find_if(st.beliefs.begin(), st.beliefs.end(),
-                                [&](const Placement& p) { return p.item == item; });
+    const auto b =
+        std::find_if(st.beliefs.begin(), st.beliefs.end(),
+                     [&, &wanted = item](const Placement& p) { return p.item == wanted; });
     ASSERT_NE(b, st.beliefs.end()) << item;
     EXPECT_EQ(b->location, at) << item;
   }

@@ -438,6 +438,7 @@ TEST(DomainIo, ValidatesFromManyThreadsAtOnce) {
   const json j = supermarket();
   std::atomic<int> loaded{0};
   std::vector<std::thread> threads;
+  threads.reserve(8);
   for (int t = 0; t < 8; ++t) {
     threads.emplace_back([&] {
       for (int k = 0; k < 5; ++k)

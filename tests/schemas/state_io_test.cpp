@@ -61,6 +61,7 @@ void expect_fault(const json& j, const std::string& pointer, const std::string& 
 
 std::vector<std::string> strs(const std::vector<Term>& terms) {
   std::vector<std::string> out;
+  out.reserve(terms.size());
   for (const auto& t : terms) out.push_back(t.str());
   return out;
 }

@@ -63,8 +63,8 @@ TEST(TaskIo, ShippedSupermarketTaskLoads) {
   ASSERT_TRUE(hand->arcs.at(0).expectation.emotive.has_value());
   EXPECT_EQ(hand->arcs[0].expectation.emotive->emotion, Emotion::kHappy);
   // Every failure kind the issue names has its protocol.
-  for (FailureKind k : {FailureKind::kNotFound, FailureKind::kNotGrasped,
-                        FailureKind::kNavigationFailed, FailureKind::kNothingSeen})
+  for (const FailureKind& k : {FailureKind::kNotFound, FailureKind::kNotGrasped,
+                               FailureKind::kNavigationFailed, FailureKind::kNothingSeen})
     EXPECT_NE(t->protocol(k), nullptr) << to_string(k);
   EXPECT_EQ(t->protocol(FailureKind::kNotGrasped)->retries, 2);
   // Restocking embeds its own sub-task, and serve embeds fetch_item with one argument.

@@ -4,9 +4,12 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "server/metrics.hpp"
 #include "server/openapi.hpp"
@@ -20,6 +23,7 @@ using nlohmann::json;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
+using ::testing::Not;
 
 constexpr const char* kOperator = "operator-token-0123";
 constexpr const char* kKiosk = "kiosk-token-4567";
@@ -73,6 +77,29 @@ TEST_F(ApiTest, HealthNeedsNoToken) {
   const auto r = call("GET", "/api/v1/health");
   EXPECT_EQ(r.status, 200);
   EXPECT_EQ(body(r)["status"], "ok");
+}
+
+// The access log is a debug line per request, with the path but never the query (a stream's
+// token travels there); at info level nothing is written.
+TEST_F(ApiTest, AccessLogAtDebugLevelNamesThePathNotTheQuery) {
+  std::ostringstream out;
+  const auto before = spdlog::default_logger();
+  auto logger = std::make_shared<spdlog::logger>(
+      "test", std::make_shared<spdlog::sinks::ostream_sink_st>(out));
+  logger->set_pattern("%l %v");
+  spdlog::set_default_logger(logger);
+  logger->set_level(spdlog::level::info);
+  call("GET", "/api/v1/health");
+  EXPECT_EQ(out.str(), "");
+  logger->set_level(spdlog::level::debug);
+  call("GET", "/api/v1/health?token=secret-in-query");
+  call("DELETE", "/api/v1/orders", kKiosk);
+  spdlog::set_default_logger(before);
+  const std::string log = out.str();
+  EXPECT_THAT(log, HasSubstr("debug access: - GET /api/v1/health 200 "));
+  EXPECT_THAT(log, HasSubstr("DELETE /api/v1/orders 405 "));
+  EXPECT_THAT(log, Not(HasSubstr("secret-in-query")));
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 2) << log;
 }
 
 TEST_F(ApiTest, OpenApiIsServedAndNamesEveryRoute) {
