@@ -10,6 +10,7 @@
 
 #include "inference/stock.hpp"
 #include "inference/task/dialogue_manager.hpp"
+#include "inference/task/event_fan_out.hpp"
 #include "robot/interpretation.hpp"
 #include "robot/sim/world.hpp"
 #include "schemas/domain_io.hpp"
@@ -19,8 +20,10 @@
 #include "server/domain_view.hpp"
 #include "server/listening_robot.hpp"
 #include "server/metrics.hpp"
+#include "server/metrics_observer.hpp"
 #include "server/setup.hpp"
 #include "server/stream_hub.hpp"
+#include "server/stream_publisher.hpp"
 #include "server/version.hpp"
 #include "storage/event_json.hpp"
 #include "storage/store.hpp"
@@ -75,11 +78,78 @@ Outcome store_failure(const Error& e) {
 
 }  // namespace
 
-// The worker thread's own state: only the worker touches it (commands run there too).
-struct Application::Worker final : EventSink {
-  explicit Worker(Application& a) : app(a) {}
+// The help request waiting for an answer, as the worker keeps it: written to the store the
+// moment it is raised (an operator answers it by that id, so the stream's event carries it, as
+// an order is written before its 202), and since when it waits.
+struct HelpLedger final : EventObserver {
+  explicit HelpLedger(Store& s) : store(s) {}
 
-  Application& app;
+  void on_help(const HelpEvent& e) override {
+    stored.reset();
+    if (auto id = store.record_help(e))
+      stored = *id;
+    else
+      store_failure(id.error());  // logged; the stream still tells the operator, without an id
+    if (!e.answered) {
+      since = std::chrono::steady_clock::now();
+      store_id = stored.value_or(0);
+    } else {
+      since.reset();
+    }
+  }
+
+  Store& store;
+  std::optional<std::int64_t> stored;  // the store's id of the request last told, if written
+  std::optional<std::chrono::steady_clock::time_point> since;  // none: no request waits
+  std::int64_t store_id = 0;                                   // of the one that waits
+};
+
+// What the worker may use of the application, and no more: the settings and what create()
+// built once (read-only), the store, the hub and the metrics, the flags it reads, the admission
+// of what the robot hears, and the snapshot it leaves after every step.
+struct Application::WorkerContext {
+  const AppSettings& settings;
+  const Domain& domain;
+  const TaskStructure& task;
+  const FactBase& static_facts;
+  Store& store;
+  StreamHub& hub;
+  Metrics* metrics;
+  std::atomic<bool>& cancel_cycle;
+  const std::atomic<bool>& estop;
+  std::function<bool(const InputEvent&)> admit;
+  std::function<std::int64_t()> run_id;
+  std::function<void(Snapshot)> replace_snapshot;
+};
+
+// The worker thread's own state: only the worker touches it (commands run there too).
+struct Application::Worker final {
+  explicit Worker(WorkerContext c)
+      : ctx(std::move(c)),
+        help(ctx.store),
+        stream(ctx.hub, ctx.metrics, ctx.run_id, [this](const HelpEvent& e, json& payload) {
+          if (help.stored) payload["help_id"] = *help.stored;
+          if (!e.answered && ctx.settings.help_timeout_s > 0)
+            payload["timeout_s"] = ctx.settings.help_timeout_s;
+        }) {
+    // The dialogue manager's events, to each observer in this order: the help request's record
+    // first (the stream's event carries its id), then the event log, the stream, the metrics.
+    events.attach(help);
+    events.attach(ctx.store);
+    events.attach(stream);
+    if (ctx.metrics) {
+      metrics.emplace(*ctx.metrics);
+      events.attach(*metrics);
+    }
+  }
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+
+  WorkerContext ctx;
+  HelpLedger help;
+  StreamPublisher stream;
+  std::optional<MetricsObserver> metrics;
+  EventFanOut events;  // the one sink the dialogue manager speaks to
   std::unique_ptr<sim::SimWorld> world;
   std::unique_ptr<ListeningRobot> robot;  // the world, plus what came in through the API
   std::unique_ptr<DialogueManager> dm;
@@ -88,10 +158,6 @@ struct Application::Worker final : EventSink {
   std::string reactive;  // its reactive systems as last seen: "", emergency_stop, obstacle
   bool poke = false;     // something changed: step once even though the dialogue manager waits
   bool broken = false;   // the dialogue manager threw; no further steps until a reset
-  // The help request waiting for an answer (DialogueManager::pending_help): since when, and its
-  // id in the store.
-  std::optional<std::chrono::steady_clock::time_point> help_since;
-  std::int64_t help_store_id = 0;
 
   void rebuild(sim::WorldSpec spec, std::string name) {
     dm.reset();  // it refers to the robot, which refers to the world
@@ -99,86 +165,33 @@ struct Application::Worker final : EventSink {
     WorldState initial;
     initial.report = spec.report;  // what the assistant says he placed: the starting beliefs
     initial.facts = spec.known;    // and what else the robot knows at the start
-    auto admit = [this](const InputEvent& e) { return app.admit(e); };
-    if (app.settings_.outside_robot) {
+    if (ctx.settings.outside_robot) {
       world.reset();
-      robot = std::make_unique<ListeningRobot>(*app.settings_.outside_robot, admit);
+      robot = std::make_unique<ListeningRobot>(*ctx.settings.outside_robot, ctx.admit);
     } else {
-      world = std::make_unique<sim::SimWorld>(app.domain_, std::move(spec));
-      robot = std::make_unique<ListeningRobot>(*world, admit);
+      world = std::make_unique<sim::SimWorld>(ctx.domain, std::move(spec));
+      robot = std::make_unique<ListeningRobot>(*world, ctx.admit);
     }
     world_name = std::move(name);
     broken = false;
-    help_since.reset();
+    help.since.reset();
     DialogueOptions options;
-    options.cycle.stop.cancel = &app.cancel_cycle_;
-    if (app.settings_.cycle_deadline_ms > 0)
-      options.cycle_budget = std::chrono::milliseconds(app.settings_.cycle_deadline_ms);
-    dm = std::make_unique<DialogueManager>(app.domain_, app.task_, *robot, *this,
-                                           std::move(initial), options);
+    options.cycle.stop.cancel = &ctx.cancel_cycle;
+    if (ctx.settings.cycle_deadline_ms > 0)
+      options.cycle_budget = std::chrono::milliseconds(ctx.settings.cycle_deadline_ms);
+    dm = std::make_unique<DialogueManager>(ctx.domain, ctx.task, *robot, events, std::move(initial),
+                                           options);
   }
 
-  void publish(const char* type, json payload) {
-    std::int64_t run = 0;
-    {
-      std::lock_guard lk(app.snap_mutex_);
-      run = app.run_id_;
-    }
-    json e = {
-        {"type", type}, {"time_ms", now_ms()}, {"run_id", run}, {"payload", std::move(payload)}};
-    app.hub_.publish(dump_text(e));  // what the robot heard may not be UTF-8
-    if (app.metrics_) app.metrics_->on_event(type);
-  }
-
-  // EventSink: log, push, count.
-  void on_situation(const SituationEvent& e) override {
-    app.store_.on_situation(e);
-    publish("situation", event_payload(e));
-  }
-  void on_emotion(const EmotionChange& e) override {
-    app.store_.on_emotion(e);
-    publish("emotion", event_payload(e));
-    if (app.metrics_) app.metrics_->on_emotion(to_string(e.to));
-  }
-  void on_cycle(const CycleEvent& e) override {
-    app.store_.on_cycle(e);
-    publish("cycle", event_payload(e));
-    if (app.metrics_) app.metrics_->on_cycle(e.result.ok(), e.result.microseconds() / 1e6);
-  }
-  // A help request is written before it is announced (as an order is before its 202), so the
-  // stream's event carries the id an operator answers it by (POST /api/v1/help/{id}/answer).
-  void on_help(const HelpEvent& e) override {
-    json payload = event_payload(e);
-    std::optional<std::int64_t> stored;
-    if (auto id = app.store_.record_help(e))
-      stored = *id;
-    else
-      store_failure(id.error());  // logged; the stream still tells the operator, without an id
-    if (stored) payload["help_id"] = *stored;
-    if (!e.answered) {
-      help_since = std::chrono::steady_clock::now();
-      help_store_id = stored.value_or(0);
-      if (app.settings_.help_timeout_s > 0) payload["timeout_s"] = app.settings_.help_timeout_s;
-    } else {
-      help_since.reset();
-    }
-    app.store_.on_help(e);
-    publish("help", std::move(payload));
-  }
-  void on_order(const OrderEvent& e) override {
-    app.store_.on_order(e);
-    publish("order", event_payload(e));
-    if (app.metrics_) app.metrics_->on_order(e.status);
-  }
-  void on_robot(const RobotEvent& e) override {
-    app.store_.on_robot(e);
-    publish("robot", event_payload(e));
-  }
+  // Events the application tells besides the dialogue manager's.
+  void publish(const char* type, json payload) { stream.publish(type, std::move(payload)); }
+  void on_order(const OrderEvent& e) { events.on_order(e); }
+  void on_robot(const RobotEvent& e) { events.on_robot(e); }
 
   // Tells every change of the outside robot's link, and of its reactive systems (what stops it
   // by itself), as a robot event. True when either changed.
   bool check_robot() {
-    OutsideRobot* o = app.settings_.outside_control;
+    OutsideRobot* o = ctx.settings.outside_control;
     if (!o) return false;
     bool changed = false;
     if (std::string r = o->reactive(); r != reactive) {
@@ -207,26 +220,26 @@ struct Application::Worker final : EventSink {
 
   // When the help request waiting now expires (none: no request, or no timeout).
   std::optional<std::chrono::steady_clock::time_point> help_deadline() const {
-    if (!help_since || app.settings_.help_timeout_s <= 0) return std::nullopt;
-    return *help_since + std::chrono::seconds(app.settings_.help_timeout_s);
+    if (!help.since || ctx.settings.help_timeout_s <= 0) return std::nullopt;
+    return *help.since + std::chrono::seconds(ctx.settings.help_timeout_s);
   }
 
   // Nobody answered in time: the request expires (in the store first, so that an answer given
   // at the same moment either wins or is refused), and the dialogue manager gives up on what
   // needed it: the order fails with the reason and the robot serves the next one.
   void expire_help() {
-    help_since.reset();
-    if (help_store_id > 0) {
-      auto expired = app.store_.expire_help(help_store_id);
+    help.since.reset();
+    if (help.store_id > 0) {
+      auto expired = ctx.store.expire_help(help.store_id);
       if (!expired) {
         store_failure(expired.error());
       } else if (!*expired) {
         return;  // answered just now: the answer's command is on its way
       }
     }
-    const std::string reason = "help request " + std::to_string(help_store_id) +
+    const std::string reason = "help request " + std::to_string(help.store_id) +
                                " was not answered within " +
-                               std::to_string(app.settings_.help_timeout_s) + " s";
+                               std::to_string(ctx.settings.help_timeout_s) + " s";
     if (const auto pending = dm->pending_help())
       if (auto r = dm->expire_help(pending->id, reason); !r)
         spdlog::error("the help request could not expire: {}", r.error().str());
@@ -238,7 +251,7 @@ struct Application::Worker final : EventSink {
   json true_facts(const std::vector<Term>& facts) const {
     json out = json::array();
     for (const auto& f : facts)
-      if (!app.static_facts_.contains(f)) out.push_back(f.str());
+      if (!ctx.static_facts.contains(f)) out.push_back(f.str());
     return out;
   }
 
@@ -268,7 +281,7 @@ struct Application::Worker final : EventSink {
       s["steps"] = dm->steps();
       s["cycles"] = dm->total_cycles();
       s["error"] = dm->error();
-      s["robot"]["kind"] = app.settings_.robot_kind;
+      s["robot"]["kind"] = ctx.settings.robot_kind;
       s["robot"]["link"] = link.empty() ? "in_process" : link;
       s["robot"]["reactive"] = reactive;
       s["world"] = world_name;
@@ -280,19 +293,19 @@ struct Application::Worker final : EventSink {
       if (world) {  // the simulated world in process: its truth is known
         w["true_facts"] = true_facts(world->facts());
         json truth = json::object();
-        for (const auto& l : app.domain_.locations) truth[l.id] = world->contents(l.id);
+        for (const auto& l : ctx.domain.locations) truth[l.id] = world->contents(l.id);
         json holding = json::object();
         for (const auto& [arm, item] : world->holding()) holding[arm] = item;
         w["true"] = truth;
         w["handed_over"] = world->handed_over();
         w["robot_at"] = world->robot_at();
         w["holding"] = holding;
-      } else if (auto truth = app.settings_.outside_control ? app.settings_.outside_control->truth()
-                                                            : std::nullopt) {
+      } else if (auto truth = ctx.settings.outside_control ? ctx.settings.outside_control->truth()
+                                                           : std::nullopt) {
         w["true"] = std::move(*truth);  // a simulator over DDS tells its truth
-        if (auto facts = app.settings_.outside_control->truth_facts())
+        if (auto facts = ctx.settings.outside_control->truth_facts())
           w["true_facts"] = true_facts(*facts);
-        if (auto handed = app.settings_.outside_control->truth_handed_over())
+        if (auto handed = ctx.settings.outside_control->truth_handed_over())
           w["handed_over"] = std::move(*handed);
         w["robot_at"] = st.robot_at;
         w["holding"] = s["robot"]["holding"];
@@ -307,32 +320,58 @@ struct Application::Worker final : EventSink {
     std::optional<OrderQueue::Order> serving;
     if (dm) {
       const WorldState& st = dm->state();
-      units = units_in_stock(app.domain_, st);
+      units = units_in_stock(ctx.domain, st);
       for (const auto& p : st.beliefs.empty() ? st.report : st.beliefs)
-        if (!app.domain_.is_handover(p.location)) places.emplace(product_of(p.item), p.location);
+        if (!ctx.domain.is_handover(p.location)) places.emplace(product_of(p.item), p.location);
       for (const auto& [arm, item] : st.holding)
-        places.emplace(product_of(item), app.domain_.robot.home);
+        places.emplace(product_of(item), ctx.domain.robot.home);
       const InputEvent& o = dm->current_order();
       if (const auto id = parse_id(o.order_id); id && !o.content.args.empty())
         serving = OrderQueue::Order{*id, o.content.args[0].str()};
     }
-    s["emergency_stop"] = app.estop_.load();
-    if (app.metrics_) {
-      const WriterStats ws = app.store_.writer_stats();
-      app.metrics_->set_store_queue(ws.queued, ws.dropped);
+    s["emergency_stop"] = ctx.estop.load();
+    if (ctx.metrics) {
+      const WriterStats ws = ctx.store.writer_stats();
+      ctx.metrics->set_store_queue(ws.queued, ws.dropped);
     }
-    std::lock_guard lk(app.snap_mutex_);
-    s["run_id"] = app.run_id_;
-    app.state_ = std::make_shared<const std::string>(dump_text(s));
-    app.where_ = std::move(where);
-    app.world_ = std::move(w);
-    app.dm_status_ = status;
-    app.orders_.believe(std::move(units), std::move(places), std::move(serving));
+    ctx.replace_snapshot(Snapshot{std::move(s), std::move(where), std::move(w), std::move(status),
+                                  std::move(units), std::move(places), std::move(serving)});
   }
 };
 
 Application::Application(AppSettings settings, Store& store, StreamHub& hub, Metrics* metrics)
     : settings_(std::move(settings)), store_(store), hub_(hub), metrics_(metrics) {}
+
+Application::WorkerContext Application::worker_context() {
+  return WorkerContext{
+      .settings = settings_,
+      .domain = domain_,
+      .task = task_,
+      .static_facts = static_facts_,
+      .store = store_,
+      .hub = hub_,
+      .metrics = metrics_,
+      .cancel_cycle = cancel_cycle_,
+      .estop = estop_,
+      .admit = [this](const InputEvent& e) { return admit(e); },
+      .run_id =
+          [this] {
+            std::lock_guard lk(snap_mutex_);
+            return run_id_;
+          },
+      .replace_snapshot = [this](Snapshot s) { replace_snapshot(std::move(s)); },
+  };
+}
+
+void Application::replace_snapshot(Snapshot s) {
+  std::lock_guard lk(snap_mutex_);
+  s.state["run_id"] = run_id_;
+  state_ = std::make_shared<const std::string>(dump_text(s.state));
+  where_ = std::move(s.where);
+  world_ = std::move(s.world);
+  dm_status_ = std::move(s.status);
+  orders_.believe(std::move(s.units), std::move(s.places), std::move(s.serving));
+}
 
 Result<std::unique_ptr<Application>> Application::create(AppSettings settings, Store& store,
                                                          StreamHub& hub, Metrics* metrics) {
@@ -354,7 +393,7 @@ Result<std::unique_ptr<Application>> Application::create(AppSettings settings, S
                              app->settings_.run_config);
   if (!run) return run.error();
   app->run_id_ = run->id;
-  app->worker_ = std::make_unique<Worker>(*app);
+  app->worker_ = std::make_unique<Worker>(app->worker_context());
   app->worker_->rebuild(std::move(world),
                         std::filesystem::path(app->settings_.world_path).stem().string());
   app->worker_->snapshot();

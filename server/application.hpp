@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -135,6 +136,20 @@ class Application final : public AppFacade {
   struct Worker;  // the worker thread's own state (application.cpp)
 
  private:
+  struct WorkerContext;  // what the worker may use of the application (application.cpp)
+  // What the worker leaves after every step for the API's readers.
+  struct Snapshot {
+    nlohmann::json state;  // GET /api/v1/state, without run_id (added here)
+    nlohmann::json where;
+    nlohmann::json world;
+    std::string status;  // the dialogue manager's
+    // What the robot believes is in stock, and the order it serves (OrderQueue::believe).
+    std::map<std::string, int> units;
+    std::map<std::string, std::string> places;
+    std::optional<OrderQueue::Order> serving;
+  };
+  WorkerContext worker_context();
+  void replace_snapshot(Snapshot s);
   Application(AppSettings settings, Store& store, StreamHub& hub, Metrics* metrics);
   void post(std::function<void(Worker&)> command);
   // The robot takes up an input heard through the API: an order leaves the queue and is served
@@ -182,8 +197,6 @@ class Application final : public AppFacade {
   std::int64_t run_id_ = 0;
   OrderQueue orders_{domain_};  // the orders waiting and what the robot believes is in stock
   std::mutex order_mutex_;      // one order placed at a time: the robot hears them in id order
-
-  friend struct Worker;
 };
 
 }  // namespace situate::server

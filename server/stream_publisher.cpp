@@ -1,0 +1,51 @@
+#include "server/stream_publisher.hpp"
+
+#include <chrono>
+#include <utility>
+
+#include "schemas/json_io.hpp"
+#include "server/metrics.hpp"
+#include "server/stream_hub.hpp"
+#include "storage/event_json.hpp"
+
+namespace situate::server {
+
+using nlohmann::json;
+
+StreamPublisher::StreamPublisher(StreamHub& hub, Metrics* metrics, RunId run_id, HelpNote help_note)
+    : hub_(hub), metrics_(metrics), run_id_(std::move(run_id)), help_note_(std::move(help_note)) {}
+
+void StreamPublisher::publish(const char* type, json payload) {
+  const std::int64_t time_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                                   std::chrono::system_clock::now().time_since_epoch())
+                                   .count();
+  const json e = {{"type", type},
+                  {"time_ms", time_ms},
+                  {"run_id", run_id_ ? run_id_() : 0},
+                  {"payload", std::move(payload)}};
+  hub_.publish(dump_text(e));  // what the robot heard may not be UTF-8
+  if (metrics_) metrics_->on_event(type);
+}
+
+void StreamPublisher::on_situation(const SituationEvent& e) {
+  publish("situation", event_payload(e));
+}
+void StreamPublisher::on_emotion(const EmotionChange& e) {
+  publish("emotion", event_payload(e));
+}
+void StreamPublisher::on_cycle(const CycleEvent& e) {
+  publish("cycle", event_payload(e));
+}
+void StreamPublisher::on_help(const HelpEvent& e) {
+  json payload = event_payload(e);
+  if (help_note_) help_note_(e, payload);
+  publish("help", std::move(payload));
+}
+void StreamPublisher::on_order(const OrderEvent& e) {
+  publish("order", event_payload(e));
+}
+void StreamPublisher::on_robot(const RobotEvent& e) {
+  publish("robot", event_payload(e));
+}
+
+}  // namespace situate::server
