@@ -19,9 +19,10 @@ cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 known() { grep -o '"file": *"[^"]*"' "$build/compile_commands.json" | sed 's/.*"file": *"//; s/"$//' | sed "s|^$PWD/||" | sort -u; }
 
 if [ "$base" = "--all" ]; then
-  changed=$(git ls-files '*.cpp' '*.hpp')
+  changed=$(git ls-files '*.cpp' '*.hpp' 2>/dev/null ||
+    find inference logging offline robot schemas server storage tests -path '*/node_modules' -prune -o \( -name '*.cpp' -o -name '*.hpp' \) -print)
   scope="all"
-elif [ -n "$base" ] && git cat-file -e "$base^{commit}" 2>/dev/null; then
+elif [ -n "$base" ] && git cat-file -e "$base^{commit}" >/dev/null 2>&1; then
   changed=$(git diff --name-only --diff-filter=d "$base" -- '*.cpp' '*.hpp'; git ls-files --others --exclude-standard -- '*.cpp' '*.hpp')
   scope="changed since ${base:0:12}"
 else
