@@ -925,9 +925,9 @@ DiagnosisResult diagnose(const Domain& domain, const WorldState& state,
 std::map<std::string, std::string> hypothesized_world(const Domain& domain, const WorldState& state,
                                                       const DiagnosisResult& diagnosis) {
   std::map<std::string, std::string> world;
-  const auto& base = state.beliefs.empty() ? state.report : state.beliefs;
-  for (const auto& p : base) world[p.item] = p.location;
-  if (state.beliefs.empty() && domain.diagnosis.observes) {
+  const bool from_report = &believed(state) == &state.report;
+  for (const auto& p : believed(state)) world[p.item] = p.location;
+  if (from_report && domain.diagnosis.observes) {
     for (const auto& obs : state.observations)
       if (obs.at)
         for (const auto& t : obs.seen) world[t.str()] = *obs.at;

@@ -26,7 +26,11 @@ struct WorldState {
   std::string robot_at;
   std::map<std::string, std::string> holding;  // arm -> item; arms not listed are free
   std::vector<Placement> report;   // what the human assistant said he placed, in his order
-  std::vector<Placement> beliefs;  // what the robot believes now; empty means "the report"
+  std::vector<Placement> beliefs;  // what the robot believes now (see believed())
+  // The robot has beliefs of its own, even none at all: the dialogue manager forms them from
+  // the report as it starts, and once every unit is sold they are empty and mean "nothing
+  // left". Without beliefs of its own (a state file that gives none), the report stands.
+  bool own_beliefs = false;
   // What the robot has seen, as the agent left it; the last entry is the current observation.
   std::vector<Observation> observations;
   std::vector<std::string> requests;  // items customers are waiting for
@@ -38,5 +42,10 @@ struct WorldState {
   // every stage reads the domain's facts without these.
   std::vector<Term> retracted;
 };
+
+// What the robot believes is where: its own beliefs, or the report while it has none.
+inline const std::vector<Placement>& believed(const WorldState& s) {
+  return s.own_beliefs || !s.beliefs.empty() ? s.beliefs : s.report;
+}
 
 }  // namespace situate

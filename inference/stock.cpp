@@ -8,10 +8,6 @@ namespace situate {
 
 namespace {
 
-const std::vector<Placement>& believed(const WorldState& s) {
-  return s.beliefs.empty() ? s.report : s.beliefs;
-}
-
 bool contains(const std::vector<std::string>& v, const std::string& x) {
   return std::find(v.begin(), v.end(), x) != v.end();
 }

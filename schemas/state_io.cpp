@@ -31,7 +31,10 @@ class StateReader {
     require_location(s.robot_at, "/robot/at");
     if (robot.contains("holding")) read_holding(robot["holding"], s);
     if (j.contains("report")) s.report = placements(j["report"], "/report");
-    if (j.contains("beliefs")) s.beliefs = placements(j["beliefs"], "/beliefs");
+    if (j.contains("beliefs")) {  // given, even as []: the robot's own (none: the report stands)
+      s.beliefs = placements(j["beliefs"], "/beliefs");
+      s.own_beliefs = true;
+    }
     if (j.contains("observations")) read_observations(j["observations"], s);
     s.requests = items(j, "requests");
     s.handed_over = items(j, "handed_over");
@@ -225,11 +228,13 @@ nlohmann::json state_to_json(const WorldState& state) {
   json out = {
       {"robot", {{"at", state.robot_at}, {"holding", std::move(holding)}}},
       {"report", placements_to_json(state.report)},
-      {"beliefs", placements_to_json(state.beliefs)},
       {"observations", std::move(observations)},
       {"requests", std::move(requests)},
       {"facts", terms_to_json(state.facts)},
   };
+  // Only beliefs of the robot's own, even none; without them the report stands (no key).
+  if (state.own_beliefs || !state.beliefs.empty())
+    out["beliefs"] = placements_to_json(state.beliefs);
   if (!state.retracted.empty()) out["retracted"] = terms_to_json(state.retracted);
   if (!state.handed_over.empty()) out["handed_over"] = state.handed_over;
   return out;

@@ -263,7 +263,7 @@ struct Application::Worker final {
     if (dm) {
       const WorldState& st = dm->state();
       s = state_to_json(st);
-      if (st.beliefs.empty()) s["beliefs"] = s["report"];  // no beliefs of its own yet: the report
+      if (!st.own_beliefs && st.beliefs.empty()) s["beliefs"] = s["report"];  // the report stands
       const WhereReport wr = dm->where();
       where = where_to_json(wr);
       status = broken ? "error" : to_string(dm->status());
@@ -321,7 +321,7 @@ struct Application::Worker final {
     if (dm) {
       const WorldState& st = dm->state();
       units = units_in_stock(ctx.domain, st);
-      for (const auto& p : st.beliefs.empty() ? st.report : st.beliefs)
+      for (const auto& p : believed(st))
         if (!ctx.domain.is_handover(p.location)) places.emplace(product_of(p.item), p.location);
       for (const auto& [arm, item] : st.holding)
         places.emplace(product_of(item), ctx.domain.robot.home);

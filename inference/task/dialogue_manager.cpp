@@ -63,7 +63,8 @@ DialogueManager::DialogueManager(const Domain& domain, const TaskStructure& task
       state_(std::move(initial)),
       static_facts_(domain.static_facts()) {
   if (state_.robot_at.empty()) state_.robot_at = domain_.robot.home;
-  if (state_.beliefs.empty()) state_.beliefs = state_.report;
+  if (!state_.own_beliefs && state_.beliefs.empty()) state_.beliefs = state_.report;
+  state_.own_beliefs = true;
   const TaskDef* main = task_.task(task_.main);
   if (!main) {
     fail("the task structure has no main task '" + task_.main + "'");

@@ -32,7 +32,7 @@ BeastResponse to_response(HttpResponse r, const Framing& framing) {
 void log_error(const char* what, const beast::error_code& ec) {
   if (ec == net::error::operation_aborted || ec == beast::websocket::error::closed ||
       ec == beast::error::timeout || ec == net::error::eof || ec == net::error::connection_reset ||
-      ec == net::error::broken_pipe)
+      ec == net::error::broken_pipe || ec == net::error::not_connected)
     return;
   spdlog::warn("{}: {}", what, ec.message());
 }

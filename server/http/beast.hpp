@@ -31,7 +31,7 @@ struct Framing {
 BeastResponse to_response(HttpResponse r, const Framing& framing);
 
 // One warning in the log, unless the error is the ordinary end of a connection (closed, reset,
-// timed out, cancelled at shutdown).
+// dropped, timed out, cancelled at shutdown).
 void log_error(const char* what, const beast::error_code& ec);
 
 }  // namespace situate::server::http_detail

@@ -205,6 +205,15 @@ def main():
                       "%s: %d in stock, %d delivered, %d in the store (%r)" % (item, STOCK[item], sold, in_store.count(item), truth))
                 check(world.get("handed_over", {}).get(item, 0) == sold,
                       "%s: the simulator handed over as many as were delivered (%r)" % (item, world.get("handed_over")))
+            # Sold out: the robot's beliefs are empty and mean none is left (not the report again),
+            # so an order for any product is refused at once (found by tests/soak/soak.py).
+            if all(in_store.count(item) == 0 for item in ITEMS):
+                for item in ITEMS:
+                    st, j = request(s.port, "POST", "/api/v1/orders", kiosk_token(0), {"item": item})
+                    check(st == 409 and (j or {}).get("error", {}).get("code") == "out_of_stock",
+                          "sold out: an order for %s is refused as out of stock (%d %r)" % (item, st, j))
+            else:
+                print("day: not everything was sold; the sold-out check did not run", flush=True)
             # The database agrees with the API.
             db = sqlite3.connect("file:%s?mode=ro" % s.db, uri=True)
             rows = {r[0]: (r[1], r[2], r[3]) for r in db.execute("SELECT id, item, status, reason FROM orders")}

@@ -86,6 +86,26 @@ TEST(Stock, AStateFileCountsUnits) {
             (std::vector<std::string>{"soda.2", "soda.3", "soda.4", "beer.2"}));
 }
 
+// Once everything is sold the robot's own beliefs are empty, and that means none is left: the
+// report does not come back (found by tests/soak/soak.py, where the store sold out and every
+// later order was accepted for units the robot then could not find).
+TEST(Stock, BeliefsOfItsOwnThatAreEmptyMeanNothingLeft) {
+  const Domain d = testing::shipped_domain("supermarket");
+  WorldState s = state(d, {{"robot", {{"at", "customer"}}},
+                           {"report", {{{"item", "soda"}, {"at", "shelf1"}, {"count", 2}}}}});
+  EXPECT_FALSE(s.own_beliefs);
+  EXPECT_EQ(units_in_stock(d, s).at("soda"), 2);  // no beliefs of its own: the report stands
+  s.own_beliefs = true;                           // formed, then every unit sold
+  EXPECT_TRUE(believed(s).empty());
+  EXPECT_TRUE(units_in_stock(d, s).empty());
+  // Written and read back, a state file keeps the difference: "beliefs": [] is the robot's own.
+  const json written = state_to_json(s);
+  ASSERT_TRUE(written.contains("beliefs"));
+  EXPECT_TRUE(written["beliefs"].empty());
+  EXPECT_TRUE(state(d, written).own_beliefs);
+  EXPECT_FALSE(state_to_json(state(d, {{"robot", {{"at", "customer"}}}})).contains("beliefs"));
+}
+
 // Sodas seen on two shelves are different sodas; the same place seen again may show the same.
 TEST(Stock, SightingsAtTwoPlacesAreDifferentUnits) {
   const Domain d = testing::shipped_domain("supermarket");

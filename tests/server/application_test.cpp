@@ -431,6 +431,24 @@ TEST_F(ApplicationTest, TheOnlySodaIsPromisedThenGone) {
       << "refused orders are not recorded";
 }
 
+// Every unit sold: the robot's beliefs are empty and mean none is left, so the report does not
+// come back as stock (found by tests/soak/soak.py: every later order was accepted, and failed).
+TEST_F(ApplicationTest, SoldOutEveryOrderIsRefused) {
+  paper_report();
+  for (const char* item : {"soda", "beer", "soup", "biscuits", "cereal"}) {
+    const Outcome o = app_->place_order(item, "kiosk", "kiosk-1");
+    ASSERT_FALSE(o.failure) << item << ": " << o.failure->message;
+    ASSERT_EQ(wait_for_order(o.value["id"]), "delivered") << item;
+  }
+  EXPECT_TRUE(app_->world()["believed"].empty()) << app_->world()["believed"];
+  for (const char* item : {"soda", "beer", "soup", "biscuits", "cereal"}) {
+    const Outcome o = app_->place_order(item, "kiosk", "kiosk-1");
+    ASSERT_TRUE(o.failure) << item << " was accepted";
+    EXPECT_EQ(o.status, 409) << item;
+    EXPECT_THAT(o.failure->message, HasSubstr("none is left")) << item;
+  }
+}
+
 // Orders are served in the order they came; each shows its place in the queue and a wait
 // estimated from the domain's times; an operator cancels one that waits, not one being served.
 TEST_F(ApplicationTest, TheQueueIsVisibleAndAnOperatorCancels) {
