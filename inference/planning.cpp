@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "inference/planning/anytime.hpp"
 #include "inference/planning/grounder.hpp"
 #include "inference/planning/heuristic.hpp"
 #include "inference/planning/permutations.hpp"
@@ -146,46 +147,15 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     out.found = c < kInfinite;
     out.bound = out.found && out.stats.exhausted ? 1.0 : std::numeric_limits<double>::infinity();
   } else if (options.algorithm == SearchAlgorithm::kAnytime) {
-    // Weighted A* that tightens: each search reuses the grounded task, the heuristic's tables
-    // and the incumbent's cost as a pruning bound; the incumbent is replaced only by cheaper.
-    Cost incumbent = kInfinite;
-    Cost lower = h0 >= kInfinite ? 0 : h0;  // the best proven lower bound on the optimal cost
-    out.bound = std::numeric_limits<double>::infinity();
-    bool done = false;
-    for (std::size_t k = 0; k < options.anytime_weights.size() && !done; ++k) {
-      const double w = std::max(1.0, options.anytime_weights[k]);
-      StageStats st;
-      Search search(space, astar(*h, w, incumbent), max_nodes, stop);
-      const std::int32_t goal = search.search(st);
-      out.stats.expanded += st.expanded;
-      out.stats.generated += st.generated;
-      out.stats.peak_nodes = std::max(out.stats.peak_nodes, st.peak_nodes);
-      out.stats.memory_bytes = std::max(out.stats.memory_bytes, st.memory_bytes);
-      if (goal >= 0) {
-        const Cost c = search.nodes()[static_cast<std::size_t>(goal)].g;
-        if (c < incumbent) {
-          incumbent = c;
-          take_result(search, goal);
-          out.found = true;
-        }
-      }
-      lower = std::max(lower, std::min(search.lower_bound(), incumbent));
-      if (out.found && lower > 0)
-        out.bound =
-            std::min(out.bound, static_cast<double>(incumbent) / static_cast<double>(lower));
-      if (!st.exhausted) break;  // stopped or out of nodes: the bounds so far stand
-      ++out.iterations;
-      // Finished: a plan within w of optimal, or nothing below the incumbent (which is optimal).
-      if (goal < 0 || w == 1.0 || lower >= incumbent) {
-        if (out.found) out.bound = 1.0;
-        done = true;
-      } else {
-        out.bound = std::min(out.bound, w);
-      }
-    }
-    out.lower_bound = static_cast<double>(lower) / kUnits;
+    const AnytimeOutcome a =
+        anytime_search(space, *h, h0, options.anytime_weights, max_nodes, stop, out.stats,
+                       [&](const Search& search, std::int32_t goal) { take_result(search, goal); });
+    out.found = a.found;
+    out.bound = a.bound;
+    out.iterations = a.iterations;
+    out.lower_bound = static_cast<double>(a.lower) / kUnits;
     // No plan exists only if a finished search found none with no incumbent to prune by.
-    out.stats.exhausted = done;
+    out.stats.exhausted = a.finished;
   } else {
     Search search(space, configuration(options.algorithm, h ? &*h : nullptr), max_nodes, stop);
     const std::int32_t goal = search.search(out.stats);
