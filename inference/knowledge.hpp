@@ -12,7 +12,6 @@ namespace situate {
 class FactBase {
  public:
   void add(Term fact) { facts_.insert(std::move(fact)); }
-  void add_all(const FactBase& other) { facts_.insert(other.facts_.begin(), other.facts_.end()); }
   bool erase(const Term& fact) { return facts_.erase(fact) > 0; }
   bool contains(const Term& fact) const { return facts_.count(fact) > 0; }
   std::size_t size() const { return facts_.size(); }

@@ -63,10 +63,6 @@ class Api {
   Metrics* metrics_;
 };
 
-inline HttpResponse handle_request(const HttpRequest& req, const Api& api) {
-  return api.handle(req);
-}
-
 // {"error":{"code":..,"message":..[,"pointer":..]}} with `status`.
 HttpResponse error_response(int status, const std::string& code, const std::string& message,
                             const std::string& pointer = "");

@@ -9,18 +9,18 @@
 #include <string>
 
 #include "inference/result.hpp"
-#include "server/config.hpp"
 
 namespace situate::server {
 
 class Api;
 class StreamHub;
 
+// Where and how the server listens; the limits each connection keeps are the request handler's
+// (Api::limits(), from the configuration).
 struct ServerOptions {
   std::string address = "127.0.0.1";
   std::uint16_t port = 8080;  // 0: any free port
   int threads = 2;
-  Limits limits;
   int shutdown_grace_ms = 5000;  // in-flight requests get this long, then everything is cancelled
 };
 

@@ -434,7 +434,6 @@ int main(int argc, char** argv) {
   options.address = config.address;
   options.port = config.port;
   options.threads = config.io_threads;
-  options.limits = config.limits;
   HttpServer server(api, hub, options);
   auto bound = server.listen();
   if (!bound) {

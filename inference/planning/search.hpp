@@ -30,7 +30,7 @@ struct SearchNode {
 };
 
 // The closed table holds node ids and reads the states from the nodes: no second copy of
-// each state (that copy and its allocation were a fifth of the planner's time).
+// each state (a second copy and its allocation cost a fifth of the planner's time: BENCHMARKS.md).
 struct ClosedHash {
   const std::vector<SearchNode>* nodes;
   std::size_t operator()(std::int32_t id) const noexcept {

@@ -195,7 +195,7 @@ bool DialogueManager::recover(const Outcome& o, const std::string& plan_step) {
   const int tries = p->task.empty() ? p->retries : std::max(1, p->retries);
   if (attempts_ >= tries) {
     if (p->retries == 0 && p->task.empty())
-      for (const auto& a : p->actions) do_action(a, f);  // say so, and go on without retrying
+      for (const auto& a : p->actions) do_action(a);  // say so, and go on without retrying
     return false;
   }
   ++attempts_;
@@ -203,7 +203,7 @@ bool DialogueManager::recover(const Outcome& o, const std::string& plan_step) {
                           ": try " + std::to_string(attempts_) + " of " + std::to_string(tries) +
                           " (" + o.detail + ")";
   if (p->task.empty()) {
-    for (const auto& a : p->actions) do_action(a, f);
+    for (const auto& a : p->actions) do_action(a);
     reason_ = why;
     return true;
   }
@@ -295,7 +295,7 @@ void DialogueManager::take_arc(Frame& f, const Arc& arc, Bindings b, const Term&
       rebind(b, a.args[0].functor, v);
       continue;
     }
-    do_action(substitute(a, b), f);
+    do_action(substitute(a, b));
     if (status_ == DmStatus::kError) return;
   }
   const std::string from = f.at->id;
@@ -346,8 +346,7 @@ void DialogueManager::finish_task(const Term& result) {
   conclude(Outcome{FailureKind::kNone, result, ""});
 }
 
-void DialogueManager::do_action(const Term& a, Frame& f) {
-  (void)f;
+void DialogueManager::do_action(const Term& a) {
   if (!a.is_ground()) return fail("unbound variable in the action '" + a.str() + "'");
   const auto arg = [&](std::size_t i) { return a.args[i].str(); };
   if (a.functor == "say") {

@@ -178,7 +178,7 @@ class DialogueManager {
   void plan_step();
   void robot_lost(const Outcome& o);
   void ask_help(const std::string& reason, std::optional<Term> question = std::nullopt);
-  void do_action(const Term& a, Frame& f);
+  void do_action(const Term& a);
   void express(Emotion e, double intensity, std::string reason);
   void fail(std::string message);
 

@@ -18,9 +18,9 @@ namespace situate::server::http_detail {
 // on its strand, and Beast's own pongs and close) is copied here at once, in one piece; a flush
 // posted to the strand takes everything copied by then to the socket in one write, and while
 // it is on the wire later frames gather for the next. So the events a session takes in one
-// turn leave in one system call instead of one each (per-event writes were most of the
-// server's CPU in the 500-subscriber fan-out). Only the flush writes to the socket, so frames
-// never interleave. The session keeps the backpressure: it hands over more only while little
+// turn leave in one system call instead of one each (one write per event costs most of the
+// server's CPU in a 500-subscriber fan-out: BENCHMARKS.md). Only the flush writes to the socket, so
+// frames never interleave. The session keeps the backpressure: it hands over more only while little
 // is waiting here (WsSession::do_write).
 class BatchingStream {
  public:
