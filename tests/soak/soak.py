@@ -173,7 +173,7 @@ class Soak:
                 next_estop = now + 90
             if now >= next_reset:
                 st2, _, _ = self.call("POST", "/api/v1/reset", OPERATOR, {"world": WORLD})
-                if st2 == 200:
+                if st2 == 202:  # accepted: the worker resets, the simulator restarts with it
                     self.events["resets"] += 1
                 next_reset = now + 300
             if now >= next_kill:
