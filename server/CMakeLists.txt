@@ -18,7 +18,7 @@ target_link_libraries(situate_service
   PRIVATE prometheus-cpp::core situate_warnings)
 
 set(SITUATE_BEAST_SOURCES http_server.cpp http/beast.cpp http/listener.cpp http/http_session.cpp http/ws_session.cpp)
-add_executable(situate-server server_main.cpp ${SITUATE_BEAST_SOURCES})
+add_executable(situate-server server_main.cpp dds_outside_robot.cpp ${SITUATE_BEAST_SOURCES})
 target_link_libraries(situate-server PRIVATE situate_service situate_dds Boost::headers Threads::Threads situate_warnings)
 # --robot sim starts situate-sim beside the server.
 add_dependencies(situate-server situate-sim)

@@ -1,5 +1,6 @@
 // situate-server: the service (docs/contract.md). Flags, configuration, the store, the application
-// and the HTTP/WebSocket server; everything else lives in situate_service.
+// and the HTTP/WebSocket server; the robot adapter is server/dds_outside_robot, the rest lives in
+// situate_service.
 #include <unistd.h>
 
 #include <chrono>
@@ -24,6 +25,7 @@
 #include "server/api.hpp"
 #include "server/application.hpp"
 #include "server/config.hpp"
+#include "server/dds_outside_robot.hpp"
 #include "server/http_server.hpp"
 #include "server/metrics.hpp"
 #include "server/setup.hpp"
@@ -59,73 +61,6 @@ std::optional<long long> parse_number(const std::string& s) {
     return std::nullopt;
   }
 }
-
-// The robot outside the process as the application sees it: the DDS bridge, and for
-// `--robot sim` the child process that runs situate-sim.
-class DdsOutsideRobot final : public OutsideRobot {
-  // A JSON object the simulator published as text; nullopt when there is none or it is not one.
-  static std::optional<nlohmann::json> json_object(const std::optional<std::string>& text) {
-    if (!text) return std::nullopt;
-    auto j = nlohmann::json::parse(*text, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) return std::nullopt;
-    return j;
-  }
-
- public:
-  DdsOutsideRobot(dds::DdsRobot& robot, SimProcess* sim, std::string kind)
-      : robot_(robot), sim_(sim), kind_(std::move(kind)) {}
-
-  std::string link() const override { return dds::to_string(robot_.link()); }
-  std::optional<std::int64_t> silence_ms() const override {
-    const auto s = robot_.silence();
-    return s ? std::optional<std::int64_t>(s->count()) : std::nullopt;
-  }
-  std::optional<nlohmann::json> truth() override { return json_object(robot_.sim_truth()); }
-  std::optional<nlohmann::json> truth_handed_over() override {
-    return json_object(robot_.sim_truth_handed_over());
-  }
-  std::optional<std::vector<Term>> truth_facts() override {
-    auto text = robot_.sim_truth_facts();
-    if (!text) return std::nullopt;
-    auto j = nlohmann::json::parse(*text, nullptr, false);
-    if (j.is_discarded() || !j.is_array()) return std::nullopt;
-    std::vector<Term> facts;
-    for (const auto& f : j)
-      if (f.is_string())
-        if (auto t = parse_term(f.get<std::string>()); t && t->is_ground())
-          facts.push_back(std::move(t).value());
-    return facts;
-  }
-  nlohmann::json info() const override {
-    nlohmann::json j = {{"kind", kind_},
-                        {"link", link()},
-                        {"partition", robot_.options().partition},
-                        {"dds_domain", robot_.options().domain}};
-    if (const auto s = robot_.silence()) j["silence_ms"] = s->count();
-    if (sim_) {
-      j["sim_pid"] = sim_->pid();
-      j["sim_restarts"] = sim_->restarts();
-    }
-    return j;
-  }
-  void reset_world(const std::string& path) override {
-    if (!sim_) return;  // a real robot cannot be reset
-    sim_->restart_with_world(path);
-    robot_.wait_for_robot(std::chrono::seconds(10));
-  }
-  void emergency_stop(bool engage) override {
-    if (!robot_.emergency_stop(
-            engage, "situate-server",
-            engage ? "the operator stopped the robot" : "the operator released the stop"))
-      spdlog::error("the emergency stop could not be written to DDS");
-  }
-  std::string reactive() const override { return robot_.reactive(); }
-
- private:
-  dds::DdsRobot& robot_;
-  SimProcess* sim_;
-  std::string kind_;
-};
 
 // --check-config: the file itself, then everything it points at.
 int check_config(const std::string& path) {

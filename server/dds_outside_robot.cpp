@@ -1,0 +1,84 @@
+#include "server/dds_outside_robot.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <utility>
+
+#include "inference/term.hpp"
+
+namespace situate::server {
+namespace {
+
+// A JSON object the simulator published as text; nullopt when there is none or it is not one.
+std::optional<nlohmann::json> json_object(const std::optional<std::string>& text) {
+  if (!text) return std::nullopt;
+  auto j = nlohmann::json::parse(*text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return std::nullopt;
+  return j;
+}
+
+}  // namespace
+
+std::string DdsOutsideRobot::link() const {
+  return dds::to_string(robot_.link());
+}
+
+std::optional<std::int64_t> DdsOutsideRobot::silence_ms() const {
+  const auto s = robot_.silence();
+  return s ? std::optional<std::int64_t>(s->count()) : std::nullopt;
+}
+
+std::optional<nlohmann::json> DdsOutsideRobot::truth() {
+  return json_object(robot_.sim_truth());
+}
+
+std::optional<nlohmann::json> DdsOutsideRobot::truth_handed_over() {
+  return json_object(robot_.sim_truth_handed_over());
+}
+
+std::optional<std::vector<Term>> DdsOutsideRobot::truth_facts() {
+  auto text = robot_.sim_truth_facts();
+  if (!text) return std::nullopt;
+  auto j = nlohmann::json::parse(*text, nullptr, false);
+  if (j.is_discarded() || !j.is_array()) return std::nullopt;
+  std::vector<Term> facts;
+  for (const auto& f : j)
+    if (f.is_string())
+      if (auto t = parse_term(f.get<std::string>()); t && t->is_ground())
+        facts.push_back(std::move(t).value());
+  return facts;
+}
+
+nlohmann::json DdsOutsideRobot::info() const {
+  nlohmann::json j = {{"kind", kind_},
+                      {"link", link()},
+                      {"partition", robot_.options().partition},
+                      {"dds_domain", robot_.options().domain}};
+  if (const auto s = robot_.silence()) j["silence_ms"] = s->count();
+  if (sim_) {
+    j["sim_pid"] = sim_->pid();
+    j["sim_restarts"] = sim_->restarts();
+  }
+  return j;
+}
+
+void DdsOutsideRobot::reset_world(const std::string& path) {
+  if (!sim_) return;  // a real robot cannot be reset
+  sim_->restart_with_world(path);
+  robot_.wait_for_robot(std::chrono::seconds(10));
+}
+
+void DdsOutsideRobot::emergency_stop(bool engage) {
+  if (!robot_.emergency_stop(
+          engage, "situate-server",
+          engage ? "the operator stopped the robot" : "the operator released the stop"))
+    spdlog::error("the emergency stop could not be written to DDS");
+}
+
+std::string DdsOutsideRobot::reactive() const {
+  return robot_.reactive();
+}
+
+}  // namespace situate::server
