@@ -34,12 +34,6 @@ using nlohmann::json;
 
 namespace {
 
-std::int64_t now_ms() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 json where_to_json(const WhereReport& w) {
   return {{"status", to_string(w.status)},
           {"mode", w.mode},
@@ -263,7 +257,7 @@ struct Application::Worker final {
     if (dm) {
       const WorldState& st = dm->state();
       s = state_to_json(st);
-      if (!st.own_beliefs && st.beliefs.empty()) s["beliefs"] = s["report"];  // the report stands
+      if (!s.contains("beliefs")) s["beliefs"] = s["report"];  // none of its own: the report
       const WhereReport wr = dm->where();
       where = where_to_json(wr);
       status = broken ? "error" : to_string(dm->status());

@@ -1,12 +1,12 @@
 #include "server/stream_publisher.hpp"
 
-#include <chrono>
 #include <utility>
 
 #include "schemas/json_io.hpp"
 #include "server/metrics.hpp"
 #include "server/stream_hub.hpp"
 #include "storage/event_json.hpp"
+#include "storage/store.hpp"
 
 namespace situate::server {
 
@@ -16,11 +16,8 @@ StreamPublisher::StreamPublisher(StreamHub& hub, Metrics* metrics, RunId run_id,
     : hub_(hub), metrics_(metrics), run_id_(std::move(run_id)), help_note_(std::move(help_note)) {}
 
 void StreamPublisher::publish(const char* type, json payload) {
-  const std::int64_t time_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
-                                   std::chrono::system_clock::now().time_since_epoch())
-                                   .count();
   const json e = {{"type", type},
-                  {"time_ms", time_ms},
+                  {"time_ms", now_ms()},
                   {"run_id", run_id_ ? run_id_() : 0},
                   {"payload", std::move(payload)}};
   hub_.publish(dump_text(e));  // what the robot heard may not be UTF-8

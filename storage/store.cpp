@@ -27,12 +27,12 @@ void warn_in_log(const std::string& line) {
 
 using nlohmann::json;
 
-namespace {
-
 std::int64_t now_ms() {
   using namespace std::chrono;
   return duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count();
 }
+
+namespace {
 
 // A help request as the dialogue manager reports it (raised, or answered) into help_requests,
 // whichever connection writes it first; the row's id, or nullopt when none is there.

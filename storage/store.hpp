@@ -28,6 +28,9 @@
 
 namespace situate {
 
+// Wall-clock milliseconds since 1970: the time stamp of every stored and streamed event.
+std::int64_t now_ms();
+
 // A warning in the process's log (logging/logging.hpp): the writer's default report.
 void warn_in_log(const std::string& line);
 
