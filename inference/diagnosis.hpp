@@ -1,53 +1,20 @@
 #pragma once
 // Diagnosis: abduction from what is seen to what must have happened (the paper, section 3).
 //
-// The paper's tree. Working backwards in time from the current observation, each node of the
-// diagnosis tree adds one earlier action of the unseen agent: an action that explains an
-// observed fact through a rule A -> O, a visit (move) that opens the context in which such
-// actions happened, or an element of the set S of possible actions on unobserved contexts and
-// unaccounted items. "A move cannot be preceded by a move": every visit is followed by at
-// least one action in its context. Every context is visited at most once; an observed
-// context's segment holds exactly its observed facts (in the order seen), an observed empty
-// context is never visited, and the current observation's segment is the latest. Within one
-// context the actions follow the order of the assistant's report, strictly (a symmetry the
-// tree does not branch over; so two unreported items, which share the last rank, never share
-// a context).
+// The parts, in inference/diagnosis/:
+//   problem.*           what was seen and its explanations, built once and read by both methods
+//   explanation.*       the rules A -> O that explain a fact seen
+//   full_tree.*         the paper's tree (the reference method, and the tree shown)
+//   branch_and_bound.*  the exact method: the same best hypothesis without every ordering
+//   routes.*            the agent's shortest route through a set of contexts (Held-Karp)
+//   ranking.*           the order on hypotheses: score, then route, then sequence key
 //
-// Every node where all observations are explained and the earliest action is a visit is a
-// complete hypothesis; items it does not place are hypothesized lost. Hypotheses are ranked
-// by the domain's weighted scoring features (higher score first, scores within 1e-9 tie); ties go
-// to the shorter route for the agent (from its origin, through the contexts in time order, the
-// current one last; within 1e-9), then to the alphabetically first sequence key (the
-// time-ordered "action@context " tokens, visits included).
-//
-// The exact method (DiagnosisMethod::kExact, the default) returns the same best hypothesis
-// without building every ordering. With contexts, a hypothesis's score depends only on the
-// choices: each observed fact's explanation, and for each unaccounted item one explanation at
-// one unobserved context, or lost. Count, prior and support features add up per choice; the
-// distribution feature sum_g |h_g - r_g| is bounded below by excess + max(0, deficit - M)
-// (counts only grow, and each of the M facts still to come lowers the deficit by at most one).
-// With one penalised distribution feature (weight w < 0) and one fact per action, a tighter
-// bound: each remaining choice scores at most its best value + w unless it closes a deficit
-// (then at most value - w), and at most deficit_g choices close one in group g (at most the
-// whole deficit in all): the best gains under those caps are added.
-//  1. Branch and bound over the choices (observed facts, then items in report order; options
-//     tried best-first by their value given the current counts) keeps the incumbent under the
-//     full order (score, route, key); a subtree is cut when its bound is below the best score
-//     by more than 1e-9, or, when it can only tie and travel obeys the triangle inequality,
-//     when the route through the contexts it already visits is longer than the incumbent's.
-//     Two unreported items (equal rank) never share a context, as in the tree.
-//  2. The route depends only on the set of visited contexts: the minimum, with the current
-//     context last, is a Held-Karp dynamic programme b(R, v) (cost from v through R to the
-//     current context), evaluated lazily and shared by all hypotheses.
-//  3. Among the minimum routes of one choice, the smallest key is rebuilt greedily from the
-//     origin: the next context is the one with the smallest segment string that can still
-//     finish within the minimum (the segment strings begin with distinct visits, so comparing
-//     keys segment by segment is comparing the strings).
-// The final hypothesis is rebuilt as a tree path and scored by the tree's own evaluation. The
-// tree itself is built only up to DiagnosisOptions::display_nodes for display, and the chosen
-// path is grafted into it (and marked) when the cut left it out. Domains without contexts (the
-// puddle), stores with more than 16 visitable contexts, and context names whose visit strings
-// are prefixes of one another use the full tree.
+// The exact method (DiagnosisMethod::kExact, the default) returns the hypothesis the full tree
+// would rank first. Its final hypothesis is rebuilt as a tree path and scored by the tree's own
+// evaluation. The tree itself is built only up to DiagnosisOptions::display_nodes for display,
+// and the chosen path is grafted into it (and marked) when the cut left it out. Domains without
+// contexts (the puddle), stores with more than Routes::kMaxPoints visitable contexts, and context
+// names whose visit strings are prefixes of one another use the full tree.
 #include <map>
 #include <string>
 #include <vector>

@@ -82,7 +82,7 @@ void Problem::prepare_segments() {
   item_expl.assign(unaccounted.size(), std::vector<std::vector<Explanation>>(n));
   for (std::size_t c = 0; c < n; ++c) {
     if (observed[c]) continue;
-    candidates.push_back(substitute(*spec.visit, context_binding(static_cast<int>(c))).str());
+    candidates.push_back(visit_action(static_cast<int>(c)).str());
   }
   for (std::size_t u = 0; u < unaccounted.size(); ++u) {
     for (std::size_t c = 0; c < n; ++c) {
@@ -121,6 +121,10 @@ Bindings Problem::context_binding(int c) const {
   Bindings b;
   if (!ctx_var.empty()) b.bind(ctx_var, Term(spec.contexts[static_cast<std::size_t>(c)]));
   return b;
+}
+
+Term Problem::visit_action(int c) const {
+  return substitute(*spec.visit, context_binding(c));
 }
 
 std::string Problem::group_key(const Term& pattern, const Term& fact) {

@@ -27,6 +27,7 @@ class Problem {
   int rank_of(const std::string& item) const;
   int context_index(const std::string& id) const;  // -1: not a context
   Bindings context_binding(int c) const;           // the visit's variable bound to context c
+  Term visit_action(int c) const;                  // the visit of context c, e.g. move(shelf2)
   // The group of `fact` under a distribution feature's `pattern` (its first variable's value,
   // "*" when it has none), "" when it does not match.
   static std::string group_key(const Term& pattern, const Term& fact);

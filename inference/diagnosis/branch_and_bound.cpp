@@ -1,0 +1,387 @@
+#include "inference/diagnosis/branch_and_bound.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "inference/diagnosis/ranking.hpp"
+
+namespace situate::diagnosis {
+
+int BranchAndBound::slot_group(DistSlot& d, const std::string& key) {
+  auto [it, fresh] = d.index.emplace(key, static_cast<int>(d.reported.size()));
+  if (fresh) d.reported.push_back(0);
+  return it->second;
+}
+
+BranchAndBound::Option BranchAndBound::make_option(int c, const Explanation* e) {
+  Option o;
+  o.context = c;
+  o.e = e;
+  if (!e) return o;
+  o.token = e->action.str() + "@" + p_.spec.contexts[static_cast<std::size_t>(c)] + " ";
+  int slot = 0;
+  for (const auto& feature : p_.spec.scoring) {
+    switch (feature.kind) {
+      case ScoringFeature::Kind::kCount:
+        for (const auto& pattern : feature.patterns) {
+          Bindings b;
+          if (match(pattern, e->action, b)) {
+            o.value += feature.weight;
+            break;
+          }
+        }
+        break;
+      case ScoringFeature::Kind::kPrior:
+        o.value += feature.weight * e->prior;
+        break;
+      case ScoringFeature::Kind::kSupport:
+        o.value += feature.weight * e->support;
+        break;
+      case ScoringFeature::Kind::kDistribution: {
+        DistSlot& d = slots_[static_cast<std::size_t>(slot++)];
+        for (const auto& f : e->produces)
+          if (auto k = Problem::group_key(d.pattern, f); !k.empty())
+            o.incs.emplace_back(slot - 1, slot_group(d, k));
+        break;
+      }
+    }
+  }
+  return o;
+}
+
+bool BranchAndBound::prepare() {
+  if (!p_.segments) return false;
+  if (!routes_.build(domain_, p_)) return false;
+  const std::size_t n = p_.spec.contexts.size();
+
+  // A slot per distribution feature, with the reported counts.
+  for (const auto& feature : p_.spec.scoring) {
+    if (feature.kind != ScoringFeature::Kind::kDistribution) continue;
+    DistSlot d{.pattern = feature.patterns.front(), .weight = feature.weight};
+    for (const auto& [g, v] : p_.reported(d.pattern))
+      d.reported[static_cast<std::size_t>(slot_group(d, g))] = static_cast<int>(v);
+    slots_.push_back(std::move(d));
+  }
+  // The choices: observed facts (context by context, in the order seen), then the items.
+  base_mask_ = 0;
+  for (std::size_t c = 0; c < n; ++c) {
+    if (!p_.observed[c] || p_.facts[c].empty()) continue;
+    if (const int point = routes_.point_of(c); point >= 0) base_mask_ |= std::uint64_t{1} << point;
+    for (const auto& ex : p_.fact_expl[c]) {
+      Choice ch;
+      for (const auto& e : ex) ch.options.push_back(make_option(static_cast<int>(c), &e));
+      choices_.push_back(std::move(ch));
+    }
+  }
+  std::map<int, int> rank_count;
+  for (const auto& u : p_.unaccounted) ++rank_count[p_.rank_of(u)];
+  std::map<int, int> dup_index;
+  for (std::size_t u = 0; u < p_.unaccounted.size(); ++u) {
+    Choice ch;
+    ch.item = static_cast<int>(u);
+    const int r = p_.rank_of(p_.unaccounted[u]);
+    if (rank_count[r] > 1)
+      ch.dup = dup_index.emplace(r, static_cast<int>(dup_index.size())).first->second;
+    for (std::size_t c = 0; c < n; ++c) {
+      if (p_.observed[c]) continue;
+      for (const auto& e : p_.item_expl[u][c])
+        ch.options.push_back(make_option(static_cast<int>(c), &e));
+    }
+    ch.options.push_back(make_option(-1, nullptr));
+    choices_.push_back(std::move(ch));
+  }
+  prepare_refined_bound();
+  dup_used_.assign(n * dup_index.size(), 0);
+  dup_groups_ = dup_index.size();
+  prepare_suffix_bounds();
+  counts_.clear();
+  excess_.assign(slots_.size(), 0);
+  deficit_.assign(slots_.size(), 0);
+  for (std::size_t sl = 0; sl < slots_.size(); ++sl) {
+    counts_.emplace_back(slots_[sl].reported.size(), 0);
+    deficit_[sl] = std::accumulate(slots_[sl].reported.begin(), slots_[sl].reported.end(), 0);
+  }
+  ctx_items_.assign(n, 0);
+  choice_.assign(choices_.size(), -1);
+  order_.assign(choices_.size(), {});
+  return true;
+}
+
+// The refined bound needs one distribution feature, penalised, and at most one fact per option.
+void BranchAndBound::prepare_refined_bound() {
+  refined_ = slots_.size() == 1 && slots_.front().weight < 0.0;
+  for (auto& ch : choices_)
+    for (auto& o : ch.options) {
+      if (o.incs.size() > 1) refined_ = false;
+      if (o.incs.size() == 1) o.group = o.incs.front().second;
+    }
+  if (!refined_) return;
+  const double w = slots_.front().weight;
+  group_gains_.assign(slots_.front().reported.size(), {});
+  suffix_base_.assign(choices_.size() + 1, 0.0);
+  for (std::size_t i = choices_.size(); i-- > 0;) {
+    Choice& ch = choices_[i];
+    ch.base = -std::numeric_limits<double>::infinity();
+    for (const auto& o : ch.options)
+      ch.base = std::max(ch.base, o.group < 0 ? o.value : o.value + w);
+    std::map<int, double> best;
+    for (const auto& o : ch.options)
+      if (o.group >= 0 && o.value - w > ch.base)
+        best[o.group] = std::max(best.count(o.group) ? best[o.group] : 0.0, o.value - w - ch.base);
+    ch.gains.assign(best.begin(), best.end());
+    suffix_base_[i] = suffix_base_[i + 1] + ch.base;
+  }
+}
+
+// Suffix bounds: best value and most facts still to come, from each choice on.
+void BranchAndBound::prepare_suffix_bounds() {
+  const std::size_t m = choices_.size();
+  suffix_value_.assign(m + 1, 0.0);
+  suffix_facts_.assign(slots_.size(), std::vector<int>(m + 1, 0));
+  for (std::size_t i = m; i-- > 0;) {
+    double best = -std::numeric_limits<double>::infinity();
+    std::vector<int> most(slots_.size(), 0);
+    for (const auto& o : choices_[i].options) {
+      best = std::max(best, o.value);
+      std::vector<int> cnt(slots_.size(), 0);
+      for (const auto& [sl, g] : o.incs) ++cnt[static_cast<std::size_t>(sl)];
+      for (std::size_t sl = 0; sl < slots_.size(); ++sl) most[sl] = std::max(most[sl], cnt[sl]);
+    }
+    suffix_value_[i] = suffix_value_[i + 1] + best;
+    for (std::size_t sl = 0; sl < slots_.size(); ++sl)
+      suffix_facts_[sl][i] = suffix_facts_[sl][i + 1] + most[sl];
+  }
+}
+
+// Each context's segment string under an assignment: its visit token, then its actions' tokens.
+std::pair<std::vector<int>, std::string> BranchAndBound::smallest_key(
+    const std::vector<int>& choice, std::uint64_t W, double route_min) {
+  std::vector<std::string> segment(p_.spec.contexts.size());
+  for (std::size_t c = 0; c < segment.size(); ++c) segment[c] = routes_.visit_token(c);
+  for (std::size_t i = 0; i < choices_.size(); ++i) {
+    const Option& o = choices_[i].options[static_cast<std::size_t>(choice[i])];
+    if (o.context >= 0) segment[static_cast<std::size_t>(o.context)] += o.token;
+  }
+  return routes_.smallest_key(segment, W, route_min);
+}
+
+double BranchAndBound::incumbent_route() {
+  if (!inc_.route_known) {
+    inc_.route = routes_.min_route(inc_.mask);
+    inc_.route_known = true;
+  }
+  return inc_.route;
+}
+
+const std::string& BranchAndBound::incumbent_key() {
+  if (!inc_.key_known) {
+    auto [order, key] = smallest_key(inc_.choice, inc_.mask, incumbent_route());
+    inc_.order = std::move(order);
+    inc_.key = std::move(key);
+    inc_.key_known = true;
+  }
+  return inc_.key;
+}
+
+double BranchAndBound::distribution_score() const {
+  double s = 0.0;
+  for (std::size_t sl = 0; sl < slots_.size(); ++sl)
+    s += slots_[sl].weight * (excess_[sl] + deficit_[sl]);
+  return s;
+}
+
+// The best score any completion of choices [i, m) can reach from here.
+double BranchAndBound::bound(std::size_t i) const {
+  double ub = value_ + suffix_value_[i];
+  for (std::size_t sl = 0; sl < slots_.size(); ++sl) {
+    const double w = slots_[sl].weight;
+    const int M = suffix_facts_[sl][i];
+    const int lo = excess_[sl] + std::max(0, deficit_[sl] - M), hi = excess_[sl] + deficit_[sl] + M;
+    ub += w * (w < 0.0 ? lo : hi);
+  }
+  return ub;
+}
+
+// A tighter bound with one penalised distribution feature w < 0: every remaining choice either
+// adds to a group still short of its report (its value - w) or not (its value + w when it adds
+// a fact, its value when not). Deficits only shrink, so at most deficit_g choices gain in group
+// g, and at most the total deficit gain at all: the bound takes the better of the two caps.
+double BranchAndBound::refined_bound(std::size_t i) {
+  const double w = slots_.front().weight;
+  const auto& cnt = counts_.front();
+  const auto& rep = slots_.front().reported;
+  for (auto& v : group_gains_) v.clear();
+  gains_.clear();
+  for (std::size_t j = i; j < choices_.size(); ++j) {
+    double up = 0.0;
+    for (const auto& [g, gain] : choices_[j].gains)
+      if (cnt[static_cast<std::size_t>(g)] < rep[static_cast<std::size_t>(g)]) {
+        group_gains_[static_cast<std::size_t>(g)].push_back(gain);
+        up = std::max(up, gain);
+      }
+    if (up > 0.0) gains_.push_back(up);
+  }
+  auto top = [](std::vector<double>& v, int k) {
+    const auto n = std::min(v.size(), static_cast<std::size_t>(std::max(0, k)));
+    if (n == 0) return 0.0;
+    if (n == 1) return *std::max_element(v.begin(), v.end());
+    if (n < v.size())
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n - 1), v.end(),
+                       std::greater<>());
+    return std::accumulate(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
+  };
+  double per_group = 0.0;
+  for (std::size_t g = 0; g < rep.size(); ++g) per_group += top(group_gains_[g], rep[g] - cnt[g]);
+  const double overall = top(gains_, deficit_.front());
+  return value_ + w * (excess_.front() + deficit_.front()) + suffix_base_[i] +
+         std::min(per_group, overall);
+}
+
+void BranchAndBound::apply(const Option& o, int sign) {
+  value_ += sign * o.value;
+  for (const auto& [sl, g] : o.incs) {
+    const auto usl = static_cast<std::size_t>(sl);
+    int& h = counts_[usl][static_cast<std::size_t>(g)];
+    const int r = slots_[usl].reported[static_cast<std::size_t>(g)];
+    if (sign > 0) {
+      if (h < r)
+        --deficit_[usl];
+      else
+        ++excess_[usl];
+      ++h;
+    } else {
+      --h;
+      if (h < r)
+        ++deficit_[usl];
+      else
+        --excess_[usl];
+    }
+  }
+}
+
+void BranchAndBound::leaf() {
+  ++leaves_;
+  const double s = value_ + distribution_score();
+  if (!have_inc_ || s > inc_.score + kTie) {
+    inc_ = Incumbent{.score = s, .choice = choice_, .mask = mask_};
+    have_inc_ = true;
+    return;
+  }
+  if (s < inc_.score - kTie) return;
+  const double r = routes_.min_route(mask_), rb = incumbent_route();
+  if (r > rb + kTie) return;
+  if (r < rb - kTie) {
+    inc_ = Incumbent{.score = s, .choice = choice_, .mask = mask_, .route = r, .route_known = true};
+    return;
+  }
+  auto [order, key] = smallest_key(choice_, mask_, r);
+  if (key < incumbent_key())
+    inc_ = Incumbent{.score = s,
+                     .choice = choice_,
+                     .mask = mask_,
+                     .route = r,
+                     .route_known = true,
+                     .key = std::move(key),
+                     .order = std::move(order),
+                     .key_known = true};
+}
+
+bool BranchAndBound::allowed(const Choice& ch, const Option& o) const {
+  if (ch.dup < 0 || o.context < 0) return true;
+  return !dup_used_[static_cast<std::size_t>(o.context) * dup_groups_ +
+                    static_cast<std::size_t>(ch.dup)];
+}
+
+void BranchAndBound::place(const Choice& ch, const Option& o, int sign) {
+  apply(o, sign);
+  if (ch.item < 0 || o.context < 0) return;
+  const auto c = static_cast<std::size_t>(o.context);
+  if (ch.dup >= 0) dup_used_[c * dup_groups_ + static_cast<std::size_t>(ch.dup)] = sign > 0 ? 1 : 0;
+  ctx_items_[c] += sign;
+  const int point = routes_.point_of(c);
+  if (ctx_items_[c] > 0)
+    mask_ |= std::uint64_t{1} << point;
+  else
+    mask_ &= ~(std::uint64_t{1} << point);
+}
+
+void BranchAndBound::branch(std::size_t i) {
+  if (stop_->stopped()) return;
+  ++stats_.expanded;
+  if (i == choices_.size()) return leaf();
+  const Choice& ch = choices_[i];
+  // Best first: each option's value given the counts so far.
+  auto& order = order_[i];  // sized in prepare: the recursion must not reallocate it
+  order.clear();
+  for (std::size_t k = 0; k < ch.options.size(); ++k) {
+    const Option& o = ch.options[k];
+    if (!allowed(ch, o)) continue;
+    apply(o, +1);
+    order.emplace_back(value_ + distribution_score(), k);
+    apply(o, -1);
+  }
+  std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  });
+  for (const auto& entry : order) {
+    const std::size_t k = entry.second;
+    const Option& o = ch.options[k];
+    place(ch, o, +1);
+    choice_[i] = static_cast<int>(k);
+    ++stats_.generated;
+    double ub = bound(i + 1);
+    if (refined_ && have_inc_ && ub >= inc_.score - kTie) ub = std::min(ub, refined_bound(i + 1));
+    bool cut = have_inc_ && ub < inc_.score - kTie;
+    if (!cut && have_inc_ && routes_.metric() && ub <= inc_.score + kTie)
+      cut = routes_.min_route(mask_) > incumbent_route() + kTie;
+    if (!cut) branch(i + 1);
+    place(ch, o, -1);
+  }
+  choice_[i] = -1;
+}
+
+bool BranchAndBound::run(StopCheck& stop) {
+  stop_ = &stop;
+  mask_ = base_mask_;
+  branch(0);
+  stop_ = nullptr;
+  if (stop.reason() != StopReason::kNone) return false;
+  // Every assignment is a hypothesis, so this cannot happen.
+  if (!have_inc_) throw std::logic_error("diagnosis: the exact search found no assignment");
+  incumbent_key();  // the order of the chosen hypothesis
+  return true;
+}
+
+Path BranchAndBound::chosen_path(std::vector<int>& placed) {
+  std::vector<int> contexts_in_time;
+  for (const int point : inc_.order)
+    contexts_in_time.push_back(routes_.context_of(static_cast<std::size_t>(point)));
+  if (routes_.end() >= 0) contexts_in_time.push_back(routes_.end());
+  std::vector<Path> segment(p_.spec.contexts.size());
+  for (std::size_t i = 0; i < choices_.size(); ++i) {
+    const Option& o = choices_[i].options[static_cast<std::size_t>(inc_.choice[i])];
+    if (o.context >= 0)
+      segment[static_cast<std::size_t>(o.context)].push_back(
+          Step{.e = o.e, .context = o.context, .item = choices_[i].item});
+  }
+  Path path;
+  placed.assign(p_.unaccounted.size(), -1);
+  for (auto c = contexts_in_time.rbegin(); c != contexts_in_time.rend(); ++c) {
+    const auto& seg = segment[static_cast<std::size_t>(*c)];
+    for (auto s = seg.rbegin(); s != seg.rend(); ++s) {
+      path.push_back(*s);
+      if (s->item >= 0) placed[static_cast<std::size_t>(s->item)] = s->context;
+    }
+    path.push_back(Step{.context = *c});
+  }
+  return path;
+}
+
+std::size_t BranchAndBound::memory_bytes() const {
+  return routes_.memory_bytes() + choices_.size() * sizeof(Choice);
+}
+
+}  // namespace situate::diagnosis

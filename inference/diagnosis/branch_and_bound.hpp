@@ -1,0 +1,132 @@
+#pragma once
+// The exact method: the best hypothesis under the ranking, without building every ordering.
+//
+// With contexts, a hypothesis's score depends only on the choices: each observed fact's
+// explanation, and for each unaccounted item one explanation at one unobserved context, or lost.
+// Count, prior and support features add up per choice; the distribution feature
+// sum_g |h_g - r_g| is bounded below by excess + max(0, deficit - M) (counts only grow, and each
+// of the M facts still to come lowers the deficit by at most one). With one penalised
+// distribution feature (weight w < 0) and one fact per action, a tighter bound: each remaining
+// choice scores at most its best value + w unless it closes a deficit (then at most value - w),
+// and at most deficit_g choices close one in group g (at most the whole deficit in all): the best
+// gains under those caps are added.
+//
+// Branch and bound over the choices (observed facts, then items in report order; options tried
+// best-first by their value given the current counts) keeps the incumbent under the ranking's
+// full order (score, route, key); a subtree is cut when its bound is below the best score by more
+// than kTie, or, when it can only tie and travel obeys the triangle inequality, when the route
+// through the contexts it already visits is longer than the incumbent's (routes.hpp). Two
+// unreported items (equal rank) never share a context, as in the tree.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "inference/diagnosis/problem.hpp"
+#include "inference/diagnosis/routes.hpp"
+#include "inference/diagnosis/step.hpp"
+#include "inference/domain.hpp"
+#include "inference/stop.hpp"
+#include "inference/tree.hpp"
+
+namespace situate::diagnosis {
+
+class BranchAndBound {
+ public:
+  BranchAndBound(const Domain& domain, const Problem& p) : domain_(domain), p_(p) {}
+
+  // Sets up the choices and the route table; false when the method does not apply (no
+  // contexts, or a route table that does not apply).
+  bool prepare();
+
+  // Searches every assignment, cutting by the bounds; false when stopped from outside.
+  bool run(StopCheck& stop);
+
+  // The chosen hypothesis as a tree path (backwards in time), and where it puts each
+  // unaccounted item (`placed`: its context or -1).
+  Path chosen_path(std::vector<int>& placed);
+
+  const StageStats& stats() const { return stats_; }
+  std::size_t assignments() const { return leaves_; }  // complete assignments reached
+  std::size_t memory_bytes() const;
+
+ private:
+  struct Option {
+    int context = -1;                       // -1: the item is lost
+    const Explanation* e = nullptr;         // null when lost
+    double value = 0.0;                     // weighted count, prior and support features
+    std::vector<std::pair<int, int>> incs;  // (distribution slot, group) per produced fact
+    std::string token;                      // "action@context " in the sequence key
+    int group = -1;                         // the one group it adds to (refined bound only)
+  };
+  struct Choice {
+    int item = -1;  // unaccounted item, or -1 for an observed fact
+    int dup = -1;   // for items sharing their report rank: the rank's index, else -1
+    std::vector<Option> options;
+    double base = 0.0;                          // refined bound: best value not closing a deficit
+    std::vector<std::pair<int, double>> gains;  // and per group, the gain of closing one there
+  };
+  struct DistSlot {
+    Term pattern;
+    double weight = 0.0;
+    std::map<std::string, int> index{};
+    std::vector<int> reported{};  // per group
+  };
+  struct Incumbent {
+    double score = 0.0;
+    std::vector<int> choice{};
+    std::uint64_t mask = 0;
+    double route = 0.0;
+    bool route_known = false;
+    std::string key{};
+    std::vector<int> order{};  // visited route points in time order (the end excluded)
+    bool key_known = false;
+  };
+
+  static int slot_group(DistSlot& d, const std::string& key);
+  Option make_option(int c, const Explanation* e);
+  void prepare_refined_bound();
+  void prepare_suffix_bounds();
+  std::pair<std::vector<int>, std::string> smallest_key(const std::vector<int>& choice,
+                                                        std::uint64_t W, double route_min);
+  double incumbent_route();
+  const std::string& incumbent_key();
+  double distribution_score() const;
+  double bound(std::size_t i) const;
+  double refined_bound(std::size_t i);
+  void apply(const Option& o, int sign);
+  void leaf();
+  bool allowed(const Choice& ch, const Option& o) const;
+  void place(const Choice& ch, const Option& o, int sign);
+  void branch(std::size_t i);
+
+  const Domain& domain_;
+  const Problem& p_;
+  Routes routes_;
+  StopCheck* stop_ = nullptr;
+  StageStats stats_;
+
+  std::vector<DistSlot> slots_;
+  std::vector<Choice> choices_;
+  bool refined_ = false;
+  std::vector<double> suffix_value_, suffix_base_;
+  std::vector<std::vector<int>> suffix_facts_;
+  // The search's state along the current assignment.
+  std::vector<std::vector<std::pair<double, std::size_t>>> order_;  // per depth, reused
+  std::vector<double> gains_;
+  std::vector<std::vector<double>> group_gains_;
+  std::vector<std::vector<int>> counts_;
+  std::vector<int> excess_, deficit_;
+  std::vector<int> ctx_items_;
+  std::vector<char> dup_used_;
+  std::size_t dup_groups_ = 0;
+  std::uint64_t base_mask_ = 0, mask_ = 0;
+  std::vector<int> choice_;
+  double value_ = 0.0;
+  std::size_t leaves_ = 0;
+  bool have_inc_ = false;
+  Incumbent inc_;
+};
+
+}  // namespace situate::diagnosis
