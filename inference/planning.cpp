@@ -102,43 +102,45 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
 
   StopCheck stop(options.stop);
   const std::size_t max_nodes = options.max_nodes ? options.max_nodes : domain.planning.max_nodes;
-  std::vector<int> ops;
-  // The explored tree of `search`, bounded, with the path to `goal` always kept; its ops.
-  auto take_result = [&](const Search& search, std::int32_t goal) {
-    const auto& nodes = search.nodes();
+  std::vector<OpId> ops;
+  // The explored tree of `search`, bounded, with the path to `goal` always kept; its ops. The
+  // root (the start) is not a tree node: its children are the tree's first level.
+  auto take_result = [&](const Search& search, NodeId goal) {
+    const SearchNodes& nodes = search.nodes();
     out.tree = InferenceTree{};
     ops.clear();
-    std::vector<std::int32_t> path;
-    for (std::int32_t id = goal; id > 0; id = nodes[static_cast<std::size_t>(id)].parent)
+    std::vector<NodeId> path;
+    for (NodeId id = goal; id.valid() && nodes[id].parent.valid(); id = nodes[id].parent)
       path.push_back(id);
     std::reverse(path.begin(), path.end());
-    std::vector<std::int32_t> remap(nodes.size(), -1);
+    IdVector<NodeId, std::int32_t> remap(nodes.size(), -1);  // search node -> tree node
     out.tree.nodes.reserve(std::min(nodes.size(), options.tree_nodes) + path.size());
-    auto keep_node = [&](std::int32_t id) {
-      if (id <= 0 || remap[static_cast<std::size_t>(id)] >= 0) return;
-      const SearchNode& n = nodes[static_cast<std::size_t>(id)];
+    auto kept = [&](NodeId id) { return remap[id] >= 0; };
+    auto keep_node = [&](NodeId id) {
+      const SearchNode& n = nodes[id];
+      if (!n.parent.valid() || kept(id)) return;
       TreeNode tn;
-      tn.parent = n.parent > 0 ? remap[static_cast<std::size_t>(n.parent)] : -1;
-      const GroundOp& op = task.ops[static_cast<std::size_t>(n.op)];
-      tn.label = task.bag[static_cast<std::size_t>(op.entry)].label;
+      tn.parent = nodes[n.parent].parent.valid() ? remap[n.parent] : -1;
+      const GroundOp& op = task.ops[n.op];
+      tn.label = task.bag[op.entry].label;
       tn.score = static_cast<double>(n.g) / kUnits;
       tn.complete = space.goal(n.state);
       tn.values["probability"] = n.probability;
       tn.values["time"] = n.time;
       tn.values["reward"] = n.reward;
       if (n.h) tn.values["h"] = static_cast<double>(n.h) / kUnits;
-      remap[static_cast<std::size_t>(id)] = out.tree.add(std::move(tn));
+      remap[id] = out.tree.add(std::move(tn));
     };
-    for (std::size_t id = 1; id < nodes.size() && out.tree.nodes.size() < options.tree_nodes;
-         ++id) {
-      const auto p = nodes[id].parent;
-      if (p <= 0 || remap[static_cast<std::size_t>(p)] >= 0)
-        keep_node(static_cast<std::int32_t>(id));
+    for (const NodeId id : nodes.ids()) {
+      if (out.tree.nodes.size() >= options.tree_nodes) break;
+      const NodeId p = nodes[id].parent;
+      if (!p.valid()) continue;  // the root
+      if (!nodes[p].parent.valid() || kept(p)) keep_node(id);
     }
-    for (auto id : path) keep_node(id);
-    for (auto id : path) out.tree.chosen.push_back(remap[static_cast<std::size_t>(id)]);
+    for (const NodeId id : path) keep_node(id);
+    for (const NodeId id : path) out.tree.chosen.push_back(remap[id]);
     out.tree.truncated = out.tree.nodes.size() < nodes.size() - 1;
-    for (auto id : path) ops.push_back(nodes[static_cast<std::size_t>(id)].op);
+    for (const NodeId id : path) ops.push_back(nodes[id].op);
   };
 
   if (options.algorithm == SearchAlgorithm::kPermutations) {
@@ -149,7 +151,7 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   } else if (options.algorithm == SearchAlgorithm::kAnytime) {
     const AnytimeOutcome a =
         anytime_search(space, *h, h0, options.anytime_weights, max_nodes, stop, out.stats,
-                       [&](const Search& search, std::int32_t goal) { take_result(search, goal); });
+                       [&](const Search& search, NodeId goal) { take_result(search, goal); });
     out.found = a.found;
     out.bound = a.bound;
     out.iterations = a.iterations;
@@ -158,9 +160,9 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     out.stats.exhausted = a.finished;
   } else {
     Search search(space, configuration(options.algorithm, h ? &*h : nullptr), max_nodes, stop);
-    const std::int32_t goal = search.search(out.stats);
+    const NodeId goal = search.search(out.stats);
     take_result(search, goal);
-    out.found = goal >= 0;
+    out.found = goal.valid();
     // A* stops at its first goal (optimal); the others are exact once they ran to the end.
     const bool exact =
         out.stats.exhausted || (options.algorithm == SearchAlgorithm::kAstar && out.found);
@@ -188,12 +190,12 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   }
   State s = space.initial();
   Cost total = 0;
-  for (int o : ops) {
-    const GroundOp& op = task.ops[static_cast<std::size_t>(o)];
+  for (const OpId o : ops) {
+    const GroundOp& op = task.ops[o];
     const auto [c, time] = space.cost(s, op);
     total += c;
     s = space.apply(s, op);
-    const BagEntry& be = task.bag[static_cast<std::size_t>(op.entry)];
+    const BagEntry& be = task.bag[op.entry];
     out.plan.steps.push_back(PlanStep{be.term, be.label, op.success, time, op.reward});
     out.plan.probability *= op.success;
     out.plan.time += time;

@@ -7,20 +7,20 @@ namespace situate::planning {
 AnytimeOutcome anytime_search(const StateSpace& space, const AdmissibleHeuristic& h, Cost h0,
                               const std::vector<double>& weights, std::size_t max_nodes,
                               StopCheck& stop, StageStats& stats,
-                              const std::function<void(const Search&, std::int32_t)>& improved) {
+                              const std::function<void(const Search&, NodeId)>& improved) {
   AnytimeOutcome out;
   out.lower = h0 >= kInfinite ? 0 : h0;
   for (const double weight : weights) {
     const double w = std::max(1.0, weight);
     StageStats st;
     Search search(space, astar(h, w, out.incumbent), max_nodes, stop);
-    const std::int32_t goal = search.search(st);
+    const NodeId goal = search.search(st);
     stats.expanded += st.expanded;
     stats.generated += st.generated;
     stats.peak_nodes = std::max(stats.peak_nodes, st.peak_nodes);
     stats.memory_bytes = std::max(stats.memory_bytes, st.memory_bytes);
-    if (goal >= 0) {
-      const Cost c = search.nodes()[static_cast<std::size_t>(goal)].g;
+    if (goal.valid()) {
+      const Cost c = search.nodes()[goal].g;
       if (c < out.incumbent) {
         out.incumbent = c;
         out.found = true;
@@ -34,7 +34,7 @@ AnytimeOutcome anytime_search(const StateSpace& space, const AdmissibleHeuristic
     if (!st.exhausted) break;  // stopped or out of nodes: the bounds so far stand
     ++out.iterations;
     // Finished: a plan within w of optimal, or nothing below the incumbent (which is optimal).
-    if (goal < 0 || w == 1.0 || out.lower >= out.incumbent) {
+    if (!goal.valid() || w == 1.0 || out.lower >= out.incumbent) {
       if (out.found) out.bound = 1.0;
       out.finished = true;
       break;

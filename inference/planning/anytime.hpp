@@ -35,6 +35,6 @@ struct AnytimeOutcome {
 AnytimeOutcome anytime_search(const StateSpace& space, const AdmissibleHeuristic& h, Cost h0,
                               const std::vector<double>& weights, std::size_t max_nodes,
                               StopCheck& stop, StageStats& stats,
-                              const std::function<void(const Search&, std::int32_t)>& improved);
+                              const std::function<void(const Search&, NodeId)>& improved);
 
 }  // namespace situate::planning

@@ -18,37 +18,37 @@ std::string label_of(const PrimitiveSchema& s, const Term& t) {
   return l.str();
 }
 
-int Grounder::fact_id(const Term& f) {
-  auto [it, inserted] = ids_.try_emplace(f, static_cast<int>(t_.facts.size()));
+FactId Grounder::fact_id(const Term& f) {
+  auto [it, inserted] = ids_.try_emplace(f, FactId(t_.facts.size()));
   if (inserted) t_.facts.push_back(f);
   return it->second;
 }
 
-int Grounder::find_fact(const Term& f) const {
+FactId Grounder::find_fact(const Term& f) const {
   auto it = ids_.find(f);
-  return it == ids_.end() ? -1 : it->second;
+  return it == ids_.end() ? FactId::none() : it->second;
 }
 
-int Grounder::location_id(const std::string& l) const {
-  for (std::size_t i = 0; i < t_.locations.size(); ++i)
-    if (t_.locations[i] == l) return static_cast<int>(i);
-  return -1;
+PlaceId Grounder::location_id(const std::string& l) const {
+  for (const PlaceId p : t_.locations.ids())
+    if (t_.locations[p] == l) return p;
+  return PlaceId::none();
 }
 
 std::string Grounder::ground(const FactBase& initial) {
   for (const auto& l : d_.locations) t_.locations.push_back(l.id);
   const std::size_t n = t_.locations.size();
-  t_.travel.assign(n, std::vector<double>(n, 0.0));
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j)
+  t_.travel.assign(n, IdVector<PlaceId, double>(n, 0.0));
+  for (const PlaceId i : t_.locations.ids())
+    for (const PlaceId j : t_.locations.ids())
       t_.travel[i][j] = d_.travel(t_.locations[i], t_.locations[j]);
 
   // Relaxed reachability: bind each entry's preconditions over every fact that could hold.
   FactBase reach = initial;
-  std::vector<std::vector<Bindings>> bindings(t_.bag.size());
+  IdVector<EntryId, std::vector<Bindings>> bindings(t_.bag.size());
   for (bool changed = true; changed;) {
     changed = false;
-    for (std::size_t e = 0; e < t_.bag.size(); ++e) {
+    for (const EntryId e : t_.bag.ids()) {
       const BagEntry& be = t_.bag[e];
       const Bindings base = bind_params(be.schema->params, be.term);
       for (const auto& s : reach.all_solutions(be.schema->pre, {}, base)) {
@@ -70,25 +70,24 @@ std::string Grounder::ground(const FactBase& initial) {
   std::sort(t_.initial.begin(), t_.initial.end());
 
   t_.ops_of_entry.assign(t_.bag.size(), {});
-  for (std::size_t e = 0; e < t_.bag.size(); ++e) {
+  for (const EntryId e : t_.bag.ids()) {
     for (const auto& s : bindings[e]) {
-      GroundOp op = make_op(static_cast<int>(e), s, reach);
-      if (op.after == -2) continue;
-      t_.ops_of_entry[e].push_back(static_cast<int>(t_.ops.size()));
-      t_.ops.push_back(std::move(op));
+      std::optional<GroundOp> op = make_op(e, s, reach);
+      if (!op) continue;
+      t_.ops_of_entry[e].push_back(t_.ops.push_back(std::move(*op)));
     }
     if (t_.ops_of_entry[e].empty())
       return "primitive " + t_.bag[e].term.str() +
              " can never be done: its preconditions cannot hold";
   }
   t_.carried.assign(t_.facts.size(), false);
-  for (std::size_t i = 0; i < t_.facts.size(); ++i)
-    t_.carried[i] = t_.facts[i].functor == d_.planning.carry_fact;
+  for (const FactId f : t_.facts.ids())
+    t_.carried[f] = t_.facts[f].functor == d_.planning.carry_fact;
   return {};
 }
 
 void Grounder::expand_pattern(const Term& p, const Bindings& s, const FactBase& reach,
-                              std::vector<int>& out) {
+                              std::vector<FactId>& out) {
   const Term g = substitute(p, s);
   if (g.is_ground()) {
     if (auto it = ids_.find(g); it != ids_.end()) out.push_back(it->second);
@@ -100,8 +99,8 @@ void Grounder::expand_pattern(const Term& p, const Bindings& s, const FactBase& 
   }
 }
 
-GroundOp Grounder::make_op(int e, const Bindings& s, const FactBase& reach) {
-  const BagEntry& be = t_.bag[static_cast<std::size_t>(e)];
+std::optional<GroundOp> Grounder::make_op(EntryId e, const Bindings& s, const FactBase& reach) {
+  const BagEntry& be = t_.bag[e];
   const PrimitiveSchema& ps = *be.schema;
   GroundOp op;
   op.entry = e;
@@ -111,23 +110,23 @@ GroundOp Grounder::make_op(int e, const Bindings& s, const FactBase& reach) {
   for (const auto& p : ps.del) expand_pattern(p, s, reach, op.del);
   auto location_of = [&](const std::string& var) {
     const Term* v = s.find(var);
-    return v ? location_id(v->str()) : -1;
+    return v ? location_id(v->str()) : PlaceId::none();
   };
   if (ps.at) {
     op.at = location_of(*ps.at);
-    if (op.at < 0) op.after = -2;
+    if (!op.at.valid()) return std::nullopt;
   }
   if (ps.moves_robot_to) {
     op.move_to = location_of(*ps.moves_robot_to);
-    if (op.move_to < 0) op.after = -2;
+    if (!op.move_to.valid()) return std::nullopt;
   }
-  if (ps.immediately_after && op.after != -2) {
+  if (ps.immediately_after) {
     const Term want = substitute(*ps.immediately_after, s);
-    op.after = -2;
-    for (std::size_t i = 0; i < t_.bag.size(); ++i) {
+    for (const EntryId i : t_.bag.ids()) {
       Bindings b;
-      if (match(want, t_.bag[i].term, b)) op.after = static_cast<int>(i);
+      if (match(want, t_.bag[i].term, b)) op.after = i;
     }
+    if (!op.after.valid()) return std::nullopt;
   }
   op.success = value_of(d_, ps.success, s);
   op.time = value_of(d_, ps.time, s);
@@ -175,7 +174,7 @@ std::string ground_task(const Domain& domain, const FactBase& facts, const std::
   if (std::string err = grounder.ground(initial); !err.empty()) return err;
   task.robot = grounder.location_id(robot_at);
   for (const auto& arm : domain.robot.arms)
-    if (const int f = grounder.find_fact(Term("free", {Term(arm)})); f >= 0)
+    if (const FactId f = grounder.find_fact(Term("free", {Term(arm)})); f.valid())
       task.resources.push_back(f);
   return {};
 }

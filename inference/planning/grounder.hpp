@@ -2,6 +2,7 @@
 // Grounding: every binding of each bag entry's preconditions over the facts that could ever
 // hold (relaxed reachability from the initial facts), as operators over numbered facts.
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,18 +24,20 @@ class Grounder {
 
   // Fills the task's facts, initial state, operators and places; "" or why it cannot be done.
   std::string ground(const FactBase& initial);
-  int find_fact(const Term& f) const;
-  int location_id(const std::string& l) const;
+  FactId find_fact(const Term& f) const;            // none: not in the universe
+  PlaceId location_id(const std::string& l) const;  // none: not a location
 
  private:
-  int fact_id(const Term& f);
+  FactId fact_id(const Term& f);
   void expand_pattern(const Term& p, const Bindings& s, const FactBase& reach,
-                      std::vector<int>& out);
-  GroundOp make_op(int e, const Bindings& s, const FactBase& reach);
+                      std::vector<FactId>& out);
+  // The grounding of entry e under s; nullopt when it can never be done (a place that is not a
+  // location, or no bag entry it could come right after).
+  std::optional<GroundOp> make_op(EntryId e, const Bindings& s, const FactBase& reach);
 
   const Domain& d_;
   Task& t_;
-  std::map<Term, int> ids_;
+  std::map<Term, FactId> ids_;
 };
 
 // The grounded task of planning `goals` from `facts` with the robot at `robot_at`: the bag B

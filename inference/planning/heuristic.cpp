@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "inference/planning/transport.hpp"
 
@@ -13,60 +14,59 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
   const std::size_t nl = t_.locations.size();
   const std::size_t nb = t_.bag.size();
   nl_ = nl;
-  const std::vector<char> possible = possible_ops();
+  const IdVector<OpId, char> possible = possible_ops();
   auto risk_of = [&](const GroundOp& op) {
     return t_.risk * -std::log(std::max(op.success, 1e-12));
   };
   fixed_.assign(nb, kInfinite);
-  required_.assign(nb, -1);
+  required_.assign(nb, PlaceId::none());
   min_in_.assign(nl, kInfinite);
-  for (std::size_t e = 0; e < nb; ++e) {
-    int req = -2;
-    for (int o : t_.ops_of_entry[e]) {
-      const GroundOp& op = t_.ops[static_cast<std::size_t>(o)];
-      if (!possible[static_cast<std::size_t>(o)]) continue;
+  for (const EntryId e : t_.bag.ids()) {
+    std::optional<PlaceId> req;  // the place every possible grounding is at (none: differ)
+    for (const OpId o : t_.ops_of_entry[e]) {
+      const GroundOp& op = t_.ops[o];
+      if (!possible[o]) continue;
       const Cost c = to_units(op.time + risk_of(op));
       fixed_[e] = std::min(fixed_[e], c);
-      req = (req == -2 || req == op.at) ? op.at : -1;
-      if (op.move_to >= 0) {
+      req = (!req || *req == op.at) ? op.at : PlaceId::none();
+      if (op.move_to.valid()) {
         double best_travel = std::numeric_limits<double>::infinity();
-        for (std::size_t from = 0; from < nl; ++from)
-          best_travel =
-              std::min(best_travel, t_.travel[from][static_cast<std::size_t>(op.move_to)]);
+        for (const PlaceId from : t_.locations.ids())
+          best_travel = std::min(best_travel, t_.travel[from][op.move_to]);
         const Cost in = to_units(op.time + best_travel * t_.tpd + risk_of(op));
-        auto& m = min_in_[static_cast<std::size_t>(op.move_to)];
+        auto& m = min_in_[op.move_to.index()];
         m = std::min(m, in);
       }
     }
-    required_[e] = req < 0 ? -1 : req;
+    required_[e] = req.value_or(PlaceId::none());
   }
   // after_[e]: the one non-repeatable entry every possible grounding of e must come right after.
-  after_.assign(nb, -1);
-  for (std::size_t e = 0; e < nb; ++e) {
-    int common = -2;
-    for (int o : t_.ops_of_entry[e]) {
-      if (!possible[static_cast<std::size_t>(o)]) continue;
-      const int a = t_.ops[static_cast<std::size_t>(o)].after;
-      common = (common == -2 || common == a) ? a : -1;
+  after_.assign(nb, EntryId::none());
+  for (const EntryId e : t_.bag.ids()) {
+    std::optional<EntryId> common;
+    for (const OpId o : t_.ops_of_entry[e]) {
+      if (!possible[o]) continue;
+      const EntryId a = t_.ops[o].after;
+      common = (!common || *common == a) ? a : EntryId::none();
     }
-    if (common >= 0 && !t_.bag[static_cast<std::size_t>(common)].schema->repeatable)
-      after_[e] = common;
+    if (common && common->valid() && !t_.bag[*common].schema->repeatable) after_[e] = *common;
   }
   // loc_[e]: where e can only be done: its own place, or that of the entry it comes right after.
   loc_ = required_;
-  for (std::size_t e = 0; e < nb; ++e)
-    if (loc_[e] < 0 && after_[e] >= 0) loc_[e] = required_[static_cast<std::size_t>(after_[e])];
+  for (const EntryId e : t_.bag.ids())
+    if (!loc_[e].valid() && after_[e].valid()) loc_[e] = required_[after_[e]];
 
   // d: the cheapest base cost of going from a to b by the bag's moves (Floyd-Warshall; the
   // diagonal is the cheapest round trip). carry_time_: carry x the shortest move time.
   dist_.assign(nl * nl, kInfinite);
   carry_time_.assign(nl * nl, kInfinite);
   for (const GroundOp& op : t_.ops) {
-    if (op.move_to < 0) continue;
-    const auto b = static_cast<std::size_t>(op.move_to);
-    for (std::size_t a = 0; a < nl; ++a) {
+    if (!op.move_to.valid()) continue;
+    const std::size_t b = op.move_to.index();
+    for (const PlaceId from : t_.locations.ids()) {
+      const std::size_t a = from.index();
       if (a == b) continue;
-      const double time = op.time + t_.travel[a][b] * t_.tpd;
+      const double time = op.time + t_.travel[from][op.move_to] * t_.tpd;
       dist_[a * nl + b] = std::min(dist_[a * nl + b], to_units(time + risk_of(op)));
       carry_time_[a * nl + b] =
           std::min(carry_time_[a * nl + b], units_down(std::max(t_.carry, 0.0) * time));
@@ -84,23 +84,22 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
       }
 
   // Arms: pickups and what each entry frees.
-  std::vector<char> resource(nf_, 0);
-  for (int f : t_.resources) resource[static_cast<std::size_t>(f)] = 1;
+  IdVector<FactId, char> resource(nf_, 0);
+  for (const FactId f : t_.resources) resource[f] = 1;
   pickup_.assign(nb, 0);
   frees_.assign(nb, 0);
   trips_ = !t_.resources.empty();
-  for (std::size_t e = 0; e < nb; ++e) {
+  for (const EntryId e : t_.bag.ids()) {
     bool all_pickups = false;
     bool first = true;
-    for (int o : t_.ops_of_entry[e]) {
-      if (!possible[static_cast<std::size_t>(o)]) continue;
-      const GroundOp& op = t_.ops[static_cast<std::size_t>(o)];
+    for (const OpId o : t_.ops_of_entry[e]) {
+      if (!possible[o]) continue;
+      const GroundOp& op = t_.ops[o];
       int adds = 0;
-      for (int f : op.add) adds += resource[static_cast<std::size_t>(f)];
+      for (const FactId f : op.add) adds += resource[f];
       bool consumes = false;
-      for (int f : op.pre)
-        if (resource[static_cast<std::size_t>(f)] &&
-            std::find(op.del.begin(), op.del.end(), f) != op.del.end())
+      for (const FactId f : op.pre)
+        if (resource[f] && std::find(op.del.begin(), op.del.end(), f) != op.del.end())
           consumes = true;
       frees_[e] = std::max(frees_[e], adds);
       all_pickups = (first || all_pickups) && consumes && adds == 0;
@@ -110,24 +109,27 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
     if (t_.bag[e].schema->repeatable && frees_[e] > 0) trips_ = false;
   }
 
-  // Drop-offs: (3) of the heuristic.
+  // Drop-offs: (3) of the heuristic. Each carried fact has one drop-off candidate, or is
+  // shared by several (then it counts for none).
   dropoffs_.clear();
-  std::vector<int> owner(nf_, -1);  // carried fact -> drop-off candidate, -2 when shared
+  constexpr int kNoOwner = -1, kShared = -2;
+  IdVector<FactId, int> owner(nf_, kNoOwner);  // carried fact -> drop-off candidate
   std::vector<Dropoff> candidates;
-  for (std::size_t e = 0; e < nb && t_.carry > 0.0; ++e) {
-    if (t_.bag[e].schema->repeatable || loc_[e] < 0) continue;
+  for (const EntryId e : t_.bag.ids()) {
+    if (t_.carry <= 0.0) break;
+    if (t_.bag[e].schema->repeatable || !loc_[e].valid()) continue;
     Dropoff d;
-    d.entry = static_cast<int>(e);
+    d.entry = e;
     d.at = loc_[e];
     d.own = kInfinite;
     bool every = true, any = false;
-    for (int o : t_.ops_of_entry[e]) {
-      if (!possible[static_cast<std::size_t>(o)]) continue;
-      const GroundOp& op = t_.ops[static_cast<std::size_t>(o)];
+    for (const OpId o : t_.ops_of_entry[e]) {
+      if (!possible[o]) continue;
+      const GroundOp& op = t_.ops[o];
       any = true;
       bool carries = false;
-      for (int f : op.pre)
-        if (t_.carried[static_cast<std::size_t>(f)]) {
+      for (const FactId f : op.pre)
+        if (t_.carried[f]) {
           carries = true;
           if (std::find(d.carried.begin(), d.carried.end(), f) == d.carried.end())
             d.carried.push_back(f);
@@ -137,74 +139,71 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
     }
     if (!any || !every) continue;
     const int id = static_cast<int>(candidates.size());
-    for (int f : d.carried) {
-      auto& ow = owner[static_cast<std::size_t>(f)];
-      ow = ow == -1 ? id : -2;
+    for (const FactId f : d.carried) {
+      auto& ow = owner[f];
+      ow = ow == kNoOwner ? id : kShared;
     }
     candidates.push_back(std::move(d));
   }
   for (auto& d : candidates) {
     bool own_facts = true;
-    for (int f : d.carried) own_facts = own_facts && owner[static_cast<std::size_t>(f)] >= 0;
+    for (const FactId f : d.carried) own_facts = own_facts && owner[f] >= 0;
     // Only the drop-off deletes its facts.
-    for (std::size_t o = 0; o < t_.ops.size() && own_facts; ++o) {
+    for (const OpId o : t_.ops.ids()) {
+      if (!own_facts) break;
       if (!possible[o] || t_.ops[o].entry == d.entry) continue;
-      for (int f : t_.ops[o].del)
+      for (const FactId f : t_.ops[o].del)
         if (std::find(d.carried.begin(), d.carried.end(), f) != d.carried.end()) own_facts = false;
     }
     if (!own_facts) continue;
     // The pickup: every possible grounding adding a fact of C, at its entry's place.
     Cost from = kInfinite;
-    int pickup_at = -1;  // its one place, -1 when unknown or several
+    PlaceId pickup_at;  // its one place, none when unknown or several
     bool first_pickup = true;
-    for (std::size_t o = 0; o < t_.ops.size(); ++o) {
+    for (const OpId o : t_.ops.ids()) {
       if (!possible[o]) continue;
       const GroundOp& op = t_.ops[o];
-      const bool adds = std::any_of(op.add.begin(), op.add.end(), [&](int f) {
+      const bool adds = std::any_of(op.add.begin(), op.add.end(), [&](FactId f) {
         return std::find(d.carried.begin(), d.carried.end(), f) != d.carried.end();
       });
       if (!adds) continue;
-      const int p = loc_[static_cast<std::size_t>(op.entry)];
-      pickup_at = first_pickup || pickup_at == p ? p : -1;
+      const PlaceId p = loc_[op.entry];
+      pickup_at = first_pickup || pickup_at == p ? p : PlaceId::none();
       first_pickup = false;
-      from = std::min(
-          from,
-          p < 0 ? Cost{0}
-                : carry_time_[static_cast<std::size_t>(p) * nl + static_cast<std::size_t>(d.at)]);
+      from = std::min(from, p.valid() ? carry_time_[p.index() * nl + d.at.index()] : Cost{0});
     }
     d.from_pickup = from >= kInfinite ? 0 : from;  // no pickup left: only the held case counts
     d.pickup_at = pickup_at;
     dropoffs_.push_back(std::move(d));
   }
   // (2c): one depot, and the capacity M.
-  depot_ = dropoffs_.empty() ? -1 : dropoffs_.front().pickup_at;
+  depot_ = dropoffs_.empty() ? PlaceId::none() : dropoffs_.front().pickup_at;
   for (const Dropoff& d : dropoffs_)
-    if (d.pickup_at != depot_) depot_ = -1;
-  if (depot_ >= 0) {
-    std::vector<char> counted(nf_, 0);
-    for (int f : t_.resources) counted[static_cast<std::size_t>(f)] = 1;
-    for (std::size_t f = 0; f < nf_; ++f)
+    if (d.pickup_at != depot_) depot_ = PlaceId::none();
+  if (depot_.valid()) {
+    IdVector<FactId, char> counted(nf_, 0);
+    for (const FactId f : t_.resources) counted[f] = 1;
+    for (const FactId f : t_.facts.ids())
       if (t_.carried[f]) counted[f] = 1;
-    for (std::size_t o = 0; o < t_.ops.size() && depot_ >= 0; ++o) {
+    for (const OpId o : t_.ops.ids()) {
+      if (!depot_.valid()) break;
       if (!possible[o]) continue;
       const GroundOp& op = t_.ops[o];
       int added = 0, removed = 0;
-      for (int f : op.add) added += counted[static_cast<std::size_t>(f)];
-      for (int f : op.del)
-        if (counted[static_cast<std::size_t>(f)] &&
-            std::find(op.pre.begin(), op.pre.end(), f) != op.pre.end())
-          ++removed;
-      if (added > removed) depot_ = -1;
+      for (const FactId f : op.add) added += counted[f];
+      for (const FactId f : op.del)
+        if (counted[f] && std::find(op.pre.begin(), op.pre.end(), f) != op.pre.end()) ++removed;
+      if (added > removed) depot_ = PlaceId::none();
     }
     capacity_ = 0;
-    for (int f : t_.initial) capacity_ += counted[static_cast<std::size_t>(f)];
+    for (const FactId f : t_.initial) capacity_ += counted[f];
     marker_.assign(nl, 0);
     stride_.assign(nl, 0);
     double states = 1.0;
     std::uint64_t stride = 1;
     for (std::size_t l = 0; l < nl; ++l) {
       int owed = 0;
-      for (const Dropoff& d : dropoffs_) owed += d.at == static_cast<int>(l) ? 1 : 0;
+      for (const Dropoff& d : dropoffs_) owed += d.at.index() == l ? 1 : 0;
       marker_[l] = owed + 1;
       stride_[l] = stride;
       stride *= static_cast<std::uint64_t>(owed + 2);
@@ -212,20 +211,21 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
     }
     // The program's states bound its work (the first call may visit most of them: about 50 ms
     // for 8e6, 16 items on 8 shelves); beyond 1e7 the walk or the flow of (2b) stands alone.
-    if (capacity_ <= 0 || states * static_cast<double>(nl) * (capacity_ + 1) > 1e7) depot_ = -1;
+    if (capacity_ <= 0 || states * static_cast<double>(nl) * (capacity_ + 1) > 1e7)
+      depot_ = PlaceId::none();
   }
   scratch_.digits.assign(nl, 0);
   // stay_: a move to where the robot already is (no travel). walk_: the most arrivals any
   // state can owe (1 per place, or the trips its pickups force) are few enough for the walk.
   stay_.assign(nl, kInfinite);
   for (const GroundOp& op : t_.ops)
-    if (op.move_to >= 0) {
-      auto& st = stay_[static_cast<std::size_t>(op.move_to)];
+    if (op.move_to.valid()) {
+      auto& st = stay_[op.move_to.index()];
       st = std::min(st, to_units(op.time + risk_of(op)));
     }
   std::vector<int> pickups_at(nl, 0);
-  for (std::size_t e = 0; e < nb; ++e)
-    if (pickup_[e] && loc_[e] >= 0) ++pickups_at[static_cast<std::size_t>(loc_[e])];
+  for (const EntryId e : t_.bag.ids())
+    if (pickup_[e] && loc_[e].valid()) ++pickups_at[loc_[e].index()];
   double product = 1.0;
   const int cap = std::max<int>(1, static_cast<int>(t_.resources.size()));
   for (std::size_t l = 0; l < nl; ++l)
@@ -238,31 +238,32 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
   scratch_.need.assign(nl, 0);
 }
 
-// before(o) of every grounding (see evaluate), and from it the possible ones.
-std::vector<char> AdmissibleHeuristic::possible_ops() const {
+// before(o) of every grounding (see evaluate), and from it the possible ones. before(o) is a
+// bit set over the bag's entries.
+IdVector<OpId, char> AdmissibleHeuristic::possible_ops() const {
   const std::size_t no = t_.ops.size(), nb = t_.bag.size();
   const std::size_t w = (nb + 63) / 64;
-  std::vector<char> possible(no, 1), initially(nf_, 0);
-  for (int f : t_.initial) initially[static_cast<std::size_t>(f)] = 1;
-  std::vector<std::vector<std::uint64_t>> before(no, std::vector<std::uint64_t>(w, 0));
+  IdVector<OpId, char> possible(no, 1);
+  IdVector<FactId, char> initially(nf_, 0);
+  for (const FactId f : t_.initial) initially[f] = 1;
+  IdVector<OpId, std::vector<std::uint64_t>> before(no, std::vector<std::uint64_t>(w, 0));
   std::vector<std::uint64_t> acc(w), meet(w);
   for (bool pruned = true; pruned;) {
-    std::vector<std::vector<int>> adders(nf_);
-    for (std::size_t o = 0; o < no; ++o)
+    IdVector<FactId, std::vector<OpId>> adders(nf_);
+    for (const OpId o : t_.ops.ids())
       if (possible[o])
-        for (int f : t_.ops[o].add)
-          adders[static_cast<std::size_t>(f)].push_back(static_cast<int>(o));
+        for (const FactId f : t_.ops[o].add) adders[f].push_back(o);
     for (bool changed = true; changed;) {
       changed = false;
-      for (std::size_t o = 0; o < no; ++o) {
+      for (const OpId o : t_.ops.ids()) {
         if (!possible[o]) continue;
         std::fill(acc.begin(), acc.end(), 0);
-        for (int f : t_.ops[o].pre) {
-          if (initially[static_cast<std::size_t>(f)]) continue;
+        for (const FactId f : t_.ops[o].pre) {
+          if (initially[f]) continue;
           std::fill(meet.begin(), meet.end(), ~std::uint64_t{0});
-          for (int a : adders[static_cast<std::size_t>(f)]) {
-            const auto& b = before[static_cast<std::size_t>(a)];
-            const auto ea = static_cast<std::size_t>(t_.ops[static_cast<std::size_t>(a)].entry);
+          for (const OpId a : adders[f]) {
+            const auto& b = before[a];
+            const std::size_t ea = t_.ops[a].entry.index();
             for (std::size_t i = 0; i < w; ++i) {
               std::uint64_t x = b[i];
               if (i == ea / 64) x |= std::uint64_t{1} << (ea % 64);
@@ -278,14 +279,12 @@ std::vector<char> AdmissibleHeuristic::possible_ops() const {
       }
     }
     pruned = false;
-    for (std::size_t o = 0; o < no; ++o) {
+    for (const OpId o : t_.ops.ids()) {
       if (!possible[o]) continue;
       const GroundOp& op = t_.ops[o];
-      const auto e = static_cast<std::size_t>(op.entry);
-      bool dead = !t_.bag[e].schema->repeatable && ((before[o][e / 64] >> (e % 64)) & 1U);
-      for (int f : op.pre)
-        dead = dead || (!initially[static_cast<std::size_t>(f)] &&
-                        adders[static_cast<std::size_t>(f)].empty());
+      const std::size_t e = op.entry.index();
+      bool dead = !t_.bag[op.entry].schema->repeatable && ((before[o][e / 64] >> (e % 64)) & 1U);
+      for (const FactId f : op.pre) dead = dead || (!initially[f] && adders[f].empty());
       if (dead) {
         possible[o] = 0;
         pruned = true;
@@ -367,22 +366,20 @@ Cost AdmissibleHeuristic::evaluate(const State& s) const {
   Cost fixed = 0;
   std::vector<char>& need = scratch_.need;  // reset here (the core is single-threaded)
   std::fill(need.begin(), need.end(), 0);
-  for (std::size_t e = 0; e < t_.bag.size(); ++e) {
-    if (space_.used(s, static_cast<int>(e))) continue;
+  for (const EntryId e : t_.bag.ids()) {
+    if (space_.used(s, e)) continue;
     if (t_.bag[e].is_move) {
-      for (int o : t_.ops_of_entry[e])
-        need[static_cast<std::size_t>(t_.ops[static_cast<std::size_t>(o)].move_to)] = 1;
+      for (const OpId o : t_.ops_of_entry[e]) need[t_.ops[o].move_to.index()] = 1;
       continue;
     }
     // A dead end: the entry may only come right after `after` (grasp right after search),
     // which was done, cannot be done again, and was not the last step. No plan below s
     // exists, so infinity keeps h admissible (and A* drops s).
-    const int after = after_[e];
-    if (after >= 0 && s.last != after && space_.used(s, after)) return kInfinite;
+    const EntryId after = after_[e];
+    if (after.valid() && s.last != after && space_.used(s, after)) return kInfinite;
     if (fixed_[e] >= kInfinite) return kInfinite;
     fixed += fixed_[e];
-    if (required_[e] >= 0 && required_[e] != s.robot)
-      need[static_cast<std::size_t>(required_[e])] = 1;
+    if (required_[e].valid() && required_[e] != s.robot) need[required_[e].index()] = 1;
   }
   Cost entries = 0;  // (2a)
   for (std::size_t l = 0; l < need.size(); ++l) {
@@ -390,25 +387,25 @@ Cost AdmissibleHeuristic::evaluate(const State& s) const {
     if (min_in_[l] >= kInfinite) return kInfinite;
     entries += min_in_[l];
   }
-  if (!strong_ || s.robot < 0) return fixed + entries;
-  const auto r = static_cast<std::size_t>(s.robot);
+  if (!strong_ || !s.robot.valid()) return fixed + entries;
+  const std::size_t r = s.robot.index();
 
   // (2b): arrivals owed per place.
   std::vector<int>& n = scratch_.visits;
   std::fill(n.begin(), n.end(), 0);
   bool stay_owed = false;  // a move to where the robot is, still owed
-  for (std::size_t e = 0; e < t_.bag.size(); ++e) {
-    if (space_.used(s, static_cast<int>(e))) continue;
+  for (const EntryId e : t_.bag.ids()) {
+    if (space_.used(s, e)) continue;
     if (t_.bag[e].is_move) {
-      for (int o : t_.ops_of_entry[e]) {
-        const auto to = static_cast<std::size_t>(t_.ops[static_cast<std::size_t>(o)].move_to);
+      for (const OpId o : t_.ops_of_entry[e]) {
+        const std::size_t to = t_.ops[o].move_to.index();
         if (to != r)
           n[to] = 1;
         else
           stay_owed = true;
       }
-    } else if (required_[e] >= 0 && static_cast<std::size_t>(required_[e]) != r) {
-      n[static_cast<std::size_t>(required_[e])] = 1;
+    } else if (required_[e].valid() && required_[e].index() != r) {
+      n[required_[e].index()] = 1;
     }
   }
   if (trips_) {
@@ -417,15 +414,14 @@ Cost AdmissibleHeuristic::evaluate(const State& s) const {
     std::fill(k.begin(), k.end(), 0);
     std::fill(f.begin(), f.end(), 0);
     int f_anywhere = 0;
-    for (std::size_t e = 0; e < t_.bag.size(); ++e) {
-      if (t_.bag[e].schema->repeatable || space_.used(s, static_cast<int>(e))) continue;
-      if (pickup_[e] && loc_[e] >= 0) ++k[static_cast<std::size_t>(loc_[e])];
-      if (frees_[e] > 0)
-        (loc_[e] >= 0 ? f[static_cast<std::size_t>(loc_[e])] : f_anywhere) += frees_[e];
+    for (const EntryId e : t_.bag.ids()) {
+      if (t_.bag[e].schema->repeatable || space_.used(s, e)) continue;
+      if (pickup_[e] && loc_[e].valid()) ++k[loc_[e].index()];
+      if (frees_[e] > 0) (loc_[e].valid() ? f[loc_[e].index()] : f_anywhere) += frees_[e];
     }
     int free_now = 0;
-    for (int a : t_.resources)
-      if (StateSpace::test(s, static_cast<std::size_t>(a))) ++free_now;
+    for (const FactId a : t_.resources)
+      if (StateSpace::holds(s, a)) ++free_now;
     const int cap = static_cast<int>(t_.resources.size());
     for (std::size_t l = 0; l < n.size(); ++l) {
       const int left = k[l] - f[l] - f_anywhere - (l == r ? free_now : 0);
@@ -441,7 +437,7 @@ Cost AdmissibleHeuristic::evaluate(const State& s) const {
     n[r] = 0;
   }
   if (moves >= kInfinite) return kInfinite;
-  if (depot_ >= 0) {
+  if (depot_.valid()) {
     const Cost tour = depot_tour(s, r, n);
     if (tour >= kInfinite) return kInfinite;
     moves = std::max(moves, tour);
@@ -452,8 +448,8 @@ Cost AdmissibleHeuristic::evaluate(const State& s) const {
   for (const Dropoff& d : dropoffs_) {
     if (space_.used(s, d.entry)) continue;
     bool held = false;
-    for (int c : d.carried) held = held || StateSpace::test(s, static_cast<std::size_t>(c));
-    const Cost way = held ? carry_time_[r * nl_ + static_cast<std::size_t>(d.at)] : d.from_pickup;
+    for (const FactId c : d.carried) held = held || StateSpace::holds(s, c);
+    const Cost way = held ? carry_time_[r * nl_ + d.at.index()] : d.from_pickup;
     if (way >= kInfinite) return kInfinite;
     carrying += d.own + way;
   }
@@ -508,9 +504,9 @@ Cost AdmissibleHeuristic::depot_tour(const State& s, std::size_t r,
   int held = 0;
   for (const Dropoff& d : dropoffs_) {
     if (space_.used(s, d.entry)) continue;
-    ++dg[static_cast<std::size_t>(d.at)];
-    for (int c : d.carried)
-      if (StateSpace::test(s, static_cast<std::size_t>(c))) {
+    ++dg[d.at.index()];
+    for (const FactId c : d.carried)
+      if (StateSpace::holds(s, c)) {
         ++held;
         break;
       }
@@ -520,7 +516,7 @@ Cost AdmissibleHeuristic::depot_tour(const State& s, std::size_t r,
     if (dg[l] == 0 && n[l] > 0) dg[l] = marker_[l];
     code += static_cast<std::uint64_t>(dg[l]) * stride_[l];
   }
-  const int load = r == static_cast<std::size_t>(depot_) ? capacity_ : std::min(held, capacity_);
+  const int load = r == depot_.index() ? capacity_ : std::min(held, capacity_);
   if (dg[r] == 0 || dg[r] == marker_[r]) return tour(dg, code, r, load);
   // Deliveries where the robot is need no move.
   Cost best = kInfinite;
@@ -542,7 +538,7 @@ Cost AdmissibleHeuristic::tour(std::vector<int>& dg, std::uint64_t code, std::si
   Cost best = kInfinite;
   for (std::size_t x = 0; x < nl_; ++x) {
     const int dig = dg[x];
-    const bool depot = x == static_cast<std::size_t>(depot_);
+    const bool depot = x == depot_.index();
     if (dig == 0 && !(depot && load < capacity_)) continue;
     const Cost d = dist_[cur * nl_ + x];
     if (d >= kInfinite || d >= best) continue;

@@ -28,12 +28,12 @@ class AdmissibleHeuristic {
   static constexpr Cost kSlack = 16;  // micro-units, see evaluate
 
   struct Dropoff {
-    int entry = -1;
-    int at = -1;               // its place D
-    std::vector<int> carried;  // its facts C
-    Cost own = 0;              // carry x its cheapest time, rounded down
-    Cost from_pickup = 0;      // carry x the shortest move time from a pickup's place to D
-    int pickup_at = -1;        // the pickups' one place, or -1
+    EntryId entry;
+    PlaceId at;                   // its place D
+    std::vector<FactId> carried;  // its facts C
+    Cost own = 0;                 // carry x its cheapest time, rounded down
+    Cost from_pickup = 0;         // carry x the shortest move time from a pickup's place to D
+    PlaceId pickup_at;            // the pickups' one place, or none
   };
 
   // Reused by every evaluation: what one call needs, reset by it.
@@ -44,29 +44,32 @@ class AdmissibleHeuristic {
     std::vector<Cost> walk;
   };
 
-  std::vector<char> possible_ops() const;
+  IdVector<OpId, char> possible_ops() const;
   Cost transport(std::size_t r, const std::vector<int>& n) const;
   Cost depot_tour(const State& s, std::size_t r, const std::vector<int>& n) const;
   Cost tour(std::vector<int>& dg, std::uint64_t code, std::size_t cur, int load) const;
 
+  // The tables per place (min_in_, stay_, marker_, stride_, dist_, carry_time_, and the scratch)
+  // are dense arrays over PlaceId::index(), as the transport bounds and the tour's mixed-radix
+  // code need; the tables per entry are indexed by EntryId.
   const Task& t_;
   const StateSpace& space_;
   std::size_t nf_;
   std::size_t nl_ = 0;
-  std::vector<Cost> fixed_;
-  std::vector<int> required_;
+  IdVector<EntryId, Cost> fixed_;
+  IdVector<EntryId, PlaceId> required_;  // the one place every grounding is done at, or none
   std::vector<Cost> min_in_;
-  std::vector<int> after_;        // see evaluate: the dead-end test
-  std::vector<int> loc_;          // where an entry can only be done, or -1
-  std::vector<Cost> dist_;        // [a * places + b]: d(a, b), (2b)
-  std::vector<Cost> carry_time_;  // [a * places + b]: carry x shortest move time, (3)
-  std::vector<char> pickup_;      // entries that take an arm
-  std::vector<int> frees_;        // arms an entry can free
+  IdVector<EntryId, EntryId> after_;  // see evaluate: the dead-end test
+  IdVector<EntryId, PlaceId> loc_;    // where an entry can only be done, or none
+  std::vector<Cost> dist_;            // [a * places + b]: d(a, b), (2b)
+  std::vector<Cost> carry_time_;      // [a * places + b]: carry x shortest move time, (3)
+  IdVector<EntryId, char> pickup_;    // entries that take an arm
+  IdVector<EntryId, int> frees_;      // arms an entry can free
   std::vector<Dropoff> dropoffs_;
   bool trips_ = false;                 // T(L) applies
   bool walk_ = false;                  // (2b) by the walk rather than the flow
   std::vector<Cost> stay_;             // a move to where the robot is, per place
-  int depot_ = -1;                     // (2c): the one pickup place, or -1
+  PlaceId depot_;                      // (2c): the one pickup place, or none
   int capacity_ = 0;                   // (2c): M
   std::vector<int> marker_;            // (2c): per place, the digit meaning "an arrival only"
   std::vector<std::uint64_t> stride_;  // (2c): mixed radix of the owed digits

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "inference/planning/cost.hpp"
+#include "inference/planning/ids.hpp"
 
 namespace situate::planning {
 
@@ -15,37 +16,37 @@ namespace situate::planning {
 class OpenList {
  public:
   virtual ~OpenList() = default;
-  virtual void push(std::int32_t node, Cost f) = 0;
-  virtual std::int32_t pop() = 0;  // precondition: !empty()
+  virtual void push(NodeId node, Cost f) = 0;
+  virtual NodeId pop() = 0;  // precondition: !empty()
   virtual bool empty() const = 0;
   virtual std::size_t size() const = 0;
-  virtual void for_each(const std::function<void(std::int32_t)>& f) const = 0;  // any order
+  virtual void for_each(const std::function<void(NodeId)>& f) const = 0;  // any order
 };
 
 class FifoOpenList final : public OpenList {
  public:
-  void push(std::int32_t n, Cost) override { q_.push_back(n); }
-  std::int32_t pop() override {
+  void push(NodeId n, Cost) override { q_.push_back(n); }
+  NodeId pop() override {
     const auto n = q_.front();
     q_.pop_front();
     return n;
   }
   bool empty() const override { return q_.empty(); }
   std::size_t size() const override { return q_.size(); }
-  void for_each(const std::function<void(std::int32_t)>& f) const override {
+  void for_each(const std::function<void(NodeId)>& f) const override {
     for (auto n : q_) f(n);
   }
 
  private:
-  std::deque<std::int32_t> q_;
+  std::deque<NodeId> q_;
 };
 
 class LifoOpenList final : public OpenList {
  public:
-  void push(std::int32_t n, Cost) override { pending_.push_back(n); }
+  void push(NodeId n, Cost) override { pending_.push_back(n); }
   // Children are pushed in bag order; pop the first-pushed of the newest batch first so that
   // depth-first search visits them in bag order.
-  std::int32_t pop() override {
+  NodeId pop() override {
     flush();
     const auto n = s_.back();
     s_.pop_back();
@@ -53,7 +54,7 @@ class LifoOpenList final : public OpenList {
   }
   bool empty() const override { return s_.empty() && pending_.empty(); }
   std::size_t size() const override { return s_.size() + pending_.size(); }
-  void for_each(const std::function<void(std::int32_t)>& f) const override {
+  void for_each(const std::function<void(NodeId)>& f) const override {
     for (auto n : s_) f(n);
     for (auto n : pending_) f(n);
   }
@@ -63,17 +64,17 @@ class LifoOpenList final : public OpenList {
     s_.insert(s_.end(), pending_.rbegin(), pending_.rend());
     pending_.clear();
   }
-  std::vector<std::int32_t> s_, pending_;
+  std::vector<NodeId> s_, pending_;
 };
 
 // A binary heap in a vector (std::push_heap), so that its entries can be read for a bound.
 class BestFirstOpenList final : public OpenList {
  public:
-  void push(std::int32_t n, Cost f) override {
+  void push(NodeId n, Cost f) override {
     q_.push_back(Entry{f, seq_++, n});
     std::push_heap(q_.begin(), q_.end());
   }
-  std::int32_t pop() override {
+  NodeId pop() override {
     std::pop_heap(q_.begin(), q_.end());
     const auto n = q_.back().node;
     q_.pop_back();
@@ -81,7 +82,7 @@ class BestFirstOpenList final : public OpenList {
   }
   bool empty() const override { return q_.empty(); }
   std::size_t size() const override { return q_.size(); }
-  void for_each(const std::function<void(std::int32_t)>& f) const override {
+  void for_each(const std::function<void(NodeId)>& f) const override {
     for (const auto& e : q_) f(e.node);
   }
 
@@ -89,7 +90,7 @@ class BestFirstOpenList final : public OpenList {
   struct Entry {
     Cost f;
     std::uint64_t seq;  // ties: first pushed first
-    std::int32_t node;
+    NodeId node;
     bool operator<(const Entry& o) const { return f != o.f ? f > o.f : seq > o.seq; }
   };
   std::vector<Entry> q_;

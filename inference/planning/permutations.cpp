@@ -4,14 +4,14 @@
 
 namespace situate::planning {
 
-std::vector<int> permutations_baseline(const StateSpace& sp, StageStats& stats, Cost& best_cost,
-                                       StopCheck& stop) {
+std::vector<OpId> permutations_baseline(const StateSpace& sp, StageStats& stats, Cost& best_cost,
+                                        StopCheck& stop) {
   const Task& t = sp.task();
-  std::vector<int> order(t.bag.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::vector<int> best_ops;
+  std::vector<EntryId> order;
+  for (const EntryId e : t.bag.ids()) order.push_back(e);
+  std::vector<OpId> best_ops;
   best_cost = kInfinite;
-  std::vector<int> ops;
+  std::vector<OpId> ops;
   do {
     if (stop.stopped()) {
       stats.exhausted = false;
@@ -22,19 +22,19 @@ std::vector<int> permutations_baseline(const StateSpace& sp, StageStats& stats, 
     Cost g = 0;
     ops.clear();
     bool ok = true;
-    for (int e : order) {
-      int chosen = -1;
-      for (int o : t.ops_of_entry[static_cast<std::size_t>(e)])
-        if (sp.applicable(s, t.ops[static_cast<std::size_t>(o)])) {
+    for (const EntryId e : order) {
+      OpId chosen;
+      for (const OpId o : t.ops_of_entry[e])
+        if (sp.applicable(s, t.ops[o])) {
           chosen = o;
           break;
         }
-      if (chosen < 0) {
+      if (!chosen.valid()) {
         ok = false;
         break;
       }
-      g += sp.cost(s, t.ops[static_cast<std::size_t>(chosen)]).first;
-      s = sp.apply(s, t.ops[static_cast<std::size_t>(chosen)]);
+      g += sp.cost(s, t.ops[chosen]).first;
+      s = sp.apply(s, t.ops[chosen]);
       ops.push_back(chosen);
     }
     if (ok && g < best_cost) {

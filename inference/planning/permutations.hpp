@@ -11,7 +11,7 @@
 namespace situate::planning {
 
 // The operators of the cheapest ordering, its cost in `best_cost` (kInfinite: none works).
-std::vector<int> permutations_baseline(const StateSpace& sp, StageStats& stats, Cost& best_cost,
-                                       StopCheck& stop);
+std::vector<OpId> permutations_baseline(const StateSpace& sp, StageStats& stats, Cost& best_cost,
+                                        StopCheck& stop);
 
 }  // namespace situate::planning

@@ -43,33 +43,31 @@ Search::Search(const StateSpace& space, SearchConfig config, std::size_t max_nod
       stop_(stop),
       open_(make_open_list(config.order)) {}
 
-std::int32_t Search::search(StageStats& stats) {
+NodeId Search::search(StageStats& stats) {
   SearchNode root;
   root.state = sp_.initial();
   root.h = h_of(root.state);
-  if (root.h >= kInfinite || root.h >= config_.bound) return -1;
-  nodes_.push_back(std::move(root));
-  open_->push(0, f_of(nodes_[0]));
-  nodes_[0].hash = StateHash{}(nodes_[0].state);
-  if (config_.keep_cheapest) closed_.insert(0);
+  if (root.h >= kInfinite || root.h >= config_.bound) return NodeId::none();
+  const NodeId root_id = nodes_.push_back(std::move(root));
+  open_->push(root_id, f_of(nodes_[root_id]));
+  nodes_[root_id].hash = StateHash{}(nodes_[root_id].state);
+  if (config_.keep_cheapest) closed_.insert(root_id);
   while (!open_->empty()) {
     if (stop_.stopped()) {
       stats.exhausted = false;
       break;
     }
     peak_open_ = std::max(peak_open_, open_->size());
-    const std::int32_t id = open_->pop();
-    const SearchNode& n = nodes_[static_cast<std::size_t>(id)];
+    const NodeId id = open_->pop();
+    const SearchNode& n = nodes_[id];
     if (config_.keep_cheapest) {
       auto it = closed_.find(id);
       if (it != closed_.end() && *it != id) continue;  // reached more cheaply since
     }
-    if (config_.prune_by_goal && best_ >= 0 &&
-        n.g + n.h >= nodes_[static_cast<std::size_t>(best_)].g)
-      continue;
+    if (config_.prune_by_goal && best_.valid() && n.g + n.h >= nodes_[best_].g) continue;
     if (n.g + n.h >= config_.bound) continue;
     if (sp_.goal(n.state)) {
-      if (best_ < 0 || n.g < nodes_[static_cast<std::size_t>(best_)].g) best_ = id;
+      if (!best_.valid() || n.g < nodes_[best_].g) best_ = id;
       if (config_.stop_at_first_goal) break;  // the first goal popped is optimal (an admissible h)
       continue;
     }
@@ -88,12 +86,10 @@ std::int32_t Search::search(StageStats& stats) {
 
 Cost Search::lower_bound() const {
   Cost lb = config_.bound;
-  if (best_ >= 0) lb = std::min(lb, nodes_[static_cast<std::size_t>(best_)].g);
-  if (cut_ >= 0)
-    lb = std::min(
-        lb, nodes_[static_cast<std::size_t>(cut_)].g + nodes_[static_cast<std::size_t>(cut_)].h);
-  open_->for_each([&](std::int32_t id) {
-    const SearchNode& n = nodes_[static_cast<std::size_t>(id)];
+  if (best_.valid()) lb = std::min(lb, nodes_[best_].g);
+  if (cut_.valid()) lb = std::min(lb, nodes_[cut_].g + nodes_[cut_].h);
+  open_->for_each([&](NodeId id) {
+    const SearchNode& n = nodes_[id];
     lb = std::min(lb, n.g + n.h);
   });
   return lb;
@@ -102,7 +98,7 @@ Cost Search::lower_bound() const {
 std::size_t Search::memory_bytes() const {
   return nodes_.capacity() * sizeof(SearchNode) + nodes_.size() * sp_.state_bytes() +
          peak_open_ * 2 * sizeof(std::int64_t) +
-         closed_.size() * (sizeof(std::int32_t) + 2 * sizeof(void*)) +
+         closed_.size() * (sizeof(NodeId) + 2 * sizeof(void*)) +
          (config_.evaluator ? config_.evaluator->memory_bytes() : 0);
 }
 
@@ -111,14 +107,15 @@ Cost Search::f_of(const SearchNode& n) const {
   return n.g + static_cast<Cost>(std::llround(config_.weight * static_cast<double>(n.h)));
 }
 
-bool Search::expand(std::int32_t id, StageStats& stats) {
-  for (std::size_t e = 0; e < t_.bag.size(); ++e) {
-    for (int o : t_.ops_of_entry[e]) {
-      const GroundOp& op = t_.ops[static_cast<std::size_t>(o)];
-      const SearchNode& parent = nodes_[static_cast<std::size_t>(id)];
+bool Search::expand(NodeId id, StageStats& stats) {
+  for (const EntryId e : t_.bag.ids()) {
+    for (const OpId o : t_.ops_of_entry[e]) {
+      const GroundOp& op = t_.ops[o];
+      const SearchNode& parent = nodes_[id];
       if (!sp_.applicable(parent.state, op)) continue;
       // A move back to where the robot is helps only when that move is still owed.
-      if (op.move_to >= 0 && op.move_to == parent.state.robot && sp_.used(parent.state, op.entry))
+      if (op.move_to.valid() && op.move_to == parent.state.robot &&
+          sp_.used(parent.state, op.entry))
         continue;
       if (nodes_.size() >= max_nodes_) return false;
       SearchNode child;
@@ -134,11 +131,9 @@ bool Search::expand(std::int32_t id, StageStats& stats) {
         child.h = config_.evaluator->evaluate(child.state);
         if (child.h >= kInfinite) continue;
       }
-      if (config_.prune_by_goal && best_ >= 0 &&
-          child.g >= nodes_[static_cast<std::size_t>(best_)].g)
-        continue;
+      if (config_.prune_by_goal && best_.valid() && child.g >= nodes_[best_].g) continue;
       if (child.g + child.h >= config_.bound) continue;
-      const auto cid = static_cast<std::int32_t>(nodes_.size());
+      const NodeId cid(nodes_.size());
       const Cost f = f_of(child);
       const Cost g = child.g;
       if (config_.keep_cheapest) child.hash = StateHash{}(child.state);
@@ -147,7 +142,7 @@ bool Search::expand(std::int32_t id, StageStats& stats) {
         // Duplicate detection: keep a state's cheapest node; a cheaper one replaces it.
         auto it = closed_.find(cid);
         if (it != closed_.end()) {
-          if (nodes_[static_cast<std::size_t>(*it)].g <= g) {
+          if (nodes_[*it].g <= g) {
             nodes_.pop_back();
             continue;
           }

@@ -12,6 +12,7 @@
 
 #include "inference/planning/cost.hpp"
 #include "inference/planning/heuristic.hpp"
+#include "inference/planning/ids.hpp"
 #include "inference/planning/open_list.hpp"
 #include "inference/planning/state_space.hpp"
 #include "inference/stop.hpp"
@@ -20,8 +21,8 @@
 namespace situate::planning {
 
 struct SearchNode {
-  std::int32_t parent = -1;
-  std::int32_t op = -1;
+  NodeId parent;  // none for the root
+  OpId op;        // the step from the parent; none for the root
   Cost g = 0;
   Cost h = 0;
   double probability = 1.0, time = 0.0, reward = 0.0;
@@ -31,18 +32,14 @@ struct SearchNode {
 
 // The closed table holds node ids and reads the states from the nodes: no second copy of
 // each state (a second copy and its allocation cost a fifth of the planner's time: BENCHMARKS.md).
+using SearchNodes = IdVector<NodeId, SearchNode>;
 struct ClosedHash {
-  const std::vector<SearchNode>* nodes;
-  std::size_t operator()(std::int32_t id) const noexcept {
-    return (*nodes)[static_cast<std::size_t>(id)].hash;
-  }
+  const SearchNodes* nodes;
+  std::size_t operator()(NodeId id) const noexcept { return (*nodes)[id].hash; }
 };
 struct ClosedEqual {
-  const std::vector<SearchNode>* nodes;
-  bool operator()(std::int32_t a, std::int32_t b) const {
-    return (*nodes)[static_cast<std::size_t>(a)].state ==
-           (*nodes)[static_cast<std::size_t>(b)].state;
-  }
+  const SearchNodes* nodes;
+  bool operator()(NodeId a, NodeId b) const { return (*nodes)[a].state == (*nodes)[b].state; }
 };
 
 struct SearchConfig {
@@ -68,10 +65,10 @@ class Search {
   Search(const StateSpace& space, SearchConfig config, std::size_t max_nodes, StopCheck& stop);
 
   // Runs to completion, to the first goal (stop_at_first_goal) or to the node budget. Returns
-  // the best goal node, or -1.
-  std::int32_t search(StageStats& stats);
+  // the best goal node, or none.
+  NodeId search(StageStats& stats);
 
-  const std::vector<SearchNode>& nodes() const { return nodes_; }
+  const SearchNodes& nodes() const { return nodes_; }
 
   // A lower bound on the optimal cost, valid whenever an A* search (any weight) stops, finished
   // or not: states reached more cheaply are opened again, so some node of an optimal plan is in
@@ -87,7 +84,7 @@ class Search {
  private:
   Cost f_of(const SearchNode& n) const;
   Cost h_of(const State& s) const { return config_.evaluator ? config_.evaluator->evaluate(s) : 0; }
-  bool expand(std::int32_t id, StageStats& stats);
+  bool expand(NodeId id, StageStats& stats);
 
   const StateSpace& sp_;
   const Task& t_;
@@ -95,11 +92,11 @@ class Search {
   std::size_t max_nodes_;
   StopCheck& stop_;
   std::unique_ptr<OpenList> open_;
-  std::vector<SearchNode> nodes_;
-  std::unordered_set<std::int32_t, ClosedHash, ClosedEqual> closed_{64, ClosedHash{&nodes_},
-                                                                    ClosedEqual{&nodes_}};
-  std::int32_t best_ = -1;
-  std::int32_t cut_ = -1;
+  SearchNodes nodes_;
+  std::unordered_set<NodeId, ClosedHash, ClosedEqual> closed_{64, ClosedHash{&nodes_},
+                                                              ClosedEqual{&nodes_}};
+  NodeId best_;  // the best goal so far, or none
+  NodeId cut_;   // the node whose expansion the budget cut, or none
   std::size_t peak_open_ = 0;
 };
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "inference/domain.hpp"
+#include "inference/planning/ids.hpp"
 #include "inference/term.hpp"
 
 namespace situate::planning {
@@ -18,25 +19,25 @@ struct BagEntry {
 };
 
 struct GroundOp {
-  int entry = -1;
-  std::vector<int> pre, pre_not, add, del;
-  int at = -1;       // location index the robot must be at, or -1
-  int move_to = -1;  // location index a move goes to, or -1
-  int after = -1;    // bag entry that must come right before, -1 none, -2 impossible
+  EntryId entry;
+  std::vector<FactId> pre, pre_not, add, del;
+  PlaceId at;       // where the robot must be, or none
+  PlaceId move_to;  // where a move takes it, or none
+  EntryId after;    // the bag entry that must come right before, or none
   double success = 1.0, time = 0.0, reward = 0.0;
 };
 
 struct Task {
-  std::vector<BagEntry> bag;
-  std::vector<GroundOp> ops;
-  std::vector<std::vector<int>> ops_of_entry;
-  std::vector<Term> facts;  // the fact universe
-  std::vector<int> initial;
-  std::vector<std::string> locations;
-  std::vector<std::vector<double>> travel;  // [from][to]
-  std::vector<bool> carried;                // facts that count as carried
-  std::vector<int> resources;               // free(A) for each arm A: what a pickup consumes
-  int robot = -1;
+  IdVector<EntryId, BagEntry> bag;
+  IdVector<OpId, GroundOp> ops;
+  IdVector<EntryId, std::vector<OpId>> ops_of_entry;
+  IdVector<FactId, Term> facts;  // the fact universe
+  std::vector<FactId> initial;
+  IdVector<PlaceId, std::string> locations;
+  IdVector<PlaceId, IdVector<PlaceId, double>> travel;  // [from][to]
+  IdVector<FactId, bool> carried;                       // facts that count as carried
+  std::vector<FactId> resources;  // free(A) for each arm A: what a pickup consumes
+  PlaceId robot;                  // where the robot is at the start, or none
   double risk = 0.0, tpd = 1.0, carry = 0.0;
 };
 

@@ -34,8 +34,7 @@ struct PaperTask {
 const GroundOp* op_labelled(const Task& t, const StateSpace& sp, const State& s,
                             const std::string& label) {
   for (const auto& op : t.ops)
-    if (t.bag[static_cast<std::size_t>(op.entry)].label == label && sp.applicable(s, op))
-      return &op;
+    if (t.bag[op.entry].label == label && sp.applicable(s, op)) return &op;
   return nullptr;
 }
 
@@ -47,23 +46,21 @@ TEST(AdmissibleHeuristic, ZeroAtTheGoalAndConsistentAlongAnOptimalPlan) {
   StopCheck stop(none);
   Search search(space, astar(h), 100000, stop);
   StageStats stats;
-  const std::int32_t goal = search.search(stats);
-  ASSERT_GE(goal, 0);
+  const NodeId goal = search.search(stats);
+  ASSERT_TRUE(goal.valid());
   const auto& nodes = search.nodes();
-  const Cost optimal = nodes[static_cast<std::size_t>(goal)].g;
-  EXPECT_EQ(h.evaluate(nodes[static_cast<std::size_t>(goal)].state), 0);
+  const Cost optimal = nodes[goal].g;
+  EXPECT_EQ(h.evaluate(nodes[goal].state), 0);
   EXPECT_GT(h.evaluate(space.initial()), 0);
   EXPECT_LE(h.evaluate(space.initial()), optimal);
   // Walk the plan from the start: h(s) <= cost still to pay, and h(s) <= c(s, s') + h(s').
-  std::vector<std::int32_t> path;
-  for (std::int32_t id = goal; id > 0; id = nodes[static_cast<std::size_t>(id)].parent)
-    path.push_back(id);
+  std::vector<NodeId> path;
+  for (NodeId id = goal; nodes[id].parent.valid(); id = nodes[id].parent) path.push_back(id);
   std::reverse(path.begin(), path.end());
   State s = space.initial();
   Cost g = 0;
   for (const auto id : path) {
-    const GroundOp& op =
-        p.task.ops[static_cast<std::size_t>(nodes[static_cast<std::size_t>(id)].op)];
+    const GroundOp& op = p.task.ops[nodes[id].op];
     const Cost step = space.cost(s, op).first;
     const State next = space.apply(s, op);
     EXPECT_LE(h.evaluate(s), optimal - g);
