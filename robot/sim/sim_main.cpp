@@ -91,23 +91,17 @@ int parse(int argc, char** argv, Flags& f) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--time-scale", f.time_scale,
                  "a move takes the domain's travel time x this, in seconds (0: at once)")
-      ->check(CLI::Range(0.0, limits::kMaxTimeScale))
+      ->check(number_from_zero_to(limits::kMaxTimeScale))
       ->capture_default_str();
   app.add_option(
          "--obstacle", f.obstacle,
          "an obstacle on the way to PLACE (any: every way), for MS ms (none: until cleared)")
       ->type_name("PLACE|any[:MS]");
   app.add_option("--dds-domain", f.dds_domain, "the DDS domain id")
-      ->check(
-          [](const std::string& v) {
-            return v.find_first_not_of("0123456789") == std::string::npos && !v.empty() &&
-                           v.size() < 10 && std::stoull(v) <= dds::kMaxDomainId
-                       ? std::string()
-                       : "takes 0.." + std::to_string(dds::kMaxDomainId);
-          },
-          "0.." + std::to_string(dds::kMaxDomainId))
+      ->check(whole_number_within(limits::kDdsDomain))
       ->capture_default_str();
   app.add_option("--partition", f.partition, "the DDS partition the robot's topics are in")
+      ->check(not_empty())
       ->capture_default_str();
   app.add_option("--camera-dump", f.camera_dump, "write every rendered camera frame there as a PNG")
       ->type_name("DIR");
