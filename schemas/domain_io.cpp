@@ -378,26 +378,26 @@ class DomainReader {
       s.rules.push_back(std::move(rule));
     }
 
-    const json& hs = j.at("heuristics");
-    for (std::size_t i = 0; i < hs.size(); ++i) {
-      const json& h = hs[i];
-      const Ptr hp = p / "heuristics" / i;
-      ScoringFeature heuristic;
-      heuristic.name = h.at("name").get<std::string>();
-      heuristic.weight = h.at("weight").get<double>();
+    const json& features = j.at("heuristics");  // the paper's word for the scoring features
+    for (std::size_t i = 0; i < features.size(); ++i) {
+      const json& f = features[i];
+      const Ptr fp = p / "heuristics" / i;
+      ScoringFeature feature;
+      feature.name = f.at("name").get<std::string>();
+      feature.weight = f.at("weight").get<double>();
       // The schema lets exactly one of these through.
-      if (h.contains("count")) {
-        heuristic.kind = ScoringFeature::Kind::kCount;
-        heuristic.patterns = terms(h, "count", hp, Use::kAny);
-      } else if (h.contains("distribution")) {
-        heuristic.kind = ScoringFeature::Kind::kDistribution;
-        heuristic.patterns.push_back(term(h["distribution"], hp / "distribution", Use::kAny));
-      } else if (h.contains("prior")) {
-        heuristic.kind = ScoringFeature::Kind::kPrior;
+      if (f.contains("count")) {
+        feature.kind = ScoringFeature::Kind::kCount;
+        feature.patterns = terms(f, "count", fp, Use::kAny);
+      } else if (f.contains("distribution")) {
+        feature.kind = ScoringFeature::Kind::kDistribution;
+        feature.patterns.push_back(term(f["distribution"], fp / "distribution", Use::kAny));
+      } else if (f.contains("prior")) {
+        feature.kind = ScoringFeature::Kind::kPrior;
       } else {
-        heuristic.kind = ScoringFeature::Kind::kSupport;
+        feature.kind = ScoringFeature::Kind::kSupport;
       }
-      s.scoring.push_back(std::move(heuristic));
+      s.scoring.push_back(std::move(feature));
     }
     if (j.contains("max_tree_nodes")) s.max_tree_nodes = j["max_tree_nodes"].get<std::size_t>();
   }

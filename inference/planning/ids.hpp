@@ -23,7 +23,7 @@ class Id {
   constexpr std::int32_t raw() const { return v_; }  // -1 for none: for hashing and keys
 
   friend constexpr bool operator==(Id, Id) = default;
-  friend constexpr auto operator<=>(Id, Id) = default;
+  friend constexpr std::strong_ordering operator<=>(Id a, Id b) { return a.v_ <=> b.v_; }
 
  private:
   std::int32_t v_ = -1;
@@ -39,22 +39,22 @@ using NodeId = Id<struct NodeTag>;    // a node of a search
 template <class I>
 class IdRange {
  public:
-  class iterator {
+  class Iterator {
    public:
-    explicit iterator(std::size_t i) : i_(i) {}
+    explicit Iterator(std::size_t i) : i_(i) {}
     I operator*() const { return I(i_); }
-    iterator& operator++() {
+    Iterator& operator++() {
       ++i_;
       return *this;
     }
-    bool operator!=(const iterator& o) const { return i_ != o.i_; }
+    bool operator!=(const Iterator& o) const { return i_ != o.i_; }
 
    private:
     std::size_t i_;
   };
   explicit IdRange(std::size_t n) : n_(n) {}
-  iterator begin() const { return iterator(0); }
-  iterator end() const { return iterator(n_); }
+  Iterator begin() const { return Iterator(0); }
+  Iterator end() const { return Iterator(n_); }
 
  private:
   std::size_t n_;
