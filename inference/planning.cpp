@@ -110,17 +110,16 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     out.tree = InferenceTree{};
     ops.clear();
     std::vector<NodeId> path;
-    for (NodeId id = goal; id.valid() && nodes[id].parent.valid(); id = nodes[id].parent)
-      path.push_back(id);
+    for (NodeId id = goal; id.valid() && id != kRootNode; id = nodes[id].parent) path.push_back(id);
     std::reverse(path.begin(), path.end());
     IdVector<NodeId, std::int32_t> remap(nodes.size(), -1);  // search node -> tree node
     out.tree.nodes.reserve(std::min(nodes.size(), options.tree_nodes) + path.size());
     auto kept = [&](NodeId id) { return remap[id] >= 0; };
     auto keep_node = [&](NodeId id) {
+      if (id == kRootNode || kept(id)) return;
       const SearchNode& n = nodes[id];
-      if (!n.parent.valid() || kept(id)) return;
       TreeNode tn;
-      tn.parent = nodes[n.parent].parent.valid() ? remap[n.parent] : -1;
+      tn.parent = n.parent != kRootNode ? remap[n.parent] : -1;
       const GroundOp& op = task.ops[n.op];
       tn.label = task.bag[op.entry].label;
       tn.score = static_cast<double>(n.g) / kUnits;
@@ -133,9 +132,9 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     };
     for (const NodeId id : nodes.ids()) {
       if (out.tree.nodes.size() >= options.tree_nodes) break;
+      if (id == kRootNode) continue;
       const NodeId p = nodes[id].parent;
-      if (!p.valid()) continue;  // the root
-      if (!nodes[p].parent.valid() || kept(p)) keep_node(id);
+      if (p == kRootNode || kept(p)) keep_node(id);
     }
     for (const NodeId id : path) keep_node(id);
     for (const NodeId id : path) out.tree.chosen.push_back(remap[id]);

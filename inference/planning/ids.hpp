@@ -69,7 +69,11 @@ class IdVector {
   decltype(auto) operator[](I i) { return v_[i.index()]; }
   decltype(auto) operator[](I i) const { return v_[i.index()]; }
 
-  I push_back(T value) {
+  I push_back(const T& value) {
+    v_.push_back(value);
+    return I(v_.size() - 1);
+  }
+  I push_back(T&& value) {
     v_.push_back(std::move(value));
     return I(v_.size() - 1);
   }

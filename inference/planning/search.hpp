@@ -33,6 +33,7 @@ struct SearchNode {
 // The closed table holds node ids and reads the states from the nodes: no second copy of
 // each state (a second copy and its allocation cost a fifth of the planner's time: BENCHMARKS.md).
 using SearchNodes = IdVector<NodeId, SearchNode>;
+inline constexpr NodeId kRootNode{0};  // a search's first node is its start
 struct ClosedHash {
   const SearchNodes* nodes;
   std::size_t operator()(NodeId id) const noexcept { return (*nodes)[id].hash; }
