@@ -186,7 +186,8 @@ const std::string& BranchAndBound::incumbent_key() {
   return inc_.key;
 }
 
-double BranchAndBound::distribution_score() const {
+// The search's inner loop, marked inline so that branch() keeps them in its body.
+inline double BranchAndBound::distribution_score() const {
   double s = 0.0;
   for (std::size_t sl = 0; sl < slots_.size(); ++sl)
     s += slots_[sl].weight * (excess_[sl] + deficit_[sl]);
@@ -194,7 +195,7 @@ double BranchAndBound::distribution_score() const {
 }
 
 // The best score any completion of choices [i, m) can reach from here.
-double BranchAndBound::bound(std::size_t i) const {
+inline double BranchAndBound::bound(std::size_t i) const {
   double ub = value_ + suffix_value_[i];
   for (std::size_t sl = 0; sl < slots_.size(); ++sl) {
     const double w = slots_[sl].weight;
@@ -240,7 +241,7 @@ double BranchAndBound::refined_bound(std::size_t i) {
          std::min(per_group, overall);
 }
 
-void BranchAndBound::apply(const Option& o, int sign) {
+inline void BranchAndBound::apply(const Option& o, int sign) {
   value_ += sign * o.value;
   for (const auto& [sl, g] : o.incs) {
     const auto usl = static_cast<std::size_t>(sl);
@@ -289,13 +290,13 @@ void BranchAndBound::leaf() {
                      .key_known = true};
 }
 
-bool BranchAndBound::allowed(const Choice& ch, const Option& o) const {
+inline bool BranchAndBound::allowed(const Choice& ch, const Option& o) const {
   if (ch.dup < 0 || o.context < 0) return true;
   return !dup_used_[static_cast<std::size_t>(o.context) * dup_groups_ +
                     static_cast<std::size_t>(ch.dup)];
 }
 
-void BranchAndBound::place(const Choice& ch, const Option& o, int sign) {
+inline void BranchAndBound::place(const Choice& ch, const Option& o, int sign) {
   apply(o, sign);
   if (ch.item < 0 || o.context < 0) return;
   const auto c = static_cast<std::size_t>(o.context);
