@@ -65,7 +65,7 @@ test-unit: build contract-deps
 
 test: test-unit lint fuzz sanitize
 
-# ---- The style, run (docs/style.md). `make lint`: clang-format in check mode on every C++ file;
+# ---- The style, run (docs/architecture.md, "Everyday habits"). `make lint`: clang-format in check mode on every C++ file;
 # clang-tidy (.clang-tidy) on the C++ files changed since LINT_BASE (default: the commit in
 # .lint-base, where `make lint-all` last found the whole tree clean); Biome on web/; and the
 # dashboard's API types (web/src/api_types.ts) against server/openapi.json. Fails on a finding.
