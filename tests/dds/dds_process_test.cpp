@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "robot/dds/dds_robot.hpp"
+#include "tests/dds/sim_process.hpp"
 #include "tests/support/paths.hpp"
 
 namespace situate::dds {
@@ -22,67 +23,11 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::uint32_t kDomain = 72;  // the two-process DDS tests' own domain
 
-// situate-sim as a child process; killed (SIGKILL) when this goes out of scope.
-class SimProcess {
+// situate-sim on this file's domain (tests/dds/sim_process.hpp).
+class SimProcess : public testing::SimProcess {
  public:
-  SimProcess(const std::string& partition, std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {
-        testing::bin_path("situate-sim"),
-        "--world",
-        testing::source_path("robot/sim/worlds/paper.json"),
-        "--domain",
-        testing::source_path("inference/domains/supermarket/domain.json"),
-        "--dds-domain",
-        std::to_string(kDomain),
-        "--partition",
-        partition,
-        "--time-scale",  // moves at once unless a test gives its own scale (the last flag wins)
-        "0"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      std::vector<char*> argv;
-      argv.reserve(args.size() + 1);
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-  }
-  ~SimProcess() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  SimProcess(const SimProcess&) = delete;
-  SimProcess& operator=(const SimProcess&) = delete;
-
-  // Sends `sig` and reaps the process; returns its wait status.
-  int stop(int sig) {
-    int status = 0;
-    ::kill(pid_, sig);
-    ::waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return status;
-  }
-  pid_t pid() const { return pid_; }
-  // Waits (bounded) for the process to end by itself; its wait status, or -1 when it runs on.
-  int wait_exit(std::chrono::milliseconds bound) {
-    const auto until = Clock::now() + bound;
-    while (Clock::now() < until) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return status;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return -1;
-  }
-
- private:
-  pid_t pid_ = -1;
+  explicit SimProcess(const std::string& partition, std::vector<std::string> extra = {})
+      : testing::SimProcess(kDomain, partition, {std::move(extra), {}, {}}) {}
 };
 
 DdsRobotOptions options_for(const std::string& partition) {
@@ -129,9 +74,10 @@ TEST(SimProcess, ThePaperPlanRunsOverDds) {
 // over DDS between two processes.
 TEST(SimProcess, ThePuddleDomainsSkillsRunOverDds) {
   const std::string partition = unique_partition("puddle");
-  SimProcess sim(partition,
-                 {"--world", testing::source_path("robot/sim/worlds/puddle.json"), "--domain",
-                  testing::source_path("inference/domains/puddle/domain.json")});
+  SimProcess sim(
+      partition,
+      {"--world", situate::testing::source_path("robot/sim/worlds/puddle.json"), "--domain",
+       situate::testing::source_path("inference/domains/puddle/domain.json")});
   DdsRobot robot(options_for(partition));
   ASSERT_TRUE(robot.wait_for_robot(15s)) << to_string(robot.link());
   ASSERT_TRUE(robot.move("door").ok());
