@@ -126,6 +126,17 @@ class Listener {
   dds_listener_t* l_;
 };
 
+// A DDS domain created with a configuration of its own (a list of file:// URIs and XML
+// fragments, as CYCLONEDDS_URI holds) instead of the environment's: for a process that holds
+// participants of another configuration than its programs' (a test's intruder, a benchmark's
+// secure link). Every participant then created on `id` in this process joins it (DdsRobot's
+// included); deleting it deletes them. One per id and process at a time.
+class DdsDomain : public Entity {
+ public:
+  DdsDomain(dds_domainid_t id, const std::string& config)
+      : Entity(dds_create_domain(id, config.c_str()), "create domain") {}
+};
+
 class Participant : public Entity {
  public:
   explicit Participant(dds_domainid_t domain)

@@ -1,0 +1,344 @@
+// DDS Security on the robot link (issue 17, item 1): situate-sim as its own process on
+// deploy/cyclonedds-loopback-secure.xml with the robot's identity, attacked from this process
+// the way the issue did it: a participant that joins the robot's domain and partition, writes
+// NavigationGoal{warehouse} and reads the status and the heartbeat.
+//   - on the plain link (deploy/cyclonedds-loopback.xml) that attack works: the control;
+//   - on the secure link it fails without credentials, with a valid certificate but no
+//     permission (its own DDS refuses it), and with permissions it signed itself (the robot
+//     refuses it), while the server's identity commands the robot and the robot never moved
+//     for an attacker;
+//   - each identity may write only its own side's topics; a missing credential file is named.
+// The test PKI is made once per process by deploy/security/make-test-pki.sh in a temporary
+// directory. Every participant here is on loopback (one of the two files above).
+#include <gtest/gtest.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "robot/dds/dds_robot.hpp"
+#include "robot/dds/entity.hpp"
+#include "robot/dds/wire.hpp"
+#include "tests/dds/sim_process.hpp"
+#include "tests/support/paths.hpp"
+
+namespace situate::dds {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+using situate::testing::source_path;
+namespace fs = std::filesystem;
+
+// Each test its own domain: a secure robot and plain participants of other tests never meet.
+constexpr std::uint32_t kPlainDomain = 80;
+constexpr std::uint32_t kNoCredentialsDomain = 81;
+constexpr std::uint32_t kIntruderDomain = 82;
+constexpr std::uint32_t kForgerDomain = 83;
+constexpr std::uint32_t kServerDomain = 84;
+constexpr std::uint32_t kTopicsDomain = 85;
+constexpr std::uint32_t kMissingDomain = 86;
+
+// How long an attack that should fail is given: far longer than the same attack takes to
+// succeed on either link (well under a second on plain, a few seconds with the handshake).
+constexpr auto kAttackWindow = 6s;
+// The bound on an attack, or the server, that should succeed.
+constexpr auto kSuccessBound = 30s;
+
+std::string plain_config() {
+  return "file://" + source_path("deploy/cyclonedds-loopback.xml");
+}
+std::string secure_config() {
+  return "file://" + source_path("deploy/cyclonedds-loopback-secure.xml");
+}
+
+// The test PKI, made once per process (SecureLink's suite set-up).
+std::string g_pki;
+
+// The identity directory of `who` (server, robot, intruder, forger).
+std::string identity(const std::string& who) {
+  return g_pki + "/" + who;
+}
+
+// A domain of this process on `id` with `config`; with the secure file, as `who` (Cyclone
+// expands SITUATE_DDS_SECURITY when the domain is created).
+DdsDomain domain_as(std::uint32_t id, const std::string& config, const std::string& who = "") {
+  if (!who.empty()) ::setenv("SITUATE_DDS_SECURITY", identity(who).c_str(), 1);
+  DdsDomain d(id, config);
+  ::unsetenv("SITUATE_DDS_SECURITY");
+  return d;
+}
+
+// situate-sim's environment for the secure link with the robot's identity.
+testing::SimProcessOptions secure_robot() {
+  return {
+      {}, {"CYCLONEDDS_URI=" + secure_config(), "SITUATE_DDS_SECURITY=" + identity("robot")}, {}};
+}
+
+std::string partition_for(const std::string& test) {
+  return "secure-" + test + "-" + std::to_string(::getpid());
+}
+
+// What an attack achieved.
+struct Attack {
+  bool refused_locally = false;      // this process's own DDS refused its writer or reader
+  std::uint32_t robot_readers = 0;   // the most robot goal readers its writer matched
+  bool answered = false;             // a NavigationResult with the attack's id came back
+  std::string at;                    // where that result says the robot is
+  int statuses = 0, heartbeats = 0;  // the robot's samples it read
+  bool succeeded() const { return answered && statuses > 0 && heartbeats > 0; }
+};
+
+// The issue's attack, from a participant on domain `id` (created beforehand with the
+// attacker's configuration): in the robot's partition, write NavigationGoal{warehouse} every
+// 200 ms and read the status and the heartbeat, until the robot answered and was read, or
+// `window` passed.
+Attack attack(std::uint32_t id, const std::string& partition, std::chrono::milliseconds window) {
+  Attack a;
+  try {
+    Participant p(id);
+    Publisher pub(p, partition_qos(partition));
+    Subscriber sub(p, partition_qos(partition));
+    Topic<situate_wire_NavigationGoal> goal_topic(p, topic::kNavigationGoal, command_qos());
+    Topic<situate_wire_NavigationResult> result_topic(p, topic::kNavigationResult, result_qos());
+    Topic<situate_wire_RobotStatus> status_topic(p, topic::kStatus, status_qos());
+    Topic<situate_wire_Heartbeat> beat_topic(p, topic::kHeartbeat, heartbeat_qos());
+    Writer<situate_wire_NavigationGoal> goals(pub, goal_topic, command_qos());
+    Reader<situate_wire_NavigationResult> results(sub, result_topic, result_qos());
+    Reader<situate_wire_RobotStatus> status(sub, status_topic, status_qos());
+    Reader<situate_wire_Heartbeat> beats(sub, beat_topic, heartbeat_qos());
+
+    const std::uint64_t id_sent = 0xbad0000000000000ULL | std::random_device{}();
+    std::string warehouse = "warehouse";
+    const auto until = Clock::now() + window;
+    auto next_write = Clock::now();
+    while (Clock::now() < until && !a.succeeded()) {
+      a.robot_readers = std::max(a.robot_readers, goals.matched());
+      if (!a.answered && Clock::now() >= next_write) {
+        situate_wire_NavigationGoal g{};
+        g.command_id = id_sent;
+        g.location = wire_str(warehouse);
+        g.timeout_ms = 10000;
+        goals.write(g);
+        next_write = Clock::now() + 200ms;
+      }
+      results.take_each([&](const situate_wire_NavigationResult& r) {
+        if (r.command_id != id_sent) return;
+        a.answered = true;
+        a.at = from_wire(r.at);
+      });
+      a.statuses += static_cast<int>(status.take_each([](const situate_wire_RobotStatus&) {}));
+      a.heartbeats += static_cast<int>(beats.take_each([](const situate_wire_Heartbeat&) {}));
+      std::this_thread::sleep_for(20ms);
+    }
+  } catch (const DdsError& e) {
+    if (e.code() != DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) throw;
+    a.refused_locally = true;
+  }
+  return a;
+}
+
+// The server's view on the secure link: DdsRobot (as situate-server runs it) with the
+// server's identity finds the robot, reads where it is, and commands a move and a search.
+struct ServerView {
+  bool found = false;
+  std::string at;  // where the robot's status put it when found
+  bool commands_work = false;
+};
+ServerView the_server_finds_it(std::uint32_t id, const std::string& partition) {
+  ServerView v;
+  const DdsDomain d = domain_as(id, secure_config(), "server");
+  DdsRobotOptions o;
+  o.domain = id;
+  o.partition = partition;
+  DdsRobot robot(o);  // destroyed before the domain
+  v.found = robot.wait_for_robot(kSuccessBound);
+  if (!v.found) return v;
+  v.at = robot.status().value_or(RobotStatusView{}).at;
+  v.commands_work = robot.move("shelf1").ok() && robot.search("soup").ok();
+  return v;
+}
+
+class SecureLink : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    char tmpl[] = "/tmp/situate-pki-XXXXXX";
+    ASSERT_NE(::mkdtemp(tmpl), nullptr);
+    g_pki = tmpl;
+    const std::string cmd = "bash " + source_path("deploy/security/make-test-pki.sh") +
+                            " --with-intruders " + g_pki + "/pki > " + g_pki + "/make.log 2>&1";
+    const int rc = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << cmd;
+    g_pki += "/pki";
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    if (!g_pki.empty()) fs::remove_all(fs::path(g_pki).parent_path(), ec);
+  }
+};
+
+// The control: on the plain link the attack the issue reported works, with this code.
+TEST_F(SecureLink, OnThePlainLinkAnyoneCommandsAndReadsTheRobot) {
+  const std::string partition = partition_for("plain");
+  testing::SimProcess sim(kPlainDomain, partition);  // the test's plain CYCLONEDDS_URI
+  const DdsDomain d = domain_as(kPlainDomain, plain_config());
+  const Attack a = attack(kPlainDomain, partition, kSuccessBound);
+  EXPECT_FALSE(a.refused_locally);
+  EXPECT_GT(a.robot_readers, 0u);
+  EXPECT_TRUE(a.answered);
+  EXPECT_EQ(a.at, "warehouse");
+  EXPECT_GT(a.statuses, 0);
+  EXPECT_GT(a.heartbeats, 0);
+}
+
+// The control on the secure link: the same attack with the server's identity works, so what
+// refuses the others below is their credentials, not this code or the handshake's time.
+TEST_F(SecureLink, TheServersIdentityCommandsAndReadsTheRobot) {
+  const std::string partition = partition_for("server");
+  testing::SimProcess sim(kServerDomain, partition, secure_robot());
+  const DdsDomain d = domain_as(kServerDomain, secure_config(), "server");
+  const Attack a = attack(kServerDomain, partition, kSuccessBound);
+  EXPECT_FALSE(a.refused_locally);
+  EXPECT_GT(a.robot_readers, 0u);
+  EXPECT_TRUE(a.answered);
+  EXPECT_EQ(a.at, "warehouse");
+  EXPECT_GT(a.statuses, 0);
+  EXPECT_GT(a.heartbeats, 0);
+}
+
+// (a) A participant without credentials (the plain file) is never matched: its goal reaches
+// no reader, it reads nothing, and the robot is still where it started.
+TEST_F(SecureLink, WithoutCredentialsNoOneCommandsOrReadsTheRobot) {
+  const std::string partition = partition_for("nocreds");
+  testing::SimProcess sim(kNoCredentialsDomain, partition, secure_robot());
+  Attack a;
+  {
+    const DdsDomain d = domain_as(kNoCredentialsDomain, plain_config());
+    a = attack(kNoCredentialsDomain, partition, kAttackWindow);
+  }
+  EXPECT_FALSE(a.refused_locally);  // its own DDS has no security: only the robot refuses it
+  EXPECT_EQ(a.robot_readers, 0u);
+  EXPECT_FALSE(a.answered) << a.at;
+  EXPECT_EQ(a.statuses, 0);
+  EXPECT_EQ(a.heartbeats, 0);
+  const ServerView v = the_server_finds_it(kNoCredentialsDomain, partition);
+  ASSERT_TRUE(v.found);
+  EXPECT_EQ(v.at, "customer");  // never moved to the warehouse
+  EXPECT_TRUE(v.commands_work);
+}
+
+// (b) A valid certificate of the same CA with validly signed permissions that grant nothing of
+// Situate's: its own DDS refuses the goal writer and the readers.
+TEST_F(SecureLink, AValidCertificateWithoutPermissionCannotCommandOrRead) {
+  const std::string partition = partition_for("intruder");
+  testing::SimProcess sim(kIntruderDomain, partition, secure_robot());
+  Attack a;
+  {
+    const DdsDomain d = domain_as(kIntruderDomain, secure_config(), "intruder");
+    a = attack(kIntruderDomain, partition, kAttackWindow);
+  }
+  EXPECT_TRUE(a.refused_locally);
+  EXPECT_FALSE(a.answered);
+  EXPECT_EQ(a.statuses + a.heartbeats, 0);
+  const ServerView v = the_server_finds_it(kIntruderDomain, partition);
+  ASSERT_TRUE(v.found);
+  EXPECT_EQ(v.at, "customer");
+  EXPECT_TRUE(v.commands_work);
+}
+
+// (b') The same certificate with permissions for every topic, signed by a CA of its own (which
+// its own DDS trusts, so it starts): the robot checks them against the real permissions CA
+// and never matches it.
+TEST_F(SecureLink, PermissionsSignedByAnotherCaAreRefusedByTheRobot) {
+  const std::string partition = partition_for("forger");
+  testing::SimProcess sim(kForgerDomain, partition, secure_robot());
+  Attack a;
+  {
+    const DdsDomain d = domain_as(kForgerDomain, secure_config(), "forger");
+    a = attack(kForgerDomain, partition, kAttackWindow);
+  }
+  EXPECT_FALSE(a.refused_locally);  // it believes itself allowed
+  EXPECT_EQ(a.robot_readers, 0u);
+  EXPECT_FALSE(a.answered) << a.at;
+  EXPECT_EQ(a.statuses, 0);
+  EXPECT_EQ(a.heartbeats, 0);
+  const ServerView v = the_server_finds_it(kForgerDomain, partition);
+  ASSERT_TRUE(v.found);
+  EXPECT_EQ(v.at, "customer");
+  EXPECT_TRUE(v.commands_work);
+}
+
+// Which participant may write which topic: only the server the commands, the safety topic and
+// the simulator's controls; only the robot the results, status, heartbeat and the rest.
+template <class T>
+bool may_write(std::uint32_t id, const char* name, const Qos& qos) {
+  try {
+    Participant p(id);
+    Publisher pub(p, partition_qos("topics"));
+    Topic<T> t(p, name, qos);
+    Writer<T> w(pub, t, qos);
+    return true;
+  } catch (const DdsError& e) {
+    if (e.code() != DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) throw;
+    return false;
+  }
+}
+
+TEST_F(SecureLink, EachIdentityWritesOnlyItsOwnSidesTopics) {
+  struct Expect {
+    const char* who;
+    bool commands;  // goal, manipulation, safety, sim control
+    bool reports;   // results, status, heartbeat, sim truth
+  };
+  for (const Expect e : {Expect{"server", true, false}, Expect{"robot", false, true},
+                         Expect{"intruder", false, false}}) {
+    SCOPED_TRACE(e.who);
+    const DdsDomain d = domain_as(kTopicsDomain, secure_config(), e.who);
+    const std::uint32_t id = kTopicsDomain;
+    EXPECT_EQ(may_write<situate_wire_NavigationGoal>(id, topic::kNavigationGoal, command_qos()),
+              e.commands);
+    EXPECT_EQ(
+        may_write<situate_wire_ManipulationCommand>(id, topic::kManipulationCommand, command_qos()),
+        e.commands);
+    EXPECT_EQ(may_write<situate_wire_SafetyCommand>(id, topic::kSafety, safety_qos()), e.commands);
+    EXPECT_EQ(may_write<situate_wire_SimControl>(id, topic::kSimControl, command_qos()),
+              e.commands);
+    EXPECT_EQ(may_write<situate_wire_NavigationResult>(id, topic::kNavigationResult, result_qos()),
+              e.reports);
+    EXPECT_EQ(may_write<situate_wire_RobotStatus>(id, topic::kStatus, status_qos()), e.reports);
+    EXPECT_EQ(may_write<situate_wire_Heartbeat>(id, topic::kHeartbeat, heartbeat_qos()), e.reports);
+    EXPECT_EQ(may_write<situate_wire_SimTruth>(id, topic::kSimTruth, status_qos()), e.reports);
+  }
+}
+
+// A credential file that is not there: situate-sim refuses to start (exit 1) and its log names
+// the file; no robot comes up unauthenticated.
+TEST_F(SecureLink, AMissingCredentialFileIsNamedAndTheRobotDoesNotStart) {
+  const std::string dir = g_pki + "/robot-without-certificate";
+  fs::create_directory(dir);
+  for (const char* f : {"identity_ca.pem", "identity.key", "permissions_ca.pem", "governance.p7s",
+                        "permissions.p7s"})
+    fs::copy_file(identity("robot") + "/" + f, dir + "/" + f);
+  const std::string log = g_pki + "/missing.log";
+  testing::SimProcess sim(
+      kMissingDomain, partition_for("missing"),
+      {{}, {"CYCLONEDDS_URI=" + secure_config(), "SITUATE_DDS_SECURITY=" + dir}, log});
+  const int status = sim.wait_exit(30s);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << status;
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find(dir + "/identity.pem"), std::string::npos) << text.str();
+}
+
+}  // namespace
+}  // namespace situate::dds
