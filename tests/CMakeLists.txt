@@ -73,6 +73,12 @@ situate_process_test(situate_frozen_robot frozen_robot_test.py 180)
 situate_process_test(situate_busy_day busy_day_test.py 300)
 # The paper's whole run over two processes: situate-server --robot dds and situate-sim.
 situate_process_test(situate_dds_paper_run dds_run_test.py 180)
+# The same run over DDS Security (deploy/cyclonedds-loopback-secure.xml), each end with its own
+# identity from a test PKI made in a temporary directory (issue 17, item 1).
+add_test(NAME situate_dds_secure_paper_run
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/dds_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} --secure)
+set_tests_properties(situate_dds_secure_paper_run PROPERTIES TIMEOUT 180
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 # The three shipped domains live (supermarket, puddle, ward): situate-server --robot sim on each
 # domain's task and world, driven through the API, the end state checked in the simulator's truth.
 situate_process_test(situate_domains_live domains_live_test.py 300)

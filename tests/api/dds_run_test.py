@@ -2,11 +2,16 @@
 """The paper's whole run over two processes (issue 4): situate-server --robot dds commanding
 situate-sim over Cyclone DDS on loopback.
 
-usage: dds_run_test.py BIN_DIR SOURCE_DIR
+usage: dds_run_test.py BIN_DIR SOURCE_DIR [--secure]
 
 Both processes run with CYCLONEDDS_URI on deploy/cyclonedds-loopback.xml and on a DDS domain
 of their own (from this process's pid), so parallel tests do not meet. A kiosk orders a soda;
 the order must end delivered after the paper's two cycles. Every wait is bounded.
+
+--secure: the same run over DDS Security (issue 17, item 1): both on
+deploy/cyclonedds-loopback-secure.xml, each with its own identity from a test PKI that
+deploy/security/make-test-pki.sh makes in the temporary directory (the server's and the
+robot's, SITUATE_DDS_SECURITY).
 """
 import os
 import signal
@@ -24,15 +29,27 @@ check = Checks()
 
 def main():
     bin_dir, src = sys.argv[1], sys.argv[2]
+    if sys.argv[3:] not in ([], ["--secure"]):
+        sys.exit("usage: dds_run_test.py BIN_DIR SOURCE_DIR [--secure]")
+    secure = sys.argv[3:] == ["--secure"]
     domain = str(100 + os.getpid() % 100)
-    env = dict(os.environ, CYCLONEDDS_URI="file://" + os.path.join(src, "deploy", "cyclonedds-loopback.xml"),
+    config = "cyclonedds-loopback-secure.xml" if secure else "cyclonedds-loopback.xml"
+    env = dict(os.environ, CYCLONEDDS_URI="file://" + os.path.join(src, "deploy", config),
                SITUATE_OPERATOR_TOKEN=OPERATOR, SITUATE_KIOSK_TOKEN=KIOSK)
+    sim_env = dict(env)
     world = os.path.join(src, "robot", "sim", "worlds", "paper.json")
     with tempfile.TemporaryDirectory() as tmp:
+        if secure:
+            pki = os.path.join(tmp, "pki")
+            made = subprocess.run(["bash", os.path.join(src, "deploy", "security", "make-test-pki.sh"), pki],
+                                  capture_output=True, text=True)
+            check(made.returncode == 0, "the test PKI is made (%s)" % made.stderr.strip())
+            env["SITUATE_DDS_SECURITY"] = os.path.join(pki, "server")
+            sim_env["SITUATE_DDS_SECURITY"] = os.path.join(pki, "robot")
         # Moves take their travel time at a small scale (the paper's run moves about 10 m: 0.5 s).
         sim = subprocess.Popen([os.path.join(bin_dir, "situate-sim"), "--world", world, "--dds-domain", domain,
                                 "--time-scale", "0.05"],
-                               env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                               env=sim_env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         server = subprocess.Popen([os.path.join(bin_dir, "situate-server"), "--robot", "dds", "--dds-domain", domain,
                                    "--world", world, "--port", "0", "--db", os.path.join(tmp, "dds.db")],
                                   cwd=src, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
@@ -42,6 +59,14 @@ def main():
             port = int(line.rsplit(":", 1)[1])
             st, j = request(port, "GET", "/api/v1/state", OPERATOR)
             check(st == 200 and j["robot"]["kind"] == "dds", "the server commands a robot over DDS")
+            if secure:
+                # Both ends really run Cyclone's security plugins (tests/dds/secure_link_test.cpp
+                # shows what they refuse).
+                for name, p in (("situate-server", server), ("situate-sim", sim)):
+                    with open("/proc/%d/maps" % p.pid) as maps:
+                        loaded = maps.read()
+                    check(all("libdds_security_%s.so" % lib in loaded for lib in ("auth", "ac", "crypto")),
+                          "%s runs the DDS Security plugins" % name)
             st, j = request(port, "POST", "/api/v1/orders", KIOSK, {"item": "soda"})
             check(st == 202, "the kiosk's order is accepted (%d)" % st)
             oid = j["id"] if st == 202 else 0
