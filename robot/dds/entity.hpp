@@ -17,8 +17,14 @@ namespace situate::dds {
 
 class DdsError : public std::runtime_error {
  public:
+  // "what: DDS's words for code"; a refusal by DDS Security says so, since its words alone
+  // ("Not Allowed By Security") do not say whose permissions refused.
   DdsError(const std::string& what, dds_return_t code)
-      : std::runtime_error(what + ": " + dds_strretcode(code)), code_(code) {}
+      : std::runtime_error(what + ": " + dds_strretcode(code) +
+                           (code == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY
+                                ? " (this participant's DDS Security permissions do not grant it)"
+                                : "")),
+        code_(code) {}
   dds_return_t code() const { return code_; }
 
  private:
@@ -26,9 +32,15 @@ class DdsError : public std::runtime_error {
 };
 
 // Throws DdsError when `rc` is a DDS error code; returns it otherwise.
-inline dds_return_t check(dds_return_t rc, const char* what) {
+inline dds_return_t check(dds_return_t rc, const std::string& what) {
   if (rc < 0) throw DdsError(what, rc);
   return rc;
+}
+
+// The name of a topic entity, for messages ("" when DDS cannot tell).
+inline std::string topic_name(dds_entity_t topic) {
+  char name[256] = {};
+  return dds_get_name(topic, name, sizeof name) < 0 ? std::string() : std::string(name);
 }
 
 inline dds_duration_t to_dds(std::chrono::nanoseconds d) {
@@ -39,7 +51,7 @@ inline dds_duration_t to_dds(std::chrono::nanoseconds d) {
 class Entity {
  public:
   Entity() = default;
-  Entity(dds_entity_t handle, const char* what) : h_(check(handle, what)) {}
+  Entity(dds_entity_t handle, const std::string& what) : h_(check(handle, what)) {}
   ~Entity() { reset(); }
   Entity(Entity&& o) noexcept : h_(std::exchange(o.h_, 0)) {}
   Entity& operator=(Entity&& o) noexcept {
@@ -165,14 +177,15 @@ class Topic : public Entity {
   Topic(const Participant& p, const std::string& name, const Qos& qos)
       : Entity(dds_create_topic(p.get(), &TopicType<T>::descriptor(), name.c_str(), qos.get(),
                                 nullptr),
-               "create topic") {}
+               "create topic " + name) {}
 };
 
 template <class T>
 class Writer : public Entity {
  public:
   Writer(const Publisher& pub, const Topic<T>& topic, const Qos& qos)
-      : Entity(dds_create_writer(pub.get(), topic.get(), qos.get(), nullptr), "create writer") {}
+      : Entity(dds_create_writer(pub.get(), topic.get(), qos.get(), nullptr),
+               "create writer on " + topic_name(topic.get())) {}
 
   // Serialises `sample` (DDS keeps no pointer into it). Returns a DDS code (< 0: not written).
   dds_return_t write(const T& sample) const { return dds_write(get(), &sample); }
@@ -192,7 +205,7 @@ class Reader : public Entity {
          const Listener* listener = nullptr)
       : Entity(dds_create_reader(sub.get(), topic.get(), qos.get(),
                                  listener ? listener->get() : nullptr),
-               "create reader") {}
+               "create reader on " + topic_name(topic.get())) {}
 
   // Takes every waiting sample, calling f(const T&) on each one with data (not on disposals),
   // in arrival order, on loaned memory. Returns how many samples were taken.

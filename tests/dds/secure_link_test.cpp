@@ -289,6 +289,10 @@ bool may_write(std::uint32_t id, const char* name, const Qos& qos) {
     return true;
   } catch (const DdsError& e) {
     if (e.code() != DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) throw;
+    // The refusal names the topic and says why (what situate-server and situate-sim log).
+    EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("DDS Security permissions"), std::string::npos)
+        << e.what();
     return false;
   }
 }
