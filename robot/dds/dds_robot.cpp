@@ -108,6 +108,12 @@ struct DdsRobot::Impl {
   std::atomic<bool> heartbeat_writer_gone{false};
   mutable std::mutex status_mu;
   std::optional<RobotStatusView> latest_status;
+  dds_time_t latest_status_stamp = 0;  // when the robot wrote it (its clock)
+  // The body commands (move, grasp, release, skills) under way, and the robot's stamp of the
+  // last one's result (or this host's time when it failed here): a status written before it
+  // may show the robot as it was before that command (whereabouts()).
+  std::atomic<int> body_commands{0};
+  std::atomic<dds_time_t> body_settled{0};
 
   DdsRobotOptions opt;
   Participant participant;
@@ -203,18 +209,18 @@ struct DdsRobot::Impl {
   }
   static void on_status(dds_entity_t reader, void* arg) {
     auto* self = static_cast<Impl*>(arg);
-    Reader<situate_wire_RobotStatus>::take_each_from(
-        reader, [&](const situate_wire_RobotStatus& s) {
-          RobotStatusView v{from_wire(s.robot),       from_wire(s.at),
-                            from_wire(s.state),       {},
-                            from_wire(s.destination), s.busy_command_id,
-                            from_wire(s.reactive),    from_wire(s.reactive_detail)};
-          for (std::uint32_t i = 0; i < s.arms._length; ++i)
-            v.arms.emplace_back(from_wire(s.arms._buffer[i].arm),
-                                from_wire(s.arms._buffer[i].holding));
-          std::lock_guard lock(self->status_mu);
-          self->latest_status = std::move(v);
-        });
+    Reader<situate_wire_RobotStatus>::take_each_from(reader, [&](const situate_wire_RobotStatus& s,
+                                                                 const dds_sample_info_t& info) {
+      RobotStatusView v{from_wire(s.robot),       from_wire(s.at),
+                        from_wire(s.state),       {},
+                        from_wire(s.destination), s.busy_command_id,
+                        from_wire(s.reactive),    from_wire(s.reactive_detail)};
+      for (std::uint32_t i = 0; i < s.arms._length; ++i)
+        v.arms.emplace_back(from_wire(s.arms._buffer[i].arm), from_wire(s.arms._buffer[i].holding));
+      std::lock_guard lock(self->status_mu);
+      self->latest_status = std::move(v);
+      self->latest_status_stamp = info.source_timestamp;
+    });
   }
 
   RobotLink link() const {
@@ -249,10 +255,27 @@ struct DdsRobot::Impl {
   }
 
   // Sends `cmd` on `writer` and waits for the result with its id on `reader`; `on_result`
-  // turns the robot's sample into the caller's result.
+  // turns the robot's sample into the caller's result. A `body` command (one that may change
+  // where the robot is or what it holds) counts in body_commands while under way and sets
+  // body_settled when it ends.
   template <class Cmd, class Res, class Out, class OnResult>
   Out run(const Writer<Cmd>& writer, const Reader<Res>& reader, const DataWait& wait, Cmd& cmd,
-          milliseconds timeout, const char* what, OnResult&& on_result) {
+          milliseconds timeout, const char* what, OnResult&& on_result, bool body = false) {
+    struct Body {
+      Impl& impl;
+      bool on;
+      dds_time_t settled = 0;  // the result's stamp; 0: none came (now, here, at the end)
+      Body(Impl& i, bool b) : impl(i), on(b) {
+        if (on) ++impl.body_commands;
+      }
+      ~Body() {
+        if (!on) return;
+        impl.body_settled.store(settled != 0 ? settled : dds_time());
+        --impl.body_commands;
+      }
+      Body(const Body&) = delete;
+      Body& operator=(const Body&) = delete;
+    } body_guard(*this, body);
     const auto start = Clock::now();
     const auto deadline = start + timeout;
     cmd.command_id = next_id++;
@@ -267,8 +290,10 @@ struct DdsRobot::Impl {
       return fail(std::string("robot lost: ") + what + " not sent: " + dds_strretcode(rc));
     for (;;) {
       std::optional<Out> got;
-      reader.take_each([&](const Res& r) {
-        if (!got && r.command_id == cmd.command_id) got = on_result(r);
+      reader.take_each([&](const Res& r, const dds_sample_info_t& info) {
+        if (got || r.command_id != cmd.command_id) return;
+        got = on_result(r);
+        body_guard.settled = info.source_timestamp;
       });
       if (got) {
         if (static_cast<const RobotResult&>(*got).failure == FailureKind::kStopped)
@@ -333,7 +358,8 @@ RobotResult DdsRobot::move(const std::string& location) {
       c.writer, c.reader, c.wait, g, options_.move_timeout, ("move(" + location + ")").c_str(),
       [this](const situate_wire_NavigationResult& r) {
         return RobotResult{impl_->declared(from_wire(r.outcome, r.kind)), from_wire(r.detail), ""};
-      });
+      },
+      true);
 }
 
 SearchResult DdsRobot::search(const std::string& item) {
@@ -371,7 +397,8 @@ RobotResult manipulate(Impl& impl, const DdsRobotOptions& o, situate_wire_Manipu
           [&impl](const situate_wire_ManipulationResult& r) {
             return RobotResult{impl.declared(from_wire(r.outcome, r.kind)), from_wire(r.detail),
                                from_wire(r.arm)};
-          });
+          },
+          true);
 }
 }  // namespace
 
@@ -401,7 +428,8 @@ SkillResult DdsRobot::skill(const std::string& name, const std::vector<Term>& ar
         s.detail = from_wire(r.detail);
         s.observed = ground_terms(r.observed, "observed", s.detail);
         return s;
-      });
+      },
+      true);
 }
 
 RobotResult DdsRobot::say(const std::string& text) {
@@ -476,9 +504,13 @@ std::optional<RobotStatusView> DdsRobot::status() const {
 }
 
 std::optional<RobotWhereabouts> DdsRobot::whereabouts() {
-  if (link() != RobotLink::kAlive) return std::nullopt;
-  const auto st = status();
-  if (!st) return std::nullopt;
+  if (link() != RobotLink::kAlive || impl_->body_commands.load() > 0) return std::nullopt;
+  const dds_time_t settled = impl_->body_settled.load();
+  std::lock_guard lock(impl_->status_mu);
+  const auto& st = impl_->latest_status;
+  // A status the robot wrote before its last body command's result may show it as it was
+  // before that command; one of a move under way shows where it came from.
+  if (!st || impl_->latest_status_stamp < settled || st->state == "busy") return std::nullopt;
   RobotWhereabouts w{st->at, {}};
   for (const auto& [arm, item] : st->arms)
     if (!item.empty()) w.holding[arm] = item;

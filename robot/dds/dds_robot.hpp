@@ -102,7 +102,13 @@ class DdsRobot : public RobotPort {
   RobotResult say(const std::string& text) override;
   RobotResult face(Emotion emotion, double intensity) override;
   ListenResult listen() override;
-  // From the robot's latest status while it is alive; nullopt when it is lost or never seen.
+  // From the robot's latest status while it is alive, when that status is current: nullopt
+  // while a move, grasp, release or skill of this commander is under way, when the robot wrote
+  // its latest status before the result of the last of them (by the robot's own time stamps:
+  // it could show the robot as it was before that command), while a move is under way (a
+  // status then shows where it came from), and when it is lost or never seen. A change that
+  // no command of this commander made (moved by hand, or by another commander) comes with a
+  // new status, so it is always reported.
   std::optional<RobotWhereabouts> whereabouts() override;
 
   // The emergency stop (situate/safety): engaged, the robot stops a move under way at once

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 namespace situate::dds {
@@ -208,7 +209,9 @@ class Reader : public Entity {
                "create reader on " + topic_name(topic.get())) {}
 
   // Takes every waiting sample, calling f(const T&) on each one with data (not on disposals),
-  // in arrival order, on loaned memory. Returns how many samples were taken.
+  // or f(const T&, const dds_sample_info_t&) when f takes the sample's info too (its source
+  // time stamp: when the writer wrote it, on the writer's clock), in arrival order, on loaned
+  // memory. Returns how many samples were taken.
   template <class F>
   std::size_t take_each(F&& f) const {
     return take_each_from(get(), f);
@@ -229,8 +232,13 @@ class Reader : public Entity {
         int32_t n;
         ~Loan() { dds_return_loan(r, s, n); }
       } loan{reader, samples, n};
-      for (int i = 0; i < n; ++i)
-        if (infos[i].valid_data) f(*static_cast<const T*>(samples[i]));
+      for (int i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        if constexpr (std::is_invocable_v<F&, const T&, const dds_sample_info_t&>)
+          f(*static_cast<const T*>(samples[i]), infos[i]);
+        else
+          f(*static_cast<const T*>(samples[i]));
+      }
       total += static_cast<std::size_t>(n);
       if (n < kBatch) return total;
     }

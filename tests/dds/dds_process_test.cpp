@@ -102,6 +102,49 @@ TEST(SimProcess, ThePuddleDomainsSkillsRunOverDds) {
   EXPECT_NE(facts.find("\"leaking(pipe)\""), std::string::npos) << facts;
 }
 
+// What the robot reports of itself (DdsRobot::whereabouts): never a status from before this
+// commander's last move or grasp (it could undo the command's effect in the beliefs), and a
+// move or a grasp by another commander, which this one never saw commanded, once it is done.
+TEST(SimProcess, WhereaboutsAreNeverStaleAndShowAnotherCommandersMoves) {
+  const std::string partition = unique_partition("whereabouts");
+  SimProcess sim(partition);
+  DdsRobot robot(options_for(partition));
+  DdsRobot other(options_for(partition));  // someone else on the same robot
+  ASSERT_TRUE(robot.wait_for_robot(15s));
+  ASSERT_TRUE(other.wait_for_robot(15s));
+  // Each own command's effect: right after the result, either nothing yet or the new place.
+  int current = 0;
+  for (const std::string place : {"shelf1", "shelf2", "shelf1", "shelf3"}) {
+    ASSERT_TRUE(robot.move(place).ok());
+    for (int i = 0; i < 200; ++i) {
+      const auto w = robot.whereabouts();
+      if (!w) continue;
+      ++current;
+      ASSERT_EQ(w->at, place) << "a status from before move(" << place << ")";
+    }
+  }
+  ASSERT_TRUE(robot.grasp("soda").ok());
+  for (int i = 0; i < 200; ++i)
+    if (const auto w = robot.whereabouts()) {
+      ++current;
+      ASSERT_EQ(w->holding.size(), 1u) << "a status from before grasp(soda)";
+    }
+  ::testing::Test::RecordProperty("current_reports", std::to_string(current));
+
+  auto wait_until = [&](auto&& pred) {
+    const auto until = Clock::now() + 10s;
+    while (Clock::now() < until) {
+      if (const auto w = robot.whereabouts(); w && pred(*w)) return true;
+      std::this_thread::sleep_for(5ms);
+    }
+    return false;
+  };
+  ASSERT_TRUE(other.move("warehouse").ok());
+  EXPECT_TRUE(wait_until([](const RobotWhereabouts& w) { return w.at == "warehouse"; }));
+  ASSERT_TRUE(other.release("soda").ok());
+  EXPECT_TRUE(wait_until([](const RobotWhereabouts& w) { return w.holding.empty(); }));
+}
+
 TEST(SimProcess, StartTimeFaultsFail) {
   const std::string partition = unique_partition("faults");
   SimProcess sim(partition, {"--fail", "grasp", "navigation", "camera:2"});
