@@ -504,8 +504,10 @@ void Application::run_worker() {
       } else if (!settings_.outside_control) {
         cv_.wait_until(lk, *help_due, [&] { return stopping_ || !commands_.empty(); });
       } else if (!cv_.wait_for(lk, kLinkPoll, [&] { return stopping_ || !commands_.empty(); })) {
-        lk.unlock();  // an outside robot may come and go while nothing else happens
-        if (w.check_robot()) w.snapshot();
+        lk.unlock();  // an outside robot may come and go, or be moved, while nothing else happens
+        bool changed = w.check_robot();
+        if (w.dm && !w.broken && w.dm->notice_robot()) changed = true;
+        if (changed) w.snapshot();
         lk.lock();
       }
     }

@@ -79,6 +79,8 @@ add_test(NAME situate_dds_secure_paper_run
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/dds_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} --secure)
 set_tests_properties(situate_dds_secure_paper_run PROPERTIES TIMEOUT 180
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+# A robot commanded by someone else (a second server) is noticed: the beliefs follow, the log says so.
+situate_process_test(situate_unbidden unbidden_test.py 180)
 # The three shipped domains live (supermarket, puddle, ward): situate-server --robot sim on each
 # domain's task and world, driven through the API, the end state checked in the simulator's truth.
 situate_process_test(situate_domains_live domains_live_test.py 300)

@@ -76,6 +76,7 @@ DialogueManager::DialogueManager(const Domain& domain, const TaskStructure& task
 DmStatus DialogueManager::step() {
   if (status_ == DmStatus::kFinished || status_ == DmStatus::kError) return status_;
   if (mode_ == Mode::kHelp) return status_ = DmStatus::kWaitingForHelp;
+  notice_robot();
   ++steps_;
   status_ = DmStatus::kRunning;
   if (mode_ == Mode::kPlan)
@@ -89,6 +90,50 @@ DmStatus DialogueManager::run(std::size_t max_steps) {
   for (std::size_t i = 0; i < max_steps; ++i)
     if (step() != DmStatus::kRunning) return status_;
   return status_;
+}
+
+namespace {
+// "soda in right, cereal in left", "nothing", over arm -> item.
+std::string grip_text(const std::map<std::string, std::string>& holding) {
+  std::string out;
+  for (const auto& [arm, item] : holding) out += (out.empty() ? "" : ", ") + item + " in " + arm;
+  return out.empty() ? "nothing" : out;
+}
+}  // namespace
+
+bool DialogueManager::notice_robot() {
+  if (status_ == DmStatus::kFinished || status_ == DmStatus::kError) return false;
+  const std::optional<RobotWhereabouts> w = robot_.whereabouts();
+  if (!w) return false;
+  std::string noticed;
+  if (domain_.location(w->at) && w->at != state_.robot_at) {
+    noticed = "at " + w->at + " (believed at " + state_.robot_at + ")";
+    state_.robot_at = w->at;
+  }
+  // The products held, whichever arm: with the same product in both hands, the robot may put
+  // down from either arm the one the task means.
+  std::map<std::string, std::string> believed;  // arm -> product, as the robot reports it
+  std::vector<std::string> believed_products, reported_products;
+  for (const auto& [arm, unit] : state_.holding) {
+    believed[arm] = std::string(product_of(unit));
+    believed_products.push_back(believed[arm]);
+  }
+  for (const auto& [arm, item] : w->holding) reported_products.emplace_back(product_of(item));
+  std::sort(believed_products.begin(), believed_products.end());
+  std::sort(reported_products.begin(), reported_products.end());
+  if (believed_products != reported_products) {
+    noticed += (noticed.empty() ? "" : ", ") + std::string("holding ") + grip_text(w->holding) +
+               " (believed " + grip_text(believed) + ")";
+    std::map<std::string, std::string> held = held_units(w->holding);
+    for (const auto& [arm, unit] : held) erase_belief(unit);  // in a hand: at no place
+    state_.holding = std::move(held);
+  }
+  if (noticed.empty()) return false;
+  sink_.on_robot({"unbidden", FailureKind::kNone,
+                  "the robot reports what no command of this task did (moved by hand or by "
+                  "someone else): " +
+                      noticed + "; the beliefs follow"});
+  return true;
 }
 
 // ---- the task graph -------------------------------------------------------------------

@@ -96,6 +96,14 @@ class DialogueManager {
   // Steps until the status is not kRunning or `max_steps` steps were taken (then kRunning).
   DmStatus run(std::size_t max_steps);
 
+  // The robot's own report of where it is and what it holds (RobotPort::whereabouts), when it
+  // differs from the beliefs: a place or a grip that no command gave (the robot was moved by
+  // hand, or commanded by someone else). The beliefs follow the report, and a robot event
+  // "unbidden" says what was reported and what was believed. step() does this first; a caller
+  // that does not step (while waiting for input) may call it between steps. True when the
+  // beliefs changed.
+  bool notice_robot();
+
   // Answers the pending help request: a ground fact, or give_up. Errors: no request with
   // that id is pending, or the answer is not ground.
   Result<bool> answer_help(std::uint64_t id, const Term& answer);

@@ -88,9 +88,12 @@ class RobotPort {
   virtual RobotResult face(Emotion emotion, double intensity) = 0;
   // The next thing heard, or heard == false when nothing is waiting. Never blocks.
   virtual ListenResult listen() = 0;
-  // Where the robot says it is and what it holds, when it can tell (nullopt: it cannot, or
-  // it is lost). The dialogue manager takes this over its own beliefs about the robot when
-  // help arrives, since a robot that was lost may have been restarted or moved by hand.
+  // Where the robot says it is and what it holds, when it can tell that its report is
+  // current (nullopt: it cannot, it is lost, or its latest report may predate the effect of
+  // this port's last command). Never blocks. The dialogue manager takes this over its own
+  // beliefs about the robot before each step (a place or a grip no command gave: the robot was
+  // moved by hand, or commanded by someone else) and when help arrives (a robot that was lost
+  // may have been restarted or moved).
   virtual std::optional<RobotWhereabouts> whereabouts() { return std::nullopt; }
 };
 
