@@ -29,7 +29,8 @@
 # Never give an intruder identity to a deployment.
 #
 # The files are for tests and for trying the link out: keys are unencrypted EC P-256 keys, and
-# the certificates and permissions are valid for --days days (default 365) from yesterday.
+# the certificates and permissions are valid for --days days (default 365; the permissions
+# from yesterday, against clocks a little behind).
 # Exit codes: 0 done, 2 bad usage, 1 openssl failed (its message on stderr).
 set -euo pipefail
 

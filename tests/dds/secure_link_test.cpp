@@ -49,7 +49,7 @@ constexpr std::uint32_t kTopicsDomain = 85;
 constexpr std::uint32_t kMissingDomain = 86;
 
 // How long an attack that should fail is given: far longer than the same attack takes to
-// succeed on either link (well under a second on plain, a few seconds with the handshake).
+// succeed on either link (under a second on this machine, the secure handshake included).
 constexpr auto kAttackWindow = 6s;
 // The bound on an attack, or the server, that should succeed.
 constexpr auto kSuccessBound = 30s;
@@ -278,7 +278,8 @@ TEST_F(SecureLink, PermissionsSignedByAnotherCaAreRefusedByTheRobot) {
 }
 
 // Which participant may write which topic: only the server the commands, the safety topic and
-// the simulator's controls; only the robot the results, status, heartbeat and the rest.
+// the simulator's controls; only the robot the results, status, heartbeat and the rest; and
+// read only what the other writes. The intruder may do neither.
 template <class T>
 bool may_write(std::uint32_t id, const char* name, const Qos& qos) {
   try {
@@ -297,7 +298,22 @@ bool may_write(std::uint32_t id, const char* name, const Qos& qos) {
   }
 }
 
-TEST_F(SecureLink, EachIdentityWritesOnlyItsOwnSidesTopics) {
+template <class T>
+bool may_read(std::uint32_t id, const char* name, const Qos& qos) {
+  try {
+    Participant p(id);
+    Subscriber sub(p, partition_qos("topics"));
+    Topic<T> t(p, name, qos);
+    Reader<T> r(sub, t, qos);
+    return true;
+  } catch (const DdsError& e) {
+    if (e.code() != DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) throw;
+    EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    return false;
+  }
+}
+
+TEST_F(SecureLink, EachIdentityWritesAndReadsOnlyItsSidesTopics) {
   struct Expect {
     const char* who;
     bool commands;  // goal, manipulation, safety, sim control
@@ -321,6 +337,14 @@ TEST_F(SecureLink, EachIdentityWritesOnlyItsOwnSidesTopics) {
     EXPECT_EQ(may_write<situate_wire_RobotStatus>(id, topic::kStatus, status_qos()), e.reports);
     EXPECT_EQ(may_write<situate_wire_Heartbeat>(id, topic::kHeartbeat, heartbeat_qos()), e.reports);
     EXPECT_EQ(may_write<situate_wire_SimTruth>(id, topic::kSimTruth, status_qos()), e.reports);
+    // And reads only the other side's: the robot its commands, the server its reports.
+    EXPECT_EQ(may_read<situate_wire_NavigationGoal>(id, topic::kNavigationGoal, command_qos()),
+              e.reports);
+    EXPECT_EQ(may_read<situate_wire_SafetyCommand>(id, topic::kSafety, safety_qos()), e.reports);
+    EXPECT_EQ(may_read<situate_wire_RobotStatus>(id, topic::kStatus, status_qos()), e.commands);
+    EXPECT_EQ(may_read<situate_wire_Heartbeat>(id, topic::kHeartbeat, heartbeat_qos()), e.commands);
+    EXPECT_EQ(may_read<situate_wire_PerceptionResult>(id, topic::kPerceptionResult, result_qos()),
+              e.commands);
   }
 }
 
