@@ -11,14 +11,21 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 namespace situate::dds {
 
 class DdsError : public std::runtime_error {
  public:
+  // "what: DDS's words for code"; a refusal by DDS Security says so, since its words alone
+  // ("Not Allowed By Security") do not say whose permissions refused.
   DdsError(const std::string& what, dds_return_t code)
-      : std::runtime_error(what + ": " + dds_strretcode(code)), code_(code) {}
+      : std::runtime_error(what + ": " + dds_strretcode(code) +
+                           (code == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY
+                                ? " (this participant's DDS Security permissions do not grant it)"
+                                : "")),
+        code_(code) {}
   dds_return_t code() const { return code_; }
 
  private:
@@ -26,9 +33,15 @@ class DdsError : public std::runtime_error {
 };
 
 // Throws DdsError when `rc` is a DDS error code; returns it otherwise.
-inline dds_return_t check(dds_return_t rc, const char* what) {
+inline dds_return_t check(dds_return_t rc, const std::string& what) {
   if (rc < 0) throw DdsError(what, rc);
   return rc;
+}
+
+// The name of a topic entity, for messages ("" when DDS cannot tell).
+inline std::string topic_name(dds_entity_t topic) {
+  char name[256] = {};
+  return dds_get_name(topic, name, sizeof name) < 0 ? std::string() : std::string(name);
 }
 
 inline dds_duration_t to_dds(std::chrono::nanoseconds d) {
@@ -39,7 +52,7 @@ inline dds_duration_t to_dds(std::chrono::nanoseconds d) {
 class Entity {
  public:
   Entity() = default;
-  Entity(dds_entity_t handle, const char* what) : h_(check(handle, what)) {}
+  Entity(dds_entity_t handle, const std::string& what) : h_(check(handle, what)) {}
   ~Entity() { reset(); }
   Entity(Entity&& o) noexcept : h_(std::exchange(o.h_, 0)) {}
   Entity& operator=(Entity&& o) noexcept {
@@ -126,6 +139,17 @@ class Listener {
   dds_listener_t* l_;
 };
 
+// A DDS domain created with a configuration of its own (a list of file:// URIs and XML
+// fragments, as CYCLONEDDS_URI holds) instead of the environment's: for a process that holds
+// participants of another configuration than its programs' (a test's intruder, a benchmark's
+// secure link). Every participant then created on `id` in this process joins it (DdsRobot's
+// included); deleting it deletes them. One per id and process at a time.
+class DdsDomain : public Entity {
+ public:
+  DdsDomain(dds_domainid_t id, const std::string& config)
+      : Entity(dds_create_domain(id, config.c_str()), "create domain") {}
+};
+
 class Participant : public Entity {
  public:
   explicit Participant(dds_domainid_t domain)
@@ -154,14 +178,15 @@ class Topic : public Entity {
   Topic(const Participant& p, const std::string& name, const Qos& qos)
       : Entity(dds_create_topic(p.get(), &TopicType<T>::descriptor(), name.c_str(), qos.get(),
                                 nullptr),
-               "create topic") {}
+               "create topic " + name) {}
 };
 
 template <class T>
 class Writer : public Entity {
  public:
   Writer(const Publisher& pub, const Topic<T>& topic, const Qos& qos)
-      : Entity(dds_create_writer(pub.get(), topic.get(), qos.get(), nullptr), "create writer") {}
+      : Entity(dds_create_writer(pub.get(), topic.get(), qos.get(), nullptr),
+               "create writer on " + topic_name(topic.get())) {}
 
   // Serialises `sample` (DDS keeps no pointer into it). Returns a DDS code (< 0: not written).
   dds_return_t write(const T& sample) const { return dds_write(get(), &sample); }
@@ -181,10 +206,12 @@ class Reader : public Entity {
          const Listener* listener = nullptr)
       : Entity(dds_create_reader(sub.get(), topic.get(), qos.get(),
                                  listener ? listener->get() : nullptr),
-               "create reader") {}
+               "create reader on " + topic_name(topic.get())) {}
 
   // Takes every waiting sample, calling f(const T&) on each one with data (not on disposals),
-  // in arrival order, on loaned memory. Returns how many samples were taken.
+  // or f(const T&, const dds_sample_info_t&) when f takes the sample's info too (its source
+  // time stamp: when the writer wrote it, on the writer's clock), in arrival order, on loaned
+  // memory. Returns how many samples were taken.
   template <class F>
   std::size_t take_each(F&& f) const {
     return take_each_from(get(), f);
@@ -205,8 +232,13 @@ class Reader : public Entity {
         int32_t n;
         ~Loan() { dds_return_loan(r, s, n); }
       } loan{reader, samples, n};
-      for (int i = 0; i < n; ++i)
-        if (infos[i].valid_data) f(*static_cast<const T*>(samples[i]));
+      for (int i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        if constexpr (std::is_invocable_v<F&, const T&, const dds_sample_info_t&>)
+          f(*static_cast<const T*>(samples[i]), infos[i]);
+        else
+          f(*static_cast<const T*>(samples[i]));
+      }
       total += static_cast<std::size_t>(n);
       if (n < kBatch) return total;
     }

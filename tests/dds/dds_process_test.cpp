@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "robot/dds/dds_robot.hpp"
+#include "tests/dds/sim_process.hpp"
 #include "tests/support/paths.hpp"
 
 namespace situate::dds {
@@ -22,67 +23,11 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::uint32_t kDomain = 72;  // the two-process DDS tests' own domain
 
-// situate-sim as a child process; killed (SIGKILL) when this goes out of scope.
-class SimProcess {
+// situate-sim on this file's domain (tests/dds/sim_process.hpp).
+class SimProcess : public testing::SimProcess {
  public:
-  SimProcess(const std::string& partition, std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {
-        testing::bin_path("situate-sim"),
-        "--world",
-        testing::source_path("robot/sim/worlds/paper.json"),
-        "--domain",
-        testing::source_path("inference/domains/supermarket/domain.json"),
-        "--dds-domain",
-        std::to_string(kDomain),
-        "--partition",
-        partition,
-        "--time-scale",  // moves at once unless a test gives its own scale (the last flag wins)
-        "0"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      std::vector<char*> argv;
-      argv.reserve(args.size() + 1);
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-  }
-  ~SimProcess() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  SimProcess(const SimProcess&) = delete;
-  SimProcess& operator=(const SimProcess&) = delete;
-
-  // Sends `sig` and reaps the process; returns its wait status.
-  int stop(int sig) {
-    int status = 0;
-    ::kill(pid_, sig);
-    ::waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return status;
-  }
-  pid_t pid() const { return pid_; }
-  // Waits (bounded) for the process to end by itself; its wait status, or -1 when it runs on.
-  int wait_exit(std::chrono::milliseconds bound) {
-    const auto until = Clock::now() + bound;
-    while (Clock::now() < until) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return status;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return -1;
-  }
-
- private:
-  pid_t pid_ = -1;
+  explicit SimProcess(const std::string& partition, std::vector<std::string> extra = {})
+      : testing::SimProcess(kDomain, partition, {std::move(extra), {}, {}}) {}
 };
 
 DdsRobotOptions options_for(const std::string& partition) {
@@ -129,9 +74,10 @@ TEST(SimProcess, ThePaperPlanRunsOverDds) {
 // over DDS between two processes.
 TEST(SimProcess, ThePuddleDomainsSkillsRunOverDds) {
   const std::string partition = unique_partition("puddle");
-  SimProcess sim(partition,
-                 {"--world", testing::source_path("robot/sim/worlds/puddle.json"), "--domain",
-                  testing::source_path("inference/domains/puddle/domain.json")});
+  SimProcess sim(
+      partition,
+      {"--world", situate::testing::source_path("robot/sim/worlds/puddle.json"), "--domain",
+       situate::testing::source_path("inference/domains/puddle/domain.json")});
   DdsRobot robot(options_for(partition));
   ASSERT_TRUE(robot.wait_for_robot(15s)) << to_string(robot.link());
   ASSERT_TRUE(robot.move("door").ok());
@@ -154,6 +100,49 @@ TEST(SimProcess, ThePuddleDomainsSkillsRunOverDds) {
   }
   EXPECT_NE(facts.find("\"inspected(pipe)\""), std::string::npos) << facts;
   EXPECT_NE(facts.find("\"leaking(pipe)\""), std::string::npos) << facts;
+}
+
+// What the robot reports of itself (DdsRobot::whereabouts): never a status from before this
+// commander's last move or grasp (it could undo the command's effect in the beliefs), and a
+// move or a grasp by another commander, which this one never saw commanded, once it is done.
+TEST(SimProcess, WhereaboutsAreNeverStaleAndShowAnotherCommandersMoves) {
+  const std::string partition = unique_partition("whereabouts");
+  SimProcess sim(partition);
+  DdsRobot robot(options_for(partition));
+  DdsRobot other(options_for(partition));  // someone else on the same robot
+  ASSERT_TRUE(robot.wait_for_robot(15s));
+  ASSERT_TRUE(other.wait_for_robot(15s));
+  // Each own command's effect: right after the result, either nothing yet or the new place.
+  int current = 0;
+  for (const std::string place : {"shelf1", "shelf2", "shelf1", "shelf3"}) {
+    ASSERT_TRUE(robot.move(place).ok());
+    for (int i = 0; i < 200; ++i) {
+      const auto w = robot.whereabouts();
+      if (!w) continue;
+      ++current;
+      ASSERT_EQ(w->at, place) << "a status from before move(" << place << ")";
+    }
+  }
+  ASSERT_TRUE(robot.grasp("soda").ok());
+  for (int i = 0; i < 200; ++i)
+    if (const auto w = robot.whereabouts()) {
+      ++current;
+      ASSERT_EQ(w->holding.size(), 1u) << "a status from before grasp(soda)";
+    }
+  ::testing::Test::RecordProperty("current_reports", std::to_string(current));
+
+  auto wait_until = [&](auto&& pred) {
+    const auto until = Clock::now() + 10s;
+    while (Clock::now() < until) {
+      if (const auto w = robot.whereabouts(); w && pred(*w)) return true;
+      std::this_thread::sleep_for(5ms);
+    }
+    return false;
+  };
+  ASSERT_TRUE(other.move("warehouse").ok());
+  EXPECT_TRUE(wait_until([](const RobotWhereabouts& w) { return w.at == "warehouse"; }));
+  ASSERT_TRUE(other.release("soda").ok());
+  EXPECT_TRUE(wait_until([](const RobotWhereabouts& w) { return w.holding.empty(); }));
 }
 
 TEST(SimProcess, StartTimeFaultsFail) {
