@@ -15,9 +15,11 @@ constexpr const char* kAbout =
 constexpr const char* kEnvironment =
     R"(Environment: SITUATE_OPERATOR_TOKEN and SITUATE_KIOSK_TOKEN, when set, replace the
 configured tokens of those roles. SITUATE_SIM names the situate-sim program (default: beside
-this one). CYCLONEDDS_URI overrides the DDS configuration. SITUATE_LOG_LEVEL overrides the log
-level. Relative paths are looked up in the current directory, then in the source tree and
-beside the executable.)";
+this one). CYCLONEDDS_URI overrides the DDS configuration; on a secure one
+(deploy/cyclonedds-loopback-secure.xml) SITUATE_DDS_SECURITY names this server's identity and
+SITUATE_SIM_DDS_SECURITY its simulator child's. SITUATE_LOG_LEVEL overrides the log level.
+Relative paths are looked up in the current directory, then in the source tree and beside the
+executable.)";
 
 // A level logging::parse_level knows: "--log-level: takes one of trace, debug, ...".
 CLI::Validator a_log_level() {

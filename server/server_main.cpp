@@ -119,6 +119,9 @@ class RobotLink {
                  options_.partition, "--dds-domain", std::to_string(options_.domain),
                  "--time-scale",     scale.str(),    "--log-level",
                  config.log_level};
+      // On a secure link the child needs the robot's identity, not the server's.
+      if (const char* identity = std::getenv("SITUATE_SIM_DDS_SECURITY"))
+        so.environment.emplace_back("SITUATE_DDS_SECURITY", identity);
       sim_ = std::make_unique<SimProcess>(so, [this](const SimProcessEvent& e) {
         spdlog::info("{}{}", e.detail, e.pid ? " (pid " + std::to_string(e.pid) + ")" : "");
         std::lock_guard lk(mu_);

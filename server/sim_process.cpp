@@ -5,11 +5,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <string_view>
 
 namespace situate::server {
 
@@ -61,6 +63,21 @@ Result<pid_t> SimProcess::spawn_locked() {
   argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // The environment, made before the fork (the child may only call async-signal-safe
+  // functions): the server's, with the options' variables set over it.
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e) {
+    const std::string_view entry(*e);
+    const auto name = entry.substr(0, entry.find('='));
+    const bool replaced = std::any_of(options_.environment.begin(), options_.environment.end(),
+                                      [&](const auto& kv) { return kv.first == name; });
+    if (!replaced) env.emplace_back(entry);
+  }
+  for (const auto& [name, value] : options_.environment) env.push_back(name + "=" + value);
+  std::vector<char*> envp;
+  envp.reserve(env.size() + 1);
+  for (auto& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
 
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0)
@@ -77,7 +94,7 @@ Result<pid_t> SimProcess::spawn_locked() {
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(1);  // the server died before prctl took effect
     ::dup2(2, 1);                           // the server's stdout is for its own address line
-    ::execv(argv[0], argv.data());
+    ::execve(argv[0], argv.data(), envp.data());
     const int err = errno;
     [[maybe_unused]] const auto n = ::write(fds[1], &err, sizeof err);
     ::_exit(127);

@@ -15,6 +15,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "inference/result.hpp"
@@ -25,6 +26,8 @@ struct SimProcessOptions {
   std::string program;            // the situate-sim executable
   std::vector<std::string> args;  // without --world
   std::string world;              // --world FILE
+  // Variables set in the child's environment, over the server's own (the rest it inherits).
+  std::vector<std::pair<std::string, std::string>> environment;
   std::chrono::milliseconds restart_delay{1000};
   std::chrono::milliseconds stop_grace{3000};
 };

@@ -79,6 +79,12 @@ add_test(NAME situate_dds_secure_paper_run
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/dds_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} --secure)
 set_tests_properties(situate_dds_secure_paper_run PROPERTIES TIMEOUT 180
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+# The same with the simulator as the server's child (--robot sim), its identity from
+# SITUATE_SIM_DDS_SECURITY; the control: with the server's identity the child never joins.
+add_test(NAME situate_dds_secure_sim_child
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/dds_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} --secure-child)
+set_tests_properties(situate_dds_secure_sim_child PROPERTIES TIMEOUT 180
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 # A robot commanded by someone else (a second server) is noticed: the beliefs follow, the log says so.
 situate_process_test(situate_unbidden unbidden_test.py 180)
 # The three shipped domains live (supermarket, puddle, ward): situate-server --robot sim on each

@@ -2,7 +2,7 @@
 """The paper's whole run over two processes (issue 4): situate-server --robot dds commanding
 situate-sim over Cyclone DDS on loopback.
 
-usage: dds_run_test.py BIN_DIR SOURCE_DIR [--secure]
+usage: dds_run_test.py BIN_DIR SOURCE_DIR [--secure | --secure-child]
 
 Both processes run with CYCLONEDDS_URI on deploy/cyclonedds-loopback.xml and on a DDS domain
 of their own (from this process's pid), so parallel tests do not meet. A kiosk orders a soda;
@@ -12,6 +12,11 @@ the order must end delivered after the paper's two cycles. Every wait is bounded
 deploy/cyclonedds-loopback-secure.xml, each with its own identity from a test PKI that
 deploy/security/make-test-pki.sh makes in the temporary directory (the server's and the
 robot's, SITUATE_DDS_SECURITY).
+
+--secure-child: the same over DDS Security with situate-server --robot sim, the simulator the
+server's child, which takes the robot's identity from SITUATE_SIM_DDS_SECURITY. First the
+control: without that variable the child has the server's identity, whose permissions do not
+let it write the robot's topics, so the link never comes alive.
 """
 import os
 import signal
@@ -27,11 +32,59 @@ KIOSK = "dds-test-kiosk-token"
 check = Checks()
 
 
+class Child:
+    """A child process of the server, seen through /proc."""
+
+    def __init__(self, pid):
+        self.pid = pid
+
+
+def child_of(pid):
+    """The server's situate-sim child, within 15 s (None when there is none)."""
+    deadline = time.time() + 15
+    while time.time() < deadline:
+        try:
+            with open("/proc/%d/task/%d/children" % (pid, pid)) as f:
+                for c in f.read().split():
+                    with open("/proc/%s/cmdline" % c, "rb") as cmd:
+                        if b"situate-sim" in cmd.read():
+                            return Child(int(c))
+        except OSError:
+            pass
+        time.sleep(0.2)
+    return None
+
+
+def control_without_the_childs_identity(bin_dir, src, env, world, domain, tmp):
+    """The server's identity given to its child too: the robot's topics refuse it."""
+    server = subprocess.Popen([os.path.join(bin_dir, "situate-server"), "--robot", "sim", "--dds-domain", domain,
+                               "--world", world, "--port", "0", "--db", os.path.join(tmp, "control.db")],
+                              cwd=src, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        line = server.stdout.readline().strip()
+        check(line.startswith("listening on http://127.0.0.1:"), "control: the server listens (%r)" % line)
+        port = int(line.rsplit(":", 1)[1]) if line.startswith("listening") else 0
+        link = None
+        for _ in range(15):
+            st, j = request(port, "GET", "/api/v1/state", OPERATOR)
+            link = j.get("robot", {}).get("link") if st == 200 else None
+            if link == "alive":
+                break
+            time.sleep(0.2)
+        check(link != "alive", "control: a child with the server's identity never joins (link %r)" % link)
+    finally:
+        server.send_signal(signal.SIGTERM)
+        _, err = server.communicate(timeout=30)
+    check("Not Allowed By Security" in err,
+          "control: the child's writers are refused by DDS Security (%r)" % err[-400:])
+
+
 def main():
     bin_dir, src = sys.argv[1], sys.argv[2]
-    if sys.argv[3:] not in ([], ["--secure"]):
-        sys.exit("usage: dds_run_test.py BIN_DIR SOURCE_DIR [--secure]")
-    secure = sys.argv[3:] == ["--secure"]
+    if sys.argv[3:] not in ([], ["--secure"], ["--secure-child"]):
+        sys.exit("usage: dds_run_test.py BIN_DIR SOURCE_DIR [--secure | --secure-child]")
+    child = sys.argv[3:] == ["--secure-child"]
+    secure = sys.argv[3:] == ["--secure"] or child
     domain = str(100 + os.getpid() % 100)
     config = "cyclonedds-loopback-secure.xml" if secure else "cyclonedds-loopback.xml"
     env = dict(os.environ, CYCLONEDDS_URI="file://" + os.path.join(src, "deploy", config),
@@ -46,20 +99,33 @@ def main():
             check(made.returncode == 0, "the test PKI is made (%s)" % made.stderr.strip())
             env["SITUATE_DDS_SECURITY"] = os.path.join(pki, "server")
             sim_env["SITUATE_DDS_SECURITY"] = os.path.join(pki, "robot")
-        # Moves take their travel time at a small scale (the paper's run moves about 10 m: 0.5 s).
-        sim = subprocess.Popen([os.path.join(bin_dir, "situate-sim"), "--world", world, "--dds-domain", domain,
-                                "--time-scale", "0.05"],
-                               env=sim_env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        server = subprocess.Popen([os.path.join(bin_dir, "situate-server"), "--robot", "dds", "--dds-domain", domain,
-                                   "--world", world, "--port", "0", "--db", os.path.join(tmp, "dds.db")],
-                                  cwd=src, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+        if child:
+            control_without_the_childs_identity(bin_dir, src, env, world, domain, tmp)
+            env["SITUATE_SIM_DDS_SECURITY"] = sim_env["SITUATE_DDS_SECURITY"]
+            sim = None
+            server = subprocess.Popen([os.path.join(bin_dir, "situate-server"), "--robot", "sim", "--dds-domain",
+                                       domain, "--sim-time-scale", "0.05", "--world", world, "--port", "0",
+                                       "--db", os.path.join(tmp, "child.db")],
+                                      cwd=src, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+        else:
+            # Moves take their travel time at a small scale (the paper's run moves about 10 m: 0.5 s).
+            sim = subprocess.Popen([os.path.join(bin_dir, "situate-sim"), "--world", world, "--dds-domain", domain,
+                                    "--time-scale", "0.05"],
+                                   env=sim_env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            server = subprocess.Popen([os.path.join(bin_dir, "situate-server"), "--robot", "dds", "--dds-domain",
+                                       domain, "--world", world, "--port", "0", "--db", os.path.join(tmp, "dds.db")],
+                                      cwd=src, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
         try:
             line = server.stdout.readline().strip()
             check(line.startswith("listening on http://127.0.0.1:"), "the server listens (%r)" % line)
             port = int(line.rsplit(":", 1)[1])
             st, j = request(port, "GET", "/api/v1/state", OPERATOR)
-            check(st == 200 and j["robot"]["kind"] == "dds", "the server commands a robot over DDS")
-            if secure:
+            check(st == 200 and j["robot"]["kind"] == ("sim" if child else "dds"),
+                  "the server commands a robot over DDS (%r)" % (j.get("robot", {}).get("kind") if st == 200 else st))
+            if child:
+                sim = child_of(server.pid)
+                check(sim is not None, "the simulator runs as the server's child")
+            if secure and sim is not None:
                 # Both ends really run Cyclone's security plugins (tests/dds/secure_link_test.cpp
                 # shows what they refuse).
                 for name, p in (("situate-server", server), ("situate-sim", sim)):
@@ -93,9 +159,10 @@ def main():
                   "a simulator tells its true world over DDS (situate/sim/truth): the soup on shelf2, the soda "
                   "gone with the customer (%r)" % truth)
         finally:
-            for p in (server, sim):
+            ends = [("situate-server", server)] + ([] if child or sim is None else [("situate-sim", sim)])
+            for _, p in ends:
                 p.send_signal(signal.SIGTERM)
-            for name, p in (("situate-server", server), ("situate-sim", sim)):
+            for name, p in ends:
                 try:
                     check(p.wait(timeout=20) == 0, "%s exits cleanly on SIGTERM" % name)
                 except subprocess.TimeoutExpired:
