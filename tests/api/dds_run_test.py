@@ -25,7 +25,7 @@ import sys
 import tempfile
 import time
 
-from harness import Checks, request
+from harness import Checks, request, stop
 
 OPERATOR = "dds-test-operator-token"
 KIOSK = "dds-test-kiosk-token"
@@ -159,15 +159,7 @@ def main():
                   "a simulator tells its true world over DDS (situate/sim/truth): the soup on shelf2, the soda "
                   "gone with the customer (%r)" % truth)
         finally:
-            ends = [("situate-server", server)] + ([] if child or sim is None else [("situate-sim", sim)])
-            for _, p in ends:
-                p.send_signal(signal.SIGTERM)
-            for name, p in ends:
-                try:
-                    check(p.wait(timeout=20) == 0, "%s exits cleanly on SIGTERM" % name)
-                except subprocess.TimeoutExpired:
-                    p.kill()
-                    check(False, "%s exits on SIGTERM" % name)
+            stop([("situate-server", server)] + ([] if child or sim is None else [("situate-sim", sim)]), check)
     check.finish()
 
 

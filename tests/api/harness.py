@@ -1,6 +1,9 @@
-"""What the end-to-end scripts of tests/api share: counted checks and plain HTTP calls."""
+"""What the end-to-end scripts of tests/api share: counted checks, plain HTTP calls and stopping
+the processes they started."""
 import http.client
 import json
+import signal
+import subprocess
 import sys
 import time
 
@@ -49,3 +52,18 @@ def wait_for(what, fn, timeout, step=0.02):
         time.sleep(step)
     print("timed out waiting for", what, flush=True)
     return None, timeout
+
+
+def stop(procs, check, clean_exit=True):
+    """SIGTERM to every (name, process) at once, then each waited for up to 20 s (killed, and a
+    failed check, after that); with clean_exit each must also exit 0."""
+    for _, p in procs:
+        p.send_signal(signal.SIGTERM)
+    for name, p in procs:
+        try:
+            rc = p.wait(timeout=20)
+            if clean_exit:
+                check(rc == 0, "%s exits cleanly on SIGTERM (%d)" % (name, rc))
+        except subprocess.TimeoutExpired:
+            p.kill()
+            check(False, "%s exits on SIGTERM" % name)

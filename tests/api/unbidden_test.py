@@ -17,7 +17,7 @@ import sys
 import tempfile
 import time
 
-from harness import Checks, request
+from harness import Checks, request, stop
 
 OPERATOR = "unbidden-test-operator-token"
 KIOSK = "unbidden-test-kiosk-token"
@@ -98,14 +98,7 @@ def main():
             check(not any(e["command"].startswith("move(") for e in events),
                   "server A itself commanded no move")
         finally:
-            for name, p in procs:
-                p.send_signal(signal.SIGTERM)
-            for name, p in procs:
-                try:
-                    p.wait(timeout=20)
-                except subprocess.TimeoutExpired:
-                    p.kill()
-                    check(False, "%s exits on SIGTERM" % name)
+            stop(procs, check, clean_exit=False)
     check.finish()
 
 

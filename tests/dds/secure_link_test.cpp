@@ -186,18 +186,24 @@ class SecureLink : public ::testing::Test {
   }
 };
 
-// The control: on the plain link the attack the issue reported works, with this code.
-TEST_F(SecureLink, OnThePlainLinkAnyoneCommandsAndReadsTheRobot) {
-  const std::string partition = partition_for("plain");
-  testing::SimProcess sim(kPlainDomain, partition);  // the test's plain CYCLONEDDS_URI
-  const DdsDomain d = domain_as(kPlainDomain, plain_config());
-  const Attack a = attack(kPlainDomain, partition, kSuccessBound);
+// What a control sees: its goal reached the robot, which drove to the warehouse and answered,
+// and it read the robot's status and heartbeat.
+void expect_the_attack_worked(const Attack& a) {
   EXPECT_FALSE(a.refused_locally);
   EXPECT_GT(a.robot_readers, 0u);
   EXPECT_TRUE(a.answered);
   EXPECT_EQ(a.at, "warehouse");
   EXPECT_GT(a.statuses, 0);
   EXPECT_GT(a.heartbeats, 0);
+}
+
+// The control: on the plain link the attack the issue reported works, with this code.
+TEST_F(SecureLink, OnThePlainLinkAnyoneCommandsAndReadsTheRobot) {
+  const std::string partition = partition_for("plain");
+  testing::SimProcess sim(kPlainDomain, partition);  // the test's plain CYCLONEDDS_URI
+  const DdsDomain d = domain_as(kPlainDomain, plain_config());
+  const Attack a = attack(kPlainDomain, partition, kSuccessBound);
+  expect_the_attack_worked(a);
 }
 
 // The control on the secure link: the same attack with the server's identity works, so what
@@ -207,12 +213,7 @@ TEST_F(SecureLink, TheServersIdentityCommandsAndReadsTheRobot) {
   testing::SimProcess sim(kServerDomain, partition, secure_robot());
   const DdsDomain d = domain_as(kServerDomain, secure_config(), "server");
   const Attack a = attack(kServerDomain, partition, kSuccessBound);
-  EXPECT_FALSE(a.refused_locally);
-  EXPECT_GT(a.robot_readers, 0u);
-  EXPECT_TRUE(a.answered);
-  EXPECT_EQ(a.at, "warehouse");
-  EXPECT_GT(a.statuses, 0);
-  EXPECT_GT(a.heartbeats, 0);
+  expect_the_attack_worked(a);
 }
 
 // (a) A participant without credentials (the plain file) is never matched: its goal reaches
