@@ -273,10 +273,9 @@ int main(int argc, char** argv) {
   }
   ServerConfig config = with_flags(std::move(file), flags);
   apply_env_tokens(config, [](const char* name) -> const char* { return std::getenv(name); });
+  // Both were checked as they were read: the flag by its validator, the file by its schema.
   if (!logging::set_level(config.log_level))
     return usage_error("--log-level must be one of " + std::string(logging::level_names()));
-  if (config.robot != "sim" && config.robot != "dds")
-    return usage_error("--robot must be sim or dds");
 
   const StoreSettings store_settings{.path = config.db,
                                      .max_runs = config.max_runs,

@@ -12,11 +12,7 @@ FullTree::FullTree(const Domain& domain, const Problem& p, InferenceTree& tree)
 
 bool FullTree::search(std::size_t budget, StopCheck& stop) {
   stop_ = &stop;
-  budget_ = budget;
-  display_ = false;
-  visited_ = p_.initially_visited;
-  placed_.assign(p_.unaccounted.size(), -1);
-  expand(-1);
+  grow(budget, false);
   stop_ = nullptr;
   if (stop.reason() != StopReason::kNone) return false;
   if (best_node_ >= 0) tree_.chosen = tree_.path_to(best_node_);
@@ -24,8 +20,12 @@ bool FullTree::search(std::size_t budget, StopCheck& stop) {
 }
 
 void FullTree::display(std::size_t budget) {
+  grow(budget, true);
+}
+
+void FullTree::grow(std::size_t budget, bool display) {
   budget_ = budget;
-  display_ = true;
+  display_ = display;
   visited_ = p_.initially_visited;
   placed_.assign(p_.unaccounted.size(), -1);
   expand(-1);
@@ -157,7 +157,7 @@ void FullTree::mark_complete(std::int32_t id, const Hypothesis& h) {
 
 void FullTree::evaluate(std::int32_t id) {
   ++hypotheses_;
-  Hypothesis h = hypothesis_of(domain_, p_, path_, placed_, !display_);
+  Hypothesis h = hypothesis_of(domain_, p_, path_, placed_, !display_, counts_);
   mark_complete(id, h);
   if (display_) return;  // the display tree only shows; the exact search chose already
   if (!have_best_ || ranks_before(h, best_, best_key_)) {

@@ -51,6 +51,7 @@ class FullTree {
   std::size_t hypotheses() const { return hypotheses_; }  // complete nodes reached
 
  private:
+  void grow(std::size_t budget, bool display);  // from the root, the path empty
   bool budget_left();
   TreeNode step_node(std::int32_t parent, const Step& s) const;
   void descend(std::int32_t parent, const Step& s);
@@ -73,11 +74,12 @@ class FullTree {
 
   // The path being expanded, and what it has done so far.
   Path path_;
-  std::vector<bool> visited_;  // per context
-  std::vector<int> placed_;    // per unaccounted item: its context, or -1
-  int open_ = -1;              // the context of the segment being filled, or -1
-  int open_pos_ = 0;           // actions in it so far
-  int last_rank_ = 0;          // the report rank of its latest placed item
+  std::vector<bool> visited_;   // per context
+  std::vector<int> placed_;     // per unaccounted item: its context, or -1
+  int open_ = -1;               // the context of the segment being filled, or -1
+  int open_pos_ = 0;            // actions in it so far
+  int last_rank_ = 0;           // the report rank of its latest placed item
+  std::vector<double> counts_;  // hypothesis_of's scratch, reused by every evaluation
 
   bool have_best_ = false;
   Hypothesis best_;

@@ -8,9 +8,10 @@ namespace {
 
 // sum over groups |hypothesized - reported| for distribution feature `h`, over the groups
 // precomputed per explanation (whole counts: exact in any order).
-double distribution_distance(const Problem& p, const Path& path, std::size_t h) {
+double distribution_distance(const Problem& p, const Path& path, std::size_t h,
+                             std::vector<double>& count) {
   const auto& rep = p.dist_rep[h];
-  std::vector<double> count(rep.size(), 0.0);
+  count.assign(rep.size(), 0.0);
   for (const auto& s : path)
     if (s.e)
       for (const int g : s.e->groups[h]) count[static_cast<std::size_t>(g)] += 1.0;
@@ -19,7 +20,8 @@ double distribution_distance(const Problem& p, const Path& path, std::size_t h) 
   return d;
 }
 
-double feature_value(const Problem& p, const Path& path, std::size_t hi) {
+double feature_value(const Problem& p, const Path& path, std::size_t hi,
+                     std::vector<double>& counts) {
   const ScoringFeature& feature = p.spec.scoring[hi];
   double f = 0.0;
   switch (feature.kind) {
@@ -28,7 +30,7 @@ double feature_value(const Problem& p, const Path& path, std::size_t hi) {
         if (s.e && s.e->matches[hi]) f += 1.0;
       break;
     case ScoringFeature::Kind::kDistribution:
-      f = distribution_distance(p, path, hi);
+      f = distribution_distance(p, path, hi, counts);
       break;
     case ScoringFeature::Kind::kPrior:
       for (const auto& s : path)
@@ -74,6 +76,13 @@ bool ranks_before(const Hypothesis& h, const Hypothesis& best, const std::string
 
 Hypothesis hypothesis_of(const Domain& domain, const Problem& p, const Path& path,
                          const std::vector<int>& placed, bool with_actions) {
+  std::vector<double> counts;
+  return hypothesis_of(domain, p, path, placed, with_actions, counts);
+}
+
+Hypothesis hypothesis_of(const Domain& domain, const Problem& p, const Path& path,
+                         const std::vector<int>& placed, bool with_actions,
+                         std::vector<double>& counts) {
   const DiagnosisSpec& spec = domain.diagnosis;
   Hypothesis h;
   if (with_actions) {
@@ -96,7 +105,7 @@ Hypothesis hypothesis_of(const Domain& domain, const Problem& p, const Path& pat
     }
   }
   for (std::size_t hi = 0; hi < spec.scoring.size(); ++hi) {
-    const double f = feature_value(p, path, hi);
+    const double f = feature_value(p, path, hi, counts);
     h.features.push_back(f);
     h.score += spec.scoring[hi].weight * f;
   }

@@ -28,7 +28,11 @@ bool ranks_before(const Hypothesis& h, const Hypothesis& best, const std::string
 
 // The hypothesis a path stands for: its scoring features, score and route, and when
 // `with_actions` also its actions in time order and where it puts each unaccounted item
-// (`placed`: per unaccounted item, its context or -1 for lost).
+// (`placed`: per unaccounted item, its context or -1 for lost). `counts` is scratch memory the
+// caller may keep between calls (the full tree evaluates every complete node).
+Hypothesis hypothesis_of(const Domain& domain, const Problem& p, const Path& path,
+                         const std::vector<int>& placed, bool with_actions,
+                         std::vector<double>& counts);
 Hypothesis hypothesis_of(const Domain& domain, const Problem& p, const Path& path,
                          const std::vector<int>& placed, bool with_actions);
 

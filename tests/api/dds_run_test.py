@@ -25,33 +25,23 @@ import sys
 import tempfile
 import time
 
-from harness import Checks, request, stop
+from harness import Checks, request, stop, wait_for
 
 OPERATOR = "dds-test-operator-token"
 KIOSK = "dds-test-kiosk-token"
 check = Checks()
 
 
-class Child:
-    """A child process of the server, seen through /proc."""
-
-    def __init__(self, pid):
-        self.pid = pid
-
-
-def child_of(pid):
-    """The server's situate-sim child, within 15 s (None when there is none)."""
-    deadline = time.time() + 15
-    while time.time() < deadline:
-        try:
-            with open("/proc/%d/task/%d/children" % (pid, pid)) as f:
-                for c in f.read().split():
-                    with open("/proc/%s/cmdline" % c, "rb") as cmd:
-                        if b"situate-sim" in cmd.read():
-                            return Child(int(c))
-        except OSError:
-            pass
-        time.sleep(0.2)
+def sim_child_of(pid):
+    """The pid of the server's situate-sim child, or None."""
+    try:
+        with open("/proc/%d/task/%d/children" % (pid, pid)) as f:
+            for c in f.read().split():
+                with open("/proc/%s/cmdline" % c, "rb") as cmd:
+                    if b"situate-sim" in cmd.read():
+                        return int(c)
+    except OSError:
+        pass
     return None
 
 
@@ -122,28 +112,25 @@ def main():
             st, j = request(port, "GET", "/api/v1/state", OPERATOR)
             check(st == 200 and j["robot"]["kind"] == ("sim" if child else "dds"),
                   "the server commands a robot over DDS (%r)" % (j.get("robot", {}).get("kind") if st == 200 else st))
-            if child:
-                sim = child_of(server.pid)
-                check(sim is not None, "the simulator runs as the server's child")
-            if secure and sim is not None:
+            sim_pid = sim.pid if sim else wait_for("the simulator child", lambda: sim_child_of(server.pid), 15)[0]
+            check(sim_pid is not None, "the simulator runs (as the server's child with --secure-child)")
+            if secure and sim_pid is not None:
                 # Both ends really run Cyclone's security plugins (tests/dds/secure_link_test.cpp
                 # shows what they refuse).
-                for name, p in (("situate-server", server), ("situate-sim", sim)):
-                    with open("/proc/%d/maps" % p.pid) as maps:
+                for name, pid in (("situate-server", server.pid), ("situate-sim", sim_pid)):
+                    with open("/proc/%d/maps" % pid) as maps:
                         loaded = maps.read()
                     check(all("libdds_security_%s.so" % lib in loaded for lib in ("auth", "ac", "crypto")),
                           "%s runs the DDS Security plugins" % name)
             st, j = request(port, "POST", "/api/v1/orders", KIOSK, {"item": "soda"})
             check(st == 202, "the kiosk's order is accepted (%d)" % st)
             oid = j["id"] if st == 202 else 0
-            deadline = time.time() + 60
-            status = None
-            while time.time() < deadline:
+
+            def status():
                 st, o = request(port, "GET", "/api/v1/orders/%d" % oid, KIOSK)
-                status = o.get("status") if st == 200 else None
-                if status in ("delivered", "failed"):
-                    break
-                time.sleep(0.2)
+                return o.get("status") if st == 200 and o.get("status") in ("delivered", "failed") else None
+
+            status, _ = wait_for("the order's end", status, 60, step=0.2)
             check(status == "delivered", "the soda is delivered over DDS (status %s)" % status)
             st, j = request(port, "GET", "/api/v1/cycles", OPERATOR)
             cycles = sorted(j["cycles"], key=lambda c: c["number"]) if st == 200 else []
@@ -159,7 +146,7 @@ def main():
                   "a simulator tells its true world over DDS (situate/sim/truth): the soup on shelf2, the soda "
                   "gone with the customer (%r)" % truth)
         finally:
-            stop([("situate-server", server)] + ([] if child or sim is None else [("situate-sim", sim)]), check)
+            stop([("situate-server", server)] + ([("situate-sim", sim)] if sim else []), check)
     check.finish()
 
 
