@@ -6,14 +6,15 @@
 //   explanation.*       the rules A -> O that explain a fact seen
 //   full_tree.*         the paper's tree (the reference method, and the tree shown)
 //   branch_and_bound.*  the exact method: the same best hypothesis without every ordering
-//   routes.*            the agent's shortest route through a set of contexts (Held-Karp)
+//   routes.*            the agent's shortest route through a set of contexts
+//   shortest_paths.*    the shortest path through a set of points (Held-Karp, branch and bound)
 //   ranking.*           the order on hypotheses: score, then route, then sequence key
 //
 // The exact method (DiagnosisMethod::kExact, the default) returns the hypothesis the full tree
 // would rank first. Its final hypothesis is rebuilt as a tree path and scored by the tree's own
 // evaluation. The tree itself is built only up to DiagnosisOptions::display_nodes for display,
 // and the chosen path is grafted into it (and marked) when the cut left it out. Domains without
-// contexts (the puddle), stores with more than Routes::kMaxPoints visitable contexts, and context
+// contexts (the puddle), stores with more than kMaxRoutePoints visitable contexts, and context
 // names whose visit strings are prefixes of one another use the full tree.
 #include <map>
 #include <string>

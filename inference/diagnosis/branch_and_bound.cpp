@@ -66,10 +66,11 @@ bool BranchAndBound::prepare() {
     slots_.push_back(std::move(d));
   }
   // The choices: observed facts (context by context, in the order seen), then the items.
-  base_mask_ = 0;
+  base_mask_.reset();
   for (std::size_t c = 0; c < n; ++c) {
     if (!p_.observed[c] || p_.facts[c].empty()) continue;
-    if (const int point = routes_.point_of(c); point >= 0) base_mask_ |= std::uint64_t{1} << point;
+    if (const int point = routes_.point_of(c); point >= 0)
+      base_mask_.set(static_cast<std::size_t>(point));
     for (const auto& ex : p_.fact_expl[c]) {
       Choice ch;
       for (const auto& e : ex) ch.options.push_back(make_option(static_cast<int>(c), &e));
@@ -158,7 +159,7 @@ void BranchAndBound::prepare_suffix_bounds() {
 
 // Each context's segment string under an assignment: its visit token, then its actions' tokens.
 std::pair<std::vector<int>, std::string> BranchAndBound::smallest_key(
-    const std::vector<int>& choice, std::uint64_t W, double route_min) {
+    const std::vector<int>& choice, const PointSet& W, double route_min) {
   std::vector<std::string> segment(p_.spec.contexts.size());
   for (std::size_t c = 0; c < segment.size(); ++c) segment[c] = routes_.visit_token(c);
   for (std::size_t i = 0; i < choices_.size(); ++i) {
@@ -272,8 +273,10 @@ void BranchAndBound::leaf() {
     return;
   }
   if (s < inc_.score - kTie) return;
-  const double r = routes_.min_route(mask_), rb = incumbent_route();
-  if (r > rb + kTie) return;
+  // A tie on score: the shorter route wins, so this one is needed only up to the incumbent's.
+  const double rb = incumbent_route();
+  const double r = routes_.min_route(mask_, rb + kTie);
+  if (r == ShortestPaths::kNone) return;  // longer than the incumbent's (or stopped)
   if (r < rb - kTie) {
     inc_ = Incumbent{.score = s, .choice = choice_, .mask = mask_, .route = r, .route_known = true};
     return;
@@ -302,11 +305,11 @@ inline void BranchAndBound::place(const Choice& ch, const Option& o, int sign) {
   const auto c = static_cast<std::size_t>(o.context);
   if (ch.dup >= 0) dup_used_[c * dup_groups_ + static_cast<std::size_t>(ch.dup)] = sign > 0 ? 1 : 0;
   ctx_items_[c] += sign;
-  const int point = routes_.point_of(c);
+  const auto point = static_cast<std::size_t>(routes_.point_of(c));
   if (ctx_items_[c] > 0)
-    mask_ |= std::uint64_t{1} << point;
+    mask_.set(point);
   else
-    mask_ &= ~(std::uint64_t{1} << point);
+    mask_.reset(point);
 }
 
 void BranchAndBound::branch(std::size_t i) {
@@ -336,8 +339,9 @@ void BranchAndBound::branch(std::size_t i) {
     double ub = bound(i + 1);
     if (refined_ && have_inc_ && ub >= inc_.score - kTie) ub = std::min(ub, refined_bound(i + 1));
     bool cut = have_inc_ && ub < inc_.score - kTie;
-    if (!cut && have_inc_ && routes_.metric() && ub <= inc_.score + kTie)
-      cut = routes_.min_route(mask_) > incumbent_route() + kTie;
+    if (!cut && have_inc_ && routes_.metric() && ub <= inc_.score + kTie) {
+      cut = routes_.min_route(mask_, incumbent_route() + kTie) == ShortestPaths::kNone;
+    }
     if (!cut) branch(i + 1);
     place(ch, o, -1);
   }
@@ -346,13 +350,15 @@ void BranchAndBound::branch(std::size_t i) {
 
 bool BranchAndBound::run(StopCheck& stop) {
   stop_ = &stop;
+  routes_.set_stop(&stop);
   mask_ = base_mask_;
   branch(0);
+  if (have_inc_ && stop.reason() == StopReason::kNone) incumbent_key();  // the chosen order
+  routes_.set_stop(nullptr);
   stop_ = nullptr;
   if (stop.reason() != StopReason::kNone) return false;
   // Every assignment is a hypothesis, so this cannot happen.
   if (!have_inc_) throw std::logic_error("diagnosis: the exact search found no assignment");
-  incumbent_key();  // the order of the chosen hypothesis
   return true;
 }
 

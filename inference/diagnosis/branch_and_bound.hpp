@@ -15,8 +15,10 @@
 // best-first by their value given the current counts) keeps the incumbent under the ranking's
 // full order (score, route, key); a subtree is cut when its bound is below the best score by more
 // than kTie, or, when it can only tie and travel obeys the triangle inequality, when the route
-// through the contexts it already visits is longer than the incumbent's (routes.hpp). Two
-// unreported items (equal rank) never share a context, as in the tree.
+// through the contexts it already visits is longer than the incumbent's (routes.hpp). Routes are
+// computed only for hypotheses that tie on score, each first against a cheap lower bound and
+// then only up to the incumbent's length. Two unreported items (equal rank) never share a
+// context, as in the tree.
 #include <cstdint>
 #include <map>
 #include <string>
@@ -76,7 +78,7 @@ class BranchAndBound {
   struct Incumbent {
     double score = 0.0;
     std::vector<int> choice{};
-    std::uint64_t mask = 0;
+    PointSet mask{};
     double route = 0.0;
     bool route_known = false;
     std::string key{};
@@ -89,7 +91,7 @@ class BranchAndBound {
   void prepare_refined_bound();
   void prepare_suffix_bounds();
   std::pair<std::vector<int>, std::string> smallest_key(const std::vector<int>& choice,
-                                                        std::uint64_t W, double route_min);
+                                                        const PointSet& W, double route_min);
   double incumbent_route();
   const std::string& incumbent_key();
   double distribution_score() const;
@@ -121,7 +123,7 @@ class BranchAndBound {
   std::vector<int> ctx_items_;
   std::vector<char> dup_used_;
   std::size_t dup_groups_ = 0;
-  std::uint64_t base_mask_ = 0, mask_ = 0;
+  PointSet base_mask_{}, mask_{};
   std::vector<int> choice_;
   double value_ = 0.0;
   std::size_t leaves_ = 0;

@@ -2,10 +2,10 @@
 // The agent's routes, for the exact method: the ranking's second key depends only on the set of
 // contexts a hypothesis visits. The route's points are the contexts that can be visited, with the
 // current observation's context as the fixed end; the minimum route through a set of points is a
-// Held-Karp dynamic programme b(R, v) (the cheapest way from v through R to the end), evaluated
-// lazily and shared by all hypotheses. Among the minimum routes, the smallest sequence key is
-// rebuilt greedily from the origin: the next context is the one with the smallest segment string
-// that can still finish within the minimum (the segment strings begin with distinct visits, so
+// shortest path from the origin through them to the end (shortest_paths.hpp), remembered and
+// shared by all hypotheses. Among the minimum routes, the smallest sequence key is rebuilt
+// greedily from the origin: the next context is the one with the smallest segment string that
+// can still finish within the minimum (the segment strings begin with distinct visits, so
 // comparing keys segment by segment is comparing the strings).
 #include <cstdint>
 #include <string>
@@ -13,16 +13,16 @@
 #include <vector>
 
 #include "inference/diagnosis/problem.hpp"
+#include "inference/diagnosis/shortest_paths.hpp"
 #include "inference/domain.hpp"
 
 namespace situate::diagnosis {
 
 class Routes {
  public:
-  static constexpr std::size_t kMaxPoints = 16;  // the Held-Karp table: 2^16 x 16 routes
-
-  // False when the table does not apply: more than kMaxPoints visitable contexts, or visit
-  // strings that are prefixes of one another (keys could not be compared segment by segment).
+  // False when the method does not apply: more than kMaxRoutePoints visitable contexts, a
+  // negative leg, or visit strings that are prefixes of one another (keys could not be compared
+  // segment by segment).
   bool build(const Domain& domain, const Problem& p);
 
   int end() const { return end_; }  // the current observation's context, last in time; or -1
@@ -30,33 +30,32 @@ class Routes {
   int point_of(std::size_t context) const { return point_of_[context]; }  // -1: not a point
   int context_of(std::size_t point) const { return context_of_[point]; }
   const std::string& visit_token(std::size_t context) const { return visit_token_[context]; }
-  // Non-negative legs and the triangle inequality: visiting more never shortens a route.
+  // The triangle inequality: visiting more never shortens a route.
   bool metric() const { return metric_; }
 
-  // The minimum route through the points of W (a bit per point), the end last.
-  double min_route(std::uint64_t W);
+  // The minimum route through the points of W, the end last; with a limit, kNone when it is
+  // longer than the limit (cheaper to learn). kNone also once `stop` (set_stop) says stop.
+  double min_route(const PointSet& W, double limit = ShortestPaths::kNone);
 
   // The smallest key among the minimum routes through W (of length route_min), given each
   // context's segment string (its visit token, then its actions' tokens): the points in time
   // order (the end excluded) and the key.
   std::pair<std::vector<int>, std::string> smallest_key(const std::vector<std::string>& segment,
-                                                        std::uint64_t W, double route_min);
+                                                        PointSet W, double route_min);
 
-  std::size_t memory_bytes() const { return to_end_memo_.capacity() * sizeof(double); }
+  void set_stop(StopCheck* stop) { paths_.set_stop(stop); }
+  std::size_t memory_bytes() const { return paths_.memory_bytes(); }
 
  private:
-  double to_end(std::uint64_t R, std::size_t v);
-  bool travel_is_metric(bool has_origin) const;
+  bool travel_is_metric(const std::vector<std::vector<double>>& leg,
+                        const std::vector<double>& to_end) const;
 
   std::vector<std::string> visit_token_;  // per context: "move(c)@c "
   int end_ = -1;
   std::vector<int> point_of_;    // context -> route point, or -1
   std::vector<int> context_of_;  // route point -> context
-  std::vector<std::vector<double>> leg_;
-  std::vector<double> first_, last_;  // from the origin, to the end
-  double origin_end_ = 0.0;
   bool metric_ = false;
-  std::vector<double> to_end_memo_;  // Held-Karp memo, [R * k + v]
+  ShortestPaths paths_;
 };
 
 }  // namespace situate::diagnosis

@@ -218,6 +218,32 @@ TEST_F(DiagnosisExact, ThePuddleUsesTheTree) {
     EXPECT_TRUE(same_as_full_tree(d, testing::shipped_state("puddle", f, d), f));
 }
 
+TEST_F(DiagnosisExact, SameAsTheFullTreeOnStoresWiderThanSixteenShelves) {
+  // More visitable contexts than a table over all their subsets could hold (2^k x k routes):
+  // few items, so that the full tree still finishes (55,727 to 282,983 nodes).
+  const GeneratorSpec wide[] = {
+      {18, 3, 1, 0, 1, 0}, {20, 3, 2, 0, 1, 0}, {24, 4, 1, 1, 1, 0}, {30, 3, 1, 0, 2, 0}};
+  int compared = 0;
+  for (const auto& base : wide)
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      GeneratorSpec spec = base;
+      spec.seed = seed;
+      GeneratedProblem g = make(spec);
+      g.domain.diagnosis.max_tree_nodes = 2'000'000;
+      compared +=
+          same_as_full_tree(g.domain, g.state,
+                            "S=" + std::to_string(spec.shelves) + " seed " + std::to_string(seed))
+              ? 1
+              : 0;
+      if (seed == 1) {  // and the exact method answered, not the tree again
+        EXPECT_LT(diagnose(g.domain, g.state).stats.expanded * 10,
+                  full_tree(g.domain, g.state).stats.expanded);
+      }
+    }
+  RecordProperty("compared", compared);
+  EXPECT_EQ(compared, 24);
+}
+
 // ---- budgets -------------------------------------------------------------------------------
 
 TEST_F(DiagnosisExact, ALargeStoreIsExactAndItsDisplayTreeHoldsTheChosenPath) {

@@ -1,0 +1,128 @@
+#include "inference/diagnosis/shortest_paths.hpp"
+
+#include <algorithm>
+#include <array>
+#include <utility>
+
+namespace situate::diagnosis {
+
+bool ShortestPaths::reset(std::vector<std::vector<double>> leg, std::vector<double> to_end) {
+  for (const auto& row : leg)
+    for (const double d : row)
+      if (d < 0.0) return false;
+  for (const double d : to_end)
+    if (d < 0.0) return false;
+  leg_ = std::move(leg);
+  to_end_ = std::move(to_end);
+  const std::size_t k = points();
+  sym_.assign(k, std::vector<double>(k, 0.0));
+  for (std::size_t a = 0; a < k; ++a)
+    for (std::size_t b = 0; b < k; ++b) sym_[a][b] = std::min(leg_[a][b], leg_[b][a]);
+  memo_.clear();
+  table_.assign((std::size_t{1} << kDense) * kDense, 0.0);
+  return true;
+}
+
+double ShortestPaths::cost(std::size_t from, const PointSet& rest, double limit) {
+  if (stop_ && stop_->stopped()) return kNone;
+  if (rest.none()) return to_end_[from] <= limit ? to_end_[from] : kNone;
+  const Key key{.rest = rest, .from = from};
+  if (const auto it = memo_.find(key); it != memo_.end()) {
+    const Known& known = it->second;
+    if (known.exact) return known.value <= limit ? known.value : kNone;
+    if (known.value >= limit) return kNone;  // the cost is above known.value
+  }
+  const bool dense = rest.count() <= kDense;
+  const double v = lower_bound(from, rest) > limit ? kNone
+                   : dense                         ? held_karp(from, rest)
+                                                   : branch(from, rest, limit);
+  if (stop_ && stop_->reason() != StopReason::kNone) return kNone;  // v may be incomplete
+  if (memo_.size() >= kMaxRemembered) memo_.clear();
+  Known& known = memo_[key];
+  if (v != kNone)
+    known = Known{.value = v, .exact = true};
+  else
+    known.value = std::max(known.value, limit);  // nothing within the limit
+  return v <= limit ? v : kNone;
+}
+
+// Held-Karp over the points q of `rest`: t[S][j], the cheapest way from q_j through the points
+// S (j not in S) to the end; every subset of S is numerically smaller than S.
+double ShortestPaths::held_karp(std::size_t from, const PointSet& rest) {
+  std::array<std::size_t, kDense> q{};
+  std::size_t m = 0;
+  for (std::size_t u = 0; u < points(); ++u)
+    if (rest.test(u)) q[m++] = u;
+  const std::size_t full = (std::size_t{1} << m) - 1;
+  auto t = [&](std::size_t S, std::size_t j) -> double& { return table_[S * m + j]; };
+  for (std::size_t S = 0; S <= full; ++S)
+    for (std::size_t j = 0; j < m; ++j) {
+      if (S >> j & 1U) continue;
+      double best = S == 0 ? to_end_[q[j]] : kNone;
+      for (std::size_t i = 0; i < m && S != 0; ++i)
+        if (S >> i & 1U) best = std::min(best, leg_[q[j]][q[i]] + t(S & ~(std::size_t{1} << i), i));
+      t(S, j) = best;
+    }
+  double best = kNone;
+  for (std::size_t j = 0; j < m; ++j)
+    best = std::min(best, leg_[from][q[j]] + t(full & ~(std::size_t{1} << j), j));
+  return best;
+}
+
+// Branch and bound over the first point after `from`, nearest first; each rest by cost().
+double ShortestPaths::branch(std::size_t from, const PointSet& rest, double limit) {
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t u = 0; u < points(); ++u)
+    if (rest.test(u)) order.emplace_back(leg_[from][u], u);
+  std::sort(order.begin(), order.end());
+  double best = kNone;
+  for (const auto& [a, u] : order) {
+    const double cap = std::min(limit, best);
+    if (a > cap) break;  // nearest first: no later one fits either
+    PointSet after = rest;
+    after.reset(u);
+    const double c = cost(u, after, cap - a);
+    if (c != kNone && a + c < best) best = a + c;
+  }
+  return best <= limit ? best : kNone;
+}
+
+double ShortestPaths::lower_bound(std::size_t from, const PointSet& rest) const {
+  std::array<std::size_t, kMaxRoutePoints> q;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+  std::size_t m = 0;
+  double in = kNone, out = kNone;
+  for (std::size_t u = 0; u < points(); ++u)
+    if (rest.test(u)) {
+      q[m++] = u;
+      in = std::min(in, leg_[from][u]);
+      out = std::min(out, to_end_[u]);
+    }
+  if (m == 0) return to_end_[from];
+  return in + mst(q.data(), m) + out;
+}
+
+// Prim's algorithm on the points q[0, m), legs in their cheaper direction.
+double ShortestPaths::mst(const std::size_t* q, std::size_t m) const {
+  std::array<double, kMaxRoutePoints> reach;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+  std::array<bool, kMaxRoutePoints> in_tree{};
+  for (std::size_t i = 0; i < m; ++i) reach[i] = sym_[q[0]][q[i]];
+  in_tree[0] = true;
+  double total = 0.0;
+  for (std::size_t added = 1; added < m; ++added) {
+    std::size_t next = m;
+    for (std::size_t i = 0; i < m; ++i)
+      if (!in_tree[i] && (next == m || reach[i] < reach[next])) next = i;
+    in_tree[next] = true;
+    total += reach[next];
+    for (std::size_t i = 0; i < m; ++i)
+      if (!in_tree[i]) reach[i] = std::min(reach[i], sym_[q[next]][q[i]]);
+  }
+  return total;
+}
+
+std::size_t ShortestPaths::memory_bytes() const {
+  return memo_.size() * (sizeof(Key) + sizeof(Known) + 2 * sizeof(void*)) +
+         table_.capacity() * sizeof(double);
+}
+
+}  // namespace situate::diagnosis
