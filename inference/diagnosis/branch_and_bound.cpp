@@ -94,6 +94,7 @@ bool BranchAndBound::prepare() {
     ch.options.push_back(make_option(-1, nullptr));
     choices_.push_back(std::move(ch));
   }
+  search_order();
   prepare_refined_bound();
   dup_used_.assign(n * dup_index.size(), 0);
   dup_groups_ = dup_index.size();
@@ -109,6 +110,30 @@ bool BranchAndBound::prepare() {
   choice_.assign(choices_.size(), -1);
   order_.assign(choices_.size(), {});
   return true;
+}
+
+// The choices are searched the least ambiguous first: those with fewer options as good as their
+// best come first, so that the many equal alternatives of the ambiguous ones (an item that may be
+// on any of twenty shelves) branch near the leaves, not above every other choice. The sequence
+// key still takes the tokens in the choices' own order (token_order_).
+void BranchAndBound::search_order() {
+  std::vector<std::size_t> ambiguity(choices_.size(), 0);
+  for (std::size_t i = 0; i < choices_.size(); ++i) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (const auto& o : choices_[i].options) best = std::max(best, o.value);
+    for (const auto& o : choices_[i].options) ambiguity[i] += o.value >= best - kTie ? 1 : 0;
+  }
+  std::vector<std::size_t> by(choices_.size());
+  std::iota(by.begin(), by.end(), 0);
+  std::stable_sort(by.begin(), by.end(),
+                   [&](std::size_t a, std::size_t b) { return ambiguity[a] < ambiguity[b]; });
+  std::vector<Choice> searched;
+  token_order_.assign(choices_.size(), 0);
+  for (std::size_t i = 0; i < by.size(); ++i) {
+    token_order_[by[i]] = i;
+    searched.push_back(std::move(choices_[by[i]]));
+  }
+  choices_ = std::move(searched);
 }
 
 // The refined bound needs one distribution feature, penalised, and at most one fact per option.
@@ -162,7 +187,7 @@ std::pair<std::vector<int>, std::string> BranchAndBound::smallest_key(
     const std::vector<int>& choice, const PointSet& W, double route_min) {
   std::vector<std::string> segment(p_.spec.contexts.size());
   for (std::size_t c = 0; c < segment.size(); ++c) segment[c] = routes_.visit_token(c);
-  for (std::size_t i = 0; i < choices_.size(); ++i) {
+  for (const std::size_t i : token_order_) {
     const Option& o = choices_[i].options[static_cast<std::size_t>(choice[i])];
     if (o.context >= 0) segment[static_cast<std::size_t>(o.context)] += o.token;
   }
@@ -368,7 +393,7 @@ Path BranchAndBound::chosen_path(std::vector<int>& placed) {
     contexts_in_time.push_back(routes_.context_of(static_cast<std::size_t>(point)));
   if (routes_.end() >= 0) contexts_in_time.push_back(routes_.end());
   std::vector<Path> segment(p_.spec.contexts.size());
-  for (std::size_t i = 0; i < choices_.size(); ++i) {
+  for (const std::size_t i : token_order_) {
     const Option& o = choices_[i].options[static_cast<std::size_t>(inc_.choice[i])];
     if (o.context >= 0)
       segment[static_cast<std::size_t>(o.context)].push_back(

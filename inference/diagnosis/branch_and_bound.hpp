@@ -88,6 +88,7 @@ class BranchAndBound {
 
   static int slot_group(DistSlot& d, const std::string& key);
   Option make_option(int c, const Explanation* e);
+  void search_order();
   void prepare_refined_bound();
   void prepare_suffix_bounds();
   std::pair<std::vector<int>, std::string> smallest_key(const std::vector<int>& choice,
@@ -110,7 +111,8 @@ class BranchAndBound {
   StageStats stats_;
 
   std::vector<DistSlot> slots_;
-  std::vector<Choice> choices_;
+  std::vector<Choice> choices_;           // in the order searched
+  std::vector<std::size_t> token_order_;  // the choices in their own order (facts, then items)
   bool refined_ = false;
   std::vector<double> suffix_value_, suffix_base_;
   std::vector<std::vector<int>> suffix_facts_;
