@@ -33,9 +33,19 @@ double ShortestPaths::cost(std::size_t from, const PointSet& rest, double limit)
     if (known.value >= limit) return kNone;  // the cost is above known.value
   }
   const bool dense = rest.count() <= kDense;
-  const double v = lower_bound(from, rest) > limit ? kNone
-                   : dense                         ? held_karp(from, rest)
-                                                   : branch(from, rest, limit);
+  double v = kNone;
+  if (lower_bound(from, rest) > limit) {
+    v = kNone;
+  } else if (dense) {
+    v = held_karp(from, rest);
+  } else if (depth_ > 0) {
+    v = branch(from, rest, limit);
+  } else {
+    // A question from outside: a good path first, so that the search only has to beat it.
+    const double good = improved_path(from, rest);
+    v = branch(from, rest, std::min(limit, good + kSlack * (1.0 + good)));
+    if (v == kNone && good <= limit) v = good;  // rounding: the search missed the path itself
+  }
   if (stop_ && stop_->reason() != StopReason::kNone) return kNone;  // v may be incomplete
   if (memo_.size() >= kMaxRemembered) memo_.clear();
   Known& known = memo_[key];
@@ -69,8 +79,45 @@ double ShortestPaths::held_karp(std::size_t from, const PointSet& rest) {
   return best;
 }
 
+// Nearest neighbour from `from`, then 2-opt (reversing a stretch) while it pays.
+double ShortestPaths::improved_path(std::size_t from, const PointSet& rest) const {
+  std::vector<std::size_t> path{from};
+  PointSet left = rest;
+  while (left.any()) {
+    std::size_t next = points();
+    for (std::size_t u = 0; u < points(); ++u)
+      if (left.test(u) && (next == points() || leg_[path.back()][u] < leg_[path.back()][next]))
+        next = u;
+    path.push_back(next);
+    left.reset(next);
+  }
+  auto length = [&](const std::vector<std::size_t>& p) {
+    double c = 0.0;
+    for (std::size_t i = 0; i + 1 < p.size(); ++i) c += leg_[p[i]][p[i + 1]];
+    return c + to_end_[p.back()];
+  };
+  double best = length(path);
+  for (bool better = true; better;) {
+    better = false;
+    for (std::size_t i = 1; i + 1 < path.size(); ++i)
+      for (std::size_t j = i + 1; j < path.size(); ++j) {
+        std::reverse(path.begin() + static_cast<std::ptrdiff_t>(i),
+                     path.begin() + static_cast<std::ptrdiff_t>(j) + 1);
+        if (const double c = length(path); c < best - kSlack * (1.0 + best)) {
+          best = c;
+          better = true;
+        } else {
+          std::reverse(path.begin() + static_cast<std::ptrdiff_t>(i),
+                       path.begin() + static_cast<std::ptrdiff_t>(j) + 1);
+        }
+      }
+  }
+  return best;
+}
+
 // Branch and bound over the first point after `from`, nearest first; each rest by cost().
 double ShortestPaths::branch(std::size_t from, const PointSet& rest, double limit) {
+  ++depth_;
   std::vector<std::pair<double, std::size_t>> order;
   for (std::size_t u = 0; u < points(); ++u)
     if (rest.test(u)) order.emplace_back(leg_[from][u], u);
@@ -84,6 +131,7 @@ double ShortestPaths::branch(std::size_t from, const PointSet& rest, double limi
     const double c = cost(u, after, cap - a);
     if (c != kNone && a + c < best) best = a + c;
   }
+  --depth_;
   return best <= limit ? best : kNone;
 }
 

@@ -71,6 +71,9 @@ class ShortestPaths {
   };
   static constexpr std::size_t kMaxRemembered = 1U << 20;  // then the memo starts afresh
 
+  static constexpr double kSlack = 1e-12;  // relative: sums in another order may differ so much
+
+  double improved_path(std::size_t from, const PointSet& rest) const;
   double held_karp(std::size_t from, const PointSet& rest);
   double branch(std::size_t from, const PointSet& rest, double limit);
   double mst(const std::size_t* q, std::size_t m) const;
@@ -81,6 +84,7 @@ class ShortestPaths {
   std::unordered_map<Key, Known, KeyHash> memo_;
   std::vector<double> table_;  // Held-Karp scratch, 2^kDense x kDense
   StopCheck* stop_ = nullptr;
+  int depth_ = 0;  // of branch(): a question from outside is asked at 0
 };
 
 }  // namespace situate::diagnosis
