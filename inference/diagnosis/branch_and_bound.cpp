@@ -129,11 +129,24 @@ void BranchAndBound::search_order() {
                    [&](std::size_t a, std::size_t b) { return ambiguity[a] < ambiguity[b]; });
   std::vector<Choice> searched;
   token_order_.assign(choices_.size(), 0);
+  rank_ = by;
   for (std::size_t i = 0; i < by.size(); ++i) {
     token_order_[by[i]] = i;
     searched.push_back(std::move(choices_[by[i]]));
   }
   choices_ = std::move(searched);
+  // What the key bound needs: the points each suffix may visit, and the visit tokens.
+  suffix_points_.assign(choices_.size() + 1, PointSet{});
+  for (std::size_t i = choices_.size(); i-- > 0;) {
+    suffix_points_[i] = suffix_points_[i + 1];
+    for (const auto& o : choices_[i].options)
+      if (o.context >= 0)
+        if (const int point = routes_.point_of(static_cast<std::size_t>(o.context)); point >= 0)
+          suffix_points_[i].set(static_cast<std::size_t>(point));
+  }
+  visit_.clear();
+  for (std::size_t c = 0; c < p_.spec.contexts.size(); ++c)
+    visit_.push_back(routes_.visit_token(c));
 }
 
 // The refined bound needs one distribution feature, penalised, and at most one fact per option.
@@ -192,6 +205,29 @@ std::pair<std::vector<int>, std::string> BranchAndBound::smallest_key(
     if (o.context >= 0) segment[static_cast<std::size_t>(o.context)] += o.token;
   }
   return routes_.smallest_key(segment, W, route_min);
+}
+
+// Whether a completion of choices [next, m) may have a smaller key than the incumbent's (which
+// visits the same contexts).
+bool BranchAndBound::key_may_beat(std::size_t next) {
+  const std::string& key = incumbent_key();
+  inc_contexts_.clear();
+  for (const int point : inc_.order)
+    inc_contexts_.push_back(routes_.context_of(static_cast<std::size_t>(point)));
+  if (routes_.end() >= 0) inc_contexts_.push_back(routes_.end());
+  placed_tokens_.clear();
+  possible_tokens_.clear();
+  for (std::size_t s = 0; s < choices_.size(); ++s) {
+    const auto& options = choices_[s].options;
+    if (s < next) {
+      const Option& o = options[static_cast<std::size_t>(choice_[s])];
+      if (o.context >= 0) placed_tokens_.push_back({o.context, rank_[s], &o.token});
+      continue;
+    }
+    for (const Option& o : options)
+      if (o.context >= 0) possible_tokens_.push_back({o.context, rank_[s], &o.token});
+  }
+  return key_bound_.may_beat(key, inc_contexts_, visit_, placed_tokens_, possible_tokens_);
 }
 
 double BranchAndBound::incumbent_route() {
@@ -367,6 +403,9 @@ void BranchAndBound::branch(std::size_t i) {
     if (!cut && have_inc_ && routes_.metric() && ub <= inc_.score + kTie) {
       cut = routes_.min_route(mask_, incumbent_route() + kTie) == ShortestPaths::kNone;
     }
+    if (!cut && have_inc_ && ub <= inc_.score + kTie && mask_ == inc_.mask &&
+        (suffix_points_[i + 1] & ~mask_).none())
+      cut = !key_may_beat(i + 1);
     if (!cut) branch(i + 1);
     place(ch, o, -1);
   }

@@ -15,7 +15,9 @@
 // best-first by their value given the current counts) keeps the incumbent under the ranking's
 // full order (score, route, key); a subtree is cut when its bound is below the best score by more
 // than kTie, or, when it can only tie and travel obeys the triangle inequality, when the route
-// through the contexts it already visits is longer than the incumbent's (routes.hpp). Routes are
+// through the contexts it already visits is longer than the incumbent's (routes.hpp), or, when it
+// visits the incumbent's contexts and can add none, when no completion's key can be smaller
+// (key_bound.hpp). Routes are
 // computed only for hypotheses that tie on score, each first against a cheap lower bound and
 // then only up to the incumbent's length. Two unreported items (equal rank) never share a
 // context, as in the tree.
@@ -25,6 +27,7 @@
 #include <utility>
 #include <vector>
 
+#include "inference/diagnosis/key_bound.hpp"
 #include "inference/diagnosis/problem.hpp"
 #include "inference/diagnosis/routes.hpp"
 #include "inference/diagnosis/step.hpp"
@@ -93,6 +96,7 @@ class BranchAndBound {
   void prepare_suffix_bounds();
   std::pair<std::vector<int>, std::string> smallest_key(const std::vector<int>& choice,
                                                         const PointSet& W, double route_min);
+  bool key_may_beat(std::size_t next);
   double incumbent_route();
   const std::string& incumbent_key();
   double distribution_score() const;
@@ -113,6 +117,12 @@ class BranchAndBound {
   std::vector<DistSlot> slots_;
   std::vector<Choice> choices_;           // in the order searched
   std::vector<std::size_t> token_order_;  // the choices in their own order (facts, then items)
+  std::vector<std::size_t> rank_;         // per choice searched: its place in that order
+  std::vector<PointSet> suffix_points_;   // the points the choices from i on may visit
+  std::vector<std::string> visit_;        // per context, its visit token
+  KeyBound key_bound_;
+  std::vector<KeyBound::Token> placed_tokens_, possible_tokens_;
+  std::vector<int> inc_contexts_;
   bool refined_ = false;
   std::vector<double> suffix_value_, suffix_base_;
   std::vector<std::vector<int>> suffix_facts_;
