@@ -19,6 +19,8 @@ bool ShortestPaths::reset(std::vector<std::vector<double>> leg, std::vector<doub
   for (std::size_t a = 0; a < k; ++a)
     for (std::size_t b = 0; b < k; ++b) sym_[a][b] = std::min(leg_[a][b], leg_[b][a]);
   memo_.clear();
+  pi_.assign(k + 1, 0.0);
+  pi_end_ = 0.0;
   table_.assign((std::size_t{1} << kDense) * kDense, 0.0);
   return true;
 }
@@ -41,8 +43,10 @@ double ShortestPaths::cost(std::size_t from, const PointSet& rest, double limit)
   } else if (depth_ > 0) {
     v = branch(from, rest, limit);
   } else {
-    // A question from outside: a good path first, so that the search only has to beat it.
+    // A question from outside: a good path first, so that the search only has to beat it, and
+    // penalties that tighten the bound for this set (and its subsets, asked by the search).
     const double good = improved_path(from, rest);
+    ascend(from, rest, std::min(limit, good));
     v = branch(from, rest, std::min(limit, good + kSlack * (1.0 + good)));
     if (v == kNone && good <= limit) v = good;  // rounding: the search missed the path itself
   }
@@ -146,7 +150,96 @@ double ShortestPaths::lower_bound(std::size_t from, const PointSet& rest) const 
       out = std::min(out, to_end_[u]);
     }
   if (m == 0) return to_end_[from];
-  return in + mst(q.data(), m) + out;
+  return std::max(in + mst(q.data(), m) + out, tree_bound(from, q.data(), m, nullptr));
+}
+
+// Held and Karp's bound: a path from `from` through q[0, m) to the end is a spanning tree of
+// those m + 2 nodes in which the ends have degree 1 and the rest degree 2. With a penalty pi_v
+// added to every leg at v, every such path costs its cost + sum of pi_v x its degree, so the
+// cheapest spanning tree under the penalised legs, less those sums, is a lower bound for any
+// penalties. `degree` (when given) receives the tree's degrees, for the ascent.
+double ShortestPaths::tree_bound(std::size_t from, const std::size_t* q, std::size_t m,
+                                 std::vector<int>* degree) const {
+  const std::size_t n = m + 2, end = m + 1;  // node 0: from; 1..m: q; m + 1: the end
+  auto pi = [&](std::size_t i) { return i == 0 ? pi_[from] : i == end ? pi_end_ : pi_[q[i - 1]]; };
+  auto leg = [&](std::size_t i, std::size_t j) {  // i < j
+    if (i == 0) return j == end ? kNone : leg_[from][q[j - 1]] + pi(0) + pi(j);
+    if (j == end) return to_end_[q[i - 1]] + pi(i) + pi(end);
+    return sym_[q[i - 1]][q[j - 1]] + pi(i) + pi(j);
+  };
+  std::array<double, kMaxRoutePoints + 2> reach;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+  std::array<std::size_t, kMaxRoutePoints + 2>
+      via;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+  std::array<bool, kMaxRoutePoints + 2> in_tree{};
+  for (std::size_t j = 1; j < n; ++j) {
+    reach[j] = leg(0, j);
+    via[j] = 0;
+  }
+  in_tree[0] = true;
+  if (degree) degree->assign(n, 0);
+  double total = 0.0;
+  for (std::size_t added = 1; added < n; ++added) {
+    std::size_t next = n;
+    for (std::size_t j = 1; j < n; ++j)
+      if (!in_tree[j] && (next == n || reach[j] < reach[next])) next = j;
+    in_tree[next] = true;
+    total += reach[next];
+    if (degree) {
+      ++(*degree)[next];
+      ++(*degree)[via[next]];
+    }
+    for (std::size_t j = 1; j < n; ++j)
+      if (!in_tree[j]) {
+        const double d = next < j ? leg(next, j) : leg(j, next);
+        if (d < reach[j]) {
+          reach[j] = d;
+          via[j] = next;
+        }
+      }
+  }
+  double penalties = pi(0) + pi(end);
+  for (std::size_t i = 1; i <= m; ++i) penalties += 2.0 * pi(i);
+  return total - penalties;
+}
+
+// Subgradient ascent on the penalties: raise them where the tree has too many legs, lower them
+// where it has too few, by steps that shrink; the best penalties found are kept.
+void ShortestPaths::ascend(std::size_t from, const PointSet& rest, double upper) {
+  std::vector<std::size_t> q;
+  for (std::size_t u = 0; u < points(); ++u)
+    if (rest.test(u)) q.push_back(u);
+  const std::size_t m = q.size(), end = m + 1;
+  std::fill(pi_.begin(), pi_.end(), 0.0);
+  pi_end_ = 0.0;
+  std::vector<double> best_pi = pi_;
+  double best_end = 0.0, best = -kNone, step_scale = 2.0;
+  std::vector<int> degree;
+  for (int round = 0; round < kAscent; ++round, step_scale *= 0.95) {
+    const double bound = tree_bound(from, q.data(), m, &degree);
+    if (bound > best) {
+      best = bound;
+      best_pi = pi_;
+      best_end = pi_end_;
+    }
+    double norm = 0.0;
+    for (std::size_t i = 0; i <= end; ++i) {
+      const int target = (i == 0 || i == end) ? 1 : 2;
+      norm += (degree[i] - target) * (degree[i] - target);
+    }
+    if (norm == 0.0 || bound >= upper) break;  // the tree is a path, or the bound suffices
+    const double step = step_scale * (upper - bound) / norm;
+    for (std::size_t i = 0; i <= end; ++i) {
+      const double g = degree[i] - ((i == 0 || i == end) ? 1 : 2);
+      if (i == 0)
+        pi_[from] += step * g;
+      else if (i == end)
+        pi_end_ += step * g;
+      else
+        pi_[q[i - 1]] += step * g;
+    }
+  }
+  pi_ = std::move(best_pi);
+  pi_end_ = best_end;
 }
 
 // Prim's algorithm on the points q[0, m), legs in their cheaper direction.

@@ -6,10 +6,12 @@
 // The method: a set of at most kDense points is solved by Held-Karp's dynamic programme over its
 // subsets; a larger one by depth-first branch and bound over the first point, each rest solved the
 // same way and remembered by (first point, rest). A branch is cut by a lower bound that holds for
-// any non-negative legs: the cheapest leg into the rest, a minimum spanning tree of the rest (a
-// path through it is a spanning tree; legs taken in their cheaper direction), the cheapest leg
-// out to the end. Every call takes a limit: paths dearer than it need not be found, which is what
-// lets the bound cut early when the caller only asks "is there a route within the incumbent's?".
+// any non-negative legs: the better of the cheapest leg into the rest, a minimum spanning tree of
+// the rest (a path through it is a spanning tree; legs taken in their cheaper direction) and the
+// cheapest leg out to the end, and Held and Karp's penalised spanning tree, its penalties raised
+// by subgradient ascent for each question from outside. Every call takes a limit: paths dearer than
+// it need not be found, which is what lets the bound cut early when the caller only asks "is there
+// a route within the incumbent's?".
 //
 // Points are 0..points()-1; points() itself stands for the start (the agent's origin).
 #include <bitset>
@@ -70,6 +72,7 @@ class ShortestPaths {
     bool exact = false;
   };
   static constexpr std::size_t kMaxRemembered = 1U << 20;  // then the memo starts afresh
+  static constexpr int kAscent = 100;                      // rounds of the penalties' ascent
 
   static constexpr double kSlack = 1e-12;  // relative: sums in another order may differ so much
 
@@ -77,10 +80,15 @@ class ShortestPaths {
   double held_karp(std::size_t from, const PointSet& rest);
   double branch(std::size_t from, const PointSet& rest, double limit);
   double mst(const std::size_t* q, std::size_t m) const;
+  double tree_bound(std::size_t from, const std::size_t* q, std::size_t m,
+                    std::vector<int>* degree) const;
+  void ascend(std::size_t from, const PointSet& rest, double upper);
 
   std::vector<std::vector<double>> leg_;  // [a][b], a in [0, k], b in [0, k)
   std::vector<std::vector<double>> sym_;  // [a][b] = min(leg a->b, leg b->a), a, b in [0, k)
   std::vector<double> to_end_;            // [a], a in [0, k]
+  std::vector<double> pi_;                // Held-Karp penalties per point and the start
+  double pi_end_ = 0.0;                   // and the end's
   std::unordered_map<Key, Known, KeyHash> memo_;
   std::vector<double> table_;  // Held-Karp scratch, 2^kDense x kDense
   StopCheck* stop_ = nullptr;
