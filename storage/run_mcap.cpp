@@ -170,8 +170,10 @@ std::string run_to_mcap(const json& exported, const std::string& library) {
   w.add_metadata("situate-run", meta);
 
   std::map<std::string, std::uint16_t> channels;
-  auto channel = [&](const std::string& topic, const json& schema) {
+  // The channel of `topic`, made with the schema `schema_of()` gives on its first record.
+  auto channel = [&](const std::string& topic, auto&& schema_of) {
     if (auto it = channels.find(topic); it != channels.end()) return it->second;
+    const json schema = schema_of();
     const auto sid = w.add_schema(schema.value("title", topic), "jsonschema", dump_text(schema));
     return channels[topic] = w.add_channel(sid, topic, "json");
   };
@@ -188,17 +190,17 @@ std::string run_to_mcap(const json& exported, const std::string& library) {
     return it != exported.end() && it->is_array() ? *it : kNone;
   };
   for (const json& r : records("cycles"))
-    all.push_back({nanoseconds(r, "started_ms"), channel("/situate/cycles", cycle_schema()), &r});
+    all.push_back({nanoseconds(r, "started_ms"), channel("/situate/cycles", cycle_schema), &r});
   for (const json& r : records("events")) {
     const std::string type = r.is_object() ? r.value("type", "unknown") : "unknown";
-    all.push_back(
-        {nanoseconds(r, "time_ms"), channel("/situate/events/" + type, event_schema(type)), &r});
+    all.push_back({nanoseconds(r, "time_ms"),
+                   channel("/situate/events/" + type, [&] { return event_schema(type); }), &r});
   }
   for (const json& r : records("orders"))
-    all.push_back({nanoseconds(r, "created_ms"), channel("/situate/orders", order_schema()), &r});
+    all.push_back({nanoseconds(r, "created_ms"), channel("/situate/orders", order_schema), &r});
   for (const json& r : records("help_requests"))
     all.push_back(
-        {nanoseconds(r, "created_ms"), channel("/situate/help_requests", help_schema()), &r});
+        {nanoseconds(r, "created_ms"), channel("/situate/help_requests", help_schema), &r});
 
   std::stable_sort(all.begin(), all.end(),
                    [](const Pending& a, const Pending& b) { return a.time < b.time; });
