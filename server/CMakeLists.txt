@@ -8,7 +8,7 @@ find_package(prometheus-cpp CONFIG REQUIRED)
 situate_embed_text(${CMAKE_CURRENT_BINARY_DIR}/embedded_openapi.cpp situate::server ${CMAKE_CURRENT_SOURCE_DIR} openapi.json)
 add_library(situate_service STATIC
   api.cpp application.cpp auth.cpp config.cpp domain_view.cpp http_message.cpp metrics.cpp openapi.cpp operations.cpp
-  order_queue.cpp route_table.cpp server_flags.cpp setup.cpp sim_process.cpp stream_hub.cpp stream_publisher.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_openapi.cpp)
+  order_queue.cpp route_table.cpp run_export.cpp server_flags.cpp setup.cpp sim_process.cpp stream_hub.cpp stream_publisher.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_openapi.cpp)
 target_include_directories(situate_service PUBLIC ${PROJECT_SOURCE_DIR})
 # The version of the CMake project, for /api/v1/health, the OpenAPI document and --version.
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/server/version.hpp @ONLY)

@@ -778,6 +778,15 @@ Outcome Application::get_cycle(std::int64_t id) {
   return Outcome::ok(to_json(**c));
 }
 
+Outcome Application::export_run(std::int64_t id) {
+  auto run = store_.get_run(id);
+  if (!run) return store_failure(run.error());
+  if (!*run) return Outcome::fail(404, "not_found", "no run " + std::to_string(id));
+  auto j = store_.export_run(id);
+  if (!j) return store_failure(j.error());
+  return Outcome::ok(std::move(j).value());
+}
+
 Outcome Application::list_help(const std::string& status) {
   auto h = store_.list_help(status);
   if (!h) return store_failure(h.error());

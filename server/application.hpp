@@ -123,6 +123,7 @@ class Application final : public AppFacade {
                  const std::string& client) override;
   Outcome list_cycles(const CycleListQuery& q) override;
   Outcome get_cycle(std::int64_t id) override;
+  Outcome export_run(std::int64_t id) override;
   Outcome list_help(const std::string& status) override;
   Outcome answer_help(std::int64_t id, const Term& answer) override;
   Outcome reset(const std::string& world) override;

@@ -10,6 +10,7 @@
 #include "server/facade.hpp"
 #include "server/metrics.hpp"
 #include "server/openapi.hpp"
+#include "server/run_export.hpp"
 
 namespace situate::server {
 
@@ -168,6 +169,21 @@ HttpResponse cancel_cycle(const Call& c) {
   return from_outcome(c.app.cancel_cycle());
 }
 
+// The run as a download: JSON (the default) or MCAP, named situate-run-ID.<format>.
+HttpResponse export_run(const Call& c) {
+  const std::string name = query_param(c.req.target, "format");
+  const auto format = parse_export_format(name.empty() ? "json" : name);
+  if (!format) return error_response(400, "bad_request", "query: 'format' must be json or mcap");
+  Outcome o = c.app.export_run(c.id);
+  if (o.failure) return from_outcome(o);
+  ExportFile file = export_file(o.value, *format, c.id);
+  HttpResponse r;
+  r.content_type = std::move(file.content_type);
+  r.body = std::move(file.body);
+  r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + file.filename + "\"");
+  return r;
+}
+
 HttpResponse list_help(const Call& c) {
   const std::string status = query_param(c.req.target, "status");
   if (!status.empty() && status != "pending" && status != "answered" && status != "expired")
@@ -219,6 +235,7 @@ constexpr std::array kRoutes{
     Route{"GET", "/api/v1/cycles", Access::kOperator, list_cycles},
     Route{"POST", "/api/v1/cycles/cancel", Access::kOperator, cancel_cycle},
     Route{"GET", "/api/v1/cycles/{id}", Access::kOperator, get_cycle},
+    Route{"GET", "/api/v1/runs/{id}/export", Access::kOperator, export_run},
     Route{"GET", "/api/v1/help", Access::kOperator, list_help},
     Route{"POST", "/api/v1/help/{id}/answer", Access::kOperator, answer_help},
     Route{"POST", "/api/v1/reset", Access::kOperator, post_reset},

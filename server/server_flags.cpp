@@ -79,10 +79,22 @@ int parse_server_flags(int argc, char** argv, ServerFlags& f) {
   app.add_option("--task", f.task,
                  "the task structure (default inference/domains/supermarket/task.json)")
       ->type_name("FILE");
-  app.add_option("--export-run", f.export_run,
-                 "write run ID of the database as JSON on stdout and exit")
-      ->check(whole_number_within({1, limits::kRetained.max}))
-      ->type_name("ID");
+  auto* export_run = app.add_option("--export-run", f.export_run,
+                                    "write run ID of the database (as --format says) on stdout, "
+                                    "or to --out FILE, and exit")
+                         ->check(whole_number_within({1, limits::kRetained.max}))
+                         ->type_name("ID");
+  app.add_option("--format", f.export_format,
+                 "with --export-run: json (the default: the run, its cycles with their trees, "
+                 "events, orders and help requests) or mcap (the same as an MCAP recording for "
+                 "Foxglove, a channel per kind of record; binary, so not to a terminal)")
+      ->check(CLI::IsMember({"json", "mcap"}))
+      ->needs(export_run)
+      ->type_name("json|mcap");
+  app.add_option("--out", f.export_out, "with --export-run: write the run to FILE, not stdout")
+      ->check(not_empty())
+      ->needs(export_run)
+      ->type_name("FILE");
   app.add_option("--log-level", f.log_level,
                  "trace, debug (adds the access log), info (default), warn, error, critical or "
                  "off; SITUATE_LOG_LEVEL overrides it, and it overrides the configuration's "

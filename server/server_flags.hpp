@@ -13,6 +13,8 @@ struct ServerFlags {
   bool version = false;
   std::optional<std::string> config, check_config, db, robot, world, domain, task, log_level,
       dds_partition;
+  std::string export_format = "json";     // with --export-run: json or mcap
+  std::optional<std::string> export_out;  // with --export-run: the file to write (default stdout)
   std::optional<long long> port, dds_domain, export_run;
   std::optional<double> sim_time_scale;
 };

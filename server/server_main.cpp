@@ -3,9 +3,12 @@
 // situate_service.
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <mutex>
@@ -26,6 +29,7 @@
 #include "server/dds_outside_robot.hpp"
 #include "server/http_server.hpp"
 #include "server/metrics.hpp"
+#include "server/run_export.hpp"
 #include "server/server_flags.hpp"
 #include "server/setup.hpp"
 #include "server/sim_process.hpp"
@@ -74,8 +78,14 @@ int check_config(const std::string& path) {
   return 0;
 }
 
-// --export-run: one logged run as JSON on stdout.
-int export_run(const StoreSettings& settings, long long id) {
+// --export-run: one logged run as JSON or MCAP, on stdout or into --out FILE.
+int export_run(const StoreSettings& settings, const ServerFlags& flags) {
+  const auto format = parse_export_format(flags.export_format);
+  if (!format) return usage_error("--format must be json or mcap");  // the validator saw to it
+  const bool to_stdout = !flags.export_out;
+  if (*format == ExportFormat::kMcap && to_stdout && ::isatty(STDOUT_FILENO))
+    return usage_error(
+        "--format mcap is binary: redirect stdout to a file (> run.mcap) or give --out FILE");
   if (!std::filesystem::exists(settings.path)) {
     spdlog::error("no database at {}", settings.path);
     return 2;
@@ -85,12 +95,42 @@ int export_run(const StoreSettings& settings, long long id) {
     spdlog::error("{}", store.error().str());
     return 1;
   }
+  const std::int64_t id = *flags.export_run;
   auto j = (*store)->export_run(id);
   if (!j) {
     spdlog::error("{}", j.error().str());
     return 1;
   }
-  std::cout << j->dump(2) << "\n";
+  const ExportFile file = export_file(*j, *format, id);
+  if (to_stdout) {
+    std::cout.write(file.body.data(), static_cast<std::streamsize>(file.body.size()));
+    std::cout.flush();
+    if (!std::cout) {
+      spdlog::error("cannot write run {} to stdout", id);
+      return 1;
+    }
+    return 0;
+  }
+  // Written beside the target and renamed over it: never half a file under its name.
+  const std::string path = *flags.export_out, partial = path + ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    out.write(file.body.data(), static_cast<std::streamsize>(file.body.size()));
+    out.close();
+    std::error_code ec;
+    if (!out) {
+      spdlog::error("cannot write {}: {}", partial, std::strerror(errno));
+      std::filesystem::remove(partial, ec);
+      return 1;
+    }
+    if (std::filesystem::rename(partial, path, ec); ec) {
+      spdlog::error("cannot write {}: {}", path, ec.message());
+      std::filesystem::remove(partial, ec);
+      return 1;
+    }
+  }
+  spdlog::info("run {} written to {} ({} bytes, {})", id, path, file.body.size(),
+               flags.export_format);
   return 0;
 }
 
@@ -281,6 +321,6 @@ int main(int argc, char** argv) {
                                      .max_runs = config.max_runs,
                                      .max_cycles = config.max_cycles,
                                      .max_events = config.max_events};
-  if (flags.export_run) return export_run(store_settings, *flags.export_run);
+  if (flags.export_run) return export_run(store_settings, flags);
   return serve(std::move(config), flags, store_settings);
 }

@@ -386,6 +386,34 @@ TEST_F(ApiTest, Cycles) {
   EXPECT_EQ(call("GET", "/api/v1/cycles?before=-3", kOperator).status, 400);
 }
 
+TEST_F(ApiTest, ARunIsExportedAsJsonOrMcap) {
+  const auto j = call("GET", "/api/v1/runs/2/export", kOperator);
+  EXPECT_EQ(j.status, 200);
+  EXPECT_EQ(j.content_type, "application/json");
+  EXPECT_EQ(body(j)["run"]["id"], 2);
+  EXPECT_THAT(j.headers,
+              ::testing::Contains(std::pair<std::string, std::string>(
+                  "Content-Disposition", "attachment; filename=\"situate-run-2.json\"")));
+  const auto m = call("GET", "/api/v1/runs/2/export?format=mcap", kOperator);
+  EXPECT_EQ(m.status, 200);
+  EXPECT_EQ(m.content_type, "application/octet-stream");
+  EXPECT_EQ(m.body.substr(0, 8), std::string("\x89MCAP0\r\n", 8));
+  EXPECT_THAT(m.headers,
+              ::testing::Contains(std::pair<std::string, std::string>(
+                  "Content-Disposition", "attachment; filename=\"situate-run-2.mcap\"")));
+  EXPECT_THAT(app_.calls, ElementsAre("export 2", "export 2"));
+
+  const auto missing = call("GET", "/api/v1/runs/3/export?format=mcap", kOperator);
+  EXPECT_EQ(missing.status, 404);
+  expect_error_shape(missing);
+  const auto bad = call("GET", "/api/v1/runs/2/export?format=xml", kOperator);
+  EXPECT_EQ(bad.status, 400);
+  expect_error_shape(bad);
+  EXPECT_EQ(call("GET", "/api/v1/runs/x/export", kOperator).status, 404);
+  EXPECT_EQ(call("GET", "/api/v1/runs/2/export", kKiosk).status, 403);
+  EXPECT_EQ(call("GET", "/api/v1/runs/2/export").status, 401);
+}
+
 TEST_F(ApiTest, Help) {
   EXPECT_EQ(call("GET", "/api/v1/help?status=pending", kOperator).status, 200);
   EXPECT_EQ(call("GET", "/api/v1/help?status=bogus", kOperator).status, 400);

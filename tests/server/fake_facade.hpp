@@ -93,6 +93,22 @@ class FakeFacade : public AppFacade {
     if (id != 3) return Outcome::fail(404, "not_found", "no cycle");
     return Outcome::ok({{"id", 3}, {"trees", nlohmann::json::object()}});
   }
+  Outcome export_run(std::int64_t id) override {
+    calls.push_back("export " + std::to_string(id));
+    if (id != 2) return Outcome::fail(404, "not_found", "no run");
+    return Outcome::ok({{"format", "situate-run"},
+                        {"schema_version", 3},
+                        {"run", {{"id", 2}, {"started_ms", 1000}}},
+                        {"cycles", nlohmann::json::array()},
+                        {"events",
+                         {{{"id", 1},
+                           {"run_id", 2},
+                           {"time_ms", 1500},
+                           {"type", "robot"},
+                           {"payload", {{"command", "move(shelf1)"}}}}}},
+                        {"orders", nlohmann::json::array()},
+                        {"help_requests", nlohmann::json::array()}});
+  }
   Outcome list_help(const std::string& status) override {
     calls.push_back("help " + status);
     return Outcome::ok({{"help", nlohmann::json::array()}});

@@ -66,6 +66,26 @@ TEST(ServerFlags, NamesAreCheckedAsTheyAreRead) {
   EXPECT_TRUE(accepted("--dds-partition", "golem-2"));
 }
 
+TEST(ServerFlags, AnExportTakesAFormatAndAFileOnlyWithTheRun) {
+  ServerFlags f;
+  EXPECT_EQ(f.export_format, "json");
+  ASSERT_EQ(parse({"--export-run", "3", "--format", "mcap", "--out", "run.mcap"}, f), -1);
+  EXPECT_EQ(f.export_run, 3);
+  EXPECT_EQ(f.export_format, "mcap");
+  EXPECT_EQ(f.export_out, "run.mcap");
+  ServerFlags g;
+  EXPECT_EQ(parse({"--export-run", "3", "--format", "json"}, g), -1);
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--export-run", "3", "--format", "xml"},
+        {"--export-run", "3", "--format", "MCAP"},
+        {"--export-run", "3", "--out", ""},
+        {"--format", "mcap"},
+        {"--out", "run.mcap"}}) {
+    ServerFlags h;
+    EXPECT_EQ(parse(bad, h), 2) << ::testing::PrintToString(bad);
+  }
+}
+
 TEST(ServerFlags, TheValuesReadAreTheOnesGivenAndTheLastOfARepeatedFlagWins) {
   ServerFlags f;
   ASSERT_EQ(parse({"--port", "9000", "--port", "9001", "--dds-domain", "7", "--sim-time-scale",

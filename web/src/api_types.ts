@@ -492,6 +492,54 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/v1/runs/{id}/export": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /** One logged run as a download (operator): JSON (the default; the same as situate-server --export-run ID) or MCAP for Foxglove (the same bytes as --export-run ID --format mcap: a channel per kind of record with a JSON Schema, messages in JSON). The run's id is the state's run_id and each cycle's run_id */
+        get: {
+            parameters: {
+                query?: {
+                    format?: "json" | "mcap";
+                };
+                header?: never;
+                path: {
+                    id: components["parameters"]["Id"];
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description The run, with Content-Disposition: attachment; filename="situate-run-ID.json" (or .mcap) */
+                200: {
+                    headers: {
+                        /** @description attachment; filename="situate-run-ID.FORMAT" */
+                        "Content-Disposition"?: string;
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["RunExport"];
+                        "application/octet-stream": string;
+                    };
+                };
+                400: components["responses"]["BadRequest"];
+                401: components["responses"]["Unauthorized"];
+                403: components["responses"]["Forbidden"];
+                404: components["responses"]["NotFound"];
+                429: components["responses"]["TooManyRequests"];
+            };
+        };
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/v1/help": {
         parameters: {
             query?: never;
@@ -1107,6 +1155,31 @@ export interface components {
             accepted: boolean;
             count?: number;
             world?: string;
+        };
+        /** @description One logged run for offline study */
+        RunExport: {
+            /** @enum {string} */
+            format: "situate-run";
+            /** @description the database schema's version */
+            schema_version: number;
+            run: {
+                id: number;
+                started_ms: number;
+                domain?: string;
+                world?: string;
+                config?: Record<string, never>;
+            };
+            cycles: components["schemas"]["Cycle"][];
+            events: {
+                id: number;
+                run_id?: number;
+                time_ms: number;
+                /** @enum {string} */
+                type: "emotion" | "situation" | "cycle" | "order" | "help" | "robot";
+                payload: Record<string, never>;
+            }[];
+            orders: components["schemas"]["Order"][];
+            help_requests: components["schemas"]["Help"][];
         };
         Cycle: {
             id: number;
