@@ -100,6 +100,13 @@ add_test(NAME situate_openapi_contract
 set_tests_properties(situate_openapi_contract PROPERTIES TIMEOUT 180
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 
+# A logged run as MCAP (issue 16, item 4): the command line's and the API's exports, the same
+# bytes, every record read back with @mcap/core (tests/contract; npm ci there first).
+add_test(NAME situate_mcap_export
+  COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/contract/mcap.test.mjs ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+set_tests_properties(situate_mcap_export PROPERTIES TIMEOUT 180
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+
 # libFuzzer targets, only in the clang build `make fuzz` configures (-DSITUATE_FUZZ=ON).
 if(SITUATE_FUZZ)
   add_subdirectory(fuzz)

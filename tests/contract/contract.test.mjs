@@ -16,14 +16,13 @@
 //
 // Needs node and this folder's node_modules (npm ci). Runs situate-server --robot sim, so
 // situate-sim runs as its child over DDS: set CYCLONEDDS_URI to the loopback file (ctest does).
-import { spawn } from "node:child_process";
 import { mkdtempSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
-import readline from "node:readline";
 import { Validator } from "@seriousme/openapi-schema-validator";
 import Ajv from "ajv";
 import addFormats from "ajv-formats";
+import { startServer, stopServer } from "./server_process.mjs";
 
 const OPERATOR = "contract-operator-token";
 const KIOSK = "contract-kiosk-token";
@@ -39,7 +38,7 @@ function check(cond, what) {
 }
 
 // ---- The server, on a free port with a temporary config and database.
-async function startServer(binDir, sourceDir, tmp) {
+async function startContractServer(binDir, sourceDir, tmp) {
   const config = {
     listen: { address: "127.0.0.1", port: 0 },
     io_threads: 2,
@@ -59,28 +58,7 @@ async function startServer(binDir, sourceDir, tmp) {
   };
   const configFile = path.join(tmp, "contract.json");
   writeFileSync(configFile, JSON.stringify(config));
-  const env = { ...process.env };
-  delete env.SITUATE_OPERATOR_TOKEN;
-  delete env.SITUATE_KIOSK_TOKEN;
-  const proc = spawn(path.join(binDir, "situate-server"),
-    ["--config", configFile, "--port", "0", "--db", path.join(tmp, "contract.db")],
-    { cwd: tmp, env, stdio: ["ignore", "pipe", "pipe"] });
-  let stderr = "";
-  proc.stderr.on("data", (d) => { stderr += d; });
-  const lines = readline.createInterface({ input: proc.stdout });
-  const first = await new Promise((resolve) => {
-    const timer = setTimeout(() => resolve(null), 30000);
-    lines.once("line", (l) => { clearTimeout(timer); resolve(l.trim()); });
-    proc.once("exit", () => { clearTimeout(timer); resolve(null); });
-    proc.once("error", (e) => { stderr += String(e); clearTimeout(timer); resolve(null); });  // cannot start
-  });
-  const m = first && /^listening on http:\/\/127\.0\.0\.1:(\d+)$/.exec(first);
-  if (!m) {
-    proc.kill("SIGKILL");
-    throw new Error(`unexpected first line ${JSON.stringify(first)}; stderr: ${stderr}`);
-  }
-  lines.on("line", () => {});  // keep stdout drained
-  return { proc, port: Number(m[1]), stderr: () => stderr };
+  return startServer(binDir, ["--config", configFile, "--port", "0", "--db", path.join(tmp, "contract.db")], tmp);
 }
 
 // ---- The document's schemas, compiled by ajv.
@@ -218,7 +196,7 @@ async function run(s) {
   for (const p of ["/api/v1/health", "/api/v1/state", "/api/v1/task", "/api/v1/world", "/api/v1/orders",
     "/api/v1/orders/{id}", "/api/v1/reports", "/api/v1/cycles", "/api/v1/cycles/{id}", "/api/v1/help",
     "/api/v1/help/{id}/answer", "/api/v1/reset", "/api/v1/emergency-stop", "/api/v1/stream",
-    "/api/v1/openapi.json", "/metrics", "/api/v1/domain"]) {
+    "/api/v1/openapi.json", "/metrics", "/api/v1/domain", "/api/v1/runs/{id}/export"]) {
     check(p in doc.paths, `the document describes ${p}`);
   }
   // Each operation's response schemas compile.
@@ -241,7 +219,7 @@ async function run(s) {
 
   // ---- 401 on every protected operation; 403 as the kiosk on the operator's.
   const operatorOnly = [["GET", "/api/v1/state"], ["GET", "/api/v1/task"], ["GET", "/api/v1/world"],
-    ["GET", "/api/v1/cycles"], ["GET", "/api/v1/cycles/{id}"], ["GET", "/api/v1/help"],
+    ["GET", "/api/v1/cycles"], ["GET", "/api/v1/cycles/{id}"], ["GET", "/api/v1/help"], ["GET", "/api/v1/runs/{id}/export"],
     ["POST", "/api/v1/reports"], ["POST", "/api/v1/help/{id}/answer"], ["POST", "/api/v1/reset"],
     ["POST", "/api/v1/emergency-stop"]];
   const both = [["GET", "/api/v1/orders"], ["POST", "/api/v1/orders"], ["GET", "/api/v1/orders/{id}"], ["GET", "/api/v1/domain"]];
@@ -278,6 +256,8 @@ async function run(s) {
   await expect(c, port, "POST", "/api/v1/emergency-stop", "/api/v1/emergency-stop", 400,
     { token: OPERATOR, body: { engaged: "yes" } });
   await expect(c, port, "GET", "/api/v1/cycles/{id}", "/api/v1/cycles/999999", 404, { token: OPERATOR });
+  await expect(c, port, "GET", "/api/v1/runs/{id}/export", "/api/v1/runs/999999/export?format=mcap", 404, { token: OPERATOR });
+  await expect(c, port, "GET", "/api/v1/runs/{id}/export", "/api/v1/runs/1/export?format=xml", 400, { token: OPERATOR });
   await expect(c, port, "GET", "/api/v1/orders/{id}", "/api/v1/orders/999999", 404, { token: OPERATOR });
   await expect(c, port, "GET", "/api/v1/orders/{id}", "/api/v1/orders/999999", 404, { token: KIOSK });
   await expect(c, port, "POST", "/api/v1/help/{id}/answer", "/api/v1/help/999999/answer", 404,
@@ -339,6 +319,18 @@ async function run(s) {
   }
   await expect(c, port, "GET", "/api/v1/help", "/api/v1/help", 200, { token: OPERATOR });
   await expect(c, port, "GET", "/api/v1/help", "/api/v1/help?status=pending", 200, { token: OPERATOR });
+  // The run as a download: JSON as the document's RunExport, and MCAP as bytes.
+  const runId = (await call(port, "GET", "/api/v1/state", { token: OPERATOR })).json?.run_id;
+  const exported = await expect(c, port, "GET", "/api/v1/runs/{id}/export", `/api/v1/runs/${runId}/export`, 200,
+    { token: OPERATOR });
+  check(exported.json?.run?.id === runId && exported.json?.cycles?.length >= 2, `run ${runId} exported with its cycles`);
+  const mcap = await fetch(`http://127.0.0.1:${port}/api/v1/runs/${runId}/export?format=mcap`,
+    { headers: { Authorization: `Bearer ${OPERATOR}` } });
+  const bytes = new Uint8Array(await mcap.arrayBuffer());
+  check(mcap.status === 200 && mcap.headers.get("content-type") === "application/octet-stream" &&
+    mcap.headers.get("content-disposition") === `attachment; filename="situate-run-${runId}.mcap"` &&
+    Buffer.from(bytes.subarray(0, 8)).equals(Buffer.from([0x89, 0x4d, 0x43, 0x41, 0x50, 0x30, 0x0d, 0x0a])),
+    `format=mcap: 200 application/octet-stream, named situate-run-${runId}.mcap, MCAP's magic (got ${mcap.status} ${mcap.headers.get("content-type")})`);
   await expect(c, port, "GET", "/api/v1/state", "/api/v1/state", 200, { token: OPERATOR });
   await expect(c, port, "GET", "/api/v1/world", "/api/v1/world", 200, { token: OPERATOR });
   await expect(c, port, "GET", "/api/v1/task", "/api/v1/task", 200, { token: OPERATOR });
@@ -360,16 +352,13 @@ async function main() {
   const tmp = mkdtempSync(path.join(tmpdir(), "situate-contract-"));
   let s;
   try {
-    s = await startServer(binDir, sourceDir, tmp);
+    s = await startContractServer(binDir, sourceDir, tmp);
     await run(s);
   } catch (e) {
     check(false, `the run: ${e.stack || e}`);
   } finally {
     if (s) {
-      const exited = new Promise((r) => s.proc.once("exit", (code) => r(code)));
-      s.proc.kill("SIGTERM");
-      const code = await Promise.race([exited, new Promise((r) => setTimeout(() => r("timeout"), 15000))]);
-      if (code === "timeout") s.proc.kill("SIGKILL");
+      await stopServer(s);
       if (failures.length) console.log("server stderr:\n" + s.stderr());
     }
     rmSync(tmp, { recursive: true, force: true });
