@@ -34,6 +34,44 @@ export async function call<T>(token: string, method: string, path: string, body?
   return json as T;
 }
 
+// The file name a Content-Disposition header gives (attachment; filename="x.mcap"), or `fallback`.
+export function attachment_filename(disposition: string | null, fallback: string): string {
+  const m = /filename\*?=(?:UTF-8'')?"?([^";]+)"?/i.exec(disposition ?? "");
+  const name = m ? decodeURIComponent(m[1]).trim() : "";
+  // Only a plain name: no folders, nothing hidden.
+  return name && !/[\\/]/.test(name) && !name.startsWith(".") ? name : fallback;
+}
+
+// Downloads what GET `path` answers as a file (the browser's own download, named as the server
+// says): a link cannot carry the bearer token, so the bytes come over fetch first.
+export async function download(token: string, path: string, fallback: string): Promise<string> {
+  let res: Response;
+  try {
+    res = await fetch(path, { headers: { Authorization: `Bearer ${token}` } });
+  } catch {
+    throw new ApiError(0, "offline", "the server cannot be reached");
+  }
+  if (!res.ok) {
+    let e: { code?: string; message?: string } | undefined;
+    try {
+      e = ((await res.json()) as { error?: { code?: string; message?: string } } | null)?.error;
+    } catch {
+      e = undefined;
+    }
+    throw new ApiError(res.status, e?.code ?? "error", e?.message ?? `HTTP ${res.status}`);
+  }
+  const name = attachment_filename(res.headers.get("Content-Disposition"), fallback);
+  const url = URL.createObjectURL(await res.blob());
+  const a = document.createElement("a");
+  a.href = url;
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  window.setTimeout(() => URL.revokeObjectURL(url), 60000);
+  return name;
+}
+
 // ---- Shapes, as the server sends them -----------------------------------------------------
 
 // What the OpenAPI document (server/openapi.json) describes comes from it: src/api_types.ts is

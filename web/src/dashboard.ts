@@ -3,7 +3,7 @@
 // live from the WebSocket stream; what the stream only hints at is read again over HTTP.
 import "./common.css";
 import "./dashboard.css";
-import { ApiError, call, type Emotion, type HelpRecord, type Order, type Where } from "./api";
+import { ApiError, call, download, type Emotion, type HelpRecord, type Order, type Where } from "./api";
 import { type CycleSummary, render_chart } from "./chart";
 import { type CycleDetail, render_cycle, type Stage } from "./cycle_view";
 import { $, clear, h } from "./dom";
@@ -45,6 +45,7 @@ let follow_latest = true;
 let stage: Stage = "diagnosis";
 let whole_tree = false;
 let help_shown: number | null = null;
+let run_id: number | null = null; // the running run, as the state last said
 let last_reason = "";
 // The snapshot read over HTTP may be older than the events already shown: it sets the face and
 // the current situation only until the stream has said something newer.
@@ -73,6 +74,12 @@ const el = {
   worlds: h("datalist", { id: "worlds" }),
   reset: h("button", { type: "submit", class: "secondary" }, "Reset"),
   signout: h("button", { type: "button", class: "ghost" }, "Sign out"),
+  // The running run as an MCAP recording, for Foxglove (GET /api/v1/runs/{id}/export?format=mcap).
+  download: h(
+    "button",
+    { type: "button", class: "ghost", "data-role": "download-mcap", title: "the run's log as MCAP, for Foxglove" },
+    "Download MCAP",
+  ),
   emotion_name: h("div", { class: "emotion-name" }, "neutral"),
   intensity: h("div", { class: "meter" }, h("div", { class: "meter-fill" })),
   reason: h("p", { class: "reason", "data-role": "emotion-reason" }, "waiting for the robot"),
@@ -121,6 +128,7 @@ function layout(): void {
         el.reset,
         el.worlds,
       ),
+      el.download,
       el.estop,
       el.signout,
     ),
@@ -291,6 +299,8 @@ function set_face(emotion: Emotion, intensity: number, reason: string, gesture?:
 }
 
 function show_state(s: State): void {
+  run_id = typeof s.run_id === "number" ? s.run_id : null;
+  el.download.toggleAttribute("disabled", run_id === null);
   el.run.textContent = `run ${s.run_id ?? "?"} · world ${s.world ?? "?"} · ${(s.status ?? "").replaceAll("_", " ")}`;
   if (s.world) {
     if (!el.world_input.dataset.typed) el.world_input.value = s.world;
@@ -372,6 +382,17 @@ function show_orders(orders: Order[]): void {
       ),
     ),
   );
+}
+
+// The running run's log as an MCAP file (events, cycles, orders, help requests).
+async function download_run(): Promise<void> {
+  if (run_id === null) return;
+  try {
+    const name = await download(token, `/api/v1/runs/${run_id}/export?format=mcap`, `situate-run-${run_id}.mcap`);
+    toast(`downloaded ${name}: open it in Foxglove`);
+  } catch (err) {
+    toast(err instanceof ApiError ? err.message : String(err), true);
+  }
 }
 
 // An operator cancels an order still waiting in the queue (it fails with the reason).
@@ -661,6 +682,7 @@ async function reset_world(): Promise<void> {
 function start(): void {
   layout();
   el.estop.addEventListener("click", () => void toggle_estop());
+  el.download.addEventListener("click", () => void download_run());
   el.signout.addEventListener("click", () => {
     forget_token("operator");
     token = "";

@@ -410,6 +410,17 @@ test("an operator cancels an order that waits in the queue", async () => {
   await dash.locator("button.estop[data-engaged=false]").waitFor(WAIT);
 });
 
+test("the dashboard downloads the running run as MCAP", async () => {
+  const { run_id } = await api_get(port, OPERATOR, "/api/v1/state");
+  const [download] = await Promise.all([dash.waitForEvent("download", WAIT), dash.click("[data-role=download-mcap]")]);
+  assert.equal(download.suggestedFilename(), `situate-run-${run_id}.mcap`);
+  const bytes = readFileSync(await download.path());
+  const magic = [0x89, 0x4d, 0x43, 0x41, 0x50, 0x30, 0x0d, 0x0a];
+  assert.deepEqual([...bytes.subarray(0, 8)], magic, "an MCAP file: its leading magic");
+  assert.deepEqual([...bytes.subarray(bytes.length - 8)], magic, "an MCAP file: its trailing magic");
+  await dash.locator(".toast", { hasText: `situate-run-${run_id}.mcap` }).waitFor(WAIT);
+});
+
 test("the stream reconnects by itself after the server restarts", async () => {
   await stop_server();
   await dash.locator(".conn[data-state=waiting]").waitFor(WAIT);

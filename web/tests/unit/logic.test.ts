@@ -2,7 +2,7 @@
 // layout, the store's disagreements and facts, help answers, the task graph's elements, and
 // what the pages make of the domain (labels, looks by category, typed items).
 import { describe, expect, test } from "vitest";
-import type { TreeNode } from "../../src/api";
+import { attachment_filename, type TreeNode } from "../../src/api";
 import { chosen_neighbourhood } from "../../src/cycle_view";
 import {
   category_look,
@@ -22,6 +22,17 @@ import { fact_lists, location_rows, term_args } from "../../src/store_view";
 import { backoff_ms, stream_url } from "../../src/stream";
 import { task_elements } from "../../src/task_graph";
 import { format_value, layout_tree } from "../../src/tree";
+
+describe("downloads", () => {
+  test("the file is named as the server's Content-Disposition says, a plain name only", () => {
+    expect(attachment_filename('attachment; filename="situate-run-3.mcap"', "x")).toBe("situate-run-3.mcap");
+    expect(attachment_filename("attachment; filename=run.mcap", "x")).toBe("run.mcap");
+    expect(attachment_filename("attachment; filename*=UTF-8''r%C3%BCn.mcap", "x")).toBe("rün.mcap");
+    expect(attachment_filename(null, "fallback.mcap")).toBe("fallback.mcap");
+    expect(attachment_filename('attachment; filename="../etc/passwd"', "f")).toBe("f");
+    expect(attachment_filename('attachment; filename=".hidden"', "f")).toBe("f");
+  });
+});
 
 describe("stream", () => {
   test("backoff doubles from half a second up to fifteen", () => {
