@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <initializer_list>
+#include <iterator>
 #include <map>
 #include <vector>
 
@@ -15,20 +17,20 @@ using nlohmann::json;
 namespace {
 
 // ---- The channels' JSON Schemas: what the store writes (storage/event_json.cpp,
-// to_json in storage/store.cpp). Open: a later field does not make an old reader's schema wrong.
+// to_json in storage/store.cpp). Open (a later field does not make an old schema wrong), and in
+// the subset Foxglove reads (its mcap-support parseJsonSchema): every property has one type of
+// boolean, string, number, integer, object or array; an object lists its properties (maybe
+// none), an array its items' type; no null (a null field is left out of the message).
 
 json of_type(const char* type) {
   return {{"type", type}};
 }
 
-json strings() {
-  return {{"type", "array"}, {"items", of_type("string")}};
+json array_of(json items) {
+  return {{"type", "array"}, {"items", std::move(items)}};
 }
 
-json numbers() {
-  return {{"type", "array"}, {"items", of_type("number")}};
-}
-
+// An object whose properties are all required; `title` and `description` may be null.
 json object(const char* title, const char* description, json properties) {
   std::vector<std::string> required;
   for (const auto& [name, _] : properties.items()) required.push_back(name);
@@ -36,6 +38,22 @@ json object(const char* title, const char* description, json properties) {
   if (title) j["title"] = title;
   if (description) j["description"] = description;
   return j;
+}
+
+// An object the schema does not describe further (trees, scores, an unknown payload).
+json open_object(const char* description) {
+  return {{"type", "object"}, {"properties", json::object()}, {"description", description}};
+}
+
+// Milliseconds since the Unix epoch: a number, since Foxglove takes an integer for 32 bits.
+json millis() {
+  return {{"type", "number"}, {"description", "milliseconds since the Unix epoch"}};
+}
+
+json optional(json schema, std::initializer_list<const char*> names) {
+  for (const char* n : names)
+    schema["required"].erase(std::find(schema["required"].begin(), schema["required"].end(), n));
+  return schema;
 }
 
 json payload_schema(const std::string& type) {
@@ -50,7 +68,7 @@ json payload_schema(const std::string& type) {
                    {"to", s},
                    {"intensity", of_type("number")},
                    {"reason", s},
-                   {"gesture", numbers()}});
+                   {"gesture", array_of(of_type("number"))}});
   if (type == "cycle")
     return object(nullptr, "an inference cycle, summed up (the trees are on /situate/cycles)",
                   {{"number", of_type("integer")},
@@ -58,31 +76,29 @@ json payload_schema(const std::string& type) {
                    {"situation", s},
                    {"trigger", s},
                    {"ok", of_type("boolean")},
-                   {"diagnosis", strings()},
-                   {"decision", strings()},
-                   {"plan", strings()},
+                   {"diagnosis", array_of(s)},
+                   {"decision", array_of(s)},
+                   {"plan", array_of(s)},
                    {"microseconds", of_type("number")}});
   if (type == "order")
     return object(nullptr, "a change of an order's status",
                   {{"order_id", s}, {"content", s}, {"status", s}, {"reason", s}});
-  if (type == "help") {
-    json j = object(nullptr, "a help request raised, answered or expired",
-                    {{"request_id", of_type("integer")},
-                     {"task", s},
-                     {"situation", s},
-                     {"question", s},
-                     {"reason", s},
-                     {"answered", of_type("boolean")},
-                     {"answer", s}});
-    j["required"].erase(std::find(j["required"].begin(), j["required"].end(), "answer"));
-    return j;
-  }
+  if (type == "help")
+    return optional(object(nullptr, "a help request raised, answered or expired",
+                           {{"request_id", of_type("integer")},
+                            {"task", s},
+                            {"situation", s},
+                            {"question", s},
+                            {"reason", s},
+                            {"answered", of_type("boolean")},
+                            {"answer", s}}),
+                    {"answer"});
   if (type == "robot")
     return object(nullptr,
                   "a command given to the robot and its outcome (failure none: it succeeded); "
                   "also the link's and the reactive systems' changes (commands link, reactive)",
                   {{"command", s}, {"failure", s}, {"detail", s}});
-  return of_type("object");
+  return open_object("an event of a type this version does not know");
 }
 
 json event_schema(const std::string& type) {
@@ -90,32 +106,36 @@ json event_schema(const std::string& type) {
   return object(title.c_str(), "one event of a run's log",
                 {{"id", of_type("integer")},
                  {"run_id", of_type("integer")},
-                 {"time_ms", of_type("integer")},
+                 {"time_ms", millis()},
                  {"type", {{"type", "string"}, {"const", type}}},
                  {"payload", payload_schema(type)}});
 }
 
 json cycle_schema() {
   const json s = of_type("string");
-  const json obj = of_type("object");
-  return object(
-      "situate.cycle", "one daily-life inference cycle with its trees",
-      {{"id", of_type("integer")},
-       {"run_id", of_type("integer")},
-       {"number", of_type("integer")},
-       {"started_ms", of_type("integer")},
-       {"task", s},
-       {"situation", s},
-       {"trigger", s},
-       {"outcome", s},
-       {"ok", of_type("boolean")},
-       {"observation", obj},
-       {"chosen", object(nullptr, "the chosen paths",
-                         {{"diagnosis", strings()}, {"decision", strings()}, {"plan", strings()}})},
-       {"scores", obj},
-       {"timings", obj},
-       {"emotions", of_type("array")},
-       {"trees", obj}});
+  return optional(
+      object(
+          "situate.cycle", "one daily-life inference cycle with its trees",
+          {{"id", of_type("integer")},
+           {"run_id", of_type("integer")},
+           {"number", of_type("integer")},
+           {"started_ms", millis()},
+           {"task", s},
+           {"situation", s},
+           {"trigger", s},
+           {"outcome", s},
+           {"ok", of_type("boolean")},
+           {"observation", open_object("what was observed")},
+           {"chosen",
+            object(nullptr, "the chosen paths",
+                   {{"diagnosis", array_of(s)}, {"decision", array_of(s)}, {"plan", array_of(s)}})},
+           {"scores", open_object("as GET /api/v1/cycles/{id} gives them")},
+           {"timings", open_object("per stage: nodes expanded, microseconds")},
+           {"emotions",
+            array_of(object(nullptr, "an emotion the cycle raised",
+                            {{"emotion", s}, {"intensity", of_type("number")}, {"reason", s}}))},
+           {"trees", open_object("the diagnosis, decision and planning trees")}}),
+      {"trees"});
 }
 
 json order_schema() {
@@ -126,26 +146,27 @@ json order_schema() {
                  {"item", s},
                  {"status", s},
                  {"reason", s},
-                 {"created_ms", of_type("integer")},
-                 {"updated_ms", of_type("integer")},
+                 {"created_ms", millis()},
+                 {"updated_ms", millis()},
                  {"client_role", s},
                  {"client", s}});
 }
 
 json help_schema() {
   const json s = of_type("string");
-  return object("situate.help_request", "a help request and its answer",
-                {{"id", of_type("integer")},
-                 {"run_id", of_type("integer")},
-                 {"request_id", of_type("integer")},
-                 {"task", s},
-                 {"situation", s},
-                 {"question", s},
-                 {"reason", s},
-                 {"status", s},
-                 {"answer", {{"type", {"string", "null"}}}},
-                 {"created_ms", of_type("integer")},
-                 {"answered_ms", {{"type", {"integer", "null"}}}}});
+  return optional(object("situate.help_request", "a help request and its answer",
+                         {{"id", of_type("integer")},
+                          {"run_id", of_type("integer")},
+                          {"request_id", of_type("integer")},
+                          {"task", s},
+                          {"situation", s},
+                          {"question", s},
+                          {"reason", s},
+                          {"status", s},
+                          {"answer", s},
+                          {"created_ms", millis()},
+                          {"answered_ms", millis()}}),
+                  {"answer", "answered_ms"});
 }
 
 std::uint64_t nanoseconds(const json& record, const char* key) {
@@ -205,8 +226,18 @@ std::string run_to_mcap(const json& exported, const std::string& library) {
   std::stable_sort(all.begin(), all.end(),
                    [](const Pending& a, const Pending& b) { return a.time < b.time; });
   std::map<std::uint16_t, std::uint32_t> sequence;
-  for (const Pending& p : all)
-    w.add_message(p.channel, ++sequence[p.channel], p.time, p.time, dump_text(*p.record));
+  for (const Pending& p : all) {
+    const json& r = *p.record;
+    const auto null = [](const json& v) { return v.is_null(); };
+    if (!r.is_object() || std::none_of(r.begin(), r.end(), null)) {
+      w.add_message(p.channel, ++sequence[p.channel], p.time, p.time, dump_text(r));
+      continue;
+    }
+    json message = r;  // a help request not yet answered: no answer, no answered_ms
+    for (auto it = message.begin(); it != message.end();)
+      it = null(*it) ? message.erase(it) : std::next(it);
+    w.add_message(p.channel, ++sequence[p.channel], p.time, p.time, dump_text(message));
+  }
   return w.finish();
 }
 

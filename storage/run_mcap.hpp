@@ -9,12 +9,13 @@
 //   /situate/orders          the orders as they ended
 //   /situate/help_requests   the help requests and their answers
 //
-// A message's data is the record's JSON exactly as the export holds it; its log_time and
-// publish_time are the record's time stamp in nanoseconds since the Unix epoch (an event's
-// time_ms, a cycle's started_ms, an order's or help request's created_ms). Messages are in time
-// order (the log's order among equal times); sequence counts from 1 on each channel. The run
-// itself ({id, started_ms, domain, world, config}) is the file's Metadata record "situate-run".
-// A kind with no record in the run has no channel.
+// A message's data is the record's JSON as the export holds it, less its null fields (the
+// JSON Schema subset Foxglove reads has no null: an unanswered help request has no answer); its
+// log_time and publish_time are the record's time stamp in nanoseconds since the Unix epoch (an
+// event's time_ms, a cycle's started_ms, an order's or help request's created_ms). Messages are
+// in time order (the log's order among equal times); sequence counts from 1 on each channel.
+// The run itself ({id, started_ms, domain, world, config}) is the file's Metadata record
+// "situate-run". A kind with no record in the run has no channel.
 #include <nlohmann/json.hpp>
 #include <string>
 

@@ -12,10 +12,10 @@
 //    database: the same bytes everywhere; 404 for an unknown run, 400 for an unknown format,
 //    401/403; the command line refuses mcap to a terminal and bad flags.
 // 3. Every record of the file: the magic at both ends; each top-level record's opcode and
-//    length; the Header; each Schema (jsonschema, valid JSON Schema) and Channel (json);
-//    every Message against the run's JSON export (the same record, in time order, log_time and
-//    publish_time the record's time in ns, sequence counting per channel) and against its
-//    channel's schema (ajv); the chunks' CRCs and Message Indexes; the Metadata; Data End's
+//    length; the Header; each Schema (jsonschema, valid JSON Schema in the subset Foxglove
+//    reads) and Channel (json); every Message against the run's JSON export (the same record
+//    less its null fields, in time order, log_time and publish_time the record's time in ns,
+//    sequence counting per channel) and against its channel's schema (ajv); the chunks' CRCs and Message Indexes; the Metadata; Data End's
 //    CRC; the summary (schemas, channels, Statistics counts and times, Metadata and Chunk
 //    Indexes, Summary Offsets) through McapIndexedReader, which checks the summary CRC; the
 //    Footer. A flipped byte in a chunk is refused (the CRCs are really checked).
@@ -224,6 +224,28 @@ async function exports(binDir, tmp, configFile, db, runId) {
 
 // ---- The file -----------------------------------------------------------------------------
 
+// Why Foxglove could not read `schema` as a message's datatypes, or []: the subset of JSON Schema
+// its reader (@foxglove/mcap-support, parseJsonSchema) takes. An object lists its properties;
+// each has one type of boolean, string, number, integer, object or array; an array's items have
+// one of them too (not array); no null, no union of types.
+function foxgloveFaults(schema, where) {
+  if (schema?.type !== "object") return [`${where}: not "type": "object"`];
+  if (!schema.properties || typeof schema.properties !== "object") return [`${where}: an object without properties`];
+  const faults = [];
+  const scalar = ["boolean", "string", "number", "integer"];
+  for (const [name, p] of Object.entries(schema.properties)) {
+    const at = `${where}.${name}`;
+    if (p.oneOf || p.anyOf) faults.push(`${at}: a union`);
+    else if (p.type === "object") faults.push(...foxgloveFaults(p, at));
+    else if (p.type === "array") {
+      if (p.items?.type === "object") faults.push(...foxgloveFaults(p.items, `${at}[]`));
+      else if (!scalar.includes(p.items?.type)) faults.push(`${at}: items of type ${JSON.stringify(p.items?.type)}`);
+    } else if (!scalar.includes(p.type)) faults.push(`${at}: type ${JSON.stringify(p.type)}`);
+    else if (p.contentEncoding !== undefined && p.contentEncoding !== "base64") faults.push(`${at}: contentEncoding`);
+  }
+  return faults;
+}
+
 // The top-level records between the magics: [{op, offset, length (whole record)}].
 function walk(bytes) {
   const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
@@ -239,11 +261,14 @@ function walk(bytes) {
   return out;
 }
 
-// What the file must hold: the export's records on their channels, in time order.
+// What the file must hold: the export's records on their channels, in time order, each less
+// its null fields.
 function expected(exported) {
   const all = [];
   const add = (list, topic, key) => {
-    for (const r of exported[list]) all.push({ topic: topic(r), time: BigInt(r[key]) * 1000000n, record: r });
+    for (const r of exported[list])
+      all.push({ topic: topic(r), time: BigInt(r[key]) * 1000000n,
+        record: Object.fromEntries(Object.entries(r).filter(([, v]) => v !== null)) });
   };
   add("cycles", () => "/situate/cycles", "started_ms");
   add("events", (r) => `/situate/events/${r.type}`, "time_ms");
@@ -308,6 +333,8 @@ async function checkFile(bytes, exported, runId) {
     }
     check(s.id > 0 && s.encoding === "jsonschema" && doc?.type === "object" && s.name === doc.title,
       `schema ${s.id} ${s.name}: jsonschema, an object schema titled as named`);
+    const faults = foxgloveFaults(doc, s.name);
+    check(faults.length === 0, `schema ${s.name} is in the JSON Schema Foxglove reads: ${faults.join("; ")}`);
     try {
       validators.set(s.id, ajv.compile(doc));
     } catch (e) {

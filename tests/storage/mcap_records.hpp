@@ -39,6 +39,7 @@ inline std::vector<Record> records(std::string_view bytes, std::size_t from, std
 
 inline std::vector<int> opcodes(const std::vector<Record>& rs) {
   std::vector<int> out;
+  out.reserve(rs.size());
   for (const auto& r : rs) out.push_back(r.op);
   return out;
 }

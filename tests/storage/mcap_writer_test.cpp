@@ -186,8 +186,8 @@ TEST(McapWriter, ATinyFileHasTheSpecifiedLayout) {
 TEST(McapWriter, ClosesAChunkAtItsSizeAndIndexesEach) {
   Writer w({.profile = "", .library = "t", .chunk_size = 64});
   const auto c = w.add_channel(0, "/raw", "json");
-  for (std::uint32_t i = 1; i <= 4; ++i)
-    w.add_message(c, i, i * 10, i * 10, std::string(50, 'x'));  // one message fills a chunk
+  for (std::uint32_t i = 1; i <= 4; ++i)  // one message fills a chunk
+    w.add_message(c, i, std::uint64_t{i} * 10, std::uint64_t{i} * 10, std::string(50, 'x'));
   const std::string f = w.finish();
   const std::size_t footer = f.size() - 8 - 29;
   const auto summary_start = le(f, footer + 9, 8);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -129,6 +130,25 @@ TEST(RunMcap, AChannelPerKindOfRecordAndAMessagePerRecordInTimeOrder) {
   EXPECT_EQ(json::parse(r.metadata.at("config")), exported["run"]["config"]);
   EXPECT_EQ(r.metadata.at("format"), "situate-run");
   EXPECT_EQ(r.metadata.at("schema_version"), "3");
+}
+
+TEST(RunMcap, ANullFieldIsLeftOut) {
+  const json help = {
+      {"id", 1},           {"run_id", 1},     {"question", "where(soda)"}, {"status", "pending"},
+      {"answer", nullptr}, {"created_ms", 7}, {"answered_ms", nullptr}};
+  const json exported = {{"run", {{"id", 1}}}, {"help_requests", json::array({help})}};
+  const Read r = read(run_to_mcap(exported, "x"));
+  ASSERT_EQ(r.messages.size(), 1u);
+  EXPECT_EQ(r.topics.at(r.messages[0].channel), "/situate/help_requests");
+  json want = help;
+  want.erase("answer");
+  want.erase("answered_ms");
+  EXPECT_EQ(r.messages[0].data, want);
+  // Foxglove's reader takes no null and no union of types: the schema has neither.
+  const json& schema = r.schemas.begin()->second;
+  EXPECT_EQ(schema["properties"]["answer"]["type"], "string");
+  EXPECT_EQ(schema["properties"]["answered_ms"]["type"], "number");
+  EXPECT_EQ(std::count(schema["required"].begin(), schema["required"].end(), "answer"), 0);
 }
 
 TEST(RunMcap, TheSameRunGivesTheSameBytes) {
