@@ -101,7 +101,13 @@ int export_run(const StoreSettings& settings, const ServerFlags& flags) {
     spdlog::error("{}", j.error().str());
     return 1;
   }
-  const ExportFile file = export_file(*j, *format, id);
+  ExportFile file;
+  try {
+    file = export_file(*j, *format, id);
+  } catch (const std::exception& e) {  // a record the export cannot write (a bug, or memory)
+    spdlog::error("cannot export run {}: {}", id, e.what());
+    return 1;
+  }
   if (to_stdout) {
     std::cout.write(file.body.data(), static_cast<std::streamsize>(file.body.size()));
     std::cout.flush();
