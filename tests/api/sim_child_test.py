@@ -126,8 +126,12 @@ def main():
         try:
             r = s.robot()
             check(r.get("kind") == "sim" and r.get("link") == "alive", "the child simulator is up over DDS (%r)" % r)
-            st, j = s.get("/api/v1/world")
-            check(st == 200 and j["true"]["shelf3"] == ["soda", "biscuits"], "the simulator tells its true world over DDS")
+            # The true world comes on its own topic, matched a little after the heartbeat's.
+            def true_shelf3():
+                st, j = s.get("/api/v1/world")
+                return st == 200 and (j.get("true") or {}).get("shelf3") == ["soda", "biscuits"]
+            told, _ = wait_for("the simulator's true world", true_shelf3, 10)
+            check(told, "the simulator tells its true world over DDS")
 
             # 1-2. Killed mid-task; the server keeps serving; resume after its restart.
             st, o1 = s.post("/api/v1/orders", {"item": "soda"}, token=KIOSK)
