@@ -46,7 +46,9 @@ CycleResult run_cycle(const Domain& domain, const WorldState& state, const Cycle
   }
   // The facts the decision rules match are also where the planner starts: gather them once.
   const FactBase facts = decision_facts(domain, state, r.diagnosis);
-  r.decision = decide(domain, facts, r.diagnosis, with_stop(options.decision));
+  DecisionOptions decision_options = with_stop(options.decision);
+  decision_options.robot_at = state.robot_at;
+  r.decision = decide(domain, facts, r.diagnosis, decision_options);
   if (stopped(StopReason::kNone)) return r;
   r.planning = plan(domain, facts, state.robot_at, r.decision.chosen, with_stop(options.planning));
   if (!r.planning.found && stopped(r.planning.stopped_by)) return r;

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 
+#include "inference/planning.hpp"
 #include "inference/stock.hpp"
 
 namespace situate {
@@ -111,6 +113,17 @@ std::vector<GoalAction> candidate_goal_actions(const Domain& domain, const FactB
   return out;
 }
 
+void weigh_candidates(const Domain& domain, const FactBase& facts, const std::string& robot_at,
+                      std::vector<GoalAction>& candidates) {
+  if (domain.decision.weighing != DecisionSpec::Weighing::kBonusLessCost) return;
+  for (auto& c : candidates) {
+    const double cost = admissible_cost(domain, facts, robot_at, {c});
+    c.expected_cost = cost;
+    c.value = std::isinf(cost) ? -std::numeric_limits<double>::infinity()
+                               : c.bonus - domain.decision.cost_weight * cost;
+  }
+}
+
 namespace {
 // A node of the decision tree: goal action `g` (or "none") for the object `object`, under
 // `parent`, with the score of the path so far plus its bonus.
@@ -120,8 +133,9 @@ TreeNode decision_node(std::int32_t parent, const GoalAction* g, const std::stri
   n.parent = parent;
   n.label = g ? g->action.str() : "none";
   if (!g) n.note = "nothing for " + object;
-  n.score = score + (g ? g->bonus : 0.0);
+  n.score = score + (g ? g->worth() : 0.0);
   if (g) n.values["bonus"] = g->bonus;
+  if (g && g->expected_cost) n.values["expected cost"] = *g->expected_cost;
   return n;
 }
 class DecisionTreeSearch {
@@ -132,7 +146,7 @@ class DecisionTreeSearch {
     best_rest_.assign(levels_.size() + 1, 0.0);
     for (std::size_t i = levels_.size(); i-- > 0;) {
       double m = 0.0;
-      for (const auto* g : levels_[i]) m = std::max(m, g->bonus);
+      for (const auto* g : levels_[i]) m = std::max(m, g->worth());
       best_rest_[i] = best_rest_[i + 1] + m;
     }
   }
@@ -164,7 +178,7 @@ class DecisionTreeSearch {
       ++out_.stats.generated;
       const std::int32_t id = out_.tree.add(decision_node(parent, g, names_[level], score));
       if (g) path_.push_back(g);
-      expand(id, level + 1, score + (g ? g->bonus : 0.0));
+      expand(id, level + 1, score + (g ? g->worth() : 0.0));
       if (g) path_.pop_back();
     };
     for (const auto* g : levels_[level]) child(g);
@@ -198,9 +212,9 @@ void decide_separable(const std::vector<std::vector<const GoalAction*>>& levels,
     double best_bonus = 0.0;
     bool have = false;
     for (const auto* g : levels[l])
-      if (!have || g->bonus > best_bonus) {
+      if (!have || g->worth() > best_bonus) {
         best = g;
-        best_bonus = g->bonus;
+        best_bonus = g->worth();
         have = true;
       }
     if (have && best_bonus < 0.0) best = nullptr;  // "none" (worth 0) beats a negative bonus
@@ -216,7 +230,7 @@ void decide_separable(const std::vector<std::vector<const GoalAction*>>& levels,
     child(nullptr);
     if (best) {
       out.chosen.push_back(*best);
-      score += best->bonus;
+      score += best->worth();
     }
     out.tree.chosen.push_back(chosen);
     parent = chosen;
@@ -228,7 +242,9 @@ void decide_separable(const std::vector<std::vector<const GoalAction*>>& levels,
 
 DecisionResult decide(const Domain& domain, const WorldState& state, const DiagnosisResult& dx,
                       const DecisionOptions& options) {
-  return decide(domain, decision_facts(domain, state, dx), dx, options);
+  DecisionOptions o = options;
+  o.robot_at = state.robot_at;
+  return decide(domain, decision_facts(domain, state, dx), dx, o);
 }
 
 DecisionResult decide(const Domain& domain, const FactBase& facts, const DiagnosisResult& dx,
@@ -236,6 +252,7 @@ DecisionResult decide(const Domain& domain, const FactBase& facts, const Diagnos
   const auto t0 = Clock::now();
   DecisionResult out;
   out.candidates = candidate_goal_actions(domain, facts);
+  weigh_candidates(domain, facts, options.robot_at, out.candidates);
   std::vector<std::vector<const GoalAction*>> levels;
   std::vector<std::string> names;
   if (domain.decision.one_action_per_object) {
@@ -271,7 +288,9 @@ DecisionResult decide_exhaustive(const Domain& domain, const WorldState& state,
                                  const DiagnosisResult& dx, const DecisionOptions& options) {
   const auto t0 = Clock::now();
   DecisionResult out;
-  out.candidates = candidate_goal_actions(domain, decision_facts(domain, state, dx));
+  const FactBase facts = decision_facts(domain, state, dx);
+  out.candidates = candidate_goal_actions(domain, facts);
+  weigh_candidates(domain, facts, state.robot_at, out.candidates);
   const std::size_t n = out.candidates.size();
   if (n >= 63) {  // 2^n does not fit; the baseline gives up honestly
     out.stats.exhausted = false;
@@ -290,7 +309,7 @@ DecisionResult decide_exhaustive(const Domain& domain, const WorldState& state,
     bool ok = true;
     for (std::size_t i = 0; i < n && ok; ++i) {
       if (!(mask >> i & 1U)) continue;
-      s += out.candidates[i].bonus;
+      s += out.candidates[i].worth();
       if (!domain.decision.one_action_per_object) continue;
       for (std::size_t j = i + 1; j < n; ++j)
         if ((mask >> j & 1U) && out.candidates[j].object == out.candidates[i].object) ok = false;

@@ -7,12 +7,14 @@
 // decision tree has one level per object, in the order the diagnosis abduced them (the most
 // recent first); at each level the robot takes one of that object's candidates or none, so
 // no two actions fall on the same object. A path is worth the sum of its bonuses; the best
-// path is the decision. Ties go to the first path in tree order (candidates in rule order,
-// "none" last). Small trees are built whole; in larger ones the score is separable by level
-// (one term per object), so the best option of each level on its own is the decision: linear
-// in the candidates instead of the product of the level sizes (or 2^n subsets for the
-// original's power set), and the same decision (tests/inference/decision_separable_test.cpp).
+// path is the decision (or, when the domain weighs costs, the sum of each bonus less its
+// weighed expected cost: DecisionSpec::Weighing). Ties go to the first path in tree order
+// (candidates in rule order, "none" last). Small trees are built whole; in larger ones the score is
+// separable by level (one term per object), so the best option of each level on its own is the
+// decision: linear in the candidates instead of the product of the level sizes (or 2^n subsets for
+// the original's power set), and the same decision (tests/inference/decision_separable_test.cpp).
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,11 @@ struct GoalAction {
   std::string object;  // the object it acts on, e.g. soda
   double bonus = 0.0;
   std::string rule;  // the decision rule that proposed it
+  // Weighing kBonusLessCost: the planner's admissible estimate of its cost alone (infinity:
+  // no plan), and what the decision counts, bonus - cost_weight x expected_cost.
+  std::optional<double> expected_cost{};
+  std::optional<double> value{};  // what the decision sums when set; else the bonus
+  double worth() const { return value.value_or(bonus); }
 };
 
 struct DecisionResult {
@@ -50,9 +57,15 @@ std::string object_of(const Domain& domain, const Term& goal);
 
 std::vector<GoalAction> candidate_goal_actions(const Domain& domain, const FactBase& facts);
 
+// Under Weighing::kBonusLessCost, each candidate's expected cost and value (see GoalAction);
+// under the paper's weighing, nothing.
+void weigh_candidates(const Domain& domain, const FactBase& facts, const std::string& robot_at,
+                      std::vector<GoalAction>& candidates);
+
 struct DecisionOptions {
   std::size_t full_tree_limit = 4096;  // build the whole tree up to this many paths
-  StopCondition stop;  // polled by the power set baseline (the others are linear or bounded)
+  std::string robot_at;  // where the robot is, for Weighing::kBonusLessCost (decide(state) sets it)
+  StopCondition stop;    // polled by the power set baseline (the others are linear or bounded)
 };
 
 DecisionResult decide(const Domain& domain, const WorldState& state,

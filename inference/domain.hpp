@@ -87,6 +87,12 @@ struct DecisionSpec {
   std::map<std::string, double> bonuses;
   std::vector<DecisionRule> rules;
   bool one_action_per_object = true;
+  // How a candidate is worth: its bonus (the paper), or its bonus less cost_weight x its
+  // expected cost, the planner's admissible estimate for that goal action alone from where the
+  // robot is (a goal action that does not pay now is left for a later cycle).
+  enum class Weighing { kBonus, kBonusLessCost };
+  Weighing weighing = Weighing::kBonus;
+  double cost_weight = 1.0;  // bonus per unit of plan cost (time + risk), kBonusLessCost only
 };
 
 // --- Planning: primitive actions and how goal actions decompose into them. ----------------

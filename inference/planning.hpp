@@ -103,6 +103,12 @@ struct PlanningOptions {
   std::vector<double> anytime_weights = {5.0, 3.0, 2.0, 1.5, 1.2, 1.0};  // kAnytime; each >= 1
 };
 
+// The admissible heuristic at the start for `goals`: a proven lower bound on the cost of any
+// plan for them (infinity when they cannot be grounded or no plan exists). The cost-aware
+// decision weighs each candidate by it.
+double admissible_cost(const Domain& domain, const FactBase& facts, const std::string& robot_at,
+                       const std::vector<GoalAction>& goals);
+
 // Plans for `goals` from the robot's position and the knowledge `facts` (believed_at,
 // holding, free arms, ...). Free arms are added for every domain arm that holds nothing.
 PlanningResult plan(const Domain& domain, const FactBase& facts, const std::string& robot_at,

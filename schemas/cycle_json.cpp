@@ -85,11 +85,17 @@ nlohmann::json cycle_to_json(const CycleResult& c, std::size_t tree_limit) {
   for (std::size_t i = 0; i < dx.feature_names.size() && i < dx.best.features.size(); ++i)
     features[dx.feature_names[i]] = number(dx.best.features[i]);
   nlohmann::json candidates = nlohmann::json::array();
-  for (const auto& g : c.decision.candidates)
-    candidates.push_back({{"action", g.action.str()},
-                          {"object", g.object},
-                          {"bonus", number(g.bonus)},
-                          {"rule", g.rule}});
+  for (const auto& g : c.decision.candidates) {
+    nlohmann::json jg = {{"action", g.action.str()},
+                         {"object", g.object},
+                         {"bonus", number(g.bonus)},
+                         {"rule", g.rule}};
+    if (g.expected_cost) {  // the cost-aware decision (a goal action with no plan: null)
+      jg["expected_cost"] = number(*g.expected_cost);
+      jg["value"] = number(g.worth());
+    }
+    candidates.push_back(std::move(jg));
+  }
   j["scores"] = {{"diagnosis",
                   {{"score", number(dx.best.score)},
                    {"route", number(dx.best.route)},

@@ -408,6 +408,20 @@ class DomainReader {
     const Ptr p{"/decision"};
     for (const auto& [name, value] : j.at("bonuses").items()) s.bonuses[name] = value.get<double>();
     s.one_action_per_object = j.value("one_action_per_object", true);
+    if (j.contains("weigh")) {
+      const std::string w = j.at("weigh").get<std::string>();
+      if (w == "bonus")
+        s.weighing = DecisionSpec::Weighing::kBonus;
+      else if (w == "bonus_less_cost")
+        s.weighing = DecisionSpec::Weighing::kBonusLessCost;
+      else
+        fail(p / "weigh", "unknown weighing '" + w + "' (known: bonus, bonus_less_cost)");
+    }
+    if (j.contains("cost_weight")) {
+      if (s.weighing != DecisionSpec::Weighing::kBonusLessCost)
+        fail(p / "cost_weight", "cost_weight needs \"weigh\": \"bonus_less_cost\"");
+      s.cost_weight = j.at("cost_weight").get<double>();
+    }
     const json& rules = j.at("rules");
     for (std::size_t i = 0; i < rules.size(); ++i) {
       const json& r = rules[i];

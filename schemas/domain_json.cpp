@@ -82,9 +82,14 @@ json decision_json(const DecisionSpec& s) {
     if (!r.unless.empty()) jr["unless"] = terms_json(r.unless);
     rules.push_back(std::move(jr));
   }
-  return {{"bonuses", std::move(bonuses)},
-          {"one_action_per_object", s.one_action_per_object},
-          {"rules", std::move(rules)}};
+  json j = {{"bonuses", std::move(bonuses)},
+            {"one_action_per_object", s.one_action_per_object},
+            {"rules", std::move(rules)}};
+  if (s.weighing == DecisionSpec::Weighing::kBonusLessCost) {
+    j["weigh"] = "bonus_less_cost";
+    j["cost_weight"] = s.cost_weight;
+  }
+  return j;
 }
 
 json primitive_json(const PrimitiveSchema& p) {

@@ -609,8 +609,9 @@ DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const S
   }
   if (cmd.functor == "decide") {
     const DiagnosisResult dx = diagnosed_.value_or(DiagnosisResult{});
-    DecisionResult r =
-        decide(domain_, decision_facts(domain_, state_, dx), dx, with_stop(co.decision));
+    DecisionOptions o = with_stop(co.decision);
+    o.robot_at = state_.robot_at;
+    DecisionResult r = decide(domain_, decision_facts(domain_, state_, dx), dx, o);
     decided_ = r.chosen;
     return Outcome{FailureKind::kNone, Term("decided", {goals_term(decided_)}), ""};
   }

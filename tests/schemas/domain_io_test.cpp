@@ -310,6 +310,32 @@ TEST(DomainIo, UnknownBonus) {
   expect_fault(j, "/decision/rules/2/bonus", "unknown bonus 'delta' (known: beta, gamma)");
 }
 
+TEST(DomainIo, TheDecisionWeighsBonusesUnlessToldToWeighCosts) {
+  const auto paper = parse_domain(supermarket(), "domain.json");
+  ASSERT_TRUE(paper.ok()) << paper.error().str();
+  EXPECT_EQ(paper->decision.weighing, DecisionSpec::Weighing::kBonus);
+  json j = supermarket();
+  j["decision"]["weigh"] = "bonus_less_cost";
+  j["decision"]["cost_weight"] = 0.25;
+  const auto d = parse_domain(j, "domain.json");
+  ASSERT_TRUE(d.ok()) << d.error().str();
+  EXPECT_EQ(d->decision.weighing, DecisionSpec::Weighing::kBonusLessCost);
+  EXPECT_DOUBLE_EQ(d->decision.cost_weight, 0.25);
+}
+
+TEST(DomainIo, AnUnknownWeighingOrAWeightWithoutIt) {
+  json j = supermarket();
+  j["decision"]["weigh"] = "cheapest";
+  expect_fault(j, "/decision/weigh", "cheapest");
+  j = supermarket();
+  j["decision"]["cost_weight"] = 1.0;
+  expect_fault(j, "/decision/cost_weight", "needs \"weigh\": \"bonus_less_cost\"");
+  j = supermarket();
+  j["decision"]["weigh"] = "bonus_less_cost";
+  j["decision"]["cost_weight"] = -1.0;
+  expect_fault(j, "/decision/cost_weight", "");
+}
+
 TEST(DomainIo, DecisionGoalMustBeAGoalAction) {
   json j = supermarket();
   j["decision"]["rules"][0]["then"] = "fetch(I,N)";

@@ -85,6 +85,8 @@ void expect_same_domain(const Domain& a, const Domain& b) {
 
   EXPECT_EQ(a.decision.bonuses, b.decision.bonuses);
   EXPECT_EQ(a.decision.one_action_per_object, b.decision.one_action_per_object);
+  EXPECT_EQ(a.decision.weighing, b.decision.weighing);
+  EXPECT_EQ(a.decision.cost_weight, b.decision.cost_weight);
   ASSERT_EQ(a.decision.rules.size(), b.decision.rules.size());
   for (std::size_t i = 0; i < a.decision.rules.size(); ++i) {
     const auto &ra = a.decision.rules[i], &rb = b.decision.rules[i];
@@ -157,6 +159,13 @@ TEST(InferenceFiles, ShippedDomainsRoundTrip) {
     const Domain d = testing::shipped_domain(name);
     expect_same_domain(d, round_trip(d));
   }
+}
+
+TEST(InferenceFiles, ACostAwareDecisionRoundTrips) {
+  Domain d = testing::shipped_domain("supermarket");
+  d.decision.weighing = DecisionSpec::Weighing::kBonusLessCost;
+  d.decision.cost_weight = 0.3;
+  expect_same_domain(d, round_trip(d));
 }
 
 TEST(InferenceFiles, PaperStateRoundTrips) {
