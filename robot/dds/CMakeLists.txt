@@ -6,8 +6,16 @@ idlc_generate(TARGET robot_idl FILES ${PROJECT_SOURCE_DIR}/schemas/robot.idl DEF
 
 # The generated C is compiled once, here, without our warning flags (it is not our code);
 # robot_idl's own INTERFACE sources would otherwise be compiled into every consumer.
-add_library(situate_robot_wire STATIC ${CMAKE_CURRENT_BINARY_DIR}/robot.c)
-add_dependencies(situate_robot_wire robot_idl_generate)
+# The ROS 2 profile's types (schemas/ros2/): the standard ROS 2 interfaces and situate_msgs, as
+# rosidl writes them for DDS. No type information, as rmw_cyclonedds_cpp: they match by name.
+idlc_generate(TARGET ros2_idl
+  FILES ${PROJECT_SOURCE_DIR}/schemas/ros2/ros2_standard.idl ${PROJECT_SOURCE_DIR}/schemas/ros2/situate_msgs.idl
+  INCLUDES ${PROJECT_SOURCE_DIR}/schemas/ros2
+  DEFAULT_EXTENSIBILITY final NO_TYPE_INFO)
+
+add_library(situate_robot_wire STATIC ${CMAKE_CURRENT_BINARY_DIR}/robot.c
+  ${CMAKE_CURRENT_BINARY_DIR}/ros2_standard.c ${CMAKE_CURRENT_BINARY_DIR}/situate_msgs.c)
+add_dependencies(situate_robot_wire robot_idl_generate ros2_idl_generate)
 target_include_directories(situate_robot_wire SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(situate_robot_wire PUBLIC CycloneDDS::ddsc)
 target_compile_options(situate_robot_wire PRIVATE -w)
@@ -16,7 +24,10 @@ add_library(situate_dds STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/dds_log.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/dds_robot.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/loopback.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/sim_node.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/profile.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ros2_profile.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim_node.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/situate_profile.cpp)
 target_include_directories(situate_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(situate_dds PUBLIC situate_inference situate_robot situate_robot_wire situate_logging PRIVATE situate_warnings)
 target_compile_definitions(situate_dds PRIVATE SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

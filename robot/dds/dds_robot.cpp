@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "robot/dds/endpoints.hpp"
 #include "robot/dds/loopback.hpp"
-#include "robot/dds/wire.hpp"
 #include "robot/interpretation.hpp"
 
 namespace situate::dds {
@@ -71,26 +71,6 @@ std::vector<Term> ground_terms(const dds_sequence_string& wire, const char* fiel
   return out;
 }
 
-// One command topic and its result topic, with the waitset that wakes on a result.
-template <class Cmd, class Res>
-struct Channel {
-  Topic<Cmd> cmd_topic;
-  Topic<Res> res_topic;
-  Writer<Cmd> writer;
-  Reader<Res> reader;
-  DataWait wait;
-
-  Channel(const Participant& p, const Publisher& pub, const Subscriber& sub, const char* cmd_name,
-          const char* res_name)
-      : cmd_topic(p, cmd_name, command_qos()),
-        res_topic(p, res_name, result_qos()),
-        writer(pub, cmd_topic, command_qos()),
-        reader(sub, res_topic, result_qos()),
-        wait(p, reader) {}
-
-  bool matched() const { return writer.matched() > 0 && reader.matched() > 0; }
-};
-
 }  // namespace
 
 struct DdsRobot::Impl {
@@ -117,32 +97,14 @@ struct DdsRobot::Impl {
 
   DdsRobotOptions opt;
   Participant participant;
-  Publisher pub;
-  Subscriber sub;
-  Channel<situate_wire_NavigationGoal, situate_wire_NavigationResult> nav;
-  Channel<situate_wire_PerceptionRequest, situate_wire_PerceptionResult> perception;
-  Channel<situate_wire_ManipulationCommand, situate_wire_ManipulationResult> manipulation;
-  Channel<situate_wire_SkillCommand, situate_wire_SkillResult> skills;
-  Topic<situate_wire_FaceCommand> face_topic;
-  Topic<situate_wire_SpeechOut> speech_out_topic;
-  Topic<situate_wire_CommandAck> ack_topic;
-  Writer<situate_wire_FaceCommand> face_writer;
-  Writer<situate_wire_SpeechOut> speech_out_writer;
-  Reader<situate_wire_CommandAck> ack_reader;
-  DataWait ack_wait;
-  Topic<situate_wire_SpeechIn> speech_in_topic;
-  Reader<situate_wire_SpeechIn> speech_in_reader;
   Listener heartbeat_listener;
-  Topic<situate_wire_Heartbeat> heartbeat_topic;
-  Reader<situate_wire_Heartbeat> heartbeat_reader;
   Listener status_listener;
-  Topic<situate_wire_RobotStatus> status_topic;
-  Reader<situate_wire_RobotStatus> status_reader;
-  Topic<situate_wire_SimTruth> truth_topic;
-  Reader<situate_wire_SimTruth> truth_reader;
+  // Set once `ep` is: the listeners take nothing before (their first samples are taken then).
+  std::atomic<bool> endpoints_open{false};
+  CommanderEndpoints ep;
+  // Wake on a result of each kind.
+  DataWait nav_wait, perception_wait, manipulation_wait, skill_wait, ack_wait;
   std::optional<std::string> truth, truth_facts, truth_handed_over;
-  Topic<situate_wire_SafetyCommand> safety_topic;
-  Writer<situate_wire_SafetyCommand> safety_writer;
   std::mutex safety_mu;
 
   std::uint64_t next_id;
@@ -151,35 +113,22 @@ struct DdsRobot::Impl {
   explicit Impl(DdsRobotOptions o)
       : opt(std::move(o)),
         participant(static_cast<dds_domainid_t>(opt.domain)),
-        pub(participant, partition_qos(opt.partition)),
-        sub(participant, partition_qos(opt.partition)),
-        nav(participant, pub, sub, topic::kNavigationGoal, topic::kNavigationResult),
-        perception(participant, pub, sub, topic::kPerceptionRequest, topic::kPerceptionResult),
-        manipulation(participant, pub, sub, topic::kManipulationCommand,
-                     topic::kManipulationResult),
-        skills(participant, pub, sub, topic::kSkillCommand, topic::kSkillResult),
-        face_topic(participant, topic::kFace, command_qos()),
-        speech_out_topic(participant, topic::kSpeechOut, command_qos()),
-        ack_topic(participant, topic::kAck, result_qos()),
-        face_writer(pub, face_topic, command_qos()),
-        speech_out_writer(pub, speech_out_topic, command_qos()),
-        ack_reader(sub, ack_topic, result_qos()),
-        ack_wait(participant, ack_reader),
-        speech_in_topic(participant, topic::kSpeechIn, speech_in_qos()),
-        speech_in_reader(sub, speech_in_topic, speech_in_qos()),
         heartbeat_listener(this),
-        heartbeat_topic(participant, topic::kHeartbeat, heartbeat_qos()),
-        heartbeat_reader(sub, heartbeat_topic, heartbeat_qos(),
-                         with_heartbeat_callbacks(heartbeat_listener)),
         status_listener(this),
-        status_topic(participant, topic::kStatus, status_qos()),
-        status_reader(sub, status_topic, status_qos(), with_status_callback(status_listener)),
-        truth_topic(participant, topic::kSimTruth, status_qos()),
-        truth_reader(sub, truth_topic, status_qos()),
-        safety_topic(participant, topic::kSafety, safety_qos()),
-        safety_writer(pub, safety_topic, safety_qos()) {
+        ep(open_commander_endpoints(opt.profile, {participant, opt.partition, opt.places},
+                                    *with_heartbeat_callbacks(heartbeat_listener),
+                                    *with_status_callback(status_listener))),
+        nav_wait(participant, ep.navigation_results->readers()),
+        perception_wait(participant, ep.perception_results->readers()),
+        manipulation_wait(participant, ep.manipulation_results->readers()),
+        skill_wait(participant, ep.skill_results->readers()),
+        ack_wait(participant, ep.acks->readers()) {
     std::random_device rd;
     next_id = (static_cast<std::uint64_t>(rd()) << 32) | 1;
+    endpoints_open.store(true);
+    // What arrived before: its listener found no endpoints yet.
+    on_heartbeat(0, this);
+    on_status(0, this);
   }
 
   static const Listener* with_heartbeat_callbacks(const Listener& l) {
@@ -192,11 +141,11 @@ struct DdsRobot::Impl {
     return &l;
   }
 
-  static void on_heartbeat(dds_entity_t reader, void* arg) {
+  static void on_heartbeat(dds_entity_t, void* arg) {
     auto* self = static_cast<Impl*>(arg);
+    if (!self->endpoints_open.load()) return;
     bool any = false;
-    Reader<situate_wire_Heartbeat>::take_each_from(
-        reader, [&](const situate_wire_Heartbeat&) { any = true; });
+    self->ep.heartbeats->take_each([&](const situate_wire_Heartbeat&) { any = true; });
     if (any) {
       self->last_heartbeat_ns.store(now_ns());
       self->heartbeat_writer_gone.store(false);
@@ -207,10 +156,11 @@ struct DdsRobot::Impl {
     // alive_count 0 after a writer was seen: it left cleanly or its lease expired.
     if (st.alive_count == 0) static_cast<Impl*>(arg)->heartbeat_writer_gone.store(true);
   }
-  static void on_status(dds_entity_t reader, void* arg) {
+  static void on_status(dds_entity_t, void* arg) {
     auto* self = static_cast<Impl*>(arg);
-    Reader<situate_wire_RobotStatus>::take_each_from(reader, [&](const situate_wire_RobotStatus& s,
-                                                                 const dds_sample_info_t& info) {
+    if (!self->endpoints_open.load()) return;
+    self->ep.status->take_each([&](const situate_wire_RobotStatus& s,
+                                   const dds_sample_info_t& info) {
       RobotStatusView v{from_wire(s.robot),       from_wire(s.at),
                         from_wire(s.state),       {},
                         from_wire(s.destination), s.busy_command_id,
@@ -259,7 +209,7 @@ struct DdsRobot::Impl {
   // where the robot is or what it holds) counts in body_commands while under way and sets
   // body_settled when it ends.
   template <class Cmd, class Res, class Out, class OnResult>
-  Out run(const Writer<Cmd>& writer, const Reader<Res>& reader, const DataWait& wait, Cmd& cmd,
+  Out run(Outbox<Cmd>& writer, Inbox<Res>& reader, const DataWait& wait, Cmd& cmd,
           milliseconds timeout, const char* what, OnResult&& on_result, bool body = false) {
     struct Body {
       Impl& impl;
@@ -284,7 +234,7 @@ struct DdsRobot::Impl {
       static_cast<RobotResult&>(o) = failure(std::move(d));
       return o;
     };
-    if (!ready([&] { return writer.matched() > 0 && reader.matched() > 0; }, deadline))
+    if (!ready([&] { return writer.matched() && reader.matched(); }, deadline))
       return fail(lost_detail());
     if (const dds_return_t rc = writer.write(cmd); rc < 0)
       return fail(std::string("robot lost: ") + what + " not sent: " + dds_strretcode(rc));
@@ -302,8 +252,10 @@ struct DdsRobot::Impl {
       }
       if (link() == RobotLink::kLost) return fail(lost_detail() + " while waiting for " + what);
       const auto now = Clock::now();
-      if (now >= deadline)
+      if (now >= deadline) {
+        writer.give_up(cmd.command_id);
         return fail(std::string("timed out: no result for ") + what + " after " + ms_text(timeout));
+      }
       wait.wait(std::min<Clock::duration>(opt.poll, deadline - now));
     }
   }
@@ -329,7 +281,7 @@ struct DdsRobot::Impl {
     situate_wire_SpeechOut s{};
     s.command_id = next_id++;
     s.text = wire_str(text);
-    speech_out_writer.write(s);
+    ep.speech_out->write(s);
   }
 
   RobotResult acked(const situate_wire_CommandAck& a) {
@@ -353,9 +305,10 @@ RobotResult DdsRobot::move(const std::string& location) {
   if (const auto it = options_.places.find(location); it != options_.places.end())
     g.pose = {it->second.x, it->second.y, it->second.theta};
   g.timeout_ms = static_cast<std::uint32_t>(options_.move_timeout.count());
-  auto& c = impl_->nav;
+  auto& e = impl_->ep;
   return impl_->run<situate_wire_NavigationGoal, situate_wire_NavigationResult, RobotResult>(
-      c.writer, c.reader, c.wait, g, options_.move_timeout, ("move(" + location + ")").c_str(),
+      *e.navigation_goals, *e.navigation_results, impl_->nav_wait, g, options_.move_timeout,
+      ("move(" + location + ")").c_str(),
       [this](const situate_wire_NavigationResult& r) {
         return RobotResult{impl_->declared(from_wire(r.outcome, r.kind)), from_wire(r.detail), ""};
       },
@@ -366,9 +319,10 @@ SearchResult DdsRobot::search(const std::string& item) {
   situate_wire_PerceptionRequest q{};
   q.item = wire_str(item);
   q.timeout_ms = static_cast<std::uint32_t>(options_.search_timeout.count());
-  auto& c = impl_->perception;
+  auto& e = impl_->ep;
   return impl_->run<situate_wire_PerceptionRequest, situate_wire_PerceptionResult, SearchResult>(
-      c.writer, c.reader, c.wait, q, options_.search_timeout, ("search(" + item + ")").c_str(),
+      *e.perception_requests, *e.perception_results, impl_->perception_wait, q,
+      options_.search_timeout, ("search(" + item + ")").c_str(),
       [this](const situate_wire_PerceptionResult& r) {
         SearchResult s;
         s.failure = impl_->declared(from_wire(r.outcome, r.kind));
@@ -390,10 +344,11 @@ RobotResult manipulate(Impl& impl, const DdsRobotOptions& o, situate_wire_Manipu
   m.timeout_ms = static_cast<std::uint32_t>(o.manipulation_timeout.count());
   const std::string what =
       (action == situate_wire_MANIPULATION_GRASP ? "grasp(" : "release(") + item + ")";
-  auto& c = impl.manipulation;
+  auto& e = impl.ep;
   return impl
       .template run<situate_wire_ManipulationCommand, situate_wire_ManipulationResult, RobotResult>(
-          c.writer, c.reader, c.wait, m, o.manipulation_timeout, what.c_str(),
+          *e.manipulation_commands, *e.manipulation_results, impl.manipulation_wait, m,
+          o.manipulation_timeout, what.c_str(),
           [&impl](const situate_wire_ManipulationResult& r) {
             return RobotResult{impl.declared(from_wire(r.outcome, r.kind)), from_wire(r.detail),
                                from_wire(r.arm)};
@@ -419,9 +374,10 @@ SkillResult DdsRobot::skill(const std::string& name, const std::vector<Term>& ar
   k.skill = wire_str(name);
   k.args = wire_strs(texts, ptrs);
   k.timeout_ms = static_cast<std::uint32_t>(options_.skill_timeout.count());
-  auto& c = impl_->skills;
+  auto& e = impl_->ep;
   return impl_->run<situate_wire_SkillCommand, situate_wire_SkillResult, SkillResult>(
-      c.writer, c.reader, c.wait, k, options_.skill_timeout, Term(name, args).str().c_str(),
+      *e.skill_commands, *e.skill_results, impl_->skill_wait, k, options_.skill_timeout,
+      Term(name, args).str().c_str(),
       [this](const situate_wire_SkillResult& r) {
         SkillResult s;
         s.failure = impl_->declared(from_wire(r.outcome, r.kind));
@@ -436,8 +392,8 @@ RobotResult DdsRobot::say(const std::string& text) {
   situate_wire_SpeechOut s{};
   s.text = wire_str(text);
   return impl_->run<situate_wire_SpeechOut, situate_wire_CommandAck, RobotResult>(
-      impl_->speech_out_writer, impl_->ack_reader, impl_->ack_wait, s, options_.speech_timeout,
-      "say", [this](const situate_wire_CommandAck& a) { return impl_->acked(a); });
+      *impl_->ep.speech_out, *impl_->ep.acks, impl_->ack_wait, s, options_.speech_timeout, "say",
+      [this](const situate_wire_CommandAck& a) { return impl_->acked(a); });
 }
 
 RobotResult DdsRobot::face(Emotion emotion, double intensity) {
@@ -446,13 +402,13 @@ RobotResult DdsRobot::face(Emotion emotion, double intensity) {
   f.intensity = intensity;
   f.gesture = situate_wire_GESTURE_STATIC;  // a dynamic gesture is a sequence of these
   return impl_->run<situate_wire_FaceCommand, situate_wire_CommandAck, RobotResult>(
-      impl_->face_writer, impl_->ack_reader, impl_->ack_wait, f, options_.face_timeout, "face",
+      *impl_->ep.faces, *impl_->ep.acks, impl_->ack_wait, f, options_.face_timeout, "face",
       [this](const situate_wire_CommandAck& a) { return impl_->acked(a); });
 }
 
 ListenResult DdsRobot::listen() {
   std::vector<std::string> ask;  // clarifications, said once the samples are returned
-  impl_->speech_in_reader.take_each([&](const situate_wire_SpeechIn& s) {
+  impl_->ep.speech_in->take_each([&](const situate_wire_SpeechIn& s) {
     const std::string order = from_wire(s.order_id), meaning = from_wire(s.meaning),
                       transcript = from_wire(s.transcript);
     if (meaning.empty() && options_.vocabulary && !transcript.empty()) {
@@ -480,7 +436,7 @@ ListenResult DdsRobot::listen() {
 bool DdsRobot::emergency_stop(bool engage, const std::string& source, const std::string& reason) {
   situate_wire_SafetyCommand c{engage, wire_str(source), wire_str(reason)};
   std::lock_guard lock(impl_->safety_mu);
-  return impl_->safety_writer.write(c) >= 0;
+  return impl_->ep.safety->write(c) >= 0;
 }
 
 std::string DdsRobot::reactive() const {
@@ -520,7 +476,7 @@ std::optional<RobotWhereabouts> DdsRobot::whereabouts() {
 namespace {
 template <class Impl>
 void take_truth(Impl& impl) {
-  impl.truth_reader.take_each([&](const situate_wire_SimTruth& t) {
+  impl.ep.truth->take_each([&](const situate_wire_SimTruth& t) {
     impl.truth = from_wire(t.contents_json);
     impl.truth_facts = from_wire(t.facts_json);
     impl.truth_handed_over = from_wire(t.handed_over_json);
@@ -547,9 +503,13 @@ bool DdsRobot::wait_for_robot(milliseconds timeout) {
   const auto until = Clock::now() + timeout;
   auto& i = *impl_;
   for (;;) {
-    if (i.link() == RobotLink::kAlive && i.nav.matched() && i.perception.matched() &&
-        i.manipulation.matched() && i.skills.matched() && i.face_writer.matched() > 0 &&
-        i.speech_out_writer.matched() > 0 && i.ack_reader.matched() > 0)
+    const auto& e = i.ep;
+    if (i.link() == RobotLink::kAlive && e.navigation_goals->matched() &&
+        e.navigation_results->matched() && e.perception_requests->matched() &&
+        e.perception_results->matched() && e.manipulation_commands->matched() &&
+        e.manipulation_results->matched() && e.skill_commands->matched() &&
+        e.skill_results->matched() && e.faces->matched() && e.speech_out->matched() &&
+        e.acks->matched())
       return true;
     if (Clock::now() >= until) return false;
     std::this_thread::sleep_for(milliseconds(5));

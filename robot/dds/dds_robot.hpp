@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "inference/task/robot_port.hpp"
+#include "robot/dds/profile.hpp"
 #include "robot/specification.hpp"
 #include "schemas/limits.hpp"
 
@@ -54,8 +55,12 @@ namespace situate::dds {
 inline constexpr std::uint32_t kMaxDomainId = static_cast<std::uint32_t>(limits::kDdsDomain.max);
 
 struct DdsRobotOptions {
-  std::uint32_t domain = 0;         // DDS domain id, 0..kMaxDomainId
-  std::string partition = "golem";  // the robot's name: its topics live in this partition
+  std::uint32_t domain = 0;  // DDS domain id, 0..kMaxDomainId
+  // How the bridge's messages go on DDS (robot/dds/profile.hpp): situate (the default) or ros2.
+  DdsProfile profile = DdsProfile::kSituate;
+  // The robot's name: with situate its topics live in this partition, with ros2 in the ROS
+  // namespace /<name> (ros2_namespace()).
+  std::string partition = "golem";
   std::chrono::milliseconds lost_after{1000};
   std::chrono::milliseconds poll{50};
   std::chrono::milliseconds move_timeout{120000};

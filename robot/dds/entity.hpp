@@ -13,6 +13,7 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace situate::dds {
 
@@ -261,6 +262,15 @@ class DataWait {
         cond_(dds_create_readcondition(reader.get(), DDS_ANY_STATE), "create read condition") {
     check(dds_waitset_attach(ws_.get(), cond_.get(), 0), "attach read condition");
   }
+  // The same on several readers: wakes when any of them holds a sample. No readers: waits for
+  // the timeout.
+  DataWait(const Participant& p, const std::vector<dds_entity_t>& readers)
+      : ws_(dds_create_waitset(p.get()), "create waitset") {
+    for (const dds_entity_t r : readers) {
+      conds_.emplace_back(dds_create_readcondition(r, DDS_ANY_STATE), "create read condition");
+      check(dds_waitset_attach(ws_.get(), conds_.back().get(), 0), "attach read condition");
+    }
+  }
   // True when data is waiting; false on timeout.
   bool wait(std::chrono::nanoseconds timeout) const {
     dds_attach_t triggered = 0;
@@ -270,6 +280,7 @@ class DataWait {
  private:
   Entity ws_;
   Entity cond_;
+  std::vector<Entity> conds_;
 };
 
 }  // namespace situate::dds

@@ -11,8 +11,8 @@
 
 #include "inference/skill.hpp"
 #include "robot/coordinator.hpp"
+#include "robot/dds/endpoints.hpp"
 #include "robot/dds/loopback.hpp"
-#include "robot/dds/wire.hpp"
 #include "robot/specification.hpp"
 #include "schemas/json_io.hpp"
 
@@ -20,89 +20,25 @@ namespace situate::dds {
 
 namespace {
 
-// The robot's side of every topic.
+// The robot's side of every endpoint, in the profile asked for.
 struct RobotSide {
   Participant participant;
-  Publisher pub;
-  Subscriber sub;
-  Topic<situate_wire_NavigationGoal> t_goal;
-  Topic<situate_wire_NavigationResult> t_nav_res;
-  Topic<situate_wire_PerceptionRequest> t_perc;
-  Topic<situate_wire_PerceptionResult> t_perc_res;
-  Topic<situate_wire_ManipulationCommand> t_manip;
-  Topic<situate_wire_ManipulationResult> t_manip_res;
-  Topic<situate_wire_SkillCommand> t_skill;
-  Topic<situate_wire_SkillResult> t_skill_res;
-  Topic<situate_wire_FaceCommand> t_face;
-  Topic<situate_wire_SpeechOut> t_speech_out;
-  Topic<situate_wire_CommandAck> t_ack;
-  Topic<situate_wire_SpeechIn> t_speech_in;
-  Topic<situate_wire_RobotStatus> t_status;
-  Topic<situate_wire_Heartbeat> t_heartbeat;
-  Topic<situate_wire_SimControl> t_control;
-  Topic<situate_wire_SimTruth> t_truth;
-  Topic<situate_wire_SafetyCommand> t_safety;
-  Reader<situate_wire_NavigationGoal> goals;
-  Reader<situate_wire_PerceptionRequest> perception;
-  Reader<situate_wire_ManipulationCommand> manipulation;
-  Reader<situate_wire_SkillCommand> skills;
-  Reader<situate_wire_FaceCommand> faces;
-  Reader<situate_wire_SpeechOut> speech_out;
-  Reader<situate_wire_SimControl> control;
-  Reader<situate_wire_SafetyCommand> safety;
-  Writer<situate_wire_NavigationResult> nav_results;
-  Writer<situate_wire_PerceptionResult> perception_results;
-  Writer<situate_wire_ManipulationResult> manipulation_results;
-  Writer<situate_wire_SkillResult> skill_results;
-  Writer<situate_wire_CommandAck> acks;
-  Writer<situate_wire_SpeechIn> speech_in;
-  Writer<situate_wire_RobotStatus> status;
-  Writer<situate_wire_Heartbeat> heartbeat;
-  Writer<situate_wire_SimTruth> truth;
+  RobotEndpoints ep;
   Entity waitset;
 
-  RobotSide(std::uint32_t domain, const std::string& partition)
+  RobotSide(std::uint32_t domain, const std::string& robot, DdsProfile profile,
+            std::map<std::string, PlacePose> places)
       : participant(static_cast<dds_domainid_t>(domain)),
-        pub(participant, partition_qos(partition)),
-        sub(participant, partition_qos(partition)),
-        t_goal(participant, topic::kNavigationGoal, command_qos()),
-        t_nav_res(participant, topic::kNavigationResult, result_qos()),
-        t_perc(participant, topic::kPerceptionRequest, command_qos()),
-        t_perc_res(participant, topic::kPerceptionResult, result_qos()),
-        t_manip(participant, topic::kManipulationCommand, command_qos()),
-        t_manip_res(participant, topic::kManipulationResult, result_qos()),
-        t_skill(participant, topic::kSkillCommand, command_qos()),
-        t_skill_res(participant, topic::kSkillResult, result_qos()),
-        t_face(participant, topic::kFace, command_qos()),
-        t_speech_out(participant, topic::kSpeechOut, command_qos()),
-        t_ack(participant, topic::kAck, result_qos()),
-        t_speech_in(participant, topic::kSpeechIn, speech_in_qos()),
-        t_status(participant, topic::kStatus, status_qos()),
-        t_heartbeat(participant, topic::kHeartbeat, heartbeat_qos()),
-        t_control(participant, topic::kSimControl, command_qos()),
-        t_truth(participant, topic::kSimTruth, status_qos()),
-        t_safety(participant, topic::kSafety, safety_qos()),
-        goals(sub, t_goal, command_qos()),
-        perception(sub, t_perc, command_qos()),
-        manipulation(sub, t_manip, command_qos()),
-        skills(sub, t_skill, command_qos()),
-        faces(sub, t_face, command_qos()),
-        speech_out(sub, t_speech_out, command_qos()),
-        control(sub, t_control, command_qos()),
-        safety(sub, t_safety, safety_qos()),
-        nav_results(pub, t_nav_res, result_qos()),
-        perception_results(pub, t_perc_res, result_qos()),
-        manipulation_results(pub, t_manip_res, result_qos()),
-        skill_results(pub, t_skill_res, result_qos()),
-        acks(pub, t_ack, result_qos()),
-        speech_in(pub, t_speech_in, speech_in_qos()),
-        status(pub, t_status, status_qos()),
-        heartbeat(pub, t_heartbeat, heartbeat_qos()),
-        truth(pub, t_truth, status_qos()),
+        ep(open_robot_endpoints(profile, {participant, robot, std::move(places)})),
         waitset(dds_create_waitset(participant.get()), "create waitset") {
     // Wake on data on any command reader; each reader is its own status condition.
-    for (dds_entity_t r : {goals.get(), perception.get(), manipulation.get(), skills.get(),
-                           faces.get(), speech_out.get(), control.get(), safety.get()}) {
+    std::vector<dds_entity_t> readers;
+    for (const auto& r :
+         {ep.navigation_goals->readers(), ep.perception_requests->readers(),
+          ep.manipulation_commands->readers(), ep.skill_commands->readers(), ep.faces->readers(),
+          ep.speech_out->readers(), ep.control->readers(), ep.safety->readers()})
+      readers.insert(readers.end(), r.begin(), r.end());
+    for (const dds_entity_t r : readers) {
       check(dds_set_status_mask(r, DDS_DATA_AVAILABLE_STATUS), "status mask");
       check(dds_waitset_attach(waitset.get(), r, r), "attach reader");
     }
@@ -161,7 +97,7 @@ class Simulator {
     s.destination = wire_str(destination);
     s.reactive = wire_str(reactive);
     s.reactive_detail = wire_str(detail);
-    dds_.status.write(s);
+    dds_.ep.status->write(s);
     published_reactive_ = reactive;
     publish_truth();
   }
@@ -178,7 +114,7 @@ class Simulator {
     const std::string handed_text = dump_text(nlohmann::json(world_.handed_over()));
     situate_wire_SimTruth t{wire_str(name_), wire_str(text), wire_str(facts_text),
                             wire_str(handed_text)};
-    dds_.truth.write(t);
+    dds_.ep.truth->write(t);
   }
 
   // Takes what arrived, lets the reactive systems act, ends or starts motion and executes the
@@ -187,7 +123,7 @@ class Simulator {
     bool changed = false;
     auto now = Clock::now();
     // The emergency stop first: it acts before any command waiting here can start.
-    dds_.safety.take_each([&](const situate_wire_SafetyCommand& c) {
+    dds_.ep.safety->take_each([&](const situate_wire_SafetyCommand& c) {
       const bool was = coordinator_.engaged();
       finish(coordinator_.emergency_stop(c.emergency_stop, from_wire(c.source), now));
       if (was != c.emergency_stop) {
@@ -196,39 +132,39 @@ class Simulator {
         changed = true;
       }
     });
-    dds_.control.take_each([&](const situate_wire_SimControl& c) { changed |= control(c); });
+    dds_.ep.control->take_each([&](const situate_wire_SimControl& c) { changed |= control(c); });
     finish(coordinator_.poll(now));
-    dds_.goals.take_each([&](const situate_wire_NavigationGoal& g) {
+    dds_.ep.navigation_goals->take_each([&](const situate_wire_NavigationGoal& g) {
       pending_.push_back({Pending::kMove, g.command_id, from_wire(g.location), g.pose});
     });
-    dds_.perception.take_each([&](const situate_wire_PerceptionRequest& q) {
+    dds_.ep.perception_requests->take_each([&](const situate_wire_PerceptionRequest& q) {
       pending_.push_back({Pending::kSearch, q.command_id, from_wire(q.item), {}});
     });
-    dds_.manipulation.take_each([&](const situate_wire_ManipulationCommand& m) {
+    dds_.ep.manipulation_commands->take_each([&](const situate_wire_ManipulationCommand& m) {
       pending_.push_back(
           {m.action == situate_wire_MANIPULATION_GRASP ? Pending::kGrasp : Pending::kRelease,
            m.command_id,
            from_wire(m.item),
            {}});
     });
-    dds_.skills.take_each([&](const situate_wire_SkillCommand& k) {
+    dds_.ep.skill_commands->take_each([&](const situate_wire_SkillCommand& k) {
       pending_.push_back(
           {Pending::kSkill, k.command_id, from_wire(k.skill), {}, from_wire(k.args)});
     });
     // The face and speech never wait for a move.
-    dds_.faces.take_each([&](const situate_wire_FaceCommand& f) {
+    dds_.ep.faces->take_each([&](const situate_wire_FaceCommand& f) {
       const RobotResult r = world_.face(from_wire(f.emotion), f.intensity);
       const std::string kind = wire_kind(r.failure);
       situate_wire_CommandAck out{f.command_id, to_wire(r.failure), wire_str(r.detail),
                                   wire_str(kind)};
-      dds_.acks.write(out);
+      dds_.ep.acks->write(out);
     });
-    dds_.speech_out.take_each([&](const situate_wire_SpeechOut& s) {
+    dds_.ep.speech_out->take_each([&](const situate_wire_SpeechOut& s) {
       const RobotResult r = world_.say(from_wire(s.text));
       const std::string kind = wire_kind(r.failure);
       situate_wire_CommandAck out{s.command_id, to_wire(r.failure), wire_str(r.detail),
                                   wire_str(kind)};
-      dds_.acks.write(out);
+      dds_.ep.acks->write(out);
     });
     // Commands in order, one move at a time.
     now = Clock::now();
@@ -243,7 +179,7 @@ class Simulator {
       const std::string meaning = h.event.content.str();
       situate_wire_SpeechIn out{next_utterance_++, wire_str(meaning), wire_str(meaning),
                                 wire_str(h.event.order_id), 1.0};
-      dds_.speech_in.write(out);
+      dds_.ep.speech_in->write(out);
     }
     if (changed_) changed = true;
     changed_ = false;
@@ -284,7 +220,7 @@ class Simulator {
     const std::string kind = wire_kind(k);
     situate_wire_NavigationResult out{id, to_wire(k), wire_str(detail), wire_str(at),
                                       wire_str(kind)};
-    dds_.nav_results.write(out);
+    dds_.ep.navigation_results->write(out);
   }
 
   void execute(const Pending& p, Clock::time_point now) {
@@ -351,7 +287,7 @@ class Simulator {
     out.seen._buffer = seen.data();
     out.seen._release = false;
     out.facts = wire_strs(facts, fact_ptrs);
-    dds_.perception_results.write(out);
+    dds_.ep.perception_results->write(out);
   }
 
   // A domain skill: its name and arguments checked, refused while the emergency stop is
@@ -398,7 +334,7 @@ class Simulator {
     out.kind = wire_str(kind);
     out.detail = wire_str(r.detail);
     out.observed = wire_strs(observed, ptrs);
-    dds_.skill_results.write(out);
+    dds_.ep.skill_results->write(out);
   }
 
   void manipulate(const Pending& m, Clock::time_point now) {
@@ -416,7 +352,7 @@ class Simulator {
         wire_str(r.detail),
         wire_str(r.arm),
         wire_str(kind)};
-    dds_.manipulation_results.write(out);
+    dds_.ep.manipulation_results->write(out);
   }
 
   // True when it changed what the status shows.
@@ -498,7 +434,8 @@ struct SimNode::Impl {
   Simulator sim;
   Impl(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain,
        const std::string& robot, SimNodeOptions options)
-      : side(dds_domain, robot), sim(side, world, domain, robot, options) {}
+      : side(dds_domain, robot, options.profile, place_poses(domain)),
+        sim(side, world, domain, robot, options) {}
 };
 
 SimNode::SimNode(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain,
@@ -520,7 +457,7 @@ SimNode::SimNode(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_d
             wire_str(robot), ++seq,
             std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count(),
             static_cast<std::uint32_t>(kHeartbeatPeriod.count())};
-        impl_->side.heartbeat.write(h);
+        impl_->side.ep.heartbeats->write(h);
       }
       std::this_thread::sleep_until(now + kHeartbeatPeriod);
     }
@@ -543,8 +480,8 @@ void SimNode::run(const std::atomic<bool>& stop) {
         wait = std::clamp<std::chrono::nanoseconds>(*next - Clock::now(),
                                                     std::chrono::nanoseconds(0), wait);
     }
-    dds_attach_t triggered[8];
-    if (wait.count() > 0) dds_waitset_wait(impl_->side.waitset.get(), triggered, 8, to_dds(wait));
+    dds_attach_t triggered[32];
+    if (wait.count() > 0) dds_waitset_wait(impl_->side.waitset.get(), triggered, 32, to_dds(wait));
     std::lock_guard lock(world_mu_);
     if (impl_->sim.step()) impl_->sim.publish_status("");
   }

@@ -18,6 +18,7 @@
 #include <string>
 #include <thread>
 
+#include "robot/dds/profile.hpp"
 #include "robot/sim/world.hpp"
 
 namespace situate::dds {
@@ -25,12 +26,15 @@ namespace situate::dds {
 struct SimNodeOptions {
   // A move takes SimWorld::travel_time() x this, in seconds; 0: it arrives at once.
   double time_scale = 0.0;
+  // How the robot's endpoints go on DDS (robot/dds/profile.hpp).
+  DdsProfile profile = DdsProfile::kSituate;
 };
 
 class SimNode {
  public:
-  // Opens a participant on `dds_domain` (after ensure_loopback_config()) with every topic in
-  // partition `robot`. Throws DdsError when DDS refuses, std::runtime_error when no DDS
+  // Opens a participant on `dds_domain` (after ensure_loopback_config()) with the robot's
+  // endpoints in options.profile: every topic in partition `robot` (situate) or in the ROS
+  // namespace /<robot> (ros2). Throws DdsError when DDS refuses, std::runtime_error when no DDS
   // configuration can be found. `world` and `domain` must outlive it.
   SimNode(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain,
           const std::string& robot, SimNodeOptions options = {});

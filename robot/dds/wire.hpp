@@ -122,6 +122,10 @@ inline Qos partition_qos(const std::string& robot) {
 inline char* wire_str(const std::string& s) {
   return const_cast<char*>(s.c_str());
 }
+// The same for a C string that outlives the write (a literal): never a temporary std::string.
+inline char* wire_str(const char* s) {
+  return const_cast<char*>(s);
+}
 inline std::string from_wire(const char* s) {
   return s ? std::string(s) : std::string();
 }

@@ -1,0 +1,2 @@
+string arm                      # "right", "left"
+string holding                  # "" when free

@@ -1,0 +1,1001 @@
+// The ros2 profile (robot/dds/profile.hpp; names, types and QoS in ros2_wire.hpp): Situate's
+// messages converted to and from ROS 2 interfaces.
+//   navigation goal/result       Nav2's NavigateToPose action (the goal a PoseStamped in "map")
+//   perception, grasp/release,   situate_msgs' Perceive, Manipulate and Skill actions
+//   a domain's skill
+//   face                         hri_msgs/Expression (expression: the emotion's name, arousal:
+//                                its intensity)
+//   speech out                   std_msgs/String
+//   speech in                    situate_msgs/SpeechIn
+//   heartbeat                    diagnostic_msgs/DiagnosticArray (ros2::kHeartbeatStatus)
+//   status, emergency stop,      situate_msgs/RobotStatus, SafetyCommand, SimControl, SimTruth
+//   sim control and truth
+// A command's id travels in its goal's UUID (the first 8 bytes, little endian): the robot side
+// hands it on as the command id, and the commander matches replies by request (the header's
+// client GUID and sequence number), as an rclcpp action client does. Face and speech out are
+// plain topics, with no reply in ROS 2: the commander acknowledges them itself once written.
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <mutex>
+#include <random>
+
+#include "robot/dds/endpoints.hpp"
+#include "robot/dds/ros2_wire.hpp"
+
+namespace situate::dds {
+
+namespace {
+
+using namespace ros2;
+
+using Uuid = unique_identifier_msgs_msg_dds__UUID_;
+using RosTime = builtin_interfaces_msg_dds__Time_;
+
+RosTime ros_now() {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::system_clock::now().time_since_epoch())
+                      .count();
+  return {static_cast<std::int32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000)};
+}
+
+Uuid uuid_of(std::uint64_t command_id, std::uint64_t salt) {
+  Uuid u{};
+  for (int i = 0; i < 8; ++i) {
+    u.uuid[i] = static_cast<std::uint8_t>(command_id >> (8 * i));
+    u.uuid[8 + i] = static_cast<std::uint8_t>(salt >> (8 * i));
+  }
+  return u;
+}
+std::uint64_t command_id_of(const Uuid& u) {
+  std::uint64_t id = 0;
+  for (int i = 0; i < 8; ++i) id |= static_cast<std::uint64_t>(u.uuid[i]) << (8 * i);
+  return id;
+}
+
+std::uint64_t random_u64() {
+  std::random_device rd;
+  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+}
+
+dds_sample_info_t local_info() {
+  dds_sample_info_t info{};
+  info.valid_data = true;
+  info.source_timestamp = dds_time();
+  return info;
+}
+
+// The node's one publisher and subscriber: ROS 2 uses no partition.
+struct Node {
+  const Participant& participant;
+  std::string ns;
+  std::map<std::string, PlacePose> places;
+  Publisher pub;
+  Subscriber sub;
+  explicit Node(const EndpointPlace& w)
+      : participant(w.participant),
+        ns(ros2_namespace(w.robot)),
+        places(w.places),
+        pub(w.participant, Qos()),
+        sub(w.participant, Qos()) {}
+};
+using NodePtr = std::shared_ptr<Node>;
+
+template <class R>
+struct RosWriter {
+  Topic<R> topic;
+  Writer<R> writer;
+  RosWriter(const Node& n, const std::string& name, const Qos& qos)
+      : topic(n.participant, name, qos), writer(n.pub, topic, qos) {}
+};
+template <class R>
+struct RosReader {
+  Topic<R> topic;
+  Reader<R> reader;
+  RosReader(const Node& n, const std::string& name, const Qos& qos,
+            const Listener* listener = nullptr)
+      : topic(n.participant, name, qos), reader(n.sub, topic, qos, listener) {}
+};
+
+// A Situate message written as the ROS message R: `convert` builds it and writes it.
+template <class T, class R>
+class ConvertingOutbox : public Outbox<T> {
+ public:
+  using Convert = std::function<dds_return_t(const T&, const Writer<R>&)>;
+  ConvertingOutbox(NodePtr n, const std::string& name, const Qos& qos, Convert c)
+      : node_(std::move(n)), w_(*node_, name, qos), convert_(std::move(c)) {}
+  dds_return_t write(const T& s) override { return convert_(s, w_.writer); }
+  bool matched() const override { return w_.writer.matched() > 0; }
+
+ private:
+  NodePtr node_;
+  RosWriter<R> w_;
+  Convert convert_;
+};
+
+// A ROS message R taken as Situate's T: `convert` calls `each` on what R means (zero or more).
+template <class T, class R>
+class ConvertingInbox : public Inbox<T> {
+ public:
+  using Each = typename Inbox<T>::Each;
+  using Convert = std::function<void(const R&, const dds_sample_info_t&, const Each&)>;
+  ConvertingInbox(NodePtr n, const std::string& name, const Qos& qos, Convert c,
+                  const Listener* listener = nullptr)
+      : node_(std::move(n)), r_(*node_, name, qos, listener), convert_(std::move(c)) {}
+  std::size_t take_all(const Each& each) override {
+    return r_.reader.take_each(
+        [&](const R& r, const dds_sample_info_t& info) { convert_(r, info, each); });
+  }
+  bool matched() const override { return r_.reader.matched() > 0; }
+  std::vector<dds_entity_t> readers() const override { return {r_.reader.get()}; }
+
+ private:
+  NodePtr node_;
+  RosReader<R> r_;
+  Convert convert_;
+};
+
+// What has no reply in ROS 2 (face, speech out): the commander's outbox acknowledges each
+// sample it wrote here, and the ack inbox hands the acks on at once.
+class LocalAcks : public Inbox<situate_wire_CommandAck> {
+ public:
+  void ok(std::uint64_t command_id) {
+    std::lock_guard lock(mu_);
+    acks_.push_back(command_id);
+  }
+  std::size_t take_all(const Each& each) override {
+    std::deque<std::uint64_t> taken;
+    {
+      std::lock_guard lock(mu_);
+      taken.swap(acks_);
+    }
+    const dds_sample_info_t info = local_info();
+    for (const std::uint64_t id : taken) {
+      situate_wire_CommandAck a{id, situate_wire_OUTCOME_OK, wire_str(""), wire_str("")};
+      each(a, info);
+    }
+    return taken.size();
+  }
+  bool matched() const override { return true; }
+  std::vector<dds_entity_t> readers() const override { return {}; }
+
+ private:
+  std::mutex mu_;
+  std::deque<std::uint64_t> acks_;
+};
+
+// The robot's side of LocalAcks: nothing to write.
+class NoAcks : public Outbox<situate_wire_CommandAck> {
+ public:
+  dds_return_t write(const situate_wire_CommandAck&) override { return DDS_RETCODE_OK; }
+  bool matched() const override { return true; }
+};
+
+// ---- Actions ---------------------------------------------------------------------------------
+// An action's traits A name its Situate command and result (Command, Outcome), its DDS types
+// (SendGoalRequest, SendGoalResponse, GetResultRequest, GetResultResponse, Feedback) and convert:
+//   fill_goal(const Command&, SendGoalRequest&, Scratch&)   the commander's goal
+//   outcome(id, const GetResultResponse&, each)            the result as Situate's
+//   rejected(id, each)                                    a goal the robot rejected
+//   command(const SendGoalRequest&, const Node&, each)    the goal as Situate's; false: reject
+//   reply(const Outcome&) -> ResultReply                  the result, owned until asked for
+
+// Writes a GetResult reply for one request (client GUID, sequence number).
+template <class Res>
+using ResultReply =
+    std::function<dds_return_t(const Writer<Res>&, std::uint64_t guid, std::int64_t seq)>;
+
+template <class A>
+struct ActionTopics {
+  std::string send_goal, get_result, cancel, feedback, status;
+  ActionTopics(const Node& n, const std::string& action) {
+    send_goal = action_service(action, "send_goal");
+    get_result = action_service(action, "get_result");
+    cancel = action_service(action, "cancel_goal");
+    feedback = action_topic(n.ns, action, "feedback");
+    status = action_topic(n.ns, action, "status");
+  }
+};
+
+template <class A>
+class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A::Outcome> {
+ public:
+  using Command = typename A::Command;
+  using Outcome = typename A::Outcome;
+  using Each = typename Inbox<Outcome>::Each;
+
+  ActionClient(NodePtr n, const std::string& action)
+      : node_(std::move(n)),
+        names_(*node_, action),
+        send_goal_(*node_, request_topic(node_->ns, names_.send_goal), default_qos()),
+        accepted_(*node_, reply_topic(node_->ns, names_.send_goal), default_qos()),
+        get_result_(*node_, request_topic(node_->ns, names_.get_result), default_qos()),
+        results_(*node_, reply_topic(node_->ns, names_.get_result), default_qos()),
+        cancel_(*node_, request_topic(node_->ns, names_.cancel), default_qos()),
+        cancelled_(*node_, reply_topic(node_->ns, names_.cancel), default_qos()),
+        feedback_(*node_, names_.feedback, default_qos()),
+        status_(*node_, names_.status, latched_qos()),
+        guid_(random_u64()),
+        salt_(random_u64()) {}
+
+  dds_return_t write(const Command& c) override {
+    std::lock_guard lock(mu_);
+    typename A::SendGoalRequest q{};
+    q.client_guid = guid_;
+    q.sequence_number = ++seq_;
+    q.goal_id = uuid_of(c.command_id, salt_);
+    typename A::Scratch scratch;
+    A::fill_goal(c, q, scratch);
+    const dds_return_t rc = send_goal_.writer.write(q);
+    if (rc >= 0) sent_[q.sequence_number] = {c.command_id, q.goal_id};
+    return rc;
+  }
+  bool matched() const override {
+    return send_goal_.writer.matched() > 0 && accepted_.reader.matched() > 0 &&
+           get_result_.writer.matched() > 0 && results_.reader.matched() > 0;
+  }
+  void give_up(std::uint64_t command_id) override {
+    std::lock_guard lock(mu_);
+    for (auto* pending : {&sent_, &asked_})
+      for (auto it = pending->begin(); it != pending->end(); ++it)
+        if (it->second.command_id == command_id) {
+          action_msgs_srv_dds__CancelGoal_Request_ q{};
+          q.client_guid = guid_;
+          q.sequence_number = ++seq_;
+          q.goal_info.goal_id = it->second.uuid;
+          cancel_.writer.write(q);
+          pending->erase(it);
+          return;
+        }
+  }
+
+  std::size_t take_all(const Each& each) override {
+    std::lock_guard lock(mu_);
+    std::size_t n = accepted_.reader.take_each(
+        [&](const typename A::SendGoalResponse& r, const dds_sample_info_t& info) {
+          const auto it = r.client_guid == guid_ ? sent_.find(r.sequence_number) : sent_.end();
+          if (it == sent_.end()) return;
+          const Goal g = it->second;
+          sent_.erase(it);
+          if (!r.accepted) {
+            A::rejected(g.command_id, [&](const Outcome& o) { each(o, info); });
+            return;
+          }
+          typename A::GetResultRequest q{};
+          q.client_guid = guid_;
+          q.sequence_number = ++seq_;
+          q.goal_id = g.uuid;
+          if (get_result_.writer.write(q) >= 0) asked_[q.sequence_number] = g;
+        });
+    n += results_.reader.take_each(
+        [&](const typename A::GetResultResponse& r, const dds_sample_info_t& info) {
+          const auto it = r.client_guid == guid_ ? asked_.find(r.sequence_number) : asked_.end();
+          if (it == asked_.end()) return;
+          const Goal g = it->second;
+          asked_.erase(it);
+          A::outcome(g.command_id, r, [&](const Outcome& o) { each(o, info); });
+        });
+    // Cancellations are asked for and forgotten (the result says how the goal ended); feedback
+    // and status are read, as an rclcpp client does, and not needed.
+    cancelled_.reader.take_each([](const action_msgs_srv_dds__CancelGoal_Response_&) {});
+    feedback_.reader.take_each([](const typename A::FeedbackMessage&) {});
+    status_.reader.take_each([](const action_msgs_msg_dds__GoalStatusArray_&) {});
+    return n;
+  }
+  std::vector<dds_entity_t> readers() const override {
+    return {accepted_.reader.get(), results_.reader.get()};
+  }
+
+ private:
+  struct Goal {
+    std::uint64_t command_id;
+    Uuid uuid;
+  };
+  NodePtr node_;
+  ActionTopics<A> names_;
+  RosWriter<typename A::SendGoalRequest> send_goal_;
+  RosReader<typename A::SendGoalResponse> accepted_;
+  RosWriter<typename A::GetResultRequest> get_result_;
+  RosReader<typename A::GetResultResponse> results_;
+  RosWriter<action_msgs_srv_dds__CancelGoal_Request_> cancel_;
+  RosReader<action_msgs_srv_dds__CancelGoal_Response_> cancelled_;
+  RosReader<typename A::FeedbackMessage> feedback_;
+  RosReader<action_msgs_msg_dds__GoalStatusArray_> status_;
+  std::uint64_t guid_, salt_;
+  std::int64_t seq_ = 0;
+  std::map<std::int64_t, Goal> sent_, asked_;  // by request: awaiting acceptance, the result
+  std::mutex mu_;
+};
+
+template <class A>
+class ActionServer : public Inbox<typename A::Command>, public Outbox<typename A::Outcome> {
+ public:
+  using Command = typename A::Command;
+  using Outcome = typename A::Outcome;
+  using Each = typename Inbox<Command>::Each;
+
+  ActionServer(NodePtr n, const std::string& action)
+      : node_(std::move(n)),
+        names_(*node_, action),
+        goals_in_(*node_, request_topic(node_->ns, names_.send_goal), default_qos()),
+        accept_(*node_, reply_topic(node_->ns, names_.send_goal), default_qos()),
+        asks_(*node_, request_topic(node_->ns, names_.get_result), default_qos()),
+        results_(*node_, reply_topic(node_->ns, names_.get_result), default_qos()),
+        cancels_(*node_, request_topic(node_->ns, names_.cancel), default_qos()),
+        cancel_replies_(*node_, reply_topic(node_->ns, names_.cancel), default_qos()),
+        feedback_(*node_, names_.feedback, default_qos()),
+        status_(*node_, names_.status, latched_qos()) {}
+
+  std::size_t take_all(const Each& each) override {
+    std::lock_guard lock(mu_);
+    bool changed = false;
+    std::size_t n = goals_in_.reader.take_each(
+        [&](const typename A::SendGoalRequest& q, const dds_sample_info_t& info) {
+          std::optional<Command> taken;
+          const bool accept = A::command(q, *node_, [&](const Command& c) {
+            typename A::SendGoalResponse r{};
+            r.client_guid = q.client_guid;
+            r.sequence_number = q.sequence_number;
+            r.accepted = true;
+            r.stamp = ros_now();
+            accept_.writer.write(r);
+            goals_[command_id_of(q.goal_id)] = {q.goal_id, r.stamp, kStatusExecuting, {}, {}};
+            each(c, info);
+          });
+          if (!accept) {
+            typename A::SendGoalResponse r{};
+            r.client_guid = q.client_guid;
+            r.sequence_number = q.sequence_number;
+            r.accepted = false;
+            r.stamp = ros_now();
+            accept_.writer.write(r);
+          }
+          changed = true;
+        });
+    n += asks_.reader.take_each([&](const typename A::GetResultRequest& q) {
+      const auto it = goals_.find(command_id_of(q.goal_id));
+      if (it == goals_.end()) return;  // not a goal of ours
+      if (it->second.reply)
+        it->second.reply(results_.writer, q.client_guid, q.sequence_number);
+      else
+        it->second.waiting.emplace_back(q.client_guid, q.sequence_number);
+    });
+    // This robot does not cancel a command under way (a move ends by itself or by the emergency
+    // stop); it says so.
+    n += cancels_.reader.take_each([&](const action_msgs_srv_dds__CancelGoal_Request_& q) {
+      action_msgs_srv_dds__CancelGoal_Response_ r{};
+      r.client_guid = q.client_guid;
+      r.sequence_number = q.sequence_number;
+      r.return_code = kCancelRejected;
+      cancel_replies_.writer.write(r);
+    });
+    if (changed) publish_status();
+    return n;
+  }
+  bool matched() const override {
+    return goals_in_.reader.matched() > 0 && accept_.writer.matched() > 0 &&
+           asks_.reader.matched() > 0 && results_.writer.matched() > 0;
+  }
+  std::vector<dds_entity_t> readers() const override {
+    return {goals_in_.reader.get(), asks_.reader.get(), cancels_.reader.get()};
+  }
+
+  dds_return_t write(const Outcome& o) override {
+    std::lock_guard lock(mu_);
+    const auto it = goals_.find(o.command_id);
+    if (it == goals_.end()) return DDS_RETCODE_PRECONDITION_NOT_MET;
+    it->second.status = A::status_of(o);
+    it->second.reply = A::reply(o, it->second.status);
+    dds_return_t rc = DDS_RETCODE_OK;
+    for (const auto& [guid, seq] : it->second.waiting)
+      rc = std::min(rc, it->second.reply(results_.writer, guid, seq));
+    it->second.waiting.clear();
+    finished_.push_back(o.command_id);
+    // A finished goal's result is kept for the last kKept goals, as a ROS 2 action server keeps
+    // results for a while.
+    while (finished_.size() > kKept) {
+      goals_.erase(finished_.front());
+      finished_.pop_front();
+    }
+    publish_status();
+    return rc;
+  }
+
+ private:
+  static constexpr std::size_t kKept = 64;
+  struct Goal {
+    Uuid uuid;
+    RosTime accepted_at;
+    int status;
+    ResultReply<typename A::GetResultResponse> reply;
+    std::vector<std::pair<std::uint64_t, std::int64_t>> waiting;  // get_result requests
+  };
+
+  void publish_status() {
+    std::vector<action_msgs_msg_dds__GoalStatus_> list;
+    for (const auto& [id, g] : goals_)
+      list.push_back({{g.uuid, g.accepted_at}, static_cast<std::int8_t>(g.status)});
+    action_msgs_msg_dds__GoalStatusArray_ a{};
+    a.status_list._length = a.status_list._maximum = static_cast<std::uint32_t>(list.size());
+    a.status_list._buffer = list.data();
+    a.status_list._release = false;
+    status_.writer.write(a);
+  }
+
+  NodePtr node_;
+  ActionTopics<A> names_;
+  RosReader<typename A::SendGoalRequest> goals_in_;
+  RosWriter<typename A::SendGoalResponse> accept_;
+  RosReader<typename A::GetResultRequest> asks_;
+  RosWriter<typename A::GetResultResponse> results_;
+  RosReader<action_msgs_srv_dds__CancelGoal_Request_> cancels_;
+  RosWriter<action_msgs_srv_dds__CancelGoal_Response_> cancel_replies_;
+  RosWriter<typename A::FeedbackMessage> feedback_;
+  RosWriter<action_msgs_msg_dds__GoalStatusArray_> status_;
+  std::map<std::uint64_t, Goal> goals_;  // by command id
+  std::deque<std::uint64_t> finished_;
+  std::mutex mu_;
+};
+
+// A result's outcome as the GoalStatus a server reports: succeeded, or aborted.
+template <class O>
+int succeeded_or_aborted(const O& o) {
+  return o.outcome == situate_wire_OUTCOME_OK ? kStatusSucceeded : kStatusAborted;
+}
+
+// A string sequence (a field about to be written) over `ptrs`.
+dds_sequence_string strings(const std::vector<std::string>& s, std::vector<char*>& ptrs) {
+  return wire_strs(s, ptrs);
+}
+std::vector<std::string> owned(const dds_sequence_string& q) {
+  return from_wire(q);
+}
+
+// The outcome a situate_msgs result carries, as Situate's (the GoalStatus a cancelled goal
+// ended in says more: stopped).
+situate_wire_Outcome outcome_of(std::int8_t status, std::uint8_t value) {
+  if (status == kStatusCanceled) return situate_wire_OUTCOME_STOPPED;
+  if (status != kStatusSucceeded && status != kStatusAborted) return situate_wire_OUTCOME_OTHER;
+  return value <= situate_wire_OUTCOME_STOPPED ? static_cast<situate_wire_Outcome>(value)
+                                               : situate_wire_OUTCOME_OTHER;
+}
+// "a; b", or whichever is not empty.
+std::string joined(const std::string& a, const std::string& b) {
+  return a.empty() ? b : b.empty() ? a : a + "; " + b;
+}
+std::string status_detail(std::int8_t status) {
+  if (status == kStatusCanceled) return "the goal was cancelled";
+  if (status == kStatusSucceeded || status == kStatusAborted) return "";
+  return "the goal ended in status " + std::to_string(status);
+}
+
+// ---- NavigateToPose --------------------------------------------------------------------------
+struct Navigation {
+  using Command = situate_wire_NavigationGoal;
+  using Outcome = situate_wire_NavigationResult;
+  using SendGoalRequest = nav2_msgs_action_dds__NavigateToPose_SendGoal_Request_;
+  using SendGoalResponse = nav2_msgs_action_dds__NavigateToPose_SendGoal_Response_;
+  using GetResultRequest = nav2_msgs_action_dds__NavigateToPose_GetResult_Request_;
+  using GetResultResponse = nav2_msgs_action_dds__NavigateToPose_GetResult_Response_;
+  using FeedbackMessage = nav2_msgs_action_dds__NavigateToPose_FeedbackMessage_;
+  struct Scratch {};
+  static constexpr std::uint16_t kUnknown = 9000;  // NavigateToPose's result UNKNOWN
+
+  static void fill_goal(const Command& c, SendGoalRequest& q, Scratch&) {
+    q.goal.pose.header.stamp = ros_now();
+    q.goal.pose.header.frame_id = wire_str(kMapFrame);
+    q.goal.pose.pose.position = {c.pose.x, c.pose.y, 0.0};
+    q.goal.pose.pose.orientation = {0.0, 0.0, std::sin(c.pose.theta / 2),
+                                    std::cos(c.pose.theta / 2)};
+    q.goal.behavior_tree = wire_str(kNone);
+  }
+  template <class F>
+  static void outcome(std::uint64_t id, const GetResultResponse& r, F&& each) {
+    Outcome o{};
+    o.command_id = id;
+    std::string detail = from_wire(r.result.error_msg);
+    if (r.status == kStatusSucceeded)
+      o.outcome = situate_wire_OUTCOME_OK;
+    else if (r.status == kStatusCanceled)
+      o.outcome = situate_wire_OUTCOME_STOPPED;
+    else
+      o.outcome = situate_wire_OUTCOME_NAVIGATION_FAILED;
+    if (detail.empty()) detail = status_detail(r.status);
+    if (detail.empty() && r.status == kStatusAborted)
+      detail = "navigation aborted (error code " + std::to_string(r.result.error_code) + ")";
+    o.detail = wire_str(detail);
+    o.at = wire_str(kNone);
+    o.kind = wire_str(kNone);
+    each(o);
+  }
+  template <class F>
+  static void rejected(std::uint64_t id, F&& each) {
+    Outcome o{id, situate_wire_OUTCOME_NAVIGATION_FAILED, wire_str(kRejected), wire_str(kNone),
+              wire_str(kNone)};
+    each(o);
+  }
+  // The place at the goal's pose (a goal carries no place's name): within 1 cm on the map.
+  template <class F>
+  static bool command(const SendGoalRequest& q, const Node& n, F&& each) {
+    const auto& p = q.goal.pose.pose.position;
+    for (const auto& [place, pose] : n.places)
+      if (std::hypot(pose.x - p.x, pose.y - p.y) <= 0.01) {
+        const auto& o = q.goal.pose.pose.orientation;
+        Command c{};
+        c.command_id = command_id_of(q.goal_id);
+        c.location = wire_str(place);
+        c.pose = {p.x, p.y, 2 * std::atan2(o.z, o.w)};
+        each(c);
+        return true;
+      }
+    return false;
+  }
+  static int status_of(const Outcome& o) {
+    if (o.outcome == situate_wire_OUTCOME_OK) return kStatusSucceeded;
+    return o.outcome == situate_wire_OUTCOME_STOPPED ? kStatusCanceled : kStatusAborted;
+  }
+  static ResultReply<GetResultResponse> reply(const Outcome& o, int status) {
+    const std::uint16_t code = o.outcome == situate_wire_OUTCOME_OK ? 0 : kUnknown;
+    return [status, code, msg = from_wire(o.detail)](const Writer<GetResultResponse>& w,
+                                                     std::uint64_t guid, std::int64_t seq) {
+      GetResultResponse r{};
+      r.client_guid = guid;
+      r.sequence_number = seq;
+      r.status = static_cast<std::int8_t>(status);
+      r.result.error_code = code;
+      r.result.error_msg = wire_str(msg);
+      return w.write(r);
+    };
+  }
+  static inline const std::string kMapFrame = "map", kNone,
+                                  kRejected = "the navigation goal was rejected";
+};
+
+// ---- situate_msgs' actions -------------------------------------------------------------------
+struct Perception {
+  using Command = situate_wire_PerceptionRequest;
+  using Outcome = situate_wire_PerceptionResult;
+  using SendGoalRequest = situate_msgs_action_dds__Perceive_SendGoal_Request_;
+  using SendGoalResponse = situate_msgs_action_dds__Perceive_SendGoal_Response_;
+  using GetResultRequest = situate_msgs_action_dds__Perceive_GetResult_Request_;
+  using GetResultResponse = situate_msgs_action_dds__Perceive_GetResult_Response_;
+  using FeedbackMessage = situate_msgs_action_dds__Perceive_FeedbackMessage_;
+  struct Scratch {};
+
+  static void fill_goal(const Command& c, SendGoalRequest& q, Scratch&) {
+    q.goal.item = c.item;
+    q.goal.timeout_ms = c.timeout_ms;
+  }
+  template <class F>
+  static void outcome(std::uint64_t id, const GetResultResponse& r, F&& each) {
+    const auto& x = r.result;
+    std::vector<situate_wire_SeenItem> seen;
+    for (std::uint32_t i = 0; i < x.seen._length; ++i) {
+      const auto& s = x.seen._buffer[i];
+      seen.push_back({s.item, s.confidence, {s.pose.position.x, s.pose.position.y, 0.0}});
+    }
+    const std::string detail = joined(from_wire(x.detail), status_detail(r.status));
+    Outcome o{};
+    o.command_id = id;
+    o.outcome = outcome_of(r.status, x.outcome.value);
+    o.detail = wire_str(detail);
+    o.location = x.location;
+    o.seen._length = o.seen._maximum = static_cast<std::uint32_t>(seen.size());
+    o.seen._buffer = seen.data();
+    o.facts = x.facts;
+    o.kind = x.kind;
+    each(o);
+  }
+  template <class F>
+  static void rejected(std::uint64_t id, F&& each) {
+    static const std::string kWhy = "the perception goal was rejected";
+    Outcome o{};
+    o.command_id = id;
+    o.outcome = situate_wire_OUTCOME_OTHER;
+    o.detail = wire_str(kWhy);
+    each(o);
+  }
+  template <class F>
+  static bool command(const SendGoalRequest& q, const Node&, F&& each) {
+    Command c{command_id_of(q.goal_id), q.goal.item, q.goal.timeout_ms};
+    each(c);
+    return true;
+  }
+  static int status_of(const Outcome& o) { return succeeded_or_aborted(o); }
+  static ResultReply<GetResultResponse> reply(const Outcome& o, int status) {
+    struct Seen {
+      std::string item;
+      double confidence;
+      situate_wire_Pose2D pose;
+    };
+    std::vector<Seen> seen;
+    for (std::uint32_t i = 0; i < o.seen._length; ++i)
+      seen.push_back({from_wire(o.seen._buffer[i].item), o.seen._buffer[i].confidence,
+                      o.seen._buffer[i].pose});
+    return [status, value = static_cast<std::uint8_t>(o.outcome), detail = from_wire(o.detail),
+            location = from_wire(o.location), kind = from_wire(o.kind), seen = std::move(seen),
+            facts = owned(o.facts)](const Writer<GetResultResponse>& w, std::uint64_t guid,
+                                    std::int64_t seq) {
+      std::vector<situate_msgs_msg_dds__SeenItem_> items;
+      for (const auto& s : seen) {
+        situate_msgs_msg_dds__SeenItem_ it{};
+        it.item = wire_str(s.item);
+        it.confidence = s.confidence;
+        it.pose.position = {s.pose.x, s.pose.y, 0.0};
+        it.pose.orientation = {0.0, 0.0, std::sin(s.pose.theta / 2), std::cos(s.pose.theta / 2)};
+        items.push_back(it);
+      }
+      std::vector<char*> ptrs;
+      GetResultResponse r{};
+      r.client_guid = guid;
+      r.sequence_number = seq;
+      r.status = static_cast<std::int8_t>(status);
+      r.result.outcome.value = value;
+      r.result.detail = wire_str(detail);
+      r.result.location = wire_str(location);
+      r.result.seen._length = r.result.seen._maximum = static_cast<std::uint32_t>(items.size());
+      r.result.seen._buffer = items.data();
+      r.result.facts = strings(facts, ptrs);
+      r.result.kind = wire_str(kind);
+      return w.write(r);
+    };
+  }
+};
+
+struct Manipulation {
+  using Command = situate_wire_ManipulationCommand;
+  using Outcome = situate_wire_ManipulationResult;
+  using SendGoalRequest = situate_msgs_action_dds__Manipulate_SendGoal_Request_;
+  using SendGoalResponse = situate_msgs_action_dds__Manipulate_SendGoal_Response_;
+  using GetResultRequest = situate_msgs_action_dds__Manipulate_GetResult_Request_;
+  using GetResultResponse = situate_msgs_action_dds__Manipulate_GetResult_Response_;
+  using FeedbackMessage = situate_msgs_action_dds__Manipulate_FeedbackMessage_;
+  struct Scratch {};
+  // What the goal's id does not carry: whether it was a grasp or a release (for the result).
+  static situate_wire_ManipulationAction action_of(std::uint8_t a) {
+    return a == 1 ? situate_wire_MANIPULATION_RELEASE : situate_wire_MANIPULATION_GRASP;
+  }
+
+  static void fill_goal(const Command& c, SendGoalRequest& q, Scratch&) {
+    q.goal.action = c.action == situate_wire_MANIPULATION_RELEASE ? 1 : 0;
+    q.goal.item = c.item;
+    q.goal.timeout_ms = c.timeout_ms;
+  }
+  template <class F>
+  static void outcome(std::uint64_t id, const GetResultResponse& r, F&& each) {
+    const std::string detail = joined(from_wire(r.result.detail), status_detail(r.status));
+    Outcome o{id,
+              situate_wire_MANIPULATION_GRASP,
+              outcome_of(r.status, r.result.outcome.value),
+              wire_str(detail),
+              r.result.arm,
+              r.result.kind};
+    each(o);
+  }
+  template <class F>
+  static void rejected(std::uint64_t id, F&& each) {
+    static const std::string kWhy = "the manipulation goal was rejected";
+    Outcome o{};
+    o.command_id = id;
+    o.outcome = situate_wire_OUTCOME_OTHER;
+    o.detail = wire_str(kWhy);
+    each(o);
+  }
+  template <class F>
+  static bool command(const SendGoalRequest& q, const Node&, F&& each) {
+    Command c{command_id_of(q.goal_id), action_of(q.goal.action), q.goal.item, q.goal.timeout_ms};
+    each(c);
+    return true;
+  }
+  static int status_of(const Outcome& o) { return succeeded_or_aborted(o); }
+  static ResultReply<GetResultResponse> reply(const Outcome& o, int status) {
+    return [status, value = static_cast<std::uint8_t>(o.outcome), detail = from_wire(o.detail),
+            arm = from_wire(o.arm), kind = from_wire(o.kind)](
+               const Writer<GetResultResponse>& w, std::uint64_t guid, std::int64_t seq) {
+      GetResultResponse r{};
+      r.client_guid = guid;
+      r.sequence_number = seq;
+      r.status = static_cast<std::int8_t>(status);
+      r.result.outcome.value = value;
+      r.result.detail = wire_str(detail);
+      r.result.arm = wire_str(arm);
+      r.result.kind = wire_str(kind);
+      return w.write(r);
+    };
+  }
+};
+
+struct Skill {
+  using Command = situate_wire_SkillCommand;
+  using Outcome = situate_wire_SkillResult;
+  using SendGoalRequest = situate_msgs_action_dds__Skill_SendGoal_Request_;
+  using SendGoalResponse = situate_msgs_action_dds__Skill_SendGoal_Response_;
+  using GetResultRequest = situate_msgs_action_dds__Skill_GetResult_Request_;
+  using GetResultResponse = situate_msgs_action_dds__Skill_GetResult_Response_;
+  using FeedbackMessage = situate_msgs_action_dds__Skill_FeedbackMessage_;
+  struct Scratch {};
+
+  static void fill_goal(const Command& c, SendGoalRequest& q, Scratch&) {
+    q.goal.skill = c.skill;
+    q.goal.args = c.args;
+    q.goal.timeout_ms = c.timeout_ms;
+  }
+  template <class F>
+  static void outcome(std::uint64_t id, const GetResultResponse& r, F&& each) {
+    const std::string detail = joined(from_wire(r.result.detail), status_detail(r.status));
+    Outcome o{};
+    o.command_id = id;
+    o.outcome = outcome_of(r.status, r.result.outcome.value);
+    o.detail = wire_str(detail);
+    o.observed = r.result.observed;
+    o.kind = r.result.kind;
+    each(o);
+  }
+  template <class F>
+  static void rejected(std::uint64_t id, F&& each) {
+    static const std::string kWhy = "the skill goal was rejected";
+    Outcome o{};
+    o.command_id = id;
+    o.outcome = situate_wire_OUTCOME_OTHER;
+    o.detail = wire_str(kWhy);
+    each(o);
+  }
+  template <class F>
+  static bool command(const SendGoalRequest& q, const Node&, F&& each) {
+    Command c{command_id_of(q.goal_id), q.goal.skill, q.goal.args, q.goal.timeout_ms};
+    each(c);
+    return true;
+  }
+  static int status_of(const Outcome& o) { return succeeded_or_aborted(o); }
+  static ResultReply<GetResultResponse> reply(const Outcome& o, int status) {
+    return [status, value = static_cast<std::uint8_t>(o.outcome), detail = from_wire(o.detail),
+            observed = owned(o.observed), kind = from_wire(o.kind)](
+               const Writer<GetResultResponse>& w, std::uint64_t guid, std::int64_t seq) {
+      std::vector<char*> ptrs;
+      GetResultResponse r{};
+      r.client_guid = guid;
+      r.sequence_number = seq;
+      r.status = static_cast<std::int8_t>(status);
+      r.result.outcome.value = value;
+      r.result.detail = wire_str(detail);
+      r.result.observed = strings(observed, ptrs);
+      r.result.kind = wire_str(kind);
+      return w.write(r);
+    };
+  }
+};
+
+// ---- Topics ----------------------------------------------------------------------------------
+using Expression = hri_msgs_msg_dds__Expression_;
+using RosString = std_msgs_msg_dds__String_;
+using Diagnostics = diagnostic_msgs_msg_dds__DiagnosticArray_;
+using RosStatus = situate_msgs_msg_dds__RobotStatus_;
+using RosSpeechIn = situate_msgs_msg_dds__SpeechIn_;
+using RosSafety = situate_msgs_msg_dds__SafetyCommand_;
+using RosControl = situate_msgs_msg_dds__SimControl_;
+using RosTruth = situate_msgs_msg_dds__SimTruth_;
+
+dds_return_t write_face(const situate_wire_FaceCommand& f, const Writer<Expression>& w) {
+  const std::string name = to_string(from_wire(f.emotion));
+  Expression e{};
+  e.header.stamp = ros_now();
+  e.header.frame_id = wire_str("");
+  e.expression = wire_str(name);
+  e.arousal = static_cast<float>(f.intensity);
+  e.confidence = 1.0F;
+  return w.write(e);
+}
+void take_face(const Expression& e, const dds_sample_info_t& info,
+               const Inbox<situate_wire_FaceCommand>::Each& each) {
+  const auto emotion = parse_emotion(from_wire(e.expression));
+  situate_wire_FaceCommand f{0, to_wire(emotion.value_or(Emotion::kNeutral)), e.arousal,
+                             situate_wire_GESTURE_STATIC};
+  each(f, info);
+}
+
+std::string value_of(const diagnostic_msgs_msg_dds__DiagnosticStatus_& s, const char* key) {
+  for (std::uint32_t i = 0; i < s.values._length; ++i)
+    if (from_wire(s.values._buffer[i].key) == key) return from_wire(s.values._buffer[i].value);
+  return "";
+}
+std::uint64_t number(const std::string& s) {
+  try {
+    return s.empty() ? 0 : std::stoull(s);
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+dds_return_t write_heartbeat(const situate_wire_Heartbeat& h, const Writer<Diagnostics>& w) {
+  const std::string seq = std::to_string(h.seq), period = std::to_string(h.period_ms),
+                    stamp = std::to_string(h.stamp_ns);
+  std::array<diagnostic_msgs_msg_dds__KeyValue_, 3> values{
+      {{wire_str("seq"), wire_str(seq)},
+       {wire_str("period_ms"), wire_str(period)},
+       {wire_str("stamp_ns"), wire_str(stamp)}}};
+  diagnostic_msgs_msg_dds__DiagnosticStatus_ s{};
+  s.level = 0;  // OK
+  s.name = wire_str(kHeartbeatStatus);
+  s.message = wire_str("alive");
+  s.hardware_id = h.robot;
+  s.values._length = s.values._maximum = static_cast<std::uint32_t>(values.size());
+  s.values._buffer = values.data();
+  Diagnostics d{};
+  d.header.stamp = ros_now();
+  d.header.frame_id = wire_str("");
+  d.status._length = d.status._maximum = 1;
+  d.status._buffer = &s;
+  return w.write(d);
+}
+void take_heartbeat(const Diagnostics& d, const dds_sample_info_t& info,
+                    const Inbox<situate_wire_Heartbeat>::Each& each) {
+  for (std::uint32_t i = 0; i < d.status._length; ++i) {
+    const auto& s = d.status._buffer[i];
+    if (from_wire(s.name) != kHeartbeatStatus) continue;
+    situate_wire_Heartbeat h{s.hardware_id, number(value_of(s, "seq")),
+                             static_cast<std::int64_t>(number(value_of(s, "stamp_ns"))),
+                             static_cast<std::uint32_t>(number(value_of(s, "period_ms")))};
+    each(h, info);
+  }
+}
+
+// situate_msgs' messages that mirror Situate's own field by field.
+dds_return_t write_status(const situate_wire_RobotStatus& s, const Writer<RosStatus>& w) {
+  std::vector<situate_msgs_msg_dds__ArmState_> arms;
+  for (std::uint32_t i = 0; i < s.arms._length; ++i)
+    arms.push_back({s.arms._buffer[i].arm, s.arms._buffer[i].holding});
+  RosStatus r{};
+  r.robot = s.robot;
+  r.at = s.at;
+  r.arms._length = r.arms._maximum = static_cast<std::uint32_t>(arms.size());
+  r.arms._buffer = arms.data();
+  r.state = s.state;
+  r.busy_command_id = s.busy_command_id;
+  r.destination = s.destination;
+  r.reactive = s.reactive;
+  r.reactive_detail = s.reactive_detail;
+  return w.write(r);
+}
+void take_status(const RosStatus& r, const dds_sample_info_t& info,
+                 const Inbox<situate_wire_RobotStatus>::Each& each) {
+  std::vector<situate_wire_ArmState> arms;
+  for (std::uint32_t i = 0; i < r.arms._length; ++i)
+    arms.push_back({r.arms._buffer[i].arm, r.arms._buffer[i].holding});
+  situate_wire_RobotStatus s{};
+  s.robot = r.robot;
+  s.at = r.at;
+  s.arms._length = s.arms._maximum = static_cast<std::uint32_t>(arms.size());
+  s.arms._buffer = arms.data();
+  s.state = r.state;
+  s.busy_command_id = r.busy_command_id;
+  s.destination = r.destination;
+  s.reactive = r.reactive;
+  s.reactive_detail = r.reactive_detail;
+  each(s, info);
+}
+
+template <class T, class R>
+std::shared_ptr<ConvertingOutbox<T, R>> out(const NodePtr& n, const char* name, const Qos& qos,
+                                            typename ConvertingOutbox<T, R>::Convert c) {
+  return std::make_shared<ConvertingOutbox<T, R>>(n, ros2::topic(n->ns, name), qos, std::move(c));
+}
+template <class T, class R>
+std::shared_ptr<ConvertingInbox<T, R>> in(const NodePtr& n, const char* name, const Qos& qos,
+                                          typename ConvertingInbox<T, R>::Convert c,
+                                          const Listener* listener = nullptr) {
+  return std::make_shared<ConvertingInbox<T, R>>(n, ros2::topic(n->ns, name), qos, std::move(c),
+                                                 listener);
+}
+
+}  // namespace
+
+CommanderEndpoints open_ros2_commander(const EndpointPlace& where, const Listener& heartbeat,
+                                       const Listener& status) {
+  auto n = std::make_shared<Node>(where);
+  CommanderEndpoints e;
+  auto nav = std::make_shared<ActionClient<Navigation>>(n, name::kNavigateToPose);
+  e.navigation_goals = nav;
+  e.navigation_results = nav;
+  auto perceive = std::make_shared<ActionClient<Perception>>(n, name::kPerceive);
+  e.perception_requests = perceive;
+  e.perception_results = perceive;
+  auto manipulate = std::make_shared<ActionClient<Manipulation>>(n, name::kManipulate);
+  e.manipulation_commands = manipulate;
+  e.manipulation_results = manipulate;
+  auto skill = std::make_shared<ActionClient<Skill>>(n, name::kSkill);
+  e.skill_commands = skill;
+  e.skill_results = skill;
+  auto acks = std::make_shared<LocalAcks>();
+  e.acks = acks;
+  e.faces = out<situate_wire_FaceCommand, Expression>(
+      n, name::kFace, default_qos(), [acks](const situate_wire_FaceCommand& f, const auto& w) {
+        const dds_return_t rc = write_face(f, w);
+        if (rc >= 0) acks->ok(f.command_id);
+        return rc;
+      });
+  e.speech_out = out<situate_wire_SpeechOut, RosString>(
+      n, name::kSay, default_qos(), [acks](const situate_wire_SpeechOut& s, const auto& w) {
+        RosString r{s.text};
+        const dds_return_t rc = w.write(r);
+        if (rc >= 0) acks->ok(s.command_id);
+        return rc;
+      });
+  e.speech_in = in<situate_wire_SpeechIn, RosSpeechIn>(
+      n, name::kHeard, Qos().reliable().volatile_durability().keep_last(64),
+      [](const RosSpeechIn& r, const dds_sample_info_t& info, const auto& each) {
+        situate_wire_SpeechIn s{r.utterance_id, r.transcript, r.meaning, r.order_id, r.confidence};
+        each(s, info);
+      });
+  e.heartbeats = in<situate_wire_Heartbeat, Diagnostics>(n, name::kDiagnostics, sensor_reader_qos(),
+                                                         take_heartbeat, &heartbeat);
+  e.status = in<situate_wire_RobotStatus, RosStatus>(n, name::kStatus, latched_qos(), take_status,
+                                                     &status);
+  e.truth = in<situate_wire_SimTruth, RosTruth>(
+      n, name::kSimTruth, latched_qos(),
+      [](const RosTruth& r, const dds_sample_info_t& info, const auto& each) {
+        situate_wire_SimTruth t{r.robot, r.contents_json, r.facts_json, r.handed_over_json};
+        each(t, info);
+      });
+  e.safety = out<situate_wire_SafetyCommand, RosSafety>(
+      n, name::kSafety, latched_qos(), [](const situate_wire_SafetyCommand& c, const auto& w) {
+        RosSafety r{c.emergency_stop, c.source, c.reason};
+        return w.write(r);
+      });
+  return e;
+}
+
+RobotEndpoints open_ros2_robot(const EndpointPlace& where) {
+  auto n = std::make_shared<Node>(where);
+  RobotEndpoints e;
+  auto nav = std::make_shared<ActionServer<Navigation>>(n, name::kNavigateToPose);
+  e.navigation_goals = nav;
+  e.navigation_results = nav;
+  auto perceive = std::make_shared<ActionServer<Perception>>(n, name::kPerceive);
+  e.perception_requests = perceive;
+  e.perception_results = perceive;
+  auto manipulate = std::make_shared<ActionServer<Manipulation>>(n, name::kManipulate);
+  e.manipulation_commands = manipulate;
+  e.manipulation_results = manipulate;
+  auto skill = std::make_shared<ActionServer<Skill>>(n, name::kSkill);
+  e.skill_commands = skill;
+  e.skill_results = skill;
+  e.acks = std::make_shared<NoAcks>();
+  e.faces = in<situate_wire_FaceCommand, Expression>(n, name::kFace, default_qos(), take_face);
+  e.speech_out = in<situate_wire_SpeechOut, RosString>(
+      n, name::kSay, default_qos(),
+      [](const RosString& r, const dds_sample_info_t& info, const auto& each) {
+        situate_wire_SpeechOut s{0, r.data};
+        each(s, info);
+      });
+  e.speech_in = out<situate_wire_SpeechIn, RosSpeechIn>(
+      n, name::kHeard, default_qos(), [](const situate_wire_SpeechIn& s, const auto& w) {
+        RosSpeechIn r{s.utterance_id, s.transcript, s.meaning, s.order_id, s.confidence};
+        return w.write(r);
+      });
+  e.heartbeats = out<situate_wire_Heartbeat, Diagnostics>(n, name::kDiagnostics, default_qos(),
+                                                          write_heartbeat);
+  e.status =
+      out<situate_wire_RobotStatus, RosStatus>(n, name::kStatus, latched_qos(), write_status);
+  e.truth = out<situate_wire_SimTruth, RosTruth>(
+      n, name::kSimTruth, latched_qos(), [](const situate_wire_SimTruth& t, const auto& w) {
+        RosTruth r{t.robot, t.contents_json, t.facts_json, t.handed_over_json};
+        return w.write(r);
+      });
+  e.safety = in<situate_wire_SafetyCommand, RosSafety>(
+      n, name::kSafety, latched_qos(),
+      [](const RosSafety& r, const dds_sample_info_t& info, const auto& each) {
+        situate_wire_SafetyCommand c{r.emergency_stop, r.source, r.reason};
+        each(c, info);
+      });
+  e.control = in<situate_wire_SimControl, RosControl>(
+      n, name::kSimControl, default_qos(),
+      [](const RosControl& r, const dds_sample_info_t& info, const auto& each) {
+        situate_wire_SimControl c{r.verb, r.arg, r.arg2, r.arg3, r.times};
+        each(c, info);
+      });
+  return e;
+}
+
+}  // namespace situate::dds
