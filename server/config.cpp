@@ -76,8 +76,8 @@ const std::map<std::string, std::set<std::string>>& config_keys() {
   static const std::map<std::string, std::set<std::string>> keys = {
       {"",
        {"$comment", "listen", "io_threads", "tokens", "allowed_origins", "allowed_hosts", "limits",
-        "db", "robot", "world", "domain", "task", "web_root", "step_delay_ms", "cycle_deadline_ms",
-        "help_timeout_s", "retention", "log_level"}},
+        "db", "robot", "dds_profile", "world", "domain", "task", "web_root", "step_delay_ms",
+        "cycle_deadline_ms", "help_timeout_s", "retention", "log_level"}},
       {"/listen", {"address", "port"}},
       {"/tokens/-", {"token", "role", "name"}},
       {"/limits",
@@ -143,6 +143,9 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   r.str(j, "db", "", c.db);
   r.str(j, "robot", "", c.robot);
   if (c.robot != "sim" && c.robot != "dds") r.fail("/robot", "must be 'sim' or 'dds'");
+  r.str(j, "dds_profile", "", c.dds_profile);
+  if (c.dds_profile != "situate" && c.dds_profile != "ros2")
+    r.fail("/dds_profile", "must be 'situate' or 'ros2'");
   r.str(j, "world", "", c.world);
   r.str(j, "domain", "", c.domain);
   r.str(j, "task", "", c.task);

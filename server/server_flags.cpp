@@ -64,6 +64,13 @@ int parse_server_flags(int argc, char** argv, ServerFlags& f) {
                  "several servers on one machine never share a simulator)")
       ->check(not_empty())
       ->type_name("P");
+  app.add_option("--dds-profile", f.dds_profile,
+                 "how the robot's messages go on DDS: situate (the default: Situate's own "
+                 "topics in the robot's partition) or ros2 (ROS 2's names and types in the ROS "
+                 "namespace /<partition>, for a robot that speaks ROS 2; docs/ros2.md); it "
+                 "overrides the configuration's dds_profile")
+      ->check(CLI::IsMember({"situate", "ros2"}))
+      ->type_name("situate|ros2");
   app.add_option("--sim-time-scale", f.sim_time_scale,
                  "with sim: a move of situate-sim takes the domain's travel time x X seconds "
                  "(default 0: at once; 1 shows believable motion)")
@@ -100,6 +107,7 @@ ServerConfig with_flags(ServerConfig config, const ServerFlags& f) {
   if (f.port) config.port = static_cast<std::uint16_t>(*f.port);
   if (f.db) config.db = *f.db;
   if (f.robot) config.robot = *f.robot;
+  if (f.dds_profile) config.dds_profile = *f.dds_profile;
   if (f.world) config.world = *f.world;
   if (f.domain) config.domain = *f.domain;
   if (f.task) config.task = *f.task;

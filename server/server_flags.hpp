@@ -12,7 +12,7 @@ namespace situate::server {
 struct ServerFlags {
   bool version = false;
   std::optional<std::string> config, check_config, db, robot, world, domain, task, log_level,
-      dds_partition;
+      dds_partition, dds_profile;
   std::optional<long long> port, dds_domain, export_run;
   std::optional<double> sim_time_scale;
 };

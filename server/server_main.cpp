@@ -115,10 +115,12 @@ class RobotLink {
       so.world = world_path;
       std::ostringstream scale;
       scale << time_scale;
-      so.args = {"--domain",         domain_path,    "--partition",
-                 options_.partition, "--dds-domain", std::to_string(options_.domain),
-                 "--time-scale",     scale.str(),    "--log-level",
-                 config.log_level};
+      so.args = {"--domain",      domain_path,
+                 "--partition",   options_.partition,
+                 "--dds-domain",  std::to_string(options_.domain),
+                 "--dds-profile", dds::to_string(options_.profile),
+                 "--time-scale",  scale.str(),
+                 "--log-level",   config.log_level};
       // On a secure link the child needs the robot's identity, not the server's.
       if (const char* identity = std::getenv("SITUATE_SIM_DDS_SECURITY"))
         so.environment.emplace_back("SITUATE_DDS_SECURITY", identity);
@@ -132,8 +134,11 @@ class RobotLink {
     }
     // Not fatal: a robot that comes later is found then; until then commands fail as lost.
     if (!robot_->wait_for_robot(std::chrono::seconds(config.robot == "sim" ? 15 : 5)))
-      spdlog::warn("no robot on DDS domain {} partition '{}' yet", options_.domain,
-                   options_.partition);
+      spdlog::warn("no robot on DDS domain {} {} '{}' yet", options_.domain,
+                   options_.profile == dds::DdsProfile::kRos2 ? "namespace" : "partition",
+                   options_.profile == dds::DdsProfile::kRos2
+                       ? dds::ros2_namespace(options_.partition)
+                       : options_.partition);
     return {};
   }
 
@@ -164,6 +169,8 @@ int serve(ServerConfig config, const ServerFlags& flags, const StoreSettings& st
   if (config.robot == "sim") dds_options.partition = "sim-" + std::to_string(::getpid());
   if (flags.dds_domain) dds_options.domain = static_cast<std::uint32_t>(*flags.dds_domain);
   if (flags.dds_partition) dds_options.partition = *flags.dds_partition;
+  dds_options.profile =
+      dds::parse_dds_profile(config.dds_profile).value_or(dds::DdsProfile::kSituate);
   if (config.tokens.empty())
     return usage_error(
         "no tokens: give a --config with tokens (deploy/situate.example.json) or set "

@@ -7,7 +7,8 @@
 //
 //   situate-sim --world FILE [--domain FILE] [--seed N] [--fail grasp|navigation|camera[:N] ...]
 //               [--time-scale X] [--obstacle PLACE|any[:MS]]
-//               [--dds-domain N] [--partition NAME] [--camera-dump DIR]
+//               [--dds-domain N] [--partition NAME] [--dds-profile situate|ros2]
+//               [--camera-dump DIR]
 //
 // --time-scale X: a move takes the domain's travel time (distance x time_per_distance) times X
 // seconds (default 1; 0: moves arrive at once). Face, speech, status and heartbeats go on
@@ -54,7 +55,8 @@ extern "C" void on_signal(int) {
 }
 
 struct Flags {
-  std::string world, domain, partition = "golem", camera_dump, log_level = "info";
+  std::string world, domain, partition = "golem", camera_dump, log_level = "info",
+                             dds_profile = "situate";
   std::optional<std::uint64_t> seed;
   std::vector<std::string> fails;
   std::uint32_t dds_domain = 0;
@@ -102,6 +104,12 @@ int parse(int argc, char** argv, Flags& f) {
       ->capture_default_str();
   app.add_option("--partition", f.partition, "the DDS partition the robot's topics are in")
       ->check(not_empty())
+      ->capture_default_str();
+  app.add_option("--dds-profile", f.dds_profile,
+                 "how the robot's endpoints go on DDS: situate (its own topics in the partition) "
+                 "or ros2 (ROS 2's names and types in the namespace /<partition>; docs/ros2.md)")
+      ->check(CLI::IsMember({"situate", "ros2"}))
+      ->type_name("situate|ros2")
       ->capture_default_str();
   app.add_option("--camera-dump", f.camera_dump, "write every rendered camera frame there as a PNG")
       ->type_name("DIR");
@@ -198,9 +206,11 @@ int main(int argc, char** argv) {
   try {
     SimNodeOptions options;
     options.time_scale = flags.time_scale;
+    options.profile = parse_dds_profile(flags.dds_profile).value_or(DdsProfile::kSituate);
     SimNode node(world, *domain, flags.dds_domain, flags.partition, options);
     if (flags.obstacle) node.obstacle(obstacle_way, obstacle_stays);
-    spdlog::info("robot '{}' on DDS domain {} ({})", flags.partition, flags.dds_domain, uri);
+    spdlog::info("robot '{}' on DDS domain {}, profile {} ({})", flags.partition, flags.dds_domain,
+                 flags.dds_profile, uri);
     node.run(g_stop);
   } catch (const std::exception& e) {  // DdsError, or no DDS configuration
     spdlog::error("{}", e.what());
