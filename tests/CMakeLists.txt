@@ -28,6 +28,15 @@ situate_test_binary(server situate_service)
 situate_test_binary(dds situate_dds situate_robot situate_schemas
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 add_dependencies(situate_dds_tests situate-sim)
+# The ros2 profile's bytes against eProsima Fast CDR, ROS 2's default serialiser
+# (tests/dds/ros2_cdr_test.cpp).
+find_package(fastcdr REQUIRED)
+target_link_libraries(situate_dds_tests PRIVATE fastcdr)
+
+# The ROS 2 profile's IDL (schemas/ros2) in step with the ROS 2 interface definitions
+# (deploy/ros2: situate_msgs and the standard ones).
+add_test(NAME situate_ros2_interfaces
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/ros2_interfaces_test.py ${PROJECT_SOURCE_DIR})
 
 # The core stays pure: nothing under inference/ includes an I/O library.
 add_test(NAME inference_is_pure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/purity_test.sh ${PROJECT_SOURCE_DIR}/inference)
@@ -73,6 +82,18 @@ situate_process_test(situate_frozen_robot frozen_robot_test.py 180)
 situate_process_test(situate_busy_day busy_day_test.py 300)
 # The paper's whole run over two processes: situate-server --robot dds and situate-sim.
 situate_process_test(situate_dds_paper_run dds_run_test.py 180)
+# A whole order over the ROS 2 profile against a robot written as a ROS 2 node would be
+# (tests/dds/ros2_peer.cpp: ROS 2's names and default QoS, a fake Nav2 that rejects one goal and
+# cancels another).
+add_executable(situate-test-ros2-peer ${CMAKE_CURRENT_SOURCE_DIR}/dds/ros2_peer.cpp)
+target_link_libraries(situate-test-ros2-peer PRIVATE situate_dds situate_robot situate_schemas situate_warnings)
+situate_process_test(situate_ros2_peer_order ros2_peer_run_test.py 180)
+add_dependencies(situate-test-ros2-peer situate-server)
+# The same run over the ROS 2 profile (--dds-profile ros2 on both ends; docs/ros2.md).
+add_test(NAME situate_dds_ros2_paper_run
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/dds_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} --ros2)
+set_tests_properties(situate_dds_ros2_paper_run PROPERTIES TIMEOUT 180
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 # The same run over DDS Security (deploy/cyclonedds-loopback-secure.xml), each end with its own
 # identity from a test PKI made in a temporary directory (issue 17, item 1).
 add_test(NAME situate_dds_secure_paper_run

@@ -2,7 +2,7 @@
 """The paper's whole run over two processes (issue 4): situate-server --robot dds commanding
 situate-sim over Cyclone DDS on loopback.
 
-usage: dds_run_test.py BIN_DIR SOURCE_DIR [--secure | --secure-child]
+usage: dds_run_test.py BIN_DIR SOURCE_DIR [--secure | --secure-child | --ros2]
 
 Both processes run with CYCLONEDDS_URI on deploy/cyclonedds-loopback.xml and on a DDS domain
 of their own (from this process's pid), so parallel tests do not meet. A kiosk orders a soda;
@@ -12,6 +12,9 @@ the order must end delivered after the paper's two cycles. Every wait is bounded
 deploy/cyclonedds-loopback-secure.xml, each with its own identity from a test PKI that
 deploy/security/make-test-pki.sh makes in the temporary directory (the server's and the
 robot's, SITUATE_DDS_SECURITY).
+
+--ros2: the same run over the ROS 2 profile (issue 16): both with --dds-profile ros2, so that
+every message goes on ROS 2's names and types (docs/ros2.md) in the namespace /golem.
 
 --secure-child: the same over DDS Security with situate-server --robot sim, the simulator the
 server's child, which takes the robot's identity from SITUATE_SIM_DDS_SECURITY. First the
@@ -71,8 +74,9 @@ def control_without_the_childs_identity(bin_dir, src, env, world, domain, tmp):
 
 def main():
     bin_dir, src = sys.argv[1], sys.argv[2]
-    if sys.argv[3:] not in ([], ["--secure"], ["--secure-child"]):
-        sys.exit("usage: dds_run_test.py BIN_DIR SOURCE_DIR [--secure | --secure-child]")
+    if sys.argv[3:] not in ([], ["--secure"], ["--secure-child"], ["--ros2"]):
+        sys.exit("usage: dds_run_test.py BIN_DIR SOURCE_DIR [--secure | --secure-child | --ros2]")
+    profile = ["--dds-profile", "ros2"] if sys.argv[3:] == ["--ros2"] else []
     child = sys.argv[3:] == ["--secure-child"]
     secure = sys.argv[3:] == ["--secure"] or child
     domain = str(100 + os.getpid() % 100)
@@ -100,10 +104,11 @@ def main():
         else:
             # Moves take their travel time at a small scale (the paper's run moves about 10 m: 0.5 s).
             sim = subprocess.Popen([os.path.join(bin_dir, "situate-sim"), "--world", world, "--dds-domain", domain,
-                                    "--time-scale", "0.05"],
+                                    "--time-scale", "0.05"] + profile,
                                    env=sim_env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             server = subprocess.Popen([os.path.join(bin_dir, "situate-server"), "--robot", "dds", "--dds-domain",
-                                       domain, "--world", world, "--port", "0", "--db", os.path.join(tmp, "dds.db")],
+                                       domain, "--world", world, "--port", "0", "--db", os.path.join(tmp, "dds.db")]
+                                      + profile,
                                       cwd=src, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
         try:
             line = server.stdout.readline().strip()

@@ -1,0 +1,268 @@
+// The ros2 profile (robot/dds/profile.hpp): DdsRobot against SimNode, both on ROS 2's names and
+// types, in the same process; and DdsRobot against a fake Nav2: a peer that creates its
+// endpoints as a ROS 2 node on rmw_cyclonedds_cpp would (the names spelt out here, not taken
+// from the profile; ROS 2's default QoS; no partition), which accepts, rejects and cancels
+// navigation goals.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "robot/dds/dds_robot.hpp"
+#include "robot/dds/ros2_wire.hpp"
+#include "robot/dds/sim_node.hpp"
+#include "tests/robot/run_support.hpp"
+
+namespace situate::dds {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr std::uint32_t kDomain = 71;  // the in-process DDS tests' own domain
+
+// A robot name of this test and process alone (a ROS name: letters, digits, underscores).
+std::string unique_robot(const std::string& test) {
+  return "ros2_" + test + "_" + std::to_string(::getpid());
+}
+
+DdsRobotOptions ros2_options(const std::string& robot, const Domain& domain) {
+  DdsRobotOptions o;
+  o.domain = kDomain;
+  o.partition = robot;
+  o.profile = DdsProfile::kRos2;
+  o.places = place_poses(domain);
+  o.lost_after = 2000ms;
+  return o;
+}
+
+struct Ros2InProcess : ::testing::Test {
+  Domain domain = testing::shipped_domain("supermarket");
+  sim::SimWorld world{domain, testing::shipped_world("paper.json", domain)};
+  std::string name = unique_robot(::testing::UnitTest::GetInstance()->current_test_info()->name());
+  SimNode node{world, domain, kDomain, name, SimNodeOptions{0.0, DdsProfile::kRos2}};
+  DdsRobot robot{ros2_options(name, domain)};
+
+  void SetUp() override {
+    node.start();
+    ASSERT_TRUE(robot.wait_for_robot(10s)) << "robot never matched: " << to_string(robot.link());
+  }
+};
+
+TEST(Ros2Names, NamespacesAreRosNames) {
+  EXPECT_EQ(ros2_namespace("golem"), "/golem");
+  EXPECT_EQ(ros2_namespace("sim-42"), "/sim_42");
+  EXPECT_EQ(ros2_namespace("3po"), "/_3po");
+  EXPECT_EQ(ros2::request_topic("/golem", ros2::action_service("navigate_to_pose", "send_goal")),
+            "rq/golem/navigate_to_pose/_action/send_goalRequest");
+  EXPECT_EQ(ros2::action_topic("/golem", "navigate_to_pose", "status"),
+            "rt/golem/navigate_to_pose/_action/status");
+  EXPECT_EQ(
+      std::string(TopicType<nav2_msgs_action_dds__NavigateToPose_SendGoal_Request_>::descriptor()
+                      .m_typename),
+      "nav2_msgs::action::dds_::NavigateToPose_SendGoal_Request_");
+  EXPECT_EQ(
+      std::string(TopicType<diagnostic_msgs_msg_dds__DiagnosticArray_>::descriptor().m_typename),
+      "diagnostic_msgs::msg::dds_::DiagnosticArray_");
+  EXPECT_EQ(parse_dds_profile("ros2"), DdsProfile::kRos2);
+  EXPECT_EQ(parse_dds_profile("situate"), DdsProfile::kSituate);
+  EXPECT_FALSE(parse_dds_profile("ros"));
+}
+
+TEST_F(Ros2InProcess, ThePapersCommandsGoOverRos2) {
+  EXPECT_EQ(robot.link(), RobotLink::kAlive);
+  const auto moved = robot.move("shelf1");
+  ASSERT_TRUE(moved.ok()) << moved.detail;
+  auto seen = robot.search("soda");
+  EXPECT_EQ(seen.failure, FailureKind::kNotFound) << seen.detail;
+  EXPECT_EQ(seen.seen, (std::vector<std::string>{"soup", "beer"}));
+  auto g = robot.grasp("soup");
+  ASSERT_TRUE(g.ok()) << g.detail;
+  EXPECT_FALSE(g.arm.empty());
+  ASSERT_TRUE(robot.move("shelf2").ok());
+  ASSERT_TRUE(robot.release("soup").ok());
+  EXPECT_TRUE(robot.say("here is your soup").ok());
+  EXPECT_TRUE(robot.face(Emotion::kHappy, 0.8).ok());
+  const auto skill = robot.skill("sweep", {Term("door")});
+  EXPECT_EQ(skill.failure, FailureKind::kOther) << "the supermarket has no sweep: " << skill.detail;
+  // The status (situate_msgs/RobotStatus) shows where the robot is.
+  for (int i = 0; i < 100 && !(robot.status() && robot.status()->at == "shelf2"); ++i)
+    std::this_thread::sleep_for(20ms);
+  ASSERT_TRUE(robot.status());
+  EXPECT_EQ(robot.status()->at, "shelf2");
+  auto lock = node.lock_world();
+  EXPECT_EQ(world.contents("shelf2"), (std::vector<std::string>{"cereal", "soup"}));
+  EXPECT_EQ(world.log(),
+            (std::vector<std::string>{"move(shelf1)", "search(soda)", "grasp(soup)", "move(shelf2)",
+                                      "release(soup)", "sweep(door)"}));
+  EXPECT_EQ(world.said(), (std::vector<std::string>{"here is your soup"}));
+}
+
+// A NavigateToPose goal carries a pose, not a place: a pose at no place of the robot's map is
+// rejected (send_goal's accepted false), and the move fails as navigation.
+TEST_F(Ros2InProcess, AGoalAtNoPlaceIsRejected) {
+  auto o = ros2_options(name, domain);
+  o.places["shelf3"].x += 5.0;
+  DdsRobot wrong(o);
+  ASSERT_TRUE(wrong.wait_for_robot(10s));
+  const auto r = wrong.move("shelf3");
+  EXPECT_EQ(r.failure, FailureKind::kNavigationFailed);
+  EXPECT_NE(r.detail.find("rejected"), std::string::npos) << r.detail;
+}
+
+// The two profiles never meet: a commander on the situate profile finds no robot there.
+TEST_F(Ros2InProcess, TheSituateProfileDoesNotSeeIt) {
+  DdsRobotOptions o;
+  o.domain = kDomain;
+  o.partition = name;
+  DdsRobot other(o);
+  EXPECT_FALSE(other.wait_for_robot(1500ms));
+  EXPECT_EQ(other.link(), RobotLink::kNeverSeen);
+}
+
+// ---- A fake Nav2 -----------------------------------------------------------------------------
+using SendGoalRequest = nav2_msgs_action_dds__NavigateToPose_SendGoal_Request_;
+using SendGoalResponse = nav2_msgs_action_dds__NavigateToPose_SendGoal_Response_;
+using GetResultRequest = nav2_msgs_action_dds__NavigateToPose_GetResult_Request_;
+using GetResultResponse = nav2_msgs_action_dds__NavigateToPose_GetResult_Response_;
+using Diagnostics = diagnostic_msgs_msg_dds__DiagnosticArray_;
+
+// ROS 2's default QoS (rmw_qos_profile_default, and services'): reliable, volatile, keep last 10.
+Qos ros_default() {
+  return Qos().reliable().volatile_durability().keep_last(10);
+}
+
+// A ROS 2 node in namespace /<robot>: its diagnostics say it is alive every 100 ms, and its
+// navigate_to_pose action server answers each goal by its place in `plan`: accepted and
+// succeeded, rejected, or accepted and cancelled (as Nav2 ends a goal its operator cancelled).
+class FakeNav2 {
+ public:
+  enum class Answer { kSucceed, kReject, kCancel };
+
+  FakeNav2(const std::string& robot, std::vector<Answer> plan)
+      : ns_("/" + robot),
+        plan_(std::move(plan)),
+        pub_(participant_, Qos()),
+        sub_(participant_, Qos()),
+        diag_topic_(participant_, "rt" + ns_ + "/diagnostics", ros_default()),
+        goal_topic_(participant_, "rq" + ns_ + "/navigate_to_pose/_action/send_goalRequest",
+                    ros_default()),
+        accept_topic_(participant_, "rr" + ns_ + "/navigate_to_pose/_action/send_goalReply",
+                      ros_default()),
+        ask_topic_(participant_, "rq" + ns_ + "/navigate_to_pose/_action/get_resultRequest",
+                   ros_default()),
+        result_topic_(participant_, "rr" + ns_ + "/navigate_to_pose/_action/get_resultReply",
+                      ros_default()),
+        diag_(pub_, diag_topic_, ros_default()),
+        goals_(sub_, goal_topic_, ros_default()),
+        accept_(pub_, accept_topic_, ros_default()),
+        asks_(sub_, ask_topic_, ros_default()),
+        results_(pub_, result_topic_, ros_default()),
+        thread_([this] { serve(); }) {}
+  ~FakeNav2() {
+    stop_.store(true);
+    thread_.join();
+  }
+  FakeNav2(const FakeNav2&) = delete;
+  FakeNav2& operator=(const FakeNav2&) = delete;
+
+  int goals() const { return goals_seen_.load(); }
+  double last_x() const { return last_x_.load(); }
+
+ private:
+  void serve() {
+    std::uint64_t seq = 0;
+    while (!stop_.load()) {
+      beat(++seq);
+      goals_.take_each([&](const SendGoalRequest& q) {
+        const std::size_t i = static_cast<std::size_t>(goals_seen_++);
+        const Answer a = i < plan_.size() ? plan_[i] : Answer::kSucceed;
+        last_x_.store(q.goal.pose.pose.position.x);
+        SendGoalResponse r{};
+        r.client_guid = q.client_guid;
+        r.sequence_number = q.sequence_number;
+        r.accepted = a != Answer::kReject;
+        accept_.write(r);
+        if (r.accepted) answers_[key(q.goal_id)] = a;
+      });
+      asks_.take_each([&](const GetResultRequest& q) {
+        const auto it = answers_.find(key(q.goal_id));
+        if (it == answers_.end()) return;
+        GetResultResponse r{};
+        r.client_guid = q.client_guid;
+        r.sequence_number = q.sequence_number;
+        r.status = static_cast<std::int8_t>(it->second == Answer::kCancel ? ros2::kStatusCanceled
+                                                                          : ros2::kStatusSucceeded);
+        r.result.error_code = 0;
+        r.result.error_msg =
+            const_cast<char*>(it->second == Answer::kCancel ? "cancelled by the operator" : "");
+        results_.write(r);
+      });
+      std::this_thread::sleep_for(20ms);
+    }
+  }
+  void beat(std::uint64_t seq) {
+    if (seq % 5 != 1) return;  // every 100 ms
+    const std::string robot = ns_.substr(1), n = std::to_string(seq);
+    diagnostic_msgs_msg_dds__KeyValue_ kv{const_cast<char*>("seq"), const_cast<char*>(n.c_str())};
+    diagnostic_msgs_msg_dds__DiagnosticStatus_ s{};
+    s.name = const_cast<char*>("heartbeat");
+    s.message = const_cast<char*>("alive");
+    s.hardware_id = const_cast<char*>(robot.c_str());
+    s.values._length = s.values._maximum = 1;
+    s.values._buffer = &kv;
+    Diagnostics d{};
+    d.header.frame_id = const_cast<char*>("");
+    d.status._length = d.status._maximum = 1;
+    d.status._buffer = &s;
+    diag_.write(d);
+  }
+  static std::string key(const unique_identifier_msgs_msg_dds__UUID_& u) {
+    return std::string(reinterpret_cast<const char*>(u.uuid), sizeof u.uuid);
+  }
+
+  std::string ns_;
+  std::vector<Answer> plan_;
+  Participant participant_{kDomain};
+  Publisher pub_;
+  Subscriber sub_;
+  Topic<Diagnostics> diag_topic_;
+  Topic<SendGoalRequest> goal_topic_;
+  Topic<SendGoalResponse> accept_topic_;
+  Topic<GetResultRequest> ask_topic_;
+  Topic<GetResultResponse> result_topic_;
+  Writer<Diagnostics> diag_;
+  Reader<SendGoalRequest> goals_;
+  Writer<SendGoalResponse> accept_;
+  Reader<GetResultRequest> asks_;
+  Writer<GetResultResponse> results_;
+  std::map<std::string, Answer> answers_;
+  std::atomic<int> goals_seen_{0};
+  std::atomic<double> last_x_{0.0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+TEST(Ros2FakeNav2, GoalsSucceedAreRejectedAndCancelled) {
+  const Domain domain = testing::shipped_domain("supermarket");
+  const std::string name = unique_robot("nav2");
+  FakeNav2 nav2(name,
+                {FakeNav2::Answer::kSucceed, FakeNav2::Answer::kReject, FakeNav2::Answer::kCancel});
+  auto o = ros2_options(name, domain);
+  o.stopped_hold = 0ms;
+  DdsRobot robot(o);
+  const auto ok = robot.move("shelf1");
+  EXPECT_TRUE(ok.ok()) << ok.detail;
+  EXPECT_DOUBLE_EQ(nav2.last_x(), o.places.at("shelf1").x) << "the goal is the place's pose";
+  const auto rejected = robot.move("shelf2");
+  EXPECT_EQ(rejected.failure, FailureKind::kNavigationFailed) << rejected.detail;
+  EXPECT_NE(rejected.detail.find("rejected"), std::string::npos) << rejected.detail;
+  const auto cancelled = robot.move("shelf3");
+  EXPECT_EQ(cancelled.failure, FailureKind::kStopped) << cancelled.detail;
+  EXPECT_EQ(cancelled.detail, "cancelled by the operator");
+  EXPECT_EQ(nav2.goals(), 3);
+}
+
+}  // namespace
+}  // namespace situate::dds
