@@ -17,7 +17,6 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <deque>
 #include <mutex>
 #include <random>
@@ -176,7 +175,7 @@ class NoAcks : public Outbox<situate_wire_CommandAck> {
 // ---- Actions ---------------------------------------------------------------------------------
 // An action's traits A name its Situate command and result (Command, Outcome), its DDS types
 // (SendGoalRequest, SendGoalResponse, GetResultRequest, GetResultResponse, Feedback) and convert:
-//   fill_goal(const Command&, SendGoalRequest&, Scratch&)   the commander's goal
+//   fill_goal(const Command&, SendGoalRequest&)            the commander's goal
 //   outcome(id, const GetResultResponse&, each)            the result as Situate's
 //   rejected(id, each)                                    a goal the robot rejected
 //   command(const SendGoalRequest&, const Node&, each)    the goal as Situate's; false: reject
@@ -187,7 +186,6 @@ template <class Res>
 using ResultReply =
     std::function<dds_return_t(const Writer<Res>&, std::uint64_t guid, std::int64_t seq)>;
 
-template <class A>
 struct ActionTopics {
   std::string send_goal, get_result, cancel, feedback, status;
   ActionTopics(const Node& n, const std::string& action) {
@@ -226,8 +224,7 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
     q.client_guid = guid_;
     q.sequence_number = ++seq_;
     q.goal_id = uuid_of(c.command_id, salt_);
-    typename A::Scratch scratch;
-    A::fill_goal(c, q, scratch);
+    A::fill_goal(c, q);
     const dds_return_t rc = send_goal_.writer.write(q);
     if (rc >= 0) sent_[q.sequence_number] = {c.command_id, q.goal_id};
     return rc;
@@ -294,7 +291,7 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
     Uuid uuid;
   };
   NodePtr node_;
-  ActionTopics<A> names_;
+  ActionTopics names_;
   RosWriter<typename A::SendGoalRequest> send_goal_;
   RosReader<typename A::SendGoalResponse> accepted_;
   RosWriter<typename A::GetResultRequest> get_result_;
@@ -333,7 +330,6 @@ class ActionServer : public Inbox<typename A::Command>, public Outbox<typename A
     bool changed = false;
     std::size_t n = goals_in_.reader.take_each(
         [&](const typename A::SendGoalRequest& q, const dds_sample_info_t& info) {
-          std::optional<Command> taken;
           const bool accept = A::command(q, *node_, [&](const Command& c) {
             typename A::SendGoalResponse r{};
             r.client_guid = q.client_guid;
@@ -406,9 +402,9 @@ class ActionServer : public Inbox<typename A::Command>, public Outbox<typename A
  private:
   static constexpr std::size_t kKept = 64;
   struct Goal {
-    Uuid uuid;
-    RosTime accepted_at;
-    int status;
+    Uuid uuid{};
+    RosTime accepted_at{};
+    int status = kStatusUnknown;
     ResultReply<typename A::GetResultResponse> reply;
     std::vector<std::pair<std::uint64_t, std::int64_t>> waiting;  // get_result requests
   };
@@ -425,7 +421,7 @@ class ActionServer : public Inbox<typename A::Command>, public Outbox<typename A
   }
 
   NodePtr node_;
-  ActionTopics<A> names_;
+  ActionTopics names_;
   RosReader<typename A::SendGoalRequest> goals_in_;
   RosWriter<typename A::SendGoalResponse> accept_;
   RosReader<typename A::GetResultRequest> asks_;
@@ -480,10 +476,9 @@ struct Navigation {
   using GetResultRequest = nav2_msgs_action_dds__NavigateToPose_GetResult_Request_;
   using GetResultResponse = nav2_msgs_action_dds__NavigateToPose_GetResult_Response_;
   using FeedbackMessage = nav2_msgs_action_dds__NavigateToPose_FeedbackMessage_;
-  struct Scratch {};
   static constexpr std::uint16_t kUnknown = 9000;  // NavigateToPose's result UNKNOWN
 
-  static void fill_goal(const Command& c, SendGoalRequest& q, Scratch&) {
+  static void fill_goal(const Command& c, SendGoalRequest& q) {
     q.goal.pose.header.stamp = ros_now();
     q.goal.pose.header.frame_id = wire_str(kMapFrame);
     q.goal.pose.pose.position = {c.pose.x, c.pose.y, 0.0};
@@ -562,9 +557,8 @@ struct Perception {
   using GetResultRequest = situate_msgs_action_dds__Perceive_GetResult_Request_;
   using GetResultResponse = situate_msgs_action_dds__Perceive_GetResult_Response_;
   using FeedbackMessage = situate_msgs_action_dds__Perceive_FeedbackMessage_;
-  struct Scratch {};
 
-  static void fill_goal(const Command& c, SendGoalRequest& q, Scratch&) {
+  static void fill_goal(const Command& c, SendGoalRequest& q) {
     q.goal.item = c.item;
     q.goal.timeout_ms = c.timeout_ms;
   }
@@ -652,13 +646,11 @@ struct Manipulation {
   using GetResultRequest = situate_msgs_action_dds__Manipulate_GetResult_Request_;
   using GetResultResponse = situate_msgs_action_dds__Manipulate_GetResult_Response_;
   using FeedbackMessage = situate_msgs_action_dds__Manipulate_FeedbackMessage_;
-  struct Scratch {};
-  // What the goal's id does not carry: whether it was a grasp or a release (for the result).
   static situate_wire_ManipulationAction action_of(std::uint8_t a) {
     return a == 1 ? situate_wire_MANIPULATION_RELEASE : situate_wire_MANIPULATION_GRASP;
   }
 
-  static void fill_goal(const Command& c, SendGoalRequest& q, Scratch&) {
+  static void fill_goal(const Command& c, SendGoalRequest& q) {
     q.goal.action = c.action == situate_wire_MANIPULATION_RELEASE ? 1 : 0;
     q.goal.item = c.item;
     q.goal.timeout_ms = c.timeout_ms;
@@ -666,6 +658,7 @@ struct Manipulation {
   template <class F>
   static void outcome(std::uint64_t id, const GetResultResponse& r, F&& each) {
     const std::string detail = joined(from_wire(r.result.detail), status_detail(r.status));
+    // The result does not say whether it was a grasp or a release; the commander knows.
     Outcome o{id,
               situate_wire_MANIPULATION_GRASP,
               outcome_of(r.status, r.result.outcome.value),
@@ -715,9 +708,8 @@ struct Skill {
   using GetResultRequest = situate_msgs_action_dds__Skill_GetResult_Request_;
   using GetResultResponse = situate_msgs_action_dds__Skill_GetResult_Response_;
   using FeedbackMessage = situate_msgs_action_dds__Skill_FeedbackMessage_;
-  struct Scratch {};
 
-  static void fill_goal(const Command& c, SendGoalRequest& q, Scratch&) {
+  static void fill_goal(const Command& c, SendGoalRequest& q) {
     q.goal.skill = c.skill;
     q.goal.args = c.args;
     q.goal.timeout_ms = c.timeout_ms;

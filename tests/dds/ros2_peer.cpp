@@ -321,7 +321,8 @@ int run(const Args& a) {
     std::vector<situate_msgs_msg_dds__ArmState_> arms;
     for (std::size_t i = 0; i < held.size(); ++i)
       arms.push_back({s(domain->robot.arms[i]), s(held[i])});
-    const std::string at = world.robot_at(), empty;
+    const std::string& at = world.robot_at();
+    const std::string empty;
     situate_msgs_msg_dds__RobotStatus_ st{};
     st.robot = s(robot);
     st.at = s(at);
