@@ -196,6 +196,15 @@ TEST(ConfigSchema, KeysAreExactlyTheKeysTheReaderAccepts) {
   EXPECT_TRUE(c) << c.error().str();
 }
 
+TEST(Config, TheDdsProfileIsSituateOrRos2) {
+  auto c = parse_config({{"dds_profile", "ros2"}}, "t.json");
+  ASSERT_TRUE(c) << c.error().str();
+  EXPECT_EQ(c->dds_profile, "ros2");
+  auto bad = parse_config({{"dds_profile", "ros1"}}, "t.json");
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().pointer, "/dds_profile");
+}
+
 TEST(Config, HostsAndConnectionLimit) {
   auto c = parse_config(
       {{"allowed_hosts", {"golem.local", "*"}}, {"limits", {{"connections", 64}}}}, "test.json");

@@ -66,6 +66,20 @@ TEST(ServerFlags, NamesAreCheckedAsTheyAreRead) {
   EXPECT_TRUE(accepted("--dds-partition", "golem-2"));
 }
 
+// The DDS profile (robot/dds/profile.hpp): situate or ros2, and the flag wins over the file's.
+TEST(ServerFlags, TheDdsProfileIsSituateOrRos2AndWinsOverTheFile) {
+  EXPECT_TRUE(accepted("--dds-profile", "situate"));
+  EXPECT_TRUE(accepted("--dds-profile", "ros2"));
+  EXPECT_FALSE(accepted("--dds-profile", "ros"));
+  ServerConfig file;
+  EXPECT_EQ(file.dds_profile, "situate") << "the default";
+  ServerFlags none;
+  EXPECT_EQ(with_flags(file, none).dds_profile, "situate");
+  ServerFlags f;
+  ASSERT_EQ(parse({"--dds-profile", "ros2"}, f), -1);
+  EXPECT_EQ(with_flags(file, f).dds_profile, "ros2");
+}
+
 TEST(ServerFlags, TheValuesReadAreTheOnesGivenAndTheLastOfARepeatedFlagWins) {
   ServerFlags f;
   ASSERT_EQ(parse({"--port", "9000", "--port", "9001", "--dds-domain", "7", "--sim-time-scale",
