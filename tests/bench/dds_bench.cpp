@@ -3,6 +3,8 @@
 //   two_process: situate-sim as a child process (what the server runs), domain 73
 //   two_process_secure: the same over DDS Security (deploy/cyclonedds-loopback-secure.xml,
 //                authenticated, access-controlled, encrypted; a test PKI), domain 75
+//   two_process_ros2: the same on the ROS 2 profile (--dds-profile ros2: a navigation goal is
+//                Nav2's NavigateToPose action, send_goal then get_result), domain 77
 //   in_process:  SimNode in this process (a second participant), domain 74
 // Compare with Cyclone's own ddsperf ping/pong on the same machine (BENCHMARKS.md).
 #include <benchmark/benchmark.h>
@@ -24,6 +26,7 @@
 #include "robot/dds/loopback.hpp"
 #include "robot/dds/sim_node.hpp"
 #include "robot/sim/world.hpp"
+#include "robot/specification.hpp"
 #include "schemas/domain_io.hpp"
 
 extern char** environ;
@@ -35,6 +38,12 @@ using namespace std::chrono_literals;
 
 std::string src(const std::string& rel) {
   return std::string(SITUATE_SOURCE_DIR) + "/" + rel;
+}
+
+Domain supermarket() {
+  auto d = load_domain_file(src("inference/domains/supermarket/domain.json"));
+  if (!d) throw std::runtime_error(d.error().str());
+  return std::move(d).value();
 }
 
 struct Child {
@@ -101,10 +110,12 @@ struct TwoProcess {
   std::optional<dds::DdsDomain> domain;
   std::unique_ptr<dds::DdsRobot> robot;
 
-  TwoProcess(std::uint32_t dds_domain, bool secure) {
+  TwoProcess(std::uint32_t dds_domain, bool secure, bool ros2 = false) {
     dds::ensure_loopback_config();
-    const std::string partition =
-        std::string(secure ? "bench-secure-" : "bench-") + std::to_string(::getpid());
+    const std::string partition = std::string(secure ? "bench-secure-"
+                                              : ros2 ? "bench_ros2_"
+                                                     : "bench-") +
+                                  std::to_string(::getpid());
     std::vector<std::string> args = {std::string(SITUATE_BIN_DIR) + "/situate-sim",
                                      "--world",
                                      src("robot/sim/worlds/paper.json"),
@@ -113,7 +124,9 @@ struct TwoProcess {
                                      "--partition",
                                      partition,
                                      "--time-scale",  // the round trip, not the travel time
-                                     "0"};
+                                     "0",
+                                     "--dds-profile",
+                                     ros2 ? "ros2" : "situate"};
     const std::string secure_uri = "file://" + src("deploy/cyclonedds-loopback-secure.xml");
     std::vector<std::string> env;
     for (char** e = environ; *e; ++e) {
@@ -143,6 +156,10 @@ struct TwoProcess {
     dds::DdsRobotOptions o;
     o.domain = dds_domain;
     o.partition = partition;
+    if (ros2) {
+      o.profile = dds::DdsProfile::kRos2;
+      o.places = place_poses(supermarket());  // a NavigateToPose goal is a pose
+    }
     robot = std::make_unique<dds::DdsRobot>(o);
     if (!robot->wait_for_robot(30s)) throw std::runtime_error("situate-sim did not appear");
   }
@@ -150,6 +167,10 @@ struct TwoProcess {
 
 dds::DdsRobot& two_process_robot() {
   static TwoProcess p(73, false);
+  return *p.robot;
+}
+dds::DdsRobot& two_process_ros2_robot() {
+  static TwoProcess p(77, false, true);
   return *p.robot;
 }
 dds::DdsRobot& two_process_secure_robot() {
@@ -162,11 +183,7 @@ struct InProcess {
   sim::SimWorld world;
   dds::SimNode node;
   dds::DdsRobot robot;
-  static Domain load() {
-    auto d = load_domain_file(src("inference/domains/supermarket/domain.json"));
-    if (!d) throw std::runtime_error(d.error().str());
-    return std::move(d).value();
-  }
+  static Domain load() { return supermarket(); }
   static sim::WorldSpec world_spec(const Domain& d) {
     auto w = sim::load_world_file(src("robot/sim/worlds/paper.json"), d);
     if (!w) throw std::runtime_error(w.error().str());
@@ -199,6 +216,9 @@ void BM_TwoProcess_Move(benchmark::State& s) {
 void BM_TwoProcess_Face(benchmark::State& s) {
   faces(s, two_process_robot());
 }
+void BM_TwoProcessRos2_Move(benchmark::State& s) {
+  alternate_moves(s, two_process_ros2_robot());
+}
 void BM_TwoProcessSecure_Move(benchmark::State& s) {
   alternate_moves(s, two_process_secure_robot());
 }
@@ -211,6 +231,7 @@ void BM_InProcess_Move(benchmark::State& s) {
 
 BENCHMARK(BM_TwoProcess_Move)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_TwoProcess_Face)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_TwoProcessRos2_Move)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_TwoProcessSecure_Move)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_TwoProcessSecure_Face)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_InProcess_Move)->Unit(benchmark::kMicrosecond)->UseRealTime();
