@@ -115,6 +115,12 @@ class Qos {
     dds_qset_liveliness(q_, DDS_LIVELINESS_AUTOMATIC, to_dds(lease));
     return *this;
   }
+  // USER_DATA: bytes every matched endpoint can read (rmw_cyclonedds_cpp's client and
+  // service ids).
+  Qos& user_data(const std::string& bytes) {
+    dds_qset_userdata(q_, bytes.data(), bytes.size());
+    return *this;
+  }
   Qos& partition(const std::string& name) {
     dds_qset_partition1(q_, name.c_str());
     return *this;

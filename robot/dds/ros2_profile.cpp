@@ -18,8 +18,11 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <iomanip>
 #include <mutex>
 #include <random>
+#include <sstream>
+#include <thread>
 
 #include "robot/dds/endpoints.hpp"
 #include "robot/dds/ros2_wire.hpp"
@@ -64,6 +67,77 @@ dds_sample_info_t local_info() {
   info.valid_data = true;
   info.source_timestamp = dds_time();
   return info;
+}
+
+// rmw_cyclonedds_cpp's id of a service or a client (get_unique_csid, csid_to_string): the
+// participant's GUID prefix and a counter (big endian), in hex, "a1.2.f3...". A client's request
+// writer and reply reader carry "clientid=<id>;" in their USER_DATA, a service's request reader
+// and reply writer "serviceid=<id>;": a service then replies only once its reply writer has
+// matched the reply reader of the client that asked.
+std::string service_id(const Participant& p) {
+  static std::atomic<std::uint32_t> counter{0};
+  dds_guid_t guid{};
+  dds_get_guid(p.get(), &guid);
+  std::array<std::uint8_t, 16> id{};
+  std::memcpy(id.data(), guid.v, 12);
+  const std::uint32_t x = ++counter;
+  for (int i = 0; i < 4; ++i) id[12 + i] = static_cast<std::uint8_t>(x >> (24 - 8 * i));
+  std::ostringstream os;
+  os << std::hex << std::setw(2) << static_cast<int>(id[0]);
+  for (std::size_t i = 1; i < id.size(); ++i) os << "." << static_cast<int>(id[i]);
+  return os.str();
+}
+
+// The value of `key` in a USER_DATA of "key=value;" pairs ("" when none).
+std::string user_data_value(const dds_qos_t* qos, const std::string& key) {
+  void* raw = nullptr;
+  std::size_t size = 0;
+  if (!qos || !dds_qget_userdata(qos, &raw, &size) || !raw) return "";
+  const std::string data(static_cast<const char*>(raw), size);
+  dds_free(raw);
+  std::istringstream parts(data);
+  for (std::string part; std::getline(parts, part, ';');)
+    if (part.rfind(key + "=", 0) == 0) return part.substr(key.size() + 1);
+  return "";
+}
+
+struct EndpointData {
+  dds_builtintopic_endpoint_t* e;
+  ~EndpointData() {
+    if (!e) return;
+    dds_delete_qos(e->qos);
+    dds_free(e->topic_name);
+    dds_free(e->type_name);
+    dds_free(e);
+  }
+};
+
+// As rmw_cyclonedds_cpp before it replies: waits (at most 100 ms) until `reply_writer` has
+// matched the reply reader of the client whose request writer `request_writer` (from the
+// request's sample info) is. A client that announces no id is taken to be there.
+void await_client(dds_entity_t request_reader, dds_entity_t reply_writer,
+                  dds_instance_handle_t request_writer) {
+  const EndpointData w{dds_get_matched_publication_data(request_reader, request_writer)};
+  if (!w.e) return;  // gone: the reply goes nowhere
+  const std::string id = user_data_value(w.e->qos, "clientid");
+  if (id.empty()) return;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
+  do {
+    std::array<dds_instance_handle_t, 64> readers{};
+    const dds_return_t n =
+        dds_get_matched_subscriptions(reply_writer, readers.data(), readers.size());
+    for (dds_return_t i = 0; i < std::min<dds_return_t>(n, readers.size()); ++i) {
+      const EndpointData r{dds_get_matched_subscription_data(reply_writer, readers[i])};
+      if (r.e && user_data_value(r.e->qos, "clientid") == id) return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  } while (std::chrono::steady_clock::now() < until);
+}
+
+std::uint64_t instance_handle(dds_entity_t e) {
+  dds_instance_handle_t h = 0;
+  dds_get_instance_handle(e, &h);
+  return h;
 }
 
 // The node's one publisher and subscriber: ROS 2 uses no partition.
@@ -204,24 +278,32 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
   using Outcome = typename A::Outcome;
   using Each = typename Inbox<Outcome>::Each;
 
+  // Each of the action's three services is a client of its own, with its own id, as
+  // rclcpp_action's; a request's header carries its writer's instance handle, as
+  // rmw_cyclonedds_cpp's, and a reply is taken only when it carries the same.
   ActionClient(NodePtr n, const std::string& action)
       : node_(std::move(n)),
         names_(*node_, action),
-        send_goal_(*node_, request_topic(node_->ns, names_.send_goal), default_qos()),
-        accepted_(*node_, reply_topic(node_->ns, names_.send_goal), default_qos()),
-        get_result_(*node_, request_topic(node_->ns, names_.get_result), default_qos()),
-        results_(*node_, reply_topic(node_->ns, names_.get_result), default_qos()),
-        cancel_(*node_, request_topic(node_->ns, names_.cancel), default_qos()),
-        cancelled_(*node_, reply_topic(node_->ns, names_.cancel), default_qos()),
+        send_goal_qos_(client_qos(*node_)),
+        get_result_qos_(client_qos(*node_)),
+        cancel_qos_(client_qos(*node_)),
+        send_goal_(*node_, request_topic(node_->ns, names_.send_goal), send_goal_qos_),
+        accepted_(*node_, reply_topic(node_->ns, names_.send_goal), send_goal_qos_),
+        get_result_(*node_, request_topic(node_->ns, names_.get_result), get_result_qos_),
+        results_(*node_, reply_topic(node_->ns, names_.get_result), get_result_qos_),
+        cancel_(*node_, request_topic(node_->ns, names_.cancel), cancel_qos_),
+        cancelled_(*node_, reply_topic(node_->ns, names_.cancel), cancel_qos_),
         feedback_(*node_, names_.feedback, default_qos()),
         status_(*node_, names_.status, latched_qos()),
-        guid_(random_u64()),
+        send_goal_guid_(instance_handle(send_goal_.writer.get())),
+        get_result_guid_(instance_handle(get_result_.writer.get())),
+        cancel_guid_(instance_handle(cancel_.writer.get())),
         salt_(random_u64()) {}
 
   dds_return_t write(const Command& c) override {
     std::lock_guard lock(mu_);
     typename A::SendGoalRequest q{};
-    q.client_guid = guid_;
+    q.client_guid = send_goal_guid_;
     q.sequence_number = ++seq_;
     q.goal_id = uuid_of(c.command_id, salt_);
     A::fill_goal(c, q);
@@ -239,7 +321,7 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
       for (auto it = pending->begin(); it != pending->end(); ++it)
         if (it->second.command_id == command_id) {
           action_msgs_srv_dds__CancelGoal_Request_ q{};
-          q.client_guid = guid_;
+          q.client_guid = cancel_guid_;
           q.sequence_number = ++seq_;
           q.goal_info.goal_id = it->second.uuid;
           cancel_.writer.write(q);
@@ -252,7 +334,8 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
     std::lock_guard lock(mu_);
     std::size_t n = accepted_.reader.take_each(
         [&](const typename A::SendGoalResponse& r, const dds_sample_info_t& info) {
-          const auto it = r.client_guid == guid_ ? sent_.find(r.sequence_number) : sent_.end();
+          const auto it =
+              r.client_guid == send_goal_guid_ ? sent_.find(r.sequence_number) : sent_.end();
           if (it == sent_.end()) return;
           const Goal g = it->second;
           sent_.erase(it);
@@ -261,14 +344,15 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
             return;
           }
           typename A::GetResultRequest q{};
-          q.client_guid = guid_;
+          q.client_guid = get_result_guid_;
           q.sequence_number = ++seq_;
           q.goal_id = g.uuid;
           if (get_result_.writer.write(q) >= 0) asked_[q.sequence_number] = g;
         });
     n += results_.reader.take_each(
         [&](const typename A::GetResultResponse& r, const dds_sample_info_t& info) {
-          const auto it = r.client_guid == guid_ ? asked_.find(r.sequence_number) : asked_.end();
+          const auto it =
+              r.client_guid == get_result_guid_ ? asked_.find(r.sequence_number) : asked_.end();
           if (it == asked_.end()) return;
           const Goal g = it->second;
           asked_.erase(it);
@@ -290,8 +374,13 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
     std::uint64_t command_id;
     Uuid uuid;
   };
+  static Qos client_qos(const Node& n) {
+    return default_qos().user_data("clientid=" + service_id(n.participant) + ";");
+  }
+
   NodePtr node_;
   ActionTopics names_;
+  Qos send_goal_qos_, get_result_qos_, cancel_qos_;
   RosWriter<typename A::SendGoalRequest> send_goal_;
   RosReader<typename A::SendGoalResponse> accepted_;
   RosWriter<typename A::GetResultRequest> get_result_;
@@ -300,7 +389,7 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
   RosReader<action_msgs_srv_dds__CancelGoal_Response_> cancelled_;
   RosReader<typename A::FeedbackMessage> feedback_;
   RosReader<action_msgs_msg_dds__GoalStatusArray_> status_;
-  std::uint64_t guid_, salt_;
+  std::uint64_t send_goal_guid_, get_result_guid_, cancel_guid_, salt_;
   std::int64_t seq_ = 0;
   std::map<std::int64_t, Goal> sent_, asked_;  // by request: awaiting acceptance, the result
   std::mutex mu_;
@@ -313,15 +402,20 @@ class ActionServer : public Inbox<typename A::Command>, public Outbox<typename A
   using Outcome = typename A::Outcome;
   using Each = typename Inbox<Command>::Each;
 
+  // Each of the three services has its own id, as rclcpp_action's; a reply waits (briefly) for
+  // the client's reply reader (await_client), as rmw_cyclonedds_cpp's.
   ActionServer(NodePtr n, const std::string& action)
       : node_(std::move(n)),
         names_(*node_, action),
-        goals_in_(*node_, request_topic(node_->ns, names_.send_goal), default_qos()),
-        accept_(*node_, reply_topic(node_->ns, names_.send_goal), default_qos()),
-        asks_(*node_, request_topic(node_->ns, names_.get_result), default_qos()),
-        results_(*node_, reply_topic(node_->ns, names_.get_result), default_qos()),
-        cancels_(*node_, request_topic(node_->ns, names_.cancel), default_qos()),
-        cancel_replies_(*node_, reply_topic(node_->ns, names_.cancel), default_qos()),
+        send_goal_qos_(service_qos(*node_)),
+        get_result_qos_(service_qos(*node_)),
+        cancel_qos_(service_qos(*node_)),
+        goals_in_(*node_, request_topic(node_->ns, names_.send_goal), send_goal_qos_),
+        accept_(*node_, reply_topic(node_->ns, names_.send_goal), send_goal_qos_),
+        asks_(*node_, request_topic(node_->ns, names_.get_result), get_result_qos_),
+        results_(*node_, reply_topic(node_->ns, names_.get_result), get_result_qos_),
+        cancels_(*node_, request_topic(node_->ns, names_.cancel), cancel_qos_),
+        cancel_replies_(*node_, reply_topic(node_->ns, names_.cancel), cancel_qos_),
         feedback_(*node_, names_.feedback, default_qos()),
         status_(*node_, names_.status, latched_qos()) {}
 
@@ -330,6 +424,7 @@ class ActionServer : public Inbox<typename A::Command>, public Outbox<typename A
     bool changed = false;
     std::size_t n = goals_in_.reader.take_each(
         [&](const typename A::SendGoalRequest& q, const dds_sample_info_t& info) {
+          await_client(goals_in_.reader.get(), accept_.writer.get(), info.publication_handle);
           const bool accept = A::command(q, *node_, [&](const Command& c) {
             typename A::SendGoalResponse r{};
             r.client_guid = q.client_guid;
@@ -350,17 +445,21 @@ class ActionServer : public Inbox<typename A::Command>, public Outbox<typename A
           }
           changed = true;
         });
-    n += asks_.reader.take_each([&](const typename A::GetResultRequest& q) {
-      const auto it = goals_.find(command_id_of(q.goal_id));
-      if (it == goals_.end()) return;  // not a goal of ours
-      if (it->second.reply)
-        it->second.reply(results_.writer, q.client_guid, q.sequence_number);
-      else
-        it->second.waiting.emplace_back(q.client_guid, q.sequence_number);
-    });
+    n += asks_.reader.take_each(
+        [&](const typename A::GetResultRequest& q, const dds_sample_info_t& info) {
+          const auto it = goals_.find(command_id_of(q.goal_id));
+          if (it == goals_.end()) return;  // not a goal of ours
+          const Asked asked{q.client_guid, q.sequence_number, info.publication_handle};
+          if (it->second.reply)
+            reply(it->second, asked);
+          else
+            it->second.waiting.push_back(asked);
+        });
     // This robot does not cancel a command under way (a move ends by itself or by the emergency
     // stop); it says so.
-    n += cancels_.reader.take_each([&](const action_msgs_srv_dds__CancelGoal_Request_& q) {
+    n += cancels_.reader.take_each([&](const action_msgs_srv_dds__CancelGoal_Request_& q,
+                                       const dds_sample_info_t& info) {
+      await_client(cancels_.reader.get(), cancel_replies_.writer.get(), info.publication_handle);
       action_msgs_srv_dds__CancelGoal_Response_ r{};
       r.client_guid = q.client_guid;
       r.sequence_number = q.sequence_number;
@@ -385,8 +484,7 @@ class ActionServer : public Inbox<typename A::Command>, public Outbox<typename A
     it->second.status = A::status_of(o);
     it->second.reply = A::reply(o, it->second.status);
     dds_return_t rc = DDS_RETCODE_OK;
-    for (const auto& [guid, seq] : it->second.waiting)
-      rc = std::min(rc, it->second.reply(results_.writer, guid, seq));
+    for (const Asked& asked : it->second.waiting) rc = std::min(rc, reply(it->second, asked));
     it->second.waiting.clear();
     finished_.push_back(o.command_id);
     // A finished goal's result is kept for the last kKept goals, as a ROS 2 action server keeps
@@ -401,13 +499,27 @@ class ActionServer : public Inbox<typename A::Command>, public Outbox<typename A
 
  private:
   static constexpr std::size_t kKept = 64;
+  // A get_result request: its header, and the instance handle of the writer that sent it.
+  struct Asked {
+    std::uint64_t guid;
+    std::int64_t seq;
+    dds_instance_handle_t writer;
+  };
   struct Goal {
     Uuid uuid{};
     RosTime accepted_at{};
     int status = kStatusUnknown;
     ResultReply<typename A::GetResultResponse> reply;
-    std::vector<std::pair<std::uint64_t, std::int64_t>> waiting;  // get_result requests
+    std::vector<Asked> waiting;  // get_result requests before the result
   };
+
+  static Qos service_qos(const Node& n) {
+    return default_qos().user_data("serviceid=" + service_id(n.participant) + ";");
+  }
+  dds_return_t reply(const Goal& g, const Asked& asked) {
+    await_client(asks_.reader.get(), results_.writer.get(), asked.writer);
+    return g.reply(results_.writer, asked.guid, asked.seq);
+  }
 
   void publish_status() {
     std::vector<action_msgs_msg_dds__GoalStatus_> list;
@@ -422,6 +534,7 @@ class ActionServer : public Inbox<typename A::Command>, public Outbox<typename A
 
   NodePtr node_;
   ActionTopics names_;
+  Qos send_goal_qos_, get_result_qos_, cancel_qos_;
   RosReader<typename A::SendGoalRequest> goals_in_;
   RosWriter<typename A::SendGoalResponse> accept_;
   RosReader<typename A::GetResultRequest> asks_;

@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <mutex>
 #include <thread>
 
 #include "robot/dds/dds_robot.hpp"
@@ -168,6 +170,11 @@ class FakeNav2 {
   FakeNav2& operator=(const FakeNav2&) = delete;
 
   int goals() const { return goals_seen_.load(); }
+  // The USER_DATA of the writer of the last goal (rmw_cyclonedds_cpp's "clientid=<id>;").
+  std::string user_data() const {
+    std::lock_guard lock(mu_);
+    return user_data_;
+  }
   double last_x() const { return last_x_.load(); }
 
  private:
@@ -175,7 +182,8 @@ class FakeNav2 {
     std::uint64_t seq = 0;
     while (!stop_.load()) {
       beat(++seq);
-      goals_.take_each([&](const SendGoalRequest& q) {
+      goals_.take_each([&](const SendGoalRequest& q, const dds_sample_info_t& info) {
+        note_user_data(info.publication_handle);
         const std::size_t i = static_cast<std::size_t>(goals_seen_++);
         const Answer a = i < plan_.size() ? plan_[i] : Answer::kSucceed;
         last_x_.store(q.goal.pose.pose.position.x);
@@ -218,6 +226,21 @@ class FakeNav2 {
     d.status._buffer = &s;
     diag_.write(d);
   }
+  void note_user_data(dds_instance_handle_t writer) {
+    dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(goals_.get(), writer);
+    if (!e) return;
+    void* raw = nullptr;
+    std::size_t size = 0;
+    if (dds_qget_userdata(e->qos, &raw, &size) && raw) {
+      std::lock_guard lock(mu_);
+      user_data_.assign(static_cast<const char*>(raw), size);
+      dds_free(raw);
+    }
+    dds_delete_qos(e->qos);
+    dds_free(e->topic_name);
+    dds_free(e->type_name);
+    dds_free(e);
+  }
   static std::string key(const unique_identifier_msgs_msg_dds__UUID_& u) {
     return std::string(reinterpret_cast<const char*>(u.uuid), sizeof u.uuid);
   }
@@ -240,6 +263,8 @@ class FakeNav2 {
   std::map<std::string, Answer> answers_;
   std::atomic<int> goals_seen_{0};
   std::atomic<double> last_x_{0.0};
+  mutable std::mutex mu_;
+  std::string user_data_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
@@ -262,6 +287,12 @@ TEST(Ros2FakeNav2, GoalsSucceedAreRejectedAndCancelled) {
   EXPECT_EQ(cancelled.failure, FailureKind::kStopped) << cancelled.detail;
   EXPECT_EQ(cancelled.detail, "cancelled by the operator");
   EXPECT_EQ(nav2.goals(), 3);
+  // As rmw_cyclonedds_cpp's, the client names itself in its writer's USER_DATA: a ROS 2 service
+  // replies once it has matched that client's reply reader.
+  const std::string id = nav2.user_data();
+  ASSERT_EQ(id.rfind("clientid=", 0), 0U) << id;
+  EXPECT_EQ(id.back(), ';') << id;
+  EXPECT_EQ(std::count(id.begin(), id.end(), '.'), 15) << "16 bytes: " << id;
 }
 
 }  // namespace
