@@ -13,6 +13,7 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace situate::dds {
 
@@ -112,6 +113,12 @@ class Qos {
   }
   Qos& liveliness_automatic(std::chrono::nanoseconds lease) {
     dds_qset_liveliness(q_, DDS_LIVELINESS_AUTOMATIC, to_dds(lease));
+    return *this;
+  }
+  // USER_DATA: bytes every matched endpoint can read (rmw_cyclonedds_cpp's client and
+  // service ids).
+  Qos& user_data(const std::string& bytes) {
+    dds_qset_userdata(q_, bytes.data(), bytes.size());
     return *this;
   }
   Qos& partition(const std::string& name) {
@@ -261,6 +268,15 @@ class DataWait {
         cond_(dds_create_readcondition(reader.get(), DDS_ANY_STATE), "create read condition") {
     check(dds_waitset_attach(ws_.get(), cond_.get(), 0), "attach read condition");
   }
+  // The same on several readers: wakes when any of them holds a sample. No readers: waits for
+  // the timeout.
+  DataWait(const Participant& p, const std::vector<dds_entity_t>& readers)
+      : ws_(dds_create_waitset(p.get()), "create waitset") {
+    for (const dds_entity_t r : readers) {
+      conds_.emplace_back(dds_create_readcondition(r, DDS_ANY_STATE), "create read condition");
+      check(dds_waitset_attach(ws_.get(), conds_.back().get(), 0), "attach read condition");
+    }
+  }
   // True when data is waiting; false on timeout.
   bool wait(std::chrono::nanoseconds timeout) const {
     dds_attach_t triggered = 0;
@@ -270,6 +286,7 @@ class DataWait {
  private:
   Entity ws_;
   Entity cond_;
+  std::vector<Entity> conds_;
 };
 
 }  // namespace situate::dds
