@@ -6,6 +6,14 @@
 
 namespace situate::diagnosis {
 
+namespace {
+// v when it is within the limit, else none.
+double within(double v, double limit) {
+  if (v <= limit) return v;
+  return ShortestPaths::kNone;
+}
+}  // namespace
+
 bool ShortestPaths::reset(std::vector<std::vector<double>> leg, std::vector<double> to_end) {
   for (const auto& row : leg)
     for (const double d : row)
@@ -27,11 +35,11 @@ bool ShortestPaths::reset(std::vector<std::vector<double>> leg, std::vector<doub
 
 double ShortestPaths::cost(std::size_t from, const PointSet& rest, double limit) {
   if (stop_ && stop_->stopped()) return kNone;
-  if (rest.none()) return to_end_[from] <= limit ? to_end_[from] : kNone;
+  if (rest.none()) return within(to_end_[from], limit);
   const Key key{.rest = rest, .from = from};
   if (const auto it = memo_.find(key); it != memo_.end()) {
     const Known& known = it->second;
-    if (known.exact) return known.value <= limit ? known.value : kNone;
+    if (known.exact) return within(known.value, limit);
     if (known.value >= limit) return kNone;  // the cost is above known.value
   }
   const bool dense = rest.count() <= kDense;
@@ -57,7 +65,7 @@ double ShortestPaths::cost(std::size_t from, const PointSet& rest, double limit)
     known = Known{.value = v, .exact = true};
   else
     known.value = std::max(known.value, limit);  // nothing within the limit
-  return v <= limit ? v : kNone;
+  return within(v, limit);
 }
 
 // Held-Karp over the points q of `rest`: t[S][j], the cheapest way from q_j through the points
@@ -72,7 +80,8 @@ double ShortestPaths::held_karp(std::size_t from, const PointSet& rest) {
   for (std::size_t S = 0; S <= full; ++S)
     for (std::size_t j = 0; j < m; ++j) {
       if (S >> j & 1U) continue;
-      double best = S == 0 ? to_end_[q[j]] : kNone;
+      double best = kNone;
+      if (S == 0) best = to_end_[q[j]];
       for (std::size_t i = 0; i < m && S != 0; ++i)
         if (S >> i & 1U) best = std::min(best, leg_[q[j]][q[i]] + t(S & ~(std::size_t{1} << i), i));
       t(S, j) = best;
@@ -136,7 +145,7 @@ double ShortestPaths::branch(std::size_t from, const PointSet& rest, double limi
     if (c != kNone && a + c < best) best = a + c;
   }
   --depth_;
-  return best <= limit ? best : kNone;
+  return within(best, limit);
 }
 
 double ShortestPaths::lower_bound(std::size_t from, const PointSet& rest) const {
@@ -162,14 +171,17 @@ double ShortestPaths::tree_bound(std::size_t from, const std::size_t* q, std::si
                                  std::vector<int>* degree) const {
   const std::size_t n = m + 2, end = m + 1;  // node 0: from; 1..m: q; m + 1: the end
   auto pi = [&](std::size_t i) { return i == 0 ? pi_[from] : i == end ? pi_end_ : pi_[q[i - 1]]; };
-  auto leg = [&](std::size_t i, std::size_t j) {  // i < j
-    if (i == 0) return j == end ? kNone : leg_[from][q[j - 1]] + pi(0) + pi(j);
+  auto leg = [&](std::size_t i, std::size_t j) -> double {  // i < j
+    if (i == 0 && j == end) return kNone;                   // not a leg of a path through something
+    if (i == 0) return leg_[from][q[j - 1]] + pi(0) + pi(j);
     if (j == end) return to_end_[q[i - 1]] + pi(i) + pi(end);
     return sym_[q[i - 1]][q[j - 1]] + pi(i) + pi(j);
   };
-  std::array<double, kMaxRoutePoints + 2> reach;  // NOLINT(cppcoreguidelines-pro-type-member-init)
-  std::array<std::size_t, kMaxRoutePoints + 2>
-      via;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+  // Written before they are read (the first loop), so left uninitialised: a call costs a node.
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-member-init)
+  std::array<double, kMaxRoutePoints + 2> reach;
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-member-init)
+  std::array<std::size_t, kMaxRoutePoints + 2> via;
   std::array<bool, kMaxRoutePoints + 2> in_tree{};
   for (std::size_t j = 1; j < n; ++j) {
     reach[j] = leg(0, j);

@@ -47,6 +47,7 @@ TEST(KeyBound, NeverCutsACompletionThatWins) {
   for (int trial = 0; trial < 3000; ++trial) {
     const int contexts = 2 + trial % 3;
     std::vector<std::string> visit;
+    visit.reserve(static_cast<std::size_t>(contexts));
     for (int c = 0; c < contexts; ++c) visit.push_back("v" + std::to_string(c) + " ");
     std::vector<int> order(static_cast<std::size_t>(contexts));
     for (int c = 0; c < contexts; ++c) order[static_cast<std::size_t>(c)] = c;
