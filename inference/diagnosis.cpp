@@ -47,7 +47,11 @@ void run(const Domain& domain, const WorldState& state, const DiagnosisOptions& 
   }
   const bool done = exact.run(stop);
   out.stats = exact.stats();
-  if (!done) return (void)stopped(stop, out);
+  if (!done) {
+    out.score_found = exact.score_found();
+    out.score_bound = exact.score_bound();
+    return (void)stopped(stop, out);
+  }
   tree.display(options.display_nodes);
   out.hypotheses = exact.assignments() + tree.hypotheses();
   std::vector<int> placed;

@@ -17,6 +17,7 @@
 // contexts (the puddle), stores with more than kMaxRoutePoints visitable contexts, and context
 // names whose visit strings are prefixes of one another use the full tree.
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,9 @@ struct DiagnosisResult {
   std::vector<std::string> candidates;     // the set S, as action strings (context in @)
   std::size_t hypotheses = 0;              // complete hypotheses evaluated (see diagnose)
   StopReason stopped = StopReason::kNone;  // stopped from outside: found = false, problem its word
+  // Stopped during the exact method: the best score it had found (none before its first
+  // hypothesis) and a proven upper bound on the score of any hypothesis, the best included.
+  std::optional<double> score_found, score_bound;
   InferenceTree tree;
   StageStats stats;
 };

@@ -107,6 +107,10 @@ nlohmann::json cycle_to_json(const CycleResult& c, std::size_t tree_limit) {
                    {"probability", number(c.planning.plan.probability)},
                    {"time", number(c.planning.plan.time)},
                    {"reward", number(c.planning.plan.reward)}}}};
+  if (dx.score_bound) {  // stopped: the best score found so far and what none can exceed
+    j["scores"]["diagnosis"]["score_bound"] = number(*dx.score_bound);
+    if (dx.score_found) j["scores"]["diagnosis"]["score_found"] = number(*dx.score_found);
+  }
 
   j["emotions"] = nlohmann::json::array();
   for (const auto& e : c.emotions)

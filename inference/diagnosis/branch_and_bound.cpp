@@ -407,6 +407,8 @@ void BranchAndBound::branch(std::size_t i) {
         (suffix_points_[i + 1] & ~mask_).none())
       cut = !key_may_beat(i + 1);
     if (!cut) branch(i + 1);
+    // Stopped: this subtree (whatever of it was left) and every later sibling are unexplored.
+    if (stop_->reason() != StopReason::kNone) unexplored_ = std::max(unexplored_, ub);
     place(ch, o, -1);
   }
   choice_[i] = -1;
@@ -416,6 +418,7 @@ bool BranchAndBound::run(StopCheck& stop) {
   stop_ = &stop;
   routes_.set_stop(&stop);
   mask_ = base_mask_;
+  root_bound_ = bound(0);
   branch(0);
   if (have_inc_ && stop.reason() == StopReason::kNone) incumbent_key();  // the chosen order
   routes_.set_stop(nullptr);
@@ -424,6 +427,16 @@ bool BranchAndBound::run(StopCheck& stop) {
   // Every assignment is a hypothesis, so this cannot happen.
   if (!have_inc_) throw std::logic_error("diagnosis: the exact search found no assignment");
   return true;
+}
+
+std::optional<double> BranchAndBound::score_found() const {
+  if (!have_inc_) return std::nullopt;
+  return inc_.score;
+}
+
+double BranchAndBound::score_bound() const {
+  if (!have_inc_ && unexplored_ == -std::numeric_limits<double>::infinity()) return root_bound_;
+  return std::max(have_inc_ ? inc_.score : unexplored_, unexplored_);
 }
 
 Path BranchAndBound::chosen_path(std::vector<int>& placed) {

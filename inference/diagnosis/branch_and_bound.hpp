@@ -22,7 +22,9 @@
 // then only up to the incumbent's length. Two unreported items (equal rank) never share a
 // context, as in the tree.
 #include <cstdint>
+#include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -51,6 +53,12 @@ class BranchAndBound {
   // The chosen hypothesis as a tree path (backwards in time), and where it puts each
   // unaccounted item (`placed`: its context or -1).
   Path chosen_path(std::vector<int>& placed);
+
+  // After a run that was stopped: the incumbent's score (none before the first assignment), and
+  // an upper bound on every assignment's score: the incumbent's, and the bounds of the subtrees
+  // left unexplored (the one being searched when the stop came included).
+  std::optional<double> score_found() const;
+  double score_bound() const;
 
   const StageStats& stats() const { return stats_; }
   std::size_t assignments() const { return leaves_; }  // complete assignments reached
@@ -140,6 +148,8 @@ class BranchAndBound {
   double value_ = 0.0;
   std::size_t leaves_ = 0;
   bool have_inc_ = false;
+  double unexplored_ = -std::numeric_limits<double>::infinity();  // bounds left when stopped
+  double root_bound_ = std::numeric_limits<double>::infinity();
   Incumbent inc_;
 };
 

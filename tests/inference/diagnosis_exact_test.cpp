@@ -265,6 +265,37 @@ TEST_F(DiagnosisExact, ALargeStoreIsExactAndItsDisplayTreeHoldsTheChosenPath) {
   EXPECT_GE(dx.best.score, ref.best.score - 1e-9);
 }
 
+TEST_F(DiagnosisExact, StoppedItCarriesTheBestScoreFoundAndABoundOnTheBest) {
+  const GeneratorSpec stores[] = {
+      {16, 64, 16, 0, 4, 1}, {20, 100, 20, 0, 5, 2}, {30, 150, 30, 0, 6, 3}};
+  int stopped = 0, with_incumbent = 0;
+  for (const auto& spec : stores) {
+    const GeneratedProblem g = make(spec);
+    const DiagnosisResult whole = diagnose(g.domain, g.state);
+    ASSERT_TRUE(whole.found && whole.stats.exhausted);
+    EXPECT_FALSE(whole.score_bound.has_value());
+    for (int us = 50; us <= 102'400; us *= 2) {
+      DiagnosisOptions o;
+      o.stop = StopCondition::within(std::chrono::microseconds(us));
+      const DiagnosisResult r = diagnose(g.domain, g.state, o);
+      if (r.stopped == StopReason::kNone) continue;  // it finished within the deadline
+      ++stopped;
+      SCOPED_TRACE("S=" + std::to_string(spec.shelves) + ", " + std::to_string(us) + " us");
+      EXPECT_FALSE(r.found);
+      ASSERT_TRUE(r.score_bound.has_value());
+      EXPECT_GE(*r.score_bound, whole.best.score - 1e-9);  // proven: nothing scores above it
+      if (r.score_found) {
+        ++with_incumbent;
+        EXPECT_LE(*r.score_found, whole.best.score + 1e-9);
+        EXPECT_LE(*r.score_found, *r.score_bound + 1e-9);
+      }
+    }
+  }
+  RecordProperty("stopped", stopped);
+  EXPECT_GE(stopped, 3);
+  EXPECT_GE(with_incumbent, 1);
+}
+
 TEST_F(DiagnosisExact, ANoNodeDisplayTreeIsJustTheChosenPath) {
   const GeneratedProblem g = make({4, 8, 2, 1, 2, 3});
   DiagnosisOptions o;
