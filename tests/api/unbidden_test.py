@@ -17,7 +17,7 @@ import sys
 import tempfile
 import time
 
-from harness import Checks, request, stop
+from harness import Checks, request, stop, wait_for
 
 OPERATOR = "unbidden-test-operator-token"
 KIOSK = "unbidden-test-kiosk-token"
@@ -86,6 +86,10 @@ def main():
             check(status == "delivered", "server B delivers the soda (status %s)" % status)
             check(any(p in seen for p in ("shelf1", "shelf2", "shelf3")),
                   "server A's beliefs follow the robot B moves (A believed it at %s)" % seen)
+            # The way back to the customer ends the order; A notices it at its next idle look.
+            back, _ = wait_for("server A to see the robot back at the customer",
+                               lambda: a_at() == "customer", 10)
+            check(back, "server A's beliefs follow the robot back to the customer")
             a.send_signal(signal.SIGTERM)
             check(a.wait(timeout=20) == 0, "server A exits cleanly")
             procs.remove(("server A", a))
