@@ -204,17 +204,19 @@ std::pair<std::vector<int>, std::string> BranchAndBound::smallest_key(
     const Option& o = choices_[i].options[static_cast<std::size_t>(choice[i])];
     if (o.context >= 0) segment[static_cast<std::size_t>(o.context)] += o.token;
   }
-  return routes_.smallest_key(segment, W, route_min);
+  auto [points, key] = routes_.smallest_key(segment, W, route_min);
+  std::vector<int> contexts;  // in time order, the end last
+  contexts.reserve(points.size() + 1);
+  for (const int point : points)
+    contexts.push_back(routes_.context_of(static_cast<std::size_t>(point)));
+  if (routes_.end() >= 0) contexts.push_back(routes_.end());
+  return {std::move(contexts), std::move(key)};
 }
 
 // Whether a completion of choices [next, m) may have a smaller key than the incumbent's (which
 // visits the same contexts).
 bool BranchAndBound::key_may_beat(std::size_t next) {
   const std::string& key = incumbent_key();
-  inc_contexts_.clear();
-  for (const int point : inc_.order)
-    inc_contexts_.push_back(routes_.context_of(static_cast<std::size_t>(point)));
-  if (routes_.end() >= 0) inc_contexts_.push_back(routes_.end());
   placed_tokens_.clear();
   possible_tokens_.clear();
   for (std::size_t s = 0; s < choices_.size(); ++s) {
@@ -227,7 +229,7 @@ bool BranchAndBound::key_may_beat(std::size_t next) {
     for (const Option& o : options)
       if (o.context >= 0) possible_tokens_.push_back({o.context, rank_[s], &o.token});
   }
-  return key_bound_.may_beat(key, inc_contexts_, visit_, placed_tokens_, possible_tokens_);
+  return key_bound_.may_beat(key, inc_.order, visit_, placed_tokens_, possible_tokens_);
 }
 
 double BranchAndBound::incumbent_route() {
@@ -440,10 +442,7 @@ double BranchAndBound::score_bound() const {
 }
 
 Path BranchAndBound::chosen_path(std::vector<int>& placed) {
-  std::vector<int> contexts_in_time;
-  for (const int point : inc_.order)
-    contexts_in_time.push_back(routes_.context_of(static_cast<std::size_t>(point)));
-  if (routes_.end() >= 0) contexts_in_time.push_back(routes_.end());
+  const std::vector<int>& contexts_in_time = inc_.order;
   std::vector<Path> segment(p_.spec.contexts.size());
   for (const std::size_t i : token_order_) {
     const Option& o = choices_[i].options[static_cast<std::size_t>(inc_.choice[i])];

@@ -93,7 +93,7 @@ class BranchAndBound {
     double route = 0.0;
     bool route_known = false;
     std::string key{};
-    std::vector<int> order{};  // visited route points in time order (the end excluded)
+    std::vector<int> order{};  // the contexts it visits in time order, the end last
     bool key_known = false;
   };
 
@@ -130,7 +130,6 @@ class BranchAndBound {
   std::vector<std::string> visit_;        // per context, its visit token
   KeyBound key_bound_;
   std::vector<KeyBound::Token> placed_tokens_, possible_tokens_;
-  std::vector<int> inc_contexts_;
   bool refined_ = false;
   std::vector<double> suffix_value_, suffix_base_;
   std::vector<std::vector<int>> suffix_facts_;

@@ -25,24 +25,26 @@ bool KeyBound::may_beat(const std::string& incumbent, const std::vector<int>& or
                         const std::vector<Token>& possible) {
   const std::size_t n = visit.size();
   at_.resize(n);
-  for (auto& v : at_) v.clear();
+  by_context_.resize(n);
+  for (std::size_t c = 0; c < n; ++c) {
+    at_[c].clear();
+    by_context_[c].clear();
+  }
   start_.assign(n, 0);
-  std::vector<const Token*> sorted;
-  sorted.reserve(placed.size());
-  for (const auto& t : placed) sorted.push_back(&t);
-  std::sort(sorted.begin(), sorted.end(),
+  in_order_.assign(n, 0);
+  for (const int c : order) in_order_[static_cast<std::size_t>(c)] = 1;
+  sorted_.clear();
+  for (const auto& t : placed) sorted_.push_back(&t);
+  std::sort(sorted_.begin(), sorted_.end(),
             [](const Token* a, const Token* b) { return a->rank < b->rank; });
   // The partial key, and where each context's segment starts in it.
-  std::vector<std::vector<const Token*>> by_context(n);
-  std::vector<char> in_order(n, 0);
-  for (const int c : order) in_order[static_cast<std::size_t>(c)] = 1;
-  for (const Token* t : sorted) by_context[static_cast<std::size_t>(t->context)].push_back(t);
+  for (const Token* t : sorted_) by_context_[static_cast<std::size_t>(t->context)].push_back(t);
   key_.clear();
   for (const int c : order) {
     const auto uc = static_cast<std::size_t>(c);
     start_[uc] = key_.size();
     key_ += visit[uc];
-    for (const Token* t : by_context[uc]) {
+    for (const Token* t : by_context_[uc]) {
       key_ += *t->text;
       at_[uc].emplace_back(t->rank, key_.size());  // the key's length after this token
     }
@@ -55,7 +57,7 @@ bool KeyBound::may_beat(const std::string& incumbent, const std::vector<int>& or
   // Larger at d: only an insertion at or before d can change that.
   for (const Token& t : possible) {
     const auto uc = static_cast<std::size_t>(t.context);
-    if (!in_order[uc]) return true;  // it would change the contexts visited: undecided
+    if (!in_order_[uc]) return true;  // it would change the contexts visited: undecided
     std::size_t at = start_[uc] + visit[uc].size();
     for (const auto& [rank, end] : at_[uc]) {
       if (rank > t.rank) break;

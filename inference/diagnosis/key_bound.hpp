@@ -34,8 +34,12 @@ class KeyBound {
                 const std::vector<Token>& possible);
 
  private:
+  // Scratch, kept between calls (the search asks at many nodes).
   std::vector<std::vector<std::pair<std::size_t, std::size_t>>> at_;  // per context: (rank, length)
   std::vector<std::size_t> start_;                                    // per context: its offset
+  std::vector<std::vector<const Token*>> by_context_;                 // per context: its tokens
+  std::vector<char> in_order_;                                        // per context: visited?
+  std::vector<const Token*> sorted_;                                  // the placed, by rank
   std::string key_;
 };
 

@@ -44,7 +44,7 @@ double ShortestPaths::cost(std::size_t from, const PointSet& rest, double limit)
   }
   const bool dense = rest.count() <= kDense;
   double v = kNone;
-  if (lower_bound(from, rest) > limit) {
+  if (limit != kNone && lower_bound(from, rest) > limit) {  // no limit: nothing to cut
     v = kNone;
   } else if (dense) {
     v = held_karp(from, rest);
