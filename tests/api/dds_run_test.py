@@ -28,7 +28,7 @@ import sys
 import tempfile
 import time
 
-from harness import Checks, request, stop, wait_for
+from harness import Checks, order_end, request, stop, wait_for
 
 OPERATOR = "dds-test-operator-token"
 KIOSK = "dds-test-kiosk-token"
@@ -131,11 +131,7 @@ def main():
             check(st == 202, "the kiosk's order is accepted (%d)" % st)
             oid = j["id"] if st == 202 else 0
 
-            def status():
-                st, o = request(port, "GET", "/api/v1/orders/%d" % oid, KIOSK)
-                return o.get("status") if st == 200 and o.get("status") in ("delivered", "failed") else None
-
-            status, _ = wait_for("the order's end", status, 60, step=0.2)
+            status = order_end(port, KIOSK, oid, 60)
             check(status == "delivered", "the soda is delivered over DDS (status %s)" % status)
             st, j = request(port, "GET", "/api/v1/cycles", OPERATOR)
             cycles = sorted(j["cycles"], key=lambda c: c["number"]) if st == 200 else []

@@ -54,6 +54,16 @@ def wait_for(what, fn, timeout, step=0.02):
     return None, timeout
 
 
+def order_end(port, token, oid, timeout):
+    """Waits for order oid to end; its last status ("delivered" or "failed"), or None."""
+    def ended():
+        st, o = request(port, "GET", "/api/v1/orders/%d" % oid, token)
+        return o.get("status") if st == 200 and o.get("status") in ("delivered", "failed") else None
+
+    status, _ = wait_for("order %d to end" % oid, ended, timeout, step=0.2)
+    return status
+
+
 def stop(procs, check, clean_exit=True):
     """SIGTERM to every (name, process) at once, then each waited for up to 20 s (killed, and a
     failed check, after that); with clean_exit each must also exit 0."""

@@ -17,7 +17,7 @@ import sys
 import tempfile
 import threading
 
-from harness import Checks, request, stop, wait_for
+from harness import Checks, order_end, request, stop, wait_for
 
 OPERATOR = "ros2-test-operator-token"
 KIOSK = "ros2-test-kiosk-token"
@@ -57,11 +57,7 @@ def main():
             check(st == 202, "the kiosk's order is accepted (%d)" % st)
             oid = j["id"] if st == 202 else 0
 
-            def status():
-                st, o = request(port, "GET", "/api/v1/orders/%d" % oid, KIOSK)
-                return o.get("status") if st == 200 and o.get("status") in ("delivered", "failed") else None
-
-            status, _ = wait_for("the order's end", status, 90, step=0.2)
+            status = order_end(port, KIOSK, oid, 90)
             check(status == "delivered", "the soda is delivered over the ROS 2 profile (status %s)" % status)
             st, j = request(port, "GET", "/api/v1/cycles", OPERATOR)
             cycles = j["cycles"] if st == 200 else []

@@ -22,20 +22,12 @@ import path from "node:path";
 import { Validator } from "@seriousme/openapi-schema-validator";
 import Ajv from "ajv";
 import addFormats from "ajv-formats";
+import { check, failed, finish, until } from "./checks.mjs";
 import { startServer, stopServer } from "./server_process.mjs";
 
 const OPERATOR = "contract-operator-token";
 const KIOSK = "contract-kiosk-token";
 
-let passed = 0;
-const failures = [];
-function check(cond, what) {
-  if (cond) passed++;
-  else {
-    failures.push(what);
-    console.log("FAIL:", what);
-  }
-}
 
 // ---- The server, on a free port with a temporary config and database.
 async function startContractServer(binDir, sourceDir, tmp) {
@@ -166,19 +158,6 @@ async function expect(c, port, method, templ, url, status, opts = {}) {
   if (typeof v === "string") check(false, `${what}: ${v}`);
   else check(r.json !== undefined && v(r.json), `${what} ${r.status}: body matches the schema: ${describeErrors(v)}`);
   return r;
-}
-
-async function until(what, fn, seconds = 60) {
-  const end = Date.now() + seconds * 1000;
-  for (;;) {
-    const got = await fn();
-    if (got) return got;
-    if (Date.now() > end) {
-      check(false, `${what} within ${seconds} s`);
-      return undefined;
-    }
-    await new Promise((r) => setTimeout(r, 100));
-  }
 }
 
 async function run(s) {
@@ -359,12 +338,11 @@ async function main() {
   } finally {
     if (s) {
       await stopServer(s);
-      if (failures.length) console.log("server stderr:\n" + s.stderr());
+      if (failed()) console.log("server stderr:\n" + s.stderr());
     }
     rmSync(tmp, { recursive: true, force: true });
   }
-  console.log(`${passed} passed, ${failures.length} failed`);
-  process.exit(failures.length ? 1 : 0);
+  finish();
 }
 
 main();

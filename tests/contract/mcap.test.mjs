@@ -29,6 +29,7 @@ import path from "node:path";
 import { isDeepStrictEqual } from "node:util";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import Ajv from "ajv";
+import { check, failed, finish, until } from "./checks.mjs";
 import { startServer, stopServer } from "./server_process.mjs";
 
 const OPERATOR = "mcap-operator-token";
@@ -38,15 +39,6 @@ const OP = { Header: 1, Footer: 2, Schema: 3, Channel: 4, Message: 5, Chunk: 6, 
   Statistics: 0x0b, Metadata: 0x0c, MetadataIndex: 0x0d, SummaryOffset: 0x0e, DataEnd: 0x0f };
 const NAME = Object.fromEntries(Object.entries(OP).map(([k, v]) => [v, k]));
 
-let passed = 0;
-const failures = [];
-function check(cond, what) {
-  if (cond) passed++;
-  else {
-    failures.push(what);
-    console.log("FAIL:", what);
-  }
-}
 
 // A record for a message: bigints as text, maps as their entries.
 const show = (x) => JSON.stringify(x, (_, v) => (typeof v === "bigint" ? String(v) : v instanceof Map ? [...v] : v));
@@ -113,19 +105,6 @@ async function call(port, method, url, { token, body } = {}) {
     json = undefined;
   }
   return { status: r.status, headers: r.headers, bytes, json };
-}
-
-async function until(what, fn, seconds = 60) {
-  const end = Date.now() + seconds * 1000;
-  for (;;) {
-    const got = await fn();
-    if (got) return got;
-    if (Date.now() > end) {
-      check(false, `${what} within ${seconds} s`);
-      return undefined;
-    }
-    await new Promise((r) => setTimeout(r, 100));
-  }
 }
 
 // The paper's report, the kiosk's soda, the help request answered give_up: the run's id.
@@ -474,11 +453,10 @@ async function main() {
   } catch (e) {
     check(false, `the run: ${e.stack || e}`);
   } finally {
-    if (s && failures.length) console.log(`server stderr:\n${s.stderr()}`);
+    if (s && failed()) console.log(`server stderr:\n${s.stderr()}`);
     rmSync(tmp, { recursive: true, force: true });
   }
-  console.log(`${passed} passed, ${failures.length} failed`);
-  process.exit(failures.length ? 1 : 0);
+  finish();
 }
 
 main();
