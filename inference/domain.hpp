@@ -157,6 +157,9 @@ struct PlanningSpec {
   std::string carry_fact = "holding";
   double carry_weight = 0.0;
   std::size_t max_nodes = 2000000;
+  // The memory a planning search may take (its nodes, open list, closed table and the
+  // heuristic's caches): past it the search stops as at its node budget.
+  std::size_t max_memory_mb = 1024;
 };
 
 struct Domain {

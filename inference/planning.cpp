@@ -112,8 +112,13 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
                                           : static_cast<double>(h0) / kUnits;
   }
 
-  StopCheck stop(options.stop);
-  const std::size_t max_nodes = options.max_nodes ? options.max_nodes : domain.planning.max_nodes;
+  // A node of the planner costs microseconds (a hundred children with their h at scale): poll
+  // the clock often enough that a deadline is met within a millisecond or so.
+  StopCheck stop(options.stop, 8);
+  const SearchLimits limits{options.max_nodes ? options.max_nodes : domain.planning.max_nodes,
+                            options.max_memory_bytes
+                                ? options.max_memory_bytes
+                                : domain.planning.max_memory_mb * std::size_t{1024 * 1024}};
   std::vector<OpId> ops;
   // The explored tree of `search`, bounded, with the path to `goal` always kept; its ops. The
   // root (the start) is not a tree node: its children are the tree's first level.
@@ -153,6 +158,35 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     out.tree.truncated = out.tree.nodes.size() < nodes.size() - 1;
     for (const NodeId id : path) ops.push_back(nodes[id].op);
   };
+  // A plan that no search node holds (plan repair made it): the explored tree stays, and the
+  // plan is shown as a path of its own from the start.
+  auto take_plan = [&](const std::vector<OpId>& plan_ops) {
+    ops = plan_ops;
+    out.tree.chosen.clear();
+    State s = space.initial();
+    Cost g = 0;
+    double probability = 1.0, time = 0.0, reward = 0.0;
+    std::int32_t parent = -1;
+    for (const OpId o : ops) {
+      const GroundOp& op = task.ops[o];
+      const auto [c, t] = space.cost(s, op);
+      s = space.apply(s, op);
+      g += c;
+      probability *= op.success;
+      time += t;
+      reward += op.reward;
+      TreeNode tn;
+      tn.parent = parent;
+      tn.label = task.bag[op.entry].label;
+      tn.score = static_cast<double>(g) / kUnits;
+      tn.complete = space.goal(s);
+      tn.values["probability"] = probability;
+      tn.values["time"] = time;
+      tn.values["reward"] = reward;
+      parent = out.tree.add(std::move(tn));
+      out.tree.chosen.push_back(parent);
+    }
+  };
 
   if (options.algorithm == SearchAlgorithm::kPermutations) {
     Cost c = 0;
@@ -160,18 +194,35 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     out.found = c < kInfinite;
     out.bound = out.found && out.stats.exhausted ? 1.0 : std::numeric_limits<double>::infinity();
   } else if (options.algorithm == SearchAlgorithm::kAnytime) {
-    const AnytimeOutcome a =
-        anytime_search(space, *h, h0, options.anytime_weights, max_nodes, stop, out.stats,
-                       [&](const Search& search, NodeId goal) { take_result(search, goal); });
+    AnytimeOptions ao;
+    ao.weights = options.anytime_weights;
+    ao.limits = limits;
+    ao.repair = options.repair;
+    ao.repair_options.memory_bytes = limits.memory_bytes;
+    ao.repair_options.window_nodes = std::min(ao.repair_options.window_nodes, limits.nodes);
+    Cost lower = h0 >= kInfinite ? 0 : h0;
+    auto progress = [&](Cost c) {
+      if (!options.progress) return;
+      options.progress(static_cast<double>(c) / kUnits, static_cast<double>(lower) / kUnits,
+                       std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    };
+    const AnytimeOutcome a = anytime_search(
+        space, *h, h0, ao, stop, out.stats,
+        [&](const Search& search, NodeId goal) { take_result(search, goal); }, progress);
+    if (a.repaired) take_plan(a.ops);
+    lower = a.lower;
     out.found = a.found;
     out.bound = a.bound;
     out.iterations = a.iterations;
+    out.repaired_windows = a.repaired_windows;
+    out.out_of_memory = a.out_of_memory;
     out.lower_bound = static_cast<double>(a.lower) / kUnits;
     // No plan exists only if a finished search found none with no incumbent to prune by.
     out.stats.exhausted = a.finished;
   } else {
-    Search search(space, configuration(options.algorithm, h ? &*h : nullptr), max_nodes, stop);
+    Search search(space, configuration(options.algorithm, h ? &*h : nullptr), limits, stop);
     const NodeId goal = search.search(out.stats);
+    out.out_of_memory = search.out_of_memory();
     take_result(search, goal);
     out.found = goal.valid();
     // A* stops at its first goal (optimal); the others are exact once they ran to the end.
@@ -195,7 +246,8 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   if (!out.found) {
     out.problem = out.stats.exhausted
                       ? "no valid ordering of the primitive actions reaches every goal"
-                      : "the planner stopped at its node budget without a plan";
+                  : out.out_of_memory ? "the planner stopped at its memory limit without a plan"
+                                      : "the planner stopped at its node budget without a plan";
     stamp();
     return out;
   }

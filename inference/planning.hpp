@@ -30,12 +30,16 @@
 //                exactly once, checked for validity (n!)
 //   anytime      weighted A* (f = g + w h) that tightens: one search per weight of
 //                PlanningOptions::anytime_weights (decreasing, ending at 1), each pruned by the
-//                best plan so far; it reports that plan and a proven bound (see
-//                PlanningResult::bound). Without a deadline it ends with the optimal cost.
+//                best plan so far, each plan a weighted search finds made cheaper by plan
+//                repair (inference/planning/plan_repair.hpp); it reports the best plan and a
+//                proven bound (see PlanningResult::bound). Without a deadline it ends with
+//                A*'s own plan.
 //
-// Every search stops when PlanningOptions::stop says so (polled every 256 nodes) or at the node
-// budget: found = false and problem "cancelled" / "deadline" / the budget, except that the
-// anytime search keeps its best plan so far (found = true, problem names why it stopped early).
+// Every search stops when PlanningOptions::stop says so (polled every 256 nodes), at the node
+// budget or at the memory limit: found = false and problem "cancelled" / "deadline" / the
+// budget / the memory, except that the anytime search keeps its best plan so far (found = true,
+// problem names why it stopped early).
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -84,8 +88,10 @@ struct PlanningResult {
   // Anytime also proves a lower bound L on the optimal cost (see Search::lower_bound in
   // planning.cpp) and bound <= cost / L.
   double bound = 1.0;
-  double lower_bound = 0.0;  // anytime: proven lower bound on the optimal cost (0: none)
-  int iterations = 0;        // anytime: weighted searches that finished
+  double lower_bound = 0.0;    // anytime: proven lower bound on the optimal cost (0: none)
+  int iterations = 0;          // anytime: weighted searches that finished
+  int repaired_windows = 0;    // anytime: windows of plan repair that made the plan cheaper
+  bool out_of_memory = false;  // a search stopped at the memory limit
   double start_heuristic =
       0.0;  // astar, anytime: h at the start, a lower bound on the optimal cost
   StopReason stopped_by = StopReason::kNone;  // a deadline or cancellation that stopped a search
@@ -101,6 +107,12 @@ struct PlanningOptions {
   std::size_t tree_nodes = 2000;
   StopCondition stop;                                                    // deadline and cancel flag
   std::vector<double> anytime_weights = {5.0, 3.0, 2.0, 1.5, 1.2, 1.0};  // kAnytime; each >= 1
+  bool repair = true;  // kAnytime: repair each weighted search's plan
+  // Bytes each search may take (0: the domain's planning.max_memory_mb).
+  std::size_t max_memory_bytes = 0;
+  // kAnytime: called each time the best plan gets cheaper (its cost, the proven lower bound so
+  // far, the microseconds since planning started), on the planning thread.
+  std::function<void(double cost, double lower_bound, double microseconds)> progress;
 };
 
 // The admissible heuristic at the start for `goals`: a proven lower bound on the cost of any

@@ -25,6 +25,8 @@ nlohmann::json planning_stats_to_json(const PlanningResult& p) {
   j["lower_bound"] = number(p.lower_bound);
   j["heuristic_at_start"] = number(p.start_heuristic);
   j["weighted_searches"] = p.iterations;
+  j["repaired_windows"] = p.repaired_windows;
+  j["out_of_memory"] = p.out_of_memory;
   j["stopped_by"] = p.stopped_by == StopReason::kNone ? nlohmann::json(nullptr)
                                                       : nlohmann::json(to_string(p.stopped_by));
   return j;

@@ -12,8 +12,10 @@ nlohmann::json stats_to_json(const StageStats& s);
 // The planning stage's stats with what the planner proves: bound (plan cost <= bound x optimal,
 // null without a plan), lower_bound (anytime's proven lower bound on the optimal cost, 0 when
 // none), heuristic_at_start (A* and anytime: h at the start, also a lower bound),
-// weighted_searches (anytime: searches that finished), stopped_by ("deadline" / "cancelled" /
-// null), besides the stage keys (peak_nodes and memory_bytes: the largest search's).
+// weighted_searches (anytime: searches that finished), repaired_windows (anytime: windows of
+// plan repair that made the plan cheaper), out_of_memory (a search stopped at the memory
+// limit), stopped_by ("deadline" / "cancelled" / null), besides the stage keys (peak_nodes and
+// memory_bytes: the largest search's).
 nlohmann::json planning_stats_to_json(const PlanningResult& p);
 nlohmann::json cycle_to_json(const CycleResult& cycle, std::size_t tree_limit = 2000);
 

@@ -508,6 +508,7 @@ class DomainReader {
     s.risk_weight = j.at("risk_weight").get<double>();
     s.time_per_distance = j.at("time_per_distance").get<double>();
     if (j.contains("max_nodes")) s.max_nodes = j["max_nodes"].get<std::size_t>();
+    if (j.contains("max_memory_mb")) s.max_memory_mb = j["max_memory_mb"].get<std::size_t>();
     if (j.contains("carry")) {
       s.carry_fact = j["carry"].at("fact").get<std::string>();
       s.carry_weight = j["carry"].at("weight").get<double>();

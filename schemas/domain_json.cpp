@@ -133,6 +133,7 @@ json planning_json(const PlanningSpec& s) {
   return {{"risk_weight", s.risk_weight},
           {"time_per_distance", s.time_per_distance},
           {"max_nodes", s.max_nodes},
+          {"max_memory_mb", s.max_memory_mb},
           {"carry", {{"fact", s.carry_fact}, {"weight", s.carry_weight}}},
           {"primitives", std::move(prims)},
           {"goal_actions", std::move(goals)}};

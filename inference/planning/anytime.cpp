@@ -4,37 +4,68 @@
 
 namespace situate::planning {
 
-AnytimeOutcome anytime_search(const StateSpace& space, const AdmissibleHeuristic& h, Cost h0,
-                              const std::vector<double>& weights, std::size_t max_nodes,
-                              StopCheck& stop, StageStats& stats,
-                              const std::function<void(const Search&, NodeId)>& improved) {
+namespace {
+
+void add_stats(StageStats& to, const StageStats& st) {
+  to.expanded += st.expanded;
+  to.generated += st.generated;
+  to.peak_nodes = std::max(to.peak_nodes, st.peak_nodes);
+  to.memory_bytes = std::max(to.memory_bytes, st.memory_bytes);
+}
+
+}  // namespace
+
+AnytimeOutcome anytime_search(const StateSpace& space, const Evaluator& h, Cost h0,
+                              const AnytimeOptions& options, StopCheck& stop, StageStats& stats,
+                              const std::function<void(const Search&, NodeId)>& found,
+                              const std::function<void(Cost)>& improved) {
   AnytimeOutcome out;
   out.lower = h0 >= kInfinite ? 0 : h0;
-  for (const double weight : weights) {
-    const double w = std::max(1.0, weight);
-    StageStats st;
-    Search search(space, astar(h, w, out.incumbent), max_nodes, stop);
-    const NodeId goal = search.search(st);
-    stats.expanded += st.expanded;
-    stats.generated += st.generated;
-    stats.peak_nodes = std::max(stats.peak_nodes, st.peak_nodes);
-    stats.memory_bytes = std::max(stats.memory_bytes, st.memory_bytes);
-    if (goal.valid()) {
-      const Cost c = search.nodes()[goal].g;
-      if (c < out.incumbent) {
-        out.incumbent = c;
-        out.found = true;
-        improved(search, goal);
-      }
-    }
-    out.lower = std::max(out.lower, std::min(search.lower_bound(), out.incumbent));
+  auto tighten = [&] {
     if (out.found && out.lower > 0)
       out.bound =
           std::min(out.bound, static_cast<double>(out.incumbent) / static_cast<double>(out.lower));
+  };
+  for (const double weight : options.weights) {
+    const double w = std::max(1.0, weight);
+    const bool last = w == 1.0;
+    // At weight 1 a plan as cheap as the incumbent is A*'s own: prune only what costs more.
+    const Cost bound = last && out.found ? out.incumbent + 1 : out.incumbent;
+    StageStats st;
+    Search search(space, astar(h, w, bound), options.limits, stop);
+    const NodeId goal = search.search(st);
+    add_stats(stats, st);
+    out.out_of_memory = out.out_of_memory || search.out_of_memory();
+    if (goal.valid()) {
+      const Cost c = search.nodes()[goal].g;
+      if (c < out.incumbent || (last && c <= out.incumbent)) {
+        out.incumbent = c;
+        out.ops = search.path_to(goal);
+        out.found = true;
+        out.repaired = false;
+        found(search, goal);
+        if (improved) improved(c);
+        if (!last && options.repair) {
+          StageStats rs;
+          const RepairOutcome r = repair_plan(space, out.ops, options.repair_options, stop, rs,
+                                              [&](const std::vector<OpId>&, Cost better) {
+                                                if (improved) improved(better);
+                                              });
+          add_stats(stats, rs);
+          out.repaired_windows += r.improved;
+          if (r.after < out.incumbent) {
+            out.incumbent = r.after;
+            out.repaired = true;
+          }
+        }
+      }
+    }
+    out.lower = std::max(out.lower, std::min(search.lower_bound(), out.incumbent));
+    tighten();
     if (!st.exhausted) break;  // stopped or out of nodes: the bounds so far stand
     ++out.iterations;
     // Finished: a plan within w of optimal, or nothing below the incumbent (which is optimal).
-    if (!goal.valid() || w == 1.0 || out.lower >= out.incumbent) {
+    if (!goal.valid() || last || out.lower >= out.incumbent) {
       if (out.found) out.bound = 1.0;
       out.finished = true;
       break;

@@ -10,19 +10,20 @@
 #include <vector>
 
 #include "inference/planning/cost.hpp"
+#include "inference/planning/evaluator.hpp"
 #include "inference/planning/state_space.hpp"
 #include "inference/planning/task.hpp"
 
 namespace situate::planning {
 
-class AdmissibleHeuristic {
+class AdmissibleHeuristic final : public Evaluator {
  public:
   AdmissibleHeuristic(const Task& t, const StateSpace& space);
 
   // h(s); kInfinite for a dead end (no plan from s). Not thread-safe: it uses its scratch.
-  Cost evaluate(const State& s) const;
+  Cost evaluate(const State& s) const override;
   // Its caches and scratch, counted in the searches' memory.
-  std::size_t memory_bytes() const;
+  std::size_t memory_bytes() const override;
 
  private:
   static constexpr Cost kSlack = 16;  // micro-units, see evaluate

@@ -5,7 +5,7 @@
 
 namespace situate::planning {
 
-SearchConfig astar(const AdmissibleHeuristic& h, double weight, Cost bound) {
+SearchConfig astar(const Evaluator& h, double weight, Cost bound) {
   SearchConfig c;
   c.order = OpenOrder::kBestFirst;
   c.evaluator = &h;
@@ -35,17 +35,17 @@ SearchConfig exhaustive() {
   return c;
 }
 
-Search::Search(const StateSpace& space, SearchConfig config, std::size_t max_nodes, StopCheck& stop)
+Search::Search(const StateSpace& space, SearchConfig config, SearchLimits limits, StopCheck& stop)
     : sp_(space),
       t_(space.task()),
       config_(config),
-      max_nodes_(max_nodes),
+      limits_(limits),
       stop_(stop),
       open_(make_open_list(config.order)) {}
 
 NodeId Search::search(StageStats& stats) {
   SearchNode root;
-  root.state = sp_.initial();
+  root.state = config_.start ? *config_.start : sp_.initial();
   root.h = h_of(root.state);
   if (root.h >= kInfinite || root.h >= config_.bound) return NodeId::none();
   const NodeId root_id = nodes_.push_back(std::move(root));
@@ -66,7 +66,7 @@ NodeId Search::search(StageStats& stats) {
     }
     if (config_.prune_by_goal && best_.valid() && n.g + n.h >= nodes_[best_].g) continue;
     if (n.g + n.h >= config_.bound) continue;
-    if (sp_.goal(n.state)) {
+    if (reached(n.state)) {
       if (!best_.valid() || n.g < nodes_[best_].g) best_ = id;
       if (config_.stop_at_first_goal) break;  // the first goal popped is optimal (an admissible h)
       continue;
@@ -82,6 +82,27 @@ NodeId Search::search(StageStats& stats) {
   stats.peak_nodes = std::max(stats.peak_nodes, nodes_.size());
   stats.memory_bytes = std::max(stats.memory_bytes, memory_bytes());
   return best_;
+}
+
+std::vector<OpId> Search::path_to(NodeId id) const {
+  std::vector<OpId> ops;
+  for (; id.valid() && id != kRootNode; id = nodes_[id].parent) ops.push_back(nodes_[id].op);
+  std::reverse(ops.begin(), ops.end());
+  return ops;
+}
+
+bool Search::full() const {
+  if (nodes_.size() >= limits_.nodes) return true;
+  if (limits_.memory_bytes == 0) return false;
+  // The node array doubles when it is full: both arrays are alive while it moves.
+  const std::size_t growth =
+      nodes_.size() == nodes_.capacity() ? nodes_.capacity() * sizeof(SearchNode) : 0;
+  // And what one more node adds: itself, its state, its closed and open entries, and an entry
+  // of the evaluator's caches for its h.
+  constexpr std::size_t kEntries = 2 * sizeof(std::int64_t) + sizeof(NodeId) + 2 * sizeof(void*);
+  constexpr std::size_t kCacheEntry = 512;
+  return memory_bytes() + growth + sizeof(SearchNode) + sp_.state_bytes() + kEntries + kCacheEntry >
+         limits_.memory_bytes;
 }
 
 Cost Search::lower_bound() const {
@@ -109,6 +130,7 @@ Cost Search::f_of(const SearchNode& n) const {
 
 bool Search::expand(NodeId id, StageStats& stats) {
   for (const EntryId e : t_.bag.ids()) {
+    if (config_.entries && !(*config_.entries)[e.index()]) continue;
     for (const OpId o : t_.ops_of_entry[e]) {
       const GroundOp& op = t_.ops[o];
       const SearchNode& parent = nodes_[id];
@@ -117,7 +139,10 @@ bool Search::expand(NodeId id, StageStats& stats) {
       if (op.move_to.valid() && op.move_to == parent.state.robot &&
           sp_.used(parent.state, op.entry))
         continue;
-      if (nodes_.size() >= max_nodes_) return false;
+      if (full()) {
+        out_of_memory_ = nodes_.size() < limits_.nodes;
+        return false;
+      }
       SearchNode child;
       child.parent = id;
       child.op = o;

@@ -3,15 +3,17 @@
 // expansion, an evaluator (or none) gives h, and the configuration says whether states are
 // kept once at their cheapest (re-opened when reached more cheaply, which weighted A*'s bound
 // needs), whether the first goal popped ends the search, and what prunes: an incumbent's cost
-// (`bound`, every node whose g + h reaches it) and the best goal found so far. The driver never
-// asks which algorithm it runs; the planner's algorithms are configurations of it (below).
+// (`bound`, every node whose g + h reaches it) and the best goal found so far. By default it
+// plans the whole task, from its initial state to every bag entry used; plan repair gives it a
+// start, a target state and the bag entries it may use instead. The driver never asks which
+// algorithm it runs; the planner's algorithms are configurations of it (below).
 #include <cstdint>
 #include <memory>
 #include <unordered_set>
 #include <vector>
 
 #include "inference/planning/cost.hpp"
-#include "inference/planning/heuristic.hpp"
+#include "inference/planning/evaluator.hpp"
 #include "inference/planning/ids.hpp"
 #include "inference/planning/open_list.hpp"
 #include "inference/planning/state_space.hpp"
@@ -45,16 +47,28 @@ struct ClosedEqual {
 
 struct SearchConfig {
   OpenOrder order = OpenOrder::kBestFirst;
-  const AdmissibleHeuristic* evaluator = nullptr;  // h; without one h = 0
-  bool keep_cheapest = false;       // duplicate detection: one node per state, the cheapest
-  bool stop_at_first_goal = false;  // with an admissible h and keep_cheapest: it is optimal
-  bool prune_by_goal = false;       // drop nodes no cheaper than the best goal found so far
-  double weight = 1.0;              // the open list's f = g + weight x h
-  Cost bound = kInfinite;           // drop nodes whose g + h reaches it (an incumbent's cost)
+  const Evaluator* evaluator = nullptr;  // h; without one h = 0
+  bool keep_cheapest = false;            // duplicate detection: one node per state, the cheapest
+  bool stop_at_first_goal = false;       // with an admissible h and keep_cheapest: it is optimal
+  bool prune_by_goal = false;            // drop nodes no cheaper than the best goal found so far
+  double weight = 1.0;                   // the open list's f = g + weight x h
+  Cost bound = kInfinite;                // drop nodes whose g + h reaches it (an incumbent's cost)
+  // Where the search starts and what it reaches (not owned; none: the task's initial state and
+  // its goal), and which bag entries it may use ([entry index] != 0; none: every one).
+  const State* start = nullptr;
+  const State* target = nullptr;
+  const std::vector<char>* entries = nullptr;
+};
+
+// What a search may take: nodes, and bytes of its own structures (memory_bytes, with the
+// growth of its node array counted before it happens; 0: no limit).
+struct SearchLimits {
+  std::size_t nodes = 0;
+  std::size_t memory_bytes = 0;
 };
 
 // A* (weighted when weight > 1; pruned by an incumbent's cost `bound`).
-SearchConfig astar(const AdmissibleHeuristic& h, double weight = 1.0, Cost bound = kInfinite);
+SearchConfig astar(const Evaluator& h, double weight = 1.0, Cost bound = kInfinite);
 // Breadth-first and depth-first branch and bound: every node, pruned by the best goal so far.
 SearchConfig breadth_first();
 SearchConfig depth_first();
@@ -63,11 +77,15 @@ SearchConfig exhaustive();
 
 class Search {
  public:
-  Search(const StateSpace& space, SearchConfig config, std::size_t max_nodes, StopCheck& stop);
+  Search(const StateSpace& space, SearchConfig config, SearchLimits limits, StopCheck& stop);
 
-  // Runs to completion, to the first goal (stop_at_first_goal) or to the node budget. Returns
-  // the best goal node, or none.
+  // Runs to completion, to the first goal (stop_at_first_goal), to a limit or to a stop.
+  // Returns the best goal node, or none.
   NodeId search(StageStats& stats);
+  // Whether the memory limit ended the search (the node budget and a stop say so elsewhere).
+  bool out_of_memory() const { return out_of_memory_; }
+  // The operators from the start to node `id`, in order.
+  std::vector<OpId> path_to(NodeId id) const;
 
   const SearchNodes& nodes() const { return nodes_; }
 
@@ -86,11 +104,13 @@ class Search {
   Cost f_of(const SearchNode& n) const;
   Cost h_of(const State& s) const { return config_.evaluator ? config_.evaluator->evaluate(s) : 0; }
   bool expand(NodeId id, StageStats& stats);
+  bool reached(const State& s) const { return config_.target ? s == *config_.target : sp_.goal(s); }
+  bool full() const;  // the next node would pass a limit
 
   const StateSpace& sp_;
   const Task& t_;
   SearchConfig config_;
-  std::size_t max_nodes_;
+  SearchLimits limits_;
   StopCheck& stop_;
   std::unique_ptr<OpenList> open_;
   SearchNodes nodes_;
@@ -99,6 +119,7 @@ class Search {
   NodeId best_;  // the best goal so far, or none
   NodeId cut_;   // the node whose expansion the budget cut, or none
   std::size_t peak_open_ = 0;
+  bool out_of_memory_ = false;
 };
 
 }  // namespace situate::planning

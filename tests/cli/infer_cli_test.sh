@@ -24,7 +24,7 @@ paper_dx='["move(shelf3)", "place(biscuits)", "move(shelf2)", "misplace(soda)", 
 paper_dm='["rearrange(soup,shelf2)", "bring(soda,shelf2)"]'
 paper_plan='["move(shelf1)", "search(soup)", "grasp(soup)", "move(shelf2)", "release(soup)", "search(soda)", "grasp(soda)", "move(customer)", "release(soda)"]'
 
-for alg in astar bfs dfs exhaustive; do
+for alg in astar bfs dfs exhaustive anytime; do
   "$bin" --domain "$sm/domain.json" --state "$sm/paper-state.json" --json --algorithm $alg > "$tmp/out.json"
   rc=$?
   [ $rc -eq 0 ] && ok || bad "paper --json --algorithm $alg exited $rc"
@@ -97,6 +97,36 @@ expect_bad "truncated state" "$sm/domain.json" "$tmp/truncated.json" "$tmp/trunc
 expect_bad "unknown item" "$sm/domain.json" "$tmp/unknown-item.json" "$tmp/unknown-item.json" "/requests/0"
 expect_bad "wrong type" "$sm/domain.json" "$tmp/wrong-type.json" "$tmp/wrong-type.json" "/robot/at"
 expect_bad "unknown category" "$tmp/bad-domain.json" "$sm/paper-state.json" "$tmp/bad-domain.json" "/items/2/category"
+
+# The cycle's deadline (generous: the same answers) and the planner's memory limit on a
+# generated store too big for 1 MiB: A* stops without a plan and says why (exit 3); anytime
+# answers its best plan so far.
+"$bin" --domain "$sm/domain.json" --state "$sm/paper-state.json" --json --deadline-ms 600000 > "$tmp/out.json"
+[ $? -eq 0 ] && ok || bad "paper --deadline-ms exited non-zero"
+check_key "paper --deadline-ms" "$paper_plan" plan "$tmp/out.json"
+"$(dirname "$bin")/situate-generate" --seed 3 --shelves 12 --items 48 --misplaced 12 --requests 3 --out "$tmp/g12" > /dev/null \
+  || bad "situate-generate 12/48/12/3"
+"$bin" --domain "$tmp/g12/domain.json" --state "$tmp/g12/state.json" --json --max-memory-mb 1 > "$tmp/mem.json" 2> /dev/null
+[ $? -eq 3 ] && ok || bad "astar under 1 MiB should exit 3"
+python3 - "$tmp/mem.json" <<'PY' && ok || bad "astar under 1 MiB: the problem names the memory limit"
+import json, sys
+j = json.load(open(sys.argv[1]))
+p = j["stats"]["planning"]
+assert p["out_of_memory"] is True, p
+assert p["memory_bytes"] <= 1 << 20, p["memory_bytes"]
+assert "memory" in j["detail"]["planning"]["problem"], j["detail"]["planning"]
+PY
+"$bin" --domain "$tmp/g12/domain.json" --state "$tmp/g12/state.json" --json --max-memory-mb 1 --algorithm anytime > "$tmp/mem.json" 2> /dev/null
+[ $? -eq 0 ] && ok || bad "anytime under 1 MiB should answer"
+python3 - "$tmp/mem.json" <<'PY' && ok || bad "anytime under 1 MiB: a plan with its bound"
+import json, sys
+j = json.load(open(sys.argv[1]))
+p = j["stats"]["planning"]
+assert p["out_of_memory"] is True and p["memory_bytes"] <= 1 << 20, p
+assert j["plan"] and p["bound"] >= 1.0, p
+PY
+"$bin" --domain "$sm/domain.json" --state "$sm/paper-state.json" --max-memory-mb -1 > /dev/null 2> "$tmp/e"
+[ $? -eq 2 ] && ok || bad "a negative memory limit should exit 2"
 
 "$bin" --domain "$sm/domain.json" --state "$sm/paper-state.json" --algorithm quantum > /dev/null 2> "$tmp/e"
 [ $? -eq 2 ] && ok || bad "unknown algorithm should exit 2"

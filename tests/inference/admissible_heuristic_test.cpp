@@ -44,7 +44,7 @@ TEST(AdmissibleHeuristic, ZeroAtTheGoalAndConsistentAlongAnOptimalPlan) {
   const AdmissibleHeuristic h(p.task, space);
   StopCondition none;
   StopCheck stop(none);
-  Search search(space, astar(h), 100000, stop);
+  Search search(space, astar(h), SearchLimits{100000}, stop);
   StageStats stats;
   const NodeId goal = search.search(stats);
   ASSERT_TRUE(goal.valid());

@@ -130,6 +130,7 @@ TEST(DomainIo, OptionalPartsAreRead) {
   j["diagnosis"]["heuristics"].push_back({{"name", "plausible"}, {"weight", 2}, {"prior", true}});
   j["decision"]["one_action_per_object"] = false;
   j["planning"]["max_nodes"] = 50;
+  j["planning"]["max_memory_mb"] = 64;
   const auto d = parse_domain(j, "domain.json");
   ASSERT_TRUE(d.ok()) << d.error().str();
   // A travel cost holds both ways.
@@ -141,6 +142,14 @@ TEST(DomainIo, OptionalPartsAreRead) {
   EXPECT_EQ(d->diagnosis.scoring.back().kind, ScoringFeature::Kind::kPrior);
   EXPECT_FALSE(d->decision.one_action_per_object);
   EXPECT_EQ(d->planning.max_nodes, 50u);
+  EXPECT_EQ(d->planning.max_memory_mb, 64u);
+  EXPECT_EQ(parse_domain(supermarket(), "domain.json")->planning.max_memory_mb, 1024u);
+}
+
+TEST(DomainIo, PlanningMemoryLimitMustBePositive) {
+  json j = supermarket();
+  j["planning"]["max_memory_mb"] = 0;
+  expect_fault(j, "/planning/max_memory_mb", "must be at least 1, found 0");
 }
 
 // --- Schema faults ------------------------------------------------------------------------
