@@ -140,7 +140,7 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
       const GroundOp& op = task.ops[n.op];
       tn.label = task.bag[op.entry].label;
       tn.score = static_cast<double>(n.g) / kUnits;
-      tn.complete = space.goal(n.state);
+      tn.complete = space.goal(search.state(id));
       tn.values["probability"] = n.probability;
       tn.values["time"] = n.time;
       tn.values["reward"] = n.reward;

@@ -41,17 +41,19 @@ Search::Search(const StateSpace& space, SearchConfig config, SearchLimits limits
       config_(config),
       limits_(limits),
       stop_(stop),
-      open_(make_open_list(config.order)) {}
+      open_(make_open_list(config.order)),
+      states_(space.words()) {}
 
 NodeId Search::search(StageStats& stats) {
+  here_ = config_.start ? *config_.start : sp_.initial();
   SearchNode root;
-  root.state = config_.start ? *config_.start : sp_.initial();
-  root.h = h_of(root.state);
+  root.h = h_of(here_);
   if (root.h >= kInfinite || root.h >= config_.bound) return NodeId::none();
-  const NodeId root_id = nodes_.push_back(std::move(root));
+  root.hash = StateHash{}(here_);
+  const NodeId root_id = nodes_.push_back(root);
+  states_.push(here_);
   open_->push(root_id, f_of(nodes_[root_id]));
-  nodes_[root_id].hash = StateHash{}(nodes_[root_id].state);
-  if (config_.keep_cheapest) closed_.insert(root_id);
+  if (config_.keep_cheapest) keep(closed_slot(root_id), root_id);
   while (!open_->empty()) {
     if (stop_.stopped()) {
       stats.exhausted = false;
@@ -59,14 +61,12 @@ NodeId Search::search(StageStats& stats) {
     }
     peak_open_ = std::max(peak_open_, open_->size());
     const NodeId id = open_->pop();
+    if (config_.keep_cheapest && *closed_slot(id) != id) continue;  // reached more cheaply since
     const SearchNode& n = nodes_[id];
-    if (config_.keep_cheapest) {
-      auto it = closed_.find(id);
-      if (it != closed_.end() && *it != id) continue;  // reached more cheaply since
-    }
     if (config_.prune_by_goal && best_.valid() && n.g + n.h >= nodes_[best_].g) continue;
     if (n.g + n.h >= config_.bound) continue;
-    if (reached(n.state)) {
+    states_.read(id.index(), here_);
+    if (reached(here_)) {
       if (!best_.valid() || n.g < nodes_[best_].g) best_ = id;
       if (config_.stop_at_first_goal) break;  // the first goal popped is optimal (an admissible h)
       continue;
@@ -94,15 +94,15 @@ std::vector<OpId> Search::path_to(NodeId id) const {
 bool Search::full() const {
   if (nodes_.size() >= limits_.nodes) return true;
   if (limits_.memory_bytes == 0) return false;
-  // The node array doubles when it is full: both arrays are alive while it moves.
+  // What the next node may allocate: the node array doubles when it is full (both arrays are
+  // alive while it moves), a new chunk of states, a larger closed table; and what it adds: its
+  // open entry and an entry of the evaluator's caches for its h.
   const std::size_t growth =
-      nodes_.size() == nodes_.capacity() ? nodes_.capacity() * sizeof(SearchNode) : 0;
-  // And what one more node adds: itself, its state, its closed and open entries, and an entry
-  // of the evaluator's caches for its h.
-  constexpr std::size_t kEntries = 2 * sizeof(std::int64_t) + sizeof(NodeId) + 2 * sizeof(void*);
+      (nodes_.size() == nodes_.capacity() ? nodes_.capacity() * sizeof(SearchNode) : 0) +
+      states_.growth_bytes() + closed_.growth_bytes();
+  constexpr std::size_t kOpenEntry = 2 * sizeof(std::int64_t) + sizeof(NodeId);
   constexpr std::size_t kCacheEntry = 512;
-  return memory_bytes() + growth + sizeof(SearchNode) + sp_.state_bytes() + kEntries + kCacheEntry >
-         limits_.memory_bytes;
+  return memory_bytes() + growth + kOpenEntry + kCacheEntry > limits_.memory_bytes;
 }
 
 Cost Search::lower_bound() const {
@@ -117,9 +117,8 @@ Cost Search::lower_bound() const {
 }
 
 std::size_t Search::memory_bytes() const {
-  return nodes_.capacity() * sizeof(SearchNode) + nodes_.size() * sp_.state_bytes() +
-         peak_open_ * 2 * sizeof(std::int64_t) +
-         closed_.size() * (sizeof(NodeId) + 2 * sizeof(void*)) +
+  return nodes_.capacity() * sizeof(SearchNode) + states_.memory_bytes() +
+         peak_open_ * 2 * sizeof(std::int64_t) + closed_.memory_bytes() +
          (config_.evaluator ? config_.evaluator->memory_bytes() : 0);
 }
 
@@ -128,17 +127,16 @@ Cost Search::f_of(const SearchNode& n) const {
   return n.g + static_cast<Cost>(std::llround(config_.weight * static_cast<double>(n.h)));
 }
 
+// here_ holds node id's state.
 bool Search::expand(NodeId id, StageStats& stats) {
+  const SearchNode parent = nodes_[id];  // a copy: nodes_ grows below
   for (const EntryId e : t_.bag.ids()) {
     if (config_.entries && !(*config_.entries)[e.index()]) continue;
     for (const OpId o : t_.ops_of_entry[e]) {
       const GroundOp& op = t_.ops[o];
-      const SearchNode& parent = nodes_[id];
-      if (!sp_.applicable(parent.state, op)) continue;
+      if (!sp_.applicable(here_, op)) continue;
       // A move back to where the robot is helps only when that move is still owed.
-      if (op.move_to.valid() && op.move_to == parent.state.robot &&
-          sp_.used(parent.state, op.entry))
-        continue;
+      if (op.move_to.valid() && op.move_to == here_.robot && sp_.used(here_, op.entry)) continue;
       if (full()) {
         out_of_memory_ = nodes_.size() < limits_.nodes;
         return false;
@@ -146,34 +144,36 @@ bool Search::expand(NodeId id, StageStats& stats) {
       SearchNode child;
       child.parent = id;
       child.op = o;
-      const auto [c, time] = sp_.cost(parent.state, op);
+      const auto [c, time] = sp_.cost(here_, op);
       child.g = parent.g + c;
       child.probability = parent.probability * op.success;
       child.time = parent.time + time;
       child.reward = parent.reward + op.reward;
-      child.state = sp_.apply(parent.state, op);
+      sp_.apply(here_, op, next_);
       if (config_.evaluator) {
-        child.h = config_.evaluator->evaluate(child.state);
+        child.h = config_.evaluator->evaluate(next_);
         if (child.h >= kInfinite) continue;
       }
       if (config_.prune_by_goal && best_.valid() && child.g >= nodes_[best_].g) continue;
       if (child.g + child.h >= config_.bound) continue;
-      const NodeId cid(nodes_.size());
       const Cost f = f_of(child);
       const Cost g = child.g;
-      if (config_.keep_cheapest) child.hash = StateHash{}(child.state);
-      nodes_.push_back(std::move(child));  // `parent` is not used after this
+      if (config_.keep_cheapest) child.hash = StateHash{}(next_);
+      const NodeId cid = nodes_.push_back(child);
+      states_.push(next_);
       if (config_.keep_cheapest) {
         // Duplicate detection: keep a state's cheapest node; a cheaper one replaces it.
-        auto it = closed_.find(cid);
-        if (it != closed_.end()) {
-          if (nodes_[*it].g <= g) {
+        NodeId* slot = closed_slot(cid);
+        if (slot->valid()) {
+          if (nodes_[*slot].g <= g) {
             nodes_.pop_back();
+            states_.pop();
             continue;
           }
-          closed_.erase(it);
+          *slot = cid;
+        } else {
+          keep(slot, cid);
         }
-        closed_.insert(cid);
       }
       ++stats.generated;
       open_->push(cid, f);

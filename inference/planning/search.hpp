@@ -9,13 +9,14 @@
 // algorithm it runs; the planner's algorithms are configurations of it (below).
 #include <cstdint>
 #include <memory>
-#include <unordered_set>
 #include <vector>
 
+#include "inference/planning/closed_table.hpp"
 #include "inference/planning/cost.hpp"
 #include "inference/planning/evaluator.hpp"
 #include "inference/planning/ids.hpp"
 #include "inference/planning/open_list.hpp"
+#include "inference/planning/state_pool.hpp"
 #include "inference/planning/state_space.hpp"
 #include "inference/stop.hpp"
 #include "inference/tree.hpp"
@@ -28,22 +29,11 @@ struct SearchNode {
   Cost g = 0;
   Cost h = 0;
   double probability = 1.0, time = 0.0, reward = 0.0;
-  State state;
-  std::size_t hash = 0;  // of state, kept for the closed table
+  std::size_t hash = 0;  // of its state (in the search's StatePool, at the node's own index)
 };
 
-// The closed table holds node ids and reads the states from the nodes: no second copy of
-// each state (a second copy and its allocation cost a fifth of the planner's time: BENCHMARKS.md).
 using SearchNodes = IdVector<NodeId, SearchNode>;
 inline constexpr NodeId kRootNode{0};  // a search's first node is its start
-struct ClosedHash {
-  const SearchNodes* nodes;
-  std::size_t operator()(NodeId id) const noexcept { return (*nodes)[id].hash; }
-};
-struct ClosedEqual {
-  const SearchNodes* nodes;
-  bool operator()(NodeId a, NodeId b) const { return (*nodes)[a].state == (*nodes)[b].state; }
-};
 
 struct SearchConfig {
   OpenOrder order = OpenOrder::kBestFirst;
@@ -88,6 +78,12 @@ class Search {
   std::vector<OpId> path_to(NodeId id) const;
 
   const SearchNodes& nodes() const { return nodes_; }
+  // The state node `id` reached.
+  State state(NodeId id) const {
+    State s;
+    states_.read(id.index(), s);
+    return s;
+  }
 
   // A lower bound on the optimal cost, valid whenever an A* search (any weight) stops, finished
   // or not: states reached more cheaply are opened again, so some node of an optimal plan is in
@@ -96,8 +92,8 @@ class Search {
   // found), min over open of g + h); a stale open entry only lowers it.
   Cost lower_bound() const;
 
-  // The search's own structures: nodes with their states, the open list, the closed table,
-  // and the evaluator's caches.
+  // The search's own structures: nodes, their states, the open list, the closed table, and the
+  // evaluator's caches.
   std::size_t memory_bytes() const;
 
  private:
@@ -106,6 +102,14 @@ class Search {
   bool expand(NodeId id, StageStats& stats);
   bool reached(const State& s) const { return config_.target ? s == *config_.target : sp_.goal(s); }
   bool full() const;  // the next node would pass a limit
+  // The closed table's slot for node n's state (n's own state is in states_).
+  NodeId* closed_slot(NodeId n) {
+    return closed_.slot(n, nodes_[n].hash,
+                        [&](NodeId a, NodeId b) { return states_.equal(a.index(), b.index()); });
+  }
+  void keep(NodeId* slot, NodeId n) {
+    closed_.keep(slot, n, [&](NodeId id) { return nodes_[id].hash; });
+  }
 
   const StateSpace& sp_;
   const Task& t_;
@@ -114,10 +118,11 @@ class Search {
   StopCheck& stop_;
   std::unique_ptr<OpenList> open_;
   SearchNodes nodes_;
-  std::unordered_set<NodeId, ClosedHash, ClosedEqual> closed_{64, ClosedHash{&nodes_},
-                                                              ClosedEqual{&nodes_}};
-  NodeId best_;  // the best goal so far, or none
-  NodeId cut_;   // the node whose expansion the budget cut, or none
+  StatePool states_;  // node i's state is state i
+  ClosedTable closed_;
+  State here_, next_;  // scratch: the state being expanded and a child's
+  NodeId best_;        // the best goal so far, or none
+  NodeId cut_;         // the node whose expansion the budget cut, or none
   std::size_t peak_open_ = 0;
   bool out_of_memory_ = false;
 };

@@ -41,8 +41,12 @@ class StateSpace {
   // The step's cost and time in state s (moves add travel; carried facts add to the cost).
   std::pair<Cost, double> cost(const State& s, const GroundOp& op) const;
   State apply(const State& s, const GroundOp& op) const;
+  // The same into `out`, reusing its words (the search's inner loop allocates nothing).
+  void apply(const State& s, const GroundOp& op, State& out) const;
+  std::size_t words() const { return words_; }
   bool goal(const State& s) const;
-  std::size_t state_bytes() const { return sizeof(State) + words_ * sizeof(std::uint64_t); }
+  // A state's bytes in a search's StatePool (its words and one for the place and last entry).
+  std::size_t state_bytes() const { return (words_ + 1) * sizeof(std::uint64_t); }
 
   // Whether fact f holds in s.
   static bool holds(const State& s, FactId f) { return test(s, f.index()); }
@@ -90,13 +94,19 @@ inline std::pair<Cost, double> StateSpace::cost(const State& s, const GroundOp& 
   return {to_units(c), time};
 }
 
-inline State StateSpace::apply(const State& s, const GroundOp& op) const {
-  State n = s;
+inline void StateSpace::apply(const State& s, const GroundOp& op, State& n) const {
+  n.bits.assign(s.bits.begin(), s.bits.end());
+  n.robot = s.robot;
   for (const FactId f : op.del) clear(n, f.index());
   for (const FactId f : op.add) set(n, f.index());
   set(n, nf_ + op.entry.index());
   if (op.move_to.valid()) n.robot = op.move_to;
   n.last = op.entry;
+}
+
+inline State StateSpace::apply(const State& s, const GroundOp& op) const {
+  State n;
+  apply(s, op, n);
   return n;
 }
 

@@ -50,7 +50,7 @@ TEST(AdmissibleHeuristic, ZeroAtTheGoalAndConsistentAlongAnOptimalPlan) {
   ASSERT_TRUE(goal.valid());
   const auto& nodes = search.nodes();
   const Cost optimal = nodes[goal].g;
-  EXPECT_EQ(h.evaluate(nodes[goal].state), 0);
+  EXPECT_EQ(h.evaluate(search.state(goal)), 0);
   EXPECT_GT(h.evaluate(space.initial()), 0);
   EXPECT_LE(h.evaluate(space.initial()), optimal);
   // Walk the plan from the start: h(s) <= cost still to pay, and h(s) <= c(s, s') + h(s').
