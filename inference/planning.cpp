@@ -243,6 +243,11 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
       return out;
     }
   }
+  if (out.found && out.bound > 1.0 && out.problem.empty()) {
+    // Anytime cut short by a limit: the plan so far, and why it may not be optimal.
+    out.problem = out.out_of_memory ? "the planner stopped at its memory limit"
+                                    : "the planner stopped at its node budget";
+  }
   if (!out.found) {
     out.problem = out.stats.exhausted
                       ? "no valid ordering of the primitive actions reaches every goal"

@@ -100,13 +100,13 @@ expect_bad "unknown category" "$tmp/bad-domain.json" "$sm/paper-state.json" "$tm
 
 # The cycle's deadline (generous: the same answers) and the planner's memory limit on a
 # generated store too big for 1 MiB: A* stops without a plan and says why (exit 3); anytime
-# answers its best plan so far.
+# answers its best plan so far, and says why it may not be the best.
 "$bin" --domain "$sm/domain.json" --state "$sm/paper-state.json" --json --deadline-ms 600000 > "$tmp/out.json"
 [ $? -eq 0 ] && ok || bad "paper --deadline-ms exited non-zero"
 check_key "paper --deadline-ms" "$paper_plan" plan "$tmp/out.json"
-"$(dirname "$bin")/situate-generate" --seed 3 --shelves 12 --items 48 --misplaced 12 --requests 3 --out "$tmp/g12" > /dev/null \
-  || bad "situate-generate 12/48/12/3"
-"$bin" --domain "$tmp/g12/domain.json" --state "$tmp/g12/state.json" --json --max-memory-mb 1 > "$tmp/mem.json" 2> /dev/null
+"$(dirname "$bin")/situate-generate" --seed 1 --shelves 20 --items 100 --misplaced 20 --requests 5 --out "$tmp/g20" > /dev/null \
+  || bad "situate-generate 20/100/20/5"
+"$bin" --domain "$tmp/g20/domain.json" --state "$tmp/g20/state.json" --json --max-memory-mb 1 > "$tmp/mem.json" 2> /dev/null
 [ $? -eq 3 ] && ok || bad "astar under 1 MiB should exit 3"
 python3 - "$tmp/mem.json" <<'PY' && ok || bad "astar under 1 MiB: the problem names the memory limit"
 import json, sys
@@ -116,14 +116,15 @@ assert p["out_of_memory"] is True, p
 assert p["memory_bytes"] <= 1 << 20, p["memory_bytes"]
 assert "memory" in j["detail"]["planning"]["problem"], j["detail"]["planning"]
 PY
-"$bin" --domain "$tmp/g12/domain.json" --state "$tmp/g12/state.json" --json --max-memory-mb 1 --algorithm anytime > "$tmp/mem.json" 2> /dev/null
+"$bin" --domain "$tmp/g20/domain.json" --state "$tmp/g20/state.json" --json --max-memory-mb 1 --algorithm anytime > "$tmp/mem.json" 2> /dev/null
 [ $? -eq 0 ] && ok || bad "anytime under 1 MiB should answer"
 python3 - "$tmp/mem.json" <<'PY' && ok || bad "anytime under 1 MiB: a plan with its bound"
 import json, sys
 j = json.load(open(sys.argv[1]))
 p = j["stats"]["planning"]
 assert p["out_of_memory"] is True and p["memory_bytes"] <= 1 << 20, p
-assert j["plan"] and p["bound"] >= 1.0, p
+assert j["plan"] and p["bound"] > 1.0, p
+assert "memory" in j["detail"]["planning"]["problem"], j["detail"]["planning"]
 PY
 "$bin" --domain "$sm/domain.json" --state "$sm/paper-state.json" --max-memory-mb -1 > /dev/null 2> "$tmp/e"
 [ $? -eq 2 ] && ok || bad "a negative memory limit should exit 2"
