@@ -37,7 +37,10 @@ CycleResult run_cycle(const Domain& domain, const WorldState& state, const Cycle
     return true;
   };
   if (stopped(StopReason::kNone)) return r;
-  r.diagnosis = diagnose(domain, state, with_stop(options.diagnosis));
+  DiagnosisOptions diagnosis_options = options.diagnosis;
+  if (!diagnosis_options.stop.active())
+    diagnosis_options.stop = options.stop.share(std::clamp(options.diagnosis_share, 0.0, 1.0));
+  r.diagnosis = diagnose(domain, state, diagnosis_options);
   if (stopped(r.diagnosis.found ? StopReason::kNone : r.diagnosis.stopped)) return r;
   if (!r.diagnosis.found) {
     r.emotions.push_back(

@@ -19,6 +19,11 @@ struct CycleOptions {
   // gets this one, and the cycle checks it between stages. A stopped cycle ends where it was
   // (CycleResult::stopped says why) with fear, like a cycle that found no plan.
   StopCondition stop;
+  // The diagnosis's share of the cycle's deadline when it has none of its own: it may take
+  // this fraction of the time left, so that planning keeps the rest (the anytime planner
+  // answers its best plan by the deadline; a diagnosis stopped at its share answers its best
+  // hypothesis so far when it has one).
+  double diagnosis_share = 0.5;
 };
 
 struct CycleResult {

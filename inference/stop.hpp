@@ -37,6 +37,14 @@ struct StopCondition {
     return StopCondition{Clock::now() + budget, cancel};
   }
   bool active() const { return deadline.has_value() || cancel != nullptr; }
+  // The same cancel flag and a deadline `fraction` of the way from `now` to this one (none
+  // without one): a stage's share of what is left.
+  StopCondition share(double fraction, Clock::time_point now = Clock::now()) const {
+    StopCondition s = *this;
+    if (deadline && *deadline > now)
+      s.deadline = now + std::chrono::duration_cast<Clock::duration>((*deadline - now) * fraction);
+    return s;
+  }
   // kNone while the search may go on, else kCancelled (checked first) or kDeadline.
   StopReason reason() const {
     if (cancel && cancel->load(std::memory_order_relaxed)) return StopReason::kCancelled;

@@ -171,6 +171,7 @@ struct Application::Worker final {
     help.since.reset();
     DialogueOptions options;
     options.cycle.stop.cancel = &ctx.cancel_cycle;
+    options.cycle.planning.algorithm = ctx.settings.planning_algorithm;
     if (ctx.settings.cycle_deadline_ms > 0)
       options.cycle_budget = std::chrono::milliseconds(ctx.settings.cycle_deadline_ms);
     dm = std::make_unique<DialogueManager>(ctx.domain, ctx.task, *robot, events, std::move(initial),

@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "inference/domain.hpp"
+#include "inference/planning.hpp"
 #include "inference/result.hpp"
 #include "inference/task/robot_port.hpp"
 #include "inference/task/task.hpp"
@@ -80,7 +81,8 @@ struct AppSettings {
   std::string worlds_dir;  // where reset finds <name>.json
   int step_delay_ms = 0;
   int cycle_deadline_ms = 10000;  // each inference cycle's budget (0: none)
-  int help_timeout_s = 300;       // a help request's wait for an answer (0: for ever)
+  situate::SearchAlgorithm planning_algorithm = situate::SearchAlgorithm::kAnytime;
+  int help_timeout_s = 300;  // a help request's wait for an answer (0: for ever)
   nlohmann::json run_config = nlohmann::json::object();  // recorded with each run
   // A robot outside the process (Golem-III or situate-sim over DDS), owned by the caller and
   // outliving the application; null: the simulated world runs in process. With an outside

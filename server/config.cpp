@@ -75,9 +75,26 @@ struct Reader {
 const std::map<std::string, std::set<std::string>>& config_keys() {
   static const std::map<std::string, std::set<std::string>> keys = {
       {"",
-       {"$comment", "listen", "io_threads", "tokens", "allowed_origins", "allowed_hosts", "limits",
-        "db", "robot", "dds_profile", "world", "domain", "task", "web_root", "step_delay_ms",
-        "cycle_deadline_ms", "help_timeout_s", "retention", "log_level"}},
+       {"$comment",
+        "listen",
+        "io_threads",
+        "tokens",
+        "allowed_origins",
+        "allowed_hosts",
+        "limits",
+        "db",
+        "robot",
+        "dds_profile",
+        "world",
+        "domain",
+        "task",
+        "web_root",
+        "step_delay_ms",
+        "cycle_deadline_ms",
+        "planning_algorithm",
+        "help_timeout_s",
+        "retention",
+        "log_level"}},
       {"/listen", {"address", "port"}},
       {"/tokens/-", {"token", "role", "name"}},
       {"/limits",
@@ -153,6 +170,9 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   r.str(j, "log_level", "", c.log_level);
   r.num(j, "step_delay_ms", "", c.step_delay_ms, limits::kStepDelayMs);
   r.num(j, "cycle_deadline_ms", "", c.cycle_deadline_ms, limits::kCycleDeadlineMs);
+  r.str(j, "planning_algorithm", "", c.planning_algorithm);
+  if (c.planning_algorithm != "anytime" && c.planning_algorithm != "astar")
+    r.fail("/planning_algorithm", "must be 'anytime' or 'astar'");
   r.num(j, "help_timeout_s", "", c.help_timeout_s, limits::kHelpTimeoutS);
   if (j.contains("retention") && r.object(j["retention"], "/retention", keys.at("/retention"))) {
     r.num(j["retention"], "max_runs", "/retention", c.max_runs, limits::kRetained);

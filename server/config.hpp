@@ -68,6 +68,9 @@ struct ServerConfig {
   int step_delay_ms = 0;              // pause between dialogue-manager steps (to watch a run live)
   int cycle_deadline_ms =
       10000;  // an inference cycle's time budget; past it the robot asks for help (0: none)
+  // The planner's search in each cycle: anytime (its best plan by the deadline, with a proven
+  // bound; A*'s optimum when it has time to finish) or astar (exact, nothing if cut short).
+  std::string planning_algorithm = "anytime";
   // How long a help request waits for an answer; past it the order that needed it fails and
   // the robot serves the next one (0: for ever).
   int help_timeout_s = 300;

@@ -259,10 +259,13 @@ int serve(ServerConfig config, const ServerFlags& flags, const StoreSettings& st
   app_settings.worlds_dir = std::filesystem::path(app_settings.world_path).parent_path().string();
   app_settings.step_delay_ms = config.step_delay_ms;
   app_settings.cycle_deadline_ms = config.cycle_deadline_ms;
+  app_settings.planning_algorithm = situate::parse_algorithm(config.planning_algorithm)
+                                        .value_or(situate::SearchAlgorithm::kAnytime);
   app_settings.help_timeout_s = config.help_timeout_s;
   app_settings.run_config = {{"robot", config.robot},
                              {"world", app_settings.world_path},
-                             {"task", app_settings.task_path}};
+                             {"task", app_settings.task_path},
+                             {"planning_algorithm", config.planning_algorithm}};
   config.web_root = resolve_path(config.web_root);
 
   auto store = Store::open(store_settings);

@@ -52,6 +52,24 @@ TEST_F(InferenceStop, ConditionSaysWhy) {
   EXPECT_EQ(check.reason(), StopReason::kCancelled);
 }
 
+TEST_F(InferenceStop, AStageSharesWhatIsLeftOfTheDeadline) {
+  std::atomic<bool> cancel{false};
+  const auto now = StopCondition::Clock::now();
+  const StopCondition whole{now + std::chrono::seconds(10), &cancel};
+  const StopCondition half = whole.share(0.5, now);
+  ASSERT_TRUE(half.deadline.has_value());
+  EXPECT_EQ(*half.deadline - now, std::chrono::seconds(5));
+  EXPECT_EQ(half.cancel, &cancel);
+  EXPECT_EQ(*whole.share(1.0, now).deadline, *whole.deadline);
+  EXPECT_EQ(*whole.share(0.0, now).deadline, now);
+  // Without a deadline there is nothing to share; past it, it stays past.
+  const StopCondition flag{std::nullopt, &cancel};
+  EXPECT_FALSE(flag.share(0.5, now).deadline.has_value());
+  EXPECT_EQ(flag.share(0.5, now).cancel, &cancel);
+  const StopCondition past = past_deadline();
+  EXPECT_EQ(*past.share(0.5, now).deadline, *past.deadline);
+}
+
 TEST_F(InferenceStop, DiagnosisStopsWithTheReason) {
   std::atomic<bool> cancel{true};
   for (const auto method : {DiagnosisMethod::kExact, DiagnosisMethod::kFullTree}) {
@@ -131,6 +149,15 @@ TEST_F(InferenceStop, CycleStopsAndSaysWhy) {
   EXPECT_FALSE(d.planning.found);
   EXPECT_EQ(d.planning.problem, "deadline");
   EXPECT_EQ(d.stopped, StopReason::kDeadline);
+  // The diagnosis takes its share of the cycle's deadline: with none, it stops at once though
+  // the cycle has an hour.
+  CycleOptions none_for_diagnosis;
+  none_for_diagnosis.stop = StopCondition::within(hours(1));
+  none_for_diagnosis.diagnosis_share = 0.0;
+  const CycleResult g = run_cycle(store_.domain, store_.state, none_for_diagnosis);
+  EXPECT_EQ(g.diagnosis.stopped, StopReason::kDeadline);
+  EXPECT_EQ(g.stopped, StopReason::kDeadline);
+  EXPECT_FALSE(g.ok());
   // With time enough the cycle is the unbounded one.
   CycleOptions generous;
   generous.stop = StopCondition::within(hours(1), &cancel);

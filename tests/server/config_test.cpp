@@ -205,6 +205,20 @@ TEST(Config, TheDdsProfileIsSituateOrRos2) {
   EXPECT_EQ(bad.error().pointer, "/dds_profile");
 }
 
+TEST(Config, ThePlanningAlgorithmIsAnytimeOrAstar) {
+  auto d = parse_config(nlohmann::json::object(), "t.json");
+  ASSERT_TRUE(d) << d.error().str();
+  EXPECT_EQ(d->planning_algorithm, "anytime");
+  auto c = parse_config({{"planning_algorithm", "astar"}}, "t.json");
+  ASSERT_TRUE(c) << c.error().str();
+  EXPECT_EQ(c->planning_algorithm, "astar");
+  for (const char* bad_name : {"bfs", "permutations", "A*"}) {
+    auto bad = parse_config({{"planning_algorithm", bad_name}}, "t.json");
+    ASSERT_FALSE(bad) << bad_name;
+    EXPECT_EQ(bad.error().pointer, "/planning_algorithm");
+  }
+}
+
 TEST(Config, HostsAndConnectionLimit) {
   auto c = parse_config(
       {{"allowed_hosts", {"golem.local", "*"}}, {"limits", {{"connections", 64}}}}, "test.json");
