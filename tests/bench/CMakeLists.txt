@@ -38,3 +38,12 @@ target_link_libraries(situate-bench-fanout PRIVATE Boost::headers Threads::Threa
 set_target_properties(situate-bench-fanout PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 # As for server/http_server.cpp: GCC 12's -Wnull-dereference fires inside Asio once inlined.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/load/fanout_client.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+
+# Issue 15: plan quality checked by a mixed-integer model of the same planning problem
+# (tests/bench/mip; BENCHMARKS.md, "Plan quality checked by a mixed-integer model"). The
+# program needs cbc or glpsol only when it runs; the model writer's test below needs neither.
+add_library(situate_mip_model STATIC ${CMAKE_CURRENT_SOURCE_DIR}/mip/model.cpp)
+target_link_libraries(situate_mip_model PUBLIC situate_inference PRIVATE situate_warnings)
+add_executable(situate-mip-check ${CMAKE_CURRENT_SOURCE_DIR}/mip/check_main.cpp)
+target_link_libraries(situate-mip-check PRIVATE situate_mip_model situate_schemas situate_warnings)
+set_target_properties(situate-mip-check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})

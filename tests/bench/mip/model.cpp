@@ -1,0 +1,766 @@
+#include "tests/bench/mip/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace situate::mip {
+
+using planning::Cost;
+using planning::EntryId;
+using planning::FactId;
+using planning::GroundOp;
+using planning::OpId;
+using planning::PlaceId;
+using planning::State;
+using planning::StateSpace;
+using planning::Task;
+
+// ---- Model ------------------------------------------------------------------------------
+
+int Model::add_var(std::string name, double lb, double ub, bool integer, double cost) {
+  vars_.push_back(Var{std::move(name), lb, ub, integer});
+  cost_.push_back(cost);
+  return static_cast<int>(vars_.size()) - 1;
+}
+
+void Model::add_row(std::string name, std::vector<std::pair<int, double>> terms, Sense sense,
+                    double rhs) {
+  std::sort(terms.begin(), terms.end());
+  std::vector<std::pair<int, double>> merged;
+  for (const auto& [v, a] : terms) {
+    if (v < 0) continue;  // a variable fixed at 0 by construction
+    if (!merged.empty() && merged.back().first == v)
+      merged.back().second += a;
+    else
+      merged.emplace_back(v, a);
+  }
+  merged.erase(
+      std::remove_if(merged.begin(), merged.end(), [](const auto& t) { return t.second == 0.0; }),
+      merged.end());
+  if (merged.empty()) {
+    const bool holds = sense == Sense::kLe   ? 0.0 <= rhs + 1e-12
+                       : sense == Sense::kGe ? 0.0 >= rhs - 1e-12
+                                             : std::abs(rhs) <= 1e-12;
+    if (!holds && infeasible_.empty()) infeasible_ = name;
+    return;
+  }
+  rows_.push_back(Row{std::move(name), std::move(merged), sense, rhs});
+}
+
+std::size_t Model::binaries() const {
+  return static_cast<std::size_t>(std::count_if(vars_.begin(), vars_.end(), [](const Var& v) {
+    return v.integer && v.lb == 0.0 && v.ub == 1.0;
+  }));
+}
+
+int Model::find(const std::string& name) const {
+  for (std::size_t i = 0; i < vars_.size(); ++i)
+    if (vars_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+double Model::objective_value(const std::vector<double>& values) const {
+  double z = 0.0;
+  for (std::size_t i = 0; i < vars_.size(); ++i) z += cost_[i] * values[i];
+  return z;
+}
+
+std::vector<std::string> Model::violations(const std::vector<double>& values, double tol,
+                                           std::size_t limit) const {
+  std::vector<std::string> out;
+  auto note = [&](std::string s) {
+    if (out.size() < limit) out.push_back(std::move(s));
+  };
+  for (std::size_t i = 0; i < vars_.size(); ++i) {
+    const Var& v = vars_[i];
+    const double x = values[i];
+    if (x < v.lb - tol || x > v.ub + tol)
+      note("bound of " + v.name + ": " + std::to_string(x) + " outside [" + std::to_string(v.lb) +
+           ", " + std::to_string(v.ub) + "]");
+    if (v.integer && std::abs(x - std::round(x)) > tol)
+      note(v.name + " = " + std::to_string(x) + " is not whole");
+  }
+  for (const Row& r : rows_) {
+    double lhs = 0.0;
+    for (const auto& [v, a] : r.terms) lhs += a * values[static_cast<std::size_t>(v)];
+    const bool ok = r.sense == Sense::kLe   ? lhs <= r.rhs + tol
+                    : r.sense == Sense::kGe ? lhs >= r.rhs - tol
+                                            : std::abs(lhs - r.rhs) <= tol;
+    if (!ok)
+      note("row " + r.name + ": " + std::to_string(lhs) + " against " + std::to_string(r.rhs));
+  }
+  if (!infeasible_.empty()) note("row " + infeasible_ + " cannot hold");
+  return out;
+}
+
+namespace {
+
+std::string number(double a) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", a);
+  return buf;
+}
+
+// Terms as "+ 2 x1 - x2", broken into lines of a few terms (some LP readers limit a line).
+void write_terms(std::ostream& out, const std::vector<std::pair<int, double>>& terms,
+                 const std::vector<Var>& vars) {
+  int on_line = 0;
+  for (const auto& [v, a] : terms) {
+    if (on_line == 8) {
+      out << "\n   ";
+      on_line = 0;
+    }
+    out << (a < 0 ? " - " : " + ");
+    const double m = std::abs(a);
+    if (m != 1.0) out << number(m) << ' ';
+    out << vars[static_cast<std::size_t>(v)].name;
+    ++on_line;
+  }
+}
+
+}  // namespace
+
+void Model::write_lp(std::ostream& out, const std::vector<std::string>& comment) const {
+  for (const auto& c : comment) out << "\\ " << c << '\n';
+  out << "Minimize\n obj:";
+  std::vector<std::pair<int, double>> obj;
+  for (std::size_t i = 0; i < vars_.size(); ++i)
+    if (cost_[i] != 0.0) obj.emplace_back(static_cast<int>(i), cost_[i]);
+  if (obj.empty()) obj.emplace_back(0, 0.0);
+  write_terms(out, obj, vars_);
+  out << "\nSubject To\n";
+  for (const Row& r : rows_) {
+    out << ' ' << r.name << ':';
+    write_terms(out, r.terms, vars_);
+    out << (r.sense == Sense::kLe   ? " <= "
+            : r.sense == Sense::kGe ? " >= "
+                                    : " = ")
+        << number(r.rhs) << '\n';
+  }
+  out << "Bounds\n";
+  for (const Var& v : vars_) {
+    if (v.integer && v.lb == 0.0 && v.ub == 1.0) continue;  // in Binaries
+    if (v.lb == v.ub)
+      out << ' ' << v.name << " = " << number(v.lb) << '\n';
+    else
+      out << ' ' << number(v.lb) << " <= " << v.name << " <= " << number(v.ub) << '\n';
+  }
+  out << "Binaries\n";
+  int on_line = 0;
+  for (const Var& v : vars_) {
+    if (!(v.integer && v.lb == 0.0 && v.ub == 1.0)) continue;
+    out << ' ' << v.name;
+    if (++on_line == 10) {
+      out << '\n';
+      on_line = 0;
+    }
+  }
+  if (on_line) out << '\n';
+  bool general = false;
+  for (const Var& v : vars_)
+    if (v.integer && !(v.lb == 0.0 && v.ub == 1.0)) {
+      if (!general) out << "Generals\n";
+      general = true;
+      out << ' ' << v.name << '\n';
+    }
+  out << "End\n";
+}
+
+// ---- the task's model -------------------------------------------------------------------
+
+namespace {
+
+// The risk part of a step's cost, as StateSpace::cost computes it.
+double risk_cost(const Task& task, const GroundOp& op) {
+  return task.risk * -std::log(std::max(op.success, 1e-12));
+}
+
+// Whether not_after forbids entry e right after entry prev (StateSpace's table, from the same
+// schemas).
+bool blocked(const Task& task, EntryId e, EntryId prev) {
+  const auto& names = task.bag[e].schema->not_after;
+  return std::find(names.begin(), names.end(), task.bag[prev].schema->name) != names.end();
+}
+
+double travel_time(const Task& task, PlaceId from, PlaceId to) {
+  return from.valid() && to.valid() ? task.travel[from][to] * task.tpd : 0.0;
+}
+
+}  // namespace
+
+PlanModel build_model(const Task& task, const StateSpace& space, int steps) {
+  (void)space;
+  PlanModel pm;
+  pm.steps = steps;
+  Model& m = pm.model;
+  const int T = steps;
+  const std::size_t nops = task.ops.size();
+  const bool carry = task.carry > 0.0;
+
+  // Places: the start (none when the robot's place is not known) and every move's destination.
+  auto place_index = [&](PlaceId p) {
+    for (std::size_t i = 0; i < pm.places.size(); ++i)
+      if (pm.places[i] == p) return static_cast<int>(i);
+    return -1;
+  };
+  pm.places.push_back(task.robot);
+  for (const OpId o : task.ops.ids()) {
+    const GroundOp& op = task.ops[o];
+    if (op.move_to.valid()) {
+      pm.moves.push_back(o);
+      if (place_index(op.move_to) < 0) pm.places.push_back(op.move_to);
+    }
+  }
+  // Facts: those some operator tests, and the carried ones when carrying costs.
+  std::vector<int> fact_index(task.facts.size(), -1);
+  auto want_fact = [&](FactId f) {
+    if (fact_index[f.index()] >= 0) return;
+    fact_index[f.index()] = static_cast<int>(pm.facts.size());
+    pm.facts.push_back(f);
+  };
+  for (const GroundOp& op : task.ops) {
+    for (const FactId f : op.pre) want_fact(f);
+    for (const FactId f : op.pre_not) want_fact(f);
+  }
+  if (carry)
+    for (const FactId f : task.facts.ids())
+      if (task.carried[f]) want_fact(f);
+  std::sort(pm.facts.begin(), pm.facts.end());
+  for (std::size_t i = 0; i < pm.facts.size(); ++i)
+    fact_index[pm.facts[i].index()] = static_cast<int>(i);
+  if (carry)
+    for (std::size_t i = 0; i < pm.facts.size(); ++i)
+      if (task.carried[pm.facts[i]]) pm.carried.push_back(static_cast<int>(i));
+
+  // The longest a step can take: an operator's own time and, for a move, the longest travel to
+  // its destination from a modelled place.
+  for (const GroundOp& op : task.ops) {
+    double longest = 0.0;
+    if (op.move_to.valid())
+      for (const PlaceId from : pm.places)
+        longest = std::max(longest, travel_time(task, from, op.move_to));
+    pm.tau_max = std::max(pm.tau_max, op.time + longest);
+  }
+
+  // x: an operator can be step t unless it must come right after another entry (t = 1) or
+  // needs the robot at a place it can never be.
+  pm.x.assign(nops, std::vector<int>(static_cast<std::size_t>(T), -1));
+  for (const OpId o : task.ops.ids()) {
+    const GroundOp& op = task.ops[o];
+    if (op.at.valid() && place_index(op.at) < 0) continue;
+    for (int t = 1; t <= T; ++t) {
+      if (t == 1 && op.after.valid()) continue;
+      pm.x[o.index()][static_cast<std::size_t>(t - 1)] =
+          m.add_var("x" + std::to_string(o.index()) + "_" + std::to_string(t), 0, 1, true,
+                    op.time + risk_cost(task, op));
+    }
+  }
+  for (int t = 1; t <= T; ++t) pm.noop.push_back(m.add_var("n" + std::to_string(t), 0, 1, true));
+  std::vector<char> initially(task.facts.size(), 0);
+  for (const FactId f : task.initial) initially[f.index()] = 1;
+  pm.f.assign(pm.facts.size(), {});
+  for (std::size_t i = 0; i < pm.facts.size(); ++i)
+    for (int t = 0; t <= T; ++t) {
+      const double v0 = initially[pm.facts[i].index()] ? 1.0 : 0.0;
+      pm.f[i].push_back(
+          m.add_var("f" + std::to_string(pm.facts[i].index()) + "_" + std::to_string(t),
+                    t == 0 ? v0 : 0.0, t == 0 ? v0 : 1.0, false));
+    }
+  pm.r.assign(pm.places.size(), {});
+  for (std::size_t i = 0; i < pm.places.size(); ++i)
+    for (int t = 0; t <= T; ++t) {
+      const double v0 = i == 0 ? 1.0 : 0.0;
+      pm.r[i].push_back(m.add_var("r" + std::to_string(i) + "_" + std::to_string(t),
+                                  t == 0 ? v0 : 0.0, t == 0 ? v0 : 1.0, false));
+    }
+  pm.w.assign(pm.moves.size(), {});
+  for (std::size_t k = 0; k < pm.moves.size(); ++k) {
+    const GroundOp& op = task.ops[pm.moves[k]];
+    pm.w[k].assign(pm.places.size(), std::vector<int>(static_cast<std::size_t>(T), -1));
+    for (std::size_t i = 0; i < pm.places.size(); ++i)
+      for (int t = 1; t <= T; ++t) {
+        if (pm.x[pm.moves[k].index()][static_cast<std::size_t>(t - 1)] < 0) continue;
+        pm.w[k][i][static_cast<std::size_t>(t - 1)] =
+            m.add_var("w" + std::to_string(pm.moves[k].index()) + "_" + std::to_string(i) + "_" +
+                          std::to_string(t),
+                      0, 1, false, travel_time(task, pm.places[i], op.move_to));
+      }
+  }
+  if (carry) {
+    for (int t = 1; t <= T; ++t)
+      pm.tau.push_back(m.add_var("tau" + std::to_string(t), 0, pm.tau_max, false));
+    pm.carry.assign(pm.facts.size(), {});
+    for (const int i : pm.carried)
+      for (int t = 1; t <= T; ++t)
+        pm.carry[static_cast<std::size_t>(i)].push_back(
+            m.add_var("c" + std::to_string(pm.facts[static_cast<std::size_t>(i)].index()) + "_" +
+                          std::to_string(t),
+                      0, pm.tau_max, false, task.carry));
+  }
+
+  auto X = [&](OpId o, int t) { return pm.x[o.index()][static_cast<std::size_t>(t - 1)]; };
+  auto F = [&](std::size_t i, int t) { return pm.f[i][static_cast<std::size_t>(t)]; };
+  auto R = [&](std::size_t i, int t) { return pm.r[i][static_cast<std::size_t>(t)]; };
+  auto ts = [](int t) { return "_" + std::to_string(t); };
+  using Terms = std::vector<std::pair<int, double>>;
+  // The entry done at step t: the sum of its operators' x.
+  auto entry_terms = [&](EntryId e, int t, double a, Terms& out) {
+    for (const OpId o : task.ops_of_entry[e]) out.emplace_back(X(o, t), a);
+  };
+
+  for (int t = 1; t <= T; ++t) {
+    // One operator or a no-op per step; no-ops only at the end.
+    Terms one{{pm.noop[static_cast<std::size_t>(t - 1)], 1.0}};
+    for (const OpId o : task.ops.ids()) one.emplace_back(X(o, t), 1.0);
+    m.add_row("step" + ts(t), std::move(one), Sense::kEq, 1.0);
+    if (t < T)
+      m.add_row("end" + ts(t),
+                {{pm.noop[static_cast<std::size_t>(t - 1)], 1.0},
+                 {pm.noop[static_cast<std::size_t>(t)], -1.0}},
+                Sense::kLe, 0.0);
+  }
+  // The bag: a non-repeatable entry exactly once, a repeatable one at least once.
+  for (const EntryId e : task.bag.ids()) {
+    Terms used;
+    for (int t = 1; t <= T; ++t) entry_terms(e, t, 1.0, used);
+    m.add_row("entry" + std::to_string(e.index()), std::move(used),
+              task.bag[e].schema->repeatable ? Sense::kGe : Sense::kEq, 1.0);
+  }
+  // Preconditions on the state before the step (one operator per step, so the sums are <= 1).
+  std::vector<std::vector<OpId>> needs(pm.facts.size()), needs_not(pm.facts.size()),
+      adds(pm.facts.size()), dels(pm.facts.size());
+  for (const OpId o : task.ops.ids()) {
+    const GroundOp& op = task.ops[o];
+    for (const FactId f : op.pre)
+      needs[static_cast<std::size_t>(fact_index[f.index()])].push_back(o);
+    for (const FactId f : op.pre_not)
+      needs_not[static_cast<std::size_t>(fact_index[f.index()])].push_back(o);
+    for (const FactId f : op.add)
+      if (fact_index[f.index()] >= 0)
+        adds[static_cast<std::size_t>(fact_index[f.index()])].push_back(o);
+    for (const FactId f : op.del) {
+      // StateSpace::apply clears the deletes, then sets the adds: an add wins.
+      if (fact_index[f.index()] < 0 || std::find(op.add.begin(), op.add.end(), f) != op.add.end())
+        continue;
+      dels[static_cast<std::size_t>(fact_index[f.index()])].push_back(o);
+    }
+  }
+  for (auto* v : {&needs, &needs_not, &adds, &dels})
+    for (auto& ops : *v) ops.erase(std::unique(ops.begin(), ops.end()), ops.end());
+  for (std::size_t i = 0; i < pm.facts.size(); ++i) {
+    const std::string p = std::to_string(pm.facts[i].index());
+    for (int t = 1; t <= T; ++t) {
+      if (!needs[i].empty()) {
+        Terms row{{F(i, t - 1), -1.0}};
+        for (const OpId o : needs[i]) row.emplace_back(X(o, t), 1.0);
+        m.add_row("pre" + p + ts(t), std::move(row), Sense::kLe, 0.0);
+      }
+      if (!needs_not[i].empty()) {
+        Terms row{{F(i, t - 1), 1.0}};
+        for (const OpId o : needs_not[i]) row.emplace_back(X(o, t), 1.0);
+        m.add_row("prenot" + p + ts(t), std::move(row), Sense::kLe, 1.0);
+      }
+      // f[t] = 1 after an add, 0 after a delete, f[t-1] otherwise (adds and deletes are
+      // exclusive: one operator per step).
+      Terms added, deleted;
+      for (const OpId o : adds[i]) added.emplace_back(X(o, t), 1.0);
+      for (const OpId o : dels[i]) deleted.emplace_back(X(o, t), 1.0);
+      if (!added.empty()) {
+        Terms row{{F(i, t), 1.0}};
+        for (const auto& [v, a] : added) row.emplace_back(v, -a);
+        m.add_row("add" + p + ts(t), std::move(row), Sense::kGe, 0.0);
+      }
+      if (!deleted.empty()) {
+        Terms row{{F(i, t), 1.0}};
+        row.insert(row.end(), deleted.begin(), deleted.end());
+        m.add_row("del" + p + ts(t), std::move(row), Sense::kLe, 1.0);
+      }
+      Terms keep_up{{F(i, t), 1.0}, {F(i, t - 1), -1.0}};
+      keep_up.insert(keep_up.end(), deleted.begin(), deleted.end());
+      m.add_row("keep" + p + ts(t), std::move(keep_up), Sense::kGe, 0.0);
+      Terms keep_down{{F(i, t), 1.0}, {F(i, t - 1), -1.0}};
+      for (const auto& [v, a] : added) keep_down.emplace_back(v, -a);
+      m.add_row("hold" + p + ts(t), std::move(keep_down), Sense::kLe, 0.0);
+    }
+  }
+  // The robot's place: where the move of step t takes it, else where it was.
+  for (int t = 1; t <= T; ++t) {
+    Terms somewhere;
+    for (std::size_t i = 0; i < pm.places.size(); ++i) {
+      somewhere.emplace_back(R(i, t), 1.0);
+      Terms arrive{{R(i, t), 1.0}};
+      Terms stay{{R(i, t), 1.0}, {R(i, t - 1), -1.0}};
+      for (const OpId o : pm.moves) {
+        if (task.ops[o].move_to == pm.places[i]) arrive.emplace_back(X(o, t), -1.0);
+        stay.emplace_back(X(o, t), 1.0);
+      }
+      if (arrive.size() > 1)
+        m.add_row("arrive" + std::to_string(i) + ts(t), std::move(arrive), Sense::kGe, 0.0);
+      m.add_row("stay" + std::to_string(i) + ts(t), std::move(stay), Sense::kGe, 0.0);
+      // `at`: an operator that needs the robot at place i.
+      Terms at{{R(i, t - 1), -1.0}};
+      for (const OpId o : task.ops.ids())
+        if (task.ops[o].at.valid() && task.ops[o].at == pm.places[i]) at.emplace_back(X(o, t), 1.0);
+      if (at.size() > 1)
+        m.add_row("at" + std::to_string(i) + ts(t), std::move(at), Sense::kLe, 0.0);
+    }
+    m.add_row("place" + ts(t), std::move(somewhere), Sense::kEq, 1.0);
+  }
+  // `after`: the operators that must come right after entry e only after it.
+  for (const EntryId e : task.bag.ids())
+    for (int t = 2; t <= T; ++t) {
+      Terms row;
+      for (const OpId o : task.ops.ids())
+        if (task.ops[o].after == e) row.emplace_back(X(o, t), 1.0);
+      if (row.empty()) continue;
+      entry_terms(e, t - 1, -1.0, row);
+      m.add_row("after" + std::to_string(e.index()) + ts(t), std::move(row), Sense::kLe, 0.0);
+    }
+  // not_after: after entry prev at step t-1, none of the entries it blocks at step t.
+  for (const EntryId prev : task.bag.ids())
+    for (int t = 2; t <= T; ++t) {
+      Terms row;
+      for (const EntryId e : task.bag.ids())
+        if (blocked(task, e, prev)) entry_terms(e, t, 1.0, row);
+      if (row.empty()) continue;
+      entry_terms(prev, t - 1, 1.0, row);
+      m.add_row("block" + std::to_string(prev.index()) + ts(t), std::move(row), Sense::kLe, 1.0);
+    }
+  // w = x[move, t] r[from, t-1], exactly: the move's x split over the places it can start from.
+  for (std::size_t k = 0; k < pm.moves.size(); ++k)
+    for (int t = 1; t <= T; ++t) {
+      const int xv = X(pm.moves[k], t);
+      if (xv < 0) continue;
+      Terms split{{xv, -1.0}};
+      for (std::size_t i = 0; i < pm.places.size(); ++i) {
+        const int wv = pm.w[k][i][static_cast<std::size_t>(t - 1)];
+        split.emplace_back(wv, 1.0);
+        m.add_row("from" + std::to_string(pm.moves[k].index()) + "_" + std::to_string(i) + ts(t),
+                  {{wv, 1.0}, {R(i, t - 1), -1.0}}, Sense::kLe, 0.0);
+      }
+      m.add_row("split" + std::to_string(pm.moves[k].index()) + ts(t), std::move(split), Sense::kEq,
+                0.0);
+    }
+  // Carrying: c[p,t] >= tau_t when p is held before step t (tau_t <= tau_max), where tau_t is the
+  // step's time: its operator's own time plus a move's travel.
+  if (carry)
+    for (int t = 1; t <= T; ++t) {
+      const auto ti = static_cast<std::size_t>(t - 1);
+      const int tau = pm.tau[ti];
+      Terms time{{tau, -1.0}};
+      for (const OpId o : task.ops.ids()) time.emplace_back(X(o, t), task.ops[o].time);
+      for (std::size_t k = 0; k < pm.moves.size(); ++k)
+        for (std::size_t j = 0; j < pm.places.size(); ++j)
+          time.emplace_back(pm.w[k][j][ti],
+                            travel_time(task, pm.places[j], task.ops[pm.moves[k]].move_to));
+      m.add_row("time" + ts(t), std::move(time), Sense::kEq, 0.0);
+      for (const int i : pm.carried) {
+        const auto ui = static_cast<std::size_t>(i);
+        m.add_row("carry" + std::to_string(pm.facts[ui].index()) + ts(t),
+                  {{pm.carry[ui][ti], 1.0}, {tau, -1.0}, {F(ui, t - 1), -pm.tau_max}}, Sense::kGe,
+                  -pm.tau_max);
+      }
+    }
+  return pm;
+}
+
+std::vector<double> assignment(const PlanModel& pm, const StateSpace& space,
+                               const std::vector<OpId>& ops) {
+  const Task& task = space.task();
+  std::vector<double> v(pm.model.vars().size(), 0.0);
+  auto set = [&](int var, double value) {
+    if (var >= 0) v[static_cast<std::size_t>(var)] = value;
+  };
+  State s = space.initial();
+  auto record_state = [&](int t) {
+    for (std::size_t i = 0; i < pm.facts.size(); ++i)
+      set(pm.f[i][static_cast<std::size_t>(t)], StateSpace::holds(s, pm.facts[i]) ? 1.0 : 0.0);
+    for (std::size_t i = 0; i < pm.places.size(); ++i)
+      set(pm.r[i][static_cast<std::size_t>(t)], s.robot == pm.places[i] ? 1.0 : 0.0);
+  };
+  record_state(0);
+  for (int t = 1; t <= pm.steps; ++t) {
+    const auto ti = static_cast<std::size_t>(t - 1);
+    if (ti >= ops.size()) {
+      set(pm.noop[ti], 1.0);
+      record_state(t);
+      continue;
+    }
+    const OpId o = ops[ti];
+    const GroundOp& op = task.ops[o];
+    set(pm.x[o.index()][ti], 1.0);
+    const double tau = space.cost(s, op).second;
+    if (!pm.tau.empty()) set(pm.tau[ti], tau);
+    for (std::size_t k = 0; k < pm.moves.size(); ++k)
+      if (pm.moves[k] == o)
+        for (std::size_t i = 0; i < pm.places.size(); ++i)
+          if (pm.places[i] == s.robot) set(pm.w[k][i][ti], 1.0);
+    for (const int i : pm.carried) {
+      const auto ui = static_cast<std::size_t>(i);
+      set(pm.carry[ui][ti], StateSpace::holds(s, pm.facts[ui]) ? tau : 0.0);
+    }
+    s = space.apply(s, op);
+    record_state(t);
+  }
+  return v;
+}
+
+std::optional<std::vector<OpId>> plan_of(const PlanModel& pm, const std::vector<double>& values,
+                                         std::string& why) {
+  std::vector<OpId> ops;
+  for (int t = 1; t <= pm.steps; ++t) {
+    const auto ti = static_cast<std::size_t>(t - 1);
+    if (values[static_cast<std::size_t>(pm.noop[ti])] > 0.5) break;
+    std::vector<OpId> chosen;
+    for (std::size_t o = 0; o < pm.x.size(); ++o) {
+      const int var = pm.x[o][ti];
+      if (var >= 0 && values[static_cast<std::size_t>(var)] > 0.5) chosen.emplace_back(o);
+    }
+    if (chosen.size() != 1) {
+      why = "step " + std::to_string(t) + " has " + std::to_string(chosen.size()) +
+            " operators in the solution";
+      return std::nullopt;
+    }
+    ops.push_back(chosen.front());
+  }
+  return ops;
+}
+
+std::string replay(const StateSpace& space, const std::vector<OpId>& ops, Cost& cost) {
+  const Task& task = space.task();
+  State s = space.initial();
+  cost = 0;
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    const GroundOp& op = task.ops[ops[i]];
+    if (!space.applicable(s, op))
+      return "step " + std::to_string(i + 1) + " (" + task.bag[op.entry].term.str() +
+             ") does not apply";
+    cost += space.cost(s, op).first;
+    s = space.apply(s, op);
+  }
+  if (!space.goal(s)) return "the plan leaves bag entries undone";
+  return {};
+}
+
+namespace {
+
+bool match_plan(const StateSpace& space, const Plan& plan, std::size_t i, const State& s,
+                Cost so_far, Cost want, std::vector<OpId>& ops) {
+  const Task& task = space.task();
+  if (i == plan.steps.size()) return space.goal(s) && so_far == want;
+  const PlanStep& step = plan.steps[i];
+  for (const EntryId e : task.bag.ids()) {
+    if (!(task.bag[e].term == step.action)) continue;
+    for (const OpId o : task.ops_of_entry[e]) {
+      const GroundOp& op = task.ops[o];
+      if (!space.applicable(s, op) || op.success != step.success) continue;
+      const auto [c, time] = space.cost(s, op);
+      if (std::abs(time - step.time) > 1e-9) continue;
+      ops.push_back(o);
+      if (match_plan(space, plan, i + 1, space.apply(s, op), so_far + c, want, ops)) return true;
+      ops.pop_back();
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+std::optional<std::vector<OpId>> ops_of_plan(const StateSpace& space, const Plan& plan) {
+  std::vector<OpId> ops;
+  if (match_plan(space, plan, 0, space.initial(), 0, planning::to_units(plan.cost), ops))
+    return ops;
+  return std::nullopt;
+}
+
+// Which plans a model of T steps leaves out, and why none of them matters.
+//  - Structure: when not_after forbids every repeatable entry right after every repeatable one
+//    (no move right after a move), repeatable steps are separated by non-repeatable ones, so a
+//    plan has at most 2 n + 1 steps, n the non-repeatable entries (each used exactly once).
+//  - Cost: each step costs at least its operator's time plus its risk (travel and carrying add
+//    to it, never take away). Every entry is used at least once, so a plan of N steps costs at
+//    least L + (N - |B|) c, with L the sum over entries of their cheapest operator and c the
+//    cheapest repeatable operator; it cannot cost less than `best` once N exceeds
+//    |B| + (best - L) / c. (The planner rounds each step to micro-units; the margin covers it.)
+// The model takes the smaller of the two (and at least the plan's own length).
+StepBound step_bound(const Task& task, const StateSpace& space, double best, std::size_t plan_steps,
+                     int slack) {
+  (void)space;
+  StepBound b;
+  const int len = static_cast<int>(plan_steps);
+  int nonrep = 0, rep = 0;
+  double lower = 0.0, cheapest_rep = std::numeric_limits<double>::infinity();
+  bool all_blocked = true;
+  for (const EntryId e : task.bag.ids()) {
+    const bool r = task.bag[e].schema->repeatable;
+    (r ? rep : nonrep) += 1;
+    double cheapest = std::numeric_limits<double>::infinity();
+    for (const OpId o : task.ops_of_entry[e]) {
+      const GroundOp& op = task.ops[o];
+      const double c = std::max(0.0, op.time) + risk_cost(task, op);
+      cheapest = std::min(cheapest, c);
+      if (r) cheapest_rep = std::min(cheapest_rep, c);
+    }
+    lower += cheapest;
+    if (r)
+      for (const EntryId prev : task.bag.ids())
+        if (task.bag[prev].schema->repeatable && !blocked(task, e, prev)) all_blocked = false;
+  }
+  int best_steps = std::numeric_limits<int>::max();
+  std::string why;
+  if (all_blocked && rep > 0) {
+    best_steps = 2 * nonrep + 1;
+    why = "no repeatable step right after another: at most 2 x " + std::to_string(nonrep) +
+          " + 1 steps";
+  } else if (rep == 0) {
+    best_steps = nonrep;
+    why = "no repeatable entry: exactly " + std::to_string(nonrep) + " steps";
+  }
+  const bool costs_ok = task.carry >= 0.0 && task.tpd >= 0.0 && std::isfinite(best);
+  if (costs_ok && cheapest_rep > 1e-9 && std::isfinite(cheapest_rep)) {
+    const double extra = std::floor((best - lower) / cheapest_rep + 1e-6);
+    if (extra >= 0 && extra < 1e6) {
+      const int n = static_cast<int>(task.bag.size()) + static_cast<int>(extra);
+      if (n < best_steps) {
+        best_steps = n;
+        char buf[200];
+        std::snprintf(buf, sizeof buf,
+                      "a plan of more steps costs at least %.6f + (N - %zu) x %.6f > %.6f", lower,
+                      task.bag.size(), cheapest_rep, best);
+        why = buf;
+      }
+    }
+  }
+  if (best_steps == std::numeric_limits<int>::max()) {
+    b.steps = len + slack;
+    b.proven = false;
+    b.why = "no bound applies: the plan's length plus " + std::to_string(slack);
+    return b;
+  }
+  b.steps = std::max(best_steps, len);
+  b.proven = true;
+  b.why = why;
+  return b;
+}
+
+// ---- solvers' answers -------------------------------------------------------------------
+
+namespace {
+
+Error file_error(const std::string& path, std::string message) {
+  return Error{path, "", std::move(message)};
+}
+
+std::map<std::string, int> names_of(const Model& model) {
+  std::map<std::string, int> names;
+  for (std::size_t i = 0; i < model.vars().size(); ++i)
+    names.emplace(model.vars()[i].name, static_cast<int>(i));
+  return names;
+}
+
+}  // namespace
+
+Result<Solution> read_cbc_solution(const std::string& path, const Model& model) {
+  std::ifstream in(path);
+  if (!in) return file_error(path, "cannot read the solver's solution");
+  Solution s;
+  std::string first;
+  if (!std::getline(in, first)) return file_error(path, "empty solution file");
+  // "Optimal - objective value 24.32530000", "Stopped on time - objective value ...",
+  // "Infeasible - objective value ...".
+  const auto dash = first.find(" - objective value ");
+  if (dash == std::string::npos) {
+    s.status = first;
+    return s;
+  }
+  s.status = first.substr(0, dash);
+  s.optimal = s.status == "Optimal";
+  s.objective = std::strtod(first.c_str() + dash + 19, nullptr);
+  s.values.assign(model.vars().size(), 0.0);
+  const auto names = names_of(model);
+  std::string line;
+  int n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    std::istringstream ls(line);
+    std::string index, name;
+    double value = 0.0;
+    if (line.rfind("**", 0) == 0) ls.ignore(2);
+    if (!(ls >> index >> name >> value))
+      return file_error(path, "line " + std::to_string(n) + ": not \"index name value\"");
+    const auto it = names.find(name);
+    if (it == names.end())
+      return file_error(path, "line " + std::to_string(n) + ": unknown column " + name);
+    s.values[static_cast<std::size_t>(it->second)] = value;
+  }
+  s.has_values = true;
+  return s;
+}
+
+Result<Solution> read_glpsol_report(const std::string& path, const Model& model) {
+  std::ifstream in(path);
+  if (!in) return file_error(path, "cannot read the solver's report");
+  Solution s;
+  s.values.assign(model.vars().size(), 0.0);
+  const auto names = names_of(model);
+  std::string line;
+  bool in_columns = false, have_objective = false;
+  std::string pending;  // a column name on a line of its own (glpsol wraps long names)
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string word;
+    ls >> word;
+    if (word == "Status:") {
+      std::getline(ls, s.status);
+      s.status.erase(0, s.status.find_first_not_of(' '));
+      s.optimal = s.status == "INTEGER OPTIMAL" || s.status == "OPTIMAL";
+    } else if (word == "Objective:") {
+      // "Objective:  obj = 24.3253 (MINimum)"
+      const auto eq = line.find('=');
+      if (eq != std::string::npos) {
+        s.objective = std::strtod(line.c_str() + eq + 1, nullptr);
+        have_objective = true;
+      }
+    } else if (word == "No." && line.find("Column name") != std::string::npos) {
+      in_columns = true;
+      std::getline(in, line);  // the ------ line
+    } else if (in_columns) {
+      if (word.empty()) {
+        in_columns = false;
+        continue;
+      }
+      std::vector<std::string> tok{word};
+      for (std::string x; ls >> x;) tok.push_back(x);
+      std::string name;
+      std::size_t next = 0;
+      if (!pending.empty()) {
+        name = pending;
+        pending.clear();
+        next = 0;
+      } else {
+        if (tok.size() < 2) continue;
+        name = tok[1];
+        next = 2;
+        if (tok.size() == 2) {  // the name alone; the values on the next line
+          pending = name;
+          continue;
+        }
+      }
+      if (next < tok.size() && tok[next] == "*") ++next;
+      if (next >= tok.size()) continue;
+      const auto it = names.find(name);
+      if (it == names.end()) return file_error(path, "unknown column " + name);
+      s.values[static_cast<std::size_t>(it->second)] = std::strtod(tok[next].c_str(), nullptr);
+      s.has_values = true;
+    }
+  }
+  if (!have_objective) s.optimal = false;
+  return s;
+}
+
+}  // namespace situate::mip
