@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
   int slack = 4;
   double time_limit = 600;
   bool header = false;
+  bool no_symmetry = false;
 
   CLI::App app{
       "Checks A*'s optimal plan and the anytime bound against a mixed-integer model "
@@ -101,6 +102,8 @@ int main(int argc, char** argv) {
                  "directory under /tmp)")
       ->type_name("DIR");
   app.add_flag("--header", header, "print the table's header first");
+  app.add_flag("--no-symmetry", no_symmetry,
+               "keep both of each mirror pair of plans (interchangeable arms)");
   if (const int rc = situate::parse_command_line(app, argc, argv); rc >= 0) return rc;
   if (name.empty()) name = state_path;
 
@@ -174,14 +177,22 @@ int main(int argc, char** argv) {
                   astar.steps.size());
     return 2;
   }
-  const PlanModel pm = situate::mip::build_model(task, space, T);
+  const PlanModel pm = situate::mip::build_model(task, space, T, !no_symmetry);
   const situate::mip::Model& model = pm.model;
 
   // The model's own check: A*'s plan as a solution must be feasible at A*'s cost.
   std::vector<std::string> failures;
   const double tol = 1e-6 * (T + 1);
   {
-    const auto values = situate::mip::assignment(pm, space, *astar_ops);
+    // The model keeps one plan of each mirror pair: A*'s, or its mirror image.
+    const auto mirrored = situate::mip::canonical(space, pm.symmetry, *astar_ops);
+    Cost units = 0;
+    if (const std::string bad = situate::mip::replay(space, mirrored, units); !bad.empty())
+      failures.push_back("A*'s plan's mirror image: " + bad);
+    else if (units != situate::planning::to_units(astar.cost))
+      failures.push_back("A*'s plan's mirror image costs " +
+                         fixed(static_cast<double>(units) / kUnits, 7));
+    const auto values = situate::mip::assignment(pm, space, mirrored);
     for (const auto& v : model.violations(values, 1e-9))
       failures.push_back("A*'s plan in the model: " + v);
     const double z = model.objective_value(values);
@@ -197,7 +208,10 @@ int main(int argc, char** argv) {
       "A* cost " + fixed(astar.cost, 6) + " in " + std::to_string(astar.steps.size()) + " steps",
       "x<op>_<t>: operator op is step t; n<t>: no-op; f<fact>_<t>: fact in state t;",
       "r<i>_<t>: robot at place i in state t; w<op>_<i>_<t>: move op from place i at step t;",
-      "tau<t>: time of step t; c<fact>_<t>: carried fact held at step t times its time"};
+      "tau<t>: time of step t; c<fact>_<t>: carried fact held at step t times its time;",
+      "d<fact>_<t>: the fact and its mirror image differ in state t" +
+          (pm.symmetry.found ? " (" + pm.symmetry.a + " and " + pm.symmetry.b + " swapped)"
+                             : std::string(" (no symmetry)"))};
   for (const auto o : task.ops.ids()) {
     const auto& op = task.ops[o];
     std::string s = "op " + std::to_string(o.index()) + ": " + task.bag[op.entry].term.str();

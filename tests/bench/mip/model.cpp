@@ -191,11 +191,198 @@ double travel_time(const Task& task, PlaceId from, PlaceId to) {
   return from.valid() && to.valid() ? task.travel[from][to] * task.tpd : 0.0;
 }
 
+// The entries that must come before each operator in every plan, for the steps it can take:
+// its `after` entry; for a precondition that does not hold at the start and that the operators
+// of one entry alone add, that entry; for an `at` place other than the start that one move
+// entry alone goes to, that move; and, transitively, what must come before each of those (for
+// every operator of the entry, so for each of its uses). Each such entry takes a step of its
+// own first, so an operator with k of them is step k + 1 at the earliest; a non-repeatable
+// entry that k entries need must leave k steps after it.
+struct Precedence {
+  std::vector<int> earliest;   // [op]: the first step it can be
+  std::vector<int> followers;  // [entry]: entries that need it before them (non-repeatable), else 0
+};
+
+Precedence precedence(const Task& task) {
+  const std::size_t nb = task.bag.size();
+  std::vector<char> initially(task.facts.size(), 0);
+  for (const FactId f : task.initial) initially[f.index()] = 1;
+  std::vector<std::vector<EntryId>> producers(task.facts.size());
+  for (const GroundOp& op : task.ops)
+    for (const FactId f : op.add) {
+      auto& p = producers[f.index()];
+      if (std::find(p.begin(), p.end(), op.entry) == p.end()) p.push_back(op.entry);
+    }
+  std::vector<std::vector<char>> direct(task.ops.size(), std::vector<char>(nb, 0));
+  for (const OpId o : task.ops.ids()) {
+    const GroundOp& op = task.ops[o];
+    auto& d = direct[o.index()];
+    if (op.after.valid()) d[op.after.index()] = 1;
+    for (const FactId f : op.pre)
+      if (!initially[f.index()] && producers[f.index()].size() == 1)
+        d[producers[f.index()][0].index()] = 1;
+    if (op.at.valid() && op.at != task.robot) {
+      std::vector<EntryId> to;
+      for (const GroundOp& m : task.ops)
+        if (m.move_to == op.at && std::find(to.begin(), to.end(), m.entry) == to.end())
+          to.push_back(m.entry);
+      if (to.size() == 1) d[to[0].index()] = 1;
+    }
+    d[op.entry.index()] = 0;
+  }
+  std::vector<std::vector<char>> closed(nb, std::vector<char>(nb, 1));
+  for (const EntryId e : task.bag.ids())
+    for (const OpId o : task.ops_of_entry[e])
+      for (std::size_t j = 0; j < nb; ++j) closed[e.index()][j] &= direct[o.index()][j];
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t e = 0; e < nb; ++e)
+      for (std::size_t j = 0; j < nb; ++j)
+        if (closed[e][j])
+          for (std::size_t k = 0; k < nb; ++k)
+            if (closed[j][k] && !closed[e][k] && k != e) closed[e][k] = changed = true;
+  }
+  // A cycle among non-repeatable entries means no plan at all: then nothing is pruned (the
+  // model finds no solution on its own).
+  bool cycle = false;
+  for (std::size_t e = 0; e < nb; ++e)
+    for (std::size_t j = 0; j < nb; ++j)
+      if (closed[e][j] && closed[j][e] && !task.bag[EntryId(e)].schema->repeatable &&
+          !task.bag[EntryId(j)].schema->repeatable)
+        cycle = true;
+  Precedence p;
+  p.earliest.assign(task.ops.size(), 1);
+  p.followers.assign(nb, 0);
+  if (cycle) return p;
+  for (const OpId o : task.ops.ids()) {
+    std::vector<char> before = direct[o.index()];
+    for (std::size_t j = 0; j < nb; ++j)
+      if (direct[o.index()][j])
+        for (std::size_t k = 0; k < nb; ++k) before[k] |= closed[j][k];
+    before[task.ops[o].entry.index()] = 0;
+    p.earliest[o.index()] = 1 + static_cast<int>(std::count(before.begin(), before.end(), 1));
+  }
+  for (std::size_t e = 0; e < nb; ++e) {
+    if (task.bag[EntryId(e)].schema->repeatable) continue;
+    for (std::size_t f = 0; f < nb; ++f)
+      if (f != e && closed[f][e]) ++p.followers[e];
+  }
+  return p;
+}
+
+Term swapped(const Term& t, const std::string& a, const std::string& b) {
+  if (t.args.empty()) {
+    if (t.functor == a) return Term(b);
+    if (t.functor == b) return Term(a);
+    return t;
+  }
+  Term out(t.functor);
+  for (const Term& x : t.args) out.args.push_back(swapped(x, a, b));
+  return out;
+}
+
+template <class V>
+std::vector<V> sorted(std::vector<V> v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
 }  // namespace
 
-PlanModel build_model(const Task& task, const StateSpace& space, int steps) {
-  (void)space;
+Symmetry find_symmetry(const Task& task) {
+  Symmetry sym;
+  std::vector<std::string> arms;
+  for (const FactId f : task.resources)
+    if (task.facts[f].args.size() == 1 && task.facts[f].args[0].args.empty())
+      arms.push_back(task.facts[f].args[0].functor);
+  if (arms.size() < 2) return sym;
+  const std::string a = arms[0], b = arms[1];
+  std::map<Term, FactId> id;
+  for (const FactId f : task.facts.ids()) id.emplace(task.facts[f], f);
+  sym.fact.resize(task.facts.size());
+  for (const FactId f : task.facts.ids()) {
+    const auto it = id.find(swapped(task.facts[f], a, b));
+    if (it == id.end() || task.carried[it->second] != task.carried[f]) return sym;
+    sym.fact[f.index()] = it->second;
+  }
+  auto image = [&](const std::vector<FactId>& fs) {
+    std::vector<FactId> out;
+    for (const FactId f : fs) out.push_back(sym.fact[f.index()]);
+    return sorted(std::move(out));
+  };
+  if (image(task.initial) != sorted(task.initial)) return sym;
+  sym.op.resize(task.ops.size());
+  for (const OpId o : task.ops.ids()) {
+    const GroundOp& op = task.ops[o];
+    const auto pre = image(op.pre), pre_not = image(op.pre_not), add = image(op.add),
+               del = image(op.del);
+    bool mapped = false;
+    for (const OpId q : task.ops_of_entry[op.entry]) {
+      const GroundOp& g = task.ops[q];
+      if (g.at == op.at && g.move_to == op.move_to && g.after == op.after &&
+          g.success == op.success && g.time == op.time && sorted(g.pre) == pre &&
+          sorted(g.pre_not) == pre_not && sorted(g.add) == add && sorted(g.del) == del) {
+        sym.op[o.index()] = q;
+        mapped = true;
+        break;
+      }
+    }
+    if (!mapped) return sym;
+  }
+  sym.a = a;
+  sym.b = b;
+  sym.found = true;
+  return sym;
+}
+
+namespace {
+
+// The facts the model keeps: those some operator tests, and the carried ones when carrying
+// costs. Nothing else tells two states apart for what may follow or what it costs.
+std::vector<FactId> modelled_facts(const Task& task) {
+  std::vector<FactId> out;
+  for (const GroundOp& op : task.ops) {
+    out.insert(out.end(), op.pre.begin(), op.pre.end());
+    out.insert(out.end(), op.pre_not.begin(), op.pre_not.end());
+  }
+  if (task.carry > 0.0)
+    for (const FactId f : task.facts.ids())
+      if (task.carried[f]) out.push_back(f);
+  return sorted(std::move(out));
+}
+
+// Whether s is its own mirror image on the modelled facts.
+bool symmetric(const Symmetry& sym, const std::vector<FactId>& facts, const State& s) {
+  for (const FactId f : facts)
+    if (StateSpace::holds(s, f) != StateSpace::holds(s, sym.fact[f.index()])) return false;
+  return true;
+}
+
+// The larger operator of a mirror pair: the one the model leaves out after a symmetric state.
+bool larger(const Symmetry& sym, OpId o) {
+  return sym.op[o.index()] < o;
+}
+
+}  // namespace
+
+std::vector<OpId> canonical(const StateSpace& space, const Symmetry& sym, std::vector<OpId> ops) {
+  if (!sym.found) return ops;
+  const std::vector<FactId> facts = modelled_facts(space.task());
+  State s = space.initial();
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    if (symmetric(sym, facts, s) && larger(sym, ops[i]))
+      for (std::size_t j = i; j < ops.size(); ++j) ops[j] = sym.op[ops[j].index()];
+    s = space.apply(s, space.task().ops[ops[i]]);
+  }
+  return ops;
+}
+
+PlanModel build_model(const Task& task, const StateSpace& space, int steps, bool symmetry) {
   PlanModel pm;
+  if (symmetry) pm.symmetry = find_symmetry(task);
+  const bool start_symmetric =
+      pm.symmetry.found && symmetric(pm.symmetry, modelled_facts(task), space.initial());
   pm.steps = steps;
   Model& m = pm.model;
   const int T = steps;
@@ -218,19 +405,7 @@ PlanModel build_model(const Task& task, const StateSpace& space, int steps) {
   }
   // Facts: those some operator tests, and the carried ones when carrying costs.
   std::vector<int> fact_index(task.facts.size(), -1);
-  auto want_fact = [&](FactId f) {
-    if (fact_index[f.index()] >= 0) return;
-    fact_index[f.index()] = static_cast<int>(pm.facts.size());
-    pm.facts.push_back(f);
-  };
-  for (const GroundOp& op : task.ops) {
-    for (const FactId f : op.pre) want_fact(f);
-    for (const FactId f : op.pre_not) want_fact(f);
-  }
-  if (carry)
-    for (const FactId f : task.facts.ids())
-      if (task.carried[f]) want_fact(f);
-  std::sort(pm.facts.begin(), pm.facts.end());
+  pm.facts = modelled_facts(task);
   for (std::size_t i = 0; i < pm.facts.size(); ++i)
     fact_index[pm.facts[i].index()] = static_cast<int>(i);
   if (carry)
@@ -247,20 +422,26 @@ PlanModel build_model(const Task& task, const StateSpace& space, int steps) {
     pm.tau_max = std::max(pm.tau_max, op.time + longest);
   }
 
-  // x: an operator can be step t unless it must come right after another entry (t = 1) or
-  // needs the robot at a place it can never be.
+  // x: an operator can be step t unless the entries that must come before it or after it
+  // leave no room (precedence above), or it needs the robot at a place it can never be.
+  const Precedence prec = precedence(task);
   pm.x.assign(nops, std::vector<int>(static_cast<std::size_t>(T), -1));
   for (const OpId o : task.ops.ids()) {
     const GroundOp& op = task.ops[o];
     if (op.at.valid() && place_index(op.at) < 0) continue;
-    for (int t = 1; t <= T; ++t) {
-      if (t == 1 && op.after.valid()) continue;
+    const int first = std::max(op.after.valid() ? 2 : 1, prec.earliest[o.index()]);
+    const int last = T - prec.followers[op.entry.index()];
+    for (int t = first; t <= last; ++t) {
+      if (t == 1 && start_symmetric && larger(pm.symmetry, o)) continue;
       pm.x[o.index()][static_cast<std::size_t>(t - 1)] =
           m.add_var("x" + std::to_string(o.index()) + "_" + std::to_string(t), 0, 1, true,
                     op.time + risk_cost(task, op));
     }
   }
-  for (int t = 1; t <= T; ++t) pm.noop.push_back(m.add_var("n" + std::to_string(t), 0, 1, true));
+  // Every entry is used at least once: no plan is shorter than the bag.
+  for (int t = 1; t <= T; ++t)
+    pm.noop.push_back(m.add_var("n" + std::to_string(t), 0,
+                                t <= static_cast<int>(task.bag.size()) ? 0.0 : 1.0, true));
   std::vector<char> initially(task.facts.size(), 0);
   for (const FactId f : task.initial) initially[f.index()] = 1;
   pm.f.assign(pm.facts.size(), {});
@@ -388,20 +569,22 @@ PlanModel build_model(const Task& task, const StateSpace& space, int steps) {
       m.add_row("hold" + p + ts(t), std::move(keep_down), Sense::kLe, 0.0);
     }
   }
-  // The robot's place: where the move of step t takes it, else where it was.
+  // The robot's place as a flow over the steps: a move of step t takes the robot from where it
+  // was (w, below) to the move's destination; without a move it stays.
   for (int t = 1; t <= T; ++t) {
-    Terms somewhere;
+    const auto ti = static_cast<std::size_t>(t - 1);
     for (std::size_t i = 0; i < pm.places.size(); ++i) {
-      somewhere.emplace_back(R(i, t), 1.0);
-      Terms arrive{{R(i, t), 1.0}};
-      Terms stay{{R(i, t), 1.0}, {R(i, t - 1), -1.0}};
-      for (const OpId o : pm.moves) {
-        if (task.ops[o].move_to == pm.places[i]) arrive.emplace_back(X(o, t), -1.0);
-        stay.emplace_back(X(o, t), 1.0);
+      Terms flow{{R(i, t), 1.0}, {R(i, t - 1), -1.0}};
+      Terms out{{R(i, t - 1), -1.0}};
+      for (std::size_t k = 0; k < pm.moves.size(); ++k) {
+        flow.emplace_back(pm.w[k][i][ti], 1.0);
+        out.emplace_back(pm.w[k][i][ti], 1.0);
+        if (task.ops[pm.moves[k]].move_to == pm.places[i])
+          for (std::size_t j = 0; j < pm.places.size(); ++j)
+            flow.emplace_back(pm.w[k][j][ti], -1.0);
       }
-      if (arrive.size() > 1)
-        m.add_row("arrive" + std::to_string(i) + ts(t), std::move(arrive), Sense::kGe, 0.0);
-      m.add_row("stay" + std::to_string(i) + ts(t), std::move(stay), Sense::kGe, 0.0);
+      m.add_row("flow" + std::to_string(i) + ts(t), std::move(flow), Sense::kEq, 0.0);
+      m.add_row("out" + std::to_string(i) + ts(t), std::move(out), Sense::kLe, 0.0);
       // `at`: an operator that needs the robot at place i.
       Terms at{{R(i, t - 1), -1.0}};
       for (const OpId o : task.ops.ids())
@@ -409,7 +592,6 @@ PlanModel build_model(const Task& task, const StateSpace& space, int steps) {
       if (at.size() > 1)
         m.add_row("at" + std::to_string(i) + ts(t), std::move(at), Sense::kLe, 0.0);
     }
-    m.add_row("place" + ts(t), std::move(somewhere), Sense::kEq, 1.0);
   }
   // `after`: the operators that must come right after entry e only after it.
   for (const EntryId e : task.bag.ids())
@@ -431,18 +613,15 @@ PlanModel build_model(const Task& task, const StateSpace& space, int steps) {
       entry_terms(prev, t - 1, 1.0, row);
       m.add_row("block" + std::to_string(prev.index()) + ts(t), std::move(row), Sense::kLe, 1.0);
     }
-  // w = x[move, t] r[from, t-1], exactly: the move's x split over the places it can start from.
+  // w = x[move, t] r[from, t-1], exactly: the move's x split over the places it can start from
+  // (each part at most the robot's presence there: the `out` rows above).
   for (std::size_t k = 0; k < pm.moves.size(); ++k)
     for (int t = 1; t <= T; ++t) {
       const int xv = X(pm.moves[k], t);
       if (xv < 0) continue;
       Terms split{{xv, -1.0}};
-      for (std::size_t i = 0; i < pm.places.size(); ++i) {
-        const int wv = pm.w[k][i][static_cast<std::size_t>(t - 1)];
-        split.emplace_back(wv, 1.0);
-        m.add_row("from" + std::to_string(pm.moves[k].index()) + "_" + std::to_string(i) + ts(t),
-                  {{wv, 1.0}, {R(i, t - 1), -1.0}}, Sense::kLe, 0.0);
-      }
+      for (std::size_t i = 0; i < pm.places.size(); ++i)
+        split.emplace_back(pm.w[k][i][static_cast<std::size_t>(t - 1)], 1.0);
       m.add_row("split" + std::to_string(pm.moves[k].index()) + ts(t), std::move(split), Sense::kEq,
                 0.0);
     }
@@ -466,6 +645,38 @@ PlanModel build_model(const Task& task, const StateSpace& space, int steps) {
                   -pm.tau_max);
       }
     }
+  // Mirror images: after a symmetric state (each fact holds as its image does) the larger
+  // operator of a pair never comes (its plan's mirror image, the same cost, is kept instead):
+  // the larger ones at step t + 1 only if some pair d differs in state t, d = f xor f'.
+  if (pm.symmetry.found) {
+    for (const FactId f : pm.facts) {
+      const FactId g = pm.symmetry.fact[f.index()];
+      if (f < g && fact_index[g.index()] >= 0) pm.mirrored.emplace_back(f, g);
+    }
+    for (const auto& [f, g] : pm.mirrored) {
+      const auto i = static_cast<std::size_t>(fact_index[f.index()]),
+                 j = static_cast<std::size_t>(fact_index[g.index()]);
+      std::vector<int> d{-1};
+      for (int t = 1; t < T; ++t) {
+        const int v =
+            m.add_var("d" + std::to_string(f.index()) + "_" + std::to_string(t), 0, 1, false);
+        d.push_back(v);
+        const std::string n = std::to_string(f.index()) + ts(t);
+        m.add_row("xa" + n, {{v, 1.0}, {F(i, t), -1.0}, {F(j, t), 1.0}}, Sense::kGe, 0.0);
+        m.add_row("xb" + n, {{v, 1.0}, {F(i, t), 1.0}, {F(j, t), -1.0}}, Sense::kGe, 0.0);
+        m.add_row("xc" + n, {{v, 1.0}, {F(i, t), -1.0}, {F(j, t), -1.0}}, Sense::kLe, 0.0);
+        m.add_row("xd" + n, {{v, 1.0}, {F(i, t), 1.0}, {F(j, t), 1.0}}, Sense::kLe, 2.0);
+      }
+      pm.d.push_back(std::move(d));
+    }
+    for (int t = 2; t <= T; ++t) {
+      Terms row;
+      for (const OpId o : task.ops.ids())
+        if (larger(pm.symmetry, o)) row.emplace_back(X(o, t), 1.0);
+      for (const auto& d : pm.d) row.emplace_back(d[static_cast<std::size_t>(t - 1)], -1.0);
+      m.add_row("mirror" + ts(t), std::move(row), Sense::kLe, 0.0);
+    }
+  }
   return pm;
 }
 
@@ -482,6 +693,13 @@ std::vector<double> assignment(const PlanModel& pm, const StateSpace& space,
       set(pm.f[i][static_cast<std::size_t>(t)], StateSpace::holds(s, pm.facts[i]) ? 1.0 : 0.0);
     for (std::size_t i = 0; i < pm.places.size(); ++i)
       set(pm.r[i][static_cast<std::size_t>(t)], s.robot == pm.places[i] ? 1.0 : 0.0);
+    if (t >= 1 && t < pm.steps)
+      for (std::size_t k = 0; k < pm.mirrored.size(); ++k)
+        set(pm.d[k][static_cast<std::size_t>(t)],
+            StateSpace::holds(s, pm.mirrored[k].first) !=
+                    StateSpace::holds(s, pm.mirrored[k].second)
+                ? 1.0
+                : 0.0);
   };
   record_state(0);
   for (int t = 1; t <= pm.steps; ++t) {
@@ -580,8 +798,11 @@ std::optional<std::vector<OpId>> ops_of_plan(const StateSpace& space, const Plan
 
 // Which plans a model of T steps leaves out, and why none of them matters.
 //  - Structure: when not_after forbids every repeatable entry right after every repeatable one
-//    (no move right after a move), repeatable steps are separated by non-repeatable ones, so a
-//    plan has at most 2 n + 1 steps, n the non-repeatable entries (each used exactly once).
+//    (no move right after a move), the n non-repeatable steps (each entry exactly once) leave
+//    n + 1 gaps (before, between, after them), each with at most one repeatable step. A
+//    non-repeatable entry whose every operator must come right after a non-repeatable entry
+//    (grasp right after search) closes the gap before it. So a plan has at most
+//    n + (n + 1 - g) steps, g the entries so glued.
 //  - Cost: each step costs at least its operator's time plus its risk (travel and carrying add
 //    to it, never take away). Every entry is used at least once, so a plan of N steps costs at
 //    least L + (N - |B|) c, with L the sum over entries of their cheapest operator and c the
@@ -593,19 +814,22 @@ StepBound step_bound(const Task& task, const StateSpace& space, double best, std
   (void)space;
   StepBound b;
   const int len = static_cast<int>(plan_steps);
-  int nonrep = 0, rep = 0;
+  int nonrep = 0, rep = 0, glued = 0;
   double lower = 0.0, cheapest_rep = std::numeric_limits<double>::infinity();
   bool all_blocked = true;
   for (const EntryId e : task.bag.ids()) {
     const bool r = task.bag[e].schema->repeatable;
     (r ? rep : nonrep) += 1;
     double cheapest = std::numeric_limits<double>::infinity();
+    bool glue = !r;
     for (const OpId o : task.ops_of_entry[e]) {
       const GroundOp& op = task.ops[o];
       const double c = std::max(0.0, op.time) + risk_cost(task, op);
       cheapest = std::min(cheapest, c);
       if (r) cheapest_rep = std::min(cheapest_rep, c);
+      if (!op.after.valid() || task.bag[op.after].schema->repeatable) glue = false;
     }
+    if (glue) ++glued;
     lower += cheapest;
     if (r)
       for (const EntryId prev : task.bag.ids())
@@ -614,9 +838,10 @@ StepBound step_bound(const Task& task, const StateSpace& space, double best, std
   int best_steps = std::numeric_limits<int>::max();
   std::string why;
   if (all_blocked && rep > 0) {
-    best_steps = 2 * nonrep + 1;
-    why = "no repeatable step right after another: at most 2 x " + std::to_string(nonrep) +
-          " + 1 steps";
+    best_steps = 2 * nonrep + 1 - glued;
+    why = "no repeatable step right after another, " + std::to_string(glued) +
+          " entries right after another: at most " + std::to_string(nonrep) + " + " +
+          std::to_string(nonrep + 1 - glued) + " steps";
   } else if (rep == 0) {
     best_steps = nonrep;
     why = "no repeatable entry: exactly " + std::to_string(nonrep) + " steps";

@@ -78,6 +78,24 @@ class Model {
   std::string infeasible_;
 };
 
+// Two interchangeable constants (the first two arms, when nothing tells them apart): swapping
+// them in every fact maps the initial state, the carried facts and each operator (same entry,
+// place, times, success) onto the task's own. Then every plan has a mirror image of the same
+// cost, and the model may keep only one of each pair (see build_model).
+struct Symmetry {
+  bool found = false;
+  std::string a, b;
+  std::vector<planning::FactId> fact;  // [fact]: its image
+  std::vector<planning::OpId> op;      // [op]: its image
+};
+Symmetry find_symmetry(const planning::Task& task);
+
+// The plan with every suffix that starts, from a symmetric state, with the larger operator of a
+// pair (by index) replaced by its mirror image: the same cost, and a solution of the model's
+// symmetry rows.
+std::vector<planning::OpId> canonical(const planning::StateSpace& space, const Symmetry& sym,
+                                      std::vector<planning::OpId> ops);
+
 // The task's model for a given number of steps, with the indices of its variables.
 struct PlanModel {
   Model model;
@@ -94,9 +112,14 @@ struct PlanModel {
   std::vector<int> carried;                      // indices into facts of the carried facts
   std::vector<int> tau;                          // [t - 1]: the step's time, when carrying costs
   double tau_max = 0.0;                          // the longest a step can take
+  Symmetry symmetry;                             // used when found
+  std::vector<std::pair<planning::FactId, planning::FactId>> mirrored;  // fact pairs of d
+  std::vector<std::vector<int>> d;  // [pair][t]: the pair differs in state t (t = 1..T - 1)
 };
 
-PlanModel build_model(const planning::Task& task, const planning::StateSpace& space, int steps);
+// `symmetry`: keep one plan of each mirror pair (when the task has a Symmetry).
+PlanModel build_model(const planning::Task& task, const planning::StateSpace& space, int steps,
+                      bool symmetry = true);
 
 // Every variable's value when the plan is `ops` (at most model.steps of them, then no-ops): the
 // solution a correct model must accept with the planner's cost as its objective.
