@@ -47,3 +47,24 @@ target_link_libraries(situate_mip_model PUBLIC situate_inference PRIVATE situate
 add_executable(situate-mip-check ${CMAKE_CURRENT_SOURCE_DIR}/mip/check_main.cpp)
 target_link_libraries(situate-mip-check PRIVATE situate_mip_model situate_schemas situate_warnings)
 set_target_properties(situate-mip-check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+# The model writer checked without a solver: plans the planner accepts are solutions at its
+# cost, sequences it refuses are not (tests/bench/mip/model_test.cpp; about a second).
+add_executable(situate_mip_tests ${CMAKE_CURRENT_SOURCE_DIR}/mip/model_test.cpp)
+target_link_libraries(situate_mip_tests PRIVATE situate_mip_model situate_schemas GTest::gtest_main
+  situate_warnings)
+target_compile_definitions(situate_mip_tests PRIVATE SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(situate_mip_tests DISCOVERY_TIMEOUT 60)
+# With a solver installed (not a dependency of make test: deploy/packages.txt does not list
+# them), the paper's cycle checked end to end by each.
+find_program(SITUATE_CBC cbc)
+find_program(SITUATE_GLPSOL glpsol)
+foreach(solver cbc glpsol)
+  string(TOUPPER ${solver} var)
+  if(SITUATE_${var})
+    add_test(NAME situate_mip_check_paper_${solver}
+      COMMAND situate-mip-check --domain ${PROJECT_SOURCE_DIR}/inference/domains/supermarket/domain.json
+              --state ${PROJECT_SOURCE_DIR}/inference/domains/supermarket/paper-state.json
+              --name paper --solver ${solver} --time-limit 60)
+    set_tests_properties(situate_mip_check_paper_${solver} PROPERTIES TIMEOUT 90)
+  endif()
+endforeach()

@@ -52,13 +52,6 @@ std::string quoted(const std::string& s) {
   return q + "'";
 }
 
-// The last number after `key` in the solver's log, or NaN.
-double log_number(const std::string& log, const std::string& key) {
-  const auto at = log.rfind(key);
-  if (at == std::string::npos) return std::nan("");
-  return std::strtod(log.c_str() + at + key.size(), nullptr);
-}
-
 std::string read_all(const std::string& path) {
   std::ifstream in(path);
   std::stringstream ss;
@@ -240,6 +233,7 @@ int main(int argc, char** argv) {
   double replayed = std::nan("");
   std::string status = "not run";
   bool solved = false;
+  double bound_found = std::nan("");
   if (solver != "none") {
     const std::string sol = work + (solver == "cbc" ? "/solution.txt" : "/report.txt");
     const std::string log = work + "/solver.log";
@@ -268,12 +262,10 @@ int main(int argc, char** argv) {
     }
     status = answer->status;
     solved = answer->optimal && answer->has_values;
-    mip = answer->objective;
-    if (!solved) {
-      const std::string text = read_all(log);
-      failures.push_back("the solver did not prove an optimum: " + status + " (best bound " +
-                         fixed(log_number(text, "Lower bound:"), 4) + "; " + log + ")");
-    } else {
+    const std::string text = read_all(log);
+    bound_found = solved ? answer->objective : situate::mip::bound_in_log(text, solver == "cbc");
+    if (answer->has_values) {
+      mip = answer->objective;
       std::string why;
       const auto ops = situate::mip::plan_of(pm, answer->values, why);
       Cost units = 0;
@@ -283,17 +275,25 @@ int main(int argc, char** argv) {
         failures.push_back("the solver's plan is not valid: " + bad);
       } else {
         replayed = static_cast<double>(units) / kUnits;
-        // What the model says the plan costs (its own variables set from the plan) and what
-        // the solver says must be the planner's cost, up to the per-step rounding and the
-        // solver's tolerances.
+        // What the solver says its plan costs must be the planner's cost, up to the per-step
+        // rounding and the solver's tolerances.
         const double stol = 1e-5 + 1e-7 * std::abs(mip);
         if (std::abs(replayed - mip) > stol + tol)
           failures.push_back("the solver's plan costs " + fixed(replayed, 7) +
                              " in the planner, the solver says " + fixed(mip, 7));
-        if (std::abs(replayed - astar.cost) > tol)
+        if (solved && std::abs(replayed - astar.cost) > tol)
           failures.push_back("the solver's optimum " + fixed(replayed, 7) + " is not A*'s " +
                              fixed(astar.cost, 7));
+        if (!solved && replayed < astar.cost - tol)
+          failures.push_back("the solver found a plan of " + fixed(replayed, 7) +
+                             ", cheaper than A*'s " + fixed(astar.cost, 7));
       }
+    }
+    // Without an optimum, what the solver proved must still enclose A*'s cost.
+    if (!solved && bound_found > astar.cost + 1e-5)
+      failures.push_back("the solver's lower bound " + fixed(bound_found, 6) +
+                         " is above A*'s cost " + fixed(astar.cost, 6));
+    if (solved) {
       if (any_full.found && (any_full.lower_bound > mip + 1e-5 || any_full.plan.cost < mip - 1e-5))
         failures.push_back("anytime: cost " + fixed(any_full.plan.cost, 6) + ", lower bound " +
                            fixed(any_full.lower_bound, 6) + " do not enclose " + fixed(mip, 6));
@@ -306,27 +306,31 @@ int main(int argc, char** argv) {
   std::string goal_list;
   for (const auto& g : goals) goal_list += (goal_list.empty() ? "" : " ") + g.action.str();
   if (header) {
-    std::cout
-        << "| instance | goal actions | bag | A* steps | T | A* cost | MIP optimum | MIP plan "
-           "replayed | anytime cost / lower bound | anytime w=5 cost / lower bound | "
-           "solver time | rows | columns | binaries | check |\n";
+    std::cout << "| instance | goal actions | bag | A* steps | T | A* cost | MIP optimum [bound, "
+                 "best] | MIP plan "
+                 "replayed | anytime cost / lower bound | anytime w=5 cost / lower bound | "
+                 "solver time | rows | columns | binaries | check |\n";
     std::cout << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   }
-  const bool agree = failures.empty() && (solver == "none" || solved);
+  // Without a proven optimum, the MIP column gives [lower bound, best plan found].
+  const std::string mip_text = solved ? fixed(mip)
+                               : solver == "none"
+                                   ? std::string("-")
+                                   : "[" + fixed(bound_found) + ", " + fixed(replayed) + "]";
+  const std::string check = solver == "none"    ? "model only"
+                            : !failures.empty() ? "DISAGREE"
+                            : solved            ? "agree"
+                                                : "open (" + status + "), encloses A*";
   std::cout << "| " << name << " | " << goal_list << " | " << task.bag.size() << " | "
             << astar.steps.size() << " | " << T
             << (steps > 0 || !bound.proven ? " (not proven)" : "") << " | " << fixed(astar.cost)
-            << " | " << fixed(mip) << " | " << fixed(replayed) << " | " << fixed(any_full.plan.cost)
+            << " | " << mip_text << " | " << fixed(replayed) << " | " << fixed(any_full.plan.cost)
             << " / " << fixed(any_full.lower_bound) << " | " << fixed(any_w5.plan.cost) << " / "
             << fixed(any_w5.lower_bound) << " | "
             << (std::isfinite(seconds) ? fixed(seconds, 2) + " s" : std::string("-")) << " | "
             << model.rows().size() << " | " << model.vars().size() << " | " << model.binaries()
-            << " | "
-            << (solver == "none" ? "model only"
-                : agree          ? "agree"
-                                 : status)
-            << " |\n";
+            << " | " << check << " |\n";
   for (const auto& f : failures) spdlog::error("{}: {}", name, f);
-  if (!failures.empty()) return solved || solver == "none" ? 1 : 4;
-  return 0;
+  if (!failures.empty()) return 1;
+  return solver == "none" || solved ? 0 : 4;
 }

@@ -923,8 +923,18 @@ Result<Solution> read_cbc_solution(const std::string& path, const Model& model) 
       return file_error(path, "line " + std::to_string(n) + ": unknown column " + name);
     s.values[static_cast<std::size_t>(it->second)] = value;
   }
-  s.has_values = true;
+  s.has_values = s.objective < 1e49;  // cbc writes 1e50 when it has no solution
   return s;
+}
+
+double bound_in_log(const std::string& log, bool cbc) {
+  if (cbc) {
+    const auto at = log.rfind("Lower bound:");
+    return at == std::string::npos ? std::nan("") : std::strtod(log.c_str() + at + 12, nullptr);
+  }
+  const auto at = log.rfind(">=");
+  if (at == std::string::npos || log.rfind("mip =") == std::string::npos) return std::nan("");
+  return std::strtod(log.c_str() + at + 2, nullptr);
 }
 
 Result<Solution> read_glpsol_report(const std::string& path, const Model& model) {
@@ -985,6 +995,7 @@ Result<Solution> read_glpsol_report(const std::string& path, const Model& model)
     }
   }
   if (!have_objective) s.optimal = false;
+  if (s.status.find("UNDEFINED") != std::string::npos || !have_objective) s.has_values = false;
   return s;
 }
 

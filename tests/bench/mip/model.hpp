@@ -17,6 +17,7 @@
 // (the entry done at step t-1); not_after (blocked pairs of consecutive entries). The objective
 // is StateSpace::cost summed over the steps, in real numbers (the planner rounds each step to
 // micro-units: at most 0.5e-6 per step apart).
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <ostream>
@@ -158,13 +159,17 @@ struct Solution {
   std::string status;  // the solver's word: "Optimal", "Stopped on time", "Infeasible", ...
   bool optimal = false;
   bool has_values = false;
-  double objective = 0.0;
-  std::vector<double> values;  // by variable index (0 where the file gives none)
+  double objective = 0.0;       // the optimum, or the best solution found (has_values)
+  double bound = std::nan("");  // a proven lower bound (the solver's log), NaN when unknown
+  std::vector<double> values;   // by variable index (0 where the file gives none)
 };
 // cbc's `solu` file (a status line "Optimal - objective value V", then "index name value
 // reduced-cost" per non-zero column).
 Result<Solution> read_cbc_solution(const std::string& path, const Model& model);
 // glpsol's printable report (-o FILE): its status, objective and the columns' activities.
 Result<Solution> read_glpsol_report(const std::string& path, const Model& model);
+// The proven lower bound in a solver's log: cbc's "Lower bound:" line, glpsol's last
+// "+N: mip = ... >= BOUND" line. NaN when there is none.
+double bound_in_log(const std::string& log, bool cbc);
 
 }  // namespace situate::mip
