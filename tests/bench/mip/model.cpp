@@ -513,27 +513,34 @@ PlanModel build_model(const Task& task, const StateSpace& space, int steps, bool
               task.bag[e].schema->repeatable ? Sense::kGe : Sense::kEq, 1.0);
   }
   // Preconditions on the state before the step (one operator per step, so the sums are <= 1).
-  std::vector<std::vector<OpId>> needs(pm.facts.size()), needs_not(pm.facts.size()),
-      adds(pm.facts.size()), dels(pm.facts.size());
+  // Each operator's effect on each modelled fact, as StateSpace::apply has it (deletes cleared,
+  // then adds set: an add wins): an add of a fact it needs false sets it from 0 (exact), any
+  // other add sets it to 1 (unless it needs it true: no change); a delete of a fact it needs
+  // true clears it from 1 (exact), any other delete clears it (unless it needs it false).
+  const std::size_t nf = pm.facts.size();
+  std::vector<std::vector<OpId>> needs(nf), needs_not(nf), add_exact(nf), add_any(nf),
+      del_exact(nf), del_any(nf);
+  auto has = [](const std::vector<FactId>& v, FactId f) {
+    return std::find(v.begin(), v.end(), f) != v.end();
+  };
   for (const OpId o : task.ops.ids()) {
     const GroundOp& op = task.ops[o];
-    for (const FactId f : op.pre)
+    for (const FactId f : sorted(op.pre))
       needs[static_cast<std::size_t>(fact_index[f.index()])].push_back(o);
-    for (const FactId f : op.pre_not)
+    for (const FactId f : sorted(op.pre_not))
       needs_not[static_cast<std::size_t>(fact_index[f.index()])].push_back(o);
-    for (const FactId f : op.add)
-      if (fact_index[f.index()] >= 0)
-        adds[static_cast<std::size_t>(fact_index[f.index()])].push_back(o);
-    for (const FactId f : op.del) {
-      // StateSpace::apply clears the deletes, then sets the adds: an add wins.
-      if (fact_index[f.index()] < 0 || std::find(op.add.begin(), op.add.end(), f) != op.add.end())
-        continue;
-      dels[static_cast<std::size_t>(fact_index[f.index()])].push_back(o);
+    for (const FactId f : sorted(op.add)) {
+      if (fact_index[f.index()] < 0 || has(op.pre, f)) continue;
+      const auto i = static_cast<std::size_t>(fact_index[f.index()]);
+      (has(op.pre_not, f) ? add_exact : add_any)[i].push_back(o);
+    }
+    for (const FactId f : sorted(op.del)) {
+      if (fact_index[f.index()] < 0 || has(op.add, f) || has(op.pre_not, f)) continue;
+      const auto i = static_cast<std::size_t>(fact_index[f.index()]);
+      (has(op.pre, f) ? del_exact : del_any)[i].push_back(o);
     }
   }
-  for (auto* v : {&needs, &needs_not, &adds, &dels})
-    for (auto& ops : *v) ops.erase(std::unique(ops.begin(), ops.end()), ops.end());
-  for (std::size_t i = 0; i < pm.facts.size(); ++i) {
+  for (std::size_t i = 0; i < nf; ++i) {
     const std::string p = std::to_string(pm.facts[i].index());
     for (int t = 1; t <= T; ++t) {
       if (!needs[i].empty()) {
@@ -546,27 +553,33 @@ PlanModel build_model(const Task& task, const StateSpace& space, int steps, bool
         for (const OpId o : needs_not[i]) row.emplace_back(X(o, t), 1.0);
         m.add_row("prenot" + p + ts(t), std::move(row), Sense::kLe, 1.0);
       }
-      // f[t] = 1 after an add, 0 after a delete, f[t-1] otherwise (adds and deletes are
-      // exclusive: one operator per step).
-      Terms added, deleted;
-      for (const OpId o : adds[i]) added.emplace_back(X(o, t), 1.0);
-      for (const OpId o : dels[i]) deleted.emplace_back(X(o, t), 1.0);
-      if (!added.empty()) {
+      // f[t] - f[t-1] is +1 after an exact add, -1 after an exact delete, 0 without an effect,
+      // and after any other add (delete) f[t] is 1 (0); one operator per step.
+      auto terms = [&](const std::vector<OpId>& ops, double a, Terms& out) {
+        for (const OpId o : ops) out.emplace_back(X(o, t), a);
+      };
+      Terms up{{F(i, t), 1.0}, {F(i, t - 1), -1.0}};
+      terms(add_exact[i], -1.0, up);
+      terms(add_any[i], -1.0, up);
+      terms(del_exact[i], 1.0, up);
+      m.add_row("up" + p + ts(t), std::move(up), Sense::kLe, 0.0);
+      Terms down{{F(i, t), 1.0}, {F(i, t - 1), -1.0}};
+      terms(add_exact[i], -1.0, down);
+      terms(del_exact[i], 1.0, down);
+      terms(del_any[i], 1.0, down);
+      m.add_row("down" + p + ts(t), std::move(down), Sense::kGe, 0.0);
+      if (!add_any[i].empty()) {
         Terms row{{F(i, t), 1.0}};
-        for (const auto& [v, a] : added) row.emplace_back(v, -a);
+        terms(add_exact[i], -1.0, row);
+        terms(add_any[i], -1.0, row);
         m.add_row("add" + p + ts(t), std::move(row), Sense::kGe, 0.0);
       }
-      if (!deleted.empty()) {
+      if (!del_any[i].empty()) {
         Terms row{{F(i, t), 1.0}};
-        row.insert(row.end(), deleted.begin(), deleted.end());
+        terms(del_exact[i], 1.0, row);
+        terms(del_any[i], 1.0, row);
         m.add_row("del" + p + ts(t), std::move(row), Sense::kLe, 1.0);
       }
-      Terms keep_up{{F(i, t), 1.0}, {F(i, t - 1), -1.0}};
-      keep_up.insert(keep_up.end(), deleted.begin(), deleted.end());
-      m.add_row("keep" + p + ts(t), std::move(keep_up), Sense::kGe, 0.0);
-      Terms keep_down{{F(i, t), 1.0}, {F(i, t - 1), -1.0}};
-      for (const auto& [v, a] : added) keep_down.emplace_back(v, -a);
-      m.add_row("hold" + p + ts(t), std::move(keep_down), Sense::kLe, 0.0);
     }
   }
   // The robot's place as a flow over the steps: a move of step t takes the robot from where it
@@ -625,6 +638,39 @@ PlanModel build_model(const Task& task, const StateSpace& space, int steps, bool
       m.add_row("split" + std::to_string(pm.moves[k].index()) + ts(t), std::move(split), Sense::kEq,
                 0.0);
     }
+  // Arrivals: a place where some non-repeatable entry must be done (every operator of it there)
+  // other than the start is reached from elsewhere at least once, and the start is left at
+  // least once when there is such a place. (Implied for whole solutions; a fractional one could
+  // otherwise stay put in parts at every place.)
+  std::vector<char> needed(pm.places.size(), 0);
+  for (const EntryId e : task.bag.ids()) {
+    if (task.bag[e].schema->repeatable) continue;
+    const PlaceId at = task.ops[task.ops_of_entry[e].front()].at;
+    bool same = at.valid();
+    for (const OpId o : task.ops_of_entry[e]) same = same && task.ops[o].at == at;
+    if (same && place_index(at) > 0) needed[static_cast<std::size_t>(place_index(at))] = 1;
+  }
+  bool elsewhere = false;
+  for (std::size_t i = 1; i < pm.places.size(); ++i) {
+    if (!needed[i]) continue;
+    elsewhere = true;
+    Terms arrive;
+    for (std::size_t k = 0; k < pm.moves.size(); ++k)
+      if (task.ops[pm.moves[k]].move_to == pm.places[i])
+        for (std::size_t j = 0; j < pm.places.size(); ++j)
+          if (j != i)
+            for (int t = 1; t <= T; ++t)
+              arrive.emplace_back(pm.w[k][j][static_cast<std::size_t>(t - 1)], 1.0);
+    m.add_row("reach" + std::to_string(i), std::move(arrive), Sense::kGe, 1.0);
+  }
+  if (elsewhere) {
+    Terms leave;
+    for (std::size_t k = 0; k < pm.moves.size(); ++k)
+      if (task.ops[pm.moves[k]].move_to != pm.places[0])
+        for (int t = 1; t <= T; ++t)
+          leave.emplace_back(pm.w[k][0][static_cast<std::size_t>(t - 1)], 1.0);
+    m.add_row("leave", std::move(leave), Sense::kGe, 1.0);
+  }
   // Carrying: c[p,t] >= tau_t when p is held before step t (tau_t <= tau_max), where tau_t is the
   // step's time: its operator's own time plus a move's travel.
   if (carry)
