@@ -7,7 +7,9 @@
 //   situate-mip-check --domain FILE --state FILE [--name NAME] [--solver cbc|glpsol|none]
 //                     [--steps T] [--time-limit S] [--work DIR] [--header]
 //
-// Prints one Markdown table row (--header: the header first). Exit codes: 0 every check
+// Prints one Markdown table row (--header: the header first); without a proven optimum (the
+// time limit) the MIP column is [the solver's lower bound, the best plan it found], which must
+// still enclose A*'s cost. Exit codes: 0 every check
 // agrees; 1 a check disagrees; 2 bad usage or input; 3 the cycle has no plan; 4 the solver did
 // not answer or did not prove its optimum (time limit).
 #include <unistd.h>
@@ -155,6 +157,10 @@ int main(int argc, char** argv) {
       !err.empty()) {
     spdlog::error("{}: cannot ground the task: {}", name, err);
     return 3;
+  }
+  if (task.carry < 0.0 || task.tpd < 0.0) {
+    spdlog::error("{}: a negative carry weight or time per distance is not modelled", name);
+    return 2;
   }
   const situate::planning::StateSpace space(task);
   const auto astar_ops = situate::mip::ops_of_plan(space, astar);
