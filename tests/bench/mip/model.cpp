@@ -233,14 +233,18 @@ Precedence precedence(const Task& task) {
   std::vector<std::vector<char>> closed(nb, std::vector<char>(nb, 1));
   for (const EntryId e : task.bag.ids())
     for (const OpId o : task.ops_of_entry[e])
-      for (std::size_t j = 0; j < nb; ++j) closed[e.index()][j] &= direct[o.index()][j];
+      for (std::size_t j = 0; j < nb; ++j)
+        closed[e.index()][j] = static_cast<char>(closed[e.index()][j] && direct[o.index()][j]);
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t e = 0; e < nb; ++e)
       for (std::size_t j = 0; j < nb; ++j)
         if (closed[e][j])
           for (std::size_t k = 0; k < nb; ++k)
-            if (closed[j][k] && !closed[e][k] && k != e) closed[e][k] = changed = true;
+            if (closed[j][k] && !closed[e][k] && k != e) {
+              closed[e][k] = 1;
+              changed = true;
+            }
   }
   // A cycle among non-repeatable entries means no plan at all: then nothing is pruned (the
   // model finds no solution on its own).
@@ -258,7 +262,8 @@ Precedence precedence(const Task& task) {
     std::vector<char> before = direct[o.index()];
     for (std::size_t j = 0; j < nb; ++j)
       if (direct[o.index()][j])
-        for (std::size_t k = 0; k < nb; ++k) before[k] |= closed[j][k];
+        for (std::size_t k = 0; k < nb; ++k)
+          before[k] = static_cast<char>(before[k] || closed[j][k]);
     before[task.ops[o].entry.index()] = 0;
     p.earliest[o.index()] = 1 + static_cast<int>(std::count(before.begin(), before.end(), 1));
   }
@@ -308,6 +313,7 @@ Symmetry find_symmetry(const Task& task) {
   }
   auto image = [&](const std::vector<FactId>& fs) {
     std::vector<FactId> out;
+    out.reserve(fs.size());
     for (const FactId f : fs) out.push_back(sym.fact[f.index()]);
     return sorted(std::move(out));
   };
