@@ -118,7 +118,7 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   const SearchLimits limits{options.max_nodes ? options.max_nodes : domain.planning.max_nodes,
                             options.max_memory_bytes
                                 ? options.max_memory_bytes
-                                : domain.planning.max_memory_mb * std::size_t{1024 * 1024}};
+                                : domain.planning.max_memory_mb * (std::size_t{1024} * 1024)};
   std::vector<OpId> ops;
   // The explored tree of `search`, bounded, with the path to `goal` always kept; its ops. The
   // root (the start) is not a tree node: its children are the tree's first level.

@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   options.planning.algorithm = algorithm;
   options.planning.max_nodes = max_nodes;
   options.planning.tree_nodes = std::max<std::size_t>(tree_limit, 1);
-  options.planning.max_memory_bytes = max_memory_mb * std::size_t{1024 * 1024};
+  options.planning.max_memory_bytes = max_memory_mb * (std::size_t{1024} * 1024);
   if (deadline_ms > 0)
     options.stop = situate::StopCondition::within(std::chrono::milliseconds(deadline_ms));
   // Long plans: each cheaper plan the anytime planner finds, as it finds it (after the first
