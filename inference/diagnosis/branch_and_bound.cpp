@@ -403,7 +403,7 @@ void BranchAndBound::branch(std::size_t i) {
     if (refined_ && have_inc_ && ub >= inc_.score - kTie) ub = std::min(ub, refined_bound(i + 1));
     bool cut = have_inc_ && ub < inc_.score - kTie;
     if (!cut && have_inc_ && routes_.metric() && ub <= inc_.score + kTie) {
-      cut = routes_.min_route(mask_, incumbent_route() + kTie) == ShortestPaths::kNone;
+      cut = !routes_.route_within(mask_, incumbent_route() + kTie);
     }
     if (!cut && have_inc_ && ub <= inc_.score + kTie && mask_ == inc_.mask &&
         (suffix_points_[i + 1] & ~mask_).none())

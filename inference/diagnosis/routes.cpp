@@ -84,11 +84,15 @@ std::pair<std::vector<int>, std::string> Routes::smallest_key(
               [&](std::size_t a, std::size_t b) { return segment_of(a) < segment_of(b); });
     int pick = -1;
     double pick_leg = 0.0;
+    // What going to u first costs at least: most candidates cannot finish within the minimum.
+    const double left = route_min + kTie - acc;
+    const std::vector<double> first = paths_.first_legs(at, W, left);
     for (const std::size_t u : next) {
+      if (first[u] > left) continue;
       const double leg = paths_.leg(at, u);
       PointSet after = W;
       after.reset(u);
-      if (paths_.cost(u, after, route_min + kTie - acc - leg) != ShortestPaths::kNone) {
+      if (paths_.fits(u, after, route_min + kTie - acc - leg)) {
         pick = static_cast<int>(u);
         pick_leg = leg;
         break;

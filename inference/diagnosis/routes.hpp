@@ -36,6 +36,10 @@ class Routes {
   // The minimum route through the points of W, the end last; with a limit, kNone when it is
   // longer than the limit (cheaper to learn). kNone also once `stop` (set_stop) says stop.
   double min_route(const PointSet& W, double limit = ShortestPaths::kNone);
+  // Whether some route through W is at most `limit` long (cheaper to learn than its length).
+  bool route_within(const PointSet& W, double limit) {
+    return paths_.fits(paths_.start(), W, limit);
+  }
 
   // The smallest key among the minimum routes through W (of length route_min), given each
   // context's segment string (its visit token, then its actions' tokens): the points in time
