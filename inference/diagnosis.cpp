@@ -13,7 +13,7 @@ namespace situate {
 
 namespace {
 
-// Stopped from outside: no answer, and why.
+// Stopped from outside: not exact, and why (the caller sets found when it has an answer).
 bool stopped(const StopCheck& stop, DiagnosisResult& out) {
   if (stop.reason() == StopReason::kNone) return false;
   out.found = false;
@@ -36,21 +36,42 @@ void run(const Domain& domain, const WorldState& state, const DiagnosisOptions& 
   out.candidates = p.candidates;
   diagnosis::FullTree tree(domain, p, out.tree);
   diagnosis::BranchAndBound exact(domain, p);
-  if (options.method == DiagnosisMethod::kFullTree || !exact.prepare()) {
+  const bool exact_applies = exact.prepare();
+  if (options.method == DiagnosisMethod::kFullTree || !exact_applies) {
     const bool done = tree.search(domain.diagnosis.max_tree_nodes, stop);
     out.stats = tree.stats();
     out.hypotheses = tree.hypotheses();
     out.best = tree.best();
     if (!done) return (void)stopped(stop, out);
     out.found = tree.found();
+    // Cut at its budget: the best it saw, and (with contexts) the exact method's bound before
+    // any choice, which no hypothesis's score exceeds.
+    if (!out.stats.exhausted && out.found && exact_applies) {
+      out.score_found = out.best.score;
+      out.score_bound = std::max(out.best.score, exact.root_bound());
+    }
     return;
   }
-  const bool done = exact.run(stop);
+  const bool done = exact.run(stop, options.max_nodes);
   out.stats = exact.stats();
   if (!done) {
     out.score_found = exact.score_found();
     out.score_bound = exact.score_bound();
-    return (void)stopped(stop, out);
+    if (!stopped(stop, out)) {  // the budget
+      out.problem = "budget";
+      out.stats.exhausted = false;
+    }
+    if (!out.score_found) return;
+    // The best hypothesis found is the answer, not proven the best: only its path is shown.
+    out.hypotheses = exact.assignments();
+    std::vector<int> placed;
+    const diagnosis::Path path = exact.chosen_path(placed);
+    out.best = diagnosis::hypothesis_of(domain, p, path, placed, true);
+    out.found = true;
+    tree.graft(path, out.best);
+    out.tree.truncated = true;
+    out.stats.memory_bytes = exact.memory_bytes();
+    return;
   }
   tree.display(options.display_nodes);
   out.hypotheses = exact.assignments() + tree.hypotheses();

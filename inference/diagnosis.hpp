@@ -44,16 +44,24 @@ struct Hypothesis {
 };
 
 struct DiagnosisResult {
-  bool found = false;   // false: no hypothesis explains the observations
-  std::string problem;  // why not, when found is false
+  // True: `best` explains the observations. It is the best hypothesis (proven) when
+  // stats.exhausted; a search stopped before the end (a deadline, a cancel, the exact method's
+  // budget) answers with the best it had found, if it had found one, and says so: exhausted false,
+  // `problem` the reason's word, score_found and score_bound.
+  bool found = false;
+  std::string problem;  // why there is no answer, or why the answer is not proven the best
   Hypothesis best;
   std::vector<std::string> feature_names;
-  std::vector<std::string> unaccounted;    // items expected somewhere but not seen
-  std::vector<std::string> candidates;     // the set S, as action strings (context in @)
-  std::size_t hypotheses = 0;              // complete hypotheses evaluated (see diagnose)
-  StopReason stopped = StopReason::kNone;  // stopped from outside: found = false, problem its word
-  // Stopped during the exact method: the best score it had found (none before its first
-  // hypothesis) and a proven upper bound on the score of any hypothesis, the best included.
+  std::vector<std::string> unaccounted;  // items expected somewhere but not seen
+  std::vector<std::string> candidates;   // the set S, as action strings (context in @)
+  std::size_t hypotheses = 0;            // complete hypotheses evaluated (see diagnose)
+  // Stopped from outside: why; problem is its word ("deadline", "cancelled"). A budget that
+  // stops the search is no stop from outside: kNone, problem "budget".
+  StopReason stopped = StopReason::kNone;
+  // A search that did not finish: the best score it had found (none before its first
+  // hypothesis) and a proven upper bound on the score of any hypothesis, the best included (the
+  // incumbent's and the bounds of every subtree left unexplored; the paper's tree cut at its
+  // budget gives the exact method's bound before any choice, when the store has contexts).
   std::optional<double> score_found, score_bound;
   InferenceTree tree;
   StageStats stats;
@@ -68,13 +76,18 @@ struct DiagnosisOptions {
   DiagnosisMethod method = DiagnosisMethod::kExact;
   // kExact: the tree is kept for display only, up to this many nodes plus the chosen path.
   std::size_t display_nodes = 2000;
-  StopCondition stop;  // deadline and cancel flag: found = false, problem "cancelled"/"deadline"
+  // kExact: a budget of branch-and-bound nodes (0: none); past it the answer is the best
+  // hypothesis found, problem "budget" (see DiagnosisResult).
+  std::size_t max_nodes = 0;
+  // Deadline and cancel flag: problem "deadline"/"cancelled", `stopped` the reason, and the best
+  // hypothesis found as the answer when there is one (found true, not exhausted).
+  StopCondition stop;
 };
 
 // kExact: `stats` counts the branch-and-bound nodes, `hypotheses` its complete assignments
 // plus the display tree's complete nodes; stats.exhausted is true (the answer is exact) unless
-// it fell back to the full tree and that stopped at its budget. tree.truncated says the
-// display tree was cut.
+// it was stopped (then the tree is only the answer's path) or fell back to the full tree and
+// that stopped at its budget. tree.truncated says the display tree was cut.
 DiagnosisResult diagnose(const Domain& domain, const WorldState& state,
                          const DiagnosisOptions& options = {});
 

@@ -234,7 +234,9 @@ bool BranchAndBound::key_may_beat(std::size_t next) {
 
 double BranchAndBound::incumbent_route() {
   if (!inc_.route_known) {
-    inc_.route = routes_.min_route(inc_.mask);
+    const double route = routes_.min_route(inc_.mask);
+    if (halted()) return route;  // stopped: unknown still
+    inc_.route = route;
     inc_.route_known = true;
   }
   return inc_.route;
@@ -243,6 +245,7 @@ double BranchAndBound::incumbent_route() {
 const std::string& BranchAndBound::incumbent_key() {
   if (!inc_.key_known) {
     auto [order, key] = smallest_key(inc_.choice, inc_.mask, incumbent_route());
+    if (halted()) return inc_.key;  // stopped: no key (nor route) to keep
     inc_.order = std::move(order);
     inc_.key = std::move(key);
     inc_.key_known = true;
@@ -345,6 +348,7 @@ void BranchAndBound::leaf() {
     return;
   }
   auto [order, key] = smallest_key(choice_, mask_, r);
+  if (halted()) return;  // stopped while it was rebuilt: no key to compare
   if (key < incumbent_key())
     inc_ = Incumbent{.score = s,
                      .choice = choice_,
@@ -377,6 +381,10 @@ inline void BranchAndBound::place(const Choice& ch, const Option& o, int sign) {
 
 void BranchAndBound::branch(std::size_t i) {
   if (stop_->stopped()) return;
+  if (budget_ > 0 && stats_.expanded >= budget_) {
+    over_budget_ = true;
+    return;
+  }
   ++stats_.expanded;
   if (i == choices_.size()) return leaf();
   const Choice& ch = choices_[i];
@@ -410,22 +418,35 @@ void BranchAndBound::branch(std::size_t i) {
       cut = !key_may_beat(i + 1);
     if (!cut) branch(i + 1);
     // Stopped: this subtree (whatever of it was left) and every later sibling are unexplored.
-    if (stop_->reason() != StopReason::kNone) unexplored_ = std::max(unexplored_, ub);
+    if (halted()) unexplored_ = std::max(unexplored_, ub);
     place(ch, o, -1);
   }
   choice_[i] = -1;
 }
 
-bool BranchAndBound::run(StopCheck& stop) {
+bool BranchAndBound::run(StopCheck& stop, std::size_t budget) {
   stop_ = &stop;
+  budget_ = budget;
+  over_budget_ = false;
   routes_.set_stop(&stop);
   mask_ = base_mask_;
   root_bound_ = bound(0);
   branch(0);
-  if (have_inc_ && stop.reason() == StopReason::kNone) incumbent_key();  // the chosen order
+  if (have_inc_ && !halted()) incumbent_key();  // the chosen order
   routes_.set_stop(nullptr);
+  const bool done = !halted();
   stop_ = nullptr;
-  if (stop.reason() != StopReason::kNone) return false;
+  if (!done) {
+    // Stopped: the incumbent is the answer, its contexts in the order of a good route (not
+    // proven the shortest) unless its key was known already.
+    if (have_inc_ && !inc_.key_known) {
+      inc_.order.clear();
+      for (const int point : routes_.good_order(inc_.mask))
+        inc_.order.push_back(routes_.context_of(static_cast<std::size_t>(point)));
+      if (routes_.end() >= 0) inc_.order.push_back(routes_.end());
+    }
+    return false;
+  }
   // Every assignment is a hypothesis, so this cannot happen.
   if (!have_inc_) throw std::logic_error("diagnosis: the exact search found no assignment");
   return true;
@@ -434,6 +455,10 @@ bool BranchAndBound::run(StopCheck& stop) {
 std::optional<double> BranchAndBound::score_found() const {
   if (!have_inc_) return std::nullopt;
   return inc_.score;
+}
+
+double BranchAndBound::root_bound() const {
+  return bound(0);
 }
 
 double BranchAndBound::score_bound() const {

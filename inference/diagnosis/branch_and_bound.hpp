@@ -47,8 +47,10 @@ class BranchAndBound {
   // contexts, or a route table that does not apply).
   bool prepare();
 
-  // Searches every assignment, cutting by the bounds; false when stopped from outside.
-  bool run(StopCheck& stop);
+  // Searches every assignment, cutting by the bounds; false when stopped from outside or after
+  // `budget` nodes (0: no budget). Stopped with an incumbent, chosen_path() is the incumbent's.
+  bool run(StopCheck& stop, std::size_t budget = 0);
+  bool over_budget() const { return over_budget_; }
 
   // The chosen hypothesis as a tree path (backwards in time), and where it puts each
   // unaccounted item (`placed`: its context or -1).
@@ -59,6 +61,8 @@ class BranchAndBound {
   // left unexplored (the one being searched when the stop came included).
   std::optional<double> score_found() const;
   double score_bound() const;
+  // Before any choice: an upper bound on every assignment's score.
+  double root_bound() const;
 
   const StageStats& stats() const { return stats_; }
   std::size_t assignments() const { return leaves_; }  // complete assignments reached
@@ -115,11 +119,14 @@ class BranchAndBound {
   bool allowed(const Choice& ch, const Option& o) const;
   void place(const Choice& ch, const Option& o, int sign);
   void branch(std::size_t i);
+  bool halted() const { return over_budget_ || (stop_ && stop_->reason() != StopReason::kNone); }
 
   const Domain& domain_;
   const Problem& p_;
   Routes routes_;
   StopCheck* stop_ = nullptr;
+  std::size_t budget_ = 0;  // nodes, 0: none
+  bool over_budget_ = false;
   StageStats stats_;
 
   std::vector<DistSlot> slots_;

@@ -65,6 +65,14 @@ double Routes::min_route(const PointSet& W, double limit) {
   return paths_.cost(paths_.start(), W, limit);
 }
 
+std::vector<int> Routes::good_order(const PointSet& W) const {
+  std::vector<int> order;
+  if (W.none()) return order;
+  const std::vector<std::size_t> path = paths_.good_path(paths_.start(), W);
+  for (std::size_t i = 1; i < path.size(); ++i) order.push_back(static_cast<int>(path[i]));
+  return order;
+}
+
 std::pair<std::vector<int>, std::string> Routes::smallest_key(
     const std::vector<std::string>& segment, PointSet W, double route_min) {
   std::vector<int> order;

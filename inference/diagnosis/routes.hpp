@@ -47,6 +47,10 @@ class Routes {
   std::pair<std::vector<int>, std::string> smallest_key(const std::vector<std::string>& segment,
                                                         PointSet W, double route_min);
 
+  // The points of W in the order of a good route (quickly, not necessarily the shortest), the
+  // end excluded.
+  std::vector<int> good_order(const PointSet& W) const;
+
   void set_stop(StopCheck* stop) { paths_.set_stop(stop); }
   std::size_t memory_bytes() const { return paths_.memory_bytes(); }
 

@@ -265,7 +265,7 @@ TEST_F(DiagnosisExact, ALargeStoreIsExactAndItsDisplayTreeHoldsTheChosenPath) {
   EXPECT_GE(dx.best.score, ref.best.score - 1e-9);
 }
 
-TEST_F(DiagnosisExact, StoppedItCarriesTheBestScoreFoundAndABoundOnTheBest) {
+TEST_F(DiagnosisExact, StoppedItAnswersWithTheBestFoundAndABoundOnTheBest) {
   const GeneratorSpec stores[] = {
       {16, 64, 16, 0, 4, 1}, {20, 100, 20, 0, 5, 2}, {30, 150, 30, 0, 6, 3}};
   int stopped = 0, with_incumbent = 0;
@@ -281,19 +281,114 @@ TEST_F(DiagnosisExact, StoppedItCarriesTheBestScoreFoundAndABoundOnTheBest) {
       if (r.stopped == StopReason::kNone) continue;  // it finished within the deadline
       ++stopped;
       SCOPED_TRACE("S=" + std::to_string(spec.shelves) + ", " + std::to_string(us) + " us");
-      EXPECT_FALSE(r.found);
+      EXPECT_FALSE(r.stats.exhausted);
+      EXPECT_EQ(r.problem, "deadline");
       ASSERT_TRUE(r.score_bound.has_value());
       EXPECT_GE(*r.score_bound, whole.best.score - 1e-9);  // proven: nothing scores above it
+      // With an incumbent, it is the answer.
+      EXPECT_EQ(r.found, r.score_found.has_value());
       if (r.score_found) {
         ++with_incumbent;
         EXPECT_LE(*r.score_found, whole.best.score + 1e-9);
         EXPECT_LE(*r.score_found, *r.score_bound + 1e-9);
+        EXPECT_NEAR(r.best.score, *r.score_found, 1e-9);
+        expect_chosen_path_marked(r);
       }
     }
   }
   RecordProperty("stopped", stopped);
   EXPECT_GE(stopped, 3);
   EXPECT_GE(with_incumbent, 1);
+}
+
+// A store whose first hypothesis found is not the best: four shelves, the fourth seen empty; the
+// assistant reports a on shelf1 and b on shelf2 (both unaccounted). Misplacing costs nothing
+// more than placing, and a cannot be on shelf3 nor b on shelf2, so each may be on two shelves
+// and a, searched first, takes shelf1 (both close a gap in the reported distribution): then b
+// can close none. The best puts a on shelf2 and b on shelf1.
+GeneratedProblem misleading_store(const Domain& templ) {
+  GeneratedProblem g = testing::generated(templ, {4, 8, 1, 0, 1, 1});
+  for (auto& f : g.domain.diagnosis.scoring)
+    if (f.kind == ScoringFeature::Kind::kCount && f.weight < 0.0) f.weight = 0.0;
+  for (auto& r : g.domain.diagnosis.rules)
+    if (r.action.str() == "misplace(I)") r.unless.push_back(term("blocked(I,N)"));
+  const std::string a = g.domain.items[3].id, b = g.domain.items[2].id;  // of shelf4, shelf3
+  const auto& ctx = g.domain.diagnosis.contexts;
+  g.state.report = {{a, ctx[0]}, {b, ctx[1]}};
+  g.state.beliefs = g.state.report;
+  g.state.observations = {Observation{ctx[3], {}}};
+  g.state.robot_at = ctx[3];
+  g.state.facts = {Term("blocked", {Term(a), Term(ctx[2])}),
+                   Term("blocked", {Term(b), Term(ctx[1])})};
+  return g;
+}
+
+// A budget stops the search at the same node every run: the answer is the incumbent (found,
+// not exhausted, problem "budget") and the bound covers the better hypotheses in the subtrees
+// left unexplored.
+void expect_budget_answers(const GeneratedProblem& g, int& answered, int& worse, int& none) {
+  const DiagnosisResult whole = diagnose(g.domain, g.state);
+  ASSERT_TRUE(whole.found && whole.stats.exhausted);
+  for (std::size_t budget = 1; budget <= whole.stats.expanded; budget += 1 + budget / 8) {
+    DiagnosisOptions o;
+    o.max_nodes = budget;
+    const DiagnosisResult r = diagnose(g.domain, g.state, o);
+    SCOPED_TRACE("budget " + std::to_string(budget));
+    if (r.stats.exhausted) {  // it finished within the budget: the whole answer
+      EXPECT_EQ(sequence(r.best), sequence(whole.best));
+      continue;
+    }
+    EXPECT_EQ(r.problem, "budget");
+    EXPECT_EQ(r.stopped, StopReason::kNone);
+    ASSERT_TRUE(r.score_bound.has_value());
+    EXPECT_GE(*r.score_bound, whole.best.score - 1e-9);
+    EXPECT_EQ(r.found, r.score_found.has_value());
+    if (!r.found) {
+      ++none;
+      continue;
+    }
+    ++answered;
+    EXPECT_NEAR(r.best.score, *r.score_found, 1e-9);
+    EXPECT_LE(*r.score_found, whole.best.score + 1e-9);
+    EXPECT_EQ(r.best.placed.size() + r.best.lost.size(), r.unaccounted.size());
+    expect_chosen_path_marked(r);
+    if (*r.score_found < whole.best.score - 1e-9) {
+      ++worse;  // a bound forgetting the unexplored subtrees would be the incumbent's, too low
+      EXPECT_GT(*r.score_bound, *r.score_found + 1e-9);
+    }
+  }
+}
+
+TEST_F(DiagnosisExact, AtItsBudgetItAnswersWithTheIncumbentAndBoundsWhatItMissed) {
+  const GeneratedProblem misleading = misleading_store(templ_);
+  ASSERT_TRUE(same_as_full_tree(misleading.domain, misleading.state, "misleading"));
+  int answered = 0, worse = 0, none = 0;
+  expect_budget_answers(misleading, answered, worse, none);
+  EXPECT_GE(worse, 1);  // the store does mislead the first descent
+  const GeneratorSpec stores[] = {
+      {8, 30, 8, 2, 3, 1}, {12, 48, 12, 3, 3, 3}, {16, 64, 16, 4, 4, 1}, {20, 100, 20, 5, 5, 2}};
+  for (const auto& spec : stores) {
+    SCOPED_TRACE("S=" + std::to_string(spec.shelves));
+    expect_budget_answers(make(spec), answered, worse, none);
+  }
+  RecordProperty("answered", answered);
+  RecordProperty("worse", worse);
+  EXPECT_GE(answered, 10);
+  EXPECT_GE(none, 1);
+}
+
+TEST_F(DiagnosisExact, ThePapersTreeCutAtItsBudgetBoundsTheBest) {
+  GeneratedProblem g = make({8, 30, 8, 3, 3, 1});
+  const DiagnosisResult whole = diagnose(g.domain, g.state);
+  ASSERT_TRUE(whole.found && whole.stats.exhausted);
+  g.domain.diagnosis.max_tree_nodes = 5000;
+  const DiagnosisResult cut = full_tree(g.domain, g.state);
+  ASSERT_FALSE(cut.stats.exhausted);
+  ASSERT_TRUE(cut.found);
+  ASSERT_TRUE(cut.score_found && cut.score_bound);
+  EXPECT_DOUBLE_EQ(*cut.score_found, cut.best.score);
+  EXPECT_GE(*cut.score_bound, whole.best.score - 1e-9);
+  EXPECT_LE(cut.best.score, whole.best.score + 1e-9);
 }
 
 TEST_F(DiagnosisExact, ANoNodeDisplayTreeIsJustTheChosenPath) {
