@@ -402,12 +402,21 @@ void BranchAndBound::branch(std::size_t i) {
     return a.first != b.first ? a.first > b.first : a.second < b.second;
   });
   for (const auto& entry : order) {
+    // Stopped (polled at every option: one may cost a refined bound over every later choice):
+    // below the root, the bound the parent took for this node covers every sibling left.
+    stop_->stopped();
+    if (i > 0 && halted()) break;
     const std::size_t k = entry.second;
     const Option& o = ch.options[k];
     place(ch, o, +1);
     choice_[i] = static_cast<int>(k);
     ++stats_.generated;
     double ub = bound(i + 1);
+    if (halted()) {  // at the root: each child's plain bound, nothing more
+      unexplored_ = std::max(unexplored_, ub);
+      place(ch, o, -1);
+      continue;
+    }
     if (refined_ && have_inc_ && ub >= inc_.score - kTie) ub = std::min(ub, refined_bound(i + 1));
     bool cut = have_inc_ && ub < inc_.score - kTie;
     if (!cut && have_inc_ && routes_.metric() && ub <= inc_.score + kTie) {
@@ -417,7 +426,7 @@ void BranchAndBound::branch(std::size_t i) {
         (suffix_points_[i + 1] & ~mask_).none())
       cut = !key_may_beat(i + 1);
     if (!cut) branch(i + 1);
-    // Stopped: this subtree (whatever of it was left) and every later sibling are unexplored.
+    // Stopped: this subtree (whatever of it was left) is unexplored.
     if (halted()) unexplored_ = std::max(unexplored_, ub);
     place(ch, o, -1);
   }
