@@ -65,6 +65,14 @@ double Routes::min_route(const PointSet& W, double limit) {
   return paths_.cost(paths_.start(), W, limit);
 }
 
+std::vector<int> Routes::good_order(const PointSet& W) const {
+  std::vector<int> order;
+  if (W.none()) return order;
+  const std::vector<std::size_t> path = paths_.good_path(paths_.start(), W);
+  for (std::size_t i = 1; i < path.size(); ++i) order.push_back(static_cast<int>(path[i]));
+  return order;
+}
+
 std::pair<std::vector<int>, std::string> Routes::smallest_key(
     const std::vector<std::string>& segment, PointSet W, double route_min) {
   std::vector<int> order;
@@ -84,11 +92,15 @@ std::pair<std::vector<int>, std::string> Routes::smallest_key(
               [&](std::size_t a, std::size_t b) { return segment_of(a) < segment_of(b); });
     int pick = -1;
     double pick_leg = 0.0;
+    // What going to u first costs at least: most candidates cannot finish within the minimum.
+    const double left = route_min + kTie - acc;
+    const std::vector<double> first = paths_.first_legs(at, W, left);
     for (const std::size_t u : next) {
+      if (first[u] > left) continue;
       const double leg = paths_.leg(at, u);
       PointSet after = W;
       after.reset(u);
-      if (paths_.cost(u, after, route_min + kTie - acc - leg) != ShortestPaths::kNone) {
+      if (paths_.fits(u, after, route_min + kTie - acc - leg)) {
         pick = static_cast<int>(u);
         pick_leg = leg;
         break;

@@ -36,12 +36,20 @@ class Routes {
   // The minimum route through the points of W, the end last; with a limit, kNone when it is
   // longer than the limit (cheaper to learn). kNone also once `stop` (set_stop) says stop.
   double min_route(const PointSet& W, double limit = ShortestPaths::kNone);
+  // Whether some route through W is at most `limit` long (cheaper to learn than its length).
+  bool route_within(const PointSet& W, double limit) {
+    return paths_.fits(paths_.start(), W, limit);
+  }
 
   // The smallest key among the minimum routes through W (of length route_min), given each
   // context's segment string (its visit token, then its actions' tokens): the points in time
   // order (the end excluded) and the key.
   std::pair<std::vector<int>, std::string> smallest_key(const std::vector<std::string>& segment,
                                                         PointSet W, double route_min);
+
+  // The points of W in the order of a good route (quickly, not necessarily the shortest), the
+  // end excluded.
+  std::vector<int> good_order(const PointSet& W) const;
 
   void set_stop(StopCheck* stop) { paths_.set_stop(stop); }
   std::size_t memory_bytes() const { return paths_.memory_bytes(); }
