@@ -42,10 +42,10 @@ void run(const Domain& domain, const WorldState& state, const DiagnosisOptions& 
     out.stats = tree.stats();
     out.hypotheses = tree.hypotheses();
     out.best = tree.best();
-    if (!done) return (void)stopped(stop, out);
+    if (!done) stopped(stop, out);
     out.found = tree.found();
-    // Cut at its budget: the best it saw, and (with contexts) the exact method's bound before
-    // any choice, which no hypothesis's score exceeds.
+    // Cut at its budget or stopped: the best it saw, and (with contexts) the exact method's bound
+    // before any choice, which no hypothesis's score exceeds.
     if (!out.stats.exhausted && out.found && exact_applies) {
       out.score_found = out.best.score;
       out.score_bound = std::max(out.best.score, exact.root_bound());

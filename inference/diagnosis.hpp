@@ -61,7 +61,8 @@ struct DiagnosisResult {
   // A search that did not finish: the best score it had found (none before its first
   // hypothesis) and a proven upper bound on the score of any hypothesis, the best included (the
   // incumbent's and the bounds of every subtree left unexplored; the paper's tree cut at its
-  // budget gives the exact method's bound before any choice, when the store has contexts).
+  // budget or stopped gives the exact method's bound before any choice, when the store has
+  // contexts).
   std::optional<double> score_found, score_bound;
   InferenceTree tree;
   StageStats stats;

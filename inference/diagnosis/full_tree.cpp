@@ -14,9 +14,8 @@ bool FullTree::search(std::size_t budget, StopCheck& stop) {
   stop_ = &stop;
   grow(budget, false);
   stop_ = nullptr;
-  if (stop.reason() != StopReason::kNone) return false;
   if (best_node_ >= 0) tree_.chosen = tree_.path_to(best_node_);
-  return true;
+  return stop.reason() == StopReason::kNone;
 }
 
 void FullTree::display(std::size_t budget) {

@@ -34,7 +34,7 @@ class FullTree {
   FullTree(const Domain& domain, const Problem& p, InferenceTree& tree);
 
   // The whole tree up to `budget` nodes, every complete hypothesis ranked (ranking.hpp); the best
-  // is marked chosen. False when stopped from outside (then nothing is chosen).
+  // is marked chosen. False when stopped from outside (then the best so far is, if any).
   bool search(std::size_t budget, StopCheck& stop);
 
   // The tree for display only, up to `budget` nodes: complete nodes are marked, none is chosen,

@@ -391,6 +391,31 @@ TEST_F(DiagnosisExact, ThePapersTreeCutAtItsBudgetBoundsTheBest) {
   EXPECT_LE(cut.best.score, whole.best.score + 1e-9);
 }
 
+TEST_F(DiagnosisExact, ThePapersTreeStoppedAnswersWithTheBestItSaw) {
+  const GeneratedProblem g = make({8, 30, 8, 3, 3, 1});
+  const DiagnosisResult whole = diagnose(g.domain, g.state);
+  ASSERT_TRUE(whole.found && whole.stats.exhausted);
+  int with_incumbent = 0;
+  for (int us = 50; us <= 204'800; us *= 2) {
+    DiagnosisOptions o;
+    o.method = DiagnosisMethod::kFullTree;
+    o.stop = StopCondition::within(std::chrono::microseconds(us));
+    const DiagnosisResult r = diagnose(g.domain, g.state, o);
+    if (r.stopped == StopReason::kNone) continue;
+    SCOPED_TRACE(std::to_string(us) + " us");
+    EXPECT_EQ(r.problem, "deadline");
+    EXPECT_FALSE(r.stats.exhausted);
+    if (!r.found) continue;
+    ++with_incumbent;
+    ASSERT_TRUE(r.score_found && r.score_bound);
+    EXPECT_DOUBLE_EQ(*r.score_found, r.best.score);
+    EXPECT_GE(*r.score_bound, whole.best.score - 1e-9);
+    EXPECT_LE(r.best.score, whole.best.score + 1e-9);
+    expect_chosen_path_marked(r);
+  }
+  EXPECT_GE(with_incumbent, 1);
+}
+
 TEST_F(DiagnosisExact, ANoNodeDisplayTreeIsJustTheChosenPath) {
   const GeneratedProblem g = make({4, 8, 2, 1, 2, 3});
   DiagnosisOptions o;
