@@ -189,8 +189,12 @@ void ShortestPaths::first_leg_bounds(std::size_t from, const std::vector<std::si
                                      std::vector<std::pair<double, std::size_t>>& out) const {
   const Tree& t = tree_;
   std::vector<double> dearest(q.size() + 2, -kNone);  // on the tree's path from node 0
-  for (const std::size_t j : t.added)
-    dearest[j] = std::max(t.via[j] == 0 ? -kNone : dearest[t.via[j]], t.weight[j]);
+  for (const std::size_t j : t.added) {
+    // (an if: clang-tidy 14 reads a ternary with the infinite constant as a narrowing)
+    double above = -kNone;
+    if (t.via[j] != 0) above = dearest[t.via[j]];
+    dearest[j] = std::max(above, t.weight[j]);
+  }
   out.clear();
   for (std::size_t j = 1; j <= q.size(); ++j) {
     const std::size_t u = q[j - 1];

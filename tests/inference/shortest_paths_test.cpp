@@ -47,8 +47,9 @@ Legs lattice_legs(std::size_t k, std::size_t cols, double gap, std::mt19937_64& 
   std::iota(cells.begin(), cells.end(), 0);
   std::shuffle(cells.begin(), cells.end(), rng);
   auto pos = [&](std::size_t a) {
+    const std::size_t row = cells[a] / cols;  // whole rows
     return std::pair<double, double>(static_cast<double>(cells[a] % cols),
-                                     gap * static_cast<double>(cells[a] / cols));
+                                     gap * static_cast<double>(row));
   };
   auto dist = [&](std::size_t a, std::size_t b) {
     return std::hypot(pos(a).first - pos(b).first, pos(a).second - pos(b).second);
@@ -331,8 +332,8 @@ TEST(ShortestPaths, FortyToAHundredLatticePointsFromACorner) {
            std::vector<double>(k + 1, 0.0)};
     auto at = [&](std::size_t a) {  // point a is lattice cell a + 1; the start is cell 0
       const std::size_t cell = a == k ? 0 : a + 1;
-      return std::pair<double, double>(static_cast<double>(cell % cols),
-                                       static_cast<double>(cell / cols));
+      const std::size_t row = cell / cols;  // whole rows
+      return std::pair<double, double>(static_cast<double>(cell % cols), static_cast<double>(row));
     };
     for (std::size_t a = 0; a <= k; ++a)
       for (std::size_t b = 0; b < k; ++b)
