@@ -200,6 +200,8 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     ao.repair = options.repair;
     ao.repair_options.memory_bytes = limits.memory_bytes;
     ao.repair_options.window_nodes = std::min(ao.repair_options.window_nodes, limits.nodes);
+    ao.wide_window_nodes = std::min(ao.wide_window_nodes, limits.nodes);
+    ao.stop = options.stop;
     Cost lower = h0 >= kInfinite ? 0 : h0;
     auto progress = [&](Cost c) {
       if (!options.progress) return;

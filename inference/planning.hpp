@@ -29,11 +29,12 @@
 //   permutations the original implementation's baseline: every permutation of B, each entry
 //                exactly once, checked for validity (n!)
 //   anytime      weighted A* (f = g + w h) that tightens: one search per weight of
-//                PlanningOptions::anytime_weights (decreasing, ending at 1), each pruned by the
-//                best plan so far, each plan a weighted search finds made cheaper by plan
-//                repair (inference/planning/plan_repair.hpp); it reports the best plan and a
-//                proven bound (see PlanningResult::bound). Without a deadline it ends with
-//                A*'s own plan.
+//                PlanningOptions::anytime_weights (decreasing, ending at 1; by default 5 for a
+//                first plan, then 1), each pruned by the best plan so far, each plan a weighted
+//                search finds made cheaper by plan repair (inference/planning/plan_repair.hpp;
+//                with a deadline, wider windows for a quarter of the time left); a weighted
+//                search out of nodes hands over to the last. It reports the best plan and a
+//                proven bound (see PlanningResult::bound). With time to finish it ends optimal.
 //
 // Every search stops when PlanningOptions::stop says so (polled every 256 nodes), at the node
 // budget or at the memory limit: found = false and problem "cancelled" / "deadline" / the
@@ -105,8 +106,10 @@ struct PlanningOptions {
   // How many explored nodes the result keeps for display: 2000, like the diagnosis's display
   // tree and situate-infer's --tree-limit (4096 cost a tenth of the 8/30/8/3 cycle).
   std::size_t tree_nodes = 2000;
-  StopCondition stop;                                                    // deadline and cancel flag
-  std::vector<double> anytime_weights = {5.0, 3.0, 2.0, 1.5, 1.2, 1.0};  // kAnytime; each >= 1
+  StopCondition stop;  // deadline and cancel flag
+  // kAnytime, each >= 1: a weighted search for a first plan, then A* pruned by the repaired plan
+  // (weights between them cost more nodes than they save: BENCHMARKS.md).
+  std::vector<double> anytime_weights = {5.0, 1.0};
   bool repair = true;  // kAnytime: repair each weighted search's plan
   // Bytes each search may take (0: the domain's planning.max_memory_mb).
   std::size_t max_memory_bytes = 0;

@@ -26,8 +26,23 @@ AnytimeOutcome anytime_search(const StateSpace& space, const Evaluator& h, Cost 
       out.bound =
           std::min(out.bound, static_cast<double>(out.incumbent) / static_cast<double>(out.lower));
   };
-  for (const double weight : options.weights) {
-    const double w = std::max(1.0, weight);
+  // Repairs the incumbent with `ro` until `check` stops it.
+  auto repair = [&](const RepairOptions& ro, StopCheck& check) {
+    StageStats rs;
+    const RepairOutcome r =
+        repair_plan(space, out.ops, ro, check, rs, [&](const std::vector<OpId>&, Cost better) {
+          if (improved) improved(better);
+        });
+    add_stats(stats, rs);
+    out.repaired_windows += r.improved;
+    if (r.after < out.incumbent) {
+      out.incumbent = r.after;
+      out.repaired = true;
+    }
+  };
+  const std::vector<double>& weights = options.weights;
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    const double w = std::max(1.0, weights[i]);
     const bool last = w == 1.0;
     // At weight 1 a plan as cheap as the incumbent is A*'s own: prune only what costs more.
     const Cost bound = last && out.found ? out.incumbent + 1 : out.incumbent;
@@ -46,23 +61,27 @@ AnytimeOutcome anytime_search(const StateSpace& space, const Evaluator& h, Cost 
         found(search, goal);
         if (improved) improved(c);
         if (!last && options.repair) {
-          StageStats rs;
-          const RepairOutcome r = repair_plan(space, out.ops, options.repair_options, stop, rs,
-                                              [&](const std::vector<OpId>&, Cost better) {
-                                                if (improved) improved(better);
-                                              });
-          add_stats(stats, rs);
-          out.repaired_windows += r.improved;
-          if (r.after < out.incumbent) {
-            out.incumbent = r.after;
-            out.repaired = true;
+          repair(options.repair_options, stop);
+          // With a deadline, wider window searches for a share of the time left: the searches
+          // after them prune by the cheaper plan, and a plan cut short is the better for them.
+          if (options.stop.deadline && !stop.stopped_now()) {
+            RepairOptions wide = options.repair_options;
+            wide.window_nodes = std::max(wide.window_nodes, options.wide_window_nodes);
+            StopCheck share(options.stop.share(options.repair_share), 8);
+            repair(wide, share);
           }
         }
       }
     }
     out.lower = std::max(out.lower, std::min(search.lower_bound(), out.incumbent));
     tighten();
-    if (!st.exhausted) break;  // stopped or out of nodes: the bounds so far stand
+    if (!st.exhausted) {
+      // Stopped from outside, or the last search out of nodes or memory: the bounds so far
+      // stand. A weighted search out of nodes leaves the rest to the last one, at weight 1.
+      if (stop.stopped_now() || last || !out.found || i + 2 > weights.size()) break;
+      i = weights.size() - 2;
+      continue;
+    }
     ++out.iterations;
     // Finished: a plan within w of optimal, or nothing below the incumbent (which is optimal).
     if (!goal.valid() || last || out.lower >= out.incumbent) {

@@ -26,10 +26,15 @@
 namespace situate::planning {
 
 struct AnytimeOptions {
-  std::vector<double> weights = {5.0, 3.0, 2.0, 1.5, 1.2, 1.0};  // each >= 1
-  SearchLimits limits;                                           // for each search
-  bool repair = true;  // repair the plans of the weighted searches
+  std::vector<double> weights = {5.0, 1.0};  // each >= 1
+  SearchLimits limits;                       // for each search
+  bool repair = true;                        // repair the plans of the weighted searches
+  // Repair first with small windows searches (repair_options), then, when there is a deadline,
+  // with windows of up to wide_window_nodes nodes for at most repair_share of the time left.
   RepairOptions repair_options;
+  std::size_t wide_window_nodes = 50000;
+  double repair_share = 0.25;
+  StopCondition stop;  // the planner's deadline and cancel flag, for the repair's share
 };
 
 struct AnytimeOutcome {

@@ -17,9 +17,12 @@ class ClosedTable {
   // The slot for node n's state: the node kept for it, or none (then `keep` stores n there).
   template <class Same>
   NodeId* slot(NodeId n, std::size_t hash, Same same) {
-    if (slots_.empty()) slots_.assign(16, NodeId::none());
+    if (slots_.empty()) {
+      slots_.assign(16, NodeId::none());
+      shift_ = 60;
+    }
     const std::size_t mask = slots_.size() - 1;
-    for (std::size_t i = hash & mask;; i = (i + 1) & mask) {
+    for (std::size_t i = home(hash);; i = (i + 1) & mask) {
       NodeId& s = slots_[i];
       if (!s.valid() || s == n || same(s, n)) return &s;
     }
@@ -32,10 +35,11 @@ class ClosedTable {
     if (++size_ * 2 <= slots_.size()) return;
     std::vector<NodeId> old(slots_.size() * 2, NodeId::none());
     old.swap(slots_);
+    --shift_;
     const std::size_t mask = slots_.size() - 1;
     for (const NodeId id : old) {
       if (!id.valid()) continue;
-      std::size_t i = hash_of(id) & mask;
+      std::size_t i = home(hash_of(id));
       while (slots_[i].valid()) i = (i + 1) & mask;
       slots_[i] = id;
     }
@@ -48,8 +52,16 @@ class ClosedTable {
   }
 
  private:
+  // A state's first slot: the hash's high bits after a multiply by 2^64 / phi (Fibonacci
+  // hashing), since the states' hashes differ little in their low bits.
+  std::size_t home(std::size_t hash) const {
+    return static_cast<std::size_t>((static_cast<std::uint64_t>(hash) * 0x9E3779B97F4A7C15ULL) >>
+                                    shift_);
+  }
+
   std::vector<NodeId> slots_;
   std::size_t size_ = 0;
+  unsigned shift_ = 60;  // 64 - log2(slots)
 };
 
 }  // namespace situate::planning

@@ -23,10 +23,10 @@
 namespace situate::planning {
 
 struct RepairOptions {
-  std::size_t first_window = 12;     // steps in a window at first
-  std::size_t max_window = 48;       // the widest window (wider windows cost more per search)
-  std::size_t window_nodes = 50000;  // each window search's node budget
-  std::size_t memory_bytes = 0;      // each window search's memory limit (0: none)
+  std::size_t first_window = 12;    // steps in a window at first
+  std::size_t max_window = 48;      // the widest window (wider windows cost more per search)
+  std::size_t window_nodes = 2000;  // each window search's node budget
+  std::size_t memory_bytes = 0;     // each window search's memory limit (0: none)
 };
 
 struct RepairOutcome {
