@@ -112,9 +112,9 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
                                           : static_cast<double>(h0) / kUnits;
   }
 
-  // A node of the planner costs microseconds (a hundred children with their h at scale): poll
-  // the clock often enough that a deadline is met within a millisecond or so.
-  StopCheck stop(options.stop, 8);
+  // A child's h costs microseconds to milliseconds at scale, a clock read tens of nanoseconds:
+  // the search polls before every node it expands and every child it makes.
+  StopCheck stop(options.stop, 1);
   const SearchLimits limits{options.max_nodes ? options.max_nodes : domain.planning.max_nodes,
                             options.max_memory_bytes
                                 ? options.max_memory_bytes

@@ -141,6 +141,9 @@ bool Search::expand(NodeId id, StageStats& stats) {
         out_of_memory_ = nodes_.size() < limits_.nodes;
         return false;
       }
+      // A child's h can take tens of microseconds on a large store, and a node has a hundred
+      // children: the stop is polled here too, so that a deadline is met within a few children.
+      if (stop_.stopped()) return false;
       SearchNode child;
       child.parent = id;
       child.op = o;
