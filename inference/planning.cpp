@@ -159,34 +159,8 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     for (const NodeId id : path) ops.push_back(nodes[id].op);
   };
   // A plan that no search node holds (plan repair made it): the explored tree stays, and the
-  // plan is shown as a path of its own from the start.
-  auto take_plan = [&](const std::vector<OpId>& plan_ops) {
-    ops = plan_ops;
-    out.tree.chosen.clear();
-    State s = space.initial();
-    Cost g = 0;
-    double probability = 1.0, time = 0.0, reward = 0.0;
-    std::int32_t parent = -1;
-    for (const OpId o : ops) {
-      const GroundOp& op = task.ops[o];
-      const auto [c, t] = space.cost(s, op);
-      s = space.apply(s, op);
-      g += c;
-      probability *= op.success;
-      time += t;
-      reward += op.reward;
-      TreeNode tn;
-      tn.parent = parent;
-      tn.label = task.bag[op.entry].label;
-      tn.score = static_cast<double>(g) / kUnits;
-      tn.complete = space.goal(s);
-      tn.values["probability"] = probability;
-      tn.values["time"] = time;
-      tn.values["reward"] = reward;
-      parent = out.tree.add(std::move(tn));
-      out.tree.chosen.push_back(parent);
-    }
-  };
+  // plan is drawn as a path of its own from the start where its steps are replayed, below.
+  bool draw_plan = false;
 
   if (options.algorithm == SearchAlgorithm::kPermutations) {
     Cost c = 0;
@@ -211,7 +185,10 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     const AnytimeOutcome a = anytime_search(
         space, *h, h0, ao, stop, out.stats,
         [&](const Search& search, NodeId goal) { take_result(search, goal); }, progress);
-    if (a.repaired) take_plan(a.ops);
+    if (a.repaired) {
+      ops = a.ops;
+      draw_plan = true;
+    }
     lower = a.lower;
     out.found = a.found;
     out.bound = a.bound;
@@ -260,6 +237,7 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   }
   State s = space.initial();
   Cost total = 0;
+  if (draw_plan) out.tree.chosen.clear();
   for (const OpId o : ops) {
     const GroundOp& op = task.ops[o];
     const auto [c, time] = space.cost(s, op);
@@ -270,6 +248,16 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     out.plan.probability *= op.success;
     out.plan.time += time;
     out.plan.reward += op.reward;
+    if (!draw_plan) continue;
+    TreeNode tn;
+    tn.parent = out.tree.chosen.empty() ? -1 : out.tree.chosen.back();
+    tn.label = be.label;
+    tn.score = static_cast<double>(total) / kUnits;
+    tn.complete = space.goal(s);
+    tn.values["probability"] = out.plan.probability;
+    tn.values["time"] = out.plan.time;
+    tn.values["reward"] = out.plan.reward;
+    out.tree.chosen.push_back(out.tree.add(std::move(tn)));
   }
   out.plan.cost = static_cast<double>(total) / kUnits;
   stamp();
