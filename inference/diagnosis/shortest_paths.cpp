@@ -59,8 +59,9 @@ double ShortestPaths::remembered(std::size_t from, const PointSet& rest, double 
   if (stop_ && stop_->stopped()) return kNone;
   if (rest.none()) return within(to_end_[from], limit);
   const Key key{.rest = rest, .from = from};
-  if (const auto it = memo_.find(key); it != memo_.end()) {
-    const Known& known = it->second;
+  const std::string_view k = key_bytes(key);
+  if (const Known* found = memo_.find(k)) {
+    const Known& known = *found;
     if (known.exact) return within(known.value, limit);
     if (known.value >= limit) return kNone;              // the cost is above known.value
     if (any_ && known.path <= limit) return known.path;  // a path within the limit
@@ -72,8 +73,8 @@ double ShortestPaths::remembered(std::size_t from, const PointSet& rest, double 
     v = solve(from, rest, limit);
   }
   if (stop_ && stop_->reason() != StopReason::kNone) return kNone;  // v may be incomplete
-  if (memo_.size() >= kMaxRemembered) memo_.clear();
-  Known& known = memo_[key];
+  Known* kept = memo_.find(k);  // the questions v asked may have moved or emptied the memo
+  Known& known = kept ? *kept : memo_.insert(k, Known{});
   if (v == kNone)
     known.value = std::max(known.value, limit);  // nothing within the limit
   else if (any_ && rest.count() > kDense)
@@ -444,8 +445,7 @@ double ShortestPaths::mst(const std::size_t* q, std::size_t m) const {
 }
 
 std::size_t ShortestPaths::memory_bytes() const {
-  return memo_.size() * (sizeof(Key) + sizeof(Known) + 2 * sizeof(void*)) +
-         table_.capacity() * sizeof(double);
+  return memo_.memory_bytes() + table_.capacity() * sizeof(double);
 }
 
 }  // namespace situate::diagnosis

@@ -23,9 +23,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <unordered_map>
 #include <vector>
 
+#include "inference/memo.hpp"
 #include "inference/stop.hpp"
 
 namespace situate::diagnosis {
@@ -80,12 +80,6 @@ class ShortestPaths {
   struct Key {
     PointSet rest;
     std::size_t from = 0;
-    bool operator==(const Key&) const = default;
-  };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const noexcept {
-      return std::hash<PointSet>{}(k.rest) * 31U + k.from;
-    }
   };
   // What is known of a cost: exactly it, or that it is above `value` and at most `path` (the
   // length of a path a fits() question met).
@@ -140,7 +134,7 @@ class ShortestPaths {
   std::vector<double> to_end_;            // [a], a in [0, k]
   std::vector<double> pi_;                // Held-Karp penalties per point and the start
   double pi_end_ = 0.0;                   // and the end's
-  std::unordered_map<Key, Known, KeyHash> memo_;
+  Memo<Known> memo_{kMaxRemembered};
   std::vector<double> table_;  // Held-Karp scratch, 2^kDense x kDense
   StopCheck* stop_ = nullptr;
   bool any_ = false;       // the question is fits(): any path within the limit will do

@@ -458,11 +458,8 @@ Cost AdmissibleHeuristic::evaluate(const State& s) const {
 
 // The heuristic's caches (bounded: each is cleared when full), counted in the searches' memory.
 std::size_t AdmissibleHeuristic::memory_bytes() const {
-  constexpr std::size_t kNode = 2 * sizeof(void*);  // an unordered_map node's links, roughly
-  return transport_cache_.size() * (sizeof(std::string) + 2 * (nl_ + 1) + sizeof(Cost) + kNode) +
-         transport_cache_.bucket_count() * sizeof(void*) +
-         tour_memo_.size() * (sizeof(std::uint64_t) + sizeof(Cost) + kNode) +
-         tour_memo_.bucket_count() * sizeof(void*) + scratch_.walk.capacity() * sizeof(Cost);
+  return transport_cache_.memory_bytes() + tour_memo_.memory_bytes() +
+         scratch_.walk.capacity() * sizeof(Cost);
 }
 
 // The bound (2b) for (r, n): the walk or the flow (inference/planning/transport.hpp), cached.
@@ -478,11 +475,10 @@ Cost AdmissibleHeuristic::transport(std::size_t r, const std::vector<int>& n) co
     key.push_back(static_cast<char>(v >> 8));
   }
   if (!any) return 0;
-  if (auto it = transport_cache_.find(key); it != transport_cache_.end()) return it->second;
-  if (transport_cache_.size() >= (std::size_t{1} << 18)) transport_cache_.clear();
+  if (const Cost* c = transport_cache_.find(key)) return *c;
   const Cost c =
       walk_ ? cheapest_walk(dist_, nl_, r, n, scratch_.walk) : min_cost_transport(dist_, nl_, r, n);
-  transport_cache_.emplace(key, c);
+  transport_cache_.insert(key, c);
   return c;
 }
 
@@ -534,7 +530,8 @@ Cost AdmissibleHeuristic::tour(std::vector<int>& dg, std::uint64_t code, std::si
   if (code == 0) return 0;
   const std::uint64_t key = (code * nl_ + cur) * static_cast<std::uint64_t>(capacity_ + 1) +
                             static_cast<std::uint64_t>(load);
-  if (auto it = tour_memo_.find(key); it != tour_memo_.end()) return it->second;
+  const std::string_view memo_key = key_bytes(key);
+  if (const Cost* c = tour_memo_.find(memo_key)) return *c;
   Cost best = kInfinite;
   for (std::size_t x = 0; x < nl_; ++x) {
     const int dig = dg[x];
@@ -557,8 +554,7 @@ Cost AdmissibleHeuristic::tour(std::vector<int>& dg, std::uint64_t code, std::si
       if (rest < kInfinite) best = std::min(best, d + rest);
     }
   }
-  if (tour_memo_.size() >= (std::size_t{1} << 20)) tour_memo_.clear();
-  tour_memo_.emplace(key, best);
+  tour_memo_.insert(memo_key, best);
   return best;
 }
 

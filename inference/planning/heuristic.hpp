@@ -6,9 +6,9 @@
 // tests/inference/planning_heuristic_test.cpp checks it on many problems.
 #include <cstdint>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
+#include "inference/memo.hpp"
 #include "inference/planning/cost.hpp"
 #include "inference/planning/evaluator.hpp"
 #include "inference/planning/state_space.hpp"
@@ -76,9 +76,8 @@ class AdmissibleHeuristic final : public Evaluator {
   std::vector<std::uint64_t> stride_;  // (2c): mixed radix of the owed digits
   bool strong_ = false;                // (2b) and (3) apply
   mutable Scratch scratch_;
-  mutable std::unordered_map<std::uint64_t, Cost> tour_memo_;  // (2c), cleared when full
-  mutable std::unordered_map<std::string, Cost>
-      transport_cache_;  // (2b) by (r, n), cleared when full
+  mutable Memo<Cost> tour_memo_{std::size_t{1} << 20};        // (2c), emptied when full
+  mutable Memo<Cost> transport_cache_{std::size_t{1} << 18};  // (2b) by (r, n), emptied when full
 };
 
 }  // namespace situate::planning
