@@ -45,10 +45,11 @@ struct StopCondition {
       s.deadline = now + std::chrono::duration_cast<Clock::duration>((*deadline - now) * fraction);
     return s;
   }
-  // kNone while the search may go on, else kCancelled (checked first) or kDeadline.
-  StopReason reason() const {
+  // kNone while the search may go on, else kCancelled (checked first) or kDeadline: the
+  // deadline counts as passed `early` before it.
+  StopReason reason(Clock::duration early = Clock::duration::zero()) const {
     if (cancel && cancel->load(std::memory_order_relaxed)) return StopReason::kCancelled;
-    if (deadline && Clock::now() >= *deadline) return StopReason::kDeadline;
+    if (deadline && Clock::now() + early >= *deadline) return StopReason::kDeadline;
     return StopReason::kNone;
   }
 };
@@ -61,18 +62,23 @@ class StopCheck {
   bool stopped() {
     if (reason_ != StopReason::kNone) return true;
     if (!c_.active() || n_++ % every_ != 0) return false;
-    reason_ = c_.reason();
+    reason_ = c_.reason(reserve_);
     return reason_ != StopReason::kNone;
   }
   // Checks now, whatever the count (between stages).
   bool stopped_now() {
-    if (reason_ == StopReason::kNone && c_.active()) reason_ = c_.reason();
+    if (reason_ == StopReason::kNone && c_.active()) reason_ = c_.reason(reserve_);
     return reason_ != StopReason::kNone;
   }
   StopReason reason() const { return reason_; }
+  // The time the stage needs once it stops (to free what it holds, to read its bound): the
+  // deadline stops it that much before it comes. A stage sets it as it grows.
+  void reserve(StopCondition::Clock::duration r) { reserve_ = r; }
+  StopCondition::Clock::duration reserve() const { return reserve_; }
 
  private:
   StopCondition c_;
+  StopCondition::Clock::duration reserve_{};
   std::uint32_t every_;
   std::uint32_t n_ = 0;
   StopReason reason_ = StopReason::kNone;

@@ -1,10 +1,14 @@
 #include "inference/planning/anytime.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <optional>
 
 namespace situate::planning {
 
 namespace {
+
+constexpr std::size_t kTimedBytes = std::size_t{16} << 20;
 
 void add_stats(StageStats& to, const StageStats& st) {
   to.expanded += st.expanded;
@@ -20,6 +24,7 @@ AnytimeOutcome anytime_search(const StateSpace& space, const Evaluator& h, Cost 
                               const std::function<void(const Search&, NodeId)>& found,
                               const std::function<void(Cost)>& improved) {
   AnytimeOutcome out;
+  SearchLimits limits = options.limits;
   out.lower = h0 >= kInfinite ? 0 : h0;
   auto tighten = [&] {
     if (out.found && out.lower > 0)
@@ -47,7 +52,8 @@ AnytimeOutcome anytime_search(const StateSpace& space, const Evaluator& h, Cost 
     // At weight 1 a plan as cheap as the incumbent is A*'s own: prune only what costs more.
     const Cost bound = last && out.found ? out.incumbent + 1 : out.incumbent;
     StageStats st;
-    Search search(space, astar(h, w, bound), options.limits, stop);
+    std::optional<Search> alive(std::in_place, space, astar(h, w, bound), limits, stop);
+    Search& search = *alive;
     const NodeId goal = search.search(st);
     add_stats(stats, st);
     out.out_of_memory = out.out_of_memory || search.out_of_memory();
@@ -73,7 +79,17 @@ AnytimeOutcome anytime_search(const StateSpace& space, const Evaluator& h, Cost 
         }
       }
     }
+    // Ending the search (its bound, freeing it) is timed, so that the next one stops in time
+    // to end before a deadline (SearchLimits::finish_ns_per_byte); small searches say little.
+    const auto ending = std::chrono::steady_clock::now();
+    const std::size_t bytes = search.memory_bytes() - h.memory_bytes();
     out.lower = std::max(out.lower, std::min(search.lower_bound(), out.incumbent));
+    alive.reset();
+    if (bytes >= kTimedBytes) {
+      const std::chrono::duration<double, std::nano> took =
+          std::chrono::steady_clock::now() - ending;
+      limits.finish_ns_per_byte = took.count() / static_cast<double>(bytes);
+    }
     tighten();
     if (!st.exhausted) {
       // Stopped from outside, or the last search out of nodes or memory: the bounds so far

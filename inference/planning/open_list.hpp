@@ -5,6 +5,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "inference/planning/cost.hpp"
@@ -21,6 +22,9 @@ class OpenList {
   virtual bool empty() const = 0;
   virtual std::size_t size() const = 0;
   virtual void for_each(const std::function<void(NodeId)>& f) const = 0;  // any order
+  // The least key in the list, in O(1), where the order has keys (best-first: f); none for
+  // the orders that ignore them, or when empty.
+  virtual std::optional<Cost> least_key() const { return std::nullopt; }
 };
 
 class FifoOpenList final : public OpenList {
@@ -84,6 +88,10 @@ class BestFirstOpenList final : public OpenList {
   std::size_t size() const override { return q_.size(); }
   void for_each(const std::function<void(NodeId)>& f) const override {
     for (const auto& e : q_) f(e.node);
+  }
+  std::optional<Cost> least_key() const override {
+    if (q_.empty()) return std::nullopt;
+    return q_.front().f;
   }
 
  private:

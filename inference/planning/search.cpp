@@ -1,6 +1,7 @@
 #include "inference/planning/search.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace situate::planning {
@@ -55,6 +56,7 @@ NodeId Search::search(StageStats& stats) {
   open_->push(root_id, f_of(nodes_[root_id]));
   if (config_.keep_cheapest) keep(closed_slot(root_id), root_id);
   while (!open_->empty()) {
+    reserve_finish();
     if (stop_.stopped()) {
       stats.exhausted = false;
       break;
@@ -105,10 +107,20 @@ bool Search::full() const {
   return memory_bytes() + growth + kOpenEntry + kCacheEntry > limits_.memory_bytes;
 }
 
+void Search::reserve_finish() {
+  const double ns = limits_.finish_ns_per_byte * static_cast<double>(memory_bytes());
+  stop_.reserve(std::chrono::duration_cast<StopCondition::Clock::duration>(
+      std::chrono::duration<double, std::nano>(ns)));
+}
+
 Cost Search::lower_bound() const {
   Cost lb = config_.bound;
   if (best_.valid()) lb = std::min(lb, nodes_[best_].g);
   if (cut_.valid()) lb = std::min(lb, nodes_[cut_].g + nodes_[cut_].h);
+  // At weight 1 the open list's keys are g + h: its least key is the bound, without a pass.
+  if (config_.weight == 1.0) {
+    if (const auto least = open_->least_key()) return std::min(lb, *least);
+  }
   open_->for_each([&](NodeId id) {
     const SearchNode& n = nodes_[id];
     lb = std::min(lb, n.g + n.h);

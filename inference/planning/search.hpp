@@ -51,10 +51,15 @@ struct SearchConfig {
 };
 
 // What a search may take: nodes, and bytes of its own structures (memory_bytes, with the
-// growth of its node array counted before it happens; 0: no limit).
+// growth of its node array counted before it happens; 0: no limit). And what it takes to end:
+// a search that is stopped still reads its bound and frees its memory (at 100 MB, milliseconds),
+// so it stops finish_ns_per_byte for every byte it holds before a deadline. The default is what
+// freeing took on the 2-core machine the figures in BENCHMARKS.md come from; the anytime planner
+// measures it on its own searches.
 struct SearchLimits {
   std::size_t nodes = 0;
   std::size_t memory_bytes = 0;
+  double finish_ns_per_byte = 0.1;
 };
 
 // A* (weighted when weight > 1; pruned by an incumbent's cost `bound`).
@@ -101,7 +106,8 @@ class Search {
   Cost h_of(const State& s) const { return config_.evaluator ? config_.evaluator->evaluate(s) : 0; }
   bool expand(NodeId id, StageStats& stats);
   bool reached(const State& s) const { return config_.target ? s == *config_.target : sp_.goal(s); }
-  bool full() const;  // the next node would pass a limit
+  bool full() const;      // the next node would pass a limit
+  void reserve_finish();  // tells the stop what ending this search will take
   // The closed table's slot for node n's state (n's own state is in states_).
   NodeId* closed_slot(NodeId n) {
     return closed_.slot(n, nodes_[n].hash,

@@ -224,5 +224,29 @@ TEST(PlanningMemoryLimit, IsHonouredAndSaidSo) {
   EXPECT_LE(b.plan.cost, b.bound * free.plan.cost + 1e-6);
 }
 
+// A search reserves the time it takes to end (its bound, freeing its memory) from a deadline:
+// with a deadline an hour away and freeing costed at a second per byte, it stops at once and
+// says the deadline stopped it; costed at nothing, the same search finds its plan.
+TEST(PlanningDeadline, ASearchStopsInTimeToFreeItsMemory) {
+  const Domain templ = testing::shipped_domain("supermarket");
+  auto p = plan_problem(templ, {4, 12, 3, 5});
+  ASSERT_TRUE(p) << p.error().str();
+  const Grounded g(*p);
+  const StateSpace space(g.task);
+  const AdmissibleHeuristic h(g.task, space);
+  for (const double ns_per_byte : {1e9, 0.0}) {
+    SCOPED_TRACE(ns_per_byte);
+    StopCheck stop(StopCondition::within(std::chrono::hours(1)), 1);
+    SearchLimits limits{200000};
+    limits.finish_ns_per_byte = ns_per_byte;
+    Search search(space, astar(h), limits, stop);
+    StageStats st;
+    const NodeId goal = search.search(st);
+    EXPECT_EQ(goal.valid(), ns_per_byte == 0.0);
+    EXPECT_EQ(stop.reason(), ns_per_byte == 0.0 ? StopReason::kNone : StopReason::kDeadline);
+    EXPECT_EQ(st.expanded == 0, ns_per_byte != 0.0);
+  }
+}
+
 }  // namespace
 }  // namespace situate::planning

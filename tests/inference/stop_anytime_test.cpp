@@ -52,6 +52,24 @@ TEST_F(InferenceStop, ConditionSaysWhy) {
   EXPECT_EQ(check.reason(), StopReason::kCancelled);
 }
 
+// A stage that needs time to end (freeing what it holds) reserves it: the deadline stops it that
+// much early. A cancel flag is not moved by a reserve.
+TEST_F(InferenceStop, AReserveStopsAheadOfTheDeadline) {
+  const StopCondition in_an_hour = StopCondition::within(hours(1));
+  EXPECT_EQ(in_an_hour.reason(), StopReason::kNone);
+  EXPECT_EQ(in_an_hour.reason(hours(2)), StopReason::kDeadline);
+  StopCheck check(in_an_hour, 1);
+  EXPECT_FALSE(check.stopped());
+  check.reserve(std::chrono::minutes(59));
+  EXPECT_FALSE(check.stopped());
+  check.reserve(std::chrono::minutes(61));
+  EXPECT_TRUE(check.stopped());
+  EXPECT_EQ(check.reason(), StopReason::kDeadline);
+  StopCheck without_deadline(StopCondition{}, 1);
+  without_deadline.reserve(hours(2));
+  EXPECT_FALSE(without_deadline.stopped_now());
+}
+
 TEST_F(InferenceStop, AStageSharesWhatIsLeftOfTheDeadline) {
   std::atomic<bool> cancel{false};
   const auto now = StopCondition::Clock::now();
