@@ -28,15 +28,16 @@ void run(const Domain& domain, const WorldState& state, const DiagnosisOptions& 
   StopCheck stop(options.stop);
   if (stop.stopped_now()) return (void)stopped(stop, out);
   diagnosis::Problem p(domain, state);
-  if (!p.build()) {
-    out.problem = p.error;
+  if (!p.build(stop)) {
+    if (!stopped(stop, out)) out.problem = p.error;
     return;
   }
   out.unaccounted = p.unaccounted;
   out.candidates = p.candidates;
   diagnosis::FullTree tree(domain, p, out.tree);
   diagnosis::BranchAndBound exact(domain, p);
-  const bool exact_applies = exact.prepare();
+  const bool exact_applies = exact.prepare(stop);
+  if (stopped(stop, out)) return;
   if (options.method == DiagnosisMethod::kFullTree || !exact_applies) {
     const bool done = tree.search(domain.diagnosis.max_tree_nodes, stop);
     out.stats = tree.stats();

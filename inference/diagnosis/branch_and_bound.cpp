@@ -52,9 +52,9 @@ BranchAndBound::Option BranchAndBound::make_option(int c, const Explanation* e) 
   return o;
 }
 
-bool BranchAndBound::prepare() {
+bool BranchAndBound::prepare(StopCheck& stop) {
   if (!p_.segments) return false;
-  if (!routes_.build(domain_, p_)) return false;
+  if (!routes_.build(domain_, p_) || stop.stopped_now()) return false;
   const std::size_t n = p_.spec.contexts.size();
 
   // A slot per distribution feature, with the reported counts.
@@ -88,12 +88,14 @@ bool BranchAndBound::prepare() {
       ch.dup = dup_index.emplace(r, static_cast<int>(dup_index.size())).first->second;
     for (std::size_t c = 0; c < n; ++c) {
       if (p_.observed[c]) continue;
+      if (stop.stopped()) return false;
       for (const auto& e : p_.item_expl[u][c])
         ch.options.push_back(make_option(static_cast<int>(c), &e));
     }
     ch.options.push_back(make_option(-1, nullptr));
     choices_.push_back(std::move(ch));
   }
+  if (stop.stopped_now()) return false;
   search_order();
   prepare_refined_bound();
   dup_used_.assign(n * dup_index.size(), 0);

@@ -44,8 +44,8 @@ class BranchAndBound {
   BranchAndBound(const Domain& domain, const Problem& p) : domain_(domain), p_(p) {}
 
   // Sets up the choices and the route table; false when the method does not apply (no
-  // contexts, or a route table that does not apply).
-  bool prepare();
+  // contexts, or a route table that does not apply), or when `stop` stopped it.
+  bool prepare(StopCheck& stop);
 
   // Searches every assignment, cutting by the bounds; false when stopped from outside or after
   // `budget` nodes (0: no budget). Stopped with an incumbent, chosen_path() is the incumbent's.

@@ -12,25 +12,27 @@ Problem::Problem(const Domain& d, const WorldState& s) : spec(d.diagnosis), stat
   kb = static_facts(d, s);  // with the state's further units (soda.2)
   for (const auto& f : s.facts) kb.add(f);
   segments = spec.visit.has_value() && !spec.contexts.empty();
+  for (std::size_t i = 0; i < s.report.size(); ++i)
+    rank_.emplace(s.report[i].item, static_cast<int>(i));
 }
 
-bool Problem::build() {
+bool Problem::build(StopCheck& stop) {
   if (segments)
-    prepare_segments();
+    prepare_segments(stop);
   else
-    prepare_free();
-  if (!error.empty()) return false;
+    prepare_free(stop);
+  if (!error.empty() || stop.stopped_now()) return false;
   annotate_explanations();
   return true;
 }
 
 int Problem::rank_of(const std::string& item) const {
-  for (std::size_t i = 0; i < state.report.size(); ++i)
-    if (state.report[i].item == item) return static_cast<int>(i);
-  return static_cast<int>(state.report.size());  // unreported items come after, by name
+  const auto it = rank_.find(item);
+  return it != rank_.end() ? it->second
+                           : static_cast<int>(state.report.size());  // unreported come after
 }
 
-void Problem::prepare_segments() {
+void Problem::prepare_segments(StopCheck& stop) {
   const std::size_t n = spec.contexts.size();
   observed.assign(n, false);
   facts.assign(n, {});
@@ -53,6 +55,7 @@ void Problem::prepare_segments() {
     facts[c].clear();
     fact_expl[c].clear();
     for (auto& [r, t] : seen) {
+      if (stop.stopped()) return;
       Term f = seen_fact(spec, ctx_var, t, spec.contexts[c]);
       auto ex = explain(spec, ctx_var, kb, f, spec.contexts[c]);
       if (ex.empty()) {
@@ -87,6 +90,7 @@ void Problem::prepare_segments() {
   for (std::size_t u = 0; u < unaccounted.size(); ++u) {
     for (std::size_t c = 0; c < n; ++c) {
       if (observed[c]) continue;
+      if (stop.stopped()) return;
       Term f = seen_fact(spec, ctx_var, Term(unaccounted[u]), spec.contexts[c]);
       item_expl[u][c] = explain(spec, ctx_var, kb, f, spec.contexts[c]);
       for (const auto& e : item_expl[u][c])
@@ -98,9 +102,10 @@ void Problem::prepare_segments() {
     if (observed[c] && facts[c].empty()) initially_visited[c] = true;  // seen empty: never visited
 }
 
-void Problem::prepare_free() {
+void Problem::prepare_free(StopCheck& stop) {
   for (const auto& obs : state.observations)
     for (const auto& t : obs.seen) {
+      if (stop.stopped()) return;
       auto ex = explain(spec, ctx_var, kb, t, "");
       if (ex.empty()) {
         error = "no rule explains " + t.str();

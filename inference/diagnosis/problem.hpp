@@ -6,12 +6,14 @@
 // Both methods, the paper's full tree and the exact branch and bound, read it.
 #include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "inference/diagnosis/explanation.hpp"
 #include "inference/domain.hpp"
 #include "inference/knowledge.hpp"
 #include "inference/state.hpp"
+#include "inference/stop.hpp"
 
 namespace situate::diagnosis {
 
@@ -20,8 +22,8 @@ class Problem {
   Problem(const Domain& d, const WorldState& s);
 
   // Reads the observations and explains them; false (and `error`) when no rule explains a fact
-  // seen.
-  bool build();
+  // seen, or (with `error` empty) when `stop` stopped it.
+  bool build(StopCheck& stop);
 
   // An item's rank in the assistant's report; unreported items come after, all on one rank.
   int rank_of(const std::string& item) const;
@@ -61,13 +63,14 @@ class Problem {
   std::vector<std::vector<double>> dist_rep;
 
  private:
-  void prepare_segments();
-  void prepare_free();
+  void prepare_segments(StopCheck& stop);
+  void prepare_free(StopCheck& stop);
   void annotate(Explanation& e);
   int dist_group(std::size_t h, const std::string& key);
   void annotate_explanations();
 
   mutable std::map<Term, std::map<std::string, double>> reported_;
+  std::unordered_map<std::string, int> rank_;  // each reported item's first place in the report
 };
 
 }  // namespace situate::diagnosis

@@ -268,7 +268,7 @@ TEST_F(DiagnosisExact, ALargeStoreIsExactAndItsDisplayTreeHoldsTheChosenPath) {
 TEST_F(DiagnosisExact, StoppedItAnswersWithTheBestFoundAndABoundOnTheBest) {
   const GeneratorSpec stores[] = {
       {16, 64, 16, 0, 4, 1}, {20, 100, 20, 0, 5, 2}, {30, 150, 30, 0, 6, 3}};
-  int stopped = 0, with_incumbent = 0;
+  int stopped = 0, with_bound = 0, with_incumbent = 0;
   for (const auto& spec : stores) {
     const GeneratedProblem g = make(spec);
     const DiagnosisResult whole = diagnose(g.domain, g.state);
@@ -283,7 +283,12 @@ TEST_F(DiagnosisExact, StoppedItAnswersWithTheBestFoundAndABoundOnTheBest) {
       SCOPED_TRACE("S=" + std::to_string(spec.shelves) + ", " + std::to_string(us) + " us");
       EXPECT_FALSE(r.stats.exhausted);
       EXPECT_EQ(r.problem, "deadline");
-      ASSERT_TRUE(r.score_bound.has_value());
+      // Stopped while its problem was still being built: no bound yet, and no answer.
+      if (!r.score_bound) {
+        EXPECT_FALSE(r.found);
+        continue;
+      }
+      ++with_bound;
       EXPECT_GE(*r.score_bound, whole.best.score - 1e-9);  // proven: nothing scores above it
       // With an incumbent, it is the answer.
       EXPECT_EQ(r.found, r.score_found.has_value());
@@ -298,6 +303,7 @@ TEST_F(DiagnosisExact, StoppedItAnswersWithTheBestFoundAndABoundOnTheBest) {
   }
   RecordProperty("stopped", stopped);
   EXPECT_GE(stopped, 3);
+  EXPECT_GE(with_bound, 3);
   EXPECT_GE(with_incumbent, 1);
 }
 
