@@ -3,8 +3,8 @@
 // heuristic, the diagnosis's shortest paths): the keys packed one after another in one buffer,
 // the entries in one array, and an open-addressing table of entry numbers (linear probing, at
 // most half full), so that an entry costs no allocation of its own and the whole memo is freed
-// at once. An unordered_map made one or two allocations per entry, and freeing a million of
-// them took 20 ms after a deadline. Full at `capacity` entries, it is emptied and fills again.
+// at once (an unordered_map made one or two allocations per entry, each freed on its own when
+// a search ended). Full at `capacity` entries, it is emptied and fills again.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>

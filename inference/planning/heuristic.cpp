@@ -176,27 +176,50 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
     d.pickup_at = pickup_at;
     dropoffs_.push_back(std::move(d));
   }
-  // (2c): one depot, and the capacity M.
-  depot_ = dropoffs_.empty() ? PlaceId::none() : dropoffs_.front().pickup_at;
-  for (const Dropoff& d : dropoffs_)
-    if (d.pickup_at != depot_) depot_ = PlaceId::none();
-  if (depot_.valid()) {
+  // The capacity M of (2c) and (2d): the carried-or-free facts at the start, when no possible
+  // grounding adds more of them than it deletes among its preconditions (0: unbounded).
+  {
     IdVector<FactId, char> counted(nf_, 0);
     for (const FactId f : t_.resources) counted[f] = 1;
     for (const FactId f : t_.facts.ids())
       if (t_.carried[f]) counted[f] = 1;
+    bool bounded = !dropoffs_.empty();
     for (const OpId o : t_.ops.ids()) {
-      if (!depot_.valid()) break;
+      if (!bounded) break;
       if (!possible[o]) continue;
       const GroundOp& op = t_.ops[o];
       int added = 0, removed = 0;
       for (const FactId f : op.add) added += counted[f];
       for (const FactId f : op.del)
         if (counted[f] && std::find(op.pre.begin(), op.pre.end(), f) != op.pre.end()) ++removed;
-      if (added > removed) depot_ = PlaceId::none();
+      if (added > removed) bounded = false;
     }
     capacity_ = 0;
-    for (const FactId f : t_.initial) capacity_ += counted[f];
+    if (bounded)
+      for (const FactId f : t_.initial) capacity_ += counted[f];
+  }
+  // (2d): the places where two or more drop-offs with a known pickup place are done.
+  sinks_.clear();
+  for (std::size_t i = 0; i < dropoffs_.size() && capacity_ > 0; ++i) {
+    Dropoff& d = dropoffs_[i];
+    if (!d.pickup_at.valid()) continue;
+    const std::size_t at = d.at.index(), from = d.pickup_at.index();
+    const Cost out = at == from ? 0 : dist_[at * nl + from];
+    const Cost back = at == from ? 0 : dist_[from * nl + at];
+    if (out >= kInfinite || back >= kInfinite) continue;
+    d.out = out;
+    d.round_trip = out + back;
+    auto it =
+        std::find_if(sinks_.begin(), sinks_.end(), [&](const Sink& k) { return k.at == d.at; });
+    if (it == sinks_.end()) it = sinks_.insert(sinks_.end(), Sink{d.at, {}});
+    it->dropoffs.push_back(i);
+  }
+  std::erase_if(sinks_, [](const Sink& k) { return k.dropoffs.size() < 2; });
+  // (2c): one depot.
+  depot_ = dropoffs_.empty() || capacity_ <= 0 ? PlaceId::none() : dropoffs_.front().pickup_at;
+  for (const Dropoff& d : dropoffs_)
+    if (d.pickup_at != depot_) depot_ = PlaceId::none();
+  if (depot_.valid()) {
     marker_.assign(nl, 0);
     stride_.assign(nl, 0);
     double states = 1.0;
@@ -314,7 +337,8 @@ IdVector<OpId, char> AdmissibleHeuristic::possible_ops() const {
 //  (1) Every unused non-move entry must still be done once; each of its possible groundings
 //      has base at least `fixed_`, and these steps are distinct from one another and from
 //      moves.
-//  (2) Moves: the larger of (2a) and the largest of (2b) and (2c) (at depot_tour).
+//  (2) Moves: the larger of (2a) and the largest of (2b), (2c) (at depot_tour) and (2d) (at
+//      sink_trips).
 //  (2a) Every location L in R(s) must still be entered by a move: the unused moves' own
 //      destinations, and the places where an unused entry can only be done (`required_`),
 //      other than where the robot is. A move enters one location, so distinct L need
@@ -349,7 +373,7 @@ IdVector<OpId, char> AdmissibleHeuristic::possible_ops() const {
 //  (4) Dead ends get infinity: an unused entry that may only come right after a
 //      non-repeatable entry already done (and not done last) can never be done, nor one
 //      with no possible grounding, nor a needed place no move reaches.
-// So h = (1) + max((2a), max((2b), (2c)) + (3) - slack) is admissible (the slack of a few
+// So h = (1) + max((2a), max((2b), (2c), (2d)) + (3) - slack) is admissible (the slack of a few
 // micro-units absorbs floating point). It is consistent (a maximum of consistent bounds
 // is, and (2c)'s argument is at depot_tour): a step at the robot's place lowers (1) by at
 // most its base, leaves n and T unchanged (a pickup takes one from K(L) and one free arm;
@@ -442,6 +466,7 @@ Cost AdmissibleHeuristic::evaluate(const State& s) const {
     if (tour >= kInfinite) return kInfinite;
     moves = std::max(moves, tour);
   }
+  if (!sinks_.empty()) moves = std::max(moves, sink_trips(s, r));
 
   // (3) carrying.
   Cost carrying = 0;
@@ -522,6 +547,61 @@ Cost AdmissibleHeuristic::depot_tour(const State& s, std::size_t r,
     best = std::min(best, tour(dg, code - static_cast<std::uint64_t>(k) * stride_[r], r, load - k));
   }
   dg[r] = here;
+  return best;
+}
+
+// (2d) One sink D (a place where several drop-offs are done, each of whose facts is added only
+// at its pickup's place P): trips, the capacitated vehicle routing bound around D (after
+// Haimovich and Rinnooy Kan's radial bound). Cut the rest of the plan's walk at its arrivals at
+// D: a first leg from r to D, then trips D -> ... -> D. A fact of a drop-off at D, once added
+// at P, holds until that drop-off, so the items picked up in one trip (for D) are all held
+// when it reaches D: at most M of them, and with the H items for D held now, at most M - H in
+// the first leg. A trip through P costs at least d(D, P) + d(P, D) (the triangle inequality of
+// d), so at least the average of that over its pickups, at most M of them: the trips cost at
+// least 1/M of the sum, over the pickups still to do, of their round trips. A pickup on the
+// first leg saves d(D, P) - d(r, P) of its round trip (r to P, then P to D), and the first leg,
+// when the robot holds items for D, costs at least d(r, D) for each: so the moves cost at
+// least (sum of round trips - the M - H largest savings + H d(r, D)) / M, rounded down; d(x, x)
+// counts 0 here. Consistent: a move r -> r' changes each of the at most M savings and held
+// terms by at most d(r, r') (the triangle inequality again), so the bound by at most the
+// move's base; a pickup for D at P trades its round trip less its saving (d(P, D)) for a held
+// term of the same d(P, D), and the M - H largest savings can only shrink with one fewer
+// place; a drop-off at D ends a held term worth d(D, D) = 0; other steps change nothing.
+// Each sink's bound holds alone: the largest counts.
+Cost AdmissibleHeuristic::sink_trips(const State& s, std::size_t r) const {
+  Cost best = 0;
+  std::vector<Cost>& savings = scratch_.savings;
+  for (const Sink& k : sinks_) {
+    const std::size_t at = k.at.index();
+    savings.clear();
+    Cost trips = 0;
+    int held = 0;
+    for (const std::size_t i : k.dropoffs) {
+      const Dropoff& d = dropoffs_[i];
+      if (space_.used(s, d.entry)) continue;
+      bool holds = false;
+      for (const FactId c : d.carried) holds = holds || StateSpace::holds(s, c);
+      if (holds) {
+        ++held;
+        continue;
+      }
+      trips += d.round_trip;
+      const Cost there = leg(r, d.pickup_at.index());
+      if (there < d.out) savings.push_back(d.out - there);
+    }
+    if (trips == 0 && held == 0) continue;
+    const Cost to_sink = leg(r, at);
+    if (held > 0 && to_sink >= kInfinite) return kInfinite;
+    const std::size_t first = static_cast<std::size_t>(std::max(0, capacity_ - held));
+    if (savings.size() > first) {
+      std::nth_element(savings.begin(), savings.begin() + static_cast<std::ptrdiff_t>(first),
+                       savings.end(), std::greater<>());
+      savings.resize(first);
+    }
+    for (const Cost v : savings) trips -= v;
+    trips += static_cast<Cost>(held) * to_sink;
+    best = std::max(best, trips / capacity_);
+  }
   return best;
 }
 

@@ -35,6 +35,13 @@ class AdmissibleHeuristic final : public Evaluator {
     Cost own = 0;                 // carry x its cheapest time, rounded down
     Cost from_pickup = 0;         // carry x the shortest move time from a pickup's place to D
     PlaceId pickup_at;            // the pickups' one place, or none
+    // (2d), with pickup_at known: d(D, P) and d(D, P) + d(P, D), 0 where P is D.
+    Cost out = 0, round_trip = 0;
+  };
+  // (2d): a place where several drop-offs are done, and which of dropoffs_ they are.
+  struct Sink {
+    PlaceId at;
+    std::vector<std::size_t> dropoffs;
   };
 
   // Reused by every evaluation: what one call needs, reset by it.
@@ -42,13 +49,16 @@ class AdmissibleHeuristic final : public Evaluator {
     std::vector<char> need;
     std::vector<int> visits, pickups, frees_at, digits;
     std::string key;
-    std::vector<Cost> walk;
+    std::vector<Cost> walk, savings;
   };
 
   IdVector<OpId, char> possible_ops() const;
   Cost transport(std::size_t r, const std::vector<int>& n) const;
   Cost depot_tour(const State& s, std::size_t r, const std::vector<int>& n) const;
   Cost tour(std::vector<int>& dg, std::uint64_t code, std::size_t cur, int load) const;
+  Cost sink_trips(const State& s, std::size_t r) const;
+  // d(a, b) for a walk's legs: 0 from a place to itself (no move), else d.
+  Cost leg(std::size_t a, std::size_t b) const { return a == b ? 0 : dist_[a * nl_ + b]; }
 
   // The tables per place (min_in_, stay_, marker_, stride_, dist_, carry_time_, and the scratch)
   // are dense arrays over PlaceId::index(), as the transport bounds and the tour's mixed-radix
@@ -71,7 +81,8 @@ class AdmissibleHeuristic final : public Evaluator {
   bool walk_ = false;                  // (2b) by the walk rather than the flow
   std::vector<Cost> stay_;             // a move to where the robot is, per place
   PlaceId depot_;                      // (2c): the one pickup place, or none
-  int capacity_ = 0;                   // (2c): M
+  int capacity_ = 0;                   // (2c) and (2d): M, 0 when unbounded
+  std::vector<Sink> sinks_;            // (2d)
   std::vector<int> marker_;            // (2c): per place, the digit meaning "an arrival only"
   std::vector<std::uint64_t> stride_;  // (2c): mixed radix of the owed digits
   bool strong_ = false;                // (2b) and (3) apply

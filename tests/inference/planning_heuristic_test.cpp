@@ -9,8 +9,11 @@
 //    count), which is what lets anytime prove its bound.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <string>
 
+#include "inference/cycle.hpp"
 #include "inference/generator.hpp"
 #include "inference/planning.hpp"
 #include "tests/support/generated.hpp"
@@ -131,6 +134,31 @@ TEST_F(PlanningHeuristic, RestockingBoundAtTheStartIsClose) {
     EXPECT_LE(a.start_heuristic, a.plan.cost + kEps);
     EXPECT_GE(a.start_heuristic, 0.97 * a.plan.cost);
   }
+}
+
+// The trips to a place where several items are delivered (the customer): on generated stores
+// where customers ask for four to eight items, more than the arms hold, the bound at the start
+// is within 10 % of the optimum (0.92-0.96 of it; 0.81-0.93 without the trips), and it stays
+// consistent.
+TEST_F(PlanningHeuristic, TripsToWhereItemsAreDeliveredCount) {
+  double worst = 1.0;
+  int edges = 0;
+  for (int requests = 4; requests <= 8; requests += 2)
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const GeneratedProblem g = testing::generated(templ_, {12, 48, 0, 0, requests, seed});
+      SCOPED_TRACE("requests=" + std::to_string(requests) + " seed=" + std::to_string(seed));
+      CycleOptions o;
+      o.planning.tree_nodes = 1u << 20;
+      const CycleResult r = run_cycle(g.domain, g.state, o);
+      ASSERT_TRUE(r.planning.found) << r.planning.problem;
+      const PlanningResult& a = r.planning;
+      EXPECT_LE(a.start_heuristic, a.plan.cost + kEps);
+      worst = std::min(worst, a.start_heuristic / a.plan.cost);
+      edges += expect_consistent(a);
+    }
+  RecordProperty("worst_start_ratio", std::to_string(worst));
+  std::printf("worst h(start) / optimum: %.3f over %d edges\n", worst, edges);
+  EXPECT_GE(worst, 0.9);
 }
 
 // Anytime reports h at the start as a lower bound, and its lower bound is never above the optimum.
