@@ -37,9 +37,15 @@ CycleResult run_cycle(const Domain& domain, const WorldState& state, const Cycle
     return true;
   };
   if (stopped(StopReason::kNone)) return r;
+  // The diagnosis answers by its share of the deadline, or goes on to the whole deadline while
+  // it has no hypothesis at all (without one, there is nothing to plan for).
   DiagnosisOptions diagnosis_options = options.diagnosis;
-  if (!diagnosis_options.stop.active())
-    diagnosis_options.stop = options.stop.share(std::clamp(options.diagnosis_share, 0.0, 1.0));
+  if (!diagnosis_options.stop.active()) {
+    diagnosis_options.stop = options.stop;
+    if (!diagnosis_options.answer_by)
+      diagnosis_options.answer_by =
+          options.stop.share(std::clamp(options.diagnosis_share, 0.0, 1.0)).deadline;
+  }
   r.diagnosis = diagnose(domain, state, diagnosis_options);
   if (stopped(r.diagnosis.found ? StopReason::kNone : r.diagnosis.stopped)) return r;
   if (!r.diagnosis.found) {

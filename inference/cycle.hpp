@@ -19,10 +19,10 @@ struct CycleOptions {
   // gets this one, and the cycle checks it between stages. A stopped cycle ends where it was
   // (CycleResult::stopped says why) with fear, like a cycle that found no plan.
   StopCondition stop;
-  // The diagnosis's share of the cycle's deadline when it has none of its own: it may take
-  // this fraction of the time left, so that planning keeps the rest (the anytime planner
-  // answers its best plan by the deadline; a diagnosis stopped at its share answers its best
-  // hypothesis so far when it has one).
+  // The diagnosis's share of the cycle's deadline when it has none of its own: once it has a
+  // hypothesis it stops at this fraction of the time left, so that planning keeps the rest (the
+  // anytime planner answers its best plan by the deadline), and answers its best hypothesis so
+  // far; without one it may go on to the cycle's deadline (DiagnosisOptions::answer_by).
   double diagnosis_share = 0.5;
 };
 

@@ -39,7 +39,7 @@ void run(const Domain& domain, const WorldState& state, const DiagnosisOptions& 
   const bool exact_applies = exact.prepare(stop);
   if (stopped(stop, out)) return;
   if (options.method == DiagnosisMethod::kFullTree || !exact_applies) {
-    const bool done = tree.search(domain.diagnosis.max_tree_nodes, stop);
+    const bool done = tree.search(domain.diagnosis.max_tree_nodes, stop, options.answer_by);
     out.stats = tree.stats();
     out.hypotheses = tree.hypotheses();
     out.best = tree.best();
@@ -53,7 +53,7 @@ void run(const Domain& domain, const WorldState& state, const DiagnosisOptions& 
     }
     return;
   }
-  const bool done = exact.run(stop, options.max_nodes);
+  const bool done = exact.run(stop, options.max_nodes, options.answer_by);
   out.stats = exact.stats();
   if (!done) {
     out.score_found = exact.score_found();

@@ -83,6 +83,10 @@ struct DiagnosisOptions {
   // Deadline and cancel flag: problem "deadline"/"cancelled", `stopped` the reason, and the best
   // hypothesis found as the answer when there is one (found true, not exhausted).
   StopCondition stop;
+  // Once it has a hypothesis, it also stops by then (the cycle's share of its deadline for the
+  // diagnosis); until then only `stop` does, since without a hypothesis the cycle has nothing
+  // to decide or plan for.
+  std::optional<StopCondition::Clock::time_point> answer_by;
 };
 
 // kExact: `stats` counts the branch-and-bound nodes, `hypotheses` its complete assignments

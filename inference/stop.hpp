@@ -75,6 +75,12 @@ class StopCheck {
   // deadline stops it that much before it comes. A stage sets it as it grows.
   void reserve(StopCondition::Clock::duration r) { reserve_ = r; }
   StopCondition::Clock::duration reserve() const { return reserve_; }
+  // From now on the deadline is `by` when that is sooner, and the next call polls: a stage that
+  // has an answer stops at its share of the time, one without goes on to the whole deadline.
+  void tighten(StopCondition::Clock::time_point by) {
+    if (!c_.deadline || by < *c_.deadline) c_.deadline = by;
+    n_ = 0;
+  }
 
  private:
   StopCondition c_;

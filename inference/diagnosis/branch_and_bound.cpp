@@ -336,6 +336,7 @@ void BranchAndBound::leaf() {
   ++leaves_;
   const double s = value_ + distribution_score();
   if (!have_inc_ || s > inc_.score + kTie) {
+    if (!have_inc_ && answer_by_) stop_->tighten(*answer_by_);  // an answer: the share applies
     inc_ = Incumbent{.score = s, .choice = choice_, .mask = mask_};
     have_inc_ = true;
     return;
@@ -435,8 +436,10 @@ void BranchAndBound::branch(std::size_t i) {
   choice_[i] = -1;
 }
 
-bool BranchAndBound::run(StopCheck& stop, std::size_t budget) {
+bool BranchAndBound::run(StopCheck& stop, std::size_t budget,
+                         std::optional<StopCondition::Clock::time_point> answer_by) {
   stop_ = &stop;
+  answer_by_ = answer_by;
   budget_ = budget;
   over_budget_ = false;
   routes_.set_stop(&stop);

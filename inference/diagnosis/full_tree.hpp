@@ -35,7 +35,9 @@ class FullTree {
 
   // The whole tree up to `budget` nodes, every complete hypothesis ranked (ranking.hpp); the best
   // is marked chosen. False when stopped from outside (then the best so far is, if any).
-  bool search(std::size_t budget, StopCheck& stop);
+  // Once it has a best hypothesis, `stop` also stops it at `answer_by` (when given).
+  bool search(std::size_t budget, StopCheck& stop,
+              std::optional<StopCondition::Clock::time_point> answer_by = std::nullopt);
 
   // The tree for display only, up to `budget` nodes: complete nodes are marked, none is chosen,
   // and a cut costs no exactness.
@@ -67,6 +69,7 @@ class FullTree {
   const Problem& p_;
   InferenceTree& tree_;
   StopCheck* stop_ = nullptr;  // polled in search; the display tree is bounded by its budget
+  std::optional<StopCondition::Clock::time_point> answer_by_;  // see search
   std::size_t budget_ = 0;
   bool display_ = false;
   StageStats stats_;

@@ -383,6 +383,32 @@ TEST_F(DiagnosisExact, AtItsBudgetItAnswersWithTheIncumbentAndBoundsWhatItMissed
   EXPECT_GE(none, 1);
 }
 
+// answer_by (the cycle's share) stops a diagnosis only once it has a hypothesis: on the
+// misleading store, past it from the start, both methods answer their first hypothesis, which
+// is not the best, and say the deadline stopped them; with `stop` past as well they answer
+// nothing.
+TEST_F(DiagnosisExact, ItsShareStopsItOnlyOnceItHasAnAnswer) {
+  const GeneratedProblem g = misleading_store(templ_);
+  const DiagnosisResult whole = diagnose(g.domain, g.state);
+  ASSERT_TRUE(whole.found && whole.stats.exhausted);
+  const auto past = StopCondition::Clock::now() - std::chrono::hours(1);
+  for (const auto method : {DiagnosisMethod::kExact, DiagnosisMethod::kFullTree}) {
+    SCOPED_TRACE(method == DiagnosisMethod::kExact ? "exact" : "full tree");
+    DiagnosisOptions o;
+    o.method = method;
+    o.answer_by = past;
+    const DiagnosisResult first = diagnose(g.domain, g.state, o);
+    ASSERT_TRUE(first.found);
+    EXPECT_EQ(first.stopped, StopReason::kDeadline);
+    EXPECT_FALSE(first.stats.exhausted);
+    EXPECT_LT(first.best.score, whole.best.score - 1e-9);  // the first, not the best
+    o.stop.deadline = past;
+    const DiagnosisResult none = diagnose(g.domain, g.state, o);
+    EXPECT_FALSE(none.found);
+    EXPECT_EQ(none.problem, "deadline");
+  }
+}
+
 TEST_F(DiagnosisExact, ThePapersTreeCutAtItsBudgetBoundsTheBest) {
   GeneratedProblem g = make({8, 30, 8, 3, 3, 1});
   const DiagnosisResult whole = diagnose(g.domain, g.state);

@@ -167,15 +167,17 @@ TEST_F(InferenceStop, CycleStopsAndSaysWhy) {
   EXPECT_FALSE(d.planning.found);
   EXPECT_EQ(d.planning.problem, "deadline");
   EXPECT_EQ(d.stopped, StopReason::kDeadline);
-  // The diagnosis takes its share of the cycle's deadline: with none, it stops at once though
-  // the cycle has an hour.
+  // The diagnosis answers by its share of the cycle's deadline: with none, it answers its first
+  // hypothesis (stopped, not proven the best), and the cycle plans for it in the hour it has.
   CycleOptions none_for_diagnosis;
   none_for_diagnosis.stop = StopCondition::within(hours(1));
   none_for_diagnosis.diagnosis_share = 0.0;
   const CycleResult g = run_cycle(store_.domain, store_.state, none_for_diagnosis);
+  EXPECT_TRUE(g.diagnosis.found);
   EXPECT_EQ(g.diagnosis.stopped, StopReason::kDeadline);
-  EXPECT_EQ(g.stopped, StopReason::kDeadline);
-  EXPECT_FALSE(g.ok());
+  EXPECT_FALSE(g.diagnosis.stats.exhausted);
+  EXPECT_EQ(g.stopped, StopReason::kNone);
+  EXPECT_TRUE(g.ok());
   // With time enough the cycle is the unbounded one.
   CycleOptions generous;
   generous.stop = StopCondition::within(hours(1), &cancel);
