@@ -161,7 +161,12 @@ void BranchAndBound::prepare_refined_bound() {
     }
   if (!refined_) return;
   const double w = slots_.front().weight;
+  by_group_.assign(slots_.front().reported.size(), {});
   group_gains_.assign(slots_.front().reported.size(), {});
+  suffix_gains_.assign(choices_.size() + 1, 0);
+  merge_cost_.assign(choices_.size() + 1, 0);
+  counted_.assign(choices_.size(), 0);
+  calls_ = 0;
   suffix_base_.assign(choices_.size() + 1, 0.0);
   for (std::size_t i = choices_.size(); i-- > 0;) {
     Choice& ch = choices_[i];
@@ -173,8 +178,15 @@ void BranchAndBound::prepare_refined_bound() {
       if (o.group >= 0 && o.value - w > ch.base)
         best[o.group] = std::max(best.count(o.group) ? best[o.group] : 0.0, o.value - w - ch.base);
     ch.gains.assign(best.begin(), best.end());
+    for (const auto& [g, gain] : ch.gains)
+      by_group_[static_cast<std::size_t>(g)].emplace_back(gain, i);
+    suffix_gains_[i] = suffix_gains_[i + 1] + ch.gains.size();
     suffix_base_[i] = suffix_base_[i + 1] + ch.base;
   }
+  for (auto& list : by_group_)
+    std::sort(list.begin(), list.end(), [](const auto& a, const auto& b) {
+      return a.first != b.first ? a.first > b.first : a.second < b.second;
+    });
 }
 
 // Suffix bounds: best value and most facts still to come, from each choice on.
@@ -279,8 +291,26 @@ inline double BranchAndBound::bound(std::size_t i) const {
 // adds to a group still short of its report (its value - w) or not (its value + w when it adds
 // a fact, its value when not). Deficits only shrink, so at most deficit_g choices gain in group
 // g, and at most the total deficit gain at all: the bound takes the better of the two caps.
+// Two ways to the same two caps, and the cheaper is taken: a pass over the choices from i on
+// reads all their gains; the groups' lists sorted by gain stop at the deficits but step over
+// the choices before i. At 100 shelves the lists are four times faster, at 40 a tenth slower:
+// each depth keeps what the lists cost there last, forgetting an eighth of it each time the
+// pass is taken, so that the lists are tried again.
 double BranchAndBound::refined_bound(std::size_t i) {
-  const double w = slots_.front().weight;
+  std::size_t& merge = merge_cost_[i];
+  std::pair<double, double> caps;
+  if (merge <= suffix_gains_[i]) {
+    caps = caps_by_merge(i, merge);
+  } else {
+    caps = caps_by_pass(i);
+    merge -= merge / 8;
+  }
+  const auto [per_group, overall] = caps;
+  return value_ + slots_.front().weight * (excess_.front() + deficit_.front()) + suffix_base_[i] +
+         std::min(per_group, overall);
+}
+
+std::pair<double, double> BranchAndBound::caps_by_pass(std::size_t i) {
   const auto& cnt = counts_.front();
   const auto& rep = slots_.front().reported;
   for (auto& v : group_gains_) v.clear();
@@ -305,9 +335,55 @@ double BranchAndBound::refined_bound(std::size_t i) {
   };
   double per_group = 0.0;
   for (std::size_t g = 0; g < rep.size(); ++g) per_group += top(group_gains_[g], rep[g] - cnt[g]);
-  const double overall = top(gains_, deficit_.front());
-  return value_ + w * (excess_.front() + deficit_.front()) + suffix_base_[i] +
-         std::min(per_group, overall);
+  return {per_group, top(gains_, deficit_.front())};
+}
+
+std::pair<double, double> BranchAndBound::caps_by_merge(std::size_t i, std::size_t& read) {
+  const auto& cnt = counts_.front();
+  const auto& rep = slots_.front().reported;
+  read = 0;
+  // Per group short of its report: its deficit's dearest gains among the choices from i on.
+  // Each group's first such gain heads the merge below.
+  double per_group = 0.0;
+  heads_.clear();
+  for (std::size_t g = 0; g < rep.size(); ++g) {
+    if (cnt[g] >= rep[g]) continue;
+    const auto& list = by_group_[g];
+    int left = rep[g] - cnt[g];
+    bool first = true;
+    for (std::size_t at = 0; at < list.size() && left > 0; ++at, ++read) {
+      if (list[at].second < i) continue;
+      if (first) heads_.push_back(Head{list[at].first, g, at});
+      first = false;
+      per_group += list[at].first;
+      --left;
+    }
+  }
+  // Overall: the total deficit's dearest of each choice's best gain in a group short of its
+  // report, merged from the groups' lists (a choice counts once, at its first, dearest, gain).
+  ++calls_;
+  double overall = 0.0;
+  int left = deficit_.front();
+  std::make_heap(heads_.begin(), heads_.end());
+  while (left > 0 && !heads_.empty()) {
+    std::pop_heap(heads_.begin(), heads_.end());
+    Head h = heads_.back();
+    heads_.pop_back();
+    const auto& list = by_group_[h.group];
+    std::size_t& seen = counted_[list[h.at].second];
+    if (seen != calls_) {
+      seen = calls_;
+      overall += h.gain;
+      --left;
+    }
+    for (++h.at; h.at < list.size() && list[h.at].second < i; ++h.at) ++read;
+    ++read;
+    if (h.at == list.size()) continue;
+    h.gain = list[h.at].first;
+    heads_.push_back(h);
+    std::push_heap(heads_.begin(), heads_.end());
+  }
+  return {per_group, overall};
 }
 
 inline void BranchAndBound::apply(const Option& o, int sign) {

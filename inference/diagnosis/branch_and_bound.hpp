@@ -116,6 +116,9 @@ class BranchAndBound {
   double distribution_score() const;
   double bound(std::size_t i) const;
   double refined_bound(std::size_t i);
+  // The refined bound's two caps on the gains from choice i on: per group, and overall.
+  std::pair<double, double> caps_by_pass(std::size_t i);
+  std::pair<double, double> caps_by_merge(std::size_t i, std::size_t& read);
   void apply(const Option& o, int sign);
   void leaf();
   bool allowed(const Choice& ch, const Option& o) const;
@@ -141,12 +144,26 @@ class BranchAndBound {
   KeyBound key_bound_;
   std::vector<KeyBound::Token> placed_tokens_, possible_tokens_;
   bool refined_ = false;
+  // The refined bound's tables: per group, every choice that can gain there, dearest first
+  // (gain, choice); and its scratch: a heap over the groups, and per choice the call that
+  // counted it last.
+  struct Head {
+    double gain;
+    std::size_t group, at;  // by_group_[group][at]
+    bool operator<(const Head& o) const { return gain < o.gain; }
+  };
+  std::vector<std::vector<std::pair<double, std::size_t>>> by_group_;
+  std::vector<std::size_t> suffix_gains_;  // the gains of the choices from i on
+  std::vector<std::size_t> merge_cost_;    // per depth: the lists' entries read there last
+  std::vector<double> gains_;              // caps_by_pass's scratch
+  std::vector<std::vector<double>> group_gains_;
+  std::vector<Head> heads_;
+  std::vector<std::size_t> counted_;
+  std::size_t calls_ = 0;
   std::vector<double> suffix_value_, suffix_base_;
   std::vector<std::vector<int>> suffix_facts_;
   // The search's state along the current assignment.
   std::vector<std::vector<std::pair<double, std::size_t>>> order_;  // per depth, reused
-  std::vector<double> gains_;
-  std::vector<std::vector<double>> group_gains_;
   std::vector<std::vector<int>> counts_;
   std::vector<int> excess_, deficit_;
   std::vector<int> ctx_items_;
