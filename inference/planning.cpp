@@ -170,6 +170,7 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   } else if (options.algorithm == SearchAlgorithm::kAnytime) {
     AnytimeOptions ao;
     ao.weights = options.anytime_weights;
+    ao.probe_nodes = options.anytime_probe_nodes;
     ao.limits = limits;
     ao.repair = options.repair;
     ao.repair_options.memory_bytes = limits.memory_bytes;

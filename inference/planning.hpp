@@ -28,13 +28,15 @@
 //   exhaustive   the whole tree, no pruning: the test oracle
 //   permutations the original implementation's baseline: every permutation of B, each entry
 //                exactly once, checked for validity (n!)
-//   anytime      weighted A* (f = g + w h) that tightens: one search per weight of
-//                PlanningOptions::anytime_weights (decreasing, ending at 1; by default 5 for a
-//                first plan, then 1), each pruned by the best plan so far, each plan a weighted
-//                search finds made cheaper by plan repair (inference/planning/plan_repair.hpp;
-//                with a deadline, wider windows for a quarter of the time left); a weighted
-//                search out of nodes hands over to the last. It reports the best plan and a
-//                proven bound (see PlanningResult::bound). With time to finish it ends optimal.
+//   anytime      A* for at most PlanningOptions::anytime_probe_nodes nodes (a small task
+//                ends there, optimal), then weighted A* (f = g + w h) that tightens: one search per
+//                weight of PlanningOptions::anytime_weights (decreasing, ending at 1; by default 5
+//                for a first plan, then 1), each pruned by the best plan so far, each plan a
+//                weighted search finds made cheaper by plan repair
+//                (inference/planning/plan_repair.hpp; with a deadline, wider windows for a quarter
+//                of the time left); a weighted search out of nodes hands over to the last. It
+//                reports the best plan and a proven bound (see PlanningResult::bound). With time to
+//                finish it ends optimal.
 //
 // Every search stops when PlanningOptions::stop says so (polled every 256 nodes), at the node
 // budget or at the memory limit: found = false and problem "cancelled" / "deadline" / the
@@ -110,6 +112,8 @@ struct PlanningOptions {
   // kAnytime, each >= 1: a weighted search for a first plan, then A* pruned by the repaired plan
   // (weights between them cost more nodes than they save: BENCHMARKS.md).
   std::vector<double> anytime_weights = {5.0, 1.0};
+  // kAnytime: A* first, for at most this many nodes (0: none); small tasks end there, optimal.
+  std::size_t anytime_probe_nodes = 50000;
   bool repair = true;  // kAnytime: repair each weighted search's plan
   // Bytes each search may take (0: the domain's planning.max_memory_mb).
   std::size_t max_memory_bytes = 0;

@@ -45,6 +45,31 @@ AnytimeOutcome anytime_search(const StateSpace& space, const Evaluator& h, Cost 
       out.repaired = true;
     }
   };
+  if (options.probe_nodes > 0) {
+    SearchLimits probe = limits;
+    probe.nodes = std::min(limits.nodes, options.probe_nodes);
+    StageStats st;
+    Search search(space, astar(h), probe, stop);
+    const NodeId goal = search.search(st);
+    add_stats(stats, st);
+    out.out_of_memory = search.out_of_memory();
+    if (goal.valid()) {  // A*'s first goal: optimal
+      out.incumbent = out.lower = search.nodes()[goal].g;
+      out.ops = search.path_to(goal);
+      out.found = out.finished = true;
+      out.bound = 1.0;
+      found(search, goal);
+      if (improved) improved(out.incumbent);
+      return out;
+    }
+    out.lower = std::max(out.lower, search.lower_bound());
+    // No plan exists (A* ran out of nodes to expand), or stopped from outside.
+    if (st.exhausted) {
+      out.finished = true;
+      return out;
+    }
+    if (stop.stopped_now()) return out;
+  }
   const std::vector<double>& weights = options.weights;
   for (std::size_t i = 0; i < weights.size(); ++i) {
     const double w = std::max(1.0, weights[i]);

@@ -26,6 +26,9 @@
 namespace situate::planning {
 
 struct AnytimeOptions {
+  // First, A* for at most this many nodes (0: none): a small task ends there, optimal, at A*'s
+  // own cost; a large one keeps the probe's lower bound and goes on with the weights.
+  std::size_t probe_nodes = 50000;
   std::vector<double> weights = {5.0, 1.0};  // each >= 1
   SearchLimits limits;                       // for each search
   bool repair = true;                        // repair the plans of the weighted searches

@@ -139,9 +139,19 @@ TEST(PlanningAnytimeRepair, FinishedAnytimeIsOptimalAndAtWeightOneAStarsOwnPlan)
       const PlanningResult a = plan(p->domain, p->facts, p->robot_at, p->goals);
       PlanningOptions o;
       o.algorithm = SearchAlgorithm::kAnytime;
+      // By default these small tasks end in the A* probe: A*'s own plan, no weighted search.
+      const PlanningResult probed = plan(p->domain, p->facts, p->robot_at, p->goals, o);
+      ASSERT_EQ(a.found, probed.found);
+      if (!a.found) continue;
+      EXPECT_EQ(probed.iterations, 0);
+      EXPECT_EQ(probed.bound, 1.0);
+      ASSERT_EQ(a.plan.steps.size(), probed.plan.steps.size());
+      for (std::size_t i = 0; i < a.plan.steps.size(); ++i)
+        EXPECT_EQ(a.plan.steps[i].action.str(), probed.plan.steps[i].action.str()) << "step " << i;
+      // Without the probe: the weighted searches, repair and the last search.
+      o.anytime_probe_nodes = 0;
       const PlanningResult b = plan(p->domain, p->facts, p->robot_at, p->goals, o);
       ASSERT_EQ(a.found, b.found);
-      if (!a.found) continue;
       EXPECT_DOUBLE_EQ(a.plan.cost, b.plan.cost);
       EXPECT_EQ(b.bound, 1.0);
       // Weights {1}: one A* search, pruned by nothing: A*'s plan.
@@ -179,6 +189,7 @@ TEST(PlanningAnytimeRepair, ARepairedPlanIsTheOneShown) {
     PlanningOptions o;
     o.algorithm = SearchAlgorithm::kAnytime;
     o.anytime_weights = {5.0};  // one weighted search, its plan repaired
+    o.anytime_probe_nodes = 0;
     const PlanningResult r = plan(p->domain, p->facts, p->robot_at, p->goals, o);
     ASSERT_TRUE(r.found) << r.problem;
     if (r.repaired_windows == 0) continue;

@@ -243,6 +243,7 @@ TEST(PlanningAnytime, OneWeightKeepsItsBound) {
     PlanningOptions o;
     o.algorithm = SearchAlgorithm::kAnytime;
     o.anytime_weights = {4.0};
+    o.anytime_probe_nodes = 0;  // the weighted search itself, not A* first
     const PlanningResult r = plan(p->domain, p->facts, p->robot_at, p->goals, o);
     ASSERT_TRUE(r.found) << r.problem;
     EXPECT_LE(r.bound, 4.0);
