@@ -25,6 +25,8 @@
 #include <thread>
 
 #include "robot/dds/endpoints.hpp"
+#include "robot/dds/ros2_node.hpp"
+#include "robot/dds/ros2_topic_boxes.hpp"
 #include "robot/dds/ros2_wire.hpp"
 
 namespace situate::dds {
@@ -34,14 +36,6 @@ namespace {
 using namespace ros2;
 
 using Uuid = unique_identifier_msgs_msg_dds__UUID_;
-using RosTime = builtin_interfaces_msg_dds__Time_;
-
-RosTime ros_now() {
-  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                      std::chrono::system_clock::now().time_since_epoch())
-                      .count();
-  return {static_cast<std::int32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000)};
-}
 
 Uuid uuid_of(std::uint64_t command_id, std::uint64_t salt) {
   Uuid u{};
@@ -60,13 +54,6 @@ std::uint64_t command_id_of(const Uuid& u) {
 std::uint64_t random_u64() {
   std::random_device rd;
   return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
-}
-
-dds_sample_info_t local_info() {
-  dds_sample_info_t info{};
-  info.valid_data = true;
-  info.source_timestamp = dds_time();
-  return info;
 }
 
 // rmw_cyclonedds_cpp's id of a service or a client (get_unique_csid, csid_to_string): the
@@ -139,112 +126,6 @@ std::uint64_t instance_handle(dds_entity_t e) {
   dds_get_instance_handle(e, &h);
   return h;
 }
-
-// The node's one publisher and subscriber: ROS 2 uses no partition.
-struct Node {
-  const Participant& participant;
-  std::string ns;
-  std::map<std::string, PlacePose> places;
-  Publisher pub;
-  Subscriber sub;
-  explicit Node(const EndpointPlace& w)
-      : participant(w.participant),
-        ns(ros2_namespace(w.robot)),
-        places(w.places),
-        pub(w.participant, Qos()),
-        sub(w.participant, Qos()) {}
-};
-using NodePtr = std::shared_ptr<Node>;
-
-template <class R>
-struct RosWriter {
-  Topic<R> topic;
-  Writer<R> writer;
-  RosWriter(const Node& n, const std::string& name, const Qos& qos)
-      : topic(n.participant, name, qos), writer(n.pub, topic, qos) {}
-};
-template <class R>
-struct RosReader {
-  Topic<R> topic;
-  Reader<R> reader;
-  RosReader(const Node& n, const std::string& name, const Qos& qos,
-            const Listener* listener = nullptr)
-      : topic(n.participant, name, qos), reader(n.sub, topic, qos, listener) {}
-};
-
-// A Situate message written as the ROS message R: `convert` builds it and writes it.
-template <class T, class R>
-class ConvertingOutbox : public Outbox<T> {
- public:
-  using Convert = std::function<dds_return_t(const T&, const Writer<R>&)>;
-  ConvertingOutbox(NodePtr n, const std::string& name, const Qos& qos, Convert c)
-      : node_(std::move(n)), w_(*node_, name, qos), convert_(std::move(c)) {}
-  dds_return_t write(const T& s) override { return convert_(s, w_.writer); }
-  bool matched() const override { return w_.writer.matched() > 0; }
-
- private:
-  NodePtr node_;
-  RosWriter<R> w_;
-  Convert convert_;
-};
-
-// A ROS message R taken as Situate's T: `convert` calls `each` on what R means (zero or more).
-template <class T, class R>
-class ConvertingInbox : public Inbox<T> {
- public:
-  using Each = typename Inbox<T>::Each;
-  using Convert = std::function<void(const R&, const dds_sample_info_t&, const Each&)>;
-  ConvertingInbox(NodePtr n, const std::string& name, const Qos& qos, Convert c,
-                  const Listener* listener = nullptr)
-      : node_(std::move(n)), r_(*node_, name, qos, listener), convert_(std::move(c)) {}
-  std::size_t take_all(const Each& each) override {
-    return r_.reader.take_each(
-        [&](const R& r, const dds_sample_info_t& info) { convert_(r, info, each); });
-  }
-  bool matched() const override { return r_.reader.matched() > 0; }
-  std::vector<dds_entity_t> readers() const override { return {r_.reader.get()}; }
-
- private:
-  NodePtr node_;
-  RosReader<R> r_;
-  Convert convert_;
-};
-
-// What has no reply in ROS 2 (face, speech out): the commander's outbox acknowledges each
-// sample it wrote here, and the ack inbox hands the acks on at once.
-class LocalAcks : public Inbox<situate_wire_CommandAck> {
- public:
-  void ok(std::uint64_t command_id) {
-    std::lock_guard lock(mu_);
-    acks_.push_back(command_id);
-  }
-  std::size_t take_all(const Each& each) override {
-    std::deque<std::uint64_t> taken;
-    {
-      std::lock_guard lock(mu_);
-      taken.swap(acks_);
-    }
-    const dds_sample_info_t info = local_info();
-    for (const std::uint64_t id : taken) {
-      situate_wire_CommandAck a{id, situate_wire_OUTCOME_OK, wire_str(""), wire_str("")};
-      each(a, info);
-    }
-    return taken.size();
-  }
-  bool matched() const override { return true; }
-  std::vector<dds_entity_t> readers() const override { return {}; }
-
- private:
-  std::mutex mu_;
-  std::deque<std::uint64_t> acks_;
-};
-
-// The robot's side of LocalAcks: nothing to write.
-class NoAcks : public Outbox<situate_wire_CommandAck> {
- public:
-  dds_return_t write(const situate_wire_CommandAck&) override { return DDS_RETCODE_OK; }
-  bool matched() const override { return true; }
-};
 
 // ---- Actions ---------------------------------------------------------------------------------
 // An action's traits A name its Situate command and result (Command, Outcome), its DDS types
@@ -979,19 +860,6 @@ void take_status(const RosStatus& r, const dds_sample_info_t& info,
   s.reactive = r.reactive;
   s.reactive_detail = r.reactive_detail;
   each(s, info);
-}
-
-template <class T, class R>
-std::shared_ptr<ConvertingOutbox<T, R>> out(const NodePtr& n, const char* name, const Qos& qos,
-                                            typename ConvertingOutbox<T, R>::Convert c) {
-  return std::make_shared<ConvertingOutbox<T, R>>(n, ros2::topic(n->ns, name), qos, std::move(c));
-}
-template <class T, class R>
-std::shared_ptr<ConvertingInbox<T, R>> in(const NodePtr& n, const char* name, const Qos& qos,
-                                          typename ConvertingInbox<T, R>::Convert c,
-                                          const Listener* listener = nullptr) {
-  return std::make_shared<ConvertingInbox<T, R>>(n, ros2::topic(n->ns, name), qos, std::move(c),
-                                                 listener);
 }
 
 }  // namespace
