@@ -26,6 +26,7 @@ add_library(situate_dds STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/loopback.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/profile.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ros2_profile.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ros2_topics.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sim_node.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/situate_profile.cpp)
 target_include_directories(situate_dds PUBLIC ${PROJECT_SOURCE_DIR})

@@ -103,6 +103,18 @@ class LocalAcks : public Inbox<situate_wire_CommandAck> {
   std::deque<std::uint64_t> acks_;
 };
 
+// `write`, then the command it wrote acknowledged in `acks` (the commander's face and speech out).
+template <class T, class R>
+typename ConvertingOutbox<T, R>::Convert acknowledged(std::shared_ptr<LocalAcks> acks,
+                                                      dds_return_t (*write)(const T&,
+                                                                            const Writer<R>&)) {
+  return [acks = std::move(acks), write](const T& s, const Writer<R>& w) {
+    const dds_return_t rc = write(s, w);
+    if (rc >= 0) acks->ok(s.command_id);
+    return rc;
+  };
+}
+
 // The robot's side of LocalAcks: nothing to write.
 class NoAcks : public Outbox<situate_wire_CommandAck> {
  public:
