@@ -1,0 +1,105 @@
+#pragma once
+// The ros2 profile's actions (robot/dds/ros2_profile.cpp): each of Situate's commands that has a
+// result goes as a ROS 2 action, converted by these.
+//   navigation goal/result       Nav2's NavigateToPose (the goal a PoseStamped in "map")
+//   perception, grasp/release,   situate_msgs' Perceive, Manipulate and Skill
+//   a domain's skill
+// An action's traits A name its Situate command and result (Command, Outcome), its DDS types
+// (SendGoalRequest, SendGoalResponse, GetResultRequest, GetResultResponse, FeedbackMessage) and
+// convert:
+//   fill_goal(const Command&, SendGoalRequest&)           the commander's goal
+//   outcome(id, const GetResultResponse&, each)           the result as Situate's
+//   rejected(id, each)                                    a goal the robot rejected
+//   command(const SendGoalRequest&, const Node&, each)    the goal as Situate's; false: reject
+//   status_of(const Outcome&)                             the GoalStatus the result ends it in
+//   reply(const Outcome&, status) -> ResultReply          the result, owned until asked for
+// The action client and server (ros2_profile.cpp) run them.
+//
+// Only robot/dds includes this header (it brings in the DDS C headers, as entity.hpp).
+#include <cstdint>
+#include <functional>
+
+#include "robot/dds/ros2_action_ends.hpp"
+#include "robot/dds/ros2_node.hpp"
+#include "robot/dds/ros2_wire.hpp"
+
+namespace situate::dds::ros2 {
+
+// What a conversion calls on what a message means (the value lives only during the call).
+template <class T>
+using OnEach = std::function<void(const T&)>;
+
+// Nav2's NavigateToPose. A goal carries a pose, not a place: the robot side takes the goal as the
+// place at its pose on the robot's map (within 1 cm), and rejects a goal at no place.
+struct Navigation {
+  using Command = situate_wire_NavigationGoal;
+  using Outcome = situate_wire_NavigationResult;
+  using SendGoalRequest = nav2_msgs_action_dds__NavigateToPose_SendGoal_Request_;
+  using SendGoalResponse = nav2_msgs_action_dds__NavigateToPose_SendGoal_Response_;
+  using GetResultRequest = nav2_msgs_action_dds__NavigateToPose_GetResult_Request_;
+  using GetResultResponse = nav2_msgs_action_dds__NavigateToPose_GetResult_Response_;
+  using FeedbackMessage = nav2_msgs_action_dds__NavigateToPose_FeedbackMessage_;
+
+  static void fill_goal(const Command& c, SendGoalRequest& q);
+  static void outcome(std::uint64_t id, const GetResultResponse& r, const OnEach<Outcome>& each);
+  static void rejected(std::uint64_t id, const OnEach<Outcome>& each);
+  static bool command(const SendGoalRequest& q, const Node& n, const OnEach<Command>& each);
+  static int status_of(const Outcome& o);
+  static ResultReply<GetResultResponse> reply(const Outcome& o, int status);
+};
+
+// situate_msgs' Perceive.
+struct Perception {
+  using Command = situate_wire_PerceptionRequest;
+  using Outcome = situate_wire_PerceptionResult;
+  using SendGoalRequest = situate_msgs_action_dds__Perceive_SendGoal_Request_;
+  using SendGoalResponse = situate_msgs_action_dds__Perceive_SendGoal_Response_;
+  using GetResultRequest = situate_msgs_action_dds__Perceive_GetResult_Request_;
+  using GetResultResponse = situate_msgs_action_dds__Perceive_GetResult_Response_;
+  using FeedbackMessage = situate_msgs_action_dds__Perceive_FeedbackMessage_;
+
+  static void fill_goal(const Command& c, SendGoalRequest& q);
+  static void outcome(std::uint64_t id, const GetResultResponse& r, const OnEach<Outcome>& each);
+  static void rejected(std::uint64_t id, const OnEach<Outcome>& each);
+  static bool command(const SendGoalRequest& q, const Node& n, const OnEach<Command>& each);
+  static int status_of(const Outcome& o);
+  static ResultReply<GetResultResponse> reply(const Outcome& o, int status);
+};
+
+// situate_msgs' Manipulate: a grasp or a release.
+struct Manipulation {
+  using Command = situate_wire_ManipulationCommand;
+  using Outcome = situate_wire_ManipulationResult;
+  using SendGoalRequest = situate_msgs_action_dds__Manipulate_SendGoal_Request_;
+  using SendGoalResponse = situate_msgs_action_dds__Manipulate_SendGoal_Response_;
+  using GetResultRequest = situate_msgs_action_dds__Manipulate_GetResult_Request_;
+  using GetResultResponse = situate_msgs_action_dds__Manipulate_GetResult_Response_;
+  using FeedbackMessage = situate_msgs_action_dds__Manipulate_FeedbackMessage_;
+
+  static void fill_goal(const Command& c, SendGoalRequest& q);
+  static void outcome(std::uint64_t id, const GetResultResponse& r, const OnEach<Outcome>& each);
+  static void rejected(std::uint64_t id, const OnEach<Outcome>& each);
+  static bool command(const SendGoalRequest& q, const Node& n, const OnEach<Command>& each);
+  static int status_of(const Outcome& o);
+  static ResultReply<GetResultResponse> reply(const Outcome& o, int status);
+};
+
+// situate_msgs' Skill: a domain's own skill.
+struct Skill {
+  using Command = situate_wire_SkillCommand;
+  using Outcome = situate_wire_SkillResult;
+  using SendGoalRequest = situate_msgs_action_dds__Skill_SendGoal_Request_;
+  using SendGoalResponse = situate_msgs_action_dds__Skill_SendGoal_Response_;
+  using GetResultRequest = situate_msgs_action_dds__Skill_GetResult_Request_;
+  using GetResultResponse = situate_msgs_action_dds__Skill_GetResult_Response_;
+  using FeedbackMessage = situate_msgs_action_dds__Skill_FeedbackMessage_;
+
+  static void fill_goal(const Command& c, SendGoalRequest& q);
+  static void outcome(std::uint64_t id, const GetResultResponse& r, const OnEach<Outcome>& each);
+  static void rejected(std::uint64_t id, const OnEach<Outcome>& each);
+  static bool command(const SendGoalRequest& q, const Node& n, const OnEach<Command>& each);
+  static int status_of(const Outcome& o);
+  static ResultReply<GetResultResponse> reply(const Outcome& o, int status);
+};
+
+}  // namespace situate::dds::ros2
