@@ -26,6 +26,7 @@ add_library(situate_dds STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/loopback.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/profile.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ros2_action_ends.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ros2_action_server.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ros2_actions.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ros2_profile.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ros2_topics.cpp

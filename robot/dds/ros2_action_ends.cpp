@@ -1,5 +1,12 @@
-// An action's endpoints (ros2_action_ends.hpp): the goal id's bytes.
+// An action's endpoints (ros2_action_ends.hpp): the goal id's bytes, and the id of a client or a
+// service.
 #include "robot/dds/ros2_action_ends.hpp"
+
+#include <array>
+#include <atomic>
+#include <cstring>
+#include <iomanip>
+#include <sstream>
 
 namespace situate::dds::ros2 {
 
@@ -15,6 +22,20 @@ std::uint64_t command_id_of(const Uuid& u) {
   std::uint64_t id = 0;
   for (int i = 0; i < 8; ++i) id |= static_cast<std::uint64_t>(u.uuid[i]) << (8 * i);
   return id;
+}
+
+std::string service_id(const Participant& p) {
+  static std::atomic<std::uint32_t> counter{0};
+  dds_guid_t guid{};
+  dds_get_guid(p.get(), &guid);
+  std::array<std::uint8_t, 16> id{};
+  std::memcpy(id.data(), guid.v, 12);
+  const std::uint32_t x = ++counter;
+  for (int i = 0; i < 4; ++i) id[12 + i] = static_cast<std::uint8_t>(x >> (24 - 8 * i));
+  std::ostringstream os;
+  os << std::hex << std::setw(2) << static_cast<int>(id[0]);
+  for (std::size_t i = 1; i < id.size(); ++i) os << "." << static_cast<int>(id[i]);
+  return os.str();
 }
 
 }  // namespace situate::dds::ros2

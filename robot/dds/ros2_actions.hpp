@@ -13,7 +13,7 @@
 //   command(const SendGoalRequest&, const Node&, each)    the goal as Situate's; false: reject
 //   status_of(const Outcome&)                             the GoalStatus the result ends it in
 //   reply(const Outcome&, status) -> ResultReply          the result, owned until asked for
-// The action client and server (ros2_profile.cpp) run them.
+// The action client (ros2_action_client.hpp) and server (ros2_action_server.hpp) run them.
 //
 // Only robot/dds includes this header (it brings in the DDS C headers, as entity.hpp).
 #include <cstdint>
