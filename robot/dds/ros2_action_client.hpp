@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <string>
 #include <utility>
@@ -28,53 +29,34 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
   using Outcome = typename A::Outcome;
   using Each = typename Inbox<Outcome>::Each;
 
-  // Each of the action's three services is a client of its own, with its own id, as
-  // rclcpp_action's; a request's header carries its writer's instance handle, as
-  // rmw_cyclonedds_cpp's, and a reply is taken only when it carries the same.
+  // A request's header carries its writer's instance handle, as rmw_cyclonedds_cpp's, and a
+  // reply is taken only when it carries the same.
   ActionClient(NodePtr n, const std::string& action)
       : node_(std::move(n)),
-        names_(*node_, action),
-        send_goal_qos_(client_qos(*node_)),
-        get_result_qos_(client_qos(*node_)),
-        cancel_qos_(client_qos(*node_)),
-        send_goal_(*node_, request_topic(node_->ns, names_.send_goal), send_goal_qos_),
-        accepted_(*node_, reply_topic(node_->ns, names_.send_goal), send_goal_qos_),
-        get_result_(*node_, request_topic(node_->ns, names_.get_result), get_result_qos_),
-        results_(*node_, reply_topic(node_->ns, names_.get_result), get_result_qos_),
-        cancel_(*node_, request_topic(node_->ns, names_.cancel), cancel_qos_),
-        cancelled_(*node_, reply_topic(node_->ns, names_.cancel), cancel_qos_),
-        feedback_(*node_, names_.feedback, default_qos()),
-        status_(*node_, names_.status, latched_qos()),
-        send_goal_guid_(instance_handle(send_goal_.writer.get())),
-        get_result_guid_(instance_handle(get_result_.writer.get())),
-        cancel_guid_(instance_handle(cancel_.writer.get())),
+        ends_(*node_, action),
+        send_goal_guid_(instance_handle(ends_.send_goal.requests.writer.get())),
+        get_result_guid_(instance_handle(ends_.get_result.requests.writer.get())),
+        cancel_guid_(instance_handle(ends_.cancel_goal.requests.writer.get())),
         salt_(random_u64()) {}
 
   dds_return_t write(const Command& c) override {
     std::lock_guard lock(mu_);
-    typename A::SendGoalRequest q{};
-    q.client_guid = send_goal_guid_;
-    q.sequence_number = ++seq_;
+    auto q = request<typename A::SendGoalRequest>(send_goal_guid_);
     q.goal_id = uuid_of(c.command_id, salt_);
     A::fill_goal(c, q);
-    const dds_return_t rc = send_goal_.writer.write(q);
+    const dds_return_t rc = ends_.send_goal.requests.writer.write(q);
     if (rc >= 0) sent_[q.sequence_number] = {c.command_id, q.goal_id};
     return rc;
   }
-  bool matched() const override {
-    return send_goal_.writer.matched() > 0 && accepted_.reader.matched() > 0 &&
-           get_result_.writer.matched() > 0 && results_.reader.matched() > 0;
-  }
+  bool matched() const override { return ends_.send_goal.matched() && ends_.get_result.matched(); }
   void give_up(std::uint64_t command_id) override {
     std::lock_guard lock(mu_);
     for (auto* pending : {&sent_, &asked_})
       for (auto it = pending->begin(); it != pending->end(); ++it)
         if (it->second.command_id == command_id) {
-          action_msgs_srv_dds__CancelGoal_Request_ q{};
-          q.client_guid = cancel_guid_;
-          q.sequence_number = ++seq_;
+          auto q = request<CancelRequest>(cancel_guid_);
           q.goal_info.goal_id = it->second.uuid;
-          cancel_.writer.write(q);
+          ends_.cancel_goal.requests.writer.write(q);
           pending->erase(it);
           return;
         }
@@ -82,41 +64,32 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
 
   std::size_t take_all(const Each& each) override {
     std::lock_guard lock(mu_);
-    std::size_t n = accepted_.reader.take_each(
+    std::size_t n = ends_.send_goal.replies.reader.take_each(
         [&](const typename A::SendGoalResponse& r, const dds_sample_info_t& info) {
-          const auto it =
-              r.client_guid == send_goal_guid_ ? sent_.find(r.sequence_number) : sent_.end();
-          if (it == sent_.end()) return;
-          const Goal g = it->second;
-          sent_.erase(it);
+          const auto g = answered(sent_, send_goal_guid_, r);
+          if (!g) return;
           if (!r.accepted) {
-            A::rejected(g.command_id, [&](const Outcome& o) { each(o, info); });
+            A::rejected(g->command_id, [&](const Outcome& o) { each(o, info); });
             return;
           }
-          typename A::GetResultRequest q{};
-          q.client_guid = get_result_guid_;
-          q.sequence_number = ++seq_;
-          q.goal_id = g.uuid;
-          if (get_result_.writer.write(q) >= 0) asked_[q.sequence_number] = g;
+          auto q = request<typename A::GetResultRequest>(get_result_guid_);
+          q.goal_id = g->uuid;
+          if (ends_.get_result.requests.writer.write(q) >= 0) asked_[q.sequence_number] = *g;
         });
-    n += results_.reader.take_each(
+    n += ends_.get_result.replies.reader.take_each(
         [&](const typename A::GetResultResponse& r, const dds_sample_info_t& info) {
-          const auto it =
-              r.client_guid == get_result_guid_ ? asked_.find(r.sequence_number) : asked_.end();
-          if (it == asked_.end()) return;
-          const Goal g = it->second;
-          asked_.erase(it);
-          A::outcome(g.command_id, r, [&](const Outcome& o) { each(o, info); });
+          const auto g = answered(asked_, get_result_guid_, r);
+          if (g) A::outcome(g->command_id, r, [&](const Outcome& o) { each(o, info); });
         });
     // Cancellations are asked for and forgotten (the result says how the goal ended); feedback
     // and status are read, as an rclcpp client does, and not needed.
-    cancelled_.reader.take_each([](const action_msgs_srv_dds__CancelGoal_Response_&) {});
-    feedback_.reader.take_each([](const typename A::FeedbackMessage&) {});
-    status_.reader.take_each([](const action_msgs_msg_dds__GoalStatusArray_&) {});
+    ends_.cancel_goal.replies.reader.take_each([](const CancelResponse&) {});
+    ends_.feedback.reader.take_each([](const typename A::FeedbackMessage&) {});
+    ends_.status.reader.take_each([](const GoalStatusArray&) {});
     return n;
   }
   std::vector<dds_entity_t> readers() const override {
-    return {accepted_.reader.get(), results_.reader.get()};
+    return {ends_.send_goal.replies.reader.get(), ends_.get_result.replies.reader.get()};
   }
 
  private:
@@ -124,8 +97,26 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
     std::uint64_t command_id;
     Uuid uuid;
   };
-  static Qos client_qos(const Node& n) {
-    return default_qos().user_data("clientid=" + service_id(n.participant) + ";");
+  using Pending = std::map<std::int64_t, Goal>;  // by request's sequence number
+
+  // A request of the service whose request writer is `guid`: its header, with the next sequence
+  // number.
+  template <class Request>
+  Request request(std::uint64_t guid) {
+    Request q{};
+    q.client_guid = guid;
+    q.sequence_number = ++seq_;
+    return q;
+  }
+  // The goal of the request that reply `r` answers, taken out of `pending`: none when `r` is not
+  // a reply to one of them (another client's, whose GUID is not `guid`; or one forgotten).
+  template <class Reply>
+  static std::optional<Goal> answered(Pending& pending, std::uint64_t guid, const Reply& r) {
+    const auto it = r.client_guid == guid ? pending.find(r.sequence_number) : pending.end();
+    if (it == pending.end()) return std::nullopt;
+    const Goal g = it->second;
+    pending.erase(it);
+    return g;
   }
   static std::uint64_t instance_handle(dds_entity_t e) {
     dds_instance_handle_t h = 0;
@@ -138,19 +129,10 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
   }
 
   NodePtr node_;
-  ActionTopics names_;
-  Qos send_goal_qos_, get_result_qos_, cancel_qos_;
-  RosWriter<typename A::SendGoalRequest> send_goal_;
-  RosReader<typename A::SendGoalResponse> accepted_;
-  RosWriter<typename A::GetResultRequest> get_result_;
-  RosReader<typename A::GetResultResponse> results_;
-  RosWriter<action_msgs_srv_dds__CancelGoal_Request_> cancel_;
-  RosReader<action_msgs_srv_dds__CancelGoal_Response_> cancelled_;
-  RosReader<typename A::FeedbackMessage> feedback_;
-  RosReader<action_msgs_msg_dds__GoalStatusArray_> status_;
+  ActionEnds<End::kClient, A> ends_;
   std::uint64_t send_goal_guid_, get_result_guid_, cancel_guid_, salt_;
   std::int64_t seq_ = 0;
-  std::map<std::int64_t, Goal> sent_, asked_;  // by request: awaiting acceptance, the result
+  Pending sent_, asked_;  // awaiting acceptance, awaiting the result
   std::mutex mu_;
 };
 

@@ -27,6 +27,12 @@ namespace situate::dds::ros2 {
 // request's sample info) is. A client that announces no id is taken to be there.
 void await_client(dds_entity_t request_reader, dds_entity_t reply_writer,
                   dds_instance_handle_t request_writer);
+// The same for a service of an action's server.
+template <class Request, class Reply>
+void await_client(const ServiceEnds<End::kServer, Request, Reply>& service,
+                  dds_instance_handle_t request_writer) {
+  await_client(service.requests.reader.get(), service.replies.writer.get(), request_writer);
+}
 
 template <class A>
 class ActionServer : public Inbox<typename A::Command>, public Outbox<typename A::Outcome> {
@@ -35,50 +41,34 @@ class ActionServer : public Inbox<typename A::Command>, public Outbox<typename A
   using Outcome = typename A::Outcome;
   using Each = typename Inbox<Command>::Each;
 
-  // Each of the three services has its own id, as rclcpp_action's; a reply waits (briefly) for
-  // the client's reply reader (await_client), as rmw_cyclonedds_cpp's.
-  ActionServer(NodePtr n, const std::string& action)
-      : node_(std::move(n)),
-        names_(*node_, action),
-        send_goal_qos_(service_qos(*node_)),
-        get_result_qos_(service_qos(*node_)),
-        cancel_qos_(service_qos(*node_)),
-        goals_in_(*node_, request_topic(node_->ns, names_.send_goal), send_goal_qos_),
-        accept_(*node_, reply_topic(node_->ns, names_.send_goal), send_goal_qos_),
-        asks_(*node_, request_topic(node_->ns, names_.get_result), get_result_qos_),
-        results_(*node_, reply_topic(node_->ns, names_.get_result), get_result_qos_),
-        cancels_(*node_, request_topic(node_->ns, names_.cancel), cancel_qos_),
-        cancel_replies_(*node_, reply_topic(node_->ns, names_.cancel), cancel_qos_),
-        feedback_(*node_, names_.feedback, default_qos()),
-        status_(*node_, names_.status, latched_qos()) {}
+  // A reply waits (briefly) for the client's reply reader (await_client), as
+  // rmw_cyclonedds_cpp's.
+  ActionServer(NodePtr n, const std::string& action) : node_(std::move(n)), ends_(*node_, action) {}
 
   std::size_t take_all(const Each& each) override {
     std::lock_guard lock(mu_);
     bool changed = false;
-    std::size_t n = goals_in_.reader.take_each(
+    auto& send_goal = ends_.send_goal;
+    std::size_t n = send_goal.requests.reader.take_each(
         [&](const typename A::SendGoalRequest& q, const dds_sample_info_t& info) {
-          await_client(goals_in_.reader.get(), accept_.writer.get(), info.publication_handle);
-          const bool accept = A::command(q, *node_, [&](const Command& c) {
-            typename A::SendGoalResponse r{};
-            r.client_guid = q.client_guid;
-            r.sequence_number = q.sequence_number;
-            r.accepted = true;
+          await_client(send_goal, info.publication_handle);
+          // Answers the goal (accepted or rejected); returns the answer's stamp.
+          const auto answer = [&](bool accepted) {
+            auto r = reply_to<typename A::SendGoalResponse>(q);
+            r.accepted = accepted;
             r.stamp = ros_now();
-            accept_.writer.write(r);
-            goals_[command_id_of(q.goal_id)] = {q.goal_id, r.stamp, kStatusExecuting, {}, {}};
+            send_goal.replies.writer.write(r);
+            return r.stamp;
+          };
+          const bool accept = A::command(q, *node_, [&](const Command& c) {
+            const RosTime accepted_at = answer(true);
+            goals_[command_id_of(q.goal_id)] = {q.goal_id, accepted_at, kStatusExecuting, {}, {}};
             each(c, info);
           });
-          if (!accept) {
-            typename A::SendGoalResponse r{};
-            r.client_guid = q.client_guid;
-            r.sequence_number = q.sequence_number;
-            r.accepted = false;
-            r.stamp = ros_now();
-            accept_.writer.write(r);
-          }
+          if (!accept) answer(false);
           changed = true;
         });
-    n += asks_.reader.take_each(
+    n += ends_.get_result.requests.reader.take_each(
         [&](const typename A::GetResultRequest& q, const dds_sample_info_t& info) {
           const auto it = goals_.find(command_id_of(q.goal_id));
           if (it == goals_.end()) return;  // not a goal of ours
@@ -90,24 +80,21 @@ class ActionServer : public Inbox<typename A::Command>, public Outbox<typename A
         });
     // This robot does not cancel a command under way (a move ends by itself or by the emergency
     // stop); it says so.
-    n += cancels_.reader.take_each([&](const action_msgs_srv_dds__CancelGoal_Request_& q,
-                                       const dds_sample_info_t& info) {
-      await_client(cancels_.reader.get(), cancel_replies_.writer.get(), info.publication_handle);
-      action_msgs_srv_dds__CancelGoal_Response_ r{};
-      r.client_guid = q.client_guid;
-      r.sequence_number = q.sequence_number;
-      r.return_code = kCancelRejected;
-      cancel_replies_.writer.write(r);
-    });
+    auto& cancel = ends_.cancel_goal;
+    n += cancel.requests.reader.take_each(
+        [&](const CancelRequest& q, const dds_sample_info_t& info) {
+          await_client(cancel, info.publication_handle);
+          auto r = reply_to<CancelResponse>(q);
+          r.return_code = kCancelRejected;
+          cancel.replies.writer.write(r);
+        });
     if (changed) publish_status();
     return n;
   }
-  bool matched() const override {
-    return goals_in_.reader.matched() > 0 && accept_.writer.matched() > 0 &&
-           asks_.reader.matched() > 0 && results_.writer.matched() > 0;
-  }
+  bool matched() const override { return ends_.send_goal.matched() && ends_.get_result.matched(); }
   std::vector<dds_entity_t> readers() const override {
-    return {goals_in_.reader.get(), asks_.reader.get(), cancels_.reader.get()};
+    return {ends_.send_goal.requests.reader.get(), ends_.get_result.requests.reader.get(),
+            ends_.cancel_goal.requests.reader.get()};
   }
 
   dds_return_t write(const Outcome& o) override {
@@ -146,36 +133,24 @@ class ActionServer : public Inbox<typename A::Command>, public Outbox<typename A
     std::vector<Asked> waiting;  // get_result requests before the result
   };
 
-  static Qos service_qos(const Node& n) {
-    return default_qos().user_data("serviceid=" + service_id(n.participant) + ";");
-  }
   dds_return_t reply(const Goal& g, const Asked& asked) {
-    await_client(asks_.reader.get(), results_.writer.get(), asked.writer);
-    return g.reply(results_.writer, asked.guid, asked.seq);
+    await_client(ends_.get_result, asked.writer);
+    return g.reply(ends_.get_result.replies.writer, asked.guid, asked.seq);
   }
 
   void publish_status() {
     std::vector<action_msgs_msg_dds__GoalStatus_> list;
     for (const auto& [id, g] : goals_)
       list.push_back({{g.uuid, g.accepted_at}, static_cast<std::int8_t>(g.status)});
-    action_msgs_msg_dds__GoalStatusArray_ a{};
+    GoalStatusArray a{};
     a.status_list._length = a.status_list._maximum = static_cast<std::uint32_t>(list.size());
     a.status_list._buffer = list.data();
     a.status_list._release = false;
-    status_.writer.write(a);
+    ends_.status.writer.write(a);
   }
 
   NodePtr node_;
-  ActionTopics names_;
-  Qos send_goal_qos_, get_result_qos_, cancel_qos_;
-  RosReader<typename A::SendGoalRequest> goals_in_;
-  RosWriter<typename A::SendGoalResponse> accept_;
-  RosReader<typename A::GetResultRequest> asks_;
-  RosWriter<typename A::GetResultResponse> results_;
-  RosReader<action_msgs_srv_dds__CancelGoal_Request_> cancels_;
-  RosWriter<action_msgs_srv_dds__CancelGoal_Response_> cancel_replies_;
-  RosWriter<typename A::FeedbackMessage> feedback_;
-  RosWriter<action_msgs_msg_dds__GoalStatusArray_> status_;
+  ActionEnds<End::kServer, A> ends_;
   std::map<std::uint64_t, Goal> goals_;  // by command id
   std::deque<std::uint64_t> finished_;
   std::mutex mu_;

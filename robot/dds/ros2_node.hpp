@@ -48,6 +48,7 @@ struct RosWriter {
   Writer<R> writer;
   RosWriter(const Node& n, const std::string& name, const Qos& qos)
       : topic(n.participant, name, qos), writer(n.pub, topic, qos) {}
+  std::uint32_t matched() const { return writer.matched(); }
 };
 template <class R>
 struct RosReader {
@@ -56,6 +57,7 @@ struct RosReader {
   RosReader(const Node& n, const std::string& name, const Qos& qos,
             const Listener* listener = nullptr)
       : topic(n.participant, name, qos), reader(n.sub, topic, qos, listener) {}
+  std::uint32_t matched() const { return reader.matched(); }
 };
 
 }  // namespace situate::dds::ros2
