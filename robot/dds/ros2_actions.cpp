@@ -43,6 +43,26 @@ std::string status_detail(std::int8_t status) {
   return "the goal ended in status " + std::to_string(status);
 }
 
+// The result of a situate_msgs goal the robot rejected: other, `why`.
+template <class O>
+void rejected_as(std::uint64_t id, const std::string& why, const OnEach<O>& each) {
+  O o{};
+  o.command_id = id;
+  o.outcome = situate_wire_OUTCOME_OTHER;
+  o.detail = wire_str(why);
+  each(o);
+}
+
+// A GetResult reply to request (guid, seq): the goal ended in `status`.
+template <class R>
+R result_reply(std::uint64_t guid, std::int64_t seq, int status) {
+  R r{};
+  r.client_guid = guid;
+  r.sequence_number = seq;
+  r.status = static_cast<std::int8_t>(status);
+  return r;
+}
+
 }  // namespace
 
 // ---- NavigateToPose --------------------------------------------------------------------------
@@ -105,10 +125,7 @@ ResultReply<Navigation::GetResultResponse> Navigation::reply(const Outcome& o, i
   const std::uint16_t code = o.outcome == situate_wire_OUTCOME_OK ? 0 : kUnknown;
   return [status, code, msg = from_wire(o.detail)](const Writer<GetResultResponse>& w,
                                                    std::uint64_t guid, std::int64_t seq) {
-    GetResultResponse r{};
-    r.client_guid = guid;
-    r.sequence_number = seq;
-    r.status = static_cast<std::int8_t>(status);
+    auto r = result_reply<GetResultResponse>(guid, seq, status);
     r.result.error_code = code;
     r.result.error_msg = wire_str(msg);
     return w.write(r);
@@ -142,11 +159,7 @@ void Perception::outcome(std::uint64_t id, const GetResultResponse& r,
 }
 void Perception::rejected(std::uint64_t id, const OnEach<Outcome>& each) {
   static const std::string kWhy = "the perception goal was rejected";
-  Outcome o{};
-  o.command_id = id;
-  o.outcome = situate_wire_OUTCOME_OTHER;
-  o.detail = wire_str(kWhy);
-  each(o);
+  rejected_as(id, kWhy, each);
 }
 bool Perception::command(const SendGoalRequest& q, const Node&, const OnEach<Command>& each) {
   Command c{command_id_of(q.goal_id), q.goal.item, q.goal.timeout_ms};
@@ -180,10 +193,7 @@ ResultReply<Perception::GetResultResponse> Perception::reply(const Outcome& o, i
       items.push_back(it);
     }
     std::vector<char*> ptrs;
-    GetResultResponse r{};
-    r.client_guid = guid;
-    r.sequence_number = seq;
-    r.status = static_cast<std::int8_t>(status);
+    auto r = result_reply<GetResultResponse>(guid, seq, status);
     r.result.outcome.value = value;
     r.result.detail = wire_str(detail);
     r.result.location = wire_str(location);
@@ -220,11 +230,7 @@ void Manipulation::outcome(std::uint64_t id, const GetResultResponse& r,
 }
 void Manipulation::rejected(std::uint64_t id, const OnEach<Outcome>& each) {
   static const std::string kWhy = "the manipulation goal was rejected";
-  Outcome o{};
-  o.command_id = id;
-  o.outcome = situate_wire_OUTCOME_OTHER;
-  o.detail = wire_str(kWhy);
-  each(o);
+  rejected_as(id, kWhy, each);
 }
 bool Manipulation::command(const SendGoalRequest& q, const Node&, const OnEach<Command>& each) {
   Command c{command_id_of(q.goal_id), action_of(q.goal.action), q.goal.item, q.goal.timeout_ms};
@@ -238,10 +244,7 @@ ResultReply<Manipulation::GetResultResponse> Manipulation::reply(const Outcome& 
   return [status, value = static_cast<std::uint8_t>(o.outcome), detail = from_wire(o.detail),
           arm = from_wire(o.arm), kind = from_wire(o.kind)](const Writer<GetResultResponse>& w,
                                                             std::uint64_t guid, std::int64_t seq) {
-    GetResultResponse r{};
-    r.client_guid = guid;
-    r.sequence_number = seq;
-    r.status = static_cast<std::int8_t>(status);
+    auto r = result_reply<GetResultResponse>(guid, seq, status);
     r.result.outcome.value = value;
     r.result.detail = wire_str(detail);
     r.result.arm = wire_str(arm);
@@ -267,11 +270,7 @@ void Skill::outcome(std::uint64_t id, const GetResultResponse& r, const OnEach<O
 }
 void Skill::rejected(std::uint64_t id, const OnEach<Outcome>& each) {
   static const std::string kWhy = "the skill goal was rejected";
-  Outcome o{};
-  o.command_id = id;
-  o.outcome = situate_wire_OUTCOME_OTHER;
-  o.detail = wire_str(kWhy);
-  each(o);
+  rejected_as(id, kWhy, each);
 }
 bool Skill::command(const SendGoalRequest& q, const Node&, const OnEach<Command>& each) {
   Command c{command_id_of(q.goal_id), q.goal.skill, q.goal.args, q.goal.timeout_ms};
@@ -286,10 +285,7 @@ ResultReply<Skill::GetResultResponse> Skill::reply(const Outcome& o, int status)
           observed = owned(o.observed), kind = from_wire(o.kind)](
              const Writer<GetResultResponse>& w, std::uint64_t guid, std::int64_t seq) {
     std::vector<char*> ptrs;
-    GetResultResponse r{};
-    r.client_guid = guid;
-    r.sequence_number = seq;
-    r.status = static_cast<std::int8_t>(status);
+    auto r = result_reply<GetResultResponse>(guid, seq, status);
     r.result.outcome.value = value;
     r.result.detail = wire_str(detail);
     r.result.observed = strings(observed, ptrs);

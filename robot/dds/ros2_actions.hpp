@@ -29,77 +29,51 @@ namespace situate::dds::ros2 {
 template <class T>
 using OnEach = std::function<void(const T&)>;
 
+// What every action's traits have after its Command and Outcome: its DDS types, named after the
+// prefix P that idlc gives them (P_SendGoal_Request_, ...), and its conversions (defined in
+// ros2_actions.cpp).
+#define SITUATE_ROS2_ACTION_TRAITS(P)                                                             \
+  using SendGoalRequest = P##_SendGoal_Request_;                                                  \
+  using SendGoalResponse = P##_SendGoal_Response_;                                                \
+  using GetResultRequest = P##_GetResult_Request_;                                                \
+  using GetResultResponse = P##_GetResult_Response_;                                              \
+  using FeedbackMessage = P##_FeedbackMessage_;                                                   \
+  static void fill_goal(const Command& c, SendGoalRequest& q);                                    \
+  static void outcome(std::uint64_t id, const GetResultResponse& r, const OnEach<Outcome>& each); \
+  static void rejected(std::uint64_t id, const OnEach<Outcome>& each);                            \
+  static bool command(const SendGoalRequest& q, const Node& n, const OnEach<Command>& each);      \
+  static int status_of(const Outcome& o);                                                         \
+  static ResultReply<GetResultResponse> reply(const Outcome& o, int status)
+
 // Nav2's NavigateToPose. A goal carries a pose, not a place: the robot side takes the goal as the
 // place at its pose on the robot's map (within 1 cm), and rejects a goal at no place.
 struct Navigation {
   using Command = situate_wire_NavigationGoal;
   using Outcome = situate_wire_NavigationResult;
-  using SendGoalRequest = nav2_msgs_action_dds__NavigateToPose_SendGoal_Request_;
-  using SendGoalResponse = nav2_msgs_action_dds__NavigateToPose_SendGoal_Response_;
-  using GetResultRequest = nav2_msgs_action_dds__NavigateToPose_GetResult_Request_;
-  using GetResultResponse = nav2_msgs_action_dds__NavigateToPose_GetResult_Response_;
-  using FeedbackMessage = nav2_msgs_action_dds__NavigateToPose_FeedbackMessage_;
-
-  static void fill_goal(const Command& c, SendGoalRequest& q);
-  static void outcome(std::uint64_t id, const GetResultResponse& r, const OnEach<Outcome>& each);
-  static void rejected(std::uint64_t id, const OnEach<Outcome>& each);
-  static bool command(const SendGoalRequest& q, const Node& n, const OnEach<Command>& each);
-  static int status_of(const Outcome& o);
-  static ResultReply<GetResultResponse> reply(const Outcome& o, int status);
+  SITUATE_ROS2_ACTION_TRAITS(nav2_msgs_action_dds__NavigateToPose);
 };
 
 // situate_msgs' Perceive.
 struct Perception {
   using Command = situate_wire_PerceptionRequest;
   using Outcome = situate_wire_PerceptionResult;
-  using SendGoalRequest = situate_msgs_action_dds__Perceive_SendGoal_Request_;
-  using SendGoalResponse = situate_msgs_action_dds__Perceive_SendGoal_Response_;
-  using GetResultRequest = situate_msgs_action_dds__Perceive_GetResult_Request_;
-  using GetResultResponse = situate_msgs_action_dds__Perceive_GetResult_Response_;
-  using FeedbackMessage = situate_msgs_action_dds__Perceive_FeedbackMessage_;
-
-  static void fill_goal(const Command& c, SendGoalRequest& q);
-  static void outcome(std::uint64_t id, const GetResultResponse& r, const OnEach<Outcome>& each);
-  static void rejected(std::uint64_t id, const OnEach<Outcome>& each);
-  static bool command(const SendGoalRequest& q, const Node& n, const OnEach<Command>& each);
-  static int status_of(const Outcome& o);
-  static ResultReply<GetResultResponse> reply(const Outcome& o, int status);
+  SITUATE_ROS2_ACTION_TRAITS(situate_msgs_action_dds__Perceive);
 };
 
 // situate_msgs' Manipulate: a grasp or a release.
 struct Manipulation {
   using Command = situate_wire_ManipulationCommand;
   using Outcome = situate_wire_ManipulationResult;
-  using SendGoalRequest = situate_msgs_action_dds__Manipulate_SendGoal_Request_;
-  using SendGoalResponse = situate_msgs_action_dds__Manipulate_SendGoal_Response_;
-  using GetResultRequest = situate_msgs_action_dds__Manipulate_GetResult_Request_;
-  using GetResultResponse = situate_msgs_action_dds__Manipulate_GetResult_Response_;
-  using FeedbackMessage = situate_msgs_action_dds__Manipulate_FeedbackMessage_;
-
-  static void fill_goal(const Command& c, SendGoalRequest& q);
-  static void outcome(std::uint64_t id, const GetResultResponse& r, const OnEach<Outcome>& each);
-  static void rejected(std::uint64_t id, const OnEach<Outcome>& each);
-  static bool command(const SendGoalRequest& q, const Node& n, const OnEach<Command>& each);
-  static int status_of(const Outcome& o);
-  static ResultReply<GetResultResponse> reply(const Outcome& o, int status);
+  SITUATE_ROS2_ACTION_TRAITS(situate_msgs_action_dds__Manipulate);
 };
 
 // situate_msgs' Skill: a domain's own skill.
 struct Skill {
   using Command = situate_wire_SkillCommand;
   using Outcome = situate_wire_SkillResult;
-  using SendGoalRequest = situate_msgs_action_dds__Skill_SendGoal_Request_;
-  using SendGoalResponse = situate_msgs_action_dds__Skill_SendGoal_Response_;
-  using GetResultRequest = situate_msgs_action_dds__Skill_GetResult_Request_;
-  using GetResultResponse = situate_msgs_action_dds__Skill_GetResult_Response_;
-  using FeedbackMessage = situate_msgs_action_dds__Skill_FeedbackMessage_;
-
-  static void fill_goal(const Command& c, SendGoalRequest& q);
-  static void outcome(std::uint64_t id, const GetResultResponse& r, const OnEach<Outcome>& each);
-  static void rejected(std::uint64_t id, const OnEach<Outcome>& each);
-  static bool command(const SendGoalRequest& q, const Node& n, const OnEach<Command>& each);
-  static int status_of(const Outcome& o);
-  static ResultReply<GetResultResponse> reply(const Outcome& o, int status);
+  SITUATE_ROS2_ACTION_TRAITS(situate_msgs_action_dds__Skill);
 };
+
+#undef SITUATE_ROS2_ACTION_TRAITS
 
 }  // namespace situate::dds::ros2

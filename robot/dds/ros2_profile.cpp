@@ -40,19 +40,24 @@ void open_action(const NodePtr& n, const char* name, Goals& goals, Results& resu
   results = action;
 }
 
+// The four actions at the commander (Side ActionClient, E CommanderEndpoints) or at the robot
+// (ActionServer, RobotEndpoints), whose endpoints have the same names.
+template <template <class> class Side, class E>
+void open_actions(const NodePtr& n, E& e) {
+  open_action<Side, Navigation>(n, name::kNavigateToPose, e.navigation_goals, e.navigation_results);
+  open_action<Side, Perception>(n, name::kPerceive, e.perception_requests, e.perception_results);
+  open_action<Side, Manipulation>(n, name::kManipulate, e.manipulation_commands,
+                                  e.manipulation_results);
+  open_action<Side, Skill>(n, name::kSkill, e.skill_commands, e.skill_results);
+}
+
 }  // namespace
 
 CommanderEndpoints open_ros2_commander(const EndpointPlace& where, const Listener& heartbeat,
                                        const Listener& status) {
   auto n = std::make_shared<Node>(where);
   CommanderEndpoints e;
-  open_action<ActionClient, Navigation>(n, name::kNavigateToPose, e.navigation_goals,
-                                        e.navigation_results);
-  open_action<ActionClient, Perception>(n, name::kPerceive, e.perception_requests,
-                                        e.perception_results);
-  open_action<ActionClient, Manipulation>(n, name::kManipulate, e.manipulation_commands,
-                                          e.manipulation_results);
-  open_action<ActionClient, Skill>(n, name::kSkill, e.skill_commands, e.skill_results);
+  open_actions<ActionClient>(n, e);
   auto acks = std::make_shared<LocalAcks>();
   e.acks = acks;
   e.faces = out<situate_wire_FaceCommand, Expression>(n, name::kFace, default_qos(),
@@ -74,13 +79,7 @@ CommanderEndpoints open_ros2_commander(const EndpointPlace& where, const Listene
 RobotEndpoints open_ros2_robot(const EndpointPlace& where) {
   auto n = std::make_shared<Node>(where);
   RobotEndpoints e;
-  open_action<ActionServer, Navigation>(n, name::kNavigateToPose, e.navigation_goals,
-                                        e.navigation_results);
-  open_action<ActionServer, Perception>(n, name::kPerceive, e.perception_requests,
-                                        e.perception_results);
-  open_action<ActionServer, Manipulation>(n, name::kManipulate, e.manipulation_commands,
-                                          e.manipulation_results);
-  open_action<ActionServer, Skill>(n, name::kSkill, e.skill_commands, e.skill_results);
+  open_actions<ActionServer>(n, e);
   e.acks = std::make_shared<NoAcks>();
   e.faces = in<situate_wire_FaceCommand, Expression>(n, name::kFace, default_qos(), take_face);
   e.speech_out =

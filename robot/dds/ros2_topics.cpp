@@ -26,6 +26,25 @@ std::uint64_t number(const std::string& s) {
   }
 }
 
+// A RobotStatus as the other one (Situate's and situate_msgs' have the same fields), its arms in
+// `arms`.
+template <class To, class Arm, class From>
+To copied_status(const From& s, std::vector<Arm>& arms) {
+  for (std::uint32_t i = 0; i < s.arms._length; ++i)
+    arms.push_back({s.arms._buffer[i].arm, s.arms._buffer[i].holding});
+  To r{};
+  r.robot = s.robot;
+  r.at = s.at;
+  r.arms._length = r.arms._maximum = static_cast<std::uint32_t>(arms.size());
+  r.arms._buffer = arms.data();
+  r.state = s.state;
+  r.busy_command_id = s.busy_command_id;
+  r.destination = s.destination;
+  r.reactive = s.reactive;
+  r.reactive_detail = s.reactive_detail;
+  return r;
+}
+
 }  // namespace
 
 dds_return_t write_face(const situate_wire_FaceCommand& f, const Writer<Expression>& w) {
@@ -102,36 +121,12 @@ void take_heartbeat(const Diagnostics& d, const dds_sample_info_t& info,
 // situate_msgs' messages that mirror Situate's own field by field.
 dds_return_t write_status(const situate_wire_RobotStatus& s, const Writer<RosStatus>& w) {
   std::vector<situate_msgs_msg_dds__ArmState_> arms;
-  for (std::uint32_t i = 0; i < s.arms._length; ++i)
-    arms.push_back({s.arms._buffer[i].arm, s.arms._buffer[i].holding});
-  RosStatus r{};
-  r.robot = s.robot;
-  r.at = s.at;
-  r.arms._length = r.arms._maximum = static_cast<std::uint32_t>(arms.size());
-  r.arms._buffer = arms.data();
-  r.state = s.state;
-  r.busy_command_id = s.busy_command_id;
-  r.destination = s.destination;
-  r.reactive = s.reactive;
-  r.reactive_detail = s.reactive_detail;
-  return w.write(r);
+  return w.write(copied_status<RosStatus>(s, arms));
 }
 void take_status(const RosStatus& r, const dds_sample_info_t& info,
                  const Inbox<situate_wire_RobotStatus>::Each& each) {
   std::vector<situate_wire_ArmState> arms;
-  for (std::uint32_t i = 0; i < r.arms._length; ++i)
-    arms.push_back({r.arms._buffer[i].arm, r.arms._buffer[i].holding});
-  situate_wire_RobotStatus s{};
-  s.robot = r.robot;
-  s.at = r.at;
-  s.arms._length = s.arms._maximum = static_cast<std::uint32_t>(arms.size());
-  s.arms._buffer = arms.data();
-  s.state = r.state;
-  s.busy_command_id = r.busy_command_id;
-  s.destination = r.destination;
-  s.reactive = r.reactive;
-  s.reactive_detail = r.reactive_detail;
-  each(s, info);
+  each(copied_status<situate_wire_RobotStatus>(r, arms), info);
 }
 
 dds_return_t write_safety(const situate_wire_SafetyCommand& c, const Writer<RosSafety>& w) {
