@@ -30,6 +30,7 @@ add_library(situate_dds STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/ros2_actions.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ros2_profile.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ros2_topics.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/signal_stop.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sim_node.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/situate_profile.cpp)
 target_include_directories(situate_dds PUBLIC ${PROJECT_SOURCE_DIR})

@@ -23,7 +23,6 @@
 // (see robot.idl). --camera-dump DIR writes every rendered camera frame there as a PNG.
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -37,6 +36,7 @@
 #include "robot/dds/dds_robot.hpp"
 #include "robot/dds/entity.hpp"
 #include "robot/dds/loopback.hpp"
+#include "robot/dds/signal_stop.hpp"
 #include "robot/dds/sim_node.hpp"
 #include "robot/sim/world.hpp"
 #include "robot/vision/sim_camera.hpp"
@@ -48,11 +48,6 @@ namespace {
 
 using namespace situate;
 using namespace situate::dds;
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) {
-  g_stop.store(true);
-}
 
 struct Flags {
   std::string world, domain, partition = "golem", camera_dump, log_level = "info",
@@ -201,8 +196,7 @@ int main(int argc, char** argv) {
   }
 
   dds::route_cyclone_log();
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  const std::atomic<bool>& stop = stop_on_signals();
   try {
     SimNodeOptions options;
     options.time_scale = flags.time_scale;
@@ -211,7 +205,7 @@ int main(int argc, char** argv) {
     if (flags.obstacle) node.obstacle(obstacle_way, obstacle_stays);
     spdlog::info("robot '{}' on DDS domain {}, profile {} ({})", flags.partition, flags.dds_domain,
                  flags.dds_profile, uri);
-    node.run(g_stop);
+    node.run(stop);
   } catch (const std::exception& e) {  // DdsError, or no DDS configuration
     spdlog::error("{}", e.what());
     return 1;

@@ -14,7 +14,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstring>
 #include <iostream>
 #include <map>
@@ -22,6 +21,7 @@
 #include <thread>
 
 #include "robot/dds/ros2_wire.hpp"
+#include "robot/dds/signal_stop.hpp"
 #include "robot/sim/world.hpp"
 #include "robot/specification.hpp"
 #include "schemas/domain_io.hpp"
@@ -30,11 +30,6 @@ namespace {
 
 using namespace situate;
 using namespace situate::dds;
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) {
-  g_stop.store(true);
-}
 
 char* s(const std::string& text) {
   return const_cast<char*>(text.c_str());
@@ -161,7 +156,7 @@ struct Args {
   int dds_domain = 0;
 };
 
-int run(const Args& a) {
+int run(const Args& a, const std::atomic<bool>& stop) {
   auto domain = load_domain_file(a.domain);
   if (!domain) {
     std::cerr << domain.error().str() << "\n";
@@ -339,7 +334,7 @@ int run(const Args& a) {
   std::uint64_t beat = 0, utterance = 0;
   auto next_beat = std::chrono::steady_clock::now();
   std::cout << "ready" << std::endl;
-  while (!g_stop.load()) {
+  while (!stop.load()) {
     const auto now = std::chrono::steady_clock::now();
     if (now >= next_beat) {
       const std::string seq = std::to_string(++beat), period = "100";
@@ -411,10 +406,9 @@ int main(int argc, char** argv) {
     std::cerr << "--world and --domain are required\n";
     return 2;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  const std::atomic<bool>& stop = stop_on_signals();
   try {
-    return run(a);
+    return run(a, stop);
   } catch (const std::exception& e) {
     std::cerr << e.what() << "\n";
     return 1;
