@@ -10,7 +10,7 @@
 //            topics with rmw_cyclonedds_cpp's request header, types <package>::msg::dds_::<T>_
 //            (Nav2's NavigateToPose, geometry_msgs, diagnostic_msgs, hri_msgs, std_msgs, and
 //            situate_msgs where ROS 2 has no standard), no partition: the robot is told apart
-//            by its ROS namespace, /<robot>. See docs/ros2.md and robot/dds/ros2_profile.hpp.
+//            by its ROS namespace, /<robot>. See docs/ros2.md and robot/dds/ros2_profile.cpp.
 #include <optional>
 #include <string>
 #include <string_view>
