@@ -25,7 +25,12 @@ add_library(situate_dds STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/dds_robot.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/loopback.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/profile.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ros2_action_ends.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ros2_action_server.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ros2_actions.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ros2_profile.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ros2_topics.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/signal_stop.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sim_node.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/situate_profile.cpp)
 target_include_directories(situate_dds PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,139 @@
+#pragma once
+// The commander's end of a ROS 2 action (robot/dds/ros2_profile.cpp), as an rclcpp action client
+// runs it: a command is sent as a goal (send_goal); once the goal is accepted its result is asked
+// for (get_result), and it comes back as Situate's result; a goal rejected ends there, with a
+// result of the action's (A::rejected). A command the commander gives up on is cancelled
+// (cancel_goal), and its result is no longer awaited. The endpoints are ros2_action_ends.hpp's,
+// the conversions the action's (ros2_actions.hpp).
+//
+// Only robot/dds includes this header (it brings in the DDS C headers, as entity.hpp).
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "robot/dds/endpoints.hpp"
+#include "robot/dds/ros2_action_ends.hpp"
+#include "robot/dds/ros2_node.hpp"
+
+namespace situate::dds::ros2 {
+
+template <class A>
+class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A::Outcome> {
+ public:
+  using Command = typename A::Command;
+  using Outcome = typename A::Outcome;
+  using Each = typename Inbox<Outcome>::Each;
+
+  // A request's header carries its writer's instance handle, as rmw_cyclonedds_cpp's, and a
+  // reply is taken only when it carries the same.
+  ActionClient(NodePtr n, const std::string& action)
+      : node_(std::move(n)),
+        ends_(*node_, action),
+        send_goal_guid_(instance_handle(ends_.send_goal.requests.writer.get())),
+        get_result_guid_(instance_handle(ends_.get_result.requests.writer.get())),
+        cancel_guid_(instance_handle(ends_.cancel_goal.requests.writer.get())),
+        salt_(random_u64()) {}
+
+  dds_return_t write(const Command& c) override {
+    std::lock_guard lock(mu_);
+    auto q = request<typename A::SendGoalRequest>(send_goal_guid_);
+    q.goal_id = uuid_of(c.command_id, salt_);
+    A::fill_goal(c, q);
+    const dds_return_t rc = ends_.send_goal.requests.writer.write(q);
+    if (rc >= 0) sent_[q.sequence_number] = {c.command_id, q.goal_id};
+    return rc;
+  }
+  bool matched() const override { return ends_.send_goal.matched() && ends_.get_result.matched(); }
+  void give_up(std::uint64_t command_id) override {
+    std::lock_guard lock(mu_);
+    for (auto* pending : {&sent_, &asked_})
+      for (auto it = pending->begin(); it != pending->end(); ++it)
+        if (it->second.command_id == command_id) {
+          auto q = request<CancelRequest>(cancel_guid_);
+          q.goal_info.goal_id = it->second.uuid;
+          ends_.cancel_goal.requests.writer.write(q);
+          pending->erase(it);
+          return;
+        }
+  }
+
+  std::size_t take_all(const Each& each) override {
+    std::lock_guard lock(mu_);
+    std::size_t n = ends_.send_goal.replies.reader.take_each(
+        [&](const typename A::SendGoalResponse& r, const dds_sample_info_t& info) {
+          const auto g = answered(sent_, send_goal_guid_, r);
+          if (!g) return;
+          if (!r.accepted) {
+            A::rejected(g->command_id, [&](const Outcome& o) { each(o, info); });
+            return;
+          }
+          auto q = request<typename A::GetResultRequest>(get_result_guid_);
+          q.goal_id = g->uuid;
+          if (ends_.get_result.requests.writer.write(q) >= 0) asked_[q.sequence_number] = *g;
+        });
+    n += ends_.get_result.replies.reader.take_each(
+        [&](const typename A::GetResultResponse& r, const dds_sample_info_t& info) {
+          const auto g = answered(asked_, get_result_guid_, r);
+          if (g) A::outcome(g->command_id, r, [&](const Outcome& o) { each(o, info); });
+        });
+    // Cancellations are asked for and forgotten (the result says how the goal ended); feedback
+    // and status are read, as an rclcpp client does, and not needed.
+    ends_.cancel_goal.replies.reader.take_each([](const CancelResponse&) {});
+    ends_.feedback.reader.take_each([](const typename A::FeedbackMessage&) {});
+    ends_.status.reader.take_each([](const GoalStatusArray&) {});
+    return n;
+  }
+  std::vector<dds_entity_t> readers() const override {
+    return {ends_.send_goal.replies.reader.get(), ends_.get_result.replies.reader.get()};
+  }
+
+ private:
+  struct Goal {
+    std::uint64_t command_id;
+    Uuid uuid;
+  };
+  using Pending = std::map<std::int64_t, Goal>;  // by request's sequence number
+
+  // A request of the service whose request writer is `guid`: its header, with the next sequence
+  // number.
+  template <class Request>
+  Request request(std::uint64_t guid) {
+    Request q{};
+    q.client_guid = guid;
+    q.sequence_number = ++seq_;
+    return q;
+  }
+  // The goal of the request that reply `r` answers, taken out of `pending`: none when `r` is not
+  // a reply to one of them (another client's, whose GUID is not `guid`; or one forgotten).
+  template <class Reply>
+  static std::optional<Goal> answered(Pending& pending, std::uint64_t guid, const Reply& r) {
+    const auto it = r.client_guid == guid ? pending.find(r.sequence_number) : pending.end();
+    if (it == pending.end()) return std::nullopt;
+    const Goal g = it->second;
+    pending.erase(it);
+    return g;
+  }
+  static std::uint64_t instance_handle(dds_entity_t e) {
+    dds_instance_handle_t h = 0;
+    dds_get_instance_handle(e, &h);
+    return h;
+  }
+  static std::uint64_t random_u64() {
+    std::random_device rd;
+    return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+  }
+
+  NodePtr node_;
+  ActionEnds<End::kClient, A> ends_;
+  std::uint64_t send_goal_guid_, get_result_guid_, cancel_guid_, salt_;
+  std::int64_t seq_ = 0;
+  Pending sent_, asked_;  // awaiting acceptance, awaiting the result
+  std::mutex mu_;
+};
+
+}  // namespace situate::dds::ros2
