@@ -1,6 +1,8 @@
 #include "inference/diagnosis/problem.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdint>
 #include <set>
 
 #include "inference/stock.hpp"
@@ -24,6 +26,12 @@ bool Problem::build(StopCheck& stop) {
   if (!error.empty() || stop.stopped_now()) return false;
   annotate_explanations();
   return true;
+}
+
+void Problem::held(StopCheck& stop, std::size_t more) {
+  explanations_ += more;
+  stop.reserve(
+      std::chrono::nanoseconds(static_cast<std::int64_t>(explanations_) * kFreeNsPerExplanation));
 }
 
 int Problem::rank_of(const std::string& item) const {
@@ -58,6 +66,7 @@ void Problem::prepare_segments(StopCheck& stop) {
       if (stop.stopped()) return;
       Term f = seen_fact(spec, ctx_var, t, spec.contexts[c]);
       auto ex = explain(spec, ctx_var, kb, f, spec.contexts[c]);
+      held(stop, ex.size());
       if (ex.empty()) {
         error = "no rule explains " + f.str();
         return;
@@ -93,6 +102,7 @@ void Problem::prepare_segments(StopCheck& stop) {
       if (stop.stopped()) return;
       Term f = seen_fact(spec, ctx_var, Term(unaccounted[u]), spec.contexts[c]);
       item_expl[u][c] = explain(spec, ctx_var, kb, f, spec.contexts[c]);
+      held(stop, item_expl[u][c].size());
       for (const auto& e : item_expl[u][c])
         candidates.push_back(e.action.str() + "@" + spec.contexts[c]);
     }
@@ -107,6 +117,7 @@ void Problem::prepare_free(StopCheck& stop) {
     for (const auto& t : obs.seen) {
       if (stop.stopped()) return;
       auto ex = explain(spec, ctx_var, kb, t, "");
+      held(stop, ex.size());
       if (ex.empty()) {
         error = "no rule explains " + t.str();
         return;

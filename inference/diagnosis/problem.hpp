@@ -4,6 +4,7 @@
 // their explanations at each unobserved context; the set S of candidate actions; and what the
 // scoring needs (each explanation annotated per scoring feature, the reported distribution).
 // Both methods, the paper's full tree and the exact branch and bound, read it.
+#include <cstdint>
 #include <map>
 #include <string>
 #include <unordered_map>
@@ -22,7 +23,8 @@ class Problem {
   Problem(const Domain& d, const WorldState& s);
 
   // Reads the observations and explains them; false (and `error`) when no rule explains a fact
-  // seen, or (with `error` empty) when `stop` stopped it.
+  // seen, or (with `error` empty) when `stop` stopped it. It reserves on `stop` the time that
+  // freeing what it holds will take, so that a diagnosis stopped at a deadline ends by it.
   bool build(StopCheck& stop);
 
   // An item's rank in the assistant's report; unreported items come after, all on one rank.
@@ -68,6 +70,12 @@ class Problem {
   void annotate(Explanation& e);
   int dist_group(std::size_t h, const std::string& key);
   void annotate_explanations();
+  // Counts `more` explanations held, and reserves their freeing (and the exact method's options
+  // made from them) on `stop`: 0.6 us each, from 0.2-0.5 us measured on this machine (98,000
+  // at 100 shelves took 19-40 ms to free).
+  void held(StopCheck& stop, std::size_t more);
+  static constexpr std::int64_t kFreeNsPerExplanation = 600;
+  std::size_t explanations_ = 0;
 
   mutable std::map<Term, std::map<std::string, double>> reported_;
   std::unordered_map<std::string, int> rank_;  // each reported item's first place in the report
