@@ -49,7 +49,8 @@ AnytimeOutcome anytime_search(const StateSpace& space, const Evaluator& h, Cost 
     SearchLimits probe = limits;
     probe.nodes = std::min(limits.nodes, options.probe_nodes);
     StageStats st;
-    Search search(space, astar(h), probe, stop);
+    StopCheck share(options.stop.share(options.probe_share), 1);
+    Search search(space, astar(h), probe, share);
     const NodeId goal = search.search(st);
     add_stats(stats, st);
     out.out_of_memory = search.out_of_memory();

@@ -26,9 +26,11 @@
 namespace situate::planning {
 
 struct AnytimeOptions {
-  // First, A* for at most this many nodes (0: none): a small task ends there, optimal, at A*'s
-  // own cost; a large one keeps the probe's lower bound and goes on with the weights.
+  // First, A* for at most this many nodes (0: none) and, with a deadline, at most probe_share
+  // of the time left: a small task ends there, optimal, at A*'s own cost; a large one keeps the
+  // probe's lower bound and goes on with the weights, which find a first plan sooner.
   std::size_t probe_nodes = 50000;
+  double probe_share = 0.1;
   std::vector<double> weights = {5.0, 1.0};  // each >= 1
   SearchLimits limits;                       // for each search
   bool repair = true;                        // repair the plans of the weighted searches
