@@ -28,17 +28,18 @@
 //   exhaustive   the whole tree, no pruning: the test oracle
 //   permutations the original implementation's baseline: every permutation of B, each entry
 //                exactly once, checked for validity (n!)
-//   anytime      A* for at most PlanningOptions::anytime_probe_nodes nodes (a small task
-//                ends there, optimal), then weighted A* (f = g + w h) that tightens: one search per
-//                weight of PlanningOptions::anytime_weights (decreasing, ending at 1; by default 5
-//                for a first plan, then 1), each pruned by the best plan so far, each plan a
-//                weighted search finds made cheaper by plan repair
-//                (inference/planning/plan_repair.hpp; with a deadline, wider windows for a quarter
-//                of the time left); a weighted search out of nodes hands over to the last. It
-//                reports the best plan and a proven bound (see PlanningResult::bound). With time to
-//                finish it ends optimal.
+//   anytime      A* for at most PlanningOptions::anytime_probe_nodes nodes and a tenth of
+//                the time left (a small task ends there, optimal), then weighted A* (f = g + w h)
+//                that tightens: one search per weight of PlanningOptions::anytime_weights
+//                (decreasing, ending at 1; by default 5 for a first plan, then 1), each pruned by
+//                the best plan so far, each plan a weighted search finds made cheaper by plan
+//                repair (inference/planning/plan_repair.hpp; with a deadline, wider windows for a
+//                quarter of the time left); a weighted search out of nodes hands over to the last.
+//                It reports the best plan and a proven bound (see PlanningResult::bound). With time
+//                to finish it ends optimal.
 //
-// Every search stops when PlanningOptions::stop says so (polled every 256 nodes), at the node
+// Every search stops when PlanningOptions::stop says so (polled before every node and child,
+// early enough to free its memory by the deadline), at the node
 // budget or at the memory limit: found = false and problem "cancelled" / "deadline" / the
 // budget / the memory, except that the anytime search keeps its best plan so far (found = true,
 // problem names why it stopped early).
