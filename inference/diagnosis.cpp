@@ -26,6 +26,7 @@ bool stopped(const StopCheck& stop, DiagnosisResult& out) {
 void run(const Domain& domain, const WorldState& state, const DiagnosisOptions& options,
          DiagnosisResult& out) {
   StopCheck stop(options.stop);
+  if (options.answer_by) stop.stop_once_answered(*options.answer_by);
   if (stop.stopped_now()) return (void)stopped(stop, out);
   diagnosis::Problem p(domain, state);
   if (!p.build(stop)) {
@@ -39,7 +40,7 @@ void run(const Domain& domain, const WorldState& state, const DiagnosisOptions& 
   const bool exact_applies = exact.prepare(stop);
   if (stopped(stop, out)) return;
   if (options.method == DiagnosisMethod::kFullTree || !exact_applies) {
-    const bool done = tree.search(domain.diagnosis.max_tree_nodes, stop, options.answer_by);
+    const bool done = tree.search(domain.diagnosis.max_tree_nodes, stop);
     out.stats = tree.stats();
     out.hypotheses = tree.hypotheses();
     out.best = tree.best();
@@ -53,7 +54,7 @@ void run(const Domain& domain, const WorldState& state, const DiagnosisOptions& 
     }
     return;
   }
-  const bool done = exact.run(stop, options.max_nodes, options.answer_by);
+  const bool done = exact.run(stop, options.max_nodes);
   out.stats = exact.stats();
   if (!done) {
     out.score_found = exact.score_found();

@@ -1,9 +1,10 @@
 #pragma once
 // Cancellation and deadlines for the searches of the cycle. The core has no threads of its
 // own: whoever runs a cycle on a worker (the server) keeps an std::atomic<bool> and sets it to
-// cancel; the search polls it, and the steady clock against the deadline, every few hundred
-// nodes, and stops with found = false, its StopReason, and problem "cancelled" or "deadline"
-// (the anytime planner keeps the best plan it has, with its bound).
+// cancel; the search polls it, and the steady clock against the deadline (the planner before
+// every node and child, the diagnosis every few hundred steps), and stops with found = false, its
+// StopReason, and problem "cancelled" or "deadline" (the anytime planner keeps the best plan it
+// has, with its bound).
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -75,16 +76,21 @@ class StopCheck {
   // deadline stops it that much before it comes. A stage sets it as it grows.
   void reserve(StopCondition::Clock::duration r) { reserve_ = r; }
   StopCondition::Clock::duration reserve() const { return reserve_; }
-  // From now on the deadline is `by` when that is sooner, and the next call polls: a stage that
-  // has an answer stops at its share of the time, one without goes on to the whole deadline.
-  void tighten(StopCondition::Clock::time_point by) {
-    if (!c_.deadline || by < *c_.deadline) c_.deadline = by;
+  // A stage that has an answer stops at its share of the time, one without goes on to the whole
+  // deadline: once answered() is called, the deadline is also `by` (when sooner), and the next
+  // call polls.
+  void stop_once_answered(StopCondition::Clock::time_point by) { answer_by_ = by; }
+  void answered() {
+    if (!answer_by_) return;
+    if (!c_.deadline || *answer_by_ < *c_.deadline) c_.deadline = *answer_by_;
+    answer_by_.reset();
     n_ = 0;
   }
 
  private:
   StopCondition c_;
   StopCondition::Clock::duration reserve_{};
+  std::optional<StopCondition::Clock::time_point> answer_by_;
   std::uint32_t every_;
   std::uint32_t n_ = 0;
   StopReason reason_ = StopReason::kNone;

@@ -412,7 +412,7 @@ void BranchAndBound::leaf() {
   ++leaves_;
   const double s = value_ + distribution_score();
   if (!have_inc_ || s > inc_.score + kTie) {
-    if (!have_inc_ && answer_by_) stop_->tighten(*answer_by_);  // an answer: the share applies
+    if (!have_inc_) stop_->answered();
     inc_ = Incumbent{.score = s, .choice = choice_, .mask = mask_};
     have_inc_ = true;
     return;
@@ -512,10 +512,8 @@ void BranchAndBound::branch(std::size_t i) {
   choice_[i] = -1;
 }
 
-bool BranchAndBound::run(StopCheck& stop, std::size_t budget,
-                         std::optional<StopCondition::Clock::time_point> answer_by) {
+bool BranchAndBound::run(StopCheck& stop, std::size_t budget) {
   stop_ = &stop;
-  answer_by_ = answer_by;
   budget_ = budget;
   over_budget_ = false;
   routes_.set_stop(&stop);

@@ -49,9 +49,8 @@ class BranchAndBound {
 
   // Searches every assignment, cutting by the bounds; false when stopped from outside or after
   // `budget` nodes (0: no budget). Stopped with an incumbent, chosen_path() is the incumbent's.
-  // Once it has an incumbent, `stop` also stops it at `answer_by` (when given).
-  bool run(StopCheck& stop, std::size_t budget = 0,
-           std::optional<StopCondition::Clock::time_point> answer_by = std::nullopt);
+  // Its first incumbent is an answer (StopCheck::answered).
+  bool run(StopCheck& stop, std::size_t budget = 0);
   bool over_budget() const { return over_budget_; }
 
   // The chosen hypothesis as a tree path (backwards in time), and where it puts each
@@ -125,7 +124,6 @@ class BranchAndBound {
   void place(const Choice& ch, const Option& o, int sign);
   void branch(std::size_t i);
   bool halted() const { return over_budget_ || (stop_ && stop_->reason() != StopReason::kNone); }
-  std::optional<StopCondition::Clock::time_point> answer_by_;  // see run
 
   const Domain& domain_;
   const Problem& p_;

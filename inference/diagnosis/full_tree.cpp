@@ -10,10 +10,8 @@ namespace situate::diagnosis {
 FullTree::FullTree(const Domain& domain, const Problem& p, InferenceTree& tree)
     : domain_(domain), spec_(domain.diagnosis), p_(p), tree_(tree) {}
 
-bool FullTree::search(std::size_t budget, StopCheck& stop,
-                      std::optional<StopCondition::Clock::time_point> answer_by) {
+bool FullTree::search(std::size_t budget, StopCheck& stop) {
   stop_ = &stop;
-  answer_by_ = answer_by;
   grow(budget, false);
   stop_ = nullptr;
   if (best_node_ >= 0) tree_.chosen = tree_.path_to(best_node_);
@@ -162,7 +160,7 @@ void FullTree::evaluate(std::int32_t id) {
   mark_complete(id, h);
   if (display_) return;  // the display tree only shows; the exact search chose already
   if (!have_best_ || ranks_before(h, best_, best_key_)) {
-    if (!have_best_ && answer_by_ && stop_) stop_->tighten(*answer_by_);
+    if (!have_best_ && stop_) stop_->answered();
     best_node_ = id;
     best_key_ = sequence_key(h);
     best_ = std::move(h);

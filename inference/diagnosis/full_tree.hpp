@@ -35,9 +35,8 @@ class FullTree {
 
   // The whole tree up to `budget` nodes, every complete hypothesis ranked (ranking.hpp); the best
   // is marked chosen. False when stopped from outside (then the best so far is, if any).
-  // Once it has a best hypothesis, `stop` also stops it at `answer_by` (when given).
-  bool search(std::size_t budget, StopCheck& stop,
-              std::optional<StopCondition::Clock::time_point> answer_by = std::nullopt);
+  // Its first best hypothesis is an answer (StopCheck::answered).
+  bool search(std::size_t budget, StopCheck& stop);
 
   // The tree for display only, up to `budget` nodes: complete nodes are marked, none is chosen,
   // and a cut costs no exactness.
@@ -69,7 +68,6 @@ class FullTree {
   const Problem& p_;
   InferenceTree& tree_;
   StopCheck* stop_ = nullptr;  // polled in search; the display tree is bounded by its budget
-  std::optional<StopCondition::Clock::time_point> answer_by_;  // see search
   std::size_t budget_ = 0;
   bool display_ = false;
   StageStats stats_;
