@@ -45,27 +45,57 @@ AnytimeOutcome anytime_search(const StateSpace& space, const Evaluator& h, Cost 
       out.repaired = true;
     }
   };
+  // One A* search (config) under `lim` and `check`: its stats counted; its goal taken when it
+  // is cheaper than the incumbent (or, with `ties`, as cheap: at weight 1, A*'s own plan),
+  // while the search is alive; its lower bound kept; and its ending (the bound, freeing it)
+  // timed, so that the next search stops in time to end before a deadline
+  // (SearchLimits::finish_ns_per_byte); small searches say little.
+  struct Ran {
+    bool goal = false;       // it found a goal, taken or not
+    bool taken = false;      // its goal is the incumbent now
+    bool exhausted = false;  // it ran to its end
+  };
+  auto run = [&](const SearchConfig& config, const SearchLimits& lim, StopCheck& check, bool ties) {
+    Ran ran;
+    StageStats st;
+    std::optional<Search> alive(std::in_place, space, config, lim, check);
+    Search& search = *alive;
+    const NodeId goal = search.search(st);
+    add_stats(stats, st);
+    ran.exhausted = st.exhausted;
+    out.out_of_memory = out.out_of_memory || search.out_of_memory();
+    if (goal.valid()) {
+      ran.goal = true;
+      const Cost c = search.nodes()[goal].g;
+      if (c < out.incumbent || (ties && c <= out.incumbent)) {
+        out.incumbent = c;
+        out.ops = search.path_to(goal);
+        out.found = true;
+        out.repaired = false;
+        found(search, goal);
+        if (improved) improved(c);
+        ran.taken = true;
+      }
+    }
+    const auto ending = std::chrono::steady_clock::now();
+    const std::size_t bytes = search.memory_bytes() - h.memory_bytes();
+    out.lower = std::max(out.lower, std::min(search.lower_bound(), out.incumbent));
+    alive.reset();
+    if (bytes >= kTimedBytes) {
+      const std::chrono::duration<double, std::nano> took =
+          std::chrono::steady_clock::now() - ending;
+      limits.finish_ns_per_byte = took.count() / static_cast<double>(bytes);
+    }
+    return ran;
+  };
   if (options.probe_nodes > 0) {
     SearchLimits probe = limits;
     probe.nodes = std::min(limits.nodes, options.probe_nodes);
-    StageStats st;
     StopCheck share(options.stop.share(options.probe_share), 1);
-    Search search(space, astar(h), probe, share);
-    const NodeId goal = search.search(st);
-    add_stats(stats, st);
-    out.out_of_memory = search.out_of_memory();
-    if (goal.valid()) {  // A*'s first goal: optimal
-      out.incumbent = out.lower = search.nodes()[goal].g;
-      out.ops = search.path_to(goal);
-      out.found = out.finished = true;
-      out.bound = 1.0;
-      found(search, goal);
-      if (improved) improved(out.incumbent);
-      return out;
-    }
-    out.lower = std::max(out.lower, search.lower_bound());
-    // No plan exists (A* ran out of nodes to expand), or stopped from outside.
-    if (st.exhausted) {
+    const Ran ran = run(astar(h), probe, share, true);
+    // A*'s first goal is optimal; a probe that ran to its end without one: no plan exists.
+    if (ran.goal || ran.exhausted) {
+      if (ran.goal) out.bound = 1.0;
       out.finished = true;
       return out;
     }
@@ -77,47 +107,21 @@ AnytimeOutcome anytime_search(const StateSpace& space, const Evaluator& h, Cost 
     const bool last = w == 1.0;
     // At weight 1 a plan as cheap as the incumbent is A*'s own: prune only what costs more.
     const Cost bound = last && out.found ? out.incumbent + 1 : out.incumbent;
-    StageStats st;
-    std::optional<Search> alive(std::in_place, space, astar(h, w, bound), limits, stop);
-    Search& search = *alive;
-    const NodeId goal = search.search(st);
-    add_stats(stats, st);
-    out.out_of_memory = out.out_of_memory || search.out_of_memory();
-    if (goal.valid()) {
-      const Cost c = search.nodes()[goal].g;
-      if (c < out.incumbent || (last && c <= out.incumbent)) {
-        out.incumbent = c;
-        out.ops = search.path_to(goal);
-        out.found = true;
-        out.repaired = false;
-        found(search, goal);
-        if (improved) improved(c);
-        if (!last && options.repair) {
-          repair(options.repair_options, stop);
-          // With a deadline, wider window searches for a share of the time left: the searches
-          // after them prune by the cheaper plan, and a plan cut short is the better for them.
-          if (options.stop.deadline && !stop.stopped_now()) {
-            RepairOptions wide = options.repair_options;
-            wide.window_nodes = std::max(wide.window_nodes, options.wide_window_nodes);
-            StopCheck share(options.stop.share(options.repair_share), 8);
-            repair(wide, share);
-          }
-        }
+    const Ran ran = run(astar(h, w, bound), limits, stop, last);
+    // The new plan repaired, once its search is freed.
+    if (ran.taken && !last && options.repair) {
+      repair(options.repair_options, stop);
+      // With a deadline, wider window searches for a share of the time left: the searches
+      // after them prune by the cheaper plan, and a plan cut short is the better for them.
+      if (options.stop.deadline && !stop.stopped_now()) {
+        RepairOptions wide = options.repair_options;
+        wide.window_nodes = std::max(wide.window_nodes, options.wide_window_nodes);
+        StopCheck share(options.stop.share(options.repair_share), 8);
+        repair(wide, share);
       }
     }
-    // Ending the search (its bound, freeing it) is timed, so that the next one stops in time
-    // to end before a deadline (SearchLimits::finish_ns_per_byte); small searches say little.
-    const auto ending = std::chrono::steady_clock::now();
-    const std::size_t bytes = search.memory_bytes() - h.memory_bytes();
-    out.lower = std::max(out.lower, std::min(search.lower_bound(), out.incumbent));
-    alive.reset();
-    if (bytes >= kTimedBytes) {
-      const std::chrono::duration<double, std::nano> took =
-          std::chrono::steady_clock::now() - ending;
-      limits.finish_ns_per_byte = took.count() / static_cast<double>(bytes);
-    }
     tighten();
-    if (!st.exhausted) {
+    if (!ran.exhausted) {
       // Stopped from outside, or the last search out of nodes or memory: the bounds so far
       // stand. A weighted search out of nodes leaves the rest to the last one, at weight 1.
       if (stop.stopped_now() || last || !out.found || i + 2 > weights.size()) break;
@@ -126,7 +130,7 @@ AnytimeOutcome anytime_search(const StateSpace& space, const Evaluator& h, Cost 
     }
     ++out.iterations;
     // Finished: a plan within w of optimal, or nothing below the incumbent (which is optimal).
-    if (!goal.valid() || last || out.lower >= out.incumbent) {
+    if (!ran.goal || last || out.lower >= out.incumbent) {
       if (out.found) out.bound = 1.0;
       out.finished = true;
       break;
