@@ -204,8 +204,7 @@ AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
     Dropoff& d = dropoffs_[i];
     if (!d.pickup_at.valid()) continue;
     const std::size_t at = d.at.index(), from = d.pickup_at.index();
-    const Cost out = at == from ? 0 : dist_[at * nl + from];
-    const Cost back = at == from ? 0 : dist_[from * nl + at];
+    const Cost out = leg(at, from), back = leg(from, at);
     if (out >= kInfinite || back >= kInfinite) continue;
     d.out = out;
     d.round_trip = out + back;
