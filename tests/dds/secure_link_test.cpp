@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -163,7 +164,12 @@ ServerView the_server_finds_it(std::uint32_t id, const std::string& partition) {
   DdsRobot robot(o);  // destroyed before the domain
   v.found = robot.wait_for_robot(kSuccessBound);
   if (!v.found) return v;
-  v.at = robot.status().value_or(RobotStatusView{}).at;
+  // The robot's status is kept for late joiners (transient local), but it may come a moment
+  // after the heartbeat that made the link alive.
+  const auto until = Clock::now() + kSuccessBound;
+  std::optional<RobotStatusView> st;
+  while (!(st = robot.status()) && Clock::now() < until) std::this_thread::sleep_for(10ms);
+  v.at = st.value_or(RobotStatusView{}).at;
   v.commands_work = robot.move("shelf1").ok() && robot.search("soup").ok();
   return v;
 }
