@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 
 #include "inference/diagnosis/branch_and_bound.hpp"
 #include "inference/diagnosis/explanation.hpp"
@@ -121,30 +122,19 @@ std::map<std::string, std::string> hypothesized_world(const Domain& domain, cons
 std::vector<Term> hypothesized_facts(const Domain& domain, const DiagnosisResult& diagnosis,
                                      const std::map<std::string, std::string>& world) {
   const DiagnosisSpec& spec = domain.diagnosis;
-  const std::string ctx_var = diagnosis::context_variable(spec);
-  std::string item_var;  // the pattern's seen thing: its first non-context variable (seen_fact)
-  if (spec.observes)
-    for (const auto& v : variables_of(*spec.observes))
-      if (v != ctx_var) {
-        item_var = v;
-        break;
-      }
+  const diagnosis::SeenFact seen(spec);
   std::vector<Term> out;
   auto add = [&](Term f) {
     if (std::find(out.begin(), out.end(), f) == out.end()) out.push_back(std::move(f));
   };
   for (const auto& a : diagnosis.best.actions)
     for (const auto& f : a.produces) {
-      Bindings b;
-      const Term* item = nullptr;
-      if (!item_var.empty() && !ctx_var.empty() && match(*spec.observes, f, b))
-        item = b.find(item_var);
+      const std::optional<Term> item = seen.thing(f);
       if (!item) {
         add(f);
         continue;
       }
-      if (auto it = world.find(item->str()); it != world.end())
-        add(diagnosis::seen_fact(spec, ctx_var, *item, it->second));
+      if (auto it = world.find(item->str()); it != world.end()) add(seen.at(*item, it->second));
     }
   return out;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <functional>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 
@@ -10,12 +11,8 @@
 
 namespace situate::diagnosis {
 
-int BranchAndBound::slot_group(DistSlot& d, const std::string& key) {
-  auto [it, fresh] = d.index.emplace(key, static_cast<int>(d.reported.size()));
-  if (fresh) d.reported.push_back(0);
-  return it->second;
-}
-
+// An option's value and the distribution groups it adds to, from the problem's annotation of
+// its explanation (which the full tree scores with too).
 BranchAndBound::Option BranchAndBound::make_option(int c, const Explanation* e) {
   Option o;
   o.context = c;
@@ -23,16 +20,11 @@ BranchAndBound::Option BranchAndBound::make_option(int c, const Explanation* e) 
   if (!e) return o;
   o.token = e->action.str() + "@" + p_.spec.contexts[static_cast<std::size_t>(c)] + " ";
   int slot = 0;
-  for (const auto& feature : p_.spec.scoring) {
+  for (std::size_t h = 0; h < p_.spec.scoring.size(); ++h) {
+    const ScoringFeature& feature = p_.spec.scoring[h];
     switch (feature.kind) {
       case ScoringFeature::Kind::kCount:
-        for (const auto& pattern : feature.patterns) {
-          Bindings b;
-          if (match(pattern, e->action, b)) {
-            o.value += feature.weight;
-            break;
-          }
-        }
+        if (e->matches[h]) o.value += feature.weight;
         break;
       case ScoringFeature::Kind::kPrior:
         o.value += feature.weight * e->prior;
@@ -40,13 +32,10 @@ BranchAndBound::Option BranchAndBound::make_option(int c, const Explanation* e) 
       case ScoringFeature::Kind::kSupport:
         o.value += feature.weight * e->support;
         break;
-      case ScoringFeature::Kind::kDistribution: {
-        DistSlot& d = slots_[static_cast<std::size_t>(slot++)];
-        for (const auto& f : e->produces)
-          if (auto k = Problem::group_key(d.pattern, f); !k.empty())
-            o.incs.emplace_back(slot - 1, slot_group(d, k));
+      case ScoringFeature::Kind::kDistribution:
+        for (const int g : e->groups[h]) o.incs.emplace_back(slot, g);
+        ++slot;
         break;
-      }
     }
   }
   return o;
@@ -57,12 +46,12 @@ bool BranchAndBound::prepare(StopCheck& stop) {
   if (!routes_.build(domain_, p_) || stop.stopped_now()) return false;
   const std::size_t n = p_.spec.contexts.size();
 
-  // A slot per distribution feature, with the reported counts.
-  for (const auto& feature : p_.spec.scoring) {
+  // A slot per distribution feature, with the reported counts of the problem's groups.
+  for (std::size_t h = 0; h < p_.spec.scoring.size(); ++h) {
+    const ScoringFeature& feature = p_.spec.scoring[h];
     if (feature.kind != ScoringFeature::Kind::kDistribution) continue;
-    DistSlot d{.pattern = feature.patterns.front(), .weight = feature.weight};
-    for (const auto& [g, v] : p_.reported(d.pattern))
-      d.reported[static_cast<std::size_t>(slot_group(d, g))] = static_cast<int>(v);
+    DistSlot d{.weight = feature.weight};
+    for (const double v : p_.dist_rep[h]) d.reported.push_back(static_cast<int>(v));
     slots_.push_back(std::move(d));
   }
   // The choices: observed facts (context by context, in the order seen), then the items.

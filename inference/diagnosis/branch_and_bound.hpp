@@ -23,7 +23,6 @@
 // context, as in the tree.
 #include <cstdint>
 #include <limits>
-#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -85,10 +84,8 @@ class BranchAndBound {
     double base = 0.0;                          // refined bound: best value not closing a deficit
     std::vector<std::pair<int, double>> gains;  // and per group, the gain of closing one there
   };
-  struct DistSlot {
-    Term pattern;
+  struct DistSlot {  // a distribution feature, its groups as the problem numbers them
     double weight = 0.0;
-    std::map<std::string, int> index{};
     std::vector<int> reported{};  // per group
   };
   struct Incumbent {
@@ -102,7 +99,6 @@ class BranchAndBound {
     bool key_known = false;
   };
 
-  static int slot_group(DistSlot& d, const std::string& key);
   Option make_option(int c, const Explanation* e);
   void search_order();
   void prepare_refined_bound();

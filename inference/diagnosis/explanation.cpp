@@ -39,18 +39,29 @@ std::string context_variable(const DiagnosisSpec& spec) {
   return vars.empty() ? std::string{} : vars.front();
 }
 
-Term seen_fact(const DiagnosisSpec& spec, const std::string& ctx_var, const Term& seen,
-               const std::string& context) {
-  if (!spec.observes) return seen;
-  // observes is e.g. on(I,N): the seen thing binds its first non-context variable.
+SeenFact::SeenFact(const DiagnosisSpec& spec) : spec_(spec), ctx_var_(context_variable(spec)) {
+  if (!spec.observes) return;
+  for (const auto& v : variables_of(*spec.observes))
+    if (v != ctx_var_) {
+      thing_var_ = v;
+      break;
+    }
+}
+
+Term SeenFact::at(const Term& seen, const std::string& context) const {
+  if (!spec_.observes) return seen;
   Bindings b;
-  if (!ctx_var.empty()) b.bind(ctx_var, Term(context));
-  for (const auto& v : variables_of(*spec.observes)) {
-    if (v == ctx_var) continue;
-    b.bind(v, seen);
-    break;
-  }
-  return substitute(*spec.observes, b);
+  if (!ctx_var_.empty()) b.bind(ctx_var_, Term(context));
+  if (!thing_var_.empty()) b.bind(thing_var_, seen);
+  return substitute(*spec_.observes, b);
+}
+
+std::optional<Term> SeenFact::thing(const Term& fact) const {
+  if (thing_var_.empty() || ctx_var_.empty()) return std::nullopt;
+  Bindings b;
+  if (!match(*spec_.observes, fact, b)) return std::nullopt;
+  const Term* t = b.find(thing_var_);
+  return t ? std::optional<Term>(*t) : std::nullopt;
 }
 
 }  // namespace situate::diagnosis

@@ -1,6 +1,7 @@
 #pragma once
 // Explanations: the actions of the unseen agent that would have produced a fact seen (rules
 // A -> O of the domain's diagnosis), with what each contributes to the scoring.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,9 +29,23 @@ std::vector<Explanation> explain(const DiagnosisSpec& spec, const std::string& c
 // The variable a visit binds, e.g. N in move(N).
 std::string context_variable(const DiagnosisSpec& spec);
 
-// The fact a seen thing is at `context`, through the domain's observes pattern (on(I,N)); the
-// seen term itself when there is none.
-Term seen_fact(const DiagnosisSpec& spec, const std::string& ctx_var, const Term& seen,
-               const std::string& context);
+// How a thing seen at a context is a fact: through the domain's observes pattern (on(I,N)),
+// with the visit's variable bound to the context and the pattern's first other variable to the
+// thing; the thing itself when the domain has no such pattern. Made once per diagnosis, since
+// it is asked for every item at every context.
+class SeenFact {
+ public:
+  explicit SeenFact(const DiagnosisSpec& spec);
+  // The fact `seen` is at `context`.
+  Term at(const Term& seen, const std::string& context) const;
+  // The thing a fact of the pattern is about (I of on(I,N)); null when `fact` is not of the
+  // pattern, or the pattern has no context and thing.
+  std::optional<Term> thing(const Term& fact) const;
+
+ private:
+  const DiagnosisSpec& spec_;
+  std::string ctx_var_;
+  std::string thing_var_;  // "" without a pattern, or when it binds nothing but the context
+};
 
 }  // namespace situate::diagnosis

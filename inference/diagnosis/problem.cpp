@@ -9,7 +9,8 @@
 
 namespace situate::diagnosis {
 
-Problem::Problem(const Domain& d, const WorldState& s) : spec(d.diagnosis), state(s) {
+Problem::Problem(const Domain& d, const WorldState& s)
+    : spec(d.diagnosis), state(s), seen_(d.diagnosis) {
   ctx_var = context_variable(spec);
   kb = static_facts(d, s);  // with the state's further units (soda.2)
   for (const auto& f : s.facts) kb.add(f);
@@ -64,7 +65,7 @@ void Problem::prepare_segments(StopCheck& stop) {
     fact_expl[c].clear();
     for (auto& [r, t] : seen) {
       if (stop.stopped()) return;
-      Term f = seen_fact(spec, ctx_var, t, spec.contexts[c]);
+      Term f = seen_.at(t, spec.contexts[c]);
       auto ex = explain(spec, ctx_var, kb, f, spec.contexts[c]);
       held(stop, ex.size());
       if (ex.empty()) {
@@ -100,7 +101,7 @@ void Problem::prepare_segments(StopCheck& stop) {
     for (std::size_t c = 0; c < n; ++c) {
       if (observed[c]) continue;
       if (stop.stopped()) return;
-      Term f = seen_fact(spec, ctx_var, Term(unaccounted[u]), spec.contexts[c]);
+      Term f = seen_.at(Term(unaccounted[u]), spec.contexts[c]);
       item_expl[u][c] = explain(spec, ctx_var, kb, f, spec.contexts[c]);
       held(stop, item_expl[u][c].size());
       for (const auto& e : item_expl[u][c])
@@ -143,24 +144,12 @@ Term Problem::visit_action(int c) const {
   return substitute(*spec.visit, context_binding(c));
 }
 
-std::string Problem::group_key(const Term& pattern, const Term& fact) {
+std::string Problem::GroupPattern::key(const Term& fact) const {
   Bindings b;
   if (!match(pattern, fact, b)) return {};
-  const auto vars = variables_of(pattern);
-  if (vars.empty()) return "*";
-  const Term* v = b.find(vars.front());
+  if (var.empty()) return "*";
+  const Term* v = b.find(var);
   return v ? v->str() : std::string{};
-}
-
-const std::map<std::string, double>& Problem::reported(const Term& pattern) const {
-  auto it = reported_.find(pattern);
-  if (it != reported_.end()) return it->second;
-  std::map<std::string, double> rep;
-  for (const auto& p : state.report) {
-    Term f = seen_fact(spec, ctx_var, Term(p.item), p.location);
-    if (auto k = group_key(pattern, f); !k.empty()) rep[k] += 1.0;
-  }
-  return reported_.emplace(pattern, std::move(rep)).first->second;
 }
 
 void Problem::annotate(Explanation& e) {
@@ -179,8 +168,7 @@ void Problem::annotate(Explanation& e) {
       }
     } else if (feature.kind == ScoringFeature::Kind::kDistribution) {
       for (const auto& f : e.produces)
-        if (auto k = group_key(feature.patterns.front(), f); !k.empty())
-          e.groups[h].push_back(dist_group(h, k));
+        if (auto k = groups_[h].key(f); !k.empty()) e.groups[h].push_back(dist_group(h, k));
     }
   }
 }
@@ -195,10 +183,19 @@ void Problem::annotate_explanations() {
   const std::size_t nh = spec.scoring.size();
   dist_index.assign(nh, {});
   dist_rep.assign(nh, {});
-  for (std::size_t h = 0; h < nh; ++h)
-    if (spec.scoring[h].kind == ScoringFeature::Kind::kDistribution)
-      for (const auto& [k, v] : reported(spec.scoring[h].patterns.front()))
-        dist_rep[h][static_cast<std::size_t>(dist_group(h, k))] = v;
+  groups_.assign(nh, {});
+  for (std::size_t h = 0; h < nh; ++h) {
+    if (spec.scoring[h].kind != ScoringFeature::Kind::kDistribution) continue;
+    GroupPattern& g = groups_[h];
+    g.pattern = spec.scoring[h].patterns.front();
+    const auto vars = variables_of(g.pattern);
+    if (!vars.empty()) g.var = vars.front();
+    // The reported distribution (group -> count of reported items), its groups in order.
+    std::map<std::string, double> rep;
+    for (const auto& p : state.report)
+      if (auto k = g.key(seen_.at(Term(p.item), p.location)); !k.empty()) rep[k] += 1.0;
+    for (const auto& [k, v] : rep) dist_rep[h][static_cast<std::size_t>(dist_group(h, k))] = v;
+  }
   for (auto& per_ctx : fact_expl)
     for (auto& per_fact : per_ctx)
       for (auto& e : per_fact) annotate(e);

@@ -32,11 +32,6 @@ class Problem {
   int context_index(const std::string& id) const;  // -1: not a context
   Bindings context_binding(int c) const;           // the visit's variable bound to context c
   Term visit_action(int c) const;                  // the visit of context c, e.g. move(shelf2)
-  // The group of `fact` under a distribution feature's `pattern` (its first variable's value,
-  // "*" when it has none), "" when it does not match.
-  static std::string group_key(const Term& pattern, const Term& fact);
-  // The reported distribution for a pattern (groups -> count of reported items), computed once.
-  const std::map<std::string, double>& reported(const Term& pattern) const;
 
   const DiagnosisSpec& spec;
   const WorldState& state;
@@ -60,13 +55,21 @@ class Problem {
   std::vector<Term> free_facts;
   std::vector<std::vector<Explanation>> free_expl;
 
-  // Per distribution feature: group -> index, and the reported count per group.
+  // Per distribution feature: group -> index (the reported groups first, in their order), and
+  // the reported count per group.
   std::vector<std::map<std::string, int>> dist_index;
   std::vector<std::vector<double>> dist_rep;
 
  private:
   void prepare_segments(StopCheck& stop);
   void prepare_free(StopCheck& stop);
+  // A distribution feature's pattern and the variable whose value is the group.
+  struct GroupPattern {
+    Term pattern;
+    std::string var;  // "": one group, "*"
+    // The group of `fact`, "" when it does not match.
+    std::string key(const Term& fact) const;
+  };
   void annotate(Explanation& e);
   int dist_group(std::size_t h, const std::string& key);
   void annotate_explanations();
@@ -77,7 +80,8 @@ class Problem {
   static constexpr std::int64_t kFreeNsPerExplanation = 600;
   std::size_t explanations_ = 0;
 
-  mutable std::map<Term, std::map<std::string, double>> reported_;
+  SeenFact seen_;
+  std::vector<GroupPattern> groups_;           // per scoring feature (a distribution's, else empty)
   std::unordered_map<std::string, int> rank_;  // each reported item's first place in the report
 };
 

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "inference/cycle.hpp"
+#include "inference/diagnosis/problem.hpp"
 #include "inference/generator.hpp"
 #include "schemas/domain_io.hpp"
 #include "schemas/state_io.hpp"
@@ -186,6 +187,26 @@ void generated_decide(benchmark::State& st, Spec s) {
   stage_counters(st, dm.stats);
   st.counters["candidates"] = static_cast<double>(dm.candidates.size());
   st.counters["score"] = dm.score;
+}
+
+// The diagnosis's problem alone (explaining every fact seen and every unaccounted item at every
+// unvisited context, and annotating the explanations for the scoring), built and freed: at 100
+// shelves it is what a short deadline leaves the diagnosis no answer for.
+void generated_diagnosis_problem(benchmark::State& st, Spec s) {
+  const GeneratedProblem& g = generated(s);
+  std::size_t explanations = 0;
+  for (auto _ : st) {
+    diagnosis::Problem p(g.domain, g.state);
+    StopCheck stop{StopCondition{}};
+    if (!p.build(stop)) throw std::runtime_error(p.error);
+    explanations = 0;
+    for (const auto& per_item : p.item_expl)
+      for (const auto& per_ctx : per_item) explanations += per_ctx.size();
+    for (const auto& per_ctx : p.fact_expl)
+      for (const auto& per_fact : per_ctx) explanations += per_fact.size();
+    benchmark::DoNotOptimize(p);
+  }
+  st.counters["explanations"] = static_cast<double>(explanations);
 }
 
 void generated_cycle(benchmark::State& st, Spec s) {
@@ -426,6 +447,12 @@ void register_all() {
     RegisterBenchmark(("generated/diagnose/" + spec_name(s)).c_str(), generated_diagnose, s,
                       DiagnosisMethod::kExact, -1)
         ->Unit(kMicrosecond);
+  // The diagnosis's problem on the stores of the family (S/N/K/R of cycle_family.sh).
+  for (const Spec& s :
+       {Spec{20, 100, 20, 0, 5}, Spec{50, 250, 50, 0, 10}, Spec{100, 1000, 100, 0, 20}})
+    RegisterBenchmark(("generated/diagnosis_problem/" + spec_name(s)).c_str(),
+                      generated_diagnosis_problem, s)
+        ->Unit(kMillisecond);
   // The exact search alone: no display tree beyond the chosen path.
   for (const auto& s : sizes)
     RegisterBenchmark(("generated/diagnose_no_display/" + spec_name(s)).c_str(), generated_diagnose,
