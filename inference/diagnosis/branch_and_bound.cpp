@@ -151,11 +151,6 @@ void BranchAndBound::prepare_refined_bound() {
   if (!refined_) return;
   const double w = slots_.front().weight;
   by_group_.assign(slots_.front().reported.size(), {});
-  group_gains_.assign(slots_.front().reported.size(), {});
-  suffix_gains_.assign(choices_.size() + 1, 0);
-  merge_cost_.assign(choices_.size() + 1, 0);
-  counted_.assign(choices_.size(), 0);
-  calls_ = 0;
   suffix_base_.assign(choices_.size() + 1, 0.0);
   for (std::size_t i = choices_.size(); i-- > 0;) {
     Choice& ch = choices_[i];
@@ -167,15 +162,35 @@ void BranchAndBound::prepare_refined_bound() {
       if (o.group >= 0 && o.value - w > ch.base)
         best[o.group] = std::max(best.count(o.group) ? best[o.group] : 0.0, o.value - w - ch.base);
     ch.gains.assign(best.begin(), best.end());
+    std::stable_sort(ch.gains.begin(), ch.gains.end(),
+                     [](const auto& a, const auto& b) { return a.second > b.second; });
     for (const auto& [g, gain] : ch.gains)
-      by_group_[static_cast<std::size_t>(g)].emplace_back(gain, i);
-    suffix_gains_[i] = suffix_gains_[i + 1] + ch.gains.size();
+      by_group_[static_cast<std::size_t>(g)].push_back({gain, i, 0});
     suffix_base_[i] = suffix_base_[i + 1] + ch.base;
   }
-  for (auto& list : by_group_)
-    std::sort(list.begin(), list.end(), [](const auto& a, const auto& b) {
-      return a.first != b.first ? a.first > b.first : a.second < b.second;
+  for (auto& list : by_group_) {
+    std::sort(list.begin(), list.end(), [](const GroupGain& a, const GroupGain& b) {
+      return a.gain != b.gain ? a.gain > b.gain : a.choice < b.choice;
     });
+    for (std::size_t end = list.size(); end > 0;) {
+      std::size_t start = end - 1;
+      while (start > 0 && list[start - 1].gain == list[end - 1].gain) --start;
+      for (std::size_t k = start; k < end; ++k) list[k].run_end = end;
+      end = start;
+    }
+  }
+}
+
+std::size_t BranchAndBound::from_choice(const std::vector<GroupGain>& list, std::size_t at,
+                                        std::size_t i) {
+  while (at < list.size() && list[at].choice < i) {
+    const auto run_end = list.begin() + static_cast<std::ptrdiff_t>(list[at].run_end);
+    at = static_cast<std::size_t>(
+        std::lower_bound(list.begin() + static_cast<std::ptrdiff_t>(at), run_end, i,
+                         [](const GroupGain& e, std::size_t c) { return e.choice < c; }) -
+        list.begin());
+  }
+  return at;
 }
 
 // Suffix bounds: best value and most facts still to come, from each choice on.
@@ -280,99 +295,42 @@ inline double BranchAndBound::bound(std::size_t i) const {
 // adds to a group still short of its report (its value - w) or not (its value + w when it adds
 // a fact, its value when not). Deficits only shrink, so at most deficit_g choices gain in group
 // g, and at most the total deficit gain at all: the bound takes the better of the two caps.
-// Two ways to the same two caps, and the cheaper is taken: a pass over the choices from i on
-// reads all their gains; the groups' lists sorted by gain stop at the deficits but step over
-// the choices before i. At 100 shelves the lists are four times faster, at 40 a tenth slower:
-// each depth keeps what the lists cost there last, forgetting an eighth of it each time the
-// pass is taken, so that the lists are tried again.
+// - Per group short of its report: its deficit's dearest gains among the choices from i on, read
+//   from the group's list (the choices before i skipped by halving).
+// - Overall: each choice from i on at its dearest gain in a group short of its report (the first
+//   such in its gains, which are dearest first), and the total deficit's dearest of those.
+// Both read only what they take, and a choice's gains up to its first group still short: at 100
+// shelves an item gains in every shelf's group, and reading every gain at every node was most
+// of the diagnosis.
 double BranchAndBound::refined_bound(std::size_t i) {
-  std::size_t& merge = merge_cost_[i];
-  std::pair<double, double> caps;
-  if (merge <= suffix_gains_[i]) {
-    caps = caps_by_merge(i, merge);
-  } else {
-    caps = caps_by_pass(i);
-    merge -= merge / 8;
-  }
-  const auto [per_group, overall] = caps;
-  return value_ + slots_.front().weight * (excess_.front() + deficit_.front()) + suffix_base_[i] +
-         std::min(per_group, overall);
-}
-
-std::pair<double, double> BranchAndBound::caps_by_pass(std::size_t i) {
   const auto& cnt = counts_.front();
   const auto& rep = slots_.front().reported;
-  for (auto& v : group_gains_) v.clear();
-  gains_.clear();
-  for (std::size_t j = i; j < choices_.size(); ++j) {
-    double up = 0.0;
-    for (const auto& [g, gain] : choices_[j].gains)
-      if (cnt[static_cast<std::size_t>(g)] < rep[static_cast<std::size_t>(g)]) {
-        group_gains_[static_cast<std::size_t>(g)].push_back(gain);
-        up = std::max(up, gain);
-      }
-    if (up > 0.0) gains_.push_back(up);
-  }
-  auto top = [](std::vector<double>& v, int k) {
-    const auto n = std::min(v.size(), static_cast<std::size_t>(std::max(0, k)));
-    if (n == 0) return 0.0;
-    if (n == 1) return *std::max_element(v.begin(), v.end());
-    if (n < v.size())
-      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n - 1), v.end(),
-                       std::greater<>());
-    return std::accumulate(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
-  };
   double per_group = 0.0;
-  for (std::size_t g = 0; g < rep.size(); ++g) per_group += top(group_gains_[g], rep[g] - cnt[g]);
-  return {per_group, top(gains_, deficit_.front())};
-}
-
-std::pair<double, double> BranchAndBound::caps_by_merge(std::size_t i, std::size_t& read) {
-  const auto& cnt = counts_.front();
-  const auto& rep = slots_.front().reported;
-  read = 0;
-  // Per group short of its report: its deficit's dearest gains among the choices from i on.
-  // Each group's first such gain heads the merge below.
-  double per_group = 0.0;
-  heads_.clear();
   for (std::size_t g = 0; g < rep.size(); ++g) {
     if (cnt[g] >= rep[g]) continue;
     const auto& list = by_group_[g];
     int left = rep[g] - cnt[g];
-    bool first = true;
-    for (std::size_t at = 0; at < list.size() && left > 0; ++at, ++read) {
-      if (list[at].second < i) continue;
-      if (first) heads_.push_back(Head{list[at].first, g, at});
-      first = false;
-      per_group += list[at].first;
+    for (std::size_t at = from_choice(list, 0, i); at < list.size() && left > 0;
+         at = from_choice(list, at + 1, i)) {
+      per_group += list[at].gain;
       --left;
     }
   }
-  // Overall: the total deficit's dearest of each choice's best gain in a group short of its
-  // report, merged from the groups' lists (a choice counts once, at its first, dearest, gain).
-  ++calls_;
+  gains_.clear();
+  for (std::size_t j = i; j < choices_.size(); ++j)
+    for (const auto& [g, gain] : choices_[j].gains)
+      if (cnt[static_cast<std::size_t>(g)] < rep[static_cast<std::size_t>(g)]) {
+        gains_.push_back(gain);
+        break;
+      }
   double overall = 0.0;
-  int left = deficit_.front();
-  std::make_heap(heads_.begin(), heads_.end());
-  while (left > 0 && !heads_.empty()) {
-    std::pop_heap(heads_.begin(), heads_.end());
-    Head h = heads_.back();
-    heads_.pop_back();
-    const auto& list = by_group_[h.group];
-    std::size_t& seen = counted_[list[h.at].second];
-    if (seen != calls_) {
-      seen = calls_;
-      overall += h.gain;
-      --left;
-    }
-    for (++h.at; h.at < list.size() && list[h.at].second < i; ++h.at) ++read;
-    ++read;
-    if (h.at == list.size()) continue;
-    h.gain = list[h.at].first;
-    heads_.push_back(h);
-    std::push_heap(heads_.begin(), heads_.end());
-  }
-  return {per_group, overall};
+  const auto n = std::min(gains_.size(), static_cast<std::size_t>(std::max(0, deficit_.front())));
+  if (n > 0 && n < gains_.size())
+    std::nth_element(gains_.begin(), gains_.begin() + static_cast<std::ptrdiff_t>(n - 1),
+                     gains_.end(), std::greater<>());
+  overall = std::accumulate(gains_.begin(), gains_.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
+  return value_ + slots_.front().weight * (excess_.front() + deficit_.front()) + suffix_base_[i] +
+         std::min(per_group, overall);
 }
 
 inline void BranchAndBound::apply(const Option& o, int sign) {

@@ -82,7 +82,8 @@ class BranchAndBound {
     int dup = -1;   // for items sharing their report rank: the rank's index, else -1
     std::vector<Option> options;
     double base = 0.0;                          // refined bound: best value not closing a deficit
-    std::vector<std::pair<int, double>> gains;  // and per group, the gain of closing one there
+    std::vector<std::pair<int, double>> gains;  // and per group, the gain of closing one there,
+                                                // dearest first
   };
   struct DistSlot {  // a distribution feature, its groups as the problem numbers them
     double weight = 0.0;
@@ -112,8 +113,6 @@ class BranchAndBound {
   double bound(std::size_t i) const;
   double refined_bound(std::size_t i);
   // The refined bound's two caps on the gains from choice i on: per group, and overall.
-  std::pair<double, double> caps_by_pass(std::size_t i);
-  std::pair<double, double> caps_by_merge(std::size_t i, std::size_t& read);
   void apply(const Option& o, int sign);
   void leaf();
   bool allowed(const Choice& ch, const Option& o) const;
@@ -138,22 +137,18 @@ class BranchAndBound {
   KeyBound key_bound_;
   std::vector<KeyBound::Token> placed_tokens_, possible_tokens_;
   bool refined_ = false;
-  // The refined bound's tables: per group, every choice that can gain there, dearest first
-  // (gain, choice); and its scratch: a heap over the groups, and per choice the call that
-  // counted it last.
-  struct Head {
+  // The refined bound's tables: per group, every choice that can gain there, dearest first and
+  // equal gains by choice (so that the choices from i on are found by halving within a run of
+  // equal gains, not stepped to); and its scratch.
+  struct GroupGain {
     double gain;
-    std::size_t group, at;  // by_group_[group][at]
-    bool operator<(const Head& o) const { return gain < o.gain; }
+    std::size_t choice;
+    std::size_t run_end;  // the end of this entry's run of equal gains in its list
   };
-  std::vector<std::vector<std::pair<double, std::size_t>>> by_group_;
-  std::vector<std::size_t> suffix_gains_;  // the gains of the choices from i on
-  std::vector<std::size_t> merge_cost_;    // per depth: the lists' entries read there last
-  std::vector<double> gains_;              // caps_by_pass's scratch
-  std::vector<std::vector<double>> group_gains_;
-  std::vector<Head> heads_;
-  std::vector<std::size_t> counted_;
-  std::size_t calls_ = 0;
+  // The first entry of `list` at or after `at` whose choice is i or later (its size: none).
+  static std::size_t from_choice(const std::vector<GroupGain>& list, std::size_t at, std::size_t i);
+  std::vector<std::vector<GroupGain>> by_group_;
+  std::vector<double> gains_;
   std::vector<double> suffix_value_, suffix_base_;
   std::vector<std::vector<int>> suffix_facts_;
   // The search's state along the current assignment.

@@ -265,16 +265,21 @@ TEST_F(DiagnosisExact, ALargeStoreIsExactAndItsDisplayTreeHoldsTheChosenPath) {
   EXPECT_GE(dx.best.score, ref.best.score - 1e-9);
 }
 
+// Deadlines from 50 us up, each half as long again, on stores whose diagnosis takes from a few
+// milliseconds to a second: some stop it while it builds its problem, some in its search, the
+// rest let it finish, on a fast machine as on a slow one (40/200 seed 2 searches 4,606 nodes).
 TEST_F(DiagnosisExact, StoppedItAnswersWithTheBestFoundAndABoundOnTheBest) {
-  const GeneratorSpec stores[] = {
-      {16, 64, 16, 0, 4, 1}, {20, 100, 20, 0, 5, 2}, {30, 150, 30, 0, 6, 3}};
+  const GeneratorSpec stores[] = {{16, 64, 16, 0, 4, 1},
+                                  {20, 100, 20, 0, 5, 2},
+                                  {30, 150, 30, 0, 6, 3},
+                                  {40, 200, 40, 0, 8, 2}};
   int stopped = 0, with_bound = 0, with_incumbent = 0;
   for (const auto& spec : stores) {
     const GeneratedProblem g = make(spec);
     const DiagnosisResult whole = diagnose(g.domain, g.state);
     ASSERT_TRUE(whole.found && whole.stats.exhausted);
     EXPECT_FALSE(whole.score_bound.has_value());
-    for (int us = 50; us <= 102'400; us *= 2) {
+    for (int us = 50; us <= 300'000; us += us / 2) {
       DiagnosisOptions o;
       o.stop = StopCondition::within(std::chrono::microseconds(us));
       const DiagnosisResult r = diagnose(g.domain, g.state, o);
@@ -302,6 +307,7 @@ TEST_F(DiagnosisExact, StoppedItAnswersWithTheBestFoundAndABoundOnTheBest) {
     }
   }
   RecordProperty("stopped", stopped);
+  RecordProperty("with_bound", with_bound);
   EXPECT_GE(stopped, 3);
   EXPECT_GE(with_bound, 3);
   EXPECT_GE(with_incumbent, 1);
