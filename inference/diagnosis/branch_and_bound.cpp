@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <span>
 #include <stdexcept>
 
 #include "inference/diagnosis/ranking.hpp"
@@ -99,6 +100,7 @@ bool BranchAndBound::prepare(StopCheck& stop) {
   }
   ctx_items_.assign(n, 0);
   choice_.assign(choices_.size(), -1);
+  placed_token_.assign(choices_.size(), -1);
   order_.assign(choices_.size(), {});
   return true;
 }
@@ -138,6 +140,17 @@ void BranchAndBound::search_order() {
   visit_.clear();
   for (std::size_t c = 0; c < p_.spec.contexts.size(); ++c)
     visit_.push_back(routes_.visit_token(c));
+  option_tokens_.clear();
+  tokens_from_.assign(choices_.size() + 1, 0);
+  for (std::size_t i = 0; i < choices_.size(); ++i) {
+    tokens_from_[i] = option_tokens_.size();
+    for (auto& o : choices_[i].options) {
+      if (o.context < 0) continue;
+      o.token_index = static_cast<int>(option_tokens_.size());
+      option_tokens_.push_back({o.context, rank_[i], &o.token});
+    }
+  }
+  tokens_from_[choices_.size()] = option_tokens_.size();
 }
 
 // The refined bound needs one distribution feature, penalised, and at most one fact per option.
@@ -236,18 +249,13 @@ std::pair<std::vector<int>, std::string> BranchAndBound::smallest_key(
 bool BranchAndBound::key_may_beat(std::size_t next) {
   const std::string& key = incumbent_key();
   placed_tokens_.clear();
-  possible_tokens_.clear();
-  for (std::size_t s = 0; s < choices_.size(); ++s) {
-    const auto& options = choices_[s].options;
-    if (s < next) {
-      const Option& o = options[static_cast<std::size_t>(choice_[s])];
-      if (o.context >= 0) placed_tokens_.push_back({o.context, rank_[s], &o.token});
-      continue;
-    }
-    for (const Option& o : options)
-      if (o.context >= 0) possible_tokens_.push_back({o.context, rank_[s], &o.token});
-  }
-  return key_bound_.may_beat(key, inc_.order, visit_, placed_tokens_, possible_tokens_);
+  for (std::size_t s = 0; s < next; ++s)
+    if (const int t = placed_token_[s]; t >= 0)
+      placed_tokens_.push_back(option_tokens_[static_cast<std::size_t>(t)]);
+  const std::span<const KeyBound::Token> possible(
+      option_tokens_.begin() + static_cast<std::ptrdiff_t>(tokens_from_[next]),
+      option_tokens_.end());
+  return key_bound_.may_beat(key, inc_.order, visit_, placed_tokens_, possible);
 }
 
 double BranchAndBound::incumbent_route() {
@@ -436,6 +444,7 @@ void BranchAndBound::branch(std::size_t i) {
     const Option& o = ch.options[k];
     place(ch, o, +1);
     choice_[i] = static_cast<int>(k);
+    placed_token_[i] = o.token_index;
     ++stats_.generated;
     double ub = bound(i + 1);
     if (halted()) {  // at the root: each child's plain bound, nothing more

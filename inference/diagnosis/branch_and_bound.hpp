@@ -75,6 +75,7 @@ class BranchAndBound {
     double value = 0.0;                     // weighted count, prior and support features
     std::vector<std::pair<int, int>> incs;  // (distribution slot, group) per produced fact
     std::string token;                      // "action@context " in the sequence key
+    int token_index = -1;                   // its place in option_tokens_ (-1 when lost)
     int group = -1;                         // the one group it adds to (refined bound only)
   };
   struct Choice {
@@ -135,7 +136,12 @@ class BranchAndBound {
   std::vector<PointSet> suffix_points_;   // the points the choices from i on may visit
   std::vector<std::string> visit_;        // per context, its visit token
   KeyBound key_bound_;
-  std::vector<KeyBound::Token> placed_tokens_, possible_tokens_;
+  std::vector<KeyBound::Token> placed_tokens_;
+  // Every option's token, choice by choice in the order searched, and where each choice's
+  // begin: the tokens the choices from i on may add are those from tokens_from_[i] on.
+  std::vector<KeyBound::Token> option_tokens_;
+  std::vector<std::size_t> tokens_from_;
+  std::vector<int> placed_token_;  // per choice made: its option's token_index
   bool refined_ = false;
   // The refined bound's tables: per group, every choice that can gain there, dearest first and
   // equal gains by choice (so that the choices from i on are found by halving within a run of

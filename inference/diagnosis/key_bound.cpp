@@ -1,6 +1,7 @@
 #include "inference/diagnosis/key_bound.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace situate::diagnosis {
 
@@ -20,44 +21,64 @@ bool larger_whatever_follows(const std::string& token, const std::string& incumb
 
 }  // namespace
 
+// The partial key is built context by context only up to its first difference from the
+// incumbent's, d: a token inserted in a later context's segment goes after d, so it cannot
+// change the comparison, and neither can the rest of the key.
 bool KeyBound::may_beat(const std::string& incumbent, const std::vector<int>& order,
                         const std::vector<std::string>& visit, const std::vector<Token>& placed,
-                        const std::vector<Token>& possible) {
+                        std::span<const Token> possible) {
+  constexpr std::size_t kBeyond = static_cast<std::size_t>(-1);
   const std::size_t n = visit.size();
   at_.resize(n);
   by_context_.resize(n);
-  for (std::size_t c = 0; c < n; ++c) {
-    at_[c].clear();
-    by_context_[c].clear();
-  }
-  start_.assign(n, 0);
+  for (std::size_t c = 0; c < n; ++c) by_context_[c].clear();
+  start_.assign(n, kBeyond);
   in_order_.assign(n, 0);
   for (const int c : order) in_order_[static_cast<std::size_t>(c)] = 1;
-  sorted_.clear();
-  for (const auto& t : placed) sorted_.push_back(&t);
-  std::sort(sorted_.begin(), sorted_.end(),
-            [](const Token* a, const Token* b) { return a->rank < b->rank; });
-  // The partial key, and where each context's segment starts in it.
-  for (const Token* t : sorted_) by_context_[static_cast<std::size_t>(t->context)].push_back(t);
-  key_.clear();
+  for (const auto& t : placed) by_context_[static_cast<std::size_t>(t.context)].push_back(&t);
+  // Appends `text` to the partial key, comparing as it goes; true once it differs (at d_).
+  std::size_t length = 0;  // of the partial key built
+  bool differs = false, smaller = false;
+  auto append = [&](const std::string& text) {
+    const std::size_t room = std::min(text.size(), incumbent.size() - length);
+    if (room == text.size() && std::memcmp(text.data(), incumbent.data() + length, room) == 0) {
+      length += room;
+      return false;
+    }
+    const auto [mine, theirs] =
+        std::mismatch(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(room),
+                      incumbent.begin() + static_cast<std::ptrdiff_t>(length));
+    length += static_cast<std::size_t>(mine - text.begin());
+    differs = true;
+    smaller = length < incumbent.size() && *mine < *theirs;
+    return true;
+  };
   for (const int c : order) {
     const auto uc = static_cast<std::size_t>(c);
-    start_[uc] = key_.size();
-    key_ += visit[uc];
-    for (const Token* t : by_context_[uc]) {
-      key_ += *t->text;
-      at_[uc].emplace_back(t->rank, key_.size());  // the key's length after this token
+    start_[uc] = length;
+    at_[uc].clear();
+    if (append(visit[uc])) break;
+    auto& mine = by_context_[uc];
+    std::sort(mine.begin(), mine.end(),
+              [](const Token* a, const Token* b) { return a->rank < b->rank; });
+    for (const Token* t : mine) {
+      if (append(*t->text)) {
+        // The token the difference is in, and those after it: an insertion after them goes
+        // after d.
+        at_[uc].emplace_back(t->rank, kBeyond);
+        break;
+      }
+      at_[uc].emplace_back(t->rank, length);  // the key's length after this token
     }
+    if (differs) break;
   }
-  const auto [mine, theirs] =
-      std::mismatch(key_.begin(), key_.end(), incumbent.begin(), incumbent.end());
-  if (mine == key_.end()) return true;  // a prefix of the incumbent's key (or it): undecided
-  if (theirs != incumbent.end() && *mine < *theirs) return true;
-  const auto d = static_cast<std::size_t>(mine - key_.begin());
+  if (!differs || smaller) return true;  // a prefix of the incumbent's key (or it), or smaller
+  const std::size_t d = length;
   // Larger at d: only an insertion at or before d can change that.
   for (const Token& t : possible) {
     const auto uc = static_cast<std::size_t>(t.context);
-    if (!in_order_[uc]) return true;  // it would change the contexts visited: undecided
+    if (!in_order_[uc]) return true;      // it would change the contexts visited: undecided
+    if (start_[uc] == kBeyond) continue;  // a context after the difference
     std::size_t at = start_[uc] + visit[uc].size();
     for (const auto& [rank, end] : at_[uc]) {
       if (rank > t.rank) break;

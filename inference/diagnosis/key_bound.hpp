@@ -12,6 +12,7 @@
 // an insertion at or before d whose token is not larger than the incumbent's text at that
 // place. No such insertion: no completion can win, and the subtree is cut.
 #include <cstddef>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -31,16 +32,16 @@ class KeyBound {
   // `incumbent` (or the same).
   bool may_beat(const std::string& incumbent, const std::vector<int>& order,
                 const std::vector<std::string>& visit, const std::vector<Token>& placed,
-                const std::vector<Token>& possible);
+                std::span<const Token> possible);
 
  private:
-  // Scratch, kept between calls (the search asks at many nodes).
-  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> at_;  // per context: (rank, length)
-  std::vector<std::size_t> start_;                                    // per context: its offset
-  std::vector<std::vector<const Token*>> by_context_;                 // per context: its tokens
-  std::vector<char> in_order_;                                        // per context: visited?
-  std::vector<const Token*> sorted_;                                  // the placed, by rank
-  std::string key_;
+  // Scratch, kept between calls (the search asks at many nodes), per context up to the one
+  // where the partial key first differs from the incumbent's: its placed tokens by rank with
+  // the key's length after each (none once past the difference), and its segment's offset.
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> at_;
+  std::vector<std::size_t> start_;
+  std::vector<std::vector<const Token*>> by_context_;  // per context: its placed tokens
+  std::vector<char> in_order_;                         // per context: visited?
 };
 
 }  // namespace situate::diagnosis

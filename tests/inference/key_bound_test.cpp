@@ -115,9 +115,11 @@ TEST(KeyBound, ATokenAtAContextNotVisitedIsUndecided) {
   // The partial key "v0 z " is larger than the incumbent "v0 a ", and nothing can be inserted.
   EXPECT_FALSE(bound.may_beat("v0 a ", {0}, visit, {{0, 0, &big}}, {}));
   // A token that would go before the difference and is smaller there: it may win.
-  EXPECT_TRUE(bound.may_beat("v0 a ", {0}, visit, {{0, 1, &big}}, {{0, 0, &small}}));
+  const std::vector<KeyBound::Token> small_first = {{0, 0, &small}};
+  EXPECT_TRUE(bound.may_beat("v0 a ", {0}, visit, {{0, 1, &big}}, small_first));
   // One at a context the incumbent does not visit would change the order: undecided.
-  EXPECT_TRUE(bound.may_beat("v0 a ", {0}, visit, {{0, 0, &big}}, {{2, 1, &big}}));
+  const std::vector<KeyBound::Token> elsewhere = {{2, 1, &big}};
+  EXPECT_TRUE(bound.may_beat("v0 a ", {0}, visit, {{0, 0, &big}}, elsewhere));
 }
 
 }  // namespace
