@@ -307,24 +307,22 @@ double ShortestPaths::lower_bound(std::size_t from, const PointSet& rest) const 
 double ShortestPaths::tree_bound(std::size_t from, const std::size_t* q, std::size_t m,
                                  Tree* tree) const {
   const std::size_t n = m + 2, end = m + 1;  // node 0: from; 1..m: q; m + 1: the end
-  auto pi = [&](std::size_t i) { return i == 0 ? pi_[from] : i == end ? pi_end_ : pi_[q[i - 1]]; };
-  auto leg = [&](std::size_t i, std::size_t j) -> double {  // i < j
-    if (i == 0 && j == end) return kNone;                   // not a leg of a path through something
-    if (i == 0) return leg_[from][q[j - 1]] + pi(0) + pi(j);
-    if (j == end) return to_end_[q[i - 1]] + pi(i) + pi(end);
-    return sym_[q[i - 1]][q[j - 1]] + pi(i) + pi(j);
-  };
-  // Written before they are read (the first loop), so left uninitialised: a call costs a node.
-  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-member-init)
-  std::array<double, kMaxRoutePoints + 2> reach;
-  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-member-init)
-  std::array<std::size_t, kMaxRoutePoints + 2> parent;
-  std::array<bool, kMaxRoutePoints + 2> in_tree{};
+  // Each node's penalty, and the nodes not yet in the tree (Prim's: the one nearest the tree
+  // joins, the lowest node of equal reach first). Written before they are read, so left
+  // uninitialised: a call costs a node of the search.
+  // NOLINTBEGIN(cppcoreguidelines-pro-type-member-init)
+  std::array<double, kMaxRoutePoints + 2> pi, reach;
+  std::array<std::size_t, kMaxRoutePoints + 2> parent, left;
+  // NOLINTEND(cppcoreguidelines-pro-type-member-init)
+  pi[0] = pi_[from];
+  for (std::size_t i = 1; i <= m; ++i) pi[i] = pi_[q[i - 1]];
+  pi[end] = pi_end_;
+  std::size_t lefts = 0;
   for (std::size_t j = 1; j < n; ++j) {
-    reach[j] = leg(0, j);
+    reach[j] = j == end ? kNone : leg_[from][q[j - 1]] + pi[0] + pi[j];  // none: from -> end
     parent[j] = 0;
+    left[lefts++] = j;
   }
-  in_tree[0] = true;
   if (tree) {
     tree->degree.assign(n, 0);
     tree->via.assign(n, 0);
@@ -332,11 +330,14 @@ double ShortestPaths::tree_bound(std::size_t from, const std::size_t* q, std::si
     tree->added.clear();
   }
   double total = 0.0;
-  for (std::size_t added = 1; added < n; ++added) {
-    std::size_t next = n;
-    for (std::size_t j = 1; j < n; ++j)
-      if (!in_tree[j] && (next == n || reach[j] < reach[next])) next = j;
-    in_tree[next] = true;
+  while (lefts > 0) {
+    std::size_t at = 0;
+    for (std::size_t k = 1; k < lefts; ++k) {
+      const std::size_t j = left[k], best = left[at];
+      if (reach[j] < reach[best] || (reach[j] == reach[best] && j < best)) at = k;
+    }
+    const std::size_t next = left[at];
+    left[at] = left[--lefts];
     total += reach[next];
     if (tree) {
       ++tree->degree[next];
@@ -345,17 +346,29 @@ double ShortestPaths::tree_bound(std::size_t from, const std::size_t* q, std::si
       tree->weight[next] = reach[next];
       tree->added.push_back(next);
     }
-    for (std::size_t j = 1; j < n; ++j)
-      if (!in_tree[j]) {
-        const double d = next < j ? leg(next, j) : leg(j, next);
-        if (d < reach[j]) {
-          reach[j] = d;
-          parent[j] = next;
-        }
+    const double pn = pi[next];
+    auto relax = [&](std::size_t j, double d) {
+      if (d < reach[j]) {
+        reach[j] = d;
+        parent[j] = next;
       }
+    };
+    if (next == end) {
+      for (std::size_t k = 0; k < lefts; ++k) {
+        const std::size_t j = left[k];
+        relax(j, to_end_[q[j - 1]] + pn + pi[j]);
+      }
+      continue;
+    }
+    const std::vector<double>& row = sym_[q[next - 1]];
+    const double out = to_end_[q[next - 1]];
+    for (std::size_t k = 0; k < lefts; ++k) {
+      const std::size_t j = left[k];
+      relax(j, (j == end ? out : row[q[j - 1]]) + pn + pi[j]);
+    }
   }
-  double penalties = pi(0) + pi(end);
-  for (std::size_t i = 1; i <= m; ++i) penalties += 2.0 * pi(i);
+  double penalties = pi[0] + pi[end];
+  for (std::size_t i = 1; i <= m; ++i) penalties += 2.0 * pi[i];
   return total - penalties;
 }
 
