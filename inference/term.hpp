@@ -40,12 +40,16 @@ Result<Term> parse_term(std::string_view text);
 class Bindings {
  public:
   const Term* find(std::string_view var) const;
-  void bind(std::string var, Term value) { items_.emplace_back(std::move(var), std::move(value)); }
+  void bind(std::string var, Term value) {
+    if (items_.empty()) items_.reserve(kFirst);  // one allocation for a rule's few variables
+    items_.emplace_back(std::move(var), std::move(value));
+  }
   std::size_t size() const { return items_.size(); }
   void truncate(std::size_t n) { items_.resize(n); }
   const std::vector<std::pair<std::string, Term>>& items() const { return items_; }
 
  private:
+  static constexpr std::size_t kFirst = 4;
   std::vector<std::pair<std::string, Term>> items_;
 };
 
