@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <random>
+#include <set>
+#include <string>
+
 #include "inference/knowledge.hpp"
 
 namespace situate {
@@ -48,6 +53,66 @@ TEST(FactBase, SolvesConjunctionsWithNegation) {
   auto sols = kb.all_solutions({*parse_term("on(I,N)")}, {*parse_term("belongs(I,N)")}, {});
   ASSERT_EQ(sols.size(), 1u);  // only the soup is on a wrong shelf
   EXPECT_EQ(sols[0].find("I")->str(), "soup");
+}
+
+// The ground questions are answered from a hash of the facts that points into their ordered
+// set: against a plain set, through adds, erasures, copies (the source then gone), moves and
+// assignments, on random facts and questions.
+TEST(FactBase, GroundQuestionsHoldThroughCopiesMovesAndErasures) {
+  std::mt19937_64 rng(7);
+  auto fact = [&] {
+    const std::string item = "item" + std::to_string(rng() % 30);
+    const std::string shelf = "shelf" + std::to_string(rng() % 6);
+    return rng() % 2 ? Term("belongs", {Term(item), Term(shelf)})
+                     : Term("on", {Term(item), Term(shelf)});
+  };
+  auto kb = std::make_unique<FactBase>();
+  std::set<Term> model;
+  int asked = 0;
+  for (int step = 0; step < 4000; ++step) {
+    switch (rng() % 8) {
+      case 0:
+      case 1:
+      case 2: {
+        Term f = fact();
+        model.insert(f);
+        kb->add(std::move(f));
+        break;
+      }
+      case 3: {
+        const Term f = fact();
+        EXPECT_EQ(kb->erase(f), model.erase(f) > 0);
+        break;
+      }
+      case 4: {  // a copy, and the original gone
+        FactBase copy(*kb);
+        kb.reset();
+        kb = std::make_unique<FactBase>(copy);
+        break;
+      }
+      case 5: {  // moved out and back
+        FactBase moved(std::move(*kb));
+        kb = std::make_unique<FactBase>();
+        *kb = std::move(moved);
+        break;
+      }
+      case 6: {  // copy-assigned over another
+        FactBase other;
+        other.add(fact());
+        other = *kb;
+        kb = std::make_unique<FactBase>(std::move(other));
+        break;
+      }
+      default:
+        break;
+    }
+    for (int q = 0; q < 5; ++q, ++asked) {
+      const Term f = fact();
+      ASSERT_EQ(kb->contains(f), model.count(f) > 0) << f.str() << " at step " << step;
+    }
+    ASSERT_EQ(kb->size(), model.size());
+  }
+  EXPECT_EQ(asked, 20000);
 }
 
 // Found by tests/fuzz/fuzz_term.cpp: a quoted atom that is not a plain name must print quoted,
