@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <set>
 
 #include "inference/stock.hpp"
@@ -174,14 +175,14 @@ void Problem::annotate(Explanation& e) {
 }
 
 int Problem::dist_group(std::size_t h, const std::string& key) {
-  auto [it, fresh] = dist_index[h].emplace(key, static_cast<int>(dist_rep[h].size()));
+  auto [it, fresh] = dist_index_[h].try_emplace(key, static_cast<int>(dist_rep[h].size()));
   if (fresh) dist_rep[h].push_back(0.0);
   return it->second;
 }
 
 void Problem::annotate_explanations() {
   const std::size_t nh = spec.scoring.size();
-  dist_index.assign(nh, {});
+  dist_index_.assign(nh, {});
   dist_rep.assign(nh, {});
   groups_.assign(nh, {});
   for (std::size_t h = 0; h < nh; ++h) {

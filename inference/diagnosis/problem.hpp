@@ -5,7 +5,6 @@
 // scoring needs (each explanation annotated per scoring feature, the reported distribution).
 // Both methods, the paper's full tree and the exact branch and bound, read it.
 #include <cstdint>
-#include <map>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -55,9 +54,8 @@ class Problem {
   std::vector<Term> free_facts;
   std::vector<std::vector<Explanation>> free_expl;
 
-  // Per distribution feature: group -> index (the reported groups first, in their order), and
-  // the reported count per group.
-  std::vector<std::map<std::string, int>> dist_index;
+  // Per distribution feature: the reported count per group (the reported groups first, in
+  // their order, then the others as the explanations name them).
   std::vector<std::vector<double>> dist_rep;
 
  private:
@@ -80,6 +78,7 @@ class Problem {
   static constexpr std::int64_t kFreeNsPerExplanation = 600;
   std::size_t explanations_ = 0;
 
+  std::vector<std::unordered_map<std::string, int>> dist_index_;  // per feature: group -> index
   SeenFact seen_;
   std::vector<GroupPattern> groups_;           // per scoring feature (a distribution's, else empty)
   std::unordered_map<std::string, int> rank_;  // each reported item's first place in the report
