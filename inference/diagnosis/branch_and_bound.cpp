@@ -85,12 +85,11 @@ bool BranchAndBound::prepare(StopCheck& stop) {
     ch.options.push_back(make_option(-1, nullptr));
     choices_.push_back(std::move(ch));
   }
-  if (stop.stopped_now()) return false;
-  search_order();
-  prepare_refined_bound();
+  // Each step polls the stop: at 100 shelves they take 20-40 ms together.
+  if (!search_order(stop) || !prepare_refined_bound(stop)) return false;
   dup_used_.assign(n * dup_index.size(), 0);
   dup_groups_ = dup_index.size();
-  prepare_suffix_bounds();
+  if (!prepare_suffix_bounds(stop) || stop.stopped_now()) return false;
   counts_.clear();
   excess_.assign(slots_.size(), 0);
   deficit_.assign(slots_.size(), 0);
@@ -109,9 +108,10 @@ bool BranchAndBound::prepare(StopCheck& stop) {
 // best come first, so that the many equal alternatives of the ambiguous ones (an item that may be
 // on any of twenty shelves) branch near the leaves, not above every other choice. The sequence
 // key still takes the tokens in the choices' own order (token_order_).
-void BranchAndBound::search_order() {
+bool BranchAndBound::search_order(StopCheck& stop) {
   std::vector<std::size_t> ambiguity(choices_.size(), 0);
   for (std::size_t i = 0; i < choices_.size(); ++i) {
+    if (stop.stopped()) return false;
     double best = -std::numeric_limits<double>::infinity();
     for (const auto& o : choices_[i].options) best = std::max(best, o.value);
     for (const auto& o : choices_[i].options) ambiguity[i] += o.value >= best - kTie ? 1 : 0;
@@ -131,6 +131,7 @@ void BranchAndBound::search_order() {
   // What the key bound needs: the points each suffix may visit, and the visit tokens.
   suffix_points_.assign(choices_.size() + 1, PointSet{});
   for (std::size_t i = choices_.size(); i-- > 0;) {
+    if (stop.stopped()) return false;
     suffix_points_[i] = suffix_points_[i + 1];
     for (const auto& o : choices_[i].options)
       if (o.context >= 0)
@@ -151,21 +152,23 @@ void BranchAndBound::search_order() {
     }
   }
   tokens_from_[choices_.size()] = option_tokens_.size();
+  return true;
 }
 
 // The refined bound needs one distribution feature, penalised, and at most one fact per option.
-void BranchAndBound::prepare_refined_bound() {
+bool BranchAndBound::prepare_refined_bound(StopCheck& stop) {
   refined_ = slots_.size() == 1 && slots_.front().weight < 0.0;
   for (auto& ch : choices_)
     for (auto& o : ch.options) {
       if (o.incs.size() > 1) refined_ = false;
       if (o.incs.size() == 1) o.group = o.incs.front().second;
     }
-  if (!refined_) return;
+  if (!refined_) return true;
   const double w = slots_.front().weight;
   by_group_.assign(slots_.front().reported.size(), {});
   suffix_base_.assign(choices_.size() + 1, 0.0);
   for (std::size_t i = choices_.size(); i-- > 0;) {
+    if (stop.stopped()) return false;
     Choice& ch = choices_[i];
     ch.base = -std::numeric_limits<double>::infinity();
     for (const auto& o : ch.options)
@@ -182,6 +185,7 @@ void BranchAndBound::prepare_refined_bound() {
     suffix_base_[i] = suffix_base_[i + 1] + ch.base;
   }
   for (auto& list : by_group_) {
+    if (stop.stopped_now()) return false;
     std::sort(list.begin(), list.end(), [](const GroupGain& a, const GroupGain& b) {
       return a.gain != b.gain ? a.gain > b.gain : a.choice < b.choice;
     });
@@ -192,6 +196,7 @@ void BranchAndBound::prepare_refined_bound() {
       end = start;
     }
   }
+  return true;
 }
 
 std::size_t BranchAndBound::from_choice(const std::vector<GroupGain>& list, std::size_t at,
@@ -207,11 +212,12 @@ std::size_t BranchAndBound::from_choice(const std::vector<GroupGain>& list, std:
 }
 
 // Suffix bounds: best value and most facts still to come, from each choice on.
-void BranchAndBound::prepare_suffix_bounds() {
+bool BranchAndBound::prepare_suffix_bounds(StopCheck& stop) {
   const std::size_t m = choices_.size();
   suffix_value_.assign(m + 1, 0.0);
   suffix_facts_.assign(slots_.size(), std::vector<int>(m + 1, 0));
   for (std::size_t i = m; i-- > 0;) {
+    if (stop.stopped()) return false;
     double best = -std::numeric_limits<double>::infinity();
     std::vector<int> most(slots_.size(), 0);
     for (const auto& o : choices_[i].options) {
@@ -224,6 +230,7 @@ void BranchAndBound::prepare_suffix_bounds() {
     for (std::size_t sl = 0; sl < slots_.size(); ++sl)
       suffix_facts_[sl][i] = suffix_facts_[sl][i + 1] + most[sl];
   }
+  return true;
 }
 
 // Each context's segment string under an assignment: its visit token, then its actions' tokens.

@@ -102,9 +102,9 @@ class BranchAndBound {
   };
 
   Option make_option(int c, const Explanation* e);
-  void search_order();
-  void prepare_refined_bound();
-  void prepare_suffix_bounds();
+  bool search_order(StopCheck& stop);
+  bool prepare_refined_bound(StopCheck& stop);
+  bool prepare_suffix_bounds(StopCheck& stop);
   std::pair<std::vector<int>, std::string> smallest_key(const std::vector<int>& choice,
                                                         const PointSet& W, double route_min);
   bool key_may_beat(std::size_t next);

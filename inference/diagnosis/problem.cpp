@@ -26,8 +26,7 @@ bool Problem::build(StopCheck& stop) {
   else
     prepare_free(stop);
   if (!error.empty() || stop.stopped_now()) return false;
-  annotate_explanations();
-  return true;
+  return annotate_explanations(stop) && !stop.stopped_now();
 }
 
 void Problem::held(StopCheck& stop, std::size_t more) {
@@ -180,7 +179,7 @@ int Problem::dist_group(std::size_t h, const std::string& key) {
   return it->second;
 }
 
-void Problem::annotate_explanations() {
+bool Problem::annotate_explanations(StopCheck& stop) {
   const std::size_t nh = spec.scoring.size();
   dist_index_.assign(nh, {});
   dist_rep.assign(nh, {});
@@ -201,10 +200,15 @@ void Problem::annotate_explanations() {
     for (auto& per_fact : per_ctx)
       for (auto& e : per_fact) annotate(e);
   for (auto& per_item : item_expl)
-    for (auto& per_ctx : per_item)
+    for (auto& per_ctx : per_item) {
+      if (stop.stopped()) return false;
       for (auto& e : per_ctx) annotate(e);
-  for (auto& per_fact : free_expl)
+    }
+  for (auto& per_fact : free_expl) {
+    if (stop.stopped()) return false;
     for (auto& e : per_fact) annotate(e);
+  }
+  return true;
 }
 
 }  // namespace situate::diagnosis

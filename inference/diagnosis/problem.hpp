@@ -70,7 +70,7 @@ class Problem {
   };
   void annotate(Explanation& e);
   int dist_group(std::size_t h, const std::string& key);
-  void annotate_explanations();
+  bool annotate_explanations(StopCheck& stop);  // false when stopped
   // Counts `more` explanations held, and reserves their freeing (and the exact method's options
   // made from them) on `stop`: 0.6 us each, from 0.2-0.5 us measured on this machine (98,000
   // at 100 shelves took 19-40 ms to free).
