@@ -113,7 +113,6 @@ class BranchAndBound {
   double distribution_score() const;
   double bound(std::size_t i) const;
   double refined_bound(std::size_t i);
-  // The refined bound's two caps on the gains from choice i on: per group, and overall.
   void apply(const Option& o, int sign);
   void leaf();
   bool allowed(const Choice& ch, const Option& o) const;
@@ -138,7 +137,7 @@ class BranchAndBound {
   KeyBound key_bound_;
   std::vector<KeyBound::Token> placed_tokens_;
   // Every option's token, choice by choice in the order searched, and where each choice's
-  // begin: the tokens the choices from i on may add are those from tokens_from_[i] on.
+  // tokens begin: the tokens the choices from i on may add are those from tokens_from_[i] on.
   std::vector<KeyBound::Token> option_tokens_;
   std::vector<std::size_t> tokens_from_;
   std::vector<int> placed_token_;  // per choice made: its option's token_index
@@ -154,7 +153,7 @@ class BranchAndBound {
   // The first entry of `list` at or after `at` whose choice is i or later (its size: none).
   static std::size_t from_choice(const std::vector<GroupGain>& list, std::size_t at, std::size_t i);
   std::vector<std::vector<GroupGain>> by_group_;
-  std::vector<double> gains_;
+  std::vector<double> gains_;  // per remaining choice, its dearest gain in a group still short
   std::vector<double> suffix_value_, suffix_base_;
   std::vector<std::vector<int>> suffix_facts_;
   // The search's state along the current assignment.

@@ -36,7 +36,8 @@ bool KeyBound::may_beat(const std::string& incumbent, const std::vector<int>& or
   in_order_.assign(n, 0);
   for (const int c : order) in_order_[static_cast<std::size_t>(c)] = 1;
   for (const auto& t : placed) by_context_[static_cast<std::size_t>(t.context)].push_back(&t);
-  // Appends `text` to the partial key, comparing as it goes; true once it differs (at d_).
+  // Appends `text` to the partial key, comparing as it goes; true once it differs (the key then
+  // as long as it agrees: d).
   std::size_t length = 0;  // of the partial key built
   bool differs = false, smaller = false;
   auto append = [&](const std::string& text) {
