@@ -21,6 +21,7 @@ Problem::Problem(const Domain& d, const WorldState& s)
 }
 
 bool Problem::build(StopCheck& stop) {
+  started_ = StopCondition::Clock::now();
   if (segments)
     prepare_segments(stop);
   else
@@ -31,8 +32,12 @@ bool Problem::build(StopCheck& stop) {
 
 void Problem::held(StopCheck& stop, std::size_t more) {
   explanations_ += more;
-  stop.reserve(
-      std::chrono::nanoseconds(static_cast<std::int64_t>(explanations_) * kFreeNsPerExplanation));
+  if (helds_++ % 16 == 0)
+    build_reserve_ = std::chrono::duration_cast<StopCondition::Clock::duration>(
+        (StopCondition::Clock::now() - started_) * kFreeShareOfBuild);
+  const auto per_explanation =
+      std::chrono::nanoseconds(static_cast<std::int64_t>(explanations_) * kFreeNsPerExplanation);
+  stop.reserve(std::max<StopCondition::Clock::duration>(per_explanation, build_reserve_));
 }
 
 int Problem::rank_of(const std::string& item) const {

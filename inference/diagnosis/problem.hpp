@@ -73,10 +73,16 @@ class Problem {
   bool annotate_explanations(StopCheck& stop);  // false when stopped
   // Counts `more` explanations held, and reserves their freeing (and the exact method's options
   // made from them) on `stop`: 0.6 us each, from 0.2-0.5 us measured on this machine (98,000
-  // at 100 shelves took 19-40 ms to free).
+  // at 100 shelves took 19-40 ms to free), and at least a quarter of the time the build has
+  // taken so far, so that the reserve grows on a slower machine (freeing took an eighth to a
+  // sixth of the build's time here, the exact method's options included, whatever the speed).
   void held(StopCheck& stop, std::size_t more);
   static constexpr std::int64_t kFreeNsPerExplanation = 600;
+  static constexpr double kFreeShareOfBuild = 0.25;
   std::size_t explanations_ = 0;
+  std::size_t helds_ = 0;  // calls, to read the clock every so often
+  StopCondition::Clock::time_point started_{};
+  StopCondition::Clock::duration build_reserve_{};  // the quarter, as last measured
 
   std::vector<std::unordered_map<std::string, int>> dist_index_;  // per feature: group -> index
   SeenFact seen_;

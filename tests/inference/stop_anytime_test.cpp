@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "inference/cycle.hpp"
+#include "inference/diagnosis/problem.hpp"
 #include "inference/generator.hpp"
 #include "tests/support/generated.hpp"
 #include "tests/support/paths.hpp"
@@ -110,6 +111,31 @@ TEST_F(InferenceStop, DiagnosisStopsWithTheReason) {
   ASSERT_TRUE(b.found);
   EXPECT_EQ(a.best.score, b.best.score);
   EXPECT_EQ(a.best.actions.size(), b.best.actions.size());
+}
+
+// The time the diagnosis reserves to free its problem follows what its build cost, not only the
+// count of explanations (0.6 us each, measured on one machine): here every explanation costs a
+// scan of 500 facts (a requirement pad(P) that nothing else binds), hundreds of times what the
+// count allows for, and the reserve is a quarter of the build's time, whatever the machine.
+TEST_F(InferenceStop, TheDiagnosisReservesAShareOfWhatItsBuildTook) {
+  GeneratedProblem g = testing::generated(templ_, {6, 24, 4, 0, 2, 1});
+  for (int k = 0; k < 500; ++k)
+    g.domain.facts.emplace_back("pad", std::vector<Term>{Term("p" + std::to_string(k))});
+  for (auto& r : g.domain.diagnosis.rules) r.requires_.push_back(*parse_term("pad(P)"));
+  diagnosis::Problem p(g.domain, g.state);
+  StopCheck stop(StopCondition::within(hours(1)));
+  const auto t0 = StopCondition::Clock::now();
+  ASSERT_TRUE(p.build(stop)) << p.error;
+  const auto took = StopCondition::Clock::now() - t0;
+  std::size_t explanations = 0;
+  for (const auto& per_item : p.item_expl)
+    for (const auto& per_ctx : per_item) explanations += per_ctx.size();
+  for (const auto& per_ctx : p.fact_expl)
+    for (const auto& per_fact : per_ctx) explanations += per_fact.size();
+  ASSERT_GT(explanations, 20u);
+  const auto per_count = std::chrono::nanoseconds(600) * explanations;
+  EXPECT_GT(stop.reserve(), 10 * per_count);
+  EXPECT_LE(stop.reserve(), took / 4);
 }
 
 TEST_F(InferenceStop, EveryPlannerStopsWithTheReason) {
