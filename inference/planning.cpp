@@ -92,11 +92,22 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     out.stats.microseconds = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
   };
 
+  // A child's h costs microseconds to milliseconds at scale, a clock read tens of nanoseconds:
+  // the search polls before every node it expands and every child it makes. Grounding polls
+  // entry by entry (17-23 ms at 100 shelves).
+  StopCheck stop(options.stop, 1);
   Task task;
-  const std::string not_grounded = ground_task(domain, facts, robot_at, goals, task);
+  const std::string not_grounded = ground_task(domain, facts, robot_at, goals, task, &stop);
   for (const auto& e : task.bag) out.bag.push_back(e.term.str());
   if (!not_grounded.empty()) {
     out.problem = not_grounded;
+    stamp();
+    return out;
+  }
+  if (stop.reason() != StopReason::kNone) {
+    out.stopped_by = stop.reason();
+    out.problem = to_string(stop.reason());
+    out.bound = std::numeric_limits<double>::infinity();
     stamp();
     return out;
   }
@@ -112,9 +123,6 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
                                           : static_cast<double>(h0) / kUnits;
   }
 
-  // A child's h costs microseconds to milliseconds at scale, a clock read tens of nanoseconds:
-  // the search polls before every node it expands and every child it makes.
-  StopCheck stop(options.stop, 1);
   const SearchLimits limits{options.max_nodes ? options.max_nodes : domain.planning.max_nodes,
                             options.max_memory_bytes
                                 ? options.max_memory_bytes

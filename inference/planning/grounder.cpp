@@ -35,7 +35,7 @@ PlaceId Grounder::location_id(const std::string& l) const {
   return PlaceId::none();
 }
 
-std::string Grounder::ground(const FactBase& initial) {
+std::string Grounder::ground(const FactBase& initial, StopCheck* stop) {
   for (const auto& l : d_.locations) t_.locations.push_back(l.id);
   const std::size_t n = t_.locations.size();
   t_.travel.assign(n, IdVector<PlaceId, double>(n, 0.0));
@@ -49,6 +49,7 @@ std::string Grounder::ground(const FactBase& initial) {
   for (bool changed = true; changed;) {
     changed = false;
     for (const EntryId e : t_.bag.ids()) {
+      if (stop && stop->stopped()) return {};
       const BagEntry& be = t_.bag[e];
       const Bindings base = bind_params(be.schema->params, be.term);
       for (const auto& s : reach.all_solutions(be.schema->pre, {}, base)) {
@@ -71,6 +72,7 @@ std::string Grounder::ground(const FactBase& initial) {
 
   t_.ops_of_entry.assign(t_.bag.size(), {});
   for (const EntryId e : t_.bag.ids()) {
+    if (stop && stop->stopped()) return {};
     for (const auto& s : bindings[e]) {
       std::optional<GroundOp> op = make_op(e, s, reach);
       if (!op) continue;
@@ -135,7 +137,8 @@ std::optional<GroundOp> Grounder::make_op(EntryId e, const Bindings& s, const Fa
 }
 
 std::string ground_task(const Domain& domain, const FactBase& facts, const std::string& robot_at,
-                        const std::vector<GoalAction>& goals, Task& task) {
+                        const std::vector<GoalAction>& goals, Task& task, StopCheck* stop) {
+  if (stop && stop->stopped()) return {};
   task.risk = domain.planning.risk_weight;
   task.tpd = domain.planning.time_per_distance;
   task.carry = domain.planning.carry_weight;
@@ -149,6 +152,7 @@ std::string ground_task(const Domain& domain, const FactBase& facts, const std::
 
   // The bag B: every goal action decomposed, identical primitives once, in decision order.
   for (const auto& g : goals) {
+    if (stop && stop->stopped()) return {};
     const GoalActionSchema* gs = domain.goal_action(g.action.functor);
     if (!gs) return "no decomposition for goal action " + g.action.str();
     Bindings b = bind_params(gs->params, g.action);
@@ -171,7 +175,8 @@ std::string ground_task(const Domain& domain, const FactBase& facts, const std::
   }
 
   Grounder grounder(domain, task);
-  if (std::string err = grounder.ground(initial); !err.empty()) return err;
+  if (std::string err = grounder.ground(initial, stop); !err.empty()) return err;
+  if (stop && stop->reason() != StopReason::kNone) return {};
   task.robot = grounder.location_id(robot_at);
   for (const auto& arm : domain.robot.arms)
     if (const FactId f = grounder.find_fact(Term("free", {Term(arm)})); f.valid())

@@ -10,6 +10,7 @@
 #include "inference/domain.hpp"
 #include "inference/knowledge.hpp"
 #include "inference/planning/task.hpp"
+#include "inference/stop.hpp"
 
 namespace situate::planning {
 
@@ -23,7 +24,9 @@ class Grounder {
   Grounder(const Domain& d, Task& t) : d_(d), t_(t) {}
 
   // Fills the task's facts, initial state, operators and places; "" or why it cannot be done.
-  std::string ground(const FactBase& initial);
+  // Polls `stop` (when given) entry by entry: stopped, it returns "" with the task unfinished,
+  // and the caller reads the stop's reason.
+  std::string ground(const FactBase& initial, StopCheck* stop = nullptr);
   FactId find_fact(const Term& f) const;            // none: not in the universe
   PlaceId location_id(const std::string& l) const;  // none: not a location
 
@@ -43,7 +46,9 @@ class Grounder {
 // The grounded task of planning `goals` from `facts` with the robot at `robot_at`: the bag B
 // (every goal action decomposed into its primitives, identical ones once, in decision order),
 // each arm free unless it holds something, grounded. "" or why it cannot be planned.
+// Stopped by `stop` (when given), it returns "" with the task unfinished (the stop says why).
 std::string ground_task(const Domain& domain, const FactBase& facts, const std::string& robot_at,
-                        const std::vector<GoalAction>& goals, Task& task);
+                        const std::vector<GoalAction>& goals, Task& task,
+                        StopCheck* stop = nullptr);
 
 }  // namespace situate::planning
