@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -207,6 +208,31 @@ void generated_diagnosis_problem(benchmark::State& st, Spec s) {
     benchmark::DoNotOptimize(p);
   }
   st.counters["explanations"] = static_cast<double>(explanations);
+}
+
+// Planning the 100-shelf store's decision (anytime) under a short deadline, as a cycle leaves
+// the planner after a slow diagnosis: how late it ends (over_ms, the most over the iterations;
+// negative: early) and whether it has a plan.
+void generated_plan_deadline(benchmark::State& st, Spec s, int deadline_ms) {
+  const GeneratedProblem& g = generated(s);
+  const DiagnosisResult& dx = generated_diagnosis(s);
+  const DecisionResult dm = decide(g.domain, g.state, dx);
+  const FactBase facts = decision_facts(g.domain, g.state, dx);
+  double over_ms = -std::numeric_limits<double>::infinity();
+  PlanningResult r;
+  for (auto _ : st) {
+    PlanningOptions o;
+    o.algorithm = SearchAlgorithm::kAnytime;
+    const auto t0 = StopCondition::Clock::now();
+    o.stop = StopCondition{t0 + std::chrono::milliseconds(deadline_ms), nullptr};
+    r = plan(g.domain, facts, g.state.robot_at, dm.chosen, o);
+    const auto took = StopCondition::Clock::now() - t0;
+    over_ms = std::max(over_ms, std::chrono::duration<double, std::milli>(took).count() -
+                                    static_cast<double>(deadline_ms));
+    benchmark::DoNotOptimize(r);
+  }
+  st.counters["over_ms"] = over_ms;
+  st.counters["found"] = r.found ? 1.0 : 0.0;
 }
 
 void generated_cycle(benchmark::State& st, Spec s) {
@@ -453,6 +479,11 @@ void register_all() {
     RegisterBenchmark(("generated/diagnosis_problem/" + spec_name(s)).c_str(),
                       generated_diagnosis_problem, s)
         ->Unit(kMillisecond);
+  for (const int ms : {2, 5, 10, 15, 20, 50})
+    RegisterBenchmark(("generated/plan_deadline/S:100/ms:" + std::to_string(ms)).c_str(),
+                      generated_plan_deadline, Spec{100, 1000, 100, 0, 20}, ms)
+        ->Unit(kMillisecond)
+        ->Iterations(5);
   // The exact search alone: no display tree beyond the chosen path.
   for (const auto& s : sizes)
     RegisterBenchmark(("generated/diagnose_no_display/" + spec_name(s)).c_str(), generated_diagnose,
