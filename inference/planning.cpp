@@ -91,6 +91,15 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   auto stamp = [&] {
     out.stats.microseconds = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
   };
+  // Stopped from outside with no plan: the stop's reason, and no bound.
+  auto stopped_without_plan = [&](StopReason why) {
+    out.stopped_by = why;
+    out.found = false;
+    out.problem = to_string(why);
+    out.bound = std::numeric_limits<double>::infinity();
+    stamp();
+    return out;
+  };
 
   // A child's h costs microseconds to milliseconds at scale, a clock read tens of nanoseconds:
   // the search polls before every node it expands and every child it makes. Grounding polls
@@ -104,13 +113,7 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
     stamp();
     return out;
   }
-  if (stop.reason() != StopReason::kNone) {
-    out.stopped_by = stop.reason();
-    out.problem = to_string(stop.reason());
-    out.bound = std::numeric_limits<double>::infinity();
-    stamp();
-    return out;
-  }
+  if (stop.reason() != StopReason::kNone) return stopped_without_plan(stop.reason());
   const StateSpace space(task);
   // The heuristic's tables are built for the algorithms that use it.
   std::optional<AdmissibleHeuristic> h;
@@ -223,13 +226,9 @@ PlanningResult plan(const Domain& domain, const FactBase& facts, const std::stri
   if (stop.reason() != StopReason::kNone) {
     // Stopped from outside. Only anytime's plan so far is an answer (with its bound); it says
     // why it may not be optimal.
-    if (options.algorithm != SearchAlgorithm::kAnytime) out.found = false;
-    if (!out.found || out.bound > 1.0) out.problem = to_string(stop.reason());
-    if (!out.found) {
-      out.bound = std::numeric_limits<double>::infinity();
-      stamp();
-      return out;
-    }
+    if (options.algorithm != SearchAlgorithm::kAnytime || !out.found)
+      return stopped_without_plan(stop.reason());
+    if (out.bound > 1.0) out.problem = to_string(stop.reason());
   }
   if (out.found && out.bound > 1.0 && out.problem.empty()) {
     // Anytime cut short by a limit: the plan so far, and why it may not be optimal.
