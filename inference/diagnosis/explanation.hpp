@@ -41,6 +41,8 @@ class SeenFact {
   // The thing a fact of the pattern is about (I of on(I,N)); null when `fact` is not of the
   // pattern, or the pattern has no context and thing.
   std::optional<Term> thing(const Term& fact) const;
+  // The visit's variable (context_variable).
+  const std::string& context_var() const { return ctx_var_; }
 
  private:
   const DiagnosisSpec& spec_;

@@ -12,7 +12,7 @@ namespace situate::diagnosis {
 
 Problem::Problem(const Domain& d, const WorldState& s)
     : spec(d.diagnosis), state(s), seen_(d.diagnosis) {
-  ctx_var = context_variable(spec);
+  ctx_var = seen_.context_var();
   kb = static_facts(d, s);  // with the state's further units (soda.2)
   for (const auto& f : s.facts) kb.add(f);
   segments = spec.visit.has_value() && !spec.contexts.empty();
