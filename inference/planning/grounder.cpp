@@ -39,9 +39,11 @@ std::string Grounder::ground(const FactBase& initial, StopCheck* stop) {
   for (const auto& l : d_.locations) t_.locations.push_back(l.id);
   const std::size_t n = t_.locations.size();
   t_.travel.assign(n, IdVector<PlaceId, double>(n, 0.0));
-  for (const PlaceId i : t_.locations.ids())
+  for (const PlaceId i : t_.locations.ids()) {
+    if (stop && stop->stopped()) return {};
     for (const PlaceId j : t_.locations.ids())
       t_.travel[i][j] = d_.travel(t_.locations[i], t_.locations[j]);
+  }
 
   // Relaxed reachability: bind each entry's preconditions over every fact that could hold.
   FactBase reach = initial;
@@ -138,7 +140,6 @@ std::optional<GroundOp> Grounder::make_op(EntryId e, const Bindings& s, const Fa
 
 std::string ground_task(const Domain& domain, const FactBase& facts, const std::string& robot_at,
                         const std::vector<GoalAction>& goals, Task& task, StopCheck* stop) {
-  if (stop && stop->stopped()) return {};
   task.risk = domain.planning.risk_weight;
   task.tpd = domain.planning.time_per_distance;
   task.carry = domain.planning.carry_weight;
@@ -152,7 +153,6 @@ std::string ground_task(const Domain& domain, const FactBase& facts, const std::
 
   // The bag B: every goal action decomposed, identical primitives once, in decision order.
   for (const auto& g : goals) {
-    if (stop && stop->stopped()) return {};
     const GoalActionSchema* gs = domain.goal_action(g.action.functor);
     if (!gs) return "no decomposition for goal action " + g.action.str();
     Bindings b = bind_params(gs->params, g.action);

@@ -46,7 +46,8 @@ class Grounder {
 // The grounded task of planning `goals` from `facts` with the robot at `robot_at`: the bag B
 // (every goal action decomposed into its primitives, identical ones once, in decision order),
 // each arm free unless it holds something, grounded. "" or why it cannot be planned.
-// Stopped by `stop` (when given), it returns "" with the task unfinished (the stop says why).
+// Stopped by `stop` (when given) while it grounds, it returns "" with the task unfinished (the
+// stop says why); the bag is whole either way.
 std::string ground_task(const Domain& domain, const FactBase& facts, const std::string& robot_at,
                         const std::vector<GoalAction>& goals, Task& task,
                         StopCheck* stop = nullptr);
