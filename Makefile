@@ -71,6 +71,8 @@ test: test-unit lint fuzz sanitize
 # dashboard's API types (web/src/api_types.ts) against server/openapi.json. Fails on a finding.
 # `make api-types` regenerates the types after a change to the document.
 LINT_BASE ?= $(shell cat .lint-base 2>/dev/null)
+# The commit messages after this one follow docs/architecture.md's shape (tests/lint/commit_messages.sh).
+COMMIT_BASE ?= 710eb8a
 # The C++ files: git's list in a checkout; in an exported tree (git archive, no .git) the
 # source folders' files.
 LINT_CXX := $(shell git ls-files '*.cpp' '*.hpp' 2>/dev/null || find inference logging offline robot schemas server storage tests -path '*/node_modules' -prune -o \( -name '*.cpp' -o -name '*.hpp' \) -print | sort)
@@ -79,6 +81,7 @@ lint: build contract-deps
 	@echo "lint: clang-format on $(words $(LINT_CXX)) files"
 	@clang-format --dry-run --Werror $(LINT_CXX)
 	tests/lint/clang_tidy_changed.sh $(BUILD) $(LINT_BASE)
+	tests/lint/commit_messages.sh $(COMMIT_BASE)
 	cd web && npm run --silent lint
 	@$(MAKE) --no-print-directory api-types-check
 
