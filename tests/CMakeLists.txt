@@ -38,7 +38,7 @@ target_link_libraries(situate_dds_tests PRIVATE fastcdr)
 add_test(NAME situate_ros2_interfaces
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/ros2_interfaces_test.py ${PROJECT_SOURCE_DIR})
 
-# The core stays pure: nothing under inference/ includes an I/O library.
+# The core stays pure: nothing under inference/ reaches I/O, the OS, threads or the environment.
 add_test(NAME inference_is_pure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/purity_test.sh ${PROJECT_SOURCE_DIR}/inference)
 
 # The command-line tool, end to end: golden output on the paper's state, exit codes on bad input.
