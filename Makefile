@@ -67,8 +67,10 @@ test: test-unit lint fuzz sanitize
 
 # ---- The style, run (docs/architecture.md, "Everyday habits"). `make lint`: clang-format in check mode on every C++ file;
 # clang-tidy (.clang-tidy) on the C++ files changed since LINT_BASE (default: the commit in
-# .lint-base, where `make lint-all` last found the whole tree clean); Biome on web/; and the
-# dashboard's API types (web/src/api_types.ts) against server/openapi.json. Fails on a finding.
+# .lint-base, where `make lint-all` last found the whole tree clean; on every file where there is
+# no history to compare with, and an error when a full clone lacks the commit); Biome on web/; and
+# the dashboard's API types (web/src/api_types.ts) against server/openapi.json. Fails on a
+# finding, and when clang-tidy is missing, crashes or leaves a file unchecked.
 # `make api-types` regenerates the types after a change to the document.
 LINT_BASE ?= $(shell cat .lint-base 2>/dev/null)
 # The commit messages after this one follow docs/architecture.md's shape (tests/lint/commit_messages.sh).
@@ -80,7 +82,7 @@ API_TYPES := web/src/api_types.ts
 lint: build contract-deps
 	@echo "lint: clang-format on $(words $(LINT_CXX)) files"
 	@clang-format --dry-run --Werror $(LINT_CXX)
-	tests/lint/clang_tidy_changed.sh $(BUILD) $(LINT_BASE)
+	tests/lint/clang_tidy_changed.sh $(BUILD) "$(LINT_BASE)"
 	tests/lint/commit_messages.sh $(COMMIT_BASE)
 	cd web && npm run --silent lint
 	@$(MAKE) --no-print-directory api-types-check

@@ -41,6 +41,10 @@ add_test(NAME situate_ros2_interfaces
 # The core stays pure: nothing under inference/ reaches I/O, the OS, threads or the environment.
 add_test(NAME inference_is_pure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/purity_test.sh ${PROJECT_SOURCE_DIR}/inference)
 
+# make lint's clang-tidy step fails where clang-tidy did not check: missing, crashed, a file left
+# out, a base commit the checkout lacks (stand-ins for run-clang-tidy; git only).
+add_test(NAME situate_lint_clang_tidy_script COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/clang_tidy_changed_test.sh)
+
 # The command-line tool, end to end: golden output on the paper's state, exit codes on bad input.
 add_test(NAME situate_infer_cli
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/infer_cli_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/situate-infer ${PROJECT_SOURCE_DIR})
