@@ -39,10 +39,11 @@ set_target_properties(situate-bench-fanout PROPERTIES RUNTIME_OUTPUT_DIRECTORY $
 # As for server/http_server.cpp: GCC 12's -Wnull-dereference fires inside Asio once inlined.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/load/fanout_client.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
 
-# Issue 15: plan quality checked by a mixed-integer model of the same planning problem
-# (tests/bench/mip; BENCHMARKS.md, "Plan quality checked by a mixed-integer model"). The
-# program needs cbc or glpsol only when it runs; the model writer's test below needs neither.
-add_library(situate_mip_model STATIC ${CMAKE_CURRENT_SOURCE_DIR}/mip/model.cpp)
+# Issue 15: plan quality checked by a mixed-integer model of the same planning problem, read
+# from the domain (tests/bench/mip; BENCHMARKS.md, "Plan quality checked by a mixed-integer
+# model"). The model writer's test below needs no solver; the oracle at the end needs both.
+add_library(situate_mip_model STATIC ${CMAKE_CURRENT_SOURCE_DIR}/mip/model.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/mip/domain_task.cpp)
 target_link_libraries(situate_mip_model PUBLIC situate_inference PRIVATE situate_warnings)
 add_executable(situate-mip-check ${CMAKE_CURRENT_SOURCE_DIR}/mip/check_main.cpp)
 target_link_libraries(situate-mip-check PRIVATE situate_mip_model situate_schemas situate_warnings)
@@ -54,17 +55,10 @@ target_link_libraries(situate_mip_tests PRIVATE situate_mip_model situate_schema
   situate_warnings)
 target_compile_definitions(situate_mip_tests PRIVATE SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(situate_mip_tests DISCOVERY_TIMEOUT 60)
-# With a solver installed (not a dependency of make test: deploy/packages.txt does not list
-# them), the paper's cycle checked end to end by each.
-find_program(SITUATE_CBC cbc)
-find_program(SITUATE_GLPSOL glpsol)
-foreach(solver cbc glpsol)
-  string(TOUPPER ${solver} var)
-  if(SITUATE_${var})
-    add_test(NAME situate_mip_check_paper_${solver}
-      COMMAND situate-mip-check --domain ${PROJECT_SOURCE_DIR}/inference/domains/supermarket/domain.json
-              --state ${PROJECT_SOURCE_DIR}/inference/domains/supermarket/paper-state.json
-              --name paper --solver ${solver} --time-limit 60)
-    set_tests_properties(situate_mip_check_paper_${solver} PROPERTIES TIMEOUT 90)
-  endif()
-endforeach()
+# The optimality oracle, in every make test (cbc and glpsol are in deploy/packages.txt; a
+# missing one fails it): the planner's optimal algorithms against the model's optimum on the
+# paper's state and 24 held-out generated stores (tests/bench/mip/oracle.sh).
+add_test(NAME situate_mip_oracle
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mip/oracle.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+          ${CMAKE_CURRENT_BINARY_DIR}/mip-oracle)
+set_tests_properties(situate_mip_oracle PROPERTIES TIMEOUT 300)

@@ -1,11 +1,13 @@
 // situate-mip-check: issue 15's independent check of plan quality. One inference cycle on a
-// domain and a state (diagnosis, decision, A*), then the same planning problem as a
-// step-indexed mixed-integer model (tests/bench/mip/model.hpp) solved by cbc or glpsol from
-// Debian's archive; the solver's optimum against A*'s cost and the anytime search's cost and
-// proven lower bound, and the solver's plan replayed through the planner's state space.
+// domain and a state (diagnosis, decision, A*), then the same planning problem read from the
+// domain (tests/bench/mip/domain_task.hpp, not the planner's grounder) as a step-indexed
+// mixed-integer model (tests/bench/mip/model.hpp) solved by cbc or glpsol from Debian's
+// archive; the solver's optimum against the cost of each optimal algorithm's plan (A* and
+// --algorithms) and the anytime search's cost and proven lower bound, and the solver's plan
+// replayed through the domain's task and the planner's state space.
 //
 //   situate-mip-check --domain FILE --state FILE [--name NAME] [--solver cbc|glpsol|none]
-//                     [--steps T] [--time-limit S] [--work DIR] [--header]
+//                     [--algorithms LIST] [--steps T] [--time-limit S] [--work DIR] [--header]
 //
 // Prints one Markdown table row (--header: the header first); without a proven optimum (the
 // time limit) the MIP column is [the solver's lower bound, the best plan it found], which must
@@ -14,6 +16,7 @@
 // not answer or did not prove its optimum (time limit).
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,11 +30,11 @@
 
 #include "inference/cycle.hpp"
 #include "inference/decision.hpp"
-#include "inference/planning/grounder.hpp"
 #include "logging/logging.hpp"
 #include "schemas/command_line.hpp"
 #include "schemas/domain_io.hpp"
 #include "schemas/state_io.hpp"
+#include "tests/bench/mip/domain_task.hpp"
 #include "tests/bench/mip/model.hpp"
 
 namespace {
@@ -61,6 +64,18 @@ std::string read_all(const std::string& path) {
   return ss.str();
 }
 
+// "" when `ops` is a plan of the domain's task at the planner's cost `units` (up to the
+// planner's rounding of each of at most T steps), else what differs.
+std::string in_domain_task(const situate::planning::Task& task, const std::vector<OpId>& ops,
+                           Cost units, int T) {
+  double real = 0.0;
+  if (std::string bad = situate::mip::simulate(task, ops, real); !bad.empty()) return bad;
+  if (std::abs(real - static_cast<double>(units) / kUnits) > 1e-6 * (T + 1))
+    return "it costs " + fixed(real, 7) + ", the planner says " +
+           fixed(static_cast<double>(units) / kUnits, 7);
+  return {};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -71,6 +86,7 @@ int main(int argc, char** argv) {
   double time_limit = 600;
   bool header = false;
   bool no_symmetry = false;
+  std::string algorithm_list = "bfs,dfs";
 
   CLI::App app{
       "Checks A*'s optimal plan and the anytime bound against a mixed-integer model "
@@ -96,11 +112,27 @@ int main(int argc, char** argv) {
                  "where the model and the solver's files go (default: a new "
                  "directory under /tmp)")
       ->type_name("DIR");
+  app.add_option("--algorithms", algorithm_list,
+                 "further optimal algorithms (astar, bfs, dfs, exhaustive; comma-separated, or "
+                 "none) whose plan must cost the solver's optimum")
+      ->capture_default_str();
   app.add_flag("--header", header, "print the table's header first");
   app.add_flag("--no-symmetry", no_symmetry,
                "keep both of each mirror pair of plans (interchangeable arms)");
   if (const int rc = situate::parse_command_line(app, argc, argv); rc >= 0) return rc;
   if (name.empty()) name = state_path;
+  std::vector<std::string> algorithms;
+  for (std::size_t at = 0; algorithm_list != "none" && at <= algorithm_list.size();) {
+    const std::size_t comma = std::min(algorithm_list.find(',', at), algorithm_list.size());
+    algorithms.push_back(algorithm_list.substr(at, comma - at));
+    at = comma + 1;
+    const auto a = situate::parse_algorithm(algorithms.back());
+    if (!a || *a == situate::SearchAlgorithm::kAnytime ||
+        *a == situate::SearchAlgorithm::kPermutations) {
+      spdlog::error("--algorithms: {} is not an optimal algorithm", algorithms.back());
+      return 2;
+    }
+  }
 
   auto domain = situate::load_domain_file(domain_path);
   if (!domain) {
@@ -150,24 +182,29 @@ int main(int argc, char** argv) {
   const situate::PlanningResult any_w5 =
       situate::plan(*domain, facts, state->robot_at, goals, anytime);
 
-  // The grounded task the planner searched, and A*'s plan as its operators.
-  situate::planning::Task task;
-  if (const std::string err =
-          situate::planning::ground_task(*domain, facts, state->robot_at, goals, task);
-      !err.empty()) {
-    spdlog::error("{}: cannot ground the task: {}", name, err);
+  // The further optimal algorithms on the same problem.
+  std::vector<situate::PlanningResult> optimal;
+  for (const std::string& a : algorithms) {
+    situate::PlanningOptions o;
+    o.algorithm = *situate::parse_algorithm(a);
+    optimal.push_back(situate::plan(*domain, facts, state->robot_at, goals, o));
+  }
+
+  // The task read from the domain, and A*'s plan as its operators.
+  auto read = situate::mip::domain_task(*domain, facts, state->robot_at, goals);
+  if (!read) {
+    spdlog::error("{}: cannot model the task: {}", name, read.error().str());
     return 3;
   }
+  const situate::planning::Task& task = *read;
   if (task.carry < 0.0 || task.tpd < 0.0) {
     spdlog::error("{}: a negative carry weight or time per distance is not modelled", name);
     return 2;
   }
   const situate::planning::StateSpace space(task);
+  // A*'s plan as the task's operators: the steps' terms, success and time matched, at its cost
+  // (none: a disagreement, reported with the solver's optimum below).
   const auto astar_ops = situate::mip::ops_of_plan(space, astar);
-  if (!astar_ops) {
-    spdlog::error("{}: A*'s plan does not replay through the grounded task", name);
-    return 1;
-  }
   const situate::mip::StepBound bound =
       situate::mip::step_bound(task, space, astar.cost, astar.steps.size(), slack);
   const int T = steps > 0 ? steps : bound.steps;
@@ -182,7 +219,9 @@ int main(int argc, char** argv) {
   // The model's own check: A*'s plan as a solution must be feasible at A*'s cost.
   std::vector<std::string> failures;
   const double tol = 1e-6 * (T + 1);
-  {
+  if (!astar_ops) {
+    failures.push_back("A*'s plan is not a plan of the domain's task at its cost");
+  } else {
     // The model keeps one plan of each mirror pair: A*'s, or its mirror image.
     const auto mirrored = situate::mip::canonical(space, pm.symmetry, *astar_ops);
     Cost units = 0;
@@ -279,6 +318,8 @@ int main(int argc, char** argv) {
         failures.push_back("the solver's plan: " + why);
       } else if (const std::string bad = situate::mip::replay(space, *ops, units); !bad.empty()) {
         failures.push_back("the solver's plan is not valid: " + bad);
+      } else if (const std::string wrong = in_domain_task(task, *ops, units, T); !wrong.empty()) {
+        failures.push_back("the solver's plan in the domain's task: " + wrong);
       } else {
         replayed = static_cast<double>(units) / kUnits;
         // What the solver says its plan costs must be the planner's cost, up to the per-step
@@ -300,6 +341,20 @@ int main(int argc, char** argv) {
       failures.push_back("the solver's lower bound " + fixed(bound_found, 6) +
                          " is above A*'s cost " + fixed(astar.cost, 6));
     if (solved) {
+      // The optimum itself, as the solver has it, against every optimal algorithm's cost.
+      const double stol = 1e-5 + 1e-7 * std::abs(mip) + tol;
+      if (std::abs(astar.cost - mip) > stol)
+        failures.push_back("A*: cost " + fixed(astar.cost, 7) + ", the MIP optimum " +
+                           fixed(mip, 7));
+      for (std::size_t i = 0; i < optimal.size(); ++i)
+        if (!optimal[i].found || std::abs(optimal[i].plan.cost - mip) > stol)
+          failures.push_back(algorithms[i] + ": " +
+                             (optimal[i].found ? "cost " + fixed(optimal[i].plan.cost, 7)
+                                               : "no plan (" + optimal[i].problem + ")") +
+                             ", the MIP optimum " + fixed(mip, 7));
+      if (any_full.found && any_full.bound <= 1.0 && std::abs(any_full.plan.cost - mip) > stol)
+        failures.push_back("anytime, proven optimal: cost " + fixed(any_full.plan.cost, 7) +
+                           ", the MIP optimum " + fixed(mip, 7));
       if (any_full.found && (any_full.lower_bound > mip + 1e-5 || any_full.plan.cost < mip - 1e-5))
         failures.push_back("anytime: cost " + fixed(any_full.plan.cost, 6) + ", lower bound " +
                            fixed(any_full.lower_bound, 6) + " do not enclose " + fixed(mip, 6));

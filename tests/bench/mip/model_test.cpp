@@ -1,6 +1,7 @@
-// The model writer of issue 15's plan-quality check (tests/bench/mip/model.hpp), without a
-// solver: a plan the planner's state space accepts, set as the model's solution, satisfies
-// every row at the planner's cost; a sequence it refuses violates some row.
+// The model writer of issue 15's plan-quality check (tests/bench/mip/model.hpp) over the task
+// read from the domain (domain_task.hpp), without a solver: a plan the planner's state space
+// accepts, set as the model's solution, satisfies every row at the planner's cost (and costs
+// as much in the domain's task, simulate); a sequence it refuses violates some row.
 #include "tests/bench/mip/model.hpp"
 
 #include <gtest/gtest.h>
@@ -14,9 +15,9 @@
 
 #include "inference/cycle.hpp"
 #include "inference/generator.hpp"
-#include "inference/planning/grounder.hpp"
 #include "schemas/domain_io.hpp"
 #include "schemas/state_io.hpp"
+#include "tests/bench/mip/domain_task.hpp"
 
 namespace situate::mip {
 namespace {
@@ -36,8 +37,9 @@ struct Grounded {
 Grounded ground(const Domain& d, const FactBase& facts, const std::string& robot_at,
                 const std::vector<GoalAction>& goals) {
   Grounded g;
-  const std::string err = planning::ground_task(d, facts, robot_at, goals, *g.task);
-  EXPECT_EQ(err, "");
+  auto task = domain_task(d, facts, robot_at, goals);
+  EXPECT_TRUE(task) << task.error().str();
+  if (task) *g.task = std::move(task).value();
   g.space = std::make_unique<StateSpace>(*g.task);
   return g;
 }
@@ -167,12 +169,16 @@ void random_plans(const Task& task, const StateSpace& space, int steps, std::uin
     EXPECT_NEAR(pm.model.objective_value(values), static_cast<double>(c) / planning::kUnits,
                 1e-6 * (steps + 1))
         << "walk " << w;
+    double real = 0.0;
+    EXPECT_EQ(simulate(task, ops, real), "") << "walk " << w;
+    EXPECT_NEAR(real, static_cast<double>(c) / planning::kUnits, 1e-6 * (steps + 1));
     // One step replaced by any operator.
     auto bad = ops;
     bad[rng() % bad.size()] = OpId(rng() % task.ops.size());
     if (replay(space, bad, c).empty()) continue;
     ++refused;
     EXPECT_FALSE(pm.model.violations(assignment(pm, space, bad), 1e-9).empty()) << "walk " << w;
+    EXPECT_NE(simulate(task, bad, real), "") << "walk " << w;
   }
 }
 
