@@ -60,11 +60,7 @@ DialogueManager::DialogueManager(const Domain& domain, const TaskStructure& task
       robot_(robot),
       sink_(sink),
       options_(std::move(options)),
-      state_(std::move(initial)),
-      static_facts_(domain.static_facts()) {
-  if (state_.robot_at.empty()) state_.robot_at = domain_.robot.home;
-  if (!state_.own_beliefs && state_.beliefs.empty()) state_.beliefs = state_.report;
-  state_.own_beliefs = true;
+      beliefs_(domain, std::move(initial)) {
   const TaskDef* main = task_.task(task_.main);
   if (!main) {
     fail("the task structure has no main task '" + task_.main + "'");
@@ -92,42 +88,11 @@ DmStatus DialogueManager::run(std::size_t max_steps) {
   return status_;
 }
 
-namespace {
-// "soda in right, cereal in left", "nothing", over arm -> item.
-std::string grip_text(const std::map<std::string, std::string>& holding) {
-  std::string out;
-  for (const auto& [arm, item] : holding) out += (out.empty() ? "" : ", ") + item + " in " + arm;
-  return out.empty() ? "nothing" : out;
-}
-}  // namespace
-
 bool DialogueManager::notice_robot() {
   if (status_ == DmStatus::kFinished || status_ == DmStatus::kError) return false;
   const std::optional<RobotWhereabouts> w = robot_.whereabouts();
   if (!w) return false;
-  std::string noticed;
-  if (domain_.location(w->at) && w->at != state_.robot_at) {
-    noticed = "at " + w->at + " (believed at " + state_.robot_at + ")";
-    state_.robot_at = w->at;
-  }
-  // The products held, whichever arm: with the same product in both hands, the robot may put
-  // down from either arm the one the task means.
-  std::map<std::string, std::string> believed;  // arm -> product, as the robot reports it
-  std::vector<std::string> believed_products, reported_products;
-  for (const auto& [arm, unit] : state_.holding) {
-    believed[arm] = std::string(product_of(unit));
-    believed_products.push_back(believed[arm]);
-  }
-  for (const auto& [arm, item] : w->holding) reported_products.emplace_back(product_of(item));
-  std::sort(believed_products.begin(), believed_products.end());
-  std::sort(reported_products.begin(), reported_products.end());
-  if (believed_products != reported_products) {
-    noticed += (noticed.empty() ? "" : ", ") + std::string("holding ") + grip_text(w->holding) +
-               " (believed " + grip_text(believed) + ")";
-    std::map<std::string, std::string> held = held_units(w->holding);
-    for (const auto& [arm, unit] : held) erase_belief(unit);  // in a hand: at no place
-    state_.holding = std::move(held);
-  }
+  const std::string noticed = beliefs_.follow_robot(w->at, w->holding);
   if (noticed.empty()) return false;
   sink_.on_robot({"unbidden", FailureKind::kNone,
                   "the robot reports what no command of this task did (moved by hand or by "
@@ -175,7 +140,7 @@ void DialogueManager::perform() {
         return;
       }
       order_ = r.event;
-      conclude(Outcome{FailureKind::kNone, heard_as_units(r.event.content), ""});
+      conclude(Outcome{FailureKind::kNone, beliefs_.heard_as_units(r.event.content), ""});
       return;
     }
     case SituationKind::kEmbedded: {
@@ -277,7 +242,7 @@ bool DialogueManager::try_arcs(Frame& f, const Term& event, const std::string& w
 
 std::optional<std::pair<const Arc*, Bindings>> DialogueManager::expected(const Frame& f,
                                                                          const Term& event) const {
-  const FactBase kb = knowledge();
+  const FactBase kb = beliefs_.knowledge();
   for (const Arc& arc : f.at->arcs) {
     Bindings b = f.vars;
     if (!match(arc.expectation.pattern, event, b)) continue;
@@ -397,23 +362,15 @@ void DialogueManager::do_action(const Term& a) {
   if (a.functor == "say") {
     robot_event(a, robot_.say(speech(domain_, a.args[0])));
   } else if (a.functor == "request") {
-    if (std::find(state_.requests.begin(), state_.requests.end(), arg(0)) == state_.requests.end())
-      state_.requests.push_back(arg(0));
+    beliefs_.request(arg(0));
   } else if (a.functor == "served") {
-    std::erase(state_.requests, arg(0));
+    beliefs_.served(arg(0));
   } else if (a.functor == "report" || a.functor == "believe") {
     if (!domain_.item(arg(0)) || !domain_.location(arg(1))) {
       reason_ = "ignored " + a.str() + ": unknown item or location";
       return;
     }
-    // A product reported at a place is one of its units: the one believed there, else one
-    // believed nowhere, else one moved from elsewhere (name_seen); soda.2 is that unit.
-    const std::string unit = placed_unit(arg(0), arg(1), Term());
-    if (a.functor == "report") {
-      std::erase_if(state_.report, [&](const Placement& p) { return p.item == unit; });
-      state_.report.push_back({unit, arg(1)});
-    }
-    set_belief(unit, arg(1));
+    beliefs_.reported(arg(0), arg(1), a.functor == "report");
   }
 }
 
@@ -450,9 +407,10 @@ DialogueManager::Outcome DialogueManager::run_primitive(const PrimitiveSchema& p
   if (!given)
     return Outcome{FailureKind::kOther, failed(FailureKind::kOther),
                    cmd.str() + " does not fit primitive " + prim.name};
-  Bindings b = primitive_applies(prim, knowledge(), *given, state_.robot_at).value_or(*given);
-  if (prim.at && Term(*prim.at).is_variable() && !b.find(*prim.at) && !state_.robot_at.empty())
-    b.bind(*prim.at, Term(state_.robot_at));
+  Bindings b =
+      primitive_applies(prim, beliefs_.knowledge(), *given, state().robot_at).value_or(*given);
+  if (prim.at && Term(*prim.at).is_variable() && !b.find(*prim.at) && !state().robot_at.empty())
+    b.bind(*prim.at, Term(state().robot_at));
   const Term skill = substitute(prim.skill, b);
   if (!skill.is_ground())
     return Outcome{FailureKind::kOther, failed(FailureKind::kOther),
@@ -464,7 +422,7 @@ DialogueManager::Outcome DialogueManager::run_primitive(const PrimitiveSchema& p
       o.event = substitute(it->second, b);  // what this kind of failure means for this primitive
     return o;
   }
-  apply_known_effects(prim, b);
+  beliefs_.apply_known_effects(prim, b);
   if (prim.event) {
     o.event = substitute(*prim.event, b);
   } else if (!usual_skill(skill.functor, skill.arity())) {
@@ -486,11 +444,11 @@ DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Ter
     const SkillResult r = robot_.skill(skill.functor, skill.args);
     robot_event(shown, r);
     if (!r.ok()) return failure(r);
-    for (const auto& f : r.observed) know(f);
+    for (const auto& f : r.observed) beliefs_.know(f);
     return Outcome{FailureKind::kNone, Term("done", {skill}), ""};
   }
   const std::string arg = skill.args.empty() ? std::string{} : skill.args[0].str();
-  const Term event = usual_skill_event(*usual, skill, state_.robot_at);
+  const Term event = usual_skill_event(*usual, skill, state().robot_at);
   switch (*usual) {
     case UsualSkill::kSay: {
       const RobotResult r = robot_.say(speech(domain_, skill.args[0]));
@@ -503,7 +461,7 @@ DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Ter
       const RobotResult r = robot_.move(arg);
       robot_event(shown, r);
       if (!r.ok()) return failure(r);
-      state_.robot_at = arg;
+      beliefs_.moved_to(arg);
       return Outcome{FailureKind::kNone, event, ""};
     }
     case UsualSkill::kPerceive: {
@@ -511,12 +469,11 @@ DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Ter
       SearchResult r = robot_.search(std::string(product_of(arg)));
       robot_event(shown, r);
       const std::vector<std::string> seen =
-          name_seen(domain_, state_, state_.robot_at, r.seen,
-                    arg.empty() ? std::vector<std::string>{} : std::vector{arg});
-      observe(state_.robot_at, seen, r.facts);
+          beliefs_.seen_units(r.seen, arg.empty() ? std::vector<std::string>{} : std::vector{arg});
+      beliefs_.observe(state().robot_at, seen, r.facts);
       if (r.ok() && !arg.empty() && std::find(seen.begin(), seen.end(), arg) == seen.end()) {
         r.failure = FailureKind::kNotFound;
-        r.detail = arg + " is not seen at " + state_.robot_at;
+        r.detail = arg + " is not seen at " + state().robot_at;
       }
       if (!r.ok()) return failure(r);
       return Outcome{FailureKind::kNone, event, ""};
@@ -525,45 +482,18 @@ DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Ter
       const RobotResult r = robot_.grasp(std::string(product_of(arg)));
       robot_event(shown, r);
       if (!r.ok()) return failure(r);
-      std::string arm = r.arm;
-      if (arm.empty())
-        for (const auto& a : domain_.robot.arms)
-          if (!state_.holding.count(a)) {
-            arm = a;
-            break;
-          }
-      state_.holding[arm] = arg;
-      erase_belief(arg);
-      const std::string& at = state_.robot_at;
-      if (!placed_by_robot_[at].erase(arg)) taken_by_robot_[at].insert(arg);
+      beliefs_.grasped(r.arm, arg);
       return Outcome{FailureKind::kNone, event, ""};
     }
     case UsualSkill::kRelease: {
       const RobotResult r = robot_.release(std::string(product_of(arg)));
       robot_event(shown, r);
       if (!r.ok()) return failure(r);
-      std::erase_if(state_.holding, [&](const auto& kv) { return kv.second == arg; });
-      const std::string& at = state_.robot_at;
-      if (domain_.item(arg)) set_belief(arg, at);  // at a hand-over place: it is gone
-      if (!domain_.is_handover(at) && !taken_by_robot_[at].erase(arg))
-        placed_by_robot_[at].insert(arg);
+      beliefs_.released(arg);
       return Outcome{FailureKind::kNone, event, ""};
     }
   }
   return Outcome{FailureKind::kOther, failed(FailureKind::kOther), "unknown skill " + skill.str()};
-}
-
-// The diagnosis is accepted: the beliefs become the hypothesized world. In a domain whose
-// observations are facts (no items on places: the puddle) the facts the hypothesis produces are
-// believed too (a broken pipe leaks).
-void DialogueManager::accept(const DiagnosisResult& d) {
-  const auto world = hypothesized_world(domain_, state_, d);  // before the beliefs change
-  state_.beliefs.clear();
-  for (const auto& [item, loc] : world) state_.beliefs.push_back({item, loc});
-  if (domain_.diagnosis.observes) return;
-  for (const auto& a : d.best.actions)
-    for (const auto& f : a.produces)
-      if (f.is_ground()) know(f);
 }
 
 CycleOptions DialogueManager::cycle_options(int cycle_number) const {
@@ -598,9 +528,9 @@ DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const S
   };
   if (cmd.functor == "diagnose") {
     ++total_cycles_;
-    DiagnosisResult d = diagnose(domain_, state_, with_stop(co.diagnosis));
+    DiagnosisResult d = diagnose(domain_, state(), with_stop(co.diagnosis));
     if (!d.found) return no("no diagnosis explains what is seen: " + d.problem);
-    accept(d);
+    beliefs_.accept(d);
     std::vector<Term> actions;
     for (const auto& a : d.best.actions) actions.push_back(a.action);
     diagnosed_ = std::move(d);
@@ -610,37 +540,39 @@ DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const S
   if (cmd.functor == "decide") {
     const DiagnosisResult dx = diagnosed_.value_or(DiagnosisResult{});
     DecisionOptions o = with_stop(co.decision);
-    o.robot_at = state_.robot_at;
-    DecisionResult r = decide(domain_, decision_facts(domain_, state_, dx), dx, o);
+    o.robot_at = state().robot_at;
+    DecisionResult r = decide(domain_, decision_facts(domain_, state(), dx), dx, o);
     decided_ = r.chosen;
     return Outcome{FailureKind::kNone, Term("decided", {goals_term(decided_)}), ""};
   }
   if (cmd.functor == "plan") {
     std::vector<GoalAction> goals;
     if (in && !in->goals.empty()) {
-      knowledge().solve_conditions(in->goals_for, stack_.back().vars, [&](const Bindings& b) {
-        for (const auto& g : in->goals) {
-          Term t = substitute(g, b);
-          if (!t.is_ground() || std::any_of(goals.begin(), goals.end(),
-                                            [&](const GoalAction& x) { return x.action == t; }))
-            continue;
-          goals.push_back(
-              GoalAction{t, object_of(domain_, t), 0.0, "the task's situation " + in->id});
-        }
-        return true;
-      });
+      beliefs_.knowledge().solve_conditions(
+          in->goals_for, stack_.back().vars, [&](const Bindings& b) {
+            for (const auto& g : in->goals) {
+              Term t = substitute(g, b);
+              if (!t.is_ground() || std::any_of(goals.begin(), goals.end(),
+                                                [&](const GoalAction& x) { return x.action == t; }))
+                continue;
+              goals.push_back(
+                  GoalAction{t, object_of(domain_, t), 0.0, "the task's situation " + in->id});
+            }
+            return true;
+          });
     } else {
       goals = decided_;
     }
     if (goals.empty())
       return Outcome{FailureKind::kNone, Term("achieved", {goals_term(goals)}), ""};
-    PlanningResult p = plan(domain_, knowledge(), state_.robot_at, goals, with_stop(co.planning));
+    PlanningResult p =
+        plan(domain_, beliefs_.knowledge(), state().robot_at, goals, with_stop(co.planning));
     if (!p.found) return no("no plan achieves " + goals_term(goals).str() + ": " + p.problem);
     return execute_plan(std::move(p), goals, "planning on demand for " + goals_term(goals).str());
   }
   // infer: the whole daily-life inference cycle on demand, then its plan.
   ++total_cycles_;
-  CycleResult r = run_cycle(domain_, state_, co);
+  CycleResult r = run_cycle(domain_, state(), co);
   for (const auto& e : r.emotions) express(e.emotion, e.intensity, e.reason);
   const Frame& f = stack_.back();
   std::string why;
@@ -650,7 +582,7 @@ DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const S
     why = "no diagnosis explains what is seen: " + r.diagnosis.problem;
   else if (!r.decision.chosen.empty() && !r.planning.found)
     why = "no plan achieves the decision: " + r.planning.problem;
-  if (why.empty()) accept(r.diagnosis);
+  if (why.empty()) beliefs_.accept(r.diagnosis);
   const std::vector<GoalAction> chosen = r.decision.chosen;
   PlanningResult p = r.planning;
   sink_.on_cycle(
@@ -674,72 +606,6 @@ DialogueManager::Outcome DialogueManager::execute_plan(PlanningResult p,
   return Outcome{FailureKind::kNone, Term("planned"), ""};
 }
 
-void DialogueManager::observe(const std::string& at, const std::vector<std::string>& seen,
-                              const std::vector<Term>& facts) {
-  Observation obs;
-  obs.at = at;
-  const auto& placed = placed_by_robot_[at];
-  for (const auto& s : seen)
-    if (!placed.count(s)) obs.seen.emplace_back(s);
-  for (const auto& t : taken_by_robot_[at])
-    if (std::find(seen.begin(), seen.end(), t) == seen.end()) obs.seen.emplace_back(t);
-  // A domain that reads no items on places (no `observes` pattern) observes facts.
-  if (!domain_.diagnosis.observes) obs.seen.insert(obs.seen.end(), facts.begin(), facts.end());
-  state_.observations.push_back(std::move(obs));
-  // What perception can see here and did not is not here any more; what it saw is known.
-  const std::vector<Term> known = known_facts();
-  for (const auto& v : domain_.perceivable) {
-    const auto gone = [&](const Term& fact) {
-      Bindings b;
-      if (!match(v.pattern, fact, b)) return false;
-      if (v.at)
-        if (const Term* place = b.find(*v.at); !place || place->str() != at) return false;
-      return std::find(facts.begin(), facts.end(), fact) == facts.end();
-    };
-    for (const auto& k : known)
-      if (gone(k)) forget(k);
-  }
-  for (const auto& f : facts) know(f);
-  // Beliefs follow the sighting: what is seen is here, what was believed here and is not
-  // seen is not.
-  std::erase_if(state_.beliefs, [&](const Placement& p) {
-    return p.location == at && std::find(seen.begin(), seen.end(), p.item) == seen.end();
-  });
-  for (const auto& s : seen)
-    if (domain_.item(s)) set_belief(s, at);
-}
-
-// An item at a hand-over place is with the person it was handed to: it has left the world
-// and is believed nowhere. Anywhere else it is (back) in the world.
-void DialogueManager::set_belief(const std::string& item, const std::string& location) {
-  if (domain_.is_handover(location)) {
-    erase_belief(item);
-    if (std::find(state_.handed_over.begin(), state_.handed_over.end(), item) ==
-        state_.handed_over.end())
-      state_.handed_over.push_back(item);
-    return;
-  }
-  std::erase(state_.handed_over, item);
-  for (auto& p : state_.beliefs)
-    if (p.item == item) {
-      p.location = location;
-      return;
-    }
-  state_.beliefs.push_back({item, location});
-}
-
-void DialogueManager::erase_belief(const std::string& item) {
-  std::erase_if(state_.beliefs, [&](const Placement& p) { return p.item == item; });
-}
-
-// Whether the arms hold nothing but what `command` is about.
-bool DialogueManager::holds_only(const Term& command) const {
-  return std::all_of(state_.holding.begin(), state_.holding.end(), [&](const auto& kv) {
-    return std::any_of(command.args.begin(), command.args.end(),
-                       [&](const Term& a) { return a.str() == kv.second; });
-  });
-}
-
 // The cycle's plan is done and may have done what the task expected after the situation where
 // the ground was lost (found the soda, took it and carried it to the customer while it put a
 // misplaced one back): the task catches up through the plan's events in order, each meeting
@@ -755,129 +621,6 @@ bool DialogueManager::catch_up(Frame& f) {
     if (status_ == DmStatus::kError) break;
   }
   return caught;
-}
-
-// A requested unit the diagnosis finds can be nowhere while another unit of its product, which
-// no request names, is in the hypothesized world: units are interchangeable, so the customer's
-// is that one (swap_units; what the robot put down or took follows). True when one was swapped.
-bool DialogueManager::serve_from_spare_units(const DiagnosisResult& d) {
-  const auto requested = [&](const std::string& u) {
-    return std::find(state_.requests.begin(), state_.requests.end(), u) != state_.requests.end();
-  };
-  if (std::none_of(d.best.lost.begin(), d.best.lost.end(), requested))
-    return false;  // the usual case
-  const auto world = hypothesized_world(domain_, state_, d);
-  bool swapped = false;
-  for (const auto& lost : d.best.lost) {
-    if (!requested(lost)) continue;
-    for (const auto& [unit, place] : world) {
-      if (unit == lost || product_of(unit) != product_of(lost) || requested(unit) ||
-          domain_.is_handover(place))
-        continue;
-      swap_units(state_, lost, unit);
-      for (auto* by : {&placed_by_robot_, &taken_by_robot_})
-        for (auto& [at, units] : *by) {
-          const bool had_lost = units.erase(lost) > 0, had_unit = units.erase(unit) > 0;
-          if (had_lost) units.insert(unit);
-          if (had_unit) units.insert(lost);
-        }
-      reason_ = lost + " is nowhere it could be, " + unit + " is at " + place +
-                ": that one is the customer's";
-      swapped = true;
-      break;
-    }
-  }
-  return swapped;
-}
-
-// A request for a product is for the unit that will serve it (serving_unit).
-Term DialogueManager::heard_as_units(Term heard) const {
-  if (heard.functor == "request" && heard.arity() == 1 && heard.args[0].is_atom() &&
-      domain_.item(heard.args[0].functor) && unit_index(heard.args[0].functor) == 1)
-    heard.args[0] = Term(serving_unit(domain_, state_, heard.args[0].functor));
-  return heard;
-}
-
-// What the robot says its arms hold, in units: an arm still holding the product it held keeps
-// its unit; another is named as if seen where the robot is.
-std::map<std::string, std::string> DialogueManager::held_units(
-    const std::map<std::string, std::string>& reported) const {
-  std::map<std::string, std::string> out;
-  std::vector<std::string> arms, products;
-  for (const auto& [arm, product] : reported) {
-    const auto it = state_.holding.find(arm);
-    if (it != state_.holding.end() && product_of(it->second) == product_of(product)) {
-      out[arm] = it->second;
-    } else if (domain_.item(product)) {
-      arms.push_back(arm);
-      products.push_back(product);
-    } else {
-      out[arm] = product;
-    }
-  }
-  WorldState rest = state_;
-  rest.holding = out;
-  const std::vector<std::string> units = name_seen(domain_, rest, state_.robot_at, products);
-  for (std::size_t i = 0; i < arms.size(); ++i) out[arms[i]] = units[i];
-  return out;
-}
-
-// The unit a person means who says `item` is at `location`: a unit they name (soda.2); the
-// one a pending question where(U) asked about; else as if seen there (name_seen: the one
-// believed there, else one believed nowhere, else one from elsewhere).
-std::string DialogueManager::placed_unit(const std::string& item, const std::string& location,
-                                         const Term& question) const {
-  if (unit_index(item) > 1) return item;
-  if (question.functor == "where" && question.arity() == 1 &&
-      product_of(question.args[0].str()) == item)
-    return question.args[0].str();
-  return name_seen(domain_, state_, location, {item}).front();
-}
-
-void DialogueManager::know(const Term& fact) {
-  std::erase(state_.retracted, fact);
-  if (!static_facts_.contains(fact) &&
-      std::find(state_.facts.begin(), state_.facts.end(), fact) == state_.facts.end())
-    state_.facts.push_back(fact);
-}
-
-// A fact known to hold no longer: out of the state's facts, and retracted if the domain has it.
-void DialogueManager::forget(const Term& fact) {
-  std::erase(state_.facts, fact);
-  if (static_facts_.contains(fact) &&
-      std::find(state_.retracted.begin(), state_.retracted.end(), fact) == state_.retracted.end())
-    state_.retracted.push_back(fact);
-}
-
-std::vector<Term> DialogueManager::known_facts() const {
-  std::vector<Term> out;
-  for (const auto& f : static_facts_.facts())
-    if (std::find(state_.retracted.begin(), state_.retracted.end(), f) == state_.retracted.end())
-      out.push_back(f);
-  for (const auto& f : state_.facts)
-    if (!static_facts_.contains(f)) out.push_back(f);
-  return out;
-}
-
-// What a primitive that succeeded adds and deletes, in what the robot knows (its own state,
-// kept by the skills, aside: inference/primitive_effects.hpp).
-void DialogueManager::apply_known_effects(const PrimitiveSchema& prim, const Bindings& b) {
-  std::vector<Term> facts = known_facts();
-  const FactChange change = apply_effects(prim, b, facts);
-  for (const auto& d : change.deleted) forget(d);
-  for (const auto& a : change.added) know(a);
-}
-
-FactBase DialogueManager::knowledge() const {
-  FactBase kb = static_facts(domain_, state_);
-  for (const auto& f : state_.retracted) kb.erase(f);
-  for (const auto& f : state_.facts) kb.add(f);
-  for (const auto& p : state_.beliefs)
-    kb.add(Term("believed_at", {Term(p.item), Term(p.location)}));
-  for (const auto& [arm, item] : state_.holding) kb.add(Term("holding", {Term(arm), Term(item)}));
-  if (!state_.robot_at.empty()) kb.add(Term("robot_at", {Term(state_.robot_at)}));
-  for (const auto& r : state_.requests) kb.add(Term("requested", {Term(r)}));
-  return kb;
 }
 
 // ---- losing ground, the inference cycle, help --------------------------------------------
@@ -912,9 +655,12 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
     return ask_help("the bound of " + std::to_string(task_.max_cycles) +
                     " inference cycles for one loss of ground is reached (" + trigger + ")");
   ++total_cycles_;
-  CycleResult r = run_cycle(domain_, state_, cycle_options(cycles_));
-  if (r.stopped == StopReason::kNone && r.diagnosis.found && serve_from_spare_units(r.diagnosis))
-    r = run_cycle(domain_, state_, cycle_options(cycles_));
+  CycleResult r = run_cycle(domain_, state(), cycle_options(cycles_));
+  if (r.stopped == StopReason::kNone && r.diagnosis.found)
+    if (auto swapped = beliefs_.serve_from_spare_units(r.diagnosis)) {
+      reason_ = std::move(*swapped);
+      r = run_cycle(domain_, state(), cycle_options(cycles_));
+    }
   for (const auto& e : r.emotions) express(e.emotion, e.intensity, e.reason);
   std::string no_hope;
   std::optional<Term> lost;  // a requested item the diagnosis proves can be nowhere
@@ -925,8 +671,7 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
     no_hope = "no diagnosis explains what is seen: " + r.diagnosis.problem;
   } else {
     for (const auto& item : r.diagnosis.best.lost)
-      if (std::find(state_.requests.begin(), state_.requests.end(), item) !=
-          state_.requests.end()) {
+      if (beliefs_.requested(item)) {
         no_hope = "no hypothesis left: " + item + " is nowhere it could be";
         lost = Term("lost", {Term(item)});
       }
@@ -936,7 +681,7 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
       no_hope = "no plan achieves the decision: " + r.planning.problem;
   }
   if (no_hope.empty()) {
-    accept(r.diagnosis);
+    beliefs_.accept(r.diagnosis);
     diagnosed_ = r.diagnosis;
     decided_ = r.decision.chosen;
     plan_ = r.planning.plan.steps;
@@ -981,11 +726,11 @@ void DialogueManager::plan_step() {
     attempts_ = 0;
     if (prim->skill.functor == "perceive" && !cmd.args.empty())
       express(emotion_for(Moment::kWorldAsHypothesized), 0.5,
-              "the world is as hypothesized: " + cmd.args[0].str() + " is at " + state_.robot_at);
+              "the world is as hypothesized: " + cmd.args[0].str() + " is at " + state().robot_at);
     // The lost situation's own command succeeding may meet its expectations again, unless the
     // plan is still carrying something else (a rearrangement half done): then it goes on.
     if (!task_plan_ && lost_ && f.at->command && cmd == substitute(*f.at->command, f.vars) &&
-        holds_only(cmd) && try_arcs(f, o.event, o.event.str()))
+        beliefs_.holds_only(cmd) && try_arcs(f, o.event, o.event.str()))
       return;
     if (!task_plan_) plan_events_.push_back(o.event);
     ++plan_index_;
@@ -1076,10 +821,7 @@ Result<bool> DialogueManager::resolve_help(const Term& answer, const std::string
   end_loss();
   express(Emotion::kNeutral, 0.0, (why.empty() ? "help arrived: " : why + ": ") + answer.str());
   // The robot may have been restarted or moved while it was lost: it knows where it is.
-  if (auto w = robot_.whereabouts()) {
-    if (domain_.location(w->at)) state_.robot_at = w->at;
-    state_.holding = held_units(w->holding);
-  }
+  if (auto w = robot_.whereabouts()) beliefs_.take_robot(w->at, w->holding);
   const std::optional<Interrupted> interrupted = std::exchange(interrupted_, std::nullopt);
   if (interrupted && interrupted->in_plan && answer != Term("give_up")) {
     plan_ = interrupted->plan;
@@ -1106,10 +848,10 @@ Result<bool> DialogueManager::resolve_help(const Term& answer, const std::string
   }
   if (answer.functor == "at" && answer.arity() == 2 && domain_.item(answer.args[0].str()) &&
       domain_.location(answer.args[1].str()))
-    set_belief(placed_unit(answer.args[0].str(), answer.args[1].str(), question),
-               answer.args[1].str());
+    beliefs_.set_belief(beliefs_.placed_unit(answer.args[0].str(), answer.args[1].str(), question),
+                        answer.args[1].str());
   else
-    state_.facts.push_back(answer);
+    beliefs_.told(answer);
   Frame& f = stack_.back();
   if (stack_.size() > 1) {
     f.vars = f.args;

@@ -48,6 +48,7 @@
 #include "inference/cycle.hpp"
 #include "inference/domain.hpp"
 #include "inference/state.hpp"
+#include "inference/task/beliefs.hpp"
 #include "inference/task/command_registry.hpp"
 #include "inference/task/emotion_engine.hpp"
 #include "inference/task/event_sink.hpp"
@@ -113,7 +114,7 @@ class DialogueManager {
 
   DmStatus status() const { return status_; }
   WhereReport where() const;
-  const WorldState& state() const { return state_; }
+  const WorldState& state() const { return beliefs_.state(); }
   std::optional<HelpRequest> pending_help() const { return help_; }
   // The input that started the order being served (order_id empty when none is).
   const InputEvent& current_order() const { return order_; }
@@ -190,27 +191,7 @@ class DialogueManager {
   void express(Emotion e, double intensity, std::string reason);
   void fail(std::string message);
 
-  // World bookkeeping.
-  void observe(const std::string& at, const std::vector<std::string>& seen,
-               const std::vector<Term>& facts = {});
-  void know(const Term& fact);
-  void forget(const Term& fact);
-  void apply_known_effects(const PrimitiveSchema& prim, const Bindings& b);
-  std::vector<Term> known_facts()
-      const;  // the domain's static facts and the state's, as they are now
-  void set_belief(const std::string& item, const std::string& location);
-  void erase_belief(const std::string& item);
-  // Units (inference/stock.hpp): what people say and the robot reports names products.
-  Term heard_as_units(Term heard) const;
-  bool holds_only(const Term& command) const;
-  bool serve_from_spare_units(const DiagnosisResult& d);
   bool catch_up(Frame& f);
-  std::map<std::string, std::string> held_units(
-      const std::map<std::string, std::string>& reported) const;
-  std::string placed_unit(const std::string& item, const std::string& location,
-                          const Term& question) const;
-  FactBase knowledge() const;
-  std::optional<std::string> believed(const std::string& item) const;
   void robot_event(const Term& command, const RobotResult& r);
 
   const Domain& domain_;
@@ -219,8 +200,7 @@ class DialogueManager {
   RobotPort& robot_;
   EventSink& sink_;
   DialogueOptions options_;
-  WorldState state_;
-  FactBase static_facts_;
+  Beliefs beliefs_;
   EmotionEngine emotions_;
 
   std::vector<Frame> stack_;
@@ -258,11 +238,6 @@ class DialogueManager {
   std::optional<HelpRequest> help_;
   std::uint64_t next_help_id_ = 1;
   InputEvent order_;  // the input that started the current order
-
-  // Items the robot itself put at / took from each location, so observations record what
-  // the unseen agent left there.
-  std::map<std::string, std::set<std::string>> placed_by_robot_;
-  std::map<std::string, std::set<std::string>> taken_by_robot_;
 };
 
 }  // namespace situate
