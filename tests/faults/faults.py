@@ -17,6 +17,11 @@ SKIP = 77  # ctest SKIP_RETURN_CODE of every fault test
 
 
 def skip(why):
+    """Exits 77 (ctest SKIP) saying why; under SITUATE_REQUIRE_ROOT_TESTS=1 (CI, which runs as
+    root and can stage every fault: .ci/run) a fault the machine cannot stage fails instead."""
+    if os.environ.get("SITUATE_REQUIRE_ROOT_TESTS") == "1":
+        print("FAIL: cannot stage the fault, and SITUATE_REQUIRE_ROOT_TESTS=1 forbids a skip:", why, flush=True)
+        sys.exit(1)
     print("SKIP:", why, flush=True)
     sys.exit(SKIP)
 
