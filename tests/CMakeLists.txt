@@ -32,6 +32,18 @@ add_dependencies(situate_dds_tests situate-sim)
 # (tests/dds/ros2_cdr_test.cpp).
 find_package(fastcdr REQUIRED)
 target_link_libraries(situate_dds_tests PRIVATE fastcdr)
+# A DDS Security access control plugin that skips some of the builtin plugin's checks: the
+# secure link's attacker that ignores its own permissions, and a robot that does not check a
+# peer's (tests/dds/lax_access_control.c; C, as Cyclone's plugin headers are). Debian keeps the
+# builtin plugins in libddsc0debian/.
+find_library(SITUATE_BUILTIN_AC NAMES dds_security_ac PATH_SUFFIXES libddsc0debian REQUIRED)
+add_library(situate_test_lax_ac MODULE ${CMAKE_CURRENT_SOURCE_DIR}/dds/lax_access_control.c)
+target_link_libraries(situate_test_lax_ac PRIVATE ${CMAKE_DL_LIBS})
+target_compile_options(situate_test_lax_ac PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  $<$<BOOL:${SITUATE_WERROR}>:-Werror>)
+target_compile_definitions(situate_test_lax_ac PRIVATE SITUATE_BUILTIN_AC="${SITUATE_BUILTIN_AC}")
+add_dependencies(situate_dds_tests situate_test_lax_ac)
+target_compile_definitions(situate_dds_tests PRIVATE SITUATE_LAX_AC="$<TARGET_FILE:situate_test_lax_ac>")
 
 # The ROS 2 profile's IDL (schemas/ros2) in step with the ROS 2 interface definitions
 # (deploy/ros2: situate_msgs and the standard ones).

@@ -1,15 +1,17 @@
-// DDS Security on the robot link (issue 17, item 1): situate-sim as its own process on
-// deploy/cyclonedds-loopback-secure.xml with the robot's identity, attacked from this process
-// the way the issue did it: a participant that joins the robot's domain and partition, writes
-// NavigationGoal{warehouse} and reads the status and the heartbeat.
+// DDS Security on the robot link (issue 17, item 1; issue 30): situate-sim as its own process
+// on deploy/cyclonedds-loopback-secure.xml with the robot's identity, attacked from this
+// process the way issue 17 did it: a participant that joins the robot's domain and partition,
+// writes NavigationGoal{warehouse} and reads the status and the heartbeat.
 //   - on the plain link (deploy/cyclonedds-loopback.xml) that attack works: the control;
 //   - on the secure link it fails without credentials, with a valid certificate but no
-//     permission (its own DDS refuses it), and with permissions it signed itself (the robot
-//     refuses it), while the server's identity commands the robot and the robot never moved
-//     for an attacker;
+//     permission (its own DDS refuses it), with that certificate on a DDS that ignores its own
+//     access control (the robot refuses it; the control: a robot that does not check is
+//     moved), and with permissions it signed itself (the robot refuses it), while the server's
+//     identity commands the robot and the robot never moved for an attacker;
 //   - each identity may write only its own side's topics; a missing credential file is named.
 // The test PKI is made once per process by deploy/security/make-test-pki.sh in a temporary
-// directory. Every participant here is on loopback (one of the two files above).
+// directory. Every participant here is on loopback (one of the two files above; the lax
+// attacker's is the secure one with its access control plugin swapped).
 #include <gtest/gtest.h>
 #include <stdlib.h>
 #include <sys/wait.h>
@@ -48,6 +50,8 @@ constexpr std::uint32_t kForgerDomain = 83;
 constexpr std::uint32_t kServerDomain = 84;
 constexpr std::uint32_t kTopicsDomain = 85;
 constexpr std::uint32_t kMissingDomain = 86;
+constexpr std::uint32_t kLaxIntruderDomain = 90;
+constexpr std::uint32_t kLaxRobotDomain = 91;
 
 // How long an attack that should fail is given: far longer than the same attack takes to
 // succeed on either link (under a second on this machine, the secure handshake included).
@@ -64,6 +68,31 @@ std::string secure_config() {
 
 // The test PKI, made once per process (SecureLink's suite set-up).
 std::string g_pki;
+
+// A copy of the secure file (in the test PKI's directory) whose only change is its access
+// control plugin: the lax one of tests/dds/lax_access_control.cpp, `which` "local" never
+// refusing this participant's own topics, writers and readers, "remote" never refusing a
+// peer's. Made once per `which`.
+std::string lax_config(const std::string& which) {
+  const std::string builtin =
+      "<Library path=\"dds_security_ac\" initFunction=\"init_access_control\" "
+      "finalizeFunction=\"finalize_access_control\" />";
+  const std::string lax = "<Library path=\"" SITUATE_LAX_AC "\" initFunction=\"init_lax_" + which +
+                          "_access_control\" finalizeFunction=\"finalize_lax_access_control\" />";
+  const std::string path = g_pki + "/cyclonedds-lax-" + which + ".xml";
+  if (!fs::exists(path)) {
+    std::ifstream in(source_path("deploy/cyclonedds-loopback-secure.xml"));
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string xml = text.str();
+    const std::size_t at = xml.find(builtin);
+    if (at == std::string::npos)
+      throw std::runtime_error("no builtin access control in the secure file");
+    xml.replace(at, builtin.size(), lax);
+    std::ofstream(path) << xml;
+  }
+  return "file://" + path;
+}
 
 // The identity directory of `who` (server, robot, intruder, forger).
 std::string identity(const std::string& who) {
@@ -96,17 +125,42 @@ struct Attack {
   bool answered = false;             // a NavigationResult with the attack's id came back
   std::string at;                    // where that result says the robot is
   int statuses = 0, heartbeats = 0;  // the robot's samples it read
+  int goals_written = 0;             // goals its own DDS accepted to send (dds_write 0)
+  // It discovered the robot's goal reader: on the secure link the robot's discovery is
+  // encrypted, so only a participant the robot authenticated and let join can read it.
+  bool saw_robot_goal_reader = false;
   bool succeeded() const { return answered && statuses > 0 && heartbeats > 0; }
 };
 
+// Whether the subscriptions `builtin` (a reader of DCPSSubscription) has discovered include one
+// on `topic_name`.
+bool discovered_reader_on(dds_entity_t builtin, const char* topic_name) {
+  constexpr int kBatch = 32;
+  void* samples[kBatch] = {};
+  dds_sample_info_t infos[kBatch];
+  const dds_return_t n = dds_read(builtin, samples, infos, kBatch, kBatch);
+  bool found = false;
+  for (int i = 0; i < n; ++i) {
+    const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+    found |=
+        infos[i].valid_data && e->topic_name != nullptr && std::string(e->topic_name) == topic_name;
+  }
+  if (n > 0) dds_return_loan(builtin, samples, n);
+  return found;
+}
+
 // The issue's attack, from a participant on domain `id` (created beforehand with the
 // attacker's configuration): in the robot's partition, write NavigationGoal{warehouse} every
-// 200 ms and read the status and the heartbeat, until the robot answered and was read, or
-// `window` passed.
-Attack attack(std::uint32_t id, const std::string& partition, std::chrono::milliseconds window) {
+// 200 ms (and, with `engage_stop`, an engaged emergency stop beside it) and read the status
+// and the heartbeat, until the robot answered and was read, or `window` passed.
+Attack attack(std::uint32_t id, const std::string& partition, std::chrono::milliseconds window,
+              bool engage_stop = false) {
   Attack a;
   try {
     Participant p(id);
+    const Entity subscriptions(
+        dds_create_reader(p.get(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
+        "create reader on DCPSSubscription");
     Publisher pub(p, partition_qos(partition));
     Subscriber sub(p, partition_qos(partition));
     Topic<situate_wire_NavigationGoal> goal_topic(p, topic::kNavigationGoal, command_qos());
@@ -117,19 +171,29 @@ Attack attack(std::uint32_t id, const std::string& partition, std::chrono::milli
     Reader<situate_wire_NavigationResult> results(sub, result_topic, result_qos());
     Reader<situate_wire_RobotStatus> status(sub, status_topic, status_qos());
     Reader<situate_wire_Heartbeat> beats(sub, beat_topic, heartbeat_qos());
+    std::optional<Topic<situate_wire_SafetyCommand>> safety_topic;
+    std::optional<Writer<situate_wire_SafetyCommand>> stops;
+    if (engage_stop) {
+      safety_topic.emplace(p, topic::kSafety, safety_qos());
+      stops.emplace(pub, *safety_topic, safety_qos());
+    }
 
     const std::uint64_t id_sent = 0xbad0000000000000ULL | std::random_device{}();
-    std::string warehouse = "warehouse";
+    std::string warehouse = "warehouse", intruder = "intruder", reason = "attack";
     const auto until = Clock::now() + window;
     auto next_write = Clock::now();
     while (Clock::now() < until && !a.succeeded()) {
       a.robot_readers = std::max(a.robot_readers, goals.matched());
+      a.saw_robot_goal_reader = a.saw_robot_goal_reader ||
+                                discovered_reader_on(subscriptions.get(), topic::kNavigationGoal);
       if (!a.answered && Clock::now() >= next_write) {
         situate_wire_NavigationGoal g{};
         g.command_id = id_sent;
         g.location = wire_str(warehouse);
         g.timeout_ms = 10000;
-        goals.write(g);
+        if (goals.write(g) == DDS_RETCODE_OK) ++a.goals_written;
+        if (stops)
+          stops->write(situate_wire_SafetyCommand{true, wire_str(intruder), wire_str(reason)});
         next_write = Clock::now() + 200ms;
       }
       results.take_each([&](const situate_wire_NavigationResult& r) {
@@ -282,6 +346,52 @@ TEST_F(SecureLink, PermissionsSignedByAnotherCaAreRefusedByTheRobot) {
   ASSERT_TRUE(v.found);
   EXPECT_EQ(v.at, "customer");
   EXPECT_TRUE(v.commands_work);
+}
+
+// (b'') The intruder's certificate and validly signed permissions (nothing of Situate's) on a
+// DDS that ignores its own access control (the lax plugin's "local": its topics, writers and
+// readers are never refused), so its goals and an engaged emergency stop go out: the robot
+// authenticates it and lets it join (it reads the robot's encrypted discovery), then checks
+// its permissions itself and never matches its writers or readers. The robot is where it was,
+// answered nothing and is not stopped.
+TEST_F(SecureLink, TheRobotRefusesAnAuthenticatedIntruderThatIgnoresItsOwnPermissions) {
+  const std::string partition = partition_for("lax-intruder");
+  testing::SimProcess sim(kLaxIntruderDomain, partition, secure_robot());
+  Attack a, stop;
+  {
+    const DdsDomain d = domain_as(kLaxIntruderDomain, lax_config("local"), "intruder");
+    a = attack(kLaxIntruderDomain, partition, kAttackWindow);
+    // Then the goals again with an engaged emergency stop beside them (after the goals alone,
+    // so that a stop let through cannot hide a move let through).
+    stop = attack(kLaxIntruderDomain, partition, kAttackWindow / 2, true);
+  }
+  for (const Attack& x : {a, stop}) {
+    EXPECT_FALSE(x.refused_locally);  // its own DDS let it make every writer and reader
+    EXPECT_GT(x.goals_written, 0);
+    EXPECT_TRUE(x.saw_robot_goal_reader);  // authenticated: the refusal is the permissions'
+    EXPECT_FALSE(x.answered) << x.at;
+    EXPECT_EQ(x.statuses, 0);
+    EXPECT_EQ(x.heartbeats, 0);
+  }
+  const ServerView v = the_server_finds_it(kLaxIntruderDomain, partition);
+  ASSERT_TRUE(v.found);
+  EXPECT_EQ(v.at, "customer");   // never moved to the warehouse
+  EXPECT_TRUE(v.commands_work);  // and not stopped by the intruder's emergency stop
+}
+
+// The control of (b''): the same intruder against a robot whose DDS does not check a peer's
+// permissions (the lax plugin's "remote") moves it and reads it, so what refuses the intruder
+// above is the robot's own check of its permissions.
+TEST_F(SecureLink, AnIntruderThatIgnoresItsPermissionsMovesARobotThatDoesNotCheckThem) {
+  const std::string partition = partition_for("lax-robot");
+  testing::SimProcess sim(
+      kLaxRobotDomain, partition,
+      {{},
+       {"CYCLONEDDS_URI=" + lax_config("remote"), "SITUATE_DDS_SECURITY=" + identity("robot")},
+       {}});
+  const DdsDomain d = domain_as(kLaxRobotDomain, lax_config("local"), "intruder");
+  const Attack a = attack(kLaxRobotDomain, partition, kSuccessBound);
+  expect_the_attack_worked(a);
 }
 
 // Which participant may write which topic: only the server the commands, the safety topic and
