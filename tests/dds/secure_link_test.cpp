@@ -8,7 +8,9 @@
 //     access control (the robot refuses it; the control: a robot that does not check is
 //     moved), and with permissions it signed itself (the robot refuses it), while the server's
 //     identity commands the robot and the robot never moved for an attacker;
-//   - each identity may write only its own side's topics; a missing credential file is named.
+//   - each identity may write only its own side's topics; a missing credential file is named;
+//   - on the wire (a capture on lo) a command's text is not in clear on the secure link, and
+//     is on the plain one (the control).
 // The test PKI is made once per process by deploy/security/make-test-pki.sh in a temporary
 // directory. Every participant here is on loopback (one of the two files above; the lax
 // attacker's is the secure one with its access control plugin swapped).
@@ -19,6 +21,8 @@
 
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -31,6 +35,7 @@
 #include "robot/dds/dds_robot.hpp"
 #include "robot/dds/entity.hpp"
 #include "robot/dds/wire.hpp"
+#include "tests/dds/loopback_capture.hpp"
 #include "tests/dds/sim_process.hpp"
 #include "tests/support/paths.hpp"
 
@@ -52,6 +57,8 @@ constexpr std::uint32_t kTopicsDomain = 85;
 constexpr std::uint32_t kMissingDomain = 86;
 constexpr std::uint32_t kLaxIntruderDomain = 90;
 constexpr std::uint32_t kLaxRobotDomain = 91;
+constexpr std::uint32_t kPlainWireDomain = 92;
+constexpr std::uint32_t kSecureWireDomain = 93;
 
 // How long an attack that should fail is given: far longer than the same attack takes to
 // succeed on either link (under a second on this machine, the secure handshake included).
@@ -392,6 +399,90 @@ TEST_F(SecureLink, AnIntruderThatIgnoresItsPermissionsMovesARobotThatDoesNotChec
   const DdsDomain d = domain_as(kLaxRobotDomain, lax_config("local"), "intruder");
   const Attack a = attack(kLaxRobotDomain, partition, kSuccessBound);
   expect_the_attack_worked(a);
+}
+
+// What a capture on lo saw while the server's DdsRobot said a marker to the robot on domain
+// `id` (its DDS on `config`, as `who`).
+struct Overheard {
+  std::string error;            // why there was no capture ("" when there was)
+  bool heard = false;           // the robot acknowledged the say
+  std::size_t datagrams = 0;    // UDP datagrams to the domain's ports
+  std::size_t secure_rtps = 0;  // of them, RTPS messages whose first submessage is SRTPS_PREFIX
+  std::size_t with_marker = 0;  // of them, those holding the marker's bytes
+};
+
+// SITUATE_REQUIRE_ROOT_TESTS=1 (CI, as root: .ci/run): a capture that cannot be made fails
+// the test instead of skipping it.
+bool root_tests_required() {
+  const char* v = std::getenv("SITUATE_REQUIRE_ROOT_TESTS");
+  return v != nullptr && std::string(v) == "1";
+}
+
+Overheard say_a_marker(std::uint32_t id, const std::string& partition, const std::string& config,
+                       const std::string& who) {
+  Overheard o;
+  // Nobody else sends it: random, and made only here.
+  std::mt19937_64 random{std::random_device{}()};
+  const std::string marker = "situate-wire-marker-" + std::to_string(random());
+  // Cyclone's default port mapping: domain d uses UDP ports 7400 + 250 d ... + 249.
+  const auto first = static_cast<std::uint16_t>(7400 + 250 * id);
+  testing::LoopbackCapture capture(first, static_cast<std::uint16_t>(first + 250));
+  if (!capture.available()) {
+    o.error = capture.error();
+    return o;
+  }
+  {
+    const DdsDomain d = domain_as(id, config, who);
+    DdsRobotOptions opt;
+    opt.domain = id;
+    opt.partition = partition;
+    DdsRobot robot(opt);
+    if (robot.wait_for_robot(kSuccessBound)) o.heard = robot.say(marker).ok();
+  }
+  constexpr unsigned char kSrtpsPrefix = 0x33;  // DDS Security 1.1, 7.3.7.3
+  for (const std::string& p : capture.stop()) {
+    ++o.datagrams;
+    if (p.size() > 20 && p.compare(0, 4, "RTPS") == 0 &&
+        static_cast<unsigned char>(p[20]) == kSrtpsPrefix)
+      ++o.secure_rtps;
+    if (p.find(marker) != std::string::npos) ++o.with_marker;
+  }
+  return o;
+}
+
+// The control of encryption: on the plain link the marker the server says is in the captured
+// datagrams, in clear.
+TEST_F(SecureLink, OnThePlainLinkACommandsTextIsOnTheWireInClear) {
+  const std::string partition = partition_for("wire-plain");
+  testing::SimProcess sim(kPlainWireDomain, partition);
+  const Overheard o = say_a_marker(kPlainWireDomain, partition, plain_config(), "");
+  if (!o.error.empty()) {
+    if (root_tests_required()) FAIL() << "no capture on lo: " << o.error;
+    GTEST_SKIP() << "no capture on lo (needs root): " << o.error;
+  }
+  EXPECT_TRUE(o.heard);
+  EXPECT_GT(o.datagrams, 0u);
+  EXPECT_EQ(o.secure_rtps, 0u);
+  EXPECT_GT(o.with_marker, 0u);
+  std::printf("plain link on lo: %zu datagrams, %zu of them SRTPS, %zu with the marker\n",
+              o.datagrams, o.secure_rtps, o.with_marker);
+}
+
+// Encryption: on the secure link the robot hears the same say, the link's datagrams are on lo
+// as secure RTPS, and none holds the marker.
+TEST_F(SecureLink, OnTheSecureLinkNoCommandsTextIsOnTheWire) {
+  const std::string partition = partition_for("wire-secure");
+  testing::SimProcess sim(kSecureWireDomain, partition, secure_robot());
+  const Overheard o = say_a_marker(kSecureWireDomain, partition, secure_config(), "server");
+  if (!o.error.empty()) {
+    if (root_tests_required()) FAIL() << "no capture on lo: " << o.error;
+    GTEST_SKIP() << "no capture on lo (needs root): " << o.error;
+  }
+  EXPECT_TRUE(o.heard);
+  EXPECT_GT(o.secure_rtps, 0u);
+  EXPECT_EQ(o.with_marker, 0u) << "of " << o.datagrams << " datagrams";
+  std::printf("secure link on lo: %zu datagrams, %zu of them SRTPS, %zu with the marker\n",
+              o.datagrams, o.secure_rtps, o.with_marker);
 }
 
 // Which participant may write which topic: only the server the commands, the safety topic and
