@@ -15,7 +15,7 @@
 #include "server/metrics.hpp"
 #include "server/openapi.hpp"
 #include "server/operations.hpp"
-#include "storage/store.hpp"  // parse_id: the ids in paths are the store's
+#include "storage/row.hpp"  // parse_id: the ids in paths are the store's
 
 namespace situate::server {
 

@@ -76,11 +76,11 @@ Outcome store_failure(const Error& e) {
 // moment it is raised (an operator answers it by that id, so the stream's event carries it, as
 // an order is written before its 202), and since when it waits.
 struct HelpLedger final : EventObserver {
-  explicit HelpLedger(Store& s) : store(s) {}
+  explicit HelpLedger(HelpRepository& r) : requests(r) {}
 
   void on_help(const HelpEvent& e) override {
     stored.reset();
-    if (auto id = store.record_help(e))
+    if (auto id = requests.record(e))
       stored = *id;
     else
       store_failure(id.error());  // logged; the stream still tells the operator, without an id
@@ -92,7 +92,7 @@ struct HelpLedger final : EventObserver {
     }
   }
 
-  Store& store;
+  HelpRepository& requests;
   std::optional<std::int64_t> stored;  // the store's id of the request last told, if written
   std::optional<std::chrono::steady_clock::time_point> since;  // none: no request waits
   std::int64_t store_id = 0;                                   // of the one that waits
@@ -120,7 +120,7 @@ struct Application::WorkerContext {
 struct Application::Worker final {
   explicit Worker(WorkerContext c)
       : ctx(std::move(c)),
-        help(ctx.store),
+        help(ctx.store.help()),
         stream(ctx.hub, ctx.metrics, ctx.run_id, [this](const HelpEvent& e, json& payload) {
           if (help.stored) payload["help_id"] = *help.stored;
           if (!e.answered && ctx.settings.help_timeout_s > 0)
@@ -225,7 +225,7 @@ struct Application::Worker final {
   void expire_help() {
     help.since.reset();
     if (help.store_id > 0) {
-      auto expired = ctx.store.expire_help(help.store_id);
+      auto expired = ctx.store.help().expire(help.store_id);
       if (!expired) {
         store_failure(expired.error());
       } else if (!*expired) {
@@ -384,8 +384,8 @@ Result<std::unique_ptr<Application>> Application::create(AppSettings settings, S
   app->task_json_ = std::move(setup->task_json);
   auto world = std::move(setup->world);
 
-  auto run = store.start_run(app->settings_.domain_path, app->settings_.world_path,
-                             app->settings_.run_config);
+  auto run = store.runs().start(app->settings_.domain_path, app->settings_.world_path,
+                                app->settings_.run_config);
   if (!run) return run.error();
   app->run_id_ = run->id;
   app->worker_ = std::make_unique<Worker>(app->worker_context());
@@ -402,7 +402,7 @@ Application::~Application() {
 void Application::start() {
   if (thread_.joinable()) return;
   // Orders acknowledged by an earlier process and not finished: the robot takes them again.
-  if (auto pending = store_.pending_orders()) {
+  if (auto pending = store_.orders().pending()) {
     for (const auto& o : *pending) {
       orders_.push({o.id, o.item});
       post([item = o.item, id = o.id](Worker& w) {
@@ -578,7 +578,7 @@ std::optional<Outcome> Application::out_of_stock(const std::string& item, int wa
 
 Outcome Application::accept_order(const std::string& item, const std::string& role,
                                   const std::string& client) {
-  auto o = store_.create_order(item, role, client);
+  auto o = store_.orders().create(item, role, client);
   if (!o) return store_failure(o.error());
   const OrderRecord rec = *o;  // committed: only now may we acknowledge it
   json out = to_json(rec);
@@ -601,7 +601,7 @@ bool Application::admit(const InputEvent& e) {
 }
 
 Outcome Application::get_order(std::int64_t id) {
-  auto o = store_.get_order(id);
+  auto o = store_.orders().get(id);
   if (!o) return store_failure(o.error());
   if (!*o) return Outcome::fail(404, "not_found", "no order " + std::to_string(id));
   json out = to_json(**o);
@@ -618,7 +618,7 @@ Outcome Application::cancel_order(std::int64_t id) {
                                " is being served: the robot has started it; if it is stuck, "
                                "answer its help request with give_up");
     case OrderQueue::Cancel::kNotWaiting: {
-      auto o = store_.get_order(id);
+      auto o = store_.orders().get(id);
       if (!o) return store_failure(o.error());
       if (!*o) return Outcome::fail(404, "not_found", "no order " + std::to_string(id));
       return Outcome::fail(409, "conflict",
@@ -630,7 +630,7 @@ Outcome Application::cancel_order(std::int64_t id) {
       break;
   }
   const std::string reason = "cancelled by the operator while it waited";
-  auto done = store_.update_order(id, "failed", reason);
+  auto done = store_.orders().update(id, "failed", reason);
   if (!done) return store_failure(done.error());
   post([id, item, reason](Worker& w) {
     w.on_order(OrderEvent{std::to_string(id), Term("request", {Term(item)}), "failed", reason});
@@ -642,7 +642,7 @@ Outcome Application::list_orders(const std::string& status, int limit) {
   OrderQuery q;
   q.status = status;
   q.limit = limit;
-  auto o = store_.list_orders(q);
+  auto o = store_.orders().list(q);
   if (!o) return store_failure(o.error());
   json list = json::array();
   for (const auto& r : *o) list.push_back(to_json(r));
@@ -765,7 +765,7 @@ Outcome Application::list_cycles(const CycleListQuery& q) {
   sq.run_id = q.run_id;
   sq.before_id = q.before_id;
   sq.limit = q.limit;
-  auto c = store_.list_cycles(sq);
+  auto c = store_.log().list_cycles(sq);
   if (!c) return store_failure(c.error());
   json list = json::array();
   for (const auto& r : *c) list.push_back(to_json(r));
@@ -773,23 +773,23 @@ Outcome Application::list_cycles(const CycleListQuery& q) {
 }
 
 Outcome Application::get_cycle(std::int64_t id) {
-  auto c = store_.get_cycle(id);
+  auto c = store_.log().get_cycle(id);
   if (!c) return store_failure(c.error());
   if (!*c) return Outcome::fail(404, "not_found", "no cycle " + std::to_string(id));
   return Outcome::ok(to_json(**c));
 }
 
 Outcome Application::export_run(std::int64_t id) {
-  auto run = store_.get_run(id);
+  auto run = store_.runs().get(id);
   if (!run) return store_failure(run.error());
   if (!*run) return Outcome::fail(404, "not_found", "no run " + std::to_string(id));
-  auto j = store_.export_run(id);
+  auto j = store_.runs().export_run(id);
   if (!j) return store_failure(j.error());
   return Outcome::ok(std::move(j).value());
 }
 
 Outcome Application::list_help(const std::string& status) {
-  auto h = store_.list_help(status);
+  auto h = store_.help().list({.status = status});
   if (!h) return store_failure(h.error());
   json list = json::array();
   const std::int64_t now = now_ms();
@@ -805,7 +805,7 @@ Outcome Application::list_help(const std::string& status) {
 }
 
 Outcome Application::answer_help(std::int64_t id, const Term& answer) {
-  auto h = store_.get_help(id);
+  auto h = store_.help().get(id);
   if (!h) return store_failure(h.error());
   if (!*h) return Outcome::fail(404, "not_found", "no help request " + std::to_string(id));
   const HelpRecord rec = **h;
@@ -824,7 +824,7 @@ Outcome Application::answer_help(std::int64_t id, const Term& answer) {
       return Outcome::fail(409, "conflict",
                            "help request " + std::to_string(id) + " belongs to an earlier run");
   }
-  auto done = store_.answer_help(id, answer.str());
+  auto done = store_.help().answer(id, answer.str());
   if (!done) return Outcome::fail(409, "conflict", done.error().str());
   post([request = static_cast<std::uint64_t>(rec.request_id), answer](Worker& w) {
     if (auto r = w.dm->answer_help(request, answer); !r)
@@ -843,7 +843,7 @@ Outcome Application::reset(const std::string& world) {
   auto spec = sim::load_world_file(path, domain_);
   if (!spec) return Outcome::fail(400, "bad_world", spec.error().str());
   post([this, spec = std::move(spec).value(), world, path](Worker& w) mutable {
-    if (auto failed = store_.fail_pending_orders("the operator reset the world to " + world)) {
+    if (auto failed = store_.orders().fail_pending("the operator reset the world to " + world)) {
       for (const auto& o : *failed)
         w.publish("order", {{"order_id", std::to_string(o.id)},
                             {"content", "request(" + o.item + ")"},
@@ -851,7 +851,7 @@ Outcome Application::reset(const std::string& world) {
                             {"reason", o.reason}});
     }
     orders_.clear();  // failed above; a new robot hears nothing of them
-    auto run = store_.start_run(settings_.domain_path, path, settings_.run_config);
+    auto run = store_.runs().start(settings_.domain_path, path, settings_.run_config);
     if (run) {
       std::lock_guard lk(snap_mutex_);
       run_id_ = run->id;

@@ -77,7 +77,7 @@ struct ServerConfig {
   // trace | debug (adds the access log) | info | warn | error | critical | off
   // (logging/logging.hpp); --log-level and SITUATE_LOG_LEVEL override it.
   std::string log_level = "info";
-  // Retention (storage/store.hpp).
+  // Retention (storage/retention.hpp).
   std::size_t max_runs = 100;
   std::size_t max_cycles = 20000;
   std::size_t max_events = 500000;

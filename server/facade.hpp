@@ -87,8 +87,8 @@ class AppFacade {
   virtual Outcome list_cycles(const CycleListQuery& q) = 0;
   virtual Outcome get_cycle(std::int64_t id) = 0;
 
-  // One logged run for offline study: Store::export_run's JSON ({format, schema_version, run,
-  // cycles with their trees, events, orders, help_requests}); 404 when there is no such run.
+  // One logged run for offline study: RunRepository::export_run's JSON ({format, schema_version,
+  // run, cycles with their trees, events, orders, help_requests}); 404 when there is no such run.
   virtual Outcome export_run(std::int64_t id) = 0;
 
   virtual Outcome list_help(const std::string& status) = 0;

@@ -20,7 +20,7 @@ struct ExportFile {
   std::string body;
 };
 
-// `exported` is Store::export_run's JSON of run `id`: as indented JSON text, or as MCAP
+// `exported` is RunRepository::export_run's JSON of run `id`: as indented JSON text, or as MCAP
 // (storage/run_mcap.hpp) written by this server's version.
 ExportFile export_file(const nlohmann::json& exported, ExportFormat format, std::int64_t id);
 

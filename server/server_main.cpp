@@ -96,7 +96,7 @@ int export_run(const StoreSettings& settings, const ServerFlags& flags) {
     return 1;
   }
   const std::int64_t id = *flags.export_run;
-  auto j = (*store)->export_run(id);
+  auto j = (*store)->runs().export_run(id);
   if (!j) {
     spdlog::error("{}", j.error().str());
     return 1;

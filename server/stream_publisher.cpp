@@ -6,7 +6,7 @@
 #include "server/metrics.hpp"
 #include "server/stream_hub.hpp"
 #include "storage/event_json.hpp"
-#include "storage/store.hpp"
+#include "storage/row.hpp"
 
 namespace situate::server {
 

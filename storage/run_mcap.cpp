@@ -17,10 +17,11 @@ using nlohmann::json;
 namespace {
 
 // ---- The channels' JSON Schemas: what the store writes (storage/event_json.cpp,
-// to_json in storage/store.cpp). Open (a later field does not make an old schema wrong), and in
-// the subset Foxglove reads (its mcap-support parseJsonSchema): every property has one type of
-// boolean, string, number, integer, object or array; an object lists its properties (maybe
-// none), an array its items' type; no null (a null field is left out of the message).
+// to_json of each repository: storage/run_repository.cpp, event_log.cpp,
+// order_repository.cpp, help_repository.cpp). Open (a later field does not make an old schema
+// wrong), and in the subset Foxglove reads (its mcap-support parseJsonSchema): every property has
+// one type of boolean, string, number, integer, object or array; an object lists its properties
+// (maybe none), an array its items' type; no null (a null field is left out of the message).
 
 json of_type(const char* type) {
   return {{"type", type}};

@@ -1,7 +1,7 @@
 #pragma once
 // One logged run as an MCAP file (storage/mcap_writer.hpp) that Foxglove opens: every record of
-// Store::export_run's JSON as a message with message encoding "json" on a channel per kind of
-// record, each channel with a JSON Schema (schema encoding "jsonschema"):
+// RunRepository::export_run's JSON as a message with message encoding "json" on a channel per kind
+// of record, each channel with a JSON Schema (schema encoding "jsonschema"):
 //
 //   /situate/events/<type>   the event log, one channel per event type (situation, emotion,
 //                            cycle, order, help, robot: each robot command with its outcome)
@@ -21,7 +21,8 @@
 
 namespace situate {
 
-// `exported` is what Store::export_run returned; `library` goes into the Header (who wrote it).
+// `exported` is what RunRepository::export_run returned; `library` goes into the Header (who wrote
+// it).
 std::string run_to_mcap(const nlohmann::json& exported, const std::string& library);
 
 }  // namespace situate

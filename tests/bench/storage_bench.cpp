@@ -52,7 +52,7 @@ class TempStore {
     auto opened = Store::open(s);
     if (!opened) throw std::runtime_error(opened.error().str());
     store_ = std::move(opened).value();
-    if (!store_->start_run("supermarket", "paper")) throw std::runtime_error("start_run failed");
+    if (!store_->runs().start("supermarket", "paper")) throw std::runtime_error("start_run failed");
   }
   ~TempStore() {
     store_.reset();

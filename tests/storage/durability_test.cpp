@@ -1,4 +1,4 @@
-// kill -9 at a random moment (seeded): every order whose create_order() had returned, and
+// kill -9 at a random moment (seeded): every order whose orders().create() had returned, and
 // every cycle a flush() had confirmed, is in the database afterwards, and the file is sound.
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -41,12 +41,12 @@ void say(int fd, const std::string& line) {
 [[noreturn]] void child(const std::string& path, int fd) {
   auto store = Store::open({.path = path});
   if (!store) ::_exit(2);
-  if (!(*store)->start_run("supermarket", "paper")) ::_exit(2);
+  if (!(*store)->runs().start("supermarket", "paper")) ::_exit(2);
   say(fd, "run");
   std::int64_t cycles = 0;
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   for (int i = 0; std::chrono::steady_clock::now() < give_up; ++i) {
-    const auto order = (*store)->create_order(i % 2 ? "soda" : "beer", "kiosk");
+    const auto order = (*store)->orders().create(i % 2 ? "soda" : "beer", "kiosk");
     if (!order) ::_exit(4);
     say(fd, "order " + std::to_string(order->id));  // the 202 goes out only now
     (*store)->on_cycle({1, "serve", "find_item", "not_seen(soda,shelf1)", paper_cycle()});
@@ -125,17 +125,17 @@ TEST(Durability, AcknowledgedOrdersAndFlushedCyclesSurviveKill9) {
     ASSERT_TRUE(check.ok()) << check.error().str();
     EXPECT_EQ(*check, "ok");
     for (const std::int64_t id : acked) {
-      const auto o = (*store)->get_order(id);
+      const auto o = (*store)->orders().get(id);
       ASSERT_TRUE(o.ok()) << o.error().str();
       EXPECT_TRUE(o->has_value()) << "acknowledged order " << id << " is gone";
     }
     auto db = sqlite::Database::open(tmp.path(), 1000);
     EXPECT_GE(db.query_int("SELECT COUNT(*) FROM cycles"), flushed_cycles);
     // On restart the pending orders are there to resume or to fail with a reason.
-    const auto pending = (*store)->pending_orders();
+    const auto pending = (*store)->orders().pending();
     ASSERT_TRUE(pending.ok());
     EXPECT_GE(pending->size(), acked.size());
-    const auto failed = (*store)->fail_pending_orders("the server stopped before delivery");
+    const auto failed = (*store)->orders().fail_pending("the server stopped before delivery");
     ASSERT_TRUE(failed.ok());
     EXPECT_EQ(failed->size(), pending->size());
     RecordProperty(

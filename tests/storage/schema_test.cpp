@@ -90,17 +90,17 @@ TEST(Schema, VersionOneDatabaseIsMigratedKeepingItsRows) {
   auto store = Store::open({.path = tmp.path()});
   ASSERT_TRUE(store.ok()) << store.error().str();
   EXPECT_EQ((*store)->schema_version(), storage::latest_schema_version());
-  auto order = (*store)->get_order(1);
+  auto order = (*store)->orders().get(1);
   ASSERT_TRUE(order.ok()) << order.error().str();
   ASSERT_TRUE(order->has_value());
   EXPECT_EQ((*order)->item, "soda");
   EXPECT_EQ((*order)->client_role, "");  // the column v2 added, with its default
   EXPECT_EQ((*order)->client, "");       // and v3's
-  auto help = (*store)->list_help();
+  auto help = (*store)->help().list();
   ASSERT_TRUE(help.ok()) << help.error().str();
   EXPECT_TRUE(help->empty());
   // The newest run stays current, so a restarted server logs on under it.
-  EXPECT_EQ((*store)->current_run(), 1);
+  EXPECT_EQ((*store)->runs().current(), 1);
 }
 
 TEST(Schema, MigratingTwiceIsANoOp) {
