@@ -86,13 +86,15 @@ class Simulator {
                       detail = coordinator_.reactive_detail(now);
     const auto& m = coordinator_.motion();
     const std::string destination = m ? m->to : "";
+    // Named, not a temporary: the sample points into it until the write (wire_str).
+    const std::string shown_state = state.empty() ? (m ? "busy" : "idle") : state;
     situate_wire_RobotStatus s{};
     s.robot = wire_str(name_);
     s.at = wire_str(world_.robot_at());
     s.arms._length = s.arms._maximum = static_cast<std::uint32_t>(arms.size());
     s.arms._buffer = arms.data();
     s.arms._release = false;
-    s.state = wire_str(state.empty() ? (m ? "busy" : "idle") : state);
+    s.state = wire_str(shown_state);
     s.busy_command_id = m ? m->command_id : 0;
     s.destination = wire_str(destination);
     s.reactive = wire_str(reactive);

@@ -122,10 +122,13 @@ inline Qos partition_qos(const std::string& robot) {
 inline char* wire_str(const std::string& s) {
   return const_cast<char*>(s.c_str());
 }
-// The same for a C string that outlives the write (a literal): never a temporary std::string.
+// The same for a C string that outlives the write (a literal).
 inline char* wire_str(const char* s) {
   return const_cast<char*>(s);
 }
+// Never a temporary std::string: the sample would point into it after it is gone (the status'
+// `state` once did, and its bytes on the wire were whatever the stack slot held). Name it first.
+char* wire_str(const std::string&&) = delete;  // const: a conditional gives a const one
 inline std::string from_wire(const char* s) {
   return s ? std::string(s) : std::string();
 }
@@ -142,6 +145,8 @@ inline dds_sequence_string wire_strs(const std::vector<std::string>& strings,
   q._release = false;
   return q;
 }
+// Never a temporary vector, for the same reason.
+dds_sequence_string wire_strs(const std::vector<std::string>&&, std::vector<char*>&) = delete;
 inline std::vector<std::string> from_wire(const dds_sequence_string& q) {
   std::vector<std::string> out;
   out.reserve(q._length);

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -245,6 +246,48 @@ TEST(SimProcess, AnObstacleAtStartAndTheEmergencyStopActInTheProcess) {
   ASSERT_TRUE(robot.emergency_stop(false, "test"));
   const auto r = robot.move("customer");  // where it is: at once
   EXPECT_TRUE(r.ok()) << r.detail;
+}
+
+// The status' `state` is exactly "idle" or "busy" on the wire. It was once written from a
+// temporary std::string that was gone before the sample was (ASan: stack-use-after-scope), so
+// the bytes sent were whatever that stack slot held by then.
+TEST(SimProcess, TheStatusSaysIdleOrBusyExactly) {
+  const std::string partition = unique_partition("state");
+  SimProcess sim(partition, {"--time-scale", "1200"});  // a move takes long enough to be seen
+  DdsRobotOptions o = options_for(partition);
+  o.stopped_hold = 100ms;
+  o.move_timeout = 20s;
+  DdsRobot robot(o);
+  ASSERT_TRUE(robot.wait_for_robot(15s));
+  auto status_until = [&](auto done) {
+    const auto until = Clock::now() + 10s;
+    std::optional<RobotStatusView> st;
+    while (Clock::now() < until && !((st = robot.status()) && done(*st)))
+      std::this_thread::sleep_for(5ms);
+    return st;
+  };
+  const auto first = status_until([](const RobotStatusView&) { return true; });
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->state, "idle");
+  RobotResult stopped;
+  auto move = std::thread([&] { stopped = robot.move("shelf3"); });
+  const auto busy =
+      status_until([](const RobotStatusView& s) { return s.destination == "shelf3"; });
+  const bool under_way = busy && busy->destination == "shelf3";
+  if (under_way) {
+    EXPECT_EQ(busy->state, "busy");
+  }
+  EXPECT_TRUE(robot.emergency_stop(true, "test"));  // (no ASSERT before the join)
+  move.join();
+  EXPECT_TRUE(under_way);
+  EXPECT_EQ(stopped.failure, FailureKind::kStopped) << stopped.detail;
+  ASSERT_TRUE(robot.emergency_stop(false, "test"));
+  EXPECT_TRUE(robot.move("customer").ok());  // where it is: at once, and a status after it
+  const auto idle = status_until(
+      [](const RobotStatusView& s) { return s.destination.empty() && s.state != "stopping"; });
+  ASSERT_TRUE(idle);
+  EXPECT_EQ(idle->state, "idle");
+  EXPECT_EQ(idle->at, "customer");
 }
 
 TEST(SimProcess, BadReactiveFlagsAreRefusedClearly) {

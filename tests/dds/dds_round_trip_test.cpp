@@ -124,6 +124,7 @@ TEST_F(InProcess, FaceSpeechAndStatus) {
   }
   ASSERT_TRUE(s);
   EXPECT_EQ(s->at, "shelf3");
+  EXPECT_EQ(s->state, "idle");  // exactly: no move under way
   EXPECT_EQ(s->robot, partition);
   EXPECT_EQ(s->arms.size(), domain.robot.arms.size());
   EXPECT_TRUE(holds_soda(*s));
