@@ -121,8 +121,8 @@ struct PrimitiveSchema {
   ValueSpec time;                         // time cost; a move adds travel time
   ValueSpec reward;
   // The robot skill that performs it, over the params: navigate(L), perceive(I), sweep(P).
-  // Default: navigate(<moves_robot_to>) for a move, else a declared skill of the primitive's
-  // own name over its label parameters.
+  // Default: navigate(<moves_robot_to>) for a move, else a usual or declared skill of the
+  // primitive's own name over its label parameters (parse_domain refuses any other).
   Term skill;
   // What the dialogue manager sees when it succeeds; absent: the skill's own event (a usual
   // skill's, inference/skill.hpp) or, for any other skill, done(<the primitive's label>).

@@ -62,6 +62,11 @@ std::string known_names(const Index& index) {
   return out;
 }
 
+// Why a primitive's skill is refused; the skill's name follows.
+constexpr const char* kNotPerformable =
+    "is not a usual robot skill (navigate/1, perceive/0-1, grasp/1, release/1, say/1) and the "
+    "domain's skills do not declare ";
+
 std::string number(double v) {
   return json(v).dump();
 }
@@ -274,8 +279,10 @@ class DomainReader {
   }
 
   // The skill that performs a primitive: given, or the default (PrimitiveSchema::skill). A
-  // skill that is neither a usual one nor declared is refused; its arguments may only use the
-  // primitive's parameters and the variables its pre binds.
+  // skill that is neither a usual one nor declared is refused, the default too (a primitive
+  // `search` without a skill is no perception: the robot would be asked for a skill `search`
+  // it does not have); its arguments may only use the primitive's parameters and the
+  // variables its pre binds.
   void bind_skill(Domain& d, PrimitiveSchema& prim, const json& j, std::size_t i) {
     const Ptr p = Ptr{"/planning/primitives"} / i;
     if (j.contains("event")) prim.event = term(j["event"], p / "event");
@@ -297,16 +304,17 @@ class DomainReader {
       for (const auto& v : prim.label) args.emplace_back(v);
       prim.skill = Term(prim.name, std::move(args));
       if (!usual_skill(prim.name, prim.skill.arity()) && !d.skill(prim.name))
-        d.skills.push_back(SkillSpec{prim.name, prim.label, "performs the primitive " + prim.name});
+        fail(p / "skill",
+             "primitive '" + prim.name + "' names no skill, and its default '" + prim.skill.str() +
+                 "' (its own name over its label) " + kNotPerformable + "'" + prim.name +
+                 "'; give the skill that performs it (\"skill\": \"perceive(I)\", ...) "
+                 "or declare it under skills");
       return;
     }
     prim.skill = term(j["skill"], p / "skill");
     if (!usual_skill(prim.skill.functor, prim.skill.arity()) && !d.skill(prim.skill.functor))
       fail(p / "skill",
-           "'" + prim.skill.str() +
-               "' is not a usual robot skill (navigate/1, perceive/0-1, grasp/1, release/1, say/1) "
-               "and the domain's skills do not declare '" +
-               prim.skill.functor + "'");
+           "'" + prim.skill.str() + "' " + kNotPerformable + "'" + prim.skill.functor + "'");
     auto bound = variables_of_all(prim.pre);
     bound.insert(prim.params.begin(), prim.params.end());
     if (prim.at && is_variable_name(*prim.at)) bound.insert(*prim.at);

@@ -64,6 +64,42 @@ rc=$?
 grep -q 'random-world.json: at /outcomes: must be "certain" or "seeded", found "random"' "$tmp/out" && ok ||
   bad "--check-config random said: $(cat "$tmp/out")"
 
+# A primitive whose skill the robot cannot perform: the supermarket with its skill keys missing
+# (search would default to a skill `search` no robot has), one misspelt, one undeclared.
+python3 - "$tmp/paper.json" "$tmp" "$src/$sm/domain.json" <<'PY'
+import json, sys
+c0, tmp, domain = sys.argv[1], sys.argv[2], sys.argv[3]
+def variant(name, change):
+    d = json.load(open(domain))
+    change(d["planning"]["primitives"])
+    json.dump(d, open(f"{tmp}/{name}-domain.json", "w"))
+    c = json.load(open(c0))
+    c["domain"] = f"{tmp}/{name}-domain.json"
+    json.dump(c, open(f"{tmp}/{name}.json", "w"))
+def missing(prims):
+    for p in prims:
+        del p["skill"]
+variant("missing", missing)
+variant("misspelt", lambda prims: prims[0].update(skill="navigat(L)"))
+variant("undeclared", lambda prims: prims[2].update(skill="pinch(I)"))
+PY
+skill_refused() {  # skill_refused NAME EXPECTED-LINE
+  "$bin" --check-config "$tmp/$1.json" > "$tmp/out" 2>&1
+  local rc=$?
+  [ $rc -eq 2 ] && ok || bad "--check-config $1 exited $rc"
+  grep -qF "$2" "$tmp/out" && ok || bad "--check-config $1 said: $(cat "$tmp/out")"
+}
+usual="is not a usual robot skill (navigate/1, perceive/0-1, grasp/1, release/1, say/1) and the domain's skills do not declare"
+skill_refused missing "missing-domain.json: at /planning/primitives/1/skill: primitive 'search' names no skill, and its default 'search(I)' (its own name over its label) $usual 'search'"
+skill_refused misspelt "misspelt-domain.json: at /planning/primitives/0/skill: 'navigat(L)' $usual 'navigat'"
+skill_refused undeclared "undeclared-domain.json: at /planning/primitives/2/skill: 'pinch(I)' $usual 'pinch'"
+timeout 20 "$bin" --config "$tmp/missing.json" --port 0 > "$tmp/out" 2>&1
+rc=$?
+[ $rc -eq 2 ] && ok || bad "start without skill keys exited $rc"
+grep -qF "missing-domain.json: at /planning/primitives/1/skill: primitive 'search' names no skill" "$tmp/out" && ok ||
+  bad "start without skill keys said: $(cat "$tmp/out")"
+grep -q "pid" "$tmp/out" && bad "a simulator was started without skill keys: $(cat "$tmp/out")" || ok
+
 # At start-up: refused at once, before the simulator (a started one would print its pid).
 timeout 20 "$bin" --config "$tmp/world.json" --port 0 > "$tmp/out" 2>&1
 rc=$?

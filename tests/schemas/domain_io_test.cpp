@@ -662,6 +662,41 @@ TEST(DomainIo, AnUndeclaredSkillIsRefused) {
   EXPECT_TRUE(parse_domain(j, "domain.json").ok());
 }
 
+// A primitive without a skill key is performed by a skill of its own name over its label,
+// which must be a usual skill or a declared one: the supermarket without its skill keys would
+// otherwise run `search` as a generic skill no robot has, and never perceive.
+TEST(DomainIo, ADefaultSkillTheRobotCannotPerformIsRefused) {
+  json j = supermarket();
+  for (auto& prim : j["planning"]["primitives"]) prim.erase("skill");
+  expect_fault(j, "/planning/primitives/1/skill",
+               "primitive 'search' names no skill, and its default 'search(I)'");
+  expect_fault(j, "/planning/primitives/1/skill", "do not declare 'search'");
+  // The other three defaults are usual skills: navigate(L) for a move, grasp(I), release(I).
+  j["planning"]["primitives"][1]["skill"] = "perceive(I)";
+  const auto d = parse_domain(j, "domain.json");
+  ASSERT_TRUE(d.ok()) << d.error().str();
+  EXPECT_EQ(d->primitive("move")->skill.str(), "navigate(L)");
+  EXPECT_EQ(d->primitive("grasp")->skill.str(), "grasp(I)");
+  EXPECT_EQ(d->primitive("release")->skill.str(), "release(I)");
+  EXPECT_TRUE(d->skills.empty());  // nothing declared behind the domain's back
+  // A default the domain declares is a generic skill command, as the puddle's sweep.
+  j["planning"]["primitives"][1].erase("skill");
+  j["skills"] = json::array({{{"name", "search"}, {"params", {"item"}}}});
+  const auto declared = parse_domain(j, "domain.json");
+  ASSERT_TRUE(declared.ok()) << declared.error().str();
+  EXPECT_EQ(declared->primitive("search")->skill.str(), "search(I)");
+}
+
+TEST(DomainIo, AMisspeltSkillIsRefused) {
+  json j = supermarket();
+  j["planning"]["primitives"][0]["skill"] = "navigat(L)";
+  expect_fault(j, "/planning/primitives/0/skill",
+               "'navigat(L)' is not a usual robot skill (navigate/1, perceive/0-1, grasp/1, "
+               "release/1, say/1) and the domain's skills do not declare 'navigat'");
+  j["planning"]["primitives"][0]["skill"] = "navigate(L,L)";  // the usual name, another arity
+  expect_fault(j, "/planning/primitives/0/skill", "do not declare 'navigate'");
+}
+
 TEST(DomainIo, ASkillWithAnUnboundVariableIsRefused) {
   json j = supermarket();
   j["planning"]["primitives"][2]["skill"] = "grasp(Z)";
