@@ -20,7 +20,9 @@
 
 int main(int argc, char** argv) {
   situate::logging::init("situate-infer");
-  std::string domain_path, state_path, algorithm_name = "astar";
+  // The server's search (server/config.hpp planning_algorithm): a first try here answers as
+  // the server would, a plan with its bound by the deadline where A* would answer none.
+  std::string domain_path, state_path, algorithm_name = "anytime";
   bool json = false, dot = false;
   std::size_t tree_limit = 2000, max_nodes = 0, max_memory_mb = 0;
   unsigned deadline_ms = 0;
@@ -39,7 +41,8 @@ int main(int argc, char** argv) {
   auto* as_json = app.add_flag("--json", json, "print one JSON object, for scripts");
   app.add_flag("--dot", dot, "print a Graphviz digraph of the three trees")->excludes(as_json);
   app.add_option("--algorithm", algorithm_name,
-                 "the planner's search: bfs, dfs, astar, anytime, exhaustive, permutations")
+                 "the planner's search: anytime (the server's), astar, bfs, dfs, exhaustive, "
+                 "permutations")
       ->check(
           [](const std::string& v) {
             return situate::parse_algorithm(v)

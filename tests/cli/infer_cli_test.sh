@@ -106,7 +106,7 @@ expect_bad "unknown category" "$tmp/bad-domain.json" "$sm/paper-state.json" "$tm
 check_key "paper --deadline-ms" "$paper_plan" plan "$tmp/out.json"
 "$(dirname "$bin")/situate-generate" --seed 1 --shelves 20 --items 100 --misplaced 20 --requests 5 --out "$tmp/g20" > /dev/null \
   || bad "situate-generate 20/100/20/5"
-"$bin" --domain "$tmp/g20/domain.json" --state "$tmp/g20/state.json" --json --max-memory-mb 1 > "$tmp/mem.json" 2> /dev/null
+"$bin" --domain "$tmp/g20/domain.json" --state "$tmp/g20/state.json" --json --max-memory-mb 1 --algorithm astar > "$tmp/mem.json" 2> /dev/null
 [ $? -eq 3 ] && ok || bad "astar under 1 MiB should exit 3"
 python3 - "$tmp/mem.json" <<'PY' && ok || bad "astar under 1 MiB: the problem names the memory limit"
 import json, sys
@@ -126,6 +126,24 @@ assert p["out_of_memory"] is True and p["memory_bytes"] <= 1 << 20, p
 assert j["plan"] and p["bound"] > 1.0, p
 assert "memory" in j["detail"]["planning"]["problem"], j["detail"]["planning"]
 PY
+# The default is the server's search (anytime): on a 50-shelf store with a second it answers a
+# plan with its bound, as the server does, where A* is cut short with none.
+"$(dirname "$bin")/situate-generate" --seed 1 --shelves 50 --items 250 --misplaced 50 --requests 10 --out "$tmp/g50" > /dev/null \
+  || bad "situate-generate 50/250/50/10"
+"$bin" --domain "$tmp/g50/domain.json" --state "$tmp/g50/state.json" --json --deadline-ms 1000 > "$tmp/g50.json" 2> /dev/null
+rc=$?
+[ $rc -eq 0 ] && ok || bad "50 shelves, 1 s, the default algorithm exited $rc, expected a plan"
+python3 - "$tmp/g50.json" <<'PY' && ok || bad "50 shelves, 1 s, the default algorithm: a plan with its bound"
+import json, sys
+j = json.load(open(sys.argv[1]))
+p = j["stats"]["planning"]
+assert j["plan"] and p["bound"] >= 1.0, p
+PY
+"$bin" --domain "$tmp/g50/domain.json" --state "$tmp/g50/state.json" --json --deadline-ms 1000 --algorithm astar > /dev/null 2> /dev/null
+rc=$?
+[ $rc -eq 3 ] && ok || bad "50 shelves, 1 s, astar exited $rc, expected 3 (cut short: no plan)"
+"$bin" --help | grep -q -- '--algorithm .*=anytime' && ok || bad "--help does not show anytime as the default"
+
 "$bin" --domain "$sm/domain.json" --state "$sm/paper-state.json" --max-memory-mb -1 > /dev/null 2> "$tmp/e"
 [ $? -eq 2 ] && ok || bad "a negative memory limit should exit 2"
 
