@@ -1,12 +1,18 @@
 // Cancellation and deadlines (every search stops with "cancelled" / "deadline"), and the
 // anytime planner: its bound holds against the whole tree, and with time enough it ends
 // optimal. No timed assertions: a deadline already past and a flag already set stop a search
-// deterministically at its first poll; a generous deadline must change nothing.
+// deterministically at its first poll (for the planner, its grounding's); a generous deadline
+// must change nothing. A stop that must reach a planner's own search comes while plan() runs
+// (a cancel from another thread, a deadline), later and later until it lands past grounding.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
 
 #include "inference/cycle.hpp"
 #include "inference/diagnosis/problem.hpp"
@@ -138,6 +144,8 @@ TEST_F(InferenceStop, TheDiagnosisReservesAShareOfWhatItsBuildTook) {
   EXPECT_LE(stop.reserve(), took / 4);
 }
 
+// A stop already set when plan() starts ends it in grounding, which polls on its first row:
+// nothing is searched (the tests below reach the searches).
 TEST_F(InferenceStop, EveryPlannerStopsWithTheReason) {
   auto p = plan_problem(templ_, {4, 8, 4, 11});
   ASSERT_TRUE(p) << p.error().str();
@@ -152,10 +160,12 @@ TEST_F(InferenceStop, EveryPlannerStopsWithTheReason) {
     const PlanningResult c = plan(p->domain, p->facts, p->robot_at, p->goals, o);
     EXPECT_FALSE(c.found);
     EXPECT_EQ(c.problem, "cancelled");
+    EXPECT_EQ(c.stats.expanded + c.stats.generated, 0U);
     o.stop = past_deadline();
     const PlanningResult d = plan(p->domain, p->facts, p->robot_at, p->goals, o);
     EXPECT_FALSE(d.found);
     EXPECT_EQ(d.problem, "deadline");
+    EXPECT_EQ(d.stats.expanded + d.stats.generated, 0U);
   }
   PlanningOptions generous;
   generous.stop = StopCondition::within(hours(1));
@@ -164,6 +174,149 @@ TEST_F(InferenceStop, EveryPlannerStopsWithTheReason) {
   ASSERT_TRUE(b.found) << b.problem;
   EXPECT_EQ(a.plan.cost, b.plan.cost);
   EXPECT_EQ(b.bound, 1.0);
+}
+
+// What a stop that comes while plan() runs met: plan()'s answer, and its time.
+struct LateStop {
+  PlanningResult result;
+  std::chrono::microseconds took{0};
+};
+
+// plan() stopped `after` from its start: by a cancel flag another thread sets then (unless plan()
+// has returned), or by a deadline then.
+LateStop plan_stopped_after(const PlanProblem& p, PlanningOptions o, StopReason how,
+                            std::chrono::microseconds after) {
+  std::atomic<bool> cancel{false};
+  std::mutex m;
+  std::condition_variable returned;
+  bool done = false;
+  std::thread canceller;
+  const auto t0 = StopCondition::Clock::now();
+  if (how == StopReason::kCancelled) {
+    o.stop = StopCondition{std::nullopt, &cancel};
+    canceller = std::thread([&] {
+      std::unique_lock lock(m);
+      if (!returned.wait_for(lock, after, [&] { return done; })) cancel = true;
+    });
+  } else {
+    o.stop = StopCondition{t0 + after, nullptr};
+  }
+  LateStop out;
+  out.result = plan(p.domain, p.facts, p.robot_at, p.goals, o);
+  out.took =
+      std::chrono::duration_cast<std::chrono::microseconds>(StopCondition::Clock::now() - t0);
+  if (canceller.joinable()) {
+    {
+      const std::lock_guard lock(m);
+      done = true;
+    }
+    returned.notify_one();
+    canceller.join();
+  }
+  return out;
+}
+
+// A small planning problem whose bag has `entries` entries (the first seed that gives it).
+PlanProblem with_bag_of(const Domain& templ, std::size_t entries) {
+  PlanningOptions o;
+  o.stop = past_deadline();  // the bag is made before grounding polls
+  for (std::uint64_t seed = 1; seed < 200; ++seed) {
+    auto p = plan_problem(templ, {4, 8, 2, seed});
+    if (p && plan(p->domain, p->facts, p->robot_at, p->goals, o).bag.size() == entries) return *p;
+  }
+  throw std::runtime_error("no seed gives a bag of " + std::to_string(entries));
+}
+
+// Each algorithm plan() offers, stopped inside its own search by a cancel and by a deadline. The
+// stop comes 1 ms after plan() starts, then 2, 4, ... while it still comes in grounding (the
+// result says where: grounding expands nothing, and a search counts its first node expanded
+// before it polls at its first child). Once past grounding the search must stop for it: no plan
+// (anytime: its plan so far if it has one, and the stop's reason when that plan's bound is not
+// 1), the stop's reason. Unstopped, each search runs for seconds here: the 10! orderings of a bag
+// of 10; the 400,000 nodes of the budget for the planning tree, BFS and DFS on 8 goals in a
+// 60-shelf store; A* and anytime to their optimal plan there (37,000 and 100,000 nodes). One
+// that ignored its stop answers with its plan or its budget, not the stop.
+TEST(PlanningStop, EveryAlgorithmStopsInsideItsSearch) {
+  const Domain templ = testing::shipped_domain("supermarket");
+  const PlanProblem ten = with_bag_of(templ, 10);
+  auto large = plan_problem(templ, {60, 120, 8, 7});
+  ASSERT_TRUE(large) << large.error().str();
+  const std::pair<SearchAlgorithm, const PlanProblem*> cases[] = {
+      {SearchAlgorithm::kPermutations, &ten}, {SearchAlgorithm::kExhaustive, &*large},
+      {SearchAlgorithm::kBfs, &*large},       {SearchAlgorithm::kDfs, &*large},
+      {SearchAlgorithm::kAstar, &*large},     {SearchAlgorithm::kAnytime, &*large}};
+  int covered = 0;
+  for (const auto& [algorithm, problem] : cases) {
+    for (const StopReason how : {StopReason::kCancelled, StopReason::kDeadline}) {
+      SCOPED_TRACE(to_string(algorithm) + " stopped by " + to_string(how));
+      PlanningOptions o;
+      o.algorithm = algorithm;
+      o.max_nodes = 400000;
+      bool in_search = false;
+      for (std::chrono::microseconds after{1000}; !in_search && after <= std::chrono::seconds(4);
+           after *= 2) {
+        const LateStop s = plan_stopped_after(*problem, o, how, after);
+        const PlanningResult& r = s.result;
+        if (r.stopped_by != how) {
+          ADD_FAILURE() << "not stopped (" << r.problem << ") after " << s.took.count()
+                        << " us, the stop at " << after.count() << " us; " << r.stats.expanded
+                        << " expanded";
+          break;
+        }
+        in_search = r.stats.expanded > 0;
+        if (!in_search) continue;  // it came in grounding: later
+        EXPECT_FALSE(r.stats.exhausted);
+        if (algorithm == SearchAlgorithm::kAnytime && r.found) {
+          EXPECT_GE(r.bound, 1.0);
+          if (r.bound > 1.0) {
+            EXPECT_EQ(r.problem, to_string(how));
+          }
+        } else {
+          EXPECT_FALSE(r.found);
+          EXPECT_EQ(r.problem, to_string(how));
+          EXPECT_EQ(r.bound, std::numeric_limits<double>::infinity());
+        }
+      }
+      EXPECT_TRUE(in_search) << "every stop came in grounding";
+      covered += in_search ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(covered, 12);
+}
+
+// Anytime's searches after its first: a cancel set the moment its weighted search finds a plan
+// reaches the repair and the search at weight 1, which must not run on (deterministic: the flag is
+// set on the planning thread). It keeps the weighted plan, with the weighted search's bound.
+TEST(PlanningStop, AnytimeStopsBetweenItsSearches) {
+  const Domain templ = testing::shipped_domain("supermarket");
+  auto p = plan_problem(templ, {40, 80, 6, 7});  // weight 5's plan 178, A*'s bound at it 125
+  ASSERT_TRUE(p) << p.error().str();
+  std::atomic<bool> cancel{false};
+  int plans = 0;
+  PlanningOptions o;
+  o.algorithm = SearchAlgorithm::kAnytime;
+  o.anytime_probe_nodes = 0;  // the weighted search first
+  o.stop = StopCondition{std::nullopt, &cancel};
+  o.progress = [&](double, double, double) {
+    ++plans;
+    cancel = true;
+  };
+  const PlanningResult r = plan(p->domain, p->facts, p->robot_at, p->goals, o);
+  ASSERT_TRUE(r.found) << r.problem;
+  EXPECT_EQ(plans, 1);
+  EXPECT_EQ(r.stopped_by, StopReason::kCancelled);
+  EXPECT_EQ(r.problem, "cancelled");
+  EXPECT_GT(r.bound, 1.0);
+  EXPECT_LE(r.bound, 5.0);
+  EXPECT_EQ(r.repaired_windows, 0);
+  // Without the cancel the same planner goes on to a plan proven optimal.
+  o.stop = StopCondition{};
+  o.progress = nullptr;
+  const PlanningResult whole = plan(p->domain, p->facts, p->robot_at, p->goals, o);
+  ASSERT_TRUE(whole.found) << whole.problem;
+  EXPECT_EQ(whole.stopped_by, StopReason::kNone);
+  EXPECT_LT(whole.bound, r.bound);
+  EXPECT_GT(whole.stats.expanded, r.stats.expanded);
 }
 
 TEST_F(InferenceStop, PowerSetBaselineStops) {
