@@ -82,6 +82,10 @@ const std::vector<std::string> kPaperPlan = {"move(shelf1)", "search(soup)",   "
                                              "move(shelf2)", "release(soup)",  "search(soda)",
                                              "grasp(soda)",  "move(customer)", "release(soda)"};
 
+// Its cost (time, risk and carrying, summed over its steps: PlanningResult's cost), as every
+// exact algorithm finds it.
+constexpr double kPaperPlanCost = 24.325344;
+
 class PaperPlan : public PaperCycle, public ::testing::WithParamInterface<SearchAlgorithm> {};
 
 TEST_P(PaperPlan, EveryAlgorithmFindsThePapersPlan) {
@@ -90,11 +94,17 @@ TEST_P(PaperPlan, EveryAlgorithmFindsThePapersPlan) {
   const CycleResult c = run_cycle(domain_, state_, o);
   ASSERT_TRUE(c.planning.found) << c.planning.problem;
   if (GetParam() == SearchAlgorithm::kPermutations) {
-    // The original's baseline uses every primitive exactly once: same cost, maybe another order.
-    EXPECT_EQ(c.planning.plan.steps.size(), kPaperPlan.size());
+    // The original's baseline uses every primitive exactly once: the paper's steps, maybe in
+    // another order, at the same cost.
+    std::vector<std::string> got = labels(c.planning.plan), want = kPaperPlan;
+    std::sort(got.begin(), got.end());
+    std::sort(want.begin(), want.end());
+    EXPECT_EQ(got, want);
   } else {
     EXPECT_EQ(labels(c.planning.plan), kPaperPlan);
   }
+  EXPECT_NEAR(c.planning.plan.cost, kPaperPlanCost, 1e-9);
+  EXPECT_EQ(c.planning.bound, 1.0);
   EXPECT_GT(c.planning.plan.probability, 0.0);
   EXPECT_LT(c.planning.plan.probability, 1.0);
   EXPECT_GT(c.planning.stats.expanded, 0u);

@@ -97,23 +97,36 @@ TEST_F(PlanningProperty, ExactAlgorithmsMatchTheWholeTree) {
 }
 
 // The original's permutation baseline uses every bag entry exactly once; it can never beat the
-// whole tree, which also allows extra moves.
+// whole tree, which also allows extra moves, and where the tree's best plan uses every entry
+// exactly once (as many steps as the bag has entries) it finds that cost. Only runs that found
+// a plan are counted.
 TEST_F(PlanningProperty, PermutationsNeverBeatTheWholeTree) {
-  int compared = 0;
+  int compared = 0, equal = 0;
   for (int shelves = 1; shelves <= 3; ++shelves)
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
       auto p = plan_problem(templ_, {shelves, 4, 1 + static_cast<int>(seed % 2), seed + 77});
       ASSERT_TRUE(p);
       const PlanningResult oracle = run(*p, SearchAlgorithm::kExhaustive);
-      const PlanningResult perm = run(*p, SearchAlgorithm::kPermutations);
       if (oracle.bag.size() > 9) continue;  // 9! orderings at most
-      ++compared;
-      if (perm.found) {
-        ASSERT_TRUE(oracle.found);
-        EXPECT_GE(perm.plan.cost, oracle.plan.cost - 1e-9);
+      const PlanningResult perm = run(*p, SearchAlgorithm::kPermutations);
+      SCOPED_TRACE("shelves=" + std::to_string(shelves) + " seed=" + std::to_string(seed));
+      ASSERT_TRUE(perm.stats.exhausted);
+      if (!oracle.found) {
+        EXPECT_FALSE(perm.found);
+        continue;
       }
+      if (oracle.plan.steps.size() == oracle.bag.size()) {
+        ASSERT_TRUE(perm.found) << "the tree's best plan is itself an ordering of the bag";
+        EXPECT_NEAR(perm.plan.cost, oracle.plan.cost, 1e-9);
+        ++equal;
+      }
+      if (!perm.found) continue;
+      EXPECT_EQ(perm.plan.steps.size(), perm.bag.size());
+      EXPECT_GE(perm.plan.cost, oracle.plan.cost - 1e-9);
+      ++compared;
     }
   EXPECT_GE(compared, 20);
+  EXPECT_GT(equal, 0);
 }
 
 // Whole cycles on small generated stores: the decision's goals planned by every algorithm.
