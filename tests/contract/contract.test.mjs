@@ -13,6 +13,9 @@
 //    so is a property the schema does not declare (the document must describe the real
 //    responses, not merely accept them). The unknown route (404) and the wrong method (405)
 //    have no operation of their own; their bodies are checked against the document's Error.
+// 3. Every operation of the document was called and one of its success responses validated (the
+//    stream's upgrade and /metrics' text excepted: they are not JSON), so an endpoint added to
+//    the document and left out here fails.
 //
 // Needs node and this folder's node_modules (npm ci). Runs situate-server --robot sim, so
 // situate-sim runs as its child over DDS: set CYCLONEDDS_URI to the loopback file (ctest does).
@@ -46,7 +49,7 @@ async function startContractServer(binDir, sourceDir, tmp) {
     domain: path.join(sourceDir, "inference/domains/supermarket/domain.json"),
     task: path.join(sourceDir, "inference/domains/supermarket/task.json"),
     web_root: path.join(sourceDir, "web/dist"),
-    step_delay_ms: 0,
+    step_delay_ms: 100,  // slow enough to freeze the robot mid-order (help, below)
   };
   const configFile = path.join(tmp, "contract.json");
   writeFileSync(configFile, JSON.stringify(config));
@@ -147,6 +150,9 @@ function describeErrors(v) {
     (e.params?.additionalProperty ? ` (${e.params.additionalProperty})` : "")).join("; ");
 }
 
+// Each operation's statuses whose bodies were validated: "POST /api/v1/orders" -> Set(202, ...).
+const validated = new Map();
+
 // One call, checked: the expected status, and the body valid against the document's schema.
 async function expect(c, port, method, templ, url, status, opts = {}) {
   const r = await call(port, method, url, opts);
@@ -156,7 +162,15 @@ async function expect(c, port, method, templ, url, status, opts = {}) {
   check(allowed.includes(r.status), `${what}: status ${allowed.join(" or ")} (got ${r.status}: ${r.text.slice(0, 200)})`);
   const v = opts.undocumented ? c.errorValidator() : c.validator(templ, method, r.status);
   if (typeof v === "string") check(false, `${what}: ${v}`);
-  else check(r.json !== undefined && v(r.json), `${what} ${r.status}: body matches the schema: ${describeErrors(v)}`);
+  else {
+    const ok = r.json !== undefined && v(r.json);
+    check(ok, `${what} ${r.status}: body matches the schema: ${describeErrors(v)}`);
+    if (ok && templ) {
+      const key = `${method} ${templ}`;
+      if (!validated.has(key)) validated.set(key, new Set());
+      validated.get(key).add(r.status);
+    }
+  }
   return r;
 }
 
@@ -200,8 +214,9 @@ async function run(s) {
   const operatorOnly = [["GET", "/api/v1/state"], ["GET", "/api/v1/task"], ["GET", "/api/v1/world"],
     ["GET", "/api/v1/cycles"], ["GET", "/api/v1/cycles/{id}"], ["GET", "/api/v1/help"], ["GET", "/api/v1/runs/{id}/export"],
     ["POST", "/api/v1/reports"], ["POST", "/api/v1/help/{id}/answer"], ["POST", "/api/v1/reset"],
-    ["POST", "/api/v1/emergency-stop"]];
-  const both = [["GET", "/api/v1/orders"], ["POST", "/api/v1/orders"], ["GET", "/api/v1/orders/{id}"], ["GET", "/api/v1/domain"]];
+    ["POST", "/api/v1/emergency-stop"], ["POST", "/api/v1/orders/{id}/cancel"], ["POST", "/api/v1/cycles/cancel"]];
+  const both = [["GET", "/api/v1/orders"], ["POST", "/api/v1/orders"], ["GET", "/api/v1/orders/{id}"], ["GET", "/api/v1/domain"],
+    ["POST", "/api/v1/speech"]];
   for (const [m, t] of [...operatorOnly, ...both]) {
     const url = t.replace("{id}", "1");
     const body = m === "POST" ? {} : undefined;
@@ -314,12 +329,96 @@ async function run(s) {
   await expect(c, port, "GET", "/api/v1/world", "/api/v1/world", 200, { token: OPERATOR });
   await expect(c, port, "GET", "/api/v1/task", "/api/v1/task", 200, { token: OPERATOR });
   await expect(c, port, "GET", "/api/v1/health", "/api/v1/health", 200);
+
+  // ---- Speech: a question (200), a request (202), an operator's report (202); a kiosk's report
+  // (403), words not understood (422), a bad body (400), too long (413), what ran out (409: the
+  // world's one soda was delivered).
+  const soup = await expect(c, port, "POST", "/api/v1/speech", "/api/v1/speech", 200,
+    { token: KIOSK, body: { text: "where is the soup?" } });
+  check(soup.json?.kind === "question" && /soup/.test(soup.json?.answer || ""), `a question is answered (${soup.text})`);
+  await expect(c, port, "POST", "/api/v1/speech", "/api/v1/speech", 403,
+    { token: KIOSK, body: { text: "the cereal is on shelf two" } });
+  await expect(c, port, "POST", "/api/v1/speech", "/api/v1/speech", 422, { token: KIOSK, body: { text: "blorp zzxq" } });
+  await expect(c, port, "POST", "/api/v1/speech", "/api/v1/speech", 400, { token: KIOSK, body: { text: 5 } });
+  await expect(c, port, "POST", "/api/v1/speech", "/api/v1/speech", 413,
+    { token: KIOSK, raw: `{"text":"${"a ".repeat(50000)}"}` });
+  const soldOut = await expect(c, port, "POST", "/api/v1/speech", "/api/v1/speech", 409,
+    { token: KIOSK, body: { text: "could I have a soda please" } });
+  check(soldOut.json?.error?.code === "out_of_stock", `the soda asked for again is out of stock (${soldOut.text})`);
+  await expect(c, port, "POST", "/api/v1/speech", "/api/v1/speech", 202,
+    { token: OPERATOR, body: { text: "the cereal is on shelf two" } });
+  const asked = await expect(c, port, "POST", "/api/v1/speech", "/api/v1/speech", 202,
+    { token: KIOSK, body: { text: "could I have the biscuits please" } });
+  const biscuits = asked.json?.orders?.[0]?.id;
+  check(asked.json?.kind === "request" && asked.json?.orders?.length === 1, `one order for the biscuits (${asked.text})`);
+
+  // ---- Help answered: the simulator frozen (SIGSTOP) while it serves the biscuits, the robot
+  // lost and asking check(robot); thawed, the help is answered with resume (200).
+  await until("the biscuits in progress", async () => {
+    const r = await call(port, "GET", `/api/v1/orders/${biscuits}`, { token: KIOSK });
+    return r.json?.status === "in_progress" ? r : undefined;
+  });
+  const simPid = (await call(port, "GET", "/api/v1/health")).json?.robot_detail?.sim_pid;
+  check(simPid > 0, `the simulator's pid (${simPid})`);
+  let help;
+  if (simPid > 0) {
+    process.kill(simPid, "SIGSTOP");
+    try {
+      help = await until("a help request", async () => {
+        const r = await call(port, "GET", "/api/v1/help?status=pending", { token: OPERATOR });
+        return r.json?.help?.[0];
+      });
+      await expect(c, port, "GET", "/api/v1/help", "/api/v1/help?status=pending", 200, { token: OPERATOR });
+    } finally {
+      process.kill(simPid, "SIGCONT");
+    }
+  }
+  check(help?.question === "check(robot)", `the frozen robot asks check(robot) (${JSON.stringify(help)})`);
+  await until("the thawed robot", async () => {
+    const r = await call(port, "GET", "/api/v1/health");
+    return r.json?.robot_detail?.link === "alive" ? r : undefined;
+  });
+  if (help) {
+    await expect(c, port, "POST", "/api/v1/help/{id}/answer", `/api/v1/help/${help.id}/answer`, 200,
+      { token: OPERATOR, body: { answer: "resume" } });
+    await expect(c, port, "POST", "/api/v1/help/{id}/answer", `/api/v1/help/${help.id}/answer`, 409,
+      { token: OPERATOR, body: { answer: "resume" } });
+  }
+  const served = await until("the biscuits asked for served", async () => {
+    const r = await call(port, "GET", `/api/v1/orders/${biscuits}`, { token: KIOSK });
+    return r.json?.status === "delivered" || r.json?.status === "failed" ? r : undefined;
+  });
+  check(served?.json?.status === "delivered", `the biscuits are delivered (got ${served?.json?.status})`);
+
+  // ---- Cancels. A cycle: none runs now, so nothing is cancelled (202, running false).
+  const cancelled = await expect(c, port, "POST", "/api/v1/cycles/cancel", "/api/v1/cycles/cancel", 202, { token: OPERATOR });
+  check(cancelled.json?.running === false, `no cycle runs while the robot is idle (${cancelled.text})`);
+  // An order: under the emergency stop the robot takes nothing up, so an order waits and can be
+  // cancelled (200, failed with the reason); then it is not waiting (409); an unknown one, 404.
   await expect(c, port, "POST", "/api/v1/emergency-stop", "/api/v1/emergency-stop", 200, { token: OPERATOR });
   await expect(c, port, "GET", "/api/v1/state", "/api/v1/state", 200, { token: OPERATOR });
+  const waiting = await expect(c, port, "POST", "/api/v1/orders", "/api/v1/orders", 202, { token: OPERATOR, body: { item: "soup" } });
+  const wid = waiting.json?.id;
+  const gone = await expect(c, port, "POST", "/api/v1/orders/{id}/cancel", `/api/v1/orders/${wid}/cancel`, 200, { token: OPERATOR });
+  check(gone.json?.status === "failed" && /cancelled/.test(gone.json?.reason || ""), `the waiting order is cancelled (${gone.text})`);
+  await expect(c, port, "POST", "/api/v1/orders/{id}/cancel", `/api/v1/orders/${wid}/cancel`, 409, { token: OPERATOR });
+  await expect(c, port, "POST", "/api/v1/orders/{id}/cancel", "/api/v1/orders/999999/cancel", 404, { token: OPERATOR });
   await expect(c, port, "POST", "/api/v1/emergency-stop", "/api/v1/emergency-stop", 200,
     { token: OPERATOR, body: { engaged: false } });
   await expect(c, port, "POST", "/api/v1/reset", "/api/v1/reset", 202, { token: OPERATOR, body: { world: "paper" } });
   await expect(c, port, "GET", "/api/v1/health", "/api/v1/health", 200);
+
+  // ---- 3. Every operation was called, a success of it validated.
+  const notJson = new Set(["GET /api/v1/stream", "GET /metrics"]);
+  for (const [p, item] of Object.entries(doc.paths)) {
+    for (const m of Object.keys(item)) {
+      const key = `${m.toUpperCase()} ${p}`;
+      if (notJson.has(key)) continue;
+      const got = [...(validated.get(key) || [])];
+      check(got.some((st) => st >= 200 && st < 300),
+        `${key}: a success response was validated (got ${got.length ? got.join(", ") : "no call"})`);
+    }
+  }
 }
 
 async function main() {

@@ -800,6 +800,15 @@ export interface paths {
                 400: components["responses"]["BadRequest"];
                 401: components["responses"]["Unauthorized"];
                 403: components["responses"]["Forbidden"];
+                /** @description out_of_stock: a unit asked for is one the robot believes is not left (nothing is ordered then); said at once, in plain words */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["Error"];
+                    };
+                };
                 413: components["responses"]["TooLarge"];
                 422: components["responses"]["Error"];
                 429: components["responses"]["TooManyRequests"];
