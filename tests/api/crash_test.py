@@ -7,7 +7,9 @@ Each round starts the server on a fresh database with a slowed-down robot (step_
 places orders from the kiosk, SIGKILLs the server at a seeded random moment, restarts it on
 the same database and checks: every order acknowledged with 202 is there; every cycle listed
 before the kill is still listed; the orders left pending resume and end delivered, or failed
-with a reason. Loopback only; every wait is bounded.
+with a reason. Some order is pending at every kill (read back just before it; if the seeded
+moment finds them all ended, one more is placed and the kill follows its 202), so the resume is
+checked each round. Loopback only; every wait is bounded.
 """
 import json
 import os
@@ -24,6 +26,7 @@ OPERATOR = "crash-test-operator-token"
 KIOSK = "crash-test-kiosk-token"
 check = harness.Checks()
 cycles_checked = 0  # cycles seen before a kill and looked for after it, over all rounds
+pending_checked = 0  # orders pending at a kill, whose resume after it was checked
 
 
 class Server:
@@ -70,13 +73,34 @@ def one_round(binary, src, seed):
             if st == 202:
                 acked.append(j["id"])
         time.sleep(rng.uniform(0.0, 1.5))
+
         st, j = s.request("GET", "/api/v1/cycles?limit=500", OPERATOR)
         check(st == 200, "round %d: cycles listed before the kill (%d)" % (seed, st))
         cycles_before = {c["id"] for c in j["cycles"]} if st == 200 else set()
-        global cycles_checked
+        global cycles_checked, pending_checked
         cycles_checked += len(cycles_before)
+
+        def pending():
+            out = []
+            for oid in acked:
+                st, o = s.request("GET", "/api/v1/orders/%d" % oid, KIOSK)
+                if st == 200 and o["status"] not in ("delivered", "failed"):
+                    out.append(oid)
+            return out
+        left = pending()
+        if not left:
+            # Every order ended before the seeded moment: one more, killed right after its 202
+            # (it waits for the robot, or is just taken up).
+            for item in ["soup", "beer", "soda", "biscuits", "cereal"]:
+                st, j = s.request("POST", "/api/v1/orders", KIOSK, {"item": item})
+                if st == 202:
+                    acked.append(j["id"])
+                    left = [j["id"]]
+                    break
         s.kill9()
         check(len(acked) > 0, "round %d: orders were acknowledged before the kill" % seed)
+        check(len(left) > 0, "round %d: an order was pending at the kill (%d of %d)" % (seed, len(left), len(acked)))
+        pending_checked += len(left)
 
         s = Server(binary, config_path, db, src)
         try:
@@ -103,6 +127,8 @@ def one_round(binary, src, seed):
                 time.sleep(0.2)
             check(len(final) == len(acked), "round %d: every order ended after the restart (%d of %d)"
                   % (seed, len(final), len(acked)))
+            check(all(oid in final for oid in left), "round %d: the orders pending at the kill (%s) resumed and ended"
+                  % (seed, [oid for oid in left if oid not in final]))
             for oid, o in final.items():
                 if o["status"] == "failed":
                     check(o.get("reason"), "round %d: failed order %d says why" % (seed, oid))
@@ -116,6 +142,7 @@ def main():
     for seed in range(1, rounds + 1):
         one_round(binary, src, seed)
     check(cycles_checked > 0, "some cycles were completed before a kill (%d in all)" % cycles_checked)
+    print("crash: %d cycles and %d pending orders checked across the kills" % (cycles_checked, pending_checked), flush=True)
     check.finish()
 
 

@@ -11,8 +11,8 @@ usage: sim_child_test.py BIN_DIR SOURCE_DIR
    restarts its simulator by itself; answering the help with `resume` takes the plan up again
    and the order ends (delivered, or failed with a reason: the restarted simulator's world is
    the world file's again).
-3. Killed again (serving biscuits): answering give_up fails that order with a reason, and the order placed while
-   the robot was lost is then served.
+3. Killed again (serving biscuits): answering give_up fails that order with a reason; told by the
+   operator where the soup is in the restarted simulator's world, the robot then delivers it.
 4. SIGTERM stops the server and its simulator; SIGKILL of the server leaves no simulator behind.
 Every wait is bounded; the measured times are printed.
 """
@@ -162,24 +162,27 @@ def main():
             check(end3.get("status") == "failed" and end3.get("reason"), "give_up fails order 3 with a reason (%r)" % end3.get("reason"))
             wait_for("the simulator back", lambda: s.robot().get("link") == "alive", 20)
             # The restarted simulator's world is the world file's again, so what the robot
-            # believed may no longer hold: it serves, or asks a person (and a give_up ends it).
-            # An item the robot still believes is in the store (what was delivered has left it).
-            for item in ("soup", "cereal", "biscuits", "soda"):
-                st, o4 = s.post("/api/v1/orders", {"item": item}, token=KIOSK)
-                if st == 202:
-                    break
-                check(st == 409 and o4["error"]["code"] == "out_of_stock", "a refused order is out of stock (%d %r)" % (st, o4))
-            check(st == 202, "order 4 accepted")
+            # believed may no longer hold (it moved the soup to shelf2 in the first one; the
+            # file has it on shelf1). The operator reports where the soup is, and the robot must
+            # serve it: delivered, the order after the one given up.
+            st, _ = s.post("/api/v1/reports", {"placed": [{"item": "soup", "location": "shelf1"}]})
+            check(st == 202, "the operator reports the soup on shelf1 (%d)" % st)
+            believed, _ = wait_for("the soup believed on shelf1", lambda: any(
+                b.get("item", "").split(".")[0] == "soup" and b.get("at") == "shelf1" for b in s.state().get("beliefs", [])), 20)
+            check(believed, "the robot believes the report (%r)" % s.state().get("beliefs"))
+            st, o4 = s.post("/api/v1/orders", {"item": "soup"}, token=KIOSK)
+            check(st == 202, "order 4 accepted (%d %r)" % (st, o4))
             ended, _ = wait_for("order 4 to end or a help request",
                                 lambda: s.order_status(o4["id"]).get("status") in ("delivered", "failed") or s.pending_help(), 90)
             asked = s.pending_help()
             if asked:
                 s.post("/api/v1/help/%d/answer" % asked["id"], {"answer": "give_up"})
             end4 = s.order_ended(o4["id"], 60)
-            check(end4.get("status") == "delivered" or (end4.get("status") == "failed" and end4.get("reason")),
-                  "the robot serves on after giving up (%s; %s)" % (
-                      end4.get("status"), json.dumps({k: s.state().get(k) for k in ("status", "situation", "help")})))
-            print("order 4:", end4.get("status"), "after a help request" if asked else "", flush=True)
+            check(end4.get("status") == "delivered" and not asked,
+                  "the robot serves on after giving up: order 4 delivered (%s %s; %s)" % (
+                      end4.get("status"), "after a help request" if asked else "",
+                      json.dumps({k: s.state().get(k) for k in ("status", "situation", "help")})))
+            print("order 4:", end4.get("status"), end4.get("reason"), flush=True)
 
             # 4. SIGTERM: the simulator goes with the server.
             pid = s.robot().get("sim_pid", 0)

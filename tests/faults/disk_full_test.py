@@ -129,16 +129,26 @@ def main():
                     os.remove(filler)
                 else:
                     resource.prlimit(s.proc.pid, resource.RLIMIT_FSIZE, (resource.RLIM_INFINITY, resource.RLIM_INFINITY))
-                resumed = faults.wait_for("orders accepted again",
-                                          lambda: s.request("POST", "/api/v1/orders", KIOSK, {"item": "beer"}), 20,
-                                          step=0.5)
+                # Probes until one is acknowledged (refusals meanwhile are the full disk's 503s);
+                # every acknowledged probe joins the orders the restart must hold.
+                probes = []
+
+                def acknowledged():
+                    st, j = s.request("POST", "/api/v1/orders", KIOSK, {"item": "beer"})
+                    probes.append(st)
+                    if st == 202:
+                        acked.append(j["id"])
+                        return j
+                    check(st == 503, "a probe before the space is back is refused with 503 (%d %s)" % (st, j))
+                    return None
+                resumed = faults.wait_for("orders accepted again", acknowledged, 20, step=0.5)
+                check(resumed is not None, "an order is acknowledged within 20 s of the space freed (probes %s)" % probes)
                 ok = [s.request("POST", "/api/v1/orders", KIOSK, {"item": "beer"}) for _ in range(5)]
                 for st, j in ok:
                     if st == 202:
                         acked.append(j["id"])
                 check(all(st == 202 for st, _ in ok), "orders are acknowledged again once space is freed (%s)"
                       % [st for st, _ in ok])
-                del resumed
                 print("disk full: %d orders acknowledged before the disk was full, %d in all" % (full_count, len(acked)))
             finally:
                 rc = s.stop()
