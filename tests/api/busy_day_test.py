@@ -14,9 +14,15 @@ usage: busy_day_test.py BIN_DIR SOURCE_DIR [KIOSKS] [REQUESTS_PER_KIOSK]
    answered after the thaw and the order goes on. Then it is frozen again and nobody answers:
    the help request expires after help_timeout_s, that order fails with the reason, and the
    robot, thawed, serves the next one.
-3. At the end every accepted order is delivered or failed with a reason; the simulator's true
-   world agrees with the deliveries (each product's units in the store are its stock less the
-   units delivered); and the database agrees with the API, order by order.
+3. Every accepted order is delivered or failed with a reason, and the robot delivered orders
+   after the one whose help expired.
+4. What is left of the stock is ordered until each product is refused as out of stock, and each
+   of those orders is delivered; then an order for any product is refused at once. The
+   simulator's true world agrees with the deliveries (each product's units in the store are its
+   stock less the units delivered); and the database agrees with the API, order by order. How
+   many of the 19 units were sold, and what is left where the robot no longer believes it, is
+   printed (after the expired help the robot gives up on the products of the shelf it was lost
+   at: every later order for them fails with gave_up, and they read as out of stock).
 The figures (requests answered per second, orders ended per minute, time to serve, queue
 places) are printed for BENCHMARKS.md.
 """
@@ -164,7 +170,9 @@ def main():
 
             # 3. Lost again, and nobody answers: the help expires, that order fails, the next is served.
             remaining = [oid for oid in accepted if orders[oid]["status"] not in ("delivered", "failed")]
+            check(len(remaining) >= 2, "orders are left for the second loss and after it (%r)" % remaining)
             expired_order = None
+            expired_at_ms = None
             if len(s.json("/api/v1/help?status=pending").get("help") or []) == 0 and remaining:
                 frozen, help2 = freeze_mid_task(s, "lost again")
                 gone, t = wait_for("the help request to expire",
@@ -178,6 +186,7 @@ def main():
                 failed = failed or []
                 check(len(failed) == 1, "the order that needed it failed with the reason (%r)" % failed)
                 expired_order = failed[0]["id"] if failed else None
+                expired_at_ms = failed[0]["updated_ms"] if failed else None
                 if help2:
                     st, j = request(s.port, "POST", "/api/v1/help/%d/answer" % help2["id"], OPERATOR, {"answer": "resume"})
                     check(st == 409 and j["error"]["code"] == "expired", "a late answer is refused (%d %r)" % (st, j))
@@ -191,7 +200,34 @@ def main():
             final = s.json("/api/v1/orders?limit=1000").get("orders", [])
             delivered = [o for o in final if o["status"] == "delivered"]
             check(all(o.get("reason") for o in final if o["status"] == "failed"), "every failed order has a reason")
-            check(any(o["id"] != expired_order for o in delivered), "the robot served on after the expired help")
+            served_after = [o["id"] for o in delivered if expired_at_ms is not None and o["updated_ms"] > expired_at_ms]
+            check(served_after, "the robot served on after the expired help: orders delivered after it failed (%r)"
+                  % served_after)
+
+            # 4. The rest of the stock, ordered until each product is refused, and delivered.
+            rest = []
+            for item in ITEMS:
+                for _ in range(STOCK[item] + 1):
+                    st, j = request(s.port, "POST", "/api/v1/orders", kiosk_token(0), {"item": item})
+                    if st != 202:
+                        check(st == 409 and (j or {}).get("error", {}).get("code") == "out_of_stock",
+                              "the rest of the %s: ordered until out of stock (%d %r)" % (item, st, j))
+                        break
+                    rest.append(j["id"])
+            ended, t = wait_for("the rest of the stock delivered", lambda: all(
+                o["status"] in ("delivered", "failed") for o in s.json("/api/v1/orders?limit=1000").get("orders", [])), 120)
+            check(ended, "the rest of the stock ordered (%d orders) is served (%.1f s)" % (len(rest), t))
+            final = s.json("/api/v1/orders?limit=1000").get("orders", [])
+            delivered = [o for o in final if o["status"] == "delivered"]
+            check(all(o["status"] == "delivered" for o in final if o["id"] in rest),
+                  "every order for the rest of the stock is delivered (%r)" % [
+                      (o["id"], o["item"], o["status"], o.get("reason")) for o in final if o["id"] in rest])
+            for o in final:
+                if o["status"] == "failed":
+                    print("day: order %d (%s) failed: %s" % (o["id"], o["item"], o.get("reason")), flush=True)
+            print("day: %d of the %d units sold (%r)" % (len(delivered), sum(STOCK.values()),
+                                                         {i: sum(1 for o in delivered if o["item"] == i) for i in ITEMS}),
+                  flush=True)
 
             # The simulator's true world agrees with the deliveries.
             world = s.json("/api/v1/world")
@@ -207,13 +243,11 @@ def main():
                       "%s: the simulator handed over as many as were delivered (%r)" % (item, world.get("handed_over")))
             # Sold out: the robot's beliefs are empty and mean none is left (not the report again),
             # so an order for any product is refused at once (found by tests/soak/soak.py).
-            if all(in_store.count(item) == 0 for item in ITEMS):
-                for item in ITEMS:
-                    st, j = request(s.port, "POST", "/api/v1/orders", kiosk_token(0), {"item": item})
-                    check(st == 409 and (j or {}).get("error", {}).get("code") == "out_of_stock",
-                          "sold out: an order for %s is refused as out of stock (%d %r)" % (item, st, j))
-            else:
-                print("day: not everything was sold; the sold-out check did not run", flush=True)
+            print("day: left in the store and the robot's hands: %r" % sorted(in_store), flush=True)
+            for item in ITEMS:
+                st, j = request(s.port, "POST", "/api/v1/orders", kiosk_token(0), {"item": item})
+                check(st == 409 and (j or {}).get("error", {}).get("code") == "out_of_stock",
+                      "sold out: an order for %s is refused as out of stock (%d %r)" % (item, st, j))
             # The database agrees with the API.
             db = sqlite3.connect("file:%s?mode=ro" % s.db, uri=True)
             rows = {r[0]: (r[1], r[2], r[3]) for r in db.execute("SELECT id, item, status, reason FROM orders")}
