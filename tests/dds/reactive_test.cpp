@@ -112,9 +112,14 @@ struct ReactiveLongMoves : Reactive {
   ReactiveLongMoves() { scale = 1200.0; }
 };
 
+// Not before its travel time (the lower bound is the simulator's own wait, so it cannot be
+// flaky); the upper bound is the robot's move timeout.
 TEST_F(Reactive, AMoveArrivesAfterItsTravelTime) {
+  const double travel_s =
+      domain.travel("customer", "shelf2") * domain.planning.time_per_distance * scale;  // 2 s
+  ASSERT_GT(travel_s, 1.0);
   const auto t0 = Clock::now();
-  auto move = std::async(std::launch::async, [&] { return robot.move("shelf2"); });  // 2 m: 2 s
+  auto move = std::async(std::launch::async, [&] { return robot.move("shelf2"); });
   const auto busy = status_until(robot, [](const RobotStatusView& s) { return s.state == "busy"; });
   ASSERT_TRUE(busy && busy->state == "busy");
   EXPECT_EQ(busy->destination, "shelf2");
@@ -123,6 +128,8 @@ TEST_F(Reactive, AMoveArrivesAfterItsTravelTime) {
   const RobotResult r = move.get();
   const auto took = Clock::now() - t0;
   EXPECT_TRUE(r.ok()) << r.detail;
+  EXPECT_GE(std::chrono::duration<double>(took).count(), travel_s)
+      << "arrived before its travel time";
   EXPECT_EQ(at(), "shelf2");
   const auto idle = status_until(
       robot, [](const RobotStatusView& s) { return s.state == "idle" && s.at == "shelf2"; });
