@@ -115,9 +115,21 @@ async def run(port, slow):
             if run_no:
                 await loop.run_in_executor(None, request, port, "POST", "/api/v1/reset", OPERATOR, {"world": "paper"})
                 await asyncio.sleep(1.0)
-            st, j = await loop.run_in_executor(None, request, port, "POST", "/api/v1/orders", KIOSK, {"item": "soda"})
-            if st == 202:
-                ids.append(j["id"])
+            # The reset is accepted (202) before the worker applies it: until then the robot
+            # still believes the paper world's one soda gone, and an order is refused with 409
+            # out_of_stock. Ordered again until the reset has taken effect; any other answer,
+            # or a refusal that lasts, fails the run (it would test nothing).
+            deadline = time.time() + 60
+            while True:
+                st, j = await loop.run_in_executor(None, request, port, "POST", "/api/v1/orders", KIOSK, {"item": "soda"})
+                if st == 409 and (j or {}).get("error", {}).get("code") == "out_of_stock" and run_no and time.time() < deadline:
+                    await asyncio.sleep(0.2)
+                    continue
+                break
+            check(st == 202, "run %d: the order is taken (%d %s)" % (run_no, st, j))
+            if st != 202:
+                continue
+            ids.append(j["id"])
             deadline = time.time() + 60
             while time.time() < deadline:
                 st, o = await loop.run_in_executor(None, request, port, "GET", "/api/v1/orders/%d" % j["id"], OPERATOR)
