@@ -4,8 +4,6 @@
 #include <utility>
 
 #include "inference/planning.hpp"
-#include "inference/primitive_effects.hpp"
-#include "inference/stock.hpp"
 
 namespace situate {
 
@@ -27,16 +25,6 @@ std::string to_string(DmStatus s) {
 
 namespace {
 
-// i_will_bring_you(soda) -> "i will bring you soda"; a unit is said as its product
-// (i_will_bring_you(soda.2): "i will bring you soda").
-std::string speech(const Domain& domain, const Term& t) {
-  std::string out(t.is_atom() && domain.item(t.functor) ? product_of(t.functor)
-                                                        : std::string_view(t.functor));
-  std::replace(out.begin(), out.end(), '_', ' ');
-  for (const auto& a : t.args) out += " " + speech(domain, a);
-  return out;
-}
-
 // Replaces (or adds) the binding of `var`.
 void rebind(Bindings& b, const std::string& var, const Term& value) {
   Bindings out;
@@ -46,21 +34,18 @@ void rebind(Bindings& b, const std::string& var, const Term& value) {
   b = std::move(out);
 }
 
-Term failed(const FailureKind& k) {
-  return Term("failed", {Term(to_string(k))});
-}
-
 }  // namespace
 
 DialogueManager::DialogueManager(const Domain& domain, const TaskStructure& task, RobotPort& robot,
                                  EventSink& sink, WorldState initial, DialogueOptions options)
     : domain_(domain),
       task_(task),
-      commands_(CommandRegistry::for_domain(domain)),
+      registry_(CommandRegistry::for_domain(domain)),
       robot_(robot),
       sink_(sink),
       options_(std::move(options)),
-      beliefs_(domain, std::move(initial)) {
+      beliefs_(domain, std::move(initial)),
+      commands_(domain, robot, beliefs_, sink) {
   const TaskDef* main = task_.task(task_.main);
   if (!main) {
     fail("the task structure has no main task '" + task_.main + "'");
@@ -90,15 +75,7 @@ DmStatus DialogueManager::run(std::size_t max_steps) {
 
 bool DialogueManager::notice_robot() {
   if (status_ == DmStatus::kFinished || status_ == DmStatus::kError) return false;
-  const std::optional<RobotWhereabouts> w = robot_.whereabouts();
-  if (!w) return false;
-  const std::string noticed = beliefs_.follow_robot(w->at, w->holding);
-  if (noticed.empty()) return false;
-  sink_.on_robot({"unbidden", FailureKind::kNone,
-                  "the robot reports what no command of this task did (moved by hand or by "
-                  "someone else): " +
-                      noticed + "; the beliefs follow"});
-  return true;
+  return commands_.notice_unbidden();
 }
 
 // ---- the task graph -------------------------------------------------------------------
@@ -360,7 +337,7 @@ void DialogueManager::do_action(const Term& a) {
   if (!a.is_ground()) return fail("unbound variable in the action '" + a.str() + "'");
   const auto arg = [&](std::size_t i) { return a.args[i].str(); };
   if (a.functor == "say") {
-    robot_event(a, robot_.say(speech(domain_, a.args[0])));
+    commands_.say(a, spoken(domain_, a.args[0]));
   } else if (a.functor == "request") {
     beliefs_.request(arg(0));
   } else if (a.functor == "served") {
@@ -374,126 +351,23 @@ void DialogueManager::do_action(const Term& a) {
   }
 }
 
-// ---- robot commands and the world -------------------------------------------------------
-
-void DialogueManager::robot_event(const Term& command, const RobotResult& r) {
-  sink_.on_robot({command.str(), r.failure, r.detail});
-}
+// ---- commands ----------------------------------------------------------------------
 
 DialogueManager::Outcome DialogueManager::execute(const Term& cmd, const Situation* in) {
-  const CommandSpec* spec = commands_.find(cmd.functor, cmd.arity());
+  const CommandSpec* spec = registry_.find(cmd.functor, cmd.arity());
   if (!spec)
-    return Outcome{
-        FailureKind::kOther, failed(FailureKind::kOther),
-        "unknown command " + cmd.str() + ": domain " + domain_.name + " has " + commands_.listed()};
+    return not_given("unknown command " + cmd.str() + ": domain " + domain_.name + " has " +
+                     registry_.listed());
   switch (spec->kind) {
     case CommandKind::kPrimitive:
-      return run_primitive(*spec->primitive, cmd);
+      return commands_.run_primitive(*spec->primitive, cmd);
     case CommandKind::kUsualSkill:
     case CommandKind::kDomainSkill:
-      return run_skill(cmd, cmd);
+      return commands_.run_skill(cmd, cmd);
     case CommandKind::kInference:
       return run_inference(cmd, in);
   }
-  return Outcome{FailureKind::kOther, failed(FailureKind::kOther), "unknown command " + cmd.str()};
-}
-
-// A primitive of the domain: its parameters bound by the command (and, where the command does
-// not give them, by where the robot is and by its preconditions over what the robot knows),
-// performed by the skill the domain binds it to; on success what it adds and deletes is known.
-DialogueManager::Outcome DialogueManager::run_primitive(const PrimitiveSchema& prim,
-                                                        const Term& cmd) {
-  auto given = bind_primitive(prim, cmd);
-  if (!given)
-    return Outcome{FailureKind::kOther, failed(FailureKind::kOther),
-                   cmd.str() + " does not fit primitive " + prim.name};
-  Bindings b =
-      primitive_applies(prim, beliefs_.knowledge(), *given, state().robot_at).value_or(*given);
-  if (prim.at && Term(*prim.at).is_variable() && !b.find(*prim.at) && !state().robot_at.empty())
-    b.bind(*prim.at, Term(state().robot_at));
-  const Term skill = substitute(prim.skill, b);
-  if (!skill.is_ground())
-    return Outcome{FailureKind::kOther, failed(FailureKind::kOther),
-                   "cannot tell the robot how to " + cmd.str() + ": its skill " + skill.str() +
-                       " is not ground"};
-  Outcome o = run_skill(skill, cmd);
-  if (!o.ok()) {
-    if (auto it = prim.failure_events.find(o.failure.name()); it != prim.failure_events.end())
-      o.event = substitute(it->second, b);  // what this kind of failure means for this primitive
-    return o;
-  }
-  beliefs_.apply_known_effects(prim, b);
-  if (prim.event) {
-    o.event = substitute(*prim.event, b);
-  } else if (!usual_skill(skill.functor, skill.arity())) {
-    std::vector<Term> shown;
-    for (const auto& v : prim.label) shown.push_back(substitute(Term(v), b));
-    o.event = Term("done", {Term(prim.name, std::move(shown))});
-  }
-  return o;
-}
-
-DialogueManager::Outcome DialogueManager::run_skill(const Term& skill, const Term& shown) {
-  auto failure = [&](const RobotResult& r) {
-    return Outcome{
-        r.failure, failed(r.failure),
-        shown.str() + " failed: " + (r.detail.empty() ? to_string(r.failure) : r.detail)};
-  };
-  const auto usual = usual_skill(skill.functor, skill.arity());
-  if (!usual) {
-    const SkillResult r = robot_.skill(skill.functor, skill.args);
-    robot_event(shown, r);
-    if (!r.ok()) return failure(r);
-    for (const auto& f : r.observed) beliefs_.know(f);
-    return Outcome{FailureKind::kNone, Term("done", {skill}), ""};
-  }
-  const std::string arg = skill.args.empty() ? std::string{} : skill.args[0].str();
-  const Term event = usual_skill_event(*usual, skill, state().robot_at);
-  switch (*usual) {
-    case UsualSkill::kSay: {
-      const RobotResult r = robot_.say(speech(domain_, skill.args[0]));
-      robot_event(shown, r);
-      return r.ok() ? Outcome{FailureKind::kNone, event, ""} : failure(r);
-    }
-    case UsualSkill::kNavigate: {
-      if (!domain_.location(arg))
-        return Outcome{FailureKind::kOther, failed(FailureKind::kOther), "unknown location " + arg};
-      const RobotResult r = robot_.move(arg);
-      robot_event(shown, r);
-      if (!r.ok()) return failure(r);
-      beliefs_.moved_to(arg);
-      return Outcome{FailureKind::kNone, event, ""};
-    }
-    case UsualSkill::kPerceive: {
-      // The robot sees products (three sodas); the beliefs are about units (name_seen).
-      SearchResult r = robot_.search(std::string(product_of(arg)));
-      robot_event(shown, r);
-      const std::vector<std::string> seen =
-          beliefs_.seen_units(r.seen, arg.empty() ? std::vector<std::string>{} : std::vector{arg});
-      beliefs_.observe(state().robot_at, seen, r.facts);
-      if (r.ok() && !arg.empty() && std::find(seen.begin(), seen.end(), arg) == seen.end()) {
-        r.failure = FailureKind::kNotFound;
-        r.detail = arg + " is not seen at " + state().robot_at;
-      }
-      if (!r.ok()) return failure(r);
-      return Outcome{FailureKind::kNone, event, ""};
-    }
-    case UsualSkill::kGrasp: {
-      const RobotResult r = robot_.grasp(std::string(product_of(arg)));
-      robot_event(shown, r);
-      if (!r.ok()) return failure(r);
-      beliefs_.grasped(r.arm, arg);
-      return Outcome{FailureKind::kNone, event, ""};
-    }
-    case UsualSkill::kRelease: {
-      const RobotResult r = robot_.release(std::string(product_of(arg)));
-      robot_event(shown, r);
-      if (!r.ok()) return failure(r);
-      beliefs_.released(arg);
-      return Outcome{FailureKind::kNone, event, ""};
-    }
-  }
-  return Outcome{FailureKind::kOther, failed(FailureKind::kOther), "unknown skill " + skill.str()};
+  return not_given("unknown command " + cmd.str());
 }
 
 CycleOptions DialogueManager::cycle_options(int cycle_number) const {
@@ -518,9 +392,7 @@ Term goals_term(const std::vector<GoalAction>& goals) {
 // call them too): its result comes back as the event, so an expectation binds it to the
 // task's variables.
 DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const Situation* in) {
-  const auto no = [](std::string why) {
-    return Outcome{FailureKind::kOther, failed(FailureKind::kOther), std::move(why)};
-  };
+  const auto no = [](std::string why) { return not_given(std::move(why)); };
   const CycleOptions co = cycle_options(1);
   auto with_stop = [&](auto stage) {
     if (!stage.stop.active()) stage.stop = co.stop;
@@ -632,8 +504,8 @@ void DialogueManager::lose_ground(const Outcome& o) {
     // Something heard that no expectation is about: say so and keep listening.
     express(emotion_for(Moment::kNoExpectationMet), 0.4,
             "no expectation in " + where + " is about " + o.event.str());
-    robot_event(Term("say", {Term("i_did_not_understand")}),
-                robot_.say("i did not understand " + speech(domain_, o.event)));
+    commands_.say(Term("say", {Term("i_did_not_understand")}),
+                  "i did not understand " + spoken(domain_, o.event));
     reason_ = "nothing expected " + o.event.str() + " in " + where + ": still listening";
     if (!order_.order_id.empty())
       sink_.on_order({order_.order_id, order_.content, "failed", reason_});
@@ -721,7 +593,7 @@ void DialogueManager::plan_step() {
   const PrimitiveSchema* prim = domain_.primitive(action.functor);
   if (!prim)
     return fail("the plan step '" + action.str() + "' is no primitive of domain " + domain_.name);
-  const Outcome o = run_primitive(*prim, action);
+  const Outcome o = commands_.run_primitive(*prim, action);
   if (o.ok()) {
     attempts_ = 0;
     if (prim->skill.functor == "perceive" && !cmd.args.empty())
@@ -787,7 +659,7 @@ void DialogueManager::ask_help(const std::string& reason, std::optional<Term> as
     if (domain_.item(arg.str())) question = Term("where", {arg});
   }
   help_ = HelpRequest{next_help_id_++, f.task->id, f.at->id, question, reason};
-  robot_event(Term("say", {question}), robot_.say("please help me: " + speech(domain_, question)));
+  commands_.say(Term("say", {question}), "please help me: " + spoken(domain_, question));
   sink_.on_help({*help_, false, Term()});
   plan_.clear();
   plan_index_ = 0;
@@ -821,7 +693,7 @@ Result<bool> DialogueManager::resolve_help(const Term& answer, const std::string
   end_loss();
   express(Emotion::kNeutral, 0.0, (why.empty() ? "help arrived: " : why + ": ") + answer.str());
   // The robot may have been restarted or moved while it was lost: it knows where it is.
-  if (auto w = robot_.whereabouts()) beliefs_.take_robot(w->at, w->holding);
+  commands_.take_whereabouts();
   const std::optional<Interrupted> interrupted = std::exchange(interrupted_, std::nullopt);
   if (interrupted && interrupted->in_plan && answer != Term("give_up")) {
     plan_ = interrupted->plan;
@@ -868,7 +740,7 @@ Result<bool> DialogueManager::resolve_help(const Term& answer, const std::string
 void DialogueManager::express(Emotion e, double intensity, std::string reason) {
   auto c = emotions_.express(e, intensity, std::move(reason));
   if (!c) return;
-  for (double g : c->gesture) robot_.face(c->to, g);
+  for (double g : c->gesture) commands_.face(c->to, g);
   sink_.on_emotion(*c);
 }
 

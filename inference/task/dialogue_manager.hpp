@@ -52,6 +52,7 @@
 #include "inference/task/command_registry.hpp"
 #include "inference/task/emotion_engine.hpp"
 #include "inference/task/event_sink.hpp"
+#include "inference/task/robot_commands.hpp"
 #include "inference/task/robot_port.hpp"
 #include "inference/task/task.hpp"
 
@@ -123,12 +124,7 @@ class DialogueManager {
   int total_cycles() const { return total_cycles_; }
 
  private:
-  struct Outcome {
-    FailureKind failure = FailureKind::kNone;
-    Term event;
-    std::string detail;
-    bool ok() const { return failure == FailureKind::kNone; }
-  };
+  using Outcome = CommandOutcome;
   // A recovery protocol's dialogue model under way: the failure it was called for, whether it
   // interrupted a plan step, and the retries counted so far for the failed command.
   struct ProtocolCall {
@@ -150,13 +146,9 @@ class DialogueManager {
   // A command of the registry: `in` is the situation it is performed in (a plan situation's
   // goals), null for a plan step.
   Outcome execute(const Term& command, const Situation* in = nullptr);
-  Outcome run_primitive(const PrimitiveSchema& prim, const Term& command);
-  // A robot skill, reported as `shown` (the command the task or plan gave).
-  Outcome run_skill(const Term& skill, const Term& shown);
   Outcome run_inference(const Term& command, const Situation* in);
   Outcome execute_plan(PlanningResult p, const std::vector<GoalAction>& goals, std::string why);
   CycleOptions cycle_options(int cycle_number) const;
-  void accept(const DiagnosisResult& d);
   void conclude(const Outcome& o);
   // The recovery protocol of the failure's kind, if it has a try left: true when it acted (a
   // retry is due, or its dialogue model now runs).
@@ -192,15 +184,15 @@ class DialogueManager {
   void fail(std::string message);
 
   bool catch_up(Frame& f);
-  void robot_event(const Term& command, const RobotResult& r);
 
   const Domain& domain_;
   const TaskStructure& task_;
-  const CommandRegistry commands_;
-  RobotPort& robot_;
+  const CommandRegistry registry_;
+  RobotPort& robot_;  // listen() only: every command goes through commands_
   EventSink& sink_;
   DialogueOptions options_;
   Beliefs beliefs_;
+  RobotCommands commands_;  // after beliefs_, which it updates
   EmotionEngine emotions_;
 
   std::vector<Frame> stack_;
