@@ -45,7 +45,8 @@ DialogueManager::DialogueManager(const Domain& domain, const TaskStructure& task
       sink_(sink),
       options_(std::move(options)),
       beliefs_(domain, std::move(initial)),
-      commands_(domain, robot, beliefs_, sink) {
+      commands_(domain, robot, beliefs_, sink),
+      help_(sink) {
   const TaskDef* main = task_.task(task_.main);
   if (!main) {
     fail("the task structure has no main task '" + task_.main + "'");
@@ -651,16 +652,9 @@ void DialogueManager::robot_lost(const Outcome& o) {
 void DialogueManager::ask_help(const std::string& reason, std::optional<Term> asked) {
   Frame& f = stack_.back();
   express(emotion_for(Moment::kHelpNeeded), 1.0, "the task cannot be completed: " + reason);
-  Term question("help", {Term(f.at->id)});
-  if (asked) {
-    question = std::move(*asked);
-  } else if (f.at->command && f.at->command->arity() == 1) {
-    const Term arg = substitute(f.at->command->args[0], f.vars);
-    if (domain_.item(arg.str())) question = Term("where", {arg});
-  }
-  help_ = HelpRequest{next_help_id_++, f.task->id, f.at->id, question, reason};
+  Term question = asked ? std::move(*asked) : help_question(domain_, *f.at, f.vars);
   commands_.say(Term("say", {question}), "please help me: " + spoken(domain_, question));
-  sink_.on_help({*help_, false, Term()});
+  help_.ask(f.task->id, f.at->id, std::move(question), reason);
   plan_.clear();
   plan_index_ = 0;
   task_plan_ = false;
@@ -670,26 +664,19 @@ void DialogueManager::ask_help(const std::string& reason, std::optional<Term> as
 }
 
 Result<bool> DialogueManager::answer_help(std::uint64_t id, const Term& answer) {
-  if (!help_ || help_->id != id)
-    return Error{"", "", "no help request " + std::to_string(id) + " is pending"};
-  if (!answer.is_ground())
-    return Error{"", "", "a help answer must be ground: '" + answer.str() + "'"};
-  sink_.on_help({*help_, true, answer});
-  return resolve_help(answer, "");
+  auto question = help_.answer(id, answer);
+  if (!question) return question.error();
+  return resolve_help(answer, *question, "");
 }
 
 Result<bool> DialogueManager::expire_help(std::uint64_t id, const std::string& reason) {
-  if (!help_ || help_->id != id)
-    return Error{"", "", "no help request " + std::to_string(id) + " is pending"};
-  HelpEvent e{*help_, true, Term("give_up")};
-  e.expired = true;
-  sink_.on_help(e);
-  return resolve_help(Term("give_up"), reason);
+  auto question = help_.expire(id);
+  if (!question) return question.error();
+  return resolve_help(Term("give_up"), *question, reason);
 }
 
-Result<bool> DialogueManager::resolve_help(const Term& answer, const std::string& why) {
-  const Term question = help_ ? help_->question : Term();
-  help_.reset();
+Result<bool> DialogueManager::resolve_help(const Term& answer, const Term& question,
+                                           const std::string& why) {
   end_loss();
   express(Emotion::kNeutral, 0.0, (why.empty() ? "help arrived: " : why + ": ") + answer.str());
   // The robot may have been restarted or moved while it was lost: it knows where it is.

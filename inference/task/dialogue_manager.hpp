@@ -52,6 +52,7 @@
 #include "inference/task/command_registry.hpp"
 #include "inference/task/emotion_engine.hpp"
 #include "inference/task/event_sink.hpp"
+#include "inference/task/help_desk.hpp"
 #include "inference/task/robot_commands.hpp"
 #include "inference/task/robot_port.hpp"
 #include "inference/task/task.hpp"
@@ -116,7 +117,7 @@ class DialogueManager {
   DmStatus status() const { return status_; }
   WhereReport where() const;
   const WorldState& state() const { return beliefs_.state(); }
-  std::optional<HelpRequest> pending_help() const { return help_; }
+  std::optional<HelpRequest> pending_help() const { return help_.pending(); }
   // The input that started the order being served (order_id empty when none is).
   const InputEvent& current_order() const { return order_; }
   const std::string& error() const { return error_; }
@@ -166,7 +167,8 @@ class DialogueManager {
   // takes it, the frames above are abandoned and the loss of ground ends. False (nothing
   // changed) when none expects it.
   bool unwind(const Term& event, const std::string& why, std::size_t from);
-  Result<bool> resolve_help(const Term& answer, const std::string& why);
+  // `question`: the one the answer is to.
+  Result<bool> resolve_help(const Term& answer, const Term& question, const std::string& why);
   // The loss of ground is over, whatever was under way (cycles, a plan, retries): the task
   // goes on.
   void end_loss();
@@ -227,8 +229,7 @@ class DialogueManager {
   };
   std::optional<Interrupted> interrupted_;
 
-  std::optional<HelpRequest> help_;
-  std::uint64_t next_help_id_ = 1;
+  HelpDesk help_;
   InputEvent order_;  // the input that started the current order
 };
 
