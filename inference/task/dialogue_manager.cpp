@@ -46,7 +46,8 @@ DialogueManager::DialogueManager(const Domain& domain, const TaskStructure& task
       options_(std::move(options)),
       beliefs_(domain, std::move(initial)),
       commands_(domain, robot, beliefs_, sink),
-      help_(sink) {
+      help_(sink),
+      order_(sink) {
   const TaskDef* main = task_.task(task_.main);
   if (!main) {
     fail("the task structure has no main task '" + task_.main + "'");
@@ -117,7 +118,7 @@ void DialogueManager::perform() {
         reason_ = "listening in " + s.id + ": nothing heard yet";
         return;
       }
-      order_ = r.event;
+      order_.heard(r.event);
       conclude(Outcome{FailureKind::kNone, beliefs_.heard_as_units(r.event.content), ""});
       return;
     }
@@ -291,11 +292,10 @@ void DialogueManager::take_arc(Frame& f, const Arc& arc, Bindings b, const Term&
     express(arc.expectation.emotive->emotion, arc.expectation.emotive->intensity,
             "expectation " + arc.expectation.pattern.str() + " met in " + from);
   if (!arc.order.empty())
-    sink_.on_order(
-        {order_.order_id, order_.content, arc.order,
-         "expectation " + arc.expectation.pattern.str() + " met by " + event.str() + " in " + from +
-             (arc.order == "failed" && !why.empty() && why != event.str() ? ": " + why : "")});
-  if (arc.order == "delivered" || arc.order == "failed") order_ = {};
+    order_.update(
+        arc.order,
+        "expectation " + arc.expectation.pattern.str() + " met by " + event.str() + " in " + from +
+            (arc.order == "failed" && !why.empty() && why != event.str() ? ": " + why : ""));
   enter(f, f.task->situation(arc.next),
         "expectation " + arc.expectation.pattern.str() + " met by " + event.str() + " in " + from +
             (resumed ? ": the expectations are met again, the task resumes" : ""));
@@ -508,9 +508,7 @@ void DialogueManager::lose_ground(const Outcome& o) {
     commands_.say(Term("say", {Term("i_did_not_understand")}),
                   "i did not understand " + spoken(domain_, o.event));
     reason_ = "nothing expected " + o.event.str() + " in " + where + ": still listening";
-    if (!order_.order_id.empty())
-      sink_.on_order({order_.order_id, order_.content, "failed", reason_});
-    order_ = {};
+    order_.not_understood(reason_);
     return;
   }
   if (!lost_) {

@@ -50,6 +50,7 @@
 #include "inference/state.hpp"
 #include "inference/task/beliefs.hpp"
 #include "inference/task/command_registry.hpp"
+#include "inference/task/current_order.hpp"
 #include "inference/task/emotion_engine.hpp"
 #include "inference/task/event_sink.hpp"
 #include "inference/task/help_desk.hpp"
@@ -119,7 +120,7 @@ class DialogueManager {
   const WorldState& state() const { return beliefs_.state(); }
   std::optional<HelpRequest> pending_help() const { return help_.pending(); }
   // The input that started the order being served (order_id empty when none is).
-  const InputEvent& current_order() const { return order_; }
+  const InputEvent& current_order() const { return order_.current(); }
   const std::string& error() const { return error_; }
   std::size_t steps() const { return steps_; }
   int total_cycles() const { return total_cycles_; }
@@ -230,7 +231,7 @@ class DialogueManager {
   std::optional<Interrupted> interrupted_;
 
   HelpDesk help_;
-  InputEvent order_;  // the input that started the current order
+  CurrentOrder order_;
 };
 
 }  // namespace situate
