@@ -244,8 +244,6 @@ void DialogueManager::end_loss() {
   cycles_ = 0;
   attempts_ = 0;
   plan_.clear();
-  plan_index_ = 0;
-  task_plan_ = false;
   mode_ = Mode::kPerform;
   status_ = DmStatus::kRunning;
 }
@@ -273,8 +271,7 @@ void DialogueManager::take_arc(Frame& f, const Arc& arc, Bindings b, const Term&
   if (resumed) {
     lost_ = false;
     cycles_ = 0;
-    plan_.clear();
-    plan_index_ = 0;
+    plan_.drop();
     mode_ = Mode::kPerform;
   }
   for (const auto& a : arc.actions) {
@@ -470,10 +467,7 @@ DialogueManager::Outcome DialogueManager::run_inference(const Term& cmd, const S
 DialogueManager::Outcome DialogueManager::execute_plan(PlanningResult p,
                                                        const std::vector<GoalAction>& goals,
                                                        std::string why) {
-  plan_ = std::move(p.plan.steps);
-  plan_index_ = 0;
-  task_plan_ = true;
-  achieved_ = Term("achieved", {goals_term(goals)});
+  plan_.start_for_task(std::move(p.plan.steps), Term("achieved", {goals_term(goals)}));
   mode_ = Mode::kPlan;
   reason_ = std::move(why) + ": a plan of " + std::to_string(plan_.size()) + " steps";
   return Outcome{FailureKind::kNone, Term("planned"), ""};
@@ -485,7 +479,7 @@ DialogueManager::Outcome DialogueManager::execute_plan(PlanningResult p,
 // the expectation of the situation it has reached, until one is final. False when none met the
 // lost situation's.
 bool DialogueManager::catch_up(Frame& f) {
-  const std::vector<Term> events = std::exchange(plan_events_, {});
+  const std::vector<Term> events = plan_.take_events();
   bool caught = false;
   for (const Term& e : events) {
     if (f.at->kind == SituationKind::kFinal) break;
@@ -555,10 +549,7 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
     beliefs_.accept(r.diagnosis);
     diagnosed_ = r.diagnosis;
     decided_ = r.decision.chosen;
-    plan_ = r.planning.plan.steps;
-    plan_index_ = 0;
-    plan_events_.clear();
-    task_plan_ = false;
+    plan_.start(r.planning.plan.steps);
     mode_ = Mode::kPlan;
     attempts_ = 0;
     reason_ =
@@ -573,26 +564,21 @@ void DialogueManager::inference_cycle(const std::string& trigger) {
 
 void DialogueManager::plan_step() {
   Frame& f = stack_.back();
-  if (plan_index_ >= plan_.size()) {
+  if (plan_.done()) {
     mode_ = Mode::kPerform;
-    plan_.clear();
-    if (task_plan_) {
-      task_plan_ = false;
-      return conclude(Outcome{FailureKind::kNone, achieved_, ""});
-    }
+    const bool for_task = plan_.for_task();
+    plan_.end();
+    if (for_task) return conclude(Outcome{FailureKind::kNone, plan_.achieved(), ""});
     if (catch_up(f)) return;
     return enter(f, f.at,
                  "the plan of inference cycle " + std::to_string(cycles_) +
                      " is done but the expectations are not met yet: " + f.at->id + " again");
   }
-  auto parsed = parse_term(plan_[plan_index_].label);
-  if (!parsed) return fail("cannot read the plan step '" + plan_[plan_index_].label + "'");
-  const Term cmd = std::move(parsed).value();      // the contract's action string: release(soup)
-  const Term& action = plan_[plan_index_].action;  // with every parameter: release(soup,shelf2)
-  const PrimitiveSchema* prim = domain_.primitive(action.functor);
-  if (!prim)
-    return fail("the plan step '" + action.str() + "' is no primitive of domain " + domain_.name);
-  const Outcome o = commands_.run_primitive(*prim, action);
+  auto step = plan_.perform(domain_, commands_);
+  if (!step) return fail(step.error().message);
+  const Term& cmd = step->command;
+  const PrimitiveSchema* prim = step->primitive;
+  const Outcome& o = step->outcome;
   if (o.ok()) {
     attempts_ = 0;
     if (prim->skill.functor == "perceive" && !cmd.args.empty())
@@ -600,12 +586,11 @@ void DialogueManager::plan_step() {
               "the world is as hypothesized: " + cmd.args[0].str() + " is at " + state().robot_at);
     // The lost situation's own command succeeding may meet its expectations again, unless the
     // plan is still carrying something else (a rearrangement half done): then it goes on.
-    if (!task_plan_ && lost_ && f.at->command && cmd == substitute(*f.at->command, f.vars) &&
+    if (!plan_.for_task() && lost_ && f.at->command && cmd == substitute(*f.at->command, f.vars) &&
         beliefs_.holds_only(cmd) && try_arcs(f, o.event, o.event.str()))
       return;
-    if (!task_plan_) plan_events_.push_back(o.event);
-    ++plan_index_;
-    reason_ = "executing the plan: step " + std::to_string(plan_index_) + " of " +
+    plan_.advance(o.event);
+    reason_ = "executing the plan: step " + std::to_string(plan_.next_index()) + " of " +
               std::to_string(plan_.size()) + " done (" + cmd.str() + ")";
     return;
   }
@@ -622,10 +607,9 @@ void DialogueManager::plan_failure_goes_on(const Outcome& o, const std::string& 
   Frame& f = stack_.back();
   attempts_ = 0;
   if (o.failure == FailureKind::kRobotLost) return robot_lost(o);
-  if (task_plan_) {
-    task_plan_ = false;
+  if (plan_.for_task()) {
+    plan_.end();
     mode_ = Mode::kPerform;
-    plan_.clear();
     if (try_arcs(f, o.event, o.detail)) return;
     if (!lost_) {
       lost_ = true;
@@ -642,8 +626,7 @@ void DialogueManager::plan_failure_goes_on(const Outcome& o, const std::string& 
 // What it was doing is kept: an answer other than give_up takes it up again at the command
 // that failed (the rest of a plan included).
 void DialogueManager::robot_lost(const Outcome& o) {
-  interrupted_ =
-      Interrupted{mode_ == Mode::kPlan, task_plan_, lost_, cycles_, achieved_, plan_, plan_index_};
+  interrupted_ = Interrupted{mode_ == Mode::kPlan, lost_, cycles_, plan_.save()};
   ask_help("the robot is lost: " + o.detail, Term("check", {Term("robot")}));
 }
 
@@ -654,8 +637,6 @@ void DialogueManager::ask_help(const std::string& reason, std::optional<Term> as
   commands_.say(Term("say", {question}), "please help me: " + spoken(domain_, question));
   help_.ask(f.task->id, f.at->id, std::move(question), reason);
   plan_.clear();
-  plan_index_ = 0;
-  task_plan_ = false;
   mode_ = Mode::kHelp;
   status_ = DmStatus::kWaitingForHelp;
   reason_ = "waiting for help: " + reason;
@@ -681,15 +662,12 @@ Result<bool> DialogueManager::resolve_help(const Term& answer, const Term& quest
   commands_.take_whereabouts();
   const std::optional<Interrupted> interrupted = std::exchange(interrupted_, std::nullopt);
   if (interrupted && interrupted->in_plan && answer != Term("give_up")) {
-    plan_ = interrupted->plan;
-    plan_index_ = interrupted->plan_index;
-    task_plan_ = interrupted->task_plan;
-    achieved_ = interrupted->achieved;
+    plan_.restore(interrupted->plan);
     lost_ = interrupted->lost;
     cycles_ = interrupted->cycles;
     mode_ = Mode::kPlan;
     reason_ = "help answered with " + answer.str() + ": the plan goes on at step " +
-              std::to_string(plan_index_ + 1) + " of " + std::to_string(plan_.size());
+              std::to_string(plan_.next_index() + 1) + " of " + std::to_string(plan_.size());
     return true;
   }
   if (answer == Term("give_up")) {
@@ -765,8 +743,8 @@ WhereReport DialogueManager::where() const {
       w.mode = status_ == DmStatus::kError ? "error" : "finished";
       break;
   }
-  w.plan_step = plan_index_;
-  for (const auto& s : plan_) w.plan.push_back(s.label);
+  w.plan_step = plan_.next_index();
+  for (const auto& s : plan_.steps()) w.plan.push_back(s.label);
   return w;
 }
 

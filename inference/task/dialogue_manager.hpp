@@ -54,6 +54,7 @@
 #include "inference/task/emotion_engine.hpp"
 #include "inference/task/event_sink.hpp"
 #include "inference/task/help_desk.hpp"
+#include "inference/task/plan_runner.hpp"
 #include "inference/task/robot_commands.hpp"
 #include "inference/task/robot_port.hpp"
 #include "inference/task/task.hpp"
@@ -210,11 +211,7 @@ class DialogueManager {
   bool lost_ = false;
   int cycles_ = 0;
   int total_cycles_ = 0;
-  std::vector<PlanStep> plan_;
-  std::size_t plan_index_ = 0;
-  std::vector<Term> plan_events_;  // what the steps of the cycle's plan done so far gave
-  bool task_plan_ = false;         // the plan belongs to a plan or infer command, not to a cycle
-  Term achieved_;                  // what the task plan's command produces once the plan is done
+  PlanRunner plan_;
   // On demand: the last diagnosis accepted (what decide reads) and the last decision (what a
   // plan without goals of its own plans).
   std::optional<DiagnosisResult> diagnosed_;
@@ -222,11 +219,9 @@ class DialogueManager {
 
   // What the robot was doing when it was lost, to take up again when help arrives.
   struct Interrupted {
-    bool in_plan = false, task_plan = false, lost = false;
+    bool in_plan = false, lost = false;
     int cycles = 0;
-    Term achieved;
-    std::vector<PlanStep> plan;
-    std::size_t plan_index = 0;
+    PlanRunner::Saved plan;
   };
   std::optional<Interrupted> interrupted_;
 
