@@ -1,46 +1,15 @@
 #pragma once
-// The dialogue manager: it interprets a task structure (inference/task/task.hpp) against a
-// robot (RobotPort) and reports everything through an EventSink. No threads and no I/O: its
-// caller steps it, each step doing at most one robot command or one inference cycle.
-//
-// What it does, in the paper's terms:
-//  - It unfolds the task graph: performs the current situation, matches the event against
-//    the arcs' expectations (binding variables through match()), takes the first arc met
-//    (its actions, its emotive value) and moves on; embedded situations push a sub-task with
-//    its arguments, final situations pop it and hand back the result and the out arguments.
-//  - When no expectation is met it has lost its ground. If the failure has a kind with a
-//    recovery protocol in the task structure, the protocol runs (its actions, then the same
-//    command again, up to its retries). Then, if an arc expects the failure itself
-//    (failed(K)), that arc is taken. Otherwise the daily-life inference cycle runs
-//    (run_cycle): the diagnosis is accepted into the beliefs, and the plan is executed one
-//    step per step(), reviewing after each (what is seen updates the observations and the
-//    beliefs; a failed step starts the next cycle). When a plan step repeats the lost
-//    situation's command and the situation's expectation is met, the task resumes there and
-//    the rest of the plan is dropped (the task does the rest itself). A plan that ends
-//    without that is followed by the lost situation once more.
-//  - The bound: a loss of ground may take at most TaskStructure::max_cycles cycles. Past it,
-//    or when a cycle finds no hypothesis (no diagnosis, no decision, no plan, or a requested
-//    item that can be nowhere), the robot shows fear and asks for help (HelpRequest) and
-//    waits. An answer that is a fact (at(soda,shelf3)) is folded into the beliefs and the
-//    innermost sub-task starts again from its initial situation; give_up abandons the
-//    innermost sub-task, whose caller sees the event gave_up.
-//  - Emotions follow the paper's mapping (inference/task/emotion_engine.hpp): surprise and
-//    sadness from the first cycle, anger from later ones, fear when help is needed,
-//    happiness when a search finds what the hypothesis placed there and when an arc says so
-//    (the emotive values of expectations). Each change is shown on the face as a dynamic
-//    gesture and reported.
-//
-// Bookkeeping of the world (WorldState) as the inference core expects it: robot_at and
-// holding follow every successful command; a search appends an observation of the location
-// as the unseen agent left it (items the robot itself put there are left out, items it took
-// from there are kept in); beliefs start as the report and follow sightings, the robot's
-// own moves and accepted diagnoses.
+// The dialogue manager (SitLog): the interpreter of a task structure (task.hpp) against a
+// robot. It unfolds the task graph (frames, arcs and their expectations, embedded tasks, the
+// recovery protocols: dialogue_manager.cpp) and, when no expectation is met, runs the
+// inference cycle and follows its plan, or asks for help (losing_ground.cpp). What it
+// believes, commands, executes, asks and serves are parts of their own: beliefs.hpp,
+// robot_commands.hpp, plan_runner.hpp, help_desk.hpp, current_order.hpp. No threads and no
+// I/O: its caller steps it, each step at most one robot command or one inference cycle.
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
-#include <map>
 #include <optional>
-#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -181,13 +150,13 @@ class DialogueManager {
   void lose_ground(const Outcome& o);
   void inference_cycle(const std::string& trigger);
   void plan_step();
+  // The cycle's plan is done: the task catches up through what its steps gave.
+  bool catch_up(Frame& f);
   void robot_lost(const Outcome& o);
   void ask_help(const std::string& reason, std::optional<Term> question = std::nullopt);
   void do_action(const Term& a);
   void express(Emotion e, double intensity, std::string reason);
   void fail(std::string message);
-
-  bool catch_up(Frame& f);
 
   const Domain& domain_;
   const TaskStructure& task_;
