@@ -190,7 +190,7 @@ void Beliefs::erase_belief(const std::string& item) {
 // believed nowhere, else one moved from elsewhere (name_seen); soda.2 is that unit.
 std::string Beliefs::reported(const std::string& product, const std::string& location,
                               bool report) {
-  const std::string unit = placed_unit(product, location, Term());
+  std::string unit = placed_unit(product, location, Term());
   if (report) {
     std::erase_if(state_.report, [&](const Placement& p) { return p.item == unit; });
     state_.report.push_back({unit, location});

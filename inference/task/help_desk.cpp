@@ -36,10 +36,10 @@ Result<Term> HelpDesk::expire(std::uint64_t id) {
   if (auto e = not_pending(id)) return *e;
   HelpEvent e{*pending_, true, Term("give_up")};
   e.expired = true;
-  return close(std::move(e));
+  return close(e);
 }
 
-Term HelpDesk::close(HelpEvent e) {
+Term HelpDesk::close(const HelpEvent& e) {
   sink_.on_help(e);
   Term question = std::move(pending_->question);
   pending_.reset();

@@ -35,7 +35,7 @@ class HelpDesk {
 
  private:
   std::optional<Error> not_pending(std::uint64_t id) const;
-  Term close(HelpEvent e);
+  Term close(const HelpEvent& e);
 
   EventSink& sink_;
   std::optional<HelpRequest> pending_;
