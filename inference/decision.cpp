@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "inference/planning.hpp"
+#include "inference/planning/admissible_cost.hpp"
 #include "inference/stock.hpp"
 
 namespace situate {

@@ -71,18 +71,6 @@ SearchConfig configuration(SearchAlgorithm a, const AdmissibleHeuristic* h) {
 
 }  // namespace
 
-double admissible_cost(const Domain& domain, const FactBase& facts, const std::string& robot_at,
-                       const std::vector<GoalAction>& goals) {
-  Task task;
-  if (!ground_task(domain, facts, robot_at, goals, task).empty())
-    return std::numeric_limits<double>::infinity();
-  const StateSpace space(task);
-  const AdmissibleHeuristic h(task, space);
-  const Cost h0 = h.evaluate(space.initial());
-  return h0 >= kInfinite ? std::numeric_limits<double>::infinity()
-                         : static_cast<double>(h0) / kUnits;
-}
-
 PlanningResult plan(const Domain& domain, const FactBase& facts, const std::string& robot_at,
                     const std::vector<GoalAction>& goals, const PlanningOptions& options) {
   const auto t0 = Clock::now();

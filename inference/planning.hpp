@@ -48,9 +48,10 @@
 #include <string>
 #include <vector>
 
-#include "inference/decision.hpp"
 #include "inference/domain.hpp"
+#include "inference/goal_action.hpp"
 #include "inference/knowledge.hpp"
+#include "inference/planning/admissible_cost.hpp"
 #include "inference/stop.hpp"
 #include "inference/tree.hpp"
 
@@ -122,12 +123,6 @@ struct PlanningOptions {
   // far, the microseconds since planning started), on the planning thread.
   std::function<void(double cost, double lower_bound, double microseconds)> progress;
 };
-
-// The admissible heuristic at the start for `goals`: a proven lower bound on the cost of any
-// plan for them (infinity when they cannot be grounded or no plan exists). The cost-aware
-// decision weighs each candidate by it.
-double admissible_cost(const Domain& domain, const FactBase& facts, const std::string& robot_at,
-                       const std::vector<GoalAction>& goals);
 
 // Plans for `goals` from the robot's position and the knowledge `facts` (believed_at,
 // holding, free arms, ...). Free arms are added for every domain arm that holds nothing.

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "inference/decision.hpp"
 #include "inference/domain.hpp"
+#include "inference/goal_action.hpp"
 #include "inference/knowledge.hpp"
 #include "inference/planning/task.hpp"
 #include "inference/stop.hpp"
