@@ -15,7 +15,10 @@
 // computed in whole micro-units so that equal plans tie exactly; remaining ties go to the
 // plan found first with successors in bag order.
 //
-// Algorithms behind one driver (after Fast Downward: an open list and evaluators):
+// Algorithms, each a class behind one interface (inference/planning/planner.hpp), registered
+// under the names configuration uses (inference/planning/registry.hpp), as Fast Downward's
+// search algorithms and plugins; the single searches configure one driver (an open list and
+// evaluators):
 //   bfs, dfs     the planning tree breadth- or depth-first, keeping the cheapest plan and
 //                pruning paths that already cost as much (exact: costs are non-negative)
 //   astar        best-first on g + h with duplicate detection; h is admissible and consistent
@@ -52,15 +55,11 @@
 #include "inference/goal_action.hpp"
 #include "inference/knowledge.hpp"
 #include "inference/planning/admissible_cost.hpp"
+#include "inference/planning/algorithm.hpp"
 #include "inference/stop.hpp"
 #include "inference/tree.hpp"
 
 namespace situate {
-
-enum class SearchAlgorithm { kBfs, kDfs, kAstar, kExhaustive, kPermutations, kAnytime };
-
-std::optional<SearchAlgorithm> parse_algorithm(std::string_view name);
-std::string to_string(SearchAlgorithm a);
 
 struct PlanStep {
   Term action;        // full term, e.g. release(soup,shelf2)

@@ -20,9 +20,7 @@ double admissible_cost(const Domain& domain, const FactBase& facts, const std::s
     return std::numeric_limits<double>::infinity();
   const StateSpace space(task);
   const AdmissibleHeuristic h(task, space);
-  const Cost h0 = h.evaluate(space.initial());
-  return h0 >= kInfinite ? std::numeric_limits<double>::infinity()
-                         : static_cast<double>(h0) / kUnits;
+  return from_units(h.evaluate(space.initial()));
 }
 
 }  // namespace situate

@@ -4,6 +4,9 @@
 #include <chrono>
 #include <optional>
 
+#include "inference/planning/explored_tree.hpp"
+#include "inference/planning/heuristic.hpp"
+
 namespace situate::planning {
 
 namespace {
@@ -137,6 +140,46 @@ AnytimeOutcome anytime_search(const StateSpace& space, const Evaluator& h, Cost 
     }
     out.bound = std::min(out.bound, w);
   }
+  return out;
+}
+
+PlannerOutcome AnytimePlanner::plan(const StateSpace& space, const PlannerSettings& settings,
+                                    StopCheck& stop, StageStats& stats) const {
+  const AdmissibleHeuristic h(space.task(), space);
+  const Cost h0 = h.evaluate(space.initial());
+  PlannerOutcome out;
+  out.start_heuristic = from_units(h0);
+  AnytimeOptions ao;
+  ao.weights = settings.anytime_weights;
+  ao.probe_nodes = settings.anytime_probe_nodes;
+  ao.limits = settings.limits;
+  ao.repair = settings.repair;
+  ao.repair_options.memory_bytes = settings.limits.memory_bytes;
+  ao.repair_options.window_nodes = std::min(ao.repair_options.window_nodes, settings.limits.nodes);
+  ao.wide_window_nodes = std::min(ao.wide_window_nodes, settings.limits.nodes);
+  ao.stop = settings.stop;
+  const Cost start_lower = h0 >= kInfinite ? 0 : h0;
+  // Each search's incumbent: its explored tree and its path, while the search is alive.
+  auto found = [&](const Search& search, NodeId goal) {
+    out.tree = explored_tree(space, search, goal, settings.tree_nodes);
+    out.ops = search.path_to(goal);
+  };
+  auto improved = [&](Cost c) {
+    if (settings.improved) settings.improved(c, start_lower);
+  };
+  const AnytimeOutcome a = anytime_search(space, h, h0, ao, stop, stats, found, improved);
+  if (a.repaired) {
+    out.ops = a.ops;
+    out.draw_plan = true;
+  }
+  out.found = a.found;
+  out.bound = a.bound;
+  out.iterations = a.iterations;
+  out.repaired_windows = a.repaired_windows;
+  out.out_of_memory = a.out_of_memory;
+  out.lower_bound = static_cast<double>(a.lower) / kUnits;
+  // No plan exists only if a finished search found none with no incumbent to prune by.
+  stats.exhausted = a.finished;
   return out;
 }
 

@@ -18,6 +18,7 @@
 #include "inference/planning/cost.hpp"
 #include "inference/planning/evaluator.hpp"
 #include "inference/planning/plan_repair.hpp"
+#include "inference/planning/planner.hpp"
 #include "inference/planning/search.hpp"
 #include "inference/planning/state_space.hpp"
 #include "inference/stop.hpp"
@@ -65,5 +66,13 @@ AnytimeOutcome anytime_search(const StateSpace& space, const Evaluator& h, Cost 
                               const AnytimeOptions& options, StopCheck& stop, StageStats& stats,
                               const std::function<void(const Search&, NodeId)>& found,
                               const std::function<void(Cost)>& improved = {});
+
+// The planner's anytime algorithm: anytime_search on the admissible heuristic, configured by
+// the request (PlannerSettings), its plan the best one found, with its bound.
+class AnytimePlanner final : public Planner {
+ public:
+  PlannerOutcome plan(const StateSpace& space, const PlannerSettings& settings, StopCheck& stop,
+                      StageStats& stats) const override;
+};
 
 }  // namespace situate::planning

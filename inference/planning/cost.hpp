@@ -16,5 +16,9 @@ inline Cost to_units(double c) {
 inline Cost units_down(double c) {
   return static_cast<Cost>(std::floor(c * kUnits));
 }
+// A bound in the cost's own units: infinity from kInfinite on.
+inline double from_units(Cost c) {
+  return c >= kInfinite ? std::numeric_limits<double>::infinity() : static_cast<double>(c) / kUnits;
+}
 
 }  // namespace situate::planning

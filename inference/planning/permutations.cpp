@@ -1,6 +1,7 @@
 #include "inference/planning/permutations.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace situate::planning {
 
@@ -43,6 +44,17 @@ std::vector<OpId> permutations_baseline(const StateSpace& sp, StageStats& stats,
     }
   } while (std::next_permutation(order.begin(), order.end()));
   return best_ops;
+}
+
+PlannerOutcome PermutationsPlanner::plan(const StateSpace& space, const PlannerSettings&,
+                                         StopCheck& stop, StageStats& stats) const {
+  PlannerOutcome out;
+  Cost cost = kInfinite;
+  out.ops = permutations_baseline(space, stats, cost, stop);
+  // Stopped from outside, the cheapest ordering so far is no answer.
+  out.found = cost < kInfinite && stop.reason() == StopReason::kNone;
+  out.bound = out.found && stats.exhausted ? 1.0 : std::numeric_limits<double>::infinity();
+  return out;
 }
 
 }  // namespace situate::planning
