@@ -1,319 +1,42 @@
 #include "inference/planning/heuristic.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <limits>
-#include <optional>
+#include <utility>
 
 #include "inference/planning/transport.hpp"
 
 namespace situate::planning {
 
+// Every table from its builder (heuristic_tables.hpp), in the order they read one another.
 AdmissibleHeuristic::AdmissibleHeuristic(const Task& t, const StateSpace& space)
-    : t_(t), space_(space), nf_(t.facts.size()) {
-  const std::size_t nl = t_.locations.size();
-  const std::size_t nb = t_.bag.size();
-  nl_ = nl;
-  const IdVector<OpId, char> possible = possible_ops();
-  auto risk_of = [&](const GroundOp& op) {
-    return t_.risk * -std::log(std::max(op.success, 1e-12));
-  };
-  fixed_.assign(nb, kInfinite);
-  required_.assign(nb, PlaceId::none());
-  min_in_.assign(nl, kInfinite);
-  for (const EntryId e : t_.bag.ids()) {
-    std::optional<PlaceId> req;  // the place every possible grounding is at (none: differ)
-    for (const OpId o : t_.ops_of_entry[e]) {
-      const GroundOp& op = t_.ops[o];
-      if (!possible[o]) continue;
-      const Cost c = to_units(op.time + risk_of(op));
-      fixed_[e] = std::min(fixed_[e], c);
-      req = (!req || *req == op.at) ? op.at : PlaceId::none();
-      if (op.move_to.valid()) {
-        double best_travel = std::numeric_limits<double>::infinity();
-        for (const PlaceId from : t_.locations.ids())
-          best_travel = std::min(best_travel, t_.travel[from][op.move_to]);
-        const Cost in = to_units(op.time + best_travel * t_.tpd + risk_of(op));
-        auto& m = min_in_[op.move_to.index()];
-        m = std::min(m, in);
-      }
-    }
-    required_[e] = req.value_or(PlaceId::none());
-  }
-  // after_[e]: the one non-repeatable entry every possible grounding of e must come right after.
-  after_.assign(nb, EntryId::none());
-  for (const EntryId e : t_.bag.ids()) {
-    std::optional<EntryId> common;
-    for (const OpId o : t_.ops_of_entry[e]) {
-      if (!possible[o]) continue;
-      const EntryId a = t_.ops[o].after;
-      common = (!common || *common == a) ? a : EntryId::none();
-    }
-    if (common && common->valid() && !t_.bag[*common].schema->repeatable) after_[e] = *common;
-  }
-  // loc_[e]: where e can only be done: its own place, or that of the entry it comes right after.
-  loc_ = required_;
-  for (const EntryId e : t_.bag.ids())
-    if (!loc_[e].valid() && after_[e].valid()) loc_[e] = required_[after_[e]];
-
-  // d: the cheapest base cost of going from a to b by the bag's moves (Floyd-Warshall; the
-  // diagonal is the cheapest round trip). carry_time_: carry x the shortest move time.
-  dist_.assign(nl * nl, kInfinite);
-  carry_time_.assign(nl * nl, kInfinite);
-  for (const GroundOp& op : t_.ops) {
-    if (!op.move_to.valid()) continue;
-    const std::size_t b = op.move_to.index();
-    for (const PlaceId from : t_.locations.ids()) {
-      const std::size_t a = from.index();
-      if (a == b) continue;
-      const double time = op.time + t_.travel[from][op.move_to] * t_.tpd;
-      dist_[a * nl + b] = std::min(dist_[a * nl + b], to_units(time + risk_of(op)));
-      carry_time_[a * nl + b] =
-          std::min(carry_time_[a * nl + b], units_down(std::max(t_.carry, 0.0) * time));
-    }
-  }
-  for (std::size_t a = 0; a < nl; ++a) carry_time_[a * nl + a] = 0;
-  for (std::size_t m = 0; m < nl; ++m)
-    for (std::size_t a = 0; a < nl; ++a)
-      for (std::size_t b = 0; b < nl; ++b) {
-        if (dist_[a * nl + m] < kInfinite && dist_[m * nl + b] < kInfinite)
-          dist_[a * nl + b] = std::min(dist_[a * nl + b], dist_[a * nl + m] + dist_[m * nl + b]);
-        if (carry_time_[a * nl + m] < kInfinite && carry_time_[m * nl + b] < kInfinite)
-          carry_time_[a * nl + b] =
-              std::min(carry_time_[a * nl + b], carry_time_[a * nl + m] + carry_time_[m * nl + b]);
-      }
-
-  // Arms: pickups and what each entry frees.
-  IdVector<FactId, char> resource(nf_, 0);
-  for (const FactId f : t_.resources) resource[f] = 1;
-  pickup_.assign(nb, 0);
-  frees_.assign(nb, 0);
-  trips_ = !t_.resources.empty();
-  for (const EntryId e : t_.bag.ids()) {
-    bool all_pickups = false;
-    bool first = true;
-    for (const OpId o : t_.ops_of_entry[e]) {
-      if (!possible[o]) continue;
-      const GroundOp& op = t_.ops[o];
-      int adds = 0;
-      for (const FactId f : op.add) adds += resource[f];
-      bool consumes = false;
-      for (const FactId f : op.pre)
-        if (resource[f] && std::find(op.del.begin(), op.del.end(), f) != op.del.end())
-          consumes = true;
-      frees_[e] = std::max(frees_[e], adds);
-      all_pickups = (first || all_pickups) && consumes && adds == 0;
-      first = false;
-    }
-    pickup_[e] = static_cast<char>(!t_.bag[e].schema->repeatable && all_pickups);
-    if (t_.bag[e].schema->repeatable && frees_[e] > 0) trips_ = false;
-  }
-
-  // Drop-offs: (3) of the heuristic. Each carried fact has one drop-off candidate, or is
-  // shared by several (then it counts for none).
-  dropoffs_.clear();
-  constexpr int kNoOwner = -1, kShared = -2;
-  IdVector<FactId, int> owner(nf_, kNoOwner);  // carried fact -> drop-off candidate
-  std::vector<Dropoff> candidates;
-  for (const EntryId e : t_.bag.ids()) {
-    if (t_.carry <= 0.0) break;
-    if (t_.bag[e].schema->repeatable || !loc_[e].valid()) continue;
-    Dropoff d;
-    d.entry = e;
-    d.at = loc_[e];
-    d.own = kInfinite;
-    bool every = true, any = false;
-    for (const OpId o : t_.ops_of_entry[e]) {
-      if (!possible[o]) continue;
-      const GroundOp& op = t_.ops[o];
-      any = true;
-      bool carries = false;
-      for (const FactId f : op.pre)
-        if (t_.carried[f]) {
-          carries = true;
-          if (std::find(d.carried.begin(), d.carried.end(), f) == d.carried.end())
-            d.carried.push_back(f);
-        }
-      every = every && carries;
-      d.own = std::min(d.own, units_down(t_.carry * op.time));
-    }
-    if (!any || !every) continue;
-    const int id = static_cast<int>(candidates.size());
-    for (const FactId f : d.carried) {
-      auto& ow = owner[f];
-      ow = ow == kNoOwner ? id : kShared;
-    }
-    candidates.push_back(std::move(d));
-  }
-  for (auto& d : candidates) {
-    bool own_facts = true;
-    for (const FactId f : d.carried) own_facts = own_facts && owner[f] >= 0;
-    // Only the drop-off deletes its facts.
-    for (const OpId o : t_.ops.ids()) {
-      if (!own_facts) break;
-      if (!possible[o] || t_.ops[o].entry == d.entry) continue;
-      for (const FactId f : t_.ops[o].del)
-        if (std::find(d.carried.begin(), d.carried.end(), f) != d.carried.end()) own_facts = false;
-    }
-    if (!own_facts) continue;
-    // The pickup: every possible grounding adding a fact of C, at its entry's place.
-    Cost from = kInfinite;
-    PlaceId pickup_at;  // its one place, none when unknown or several
-    bool first_pickup = true;
-    for (const OpId o : t_.ops.ids()) {
-      if (!possible[o]) continue;
-      const GroundOp& op = t_.ops[o];
-      const bool adds = std::any_of(op.add.begin(), op.add.end(), [&](FactId f) {
-        return std::find(d.carried.begin(), d.carried.end(), f) != d.carried.end();
-      });
-      if (!adds) continue;
-      const PlaceId p = loc_[op.entry];
-      pickup_at = first_pickup || pickup_at == p ? p : PlaceId::none();
-      first_pickup = false;
-      from = std::min(from, p.valid() ? carry_time_[p.index() * nl + d.at.index()] : Cost{0});
-    }
-    d.from_pickup = from >= kInfinite ? 0 : from;  // no pickup left: only the held case counts
-    d.pickup_at = pickup_at;
-    dropoffs_.push_back(std::move(d));
-  }
-  // The capacity M of (2c) and (2d): the carried-or-free facts at the start, when no possible
-  // grounding adds more of them than it deletes among its preconditions (0: unbounded).
-  {
-    IdVector<FactId, char> counted(nf_, 0);
-    for (const FactId f : t_.resources) counted[f] = 1;
-    for (const FactId f : t_.facts.ids())
-      if (t_.carried[f]) counted[f] = 1;
-    bool bounded = !dropoffs_.empty();
-    for (const OpId o : t_.ops.ids()) {
-      if (!bounded) break;
-      if (!possible[o]) continue;
-      const GroundOp& op = t_.ops[o];
-      int added = 0, removed = 0;
-      for (const FactId f : op.add) added += counted[f];
-      for (const FactId f : op.del)
-        if (counted[f] && std::find(op.pre.begin(), op.pre.end(), f) != op.pre.end()) ++removed;
-      if (added > removed) bounded = false;
-    }
-    capacity_ = 0;
-    if (bounded)
-      for (const FactId f : t_.initial) capacity_ += counted[f];
-  }
-  // (2d): the places where two or more drop-offs with a known pickup place are done.
-  sinks_.clear();
-  for (std::size_t i = 0; i < dropoffs_.size() && capacity_ > 0; ++i) {
-    Dropoff& d = dropoffs_[i];
-    if (!d.pickup_at.valid()) continue;
-    const std::size_t at = d.at.index(), from = d.pickup_at.index();
-    const Cost out = leg(at, from), back = leg(from, at);
-    if (out >= kInfinite || back >= kInfinite) continue;
-    d.out = out;
-    d.round_trip = out + back;
-    auto it =
-        std::find_if(sinks_.begin(), sinks_.end(), [&](const Sink& k) { return k.at == d.at; });
-    if (it == sinks_.end()) it = sinks_.insert(sinks_.end(), Sink{d.at, {}});
-    it->dropoffs.push_back(i);
-  }
-  std::erase_if(sinks_, [](const Sink& k) { return k.dropoffs.size() < 2; });
-  // (2c): one depot.
-  depot_ = dropoffs_.empty() || capacity_ <= 0 ? PlaceId::none() : dropoffs_.front().pickup_at;
-  for (const Dropoff& d : dropoffs_)
-    if (d.pickup_at != depot_) depot_ = PlaceId::none();
-  if (depot_.valid()) {
-    marker_.assign(nl, 0);
-    stride_.assign(nl, 0);
-    double states = 1.0;
-    std::uint64_t stride = 1;
-    for (std::size_t l = 0; l < nl; ++l) {
-      int owed = 0;
-      for (const Dropoff& d : dropoffs_) owed += d.at.index() == l ? 1 : 0;
-      marker_[l] = owed + 1;
-      stride_[l] = stride;
-      stride *= static_cast<std::uint64_t>(owed + 2);
-      states *= owed + 2;
-    }
-    // The program's states bound its work (the first call may visit most of them: about 50 ms
-    // for 8e6, 16 items on 8 shelves); beyond 1e7 the walk or the flow of (2b) stands alone.
-    if (capacity_ <= 0 || states * static_cast<double>(nl) * (capacity_ + 1) > 1e7)
-      depot_ = PlaceId::none();
-  }
-  scratch_.digits.assign(nl, 0);
-  // stay_: a move to where the robot already is (no travel). walk_: the most arrivals any
-  // state can owe (1 per place, or the trips its pickups force) are few enough for the walk.
-  stay_.assign(nl, kInfinite);
-  for (const GroundOp& op : t_.ops)
-    if (op.move_to.valid()) {
-      auto& st = stay_[op.move_to.index()];
-      st = std::min(st, to_units(op.time + risk_of(op)));
-    }
-  std::vector<int> pickups_at(nl, 0);
-  for (const EntryId e : t_.bag.ids())
-    if (pickup_[e] && loc_[e].valid()) ++pickups_at[loc_[e].index()];
-  double product = 1.0;
-  const int cap = std::max<int>(1, static_cast<int>(t_.resources.size()));
-  for (std::size_t l = 0; l < nl; ++l)
-    product *= 1.0 + std::max(1, trips_ ? (pickups_at[l] + cap - 1) / cap : 0);
-  walk_ = product <= 8192.0;
+    : t_(t), space_(space), nf_(t.facts.size()), nl_(t.locations.size()) {
+  const IdVector<OpId, char> possible = possible_ops(t_);
+  fixed_ = cheapest_steps(t_, possible);
+  required_ = required_places(t_, possible);
+  min_in_ = cheapest_arrivals(t_, possible);
+  after_ = required_predecessors(t_, possible);
+  loc_ = entry_places(required_, after_);
+  dist_ = move_distances(t_);
+  carry_time_ = carry_times(t_);
+  ArmUse arms = arm_use(t_, possible);
+  dropoffs_ = dropoffs(t_, possible, loc_, carry_time_);
+  capacity_ = carrying_capacity(t_, possible, dropoffs_);
+  sinks_ = sinks(dropoffs_, dist_, nl_, capacity_);
+  Depot d = depot(nl_, dropoffs_, capacity_);
+  depot_ = d.at;
+  marker_ = std::move(d.marker);
+  stride_ = std::move(d.stride);
+  stay_ = stays(t_);
+  walk_ = walk_fits(t_, arms, loc_);
+  trips_ = arms.trips;
+  pickup_ = std::move(arms.pickup);
+  frees_ = std::move(arms.frees);
   strong_ = t_.carry >= 0.0 && t_.tpd >= 0.0;
-  scratch_.visits.assign(nl, 0);
-  scratch_.pickups.assign(nl, 0);
-  scratch_.frees_at.assign(nl, 0);
-  scratch_.need.assign(nl, 0);
-}
-
-// before(o) of every grounding (see evaluate), and from it the possible ones. before(o) is a
-// bit set over the bag's entries.
-IdVector<OpId, char> AdmissibleHeuristic::possible_ops() const {
-  const std::size_t no = t_.ops.size(), nb = t_.bag.size();
-  const std::size_t w = (nb + 63) / 64;
-  IdVector<OpId, char> possible(no, 1);
-  IdVector<FactId, char> initially(nf_, 0);
-  for (const FactId f : t_.initial) initially[f] = 1;
-  IdVector<OpId, std::vector<std::uint64_t>> before(no, std::vector<std::uint64_t>(w, 0));
-  std::vector<std::uint64_t> acc(w), meet(w);
-  for (bool pruned = true; pruned;) {
-    IdVector<FactId, std::vector<OpId>> adders(nf_);
-    for (const OpId o : t_.ops.ids())
-      if (possible[o])
-        for (const FactId f : t_.ops[o].add) adders[f].push_back(o);
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (const OpId o : t_.ops.ids()) {
-        if (!possible[o]) continue;
-        std::fill(acc.begin(), acc.end(), 0);
-        for (const FactId f : t_.ops[o].pre) {
-          if (initially[f]) continue;
-          std::fill(meet.begin(), meet.end(), ~std::uint64_t{0});
-          for (const OpId a : adders[f]) {
-            const auto& b = before[a];
-            const std::size_t ea = t_.ops[a].entry.index();
-            for (std::size_t i = 0; i < w; ++i) {
-              std::uint64_t x = b[i];
-              if (i == ea / 64) x |= std::uint64_t{1} << (ea % 64);
-              meet[i] &= x;
-            }
-          }
-          for (std::size_t i = 0; i < w; ++i) acc[i] |= meet[i];
-        }
-        if (acc != before[o]) {
-          before[o] = acc;
-          changed = true;
-        }
-      }
-    }
-    pruned = false;
-    for (const OpId o : t_.ops.ids()) {
-      if (!possible[o]) continue;
-      const GroundOp& op = t_.ops[o];
-      const std::size_t e = op.entry.index();
-      bool dead = !t_.bag[op.entry].schema->repeatable && ((before[o][e / 64] >> (e % 64)) & 1U);
-      for (const FactId f : op.pre) dead = dead || (!initially[f] && adders[f].empty());
-      if (dead) {
-        possible[o] = 0;
-        pruned = true;
-      }
-    }
-  }
-  return possible;
+  scratch_.digits.assign(nl_, 0);
+  scratch_.visits.assign(nl_, 0);
+  scratch_.pickups.assign(nl_, 0);
+  scratch_.frees_at.assign(nl_, 0);
+  scratch_.need.assign(nl_, 0);
 }
 
 // AdmissibleHeuristic::evaluate: a lower bound on the cost still to pay from s.

@@ -1,9 +1,9 @@
 #pragma once
 // The planner's heuristic: an admissible and consistent lower bound on the cost still to pay
 // from a state (steps owed, the moves they need, the trips the arms' capacity forces, carrying).
-// Its tables are built once per grounded task; its caches and scratch memory are its own and
-// bounded (memory_bytes). The argument is at evaluate, in heuristic.cpp;
-// tests/inference/planning_heuristic_test.cpp checks it on many problems.
+// Its tables are built once per grounded task (heuristic_tables.hpp, a builder each); its caches
+// and scratch memory are its own and bounded (memory_bytes). The argument is at evaluate, in
+// heuristic.cpp; tests/inference/planning_heuristic_test.cpp checks it on many problems.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -11,6 +11,7 @@
 #include "inference/memo.hpp"
 #include "inference/planning/cost.hpp"
 #include "inference/planning/evaluator.hpp"
+#include "inference/planning/heuristic_tables.hpp"
 #include "inference/planning/state_space.hpp"
 #include "inference/planning/task.hpp"
 
@@ -28,22 +29,6 @@ class AdmissibleHeuristic final : public Evaluator {
  private:
   static constexpr Cost kSlack = 16;  // micro-units, see evaluate
 
-  struct Dropoff {
-    EntryId entry;
-    PlaceId at;                   // its place D
-    std::vector<FactId> carried;  // its facts C
-    Cost own = 0;                 // carry x its cheapest time, rounded down
-    Cost from_pickup = 0;         // carry x the shortest move time from a pickup's place to D
-    PlaceId pickup_at;            // the pickups' one place, or none
-    // (2d), with pickup_at known: d(D, P) and d(D, P) + d(P, D), 0 where P is D.
-    Cost out = 0, round_trip = 0;
-  };
-  // (2d): a place where several drop-offs are done, and which of dropoffs_ they are.
-  struct Sink {
-    PlaceId at;
-    std::vector<std::size_t> dropoffs;
-  };
-
   // Reused by every evaluation: what one call needs, reset by it.
   struct Scratch {
     std::vector<char> need;
@@ -52,7 +37,6 @@ class AdmissibleHeuristic final : public Evaluator {
     std::vector<Cost> walk, savings;
   };
 
-  IdVector<OpId, char> possible_ops() const;
   Cost transport(std::size_t r, const std::vector<int>& n) const;
   Cost depot_tour(const State& s, std::size_t r, const std::vector<int>& n) const;
   Cost tour(std::vector<int>& dg, std::uint64_t code, std::size_t cur, int load) const;
@@ -70,13 +54,13 @@ class AdmissibleHeuristic final : public Evaluator {
   IdVector<EntryId, Cost> fixed_;
   IdVector<EntryId, PlaceId> required_;  // the one place every grounding is done at, or none
   std::vector<Cost> min_in_;
-  IdVector<EntryId, EntryId> after_;  // see evaluate: the dead-end test
-  IdVector<EntryId, PlaceId> loc_;    // where an entry can only be done, or none
-  std::vector<Cost> dist_;            // [a * places + b]: d(a, b), (2b)
-  std::vector<Cost> carry_time_;      // [a * places + b]: carry x shortest move time, (3)
-  IdVector<EntryId, char> pickup_;    // entries that take an arm
-  IdVector<EntryId, int> frees_;      // arms an entry can free
-  std::vector<Dropoff> dropoffs_;
+  IdVector<EntryId, EntryId> after_;   // see evaluate: the dead-end test
+  IdVector<EntryId, PlaceId> loc_;     // where an entry can only be done, or none
+  std::vector<Cost> dist_;             // [a * places + b]: d(a, b), (2b)
+  std::vector<Cost> carry_time_;       // [a * places + b]: carry x shortest move time, (3)
+  IdVector<EntryId, char> pickup_;     // entries that take an arm
+  IdVector<EntryId, int> frees_;       // arms an entry can free
+  std::vector<Dropoff> dropoffs_;      // (3)
   bool trips_ = false;                 // T(L) applies
   bool walk_ = false;                  // (2b) by the walk rather than the flow
   std::vector<Cost> stay_;             // a move to where the robot is, per place
