@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "inference/emotion.hpp"
-#include "inference/task/task.hpp"
+#include "inference/failure.hpp"
 #include "inference/term.hpp"
 
 namespace situate {
