@@ -2,7 +2,7 @@
 <!--
   Situate's default Cyclone DDS configuration: loopback only, on every domain id.
   Every Situate program that opens DDS uses this file unless CYCLONEDDS_URI is already set
-  (robot/dds/loopback.hpp). No packet leaves the machine:
+  (robot/dds/core/loopback.hpp). No packet leaves the machine:
     - the only network interface is lo;
     - multicast is off, so discovery is unicast to the one peer 127.0.0.1, probing the
       ports of participant indices 0..MaxAutoParticipantIndex;

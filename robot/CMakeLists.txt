@@ -2,7 +2,8 @@
 # (robot/sim) with the exact camera, interpretation, specification and the coordinator
 # (situate_robot, no OpenCV); Recognition (robot/vision: the rendering camera and the
 # recognizer, situate_vision, OpenCV), which only situate-sim and the tests of the camera
-# link; and the Cyclone DDS bridge with situate-sim (robot/dds).
+# link; the Cyclone DDS bridge (robot/dds); and the simulator's DDS node with situate-sim
+# (robot/sim, after the bridge it builds on).
 add_library(situate_robot STATIC sim/world.cpp interpretation.cpp specification.cpp coordinator.cpp
   vision/exact_camera.cpp)
 target_include_directories(situate_robot PUBLIC ${PROJECT_SOURCE_DIR})
@@ -16,3 +17,4 @@ target_link_libraries(situate_vision PUBLIC situate_inference
   opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d
   PRIVATE situate_warnings)
 add_subdirectory(dds)
+add_subdirectory(sim)

@@ -48,7 +48,7 @@ json where_to_json(const WhereReport& w) {
 }
 
 // How often an idle worker looks at an outside robot's link (well inside the robot's own
-// lost bound of 1.05 s, robot/dds/dds_robot.hpp).
+// lost bound of 1.05 s, robot/dds/core/dds_robot.hpp).
 constexpr std::chrono::milliseconds kLinkPoll{100};
 
 // A request the store could not serve: 503 to the client, and a line in the server's log (the

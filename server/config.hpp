@@ -59,7 +59,7 @@ struct ServerConfig {
   Limits limits;
   std::string db = "situate.db";
   std::string robot = "sim";  // sim | dds
-  // How the robot's messages go on DDS (robot/dds/profile.hpp): situate | ros2 (docs/ros2.md).
+  // How the robot's messages go on DDS (robot/dds/core/profile.hpp): situate | ros2 (docs/ros2.md).
   std::string dds_profile = "situate";
   std::string world = "robot/sim/worlds/paper.json";
   std::string domain = "inference/domains/supermarket/domain.json";

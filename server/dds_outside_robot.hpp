@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "robot/dds/dds_robot.hpp"
+#include "robot/dds/core/dds_robot.hpp"
 #include "server/application.hpp"
 #include "server/sim_process.hpp"
 

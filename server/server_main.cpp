@@ -17,9 +17,9 @@
 #include <string>
 
 #include "logging/logging.hpp"
-#include "robot/dds/dds_log.hpp"
-#include "robot/dds/dds_robot.hpp"
-#include "robot/dds/loopback.hpp"
+#include "robot/dds/core/dds_log.hpp"
+#include "robot/dds/core/dds_robot.hpp"
+#include "robot/dds/core/loopback.hpp"
 #include "robot/sim/world.hpp"
 #include "schemas/paths.hpp"
 #include "schemas/task_io.hpp"

@@ -25,7 +25,7 @@ situate_test_binary(storage situate_storage)
 situate_test_binary(robot situate_robot situate_vision)
 situate_test_binary(server situate_service)
 # The DDS bridge and situate-sim as its own process; every DDS test runs on the loopback file.
-situate_test_binary(dds situate_dds situate_robot situate_schemas
+situate_test_binary(dds situate_sim situate_dds situate_robot situate_schemas
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 add_dependencies(situate_dds_tests situate-sim)
 # The ros2 profile's bytes against eProsima Fast CDR, ROS 2's default serialiser
@@ -49,6 +49,11 @@ target_compile_definitions(situate_dds_tests PRIVATE SITUATE_LAX_AC="$<TARGET_FI
 # (deploy/ros2: situate_msgs and the standard ones).
 add_test(NAME situate_ros2_interfaces
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/ros2_interfaces_test.py ${PROJECT_SOURCE_DIR})
+
+# The DDS layer's includes point one way: core/ below the two profiles, nothing of robot/dds
+# reaching the simulator (robot/sim) or the task structure; no include loop in robot/.
+add_test(NAME situate_dds_layers
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/dds_layers_test.py ${PROJECT_SOURCE_DIR})
 
 # The core stays pure: nothing under inference/ reaches I/O, the OS, threads or the environment.
 add_test(NAME inference_is_pure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/purity_test.sh ${PROJECT_SOURCE_DIR}/inference)

@@ -66,7 +66,7 @@ command -v openssl >/dev/null || { echo "$0: openssl not found (apt-get install 
 readonly DOMAIN_MIN=0 DOMAIN_MAX=230
 readonly ORG="Situate test PKI"
 
-# Topics each role writes (publishes) and reads (subscribes): robot/dds/wire.hpp.
+# Topics each role writes (publishes) and reads (subscribes): robot/dds/core/wire.hpp.
 readonly COMMANDS="situate/navigation/goal situate/perception/request situate/manipulation/command
   situate/skill/command situate/face situate/speech/out situate/safety situate/sim/control"
 readonly REPORTS="situate/navigation/result situate/perception/result situate/manipulation/result

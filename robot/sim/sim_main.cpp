@@ -1,5 +1,5 @@
 // situate-sim: the simulated Golem-III as its own process, speaking only Cyclone DDS
-// (schemas/robot.idl, QoS in robot/dds/wire.hpp). It runs the in-process SimWorld (the true
+// (schemas/robot.idl, QoS in robot/dds/core/wire.hpp). It runs the in-process SimWorld (the true
 // world, seeded outcomes, injected failures) behind the robot's side of the DDS topics:
 // commands in, results out, status on every change, a heartbeat every 100 ms from its own
 // thread (so a long command never silences it). SIGINT/SIGTERM stop it cleanly: it says
@@ -32,12 +32,12 @@
 #include <vector>
 
 #include "logging/logging.hpp"
-#include "robot/dds/dds_log.hpp"
-#include "robot/dds/dds_robot.hpp"
-#include "robot/dds/entity.hpp"
-#include "robot/dds/loopback.hpp"
-#include "robot/dds/signal_stop.hpp"
-#include "robot/dds/sim_node.hpp"
+#include "robot/dds/core/dds_log.hpp"
+#include "robot/dds/core/dds_robot.hpp"
+#include "robot/dds/core/entity.hpp"
+#include "robot/dds/core/loopback.hpp"
+#include "robot/dds/core/signal_stop.hpp"
+#include "robot/sim/sim_node.hpp"
 #include "robot/sim/world.hpp"
 #include "robot/vision/sim_camera.hpp"
 #include "schemas/command_line.hpp"
@@ -198,10 +198,10 @@ int main(int argc, char** argv) {
   dds::route_cyclone_log();
   const std::atomic<bool>& stop = stop_on_signals();
   try {
-    SimNodeOptions options;
+    sim::SimNodeOptions options;
     options.time_scale = flags.time_scale;
     options.profile = parse_dds_profile(flags.dds_profile).value_or(DdsProfile::kSituate);
-    SimNode node(world, *domain, flags.dds_domain, flags.partition, options);
+    sim::SimNode node(world, *domain, flags.dds_domain, flags.partition, options);
     if (flags.obstacle) node.obstacle(obstacle_way, obstacle_stays);
     spdlog::info("robot '{}' on DDS domain {}, profile {} ({})", flags.partition, flags.dds_domain,
                  flags.dds_profile, uri);

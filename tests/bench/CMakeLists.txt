@@ -11,7 +11,7 @@ endif()
 
 # The DDS round trip of a command and its result, against situate-sim's node.
 add_executable(situate-bench-dds ${CMAKE_CURRENT_SOURCE_DIR}/dds_bench.cpp)
-target_link_libraries(situate-bench-dds PRIVATE situate_dds situate_robot situate_schemas
+target_link_libraries(situate-bench-dds PRIVATE situate_sim situate_dds situate_robot situate_schemas
   benchmark::benchmark situate_warnings)
 target_compile_definitions(situate-bench-dds PRIVATE
   SITUATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SITUATE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

@@ -21,10 +21,10 @@
 #include <string>
 #include <vector>
 
-#include "robot/dds/dds_robot.hpp"
-#include "robot/dds/entity.hpp"
-#include "robot/dds/loopback.hpp"
-#include "robot/dds/sim_node.hpp"
+#include "robot/dds/core/dds_robot.hpp"
+#include "robot/dds/core/entity.hpp"
+#include "robot/dds/core/loopback.hpp"
+#include "robot/sim/sim_node.hpp"
 #include "robot/sim/world.hpp"
 #include "robot/specification.hpp"
 #include "schemas/domain_io.hpp"
@@ -181,7 +181,7 @@ dds::DdsRobot& two_process_secure_robot() {
 struct InProcess {
   Domain domain;
   sim::SimWorld world;
-  dds::SimNode node;
+  sim::SimNode node;
   dds::DdsRobot robot;
   static Domain load() { return supermarket(); }
   static sim::WorldSpec world_spec(const Domain& d) {

@@ -1,6 +1,6 @@
-// Cyclone DDS's own log comes into the process's log (robot/dds/dds_log.hpp): a configuration
+// Cyclone DDS's own log comes into the process's log (robot/dds/core/dds_log.hpp): a configuration
 // Cyclone cannot read is an error line of ours, with "DDS: " before Cyclone's words.
-#include "robot/dds/dds_log.hpp"
+#include "robot/dds/core/dds_log.hpp"
 
 #include <dds/dds.h>
 #include <gmock/gmock.h>

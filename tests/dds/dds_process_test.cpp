@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "robot/dds/dds_robot.hpp"
+#include "robot/dds/core/dds_robot.hpp"
 #include "tests/dds/sim_process.hpp"
 #include "tests/support/paths.hpp"
 

@@ -8,8 +8,8 @@
 #include <chrono>
 #include <thread>
 
-#include "robot/dds/dds_robot.hpp"
-#include "robot/dds/sim_node.hpp"
+#include "robot/dds/core/dds_robot.hpp"
+#include "robot/sim/sim_node.hpp"
 #include "tests/robot/run_support.hpp"
 
 namespace situate::dds {
@@ -29,7 +29,7 @@ struct InProcess : ::testing::Test {
   sim::SimWorld world{domain, testing::shipped_world("paper.json", domain)};
   std::string partition =
       unique_partition(::testing::UnitTest::GetInstance()->current_test_info()->name());
-  SimNode node{world, domain, kDomain, partition};
+  sim::SimNode node{world, domain, kDomain, partition};
   DdsRobot robot{[this] {
     DdsRobotOptions o;
     o.domain = kDomain;

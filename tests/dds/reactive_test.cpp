@@ -12,9 +12,9 @@
 #include <future>
 #include <thread>
 
-#include "robot/dds/dds_robot.hpp"
-#include "robot/dds/sim_node.hpp"
-#include "robot/dds/wire.hpp"
+#include "robot/dds/core/dds_robot.hpp"
+#include "robot/dds/core/wire.hpp"
+#include "robot/sim/sim_node.hpp"
 #include "tests/robot/run_support.hpp"
 
 namespace situate::dds {
@@ -91,16 +91,17 @@ struct Reactive : ::testing::Test {
   sim::SimWorld world{domain, testing::shipped_world("paper.json", domain)};
   std::string partition = unique_partition();
   double scale = 1.0;
-  std::unique_ptr<SimNode> node_;
+  std::unique_ptr<sim::SimNode> node_;
   DdsRobot robot{options_for(partition)};
 
   void SetUp() override {
-    node_ = std::make_unique<SimNode>(world, domain, kDomain, partition, SimNodeOptions{scale});
+    node_ = std::make_unique<sim::SimNode>(world, domain, kDomain, partition,
+                                           sim::SimNodeOptions{scale});
     node_->start();
     ASSERT_TRUE(robot.wait_for_robot(10s)) << to_string(robot.link());
   }
   void TearDown() override { node_.reset(); }  // before the world it serves
-  SimNode& node() { return *node_; }
+  sim::SimNode& node() { return *node_; }
   std::string at() {
     auto lock = node().lock_world();
     return world.robot_at();
@@ -334,7 +335,7 @@ TEST(ReactiveLateRobot, ComesUpStoppedWhenTheStopWasEngagedBefore) {
   const std::string partition = unique_partition();
   DdsRobot robot(options_for(partition));
   ASSERT_TRUE(robot.emergency_stop(true, "operator"));
-  SimNode node(world, domain, kDomain, partition, SimNodeOptions{0.0});
+  sim::SimNode node(world, domain, kDomain, partition, sim::SimNodeOptions{0.0});
   node.start();
   ASSERT_TRUE(robot.wait_for_robot(10s));
   const auto st =

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "robot/dds/ros2_wire.hpp"
+#include "robot/dds/ros2/ros2_wire.hpp"
 
 namespace situate::dds {
 namespace {

@@ -1,7 +1,7 @@
 // situate-test-ros2-peer: a robot as a ROS 2 node on rmw_cyclonedds_cpp would be, for the test
 // of a whole order over the ros2 profile (tests/api/ros2_peer_run_test.py). Its endpoints are
 // spelt out here after ROS 2's name mapping, not taken from Situate's profile
-// (robot/dds/ros2_profile.cpp): rt/<ns>/<topic>, rq/.../rr/... for the services of its actions
+// (robot/dds/ros2/ros2_profile.cpp): rt/<ns>/<topic>, rq/.../rr/... for the services of its actions
 // with rmw_cyclonedds_cpp's request header, ROS 2's default QoS (reliable, volatile, keep last
 // 10; its action status topic transient local, keep last 1), no partition. Only the types come
 // from Situate's IDL of the ROS 2 interfaces. Behind them a SimWorld does what is asked.
@@ -20,8 +20,8 @@
 #include <string>
 #include <thread>
 
-#include "robot/dds/ros2_wire.hpp"
-#include "robot/dds/signal_stop.hpp"
+#include "robot/dds/core/signal_stop.hpp"
+#include "robot/dds/ros2/ros2_wire.hpp"
 #include "robot/sim/world.hpp"
 #include "robot/specification.hpp"
 #include "schemas/domain_io.hpp"

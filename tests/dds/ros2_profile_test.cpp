@@ -1,5 +1,5 @@
-// The ros2 profile (robot/dds/profile.hpp): DdsRobot against SimNode, both on ROS 2's names and
-// types, in the same process; and DdsRobot against a fake Nav2: a peer that creates its
+// The ros2 profile (robot/dds/core/profile.hpp): DdsRobot against SimNode, both on ROS 2's names
+// and types, in the same process; and DdsRobot against a fake Nav2: a peer that creates its
 // endpoints as a ROS 2 node on rmw_cyclonedds_cpp would (the names spelt out here, not taken
 // from the profile; ROS 2's default QoS; no partition), which accepts, rejects and cancels
 // navigation goals.
@@ -12,9 +12,9 @@
 #include <mutex>
 #include <thread>
 
-#include "robot/dds/dds_robot.hpp"
-#include "robot/dds/ros2_wire.hpp"
-#include "robot/dds/sim_node.hpp"
+#include "robot/dds/core/dds_robot.hpp"
+#include "robot/dds/ros2/ros2_wire.hpp"
+#include "robot/sim/sim_node.hpp"
 #include "tests/robot/run_support.hpp"
 
 namespace situate::dds {
@@ -43,7 +43,7 @@ struct Ros2InProcess : ::testing::Test {
   Domain domain = testing::shipped_domain("supermarket");
   sim::SimWorld world{domain, testing::shipped_world("paper.json", domain)};
   std::string name = unique_robot(::testing::UnitTest::GetInstance()->current_test_info()->name());
-  SimNode node{world, domain, kDomain, name, SimNodeOptions{0.0, DdsProfile::kRos2}};
+  sim::SimNode node{world, domain, kDomain, name, sim::SimNodeOptions{0.0, DdsProfile::kRos2}};
   DdsRobot robot{ros2_options(name, domain)};
 
   void SetUp() override {

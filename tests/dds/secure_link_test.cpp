@@ -32,9 +32,9 @@
 #include <thread>
 #include <vector>
 
-#include "robot/dds/dds_robot.hpp"
-#include "robot/dds/entity.hpp"
-#include "robot/dds/wire.hpp"
+#include "robot/dds/core/dds_robot.hpp"
+#include "robot/dds/core/entity.hpp"
+#include "robot/dds/core/wire.hpp"
 #include "tests/dds/loopback_capture.hpp"
 #include "tests/dds/sim_process.hpp"
 #include "tests/support/paths.hpp"

@@ -15,9 +15,9 @@
 #include <thread>
 #include <tuple>
 
-#include "robot/dds/dds_robot.hpp"
-#include "robot/dds/sim_node.hpp"
-#include "robot/dds/wire.hpp"
+#include "robot/dds/core/dds_robot.hpp"
+#include "robot/dds/core/wire.hpp"
+#include "robot/sim/sim_node.hpp"
 #include "tests/robot/run_support.hpp"
 
 namespace situate::dds {
@@ -61,11 +61,12 @@ struct Puddle : ::testing::Test {
   sim::SimWorld world{domain, testing::shipped_world("puddle.json", domain)};
   std::string partition = unique_partition();
   double scale = 0.0;
-  std::unique_ptr<SimNode> node_;
+  std::unique_ptr<sim::SimNode> node_;
   DdsRobot robot{options_for(partition)};
 
   void SetUp() override {
-    node_ = std::make_unique<SimNode>(world, domain, kDomain, partition, SimNodeOptions{scale});
+    node_ = std::make_unique<sim::SimNode>(world, domain, kDomain, partition,
+                                           sim::SimNodeOptions{scale});
     node_->start();
     ASSERT_TRUE(robot.wait_for_robot(10s)) << to_string(robot.link());
   }

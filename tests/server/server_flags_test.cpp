@@ -86,7 +86,7 @@ TEST(ServerFlags, AnExportTakesAFormatAndAFileOnlyWithTheRun) {
   }
 }
 
-// The DDS profile (robot/dds/profile.hpp): situate or ros2, and the flag wins over the file's.
+// The DDS profile (robot/dds/core/profile.hpp): situate or ros2, and the flag wins over the file's.
 TEST(ServerFlags, TheDdsProfileIsSituateOrRos2AndWinsOverTheFile) {
   EXPECT_TRUE(accepted("--dds-profile", "situate"));
   EXPECT_TRUE(accepted("--dds-profile", "ros2"));

@@ -1,10 +1,10 @@
 #pragma once
-// The bridge's endpoints as its two ends use them, whatever the profile (robot/dds/profile.hpp):
-// each carries one of Situate's wire types (schemas/robot.idl). An Outbox writes samples of it,
-// an Inbox takes them; the profile behind decides which DDS topics, types and QoS carry them
-// (one topic each for situate; a ROS 2 action's services and topics, with the types converted,
-// for ros2). DdsRobot (the commander) opens CommanderEndpoints, SimNode (the robot)
-// RobotEndpoints: the same logic over either profile.
+// The bridge's endpoints as its two ends use them, whatever the profile
+// (robot/dds/core/profile.hpp): each carries one of Situate's wire types (schemas/robot.idl). An
+// Outbox writes samples of it, an Inbox takes them; the profile behind decides which DDS topics,
+// types and QoS carry them (one topic each for situate; a ROS 2 action's services and topics, with
+// the types converted, for ros2). DdsRobot (the commander) opens CommanderEndpoints, SimNode (the
+// robot) RobotEndpoints: the same logic over either profile.
 //
 // Only robot/dds includes this header (it brings in the DDS C headers, as entity.hpp).
 #include <cstdint>
@@ -15,9 +15,9 @@
 #include <type_traits>
 #include <vector>
 
-#include "robot/dds/entity.hpp"
-#include "robot/dds/profile.hpp"
-#include "robot/dds/wire.hpp"
+#include "robot/dds/core/entity.hpp"
+#include "robot/dds/core/profile.hpp"
+#include "robot/dds/core/wire.hpp"
 #include "robot/specification.hpp"
 
 namespace situate::dds {

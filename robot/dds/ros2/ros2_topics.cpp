@@ -1,13 +1,13 @@
 // The ros2 profile's plain topics (ros2_topics.hpp): Situate's messages as their ROS 2 types and
 // back.
-#include "robot/dds/ros2_topics.hpp"
+#include "robot/dds/ros2/ros2_topics.hpp"
 
 #include <array>
 #include <exception>
 #include <string>
 #include <vector>
 
-#include "robot/dds/ros2_node.hpp"
+#include "robot/dds/ros2/ros2_node.hpp"
 
 namespace situate::dds::ros2 {
 

@@ -1,5 +1,5 @@
 #pragma once
-// The robot's end of a ROS 2 action (robot/dds/ros2_profile.cpp), as an rclcpp action server
+// The robot's end of a ROS 2 action (robot/dds/ros2/ros2_profile.cpp), as an rclcpp action server
 // runs it: a goal (send_goal) that the action takes as a command (A::command) is accepted and
 // handed on, one it does not is rejected; a result written for the command is the goal's result,
 // for get_result requests before it and after it (kept for the last kKept goals), and the goals'
@@ -16,9 +16,9 @@
 #include <utility>
 #include <vector>
 
-#include "robot/dds/endpoints.hpp"
-#include "robot/dds/ros2_action_ends.hpp"
-#include "robot/dds/ros2_node.hpp"
+#include "robot/dds/core/endpoints.hpp"
+#include "robot/dds/ros2/ros2_action_ends.hpp"
+#include "robot/dds/ros2/ros2_node.hpp"
 
 namespace situate::dds::ros2 {
 

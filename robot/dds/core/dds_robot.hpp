@@ -42,7 +42,7 @@
 #include <vector>
 
 #include "inference/task/robot_port.hpp"
-#include "robot/dds/profile.hpp"
+#include "robot/dds/core/profile.hpp"
 #include "robot/specification.hpp"
 #include "schemas/limits.hpp"
 
@@ -56,7 +56,8 @@ inline constexpr std::uint32_t kMaxDomainId = static_cast<std::uint32_t>(limits:
 
 struct DdsRobotOptions {
   std::uint32_t domain = 0;  // DDS domain id, 0..kMaxDomainId
-  // How the bridge's messages go on DDS (robot/dds/profile.hpp): situate (the default) or ros2.
+  // How the bridge's messages go on DDS (robot/dds/core/profile.hpp): situate (the default) or
+  // ros2.
   DdsProfile profile = DdsProfile::kSituate;
   // The robot's name: with situate its topics live in this partition, with ros2 in the ROS
   // namespace /<name> (ros2_namespace()).

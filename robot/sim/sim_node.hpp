@@ -1,9 +1,11 @@
 #pragma once
-// The robot's side of schemas/robot.idl around a SimWorld: what situate-sim runs, and what the
-// in-process DDS tests run. It takes commands off their topics, executes them on the world
-// (a domain's own skills through SimWorld::skill), writes each result with the command's id,
-// republishes the status after every change, turns what people said in the world into speech in,
-// and beats every kHeartbeatPeriod from its own thread, so a long command never silences it.
+// The simulator's DDS node: the robot's side of schemas/robot.idl around a SimWorld, what
+// situate-sim runs and what the in-process DDS tests run (library situate_sim). It builds on
+// the DDS layer (robot/dds/core); the DDS layer knows nothing of it. It takes commands off their
+// topics, executes them on the world (a domain's own skills through SimWorld::skill), writes each
+// result with the command's id, republishes the status after every change, turns what people said
+// in the world into speech in, and beats every kHeartbeatPeriod from its own thread, so a long
+// command never silences it.
 //
 // Motion goes through the robot's coordinator (robot/coordinator.hpp, the autonomous reactive
 // systems): a move takes the domain's travel time x time_scale seconds, during which the face,
@@ -18,16 +20,16 @@
 #include <string>
 #include <thread>
 
-#include "robot/dds/profile.hpp"
+#include "robot/dds/core/profile.hpp"
 #include "robot/sim/world.hpp"
 
-namespace situate::dds {
+namespace situate::sim {
 
 struct SimNodeOptions {
   // A move takes SimWorld::travel_time() x this, in seconds; 0: it arrives at once.
   double time_scale = 0.0;
-  // How the robot's endpoints go on DDS (robot/dds/profile.hpp).
-  DdsProfile profile = DdsProfile::kSituate;
+  // How the robot's endpoints go on DDS (robot/dds/core/profile.hpp).
+  dds::DdsProfile profile = dds::DdsProfile::kSituate;
 };
 
 class SimNode {
@@ -36,8 +38,8 @@ class SimNode {
   // endpoints in options.profile: every topic in partition `robot` (situate) or in the ROS
   // namespace /<robot> (ros2). Throws DdsError when DDS refuses, std::runtime_error when no DDS
   // configuration can be found. `world` and `domain` must outlive it.
-  SimNode(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain,
-          const std::string& robot, SimNodeOptions options = {});
+  SimNode(SimWorld& world, const Domain& domain, std::uint32_t dds_domain, const std::string& robot,
+          SimNodeOptions options = {});
   ~SimNode();  // stops and joins the threads; the robot disappears from DDS at once
   SimNode(const SimNode&) = delete;
   SimNode& operator=(const SimNode&) = delete;
@@ -65,4 +67,4 @@ class SimNode {
   std::thread beat_, serve_;
 };
 
-}  // namespace situate::dds
+}  // namespace situate::sim

@@ -23,8 +23,8 @@
 #include <string>
 #include <type_traits>
 
-#include "robot/dds/ros2_node.hpp"
-#include "robot/dds/ros2_wire.hpp"
+#include "robot/dds/ros2/ros2_node.hpp"
+#include "robot/dds/ros2/ros2_wire.hpp"
 
 namespace situate::dds::ros2 {
 

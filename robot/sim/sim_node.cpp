@@ -1,4 +1,4 @@
-#include "robot/dds/sim_node.hpp"
+#include "robot/sim/sim_node.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -11,12 +11,15 @@
 
 #include "inference/skill.hpp"
 #include "robot/coordinator.hpp"
-#include "robot/dds/endpoints.hpp"
-#include "robot/dds/loopback.hpp"
+#include "robot/dds/core/endpoints.hpp"
+#include "robot/dds/core/loopback.hpp"
 #include "robot/specification.hpp"
 #include "schemas/json_io.hpp"
 
-namespace situate::dds {
+namespace situate::sim {
+
+// The robot's side of the bridge: its endpoints, wire types and QoS are the DDS layer's.
+using namespace dds;  // NOLINT(google-build-using-namespace)
 
 namespace {
 
@@ -507,4 +510,4 @@ void SimNode::start() {
   serve_ = std::thread([this] { run(stop_); });
 }
 
-}  // namespace situate::dds
+}  // namespace situate::sim

@@ -1,6 +1,6 @@
 // An action's endpoints (ros2_action_ends.hpp): the goal id's bytes, and the ids of a client or
 // a service in USER_DATA.
-#include "robot/dds/ros2_action_ends.hpp"
+#include "robot/dds/ros2/ros2_action_ends.hpp"
 
 #include <array>
 #include <atomic>

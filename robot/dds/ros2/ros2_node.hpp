@@ -1,8 +1,8 @@
 #pragma once
-// The ros2 profile's node (robot/dds/ros2_profile.cpp): what one end of the bridge is to ROS 2,
-// its namespace, its one publisher and subscriber (ROS 2 uses no partition), and a topic's writer
-// or reader on them. Its actions (ros2_action_ends.hpp) and plain topics (ros2_topic_boxes.hpp)
-// are made of these.
+// The ros2 profile's node (robot/dds/ros2/ros2_profile.cpp): what one end of the bridge is to ROS
+// 2, its namespace, its one publisher and subscriber (ROS 2 uses no partition), and a topic's
+// writer or reader on them. Its actions (ros2_action_ends.hpp) and plain topics
+// (ros2_topic_boxes.hpp) are made of these.
 //
 // Only robot/dds includes this header (it brings in the DDS C headers, as entity.hpp).
 #include <chrono>
@@ -11,8 +11,8 @@
 #include <memory>
 #include <string>
 
-#include "robot/dds/endpoints.hpp"
-#include "robot/dds/ros2_wire.hpp"
+#include "robot/dds/core/endpoints.hpp"
+#include "robot/dds/ros2/ros2_wire.hpp"
 
 namespace situate::dds::ros2 {
 

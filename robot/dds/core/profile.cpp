@@ -1,4 +1,4 @@
-#include "robot/dds/profile.hpp"
+#include "robot/dds/core/profile.hpp"
 
 #include <cctype>
 

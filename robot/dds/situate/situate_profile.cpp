@@ -1,9 +1,9 @@
 // The situate profile: one topic per message, named and typed as schemas/robot.idl and
-// robot/dds/wire.hpp say, with wire.hpp's QoS, every topic of a robot in the partition named
+// robot/dds/core/wire.hpp say, with wire.hpp's QoS, every topic of a robot in the partition named
 // after it.
 #include <memory>
 
-#include "robot/dds/endpoints.hpp"
+#include "robot/dds/core/endpoints.hpp"
 
 namespace situate::dds {
 

@@ -1,6 +1,6 @@
 // The ros2 profile's actions (ros2_actions.hpp): Situate's commands as their goals, and the
 // goals' results as Situate's.
-#include "robot/dds/ros2_actions.hpp"
+#include "robot/dds/ros2/ros2_actions.hpp"
 
 #include <cmath>
 #include <string>

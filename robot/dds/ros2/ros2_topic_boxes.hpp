@@ -1,5 +1,5 @@
 #pragma once
-// The ros2 profile's plain topics as outboxes and inboxes (robot/dds/endpoints.hpp): a Situate
+// The ros2 profile's plain topics as outboxes and inboxes (robot/dds/core/endpoints.hpp): a Situate
 // message written as a ROS message, or a ROS message taken as Situate's, by a conversion
 // (ros2_topics.hpp); and the acks of what has no reply in ROS 2 (face, speech out), which the
 // commander makes itself.
@@ -14,9 +14,9 @@
 #include <utility>
 #include <vector>
 
-#include "robot/dds/endpoints.hpp"
-#include "robot/dds/ros2_node.hpp"
-#include "robot/dds/ros2_wire.hpp"
+#include "robot/dds/core/endpoints.hpp"
+#include "robot/dds/ros2/ros2_node.hpp"
+#include "robot/dds/ros2/ros2_wire.hpp"
 
 namespace situate::dds::ros2 {
 

@@ -1,4 +1,4 @@
-#include "robot/dds/dds_robot.hpp"
+#include "robot/dds/core/dds_robot.hpp"
 
 #include <atomic>
 #include <deque>
@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "robot/dds/endpoints.hpp"
-#include "robot/dds/loopback.hpp"
+#include "robot/dds/core/endpoints.hpp"
+#include "robot/dds/core/loopback.hpp"
 #include "robot/interpretation.hpp"
 
 namespace situate::dds {

@@ -1,4 +1,4 @@
-#include "robot/dds/loopback.hpp"
+#include "robot/dds/core/loopback.hpp"
 
 #include <cstdlib>
 #include <filesystem>

@@ -1,6 +1,6 @@
 #pragma once
-// The ros2 profile's plain topics (robot/dds/ros2_profile.cpp): each Situate message that goes on
-// a topic of its own, converted to its ROS 2 type (write_*: build it and write it) and back
+// The ros2 profile's plain topics (robot/dds/ros2/ros2_profile.cpp): each Situate message that goes
+// on a topic of its own, converted to its ROS 2 type (write_*: build it and write it) and back
 // (take_*: call `each` on what it means). The names and QoS are in ros2_wire.hpp.
 //   face              hri_msgs/Expression (expression: the emotion's name, arousal: its
 //                     intensity)
@@ -11,8 +11,8 @@
 //                     SimControl, SimTruth, which mirror Situate's own field by field
 //
 // Only robot/dds includes this header (it brings in the DDS C headers, as entity.hpp).
-#include "robot/dds/endpoints.hpp"
-#include "robot/dds/ros2_wire.hpp"
+#include "robot/dds/core/endpoints.hpp"
+#include "robot/dds/ros2/ros2_wire.hpp"
 
 namespace situate::dds::ros2 {
 

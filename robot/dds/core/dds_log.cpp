@@ -1,4 +1,4 @@
-#include "robot/dds/dds_log.hpp"
+#include "robot/dds/core/dds_log.hpp"
 
 #include <dds/ddsrt/log.h>
 #include <spdlog/spdlog.h>

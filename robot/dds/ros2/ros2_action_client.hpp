@@ -1,7 +1,7 @@
 #pragma once
-// The commander's end of a ROS 2 action (robot/dds/ros2_profile.cpp), as an rclcpp action client
-// runs it: a command is sent as a goal (send_goal); once the goal is accepted its result is asked
-// for (get_result), and it comes back as Situate's result; a goal rejected ends there, with a
+// The commander's end of a ROS 2 action (robot/dds/ros2/ros2_profile.cpp), as an rclcpp action
+// client runs it: a command is sent as a goal (send_goal); once the goal is accepted its result is
+// asked for (get_result), and it comes back as Situate's result; a goal rejected ends there, with a
 // result of the action's (A::rejected). A command the commander gives up on is cancelled
 // (cancel_goal), and its result is no longer awaited. The endpoints are ros2_action_ends.hpp's,
 // the conversions the action's (ros2_actions.hpp).
@@ -16,9 +16,9 @@
 #include <utility>
 #include <vector>
 
-#include "robot/dds/endpoints.hpp"
-#include "robot/dds/ros2_action_ends.hpp"
-#include "robot/dds/ros2_node.hpp"
+#include "robot/dds/core/endpoints.hpp"
+#include "robot/dds/ros2/ros2_action_ends.hpp"
+#include "robot/dds/ros2/ros2_node.hpp"
 
 namespace situate::dds::ros2 {
 

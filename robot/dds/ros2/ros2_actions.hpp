@@ -1,6 +1,6 @@
 #pragma once
-// The ros2 profile's actions (robot/dds/ros2_profile.cpp): each of Situate's commands that has a
-// result goes as a ROS 2 action, converted by these.
+// The ros2 profile's actions (robot/dds/ros2/ros2_profile.cpp): each of Situate's commands that has
+// a result goes as a ROS 2 action, converted by these.
 //   navigation goal/result       Nav2's NavigateToPose (the goal a PoseStamped in "map")
 //   perception, grasp/release,   situate_msgs' Perceive, Manipulate and Skill
 //   a domain's skill
@@ -19,9 +19,9 @@
 #include <cstdint>
 #include <functional>
 
-#include "robot/dds/ros2_action_ends.hpp"
-#include "robot/dds/ros2_node.hpp"
-#include "robot/dds/ros2_wire.hpp"
+#include "robot/dds/ros2/ros2_action_ends.hpp"
+#include "robot/dds/ros2/ros2_node.hpp"
+#include "robot/dds/ros2/ros2_wire.hpp"
 
 namespace situate::dds::ros2 {
 

@@ -1,5 +1,5 @@
 // A DDS program's clean stop (signal_stop.hpp).
-#include "robot/dds/signal_stop.hpp"
+#include "robot/dds/core/signal_stop.hpp"
 
 #include <csignal>
 

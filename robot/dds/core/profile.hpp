@@ -1,8 +1,8 @@
 #pragma once
 // A DDS profile: how the bridge's messages (Situate's wire types, schemas/robot.idl) are put on
 // DDS. Both ends of the bridge (DdsRobot, the commander; SimNode, the robot) run one logic over
-// the endpoints a profile gives them (robot/dds/endpoints.hpp) and never learn which profile it
-// is:
+// the endpoints a profile gives them (robot/dds/core/endpoints.hpp) and never learn which profile
+// it is:
 //   situate  Situate's own topics (situate/...), types (situate::wire::*) and QoS (wire.hpp),
 //            every topic of a robot in the DDS partition named after it. The default.
 //   ros2     ROS 2's mapping of names to DDS, so that ROS 2 nodes on the same domain meet the
@@ -10,7 +10,7 @@
 //            topics with rmw_cyclonedds_cpp's request header, types <package>::msg::dds_::<T>_
 //            (Nav2's NavigateToPose, geometry_msgs, diagnostic_msgs, hri_msgs, std_msgs, and
 //            situate_msgs where ROS 2 has no standard), no partition: the robot is told apart
-//            by its ROS namespace, /<robot>. See docs/ros2.md and robot/dds/ros2_profile.cpp.
+//            by its ROS namespace, /<robot>. See docs/ros2.md and robot/dds/ros2/ros2_profile.cpp.
 #include <optional>
 #include <string>
 #include <string_view>

@@ -1,6 +1,6 @@
 // The robot's end of a ROS 2 action (ros2_action_server.hpp): how a reply waits for the client
 // that asked, as rmw_cyclonedds_cpp's.
-#include "robot/dds/ros2_action_server.hpp"
+#include "robot/dds/ros2/ros2_action_server.hpp"
 
 #include <array>
 #include <chrono>

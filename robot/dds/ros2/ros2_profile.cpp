@@ -1,4 +1,4 @@
-// The ros2 profile (robot/dds/profile.hpp; names, types and QoS in ros2_wire.hpp): Situate's
+// The ros2 profile (robot/dds/core/profile.hpp; names, types and QoS in ros2_wire.hpp): Situate's
 // messages converted to and from ROS 2 interfaces. Its endpoints are assembled here:
 //   navigation goal/result       Nav2's NavigateToPose action (the goal a PoseStamped in "map")
 //   perception, grasp/release,   situate_msgs' Perceive, Manipulate and Skill actions
@@ -16,14 +16,14 @@
 // commander acknowledges them itself once written.
 #include <memory>
 
-#include "robot/dds/endpoints.hpp"
-#include "robot/dds/ros2_action_client.hpp"
-#include "robot/dds/ros2_action_server.hpp"
-#include "robot/dds/ros2_actions.hpp"
-#include "robot/dds/ros2_node.hpp"
-#include "robot/dds/ros2_topic_boxes.hpp"
-#include "robot/dds/ros2_topics.hpp"
-#include "robot/dds/ros2_wire.hpp"
+#include "robot/dds/core/endpoints.hpp"
+#include "robot/dds/ros2/ros2_action_client.hpp"
+#include "robot/dds/ros2/ros2_action_server.hpp"
+#include "robot/dds/ros2/ros2_actions.hpp"
+#include "robot/dds/ros2/ros2_node.hpp"
+#include "robot/dds/ros2/ros2_topic_boxes.hpp"
+#include "robot/dds/ros2/ros2_topics.hpp"
+#include "robot/dds/ros2/ros2_wire.hpp"
 
 namespace situate::dds {
 
