@@ -62,3 +62,9 @@ add_test(NAME situate_mip_oracle
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mip/oracle.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
           ${CMAKE_CURRENT_BINARY_DIR}/mip-oracle)
 set_tests_properties(situate_mip_oracle PROPERTIES TIMEOUT 300)
+# The figure scripts README and BENCHMARKS.md cite still run and print every figure
+# (tests/bench/figure_scripts_test.sh: each part briefly, no figure judged). Serial: it loads
+# both cores for about half a minute.
+add_test(NAME situate_figure_scripts
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/figure_scripts_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(situate_figure_scripts PROPERTIES TIMEOUT 300 RUN_SERIAL ON)

@@ -232,28 +232,39 @@ int main(int argc, char** argv) {
   const double run_start = wall_ms();
   rusage before{};
   getrusage(RUSAGE_SELF, &before);
+  // A failure ends the run as a clean exit would: the receiving thread stopped and joined.
+  auto give_up = [&](const std::string& why) {
+    std::cerr << why << "\n";
+    guard.reset();
+    ioc.stop();
+    receiver.join();
+    return 1;
+  };
   int delivered = 0;
   for (int r = 0; r < rounds; ++r) {
-    if (request(at, "POST", "/api/v1/reset", operator_token, R"({"world":"paper"})").first != 202) {
-      std::cerr << "reset refused\n";
-      return 1;
+    if (request(at, "POST", "/api/v1/reset", operator_token, R"({"world":"paper"})").first != 202)
+      return give_up("reset refused");
+    // The reset is acted on by the robot's worker, the simulator started again on the world: until
+    // it has, the robot still believes the last round's soda sold (409 out_of_stock). Order again
+    // until it is taken, for at most 30 s.
+    std::pair<int, std::string> placed;
+    const double asked = wall_ms();
+    for (;;) {
+      request(
+          at, "POST", "/api/v1/reports", operator_token,
+          R"({"placed":[{"item":"soda","location":"shelf1"},{"item":"beer","location":"shelf1"},)"
+          R"({"item":"soup","location":"shelf2"},{"item":"biscuits","location":"shelf3"}]})");
+      {
+        std::lock_guard lk(watch.mutex);
+        watch.done = false;
+        watch.order_id.clear();
+      }
+      placed = request(at, "POST", "/api/v1/orders", kiosk_token, R"({"item":"soda"})");
+      if (placed.first != 409 || wall_ms() - asked > 30000) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
-    std::this_thread::sleep_for(
-        std::chrono::milliseconds(500));  // the simulator restarts on the world
-    request(at, "POST", "/api/v1/reports", operator_token,
-            R"({"placed":[{"item":"soda","location":"shelf1"},{"item":"beer","location":"shelf1"},)"
-            R"({"item":"soup","location":"shelf2"},{"item":"biscuits","location":"shelf3"}]})");
-    {
-      std::lock_guard lk(watch.mutex);
-      watch.done = false;
-      watch.order_id.clear();
-    }
-    const auto [status, body] =
-        request(at, "POST", "/api/v1/orders", kiosk_token, R"({"item":"soda"})");
-    if (status != 202) {
-      std::cerr << "order refused: " << status << " " << body << "\n";
-      return 1;
-    }
+    const auto& [status, body] = placed;
+    if (status != 202) return give_up("order refused: " + std::to_string(status) + " " + body);
     const std::string id = last_value(body, "id");
     std::unique_lock lk(watch.mutex);
     watch.order_id = id;
