@@ -40,8 +40,8 @@ set_target_properties(situate-bench-fanout PROPERTIES RUNTIME_OUTPUT_DIRECTORY $
 set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/load/fanout_client.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
 
 # Issue 15: plan quality checked by a mixed-integer model of the same planning problem, read
-# from the domain (tests/bench/mip; BENCHMARKS.md, "Plan quality checked by a mixed-integer
-# model"). The model writer's test below needs no solver; the oracle at the end needs both.
+# from the domain (tests/bench/mip;
+# tests/bench/mip/README.md). The model writer's test below needs no solver; the oracle at the end needs both.
 add_library(situate_mip_model STATIC ${CMAKE_CURRENT_SOURCE_DIR}/mip/model.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/mip/domain_task.cpp)
 target_link_libraries(situate_mip_model PUBLIC situate_inference PRIVATE situate_warnings)

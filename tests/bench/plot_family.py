@@ -2,8 +2,8 @@
 """Plots tests/bench/cycle_family.sh's CSV rows: the whole cycle's time, the peak memory, the
 planner's nodes and the plan's proven bound against the store's shelves, one line per label
 (an algorithm, a build), the median over the seeds; a size where some seed got no answer is
-drawn hollow at the median of those that did (BENCHMARKS.md, "From the paper's store to 100
-shelves").
+drawn hollow at the median of those that did (its last figures: `git show
+710eb8a:BENCHMARKS.md`, "From the paper's store to 100 shelves").
 
     FAMILY_CSV=/tmp/family.csv ALGORITHM=anytime DEADLINE_MS=10000 \\
         tests/bench/cycle_family.sh build/bin "paper 8/30/8/3 ..." "1 2 3" anytime

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Plots the "scale/" benchmarks of situate-bench-inference: time and nodes expanded per stage
-as the store grows, each algorithm beside its baselines (BENCHMARKS.md, "Inference at scale").
+as the store grows, each algorithm beside its baselines (its last figures: `git show 710eb8a:BENCHMARKS.md`, "Inference at scale").
 
     build/bin/situate-bench-inference --benchmark_filter='^scale/' \
         --benchmark_format=json > /tmp/scale.json

@@ -1,5 +1,6 @@
 #!/bin/bash
-# Situate under load: the figures of BENCHMARKS.md's "Service under load". Not a test: it
+# Situate under load: the service figures of BENCHMARKS.md's opening table
+# (tests/bench/figures.sh calls it). Not a test: it
 # asserts nothing about speed, it prints figures.
 #
 # usage: tests/load/run_load.sh BIN_DIR [what...]     what: state nginx fanout fanout-node

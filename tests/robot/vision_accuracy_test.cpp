@@ -2,7 +2,7 @@
 // shelves with 0..4 of its items (each combination drawn from a seeded generator), every
 // package at its own scale, lean, perspective and light, with blur, noise and occlusion up to
 // 35% of a package. A frame is right when every item on it is detected where it is and
-// nothing else is. The figures printed here are in BENCHMARKS.md ("Recognition").
+// nothing else is. The recognizer's speed is in BENCHMARKS.md's opening table.
 #include <gtest/gtest.h>
 
 #include <cstdio>

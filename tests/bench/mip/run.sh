@@ -1,7 +1,6 @@
 #!/bin/sh
 # Issue 15's plan-quality table: situate-mip-check on the paper's state and on generated stores,
-# one Markdown row per instance and solver (BENCHMARKS.md, "Plan quality checked by a
-# mixed-integer model").
+# one Markdown row per instance and solver (tests/bench/mip/README.md).
 #
 #   tests/bench/mip/run.sh [BIN_DIR] [OUT_DIR]
 #
