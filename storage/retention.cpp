@@ -1,6 +1,8 @@
 // The newest N of each table kept, the rest deleted by id.
 #include "storage/retention.hpp"
 
+#include <string>
+
 namespace situate::storage {
 
 RetentionReport retain(sqlite::Database& db, const StoreSettings& settings, std::int64_t keep_run) {
@@ -14,22 +16,17 @@ RetentionReport retain(sqlite::Database& db, const StoreSettings& settings, std:
         .run();
     r.runs_deleted = db.changes();
   }
-  if (settings.max_cycles > 0) {
-    db.prepare(
-          "DELETE FROM cycles WHERE id <= (SELECT id FROM cycles ORDER BY id DESC LIMIT 1 OFFSET "
-          "?1)")
-        .bind_all(limit(settings.max_cycles))
+  // The newest `keep` rows of a table of the store's own (never a caller's name) stay.
+  const auto keep_newest = [&](const char* table, std::size_t keep) {
+    const std::string t = table;
+    db.prepare("DELETE FROM " + t + " WHERE id <= (SELECT id FROM " + t +
+               " ORDER BY id DESC LIMIT 1 OFFSET ?1)")
+        .bind_all(limit(keep))
         .run();
-    r.cycles_deleted = db.changes();
-  }
-  if (settings.max_events > 0) {
-    db.prepare(
-          "DELETE FROM events WHERE id <= (SELECT id FROM events ORDER BY id DESC LIMIT 1 OFFSET "
-          "?1)")
-        .bind_all(limit(settings.max_events))
-        .run();
-    r.events_deleted = db.changes();
-  }
+    return db.changes();
+  };
+  if (settings.max_cycles > 0) r.cycles_deleted = keep_newest("cycles", settings.max_cycles);
+  if (settings.max_events > 0) r.events_deleted = keep_newest("events", settings.max_events);
   return r;
 }
 

@@ -15,6 +15,15 @@ double risk(const Task& t, const GroundOp& op) {
   return t.risk * -std::log(std::max(op.success, 1e-12));
 }
 
+// Floyd-Warshall in place over an nl x nl table of direct costs (kInfinite: no edge).
+void close_paths(std::vector<Cost>& d, std::size_t nl) {
+  for (std::size_t m = 0; m < nl; ++m)
+    for (std::size_t a = 0; a < nl; ++a)
+      for (std::size_t b = 0; b < nl; ++b)
+        if (d[a * nl + m] < kInfinite && d[m * nl + b] < kInfinite)
+          d[a * nl + b] = std::min(d[a * nl + b], d[a * nl + m] + d[m * nl + b]);
+}
+
 }  // namespace
 
 double own_cost(const Task& t, const GroundOp& op) {
@@ -154,11 +163,7 @@ std::vector<Cost> move_distances(const Task& t) {
       dist[a * nl + b] = std::min(dist[a * nl + b], to_units(time + risk(t, op)));
     }
   }
-  for (std::size_t m = 0; m < nl; ++m)
-    for (std::size_t a = 0; a < nl; ++a)
-      for (std::size_t b = 0; b < nl; ++b)
-        if (dist[a * nl + m] < kInfinite && dist[m * nl + b] < kInfinite)
-          dist[a * nl + b] = std::min(dist[a * nl + b], dist[a * nl + m] + dist[m * nl + b]);
+  close_paths(dist, nl);
   return dist;
 }
 
@@ -177,11 +182,7 @@ std::vector<Cost> carry_times(const Task& t) {
     }
   }
   for (std::size_t a = 0; a < nl; ++a) carry[a * nl + a] = 0;
-  for (std::size_t m = 0; m < nl; ++m)
-    for (std::size_t a = 0; a < nl; ++a)
-      for (std::size_t b = 0; b < nl; ++b)
-        if (carry[a * nl + m] < kInfinite && carry[m * nl + b] < kInfinite)
-          carry[a * nl + b] = std::min(carry[a * nl + b], carry[a * nl + m] + carry[m * nl + b]);
+  close_paths(carry, nl);
   return carry;
 }
 
