@@ -321,7 +321,7 @@ struct Application::Worker final {
       for (const auto& [arm, item] : st.holding)
         places.emplace(product_of(item), ctx.domain.robot.home);
       const InputEvent& o = dm->current_order();
-      if (const auto id = parse_id(o.order_id); id && !o.content.args.empty())
+      if (const auto id = o.order_id.number(); id && !o.content.args.empty())
         serving = OrderQueue::Order{*id, o.content.args[0].str()};
     }
     s["emergency_stop"] = ctx.estop.load();
@@ -406,7 +406,7 @@ void Application::start() {
     for (const auto& o : *pending) {
       orders_.push({o.id, o.item});
       post([item = o.item, id = o.id](Worker& w) {
-        w.robot->hear({Term("request", {Term(item)}), std::to_string(id)});
+        w.robot->hear({Term("request", {Term(item)}), OrderId::stored(id)});
       });
     }
   } else {
@@ -588,14 +588,14 @@ Outcome Application::accept_order(const std::string& item, const std::string& ro
     w.publish("order", {{"order_id", std::to_string(rec.id)},
                         {"content", "request(" + rec.item + ")"},
                         {"status", rec.status}});
-    w.robot->hear({Term("request", {Term(rec.item)}), std::to_string(rec.id)});
+    w.robot->hear({Term("request", {Term(rec.item)}), OrderId::stored(rec.id)});
   });
   if (metrics_) metrics_->on_order(rec.status);
   return Outcome::ok(std::move(out), 202);
 }
 
 bool Application::admit(const InputEvent& e) {
-  const auto id = parse_id(e.order_id);
+  const auto id = e.order_id.number();
   if (!id) return true;       // an assistant's report, not an order
   return orders_.admit(*id);  // false: cancelled while it waited
 }
@@ -633,7 +633,7 @@ Outcome Application::cancel_order(std::int64_t id) {
   auto done = store_.orders().update(id, "failed", reason);
   if (!done) return store_failure(done.error());
   post([id, item, reason](Worker& w) {
-    w.on_order(OrderEvent{std::to_string(id), Term("request", {Term(item)}), "failed", reason});
+    w.on_order(OrderEvent{OrderId::stored(id), Term("request", {Term(item)}), "failed", reason});
   });
   return Outcome::ok(to_json(*done));
 }
@@ -662,7 +662,7 @@ Outcome Application::report(const std::vector<Placement>& placed) {
   }
   post([placed](Worker& w) {
     for (const auto& pl : placed)
-      w.robot->hear({Term("report", {Term(pl.item), Term(pl.location)}), ""});
+      w.robot->hear({Term("report", {Term(pl.item), Term(pl.location)}), {}});
   });
   return Outcome::ok({{"accepted", true}, {"count", placed.size()}}, 202);
 }

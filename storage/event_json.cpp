@@ -39,7 +39,7 @@ json event_payload(const HelpEvent& e) {
 }
 
 json event_payload(const OrderEvent& e) {
-  return {{"order_id", e.order_id},
+  return {{"order_id", e.order_id.str()},
           {"content", e.content.str()},
           {"status", e.status},
           {"reason", e.reason}};

@@ -82,7 +82,7 @@ struct EventWriter::State {
           } else if constexpr (std::is_same_v<E, HelpEvent>) {
             if (const auto id = upsert_help(wdb, p.run_id, e, p.time_ms)) payload["help_id"] = *id;
           } else if constexpr (std::is_same_v<E, OrderEvent>) {
-            if (const auto id = parse_id(e.order_id))
+            if (const auto id = e.order_id.number())
               set_order_status(wdb, *id, e.status, e.reason, p.time_ms);
           }
           insert_event(wdb, p.run_id, p.time_ms, event_type(e), payload);

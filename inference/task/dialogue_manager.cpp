@@ -118,7 +118,9 @@ void DialogueManager::perform() {
   const Situation& s = *f.at;
   switch (s.kind) {
     case SituationKind::kListening: {
-      ListenResult r = robot_.listen();
+      // What people asked through the inbox first, then what the robot itself heard.
+      std::optional<InputEvent> asked = options_.inbox ? options_.inbox->next() : std::nullopt;
+      ListenResult r = asked ? ListenResult{true, std::move(*asked)} : robot_.listen();
       if (!r.heard) {
         status_ = DmStatus::kWaitingForInput;
         reason_ = "listening in " + s.id + ": nothing heard yet";

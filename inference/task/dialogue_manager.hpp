@@ -23,6 +23,7 @@
 #include "inference/task/emotion_engine.hpp"
 #include "inference/task/event_sink.hpp"
 #include "inference/task/help_desk.hpp"
+#include "inference/task/inbox.hpp"
 #include "inference/task/plan_runner.hpp"
 #include "inference/task/robot_commands.hpp"
 #include "inference/task/robot_port.hpp"
@@ -55,6 +56,9 @@ struct DialogueOptions {
   CycleOptions cycle;
   // Each cycle's time budget from its start; none: no deadline.
   std::optional<std::chrono::steady_clock::duration> cycle_budget;
+  // What people ask besides what the robot hears (the server's order queue), heard first at a
+  // listening situation; it must outlive the dialogue manager. None: only the robot is heard.
+  Inbox* inbox = nullptr;
 };
 
 class DialogueManager {

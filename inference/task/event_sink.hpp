@@ -10,6 +10,7 @@
 
 #include "inference/cycle.hpp"
 #include "inference/task/emotion_engine.hpp"
+#include "inference/task/order_id.hpp"
 #include "inference/task/task.hpp"
 
 namespace situate {
@@ -50,7 +51,7 @@ struct HelpEvent {
 
 // An order's status: accepted, in_progress, delivered, failed.
 struct OrderEvent {
-  std::string order_id;
+  OrderId order_id;
   Term content;  // e.g. request(soda)
   std::string status;
   std::string reason;  // why it ended so, in plain words (always set for failed)

@@ -10,6 +10,7 @@
 
 #include "inference/emotion.hpp"
 #include "inference/failure.hpp"
+#include "inference/task/order_id.hpp"
 #include "inference/term.hpp"
 
 namespace situate {
@@ -39,7 +40,7 @@ struct SkillResult : RobotResult {
 // `restock`, `shutdown`. An order carries the id the outside world tracks it by.
 struct InputEvent {
   Term content;
-  std::string order_id;  // "" when the input is not an order
+  OrderId order_id;  // none when the input is not an order
 };
 
 // What the robot itself reports of where it is and what each arm holds.

@@ -181,9 +181,9 @@ class Simulator {
     }
     // What people said reaches the dialogue manager as speech in.
     for (ListenResult h = world_.listen(); h.heard; h = world_.listen()) {
-      const std::string meaning = h.event.content.str();
+      const std::string meaning = h.event.content.str(), order = h.event.order_id.str();
       situate_wire_SpeechIn out{next_utterance_++, wire_str(meaning), wire_str(meaning),
-                                wire_str(h.event.order_id), 1.0};
+                                wire_str(order), 1.0};
       dds_.ep.speech_in->write(out);
     }
     if (changed_) changed = true;

@@ -89,7 +89,7 @@ class SimWorld : public RobotPort {
   std::optional<RobotWhereabouts> whereabouts() override { return RobotWhereabouts{at_, holding_}; }
 
   // What people do and say.
-  void hear(Term content, std::string order_id = "") {
+  void hear(Term content, OrderId order_id = {}) {
     heard_.push_back({std::move(content), std::move(order_id)});
   }
   void put(const std::string& item,

@@ -141,7 +141,7 @@ TEST_F(InProcess, WhatPeopleSayArrivesAsSpeechIn) {
   while (!(h = robot.listen()).heard && Clock::now() < until) std::this_thread::sleep_for(10ms);
   ASSERT_TRUE(h.heard);
   EXPECT_EQ(h.event.content.str(), "request(soda)");
-  EXPECT_EQ(h.event.order_id, "order-7");
+  EXPECT_EQ(h.event.order_id.str(), "order-7");
 }
 
 TEST_F(InProcess, ASilentRobotIsLostWithinTheBound) {

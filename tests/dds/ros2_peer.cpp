@@ -370,9 +370,8 @@ int run(const Args& a, const std::atomic<bool>& stop) {
     });
     safety.reader.take_each([](const situate_msgs_msg_dds__SafetyCommand_&) {});
     for (ListenResult h = world.listen(); h.heard; h = world.listen()) {
-      const std::string meaning = h.event.content.str();
-      situate_msgs_msg_dds__SpeechIn_ in{++utterance, s(meaning), s(meaning), s(h.event.order_id),
-                                         1.0};
+      const std::string meaning = h.event.content.str(), order = h.event.order_id.str();
+      situate_msgs_msg_dds__SpeechIn_ in{++utterance, s(meaning), s(meaning), s(order), 1.0};
       heard.writer.write(in);
     }
     if (world.robot_at() != before || world.holding() != held) publish_status();

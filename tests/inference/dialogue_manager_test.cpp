@@ -110,6 +110,45 @@ TEST_F(DialogueManagerTest, ItSaysWhereItIsAndWhy) {
   EXPECT_EQ(w.cycle, 0);
 }
 
+// What people asked through the inbox is heard before what the robot heard, and the order it
+// starts keeps its typed id.
+class QueuedInbox : public Inbox {
+ public:
+  std::deque<InputEvent> asked;
+  std::optional<InputEvent> next() override {
+    if (asked.empty()) return std::nullopt;
+    InputEvent e = std::move(asked.front());
+    asked.pop_front();
+    return e;
+  }
+};
+
+TEST_F(DialogueManagerTest, TheInboxIsHeardBeforeTheRobot) {
+  const TaskStructure t = parse(kEcho);
+  QueuedInbox inbox;
+  DialogueOptions options;
+  options.inbox = &inbox;
+  DialogueManager dm(domain_, t, robot_, sink_, WorldState{}, options);
+  robot_.heard.push_back(parse_term("ask(robot)").value());
+  inbox.asked.push_back({parse_term("ask(kiosk)").value(), OrderId::stored(7)});
+  dm.step();
+  EXPECT_THAT(dm.where().reason, ::testing::HasSubstr("met by ask(kiosk)"));
+  EXPECT_EQ(dm.current_order().order_id.number(), std::optional<std::int64_t>(7));
+  EXPECT_EQ(robot_.heard.size(), 1u);  // the robot's own input waits for the next listening
+  EXPECT_TRUE(inbox.asked.empty());
+}
+
+// A label a robot gave an order is never taken for the store's number.
+TEST(OrderIdTest, LabelsAndStoredNumbersStayApart) {
+  EXPECT_TRUE(OrderId().empty());
+  EXPECT_TRUE(OrderId("").empty());
+  EXPECT_EQ(OrderId("12").number(), std::nullopt);
+  EXPECT_EQ(OrderId::stored(12).number(), std::optional<std::int64_t>(12));
+  EXPECT_EQ(OrderId::stored(12).str(), "12");
+  EXPECT_EQ(OrderId("order-1").str(), "order-1");
+  EXPECT_NE(OrderId("12"), OrderId::stored(12));
+}
+
 TEST_F(DialogueManagerTest, UnexpectedInputSurprisesButKeepsListening) {
   const TaskStructure t = parse(kEcho);
   DialogueManager dm(domain_, t, robot_, sink_, WorldState{});

@@ -29,7 +29,7 @@ class Journal final : public EventSink {
 // Hears orders only.
 class Orders final : public EventObserver {
  public:
-  void on_order(const OrderEvent& e) override { seen.push_back(e.order_id); }
+  void on_order(const OrderEvent& e) override { seen.push_back(e.order_id.str()); }
   std::vector<std::string> seen;
 };
 

@@ -119,10 +119,10 @@ TEST(ItemNowhere, TheShippedTaskEndsTheOrderAndServesTheNext) {
   for (const auto& o : run.sink.all<OrderEvent>())
     if (o.status == "failed" || o.status == "delivered") ended.push_back(o);
   ASSERT_EQ(ended.size(), 2u) << run.dump();
-  EXPECT_EQ(ended[0].order_id, "order-1");
+  EXPECT_EQ(ended[0].order_id.str(), "order-1");
   EXPECT_EQ(ended[0].status, "failed");
   EXPECT_THAT(ended[0].reason, ::testing::HasSubstr("soda is nowhere it could be"));
-  EXPECT_EQ(ended[1].order_id, "order-2");
+  EXPECT_EQ(ended[1].order_id.str(), "order-2");
   EXPECT_EQ(ended[1].status, "delivered");
   EXPECT_THAT(run.world.said(), ::testing::Contains("sorry we are out of soda"));
   EXPECT_TRUE(run.dm.state().requests.empty());
@@ -140,7 +140,7 @@ TEST(HandOver, WhatACustomerTookIsNeverFetchedAgain) {
   ASSERT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
   const auto orders = run.sink.all<OrderEvent>();
   ASSERT_FALSE(orders.empty());
-  EXPECT_EQ(orders.back().order_id, "order-2");
+  EXPECT_EQ(orders.back().order_id.str(), "order-2");
   EXPECT_EQ(orders.back().status, "failed");
   const std::vector<std::string> after(
       run.world.log().begin() + static_cast<std::ptrdiff_t>(commands), run.world.log().end());

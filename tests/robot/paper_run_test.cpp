@@ -72,7 +72,7 @@ TEST(PaperRun, TheWholeRunToCompletion) {
   ASSERT_EQ(orders.size(), 2u);
   EXPECT_EQ(orders[0].status, "in_progress");
   EXPECT_EQ(orders[1].status, "delivered");
-  EXPECT_EQ(orders[1].order_id, "order-1");
+  EXPECT_EQ(orders[1].order_id.str(), "order-1");
   EXPECT_TRUE(run.sink.all<HelpEvent>().empty());
   if (std::getenv("SITUATE_DUMP")) std::cerr << run.dump();
   const WhereReport w = run.dm.where();

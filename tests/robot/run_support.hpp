@@ -51,7 +51,7 @@ inline std::string dump(const RecordingSink& sink, const DialogueManager& dm) {
       out << "help " << h->request.question.str() << " answered=" << h->answered << " "
           << h->request.reason << "\n";
     if (auto* o = std::get_if<OrderEvent>(&e))
-      out << "order " << o->order_id << " " << o->status << "\n";
+      out << "order " << o->order_id.str() << " " << o->status << "\n";
     if (auto* r = std::get_if<RobotEvent>(&e))
       out << "  robot " << r->command << " " << to_string(r->failure) << " " << r->detail << "\n";
   }

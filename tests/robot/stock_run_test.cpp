@@ -29,7 +29,7 @@ TEST(StockRun, EverySodaIsSoldOnceAndTheNextOrderFails) {
 
   std::map<std::string, std::string> ended;
   for (const auto& o : run.sink.all<OrderEvent>())
-    if (o.status == "delivered" || o.status == "failed") ended[o.order_id] = o.status;
+    if (o.status == "delivered" || o.status == "failed") ended[o.order_id.str()] = o.status;
   ASSERT_EQ(ended.size(), ordered.size());
   int delivered_sodas = 0;
   for (std::size_t i = 0; i < ordered.size(); ++i)
@@ -88,7 +88,7 @@ TEST(StockRun, TheCycleFindsUnitsThatAreNotWhereTheyWereReported) {
   world.hear(Term("request", {Term("soda")}), "order-2");
   EXPECT_EQ(dm.run(100000), DmStatus::kWaitingForInput) << testing::dump(sink, dm);
   std::map<std::string, std::string> ended;
-  for (const auto& o : sink.all<OrderEvent>()) ended[o.order_id] = o.status;
+  for (const auto& o : sink.all<OrderEvent>()) ended[o.order_id.str()] = o.status;
   EXPECT_EQ(ended["order-1"], "delivered") << testing::dump(sink, dm);
   EXPECT_EQ(ended["order-2"], "delivered") << testing::dump(sink, dm);
   EXPECT_FALSE(sink.all<CycleEvent>().empty());
@@ -120,7 +120,7 @@ TEST(StockRun, ARequestedUnitFoundNowhereIsServedByAnotherOfItsProduct) {
   world.hear(Term("request", {Term("soda")}), "order-3");      // believed on shelf1: not there
   EXPECT_EQ(dm.run(100000), DmStatus::kWaitingForInput) << testing::dump(sink, dm);
   std::map<std::string, std::string> ended;
-  for (const auto& o : sink.all<OrderEvent>()) ended[o.order_id] = o.status;
+  for (const auto& o : sink.all<OrderEvent>()) ended[o.order_id.str()] = o.status;
   EXPECT_EQ(ended["order-3"], "delivered") << testing::dump(sink, dm);
   EXPECT_EQ(world.handed_over().at("soda"), 1);
   EXPECT_EQ(count(world.contents("shelf2"), "soda"), 0);

@@ -23,7 +23,7 @@ std::vector<RobotEvent> unbidden(const RecordingSink& sink) {
 std::string order_status(const RecordingSink& sink, const std::string& id) {
   std::string status;
   for (const auto& o : sink.all<OrderEvent>())
-    if (o.order_id == id) status = o.status;
+    if (o.order_id.str() == id) status = o.status;
   return status;
 }
 

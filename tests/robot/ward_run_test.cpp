@@ -89,7 +89,7 @@ TEST_F(WardRun, TheSwappedParcelsAreFoundAndBothDelivered) {
   ASSERT_EQ(orders.size(), 2u);
   EXPECT_EQ(orders[0].status, "in_progress");
   EXPECT_EQ(orders[1].status, "delivered");
-  EXPECT_EQ(orders[1].order_id, "order-1");
+  EXPECT_EQ(orders[1].order_id.str(), "order-1");
 
   // What the robot did, in the simulator's own log: every put after a knock and a scan there.
   const auto& log = run.world.log();

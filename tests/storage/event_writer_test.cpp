@@ -93,7 +93,8 @@ TEST(Writer, OnItsOwnWritesEachEventUnderTheRunItWasQueuedIn) {
   std::atomic<std::int64_t> run{1};
   StoreSettings settings{.path = bare.path()};
   storage::EventWriter writer(settings, storage::open_connection(settings, false), run);
-  writer.enqueue(OrderEvent{"1", Term("request", {Term("soda")}), "delivered", "handed over"});
+  writer.enqueue(
+      OrderEvent{OrderId::stored(1), Term("request", {Term("soda")}), "delivered", "handed over"});
   writer.enqueue(cycle_event());
   run = 2;
   writer.enqueue(

@@ -30,7 +30,7 @@ TEST(Orders, RoundTripAndPendingOnRestart) {
     EXPECT_GE(o.updated_ms, o.created_ms);
     EXPECT_FALSE(store->orders().update(999, "failed").ok());
     // The dialogue manager's status goes through the writer.
-    store->on_order({std::to_string(soup), Term("request", {Term("soup")}), "delivered",
+    store->on_order({OrderId::stored(soup), Term("request", {Term("soup")}), "delivered",
                      "handed to the customer"});
     ASSERT_TRUE(store->flush());
     EXPECT_EQ(ok(store->orders().get(soup))->status, "delivered");
