@@ -1,26 +1,24 @@
 #pragma once
-// The application behind the API: the domain, the task structure, the robot and the dialogue
-// manager, run on one worker thread of their own (never on an I/O thread, so a long search
-// never stalls a request). The I/O threads reach it only through the AppFacade: reads come
-// from a snapshot taken after every step, changes go in as commands the worker runs between
-// steps. Events go to the store (logged), the stream hub (pushed) and the metrics.
+// The application behind the API: the domain, the task structure, the order queue and the
+// robot's worker (server/robot_worker.hpp: the dialogue manager on an executor of its own,
+// never on an I/O thread, so a long search never stalls a request). The I/O threads reach it
+// only through the AppFacade: reads come from the snapshot the worker leaves after every step,
+// orders and reports go into the order queue, the robot's inbox, and other changes are posted
+// to the worker, which runs them between steps. Events go to the store (logged), the stream hub
+// (pushed) and the metrics.
 //
-// The robot: an outside robot (AppSettings::outside_robot: Golem-III, or situate-sim as the
-// server's child process or on its own, over Cyclone DDS), or, with none given (tests), the
-// simulated world of robot/sim/world.hpp in process behind the same RobotPort.
+// The robot is given (AppSettings::outside_robot): Golem-III, or situate-sim as the server's
+// child process or on its own, over Cyclone DDS; tests give one of their own.
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
-#include <deque>
 #include <functional>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-#include <thread>
+#include <vector>
 
 #include "inference/domain.hpp"
 #include "inference/planning.hpp"
@@ -40,6 +38,8 @@ namespace situate::server {
 
 class Metrics;
 class StreamHub;
+class RobotWorker;
+struct Snapshot;
 
 // What the application asks of an outside robot beyond the RobotPort (server_main.cpp
 // implements it over the DDS bridge and, for situate-sim, the child process).
@@ -84,9 +84,9 @@ struct AppSettings {
   situate::SearchAlgorithm planning_algorithm = situate::SearchAlgorithm::kAnytime;
   int help_timeout_s = 300;  // a help request's wait for an answer (0: for ever)
   nlohmann::json run_config = nlohmann::json::object();  // recorded with each run
-  // A robot outside the process (Golem-III or situate-sim over DDS), owned by the caller and
-  // outliving the application; null: the simulated world runs in process. With an outside
-  // robot the world file still gives the assistant's report, and the true world is unknown.
+  // The robot (Golem-III or situate-sim over DDS; a test's own), owned by the caller and
+  // outliving the application; required. The world file gives the assistant's report and what
+  // else the robot knows at the start; the true world is what outside_control tells, if any.
   situate::RobotPort* outside_robot = nullptr;
   OutsideRobot* outside_control = nullptr;  // with outside_robot; may be null
   std::string robot_kind = "sim";
@@ -136,35 +136,17 @@ class Application final : public AppFacade {
   // restarted): logged and pushed as a robot event. Any thread.
   void robot_notice(std::string what, std::string detail, bool lost = false);
 
-  struct Worker;  // the worker thread's own state (application.cpp)
-
  private:
-  struct WorkerContext;  // what the worker may use of the application (application.cpp)
-  // What the worker leaves after every step for the API's readers.
-  struct Snapshot {
-    nlohmann::json state;  // GET /api/v1/state, without run_id (added here)
-    nlohmann::json where;
-    nlohmann::json world;
-    std::string status;  // the dialogue manager's
-    // What the robot believes is in stock, and the order it serves (OrderQueue::believe).
-    std::map<std::string, int> units;
-    std::map<std::string, std::string> places;
-    std::optional<OrderQueue::Order> serving;
-  };
-  WorkerContext worker_context();
-  void replace_snapshot(Snapshot s);
   Application(AppSettings settings, Store& store, StreamHub& hub, Metrics* metrics);
-  void post(std::function<void(Worker&)> command);
-  // The robot takes up an input heard through the API: an order leaves the queue and is served
-  // (false: it was cancelled while it waited). Worker thread.
-  bool admit(const InputEvent& e);
+  void replace_snapshot(Snapshot s);
   // 409 out_of_stock when fewer than `wanted` units of `item` are left for a new order: the
   // robot believes none is in the world, or (where what is handed over leaves it) the orders
   // ahead have taken them. With order_mutex_ held.
   std::optional<Outcome> out_of_stock(const std::string& item, int wanted);
   // Records the order durably, queues it and lets the robot hear it. With order_mutex_ held.
   Outcome accept_order(const std::string& item, const std::string& role, const std::string& client);
-  void run_worker();
+  // The order's own event on the stream, then the order in the robot's inbox. Any thread.
+  void hear_order(std::int64_t id, const std::string& item, const std::string& status);
 
   AppSettings settings_;
   Store& store_;
@@ -177,19 +159,8 @@ class Application final : public AppFacade {
   nlohmann::json task_json_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 
-  std::unique_ptr<Worker> worker_;
-  std::thread thread_;
-
-  // Commands for the worker.
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
-  std::deque<std::function<void(Worker&)>> commands_;
-  bool stopping_ = false;
-  bool busy_ = false;
-  std::condition_variable idle_cv_;
   std::atomic<bool> estop_{false};
   std::atomic<bool> cancel_cycle_{false};  // read by the cycle's searches; cleared after each step
-  std::atomic<bool> stepping_{false};
 
   // The snapshot, replaced after every step.
   mutable std::mutex snap_mutex_;
@@ -198,8 +169,10 @@ class Application final : public AppFacade {
   nlohmann::json world_;
   std::string dm_status_;
   std::int64_t run_id_ = 0;
-  OrderQueue orders_{domain_};  // the orders waiting and what the robot believes is in stock
+  OrderQueue orders_{domain_};  // the robot's inbox: the orders waiting, what is in stock
   std::mutex order_mutex_;      // one order placed at a time: the robot hears them in id order
+
+  std::unique_ptr<RobotWorker> worker_;  // last: it runs on all of the above
 };
 
 }  // namespace situate::server

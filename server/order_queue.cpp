@@ -31,14 +31,26 @@ void OrderQueue::push(Order o) {
   waiting_.push_back(std::move(o));
 }
 
-bool OrderQueue::admit(std::int64_t id) {
+void OrderQueue::hear(InputEvent e) {
   std::lock_guard lk(mutex_);
-  const auto it =
-      std::find_if(waiting_.begin(), waiting_.end(), [&](const Order& q) { return q.id == id; });
-  if (it == waiting_.end()) return false;
-  serving_ = *it;
-  waiting_.erase(it);
-  return true;
+  heard_.push_back(std::move(e));
+}
+
+std::optional<InputEvent> OrderQueue::next() {
+  std::lock_guard lk(mutex_);
+  while (!heard_.empty()) {
+    InputEvent e = std::move(heard_.front());
+    heard_.pop_front();
+    const auto id = e.order_id.number();
+    if (!id) return e;  // a report
+    const auto it =
+        std::find_if(waiting_.begin(), waiting_.end(), [&](const Order& q) { return q.id == *id; });
+    if (it == waiting_.end()) continue;  // cancelled while it waited
+    serving_ = *it;
+    waiting_.erase(it);
+    return e;
+  }
+  return std::nullopt;
 }
 
 json OrderQueue::place(std::int64_t id) const {
@@ -87,6 +99,7 @@ void OrderQueue::believe(std::map<std::string, int> units,
 void OrderQueue::clear() {
   std::lock_guard lk(mutex_);
   waiting_.clear();
+  heard_.clear();
   serving_.reset();
 }
 

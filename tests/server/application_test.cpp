@@ -1,5 +1,6 @@
 // The application behind the facade, for real: the supermarket task on the paper's simulated
-// world, a SQLite store in a temporary directory, the worker thread. The paper's run through
+// world (in the test's process, given as any robot is), a SQLite store in a temporary
+// directory, the worker. The paper's run through
 // the facade: reports, an order, two cycles, the order delivered; events reach the hub.
 #include "server/application.hpp"
 
@@ -14,6 +15,7 @@
 #include "server/metrics.hpp"
 #include "server/stream_hub.hpp"
 #include "storage/store.hpp"
+#include "tests/server/in_process_robot.hpp"
 #include "tests/support/paths.hpp"
 
 namespace situate::server {
@@ -91,6 +93,9 @@ class ApplicationTest : public ::testing::Test {
       a.task_path = (dir_ / "task-help.json").string();
       std::ofstream(a.task_path) << task.dump(2);
     }
+    robot_ = std::make_unique<testing::InProcessRobot>(a.domain_path, a.task_path, a.world_path);
+    a.outside_robot = robot_.get();
+    a.outside_control = robot_.get();
     auto app = Application::create(a, *store_, hub_, &metrics_);
     ASSERT_TRUE(app) << app.error().str();
     app_ = std::move(app).value();
@@ -148,6 +153,7 @@ class ApplicationTest : public ::testing::Test {
   StreamHub hub_;
   Metrics metrics_;
   std::shared_ptr<Subscriber> sub_ = std::make_shared<Subscriber>();
+  std::unique_ptr<testing::InProcessRobot> robot_;  // outlives app_
   std::unique_ptr<Application> app_;
 };
 

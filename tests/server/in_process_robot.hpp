@@ -1,0 +1,67 @@
+#pragma once
+// The simulated world of robot/sim/world.hpp in the test's own process, given to the
+// application as any robot is (AppSettings::outside_robot and outside_control): the robot port,
+// its truth as a simulator tells it, and a reset that starts the world again from a file. The
+// application's worker is the only thread that calls it once the application has started.
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "robot/sim/world.hpp"
+#include "server/application.hpp"
+#include "server/setup.hpp"
+
+namespace situate::server::testing {
+
+class InProcessRobot final : public RobotPort, public OutsideRobot {
+ public:
+  // The domain of `domain_path` and the world of `world_path`; throws on a bad file.
+  InProcessRobot(const std::string& domain_path, const std::string& task_path,
+                 const std::string& world_path) {
+    auto setup = load_setup(domain_path, task_path, world_path);
+    if (!setup) throw std::runtime_error(setup.error().str());
+    domain_ = std::make_unique<Domain>(std::move(setup->domain));
+    world_ = std::make_unique<sim::SimWorld>(*domain_, std::move(setup->world));
+  }
+
+  sim::SimWorld& world() { return *world_; }
+
+  RobotResult move(const std::string& location) override { return world_->move(location); }
+  SearchResult search(const std::string& item) override { return world_->search(item); }
+  RobotResult grasp(const std::string& item) override { return world_->grasp(item); }
+  RobotResult release(const std::string& item) override { return world_->release(item); }
+  SkillResult skill(const std::string& name, const std::vector<Term>& args) override {
+    return world_->skill(name, args);
+  }
+  RobotResult say(const std::string& text) override { return world_->say(text); }
+  RobotResult face(Emotion emotion, double intensity) override {
+    return world_->face(emotion, intensity);
+  }
+  ListenResult listen() override { return world_->listen(); }
+  std::optional<RobotWhereabouts> whereabouts() override { return world_->whereabouts(); }
+
+  std::string link() const override { return "alive"; }
+  std::optional<nlohmann::json> truth() override {
+    nlohmann::json truth = nlohmann::json::object();
+    for (const auto& l : domain_->locations) truth[l.id] = world_->contents(l.id);
+    return truth;
+  }
+  std::optional<std::vector<Term>> truth_facts() override { return world_->facts(); }
+  std::optional<nlohmann::json> truth_handed_over() override { return world_->handed_over(); }
+  nlohmann::json info() const override { return {{"kind", "sim"}, {"link", "in_process"}}; }
+  void reset_world(const std::string& path) override {
+    auto spec = sim::load_world_file(path, *domain_);
+    if (!spec) throw std::runtime_error(spec.error().str());
+    world_ = std::make_unique<sim::SimWorld>(*domain_, std::move(spec).value());
+  }
+
+ private:
+  std::unique_ptr<Domain> domain_;
+  std::unique_ptr<sim::SimWorld> world_;
+};
+
+}  // namespace situate::server::testing
