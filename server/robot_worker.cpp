@@ -20,7 +20,7 @@ namespace asio = boost::asio;
 namespace {
 
 // How often the worker looks at an outside robot's link (well inside the robot's own lost
-// bound of 1.05 s, robot/dds/dds_robot.hpp).
+// bound of 1.05 s, robot/dds/core/dds_robot.hpp).
 constexpr std::chrono::milliseconds kLinkCheck{100};
 
 }  // namespace
