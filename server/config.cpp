@@ -85,6 +85,7 @@ const std::map<std::string, std::set<std::string>>& config_keys() {
         "db",
         "robot",
         "dds_profile",
+        "ros2_distro",
         "world",
         "domain",
         "task",
@@ -163,6 +164,9 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   r.str(j, "dds_profile", "", c.dds_profile);
   if (c.dds_profile != "situate" && c.dds_profile != "ros2")
     r.fail("/dds_profile", "must be 'situate' or 'ros2'");
+  r.str(j, "ros2_distro", "", c.ros2_distro);
+  if (c.ros2_distro != "humble" && c.ros2_distro != "iron" && c.ros2_distro != "jazzy")
+    r.fail("/ros2_distro", "must be 'humble', 'iron' or 'jazzy'");
   r.str(j, "world", "", c.world);
   r.str(j, "domain", "", c.domain);
   r.str(j, "task", "", c.task);

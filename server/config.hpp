@@ -61,6 +61,9 @@ struct ServerConfig {
   std::string robot = "sim";  // sim | dds
   // How the robot's messages go on DDS (robot/dds/core/profile.hpp): situate | ros2 (docs/ros2.md).
   std::string dds_profile = "situate";
+  // With ros2: the ROS 2 distribution of the robot's Nav2, humble | iron | jazzy (its
+  // NavigateToPose result differs between them; robot/dds/core/profile.hpp).
+  std::string ros2_distro = "jazzy";
   std::string world = "robot/sim/worlds/paper.json";
   std::string domain = "inference/domains/supermarket/domain.json";
   std::string task = "inference/domains/supermarket/task.json";

@@ -165,6 +165,7 @@ class RobotLink {
                  "--partition",   options_.partition,
                  "--dds-domain",  std::to_string(options_.domain),
                  "--dds-profile", dds::to_string(options_.profile),
+                 "--ros2-distro", dds::to_string(options_.ros2_distro),
                  "--time-scale",  scale.str(),
                  "--log-level",   config.log_level};
       // On a secure link the child needs the robot's identity, not the server's.
@@ -217,6 +218,8 @@ int serve(ServerConfig config, const ServerFlags& flags, const StoreSettings& st
   if (flags.dds_partition) dds_options.partition = *flags.dds_partition;
   dds_options.profile =
       dds::parse_dds_profile(config.dds_profile).value_or(dds::DdsProfile::kSituate);
+  dds_options.ros2_distro =
+      dds::parse_ros2_distro(config.ros2_distro).value_or(dds::Ros2Distro::kJazzy);
   if (config.tokens.empty())
     return usage_error(
         "no tokens: give a --config with tokens (deploy/situate.example.json) or set "

@@ -51,7 +51,7 @@ using namespace situate::dds;
 
 struct Flags {
   std::string world, domain, partition = "golem", camera_dump, log_level = "info",
-                             dds_profile = "situate";
+                             dds_profile = "situate", ros2_distro = "jazzy";
   std::optional<std::uint64_t> seed;
   std::vector<std::string> fails;
   std::uint32_t dds_domain = 0;
@@ -105,6 +105,12 @@ int parse(int argc, char** argv, Flags& f) {
                  "or ros2 (ROS 2's names and types in the namespace /<partition>; docs/ros2.md)")
       ->check(CLI::IsMember({"situate", "ros2"}))
       ->type_name("situate|ros2")
+      ->capture_default_str();
+  app.add_option("--ros2-distro", f.ros2_distro,
+                 "with ros2: the ROS 2 distribution whose Nav2 it is (its NavigateToPose result: "
+                 "humble std_msgs/Empty, iron error_code, jazzy error_code and error_msg)")
+      ->check(CLI::IsMember({"humble", "iron", "jazzy"}))
+      ->type_name("humble|iron|jazzy")
       ->capture_default_str();
   app.add_option("--camera-dump", f.camera_dump, "write every rendered camera frame there as a PNG")
       ->type_name("DIR");
@@ -201,10 +207,12 @@ int main(int argc, char** argv) {
     sim::SimNodeOptions options;
     options.time_scale = flags.time_scale;
     options.profile = parse_dds_profile(flags.dds_profile).value_or(DdsProfile::kSituate);
+    options.ros2_distro = parse_ros2_distro(flags.ros2_distro).value_or(Ros2Distro::kJazzy);
     sim::SimNode node(world, *domain, flags.dds_domain, flags.partition, options);
     if (flags.obstacle) node.obstacle(obstacle_way, obstacle_stays);
-    spdlog::info("robot '{}' on DDS domain {}, profile {} ({})", flags.partition, flags.dds_domain,
-                 flags.dds_profile, uri);
+    spdlog::info("robot '{}' on DDS domain {}, profile {}{} ({})", flags.partition,
+                 flags.dds_domain, flags.dds_profile,
+                 options.profile == DdsProfile::kRos2 ? " (" + flags.ros2_distro + ")" : "", uri);
     node.run(stop);
   } catch (const std::exception& e) {  // DdsError, or no DDS configuration
     spdlog::error("{}", e.what());

@@ -30,6 +30,8 @@ struct SimNodeOptions {
   double time_scale = 0.0;
   // How the robot's endpoints go on DDS (robot/dds/core/profile.hpp).
   dds::DdsProfile profile = dds::DdsProfile::kSituate;
+  // With ros2: the ROS 2 distribution whose Nav2 it is (its NavigateToPose result's layout).
+  dds::Ros2Distro ros2_distro = dds::Ros2Distro::kJazzy;
 };
 
 class SimNode {

@@ -196,6 +196,28 @@ TEST(Ros2Cdr, NavigateToPoseGetResult) {
   });
 }
 
+// Humble's result is std_msgs/Empty (one uint8 member, as rosidl gives an empty message), Iron's
+// the error code alone.
+TEST(Ros2Cdr, NavigateToPoseGetResultOfHumbleAndIron) {
+  nav2_msgs_action_dds__humble_NavigateToPose_GetResult_Response_ h{};
+  h.client_guid = kGuid;
+  h.sequence_number = kSeq;
+  h.status = 4;
+  expect_same_bytes(h, [](Cdr& c) {
+    request_header(c, kGuid, kSeq);
+    c << static_cast<std::int8_t>(4) << static_cast<std::uint8_t>(0);
+  });
+  nav2_msgs_action_dds__iron_NavigateToPose_GetResult_Response_ i{};
+  i.client_guid = kGuid;
+  i.sequence_number = kSeq;
+  i.status = 6;
+  i.result.error_code = 9000;
+  expect_same_bytes(i, [](Cdr& c) {
+    request_header(c, kGuid, kSeq);
+    c << static_cast<std::int8_t>(6) << static_cast<std::uint16_t>(9000);
+  });
+}
+
 TEST(Ros2Cdr, NavigateToPoseFeedback) {
   nav2_msgs_action_dds__NavigateToPose_FeedbackMessage_ f{};
   f.goal_id = c_uuid();

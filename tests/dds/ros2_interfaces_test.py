@@ -11,6 +11,12 @@ action's P::action::dds_::A_Goal_, A_Result_, A_Feedback_, A_SendGoal_Request_, 
 service's P::srv::dds_::S_Request_, S_Response_) with the same fields, of the same types, in
 the same order; a service's and an action's requests and replies begin with rmw_cyclonedds_cpp's
 request header (client_guid, sequence_number). No IDL struct is left without its interface.
+
+An interface of one ROS 2 distribution (<package>.<Interface>.<distro>.<ext>: Nav2's
+NavigateToPose of Humble and of Iron) has in the IDL only the structs that differ from the
+default one's (Jazzy's), in a module named after the distribution (P::action::dds_::humble::...);
+the others must be the same as the default's. An empty message (std_msgs/Empty) has the one member
+rosidl gives it.
 """
 import glob
 import os
@@ -59,14 +65,17 @@ def parse_fields(text, package):
         elif array:
             idl = "sequence<%s>" % idl
         fields.append((idl, name))
-    return fields
+    # rosidl gives an empty message one member (C and IDL allow no empty struct).
+    return fields or [("uint8", "structure_needs_at_least_one_member")]
 
 
 def expected_structs(path):
     """{scoped IDL name: fields} for one interface file."""
     name = os.path.basename(path)
     stem, ext = os.path.splitext(name)
-    if "." in stem:  # deploy/ros2/reference/<package>.<Interface>.<ext>
+    if stem.count(".") == 2:  # <package>.<Interface>.<distro>.<ext>: see distro_structs
+        package, interface, _ = stem.split(".")
+    elif "." in stem:  # deploy/ros2/reference/<package>.<Interface>.<ext>
         package, interface = stem.split(".")
     else:  # deploy/ros2/situate_msgs/<msg|action>/<Interface>.<ext>
         package, interface = "situate_msgs", stem
@@ -89,6 +98,27 @@ def expected_structs(path):
         scope + "GetResult_Response_": HEADER + [("int8", "status"), (scope + "Result_", "result")],
         scope + "FeedbackMessage_": [(UUID, "goal_id"), (scope + "Feedback_", "feedback")],
     }
+
+
+def distro_structs(path, expected):
+    """{scoped IDL name: fields} of a distribution's interface: the structs that differ from the
+    default's (in `expected`), in the distribution's module; checks that the others are the same."""
+    stem = os.path.splitext(os.path.basename(path))[0]
+    distro = stem.split(".")[2]
+    own = expected_structs(path)
+    scope = next(iter(own)).rsplit("::", 1)[0]
+    differ = {n for n, f in own.items() if expected.get(n) != f}
+    # A struct holding one that differs differs too (GetResult_Response_ holds Result_).
+    while True:
+        more = {n for n, f in own.items() if n not in differ and any(t in differ for t, _ in f)}
+        if not more:
+            break
+        differ |= more
+    for name in sorted(set(own) - differ):
+        check(True, "%s of %s is the default's" % (name, distro))
+    moved = lambda n: "%s::%s::%s" % (scope, distro, n.rsplit("::", 1)[1]) if n in differ else n
+    # The types inside the structs that moved name the moved ones.
+    return {moved(n): [(moved(t), f) for t, f in own[n]] for n in sorted(differ)}
 
 
 def parse_idl(text):
@@ -130,11 +160,15 @@ def main():
     interfaces = [p for p in interfaces if os.path.splitext(p)[1] in (".msg", ".srv", ".action")]
     check(len(interfaces) >= 29, "the interface definitions are found (%d)" % len(interfaces))
     expected = {}
-    for path in interfaces:
+    variants = [p for p in interfaces if os.path.basename(p).count(".") == 3]
+    for path in [p for p in interfaces if p not in variants]:
         for name, fields in expected_structs(path).items():
             pkg = name.split("::")[0]
             # A .srv's unscoped types are its package's msgs (action_msgs/srv uses action_msgs/msg).
             expected[name] = [(t.replace("%s::srv::dds_::" % pkg, "%s::msg::dds_::" % pkg), n) for t, n in fields]
+    for path in variants:
+        expected.update(distro_structs(path, expected))
+    check(len(variants) >= 2, "Humble's and Iron's NavigateToPose are there (%d)" % len(variants))
     for name, fields in sorted(expected.items()):
         got = idl.get(name)
         check(got is not None, "%s is in the IDL" % name)

@@ -127,7 +127,6 @@ TEST_F(Ros2InProcess, TheSituateProfileDoesNotSeeIt) {
 using SendGoalRequest = nav2_msgs_action_dds__NavigateToPose_SendGoal_Request_;
 using SendGoalResponse = nav2_msgs_action_dds__NavigateToPose_SendGoal_Response_;
 using GetResultRequest = nav2_msgs_action_dds__NavigateToPose_GetResult_Request_;
-using GetResultResponse = nav2_msgs_action_dds__NavigateToPose_GetResult_Response_;
 using Diagnostics = diagnostic_msgs_msg_dds__DiagnosticArray_;
 
 // ROS 2's default QoS (rmw_qos_profile_default, and services'): reliable, volatile, keep last 10.
@@ -135,12 +134,17 @@ Qos ros_default() {
   return Qos().reliable().volatile_durability().keep_last(10);
 }
 
+enum class Answer { kSucceed, kReject, kCancel, kAbort };
+
 // A ROS 2 node in namespace /<robot>: its diagnostics say it is alive every 100 ms, and its
-// navigate_to_pose action server answers each goal by its place in `plan`: accepted and
-// succeeded, rejected, or accepted and cancelled (as Nav2 ends a goal its operator cancelled).
+// navigate_to_pose action server, Nav2's of ROS 2 distribution D, answers each goal by its place
+// in `plan`: accepted and succeeded, rejected, accepted and cancelled (as Nav2 ends a goal its
+// operator cancelled), or accepted and aborted. Its result is D's: Jazzy's says why
+// (error_code, error_msg), Iron's has only the code, Humble's nothing (std_msgs/Empty).
+template <Ros2Distro D>
 class FakeNav2 {
  public:
-  enum class Answer { kSucceed, kReject, kCancel };
+  using GetResultResponse = ros2::NavigateToPoseReply<D>;
 
   FakeNav2(const std::string& robot, std::vector<Answer> plan)
       : ns_("/" + robot),
@@ -200,11 +204,16 @@ class FakeNav2 {
         GetResultResponse r{};
         r.client_guid = q.client_guid;
         r.sequence_number = q.sequence_number;
-        r.status = static_cast<std::int8_t>(it->second == Answer::kCancel ? ros2::kStatusCanceled
-                                                                          : ros2::kStatusSucceeded);
-        r.result.error_code = 0;
-        r.result.error_msg =
-            const_cast<char*>(it->second == Answer::kCancel ? "cancelled by the operator" : "");
+        const Answer a = it->second;
+        r.status = static_cast<std::int8_t>(a == Answer::kCancel  ? ros2::kStatusCanceled
+                                            : a == Answer::kAbort ? ros2::kStatusAborted
+                                                                  : ros2::kStatusSucceeded);
+        if constexpr (D != Ros2Distro::kHumble)
+          r.result.error_code = a == Answer::kAbort ? 9000 : 0;
+        if constexpr (D == Ros2Distro::kJazzy)
+          r.result.error_msg = const_cast<char*>(a == Answer::kCancel  ? "cancelled by the operator"
+                                                 : a == Answer::kAbort ? "the door is locked"
+                                                                       : "");
         results_.write(r);
       });
       std::this_thread::sleep_for(20ms);
@@ -272,8 +281,7 @@ class FakeNav2 {
 TEST(Ros2FakeNav2, GoalsSucceedAreRejectedAndCancelled) {
   const Domain domain = testing::shipped_domain("supermarket");
   const std::string name = unique_robot("nav2");
-  FakeNav2 nav2(name,
-                {FakeNav2::Answer::kSucceed, FakeNav2::Answer::kReject, FakeNav2::Answer::kCancel});
+  FakeNav2<Ros2Distro::kJazzy> nav2(name, {Answer::kSucceed, Answer::kReject, Answer::kCancel});
   auto o = ros2_options(name, domain);
   o.stopped_hold = 0ms;
   DdsRobot robot(o);
@@ -293,6 +301,95 @@ TEST(Ros2FakeNav2, GoalsSucceedAreRejectedAndCancelled) {
   ASSERT_EQ(id.rfind("clientid=", 0), 0U) << id;
   EXPECT_EQ(id.back(), ';') << id;
   EXPECT_EQ(std::count(id.begin(), id.end(), '.'), 15) << "16 bytes: " << id;
+}
+
+// Humble's Nav2 (the most deployed LTS) ends its result with std_msgs/Empty: with ros2_distro
+// humble its get_result replies are read, and the goal's status alone says how each move ended.
+TEST(Ros2FakeNav2, AHumbleNav2IsReadByItsStatus) {
+  const Domain domain = testing::shipped_domain("supermarket");
+  const std::string name = unique_robot("humble");
+  FakeNav2<Ros2Distro::kHumble> nav2(name, {Answer::kSucceed, Answer::kAbort, Answer::kCancel});
+  auto o = ros2_options(name, domain);
+  o.ros2_distro = Ros2Distro::kHumble;
+  o.stopped_hold = 0ms;
+  o.move_timeout = 5s;
+  DdsRobot robot(o);
+  const auto ok = robot.move("shelf1");
+  EXPECT_TRUE(ok.ok()) << ok.detail;
+  const auto aborted = robot.move("shelf2");
+  EXPECT_EQ(aborted.failure, FailureKind::kNavigationFailed) << aborted.detail;
+  EXPECT_EQ(aborted.detail, "navigation aborted");
+  const auto cancelled = robot.move("shelf3");
+  EXPECT_EQ(cancelled.failure, FailureKind::kStopped) << cancelled.detail;
+  EXPECT_EQ(cancelled.detail, "the goal was cancelled");
+  EXPECT_EQ(nav2.goals(), 3);
+}
+
+// Iron's result is the error code alone: an aborted move says it.
+TEST(Ros2FakeNav2, AnIronNav2GivesItsErrorCode) {
+  const Domain domain = testing::shipped_domain("supermarket");
+  const std::string name = unique_robot("iron");
+  FakeNav2<Ros2Distro::kIron> nav2(name, {Answer::kSucceed, Answer::kAbort});
+  auto o = ros2_options(name, domain);
+  o.ros2_distro = Ros2Distro::kIron;
+  o.move_timeout = 5s;
+  DdsRobot robot(o);
+  const auto ok = robot.move("shelf1");
+  EXPECT_TRUE(ok.ok()) << ok.detail;
+  const auto aborted = robot.move("shelf2");
+  EXPECT_EQ(aborted.failure, FailureKind::kNavigationFailed) << aborted.detail;
+  EXPECT_EQ(aborted.detail, "navigation aborted (error code 9000)");
+}
+
+// The layouts differ on the wire: a commander that reads Jazzy's result never takes a Humble
+// Nav2's reply (DDS drops it, as it cannot read it), and its move times out.
+TEST(Ros2FakeNav2, TheJazzyLayoutDoesNotReadHumblesResult) {
+  const Domain domain = testing::shipped_domain("supermarket");
+  const std::string name = unique_robot("mismatch");
+  FakeNav2<Ros2Distro::kHumble> nav2(name, {Answer::kSucceed});
+  auto o = ros2_options(name, domain);
+  o.move_timeout = 2s;
+  DdsRobot robot(o);
+  const auto r = robot.move("shelf1");
+  EXPECT_EQ(r.failure, FailureKind::kOther) << r.detail;
+  EXPECT_EQ(r.detail.rfind("timed out", 0), 0U) << r.detail;
+  EXPECT_EQ(nav2.goals(), 1) << "the goal went; its result did not come back";
+}
+
+// situate-sim as a Humble robot (--ros2-distro humble) and the commander on Humble meet.
+TEST(Ros2Distros, SimNodeAndDdsRobotOnHumbleAndIron) {
+  const Domain domain = testing::shipped_domain("supermarket");
+  for (const Ros2Distro d : {Ros2Distro::kHumble, Ros2Distro::kIron}) {
+    sim::SimWorld world{domain, testing::shipped_world("paper.json", domain)};
+    const std::string name = unique_robot("sim_" + to_string(d));
+    sim::SimNodeOptions so{0.0, DdsProfile::kRos2};
+    so.ros2_distro = d;
+    sim::SimNode node{world, domain, kDomain, name, so};
+    node.start();
+    auto o = ros2_options(name, domain);
+    o.ros2_distro = d;
+    o.move_timeout = 5s;
+    DdsRobot robot(o);
+    ASSERT_TRUE(robot.wait_for_robot(10s)) << to_string(d);
+    const auto moved = robot.move("shelf1");
+    EXPECT_TRUE(moved.ok()) << to_string(d) << ": " << moved.detail;
+    auto lock = node.lock_world();
+    EXPECT_EQ(world.robot_at(), "shelf1") << to_string(d);
+  }
+}
+
+TEST(Ros2Distros, NamesParse) {
+  EXPECT_EQ(parse_ros2_distro("humble"), Ros2Distro::kHumble);
+  EXPECT_EQ(parse_ros2_distro("iron"), Ros2Distro::kIron);
+  EXPECT_EQ(parse_ros2_distro("jazzy"), Ros2Distro::kJazzy);
+  EXPECT_FALSE(parse_ros2_distro("rolling"));
+  EXPECT_EQ(to_string(Ros2Distro::kHumble), "humble");
+  EXPECT_EQ(
+      std::string(
+          TopicType<nav2_msgs_action_dds__humble_NavigateToPose_GetResult_Response_>::descriptor()
+              .m_typename),
+      "nav2_msgs::action::dds_::NavigateToPose_GetResult_Response_")
+      << "on the wire, Humble's reply has the name a Humble Nav2 gives it";
 }
 
 }  // namespace

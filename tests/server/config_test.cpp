@@ -196,6 +196,18 @@ TEST(ConfigSchema, KeysAreExactlyTheKeysTheReaderAccepts) {
   EXPECT_TRUE(c) << c.error().str();
 }
 
+TEST(Config, TheRos2DistroIsHumbleIronOrJazzy) {
+  auto c = parse_config(nlohmann::json::object(), "t.json");
+  ASSERT_TRUE(c) << c.error().str();
+  EXPECT_EQ(c->ros2_distro, "jazzy") << "the default";
+  c = parse_config({{"ros2_distro", "humble"}}, "t.json");
+  ASSERT_TRUE(c) << c.error().str();
+  EXPECT_EQ(c->ros2_distro, "humble");
+  auto bad = parse_config({{"ros2_distro", "rolling"}}, "t.json");
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().pointer, "/ros2_distro");
+}
+
 TEST(Config, TheDdsProfileIsSituateOrRos2) {
   auto c = parse_config({{"dds_profile", "ros2"}}, "t.json");
   ASSERT_TRUE(c) << c.error().str();

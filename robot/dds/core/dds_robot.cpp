@@ -115,9 +115,9 @@ struct DdsRobot::Impl {
         participant(static_cast<dds_domainid_t>(opt.domain)),
         heartbeat_listener(this),
         status_listener(this),
-        ep(open_commander_endpoints(opt.profile, {participant, opt.partition, opt.places},
-                                    *with_heartbeat_callbacks(heartbeat_listener),
-                                    *with_status_callback(status_listener))),
+        ep(open_commander_endpoints(
+            opt.profile, {participant, opt.partition, opt.places, opt.ros2_distro},
+            *with_heartbeat_callbacks(heartbeat_listener), *with_status_callback(status_listener))),
         nav_wait(participant, ep.navigation_results->readers()),
         perception_wait(participant, ep.perception_results->readers()),
         manipulation_wait(participant, ep.manipulation_results->readers()),

@@ -59,6 +59,8 @@ struct DdsRobotOptions {
   // How the bridge's messages go on DDS (robot/dds/core/profile.hpp): situate (the default) or
   // ros2.
   DdsProfile profile = DdsProfile::kSituate;
+  // With ros2: the ROS 2 distribution of the robot's Nav2 (its NavigateToPose result's layout).
+  Ros2Distro ros2_distro = Ros2Distro::kJazzy;
   // The robot's name: with situate its topics live in this partition, with ros2 in the ROS
   // namespace /<name> (ros2_namespace()).
   std::string partition = "golem";

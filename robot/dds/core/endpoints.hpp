@@ -66,11 +66,13 @@ using InboxPtr = std::shared_ptr<Inbox<T>>;
 
 // Where the endpoints go: the participant, the robot's name (the situate profile's partition,
 // the ros2 profile's namespace), and the map's places (the ros2 robot side turns a goal pose back
-// into the place at it; a NavigateToPose goal carries no place's name).
+// into the place at it; a NavigateToPose goal carries no place's name), and the ROS 2 distribution
+// whose Nav2 the ros2 profile speaks to (or is).
 struct EndpointPlace {
   const Participant& participant;
   std::string robot;
   std::map<std::string, PlacePose> places;
+  Ros2Distro distro = Ros2Distro::kJazzy;
 };
 
 // What the commander writes and takes. The heartbeat and status inboxes run `heartbeat` and

@@ -14,6 +14,25 @@ std::optional<DdsProfile> parse_dds_profile(std::string_view name) {
   return std::nullopt;
 }
 
+std::string to_string(Ros2Distro d) {
+  switch (d) {
+    case Ros2Distro::kHumble:
+      return "humble";
+    case Ros2Distro::kIron:
+      return "iron";
+    case Ros2Distro::kJazzy:
+      break;
+  }
+  return "jazzy";
+}
+
+std::optional<Ros2Distro> parse_ros2_distro(std::string_view name) {
+  if (name == "humble") return Ros2Distro::kHumble;
+  if (name == "iron") return Ros2Distro::kIron;
+  if (name == "jazzy") return Ros2Distro::kJazzy;
+  return std::nullopt;
+}
+
 std::string ros2_namespace(const std::string& robot) {
   std::string token;
   for (const char c : robot)

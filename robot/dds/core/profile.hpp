@@ -25,6 +25,18 @@ std::optional<DdsProfile> parse_dds_profile(std::string_view name);
 // The names parse_dds_profile knows, for messages: "situate, ros2".
 inline constexpr const char* kDdsProfileNames = "situate, ros2";
 
+// The ROS 2 distribution a ros2-profile robot runs: the standard interfaces are the same on each,
+// Nav2's NavigateToPose result is not (Humble: std_msgs/Empty; Iron: uint16 error_code; Jazzy and
+// later: error_code and string error_msg), and a reply in another layout is dropped by DDS. The
+// default is Jazzy.
+enum class Ros2Distro { kHumble, kIron, kJazzy };
+
+// "humble" | "iron" | "jazzy".
+std::string to_string(Ros2Distro d);
+std::optional<Ros2Distro> parse_ros2_distro(std::string_view name);
+// The names parse_ros2_distro knows, for messages: "humble, iron, jazzy".
+inline constexpr const char* kRos2DistroNames = "humble, iron, jazzy";
+
 // The ROS 2 namespace of robot `name` ("golem" -> "/golem"): a ROS name token allows only
 // letters, digits and underscores and may not start with a digit, so any other character
 // becomes '_' ("sim-42" -> "/sim_42") and a leading digit gets a '_' before it.

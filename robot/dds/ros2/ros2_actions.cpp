@@ -3,6 +3,7 @@
 #include "robot/dds/ros2/ros2_actions.hpp"
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -71,18 +72,40 @@ constexpr std::uint16_t kUnknown = 9000;  // NavigateToPose's result UNKNOWN
 const std::string kMapFrame = "map", kNone, kRejected = "the navigation goal was rejected";
 }  // namespace
 
-void Navigation::fill_goal(const Command& c, SendGoalRequest& q) {
+namespace {
+// A result of distribution D: Jazzy's has a code and a message, Iron's a code, Humble's nothing.
+template <Ros2Distro D, class Result>
+void fill_result(Result& r, std::uint16_t code, const std::string& msg) {
+  if constexpr (D != Ros2Distro::kHumble)
+    r.error_code = code;
+  else
+    (void)code;
+  if constexpr (D == Ros2Distro::kJazzy)
+    r.error_msg = wire_str(msg);
+  else
+    (void)msg;
+}
+}  // namespace
+
+template <Ros2Distro D>
+void Navigation<D>::fill_goal(const Command& c, SendGoalRequest& q) {
   q.goal.pose.header.stamp = ros_now();
   q.goal.pose.header.frame_id = wire_str(kMapFrame);
   q.goal.pose.pose.position = {c.pose.x, c.pose.y, 0.0};
   q.goal.pose.pose.orientation = {0.0, 0.0, std::sin(c.pose.theta / 2), std::cos(c.pose.theta / 2)};
   q.goal.behavior_tree = wire_str(kNone);
 }
-void Navigation::outcome(std::uint64_t id, const GetResultResponse& r,
-                         const OnEach<Outcome>& each) {
+template <Ros2Distro D>
+void Navigation<D>::outcome(std::uint64_t id, const GetResultResponse& r,
+                            const OnEach<Outcome>& each) {
+  // What the result carries besides the status: Jazzy's a code and a message, Iron's a code,
+  // Humble's nothing.
+  std::string detail;
+  std::optional<std::uint16_t> code;
+  if constexpr (D == Ros2Distro::kJazzy) detail = from_wire(r.result.error_msg);
+  if constexpr (D != Ros2Distro::kHumble) code = r.result.error_code;
   Outcome o{};
   o.command_id = id;
-  std::string detail = from_wire(r.result.error_msg);
   if (r.status == kStatusSucceeded)
     o.outcome = situate_wire_OUTCOME_OK;
   else if (r.status == kStatusCanceled)
@@ -91,19 +114,22 @@ void Navigation::outcome(std::uint64_t id, const GetResultResponse& r,
     o.outcome = situate_wire_OUTCOME_NAVIGATION_FAILED;
   if (detail.empty()) detail = status_detail(r.status);
   if (detail.empty() && r.status == kStatusAborted)
-    detail = "navigation aborted (error code " + std::to_string(r.result.error_code) + ")";
+    detail = code ? "navigation aborted (error code " + std::to_string(*code) + ")"
+                  : std::string("navigation aborted");
   o.detail = wire_str(detail);
   o.at = wire_str(kNone);
   o.kind = wire_str(kNone);
   each(o);
 }
-void Navigation::rejected(std::uint64_t id, const OnEach<Outcome>& each) {
+template <Ros2Distro D>
+void Navigation<D>::rejected(std::uint64_t id, const OnEach<Outcome>& each) {
   Outcome o{id, situate_wire_OUTCOME_NAVIGATION_FAILED, wire_str(kRejected), wire_str(kNone),
             wire_str(kNone)};
   each(o);
 }
 // The place at the goal's pose (a goal carries no place's name): within 1 cm on the map.
-bool Navigation::command(const SendGoalRequest& q, const Node& n, const OnEach<Command>& each) {
+template <Ros2Distro D>
+bool Navigation<D>::command(const SendGoalRequest& q, const Node& n, const OnEach<Command>& each) {
   const auto& p = q.goal.pose.pose.position;
   for (const auto& [place, pose] : n.places)
     if (std::hypot(pose.x - p.x, pose.y - p.y) <= 0.01) {
@@ -117,20 +143,26 @@ bool Navigation::command(const SendGoalRequest& q, const Node& n, const OnEach<C
     }
   return false;
 }
-int Navigation::status_of(const Outcome& o) {
+template <Ros2Distro D>
+int Navigation<D>::status_of(const Outcome& o) {
   if (o.outcome == situate_wire_OUTCOME_OK) return kStatusSucceeded;
   return o.outcome == situate_wire_OUTCOME_STOPPED ? kStatusCanceled : kStatusAborted;
 }
-ResultReply<Navigation::GetResultResponse> Navigation::reply(const Outcome& o, int status) {
+template <Ros2Distro D>
+ResultReply<typename Navigation<D>::GetResultResponse> Navigation<D>::reply(const Outcome& o,
+                                                                            int status) {
   const std::uint16_t code = o.outcome == situate_wire_OUTCOME_OK ? 0 : kUnknown;
   return [status, code, msg = from_wire(o.detail)](const Writer<GetResultResponse>& w,
                                                    std::uint64_t guid, std::int64_t seq) {
     auto r = result_reply<GetResultResponse>(guid, seq, status);
-    r.result.error_code = code;
-    r.result.error_msg = wire_str(msg);
+    fill_result<D>(r.result, code, msg);
     return w.write(r);
   };
 }
+
+template struct Navigation<Ros2Distro::kHumble>;
+template struct Navigation<Ros2Distro::kIron>;
+template struct Navigation<Ros2Distro::kJazzy>;
 
 // ---- situate_msgs' actions -------------------------------------------------------------------
 void Perception::fill_goal(const Command& c, SendGoalRequest& q) {

@@ -31,12 +31,14 @@ struct Node {
   const Participant& participant;
   std::string ns;
   std::map<std::string, PlacePose> places;
+  Ros2Distro distro;  // whose Nav2 (its NavigateToPose result's layout)
   Publisher pub;
   Subscriber sub;
   explicit Node(const EndpointPlace& w)
       : participant(w.participant),
         ns(ros2_namespace(w.robot)),
         places(w.places),
+        distro(w.distro),
         pub(w.participant, Qos()),
         sub(w.participant, Qos()) {}
 };

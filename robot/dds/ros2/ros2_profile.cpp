@@ -42,9 +42,23 @@ void open_action(const NodePtr& n, const char* name, Goals& goals, Results& resu
 
 // The four actions at the commander (Side ActionClient, E CommanderEndpoints) or at the robot
 // (ActionServer, RobotEndpoints), whose endpoints have the same names.
+// Navigation speaks the robot's ROS 2 distribution (Nav2's result differs between them).
 template <template <class> class Side, class E>
 void open_actions(const NodePtr& n, E& e) {
-  open_action<Side, Navigation>(n, name::kNavigateToPose, e.navigation_goals, e.navigation_results);
+  switch (n->distro) {
+    case Ros2Distro::kHumble:
+      open_action<Side, Navigation<Ros2Distro::kHumble>>(n, name::kNavigateToPose,
+                                                         e.navigation_goals, e.navigation_results);
+      break;
+    case Ros2Distro::kIron:
+      open_action<Side, Navigation<Ros2Distro::kIron>>(n, name::kNavigateToPose, e.navigation_goals,
+                                                       e.navigation_results);
+      break;
+    case Ros2Distro::kJazzy:
+      open_action<Side, Navigation<Ros2Distro::kJazzy>>(n, name::kNavigateToPose,
+                                                        e.navigation_goals, e.navigation_results);
+      break;
+  }
   open_action<Side, Perception>(n, name::kPerceive, e.perception_requests, e.perception_results);
   open_action<Side, Manipulation>(n, name::kManipulate, e.manipulation_commands,
                                   e.manipulation_results);
