@@ -73,6 +73,11 @@ def main():
               "the server asked again for the same place each time (%r)" % goals[:3])
         check(any(l.startswith("grasp soda: done") for l in lines), "the peer grasped the soda")
         check(any(l.startswith("say: ") for l in lines), "the peer was told what to say (std_msgs/String)")
+        # hri_msgs/Expression's constants; the paper's run is surprised at shelf1.
+        faces = [l.strip()[len("face: "):] for l in lines if l.startswith("face: ")]
+        hri = {"neutral", "happy", "surprised", "sad", "angry", "scared"}
+        check(faces and set(faces) <= hri, "every face is an hri_msgs expression (%r)" % sorted(set(faces)))
+        check("surprised" in faces, "the robot was surprised at shelf1 (%r)" % sorted(set(faces)))
     check.finish()
 
 

@@ -138,6 +138,12 @@ class ActionServer {
 
 constexpr int kSucceeded = 4, kCanceled = 5, kAborted = 6;
 
+// hri_msgs/Expression's constants (NEUTRAL, HAPPY, SURPRISED, SAD, ANGRY, SCARED) for the
+// emotions a face shows.
+const std::map<std::string, Emotion> kExpressions = {
+    {"neutral", Emotion::kNeutral}, {"happy", Emotion::kHappy}, {"surprised", Emotion::kSurprise},
+    {"sad", Emotion::kSad},         {"angry", Emotion::kAngry}, {"scared", Emotion::kFear}};
+
 int status_of(const FailureKind& k) {
   return k.none() ? kSucceeded : kAborted;
 }
@@ -365,8 +371,10 @@ int run(const Args& a, const std::atomic<bool>& stop) {
       std::cout << "say: " << (m.data ? m.data : "") << std::endl;
     });
     face.reader.take_each([&](const hri_msgs_msg_dds__Expression_& e) {
-      world.face(parse_emotion(e.expression ? e.expression : "").value_or(Emotion::kNeutral),
-                 e.arousal);
+      const std::string expression = e.expression ? e.expression : "";
+      const auto it = kExpressions.find(expression);
+      world.face(it == kExpressions.end() ? Emotion::kNeutral : it->second, e.arousal);
+      std::cout << "face: " << expression << std::endl;
     });
     safety.reader.take_each([](const situate_msgs_msg_dds__SafetyCommand_&) {});
     for (ListenResult h = world.listen(); h.heard; h = world.listen()) {

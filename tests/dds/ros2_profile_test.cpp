@@ -9,10 +9,12 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <deque>
 #include <mutex>
 #include <thread>
 
 #include "robot/dds/core/dds_robot.hpp"
+#include "robot/dds/ros2/ros2_topics.hpp"
 #include "robot/dds/ros2/ros2_wire.hpp"
 #include "robot/sim/sim_node.hpp"
 #include "tests/robot/run_support.hpp"
@@ -134,12 +136,13 @@ Qos ros_default() {
   return Qos().reliable().volatile_durability().keep_last(10);
 }
 
-enum class Answer { kSucceed, kReject, kCancel, kAbort };
+enum class Answer { kSucceed, kReject, kCancel, kAbort, kLateAccept };
 
 // A ROS 2 node in namespace /<robot>: its diagnostics say it is alive every 100 ms, and its
 // navigate_to_pose action server, Nav2's of ROS 2 distribution D, answers each goal by its place
 // in `plan`: accepted and succeeded, rejected, accepted and cancelled (as Nav2 ends a goal its
-// operator cancelled), or accepted and aborted. Its result is D's: Jazzy's says why
+// operator cancelled), accepted and aborted, or accepted 1.5 s late (and then succeeded). It
+// counts the cancel_goal requests for goals it has accepted. Its result is D's: Jazzy's says why
 // (error_code, error_msg), Iron's has only the code, Humble's nothing (std_msgs/Empty).
 template <Ros2Distro D>
 class FakeNav2 {
@@ -158,12 +161,15 @@ class FakeNav2 {
                       ros_default()),
         ask_topic_(participant_, "rq" + ns_ + "/navigate_to_pose/_action/get_resultRequest",
                    ros_default()),
+        cancel_topic_(participant_, "rq" + ns_ + "/navigate_to_pose/_action/cancel_goalRequest",
+                      ros_default()),
         result_topic_(participant_, "rr" + ns_ + "/navigate_to_pose/_action/get_resultReply",
                       ros_default()),
         diag_(pub_, diag_topic_, ros_default()),
         goals_(sub_, goal_topic_, ros_default()),
         accept_(pub_, accept_topic_, ros_default()),
         asks_(sub_, ask_topic_, ros_default()),
+        cancels_(sub_, cancel_topic_, ros_default()),
         results_(pub_, result_topic_, ros_default()),
         thread_([this] { serve(); }) {}
   ~FakeNav2() {
@@ -180,6 +186,8 @@ class FakeNav2 {
     return user_data_;
   }
   double last_x() const { return last_x_.load(); }
+  // cancel_goal requests for a goal accepted by then.
+  int cancels_of_accepted() const { return cancels_of_accepted_.load(); }
 
  private:
   void serve() {
@@ -195,8 +203,20 @@ class FakeNav2 {
         r.client_guid = q.client_guid;
         r.sequence_number = q.sequence_number;
         r.accepted = a != Answer::kReject;
+        if (a == Answer::kLateAccept) {
+          late_.push_back({std::chrono::steady_clock::now() + 1500ms, r, key(q.goal_id)});
+          return;
+        }
         accept_.write(r);
         if (r.accepted) answers_[key(q.goal_id)] = a;
+      });
+      while (!late_.empty() && late_.front().due <= std::chrono::steady_clock::now()) {
+        accept_.write(late_.front().reply);
+        answers_[late_.front().goal] = Answer::kSucceed;
+        late_.pop_front();
+      }
+      cancels_.take_each([&](const action_msgs_srv_dds__CancelGoal_Request_& q) {
+        if (answers_.count(key(q.goal_info.goal_id))) ++cancels_of_accepted_;
       });
       asks_.take_each([&](const GetResultRequest& q) {
         const auto it = answers_.find(key(q.goal_id));
@@ -263,14 +283,22 @@ class FakeNav2 {
   Topic<SendGoalRequest> goal_topic_;
   Topic<SendGoalResponse> accept_topic_;
   Topic<GetResultRequest> ask_topic_;
+  Topic<action_msgs_srv_dds__CancelGoal_Request_> cancel_topic_;
   Topic<GetResultResponse> result_topic_;
   Writer<Diagnostics> diag_;
   Reader<SendGoalRequest> goals_;
   Writer<SendGoalResponse> accept_;
   Reader<GetResultRequest> asks_;
+  Reader<action_msgs_srv_dds__CancelGoal_Request_> cancels_;
   Writer<GetResultResponse> results_;
-  std::map<std::string, Answer> answers_;
-  std::atomic<int> goals_seen_{0};
+  std::map<std::string, Answer> answers_;  // accepted goals, by UUID
+  struct Late {
+    std::chrono::steady_clock::time_point due;
+    SendGoalResponse reply;
+    std::string goal;
+  };
+  std::deque<Late> late_;
+  std::atomic<int> goals_seen_{0}, cancels_of_accepted_{0};
   std::atomic<double> last_x_{0.0};
   mutable std::mutex mu_;
   std::string user_data_;
@@ -301,6 +329,61 @@ TEST(Ros2FakeNav2, GoalsSucceedAreRejectedAndCancelled) {
   ASSERT_EQ(id.rfind("clientid=", 0), 0U) << id;
   EXPECT_EQ(id.back(), ';') << id;
   EXPECT_EQ(std::count(id.begin(), id.end(), '.'), 15) << "16 bytes: " << id;
+}
+
+// A move given up before Nav2 accepted it (its acceptance comes after the timeout) is cancelled
+// once the acceptance comes: the robot does not drive on untracked.
+TEST(Ros2FakeNav2, ALateAcceptanceOfAGoalGivenUpIsCancelled) {
+  const Domain domain = testing::shipped_domain("supermarket");
+  const std::string name = unique_robot("late");
+  FakeNav2<Ros2Distro::kJazzy> nav2(name, {Answer::kLateAccept});
+  auto o = ros2_options(name, domain);
+  o.move_timeout = 500ms;
+  DdsRobot robot(o);
+  const auto r = robot.move("shelf1");
+  EXPECT_EQ(r.failure, FailureKind::kOther) << r.detail;
+  EXPECT_EQ(r.detail.rfind("timed out", 0), 0U) << r.detail;
+  EXPECT_EQ(nav2.cancels_of_accepted(), 0) << "nothing was accepted yet";
+  // The acceptance comes about 1 s later, with the commander idle: it is cancelled all the same.
+  for (int i = 0; i < 100 && nav2.cancels_of_accepted() == 0; ++i)
+    std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(nav2.cancels_of_accepted(), 1) << "the late acceptance was cancelled";
+}
+
+// Faces go as hri_msgs/Expression names them (its constants NEUTRAL "neutral", HAPPY "happy",
+// SURPRISED "surprised", SAD "sad", ANGRY "angry", SCARED "scared"), read here by a ROS 2
+// subscriber of the robot's; and a robot's side takes those names back.
+TEST(Ros2Faces, ExpressionsAreHriMsgsNames) {
+  const Domain domain = testing::shipped_domain("supermarket");
+  const std::string name = unique_robot("faces");
+  FakeNav2<Ros2Distro::kJazzy> nav2(name, {});  // the robot's heartbeat
+  Participant p(kDomain);
+  Subscriber sub(p, Qos());
+  Topic<hri_msgs_msg_dds__Expression_> topic(p, "rt/" + name + "/robot_face/expression",
+                                             ros_default());
+  Reader<hri_msgs_msg_dds__Expression_> faces(sub, topic, ros_default());
+  DdsRobot robot(ros2_options(name, domain));
+  for (int i = 0; i < 200 && (faces.matched() == 0 || robot.link() != RobotLink::kAlive); ++i)
+    std::this_thread::sleep_for(10ms);
+  const std::vector<std::pair<Emotion, std::string>> expected = {
+      {Emotion::kNeutral, "neutral"}, {Emotion::kHappy, "happy"}, {Emotion::kSurprise, "surprised"},
+      {Emotion::kSad, "sad"},         {Emotion::kAngry, "angry"}, {Emotion::kFear, "scared"}};
+  std::vector<std::string> got;
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    ASSERT_TRUE(robot.face(expected[k].first, 0.5).ok()) << expected[k].second;
+    for (int i = 0; i < 200 && got.size() <= k; ++i) {
+      faces.take_each(
+          [&](const hri_msgs_msg_dds__Expression_& e) { got.emplace_back(e.expression); });
+      std::this_thread::sleep_for(5ms);
+    }
+  }
+  std::vector<std::string> names;
+  for (const auto& [emotion, expression] : expected) names.push_back(expression);
+  EXPECT_EQ(got, names);
+  for (const auto& [emotion, expression] : expected)
+    EXPECT_EQ(ros2::emotion_of_expression(expression), emotion) << expression;
+  EXPECT_FALSE(ros2::emotion_of_expression("surprise")) << "Situate's name, not hri_msgs'";
+  EXPECT_FALSE(ros2::emotion_of_expression("disgusted")) << "no emotion of Situate's";
 }
 
 // Humble's Nav2 (the most deployed LTS) ends its result with std_msgs/Empty: with ros2_distro

@@ -3,16 +3,23 @@
 // client runs it: a command is sent as a goal (send_goal); once the goal is accepted its result is
 // asked for (get_result), and it comes back as Situate's result; a goal rejected ends there, with a
 // result of the action's (A::rejected). A command the commander gives up on is cancelled
-// (cancel_goal), and its result is no longer awaited. The endpoints are ros2_action_ends.hpp's,
+// (cancel_goal), and its result is no longer awaited. A server cannot cancel a goal it has not
+// accepted yet, so a goal given up before its acceptance is watched for (on a thread of the
+// client's, every 20 ms, while there is one): accepted late, it is cancelled at once, and the robot
+// does not go on with it untracked. The endpoints are ros2_action_ends.hpp's,
 // the conversions the action's (ros2_actions.hpp).
 //
 // Only robot/dds includes this header (it brings in the DDS C headers, as entity.hpp).
+#include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <random>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -39,6 +46,17 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
         cancel_guid_(instance_handle(ends_.cancel_goal.requests.writer.get())),
         salt_(random_u64()) {}
 
+  ~ActionClient() override {
+    {
+      std::lock_guard lock(mu_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    if (watcher_.joinable()) watcher_.join();
+  }
+  ActionClient(const ActionClient&) = delete;
+  ActionClient& operator=(const ActionClient&) = delete;
+
   dds_return_t write(const Command& c) override {
     std::lock_guard lock(mu_);
     auto q = request<typename A::SendGoalRequest>(send_goal_guid_);
@@ -54,9 +72,8 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
     for (auto* pending : {&sent_, &asked_})
       for (auto it = pending->begin(); it != pending->end(); ++it)
         if (it->second.command_id == command_id) {
-          auto q = request<CancelRequest>(cancel_guid_);
-          q.goal_info.goal_id = it->second.uuid;
-          ends_.cancel_goal.requests.writer.write(q);
+          cancel(it->second.uuid);  // in case it was accepted already
+          if (pending == &sent_) watch_for_acceptance(it->first, it->second);
           pending->erase(it);
           return;
         }
@@ -64,18 +81,22 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
 
   std::size_t take_all(const Each& each) override {
     std::lock_guard lock(mu_);
-    std::size_t n = ends_.send_goal.replies.reader.take_each(
-        [&](const typename A::SendGoalResponse& r, const dds_sample_info_t& info) {
-          const auto g = answered(sent_, send_goal_guid_, r);
-          if (!g) return;
-          if (!r.accepted) {
-            A::rejected(g->command_id, [&](const Outcome& o) { each(o, info); });
-            return;
-          }
-          auto q = request<typename A::GetResultRequest>(get_result_guid_);
-          q.goal_id = g->uuid;
-          if (ends_.get_result.requests.writer.write(q) >= 0) asked_[q.sequence_number] = *g;
-        });
+    std::size_t n = take_send_goal_replies();
+    std::deque<Reply> replies;
+    replies.swap(replies_);
+    for (const Reply& reply : replies) {
+      const auto& r = reply.first;
+      const dds_sample_info_t& info = reply.second;
+      const auto g = answered(sent_, send_goal_guid_, r);
+      if (!g) continue;
+      if (!r.accepted) {
+        A::rejected(g->command_id, [&](const Outcome& o) { each(o, info); });
+        continue;
+      }
+      auto q = request<typename A::GetResultRequest>(get_result_guid_);
+      q.goal_id = g->uuid;
+      if (ends_.get_result.requests.writer.write(q) >= 0) asked_[q.sequence_number] = *g;
+    }
     n += ends_.get_result.replies.reader.take_each(
         [&](const typename A::GetResultResponse& r, const dds_sample_info_t& info) {
           const auto g = answered(asked_, get_result_guid_, r);
@@ -98,6 +119,50 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
     Uuid uuid;
   };
   using Pending = std::map<std::int64_t, Goal>;  // by request's sequence number
+  static constexpr std::size_t kGivenUpKept = 64;
+
+  // A send_goal reply as taken (SendGoalResponse is plain data: no strings, no sequences).
+  using Reply = std::pair<typename A::SendGoalResponse, dds_sample_info_t>;
+
+  // Asks the server to cancel goal `uuid` (the reply is not awaited). Under mu_.
+  void cancel(const Uuid& uuid) {
+    auto q = request<CancelRequest>(cancel_guid_);
+    q.goal_info.goal_id = uuid;
+    ends_.cancel_goal.requests.writer.write(q);
+  }
+  // Takes the send_goal replies: one to a goal given up before its acceptance ends here (an
+  // accepted one is cancelled); the others wait in replies_ for take_all. Under mu_.
+  std::size_t take_send_goal_replies() {
+    return ends_.send_goal.replies.reader.take_each(
+        [&](const typename A::SendGoalResponse& r, const dds_sample_info_t& info) {
+          const auto it = r.client_guid == send_goal_guid_ ? given_up_.find(r.sequence_number)
+                                                           : given_up_.end();
+          if (it == given_up_.end()) {
+            replies_.emplace_back(r, info);
+            return;
+          }
+          if (r.accepted) cancel(it->second.uuid);
+          given_up_.erase(it);
+        });
+  }
+  // Watches for the acceptance of goal `g`, given up while it was awaited: the watcher thread
+  // takes the send_goal replies until no goal given up is left unanswered. Under mu_.
+  void watch_for_acceptance(std::int64_t seq, const Goal& g) {
+    given_up_[seq] = g;
+    // A server that never answers must not grow this: the oldest are forgotten.
+    while (given_up_.size() > kGivenUpKept) given_up_.erase(given_up_.begin());
+    if (watching_) return;
+    if (watcher_.joinable()) watcher_.join();  // it has ended: watching_ is false
+    watching_ = true;
+    watcher_ = std::thread([this] {
+      std::unique_lock lock(mu_);
+      while (!stop_ && !given_up_.empty()) {
+        wake_.wait_for(lock, std::chrono::milliseconds(20));
+        if (!stop_) take_send_goal_replies();
+      }
+      watching_ = false;
+    });
+  }
 
   // A request of the service whose request writer is `guid`: its header, with the next sequence
   // number.
@@ -133,7 +198,12 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
   std::uint64_t send_goal_guid_, get_result_guid_, cancel_guid_, salt_;
   std::int64_t seq_ = 0;
   Pending sent_, asked_;  // awaiting acceptance, awaiting the result
+  Pending given_up_;      // given up while awaiting acceptance
+  std::deque<Reply> replies_;
   std::mutex mu_;
+  std::condition_variable wake_;
+  bool stop_ = false, watching_ = false;
+  std::thread watcher_;
 };
 
 }  // namespace situate::dds::ros2

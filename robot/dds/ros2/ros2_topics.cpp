@@ -4,7 +4,9 @@
 
 #include <array>
 #include <exception>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "robot/dds/ros2/ros2_node.hpp"
@@ -47,8 +49,31 @@ To copied_status(const From& s, std::vector<Arm>& arms) {
 
 }  // namespace
 
+std::string expression_of(Emotion e) {
+  switch (e) {
+    case Emotion::kSurprise:
+      return "surprised";
+    case Emotion::kFear:
+      return "scared";
+    case Emotion::kNeutral:
+    case Emotion::kHappy:
+    case Emotion::kSad:
+    case Emotion::kAngry:
+      break;
+  }
+  return to_string(e);  // neutral, happy, sad, angry: hri_msgs' names too
+}
+std::optional<Emotion> emotion_of_expression(std::string_view expression) {
+  if (expression == "surprised") return Emotion::kSurprise;
+  if (expression == "scared") return Emotion::kFear;
+  const auto e = parse_emotion(expression);
+  // Situate's own names of these two are not hri_msgs'.
+  if (!e || *e == Emotion::kSurprise || *e == Emotion::kFear) return std::nullopt;
+  return e;
+}
+
 dds_return_t write_face(const situate_wire_FaceCommand& f, const Writer<Expression>& w) {
-  const std::string name = to_string(from_wire(f.emotion));
+  const std::string name = expression_of(from_wire(f.emotion));
   Expression e{};
   e.header.stamp = ros_now();
   e.header.frame_id = wire_str("");
@@ -59,7 +84,7 @@ dds_return_t write_face(const situate_wire_FaceCommand& f, const Writer<Expressi
 }
 void take_face(const Expression& e, const dds_sample_info_t& info,
                const Inbox<situate_wire_FaceCommand>::Each& each) {
-  const auto emotion = parse_emotion(from_wire(e.expression));
+  const auto emotion = emotion_of_expression(from_wire(e.expression));
   situate_wire_FaceCommand f{0, to_wire(emotion.value_or(Emotion::kNeutral)), e.arousal,
                              situate_wire_GESTURE_STATIC};
   each(f, info);

@@ -2,8 +2,8 @@
 // The ros2 profile's plain topics (robot/dds/ros2/ros2_profile.cpp): each Situate message that goes
 // on a topic of its own, converted to its ROS 2 type (write_*: build it and write it) and back
 // (take_*: call `each` on what it means). The names and QoS are in ros2_wire.hpp.
-//   face              hri_msgs/Expression (expression: the emotion's name, arousal: its
-//                     intensity)
+//   face              hri_msgs/Expression (expression: the emotion's name among hri_msgs'
+//                     constants, arousal: its intensity)
 //   speech out        std_msgs/String
 //   speech in         situate_msgs/SpeechIn
 //   heartbeat         diagnostic_msgs/DiagnosticArray (ros2::kHeartbeatStatus)
@@ -11,6 +11,11 @@
 //                     SimControl, SimTruth, which mirror Situate's own field by field
 //
 // Only robot/dds includes this header (it brings in the DDS C headers, as entity.hpp).
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "inference/emotion.hpp"
 #include "robot/dds/core/endpoints.hpp"
 #include "robot/dds/ros2/ros2_wire.hpp"
 
@@ -25,7 +30,13 @@ using RosSafety = situate_msgs_msg_dds__SafetyCommand_;
 using RosControl = situate_msgs_msg_dds__SimControl_;
 using RosTruth = situate_msgs_msg_dds__SimTruth_;
 
-// An expression taken is a static face of command 0, neutral when ROS names no Situate emotion.
+// hri_msgs/Expression's name of an emotion: NEUTRAL "neutral", HAPPY "happy", SURPRISED
+// "surprised", SAD "sad", ANGRY "angry", SCARED "scared" (Situate's surprise and fear); and the
+// emotion an expression names (none for the others of hri_msgs, such as "disgusted").
+std::string expression_of(Emotion e);
+std::optional<Emotion> emotion_of_expression(std::string_view expression);
+
+// An expression taken is a static face of command 0, neutral when it names no Situate emotion.
 dds_return_t write_face(const situate_wire_FaceCommand& f, const Writer<Expression>& w);
 void take_face(const Expression& e, const dds_sample_info_t& info,
                const Inbox<situate_wire_FaceCommand>::Each& each);
