@@ -22,6 +22,7 @@ import glob
 import os
 import re
 import sys
+import xml.etree.ElementTree as ET
 
 PRIMITIVES = {
     "bool": "boolean", "byte": "octet", "char": "uint8", "uint8": "uint8", "int8": "int8",
@@ -148,6 +149,31 @@ def parse_idl(text):
     return structs
 
 
+def check_package_xml(src):
+    """situate_msgs/package.xml depends on what its interfaces use: the packages of the types they
+    name, action_msgs for its actions, and service_msgs (which Iron and later need for every
+    service and action, and Humble does not have) on every distribution but Humble."""
+    root = os.path.join(src, "deploy", "ros2", "situate_msgs")
+    tree = ET.parse(os.path.join(root, "package.xml")).getroot()
+    depends = {}  # package: condition ("" none)
+    for tag in ("depend", "build_depend", "exec_depend"):
+        for e in tree.findall(tag):
+            depends[e.text.strip()] = e.get("condition", "")
+    used = set()
+    for path in glob.glob(os.path.join(root, "*", "*.*")):
+        used |= set(re.findall(r"^\s*(\w+)/\w+", open(path).read(), flags=re.M))
+    has_actions = bool(glob.glob(os.path.join(root, "action", "*.action")))
+    has_services = has_actions or bool(glob.glob(os.path.join(root, "srv", "*.srv")))
+    for pkg in sorted(used):
+        check(pkg in depends, "situate_msgs/package.xml depends on %s (its interfaces use it)" % pkg)
+    if has_actions:
+        check(depends.get("action_msgs") == "", "situate_msgs/package.xml depends on action_msgs (its actions)")
+    if has_services:
+        cond = depends.get("service_msgs")
+        check(cond is not None and re.sub(r"\s", "", cond) == "$ROS_DISTRO!=humble",
+              "situate_msgs/package.xml depends on service_msgs but on Humble (%r)" % cond)
+
+
 def main():
     src = sys.argv[1]
     idl = {}
@@ -181,6 +207,7 @@ def main():
     for path in glob.glob(os.path.join(src, "deploy", "ros2", "situate_msgs", "*", "*.*")):
         rel = os.path.relpath(path, os.path.join(src, "deploy", "ros2", "situate_msgs"))
         check('"%s"' % rel in cmake, "situate_msgs/CMakeLists.txt generates %s" % rel)
+    check_package_xml(src)
     if failures:
         sys.exit("%d check(s) failed" % len(failures))
     print("all %d interfaces in step" % len(expected))

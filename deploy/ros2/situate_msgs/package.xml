@@ -15,6 +15,12 @@
   <buildtool_depend>ament_cmake</buildtool_depend>
   <buildtool_depend>rosidl_default_generators</buildtool_depend>
   <depend>geometry_msgs</depend>
+  <!-- Its actions: their goal ids, status and cancel services are action_msgs' (and so
+       builtin_interfaces' and unique_identifier_msgs'). -->
+  <depend>action_msgs</depend>
+  <!-- Iron and later give every service and action an event message of service_msgs'; Humble
+       has no service_msgs. -->
+  <depend condition="$ROS_DISTRO != humble">service_msgs</depend>
   <exec_depend>rosidl_default_runtime</exec_depend>
   <member_of_group>rosidl_interface_packages</member_of_group>
 
