@@ -86,6 +86,8 @@ const std::map<std::string, std::set<std::string>>& config_keys() {
         "robot",
         "dds_profile",
         "ros2_distro",
+        "ros2_namespace",
+        "ros2_remap",
         "world",
         "domain",
         "task",
@@ -167,6 +169,9 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   r.str(j, "ros2_distro", "", c.ros2_distro);
   if (c.ros2_distro != "humble" && c.ros2_distro != "iron" && c.ros2_distro != "jazzy")
     r.fail("/ros2_distro", "must be 'humble', 'iron' or 'jazzy'");
+  // Their form is the schema's (a ROS namespace; from:=to of the profile's names).
+  r.str(j, "ros2_namespace", "", c.ros2_namespace);
+  r.strings(j, "ros2_remap", c.ros2_remap);
   r.str(j, "world", "", c.world);
   r.str(j, "domain", "", c.domain);
   r.str(j, "task", "", c.task);

@@ -64,6 +64,10 @@ struct ServerConfig {
   // With ros2: the ROS 2 distribution of the robot's Nav2, humble | iron | jazzy (its
   // NavigateToPose result differs between them; robot/dds/core/profile.hpp).
   std::string ros2_distro = "jazzy";
+  // With ros2: the robot's ROS namespace ("" /<robot>, "/" the root, or "/site/floor2/golem") and
+  // remappings of the profile's names, "from:=to" ("diagnostics:=/diagnostics"); docs/ros2.md.
+  std::string ros2_namespace;
+  std::vector<std::string> ros2_remap;
   std::string world = "robot/sim/worlds/paper.json";
   std::string domain = "inference/domains/supermarket/domain.json";
   std::string task = "inference/domains/supermarket/task.json";

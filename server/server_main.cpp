@@ -168,6 +168,10 @@ class RobotLink {
                  "--ros2-distro", dds::to_string(options_.ros2_distro),
                  "--time-scale",  scale.str(),
                  "--log-level",   config.log_level};
+      if (!options_.ros2_names.ns.empty())
+        so.args.insert(so.args.end(), {"--ros2-namespace", options_.ros2_names.ns});
+      for (const std::string& rule : options_.ros2_names.remap)
+        so.args.insert(so.args.end(), {"--ros2-remap", rule});
       // On a secure link the child needs the robot's identity, not the server's.
       if (const char* identity = std::getenv("SITUATE_SIM_DDS_SECURITY"))
         so.environment.emplace_back("SITUATE_DDS_SECURITY", identity);
@@ -184,7 +188,7 @@ class RobotLink {
       spdlog::warn("no robot on DDS domain {} {} '{}' yet", options_.domain,
                    options_.profile == dds::DdsProfile::kRos2 ? "namespace" : "partition",
                    options_.profile == dds::DdsProfile::kRos2
-                       ? dds::ros2_namespace(options_.partition)
+                       ? dds::Ros2Resolver(options_.partition, options_.ros2_names).resolve("")
                        : options_.partition);
     return {};
   }
@@ -220,6 +224,7 @@ int serve(ServerConfig config, const ServerFlags& flags, const StoreSettings& st
       dds::parse_dds_profile(config.dds_profile).value_or(dds::DdsProfile::kSituate);
   dds_options.ros2_distro =
       dds::parse_ros2_distro(config.ros2_distro).value_or(dds::Ros2Distro::kJazzy);
+  dds_options.ros2_names = {config.ros2_namespace, config.ros2_remap};
   if (config.tokens.empty())
     return usage_error(
         "no tokens: give a --config with tokens (deploy/situate.example.json) or set "

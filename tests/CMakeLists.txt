@@ -109,6 +109,17 @@ situate_process_test(situate_dds_paper_run dds_run_test.py 180)
 add_executable(situate-test-ros2-peer ${CMAKE_CURRENT_SOURCE_DIR}/dds/ros2_peer.cpp)
 target_link_libraries(situate-test-ros2-peer PRIVATE situate_dds situate_robot situate_schemas situate_warnings)
 situate_process_test(situate_ros2_peer_order ros2_peer_run_test.py 180)
+# The same against a Humble Nav2 (its result std_msgs/Empty): "ros2_distro": "humble" in the
+# server's configuration, --ros2-distro humble on the peer.
+add_test(NAME situate_ros2_peer_order_humble
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/ros2_peer_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} --humble)
+set_tests_properties(situate_ros2_peer_order_humble PROPERTIES TIMEOUT 180
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+# The same in a nested namespace, /site/floor2/<robot>: "ros2_namespace" in the configuration.
+add_test(NAME situate_ros2_peer_order_nested
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/ros2_peer_run_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} --nested)
+set_tests_properties(situate_ros2_peer_order_nested PROPERTIES TIMEOUT 180
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 add_dependencies(situate-test-ros2-peer situate-server)
 # The same run over the ROS 2 profile (--dds-profile ros2 on both ends; docs/ros2.md).
 add_test(NAME situate_dds_ros2_paper_run

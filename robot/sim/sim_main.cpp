@@ -51,7 +51,8 @@ using namespace situate::dds;
 
 struct Flags {
   std::string world, domain, partition = "golem", camera_dump, log_level = "info",
-                             dds_profile = "situate", ros2_distro = "jazzy";
+                             dds_profile = "situate", ros2_distro = "jazzy", ros2_namespace;
+  std::vector<std::string> ros2_remap;
   std::optional<std::uint64_t> seed;
   std::vector<std::string> fails;
   std::uint32_t dds_domain = 0;
@@ -112,6 +113,26 @@ int parse(int argc, char** argv, Flags& f) {
       ->check(CLI::IsMember({"humble", "iron", "jazzy"}))
       ->type_name("humble|iron|jazzy")
       ->capture_default_str();
+  app.add_option("--ros2-namespace", f.ros2_namespace,
+                 "with ros2: the robot's ROS namespace (default /<partition>; / the root; "
+                 "/site/floor2/golem)")
+      ->check(CLI::Validator(
+          [](const std::string& ns) {
+            return ns.empty() || is_ros2_namespace(ns) ? std::string()
+                                                       : "'" + ns + "' is not a ROS namespace";
+          },
+          "NS"))
+      ->type_name("NS");
+  app.add_option("--ros2-remap", f.ros2_remap,
+                 "with ros2: a remapping of one of its names, FROM:=TO (diagnostics:=/diagnostics)")
+      ->check(CLI::Validator(
+          [](const std::string& rule) {
+            return parse_ros2_remap(rule) ? std::string()
+                                          : "'" + rule + "' is not FROM:=TO of the profile's names";
+          },
+          "FROM:=TO"))
+      ->type_name("FROM:=TO")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--camera-dump", f.camera_dump, "write every rendered camera frame there as a PNG")
       ->type_name("DIR");
   app.add_option("--log-level", f.log_level,
@@ -208,6 +229,7 @@ int main(int argc, char** argv) {
     options.time_scale = flags.time_scale;
     options.profile = parse_dds_profile(flags.dds_profile).value_or(DdsProfile::kSituate);
     options.ros2_distro = parse_ros2_distro(flags.ros2_distro).value_or(Ros2Distro::kJazzy);
+    options.ros2_names = {flags.ros2_namespace, flags.ros2_remap};
     sim::SimNode node(world, *domain, flags.dds_domain, flags.partition, options);
     if (flags.obstacle) node.obstacle(obstacle_way, obstacle_stays);
     spdlog::info("robot '{}' on DDS domain {}, profile {}{} ({})", flags.partition,

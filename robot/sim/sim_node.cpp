@@ -30,9 +30,10 @@ struct RobotSide {
   Entity waitset;
 
   RobotSide(std::uint32_t domain, const std::string& robot, DdsProfile profile,
-            std::map<std::string, PlacePose> places, Ros2Distro distro)
+            std::map<std::string, PlacePose> places, Ros2Distro distro, Ros2Names names)
       : participant(static_cast<dds_domainid_t>(domain)),
-        ep(open_robot_endpoints(profile, {participant, robot, std::move(places), distro})),
+        ep(open_robot_endpoints(profile,
+                                {participant, robot, std::move(places), distro, std::move(names)})),
         waitset(dds_create_waitset(participant.get()), "create waitset") {
     // Wake on data on any command reader; each reader is its own status condition.
     std::vector<dds_entity_t> readers;
@@ -439,7 +440,8 @@ struct SimNode::Impl {
   Simulator sim;
   Impl(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain,
        const std::string& robot, SimNodeOptions options)
-      : side(dds_domain, robot, options.profile, place_poses(domain), options.ros2_distro),
+      : side(dds_domain, robot, options.profile, place_poses(domain), options.ros2_distro,
+             options.ros2_names),
         sim(side, world, domain, robot, options) {}
 };
 

@@ -32,6 +32,8 @@ struct SimNodeOptions {
   dds::DdsProfile profile = dds::DdsProfile::kSituate;
   // With ros2: the ROS 2 distribution whose Nav2 it is (its NavigateToPose result's layout).
   dds::Ros2Distro ros2_distro = dds::Ros2Distro::kJazzy;
+  // With ros2: its namespace and remappings (robot/dds/core/profile.hpp); by default /<robot>.
+  dds::Ros2Names ros2_names{};
 };
 
 class SimNode {

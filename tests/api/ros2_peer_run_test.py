@@ -4,13 +4,19 @@ DDS can tell: situate-server --robot dds --dds-profile ros2 commanding situate-t
 (tests/dds/ros2_peer.cpp), whose endpoints are spelt out after ROS 2's name mapping with ROS 2's
 default QoS and no partition, independently of Situate's profile code.
 
-usage: ros2_peer_run_test.py BIN_DIR SOURCE_DIR
+usage: ros2_peer_run_test.py BIN_DIR SOURCE_DIR [--humble | --nested]
+
+--humble: the peer's fake Nav2 is Humble's (its result std_msgs/Empty: the goal's status alone
+says how a move ended), and the server is told so by "ros2_distro": "humble" in its configuration.
+--nested: the peer runs in the namespace /site/floor2/<robot>, and the server is told so by
+"ros2_namespace" in its configuration.
 
 The peer's fake Nav2 rejects the first navigation goal and cancels the second: the server takes
 the first for a navigation failure (retried by its protocol) and the second for a stopped move
 (performed again), and the kiosk's soda is still delivered after the paper's two cycles. Every
 wait is bounded; both processes run on CYCLONEDDS_URI's loopback file and a domain of their own.
 """
+import json
 import os
 import subprocess
 import sys
@@ -26,19 +32,28 @@ check = Checks()
 
 def main():
     bin_dir, src = sys.argv[1], sys.argv[2]
+    if sys.argv[3:] not in ([], ["--humble"], ["--nested"]):
+        sys.exit("usage: ros2_peer_run_test.py BIN_DIR SOURCE_DIR [--humble | --nested]")
+    distro = "humble" if sys.argv[3:] == ["--humble"] else "jazzy"
     domain = str(100 + (os.getpid() + 37) % 100)
     robot = "golem_%d" % os.getpid()
+    namespace = "/site/floor2/" + robot if sys.argv[3:] == ["--nested"] else "/" + robot
     env = dict(os.environ, SITUATE_OPERATOR_TOKEN=OPERATOR, SITUATE_KIOSK_TOKEN=KIOSK)
     world = os.path.join(src, "robot", "sim", "worlds", "paper.json")
     domain_file = os.path.join(src, "inference", "domains", "supermarket", "domain.json")
     with tempfile.TemporaryDirectory() as tmp:
         peer = subprocess.Popen([os.path.join(bin_dir, "situate-test-ros2-peer"), "--world", world, "--domain",
-                                 domain_file, "--dds-domain", domain, "--namespace", "/" + robot],
+                                 domain_file, "--dds-domain", domain, "--namespace", namespace,
+                                 "--ros2-distro", distro],
                                 env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         lines = []
         reader = threading.Thread(target=lambda: lines.extend(iter(peer.stdout.readline, "")), daemon=True)
         reader.start()
-        server = subprocess.Popen([os.path.join(bin_dir, "situate-server"), "--robot", "dds", "--dds-profile", "ros2",
+        config = os.path.join(tmp, "situate.json")
+        with open(config, "w") as f:
+            json.dump({"ros2_distro": distro, "ros2_namespace": namespace}, f)
+        server = subprocess.Popen([os.path.join(bin_dir, "situate-server"), "--config", config,
+                                   "--robot", "dds", "--dds-profile", "ros2",
                                    "--dds-partition", robot, "--dds-domain", domain, "--world", world, "--port", "0",
                                    "--db", os.path.join(tmp, "ros2.db")],
                                   cwd=src, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)

@@ -10,7 +10,12 @@
 // cancelled (as Nav2 ends a goal its operator cancelled), every later one done. It prints one
 // line per goal ("goal 1 shelf1: rejected") and per command on stdout.
 //
+// --ros2-distro humble|iron|jazzy (default jazzy) makes its navigate_to_pose the Nav2 of that
+// distribution: its result std_msgs/Empty (Humble), error_code (Iron), or error_code and
+// error_msg (Jazzy).
+//
 //   situate-test-ros2-peer --world FILE [--domain FILE] --dds-domain N --namespace /NAME
+//                          [--ros2-distro humble|iron|jazzy]
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -160,8 +165,24 @@ std::uint8_t outcome_of(const FailureKind& k) {
 struct Args {
   std::string world, domain, ns = "/golem";
   int dds_domain = 0;
+  Ros2Distro distro = Ros2Distro::kJazzy;
 };
 
+// The result of Nav2 of distribution D: Jazzy's has the code and the message, Iron's the code,
+// Humble's nothing (std_msgs/Empty).
+template <Ros2Distro D, class Result>
+void nav_result(Result& r, std::uint16_t code, const std::string& msg) {
+  if constexpr (D != Ros2Distro::kHumble)
+    r.error_code = code;
+  else
+    (void)code;
+  if constexpr (D == Ros2Distro::kJazzy)
+    r.error_msg = s(msg);
+  else
+    (void)msg;
+}
+
+template <Ros2Distro D>
 int run(const Args& a, const std::atomic<bool>& stop) {
   auto domain = load_domain_file(a.domain);
   if (!domain) {
@@ -175,7 +196,7 @@ int run(const Args& a, const std::atomic<bool>& stop) {
   }
   sim::SimWorld world(*domain, std::move(spec).value());
   const auto places = place_poses(*domain);
-  const std::string robot = a.ns.substr(1);
+  const std::string robot = a.ns.substr(a.ns.rfind('/') + 1);  // its hardware_id: the last token
 
   Participant p(static_cast<dds_domainid_t>(a.dds_domain));
   Publisher pub(p, Qos());
@@ -186,11 +207,11 @@ int run(const Args& a, const std::atomic<bool>& stop) {
   using Nav = ActionServer<nav2_msgs_action_dds__NavigateToPose_SendGoal_Request_,
                            nav2_msgs_action_dds__NavigateToPose_SendGoal_Response_,
                            nav2_msgs_action_dds__NavigateToPose_GetResult_Request_,
-                           nav2_msgs_action_dds__NavigateToPose_GetResult_Response_>;
+                           ros2::NavigateToPoseReply<D>>;
   std::string nav_msg;
   Nav nav(
       p, pub, sub, ns, "navigate_to_pose",
-      [&](const nav2_msgs_action_dds__NavigateToPose_SendGoal_Request_& q) -> Nav::Done {
+      [&](const nav2_msgs_action_dds__NavigateToPose_SendGoal_Request_& q) -> typename Nav::Done {
         const auto& pos = q.goal.pose.pose.position;
         std::string to;
         for (const auto& [place, pose] : places)
@@ -204,15 +225,16 @@ int run(const Args& a, const std::atomic<bool>& stop) {
         if (goals == 2) {
           std::cout << "goal " << goals << " " << to << ": cancelled" << std::endl;
           nav_msg = "cancelled by the operator";
-          return std::pair{kCanceled, Nav::Fill([&](auto& r) { r.result.error_msg = s(nav_msg); })};
+          return std::pair{
+              kCanceled, typename Nav::Fill([&](auto& r) { nav_result<D>(r.result, 0, nav_msg); })};
         }
         const RobotResult r = world.move(to);
         std::cout << "goal " << goals << " " << to << ": "
                   << (r.ok() ? "succeeded" : "aborted: " + r.detail) << std::endl;
         nav_msg = r.detail;
-        return std::pair{r.ok() ? kSucceeded : kAborted, Nav::Fill([&, ok = r.ok()](auto& res) {
-                           res.result.error_code = ok ? 0 : 9000;
-                           res.result.error_msg = s(nav_msg);
+        return std::pair{r.ok() ? kSucceeded : kAborted,
+                         typename Nav::Fill([&, ok = r.ok()](auto& res) {
+                           nav_result<D>(res.result, ok ? 0 : 9000, nav_msg);
                          })};
       });
 
@@ -403,9 +425,11 @@ int main(int argc, char** argv) {
       a.dds_domain = std::stoi(v);
     else if (k == "--namespace")
       a.ns = v;
+    else if (k == "--ros2-distro" && parse_ros2_distro(v))
+      a.distro = *parse_ros2_distro(v);
     else {
       std::cerr << "usage: situate-test-ros2-peer --world FILE --domain FILE --dds-domain N "
-                   "--namespace /NAME\n";
+                   "--namespace /NAME [--ros2-distro humble|iron|jazzy]\n";
       return 2;
     }
   }
@@ -415,7 +439,15 @@ int main(int argc, char** argv) {
   }
   const std::atomic<bool>& stop = stop_on_signals();
   try {
-    return run(a, stop);
+    switch (a.distro) {
+      case Ros2Distro::kHumble:
+        return run<Ros2Distro::kHumble>(a, stop);
+      case Ros2Distro::kIron:
+        return run<Ros2Distro::kIron>(a, stop);
+      case Ros2Distro::kJazzy:
+        break;
+    }
+    return run<Ros2Distro::kJazzy>(a, stop);
   } catch (const std::exception& e) {
     std::cerr << e.what() << "\n";
     return 1;

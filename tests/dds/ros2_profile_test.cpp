@@ -11,12 +11,15 @@
 #include <chrono>
 #include <deque>
 #include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <thread>
 
 #include "robot/dds/core/dds_robot.hpp"
 #include "robot/dds/ros2/ros2_topics.hpp"
 #include "robot/dds/ros2/ros2_wire.hpp"
 #include "robot/sim/sim_node.hpp"
+#include "schemas/json_schema.hpp"
 #include "tests/robot/run_support.hpp"
 
 namespace situate::dds {
@@ -384,6 +387,126 @@ TEST(Ros2Faces, ExpressionsAreHriMsgsNames) {
     EXPECT_EQ(ros2::emotion_of_expression(expression), emotion) << expression;
   EXPECT_FALSE(ros2::emotion_of_expression("surprise")) << "Situate's name, not hri_msgs'";
   EXPECT_FALSE(ros2::emotion_of_expression("disgusted")) << "no emotion of Situate's";
+}
+
+// ---- Namespaces and remapping ------------------------------------------------------------------
+TEST(Ros2Names, NamespacesRootNestedAndRemapped) {
+  EXPECT_EQ(Ros2Resolver("golem", {}).resolve("diagnostics"), "/golem/diagnostics");
+  EXPECT_EQ(Ros2Resolver("sim-42", {}).resolve("robot_status"), "/sim_42/robot_status");
+  EXPECT_EQ(Ros2Resolver("golem", {"/", {}}).resolve("navigate_to_pose"), "/navigate_to_pose");
+  EXPECT_EQ(Ros2Resolver("golem", {"/site/floor2/golem", {}}).resolve("speech/say"),
+            "/site/floor2/golem/speech/say");
+  const Ros2Resolver r(
+      "golem", {"/site/golem",
+                {"diagnostics:=/diagnostics", "robot_status:=state", "navigate_to_pose:=nav/go"}});
+  EXPECT_EQ(r.resolve("diagnostics"), "/diagnostics");
+  EXPECT_EQ(r.resolve("robot_status"), "/site/golem/state");
+  EXPECT_EQ(r.resolve("navigate_to_pose"), "/site/golem/nav/go");
+  EXPECT_EQ(r.resolve("perceive"), "/site/golem/perceive");
+  for (const char* ns : {"golem", "/golem/", "/a//b", "/3po", "/go-lem", "//"}) {
+    EXPECT_FALSE(is_ros2_namespace(ns)) << ns;
+    EXPECT_THROW(Ros2Resolver("golem", {ns, {}}), std::invalid_argument) << ns;
+  }
+  EXPECT_TRUE(is_ros2_namespace("/"));
+  EXPECT_TRUE(is_ros2_namespace("/_3po/x_1"));
+  for (const char* rule : {"diagnostic:=/d", "diagnostics=/d", "diagnostics:=", "diagnostics:=/",
+                           "diagnostics:=a//b", "diagnostics:=/a/"}) {
+    EXPECT_FALSE(parse_ros2_remap(rule)) << rule;
+    EXPECT_THROW(Ros2Resolver("golem", {"", {rule}}), std::invalid_argument) << rule;
+  }
+  EXPECT_EQ(parse_ros2_remap("sim/truth:=/truth"),
+            (std::pair<std::string, std::string>{"sim/truth", "/truth"}));
+}
+
+// The server's configuration takes remappings of exactly the profile's names (its schema's
+// pattern names them, schemas/config.schema.json).
+TEST(Ros2Names, TheConfigurationRemapsExactlyTheProfilesNames) {
+  const auto schema = nlohmann::json::parse(schemas::config_schema_json);
+  const std::string pattern =
+      schema["properties"]["ros2_remap"]["items"]["pattern"].get<std::string>();
+  const auto open = pattern.find('('), close = pattern.find(')');
+  ASSERT_NE(close, std::string::npos) << pattern;
+  std::set<std::string> in_schema;
+  std::string names = pattern.substr(open + 1, close - open - 1) + "|";
+  for (std::size_t at; (at = names.find('|')) != std::string::npos; names.erase(0, at + 1))
+    in_schema.insert(names.substr(0, at));
+  EXPECT_EQ(in_schema, std::set<std::string>(ros2::kNames.begin(), ros2::kNames.end()));
+}
+
+// The robot's latest status as a ROS 2 subscriber of topic `dds_topic` reads it.
+std::string status_at(const std::string& dds_topic, std::chrono::milliseconds within) {
+  Participant p(kDomain);
+  Subscriber sub(p, Qos());
+  const Qos latched = Qos().reliable().transient_local().keep_last(1);
+  Topic<situate_msgs_msg_dds__RobotStatus_> topic(p, dds_topic, latched);
+  Reader<situate_msgs_msg_dds__RobotStatus_> reader(sub, topic, latched);
+  std::string at;
+  for (auto until = std::chrono::steady_clock::now() + within;
+       at.empty() && std::chrono::steady_clock::now() < until; std::this_thread::sleep_for(10ms))
+    reader.take_each([&](const situate_msgs_msg_dds__RobotStatus_& st) { at = st.at; });
+  return at;
+}
+
+// situate-sim and the commander in the root namespace (where a stock single-robot Nav2 runs) and in
+// a nested one: the paper's first commands go, on the DDS topics ROS 2 gives those namespaces.
+TEST(Ros2Namespaces, RootAndNestedNamespaces) {
+  const Domain domain = testing::shipped_domain("supermarket");
+  const std::string nested = "/site/floor2/" + unique_robot("nested");
+  for (const std::string& ns : {std::string("/"), nested}) {
+    sim::SimWorld world{domain, testing::shipped_world("paper.json", domain)};
+    const std::string name = unique_robot("ns");
+    sim::SimNodeOptions so{0.0, DdsProfile::kRos2};
+    so.ros2_names.ns = ns;
+    sim::SimNode node{world, domain, kDomain, name, so};
+    node.start();
+    auto o = ros2_options(name, domain);
+    o.ros2_names.ns = ns;
+    DdsRobot robot(o);
+    ASSERT_TRUE(robot.wait_for_robot(10s)) << ns;
+    const auto moved = robot.move("shelf1");
+    ASSERT_TRUE(moved.ok()) << ns << ": " << moved.detail;
+    EXPECT_EQ(robot.search("soda").seen, (std::vector<std::string>{"soup", "beer"})) << ns;
+    const std::string dds_topic = ns == "/" ? "rt/robot_status" : "rt" + ns + "/robot_status";
+    EXPECT_EQ(status_at(dds_topic, 5s), "shelf1") << dds_topic;
+    // A commander in the robot's name's namespace (the default) does not find it.
+    DdsRobot other(ros2_options(name, domain));
+    EXPECT_FALSE(other.wait_for_robot(500ms)) << ns;
+  }
+}
+
+// diagnostic_updater publishes on the absolute /diagnostics and names each status
+// "<node>: <task>": with diagnostics remapped to /diagnostics, a status "golem_driver: heartbeat"
+// of the robot's hardware_id is its heartbeat, and another robot's on the same topic is not.
+TEST(Ros2Namespaces, TheHeartbeatFromDiagnosticUpdatersDiagnostics) {
+  const Domain domain = testing::shipped_domain("supermarket");
+  const std::string name = unique_robot("updater");
+  Participant p(kDomain);
+  Publisher pub(p, Qos());
+  Topic<Diagnostics> topic(p, "rt/diagnostics", ros_default());
+  Writer<Diagnostics> diagnostics(pub, topic, ros_default());
+  auto beat = [&](const std::string& hardware_id) {
+    diagnostic_msgs_msg_dds__KeyValue_ kv{const_cast<char*>("seq"), const_cast<char*>("1")};
+    diagnostic_msgs_msg_dds__DiagnosticStatus_ st{};
+    st.name = const_cast<char*>("golem_driver: heartbeat");
+    st.message = const_cast<char*>("alive");
+    st.hardware_id = const_cast<char*>(hardware_id.c_str());
+    st.values._length = st.values._maximum = 1;
+    st.values._buffer = &kv;
+    Diagnostics d{};
+    d.header.frame_id = const_cast<char*>("");
+    d.status._length = d.status._maximum = 1;
+    d.status._buffer = &st;
+    diagnostics.write(d);
+  };
+  auto o = ros2_options(name, domain);
+  o.ros2_names.remap = {"diagnostics:=/diagnostics"};
+  DdsRobot robot(o);
+  for (int i = 0; i < 30; ++i, std::this_thread::sleep_for(50ms)) beat(name + "_other");
+  EXPECT_EQ(robot.link(), RobotLink::kNeverSeen) << "another robot's heartbeat";
+  for (int i = 0; i < 100 && robot.link() != RobotLink::kAlive;
+       ++i, std::this_thread::sleep_for(50ms))
+    beat(name);
+  EXPECT_EQ(robot.link(), RobotLink::kAlive);
 }
 
 // Humble's Nav2 (the most deployed LTS) ends its result with std_msgs/Empty: with ros2_distro

@@ -196,6 +196,31 @@ TEST(ConfigSchema, KeysAreExactlyTheKeysTheReaderAccepts) {
   EXPECT_TRUE(c) << c.error().str();
 }
 
+TEST(Config, TheRos2NamespaceAndRemappingsAreRosNames) {
+  auto c = parse_config(nlohmann::json::object(), "t.json");
+  ASSERT_TRUE(c) << c.error().str();
+  EXPECT_EQ(c->ros2_namespace, "") << "the robot's name, by default";
+  EXPECT_TRUE(c->ros2_remap.empty());
+  c = parse_config({{"ros2_namespace", "/site/floor2/golem"},
+                    {"ros2_remap", {"diagnostics:=/diagnostics", "robot_status:=state"}}},
+                   "t.json");
+  ASSERT_TRUE(c) << c.error().str();
+  EXPECT_EQ(c->ros2_namespace, "/site/floor2/golem");
+  EXPECT_EQ(c->ros2_remap,
+            (std::vector<std::string>{"diagnostics:=/diagnostics", "robot_status:=state"}));
+  ASSERT_TRUE(parse_config({{"ros2_namespace", "/"}}, "t.json")) << "the root";
+  for (const char* ns : {"golem", "/golem/", "/a//b", "/3po"}) {
+    auto bad = parse_config({{"ros2_namespace", ns}}, "t.json");
+    ASSERT_FALSE(bad) << ns;
+    EXPECT_EQ(bad.error().pointer, "/ros2_namespace") << ns;
+  }
+  for (const char* rule : {"diagnostic:=/d", "diagnostics=/d", "diagnostics:=/a//b"}) {
+    auto bad = parse_config({{"ros2_remap", {rule}}}, "t.json");
+    ASSERT_FALSE(bad) << rule;
+    EXPECT_EQ(bad.error().pointer, "/ros2_remap/0") << rule;
+  }
+}
+
 TEST(Config, TheRos2DistroIsHumbleIronOrJazzy) {
   auto c = parse_config(nlohmann::json::object(), "t.json");
   ASSERT_TRUE(c) << c.error().str();

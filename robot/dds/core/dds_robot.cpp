@@ -116,7 +116,7 @@ struct DdsRobot::Impl {
         heartbeat_listener(this),
         status_listener(this),
         ep(open_commander_endpoints(
-            opt.profile, {participant, opt.partition, opt.places, opt.ros2_distro},
+            opt.profile, {participant, opt.partition, opt.places, opt.ros2_distro, opt.ros2_names},
             *with_heartbeat_callbacks(heartbeat_listener), *with_status_callback(status_listener))),
         nav_wait(participant, ep.navigation_results->readers()),
         perception_wait(participant, ep.perception_results->readers()),

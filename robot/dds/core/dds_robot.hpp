@@ -61,6 +61,8 @@ struct DdsRobotOptions {
   DdsProfile profile = DdsProfile::kSituate;
   // With ros2: the ROS 2 distribution of the robot's Nav2 (its NavigateToPose result's layout).
   Ros2Distro ros2_distro = Ros2Distro::kJazzy;
+  // With ros2: the robot's namespace and remappings (profile.hpp); by default /<partition>.
+  Ros2Names ros2_names{};
   // The robot's name: with situate its topics live in this partition, with ros2 in the ROS
   // namespace /<name> (ros2_namespace()).
   std::string partition = "golem";
@@ -96,7 +98,8 @@ struct RobotStatusView {
 class DdsRobot : public RobotPort {
  public:
   // Opens a participant on options.domain (after ensure_loopback_config()). Throws DdsError
-  // when DDS refuses, std::runtime_error when no DDS configuration can be found.
+  // when DDS refuses, std::runtime_error when no DDS configuration can be found,
+  // std::invalid_argument on ROS names that are not (options.ros2_names).
   explicit DdsRobot(DdsRobotOptions options = {});
   ~DdsRobot() override;
   DdsRobot(const DdsRobot&) = delete;

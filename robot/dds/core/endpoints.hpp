@@ -67,12 +67,13 @@ using InboxPtr = std::shared_ptr<Inbox<T>>;
 // Where the endpoints go: the participant, the robot's name (the situate profile's partition,
 // the ros2 profile's namespace), and the map's places (the ros2 robot side turns a goal pose back
 // into the place at it; a NavigateToPose goal carries no place's name), and the ROS 2 distribution
-// whose Nav2 the ros2 profile speaks to (or is).
+// whose Nav2 the ros2 profile speaks to (or is), and the robot's ROS names (namespace, remappings).
 struct EndpointPlace {
   const Participant& participant;
   std::string robot;
   std::map<std::string, PlacePose> places;
   Ros2Distro distro = Ros2Distro::kJazzy;
+  Ros2Names ros2_names{};
 };
 
 // What the commander writes and takes. The heartbeat and status inboxes run `heartbeat` and
@@ -117,7 +118,8 @@ struct RobotEndpoints {
   InboxPtr<situate_wire_SimControl> control;
 };
 
-// Opens the endpoints of `profile`. Throws DdsError when DDS refuses one.
+// Opens the endpoints of `profile`. Throws DdsError when DDS refuses one, std::invalid_argument on
+// ROS names that are not (ros2).
 CommanderEndpoints open_commander_endpoints(DdsProfile profile, const EndpointPlace& where,
                                             const Listener& heartbeat, const Listener& status);
 RobotEndpoints open_robot_endpoints(DdsProfile profile, const EndpointPlace& where);

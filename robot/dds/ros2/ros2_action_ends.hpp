@@ -59,15 +59,17 @@ struct ServiceEnds {
   Qos qos;
   TopicEnd<End::kClient, At, Request> requests;
   TopicEnd<End::kServer, At, Reply> replies;
+  // `service`: its fully qualified name ("/golem/navigate_to_pose/_action/send_goal").
   ServiceEnds(const Node& n, const std::string& service)
       : qos(service_qos(At, n.participant)),
-        requests(n, request_topic(n.ns, service), qos),
-        replies(n, reply_topic(n.ns, service), qos) {}
+        requests(n, request_topic(service), qos),
+        replies(n, reply_topic(service), qos) {}
   // True when both topics are matched with the other end.
   bool matched() const { return requests.matched() > 0 && replies.matched() > 0; }
 };
 
-// An action's three services and two topics at end `At`.
+// An action's three services and two topics at end `At`; `action` one of ros2::name's (in the
+// node's namespace, remapped).
 template <End At, class A>
 struct ActionEnds {
   ServiceEnds<At, typename A::SendGoalRequest, typename A::SendGoalResponse> send_goal;
@@ -76,11 +78,11 @@ struct ActionEnds {
   TopicEnd<End::kServer, At, typename A::FeedbackMessage> feedback;
   TopicEnd<End::kServer, At, GoalStatusArray> status;
   ActionEnds(const Node& n, const std::string& action)
-      : send_goal(n, action_service(action, "send_goal")),
-        get_result(n, action_service(action, "get_result")),
-        cancel_goal(n, action_service(action, "cancel_goal")),
-        feedback(n, action_topic(n.ns, action, "feedback"), default_qos()),
-        status(n, action_topic(n.ns, action, "status"), latched_qos()) {}
+      : send_goal(n, action_service(n.names.resolve(action), "send_goal")),
+        get_result(n, action_service(n.names.resolve(action), "get_result")),
+        cancel_goal(n, action_service(n.names.resolve(action), "cancel_goal")),
+        feedback(n, topic(n.names.resolve(action) + "/_action/feedback"), default_qos()),
+        status(n, topic(n.names.resolve(action) + "/_action/status"), latched_qos()) {}
 };
 
 // A reply to request `q`: its header (the client's GUID and the request's sequence number).

@@ -26,17 +26,20 @@ inline RosTime ros_now() {
   return {static_cast<std::int32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000)};
 }
 
-// The node's one publisher and subscriber: ROS 2 uses no partition.
+// The node's one publisher and subscriber: ROS 2 uses no partition. Its endpoints' names are
+// `names`' (the robot's namespace, remapped).
 struct Node {
   const Participant& participant;
-  std::string ns;
+  std::string robot;
+  Ros2Resolver names;
   std::map<std::string, PlacePose> places;
   Ros2Distro distro;  // whose Nav2 (its NavigateToPose result's layout)
   Publisher pub;
   Subscriber sub;
   explicit Node(const EndpointPlace& w)
       : participant(w.participant),
-        ns(ros2_namespace(w.robot)),
+        robot(w.robot),
+        names(w.robot, w.ros2_names),
         places(w.places),
         distro(w.distro),
         pub(w.participant, Qos()),

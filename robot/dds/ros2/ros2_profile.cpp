@@ -80,8 +80,13 @@ CommanderEndpoints open_ros2_commander(const EndpointPlace& where, const Listene
                                                         acknowledged(acks, write_speech_out));
   e.speech_in = in<situate_wire_SpeechIn, RosSpeechIn>(
       n, name::kHeard, Qos().reliable().volatile_durability().keep_last(64), take_speech_in);
-  e.heartbeats = in<situate_wire_Heartbeat, Diagnostics>(n, name::kDiagnostics, sensor_reader_qos(),
-                                                         take_heartbeat, &heartbeat);
+  e.heartbeats = in<situate_wire_Heartbeat, Diagnostics>(
+      n, name::kDiagnostics, sensor_reader_qos(),
+      [robot = n->robot](const Diagnostics& d, const dds_sample_info_t& info,
+                         const Inbox<situate_wire_Heartbeat>::Each& each) {
+        take_heartbeat(robot, d, info, each);
+      },
+      &heartbeat);
   e.status = in<situate_wire_RobotStatus, RosStatus>(n, name::kStatus, latched_qos(), take_status,
                                                      &status);
   e.truth = in<situate_wire_SimTruth, RosTruth>(n, name::kSimTruth, latched_qos(), take_truth);

@@ -58,18 +58,20 @@ class ConvertingInbox : public Inbox<T> {
   Convert convert_;
 };
 
-// The outbox and inbox of the node's topic `name` (relative to its namespace).
+// The outbox and inbox of the node's topic `name` (one of ros2::name's: in its namespace,
+// remapped).
 template <class T, class R>
 std::shared_ptr<ConvertingOutbox<T, R>> out(const NodePtr& n, const char* name, const Qos& qos,
                                             typename ConvertingOutbox<T, R>::Convert c) {
-  return std::make_shared<ConvertingOutbox<T, R>>(n, ros2::topic(n->ns, name), qos, std::move(c));
+  return std::make_shared<ConvertingOutbox<T, R>>(n, ros2::topic(n->names.resolve(name)), qos,
+                                                  std::move(c));
 }
 template <class T, class R>
 std::shared_ptr<ConvertingInbox<T, R>> in(const NodePtr& n, const char* name, const Qos& qos,
                                           typename ConvertingInbox<T, R>::Convert c,
                                           const Listener* listener = nullptr) {
-  return std::make_shared<ConvertingInbox<T, R>>(n, ros2::topic(n->ns, name), qos, std::move(c),
-                                                 listener);
+  return std::make_shared<ConvertingInbox<T, R>>(n, ros2::topic(n->names.resolve(name)), qos,
+                                                 std::move(c), listener);
 }
 
 // What has no reply in ROS 2 (face, speech out): the commander's outbox acknowledges each

@@ -131,11 +131,16 @@ dds_return_t write_heartbeat(const situate_wire_Heartbeat& h, const Writer<Diagn
   d.status._buffer = &s;
   return w.write(d);
 }
-void take_heartbeat(const Diagnostics& d, const dds_sample_info_t& info,
+void take_heartbeat(const std::string& robot, const Diagnostics& d, const dds_sample_info_t& info,
                     const Inbox<situate_wire_Heartbeat>::Each& each) {
+  static const std::string kTask = std::string(": ") + kHeartbeatStatus;
   for (std::uint32_t i = 0; i < d.status._length; ++i) {
     const auto& s = d.status._buffer[i];
-    if (from_wire(s.name) != kHeartbeatStatus) continue;
+    const std::string name = from_wire(s.name);
+    const bool heartbeat = name == kHeartbeatStatus ||
+                           (name.size() > kTask.size() &&
+                            name.compare(name.size() - kTask.size(), kTask.size(), kTask) == 0);
+    if (!heartbeat || from_wire(s.hardware_id) != robot) continue;
     situate_wire_Heartbeat h{s.hardware_id, number(value_of(s, "seq")),
                              static_cast<std::int64_t>(number(value_of(s, "stamp_ns"))),
                              static_cast<std::uint32_t>(number(value_of(s, "period_ms")))};

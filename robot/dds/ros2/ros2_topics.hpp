@@ -50,10 +50,12 @@ dds_return_t write_speech_in(const situate_wire_SpeechIn& s, const Writer<RosSpe
 void take_speech_in(const RosSpeechIn& r, const dds_sample_info_t& info,
                     const Inbox<situate_wire_SpeechIn>::Each& each);
 
-// A DiagnosticArray is taken as the heartbeats among its statuses (a robot's diagnostics may
-// carry others).
+// A DiagnosticArray is taken as the heartbeats of robot `robot` among its statuses (a robot's
+// diagnostics may carry others, and a /diagnostics remapped to be shared other robots'): a status
+// whose hardware_id is `robot`, named "heartbeat" or "<node>: heartbeat" (as diagnostic_updater
+// names its tasks).
 dds_return_t write_heartbeat(const situate_wire_Heartbeat& h, const Writer<Diagnostics>& w);
-void take_heartbeat(const Diagnostics& d, const dds_sample_info_t& info,
+void take_heartbeat(const std::string& robot, const Diagnostics& d, const dds_sample_info_t& info,
                     const Inbox<situate_wire_Heartbeat>::Each& each);
 
 dds_return_t write_status(const situate_wire_RobotStatus& s, const Writer<RosStatus>& w);

@@ -85,22 +85,6 @@ SITUATE_ROS2_TOPIC_TYPE_NAMED(nav2_msgs_action_dds__iron_NavigateToPose_GetResul
 
 namespace ros2 {
 
-// The names of the robot's topics, services and actions relative to its namespace.
-namespace name {
-inline constexpr const char* kNavigateToPose = "navigate_to_pose";  // Nav2's action
-inline constexpr const char* kPerceive = "perceive";                // situate_msgs/action/Perceive
-inline constexpr const char* kManipulate = "manipulate";       // situate_msgs/action/Manipulate
-inline constexpr const char* kSkill = "skill";                 // situate_msgs/action/Skill
-inline constexpr const char* kFace = "robot_face/expression";  // hri_msgs/Expression
-inline constexpr const char* kSay = "speech/say";              // std_msgs/String
-inline constexpr const char* kHeard = "speech/heard";          // situate_msgs/SpeechIn
-inline constexpr const char* kDiagnostics = "diagnostics";     // diagnostic_msgs/DiagnosticArray
-inline constexpr const char* kStatus = "robot_status";         // situate_msgs/RobotStatus
-inline constexpr const char* kSafety = "emergency_stop";       // situate_msgs/SafetyCommand
-inline constexpr const char* kSimControl = "sim/control";      // situate_msgs/SimControl
-inline constexpr const char* kSimTruth = "sim/truth";          // situate_msgs/SimTruth
-}  // namespace name
-
 // Nav2's NavigateToPose get_result reply on ROS 2 distribution D.
 template <Ros2Distro D>
 using NavigateToPoseReply = std::conditional_t<
@@ -120,14 +104,25 @@ inline constexpr int kStatusUnknown = 0, kStatusAccepted = 1, kStatusExecuting =
 // CancelGoal's return codes.
 inline constexpr int kCancelNone = 0, kCancelRejected = 1;
 
+// The DDS names of a topic or a service of fully qualified ROS name `fq` ("/golem/diagnostics").
+inline std::string topic(const std::string& fq) {
+  return "rt" + fq;
+}
+inline std::string request_topic(const std::string& fq) {
+  return "rq" + fq + "Request";
+}
+inline std::string reply_topic(const std::string& fq) {
+  return "rr" + fq + "Reply";
+}
+// The same of `name` in namespace `ns` ("/golem"; "" the root).
 inline std::string topic(const std::string& ns, const std::string& name) {
-  return "rt" + ns + "/" + name;
+  return topic(ns + "/" + name);
 }
 inline std::string request_topic(const std::string& ns, const std::string& service) {
-  return "rq" + ns + "/" + service + "Request";
+  return request_topic(ns + "/" + service);
 }
 inline std::string reply_topic(const std::string& ns, const std::string& service) {
-  return "rr" + ns + "/" + service + "Reply";
+  return reply_topic(ns + "/" + service);
 }
 inline std::string action_service(const std::string& action, const char* service) {
   return action + "/_action/" + service;  // send_goal, get_result, cancel_goal
