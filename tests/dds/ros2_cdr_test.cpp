@@ -422,5 +422,53 @@ TEST(Ros2Cdr, SituateActions) {
   });
 }
 
+// The rest of each situate_msgs action: its send_goal reply, get_result request and feedback,
+// which are the same shape for all three.
+template <class SendGoalResponse, class GetResultRequest, class FeedbackMessage>
+void expect_action_rest(const char* state) {
+  SendGoalResponse r{kGuid, kSeq, false, {1700000000, 5}};
+  expect_same_bytes(r, [](Cdr& c) {
+    request_header(c, kGuid, kSeq);
+    c << false;
+    time(c, 1700000000, 5);
+  });
+  GetResultRequest q{kGuid, kSeq, c_uuid()};
+  expect_same_bytes(q, [](Cdr& c) {
+    request_header(c, kGuid, kSeq);
+    uuid(c, kUuid);
+  });
+  FeedbackMessage f{};
+  f.goal_id = c_uuid();
+  f.feedback.state = s(state);
+  expect_same_bytes(f, [state](Cdr& c) {
+    uuid(c, kUuid);
+    c << std::string(state);
+  });
+}
+
+TEST(Ros2Cdr, SituateActionsRepliesRequestsAndFeedback) {
+  expect_action_rest<situate_msgs_action_dds__Perceive_SendGoal_Response_,
+                     situate_msgs_action_dds__Perceive_GetResult_Request_,
+                     situate_msgs_action_dds__Perceive_FeedbackMessage_>("looking");
+  expect_action_rest<situate_msgs_action_dds__Manipulate_SendGoal_Response_,
+                     situate_msgs_action_dds__Manipulate_GetResult_Request_,
+                     situate_msgs_action_dds__Manipulate_FeedbackMessage_>("reaching");
+  expect_action_rest<situate_msgs_action_dds__Skill_SendGoal_Response_,
+                     situate_msgs_action_dds__Skill_GetResult_Request_,
+                     situate_msgs_action_dds__Skill_FeedbackMessage_>("");
+}
+
+TEST(Ros2Cdr, PoseStamped) {
+  geometry_msgs_msg_dds__PoseStamped_ p{};
+  p.header.stamp = {-1, 1};
+  p.header.frame_id = s("map");
+  p.pose.position = {0.5, 0.25, -1.0};
+  p.pose.orientation = {0.0, 0.0, 0.0, 1.0};
+  expect_same_bytes(p, [](Cdr& c) {
+    header(c, -1, 1, "map");
+    pose(c, 0.5, 0.25, -1.0, 0.0, 0.0, 0.0, 1.0);
+  });
+}
+
 }  // namespace
 }  // namespace situate::dds
