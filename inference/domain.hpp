@@ -32,6 +32,14 @@ struct Item {
   std::map<std::string, double> attributes;  // e.g. grasp_success
 };
 
+// What the robot says for a term it says (say(T), an order's outcome): the specification
+// module's templates (inference/phrasing.hpp). `text` names the pattern's variables in braces:
+// i_will_bring_you(I) -> "I will bring you the {I}."
+struct PhraseTemplate {
+  Term pattern;
+  std::string text;
+};
+
 struct RobotSpec {
   std::vector<std::string> arms;  // each free or holding one object
   std::string home;               // where the robot starts and serves customers
@@ -180,6 +188,7 @@ struct Domain {
   // report and its tasks' recovery protocols may be chosen by: name and description.
   std::vector<std::pair<std::string, std::string>> failure_kinds;
   std::vector<Perceivable> perceivable;
+  std::vector<PhraseTemplate> phrases;  // the domain file's "phrases"; none: the readable defaults
   DiagnosisSpec diagnosis;
   DecisionSpec decision;
   PlanningSpec planning;

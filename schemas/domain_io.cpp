@@ -35,6 +35,7 @@ Domain DomainReader::read(const json& j) {
   read_skills(j, d);
   read_perceivable(j, d);
   read_failure_kinds(j, d);
+  read_phrases(j, d);
   read_diagnosis(j.at("diagnosis"), d.diagnosis);
   read_decision(j.at("decision"), d.decision);
   read_planning(j.at("planning"), d);

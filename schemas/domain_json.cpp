@@ -201,6 +201,11 @@ json domain_to_json(const Domain& d) {
     }
     j["perceivable"] = std::move(seen);
   }
+  if (!d.phrases.empty()) {
+    json phrases = json::object();
+    for (const auto& p : d.phrases) phrases[p.pattern.str()] = p.text;
+    j["phrases"] = std::move(phrases);
+  }
   return j;
 }
 

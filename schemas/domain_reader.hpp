@@ -1,8 +1,9 @@
 #pragma once
 // The domain file's reader, inside schemas/ only: parse_domain (domain_io.cpp) runs it after
 // the schema. Its parts live by concept: places and things (domain_places_io.cpp), skills and
-// what the robot reports (domain_skills_io.cpp), diagnosis, decision making and planning
-// (domain_{diagnosis,decision,planning}_io.cpp). The reader stops at the first fault.
+// what the robot reports (domain_skills_io.cpp), what it says (domain_phrases_io.cpp),
+// diagnosis, decision making and planning (domain_{diagnosis,decision,planning}_io.cpp). The reader
+// stops at the first fault.
 #include <algorithm>
 #include <cstddef>
 #include <functional>
@@ -91,6 +92,9 @@ class DomainReader {
   void read_failure_kinds(const json& j, Domain& d);
   void read_perceivable(const json& j, Domain& d);
   void bind_skill(Domain& d, PrimitiveSchema& prim, const json& j, std::size_t i);
+
+  // What the robot says (domain_phrases_io.cpp).
+  void read_phrases(const json& j, Domain& d);
 
   // Diagnosis (domain_diagnosis_io.cpp) and decision making (domain_decision_io.cpp).
   void read_diagnosis(const json& j, DiagnosisSpec& s);

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <utility>
 
+#include "inference/phrasing.hpp"
 #include "inference/stock.hpp"
 #include "robot/interpretation.hpp"
 #include "server/application.hpp"
@@ -19,6 +20,18 @@
 namespace situate::server {
 
 using nlohmann::json;
+
+namespace {
+
+// An order as the API shows it: the stored record, and its status as the person waiting reads
+// it (`reason` stays the dialogue manager's trace).
+json shown(const Domain& domain, const OrderRecord& r) {
+  json out = to_json(r);
+  out["sentence"] = order_sentence(domain, r.item, r.status, r.reason);
+  return out;
+}
+
+}  // namespace
 
 Outcome Application::place_order(const std::string& item, const std::string& role,
                                  const std::string& client) {
@@ -45,7 +58,7 @@ Outcome Application::accept_order(const std::string& item, const std::string& ro
   auto o = store_.orders().create(item, role, client);
   if (!o) return store_failure(o.error());
   const OrderRecord rec = *o;  // committed: only now may we acknowledge it
-  json out = to_json(rec);
+  json out = shown(domain_, rec);
   orders_.push({rec.id, rec.item});
   out["queue"] = orders_.place(rec.id);
   hear_order(rec.id, rec.item, rec.status);
@@ -67,7 +80,7 @@ Outcome Application::get_order(std::int64_t id) {
   auto o = store_.orders().get(id);
   if (!o) return store_failure(o.error());
   if (!*o) return Outcome::fail(404, "not_found", "no order " + std::to_string(id));
-  json out = to_json(**o);
+  json out = shown(domain_, **o);
   if (json q = orders_.place(id); !q.is_null()) out["queue"] = std::move(q);
   return Outcome::ok(std::move(out));
 }
@@ -98,7 +111,7 @@ Outcome Application::cancel_order(std::int64_t id) {
   worker_->post([id, item, reason](RobotWorker& w) {
     w.on_order(OrderEvent{OrderId::stored(id), Term("request", {Term(item)}), "failed", reason});
   });
-  return Outcome::ok(to_json(*done));
+  return Outcome::ok(shown(domain_, *done));
 }
 
 Outcome Application::list_orders(const std::string& status, int limit) {
@@ -108,7 +121,7 @@ Outcome Application::list_orders(const std::string& status, int limit) {
   auto o = store_.orders().list(q);
   if (!o) return store_failure(o.error());
   json list = json::array();
-  for (const auto& r : *o) list.push_back(to_json(r));
+  for (const auto& r : *o) list.push_back(shown(domain_, r));
   return Outcome::ok({{"orders", list}});
 }
 

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <utility>
 
+#include "inference/phrasing.hpp"
 #include "inference/planning.hpp"
 
 namespace situate {
@@ -334,7 +335,7 @@ void DialogueManager::do_action(const Term& a) {
   if (!a.is_ground()) return fail("unbound variable in the action '" + a.str() + "'");
   const auto arg = [&](std::size_t i) { return a.args[i].str(); };
   if (a.functor == "say") {
-    commands_.say(a, spoken(domain_, a.args[0]));
+    commands_.say(a, sentence(domain_, a.args[0]));
   } else if (a.functor == "request") {
     beliefs_.request(arg(0));
   } else if (a.functor == "served") {

@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "inference/phrasing.hpp"
 #include "inference/primitive_effects.hpp"
 #include "inference/skill.hpp"
 #include "inference/stock.hpp"
@@ -110,7 +111,7 @@ CommandOutcome RobotCommands::run_skill(const Term& skill, const Term& shown) {
   const Term event = usual_skill_event(*usual, skill, beliefs_.state().robot_at);
   switch (*usual) {
     case UsualSkill::kSay: {
-      const RobotResult r = robot_.say(spoken(domain_, skill.args[0]));
+      const RobotResult r = robot_.say(sentence(domain_, skill.args[0]));
       reported(shown, r);
       return r.ok() ? CommandOutcome{FailureKind::kNone, event, ""} : failure(r);
     }

@@ -24,7 +24,8 @@ struct CommandOutcome {
 Term failed_event(const FailureKind& k);
 // A command that could not be given at all (unknown, not ground): kOther with `why`.
 CommandOutcome not_given(std::string why);
-// What the robot says for a term: i_will_bring_you(soda.2) -> "i will bring you soda".
+// A term in plain words, inside a trace or a question: i_will_bring_you(soda.2) -> "i will
+// bring you soda". What the robot says for a say(T) is T's sentence (inference/phrasing.hpp).
 std::string spoken(const Domain& domain, const Term& t);
 
 class RobotCommands {

@@ -78,7 +78,7 @@ TEST_F(DialogueManagerTest, EmbeddedTasksTakeArgumentsInAndOut) {
   EXPECT_EQ(dm.where().mode, "input");
   robot_.heard.push_back(parse_term("ask(hello)").value());
   EXPECT_EQ(dm.run(20), DmStatus::kFinished) << dm.error();
-  EXPECT_EQ(robot_.said, (std::vector<std::string>{"hello"}));
+  EXPECT_EQ(robot_.said, (std::vector<std::string>{"Hello."}));  // say(hello), as a sentence
   std::vector<std::string> path;
   for (const auto& s : sink_.all<SituationEvent>())
     path.push_back(s.task + "/" + s.situation + "@" + std::to_string(s.depth));

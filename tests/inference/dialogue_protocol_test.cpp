@@ -90,8 +90,8 @@ TEST(RecoveryProtocolTask, TheDialogueModelRunsThenTheCommandAgain) {
   ASSERT_EQ(dm.run(50), DmStatus::kFinished) << dm.error();
   EXPECT_THAT(dm.where().reason, HasSubstr("there"));
   EXPECT_EQ(robot.log, (std::vector<std::string>{"move(shelf1)", "move(shelf1)", "move(shelf1)"}));
-  EXPECT_EQ(robot.said, (std::vector<std::string>{"please clear the way for move shelf1",
-                                                  "please clear the way for move shelf1"}));
+  EXPECT_EQ(robot.said, (std::vector<std::string>{"Please clear the way for move shelf 1.",
+                                                  "Please clear the way for move shelf 1."}));
   std::vector<std::string> path;
   for (const auto& s : sink.all<SituationEvent>()) path.push_back(s.task + "/" + s.situation);
   EXPECT_EQ(path, (std::vector<std::string>{"main/go", "ask_way/ask", "ask_way/again",
@@ -200,7 +200,7 @@ TEST(FailureEvents, APrimitivesFailureMeansWhatTheDomainSays) {
   DialogueManager dm(*domain, t, robot, sink, state);
   ASSERT_EQ(dm.run(20), DmStatus::kFinished) << dm.error();
   EXPECT_THAT(dm.where().reason, HasSubstr("gone"));
-  EXPECT_EQ(robot.said, (std::vector<std::string>{"not at shelf1"}));
+  EXPECT_EQ(robot.said, (std::vector<std::string>{"Not at shelf 1."}));
   EXPECT_TRUE(sink.all<CycleEvent>().empty());
 
   (*j)["planning"]["primitives"][1]["on_failure"] = {{"fell_over", "missing(I,L)"}};

@@ -110,9 +110,16 @@ TEST_F(RobotCommandsTest, GraspAndReleaseFollowTheArms) {
 TEST_F(RobotCommandsTest, SpeechSaysUnitsAsTheirProducts) {
   EXPECT_EQ(spoken(domain_, parse_term("i_will_bring_you(soda.2)").value()),
             "i will bring you soda");
+  // A say(T) skill says T's sentence, from the domain's phrases.
+  ASSERT_TRUE(commands_
+                  .run_skill(parse_term("say(i_will_bring_you(soda.2))").value(),
+                             parse_term("say(i_will_bring_you(soda.2))").value())
+                  .ok());
+  EXPECT_EQ(robot_.calls.back(), "say I will bring you the soda.");
+  robot_.calls.clear();
   commands_.say(Term("say", {Term("hello")}), "hello there");
   EXPECT_EQ(robot_.calls, (std::vector<std::string>{"say hello there"}));
-  EXPECT_EQ(sink_.all<RobotEvent>().at(0).command, "say(hello)");
+  EXPECT_EQ(sink_.all<RobotEvent>().back().command, "say(hello)");
 }
 
 TEST_F(RobotCommandsTest, AnUnbiddenPlaceOrGripIsNoticed) {

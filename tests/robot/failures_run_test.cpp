@@ -124,7 +124,7 @@ TEST(ItemNowhere, TheShippedTaskEndsTheOrderAndServesTheNext) {
   EXPECT_THAT(ended[0].reason, ::testing::HasSubstr("soda is nowhere it could be"));
   EXPECT_EQ(ended[1].order_id.str(), "order-2");
   EXPECT_EQ(ended[1].status, "delivered");
-  EXPECT_THAT(run.world.said(), ::testing::Contains("sorry we are out of soda"));
+  EXPECT_THAT(run.world.said(), ::testing::Contains("Sorry, we are out of soda."));
   EXPECT_TRUE(run.dm.state().requests.empty());
   EXPECT_EQ(run.dm.where().cycle, 0) << "the loss of ground is over";
 }
@@ -160,7 +160,7 @@ TEST(InjectedFailures, AGraspFailureIsRetriedByItsProtocol) {
   EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
   EXPECT_EQ(count_robot(run.sink, "grasp(soda)", FailureKind::kNotGrasped), 1u);
   EXPECT_EQ(run.sink.all<CycleEvent>().size(), 2u) << "the protocol, not a cycle, handled it";
-  EXPECT_THAT(run.world.said(), ::testing::Contains("let me try again"));
+  EXPECT_THAT(run.world.said(), ::testing::Contains("Let me try again."));
   EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}}))
       << "handed to the customer";
 }
@@ -172,7 +172,7 @@ TEST(InjectedFailures, AMoveFailureIsRetriedByItsProtocol) {
   EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
   EXPECT_EQ(count_robot(run.sink, "move(shelf1)", FailureKind::kNavigationFailed), 2u);
   EXPECT_EQ(run.sink.all<CycleEvent>().size(), 2u);
-  EXPECT_THAT(run.world.said(), ::testing::Contains("let me try that way again"));
+  EXPECT_THAT(run.world.said(), ::testing::Contains("Let me try that way again."));
   EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}}))
       << "handed to the customer";
 }
@@ -207,7 +207,7 @@ TEST(InjectedFailures, AnEmptySceneIsLookedAtAgain) {
   run.paper_report_and_order("soda");
   EXPECT_EQ(run.dm.run(kBudget), DmStatus::kWaitingForInput) << run.dump();
   EXPECT_EQ(count_robot(run.sink, "search(soda)", FailureKind::kNothingSeen), 1u);
-  EXPECT_THAT(run.world.said(), ::testing::Contains("let me look again"));
+  EXPECT_THAT(run.world.said(), ::testing::Contains("Let me look again."));
   EXPECT_EQ(run.world.handed_over(), (std::map<std::string, int>{{"soda", 1}}))
       << "handed to the customer";
 }

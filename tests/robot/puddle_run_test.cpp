@@ -105,7 +105,7 @@ TEST(PuddleRun, ALockedDoorRunsItsDialogueModel) {
   ASSERT_EQ(run.dm.run(200), DmStatus::kWaitingForInput) << run.dm.error();
   EXPECT_EQ(run.dm.where().situation, "rest");
   EXPECT_NE(std::find(run.world.said().begin(), run.world.said().end(),
-                      "the door is locked please open it"),
+                      "The door is locked. Please open it."),
             run.world.said().end());
   std::vector<std::string> path = testing::situations(run.sink);
   EXPECT_NE(std::find(path.begin(), path.end(), "ask_to_open/ask"), path.end());

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -249,6 +250,37 @@ TEST(DomainIo, BareVariableIsNotAnAction) {
   json j = supermarket();
   j["diagnosis"]["rules"][1]["action"] = "A";
   expect_fault(j, "/diagnosis/rules/1/action", "bare variable 'A'");
+}
+
+TEST(DomainIo, PhrasesAreReadWithTheirPatterns) {
+  const auto d = parse_domain(supermarket(), "domain.json");
+  ASSERT_TRUE(d.ok()) << d.error().str();
+  const auto p = std::find_if(d->phrases.begin(), d->phrases.end(), [](const PhraseTemplate& ph) {
+    return ph.pattern.str() == "i_will_bring_you(I)";
+  });
+  ASSERT_NE(p, d->phrases.end());
+  EXPECT_EQ(p->text, "I will bring you the {I}.");
+}
+
+TEST(DomainIo, APhraseNamingAVariableItsTermLacks) {
+  json j = supermarket();
+  j["phrases"]["i_will_bring_you(I)"] = "I will bring you the {Item}.";
+  expect_fault(j, "/phrases/i_will_bring_you(I)", "'{Item}' names no variable");
+  j = supermarket();
+  j["phrases"]["noted(I,L)"] = "Noted {I} at {L";
+  expect_fault(j, "/phrases/noted(I,L)", "never closed");
+}
+
+TEST(DomainIo, APhraseForATermThatDoesNotParse) {
+  json j = supermarket();
+  j["phrases"]["i_will_bring_you(I"] = "I will bring it.";
+  expect_fault(j, "/phrases/i_will_bring_you(I", "");
+  j = supermarket();
+  j["phrases"]["Anything"] = "Hm.";
+  expect_fault(j, "/phrases/Anything", "bare variable");
+  j = supermarket();
+  j["phrases"]["goodbye"] = 3;
+  expect_fault(j, "/phrases/goodbye", "");
 }
 
 // --- Unique ids ---------------------------------------------------------------------------

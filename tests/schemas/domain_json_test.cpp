@@ -57,6 +57,11 @@ void expect_same_domain(const Domain& a, const Domain& b) {
   EXPECT_EQ(a.robot.arms, b.robot.arms);
   EXPECT_EQ(a.robot.home, b.robot.home);
   expect_same_terms(a.facts, b.facts, "facts");
+  ASSERT_EQ(a.phrases.size(), b.phrases.size());
+  for (std::size_t i = 0; i < a.phrases.size(); ++i) {
+    EXPECT_EQ(a.phrases[i].pattern, b.phrases[i].pattern);
+    EXPECT_EQ(a.phrases[i].text, b.phrases[i].text) << a.phrases[i].pattern.str();
+  }
 
   const DiagnosisSpec &da = a.diagnosis, &db = b.diagnosis;
   EXPECT_EQ(da.agent, db.agent);

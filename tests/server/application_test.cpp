@@ -25,6 +25,7 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 using ::testing::Contains;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 struct Subscriber : StreamSubscriber {
   std::mutex mutex;
@@ -365,6 +366,8 @@ TEST_F(ApplicationTest, ResetStartsANewRunAndFailsPendingOrders) {
   const auto o = app_->get_order(id);
   EXPECT_EQ(o.value["status"], "failed");
   EXPECT_THAT(o.value["reason"].get<std::string>(), HasSubstr("reset"));
+  EXPECT_EQ(o.value["sentence"],
+            "Sorry, your order for the soda was dropped when the store was reset.");
 }
 
 // Help that nobody answers does not stall the store: the request expires after
@@ -383,6 +386,8 @@ TEST_F(ApplicationHelpTimeoutTest, HelpThatNobodyAnswersExpires) {
   const auto o = app_->get_order(order);
   EXPECT_THAT(o.value["reason"].get<std::string>(), HasSubstr("was not answered within 1 s"))
       << o.value.dump();
+  // The customer reads the task's words for giving up, not the trace.
+  EXPECT_EQ(o.value["sentence"], "Sorry, I could not bring you the soda.") << o.value.dump();
   const Outcome list = app_->list_help("expired");
   ASSERT_EQ(list.value["help"].size(), 1u) << list.value.dump();
   EXPECT_GE(list.value["help"][0]["waited_s"].get<double>(), 1.0);
@@ -405,7 +410,11 @@ TEST_F(ApplicationTest, AnItemFoundNowhereEndsItsOrderAndTheNextIsServed) {
   EXPECT_EQ(wait_for_order(soda.value["id"]), "failed");
   EXPECT_THAT(app_->get_order(soda.value["id"]).value["reason"].get<std::string>(),
               HasSubstr("nowhere"));
+  EXPECT_EQ(app_->get_order(soda.value["id"]).value["sentence"], "Sorry, we are out of soda.");
   EXPECT_EQ(wait_for_order(beer.value["id"]), "delivered");
+  EXPECT_EQ(app_->get_order(beer.value["id"]).value["sentence"], "Here is your beer. Enjoy!");
+  for (const json& o : app_->list_orders("", 10).value["orders"])
+    EXPECT_THAT(o["sentence"].get<std::string>(), Not(HasSubstr("met by"))) << o.dump();
   EXPECT_EQ(app_->list_help("").value["help"].size(), 0u);
   // The robot now believes the soda is nowhere: a new order for it is refused at once.
   const Outcome again = app_->place_order("soda", "kiosk", "kiosk-1");
@@ -481,6 +490,7 @@ TEST_F(ApplicationTest, TheQueueIsVisibleAndAnOperatorCancels) {
   ASSERT_FALSE(cancelled.failure) << cancelled.failure->message;
   EXPECT_EQ(cancelled.value["status"], "failed");
   EXPECT_THAT(cancelled.value["reason"].get<std::string>(), HasSubstr("cancelled"));
+  EXPECT_THAT(cancelled.value["sentence"].get<std::string>(), HasSubstr("was cancelled."));
   EXPECT_EQ(app_->get_order(ids[2]).value["queue"]["position"], 2);
   EXPECT_EQ(app_->cancel_order(ids[1]).status, 409);
   EXPECT_EQ(app_->cancel_order(999).status, 404);

@@ -1133,7 +1133,13 @@ export interface components {
             item: string;
             /** @enum {string} */
             status: "accepted" | "in_progress" | "delivered" | "failed";
+            /** @description why it is so, as the dialogue manager traced it (for the logs and the operator) */
             reason?: string;
+            /**
+             * @description its status as the person waiting reads it, in the domain's phrases (inference/phrasing.hpp)
+             * @example Sorry, we are out of biscuits.
+             */
+            sentence?: string;
             run_id?: number;
             client_role?: string;
             /** @description the name of the token that placed it */
