@@ -2,7 +2,7 @@
 # (robot/sim) with the exact camera, interpretation, specification and the coordinator
 # (situate_robot, no OpenCV); Recognition (robot/vision: the rendering camera and the
 # recognizer, situate_vision, OpenCV), which only situate-sim and the tests of the camera
-# link; the Cyclone DDS bridge (robot/dds); and the simulator's DDS node with situate-sim
+# link; speech recognition's grammar (robot/speech, situate_speech); the Cyclone DDS bridge (robot/dds); and the simulator's DDS node with situate-sim
 # (robot/sim, after the bridge it builds on).
 add_library(situate_robot STATIC sim/world.cpp interpretation.cpp specification.cpp coordinator.cpp
   vision/exact_camera.cpp)
@@ -16,5 +16,10 @@ target_include_directories(situate_vision PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(situate_vision PUBLIC situate_inference
   opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d
   PRIVATE situate_warnings)
+# Recognition for speech (robot/speech): the domain's grammar, the sound the recognizer takes
+# (situate_speech).
+add_library(situate_speech STATIC speech/grammar.cpp speech/audio.cpp)
+target_include_directories(situate_speech PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(situate_speech PUBLIC situate_robot PRIVATE situate_warnings)
 add_subdirectory(dds)
 add_subdirectory(sim)

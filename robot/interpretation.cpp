@@ -98,6 +98,10 @@ const WordSet& filler_words() {
   return w;
 }
 
+bool contains_word(const std::vector<std::string>& list, const std::string& w) {
+  return std::find(list.begin(), list.end(), w) != list.end();
+}
+
 // "two" -> 2, "2" -> 2, "couple" -> 2 ("a couple of"); -1 if not a quantity. Digits saturate
 // past kMaxUnits' range, so "99999999999999999999" is just too many.
 int quantity_of(const std::string& w) {
@@ -414,6 +418,26 @@ Interpretation interpret(const Domain& domain, std::string_view transcript) {
   for (std::size_t k = 0; k < items.size(); ++k)
     for (int u = 0; u < named.units[k]; ++u) r.meaning.push_back(Term("request", {Term(items[k])}));
   return r;
+}
+
+InterpretedWords interpreted_words(const Domain& domain) {
+  InterpretedWords out;
+  for (auto& p : vocabulary(domain)) {
+    if (p.kind == Kind::kPlaceNoun) {
+      if (!contains_word(out.place_nouns, p.words.front()))
+        out.place_nouns.push_back(p.words.front());
+      continue;
+    }
+    auto& list = p.kind == Kind::kItem ? out.items : out.places;
+    if (std::find(list.begin(), list.end(), p.words) == list.end())
+      list.push_back(std::move(p.words));
+  }
+  out.asking.assign(request_words().begin(), request_words().end());
+  out.reporting.assign(report_words().begin(), report_words().end());
+  for (int n = 1; n <= kMaxUnits; ++n)
+    out.quantities.emplace_back(kQuantities[static_cast<std::size_t>(n)]);
+  out.quantities.emplace_back("couple");
+  return out;
 }
 
 namespace {

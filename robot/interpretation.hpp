@@ -54,6 +54,19 @@ inline constexpr int kMaxUnits = 10;
 
 Interpretation interpret(const Domain& domain, std::string_view transcript);
 
+// The words interpret() knows, for a recognizer's grammar (robot/speech/grammar.hpp): the
+// domain's phrases by what they name, each a sequence of lower-case words ("orange juice",
+// "sodas", "shelf one", "the drinks shelf" as {"drinks", "shelf"}), and its fixed words by use.
+struct InterpretedWords {
+  std::vector<std::vector<std::string>> items;   // an item, its plurals
+  std::vector<std::vector<std::string>> places;  // a place by its id, number, ordinal, category
+  std::vector<std::string> place_nouns;          // "shelf", "shelves" ("which shelf ...")
+  std::vector<std::string> asking;               // bring, get, want, ...
+  std::vector<std::string> reporting;            // put, placed, left, ...
+  std::vector<std::string> quantities;           // one .. ten (kMaxUnits), "couple"
+};
+InterpretedWords interpreted_words(const Domain& domain);
+
 // The answer to a question (kind kQuestion) in plain words, from what the robot believes: where
 // each item asked about is (in its hands, at the places it believes), what it believes is at a
 // place asked about. "I believe the soup is at shelf2." "I do not know where the beer is."
