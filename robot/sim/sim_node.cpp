@@ -73,7 +73,11 @@ class Simulator {
  public:
   Simulator(RobotSide& dds, sim::SimWorld& world, const Domain& domain, std::string name,
             SimNodeOptions options)
-      : dds_(dds), world_(world), domain_(domain), name_(std::move(name)), options_(options) {}
+      : dds_(dds),
+        world_(world),
+        domain_(domain),
+        name_(std::move(name)),
+        options_(std::move(options)) {}
 
   void publish_status(const std::string& state) {
     std::vector<situate_wire_ArmState> arms;
@@ -439,14 +443,14 @@ struct SimNode::Impl {
   RobotSide side;
   Simulator sim;
   Impl(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain,
-       const std::string& robot, SimNodeOptions options)
+       const std::string& robot, const SimNodeOptions& options)
       : side(dds_domain, robot, options.profile, place_poses(domain), options.ros2_distro,
              options.ros2_names),
         sim(side, world, domain, robot, options) {}
 };
 
 SimNode::SimNode(sim::SimWorld& world, const Domain& domain, std::uint32_t dds_domain,
-                 const std::string& robot, SimNodeOptions options) {
+                 const std::string& robot, const SimNodeOptions& options) {
   if (ensure_loopback_config().empty())
     throw std::runtime_error(
         "no DDS configuration: CYCLONEDDS_URI is unset and deploy/cyclonedds-loopback.xml was not "

@@ -43,7 +43,7 @@ class SimNode {
   // namespace /<robot> (ros2). Throws DdsError when DDS refuses, std::runtime_error when no DDS
   // configuration can be found. `world` and `domain` must outlive it.
   SimNode(SimWorld& world, const Domain& domain, std::uint32_t dds_domain, const std::string& robot,
-          SimNodeOptions options = {});
+          const SimNodeOptions& options = {});
   ~SimNode();  // stops and joins the threads; the robot disappears from DDS at once
   SimNode(const SimNode&) = delete;
   SimNode& operator=(const SimNode&) = delete;

@@ -297,7 +297,7 @@ class FakeNav2 {
   std::map<std::string, Answer> answers_;  // accepted goals, by UUID
   struct Late {
     std::chrono::steady_clock::time_point due;
-    SendGoalResponse reply;
+    SendGoalResponse reply{};
     std::string goal;
   };
   std::deque<Late> late_;
@@ -381,6 +381,7 @@ TEST(Ros2Faces, ExpressionsAreHriMsgsNames) {
     }
   }
   std::vector<std::string> names;
+  names.reserve(expected.size());
   for (const auto& [emotion, expression] : expected) names.push_back(expression);
   EXPECT_EQ(got, names);
   for (const auto& [emotion, expression] : expected)
