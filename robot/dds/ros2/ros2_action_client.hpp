@@ -5,9 +5,9 @@
 // result of the action's (A::rejected). A command the commander gives up on is cancelled
 // (cancel_goal), and its result is no longer awaited. A server cannot cancel a goal it has not
 // accepted yet, so a goal given up before its acceptance is watched for (on a thread of the
-// client's, every 20 ms, while there is one): accepted late, it is cancelled at once, and the robot
-// does not go on with it untracked. The endpoints are ros2_action_ends.hpp's,
-// the conversions the action's (ros2_actions.hpp).
+// client's, every 20 ms, while there is one, for at most kWatchFor): accepted late, it is
+// cancelled at once, and the robot does not go on with it untracked. The endpoints are
+// ros2_action_ends.hpp's, the conversions the action's (ros2_actions.hpp).
 //
 // Only robot/dds includes this header (it brings in the DDS C headers, as entity.hpp).
 #include <chrono>
@@ -119,7 +119,15 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
     Uuid uuid;
   };
   using Pending = std::map<std::int64_t, Goal>;  // by request's sequence number
+  // A goal given up before its acceptance, and when.
+  struct GivenUp {
+    Goal goal{};
+    std::chrono::steady_clock::time_point at;
+  };
+  // A server that never answers must not keep the watcher going, nor grow what it watches: a goal
+  // is watched for kWatchFor at most, and only the last kGivenUpKept.
   static constexpr std::size_t kGivenUpKept = 64;
+  static constexpr std::chrono::seconds kWatchFor{60};
 
   // A send_goal reply as taken (SendGoalResponse is plain data: no strings, no sequences).
   using Reply = std::pair<typename A::SendGoalResponse, dds_sample_info_t>;
@@ -141,15 +149,14 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
             replies_.emplace_back(r, info);
             return;
           }
-          if (r.accepted) cancel(it->second.uuid);
+          if (r.accepted) cancel(it->second.goal.uuid);
           given_up_.erase(it);
         });
   }
   // Watches for the acceptance of goal `g`, given up while it was awaited: the watcher thread
   // takes the send_goal replies until no goal given up is left unanswered. Under mu_.
   void watch_for_acceptance(std::int64_t seq, const Goal& g) {
-    given_up_[seq] = g;
-    // A server that never answers must not grow this: the oldest are forgotten.
+    given_up_[seq] = {g, std::chrono::steady_clock::now()};
     while (given_up_.size() > kGivenUpKept) given_up_.erase(given_up_.begin());
     if (watching_) return;
     if (watcher_.joinable()) watcher_.join();  // it has ended: watching_ is false
@@ -158,7 +165,10 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
       std::unique_lock lock(mu_);
       while (!stop_ && !given_up_.empty()) {
         wake_.wait_for(lock, std::chrono::milliseconds(20));
-        if (!stop_) take_send_goal_replies();
+        if (stop_) break;
+        take_send_goal_replies();
+        const auto now = std::chrono::steady_clock::now();
+        std::erase_if(given_up_, [&](const auto& e) { return now - e.second.at > kWatchFor; });
       }
       watching_ = false;
     });
@@ -197,8 +207,8 @@ class ActionClient : public Outbox<typename A::Command>, public Inbox<typename A
   ActionEnds<End::kClient, A> ends_;
   std::uint64_t send_goal_guid_, get_result_guid_, cancel_guid_, salt_;
   std::int64_t seq_ = 0;
-  Pending sent_, asked_;  // awaiting acceptance, awaiting the result
-  Pending given_up_;      // given up while awaiting acceptance
+  Pending sent_, asked_;                      // awaiting acceptance, awaiting the result
+  std::map<std::int64_t, GivenUp> given_up_;  // by send_goal sequence number
   std::deque<Reply> replies_;
   std::mutex mu_;
   std::condition_variable wake_;
