@@ -24,8 +24,11 @@ add_dependencies(situate_schemas_tests situate-generate situate-infer)  # domain
 situate_test_binary(storage situate_storage)
 situate_test_binary(robot situate_robot situate_vision)
 situate_test_binary(server situate_service)
-# Speech recognition: the domain's grammar, the recognizer's sound.
+# Speech recognition: the domain's grammar, the recognizer's sound, PocketSphinx hearing what
+# eSpeak NG says (tests/speech/espeak_speaker.hpp).
 situate_test_binary(speech situate_speech)
+find_library(SITUATE_ESPEAK_NG espeak-ng REQUIRED)
+target_link_libraries(situate_speech_tests PRIVATE ${SITUATE_ESPEAK_NG})
 # The DDS bridge and situate-sim as its own process; every DDS test runs on the loopback file.
 situate_test_binary(dds situate_sim situate_dds situate_robot situate_schemas
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")

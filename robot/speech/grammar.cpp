@@ -144,10 +144,13 @@ SpeechGrammar speech_grammar(const Domain& domain,
   std::sort(g.written.begin(), g.written.end(),
             [](const auto& x, const auto& y) { return x.first.size() > y.first.size(); });
 
-  std::vector<Phrase> numbers = singles(known.quantities);
-  for (auto& n : numbers)
-    if (n.front() == "couple") n = {"a", "couple", "of"};
-  for (const auto& p : phrases({"a", "an", "some"})) numbers.push_back(p);
+  // One of a thing, or several: "a soda", "two sodas", "some biscuits" (an id said as a
+  // plural has no other), never "a sodas".
+  std::vector<Phrase> several;
+  for (const auto& q : known.quantities)
+    if (q != "one") several.push_back(q == "couple" ? Phrase{"a", "couple", "of"} : Phrase{q});
+  several.push_back({"some"});
+  several.push_back({"the"});
 
   const std::string nl = "\n";
   g.jsgf = "#JSGF V1.0;" + nl + "grammar situate;" + nl;
@@ -158,36 +161,50 @@ SpeechGrammar speech_grammar(const Domain& domain,
                 phrases({"hello", "hi", "excuse me", "hey robot", "please", "sorry", "okay"})) +
             ";" + nl;
   g.jsgf += "<item> = " + b.alternatives(known.items) + ";" + nl;
+  // PocketSphinx takes a <VOID> among alternatives for the whole grammar's: a rule that may be
+  // empty is given another body or left unused. Plurals no dictionary has: said as the item.
+  const std::string plurals = b.alternatives(known.plurals);
+  g.jsgf += "<items> = " + (plurals == "<VOID>" ? std::string("<item>") : plurals) + ";" + nl;
   g.jsgf += "<place> = " + b.alternatives(places) + ";" + nl;
-  g.jsgf += "<number> = " + b.alternatives(numbers) + ";" + nl;
-  g.jsgf += "<thing> = [<number>] [the] <item>;" + nl;
+  g.jsgf += "<one> = " + b.alternatives(phrases({"a", "an", "one", "the", "some"})) + ";" + nl;
+  g.jsgf += "<several> = " + b.alternatives(several) + ";" + nl;
+  g.jsgf += "<thing> = [<one>] <item> | [<several>] ( <items> | <item> );" + nl;
   g.jsgf += "<things> = <thing> ( and <thing> )*;" + nl;
   g.jsgf += "<modal> = " +
             b.alternatives(phrases({"could i", "can i", "may i", "could you", "can you",
                                     "would you", "i would", "i", "please", "i would like to"})) +
             ";" + nl;
-  g.jsgf += "<verb> = " + b.alternatives(singles(known.asking)) + ";" + nl;
-  g.jsgf += "<request> = [<modal>] <verb> [me] <things> [please] | <things> please;" + nl;
+  // "like" only as "I would like": alone it is what an unclear "could I get" sounds like.
+  std::vector<std::string> verbs;
+  for (const auto& v : known.asking)
+    if (v != "like") verbs.push_back(v);
+  g.jsgf += "<verb> = " + b.alternatives(singles(verbs)) + ";" + nl;
+  g.jsgf +=
+      "<request> = [<modal>] <verb> [me] <things> [please]"
+      " | [i] would like <things> [please] | <things> please;" +
+      nl;
   g.jsgf += "<put> = " + b.alternatives(singles(known.reporting)) + ";" + nl;
   g.jsgf += "<at> = " + b.alternatives(phrases({"on", "in", "at", "onto", "into"})) + ";" + nl;
   g.jsgf +=
       "<report> = [i] [have] <put> <things> <at> [the] <place>"
       " | <thing> ( is | are ) <at> [the] <place>;" +
       nl;
-  g.jsgf += "<noun> = " + b.alternatives(singles(known.place_nouns)) + ";" + nl;
+  const std::string nouns = b.alternatives(singles(known.place_nouns));
+  if (nouns != "<VOID>") g.jsgf += "<noun> = " + nouns + ";" + nl;
   g.jsgf +=
-      "<question> = where ( is | are ) [the] <item>"
-      " | ( do | does ) you have [any] <item>"
-      " | ( is | are ) there [any] <item>"
-      " | what is <at> [the] <place>"
-      " | which <noun> ( is | are ) [the] <item> <at>;" +
-      nl;
+      "<question> = where ( is | are ) [the] ( <item> | <items> )"
+      " | ( do | does ) you have [any] ( <item> | <items> )"
+      " | ( is | are ) there [any] ( <item> | <items> )"
+      " | what is <at> [the] <place>" +
+      std::string(nouns != "<VOID>" ? " | which <noun> ( is | are ) [the] ( <item> | <items> ) <at>"
+                                    : "") +
+      ";" + nl;
   g.jsgf += "<answer> = " +
             b.alternatives(phrases({"yes", "no", "yes please", "no thanks", "no thank you"})) +
             ";" + nl;
   // The grammar's own words, beside the alternatives' (which admit() counted).
   for (const auto& w : {"the", "and", "me", "please", "i", "have", "is", "are", "where", "do",
-                        "does", "you", "any", "there", "what", "which"})
+                        "does", "you", "any", "there", "what", "which", "would", "like"})
     b.admit({w});
   g.words = b.words();
   g.left_out = b.left_out();
