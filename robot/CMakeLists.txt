@@ -28,7 +28,8 @@ foreach(dir ${POCKETSPHINX_INCLUDE_DIRS})
     list(APPEND pocketsphinx_includes ${dir})
   endif()
 endforeach()
-add_library(situate_speech STATIC speech/grammar.cpp speech/audio.cpp speech/recognizer.cpp)
+add_library(situate_speech STATIC speech/grammar.cpp speech/audio.cpp speech/wav.cpp
+  speech/recognizer.cpp)
 target_include_directories(situate_speech PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(situate_speech SYSTEM PRIVATE ${pocketsphinx_includes})
 target_link_libraries(situate_speech PUBLIC situate_robot
