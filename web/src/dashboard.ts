@@ -371,8 +371,9 @@ function show_orders(orders: Order[]): void {
             h("td", { class: "muted" }, o.client_role ?? ""),
             h(
               "td",
+              // Why it ended so: the sentence its customer read; the dialogue manager's trace on hover.
               { class: "why", title: o.reason ?? "" },
-              o.reason ?? "",
+              (o.status === "delivered" || o.status === "failed" ? o.sentence : undefined) ?? o.reason ?? "",
               o.status === "accepted"
                 ? h("button", { type: "button", class: "cancel", onclick: () => void cancel_order(o.id) }, "Cancel")
                 : null,

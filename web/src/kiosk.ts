@@ -322,7 +322,14 @@ function show_order(o: Order): void {
         h("span", null, `Order ${o.id}: ${label}`),
       ),
       h("h1", { class: "status-title" }, words.title),
-      h("p", { class: "lead status-detail" }, words.detail(in_words(label))),
+      h(
+        "p",
+        { class: "lead status-detail" },
+        // Why it failed, in the domain's words (the order's sentence), never the robot's trace.
+        o.status === "failed" && o.sentence
+          ? `${o.sentence} A member of staff will help you.`
+          : words.detail(in_words(label)),
+      ),
       o.status === "accepted" && o.queue
         ? h("p", { class: "queue", "data-position": o.queue.position }, queue_words(o.queue))
         : null,

@@ -312,6 +312,9 @@ test("the dashboard's face went through surprise to happiness", async () => {
   const reason = await dash.textContent("[data-role=emotion-reason]");
   assert.ok(reason.trim().length > 0, "a reason line under the face");
   await dash.locator(".order-table tr[data-status=delivered]").first().waitFor(WAIT);
+  const why = await dash.locator(".order-table tr[data-status=delivered] .why").first().textContent();
+  assert.doesNotMatch(why, /expectation|met by/, "an order's row says why in words, not the trace");
+  assert.match(why, /Enjoy/, "the delivered order's sentence");
 });
 
 test("the cycle viewer shows the paper's diagnosis on the chosen path", async () => {
