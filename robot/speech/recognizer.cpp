@@ -4,6 +4,8 @@
 #include <pocketsphinx.h>
 #include <sphinxbase/ckd_alloc.h>
 #include <sphinxbase/err.h>
+#include <sphinxbase/fsg_model.h>
+#include <sphinxbase/jsgf.h>
 
 #include <filesystem>
 
@@ -11,6 +13,8 @@ namespace situate::speech {
 namespace {
 
 constexpr const char* kSearch = "domain";
+constexpr int kPasses = 4;
+constexpr float kLanguageWeight = 6.5F;  // PocketSphinx's default -lw, as ps_set_jsgf_string uses
 
 }  // namespace
 
@@ -43,9 +47,18 @@ Result<bool> SpeechRecognizer::use_domain(const Domain& domain) {
     return true;
   };
   SpeechGrammar g = speech_grammar(domain, pronounceable);
-  if (ps_set_jsgf_string(decoder_, kSearch, g.jsgf.c_str()) < 0 ||
-      ps_set_search(decoder_, kSearch) < 0)
-    return Error{domain.name, "", "PocketSphinx refused the domain's grammar"};
+  // Parsed and compiled here, not by ps_set_jsgf_string, which never frees the parsed grammar
+  // (about 40 kB a domain, by valgrind).
+  jsgf_t* jsgf = jsgf_parse_string(g.jsgf.c_str(), nullptr);
+  if (!jsgf) return Error{domain.name, "", "PocketSphinx could not parse the domain's grammar"};
+  jsgf_rule_t* rule = jsgf_get_public_rule(jsgf);
+  fsg_model_t* fsg =
+      rule ? jsgf_build_fsg(jsgf, rule, ps_get_logmath(decoder_), kLanguageWeight) : nullptr;
+  const bool set =
+      fsg && ps_set_fsg(decoder_, kSearch, fsg) >= 0 && ps_set_search(decoder_, kSearch) >= 0;
+  if (fsg) fsg_model_free(fsg);  // the search keeps its own reference
+  jsgf_grammar_free(jsgf);
+  if (!set) return Error{domain.name, "", "PocketSphinx refused the domain's grammar"};
   grammar_ = std::move(g);
   return true;
 }
@@ -54,12 +67,19 @@ Heard SpeechRecognizer::recognize(const std::vector<std::int16_t>& samples) {
   std::lock_guard lock(mutex_);
   Heard heard;
   if (grammar_.jsgf.empty() || samples.empty()) return heard;
-  // Live cepstral mean normalisation: the first pass tunes it to this voice and this channel,
-  // the second one hears with it (a first pass alone mishears the first utterance of a speaker).
-  for (int pass = 0; pass < 2; ++pass) {
+  // Live cepstral mean normalisation adapts to the voice and the channel as it hears: the
+  // utterance is heard again until two passes agree (at most kPasses), so the first utterance
+  // of a new speaker is heard as well as the next.
+  std::string last;
+  for (int pass = 0; pass < kPasses; ++pass) {
     if (ps_start_utt(decoder_) < 0) return heard;
     ps_process_raw(decoder_, samples.data(), samples.size(), FALSE, FALSE);
     ps_end_utt(decoder_);
+    int32 ignored = 0;
+    const char* h = ps_get_hyp(decoder_, &ignored);
+    const std::string now = h ? h : "";
+    if (pass > 0 && now == last) break;
+    last = now;
   }
   int32 score = 0;
   const char* hyp = ps_get_hyp(decoder_, &score);
