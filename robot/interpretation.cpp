@@ -428,7 +428,7 @@ InterpretedWords interpreted_words(const Domain& domain) {
         out.place_nouns.push_back(p.words.front());
       continue;
     }
-    auto& list = p.kind == Kind::kLocation    ? out.places
+    auto& list = p.kind == Kind::kLocation   ? out.places
                  : p.words == split_id(p.id) ? out.items
                                              : out.plurals;
     if (std::find(list.begin(), list.end(), p.words) == list.end())

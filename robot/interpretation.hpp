@@ -58,13 +58,13 @@ Interpretation interpret(const Domain& domain, std::string_view transcript);
 // domain's phrases by what they name, each a sequence of lower-case words ("orange juice",
 // "sodas", "shelf one", "the drinks shelf" as {"drinks", "shelf"}), and its fixed words by use.
 struct InterpretedWords {
-  std::vector<std::vector<std::string>> items;   // an item as its id says it ("orange juice")
+  std::vector<std::vector<std::string>> items;    // an item as its id says it ("orange juice")
   std::vector<std::vector<std::string>> plurals;  // its plurals ("orange juices")
-  std::vector<std::vector<std::string>> places;  // a place by its id, number, ordinal, category
-  std::vector<std::string> place_nouns;          // "shelf", "shelves" ("which shelf ...")
-  std::vector<std::string> asking;               // bring, get, want, ...
-  std::vector<std::string> reporting;            // put, placed, left, ...
-  std::vector<std::string> quantities;           // one .. ten (kMaxUnits), "couple"
+  std::vector<std::vector<std::string>> places;   // a place by its id, number, ordinal, category
+  std::vector<std::string> place_nouns;           // "shelf", "shelves" ("which shelf ...")
+  std::vector<std::string> asking;                // bring, get, want, ...
+  std::vector<std::string> reporting;             // put, placed, left, ...
+  std::vector<std::string> quantities;            // one .. ten (kMaxUnits), "couple"
 };
 InterpretedWords interpreted_words(const Domain& domain);
 
