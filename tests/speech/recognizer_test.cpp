@@ -121,7 +121,8 @@ TEST_F(Recognition, OneSpeakerAtThreeDomainsInTurn) {
 
 TEST_F(Recognition, SilenceIsNothingHeard) {
   ASSERT_TRUE(recognizer_->use_domain(testing::shipped_domain("supermarket")).ok());
-  const Heard h = recognizer_->recognize(std::vector<std::int16_t>(kRecognizerRate * 2, 0));
+  const Heard h =
+      recognizer_->recognize(std::vector<std::int16_t>(std::size_t{2} * kRecognizerRate, 0));
   EXPECT_EQ(h.text, "") << h.words;
   EXPECT_EQ(recognizer_->recognize({}).text, "");
 }
