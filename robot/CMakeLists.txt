@@ -4,7 +4,7 @@
 # recognizer, situate_vision, OpenCV), which only situate-sim and the tests of the camera
 # link; speech recognition (robot/speech, situate_speech, PocketSphinx); the Cyclone DDS bridge (robot/dds); and the simulator's DDS node with situate-sim
 # (robot/sim, after the bridge it builds on).
-add_library(situate_robot STATIC sim/world.cpp interpretation.cpp specification.cpp coordinator.cpp
+add_library(situate_robot STATIC sim/world.cpp sim/truth.cpp interpretation.cpp specification.cpp coordinator.cpp
   vision/exact_camera.cpp)
 target_include_directories(situate_robot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(situate_robot PUBLIC situate_inference situate_schemas nlohmann_json::nlohmann_json

@@ -83,9 +83,10 @@ class Simulator {
     std::vector<situate_wire_ArmState> arms;
     std::vector<std::string> held;
     held.reserve(domain_.robot.arms.size());
+    const auto whereabouts = world_.whereabouts();  // this robot's body, as the truth has it
     for (const auto& a : domain_.robot.arms) {
-      auto it = world_.holding().find(a);
-      held.push_back(it == world_.holding().end() ? "" : it->second);
+      auto it = whereabouts->holding.find(a);
+      held.push_back(it == whereabouts->holding.end() ? "" : it->second);
     }
     for (std::size_t i = 0; i < domain_.robot.arms.size(); ++i)
       arms.push_back({wire_str(domain_.robot.arms[i]), wire_str(held[i])});
@@ -98,7 +99,7 @@ class Simulator {
     const std::string shown_state = state.empty() ? (m ? "busy" : "idle") : state;
     situate_wire_RobotStatus s{};
     s.robot = wire_str(name_);
-    s.at = wire_str(world_.robot_at());
+    s.at = wire_str(whereabouts->at);
     s.arms._length = s.arms._maximum = static_cast<std::uint32_t>(arms.size());
     s.arms._buffer = arms.data();
     s.arms._release = false;
@@ -115,13 +116,17 @@ class Simulator {
   // The true contents of every location and every true fact, after every command (only a
   // simulator can).
   void publish_truth() {
+    const sim::Truth truth = world_.truth();  // every robot's doing, not only this one's
     nlohmann::json contents = nlohmann::json::object();
-    for (const auto& l : domain_.locations) contents[l.id] = world_.contents(l.id);
+    for (const auto& l : domain_.locations) {
+      const auto it = truth.contents.find(l.id);
+      contents[l.id] = it == truth.contents.end() ? std::vector<std::string>{} : it->second;
+    }
     nlohmann::json facts = nlohmann::json::array();
-    for (const auto& f : world_.facts()) facts.push_back(f.str());
+    for (const auto& f : truth.facts) facts.push_back(f.str());
     // dump_text: a fact may hold an argument a commander sent, in bytes that are not UTF-8.
     const std::string text = dump_text(contents), facts_text = dump_text(facts);
-    const std::string handed_text = dump_text(nlohmann::json(world_.handed_over()));
+    const std::string handed_text = dump_text(nlohmann::json(truth.handed_over));
     situate_wire_SimTruth t{wire_str(name_), wire_str(text), wire_str(facts_text),
                             wire_str(handed_text)};
     dds_.ep.truth->write(t);

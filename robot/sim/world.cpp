@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <set>
+#include <type_traits>
 
 #include "inference/primitive_effects.hpp"
 #include "inference/unit.hpp"
@@ -15,8 +17,8 @@ namespace situate::sim {
 using nlohmann::json;
 
 const std::set<std::string>& world_keys() {
-  static const std::set<std::string> keys = {"description", "robot", "contents", "report",
-                                             "facts",       "known", "outcomes", "seed"};
+  static const std::set<std::string> keys = {
+      "description", "robot", "robots", "contents", "report", "facts", "known", "outcomes", "seed"};
   return keys;
 }
 
@@ -42,6 +44,19 @@ Result<WorldSpec> parse_world(const json& j, const Domain& domain, const std::st
     w.robot_at = r["at"].get<std::string>();
     if (!domain.location(w.robot_at))
       return fault("/robot/at", "unknown location '" + w.robot_at + "'");
+  }
+  if (j.contains("robots")) {
+    const json& rs = j["robots"];
+    if (!rs.is_object()) return fault("/robots", "robots are {NAME: {\"at\": LOCATION}}");
+    for (const auto& [name, r] : rs.items()) {
+      const std::string p = pointer_join("/robots", name);
+      if (!r.is_object() || !r.contains("at") || !r["at"].is_string())
+        return fault(p, "a robot is {\"at\": LOCATION}");
+      const std::string at = r["at"].get<std::string>();
+      if (!domain.location(at))
+        return fault(pointer_join(p, "at"), "unknown location '" + at + "'");
+      w.robots_at[name] = at;
+    }
   }
   if (j.contains("contents")) {
     const json& c = j["contents"];
@@ -154,44 +169,98 @@ std::string listed(const std::vector<vision::Recognized>& seen) {
 
 }  // namespace
 
-SimWorld::SimWorld(const Domain& domain, WorldSpec spec, std::unique_ptr<vision::Camera> camera)
-    : domain_(domain),
-      spec_(std::move(spec)),
-      at_(spec_.robot_at.empty() ? domain.robot.home : spec_.robot_at),
-      rng_(spec_.seed),
-      camera_(camera ? std::move(camera) : std::make_unique<vision::ExactCamera>()) {
+Truth initial_truth(const Domain& domain, const WorldSpec& spec) {
+  Truth t;
+  t.contents = spec.contents;
   const FactBase statics = domain.static_facts();
-  facts_.assign(statics.facts().begin(), statics.facts().end());
-  for (const auto& f : spec_.facts)
-    if (std::find(facts_.begin(), facts_.end(), f) == facts_.end()) facts_.push_back(f);
+  t.facts.assign(statics.facts().begin(), statics.facts().end());
+  for (const auto& f : spec.facts)
+    if (std::find(t.facts.begin(), t.facts.end(), f) == t.facts.end()) t.facts.push_back(f);
+  return t;
 }
 
-FactBase SimWorld::true_knowledge() const {
+SimWorld::SimWorld(const Domain& domain, WorldSpec spec, std::unique_ptr<vision::Camera> camera)
+    : SimWorld(domain, spec, std::make_shared<LocalTruth>(initial_truth(domain, spec)),
+               kDefaultRobot, std::move(camera)) {}
+
+SimWorld::SimWorld(const Domain& domain, WorldSpec spec, std::shared_ptr<TruthHost> truth,
+                   std::string name, std::unique_ptr<vision::Camera> camera)
+    : domain_(domain),
+      spec_(std::move(spec)),
+      truth_(std::move(truth)),
+      name_(std::move(name)),
+      rng_(spec_.seed),
+      camera_(camera ? std::move(camera) : std::make_unique<vision::ExactCamera>()) {
+  truth_->transact([&](Truth& t) {
+    if (t.bodies.count(name_)) return;
+    const auto it = spec_.robots_at.find(name_);
+    Body& b = t.bodies[name_];
+    b.at = it != spec_.robots_at.end() ? it->second
+           : spec_.robot_at.empty()    ? domain_.robot.home
+                                       : spec_.robot_at;
+  });
+}
+
+template <class F>
+auto SimWorld::with_truth(F f) const {
+  using R = std::invoke_result_t<F, Truth&, Body&>;
+  if constexpr (std::is_void_v<R>) {
+    truth_->transact([&](Truth& t) { f(t, t.bodies[name_]); });
+  } else {
+    std::optional<R> out;
+    truth_->transact([&](Truth& t) { out.emplace(f(t, t.bodies[name_])); });
+    return std::move(*out);
+  }
+}
+
+std::string SimWorld::robot_at() const {
+  return with_truth([](Truth&, Body& me) { return me.at; });
+}
+std::map<std::string, std::string> SimWorld::holding() const {
+  return with_truth([](Truth&, Body& me) { return me.holding; });
+}
+std::map<std::string, int> SimWorld::handed_over() const {
+  return with_truth([](Truth& t, Body&) { return t.handed_over; });
+}
+std::vector<Term> SimWorld::facts() const {
+  return with_truth([](Truth& t, Body&) { return t.facts; });
+}
+Truth SimWorld::truth() const {
+  return with_truth([](Truth& t, Body&) { return t; });
+}
+std::optional<RobotWhereabouts> SimWorld::whereabouts() {
+  return with_truth([](Truth&, Body& me) { return RobotWhereabouts{me.at, me.holding}; });
+}
+void SimWorld::arrive(const std::string& location) {
+  with_truth([&](Truth&, Body& me) { me.at = location; });
+}
+
+FactBase SimWorld::true_knowledge(const Truth& t, const Body& me) const {
   FactBase kb;
-  for (const auto& f : facts_) kb.add(f);
-  kb.add(Term("robot_at", {Term(at_)}));
+  for (const auto& f : t.facts) kb.add(f);
+  kb.add(Term("robot_at", {Term(me.at)}));
   for (const auto& a : domain_.robot.arms) {
-    auto it = holding_.find(a);
-    if (it == holding_.end())
+    auto it = me.holding.find(a);
+    if (it == me.holding.end())
       kb.add(Term("free", {Term(a)}));
     else
       kb.add(Term("holding", {Term(a), Term(it->second)}));
   }
-  for (const auto& [loc, items] : spec_.contents)
+  for (const auto& [loc, items] : t.contents)
     for (const auto& i : items) kb.add(Term("believed_at", {Term(i), Term(loc)}));
   return kb;
 }
 
 // The true facts perception can see from here (Domain::perceivable).
-std::vector<Term> SimWorld::facts_seen_here() const {
+std::vector<Term> SimWorld::facts_seen_here(const Truth& t, const Body& me) const {
   std::vector<Term> out;
-  for (const auto& f : facts_)
+  for (const auto& f : t.facts)
     for (const auto& v : domain_.perceivable) {
       Bindings b;
       if (!match(v.pattern, f, b)) continue;
       if (v.at) {
         const Term* place = b.find(*v.at);
-        if (!place || place->str() != at_) continue;
+        if (!place || place->str() != me.at) continue;
       }
       out.push_back(f);
       break;
@@ -207,11 +276,11 @@ double SimWorld::success_of(const Term& skill) const {
 }
 
 // What the domain's primitive performed by a usual skill changes besides the robot's own state.
-void SimWorld::follow_effects(const Term& skill) {
+void SimWorld::follow_effects(Truth& t, const Body& me, const Term& skill) {
   const auto by = performed_by(domain_, skill);
   if (!by) return;
-  if (auto applied = primitive_applies(*by->primitive, true_knowledge(), by->bindings, at_))
-    apply_effects(*by->primitive, *applied, facts_);
+  if (auto applied = primitive_applies(*by->primitive, true_knowledge(t, me), by->bindings, me.at))
+    apply_effects(*by->primitive, *applied, t.facts);
 }
 
 SkillResult SimWorld::skill(const std::string& name, const std::vector<Term>& args) {
@@ -231,21 +300,23 @@ SkillResult SimWorld::skill(const std::string& name, const std::vector<Term>& ar
     r.detail = skill.str() + " failed (injected)";
     return r;
   }
-  const auto applied = primitive_applies(*prim, true_knowledge(), by->bindings, at_);
-  if (!applied) {
-    r.failure = FailureKind::kOther;
-    r.detail = skill.str() + " cannot be done here: the preconditions of " + prim->name +
-               " do not hold at " + at_;
-    return r;
-  }
-  if (!draw(value_of(domain_, prim->success, *applied))) {
-    r.failure = FailureKind::kOther;
-    r.detail = skill.str() + " did not work this time";
-    return r;
-  }
-  r.observed = apply_effects(*prim, *applied, facts_).added;
-  r.detail = r.observed.empty() ? skill.str() + " done"
-                                : skill.str() + " done: " + r.observed.front().str();
+  with_truth([&](Truth& t, Body& me) {
+    const auto applied = primitive_applies(*prim, true_knowledge(t, me), by->bindings, me.at);
+    if (!applied) {
+      r.failure = FailureKind::kOther;
+      r.detail = skill.str() + " cannot be done here: the preconditions of " + prim->name +
+                 " do not hold at " + me.at;
+      return;
+    }
+    if (!draw(value_of(domain_, prim->success, *applied))) {
+      r.failure = FailureKind::kOther;
+      r.detail = skill.str() + " did not work this time";
+      return;
+    }
+    r.observed = apply_effects(*prim, *applied, t.facts).added;
+    r.detail = r.observed.empty() ? skill.str() + " done"
+                                  : skill.str() + " done: " + r.observed.front().str();
+  });
   return r;
 }
 
@@ -272,23 +343,32 @@ void SimWorld::inject(const std::string& command, FailureKind kind, int times,
 }
 
 std::vector<std::string> SimWorld::contents(const std::string& location) const {
-  auto it = spec_.contents.find(location);
-  return it == spec_.contents.end() ? std::vector<std::string>{} : it->second;
+  return with_truth([&](Truth& t, Body&) {
+    auto it = t.contents.find(location);
+    return it == t.contents.end() ? std::vector<std::string>{} : it->second;
+  });
 }
 
-bool SimWorld::take(const std::string& item, const std::string& location) {
-  auto& list = spec_.contents[location];
+namespace {
+
+// One unit of `item` out of `location`; false: none there.
+bool take(Truth& t, const std::string& item, const std::string& location) {
+  auto& list = t.contents[location];
   const auto it = std::find(list.begin(), list.end(), item);
   if (it == list.end()) return false;
   list.erase(it);
   return true;
 }
 
+}  // namespace
+
 void SimWorld::put(const std::string& item, const std::string& location) {
   // One unit moves: from where it is, if it is anywhere (the first such place).
-  for (auto& [loc, list] : spec_.contents)
-    if (take(item, loc)) break;
-  spec_.contents[location].push_back(item);
+  with_truth([&](Truth& t, Body&) {
+    for (auto& [loc, list] : t.contents)
+      if (take(t, item, loc)) break;
+    t.contents[location].push_back(item);
+  });
 }
 
 RobotResult SimWorld::move(const std::string& location) {
@@ -298,8 +378,9 @@ RobotResult SimWorld::move(const std::string& location) {
 }
 
 double SimWorld::travel_time(const std::string& location) const {
-  if (!domain_.location(location) || !domain_.location(at_) || location == at_) return 0.0;
-  return domain_.travel(at_, location) * domain_.planning.time_per_distance;
+  const std::string at = robot_at();
+  if (!domain_.location(location) || !domain_.location(at) || location == at) return 0.0;
+  return domain_.travel(at, location) * domain_.planning.time_per_distance;
 }
 
 RobotResult SimWorld::depart(const std::string& location) {
@@ -307,7 +388,7 @@ RobotResult SimWorld::depart(const std::string& location) {
   RobotResult r;
   if (!domain_.location(location))
     return {FailureKind::kNavigationFailed, "no such place: " + location, ""};
-  if (location == at_) return r;
+  if (location == robot_at()) return r;
   FailureKind k{};
   if (injected("move", location, k)) return {k, "the way to " + location + " is blocked", ""};
   if (!draw(success_of(Term("navigate", {Term(location)}))))
@@ -323,10 +404,15 @@ SearchResult SimWorld::search(const std::string& item) {
   // The camera sees the truth only through recognition; a camera that sees nothing (the
   // injected "camera" fault) gives a blind frame, and recognition finds nothing in it.
   const bool blind = failed && k == FailureKind::kNothingSeen;
-  recognized_ =
-      camera_->look(contents(at_), spec_.seed * 0x9e3779b97f4a7c15ull + ++looks_, blind, at_);
+  std::string at;
+  std::vector<std::string> here;
+  with_truth([&](Truth& t, Body& me) {
+    at = me.at;
+    if (auto it = t.contents.find(at); it != t.contents.end()) here = it->second;
+    if (!blind) r.facts = facts_seen_here(t, me);
+  });
+  recognized_ = camera_->look(here, spec_.seed * 0x9e3779b97f4a7c15ull + ++looks_, blind, at);
   for (const auto& s : recognized_) r.seen.push_back(s.item);
-  if (!blind) r.facts = facts_seen_here();
   const std::string recognized =
       recognized_.empty() ? "" : " (recognized " + listed(recognized_) + ")";
   if (failed && !blind) {
@@ -336,10 +422,10 @@ SearchResult SimWorld::search(const std::string& item) {
   }
   if (r.seen.empty() && r.facts.empty()) {
     r.failure = FailureKind::kNothingSeen;
-    r.detail = blind ? "the camera failed: a dark frame" : "nothing is seen at " + at_;
+    r.detail = blind ? "the camera failed: a dark frame" : "nothing is seen at " + at;
   } else if (!item.empty() && std::find(r.seen.begin(), r.seen.end(), item) == r.seen.end()) {
     r.failure = FailureKind::kNotFound;
-    r.detail = item + " is not at " + at_ + recognized;
+    r.detail = item + " is not at " + at + recognized;
   } else {
     r.detail = recognized_.empty() ? "seen" : "recognized " + listed(recognized_);
     for (const auto& f : r.facts) r.detail += (r.detail == "seen" ? " " : ", ") + f.str();
@@ -349,40 +435,47 @@ SearchResult SimWorld::search(const std::string& item) {
 
 RobotResult SimWorld::grasp(const std::string& item) {
   log_.push_back("grasp(" + item + ")");
-  const auto here = contents(at_);
-  if (std::find(here.begin(), here.end(), item) == here.end())
-    return {FailureKind::kNotGrasped, item + " is not here to take", ""};
-  std::string arm;
-  for (const auto& a : domain_.robot.arms)
-    if (!holding_.count(a)) {
-      arm = a;
-      break;
-    }
-  if (arm.empty()) return {FailureKind::kNotGrasped, "both arms are busy", ""};
-  FailureKind k{};
-  if (injected("grasp", item, k)) return {k, item + " slipped", ""};
-  const Term skill("grasp", {Term(item)});
-  if (!draw(success_of(skill))) return {FailureKind::kNotGrasped, item + " slipped", ""};
-  follow_effects(skill);  // the rest of what taking it changes: the broom no longer stored
-  take(item, at_);        // one unit of it
-  holding_[arm] = item;
-  return {FailureKind::kNone, "", arm};
+  // Whether it is here, the draw and the taking are one change of the truth: two robots at one
+  // shelf never take its last unit both.
+  return with_truth([&](Truth& t, Body& me) -> RobotResult {
+    const auto& here = t.contents[me.at];
+    if (std::find(here.begin(), here.end(), item) == here.end())
+      return {FailureKind::kNotGrasped, item + " is not here to take", ""};
+    std::string arm;
+    for (const auto& a : domain_.robot.arms)
+      if (!me.holding.count(a)) {
+        arm = a;
+        break;
+      }
+    if (arm.empty()) return {FailureKind::kNotGrasped, "both arms are busy", ""};
+    FailureKind k{};
+    if (injected("grasp", item, k)) return {k, item + " slipped", ""};
+    const Term skill("grasp", {Term(item)});
+    if (!draw(success_of(skill))) return {FailureKind::kNotGrasped, item + " slipped", ""};
+    follow_effects(t, me, skill);  // the rest of what taking it changes: the broom no longer stored
+    take(t, item, me.at);          // one unit of it
+    me.holding[arm] = item;
+    return {FailureKind::kNone, "", arm};
+  });
 }
 
 RobotResult SimWorld::release(const std::string& item) {
   log_.push_back("release(" + item + ")");
-  auto it = std::find_if(holding_.begin(), holding_.end(),
-                         [&](const auto& kv) { return kv.second == item; });
-  if (it == holding_.end()) return {FailureKind::kOther, item + " is not held", ""};
-  FailureKind k{};
-  if (injected("release", item, k)) return {k, item + " could not be put down", ""};
-  follow_effects(Term("release", {Term(item)}));  // besides where it is: delivered(soda,customer)
-  holding_.erase(it);
-  if (domain_.is_handover(at_))
-    ++handed_over_[item];  // the customer takes it: it leaves the world
-  else
-    spec_.contents[at_].push_back(item);
-  return {};
+  return with_truth([&](Truth& t, Body& me) -> RobotResult {
+    auto it = std::find_if(me.holding.begin(), me.holding.end(),
+                           [&](const auto& kv) { return kv.second == item; });
+    if (it == me.holding.end()) return {FailureKind::kOther, item + " is not held", ""};
+    FailureKind k{};
+    if (injected("release", item, k)) return {k, item + " could not be put down", ""};
+    follow_effects(t, me,
+                   Term("release", {Term(item)}));  // besides where: delivered(soda,customer)
+    me.holding.erase(it);
+    if (domain_.is_handover(me.at))
+      ++t.handed_over[item];  // the customer takes it: it leaves the world
+    else
+      t.contents[me.at].push_back(item);
+    return {};
+  });
 }
 
 RobotResult SimWorld::say(const std::string& text) {

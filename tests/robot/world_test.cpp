@@ -94,9 +94,12 @@ TEST(WorldSchema, FaultsAreRefusedWithTheirPointer) {
                "has soda once per unit, or with a count)");
   expect_fault("/report/0/item", nullptr, "/report/0/item", "expected a string, found null");
   expect_fault("/facts", {1}, "/facts/0", "expected a string, found 1");
-  expect_fault("/robots", {{"at", "customer"}}, "/robots",
-               "unknown property 'robots' (allowed: contents, description, facts, known, outcomes, "
-               "report, robot, seed)");
+  expect_fault("/robotz", {{"at", "customer"}}, "/robotz",
+               "unknown property 'robotz' (allowed: contents, description, facts, known, outcomes, "
+               "report, robot, robots, seed)");
+  // A fleet's robots: each {at: LOCATION}, a location the domain knows.
+  expect_fault("/robots", {{"a", "customer"}}, "/robots/a", "expected an object, found a string");
+  expect_fault("/robots", {{"a", {{"at", "moon"}}}}, "/robots/a/at", "unknown location 'moon'");
   nlohmann::json j = *base;
   j["report"][0].erase("at");
   auto w = sim::parse_world(j, d, "paper.json");
