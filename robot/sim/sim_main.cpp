@@ -8,7 +8,13 @@
 //   situate-sim --world FILE [--domain FILE] [--seed N] [--fail grasp|navigation|camera[:N] ...]
 //               [--time-scale X] [--obstacle PLACE|any[:MS]]
 //               [--dds-domain N] [--partition NAME] [--dds-profile situate|ros2]
-//               [--camera-dump DIR]
+//               [--camera-dump DIR] [--name NAME] [--shared-truth FILE]
+//
+// --name NAME: the robot's name, its body in the world and (unless --partition says otherwise)
+// its partition; default golem. --shared-truth FILE: the world's truth is shared with the other
+// robots of a fleet through FILE (robot/sim/truth.hpp), each robot its own situate-sim: what
+// one takes no other finds. The first robot makes FILE from --world; the others, and a robot
+// restarted, find it there (its body where it was left, holding what it held).
 //
 // --time-scale X: a move takes the domain's travel time (distance x time_per_distance) times X
 // seconds (default 1; 0: moves arrive at once). Face, speech, status and heartbeats go on
@@ -26,6 +32,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -38,6 +45,7 @@
 #include "robot/dds/core/loopback.hpp"
 #include "robot/dds/core/signal_stop.hpp"
 #include "robot/sim/sim_node.hpp"
+#include "robot/sim/truth.hpp"
 #include "robot/sim/world.hpp"
 #include "robot/vision/sim_camera.hpp"
 #include "schemas/command_line.hpp"
@@ -50,8 +58,9 @@ using namespace situate;
 using namespace situate::dds;
 
 struct Flags {
-  std::string world, domain, partition = "golem", camera_dump, log_level = "info",
-                             dds_profile = "situate", ros2_distro = "jazzy", ros2_namespace;
+  std::string world, domain, partition, camera_dump, log_level = "info", dds_profile = "situate",
+                                         ros2_distro = "jazzy", ros2_namespace,
+                                         name = sim::kDefaultRobot, shared_truth;
   std::vector<std::string> ros2_remap;
   std::optional<std::uint64_t> seed;
   std::vector<std::string> fails;
@@ -98,9 +107,16 @@ int parse(int argc, char** argv, Flags& f) {
   app.add_option("--dds-domain", f.dds_domain, "the DDS domain id")
       ->check(whole_number_within(limits::kDdsDomain))
       ->capture_default_str();
-  app.add_option("--partition", f.partition, "the DDS partition the robot's topics are in")
+  app.add_option("--name", f.name, "the robot's name: its body in the world, its partition")
       ->check(not_empty())
       ->capture_default_str();
+  app.add_option("--partition", f.partition,
+                 "the DDS partition the robot's topics are in (default: its name)")
+      ->check(not_empty());
+  app.add_option("--shared-truth", f.shared_truth,
+                 "share the world's truth with a fleet's other robots through FILE (made from "
+                 "--world when it does not exist)")
+      ->type_name("FILE");
   app.add_option("--dds-profile", f.dds_profile,
                  "how the robot's endpoints go on DDS: situate (its own topics in the partition) "
                  "or ros2 (ROS 2's names and types in the namespace /<partition>; docs/ros2.md)")
@@ -141,6 +157,7 @@ int parse(int argc, char** argv, Flags& f) {
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   if (!logging::set_level(f.log_level))
     return usage("--log-level must be one of " + std::string(logging::level_names()));
+  if (f.partition.empty()) f.partition = f.name;
   if (f.domain.empty()) {
     // The shipped supermarket domain: beside the executable's tree, else the source tree.
     f.domain = find_shipped_file("inference/domains/supermarket/domain.json");
@@ -192,8 +209,21 @@ int main(int argc, char** argv) {
     spec->seeded_outcomes = true;
     spec->seed = *flags.seed;
   }
+  // One robot's world of its own, or the truth a fleet shares.
+  std::shared_ptr<sim::TruthHost> truth;
+  if (flags.shared_truth.empty()) {
+    truth = std::make_shared<sim::LocalTruth>(sim::initial_truth(*domain, *spec));
+  } else {
+    auto file = sim::TruthFile::open(flags.shared_truth, sim::initial_truth(*domain, *spec));
+    if (!file) {
+      spdlog::error("{}", file.error().str());
+      return 2;
+    }
+    truth = std::move(file).value();
+  }
   // The simulated Golem-III sees through its camera: rendered frames, recognized (robot/vision).
-  sim::SimWorld world(*domain, std::move(spec).value(), vision::rendering_camera(*domain));
+  sim::SimWorld world(*domain, std::move(spec).value(), std::move(truth), flags.name,
+                      vision::rendering_camera(*domain));
   if (!flags.camera_dump.empty()) world.dump_frames(flags.camera_dump);
   for (const auto& f : flags.fails)
     if (!inject_flag(world, f))
@@ -232,9 +262,10 @@ int main(int argc, char** argv) {
     options.ros2_names = {flags.ros2_namespace, flags.ros2_remap};
     sim::SimNode node(world, *domain, flags.dds_domain, flags.partition, options);
     if (flags.obstacle) node.obstacle(obstacle_way, obstacle_stays);
-    spdlog::info("robot '{}' on DDS domain {}, profile {}{} ({})", flags.partition,
-                 flags.dds_domain, flags.dds_profile,
-                 options.profile == DdsProfile::kRos2 ? " (" + flags.ros2_distro + ")" : "", uri);
+    spdlog::info("robot '{}' on DDS domain {}, partition {}, profile {}{} ({}){}", flags.name,
+                 flags.dds_domain, flags.partition, flags.dds_profile,
+                 options.profile == DdsProfile::kRos2 ? " (" + flags.ros2_distro + ")" : "", uri,
+                 flags.shared_truth.empty() ? "" : ", truth shared in " + flags.shared_truth);
     node.run(stop);
   } catch (const std::exception& e) {  // DdsError, or no DDS configuration
     spdlog::error("{}", e.what());

@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -188,6 +190,45 @@ TEST(SimProcess, AKilledSimIsLostWithinTheBound) {
   sim = std::make_unique<SimProcess>(partition);
   ASSERT_TRUE(robot.wait_for_robot(15s));
   EXPECT_TRUE(robot.move("shelf2").ok());
+}
+
+// A fleet in one world (situate-sim --name NAME --shared-truth FILE): two robots, each its own
+// process and partition, share the paper's one soda; the one that takes it keeps it through a
+// kill -9 and finds it in its arm when restarted under its name.
+TEST(SimProcess, TwoRobotsShareOneWorldAndAKilledOneKeepsWhatItHeld) {
+  const std::string pa = unique_partition("fleet-a"), pb = unique_partition("fleet-b");
+  const std::string truth = ::testing::TempDir() + "/" + pa + ".truth.json";
+  std::remove(truth.c_str());
+  auto fleet = [&](const std::string& name, const std::string& partition) {
+    return std::make_unique<SimProcess>(
+        partition, std::vector<std::string>{"--name", name, "--shared-truth", truth});
+  };
+  auto sim_a = fleet("a", pa);
+  auto sim_b = fleet("b", pb);
+  DdsRobot a(options_for(pa)), b(options_for(pb));
+  ASSERT_TRUE(a.wait_for_robot(15s));
+  ASSERT_TRUE(b.wait_for_robot(15s));
+  ASSERT_TRUE(a.move("shelf3").ok());
+  ASSERT_TRUE(b.move("shelf3").ok());
+  ASSERT_TRUE(a.grasp("soda").ok());
+  EXPECT_EQ(b.search("soda").failure, FailureKind::kNotFound);
+  EXPECT_EQ(b.grasp("soda").failure, FailureKind::kNotGrasped);
+
+  sim_a->stop(SIGKILL);
+  sim_a = fleet("a", pa);
+  DdsRobot a_again(options_for(pa));
+  ASSERT_TRUE(a_again.wait_for_robot(15s));
+  std::optional<RobotWhereabouts> w;
+  for (const auto until = Clock::now() + 10s; Clock::now() < until && !w;
+       std::this_thread::sleep_for(5ms))
+    w = a_again.whereabouts();
+  ASSERT_TRUE(w);
+  EXPECT_EQ(w->at, "shelf3");
+  ASSERT_EQ(w->holding.size(), 1u);
+  EXPECT_EQ(w->holding.begin()->second, "soda");
+  EXPECT_EQ(b.grasp("soda").failure, FailureKind::kNotGrasped);  // still in a's arm
+  std::remove(truth.c_str());
+  std::remove((truth + ".lock").c_str());
 }
 
 TEST(SimProcess, ACleanlyStoppedSimIsLostAtOnce) {
