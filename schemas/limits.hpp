@@ -14,6 +14,7 @@ struct Range {
 
 inline constexpr Range kPort{0, 65535};
 inline constexpr Range kIoThreads{1, 64};
+inline constexpr Range kRobots{1, 16};  // robots in one server's fleet
 inline constexpr Range kBodyBytes{1, 1LL << 30};
 inline constexpr Range kHeaderBytes{256, 1LL << 20};
 inline constexpr Range kRequestTimeoutMs{1, 3600000};

@@ -26,36 +26,30 @@ namespace situate::server {
 
 using nlohmann::json;
 
-namespace {
-
-// What the robot knows at the start of a run: what the assistant says he placed (the starting
-// beliefs) and what else the world file says it knows.
-WorldState initial_state(const sim::WorldSpec& spec) {
-  WorldState initial;
-  initial.report = spec.report;
-  initial.facts = spec.known;
-  return initial;
-}
-
-}  // namespace
-
 Application::Application(AppSettings settings, Store& store, StreamHub& hub, Metrics* metrics)
     : settings_(std::move(settings)), store_(store), hub_(hub), metrics_(metrics) {}
 
-void Application::replace_snapshot(Snapshot s) {
+void Application::replace_snapshot(const std::string& robot, Snapshot s) {
   std::lock_guard lk(snap_mutex_);
   s.state["run_id"] = run_id_;
-  state_ = std::make_shared<const std::string>(dump_text(s.state));
-  where_ = std::move(s.where);
-  world_ = std::move(s.world);
-  dm_status_ = std::move(s.status);
-  orders_.believe(std::move(s.units), std::move(s.places), std::move(s.serving));
+  RobotSnapshot& mine = snapshots_[robot];
+  latest_ = robot;
+  mine.state = std::make_shared<const std::string>(dump_text(s.state));
+  mine.where = std::move(s.where);
+  mine.world = std::move(s.world);
+  mine.status = std::move(s.status);
+  orders_->believe(robot, std::move(s.units), std::move(s.places), std::move(s.serving));
 }
 
 Result<std::unique_ptr<Application>> Application::create(AppSettings settings, Store& store,
                                                          StreamHub& hub, Metrics* metrics) {
-  if (!settings.outside_robot)
-    return Error{"", "", "the application needs a robot (AppSettings::outside_robot)"};
+  if (settings.robots.empty() && settings.outside_robot)
+    settings.robots.push_back(
+        {kDefaultRobot, settings.outside_robot, settings.outside_control, ""});
+  if (settings.robots.empty())
+    return Error{"", "", "the application needs a robot (AppSettings::robots)"};
+  for (const auto& r : settings.robots)
+    if (!r.port) return Error{"", "", "robot '" + r.name + "' has no port"};
   std::unique_ptr<Application> app(new Application(std::move(settings), store, hub, metrics));
   Result<Setup> setup = app->settings_.setup
                             ? Result<Setup>(std::move(*app->settings_.setup))
@@ -68,34 +62,62 @@ Result<std::unique_ptr<Application>> Application::create(AppSettings settings, S
   app->static_facts_ = app->domain_.static_facts();
   app->task_ = std::move(setup->task);
   app->task_json_ = std::move(setup->task_json);
+  for (std::size_t i = 0; i < app->settings_.robots.size(); ++i) {
+    const RobotSlot& r = app->settings_.robots[i];
+    if (!r.at.empty() && !app->domain_.location(r.at))
+      return Error{"", "/robots/" + std::to_string(i) + "/at",
+                   "robot '" + r.name + "': unknown location '" + r.at + "'"};
+    app->names_.push_back(r.name);
+  }
+  app->orders_ = std::make_unique<OrderQueue>(app->domain_, app->names_);
 
   auto run = store.runs().start(app->settings_.domain_path, app->settings_.world_path,
                                 app->settings_.run_config);
   if (!run) return run.error();
   app->run_id_ = run->id;
   Application* a = app.get();
-  app->worker_ = std::make_unique<RobotWorker>(WorkerContext{
-      .settings = a->settings_,
-      .domain = a->domain_,
-      .task = a->task_,
-      .static_facts = a->static_facts_,
-      .store = a->store_,
-      .hub = a->hub_,
-      .metrics = a->metrics_,
-      .inbox = a->orders_,
-      .cancel_cycle = a->cancel_cycle_,
-      .estop = a->estop_,
-      .run_id =
-          [a] {
-            std::lock_guard lk(a->snap_mutex_);
-            return a->run_id_;
-          },
-      .replace_snapshot = [a](Snapshot s) { a->replace_snapshot(std::move(s)); },
-  });
-  app->worker_->rebuild(initial_state(setup->world),
-                        std::filesystem::path(app->settings_.world_path).stem().string());
-  app->worker_->snapshot();
+  for (const RobotSlot& r : a->settings_.robots) {
+    a->cancels_.push_back(std::make_unique<std::atomic<bool>>(false));
+    auto worker = std::make_unique<RobotWorker>(WorkerContext{
+        .robot = r.name,
+        .port = *r.port,
+        .control = r.control,
+        .settings = a->settings_,
+        .domain = a->domain_,
+        .task = a->task_,
+        .static_facts = a->static_facts_,
+        .store = a->store_,
+        .hub = a->hub_,
+        .metrics = a->metrics_,
+        .inbox = a->orders_->inbox(r.name),
+        .cancel_cycle = *a->cancels_.back(),
+        .estop = a->estop_,
+        .run_id =
+            [a] {
+              std::lock_guard lk(a->snap_mutex_);
+              return a->run_id_;
+            },
+        .replace_snapshot =
+            [a, name = r.name](Snapshot s) { a->replace_snapshot(name, std::move(s)); },
+    });
+    worker->rebuild(a->initial_state(setup->world, r),
+                    std::filesystem::path(a->settings_.world_path).stem().string());
+    worker->snapshot();
+    a->workers_.push_back(std::move(worker));
+  }
   return app;
+}
+
+WorldState Application::initial_state(const sim::WorldSpec& spec, const RobotSlot& robot) const {
+  WorldState initial;
+  initial.report = spec.report;
+  initial.facts = spec.known;
+  // Where the robot starts, as far as its beliefs go (its own report of itself wins).
+  if (!robot.at.empty())
+    initial.robot_at = robot.at;
+  else if (const auto it = spec.robots_at.find(robot.name); it != spec.robots_at.end())
+    initial.robot_at = it->second;
+  return initial;
 }
 
 Application::~Application() {
@@ -103,57 +125,105 @@ Application::~Application() {
 }
 
 void Application::start() {
-  // Orders acknowledged by an earlier process and not finished: the robot takes them again.
+  // Orders acknowledged by an earlier process and not finished: the fleet takes them again.
   if (auto pending = store_.orders().pending()) {
     for (const auto& o : *pending) {
-      orders_.push({o.id, o.item});
+      orders_->push({o.id, o.item});
       hear_order(o.id, o.item, "");
     }
   } else {
     spdlog::error("cannot read pending orders: {}", pending.error().str());
   }
-  worker_->start();
+  for (auto& w : workers_) w->start();
 }
 
 void Application::stop() {
-  if (worker_) worker_->stop();
+  for (auto& w : workers_) w->stop();
 }
 
 bool Application::wait_idle(std::chrono::milliseconds timeout) {
-  return worker_->wait_idle(timeout);
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  // Idle together: a robot that goes idle may still poke another (an order it left).
+  for (int round = 0; round < 2; ++round)
+    for (auto& w : workers_) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          until - std::chrono::steady_clock::now());
+      if (left.count() <= 0 || !w->wait_idle(left)) return false;
+    }
+  return true;
+}
+
+void Application::poke_all() {
+  for (auto& w : workers_) w->post([](RobotWorker&) {});
 }
 
 // ---- Reads -------------------------------------------------------------------------------
 
 json Application::health() const {
   const std::chrono::duration<double> up = std::chrono::steady_clock::now() - started_;
+  const RobotSlot& first = settings_.robots.front();
+  json robot = first.control ? first.control->info()
+                             : json{{"kind", settings_.robot_kind}, {"link", "in_process"}};
   std::lock_guard lk(snap_mutex_);
-  json robot = settings_.outside_control
-                   ? settings_.outside_control->info()
-                   : json{{"kind", settings_.robot_kind}, {"link", "in_process"}};
+  const auto it = snapshots_.find(first.name);
   return {{"status", "ok"},
           {"version", std::string(kVersion)},
           {"robot", settings_.robot_kind},
           {"robot_detail", std::move(robot)},
+          {"robots", names_.size()},
           {"uptime_s", up.count()},
-          {"dm_status", dm_status_},
+          {"dm_status", it == snapshots_.end() ? "stopped" : it->second.status},
           {"emergency_stop", estop_.load()},
           {"run_id", run_id_}};
 }
 
 std::shared_ptr<const std::string> Application::state_json() const {
+  return state_json(names_.front());
+}
+
+std::shared_ptr<const std::string> Application::state_json(const std::string& robot) const {
   std::lock_guard lk(snap_mutex_);
-  return state_;
+  const auto it = snapshots_.find(robot);
+  return it == snapshots_.end() ? nullptr : it->second.state;
+}
+
+json Application::robots() const {
+  json list = json::array();
+  std::lock_guard lk(snap_mutex_);
+  for (const auto& name : names_) {
+    const auto it = snapshots_.find(name);
+    if (it == snapshots_.end() || !it->second.state) continue;
+    const json s = json::parse(*it->second.state, nullptr, false);
+    if (!s.is_object()) continue;
+    const json& r = s.value("robot", json::object());
+    const json& where = it->second.where;
+    json plan = where.value("plan", json::array());
+    list.push_back(
+        {{"name", name},
+         {"at", r.value("at", json())},
+         {"holding", r.value("holding", json::object())},
+         {"link", r.value("link", json())},
+         {"alive", r.value("link", "") == "alive" || r.value("link", "") == "in_process"},
+         {"emotion", s.value("emotion", json())},
+         {"status", it->second.status},
+         {"situation", where.value("situation", json())},
+         {"order", orders_->serving_order(name)},
+         {"plan", std::move(plan)},
+         {"plan_step", where.value("plan_step", 0)}});
+  }
+  return {{"robots", std::move(list)}};
 }
 
 json Application::task_structure() const {
   std::lock_guard lk(snap_mutex_);
-  return {{"task", task_json_}, {"current", where_}};
+  const auto it = snapshots_.find(names_.front());
+  return {{"task", task_json_}, {"current", it == snapshots_.end() ? json() : it->second.where}};
 }
 
 json Application::world() const {
   std::lock_guard lk(snap_mutex_);
-  return world_;
+  const auto it = snapshots_.find(latest_);
+  return it == snapshots_.end() ? json::object() : it->second.world;
 }
 
 json Application::domain() const {
@@ -228,10 +298,14 @@ Outcome Application::answer_help(std::int64_t id, const Term& answer) {
   }
   auto done = store_.help().answer(id, answer.str());
   if (!done) return Outcome::fail(409, "conflict", done.error().str());
-  worker_->post([request = static_cast<std::uint64_t>(rec.request_id), answer](RobotWorker& w) {
-    if (auto r = w.dm().answer_help(request, answer); !r)
-      spdlog::warn("the dialogue manager refused the answer: {}", r.error().str());
-  });
+  // The robot whose help request it is: the one whose ledger holds its id.
+  for (auto& worker : workers_)
+    worker->post(
+        [id, request = static_cast<std::uint64_t>(rec.request_id), answer](RobotWorker& w) {
+          if (w.help_id() != id) return;
+          if (auto r = w.dm().answer_help(request, answer); !r)
+            spdlog::warn("the dialogue manager refused the answer: {}", r.error().str());
+        });
   return Outcome::ok(to_json(*done));
 }
 
@@ -242,9 +316,12 @@ Outcome Application::reset(const std::string& world) {
       (std::filesystem::path(settings_.worlds_dir) / (world + ".json")).string();
   if (!std::filesystem::exists(path))
     return Outcome::fail(404, "not_found", "no world '" + world + "' in " + settings_.worlds_dir);
-  auto spec = sim::load_world_file(path, domain_);
-  if (!spec) return Outcome::fail(400, "bad_world", spec.error().str());
-  worker_->post([this, spec = std::move(spec).value(), world, path](RobotWorker& w) mutable {
+  auto loaded = sim::load_world_file(path, domain_);
+  if (!loaded) return Outcome::fail(400, "bad_world", loaded.error().str());
+  const sim::WorldSpec spec = std::move(loaded).value();
+  // Once for the fleet, on the first robot's worker: the orders failed, a new run; then every
+  // robot's world reset and its dialogue manager made anew.
+  workers_.front()->post([this, world, path](RobotWorker& w) {
     if (auto failed = store_.orders().fail_pending("the operator reset the world to " + world)) {
       for (const auto& o : *failed)
         w.publish("order", {{"order_id", std::to_string(o.id)},
@@ -252,7 +329,7 @@ Outcome Application::reset(const std::string& world) {
                             {"status", o.status},
                             {"reason", o.reason}});
     }
-    orders_.clear();  // failed above; a new robot hears nothing of them
+    orders_->clear();  // failed above; a new robot hears nothing of them
     auto run = store_.runs().start(settings_.domain_path, path, settings_.run_config);
     if (run) {
       std::lock_guard lk(snap_mutex_);
@@ -260,46 +337,59 @@ Outcome Application::reset(const std::string& world) {
     } else {
       spdlog::error("cannot start a run: {}", run.error().str());
     }
-    if (settings_.outside_control) settings_.outside_control->reset_world(path);
-    w.rebuild(initial_state(spec), world);
-    w.on_robot(
-        RobotEvent{"reset(" + world + ")", FailureKind::kNone, "the world was reset to " + world});
   });
+  for (std::size_t i = 0; i < workers_.size(); ++i)
+    workers_[i]->post([this, spec, world, path, i](RobotWorker& w) {
+      if (w.control()) w.control()->reset_world(path);
+      w.rebuild(initial_state(spec, settings_.robots[i]), world);
+      w.on_robot(RobotEvent{"reset(" + world + ")", FailureKind::kNone,
+                            "the world was reset to " + world});
+    });
   return Outcome::ok({{"accepted", true}, {"world", world}}, 202);
 }
 
 Outcome Application::cancel_cycle() {
-  const bool running = worker_->stepping();
-  if (running) cancel_cycle_ = true;
+  bool running = false;
+  for (std::size_t i = 0; i < workers_.size(); ++i)
+    if (workers_[i]->stepping()) {
+      *cancels_[i] = true;
+      running = true;
+    }
   return Outcome::ok({{"running", running}}, 202);
 }
 
-void Application::robot_notice(std::string what, std::string detail, bool lost) {
-  worker_->post([what = std::move(what), detail = std::move(detail), lost](RobotWorker& w) {
-    w.on_robot(RobotEvent{what, lost ? FailureKind::kRobotLost : FailureKind::kNone, detail});
-  });
+void Application::robot_notice(const std::string& robot, std::string what, std::string detail,
+                               bool lost) {
+  for (auto& worker : workers_)
+    if (worker->robot() == robot)
+      worker->post([what = std::move(what), detail = std::move(detail), lost](RobotWorker& w) {
+        w.on_robot(RobotEvent{what, lost ? FailureKind::kRobotLost : FailureKind::kNone, detail});
+      });
 }
 
 Outcome Application::emergency_stop(bool engage) {
-  // The robot first, from this thread: it stops by itself, whatever the worker is waiting on.
-  if (settings_.outside_control) settings_.outside_control->emergency_stop(engage);
-  estop_ = engage;  // at once: the worker checks it before every step
+  // The robots first, from this thread: each stops by itself, whatever its worker waits on.
+  for (const RobotSlot& r : settings_.robots)
+    if (r.control) r.control->emergency_stop(engage);
+  estop_ = engage;  // at once: the workers check it before every step
   {
-    // ... and the state says so at once, not after the worker's next snapshot.
+    // ... and the state says so at once, not after the workers' next snapshots.
     std::lock_guard lk(snap_mutex_);
-    if (state_) {
-      json s = json::parse(*state_, nullptr, false);
+    for (auto& [name, snap] : snapshots_) {
+      if (!snap.state) continue;
+      json s = json::parse(*snap.state, nullptr, false);
       if (s.is_object()) {
         s["emergency_stop"] = engage;
-        state_ = std::make_shared<const std::string>(dump_text(s));
+        snap.state = std::make_shared<const std::string>(dump_text(s));
       }
     }
   }
-  worker_->post([engage](RobotWorker& w) {
-    w.on_robot(RobotEvent{
-        engage ? "emergency_stop" : "emergency_release", FailureKind::kNone,
-        engage ? "the operator stopped the robot" : "the operator released the emergency stop"});
-  });
+  for (auto& worker : workers_)
+    worker->post([engage](RobotWorker& w) {
+      w.on_robot(RobotEvent{
+          engage ? "emergency_stop" : "emergency_release", FailureKind::kNone,
+          engage ? "the operator stopped the robot" : "the operator released the emergency stop"});
+    });
   return Outcome::ok({{"emergency_stop", engage}});
 }
 

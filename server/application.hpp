@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -23,6 +24,7 @@
 #include "inference/domain.hpp"
 #include "inference/planning.hpp"
 #include "inference/result.hpp"
+#include "inference/state.hpp"
 #include "inference/task/robot_port.hpp"
 #include "inference/task/task.hpp"
 #include "inference/term.hpp"
@@ -32,6 +34,9 @@
 
 namespace situate {
 class Store;
+}
+namespace situate::sim {
+struct WorldSpec;
 }
 
 namespace situate::server {
@@ -71,6 +76,14 @@ class OutsideRobot {
   virtual std::string reactive() const { return ""; }
 };
 
+// One robot of the fleet as the application is given it.
+struct RobotSlot {
+  std::string name;                    // unique in the fleet
+  situate::RobotPort* port = nullptr;  // required; owned by the caller, outliving the application
+  OutsideRobot* control = nullptr;     // may be null
+  std::string at;                      // where its beliefs start ("": the world file's)
+};
+
 struct AppSettings {
   // The domain, task and world already read and checked from the paths below (situate-server
   // reads them before it starts the robot); none: create() reads them.
@@ -84,13 +97,19 @@ struct AppSettings {
   situate::SearchAlgorithm planning_algorithm = situate::SearchAlgorithm::kAnytime;
   int help_timeout_s = 300;  // a help request's wait for an answer (0: for ever)
   nlohmann::json run_config = nlohmann::json::object();  // recorded with each run
-  // The robot (Golem-III or situate-sim over DDS; a test's own), owned by the caller and
-  // outliving the application; required. The world file gives the assistant's report and what
-  // else the robot knows at the start; the true world is what outside_control tells, if any.
+  // The fleet (Golem-III or situate-sim over DDS; a test's own), each robot owned by the
+  // caller and outliving the application; at least one. The world file gives the assistant's
+  // report and what else the robots know at the start; the true world is what each robot's
+  // control tells, if any. One robot may be given as outside_robot and outside_control
+  // instead: the fleet of one, named kDefaultRobot.
+  std::vector<RobotSlot> robots;
   situate::RobotPort* outside_robot = nullptr;
   OutsideRobot* outside_control = nullptr;  // with outside_robot; may be null
   std::string robot_kind = "sim";
 };
+
+// The name of the one robot of a fleet of one.
+inline constexpr const char* kDefaultRobot = "golem";
 
 class Application final : public AppFacade {
  public:
@@ -112,6 +131,8 @@ class Application final : public AppFacade {
 
   nlohmann::json health() const override;
   std::shared_ptr<const std::string> state_json() const override;
+  std::shared_ptr<const std::string> state_json(const std::string& robot) const override;
+  nlohmann::json robots() const override;
   nlohmann::json task_structure() const override;
   nlohmann::json world() const override;
   nlohmann::json domain() const override;
@@ -132,20 +153,29 @@ class Application final : public AppFacade {
   Outcome emergency_stop(bool engage) override;
   Outcome cancel_cycle() override;
 
-  // Something that happened to the robot outside the dialogue (its process exited, was
+  // Something that happened to robot `robot` outside the dialogue (its process exited, was
   // restarted): logged and pushed as a robot event. Any thread.
-  void robot_notice(std::string what, std::string detail, bool lost = false);
+  void robot_notice(const std::string& robot, std::string what, std::string detail,
+                    bool lost = false);
 
  private:
   Application(AppSettings settings, Store& store, StreamHub& hub, Metrics* metrics);
-  void replace_snapshot(Snapshot s);
+  void replace_snapshot(const std::string& robot, Snapshot s);
+  // Every robot's worker listens once more (an order or a report came). Any thread.
+  void poke_all();
+  // A worker not in the middle of a step, for what the order path posts (an order's event,
+  // its hearing); the first when every one is busy.
+  RobotWorker& quiet_worker();
+  // What robot `robot` knows at the start of a run: what the assistant says he placed (the
+  // starting beliefs), what else the world file says it knows, and where it starts.
+  WorldState initial_state(const sim::WorldSpec& spec, const RobotSlot& robot) const;
   // 409 out_of_stock when fewer than `wanted` units of `item` are left for a new order: the
   // robot believes none is in the world, or (where what is handed over leaves it) the orders
   // ahead have taken them. With order_mutex_ held.
   std::optional<Outcome> out_of_stock(const std::string& item, int wanted);
   // Records the order durably, queues it and lets the robot hear it. With order_mutex_ held.
   Outcome accept_order(const std::string& item, const std::string& role, const std::string& client);
-  // The order's own event on the stream, then the order in the robot's inbox. Any thread.
+  // The order's own event on the stream, then the order in the fleet's inboxes. Any thread.
   void hear_order(std::int64_t id, const std::string& item, const std::string& status);
 
   AppSettings settings_;
@@ -160,19 +190,26 @@ class Application final : public AppFacade {
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 
   std::atomic<bool> estop_{false};
-  std::atomic<bool> cancel_cycle_{false};  // read by the cycle's searches; cleared after each step
 
-  // The snapshot, replaced after every step.
+  // Each robot's snapshot, replaced after every step of its worker.
+  struct RobotSnapshot {
+    std::shared_ptr<const std::string> state;
+    nlohmann::json where;
+    nlohmann::json world;
+    std::string status = "stopped";
+  };
   mutable std::mutex snap_mutex_;
-  std::shared_ptr<const std::string> state_;
-  nlohmann::json where_;
-  nlohmann::json world_;
-  std::string dm_status_;
+  std::map<std::string, RobotSnapshot> snapshots_;
+  std::string latest_;  // the robot whose snapshot is the newest: its world view is the freshest
   std::int64_t run_id_ = 0;
-  OrderQueue orders_{domain_};  // the robot's inbox: the orders waiting, what is in stock
-  std::mutex order_mutex_;      // one order placed at a time: the robot hears them in id order
+  std::vector<std::string> names_;      // the fleet, in the configuration's order
+  std::unique_ptr<OrderQueue> orders_;  // the inboxes: the orders waiting, what is in stock
+  std::mutex order_mutex_;  // one order placed at a time: the robots hear them in id order
 
-  std::unique_ptr<RobotWorker> worker_;  // last: it runs on all of the above
+  // One per robot, in names_' order: the flag its cycle's searches read (cleared after each
+  // step), and its worker (last: it runs on all of the above).
+  std::vector<std::unique_ptr<std::atomic<bool>>> cancels_;
+  std::vector<std::unique_ptr<RobotWorker>> workers_;
 };
 
 }  // namespace situate::server

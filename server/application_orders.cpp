@@ -47,7 +47,7 @@ Outcome Application::place_order(const std::string& item, const std::string& rol
 }
 
 std::optional<Outcome> Application::out_of_stock(const std::string& item, int wanted) {
-  const std::string why = orders_.out_of_stock(item, wanted);
+  const std::string why = orders_->out_of_stock(item, wanted);
   if (why.empty()) return std::nullopt;
   if (metrics_) metrics_->on_order("out_of_stock");
   return Outcome::fail(409, "out_of_stock", "sorry, " + item + " is out of stock: " + why, "/item");
@@ -59,21 +59,28 @@ Outcome Application::accept_order(const std::string& item, const std::string& ro
   if (!o) return store_failure(o.error());
   const OrderRecord rec = *o;  // committed: only now may we acknowledge it
   json out = shown(domain_, rec);
-  orders_.push({rec.id, rec.item});
-  out["queue"] = orders_.place(rec.id);
+  orders_->push({rec.id, rec.item});
+  out["queue"] = orders_->place(rec.id);
   hear_order(rec.id, rec.item, rec.status);
   if (metrics_) metrics_->on_order(rec.status);
   return Outcome::ok(std::move(out), 202);
 }
 
 void Application::hear_order(std::int64_t id, const std::string& item, const std::string& status) {
-  worker_->post([this, id, item, status](RobotWorker& w) {
+  quiet_worker().post([this, id, item, status](RobotWorker& w) {
     if (!status.empty())
       w.publish("order", {{"order_id", std::to_string(id)},
                           {"content", "request(" + item + ")"},
                           {"status", status}});
-    orders_.hear({Term("request", {Term(item)}), OrderId::stored(id)});
+    orders_->hear({Term("request", {Term(item)}), OrderId::stored(id)});
+    poke_all();  // the robot that comes free first takes it
   });
+}
+
+RobotWorker& Application::quiet_worker() {
+  for (auto& w : workers_)
+    if (!w->stepping()) return *w;
+  return *workers_.front();
 }
 
 Outcome Application::get_order(std::int64_t id) {
@@ -81,13 +88,13 @@ Outcome Application::get_order(std::int64_t id) {
   if (!o) return store_failure(o.error());
   if (!*o) return Outcome::fail(404, "not_found", "no order " + std::to_string(id));
   json out = shown(domain_, **o);
-  if (json q = orders_.place(id); !q.is_null()) out["queue"] = std::move(q);
+  if (json q = orders_->place(id); !q.is_null()) out["queue"] = std::move(q);
   return Outcome::ok(std::move(out));
 }
 
 Outcome Application::cancel_order(std::int64_t id) {
   std::string item;
-  switch (orders_.cancel(id, item)) {
+  switch (orders_->cancel(id, item)) {
     case OrderQueue::Cancel::kServed:
       return Outcome::fail(409, "conflict",
                            "order " + std::to_string(id) +
@@ -108,7 +115,7 @@ Outcome Application::cancel_order(std::int64_t id) {
   const std::string reason = "cancelled by the operator while it waited";
   auto done = store_.orders().update(id, "failed", reason);
   if (!done) return store_failure(done.error());
-  worker_->post([id, item, reason](RobotWorker& w) {
+  quiet_worker().post([id, item, reason](RobotWorker& w) {
     w.on_order(OrderEvent{OrderId::stored(id), Term("request", {Term(item)}), "failed", reason});
   });
   return Outcome::ok(shown(domain_, *done));
@@ -136,9 +143,10 @@ Outcome Application::report(const std::vector<Placement>& placed) {
                            "the domain has no location '" + placed[i].location + "'",
                            p + "/location");
   }
-  worker_->post([this, placed](RobotWorker&) {
+  quiet_worker().post([this, placed](RobotWorker&) {
     for (const auto& pl : placed)
-      orders_.hear({Term("report", {Term(pl.item), Term(pl.location)}), {}});
+      orders_->hear({Term("report", {Term(pl.item), Term(pl.location)}), {}});
+    poke_all();  // every robot hears a report
   });
   return Outcome::ok({{"accepted", true}, {"count", placed.size()}}, 202);
 }

@@ -21,6 +21,33 @@ std::optional<Role> parse_role(std::string_view s) {
   return std::nullopt;
 }
 
+std::string robot_name_fault(const std::string& name) {
+  if (name.empty() || name.size() > 32) return "a robot's name has 1 to 32 characters";
+  for (const char ch : name)
+    if (!((ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-'))
+      return "a robot's name is of a-z, 0-9, _ and -: '" + name + "'";
+  return "";
+}
+
+Result<std::vector<RobotConfig>> parse_robot_list(const std::string& list) {
+  std::vector<RobotConfig> out;
+  std::size_t from = 0;
+  while (true) {
+    const auto comma = list.find(',', from);
+    const std::string name = list.substr(from, comma == std::string::npos ? comma : comma - from);
+    if (const std::string why = robot_name_fault(name); !why.empty())
+      return Error{"--robots", "", why};
+    for (const auto& other : out)
+      if (other.name == name) return Error{"--robots", "", "a second robot named '" + name + "'"};
+    out.push_back({name, "", ""});
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  if (out.size() > static_cast<std::size_t>(limits::kRobots.max))
+    return Error{"--robots", "", "at most " + std::to_string(limits::kRobots.max) + " robots"};
+  return out;
+}
+
 namespace {
 
 struct Reader {
@@ -84,6 +111,7 @@ const std::map<std::string, std::set<std::string>>& config_keys() {
         "limits",
         "db",
         "robot",
+        "robots",
         "dds_profile",
         "ros2_distro",
         "ros2_namespace",
@@ -99,6 +127,7 @@ const std::map<std::string, std::set<std::string>>& config_keys() {
         "retention",
         "log_level"}},
       {"/listen", {"address", "port"}},
+      {"/robots/-", {"name", "at", "partition"}},
       {"/tokens/-", {"token", "role", "name"}},
       {"/limits",
        {"body_bytes", "header_bytes", "request_timeout_ms", "ws_queue", "ws_send_buffer_bytes",
@@ -163,6 +192,29 @@ Result<ServerConfig> parse_config(const json& j, const std::string& source) {
   r.str(j, "db", "", c.db);
   r.str(j, "robot", "", c.robot);
   if (c.robot != "sim" && c.robot != "dds") r.fail("/robot", "must be 'sim' or 'dds'");
+  if (j.contains("robots")) {
+    const json& rs = j["robots"];
+    if (!rs.is_array() || rs.empty() || rs.size() > static_cast<std::size_t>(limits::kRobots.max)) {
+      r.fail("/robots", "must be a list of 1.." + std::to_string(limits::kRobots.max) +
+                            " robots, each {name, at?, partition?}");
+    } else {
+      c.robots.clear();
+      for (std::size_t i = 0; i < rs.size(); ++i) {
+        const auto p = pointer_join("/robots", i);
+        if (!r.object(rs[i], p, keys.at("/robots/-"))) break;
+        RobotConfig robot;
+        r.str(rs[i], "name", p, robot.name);
+        r.str(rs[i], "at", p, robot.at);
+        r.str(rs[i], "partition", p, robot.partition);
+        if (const std::string why = robot_name_fault(robot.name); !why.empty())
+          r.fail(pointer_join(p, "name"), why);
+        for (const auto& other : c.robots)
+          if (other.name == robot.name)
+            r.fail(pointer_join(p, "name"), "a second robot named '" + robot.name + "'");
+        c.robots.push_back(std::move(robot));
+      }
+    }
+  }
   r.str(j, "dds_profile", "", c.dds_profile);
   if (c.dds_profile != "situate" && c.dds_profile != "ros2")
     r.fail("/dds_profile", "must be 'situate' or 'ros2'");

@@ -44,6 +44,18 @@ struct Limits {
   std::size_t connections = 1024;
 };
 
+// One robot of the fleet the server drives (docs/fleet.md).
+struct RobotConfig {
+  std::string name;       // [a-z0-9_-], 1..32 characters, unique in the fleet
+  std::string at;         // where it starts ("": where the world file says, else home)
+  std::string partition;  // its DDS partition, or ROS 2 namespace ("": its name; with sim, unique)
+  bool operator==(const RobotConfig&) const = default;
+};
+// Checks a robot's name; "" when it is good, else why not.
+std::string robot_name_fault(const std::string& name);
+// "a,b,c" (--robots) -> robots of those names; an error names the bad one.
+Result<std::vector<RobotConfig>> parse_robot_list(const std::string& list);
+
 struct ServerConfig {
   std::string address = "127.0.0.1";
   std::uint16_t port = 8080;
@@ -59,6 +71,9 @@ struct ServerConfig {
   Limits limits;
   std::string db = "situate.db";
   std::string robot = "sim";  // sim | dds
+  // The fleet (at most limits::kRobots): one robot, golem, unless the configuration or
+  // --robots says more.
+  std::vector<RobotConfig> robots = {{"golem", "", ""}};
   // How the robot's messages go on DDS (robot/dds/core/profile.hpp): situate | ros2 (docs/ros2.md).
   std::string dds_profile = "situate";
   // With ros2: the ROS 2 distribution of the robot's Nav2, humble | iron | jazzy (its

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <utility>
 
@@ -30,18 +31,50 @@ std::optional<std::int64_t> DdsOutsideRobot::silence_ms() const {
   return s ? std::optional<std::int64_t>(s->count()) : std::nullopt;
 }
 
+std::string DdsOutsideRobot::truth_file() const {
+  if (truth_dir_.empty()) return "";
+  return truth_dir_ + "/truth-" + std::to_string(resets_) + ".json";
+}
+
+// Read from the file, not from this robot's DDS: the other robots change it too, and each
+// simulator publishes the truth only after its own commands.
+std::optional<nlohmann::json> DdsOutsideRobot::shared_truth() const {
+  std::ifstream in(truth_file());
+  if (!in) return std::nullopt;
+  auto j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return std::nullopt;
+  return j;
+}
+
 std::optional<nlohmann::json> DdsOutsideRobot::truth() {
+  if (!truth_dir_.empty()) {
+    auto t = shared_truth();
+    if (!t || !t->contains("contents")) return std::nullopt;
+    return (*t)["contents"];
+  }
   return json_object(robot_.sim_truth());
 }
 
 std::optional<nlohmann::json> DdsOutsideRobot::truth_handed_over() {
+  if (!truth_dir_.empty()) {
+    auto t = shared_truth();
+    if (!t) return std::nullopt;
+    return t->value("handed_over", nlohmann::json::object());
+  }
   return json_object(robot_.sim_truth_handed_over());
 }
 
 std::optional<std::vector<Term>> DdsOutsideRobot::truth_facts() {
-  auto text = robot_.sim_truth_facts();
-  if (!text) return std::nullopt;
-  auto j = nlohmann::json::parse(*text, nullptr, false);
+  nlohmann::json j;
+  if (!truth_dir_.empty()) {
+    auto t = shared_truth();
+    if (!t) return std::nullopt;
+    j = t->value("facts", nlohmann::json::array());
+  } else {
+    auto text = robot_.sim_truth_facts();
+    if (!text) return std::nullopt;
+    j = nlohmann::json::parse(*text, nullptr, false);
+  }
   if (j.is_discarded() || !j.is_array()) return std::nullopt;
   std::vector<Term> facts;
   for (const auto& f : j)
@@ -66,7 +99,10 @@ nlohmann::json DdsOutsideRobot::info() const {
 
 void DdsOutsideRobot::reset_world(const std::string& path) {
   if (!sim_) return;  // a real robot cannot be reset
-  sim_->restart_with_world(path);
+  // A fleet's robots all start again in a new truth, made from the new world by the first of
+  // them to start; the old one is left to the robots not yet restarted.
+  if (!truth_dir_.empty()) ++resets_;
+  sim_->restart_with_world(path, truth_file());
   robot_.wait_for_robot(std::chrono::seconds(10));
 }
 

@@ -16,8 +16,14 @@ namespace situate::server {
 class DdsOutsideRobot final : public OutsideRobot {
  public:
   // `robot` and `sim` (null with --robot dds) must outlive it; `kind` is "sim" or "dds".
-  DdsOutsideRobot(dds::DdsRobot& robot, SimProcess* sim, std::string kind)
-      : robot_(robot), sim_(sim), kind_(std::move(kind)) {}
+  // `truth_dir`: where a fleet's simulated robots keep the truth they share, one file per
+  // world since the start or the last reset (truth-N.json); "" for a robot alone in its world,
+  // whose truth comes over DDS.
+  DdsOutsideRobot(dds::DdsRobot& robot, SimProcess* sim, std::string kind,
+                  std::string truth_dir = "")
+      : robot_(robot), sim_(sim), kind_(std::move(kind)), truth_dir_(std::move(truth_dir)) {}
+  // The truth file of the world now ("" when there is none).
+  std::string truth_file() const;
 
   std::string link() const override;
   std::optional<std::int64_t> silence_ms() const override;
@@ -30,9 +36,14 @@ class DdsOutsideRobot final : public OutsideRobot {
   std::string reactive() const override;
 
  private:
+  // The fleet's shared truth as it is now in its file; nullopt when it cannot be read.
+  std::optional<nlohmann::json> shared_truth() const;
+
   dds::DdsRobot& robot_;
   SimProcess* sim_;
   std::string kind_;
+  std::string truth_dir_;
+  int resets_ = 0;  // worker thread
 };
 
 }  // namespace situate::server

@@ -52,6 +52,11 @@ class AppFacade {
   // The latest snapshot of the running task, serialized: robot, beliefs, observations, current
   // situation, emotion. Taken after every step of the dialogue manager.
   virtual std::shared_ptr<const std::string> state_json() const = 0;
+  // The same of robot `robot` of the fleet; null when there is no such robot.
+  virtual std::shared_ptr<const std::string> state_json(const std::string& robot) const = 0;
+  // {robots: [{name, at, holding, link, alive, emotion, situation, status, order, plan}]}: every
+  // robot of the fleet as its last snapshot shows it.
+  virtual nlohmann::json robots() const = 0;
   // The task structure as loaded, with the current situation.
   virtual nlohmann::json task_structure() const = 0;
   // The world as believed, as observed and (simulated robot only) as it truly is.

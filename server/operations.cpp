@@ -77,10 +77,17 @@ HttpResponse get_openapi(const Call&) {
 
 // ---- Reads of the running task.
 
+// ?robot=NAME: that robot of the fleet's; without it, the first robot's.
 HttpResponse get_state(const Call& c) {
+  const std::string robot = query_param(c.req.target, "robot");
+  const auto state = robot.empty() ? c.app.state_json() : c.app.state_json(robot);
+  if (!state) return error_response(404, "not_found", "no robot '" + robot + "' in the fleet");
   HttpResponse out;
-  out.body = *c.app.state_json();
+  out.body = *state;
   return out;
+}
+HttpResponse get_robots(const Call& c) {
+  return json_response(c.app.robots());
 }
 
 HttpResponse get_task(const Call& c) {
@@ -223,6 +230,7 @@ constexpr std::array kRoutes{
     Route{"GET", "/api/v1/health", Access::kPublic, get_health},
     Route{"GET", "/api/v1/openapi.json", Access::kPublic, get_openapi},
     Route{"GET", "/api/v1/state", Access::kOperator, get_state},
+    Route{"GET", "/api/v1/robots", Access::kOperator, get_robots},
     Route{"GET", "/api/v1/task", Access::kOperator, get_task},
     Route{"GET", "/api/v1/world", Access::kOperator, get_world},
     Route{"GET", "/api/v1/domain", Access::kAnyRole, get_domain},

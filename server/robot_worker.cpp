@@ -38,12 +38,14 @@ struct RobotWorker::Executor {
 RobotWorker::RobotWorker(WorkerContext c)
     : ctx_(std::move(c)),
       help_(ctx_.store),
-      stream_(ctx_.hub, ctx_.metrics, ctx_.run_id,
-              [this](const HelpEvent& e, json& payload) {
-                if (const auto id = help_.stored()) payload["help_id"] = *id;
-                if (!e.answered && ctx_.settings.help_timeout_s > 0)
-                  payload["timeout_s"] = ctx_.settings.help_timeout_s;
-              }),
+      stream_(
+          ctx_.hub, ctx_.metrics, ctx_.run_id,
+          [this](const HelpEvent& e, json& payload) {
+            if (const auto id = help_.stored()) payload["help_id"] = *id;
+            if (!e.answered && ctx_.settings.help_timeout_s > 0)
+              payload["timeout_s"] = ctx_.settings.help_timeout_s;
+          },
+          ctx_.robot),
       exec_(std::make_unique<Executor>()) {
   // The dialogue manager's events, to each observer in this order: the help request's record
   // first (the stream's event carries its id), then the event log, the stream, the metrics.
@@ -71,15 +73,14 @@ void RobotWorker::rebuild(WorldState initial, std::string world_name) {
   if (ctx_.settings.cycle_deadline_ms > 0)
     options.cycle_budget = std::chrono::milliseconds(ctx_.settings.cycle_deadline_ms);
   options.inbox = &ctx_.inbox;
-  dm_ = std::make_unique<DialogueManager>(ctx_.domain, ctx_.task, *ctx_.settings.outside_robot,
-                                          events_, std::move(initial), options);
+  dm_ = std::make_unique<DialogueManager>(ctx_.domain, ctx_.task, ctx_.port, events_,
+                                          std::move(initial), options);
 }
 
 void RobotWorker::start() {
   if (exec_->thread.joinable()) return;
-  if (ctx_.settings.outside_control)
-    asio::post(exec_->io, [this] { on_link_timer(); });  // the first look at once
-  asio::post(exec_->io, [this] { schedule(); });         // a task may start by itself
+  if (ctx_.control) asio::post(exec_->io, [this] { on_link_timer(); });  // the first look at once
+  asio::post(exec_->io, [this] { schedule(); });  // a task may start by itself
   set_idle(false);
   exec_->thread = std::thread([this] { exec_->io.run(); });
 }
@@ -213,7 +214,7 @@ void RobotWorker::on_link_timer() {
 }
 
 bool RobotWorker::check_robot() {
-  OutsideRobot* o = ctx_.settings.outside_control;
+  OutsideRobot* o = ctx_.control;
   if (!o) return false;
   bool changed = false;
   if (std::string r = o->reactive(); r != reactive_) {
@@ -226,6 +227,7 @@ bool RobotWorker::check_robot() {
   std::string now = o->link();
   if (now == link_) return changed;
   const std::string was = std::exchange(link_, now);
+  if (ctx_.available) ctx_.available(now == "alive");
   if (was.empty() && now == "alive") return true;  // as it should be from the start
   // A lost link says how long ago the last heartbeat came: the event log then tells how soon
   // after it the robot was seen lost, afraid and asking for help
@@ -260,10 +262,10 @@ void RobotWorker::expire_help() {
 }
 
 void RobotWorker::snapshot() {
-  RobotView view{ctx_.settings.robot_kind, link_,  reactive_, world_name_,
-                 ctx_.estop.load(),        broken_};
+  RobotView view{ctx_.settings.robot_kind, link_,   reactive_, world_name_,
+                 ctx_.estop.load(),        broken_, ctx_.robot};
   RobotTruth truth;
-  if (OutsideRobot* o = ctx_.settings.outside_control; o && dm_) {
+  if (OutsideRobot* o = ctx_.control; o && dm_) {
     truth.contents = o->truth();
     if (truth.contents) {
       truth.facts = o->truth_facts();

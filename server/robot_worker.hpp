@@ -31,10 +31,13 @@
 
 namespace situate::server {
 
-// What the worker may use of the application, and no more: the settings and what create()
-// built once (read-only), the store, the hub and the metrics, the inbox it hears people from,
-// the flags it reads, and where it leaves its snapshot.
+// What the worker may use of the application, and no more: its robot, the settings and what
+// create() built once (read-only), the store, the hub and the metrics, the inbox it hears
+// people from, the flags it reads, and where it leaves its snapshot.
 struct WorkerContext {
+  std::string robot;      // its name in the fleet
+  RobotPort& port;        // the robot; it must outlive the worker
+  OutsideRobot* control;  // what else it tells and takes (may be null)
   const AppSettings& settings;
   const Domain& domain;
   const TaskStructure& task;
@@ -47,13 +50,14 @@ struct WorkerContext {
   const std::atomic<bool>& estop;
   std::function<std::int64_t()> run_id;
   std::function<void(Snapshot)> replace_snapshot;
+  // Told each change of whether the robot can serve (its link alive or not); may be empty.
+  std::function<void(bool)> available = {};
 };
 
 class RobotWorker final {
  public:
   using Command = std::function<void(RobotWorker&)>;
 
-  // `settings.outside_robot` is the robot; it must outlive the worker.
   explicit RobotWorker(WorkerContext c);
   ~RobotWorker();  // stop()
   RobotWorker(const RobotWorker&) = delete;
@@ -77,6 +81,10 @@ class RobotWorker final {
   // Leaves a snapshot for the readers. Before start() or on the worker's thread.
   void snapshot();
 
+  const std::string& robot() const { return ctx_.robot; }
+  // The store's id of the help request this robot waits on (0: none). Worker thread.
+  std::int64_t help_id() const { return help_.waiting_id(); }
+  OutsideRobot* control() const { return ctx_.control; }
   // For commands, on the worker's thread.
   DialogueManager& dm() { return *dm_; }
   void publish(const char* type, nlohmann::json payload) {

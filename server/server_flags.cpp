@@ -71,6 +71,15 @@ int parse_server_flags(int argc, char** argv, ServerFlags& f) {
                  "overrides the configuration's dds_profile")
       ->check(CLI::IsMember({"situate", "ros2"}))
       ->type_name("situate|ros2");
+  app.add_option("--robots", f.robots,
+                 "the fleet, by name (a,b,c): one server drives them all, each order to the "
+                 "robot that would finish it first (docs/fleet.md); it overrides the "
+                 "configuration's robots")
+      ->check([](const std::string& v) {
+        auto r = parse_robot_list(v);
+        return r ? std::string() : r.error().message;
+      })
+      ->type_name("NAMES");
   app.add_option("--sim-time-scale", f.sim_time_scale,
                  "with sim: a move of situate-sim takes the domain's travel time x X seconds "
                  "(default 0: at once; 1 shows believable motion)")
@@ -124,6 +133,8 @@ ServerConfig with_flags(ServerConfig config, const ServerFlags& f) {
   if (f.domain) config.domain = *f.domain;
   if (f.task) config.task = *f.task;
   if (f.log_level) config.log_level = *f.log_level;
+  if (f.robots)
+    if (auto r = parse_robot_list(*f.robots)) config.robots = std::move(r).value();
   return config;
 }
 

@@ -12,7 +12,7 @@ namespace situate::server {
 struct ServerFlags {
   bool version = false;
   std::optional<std::string> config, check_config, db, robot, world, domain, task, log_level,
-      dds_partition, dds_profile;
+      dds_partition, dds_profile, robots;
   std::string export_format = "json";     // with --export-run: json or mcap
   std::optional<std::string> export_out;  // with --export-run: the file to write (default stdout)
   std::optional<long long> port, dds_domain, export_run;

@@ -145,8 +145,11 @@ int export_run(const StoreSettings& settings, const ServerFlags& flags) {
 class RobotLink {
  public:
   // Opens DDS and, with sim, starts the simulator; "" or why it cannot.
-  std::string open(const ServerConfig& config, dds::DdsRobotOptions options, double time_scale,
-                   const std::string& domain_path, const std::string& world_path) {
+  // `robot`: the fleet's robot this link is for; `shared_truth`: with sim, the file its
+  // simulator shares the world through with the fleet's others ("": a robot alone).
+  std::string open(const ServerConfig& config, const RobotConfig& robot,
+                   dds::DdsRobotOptions options, double time_scale, const std::string& domain_path,
+                   const std::string& world_path, const std::string& shared_truth) {
     options_ = std::move(options);
     if (dds::ensure_loopback_config().empty())
       return "no DDS configuration: set CYCLONEDDS_URI or install deploy/cyclonedds-loopback.xml";
@@ -159,6 +162,7 @@ class RobotLink {
       SimProcessOptions so;
       so.program = SimProcess::find_program();
       so.world = world_path;
+      so.shared_truth = shared_truth;
       std::ostringstream scale;
       scale << time_scale;
       so.args = {"--domain",      domain_path,
@@ -167,7 +171,12 @@ class RobotLink {
                  "--dds-profile", dds::to_string(options_.profile),
                  "--ros2-distro", dds::to_string(options_.ros2_distro),
                  "--time-scale",  scale.str(),
-                 "--log-level",   config.log_level};
+                 "--log-level",   config.log_level,
+                 "--name",        robot.name};
+      if (!robot.at.empty()) {
+        so.args.emplace_back("--at");
+        so.args.push_back(robot.at);
+      }
       if (!options_.ros2_names.ns.empty())
         so.args.insert(so.args.end(), {"--ros2-namespace", options_.ros2_names.ns});
       for (const std::string& rule : options_.ros2_names.remap)
@@ -215,11 +224,29 @@ class RobotLink {
 };
 
 // Serves until SIGINT or SIGTERM.
+// Where a simulated fleet keeps the truth its robots share: a directory of the server's own,
+// removed when it stops.
+class TruthDir {
+ public:
+  TruthDir() {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "situate-fleet-XXXXXX").string();
+    if (::mkdtemp(tmpl.data())) path_ = tmpl;
+  }
+  ~TruthDir() {
+    std::error_code ec;
+    if (!path_.empty()) std::filesystem::remove_all(path_, ec);
+  }
+  TruthDir(const TruthDir&) = delete;
+  TruthDir& operator=(const TruthDir&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 int serve(ServerConfig config, const ServerFlags& flags, const StoreSettings& store_settings) {
   dds::DdsRobotOptions dds_options;
-  if (config.robot == "sim") dds_options.partition = "sim-" + std::to_string(::getpid());
   if (flags.dds_domain) dds_options.domain = static_cast<std::uint32_t>(*flags.dds_domain);
-  if (flags.dds_partition) dds_options.partition = *flags.dds_partition;
   dds_options.profile =
       dds::parse_dds_profile(config.dds_profile).value_or(dds::DdsProfile::kSituate);
   dds_options.ros2_distro =
@@ -229,36 +256,66 @@ int serve(ServerConfig config, const ServerFlags& flags, const StoreSettings& st
     return usage_error(
         "no tokens: give a --config with tokens (deploy/situate.example.json) or set "
         "SITUATE_OPERATOR_TOKEN and SITUATE_KIOSK_TOKEN");
+  const bool fleet = config.robots.size() > 1;
+  if (fleet && flags.dds_partition)
+    return usage_error(
+        "--dds-partition names one robot's partition: give each robot of the "
+        "fleet its partition in the configuration's robots");
   const std::string domain_path = resolve_path(config.domain);
   const std::string world_path = resolve_path(config.world);
-  // The domain, task and world must fit each other before anything starts (the simulator too).
-  // Read once: the application takes it over below.
   auto setup = load_setup(domain_path, resolve_path(config.task), world_path);
   if (!setup) {
     spdlog::error("{}", setup.error().str());
     return 2;
   }
-  // Specification: the places' poses go with every navigation goal.
-  // Interpretation: transcriptions the robot heard but did not understand, in the domain's words.
-  const Domain robot_domain = setup->domain;  // outlives the DDS bridge that reads it
+  for (std::size_t i = 0; i < config.robots.size(); ++i)
+    if (const std::string& at = config.robots[i].at; !at.empty() && !setup->domain.location(at))
+      return usage_error("robots/" + std::to_string(i) + "/at: robot '" + config.robots[i].name +
+                         "' starts at '" + at + "', which the domain does not know");
+  const Domain robot_domain = setup->domain;  // outlives the DDS bridges that read it
   dds_options.places = place_poses(robot_domain);
   dds_options.vocabulary = &robot_domain;
 
-  // From here on the server serves: its lines carry the time (the journal adds its own).
   logging::set_style({.timestamps = true});
   dds::route_cyclone_log();
-  RobotLink link;
-  if (std::string err = link.open(config, dds_options, flags.sim_time_scale.value_or(0.0),
-                                  domain_path, world_path);
-      !err.empty()) {
-    spdlog::error("{}", err);
-    return 1;
+  std::optional<TruthDir> truth_dir;
+  if (fleet && config.robot == "sim") {
+    truth_dir.emplace();
+    if (truth_dir->path().empty()) {
+      spdlog::error("cannot make a directory for the fleet's shared world: {}",
+                    std::strerror(errno));
+      return 1;
+    }
   }
-  DdsOutsideRobot outside(link.robot(), link.sim(), config.robot);
+  // One link per robot: its DDS bridge in its partition and, with sim, its own situate-sim.
+  std::vector<std::unique_ptr<RobotLink>> links;
+  std::vector<std::unique_ptr<DdsOutsideRobot>> outside;
+  for (const RobotConfig& robot : config.robots) {
+    dds::DdsRobotOptions o = dds_options;
+    if (!robot.partition.empty())
+      o.partition = robot.partition;
+    else if (config.robot == "sim")  // never a simulator of another server on this machine
+      o.partition = "sim-" + std::to_string(::getpid()) + (fleet ? "-" + robot.name : "");
+    else if (fleet)
+      o.partition = robot.name;
+    if (!fleet && flags.dds_partition) o.partition = *flags.dds_partition;
+    auto link = std::make_unique<RobotLink>();
+    const std::string truth_file = truth_dir ? truth_dir->path() + "/truth-0.json" : std::string();
+    if (std::string err = link->open(config, robot, o, flags.sim_time_scale.value_or(0.0),
+                                     domain_path, world_path, truth_file);
+        !err.empty()) {
+      spdlog::error("robot '{}': {}", robot.name, err);
+      return 1;
+    }
+    outside.push_back(std::make_unique<DdsOutsideRobot>(link->robot(), link->sim(), config.robot,
+                                                        truth_dir ? truth_dir->path() : ""));
+    links.push_back(std::move(link));
+  }
 
   AppSettings app_settings;
-  app_settings.outside_robot = &link.robot();
-  app_settings.outside_control = &outside;
+  for (std::size_t i = 0; i < config.robots.size(); ++i)
+    app_settings.robots.push_back(
+        {config.robots[i].name, &links[i]->robot(), outside[i].get(), config.robots[i].at});
   app_settings.robot_kind = config.robot;
   app_settings.domain_path = domain_path;
   app_settings.setup = std::move(setup).value();
@@ -270,7 +327,10 @@ int serve(ServerConfig config, const ServerFlags& flags, const StoreSettings& st
   app_settings.planning_algorithm = situate::parse_algorithm(config.planning_algorithm)
                                         .value_or(situate::SearchAlgorithm::kAnytime);
   app_settings.help_timeout_s = config.help_timeout_s;
+  nlohmann::json fleet_names = nlohmann::json::array();
+  for (const RobotConfig& r : config.robots) fleet_names.push_back(r.name);
   app_settings.run_config = {{"robot", config.robot},
+                             {"robots", std::move(fleet_names)},
                              {"world", app_settings.world_path},
                              {"task", app_settings.task_path},
                              {"planning_algorithm", config.planning_algorithm}};
@@ -288,10 +348,12 @@ int serve(ServerConfig config, const ServerFlags& flags, const StoreSettings& st
     spdlog::error("{}", app.error().str());
     return 2;
   }
-  link.notice([a = app->get()](const SimProcessEvent& e) {
-    a->robot_notice("sim_process", e.detail + (e.pid ? " (pid " + std::to_string(e.pid) + ")" : ""),
-                    e.what == "exited");
-  });
+  for (std::size_t i = 0; i < links.size(); ++i)
+    links[i]->notice([a = app->get(), name = config.robots[i].name](const SimProcessEvent& e) {
+      a->robot_notice(name, "sim_process",
+                      e.detail + (e.pid ? " (pid " + std::to_string(e.pid) + ")" : ""),
+                      e.what == "exited");
+    });
   Api api(**app, config, &metrics);
   HttpServer server(
       api, hub,
@@ -308,7 +370,7 @@ int serve(ServerConfig config, const ServerFlags& flags, const StoreSettings& st
   // The I/O is done: let the worker finish its step, then write what is queued; the
   // simulator goes last (the worker may be waiting on a command to it).
   (*app)->stop();
-  link.stop();
+  for (auto& link : links) link->stop();
   (*store)->stop();
   spdlog::info("stopped");
   return 0;

@@ -58,6 +58,10 @@ Result<pid_t> SimProcess::start() {
 // does only async-signal-safe things between fork and exec (the server has threads).
 Result<pid_t> SimProcess::spawn_locked() {
   std::vector<std::string> args = {options_.program, "--world", options_.world};
+  if (!options_.shared_truth.empty()) {
+    args.emplace_back("--shared-truth");
+    args.push_back(options_.shared_truth);
+  }
   args.insert(args.end(), options_.args.begin(), options_.args.end());
   std::vector<char*> argv;
   argv.reserve(args.size() + 1);
@@ -160,11 +164,12 @@ void SimProcess::terminate(pid_t pid) {
   if (!cv_.wait_for(lk, options_.stop_grace, [&] { return pid_ != pid; })) ::kill(pid, SIGKILL);
 }
 
-void SimProcess::restart_with_world(const std::string& world) {
+void SimProcess::restart_with_world(const std::string& world, const std::string& shared_truth) {
   pid_t pid = 0;
   {
     std::lock_guard lk(mu_);
     options_.world = world;
+    if (!shared_truth.empty()) options_.shared_truth = shared_truth;
     if (stopping_ || !thread_.joinable()) return;
     replacing_ = true;
     pid = pid_;

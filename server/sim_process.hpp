@@ -26,6 +26,7 @@ struct SimProcessOptions {
   std::string program;            // the situate-sim executable
   std::vector<std::string> args;  // without --world
   std::string world;              // --world FILE
+  std::string shared_truth;       // --shared-truth FILE, for a fleet's robot ("": none)
   // Variables set in the child's environment, over the server's own (the rest it inherits).
   std::vector<std::pair<std::string, std::string>> environment;
   std::chrono::milliseconds restart_delay{1000};
@@ -50,8 +51,9 @@ class SimProcess {
   Result<pid_t> start();
   // Stops the child (SIGTERM, SIGKILL after stop_grace) for good and joins the thread.
   void stop();
-  // Replaces the child with one on `world` (SIGTERM, then a new start at once).
-  void restart_with_world(const std::string& world);
+  // Replaces the child with one on `world` (SIGTERM, then a new start at once); a fleet's
+  // robot in the truth `shared_truth` from then on ("": as before).
+  void restart_with_world(const std::string& world, const std::string& shared_truth = "");
 
   pid_t pid() const;
   int restarts() const;

@@ -77,6 +77,7 @@ Snapshot take_snapshot(const Domain& domain, const FactBase& static_facts,
     s["steps"] = dm->steps();
     s["cycles"] = dm->total_cycles();
     s["error"] = dm->error();
+    s["robot"]["name"] = robot.name;
     s["robot"]["kind"] = robot.kind;
     s["robot"]["link"] = robot.link.empty() ? "in_process" : robot.link;
     s["robot"]["reactive"] = robot.reactive;

@@ -31,6 +31,7 @@ struct RobotView {
   std::string world;     // the world file's name
   bool emergency_stop = false;
   bool broken = false;  // the dialogue manager threw; status "error"
+  std::string name;     // the robot's name in the fleet
 };
 
 struct Snapshot {

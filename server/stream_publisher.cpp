@@ -12,14 +12,20 @@ namespace situate::server {
 
 using nlohmann::json;
 
-StreamPublisher::StreamPublisher(StreamHub& hub, Metrics* metrics, RunId run_id, HelpNote help_note)
-    : hub_(hub), metrics_(metrics), run_id_(std::move(run_id)), help_note_(std::move(help_note)) {}
+StreamPublisher::StreamPublisher(StreamHub& hub, Metrics* metrics, RunId run_id, HelpNote help_note,
+                                 std::string robot)
+    : hub_(hub),
+      metrics_(metrics),
+      run_id_(std::move(run_id)),
+      help_note_(std::move(help_note)),
+      robot_(std::move(robot)) {}
 
 void StreamPublisher::publish(const char* type, json payload) {
-  const json e = {{"type", type},
-                  {"time_ms", now_ms()},
-                  {"run_id", run_id_ ? run_id_() : 0},
-                  {"payload", std::move(payload)}};
+  json e = {{"type", type},
+            {"time_ms", now_ms()},
+            {"run_id", run_id_ ? run_id_() : 0},
+            {"payload", std::move(payload)}};
+  if (!robot_.empty()) e["robot"] = robot_;
   hub_.publish(dump_text(e));  // what the robot heard may not be UTF-8
   if (metrics_) metrics_->on_event(type);
 }

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "inference/task/event_sink.hpp"
 
@@ -20,8 +21,10 @@ class StreamPublisher final : public EventSink {
   // What the application adds to a help event's payload (its id in the store, its timeout).
   using HelpNote = std::function<void(const HelpEvent&, nlohmann::json& payload)>;
 
-  // `hub` and `metrics` (may be null) must outlive the publisher.
-  StreamPublisher(StreamHub& hub, Metrics* metrics, RunId run_id, HelpNote help_note = {});
+  // `hub` and `metrics` (may be null) must outlive the publisher. `robot`: whose events these
+  // are, in every message ("robot"), so a dashboard tells the fleet's robots apart.
+  StreamPublisher(StreamHub& hub, Metrics* metrics, RunId run_id, HelpNote help_note = {},
+                  std::string robot = "");
 
   // An event the application itself tells (an order accepted, failed at a reset).
   void publish(const char* type, nlohmann::json payload);
@@ -38,6 +41,7 @@ class StreamPublisher final : public EventSink {
   Metrics* metrics_;
   RunId run_id_;
   HelpNote help_note_;
+  std::string robot_;
 };
 
 }  // namespace situate::server

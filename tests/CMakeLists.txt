@@ -148,6 +148,9 @@ situate_process_test(situate_unbidden unbidden_test.py 180)
 # The three shipped domains live (supermarket, puddle, ward): situate-server --robot sim on each
 # domain's task and world, driven through the API, the end state checked in the simulator's truth.
 situate_process_test(situate_domains_live domains_live_test.py 300)
+# A fleet of three simulated robots in one world, one server: the day's orders shared and a robot's
+# simulator killed mid-day (issue 28).
+situate_process_test(situate_fleet fleet_test.py 300)
 # The emergency stop mid-move against the real server and its child simulator; released, the order completes.
 situate_process_test(situate_estop estop_test.py 240)
 

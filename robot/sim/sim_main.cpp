@@ -8,7 +8,7 @@
 //   situate-sim --world FILE [--domain FILE] [--seed N] [--fail grasp|navigation|camera[:N] ...]
 //               [--time-scale X] [--obstacle PLACE|any[:MS]]
 //               [--dds-domain N] [--partition NAME] [--dds-profile situate|ros2]
-//               [--camera-dump DIR] [--name NAME] [--shared-truth FILE]
+//               [--camera-dump DIR] [--name NAME] [--at PLACE] [--shared-truth FILE]
 //
 // --name NAME: the robot's name, its body in the world and (unless --partition says otherwise)
 // its partition; default golem. --shared-truth FILE: the world's truth is shared with the other
@@ -67,6 +67,7 @@ struct Flags {
   std::uint32_t dds_domain = 0;
   double time_scale = 1.0;
   std::optional<std::string> obstacle;  // PLACE|any[:MS]
+  std::string at;                       // where it starts when its body is new ("": the world's)
 };
 
 int usage(const std::string& why) {
@@ -113,6 +114,10 @@ int parse(int argc, char** argv, Flags& f) {
   app.add_option("--partition", f.partition,
                  "the DDS partition the robot's topics are in (default: its name)")
       ->check(not_empty());
+  app.add_option("--at", f.at,
+                 "where the robot starts (default: where the world file says, else the "
+                 "domain's home); a robot already in a shared truth stays where it is")
+      ->type_name("PLACE");
   app.add_option("--shared-truth", f.shared_truth,
                  "share the world's truth with a fleet's other robots through FILE (made from "
                  "--world when it does not exist)")
@@ -204,6 +209,10 @@ int main(int argc, char** argv) {
   if (!spec) {
     spdlog::error("{}", spec.error().str());
     return 2;
+  }
+  if (!flags.at.empty()) {
+    if (!domain->location(flags.at)) return usage("--at: unknown place '" + flags.at + "'");
+    spec->robots_at[flags.name] = flags.at;
   }
   if (flags.seed) {
     spec->seeded_outcomes = true;

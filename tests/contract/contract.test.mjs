@@ -186,7 +186,7 @@ async function run(s) {
   const refs = JSON.stringify(doc).match(/"\$ref":"[^"]*"/g) || [];
   const c = new Contract(doc);
   check(refs.every((r) => c.pointer(r.slice(8, -1)) !== undefined), "every $ref in the document resolves");
-  for (const p of ["/api/v1/health", "/api/v1/state", "/api/v1/task", "/api/v1/world", "/api/v1/orders",
+  for (const p of ["/api/v1/health", "/api/v1/state", "/api/v1/robots", "/api/v1/task", "/api/v1/world", "/api/v1/orders",
     "/api/v1/orders/{id}", "/api/v1/reports", "/api/v1/cycles", "/api/v1/cycles/{id}", "/api/v1/help",
     "/api/v1/help/{id}/answer", "/api/v1/reset", "/api/v1/emergency-stop", "/api/v1/stream",
     "/api/v1/openapi.json", "/metrics", "/api/v1/domain", "/api/v1/runs/{id}/export"]) {
@@ -211,7 +211,7 @@ async function run(s) {
     "GET /metrics: 200 text/plain as documented");
 
   // ---- 401 on every protected operation; 403 as the kiosk on the operator's.
-  const operatorOnly = [["GET", "/api/v1/state"], ["GET", "/api/v1/task"], ["GET", "/api/v1/world"],
+  const operatorOnly = [["GET", "/api/v1/state"], ["GET", "/api/v1/robots"], ["GET", "/api/v1/task"], ["GET", "/api/v1/world"],
     ["GET", "/api/v1/cycles"], ["GET", "/api/v1/cycles/{id}"], ["GET", "/api/v1/help"], ["GET", "/api/v1/runs/{id}/export"],
     ["POST", "/api/v1/reports"], ["POST", "/api/v1/help/{id}/answer"], ["POST", "/api/v1/reset"],
     ["POST", "/api/v1/emergency-stop"], ["POST", "/api/v1/orders/{id}/cancel"], ["POST", "/api/v1/cycles/cancel"]];
@@ -287,6 +287,11 @@ async function run(s) {
   await expect(c, port, "GET", "/api/v1/orders/{id}", `/api/v1/orders/${id}`, 200, { token: KIOSK });
   // Mid-run snapshots: the situation and the robot as they change.
   await expect(c, port, "GET", "/api/v1/state", "/api/v1/state", 200, { token: OPERATOR });
+  const fleet = await expect(c, port, "GET", "/api/v1/robots", "/api/v1/robots", 200, { token: OPERATOR });
+  check(fleet.json?.robots?.length === 1 && fleet.json.robots[0].name === "golem",
+    `a fleet of one, golem (got ${JSON.stringify(fleet.json?.robots?.map((r) => r.name))})`);
+  await expect(c, port, "GET", "/api/v1/state", "/api/v1/state?robot=golem", 200, { token: OPERATOR });
+  await expect(c, port, "GET", "/api/v1/state", "/api/v1/state?robot=nobody", 404, { token: OPERATOR });
   await expect(c, port, "GET", "/api/v1/task", "/api/v1/task", 200, { token: OPERATOR });
   const delivered = await until("the kiosk's soda delivered", async () => {
     const r = await call(port, "GET", `/api/v1/orders/${id}`, { token: KIOSK });

@@ -171,6 +171,7 @@ TEST(ConfigSchema, KeysAreExactlyTheKeysTheReaderAccepts) {
   EXPECT_EQ(properties(schema), keys.at(""));
   EXPECT_EQ(properties(schema["properties"]["listen"]), keys.at("/listen"));
   EXPECT_EQ(properties(schema["properties"]["tokens"]["items"]), keys.at("/tokens/-"));
+  EXPECT_EQ(properties(schema["properties"]["robots"]["items"]), keys.at("/robots/-"));
   EXPECT_EQ(properties(schema["properties"]["limits"]), keys.at("/limits"));
   EXPECT_EQ(properties(schema["properties"]["retention"]), keys.at("/retention"));
   std::set<std::string> objects;
@@ -182,9 +183,12 @@ TEST(ConfigSchema, KeysAreExactlyTheKeysTheReaderAccepts) {
     for (const auto& name : names) {
       if (name == "$comment") continue;
       json j = json::object();
-      const std::string at = object == "/tokens/-" ? "/tokens/0/" + name : object + "/" + name;
+      const bool listed = object == "/tokens/-" || object == "/robots/-";
+      const std::string at =
+          listed ? object.substr(0, object.size() - 1) + "0/" + name : object + "/" + name;
       if (object == "/tokens/-")
         j["tokens"] = json::array({{{"token", "abcdefgh"}, {"role", "kiosk"}}});
+      if (object == "/robots/-") j["robots"] = json::array({{{"name", "a"}}});
       j[json::json_pointer(at)] = true;  // no key of the file is a boolean
       auto c = parse_config(j, "t.json");
       ASSERT_FALSE(c) << at;

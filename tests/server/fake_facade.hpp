@@ -22,6 +22,12 @@ class FakeFacade : public AppFacade {
         R"({"robot":{"at":"customer"},"beliefs":[],"observations":[],)"
         R"("situation":{"situation":"wait"},"emotion":{"emotion":"neutral","intensity":0}})");
   }
+  std::shared_ptr<const std::string> state_json(const std::string& robot) const override {
+    return robot == "golem" ? state_json() : nullptr;
+  }
+  nlohmann::json robots() const override {
+    return {{"robots", nlohmann::json::array({{{"name", "golem"}, {"at", "customer"}}})}};
+  }
   nlohmann::json task_structure() const override {
     return {{"task", {{"main", "serve"}}}, {"current", {{"situation", "wait"}}}};
   }

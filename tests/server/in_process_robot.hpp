@@ -1,8 +1,8 @@
 #pragma once
 // The simulated world of robot/sim/world.hpp in the test's own process, given to the
-// application as any robot is (AppSettings::outside_robot and outside_control): the robot port,
-// its truth as a simulator tells it, and a reset that starts the world again from a file. The
-// application's worker is the only thread that calls it once the application has started.
+// application as any robot is (AppSettings::robots, or outside_robot and outside_control): the
+// robot port, its truth as a simulator tells it, and a reset that starts the world again from a
+// file. The application's worker is the only thread that calls it once the application has started.
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -26,6 +26,16 @@ class InProcessRobot final : public RobotPort, public OutsideRobot {
     if (!setup) throw std::runtime_error(setup.error().str());
     domain_ = std::make_unique<Domain>(std::move(setup->domain));
     world_ = std::make_unique<sim::SimWorld>(*domain_, std::move(setup->world));
+  }
+  // Robot `name` of a fleet in `truth`, which the fleet's other robots share.
+  InProcessRobot(const std::string& domain_path, const std::string& task_path,
+                 const std::string& world_path, std::shared_ptr<sim::TruthHost> truth,
+                 const std::string& name) {
+    auto setup = load_setup(domain_path, task_path, world_path);
+    if (!setup) throw std::runtime_error(setup.error().str());
+    domain_ = std::make_unique<Domain>(std::move(setup->domain));
+    world_ =
+        std::make_unique<sim::SimWorld>(*domain_, std::move(setup->world), std::move(truth), name);
   }
 
   sim::SimWorld& world() { return *world_; }

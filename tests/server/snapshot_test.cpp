@@ -79,7 +79,7 @@ TEST_F(SnapshotTest, TheStateTheWorldAndTheOrderServed) {
   truth.contents = json{{"shelf3", {"soda", "biscuits"}}};
   truth.facts = std::vector<Term>{*static_facts_.facts().begin(), Term("puddle", {Term("door")})};
   truth.handed_over = json{{"soda", 0}};
-  const RobotView view{"sim", "", "", "paper", false, false};
+  const RobotView view{"sim", "", "", "paper", false, false, "golem"};
   const Snapshot s = take_snapshot(setup_->domain, static_facts_, dm.get(), view, truth);
 
   EXPECT_EQ(s.status, to_string(dm->status()));
@@ -114,7 +114,7 @@ TEST_F(SnapshotTest, ARealRobotTellsNoTruthAndALabelIsNoStoredOrder) {
   // A robot that heard an order by itself, with its own label "5": not the store's order 5.
   const auto dm = serving({Term("request", {Term("soda")}), OrderId("5")});
   ASSERT_FALSE(dm->current_order().order_id.empty());
-  const RobotView view{"dds", "lost", "obstacle", "paper", true, true};
+  const RobotView view{"dds", "lost", "obstacle", "paper", true, true, "b"};
   const Snapshot s = take_snapshot(setup_->domain, static_facts_, dm.get(), view, {});
   EXPECT_FALSE(s.serving);
   EXPECT_EQ(s.status, "error");  // broken

@@ -47,10 +47,13 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        /** Robot, beliefs, observations, current situation, emotion (operator) */
+        /** Robot, beliefs, observations, current situation, emotion (operator); of one robot of the fleet with ?robot=NAME, else of the first */
         get: {
             parameters: {
-                query?: never;
+                query?: {
+                    /** @description A robot of the fleet, by name (GET /api/v1/robots) */
+                    robot?: string;
+                };
                 header?: never;
                 path?: never;
                 cookie?: never;
@@ -64,6 +67,46 @@ export interface paths {
                     };
                     content: {
                         "application/json": components["schemas"]["State"];
+                    };
+                };
+                401: components["responses"]["Unauthorized"];
+                403: components["responses"]["Forbidden"];
+                404: components["responses"]["NotFound"];
+                429: components["responses"]["TooManyRequests"];
+            };
+        };
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/robots": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /** Every robot of the fleet: where it is, what it holds, its link, emotion, situation, the order it serves and its plan (operator) */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description The fleet */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["Robots"];
                     };
                 };
                 401: components["responses"]["Unauthorized"];
@@ -1000,7 +1043,10 @@ export interface components {
                 sim_pid?: number;
                 sim_restarts?: number;
             };
+            /** @description how many robots the fleet has (GET /api/v1/robots) */
+            robots?: number;
             uptime_s?: number;
+            /** @description the first robot's dialogue manager */
             dm_status?: string;
             emergency_stop?: boolean;
             run_id?: number;
@@ -1033,11 +1079,36 @@ export interface components {
             plan_step?: number;
             plan?: string[];
         };
+        Robots: {
+            robots: {
+                name: string;
+                at?: string | null;
+                holding?: {
+                    [key: string]: string;
+                };
+                /** @description alive, lost, never_seen or in_process */
+                link?: string | null;
+                alive: boolean;
+                emotion?: Record<string, never> | null;
+                /** @description the dialogue manager's status */
+                status: string;
+                situation?: string | null;
+                /** @description the order it serves, {id, item} */
+                order?: {
+                    id?: number;
+                    item?: string;
+                } | null;
+                plan?: string[];
+                plan_step?: number;
+            }[];
+        };
         State: {
             run_id?: number;
             status?: string;
             emergency_stop?: boolean;
             robot: {
+                /** @description its name in the fleet */
+                name?: string;
                 at?: string;
                 holding?: {
                     [key: string]: string;
@@ -1154,9 +1225,11 @@ export interface components {
             position: number;
             /** @description orders before it, the one being served included */
             ahead: number;
-            /** @description the robot is serving it now */
+            /** @description a robot is serving it now */
             serving?: boolean;
-            /** @description the deliveries ahead of it timed by the domain's travel and action times (seconds at time scale 1); null when the domain has no delivery to a hand-over place */
+            /** @description the robot serving it; null while it waits */
+            robot?: string | null;
+            /** @description the deliveries ahead of it timed by the domain's travel and action times (seconds at time scale 1), shared among the fleet's robots as each comes free; null when the domain has no delivery to a hand-over place */
             estimated_wait_s?: number | null;
         };
         OrderList: {
