@@ -37,6 +37,9 @@ struct WorldState {
   // Items the robot handed over at a hand-over place (Domain::is_handover): they have left the
   // world, so they are believed nowhere and no hypothesis puts them anywhere.
   std::vector<std::string> handed_over;
+  // Units the fleet's other robots serve or hold (inference/task/belief_board.hpp): not this
+  // robot's to serve, and in stock while another robot carries them.
+  std::vector<std::string> reserved;
   std::vector<Term> facts;  // anything else known (weather(dry), ...)
   // Static facts of the domain known to hold no longer (the broom taken from the closet):
   // every stage reads the domain's facts without these.

@@ -117,7 +117,7 @@ std::vector<std::string> name_seen(const Domain& domain, const WorldState& state
 std::string serving_unit(const Domain& domain, const WorldState& state, std::string_view product) {
   const auto free = [&](const std::string& u) {
     return product_of(u) == product && !contains(state.requests, u) &&
-           !contains(state.handed_over, u);
+           !contains(state.handed_over, u) && !contains(state.reserved, u);
   };
   // The unit the way to it and on to a hand-over place is shortest for; the first of equals.
   const auto way = [&](const std::string& place) {
@@ -164,6 +164,10 @@ std::map<std::string, int> units_in_stock(const Domain& domain, const WorldState
   for (const auto& p : believed(state))
     if (!domain.is_handover(p.location)) ++out[std::string(product_of(p.item))];
   for (const auto& [arm, item] : state.holding) ++out[std::string(product_of(item))];
+  // What another robot of the fleet carries is believed nowhere, and still in stock.
+  for (const auto& u : state.reserved)
+    if (!believed_place(state, u) && !held(state, u) && !contains(state.handed_over, u))
+      ++out[std::string(product_of(u))];
   return out;
 }
 

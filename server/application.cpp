@@ -10,9 +10,11 @@
 #include <mutex>
 #include <utility>
 
+#include "inference/task/beliefs.hpp"
 #include "robot/sim/world.hpp"
 #include "schemas/json_io.hpp"
 #include "server/domain_view.hpp"
+#include "server/fleet_beliefs.hpp"
 #include "server/metrics.hpp"
 #include "server/robot_worker.hpp"
 #include "server/setup.hpp"
@@ -70,6 +72,8 @@ Result<std::unique_ptr<Application>> Application::create(AppSettings settings, S
     app->names_.push_back(r.name);
   }
   app->orders_ = std::make_unique<OrderQueue>(app->domain_, app->names_);
+  if (app->names_.size() > 1)
+    app->beliefs_ = std::make_unique<FleetBeliefs>(app->shared_start(setup->world));
 
   auto run = store.runs().start(app->settings_.domain_path, app->settings_.world_path,
                                 app->settings_.run_config);
@@ -99,6 +103,12 @@ Result<std::unique_ptr<Application>> Application::create(AppSettings settings, S
             },
         .replace_snapshot =
             [a, name = r.name](Snapshot s) { a->replace_snapshot(name, std::move(s)); },
+        .available =
+            [a, name = r.name](bool can) {
+              a->orders_->set_available(name, can);
+              if (can) a->poke_all();  // back: the orders that waited for it may be taken
+            },
+        .beliefs = a->beliefs_.get(),
     });
     worker->rebuild(a->initial_state(setup->world, r),
                     std::filesystem::path(a->settings_.world_path).stem().string());
@@ -106,6 +116,10 @@ Result<std::unique_ptr<Application>> Application::create(AppSettings settings, S
     a->workers_.push_back(std::move(worker));
   }
   return app;
+}
+
+SharedBeliefs Application::shared_start(const sim::WorldSpec& spec) const {
+  return shared_part(Beliefs(domain_, initial_state(spec, settings_.robots.front())).state());
 }
 
 WorldState Application::initial_state(const sim::WorldSpec& spec, const RobotSlot& robot) const {
@@ -321,7 +335,7 @@ Outcome Application::reset(const std::string& world) {
   const sim::WorldSpec spec = std::move(loaded).value();
   // Once for the fleet, on the first robot's worker: the orders failed, a new run; then every
   // robot's world reset and its dialogue manager made anew.
-  workers_.front()->post([this, world, path](RobotWorker& w) {
+  workers_.front()->post([this, spec, world, path](RobotWorker& w) {
     if (auto failed = store_.orders().fail_pending("the operator reset the world to " + world)) {
       for (const auto& o : *failed)
         w.publish("order", {{"order_id", std::to_string(o.id)},
@@ -330,6 +344,7 @@ Outcome Application::reset(const std::string& world) {
                             {"reason", o.reason}});
     }
     orders_->clear();  // failed above; a new robot hears nothing of them
+    if (beliefs_) beliefs_->reset(shared_start(spec));
     auto run = store_.runs().start(settings_.domain_path, path, settings_.run_config);
     if (run) {
       std::lock_guard lk(snap_mutex_);

@@ -25,6 +25,7 @@
 #include "inference/planning.hpp"
 #include "inference/result.hpp"
 #include "inference/state.hpp"
+#include "inference/task/belief_board.hpp"
 #include "inference/task/robot_port.hpp"
 #include "inference/task/task.hpp"
 #include "inference/term.hpp"
@@ -44,6 +45,7 @@ namespace situate::server {
 class Metrics;
 class StreamHub;
 class RobotWorker;
+class FleetBeliefs;
 struct Snapshot;
 
 // What the application asks of an outside robot beyond the RobotPort (server_main.cpp
@@ -169,6 +171,8 @@ class Application final : public AppFacade {
   // What robot `robot` knows at the start of a run: what the assistant says he placed (the
   // starting beliefs), what else the world file says it knows, and where it starts.
   WorldState initial_state(const sim::WorldSpec& spec, const RobotSlot& robot) const;
+  // What the fleet believes together at the start of a run (the first robot's start).
+  SharedBeliefs shared_start(const sim::WorldSpec& spec) const;
   // 409 out_of_stock when fewer than `wanted` units of `item` are left for a new order: the
   // robot believes none is in the world, or (where what is handed over leaves it) the orders
   // ahead have taken them. With order_mutex_ held.
@@ -209,6 +213,7 @@ class Application final : public AppFacade {
   // One per robot, in names_' order: the flag its cycle's searches read (cleared after each
   // step), and its worker (last: it runs on all of the above).
   std::vector<std::unique_ptr<std::atomic<bool>>> cancels_;
+  std::unique_ptr<FleetBeliefs> beliefs_;  // a fleet's shared beliefs; null for one robot
   std::vector<std::unique_ptr<RobotWorker>> workers_;
 };
 

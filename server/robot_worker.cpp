@@ -73,6 +73,8 @@ void RobotWorker::rebuild(WorldState initial, std::string world_name) {
   if (ctx_.settings.cycle_deadline_ms > 0)
     options.cycle_budget = std::chrono::milliseconds(ctx_.settings.cycle_deadline_ms);
   options.inbox = &ctx_.inbox;
+  beliefs_seen_ = 0;  // a new dialogue manager adopts the fleet's beliefs at its first step
+  before_.reset();
   dm_ = std::make_unique<DialogueManager>(ctx_.domain, ctx_.task, ctx_.port, events_,
                                           std::move(initial), options);
 }
@@ -117,13 +119,32 @@ void RobotWorker::set_idle(bool idle) {
   if (idle) idle_cv_.notify_all();
 }
 
+void RobotWorker::adopt_shared() {
+  if (!ctx_.beliefs || !dm_) return;
+  if (auto newer = ctx_.beliefs->newer(ctx_.robot, beliefs_seen_))
+    dm_->adopt(newer->first, std::move(newer->second));
+  before_ = shared_part(dm_->state());
+}
+
+void RobotWorker::publish_shared() {
+  if (!ctx_.beliefs || !dm_ || !before_) return;
+  const WorldState& s = dm_->state();
+  std::vector<std::string> claims = s.requests;
+  for (const auto& [arm, unit] : s.holding) claims.push_back(unit);
+  ctx_.beliefs->publish(ctx_.robot, belief_change(*before_, shared_part(s)), std::move(claims),
+                        beliefs_seen_);
+  before_.reset();
+}
+
 void RobotWorker::run_command(const Command& command) {
   check_robot();
+  adopt_shared();
   try {
     command(*this);
   } catch (const std::exception& e) {
     spdlog::error("command failed: {}", e.what());
   }
+  publish_shared();
   poke_ = true;
   snapshot();
   {
@@ -154,6 +175,7 @@ void RobotWorker::step() {
   poke_ = false;
   check_robot();
   stepping_ = true;
+  adopt_shared();
   try {
     const DmStatus after = dm_->step();
     // Running into "waiting for input": more input may already be queued; listen once more.
@@ -162,6 +184,7 @@ void RobotWorker::step() {
     broken_ = true;
     spdlog::critical("the dialogue manager failed: {}", e.what());
   }
+  publish_shared();
   stepping_ = false;
   ctx_.cancel_cycle = false;  // a cancel is for the step that was running
   check_robot();              // a step that found the robot lost shows it in the same snapshot
@@ -195,7 +218,9 @@ void RobotWorker::arm_help_timer() {
     const auto now_due = help_.deadline(ctx_.settings.help_timeout_s);
     if (now_due && std::chrono::steady_clock::now() >= *now_due) {
       set_idle(false);
+      adopt_shared();
       expire_help();
+      publish_shared();
       snapshot();
     }
     schedule();

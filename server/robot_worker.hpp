@@ -24,6 +24,7 @@
 #include "inference/task/inbox.hpp"
 #include "inference/task/task.hpp"
 #include "server/application.hpp"
+#include "server/fleet_beliefs.hpp"
 #include "server/help_ledger.hpp"
 #include "server/metrics_observer.hpp"
 #include "server/snapshot.hpp"
@@ -52,6 +53,8 @@ struct WorkerContext {
   std::function<void(Snapshot)> replace_snapshot;
   // Told each change of whether the robot can serve (its link alive or not); may be empty.
   std::function<void(bool)> available = {};
+  // The fleet's shared beliefs (server/fleet_beliefs.hpp); null for a robot alone.
+  FleetBeliefs* beliefs = nullptr;
 };
 
 class RobotWorker final {
@@ -109,6 +112,10 @@ class RobotWorker final {
   // needed it: the order fails with the reason and the robot serves the next one.
   void expire_help();
   void set_idle(bool idle);
+  // Around every step and command: the fleet's newer beliefs adopted before, what it changed
+  // in them published after (nothing for a robot alone).
+  void adopt_shared();
+  void publish_shared();
 
   WorkerContext ctx_;
   HelpLedger help_;
@@ -123,6 +130,8 @@ class RobotWorker final {
   bool broken_ = false;       // the dialogue manager threw; no further steps until a reset
   bool step_queued_ = false;  // a step is posted, or the step delay runs
   std::atomic<bool> stepping_{false};
+  std::uint64_t beliefs_seen_ = 0;       // the fleet's beliefs' version last adopted
+  std::optional<SharedBeliefs> before_;  // the shared part as the step found it
 
   struct Executor;  // the io_context, its timers and its thread (robot_worker.cpp)
   std::unique_ptr<Executor> exec_;

@@ -24,6 +24,26 @@ Beliefs::Beliefs(const Domain& domain, WorldState initial)
   state_.own_beliefs = true;
 }
 
+void Beliefs::adopt(const SharedBeliefs& shared, std::vector<std::string> reserved) {
+  state_.report = shared.report;
+  state_.beliefs = shared.beliefs;
+  state_.own_beliefs = shared.own_beliefs || state_.own_beliefs;
+  state_.observations = shared.observations;
+  state_.handed_over = shared.handed_over;
+  state_.facts = shared.facts;
+  state_.retracted = shared.retracted;
+  state_.reserved = std::move(reserved);
+  if (!last_own_) return;
+  auto& obs = state_.observations;
+  for (auto it = obs.rbegin(); it != obs.rend(); ++it)
+    if (it->at == last_own_->at && it->seen == last_own_->seen) {
+      Observation mine = std::move(*it);
+      obs.erase(std::next(it).base());
+      obs.push_back(std::move(mine));
+      break;
+    }
+}
+
 FactBase Beliefs::knowledge() const {
   FactBase kb = static_facts(domain_, state_);
   for (const auto& f : state_.retracted) kb.erase(f);
@@ -92,6 +112,7 @@ void Beliefs::observe(const std::string& at, const std::vector<std::string>& see
     if (std::find(seen.begin(), seen.end(), t) == seen.end()) obs.seen.emplace_back(t);
   // A domain that reads no items on places (no `observes` pattern) observes facts.
   if (!domain_.diagnosis.observes) obs.seen.insert(obs.seen.end(), facts.begin(), facts.end());
+  last_own_ = obs;
   state_.observations.push_back(std::move(obs));
   // What perception can see here and did not is not here any more; what it saw is known.
   const std::vector<Term> known = known_facts();

@@ -11,6 +11,7 @@
 #include "inference/diagnosis.hpp"
 #include "inference/domain.hpp"
 #include "inference/state.hpp"
+#include "inference/task/belief_board.hpp"
 #include "inference/term.hpp"
 
 namespace situate {
@@ -74,6 +75,12 @@ class Beliefs {
   std::map<std::string, std::string> held_units(
       const std::map<std::string, std::string>& reported) const;
 
+  // ---- the fleet (belief_board.hpp)
+  // The fleet's shared beliefs take the place of these beliefs' shared part; where the robot
+  // is, what it holds and what it serves stay its own; `reserved` are the units the other
+  // robots serve or hold. The robot's own last observation stays its current one (the last).
+  void adopt(const SharedBeliefs& shared, std::vector<std::string> reserved);
+
   // ---- requests and stock
   void request(const std::string& unit);
   void served(const std::string& unit) { std::erase(state_.requests, unit); }
@@ -95,6 +102,7 @@ class Beliefs {
   // the unseen agent left there.
   std::map<std::string, std::set<std::string>> placed_by_robot_;
   std::map<std::string, std::set<std::string>> taken_by_robot_;
+  std::optional<Observation> last_own_;  // this robot's last observation
 };
 
 }  // namespace situate

@@ -89,6 +89,11 @@ class DialogueManager {
   // expired) in the order's failure; the help event says it expired.
   Result<bool> expire_help(std::uint64_t id, const std::string& reason);
 
+  // The fleet's shared beliefs, adopted between steps (Beliefs::adopt).
+  void adopt(const SharedBeliefs& shared, std::vector<std::string> reserved) {
+    beliefs_.adopt(shared, std::move(reserved));
+  }
+
   DmStatus status() const { return status_; }
   WhereReport where() const;
   const WorldState& state() const { return beliefs_.state(); }
