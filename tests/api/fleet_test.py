@@ -11,9 +11,10 @@ usage: fleet_test.py BIN_DIR SOURCE_DIR
    than one robot is seen serving (an order's queue names its robot while it is served), and
    the true world agrees: what was handed over is what was delivered, and the store still holds
    the rest of its stock.
-3. A robot's simulator killed between orders: the server restarts it under its name, and an
-   order placed right after the kill is delivered. (Failover of an order a lost robot was
-   serving is not built yet: issue 28.)
+3. A robot's simulator killed between orders is seen lost, restarted by the server under its
+   name, and the fleet delivers the orders placed after. (An order placed in the second before
+   the loss is seen may go to the lost robot, which then asks for help and holds it: failover
+   of a lost robot's order is not built yet, issue 28.)
 """
 import json
 import os
@@ -101,16 +102,24 @@ def main(bin_dir, src):
     check(pid > 0, "the first robot's simulator runs (pid %d)" % pid)
     if pid > 0:
         os.kill(pid, signal.SIGKILL)
-    st, o = request(port, "POST", "/api/v1/orders", KIOSK, {"item": "beer"})
-    check(st == 202, "an order is accepted right after the kill (%d)" % st)
-    if st == 202:
-        oid = o["id"]
-        done, took = wait_for("the beer after the kill", lambda: (lambda st, o: o["status"] if st == 200 and
-                              o["status"] in ("delivered", "failed") else None)(*get("/api/v1/orders/%d" % oid)), 60)
-        check(done == "delivered", "delivered by the fleet after the kill (%s, %.1f s)" % (done, took))
-    back, took = wait_for("the killed robot back", lambda: (lambda st, j: st == 200 and
+    # Seen lost, then back: the server restarts its simulator under its name.
+    lost, took = wait_for("robot a lost", lambda: (lambda st, j: st == 200 and
+                          not j["robots"][0]["alive"])(*get("/api/v1/robots")), 5, step=0.005)
+    check(bool(lost), "robot a is seen lost after the kill (%.2f s)" % took)
+    back, took = wait_for("robot a back", lambda: (lambda st, j: st == 200 and
                           all(r["alive"] for r in j["robots"]))(*get("/api/v1/robots")), 30)
-    check(bool(back), "the killed robot is alive again (%.1f s)" % took)
+    check(bool(back), "robot a is alive again (%.1f s)" % took)
+    st, h = get("/api/v1/health", "")
+    check(st == 200 and h["robot_detail"].get("sim_pid", pid) != pid, "a new simulator process for a")
+    for item in ("beer", "soup", "soda"):
+        st, o = request(port, "POST", "/api/v1/orders", KIOSK, {"item": item})
+        check(st == 202, "an order is accepted after the restart (%d)" % st)
+        if st != 202:
+            continue
+        oid = o["id"]
+        done, took = wait_for("the %s after the restart" % item, lambda: (lambda st, o: o["status"] if st == 200 and
+                              o["status"] in ("delivered", "failed") else None)(*get("/api/v1/orders/%d" % oid)), 60)
+        check(done == "delivered", "the %s delivered after the restart (%s, %.1f s)" % (item, done, took))
 
     stop([("situate-server", proc)], check)
     check.finish()
