@@ -59,8 +59,8 @@ using namespace situate::dds;
 
 struct Flags {
   std::string world, domain, partition, camera_dump, log_level = "info", dds_profile = "situate",
-                                         ros2_distro = "jazzy", ros2_namespace,
-                                         name = sim::kDefaultRobot, shared_truth;
+                                                     ros2_distro = "jazzy", ros2_namespace,
+                                                     name = sim::kDefaultRobot, shared_truth;
   std::vector<std::string> ros2_remap;
   std::optional<std::uint64_t> seed;
   std::vector<std::string> fails;
