@@ -373,11 +373,11 @@ Outcome Application::cancel_cycle() {
   return Outcome::ok({{"running", running}}, 202);
 }
 
-void Application::robot_notice(const std::string& robot, std::string what, std::string detail,
-                               bool lost) {
+void Application::robot_notice(const std::string& robot, const std::string& what,
+                               const std::string& detail, bool lost) {
   for (auto& worker : workers_)
     if (worker->robot() == robot)
-      worker->post([what = std::move(what), detail = std::move(detail), lost](RobotWorker& w) {
+      worker->post([what, detail, lost](RobotWorker& w) {
         w.on_robot(RobotEvent{what, lost ? FailureKind::kRobotLost : FailureKind::kNone, detail});
       });
 }

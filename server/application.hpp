@@ -157,7 +157,7 @@ class Application final : public AppFacade {
 
   // Something that happened to robot `robot` outside the dialogue (its process exited, was
   // restarted): logged and pushed as a robot event. Any thread.
-  void robot_notice(const std::string& robot, std::string what, std::string detail,
+  void robot_notice(const std::string& robot, const std::string& what, const std::string& detail,
                     bool lost = false);
 
  private:

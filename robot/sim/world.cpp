@@ -179,7 +179,8 @@ Truth initial_truth(const Domain& domain, const WorldSpec& spec) {
   return t;
 }
 
-SimWorld::SimWorld(const Domain& domain, WorldSpec spec, std::unique_ptr<vision::Camera> camera)
+SimWorld::SimWorld(const Domain& domain, const WorldSpec& spec,
+                   std::unique_ptr<vision::Camera> camera)
     : SimWorld(domain, spec, std::make_shared<LocalTruth>(initial_truth(domain, spec)),
                kDefaultRobot, std::move(camera)) {}
 

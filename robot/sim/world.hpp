@@ -71,7 +71,8 @@ class SimWorld : public RobotPort {
   // `camera`: what the robot's searches see through (robot/vision/camera.hpp); none: the exact
   // camera, which sees every package there (situate-sim passes the rendering one).
   // One robot, kDefaultRobot, alone in a truth of its own.
-  SimWorld(const Domain& domain, WorldSpec spec, std::unique_ptr<vision::Camera> camera = nullptr);
+  SimWorld(const Domain& domain, const WorldSpec& spec,
+           std::unique_ptr<vision::Camera> camera = nullptr);
   // The robot `name` in `truth`, which other robots may share: its body joins the truth where
   // the world says it starts, unless the truth has it already (a robot restarted finds its
   // body where it was left, holding what it held).

@@ -337,9 +337,10 @@ int run(const Args& a, const std::atomic<bool>& stop) {
 
   auto publish_status = [&] {
     std::vector<std::string> held;
+    const auto holding = world.holding();  // a copy: the truth is read under its lock
     for (const auto& arm : domain->robot.arms) {
-      const auto it = world.holding().find(arm);
-      held.push_back(it == world.holding().end() ? "" : it->second);
+      const auto it = holding.find(arm);
+      held.push_back(it == holding.end() ? "" : it->second);
     }
     std::vector<situate_msgs_msg_dds__ArmState_> arms;
     for (std::size_t i = 0; i < held.size(); ++i)

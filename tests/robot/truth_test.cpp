@@ -89,7 +89,7 @@ TEST_F(TruthTest, TheFileRoundTripsAndABadOneSaysWhere) {
 // release as separate changes. A change written over another's (no lock, or a lock not held
 // across read and write) loses a hand-over or brings a unit back: the sum would not be whole.
 TEST_F(TruthTest, TwoProcessesOnOneFileLoseNoChange) {
-  constexpr int kEach = 40;
+  constexpr std::size_t kEach = 40;
   spec_.contents["customer"] = {};
   spec_.contents["shelf1"].assign(2 * kEach, "soda");
   spec_.robots_at = {{"a", "customer"}, {"b", "customer"}};
@@ -102,7 +102,7 @@ TEST_F(TruthTest, TwoProcessesOnOneFileLoseNoChange) {
       int code = 0;
       try {
         SimWorld me(domain_, spec_, open_file(), k == 0 ? "a" : "b");
-        for (int i = 0; i < kEach && code == 0; ++i) {
+        for (std::size_t i = 0; i < kEach && code == 0; ++i) {
           if (!me.move("shelf1").ok() || !me.grasp("soda").ok() || !me.move("customer").ok() ||
               !me.release("soda").ok())
             code = 2;
@@ -119,7 +119,7 @@ TEST_F(TruthTest, TwoProcessesOnOneFileLoseNoChange) {
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
   }
   SimWorld reader(domain_, spec_, open_file(), "reader");
-  EXPECT_EQ(reader.handed_over().at("soda"), 2 * kEach);
+  EXPECT_EQ(reader.handed_over().at("soda"), static_cast<int>(2 * kEach));
   EXPECT_TRUE(reader.contents("shelf1").empty());
 }
 
