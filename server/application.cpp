@@ -106,9 +106,17 @@ Result<std::unique_ptr<Application>> Application::create(AppSettings settings, S
         .available =
             [a, name = r.name](bool can) {
               a->orders_->set_available(name, can);
+              // Failover: a robot lost gives its order back; another robot free takes it.
+              if (!can)
+                if (const auto id = a->orders_->requeue(name)) {
+                  spdlog::warn("robot {} lost: order {} goes back to the queue", name, *id);
+                  a->poke_all();
+                }
               if (can) a->poke_all();  // back: the orders that waited for it may be taken
             },
         .beliefs = a->beliefs_.get(),
+        .withdrawn = [a,
+                      name = r.name](std::int64_t id) { return a->orders_->withdrawn(name, id); },
     });
     worker->rebuild(a->initial_state(setup->world, r),
                     std::filesystem::path(a->settings_.world_path).stem().string());

@@ -163,10 +163,31 @@ void OrderQueue::believe(const std::string& robot, std::map<std::string, int> un
   std::lock_guard lk(mutex_);
   units_ = std::move(units);
   places_ = std::move(places);
+  const auto w = withdrawn_.find(robot);
+  if (serving && w != withdrawn_.end() && w->second == serving->id) return;  // not its own now
+  if (w != withdrawn_.end()) withdrawn_.erase(w);  // it has let the withdrawn order go
   if (serving)
     serving_[robot] = std::move(*serving);
   else
     serving_.erase(robot);
+}
+
+std::optional<std::int64_t> OrderQueue::requeue(const std::string& robot) {
+  std::lock_guard lk(mutex_);
+  const auto it = serving_.find(robot);
+  if (it == serving_.end()) return std::nullopt;
+  const Order o = it->second;
+  serving_.erase(it);
+  withdrawn_[robot] = o.id;
+  waiting_.push_front(o);
+  heard_.push_front({Term("request", {Term(o.item)}), OrderId::stored(o.id)});
+  return o.id;
+}
+
+bool OrderQueue::withdrawn(const std::string& robot, std::int64_t id) const {
+  std::lock_guard lk(mutex_);
+  const auto it = withdrawn_.find(robot);
+  return it != withdrawn_.end() && it->second == id;
 }
 
 void OrderQueue::set_available(const std::string& robot, bool available) {
@@ -183,6 +204,7 @@ void OrderQueue::clear() {
   heard_.clear();
   for (auto& [robot, reports] : reports_) reports.clear();
   serving_.clear();
+  withdrawn_.clear();
 }
 
 }  // namespace situate::server

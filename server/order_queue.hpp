@@ -71,6 +71,13 @@ class OrderQueue final {
   // Whether robot `robot` can serve (its link is alive): a robot that cannot takes no new
   // order (it still hears reports). Every robot can until told otherwise. Any thread.
   void set_available(const std::string& robot, bool available);
+  // Failover: the order robot `robot` serves goes back to the head of the line, for the next
+  // robot free to take; what `robot` still does about it no longer counts (withdrawn). Its id;
+  // nullopt when it served none.
+  std::optional<std::int64_t> requeue(const std::string& robot);
+  // Whether order `id` was taken from robot `robot` (requeue) while its dialogue manager may
+  // still be at it.
+  bool withdrawn(const std::string& robot, std::int64_t id) const;
   // A reset: every order has been failed, and a new robot hears none of them (nor the reports).
   void clear();
 
@@ -85,7 +92,9 @@ class OrderQueue final {
   std::deque<InputEvent> heard_;                           // orders, in the order they came
   std::map<std::string, std::deque<InputEvent>> reports_;  // per robot, not heard yet
   std::map<std::string, Order> serving_;                   // robot -> the order it serves
-  std::set<std::string> unavailable_;                      // robots whose link is lost
+  std::set<std::string> unavailable_;
+  std::map<std::string, std::int64_t> withdrawn_;  // robot -> the order requeued from it // robots
+                                                   // whose link is lost
   std::map<std::string, std::unique_ptr<RobotInbox>> inboxes_;
   // What the fleet believes, as the robot that stepped last left it.
   std::map<std::string, int> units_;

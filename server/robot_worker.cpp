@@ -75,7 +75,7 @@ void RobotWorker::rebuild(WorldState initial, std::string world_name) {
   options.inbox = &ctx_.inbox;
   beliefs_seen_ = 0;  // a new dialogue manager adopts the fleet's beliefs at its first step
   before_.reset();
-  dm_ = std::make_unique<DialogueManager>(ctx_.domain, ctx_.task, ctx_.port, events_,
+  dm_ = std::make_unique<DialogueManager>(ctx_.domain, ctx_.task, ctx_.port, guard_,
                                           std::move(initial), options);
 }
 
@@ -154,8 +154,35 @@ void RobotWorker::run_command(const Command& command) {
   schedule();
 }
 
+void RobotWorker::OrderGuard::on_order(const OrderEvent& e) {
+  const auto id = e.order_id.number();
+  if (!id || !w_.ctx_.withdrawn || !w_.ctx_.withdrawn(*id)) return w_.events_.on_order(e);
+  w_.events_.on_robot(RobotEvent{"order(" + std::to_string(*id) + ")", FailureKind::kNone,
+                                 "order " + std::to_string(*id) +
+                                     " went to another robot; this robot's own end of it (" +
+                                     e.status + ") is not the order's"});
+}
+
+void RobotWorker::let_go_of_withdrawn() {
+  if (!dm_ || broken_ || !ctx_.withdrawn || dm_->status() != DmStatus::kWaitingForHelp) return;
+  const auto id = dm_->current_order().order_id.number();
+  const auto pending = dm_->pending_help();
+  if (!id || !pending || !ctx_.withdrawn(*id)) return;
+  if (const std::int64_t stored = help_.waiting_id(); stored > 0)
+    if (auto r = ctx_.store.help().expire(stored); !r) store_failure(r.error());
+  help_.forget();
+  const std::string reason =
+      "order " + std::to_string(*id) + " went to another robot while this one was lost";
+  adopt_shared();
+  if (auto r = dm_->expire_help(pending->id, reason); !r)
+    spdlog::error("the help request could not expire: {}", r.error().str());
+  publish_shared();
+  poke_ = true;
+}
+
 void RobotWorker::schedule() {
   if (step_queued_) return;  // the step posted (or its delay) comes back here
+  let_go_of_withdrawn();
   if (!ctx_.estop && dm_ && !broken_) {
     const DmStatus s = dm_->status();
     const bool waiting = s == DmStatus::kWaitingForInput || s == DmStatus::kWaitingForHelp;

@@ -55,6 +55,8 @@ struct WorkerContext {
   std::function<void(bool)> available = {};
   // The fleet's shared beliefs (server/fleet_beliefs.hpp); null for a robot alone.
   FleetBeliefs* beliefs = nullptr;
+  // Whether the order of this id was taken from this robot for another (failover); may be empty.
+  std::function<bool(std::int64_t)> withdrawn = {};
 };
 
 class RobotWorker final {
@@ -114,6 +116,9 @@ class RobotWorker final {
   void set_idle(bool idle);
   // Around every step and command: the fleet's newer beliefs adopted before, what it changed
   // in them published after (nothing for a robot alone).
+  // An order withdrawn from this robot while it waits for help about it (it was lost): it
+  // gives the order up, the help request expires, and it goes back to its task.
+  void let_go_of_withdrawn();
   void adopt_shared();
   void publish_shared();
 
@@ -121,7 +126,23 @@ class RobotWorker final {
   HelpLedger help_;
   StreamPublisher stream_;
   std::optional<MetricsObserver> metrics_;
-  EventFanOut events_;  // the one sink the dialogue manager speaks to
+  EventFanOut events_;  // every observer of the dialogue manager's events
+  // What the dialogue manager speaks to: events_, but what it says of an order withdrawn from
+  // it (failover) is a robot event, not the order's news.
+  class OrderGuard final : public EventSink {
+   public:
+    explicit OrderGuard(RobotWorker& w) : w_(w) {}
+    void on_situation(const SituationEvent& e) override { w_.events_.on_situation(e); }
+    void on_emotion(const EmotionChange& e) override { w_.events_.on_emotion(e); }
+    void on_cycle(const CycleEvent& e) override { w_.events_.on_cycle(e); }
+    void on_help(const HelpEvent& e) override { w_.events_.on_help(e); }
+    void on_robot(const RobotEvent& e) override { w_.events_.on_robot(e); }
+    void on_order(const OrderEvent& e) override;
+
+   private:
+    RobotWorker& w_;
+  };
+  OrderGuard guard_{*this};
   std::unique_ptr<DialogueManager> dm_;
   std::string world_name_;
   std::string link_;          // the outside robot's link as last seen: alive, lost, never_seen

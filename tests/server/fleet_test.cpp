@@ -57,13 +57,14 @@ class FleetTest : public ::testing::Test {
     std::filesystem::remove_all(dir_);
   }
 
-  void start(const std::vector<std::string>& names, const std::string& world) {
+  void start(const std::vector<std::string>& names, const std::string& world,
+             int step_delay_ms = 2) {
     AppSettings a;
     a.domain_path = situate::testing::source_path("inference/domains/supermarket/domain.json");
     a.task_path = situate::testing::source_path("inference/domains/supermarket/task.json");
     a.world_path = situate::testing::source_path("robot/sim/worlds/" + world);
     a.worlds_dir = situate::testing::source_path("robot/sim/worlds");
-    a.step_delay_ms = 2;  // each order takes long enough for the others to be taken meanwhile
+    a.step_delay_ms = step_delay_ms;  // long enough for the others to be taken meanwhile
     auto setup = load_setup(a.domain_path, a.task_path, a.world_path);
     ASSERT_TRUE(setup) << setup.error().str();
     domain_ = std::make_unique<Domain>(setup->domain);
@@ -155,6 +156,43 @@ TEST_F(FleetTest, EveryOrderIsServedOnceAndTheStockAddsUp) {
       }
   }
   EXPECT_GE(served_by.size(), 2u);
+}
+
+// Failover: the robot serving an order is lost mid-delivery; the order goes back to the queue
+// and the other robot delivers it, once; the lost robot asks for help, gives the order up when
+// it has gone, and what it says of it is a robot event, never the order's news.
+TEST_F(FleetTest, ALostRobotsOrderIsDeliveredByAnother) {
+  start({"a", "b"}, "busy-store.json", 30);
+  const Outcome o = app_->place_order("soup", "kiosk", "kiosk-1");
+  ASSERT_FALSE(o.failure);
+  const std::int64_t id = o.value["id"].get<std::int64_t>();
+  std::string first;
+  for (int i = 0; i < 2000 && first.empty(); ++i) {
+    const auto g = app_->get_order(id);
+    if (!g.failure && g.value.contains("queue") && g.value["queue"]["robot"].is_string())
+      first = g.value["queue"]["robot"].get<std::string>();
+    std::this_thread::sleep_for(2ms);
+  }
+  ASSERT_FALSE(first.empty()) << "no robot took the order";
+  robots_[first == "a" ? 0 : 1]->set_lost(true);
+  const auto ended = wait_for({id});
+  ASSERT_EQ(ended.size(), 1u);
+  EXPECT_EQ(ended.at(id), "delivered");
+  sim::Truth t;
+  truth_->transact([&](sim::Truth& now) { t = now; });
+  EXPECT_EQ(t.handed_over["soup"], 1);
+  std::set<std::string> delivered_by;
+  int failed = 0;
+  {
+    std::lock_guard lk(recorder_->mutex);
+    for (const auto& e : recorder_->events)
+      if (e["type"] == "order" && e["payload"].value("order_id", "") == std::to_string(id)) {
+        if (e["payload"].value("status", "") == "delivered") delivered_by.insert(e["robot"]);
+        if (e["payload"].value("status", "") == "failed") ++failed;
+      }
+  }
+  EXPECT_EQ(delivered_by, (std::set<std::string>{first == "a" ? "b" : "a"}));
+  EXPECT_EQ(failed, 0);
 }
 
 // The queue alone: the robot that asks first takes the oldest order; a report reaches every

@@ -3,6 +3,7 @@
 // application as any robot is (AppSettings::robots, or outside_robot and outside_control): the
 // robot port, its truth as a simulator tells it, and a reset that starts the world again from a
 // file. The application's worker is the only thread that calls it once the application has started.
+#include <atomic>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -40,21 +41,43 @@ class InProcessRobot final : public RobotPort, public OutsideRobot {
 
   sim::SimWorld& world() { return *world_; }
 
-  RobotResult move(const std::string& location) override { return world_->move(location); }
-  SearchResult search(const std::string& item) override { return world_->search(item); }
-  RobotResult grasp(const std::string& item) override { return world_->grasp(item); }
-  RobotResult release(const std::string& item) override { return world_->release(item); }
-  SkillResult skill(const std::string& name, const std::vector<Term>& args) override {
-    return world_->skill(name, args);
-  }
-  RobotResult say(const std::string& text) override { return world_->say(text); }
-  RobotResult face(Emotion emotion, double intensity) override {
-    return world_->face(emotion, intensity);
-  }
-  ListenResult listen() override { return world_->listen(); }
-  std::optional<RobotWhereabouts> whereabouts() override { return world_->whereabouts(); }
+  // A robot whose link is lost: every command fails as a lost robot's does, and the link says
+  // so (tests of failover). Any thread.
+  void set_lost(bool lost) { lost_ = lost; }
 
-  std::string link() const override { return "alive"; }
+  RobotResult move(const std::string& location) override {
+    return lost_ ? gone() : world_->move(location);
+  }
+  SearchResult search(const std::string& item) override {
+    if (!lost_) return world_->search(item);
+    SearchResult r;
+    r.failure = FailureKind::kRobotLost;
+    r.detail = "robot lost";
+    return r;
+  }
+  RobotResult grasp(const std::string& item) override {
+    return lost_ ? gone() : world_->grasp(item);
+  }
+  RobotResult release(const std::string& item) override {
+    return lost_ ? gone() : world_->release(item);
+  }
+  SkillResult skill(const std::string& name, const std::vector<Term>& args) override {
+    if (!lost_) return world_->skill(name, args);
+    SkillResult r;
+    r.failure = FailureKind::kRobotLost;
+    r.detail = "robot lost";
+    return r;
+  }
+  RobotResult say(const std::string& text) override { return lost_ ? gone() : world_->say(text); }
+  RobotResult face(Emotion emotion, double intensity) override {
+    return lost_ ? gone() : world_->face(emotion, intensity);
+  }
+  ListenResult listen() override { return lost_ ? ListenResult{} : world_->listen(); }
+  std::optional<RobotWhereabouts> whereabouts() override {
+    return lost_ ? std::nullopt : world_->whereabouts();
+  }
+
+  std::string link() const override { return lost_ ? "lost" : "alive"; }
   std::optional<nlohmann::json> truth() override {
     nlohmann::json truth = nlohmann::json::object();
     for (const auto& l : domain_->locations) truth[l.id] = world_->contents(l.id);
@@ -72,6 +95,8 @@ class InProcessRobot final : public RobotPort, public OutsideRobot {
  private:
   std::unique_ptr<Domain> domain_;
   std::unique_ptr<sim::SimWorld> world_;
+  std::atomic<bool> lost_{false};
+  static RobotResult gone() { return {FailureKind::kRobotLost, "robot lost", ""}; }
 };
 
 }  // namespace situate::server::testing
