@@ -18,4 +18,12 @@ for want in "paper's whole inference cycle" "8 shelves, 30 items" "20 shelves, 1
   "WebSocket subscribers"; do
   grep -q "^| .*$want" "$out" || { echo "figure scripts: no row for '$want'"; exit 1; }
 done
+# The fleet's makespan (tests/bench/fleet_makespan.py), one robot and two, a short day.
+python3 "$SRC/tests/bench/fleet_makespan.py" "$BIN" --robots 1,2 --orders 4 --time-scale 0 >"$out" 2>&1 ||
+  { cat "$out"; echo "figure scripts: tests/bench/fleet_makespan.py failed"; exit 1; }
+cat "$out"
+for n in 1 2; do
+  grep -Eq "^\| $n \| [0-9.]+ \| 4 of 4 \| 4 \| 0 \|" "$out" ||
+    { echo "figure scripts: no makespan row with 4 orders delivered for $n robots"; exit 1; }
+done
 echo "figure scripts: every figure printed"
