@@ -176,6 +176,12 @@ std::optional<std::int64_t> OrderQueue::requeue(const std::string& robot) {
   std::lock_guard lk(mutex_);
   const auto it = serving_.find(robot);
   if (it == serving_.end()) return std::nullopt;
+  // Only to a robot that can take it: a robot alone, or a fleet with none left, keeps its order
+  // and asks for help about it, as the paper's robot does.
+  const bool another = std::any_of(robots_.begin(), robots_.end(), [&](const std::string& r) {
+    return r != robot && !unavailable_.count(r);
+  });
+  if (!another) return std::nullopt;
   const Order o = it->second;
   serving_.erase(it);
   withdrawn_[robot] = o.id;

@@ -73,7 +73,8 @@ class OrderQueue final {
   void set_available(const std::string& robot, bool available);
   // Failover: the order robot `robot` serves goes back to the head of the line, for the next
   // robot free to take; what `robot` still does about it no longer counts (withdrawn). Its id;
-  // nullopt when it served none.
+  // nullopt when it served none, or when no other robot can serve (a robot alone keeps its
+  // order and asks for help, as before).
   std::optional<std::int64_t> requeue(const std::string& robot);
   // Whether order `id` was taken from robot `robot` (requeue) while its dialogue manager may
   // still be at it.

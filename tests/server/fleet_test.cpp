@@ -230,5 +230,29 @@ TEST(OrderQueueFleet, TheRobotFreeFirstTakesTheOldestAndEveryRobotHearsAReport) 
   EXPECT_FALSE(q.inbox("a").next());
 }
 
+// Failover goes only to a robot that can serve: a robot alone, or with every other robot lost,
+// keeps its order (it asks for help about it, as the paper's robot does).
+TEST(OrderQueueFleet, AnOrderIsRequeuedOnlyWhenAnotherRobotCanServe) {
+  const Domain d = situate::testing::shipped_domain("supermarket");
+  OrderQueue alone(d, {"golem"});
+  alone.push({1, "soda"});
+  alone.hear({Term("request", {Term("soda")}), OrderId::stored(1)});
+  ASSERT_TRUE(alone.inbox("golem").next());
+  EXPECT_FALSE(alone.requeue("golem"));
+  EXPECT_EQ(alone.serving_robot(1), "golem");
+
+  OrderQueue two(d, {"a", "b"});
+  two.push({1, "soda"});
+  two.hear({Term("request", {Term("soda")}), OrderId::stored(1)});
+  ASSERT_TRUE(two.inbox("a").next());
+  two.set_available("b", false);
+  EXPECT_FALSE(two.requeue("a"));  // b is lost too
+  two.set_available("b", true);
+  EXPECT_EQ(two.requeue("a"), 1);
+  EXPECT_TRUE(two.withdrawn("a", 1));
+  EXPECT_EQ(two.inbox("b").next()->order_id.number(), 1);
+  EXPECT_EQ(two.serving_robot(1), "b");
+}
+
 }  // namespace
 }  // namespace situate::server
