@@ -115,7 +115,10 @@ def kill_mid_task(s, oid, after_cycle):
     helped = time.time() - t0
     print("killed sim %d: link lost after %.2f s, help request after %.2f s" % (pid, noticed, helped), flush=True)
     check(help_ is not None and help_["question"] == "check(robot)", "a help request check(robot) (%r)" % help_)
-    check(s.state().get("emotion", {}).get("emotion") == "fear", "the face shows fear")
+    # The help request is written the moment it is raised, the state's snapshot when the step
+    # that raised it ends: the face may show fear a moment after the request appears.
+    fear, _ = wait_for("fear", lambda: s.state().get("emotion", {}).get("emotion") == "fear", 5)
+    check(bool(fear), "the face shows fear")
     return pid, help_
 
 
