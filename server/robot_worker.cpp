@@ -73,6 +73,7 @@ void RobotWorker::rebuild(WorldState initial, std::string world_name) {
   if (ctx_.settings.cycle_deadline_ms > 0)
     options.cycle_budget = std::chrono::milliseconds(ctx_.settings.cycle_deadline_ms);
   options.inbox = &ctx_.inbox;
+  if (ctx_.beliefs) options.robot = ctx_.robot;  // one of a fleet: check(NAME)
   beliefs_seen_ = 0;  // a new dialogue manager adopts the fleet's beliefs at its first step
   before_.reset();
   dm_ = std::make_unique<DialogueManager>(ctx_.domain, ctx_.task, ctx_.port, guard_,

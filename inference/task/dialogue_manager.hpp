@@ -59,6 +59,9 @@ struct DialogueOptions {
   // What people ask besides what the robot hears (the server's order queue), heard first at a
   // listening situation; it must outlive the dialogue manager. None: only the robot is heard.
   Inbox* inbox = nullptr;
+  // How the robot names itself when it asks for help about itself (check(robot)); a fleet's
+  // robot by its name (check(b)), so that the person knows which one to look at.
+  std::string robot = "robot";
 };
 
 class DialogueManager {

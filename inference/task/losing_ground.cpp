@@ -284,7 +284,7 @@ void DialogueManager::plan_failure_goes_on(const Outcome& o, const std::string& 
 // that failed (the rest of a plan included).
 void DialogueManager::robot_lost(const Outcome& o) {
   interrupted_ = Interrupted{mode_ == Mode::kPlan, lost_, cycles_, plan_.save()};
-  ask_help("the robot is lost: " + o.detail, Term("check", {Term("robot")}));
+  ask_help("the robot is lost: " + o.detail, Term("check", {Term(options_.robot)}));
 }
 
 void DialogueManager::ask_help(const std::string& reason, std::optional<Term> asked) {

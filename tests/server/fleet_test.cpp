@@ -193,6 +193,13 @@ TEST_F(FleetTest, ALostRobotsOrderIsDeliveredByAnother) {
   }
   EXPECT_EQ(delivered_by, (std::set<std::string>{first == "a" ? "b" : "a"}));
   EXPECT_EQ(failed, 0);
+  // The lost robot asked for help about itself, by its name.
+  store_->flush();
+  const auto help = store_->help().list({});
+  ASSERT_TRUE(help) << help.error().str();
+  std::set<std::string> questions;
+  for (const auto& h : *help) questions.insert(h.question);
+  EXPECT_TRUE(questions.count("check(" + first + ")")) << ::testing::PrintToString(questions);
 }
 
 // The queue alone: the robot that asks first takes the oldest order; a report reaches every
