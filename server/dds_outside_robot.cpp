@@ -1,6 +1,7 @@
 #include "server/dds_outside_robot.hpp"
 
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
 
 #include <chrono>
 #include <fstream>
@@ -37,27 +38,42 @@ std::string DdsOutsideRobot::truth_file() const {
 }
 
 // Read from the file, not from this robot's DDS: the other robots change it too, and each
-// simulator publishes the truth only after its own commands.
-std::optional<nlohmann::json> DdsOutsideRobot::shared_truth() const {
-  std::ifstream in(truth_file());
-  if (!in) return std::nullopt;
+// simulator publishes the truth only after its own commands. A snapshot asks three times (the
+// contents, the facts, what was handed over): the file is read again only when it was replaced
+// since (TruthFile writes by rename: a new inode, or a new time).
+const std::optional<nlohmann::json>& DdsOutsideRobot::shared_truth() {
+  const std::string path = truth_file();
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    cached_.reset();
+    cached_key_.clear();
+    return cached_;
+  }
+  std::string key = path + ":" + std::to_string(st.st_ino) + ":" +
+                    std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec) +
+                    ":" + std::to_string(st.st_size);
+  if (key == cached_key_) return cached_;
+  cached_key_ = std::move(key);
+  cached_.reset();
+  std::ifstream in(path);
+  if (!in) return cached_;
   auto j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return std::nullopt;
-  return j;
+  if (!j.is_discarded() && j.is_object()) cached_ = std::move(j);
+  return cached_;
 }
 
 std::optional<nlohmann::json> DdsOutsideRobot::truth() {
   if (!truth_dir_.empty()) {
-    auto t = shared_truth();
+    const auto& t = shared_truth();
     if (!t || !t->contains("contents")) return std::nullopt;
-    return (*t)["contents"];
+    return t->at("contents");
   }
   return json_object(robot_.sim_truth());
 }
 
 std::optional<nlohmann::json> DdsOutsideRobot::truth_handed_over() {
   if (!truth_dir_.empty()) {
-    auto t = shared_truth();
+    const auto& t = shared_truth();
     if (!t) return std::nullopt;
     return t->value("handed_over", nlohmann::json::object());
   }
@@ -67,7 +83,7 @@ std::optional<nlohmann::json> DdsOutsideRobot::truth_handed_over() {
 std::optional<std::vector<Term>> DdsOutsideRobot::truth_facts() {
   nlohmann::json j;
   if (!truth_dir_.empty()) {
-    auto t = shared_truth();
+    const auto& t = shared_truth();
     if (!t) return std::nullopt;
     j = t->value("facts", nlohmann::json::array());
   } else {

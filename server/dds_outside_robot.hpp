@@ -36,14 +36,17 @@ class DdsOutsideRobot final : public OutsideRobot {
   std::string reactive() const override;
 
  private:
-  // The fleet's shared truth as it is now in its file; nullopt when it cannot be read.
-  std::optional<nlohmann::json> shared_truth() const;
+  // The fleet's shared truth as it is now in its file; nullopt when it cannot be read. Worker
+  // thread, as the truth's readers are.
+  const std::optional<nlohmann::json>& shared_truth();
 
   dds::DdsRobot& robot_;
   SimProcess* sim_;
   std::string kind_;
   std::string truth_dir_;
-  int resets_ = 0;  // worker thread
+  int resets_ = 0;                        // worker thread
+  std::optional<nlohmann::json> cached_;  // the file as last read, and which version it was
+  std::string cached_key_;
 };
 
 }  // namespace situate::server
